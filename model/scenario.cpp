@@ -1,0 +1,272 @@
+// Scenario files (JSON), read strictly and written so that a read gives back the same scenario.
+//
+//   {"format": "hydroservo-scenario", "version": 1, "name": ..., "description": ...,
+//    "duration": ..., "cycles": ..., "output_step": ..., "parameters": {key: value, ...}}
+//
+// Every key of parameterTable() may appear in "parameters" (missing ones keep their defaults; the
+// writer writes all). Errors are returned as one line naming the key, the value and the range.
+#include "scenario.hpp"
+
+#include "simulator.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace hs {
+
+namespace {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+constexpr std::string_view kFormat = "hydroservo-scenario";
+constexpr int kVersion = 1;
+
+// Limits of the top-level numbers (nondimensional time).
+constexpr double kMaxDuration = 1e7;
+constexpr double kMaxCycles = 1e6;
+constexpr double kMaxOutputStep = 1e4;
+
+// The text of a JSON value for a message, shortened.
+std::string shown(const Json& value)
+{
+    std::string text = value.dump(-1, ' ', false, Json::error_handler_t::replace);
+    if (text.size() > 60)
+        text = text.substr(0, 57) + "...";
+    return text;
+}
+
+std::string typeName(const Json& value)
+{
+    return std::string(value.type_name());
+}
+
+// Line and column (1-based) of the byte at zero-based offset `index`.
+std::pair<std::size_t, std::size_t> lineColumn(std::string_view text, std::size_t index)
+{
+    index = std::min(index, text.size());
+    std::size_t line = 1;
+    std::size_t lineStart = 0;
+    for (std::size_t i = 0; i < index; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            lineStart = i + 1;
+        }
+    }
+    return {line, index - lineStart + 1};
+}
+
+// The part of nlohmann's message after its own position prefix ("...: syntax error ...").
+std::string parseErrorDetail(const char* what)
+{
+    std::string text = what;
+    const auto pos = text.find(": ");
+    return pos == std::string::npos ? text : text.substr(pos + 2);
+}
+
+// A finite number in [lo, hi], or an error naming the key.
+std::string readNumber(const Json& value, std::string_view key, double lo, double hi, double& out)
+{
+    const std::string range = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+    if (!value.is_number())
+        return std::string(key) + " must be a number in " + range + ", got " + typeName(value) +
+               " " + shown(value);
+    const double v = value.get<double>();
+    if (!std::isfinite(v) || v < lo || v > hi)
+        return std::string(key) + " must be in " + range + ", got " + shown(value);
+    out = v;
+    return {};
+}
+
+// One entry of "parameters" through the table.
+std::string readParameter(Parameters& p, const ParamSpec& spec, const Json& value)
+{
+    if (spec.isChoice()) {
+        std::string choices;
+        for (const auto& c : spec.choices)
+            choices += (choices.empty() ? "" : "|") + std::string(c);
+        if (!value.is_string())
+            return std::string(spec.key) + " must be one of " + choices + ", got " + typeName(value) +
+                   " " + shown(value);
+        const ParseResult r = parseValue(spec, value.get<std::string>());
+        if (!r.error.empty())
+            return r.error;
+        setValue(p, spec, r.value);
+        return {};
+    }
+    if (!value.is_number())
+        return std::string(spec.key) + " must be a number in [" + formatNumber(spec.minimum) + ", " +
+               formatNumber(spec.maximum) + "] (" + std::string(spec.unit) + "), got " +
+               typeName(value) + " " + shown(value);
+    const double v = value.get<double>();
+    std::string error = checkRange(spec, v);
+    if (!error.empty())
+        return error;
+    setValue(p, spec, v);
+    return {};
+}
+
+std::string readParameters(const Json& object, Parameters& p)
+{
+    if (!object.is_object())
+        return "parameters must be an object, got " + typeName(object);
+    for (const auto& [key, value] : object.items()) {
+        const ParamSpec* spec = findParameter(key);
+        if (!spec)
+            return "unknown parameter '" + key + "'";
+        std::string error = readParameter(p, *spec, value);
+        if (!error.empty())
+            return error;
+    }
+    const std::vector<std::string> problems = validate(p);
+    std::string joined;
+    for (const auto& problem : problems)
+        joined += (joined.empty() ? "" : "; ") + problem;
+    return joined;
+}
+
+// The whole document, already parsed.
+std::string readDocument(const Json& doc, Scenario& s)
+{
+    if (!doc.is_object())
+        return "a scenario must be a JSON object, got " + typeName(doc);
+
+    // Format marker and version come first, so that another kind of file is named as such.
+    const auto format = doc.find("format");
+    if (format == doc.end() || !format->is_string() || format->get<std::string>() != kFormat)
+        return "format must be \"" + std::string(kFormat) + "\"" +
+               (format == doc.end() ? std::string(", missing") : ", got " + shown(*format));
+    const auto version = doc.find("version");
+    if (version == doc.end() || !version->is_number_integer() || version->get<long long>() != kVersion)
+        return "version must be " + std::to_string(kVersion) +
+               (version == doc.end() ? std::string(", missing") : ", got " + shown(*version));
+
+    for (const auto& [key, value] : doc.items()) {
+        std::string error;
+        if (key == "format" || key == "version") {
+            continue;
+        } else if (key == "name" || key == "description") {
+            if (!value.is_string())
+                return key + " must be a string, got " + typeName(value);
+            (key == "name" ? s.name : s.description) = value.get<std::string>();
+        } else if (key == "duration") {
+            error = readNumber(value, key, 0.0, kMaxDuration, s.duration);
+        } else if (key == "cycles") {
+            error = readNumber(value, key, 0.0, kMaxCycles, s.cycles);
+        } else if (key == "output_step") {
+            error = readNumber(value, key, 0.0, kMaxOutputStep, s.outputStep);
+        } else if (key == "parameters") {
+            error = readParameters(value, s.parameters);
+        } else {
+            return "unknown key '" + key +
+                   "' (allowed: format, version, name, description, duration, cycles, "
+                   "output_step, parameters)";
+        }
+        if (!error.empty())
+            return error;
+    }
+    return {};
+}
+
+} // namespace
+
+double Scenario::effectiveDuration() const
+{
+    if (duration > 0)
+        return duration;
+    if (cycles > 0 && parameters.omega > 0)
+        return cycles * 2.0 * std::numbers::pi / parameters.omega;
+    return 0.0;
+}
+
+double Scenario::effectiveOutputStep() const
+{
+    return outputStep > 0 ? outputStep : defaultOutputStep(parameters);
+}
+
+ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceName)
+{
+    ScenarioResult result;
+    const std::string prefix = std::string(sourceName) + ": ";
+
+    // Parse, noting the first key that appears twice in one object (JSON allows it; we do not).
+    std::vector<std::set<std::string>> keysSeen;
+    std::string duplicate;
+    const Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
+        switch (event) {
+        case Json::parse_event_t::object_start: keysSeen.emplace_back(); break;
+        case Json::parse_event_t::object_end:
+            if (!keysSeen.empty())
+                keysSeen.pop_back();
+            break;
+        case Json::parse_event_t::key:
+            if (!keysSeen.empty() && !keysSeen.back().insert(parsed.get<std::string>()).second &&
+                duplicate.empty())
+                duplicate = parsed.get<std::string>();
+            break;
+        default: break;
+        }
+        return true;
+    };
+
+    Json doc;
+    try {
+        doc = Json::parse(jsonText.begin(), jsonText.end(), callback, true, false);
+    } catch (const Json::parse_error& e) {
+        // e.byte is the 1-based index of the last byte read: the one that broke the syntax.
+        const std::size_t index = e.byte > 0 ? e.byte - 1 : 0;
+        const auto [line, column] = lineColumn(jsonText, index);
+        result.error = prefix + "JSON syntax error at line " + std::to_string(line) + ", column " +
+                       std::to_string(column) + ": " + parseErrorDetail(e.what());
+        return result;
+    } catch (const Json::exception& e) {
+        result.error = prefix + "cannot read JSON: " + e.what();
+        return result;
+    }
+    if (!duplicate.empty()) {
+        result.error = prefix + "duplicate key '" + duplicate + "'";
+        return result;
+    }
+
+    std::string error;
+    try {
+        error = readDocument(doc, result.scenario);
+    } catch (const Json::exception& e) {
+        error = e.what();
+    }
+    if (!error.empty()) {
+        result.error = prefix + error;
+        result.scenario = Scenario{};
+    }
+    return result;
+}
+
+std::string serializeScenario(const Scenario& s)
+{
+    // Object keys keep insertion order; doubles are dumped shortest round-trip by nlohmann.
+    OrderedJson doc;
+    doc["format"] = kFormat;
+    doc["version"] = kVersion;
+    doc["name"] = s.name;
+    doc["description"] = s.description;
+    doc["duration"] = s.duration;
+    doc["cycles"] = s.cycles;
+    doc["output_step"] = s.outputStep;
+    OrderedJson params = OrderedJson::object();
+    for (const ParamSpec& spec : parameterTable()) {
+        if (spec.isChoice())
+            params[std::string(spec.key)] = formatValue(s.parameters, spec);
+        else
+            params[std::string(spec.key)] = getValue(s.parameters, spec);
+    }
+    doc["parameters"] = std::move(params);
+    return doc.dump(2, ' ', false, OrderedJson::error_handler_t::replace) + "\n";
+}
+
+} // namespace hs
