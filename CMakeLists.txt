@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(HydroServo VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Simulator of a hydraulic servo system with stick-slip friction")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(HYDROSERVO_BUILD_GUI "Build the Qt Widgets GUI" ON)
+option(HYDROSERVO_BUILD_TESTS "Build the tests" ON)
+option(HYDROSERVO_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+set(HS_QT_COMPONENTS Core Test)
+if(HYDROSERVO_BUILD_GUI)
+  list(APPEND HS_QT_COMPONENTS Gui Widgets Charts Svg)
+endif()
+find_package(Qt6 6.4 REQUIRED COMPONENTS ${HS_QT_COMPONENTS})
+
+# Warnings, per target.
+add_library(hs_warnings INTERFACE)
+target_compile_options(hs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# Presets: copied beside the built executables, installed beside the installed ones.
+set(HS_PRESET_BUILD_DIR ${CMAKE_BINARY_DIR}/share/hydroservo/presets)
+file(GLOB HS_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/presets/*.json)
+add_custom_target(hs_presets ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HS_PRESET_BUILD_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${HS_PRESET_FILES} ${HS_PRESET_BUILD_DIR}
+  DEPENDS ${HS_PRESET_FILES}
+  COMMENT "Copying presets")
+install(FILES ${HS_PRESET_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/hydroservo/presets)
+
+add_subdirectory(model)
+add_subdirectory(app)
+if(HYDROSERVO_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+if(HYDROSERVO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HYDROSERVO_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

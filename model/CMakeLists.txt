@@ -1,0 +1,16 @@
+# Plain C++20: no Qt. The CLI and the model tests link this library.
+add_library(hs_model STATIC
+  parameters.cpp parameters.hpp
+  units.cpp units.hpp
+  servo_model.cpp servo_model.hpp
+  signals.cpp signals.hpp
+  simulator.cpp simulator.hpp
+  analysis.cpp analysis.hpp
+  scenario.cpp scenario.hpp
+  csv.cpp csv.hpp
+  presets.cpp presets.hpp
+)
+target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hs_model
+  PUBLIC Boost::headers
+  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)

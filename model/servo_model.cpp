@@ -1,0 +1,134 @@
+// The equations of MODEL.md sections 2-4 (listed in servo_model.hpp), one smooth right-hand side
+// per mode, and the rule that decides which mode a state is in.
+#include "servo_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hs {
+
+namespace {
+
+// Turbulent orifice flow from a pressure difference dp: sgn(dp) sqrt(2 |dp|).
+double orifice(double dp) { return dp >= 0 ? std::sqrt(2.0 * dp) : -std::sqrt(-2.0 * dp); }
+// Flow to return from a chamber at gauge pressure p: sqrt(2 p), guarded against p < 0.
+double toReturn(double p) { return std::sqrt(2.0 * std::max(p, 0.0)); }
+
+} // namespace
+
+bool isHeld(Motion m) { return m == Motion::Stuck || m == Motion::StopHigh || m == Motion::StopLow; }
+
+std::string_view motionName(Motion m)
+{
+    switch (m) {
+    case Motion::SlipForward: return "slipping forward";
+    case Motion::SlipBackward: return "slipping backward";
+    case Motion::Stuck: return "stuck";
+    case Motion::StopHigh: return "at the upper end stop";
+    case Motion::StopLow: return "at the lower end stop";
+    }
+    return "?";
+}
+
+ServoModel::ServoModel(const Parameters& p) : m_p(p), m_yStop(p.stroke * p.k2) {}
+
+double ServoModel::saturate(double u) { return std::clamp(u, -1.0, 1.0); }
+
+double ServoModel::spoolCommand(double t, double y) const
+{
+    const double dither = m_p.dither_amplitude * std::sin(m_p.dither_omega * t);
+    if (m_p.input == InputKind::Step)
+        return m_p.feedback_gain * (m_p.step - y) + dither;
+    return m_p.amplitude * std::sin(m_p.omega * t) + dither;
+}
+
+Evaluation ServoModel::evaluate(const Mode& mode, double t, const StateVector& x) const
+{
+    Evaluation e;
+    const double p1 = x[P1], p2 = x[P2], y = x[Y];
+    const bool held = isHeld(mode.motion);
+    const double v = held ? 0.0 : x[V];
+
+    // Spool and valve openings (equal laps on the four edges, paper eq. 4).
+    e.u = spoolCommand(t, y);
+    e.z = saturate(e.u);
+    const double a = std::max(m_p.underlap + e.z, 0.0);
+    const double b = std::max(m_p.underlap - e.z, 0.0);
+    e.q1 = a * orifice(1.0 - p1);
+    e.q2 = b * toReturn(p1);
+    e.q3 = b * orifice(1.0 - p2);
+    e.q4 = a * toReturn(p2);
+    e.qa = e.q1 - e.q2;
+    e.qb = e.q4 - e.q3;
+
+    // Laminar leakage (eq. 5).
+    e.qi = m_p.leak_internal * (p1 - p2);
+    e.qo1 = m_p.leak_external * p1;
+    e.qo2 = m_p.leak_external * p2;
+
+    // Chambers: continuity with compressibility, volume K2 +- y (eq. 6).
+    e.dp1Raw = m_p.k1 / (m_p.k2 + y) * (e.qa - e.qi - e.qo1 - v);
+    e.dp2Raw = m_p.k1 / (m_p.k2 - y) * (-e.qb + e.qi - e.qo2 + v);
+    // Cavitation: a chamber held at zero pressure only leaves it upwards.
+    e.dxdt[P1] = mode.cavitating1 ? std::max(e.dp1Raw, 0.0) : e.dp1Raw;
+    e.dxdt[P2] = mode.cavitating2 ? std::max(e.dp2Raw, 0.0) : e.dp2Raw;
+
+    // Load (eq. 8) with the friction branch of the mode.
+    e.drivingForce = drivingForce(x);
+    switch (mode.motion) {
+    case Motion::SlipForward: e.friction = m_p.coulomb; break;
+    case Motion::SlipBackward: e.friction = -m_p.coulomb; break;
+    case Motion::Stuck: e.friction = e.drivingForce; break;
+    case Motion::StopHigh:
+    case Motion::StopLow: e.friction = 0.0; break; // the stop takes the force
+    }
+    if (held) {
+        e.dxdt[Y] = 0.0;
+        e.dxdt[V] = 0.0;
+    } else {
+        e.dxdt[Y] = v;
+        e.dxdt[V] = (e.drivingForce - m_p.viscous * v - e.friction) / m_p.mass;
+    }
+    return e;
+}
+
+void ServoModel::derivatives(const Mode& mode, double t, const StateVector& x, StateVector& dxdt) const
+{
+    dxdt = evaluate(mode, t, x).dxdt;
+}
+
+Mode ServoModel::decideMode(double t, const StateVector& x) const
+{
+    Mode mode;
+    const double y = x[Y], v = x[V];
+    const double fd = drivingForce(x);
+    const double atStopTolerance = 1e-12 * std::max(1.0, m_yStop);
+
+    if (y >= m_yStop - atStopTolerance && (v > 0 || (v == 0 && fd > 0)))
+        mode.motion = Motion::StopHigh;
+    else if (y <= -m_yStop + atStopTolerance && (v < 0 || (v == 0 && fd < 0)))
+        mode.motion = Motion::StopLow;
+    else if (v > 0)
+        mode.motion = Motion::SlipForward;
+    else if (v < 0)
+        mode.motion = Motion::SlipBackward;
+    else if (fd > m_p.stiction)
+        mode.motion = Motion::SlipForward;
+    else if (fd < -m_p.stiction)
+        mode.motion = Motion::SlipBackward;
+    else
+        mode.motion = Motion::Stuck;
+
+    // A chamber at zero pressure whose pressure would fall further cavitates.
+    const Evaluation e = evaluate(mode, t, x);
+    mode.cavitating1 = x[P1] <= 0 && e.dp1Raw <= 0;
+    mode.cavitating2 = x[P2] <= 0 && e.dp2Raw <= 0;
+    return mode;
+}
+
+double ServoModel::hydraulicNaturalFrequency(double y) const
+{
+    return std::sqrt(m_p.k1 / m_p.mass * (1.0 / (m_p.k2 + y) + 1.0 / (m_p.k2 - y)));
+}
+
+} // namespace hs

@@ -1,0 +1,91 @@
+// The equations of the servovalve, the double-acting cylinder and the load (MODEL.md section 2-4),
+// nondimensional, state x = (p1, p2, y, v).
+//
+//   spool      z = clamp(u, -1, 1)
+//              sine: u = A sin(w t) + A_d sin(w_d t)
+//              step: u = K_R (r - y) + A_d sin(w_d t)
+//   valve      a = max(Y + z, 0), b = max(Y - z, 0)
+//              Q1 = a sgn(1 - p1) sqrt(2 |1 - p1|)   Q2 = b sqrt(2 p1)
+//              Q3 = b sgn(1 - p2) sqrt(2 |1 - p2|)   Q4 = a sqrt(2 p2)
+//              QA = Q1 - Q2, QB = Q4 - Q3
+//   leakage    Qi = C_i (p1 - p2), Qo1 = C_o p1, Qo2 = C_o p2
+//   chambers   dp1/dt = K1 / (K2 + y) ( QA - Qi - Qo1 - v)
+//              dp2/dt = K1 / (K2 - y) (-QB + Qi - Qo2 + v)
+//   load       dy/dt = v,  M dv/dt = p1 - p2 - B v - K y - F_f
+//   friction   F_d = p1 - p2 - K y;  slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0
+//   cavitation a chamber held at p = 0 has dp/dt = 0 while its raw dp/dt < 0
+//   end stops  |y| <= y_stop = stroke K2, held with v = 0 while the force pushes into the stop
+//
+// The mode (which branch of the friction law and of the stops applies, which chamber cavitates)
+// is decided by the Simulator; here it is an input, so each mode's right-hand side is smooth.
+#pragma once
+
+#include "parameters.hpp"
+
+#include <array>
+
+namespace hs {
+
+using StateVector = std::array<double, 4>; // p1, p2, y, v
+enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3 };
+
+// Mechanical mode of the load.
+enum class Motion {
+    SlipForward,  // v >= 0 branch, F_f = +f_c
+    SlipBackward, // v <= 0 branch, F_f = -f_c
+    Stuck,        // held by stiction: v = 0, |F_d| <= f_s
+    StopHigh,     // held at y = +y_stop, force pushing outwards
+    StopLow       // held at y = -y_stop, force pushing inwards
+};
+
+struct Mode {
+    Motion motion = Motion::Stuck;
+    bool cavitating1 = false; // chamber 1 held at p1 = 0
+    bool cavitating2 = false; // chamber 2 held at p2 = 0
+    bool operator==(const Mode&) const = default;
+};
+
+bool isHeld(Motion m); // Stuck or at a stop: y and v frozen
+std::string_view motionName(Motion m);
+
+// Everything the equations compute at one instant, for output and for event functions.
+struct Evaluation {
+    double u = 0, z = 0;             // spool command and saturated spool position
+    double q1 = 0, q2 = 0, q3 = 0, q4 = 0, qa = 0, qb = 0;
+    double qi = 0, qo1 = 0, qo2 = 0;
+    double drivingForce = 0;         // F_d = p1 - p2 - K y
+    double friction = 0;             // F_f
+    double dp1Raw = 0, dp2Raw = 0;   // before the cavitation clamp
+    StateVector dxdt{};              // the derivative actually integrated
+};
+
+class ServoModel {
+public:
+    explicit ServoModel(const Parameters& p);
+
+    const Parameters& parameters() const { return m_p; }
+    double strokeLimit() const { return m_yStop; } // y_stop = stroke * K2
+
+    double spoolCommand(double t, double y) const;
+    static double saturate(double u);
+
+    // Right-hand side for the given mode.
+    void derivatives(const Mode& mode, double t, const StateVector& x, StateVector& dxdt) const;
+    Evaluation evaluate(const Mode& mode, double t, const StateVector& x) const;
+
+    double drivingForce(const StateVector& x) const { return x[P1] - x[P2] - m_p.spring * x[Y]; }
+
+    // The mode a state starts in (MODEL.md 3, 4): decided from the velocity, then from the force
+    // against stiction and the stops, then from the sign of the raw pressure derivative.
+    Mode decideMode(double t, const StateVector& x) const;
+
+    // Small-signal frequency of the trapped oil column at position y with mass M:
+    // w_h = sqrt( (K1 / M) (1/(K2 + y) + 1/(K2 - y)) ).
+    double hydraulicNaturalFrequency(double y) const;
+
+private:
+    Parameters m_p;
+    double m_yStop;
+};
+
+} // namespace hs

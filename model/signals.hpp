@@ -1,0 +1,40 @@
+// The output signals, declared once: the CSV header, the GUI's plots and cursor read-out, and the
+// analysis all loop over signalTable().
+#pragma once
+
+#include "servo_model.hpp"
+
+#include <span>
+#include <string_view>
+
+namespace hs {
+
+// One output sample, at a fixed output step, interpolated from the integrator's dense output.
+struct Sample {
+    double t = 0;
+    double z = 0, y = 0, v = 0, p1 = 0, p2 = 0;
+    double friction = 0;
+    double drivingForce = 0;
+    double qa = 0, qb = 0;
+    double u = 0;
+    Motion motion = Motion::Stuck;
+    bool cavitating1 = false, cavitating2 = false;
+
+    bool stuck() const { return motion == Motion::Stuck; }
+    bool atStop() const { return motion == Motion::StopHigh || motion == Motion::StopLow; }
+};
+
+struct SignalSpec {
+    std::string_view key;         // CSV column
+    std::string_view name;        // human name
+    std::string_view unit;        // nondimensional unit text
+    PhysicalDim dim;              // for the physical view (Pressure, Displacement, ...)
+    bool isFlag;                  // 0/1 column
+    double (*read)(const Sample&);
+};
+
+// Columns in CSV order: t,z,y,v,p1,p2,friction,stuck,driving_force,qa,qb,u,at_stop,cav1,cav2,mode
+std::span<const SignalSpec> signalTable();
+const SignalSpec* findSignal(std::string_view key);
+
+} // namespace hs

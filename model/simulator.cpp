@@ -1,0 +1,493 @@
+// The hybrid integrator (see simulator.hpp).
+//
+// Inside one mode the right-hand side is smooth and Boost.Odeint's dense-output Dormand-Prince
+// 5(4) integrates it with error control. After every accepted step each event function g of the
+// mode is compared at both ends of the step; g <= 0 at the start and g > 0 at the end is a
+// crossing. Its instant is the root of g on the step's dense output (Boost.Math TOMS 748, to a
+// bracket of ~1e-13 relative), and the new mode is decided at the far side of that bracket, where
+// g has definitely crossed: this is what keeps a root sitting at a restart point from firing again.
+//
+// Event functions (each fires on an upward zero crossing):
+//   slipping forward    -v (velocity reaches zero)        y - y_stop (reaches the upper stop)
+//   slipping backward    v                                 -y - y_stop
+//   stuck                F_d - f_s,  -F_d - f_s (breakaway)
+//   at upper/lower stop -F_d / F_d (the force pulls away from the stop)
+//   chamber i free      -p_i (cavitation starts);   cavitating: raw dp_i/dt (it ends)
+//
+// Output samples are taken at t_k = k h from the dense output. Steps are taken only when the next
+// sample lies beyond the integrator's time, and samples before an event are taken from the old
+// segment into a queue, so the trajectory does not depend on how the caller splits advance().
+#include "simulator.hpp"
+
+#include <boost/math/tools/toms748_solve.hpp>
+#include <boost/numeric/odeint.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numbers>
+#include <sstream>
+
+namespace hs {
+
+namespace odeint = boost::numeric::odeint;
+
+std::string_view eventKindName(EventKind k)
+{
+    switch (k) {
+    case EventKind::Stick: return "stick";
+    case EventKind::Breakaway: return "breakaway";
+    case EventKind::Reversal: return "reversal";
+    case EventKind::StopHit: return "stop_hit";
+    case EventKind::StopRelease: return "stop_release";
+    case EventKind::CavitationStart: return "cavitation_start";
+    case EventKind::CavitationEnd: return "cavitation_end";
+    case EventKind::Count: break;
+    }
+    return "?";
+}
+
+std::uint64_t Counters::totalEvents() const
+{
+    std::uint64_t n = 0;
+    for (auto e : events)
+        n += e;
+    return n;
+}
+
+double defaultOutputStep(const Parameters& p)
+{
+    if (p.input == InputKind::Sine)
+        return 2.0 * std::numbers::pi / p.omega / 200.0;
+    return 0.05;
+}
+
+namespace {
+
+using Stepper = odeint::runge_kutta_dopri5<StateVector>;
+using DenseStepper = odeint::result_of::make_dense_output<Stepper>::type;
+
+// The right-hand side handed to Odeint: the model in a fixed mode, counting evaluations.
+struct Rhs {
+    const ServoModel* model;
+    const Mode* mode;
+    std::uint64_t* evaluations;
+    void operator()(const StateVector& x, StateVector& dxdt, double t) const
+    {
+        ++*evaluations;
+        model->derivatives(*mode, t, x, dxdt);
+    }
+};
+
+enum class Guard { Velocity, Stop, Breakaway, StopRelease, Cavitation1, Cavitation2 };
+
+bool finite(const StateVector& x)
+{
+    return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+
+std::string describeState(double t, const StateVector& x, const Mode& mode)
+{
+    std::ostringstream s;
+    s.precision(10);
+    s << "t = " << t << ", p1 = " << x[P1] << ", p2 = " << x[P2] << ", y = " << x[Y] << ", v = " << x[V]
+      << ", " << motionName(mode.motion);
+    return s.str();
+}
+
+} // namespace
+
+struct Simulator::Impl {
+    Parameters params;
+    SimulatorOptions opt;
+    ServoModel model{params};
+    double h = 0.01;   // output step
+    double maxDt = 1.0;
+
+    DenseStepper stepper;
+    Mode mode;
+    std::uint64_t nextIndex = 0; // index of the next sample to emit: t = gridOrigin + index h
+    double gridOrigin = 0;
+    double clock = 0;            // end of the last advance
+    Sample last;                 // last emitted sample (exact state and mode at its time)
+    bool haveLast = false;
+    std::deque<Sample> pending;  // samples taken from a segment that an event ended
+    bool failed = false;
+    std::string failure;
+
+    Counters counters;
+    std::vector<Event> events;
+    std::deque<double> recentEvents;
+    double suppressUntil = -1;   // chattering guard: event detection off until then
+    std::vector<std::string> warnings;
+    bool stopWarned = false;
+
+    explicit Impl(const Parameters& p, SimulatorOptions o) : params(p), opt(o) { configure(); }
+
+    void configure()
+    {
+        model = ServoModel(params);
+        h = opt.outputStep > 0 ? opt.outputStep : defaultOutputStep(params);
+        // The step size is limited to a fraction of the input and dither periods so that no
+        // event function can cross twice unseen within one step of a slow, stuck segment.
+        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0 : 1.0;
+        if (params.dither_amplitude > 0)
+            maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
+        stepper = odeint::make_dense_output(params.atol, params.rtol, maxDt, Stepper());
+    }
+
+    void restart(double t, const StateVector& x)
+    {
+        stepper.initialize(x, t, std::min(maxDt, 1e-3));
+        ++counters.restarts;
+    }
+
+    void resetToInitial()
+    {
+        configure();
+        StateVector x0{params.p1_initial, params.p2_initial, params.y_initial, 0.0};
+        mode = model.decideMode(0.0, x0);
+        nextIndex = 0;
+        gridOrigin = 0;
+        clock = 0;
+        haveLast = false;
+        pending.clear();
+        failed = false;
+        failure.clear();
+        counters = Counters{};
+        events.clear();
+        recentEvents.clear();
+        suppressUntil = -1;
+        warnings.clear();
+        stopWarned = false;
+        restart(0.0, x0);
+    }
+
+    double sampleTime(std::uint64_t k) const { return gridOrigin + static_cast<double>(k) * h; }
+
+    Rhs rhs() { return Rhs{&model, &mode, &counters.rhsEvaluations}; }
+
+    Sample makeSample(double t, StateVector x, const Mode& m) const
+    {
+        const Evaluation e = model.evaluate(m, t, x);
+        Sample s;
+        s.t = t;
+        s.z = e.z;
+        s.u = e.u;
+        s.y = x[Y];
+        s.v = isHeld(m.motion) ? 0.0 : x[V];
+        // Within the root bracket (~1e-13) of a cavitation event a pressure may dip below zero.
+        s.p1 = m.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
+        s.p2 = m.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
+        s.friction = e.friction;
+        s.drivingForce = e.drivingForce;
+        s.qa = e.qa;
+        s.qb = e.qb;
+        s.motion = m.motion;
+        s.cavitating1 = m.cavitating1;
+        s.cavitating2 = m.cavitating2;
+        return s;
+    }
+
+    StateVector stateAt(double t) const
+    {
+        StateVector x;
+        stepper.calc_state(t, x);
+        return x;
+    }
+
+    std::vector<Guard> guards() const
+    {
+        std::vector<Guard> g;
+        switch (mode.motion) {
+        case Motion::SlipForward:
+        case Motion::SlipBackward: g = {Guard::Velocity, Guard::Stop}; break;
+        case Motion::Stuck: g = {Guard::Breakaway}; break;
+        case Motion::StopHigh:
+        case Motion::StopLow: g = {Guard::StopRelease}; break;
+        }
+        g.push_back(Guard::Cavitation1);
+        g.push_back(Guard::Cavitation2);
+        return g;
+    }
+
+    // Event function: fires when it crosses from <= 0 to > 0.
+    double guardValue(Guard g, double t, const StateVector& x) const
+    {
+        const double fd = model.drivingForce(x);
+        const double yStop = model.strokeLimit();
+        const bool forward = mode.motion == Motion::SlipForward;
+        switch (g) {
+        case Guard::Velocity: return forward ? -x[V] : x[V];
+        case Guard::Stop: return forward ? x[Y] - yStop : -x[Y] - yStop;
+        case Guard::Breakaway: return std::abs(fd) - params.stiction;
+        case Guard::StopRelease: return mode.motion == Motion::StopHigh ? -fd : fd;
+        case Guard::Cavitation1:
+            return mode.cavitating1 ? model.evaluate(mode, t, x).dp1Raw : -x[P1];
+        case Guard::Cavitation2:
+            return mode.cavitating2 ? model.evaluate(mode, t, x).dp2Raw : -x[P2];
+        }
+        return -1;
+    }
+
+    // Earliest crossing in (t0, t1]: the time just past the root, or t1 + 1 if none.
+    double locate(Guard g, double t0, const StateVector& x0, double t1, const StateVector& x1) const
+    {
+        const double g0 = guardValue(g, t0, x0);
+        const double g1 = guardValue(g, t1, x1);
+        if (!(g0 <= 0 && g1 > 0))
+            return t1 + 1;
+        auto f = [&](double t) { return guardValue(g, t, stateAt(t)); };
+        auto tol = [](double a, double b) { return std::abs(b - a) <= 1e-13 * std::max(1.0, std::abs(b)); };
+        if (g0 < 0) {
+            std::uintmax_t iterations = 200;
+            auto [a, b] = boost::math::tools::toms748_solve(f, t0, t1, g0, g1, tol, iterations);
+            // The far side of the bracket is the first point known to be past the crossing.
+            if (f(b) > 0)
+                return b;
+            double lo = a, hi = t1;
+            for (int i = 0; i < 200 && !tol(lo, hi); ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (f(mid) > 0 ? hi : lo) = mid;
+            }
+            return hi;
+        }
+        // g0 == 0 exactly: the root sits at the start; find the first point where g > 0.
+        double lo = t0, hi = t1;
+        for (int i = 0; i < 200 && !tol(lo, hi); ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (f(mid) > 0 ? hi : lo) = mid;
+        }
+        return hi;
+    }
+
+    void recordTransition(double t, const Mode& from, const Mode& to)
+    {
+        auto add = [&](EventKind k) {
+            ++counters.events[static_cast<int>(k)];
+            if (opt.recordEvents)
+                events.push_back({t, k, from.motion, to.motion});
+        };
+        const bool fromSlip = !isHeld(from.motion), toSlip = !isHeld(to.motion);
+        const auto isStop = [](Motion m) { return m == Motion::StopHigh || m == Motion::StopLow; };
+        if (from.motion != to.motion) {
+            if (isStop(to.motion))
+                add(EventKind::StopHit);
+            else if (isStop(from.motion))
+                add(EventKind::StopRelease);
+            else if (fromSlip && to.motion == Motion::Stuck)
+                add(EventKind::Stick);
+            else if (from.motion == Motion::Stuck && toSlip)
+                add(EventKind::Breakaway);
+            else if (fromSlip && toSlip)
+                add(EventKind::Reversal);
+        }
+        if (!from.cavitating1 && to.cavitating1) add(EventKind::CavitationStart);
+        if (!from.cavitating2 && to.cavitating2) add(EventKind::CavitationStart);
+        if (from.cavitating1 && !to.cavitating1) add(EventKind::CavitationEnd);
+        if (from.cavitating2 && !to.cavitating2) add(EventKind::CavitationEnd);
+        if (isStop(to.motion) && !stopWarned) {
+            stopWarned = true;
+            warnings.push_back("end stop reached at t = " + formatNumber(t) + " (y = " + formatNumber(to.motion == Motion::StopHigh ? model.strokeLimit() : -model.strokeLimit()) + ")");
+        }
+    }
+
+    // Chattering guard: too many events in a tiny span suppresses event detection for a while.
+    void checkChatter(double t)
+    {
+        recentEvents.push_back(t);
+        while (!recentEvents.empty() && recentEvents.front() < t - opt.chatterSpan)
+            recentEvents.pop_front();
+        if (static_cast<int>(recentEvents.size()) > opt.chatterEvents) {
+            ++counters.chatterWarnings;
+            suppressUntil = t + opt.chatterHold;
+            recentEvents.clear();
+            if (counters.chatterWarnings <= 10)
+                warnings.push_back("chattering: more than " + std::to_string(opt.chatterEvents) + " mode changes within "
+                                   + formatNumber(opt.chatterSpan) + " at t = " + formatNumber(t) + "; events held off for "
+                                   + formatNumber(opt.chatterHold) + " (" + std::string(motionName(mode.motion)) + ")");
+        }
+    }
+
+    // Queue every sample of the current segment up to and including time t.
+    void queueSamplesUpTo(double t)
+    {
+        for (std::uint64_t k = nextIndex + pending.size();; ++k) {
+            const double ts = sampleTime(k);
+            if (ts > t)
+                break;
+            pending.push_back(makeSample(ts, stateAt(ts), mode));
+        }
+    }
+
+    // One accepted step, with event location and restart. Returns false on failure.
+    bool step()
+    {
+        const double t0 = stepper.current_time();
+        const StateVector x0 = stepper.current_state();
+        stepper.do_step(rhs());
+        ++counters.acceptedSteps;
+        // Each Dormand-Prince attempt costs 6 evaluations (FSAL), each restart one.
+        const std::uint64_t attempts = (counters.rhsEvaluations - counters.restarts) / 6;
+        counters.rejectedSteps = attempts > counters.acceptedSteps ? attempts - counters.acceptedSteps : 0;
+        const double t1 = stepper.current_time();
+        const StateVector x1 = stepper.current_state();
+        if (!finite(x1) || !(t1 > t0)) {
+            failed = true;
+            failure = "integration failed (non-finite state or no progress) after " + describeState(t0, x0, mode);
+            return false;
+        }
+        const bool suppressed = t0 < suppressUntil;
+        if (suppressed && t1 >= suppressUntil) {
+            // The hold of the chattering guard ends inside this step: decide the mode afresh there.
+            transitionAt(suppressUntil);
+            return true;
+        }
+        if (suppressed)
+            return true;
+        double tEvent = t1 + 1;
+        for (Guard g : guards())
+            tEvent = std::min(tEvent, locate(g, t0, x0, t1, x1));
+        if (tEvent <= t1)
+            transitionAt(tEvent);
+        return true;
+    }
+
+    // Switch mode at time t on the current segment and restart the integrator there.
+    void transitionAt(double t)
+    {
+        queueSamplesUpTo(t);
+        StateVector x = stateAt(t);
+        // Snap the state onto the constraint the event enforces.
+        const double yStop = model.strokeLimit();
+        if (!isHeld(mode.motion)) {
+            // Velocity reached zero: from rest, decideMode sticks or reverses by the force.
+            if (mode.motion == Motion::SlipForward ? x[V] <= 0 : x[V] >= 0)
+                x[V] = 0.0;
+            if (x[Y] >= yStop || x[Y] <= -yStop) {
+                x[Y] = std::clamp(x[Y], -yStop, yStop);
+                x[V] = 0.0; // the stop is inelastic
+            }
+        } else {
+            x[V] = 0.0;
+        }
+        x[P1] = std::max(x[P1], 0.0);
+        x[P2] = std::max(x[P2], 0.0);
+        const Mode from = mode;
+        mode = model.decideMode(t, x);
+        recordTransition(t, from, mode);
+        checkChatter(t);
+        restart(t, x);
+    }
+
+    void emit(const Sample& s, const std::function<void(const Sample&)>& sink)
+    {
+        last = s;
+        haveLast = true;
+        ++nextIndex;
+        ++counters.samples;
+        if (sink)
+            sink(s);
+    }
+
+    AdvanceResult advance(double dt, const std::function<void(const Sample&)>& sink)
+    {
+        if (failed)
+            return {AdvanceStatus::Failed, failure};
+        const double tEnd = clock + dt;
+        std::uint64_t steps = 0;
+        for (;;) {
+            const double ts = sampleTime(nextIndex);
+            if (ts > tEnd + 1e-12 * std::max(1.0, std::abs(tEnd)))
+                break;
+            if (!pending.empty()) {
+                emit(pending.front(), sink);
+                pending.pop_front();
+                continue;
+            }
+            if (ts <= stepper.current_time()) {
+                emit(makeSample(ts, stateAt(ts), mode), sink);
+                continue;
+            }
+            if (++steps > opt.maxStepsPerAdvance) {
+                failed = true;
+                failure = "more than " + std::to_string(opt.maxStepsPerAdvance) + " steps for one advance at "
+                          + describeState(stepper.current_time(), stepper.current_state(), mode);
+                return {AdvanceStatus::Failed, failure};
+            }
+            if (!step())
+                return {AdvanceStatus::Failed, failure};
+        }
+        clock = tEnd;
+        return {};
+    }
+
+    void setParameters(const Parameters& p)
+    {
+        StateVector x = currentState();
+        const double t = haveLast ? last.t : 0.0;
+        const double oldStep = h;
+        params = p;
+        configure();
+        const double yStop = model.strokeLimit();
+        if (std::abs(x[Y]) > yStop) {
+            x[Y] = std::clamp(x[Y], -yStop, yStop);
+            x[V] = 0.0;
+        }
+        pending.clear();
+        failed = false;
+        failure.clear();
+        suppressUntil = -1;
+        recentEvents.clear();
+        mode = model.decideMode(t, x);
+        restart(t, x);
+        if (haveLast) {
+            clock = last.t;
+            // Samples go on from the restart time, on the new output step.
+            if (h != oldStep) {
+                gridOrigin = last.t;
+                nextIndex = 1;
+            }
+        }
+    }
+
+    StateVector currentState() const
+    {
+        if (!haveLast)
+            return {params.p1_initial, params.p2_initial, params.y_initial, 0.0};
+        return {last.p1, last.p2, last.y, last.v};
+    }
+};
+
+Simulator::Simulator(const Parameters& p, SimulatorOptions options) : m(std::make_unique<Impl>(p, options))
+{
+    m->resetToInitial();
+}
+
+Simulator::~Simulator() = default;
+
+AdvanceResult Simulator::advance(double dt, const std::function<void(const Sample&)>& sink) { return m->advance(dt, sink); }
+
+AdvanceResult Simulator::runTo(double tEnd, std::vector<Sample>& out)
+{
+    return m->advance(tEnd - m->clock, [&](const Sample& s) { out.push_back(s); });
+}
+
+void Simulator::setParameters(const Parameters& p) { m->setParameters(p); }
+void Simulator::reset() { m->resetToInitial(); }
+const Parameters& Simulator::parameters() const { return m->params; }
+const SimulatorOptions& Simulator::options() const { return m->opt; }
+double Simulator::time() const { return m->haveLast ? m->last.t : 0.0; }
+StateVector Simulator::state() const { return m->currentState(); }
+Mode Simulator::mode() const
+{
+    if (!m->haveLast)
+        return m->mode;
+    return Mode{m->last.motion, m->last.cavitating1, m->last.cavitating2};
+}
+double Simulator::outputStep() const { return m->h; }
+const Counters& Simulator::counters() const { return m->counters; }
+const std::vector<Event>& Simulator::events() const { return m->events; }
+std::vector<std::string> Simulator::warnings() const { return m->warnings; }
+
+} // namespace hs

@@ -1,0 +1,98 @@
+// The hybrid integrator: Boost.Odeint's dense-output Dormand-Prince 5(4) inside one mode, every
+// mode transition (stick, breakaway, reversal, end stop, cavitation start and end) located as a
+// root of an event function on the dense output with Boost.Math's TOMS 748, then a restart in the
+// new mode. Output samples are taken at t_k = k * outputStep from the dense output, so the
+// solver's own steps never leak into the output and the result does not depend on how the caller
+// splits the run into advance() calls.
+#pragma once
+
+#include "servo_model.hpp"
+#include "signals.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hs {
+
+enum class EventKind { Stick, Breakaway, Reversal, StopHit, StopRelease, CavitationStart, CavitationEnd, Count };
+std::string_view eventKindName(EventKind k);
+
+struct Event {
+    double t;
+    EventKind kind;
+    Motion from, to;
+};
+
+struct Counters {
+    std::uint64_t acceptedSteps = 0;
+    std::uint64_t rejectedSteps = 0;  // derived: each DOPRI5 attempt costs 6 RHS evaluations (FSAL)
+    std::uint64_t rhsEvaluations = 0;
+    std::uint64_t restarts = 0;
+    std::uint64_t events[static_cast<int>(EventKind::Count)] = {};
+    std::uint64_t chatterWarnings = 0;
+    std::uint64_t samples = 0;
+
+    std::uint64_t eventCount(EventKind k) const { return events[static_cast<int>(k)]; }
+    std::uint64_t totalEvents() const;
+};
+
+struct SimulatorOptions {
+    double outputStep = 0.0;   // <= 0: 1/200 of the input period (sine) or 0.05 (step)
+    // chattering guard: more than chatterEvents events within chatterSpan time units
+    int chatterEvents = 200;
+    double chatterSpan = 1e-6;
+    // Events of the chattering kind are suppressed for this long after the guard trips.
+    double chatterHold = 1e-3;
+    std::uint64_t maxStepsPerAdvance = 50'000'000;
+    bool recordEvents = true;
+};
+
+enum class AdvanceStatus { Ok, Failed };
+
+struct AdvanceResult {
+    AdvanceStatus status = AdvanceStatus::Ok;
+    std::string message; // on failure: what, at which time, in which state
+};
+
+class Simulator {
+public:
+    explicit Simulator(const Parameters& p, SimulatorOptions options = {});
+    ~Simulator();
+    Simulator(const Simulator&) = delete;
+    Simulator& operator=(const Simulator&) = delete;
+
+    // Advance simulated time by dt, calling sink for each output sample with t in (t_now, t_now+dt]
+    // (and the initial sample at t = 0 on the first call). On failure the state is left as it was
+    // at the last good sample and the run can be reset.
+    AdvanceResult advance(double dt, const std::function<void(const Sample&)>& sink);
+    // Convenience: run to absolute time tEnd collecting samples.
+    AdvanceResult runTo(double tEnd, std::vector<Sample>& out);
+
+    // Apply a whole new parameter set at the current time: state kept, integrator restarted.
+    // The initial-state parameters take effect at the next reset.
+    void setParameters(const Parameters& p);
+    // Back to t = 0 with the initial state of the current parameters.
+    void reset();
+
+    const Parameters& parameters() const;
+    const SimulatorOptions& options() const;
+    double time() const;            // time of the last emitted sample / advance end
+    StateVector state() const;      // state at time()
+    Mode mode() const;              // mode at time()
+    double outputStep() const;
+    const Counters& counters() const;
+    const std::vector<Event>& events() const; // every event since reset (if recordEvents)
+    std::vector<std::string> warnings() const;   // chattering, end-stop contact, ...
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m;
+};
+
+// Default output step for a parameter set: 1/200 of the input period (sine) or 0.05 (step).
+double defaultOutputStep(const Parameters& p);
+
+} // namespace hs
