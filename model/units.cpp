@@ -1,6 +1,6 @@
 // Physical units <-> the nondimensional groups of MODEL.md section 5 (see units.hpp for the
 // formulas). Scales are SI; factor() turns a nondimensional value into the display unit of its
-// dimension (mm, bar, N, kg, rad/s, (l/min)/bar).
+// dimension (mm, bar, N, kg, rad/s, (l/min)/bar, mm/s, l/min, s).
 #include "units.hpp"
 
 #include <cmath>
@@ -56,6 +56,12 @@ double Scales::factor(PhysicalDim dim) const
         return qmax / pressure * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar;
     // p = p_bar P_s, shown in bar
     case PhysicalDim::Pressure: return pressure / kPascalPerBar;
+    // v = v_bar Z_max / T_c, shown in mm/s
+    case PhysicalDim::Velocity: return velocity * kMillimetresPerMetre;
+    // Q = Q_bar Q_max, shown in l/min
+    case PhysicalDim::Flow: return qmax * kLitresPerMinutePerCubicMetrePerSecond;
+    // t = t_bar T_c, in s
+    case PhysicalDim::Time: return tc;
     case PhysicalDim::FeedbackGain:
     case PhysicalDim::None: return 1.0;
     }
@@ -74,6 +80,9 @@ std::string_view physicalUnit(PhysicalDim dim)
     case PhysicalDim::Frequency: return "rad/s";
     case PhysicalDim::Leakage: return "(l/min)/bar";
     case PhysicalDim::Pressure: return "bar";
+    case PhysicalDim::Velocity: return "mm/s";
+    case PhysicalDim::Flow: return "l/min";
+    case PhysicalDim::Time: return "s";
     case PhysicalDim::FeedbackGain:
     case PhysicalDim::None: return "-";
     }

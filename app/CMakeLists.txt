@@ -1,0 +1,8 @@
+# hydroservo-cli: headless, links the model and QtCore only (command-line parsing, QSaveFile).
+add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp)
+target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hydroservo-cli PRIVATE hs_model Qt6::Core nlohmann_json::nlohmann_json hs_warnings)
+add_dependencies(hydroservo-cli hs_presets)
+install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# hydroservo: the GUI.

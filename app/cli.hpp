@@ -1,0 +1,26 @@
+// hydroservo-cli: the headless program. Everything but QCoreApplication lives here, so that the
+// logic can be tested and main stays a few lines.
+//
+//   hydroservo-cli [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--duration T | --cycles N]
+//                  [--output-step DT] [--csv FILE|-] [--summary FILE|-] [--save-scenario FILE]
+//                  [--list-presets] [--list-params]
+#pragma once
+
+#include <QStringList>
+
+#include <filesystem>
+#include <ostream>
+
+namespace hs::cli {
+
+// Exit codes.
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;      // usage, parameter, scenario or output-file error
+constexpr int kExitSimulation = 3; // the integrator failed
+
+// Run the program on its arguments (arguments[0] is the program name). Normal output goes to out,
+// error messages (one line each, prefixed "hydroservo-cli: ") to err. exeDir locates the presets.
+int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+        std::ostream& err);
+
+} // namespace hs::cli
