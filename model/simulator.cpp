@@ -189,8 +189,12 @@ struct Simulator::Impl {
         return s;
     }
 
+    // State on the current segment; at its end (or on a segment of zero length, just after a
+    // restart) the integrator's own state, since the interpolant divides by the segment length.
     StateVector stateAt(double t) const
     {
+        if (t >= stepper.current_time() || stepper.previous_time() >= stepper.current_time())
+            return stepper.current_state();
         StateVector x;
         stepper.calc_state(t, x);
         return x;
@@ -261,12 +265,12 @@ struct Simulator::Impl {
         return hi;
     }
 
-    void recordTransition(double t, const Mode& from, const Mode& to)
+    void recordTransition(double t, const StateVector& x, const Mode& from, const Mode& to)
     {
         auto add = [&](EventKind k) {
             ++counters.events[static_cast<int>(k)];
             if (opt.recordEvents)
-                events.push_back({t, k, from.motion, to.motion});
+                events.push_back({t, k, from.motion, to.motion, x});
         };
         const bool fromSlip = !isHeld(from.motion), toSlip = !isHeld(to.motion);
         const auto isStop = [](Motion m) { return m == Motion::StopHigh || m == Motion::StopLow; };
@@ -375,7 +379,7 @@ struct Simulator::Impl {
         x[P2] = std::max(x[P2], 0.0);
         const Mode from = mode;
         mode = model.decideMode(t, x);
-        recordTransition(t, from, mode);
+        recordTransition(t, x, from, mode);
         checkChatter(t);
         restart(t, x);
     }

@@ -24,6 +24,7 @@ struct Event {
     double t;
     EventKind kind;
     Motion from, to;
+    StateVector state; // after the transition (the constraint of the new mode applied)
 };
 
 struct Counters {

@@ -1,0 +1,130 @@
+// The parameter table: the exact key list of the foundation issue, defaults inside their ranges,
+// text parsing and the messages that name key, value and range, and whole-set validation.
+#include "parameters.hpp"
+
+#include <QtTest>
+
+#include <cmath>
+#include <limits>
+
+using namespace hs;
+
+class TestParameters : public QObject {
+    Q_OBJECT
+private slots:
+    void keysSpelledExactly();
+    void defaultsInsideRanges();
+    void defaultsMatchStruct();
+    void logScaleNeedsPositiveMinimum();
+    void rejections_data();
+    void rejections();
+    void stictionBelowCoulombRefused();
+    void initialPositionInsideStroke();
+    void numbersRoundTrip();
+    void choiceParameter();
+};
+
+void TestParameters::keysSpelledExactly()
+{
+    const QStringList expected = {"mass", "viscous", "spring", "coulomb", "stiction", "underlap", "k1", "k2",
+                                  "stroke", "leak_internal", "leak_external", "input", "amplitude", "omega", "step",
+                                  "feedback_gain", "dither_amplitude", "dither_omega", "p1_initial", "p2_initial",
+                                  "y_initial", "rtol", "atol"};
+    QStringList keys;
+    for (const auto& s : parameterTable())
+        keys << QString::fromUtf8(s.key.data(), static_cast<int>(s.key.size()));
+    QCOMPARE(keys, expected);
+}
+
+void TestParameters::defaultsInsideRanges()
+{
+    for (const auto& s : parameterTable()) {
+        QVERIFY2(s.minimum <= s.defaultValue && s.defaultValue <= s.maximum, s.key.data());
+        QVERIFY2(!s.description.empty() && !s.symbol.empty() && !s.group.empty(), s.key.data());
+        QVERIFY2(checkRange(s, s.defaultValue).empty(), s.key.data());
+    }
+    QVERIFY(validate(Parameters{}).empty());
+}
+
+// The struct's initialisers and the table's defaults are the same numbers.
+void TestParameters::defaultsMatchStruct()
+{
+    const Parameters p;
+    for (const auto& s : parameterTable())
+        QVERIFY2(getValue(p, s) == s.defaultValue, s.key.data());
+}
+
+void TestParameters::logScaleNeedsPositiveMinimum()
+{
+    for (const auto& s : parameterTable())
+        if (s.scale == SliderScale::Log)
+            QVERIFY2(s.minimum > 0, s.key.data());
+}
+
+void TestParameters::rejections_data()
+{
+    QTest::addColumn<QString>("key");
+    QTest::addColumn<QString>("text");
+    QTest::addColumn<QString>("mustContain");
+    QTest::newRow("below range") << "mass" << "-1" << "mass must be in [0.01, 100]";
+    QTest::newRow("above range") << "coulomb" << "2" << "coulomb must be in [0, 1]";
+    QTest::newRow("not a number") << "omega" << "fast" << "omega must be a number";
+    QTest::newRow("trailing junk") << "omega" << "0.2x" << "got '0.2x'";
+    QTest::newRow("nan") << "k1" << "nan" << "finite";
+    QTest::newRow("inf") << "k2" << "inf" << "finite";
+    QTest::newRow("unknown key") << "masss" << "1" << "unknown parameter 'masss'";
+    QTest::newRow("bad choice") << "input" << "ramp" << "one of sine|step";
+}
+
+void TestParameters::rejections()
+{
+    QFETCH(QString, key);
+    QFETCH(QString, text);
+    QFETCH(QString, mustContain);
+    Parameters p;
+    const Parameters before = p;
+    const std::string err = setFromText(p, key.toStdString(), text.toStdString());
+    QVERIFY2(QString::fromStdString(err).contains(mustContain), err.c_str());
+    QVERIFY(p == before); // nothing changed
+}
+
+void TestParameters::stictionBelowCoulombRefused()
+{
+    Parameters p;
+    p.coulomb = 0.3;
+    p.stiction = 0.2;
+    const auto problems = validate(p);
+    QCOMPARE(problems.size(), size_t(1));
+    QVERIFY(QString::fromStdString(problems[0]).contains("stiction must be >= coulomb"));
+}
+
+void TestParameters::initialPositionInsideStroke()
+{
+    Parameters p;
+    p.y_initial = 0.9 * p.k2 + 1; // past the default stop at 0.9 K2
+    const auto problems = validate(p);
+    QCOMPARE(problems.size(), size_t(1));
+    QVERIFY(QString::fromStdString(problems[0]).contains("y_initial"));
+}
+
+void TestParameters::numbersRoundTrip()
+{
+    for (double v : {0.1, 1.0 / 3.0, 95.3, 1e-10, -2.5e-300, 6.02214076e23, std::nextafter(1.0, 2.0)}) {
+        const std::string t = formatNumber(v);
+        QCOMPARE(std::strtod(t.c_str(), nullptr), v);
+        QVERIFY(t.find(',') == std::string::npos);
+    }
+}
+
+void TestParameters::choiceParameter()
+{
+    Parameters p;
+    QVERIFY(setFromText(p, "input", "step").empty());
+    QCOMPARE(p.input, InputKind::Step);
+    QCOMPARE(formatValue(p, *findParameter("input")), std::string("step"));
+    QVERIFY(setFromText(p, "input", "sine").empty());
+    QCOMPARE(p.input, InputKind::Sine);
+}
+
+QTEST_APPLESS_MAIN(TestParameters)
+#include "tst_parameters.moc"
