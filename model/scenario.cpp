@@ -70,10 +70,41 @@ std::string parseErrorDetail(const char* what)
     return pos == std::string::npos ? text : text.substr(pos + 2);
 }
 
-// A finite number in [lo, hi], or an error naming the key.
-std::string readNumber(const Json& value, std::string_view key, double lo, double hi, double& out)
+// A number too large for a double ("1e999") stops the JSON parser itself: find the number in
+// the text to name its key, line and column.
+std::string overflowMessage(std::string_view text, const char* what)
 {
-    const std::string range = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+    const std::string message = what;
+    const auto open = message.find('\'');
+    const auto close = message.rfind('\'');
+    if (open == std::string::npos || close <= open)
+        return "number out of range: " + message;
+    const std::string number = message.substr(open + 1, close - open - 1);
+    const auto at = text.find(number);
+    if (at == std::string_view::npos)
+        return number + " is not a finite number";
+    // The key is the last string literal before the ':' in front of the number.
+    std::string key = "value";
+    const auto colon = text.rfind(':', at);
+    if (colon != std::string_view::npos) {
+        const auto keyEnd = text.rfind('"', colon);
+        const auto keyStart = keyEnd == std::string_view::npos || keyEnd == 0
+                                  ? std::string_view::npos
+                                  : text.rfind('"', keyEnd - 1);
+        if (keyStart != std::string_view::npos)
+            key = std::string(text.substr(keyStart + 1, keyEnd - keyStart - 1));
+    }
+    const auto [line, column] = lineColumn(text, at);
+    return key + " must be a finite number, got " + number + " (line " + std::to_string(line) +
+           ", column " + std::to_string(column) + ")";
+}
+
+// A finite number in [lo, hi], or an error naming the key.
+std::string readNumber(const Json& value, std::string_view key, double lo, double hi,
+                       std::string_view unit, double& out)
+{
+    const std::string range =
+        "[" + formatNumber(lo) + ", " + formatNumber(hi) + "] (" + std::string(unit) + ")";
     if (!value.is_number())
         return std::string(key) + " must be a number in " + range + ", got " + typeName(value) +
                " " + shown(value);
@@ -156,11 +187,11 @@ std::string readDocument(const Json& doc, Scenario& s)
                 return key + " must be a string, got " + typeName(value);
             (key == "name" ? s.name : s.description) = value.get<std::string>();
         } else if (key == "duration") {
-            error = readNumber(value, key, 0.0, kMaxDuration, s.duration);
+            error = readNumber(value, key, 0.0, kMaxDuration, "T_c", s.duration);
         } else if (key == "cycles") {
-            error = readNumber(value, key, 0.0, kMaxCycles, s.cycles);
+            error = readNumber(value, key, 0.0, kMaxCycles, "input periods", s.cycles);
         } else if (key == "output_step") {
-            error = readNumber(value, key, 0.0, kMaxOutputStep, s.outputStep);
+            error = readNumber(value, key, 0.0, kMaxOutputStep, "T_c", s.outputStep);
         } else if (key == "parameters") {
             error = readParameters(value, s.parameters);
         } else {
@@ -224,6 +255,9 @@ ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceN
         const auto [line, column] = lineColumn(jsonText, index);
         result.error = prefix + "JSON syntax error at line " + std::to_string(line) + ", column " +
                        std::to_string(column) + ": " + parseErrorDetail(e.what());
+        return result;
+    } catch (const Json::out_of_range& e) {
+        result.error = prefix + overflowMessage(jsonText, e.what());
         return result;
     } catch (const Json::exception& e) {
         result.error = prefix + "cannot read JSON: " + e.what();

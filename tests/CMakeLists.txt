@@ -1,0 +1,30 @@
+# Qt Test executables registered with CTest; run headless (QT_QPA_PLATFORM=offscreen, QT_SCALE_FACTOR=1).
+set(CMAKE_AUTOMOC ON)
+set(HS_TEST_ENV "QT_QPA_PLATFORM=offscreen;QT_SCALE_FACTOR=1;HYDROSERVO_PRESET_DIR=${HS_PRESET_BUILD_DIR}")
+
+function(hs_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test ${ARG_LIBS} hs_warnings)
+  target_compile_definitions(${name} PRIVATE
+    HS_PRESET_DIR="${HS_PRESET_BUILD_DIR}"
+    HS_CLI_PATH="$<TARGET_FILE:hydroservo-cli>")
+  add_dependencies(${name} hs_presets)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${HS_TEST_ENV}" TIMEOUT 600)
+endfunction()
+
+# --- model and physics (no Qt Widgets) ---
+hs_add_test(tst_parameters SOURCES tst_parameters.cpp LIBS hs_model)
+hs_add_test(tst_physics SOURCES tst_physics.cpp LIBS hs_model)
+hs_add_test(tst_events SOURCES tst_events.cpp LIBS hs_model)
+hs_add_test(tst_analysis SOURCES tst_analysis.cpp LIBS hs_model)
+
+# --- scenario files, CSV, units, CLI ---
+hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
+hs_add_test(tst_units SOURCES tst_units.cpp LIBS hs_model)
+hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
+hs_add_test(tst_cli SOURCES tst_cli.cpp LIBS hs_model)
+add_dependencies(tst_cli hydroservo-cli)
+
+# --- GUI ---
