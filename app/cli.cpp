@@ -26,6 +26,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -137,21 +138,35 @@ private:
     bool m_writeFailed = false;
 };
 
-// The CSV, written in large pieces.
+// A std::streambuf that hands every write to an Output, so that writeCsv can fill a QSaveFile.
+class OutputBuffer : public std::streambuf {
+public:
+    explicit OutputBuffer(Output& output) : m_output(output) {}
+
+protected:
+    std::streamsize xsputn(const char* data, std::streamsize count) override
+    {
+        m_output.write(std::string_view(data, static_cast<std::size_t>(count)));
+        return count;
+    }
+    int_type overflow(int_type c) override
+    {
+        if (!traits_type::eq_int_type(c, traits_type::eof())) {
+            const char ch = traits_type::to_char_type(c);
+            m_output.write(std::string_view(&ch, 1));
+        }
+        return traits_type::not_eof(c);
+    }
+
+private:
+    Output& m_output;
+};
+
 void writeCsvTo(Output& output, const std::vector<Sample>& samples)
 {
-    constexpr std::size_t kFlushSize = 1 << 20;
-    std::string buffer = csvHeader();
-    buffer += '\n';
-    for (const Sample& s : samples) {
-        buffer += csvRow(s);
-        buffer += '\n';
-        if (buffer.size() >= kFlushSize) {
-            output.write(buffer);
-            buffer.clear();
-        }
-    }
-    output.write(buffer);
+    OutputBuffer buffer(output);
+    std::ostream stream(&buffer);
+    writeCsv(stream, samples);
 }
 
 // --list-params: the parameter table in aligned columns.

@@ -5,6 +5,9 @@
 
 #include "parameters.hpp"
 
+#include <charconv>
+#include <system_error>
+
 namespace hs {
 
 std::string csvHeader()
@@ -31,12 +34,25 @@ std::string csvRow(const Sample& s)
 
 void writeCsv(std::ostream& out, std::span<const Sample> samples)
 {
-    // Rows are gathered in a buffer and written in large pieces.
-    constexpr std::size_t kFlushSize = 1 << 20;
+    // The hot loop of a long run: each number goes straight from std::to_chars into one buffer
+    // (the same shortest round-trip text as formatNumber, without a string per field), and the
+    // buffer is written in large pieces.
+    constexpr std::size_t kFlushSize = 1 << 16;
+    const std::span<const SignalSpec> signals = signalTable();
     std::string buffer = csvHeader();
     buffer += '\n';
+    buffer.reserve(kFlushSize + 4096);
+    char number[64];
     for (const Sample& s : samples) {
-        buffer += csvRow(s);
+        for (std::size_t i = 0; i < signals.size(); ++i) {
+            if (i > 0)
+                buffer += ',';
+            const auto [end, ec] = std::to_chars(number, number + sizeof number, signals[i].read(s));
+            if (ec == std::errc())
+                buffer.append(number, end);
+            else
+                buffer += formatNumber(signals[i].read(s));
+        }
         buffer += '\n';
         if (buffer.size() >= kFlushSize) {
             out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));

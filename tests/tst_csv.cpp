@@ -114,7 +114,11 @@ void TestCsv::file()
     for (char c : text)
         lines += c == '\n';
     QCOMPARE(lines, samples.size() + 1);
-    QVERIFY(text.find(csvRow(samples[3]) + "\n") != std::string::npos);
+    // The bulk writer gives exactly the text of csvHeader and csvRow.
+    std::string expected = csvHeader() + "\n";
+    for (const Sample& s : samples)
+        expected += csvRow(s) + "\n";
+    QCOMPARE(text, expected);
 }
 
 // Switch the C locale to German: an installed one, or else one compiled with localedef into a
