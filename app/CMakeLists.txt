@@ -6,3 +6,13 @@ add_dependencies(hydroservo-cli hs_presets)
 install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # hydroservo: the GUI.
+if(HYDROSERVO_BUILD_GUI)
+  add_executable(hydroservo gui_main.cpp)
+  target_compile_definitions(hydroservo PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(hydroservo PRIVATE hs_ui Qt6::Widgets hs_warnings)
+  add_dependencies(hydroservo hs_presets)
+  install(TARGETS hydroservo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/resources/hydroservo.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hydroservo.svg
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+endif()

@@ -1,0 +1,33 @@
+# hs_ui: the Qt Widgets GUI as a static library (the hydroservo executable and the GUI tests link
+# it). Every Qt Charts include stays inside plot/.
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+add_library(hs_ui STATIC
+  qtext.hpp
+  appsettings.cpp appsettings.hpp
+  mainwindow.cpp mainwindow.hpp
+  sim/history.cpp sim/history.hpp
+  sim/samplechannel.cpp sim/samplechannel.hpp
+  sim/simworker.cpp sim/simworker.hpp
+  sim/simcontroller.cpp sim/simcontroller.hpp
+  units/displayunits.cpp units/displayunits.hpp
+  params/valuespinbox.cpp params/valuespinbox.hpp
+  params/parameterpanel.cpp params/parameterpanel.hpp
+  params/parametereditor.cpp params/parametereditor.hpp
+  plot/decimate.cpp plot/decimate.hpp
+  plot/signalchart.cpp plot/signalchart.hpp
+  plot/plotpanel.cpp plot/plotpanel.hpp
+  controls/controlbar.cpp controls/controlbar.hpp
+  controls/statusview.cpp controls/statusview.hpp
+  controls/readoutpanel.cpp controls/readoutpanel.hpp
+  io/exporter.cpp io/exporter.hpp
+  hydroservo.qrc
+)
+target_include_directories(hs_ui PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/units
+  ${CMAKE_CURRENT_SOURCE_DIR}/params ${CMAKE_CURRENT_SOURCE_DIR}/plot ${CMAKE_CURRENT_SOURCE_DIR}/controls
+  ${CMAKE_CURRENT_SOURCE_DIR}/io)
+target_link_libraries(hs_ui
+  PUBLIC hs_model Qt6::Widgets
+  PRIVATE Qt6::Charts Qt6::Svg hs_warnings)

@@ -1,0 +1,34 @@
+// Export of the recorded run and of the plots. Every file is written through QSaveFile, so a
+// failure (a folder that cannot be written, a full disk) leaves any existing file as it was and
+// comes back as a message; nothing throws out of here.
+//
+//   CSV       hs::writeCsv, so the columns and number format are exactly the CLI's
+//   scenario  hs::serializeScenario beside the CSV (<name>.json): `hydroservo-cli --scenario`
+//             with the same duration reproduces the CSV
+//   PNG, SVG  a rendering of a widget (the plot panel), SVG through QSvgGenerator
+#pragma once
+
+#include "scenario.hpp"
+#include "signals.hpp"
+
+#include <QString>
+
+#include <span>
+
+class QWidget;
+
+namespace hsui {
+
+struct ExportResult {
+    bool ok = false;
+    QString message; // what was written, or why nothing was
+};
+
+// The scenario file that goes beside a CSV file: same folder and base name, suffix .json.
+QString scenarioPathFor(const QString& csvPath);
+
+ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario);
+ExportResult exportPng(const QString& path, QWidget& widget);
+ExportResult exportSvg(const QString& path, QWidget& widget);
+
+} // namespace hsui

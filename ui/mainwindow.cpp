@@ -1,0 +1,303 @@
+// The main window: composition and wiring only (see mainwindow.hpp).
+#include "mainwindow.hpp"
+
+#include "appsettings.hpp"
+#include "controlbar.hpp"
+#include "displayunits.hpp"
+#include "exporter.hpp"
+#include "parametereditor.hpp"
+#include "parameterpanel.hpp"
+#include "plotpanel.hpp"
+#include "presets.hpp"
+#include "qtext.hpp"
+#include "readoutpanel.hpp"
+#include "simcontroller.hpp"
+#include "statusview.hpp"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QStatusBar>
+
+namespace hsui {
+
+namespace {
+std::filesystem::path presetFolder()
+{
+    return hs::presetDirectory(QCoreApplication::applicationDirPath().toStdString());
+}
+} // namespace
+
+MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow(parent), m_options(options)
+{
+    setWindowTitle(tr("HydroServo"));
+    setWindowIcon(QIcon(QStringLiteral(":/icons/hydroservo.svg")));
+    m_units = new DisplayUnits(this);
+    m_controller = new SimController(options.historyCapacity, this);
+    m_plots = new PlotPanel(*m_units, this);
+    setCentralWidget(m_plots);
+    m_controls = new ControlBar(*m_units, this);
+    addToolBar(m_controls);
+    m_status = new StatusView(*statusBar(), this);
+    buildDocks();
+    buildMenus();
+
+    // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
+    m_editor = new ParameterEditor([this]() -> const hs::Parameters& { return m_controller->parameters(); },
+                                   [this](const hs::Parameters& p) { m_controller->setParameters(p); }, m_undo, this);
+    connect(m_parameters, &ParameterPanel::edited, m_editor, &ParameterEditor::edit);
+    connect(m_editor, &ParameterEditor::rejected, this, [this](const QString& message) {
+        m_parameters->setValues(m_controller->parameters());
+        statusBar()->showMessage(message, 8000);
+    });
+    connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
+
+    // Controls.
+    connect(m_controls->runAction(), &QAction::toggled, m_controller, &SimController::setRunning);
+    connect(m_controls->stepAction(), &QAction::triggered, m_controller, &SimController::step);
+    connect(m_controls->resetAction(), &QAction::triggered, m_controller, &SimController::reset);
+    connect(m_controls->maxSpeedAction(), &QAction::toggled, m_controller, &SimController::setMaxSpeed);
+    connect(m_controls, &ControlBar::speedChanged, m_controller, &SimController::setSpeed);
+    connect(m_controls, &ControlBar::windowLengthChanged, this, [this](double length) {
+        m_plots->setWindowLength(length);
+        m_plots->refresh(m_controller->history());
+    });
+    connect(m_controller, &SimController::runningChanged, m_controls, &ControlBar::setRunning);
+
+    // Frames, cursor, unit switch and failures.
+    connect(m_controller, &SimController::frameReady, this, &MainWindow::onFrame);
+    connect(m_controller, &SimController::historyCleared, this, &MainWindow::onFrame);
+    connect(m_plots, &PlotPanel::cursorMoved, this, [this](double t) {
+        m_cursorTime = t;
+        m_plots->setCursorTime(t);
+        showReadout();
+    });
+    connect(m_plots, &PlotPanel::cursorLeft, this, [this] {
+        m_cursorTime = std::nan("");
+        m_plots->setCursorTime(m_cursorTime);
+        showReadout();
+    });
+    connect(m_units, &DisplayUnits::changed, this, &MainWindow::onFrame);
+    connect(m_controller, &SimController::failed, this, [this](const QString& message) {
+        showError(tr("Simulation stopped"), tr("The simulation failed and was paused; the data so far are kept.\n\n%1").arg(message));
+    });
+
+    // Start: the last session's scenario, or the default preset.
+    if (options.useSettings) {
+        if (!restoreGeometry(AppSettings::geometry()))
+            resize(1500, 900);
+        restoreState(AppSettings::windowState());
+        const ViewSettings view = AppSettings::view();
+        m_controls->setSpeed(view.speed);
+        m_controls->setWindowLength(view.windowLength);
+        m_controls->physicalUnitsAction()->setChecked(view.physicalUnits);
+    } else {
+        resize(1500, 900);
+    }
+    m_controller->setSpeed(m_controls->speed());
+    m_plots->setWindowLength(m_controls->windowLength());
+    const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
+    if (last)
+        m_controller->loadScenario(*last);
+    else
+        loadPreset(QStringLiteral("default"));
+    m_parameters->setValues(m_controller->parameters());
+    m_controller->setRunning(options.startRunning);
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildDocks()
+{
+    m_parameters = new ParameterPanel(*m_units, this);
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidget(m_parameters);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setMinimumWidth(m_parameters->sizeHint().width() + 24);
+    auto* paramDock = new QDockWidget(tr("Parameters"), this);
+    paramDock->setObjectName(QStringLiteral("parameters"));
+    paramDock->setWidget(scroll);
+    addDockWidget(Qt::LeftDockWidgetArea, paramDock);
+
+    m_readout = new ReadoutPanel(*m_units, this);
+    m_readout->setMinimumWidth(250);
+    auto* readoutDock = new QDockWidget(tr("Cursor"), this);
+    readoutDock->setObjectName(QStringLiteral("cursor"));
+    readoutDock->setWidget(m_readout);
+    addDockWidget(Qt::RightDockWidgetArea, readoutDock);
+}
+
+void MainWindow::buildMenus()
+{
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* csv = file->addAction(tr("Export &CSV and scenario..."), this, &MainWindow::exportCsv);
+    csv->setShortcut(QKeySequence::Save);
+    file->addAction(tr("Export plots as &PNG..."), this, [this] { exportImage(false); });
+    file->addAction(tr("Export plots as &SVG..."), this, [this] { exportImage(true); });
+    file->addSeparator();
+    file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = m_undo.createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = m_undo.createRedoAction(this, tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    edit->addAction(undo);
+    edit->addAction(redo);
+
+    QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
+    sim->addAction(m_controls->runAction());
+    sim->addAction(m_controls->stepAction());
+    sim->addAction(m_controls->resetAction());
+    sim->addAction(m_controls->maxSpeedAction());
+
+    // One entry per preset file; the tooltip says what to look for.
+    QMenu* presets = menuBar()->addMenu(tr("&Presets"));
+    presets->setToolTipsVisible(true);
+    for (const hs::PresetInfo& info : hs::listPresets(presetFolder())) {
+        const QString name = QString::fromStdString(info.name);
+        QAction* action = presets->addAction(QStringLiteral("%1 - %2").arg(name, QString::fromStdString(info.title)),
+                                             this, [this, name] { loadPreset(name); });
+        action->setToolTip(QString::fromStdString(info.description));
+    }
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(m_controls->physicalUnitsAction());
+    QAction* overlay = view->addAction(tr("&Overlay P1 and P2"));
+    overlay->setCheckable(true);
+    connect(overlay, &QAction::toggled, this, [this](bool on) {
+        m_plots->setOverlayPressures(on);
+        m_plots->refresh(m_controller->history());
+    });
+    QAction* autoscale = view->addAction(tr("&Autoscale value axes"));
+    autoscale->setCheckable(true);
+    autoscale->setChecked(true);
+    autoscale->setToolTip(tr("Off: every plot keeps its current range (the mouse wheel zooms it)"));
+    connect(autoscale, &QAction::toggled, m_plots, &PlotPanel::setAutoscale);
+    connect(m_plots, &PlotPanel::autoscaleChanged, autoscale, [autoscale, this] {
+        const QSignalBlocker block(autoscale);
+        autoscale->setChecked(m_plots->autoscale());
+    });
+    view->addSeparator();
+    for (QDockWidget* dock : findChildren<QDockWidget*>())
+        view->addAction(dock->toggleViewAction());
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About HydroServo"), this, &MainWindow::about);
+    help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+}
+
+bool MainWindow::loadPreset(const QString& name)
+{
+    const hs::ScenarioResult result = hs::loadPreset(presetFolder(), name.toStdString());
+    if (!result.error.empty()) {
+        showError(tr("Preset"), QString::fromStdString(result.error));
+        return false;
+    }
+    m_undo.clear();
+    m_controller->loadScenario(result.scenario);
+    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
+    return true;
+}
+
+void MainWindow::onFrame()
+{
+    m_plots->refresh(m_controller->history());
+    m_status->update(m_controller->modelStatus(), m_controller->history(), m_controller->timeScale(),
+                     m_plots->windowLength());
+    showReadout();
+}
+
+void MainWindow::showReadout()
+{
+    const History& history = m_controller->history();
+    if (history.empty()) {
+        m_readout->clear();
+        return;
+    }
+    const bool atCursor = std::isfinite(m_cursorTime);
+    m_readout->show(atCursor ? history.at(history.nearest(m_cursorTime)) : history.back(), atCursor);
+}
+
+void MainWindow::showError(const QString& title, const QString& message)
+{
+    // Not modal-blocking: the event loop (and the tests) go on.
+    auto* box = new QMessageBox(QMessageBox::Warning, title, message, QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+    statusBar()->showMessage(message.section(QLatin1Char('\n'), -1), 10000);
+}
+
+void MainWindow::exportCsv()
+{
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), QDir(AppSettings::exportFolder()).filePath(QStringLiteral("hydroservo.csv")),
+                                                      tr("CSV files (*.csv)"));
+    if (path.isEmpty())
+        return;
+    AppSettings::setExportFolder(QFileInfo(path).absolutePath());
+    QApplication::setOverrideCursor(Qt::WaitCursor);
+    const ExportResult result = hsui::exportCsv(path, m_controller->historySamples(), m_controller->recordedScenario());
+    QApplication::restoreOverrideCursor();
+    if (!result.ok) {
+        showError(tr("Export failed"), result.message);
+        return;
+    }
+    QString note = result.message;
+    if (!m_controller->historyReproducible())
+        note += tr(". Note: parameters changed during the recording (last at t = %1) or its start was dropped by the "
+                   "history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only after a Reset.")
+                    .arg(formatDisplay(m_controller->lastParameterChangeTime()));
+    statusBar()->showMessage(note, 15000);
+}
+
+void MainWindow::exportImage(bool svg)
+{
+    const QString filter = svg ? tr("SVG images (*.svg)") : tr("PNG images (*.png)");
+    const QString suggested = QDir(AppSettings::exportFolder()).filePath(svg ? QStringLiteral("hydroservo.svg") : QStringLiteral("hydroservo.png"));
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), suggested, filter);
+    if (path.isEmpty())
+        return;
+    AppSettings::setExportFolder(QFileInfo(path).absolutePath());
+    const ExportResult result = svg ? exportSvg(path, *m_plots) : exportPng(path, *m_plots);
+    if (!result.ok)
+        showError(tr("Export failed"), result.message);
+    else
+        statusBar()->showMessage(result.message, 8000);
+}
+
+void MainWindow::about()
+{
+    QMessageBox::about(this, tr("About HydroServo"),
+                       tr("<h3>HydroServo %1</h3><p>Simulator of a hydraulic servo: servovalve, double-acting "
+                          "cylinder and a load with Coulomb friction and stiction, after \"Computer Simulation of "
+                          "a Hydraulic Control System\".</p><p>The model runs on its own thread; stuck intervals "
+                          "are shaded on the plots. The history keeps the newest %2 samples.</p>")
+                           .arg(QCoreApplication::applicationVersion())
+                           .arg(m_controller->history().capacity()));
+}
+
+void MainWindow::saveSettings()
+{
+    if (!m_options.useSettings)
+        return;
+    AppSettings::setWindowLayout(saveGeometry(), saveState());
+    AppSettings::setLastScenario(m_controller->recordedScenario());
+    AppSettings::setView({m_controls->speed(), m_controls->windowLength(), m_units->physical()});
+}
+
+void MainWindow::closeEvent(QCloseEvent* event)
+{
+    saveSettings();
+    event->accept();
+}
+
+} // namespace hsui

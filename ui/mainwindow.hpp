@@ -1,0 +1,74 @@
+// The main window: composes the panels (plots, parameters, cursor read-out, controls, status) and
+// wires their signals to the SimController. It holds no physics, no file formats and no parameter
+// names; each of those lives in the panel or module that owns it.
+#pragma once
+
+#include <QMainWindow>
+#include <QUndoStack>
+
+#include <cmath>
+#include <cstddef>
+
+namespace hsui {
+
+class ControlBar;
+class DisplayUnits;
+class ParameterEditor;
+class ParameterPanel;
+class PlotPanel;
+class ReadoutPanel;
+class SimController;
+class StatusView;
+
+struct MainWindowOptions {
+    bool useSettings = true;          // restore and save QSettings
+    bool startRunning = true;         // the default preset runs at once
+    std::size_t historyCapacity = 1'000'000;
+};
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit MainWindow(MainWindowOptions options = {}, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    // The panels, for the tests and the measurements.
+    SimController& controller() const { return *m_controller; }
+    ParameterPanel& parameterPanel() const { return *m_parameters; }
+    PlotPanel& plotPanel() const { return *m_plots; }
+    ReadoutPanel& readoutPanel() const { return *m_readout; }
+    ControlBar& controlBar() const { return *m_controls; }
+    DisplayUnits& units() const { return *m_units; }
+    QUndoStack& undoStack() { return m_undo; }
+
+    // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
+    bool loadPreset(const QString& name);
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+
+private:
+    void buildMenus();
+    void buildDocks();
+    void onFrame();
+    void showReadout();
+    void showError(const QString& title, const QString& message);
+    void exportCsv();
+    void exportImage(bool svg);
+    void about();
+    void saveSettings();
+
+    MainWindowOptions m_options;
+    DisplayUnits* m_units = nullptr;
+    SimController* m_controller = nullptr;
+    QUndoStack m_undo;
+    ParameterPanel* m_parameters = nullptr;
+    ParameterEditor* m_editor = nullptr;
+    PlotPanel* m_plots = nullptr;
+    ReadoutPanel* m_readout = nullptr;
+    ControlBar* m_controls = nullptr;
+    StatusView* m_status = nullptr;
+    double m_cursorTime = std::nan("");
+};
+
+} // namespace hsui

@@ -1,0 +1,80 @@
+// Undoable parameter edits (see parametereditor.hpp).
+#include "parametereditor.hpp"
+
+#include "qtext.hpp"
+
+#include <QStringList>
+#include <QUndoCommand>
+#include <QUndoStack>
+
+namespace hsui {
+
+namespace {
+
+// One parameter change: the whole set before and after. Commands with the same drag id merge, so
+// a slider drag is one step.
+class ParameterCommand : public QUndoCommand {
+public:
+    ParameterCommand(ParameterEditor::Setter apply, hs::Parameters before, hs::Parameters after, std::uint64_t dragId,
+                     const QString& text)
+        : QUndoCommand(text), m_apply(std::move(apply)), m_before(before), m_after(after), m_dragId(dragId)
+    {}
+
+    int id() const override { return 1; }
+    bool mergeWith(const QUndoCommand* other) override
+    {
+        const auto* next = static_cast<const ParameterCommand*>(other);
+        if (next->m_dragId != m_dragId)
+            return false;
+        m_after = next->m_after;
+        return true;
+    }
+    void redo() override { m_apply(m_after); }
+    void undo() override { m_apply(m_before); }
+
+private:
+    ParameterEditor::Setter m_apply;
+    hs::Parameters m_before;
+    hs::Parameters m_after;
+    std::uint64_t m_dragId;
+};
+
+} // namespace
+
+ParameterEditor::ParameterEditor(Getter current, Setter apply, QUndoStack& stack, QObject* parent)
+    : QObject(parent), m_current(std::move(current)), m_apply(std::move(apply)), m_stack(stack)
+{}
+
+void ParameterEditor::keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& edited)
+{
+    if (p.stiction >= p.coulomb)
+        return;
+    if (edited.member == &hs::Parameters::stiction)
+        p.coulomb = p.stiction;
+    else
+        p.stiction = p.coulomb;
+}
+
+void ParameterEditor::edit(int specIndex, double value, std::uint64_t dragId)
+{
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
+    const hs::Parameters before = m_current();
+    hs::Parameters after = before;
+    hs::setValue(after, spec, value);
+    keepFrictionOrder(after, spec);
+    if (after == before)
+        return;
+
+    const std::vector<std::string> problems = hs::validate(after);
+    if (!problems.empty()) {
+        QStringList lines;
+        for (const auto& problem : problems)
+            lines << QString::fromStdString(problem);
+        emit rejected(lines.join(QLatin1Char('\n')));
+        return;
+    }
+    const QString text = QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(hs::formatValue(after, spec)));
+    m_stack.push(new ParameterCommand(m_apply, before, after, dragId, text));
+}
+
+} // namespace hsui

@@ -1,0 +1,182 @@
+// The four live plots (see plotpanel.hpp).
+#include "plotpanel.hpp"
+
+#include "decimate.hpp"
+#include "displayunits.hpp"
+#include "qtext.hpp"
+#include "signalchart.hpp"
+
+#include <QLabel>
+#include <QVBoxLayout>
+
+#include <algorithm>
+
+namespace hsui {
+
+namespace {
+// The plotted signals, top to bottom, and their colours.
+constexpr std::array<const char*, PlotPanel::plotCount> plottedKeys = {"v", "y", "p1", "p2"};
+const std::array<QColor, PlotPanel::plotCount> plotColors = {QColor(20, 90, 200), QColor(20, 140, 60),
+                                                              QColor(200, 40, 40), QColor(130, 40, 170)};
+const QColor stuckColor(90, 140, 255, 55);
+const QColor stopColor(255, 140, 0, 200);
+const QColor cavitationColor(230, 0, 0, 200);
+
+bool isStuck(const hs::Sample& s) { return s.stuck(); }
+bool isAtStop(const hs::Sample& s) { return s.atStop(); }
+bool isCavitating1(const hs::Sample& s) { return s.cavitating1; }
+bool isCavitating2(const hs::Sample& s) { return s.cavitating2; }
+
+std::vector<Interval> scaled(std::vector<Interval> intervals, double factor)
+{
+    for (Interval& iv : intervals) {
+        iv.from *= factor;
+        iv.to *= factor;
+    }
+    return intervals;
+}
+} // namespace
+
+PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(parent), m_units(units)
+{
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    m_legend = new QLabel(this);
+    m_legend->setText(QStringLiteral(
+        "<span style='background-color:rgba(90,140,255,0.35)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> stuck &nbsp; "
+        "<span style='background-color:rgb(255,140,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> end stop (top strip) &nbsp; "
+        "<span style='background-color:rgb(230,0,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> cavitation (bottom strip) &nbsp; "
+        "&nbsp; wheel: zoom a value axis"));
+    m_legend->setContentsMargins(SignalChart::leftMargin, 2, 0, 2);
+    layout->addWidget(m_legend);
+    for (int i = 0; i < plotCount; ++i) {
+        auto* chart = new SignalChart(this);
+        m_charts[static_cast<std::size_t>(i)] = chart;
+        m_signals[static_cast<std::size_t>(i)] = hs::findSignal(plottedKeys[static_cast<std::size_t>(i)]);
+        layout->addWidget(chart, 1);
+        connect(chart, &SignalChart::cursorMoved, this,
+                [this](double displayTime) { emit cursorMoved(displayTime / m_units.timeFactor()); });
+        connect(chart, &SignalChart::cursorLeft, this, &PlotPanel::cursorLeft);
+        connect(chart, &SignalChart::autoscaleTurnedOff, this, [this] { emit autoscaleChanged(false); });
+    }
+    connect(&m_units, &DisplayUnits::changed, this, &PlotPanel::restyle);
+    restyle();
+}
+
+void PlotPanel::restyle()
+{
+    for (int i = 0; i < plotCount; ++i) {
+        const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
+        SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
+        const bool overlaid = m_overlay && i == 2;
+        m_titles[static_cast<std::size_t>(i)] =
+            overlaid ? QStringLiteral("p1, p2 [%1]").arg(m_units.unit(*spec))
+                     : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
+        chart->setValueTitle(m_titles[static_cast<std::size_t>(i)]);
+        chart->setSeriesCount(overlaid ? 2 : 1);
+        chart->setSeriesStyle(0, qs(spec->name), plotColors[static_cast<std::size_t>(i)]);
+        if (overlaid)
+            chart->setSeriesStyle(1, qs(m_signals[3]->name), plotColors[3]);
+        const bool bottom = m_overlay ? i == 2 : i == plotCount - 1;
+        chart->setTimeAxisVisible(bottom, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
+        // A unit switch changes every value: autoscale again from the data.
+        chart->refitValues();
+    }
+    m_charts[3]->setVisible(!m_overlay);
+}
+
+void PlotPanel::setWindowLength(double length)
+{
+    m_window = std::max(length, 1e-6);
+}
+
+void PlotPanel::setOverlayPressures(bool on)
+{
+    m_overlay = on;
+    restyle();
+}
+
+void PlotPanel::setAutoscale(bool on)
+{
+    for (SignalChart* chart : m_charts)
+        chart->setAutoscale(on);
+    emit autoscaleChanged(on);
+}
+
+bool PlotPanel::autoscale() const
+{
+    return std::all_of(m_charts.begin(), m_charts.end(), [](const SignalChart* c) { return c->autoscale(); });
+}
+
+QString PlotPanel::valueTitle(int index) const
+{
+    return m_titles[static_cast<std::size_t>(index)];
+}
+
+quint64 PlotPanel::paintCount() const
+{
+    return m_charts[0]->paintCount();
+}
+
+void PlotPanel::setCursorTime(double t)
+{
+    m_cursorTime = t;
+    for (SignalChart* chart : m_charts)
+        chart->setCursorTime(t * m_units.timeFactor());
+}
+
+void PlotPanel::refresh(const History& history)
+{
+    // The window ends at the newest sample (or at its own length at the start of a run).
+    const double tEnd = history.empty() ? 0.0 : history.back().t;
+    const double t1 = std::max(m_window, tEnd);
+    const double t0 = t1 - m_window;
+    std::size_t first = history.lowerBound(t0);
+    if (first > 0)
+        --first;
+    const std::size_t last = history.size();
+    const double tf = m_units.timeFactor();
+    const int columns = m_charts[0]->plotWidth();
+    const double columnTime = m_window / columns;
+
+    // Bands, shared by all plots.
+    const auto stuck = scaled(flagIntervals(history, first, last, isStuck, columnTime), tf);
+    const auto stops = scaled(flagIntervals(history, first, last, isAtStop, columnTime), tf);
+    const auto cav1 = scaled(flagIntervals(history, first, last, isCavitating1, columnTime), tf);
+    const auto cav2 = scaled(flagIntervals(history, first, last, isCavitating2, columnTime), tf);
+
+    std::array<Range, plotCount> ranges;
+    for (int i = 0; i < plotCount; ++i) {
+        const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
+        ranges[static_cast<std::size_t>(i)] = decimate(history, first, last, t0, t1, columns, spec->read, tf,
+                                                       m_units.factor(*spec), m_points[static_cast<std::size_t>(i)]);
+    }
+
+    for (int i = 0; i < plotCount; ++i) {
+        SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
+        if (!chart->isVisible() && m_overlay && i == 3)
+            continue;
+        std::vector<Band> bands{{stuck, stuckColor, Band::Place::Full}, {stops, stopColor, Band::Place::Top}};
+        Range range = ranges[static_cast<std::size_t>(i)];
+        if (i == 2) {
+            bands.push_back({cav1, cavitationColor, Band::Place::Bottom});
+            if (m_overlay) {
+                bands.push_back({cav2, cavitationColor, Band::Place::Bottom});
+                const Range r2 = ranges[3];
+                if (r2.valid && range.valid)
+                    range = {std::min(range.min, r2.min), std::max(range.max, r2.max), true};
+            }
+        }
+        if (i == 3)
+            bands.push_back({cav2, cavitationColor, Band::Place::Bottom});
+        chart->setTimeRange(t0 * tf, t1 * tf);
+        chart->replaceSeries(0, m_points[static_cast<std::size_t>(i)]);
+        if (m_overlay && i == 2)
+            chart->replaceSeries(1, m_points[3]);
+        chart->fitValues(range);
+        chart->setBands(std::move(bands));
+    }
+}
+
+} // namespace hsui

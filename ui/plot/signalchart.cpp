@@ -1,0 +1,269 @@
+// One live plot with overlay bands and a cursor (see signalchart.hpp).
+#include "signalchart.hpp"
+
+#include <QChart>
+#include <QGraphicsLayout>
+#include <QLegend>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QValueAxis>
+#include <QWheelEvent>
+
+#include <algorithm>
+
+namespace hsui {
+
+namespace {
+// A round tick interval (1, 2 or 5 times a power of ten) giving about `ticks` intervals over span.
+double niceInterval(double span, int ticks)
+{
+    const double raw = span / std::max(1, ticks);
+    if (!(raw > 0) || !std::isfinite(raw))
+        return 1.0;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+    const double fraction = raw / magnitude;
+    const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
+    return nice * magnitude;
+}
+
+// Change range and tick interval in the order that never asks for more ticks than either state.
+void setNiceRange(QValueAxis* axis, double min, double max, int ticks)
+{
+    const double interval = niceInterval(max - min, ticks);
+    if (interval > axis->tickInterval()) {
+        axis->setTickInterval(interval);
+        axis->setRange(min, max);
+    } else {
+        axis->setRange(min, max);
+        axis->setTickInterval(interval);
+    }
+}
+} // namespace
+
+SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
+{
+    auto* chart = new QChart();
+    chart->legend()->hide();
+    chart->setMargins(QMargins(0, 0, 0, 0));
+    // With a fixed plot area Qt Charts does not resize its background item: paint the view instead.
+    chart->setBackgroundVisible(false);
+    setBackgroundBrush(Qt::white);
+    chart->layout()->setContentsMargins(0, 0, 0, 0);
+    m_timeAxis = new QValueAxis(chart);
+    m_valueAxis = new QValueAxis(chart);
+    m_timeAxis->setLabelsVisible(false);
+    m_timeAxis->setTickType(QValueAxis::TicksDynamic);
+    m_timeAxis->setTickAnchor(0.0);
+    m_valueAxis->setTickType(QValueAxis::TicksDynamic);
+    m_valueAxis->setTickAnchor(0.0);
+    setNiceRange(m_timeAxis, 0.0, 100.0, 10);
+    setNiceRange(m_valueAxis, -1.0, 1.0, 4);
+    m_valueAxis->setLabelFormat(QStringLiteral("%.3g"));
+    m_timeAxis->setLabelFormat(QStringLiteral("%.4g"));
+    chart->addAxis(m_timeAxis, Qt::AlignBottom);
+    chart->addAxis(m_valueAxis, Qt::AlignLeft);
+    setChart(chart);
+    setRenderHint(QPainter::Antialiasing, false);
+    setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setMouseTracking(true);
+    setMinimumHeight(120);
+    setSeriesCount(1);
+}
+
+void SignalChart::setSeriesCount(int count)
+{
+    while (m_series.size() < count) {
+        auto* series = new QLineSeries(chart());
+        chart()->addSeries(series);
+        series->attachAxis(m_timeAxis);
+        series->attachAxis(m_valueAxis);
+        m_series.append(series);
+    }
+    while (m_series.size() > count) {
+        QLineSeries* series = m_series.takeLast();
+        chart()->removeSeries(series);
+        delete series;
+    }
+    chart()->legend()->setVisible(count > 1);
+    chart()->legend()->setAlignment(Qt::AlignTop);
+    layoutPlotArea();
+}
+
+void SignalChart::setSeriesStyle(int index, const QString& name, const QColor& color)
+{
+    QLineSeries* series = m_series.value(index);
+    if (!series)
+        return;
+    series->setName(name);
+    QPen pen(color);
+    pen.setWidthF(1.5);
+    series->setPen(pen);
+}
+
+void SignalChart::replaceSeries(int index, const QList<QPointF>& points)
+{
+    if (QLineSeries* series = m_series.value(index))
+        series->replace(points);
+}
+
+void SignalChart::setTimeRange(double from, double to)
+{
+    setNiceRange(m_timeAxis, from, to, 10);
+}
+
+void SignalChart::setTimeAxisVisible(bool visible, const QString& title)
+{
+    m_timeLabels = visible;
+    m_timeAxis->setLabelsVisible(visible);
+    m_timeAxis->setTitleVisible(visible);
+    m_timeAxis->setTitleText(title);
+    layoutPlotArea();
+}
+
+void SignalChart::setValueTitle(const QString& title)
+{
+    m_valueAxis->setTitleText(title);
+}
+
+void SignalChart::setAutoscale(bool on)
+{
+    m_autoscale = on;
+}
+
+void SignalChart::fitValues(Range range)
+{
+    if ((!m_autoscale && !m_refit) || !range.valid)
+        return;
+    double span = range.max - range.min;
+    if (span <= 1e-12 * std::max(1.0, std::abs(range.max)))
+        span = std::max(1e-3, std::abs(range.max) * 0.1);
+    const double lo = range.min - 0.06 * span;
+    const double hi = range.max + 0.06 * span;
+    const double curLo = m_valueAxis->min(), curHi = m_valueAxis->max();
+    // Grow at once; shrink only when the data use less than half of the axis (no jitter).
+    const bool outside = lo < curLo || hi > curHi;
+    const bool tooLoose = (hi - lo) < 0.5 * (curHi - curLo);
+    if (outside || tooLoose || m_refit)
+        setNiceRange(m_valueAxis, lo, hi, 4);
+    m_refit = false;
+}
+
+void SignalChart::setValueRange(double min, double max)
+{
+    if (max > min)
+        setNiceRange(m_valueAxis, min, max, 4);
+}
+
+double SignalChart::valueMin() const { return m_valueAxis->min(); }
+double SignalChart::valueMax() const { return m_valueAxis->max(); }
+
+void SignalChart::setBands(std::vector<Band> bands)
+{
+    m_bands = std::move(bands);
+    viewport()->update();
+}
+
+int SignalChart::plotWidth() const
+{
+    return std::max(1, static_cast<int>(chart()->plotArea().width()));
+}
+
+void SignalChart::layoutPlotArea()
+{
+    const int legend = m_series.size() > 1 ? 22 : 0;
+    const int bottom = m_timeLabels ? bottomMarginWithLabels : bottomMargin;
+    const QSizeF size = chart()->size();
+    chart()->setPlotArea(QRectF(leftMargin, topMargin + legend, std::max(10.0, size.width() - leftMargin - rightMargin),
+                                std::max(10.0, size.height() - topMargin - legend - bottom)));
+}
+
+void SignalChart::resizeEvent(QResizeEvent* event)
+{
+    QChartView::resizeEvent(event);
+    layoutPlotArea();
+}
+
+double SignalChart::timeAt(double x) const
+{
+    const QRectF area = chart()->plotArea();
+    return m_timeAxis->min() + (x - area.left()) / area.width() * (m_timeAxis->max() - m_timeAxis->min());
+}
+
+double SignalChart::xAt(double t) const
+{
+    const QRectF area = chart()->plotArea();
+    const double span = m_timeAxis->max() - m_timeAxis->min();
+    return area.left() + (span > 0 ? (t - m_timeAxis->min()) / span : 0.0) * area.width();
+}
+
+void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
+{
+    QChartView::drawForeground(painter, rect);
+    ++m_paints;
+    const QRectF area = chart()->plotArea();
+    painter->save();
+    painter->setClipRect(area);
+    painter->setPen(Qt::NoPen);
+    // Bands: full height (stuck) or a strip at the top or bottom (stops, cavitation).
+    const double strip = std::min(8.0, area.height() / 6);
+    for (const Band& band : m_bands) {
+        painter->setBrush(band.color);
+        for (const Interval& iv : band.intervals) {
+            const double x0 = xAt(iv.from);
+            const double x1 = std::max(xAt(iv.to), x0 + 1.5);
+            if (x1 < area.left() || x0 > area.right())
+                continue;
+            QRectF r(x0, area.top(), x1 - x0, area.height());
+            if (band.place == Band::Place::Top)
+                r.setHeight(strip);
+            else if (band.place == Band::Place::Bottom)
+                r.setTop(area.bottom() - strip);
+            painter->drawRect(r);
+        }
+    }
+    // The cursor.
+    if (std::isfinite(m_cursorTime)) {
+        const double x = xAt(m_cursorTime);
+        painter->setPen(QPen(QColor(40, 40, 40), 1, Qt::DashLine));
+        painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+    }
+    painter->restore();
+}
+
+void SignalChart::mouseMoveEvent(QMouseEvent* event)
+{
+    const QRectF area = chart()->plotArea();
+    const QPointF pos = event->position();
+    if (pos.x() >= area.left() && pos.x() <= area.right())
+        emit cursorMoved(timeAt(pos.x()));
+    else
+        emit cursorLeft();
+    QChartView::mouseMoveEvent(event);
+}
+
+void SignalChart::leaveEvent(QEvent* event)
+{
+    emit cursorLeft();
+    QChartView::leaveEvent(event);
+}
+
+void SignalChart::wheelEvent(QWheelEvent* event)
+{
+    // Zoom the value axis about its centre; this plot keeps the range from now on.
+    const double notches = event->angleDelta().y() / 120.0;
+    if (notches == 0)
+        return;
+    const double factor = std::pow(0.8, notches);
+    const double mid = 0.5 * (valueMin() + valueMax());
+    const double half = 0.5 * (valueMax() - valueMin()) * factor;
+    if (m_autoscale) {
+        m_autoscale = false;
+        emit autoscaleTurnedOff();
+    }
+    setValueRange(mid - half, mid + half);
+    event->accept();
+}
+
+} // namespace hsui

@@ -1,0 +1,93 @@
+// One live plot: a QChartView with one or two line series against time, a fixed plot-area margin
+// (so that the four plots stay time-aligned pixel for pixel), and an overlay drawn in the
+// foreground: shaded bands (stuck intervals over the full height, cavitation and end-stop contacts
+// as strips), and the cursor line. The mouse reports the time under it; the wheel zooms the value
+// axis and switches this plot to a fixed range.
+#pragma once
+
+#include "decimate.hpp"
+
+#include <QChartView>
+#include <QColor>
+#include <QList>
+#include <QPointF>
+
+#include <cmath>
+#include <vector>
+
+class QLineSeries;
+class QValueAxis;
+
+namespace hsui {
+
+struct Band {
+    enum class Place { Full, Top, Bottom };
+    std::vector<Interval> intervals; // in display time units
+    QColor color;
+    Place place = Place::Full;
+};
+
+class SignalChart : public QChartView {
+    Q_OBJECT
+public:
+    static constexpr int leftMargin = 84;
+    static constexpr int rightMargin = 14;
+    static constexpr int topMargin = 8;
+    static constexpr int bottomMargin = 8;
+    static constexpr int bottomMarginWithLabels = 40;
+
+    explicit SignalChart(QWidget* parent = nullptr);
+
+    // Series 0 always; series 1 for the overlaid second pressure.
+    void setSeriesCount(int count);
+    void setSeriesStyle(int index, const QString& name, const QColor& color);
+    void replaceSeries(int index, const QList<QPointF>& points);
+    void setTimeRange(double from, double to);
+    void setTimeAxisVisible(bool visible, const QString& title);
+    void setValueTitle(const QString& title);
+
+    // Value axis: autoscale (grow at once, shrink when the data fill less than half) or fixed.
+    void setAutoscale(bool on);
+    bool autoscale() const { return m_autoscale; }
+    void fitValues(Range range);
+    void setValueRange(double min, double max);
+    // Fit the value axis to the next data even if fixed (after a unit switch).
+    void refitValues() { m_refit = true; }
+    double valueMin() const;
+    double valueMax() const;
+
+    void setBands(std::vector<Band> bands);
+    void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
+    int plotWidth() const;
+    // Number of times the view has been painted (the redraw-rate measurement counts these).
+    quint64 paintCount() const { return m_paints; }
+
+signals:
+    void cursorMoved(double displayTime);
+    void cursorLeft();
+    void autoscaleTurnedOff();
+
+protected:
+    void resizeEvent(QResizeEvent* event) override;
+    void drawForeground(QPainter* painter, const QRectF& rect) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void leaveEvent(QEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+
+private:
+    void layoutPlotArea();
+    double timeAt(double x) const;
+    double xAt(double t) const;
+
+    QList<QLineSeries*> m_series;
+    QValueAxis* m_timeAxis = nullptr;
+    QValueAxis* m_valueAxis = nullptr;
+    bool m_timeLabels = false;
+    bool m_autoscale = true;
+    bool m_refit = true;
+    std::vector<Band> m_bands;
+    double m_cursorTime = std::nan("");
+    quint64 m_paints = 0;
+};
+
+} // namespace hsui

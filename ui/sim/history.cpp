@@ -1,0 +1,79 @@
+// Ring buffer of output samples with a fixed capacity (see history.hpp).
+#include "history.hpp"
+
+#include <algorithm>
+
+namespace hsui {
+
+History::History(std::size_t capacity) : m_capacity(std::max<std::size_t>(capacity, 1)) {}
+
+void History::clear()
+{
+    m_head = 0;
+    m_size = 0;
+    m_dropped = 0;
+    m_data.clear();
+}
+
+void History::append(std::span<const hs::Sample> samples)
+{
+    // Only the last `capacity` samples of a huge batch can survive.
+    if (samples.size() > m_capacity) {
+        m_dropped += m_size + samples.size() - m_capacity;
+        samples = samples.subspan(samples.size() - m_capacity);
+        m_head = 0;
+        m_size = 0;
+        m_data.clear();
+    }
+    for (const hs::Sample& s : samples) {
+        // Grow lazily up to the cap, then overwrite the oldest.
+        if (m_data.size() < m_capacity) {
+            m_data.push_back(s);
+            ++m_size;
+        } else if (m_size < m_capacity) {
+            m_data[(m_head + m_size) % m_capacity] = s;
+            ++m_size;
+        } else {
+            m_data[m_head] = s;
+            m_head = (m_head + 1) % m_capacity;
+            ++m_dropped;
+        }
+    }
+}
+
+std::size_t History::lowerBound(double time) const
+{
+    std::size_t lo = 0;
+    std::size_t hi = m_size;
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (at(mid).t < time)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+std::size_t History::nearest(double time) const
+{
+    if (m_size == 0)
+        return 0;
+    const std::size_t i = lowerBound(time);
+    if (i == 0)
+        return 0;
+    if (i == m_size)
+        return m_size - 1;
+    return (time - at(i - 1).t <= at(i).t - time) ? i - 1 : i;
+}
+
+std::span<const hs::Sample> History::linearized()
+{
+    if (m_head != 0) {
+        std::rotate(m_data.begin(), m_data.begin() + static_cast<std::ptrdiff_t>(m_head), m_data.end());
+        m_head = 0;
+    }
+    return {m_data.data(), m_size};
+}
+
+} // namespace hsui

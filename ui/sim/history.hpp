@@ -1,0 +1,51 @@
+// The recorded history of output samples on the GUI side: a ring buffer with a fixed capacity, so
+// memory stays bounded however long the simulation runs. When full, the oldest samples are
+// overwritten. Samples are kept in time order; lowerBound() finds the first sample at or after a
+// time by binary search (the plots and the cursor read-out use it).
+#pragma once
+
+#include "signals.hpp"
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace hsui {
+
+class History {
+public:
+    // About 96 bytes per sample: 1,000,000 samples take about 92 MiB.
+    static constexpr std::size_t defaultCapacity = 1'000'000;
+
+    explicit History(std::size_t capacity = defaultCapacity);
+
+    std::size_t capacity() const { return m_capacity; }
+    std::size_t size() const { return m_size; }
+    bool empty() const { return m_size == 0; }
+    // Samples dropped from the front because the cap was reached, since the last clear().
+    std::size_t dropped() const { return m_dropped; }
+
+    void clear();
+    void append(std::span<const hs::Sample> samples);
+
+    // i-th sample in time order, 0 = oldest.
+    const hs::Sample& at(std::size_t i) const { return m_data[(m_head + i) % m_capacity]; }
+    const hs::Sample& back() const { return at(m_size - 1); }
+
+    // Index of the first sample with t >= time (size() when none).
+    std::size_t lowerBound(double time) const;
+    // Index of the sample nearest to time (size() when empty).
+    std::size_t nearest(double time) const;
+
+    // Rotate the storage so that the samples are contiguous in time order, and return them.
+    std::span<const hs::Sample> linearized();
+
+private:
+    std::size_t m_capacity;
+    std::vector<hs::Sample> m_data;
+    std::size_t m_head = 0;
+    std::size_t m_size = 0;
+    std::size_t m_dropped = 0;
+};
+
+} // namespace hsui

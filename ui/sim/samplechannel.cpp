@@ -1,0 +1,49 @@
+// Bounded buffer from the model thread to the GUI thread (see samplechannel.hpp).
+#include "samplechannel.hpp"
+
+#include <algorithm>
+
+namespace hsui {
+
+std::size_t SampleChannel::freeSpace() const
+{
+    std::lock_guard lock(m_mutex);
+    return m_capacity - std::min(m_capacity, m_pending.size());
+}
+
+void SampleChannel::publish(std::vector<hs::Sample>& batch, const ModelStatus& status, std::uint64_t generation)
+{
+    std::lock_guard lock(m_mutex);
+    if (generation != m_generation) {
+        batch.clear();
+        return;
+    }
+    const std::size_t room = m_capacity - std::min(m_capacity, m_pending.size());
+    const std::size_t n = std::min(room, batch.size());
+    m_pending.insert(m_pending.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(n));
+    batch.clear();
+    m_status = status;
+    m_statusFresh = true;
+}
+
+void SampleChannel::restart(std::uint64_t generation)
+{
+    std::lock_guard lock(m_mutex);
+    m_pending.clear();
+    m_generation = generation;
+    m_statusFresh = false;
+}
+
+void SampleChannel::drain(Drained& out)
+{
+    std::lock_guard lock(m_mutex);
+    out.generation = m_generation;
+    out.samples.insert(out.samples.end(), m_pending.begin(), m_pending.end());
+    m_pending.clear();
+    out.hasStatus = m_statusFresh;
+    if (m_statusFresh)
+        out.status = m_status;
+    m_statusFresh = false;
+}
+
+} // namespace hsui

@@ -1,0 +1,64 @@
+// The one channel from the model thread to the GUI thread: a bounded buffer of output samples plus
+// the latest status of the model thread. The worker publishes a batch once per tick; the GUI
+// drains everything once per frame. Nothing else is shared between the two threads.
+//
+// The generation number tells the GUI that the run restarted (reset, preset): samples of an older
+// generation still in the buffer are discarded, and the GUI clears its history.
+#pragma once
+
+#include "parameters.hpp"
+#include "signals.hpp"
+#include "simulator.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace hsui {
+
+// What the model thread reports with each batch.
+struct ModelStatus {
+    double time = 0;               // simulated (nondimensional) time of the last sample
+    double outputStep = 0;
+    double achievedSpeed = 0;      // simulated physical seconds per wall second, recent average
+    bool running = false;          // as seen by the model thread
+    hs::Counters counters;
+    std::vector<std::string> warnings;
+    hs::Parameters parameters;     // the parameter set the simulator runs with
+    std::uint64_t parameterVersion = 0;
+};
+
+class SampleChannel {
+public:
+    explicit SampleChannel(std::size_t capacity) : m_capacity(capacity) {}
+
+    std::size_t capacity() const { return m_capacity; }
+    std::size_t freeSpace() const;
+
+    // Worker side: move a batch in (beyond the free space it is cut, the caller limits production to
+    // freeSpace()) and replace the status. Samples of a generation other than the current are dropped.
+    void publish(std::vector<hs::Sample>& batch, const ModelStatus& status, std::uint64_t generation);
+    // Worker side: start a new generation, discarding samples not yet drained.
+    void restart(std::uint64_t generation);
+
+    // GUI side: take all pending samples (appended to out, in time order) and the latest status.
+    struct Drained {
+        std::vector<hs::Sample> samples;
+        ModelStatus status;
+        bool hasStatus = false;
+        std::uint64_t generation = 0;
+    };
+    void drain(Drained& out);
+
+private:
+    mutable std::mutex m_mutex;
+    std::size_t m_capacity;
+    std::vector<hs::Sample> m_pending;
+    ModelStatus m_status;
+    bool m_statusFresh = false;
+    std::uint64_t m_generation = 0;
+};
+
+} // namespace hsui

@@ -1,0 +1,150 @@
+// GUI-side controller of the model thread (see simcontroller.hpp).
+#include "simcontroller.hpp"
+
+#include "simworker.hpp"
+#include "units.hpp"
+
+#include <QMetaObject>
+
+namespace hsui {
+
+SimController::SimController(std::size_t historyCapacity, QObject* parent)
+    : QObject(parent), m_channel(channelCapacity), m_history(historyCapacity),
+      m_timeScale(hs::computeScales(hs::PhysicalBase{}).tc)
+{
+    m_worker = new SimWorker(m_channel, m_timeScale);
+    m_worker->moveToThread(&m_thread);
+    connect(&m_thread, &QThread::finished, m_worker, &QObject::deleteLater);
+    connect(m_worker, &SimWorker::failed, this, [this](const QString& message) {
+        m_running = false;
+        emit runningChanged(false);
+        emit failed(message);
+    }, Qt::QueuedConnection);
+    m_thread.setObjectName(QStringLiteral("model"));
+    m_thread.start();
+    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->start(); }, Qt::QueuedConnection);
+    m_worker->setSpeed(m_speed);
+
+    m_frameTimer.setTimerType(Qt::PreciseTimer);
+    m_frameTimer.setInterval(1000 / 60);
+    connect(&m_frameTimer, &QTimer::timeout, this, &SimController::drain);
+    m_frameTimer.start();
+
+    m_scenario.parameters = m_parameters;
+    restart(m_parameters, 0.0);
+}
+
+SimController::~SimController()
+{
+    m_worker->setRunning(false);
+    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->stop(); }, Qt::BlockingQueuedConnection);
+    m_thread.quit();
+    m_thread.wait();
+}
+
+void SimController::restart(const hs::Parameters& p, double outputStep)
+{
+    ++m_generation;
+    m_history.clear();
+    m_changesSinceReset = 0;
+    m_lastChangeTime = 0;
+    m_status = ModelStatus{};
+    emit historyCleared();
+    QMetaObject::invokeMethod(m_worker, [w = m_worker, p, outputStep, g = m_generation, v = m_parameterVersion] {
+        w->resetTo(p, outputStep, g, v);
+    }, Qt::QueuedConnection);
+}
+
+void SimController::loadScenario(const hs::Scenario& scenario)
+{
+    m_scenario = scenario;
+    m_parameters = scenario.parameters;
+    ++m_parameterVersion;
+    restart(m_parameters, scenario.outputStep);
+    emit parametersChanged(m_parameters);
+}
+
+void SimController::setParameters(const hs::Parameters& p)
+{
+    if (p == m_parameters)
+        return;
+    m_parameters = p;
+    ++m_parameterVersion;
+    ++m_changesSinceReset;
+    m_lastChangeTime = m_history.empty() ? 0.0 : m_history.back().t;
+    QMetaObject::invokeMethod(m_worker, [w = m_worker, p, v = m_parameterVersion] {
+        w->applyParameters(p, v);
+    }, Qt::QueuedConnection);
+    emit parametersChanged(m_parameters);
+}
+
+void SimController::reset()
+{
+    restart(m_parameters, m_scenario.outputStep);
+}
+
+void SimController::setRunning(bool running)
+{
+    if (running == m_running)
+        return;
+    m_running = running;
+    m_worker->setRunning(running);
+    emit runningChanged(running);
+}
+
+void SimController::step()
+{
+    setRunning(false);
+    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->stepOnce(); }, Qt::QueuedConnection);
+}
+
+void SimController::setSpeed(double realTimeFactor)
+{
+    m_speed = realTimeFactor;
+    m_worker->setSpeed(realTimeFactor);
+}
+
+void SimController::setMaxSpeed(bool on)
+{
+    m_maxSpeed = on;
+    m_worker->setMaxSpeed(on);
+}
+
+void SimController::setFrameRate(int hz)
+{
+    m_frameTimer.setInterval(1000 / std::max(1, hz));
+}
+
+void SimController::drain()
+{
+    m_drained.samples.clear();
+    m_channel.drain(m_drained);
+    // Samples of a run that has since been reset are stale.
+    if (m_drained.generation != m_generation)
+        return;
+    if (m_drained.samples.empty() && !m_drained.hasStatus)
+        return;
+    m_history.append(m_drained.samples);
+    m_samplesReceived += m_drained.samples.size();
+    if (m_drained.hasStatus)
+        m_status = std::move(m_drained.status);
+    ++m_framesDrained;
+    emit frameReady();
+}
+
+hs::Scenario SimController::recordedScenario() const
+{
+    hs::Scenario s = m_scenario;
+    s.parameters = m_parameters;
+    s.duration = m_history.empty() ? 0.0 : m_history.back().t;
+    s.cycles = 0;
+    s.outputStep = m_status.outputStep > 0 ? m_status.outputStep : m_scenario.outputStep;
+    return s;
+}
+
+bool SimController::historyReproducible() const
+{
+    return m_changesSinceReset == 0 && m_history.dropped() == 0 && !m_history.empty() && m_history.at(0).t == 0.0;
+}
+
+} // namespace hsui

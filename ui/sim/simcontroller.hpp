@@ -1,0 +1,94 @@
+// The GUI thread's handle on the simulation: starts the model thread with its SimWorker, sends it
+// parameter snapshots and commands, and drains its samples into the History on a frame timer.
+// This is also the small testable API the GUI tests drive (no sleeps needed: every state change
+// is visible through the accessors and signals below).
+#pragma once
+
+#include "history.hpp"
+#include "samplechannel.hpp"
+#include "scenario.hpp"
+
+#include <QObject>
+#include <QString>
+#include <QThread>
+#include <QTimer>
+
+#include <cstdint>
+
+namespace hsui {
+
+class SimWorker;
+
+class SimController : public QObject {
+    Q_OBJECT
+public:
+    static constexpr std::size_t channelCapacity = 262'144;
+
+    explicit SimController(std::size_t historyCapacity = History::defaultCapacity, QObject* parent = nullptr);
+    ~SimController() override;
+
+    // Start the run of a scenario from t = 0 (its parameters and output step).
+    void loadScenario(const hs::Scenario& scenario);
+    // Send a whole parameter snapshot; the model thread applies it at its next step boundary.
+    void setParameters(const hs::Parameters& p);
+    // Back to t = 0 with the current parameters.
+    void reset();
+    void setRunning(bool running);
+    void step();
+    void setSpeed(double realTimeFactor);
+    void setMaxSpeed(bool on);
+    void setFrameRate(int hz);
+
+    bool isRunning() const { return m_running; }
+    double speed() const { return m_speed; }
+    bool maxSpeed() const { return m_maxSpeed; }
+    const hs::Parameters& parameters() const { return m_parameters; }
+    std::uint64_t parameterVersion() const { return m_parameterVersion; }
+    const History& history() const { return m_history; }
+    // The latest status from the model thread (parameters as applied there, counters, time).
+    const ModelStatus& modelStatus() const { return m_status; }
+    std::uint64_t samplesReceived() const { return m_samplesReceived; }
+    std::uint64_t framesDrained() const { return m_framesDrained; }
+    double timeScale() const { return m_timeScale; } // T_c [s]
+
+    // The scenario that reproduces the recorded history from t = 0 with the CLI, and whether it
+    // does: false after a parameter change since the reset, or when the cap dropped the start.
+    hs::Scenario recordedScenario() const;
+    bool historyReproducible() const;
+    double lastParameterChangeTime() const { return m_lastChangeTime; }
+    // Contiguous samples in time order, for export.
+    std::span<const hs::Sample> historySamples() { return m_history.linearized(); }
+
+signals:
+    void parametersChanged(const hs::Parameters& p); // GUI-side parameters, after any change
+    void runningChanged(bool running);
+    void historyCleared();
+    void frameReady();                 // new samples or status arrived this frame
+    void failed(const QString& message);
+
+private:
+    void drain();
+    void restart(const hs::Parameters& p, double outputStep);
+
+    QThread m_thread;
+    SampleChannel m_channel;
+    SimWorker* m_worker = nullptr;
+    QTimer m_frameTimer;
+    History m_history;
+    SampleChannel::Drained m_drained;
+    ModelStatus m_status;
+    hs::Parameters m_parameters;
+    hs::Scenario m_scenario;
+    double m_timeScale;
+    bool m_running = false;
+    double m_speed = 0.02;
+    bool m_maxSpeed = false;
+    std::uint64_t m_generation = 0;
+    std::uint64_t m_parameterVersion = 0;
+    std::uint64_t m_samplesReceived = 0;
+    std::uint64_t m_framesDrained = 0;
+    int m_changesSinceReset = 0;
+    double m_lastChangeTime = 0;
+};
+
+} // namespace hsui

@@ -1,0 +1,188 @@
+// The model thread's worker: paced integration of the hs::Simulator (see simworker.hpp).
+#include "simworker.hpp"
+
+#include <QTimer>
+
+#include <algorithm>
+#include <exception>
+
+namespace hsui {
+
+namespace {
+// Longest a tick may integrate before returning to the event loop (queued calls, stop).
+constexpr auto tickBudget = std::chrono::milliseconds(12);
+// Tick period while paced or paused; at max speed the timer fires as soon as the loop is idle.
+constexpr int pacedIntervalMs = 4;
+// Re-anchor when simulated time lags the wall clock by more than this much wall time.
+constexpr double farBehindSeconds = 0.25;
+// Largest single advance, in output steps, so a tick can check its budget often.
+constexpr double chunkSteps = 64;
+
+double seconds(std::chrono::steady_clock::duration d)
+{
+    return std::chrono::duration<double>(d).count();
+}
+} // namespace
+
+SimWorker::SimWorker(SampleChannel& channel, double timeScale) : m_channel(channel), m_timeScale(timeScale) {}
+
+SimWorker::~SimWorker() = default;
+
+void SimWorker::start()
+{
+    m_timer = new QTimer(this);
+    m_timer->setTimerType(Qt::PreciseTimer);
+    m_timer->setInterval(pacedIntervalMs);
+    connect(m_timer, &QTimer::timeout, this, &SimWorker::tick);
+    m_timer->start();
+}
+
+void SimWorker::stop()
+{
+    if (m_timer)
+        m_timer->stop();
+}
+
+void SimWorker::resetTo(const hs::Parameters& p, double outputStep, std::uint64_t generation, std::uint64_t version)
+{
+    m_generation = generation;
+    m_parameterVersion = version;
+    m_channel.restart(generation);
+    m_failed = false;
+    try {
+        hs::SimulatorOptions options;
+        options.outputStep = outputStep;
+        options.recordEvents = false;
+        m_sim = std::make_unique<hs::Simulator>(p, options);
+        // The initial sample at t = 0 comes with the first advance.
+        advanceBy(0.0);
+    } catch (const std::exception& e) {
+        m_sim.reset();
+        m_running.store(false);
+        emit failed(QString::fromStdString(e.what()));
+    }
+    m_wasRunning = false;
+    publish();
+}
+
+void SimWorker::applyParameters(const hs::Parameters& p, std::uint64_t version)
+{
+    m_parameterVersion = version;
+    if (!m_sim)
+        return;
+    try {
+        m_sim->setParameters(p);
+    } catch (const std::exception& e) {
+        m_running.store(false);
+        emit failed(QString::fromStdString(e.what()));
+    }
+    publish();
+}
+
+void SimWorker::stepOnce()
+{
+    if (!m_sim || m_failed)
+        return;
+    advanceBy(m_sim->outputStep());
+    publish();
+}
+
+void SimWorker::reanchor(Clock::time_point now)
+{
+    m_anchorWall = now;
+    m_anchorSim = m_sim ? m_sim->time() : 0.0;
+}
+
+void SimWorker::advanceBy(double dt)
+{
+    hs::AdvanceResult result;
+    try {
+        result = m_sim->advance(dt, [this](const hs::Sample& s) { m_batch.push_back(s); });
+    } catch (const std::exception& e) {
+        result.status = hs::AdvanceStatus::Failed;
+        result.message = e.what();
+    }
+    if (result.status == hs::AdvanceStatus::Failed) {
+        m_failed = true;
+        m_running.store(false);
+        emit failed(QString::fromStdString(result.message));
+    }
+}
+
+void SimWorker::tick()
+{
+    const Clock::time_point start = Clock::now();
+    const bool running = m_running.load() && m_sim && !m_failed;
+    const bool maxSpeed = m_maxSpeed.load();
+    const double speed = m_speed.load();
+
+    // Re-anchor after a pause or a change of speed.
+    const bool wasRunning = m_wasRunning;
+    if (running && (!wasRunning || speed != m_pacedSpeed || maxSpeed != m_pacedMax)) {
+        reanchor(start);
+        m_rateWall = start;
+        m_rateSim = m_sim->time();
+    }
+    m_wasRunning = running;
+    m_pacedSpeed = speed;
+    m_pacedMax = maxSpeed;
+    m_timer->setInterval(running && maxSpeed ? 0 : pacedIntervalMs);
+    if (!running) {
+        // Tell the GUI once that the model thread has stopped.
+        m_achievedSpeed = 0;
+        if (wasRunning)
+            publish();
+        return;
+    }
+
+    // Simulated units per wall second; the target time is where the wall clock says we should be.
+    const double unitsPerSecond = speed / m_timeScale;
+    const double step = m_sim->outputStep();
+    double target = m_anchorSim + seconds(start - m_anchorWall) * unitsPerSecond;
+    if (!maxSpeed && target - m_sim->time() > farBehindSeconds * unitsPerSecond) {
+        reanchor(start - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(farBehindSeconds)));
+        target = m_sim->time() + farBehindSeconds * unitsPerSecond;
+    }
+
+    // Integrate in chunks until on time, out of budget, out of channel space, or failed.
+    while (!m_failed && (maxSpeed || m_sim->time() < target) && Clock::now() - start < tickBudget) {
+        const double room = static_cast<double>(m_channel.freeSpace()) - static_cast<double>(m_batch.size());
+        if (room < 1) {
+            // The GUI is not draining: hold, and start afresh when it catches up.
+            reanchor(Clock::now());
+            break;
+        }
+        double dt = std::min(chunkSteps, room) * step;
+        if (!maxSpeed)
+            dt = std::min(dt, target - m_sim->time());
+        advanceBy(dt);
+    }
+
+    // Achieved speed in physical seconds per wall second, over about half a second.
+    const Clock::time_point end = Clock::now();
+    const double wall = seconds(end - m_rateWall);
+    if (wall >= 0.5) {
+        m_achievedSpeed = (m_sim->time() - m_rateSim) * m_timeScale / wall;
+        m_rateWall = end;
+        m_rateSim = m_sim->time();
+    }
+    publish();
+}
+
+void SimWorker::publish()
+{
+    ModelStatus status;
+    status.running = m_running.load() && !m_failed;
+    status.achievedSpeed = m_achievedSpeed;
+    status.parameterVersion = m_parameterVersion;
+    if (m_sim) {
+        status.time = m_sim->time();
+        status.outputStep = m_sim->outputStep();
+        status.counters = m_sim->counters();
+        status.warnings = m_sim->warnings();
+        status.parameters = m_sim->parameters();
+    }
+    m_channel.publish(m_batch, status, m_generation);
+}
+
+} // namespace hsui

@@ -1,0 +1,47 @@
+// Nondimensional or physical display units (see displayunits.hpp).
+#include "displayunits.hpp"
+
+#include "qtext.hpp"
+
+namespace hsui {
+
+DisplayUnits::DisplayUnits(QObject* parent) : QObject(parent), m_scales(hs::computeScales(hs::PhysicalBase{})) {}
+
+void DisplayUnits::setPhysical(bool physical)
+{
+    if (physical == m_physical)
+        return;
+    m_physical = physical;
+    emit changed();
+}
+
+double DisplayUnits::factor(hs::PhysicalDim dim) const
+{
+    return m_physical ? m_scales.factor(dim) : 1.0;
+}
+
+QString DisplayUnits::unit(const hs::ParamSpec& spec) const
+{
+    if (m_physical && spec.dim != hs::PhysicalDim::None)
+        return qs(hs::physicalUnit(spec.dim));
+    return qs(spec.unit);
+}
+
+QString DisplayUnits::unit(const hs::SignalSpec& spec) const
+{
+    if (m_physical && spec.dim != hs::PhysicalDim::None)
+        return qs(hs::physicalUnit(spec.dim));
+    return qs(spec.unit);
+}
+
+QString DisplayUnits::timeUnit() const
+{
+    return m_physical ? QStringLiteral("s") : QStringLiteral("T_c");
+}
+
+QString formatDisplay(double value)
+{
+    return QString::number(value, 'g', 6);
+}
+
+} // namespace hsui

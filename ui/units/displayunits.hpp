@@ -1,0 +1,46 @@
+// The unit system the GUI shows: nondimensional (as inside the model) or physical, with the
+// scales of the default hs::PhysicalBase (paper Table 1 and the documented defaults). One object
+// serves the parameter panel, the plots, the cursor read-out and the status bar, so that all of
+// them switch together and show the same run.
+#pragma once
+
+#include "parameters.hpp"
+#include "signals.hpp"
+#include "units.hpp"
+
+#include <QObject>
+#include <QString>
+
+namespace hsui {
+
+class DisplayUnits : public QObject {
+    Q_OBJECT
+public:
+    explicit DisplayUnits(QObject* parent = nullptr);
+
+    bool physical() const { return m_physical; }
+    void setPhysical(bool physical);
+
+    // Display value = nondimensional value * factor(dim).
+    double factor(hs::PhysicalDim dim) const;
+    double factor(const hs::ParamSpec& spec) const { return factor(spec.dim); }
+    double factor(const hs::SignalSpec& spec) const { return factor(spec.dim); }
+    QString unit(const hs::ParamSpec& spec) const;
+    QString unit(const hs::SignalSpec& spec) const;
+    // The time axis: T_c in nondimensional units, seconds in physical units.
+    double timeFactor() const { return factor(hs::PhysicalDim::Time); }
+    QString timeUnit() const;
+    const hs::Scales& scales() const { return m_scales; }
+
+signals:
+    void changed();
+
+private:
+    hs::Scales m_scales;
+    bool m_physical = false;
+};
+
+// Number formatting shared by the panel, the read-out and the status bar (6 significant digits).
+QString formatDisplay(double value);
+
+} // namespace hsui
