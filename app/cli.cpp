@@ -44,9 +44,6 @@ constexpr std::string_view kDefaultCsv = "hydroservo.csv";
 
 // Limits of the run, the same as those of a scenario file (scenario.cpp), and a cap on the
 // number of samples held in memory.
-constexpr double kMaxDuration = 1e7;
-constexpr double kMaxCycles = 1e6;
-constexpr double kMaxOutputStep = 1e4;
 constexpr double kMaxSamples = 5e6;
 
 // An error on its way to stderr: an exit code and one line of text.

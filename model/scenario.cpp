@@ -1,7 +1,8 @@
 // Scenario files (JSON), read strictly and written so that a read gives back the same scenario.
 //
 //   {"format": "hydroservo-scenario", "version": 1, "name": ..., "description": ...,
-//    "duration": ..., "cycles": ..., "output_step": ..., "parameters": {key: value, ...}}
+//    "duration": ..., "cycles": ..., "output_step": ..., "parameters": {key: value, ...},
+//    "family": {"parameter": key, "values": [v1, v2, ...]}}        (family optional)
 //
 // Every key of parameterTable() may appear in "parameters" (missing ones keep their defaults; the
 // writer writes all). Errors are returned as one line naming the key, the value and the range.
@@ -28,10 +29,7 @@ using OrderedJson = nlohmann::ordered_json;
 constexpr std::string_view kFormat = "hydroservo-scenario";
 constexpr int kVersion = 1;
 
-// Limits of the top-level numbers (nondimensional time).
-constexpr double kMaxDuration = 1e7;
-constexpr double kMaxCycles = 1e6;
-constexpr double kMaxOutputStep = 1e4;
+constexpr std::size_t kMaxFamilyMembers = 64;
 
 // The text of a JSON value for a message, shortened.
 std::string shown(const Json& value)
@@ -162,6 +160,39 @@ std::string readParameters(const Json& object, Parameters& p)
     return joined;
 }
 
+// "family": {"parameter": key, "values": [...]}; every member must be a valid parameter set.
+std::string readFamily(const Json& object, const Parameters& base, Family& family)
+{
+    if (!object.is_object())
+        return "family must be an object {\"parameter\": key, \"values\": [...]}, got " + typeName(object);
+    for (const auto& [key, value] : object.items())
+        if (key != "parameter" && key != "values")
+            return "unknown key 'family." + key + "' (allowed: parameter, values)";
+    const auto name = object.find("parameter");
+    if (name == object.end() || !name->is_string())
+        return "family.parameter must be a parameter key (see --list-params)";
+    const ParamSpec* spec = findParameter(name->get<std::string>());
+    if (!spec)
+        return "family.parameter: unknown parameter '" + name->get<std::string>() + "'";
+    const auto values = object.find("values");
+    if (values == object.end() || !values->is_array() || values->empty() || values->size() > kMaxFamilyMembers)
+        return "family.values must be an array of 1 to " + std::to_string(kMaxFamilyMembers) + " values of " +
+               std::string(spec->key);
+    family.parameter = spec->key;
+    family.values.clear();
+    for (const Json& v : *values) {
+        Parameters member = base;
+        const std::string error = readParameter(member, *spec, v);
+        if (!error.empty())
+            return "family.values: " + error;
+        const std::vector<std::string> problems = validate(member);
+        if (!problems.empty())
+            return "family.values: " + std::string(spec->key) + " = " + shown(v) + ": " + problems.front();
+        family.values.push_back(getValue(member, *spec));
+    }
+    return {};
+}
+
 // The whole document, already parsed.
 std::string readDocument(const Json& doc, Scenario& s)
 {
@@ -194,18 +225,31 @@ std::string readDocument(const Json& doc, Scenario& s)
             error = readNumber(value, key, 0.0, kMaxOutputStep, "T_c", s.outputStep);
         } else if (key == "parameters") {
             error = readParameters(value, s.parameters);
+        } else if (key == "family") {
+            continue; // read after the parameters, which its members vary
         } else {
             return "unknown key '" + key +
                    "' (allowed: format, version, name, description, duration, cycles, "
-                   "output_step, parameters)";
+                   "output_step, parameters, family)";
         }
         if (!error.empty())
             return error;
     }
+    if (const auto family = doc.find("family"); family != doc.end())
+        return readFamily(*family, s.parameters, s.family);
     return {};
 }
 
 } // namespace
+
+Scenario Scenario::member(std::size_t i) const
+{
+    Scenario m = *this;
+    m.family = {};
+    if (const ParamSpec* spec = findParameter(family.parameter); spec && i < family.values.size())
+        setValue(m.parameters, *spec, family.values[i]);
+    return m;
+}
 
 double Scenario::effectiveDuration() const
 {
@@ -300,6 +344,20 @@ std::string serializeScenario(const Scenario& s)
             params[std::string(spec.key)] = getValue(s.parameters, spec);
     }
     doc["parameters"] = std::move(params);
+    if (!s.family.empty()) {
+        const ParamSpec* spec = findParameter(s.family.parameter);
+        OrderedJson values = OrderedJson::array();
+        for (double v : s.family.values) {
+            if (spec && spec->isChoice()) {
+                Parameters p;
+                setValue(p, *spec, v);
+                values.push_back(formatValue(p, *spec));
+            } else {
+                values.push_back(v);
+            }
+        }
+        doc["family"] = {{"parameter", s.family.parameter}, {"values", std::move(values)}};
+    }
     return doc.dump(2, ' ', false, OrderedJson::error_handler_t::replace) + "\n";
 }
 

@@ -13,6 +13,20 @@
 
 namespace hs {
 
+// Limits of the run-level numbers (nondimensional time), shared by the reader and the CLI.
+inline constexpr double kMaxDuration = 1e7;
+inline constexpr double kMaxCycles = 1e6;
+inline constexpr double kMaxOutputStep = 1e4;
+
+// A family of runs: the same scenario for several values of one parameter (the paper's Figs 7, 9,
+// 13, 14). For a choice parameter the values are choice indices (written as the choice names).
+struct Family {
+    std::string parameter;       // empty: a single run
+    std::vector<double> values;
+    bool empty() const { return parameter.empty() || values.empty(); }
+    bool operator==(const Family&) const = default;
+};
+
 struct Scenario {
     std::string name;
     std::string description;     // "what to look for"
@@ -20,6 +34,10 @@ struct Scenario {
     double duration = 0;         // nondimensional time; 0 with cycles > 0: cycles input periods
     double cycles = 0;           // input periods (sine); used when duration == 0
     double outputStep = 0;       // 0: defaultOutputStep(parameters)
+    Family family;               // optional: run once per value of one parameter
+
+    // The scenario of member i of the family (the parameter set to values[i]).
+    Scenario member(std::size_t i) const;
 
     double effectiveDuration() const;    // duration, or cycles * 2 pi / omega
     double effectiveOutputStep() const;

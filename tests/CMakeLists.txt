@@ -27,4 +27,7 @@ hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
 hs_add_test(tst_cli SOURCES tst_cli.cpp LIBS hs_model)
 add_dependencies(tst_cli hydroservo-cli)
 
-# --- GUI ---
+# --- GUI --- (only when the GUI is built)
+if(NOT HYDROSERVO_BUILD_GUI)
+  return()
+endif()

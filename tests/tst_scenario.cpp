@@ -69,6 +69,7 @@ class TestScenario : public QObject {
 private slots:
     void roundTrip_data();
     void roundTrip();
+    void familyRoundTrip();
     void defaultsWhenMissing();
     void rejections_data();
     void rejections();
@@ -117,6 +118,32 @@ void TestScenario::roundTrip()
         QVERIFY2(contains(text, "\"" + std::string(spec.key) + "\":"), spec.key.data());
 }
 
+// A family (numbers, and a choice parameter written by name) survives write and read, and each
+// member is the base scenario with that one parameter changed.
+void TestScenario::familyRoundTrip()
+{
+    Scenario s;
+    s.name = "family";
+    s.cycles = 3;
+    s.family = {"mass", {0.1, 1.0 / 3.0, 5}};
+    ScenarioResult back = parseScenario(serializeScenario(s));
+    QVERIFY2(back.error.empty(), back.error.c_str());
+    QVERIFY(back.scenario == s);
+    QCOMPARE(back.scenario.member(1).parameters.mass, 1.0 / 3.0);
+    QVERIFY(back.scenario.member(1).family.empty());
+    Scenario expected = s;
+    expected.family = {};
+    expected.parameters.mass = 5;
+    QVERIFY(back.scenario.member(2) == expected);
+
+    s.family = {"input", {0, 1}};
+    const std::string text = serializeScenario(s);
+    QVERIFY(contains(text, "\"step\""));
+    back = parseScenario(text);
+    QVERIFY2(back.error.empty(), back.error.c_str());
+    QCOMPARE(back.scenario.member(1).parameters.input, InputKind::Step);
+}
+
 void TestScenario::defaultsWhenMissing()
 {
     const ScenarioResult r = parseScenario(document("\"mass\": 2"));
@@ -161,6 +188,17 @@ void TestScenario::rejections_data()
     row("wrong version", "{\"format\": \"hydroservo-scenario\", \"version\": 2}", {"version", "2"});
     row("duplicate key", document("\"mass\": 1, \"mass\": 2"), {"duplicate", "mass"});
     row("not an object", "[1, 2]", {"object"});
+    row("family of unknown parameter", document("", "\"family\": {\"parameter\": \"masss\", \"values\": [1]}, "),
+        {"family.parameter", "masss"});
+    row("family value out of range", document("", "\"family\": {\"parameter\": \"mass\", \"values\": [1, -2]}, "),
+        {"family.values", "mass", "-2", massRange});
+    row("family breaking stiction >= coulomb",
+        document("\"stiction\": 0.2", "\"family\": {\"parameter\": \"coulomb\", \"values\": [0.1, 0.3]}, "),
+        {"family.values", "coulomb", "0.3", "stiction"});
+    row("family without values", document("", "\"family\": {\"parameter\": \"mass\", \"values\": []}, "),
+        {"family.values"});
+    row("family with unknown key", document("", "\"family\": {\"parameter\": \"mass\", \"vals\": [1]}, "),
+        {"family.vals"});
 }
 
 void TestScenario::rejections()
