@@ -27,6 +27,13 @@
 #include <QScrollArea>
 #include <QStatusBar>
 
+// The icon lives in the resources of the hs_ui static library; Q_INIT_RESOURCE must be called
+// outside any namespace.
+static void initResources()
+{
+    Q_INIT_RESOURCE(hydroservo);
+}
+
 namespace hsui {
 
 namespace {
@@ -38,8 +45,10 @@ std::filesystem::path presetFolder()
 
 MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow(parent), m_options(options)
 {
+    initResources();
     setWindowTitle(tr("HydroServo"));
     setWindowIcon(QIcon(QStringLiteral(":/icons/hydroservo.svg")));
+    QApplication::setWindowIcon(windowIcon());
     m_units = new DisplayUnits(this);
     m_controller = new SimController(options.historyCapacity, this);
     m_plots = new PlotPanel(*m_units, this);

@@ -49,6 +49,7 @@ void SimWorker::resetTo(const hs::Parameters& p, double outputStep, std::uint64_
     m_parameterVersion = version;
     m_channel.restart(generation);
     m_failed = false;
+    m_clock = 0;
     try {
         hs::SimulatorOptions options;
         options.outputStep = outputStep;
@@ -72,6 +73,8 @@ void SimWorker::applyParameters(const hs::Parameters& p, std::uint64_t version)
         return;
     try {
         m_sim->setParameters(p);
+        // The simulator continues from its last sample.
+        m_clock = m_sim->time();
     } catch (const std::exception& e) {
         m_running.store(false);
         emit failed(QString::fromStdString(e.what()));
@@ -83,19 +86,21 @@ void SimWorker::stepOnce()
 {
     if (!m_sim || m_failed)
         return;
-    advanceBy(m_sim->outputStep());
+    // Exactly one new sample: the next one lies one output step after the last.
+    advanceBy(m_sim->time() + 1.5 * m_sim->outputStep() - m_clock);
     publish();
 }
 
 void SimWorker::reanchor(Clock::time_point now)
 {
     m_anchorWall = now;
-    m_anchorSim = m_sim ? m_sim->time() : 0.0;
+    m_anchorSim = m_clock;
 }
 
 void SimWorker::advanceBy(double dt)
 {
     hs::AdvanceResult result;
+    m_clock += dt;
     try {
         result = m_sim->advance(dt, [this](const hs::Sample& s) { m_batch.push_back(s); });
     } catch (const std::exception& e) {
@@ -121,7 +126,7 @@ void SimWorker::tick()
     if (running && (!wasRunning || speed != m_pacedSpeed || maxSpeed != m_pacedMax)) {
         reanchor(start);
         m_rateWall = start;
-        m_rateSim = m_sim->time();
+        m_rateSim = m_clock;
     }
     m_wasRunning = running;
     m_pacedSpeed = speed;
@@ -139,13 +144,13 @@ void SimWorker::tick()
     const double unitsPerSecond = speed / m_timeScale;
     const double step = m_sim->outputStep();
     double target = m_anchorSim + seconds(start - m_anchorWall) * unitsPerSecond;
-    if (!maxSpeed && target - m_sim->time() > farBehindSeconds * unitsPerSecond) {
+    if (!maxSpeed && target - m_clock > farBehindSeconds * unitsPerSecond) {
         reanchor(start - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(farBehindSeconds)));
-        target = m_sim->time() + farBehindSeconds * unitsPerSecond;
+        target = m_clock + farBehindSeconds * unitsPerSecond;
     }
 
     // Integrate in chunks until on time, out of budget, out of channel space, or failed.
-    while (!m_failed && (maxSpeed || m_sim->time() < target) && Clock::now() - start < tickBudget) {
+    while (!m_failed && (maxSpeed || m_clock < target) && Clock::now() - start < tickBudget) {
         const double room = static_cast<double>(m_channel.freeSpace()) - static_cast<double>(m_batch.size());
         if (room < 1) {
             // The GUI is not draining: hold, and start afresh when it catches up.
@@ -154,7 +159,7 @@ void SimWorker::tick()
         }
         double dt = std::min(chunkSteps, room) * step;
         if (!maxSpeed)
-            dt = std::min(dt, target - m_sim->time());
+            dt = std::min(dt, target - m_clock);
         advanceBy(dt);
     }
 
@@ -162,9 +167,9 @@ void SimWorker::tick()
     const Clock::time_point end = Clock::now();
     const double wall = seconds(end - m_rateWall);
     if (wall >= 0.5) {
-        m_achievedSpeed = (m_sim->time() - m_rateSim) * m_timeScale / wall;
+        m_achievedSpeed = (m_clock - m_rateSim) * m_timeScale / wall;
         m_rateWall = end;
-        m_rateSim = m_sim->time();
+        m_rateSim = m_clock;
     }
     publish();
 }

@@ -69,6 +69,8 @@ private:
     std::uint64_t m_generation = 0;
     std::uint64_t m_parameterVersion = 0;
     bool m_failed = false;
+    // The simulator's own clock: the sum of the advances (time() is that of the last sample).
+    double m_clock = 0;
 
     // pacing
     bool m_wasRunning = false;
