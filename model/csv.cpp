@@ -6,6 +6,7 @@
 #include "parameters.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <system_error>
 
 namespace hs {
@@ -47,7 +48,14 @@ void writeCsv(std::ostream& out, std::span<const Sample> samples)
         for (std::size_t i = 0; i < signals.size(); ++i) {
             if (i > 0)
                 buffer += ',';
-            const auto [end, ec] = std::to_chars(number, number + sizeof number, signals[i].read(s));
+            const double value = signals[i].read(s);
+            // Flags, modes and exact zeros (a third of the fields) skip the shortest-form search:
+            // a single digit is what to_chars would write for them.
+            if (value >= 0 && value <= 9 && value == static_cast<double>(static_cast<int>(value)) && !std::signbit(value)) {
+                buffer += static_cast<char>('0' + static_cast<int>(value));
+                continue;
+            }
+            const auto [end, ec] = std::to_chars(number, number + sizeof number, value);
             if (ec == std::errc())
                 buffer.append(number, end);
             else

@@ -36,7 +36,7 @@ double ServoModel::saturate(double u) { return std::clamp(u, -1.0, 1.0); }
 
 double ServoModel::spoolCommand(double t, double y) const
 {
-    const double dither = m_p.dither_amplitude * std::sin(m_p.dither_omega * t);
+    const double dither = m_p.dither_amplitude != 0 ? m_p.dither_amplitude * std::sin(m_p.dither_omega * t) : 0.0;
     if (m_p.input == InputKind::Step)
         return m_p.feedback_gain * (m_p.step - y) + dither;
     return m_p.amplitude * std::sin(m_p.omega * t) + dither;
