@@ -1,0 +1,208 @@
+// The linearised servo (see linear.hpp): central-difference Jacobian of ServoModel, eigenvalues
+// with Eigen, natural frequency, damping ratio and the linear frequency response.
+#include "linear.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace hs {
+
+namespace {
+
+constexpr double relativeStep = 1e-6;
+constexpr double spoolStep = 1e-6;
+
+// The model with the spool held at z: a sine input of amplitude z read at t = pi / 2, where
+// sin(w t) = 1 exactly in double precision (w = 1), no dither, and friction set aside.
+struct HeldSpool {
+    ServoModel model;
+    static constexpr double t = std::numbers::pi / 2;
+
+    HeldSpool(const Parameters& p, double z) : model(withSpool(p, z)) {}
+
+    static Parameters withSpool(Parameters p, double z)
+    {
+        p.input = InputKind::Sine;
+        p.amplitude = z;
+        p.omega = 1.0;
+        p.dither_amplitude = 0.0;
+        p.coulomb = 0.0;
+        p.stiction = 0.0;
+        return p;
+    }
+
+    StateVector f(const StateVector& x) const
+    {
+        return model.evaluate(Mode{Motion::SlipForward, false, false}, t, x).dxdt;
+    }
+};
+
+// Why an operating point cannot be linearised, or empty.
+std::string checkPoint(const Parameters& p, const OperatingPoint& op)
+{
+    for (double v : op.x)
+        if (!std::isfinite(v))
+            return "the operating point must be finite";
+    if (!std::isfinite(op.z) || std::abs(op.z) + spoolStep >= 1.0)
+        return "the operating spool position z must be inside (-1, 1), got " + formatNumber(op.z);
+    const double yStop = p.stroke * p.k2;
+    if (std::abs(op.x[Y]) > yStop)
+        return "the operating position y must be inside the end stops [" + formatNumber(-yStop) + ", "
+               + formatNumber(yStop) + "], got " + formatNumber(op.x[Y]);
+    // An open edge whose pressure difference sits at zero has an infinite slope dQ/dp.
+    const double a = std::max(p.underlap + op.z, 0.0);
+    const double b = std::max(p.underlap - op.z, 0.0);
+    const double h = relativeStep;
+    const auto near = [h](double dp) { return std::abs(dp) <= h; };
+    if ((a > 0 && (near(1.0 - op.x[P1]) || near(op.x[P2]))) || (b > 0 && (near(op.x[P1]) || near(1.0 - op.x[P2]))))
+        return "the valve flows have a square-root singularity at this operating point (an open edge with "
+               "p = 0 or p = 1: p1 = " + formatNumber(op.x[P1]) + ", p2 = " + formatNumber(op.x[P2]) + ")";
+    return {};
+}
+
+} // namespace
+
+OperatingPoint defaultOperatingPoint(const Parameters& p)
+{
+    OperatingPoint op;
+    op.x = {0.5, 0.5, p.y_initial, 0.0};
+    op.z = 0.0;
+    return op;
+}
+
+Linearisation linearise(const Parameters& p) { return linearise(p, defaultOperatingPoint(p)); }
+
+Linearisation linearise(const Parameters& p, const OperatingPoint& point)
+{
+    Linearisation lin;
+    lin.point = point;
+    if (const auto problems = validate(p); !problems.empty()) {
+        lin.error = problems.front();
+        return lin;
+    }
+    if (lin.error = checkPoint(p, point); !lin.error.empty())
+        return lin;
+
+    // A: column j from f(x + h e_j) - f(x - h e_j) over 2 h.
+    const HeldSpool at(p, point.z);
+    lin.f0 = at.f(point.x);
+    for (int j = 0; j < 4; ++j) {
+        const double h = relativeStep * std::max(1.0, std::abs(point.x[j]));
+        StateVector up = point.x, down = point.x;
+        up[j] += h;
+        down[j] -= h;
+        const StateVector fu = at.f(up), fd = at.f(down);
+        const double span = up[j] - down[j]; // the step actually represented in double
+        for (int i = 0; i < 4; ++i)
+            lin.a[i][j] = (fu[i] - fd[i]) / span;
+    }
+
+    // B: the same in the spool position.
+    const HeldSpool open(p, point.z + spoolStep), closed(p, point.z - spoolStep);
+    const StateVector fu = open.f(point.x), fd = closed.f(point.x);
+    const double span = (point.z + spoolStep) - (point.z - spoolStep);
+    for (int i = 0; i < 4; ++i)
+        lin.b[i] = (fu[i] - fd[i]) / span;
+
+    // Eigenvalues, sorted for a stable read-out.
+    Eigen::Matrix4d a;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            a(i, j) = lin.a[i][j];
+    Eigen::EigenSolver<Eigen::Matrix4d> solver(a, false);
+    if (solver.info() != Eigen::Success) {
+        lin.error = "the eigenvalue solver did not converge at this operating point";
+        return lin;
+    }
+    for (int i = 0; i < 4; ++i)
+        lin.eigenvalues[i] = solver.eigenvalues()(i);
+    std::sort(lin.eigenvalues.begin(), lin.eigenvalues.end(), [](std::complex<double> l, std::complex<double> r) {
+        return std::abs(l) != std::abs(r) ? std::abs(l) < std::abs(r) : l.imag() < r.imag();
+    });
+
+    // The oscillatory pair: the eigenvalue with the largest imaginary part, if it is not round-off.
+    double largest = 0;
+    for (auto l : lin.eigenvalues)
+        largest = std::max(largest, std::abs(l));
+    const auto pair = std::max_element(lin.eigenvalues.begin(), lin.eigenvalues.end(),
+                                       [](std::complex<double> l, std::complex<double> r) { return l.imag() < r.imag(); });
+    if (pair->imag() > 1e-8 * std::max(1.0, largest)) {
+        lin.oscillatory = true;
+        lin.naturalFrequency = std::abs(*pair);
+        lin.dampingRatio = -pair->real() / std::abs(*pair);
+    }
+    return lin;
+}
+
+std::array<std::complex<double>, 4> transferAt(const Linearisation& lin, double omega)
+{
+    // Solve (jw I - A) X = B: X is H(jw) with C = I.
+    Eigen::Matrix4cd m;
+    Eigen::Vector4cd rhs;
+    for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j)
+            m(i, j) = -lin.a[i][j];
+        m(i, i) += std::complex<double>(0.0, omega);
+        rhs(i) = lin.b[i];
+    }
+    std::array<std::complex<double>, 4> h;
+    const Eigen::FullPivLU<Eigen::Matrix4cd> lu(m);
+    if (!lu.isInvertible()) {
+        h.fill(std::numeric_limits<double>::infinity());
+        return h;
+    }
+    const Eigen::Vector4cd x = lu.solve(rhs);
+    for (int i = 0; i < 4; ++i)
+        h[i] = x(i);
+    return h;
+}
+
+std::vector<ResponsePoint> linearResponse(const Linearisation& lin, std::span<const double> omegas)
+{
+    std::vector<ResponsePoint> out;
+    out.reserve(omegas.size());
+    const auto gain = [](std::complex<double> h) { return Gain{std::abs(h), std::arg(h)}; };
+    for (double w : omegas) {
+        const auto h = transferAt(lin, w);
+        out.push_back({w, gain(h[V]), gain(h[Y]), gain(h[P1]), gain(h[P2])});
+    }
+    unwrapPhases(out);
+    return out;
+}
+
+std::vector<double> frequencyGrid(double from, double to, int n, bool logarithmic)
+{
+    std::vector<double> w;
+    if (n <= 0)
+        return w;
+    if (n == 1)
+        return {from};
+    w.reserve(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        const double s = static_cast<double>(i) / (n - 1);
+        w.push_back(logarithmic ? from * std::pow(to / from, s) : from + s * (to - from));
+    }
+    w.back() = to;
+    return w;
+}
+
+void unwrapPhases(std::vector<ResponsePoint>& points)
+{
+    constexpr double twoPi = 2.0 * std::numbers::pi;
+    for (Gain ResponsePoint::*member :
+         {&ResponsePoint::velocity, &ResponsePoint::displacement, &ResponsePoint::pressure1, &ResponsePoint::pressure2}) {
+        for (size_t i = 1; i < points.size(); ++i) {
+            const double previous = (points[i - 1].*member).phase;
+            double& phase = (points[i].*member).phase;
+            if (std::isfinite(phase) && std::isfinite(previous))
+                phase -= twoPi * std::round((phase - previous) / twoPi);
+        }
+    }
+}
+
+} // namespace hs

@@ -1,0 +1,92 @@
+// The linearised servo at an operating point: the small-signal model behind the hydraulic
+// natural frequency, its damping, and the frequency response that the describing function of
+// study.hpp is compared with.
+//
+// The smooth part of the model is linearised: the load slipping (mode SlipForward, no end stop,
+// no cavitation) with the Coulomb and stiction terms set aside (f_c = f_s = 0). A constant Coulomb
+// force would not change the Jacobian anyway; it only moves the equilibrium. With the state
+// x = (p1, p2, y, v), the spool position z as the input and f(x, z) the right-hand side of
+// servo_model.hpp,
+//
+//     d(dx)/dt = A dx + B dz,   A = df/dx (4 x 4),  B = df/dz (4),
+//     H(jw) = C (jw I - A)^-1 B with C = I: the response of p1, p2, y and v to z.
+//
+// A and B are central differences of ServoModel::evaluate, so the linear model is always the one
+// of the equations the simulator integrates (no second, hand-written copy of the Jacobian to keep
+// in step; the analytic entries are checked against it in tests/tst_linear.cpp). Steps are
+// 1e-6 max(1, |x_j|), which leaves a relative error near 1e-9. At a kink of the valve (an edge
+// opening exactly at z0, i.e. z0 = +-Y) the difference is the mean of the slopes either side: at a
+// critical valve (Y = 0, z0 = 0) with p = 0.5 both sides have the same flow gain, so it is exact.
+//
+// Default operating point: p1 = p2 = 0.5, y = y_initial (mid-stroke by default), v = 0, z = 0. At
+// z = 0 the flows of an open edge have a square-root singularity in p where p = 0 or p = 1; an
+// operating point there is refused.
+//
+// From the eigenvalues of A (Eigen::EigenSolver), the oscillatory pair lambda gives the natural
+// frequency |lambda| and the damping ratio -Re(lambda) / |lambda|. For the critical valve with no
+// leakage and no viscous friction the pair is +-j w_h with w_h = sqrt((K1/M)(1/(K2+y)+1/(K2-y))).
+#pragma once
+
+#include "parameters.hpp"
+#include "servo_model.hpp"
+
+#include <array>
+#include <complex>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hs {
+
+struct OperatingPoint {
+    StateVector x{0.5, 0.5, 0.0, 0.0}; // p1, p2, y, v
+    double z = 0.0;                    // spool position, inside (-1, 1)
+};
+
+// (0.5, 0.5, y_initial, 0) with z = 0.
+OperatingPoint defaultOperatingPoint(const Parameters& p);
+
+using Matrix4 = std::array<std::array<double, 4>, 4>; // row i, column j: d f_i / d x_j
+
+struct Linearisation {
+    OperatingPoint point;
+    Matrix4 a{};          // A = df/dx
+    StateVector b{};      // B = df/dz
+    StateVector f0{};     // f at the point (zero when it is an equilibrium)
+    std::array<std::complex<double>, 4> eigenvalues{}; // sorted by |lambda|, then by imaginary part
+    bool oscillatory = false;     // a complex pair exists
+    double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part
+    double dampingRatio = 0;      // -Re(lambda) / |lambda| of that pair
+    std::string error;            // empty on success; the point or the parameters that were refused
+};
+
+Linearisation linearise(const Parameters& p);
+Linearisation linearise(const Parameters& p, const OperatingPoint& point);
+
+// Amplitude ratio and phase (radians, negative = lag) of one output against the input sine.
+struct Gain {
+    double amplitude = 0;
+    double phase = 0;
+};
+
+// The response of the four outputs at one frequency.
+struct ResponsePoint {
+    double omega = 0;
+    Gain velocity, displacement, pressure1, pressure2;
+};
+
+// H(jw) for the outputs (p1, p2, y, v), indexed like the state. Where jw I - A is singular (an
+// undamped pole at exactly this frequency) the entries are infinite.
+std::array<std::complex<double>, 4> transferAt(const Linearisation& lin, double omega);
+
+// The linear response over a list of frequencies, the phases unwrapped along the list (starting
+// from the principal value at the first frequency).
+std::vector<ResponsePoint> linearResponse(const Linearisation& lin, std::span<const double> omegas);
+
+// Frequencies from `from` to `to` (inclusive), n points, logarithmic or linear spacing.
+std::vector<double> frequencyGrid(double from, double to, int n, bool logarithmic = true);
+
+// Unwrap the phases of each output along the list (jumps of more than pi taken out by 2 pi).
+void unwrapPhases(std::vector<ResponsePoint>& points);
+
+} // namespace hs
