@@ -10,6 +10,7 @@ add_library(hs_model STATIC
   csv.cpp csv.hpp
   presets.cpp presets.hpp
   linear.cpp linear.hpp
+  study.cpp study.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_model

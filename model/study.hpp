@@ -1,0 +1,128 @@
+// Studies made of many independent runs: a parameter sweep (a family of curves, the paper's
+// Figs 7, 9, 13, 14) and the frequency response of the fundamental (the describing-function view
+// of the nonlinear servo), both computed in parallel on worker threads.
+//
+// Parameter sweep: the base scenario is run once per value of one parameter of the table, for
+// the scenario's effective duration and output step (both re-evaluated per value, since they may
+// depend on omega). Each run is the same as a single Simulator::runTo(duration) with the same
+// parameters and output step: the samples are bitwise the same.
+//
+// Frequency response of the fundamental: for each input frequency w the servo is driven by the
+// sine z = A sin(w t) (the input kind is set to sine; dither is kept), run whole period by whole
+// period until analyse() finds the run steady (the cycle-to-cycle change of the fundamentals of v
+// and p1 between the last two cycles below the tolerance), with at least minCycles and at most
+// maxCycles periods. The fundamental of v, y, p1 and p2 is then taken over the last windowCycles
+// whole periods (analysis.hpp: a1 = (2/T) int x sin(w t) dt, b1 = (2/T) int x cos(w t) dt), and
+// reported as the amplitude ratio |X1| / A against the spool command amplitude A and the phase
+// atan2(b1, a1) (negative = lag), unwrapped along the frequency list. By default the run starts at
+// y(0) = -A / w (inside the stops) so that the quasi-static motion y = y(0) + (A/w)(1 - cos w t)
+// swings about mid-stroke instead of drifting into an end stop at low frequency.
+//
+// Threads: up to std::thread::hardware_concurrency() workers take the runs in turn; every run owns
+// its Simulator, so nothing mutable is shared. The progress callback is called on the calling
+// thread (the one inside runSweep / frequencyResponse), never on a worker. Cancellation is
+// checked between chunks of each run; a cancelled study returns the runs that finished.
+#pragma once
+
+#include "analysis.hpp"
+#include "linear.hpp"
+#include "scenario.hpp"
+#include "simulator.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hs {
+
+// done runs out of total; called on the calling thread after each run ends.
+using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+struct StudyOptions {
+    unsigned workers = 0;                  // 0: std::thread::hardware_concurrency()
+    StudyProgress progress;                // optional
+    const std::atomic<bool>* cancel = nullptr; // optional; true stops the study soon
+};
+
+// One run of a sweep.
+struct SweepRun {
+    std::size_t index = 0;          // position in the list of values
+    double value = 0;               // the swept parameter's value
+    Parameters parameters;
+    double duration = 0, outputStep = 0;
+    std::vector<Sample> samples;
+    Analysis analysis;              // analyse(samples, parameters) over the whole run
+    AdvanceStatus status = AdvanceStatus::Ok;
+    std::string message;            // on failure: the simulator's message
+    Counters counters;
+    std::vector<std::string> warnings;
+};
+
+struct SweepResult {
+    std::string key;
+    std::vector<double> values;
+    std::vector<SweepRun> runs;     // the runs that finished, in the order of the values
+    bool cancelled = false;
+    std::string error;              // refused before any run: names the key and the value
+};
+
+// Run `base` once per value of the parameter `key`. An unknown key, an out-of-range value, or a
+// value that breaks a cross-parameter rule (stiction >= coulomb, y_initial inside the stops) is
+// an error naming the key and the value, and nothing is run.
+SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const double> values,
+                     const StudyOptions& options = {});
+
+// The same for a scenario that carries a family (scenario.hpp): its parameter and values.
+SweepResult runFamily(const Scenario& scenario, const StudyOptions& options = {});
+
+struct FrequencyResponseOptions {
+    double omegaFrom = 0.01;
+    double omegaTo = 10.0;
+    int points = 20;
+    bool logarithmic = true;
+    double steadyTolerance = 1e-3;  // relative cycle-to-cycle change of the fundamental
+    int minCycles = 5;
+    int maxCycles = 200;
+    int windowCycles = 3;           // whole periods the fundamental is taken over (at the end)
+    int samplesPerCycle = 200;      // output step = period / samplesPerCycle
+    bool centreStroke = true;       // y(0) = -A / w, clamped inside the stops
+};
+
+// One frequency of the describing function.
+struct FrequencyPoint {
+    std::size_t index = 0;
+    double omega = 0;
+    Parameters parameters;          // exactly what was run (omega, input, y_initial set)
+    double outputStep = 0;
+    int cycles = 0;                 // whole periods run
+    bool steady = false;            // the steady criterion was met before maxCycles
+    AnalysisWindow window;          // the last windowCycles periods
+    Analysis analysis;              // analyse() of the run over the window
+    ResponsePoint response;         // ratios |X1| / A and phases (unwrapped over the list)
+    std::vector<Sample> windowSamples; // the samples of the window, for plotting
+    AdvanceStatus status = AdvanceStatus::Ok;
+    std::string message;
+    Counters counters;
+};
+
+struct FrequencyResponse {
+    std::vector<FrequencyPoint> points;  // the points that finished, in frequency order
+    Linearisation linear;                // at (0.5, 0.5, y, 0), z = 0, y = 0 with centreStroke
+    std::vector<ResponsePoint> linearPoints; // the linear response at the same frequencies
+    bool cancelled = false;
+    std::string error;
+};
+
+// The describing function over omegaFrom..omegaTo (see the file header).
+FrequencyResponse frequencyResponse(const Parameters& base, const FrequencyResponseOptions& fr = {},
+                                    const StudyOptions& options = {});
+
+// One point of it, run on the calling thread (for tests and a single-frequency read-out). The
+// phases are principal values. On refused parameters the status is Failed and the message says why.
+FrequencyPoint frequencyPoint(const Parameters& base, double omega, const FrequencyResponseOptions& fr = {});
+
+} // namespace hs
