@@ -65,6 +65,7 @@ private slots:
     void frictionOrderKeptWhileDragging();
     void oneDragIsOneUndoStep();
     void unitSwitchIsConsistent();
+    void cursorReadsOutEverySignal();
 };
 
 void TestGui::opensAndReceivesSamples()
@@ -208,6 +209,32 @@ void TestGui::unitSwitchIsConsistent()
     w.controlBar().physicalUnitsAction()->setChecked(false);
     QVERIFY(qAbs(w.parameterPanel().spinBox(mass)->value() - 2.0) < 1e-9);
     QVERIFY(w.plotPanel().valueTitle(2).contains(QStringLiteral("P_s")));
+}
+
+void TestGui::cursorReadsOutEverySignal()
+{
+    MainWindow w(testOptions());
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.controller().setMaxSpeed(true);
+    QTRY_VERIFY(w.controller().modelStatus().time > 2 * w.plotPanel().windowLength());
+    w.controller().setRunning(false);
+    QTRY_VERIFY(!w.controller().modelStatus().running);
+    QTRY_COMPARE(w.controller().history().back().t, w.controller().modelStatus().time);
+
+    // The mouse in the middle of the velocity plot: the read-out shows the sample at that time.
+    const QRect area = w.plotPanel().plotArea(0);
+    QTest::mouseMove(w.plotPanel().plotViewport(0), area.center());
+    QTRY_VERIFY(w.readoutPanel().valueText(0).toDouble() < w.controller().history().back().t);
+    const double tEnd = w.controller().history().back().t;
+    const double tCursor = w.readoutPanel().valueText(0).toDouble();
+    QVERIFY(qAbs(tCursor - (tEnd - 0.5 * w.plotPanel().windowLength())) < 0.02 * w.plotPanel().windowLength());
+    const auto& h = w.controller().history();
+    const hs::Sample& s = h.at(h.nearest(tCursor));
+    const auto signals_ = hs::signalTable();
+    for (std::size_t i = 0; i < signals_.size(); ++i)
+        QCOMPARE(w.readoutPanel().valueText(i).toDouble(), hsui::formatDisplay(signals_[i].read(s)).toDouble());
 }
 
 QTEST_MAIN(TestGui)

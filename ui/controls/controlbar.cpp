@@ -98,6 +98,7 @@ void ControlBar::setWindowLength(double length)
 {
     m_window = length;
     showWindow();
+    emit windowLengthChanged(m_window);
 }
 
 void ControlBar::showWindow()

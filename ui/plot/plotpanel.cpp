@@ -75,9 +75,9 @@ void PlotPanel::restyle()
                      : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
         chart->setValueTitle(m_titles[static_cast<std::size_t>(i)]);
         chart->setSeriesCount(overlaid ? 2 : 1);
-        chart->setSeriesStyle(0, qs(spec->name), plotColors[static_cast<std::size_t>(i)]);
+        chart->setSeriesStyle(0, qs(spec->key), plotColors[static_cast<std::size_t>(i)]);
         if (overlaid)
-            chart->setSeriesStyle(1, qs(m_signals[3]->name), plotColors[3]);
+            chart->setSeriesStyle(1, qs(m_signals[3]->key), plotColors[3]);
         const bool bottom = m_overlay ? i == 2 : i == plotCount - 1;
         chart->setTimeAxisVisible(bottom, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
         // A unit switch changes every value: autoscale again from the data.
@@ -112,6 +112,16 @@ bool PlotPanel::autoscale() const
 QString PlotPanel::valueTitle(int index) const
 {
     return m_titles[static_cast<std::size_t>(index)];
+}
+
+QWidget* PlotPanel::plotViewport(int index) const
+{
+    return chart(index)->viewport();
+}
+
+QRect PlotPanel::plotArea(int index) const
+{
+    return chart(index)->plotAreaRect();
 }
 
 quint64 PlotPanel::paintCount() const

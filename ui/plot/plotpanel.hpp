@@ -43,6 +43,9 @@ public:
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
+    // The widget that receives the mouse for a plot, and its plot area in that widget's coordinates.
+    QWidget* plotViewport(int index) const;
+    QRect plotArea(int index) const;
     quint64 paintCount() const;
     int pointsInSeries(int index) const { return static_cast<int>(m_points[static_cast<std::size_t>(index)].size()); }
     QString valueTitle(int index) const;

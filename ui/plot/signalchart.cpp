@@ -27,10 +27,13 @@ double niceInterval(double span, int ticks)
     return nice * magnitude;
 }
 
-// Change range and tick interval in the order that never asks for more ticks than either state.
+// Change range and tick interval in the order that never asks for more ticks than either state;
+// labels get as many decimals as the interval needs, never an exponent (t = 14038110 stays legible).
 void setNiceRange(QValueAxis* axis, double min, double max, int ticks)
 {
     const double interval = niceInterval(max - min, ticks);
+    const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(interval) + 1e-9)), 0, 12);
+    axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
     if (interval > axis->tickInterval()) {
         axis->setTickInterval(interval);
         axis->setRange(min, max);
@@ -59,8 +62,6 @@ SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
     m_valueAxis->setTickAnchor(0.0);
     setNiceRange(m_timeAxis, 0.0, 100.0, 10);
     setNiceRange(m_valueAxis, -1.0, 1.0, 4);
-    m_valueAxis->setLabelFormat(QStringLiteral("%.3g"));
-    m_timeAxis->setLabelFormat(QStringLiteral("%.4g"));
     chart->addAxis(m_timeAxis, Qt::AlignBottom);
     chart->addAxis(m_valueAxis, Qt::AlignLeft);
     setChart(chart);
@@ -168,6 +169,11 @@ void SignalChart::setBands(std::vector<Band> bands)
 int SignalChart::plotWidth() const
 {
     return std::max(1, static_cast<int>(chart()->plotArea().width()));
+}
+
+QRect SignalChart::plotAreaRect() const
+{
+    return chart()->plotArea().toRect();
 }
 
 void SignalChart::layoutPlotArea()

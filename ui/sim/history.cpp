@@ -28,6 +28,9 @@ void History::append(std::span<const hs::Sample> samples)
     for (const hs::Sample& s : samples) {
         // Grow lazily up to the cap, then overwrite the oldest.
         if (m_data.size() < m_capacity) {
+            // Grow by doubling, but never past the cap.
+            if (m_data.size() == m_data.capacity())
+                m_data.reserve(std::min(m_capacity, std::max<std::size_t>(4096, 2 * m_data.size())));
             m_data.push_back(s);
             ++m_size;
         } else if (m_size < m_capacity) {

@@ -38,7 +38,11 @@ void SampleChannel::drain(Drained& out)
 {
     std::lock_guard lock(m_mutex);
     out.generation = m_generation;
-    out.samples.insert(out.samples.end(), m_pending.begin(), m_pending.end());
+    // Swap rather than copy: the two buffers trade places, and both keep their capacity.
+    if (out.samples.empty())
+        out.samples.swap(m_pending);
+    else
+        out.samples.insert(out.samples.end(), m_pending.begin(), m_pending.end());
     m_pending.clear();
     out.hasStatus = m_statusFresh;
     if (m_statusFresh)

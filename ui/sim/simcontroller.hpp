@@ -22,7 +22,8 @@ class SimWorker;
 class SimController : public QObject {
     Q_OBJECT
 public:
-    static constexpr std::size_t channelCapacity = 262'144;
+    // Samples in flight between the threads: several frames' worth at full speed (about 6 MiB).
+    static constexpr std::size_t channelCapacity = 65'536;
 
     explicit SimController(std::size_t historyCapacity = History::defaultCapacity, QObject* parent = nullptr);
     ~SimController() override;

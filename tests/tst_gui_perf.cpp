@@ -1,0 +1,157 @@
+// Measurements of the GUI (figures for docs/gui-performance.md; the checks are only sanity
+// bounds, the targets are reported, not asserted):
+//   - redraw rate of the four plots with a full, decimated time window while the model runs
+//     at full speed, and the cost of one refresh + repaint of all four plots;
+//   - latency from a slider move to the first repaint that shows samples of the new parameters.
+// HS_PERF_SECONDS lengthens the redraw measurement (default 4 s).
+#include "controlbar.hpp"
+#include "mainwindow.hpp"
+#include "parameterpanel.hpp"
+#include "plotpanel.hpp"
+#include "simcontroller.hpp"
+
+#include <QAction>
+#include <QElapsedTimer>
+#include <QSlider>
+#include <QTest>
+
+#include <algorithm>
+#include <vector>
+
+using hsui::MainWindow;
+
+namespace {
+
+int specIndex(std::string_view key)
+{
+    const auto table = hs::parameterTable();
+    for (std::size_t i = 0; i < table.size(); ++i)
+        if (table[i].key == key)
+            return static_cast<int>(i);
+    return -1;
+}
+
+hsui::MainWindowOptions options()
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    return o;
+}
+
+double seconds()
+{
+    return qEnvironmentVariableIsSet("HS_PERF_SECONDS") ? qEnvironmentVariable("HS_PERF_SECONDS").toDouble() : 4.0;
+}
+
+double percentile(std::vector<double> v, double q)
+{
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+} // namespace
+
+class TestGuiPerf : public QObject {
+    Q_OBJECT
+private slots:
+    void redrawRate_data();
+    void redrawRate();
+    void sliderLatency_data();
+    void sliderLatency();
+};
+
+void TestGuiPerf::redrawRate_data()
+{
+    QTest::addColumn<double>("window");
+    QTest::addColumn<bool>("overlay");
+    QTest::newRow("window 100 (650 samples per plot)") << 100.0 << false;
+    QTest::newRow("window 5000 (32k samples per plot, decimated)") << 5000.0 << false;
+    QTest::newRow("window 50000 (320k samples per plot, decimated)") << 50000.0 << false;
+}
+
+void TestGuiPerf::redrawRate()
+{
+    QFETCH(double, window);
+    MainWindow w(options());
+    w.resize(1500, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.controlBar().setWindowLength(window);
+    w.controlBar().maxSpeedAction()->setChecked(true);
+    // Fill the window first.
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().modelStatus().time > 1.2 * window, 120000);
+
+    // Frames actually painted per second while the model runs at full speed.
+    const quint64 paints0 = w.plotPanel().paintCount();
+    const std::uint64_t samples0 = w.controller().samplesReceived();
+    QElapsedTimer clock;
+    clock.start();
+    QTest::qWait(static_cast<int>(seconds() * 1000));
+    const double elapsed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    const double fps = static_cast<double>(w.plotPanel().paintCount() - paints0) / elapsed;
+    const double samplesPerSecond = static_cast<double>(w.controller().samplesReceived() - samples0) / elapsed;
+
+    // Cost of one full frame: decimate all four plots and repaint them synchronously.
+    std::vector<double> frameMs;
+    for (int i = 0; i < 30; ++i) {
+        QElapsedTimer t;
+        t.start();
+        w.plotPanel().refresh(w.controller().history());
+        for (int k = 0; k < hsui::PlotPanel::plotCount; ++k)
+            w.plotPanel().plotViewport(k)->repaint();
+        frameMs.push_back(static_cast<double>(t.nsecsElapsed()) * 1e-6);
+        QCoreApplication::processEvents();
+    }
+    qInfo("PERF redraw window=%g: %.1f frames/s painted while the model produced %.0f samples/s; "
+          "one refresh+repaint of 4 plots: median %.2f ms, 90%% %.2f ms (%d points in the velocity series)",
+          window, fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9), w.plotPanel().pointsInSeries(0));
+    QVERIFY(fps > 5);
+}
+
+void TestGuiPerf::sliderLatency_data()
+{
+    QTest::addColumn<bool>("maxSpeed");
+    QTest::addColumn<double>("speed");
+    QTest::newRow("speed 0.02x (default)") << false << 0.02;
+    QTest::newRow("speed 1x") << false << 1.0;
+    QTest::newRow("max speed") << true << 1.0;
+}
+
+void TestGuiPerf::sliderLatency()
+{
+    QFETCH(bool, maxSpeed);
+    QFETCH(double, speed);
+    MainWindow w(options());
+    w.resize(1500, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.controlBar().setSpeed(speed);
+    w.controlBar().maxSpeedAction()->setChecked(maxSpeed);
+    QTRY_VERIFY(w.controller().modelStatus().time > 20);
+    QSlider* slider = w.parameterPanel().slider(specIndex("coulomb"));
+
+    // Move the slider, then wait for the first repaint after samples of the new set arrived.
+    std::vector<double> latencies;
+    for (int trial = 0; trial < 20; ++trial) {
+        QTest::qWait(50);
+        QElapsedTimer clock;
+        clock.start();
+        slider->setValue(trial % 2 ? 150 : 250);
+        const std::uint64_t version = w.controller().parameterVersion();
+        const double changedAt = w.controller().history().back().t;
+        while (!(w.controller().modelStatus().parameterVersion == version && w.controller().history().back().t > changedAt)
+               && clock.elapsed() < 5000)
+            QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+        const quint64 paints = w.plotPanel().paintCount();
+        while (w.plotPanel().paintCount() == paints && clock.elapsed() < 5000)
+            QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+        latencies.push_back(static_cast<double>(clock.nsecsElapsed()) * 1e-6);
+    }
+    qInfo("PERF slider-to-curve %s: median %.1f ms, 90%% %.1f ms, max %.1f ms over %zu moves",
+          QTest::currentDataTag(), percentile(latencies, 0.5), percentile(latencies, 0.9),
+          percentile(latencies, 1.0), latencies.size());
+    QVERIFY(percentile(latencies, 0.5) < 2000);
+}
+
+QTEST_MAIN(TestGuiPerf)
+#include "tst_gui_perf.moc"

@@ -1,0 +1,556 @@
+// Static figures drawn with QPainter (see figurerenderer.hpp). The layout is computed once from
+// the data (value ranges and ticks decide the width of the tick labels, hence the left margin);
+// drawing then follows it: title, legend, four panels (grid, bands, curves, frame, ticks, axis
+// titles), the time axis under the last panel. Curves are reduced to the minimum and maximum of
+// each pixel column, in time order, so that a long run draws as fast as a short one and looks the
+// same as the GUI's decimated plots.
+#include "figurerenderer.hpp"
+
+#include "figurestyle.hpp"
+
+#include <QBuffer>
+#include <QFont>
+#include <QFontMetricsF>
+#include <QPainter>
+#include <QPainterPath>
+#include <QPolygonF>
+#include <QSaveFile>
+#include <QSvgGenerator>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hsui {
+
+namespace {
+
+constexpr int kSubtitleLines = 3;
+
+// A value axis: its range and the ticks inside it.
+struct Axis {
+    double min = -1, max = 1;
+    std::vector<double> ticks;
+    double toY(double v, const QRectF& area) const
+    {
+        return area.bottom() - (v - min) / (max - min) * area.height();
+    }
+};
+
+// Everything the drawing needs, derived from the figure and the size.
+struct Layout {
+    double scale = 1;
+    QFont titleFont, subtitleFont, axisTitleFont, tickFont, legendFont;
+    QRectF titleRect, subtitleRect, legendRect;
+    FigureLayout figure;
+    std::array<Axis, 4> values;
+    std::vector<double> timeTicks;
+    double timeTickLabelTop = 0;
+    double timeTitleTop = 0;
+    double tickLabelRight = 0;   // right edge of the value tick labels
+    double axisTitleCentre = 0;  // x of the centre of the rotated value titles
+    double gap = 0;
+};
+
+// A round tick interval (1, 2 or 5 times a power of ten) giving about `ticks` intervals over span
+// (the rule of the GUI's axes, signalchart.cpp).
+double niceInterval(double span, int ticks)
+{
+    const double raw = span / std::max(1, ticks);
+    if (!(raw > 0) || !std::isfinite(raw))
+        return 1.0;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+    const double fraction = raw / magnitude;
+    const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
+    return nice * magnitude;
+}
+
+// Multiples of the interval inside [min, max], with values within rounding of zero set to zero.
+std::vector<double> ticksIn(double min, double max, double interval)
+{
+    std::vector<double> ticks;
+    const double first = std::ceil(min / interval - 1e-9);
+    for (double k = first; k * interval <= max + 1e-9 * interval && ticks.size() < 200; k += 1.0) {
+        const double v = k * interval;
+        ticks.push_back(std::abs(v) < 1e-9 * interval ? 0.0 : v);
+    }
+    return ticks;
+}
+
+QString tickText(double v, int digits)
+{
+    return QString::number(v, 'g', digits);
+}
+
+QFont fontPx(double px)
+{
+    QFont font;
+    font.setPixelSize(std::max(6, static_cast<int>(std::lround(px))));
+    return font;
+}
+
+double readSignal(std::size_t panel, const hs::Sample& s)
+{
+    switch (panel) {
+    case 0: return s.v;
+    case 1: return s.y;
+    case 2: return s.p1;
+    default: return s.p2;
+    }
+}
+
+const hs::SignalSpec& panelSignal(std::size_t panel)
+{
+    return *hs::findSignal(style::plottedKeys[panel]);
+}
+
+QString valueTitle(std::size_t panel)
+{
+    const hs::SignalSpec& spec = panelSignal(panel);
+    return QStringLiteral("%1 [%2]").arg(QString::fromUtf8(spec.key.data(), static_cast<qsizetype>(spec.key.size())),
+                                         QString::fromUtf8(spec.unit.data(), static_cast<qsizetype>(spec.unit.size())));
+}
+
+QString timeTitle()
+{
+    const hs::SignalSpec& spec = *hs::findSignal("t");
+    return QStringLiteral("t [%1]").arg(QString::fromUtf8(spec.unit.data(), static_cast<qsizetype>(spec.unit.size())));
+}
+
+// One legend entry: a swatch (a line for a curve, a block for a band) and its text.
+struct LegendEntry {
+    QString text;
+    QColor color;
+    bool line = false;
+};
+
+std::vector<LegendEntry> legendEntries(const Figure& figure)
+{
+    std::vector<LegendEntry> entries;
+    if (figure.family())
+        for (std::size_t i = 0; i < figure.curves.size(); ++i)
+            entries.push_back({figure.curves[i].label, style::familyColor(i), true});
+    entries.push_back({figure.family() ? QStringLiteral("stuck (one lane per member, top)") : QStringLiteral("stuck"),
+                       figure.family() ? QColor(90, 140, 255, 160) : style::stuckColor, false});
+    entries.push_back({QStringLiteral("end stop (top strip)"), style::stopColor, false});
+    entries.push_back({QStringLiteral("cavitation (bottom strip, p1 / p2)"), style::cavitationColor, false});
+    return entries;
+}
+
+// The width of one legend entry and its swatch.
+double swatchWidth(double scale) { return 30 * scale; }
+double entryWidth(const LegendEntry& e, const QFontMetricsF& fm, double scale)
+{
+    return swatchWidth(scale) + 6 * scale + fm.horizontalAdvance(e.text) + 22 * scale;
+}
+
+// Rows of the legend: entries wrapped to the available width.
+int legendRows(const std::vector<LegendEntry>& entries, const QFontMetricsF& fm, double scale, double width)
+{
+    int rows = 1;
+    double x = 0;
+    for (const LegendEntry& e : entries) {
+        const double w = entryWidth(e, fm, scale);
+        if (x > 0 && x + w > width) {
+            ++rows;
+            x = 0;
+        }
+        x += w;
+    }
+    return rows;
+}
+
+Layout computeLayout(const Figure& figure, QSize size)
+{
+    Layout L;
+    const double w = size.width(), h = size.height();
+    L.scale = std::clamp(std::min(w / 1600.0, h / 1000.0), 0.3, 4.0);
+    const double s = L.scale;
+    L.titleFont = fontPx(style::titleFontPx * s);
+    L.titleFont.setBold(true);
+    L.subtitleFont = fontPx(style::subtitleFontPx * s);
+    L.axisTitleFont = fontPx(style::axisTitleFontPx * s);
+    L.tickFont = fontPx(style::tickFontPx * s);
+    L.legendFont = fontPx(style::legendFontPx * s);
+    const QFontMetricsF titleFm(L.titleFont), subFm(L.subtitleFont), axisFm(L.axisTitleFont), tickFm(L.tickFont),
+        legendFm(L.legendFont);
+    const double margin = 14 * s;
+    L.gap = 12 * s;
+
+    // Time range over all curves.
+    double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+    for (const FigureCurve& c : figure.curves)
+        if (!c.samples.empty()) {
+            t0 = std::min(t0, c.samples.front().t);
+            t1 = std::max(t1, c.samples.back().t);
+        }
+    if (!(t1 > t0)) {
+        t0 = std::isfinite(t0) ? t0 : 0.0;
+        t1 = t0 + 1.0;
+    }
+    L.figure.t0 = t0;
+    L.figure.t1 = t1;
+    L.timeTicks = ticksIn(t0, t1, niceInterval(t1 - t0, style::timeTicks));
+
+    // Value ranges: all curves, 6 % headroom as in the GUI, ticks at round multiples.
+    double labelWidth = 0;
+    for (std::size_t p = 0; p < 4; ++p) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const FigureCurve& c : figure.curves)
+            for (const hs::Sample& smp : c.samples) {
+                const double v = readSignal(p, smp);
+                if (std::isfinite(v)) {
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                }
+            }
+        if (!(hi >= lo)) {
+            lo = -1;
+            hi = 1;
+        }
+        double span = hi - lo;
+        if (span <= 1e-12 * std::max(1.0, std::abs(hi)))
+            span = std::max(1e-3, std::abs(hi) * 0.1);
+        Axis& axis = L.values[p];
+        axis.min = lo - 0.06 * span;
+        axis.max = hi + 0.06 * span;
+        axis.ticks = ticksIn(axis.min, axis.max, niceInterval(axis.max - axis.min, style::valueTicks));
+        for (double t : axis.ticks)
+            labelWidth = std::max(labelWidth, tickFm.horizontalAdvance(tickText(t, 3)));
+    }
+
+    // Title, subtitle and legend rows from the top.
+    double y = margin;
+    L.titleRect = QRectF(margin, y, w - 2 * margin, titleFm.height());
+    y += titleFm.height() + 2 * s;
+    if (!figure.subtitle.isEmpty()) {
+        // Word-wrapped, at most kSubtitleLines lines.
+        const QRectF room(margin, y, w - 2 * margin, kSubtitleLines * subFm.lineSpacing());
+        const double used = subFm.boundingRect(room, Qt::TextWordWrap, figure.subtitle).height();
+        L.subtitleRect = QRectF(margin, y, w - 2 * margin, std::min(used, room.height()));
+        y += L.subtitleRect.height() + 2 * s;
+    }
+    L.axisTitleCentre = margin + axisFm.height() / 2;
+    L.tickLabelRight = margin + axisFm.height() + 10 * s + labelWidth;
+    const double left = L.tickLabelRight + 8 * s;
+    const double right = w - margin - 12 * s;
+    const double rowHeight = legendFm.height() + 6 * s;
+    const int rows = legendRows(legendEntries(figure), legendFm, s, right - left);
+    L.legendRect = QRectF(left, y + 4 * s, right - left, rows * rowHeight);
+    y = L.legendRect.bottom() + 8 * s;
+
+    // Panels between the legend and the time axis labels.
+    const double bottom = h - margin - axisFm.height() - tickFm.height() - 8 * s;
+    const double panelHeight = std::max(10.0, (bottom - y - 3 * L.gap) / 4);
+    for (std::size_t p = 0; p < 4; ++p)
+        L.figure.panels[p] = QRectF(left, y + static_cast<double>(p) * (panelHeight + L.gap),
+                                    std::max(10.0, right - left), panelHeight);
+    L.timeTickLabelTop = L.figure.panels[3].bottom() + 4 * s;
+    L.timeTitleTop = L.timeTickLabelTop + tickFm.height() + 2 * s;
+    return L;
+}
+
+// Runs of samples where flag holds, as time intervals; runs closer than minGap are merged (the
+// rule of the GUI's flagIntervals).
+template <typename Flag>
+std::vector<std::pair<double, double>> intervals(std::span<const hs::Sample> samples, Flag flag, double minGap)
+{
+    std::vector<std::pair<double, double>> runs;
+    bool inRun = false;
+    for (const hs::Sample& s : samples) {
+        const bool on = flag(s);
+        if (on && !inRun) {
+            if (!runs.empty() && s.t - runs.back().second < minGap)
+                runs.back().second = s.t;
+            else
+                runs.emplace_back(s.t, s.t);
+            inRun = true;
+        } else if (on) {
+            runs.back().second = s.t;
+        } else {
+            inRun = false;
+        }
+    }
+    return runs;
+}
+
+// Fill [from, to] of a panel between the heights y0 and y1 (at least 1.5 pixels wide).
+void fillInterval(QPainter& painter, const FigureLayout& fig, const QRectF& area, std::pair<double, double> iv,
+                  double y0, double y1)
+{
+    const double x0 = fig.xAt(iv.first);
+    const double x1 = std::max(fig.xAt(iv.second), x0 + 1.5);
+    painter.drawRect(QRectF(x0, y0, x1 - x0, y1 - y0) & area);
+}
+
+// The curve of one signal reduced to the minimum and maximum of each pixel column, in time order.
+QPolygonF decimatedCurve(std::span<const hs::Sample> samples, std::size_t panel, const FigureLayout& fig,
+                         const Axis& axis, const QRectF& area)
+{
+    QPolygonF points;
+    const auto point = [&](const hs::Sample& s) {
+        return QPointF(fig.xAt(s.t), axis.toY(readSignal(panel, s), area));
+    };
+    if (samples.size() <= 2 * static_cast<std::size_t>(area.width())) {
+        points.reserve(static_cast<qsizetype>(samples.size()));
+        for (const hs::Sample& s : samples)
+            points.append(point(s));
+        return points;
+    }
+    points.reserve(static_cast<qsizetype>(4 * area.width()));
+    std::size_t begin = 0;
+    while (begin < samples.size()) {
+        const double column = std::floor(fig.xAt(samples[begin].t));
+        std::size_t end = begin, iMin = begin, iMax = begin;
+        while (end < samples.size() && std::floor(fig.xAt(samples[end].t)) == column) {
+            if (readSignal(panel, samples[end]) < readSignal(panel, samples[iMin]))
+                iMin = end;
+            if (readSignal(panel, samples[end]) > readSignal(panel, samples[iMax]))
+                iMax = end;
+            ++end;
+        }
+        points.append(point(samples[std::min(iMin, iMax)]));
+        if (iMin != iMax)
+            points.append(point(samples[std::max(iMin, iMax)]));
+        begin = end;
+    }
+    return points;
+}
+
+void drawLegend(QPainter& painter, const Figure& figure, const Layout& L)
+{
+    const double s = L.scale;
+    const QFontMetricsF fm(L.legendFont);
+    const double rowHeight = fm.height() + 6 * s;
+    painter.setFont(L.legendFont);
+    double x = L.legendRect.left(), y = L.legendRect.top();
+    for (const LegendEntry& e : legendEntries(figure)) {
+        const double w = entryWidth(e, fm, s);
+        if (x > L.legendRect.left() && x + w > L.legendRect.right()) {
+            x = L.legendRect.left();
+            y += rowHeight;
+        }
+        const double mid = y + rowHeight / 2;
+        if (e.line) {
+            painter.setPen(QPen(e.color, 3 * s, Qt::SolidLine, Qt::FlatCap));
+            painter.drawLine(QPointF(x, mid), QPointF(x + swatchWidth(s), mid));
+        } else {
+            painter.setPen(Qt::NoPen);
+            painter.setBrush(e.color);
+            painter.drawRect(QRectF(x, mid - 6 * s, swatchWidth(s), 12 * s));
+        }
+        painter.setPen(style::textColor);
+        painter.drawText(QRectF(x + swatchWidth(s) + 6 * s, y, w, rowHeight), Qt::AlignLeft | Qt::AlignVCenter,
+                         e.text);
+        x += w;
+    }
+}
+
+void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::size_t p)
+{
+    const double s = L.scale;
+    const QRectF area = L.figure.panels[p];
+    const Axis& axis = L.values[p];
+    const FigureLayout& fig = L.figure;
+
+    // Grid at the ticks of both axes.
+    painter.setPen(QPen(style::gridColor, 1));
+    for (double t : L.timeTicks)
+        painter.drawLine(QPointF(fig.xAt(t), area.top()), QPointF(fig.xAt(t), area.bottom()));
+    for (double v : axis.ticks)
+        painter.drawLine(QPointF(area.left(), axis.toY(v, area)), QPointF(area.right(), axis.toY(v, area)));
+
+    // Bands: stuck (full height, or one lane per member), end stop (top strip), cavitation
+    // (bottom strip of the pressure panels).
+    const double minGap = (fig.t1 - fig.t0) / std::max(1.0, area.width());
+    const double strip = std::min(style::bandStrip * s, area.height() / 6);
+    painter.setPen(Qt::NoPen);
+    const std::size_t members = figure.curves.size();
+    const double lane = figure.family() ? std::min(5.0 * s, area.height() / 3 / static_cast<double>(members)) : 0;
+    for (std::size_t k = 0; k < members; ++k) {
+        const auto samples = figure.curves[k].samples;
+        const auto stuck = intervals(samples, [](const hs::Sample& x) { return x.stuck(); }, minGap);
+        if (figure.family()) {
+            QColor c = style::familyColor(k);
+            c.setAlpha(170);
+            painter.setBrush(c);
+            const double y0 = area.top() + strip + static_cast<double>(k) * lane;
+            for (const auto& iv : stuck)
+                fillInterval(painter, fig, area, iv, y0, y0 + lane);
+        } else {
+            painter.setBrush(style::stuckColor);
+            for (const auto& iv : stuck)
+                fillInterval(painter, fig, area, iv, area.top(), area.bottom());
+        }
+        painter.setBrush(style::stopColor);
+        for (const auto& iv : intervals(samples, [](const hs::Sample& x) { return x.atStop(); }, minGap))
+            fillInterval(painter, fig, area, iv, area.top(), area.top() + strip);
+        if (p >= 2) {
+            painter.setBrush(style::cavitationColor);
+            const auto cavitating = [p](const hs::Sample& x) { return p == 2 ? x.cavitating1 : x.cavitating2; };
+            for (const auto& iv : intervals(samples, cavitating, minGap))
+                fillInterval(painter, fig, area, iv, area.bottom() - strip, area.bottom());
+        }
+    }
+
+    // Curves, clipped to the plot area.
+    painter.save();
+    painter.setClipRect(area);
+    painter.setRenderHint(QPainter::Antialiasing, true);
+    painter.setBrush(Qt::NoBrush);
+    for (std::size_t k = 0; k < members; ++k) {
+        const QColor color = figure.family() ? style::familyColor(k) : style::signalColors[p];
+        const double width = (figure.family() ? style::familyCurveWidth : style::curveWidth) * s;
+        QPen pen(color, std::max(1.0, width));
+        pen.setJoinStyle(Qt::RoundJoin);
+        painter.setPen(pen);
+        painter.drawPolyline(decimatedCurve(figure.curves[k].samples, p, fig, axis, area));
+    }
+    painter.restore();
+
+    // Frame, value tick labels (those that fit beside the panel), the rotated value title.
+    painter.setPen(QPen(style::plotFrame, 1));
+    painter.setBrush(Qt::NoBrush);
+    painter.drawRect(area);
+    painter.setFont(L.tickFont);
+    painter.setPen(style::textColor);
+    const double labelHeight = QFontMetricsF(L.tickFont).height();
+    for (double v : axis.ticks) {
+        const double y = axis.toY(v, area);
+        const QRectF label(0, y - labelHeight / 2, L.tickLabelRight, labelHeight);
+        if (label.top() < area.top() - L.gap / 2 || label.bottom() > area.bottom() + L.gap / 2)
+            continue;
+        painter.drawText(label, Qt::AlignRight | Qt::AlignVCenter, tickText(v, 3));
+        painter.drawLine(QPointF(area.left() - 4 * s, y), QPointF(area.left(), y));
+    }
+    painter.save();
+    painter.setFont(L.axisTitleFont);
+    painter.setPen(style::titleColor);
+    painter.translate(L.axisTitleCentre, area.center().y());
+    painter.rotate(-90);
+    const double titleHeight = QFontMetricsF(L.axisTitleFont).height();
+    painter.drawText(QRectF(-area.height() / 2, -titleHeight / 2, area.height(), titleHeight), Qt::AlignCenter,
+                     valueTitle(p));
+    painter.restore();
+}
+
+void drawTimeAxis(QPainter& painter, const Layout& L)
+{
+    const double s = L.scale;
+    const QRectF area = L.figure.panels[3];
+    const QFontMetricsF fm(L.tickFont);
+    painter.setFont(L.tickFont);
+    painter.setPen(style::textColor);
+    // Labels centred on their ticks; one that would overlap the previous label is left out.
+    double lastRight = -std::numeric_limits<double>::infinity();
+    for (double t : L.timeTicks) {
+        const double x = L.figure.xAt(t);
+        painter.drawLine(QPointF(x, area.bottom()), QPointF(x, area.bottom() + 4 * s));
+        const QString text = tickText(t, 4);
+        const double w = fm.horizontalAdvance(text);
+        if (x - w / 2 < lastRight + 6 * s)
+            continue;
+        painter.drawText(QRectF(x - w / 2 - 2, L.timeTickLabelTop, w + 4, fm.height()), Qt::AlignCenter, text);
+        lastRight = x + w / 2;
+    }
+    painter.setFont(L.axisTitleFont);
+    painter.setPen(style::titleColor);
+    painter.drawText(QRectF(area.left(), L.timeTitleTop, area.width(), QFontMetricsF(L.axisTitleFont).height()),
+                     Qt::AlignCenter, timeTitle());
+}
+
+} // namespace
+
+double FigureLayout::xAt(double t) const
+{
+    const QRectF& area = panels[0];
+    return area.left() + (t1 > t0 ? (t - t0) / (t1 - t0) : 0.0) * area.width();
+}
+
+FigureLayout layoutFigure(const Figure& figure, QSize size)
+{
+    return computeLayout(figure, size).figure;
+}
+
+void paintFigure(QPainter& painter, const Figure& figure, QSize size)
+{
+    const Layout L = computeLayout(figure, size);
+    painter.save();
+    painter.fillRect(QRectF(0, 0, size.width(), size.height()), style::background);
+    painter.setRenderHint(QPainter::TextAntialiasing, true);
+
+    // Title and subtitle, elided to the width.
+    painter.setPen(style::titleColor);
+    painter.setFont(L.titleFont);
+    painter.drawText(L.titleRect, Qt::AlignLeft | Qt::AlignVCenter,
+                     QFontMetricsF(L.titleFont).elidedText(figure.title, Qt::ElideRight, L.titleRect.width()));
+    if (!figure.subtitle.isEmpty()) {
+        painter.save();
+        painter.setPen(style::textColor);
+        painter.setFont(L.subtitleFont);
+        painter.setClipRect(L.subtitleRect);
+        painter.drawText(L.subtitleRect, Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, figure.subtitle);
+        painter.restore();
+    }
+    drawLegend(painter, figure, L);
+    for (std::size_t p = 0; p < 4; ++p)
+        drawPanel(painter, figure, L, p);
+    drawTimeAxis(painter, L);
+    painter.restore();
+}
+
+QImage renderFigure(const Figure& figure, QSize size)
+{
+    QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    image.fill(style::background);
+    QPainter painter(&image);
+    paintFigure(painter, figure, size);
+    painter.end();
+    return image;
+}
+
+QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format)
+{
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    if (!buffer.open(QIODevice::WriteOnly))
+        return {};
+    if (format == FigureFormat::Png) {
+        if (!renderFigure(figure, size).save(&buffer, "PNG"))
+            return {};
+        return bytes;
+    }
+    QSvgGenerator svg;
+    svg.setOutputDevice(&buffer);
+    svg.setSize(size);
+    svg.setViewBox(QRect(QPoint(0, 0), size));
+    svg.setTitle(figure.title);
+    svg.setDescription(figure.subtitle);
+    QPainter painter;
+    if (!painter.begin(&svg))
+        return {};
+    paintFigure(painter, figure, size);
+    painter.end();
+    return bytes;
+}
+
+std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, const QString& path)
+{
+    const QByteArray bytes = encodeFigure(figure, size, format);
+    if (bytes.isEmpty())
+        return "cannot encode the figure for " + path.toStdString();
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly))
+        return "cannot write " + path.toStdString() + ": " + file.errorString().toStdString();
+    if (file.write(bytes) != bytes.size()) {
+        const std::string why = file.errorString().toStdString();
+        file.cancelWriting();
+        file.commit();
+        return "cannot write " + path.toStdString() + ": " + why;
+    }
+    if (!file.commit())
+        return "cannot write " + path.toStdString() + ": " + file.errorString().toStdString();
+    return {};
+}
+
+} // namespace hsui

@@ -1,0 +1,67 @@
+// Static figures of a run or a family of runs, drawn with QPainter alone (Qt Gui, no Widgets, no
+// Charts), so that the command line can render them headlessly: the four time-aligned panels of
+// the GUI (velocity, displacement, P1, P2, one shared time axis), stuck intervals shaded,
+// end-stop contacts as a strip at the top and cavitation as a strip at the bottom of the pressure
+// panels, ticks and axis titles with units, a title, and for a family one curve per member with a
+// legend. Output: a QImage, PNG or SVG bytes, or a file written atomically (QSaveFile).
+//
+// A single run shades its stuck intervals over the full height of every panel, as the GUI does.
+// In a family every member has its own lane: a thin strip of the member's colour along the top of
+// each panel, so that the stick phases of the members can be told apart.
+#pragma once
+
+#include "signals.hpp"
+
+#include <QByteArray>
+#include <QImage>
+#include <QRectF>
+#include <QSize>
+#include <QString>
+
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+class QPainter;
+
+namespace hsui {
+
+// One curve of a figure: a label for the legend and the samples (owned by the caller).
+struct FigureCurve {
+    QString label;
+    std::span<const hs::Sample> samples;
+};
+
+struct Figure {
+    QString title;
+    QString subtitle;                 // one line under the title (may be empty)
+    std::vector<FigureCurve> curves;  // one: a single run; more: a family
+    bool family() const { return curves.size() > 1; }
+};
+
+// Where the panels are, for a figure of a given size: the plot areas (top to bottom v, y, p1, p2)
+// and the shared time range.
+struct FigureLayout {
+    std::array<QRectF, 4> panels;
+    double t0 = 0, t1 = 1;
+    double xAt(double t) const;
+};
+
+enum class FigureFormat { Png, Svg };
+
+FigureLayout layoutFigure(const Figure& figure, QSize size);
+
+// Draw the whole figure into the rectangle (0, 0, size) of the painter.
+void paintFigure(QPainter& painter, const Figure& figure, QSize size);
+
+// The figure as an image (ARGB32, white background).
+QImage renderFigure(const Figure& figure, QSize size);
+
+// The figure encoded as PNG or SVG; empty on failure.
+QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format);
+
+// Write the figure to path atomically; an error message naming the file, or empty on success.
+std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, const QString& path);
+
+} // namespace hsui

@@ -1,0 +1,61 @@
+// The look of HydroServo's plots, declared once: the colours of the four signals, the bands (stuck,
+// end stop, cavitation), the family palette, the axis and grid colours and the font sizes. The
+// values are those of the live GUI plots (ui/plot/plotpanel.cpp and the Qt Charts light theme they
+// use), so that a figure rendered headlessly looks like the GUI; the GUI can include this header
+// to take them from here.
+#pragma once
+
+#include <QColor>
+
+#include <array>
+
+namespace hsui::style {
+
+// The plotted signals, top to bottom, as in the GUI.
+inline constexpr std::array<const char*, 4> plottedKeys = {"v", "y", "p1", "p2"};
+
+// Curve colours of the signals (plotpanel.cpp plotColors).
+inline const std::array<QColor, 4> signalColors = {QColor(20, 90, 200), QColor(20, 140, 60),
+                                                   QColor(200, 40, 40), QColor(130, 40, 170)};
+
+// Bands: stuck shading over the full height, end stop as a strip at the top, cavitation as a
+// strip at the bottom of the pressure plots (plotpanel.cpp).
+inline const QColor stuckColor(90, 140, 255, 55);
+inline const QColor stopColor(255, 140, 0, 200);
+inline const QColor cavitationColor(230, 0, 0, 200);
+
+// Members of a family, in the order of their values: a fixed sequence of colours that stay apart
+// from each other and readable on white (the GUI has no family palette yet).
+inline const std::array<QColor, 8> familyColors = {
+    QColor(0, 70, 160),  QColor(0, 150, 200),  QColor(0, 150, 110), QColor(120, 170, 0),
+    QColor(230, 160, 0), QColor(230, 90, 0),   QColor(200, 30, 60), QColor(140, 40, 150)};
+inline QColor familyColor(std::size_t i)
+{
+    return familyColors[i % familyColors.size()];
+}
+
+// The frame around a plot, the grid and the text (Qt Charts light theme).
+inline const QColor background(255, 255, 255);
+inline const QColor plotFrame(180, 180, 186);
+inline const QColor gridColor(226, 226, 230);
+inline const QColor zeroLineColor(190, 190, 196);
+inline const QColor textColor(64, 64, 68);
+inline const QColor titleColor(30, 30, 34);
+
+// Line widths (pixels at a 1000 pixel high figure; the GUI draws 1.5 px curves).
+inline constexpr double curveWidth = 1.5;
+inline constexpr double familyCurveWidth = 1.6;
+inline constexpr double bandStrip = 8.0;
+
+// Font pixel sizes at a 1000 pixel high figure, scaled with the figure height.
+inline constexpr double titleFontPx = 24.0;
+inline constexpr double subtitleFontPx = 15.0;
+inline constexpr double axisTitleFontPx = 16.0;
+inline constexpr double tickFontPx = 14.0;
+inline constexpr double legendFontPx = 15.0;
+
+// Value ticks per plot and time ticks (the GUI asks for about 4 and 10 intervals).
+inline constexpr int valueTicks = 4;
+inline constexpr int timeTicks = 10;
+
+} // namespace hsui::style
