@@ -129,7 +129,7 @@ std::vector<LegendEntry> legendEntries(const Figure& figure)
     std::vector<LegendEntry> entries;
     if (figure.family())
         for (std::size_t i = 0; i < figure.curves.size(); ++i)
-            entries.push_back({figure.curves[i].label, style::familyColor(i), true});
+            entries.push_back({figure.curves[i].label, style::familyColor(i, figure.curves.size()), true});
     entries.push_back({figure.family() ? QStringLiteral("stuck (one lane per member, top)") : QStringLiteral("stuck"),
                        figure.family() ? QColor(90, 140, 255, 160) : style::stuckColor, false});
     entries.push_back({QStringLiteral("end stop (top strip)"), style::stopColor, false});
@@ -225,9 +225,9 @@ Layout computeLayout(const Figure& figure, QSize size)
     y += titleFm.height() + 2 * s;
     if (!figure.subtitle.isEmpty()) {
         // Word-wrapped, at most kSubtitleLines lines.
-        const QRectF room(margin, y, w - 2 * margin, kSubtitleLines * subFm.lineSpacing());
+        const QRectF room(margin, y, w - 2 * margin, 1e6);
         const double used = subFm.boundingRect(room, Qt::TextWordWrap, figure.subtitle).height();
-        L.subtitleRect = QRectF(margin, y, w - 2 * margin, std::min(used, room.height()));
+        L.subtitleRect = QRectF(margin, y, w - 2 * margin, std::min(used, kSubtitleLines * subFm.lineSpacing()) + 2 * s);
         y += L.subtitleRect.height() + 2 * s;
     }
     L.axisTitleCentre = margin + axisFm.height() / 2;
@@ -371,7 +371,7 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
         const auto samples = figure.curves[k].samples;
         const auto stuck = intervals(samples, [](const hs::Sample& x) { return x.stuck(); }, minGap);
         if (figure.family()) {
-            QColor c = style::familyColor(k);
+            QColor c = style::familyColor(k, members);
             c.setAlpha(170);
             painter.setBrush(c);
             const double y0 = area.top() + strip + static_cast<double>(k) * lane;
@@ -399,7 +399,7 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     painter.setRenderHint(QPainter::Antialiasing, true);
     painter.setBrush(Qt::NoBrush);
     for (std::size_t k = 0; k < members; ++k) {
-        const QColor color = figure.family() ? style::familyColor(k) : style::signalColors[p];
+        const QColor color = figure.family() ? style::familyColor(k, members) : style::signalColors[p];
         const double width = (figure.family() ? style::familyCurveWidth : style::curveWidth) * s;
         QPen pen(color, std::max(1.0, width));
         pen.setJoinStyle(Qt::RoundJoin);

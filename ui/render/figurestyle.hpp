@@ -24,14 +24,20 @@ inline const QColor stuckColor(90, 140, 255, 55);
 inline const QColor stopColor(255, 140, 0, 200);
 inline const QColor cavitationColor(230, 0, 0, 200);
 
-// Members of a family, in the order of their values: a fixed sequence of colours that stay apart
-// from each other and readable on white (the GUI has no family palette yet).
+// Members of a family, in the order of their values: a sequence from dark blue through green and
+// orange to dark red, so that the order of the values reads from the colours (the GUI has no family
+// palette yet). A family of n members takes n colours spread over the whole sequence.
 inline const std::array<QColor, 8> familyColors = {
-    QColor(0, 70, 160),  QColor(0, 150, 200),  QColor(0, 150, 110), QColor(120, 170, 0),
-    QColor(230, 160, 0), QColor(230, 90, 0),   QColor(200, 30, 60), QColor(140, 40, 150)};
-inline QColor familyColor(std::size_t i)
+    QColor(0, 60, 150),  QColor(0, 130, 200), QColor(0, 150, 110), QColor(110, 165, 0),
+    QColor(225, 160, 0), QColor(235, 100, 0), QColor(205, 30, 40), QColor(130, 0, 50)};
+inline QColor familyColor(std::size_t i, std::size_t n)
 {
-    return familyColors[i % familyColors.size()];
+    const std::size_t last = familyColors.size() - 1;
+    if (n <= 1)
+        return familyColors[0];
+    if (n > familyColors.size())
+        return familyColors[i % familyColors.size()];
+    return familyColors[(i * last + (n - 1) / 2) / (n - 1)];
 }
 
 // The frame around a plot, the grid and the text (Qt Charts light theme).
