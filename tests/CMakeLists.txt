@@ -19,6 +19,7 @@ hs_add_test(tst_parameters SOURCES tst_parameters.cpp LIBS hs_model)
 hs_add_test(tst_physics SOURCES tst_physics.cpp LIBS hs_model)
 hs_add_test(tst_events SOURCES tst_events.cpp LIBS hs_model)
 hs_add_test(tst_analysis SOURCES tst_analysis.cpp LIBS hs_model)
+hs_add_test(tst_paper SOURCES tst_paper.cpp LIBS hs_model)
 hs_add_test(tst_linear SOURCES tst_linear.cpp LIBS hs_model)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 
