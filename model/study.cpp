@@ -9,9 +9,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <iterator>
 #include <mutex>
 #include <numbers>
-#include <optional>
 #include <system_error>
 #include <thread>
 

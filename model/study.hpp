@@ -16,7 +16,8 @@
 // reported as the amplitude ratio |X1| / A against the spool command amplitude A and the phase
 // atan2(b1, a1) (negative = lag), unwrapped along the frequency list. By default the run starts at
 // y(0) = -A / w (inside the stops) so that the quasi-static motion y = y(0) + (A/w)(1 - cos w t)
-// swings about mid-stroke instead of drifting into an end stop at low frequency.
+// swings about mid-stroke instead of drifting into an end stop at low frequency. Where an
+// amplitude is zero (the piston held by stiction throughout) its phase is 0 and carries no meaning.
 //
 // Threads: up to std::thread::hardware_concurrency() workers take the runs in turn; every run owns
 // its Simulator, so nothing mutable is shared. The progress callback is called on the calling
