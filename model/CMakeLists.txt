@@ -14,5 +14,5 @@ add_library(hs_model STATIC
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_model
-  PUBLIC Boost::headers
+  PUBLIC Boost::headers Threads::Threads
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)
