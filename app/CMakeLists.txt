@@ -1,7 +1,10 @@
-# hydroservo-cli: headless, links the model and QtCore only (command-line parsing, QSaveFile).
-add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp)
+# hydroservo-cli: headless, links the model, QtCore (command-line parsing, QSaveFile) and, for the
+# figures subcommand, hs_render (Qt Gui, offscreen; no Widgets).
+add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_common.cpp cli_common.hpp cli_commands.hpp
+  cli_sweep.cpp cli_freqresp.cpp cli_figures.cpp)
 target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hydroservo-cli PRIVATE hs_model Qt6::Core nlohmann_json::nlohmann_json hs_warnings)
+target_link_libraries(hydroservo-cli PRIVATE hs_model hs_render Qt6::Core Qt6::Gui nlohmann_json::nlohmann_json
+  hs_warnings)
 add_dependencies(hydroservo-cli hs_presets)
 install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -2,11 +2,13 @@
 // the requested time and writes the CSV of samples and a JSON summary (analysis figures, counters,
 // events, warnings, wall time). Arguments are parsed with QCommandLineParser; every output file is
 // replaced atomically with QSaveFile. Errors are one line on stderr and an exit code:
-// 0 ok, 2 usage / parameter / scenario / output file, 3 simulation failure.
+// 0 ok, 2 usage / parameter / scenario / output file, 3 simulation failure. A first argument
+// naming a subcommand (sweep, freqresp, figures) hands the rest to that command (cli_commands.hpp).
 #include "cli.hpp"
 
 #include "analysis.hpp"
-#include "csv.hpp"
+#include "cli_commands.hpp"
+#include "cli_common.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "scenario.hpp"
@@ -14,19 +16,12 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
-#include <QFileInfo>
-#include <QSaveFile>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
-#include <charconv>
-#include <chrono>
-#include <cmath>
-#include <memory>
 #include <optional>
-#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -35,136 +30,8 @@ namespace hs::cli {
 namespace {
 
 using Json = nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
 
-constexpr std::string_view kProgram = "hydroservo-cli";
-constexpr std::string_view kStdStream = "-";
-constexpr std::string_view kDefaultPreset = "default";
 constexpr std::string_view kDefaultCsv = "hydroservo.csv";
-
-// Limits of the run, the same as those of a scenario file (scenario.cpp), and a cap on the
-// number of samples held in memory.
-constexpr double kMaxSamples = 5e6;
-
-// An error on its way to stderr: an exit code and one line of text.
-struct Failure {
-    int code = kExitUsage;
-    std::string message;
-};
-
-std::string str(const QString& s)
-{
-    return s.toStdString();
-}
-
-double secondsSince(Clock::time_point start)
-{
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// A number from option text, in (lo, hi], read locale-independently.
-std::optional<Failure> parsePositive(std::string_view option, const QString& text, double hi,
-                                     double& out)
-{
-    const std::string s = str(text);
-    double v = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v) || v <= 0 ||
-        v > hi)
-        return Failure{kExitUsage, "--" + std::string(option) + " " + s + ": must be a number in (0, " +
-                                       formatNumber(hi) + "]"};
-    out = v;
-    return std::nullopt;
-}
-
-// One output: standard output ("-") or a file replaced atomically on commit(). Data written
-// before a failed commit never reaches the target; an existing file stays as it was.
-class Output {
-public:
-    Output(std::string target, std::ostream& out) : m_target(std::move(target)), m_out(out) {}
-
-    bool toStdout() const { return m_target == kStdStream; }
-    std::string displayName() const
-    {
-        return toStdout() ? std::string("standard output")
-                          : str(QFileInfo(QString::fromStdString(m_target)).absoluteFilePath());
-    }
-
-    std::optional<Failure> open()
-    {
-        if (toStdout())
-            return std::nullopt;
-        m_file = std::make_unique<QSaveFile>(QString::fromStdString(m_target));
-        if (!m_file->open(QIODevice::WriteOnly))
-            return Failure{kExitUsage, "cannot write " + m_target + ": " + str(m_file->errorString())};
-        return std::nullopt;
-    }
-
-    void write(std::string_view data)
-    {
-        if (toStdout())
-            m_out.write(data.data(), static_cast<std::streamsize>(data.size()));
-        else if (m_file->write(data.data(), static_cast<qint64>(data.size())) !=
-                 static_cast<qint64>(data.size()))
-            m_writeFailed = true;
-    }
-
-    std::optional<Failure> commit()
-    {
-        if (toStdout()) {
-            m_out.flush();
-            if (!m_out)
-                return Failure{kExitUsage, "cannot write to standard output"};
-            return std::nullopt;
-        }
-        if (m_writeFailed) {
-            const std::string why = str(m_file->errorString());
-            m_file->cancelWriting();
-            m_file->commit();
-            return Failure{kExitUsage, "cannot write " + m_target + ": " + why};
-        }
-        if (!m_file->commit())
-            return Failure{kExitUsage, "cannot write " + m_target + ": " + str(m_file->errorString())};
-        return std::nullopt;
-    }
-
-private:
-    std::string m_target;
-    std::ostream& m_out;
-    std::unique_ptr<QSaveFile> m_file;
-    bool m_writeFailed = false;
-};
-
-// A std::streambuf that hands every write to an Output, so that writeCsv can fill a QSaveFile.
-class OutputBuffer : public std::streambuf {
-public:
-    explicit OutputBuffer(Output& output) : m_output(output) {}
-
-protected:
-    std::streamsize xsputn(const char* data, std::streamsize count) override
-    {
-        m_output.write(std::string_view(data, static_cast<std::size_t>(count)));
-        return count;
-    }
-    int_type overflow(int_type c) override
-    {
-        if (!traits_type::eq_int_type(c, traits_type::eof())) {
-            const char ch = traits_type::to_char_type(c);
-            m_output.write(std::string_view(&ch, 1));
-        }
-        return traits_type::not_eof(c);
-    }
-
-private:
-    Output& m_output;
-};
-
-void writeCsvTo(Output& output, const std::vector<Sample>& samples)
-{
-    OutputBuffer buffer(output);
-    std::ostream stream(&buffer);
-    writeCsv(stream, samples);
-}
 
 // --list-params: the parameter table in aligned columns.
 void listParams(std::ostream& out)
@@ -295,8 +162,6 @@ public:
     std::optional<Failure> execute(const QStringList& arguments);
 
 private:
-    std::optional<Failure> loadScenario(const QCommandLineParser& parser);
-    std::optional<Failure> applyOverrides(const QCommandLineParser& parser);
     std::optional<Failure> simulate(Output& csv, Output* summary);
 
     std::filesystem::path m_exeDir;
@@ -307,25 +172,7 @@ private:
     std::string m_source;
 
     // Options, declared once.
-    QCommandLineOption m_preset{QStringLiteral("preset"),
-                                QStringLiteral("Start from the preset NAME (default: default)."),
-                                QStringLiteral("NAME")};
-    QCommandLineOption m_scenarioFile{QStringLiteral("scenario"),
-                                      QStringLiteral("Start from the scenario file FILE (JSON)."),
-                                      QStringLiteral("FILE")};
-    QCommandLineOption m_set{QStringLiteral("set"),
-                             QStringLiteral("Override a parameter (see --list-params); repeatable."),
-                             QStringLiteral("KEY=VALUE")};
-    QCommandLineOption m_duration{QStringLiteral("duration"),
-                                  QStringLiteral("Simulated time T (nondimensional)."),
-                                  QStringLiteral("T")};
-    QCommandLineOption m_cycles{QStringLiteral("cycles"),
-                                QStringLiteral("Simulate N periods of the input sine."),
-                                QStringLiteral("N")};
-    QCommandLineOption m_outputStep{
-        QStringLiteral("output-step"),
-        QStringLiteral("Time between output samples (default: 1/200 period, or 0.05 for step)."),
-        QStringLiteral("DT")};
+    ScenarioOptions m_scenarioOptions;
     QCommandLineOption m_csv{QStringLiteral("csv"),
                              QStringLiteral("Write the samples as CSV to FILE, or - for stdout "
                                             "(default: ./hydroservo.csv)."),
@@ -348,11 +195,12 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
         "Simulates a hydraulic servo (servovalve, double-acting cylinder, load with Coulomb "
-        "friction and stiction) and writes the samples as CSV."));
+        "friction and stiction) and writes the samples as CSV.\n"
+        "Subcommands (each with its own --help): sweep, freqresp, figures."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
-    parser.addOptions({m_preset, m_scenarioFile, m_set, m_duration, m_cycles, m_outputStep, m_csv,
-                       m_summary, m_saveScenario, m_listPresets, m_listParams});
+    m_scenarioOptions.addTo(parser);
+    parser.addOptions({m_csv, m_summary, m_saveScenario, m_listPresets, m_listParams});
 
     // Usage checks: parse errors, stray arguments, options given twice or together.
     if (!parser.parse(arguments))
@@ -368,15 +216,10 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     if (!parser.positionalArguments().isEmpty())
         return Failure{kExitUsage, "unexpected argument '" + str(parser.positionalArguments().first()) +
                                        "' (see --help)"};
-    for (const auto* option : {&m_preset, &m_scenarioFile, &m_duration, &m_cycles, &m_outputStep,
-                               &m_csv, &m_summary, &m_saveScenario}) {
-        if (parser.values(*option).size() > 1)
-            return Failure{kExitUsage, "--" + str(option->names().first()) + " given more than once"};
-    }
-    if (parser.isSet(m_preset) && parser.isSet(m_scenarioFile))
-        return Failure{kExitUsage, "--preset and --scenario exclude each other"};
-    if (parser.isSet(m_duration) && parser.isSet(m_cycles))
-        return Failure{kExitUsage, "--duration and --cycles exclude each other"};
+    if (auto f = m_scenarioOptions.checkUsage(parser))
+        return f;
+    if (auto f = checkSingle(parser, {&m_csv, &m_summary, &m_saveScenario}))
+        return f;
 
     // Listings end the program.
     if (parser.isSet(m_listParams) || parser.isSet(m_listPresets)) {
@@ -387,9 +230,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         return std::nullopt;
     }
 
-    if (auto f = loadScenario(parser))
-        return f;
-    if (auto f = applyOverrides(parser))
+    if (auto f = m_scenarioOptions.load(parser, m_exeDir, m_scenario, m_source))
         return f;
 
     // Outputs are opened before the run, so that a bad path fails at once.
@@ -421,72 +262,6 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     return std::nullopt;
 }
 
-// The starting scenario: a file, a named preset, or the default preset.
-std::optional<Failure> Program::loadScenario(const QCommandLineParser& parser)
-{
-    ScenarioResult loaded;
-    if (parser.isSet(m_scenarioFile)) {
-        m_source = str(parser.value(m_scenarioFile));
-        loaded = loadScenarioFile(m_source);
-    } else {
-        const std::string name =
-            parser.isSet(m_preset) ? str(parser.value(m_preset)) : std::string(kDefaultPreset);
-        m_source = "preset " + name;
-        loaded = loadPreset(presetDirectory(m_exeDir), name);
-    }
-    if (!loaded.error.empty())
-        return Failure{kExitUsage, loaded.error};
-    m_scenario = std::move(loaded.scenario);
-    return std::nullopt;
-}
-
-// --set, then --duration / --cycles / --output-step, then the checks of the whole run.
-std::optional<Failure> Program::applyOverrides(const QCommandLineParser& parser)
-{
-    Parameters& p = m_scenario.parameters;
-    for (const QString& assignment : parser.values(m_set)) {
-        const std::string text = str(assignment);
-        const auto eq = text.find('=');
-        if (eq == std::string::npos || eq == 0)
-            return Failure{kExitUsage, "--set " + text + ": expected KEY=VALUE"};
-        const std::string error = setFromText(p, std::string_view(text).substr(0, eq),
-                                              std::string_view(text).substr(eq + 1));
-        if (!error.empty())
-            return Failure{kExitUsage, "--set " + text + ": " + error};
-    }
-    if (const auto problems = validate(p); !problems.empty()) {
-        std::string joined;
-        for (const auto& problem : problems)
-            joined += (joined.empty() ? "" : "; ") + problem;
-        return Failure{kExitUsage, (parser.isSet(m_set) ? "after --set: " : m_source + ": ") + joined};
-    }
-
-    if (parser.isSet(m_duration)) {
-        if (auto f = parsePositive("duration", parser.value(m_duration), kMaxDuration, m_scenario.duration))
-            return f;
-        m_scenario.cycles = 0;
-    }
-    if (parser.isSet(m_cycles)) {
-        if (auto f = parsePositive("cycles", parser.value(m_cycles), kMaxCycles, m_scenario.cycles))
-            return f;
-        m_scenario.duration = 0;
-    }
-    if (parser.isSet(m_outputStep))
-        if (auto f = parsePositive("output-step", parser.value(m_outputStep), kMaxOutputStep,
-                                   m_scenario.outputStep))
-            return f;
-
-    const double duration = m_scenario.effectiveDuration();
-    const double step = m_scenario.effectiveOutputStep();
-    if (!(duration > 0))
-        return Failure{kExitUsage, m_source + ": no duration (give --duration T or --cycles N)"};
-    if (!(step > 0) || duration / step > kMaxSamples)
-        return Failure{kExitUsage, "duration " + formatNumber(duration) + " / output step " +
-                                       formatNumber(step) + " gives more than " +
-                                       formatNumber(kMaxSamples) + " samples; raise --output-step"};
-    return std::nullopt;
-}
-
 // Run, then write the CSV and the summary.
 std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 {
@@ -502,13 +277,8 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
     const AdvanceResult result = sim.runTo(duration, samples);
     const double simulationSeconds = secondsSince(simStart);
     if (result.status != AdvanceStatus::Ok) {
-        const StateVector x = sim.state();
         return Failure{kExitSimulation,
-                       "simulation failed: " + result.message + " (last good state at t = " +
-                           formatNumber(sim.time()) + ": p1 = " + formatNumber(x[P1]) + ", p2 = " +
-                           formatNumber(x[P2]) + ", y = " + formatNumber(x[Y]) + ", v = " +
-                           formatNumber(x[V]) + ", " + std::string(motionName(sim.mode().motion)) +
-                           ")"};
+                       simulationFailureMessage(result.message, sim.time(), sim.state(), sim.mode().motion)};
     }
 
     writeCsvTo(csv, samples);
@@ -534,21 +304,51 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 
 } // namespace
 
+const Subcommand* findSubcommand(const QStringList& arguments)
+{
+    static constexpr std::array<Subcommand, 3> commands{{
+        {"sweep", sweepCommand, false},
+        {"freqresp", freqrespCommand, false},
+        {"figures", figuresCommand, true},
+    }};
+    if (arguments.size() < 2)
+        return nullptr;
+    const std::string first = str(arguments.at(1));
+    for (const Subcommand& command : commands)
+        if (command.name == first)
+            return &command;
+    return nullptr;
+}
+
+bool needsGuiApplication(int argc, const char* const* argv)
+{
+    QStringList arguments;
+    for (int i = 0; i < std::min(argc, 2); ++i)
+        arguments << QString::fromLocal8Bit(argv[i]);
+    const Subcommand* command = findSubcommand(arguments);
+    return command && command->needsGui;
+}
+
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
         std::ostream& err)
 {
     std::optional<Failure> failure;
     try {
-        Program program(exeDir, out, err);
-        failure = program.execute(arguments);
+        // A subcommand gets the arguments without its own name.
+        const Subcommand* command = findSubcommand(arguments);
+        if (command) {
+            QStringList rest = arguments;
+            rest.removeAt(1);
+            failure = command->run(rest, exeDir, out, err);
+        } else {
+            Program program(exeDir, out, err);
+            failure = program.execute(arguments);
+        }
     } catch (const std::exception& e) {
         failure = Failure{kExitSimulation, std::string("internal error: ") + e.what()};
     }
     out.flush();
-    if (!failure)
-        return kExitOk;
-    err << kProgram << ": " << failure->message << std::endl;
-    return failure->code;
+    return report(failure, err);
 }
 
 } // namespace hs::cli

@@ -4,6 +4,7 @@
 //   hydroservo-cli [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--duration T | --cycles N]
 //                  [--output-step DT] [--csv FILE|-] [--summary FILE|-] [--save-scenario FILE]
 //                  [--list-presets] [--list-params]
+//   hydroservo-cli sweep | freqresp | figures ...   (cli_commands.hpp)
 #pragma once
 
 #include <QStringList>
@@ -22,5 +23,9 @@ constexpr int kExitSimulation = 3; // the integrator failed
 // error messages (one line each, prefixed "hydroservo-cli: ") to err. exeDir locates the presets.
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
         std::ostream& err);
+
+// Whether the command in argv draws text and so needs a QGuiApplication (the figures subcommand)
+// rather than a QCoreApplication.
+bool needsGuiApplication(int argc, const char* const* argv);
 
 } // namespace hs::cli

@@ -1,0 +1,41 @@
+// The subcommands of hydroservo-cli, chosen by the first argument:
+//
+//   hydroservo-cli sweep    --param KEY --values V1,V2,... --out DIR [scenario options]
+//   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--csv FILE|-] [scenario options]
+//   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
+//
+// Each gets the arguments without its own name (arguments[0] stays the program name) and returns
+// a Failure, reported by run() like those of the plain run.
+#pragma once
+
+#include "cli_common.hpp"
+
+#include <QStringList>
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+
+namespace hs::cli {
+
+using CommandFunction = std::optional<Failure> (*)(const QStringList& arguments,
+                                                   const std::filesystem::path& exeDir, std::ostream& out,
+                                                   std::ostream& err);
+
+struct Subcommand {
+    std::string_view name;
+    CommandFunction run;
+    bool needsGui; // draws text: needs a QGuiApplication (offscreen) instead of a QCoreApplication
+};
+
+std::optional<Failure> sweepCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                std::ostream& out, std::ostream& err);
+std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                   std::ostream& out, std::ostream& err);
+std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                  std::ostream& out, std::ostream& err);
+
+// The subcommand named by arguments[1], or null for the plain run.
+const Subcommand* findSubcommand(const QStringList& arguments);
+
+} // namespace hs::cli

@@ -1,0 +1,155 @@
+// Pieces shared by hydroservo-cli's commands (the plain run in cli.cpp and the subcommands sweep,
+// freqresp and figures): errors as values, atomic outputs through QSaveFile, the options that
+// choose and adjust a scenario (--preset, --scenario, --set, --duration, --cycles, --output-step)
+// and one simulated run with its failure message.
+#pragma once
+
+#include "cli.hpp"
+#include "scenario.hpp"
+#include "signals.hpp"
+
+#include <QCommandLineOption>
+#include <QCommandLineParser>
+#include <QSaveFile>
+#include <QString>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <span>
+#include <streambuf>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hs::cli {
+
+inline constexpr std::string_view kProgram = "hydroservo-cli";
+inline constexpr std::string_view kStdStream = "-";
+inline constexpr std::string_view kDefaultPreset = "default";
+// A cap on the number of samples held in memory for one run.
+inline constexpr double kMaxSamples = 5e6;
+
+using Clock = std::chrono::steady_clock;
+
+// An error on its way to stderr: an exit code and one line of text.
+struct Failure {
+    int code = kExitUsage;
+    std::string message;
+};
+
+inline std::string str(const QString& s)
+{
+    return s.toStdString();
+}
+
+inline double secondsSince(Clock::time_point start)
+{
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A number with a fixed count of decimals, for messages ("0.53").
+std::string fixed(double value, int decimals);
+
+// A number from option text, in (0, hi], read locale-independently.
+std::optional<Failure> parsePositive(std::string_view option, const QString& text, double hi, double& out);
+// A whole number from option text, in [lo, hi].
+std::optional<Failure> parseCount(std::string_view option, const QString& text, int lo, int hi, int& out);
+
+// Reject an option given more than once.
+std::optional<Failure> checkSingle(const QCommandLineParser& parser,
+                                   std::initializer_list<const QCommandLineOption*> options);
+
+// One output: standard output ("-") or a file replaced atomically on commit(). Data written
+// before a failed commit never reaches the target; an existing file stays as it was.
+class Output {
+public:
+    Output(std::string target, std::ostream& out) : m_target(std::move(target)), m_out(out) {}
+
+    bool toStdout() const { return m_target == kStdStream; }
+    std::string displayName() const;
+    std::optional<Failure> open();
+    void write(std::string_view data);
+    std::optional<Failure> commit();
+
+private:
+    std::string m_target;
+    std::ostream& m_out;
+    std::unique_ptr<QSaveFile> m_file;
+    bool m_writeFailed = false;
+};
+
+// A std::streambuf that hands every write to an Output, so that writeCsv can fill a QSaveFile.
+class OutputBuffer : public std::streambuf {
+public:
+    explicit OutputBuffer(Output& output) : m_output(output) {}
+
+protected:
+    std::streamsize xsputn(const char* data, std::streamsize count) override;
+    int_type overflow(int_type c) override;
+
+private:
+    Output& m_output;
+};
+
+// The samples as CSV (csv.hpp), into an opened Output.
+void writeCsvTo(Output& output, std::span<const Sample> samples);
+
+// A whole file written atomically: open, write, commit.
+std::optional<Failure> writeFile(const std::string& target, std::string_view data, std::ostream& out);
+
+// An output directory: created if missing, and refused with a message when it cannot be written.
+std::optional<Failure> prepareDirectory(std::string_view option, const QString& dir);
+
+// The options that choose a scenario and adjust it, declared once for every command.
+class ScenarioOptions {
+public:
+    // Without the run length (--duration, --cycles, --output-step), for a command that decides it.
+    explicit ScenarioOptions(bool withRunLength = true) : m_withRunLength(withRunLength) {}
+
+    void addTo(QCommandLineParser& parser) const;
+    // Options given twice, or together when they exclude each other.
+    std::optional<Failure> checkUsage(const QCommandLineParser& parser) const;
+    // The starting scenario (file, named preset, or the default preset), then --set, then
+    // --duration / --cycles / --output-step, then the checks of the whole run.
+    std::optional<Failure> load(const QCommandLineParser& parser, const std::filesystem::path& exeDir,
+                                Scenario& scenario, std::string& source) const;
+    // The run-level checks alone (duration, sample count), e.g. for each member of a family.
+    static std::optional<Failure> checkRun(const Scenario& scenario, const std::string& source);
+    bool presetGiven(const QCommandLineParser& parser) const { return parser.isSet(preset); }
+
+    QCommandLineOption preset{QStringLiteral("preset"),
+                              QStringLiteral("Start from the preset NAME (default: default)."),
+                              QStringLiteral("NAME")};
+    QCommandLineOption scenarioFile{QStringLiteral("scenario"),
+                                    QStringLiteral("Start from the scenario file FILE (JSON)."),
+                                    QStringLiteral("FILE")};
+    QCommandLineOption set{QStringLiteral("set"),
+                           QStringLiteral("Override a parameter (see --list-params); repeatable."),
+                           QStringLiteral("KEY=VALUE")};
+    QCommandLineOption duration{QStringLiteral("duration"),
+                                QStringLiteral("Simulated time T (nondimensional)."), QStringLiteral("T")};
+    QCommandLineOption cycles{QStringLiteral("cycles"),
+                              QStringLiteral("Simulate N periods of the input sine."), QStringLiteral("N")};
+    QCommandLineOption outputStep{
+        QStringLiteral("output-step"),
+        QStringLiteral("Time between output samples (default: 1/200 period, or 0.05 for step)."),
+        QStringLiteral("DT")};
+
+private:
+    bool m_withRunLength = true;
+};
+
+// Run one scenario to its duration, collecting the samples; a failure names the time and state.
+std::optional<Failure> simulateScenario(const Scenario& scenario, std::vector<Sample>& samples,
+                                        std::vector<std::string>* warnings = nullptr);
+
+// The message for a failed run, naming the last good time and state.
+std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);
+
+// Report a Failure as run() does: one line on err, the exit code returned.
+int report(const std::optional<Failure>& failure, std::ostream& err);
+
+} // namespace hs::cli

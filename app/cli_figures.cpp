@@ -1,0 +1,185 @@
+// hydroservo-cli figures: renders presets headlessly to DIR/NAME.png (or .svg) with hs_render,
+// looking like the GUI's four plots. Each preset is run as the plain run would run it; a preset
+// with a family runs every member (in parallel, study.hpp runFamily) and draws one curve per member
+// with a legend. Every file is written atomically; one line per figure is printed.
+//
+//   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
+#include "cli_commands.hpp"
+
+#include "figurerenderer.hpp"
+#include "parameters.hpp"
+#include "presets.hpp"
+#include "study.hpp"
+
+#include <QCommandLineParser>
+#include <QDir>
+#include <QRegularExpression>
+
+#include <string>
+#include <vector>
+
+namespace hs::cli {
+
+namespace {
+
+constexpr int kMinSide = 200;
+constexpr int kMaxSide = 8000;
+
+// --size WxH, each side in [kMinSide, kMaxSide].
+std::optional<Failure> parseSize(const QString& text, QSize& size)
+{
+    static const QRegularExpression pattern(QStringLiteral("^(\\d{1,5})x(\\d{1,5})$"));
+    const QRegularExpressionMatch m = pattern.match(text);
+    const int w = m.hasMatch() ? m.captured(1).toInt() : 0;
+    const int h = m.hasMatch() ? m.captured(2).toInt() : 0;
+    if (w < kMinSide || w > kMaxSide || h < kMinSide || h > kMaxSide)
+        return Failure{kExitUsage, "--size " + str(text) + ": expected WIDTHxHEIGHT in pixels, each in [" +
+                                       std::to_string(kMinSide) + ", " + std::to_string(kMaxSide) + "]"};
+    size = QSize(w, h);
+    return std::nullopt;
+}
+
+// The runs of one preset: its samples, one vector per member (one for a single run), and labels.
+struct PresetRuns {
+    std::vector<std::vector<Sample>> samples;
+    std::vector<QString> labels;
+    std::vector<std::string> warnings;
+};
+
+std::optional<Failure> runPreset(const std::string& name, const Scenario& scenario, PresetRuns& runs)
+{
+    if (scenario.family.empty()) {
+        if (auto f = ScenarioOptions::checkRun(scenario, "preset " + name))
+            return f;
+        runs.samples.emplace_back();
+        if (auto f = simulateScenario(scenario, runs.samples.back(), &runs.warnings))
+            return Failure{f->code, "preset " + name + ": " + f->message};
+        runs.labels.push_back(QString());
+        return std::nullopt;
+    }
+    for (std::size_t i = 0; i < scenario.family.values.size(); ++i)
+        if (auto f = ScenarioOptions::checkRun(scenario.member(i), "preset " + name))
+            return f;
+    SweepResult result = runFamily(scenario);
+    if (!result.error.empty())
+        return Failure{kExitUsage, "preset " + name + ": " + result.error};
+    const ParamSpec& spec = *findParameter(scenario.family.parameter);
+    for (SweepRun& r : result.runs) {
+        const std::string shown = std::string(spec.key) + " = " + formatValue(r.parameters, spec);
+        if (r.status != AdvanceStatus::Ok)
+            return Failure{kExitSimulation, "preset " + name + ", " + shown + ": simulation failed: " + r.message};
+        runs.samples.push_back(std::move(r.samples));
+        runs.labels.push_back(QString::fromStdString(shown));
+        for (const std::string& w : r.warnings)
+            runs.warnings.push_back(shown + ": " + w);
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
+std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                      std::ostream& out, std::ostream& err)
+{
+    const Clock::time_point start = Clock::now();
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "hydroservo-cli figures: runs every preset (or the named ones) and renders the four plots "
+        "(velocity, displacement, P1, P2) to DIR/NAME.png, without a display."));
+    const QCommandLineOption help = parser.addHelpOption();
+    const QCommandLineOption outDir(QStringLiteral("out"), QStringLiteral("Directory for the figures."),
+                                    QStringLiteral("DIR"));
+    const QCommandLineOption presetOption(QStringLiteral("preset"),
+                                          QStringLiteral("Render only this preset; repeatable (default: all)."),
+                                          QStringLiteral("NAME"));
+    const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("png (default) or svg."),
+                                          QStringLiteral("png|svg"));
+    const QCommandLineOption sizeOption(QStringLiteral("size"),
+                                        QStringLiteral("Figure size in pixels (default 1600x1000)."),
+                                        QStringLiteral("WxH"));
+    parser.addOptions({outDir, presetOption, formatOption, sizeOption});
+
+    // Usage: parse errors, stray arguments, options given twice, format and size.
+    if (!parser.parse(arguments))
+        return Failure{kExitUsage, "figures: " + str(parser.errorText()) + " (see figures --help)"};
+    if (parser.isSet(help)) {
+        out << str(parser.helpText());
+        return std::nullopt;
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Failure{kExitUsage, "figures: unexpected argument '" + str(parser.positionalArguments().first()) +
+                                       "' (see figures --help)"};
+    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption}))
+        return f;
+    if (!parser.isSet(outDir))
+        return Failure{kExitUsage, "figures: --out DIR is required"};
+    hsui::FigureFormat format = hsui::FigureFormat::Png;
+    if (parser.isSet(formatOption)) {
+        const QString f = parser.value(formatOption);
+        if (f == QLatin1String("svg"))
+            format = hsui::FigureFormat::Svg;
+        else if (f != QLatin1String("png"))
+            return Failure{kExitUsage, "--format " + str(f) + ": expected png or svg"};
+    }
+    QSize size(1600, 1000);
+    if (parser.isSet(sizeOption))
+        if (auto f = parseSize(parser.value(sizeOption), size))
+            return f;
+
+    // The presets: the named ones (each must exist), or all of them.
+    const std::filesystem::path presetDir = presetDirectory(exeDir);
+    const std::vector<PresetInfo> available = listPresets(presetDir);
+    std::vector<std::string> names;
+    for (const QString& n : parser.values(presetOption)) {
+        const std::string name = str(n);
+        const bool known =
+            std::any_of(available.begin(), available.end(), [&](const PresetInfo& p) { return p.name == name; });
+        if (!known) {
+            std::string list;
+            for (const PresetInfo& p : available)
+                list += (list.empty() ? "" : ", ") + p.name;
+            return Failure{kExitUsage, "--preset " + name + ": no such preset in " + presetDir.string() +
+                                           " (available: " + list + ")"};
+        }
+        names.push_back(name);
+    }
+    if (names.empty())
+        for (const PresetInfo& p : available)
+            names.push_back(p.name);
+    if (names.empty())
+        return Failure{kExitUsage, "figures: no presets in " + presetDir.string()};
+    const QString dir = parser.value(outDir);
+    if (auto f = prepareDirectory("out", dir))
+        return f;
+
+    // Each preset: load, run, draw, write.
+    const char* extension = format == hsui::FigureFormat::Png ? ".png" : ".svg";
+    for (const std::string& name : names) {
+        const Clock::time_point figureStart = Clock::now();
+        const ScenarioResult loaded = loadPreset(presetDir, name);
+        if (!loaded.error.empty())
+            return Failure{kExitUsage, loaded.error};
+        PresetRuns runs;
+        if (auto f = runPreset(name, loaded.scenario, runs))
+            return f;
+
+        hsui::Figure figure;
+        figure.title = QString::fromStdString(loaded.scenario.name + " (" + name + ")");
+        figure.subtitle = QString::fromStdString(loaded.scenario.description);
+        for (std::size_t i = 0; i < runs.samples.size(); ++i)
+            figure.curves.push_back({runs.labels[i], runs.samples[i]});
+        const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
+        if (std::string e = hsui::saveFigure(figure, size, format, file); !e.empty())
+            return Failure{kExitUsage, e};
+
+        out << str(file) << ": " << loaded.scenario.name << " (" << runs.samples.size()
+            << (runs.samples.size() == 1 ? " run, " : " runs, ") << fixed(secondsSince(figureStart), 2) << " s)\n";
+        for (const std::string& w : runs.warnings)
+            err << kProgram << ": warning: " << name << ": " << w << '\n';
+    }
+    out << names.size() << (names.size() == 1 ? " figure" : " figures") << " in " << fixed(secondsSince(start), 2)
+        << " s\n";
+    return std::nullopt;
+}
+
+} // namespace hs::cli

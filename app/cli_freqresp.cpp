@@ -1,0 +1,211 @@
+// hydroservo-cli freqresp: the frequency response of the fundamental (study.hpp frequencyResponse:
+// per input frequency a sine run to steady state, the amplitude ratio |X1| / A and the phase of
+// the fundamental of v, y, p1 and p2), next to the linearised model's response of v at the same
+// frequencies (linear.hpp). The CSV is a plain table, one row per frequency in increasing order;
+// the linear natural frequency, damping ratio and eigenvalues go to the notice stream (stdout, or
+// stderr when the CSV is on stdout).
+//
+//   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--linear-spacing]
+//                           [--min-cycles N] [--max-cycles N] [--tolerance X] [--csv FILE|-]
+//                           [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
+#include "cli_commands.hpp"
+
+#include "linear.hpp"
+#include "parameters.hpp"
+#include "study.hpp"
+
+#include <QCommandLineParser>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace hs::cli {
+
+namespace {
+
+constexpr std::string_view kDefaultCsv = "freqresp.csv";
+
+// Six significant digits, for the notice (the CSV keeps every digit).
+std::string shortNumber(double v)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", std::abs(v) < 1e-12 ? 0.0 : v);
+    return text;
+}
+
+// Every digit, with -0 written as 0.
+std::string cell(double v)
+{
+    return formatNumber(v == 0.0 ? 0.0 : v);
+}
+
+std::string csvHeader()
+{
+    return "omega,cycles,steady,v_ratio,v_phase,y_ratio,y_phase,p1_ratio,p1_phase,p2_ratio,p2_phase,"
+           "linear_v_ratio,linear_v_phase\n";
+}
+
+// One row; the linear columns stay empty where the linear model was refused.
+std::string csvRow(const FrequencyPoint& pt, const ResponsePoint* linear)
+{
+    const ResponsePoint& r = pt.response;
+    std::string row = cell(pt.omega) + "," + std::to_string(pt.cycles) + "," + (pt.steady ? "1" : "0");
+    for (const Gain& g : {r.velocity, r.displacement, r.pressure1, r.pressure2})
+        row += "," + cell(g.amplitude) + "," + cell(g.phase);
+    if (linear)
+        row += "," + cell(linear->velocity.amplitude) + "," + cell(linear->velocity.phase);
+    else
+        row += ",,";
+    return row + "\n";
+}
+
+// The linear model in words: operating point, natural frequency, damping, eigenvalues.
+void describeLinear(const Linearisation& lin, std::ostream& notice)
+{
+    if (!lin.error.empty()) {
+        notice << "linearised model: " << lin.error << '\n';
+        return;
+    }
+    notice << "linearised model at p1 = " << shortNumber(lin.point.x[P1]) << ", p2 = " << shortNumber(lin.point.x[P2])
+           << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.z) << ":\n";
+    if (lin.oscillatory)
+        notice << "  natural frequency w_n = " << shortNumber(lin.naturalFrequency) << ", damping ratio zeta = "
+               << shortNumber(lin.dampingRatio) << '\n';
+    else
+        notice << "  no oscillatory pole pair (overdamped)\n";
+    notice << "  eigenvalues:";
+    for (const std::complex<double>& e : lin.eigenvalues)
+        notice << ' ' << shortNumber(e.real()) << (e.imag() < 0 ? " - " : " + ") << shortNumber(std::abs(e.imag()))
+               << 'j';
+    notice << '\n';
+}
+
+} // namespace
+
+std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                       std::ostream& out, std::ostream& err)
+{
+    const Clock::time_point start = Clock::now();
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "hydroservo-cli freqresp: frequency response of the fundamental. For each input frequency "
+        "the sine run goes to steady state; the CSV gives the amplitude ratio (to the spool "
+        "amplitude A) and phase (radians, negative = lag) of v, y, p1, p2, and the linearised "
+        "model's response of v."));
+    const QCommandLineOption help = parser.addHelpOption();
+    const QCommandLineOption from(QStringLiteral("omega-from"), QStringLiteral("Lowest input frequency."),
+                                  QStringLiteral("A"));
+    const QCommandLineOption to(QStringLiteral("omega-to"), QStringLiteral("Highest input frequency."),
+                                QStringLiteral("B"));
+    const QCommandLineOption points(QStringLiteral("points"), QStringLiteral("Number of frequencies (default 20)."),
+                                    QStringLiteral("N"));
+    const QCommandLineOption linearSpacing(QStringLiteral("linear-spacing"),
+                                           QStringLiteral("Space the frequencies evenly (default: logarithmically)."));
+    const QCommandLineOption minCycles(QStringLiteral("min-cycles"),
+                                       QStringLiteral("Fewest input periods per frequency (default 5)."),
+                                       QStringLiteral("N"));
+    const QCommandLineOption maxCycles(QStringLiteral("max-cycles"),
+                                       QStringLiteral("Most input periods per frequency (default 200)."),
+                                       QStringLiteral("N"));
+    const QCommandLineOption tolerance(QStringLiteral("tolerance"),
+                                       QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),
+                                       QStringLiteral("X"));
+    const QCommandLineOption csvOption(QStringLiteral("csv"),
+                                       QStringLiteral("Write the table to FILE, or - for stdout (default: ./freqresp.csv)."),
+                                       QStringLiteral("FILE|-"));
+    const ScenarioOptions scenarioOptions(false);
+    parser.addOptions({from, to, points, linearSpacing, minCycles, maxCycles, tolerance, csvOption});
+    scenarioOptions.addTo(parser);
+
+    // Usage: parse errors, stray arguments, options given twice, the frequency range.
+    if (!parser.parse(arguments))
+        return Failure{kExitUsage, "freqresp: " + str(parser.errorText()) + " (see freqresp --help)"};
+    if (parser.isSet(help)) {
+        out << str(parser.helpText());
+        return std::nullopt;
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Failure{kExitUsage, "freqresp: unexpected argument '" + str(parser.positionalArguments().first()) +
+                                       "' (see freqresp --help)"};
+    if (auto f = checkSingle(parser, {&from, &to, &points, &minCycles, &maxCycles, &tolerance, &csvOption}))
+        return f;
+    if (auto f = scenarioOptions.checkUsage(parser))
+        return f;
+    if (!parser.isSet(from) || !parser.isSet(to))
+        return Failure{kExitUsage, "freqresp: --omega-from A and --omega-to B are required"};
+
+    FrequencyResponseOptions fr;
+    const ParamSpec& omegaSpec = *findParameter("omega");
+    if (auto f = parsePositive("omega-from", parser.value(from), omegaSpec.maximum, fr.omegaFrom))
+        return f;
+    if (auto f = parsePositive("omega-to", parser.value(to), omegaSpec.maximum, fr.omegaTo))
+        return f;
+    for (const auto& [option, value] : {std::pair{&from, fr.omegaFrom}, std::pair{&to, fr.omegaTo}})
+        if (std::string e = checkRange(omegaSpec, value); !e.empty())
+            return Failure{kExitUsage, "--" + str(option->names().first()) + ": " + e};
+    if (parser.isSet(points))
+        if (auto f = parseCount("points", parser.value(points), 1, 10000, fr.points))
+            return f;
+    if (fr.points > 1 && !(fr.omegaTo > fr.omegaFrom))
+        return Failure{kExitUsage, "--omega-to " + formatNumber(fr.omegaTo) + " must be above --omega-from " +
+                                       formatNumber(fr.omegaFrom) + " for more than one point"};
+    fr.logarithmic = !parser.isSet(linearSpacing);
+    if (parser.isSet(minCycles))
+        if (auto f = parseCount("min-cycles", parser.value(minCycles), 2, 100000, fr.minCycles))
+            return f;
+    if (parser.isSet(maxCycles))
+        if (auto f = parseCount("max-cycles", parser.value(maxCycles), 2, 100000, fr.maxCycles))
+            return f;
+    if (fr.maxCycles < fr.minCycles)
+        return Failure{kExitUsage, "--max-cycles " + std::to_string(fr.maxCycles) + " is below --min-cycles " +
+                                       std::to_string(fr.minCycles)};
+    if (parser.isSet(tolerance))
+        if (auto f = parsePositive("tolerance", parser.value(tolerance), 1.0, fr.steadyTolerance))
+            return f;
+
+    Scenario base;
+    std::string source;
+    if (auto f = scenarioOptions.load(parser, exeDir, base, source))
+        return f;
+
+    // The output is opened before the runs, so that a bad path fails at once.
+    Output csv(parser.isSet(csvOption) ? str(parser.value(csvOption)) : std::string(kDefaultCsv), out);
+    if (auto f = csv.open())
+        return f;
+
+    const FrequencyResponse result = frequencyResponse(base.parameters, fr);
+    if (!result.error.empty())
+        return Failure{kExitUsage, "freqresp: " + result.error};
+    for (const FrequencyPoint& pt : result.points)
+        if (pt.status != AdvanceStatus::Ok)
+            return Failure{kExitSimulation, "freqresp at omega = " + formatNumber(pt.omega) +
+                                                ": simulation failed: " + pt.message};
+
+    // The table, one row per frequency; the linear response is indexed like the frequency grid.
+    csv.write(csvHeader());
+    for (const FrequencyPoint& pt : result.points) {
+        const ResponsePoint* linear = pt.index < result.linearPoints.size() ? &result.linearPoints[pt.index] : nullptr;
+        csv.write(csvRow(pt, linear));
+    }
+    if (auto f = csv.commit())
+        return f;
+
+    std::ostream& notice = csv.toStdout() ? err : out;
+    std::size_t unsteady = 0;
+    for (const FrequencyPoint& pt : result.points)
+        unsteady += pt.steady ? 0 : 1;
+    if (!csv.toStdout())
+        notice << "CSV written to " << csv.displayName() << " (" << result.points.size() << " frequencies from "
+               << formatNumber(fr.omegaFrom) << " to " << formatNumber(fr.omegaTo) << ", "
+               << fixed(secondsSince(start), 2) << " s)\n";
+    if (unsteady > 0)
+        err << kProgram << ": warning: " << unsteady << " of " << result.points.size()
+            << " frequencies did not reach steady state within " << fr.maxCycles << " cycles (steady = 0)\n";
+    describeLinear(result.linear, notice);
+    return std::nullopt;
+}
+
+} // namespace hs::cli
