@@ -1,0 +1,276 @@
+// hydroservo-cli's subcommands end to end, through QProcess (HS_CLI_PATH): sweep writes one CSV
+// per value, each byte for byte the plain run with --set KEY=value, and a summary row per value;
+// bad --param / --values exit 2 naming them; freqresp writes one row per frequency in increasing
+// order, and a frictionless critical-centre valve follows v -> z at low frequency (MODEL.md 6);
+// figures writes a PNG of the requested size, and refuses an unwritable --out with exit 2.
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QImage>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out, err;
+};
+
+Run runCli(const QStringList& args)
+{
+    QProcess process;
+    process.start(QStringLiteral(HS_CLI_PATH), args);
+    Run r;
+    if (!process.waitForFinished(300000) || process.exitStatus() != QProcess::NormalExit)
+        return r;
+    r.exitCode = process.exitCode();
+    r.out = process.readAllStandardOutput();
+    r.err = process.readAllStandardError();
+    return r;
+}
+
+QByteArray readAll(const QString& path)
+{
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+// Rows of a CSV without its header, each split at the commas.
+QList<QStringList> csvRows(const QByteArray& text)
+{
+    QList<QStringList> rows;
+    const QList<QByteArray> lines = text.trimmed().split('\n');
+    for (qsizetype i = 1; i < lines.size(); ++i)
+        rows.append(QString::fromUtf8(lines[i]).split(QLatin1Char(',')));
+    return rows;
+}
+
+} // namespace
+
+class TestCliStudy : public QObject {
+    Q_OBJECT
+private slots:
+    void init();
+    void sweepEqualsPlainRuns_data();
+    void sweepEqualsPlainRuns();
+    void sweepOfPresetFamily();
+    void sweepErrors_data();
+    void sweepErrors();
+    void freqrespRows();
+    void freqrespErrors_data();
+    void freqrespErrors();
+    void figuresPng();
+    void figuresUnwritable();
+    void figuresUnknownPreset();
+
+private:
+    std::unique_ptr<QTemporaryDir> m_dir;
+    QString path(const QString& name) const { return m_dir->filePath(name); }
+};
+
+void TestCliStudy::init()
+{
+    m_dir = std::make_unique<QTemporaryDir>();
+    QVERIFY(m_dir->isValid());
+}
+
+void TestCliStudy::sweepEqualsPlainRuns_data()
+{
+    QTest::addColumn<QString>("key");
+    QTest::addColumn<QStringList>("values");
+    QTest::addColumn<QStringList>("runOptions");
+    QTest::newRow("mass, cycles") << "mass" << QStringList{"0.5", "2", "4"} << QStringList{"--cycles", "3"};
+    // omega changes the default output step and the length of N cycles: both follow the value.
+    QTest::newRow("omega, cycles") << "omega" << QStringList{"0.1", "0.4"} << QStringList{"--cycles", "2"};
+    QTest::newRow("coulomb, duration, step") << "coulomb" << QStringList{"0", "0.1"}
+                                             << QStringList{"--duration", "40", "--output-step", "0.1"};
+    QTest::newRow("input choice") << "input" << QStringList{"sine", "step"} << QStringList{"--duration", "30"};
+}
+
+void TestCliStudy::sweepEqualsPlainRuns()
+{
+    QFETCH(QString, key);
+    QFETCH(QStringList, values);
+    QFETCH(QStringList, runOptions);
+    const QString out = path(QStringLiteral("sweep"));
+    const Run sweep = runCli(QStringList{"sweep", "--param", key, "--values", values.join(','), "--out", out} +
+                             runOptions);
+    QCOMPARE(sweep.exitCode, 0);
+    QVERIFY2(sweep.err.isEmpty(), sweep.err.constData());
+
+    // One CSV per value, the same bytes as the plain run with --set KEY=value.
+    for (const QString& value : values) {
+        const QString file = out + QStringLiteral("/%1=%2.csv").arg(key, value);
+        QVERIFY2(QFileInfo::exists(file), qPrintable(file));
+        const QString plain = path(QStringLiteral("plain-%1.csv").arg(value));
+        const Run single =
+            runCli(QStringList{"--set", key + "=" + value, "--csv", plain} + runOptions);
+        QCOMPARE(single.exitCode, 0);
+        const QByteArray expected = readAll(plain);
+        QVERIFY(expected.size() > 100);
+        QVERIFY2(readAll(file) == expected, qPrintable(key + "=" + value));
+    }
+
+    // The summary: a header beginning with the key, then one row per value, in order.
+    const QByteArray summary = readAll(out + QStringLiteral("/summary.csv"));
+    QVERIFY(summary.startsWith(key.toUtf8() + ",stuck_fraction,"));
+    const QList<QStringList> rows = csvRows(summary);
+    QCOMPARE(rows.size(), values.size());
+    for (qsizetype i = 0; i < rows.size(); ++i)
+        QCOMPARE(rows[i].first(), values[i]);
+}
+
+void TestCliStudy::sweepOfPresetFamily()
+{
+    // Without --param the family of the preset is swept: fig07 varies the mass.
+    const QString out = path(QStringLiteral("family"));
+    const Run r = runCli({"sweep", "--preset", "fig07", "--cycles", "2", "--out", out});
+    QCOMPARE(r.exitCode, 0);
+    const QList<QStringList> rows = csvRows(readAll(out + QStringLiteral("/summary.csv")));
+    QVERIFY(rows.size() >= 2);
+    for (const QStringList& row : rows)
+        QVERIFY(QFileInfo::exists(out + QStringLiteral("/mass=%1.csv").arg(row.first())));
+
+    // The default preset has no family: the error says what to give.
+    const Run none = runCli({"sweep", "--out", out});
+    QCOMPARE(none.exitCode, 2);
+    QVERIFY(none.err.contains("--param"));
+}
+
+void TestCliStudy::sweepErrors_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QStringList>("mentions");
+    QTest::newRow("unknown key") << QStringList{"--param", "mas", "--values", "1"} << QStringList{"mas", "unknown"};
+    QTest::newRow("out of range") << QStringList{"--param", "mass", "--values", "1,-3"}
+                                  << QStringList{"mass", "-3", "[0.01, 100]"};
+    QTest::newRow("not a number") << QStringList{"--param", "k2", "--values", "200,abc"} << QStringList{"k2", "abc"};
+    QTest::newRow("empty value") << QStringList{"--param", "mass", "--values", "1,,2"} << QStringList{"empty"};
+    QTest::newRow("bad choice") << QStringList{"--param", "input", "--values", "sine,ramp"}
+                                << QStringList{"input", "ramp"};
+    QTest::newRow("breaks stiction >= coulomb") << QStringList{"--param", "coulomb", "--values", "0.1,0.3"}
+                                                << QStringList{"coulomb=0.3", "stiction"};
+    QTest::newRow("values without param") << QStringList{"--values", "1,2"} << QStringList{"--param"};
+    QTest::newRow("no out") << QStringList{"--param", "mass", "--values", "1", "--out", ""} << QStringList{"--out"};
+}
+
+void TestCliStudy::sweepErrors()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QStringList, mentions);
+    QStringList all = QStringList{"sweep"} + args;
+    if (!all.contains(QStringLiteral("--out")))
+        all << QStringLiteral("--out") << path(QStringLiteral("bad"));
+    const Run r = runCli(all);
+    QCOMPARE(r.exitCode, 2);
+    QCOMPARE(r.err.count('\n'), 1);
+    for (const QString& word : mentions)
+        QVERIFY2(r.err.contains(word.toUtf8()), r.err.constData());
+    // Nothing is written when the arguments are refused.
+    QVERIFY(!QFileInfo::exists(path(QStringLiteral("bad/summary.csv"))));
+}
+
+void TestCliStudy::freqrespRows()
+{
+    // A frictionless critical-centre valve without leakage: at a slow sine v follows z, so the
+    // velocity amplitude ratio at the lowest frequency is near 1 (MODEL.md 6).
+    const int points = 6;
+    const QString csv = path(QStringLiteral("fr.csv"));
+    const Run r = runCli({"freqresp", "--omega-from", "0.01", "--omega-to", "2", "--points", QString::number(points),
+                          "--set", "coulomb=0", "--set", "stiction=0", "--csv", csv});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.out.contains("natural frequency"));
+    const QByteArray text = readAll(csv);
+    QVERIFY(text.startsWith("omega,cycles,steady,v_ratio,v_phase,"));
+    const QList<QStringList> rows = csvRows(text);
+    QCOMPARE(rows.size(), points);
+    double previous = 0;
+    for (const QStringList& row : rows) {
+        QCOMPARE(row.size(), 13);
+        const double omega = row[0].toDouble();
+        QVERIFY(omega > previous);
+        previous = omega;
+        QVERIFY(row[1].toInt() >= 5);
+    }
+    QCOMPARE(rows.first()[0].toDouble(), 0.01);
+    QVERIFY(std::abs(rows.last()[0].toDouble() - 2.0) < 1e-12);
+    const double ratio = rows.first()[3].toDouble();
+    QVERIFY2(std::abs(ratio - 1.0) < 0.01, qPrintable(rows.first()[3]));
+    QVERIFY(std::abs(rows.first()[4].toDouble()) < 0.05);
+    // The linear model agrees there.
+    QVERIFY(std::abs(rows.first()[11].toDouble() - 1.0) < 0.01);
+
+    // To standard output: the same table, the linear summary on stderr.
+    const Run toStdout = runCli({"freqresp", "--omega-from", "0.01", "--omega-to", "2", "--points",
+                                 QString::number(points), "--set", "coulomb=0", "--set", "stiction=0", "--csv", "-"});
+    QCOMPARE(toStdout.exitCode, 0);
+    QCOMPARE(toStdout.out, text);
+    QVERIFY(toStdout.err.contains("natural frequency"));
+}
+
+void TestCliStudy::freqrespErrors_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("mentions");
+    QTest::newRow("zero from") << QStringList{"--omega-from", "0", "--omega-to", "1"} << "--omega-from 0";
+    QTest::newRow("reversed") << QStringList{"--omega-from", "2", "--omega-to", "1", "--points", "3"} << "--omega-to";
+    QTest::newRow("points") << QStringList{"--omega-from", "1", "--omega-to", "2", "--points", "0"} << "--points 0";
+    QTest::newRow("missing range") << QStringList{"--points", "3"} << "--omega-from";
+    QTest::newRow("bad set") << QStringList{"--omega-from", "1", "--omega-to", "2", "--set", "mass=-1"} << "mass";
+}
+
+void TestCliStudy::freqrespErrors()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QString, mentions);
+    const Run r = runCli(QStringList{"freqresp", "--csv", path(QStringLiteral("x.csv"))} + args);
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains(mentions.toUtf8()), r.err.constData());
+    QVERIFY(!QFileInfo::exists(path(QStringLiteral("x.csv"))));
+}
+
+void TestCliStudy::figuresPng()
+{
+    const QString out = path(QStringLiteral("figs"));
+    const Run r = runCli({"figures", "--out", out, "--preset", "default", "--preset", "fig07", "--size", "800x500"});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.out.count(".png:"), 2);
+    for (const char* name : {"default", "fig07"}) {
+        const QString file = out + QStringLiteral("/%1.png").arg(QLatin1String(name));
+        QVERIFY(QFileInfo(file).size() > 1000);
+        const QImage image(file);
+        QCOMPARE(image.size(), QSize(800, 500));
+    }
+    // No temporary files are left beside them.
+    QCOMPARE(QDir(out).entryList(QDir::Files).size(), 2);
+}
+
+void TestCliStudy::figuresUnwritable()
+{
+    // A regular file where the directory should be, and a directory that cannot be created.
+    const QString file = path(QStringLiteral("plain-file"));
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.close();
+    for (const QString& out : {file, file + QStringLiteral("/sub")}) {
+        const Run r = runCli({"figures", "--out", out, "--preset", "default"});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains("--out"), r.err.constData());
+        QVERIFY(r.out.isEmpty());
+    }
+}
+
+void TestCliStudy::figuresUnknownPreset()
+{
+    const Run r = runCli({"figures", "--out", path(QStringLiteral("f")), "--preset", "nope"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.err.contains("nope"));
+    QVERIFY(r.err.contains("default"));
+}
+
+QTEST_GUILESS_MAIN(TestCliStudy)
+#include "tst_cli_study.moc"

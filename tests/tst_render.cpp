@@ -1,0 +1,188 @@
+// The headless figure renderer (ui/render): an image of the requested size; the stuck shading
+// drawn exactly where the samples are stuck (pixel colours at a stuck time against a slipping
+// time, in every panel); family lanes in the members' colours; PNG and SVG encodings; atomic save
+// refusing an unwritable path.
+#include "figurerenderer.hpp"
+#include "figurestyle.hpp"
+#include "simulator.hpp"
+
+#include <QBuffer>
+#include <QGuiApplication>
+#include <QImageReader>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <vector>
+
+namespace {
+
+// The default regime (stick-slip under a slow sine) for `cycles` periods.
+std::vector<hs::Sample> stickSlipRun(double cycles, double mass = 0.5)
+{
+    hs::Parameters p;
+    p.mass = mass;
+    hs::Simulator sim(p);
+    std::vector<hs::Sample> samples;
+    const hs::AdvanceResult r = sim.runTo(cycles * 2 * 3.14159265358979 / p.omega, samples);
+    return r.status == hs::AdvanceStatus::Ok ? samples : std::vector<hs::Sample>{};
+}
+
+// The middle of the longest stuck run and of the longest slipping run (times).
+std::pair<double, double> stuckAndSlipTimes(const std::vector<hs::Sample>& s)
+{
+    std::size_t bestStuck = 0, bestSlip = 0;
+    double stuckMid = 0, slipMid = 0;
+    for (std::size_t i = 0; i < s.size();) {
+        std::size_t j = i;
+        while (j < s.size() && s[j].stuck() == s[i].stuck())
+            ++j;
+        const std::size_t length = j - i;
+        const double mid = 0.5 * (s[i].t + s[j - 1].t);
+        if (s[i].stuck() && length > bestStuck) {
+            bestStuck = length;
+            stuckMid = mid;
+        } else if (!s[i].stuck() && length > bestSlip) {
+            bestSlip = length;
+            slipMid = mid;
+        }
+        i = j;
+    }
+    return {stuckMid, slipMid};
+}
+
+// Fraction of the pixels of column x inside rect whose colour is the stuck shading over white.
+double shadedFraction(const QImage& image, int x, const QRectF& rect)
+{
+    const QColor& c = hsui::style::stuckColor;
+    const double a = c.alphaF();
+    const QColor expected(qRound(255 * (1 - a) + c.red() * a), qRound(255 * (1 - a) + c.green() * a),
+                          qRound(255 * (1 - a) + c.blue() * a));
+    int hits = 0, total = 0;
+    for (int y = static_cast<int>(rect.top()) + 2; y < static_cast<int>(rect.bottom()) - 2; ++y) {
+        const QColor p = image.pixelColor(x, y);
+        ++total;
+        if (std::abs(p.red() - expected.red()) <= 3 && std::abs(p.green() - expected.green()) <= 3 &&
+            std::abs(p.blue() - expected.blue()) <= 3)
+            ++hits;
+    }
+    return total > 0 ? static_cast<double>(hits) / total : 0.0;
+}
+
+} // namespace
+
+class TestRender : public QObject {
+    Q_OBJECT
+private slots:
+    void imageSize_data();
+    void imageSize();
+    void stuckShadingWhereStuck();
+    void familyLanes();
+    void encodings();
+    void saveRefusesUnwritable();
+};
+
+void TestRender::imageSize_data()
+{
+    QTest::addColumn<QSize>("size");
+    QTest::newRow("1600x1000") << QSize(1600, 1000);
+    QTest::newRow("800x500") << QSize(800, 500);
+    QTest::newRow("tall 600x1200") << QSize(600, 1200);
+}
+
+void TestRender::imageSize()
+{
+    QFETCH(QSize, size);
+    const std::vector<hs::Sample> samples = stickSlipRun(2);
+    QVERIFY(!samples.empty());
+    const hsui::Figure figure{QStringLiteral("title"), QStringLiteral("subtitle"), {{QString(), samples}}};
+    const QImage image = hsui::renderFigure(figure, size);
+    QCOMPARE(image.size(), size);
+    // The panels lie inside the image, top to bottom, and share the time axis.
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+    for (std::size_t p = 0; p < 4; ++p) {
+        QVERIFY(QRectF(QPointF(0, 0), QSizeF(size)).contains(layout.panels[p]));
+        QVERIFY(layout.panels[p].height() > 20);
+        QCOMPARE(layout.panels[p].left(), layout.panels[0].left());
+        QCOMPARE(layout.panels[p].width(), layout.panels[0].width());
+        if (p > 0)
+            QVERIFY(layout.panels[p].top() > layout.panels[p - 1].bottom());
+    }
+    QCOMPARE(layout.t0, samples.front().t);
+    QCOMPARE(layout.t1, samples.back().t);
+}
+
+void TestRender::stuckShadingWhereStuck()
+{
+    const std::vector<hs::Sample> samples = stickSlipRun(3);
+    QVERIFY(!samples.empty());
+    const auto [stuckTime, slipTime] = stuckAndSlipTimes(samples);
+    QVERIFY(stuckTime > 0 && slipTime > 0);
+    const hsui::Figure figure{QStringLiteral("stick-slip"), QString(), {{QString(), samples}}};
+    const QSize size(1600, 1000);
+    const QImage image = hsui::renderFigure(figure, size);
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+
+    // In every panel the column at a stuck time is mostly shading, the one at a slipping time not.
+    const int xStuck = qRound(layout.xAt(stuckTime));
+    const int xSlip = qRound(layout.xAt(slipTime));
+    QVERIFY(std::abs(xStuck - xSlip) > 5);
+    for (const QRectF& panel : layout.panels) {
+        QVERIFY2(shadedFraction(image, xStuck, panel) > 0.7, qPrintable(QString::number(stuckTime)));
+        QCOMPARE(shadedFraction(image, xSlip, panel), 0.0);
+    }
+}
+
+void TestRender::familyLanes()
+{
+    // Two members: each has a lane at the top of the panels in its colour where it is stuck.
+    const std::vector<hs::Sample> light = stickSlipRun(2, 0.5);
+    const std::vector<hs::Sample> heavy = stickSlipRun(2, 4.0);
+    const hsui::Figure figure{QStringLiteral("family"), QString(),
+                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}};
+    QVERIFY(figure.family());
+    const QSize size(1600, 1000);
+    const QImage image = hsui::renderFigure(figure, size);
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+    const double stuckTime = stuckAndSlipTimes(light).first;
+    const QRectF panel = layout.panels[1];
+    // Somewhere in the top rows of the column there is the first member's blue (blended).
+    bool found = false;
+    for (int y = static_cast<int>(panel.top()); y < static_cast<int>(panel.top()) + 20 && !found; ++y) {
+        const QColor p = image.pixelColor(qRound(layout.xAt(stuckTime)), y);
+        found = p.blue() > p.red() + 60 && p.blue() > p.green() + 20;
+    }
+    QVERIFY(found);
+    // No full-height shading in a family.
+    QCOMPARE(shadedFraction(image, qRound(layout.xAt(stuckTime)), panel), 0.0);
+}
+
+void TestRender::encodings()
+{
+    const std::vector<hs::Sample> samples = stickSlipRun(1);
+    const hsui::Figure figure{QStringLiteral("enc"), QString(), {{QString(), samples}}};
+    const QByteArray png = hsui::encodeFigure(figure, QSize(640, 400), hsui::FigureFormat::Png);
+    QVERIFY(png.startsWith("\x89PNG"));
+    QBuffer buffer(const_cast<QByteArray*>(&png));
+    QImageReader reader(&buffer, "PNG");
+    QCOMPARE(reader.size(), QSize(640, 400));
+    const QByteArray svg = hsui::encodeFigure(figure, QSize(640, 400), hsui::FigureFormat::Svg);
+    QVERIFY(svg.contains("<svg"));
+    QVERIFY(svg.contains("enc"));
+}
+
+void TestRender::saveRefusesUnwritable()
+{
+    QTemporaryDir dir;
+    const std::vector<hs::Sample> samples = stickSlipRun(1);
+    const hsui::Figure figure{QStringLiteral("save"), QString(), {{QString(), samples}}};
+    const QString good = dir.filePath(QStringLiteral("a.png"));
+    QCOMPARE(hsui::saveFigure(figure, QSize(400, 300), hsui::FigureFormat::Png, good), std::string());
+    QCOMPARE(QImage(good).size(), QSize(400, 300));
+    const QString bad = dir.filePath(QStringLiteral("missing/dir/a.png"));
+    const std::string error = hsui::saveFigure(figure, QSize(400, 300), hsui::FigureFormat::Png, bad);
+    QVERIFY(!error.empty());
+    QVERIFY(error.find("missing/dir/a.png") != std::string::npos);
+}
+
+QTEST_MAIN(TestRender)
+#include "tst_render.moc"
