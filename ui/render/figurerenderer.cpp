@@ -166,12 +166,14 @@ Layout computeLayout(const Figure& figure, QSize size)
     const double w = size.width(), h = size.height();
     L.scale = std::clamp(std::min(w / 1600.0, h / 1000.0), 0.3, 4.0);
     const double s = L.scale;
-    L.titleFont = fontPx(style::titleFontPx * s);
+    // Text shrinks more slowly than the figure, so that a small figure stays readable.
+    const double f = s >= 1 ? s : std::sqrt(s);
+    L.titleFont = fontPx(style::titleFontPx * f);
     L.titleFont.setBold(true);
-    L.subtitleFont = fontPx(style::subtitleFontPx * s);
-    L.axisTitleFont = fontPx(style::axisTitleFontPx * s);
-    L.tickFont = fontPx(style::tickFontPx * s);
-    L.legendFont = fontPx(style::legendFontPx * s);
+    L.subtitleFont = fontPx(style::subtitleFontPx * f);
+    L.axisTitleFont = fontPx(style::axisTitleFontPx * f);
+    L.tickFont = fontPx(style::tickFontPx * f);
+    L.legendFont = fontPx(style::legendFontPx * f);
     const QFontMetricsF titleFm(L.titleFont), subFm(L.subtitleFont), axisFm(L.axisTitleFont), tickFm(L.tickFont),
         legendFm(L.legendFont);
     const double margin = 14 * s;
