@@ -299,7 +299,7 @@ void TestPaper::fig08PeakPressureAboveSupplyWithCavitation()
 
 // Fig. 9 / conclusion 3: with more viscous friction the displacement is smaller and more
 // triangular (half its peak-to-peak over its fundamental amplitude rises from about 1 for a sine
-// towards 8/pi^2 ... 1.23 for a triangle), while its phase changes little.
+// towards pi^2 / 8 = 1.23 for a triangle), while its phase changes little.
 void TestPaper::fig09ViscositySmallerMoreTriangularSamePhase()
 {
     const auto family = members(preset("fig09"));
