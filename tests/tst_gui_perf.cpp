@@ -13,6 +13,8 @@
 #include <QAction>
 #include <QElapsedTimer>
 #include <QSlider>
+#include <QTimer>
+#include <QEventLoop>
 #include <QTest>
 
 #include <algorithm>
@@ -43,6 +45,15 @@ double seconds()
     return qEnvironmentVariableIsSet("HS_PERF_SECONDS") ? qEnvironmentVariable("HS_PERF_SECONDS").toDouble() : 4.0;
 }
 
+// A real event loop for ms milliseconds (QTest::qWait sleeps between its event batches, which
+// would cap the frame rate it measures).
+void runEventLoop(int ms)
+{
+    QEventLoop loop;
+    QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+    loop.exec();
+}
+
 double percentile(std::vector<double> v, double q)
 {
     std::sort(v.begin(), v.end());
@@ -63,30 +74,38 @@ private slots:
 void TestGuiPerf::redrawRate_data()
 {
     QTest::addColumn<double>("window");
-    QTest::addColumn<bool>("overlay");
-    QTest::newRow("window 100 (650 samples per plot)") << 100.0 << false;
-    QTest::newRow("window 5000 (32k samples per plot, decimated)") << 5000.0 << false;
-    QTest::newRow("window 50000 (320k samples per plot, decimated)") << 50000.0 << false;
+    QTest::addColumn<double>("speed"); // 0: as fast as possible
+    QTest::newRow("window 100, 1x") << 100.0 << 1.0;
+    QTest::newRow("window 5000 (32k samples per plot), 1x") << 5000.0 << 1.0;
+    QTest::newRow("window 50000 (320k samples per plot), 1x") << 50000.0 << 1.0;
+    QTest::newRow("window 100, max speed") << 100.0 << 0.0;
+    QTest::newRow("window 5000 (32k samples per plot), max speed") << 5000.0 << 0.0;
 }
 
 void TestGuiPerf::redrawRate()
 {
     QFETCH(double, window);
+    QFETCH(double, speed);
     MainWindow w(options());
     w.resize(1500, 900);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     w.controlBar().setWindowLength(window);
     w.controlBar().maxSpeedAction()->setChecked(true);
-    // Fill the window first.
+    // Fill the window first, at full speed; then run at the speed measured.
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().modelStatus().time > 1.2 * window, 120000);
+    if (speed > 0) {
+        w.controlBar().setSpeed(speed);
+        w.controlBar().maxSpeedAction()->setChecked(false);
+    }
+    runEventLoop(500);
 
     // Frames actually painted per second while the model runs at full speed.
     const quint64 paints0 = w.plotPanel().paintCount();
     const std::uint64_t samples0 = w.controller().samplesReceived();
     QElapsedTimer clock;
     clock.start();
-    QTest::qWait(static_cast<int>(seconds() * 1000));
+    runEventLoop(static_cast<int>(seconds() * 1000));
     const double elapsed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
     const double fps = static_cast<double>(w.plotPanel().paintCount() - paints0) / elapsed;
     const double samplesPerSecond = static_cast<double>(w.controller().samplesReceived() - samples0) / elapsed;
@@ -102,9 +121,9 @@ void TestGuiPerf::redrawRate()
         frameMs.push_back(static_cast<double>(t.nsecsElapsed()) * 1e-6);
         QCoreApplication::processEvents();
     }
-    qInfo("PERF redraw window=%g: %.1f frames/s painted while the model produced %.0f samples/s; "
+    qInfo("PERF redraw %s: %.1f frames/s painted while the model produced %.0f samples/s; "
           "one refresh+repaint of 4 plots: median %.2f ms, 90%% %.2f ms (%d points in the velocity series)",
-          window, fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9), w.plotPanel().pointsInSeries(0));
+          QTest::currentDataTag(), fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9), w.plotPanel().pointsInSeries(0));
     QVERIFY(fps > 5);
 }
 
@@ -133,7 +152,7 @@ void TestGuiPerf::sliderLatency()
     // Move the slider, then wait for the first repaint after samples of the new set arrived.
     std::vector<double> latencies;
     for (int trial = 0; trial < 20; ++trial) {
-        QTest::qWait(50);
+        runEventLoop(50);
         QElapsedTimer clock;
         clock.start();
         slider->setValue(trial % 2 ? 150 : 250);

@@ -90,4 +90,45 @@ std::vector<Interval> flagIntervals(const History& history, std::size_t first, s
     return runs;
 }
 
+Shading flagShading(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
+                    bool (*flag)(const hs::Sample&))
+{
+    columns = std::max(columns, 1);
+    const double columnTime = (t1 - t0) / columns;
+    Shading shading;
+    shading.intervals = flagIntervals(history, first, last, flag, 0.0);
+    // Few runs: each one drawn, gaps under a column closed.
+    if (shading.intervals.size() * 3 <= static_cast<std::size_t>(columns)) {
+        std::vector<Interval> merged;
+        for (const Interval& iv : shading.intervals) {
+            if (!merged.empty() && iv.from - merged.back().to < columnTime)
+                merged.back().to = iv.to;
+            else
+                merged.push_back(iv);
+        }
+        shading.intervals = std::move(merged);
+        shading.weights.assign(shading.intervals.size(), 1.0f);
+        return shading;
+    }
+    // Many runs: the flagged fraction of each pixel column.
+    shading.intervals.clear();
+    std::vector<int> on(static_cast<std::size_t>(columns), 0), all(static_cast<std::size_t>(columns), 0);
+    for (std::size_t i = first; i < last; ++i) {
+        const hs::Sample& s = history.at(i);
+        const long c = static_cast<long>(std::floor((s.t - t0) / columnTime));
+        if (c < 0 || c >= columns)
+            continue;
+        ++all[static_cast<std::size_t>(c)];
+        on[static_cast<std::size_t>(c)] += flag(s) ? 1 : 0;
+    }
+    for (int c = 0; c < columns; ++c) {
+        const std::size_t k = static_cast<std::size_t>(c);
+        if (on[k] == 0)
+            continue;
+        shading.intervals.push_back({t0 + c * columnTime, t0 + (c + 1) * columnTime});
+        shading.weights.push_back(static_cast<float>(on[k]) / static_cast<float>(all[k]));
+    }
+    return shading;
+}
+
 } // namespace hsui

@@ -18,6 +18,12 @@ struct Interval {
     double to = 0;
 };
 
+// Intervals, each with a weight in (0, 1] (1 unless drawn as a density).
+struct Shading {
+    std::vector<Interval> intervals;
+    std::vector<float> weights;
+};
+
 struct Range {
     double min = 0;
     double max = 0;
@@ -33,5 +39,11 @@ Range decimate(const History& history, std::size_t first, std::size_t last, doub
 // than minGap are merged.
 std::vector<Interval> flagIntervals(const History& history, std::size_t first, std::size_t last,
                                     bool (*flag)(const hs::Sample&), double minGap);
+
+// How to shade where a flag holds: its runs, merged across gaps under one pixel column; or, when
+// the runs are too many to tell apart (a long window), one interval per pixel column weighted by
+// the fraction of its samples with the flag set, so a 10 % stuck run never looks 100 % stuck.
+Shading flagShading(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
+                    bool (*flag)(const hs::Sample&));
 
 } // namespace hsui

@@ -27,14 +27,6 @@ bool isAtStop(const hs::Sample& s) { return s.atStop(); }
 bool isCavitating1(const hs::Sample& s) { return s.cavitating1; }
 bool isCavitating2(const hs::Sample& s) { return s.cavitating2; }
 
-std::vector<Interval> scaled(std::vector<Interval> intervals, double factor)
-{
-    for (Interval& iv : intervals) {
-        iv.from *= factor;
-        iv.to *= factor;
-    }
-    return intervals;
-}
 } // namespace
 
 PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(parent), m_units(units)
@@ -148,13 +140,23 @@ void PlotPanel::refresh(const History& history)
     const std::size_t last = history.size();
     const double tf = m_units.timeFactor();
     const int columns = m_charts[0]->plotWidth();
-    const double columnTime = m_window / columns;
 
     // Bands, shared by all plots.
-    const auto stuck = scaled(flagIntervals(history, first, last, isStuck, columnTime), tf);
-    const auto stops = scaled(flagIntervals(history, first, last, isAtStop, columnTime), tf);
-    const auto cav1 = scaled(flagIntervals(history, first, last, isCavitating1, columnTime), tf);
-    const auto cav2 = scaled(flagIntervals(history, first, last, isCavitating2, columnTime), tf);
+    auto shade = [&](bool (*flag)(const hs::Sample&)) {
+        Shading sh = flagShading(history, first, last, t0, t1, columns, flag);
+        for (Interval& iv : sh.intervals) {
+            iv.from *= tf;
+            iv.to *= tf;
+        }
+        return sh;
+    };
+    const Shading stuck = shade(isStuck);
+    const Shading stops = shade(isAtStop);
+    const Shading cav1 = shade(isCavitating1);
+    const Shading cav2 = shade(isCavitating2);
+    auto band = [](const Shading& sh, const QColor& color, Band::Place place) {
+        return Band{sh.intervals, sh.weights, color, place};
+    };
 
     std::array<Range, plotCount> ranges;
     for (int i = 0; i < plotCount; ++i) {
@@ -167,19 +169,19 @@ void PlotPanel::refresh(const History& history)
         SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
         if (!chart->isVisible() && m_overlay && i == 3)
             continue;
-        std::vector<Band> bands{{stuck, stuckColor, Band::Place::Full}, {stops, stopColor, Band::Place::Top}};
+        std::vector<Band> bands{band(stuck, stuckColor, Band::Place::Full), band(stops, stopColor, Band::Place::Top)};
         Range range = ranges[static_cast<std::size_t>(i)];
         if (i == 2) {
-            bands.push_back({cav1, cavitationColor, Band::Place::Bottom});
+            bands.push_back(band(cav1, cavitationColor, Band::Place::Bottom));
             if (m_overlay) {
-                bands.push_back({cav2, cavitationColor, Band::Place::Bottom});
+                bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
                 const Range r2 = ranges[3];
                 if (r2.valid && range.valid)
                     range = {std::min(range.min, r2.min), std::max(range.max, r2.max), true};
             }
         }
         if (i == 3)
-            bands.push_back({cav2, cavitationColor, Band::Place::Bottom});
+            bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
         chart->setTimeRange(t0 * tf, t1 * tf);
         chart->replaceSeries(0, m_points[static_cast<std::size_t>(i)]);
         if (m_overlay && i == 2)

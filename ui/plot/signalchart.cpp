@@ -5,6 +5,7 @@
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLineSeries>
+#include <QImage>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QValueAxis>
@@ -98,8 +99,10 @@ void SignalChart::setSeriesStyle(int index, const QString& name, const QColor& c
     if (!series)
         return;
     series->setName(name);
+    // A cosmetic one-pixel pen takes the raster engine's fast line path; wider pens are stroked.
     QPen pen(color);
-    pen.setWidthF(1.5);
+    pen.setWidth(1);
+    pen.setCosmetic(true);
     series->setPen(pen);
 }
 
@@ -212,22 +215,48 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
     painter->save();
     painter->setClipRect(area);
     painter->setPen(Qt::NoPen);
-    // Bands: full height (stuck) or a strip at the top or bottom (stops, cavitation).
+    // Bands: full height (stuck) or a strip at the top or bottom (stops, cavitation). Full-height
+    // bands go through a one-pixel-high image stretched over the plot: Qt's raster engine farms
+    // every tall translucent rectangle out to its thread pool, which costs far more than the fill.
     const double strip = std::min(8.0, area.height() / 6);
+    const int width = std::max(1, static_cast<int>(std::ceil(area.width())));
     for (const Band& band : m_bands) {
+        QImage row;
+        if (band.place == Band::Place::Full) {
+            row = QImage(width, 1, QImage::Format_ARGB32_Premultiplied);
+            row.fill(Qt::transparent);
+        }
         painter->setBrush(band.color);
-        for (const Interval& iv : band.intervals) {
+        for (std::size_t k = 0; k < band.intervals.size(); ++k) {
+            const Interval& iv = band.intervals[k];
+            QColor color = band.color;
+            if (k < band.weights.size())
+                color.setAlphaF(color.alphaF() * band.weights[k]);
             const double x0 = xAt(iv.from);
             const double x1 = std::max(xAt(iv.to), x0 + 1.5);
             if (x1 < area.left() || x0 > area.right())
                 continue;
+            if (band.place == Band::Place::Full) {
+                const int c0 = std::clamp(static_cast<int>(std::floor(x0 - area.left())), 0, width - 1);
+                const int c1 = std::clamp(static_cast<int>(std::ceil(x1 - area.left())), c0 + 1, width);
+                const QRgb rgba = color.rgba();
+                const QRgb premultiplied = qPremultiply(rgba);
+                auto* pixels = reinterpret_cast<QRgb*>(row.scanLine(0));
+                for (int c = c0; c < c1; ++c)
+                    if (qAlpha(pixels[c]) < qAlpha(premultiplied))
+                        pixels[c] = premultiplied;
+                continue;
+            }
+            painter->setBrush(color);
             QRectF r(x0, area.top(), x1 - x0, area.height());
             if (band.place == Band::Place::Top)
                 r.setHeight(strip);
-            else if (band.place == Band::Place::Bottom)
+            else
                 r.setTop(area.bottom() - strip);
             painter->drawRect(r);
         }
+        if (band.place == Band::Place::Full)
+            painter->drawImage(QRectF(area.left(), area.top(), width, area.height()), row);
     }
     // The cursor.
     if (std::isfinite(m_cursorTime)) {

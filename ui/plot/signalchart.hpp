@@ -23,6 +23,7 @@ namespace hsui {
 struct Band {
     enum class Place { Full, Top, Bottom };
     std::vector<Interval> intervals; // in display time units
+    std::vector<float> weights;      // opacity factor per interval (empty: all 1)
     QColor color;
     Place place = Place::Full;
 };
