@@ -15,6 +15,7 @@
 #include <QDir>
 #include <QRegularExpression>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
