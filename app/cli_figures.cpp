@@ -16,6 +16,8 @@
 #include <QRegularExpression>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -77,6 +79,17 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
     return std::nullopt;
 }
 
+// The samples of the last `cycles` input periods of a sine run (all of them for a step run or 0).
+std::vector<Sample> lastPeriods(const std::vector<Sample>& samples, const Parameters& p, double cycles)
+{
+    if (cycles <= 0 || p.input != InputKind::Sine || samples.empty())
+        return samples;
+    const double from = samples.back().t - cycles * 2.0 * std::numbers::pi / p.omega;
+    auto first = std::lower_bound(samples.begin(), samples.end(), from,
+                                  [](const Sample& s, double t) { return s.t < t - 1e-9 * std::max(1.0, std::abs(t)); });
+    return {first, samples.end()};
+}
+
 } // namespace
 
 std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
@@ -98,7 +111,12 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     const QCommandLineOption sizeOption(QStringLiteral("size"),
                                         QStringLiteral("Figure size in pixels (default 1600x1000)."),
                                         QStringLiteral("WxH"));
-    parser.addOptions({outDir, presetOption, formatOption, sizeOption});
+    const QCommandLineOption cyclesOption(
+        QStringLiteral("last-cycles"),
+        QStringLiteral("For a sine input, show only the last N input periods, the steady state the paper's "
+                       "figures show (default 3; 0 shows the whole run)."),
+        QStringLiteral("N"));
+    parser.addOptions({outDir, presetOption, formatOption, sizeOption, cyclesOption});
 
     // Usage: parse errors, stray arguments, options given twice, format and size.
     if (!parser.parse(arguments))
@@ -110,8 +128,16 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     if (!parser.positionalArguments().isEmpty())
         return Failure{kExitUsage, "figures: unexpected argument '" + str(parser.positionalArguments().first()) +
                                        "' (see figures --help)"};
-    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption}))
+    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption}))
         return f;
+    double lastCycles = 3;
+    if (parser.isSet(cyclesOption)) {
+        bool ok = false;
+        lastCycles = parser.value(cyclesOption).toDouble(&ok);
+        if (!ok || !(lastCycles >= 0) || lastCycles > kMaxCycles)
+            return Failure{kExitUsage, "--last-cycles " + str(parser.value(cyclesOption)) + ": expected a number of periods in [0, " +
+                                           formatNumber(kMaxCycles) + "]"};
+    }
     if (!parser.isSet(outDir))
         return Failure{kExitUsage, "figures: --out DIR is required"};
     hsui::FigureFormat format = hsui::FigureFormat::Png;
@@ -167,8 +193,11 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         hsui::Figure figure;
         figure.title = QString::fromStdString(loaded.scenario.name + " (" + name + ")");
         figure.subtitle = QString::fromStdString(loaded.scenario.description);
-        for (std::size_t i = 0; i < runs.samples.size(); ++i)
+        const Parameters& base = loaded.scenario.parameters;
+        for (std::size_t i = 0; i < runs.samples.size(); ++i) {
+            runs.samples[i] = lastPeriods(runs.samples[i], base, lastCycles);
             figure.curves.push_back({runs.labels[i], runs.samples[i]});
+        }
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
         if (std::string e = hsui::saveFigure(figure, size, format, file); !e.empty())
             return Failure{kExitUsage, e};
