@@ -2,6 +2,7 @@
 // reset starts again from the initial state, the history stays within its cap over a long fast
 // run, an exported CSV equals the CLI's CSV for the same scenario and duration number for number,
 // and a failing export leaves the old file as it was.
+#include "decimate.hpp"
 #include "exporter.hpp"
 #include "presets.hpp"
 #include "simcontroller.hpp"
@@ -12,6 +13,8 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <cmath>
 
 using hsui::SimController;
 
@@ -55,6 +58,7 @@ private slots:
     void historyStaysWithinCap();
     void exportedCsvEqualsCli();
     void failingExportLeavesOldFile();
+    void decimationKeepsExtremesAndShading();
 };
 
 void TestGuiModel::receivesSamples()
@@ -219,6 +223,55 @@ void TestGuiModel::failingExportLeavesOldFile()
     result = hsui::exportCsv(good, samples, scenario);
     QVERIFY2(result.ok, qPrintable(result.message));
     QVERIFY(readAll(good).startsWith("t,z,y,v,p1,p2,friction,stuck"));
+}
+
+void TestGuiModel::decimationKeepsExtremesAndShading()
+{
+    // 100,000 samples of a sine over 100 columns, stuck in [60, 70) and in every tenth sample.
+    hsui::History h(48'000); // wraps: the window comes in two pieces
+    std::vector<hs::Sample> samples(100'000);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        hs::Sample& s = samples[i];
+        s.t = 0.001 * static_cast<double>(i);
+        s.v = std::sin(s.t);
+        s.motion = (s.t >= 60 && s.t < 70) ? hs::Motion::Stuck : hs::Motion::SlipForward;
+        s.cavitating1 = i % 10 == 0;
+    }
+    for (std::size_t i = 0; i < samples.size(); i += 7'000)
+        h.append(std::span(samples).subspan(i, std::min<std::size_t>(7'000, samples.size() - i)));
+    QCOMPARE(h.size(), std::size_t(48'000));
+    QCOMPARE(h.at(0).t, samples[52'000].t);
+    QVERIFY(h.segments(0, h.size())[1].size() > 0);
+
+    hsui::DigestRequest request;
+    request.t0 = h.at(0).t;
+    request.t1 = h.back().t;
+    request.columns = 100;
+    request.values = {[](const hs::Sample& s) { return s.v; }};
+    request.yFactors = {2.0};
+    request.flags = {[](const hs::Sample& s) { return s.stuck(); }, [](const hs::Sample& s) { return s.cavitating1; }};
+    hsui::Digest d;
+    hsui::digest(h, 0, h.size(), request, d);
+
+    // At most two points per column, in time order, with the true extremes (scaled).
+    QVERIFY(d.points[0].size() <= 200);
+    for (qsizetype i = 1; i < d.points[0].size(); ++i)
+        QVERIFY(d.points[0][i].x() > d.points[0][i - 1].x());
+    double vMin = 1e9, vMax = -1e9;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+        vMin = std::min(vMin, h.at(i).v);
+        vMax = std::max(vMax, h.at(i).v);
+    }
+    QCOMPARE(d.ranges[0].min, 2 * vMin);
+    QCOMPARE(d.ranges[0].max, 2 * vMax);
+
+    // One wide stuck run: drawn as it is. Cavitation in every tenth sample: as a 10 % density.
+    QCOMPARE(d.shadings[0].intervals.size(), std::size_t(1));
+    QCOMPARE(d.shadings[0].intervals[0].from, 60.0);
+    QVERIFY(std::abs(d.shadings[0].intervals[0].to - 69.999) < 1e-9);
+    QCOMPARE(d.shadings[1].intervals.size(), std::size_t(100));
+    for (float w : d.shadings[1].weights)
+        QVERIFY(std::abs(w - 0.1f) < 0.01f);
 }
 
 QTEST_GUILESS_MAIN(TestGuiModel)

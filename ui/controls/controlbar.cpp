@@ -46,6 +46,7 @@ ControlBar::ControlBar(DisplayUnits& units, QWidget* parent) : QToolBar(tr("Cont
     m_max = addAction(tr("Max"));
     m_max->setCheckable(true);
     m_max->setToolTip(tr("Run as fast as the machine goes"));
+    connect(m_max, &QAction::toggled, this, [this](bool on) { m_speed->setEnabled(!on); });
     connect(m_speed, &QSlider::valueChanged, this, [this] {
         showSpeed();
         emit speedChanged(speed());

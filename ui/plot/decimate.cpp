@@ -1,4 +1,4 @@
-// Min/max decimation per pixel column and flag intervals (see decimate.hpp).
+// One-pass min/max decimation and flag shading of a history window (see decimate.hpp).
 #include "decimate.hpp"
 
 #include <algorithm>
@@ -6,129 +6,135 @@
 
 namespace hsui {
 
-Range decimate(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
-               double (*read)(const hs::Sample&), double xFactor, double yFactor, QList<QPointF>& out)
-{
-    out.clear();
-    Range range;
-    if (first >= last)
-        return range;
-    const std::size_t n = last - first;
-    columns = std::max(columns, 1);
-    out.reserve(static_cast<qsizetype>(std::min<std::size_t>(n, 2 * static_cast<std::size_t>(columns) + 2)));
+namespace {
 
-    auto extend = [&range](double y) {
-        if (!range.valid) {
-            range = {y, y, true};
-        } else {
-            range.min = std::min(range.min, y);
-            range.max = std::max(range.max, y);
+// Extremes of one signal inside the current column.
+struct ColumnExtremes {
+    double tMin = 0, vMin = 0, tMax = 0, vMax = 0;
+    std::size_t iMin = 0, iMax = 0;
+    bool any = false;
+};
+
+void extend(Range& r, double v)
+{
+    if (!r.valid)
+        r = {v, v, true};
+    r.min = std::min(r.min, v);
+    r.max = std::max(r.max, v);
+}
+
+} // namespace
+
+void digest(const History& history, std::size_t first, std::size_t last, const DigestRequest& request, Digest& out)
+{
+    const std::size_t nSignals = request.values.size();
+    const std::size_t nFlags = request.flags.size();
+    const int columns = std::max(request.columns, 1);
+    const double columnTime = (request.t1 - request.t0) / columns;
+    const double xf = request.xFactor;
+    out.points.resize(nSignals);
+    out.ranges.assign(nSignals, Range{});
+    out.shadings.resize(nFlags);
+    for (auto& p : out.points)
+        p.clear();
+
+    // Per flag: its runs, and its count per column for the density view.
+    std::vector<std::vector<Interval>> runs(nFlags);
+    std::vector<bool> inRun(nFlags, false);
+    std::vector<std::vector<int>> onCount(nFlags, std::vector<int>(static_cast<std::size_t>(columns), 0));
+    std::vector<int> allCount(static_cast<std::size_t>(columns), 0);
+
+    // Few samples: every one is a point.
+    const bool everyPoint = last - first <= 2 * static_cast<std::size_t>(columns);
+    std::vector<ColumnExtremes> ext(nSignals);
+    long column = -1;
+    auto flush = [&] {
+        for (std::size_t k = 0; k < nSignals; ++k) {
+            const ColumnExtremes& e = ext[k];
+            if (!e.any)
+                continue;
+            const double yf = request.yFactors[k];
+            const bool minFirst = e.iMin <= e.iMax;
+            out.points[k].append(QPointF((minFirst ? e.tMin : e.tMax) * xf, (minFirst ? e.vMin : e.vMax) * yf));
+            if (e.iMin != e.iMax)
+                out.points[k].append(QPointF((minFirst ? e.tMax : e.tMin) * xf, (minFirst ? e.vMax : e.vMin) * yf));
+            extend(out.ranges[k], e.vMin * yf);
+            extend(out.ranges[k], e.vMax * yf);
+            ext[k].any = false;
         }
     };
 
-    // Few enough samples: draw them all.
-    if (n <= 2 * static_cast<std::size_t>(columns)) {
-        for (std::size_t i = first; i < last; ++i) {
-            const hs::Sample& s = history.at(i);
-            const double y = read(s) * yFactor;
-            out.append(QPointF(s.t * xFactor, y));
-            extend(y);
-        }
-        return range;
-    }
-
-    // One column at a time: its minimum and maximum, in the order they occur.
-    const double columnWidth = (t1 - t0) / columns;
-    std::size_t i = first;
-    while (i < last) {
-        const double tStart = history.at(i).t;
-        const long column = static_cast<long>(std::floor((tStart - t0) / columnWidth));
-        const double columnEnd = t0 + static_cast<double>(column + 1) * columnWidth;
-        std::size_t iMin = i, iMax = i;
-        double vMin = read(history.at(i)), vMax = vMin;
-        for (++i; i < last && history.at(i).t < columnEnd; ++i) {
-            const double v = read(history.at(i));
-            if (v < vMin) {
-                vMin = v;
-                iMin = i;
+    std::size_t index = 0;
+    for (const auto& segment : history.segments(first, last)) {
+        for (const hs::Sample& s : segment) {
+            const long c = std::clamp(static_cast<long>(std::floor((s.t - request.t0) / columnTime)), 0L,
+                                      static_cast<long>(columns) - 1);
+            ++allCount[static_cast<std::size_t>(c)];
+            // Flags: counts and runs.
+            for (std::size_t f = 0; f < nFlags; ++f) {
+                const bool on = request.flags[f](s);
+                if (on) {
+                    ++onCount[f][static_cast<std::size_t>(c)];
+                    if (inRun[f])
+                        runs[f].back().to = s.t;
+                    else
+                        runs[f].push_back({s.t, s.t});
+                }
+                inRun[f] = on;
             }
-            if (v > vMax) {
-                vMax = v;
-                iMax = i;
+            // Signals: every point, or the extremes of the column.
+            if (everyPoint) {
+                for (std::size_t k = 0; k < nSignals; ++k) {
+                    const double y = request.values[k](s) * request.yFactors[k];
+                    out.points[k].append(QPointF(s.t * xf, y));
+                    extend(out.ranges[k], y);
+                }
+            } else {
+                if (c != column) {
+                    flush();
+                    column = c;
+                }
+                for (std::size_t k = 0; k < nSignals; ++k) {
+                    const double v = request.values[k](s);
+                    ColumnExtremes& e = ext[k];
+                    if (!e.any) {
+                        e = {s.t, v, s.t, v, index, index, true};
+                        continue;
+                    }
+                    if (v < e.vMin)
+                        e.vMin = v, e.tMin = s.t, e.iMin = index;
+                    if (v > e.vMax)
+                        e.vMax = v, e.tMax = s.t, e.iMax = index;
+                }
             }
+            ++index;
         }
-        const std::size_t a = std::min(iMin, iMax), b = std::max(iMin, iMax);
-        out.append(QPointF(history.at(a).t * xFactor, read(history.at(a)) * yFactor));
-        if (b != a)
-            out.append(QPointF(history.at(b).t * xFactor, read(history.at(b)) * yFactor));
-        extend(vMin * yFactor);
-        extend(vMax * yFactor);
     }
-    return range;
-}
+    flush();
 
-std::vector<Interval> flagIntervals(const History& history, std::size_t first, std::size_t last,
-                                    bool (*flag)(const hs::Sample&), double minGap)
-{
-    std::vector<Interval> runs;
-    bool inRun = false;
-    for (std::size_t i = first; i < last; ++i) {
-        const hs::Sample& s = history.at(i);
-        const bool on = flag(s);
-        if (on && !inRun) {
-            if (!runs.empty() && s.t - runs.back().to < minGap)
-                runs.back().to = s.t;
-            else
-                runs.push_back({s.t, s.t});
-            inRun = true;
-        } else if (on) {
-            runs.back().to = s.t;
-        } else {
-            inRun = false;
+    // Shading: the runs if they are few enough to see, else the per-column density.
+    for (std::size_t f = 0; f < nFlags; ++f) {
+        Shading& sh = out.shadings[f];
+        sh.intervals.clear();
+        sh.weights.clear();
+        if (runs[f].size() * 3 <= static_cast<std::size_t>(columns)) {
+            for (const Interval& iv : runs[f]) {
+                if (!sh.intervals.empty() && iv.from - sh.intervals.back().to < columnTime)
+                    sh.intervals.back().to = iv.to;
+                else
+                    sh.intervals.push_back(iv);
+            }
+            sh.weights.assign(sh.intervals.size(), 1.0f);
+            continue;
+        }
+        for (int c = 0; c < columns; ++c) {
+            const std::size_t k = static_cast<std::size_t>(c);
+            if (onCount[f][k] == 0)
+                continue;
+            sh.intervals.push_back({request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime});
+            sh.weights.push_back(static_cast<float>(onCount[f][k]) / static_cast<float>(allCount[k]));
         }
     }
-    return runs;
-}
-
-Shading flagShading(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
-                    bool (*flag)(const hs::Sample&))
-{
-    columns = std::max(columns, 1);
-    const double columnTime = (t1 - t0) / columns;
-    Shading shading;
-    shading.intervals = flagIntervals(history, first, last, flag, 0.0);
-    // Few runs: each one drawn, gaps under a column closed.
-    if (shading.intervals.size() * 3 <= static_cast<std::size_t>(columns)) {
-        std::vector<Interval> merged;
-        for (const Interval& iv : shading.intervals) {
-            if (!merged.empty() && iv.from - merged.back().to < columnTime)
-                merged.back().to = iv.to;
-            else
-                merged.push_back(iv);
-        }
-        shading.intervals = std::move(merged);
-        shading.weights.assign(shading.intervals.size(), 1.0f);
-        return shading;
-    }
-    // Many runs: the flagged fraction of each pixel column.
-    shading.intervals.clear();
-    std::vector<int> on(static_cast<std::size_t>(columns), 0), all(static_cast<std::size_t>(columns), 0);
-    for (std::size_t i = first; i < last; ++i) {
-        const hs::Sample& s = history.at(i);
-        const long c = static_cast<long>(std::floor((s.t - t0) / columnTime));
-        if (c < 0 || c >= columns)
-            continue;
-        ++all[static_cast<std::size_t>(c)];
-        on[static_cast<std::size_t>(c)] += flag(s) ? 1 : 0;
-    }
-    for (int c = 0; c < columns; ++c) {
-        const std::size_t k = static_cast<std::size_t>(c);
-        if (on[k] == 0)
-            continue;
-        shading.intervals.push_back({t0 + c * columnTime, t0 + (c + 1) * columnTime});
-        shading.weights.push_back(static_cast<float>(on[k]) / static_cast<float>(all[k]));
-    }
-    return shading;
 }
 
 } // namespace hsui

@@ -1,7 +1,11 @@
-// Reduction of a window of the history to what a plot can show: at most two points per pixel
-// column (the minimum and the maximum of the column, in time order), so that Qt Charts never draws
-// more than about twice the plot width however long the window is; and the intervals where a flag
-// holds (stuck, at a stop, cavitating), merged where closer than one column.
+// Reduction of a window of the history to what the plots can show, in one pass over the samples:
+//   - each signal to at most two points per pixel column (the minimum and the maximum of the
+//     column, in time order), so Qt Charts never draws more than about twice the plot width;
+//   - each flag (stuck, at a stop, cavitating) to shading: its runs, merged across gaps under one
+//     column; or, when the runs are too many to tell apart (a long window), one interval per
+//     column weighted by the flagged fraction of its samples, so 10 % stuck never looks 100 %.
+// One pass matters: a long window holds hundreds of thousands of 96-byte samples, and memory
+// traffic, not arithmetic, sets the cost.
 #pragma once
 
 #include "history.hpp"
@@ -18,7 +22,7 @@ struct Interval {
     double to = 0;
 };
 
-// Intervals, each with a weight in (0, 1] (1 unless drawn as a density).
+// Intervals (nondimensional time), each with a weight in (0, 1].
 struct Shading {
     std::vector<Interval> intervals;
     std::vector<float> weights;
@@ -30,20 +34,25 @@ struct Range {
     bool valid = false;
 };
 
-// Samples [first, last) of the history, times in [t0, t1] mapped to `columns` pixel columns.
-// Points are scaled by xFactor, yFactor for display; out is replaced. Returns the value range.
-Range decimate(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
-               double (*read)(const hs::Sample&), double xFactor, double yFactor, QList<QPointF>& out);
+using SignalRead = double (*)(const hs::Sample&);
+using FlagRead = bool (*)(const hs::Sample&);
 
-// Maximal runs of samples in [first, last) for which flag holds, as time intervals; runs closer
-// than minGap are merged.
-std::vector<Interval> flagIntervals(const History& history, std::size_t first, std::size_t last,
-                                    bool (*flag)(const hs::Sample&), double minGap);
+struct DigestRequest {
+    double t0 = 0, t1 = 1;          // the window, nondimensional
+    int columns = 1;                // pixel columns of the plot area
+    double xFactor = 1;             // display factor of time
+    std::vector<SignalRead> values;
+    std::vector<double> yFactors;   // display factor per signal
+    std::vector<FlagRead> flags;
+};
 
-// How to shade where a flag holds: its runs, merged across gaps under one pixel column; or, when
-// the runs are too many to tell apart (a long window), one interval per pixel column weighted by
-// the fraction of its samples with the flag set, so a 10 % stuck run never looks 100 % stuck.
-Shading flagShading(const History& history, std::size_t first, std::size_t last, double t0, double t1, int columns,
-                    bool (*flag)(const hs::Sample&));
+struct Digest {
+    std::vector<QList<QPointF>> points; // per signal, display units
+    std::vector<Range> ranges;          // per signal, display units
+    std::vector<Shading> shadings;      // per flag
+};
+
+// Samples [first, last) of the history; `out` keeps its allocations from frame to frame.
+void digest(const History& history, std::size_t first, std::size_t last, const DigestRequest& request, Digest& out);
 
 } // namespace hsui

@@ -128,6 +128,12 @@ void PlotPanel::setCursorTime(double t)
         chart->setCursorTime(t * m_units.timeFactor());
 }
 
+int PlotPanel::pointsInSeries(int index) const
+{
+    const auto i = static_cast<std::size_t>(index);
+    return i < m_digest.points.size() ? static_cast<int>(m_digest.points[i].size()) : 0;
+}
+
 void PlotPanel::refresh(const History& history)
 {
     // The window ends at the newest sample (or at its own length at the start of a run).
@@ -137,45 +143,46 @@ void PlotPanel::refresh(const History& history)
     std::size_t first = history.lowerBound(t0);
     if (first > 0)
         --first;
-    const std::size_t last = history.size();
     const double tf = m_units.timeFactor();
-    const int columns = m_charts[0]->plotWidth();
 
-    // Bands, shared by all plots.
-    auto shade = [&](bool (*flag)(const hs::Sample&)) {
-        Shading sh = flagShading(history, first, last, t0, t1, columns, flag);
+    // One pass over the window: decimated signals and the flag shadings.
+    m_request.t0 = t0;
+    m_request.t1 = t1;
+    m_request.columns = m_charts[0]->plotWidth();
+    m_request.xFactor = tf;
+    m_request.values.clear();
+    m_request.yFactors.clear();
+    for (const hs::SignalSpec* spec : m_signals) {
+        m_request.values.push_back(spec->read);
+        m_request.yFactors.push_back(m_units.factor(*spec));
+    }
+    m_request.flags = {isStuck, isAtStop, isCavitating1, isCavitating2};
+    digest(history, first, history.size(), m_request, m_digest);
+
+    auto band = [tf](Shading sh, const QColor& color, Band::Place place) {
         for (Interval& iv : sh.intervals) {
             iv.from *= tf;
             iv.to *= tf;
         }
-        return sh;
+        return Band{std::move(sh.intervals), std::move(sh.weights), color, place};
     };
-    const Shading stuck = shade(isStuck);
-    const Shading stops = shade(isAtStop);
-    const Shading cav1 = shade(isCavitating1);
-    const Shading cav2 = shade(isCavitating2);
-    auto band = [](const Shading& sh, const QColor& color, Band::Place place) {
-        return Band{sh.intervals, sh.weights, color, place};
-    };
-
-    std::array<Range, plotCount> ranges;
-    for (int i = 0; i < plotCount; ++i) {
-        const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
-        ranges[static_cast<std::size_t>(i)] = decimate(history, first, last, t0, t1, columns, spec->read, tf,
-                                                       m_units.factor(*spec), m_points[static_cast<std::size_t>(i)]);
-    }
+    const Shading& stuck = m_digest.shadings[0];
+    const Shading& stops = m_digest.shadings[1];
+    const Shading& cav1 = m_digest.shadings[2];
+    const Shading& cav2 = m_digest.shadings[3];
 
     for (int i = 0; i < plotCount; ++i) {
-        SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
-        if (!chart->isVisible() && m_overlay && i == 3)
+        const auto k = static_cast<std::size_t>(i);
+        SignalChart* chart = m_charts[k];
+        if (m_overlay && i == 3)
             continue;
         std::vector<Band> bands{band(stuck, stuckColor, Band::Place::Full), band(stops, stopColor, Band::Place::Top)};
-        Range range = ranges[static_cast<std::size_t>(i)];
+        Range range = m_digest.ranges[k];
         if (i == 2) {
             bands.push_back(band(cav1, cavitationColor, Band::Place::Bottom));
             if (m_overlay) {
                 bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
-                const Range r2 = ranges[3];
+                const Range r2 = m_digest.ranges[3];
                 if (r2.valid && range.valid)
                     range = {std::min(range.min, r2.min), std::max(range.max, r2.max), true};
             }
@@ -183,9 +190,9 @@ void PlotPanel::refresh(const History& history)
         if (i == 3)
             bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
         chart->setTimeRange(t0 * tf, t1 * tf);
-        chart->replaceSeries(0, m_points[static_cast<std::size_t>(i)]);
+        chart->replaceSeries(0, m_digest.points[k]);
         if (m_overlay && i == 2)
-            chart->replaceSeries(1, m_points[3]);
+            chart->replaceSeries(1, m_digest.points[3]);
         chart->fitValues(range);
         chart->setBands(std::move(bands));
     }

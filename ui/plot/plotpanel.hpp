@@ -5,6 +5,7 @@
 // as a strip at the bottom of the pressure plots. A cursor line follows the mouse on all plots.
 #pragma once
 
+#include "decimate.hpp"
 #include "history.hpp"
 
 #include <QList>
@@ -47,7 +48,7 @@ public:
     QWidget* plotViewport(int index) const;
     QRect plotArea(int index) const;
     quint64 paintCount() const;
-    int pointsInSeries(int index) const { return static_cast<int>(m_points[static_cast<std::size_t>(index)].size()); }
+    int pointsInSeries(int index) const;
     QString valueTitle(int index) const;
 
 signals:
@@ -61,7 +62,8 @@ private:
     const DisplayUnits& m_units;
     std::array<SignalChart*, plotCount> m_charts{};
     std::array<const hs::SignalSpec*, plotCount> m_signals{};
-    std::array<QList<QPointF>, plotCount> m_points;
+    DigestRequest m_request;
+    Digest m_digest;
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;

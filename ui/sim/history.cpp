@@ -70,6 +70,18 @@ std::size_t History::nearest(double time) const
     return (time - at(i - 1).t <= at(i).t - time) ? i - 1 : i;
 }
 
+std::array<std::span<const hs::Sample>, 2> History::segments(std::size_t first, std::size_t last) const
+{
+    last = std::min(last, m_size);
+    if (first >= last)
+        return {};
+    const std::size_t begin = (m_head + first) % m_capacity;
+    const std::size_t count = last - first;
+    const std::size_t head = std::min(count, m_data.size() - begin);
+    return {std::span<const hs::Sample>(m_data.data() + begin, head),
+            std::span<const hs::Sample>(m_data.data(), count - head)};
+}
+
 std::span<const hs::Sample> History::linearized()
 {
     if (m_head != 0) {

@@ -6,6 +6,7 @@
 
 #include "signals.hpp"
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -36,6 +37,9 @@ public:
     std::size_t lowerBound(double time) const;
     // Index of the sample nearest to time (size() when empty).
     std::size_t nearest(double time) const;
+
+    // Samples [first, last) in time order as at most two contiguous pieces (the ring's wrap).
+    std::array<std::span<const hs::Sample>, 2> segments(std::size_t first, std::size_t last) const;
 
     // Rotate the storage so that the samples are contiguous in time order, and return them.
     std::span<const hs::Sample> linearized();
