@@ -1,6 +1,7 @@
 // hydroservo-cli end to end, run through QProcess (HS_CLI_PATH): exit codes and one-line errors
 // naming the key, the CSV row count, a parseable summary, atomic writes, byte-identical reruns,
 // the scenario written by --save-scenario reproducing its run, and the listings.
+#include "cli_support.hpp"
 #include "parameters.hpp"
 
 #include <QFile>
@@ -14,37 +15,10 @@
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out, err;
-};
-
-Run runCli(const QStringList& args, const QString& workDir = {})
-{
-    QProcess process;
-    if (!workDir.isEmpty())
-        process.setWorkingDirectory(workDir);
-    process.start(QStringLiteral(HS_CLI_PATH), args);
-    Run r;
-    if (!process.waitForFinished(120000) || process.exitStatus() != QProcess::NormalExit)
-        return r;
-    r.exitCode = process.exitCode();
-    r.out = process.readAllStandardOutput();
-    r.err = process.readAllStandardError();
-    return r;
-}
-
-QByteArray readAll(const QString& path)
-{
-    QFile f(path);
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
-
-bool writeAll(const QString& path, const QByteArray& data)
-{
-    QFile f(path);
-    return f.open(QIODevice::WriteOnly) && f.write(data) == data.size();
-}
+using hstest::readAll;
+using hstest::runCli;
+using hstest::writeAll;
+using Run = hstest::CliRun;
 
 } // namespace
 

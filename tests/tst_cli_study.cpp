@@ -3,6 +3,8 @@
 // bad --param / --values exit 2 naming them; freqresp writes one row per frequency in increasing
 // order, and a frictionless critical-centre valve follows v -> z at low frequency (MODEL.md 6);
 // figures writes a PNG of the requested size, and refuses an unwritable --out with exit 2.
+#include "cli_support.hpp"
+
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -15,29 +17,9 @@
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out, err;
-};
-
-Run runCli(const QStringList& args)
-{
-    QProcess process;
-    process.start(QStringLiteral(HS_CLI_PATH), args);
-    Run r;
-    if (!process.waitForFinished(300000) || process.exitStatus() != QProcess::NormalExit)
-        return r;
-    r.exitCode = process.exitCode();
-    r.out = process.readAllStandardOutput();
-    r.err = process.readAllStandardError();
-    return r;
-}
-
-QByteArray readAll(const QString& path)
-{
-    QFile f(path);
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
+using hstest::readAll;
+using hstest::runCli;
+using Run = hstest::CliRun;
 
 // Rows of a CSV without its header, each split at the commas.
 QList<QStringList> csvRows(const QByteArray& text)

@@ -2,6 +2,7 @@
 // past breakaway, cavitation, end stops, the chattering guard, robustness over aggressive
 // parameters, parameter changes mid-run and determinism.
 #include "analysis.hpp"
+#include "model_support.hpp"
 #include "simulator.hpp"
 
 #include <QtTest>
@@ -25,12 +26,7 @@ std::vector<Sample> run(Simulator& sim, double duration)
     return out;
 }
 
-bool sameSample(const Sample& a, const Sample& b)
-{
-    return a.t == b.t && a.z == b.z && a.y == b.y && a.v == b.v && a.p1 == b.p1 && a.p2 == b.p2
-           && a.friction == b.friction && a.motion == b.motion && a.cavitating1 == b.cavitating1
-           && a.cavitating2 == b.cavitating2;
-}
+using hstest::sameSample;
 
 double period(const Parameters& p) { return 2 * pi / p.omega; }
 

@@ -1,6 +1,7 @@
 // The analytic results of MODEL.md section 6, each against a value derived by hand (never from an
 // earlier run): no-load velocity, hydraulic natural frequency, Coulomb decay with blocked ports,
 // and the valve flow equations at points where they can be evaluated exactly.
+#include "model_support.hpp"
 #include "servo_model.hpp"
 #include "simulator.hpp"
 
@@ -33,14 +34,7 @@ Parameters blockedPorts(double k1, double k2, double mass, double y0, double dp)
 
 std::vector<Sample> run(const Parameters& p, double duration, double outputStep)
 {
-    SimulatorOptions o;
-    o.outputStep = outputStep;
-    Simulator sim(p, o);
-    std::vector<Sample> out;
-    const AdvanceResult r = sim.runTo(duration, out);
-    if (r.status != AdvanceStatus::Ok)
-        qFatal("simulation failed: %s", r.message.c_str());
-    return out;
+    return hstest::runSamples(p, duration, outputStep);
 }
 
 // Times at which v changes sign from + to - (linear interpolation between samples).

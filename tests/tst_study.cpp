@@ -2,13 +2,12 @@
 // run is bitwise a single run; a frequency point is the analysis of a single long run; at small
 // amplitude without Coulomb friction the describing function is the linear response of
 // linear.hpp; with friction the velocity vanishes at high frequency (paper conclusion 4).
+#include "model_support.hpp"
 #include "study.hpp"
 
 #include <QtTest>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <numbers>
 #include <thread>
 
@@ -18,26 +17,12 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-
-bool sameSample(const Sample& a, const Sample& b)
-{
-    return sameBits(a.t, b.t) && sameBits(a.z, b.z) && sameBits(a.y, b.y) && sameBits(a.v, b.v) && sameBits(a.p1, b.p1)
-           && sameBits(a.p2, b.p2) && sameBits(a.friction, b.friction) && sameBits(a.drivingForce, b.drivingForce)
-           && sameBits(a.qa, b.qa) && sameBits(a.qb, b.qb) && sameBits(a.u, b.u) && a.motion == b.motion
-           && a.cavitating1 == b.cavitating1 && a.cavitating2 == b.cavitating2;
-}
+using hstest::sameBits;
+using hstest::sameSample;
 
 std::vector<Sample> singleRun(const Parameters& p, double duration, double outputStep)
 {
-    SimulatorOptions o;
-    o.outputStep = outputStep;
-    Simulator sim(p, o);
-    std::vector<Sample> out;
-    const AdvanceResult r = sim.runTo(duration, out);
-    if (r.status != AdvanceStatus::Ok)
-        qFatal("simulation failed: %s", r.message.c_str());
-    return out;
+    return hstest::runSamples(p, duration, outputStep);
 }
 
 // The sweep run equals a single run of its parameters, sample for sample, bit for bit.

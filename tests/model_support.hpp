@@ -1,0 +1,38 @@
+// Test support for the model suites: one run collected into samples, and bitwise comparison.
+#pragma once
+
+#include "simulator.hpp"
+
+#include <QtGlobal>
+
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+namespace hstest {
+
+// A run of `duration` at the given output step (0: the default); a failure ends the test program.
+inline std::vector<hs::Sample> runSamples(const hs::Parameters& p, double duration, double outputStep = 0)
+{
+    hs::SimulatorOptions o;
+    o.outputStep = outputStep;
+    hs::Simulator sim(p, o);
+    std::vector<hs::Sample> out;
+    const hs::AdvanceResult r = sim.runTo(duration, out);
+    if (r.status != hs::AdvanceStatus::Ok)
+        qFatal("simulation failed: %s", r.message.c_str());
+    return out;
+}
+
+inline bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// Every field of two samples equal bit for bit.
+inline bool sameSample(const hs::Sample& a, const hs::Sample& b)
+{
+    return sameBits(a.t, b.t) && sameBits(a.z, b.z) && sameBits(a.y, b.y) && sameBits(a.v, b.v) && sameBits(a.p1, b.p1)
+           && sameBits(a.p2, b.p2) && sameBits(a.friction, b.friction) && sameBits(a.drivingForce, b.drivingForce)
+           && sameBits(a.qa, b.qa) && sameBits(a.qb, b.qb) && sameBits(a.u, b.u) && a.motion == b.motion
+           && a.cavitating1 == b.cavitating1 && a.cavitating2 == b.cavitating2;
+}
+
+} // namespace hstest
