@@ -22,10 +22,32 @@
 #include <cstdio>
 #include <exception>
 
+namespace {
+
+// The last safety net: an exception from an event handler is reported here instead of crossing
+// the Qt event loop (the panels return errors as values; this should never fire).
+class Application : public QApplication {
+public:
+    using QApplication::QApplication;
+    bool notify(QObject* receiver, QEvent* event) override
+    {
+        try {
+            return QApplication::notify(receiver, event);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "hydroservo: unexpected error: %s\n", e.what());
+        } catch (...) {
+            std::fprintf(stderr, "hydroservo: unexpected error\n");
+        }
+        return false;
+    }
+};
+
+} // namespace
+
 int main(int argc, char** argv)
 {
     try {
-        QApplication app(argc, argv);
+        Application app(argc, argv);
         QApplication::setOrganizationName(QStringLiteral("HydroServo"));
         QApplication::setApplicationName(QStringLiteral("hydroservo"));
         QApplication::setApplicationDisplayName(QStringLiteral("HydroServo"));

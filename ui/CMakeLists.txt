@@ -30,4 +30,4 @@ target_include_directories(hs_ui PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(hs_ui
   PUBLIC hs_model Qt6::Widgets
-  PRIVATE Qt6::Charts Qt6::Svg hs_warnings)
+  PRIVATE Qt6::Charts Qt6::Svg hs_render hs_warnings) # hs_render: the plot colours (figurestyle.hpp)

@@ -172,7 +172,13 @@ void MainWindow::buildMenus()
     // One entry per preset file; the tooltip says what to look for.
     QMenu* presets = menuBar()->addMenu(tr("&Presets"));
     presets->setToolTipsVisible(true);
-    for (const hs::PresetInfo& info : hs::listPresets(presetFolder())) {
+    std::vector<hs::PresetInfo> infos;
+    try {
+        infos = hs::listPresets(presetFolder());
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("No presets: %1").arg(QString::fromUtf8(e.what())), 10000);
+    }
+    for (const hs::PresetInfo& info : infos) {
         const QString name = QString::fromStdString(info.name);
         QAction* action = presets->addAction(QStringLiteral("%1 - %2").arg(name, QString::fromStdString(info.title)),
                                              this, [this, name] { loadPreset(name); });
@@ -207,7 +213,12 @@ void MainWindow::buildMenus()
 
 bool MainWindow::loadPreset(const QString& name)
 {
-    const hs::ScenarioResult result = hs::loadPreset(presetFolder(), name.toStdString());
+    hs::ScenarioResult result;
+    try {
+        result = hs::loadPreset(presetFolder(), name.toStdString());
+    } catch (const std::exception& e) {
+        result.error = e.what();
+    }
     if (!result.error.empty()) {
         showError(tr("Preset"), QString::fromStdString(result.error));
         return false;

@@ -3,6 +3,7 @@
 
 #include "decimate.hpp"
 #include "displayunits.hpp"
+#include "figurestyle.hpp"
 #include "qtext.hpp"
 #include "signalchart.hpp"
 
@@ -14,13 +15,13 @@
 namespace hsui {
 
 namespace {
-// The plotted signals, top to bottom, and their colours.
-constexpr std::array<const char*, PlotPanel::plotCount> plottedKeys = {"v", "y", "p1", "p2"};
-const std::array<QColor, PlotPanel::plotCount> plotColors = {QColor(20, 90, 200), QColor(20, 140, 60),
-                                                              QColor(200, 40, 40), QColor(130, 40, 170)};
-const QColor stuckColor(90, 140, 255, 55);
-const QColor stopColor(255, 140, 0, 200);
-const QColor cavitationColor(230, 0, 0, 200);
+// The plotted signals, their colours and the band colours: declared once in figurestyle.hpp, shared
+// with the headless figures of hs_render.
+using style::plottedKeys;
+const auto& plotColors = style::signalColors;
+const QColor& stuckColor = style::stuckColor;
+const QColor& stopColor = style::stopColor;
+const QColor& cavitationColor = style::cavitationColor;
 
 bool isStuck(const hs::Sample& s) { return s.stuck(); }
 bool isAtStop(const hs::Sample& s) { return s.atStop(); }
