@@ -1,0 +1,320 @@
+// The friction views (see frictionviews.hpp).
+#include "friction/frictionviews.hpp"
+
+#include "decimate.hpp"
+#include "displayunits.hpp"
+#include "qtext.hpp"
+#include "render/figurestyle.hpp"
+#include "signalchart.hpp"
+#include "simcontroller.hpp"
+#include "xychart.hpp"
+
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hsui {
+
+namespace {
+const QColor characteristicColor(30, 30, 34);
+const QColor trajectoryColor(20, 90, 200, 90);
+const QColor phaseColor(20, 90, 200, 150);
+const QColor liveColor(220, 30, 30);
+const QColor stuckMarkerColor(60, 110, 240, 200);
+const QColor forceColor(20, 120, 120);
+const QColor thresholdColor(230, 120, 0);
+
+// Keeps a point of a path only when it lies at least a pixel from the last one kept.
+struct PathThinner {
+    PathThinner(QList<QPointF>& points, double xScale, double yScale, double pixels = 1.0)
+        : out(points), sx(xScale), sy(yScale), minPixels(pixels) {}
+    QList<QPointF>& out;
+    double sx, sy;       // pixels per display unit
+    double minPixels;
+    bool any = false;
+    QPointF last;
+    void add(QPointF p)
+    {
+        if (any && std::hypot((p.x() - last.x()) * sx, (p.y() - last.y()) * sy) < minPixels)
+            return;
+        out.append(p);
+        last = p;
+        any = true;
+    }
+};
+
+void extend(Range& r, double v)
+{
+    if (!r.valid)
+        r = {v, v, true};
+    r.min = std::min(r.min, v);
+    r.max = std::max(r.max, v);
+}
+
+bool isStuck(const hs::Sample& s) { return s.stuck(); }
+double drivingForce(const hs::Sample& s) { return s.drivingForce; }
+
+// A titled column of the views.
+QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* parent)
+{
+    auto* box = new QWidget(parent);
+    auto* layout = new QVBoxLayout(box);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->setSpacing(1);
+    auto* label = new QLabel(title, box);
+    label->setStyleSheet(QStringLiteral("font-weight: bold"));
+    layout->addWidget(label);
+    if (extra)
+        layout->addWidget(extra);
+    layout->addWidget(chart, 1);
+    return box;
+}
+} // namespace
+
+FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits& units, QWidget* parent)
+    : QWidget(parent), m_controller(controller), m_units(units)
+{
+    // Friction against velocity: the visited part of the characteristic glows under it.
+    m_fv = new XYChart(this);
+    m_fvTrajectory = m_fv->addLine(tr("recent"), trajectoryColor, 5.0);
+    m_fvNegative = m_fv->addLine(tr("characteristic"), characteristicColor, 1.6);
+    m_fvSegment = m_fv->addLine(QString(), characteristicColor, 1.6);
+    m_fvPositive = m_fv->addLine(QString(), characteristicColor, 1.6);
+    m_fvLive = m_fv->addMarkers(tr("now"), liveColor, 10.0);
+
+    // Phase portrait: the stick phases are points on v = 0.
+    m_phase = new XYChart(this);
+    m_phTrajectory = m_phase->addLine(tr("recent"), phaseColor, 1.2);
+    m_phStuck = m_phase->addMarkers(tr("stuck"), stuckMarkerColor, 7.0);
+    m_phLive = m_phase->addMarkers(tr("now"), liveColor, 10.0);
+
+    // Driving force against the stiction threshold.
+    m_driving = new SignalChart(this);
+    m_driving->setSeriesCount(3);
+    m_driving->setMinimumHeight(160);
+    m_margin = new QLabel(this);
+    m_margin->setTextFormat(Qt::RichText);
+
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(4);
+    layout->addWidget(titled(tr("Friction force against velocity (paper Fig. 4)"), m_fv, nullptr, this), 2);
+    layout->addWidget(titled(tr("Phase portrait: velocity against displacement"), m_phase, nullptr, this), 2);
+    layout->addWidget(titled(tr("Driving force F_d = p1 - p2 - K y against the stiction threshold"), m_driving, m_margin, this), 3);
+
+    connect(&controller, &SimController::frameReady, this, &FrictionViews::refresh);
+    connect(&controller, &SimController::historyCleared, this, &FrictionViews::refresh);
+    connect(&controller, &SimController::parametersChanged, this, &FrictionViews::refresh);
+    connect(&units, &DisplayUnits::changed, this, [this] {
+        restyle();
+        refresh();
+    });
+    restyle();
+}
+
+void FrictionViews::restyle()
+{
+    const hs::SignalSpec* v = hs::findSignal("v");
+    const hs::SignalSpec* y = hs::findSignal("y");
+    const hs::SignalSpec* f = hs::findSignal("friction");
+    const QString force = m_units.unit(*f);
+    m_fv->setAxisTitles(QStringLiteral("v [%1]").arg(m_units.unit(*v)), QStringLiteral("F_f [%1]").arg(force));
+    m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)), QStringLiteral("v [%1]").arg(m_units.unit(*v)));
+    m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
+    m_driving->setTimeAxisVisible(true, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
+    m_driving->setSeriesStyle(0, QStringLiteral("F_d"), forceColor);
+    m_driving->setSeriesStyle(1, QStringLiteral("+f_s"), thresholdColor);
+    m_driving->setSeriesStyle(2, QStringLiteral("-f_s"), thresholdColor);
+    m_driving->refitValues();
+}
+
+void FrictionViews::setWindowLength(double length)
+{
+    m_window = std::max(length, 1e-6);
+    refresh();
+}
+
+void FrictionViews::showEvent(QShowEvent* event)
+{
+    QWidget::showEvent(event);
+    refresh();
+}
+
+void FrictionViews::refresh()
+{
+    if (!isVisible())
+        return;
+    drawTrajectories();
+    drawDrivingForce();
+}
+
+void FrictionViews::drawTrajectories()
+{
+    const History& history = m_controller.history();
+    const hs::Parameters& p = m_controller.parameters();
+    const double fv = m_units.factor(hs::PhysicalDim::Velocity);
+    const double fy = m_units.factor(hs::PhysicalDim::Displacement);
+    const double ff = m_units.factor(hs::PhysicalDim::Force);
+    const double fc = p.coulomb * ff;
+    const double fs = p.stiction * ff;
+
+    // The recent trajectories, walking back from the newest sample until the window or the budget
+    // ends; thinned to a pixel with the current axes.
+    m_fvPoints.clear();
+    m_phPoints.clear();
+    m_stuckPoints.clear();
+    const QSizeF fvSize = m_fv->plotSize();
+    const QSizeF phSize = m_phase->plotSize();
+    PathThinner fvPath{m_fvPoints, fvSize.width() / (m_fv->xMax() - m_fv->xMin()), fvSize.height() / (m_fv->yMax() - m_fv->yMin())};
+    PathThinner phPath{m_phPoints, phSize.width() / (m_phase->xMax() - m_phase->xMin()),
+                       phSize.height() / (m_phase->yMax() - m_phase->yMin())};
+    PathThinner stuckMarks{m_stuckPoints, phPath.sx, phPath.sy, 4.0};
+    Range vRange, fRange, yRange;
+    extend(vRange, 0.0);
+    extend(fRange, fs);
+    extend(fRange, -fs);
+    if (!history.empty()) {
+        const double t0 = history.back().t - m_window;
+        std::size_t first = history.lowerBound(t0);
+        if (first > 0)
+            --first;
+        const auto segments = history.segments(first, history.size());
+        bool newerStuck = false;
+        bool full = false;
+        for (auto seg = segments.rbegin(); seg != segments.rend() && !full; ++seg) {
+            for (auto s = seg->rbegin(); s != seg->rend(); ++s) {
+                const double v = s->v * fv, y = s->y * fy, f = s->friction * ff;
+                extend(vRange, v);
+                extend(fRange, f);
+                extend(yRange, y);
+                fvPath.add({v, f});
+                phPath.add({y, v});
+                // One marker per stick phase (seen from its end, walking back).
+                if (s->stuck() && !newerStuck)
+                    stuckMarks.add({y, 0.0});
+                newerStuck = s->stuck();
+                if (m_fvPoints.size() >= trajectoryBudget || m_phPoints.size() >= trajectoryBudget) {
+                    full = true;
+                    break;
+                }
+            }
+        }
+    }
+    std::reverse(m_fvPoints.begin(), m_fvPoints.end());
+    std::reverse(m_phPoints.begin(), m_phPoints.end());
+
+    // Axes first: the characteristic's branches run to the edges of the velocity axis.
+    m_fv->fit(vRange, fRange, true, true);
+    m_phase->fit(yRange, vRange, false, true);
+    const double vLeft = m_fv->xMin(), vRight = m_fv->xMax();
+    m_fv->replace(m_fvNegative, {QPointF(vLeft, -fc), QPointF(0.0, -fc)});
+    m_fv->replace(m_fvSegment, {QPointF(0.0, -fs), QPointF(0.0, fs)});
+    m_fv->replace(m_fvPositive, {QPointF(0.0, fc), QPointF(vRight, fc)});
+    m_fv->replace(m_fvTrajectory, m_fvPoints);
+    m_phase->replace(m_phTrajectory, m_phPoints);
+    m_phase->replace(m_phStuck, m_stuckPoints);
+
+    // The live points.
+    if (history.empty()) {
+        m_fv->replace(m_fvLive, {});
+        m_phase->replace(m_phLive, {});
+        return;
+    }
+    const hs::Sample& now = history.back();
+    m_fv->replace(m_fvLive, {QPointF(now.v * fv, now.friction * ff)});
+    m_phase->replace(m_phLive, {QPointF(now.y * fy, now.v * fv)});
+}
+
+void FrictionViews::drawDrivingForce()
+{
+    const History& history = m_controller.history();
+    const double ff = m_units.factor(hs::PhysicalDim::Force);
+    const double tf = m_units.timeFactor();
+    const double fs = m_controller.parameters().stiction * ff;
+
+    // The same window as the main plots: it ends at the newest sample.
+    const double tEnd = history.empty() ? 0.0 : history.back().t;
+    const double t1 = std::max(m_window, tEnd);
+    const double t0 = t1 - m_window;
+    std::size_t first = history.lowerBound(t0);
+    if (first > 0)
+        --first;
+    DigestRequest request;
+    request.t0 = t0;
+    request.t1 = t1;
+    request.columns = m_driving->plotWidth();
+    request.xFactor = tf;
+    request.values = {drivingForce};
+    request.yFactors = {ff};
+    request.flags = {isStuck};
+    Digest result;
+    digest(history, first, history.size(), request, result);
+
+    std::vector<Band> bands(1);
+    bands[0].color = style::stuckColor;
+    bands[0].weights = std::move(result.shadings[0].weights);
+    bands[0].intervals = std::move(result.shadings[0].intervals);
+    for (Interval& iv : bands[0].intervals) {
+        iv.from *= tf;
+        iv.to *= tf;
+    }
+    m_thresholds[0] = {QPointF(t0 * tf, fs), QPointF(t1 * tf, fs)};
+    m_thresholds[1] = {QPointF(t0 * tf, -fs), QPointF(t1 * tf, -fs)};
+    Range range = result.ranges[0];
+    extend(range, fs);
+    extend(range, -fs);
+    m_driving->setTimeRange(t0 * tf, t1 * tf);
+    m_driving->replaceSeries(0, result.points[0]);
+    m_driving->replaceSeries(1, m_thresholds[0]);
+    m_driving->replaceSeries(2, m_thresholds[1]);
+    m_driving->fitValues(range);
+    m_driving->setBands(std::move(bands));
+
+    // The margin to breakaway: the piston breaks away when |F_d| - f_s reaches zero.
+    if (history.empty()) {
+        m_margin->setText(QString());
+        return;
+    }
+    const hs::Sample& now = history.back();
+    const double margin = std::abs(now.drivingForce) * ff - fs;
+    if (now.stuck())
+        m_margin->setText(tr("<b>stuck</b>: |F_d| - f_s = %1 %2 (breaks away when it reaches 0)")
+                              .arg(formatDisplay(margin), m_units.unit(*hs::findSignal("friction"))));
+    else if (now.atStop())
+        m_margin->setText(tr("at an end stop"));
+    else
+        m_margin->setText(tr("slipping: F_f = f_c sgn(v) = %1").arg(formatDisplay(now.friction * ff)));
+}
+
+QList<QPointF> FrictionViews::characteristicLine(int index) const
+{
+    const int series[] = {m_fvNegative, m_fvSegment, m_fvPositive};
+    return index >= 0 && index < 3 ? m_fv->points(series[index]) : QList<QPointF>{};
+}
+
+QPointF FrictionViews::operatingPoint() const
+{
+    const QList<QPointF> p = m_fv->points(m_fvLive);
+    return p.isEmpty() ? QPointF(std::nan(""), std::nan("")) : p.front();
+}
+
+QPointF FrictionViews::phasePoint() const
+{
+    const QList<QPointF> p = m_phase->points(m_phLive);
+    return p.isEmpty() ? QPointF(std::nan(""), std::nan("")) : p.front();
+}
+
+int FrictionViews::trajectoryPoints() const
+{
+    return static_cast<int>(m_fv->points(m_fvTrajectory).size());
+}
+
+QString FrictionViews::marginText() const
+{
+    return m_margin->text();
+}
+
+} // namespace hsui

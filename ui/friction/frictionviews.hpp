@@ -1,0 +1,77 @@
+// The friction views, for seeing why and when the piston sticks and breaks away (MODEL.md section 3):
+//   1. friction force against velocity (the paper's Fig. 4): the static characteristic of the
+//      current parameters (F_f = +-f_c for v != 0, the segment from -f_s to +f_s at v = 0), the
+//      recent trajectory (v, F_f) faint under it, and the live operating point;
+//   2. the phase portrait, velocity against displacement: recent trajectory, a marker where each
+//      stick phase held the piston, and the live point;
+//   3. the driving force F_d = p1 - p2 - K y over the scrolling time window against the lines
+//      +f_s and -f_s, stuck intervals shaded, and the current margin |F_d| - f_s while stuck.
+// They draw the samples the main plots draw (the controller's history, no second simulation),
+// once per frame, decimated: the trajectories to about one point per pixel travelled, newest first
+// within a point budget; the driving force to two points per pixel column. Values follow the
+// nondimensional / physical switch. A hidden view costs nothing.
+#pragma once
+
+#include <QList>
+#include <QPointF>
+#include <QWidget>
+
+#include <array>
+
+class QLabel;
+
+namespace hsui {
+
+class DisplayUnits;
+class SignalChart;
+class SimController;
+class XYChart;
+
+class FrictionViews : public QWidget {
+    Q_OBJECT
+public:
+    // Points of a trajectory at most (newest first), per plot.
+    static constexpr int trajectoryBudget = 3000;
+
+    FrictionViews(const SimController& controller, const DisplayUnits& units, QWidget* parent = nullptr);
+
+    // Length of the driving-force window and of the recent trajectories, nondimensional.
+    void setWindowLength(double length);
+    // Redraw from the controller's history and parameters (connected to its frames).
+    void refresh();
+
+    // What is on show, in display units, for the tests.
+    // The characteristic: 0 = v < 0 branch, 1 = the segment at v = 0, 2 = v > 0 branch.
+    QList<QPointF> characteristicLine(int index) const;
+    QPointF operatingPoint() const;      // (v, F_f) of the newest sample
+    QPointF phasePoint() const;          // (y, v) of the newest sample
+    int trajectoryPoints() const;        // of the friction-velocity plot
+    // The threshold lines of the driving-force plot: 0 = +f_s, 1 = -f_s.
+    QList<QPointF> thresholdLine(int index) const { return m_thresholds[static_cast<std::size_t>(index)]; }
+    QString marginText() const;
+
+protected:
+    void showEvent(QShowEvent* event) override;
+
+private:
+    void restyle();
+    void drawTrajectories();
+    void drawDrivingForce();
+
+    const SimController& m_controller;
+    const DisplayUnits& m_units;
+    double m_window = 100.0;
+
+    XYChart* m_fv = nullptr;
+    XYChart* m_phase = nullptr;
+    SignalChart* m_driving = nullptr;
+    QLabel* m_margin = nullptr;
+    // Series indices in the x-y charts.
+    int m_fvTrajectory = 0, m_fvNegative = 0, m_fvSegment = 0, m_fvPositive = 0, m_fvLive = 0;
+    int m_phTrajectory = 0, m_phStuck = 0, m_phLive = 0;
+    std::array<QList<QPointF>, 2> m_thresholds;
+    // Buffers kept from frame to frame.
+    QList<QPointF> m_fvPoints, m_phPoints, m_stuckPoints;
+};
+
+} // namespace hsui
