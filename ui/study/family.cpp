@@ -1,0 +1,85 @@
+// Labels, curves and exports of a family of runs (see family.hpp).
+#include "family.hpp"
+
+#include "figurerenderer.hpp"
+#include "qtext.hpp"
+
+#include <QDir>
+
+namespace hsui {
+
+namespace {
+QString valueText(const hs::SweepResult& sweep, const hs::SweepRun& run)
+{
+    const hs::ParamSpec* spec = hs::findParameter(sweep.key);
+    return spec ? qs(hs::formatValue(run.parameters, *spec)) : QString::number(run.value);
+}
+} // namespace
+
+QStringList familyLabels(const hs::SweepResult& sweep)
+{
+    QStringList labels;
+    for (const hs::SweepRun& run : sweep.runs)
+        labels << QStringLiteral("%1 = %2").arg(qs(sweep.key), valueText(sweep, run));
+    return labels;
+}
+
+std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep)
+{
+    const QStringList labels = familyLabels(sweep);
+    std::vector<FamilyCurve> curves;
+    for (std::size_t k = 0; k < sweep.runs.size(); ++k)
+        if (!sweep.runs[k].samples.empty())
+            curves.push_back({labels[static_cast<qsizetype>(k)], sweep.runs[k].samples});
+    return curves;
+}
+
+QString familyFileName(const hs::SweepResult& sweep, std::size_t run)
+{
+    return QStringLiteral("%1=%2.csv").arg(qs(sweep.key), valueText(sweep, sweep.runs.at(run)));
+}
+
+ExportResult exportFamilyCsv(const QString& folder, const Family& family)
+{
+    if (family.empty())
+        return {false, QStringLiteral("No family to export")};
+    const QDir dir(folder);
+    if (!dir.exists())
+        return {false, QStringLiteral("%1: the folder does not exist").arg(QDir::toNativeSeparators(folder))};
+    // Each member with the scenario that reproduces it (the base with the swept value).
+    int written = 0;
+    for (std::size_t k = 0; k < family.sweep.runs.size(); ++k) {
+        const hs::SweepRun& run = family.sweep.runs[k];
+        hs::Scenario scenario = family.base;
+        scenario.family = {};
+        scenario.parameters = run.parameters;
+        scenario.duration = run.duration;
+        scenario.cycles = 0;
+        scenario.outputStep = run.outputStep;
+        const ExportResult r = exportCsv(dir.filePath(familyFileName(family.sweep, k)), run.samples, scenario);
+        if (!r.ok)
+            return {false, QStringLiteral("After %1 of %2 files: %3").arg(written).arg(family.sweep.runs.size()).arg(r.message)};
+        ++written;
+    }
+    return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios) to %2")
+                      .arg(written)
+                      .arg(QDir::toNativeSeparators(dir.absolutePath()))};
+}
+
+ExportResult exportFamilyFigure(const QString& path, const Family& family)
+{
+    if (family.empty())
+        return {false, QStringLiteral("No family to export")};
+    Figure figure;
+    figure.title = family.title;
+    figure.subtitle = QStringLiteral("one curve per value of %1").arg(qs(family.sweep.key));
+    for (const FamilyCurve& c : familyCurves(family.sweep))
+        figure.curves.push_back({c.label, c.samples});
+    const FigureFormat format = path.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? FigureFormat::Svg : FigureFormat::Png;
+    const std::string error = saveFigure(figure, QSize(1600, 1000), format, path);
+    if (!error.empty())
+        return {false, qs(error)};
+    return {true, QStringLiteral("Wrote %1").arg(QDir::toNativeSeparators(path))};
+}
+
+} // namespace hsui

@@ -1,0 +1,37 @@
+// A family of runs as the GUI shows and exports it: the result of a sweep (hs::SweepResult) with a
+// legend label per member ("mass = 2", "input = step"), the curves handed to the plots, and the
+// exports: one CSV per member into a folder (hsui::exportCsv, so each CSV is the CLI's bytes and
+// carries its scenario file beside it) and the figure through the headless renderer.
+#pragma once
+
+#include "exporter.hpp"
+#include "familyoverlay.hpp"
+#include "study.hpp"
+
+#include <QString>
+#include <QStringList>
+
+#include <vector>
+
+namespace hsui {
+
+struct Family {
+    QString title;          // e.g. the preset's name, or "Sweep of mass"
+    hs::Scenario base;      // the scenario the members vary
+    hs::SweepResult sweep;  // the runs, in the order of the values
+    bool empty() const { return sweep.runs.empty(); }
+};
+
+// "key = value" for each run, the value as the parameter table writes it.
+QStringList familyLabels(const hs::SweepResult& sweep);
+// The curves of the runs that produced samples (spans into sweep).
+std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep);
+// The CSV file name of a member: "<key>=<value>.csv", as `hydroservo-cli sweep` names it.
+QString familyFileName(const hs::SweepResult& sweep, std::size_t run);
+
+// One CSV (and its scenario file) per member into folder.
+ExportResult exportFamilyCsv(const QString& folder, const Family& family);
+// The four-panel figure with one curve per member and a legend, PNG or SVG by the suffix.
+ExportResult exportFamilyFigure(const QString& path, const Family& family);
+
+} // namespace hsui

@@ -1,0 +1,362 @@
+// The frequency response window (see frequencywindow.hpp).
+#include "frequencywindow.hpp"
+
+#include "appsettings.hpp"
+#include "figurestyle.hpp"
+#include "frequencychart.hpp"
+#include "qtext.hpp"
+#include "studyrunner.hpp"
+
+#include <QCheckBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSaveFile>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QVBoxLayout>
+
+#include <cmath>
+#include <numbers>
+
+namespace hsui {
+
+namespace {
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+QString complexText(std::complex<double> z)
+{
+    return QStringLiteral("%1 %2 %3j")
+        .arg(z.real(), 0, 'g', 5)
+        .arg(z.imag() < 0 ? QLatin1Char('-') : QLatin1Char('+'))
+        .arg(std::abs(z.imag()), 0, 'g', 5);
+}
+
+std::string cell(double v)
+{
+    return std::isfinite(v) ? hs::formatNumber(v == 0.0 ? 0.0 : v) : std::string();
+}
+} // namespace
+
+FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
+{
+    setWindowTitle(tr("Frequency response of the fundamental"));
+    m_runner = new StudyRunner(this);
+    auto* layout = new QVBoxLayout(this);
+
+    // The sweep: from, to, points, spacing; Run, Cancel, Export.
+    auto* form = new QHBoxLayout();
+    m_from = new QLineEdit(QStringLiteral("0.02"), this);
+    m_to = new QLineEdit(QStringLiteral("5"), this);
+    m_points = new QSpinBox(this);
+    m_points->setRange(1, 200);
+    m_points->setValue(16);
+    m_log = new QCheckBox(tr("log spacing"), this);
+    m_log->setChecked(true);
+    m_run = new QPushButton(tr("Run"), this);
+    m_cancel = new QPushButton(tr("Cancel"), this);
+    m_export = new QPushButton(tr("Export CSV..."), this);
+    form->addWidget(new QLabel(tr("w from"), this));
+    form->addWidget(m_from);
+    form->addWidget(new QLabel(tr("to"), this));
+    form->addWidget(m_to);
+    form->addWidget(new QLabel(tr("points"), this));
+    form->addWidget(m_points);
+    form->addWidget(m_log);
+    form->addWidget(m_run);
+    form->addWidget(m_cancel);
+    form->addWidget(m_export);
+    form->addStretch(1);
+    layout->addLayout(form);
+    auto* status = new QHBoxLayout();
+    m_progress = new QProgressBar(this);
+    m_message = new QLabel(this);
+    m_message->setWordWrap(true);
+    status->addWidget(m_progress, 1);
+    status->addWidget(m_message, 2);
+    layout->addLayout(status);
+
+    // Plots on the left, the numbers on the right.
+    auto* body = new QHBoxLayout();
+    auto* plots = new QSplitter(Qt::Vertical, this);
+    m_amplitude = new FrequencyChart(plots);
+    m_amplitude->setAxisTitles(tr("input frequency w (nondimensional, log)"), tr("|X1| / A"));
+    m_phase = new FrequencyChart(plots);
+    m_phase->setAxisTitles(tr("input frequency w (nondimensional, log)"), tr("phase of X1 [deg]"));
+    plots->addWidget(m_amplitude);
+    plots->addWidget(m_phase);
+    m_numbers = new QLabel(this);
+    m_numbers->setWordWrap(true);
+    m_numbers->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_numbers->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    m_numbers->setMinimumWidth(260);
+    m_numbers->setMaximumWidth(320);
+    body->addWidget(plots, 1);
+    body->addWidget(m_numbers);
+    layout->addLayout(body, 1);
+    resize(1200, 800);
+
+    connect(m_run, &QPushButton::clicked, this, [this] { start(); });
+    connect(m_cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
+    connect(m_export, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export frequency response"),
+                                                          QDir(AppSettings::exportFolder()).filePath(QStringLiteral("freqresp.csv")),
+                                                          tr("CSV files (*.csv)"));
+        if (path.isEmpty())
+            return;
+        AppSettings::setExportFolder(QFileInfo(path).absolutePath());
+        const QString error = exportCsv(path);
+        showMessage(error.isEmpty() ? tr("Wrote %1").arg(QDir::toNativeSeparators(path)) : error, !error.isEmpty());
+    });
+    connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+        m_message->setText(tr("%1 of %2 frequencies done").arg(done).arg(total));
+    });
+    connect(m_runner, &StudyRunner::finished, this, &FrequencyWindow::onFinished);
+    setRunning(false);
+    showNumbers();
+}
+
+void FrequencyWindow::setBaseParameters(const hs::Parameters& p)
+{
+    m_base = p;
+    showNumbers();
+}
+
+void FrequencyWindow::setSweep(double from, double to, int points, bool logarithmic)
+{
+    m_from->setText(QString::number(from, 'g', 17));
+    m_to->setText(QString::number(to, 'g', 17));
+    m_points->setValue(points);
+    m_log->setChecked(logarithmic);
+}
+
+QString FrequencyWindow::readOptions(hs::FrequencyResponseOptions& out) const
+{
+    // Both ends inside the table's range of omega, from below to.
+    const hs::ParamSpec* omega = hs::findParameter("omega");
+    bool ok = false;
+    const double from = m_from->text().toDouble(&ok);
+    if (!ok)
+        return tr("w from = '%1': not a number").arg(m_from->text());
+    const double to = m_to->text().toDouble(&ok);
+    if (!ok)
+        return tr("w to = '%1': not a number").arg(m_to->text());
+    for (const double w : {from, to})
+        if (std::string e = hs::checkRange(*omega, w); !e.empty())
+            return qs(e);
+    if (m_points->value() > 1 && !(to > from))
+        return tr("omega: 'to' (%1) must be above 'from' (%2)").arg(to).arg(from);
+    out.omegaFrom = from;
+    out.omegaTo = to;
+    out.points = m_points->value();
+    out.logarithmic = m_log->isChecked();
+    return {};
+}
+
+QString FrequencyWindow::start()
+{
+    if (m_runner->busy())
+        return tr("A sweep is running");
+    hs::FrequencyResponseOptions fr;
+    if (QString e = readOptions(fr); !e.isEmpty()) {
+        showMessage(e, true);
+        return e;
+    }
+    m_runner->startFrequencyResponse(m_base, fr);
+    m_progress->setRange(0, fr.points);
+    m_progress->setValue(0);
+    showMessage(tr("Running %1 frequencies...").arg(fr.points), false);
+    m_amplitude->setLogarithmic(fr.logarithmic);
+    m_phase->setLogarithmic(fr.logarithmic);
+    const QString axis = fr.logarithmic ? tr("input frequency w (nondimensional, log)") : tr("input frequency w (nondimensional)");
+    m_amplitude->setAxisTitles(axis, tr("|X1| / A"));
+    m_phase->setAxisTitles(axis, tr("phase of X1 [deg]"));
+    setRunning(true);
+    return {};
+}
+
+void FrequencyWindow::cancel()
+{
+    m_runner->cancel();
+}
+
+void FrequencyWindow::onFinished()
+{
+    setRunning(false);
+    m_result = m_runner->frequencyResult();
+    if (!m_result.error.empty()) {
+        showMessage(qs(m_result.error), true);
+    } else {
+        // Failed points are named; a cancelled sweep shows the points that finished.
+        QStringList notes;
+        for (const hs::FrequencyPoint& pt : m_result.points) {
+            if (pt.status != hs::AdvanceStatus::Ok)
+                notes << tr("w = %1: %2").arg(pt.omega).arg(qs(pt.message));
+            else if (!pt.steady)
+                notes << tr("w = %1 not steady after %2 cycles").arg(pt.omega).arg(pt.cycles);
+        }
+        QString text = m_result.cancelled ? tr("Cancelled: %1 frequencies done.").arg(m_result.points.size())
+                                          : tr("%1 frequencies done.").arg(m_result.points.size());
+        if (!notes.isEmpty())
+            text += QLatin1Char(' ') + notes.join(QStringLiteral("; "));
+        showMessage(text, false);
+    }
+    showResult();
+    showNumbers();
+    emit done();
+}
+
+void FrequencyWindow::showResult()
+{
+    // Measured ratios and phases of v, p1, p2 with markers; the linear model dashed.
+    struct Output {
+        const char* name;
+        QColor color;
+        hs::Gain hs::ResponsePoint::*gain;
+    };
+    const Output outputs[] = {{"v", style::signalColors[0], &hs::ResponsePoint::velocity},
+                              {"p1", style::signalColors[2], &hs::ResponsePoint::pressure1},
+                              {"p2", style::signalColors[3], &hs::ResponsePoint::pressure2}};
+    std::vector<FrequencyCurve> amplitude, phase;
+    for (const Output& o : outputs) {
+        FrequencyCurve a{QStringLiteral("|%1_1| / A").arg(QLatin1String(o.name)), o.color, false, true, {}};
+        FrequencyCurve p{QStringLiteral("%1_1").arg(QLatin1String(o.name)), o.color, false, true, {}};
+        for (const hs::FrequencyPoint& pt : m_result.points) {
+            if (pt.status != hs::AdvanceStatus::Ok)
+                continue;
+            const hs::Gain& g = pt.response.*o.gain;
+            a.points.append(QPointF(pt.omega, g.amplitude));
+            p.points.append(QPointF(pt.omega, g.phase * kDegrees));
+        }
+        FrequencyCurve la{a.name + tr(" linear"), o.color, true, false, {}};
+        FrequencyCurve lp{p.name + tr(" linear"), o.color, true, false, {}};
+        for (const hs::ResponsePoint& r : m_result.linearPoints) {
+            const hs::Gain& g = r.*o.gain;
+            if (std::isfinite(g.amplitude)) {
+                la.points.append(QPointF(r.omega, g.amplitude));
+                lp.points.append(QPointF(r.omega, g.phase * kDegrees));
+            }
+        }
+        amplitude.push_back(std::move(a));
+        phase.push_back(std::move(p));
+        amplitude.push_back(std::move(la));
+        phase.push_back(std::move(lp));
+    }
+    m_amplitude->setCurves(amplitude);
+    m_phase->setCurves(phase);
+    m_export->setEnabled(!m_result.points.empty());
+}
+
+void FrequencyWindow::showNumbers()
+{
+    // The linear model at the operating point (of the run, or of the current parameters).
+    hs::Parameters p = m_base;
+    p.input = hs::InputKind::Sine;
+    const hs::Linearisation lin = m_result.points.empty() ? hs::linearise(p) : m_result.linear;
+    QString html = tr("<b>Linearised model</b>");
+    if (!lin.error.empty()) {
+        html += QStringLiteral("<br>%1").arg(qs(lin.error).toHtmlEscaped());
+    } else {
+        html += tr("<br>at p1 = %1, p2 = %2, y = %3, z = %4")
+                    .arg(lin.point.x[0], 0, 'g', 4)
+                    .arg(lin.point.x[1], 0, 'g', 4)
+                    .arg(lin.point.x[2], 0, 'g', 4)
+                    .arg(lin.point.z, 0, 'g', 4);
+        html += tr("<br>eigenvalues:");
+        for (const std::complex<double>& e : lin.eigenvalues)
+            html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e));
+        if (lin.oscillatory)
+            html += tr("<br>hydraulic natural frequency w_h = <b>%1</b><br>damping ratio zeta = <b>%2</b>")
+                        .arg(lin.naturalFrequency, 0, 'g', 5)
+                        .arg(lin.dampingRatio, 0, 'g', 4);
+        else
+            html += tr("<br>no oscillatory pole pair (overdamped)");
+    }
+    // The measured peak of the velocity ratio, and whether it sits at an end of the range.
+    html += tr("<br><br><b>Measured (describing function)</b>");
+    const hs::FrequencyPoint* peak = nullptr;
+    for (const hs::FrequencyPoint& pt : m_result.points)
+        if (pt.status == hs::AdvanceStatus::Ok && (!peak || pt.response.velocity.amplitude > peak->response.velocity.amplitude))
+            peak = &pt;
+    if (!peak) {
+        html += tr("<br>no run yet");
+    } else {
+        html += tr("<br>resonance peak of |v_1| / A = <b>%1</b> at w = <b>%2</b>")
+                    .arg(peak->response.velocity.amplitude, 0, 'g', 4)
+                    .arg(peak->omega, 0, 'g', 4);
+        if (peak == &m_result.points.front() || peak == &m_result.points.back())
+            html += tr("<br>(at an end of the range: widen it to see the peak)");
+        html += tr("<br>phase there: %1 deg").arg(peak->response.velocity.phase * kDegrees, 0, 'f', 1);
+    }
+    html += tr("<br><br><span style='color:gray'>Phases of a zero amplitude (the piston held by stiction) mean nothing.</span>");
+    m_numbers->setText(html);
+}
+
+QString FrequencyWindow::numbersText() const
+{
+    return m_numbers->text();
+}
+
+QString FrequencyWindow::message() const
+{
+    return m_message->text();
+}
+
+std::string FrequencyWindow::csvText() const
+{
+    std::string text =
+        "omega,cycles,steady,v_ratio,v_phase,y_ratio,y_phase,p1_ratio,p1_phase,p2_ratio,p2_phase,"
+        "linear_v_ratio,linear_v_phase,linear_p1_ratio,linear_p1_phase,linear_p2_ratio,linear_p2_phase\n";
+    for (std::size_t k = 0; k < m_result.points.size(); ++k) {
+        const hs::FrequencyPoint& pt = m_result.points[k];
+        const hs::ResponsePoint& r = pt.response;
+        std::string row = cell(pt.omega) + "," + std::to_string(pt.cycles) + "," + (pt.steady ? "1" : "0");
+        for (const hs::Gain& g : {r.velocity, r.displacement, r.pressure1, r.pressure2})
+            row += "," + cell(g.amplitude) + "," + cell(g.phase);
+        // The linear response at the same frequency (the lists run in the same order).
+        const hs::ResponsePoint* lin = nullptr;
+        for (const hs::ResponsePoint& l : m_result.linearPoints)
+            if (l.omega == pt.omega)
+                lin = &l;
+        if (lin)
+            for (const hs::Gain& g : {lin->velocity, lin->pressure1, lin->pressure2})
+                row += "," + cell(g.amplitude) + "," + cell(g.phase);
+        else
+            row += ",,,,,,";
+        text += row + "\n";
+    }
+    return text;
+}
+
+QString FrequencyWindow::exportCsv(const QString& path) const
+{
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly))
+        return tr("%1: cannot write (%2)").arg(QDir::toNativeSeparators(path), file.errorString());
+    const std::string text = csvText();
+    if (file.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()) || !file.commit())
+        return tr("%1: writing failed (%2)").arg(QDir::toNativeSeparators(path), file.errorString());
+    return {};
+}
+
+void FrequencyWindow::showMessage(const QString& text, bool error)
+{
+    m_message->setStyleSheet(error ? QStringLiteral("color: rgb(190, 0, 0)") : QString());
+    m_message->setText(text);
+}
+
+void FrequencyWindow::setRunning(bool running)
+{
+    m_run->setEnabled(!running);
+    m_cancel->setEnabled(running);
+    m_export->setEnabled(!running && !m_result.points.empty());
+}
+
+} // namespace hsui

@@ -1,0 +1,78 @@
+// The frequency response window: the describing-function view of the nonlinear servo. The input
+// frequency is swept from / to / points (log spacing by default); each point runs to steady state
+// in the background (StudyRunner, progress and Cancel), and two plots show against w the amplitude
+// ratio |X1| / A of the fundamental of the velocity and of the chamber pressures, and its phase in
+// degrees (negative = lag), with the linearised model's response as dashed lines. A box gives the
+// linear model's eigenvalues, hydraulic natural frequency and damping ratio, and the measured
+// resonance peak. The table exports as CSV.
+#pragma once
+
+#include "study.hpp"
+
+#include <QWidget>
+
+class QCheckBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+
+namespace hsui {
+
+class FrequencyChart;
+class StudyRunner;
+
+class FrequencyWindow : public QWidget {
+    Q_OBJECT
+public:
+    explicit FrequencyWindow(QWidget* parent = nullptr);
+
+    // The parameters the sweep starts from (the current ones); the input becomes a sine.
+    void setBaseParameters(const hs::Parameters& p);
+    const hs::Parameters& baseParameters() const { return m_base; }
+    void setSweep(double from, double to, int points, bool logarithmic);
+    // The options of the form, or an error naming the field and the value.
+    QString readOptions(hs::FrequencyResponseOptions& out) const;
+
+    // Start the sweep; empty when it started, otherwise the message (also shown).
+    QString start();
+    void cancel();
+    StudyRunner& runner() const { return *m_runner; }
+    const hs::FrequencyResponse& result() const { return m_result; }
+    FrequencyChart& amplitudeChart() const { return *m_amplitude; }
+    FrequencyChart& phaseChart() const { return *m_phase; }
+    QString numbersText() const;
+    QString message() const;
+    // The table as CSV text (one row per frequency), and written to a file through QSaveFile.
+    std::string csvText() const;
+    QString exportCsv(const QString& path) const;
+
+signals:
+    void done();
+
+private:
+    void onFinished();
+    void showResult();
+    void showNumbers();
+    void showMessage(const QString& text, bool error);
+    void setRunning(bool running);
+
+    hs::Parameters m_base;
+    hs::FrequencyResponse m_result;
+    StudyRunner* m_runner = nullptr;
+    QLineEdit* m_from = nullptr;
+    QLineEdit* m_to = nullptr;
+    QSpinBox* m_points = nullptr;
+    QCheckBox* m_log = nullptr;
+    QPushButton* m_run = nullptr;
+    QPushButton* m_cancel = nullptr;
+    QPushButton* m_export = nullptr;
+    QProgressBar* m_progress = nullptr;
+    QLabel* m_message = nullptr;
+    QLabel* m_numbers = nullptr;
+    FrequencyChart* m_amplitude = nullptr;
+    FrequencyChart* m_phase = nullptr;
+};
+
+} // namespace hsui

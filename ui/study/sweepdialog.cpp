@@ -1,0 +1,288 @@
+// The parameter sweep dialog (see sweepdialog.hpp).
+#include "sweepdialog.hpp"
+
+#include "qtext.hpp"
+#include "studyrunner.hpp"
+
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace hsui {
+
+namespace {
+// One value read through the table and range-checked; the error names the key.
+QString readValue(const hs::ParamSpec& spec, const QString& text, double& value)
+{
+    const std::string item = stdString(text.trimmed());
+    if (item.empty())
+        return QStringLiteral("%1: an empty value (expected a list such as 0.5, 1, 2)").arg(qs(spec.key));
+    const hs::ParseResult parsed = hs::parseValue(spec, item);
+    if (!parsed.error.empty())
+        return qs(parsed.error);
+    if (std::string e = hs::checkRange(spec, parsed.value); !e.empty())
+        return qs(e);
+    value = parsed.value;
+    return {};
+}
+} // namespace
+
+SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
+{
+    setWindowTitle(tr("Parameter sweep"));
+    m_runner = new StudyRunner(this);
+    auto* layout = new QVBoxLayout(this);
+    auto* form = new QFormLayout();
+    layout->addLayout(form);
+
+    // The parameter, from the one table.
+    m_parameter = new QComboBox(this);
+    for (const hs::ParamSpec& spec : hs::parameterTable())
+        m_parameter->addItem(QStringLiteral("%1  (%2, %3)").arg(qs(spec.key), qs(spec.symbol), qs(spec.group)), qs(spec.key));
+    form->addRow(tr("Parameter"), m_parameter);
+    m_range = new QLabel(this);
+    m_range->setWordWrap(true);
+    form->addRow(QString(), m_range);
+
+    // The values: a list, or from / to / count.
+    m_listMode = new QRadioButton(tr("List"), this);
+    m_list = new QLineEdit(this);
+    m_list->setPlaceholderText(tr("e.g. 0.5, 1, 2"));
+    auto* listRow = new QHBoxLayout();
+    listRow->addWidget(m_listMode);
+    listRow->addWidget(m_list, 1);
+    form->addRow(tr("Values"), listRow);
+    m_rangeMode = new QRadioButton(tr("From"), this);
+    m_from = new QLineEdit(this);
+    m_to = new QLineEdit(this);
+    m_count = new QSpinBox(this);
+    m_count->setRange(2, maxValues);
+    m_count->setValue(4);
+    m_spacing = new QComboBox(this);
+    m_spacing->addItems({tr("linear"), tr("log")});
+    auto* rangeRow = new QHBoxLayout();
+    rangeRow->addWidget(m_rangeMode);
+    rangeRow->addWidget(m_from, 1);
+    rangeRow->addWidget(new QLabel(tr("to"), this));
+    rangeRow->addWidget(m_to, 1);
+    rangeRow->addWidget(new QLabel(tr("count"), this));
+    rangeRow->addWidget(m_count);
+    rangeRow->addWidget(m_spacing);
+    form->addRow(QString(), rangeRow);
+    m_listMode->setChecked(true);
+
+    m_duration = new QDoubleSpinBox(this);
+    m_duration->setDecimals(3);
+    m_duration->setRange(1e-3, hs::kMaxDuration);
+    m_duration->setToolTip(tr("Nondimensional time per run. Left at the scenario's own duration, a scenario given in "
+                              "input cycles keeps its cycles for every value (an omega sweep runs the same number of periods)."));
+    form->addRow(tr("Duration"), m_duration);
+
+    // Progress, message, buttons.
+    m_progress = new QProgressBar(this);
+    m_progress->setValue(0);
+    layout->addWidget(m_progress);
+    m_message = new QLabel(this);
+    m_message->setWordWrap(true);
+    layout->addWidget(m_message);
+    auto* buttons = new QDialogButtonBox(this);
+    m_run = buttons->addButton(tr("Run sweep"), QDialogButtonBox::AcceptRole);
+    m_cancel = buttons->addButton(tr("Cancel sweep"), QDialogButtonBox::RejectRole);
+    QPushButton* close = buttons->addButton(QDialogButtonBox::Close);
+    layout->addWidget(buttons);
+    setMinimumWidth(560);
+
+    connect(m_parameter, &QComboBox::currentIndexChanged, this, &SweepDialog::onParameterChanged);
+    connect(m_run, &QPushButton::clicked, this, [this] { start(); });
+    connect(m_cancel, &QPushButton::clicked, this, &SweepDialog::cancel);
+    connect(close, &QPushButton::clicked, this, &QDialog::hide);
+    connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+        m_message->setText(tr("%1 of %2 runs done").arg(done).arg(total));
+    });
+    connect(m_runner, &StudyRunner::finished, this, &SweepDialog::onFinished);
+    setParameter(QStringLiteral("mass"));
+    onParameterChanged();
+    setRunning(false);
+}
+
+void SweepDialog::setBaseScenario(const hs::Scenario& base)
+{
+    m_base = base;
+    m_base.family = {};
+    setDuration(m_base.effectiveDuration());
+}
+
+bool SweepDialog::setParameter(const QString& key)
+{
+    const int index = m_parameter->findData(key);
+    if (index < 0)
+        return false;
+    m_parameter->setCurrentIndex(index);
+    return true;
+}
+
+QString SweepDialog::parameter() const
+{
+    return m_parameter->currentData().toString();
+}
+
+void SweepDialog::onParameterChanged()
+{
+    const hs::ParamSpec* spec = hs::findParameter(stdString(parameter()));
+    if (!spec)
+        return;
+    // A choice parameter takes a list of its choices only.
+    if (spec->isChoice()) {
+        QStringList choices;
+        for (std::string_view c : spec->choices)
+            choices << qs(c);
+        m_range->setText(tr("%1: one of %2").arg(qs(spec->description), choices.join(QStringLiteral(", "))));
+        m_listMode->setChecked(true);
+        m_list->setPlaceholderText(choices.join(QStringLiteral(", ")));
+    } else {
+        m_range->setText(tr("%1, %2 to %3 [%4]")
+                             .arg(qs(spec->description))
+                             .arg(spec->minimum)
+                             .arg(spec->maximum)
+                             .arg(qs(spec->unit)));
+        m_list->setPlaceholderText(tr("e.g. 0.5, 1, 2"));
+        m_spacing->setCurrentIndex(spec->scale == hs::SliderScale::Log ? 1 : 0);
+    }
+    m_rangeMode->setEnabled(!spec->isChoice());
+}
+
+void SweepDialog::setValuesText(const QString& text)
+{
+    m_list->setText(text);
+    m_listMode->setChecked(true);
+}
+
+void SweepDialog::setRange(const QString& from, const QString& to, int count, bool logarithmic)
+{
+    m_from->setText(from);
+    m_to->setText(to);
+    m_count->setValue(count);
+    m_spacing->setCurrentIndex(logarithmic ? 1 : 0);
+    m_rangeMode->setChecked(true);
+}
+
+void SweepDialog::setDuration(double duration)
+{
+    m_duration->setValue(duration);
+}
+
+SweepValues SweepDialog::values() const
+{
+    SweepValues out;
+    const hs::ParamSpec* spec = hs::findParameter(stdString(parameter()));
+    if (!spec)
+        return {{}, tr("No parameter chosen")};
+    if (m_listMode->isChecked() || spec->isChoice()) {
+        const QStringList items = m_list->text().split(QLatin1Char(','));
+        if (items.size() > maxValues)
+            return {{}, tr("%1: %2 values, at most %3").arg(qs(spec->key)).arg(items.size()).arg(maxValues)};
+        for (const QString& item : items) {
+            double v = 0;
+            if (QString e = readValue(*spec, item, v); !e.isEmpty())
+                return {{}, e};
+            out.values.push_back(v);
+        }
+        return out;
+    }
+    // From / to / count: both ends checked; a log spacing needs positive ends.
+    double from = 0, to = 0;
+    if (QString e = readValue(*spec, m_from->text(), from); !e.isEmpty())
+        return {{}, e};
+    if (QString e = readValue(*spec, m_to->text(), to); !e.isEmpty())
+        return {{}, e};
+    const bool logarithmic = m_spacing->currentIndex() == 1;
+    if (logarithmic && !(from > 0 && to > 0))
+        return {{}, tr("%1: a log spacing needs both ends above 0 (from = %2, to = %3)").arg(qs(spec->key)).arg(from).arg(to)};
+    const int n = m_count->value();
+    for (int i = 0; i < n; ++i) {
+        const double f = static_cast<double>(i) / (n - 1);
+        const double v = logarithmic ? from * std::pow(to / from, f) : from + (to - from) * f;
+        out.values.push_back(i == n - 1 ? to : v);
+    }
+    return out;
+}
+
+QString SweepDialog::start()
+{
+    if (m_runner->busy())
+        return tr("A sweep is running");
+    const SweepValues v = values();
+    if (!v.error.isEmpty()) {
+        showMessage(v.error, true);
+        return v.error;
+    }
+    // Only a changed duration replaces the scenario's own (which may be a number of cycles).
+    hs::Scenario base = m_base;
+    if (std::abs(m_duration->value() - m_base.effectiveDuration()) > 1e-9 * m_base.effectiveDuration()) {
+        base.duration = m_duration->value();
+        base.cycles = 0;
+    }
+    m_runner->startSweep(base, stdString(parameter()), v.values);
+    m_progress->setRange(0, static_cast<int>(v.values.size()));
+    m_progress->setValue(0);
+    showMessage(tr("Running %1 values of %2...").arg(v.values.size()).arg(parameter()), false);
+    setRunning(true);
+    return {};
+}
+
+void SweepDialog::cancel()
+{
+    m_runner->cancel();
+}
+
+void SweepDialog::onFinished()
+{
+    setRunning(false);
+    const hs::SweepResult& result = m_runner->sweepResult();
+    if (!result.error.empty()) {
+        showMessage(qs(result.error), true);
+        return;
+    }
+    if (result.cancelled) {
+        showMessage(tr("Cancelled after %1 of %2 runs; the family on show is unchanged.")
+                        .arg(result.runs.size())
+                        .arg(result.values.size()),
+                    false);
+        return;
+    }
+    showMessage(tr("%1 runs of %2 done and drawn.").arg(result.runs.size()).arg(qs(result.key)), false);
+    emit familyReady(Family{tr("Sweep of %1 (%2)").arg(qs(result.key), qs(m_base.name)), m_base, result});
+}
+
+void SweepDialog::showMessage(const QString& text, bool error)
+{
+    m_message->setStyleSheet(error ? QStringLiteral("color: rgb(190, 0, 0)") : QString());
+    m_message->setText(text);
+}
+
+QString SweepDialog::message() const
+{
+    return m_message->text();
+}
+
+void SweepDialog::setRunning(bool running)
+{
+    m_run->setEnabled(!running);
+    m_cancel->setEnabled(running);
+    m_parameter->setEnabled(!running);
+}
+
+} // namespace hsui

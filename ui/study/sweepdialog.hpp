@@ -1,0 +1,88 @@
+// The parameter sweep dialog: choose a parameter of the table and its values (a list such as
+// "0.5, 1, 2", or from / to / count spaced linearly or logarithmically), the duration (from the
+// current scenario), then Run. The runs are computed in the background (StudyRunner) with a
+// progress bar and Cancel; a finished sweep is handed to the main window as a Family to draw.
+//
+// Every value is read through the parameter table (a number, or a choice name for a choice
+// parameter) and checked against its range before anything runs: a refused value gives a message
+// that names the key, the value and the range. A cancelled sweep draws nothing: the family on
+// show stays as it was, and the dialog says how many runs had finished.
+#pragma once
+
+#include "family.hpp"
+
+#include <QDialog>
+
+#include <vector>
+
+class QButtonGroup;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QRadioButton;
+class QSpinBox;
+
+namespace hsui {
+
+class StudyRunner;
+
+// The values of the dialog, or why there are none.
+struct SweepValues {
+    std::vector<double> values;
+    QString error;
+};
+
+class SweepDialog : public QDialog {
+    Q_OBJECT
+public:
+    static constexpr int maxValues = 32;
+
+    explicit SweepDialog(QWidget* parent = nullptr);
+
+    // The scenario the sweep varies (the current parameters); resets the duration to its own.
+    void setBaseScenario(const hs::Scenario& base);
+    // The form, for the tests and for the main window.
+    bool setParameter(const QString& key);
+    void setValuesText(const QString& text);
+    void setRange(const QString& from, const QString& to, int count, bool logarithmic);
+    void setDuration(double duration);
+    QString parameter() const;
+    SweepValues values() const;
+
+    // Start the sweep; an empty string when it started, otherwise the message (also shown).
+    QString start();
+    void cancel();
+    StudyRunner& runner() const { return *m_runner; }
+    QString message() const;
+
+signals:
+    void familyReady(const hsui::Family& family);
+
+private:
+    void onParameterChanged();
+    void onFinished();
+    void showMessage(const QString& text, bool error);
+    void setRunning(bool running);
+
+    hs::Scenario m_base;
+    StudyRunner* m_runner = nullptr;
+    QComboBox* m_parameter = nullptr;
+    QRadioButton* m_listMode = nullptr;
+    QRadioButton* m_rangeMode = nullptr;
+    QLineEdit* m_list = nullptr;
+    QLineEdit* m_from = nullptr;
+    QLineEdit* m_to = nullptr;
+    QSpinBox* m_count = nullptr;
+    QComboBox* m_spacing = nullptr;
+    QDoubleSpinBox* m_duration = nullptr;
+    QLabel* m_range = nullptr;
+    QLabel* m_message = nullptr;
+    QProgressBar* m_progress = nullptr;
+    QPushButton* m_run = nullptr;
+    QPushButton* m_cancel = nullptr;
+};
+
+} // namespace hsui
