@@ -9,8 +9,9 @@
 namespace hsui {
 
 namespace {
-// Longest a tick may integrate before returning to the event loop (queued calls, stop).
-constexpr auto tickBudget = std::chrono::milliseconds(12);
+// Longest a tick may integrate before returning to the event loop (queued parameter snapshots,
+// stop): short, so that a slider move reaches the model within a few milliseconds even at max speed.
+constexpr auto tickBudget = std::chrono::milliseconds(5);
 // Tick period while paced or paused; at max speed the timer fires as soon as the loop is idle.
 constexpr int pacedIntervalMs = 4;
 // Re-anchor when simulated time lags the wall clock by more than this much wall time.
