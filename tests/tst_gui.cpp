@@ -4,6 +4,7 @@
 // labels and values consistently in the panel, the plots and the cursor read-out.
 #include "controlbar.hpp"
 #include "displayunits.hpp"
+#include "exporter.hpp"
 #include "mainwindow.hpp"
 #include "parameterpanel.hpp"
 #include "plotpanel.hpp"
@@ -12,8 +13,11 @@
 #include "simcontroller.hpp"
 #include "valuespinbox.hpp"
 
+#include <QFile>
+#include <QImage>
 #include <QLabel>
 #include <QSlider>
+#include <QTemporaryDir>
 #include <QTest>
 
 using hsui::MainWindow;
@@ -66,6 +70,7 @@ private slots:
     void oneDragIsOneUndoStep();
     void unitSwitchIsConsistent();
     void cursorReadsOutEverySignal();
+    void plotsExportAsPngAndSvg();
 };
 
 void TestGui::opensAndReceivesSamples()
@@ -235,6 +240,28 @@ void TestGui::cursorReadsOutEverySignal()
     const auto signals_ = hs::signalTable();
     for (std::size_t i = 0; i < signals_.size(); ++i)
         QCOMPARE(w.readoutPanel().valueText(i).toDouble(), hsui::formatDisplay(signals_[i].read(s)).toDouble());
+}
+
+void TestGui::plotsExportAsPngAndSvg()
+{
+    MainWindow w(testOptions());
+    w.resize(1200, 800);
+    w.show();
+    QTRY_VERIFY(w.plotPanel().pointsInSeries(0) > 20);
+    QTemporaryDir dir;
+    const QString png = dir.filePath(QStringLiteral("plots.png"));
+    const QString svg = dir.filePath(QStringLiteral("plots.svg"));
+    QVERIFY(hsui::exportPng(png, w.plotPanel()).ok);
+    QVERIFY(hsui::exportSvg(svg, w.plotPanel()).ok);
+    const QImage image(png);
+    QCOMPARE(image.size(), w.plotPanel().size());
+    QFile file(svg);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QByteArray text = file.readAll();
+    QVERIFY(text.contains("<svg"));
+    QVERIFY(text.contains("<polyline") || text.contains("<path"));
+    // A folder that does not exist: an error, no file.
+    QVERIFY(!hsui::exportPng(dir.filePath(QStringLiteral("missing/plots.png")), w.plotPanel()).ok);
 }
 
 QTEST_MAIN(TestGui)

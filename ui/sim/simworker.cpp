@@ -73,9 +73,11 @@ void SimWorker::applyParameters(const hs::Parameters& p, std::uint64_t version)
     if (!m_sim)
         return;
     try {
+        // The simulator continues from its last good sample, so a failed run can go on with the
+        // new parameters.
         m_sim->setParameters(p);
-        // The simulator continues from its last sample.
         m_clock = m_sim->time();
+        m_failed = false;
     } catch (const std::exception& e) {
         m_running.store(false);
         emit failed(QString::fromStdString(e.what()));
