@@ -181,6 +181,14 @@ void TestGuiModel::exportedCsvEqualsCli()
     QVERIFY(cli.waitForFinished(120000));
     QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
 
+    // The scenario file carries the duration too: without --duration the CLI writes the same file.
+    const QString cliCsv2 = dir.filePath(QStringLiteral("cli2.csv"));
+    QProcess cli2;
+    cli2.start(QStringLiteral(HS_CLI_PATH), {QStringLiteral("--scenario"), json, QStringLiteral("--csv"), cliCsv2});
+    QVERIFY(cli2.waitForFinished(120000));
+    QVERIFY2(cli2.exitCode() == 0, cli2.readAllStandardError().constData());
+    QCOMPARE(readAll(cliCsv2), readAll(cliCsv));
+
     const QList<QByteArray> gui = readAll(guiCsv).split('\n');
     const QList<QByteArray> ref = readAll(cliCsv).split('\n');
     QVERIFY(gui.size() > 1000);
