@@ -88,8 +88,8 @@ void SignalChart::setSeriesCount(int count)
         chart()->removeSeries(series);
         delete series;
     }
-    chart()->legend()->setVisible(count > 1);
-    chart()->legend()->setAlignment(Qt::AlignTop);
+    // Qt Charts' legend does not follow a fixed plot area: drawForeground draws its own.
+    chart()->legend()->setVisible(false);
     layoutPlotArea();
 }
 
@@ -257,6 +257,21 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         }
         if (band.place == Band::Place::Full)
             painter->drawImage(QRectF(area.left(), area.top(), width, area.height()), row);
+    }
+    // The legend of overlaid series, above the plot area.
+    if (m_series.size() > 1) {
+        painter->setClipping(false);
+        double x = area.left();
+        const double y = area.top() - 8;
+        for (const QLineSeries* series : m_series) {
+            painter->setPen(QPen(series->pen().color(), 2));
+            painter->drawLine(QPointF(x, y), QPointF(x + 18, y));
+            painter->setPen(QColor(40, 40, 40));
+            const QRectF text(x + 22, y - 9, 120, 18);
+            painter->drawText(text, Qt::AlignLeft | Qt::AlignVCenter, series->name());
+            x += 22 + painter->fontMetrics().horizontalAdvance(series->name()) + 16;
+        }
+        painter->setClipRect(area);
     }
     // The cursor.
     if (std::isfinite(m_cursorTime)) {
