@@ -40,7 +40,7 @@ PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(paren
         "<span style='background-color:rgba(90,140,255,0.35)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> stuck &nbsp; "
         "<span style='background-color:rgb(255,140,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> end stop (top strip) &nbsp; "
         "<span style='background-color:rgb(230,0,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> cavitation (bottom strip) &nbsp; "
-        "&nbsp; wheel: zoom a value axis"));
+        "&nbsp; wheel or right click on a plot: its value range"));
     m_legend->setContentsMargins(SignalChart::leftMargin, 2, 0, 2);
     layout->addWidget(m_legend);
     for (int i = 0; i < plotCount; ++i) {
@@ -51,7 +51,7 @@ PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(paren
         connect(chart, &SignalChart::cursorMoved, this,
                 [this](double displayTime) { emit cursorMoved(displayTime / m_units.timeFactor()); });
         connect(chart, &SignalChart::cursorLeft, this, &PlotPanel::cursorLeft);
-        connect(chart, &SignalChart::autoscaleTurnedOff, this, [this] { emit autoscaleChanged(false); });
+        connect(chart, &SignalChart::autoscaleToggled, this, [this] { emit autoscaleChanged(autoscale()); });
     }
     connect(&m_units, &DisplayUnits::changed, this, &PlotPanel::restyle);
     restyle();

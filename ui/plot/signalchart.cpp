@@ -2,6 +2,12 @@
 #include "signalchart.hpp"
 
 #include <QChart>
+#include <QContextMenuEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QMenu>
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLineSeries>
@@ -134,6 +140,7 @@ void SignalChart::setValueTitle(const QString& title)
 void SignalChart::setAutoscale(bool on)
 {
     m_autoscale = on;
+    m_refit = m_refit || on;
 }
 
 void SignalChart::fitValues(Range range)
@@ -310,9 +317,49 @@ void SignalChart::wheelEvent(QWheelEvent* event)
     const double half = 0.5 * (valueMax() - valueMin()) * factor;
     if (m_autoscale) {
         m_autoscale = false;
-        emit autoscaleTurnedOff();
+        emit autoscaleToggled(false);
     }
     setValueRange(mid - half, mid + half);
+    event->accept();
+}
+
+void SignalChart::contextMenuEvent(QContextMenuEvent* event)
+{
+    QMenu menu(this);
+    QAction* autoscaleAction = menu.addAction(tr("Autoscale"));
+    autoscaleAction->setCheckable(true);
+    autoscaleAction->setChecked(m_autoscale);
+    QAction* rangeAction = menu.addAction(tr("Fixed range..."));
+    QAction* chosen = menu.exec(event->globalPos());
+    if (chosen == autoscaleAction) {
+        m_autoscale = autoscaleAction->isChecked();
+        m_refit = m_autoscale;
+        emit autoscaleToggled(m_autoscale);
+    } else if (chosen == rangeAction) {
+        // A small dialog: minimum and maximum in the displayed unit.
+        QDialog dialog(this);
+        dialog.setWindowTitle(tr("Value range of %1").arg(m_valueAxis->titleText()));
+        auto* form = new QFormLayout(&dialog);
+        auto* low = new QDoubleSpinBox(&dialog);
+        auto* high = new QDoubleSpinBox(&dialog);
+        for (QDoubleSpinBox* box : {low, high}) {
+            box->setDecimals(6);
+            box->setRange(-1e12, 1e12);
+        }
+        low->setValue(valueMin());
+        high->setValue(valueMax());
+        form->addRow(tr("Minimum"), low);
+        form->addRow(tr("Maximum"), high);
+        auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+        form->addRow(buttons);
+        connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+        connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+        if (dialog.exec() == QDialog::Accepted && high->value() > low->value()) {
+            m_autoscale = false;
+            setValueRange(low->value(), high->value());
+            emit autoscaleToggled(false);
+        }
+    }
     event->accept();
 }
 

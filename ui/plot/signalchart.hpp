@@ -2,7 +2,7 @@
 // (so that the four plots stay time-aligned pixel for pixel), and an overlay drawn in the
 // foreground: shaded bands (stuck intervals over the full height, cavitation and end-stop contacts
 // as strips), and the cursor line. The mouse reports the time under it; the wheel zooms the value
-// axis and switches this plot to a fixed range.
+// axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
 #pragma once
 
 #include "decimate.hpp"
@@ -67,7 +67,7 @@ public:
 signals:
     void cursorMoved(double displayTime);
     void cursorLeft();
-    void autoscaleTurnedOff();
+    void autoscaleToggled(bool on);
 
 protected:
     void resizeEvent(QResizeEvent* event) override;
@@ -75,6 +75,8 @@ protected:
     void mouseMoveEvent(QMouseEvent* event) override;
     void leaveEvent(QEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
+    // Right click: autoscale this plot, or type a fixed range.
+    void contextMenuEvent(QContextMenuEvent* event) override;
 
 private:
     void layoutPlotArea();
