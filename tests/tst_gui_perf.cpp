@@ -3,7 +3,8 @@
 //   - redraw rate of the four plots with a full, decimated time window while the model runs
 //     at full speed, and the cost of one refresh + repaint of all four plots;
 //   - latency from a slider move to the first repaint that shows samples of the new parameters.
-// HS_PERF_SECONDS lengthens the redraw measurement (default 4 s).
+// HS_PERF_SECONDS lengthens the redraw measurement (default 4 s); HS_PERF_FULL=1 adds the long
+// window and the max-speed rows.
 #include "controlbar.hpp"
 #include "mainwindow.hpp"
 #include "parameterpanel.hpp"
@@ -85,6 +86,9 @@ void TestGuiPerf::redrawRate_data()
     QTest::addColumn<double>("speed"); // 0: as fast as possible
     QTest::newRow("window 100, 1x") << 100.0 << 1.0;
     QTest::newRow("window 5000 (32k samples per plot), 1x") << 5000.0 << 1.0;
+    // The long rows only on request (HS_PERF_FULL=1): CTest, and the sanitizer build, skip them.
+    if (!qEnvironmentVariableIsSet("HS_PERF_FULL"))
+        return;
     QTest::newRow("window 50000 (320k samples per plot), 1x") << 50000.0 << 1.0;
     QTest::newRow("window 100, max speed") << 100.0 << 0.0;
     QTest::newRow("window 5000 (32k samples per plot), max speed") << 5000.0 << 0.0;
