@@ -16,6 +16,8 @@
 #include <QFile>
 #include <QImage>
 #include <QLabel>
+#include <QSettings>
+#include <QStandardPaths>
 #include <QSlider>
 #include <QTemporaryDir>
 #include <QTest>
@@ -71,6 +73,7 @@ private slots:
     void unitSwitchIsConsistent();
     void cursorReadsOutEverySignal();
     void plotsExportAsPngAndSvg();
+    void settingsKeepParametersAndView();
 };
 
 void TestGui::opensAndReceivesSamples()
@@ -262,6 +265,32 @@ void TestGui::plotsExportAsPngAndSvg()
     QVERIFY(text.contains("<polyline") || text.contains("<path"));
     // A folder that does not exist: an error, no file.
     QVERIFY(!hsui::exportPng(dir.filePath(QStringLiteral("missing/plots.png")), w.plotPanel()).ok);
+}
+
+void TestGui::settingsKeepParametersAndView()
+{
+    // QSettings in the test-mode location, never the user's.
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("HydroServoTest"));
+    QSettings().clear();
+    MainWindowOptions o;
+    o.useSettings = true;
+    o.startRunning = false;
+    const int mass = specIndex("mass");
+    {
+        MainWindow w(o);
+        w.show();
+        drag(w.parameterPanel().slider(mass), 700);
+        w.controlBar().setWindowLength(250);
+        w.controlBar().physicalUnitsAction()->setChecked(true);
+        w.close();
+    }
+    MainWindow again(o);
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(mass)];
+    QCOMPARE(again.controller().parameters().mass, ParameterPanel::sliderToValue(spec, 700));
+    QCOMPARE(again.plotPanel().windowLength(), 250.0);
+    QVERIFY(again.units().physical());
+    QSettings().clear();
 }
 
 QTEST_MAIN(TestGui)
