@@ -59,6 +59,7 @@ private slots:
     void exportedCsvEqualsCli();
     void failingExportLeavesOldFile();
     void decimationKeepsExtremesAndShading();
+    void failurePausesAndKeepsData();
 };
 
 void TestGuiModel::receivesSamples()
@@ -280,6 +281,34 @@ void TestGuiModel::decimationKeepsExtremesAndShading()
     QCOMPARE(d.shadings[1].intervals.size(), std::size_t(100));
     for (float w : d.shadings[1].weights)
         QVERIFY(std::abs(w - 0.1f) < 0.01f);
+}
+
+void TestGuiModel::failurePausesAndKeepsData()
+{
+    // A step budget too small for one output step of a stick-slip cycle: the run fails.
+    hs::SimulatorOptions options;
+    options.maxStepsPerAdvance = 40;
+    SimController c(hsui::History::defaultCapacity, options);
+    QSignalSpy failed(&c, &SimController::failed);
+    QSignalSpy running(&c, &SimController::runningChanged);
+    c.loadScenario(defaultPreset());
+    c.setMaxSpeed(true);
+    c.setRunning(true);
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() == 1, 20000);
+    QVERIFY(!failed.at(0).at(0).toString().isEmpty());
+    // Paused, with the samples before the failure kept and no more arriving.
+    QVERIFY(!c.isRunning());
+    QCOMPARE(running.last().at(0).toBool(), false);
+    QTRY_VERIFY(!c.modelStatus().running);
+    const std::uint64_t kept = c.samplesReceived();
+    QVERIFY(kept > 0);
+    QCOMPARE(c.history().at(0).t, 0.0);
+    // Run again without a change: refused with a message, nothing computed.
+    c.setRunning(true);
+    QTRY_COMPARE(failed.count(), 2);
+    QVERIFY(!c.isRunning());
+    QTest::qWait(100);
+    QCOMPARE(c.samplesReceived(), kept);
 }
 
 QTEST_GUILESS_MAIN(TestGuiModel)

@@ -50,7 +50,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     setWindowIcon(QIcon(QStringLiteral(":/icons/hydroservo.svg")));
     QApplication::setWindowIcon(windowIcon());
     m_units = new DisplayUnits(this);
-    m_controller = new SimController(options.historyCapacity, this);
+    m_controller = new SimController(options.historyCapacity, {}, this);
     m_plots = new PlotPanel(*m_units, this);
     setCentralWidget(m_plots);
     m_controls = new ControlBar(*m_units, this);

@@ -8,11 +8,11 @@
 
 namespace hsui {
 
-SimController::SimController(std::size_t historyCapacity, QObject* parent)
+SimController::SimController(std::size_t historyCapacity, hs::SimulatorOptions options, QObject* parent)
     : QObject(parent), m_channel(channelCapacity), m_history(historyCapacity),
       m_timeScale(hs::computeScales(hs::PhysicalBase{}).tc)
 {
-    m_worker = new SimWorker(m_channel, m_timeScale);
+    m_worker = new SimWorker(m_channel, m_timeScale, options);
     m_worker->moveToThread(&m_thread);
     connect(&m_thread, &QThread::finished, m_worker, &QObject::deleteLater);
     connect(m_worker, &SimWorker::failed, this, [this](const QString& message) {

@@ -25,7 +25,9 @@ public:
     // Samples in flight between the threads: several frames' worth at full speed (about 6 MiB).
     static constexpr std::size_t channelCapacity = 65'536;
 
-    explicit SimController(std::size_t historyCapacity = History::defaultCapacity, QObject* parent = nullptr);
+    // options: the simulator's options for every run (the tests use them to provoke a failure).
+    explicit SimController(std::size_t historyCapacity = History::defaultCapacity, hs::SimulatorOptions options = {},
+                           QObject* parent = nullptr);
     ~SimController() override;
 
     // Start the run of a scenario from t = 0 (its parameters and output step).

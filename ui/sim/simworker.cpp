@@ -25,7 +25,11 @@ double seconds(std::chrono::steady_clock::duration d)
 }
 } // namespace
 
-SimWorker::SimWorker(SampleChannel& channel, double timeScale) : m_channel(channel), m_timeScale(timeScale) {}
+SimWorker::SimWorker(SampleChannel& channel, double timeScale, hs::SimulatorOptions options)
+    : m_channel(channel), m_timeScale(timeScale), m_options(options)
+{
+    m_options.recordEvents = false;
+}
 
 SimWorker::~SimWorker() = default;
 
@@ -52,9 +56,8 @@ void SimWorker::resetTo(const hs::Parameters& p, double outputStep, std::uint64_
     m_failed = false;
     m_clock = 0;
     try {
-        hs::SimulatorOptions options;
+        hs::SimulatorOptions options = m_options;
         options.outputStep = outputStep;
-        options.recordEvents = false;
         m_sim = std::make_unique<hs::Simulator>(p, options);
         // The initial sample at t = 0 comes with the first advance.
         advanceBy(0.0);
@@ -120,6 +123,9 @@ void SimWorker::advanceBy(double dt)
 void SimWorker::tick()
 {
     const Clock::time_point start = Clock::now();
+    // Run pressed after a failure: say why nothing moves.
+    if (m_failed && m_running.exchange(false))
+        emit failed(QStringLiteral("The run stopped at a failure; change a parameter or reset to go on."));
     const bool running = m_running.load() && m_sim && !m_failed;
     const bool maxSpeed = m_maxSpeed.load();
     const double speed = m_speed.load();

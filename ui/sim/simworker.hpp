@@ -27,7 +27,8 @@ class SimWorker : public QObject {
     Q_OBJECT
 public:
     // timeScale: T_c in seconds, to turn "times real time" into simulated units per wall second.
-    SimWorker(SampleChannel& channel, double timeScale);
+    // options: the simulator's options (the output step is set per run by resetTo).
+    SimWorker(SampleChannel& channel, double timeScale, hs::SimulatorOptions options = {});
     ~SimWorker() override;
 
     // Thread-safe knobs, read by the model thread at every tick.
@@ -63,6 +64,7 @@ private:
     std::atomic<double> m_speed{0.02};
     std::atomic<bool> m_maxSpeed{false};
 
+    hs::SimulatorOptions m_options;
     std::unique_ptr<hs::Simulator> m_sim;
     QTimer* m_timer = nullptr;
     std::vector<hs::Sample> m_batch;
