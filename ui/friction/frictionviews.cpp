@@ -124,11 +124,16 @@ void FrictionViews::restyle()
     m_fv->setAxisTitles(QStringLiteral("v [%1]").arg(m_units.unit(*v)), QStringLiteral("F_f [%1]").arg(force));
     m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)), QStringLiteral("v [%1]").arg(m_units.unit(*v)));
     m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
-    m_driving->setTimeAxisVisible(true, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
+    m_driving->setTimeAxisVisible(true, QStringLiteral("t - t_now [%1]").arg(m_units.timeUnit()));
     m_driving->setSeriesStyle(0, QStringLiteral("F_d"), forceColor);
     m_driving->setSeriesStyle(1, QStringLiteral("+f_s"), thresholdColor);
     m_driving->setSeriesStyle(2, QStringLiteral("-f_s"), thresholdColor);
     m_driving->refitValues();
+}
+
+QSize FrictionViews::sizeHint() const
+{
+    return {1000, 330};
 }
 
 void FrictionViews::setWindowLength(double length)
@@ -235,7 +240,8 @@ void FrictionViews::drawDrivingForce()
     const double tf = m_units.timeFactor();
     const double fs = m_controller.parameters().stiction * ff;
 
-    // The same window as the main plots: it ends at the newest sample.
+    // The same window as the main plots: it ends at the newest sample. Time is drawn relative to
+    // the window's end (short tick labels in a narrow plot: "-100 ... 0").
     const double tEnd = history.empty() ? 0.0 : history.back().t;
     const double t1 = std::max(m_window, tEnd);
     const double t0 = t1 - m_window;
@@ -258,15 +264,17 @@ void FrictionViews::drawDrivingForce()
     bands[0].weights = std::move(result.shadings[0].weights);
     bands[0].intervals = std::move(result.shadings[0].intervals);
     for (Interval& iv : bands[0].intervals) {
-        iv.from *= tf;
-        iv.to *= tf;
+        iv.from = (iv.from - t1) * tf;
+        iv.to = (iv.to - t1) * tf;
     }
-    m_thresholds[0] = {QPointF(t0 * tf, fs), QPointF(t1 * tf, fs)};
-    m_thresholds[1] = {QPointF(t0 * tf, -fs), QPointF(t1 * tf, -fs)};
+    for (QPointF& point : result.points[0])
+        point.rx() -= t1 * tf;
+    m_thresholds[0] = {QPointF(-m_window * tf, fs), QPointF(0.0, fs)};
+    m_thresholds[1] = {QPointF(-m_window * tf, -fs), QPointF(0.0, -fs)};
     Range range = result.ranges[0];
     extend(range, fs);
     extend(range, -fs);
-    m_driving->setTimeRange(t0 * tf, t1 * tf);
+    m_driving->setTimeRange(-m_window * tf, 0.0);
     m_driving->replaceSeries(0, result.points[0]);
     m_driving->replaceSeries(1, m_thresholds[0]);
     m_driving->replaceSeries(2, m_thresholds[1]);

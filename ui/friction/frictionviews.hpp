@@ -14,6 +14,7 @@
 
 #include <QList>
 #include <QPointF>
+#include <QSize>
 #include <QWidget>
 
 #include <array>
@@ -49,6 +50,8 @@ public:
     // The threshold lines of the driving-force plot: 0 = +f_s, 1 = -f_s.
     QList<QPointF> thresholdLine(int index) const { return m_thresholds[static_cast<std::size_t>(index)]; }
     QString marginText() const;
+
+    QSize sizeHint() const override;
 
 protected:
     void showEvent(QShowEvent* event) override;

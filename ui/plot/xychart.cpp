@@ -2,6 +2,7 @@
 #include "xychart.hpp"
 
 #include <QChart>
+#include <QFont>
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLegendMarker>
@@ -22,12 +23,19 @@ XYChart::XYChart(QWidget* parent) : QChartView(parent)
     chart->setBackgroundRoundness(0);
     chart->legend()->setAlignment(Qt::AlignTop);
     chart->legend()->setVisible(false);
+    QFont small = chart->legend()->font();
+    small.setPointSizeF(small.pointSizeF() * 0.85);
+    chart->legend()->setFont(small);
     m_x = new QValueAxis(chart);
     m_y = new QValueAxis(chart);
     for (QValueAxis* axis : {m_x, m_y}) {
         axis->setLabelFormat(QStringLiteral("%g"));
         axis->setRange(-1.0, 1.0);
         axis->setTickCount(5);
+        QFont title = axis->titleFont();
+        title.setPointSizeF(title.pointSizeF() * 0.85);
+        title.setBold(false);
+        axis->setTitleFont(title);
     }
     chart->addAxis(m_x, Qt::AlignBottom);
     chart->addAxis(m_y, Qt::AlignLeft);
