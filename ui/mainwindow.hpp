@@ -13,10 +13,12 @@ namespace hsui {
 
 class ControlBar;
 class DisplayUnits;
+class FrictionViews;
 class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
 class ReadoutPanel;
+class ReferenceRun;
 class SimController;
 class StatusView;
 
@@ -37,6 +39,8 @@ public:
     ParameterPanel& parameterPanel() const { return *m_parameters; }
     PlotPanel& plotPanel() const { return *m_plots; }
     ReadoutPanel& readoutPanel() const { return *m_readout; }
+    FrictionViews& frictionViews() const { return *m_friction; }
+    ReferenceRun& reference() const { return *m_reference; }
     ControlBar& controlBar() const { return *m_controls; }
     DisplayUnits& units() const { return *m_units; }
     QUndoStack& undoStack() { return m_undo; }
@@ -66,6 +70,8 @@ private:
     ParameterEditor* m_editor = nullptr;
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
+    FrictionViews* m_friction = nullptr;
+    ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;
     StatusView* m_status = nullptr;
     double m_cursorTime = std::nan("");

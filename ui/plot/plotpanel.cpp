@@ -5,6 +5,7 @@
 #include "displayunits.hpp"
 #include "figurestyle.hpp"
 #include "qtext.hpp"
+#include "referenceoverlay.hpp"
 #include "signalchart.hpp"
 
 #include <QLabel>
@@ -159,6 +160,8 @@ void PlotPanel::refresh(const History& history)
     }
     m_request.flags = {isStuck, isAtStop, isCavitating1, isCavitating2};
     digest(history, first, history.size(), m_request, m_digest);
+    if (m_referenceOverlay)
+        m_referenceOverlay->update(t0, t1, m_request.columns, m_overlay);
 
     auto band = [tf](Shading sh, const QColor& color, Band::Place place) {
         for (Interval& iv : sh.intervals) {
@@ -194,6 +197,8 @@ void PlotPanel::refresh(const History& history)
         chart->replaceSeries(0, m_digest.points[k]);
         if (m_overlay && i == 2)
             chart->replaceSeries(1, m_digest.points[3]);
+        if (m_referenceOverlay)
+            range = m_referenceOverlay->extendRange(i, range);
         chart->fitValues(range);
         chart->setBands(std::move(bands));
     }

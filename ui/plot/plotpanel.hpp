@@ -20,6 +20,7 @@ class QLabel;
 namespace hsui {
 
 class DisplayUnits;
+class ReferenceOverlay;
 class SignalChart;
 
 class PlotPanel : public QWidget {
@@ -41,6 +42,8 @@ public:
     void refresh(const History& history);
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
+    // A pinned reference run, drawn under the live curves and brought up to date on refresh.
+    void setReferenceOverlay(ReferenceOverlay* overlay) { m_referenceOverlay = overlay; }
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
@@ -67,6 +70,7 @@ private:
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;
+    ReferenceOverlay* m_referenceOverlay = nullptr;
     double m_cursorTime = std::nan("");
     std::array<QString, plotCount> m_titles;
 };

@@ -1,0 +1,267 @@
+// The friction views and the reference run, offscreen on the main window:
+//   - the friction characteristic sits at +-f_c and +-f_s of the current parameters and moves with
+//     the sliders; the operating point and the phase point are the newest sample's; the driving-
+//     force view's threshold lines are +-f_s, and its margin text matches the newest stuck sample;
+//   - a pinned reference keeps its samples while the live run goes on and after a reset, is drawn
+//     in the plots, is named by the parameter that differs from now, and clearing removes it.
+#include "controlbar.hpp"
+#include "friction/frictionviews.hpp"
+#include "mainwindow.hpp"
+#include "parameterpanel.hpp"
+#include "plotpanel.hpp"
+#include "reference/referencerun.hpp"
+#include "referenceoverlay.hpp"
+#include "simcontroller.hpp"
+
+#include <QAction>
+#include <QDockWidget>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTest>
+
+using hsui::MainWindow;
+
+namespace {
+
+hsui::MainWindowOptions testOptions()
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    return o;
+}
+
+int specIndex(std::string_view key)
+{
+    const auto table = hs::parameterTable();
+    for (std::size_t i = 0; i < table.size(); ++i)
+        if (table[i].key == key)
+            return static_cast<int>(i);
+    return -1;
+}
+
+// A user drag of a parameter slider; returns the value the slider stands for.
+double drag(MainWindow& w, std::string_view key, int to)
+{
+    const int index = specIndex(key);
+    QSlider* slider = w.parameterPanel().slider(index);
+    slider->setSliderDown(true);
+    const int from = slider->value();
+    for (int k = 1; k <= 5; ++k)
+        slider->setSliderPosition(from + (to - from) * k / 5);
+    slider->setSliderDown(false);
+    return hsui::ParameterPanel::sliderToValue(hs::parameterTable()[static_cast<std::size_t>(index)], to);
+}
+
+// The characteristic on show equals that of f_c and f_s (nondimensional display).
+bool characteristicIs(const hsui::FrictionViews& views, double fc, double fs)
+{
+    const QList<QPointF> negative = views.characteristicLine(0);
+    const QList<QPointF> segment = views.characteristicLine(1);
+    const QList<QPointF> positive = views.characteristicLine(2);
+    if (negative.size() != 2 || segment.size() != 2 || positive.size() != 2)
+        return false;
+    return negative[0].y() == -fc && negative[1] == QPointF(0.0, -fc) && negative[0].x() < 0 &&
+           segment[0] == QPointF(0.0, -fs) && segment[1] == QPointF(0.0, fs) && positive[0] == QPointF(0.0, fc) &&
+           positive[1].y() == fc && positive[1].x() > 0;
+}
+
+bool thresholdsAre(const hsui::FrictionViews& views, double fs)
+{
+    const QList<QPointF> up = views.thresholdLine(0);
+    const QList<QPointF> down = views.thresholdLine(1);
+    return up.size() == 2 && down.size() == 2 && up[0].y() == fs && up[1].y() == fs && down[0].y() == -fs &&
+           down[1].y() == -fs && up[0].x() < up[1].x();
+}
+
+// A fingerprint of every sample of a history.
+double fingerprint(const hsui::History& h)
+{
+    double sum = 0;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+        const hs::Sample& s = h.at(i);
+        sum += s.t + 3 * s.v + 5 * s.y + 7 * s.p1 + 11 * s.p2;
+    }
+    return sum;
+}
+
+} // namespace
+
+class TestGuiFriction : public QObject {
+    Q_OBJECT
+private slots:
+    void viewsAreADockInTheViewMenu();
+    void characteristicFollowsParameters();
+    void operatingPointIsNewestSample();
+    void drivingForceAgainstThreshold();
+    void referenceIsASnapshot();
+    void referenceLabelNamesTheChange();
+    void clearingRemovesReference();
+};
+
+void TestGuiFriction::viewsAreADockInTheViewMenu()
+{
+    MainWindow w(testOptions());
+    w.show();
+    auto* dock = w.findChild<QDockWidget*>(QStringLiteral("friction"));
+    QVERIFY(dock);
+    QVERIFY(dock->isVisible());
+    QCOMPARE(dock->windowTitle(), QStringLiteral("Friction views"));
+    // The reference actions are on the toolbar.
+    QVERIFY(w.controlBar().actions().contains(w.reference().pinAction()));
+    QVERIFY(w.controlBar().actions().contains(w.reference().clearAction()));
+    QTRY_VERIFY(w.frictionViews().trajectoryPoints() > 2);
+    QVERIFY(w.frictionViews().trajectoryPoints() <= hsui::FrictionViews::trajectoryBudget);
+}
+
+void TestGuiFriction::characteristicFollowsParameters()
+{
+    MainWindow w(testOptions());
+    w.show();
+    const hsui::FrictionViews& views = w.frictionViews();
+    QTRY_VERIFY(w.controller().samplesReceived() > 5);
+    const hs::Parameters& p = w.controller().parameters();
+    QTRY_VERIFY(characteristicIs(views, p.coulomb, p.stiction));
+
+    // Stiction up: the segment at v = 0 grows, the branches stay.
+    const double fs = drag(w, "stiction", 400);
+    QCOMPARE(w.controller().parameters().stiction, fs);
+    QTRY_VERIFY(characteristicIs(views, p.coulomb, fs));
+    // Coulomb down: the branches move.
+    const double fc = drag(w, "coulomb", 100);
+    QCOMPARE(w.controller().parameters().coulomb, fc);
+    QTRY_VERIFY(characteristicIs(views, fc, fs));
+    // Paused, a change still redraws at once.
+    w.controller().setRunning(false);
+    const double fs2 = drag(w, "stiction", 300);
+    QTRY_VERIFY(characteristicIs(views, fc, fs2));
+}
+
+void TestGuiFriction::operatingPointIsNewestSample()
+{
+    MainWindow w(testOptions());
+    w.show();
+    const hsui::FrictionViews& views = w.frictionViews();
+    const hsui::History& history = w.controller().history();
+    auto onNewest = [&] {
+        if (history.empty())
+            return false;
+        const hs::Sample& s = history.back();
+        return views.operatingPoint() == QPointF(s.v, s.friction) && views.phasePoint() == QPointF(s.y, s.v);
+    };
+    QTRY_VERIFY(w.controller().samplesReceived() > 50);
+    QTRY_VERIFY(onNewest());
+    // Paused: the point stays on the last sample; one step moves it to the new one.
+    w.controller().setRunning(false);
+    QTRY_VERIFY(onNewest());
+    const double before = history.back().t;
+    QSignalSpy frames(&w.controller(), &hsui::SimController::frameReady);
+    w.controller().step();
+    QTRY_VERIFY(history.back().t > before);
+    QTRY_VERIFY(onNewest());
+}
+
+void TestGuiFriction::drivingForceAgainstThreshold()
+{
+    MainWindow w(testOptions());
+    w.show();
+    const hsui::FrictionViews& views = w.frictionViews();
+    QTRY_VERIFY(w.controller().samplesReceived() > 5);
+    QTRY_VERIFY(thresholdsAre(views, w.controller().parameters().stiction));
+    const double fs = drag(w, "stiction", 350);
+    QTRY_VERIFY(thresholdsAre(views, fs));
+
+    // The default run sticks at every reversal: some frame ends in a stick phase, and then the
+    // margin names it with |F_d| - f_s of that sample.
+    w.controller().setMaxSpeed(true);
+    const hsui::History& history = w.controller().history();
+    auto stuckShown = [&] {
+        if (history.empty() || !history.back().stuck())
+            return false;
+        const double margin = std::abs(history.back().drivingForce) - fs;
+        return views.marginText().contains(QStringLiteral("stuck")) &&
+               views.marginText().contains(QString::number(margin, 'g', 6));
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(stuckShown(), 30000);
+    QVERIFY(std::abs(history.back().drivingForce) <= fs + 1e-9);
+}
+
+void TestGuiFriction::referenceIsASnapshot()
+{
+    MainWindow w(testOptions());
+    w.show();
+    hsui::ReferenceRun& reference = w.reference();
+    QVERIFY(!reference.pinned());
+    QTRY_VERIFY(w.controller().history().size() > 200);
+    QSignalSpy changed(&reference, &hsui::ReferenceRun::changed);
+    reference.pinAction()->trigger();
+    QCOMPARE(changed.count(), 1);
+    QVERIFY(reference.pinned());
+    const hsui::History* snapshot = reference.overlay().history();
+    QVERIFY(snapshot);
+    QVERIFY(snapshot != &w.controller().history());
+    const std::size_t size = snapshot->size();
+    const double last = snapshot->back().t;
+    const double print = fingerprint(*snapshot);
+    QVERIFY(size > 200);
+    // Drawn in every plot.
+    for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
+        QTRY_VERIFY(!reference.overlay().points(i).isEmpty());
+
+    // The live run goes on; the reference does not.
+    QTRY_VERIFY(w.controller().history().size() > size + 200);
+    QCOMPARE(snapshot->size(), size);
+    QCOMPARE(snapshot->back().t, last);
+    QCOMPARE(fingerprint(*snapshot), print);
+
+    // A reset keeps it, and it is drawn over the new run's window.
+    QSignalSpy cleared(&w.controller(), &hsui::SimController::historyCleared);
+    w.controlBar().resetAction()->trigger();
+    QTRY_VERIFY(cleared.count() > 0);
+    QTRY_VERIFY(w.controller().history().size() > 20);
+    QVERIFY(reference.pinned());
+    QCOMPARE(reference.overlay().history(), snapshot);
+    QCOMPARE(snapshot->size(), size);
+    QCOMPARE(fingerprint(*snapshot), print);
+    QTRY_VERIFY(!reference.overlay().points(0).isEmpty());
+    // Its points lie in the plots' time window.
+    const QList<QPointF> points = reference.overlay().points(0);
+    QVERIFY(points.front().x() <= w.plotPanel().windowLength());
+}
+
+void TestGuiFriction::referenceLabelNamesTheChange()
+{
+    MainWindow w(testOptions());
+    w.show();
+    hsui::ReferenceRun& reference = w.reference();
+    QTRY_VERIFY(w.controller().history().size() > 20);
+    reference.pin();
+    QCOMPARE(reference.label(), QStringLiteral("same parameters as now"));
+    const double before = w.controller().parameters().coulomb;
+    drag(w, "coulomb", 100);
+    QCOMPARE(reference.label(), QStringLiteral("f_c = %1").arg(before));
+    QCOMPARE(reference.overlay().label(), reference.label());
+}
+
+void TestGuiFriction::clearingRemovesReference()
+{
+    MainWindow w(testOptions());
+    w.show();
+    hsui::ReferenceRun& reference = w.reference();
+    QVERIFY(!reference.clearAction()->isEnabled());
+    QTRY_VERIFY(w.controller().history().size() > 20);
+    reference.pinAction()->trigger();
+    QVERIFY(reference.clearAction()->isEnabled());
+    QTRY_VERIFY(!reference.overlay().points(0).isEmpty());
+    reference.clearAction()->trigger();
+    QVERIFY(!reference.pinned());
+    QVERIFY(reference.overlay().history() == nullptr);
+    for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
+        QVERIFY(reference.overlay().points(i).isEmpty());
+    QVERIFY(!reference.clearAction()->isEnabled());
+    // The live plots go on.
+    const int paints = static_cast<int>(w.plotPanel().paintCount());
+    QTRY_VERIFY(static_cast<int>(w.plotPanel().paintCount()) > paints);
+}
+
+QTEST_MAIN(TestGuiFriction)
+#include "tst_gui_friction.moc"
