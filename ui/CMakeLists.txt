@@ -18,20 +18,23 @@ add_library(hs_ui STATIC
   plot/decimate.cpp plot/decimate.hpp
   plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
-  plot/xychart.cpp plot/xychart.hpp
-  plot/referenceoverlay.cpp plot/referenceoverlay.hpp
-  friction/frictionviews.cpp friction/frictionviews.hpp
-  reference/referencerun.cpp reference/referencerun.hpp
   controls/controlbar.cpp controls/controlbar.hpp
   controls/statusview.cpp controls/statusview.hpp
   controls/readoutpanel.cpp controls/readoutpanel.hpp
   io/exporter.cpp io/exporter.hpp
+  plot/familyoverlay.cpp plot/familyoverlay.hpp
+  plot/frequencychart.cpp plot/frequencychart.hpp
+  study/studyrunner.cpp study/studyrunner.hpp
+  study/family.cpp study/family.hpp
+  study/studypanel.cpp study/studypanel.hpp
+  study/sweepdialog.cpp study/sweepdialog.hpp
+  study/frequencywindow.cpp study/frequencywindow.hpp
   hydroservo.qrc
 )
 target_include_directories(hs_ui PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/units
   ${CMAKE_CURRENT_SOURCE_DIR}/params ${CMAKE_CURRENT_SOURCE_DIR}/plot ${CMAKE_CURRENT_SOURCE_DIR}/controls
-  ${CMAKE_CURRENT_SOURCE_DIR}/io)
+  ${CMAKE_CURRENT_SOURCE_DIR}/io ${CMAKE_CURRENT_SOURCE_DIR}/study)
 target_link_libraries(hs_ui
   PUBLIC hs_model Qt6::Widgets
   PRIVATE Qt6::Charts Qt6::Svg hs_render hs_warnings) # hs_render: the plot colours (figurestyle.hpp)

@@ -5,16 +5,19 @@
 #include "controlbar.hpp"
 #include "displayunits.hpp"
 #include "exporter.hpp"
-#include "friction/frictionviews.hpp"
+#include "familyoverlay.hpp"
+#include "frequencywindow.hpp"
 #include "parametereditor.hpp"
 #include "parameterpanel.hpp"
 #include "plotpanel.hpp"
 #include "presets.hpp"
 #include "qtext.hpp"
 #include "readoutpanel.hpp"
-#include "reference/referencerun.hpp"
 #include "simcontroller.hpp"
 #include "statusview.hpp"
+#include "studypanel.hpp"
+#include "studyrunner.hpp"
+#include "sweepdialog.hpp"
 
 #include <QAction>
 #include <QActionGroup>
@@ -55,15 +58,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_controller = new SimController(options.historyCapacity, {}, this);
     m_plots = new PlotPanel(*m_units, this);
     setCentralWidget(m_plots);
+    m_family = new FamilyOverlay(*m_plots, *m_units, this);
+    m_plots->setFamilyOverlay(m_family);
     m_controls = new ControlBar(*m_units, this);
     addToolBar(m_controls);
-    // The pinned reference run: drawn in the plots, pinned and cleared from the toolbar.
-    m_reference = new ReferenceRun(*m_controller, *m_plots, *m_units, this);
-    m_plots->setReferenceOverlay(&m_reference->overlay());
-    m_controls->addSeparator();
-    m_controls->addAction(m_reference->pinAction());
-    m_controls->addAction(m_reference->clearAction());
-    connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
     m_status = new StatusView(*statusBar(), this);
     buildDocks();
     buildMenus();
@@ -122,13 +120,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     }
     m_controller->setSpeed(m_controls->speed());
     m_plots->setWindowLength(m_controls->windowLength());
-    m_friction->setWindowLength(m_controls->windowLength());
-    connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
     const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
-    if (last)
+    if (last) {
         m_controller->loadScenario(*last);
-    else
+        m_study->showScenario(*last);
+    } else {
         loadPreset(QStringLiteral("default"));
+    }
     m_parameters->setValues(m_controller->parameters());
     m_controller->setRunning(options.startRunning);
 }
@@ -148,21 +146,24 @@ void MainWindow::buildDocks()
     paramDock->setWidget(scroll);
     addDockWidget(Qt::LeftDockWidgetArea, paramDock);
 
+    // What to look for and the family on show, beside the plots, above the cursor read-out.
+    m_study = new StudyPanel(*m_family, this);
+    auto* studyDock = new QDockWidget(tr("What to look for"), this);
+    studyDock->setObjectName(QStringLiteral("study"));
+    // Scrolled, so that a long description or family is never cut off in a short dock.
+    auto* studyScroll = new QScrollArea(this);
+    studyScroll->setWidget(m_study);
+    studyScroll->setWidgetResizable(true);
+    studyScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    studyDock->setWidget(studyScroll);
+    addDockWidget(Qt::RightDockWidgetArea, studyDock);
+
     m_readout = new ReadoutPanel(*m_units, this);
     m_readout->setMinimumWidth(250);
     auto* readoutDock = new QDockWidget(tr("Cursor"), this);
     readoutDock->setObjectName(QStringLiteral("cursor"));
     readoutDock->setWidget(m_readout);
     addDockWidget(Qt::RightDockWidgetArea, readoutDock);
-
-    // The friction views, under the plots (the side docks keep their full height).
-    m_friction = new FrictionViews(*m_controller, *m_units, this);
-    auto* frictionDock = new QDockWidget(tr("Friction views"), this);
-    frictionDock->setObjectName(QStringLiteral("friction"));
-    frictionDock->setWidget(m_friction);
-    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
-    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
-    addDockWidget(Qt::BottomDockWidgetArea, frictionDock);
 }
 
 void MainWindow::buildMenus()
@@ -188,9 +189,6 @@ void MainWindow::buildMenus()
     sim->addAction(m_controls->stepAction());
     sim->addAction(m_controls->resetAction());
     sim->addAction(m_controls->maxSpeedAction());
-    sim->addSeparator();
-    sim->addAction(m_reference->pinAction());
-    sim->addAction(m_reference->clearAction());
 
     // One entry per preset file; the tooltip says what to look for.
     QMenu* presets = menuBar()->addMenu(tr("&Presets"));
@@ -207,6 +205,8 @@ void MainWindow::buildMenus()
                                              this, [this, name] { loadPreset(name); });
         action->setToolTip(QString::fromStdString(info.description));
     }
+
+    buildStudyMenu();
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(m_controls->physicalUnitsAction());
@@ -234,6 +234,67 @@ void MainWindow::buildMenus()
     help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 }
 
+void MainWindow::buildStudyMenu()
+{
+    // Sweeps and frequency responses start from the current parameters.
+    QMenu* study = menuBar()->addMenu(tr("S&tudy"));
+    study->addAction(tr("Parameter &sweep..."), this, [this] {
+        SweepDialog& dialog = sweepDialog();
+        if (!dialog.runner().busy())
+            dialog.setBaseScenario(m_controller->recordedScenario());
+        dialog.show();
+        dialog.raise();
+    });
+    study->addAction(tr("&Frequency response..."), this, [this] {
+        FrequencyWindow& window = frequencyWindow();
+        window.setBaseParameters(m_controller->parameters());
+        window.show();
+        window.raise();
+    });
+    m_clearFamily = study->addAction(tr("&Clear family"), m_study, &StudyPanel::clearFamily);
+    m_clearFamily->setEnabled(false);
+
+    // A family on show: the live run goes back to t = 0 and waits there, and the time window spans
+    // the family, so the axis holds still over it and Run draws the current parameters over it.
+    connect(m_study, &StudyPanel::familyShown, this, [this](double duration) {
+        m_clearFamily->setEnabled(true);
+        m_controller->setRunning(false);
+        m_controller->reset();
+        if (duration > 0)
+            m_controls->setWindowLength(duration);
+        onFrame();
+    });
+    connect(m_study, &StudyPanel::familyCleared, this, [this] {
+        m_clearFamily->setEnabled(false);
+        onFrame();
+    });
+    connect(m_study, &StudyPanel::exported, this, [this](const ExportResult& result) {
+        if (!result.ok)
+            showError(tr("Export failed"), result.message);
+        else
+            statusBar()->showMessage(result.message, 8000);
+    });
+}
+
+SweepDialog& MainWindow::sweepDialog()
+{
+    if (!m_sweep) {
+        m_sweep = new SweepDialog(this);
+        m_sweep->setBaseScenario(m_controller->recordedScenario());
+        connect(m_sweep, &SweepDialog::familyReady, m_study, &StudyPanel::showFamily);
+    }
+    return *m_sweep;
+}
+
+FrequencyWindow& MainWindow::frequencyWindow()
+{
+    if (!m_frequency) {
+        m_frequency = new FrequencyWindow(this);
+        m_frequency->setBaseParameters(m_controller->parameters());
+    }
+    return *m_frequency;
+}
+
 bool MainWindow::loadPreset(const QString& name)
 {
     hs::ScenarioResult result;
@@ -248,6 +309,7 @@ bool MainWindow::loadPreset(const QString& name)
     }
     m_undo.clear();
     m_controller->loadScenario(result.scenario);
+    m_study->showScenario(result.scenario);
     statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
     return true;
 }

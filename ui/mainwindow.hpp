@@ -12,13 +12,15 @@
 namespace hsui {
 
 class ControlBar;
+class FamilyOverlay;
+class FrequencyWindow;
+class StudyPanel;
+class SweepDialog;
 class DisplayUnits;
-class FrictionViews;
 class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
 class ReadoutPanel;
-class ReferenceRun;
 class SimController;
 class StatusView;
 
@@ -39,11 +41,16 @@ public:
     ParameterPanel& parameterPanel() const { return *m_parameters; }
     PlotPanel& plotPanel() const { return *m_plots; }
     ReadoutPanel& readoutPanel() const { return *m_readout; }
-    FrictionViews& frictionViews() const { return *m_friction; }
-    ReferenceRun& reference() const { return *m_reference; }
     ControlBar& controlBar() const { return *m_controls; }
     DisplayUnits& units() const { return *m_units; }
     QUndoStack& undoStack() { return m_undo; }
+    // The study parts: what to look for and the family legend beside the plots, the family in the
+    // plots, the sweep dialog and the frequency response window (both made on first use).
+    StudyPanel& studyPanel() const { return *m_study; }
+    FamilyOverlay& familyOverlay() const { return *m_family; }
+    SweepDialog& sweepDialog();
+    FrequencyWindow& frequencyWindow();
+    QAction* clearFamilyAction() const { return m_clearFamily; }
 
     // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
     bool loadPreset(const QString& name);
@@ -54,6 +61,7 @@ protected:
 private:
     void buildMenus();
     void buildDocks();
+    void buildStudyMenu();
     void onFrame();
     void showReadout();
     void showError(const QString& title, const QString& message);
@@ -70,10 +78,13 @@ private:
     ParameterEditor* m_editor = nullptr;
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
-    FrictionViews* m_friction = nullptr;
-    ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;
     StatusView* m_status = nullptr;
+    FamilyOverlay* m_family = nullptr;
+    StudyPanel* m_study = nullptr;
+    SweepDialog* m_sweep = nullptr;
+    FrequencyWindow* m_frequency = nullptr;
+    QAction* m_clearFamily = nullptr;
     double m_cursorTime = std::nan("");
 };
 

@@ -101,6 +101,8 @@ void FrequencyChart::setCurves(const std::vector<FrequencyCurve>& curves)
                 continue;
             wMin = std::min(wMin, p.x());
             wMax = std::max(wMax, p.x());
+            if (!c.fitsAxis)
+                continue;
             vMin = std::min(vMin, p.y());
             vMax = std::max(vMax, p.y());
         }
@@ -109,7 +111,9 @@ void FrequencyChart::setCurves(const std::vector<FrequencyCurve>& curves)
         return;
     // A little room around the values; the frequency axis exactly over the points.
     const double span = std::max(vMax - vMin, 1e-9 * std::max(1.0, std::abs(vMax)));
-    m_valueAxis->setRange(vMin - 0.06 * span, vMax + 0.06 * span);
+    auto* values = static_cast<QValueAxis*>(m_valueAxis);
+    values->setRange(vMin - 0.06 * span, vMax + 0.06 * span);
+    values->applyNiceNumbers();
     if (wMax <= wMin)
         wMax = wMin * (m_log ? 1.1 : 1.0) + (m_log ? 0.0 : 1.0);
     m_frequencyAxis->setRange(wMin, wMax);

@@ -20,6 +20,7 @@ struct FrequencyCurve {
     QColor color;
     bool dashed = false;          // the linear model
     bool markers = false;         // measured points
+    bool fitsAxis = true;         // false: drawn, clipped, but not setting the value range
     QList<QPointF> points;        // (w, value)
 };
 

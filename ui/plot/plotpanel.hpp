@@ -20,7 +20,7 @@ class QLabel;
 namespace hsui {
 
 class DisplayUnits;
-class ReferenceOverlay;
+class FamilyOverlay;
 class SignalChart;
 
 class PlotPanel : public QWidget {
@@ -40,10 +40,10 @@ public:
 
     // Redraw from the history (call once per frame when new samples arrived).
     void refresh(const History& history);
+    // A family drawn into these plots (updated and included in autoscale by refresh()); may be null.
+    void setFamilyOverlay(FamilyOverlay* family) { m_family = family; }
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
-    // A pinned reference run, drawn under the live curves and brought up to date on refresh.
-    void setReferenceOverlay(ReferenceOverlay* overlay) { m_referenceOverlay = overlay; }
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
@@ -63,6 +63,7 @@ private:
     void restyle();
 
     const DisplayUnits& m_units;
+    FamilyOverlay* m_family = nullptr;
     std::array<SignalChart*, plotCount> m_charts{};
     std::array<const hs::SignalSpec*, plotCount> m_signals{};
     DigestRequest m_request;
@@ -70,7 +71,6 @@ private:
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;
-    ReferenceOverlay* m_referenceOverlay = nullptr;
     double m_cursorTime = std::nan("");
     std::array<QString, plotCount> m_titles;
 };

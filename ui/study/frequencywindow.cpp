@@ -21,6 +21,7 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -31,10 +32,31 @@ constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 QString complexText(std::complex<double> z)
 {
+    // Round-off next to zero shown as zero.
+    const double scale = 1e-12 * std::max(1.0, std::abs(z));
+    z = {std::abs(z.real()) < scale ? 0.0 : z.real(), std::abs(z.imag()) < scale ? 0.0 : z.imag()};
     return QStringLiteral("%1 %2 %3j")
         .arg(z.real(), 0, 'g', 5)
         .arg(z.imag() < 0 ? QLatin1Char('-') : QLatin1Char('+'))
         .arg(std::abs(z.imag()), 0, 'g', 5);
+}
+
+// The linear response on a fine grid over the measured range, so that a sharp resonance shows.
+// A jump of more than 90 degrees between neighbours (an undamped pole, where the unwrapping cannot
+// tell the direction) is taken as a lag, as a lightly damped pole would give.
+std::vector<hs::ResponsePoint> fineLinearResponse(const hs::FrequencyResponse& r, bool logarithmic)
+{
+    if (!r.linear.error.empty() || r.points.empty())
+        return {};
+    const double from = r.points.front().omega, to = r.points.back().omega;
+    std::vector<hs::ResponsePoint> fine =
+        hs::linearResponse(r.linear, hs::frequencyGrid(from, to, to > from ? 400 : 1, logarithmic));
+    for (hs::Gain hs::ResponsePoint::*g : {&hs::ResponsePoint::velocity, &hs::ResponsePoint::displacement,
+                                           &hs::ResponsePoint::pressure1, &hs::ResponsePoint::pressure2})
+        for (std::size_t k = 1; k < fine.size(); ++k)
+            while ((fine[k].*g).phase - (fine[k - 1].*g).phase > std::numbers::pi / 2)
+                (fine[k].*g).phase -= 2 * std::numbers::pi;
+    return fine;
 }
 
 std::string cell(double v)
@@ -225,9 +247,10 @@ void FrequencyWindow::showResult()
                               {"p1", style::signalColors[2], &hs::ResponsePoint::pressure1},
                               {"p2", style::signalColors[3], &hs::ResponsePoint::pressure2}};
     std::vector<FrequencyCurve> amplitude, phase;
+    const std::vector<hs::ResponsePoint> fine = fineLinearResponse(m_result, m_log->isChecked());
     for (const Output& o : outputs) {
-        FrequencyCurve a{QStringLiteral("|%1_1| / A").arg(QLatin1String(o.name)), o.color, false, true, {}};
-        FrequencyCurve p{QStringLiteral("%1_1").arg(QLatin1String(o.name)), o.color, false, true, {}};
+        FrequencyCurve a{QStringLiteral("|%1_1| / A").arg(QLatin1String(o.name)), o.color, false, true, true, {}};
+        FrequencyCurve p{QStringLiteral("%1_1").arg(QLatin1String(o.name)), o.color, false, true, true, {}};
         for (const hs::FrequencyPoint& pt : m_result.points) {
             if (pt.status != hs::AdvanceStatus::Ok)
                 continue;
@@ -235,9 +258,9 @@ void FrequencyWindow::showResult()
             a.points.append(QPointF(pt.omega, g.amplitude));
             p.points.append(QPointF(pt.omega, g.phase * kDegrees));
         }
-        FrequencyCurve la{a.name + tr(" linear"), o.color, true, false, {}};
-        FrequencyCurve lp{p.name + tr(" linear"), o.color, true, false, {}};
-        for (const hs::ResponsePoint& r : m_result.linearPoints) {
+        FrequencyCurve la{a.name + tr(" linear"), o.color, true, false, false, {}};
+        FrequencyCurve lp{p.name + tr(" linear"), o.color, true, false, true, {}};
+        for (const hs::ResponsePoint& r : fine) {
             const hs::Gain& g = r.*o.gain;
             if (std::isfinite(g.amplitude)) {
                 la.points.append(QPointF(r.omega, g.amplitude));
@@ -275,7 +298,7 @@ void FrequencyWindow::showNumbers()
         if (lin.oscillatory)
             html += tr("<br>hydraulic natural frequency w_h = <b>%1</b><br>damping ratio zeta = <b>%2</b>")
                         .arg(lin.naturalFrequency, 0, 'g', 5)
-                        .arg(lin.dampingRatio, 0, 'g', 4);
+                        .arg(std::abs(lin.dampingRatio) < 1e-12 ? 0.0 : lin.dampingRatio, 0, 'g', 4);
         else
             html += tr("<br>no oscillatory pole pair (overdamped)");
     }

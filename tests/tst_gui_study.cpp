@@ -1,0 +1,239 @@
+// The study parts of the main window, offscreen: a sweep from the dialog draws one family curve
+// per value, each run equal to a single Simulator run with that value; cancelling a sweep stops it
+// and leaves the family on show as it was; a bad value is refused with a message naming the key;
+// a family preset draws one curve per member with "key = value" legend labels and shows what to
+// look for; the frequency window's first point equals hs::frequencyPoint for the same parameters.
+#include "familyoverlay.hpp"
+#include "frequencychart.hpp"
+#include "frequencywindow.hpp"
+#include "mainwindow.hpp"
+#include "presets.hpp"
+#include "plotpanel.hpp"
+#include "signalchart.hpp"
+#include "simcontroller.hpp"
+#include "simulator.hpp"
+#include "studypanel.hpp"
+#include "studyrunner.hpp"
+#include "sweepdialog.hpp"
+
+#include <QLabel>
+#include <QSignalSpy>
+#include <QTest>
+
+#include <numbers>
+
+using hsui::MainWindow;
+
+namespace {
+
+hsui::MainWindowOptions testOptions()
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    o.startRunning = false;
+    return o;
+}
+
+// The same samples, bit for bit, in the plotted signals and the mode.
+bool sameSamples(std::span<const hs::Sample> a, std::span<const hs::Sample> b)
+{
+    if (a.size() != b.size())
+        return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].t != b[i].t || a[i].v != b[i].v || a[i].y != b[i].y || a[i].p1 != b[i].p1 || a[i].p2 != b[i].p2 ||
+            a[i].motion != b[i].motion)
+            return false;
+    return true;
+}
+
+} // namespace
+
+class TestGuiStudy : public QObject {
+    Q_OBJECT
+private slots:
+    void sweepFromDialogEqualsSingleRuns();
+    void cancelStopsAndKeepsTheFamily();
+    void badValueIsRefused_data();
+    void badValueIsRefused();
+    void familyPresetDrawsItsMembers();
+    void clearFamilyRemovesTheCurves();
+    void frequencyWindowFirstPointEqualsFrequencyPoint();
+};
+
+void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    QSignalSpy ready(&dialog, &hsui::SweepDialog::familyReady);
+    QVERIFY(dialog.setParameter(QStringLiteral("mass")));
+    dialog.setValuesText(QStringLiteral("0.5, 2, 4"));
+    dialog.setDuration(80);
+    QCOMPARE(dialog.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 60000);
+    QTRY_COMPARE(w.familyOverlay().curveCount(), 3);
+    QCOMPARE(w.familyOverlay().labels(), QStringList({"mass = 0.5", "mass = 2", "mass = 4"}));
+
+    // Each member equals a single run with that mass, and is drawn decimated in all four plots.
+    const hs::Scenario base = w.controller().recordedScenario();
+    const double values[] = {0.5, 2, 4};
+    for (int k = 0; k < 3; ++k) {
+        hs::Parameters p = base.parameters;
+        p.mass = values[k];
+        hs::SimulatorOptions so;
+        so.outputStep = hs::defaultOutputStep(p);
+        hs::Simulator sim(p, so);
+        std::vector<hs::Sample> single;
+        QVERIFY(sim.runTo(80, single).status == hs::AdvanceStatus::Ok);
+        QVERIFY2(sameSamples(w.familyOverlay().samples(k), single), qPrintable(QString::number(values[k])));
+        for (int plot = 0; plot < hsui::PlotPanel::plotCount; ++plot) {
+            const int points = static_cast<int>(w.familyOverlay().points(k, plot).size());
+            QVERIFY(points > 10);
+            QVERIFY(points <= 2 * w.plotPanel().chart(plot)->plotWidth() + 4);
+        }
+    }
+    // The live run was rewound and waits over the family.
+    QVERIFY(!w.controller().isRunning());
+}
+
+void TestGuiStudy::cancelStopsAndKeepsTheFamily()
+{
+    MainWindow w(testOptions());
+    w.show();
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    QSignalSpy finished(&dialog.runner(), &hsui::StudyRunner::finished);
+    dialog.setParameter(QStringLiteral("mass"));
+    dialog.setRange(QStringLiteral("0.5"), QStringLiteral("8"), 16, true);
+    dialog.setDuration(20000);
+    QCOMPARE(dialog.start(), QString());
+    QVERIFY(dialog.runner().busy());
+    dialog.cancel();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+
+    // Stopped: not busy, marked cancelled, fewer runs than values, nothing drawn, a message.
+    QVERIFY(!dialog.runner().busy());
+    QVERIFY(dialog.runner().sweepResult().cancelled);
+    QVERIFY(dialog.runner().sweepResult().runs.size() < 16);
+    QCOMPARE(w.familyOverlay().curveCount(), 0);
+    QVERIFY2(dialog.message().contains(QStringLiteral("Cancelled")), qPrintable(dialog.message()));
+
+    // The dialog works again after a cancel.
+    dialog.setValuesText(QStringLiteral("1, 2"));
+    dialog.setDuration(30);
+    QCOMPARE(dialog.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(w.familyOverlay().curveCount(), 2, 60000);
+}
+
+void TestGuiStudy::badValueIsRefused_data()
+{
+    QTest::addColumn<QString>("key");
+    QTest::addColumn<QString>("values");
+    QTest::addColumn<QString>("mentions");
+    QTest::newRow("out of range") << "mass" << "0.5, -1" << "-1";
+    QTest::newRow("not a number") << "viscous" << "0.1, abc" << "abc";
+    QTest::newRow("empty item") << "omega" << "0.1,,0.3" << "empty";
+    QTest::newRow("unknown choice") << "input" << "sine, ramp" << "ramp";
+}
+
+void TestGuiStudy::badValueIsRefused()
+{
+    QFETCH(QString, key);
+    QFETCH(QString, values);
+    QFETCH(QString, mentions);
+    MainWindow w(testOptions());
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    QVERIFY(dialog.setParameter(key));
+    dialog.setValuesText(values);
+    const QString error = dialog.start();
+    QVERIFY(!error.isEmpty());
+    QVERIFY2(error.contains(key), qPrintable(error));
+    QVERIFY2(error.contains(mentions), qPrintable(error));
+    QCOMPARE(dialog.message(), error);
+    QVERIFY(!dialog.runner().busy());
+}
+
+void TestGuiStudy::familyPresetDrawsItsMembers()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadPreset(QStringLiteral("fig07")));
+
+    // What to look for, visible beside the plots.
+    const hs::ScenarioResult preset = hs::loadPreset(HS_PRESET_DIR, "fig07");
+    QVERIFY(preset.error.empty());
+    QCOMPARE(w.studyPanel().description(), QString::fromStdString(preset.scenario.description));
+    QVERIFY(w.studyPanel().descriptionLabel()->isVisible());
+    QVERIFY(w.studyPanel().descriptionLabel()->wordWrap());
+
+    // One curve per member, legend labels "mass = value", in the plots and the panel's legend.
+    QSignalSpy shown(&w.studyPanel(), &hsui::StudyPanel::familyShown);
+    QTRY_COMPARE_WITH_TIMEOUT(w.familyOverlay().curveCount(), 4, 60000);
+    const QStringList labels{"mass = 0.5", "mass = 2", "mass = 4", "mass = 6"};
+    QCOMPARE(w.familyOverlay().labels(), labels);
+    for (const QString& label : labels)
+        QVERIFY2(w.studyPanel().legendText().contains(label), qPrintable(w.studyPanel().legendText()));
+    QVERIFY(w.familyOverlay().color(0) != w.familyOverlay().color(3));
+    QVERIFY(!w.familyOverlay().points(3, 0).isEmpty());
+
+    // A preset without a family clears it.
+    QVERIFY(w.loadPreset(QStringLiteral("default")));
+    QCOMPARE(w.familyOverlay().curveCount(), 0);
+}
+
+void TestGuiStudy::clearFamilyRemovesTheCurves()
+{
+    MainWindow w(testOptions());
+    w.show();
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    dialog.setParameter(QStringLiteral("coulomb"));
+    dialog.setValuesText(QStringLiteral("0.05, 0.1"));
+    dialog.setDuration(30);
+    QCOMPARE(dialog.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(w.familyOverlay().curveCount(), 2, 60000);
+    const qsizetype withFamily = w.plotPanel().chart(0)->chart()->series().size();
+    w.clearFamilyAction()->trigger();
+    QCOMPARE(w.familyOverlay().curveCount(), 0);
+    QCOMPARE(w.plotPanel().chart(0)->chart()->series().size(), withFamily - 2);
+    QVERIFY(!w.clearFamilyAction()->isEnabled());
+}
+
+void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
+{
+    MainWindow w(testOptions());
+    hsui::FrequencyWindow& fw = w.frequencyWindow();
+    const hs::Parameters base = w.controller().parameters();
+    QVERIFY(fw.baseParameters() == base);
+    fw.setSweep(0.3, 1.2, 3, true);
+    QSignalSpy done(&fw, &hsui::FrequencyWindow::done);
+    QCOMPARE(fw.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 120000);
+    QCOMPARE(fw.result().points.size(), std::size_t(3));
+
+    hs::FrequencyResponseOptions fr;
+    QCOMPARE(fw.readOptions(fr), QString());
+    const hs::FrequencyPoint single = hs::frequencyPoint(base, 0.3, fr);
+    const hs::FrequencyPoint& first = fw.result().points[0];
+    QCOMPARE(first.omega, single.omega);
+    QCOMPARE(first.cycles, single.cycles);
+    QCOMPARE(first.response.velocity.amplitude, single.response.velocity.amplitude);
+    QCOMPARE(first.response.velocity.phase, single.response.velocity.phase);
+    QCOMPARE(first.response.pressure1.amplitude, single.response.pressure1.amplitude);
+
+    // Plotted: measured v, p1, p2 and their linear counterparts, phases in degrees.
+    QCOMPARE(fw.amplitudeChart().curveCount(), 6);
+    const QList<QPointF> v = fw.amplitudeChart().curvePoints(0);
+    QCOMPARE(v.size(), 3);
+    QCOMPARE(v[0], QPointF(0.3, single.response.velocity.amplitude));
+    QCOMPARE(fw.phaseChart().curvePoints(0)[0].y(), single.response.velocity.phase * 180 / std::numbers::pi);
+    QVERIFY(fw.amplitudeChart().curveName(1).contains(QStringLiteral("linear")));
+    // The numbers: natural frequency and damping of the linear model, the measured peak.
+    const hs::Linearisation lin = hs::linearise(base);
+    QVERIFY(fw.numbersText().contains(QString::number(lin.naturalFrequency, 'g', 5)));
+    QVERIFY(fw.numbersText().contains(QStringLiteral("resonance peak")));
+    QVERIFY(fw.csvText().find("omega,cycles") == 0);
+}
+
+QTEST_MAIN(TestGuiStudy)
+#include "tst_gui_study.moc"
