@@ -18,6 +18,10 @@ add_library(hs_ui STATIC
   plot/decimate.cpp plot/decimate.hpp
   plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
+  plot/xychart.cpp plot/xychart.hpp
+  plot/referenceoverlay.cpp plot/referenceoverlay.hpp
+  friction/frictionviews.cpp friction/frictionviews.hpp
+  reference/referencerun.cpp reference/referencerun.hpp
   controls/controlbar.cpp controls/controlbar.hpp
   controls/statusview.cpp controls/statusview.hpp
   controls/readoutpanel.cpp controls/readoutpanel.hpp

@@ -7,12 +7,14 @@
 #include "exporter.hpp"
 #include "familyoverlay.hpp"
 #include "frequencywindow.hpp"
+#include "friction/frictionviews.hpp"
 #include "parametereditor.hpp"
 #include "parameterpanel.hpp"
 #include "plotpanel.hpp"
 #include "presets.hpp"
 #include "qtext.hpp"
 #include "readoutpanel.hpp"
+#include "reference/referencerun.hpp"
 #include "simcontroller.hpp"
 #include "statusview.hpp"
 #include "studypanel.hpp"
@@ -62,6 +64,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_plots->setFamilyOverlay(m_family);
     m_controls = new ControlBar(*m_units, this);
     addToolBar(m_controls);
+    // The pinned reference run: drawn in the plots, pinned and cleared from the toolbar.
+    m_reference = new ReferenceRun(*m_controller, *m_plots, *m_units, this);
+    m_plots->setReferenceOverlay(&m_reference->overlay());
+    m_controls->addSeparator();
+    m_controls->addAction(m_reference->pinAction());
+    m_controls->addAction(m_reference->clearAction());
+    connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
     m_status = new StatusView(*statusBar(), this);
     buildDocks();
     buildMenus();
@@ -120,6 +129,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     }
     m_controller->setSpeed(m_controls->speed());
     m_plots->setWindowLength(m_controls->windowLength());
+    m_friction->setWindowLength(m_controls->windowLength());
+    connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
     const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
     if (last) {
         m_controller->loadScenario(*last);
@@ -164,6 +175,15 @@ void MainWindow::buildDocks()
     readoutDock->setObjectName(QStringLiteral("cursor"));
     readoutDock->setWidget(m_readout);
     addDockWidget(Qt::RightDockWidgetArea, readoutDock);
+
+    // The friction views, under the plots (the side docks keep their full height).
+    m_friction = new FrictionViews(*m_controller, *m_units, this);
+    auto* frictionDock = new QDockWidget(tr("Friction views"), this);
+    frictionDock->setObjectName(QStringLiteral("friction"));
+    frictionDock->setWidget(m_friction);
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    addDockWidget(Qt::BottomDockWidgetArea, frictionDock);
 }
 
 void MainWindow::buildMenus()
@@ -189,6 +209,9 @@ void MainWindow::buildMenus()
     sim->addAction(m_controls->stepAction());
     sim->addAction(m_controls->resetAction());
     sim->addAction(m_controls->maxSpeedAction());
+    sim->addSeparator();
+    sim->addAction(m_reference->pinAction());
+    sim->addAction(m_reference->clearAction());
 
     // One entry per preset file; the tooltip says what to look for.
     QMenu* presets = menuBar()->addMenu(tr("&Presets"));

@@ -17,10 +17,12 @@ class FrequencyWindow;
 class StudyPanel;
 class SweepDialog;
 class DisplayUnits;
+class FrictionViews;
 class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
 class ReadoutPanel;
+class ReferenceRun;
 class SimController;
 class StatusView;
 
@@ -41,6 +43,8 @@ public:
     ParameterPanel& parameterPanel() const { return *m_parameters; }
     PlotPanel& plotPanel() const { return *m_plots; }
     ReadoutPanel& readoutPanel() const { return *m_readout; }
+    FrictionViews& frictionViews() const { return *m_friction; }
+    ReferenceRun& reference() const { return *m_reference; }
     ControlBar& controlBar() const { return *m_controls; }
     DisplayUnits& units() const { return *m_units; }
     QUndoStack& undoStack() { return m_undo; }
@@ -78,6 +82,8 @@ private:
     ParameterEditor* m_editor = nullptr;
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
+    FrictionViews* m_friction = nullptr;
+    ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;
     StatusView* m_status = nullptr;
     FamilyOverlay* m_family = nullptr;

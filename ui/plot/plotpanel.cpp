@@ -6,6 +6,7 @@
 #include "familyoverlay.hpp"
 #include "figurestyle.hpp"
 #include "qtext.hpp"
+#include "referenceoverlay.hpp"
 #include "signalchart.hpp"
 
 #include <QLabel>
@@ -162,6 +163,8 @@ void PlotPanel::refresh(const History& history)
     digest(history, first, history.size(), m_request, m_digest);
     if (m_family)
         m_family->update(t0, t1, m_request.columns, m_overlay);
+    if (m_referenceOverlay)
+        m_referenceOverlay->update(t0, t1, m_request.columns, m_overlay);
 
     auto band = [tf](Shading sh, const QColor& color, Band::Place place) {
         for (Interval& iv : sh.intervals) {
@@ -197,6 +200,8 @@ void PlotPanel::refresh(const History& history)
         chart->replaceSeries(0, m_digest.points[k]);
         if (m_overlay && i == 2)
             chart->replaceSeries(1, m_digest.points[3]);
+        if (m_referenceOverlay)
+            range = m_referenceOverlay->extendRange(i, range);
         if (m_family)
             range = m_family->extendRange(i, range);
         chart->fitValues(range);

@@ -21,6 +21,7 @@ namespace hsui {
 
 class DisplayUnits;
 class FamilyOverlay;
+class ReferenceOverlay;
 class SignalChart;
 
 class PlotPanel : public QWidget {
@@ -44,6 +45,8 @@ public:
     void setFamilyOverlay(FamilyOverlay* family) { m_family = family; }
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
+    // A pinned reference run, drawn under the live curves and brought up to date on refresh.
+    void setReferenceOverlay(ReferenceOverlay* overlay) { m_referenceOverlay = overlay; }
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
@@ -71,6 +74,7 @@ private:
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;
+    ReferenceOverlay* m_referenceOverlay = nullptr;
     double m_cursorTime = std::nan("");
     std::array<QString, plotCount> m_titles;
 };
