@@ -157,14 +157,14 @@ void SignalChart::fitValues(Range range)
     const bool outside = lo < curLo || hi > curHi;
     const bool tooLoose = (hi - lo) < 0.5 * (curHi - curLo);
     if (outside || tooLoose || m_refit)
-        setNiceRange(m_valueAxis, lo, hi, 4);
+        setNiceRange(m_valueAxis, lo, hi, valueTicks());
     m_refit = false;
 }
 
 void SignalChart::setValueRange(double min, double max)
 {
     if (max > min)
-        setNiceRange(m_valueAxis, min, max, 4);
+        setNiceRange(m_valueAxis, min, max, valueTicks());
 }
 
 double SignalChart::valueMin() const { return m_valueAxis->min(); }
@@ -174,6 +174,13 @@ void SignalChart::setBands(std::vector<Band> bands)
 {
     m_bands = std::move(bands);
     viewport()->update();
+}
+
+// About four value intervals, fewer in a low plot: Qt Charts elides labels ("...") that are
+// closer than their height.
+int SignalChart::valueTicks() const
+{
+    return std::clamp(static_cast<int>(chart()->plotArea().height() / 40), 2, 4);
 }
 
 int SignalChart::plotWidth() const

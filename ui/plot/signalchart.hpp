@@ -60,6 +60,7 @@ public:
     void setBands(std::vector<Band> bands);
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
     int plotWidth() const;
+    int valueTicks() const;
     QRect plotAreaRect() const;
     // Number of times the view has been painted (the redraw-rate measurement counts these).
     quint64 paintCount() const { return m_paints; }
