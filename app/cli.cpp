@@ -15,6 +15,7 @@
 #include "simulator.hpp"
 
 #include <QCommandLineParser>
+#include <QProcess>
 #include <QCoreApplication>
 
 #include <nlohmann/json.hpp>
@@ -307,9 +308,9 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 const Subcommand* findSubcommand(const QStringList& arguments)
 {
     static constexpr std::array<Subcommand, 3> commands{{
-        {"sweep", sweepCommand, false},
-        {"freqresp", freqrespCommand, false},
-        {"figures", figuresCommand, true},
+        {"sweep", sweepCommand},
+        {"freqresp", freqrespCommand},
+        {"figures", figuresViaHelper},
     }};
     if (arguments.size() < 2)
         return nullptr;
@@ -320,13 +321,26 @@ const Subcommand* findSubcommand(const QStringList& arguments)
     return nullptr;
 }
 
-bool needsGuiApplication(int argc, const char* const* argv)
+std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                        std::ostream& out, std::ostream& err)
 {
-    QStringList arguments;
-    for (int i = 0; i < std::min(argc, 2); ++i)
-        arguments << QString::fromLocal8Bit(argv[i]);
-    const Subcommand* command = findSubcommand(arguments);
-    return command && command->needsGui;
+    const std::filesystem::path helper = exeDir / "hydroservo-figures";
+    if (!std::filesystem::exists(helper))
+        return Failure{kExitUsage, "figures: " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
+    out.flush();
+    err.flush();
+    QProcess process;
+    process.setProcessChannelMode(QProcess::ForwardedChannels);
+    process.setInputChannelMode(QProcess::ForwardedInputChannel);
+    process.start(QString::fromStdString(helper.string()), arguments.mid(1));
+    if (!process.waitForStarted(-1))
+        return Failure{kExitUsage, "figures: cannot start " + helper.string() + ": " + str(process.errorString())};
+    process.waitForFinished(-1);
+    if (process.exitStatus() != QProcess::NormalExit)
+        return Failure{kExitSimulation, "figures: " + helper.string() + " crashed"};
+    if (process.exitCode() != 0)
+        return Failure{process.exitCode(), {}}; // the helper has printed its own message
+    return std::nullopt;
 }
 
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,

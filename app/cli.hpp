@@ -1,5 +1,6 @@
 // hydroservo-cli: the headless program. Everything but QCoreApplication lives here, so that the
-// logic can be tested and main stays a few lines.
+// logic can be tested and main stays a few lines. It links QtCore only: the figures subcommand,
+// which draws, runs the sibling executable hydroservo-figures (Qt Gui, offscreen).
 //
 //   hydroservo-cli [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--duration T | --cycles N]
 //                  [--output-step DT] [--csv FILE|-] [--summary FILE|-] [--save-scenario FILE]
@@ -23,9 +24,5 @@ constexpr int kExitSimulation = 3; // the integrator failed
 // error messages (one line each, prefixed "hydroservo-cli: ") to err. exeDir locates the presets.
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
         std::ostream& err);
-
-// Whether the command in argv draws text and so needs a QGuiApplication (the figures subcommand)
-// rather than a QCoreApplication.
-bool needsGuiApplication(int argc, const char* const* argv);
 
 } // namespace hs::cli

@@ -25,15 +25,19 @@ using CommandFunction = std::optional<Failure> (*)(const QStringList& arguments,
 struct Subcommand {
     std::string_view name;
     CommandFunction run;
-    bool needsGui; // draws text: needs a QGuiApplication (offscreen) instead of a QCoreApplication
 };
 
 std::optional<Failure> sweepCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                 std::ostream& out, std::ostream& err);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                    std::ostream& out, std::ostream& err);
+// Drawing needs Qt Gui, whose start-up would cost every other command of hydroservo-cli about
+// 15 ms: figuresCommand lives in hydroservo-figures (figures_main.cpp), and the CLI's figures
+// subcommand runs that executable from its own directory with the same arguments.
 std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                   std::ostream& out, std::ostream& err);
+std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                        std::ostream& out, std::ostream& err);
 
 // The subcommand named by arguments[1], or null for the plain run.
 const Subcommand* findSubcommand(const QStringList& arguments);

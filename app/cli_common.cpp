@@ -272,7 +272,9 @@ int report(const std::optional<Failure>& failure, std::ostream& err)
 {
     if (!failure)
         return kExitOk;
-    err << kProgram << ": " << failure->message << std::endl;
+    // An empty message: already reported (by hydroservo-figures, for the figures subcommand).
+    if (!failure->message.empty())
+        err << kProgram << ": " << failure->message << std::endl;
     return failure->code;
 }
 
