@@ -1,4 +1,4 @@
-// Measurements of the GUI (figures for docs/gui-performance.md; the checks are only sanity
+// Measurements of the GUI (figures for docs/performance.md; the checks are only sanity
 // bounds, the targets are reported, not asserted):
 //   - redraw rate of the four plots with a full, decimated time window while the model runs
 //     at full speed, and the cost of one refresh + repaint of all four plots;
