@@ -240,8 +240,9 @@ void FrictionViews::drawDrivingForce()
     const double tf = m_units.timeFactor();
     const double fs = m_controller.parameters().stiction * ff;
 
-    // The same window as the main plots: it ends at the newest sample. Time is drawn relative to
-    // the window's end (short tick labels in a narrow plot: "-100 ... 0").
+    // The same window as the main plots: it ends at the newest sample (or at its own length at the
+    // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
+    // plot: "-100 ... 0").
     const double tEnd = history.empty() ? 0.0 : history.back().t;
     const double t1 = std::max(m_window, tEnd);
     const double t0 = t1 - m_window;
@@ -264,17 +265,18 @@ void FrictionViews::drawDrivingForce()
     bands[0].weights = std::move(result.shadings[0].weights);
     bands[0].intervals = std::move(result.shadings[0].intervals);
     for (Interval& iv : bands[0].intervals) {
-        iv.from = (iv.from - t1) * tf;
-        iv.to = (iv.to - t1) * tf;
+        iv.from = (iv.from - tEnd) * tf;
+        iv.to = (iv.to - tEnd) * tf;
     }
     for (QPointF& point : result.points[0])
-        point.rx() -= t1 * tf;
-    m_thresholds[0] = {QPointF(-m_window * tf, fs), QPointF(0.0, fs)};
-    m_thresholds[1] = {QPointF(-m_window * tf, -fs), QPointF(0.0, -fs)};
+        point.rx() -= tEnd * tf;
+    const double x0 = (t0 - tEnd) * tf, x1 = (t1 - tEnd) * tf;
+    m_thresholds[0] = {QPointF(x0, fs), QPointF(x1, fs)};
+    m_thresholds[1] = {QPointF(x0, -fs), QPointF(x1, -fs)};
     Range range = result.ranges[0];
     extend(range, fs);
     extend(range, -fs);
-    m_driving->setTimeRange(-m_window * tf, 0.0);
+    m_driving->setTimeRange(x0, x1);
     m_driving->replaceSeries(0, result.points[0]);
     m_driving->replaceSeries(1, m_thresholds[0]);
     m_driving->replaceSeries(2, m_thresholds[1]);
