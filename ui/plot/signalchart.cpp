@@ -120,7 +120,8 @@ void SignalChart::replaceSeries(int index, const QList<QPointF>& points)
 
 void SignalChart::setTimeRange(double from, double to)
 {
-    setNiceRange(m_timeAxis, from, to, 10);
+    // About ten intervals, fewer in a narrow plot (room for labels such as "-0.110").
+    setNiceRange(m_timeAxis, from, to, std::clamp(plotWidth() / 75, 3, 10));
 }
 
 void SignalChart::setTimeAxisVisible(bool visible, const QString& title)
