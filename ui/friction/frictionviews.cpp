@@ -66,6 +66,7 @@ QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* pa
     layout->setSpacing(1);
     auto* label = new QLabel(title, box);
     label->setStyleSheet(QStringLiteral("font-weight: bold"));
+    label->setWordWrap(true); // a long title must not widen the main window
     layout->addWidget(label);
     if (extra)
         layout->addWidget(extra);
@@ -97,6 +98,7 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     m_driving->setMinimumHeight(160);
     m_margin = new QLabel(this);
     m_margin->setTextFormat(Qt::RichText);
+    m_margin->setWordWrap(true);
 
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);

@@ -196,7 +196,10 @@ QRect SignalChart::plotAreaRect() const
 
 void SignalChart::layoutPlotArea()
 {
-    const int legend = m_series.size() > 1 ? 22 : 0;
+    // No room is taken above the plot for the legend of overlaid series: with the plot area moved
+    // down, Qt Charts 6.4 maps the series against a different height than the grid (threshold
+    // lines at +-0.18 were drawn at +0.20 and -0.13). The legend is drawn inside the plot instead.
+    const int legend = 0;
     const int bottom = m_timeLabels ? bottomMarginWithLabels : bottomMargin;
     const QSizeF size = chart()->size();
     chart()->setPlotArea(QRectF(leftMargin, topMargin + legend, std::max(10.0, size.width() - leftMargin - rightMargin),
@@ -273,11 +276,16 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         if (band.place == Band::Place::Full)
             painter->drawImage(QRectF(area.left(), area.top(), width, area.height()), row);
     }
-    // The legend of overlaid series, above the plot area.
+    // The legend of overlaid series, in the top left corner of the plot on a light backing.
     if (m_series.size() > 1) {
-        painter->setClipping(false);
-        double x = area.left();
-        const double y = area.top() - 8;
+        double legendWidth = 8;
+        for (const QLineSeries* series : m_series)
+            legendWidth += 22 + painter->fontMetrics().horizontalAdvance(series->name()) + 16;
+        painter->setPen(Qt::NoPen);
+        painter->setBrush(QColor(255, 255, 255, 210));
+        painter->drawRect(QRectF(area.left() + 2, area.top() + 2, legendWidth, 18));
+        double x = area.left() + 6;
+        const double y = area.top() + 11;
         for (const QLineSeries* series : m_series) {
             painter->setPen(QPen(series->pen().color(), 2));
             painter->drawLine(QPointF(x, y), QPointF(x + 18, y));
@@ -286,7 +294,6 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
             painter->drawText(text, Qt::AlignLeft | Qt::AlignVCenter, series->name());
             x += 22 + painter->fontMetrics().horizontalAdvance(series->name()) + 16;
         }
-        painter->setClipRect(area);
     }
     // The cursor.
     if (std::isfinite(m_cursorTime)) {

@@ -9,6 +9,7 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QProgressBar>
@@ -56,10 +57,11 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, QWidget* parent) : QWidget(parent
     progressRow->addWidget(m_progress, 1);
     progressRow->addWidget(m_cancel);
     layout->addLayout(progressRow);
-    auto* buttons = new QHBoxLayout();
-    buttons->addWidget(m_clear);
-    buttons->addWidget(m_exportCsv);
-    buttons->addWidget(m_exportFigure);
+    // Two rows, so that the panel stays narrow beside the plots.
+    auto* buttons = new QGridLayout();
+    buttons->addWidget(m_clear, 0, 0);
+    buttons->addWidget(m_exportCsv, 1, 0);
+    buttons->addWidget(m_exportFigure, 1, 1);
     layout->addLayout(buttons);
     layout->addStretch(1);
 
