@@ -93,6 +93,7 @@ private slots:
     void characteristicFollowsParameters();
     void operatingPointIsNewestSample();
     void drivingForceAgainstThreshold();
+    void thresholdLinesDrawnAtTheirValues();
     void referenceIsASnapshot();
     void referenceLabelNamesTheChange();
     void clearingRemovesReference();
@@ -183,6 +184,44 @@ void TestGuiFriction::drivingForceAgainstThreshold()
     };
     QTRY_VERIFY_WITH_TIMEOUT(stuckShown(), 30000);
     QVERIFY(std::abs(history.back().drivingForce) <= fs + 1e-9);
+}
+
+// On screen, the +-f_s lines sit where the value axis puts +-f_s, within 2 px. (In the running
+// program under Xvfb a plot area moved down for the legend once put them at +0.20 and -0.13 for
+// +-0.18; this test, offscreen, did not reproduce that case, which was found by looking.)
+void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
+{
+    MainWindow w(testOptions());
+    w.resize(1500, 900);
+    w.show();
+    const hsui::FrictionViews& views = w.frictionViews();
+    // Several seconds of the default run, so that the value axis has settled after growing.
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 700, 20000);
+    QTRY_VERIFY(thresholdsAre(views, w.controller().parameters().stiction));
+    const QImage image = views.drivingImage();
+    const QRect area = views.drivingPlotArea();
+    QVERIFY(area.height() > 60);
+    const double fs = w.controller().parameters().stiction;
+    const auto [lo, hi] = views.drivingValueRange();
+    const QColor orange(230, 120, 0);
+    const int x = area.left() + area.width() / 2;
+    QList<int> rows;
+    for (int y = area.top(); y <= area.bottom(); ++y)
+        if (image.pixelColor(x, y) == orange)
+            rows << y;
+    for (double value : {fs, -fs}) {
+        const double expected = area.top() + (hi - value) / (hi - lo) * area.height();
+        bool found = false;
+        for (int y : rows)
+            found = found || std::abs(y - expected) <= 2.0;
+        QVERIFY2(found, qPrintable(QString("no threshold line within 2 px of row %1 (value %2); orange rows %3")
+                                       .arg(expected).arg(value).arg([&] {
+                                           QStringList t;
+                                           for (int y : rows)
+                                               t << QString::number(y);
+                                           return t.join(',');
+                                       }())));
+    }
 }
 
 void TestGuiFriction::referenceIsASnapshot()

@@ -329,4 +329,23 @@ QString FrictionViews::marginText() const
     return m_margin->text();
 }
 
+QImage FrictionViews::drivingImage() const
+{
+    // Cut from the whole window as painted, not a fresh render of the chart alone.
+    QWidget* top = m_driving->window();
+    const QImage whole = top->grab().toImage();
+    const QPoint origin = m_driving->mapTo(top, QPoint(0, 0)) * whole.devicePixelRatio();
+    return whole.copy(QRect(origin, m_driving->size() * whole.devicePixelRatio()));
+}
+
+QRect FrictionViews::drivingPlotArea() const
+{
+    return m_driving->plotAreaRect();
+}
+
+std::pair<double, double> FrictionViews::drivingValueRange() const
+{
+    return {m_driving->valueMin(), m_driving->valueMax()};
+}
+
 } // namespace hsui

@@ -15,6 +15,7 @@
 #include <QList>
 #include <QPointF>
 #include <QSize>
+#include <QImage>
 #include <QWidget>
 
 #include <array>
@@ -50,6 +51,10 @@ public:
     // The threshold lines of the driving-force plot: 0 = +f_s, 1 = -f_s.
     QList<QPointF> thresholdLine(int index) const { return m_thresholds[static_cast<std::size_t>(index)]; }
     QString marginText() const;
+    // The driving-force chart as drawn, its plot area and value range (tests of where lines land).
+    QImage drivingImage() const;
+    QRect drivingPlotArea() const;
+    std::pair<double, double> drivingValueRange() const;
 
     QSize sizeHint() const override;
 
