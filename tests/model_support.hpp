@@ -6,6 +6,7 @@
 #include <QtGlobal>
 
 #include <bit>
+#include <string_view>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,16 @@ inline bool sameSample(const hs::Sample& a, const hs::Sample& b)
            && sameBits(a.p2, b.p2) && sameBits(a.friction, b.friction) && sameBits(a.drivingForce, b.drivingForce)
            && sameBits(a.qa, b.qa) && sameBits(a.qb, b.qb) && sameBits(a.u, b.u) && a.motion == b.motion
            && a.cavitating1 == b.cavitating1 && a.cavitating2 == b.cavitating2;
+}
+
+// Position of a parameter in the table (the GUI panel's row), or -1.
+inline int specIndex(std::string_view key)
+{
+    const auto table = hs::parameterTable();
+    for (std::size_t i = 0; i < table.size(); ++i)
+        if (table[i].key == key)
+            return static_cast<int>(i);
+    return -1;
 }
 
 } // namespace hstest

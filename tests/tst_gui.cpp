@@ -3,6 +3,7 @@
 // kept while dragging either friction slider); one drag is one undo step; switching units changes
 // labels and values consistently in the panel, the plots and the cursor read-out.
 #include "controlbar.hpp"
+#include "model_support.hpp"
 #include "displayunits.hpp"
 #include "exporter.hpp"
 #include "mainwindow.hpp"
@@ -28,14 +29,7 @@ using hsui::ParameterPanel;
 
 namespace {
 
-int specIndex(std::string_view key)
-{
-    const auto table = hs::parameterTable();
-    for (std::size_t i = 0; i < table.size(); ++i)
-        if (table[i].key == key)
-            return static_cast<int>(i);
-    return -1;
-}
+using hstest::specIndex;
 
 // A user drag: press, move through a few positions, release.
 void drag(QSlider* slider, int to)

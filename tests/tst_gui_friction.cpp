@@ -5,6 +5,7 @@
 //   - a pinned reference keeps its samples while the live run goes on and after a reset, is drawn
 //     in the plots, is named by the parameter that differs from now, and clearing removes it.
 #include "controlbar.hpp"
+#include "model_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
 #include "parameterpanel.hpp"
@@ -30,14 +31,7 @@ hsui::MainWindowOptions testOptions()
     return o;
 }
 
-int specIndex(std::string_view key)
-{
-    const auto table = hs::parameterTable();
-    for (std::size_t i = 0; i < table.size(); ++i)
-        if (table[i].key == key)
-            return static_cast<int>(i);
-    return -1;
-}
+using hstest::specIndex;
 
 // A user drag of a parameter slider; returns the value the slider stands for.
 double drag(MainWindow& w, std::string_view key, int to)

@@ -6,6 +6,7 @@
 // HS_PERF_SECONDS lengthens the redraw measurement (default 4 s); HS_PERF_FULL=1 adds the long
 // window and the max-speed rows.
 #include "controlbar.hpp"
+#include "model_support.hpp"
 #include "mainwindow.hpp"
 #include "parameterpanel.hpp"
 #include "plotpanel.hpp"
@@ -26,14 +27,7 @@ using hsui::MainWindow;
 
 namespace {
 
-int specIndex(std::string_view key)
-{
-    const auto table = hs::parameterTable();
-    for (std::size_t i = 0; i < table.size(); ++i)
-        if (table[i].key == key)
-            return static_cast<int>(i);
-    return -1;
-}
+using hstest::specIndex;
 
 hsui::MainWindowOptions options()
 {
