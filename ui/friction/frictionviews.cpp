@@ -184,11 +184,8 @@ void FrictionViews::drawTrajectories()
     extend(fRange, fs);
     extend(fRange, -fs);
     if (!history.empty()) {
-        const double t0 = history.back().t - m_window;
-        std::size_t first = history.lowerBound(t0);
-        if (first > 0)
-            --first;
-        const auto segments = history.segments(first, history.size());
+        const auto [first, last] = history.spanning(history.back().t - m_window, history.back().t);
+        const auto segments = history.segments(first, last);
         bool newerStuck = false;
         bool full = false;
         for (auto seg = segments.rbegin(); seg != segments.rend() && !full; ++seg) {
@@ -246,11 +243,8 @@ void FrictionViews::drawDrivingForce()
     // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
     // plot: "-100 ... 0").
     const double tEnd = history.empty() ? 0.0 : history.back().t;
-    const double t1 = std::max(m_window, tEnd);
-    const double t0 = t1 - m_window;
-    std::size_t first = history.lowerBound(t0);
-    if (first > 0)
-        --first;
+    const auto [t0, t1] = history.windowEndingNow(m_window);
+    const auto [first, last] = history.spanning(t0, t1);
     DigestRequest request;
     request.t0 = t0;
     request.t1 = t1;
@@ -260,7 +254,7 @@ void FrictionViews::drawDrivingForce()
     request.yFactors = {ff};
     request.flags = {isStuck};
     Digest result;
-    digest(history, first, history.size(), request, result);
+    digest(history, first, last, request, result);
 
     std::vector<Band> bands(1);
     bands[0].color = style::stuckColor;

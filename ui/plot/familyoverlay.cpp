@@ -135,12 +135,7 @@ void FamilyOverlay::update(double t0, double t1, int columns, bool overlayPressu
         m_request.yFactors[k] = m_units.factor(*hs::findSignal(style::plottedKeys[k]));
     m_ranges = {};
     for (Member& m : m_members) {
-        std::size_t first = m.history.lowerBound(t0);
-        if (first > 0)
-            --first;
-        std::size_t last = m.history.lowerBound(t1);
-        if (last < m.history.size())
-            ++last;
+        const auto [first, last] = m.history.spanning(t0, t1);
         digest(m.history, first, last, m_request, m_digest);
         for (int i = 0; i < PlotPanel::plotCount; ++i) {
             const auto k = static_cast<std::size_t>(i);

@@ -139,13 +139,8 @@ int PlotPanel::pointsInSeries(int index) const
 
 void PlotPanel::refresh(const History& history)
 {
-    // The window ends at the newest sample (or at its own length at the start of a run).
-    const double tEnd = history.empty() ? 0.0 : history.back().t;
-    const double t1 = std::max(m_window, tEnd);
-    const double t0 = t1 - m_window;
-    std::size_t first = history.lowerBound(t0);
-    if (first > 0)
-        --first;
+    const auto [t0, t1] = history.windowEndingNow(m_window);
+    const auto [first, last] = history.spanning(t0, t1);
     const double tf = m_units.timeFactor();
 
     // One pass over the window: decimated signals and the flag shadings.
@@ -160,7 +155,7 @@ void PlotPanel::refresh(const History& history)
         m_request.yFactors.push_back(m_units.factor(*spec));
     }
     m_request.flags = {isStuck, isAtStop, isCavitating1, isCavitating2};
-    digest(history, first, history.size(), m_request, m_digest);
+    digest(history, first, last, m_request, m_digest);
     if (m_family)
         m_family->update(t0, t1, m_request.columns, m_overlay);
     if (m_referenceOverlay)

@@ -172,12 +172,7 @@ void ReferenceOverlay::update(double t0, double t1, int columns, bool overlayPre
     m_request.xFactor = tf;
     for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
         m_request.yFactors[k] = factors[k + 1];
-    std::size_t first = m_history->lowerBound(t0);
-    if (first > 0)
-        --first;
-    std::size_t last = m_history->lowerBound(t1);
-    if (last < m_history->size())
-        ++last;
+    const auto [first, last] = m_history->spanning(t0, t1);
     digest(*m_history, first, last, m_request, m_digest);
     m_ranges = {};
     for (int i = 0; i < PlotPanel::plotCount; ++i) {

@@ -1,6 +1,8 @@
 // One live plot with overlay bands and a cursor (see signalchart.hpp).
 #include "signalchart.hpp"
 
+#include "figurestyle.hpp"
+
 #include <QChart>
 #include <QContextMenuEvent>
 #include <QDialog>
@@ -22,23 +24,12 @@
 namespace hsui {
 
 namespace {
-// A round tick interval (1, 2 or 5 times a power of ten) giving about `ticks` intervals over span.
-double niceInterval(double span, int ticks)
-{
-    const double raw = span / std::max(1, ticks);
-    if (!(raw > 0) || !std::isfinite(raw))
-        return 1.0;
-    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-    const double fraction = raw / magnitude;
-    const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
-    return nice * magnitude;
-}
 
 // Change range and tick interval in the order that never asks for more ticks than either state;
 // labels get as many decimals as the interval needs, never an exponent (t = 14038110 stays legible).
 void setNiceRange(QValueAxis* axis, double min, double max, int ticks)
 {
-    const double interval = niceInterval(max - min, ticks);
+    const double interval = style::niceInterval(max - min, ticks);
     const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(interval) + 1e-9)), 0, 12);
     axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
     if (interval > axis->tickInterval()) {

@@ -47,23 +47,29 @@ XYChart::XYChart(QWidget* parent) : QChartView(parent)
     setMinimumSize(220, 180);
 }
 
+int XYChart::adopt(QXYSeries* series)
+{
+    chart()->addSeries(series);
+    series->attachAxis(m_x);
+    series->attachAxis(m_y);
+    m_series.append(series);
+    // Only named series appear in the legend.
+    const bool named = !series->name().isEmpty();
+    const auto markers = chart()->legend()->markers(series);
+    for (QLegendMarker* marker : markers)
+        marker->setVisible(named);
+    if (named)
+        chart()->legend()->setVisible(true);
+    return static_cast<int>(m_series.size()) - 1;
+}
+
 int XYChart::addLine(const QString& name, const QColor& color, double width, Qt::PenStyle style)
 {
     auto* series = new QLineSeries(chart());
     series->setName(name);
     QPen pen(color, width, style, Qt::RoundCap, Qt::RoundJoin);
     series->setPen(pen);
-    chart()->addSeries(series);
-    series->attachAxis(m_x);
-    series->attachAxis(m_y);
-    m_series.append(series);
-    // Only named series appear in the legend.
-    const auto markers = chart()->legend()->markers(series);
-    for (QLegendMarker* marker : markers)
-        marker->setVisible(!name.isEmpty());
-    if (!name.isEmpty())
-        chart()->legend()->setVisible(true);
-    return static_cast<int>(m_series.size()) - 1;
+    return adopt(series);
 }
 
 int XYChart::addMarkers(const QString& name, const QColor& color, double size)
@@ -74,16 +80,7 @@ int XYChart::addMarkers(const QString& name, const QColor& color, double size)
     series->setMarkerSize(size);
     series->setColor(color);
     series->setBorderColor(color.darker(140));
-    chart()->addSeries(series);
-    series->attachAxis(m_x);
-    series->attachAxis(m_y);
-    m_series.append(series);
-    const auto markers = chart()->legend()->markers(series);
-    for (QLegendMarker* marker : markers)
-        marker->setVisible(!name.isEmpty());
-    if (!name.isEmpty())
-        chart()->legend()->setVisible(true);
-    return static_cast<int>(m_series.size()) - 1;
+    return adopt(series);
 }
 
 void XYChart::replace(int index, const QList<QPointF>& points)

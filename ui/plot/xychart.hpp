@@ -40,6 +40,8 @@ public:
     QSizeF plotSize() const;
 
 private:
+    // Attach a new series to the axes and the legend; its index.
+    int adopt(QXYSeries* series);
     void fitAxis(QValueAxis* axis, Range range, bool symmetric);
 
     QList<QXYSeries*> m_series;

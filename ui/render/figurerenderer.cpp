@@ -52,18 +52,6 @@ struct Layout {
     double gap = 0;
 };
 
-// A round tick interval (1, 2 or 5 times a power of ten) giving about `ticks` intervals over span
-// (the rule of the GUI's axes, signalchart.cpp).
-double niceInterval(double span, int ticks)
-{
-    const double raw = span / std::max(1, ticks);
-    if (!(raw > 0) || !std::isfinite(raw))
-        return 1.0;
-    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-    const double fraction = raw / magnitude;
-    const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
-    return nice * magnitude;
-}
 
 // Multiples of the interval inside [min, max], with values within rounding of zero set to zero.
 std::vector<double> ticksIn(double min, double max, double interval)
@@ -192,7 +180,7 @@ Layout computeLayout(const Figure& figure, QSize size)
     }
     L.figure.t0 = t0;
     L.figure.t1 = t1;
-    L.timeTicks = ticksIn(t0, t1, niceInterval(t1 - t0, style::timeTicks));
+    L.timeTicks = ticksIn(t0, t1, style::niceInterval(t1 - t0, style::timeTicks));
 
     // Value ranges: all curves, 6 % headroom as in the GUI, ticks at round multiples.
     double labelWidth = 0;
@@ -216,7 +204,7 @@ Layout computeLayout(const Figure& figure, QSize size)
         Axis& axis = L.values[p];
         axis.min = lo - 0.06 * span;
         axis.max = hi + 0.06 * span;
-        axis.ticks = ticksIn(axis.min, axis.max, niceInterval(axis.max - axis.min, style::valueTicks));
+        axis.ticks = ticksIn(axis.min, axis.max, style::niceInterval(axis.max - axis.min, style::valueTicks));
         for (double t : axis.ticks)
             labelWidth = std::max(labelWidth, tickFm.horizontalAdvance(tickText(t, 3)));
     }

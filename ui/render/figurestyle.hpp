@@ -7,7 +7,9 @@
 
 #include <QColor>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace hsui::style {
 
@@ -63,5 +65,18 @@ inline constexpr double legendFontPx = 15.0;
 // Value ticks per plot and time ticks (the GUI asks for about 4 and 10 intervals).
 inline constexpr int valueTicks = 4;
 inline constexpr int timeTicks = 10;
+
+// A round tick interval (1, 2 or 5 times a power of ten) giving about `ticks` intervals over span:
+// the rule of both the live plots' axes and the rendered figures'.
+inline double niceInterval(double span, int ticks)
+{
+    const double raw = span / std::max(1, ticks);
+    if (!(raw > 0) || !std::isfinite(raw))
+        return 1.0;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+    const double fraction = raw / magnitude;
+    const double nice = fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0;
+    return nice * magnitude;
+}
 
 } // namespace hsui::style

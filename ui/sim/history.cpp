@@ -58,6 +58,24 @@ std::size_t History::lowerBound(double time) const
     return lo;
 }
 
+std::pair<std::size_t, std::size_t> History::spanning(double t0, double t1) const
+{
+    std::size_t first = lowerBound(t0);
+    if (first > 0)
+        --first;
+    std::size_t last = lowerBound(t1);
+    if (last < m_size)
+        ++last;
+    return {first, last};
+}
+
+std::pair<double, double> History::windowEndingNow(double length) const
+{
+    const double tEnd = empty() ? 0.0 : back().t;
+    const double t1 = std::max(length, tEnd);
+    return {t1 - length, t1};
+}
+
 std::size_t History::nearest(double time) const
 {
     if (m_size == 0)

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace hsui {
@@ -35,6 +36,12 @@ public:
 
     // Index of the first sample with t >= time (size() when none).
     std::size_t lowerBound(double time) const;
+    // Samples [first, last) that draw the time window [t0, t1]: those inside it and one on either
+    // side, so that a line enters and leaves the plot.
+    std::pair<std::size_t, std::size_t> spanning(double t0, double t1) const;
+    // The scrolling window of a given length: it ends at the newest sample, or at its own length
+    // at the start of a run. Returns {t0, t1}.
+    std::pair<double, double> windowEndingNow(double length) const;
     // Index of the sample nearest to time (size() when empty).
     std::size_t nearest(double time) const;
 
