@@ -26,6 +26,7 @@
 #include <cmath>
 #include <deque>
 #include <numbers>
+#include <span>
 #include <sstream>
 
 namespace hs {
@@ -200,19 +201,20 @@ struct Simulator::Impl {
         return x;
     }
 
-    std::vector<Guard> guards() const
+    // The event functions of the current mode (checked after every step: no allocation).
+    std::span<const Guard> guards() const
     {
-        std::vector<Guard> g;
+        static constexpr Guard slipping[] = {Guard::Velocity, Guard::Stop, Guard::Cavitation1, Guard::Cavitation2};
+        static constexpr Guard stuck[] = {Guard::Breakaway, Guard::Cavitation1, Guard::Cavitation2};
+        static constexpr Guard atStop[] = {Guard::StopRelease, Guard::Cavitation1, Guard::Cavitation2};
         switch (mode.motion) {
         case Motion::SlipForward:
-        case Motion::SlipBackward: g = {Guard::Velocity, Guard::Stop}; break;
-        case Motion::Stuck: g = {Guard::Breakaway}; break;
+        case Motion::SlipBackward: return slipping;
+        case Motion::Stuck: return stuck;
         case Motion::StopHigh:
-        case Motion::StopLow: g = {Guard::StopRelease}; break;
+        case Motion::StopLow: return atStop;
         }
-        g.push_back(Guard::Cavitation1);
-        g.push_back(Guard::Cavitation2);
-        return g;
+        return stuck;
     }
 
     // Event function: fires when it crosses from <= 0 to > 0.
