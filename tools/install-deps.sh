@@ -1,10 +1,24 @@
 #!/usr/bin/env bash
-# Installs, as root on Debian 12, the packages HydroServo builds and tests with, if missing.
+# Installs, as root on Debian 12, the packages HydroServo builds, tests and runs with, if missing.
+# Silent when everything is installed (checked with dpkg-query). Nothing is assumed beyond a
+# minimal Debian 12 (debootstrap --variant=minbase): apt installs without recommends, so every
+# package needed is named here. tools/check-fresh-machine.sh proves the list in such a chroot.
+# To add a package: append it to the group it belongs to, with the reason if it is not obvious.
 set -euo pipefail
 packages=(
+  # Build tools (cmake brings ctest).
   cmake ninja-build g++ pkg-config
-  qt6-base-dev qt6-charts-dev qt6-svg-dev libgl1-mesa-dev
+  # Qt 6.4. Qt6Charts' CMake package needs Qt6OpenGL (libqt6opengl6-dev), and Qt6Gui's needs OpenGL.
+  qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libgl1-mesa-dev
+  # Libraries of the model, the scenario files and the benchmarks.
   libeigen3-dev libboost-dev libboost-math-dev nlohmann-json3-dev libbenchmark-dev
+  # At run time, GUI and figures. Debian 12 has the xcb and offscreen platform plugins in
+  # libqt6gui6 (which depends on the xcb and xkbcommon libraries); qt6-qpa-plugins holds the others
+  # and is named so the platform plugins are there whichever package carries them. A font:
+  # without one Qt draws no text (fontconfig only depends on "some font").
+  qt6-qpa-plugins fonts-dejavu-core
+  # Tests: tst_csv compiles a German locale with localedef, which needs the locale sources.
+  locales
 )
 missing=()
 for p in "${packages[@]}"; do
