@@ -33,6 +33,11 @@ hs_add_test(tst_cli_study SOURCES tst_cli_study.cpp LIBS hs_model Qt6::Gui)
 add_dependencies(tst_cli_study hydroservo-cli)
 hs_add_test(tst_render SOURCES tst_render.cpp LIBS hs_render Qt6::Gui)
 
+# --- installation: the installed programs, run from elsewhere, find their presets ---
+add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} $<BOOL:${HYDROSERVO_BUILD_GUI}>)
+set_tests_properties(tst_install PROPERTIES TIMEOUT 600)
+
 # --- GUI --- (only when the GUI is built)
 if(NOT HYDROSERVO_BUILD_GUI)
   return()
