@@ -110,11 +110,13 @@ cleanup() {
   trap - EXIT INT TERM HUP
   set +e
   [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
+  local t_clean=$SECONDS
   if [ "$keep" -eq 1 ]; then
     kill_inside "$root"; unmount_all "$root"
     say "kept the chroot (unmounted): $root"
   else
     remove_root "$root" || rc=1
+    say "phase clean-up (unmount, remove the chroot): $((SECONDS - t_clean)) s"
   fi
   rm -f "$root.debootstrap.log" "$tarball.tmp.$$"
   if [ "$rc" -eq 0 ]; then say "PASSED (total $((SECONDS - t_start)) s)"; else say "exit status $rc (total $((SECONDS - t_start)) s)"; fi
@@ -199,6 +201,8 @@ mount --bind /dev "$root/dev"
 mount --bind /dev/pts "$root/dev/pts"
 mount -t tmpfs -o mode=1777,nosuid,nodev tmpfs "$root/dev/shm"
 mount --bind "$CACHE/apt-archives" "$root/var/cache/apt/archives"
+# apt downloads as the chroot's _apt user (its uid, not necessarily the host's).
+chroot "$root" chown _apt:root /var/cache/apt/archives/partial
 
 # --- phase 3: the checkout, cloned from the host at HEAD -----------------------------------------
 t=$SECONDS
@@ -253,6 +257,7 @@ if [ "$gui_check" -eq 1 ]; then
   if grep -E 'QFontDatabase|Cannot find font|qt\.qpa|xkbcommon|Could not|Failed' "$root/tmp/gui.log" >&2; then
     die "the GUI printed the warnings above on an X display"
   fi
+  [ -s "$root/tmp/gui.log" ] && sed 's/^/    hydroservo: /' "$root/tmp/gui.log"
   size=$(stat -c %s "$root/tmp/gui-window.png" 2>/dev/null || echo 0)
   [ "$size" -gt 20000 ] || { cat "$root/tmp/gui.log" >&2; die "no window screenshot (size $size)"; }
   say "phase GUI window (xcb on Xvfb, screenshot $size bytes): $((SECONDS - t)) s"
