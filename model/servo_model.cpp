@@ -69,9 +69,10 @@ Evaluation ServoModel::evaluate(const Mode& mode, double t, const StateVector& x
     // Chambers: continuity with compressibility, volume K2 +- y (eq. 6).
     e.dp1Raw = m_p.k1 / (m_p.k2 + y) * (e.qa - e.qi - e.qo1 - v);
     e.dp2Raw = m_p.k1 / (m_p.k2 - y) * (-e.qb + e.qi - e.qo2 + v);
-    // Cavitation: a chamber held at zero pressure only leaves it upwards.
-    e.dxdt[P1] = mode.cavitating1 ? std::max(e.dp1Raw, 0.0) : e.dp1Raw;
-    e.dxdt[P2] = mode.cavitating2 ? std::max(e.dp2Raw, 0.0) : e.dp2Raw;
+    // Cavitation: a chamber held at zero pressure stays there until its refill rate turns positive
+    // (an event of the Simulator).
+    e.dxdt[P1] = mode.cavitating1 ? 0.0 : e.dp1Raw;
+    e.dxdt[P2] = mode.cavitating2 ? 0.0 : e.dp2Raw;
 
     // Load (eq. 8) with the friction branch of the mode.
     e.drivingForce = drivingForce(x);
@@ -119,11 +120,18 @@ Mode ServoModel::decideMode(double t, const StateVector& x) const
     else
         mode.motion = Motion::Stuck;
 
-    // A chamber at zero pressure whose pressure would fall further cavitates.
-    const Evaluation e = evaluate(mode, t, x);
-    mode.cavitating1 = x[P1] <= 0 && e.dp1Raw <= 0;
-    mode.cavitating2 = x[P2] <= 0 && e.dp2Raw <= 0;
+    // A drained chamber that its inflow cannot refill is held at zero (cavitates).
+    mode.cavitating1 = x[P1] <= kDrainedPressure && refillRate(P1, mode, t, x) <= 0;
+    mode.cavitating2 = x[P2] <= kDrainedPressure && refillRate(P2, mode, t, x) <= 0;
     return mode;
+}
+
+double ServoModel::refillRate(StateIndex chamber, const Mode& mode, double t, const StateVector& x) const
+{
+    StateVector drained = x;
+    drained[chamber] = kDrainedPressure;
+    const Evaluation e = evaluate(mode, t, drained);
+    return chamber == P1 ? e.dp1Raw : e.dp2Raw;
 }
 
 double ServoModel::hydraulicNaturalFrequency(double y) const

@@ -13,7 +13,9 @@
 //              dp2/dt = K1 / (K2 - y) (-QB + Qi - Qo2 + v)
 //   load       dy/dt = v,  M dv/dt = p1 - p2 - B v - K y - F_f
 //   friction   F_d = p1 - p2 - K y;  slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0
-//   cavitation a chamber held at p = 0 has dp/dt = 0 while its raw dp/dt < 0
+//   cavitation a chamber held at p = 0 has dp/dt = 0 while its refill rate r_i <= 0, where r_i is
+//              the raw dp_i/dt with p_i = p_drained (kDrainedPressure); a free chamber is held when
+//              p_i falls to p_drained with r_i <= 0, and released when r_i > 0 (decision, see below)
 //   end stops  |y| <= y_stop = stroke K2, held with v = 0 while the force pushes into the stop
 //
 // The mode (which branch of the friction law and of the stops applies, which chamber cavitates)
@@ -27,6 +29,16 @@
 namespace hs {
 
 using StateVector = std::array<double, 4>; // p1, p2, y, v
+
+// The pressure below which a chamber counts as drained (1e-9 of the supply pressure).
+// (decision) The return orifice's flow b sqrt(2 p) has an infinite slope at p = 0, so a chamber
+// that drains while fed by a small flow q settles at p* ~ (q / b)^2 / 2 at a rate ~ 1/sqrt(p*):
+// as q -> 0 (a piston creeping to rest) the equation becomes arbitrarily stiff and an explicit
+// integrator crawls, and below the integrator's tolerance the pressure's sign is noise (a cycle of
+// cavitation starts and ends every 1e-6 time units was seen). A chamber whose inflow cannot hold
+// it above p_drained is therefore held at exactly 0, as cavitation is: the error is below 1e-9 P_s
+// (7 mPa at 70 bar), far below what the orifice law means at such pressures.
+inline constexpr double kDrainedPressure = 1e-9;
 enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3 };
 
 // Mechanical mode of the load.
@@ -55,7 +67,7 @@ struct Evaluation {
     double qi = 0, qo1 = 0, qo2 = 0;
     double drivingForce = 0;         // F_d = p1 - p2 - K y
     double friction = 0;             // F_f
-    double dp1Raw = 0, dp2Raw = 0;   // before the cavitation clamp
+    double dp1Raw = 0, dp2Raw = 0;   // before the cavitation hold
     StateVector dxdt{};              // the derivative actually integrated
 };
 
@@ -74,6 +86,10 @@ public:
     Evaluation evaluate(const Mode& mode, double t, const StateVector& x) const;
 
     double drivingForce(const StateVector& x) const { return x[P1] - x[P2] - m_p.spring * x[Y]; }
+
+    // The refill rate of chamber `chamber` (P1 or P2): its raw dp/dt were its pressure at
+    // kDrainedPressure, the rest of the state as it is. A drained chamber is held while it is <= 0.
+    double refillRate(StateIndex chamber, const Mode& mode, double t, const StateVector& x) const;
 
     // The mode a state starts in (MODEL.md 3, 4): decided from the velocity, then from the force
     // against stiction and the stops, then from the sign of the raw pressure derivative.

@@ -23,6 +23,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <numbers>
@@ -81,6 +82,7 @@ struct Rhs {
 };
 
 enum class Guard { Velocity, Stop, Breakaway, StopRelease, Cavitation1, Cavitation2 };
+constexpr std::size_t kMaxGuards = 4; // event functions of one mode, at most
 
 bool finite(const StateVector& x)
 {
@@ -120,6 +122,10 @@ struct Simulator::Impl {
     std::vector<Event> events;
     std::deque<double> recentEvents;
     double suppressUntil = -1;   // chattering guard: event detection off until then
+    struct CostMark {
+        double t = 0;
+        std::uint64_t attempts = 0, restarts = 0;
+    } costMark;                  // start of the current window of the work guard
     std::vector<std::string> warnings;
     bool stopWarned = false;
 
@@ -159,6 +165,7 @@ struct Simulator::Impl {
         events.clear();
         recentEvents.clear();
         suppressUntil = -1;
+        costMark = {};
         warnings.clear();
         stopWarned = false;
         restart(0.0, x0);
@@ -228,12 +235,18 @@ struct Simulator::Impl {
         case Guard::Stop: return forward ? x[Y] - yStop : -x[Y] - yStop;
         case Guard::Breakaway: return std::abs(fd) - params.stiction;
         case Guard::StopRelease: return mode.motion == Motion::StopHigh ? -fd : fd;
-        case Guard::Cavitation1:
-            return mode.cavitating1 ? model.evaluate(mode, t, x).dp1Raw : -x[P1];
-        case Guard::Cavitation2:
-            return mode.cavitating2 ? model.evaluate(mode, t, x).dp2Raw : -x[P2];
+        case Guard::Cavitation1: return cavitationGuard(P1, mode.cavitating1, t, x);
+        case Guard::Cavitation2: return cavitationGuard(P2, mode.cavitating2, t, x);
         }
         return -1;
+    }
+
+    // Held chamber: its refill rate (the hold ends when it turns positive). Free chamber: the
+    // pressure has fallen to p_drained and the inflow cannot lift it (both, so min of the two).
+    double cavitationGuard(StateIndex chamber, bool held, double t, const StateVector& x) const
+    {
+        const double refill = model.refillRate(chamber, mode, t, x);
+        return held ? refill : std::min(kDrainedPressure - x[chamber], -refill);
     }
 
     // Earliest crossing in (t0, t1]: the time just past the root, or t1 + 1 if none.
@@ -351,20 +364,30 @@ struct Simulator::Impl {
         }
         if (suppressed)
             return true;
-        double tEvent = t1 + 1;
-        for (Guard g : guards())
-            tEvent = std::min(tEvent, locate(g, t0, x0, t1, x1));
-        if (tEvent <= t1)
-            transitionAt(tEvent);
+        // The crossings of this step in time order; the first that changes the mode is taken.
+        std::array<double, kMaxGuards> crossings{};
+        std::size_t count = 0;
+        for (Guard g : guards()) {
+            const double tc = locate(g, t0, x0, t1, x1);
+            if (tc > t1)
+                continue;
+            // Insertion into the sorted list (at most kMaxGuards entries).
+            std::size_t k = count++;
+            for (; k > 0 && crossings[k - 1] > tc; --k)
+                crossings[k] = crossings[k - 1];
+            crossings[k] = tc;
+        }
+        for (std::size_t i = 0; i < count; ++i)
+            if (transitionAt(crossings[i]))
+                break;
         return true;
     }
 
-    // Switch mode at time t on the current segment and restart the integrator there.
-    void transitionAt(double t)
+    // The state at time t on the current segment, snapped onto the constraints of the mode that
+    // an event there starts, and that mode.
+    std::pair<StateVector, Mode> stateAfterEvent(double t) const
     {
-        queueSamplesUpTo(t);
         StateVector x = stateAt(t);
-        // Snap the state onto the constraint the event enforces.
         const double yStop = model.strokeLimit();
         if (!isHeld(mode.motion)) {
             // Velocity reached zero: from rest, decideMode sticks or reverses by the force.
@@ -377,13 +400,90 @@ struct Simulator::Impl {
         } else {
             x[V] = 0.0;
         }
-        x[P1] = std::max(x[P1], 0.0);
-        x[P2] = std::max(x[P2], 0.0);
+        const Mode next = model.decideMode(t, x);
+        // A held chamber sits at exactly zero; a free one never below it.
+        x[P1] = next.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
+        x[P2] = next.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
+        return {x, next};
+    }
+
+    // Switch mode at time t on the current segment and restart the integrator there. A crossing
+    // after which the mode is the same (a root within round-off of the constraint) is no
+    // transition: the segment goes on without a restart, and false is returned.
+    bool transitionAt(double t)
+    {
+        const auto [x, next] = stateAfterEvent(t);
+        if (next == mode)
+            return false;
+        queueSamplesUpTo(t);
         const Mode from = mode;
-        mode = model.decideMode(t, x);
+        mode = next;
         recordTransition(t, x, from, mode);
         checkChatter(t);
         restart(t, x);
+        return true;
+    }
+
+    std::uint64_t attempts() const { return counters.acceptedSteps + counters.rejectedSteps; }
+
+    // The work guards (SimulatorOptions): false, with the failure set, when one is exceeded.
+    bool withinWorkBudget(std::uint64_t startAttempts)
+    {
+        const std::uint64_t done = attempts();
+        const double t = stepper.current_time();
+        if (done - startAttempts > opt.maxAttemptsPerAdvance) {
+            failed = true;
+            failure = "more than " + std::to_string(opt.maxAttemptsPerAdvance) + " step attempts for one advance; " +
+                      costDiagnosis(done - costMark.attempts, t - costMark.t);
+            return false;
+        }
+        if (done - costMark.attempts < opt.costWindow)
+            return true;
+        const double span = t - costMark.t;
+        const double spent = static_cast<double>(done - costMark.attempts);
+        if (spent > opt.maxAttemptsPerTime * span) {
+            failed = true;
+            failure = "the run needs " + formatNumber(std::round(spent / std::max(span, 1e-300))) +
+                      " step attempts per unit of simulated time (more than the limit of " +
+                      formatNumber(opt.maxAttemptsPerTime) + "); " + costDiagnosis(done - costMark.attempts, span);
+            return false;
+        }
+        costMark = {t, done, counters.restarts};
+        return true;
+    }
+
+    // Why steps are small: mode changes in the window, or the fastest local rate of the state.
+    std::string costDiagnosis(std::uint64_t spent, double span) const
+    {
+        const double t = stepper.current_time();
+        const StateVector x = stepper.current_state();
+        std::string text = "over the last " + formatNumber(span) + " time units before " + describeState(t, x, mode) +
+                           " the steps averaged " + formatNumber(span / std::max<double>(1.0, static_cast<double>(spent)));
+        const std::uint64_t restarts = counters.restarts - costMark.restarts;
+        if (restarts * 20 > spent)
+            return text + ", with " + std::to_string(restarts) + " mode changes: the mode chatters";
+        // The diagonal of the Jacobian by differences: the rate at which each state relaxes.
+        StateVector f0{}, f1{};
+        model.derivatives(mode, t, x, f0);
+        const char* names[] = {"chamber 1 pressure p1", "chamber 2 pressure p2"};
+        double fastest = 0;
+        int which = -1;
+        for (int i : {P1, P2}) {
+            StateVector xp = x;
+            const double dx = std::max(1e-8 * std::abs(x[i]), 1e-14);
+            xp[i] += dx;
+            model.derivatives(mode, t, xp, f1);
+            const double rate = std::abs((f1[i] - f0[i]) / dx);
+            if (rate > fastest) {
+                fastest = rate;
+                which = i;
+            }
+        }
+        if (which >= 0)
+            text += "; the " + std::string(names[which]) + " relaxes at a rate of " + formatNumber(fastest) +
+                    " (the equations are stiff there)";
+        return text + "; raise atol (" + formatNumber(params.atol) + ") or rtol (" + formatNumber(params.rtol) +
+               "), or change the parameters";
     }
 
     void emit(const Sample& s, const std::function<void(const Sample&)>& sink)
@@ -396,12 +496,12 @@ struct Simulator::Impl {
             sink(s);
     }
 
-    AdvanceResult advance(double dt, const std::function<void(const Sample&)>& sink)
+    AdvanceResult advanceTo(double tEnd, const std::function<void(const Sample&)>& sink)
     {
         if (failed)
             return {AdvanceStatus::Failed, failure};
-        const double tEnd = clock + dt;
-        std::uint64_t steps = 0;
+        const std::uint64_t startAttempts = attempts();
+        unsigned stepsSinceCheck = 0;
         for (;;) {
             const double ts = sampleTime(nextIndex);
             if (ts > tEnd + 1e-12 * std::max(1.0, std::abs(tEnd)))
@@ -415,13 +515,11 @@ struct Simulator::Impl {
                 emit(makeSample(ts, stateAt(ts), mode), sink);
                 continue;
             }
-            if (++steps > opt.maxStepsPerAdvance) {
-                failed = true;
-                failure = "more than " + std::to_string(opt.maxStepsPerAdvance) + " steps for one advance at "
-                          + describeState(stepper.current_time(), stepper.current_state(), mode);
-                return {AdvanceStatus::Failed, failure};
-            }
+            if (opt.cancel && (++stepsSinceCheck & 255u) == 0 && opt.cancel->load(std::memory_order_relaxed))
+                return {AdvanceStatus::Cancelled, "cancelled at t = " + formatNumber(last.t)};
             if (!step())
+                return {AdvanceStatus::Failed, failure};
+            if (!withinWorkBudget(startAttempts))
                 return {AdvanceStatus::Failed, failure};
         }
         clock = tEnd;
@@ -444,6 +542,7 @@ struct Simulator::Impl {
         failed = false;
         failure.clear();
         suppressUntil = -1;
+        costMark = {t, attempts(), counters.restarts};
         recentEvents.clear();
         mode = model.decideMode(t, x);
         restart(t, x);
@@ -472,11 +571,19 @@ Simulator::Simulator(const Parameters& p, SimulatorOptions options) : m(std::mak
 
 Simulator::~Simulator() = default;
 
-AdvanceResult Simulator::advance(double dt, const std::function<void(const Sample&)>& sink) { return m->advance(dt, sink); }
+AdvanceResult Simulator::advance(double dt, const std::function<void(const Sample&)>& sink)
+{
+    return m->advanceTo(m->clock + dt, sink);
+}
+
+AdvanceResult Simulator::advanceTo(double tEnd, const std::function<void(const Sample&)>& sink)
+{
+    return m->advanceTo(tEnd, sink);
+}
 
 AdvanceResult Simulator::runTo(double tEnd, std::vector<Sample>& out)
 {
-    return m->advance(tEnd - m->clock, [&](const Sample& s) { out.push_back(s); });
+    return m->advanceTo(tEnd, [&](const Sample& s) { out.push_back(s); });
 }
 
 void Simulator::setParameters(const Parameters& p) { m->setParameters(p); }

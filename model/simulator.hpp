@@ -9,6 +9,7 @@
 #include "servo_model.hpp"
 #include "signals.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -47,11 +48,19 @@ struct SimulatorOptions {
     double chatterSpan = 1e-6;
     // Events of the chattering kind are suppressed for this long after the guard trips.
     double chatterHold = 1e-3;
-    std::uint64_t maxStepsPerAdvance = 50'000'000;
+    // Work guards, counting every step attempt (accepted and rejected): a cap for one advance,
+    // and a cap on the sustained cost per unit of simulated time (measured over windows of
+    // costWindow attempts). Either ends the run with a message naming the likely cause.
+    std::uint64_t maxAttemptsPerAdvance = 200'000'000;
+    double maxAttemptsPerTime = 1e6;
+    std::uint64_t costWindow = 1'000'000;
     bool recordEvents = true;
+    // Checked between steps: when set, advance() returns Cancelled at the last emitted sample
+    // (nothing lost; a later advance() goes on from there).
+    const std::atomic<bool>* cancel = nullptr;
 };
 
-enum class AdvanceStatus { Ok, Failed };
+enum class AdvanceStatus { Ok, Failed, Cancelled };
 
 struct AdvanceResult {
     AdvanceStatus status = AdvanceStatus::Ok;
@@ -69,6 +78,8 @@ public:
     // (and the initial sample at t = 0 on the first call). On failure the state is left as it was
     // at the last good sample and the run can be reset.
     AdvanceResult advance(double dt, const std::function<void(const Sample&)>& sink);
+    // The same, to the absolute time tEnd (no round-off of clock + dt).
+    AdvanceResult advanceTo(double tEnd, const std::function<void(const Sample&)>& sink);
     // Convenience: run to absolute time tEnd collecting samples.
     AdvanceResult runTo(double tEnd, std::vector<Sample>& out);
 

@@ -287,7 +287,7 @@ void TestGuiModel::failurePausesAndKeepsData()
 {
     // A step budget too small for one output step of a stick-slip cycle: the run fails.
     hs::SimulatorOptions options;
-    options.maxStepsPerAdvance = 40;
+    options.maxAttemptsPerAdvance = 40;
     SimController c(hsui::History::defaultCapacity, options);
     QSignalSpy failed(&c, &SimController::failed);
     QSignalSpy running(&c, &SimController::runningChanged);
