@@ -1,4 +1,4 @@
-# hydroservo-cli: headless, links the model and QtCore only (command-line parsing, QSaveFile).
+# hydroservo-cli: headless, links the model and QtCore only (command-line parsing).
 add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_common.cpp cli_common.hpp cli_commands.hpp
   cli_sweep.cpp cli_freqresp.cpp)
 target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")

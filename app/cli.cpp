@@ -1,7 +1,7 @@
 // hydroservo-cli: reads a preset or scenario file, applies --set overrides, runs the Simulator for
 // the requested time and writes the CSV of samples and a JSON summary (analysis figures, counters,
 // events, warnings, wall time). Arguments are parsed with QCommandLineParser; every output file is
-// replaced atomically with QSaveFile. Errors are one line on stderr and an exit code:
+// replaced atomically (hs::AtomicFile). Errors are one line on stderr and an exit code:
 // 0 ok, 2 usage / parameter / scenario / output file, 3 simulation failure. A first argument
 // naming a subcommand (sweep, freqresp, figures) hands the rest to that command (cli_commands.hpp).
 #include "cli.hpp"
@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <array>
 #include <optional>
 #include <string>
@@ -269,28 +270,38 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
     SimulatorOptions options;
     options.outputStep = m_scenario.effectiveOutputStep();
     options.recordEvents = false;
+    options.cancel = &InterruptScope::flag();
     Simulator sim(m_scenario.parameters, options);
 
     const double duration = m_scenario.effectiveDuration();
     std::vector<Sample> samples;
     samples.reserve(static_cast<std::size_t>(duration / options.outputStep) + 2);
     const Clock::time_point simStart = Clock::now();
-    const AdvanceResult result = sim.runTo(duration, samples);
+    const AdvanceResult result = runWithProgress(sim, duration, samples, m_err);
     const double simulationSeconds = secondsSince(simStart);
+    if (auto f = InterruptScope::failure("at t = " + formatNumber(sim.time())))
+        return f;
     if (result.status != AdvanceStatus::Ok) {
         return Failure{kExitSimulation,
                        simulationFailureMessage(result.message, sim.time(), sim.state(), sim.mode().motion)};
     }
 
+    // Both outputs are complete and synced before either replaces its file.
     writeCsvTo(csv, samples);
-    if (auto f = csv.commit())
+    if (summary)
+        summary->write(summaryJson(m_scenario, m_source, sim, samples, simulationSeconds, secondsSince(m_start)));
+    if (auto f = csv.finish())
         return f;
-    if (summary) {
-        summary->write(summaryJson(m_scenario, m_source, sim, samples, simulationSeconds,
-                                   secondsSince(m_start)));
-        if (auto f = summary->commit())
+    if (summary)
+        if (auto f = summary->finish())
             return f;
-    }
+    if (auto f = InterruptScope::failure("while writing"))
+        return f;
+    if (auto f = csv.publish())
+        return f;
+    if (summary)
+        if (auto f = summary->publish())
+            return Failure{f->code, f->message + " (the CSV " + csv.displayName() + " was written)"};
 
     // Where the CSV went: on stdout unless stdout carries data.
     if (!csv.toStdout()) {
@@ -347,6 +358,7 @@ int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::
         std::ostream& err)
 {
     std::optional<Failure> failure;
+    const InterruptScope interrupts;
     try {
         // A subcommand gets the arguments without its own name.
         const Subcommand* command = findSubcommand(arguments);
@@ -361,7 +373,16 @@ int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::
     } catch (const std::exception& e) {
         failure = Failure{kExitSimulation, std::string("internal error: ") + e.what()};
     }
-    out.flush();
+    // The last of standard output is checked too (a full disk, a closed pipe, /dev/full).
+    int why = out ? 0 : errno; // a write that failed before left its errno
+    if (out) {
+        errno = 0;
+        out.flush();
+        why = errno;
+    }
+    if (!out && !failure)
+        failure = Failure{kExitUsage, "cannot write to standard output" +
+                                          (why != 0 ? ": " + errorText(why) : std::string())};
     return report(failure, err);
 }
 

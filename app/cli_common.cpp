@@ -11,7 +11,13 @@
 
 #include <charconv>
 #include <cmath>
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <iostream>
 #include <cstdio>
+
+#include <unistd.h>
 
 namespace hs::cli {
 
@@ -68,59 +74,61 @@ std::optional<Failure> Output::open()
 {
     if (toStdout())
         return std::nullopt;
-    m_file = std::make_unique<QSaveFile>(QString::fromStdString(m_target));
-    if (!m_file->open(QIODevice::WriteOnly))
-        return Failure{kExitUsage, "cannot write " + m_target + ": " + str(m_file->errorString())};
+    m_file = std::make_unique<AtomicFile>(m_target);
+    if (std::string error = m_file->open(); !error.empty())
+        return Failure{kExitUsage, error};
     return std::nullopt;
 }
 
 void Output::write(std::string_view data)
 {
-    if (toStdout())
-        m_out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    else if (m_file->write(data.data(), static_cast<qint64>(data.size())) != static_cast<qint64>(data.size()))
-        m_writeFailed = true;
+    stream().write(data.data(), static_cast<std::streamsize>(data.size()));
+}
+
+std::ostream& Output::stream()
+{
+    return toStdout() ? m_out : m_file->stream();
 }
 
 std::optional<Failure> Output::commit()
 {
-    if (toStdout()) {
-        m_out.flush();
-        if (!m_out)
-            return Failure{kExitUsage, "cannot write to standard output"};
+    if (auto f = finish())
+        return f;
+    return publish();
+}
+
+std::optional<Failure> Output::publish()
+{
+    if (toStdout())
         return std::nullopt;
-    }
-    if (m_writeFailed) {
-        const std::string why = str(m_file->errorString());
-        m_file->cancelWriting();
-        m_file->commit();
-        return Failure{kExitUsage, "cannot write " + m_target + ": " + why};
-    }
-    if (!m_file->commit())
-        return Failure{kExitUsage, "cannot write " + m_target + ": " + str(m_file->errorString())};
+    if (std::string error = m_file->publish(); !error.empty())
+        return Failure{kExitUsage, error};
     return std::nullopt;
 }
 
-std::streamsize OutputBuffer::xsputn(const char* data, std::streamsize count)
+std::optional<Failure> Output::finish()
 {
-    m_output.write(std::string_view(data, static_cast<std::size_t>(count)));
-    return count;
-}
-
-OutputBuffer::int_type OutputBuffer::overflow(int_type c)
-{
-    if (!traits_type::eq_int_type(c, traits_type::eof())) {
-        const char ch = traits_type::to_char_type(c);
-        m_output.write(std::string_view(&ch, 1));
+    if (toStdout()) {
+        // A write that failed while streaming left its errno; else the flush may fail now.
+        int why = m_out ? 0 : errno;
+        if (m_out) {
+            errno = 0;
+            m_out.flush();
+            why = errno;
+        }
+        if (!m_out)
+            return Failure{kExitUsage, "cannot write to standard output" +
+                                           (why != 0 ? ": " + errorText(why) : std::string())};
+        return std::nullopt;
     }
-    return traits_type::not_eof(c);
+    if (std::string error = m_file->finish(); !error.empty())
+        return Failure{kExitUsage, error};
+    return std::nullopt;
 }
 
 void writeCsvTo(Output& output, std::span<const Sample> samples)
 {
-    OutputBuffer buffer(output);
-    std::ostream stream(&buffer);
-    writeCsv(stream, samples);
+    writeCsv(output.stream(), samples);
 }
 
 std::optional<Failure> writeFile(const std::string& target, std::string_view data, std::ostream& out)
@@ -229,14 +237,8 @@ std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser,
 
 std::optional<Failure> ScenarioOptions::checkRun(const Scenario& scenario, const std::string& source)
 {
-    const double length = scenario.effectiveDuration();
-    const double step = scenario.effectiveOutputStep();
-    if (!(length > 0))
-        return Failure{kExitUsage, source + ": no duration (give --duration T or --cycles N)"};
-    if (!(step > 0) || length / step > kMaxSamples)
-        return Failure{kExitUsage, "duration " + formatNumber(length) + " / output step " + formatNumber(step) +
-                                       " gives more than " + formatNumber(kMaxSamples) +
-                                       " samples; raise --output-step"};
+    if (std::string error = checkRunLength(scenario); !error.empty())
+        return Failure{kExitUsage, source + ": " + error};
     return std::nullopt;
 }
 
@@ -249,19 +251,134 @@ std::string simulationFailureMessage(const std::string& what, double t, const St
            ", v = " + formatNumber(x[V]) + ", " + std::string(motionName(motion)) + ")";
 }
 
+// --- interrupts and progress ---
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};
+struct sigaction g_previousInt {}, g_previousTerm {};
+
+// The first signal asks the command to stop; a second one ends the process at once.
+extern "C" void onInterrupt(int signo)
+{
+    if (g_interrupted.load()) {
+        ::signal(signo, SIG_DFL);
+        ::raise(signo);
+        return;
+    }
+    g_signal.store(signo);
+    g_interrupted.store(true);
+}
+
+} // namespace
+
+InterruptScope::InterruptScope()
+{
+    g_interrupted.store(false);
+    g_signal.store(0);
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &g_previousInt);
+    ::sigaction(SIGTERM, &action, &g_previousTerm);
+}
+
+InterruptScope::~InterruptScope()
+{
+    ::sigaction(SIGINT, &g_previousInt, nullptr);
+    ::sigaction(SIGTERM, &g_previousTerm, nullptr);
+}
+
+const std::atomic<bool>& InterruptScope::flag()
+{
+    return g_interrupted;
+}
+
+std::optional<Failure> InterruptScope::failure(std::string_view what)
+{
+    if (!g_interrupted.load())
+        return std::nullopt;
+    const int signo = g_signal.load();
+    return Failure{signo == SIGTERM ? 128 + SIGTERM : kExitInterrupted,
+                   std::string("interrupted (") + (signo == SIGTERM ? "SIGTERM" : "Ctrl+C") + ") " +
+                       std::string(what) + "; no output was written"};
+}
+
+ProgressBar::ProgressBar(std::ostream& err, double total)
+    : m_err(err), m_total(total), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
+{
+}
+
+ProgressBar::~ProgressBar()
+{
+    finish();
+}
+
+void ProgressBar::update(double t)
+{
+    if (!m_enabled || !(m_total > 0))
+        return;
+    const Clock::time_point now = Clock::now();
+    if (m_drawn && now - m_lastDraw < std::chrono::milliseconds(100))
+        return;
+    m_lastDraw = now;
+    const double share = std::clamp(t / m_total, 0.0, 1.0);
+    const double elapsed = secondsSince(m_start);
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(share * kWidth);
+    std::string line = "\r[" + std::string(static_cast<std::size_t>(filled), '#') +
+                       std::string(static_cast<std::size_t>(kWidth - filled), ' ') + "] " + fixed(100 * share, 1) +
+                       " %  t = " + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
+                       fixed(elapsed, 1) + " s";
+    if (share > 0.01 && elapsed > 0.5)
+        line += ", about " + fixed(elapsed * (1 - share) / share, 0) + " s left";
+    line += "   ";
+    m_err << line << std::flush;
+    m_drawn = true;
+}
+
+void ProgressBar::finish()
+{
+    if (m_drawn)
+        m_err << "\r\033[K" << std::flush;
+    m_drawn = false;
+}
+
+AdvanceResult runWithProgress(Simulator& sim, double tEnd, std::vector<Sample>& samples, std::ostream& err)
+{
+    ProgressBar bar(err, tEnd);
+    const double slice = std::max(tEnd / 1000.0, sim.outputStep());
+    const auto sink = [&](const Sample& s) { samples.push_back(s); };
+    AdvanceResult result;
+    // Slices of a thousandth of the run, the last one ending on tEnd exactly.
+    for (int k = 1; result.status == AdvanceStatus::Ok; ++k) {
+        const double target = std::min(tEnd, k * slice);
+        result = sim.advanceTo(target, sink);
+        bar.update(target);
+        if (target >= tEnd)
+            break;
+    }
+    bar.finish();
+    return result;
+}
+
 std::optional<Failure> simulateScenario(const Scenario& scenario, std::vector<Sample>& samples,
-                                        std::vector<std::string>* warnings)
+                                        std::vector<std::string>* warnings, std::ostream* progress)
 {
     SimulatorOptions options;
     options.outputStep = scenario.effectiveOutputStep();
     options.recordEvents = false;
+    options.cancel = &InterruptScope::flag();
     Simulator sim(scenario.parameters, options);
     const double length = scenario.effectiveDuration();
     samples.clear();
     samples.reserve(static_cast<std::size_t>(length / options.outputStep) + 2);
-    const AdvanceResult result = sim.runTo(length, samples);
+    const AdvanceResult result = progress ? runWithProgress(sim, length, samples, *progress) : sim.runTo(length, samples);
     if (warnings)
         *warnings = sim.warnings();
+    if (auto f = InterruptScope::failure("at t = " + formatNumber(sim.time())))
+        return f;
     if (result.status != AdvanceStatus::Ok)
         return Failure{kExitSimulation,
                        simulationFailureMessage(result.message, sim.time(), sim.state(), sim.mode().motion)};

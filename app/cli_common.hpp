@@ -1,18 +1,20 @@
 // Pieces shared by hydroservo-cli's commands (the plain run in cli.cpp and the subcommands sweep,
-// freqresp and figures): errors as values, atomic outputs through QSaveFile, the options that
+// freqresp and figures): errors as values, atomic outputs (hs::AtomicFile), the options that
 // choose and adjust a scenario (--preset, --scenario, --set, --duration, --cycles, --output-step)
 // and one simulated run with its failure message.
 #pragma once
 
+#include "atomic_file.hpp"
 #include "cli.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
+#include "simulator.hpp"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
-#include <QSaveFile>
 #include <QString>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <initializer_list>
@@ -20,7 +22,6 @@
 #include <optional>
 #include <ostream>
 #include <span>
-#include <streambuf>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,8 +31,6 @@ namespace hs::cli {
 inline constexpr std::string_view kProgram = "hydroservo-cli";
 inline constexpr std::string_view kStdStream = "-";
 inline constexpr std::string_view kDefaultPreset = "default";
-// A cap on the number of samples held in memory for one run.
-inline constexpr double kMaxSamples = 5e6;
 
 using Clock = std::chrono::steady_clock;
 
@@ -63,8 +62,8 @@ std::optional<Failure> parseCount(std::string_view option, const QString& text, 
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options);
 
-// One output: standard output ("-") or a file replaced atomically on commit(). Data written
-// before a failed commit never reaches the target; an existing file stays as it was.
+// One output: standard output ("-") or a file replaced atomically on commit() (hs::AtomicFile).
+// Data written before a failed commit never reaches the target; an existing file stays as it was.
 class Output {
 public:
     Output(std::string target, std::ostream& out) : m_target(std::move(target)), m_out(out) {}
@@ -73,26 +72,17 @@ public:
     std::string displayName() const;
     std::optional<Failure> open();
     void write(std::string_view data);
+    // Where to stream the data (standard output, or the temporary file).
+    std::ostream& stream();
     std::optional<Failure> commit();
+    // The two halves of commit(): complete and sync the data, then replace the target.
+    std::optional<Failure> finish();
+    std::optional<Failure> publish();
 
 private:
     std::string m_target;
     std::ostream& m_out;
-    std::unique_ptr<QSaveFile> m_file;
-    bool m_writeFailed = false;
-};
-
-// A std::streambuf that hands every write to an Output, so that writeCsv can fill a QSaveFile.
-class OutputBuffer : public std::streambuf {
-public:
-    explicit OutputBuffer(Output& output) : m_output(output) {}
-
-protected:
-    std::streamsize xsputn(const char* data, std::streamsize count) override;
-    int_type overflow(int_type c) override;
-
-private:
-    Output& m_output;
+    std::unique_ptr<AtomicFile> m_file;
 };
 
 // The samples as CSV (csv.hpp), into an opened Output.
@@ -143,9 +133,46 @@ private:
     bool m_withRunLength = true;
 };
 
+// Ctrl+C (SIGINT) or SIGTERM while the scope is alive sets a flag instead of ending the process:
+// the simulator stops between steps, nothing is committed (so no output is half-written), and the
+// command exits 128 + the signal's number. The previous handlers come back at the end of the scope.
+class InterruptScope {
+public:
+    InterruptScope();
+    ~InterruptScope();
+    InterruptScope(const InterruptScope&) = delete;
+    InterruptScope& operator=(const InterruptScope&) = delete;
+    static const std::atomic<bool>& flag();
+    // The Failure to report when interrupted, or nothing.
+    static std::optional<Failure> failure(std::string_view what);
+};
+
+// A progress bar on stderr, drawn only when stderr is a terminal: the simulated time against the
+// whole run, the share done, the elapsed time and an estimate of what is left (at most 10 redraws
+// a second; erased at the end).
+class ProgressBar {
+public:
+    ProgressBar(std::ostream& err, double total);
+    ~ProgressBar();
+    void update(double t);
+    void finish();
+
+private:
+    std::ostream& m_err;
+    double m_total;
+    bool m_enabled;
+    bool m_drawn = false;
+    Clock::time_point m_start = Clock::now();
+    Clock::time_point m_lastDraw{};
+};
+
+// Advance sim to tEnd in slices, appending the samples, with the progress bar and Ctrl+C. The
+// samples are the same bits as one runTo (the simulator does not depend on the slicing).
+AdvanceResult runWithProgress(Simulator& sim, double tEnd, std::vector<Sample>& samples, std::ostream& err);
+
 // Run one scenario to its duration, collecting the samples; a failure names the time and state.
 std::optional<Failure> simulateScenario(const Scenario& scenario, std::vector<Sample>& samples,
-                                        std::vector<std::string>* warnings = nullptr);
+                                        std::vector<std::string>* warnings = nullptr, std::ostream* progress = nullptr);
 
 // The message for a failed run, naming the last good time and state.
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);

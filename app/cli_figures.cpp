@@ -179,7 +179,9 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     if (auto f = prepareDirectory("out", dir))
         return f;
 
-    // Each preset: load, run, draw, write.
+    // Each preset: load, run, draw; the files are written together at the end.
+    FileSet files;
+    std::vector<std::string> lines;
     const char* extension = format == hsui::FigureFormat::Png ? ".png" : ".svg";
     for (const std::string& name : names) {
         const Clock::time_point figureStart = Clock::now();
@@ -199,14 +201,24 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
             figure.curves.push_back({runs.labels[i], runs.samples[i]});
         }
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
-        if (std::string e = hsui::saveFigure(figure, size, format, file); !e.empty())
+        const QByteArray bytes = hsui::encodeFigure(figure, size, format);
+        if (bytes.isEmpty())
+            return Failure{kExitSimulation, "cannot encode the figure for " + str(file)};
+        AtomicFile* output = nullptr;
+        if (std::string e = files.add(str(file), output); !e.empty())
             return Failure{kExitUsage, e};
+        output->write(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 
-        out << str(file) << ": " << loaded.scenario.name << " (" << runs.samples.size()
-            << (runs.samples.size() == 1 ? " run, " : " runs, ") << fixed(secondsSince(figureStart), 2) << " s)\n";
+        lines.push_back(str(file) + ": " + loaded.scenario.name + " (" + std::to_string(runs.samples.size()) +
+                        (runs.samples.size() == 1 ? " run, " : " runs, ") + fixed(secondsSince(figureStart), 2) + " s)");
         for (const std::string& w : runs.warnings)
             err << kProgram << ": warning: " << name << ": " << w << '\n';
     }
+    // The figures replace their files together: all of them, or none.
+    if (std::string e = files.commit(); !e.empty())
+        return Failure{kExitUsage, e};
+    for (const std::string& line : lines)
+        out << line << '\n';
     out << names.size() << (names.size() == 1 ? " figure" : " figures") << " in " << fixed(secondsSince(start), 2)
         << " s\n";
     return std::nullopt;

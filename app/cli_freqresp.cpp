@@ -176,7 +176,11 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
     if (auto f = csv.open())
         return f;
 
-    const FrequencyResponse result = frequencyResponse(base.parameters, fr);
+    StudyOptions study;
+    study.cancel = &InterruptScope::flag();
+    const FrequencyResponse result = frequencyResponse(base.parameters, fr, study);
+    if (auto f = InterruptScope::failure("during the frequency response"))
+        return f;
     if (!result.error.empty())
         return Failure{kExitUsage, "freqresp: " + result.error};
     for (const FrequencyPoint& pt : result.points)
@@ -190,6 +194,8 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
         const ResponsePoint* linear = pt.index < result.linearPoints.size() ? &result.linearPoints[pt.index] : nullptr;
         csv.write(csvRow(pt, linear));
     }
+    if (auto f = InterruptScope::failure("while writing"))
+        return f;
     if (auto f = csv.commit())
         return f;
 

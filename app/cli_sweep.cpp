@@ -10,6 +10,8 @@
 #include "cli_commands.hpp"
 
 #include "analysis.hpp"
+#include "atomic_file.hpp"
+#include "csv.hpp"
 #include "parameters.hpp"
 #include "study.hpp"
 
@@ -159,11 +161,18 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         return f;
 
     // The runs, in parallel; their files and the summary, each written atomically.
-    const SweepResult result = runSweep(base, key, values);
+    StudyOptions study;
+    study.cancel = &InterruptScope::flag();
+    const SweepResult result = runSweep(base, key, values, study);
+    if (auto f = InterruptScope::failure("during the sweep"))
+        return f;
     if (!result.error.empty())
         return Failure{kExitUsage, "sweep: " + result.error};
+    // The files are written as one set: all of them, or none changed.
     std::string summary = summaryHeader(key);
     std::optional<Failure> failed;
+    FileSet files;
+    std::vector<std::string> lines;
     for (const SweepRun& r : result.runs) {
         const std::string shown = key + "=" + valueTexts[r.index];
         if (r.status != AdvanceStatus::Ok) {
@@ -172,21 +181,27 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
             continue;
         }
         const std::string file = str(QDir(dir).filePath(QString::fromStdString(shown + ".csv")));
-        Output csv(file, out);
-        if (auto f = csv.open())
-            return f;
-        writeCsvTo(csv, r.samples);
-        if (auto f = csv.commit())
-            return f;
+        AtomicFile* csv = nullptr;
+        if (std::string e = files.add(file, csv); !e.empty())
+            return Failure{kExitUsage, e};
+        writeCsv(csv->stream(), r.samples);
         summary += summaryRow(valueTexts[r.index], r.analysis);
-        out << file << " (" << r.samples.size() << " samples, stuck " << fixed(100.0 * r.analysis.stuckFraction, 1)
-            << " %)\n";
+        lines.push_back(file + " (" + std::to_string(r.samples.size()) + " samples, stuck " +
+                        fixed(100.0 * r.analysis.stuckFraction, 1) + " %)");
         for (const std::string& warning : r.warnings)
             err << kProgram << ": warning: " << shown << ": " << warning << '\n';
     }
     const std::string summaryFile = str(QDir(dir).filePath(QStringLiteral("summary.csv")));
-    if (auto f = writeFile(summaryFile, summary, out))
+    AtomicFile* summaryOut = nullptr;
+    if (std::string e = files.add(summaryFile, summaryOut); !e.empty())
+        return Failure{kExitUsage, e};
+    summaryOut->write(summary);
+    if (auto f = InterruptScope::failure("while writing"))
         return f;
+    if (std::string e = files.commit(); !e.empty())
+        return Failure{kExitUsage, e};
+    for (const std::string& line : lines)
+        out << line << '\n';
     out << summaryFile << " (" << result.runs.size() << " runs of " << key << ", "
         << fixed(secondsSince(start), 2) << " s)\n";
     return failed;

@@ -7,7 +7,9 @@ add_library(hs_model STATIC
   simulator.cpp simulator.hpp
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
+  atomic_file.cpp atomic_file.hpp
   csv.cpp csv.hpp
+  text.cpp text.hpp
   presets.cpp presets.hpp
   linear.cpp linear.hpp
   study.cpp study.hpp

@@ -3,20 +3,19 @@
 // finds them relative to its executable; HYDROSERVO_PRESET_DIR overrides.
 #include "presets.hpp"
 
+#include "atomic_file.hpp"
+#include "text.hpp"
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <system_error>
 
+#include <sys/stat.h>
+
 namespace hs {
-
-namespace {
-
-// A scenario file larger than this is not a scenario.
-constexpr std::uintmax_t kMaxScenarioBytes = 16u << 20;
-
-} // namespace
 
 std::filesystem::path presetDirectory(const std::filesystem::path& exeDir)
 {
@@ -54,24 +53,43 @@ std::vector<PresetInfo> listPresets(const std::filesystem::path& dir)
 ScenarioResult loadScenarioFile(const std::filesystem::path& file)
 {
     ScenarioResult result;
-    const std::string name = file.string();
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) {
-        result.error = name + ": no such scenario file";
+    const std::string name = printableText(file.string());
+    // What the path is, before anything is read: a folder, a device or a FIFO is said to be one.
+    struct stat st {};
+    if (::stat(file.c_str(), &st) != 0) {
+        const int why = errno;
+        result.error = name + (why == ENOENT ? std::string(": no such scenario file")
+                                             : ": cannot read (" + errorText(why) + ")");
         return result;
     }
-    const std::uintmax_t size = std::filesystem::file_size(file, ec);
-    if (ec || size > kMaxScenarioBytes) {
-        result.error = name + ": cannot read (" + (ec ? ec.message() : "larger than 16 MiB") + ")";
+    if (S_ISDIR(st.st_mode)) {
+        result.error = name + ": is a folder, not a scenario file";
         return result;
     }
+    if (!S_ISREG(st.st_mode)) {
+        result.error = name + ": is not a regular file (a device, FIFO or socket), not a scenario file";
+        return result;
+    }
+    if (static_cast<std::uintmax_t>(st.st_size) > kMaxScenarioBytes) {
+        result.error = name + ": is " + std::to_string(st.st_size) + " bytes; a scenario file is at most " +
+                       std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)";
+        return result;
+    }
+    // Read at most one byte past the limit, whatever the file claims its size is (/proc).
     std::ifstream in(file, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) {
+    if (!in) {
+        result.error = name + ": cannot read (" + errorText(errno) + ")";
+        return result;
+    }
+    std::string text;
+    char chunk[1 << 14];
+    while (text.size() <= kMaxScenarioBytes && (in.read(chunk, sizeof chunk), in.gcount() > 0))
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) {
         result.error = name + ": cannot read";
         return result;
     }
-    return parseScenario(text, name);
+    return parseScenario(text, file.string());
 }
 
 ScenarioResult loadPreset(const std::filesystem::path& dir, const std::string& name)

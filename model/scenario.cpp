@@ -9,6 +9,7 @@
 #include "scenario.hpp"
 
 #include "simulator.hpp"
+#include "text.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -58,6 +59,30 @@ std::pair<std::size_t, std::size_t> lineColumn(std::string_view text, std::size_
         }
     }
     return {line, index - lineStart + 1};
+}
+
+// Where the text first nests deeper than maxDepth ('[' and '{' outside strings), or npos.
+std::size_t excessNesting(std::string_view text, int maxDepth)
+{
+    int depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > maxDepth)
+                return i;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return std::string_view::npos;
 }
 
 // The part of nlohmann's message after its own position prefix ("...: syntax error ...").
@@ -235,12 +260,42 @@ std::string readDocument(const Json& doc, Scenario& s)
         if (!error.empty())
             return error;
     }
+    if (std::string error = checkDuration(s); !error.empty())
+        return error;
     if (const auto family = doc.find("family"); family != doc.end())
         return readFamily(*family, s.parameters, s.family);
     return {};
 }
 
 } // namespace
+
+std::string checkDuration(const Scenario& s)
+{
+    const double length = s.effectiveDuration();
+    if (s.duration == 0 && s.cycles > 0 && length > kMaxDuration)
+        return "cycles " + formatNumber(s.cycles) + " at w = " + formatNumber(s.parameters.omega) +
+               " last " + formatNumber(length) + " time units, more than the limit of " + formatNumber(kMaxDuration) +
+               "; give fewer cycles (at most " + formatNumber(std::floor(kMaxDuration * s.parameters.omega / (2 * std::numbers::pi))) +
+               ") or a --duration";
+    if (length > kMaxDuration)
+        return "duration " + formatNumber(length) + " is more than the limit of " + formatNumber(kMaxDuration);
+    return {};
+}
+
+std::string checkRunLength(const Scenario& s)
+{
+    const double length = s.effectiveDuration();
+    const double step = s.effectiveOutputStep();
+    if (!(length > 0))
+        return "no duration (give --duration T or --cycles N)";
+    if (std::string error = checkDuration(s); !error.empty())
+        return error;
+    if (!(step > 0) || length / step > kMaxSamples)
+        return "duration " + formatNumber(length) + " / output step " + formatNumber(step) + " gives more than " +
+               formatNumber(kMaxSamples) + " samples; raise --output-step to at least " +
+               formatNumber(length / kMaxSamples);
+    return {};
+}
 
 Scenario Scenario::member(std::size_t i) const
 {
@@ -265,10 +320,26 @@ double Scenario::effectiveOutputStep() const
     return outputStep > 0 ? outputStep : defaultOutputStep(parameters);
 }
 
-ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceName)
+namespace {
+
+ScenarioResult parseScenarioText(std::string_view jsonText, std::string_view sourceName)
 {
     ScenarioResult result;
     const std::string prefix = std::string(sourceName) + ": ";
+
+    // Size and nesting first, so that a hostile text costs neither time nor memory.
+    if (jsonText.size() > kMaxScenarioBytes) {
+        result.error = prefix + "is " + std::to_string(jsonText.size()) + " bytes; a scenario file is at most " +
+                       std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)";
+        return result;
+    }
+    if (const std::size_t at = excessNesting(jsonText, kMaxScenarioNesting); at != std::string_view::npos) {
+        const auto [line, column] = lineColumn(jsonText, at);
+        result.error = prefix + "nested deeper than " + std::to_string(kMaxScenarioNesting) + " levels at line " +
+                       std::to_string(line) + ", column " + std::to_string(column) +
+                       " (a scenario is an object of objects, three levels deep)";
+        return result;
+    }
 
     // Parse, noting the first key that appears twice in one object (JSON allows it; we do not).
     std::vector<std::set<std::string>> keysSeen;
@@ -322,6 +393,16 @@ ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceN
         result.error = prefix + error;
         result.scenario = Scenario{};
     }
+    return result;
+}
+
+} // namespace
+
+ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceName)
+{
+    ScenarioResult result = parseScenarioText(jsonText, sourceName);
+    // Whatever of the file a message quotes is escaped.
+    result.error = printableText(result.error);
     return result;
 }
 

@@ -2,11 +2,13 @@
 // the parameter table, nondimensional), the duration (or a number of input cycles) and the output
 // step. Reading is strict: unknown keys, wrong types, non-finite or out-of-range values and
 // stiction < coulomb are refused with a message naming the key, the value and the allowed range;
-// a syntax error gives line and column. Writing then reading gives back the same scenario exactly.
+// a syntax error gives line and column. A text over kMaxScenarioBytes or nested deeper than
+// kMaxScenarioNesting is refused before parsing; bytes of the file shown in a message are escaped. Writing then reading gives back the same scenario exactly.
 #pragma once
 
 #include "parameters.hpp"
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +19,13 @@ namespace hs {
 inline constexpr double kMaxDuration = 1e7;
 inline constexpr double kMaxCycles = 1e6;
 inline constexpr double kMaxOutputStep = 1e4;
+// A cap on the output samples of one run held in memory (the CLI, sweeps, figures).
+inline constexpr double kMaxSamples = 5e6;
+
+// Limits of a scenario text, checked before it is parsed: a scenario is a few kilobytes and three
+// levels deep, so anything beyond these is refused at once (in bounded time and memory).
+inline constexpr std::size_t kMaxScenarioBytes = 1u << 20;
+inline constexpr int kMaxScenarioNesting = 16;
 
 // A family of runs: the same scenario for several values of one parameter (the paper's Figs 7, 9,
 // 13, 14). For a choice parameter the values are choice indices (written as the choice names).
@@ -48,6 +57,12 @@ struct ScenarioResult {
     Scenario scenario;
     std::string error; // empty on success; one clear line
 };
+
+// The length of a run: the effective duration (cycles converted at the input frequency) must be
+// at most kMaxDuration. Empty when it is, else the message.
+std::string checkDuration(const Scenario& s);
+// Everything a headless run needs: a length (checkDuration) and at most kMaxSamples samples.
+std::string checkRunLength(const Scenario& s);
 
 ScenarioResult parseScenario(std::string_view jsonText, std::string_view sourceName = "scenario");
 std::string serializeScenario(const Scenario& s); // pretty JSON, round-trip exact numbers

@@ -2,8 +2,14 @@
 // naming the key, the CSV row count, a parseable summary, atomic writes, byte-identical reruns,
 // the scenario written by --save-scenario reproducing its run, and the listings.
 #include "cli_support.hpp"
+#include "small_disk.hpp"
 #include "parameters.hpp"
 
+#include <QDir>
+#include <QDirIterator>
+#include <QFileInfo>
+#include <QMap>
+#include <QStandardPaths>
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -12,6 +18,9 @@
 #include <QTest>
 
 #include <cmath>
+
+#include <csignal>
+#include <sys/stat.h>
 
 namespace {
 
@@ -44,6 +53,19 @@ private slots:
     void saveScenarioReproduces();
     void listParams();
     void listPresets();
+    void outputsOnAFullDisk_data();
+    void outputsOnAFullDisk();
+    void fullStandardOutput_data();
+    void fullStandardOutput();
+    void targetsThatAreNotFiles_data();
+    void targetsThatAreNotFiles();
+    void hostileScenarioFiles_data();
+    void hostileScenarioFiles();
+    void runLengthChecks_data();
+    void runLengthChecks();
+    void interruptWritesNothing_data();
+    void interruptWritesNothing();
+    void progressOnATerminal();
 
 private:
     std::unique_ptr<QTemporaryDir> m_dir;
@@ -205,14 +227,14 @@ void TestCli::unwritableCsv()
     QVERIFY2(QString::fromUtf8(r.err).contains(target), r.err.constData());
     QCOMPARE(QString::fromUtf8(r.err).count('\n'), 1);
 
-    // An existing file whose temporary sibling cannot be created (its name would exceed the
-    // 255-byte limit of a file name) is kept as it was.
-    const QString existing = path(QString(250, 'a') + ".csv");
-    QVERIFY(writeAll(existing, "keep me\n"));
+    // A file name of the longest length a name may have is written (its temporary sibling has a
+    // short name of its own), and nothing else is left beside it.
+    const QString existing = path(QString(251, 'a') + ".csv");
+    QVERIFY(writeAll(existing, "replace me\n"));
     const Run r2 = runCli({"--duration", "5", "--csv", existing});
-    QCOMPARE(r2.exitCode, 2);
-    QVERIFY2(QString::fromUtf8(r2.err).contains(existing), r2.err.constData());
-    QCOMPARE(readAll(existing), QByteArray("keep me\n"));
+    QCOMPARE(r2.exitCode, 0);
+    QVERIFY(readAll(existing).startsWith("t,z,y,v"));
+    QCOMPARE(QDir(m_dir->path()).entryList(QDir::Files | QDir::Hidden), QStringList{QString(251, 'a') + ".csv"});
 }
 
 // A run refused after the outputs were named leaves an existing CSV as it was.
@@ -286,6 +308,272 @@ void TestCli::listPresets()
     QCOMPARE(r.exitCode, 0);
     QVERIFY(r.out.contains("default"));
     QVERIFY(r.out.contains("step-hunting"));
+}
+
+// Every kind of file the CLI writes, on a small disk filled to many levels (the 5-cycle CSV is
+// 208,529 bytes): a write that does not fit exits 2 with "no space left on device", keeps every
+// old file byte for byte and leaves no temporary; one that fits replaces them all.
+void TestCli::outputsOnAFullDisk_data()
+{
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<int>("free");
+    for (const char* kind : {"csv", "summary", "scenario", "sweep", "freqresp", "figures"})
+        for (const int free : {0, 4096, 100000, 204800, 208528, 300000, 800000})
+            QTest::addRow("%s, %d bytes free", kind, free) << QString::fromLatin1(kind) << free;
+}
+
+void TestCli::outputsOnAFullDisk()
+{
+    QFETCH(QString, kind);
+    QFETCH(int, free);
+    hstest::SmallDisk disk;
+    if (const QString why = disk.mount(2 << 20); !why.isEmpty())
+        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    // The old files, and the command that replaces them.
+    QMap<QString, QByteArray> before;
+    const auto put = [&](const QString& name) {
+        before[name] = "old " + name.toUtf8() + "\n";
+        QVERIFY(QDir().mkpath(QFileInfo(disk.file(name)).path()));
+        QVERIFY(writeAll(disk.file(name), before[name]));
+    };
+    const QStringList cycles{"--cycles", "5"};
+    QStringList args;
+    if (kind == "csv") {
+        put("out.csv");
+        args = cycles + QStringList{"--csv", disk.file("out.csv")};
+    } else if (kind == "summary") {
+        put("summary.json");
+        args = cycles + QStringList{"--csv", path("elsewhere.csv"), "--summary", disk.file("summary.json")};
+    } else if (kind == "scenario") {
+        put("scenario.json");
+        args = cycles + QStringList{"--csv", path("elsewhere.csv"), "--save-scenario", disk.file("scenario.json")};
+    } else if (kind == "sweep") {
+        for (const char* name : {"set/mass=0.5.csv", "set/mass=1.csv", "set/summary.csv"})
+            put(QString::fromLatin1(name));
+        args = QStringList{"sweep", "--param", "mass", "--values", "0.5,1", "--cycles", "3", "--out", disk.file("set")};
+    } else if (kind == "freqresp") {
+        put("fr.csv");
+        args = QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1", "--csv", disk.file("fr.csv")};
+    } else {
+        for (const char* name : {"figs/default.png", "figs/fig06.png"})
+            put(QString::fromLatin1(name));
+        args = QStringList{"figures", "--preset", "default", "--preset", "fig06", "--size", "900x600", "--out", disk.file("figs")};
+    }
+    disk.leaveFree(free);
+    const Run r = runCli(args);
+    QVERIFY2(r.exitCode == 0 || r.exitCode == 2, r.err.constData());
+    // Nothing beside the files (no temporary), and all of them replaced or none.
+    QStringList expected = before.keys();
+    QStringList found;
+    for (QDirIterator it(disk.path(), QDir::Files | QDir::Hidden, QDirIterator::Subdirectories); it.hasNext();)
+        found << QDir(disk.path()).relativeFilePath(it.next());
+    found.removeAll(".filler");
+    expected.sort();
+    found.sort();
+    QCOMPARE(found, expected);
+    int changed = 0;
+    for (const QString& name : expected)
+        changed += readAll(disk.file(name)) != before[name] ? 1 : 0;
+    if (r.exitCode == 0) {
+        QCOMPARE(changed, expected.size());
+    } else {
+        QVERIFY2(r.err.contains("no space left on device"), r.err.constData());
+        QCOMPARE(QString::fromUtf8(r.err).count("hydroservo-cli: "), 1);
+        QCOMPARE(changed, 0);
+    }
+    if (free == 0)
+        QCOMPARE(r.exitCode, 2);
+    if (free >= 800000)
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+}
+
+// Standard output that cannot take the data (/dev/full): exit 2 with the reason, for the CSV, the
+// summary and the listings alike.
+void TestCli::fullStandardOutput_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::newRow("csv") << QStringList{"--cycles", "3", "--csv", "-"};
+    QTest::newRow("summary") << QStringList{"--cycles", "1", "--csv", "@DIR@/x.csv", "--summary", "-"};
+    QTest::newRow("list-params") << QStringList{"--list-params"};
+    QTest::newRow("list-presets") << QStringList{"--list-presets"};
+    QTest::newRow("help") << QStringList{"--help"};
+    QTest::newRow("freqresp") << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1", "--csv", "-"};
+}
+
+void TestCli::fullStandardOutput()
+{
+    QFETCH(QStringList, args);
+    args.replaceInStrings("@DIR@", m_dir->path());
+    QProcess process;
+    process.setStandardOutputFile(QStringLiteral("/dev/full"));
+    process.start(QStringLiteral(HS_CLI_PATH), args);
+    QVERIFY(process.waitForFinished(120000));
+    const QByteArray err = process.readAllStandardError();
+    QCOMPARE(process.exitCode(), 2);
+    QVERIFY2(err.contains("cannot write to standard output: no space left on device"), err.constData());
+    // Nothing written to a file beside it either.
+    QVERIFY(!QFile::exists(path("x.csv")));
+}
+
+// Outputs that are not files say what they are instead.
+void TestCli::targetsThatAreNotFiles_data()
+{
+    QTest::addColumn<QString>("target");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("proc file") << "/proc/version" << "virtual file system";
+    QTest::newRow("proc new file") << "/proc/x.csv" << "virtual file system";
+    QTest::newRow("sysfs") << "/sys/x.csv" << "virtual file system";
+    QTest::newRow("folder") << "@DIR@" << "is a folder, not a file";
+    QTest::newRow("device") << "/dev/zero" << "is not a regular file";
+    QTest::newRow("missing folder") << "@DIR@/no/such/x.csv" << "does not exist";
+}
+
+void TestCli::targetsThatAreNotFiles()
+{
+    QFETCH(QString, target);
+    QFETCH(QString, expected);
+    target.replace("@DIR@", m_dir->path());
+    for (const char* option : {"--csv", "--summary", "--save-scenario"}) {
+        QStringList args{"--duration", "2", QString::fromLatin1(option), target};
+        if (QLatin1String(option) != QLatin1String("--csv"))
+            args << "--csv" << path("ok.csv");
+        const Run r = runCli(args);
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(expected.toUtf8()), r.err.constData());
+        QVERIFY2(r.err.contains(target.toUtf8()), r.err.constData());
+        QVERIFY(!QFile::exists(path("ok.csv")));
+    }
+}
+
+// Scenario files that are not scenarios are refused at once with what they are: a folder, a
+// device, a FIFO (never opened for reading, so nothing blocks), a file too large or nested too
+// deep (refused before parsing: the 15 MB file of '[' cost 10 s and 776 MB before), and bytes
+// that are not UTF-8 are escaped in the message, never echoed raw.
+void TestCli::hostileScenarioFiles_data()
+{
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QByteArray>("content"); // written to @DIR@/file unless empty
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("folder") << "@DIR@" << QByteArray() << "is a folder, not a scenario file";
+    QTest::newRow("device") << "/dev/zero" << QByteArray() << "is not a regular file";
+    QTest::newRow("fifo") << "@DIR@/fifo" << QByteArray() << "is not a regular file";
+    QTest::newRow("missing") << "@DIR@/none.json" << QByteArray() << "no such scenario file";
+    QTest::newRow("15 MB of [") << "@DIR@/deep.json" << QByteArray(15'000'000, '[') << "at most 1048576 bytes";
+    QTest::newRow("900 kB of [") << "@DIR@/deep.json" << QByteArray(900'000, '[') << "nested deeper than 16 levels";
+    QTest::newRow("deep objects") << "@DIR@/deep.json" << QByteArray(R"({"format": "hydroservo-scenario", "x": )") + QByteArray(40, '{')
+                                  << "nested deeper than 16 levels at line 1";
+    QTest::newRow("invalid UTF-8") << "@DIR@/u.json"
+                                   << QByteArray("{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xff\x1b[31mass\": 1}}")
+                                   << "\\xff";
+    QTest::newRow("control character in a key")
+        << "@DIR@/c.json" << QByteArray("{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xc3\xa4ss\": 1}}")
+        << "unknown parameter 'm\xc3\xa4ss'";
+}
+
+void TestCli::hostileScenarioFiles()
+{
+    QFETCH(QString, file);
+    QFETCH(QByteArray, content);
+    QFETCH(QString, expected);
+    QVERIFY(::mkfifo(path("fifo").toLocal8Bit().constData(), 0600) == 0);
+    file.replace("@DIR@", m_dir->path());
+    if (!content.isEmpty())
+        QVERIFY(writeAll(file, content));
+    const Run r = runCli({"--scenario", file, "--csv", path("x.csv")}, {}, 20000);
+    QCOMPARE(r.exitCode, 2);
+    const QString err = QString::fromUtf8(r.err);
+    QVERIFY2(err.contains(expected), qPrintable(err));
+    QCOMPARE(err.count('\n'), 1);
+    // Only printable text reaches the terminal: no escape character, no invalid byte.
+    QVERIFY2(!r.err.contains('\x1b'), r.err.constData());
+    QVERIFY(QString::fromUtf8(r.err).toUtf8() == r.err);
+    QVERIFY(!QFile::exists(path("x.csv")));
+}
+
+// What is refused before a run agrees with what the simulator can do: the effective duration
+// of --cycles counts against the limit of --duration.
+void TestCli::runLengthChecks_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("cycles beyond the duration limit") << QStringList{"--cycles", "1e6", "--set", "omega=0.001"}
+                                                      << "more than the limit of 1e+07";
+    QTest::newRow("too many samples") << QStringList{"--duration", "1e7", "--output-step", "0.5"}
+                                      << "more than 5e+06 samples; raise --output-step to at least 2";
+    QTest::newRow("duration beyond the limit") << QStringList{"--duration", "2e7"} << "must be a number in (0, 1e+07]";
+}
+
+void TestCli::runLengthChecks()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QString, expected);
+    const Run r = runCli(args + QStringList{"--csv", path("x.csv")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains(expected.toUtf8()), r.err.constData());
+    QVERIFY(!QFile::exists(path("x.csv")));
+}
+
+// Ctrl+C (SIGINT) or SIGTERM during a long run: the command stops within a moment, exits 130 (or
+// 143), says so, and writes nothing: the old CSV stays as it was and no temporary is left.
+void TestCli::interruptWritesNothing_data()
+{
+    QTest::addColumn<int>("signo");
+    QTest::addColumn<int>("exitCode");
+    QTest::addColumn<QStringList>("command");
+    const QStringList plain{"--duration", "1e7", "--output-step", "5", "--csv", "@DIR@/run.csv"};
+    QTest::newRow("SIGINT run") << int(SIGINT) << 130 << plain;
+    QTest::newRow("SIGTERM run") << int(SIGTERM) << 143 << plain;
+    QTest::newRow("SIGINT sweep") << int(SIGINT) << 130
+                                  << QStringList{"sweep", "--param", "mass", "--values", "0.5,1", "--duration", "1e7",
+                                                 "--output-step", "5", "--out", "@DIR@/set"};
+}
+
+void TestCli::interruptWritesNothing()
+{
+    QFETCH(int, signo);
+    QFETCH(int, exitCode);
+    QFETCH(QStringList, command);
+    command.replaceInStrings("@DIR@", m_dir->path());
+    QVERIFY(writeAll(path("run.csv"), "old\n"));
+    QProcess process;
+    process.start(QStringLiteral(HS_CLI_PATH), command);
+    QVERIFY(process.waitForStarted());
+    QTest::qWait(1500);
+    QCOMPARE(process.state(), QProcess::Running);
+    ::kill(static_cast<pid_t>(process.processId()), signo);
+    QVERIFY(process.waitForFinished(10000));
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(process.exitCode(), exitCode);
+    const QByteArray err = process.readAllStandardError();
+    QVERIFY2(err.contains("interrupted") && err.contains("no output was written"), err.constData());
+    QCOMPARE(readAll(path("run.csv")), QByteArray("old\n"));
+    QStringList left = QDir(m_dir->path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot);
+    left.removeAll("set"); // the sweep's output folder is made before the runs
+    QCOMPARE(left, QStringList{"run.csv"});
+    QCOMPARE(QDir(path("set")).entryList(QDir::Files | QDir::Hidden), QStringList());
+}
+
+// On a terminal a long run draws a progress bar on stderr with the simulated time and an
+// estimate of what is left (util-linux's script gives the program a terminal); without one,
+// stderr stays empty.
+void TestCli::progressOnATerminal()
+{
+    const QString script = QStandardPaths::findExecutable(QStringLiteral("script"));
+    if (script.isEmpty())
+        QSKIP("no script(1) here to give the program a terminal");
+    const QString command = QStringLiteral("%1 --duration 2e5 --output-step 1 --csv %2")
+                                .arg(QStringLiteral(HS_CLI_PATH), path("p.csv"));
+    QProcess process;
+    process.start(script, {"-qfec", command, "/dev/null"});
+    QVERIFY(process.waitForFinished(120000));
+    const QByteArray shown = process.readAllStandardOutput();
+    QCOMPARE(process.exitCode(), 0);
+    QVERIFY2(shown.contains("] ") && shown.contains(" %  t = ") && shown.contains("of 2e+05"), shown.constData());
+    QVERIFY2(shown.contains("CSV written"), shown.constData());
+    // Not a terminal: no bar.
+    const Run plain = runCli({"--duration", "2e5", "--output-step", "1", "--csv", path("q.csv")});
+    QCOMPARE(plain.exitCode, 0);
+    QVERIFY2(plain.err.isEmpty(), plain.err.constData());
 }
 
 QTEST_GUILESS_MAIN(TestCli)

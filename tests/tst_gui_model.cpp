@@ -1,14 +1,22 @@
 // The GUI's model thread through its controller (no window): samples arrive, pause stops them,
 // reset starts again from the initial state, the history stays within its cap over a long fast
 // run, an exported CSV equals the CLI's CSV for the same scenario and duration number for number,
-// and a failing export leaves the old file as it was.
+// and a failing export (a folder, a missing folder, a full disk at many fill levels) leaves the
+// old files as they were.
 #include "decimate.hpp"
 #include "exporter.hpp"
 #include "presets.hpp"
 #include "simcontroller.hpp"
+#include "simulator.hpp"
+#include "small_disk.hpp"
+#include "study.hpp"
+#include "family.hpp"
 
 #include <QDir>
 #include <QFile>
+#include <QFileInfo>
+#include <QMap>
+#include <QWidget>
 #include <QProcess>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -58,6 +66,8 @@ private slots:
     void historyStaysWithinCap();
     void exportedCsvEqualsCli();
     void failingExportLeavesOldFile();
+    void exportsOnAFullDisk_data();
+    void exportsOnAFullDisk();
     void decimationKeepsExtremesAndShading();
     void failurePausesAndKeepsData();
 };
@@ -209,16 +219,13 @@ void TestGuiModel::failingExportLeavesOldFile()
     samples[2].t = 1.0;
     hs::Scenario scenario = defaultPreset();
 
-    // A name of the longest length the file system allows: the file exists, but QSaveFile's
-    // temporary file beside it (name + suffix) cannot be created, even for root.
-    const QString longName = QString(251, QLatin1Char('x')) + QStringLiteral(".csv");
-    const QString path = dir.filePath(longName);
-    const QByteArray old = "old content\n";
-    QVERIFY(writeAll(path, old));
-    hsui::ExportResult result = hsui::exportCsv(path, samples, scenario);
+    // A target that is a folder: refused with the reason, and the folder is untouched.
+    const QString folder = dir.filePath(QStringLiteral("folder.csv"));
+    QVERIFY(QDir().mkpath(folder));
+    hsui::ExportResult result = hsui::exportCsv(folder, samples, scenario);
     QVERIFY(!result.ok);
-    QVERIFY(result.message.contains(QStringLiteral("unchanged")));
-    QCOMPARE(readAll(path), old);
+    QVERIFY2(result.message.contains(QStringLiteral("is a folder")), qPrintable(result.message));
+    QVERIFY(QFileInfo(folder).isDir());
 
     // A folder that does not exist: a message, and nothing written.
     const QString missing = dir.filePath(QStringLiteral("no/such/folder/run.csv"));
@@ -228,10 +235,101 @@ void TestGuiModel::failingExportLeavesOldFile()
 
     // And a good export overwrites atomically.
     const QString good = dir.filePath(QStringLiteral("run.csv"));
-    QVERIFY(writeAll(good, old));
+    QVERIFY(writeAll(good, "old content\n"));
     result = hsui::exportCsv(good, samples, scenario);
     QVERIFY2(result.ok, qPrintable(result.message));
     QVERIFY(readAll(good).startsWith("t,z,y,v,p1,p2,friction,stuck"));
+}
+
+// Every GUI export on a small disk filled to many levels: each either writes whole files or
+// fails with "no space left on device", keeping the old files byte for byte and leaving nothing
+// else behind (the CSV and its scenario are one set: both or neither).
+void TestGuiModel::exportsOnAFullDisk_data()
+{
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<int>("free");
+    for (const char* kind : {"csv", "png", "svg", "family", "figure"})
+        for (const int free : {0, 4096, 20000, 60000, 150000, 400000, 900000})
+            QTest::addRow("%s, %d bytes free", kind, free) << QString::fromLatin1(kind) << free;
+}
+
+void TestGuiModel::exportsOnAFullDisk()
+{
+    QFETCH(QString, kind);
+    QFETCH(int, free);
+    hstest::SmallDisk disk;
+    if (const QString why = disk.mount(2 << 20); !why.isEmpty())
+        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    hs::Scenario scenario = defaultPreset();
+    std::vector<hs::Sample> samples;
+    {
+        hs::Simulator sim(scenario.parameters);
+        QVERIFY(sim.runTo(150.0, samples).status == hs::AdvanceStatus::Ok);
+    }
+    // The files that exist before, with their old bytes.
+    QMap<QString, QByteArray> before;
+    const auto put = [&](const QString& name) {
+        before[name] = "old " + name.toUtf8();
+        QVERIFY(writeAll(disk.file(name), before[name]));
+    };
+    QWidget widget;
+    widget.resize(400, 300);
+    hsui::Family family;
+    hsui::ExportResult result;
+    if (kind == QLatin1String("family") || kind == QLatin1String("figure")) {
+        family.title = QStringLiteral("two masses");
+        family.base = scenario;
+        const std::vector<double> values{0.5, 1.0};
+        hs::Scenario base = scenario;
+        base.duration = 60;
+        family.sweep = hs::runSweep(base, "mass", values);
+        QVERIFY(family.sweep.error.empty());
+        family.base = base;
+    }
+    if (kind == QLatin1String("csv")) {
+        put(QStringLiteral("run.csv"));
+        put(QStringLiteral("run.json"));
+        disk.leaveFree(free);
+        result = hsui::exportCsv(disk.file(QStringLiteral("run.csv")), samples, scenario);
+    } else if (kind == QLatin1String("png")) {
+        put(QStringLiteral("plots.png"));
+        disk.leaveFree(free);
+        result = hsui::exportPng(disk.file(QStringLiteral("plots.png")), widget);
+    } else if (kind == QLatin1String("svg")) {
+        put(QStringLiteral("plots.svg"));
+        disk.leaveFree(free);
+        result = hsui::exportSvg(disk.file(QStringLiteral("plots.svg")), widget);
+    } else if (kind == QLatin1String("family")) {
+        for (std::size_t k = 0; k < family.sweep.runs.size(); ++k) {
+            const QString name = hsui::familyFileName(family.sweep, k);
+            put(name);
+            put(QFileInfo(name).completeBaseName() + QStringLiteral(".json"));
+        }
+        disk.leaveFree(free);
+        result = hsui::exportFamilyCsv(disk.path(), family);
+    } else {
+        put(QStringLiteral("family.png"));
+        disk.leaveFree(free);
+        result = hsui::exportFamilyFigure(disk.file(QStringLiteral("family.png")), family);
+    }
+    QStringList names = before.keys();
+    std::sort(names.begin(), names.end());
+    QStringList entries = disk.entries();
+    std::sort(entries.begin(), entries.end());
+    QCOMPARE(entries, names); // nothing left beside the files
+    int changed = 0;
+    for (const QString& name : names)
+        changed += readAll(disk.file(name)) != before[name] ? 1 : 0;
+    if (result.ok) {
+        QCOMPARE(changed, names.size()); // all replaced
+    } else {
+        QVERIFY2(result.message.contains(QStringLiteral("no space left on device")), qPrintable(result.message));
+        QCOMPARE(changed, 0); // none replaced
+    }
+    if (free >= 900000)
+        QVERIFY2(result.ok, qPrintable(result.message));
+    if (free == 0)
+        QVERIFY(!result.ok);
 }
 
 void TestGuiModel::decimationKeepsExtremesAndShading()
@@ -311,5 +409,5 @@ void TestGuiModel::failurePausesAndKeepsData()
     QCOMPARE(c.samplesReceived(), kept);
 }
 
-QTEST_GUILESS_MAIN(TestGuiModel)
+QTEST_MAIN(TestGuiModel)
 #include "tst_gui_model.moc"

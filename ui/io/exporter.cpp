@@ -1,62 +1,51 @@
 // Atomic export of CSV, scenario, PNG and SVG (see exporter.hpp).
 #include "exporter.hpp"
 
+#include "atomic_file.hpp"
 #include "csv.hpp"
 
 #include <QDir>
 #include <QFileInfo>
 #include <QImage>
 #include <QPainter>
-#include <QSaveFile>
+#include <QBuffer>
+#include <QFile>
 #include <QSvgGenerator>
 #include <QWidget>
 
-#include <array>
 #include <exception>
 #include <ostream>
-#include <streambuf>
 
 namespace hsui {
 
 namespace {
 
-// A std::streambuf that writes into a QIODevice through a 64 KiB buffer, so that hs::writeCsv can
-// stream a long history straight into the QSaveFile.
-class DeviceStreamBuf : public std::streambuf {
-public:
-    explicit DeviceStreamBuf(QIODevice& device) : m_device(device) { setp(m_buffer.data(), m_buffer.data() + m_buffer.size()); }
-    bool failed() const { return m_failed; }
-
-protected:
-    int_type overflow(int_type ch) override
-    {
-        if (!flushBuffer())
-            return traits_type::eof();
-        if (!traits_type::eq_int_type(ch, traits_type::eof())) {
-            *pptr() = traits_type::to_char_type(ch);
-            pbump(1);
-        }
-        return traits_type::not_eof(ch);
-    }
-    int sync() override { return flushBuffer() ? 0 : -1; }
-
-private:
-    bool flushBuffer()
-    {
-        const qint64 n = pptr() - pbase();
-        if (n > 0 && m_device.write(pbase(), n) != n)
-            m_failed = true;
-        setp(m_buffer.data(), m_buffer.data() + m_buffer.size());
-        return !m_failed;
-    }
-    QIODevice& m_device;
-    std::array<char, 65536> m_buffer{};
-    bool m_failed = false;
-};
-
-QString failure(const QString& path, const QString& why)
+QString qs(const std::string& s)
 {
-    return QStringLiteral("Could not write %1: %2. Any existing file was left unchanged.").arg(path, why);
+    return QString::fromStdString(s);
+}
+
+std::string path8(const QString& path)
+{
+    return QFile::encodeName(path).toStdString();
+}
+
+// A failure message of hs::AtomicFile, as a sentence.
+ExportResult failed(const std::string& error)
+{
+    QString text = qs(error);
+    if (!text.isEmpty())
+        text[0] = text[0].toUpper();
+    return {false, text + QLatin1Char('.')};
+}
+
+// Bytes produced by Qt (an encoded image, an SVG) written atomically.
+ExportResult writeBytes(const QString& path, const QByteArray& bytes)
+{
+    if (std::string e = hs::writeFileAtomically(path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+        !e.empty())
+        return failed(e);
+    return {true, QStringLiteral("Wrote %1").arg(path)};
 }
 
 } // namespace
@@ -67,34 +56,32 @@ QString scenarioPathFor(const QString& csvPath)
     return info.dir().filePath(info.completeBaseName() + QStringLiteral(".json"));
 }
 
+std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<const hs::Sample> samples,
+                          const hs::Scenario& scenario)
+{
+    hs::AtomicFile* csv = nullptr;
+    if (std::string e = files.add(path8(csvPath), csv); !e.empty())
+        return e;
+    hs::writeCsv(csv->stream(), samples);
+    hs::AtomicFile* json = nullptr;
+    if (std::string e = files.add(path8(scenarioPathFor(csvPath)), json); !e.empty())
+        return e;
+    json->write(hs::serializeScenario(scenario));
+    return {};
+}
+
 ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario)
 {
     const QString jsonPath = scenarioPathFor(csvPath);
     try {
-        QSaveFile csv(csvPath);
-        if (!csv.open(QIODevice::WriteOnly))
-            return {false, failure(csvPath, csv.errorString())};
-        {
-            DeviceStreamBuf buffer(csv);
-            std::ostream out(&buffer);
-            hs::writeCsv(out, samples);
-            out.flush();
-            if (buffer.failed() || !out)
-                return {false, failure(csvPath, csv.errorString())};
-        }
-        QSaveFile json(jsonPath);
-        if (!json.open(QIODevice::WriteOnly))
-            return {false, failure(jsonPath, json.errorString())};
-        const std::string text = hs::serializeScenario(scenario);
-        if (json.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()))
-            return {false, failure(jsonPath, json.errorString())};
-        // Commit the CSV first; the scenario only if the CSV made it.
-        if (!csv.commit())
-            return {false, failure(csvPath, csv.errorString())};
-        if (!json.commit())
-            return {false, failure(jsonPath, json.errorString())};
+        // The CSV and its scenario are replaced together, or neither is.
+        hs::FileSet files;
+        if (std::string e = writeRunFiles(files, csvPath, samples, scenario); !e.empty())
+            return failed(e);
+        if (std::string e = files.commit(); !e.empty())
+            return failed(e);
     } catch (const std::exception& e) {
-        return {false, failure(csvPath, QString::fromUtf8(e.what()))};
+        return failed("cannot write " + path8(csvPath) + ": " + e.what());
     }
     return {true, QStringLiteral("Wrote %1 samples to %2 and the scenario to %3").arg(samples.size()).arg(csvPath, jsonPath)};
 }
@@ -109,31 +96,29 @@ ExportResult exportPng(const QString& path, QWidget& widget)
         QPainter painter(&image);
         widget.render(&painter);
     }
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return {false, failure(path, file.errorString())};
-    if (!image.save(&file, "PNG") || !file.commit())
-        return {false, failure(path, file.errorString())};
-    return {true, QStringLiteral("Wrote %1").arg(path)};
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+        return {false, QStringLiteral("Could not encode the PNG for %1.").arg(path)};
+    return writeBytes(path, bytes);
 }
 
 ExportResult exportSvg(const QString& path, QWidget& widget)
 {
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return {false, failure(path, file.errorString())};
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    if (!buffer.open(QIODevice::WriteOnly))
+        return {false, QStringLiteral("Could not encode the SVG for %1.").arg(path)};
     {
         QSvgGenerator generator;
-        generator.setOutputDevice(&file);
+        generator.setOutputDevice(&buffer);
         generator.setSize(widget.size());
         generator.setViewBox(QRect(QPoint(0, 0), widget.size()));
         generator.setTitle(QStringLiteral("HydroServo plots"));
         QPainter painter(&generator);
         widget.render(&painter);
     }
-    if (!file.commit())
-        return {false, failure(path, file.errorString())};
-    return {true, QStringLiteral("Wrote %1").arg(path)};
+    return writeBytes(path, bytes);
 }
 
 } // namespace hsui

@@ -1,6 +1,6 @@
-// Export of the recorded run and of the plots. Every file is written through QSaveFile, so a
-// failure (a folder that cannot be written, a full disk) leaves any existing file as it was and
-// comes back as a message; nothing throws out of here.
+// Export of the recorded run and of the plots. Every file is written through hs::AtomicFile (a
+// CSV and its scenario as one hs::FileSet), so a failure (a folder that cannot be written, a full
+// disk) leaves any existing file as it was and comes back as a message; nothing throws out of here.
 //
 //   CSV       hs::writeCsv, so the columns and number format are exactly the CLI's
 //   scenario  hs::serializeScenario beside the CSV (<name>.json): `hydroservo-cli --scenario`
@@ -8,6 +8,7 @@
 //   PNG, SVG  a rendering of a widget (the plot panel), SVG through QSvgGenerator
 #pragma once
 
+#include "atomic_file.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 
@@ -27,6 +28,9 @@ struct ExportResult {
 // The scenario file that goes beside a CSV file: same folder and base name, suffix .json.
 QString scenarioPathFor(const QString& csvPath);
 
+// The CSV and its scenario added to a set of files (for a family export); empty or the message.
+std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<const hs::Sample> samples,
+                          const hs::Scenario& scenario);
 ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario);
 ExportResult exportPng(const QString& path, QWidget& widget);
 ExportResult exportSvg(const QString& path, QWidget& widget);

@@ -6,6 +6,8 @@
 // same as the GUI's decimated plots.
 #include "figurerenderer.hpp"
 
+#include "atomic_file.hpp"
+
 #include "figurestyle.hpp"
 
 #include <QBuffer>
@@ -14,7 +16,6 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QPolygonF>
-#include <QSaveFile>
 #include <QSvgGenerator>
 
 #include <algorithm>
@@ -529,18 +530,7 @@ std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, co
     const QByteArray bytes = encodeFigure(figure, size, format);
     if (bytes.isEmpty())
         return "cannot encode the figure for " + path.toStdString();
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return "cannot write " + path.toStdString() + ": " + file.errorString().toStdString();
-    if (file.write(bytes) != bytes.size()) {
-        const std::string why = file.errorString().toStdString();
-        file.cancelWriting();
-        file.commit();
-        return "cannot write " + path.toStdString() + ": " + why;
-    }
-    if (!file.commit())
-        return "cannot write " + path.toStdString() + ": " + file.errorString().toStdString();
-    return {};
+    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 }
 
 } // namespace hsui

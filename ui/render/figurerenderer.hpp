@@ -3,7 +3,7 @@
 // the GUI (velocity, displacement, P1, P2, one shared time axis), stuck intervals shaded,
 // end-stop contacts as a strip at the top and cavitation as a strip at the bottom of the pressure
 // panels, ticks and axis titles with units, a title, and for a family one curve per member with a
-// legend. Output: a QImage, PNG or SVG bytes, or a file written atomically (QSaveFile).
+// legend. Output: a QImage, PNG or SVG bytes, or a file written atomically (hs::AtomicFile).
 //
 // A single run shades its stuck intervals over the full height of every panel, as the GUI does.
 // In a family every member has its own lane: a thin strip of the member's colour along the top of

@@ -46,8 +46,9 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
     const QDir dir(folder);
     if (!dir.exists())
         return {false, QStringLiteral("%1: the folder does not exist").arg(QDir::toNativeSeparators(folder))};
-    // Each member with the scenario that reproduces it (the base with the swept value).
-    int written = 0;
+    // Each member with the scenario that reproduces it (the base with the swept value), all the
+    // files replaced together.
+    hs::FileSet files;
     for (std::size_t k = 0; k < family.sweep.runs.size(); ++k) {
         const hs::SweepRun& run = family.sweep.runs[k];
         hs::Scenario scenario = family.base;
@@ -56,13 +57,14 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
         scenario.duration = run.duration;
         scenario.cycles = 0;
         scenario.outputStep = run.outputStep;
-        const ExportResult r = exportCsv(dir.filePath(familyFileName(family.sweep, k)), run.samples, scenario);
-        if (!r.ok)
-            return {false, QStringLiteral("After %1 of %2 files: %3").arg(written).arg(family.sweep.runs.size()).arg(r.message)};
-        ++written;
+        if (std::string e = writeRunFiles(files, dir.filePath(familyFileName(family.sweep, k)), run.samples, scenario);
+            !e.empty())
+            return {false, qs(e)};
     }
+    if (std::string e = files.commit(); !e.empty())
+        return {false, qs(e)};
     return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios) to %2")
-                      .arg(written)
+                      .arg(family.sweep.runs.size())
                       .arg(QDir::toNativeSeparators(dir.absolutePath()))};
 }
 

@@ -2,6 +2,7 @@
 #include "frequencywindow.hpp"
 
 #include "appsettings.hpp"
+#include "atomic_file.hpp"
 #include "figurestyle.hpp"
 #include "frequencychart.hpp"
 #include "qtext.hpp"
@@ -16,7 +17,7 @@
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QSaveFile>
+#include <QFile>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QVBoxLayout>
@@ -360,13 +361,7 @@ std::string FrequencyWindow::csvText() const
 
 QString FrequencyWindow::exportCsv(const QString& path) const
 {
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return tr("%1: cannot write (%2)").arg(QDir::toNativeSeparators(path), file.errorString());
-    const std::string text = csvText();
-    if (file.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()) || !file.commit())
-        return tr("%1: writing failed (%2)").arg(QDir::toNativeSeparators(path), file.errorString());
-    return {};
+    return QString::fromStdString(hs::writeFileAtomically(QFile::encodeName(path).toStdString(), csvText()));
 }
 
 void FrequencyWindow::showMessage(const QString& text, bool error)

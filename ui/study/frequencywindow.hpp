@@ -44,7 +44,7 @@ public:
     FrequencyChart& phaseChart() const { return *m_phase; }
     QString numbersText() const;
     QString message() const;
-    // The table as CSV text (one row per frequency), and written to a file through QSaveFile.
+    // The table as CSV text (one row per frequency), and written to a file atomically (hs::AtomicFile).
     std::string csvText() const;
     QString exportCsv(const QString& path) const;
 
