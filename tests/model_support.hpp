@@ -5,7 +5,10 @@
 
 #include <QtGlobal>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <random>
 #include <string_view>
 #include <cstdint>
 #include <vector>
@@ -34,6 +37,35 @@ inline bool sameSample(const hs::Sample& a, const hs::Sample& b)
            && sameBits(a.p2, b.p2) && sameBits(a.friction, b.friction) && sameBits(a.drivingForce, b.drivingForce)
            && sameBits(a.qa, b.qa) && sameBits(a.qb, b.qb) && sameBits(a.u, b.u) && a.motion == b.motion
            && a.cavitating1 == b.cavitating1 && a.cavitating2 == b.cavitating2;
+}
+
+// A random valid parameter set: each number uniform over its range (log-uniform where the table's
+// slider is logarithmic), zero one time in five where zero is allowed, any choice; then
+// stiction >= coulomb and y_initial inside the stops, as validate() requires.
+inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
+{
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    hs::Parameters p;
+    for (const hs::ParamSpec& spec : hs::parameterTable()) {
+        if (spec.isChoice()) {
+            hs::setValue(p, spec, std::floor(unit(rng) * static_cast<double>(spec.choices.size())));
+            continue;
+        }
+        double v = 0;
+        if (spec.minimum == 0 && unit(rng) < 0.2)
+            v = 0;
+        else if (spec.scale == hs::SliderScale::Log && spec.minimum > 0)
+            v = spec.minimum * std::pow(spec.maximum / spec.minimum, unit(rng));
+        else
+            v = spec.minimum + (spec.maximum - spec.minimum) * unit(rng);
+        hs::setValue(p, spec, std::clamp(v, spec.minimum, spec.maximum));
+    }
+    if (p.stiction < p.coulomb)
+        std::swap(p.stiction, p.coulomb);
+    const double yStop = p.stroke * p.k2;
+    if (std::abs(p.y_initial) > yStop)
+        p.y_initial = (2 * unit(rng) - 1) * yStop;
+    return p;
 }
 
 // Position of a parameter in the table (the GUI panel's row), or -1.

@@ -7,7 +7,9 @@
 
 #include <QtTest>
 
+#include <atomic>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <random>
 
@@ -47,6 +49,10 @@ private slots:
     void parameterChangeKeepsState();
     void chunkingDoesNotMatter();
     void identicalRunsIdentical();
+    void drainedChamberFollowsItsInflow();
+    void randomParameterSetsEndInBoundedCost();
+    void workGuardNamesTheCause();
+    void cancelKeepsTheRun();
 };
 
 // Every breakaway sits where |F_d| = f_s, to the root finder's bracket, and breaks away in the
@@ -309,6 +315,137 @@ void TestEvents::identicalRunsIdentical()
     const auto c = run(s1, 300);
     for (size_t i = 0; i < a.size(); ++i)
         QVERIFY(sameSample(a[i], c[i]));
+}
+
+// A piston creeping to rest against a spring with chamber 1 open to return (z = -1) and the
+// other fed from supply: chamber 1's pressure follows its inflow, the quasi-steady value where
+// the return orifice passes what the piston pushes out, b sqrt(2 p) + C_o p = -v (an analytic
+// balance, with C_i = 0), until that value falls below 1e-9 of the supply pressure; from then the
+// chamber is held at exactly 0. This set, found among 2,500 random ones, once cost 112 s and
+// 1.7e9 right-hand sides to t = 50 (a cycle of spurious cavitation starts); its cost is bounded.
+void TestEvents::drainedChamberFollowsItsInflow()
+{
+    Parameters p;
+    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"mass", "0.7816294535131123"}, {"viscous", "14.107062213151519"}, {"spring", "3.8092521086267634"},
+             {"coulomb", "0"}, {"stiction", "0.49807207522549124"}, {"underlap", "0.1651114996700801"},
+             {"k1", "375.0805735160672"}, {"k2", "167.66690785308293"}, {"stroke", "0.23041811317931363"},
+             {"leak_internal", "0"}, {"leak_external", "0.06308322379005447"}, {"input", "step"},
+             {"step", "-39.94592126268378"}, {"feedback_gain", "0.8972752713185667"},
+             {"dither_amplitude", "0.002853856361445666"}, {"dither_omega", "0.016529212629810944"},
+             {"p1_initial", "0.45910739759467706"}, {"p2_initial", "0.8380859316255999"},
+             {"rtol", "1.0549245580531587e-12"}, {"atol", "1.996000110339137e-14"}})
+        QVERIFY(setFromText(p, key, value).empty());
+    SimulatorOptions o;
+    o.outputStep = 0.05;
+    Simulator sim(p, o);
+    std::vector<Sample> s;
+    QVERIFY(sim.runTo(50.0, s).status == AdvanceStatus::Ok);
+    const double b = p.underlap + 1.0; // z = -1 throughout: the return edge of chamber 1 is open by Y + 1
+    int compared = 0;
+    bool held = false;
+    for (const Sample& x : s) {
+        QCOMPARE(x.z, -1.0);
+        if (x.cavitating1) {
+            QCOMPARE(x.p1, 0.0);
+            held = true;
+            continue;
+        }
+        QVERIFY2(!held, "the hold ends only when the inflow could lift the chamber");
+        if (x.motion != Motion::SlipBackward || x.p1 > 1e-4 || x.p1 < 1e-8)
+            continue;
+        // C_o s^2 + b sqrt(2) s + v = 0 with s = sqrt(p1).
+        const double co = p.leak_external;
+        const double root = (-b * std::sqrt(2.0) + std::sqrt(2 * b * b - 4 * co * x.v)) / (2 * co);
+        QVERIFY2(std::abs(x.p1 / (root * root) - 1) < 0.01,
+                 qPrintable(QString("t = %1: p1 = %2, quasi-steady %3").arg(x.t).arg(x.p1).arg(root * root)));
+        ++compared;
+    }
+    QVERIFY(compared > 50);
+    QVERIFY(held);
+    QCOMPARE(sim.counters().eventCount(EventKind::CavitationStart), std::uint64_t(1));
+    // Bounded cost: it was 2.7e8 attempts.
+    QVERIFY(sim.counters().acceptedSteps + sim.counters().rejectedSteps < 1'000'000);
+}
+
+// Random valid parameter sets (fixed seed): every run ends at its time in a defined state with
+// no NaN, no negative pressure, the piston inside its stops, and a bounded cost per unit time.
+void TestEvents::randomParameterSetsEndInBoundedCost()
+{
+    std::mt19937_64 rng(20261216);
+    const double duration = 20;
+    double worst = 0;
+    for (int i = 0; i < 300; ++i) {
+        const Parameters p = hstest::randomValidParameters(rng);
+        QVERIFY(validate(p).empty());
+        SimulatorOptions o;
+        o.outputStep = 0.05;
+        o.recordEvents = false;
+        Simulator sim(p, o);
+        std::vector<Sample> s;
+        const AdvanceResult r = sim.runTo(duration, s);
+        QVERIFY2(r.status == AdvanceStatus::Ok, r.message.c_str());
+        QCOMPARE(s.back().t, duration);
+        const double yStop = p.stroke * p.k2;
+        for (const Sample& x : s) {
+            for (const auto& sig : signalTable())
+                QVERIFY(std::isfinite(sig.read(x)));
+            QVERIFY(x.p1 >= 0 && x.p2 >= 0);
+            QVERIFY(std::abs(x.y) <= yStop);
+        }
+        const double perTime = static_cast<double>(sim.counters().acceptedSteps + sim.counters().rejectedSteps) / duration;
+        worst = std::max(worst, perTime);
+    }
+    // The guard's limit is 1e6 attempts per unit time; these stay far below it.
+    QVERIFY2(worst < 1e5, qPrintable(QString::number(worst)));
+}
+
+// A run costlier than the work guard allows ends at once with a message that names the cost, the
+// state and what to change, never a hang.
+void TestEvents::workGuardNamesTheCause()
+{
+    Parameters p;
+    SimulatorOptions o;
+    o.maxAttemptsPerTime = 5;  // the default preset needs about 10 per unit time
+    o.costWindow = 200;
+    Simulator sim(p, o);
+    std::vector<Sample> s;
+    const AdvanceResult r = sim.runTo(1000.0, s);
+    QVERIFY(r.status == AdvanceStatus::Failed);
+    const QString message = QString::fromStdString(r.message);
+    QVERIFY2(message.contains("step attempts per unit of simulated time") && message.contains("raise atol"),
+             qPrintable(message));
+    QVERIFY(sim.time() < 1000.0);
+    // And the cap per advance counts rejected attempts too.
+    SimulatorOptions capped;
+    capped.maxAttemptsPerAdvance = 100;
+    Simulator small(p, capped);
+    const AdvanceResult r2 = small.runTo(1000.0, s);
+    QVERIFY(r2.status == AdvanceStatus::Failed);
+    QVERIFY2(r2.message.find("more than 100 step attempts") != std::string::npos, r2.message.c_str());
+}
+
+// A cancel request stops an advance between steps at the last emitted sample; going on from
+// there gives the same samples, bit for bit, as a run never cancelled.
+void TestEvents::cancelKeepsTheRun()
+{
+    Parameters p;
+    std::atomic<bool> cancel{false};
+    SimulatorOptions o;
+    o.cancel = &cancel;
+    Simulator sim(p, o);
+    std::vector<Sample> s;
+    QVERIFY(sim.runTo(100.0, s).status == AdvanceStatus::Ok);
+    cancel = true;
+    const AdvanceResult r = sim.runTo(400.0, s);
+    QVERIFY(r.status == AdvanceStatus::Cancelled);
+    QVERIFY(sim.time() < 400.0);
+    cancel = false;
+    QVERIFY(sim.runTo(400.0, s).status == AdvanceStatus::Ok);
+    const std::vector<Sample> whole = hstest::runSamples(p, 400.0);
+    QCOMPARE(s.size(), whole.size());
+    for (std::size_t i = 0; i < s.size(); ++i)
+        QVERIFY(hstest::sameSample(s[i], whole[i]));
 }
 
 QTEST_APPLESS_MAIN(TestEvents)
