@@ -68,12 +68,21 @@ mounts_below() {
   awk -v d="$1" '{ p = $5; gsub(/\\040/, " ", p); if (p == d || index(p, d "/") == 1) print p }' \
     /proc/self/mountinfo | sort -r
 }
-# Kills what still runs inside the chroot $1 (e.g. after Ctrl+C, or Xvfb).
-kill_inside() {
+# Kills what still runs inside the chroot $1 (after Ctrl+C, Xvfb, ...) and waits until it is gone.
+pids_inside() {
   local pid link
   for pid in $(ls /proc | grep -E '^[0-9]+$'); do
     link=$(readlink "/proc/$pid/root" 2>/dev/null) || continue
-    if [ "$link" = "$1" ] || [[ $link == "$1"/* ]]; then kill -9 "$pid" 2>/dev/null || true; fi
+    if [ "$link" = "$1" ] || [[ $link == "$1"/* ]]; then echo "$pid"; fi
+  done
+}
+kill_inside() {
+  local pids _
+  for _ in $(seq 50); do
+    pids=$(pids_inside "$1")
+    [ -z "$pids" ] && return 0
+    kill -9 $pids 2>/dev/null || true
+    sleep 0.1
   done
 }
 unmount_all() {
@@ -220,17 +229,19 @@ readme_cmd=$(awk '
 [ -n "$readme_cmd" ] || die "README.md has no fenced block after the line 'Build and run every test:'"
 
 # A login-like root environment, nothing inherited from the caller (no QT_*, no HYDROSERVO_*).
-in_chroot() {
-  chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    TERM="${TERM:-dumb}" "$@" 9>&-
-}
+chroot_cmd=(chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+            TERM="${TERM:-dumb}")
+in_chroot() { "${chroot_cmd[@]}" "$@" 9>&-; }
 
 # --- phase 4: the README command -----------------------------------------------------------------
 say "phase README command, as root in $CLONE_IN_CHROOT:"
 printf '    %s\n' "$readme_cmd"
 printf 'set -e\ncd %s\n%s\n' "$CLONE_IN_CHROOT" "$readme_cmd" > "$root/root/readme-test-command.sh"
 t=$SECONDS
-if ! in_chroot /bin/bash /root/readme-test-command.sh; then
+# In the background and waited for, so that a signal to this script (CI's timeout, Ctrl+C) runs the
+# clean-up at once instead of after the build; the clean-up kills what runs in the chroot.
+in_chroot /bin/bash /root/readme-test-command.sh &
+if ! wait $!; then
   die "the README's test command failed in a fresh Debian 12 (minbase) after $((SECONDS - t)) s; if a
 package is missing, add it to tools/install-deps.sh (rerun with --keep to inspect the chroot)"
 fi
@@ -240,19 +251,23 @@ say "phase README command: $((SECONDS - t)) s"
 if [ "$gui_check" -eq 1 ]; then
   t=$SECONDS
   say "phase GUI window: Xvfb installed for this check only (not by install-deps.sh)"
+  in_chroot dpkg-query -W -f='${Package}\n' | sort > "$root/tmp/packages-before-xvfb"
   in_chroot /bin/sh -c 'DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends xvfb >/dev/null' ||
     die "cannot install xvfb in the chroot"
-  in_chroot /usr/bin/Xvfb :42 -screen 0 1920x1200x24 -nolisten tcp > "$root/tmp/xvfb.log" 2>&1 &
+  in_chroot dpkg-query -W -f='${Package}\n' | sort | comm -13 "$root/tmp/packages-before-xvfb" - > "$root/tmp/packages-xvfb"
+  "${chroot_cmd[@]}" /usr/bin/Xvfb :42 -screen 0 1920x1200x24 -nolisten tcp > "$root/tmp/xvfb.log" 2>&1 9>&- &
   xvfb_pid=$!
   for _ in $(seq 50); do [ -e "$root/tmp/.X11-unix/X42" ] && break; sleep 0.2; done
   [ -e "$root/tmp/.X11-unix/X42" ] || { cat "$root/tmp/xvfb.log" >&2; die "Xvfb did not start"; }
   # From another directory, presets found beside the executable, the xcb platform on :42.
-  if ! in_chroot /bin/sh -c "cd /tmp && DISPLAY=:42 QT_QPA_PLATFORM=xcb \
-      $CLONE_IN_CHROOT/build/bin/hydroservo --preset fig06 --screenshot /tmp/gui-window.png --quit-after 3 \
-      > /tmp/gui.log 2>&1"; then
-    cat "$root/tmp/gui.log" >&2
-    die "the GUI did not run on an X display (see the messages above)"
-  fi
+  # Started without a shell function in between, so that $! is the GUI's process (sh and env exec).
+  "${chroot_cmd[@]}" /bin/sh -c "cd /tmp && DISPLAY=:42 QT_QPA_PLATFORM=xcb exec $CLONE_IN_CHROOT/build/bin/hydroservo \
+      --preset fig06 --screenshot /tmp/gui-window.png --quit-after 3 > /tmp/gui.log 2>&1" 9>&- &
+  gui_pid=$!
+  # What the running GUI has mapped (libraries, plugins loaded at run time, GL driver, fonts).
+  sleep 2
+  sed -n 's|^.* \(/.*\)$|\1|p' "/proc/$gui_pid/maps" 2>/dev/null | sort -u > "$root/tmp/gui-maps" || true
+  wait "$gui_pid" || { cat "$root/tmp/gui.log" >&2; die "the GUI did not run on an X display (see the messages above)"; }
   # Qt warns but goes on without a font or with a broken platform integration: treat as failure.
   if grep -E 'QFontDatabase|Cannot find font|qt\.qpa|xkbcommon|Could not|Failed' "$root/tmp/gui.log" >&2; then
     die "the GUI printed the warnings above on an X display"
@@ -260,5 +275,13 @@ if [ "$gui_check" -eq 1 ]; then
   [ -s "$root/tmp/gui.log" ] && sed 's/^/    hydroservo: /' "$root/tmp/gui.log"
   size=$(stat -c %s "$root/tmp/gui-window.png" 2>/dev/null || echo 0)
   [ "$size" -gt 20000 ] || { cat "$root/tmp/gui.log" >&2; die "no window screenshot (size $size)"; }
-  say "phase GUI window (xcb on Xvfb, screenshot $size bytes): $((SECONDS - t)) s"
+  # Nothing the GUI loaded may come from what xvfb brought in: install-deps.sh must provide it all.
+  [ -s "$root/tmp/gui-maps" ] || die "could not read the GUI's memory map"
+  sed "s|^$root||; s|^/usr/lib/|/lib/|" "$root/tmp/gui-maps" | { grep -v "^$CLONE_IN_CHROOT/" || true; } > "$root/tmp/gui-files"
+  owners=$( { sed 's|^/lib/|/usr/lib/|' "$root/tmp/gui-files"; cat "$root/tmp/gui-files"; } |
+    { in_chroot xargs dpkg-query -S 2>/dev/null || true; } | sed 's/: .*//; s/, /\n/g' | sed 's/:.*//' | sort -u)
+  borrowed=$(printf '%s\n' "$owners" | comm -12 - "$root/tmp/packages-xvfb")
+  [ -z "$borrowed" ] || die "the GUI uses packages that only xvfb brought in; add them to tools/install-deps.sh:
+$borrowed"
+  say "phase GUI window (xcb on Xvfb, screenshot $size bytes, $(wc -l < "$root/tmp/gui-files") files mapped from $(printf '%s\n' "$owners" | wc -l) packages, none from xvfb's): $((SECONDS - t)) s"
 fi
