@@ -13,10 +13,11 @@
 #   tools/check-fresh-machine.sh [--no-gui] [--rebuild-cache] [--keep]
 #     --no-gui         skip the Xvfb window check
 #     --rebuild-cache  debootstrap again even if the cached chroot tarball exists
-#     --keep           leave the (unmounted) chroot directory for inspection
+#     --keep           leave the chroot directory for inspection (the next run removes it)
 # Environment (defaults in brackets):
 #   HS_FRESH_CACHE   [/var/cache/hydroservo-fresh] pristine chroot tarball, downloaded .debs, lock
 #   HS_FRESH_WORK    [/var/tmp] where the throw-away chroot directory is made
+#   HS_FRESH_TMPFS   [auto] yes/no: the chroot on a tmpfs (auto: when 10 GB of memory are available)
 #   HS_FRESH_MIRROR  [http://deb.debian.org/debian]
 #   HS_FRESH_SECURITY_MIRROR [http://deb.debian.org/debian-security]
 #
@@ -36,7 +37,7 @@ readonly WORKBASE=${HS_FRESH_WORK:-/var/tmp}
 readonly RUN_PREFIX=hydroservo-fresh-run.
 readonly CLONE_IN_CHROOT=/root/hydroservo
 
-gui_check=1 rebuild=0 keep=0
+gui_check=1 rebuild=0 keep=0 t_start=$SECONDS
 for arg in "$@"; do
   case $arg in
     --no-gui) gui_check=0 ;;
@@ -63,10 +64,10 @@ exec 9>"$CACHE/lock"
 flock -n 9 || die "another check-fresh-machine.sh is running (lock $CACHE/lock)"
 
 # --- mounts and clean-up -----------------------------------------------------------------------
-# Mount points at or below $1, deepest first (from /proc/self/mountinfo, field 5).
+# Mount points at or below $1 ("inside": strictly below), deepest first (/proc/self/mountinfo).
 mounts_below() {
-  awk -v d="$1" '{ p = $5; gsub(/\\040/, " ", p); if (p == d || index(p, d "/") == 1) print p }' \
-    /proc/self/mountinfo | sort -r
+  awk -v d="$1" -v inside="${2:-}" '{ p = $5; gsub(/\\040/, " ", p)
+    if ((p == d && inside == "") || index(p, d "/") == 1) print p }' /proc/self/mountinfo | sort -r
 }
 # Kills what still runs inside the chroot $1 (after Ctrl+C, Xvfb, ...) and waits until it is gone.
 pids_inside() {
@@ -85,13 +86,14 @@ kill_inside() {
     sleep 0.1
   done
 }
+# Unmounts everything at or below $1 (with "inside": only below it).
 unmount_all() {
-  local m tries
-  for tries in 1 2 3; do
-    [ -z "$(mounts_below "$1")" ] && return 0
-    for m in $(mounts_below "$1"); do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
+  local m _
+  for _ in 1 2 3; do
+    [ -z "$(mounts_below "$1" "${2:-}")" ] && return 0
+    for m in $(mounts_below "$1" "${2:-}"); do umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || true; done
   done
-  [ -z "$(mounts_below "$1")" ]
+  [ -z "$(mounts_below "$1" "${2:-}")" ]
 }
 # Removes a chroot directory, never while anything is mounted below it (a bound /dev!).
 remove_root() {
@@ -112,6 +114,18 @@ for stale in "$WORKBASE/$RUN_PREFIX"*; do
 done
 rm -f "$CACHE"/*.tar.tmp.*
 
+# The chroot lives on a tmpfs when there is memory to spare (it peaks near 2.5 GB): dpkg's many
+# small files, the build and the clean-up are much faster there than on a disk.
+case ${HS_FRESH_TMPFS:-auto} in
+  yes) use_tmpfs=1 ;;
+  no) use_tmpfs=0 ;;
+  *) avail_kb=$(awk '/^MemAvailable:/ { print $2 }' /proc/meminfo)
+     if [ "${avail_kb:-0}" -ge $((10 * 1024 * 1024)) ]; then use_tmpfs=1; else use_tmpfs=0; fi ;;
+esac
+make_root() {
+  mkdir -p "$root"
+  if [ "$use_tmpfs" -eq 1 ]; then mount -t tmpfs -o size=8g,mode=755 hydroservo-fresh "$root"; fi
+}
 root=$(mktemp -d "$WORKBASE/${RUN_PREFIX}XXXXXX")
 xvfb_pid=
 cleanup() {
@@ -121,8 +135,9 @@ cleanup() {
   [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
   local t_clean=$SECONDS
   if [ "$keep" -eq 1 ]; then
-    kill_inside "$root"; unmount_all "$root"
-    say "kept the chroot (unmounted): $root"
+    kill_inside "$root"; unmount_all "$root" inside
+    if [ "$use_tmpfs" -eq 1 ]; then say "kept the chroot: $root (a tmpfs, still mounted; the next run removes it)"
+    else say "kept the chroot (unmounted): $root"; fi
   else
     remove_root "$root" || rc=1
     say "phase clean-up (unmount, remove the chroot): $((SECONDS - t_clean)) s"
@@ -134,7 +149,8 @@ cleanup() {
 trap cleanup EXIT
 trap 'echo; say "interrupted"; exit 130' INT
 trap 'say "terminated"; exit 143' TERM HUP
-t_start=$SECONDS
+make_root
+[ "$use_tmpfs" -eq 1 ] && say "the chroot is on a tmpfs: $root (HS_FRESH_TMPFS=no: on disk)"
 
 say "checking commit $(git -C "$repo" log -1 --format='%h %s' "$head" | cut -c1-100)"
 if [ -n "$(git -C "$repo" status --porcelain --untracked-files=no)" ]; then
@@ -159,7 +175,7 @@ if [ "$rebuild" -eq 0 ] && [ -s "$tarball" ]; then
   else
     say "the cached tarball does not extract; removing it and debootstrapping again"
     rm -f "$tarball"
-    remove_root "$root" && mkdir "$root"
+    remove_root "$root" && make_root
   fi
 fi
 if [ "$untarred" -eq 0 ]; then
@@ -169,7 +185,7 @@ if [ "$untarred" -eq 0 ]; then
     tail -n 30 "$root.debootstrap.log" >&2; rm -f "$root.debootstrap.log"; die "debootstrap failed"; }
   rm -f "$root.debootstrap.log"
   # debootstrap may leave its own mounts (in containers): none may go into the tarball.
-  unmount_all "$root" || die "cannot unmount what debootstrap mounted in $root"
+  unmount_all "$root" inside || die "cannot unmount what debootstrap mounted in $root"
   say "phase debootstrap: $((SECONDS - t)) s"
   t=$SECONDS
   # Written under a temporary name and renamed: a killed run never leaves a half-written cache.
