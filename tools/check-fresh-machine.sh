@@ -71,11 +71,9 @@ mounts_below() {
 }
 # Kills what still runs inside the chroot $1 (after Ctrl+C, Xvfb, ...) and waits until it is gone.
 pids_inside() {
-  local pid link
-  for pid in $(ls /proc | grep -E '^[0-9]+$'); do
-    link=$(readlink "/proc/$pid/root" 2>/dev/null) || continue
-    if [ "$link" = "$1" ] || [[ $link == "$1"/* ]]; then echo "$pid"; fi
-  done
+  local p
+  for p in /proc/[0-9]*; do [[ $p/root -ef $1 ]] && echo "${p#/proc/}"; done
+  return 0
 }
 kill_inside() {
   local pids _
