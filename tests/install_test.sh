@@ -8,6 +8,7 @@
 #   usage: install_test.sh CMAKE BUILD_DIR WITH_GUI(0|1)
 set -eu
 cmake=$1 build=$2 with_gui=$3
+presets_src=$(cd "$(dirname "$0")/../resources/presets" && pwd)
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/hydroservo-install-test.XXXXXX")
 manifest=$build/install_manifest.txt
@@ -29,7 +30,8 @@ step "cmake --install $build --prefix $prefix"
 expect_file() { [ -s "$prefix/$1" ] || fail "not installed: $1"; }
 expect_file bin/hydroservo-cli
 expect_file bin/hydroservo-figures
-for p in default step-hunting fig05 fig06 fig07 fig14 lap dither; do expect_file "share/hydroservo/presets/$p.json"; done
+# Every preset of the source tree (resources/presets, beside this script's directory).
+for f in "$presets_src"/*.json; do expect_file "share/hydroservo/presets/${f##*/}"; done
 if [ "$with_gui" = 1 ]; then
   expect_file bin/hydroservo
   expect_file share/applications/hydroservo.desktop
