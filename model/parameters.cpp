@@ -1,10 +1,13 @@
-// The parameter table and the generic access, parsing and validation that loop over it.
+// The parameter table, generated from HS_PARAMETERS (parameters.hpp), and the generic access,
+// parsing and validation that loop over it.
 #include "parameters.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <type_traits>
 #include <system_error>
 
 namespace hs {
@@ -15,72 +18,40 @@ using P = Parameters;
 using S = SliderScale;
 using D = PhysicalDim;
 
+// The texts of a choice list, in enumerator order.
+#define HS_CHOICE_TEXT(name, text) std::string_view(text),
+#define HS_CHOICE_COUNT(name, text) +1
+
+// The binding of a choice member: its index, and an index clamped to the choices.
+template <auto Member>
+int getChoice(const Parameters& p)
+{
+    return static_cast<int>(p.*Member);
+}
+template <auto Member, std::size_t Count>
+void setChoice(Parameters& p, int index)
+{
+    using E = std::remove_cvref_t<decltype(p.*Member)>;
+    p.*Member = static_cast<E>(std::clamp(index, 0, static_cast<int>(Count) - 1));
+}
+
+#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, description) \
+    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr},
+#define HS_CHOICE_ROW(member, type, list, symbol, group, def, description)                                \
+    {#member, symbol, "-", group, description, static_cast<double>(static_cast<int>(type::def)), 0.0,       \
+     (0 list(HS_CHOICE_COUNT)) - 1.0, S::Linear, D::None, nullptr, {list(HS_CHOICE_TEXT)},                  \
+     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>},
+
 const std::vector<ParamSpec>& table()
 {
-    // key, symbol, unit, group, description, default, min, max, slider, dimension, member
-    static const std::vector<ParamSpec> specs = {
-        {"mass", "M", "-", "Load", "Inertia of the load and piston, M_bar = M Z_max / (P_s A_p T_c^2)",
-         0.5, 0.01, 100.0, S::Log, D::Mass, &P::mass, {}},
-        {"viscous", "B", "-", "Load", "Viscous friction coefficient, B_bar = B Z_max / (P_s A_p T_c)",
-         0.0, 0.0, 50.0, S::Linear, D::Viscous, &P::viscous, {}},
-        {"spring", "K", "-", "Load", "Spring stiffness of the load, K_bar = K Z_max / (P_s A_p)",
-         0.0, 0.0, 10.0, S::Linear, D::Spring, &P::spring, {}},
-        {"coulomb", "f_c", "-", "Friction", "Coulomb (sliding) friction force, f_c = F_c / (P_s A_p)",
-         0.18, 0.0, 1.0, S::Linear, D::Force, &P::coulomb, {}},
-        {"stiction", "f_s", "-", "Friction",
-         "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c",
-         0.18, 0.0, 1.0, S::Linear, D::Force, &P::stiction, {}},
-        {"underlap", "Y", "-", "Valve",
-         "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap",
-         0.0, -0.5, 0.5, S::Linear, D::SpoolLength, &P::underlap, {}},
-        {"k1", "K1", "-", "Cylinder", "Oil stiffness group K1 = beta / P_s (95.3, 47.6, 31.8 at 70, 140, 210 bar)",
-         95.3, 1.0, 1000.0, S::Log, D::None, &P::k1, {}},
-        {"k2", "K2", "-", "Cylinder", "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max",
-         200.0, 10.0, 10000.0, S::Log, D::None, &P::k2, {}},
-        {"stroke", "y_stop/K2", "-", "Cylinder", "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)",
-         0.9, 0.1, 0.99, S::Linear, D::None, &P::stroke, {}},
-        {"leak_internal", "C_i", "-", "Cylinder", "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max",
-         0.0, 0.0, 1.0, S::Linear, D::Leakage, &P::leak_internal, {}},
-        {"leak_external", "C_o", "-", "Cylinder", "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max",
-         0.0, 0.0, 1.0, S::Linear, D::Leakage, &P::leak_external, {}},
-        {"input", "input", "-", "Input", "Input: sine (open loop spool command) or step (position feedback)",
-         0.0, 0.0, 1.0, S::Linear, D::None, nullptr, {"sine", "step"}},
-        {"amplitude", "A", "-", "Input", "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)",
-         1.0, 0.0, 5.0, S::Linear, D::SpoolLength, &P::amplitude, {}},
-        {"omega", "w", "-", "Input", "Frequency of the sine input, w_bar = w T_c",
-         0.2, 1e-3, 100.0, S::Log, D::Frequency, &P::omega, {}},
-        {"step", "r", "-", "Input", "Target position of the step input, in Z_max (applied at t = 0)",
-         20.0, -1000.0, 1000.0, S::Linear, D::Displacement, &P::step, {}},
-        {"feedback_gain", "K_R", "-", "Input", "Position feedback gain of the step input: u = K_R (r - y)",
-         1.0, 0.0, 20.0, S::Linear, D::FeedbackGain, &P::feedback_gain, {}},
-        {"dither_amplitude", "A_d", "-", "Input", "Amplitude of the dither added to the spool command, in Z_max",
-         0.0, 0.0, 1.0, S::Linear, D::SpoolLength, &P::dither_amplitude, {}},
-        {"dither_omega", "w_d", "-", "Input", "Frequency of the dither, w_d_bar = w_d T_c",
-         5.0, 0.01, 1000.0, S::Log, D::Frequency, &P::dither_omega, {}},
-        {"p1_initial", "p1(0)", "-", "Initial state", "Initial pressure of chamber 1, in P_s",
-         0.5, 0.0, 1.5, S::Linear, D::Pressure, &P::p1_initial, {}},
-        {"p2_initial", "p2(0)", "-", "Initial state", "Initial pressure of chamber 2, in P_s",
-         0.5, 0.0, 1.5, S::Linear, D::Pressure, &P::p2_initial, {}},
-        {"y_initial", "y(0)", "-", "Initial state", "Initial piston position from mid-stroke, in Z_max (inside the end stops)",
-         0.0, -9900.0, 9900.0, S::Linear, D::Displacement, &P::y_initial, {}},
-        {"rtol", "rtol", "-", "Solver", "Relative error tolerance of the Dormand-Prince integrator",
-         1e-8, 1e-12, 1e-3, S::Log, D::None, &P::rtol, {}},
-        {"atol", "atol", "-", "Solver", "Absolute error tolerance of the Dormand-Prince integrator",
-         1e-10, 1e-14, 1e-3, S::Log, D::None, &P::atol, {}},
-    };
+    static const std::vector<ParamSpec> specs = {HS_PARAMETERS(HS_NUMBER_ROW, HS_CHOICE_ROW)};
     return specs;
 }
 
-std::string rangeText(const ParamSpec& spec)
-{
-    if (spec.isChoice()) {
-        std::string s = "one of ";
-        for (size_t i = 0; i < spec.choices.size(); ++i)
-            s += (i ? "|" : "") + std::string(spec.choices[i]);
-        return s;
-    }
-    return "[" + formatNumber(spec.minimum) + ", " + formatNumber(spec.maximum) + "] (" + std::string(spec.unit) + ")";
-}
+#undef HS_NUMBER_ROW
+#undef HS_CHOICE_ROW
+#undef HS_CHOICE_TEXT
+#undef HS_CHOICE_COUNT
 
 } // namespace
 
@@ -94,17 +65,45 @@ const ParamSpec* findParameter(std::string_view key)
     return nullptr;
 }
 
+const ParamSpec& specOf(double Parameters::*member)
+{
+    for (const auto& s : table())
+        if (s.member == member)
+            return s;
+    // Unreachable: Parameters and the table are generated from the same list.
+    std::abort();
+}
+
+std::string rangeText(double minimum, double maximum, std::string_view unit)
+{
+    return "[" + formatNumber(minimum) + ", " + formatNumber(maximum) + "] (" + std::string(unit) + ")";
+}
+
+std::string rangeText(const ParamSpec& spec, RangeForm form)
+{
+    if (spec.isChoice()) {
+        std::string s = form == RangeForm::Message ? "one of " : "";
+        for (size_t i = 0; i < spec.choices.size(); ++i)
+            s += (i ? "|" : "") + std::string(spec.choices[i]);
+        return s;
+    }
+    if (form == RangeForm::Listing)
+        return "[" + formatNumber(spec.minimum) + ", " + formatNumber(spec.maximum) + "]";
+    return rangeText(spec.minimum, spec.maximum, spec.unit);
+}
+
 double getValue(const Parameters& p, const ParamSpec& spec)
 {
     if (spec.isChoice())
-        return static_cast<double>(static_cast<int>(p.input));
+        return static_cast<double>(spec.getChoice(p));
     return p.*spec.member;
 }
 
 void setValue(Parameters& p, const ParamSpec& spec, double value)
 {
     if (spec.isChoice()) {
-        p.input = value >= 0.5 ? InputKind::Step : InputKind::Sine;
+        // The nearest choice (a family's numeric value: 0.5 and above is the second of two).
+        spec.setChoice(p, value >= 0.0 ? static_cast<int>(std::min(std::floor(value + 0.5), 1e9)) : 0);
         return;
     }
     p.*spec.member = value;

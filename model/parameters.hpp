@@ -1,10 +1,12 @@
 // The one table of model parameters.
 //
-// Every parameter of the nondimensional model (MODEL.md sections 1-5) is declared once, in
-// parameterTable(): key, symbol, unit, default, range, slider scale, group, description, the
-// physical dimension used for the unit switch, and the member of Parameters it binds to. The CLI
-// (--set, --list-params), the scenario reader and writer, the CSV metadata, the GUI panel and the
-// tests all loop over this table; nothing else spells a parameter name.
+// Every parameter of the nondimensional model (MODEL.md sections 1-5) is declared once, in one
+// row of the X-macro list HS_PARAMETERS (as MuJoCo's mjxmacro.h lists its fields): key, symbol,
+// default, range, slider scale, group, description, the physical dimension used for the unit
+// switch, and the member of Parameters it binds to. The struct's members and defaults and the
+// table parameterTable() are both generated from it. The CLI (--set, --list-params), the scenario
+// reader and writer, the CSV metadata, the GUI panel and the tests all loop over the table;
+// nothing else spells a parameter name.
 #pragma once
 
 #include <optional>
@@ -15,42 +17,81 @@
 
 namespace hs {
 
-enum class InputKind { Sine = 0, Step = 1 };
+// The choices of a choice parameter, each declared once: X(enumerator, text).
+#define HS_INPUT_KINDS(X) \
+    X(Sine, "sine")       \
+    X(Step, "step")
 
-// Every model parameter, nondimensional as in MODEL.md. Defaults: the stick-slip regime at the
-// end of MODEL.md (sine, A = 1, w = 0.2, M = 0.5, f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
+#define HS_ENUM_VALUE(name, text) name,
+enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
+
+// Every model parameter, nondimensional as in MODEL.md, declared once, in display order. The
+// struct Parameters (with its defaults) and the table parameterTable() are both generated from
+// this list, so a default cannot be written twice. Defaults: the stick-slip regime at the end of
+// MODEL.md (sine, A = 1, w = 0.2, M = 0.5, f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
+//
+//   NUMBER(member, symbol, group, default, min, max, slider, dimension, description)
+//   CHOICE(member, enum type, choices list, symbol, group, default enumerator, description)
+//
+// The key is the member's name; the unit text of every parameter is "-" (nondimensional).
+// A choice parameter is an enum class whose choices are an X(enumerator, text) list; adding one
+// (a second CHOICE row and its list) needs no code in the readers, writers or the panel.
+#define HS_PARAMETERS(NUMBER, CHOICE)                                                                                  \
+    NUMBER(mass, "M", "Load", 0.5, 0.01, 100.0, Log, Mass,                                                           \
+           "Inertia of the load and piston, M_bar = M Z_max / (P_s A_p T_c^2)")                                       \
+    NUMBER(viscous, "B", "Load", 0.0, 0.0, 50.0, Linear, Viscous,                                                    \
+           "Viscous friction coefficient, B_bar = B Z_max / (P_s A_p T_c)")                                           \
+    NUMBER(spring, "K", "Load", 0.0, 0.0, 10.0, Linear, Spring,                                                      \
+           "Spring stiffness of the load, K_bar = K Z_max / (P_s A_p)")                                               \
+    NUMBER(coulomb, "f_c", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                                \
+           "Coulomb (sliding) friction force, f_c = F_c / (P_s A_p)")                                                 \
+    NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                               \
+           "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                 \
+    NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
+           "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")     \
+    NUMBER(k1, "K1", "Cylinder", 95.3, 1.0, 1000.0, Log, None,                                                       \
+           "Oil stiffness group K1 = beta / P_s (95.3, 47.6, 31.8 at 70, 140, 210 bar)")                              \
+    NUMBER(k2, "K2", "Cylinder", 200.0, 10.0, 10000.0, Log, None,                                                    \
+           "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max")              \
+    NUMBER(stroke, "y_stop/K2", "Cylinder", 0.9, 0.1, 0.99, Linear, None,                                            \
+           "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                         \
+    NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
+           "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max")                                            \
+    NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
+           "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max")                                 \
+    CHOICE(input, InputKind, HS_INPUT_KINDS, "input", "Input", Sine,                                                 \
+           "Input: sine (open loop spool command) or step (position feedback)")                                       \
+    NUMBER(amplitude, "A", "Input", 1.0, 0.0, 5.0, Linear, SpoolLength,                                              \
+           "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)")                                \
+    NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency, "Frequency of the sine input, w_bar = w T_c")      \
+    NUMBER(step, "r", "Input", 20.0, -1000.0, 1000.0, Linear, Displacement,                                          \
+           "Target position of the step input, in Z_max (applied at t = 0)")                                          \
+    NUMBER(feedback_gain, "K_R", "Input", 1.0, 0.0, 20.0, Linear, FeedbackGain,                                      \
+           "Position feedback gain of the step input: u = K_R (r - y)")                                               \
+    NUMBER(dither_amplitude, "A_d", "Input", 0.0, 0.0, 1.0, Linear, SpoolLength,                                     \
+           "Amplitude of the dither added to the spool command, in Z_max")                                            \
+    NUMBER(dither_omega, "w_d", "Input", 5.0, 0.01, 1000.0, Log, Frequency,                                          \
+           "Frequency of the dither, w_d_bar = w_d T_c")                                                              \
+    NUMBER(p1_initial, "p1(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure,                                    \
+           "Initial pressure of chamber 1, in P_s")                                                                   \
+    NUMBER(p2_initial, "p2(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure,                                    \
+           "Initial pressure of chamber 2, in P_s")                                                                   \
+    NUMBER(y_initial, "y(0)", "Initial state", 0.0, -9900.0, 9900.0, Linear, Displacement,                           \
+           "Initial piston position from mid-stroke, in Z_max (inside the end stops)")                                \
+    NUMBER(rtol, "rtol", "Solver", 1e-8, 1e-12, 1e-3, Log, None,                                                     \
+           "Relative error tolerance of the Dormand-Prince integrator")                                               \
+    NUMBER(atol, "atol", "Solver", 1e-10, 1e-14, 1e-3, Log, None,                                                    \
+           "Absolute error tolerance of the Dormand-Prince integrator")
+
+#define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, description) double member = def;
+#define HS_CHOICE_MEMBER(member, type, list, symbol, group, def, description) type member = type::def;
 struct Parameters {
-    // load
-    double mass = 0.5;          // M
-    double viscous = 0.0;       // B
-    double spring = 0.0;        // K
-    double coulomb = 0.18;      // f_c
-    double stiction = 0.18;     // f_s
-    // valve and cylinder
-    double underlap = 0.0;      // Y (> 0 underlap, < 0 overlap)
-    double k1 = 95.3;           // K1 = beta / P_s
-    double k2 = 200.0;          // K2 = V_t / (2 A_p Z_max)
-    double stroke = 0.9;        // end stop y_stop as a fraction of K2
-    double leak_internal = 0.0; // C_i
-    double leak_external = 0.0; // C_o
-    // input
-    InputKind input = InputKind::Sine;
-    double amplitude = 1.0;     // A
-    double omega = 0.2;         // w
-    double step = 20.0;         // r
-    double feedback_gain = 1.0; // K_R
-    double dither_amplitude = 0.0; // A_d
-    double dither_omega = 5.0;     // w_d
-    // initial state
-    double p1_initial = 0.5;
-    double p2_initial = 0.5;
-    double y_initial = 0.0;     // y(0), nondimensional (Z_max)
-    // integrator tolerances
-    double rtol = 1e-8;
-    double atol = 1e-10;
+    HS_PARAMETERS(HS_NUMBER_MEMBER, HS_CHOICE_MEMBER)
 
     bool operator==(const Parameters&) const = default;
 };
+#undef HS_NUMBER_MEMBER
+#undef HS_CHOICE_MEMBER
 
 enum class SliderScale { Linear, Log };
 
@@ -84,15 +125,21 @@ struct ParamSpec {
     double maximum;
     SliderScale scale;
     PhysicalDim dim;
-    double Parameters::*member;   // null for the input kind
+    double Parameters::*member;   // the number bound; null for a choice parameter
     std::vector<std::string_view> choices; // non-empty for a choice parameter (input)
+    // The binding of a choice parameter: the index of its choice (null for a number).
+    int (*getChoice)(const Parameters&);
+    void (*setChoice)(Parameters&, int);
 
     bool isChoice() const { return !choices.empty(); }
 };
 
 // The table, in display order.
 std::span<const ParamSpec> parameterTable();
+// By key (text from outside: null when unknown) and by member (checked: every member has its
+// row, since both come from HS_PARAMETERS).
 const ParamSpec* findParameter(std::string_view key);
+const ParamSpec& specOf(double Parameters::*member);
 
 // Read and write a parameter through the table. A choice parameter reads as its index.
 double getValue(const Parameters& p, const ParamSpec& spec);
@@ -106,6 +153,13 @@ struct ParseResult {
     std::string error; // empty on success
 };
 ParseResult parseValue(const ParamSpec& spec, std::string_view text);
+
+// The valid range as the messages show it: "[min, max] (unit)" for a number, "one of a|b" for a
+// choice; in the Listing form (--list-params) "[min, max]" and "a|b".
+enum class RangeForm { Message, Listing };
+std::string rangeText(const ParamSpec& spec, RangeForm form = RangeForm::Message);
+// The same for a number outside the table (scenario fields such as cycles).
+std::string rangeText(double minimum, double maximum, std::string_view unit);
 
 // Range check of one value: empty string when valid, otherwise a message naming the key, the bad
 // value and the allowed range with its unit.

@@ -126,8 +126,7 @@ std::string overflowMessage(std::string_view text, const char* what)
 std::string readNumber(const Json& value, std::string_view key, double lo, double hi,
                        std::string_view unit, double& out)
 {
-    const std::string range =
-        "[" + formatNumber(lo) + ", " + formatNumber(hi) + "] (" + std::string(unit) + ")";
+    const std::string range = rangeText(lo, hi, unit);
     if (!value.is_number())
         return std::string(key) + " must be a number in " + range + ", got " + typeName(value) +
                " " + shown(value);
@@ -142,12 +141,9 @@ std::string readNumber(const Json& value, std::string_view key, double lo, doubl
 std::string readParameter(Parameters& p, const ParamSpec& spec, const Json& value)
 {
     if (spec.isChoice()) {
-        std::string choices;
-        for (const auto& c : spec.choices)
-            choices += (choices.empty() ? "" : "|") + std::string(c);
         if (!value.is_string())
-            return std::string(spec.key) + " must be one of " + choices + ", got " + typeName(value) +
-                   " " + shown(value);
+            return std::string(spec.key) + " must be " + rangeText(spec) + ", got " + typeName(value) + " " +
+                   shown(value);
         const ParseResult r = parseValue(spec, value.get<std::string>());
         if (!r.error.empty())
             return r.error;
@@ -155,9 +151,8 @@ std::string readParameter(Parameters& p, const ParamSpec& spec, const Json& valu
         return {};
     }
     if (!value.is_number())
-        return std::string(spec.key) + " must be a number in [" + formatNumber(spec.minimum) + ", " +
-               formatNumber(spec.maximum) + "] (" + std::string(spec.unit) + "), got " +
-               typeName(value) + " " + shown(value);
+        return std::string(spec.key) + " must be a number in " + rangeText(spec) + ", got " + typeName(value) + " " +
+               shown(value);
     const double v = value.get<double>();
     std::string error = checkRange(spec, v);
     if (!error.empty())

@@ -22,6 +22,9 @@ private slots:
     void initialPositionInsideStroke();
     void numbersRoundTrip();
     void choiceParameter();
+    void choiceBindingGeneric();
+    void lookUpByMember();
+    void rangeTexts();
 };
 
 void TestParameters::keysSpelledExactly()
@@ -46,12 +49,23 @@ void TestParameters::defaultsInsideRanges()
     QVERIFY(validate(Parameters{}).empty());
 }
 
-// The struct's initialisers and the table's defaults are the same numbers.
+// The struct's initialisers and the table's defaults are the same numbers: both are generated
+// from the one row of HS_PARAMETERS (no hand-kept copy); this checks the generation, and that
+// every member of the struct has its row under its own name.
 void TestParameters::defaultsMatchStruct()
 {
     const Parameters p;
     for (const auto& s : parameterTable())
         QVERIFY2(getValue(p, s) == s.defaultValue, s.key.data());
+#define HS_COUNT_ROW(...) +1
+    constexpr int rows = 0 HS_PARAMETERS(HS_COUNT_ROW, HS_COUNT_ROW);
+#undef HS_COUNT_ROW
+    QCOMPARE(static_cast<int>(parameterTable().size()), rows);
+#define HS_CHECK_NUMBER(member, ...) QCOMPARE(specOf(&Parameters::member).key, std::string_view(#member));
+#define HS_CHECK_CHOICE(member, ...) QVERIFY(findParameter(#member) && findParameter(#member)->isChoice());
+    HS_PARAMETERS(HS_CHECK_NUMBER, HS_CHECK_CHOICE)
+#undef HS_CHECK_NUMBER
+#undef HS_CHECK_CHOICE
 }
 
 void TestParameters::logScaleNeedsPositiveMinimum()
@@ -121,9 +135,65 @@ void TestParameters::choiceParameter()
     Parameters p;
     QVERIFY(setFromText(p, "input", "step").empty());
     QCOMPARE(p.input, InputKind::Step);
-    QCOMPARE(formatValue(p, *findParameter("input")), std::string("step"));
+    const ParamSpec* input = findParameter("input");
+    QVERIFY(input && input->isChoice());
+    QCOMPARE(formatValue(p, *input), std::string("step"));
     QVERIFY(setFromText(p, "input", "sine").empty());
     QCOMPARE(p.input, InputKind::Sine);
+}
+
+// Every choice parameter through the generic binding: each index and its text both ways, a
+// numeric value rounds to the nearest choice and is clamped to the list, the range is the list.
+void TestParameters::choiceBindingGeneric()
+{
+    for (const ParamSpec& spec : parameterTable()) {
+        if (!spec.isChoice()) {
+            QVERIFY(spec.member && !spec.getChoice && !spec.setChoice);
+            continue;
+        }
+        QVERIFY(!spec.member && spec.getChoice && spec.setChoice);
+        QCOMPARE(spec.minimum, 0.0);
+        QCOMPARE(spec.maximum, static_cast<double>(spec.choices.size() - 1));
+        for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+            Parameters p;
+            QVERIFY(setFromText(p, spec.key, spec.choices[i]).empty());
+            QCOMPARE(getValue(p, spec), static_cast<double>(i));
+            QCOMPARE(formatValue(p, spec), std::string(spec.choices[i]));
+            const ParseResult r = parseValue(spec, spec.choices[i]);
+            QVERIFY(r.error.empty());
+            QCOMPARE(r.value, static_cast<double>(i));
+            Parameters q;
+            setValue(q, spec, static_cast<double>(i) + 0.25);
+            QCOMPARE(getValue(q, spec), static_cast<double>(i));
+        }
+        Parameters p;
+        setValue(p, spec, 1e9);
+        QCOMPARE(getValue(p, spec), spec.maximum);
+        setValue(p, spec, -3.0);
+        QCOMPARE(getValue(p, spec), 0.0);
+        QCOMPARE(setFromText(p, spec.key, "no such choice").find(rangeText(spec)) != std::string::npos, true);
+    }
+}
+
+// The checked look-up: every numeric row is found from its member.
+void TestParameters::lookUpByMember()
+{
+    for (const ParamSpec& spec : parameterTable())
+        if (!spec.isChoice())
+            QCOMPARE(&specOf(spec.member), &spec);
+    QCOMPARE(specOf(&Parameters::omega).key, std::string_view("omega"));
+}
+
+void TestParameters::rangeTexts()
+{
+    const ParamSpec& mass = specOf(&Parameters::mass);
+    QCOMPARE(rangeText(mass), std::string("[0.01, 100] (-)"));
+    QCOMPARE(rangeText(mass, RangeForm::Listing), std::string("[0.01, 100]"));
+    const ParamSpec* input = findParameter("input");
+    QVERIFY(input);
+    QCOMPARE(rangeText(*input), std::string("one of sine|step"));
+    QCOMPARE(rangeText(*input, RangeForm::Listing), std::string("sine|step"));
+    QCOMPARE(rangeText(0, 2.5, "input periods"), std::string("[0, 2.5] (input periods)"));
 }
 
 QTEST_APPLESS_MAIN(TestParameters)

@@ -41,12 +41,12 @@ Parameters randomParameters(std::mt19937_64& rng)
             v = spec.minimum * std::pow(spec.maximum / spec.minimum, r);
         setValue(p, spec, std::clamp(v, spec.minimum, spec.maximum));
     }
-    const ParamSpec* stiction = findParameter("stiction");
-    p.stiction = p.coulomb + unit(rng) * (stiction->maximum - p.coulomb);
+    const ParamSpec& stiction = specOf(&Parameters::stiction);
+    p.stiction = p.coulomb + unit(rng) * (stiction.maximum - p.coulomb);
     const double yStop = p.stroke * p.k2;
-    const ParamSpec* y0 = findParameter("y_initial");
-    p.y_initial = std::clamp((2 * unit(rng) - 1) * yStop, std::max(-yStop, y0->minimum),
-                             std::min(yStop, y0->maximum));
+    const ParamSpec& y0 = specOf(&Parameters::y_initial);
+    p.y_initial = std::clamp((2 * unit(rng) - 1) * yStop, std::max(-yStop, y0.minimum),
+                             std::min(yStop, y0.maximum));
     return p;
 }
 
@@ -70,6 +70,7 @@ private slots:
     void roundTrip_data();
     void roundTrip();
     void familyRoundTrip();
+    void choicesRoundTripGenerically();
     void defaultsWhenMissing();
     void rejections_data();
     void rejections();
@@ -144,6 +145,37 @@ void TestScenario::familyRoundTrip()
     QCOMPARE(back.scenario.member(1).parameters.input, InputKind::Step);
 }
 
+// Every choice of every choice parameter, found through the table and not by name, is written as
+// its text and read back; an unknown text is refused naming the key and every choice.
+void TestScenario::choicesRoundTripGenerically()
+{
+    int choiceParameters = 0;
+    for (const ParamSpec& spec : parameterTable()) {
+        if (!spec.isChoice())
+            continue;
+        ++choiceParameters;
+        for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+            Scenario s;
+            s.cycles = 2;
+            setValue(s.parameters, spec, static_cast<double>(i));
+            QCOMPARE(getValue(s.parameters, spec), static_cast<double>(i));
+            const std::string text = serializeScenario(s);
+            const std::string entry = "\"" + std::string(spec.key) + "\": \"" + std::string(spec.choices[i]) + "\"";
+            QVERIFY2(contains(text, entry), entry.c_str());
+            const ScenarioResult back = parseScenario(text);
+            QVERIFY2(back.error.empty(), back.error.c_str());
+            QVERIFY(back.scenario == s);
+        }
+        const ScenarioResult bad = parseScenario(document("\"" + std::string(spec.key) + "\": \"no such choice\""));
+        QVERIFY(contains(bad.error, spec.key));
+        for (std::string_view choice : spec.choices)
+            QVERIFY2(contains(bad.error, choice), bad.error.c_str());
+        const ScenarioResult number = parseScenario(document("\"" + std::string(spec.key) + "\": 1"));
+        QVERIFY2(contains(number.error, rangeText(spec)), number.error.c_str());
+    }
+    QVERIFY(choiceParameters >= 1);
+}
+
 void TestScenario::defaultsWhenMissing()
 {
     const ScenarioResult r = parseScenario(document("\"mass\": 2"));
@@ -161,9 +193,7 @@ void TestScenario::rejections_data()
     const auto row = [](const char* name, const std::string& json, QStringList parts) {
         QTest::newRow(name) << QString::fromStdString(json) << parts;
     };
-    const ParamSpec* mass = findParameter("mass");
-    const QString massRange = QString::fromStdString("[" + formatNumber(mass->minimum) + ", " +
-                                                     formatNumber(mass->maximum) + "]");
+    const QString massRange = QString::fromStdString(rangeText(specOf(&Parameters::mass), RangeForm::Listing));
     row("unknown top-level key", document("", "\"colour\": 3, "), {"colour"});
     row("unknown parameter", document("\"mas\": 1"), {"mas"});
     row("number as string", document("\"mass\": \"1\""), {"mass", massRange});
