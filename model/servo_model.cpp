@@ -1,6 +1,8 @@
 // The equations of MODEL.md sections 2-4 (listed in servo_model.hpp), one smooth right-hand side
-// per mode, and the rule that decides which mode a state is in.
+// per mode, the mode table, and the rule that decides which mode a state is in.
 #include "servo_model.hpp"
+
+#include "friction.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,19 +18,53 @@ double toReturn(double p) { return std::sqrt(2.0 * std::max(p, 0.0)); }
 
 } // namespace
 
-bool isHeld(Motion m) { return m == Motion::Stuck || m == Motion::StopHigh || m == Motion::StopLow; }
+// The mode table. Guards: the mechanical event functions of the mode, then the two cavitation
+// guards (common to every mode); their order is the order ties are taken in.
+namespace {
+using G = Guard;
+constexpr std::array<ModeSpec, kMotionCount> kModes{{
+    // motion, name, held, direction, friction, guards, count, snap, constraint, entered, left
+    {Motion::SlipForward, "slipping forward", false, +1, FrictionBranch::Sliding,
+     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2}, 4, LeaveSnap::RestAndStops, 0,
+     EventKind::Reversal, EventKind::Reversal},
+    {Motion::SlipBackward, "slipping backward", false, -1, FrictionBranch::Sliding,
+     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2}, 4, LeaveSnap::RestAndStops, 0,
+     EventKind::Reversal, EventKind::Reversal},
+    {Motion::Stuck, "stuck", true, 0, FrictionBranch::Sticking,
+     {G::Breakaway, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 1,
+     EventKind::Stick, EventKind::Breakaway},
+    {Motion::StopHigh, "at the upper end stop", true, +1, FrictionBranch::None,
+     {G::StopRelease, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 2,
+     EventKind::StopHit, EventKind::StopRelease},
+    {Motion::StopLow, "at the lower end stop", true, -1, FrictionBranch::None,
+     {G::StopRelease, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 2,
+     EventKind::StopHit, EventKind::StopRelease},
+}};
 
-std::string_view motionName(Motion m)
+constexpr bool tableInMotionOrder()
 {
-    switch (m) {
-    case Motion::SlipForward: return "slipping forward";
-    case Motion::SlipBackward: return "slipping backward";
-    case Motion::Stuck: return "stuck";
-    case Motion::StopHigh: return "at the upper end stop";
-    case Motion::StopLow: return "at the lower end stop";
-    }
-    return "?";
+    for (int i = 0; i < kMotionCount; ++i)
+        if (static_cast<int>(kModes[static_cast<std::size_t>(i)].motion) != i)
+            return false;
+    return true;
 }
+static_assert(tableInMotionOrder(), "the mode table is indexed by Motion");
+} // namespace
+
+std::span<const ModeSpec, kMotionCount> modeTable() { return kModes; }
+
+const ModeSpec& modeSpec(Motion m) { return kModes[static_cast<std::size_t>(m)]; }
+
+EventKind transitionKind(Motion from, Motion to)
+{
+    const ModeSpec& a = modeSpec(from);
+    const ModeSpec& b = modeSpec(to);
+    return b.constraint >= a.constraint ? b.entered : a.left;
+}
+
+bool isHeld(Motion m) { return modeSpec(m).held; }
+
+std::string_view motionName(Motion m) { return modeSpec(m).name; }
 
 ServoModel::ServoModel(const Parameters& p) : m_p(p), m_yStop(p.stroke * p.k2) {}
 
@@ -44,13 +80,24 @@ double ServoModel::spoolCommand(double t, double y) const
 
 Evaluation ServoModel::evaluate(const Mode& mode, double t, const StateVector& x) const
 {
+    return evaluateWithCommand(mode, spoolCommand(t, x[Y]), x);
+}
+
+Evaluation ServoModel::evaluateAtSpool(const Mode& mode, double z, const StateVector& x) const
+{
+    return evaluateWithCommand(mode, z, x);
+}
+
+Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const StateVector& x) const
+{
     Evaluation e;
     const double p1 = x[P1], p2 = x[P2], y = x[Y];
-    const bool held = isHeld(mode.motion);
+    const ModeSpec& spec = modeSpec(mode.motion);
+    const bool held = spec.held;
     const double v = held ? 0.0 : x[V];
 
     // Spool and valve openings (equal laps on the four edges, paper eq. 4).
-    e.u = spoolCommand(t, y);
+    e.u = u;
     e.z = saturate(e.u);
     const double a = std::max(m_p.underlap + e.z, 0.0);
     const double b = std::max(m_p.underlap - e.z, 0.0);
@@ -74,15 +121,9 @@ Evaluation ServoModel::evaluate(const Mode& mode, double t, const StateVector& x
     e.dxdt[P1] = mode.cavitating1 ? 0.0 : e.dp1Raw;
     e.dxdt[P2] = mode.cavitating2 ? 0.0 : e.dp2Raw;
 
-    // Load (eq. 8) with the friction branch of the mode.
+    // Load (eq. 8) with the friction branch of the mode (the law: friction.hpp).
     e.drivingForce = drivingForce(x);
-    switch (mode.motion) {
-    case Motion::SlipForward: e.friction = m_p.coulomb; break;
-    case Motion::SlipBackward: e.friction = -m_p.coulomb; break;
-    case Motion::Stuck: e.friction = e.drivingForce; break;
-    case Motion::StopHigh:
-    case Motion::StopLow: e.friction = 0.0; break; // the stop takes the force
-    }
+    e.friction = frictionForce(m_p, spec.friction, spec.direction, e.drivingForce, x);
     if (held) {
         e.dxdt[Y] = 0.0;
         e.dxdt[V] = 0.0;
@@ -113,12 +154,8 @@ Mode ServoModel::decideMode(double t, const StateVector& x) const
         mode.motion = Motion::SlipForward;
     else if (v < 0)
         mode.motion = Motion::SlipBackward;
-    else if (fd > m_p.stiction)
-        mode.motion = Motion::SlipForward;
-    else if (fd < -m_p.stiction)
-        mode.motion = Motion::SlipBackward;
     else
-        mode.motion = Motion::Stuck;
+        mode.motion = motionFromRest(m_p, fd, x);
 
     // A drained chamber that its inflow cannot refill is held at zero (cavitates).
     mode.cavitating1 = x[P1] <= kDrainedPressure && refillRate(P1, mode, t, x) <= 0;

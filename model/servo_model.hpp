@@ -12,7 +12,8 @@
 //   chambers   dp1/dt = K1 / (K2 + y) ( QA - Qi - Qo1 - v)
 //              dp2/dt = K1 / (K2 - y) (-QB + Qi - Qo2 + v)
 //   load       dy/dt = v,  M dv/dt = p1 - p2 - B v - K y - F_f
-//   friction   F_d = p1 - p2 - K y;  slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0
+//   friction   F_d = p1 - p2 - K y;  the branch of the mode's ModeSpec, the law in friction.hpp
+//              (slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0)
 //   cavitation a chamber held at p = 0 has dp/dt = 0 while its refill rate r_i <= 0, where r_i is
 //              the raw dp_i/dt with p_i = p_drained (kDrainedPressure); a free chamber is held when
 //              p_i falls to p_drained with r_i <= 0, and released when r_i > 0 (decision, see below)
@@ -20,15 +21,21 @@
 //
 // The mode (which branch of the friction law and of the stops applies, which chamber cavitates)
 // is decided by the Simulator; here it is an input, so each mode's right-hand side is smooth.
+// What each Motion means (held or not, friction branch, event functions, snap, event kinds) is
+// written once, in the mode table (modeTable() below); servo_model.cpp and simulator.cpp read it.
 #pragma once
 
 #include "parameters.hpp"
 
 #include <array>
+#include <cstddef>
+#include <span>
+#include <string_view>
 
 namespace hs {
 
-using StateVector = std::array<double, 4>; // p1, p2, y, v
+inline constexpr int kStateCount = 4; // x = (p1, p2, y, v)
+using StateVector = std::array<double, kStateCount>;
 
 // The pressure below which a chamber counts as drained (1e-9 of the supply pressure).
 // (decision) The return orifice's flow b sqrt(2 p) has an infinite slope at p = 0, so a chamber
@@ -49,6 +56,57 @@ enum class Motion {
     StopHigh,     // held at y = +y_stop, force pushing outwards
     StopLow       // held at y = -y_stop, force pushing inwards
 };
+inline constexpr int kMotionCount = 5;
+
+// What the Simulator records at a mode transition.
+enum class EventKind { Stick, Breakaway, Reversal, StopHit, StopRelease, CavitationStart, CavitationEnd, Count };
+
+// Which branch of the friction law (friction.hpp) a mode applies.
+enum class FrictionBranch {
+    Sliding,  // F_f of the sliding direction
+    Sticking, // F_f = F_d: the load is held by stiction
+    None      // F_f = 0: an end stop takes the force
+};
+
+// The event functions of the Simulator (each fires on an upward zero crossing):
+//   Velocity     -s v          the sliding velocity reaches zero
+//   Stop         s y - y_stop  the load reaches the stop ahead
+//   Breakaway    |F_d| - f_s   (friction.hpp, breakawayMargin)
+//   StopRelease  -s F_d        the force pulls away from the stop
+//   Cavitation1/2: free chamber min(p_drained - p_i, -r_i); held chamber its refill rate r_i
+enum class Guard { Velocity, Stop, Breakaway, StopRelease, Cavitation1, Cavitation2 };
+inline constexpr std::size_t kMaxGuards = 4; // event functions of one mode, at most
+
+// The snap applied to the state at an event that leaves a mode, before the next mode is decided
+// from it: the constraint that the mode's crossing reached.
+enum class LeaveSnap {
+    RestAndStops, // sliding: a velocity past zero becomes 0; a position past a stop is clamped to it, v = 0
+    Rest          // held: v = 0
+};
+
+// One description per mode: the only place that says what a Motion means.
+struct ModeSpec {
+    Motion motion;
+    std::string_view name;
+    bool held;                 // y and v frozen (dy/dt = dv/dt = 0, v read as 0)
+    int direction;             // s: +1 forward / upper stop, -1 backward / lower stop, 0 stuck
+    FrictionBranch friction;
+    std::array<Guard, kMaxGuards> guardList;
+    std::size_t guardCount;
+    LeaveSnap snap;
+    // A transition is named by the more constrained of its two modes (0 sliding, 1 stuck, 2 at a
+    // stop; the new one on a tie): `entered` when it is the new mode, `left` when it is the old one.
+    int constraint;
+    EventKind entered, left;
+
+    std::span<const Guard> guards() const { return {guardList.data(), guardCount}; }
+};
+
+// The mode table, indexed by Motion.
+std::span<const ModeSpec, kMotionCount> modeTable();
+const ModeSpec& modeSpec(Motion m);
+// The event kind of a change of motion from -> to (from != to).
+EventKind transitionKind(Motion from, Motion to);
 
 struct Mode {
     Motion motion = Motion::Stuck;
@@ -84,6 +142,9 @@ public:
     // Right-hand side for the given mode.
     void derivatives(const Mode& mode, double t, const StateVector& x, StateVector& dxdt) const;
     Evaluation evaluate(const Mode& mode, double t, const StateVector& x) const;
+    // The same with the spool held at position z (saturated to [-1, 1]) instead of the input's
+    // command at a time: the linearisation's input (linear.hpp).
+    Evaluation evaluateAtSpool(const Mode& mode, double z, const StateVector& x) const;
 
     double drivingForce(const StateVector& x) const { return x[P1] - x[P2] - m_p.spring * x[Y]; }
 
@@ -100,6 +161,8 @@ public:
     double hydraulicNaturalFrequency(double y) const;
 
 private:
+    Evaluation evaluateWithCommand(const Mode& mode, double u, const StateVector& x) const;
+
     Parameters m_p;
     double m_yStop;
 };

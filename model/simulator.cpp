@@ -7,10 +7,11 @@
 // bracket of ~1e-13 relative), and the new mode is decided at the far side of that bracket, where
 // g has definitely crossed: this is what keeps a root sitting at a restart point from firing again.
 //
-// Event functions (each fires on an upward zero crossing):
+// Event functions (each fires on an upward zero crossing; the list of each mode, the snap at its
+// events and the event kinds are the mode table of servo_model.hpp, the friction terms friction.hpp):
 //   slipping forward    -v (velocity reaches zero)        y - y_stop (reaches the upper stop)
 //   slipping backward    v                                 -y - y_stop
-//   stuck                F_d - f_s,  -F_d - f_s (breakaway)
+//   stuck                |F_d| - f_s (breakaway)
 //   at upper/lower stop -F_d / F_d (the force pulls away from the stop)
 //   chamber i free      -p_i (cavitation starts);   cavitating: raw dp_i/dt (it ends)
 //
@@ -18,6 +19,8 @@
 // sample lies beyond the integrator's time, and samples before an event are taken from the old
 // segment into a queue, so the trajectory does not depend on how the caller splits advance().
 #include "simulator.hpp"
+
+#include "friction.hpp"
 
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
@@ -81,9 +84,6 @@ struct Rhs {
     }
 };
 
-enum class Guard { Velocity, Stop, Breakaway, StopRelease, Cavitation1, Cavitation2 };
-constexpr std::size_t kMaxGuards = 4; // event functions of one mode, at most
-
 bool finite(const StateVector& x)
 {
     return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
@@ -114,7 +114,13 @@ struct Simulator::Impl {
     double clock = 0;            // end of the last advance
     Sample last;                 // last emitted sample (exact state and mode at its time)
     bool haveLast = false;
-    std::deque<Sample> pending;  // samples taken from a segment that an event ended
+    StateVector lastState{};     // the integrator's state at last.t
+    // Samples taken from a segment that an event ended, with their states.
+    struct Taken {
+        Sample sample;
+        StateVector x;
+    };
+    std::deque<Taken> pending;
     bool failed = false;
     std::string failure;
 
@@ -209,32 +215,19 @@ struct Simulator::Impl {
     }
 
     // The event functions of the current mode (checked after every step: no allocation).
-    std::span<const Guard> guards() const
-    {
-        static constexpr Guard slipping[] = {Guard::Velocity, Guard::Stop, Guard::Cavitation1, Guard::Cavitation2};
-        static constexpr Guard stuck[] = {Guard::Breakaway, Guard::Cavitation1, Guard::Cavitation2};
-        static constexpr Guard atStop[] = {Guard::StopRelease, Guard::Cavitation1, Guard::Cavitation2};
-        switch (mode.motion) {
-        case Motion::SlipForward:
-        case Motion::SlipBackward: return slipping;
-        case Motion::Stuck: return stuck;
-        case Motion::StopHigh:
-        case Motion::StopLow: return atStop;
-        }
-        return stuck;
-    }
+    std::span<const Guard> guards() const { return modeSpec(mode.motion).guards(); }
 
-    // Event function: fires when it crosses from <= 0 to > 0.
+    // Event function: fires when it crosses from <= 0 to > 0. s is the direction of the mode.
     double guardValue(Guard g, double t, const StateVector& x) const
     {
         const double fd = model.drivingForce(x);
         const double yStop = model.strokeLimit();
-        const bool forward = mode.motion == Motion::SlipForward;
+        const bool forward = modeSpec(mode.motion).direction > 0;
         switch (g) {
         case Guard::Velocity: return forward ? -x[V] : x[V];
         case Guard::Stop: return forward ? x[Y] - yStop : -x[Y] - yStop;
-        case Guard::Breakaway: return std::abs(fd) - params.stiction;
-        case Guard::StopRelease: return mode.motion == Motion::StopHigh ? -fd : fd;
+        case Guard::Breakaway: return breakawayMargin(params, fd, x);
+        case Guard::StopRelease: return forward ? -fd : fd;
         case Guard::Cavitation1: return cavitationGuard(P1, mode.cavitating1, t, x);
         case Guard::Cavitation2: return cavitationGuard(P2, mode.cavitating2, t, x);
         }
@@ -287,27 +280,16 @@ struct Simulator::Impl {
             if (opt.recordEvents)
                 events.push_back({t, k, from.motion, to.motion, x});
         };
-        const bool fromSlip = !isHeld(from.motion), toSlip = !isHeld(to.motion);
-        const auto isStop = [](Motion m) { return m == Motion::StopHigh || m == Motion::StopLow; };
-        if (from.motion != to.motion) {
-            if (isStop(to.motion))
-                add(EventKind::StopHit);
-            else if (isStop(from.motion))
-                add(EventKind::StopRelease);
-            else if (fromSlip && to.motion == Motion::Stuck)
-                add(EventKind::Stick);
-            else if (from.motion == Motion::Stuck && toSlip)
-                add(EventKind::Breakaway);
-            else if (fromSlip && toSlip)
-                add(EventKind::Reversal);
-        }
+        if (from.motion != to.motion)
+            add(transitionKind(from.motion, to.motion));
         if (!from.cavitating1 && to.cavitating1) add(EventKind::CavitationStart);
         if (!from.cavitating2 && to.cavitating2) add(EventKind::CavitationStart);
         if (from.cavitating1 && !to.cavitating1) add(EventKind::CavitationEnd);
         if (from.cavitating2 && !to.cavitating2) add(EventKind::CavitationEnd);
-        if (isStop(to.motion) && !stopWarned) {
+        const ModeSpec& entered = modeSpec(to.motion);
+        if (entered.friction == FrictionBranch::None && !stopWarned) {
             stopWarned = true;
-            warnings.push_back("end stop reached at t = " + formatNumber(t) + " (y = " + formatNumber(to.motion == Motion::StopHigh ? model.strokeLimit() : -model.strokeLimit()) + ")");
+            warnings.push_back("end stop reached at t = " + formatNumber(t) + " (y = " + formatNumber(entered.direction > 0 ? model.strokeLimit() : -model.strokeLimit()) + ")");
         }
     }
 
@@ -335,7 +317,8 @@ struct Simulator::Impl {
             const double ts = sampleTime(k);
             if (ts > t)
                 break;
-            pending.push_back(makeSample(ts, stateAt(ts), mode));
+            const StateVector x = stateAt(ts);
+            pending.push_back({makeSample(ts, x, mode), x});
         }
     }
 
@@ -389,22 +372,29 @@ struct Simulator::Impl {
     {
         StateVector x = stateAt(t);
         const double yStop = model.strokeLimit();
-        if (!isHeld(mode.motion)) {
+        const ModeSpec& leaving = modeSpec(mode.motion);
+        switch (leaving.snap) {
+        case LeaveSnap::RestAndStops:
             // Velocity reached zero: from rest, decideMode sticks or reverses by the force.
-            if (mode.motion == Motion::SlipForward ? x[V] <= 0 : x[V] >= 0)
+            if (leaving.direction > 0 ? x[V] <= 0 : x[V] >= 0)
                 x[V] = 0.0;
             if (x[Y] >= yStop || x[Y] <= -yStop) {
                 x[Y] = std::clamp(x[Y], -yStop, yStop);
                 x[V] = 0.0; // the stop is inelastic
             }
-        } else {
-            x[V] = 0.0;
+            break;
+        case LeaveSnap::Rest: x[V] = 0.0; break;
         }
         const Mode next = model.decideMode(t, x);
-        // A held chamber sits at exactly zero; a free one never below it.
-        x[P1] = next.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
-        x[P2] = next.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
+        snapPressures(x, next);
         return {x, next};
+    }
+
+    // A held chamber sits at exactly zero; a free one never below it.
+    static void snapPressures(StateVector& x, const Mode& m)
+    {
+        x[P1] = m.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
+        x[P2] = m.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
     }
 
     // Switch mode at time t on the current segment and restart the integrator there. A crossing
@@ -486,9 +476,10 @@ struct Simulator::Impl {
                "), or change the parameters";
     }
 
-    void emit(const Sample& s, const std::function<void(const Sample&)>& sink)
+    void emit(const Sample& s, const StateVector& x, const std::function<void(const Sample&)>& sink)
     {
         last = s;
+        lastState = x;
         haveLast = true;
         ++nextIndex;
         ++counters.samples;
@@ -507,12 +498,13 @@ struct Simulator::Impl {
             if (ts > tEnd + 1e-12 * std::max(1.0, std::abs(tEnd)))
                 break;
             if (!pending.empty()) {
-                emit(pending.front(), sink);
+                emit(pending.front().sample, pending.front().x, sink);
                 pending.pop_front();
                 continue;
             }
             if (ts <= stepper.current_time()) {
-                emit(makeSample(ts, stateAt(ts), mode), sink);
+                const StateVector x = stateAt(ts);
+                emit(makeSample(ts, x, mode), x, sink);
                 continue;
             }
             if (opt.cancel && (++stepsSinceCheck & 255u) == 0 && opt.cancel->load(std::memory_order_relaxed))
@@ -530,6 +522,15 @@ struct Simulator::Impl {
     {
         StateVector x = currentState();
         const double t = haveLast ? last.t : 0.0;
+        // Restart from the real state on the constraints of its mode: a held load at v = 0, a
+        // held chamber at 0 and a free one never below it (a cavitation root's bracket may leave
+        // it a rounding error under it).
+        if (haveLast) {
+            const Mode m = lastMode();
+            if (isHeld(m.motion))
+                x[V] = 0.0;
+            snapPressures(x, m);
+        }
         const double oldStep = h;
         params = p;
         configure();
@@ -560,8 +561,10 @@ struct Simulator::Impl {
     {
         if (!haveLast)
             return {params.p1_initial, params.p2_initial, params.y_initial, 0.0};
-        return {last.p1, last.p2, last.y, last.v};
+        return lastState;
     }
+
+    Mode lastMode() const { return Mode{last.motion, last.cavitating1, last.cavitating2}; }
 };
 
 Simulator::Simulator(const Parameters& p, SimulatorOptions options) : m(std::make_unique<Impl>(p, options))
@@ -594,9 +597,7 @@ double Simulator::time() const { return m->haveLast ? m->last.t : 0.0; }
 StateVector Simulator::state() const { return m->currentState(); }
 Mode Simulator::mode() const
 {
-    if (!m->haveLast)
-        return m->mode;
-    return Mode{m->last.motion, m->last.cavitating1, m->last.cavitating2};
+    return m->haveLast ? m->lastMode() : m->mode;
 }
 double Simulator::outputStep() const { return m->h; }
 const Counters& Simulator::counters() const { return m->counters; }

@@ -18,7 +18,7 @@
 
 namespace hs {
 
-enum class EventKind { Stick, Breakaway, Reversal, StopHit, StopRelease, CavitationStart, CavitationEnd, Count };
+// EventKind is declared with the mode table (servo_model.hpp).
 std::string_view eventKindName(EventKind k);
 
 struct Event {
@@ -92,7 +92,7 @@ public:
     const Parameters& parameters() const;
     const SimulatorOptions& options() const;
     double time() const;            // time of the last emitted sample / advance end
-    StateVector state() const;      // state at time()
+    StateVector state() const;      // the integrator's state at time() (not rebuilt from the sample)
     Mode mode() const;              // mode at time()
     double outputStep() const;
     const Counters& counters() const;

@@ -21,6 +21,7 @@ hs_add_test(tst_events SOURCES tst_events.cpp LIBS hs_model)
 hs_add_test(tst_analysis SOURCES tst_analysis.cpp LIBS hs_model)
 hs_add_test(tst_paper SOURCES tst_paper.cpp LIBS hs_model)
 hs_add_test(tst_linear SOURCES tst_linear.cpp LIBS hs_model)
+hs_add_test(tst_friction SOURCES tst_friction.cpp LIBS hs_model)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 
 # --- scenario files, CSV, units, CLI ---
@@ -48,4 +49,5 @@ hs_add_test(tst_gui_model SOURCES tst_gui_model.cpp LIBS hs_ui)
 add_dependencies(tst_gui_model hydroservo-cli)
 hs_add_test(tst_gui_perf SOURCES tst_gui_perf.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_gui_study SOURCES tst_gui_study.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
+add_dependencies(tst_gui_study hydroservo-cli)
 hs_add_test(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS hs_ui Qt6::Widgets)

@@ -47,6 +47,7 @@ private slots:
     void endStopsHold();
     void chatteringGuardEnds();
     void parameterChangeKeepsState();
+    void stateIsTheIntegrators();
     void chunkingDoesNotMatter();
     void identicalRunsIdentical();
     void drainedChamberFollowsItsInflow();
@@ -250,6 +251,23 @@ void TestEvents::chatteringGuardEnds()
     for (const Sample& x : s)
         if (x.stuck())
             QCOMPARE(x.v, 0.0);
+}
+
+// state() is the integrator's state at the last sample, not one rebuilt from the sample: the
+// sample shows it (a held load at v = 0, a free chamber at p >= 0), and a run split around a
+// parameter set that changes nothing goes on as the whole run did.
+void TestEvents::stateIsTheIntegrators()
+{
+    Parameters p;
+    Simulator sim(p);
+    const std::vector<Sample> out = run(sim, 1.7 * period(p));
+    const Sample& last = out.back();
+    const StateVector x = sim.state();
+    QCOMPARE(x[Y], last.y);
+    QCOMPARE(isHeld(last.motion) ? 0.0 : x[V], last.v);
+    QCOMPARE(std::max(x[P1], 0.0), last.p1);
+    QCOMPARE(std::max(x[P2], 0.0), last.p2);
+    QCOMPARE(sim.mode().motion, last.motion);
 }
 
 // A new parameter set applied between two advances keeps the state and the time.
