@@ -17,20 +17,19 @@ namespace {
 constexpr double relativeStep = 1e-6;
 constexpr double spoolStep = 1e-6;
 
-// The model with the spool held at z: a sine input of amplitude z read at t = pi / 2, where
-// sin(w t) = 1 exactly in double precision (w = 1), no dither, and friction set aside.
+using StateMatrix = Eigen::Matrix<double, kStateCount, kStateCount>;
+using ComplexStateMatrix = Eigen::Matrix<std::complex<double>, kStateCount, kStateCount>;
+using ComplexStateVector = Eigen::Matrix<std::complex<double>, kStateCount, 1>;
+
+// The model with the spool held at z (ServoModel::evaluateAtSpool) and friction set aside.
 struct HeldSpool {
     ServoModel model;
-    static constexpr double t = std::numbers::pi / 2;
+    double z;
 
-    HeldSpool(const Parameters& p, double z) : model(withSpool(p, z)) {}
+    HeldSpool(const Parameters& p, double spool) : model(withoutFriction(p)), z(spool) {}
 
-    static Parameters withSpool(Parameters p, double z)
+    static Parameters withoutFriction(Parameters p)
     {
-        p.input = InputKind::Sine;
-        p.amplitude = z;
-        p.omega = 1.0;
-        p.dither_amplitude = 0.0;
         p.coulomb = 0.0;
         p.stiction = 0.0;
         return p;
@@ -38,7 +37,7 @@ struct HeldSpool {
 
     StateVector f(const StateVector& x) const
     {
-        return model.evaluate(Mode{Motion::SlipForward, false, false}, t, x).dxdt;
+        return model.evaluateAtSpool(Mode{Motion::SlipForward, false, false}, z, x).dxdt;
     }
 };
 
@@ -91,14 +90,14 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     // A: column j from f(x + h e_j) - f(x - h e_j) over 2 h.
     const HeldSpool at(p, point.z);
     lin.f0 = at.f(point.x);
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < kStateCount; ++j) {
         const double h = relativeStep * std::max(1.0, std::abs(point.x[j]));
         StateVector up = point.x, down = point.x;
         up[j] += h;
         down[j] -= h;
         const StateVector fu = at.f(up), fd = at.f(down);
         const double span = up[j] - down[j]; // the step actually represented in double
-        for (int i = 0; i < 4; ++i)
+        for (int i = 0; i < kStateCount; ++i)
             lin.a[i][j] = (fu[i] - fd[i]) / span;
     }
 
@@ -106,20 +105,20 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     const HeldSpool open(p, point.z + spoolStep), closed(p, point.z - spoolStep);
     const StateVector fu = open.f(point.x), fd = closed.f(point.x);
     const double span = (point.z + spoolStep) - (point.z - spoolStep);
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < kStateCount; ++i)
         lin.b[i] = (fu[i] - fd[i]) / span;
 
     // Eigenvalues, sorted for a stable read-out.
-    Eigen::Matrix4d a;
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
+    StateMatrix a;
+    for (int i = 0; i < kStateCount; ++i)
+        for (int j = 0; j < kStateCount; ++j)
             a(i, j) = lin.a[i][j];
-    Eigen::EigenSolver<Eigen::Matrix4d> solver(a, false);
+    Eigen::EigenSolver<StateMatrix> solver(a, false);
     if (solver.info() != Eigen::Success) {
         lin.error = "the eigenvalue solver did not converge at this operating point";
         return lin;
     }
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < kStateCount; ++i)
         lin.eigenvalues[i] = solver.eigenvalues()(i);
     std::sort(lin.eigenvalues.begin(), lin.eigenvalues.end(), [](std::complex<double> l, std::complex<double> r) {
         return std::abs(l) != std::abs(r) ? std::abs(l) < std::abs(r) : l.imag() < r.imag();
@@ -139,25 +138,25 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     return lin;
 }
 
-std::array<std::complex<double>, 4> transferAt(const Linearisation& lin, double omega)
+std::array<std::complex<double>, kStateCount> transferAt(const Linearisation& lin, double omega)
 {
     // Solve (jw I - A) X = B: X is H(jw) with C = I.
-    Eigen::Matrix4cd m;
-    Eigen::Vector4cd rhs;
-    for (int i = 0; i < 4; ++i) {
-        for (int j = 0; j < 4; ++j)
+    ComplexStateMatrix m;
+    ComplexStateVector rhs;
+    for (int i = 0; i < kStateCount; ++i) {
+        for (int j = 0; j < kStateCount; ++j)
             m(i, j) = -lin.a[i][j];
         m(i, i) += std::complex<double>(0.0, omega);
         rhs(i) = lin.b[i];
     }
-    std::array<std::complex<double>, 4> h;
-    const Eigen::FullPivLU<Eigen::Matrix4cd> lu(m);
+    std::array<std::complex<double>, kStateCount> h;
+    const Eigen::FullPivLU<ComplexStateMatrix> lu(m);
     if (!lu.isInvertible()) {
         h.fill(std::numeric_limits<double>::infinity());
         return h;
     }
-    const Eigen::Vector4cd x = lu.solve(rhs);
-    for (int i = 0; i < 4; ++i)
+    const ComplexStateVector x = lu.solve(rhs);
+    for (int i = 0; i < kStateCount; ++i)
         h[i] = x(i);
     return h;
 }

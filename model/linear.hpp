@@ -8,13 +8,14 @@
 // x = (p1, p2, y, v), the spool position z as the input and f(x, z) the right-hand side of
 // servo_model.hpp,
 //
-//     d(dx)/dt = A dx + B dz,   A = df/dx (4 x 4),  B = df/dz (4),
+//     d(dx)/dt = A dx + B dz,   A = df/dx (n x n),  B = df/dz (n), n = kStateCount = 4,
 //     H(jw) = C (jw I - A)^-1 B with C = I: the response of p1, p2, y and v to z.
 //
-// A and B are central differences of ServoModel::evaluate, so the linear model is always the one
-// of the equations the simulator integrates (no second, hand-written copy of the Jacobian to keep
-// in step; the analytic entries are checked against it in tests/tst_linear.cpp). Steps are
-// 1e-6 max(1, |x_j|), which leaves a relative error near 1e-9. At a kink of the valve (an edge
+// A and B are central differences of ServoModel::evaluateAtSpool (the spool held at z), so the
+// linear model is always the one of the equations the simulator integrates (no second,
+// hand-written copy of the Jacobian to keep in step; the analytic entries are checked against it
+// in tests/tst_linear.cpp). Steps are 1e-6 max(1, |x_j|), which leaves a relative error near
+// 1e-9. At a kink of the valve (an edge
 // opening exactly at z0, i.e. z0 = +-Y) the difference is the mean of the slopes either side: at a
 // critical valve (Y = 0, z0 = 0) with p = 0.5 both sides have the same flow gain, so it is exact.
 //
@@ -46,14 +47,14 @@ struct OperatingPoint {
 // (0.5, 0.5, y_initial, 0) with z = 0.
 OperatingPoint defaultOperatingPoint(const Parameters& p);
 
-using Matrix4 = std::array<std::array<double, 4>, 4>; // row i, column j: d f_i / d x_j
+using Matrix4 = std::array<std::array<double, kStateCount>, kStateCount>; // row i, column j: d f_i / d x_j
 
 struct Linearisation {
     OperatingPoint point;
     Matrix4 a{};          // A = df/dx
     StateVector b{};      // B = df/dz
     StateVector f0{};     // f at the point (zero when it is an equilibrium)
-    std::array<std::complex<double>, 4> eigenvalues{}; // sorted by |lambda|, then by imaginary part
+    std::array<std::complex<double>, kStateCount> eigenvalues{}; // sorted by |lambda|, then by imaginary part
     bool oscillatory = false;     // a complex pair exists
     double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part
     double dampingRatio = 0;      // -Re(lambda) / |lambda| of that pair
@@ -77,7 +78,7 @@ struct ResponsePoint {
 
 // H(jw) for the outputs (p1, p2, y, v), indexed like the state. Where jw I - A is singular (an
 // undamped pole at exactly this frequency) the entries are infinite.
-std::array<std::complex<double>, 4> transferAt(const Linearisation& lin, double omega);
+std::array<std::complex<double>, kStateCount> transferAt(const Linearisation& lin, double omega);
 
 // The linear response over a list of frequencies, the phases unwrapped along the list (starting
 // from the principal value at the first frequency).

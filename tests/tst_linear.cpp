@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 
 using namespace hs;
 
@@ -56,6 +57,7 @@ private slots:
     void refusedPoints_data();
     void refusedPoints();
     void grid();
+    void spoolHeldIsTheSineAtItsPeak();
 };
 
 void TestLinear::naturalFrequencyMidStroke_data()
@@ -326,6 +328,29 @@ void TestLinear::grid()
     const auto lin = frequencyGrid(1.0, 3.0, 3, false);
     QVERIFY(std::abs(lin[1] - 2.0) < 1e-15);
     QCOMPARE(frequencyGrid(2.0, 5.0, 1).size(), size_t(1));
+}
+
+// evaluateAtSpool(z) is what the former sine of amplitude z read at t = pi / 2 (w = 1) gave, bit
+// for bit: the linearisation did not move.
+void TestLinear::spoolHeldIsTheSineAtItsPeak()
+{
+    for (double z : {-0.9, -0.3, 0.0, 1e-6, 0.25, 0.7}) {
+        Parameters p;
+        p.underlap = 0.05;
+        p.coulomb = p.stiction = 0.0;
+        const ServoModel held(p);
+        Parameters sine = p;
+        sine.input = InputKind::Sine;
+        sine.amplitude = z;
+        sine.omega = 1.0;
+        const ServoModel trick(sine);
+        const StateVector x{0.6, 0.4, 3.0, 0.01};
+        const Mode mode{Motion::SlipForward, false, false};
+        const StateVector a = held.evaluateAtSpool(mode, z, x).dxdt;
+        const StateVector b = trick.evaluate(mode, std::numbers::pi / 2, x).dxdt;
+        for (int i = 0; i < kStateCount; ++i)
+            QCOMPARE(a[i], b[i]);
+    }
 }
 
 QTEST_APPLESS_MAIN(TestLinear)
