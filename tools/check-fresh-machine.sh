@@ -148,7 +148,7 @@ trap cleanup EXIT
 trap 'echo; say "interrupted"; exit 130' INT
 trap 'say "terminated"; exit 143' TERM HUP
 make_root
-[ "$use_tmpfs" -eq 1 ] && say "the chroot is on a tmpfs: $root (HS_FRESH_TMPFS=no: on disk)"
+[ "$use_tmpfs" -eq 1 ] && say "the chroot is on a tmpfs: $root (HS_FRESH_TMPFS=no puts it on the disk)"
 
 say "checking commit $(git -C "$repo" log -1 --format='%h %s' "$head" | cut -c1-100)"
 if [ -n "$(git -C "$repo" status --porcelain --untracked-files=no)" ]; then
