@@ -109,7 +109,6 @@ public:
                                 Scenario& scenario, std::string& source) const;
     // The run-level checks alone (duration, sample count), e.g. for each member of a family.
     static std::optional<Failure> checkRun(const Scenario& scenario, const std::string& source);
-    bool presetGiven(const QCommandLineParser& parser) const { return parser.isSet(preset); }
 
     QCommandLineOption preset{QStringLiteral("preset"),
                               QStringLiteral("Start from the preset NAME (default: default)."),

@@ -6,7 +6,7 @@
 //   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
 #include "cli_commands.hpp"
 
-#include "figurerenderer.hpp"
+#include "render/figurerenderer.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "study.hpp"

@@ -9,10 +9,10 @@
 //   --window T           time window length (nondimensional)
 //   --screenshot FILE    after --quit-after seconds, save the window as PNG and quit
 //   --quit-after S       quit after S seconds
-#include "controlbar.hpp"
-#include "exporter.hpp"
+#include "controls/controlbar.hpp"
+#include "io/exporter.hpp"
 #include "mainwindow.hpp"
-#include "plotpanel.hpp"
+#include "plot/plotpanel.hpp"
 
 #include <QAction>
 #include <QApplication>

@@ -1,7 +1,15 @@
 // Speed of the model: the default preset over 50 cycles at 200 samples per cycle (the foundation
-// issue's target), the cost of output sampling, and of CSV writing. Figures in docs/performance.md.
+// issue's target), the cost of output sampling, of CSV writing (to memory, and to a file through
+// hs::AtomicFile with its checks and fsync), and the piston creeping to rest with a drained chamber
+// (the random set that once took 112 s). Figures in docs/performance.md.
+#include "atomic_file.hpp"
 #include "csv.hpp"
+#include "parameters.hpp"
 #include "simulator.hpp"
+
+#include <filesystem>
+#include <initializer_list>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -63,6 +71,58 @@ void BM_CsvWrite(benchmark::State& state)
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
 }
 
+// The same CSV to a file: temporary beside the target, every write checked, fsync, rename.
+void BM_CsvToAtomicFile(benchmark::State& state)
+{
+    const hs::Parameters p;
+    hs::Simulator sim(p);
+    std::vector<hs::Sample> out;
+    sim.runTo(cycles * period(p), out);
+    const std::filesystem::path target = std::filesystem::temp_directory_path() / "hs_bench_atomic.csv";
+    for (auto _ : state) {
+        hs::AtomicFile file(target);
+        if (!file.open().empty()) {
+            state.SkipWithError("cannot open the temporary file");
+            break;
+        }
+        hs::writeCsv(file.stream(), out);
+        if (!file.commit().empty()) {
+            state.SkipWithError("commit failed");
+            break;
+        }
+    }
+    std::error_code ec;
+    state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(target, ec));
+    std::filesystem::remove(target, ec);
+}
+
+// A piston creeping to rest against a spring with chamber 1 drained through the return edge, at
+// rtol 1e-12, atol 2e-14, to t = 50 (the set of issue 7 that took 112 s before the drained hold).
+void BM_DrainedChamber50(benchmark::State& state)
+{
+    hs::Parameters p;
+    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"mass", "0.7816294535131123"}, {"viscous", "14.107062213151519"}, {"spring", "3.8092521086267634"},
+             {"coulomb", "0"}, {"stiction", "0.49807207522549124"}, {"underlap", "0.1651114996700801"},
+             {"k1", "375.0805735160672"}, {"k2", "167.66690785308293"}, {"stroke", "0.23041811317931363"},
+             {"leak_external", "0.06308322379005447"}, {"input", "step"}, {"step", "-39.94592126268378"},
+             {"feedback_gain", "0.8972752713185667"}, {"dither_amplitude", "0.002853856361445666"},
+             {"dither_omega", "0.016529212629810944"}, {"p1_initial", "0.45910739759467706"},
+             {"p2_initial", "0.8380859316255999"}, {"rtol", "1.0549245580531587e-12"}, {"atol", "1.996000110339137e-14"}})
+        hs::setFromText(p, key, value);
+    hs::SimulatorOptions o;
+    o.outputStep = 0.05;
+    std::uint64_t attempts = 0;
+    for (auto _ : state) {
+        hs::Simulator sim(p, o);
+        std::vector<hs::Sample> out;
+        sim.runTo(50, out);
+        benchmark::DoNotOptimize(out.data());
+        attempts = sim.counters().acceptedSteps + sim.counters().rejectedSteps;
+    }
+    state.counters["attempts"] = static_cast<double>(attempts);
+}
+
 // Step input with feedback (the step-hunting preset's system), 300 time units.
 void BM_StepHunting300(benchmark::State& state)
 {
@@ -82,5 +142,7 @@ BENCHMARK(BM_Default50Cycles200PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2000PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvWrite)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsvToAtomicFile)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DrainedChamber50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StepHunting300)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

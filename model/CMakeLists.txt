@@ -15,6 +15,7 @@ add_library(hs_model STATIC
   study.cpp study.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Boost (Odeint, Math) and Eigen are used inside model/ only: no public header includes them.
 target_link_libraries(hs_model
-  PUBLIC Boost::headers Threads::Threads
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)
+  PUBLIC Threads::Threads
+  PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)

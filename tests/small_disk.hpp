@@ -9,7 +9,12 @@
 #pragma once
 
 #include <QDir>
+#include <QDirIterator>
+#include <QFile>
+#include <QFileInfo>
+#include <QMap>
 #include <QString>
+#include <QStringList>
 
 #include <cerrno>
 #include <cstring>
@@ -132,6 +137,49 @@ private:
     }
 
     QString m_path;
+};
+
+// Files put on a disk before a write, with their bytes: afterwards, whether the write left
+// nothing else beside them and replaced all of them or none.
+class OldFiles {
+public:
+    explicit OldFiles(const SmallDisk& disk) : m_disk(disk) {}
+
+    // Write "old <name>" to name (folders made as needed); false if it could not be written.
+    bool put(const QString& name)
+    {
+        const QString path = m_disk.file(name);
+        m_bytes[name] = "old " + name.toUtf8() + "\n";
+        QFile f(path);
+        return QDir().mkpath(QFileInfo(path).path()) && f.open(QIODevice::WriteOnly) &&
+               f.write(m_bytes[name]) == m_bytes[name].size();
+    }
+    QStringList names() const { return m_bytes.keys(); } // sorted (a QMap)
+    // Every file on the disk but the filler, as paths relative to it, sorted.
+    QStringList found() const
+    {
+        QStringList files;
+        const QDir root(m_disk.path());
+        for (QDirIterator it(m_disk.path(), QDir::Files | QDir::Hidden, QDirIterator::Subdirectories); it.hasNext();)
+            files << root.relativeFilePath(it.next());
+        files.removeAll(QStringLiteral(".filler"));
+        files.sort();
+        return files;
+    }
+    // How many of the files no longer hold their old bytes.
+    int changed() const
+    {
+        int n = 0;
+        for (auto it = m_bytes.begin(); it != m_bytes.end(); ++it) {
+            QFile f(m_disk.file(it.key()));
+            n += (f.open(QIODevice::ReadOnly) && f.readAll() == it.value()) ? 0 : 1;
+        }
+        return n;
+    }
+
+private:
+    const SmallDisk& m_disk;
+    QMap<QString, QByteArray> m_bytes;
 };
 
 } // namespace hstest

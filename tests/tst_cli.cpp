@@ -330,12 +330,8 @@ void TestCli::outputsOnAFullDisk()
     if (const QString why = disk.mount(2 << 20); !why.isEmpty())
         QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
     // The old files, and the command that replaces them.
-    QMap<QString, QByteArray> before;
-    const auto put = [&](const QString& name) {
-        before[name] = "old " + name.toUtf8() + "\n";
-        QVERIFY(QDir().mkpath(QFileInfo(disk.file(name)).path()));
-        QVERIFY(writeAll(disk.file(name), before[name]));
-    };
+    hstest::OldFiles old(disk);
+    const auto put = [&](const QString& name) { QVERIFY(old.put(name)); };
     const QStringList cycles{"--cycles", "5"};
     QStringList args;
     if (kind == "csv") {
@@ -363,23 +359,13 @@ void TestCli::outputsOnAFullDisk()
     const Run r = runCli(args);
     QVERIFY2(r.exitCode == 0 || r.exitCode == 2, r.err.constData());
     // Nothing beside the files (no temporary), and all of them replaced or none.
-    QStringList expected = before.keys();
-    QStringList found;
-    for (QDirIterator it(disk.path(), QDir::Files | QDir::Hidden, QDirIterator::Subdirectories); it.hasNext();)
-        found << QDir(disk.path()).relativeFilePath(it.next());
-    found.removeAll(".filler");
-    expected.sort();
-    found.sort();
-    QCOMPARE(found, expected);
-    int changed = 0;
-    for (const QString& name : expected)
-        changed += readAll(disk.file(name)) != before[name] ? 1 : 0;
+    QCOMPARE(old.found(), old.names());
     if (r.exitCode == 0) {
-        QCOMPARE(changed, expected.size());
+        QCOMPARE(old.changed(), old.names().size());
     } else {
         QVERIFY2(r.err.contains("no space left on device"), r.err.constData());
         QCOMPARE(QString::fromUtf8(r.err).count("hydroservo-cli: "), 1);
-        QCOMPARE(changed, 0);
+        QCOMPARE(old.changed(), 0);
     }
     if (free == 0)
         QCOMPARE(r.exitCode, 2);

@@ -2,17 +2,17 @@
 // moving a slider changes exactly that parameter in the model thread (and the friction order is
 // kept while dragging either friction slider); one drag is one undo step; switching units changes
 // labels and values consistently in the panel, the plots and the cursor read-out.
-#include "controlbar.hpp"
+#include "controls/controlbar.hpp"
 #include "model_support.hpp"
-#include "displayunits.hpp"
-#include "exporter.hpp"
+#include "units/displayunits.hpp"
+#include "io/exporter.hpp"
 #include "mainwindow.hpp"
-#include "parameterpanel.hpp"
-#include "plotpanel.hpp"
+#include "params/parameterpanel.hpp"
+#include "plot/plotpanel.hpp"
 #include "qtext.hpp"
-#include "readoutpanel.hpp"
-#include "simcontroller.hpp"
-#include "valuespinbox.hpp"
+#include "controls/readoutpanel.hpp"
+#include "sim/simcontroller.hpp"
+#include "params/valuespinbox.hpp"
 
 #include <QFile>
 #include <QImage>

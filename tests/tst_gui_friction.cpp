@@ -4,15 +4,15 @@
 //     force view's threshold lines are +-f_s, and its margin text matches the newest stuck sample;
 //   - a pinned reference keeps its samples while the live run goes on and after a reset, is drawn
 //     in the plots, is named by the parameter that differs from now, and clearing removes it.
-#include "controlbar.hpp"
+#include "controls/controlbar.hpp"
 #include "model_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
-#include "parameterpanel.hpp"
-#include "plotpanel.hpp"
+#include "params/parameterpanel.hpp"
+#include "plot/plotpanel.hpp"
 #include "reference/referencerun.hpp"
-#include "referenceoverlay.hpp"
-#include "simcontroller.hpp"
+#include "plot/referenceoverlay.hpp"
+#include "sim/simcontroller.hpp"
 
 #include <QAction>
 #include <QDockWidget>

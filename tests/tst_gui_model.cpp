@@ -3,14 +3,14 @@
 // run, an exported CSV equals the CLI's CSV for the same scenario and duration number for number,
 // and a failing export (a folder, a missing folder, a full disk at many fill levels) leaves the
 // old files as they were.
-#include "decimate.hpp"
-#include "exporter.hpp"
+#include "plot/decimate.hpp"
+#include "io/exporter.hpp"
 #include "presets.hpp"
-#include "simcontroller.hpp"
+#include "sim/simcontroller.hpp"
 #include "simulator.hpp"
 #include "small_disk.hpp"
 #include "study.hpp"
-#include "family.hpp"
+#include "study/family.hpp"
 
 #include <QDir>
 #include <QFile>
@@ -267,11 +267,8 @@ void TestGuiModel::exportsOnAFullDisk()
         QVERIFY(sim.runTo(150.0, samples).status == hs::AdvanceStatus::Ok);
     }
     // The files that exist before, with their old bytes.
-    QMap<QString, QByteArray> before;
-    const auto put = [&](const QString& name) {
-        before[name] = "old " + name.toUtf8();
-        QVERIFY(writeAll(disk.file(name), before[name]));
-    };
+    hstest::OldFiles old(disk);
+    const auto put = [&](const QString& name) { QVERIFY(old.put(name)); };
     QWidget widget;
     widget.resize(400, 300);
     hsui::Family family;
@@ -312,19 +309,15 @@ void TestGuiModel::exportsOnAFullDisk()
         disk.leaveFree(free);
         result = hsui::exportFamilyFigure(disk.file(QStringLiteral("family.png")), family);
     }
-    QStringList names = before.keys();
-    std::sort(names.begin(), names.end());
-    QStringList entries = disk.entries();
-    std::sort(entries.begin(), entries.end());
-    QCOMPARE(entries, names); // nothing left beside the files
-    int changed = 0;
-    for (const QString& name : names)
-        changed += readAll(disk.file(name)) != before[name] ? 1 : 0;
     if (result.ok) {
-        QCOMPARE(changed, names.size()); // all replaced
+        QCOMPARE(old.changed(), old.names().size()); // all replaced
+        // New files of the export may stand beside them (a family's summary), no temporary.
+        for (const QString& name : old.found())
+            QVERIFY2(!QFileInfo(name).fileName().startsWith(QLatin1Char('.')), qPrintable(name));
     } else {
+        QCOMPARE(old.found(), old.names()); // nothing left beside the files
         QVERIFY2(result.message.contains(QStringLiteral("no space left on device")), qPrintable(result.message));
-        QCOMPARE(changed, 0); // none replaced
+        QCOMPARE(old.changed(), 0); // none replaced
     }
     if (free >= 900000)
         QVERIFY2(result.ok, qPrintable(result.message));

@@ -5,12 +5,12 @@
 //   - latency from a slider move to the first repaint that shows samples of the new parameters.
 // HS_PERF_SECONDS lengthens the redraw measurement (default 4 s); HS_PERF_FULL=1 adds the long
 // window and the max-speed rows.
-#include "controlbar.hpp"
+#include "controls/controlbar.hpp"
 #include "model_support.hpp"
 #include "mainwindow.hpp"
-#include "parameterpanel.hpp"
-#include "plotpanel.hpp"
-#include "simcontroller.hpp"
+#include "params/parameterpanel.hpp"
+#include "plot/plotpanel.hpp"
+#include "sim/simcontroller.hpp"
 
 #include <QAction>
 #include <QElapsedTimer>

@@ -3,18 +3,18 @@
 // and leaves the family on show as it was; a bad value is refused with a message naming the key;
 // a family preset draws one curve per member with "key = value" legend labels and shows what to
 // look for; the frequency window's first point equals hs::frequencyPoint for the same parameters.
-#include "familyoverlay.hpp"
-#include "frequencychart.hpp"
-#include "frequencywindow.hpp"
+#include "plot/familyoverlay.hpp"
+#include "plot/frequencychart.hpp"
+#include "study/frequencywindow.hpp"
 #include "mainwindow.hpp"
 #include "presets.hpp"
-#include "plotpanel.hpp"
-#include "signalchart.hpp"
-#include "simcontroller.hpp"
+#include "plot/plotpanel.hpp"
+#include "plot/signalchart.hpp"
+#include "sim/simcontroller.hpp"
 #include "simulator.hpp"
-#include "studypanel.hpp"
-#include "studyrunner.hpp"
-#include "sweepdialog.hpp"
+#include "study/studypanel.hpp"
+#include "study/studyrunner.hpp"
+#include "study/sweepdialog.hpp"
 
 #include <QLabel>
 #include <QSignalSpy>

@@ -2,8 +2,8 @@
 // drawn exactly where the samples are stuck (pixel colours at a stuck time against a slipping
 // time, in every panel); family lanes in the members' colours; PNG and SVG encodings; atomic save
 // refusing an unwritable path.
-#include "figurerenderer.hpp"
-#include "figurestyle.hpp"
+#include "render/figurerenderer.hpp"
+#include "render/figurestyle.hpp"
 #include "simulator.hpp"
 
 #include <QBuffer>

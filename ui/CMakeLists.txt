@@ -15,7 +15,8 @@ add_library(hs_ui STATIC
   params/valuespinbox.cpp params/valuespinbox.hpp
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
-  plot/decimate.cpp plot/decimate.hpp
+  plot/decimate.hpp
+  plot/staticlayer.cpp plot/staticlayer.hpp
   plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
   plot/xychart.cpp plot/xychart.hpp
@@ -35,10 +36,8 @@ add_library(hs_ui STATIC
   study/frequencywindow.cpp study/frequencywindow.hpp
   hydroservo.qrc
 )
-target_include_directories(hs_ui PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/units
-  ${CMAKE_CURRENT_SOURCE_DIR}/params ${CMAKE_CURRENT_SOURCE_DIR}/plot ${CMAKE_CURRENT_SOURCE_DIR}/controls
-  ${CMAKE_CURRENT_SOURCE_DIR}/io ${CMAKE_CURRENT_SOURCE_DIR}/study)
+# One include root: a header is named by its layer ("plot/signalchart.hpp", "sim/history.hpp").
+target_include_directories(hs_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_ui
-  PUBLIC hs_model Qt6::Widgets
-  PRIVATE Qt6::Charts Qt6::Svg hs_render hs_warnings) # hs_render: the plot colours (figurestyle.hpp)
+  PUBLIC hs_model hs_render Qt6::Widgets # hs_render: the decimator and the plot colours, in public headers
+  PRIVATE Qt6::Charts Qt6::Svg hs_warnings)

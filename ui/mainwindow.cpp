@@ -2,24 +2,24 @@
 #include "mainwindow.hpp"
 
 #include "appsettings.hpp"
-#include "controlbar.hpp"
-#include "displayunits.hpp"
-#include "exporter.hpp"
-#include "familyoverlay.hpp"
-#include "frequencywindow.hpp"
+#include "controls/controlbar.hpp"
+#include "units/displayunits.hpp"
+#include "io/exporter.hpp"
+#include "plot/familyoverlay.hpp"
+#include "study/frequencywindow.hpp"
 #include "friction/frictionviews.hpp"
-#include "parametereditor.hpp"
-#include "parameterpanel.hpp"
-#include "plotpanel.hpp"
+#include "params/parametereditor.hpp"
+#include "params/parameterpanel.hpp"
+#include "plot/plotpanel.hpp"
 #include "presets.hpp"
 #include "qtext.hpp"
-#include "readoutpanel.hpp"
+#include "controls/readoutpanel.hpp"
 #include "reference/referencerun.hpp"
-#include "simcontroller.hpp"
-#include "statusview.hpp"
-#include "studypanel.hpp"
-#include "studyrunner.hpp"
-#include "sweepdialog.hpp"
+#include "sim/simcontroller.hpp"
+#include "controls/statusview.hpp"
+#include "study/studypanel.hpp"
+#include "study/studyrunner.hpp"
+#include "study/sweepdialog.hpp"
 
 #include <QAction>
 #include <QActionGroup>
@@ -61,12 +61,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_plots = new PlotPanel(*m_units, this);
     setCentralWidget(m_plots);
     m_family = new FamilyOverlay(*m_plots, *m_units, this);
-    m_plots->setFamilyOverlay(m_family);
     m_controls = new ControlBar(*m_units, this);
     addToolBar(m_controls);
     // The pinned reference run: drawn in the plots, pinned and cleared from the toolbar.
     m_reference = new ReferenceRun(*m_controller, *m_plots, *m_units, this);
-    m_plots->setReferenceOverlay(&m_reference->overlay());
     m_controls->addSeparator();
     m_controls->addAction(m_reference->pinAction());
     m_controls->addAction(m_reference->clearAction());

@@ -1,8 +1,8 @@
 // Run controls toolbar (see controlbar.hpp).
-#include "controlbar.hpp"
+#include "controls/controlbar.hpp"
 
-#include "displayunits.hpp"
-#include "valuespinbox.hpp"
+#include "units/displayunits.hpp"
+#include "params/valuespinbox.hpp"
 
 #include <QAction>
 #include <QLabel>

@@ -1,7 +1,7 @@
 // Cursor read-out of every output signal (see readoutpanel.hpp).
-#include "readoutpanel.hpp"
+#include "controls/readoutpanel.hpp"
 
-#include "displayunits.hpp"
+#include "units/displayunits.hpp"
 #include "qtext.hpp"
 
 #include <QGridLayout>

@@ -1,7 +1,7 @@
 // Status bar read-outs (see statusview.hpp).
-#include "statusview.hpp"
+#include "controls/statusview.hpp"
 
-#include "displayunits.hpp"
+#include "units/displayunits.hpp"
 #include "qtext.hpp"
 
 #include <QLabel>

@@ -3,8 +3,8 @@
 // size against its cap, and the model's warnings (chattering, end stop, cavitation) as text.
 #pragma once
 
-#include "history.hpp"
-#include "samplechannel.hpp"
+#include "sim/history.hpp"
+#include "sim/samplechannel.hpp"
 
 #include <QObject>
 

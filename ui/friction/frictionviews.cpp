@@ -1,13 +1,13 @@
 // The friction views (see frictionviews.hpp).
 #include "friction/frictionviews.hpp"
 
-#include "decimate.hpp"
-#include "displayunits.hpp"
+#include "plot/decimate.hpp"
+#include "units/displayunits.hpp"
 #include "qtext.hpp"
 #include "render/figurestyle.hpp"
-#include "signalchart.hpp"
-#include "simcontroller.hpp"
-#include "xychart.hpp"
+#include "plot/signalchart.hpp"
+#include "sim/simcontroller.hpp"
+#include "plot/xychart.hpp"
 
 #include <QHBoxLayout>
 #include <QLabel>

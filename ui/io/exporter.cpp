@@ -1,5 +1,5 @@
 // Atomic export of CSV, scenario, PNG and SVG (see exporter.hpp).
-#include "exporter.hpp"
+#include "io/exporter.hpp"
 
 #include "atomic_file.hpp"
 #include "csv.hpp"

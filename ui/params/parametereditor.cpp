@@ -1,5 +1,5 @@
 // Undoable parameter edits (see parametereditor.hpp).
-#include "parametereditor.hpp"
+#include "params/parametereditor.hpp"
 
 #include "qtext.hpp"
 

@@ -1,9 +1,9 @@
 // Parameter panel generated from the model's parameter table (see parameterpanel.hpp).
-#include "parameterpanel.hpp"
+#include "params/parameterpanel.hpp"
 
-#include "displayunits.hpp"
+#include "units/displayunits.hpp"
 #include "qtext.hpp"
-#include "valuespinbox.hpp"
+#include "params/valuespinbox.hpp"
 
 #include <QComboBox>
 #include <QGridLayout>

@@ -1,5 +1,5 @@
 // Spin box with significant-digit formatting (see valuespinbox.hpp).
-#include "valuespinbox.hpp"
+#include "params/valuespinbox.hpp"
 
 #include <QLocale>
 

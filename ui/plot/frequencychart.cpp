@@ -1,5 +1,5 @@
 // A frequency-response plot (see frequencychart.hpp).
-#include "frequencychart.hpp"
+#include "plot/frequencychart.hpp"
 
 #include <QChart>
 #include <QLegend>

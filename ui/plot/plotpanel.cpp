@@ -1,13 +1,12 @@
 // The four live plots (see plotpanel.hpp).
-#include "plotpanel.hpp"
+#include "plot/plotpanel.hpp"
 
-#include "decimate.hpp"
-#include "displayunits.hpp"
-#include "familyoverlay.hpp"
-#include "figurestyle.hpp"
+#include "plot/decimate.hpp"
+#include "units/displayunits.hpp"
+#include "render/figurestyle.hpp"
 #include "qtext.hpp"
-#include "referenceoverlay.hpp"
-#include "signalchart.hpp"
+#include "plot/staticlayer.hpp"
+#include "plot/signalchart.hpp"
 
 #include <QLabel>
 #include <QVBoxLayout>
@@ -64,7 +63,7 @@ void PlotPanel::restyle()
     for (int i = 0; i < plotCount; ++i) {
         const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
         SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
-        const bool overlaid = m_overlay && i == 2;
+        const bool overlaid = m_overlay && i == pressure1Plot;
         m_titles[static_cast<std::size_t>(i)] =
             overlaid ? QStringLiteral("p1, p2 [%1]").arg(m_units.unit(*spec))
                      : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
@@ -72,13 +71,13 @@ void PlotPanel::restyle()
         chart->setSeriesCount(overlaid ? 2 : 1);
         chart->setSeriesStyle(0, qs(spec->key), plotColors[static_cast<std::size_t>(i)]);
         if (overlaid)
-            chart->setSeriesStyle(1, qs(m_signals[3]->key), plotColors[3]);
-        const bool bottom = m_overlay ? i == 2 : i == plotCount - 1;
+            chart->setSeriesStyle(1, qs(m_signals[pressure2Plot]->key), plotColors[pressure2Plot]);
+        const bool bottom = i == plotShowing(plotCount - 1, m_overlay);
         chart->setTimeAxisVisible(bottom, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
         // A unit switch changes every value: autoscale again from the data.
         chart->refitValues();
     }
-    m_charts[3]->setVisible(!m_overlay);
+    m_charts[pressure2Plot]->setVisible(!m_overlay);
 }
 
 void PlotPanel::setWindowLength(double length)
@@ -137,6 +136,11 @@ int PlotPanel::pointsInSeries(int index) const
     return i < m_digest.points.size() ? static_cast<int>(m_digest.points[i].size()) : 0;
 }
 
+void PlotPanel::addLayer(StaticLayer* layer)
+{
+    m_layers.emplace_back(layer);
+}
+
 void PlotPanel::refresh(const History& history)
 {
     const auto [t0, t1] = history.windowEndingNow(m_window);
@@ -156,10 +160,9 @@ void PlotPanel::refresh(const History& history)
     }
     m_request.flags = {isStuck, isAtStop, isCavitating1, isCavitating2};
     digest(history, first, last, m_request, m_digest);
-    if (m_family)
-        m_family->update(t0, t1, m_request.columns, m_overlay);
-    if (m_referenceOverlay)
-        m_referenceOverlay->update(t0, t1, m_request.columns, m_overlay);
+    for (StaticLayer* layer : m_layers)
+        if (layer)
+            layer->update(t0, t1, m_request.columns, m_overlay);
 
     auto band = [tf](Shading sh, const QColor& color, Band::Place place) {
         for (Interval& iv : sh.intervals) {
@@ -176,29 +179,28 @@ void PlotPanel::refresh(const History& history)
     for (int i = 0; i < plotCount; ++i) {
         const auto k = static_cast<std::size_t>(i);
         SignalChart* chart = m_charts[k];
-        if (m_overlay && i == 3)
+        if (plotShowing(i, m_overlay) != i)
             continue;
         std::vector<Band> bands{band(stuck, stuckColor, Band::Place::Full), band(stops, stopColor, Band::Place::Top)};
         Range range = m_digest.ranges[k];
-        if (i == 2) {
+        if (i == pressure1Plot) {
             bands.push_back(band(cav1, cavitationColor, Band::Place::Bottom));
             if (m_overlay) {
                 bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
-                const Range r2 = m_digest.ranges[3];
+                const Range r2 = m_digest.ranges[pressure2Plot];
                 if (r2.valid && range.valid)
                     range = {std::min(range.min, r2.min), std::max(range.max, r2.max), true};
             }
         }
-        if (i == 3)
+        if (i == pressure2Plot)
             bands.push_back(band(cav2, cavitationColor, Band::Place::Bottom));
         chart->setTimeRange(t0 * tf, t1 * tf);
         chart->replaceSeries(0, m_digest.points[k]);
-        if (m_overlay && i == 2)
-            chart->replaceSeries(1, m_digest.points[3]);
-        if (m_referenceOverlay)
-            range = m_referenceOverlay->extendRange(i, range);
-        if (m_family)
-            range = m_family->extendRange(i, range);
+        if (m_overlay && i == pressure1Plot)
+            chart->replaceSeries(1, m_digest.points[pressure2Plot]);
+        for (const StaticLayer* layer : m_layers)
+            if (layer)
+                range = layer->extendRange(i, range);
         chart->fitValues(range);
         chart->setBands(std::move(bands));
     }

@@ -5,29 +5,39 @@
 // as a strip at the bottom of the pressure plots. A cursor line follows the mouse on all plots.
 #pragma once
 
-#include "decimate.hpp"
-#include "history.hpp"
+#include "plot/decimate.hpp"
+#include "sim/history.hpp"
 
 #include <QList>
 #include <QPointF>
+#include <QPointer>
 #include <QWidget>
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 class QLabel;
 
 namespace hsui {
 
 class DisplayUnits;
-class FamilyOverlay;
-class ReferenceOverlay;
 class SignalChart;
+class StaticLayer;
 
 class PlotPanel : public QWidget {
     Q_OBJECT
 public:
+    // The plots, top to bottom, show style::plottedKeys: v, y, p1, p2.
     static constexpr int plotCount = 4;
+    static constexpr int pressure1Plot = 2;
+    static constexpr int pressure2Plot = 3;
+    // The plot that shows signal `signal` (its index in plottedKeys): with the pressures overlaid,
+    // P2 is drawn in P1's plot and the fourth plot is hidden.
+    static constexpr int plotShowing(int signal, bool overlayPressures)
+    {
+        return overlayPressures && signal == pressure2Plot ? pressure1Plot : signal;
+    }
 
     explicit PlotPanel(const DisplayUnits& units, QWidget* parent = nullptr);
 
@@ -39,14 +49,13 @@ public:
     void setAutoscale(bool on);
     bool autoscale() const;
 
-    // Redraw from the history (call once per frame when new samples arrived).
+    // Redraw from the history (call once per frame when new samples arrived): the live curves and
+    // every static layer (a family, a pinned reference), whose values widen the autoscale.
     void refresh(const History& history);
-    // A family drawn into these plots (updated and included in autoscale by refresh()); may be null.
-    void setFamilyOverlay(FamilyOverlay* family) { m_family = family; }
+    // A static layer drawn into these plots; a StaticLayer adds itself when it is made.
+    void addLayer(StaticLayer* layer);
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
-    // A pinned reference run, drawn under the live curves and brought up to date on refresh.
-    void setReferenceOverlay(ReferenceOverlay* overlay) { m_referenceOverlay = overlay; }
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
@@ -66,7 +75,7 @@ private:
     void restyle();
 
     const DisplayUnits& m_units;
-    FamilyOverlay* m_family = nullptr;
+    std::vector<QPointer<StaticLayer>> m_layers;
     std::array<SignalChart*, plotCount> m_charts{};
     std::array<const hs::SignalSpec*, plotCount> m_signals{};
     DigestRequest m_request;
@@ -74,7 +83,6 @@ private:
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;
-    ReferenceOverlay* m_referenceOverlay = nullptr;
     double m_cursorTime = std::nan("");
     std::array<QString, plotCount> m_titles;
 };

@@ -1,7 +1,7 @@
 // One live plot with overlay bands and a cursor (see signalchart.hpp).
-#include "signalchart.hpp"
+#include "plot/signalchart.hpp"
 
-#include "figurestyle.hpp"
+#include "render/figurestyle.hpp"
 
 #include <QChart>
 #include <QContextMenuEvent>

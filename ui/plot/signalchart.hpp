@@ -5,7 +5,7 @@
 // axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
 #pragma once
 
-#include "decimate.hpp"
+#include "plot/decimate.hpp"
 
 #include <QChartView>
 #include <QColor>

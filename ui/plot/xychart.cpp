@@ -1,5 +1,5 @@
 // An x-y plot with line and marker series (see xychart.hpp).
-#include "xychart.hpp"
+#include "plot/xychart.hpp"
 
 #include <QChart>
 #include <QFont>

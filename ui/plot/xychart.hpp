@@ -5,7 +5,7 @@
 // API names no Qt Charts type, so the views that use it stay free of Qt Charts.
 #pragma once
 
-#include "decimate.hpp"
+#include "plot/decimate.hpp"
 
 #include <QChartView>
 #include <QColor>

@@ -1,10 +1,10 @@
 // The pinned reference run and its actions (see referencerun.hpp).
 #include "reference/referencerun.hpp"
 
-#include "displayunits.hpp"
+#include "units/displayunits.hpp"
 #include "qtext.hpp"
-#include "referenceoverlay.hpp"
-#include "simcontroller.hpp"
+#include "plot/referenceoverlay.hpp"
+#include "sim/simcontroller.hpp"
 
 #include <QAction>
 #include <QStringList>

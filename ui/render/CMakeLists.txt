@@ -2,9 +2,11 @@
 # Qt Svg only, no Widgets and no Charts, so that hydroservo-cli can draw without a display.
 add_library(hs_render STATIC
   figurestyle.hpp
+  decimate.cpp decimate.hpp
   figurerenderer.cpp figurerenderer.hpp
 )
-target_include_directories(hs_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Included by path from ui/: "render/figurerenderer.hpp".
+target_include_directories(hs_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hs_render
   PUBLIC hs_model Qt6::Gui
   PRIVATE Qt6::Svg hs_warnings)

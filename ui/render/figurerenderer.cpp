@@ -1,14 +1,16 @@
 // Static figures drawn with QPainter (see figurerenderer.hpp). The layout is computed once from
 // the data (value ranges and ticks decide the width of the tick labels, hence the left margin);
 // drawing then follows it: title, legend, four panels (grid, bands, curves, frame, ticks, axis
-// titles), the time axis under the last panel. Curves are reduced to the minimum and maximum of
-// each pixel column, in time order, so that a long run draws as fast as a short one and looks the
-// same as the GUI's decimated plots.
-#include "figurerenderer.hpp"
+// titles), the time axis under the last panel. Curves and bands go through the decimator of the
+// live plots (render/decimate.hpp: the extremes of each pixel column, close runs merged, a density
+// when the runs are too many), so that a long run draws as fast as a short one and a figure shows
+// what the GUI shows.
+#include "render/figurerenderer.hpp"
 
 #include "atomic_file.hpp"
 
-#include "figurestyle.hpp"
+#include "render/decimate.hpp"
+#include "render/figurestyle.hpp"
 
 #include <QBuffer>
 #include <QFont>
@@ -78,19 +80,14 @@ QFont fontPx(double px)
     return font;
 }
 
-double readSignal(std::size_t panel, const hs::Sample& s)
-{
-    switch (panel) {
-    case 0: return s.v;
-    case 1: return s.y;
-    case 2: return s.p1;
-    default: return s.p2;
-    }
-}
-
 const hs::SignalSpec& panelSignal(std::size_t panel)
 {
     return *hs::findSignal(style::plottedKeys[panel]);
+}
+
+double readSignal(std::size_t panel, const hs::Sample& s)
+{
+    return panelSignal(panel).read(s);
 }
 
 QString valueTitle(std::size_t panel)
@@ -241,30 +238,6 @@ Layout computeLayout(const Figure& figure, QSize size)
     return L;
 }
 
-// Runs of samples where flag holds, as time intervals; runs closer than minGap are merged (the
-// rule of the GUI's flagIntervals).
-template <typename Flag>
-std::vector<std::pair<double, double>> intervals(std::span<const hs::Sample> samples, Flag flag, double minGap)
-{
-    std::vector<std::pair<double, double>> runs;
-    bool inRun = false;
-    for (const hs::Sample& s : samples) {
-        const bool on = flag(s);
-        if (on && !inRun) {
-            if (!runs.empty() && s.t - runs.back().second < minGap)
-                runs.back().second = s.t;
-            else
-                runs.emplace_back(s.t, s.t);
-            inRun = true;
-        } else if (on) {
-            runs.back().second = s.t;
-        } else {
-            inRun = false;
-        }
-    }
-    return runs;
-}
-
 // Fill [from, to] of a panel between the heights y0 and y1 (at least 1.5 pixels wide).
 void fillInterval(QPainter& painter, const FigureLayout& fig, const QRectF& area, std::pair<double, double> iv,
                   double y0, double y1)
@@ -274,38 +247,50 @@ void fillInterval(QPainter& painter, const FigureLayout& fig, const QRectF& area
     painter.drawRect(QRectF(x0, y0, x1 - x0, y1 - y0) & area);
 }
 
-// The curve of one signal reduced to the minimum and maximum of each pixel column, in time order.
-QPolygonF decimatedCurve(std::span<const hs::Sample> samples, std::size_t panel, const FigureLayout& fig,
-                         const Axis& axis, const QRectF& area)
+// One panel's signal of one curve through the decimator of the live plots (render/decimate.hpp):
+// at most two points per pixel column, and the stuck, end-stop and cavitation shading, with the
+// same merging of close runs and the same density view when the runs are too many to tell apart.
+struct PanelDigest {
+    QPolygonF curve;               // pixels
+    Shading stuck, stop, cavitation;
+};
+
+PanelDigest panelDigest(std::span<const hs::Sample> samples, std::size_t panel, const FigureLayout& fig,
+                        const Axis& axis, const QRectF& area)
 {
-    QPolygonF points;
-    const auto point = [&](const hs::Sample& s) {
-        return QPointF(fig.xAt(s.t), axis.toY(readSignal(panel, s), area));
-    };
-    if (samples.size() <= 2 * static_cast<std::size_t>(area.width())) {
-        points.reserve(static_cast<qsizetype>(samples.size()));
-        for (const hs::Sample& s : samples)
-            points.append(point(s));
-        return points;
+    DigestRequest request;
+    request.t0 = fig.t0;
+    request.t1 = fig.t1;
+    request.columns = std::max(1, static_cast<int>(std::lround(area.width())));
+    request.values = {panelSignal(panel).read};
+    request.yFactors = {1.0};
+    request.flags = {[](const hs::Sample& x) { return x.stuck(); }, [](const hs::Sample& x) { return x.atStop(); },
+                     panel == 2 ? FlagRead([](const hs::Sample& x) { return x.cavitating1; })
+                                : FlagRead([](const hs::Sample& x) { return x.cavitating2; })};
+    Digest d;
+    const std::span<const hs::Sample> pieces[] = {samples};
+    digest(pieces, request, d);
+    PanelDigest out;
+    out.curve.reserve(d.points[0].size());
+    for (const QPointF& pt : d.points[0])
+        out.curve.append(QPointF(fig.xAt(pt.x()), axis.toY(pt.y(), area)));
+    out.stuck = std::move(d.shadings[0]);
+    out.stop = std::move(d.shadings[1]);
+    out.cavitation = std::move(d.shadings[2]);
+    return out;
+}
+
+// Fill every interval of a shading between the heights y0 and y1, its weight scaling the colour's
+// opacity (a column 10 % stuck is drawn at a tenth of the colour).
+void fillShading(QPainter& painter, const FigureLayout& fig, const QRectF& area, const Shading& shading, QColor color,
+                 double y0, double y1)
+{
+    const int alpha = color.alpha();
+    for (std::size_t i = 0; i < shading.intervals.size(); ++i) {
+        color.setAlpha(std::max(1, static_cast<int>(std::lround(alpha * shading.weights[i]))));
+        painter.setBrush(color);
+        fillInterval(painter, fig, area, {shading.intervals[i].from, shading.intervals[i].to}, y0, y1);
     }
-    points.reserve(static_cast<qsizetype>(4 * area.width()));
-    std::size_t begin = 0;
-    while (begin < samples.size()) {
-        const double column = std::floor(fig.xAt(samples[begin].t));
-        std::size_t end = begin, iMin = begin, iMax = begin;
-        while (end < samples.size() && std::floor(fig.xAt(samples[end].t)) == column) {
-            if (readSignal(panel, samples[end]) < readSignal(panel, samples[iMin]))
-                iMin = end;
-            if (readSignal(panel, samples[end]) > readSignal(panel, samples[iMax]))
-                iMax = end;
-            ++end;
-        }
-        points.append(point(samples[std::min(iMin, iMax)]));
-        if (iMin != iMax)
-            points.append(point(samples[std::max(iMin, iMax)]));
-        begin = end;
-    }
-    return points;
 }
 
 void drawLegend(QPainter& painter, const Figure& figure, const Layout& L)
@@ -353,35 +338,26 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
 
     // Bands: stuck (full height, or one lane per member), end stop (top strip), cavitation
     // (bottom strip of the pressure panels).
-    const double minGap = (fig.t1 - fig.t0) / std::max(1.0, area.width());
     const double strip = std::min(style::bandStrip * s, area.height() / 6);
     painter.setPen(Qt::NoPen);
     const std::size_t members = figure.curves.size();
     const double lane = figure.family() ? std::min(5.0 * s, area.height() / 3 / static_cast<double>(members)) : 0;
+    std::vector<PanelDigest> digests;
+    digests.reserve(members);
     for (std::size_t k = 0; k < members; ++k) {
-        const auto samples = figure.curves[k].samples;
-        const auto stuck = intervals(samples, [](const hs::Sample& x) { return x.stuck(); }, minGap);
+        digests.push_back(panelDigest(figure.curves[k].samples, p, fig, axis, area));
+        const PanelDigest& d = digests.back();
         if (figure.family()) {
             QColor c = style::familyColor(k, members);
             c.setAlpha(170);
-            painter.setBrush(c);
             const double y0 = area.top() + strip + static_cast<double>(k) * lane;
-            for (const auto& iv : stuck)
-                fillInterval(painter, fig, area, iv, y0, y0 + lane);
+            fillShading(painter, fig, area, d.stuck, c, y0, y0 + lane);
         } else {
-            painter.setBrush(style::stuckColor);
-            for (const auto& iv : stuck)
-                fillInterval(painter, fig, area, iv, area.top(), area.bottom());
+            fillShading(painter, fig, area, d.stuck, style::stuckColor, area.top(), area.bottom());
         }
-        painter.setBrush(style::stopColor);
-        for (const auto& iv : intervals(samples, [](const hs::Sample& x) { return x.atStop(); }, minGap))
-            fillInterval(painter, fig, area, iv, area.top(), area.top() + strip);
-        if (p >= 2) {
-            painter.setBrush(style::cavitationColor);
-            const auto cavitating = [p](const hs::Sample& x) { return p == 2 ? x.cavitating1 : x.cavitating2; };
-            for (const auto& iv : intervals(samples, cavitating, minGap))
-                fillInterval(painter, fig, area, iv, area.bottom() - strip, area.bottom());
-        }
+        fillShading(painter, fig, area, d.stop, style::stopColor, area.top(), area.top() + strip);
+        if (p >= 2)
+            fillShading(painter, fig, area, d.cavitation, style::cavitationColor, area.bottom() - strip, area.bottom());
     }
 
     // Curves, clipped to the plot area.
@@ -395,7 +371,7 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
         QPen pen(color, std::max(1.0, width));
         pen.setJoinStyle(Qt::RoundJoin);
         painter.setPen(pen);
-        painter.drawPolyline(decimatedCurve(figure.curves[k].samples, p, fig, axis, area));
+        painter.drawPolyline(digests[k].curve);
     }
     painter.restore();
 

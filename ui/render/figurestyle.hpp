@@ -1,8 +1,7 @@
 // The look of HydroServo's plots, declared once: the colours of the four signals, the bands (stuck,
-// end stop, cavitation), the family palette, the axis and grid colours and the font sizes. The
-// values are those of the live GUI plots (ui/plot/plotpanel.cpp and the Qt Charts light theme they
-// use), so that a figure rendered headlessly looks like the GUI; the GUI can include this header
-// to take them from here.
+// end stop, cavitation), the family palette, the axis and grid colours and the font sizes. The live
+// plots (ui/plot/) and the headless figures (figurerenderer.cpp) both take them from here; the grid
+// and text colours are those of the Qt Charts light theme the live plots use.
 #pragma once
 
 #include <QColor>
@@ -16,19 +15,19 @@ namespace hsui::style {
 // The plotted signals, top to bottom, as in the GUI.
 inline constexpr std::array<const char*, 4> plottedKeys = {"v", "y", "p1", "p2"};
 
-// Curve colours of the signals (plotpanel.cpp plotColors).
+// Curve colours of the signals.
 inline const std::array<QColor, 4> signalColors = {QColor(20, 90, 200), QColor(20, 140, 60),
                                                    QColor(200, 40, 40), QColor(130, 40, 170)};
 
 // Bands: stuck shading over the full height, end stop as a strip at the top, cavitation as a
-// strip at the bottom of the pressure plots (plotpanel.cpp).
+// strip at the bottom of the pressure plots.
 inline const QColor stuckColor(90, 140, 255, 55);
 inline const QColor stopColor(255, 140, 0, 200);
 inline const QColor cavitationColor(230, 0, 0, 200);
 
 // Members of a family, in the order of their values: a sequence from dark blue through green and
-// orange to dark red, so that the order of the values reads from the colours (the GUI has no family
-// palette yet). A family of n members takes n colours spread over the whole sequence.
+// orange to dark red, so that the order of the values reads from the colours. A family of n members
+// takes n colours spread over the whole sequence.
 inline const std::array<QColor, 8> familyColors = {
     QColor(0, 60, 150),  QColor(0, 130, 200), QColor(0, 150, 110), QColor(110, 165, 0),
     QColor(225, 160, 0), QColor(235, 100, 0), QColor(205, 30, 40), QColor(130, 0, 50)};
@@ -46,7 +45,6 @@ inline QColor familyColor(std::size_t i, std::size_t n)
 inline const QColor background(255, 255, 255);
 inline const QColor plotFrame(180, 180, 186);
 inline const QColor gridColor(226, 226, 230);
-inline const QColor zeroLineColor(190, 190, 196);
 inline const QColor textColor(64, 64, 68);
 inline const QColor titleColor(30, 30, 34);
 

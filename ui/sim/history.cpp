@@ -1,5 +1,5 @@
 // Ring buffer of output samples with a fixed capacity (see history.hpp).
-#include "history.hpp"
+#include "sim/history.hpp"
 
 #include <algorithm>
 

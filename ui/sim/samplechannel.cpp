@@ -1,5 +1,5 @@
 // Bounded buffer from the model thread to the GUI thread (see samplechannel.hpp).
-#include "samplechannel.hpp"
+#include "sim/samplechannel.hpp"
 
 #include <algorithm>
 

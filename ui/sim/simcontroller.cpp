@@ -1,7 +1,7 @@
 // GUI-side controller of the model thread (see simcontroller.hpp).
-#include "simcontroller.hpp"
+#include "sim/simcontroller.hpp"
 
-#include "simworker.hpp"
+#include "sim/simworker.hpp"
 #include "units.hpp"
 
 #include <QMetaObject>
@@ -110,11 +110,6 @@ void SimController::setMaxSpeed(bool on)
     m_worker->setMaxSpeed(on);
 }
 
-void SimController::setFrameRate(int hz)
-{
-    m_frameTimer.setInterval(1000 / std::max(1, hz));
-}
-
 void SimController::drain()
 {
     m_drained.samples.clear();
@@ -128,7 +123,6 @@ void SimController::drain()
     m_samplesReceived += m_drained.samples.size();
     if (m_drained.hasStatus)
         m_status = std::move(m_drained.status);
-    ++m_framesDrained;
     emit frameReady();
 }
 

@@ -4,8 +4,8 @@
 // is visible through the accessors and signals below).
 #pragma once
 
-#include "history.hpp"
-#include "samplechannel.hpp"
+#include "sim/history.hpp"
+#include "sim/samplechannel.hpp"
 #include "scenario.hpp"
 
 #include <QObject>
@@ -40,7 +40,6 @@ public:
     void step();
     void setSpeed(double realTimeFactor);
     void setMaxSpeed(bool on);
-    void setFrameRate(int hz);
 
     bool isRunning() const { return m_running; }
     double speed() const { return m_speed; }
@@ -51,7 +50,6 @@ public:
     // The latest status from the model thread (parameters as applied there, counters, time).
     const ModelStatus& modelStatus() const { return m_status; }
     std::uint64_t samplesReceived() const { return m_samplesReceived; }
-    std::uint64_t framesDrained() const { return m_framesDrained; }
     double timeScale() const { return m_timeScale; } // T_c [s]
 
     // The scenario that reproduces the recorded history from t = 0 with the CLI, and whether it
@@ -89,7 +87,6 @@ private:
     std::uint64_t m_generation = 0;
     std::uint64_t m_parameterVersion = 0;
     std::uint64_t m_samplesReceived = 0;
-    std::uint64_t m_framesDrained = 0;
     int m_changesSinceReset = 0;
     double m_lastChangeTime = 0;
 };

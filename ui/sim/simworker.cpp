@@ -1,5 +1,5 @@
 // The model thread's worker: paced integration of the hs::Simulator (see simworker.hpp).
-#include "simworker.hpp"
+#include "sim/simworker.hpp"
 
 #include <QTimer>
 

@@ -9,7 +9,7 @@
 // published stay valid.
 #pragma once
 
-#include "samplechannel.hpp"
+#include "sim/samplechannel.hpp"
 
 #include <QObject>
 #include <QString>

@@ -1,7 +1,7 @@
 // Labels, curves and exports of a family of runs (see family.hpp).
-#include "family.hpp"
+#include "study/family.hpp"
 
-#include "figurerenderer.hpp"
+#include "render/figurerenderer.hpp"
 #include "qtext.hpp"
 
 #include <QDir>

@@ -4,8 +4,8 @@
 // carries its scenario file beside it) and the figure through the headless renderer.
 #pragma once
 
-#include "exporter.hpp"
-#include "familyoverlay.hpp"
+#include "io/exporter.hpp"
+#include "plot/familyoverlay.hpp"
 #include "study.hpp"
 
 #include <QString>

@@ -1,12 +1,12 @@
 // The frequency response window (see frequencywindow.hpp).
-#include "frequencywindow.hpp"
+#include "study/frequencywindow.hpp"
 
 #include "appsettings.hpp"
 #include "atomic_file.hpp"
-#include "figurestyle.hpp"
-#include "frequencychart.hpp"
+#include "render/figurestyle.hpp"
+#include "plot/frequencychart.hpp"
 #include "qtext.hpp"
-#include "studyrunner.hpp"
+#include "study/studyrunner.hpp"
 
 #include <QCheckBox>
 #include <QDir>

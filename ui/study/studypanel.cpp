@@ -1,10 +1,10 @@
 // The study panel: description, family legend, family computation and export (see studypanel.hpp).
-#include "studypanel.hpp"
+#include "study/studypanel.hpp"
 
 #include "appsettings.hpp"
-#include "familyoverlay.hpp"
+#include "plot/familyoverlay.hpp"
 #include "qtext.hpp"
-#include "studyrunner.hpp"
+#include "study/studyrunner.hpp"
 
 #include <QDir>
 #include <QFileDialog>

@@ -9,7 +9,7 @@
 // so that the time axis holds still over the family and Run draws the current parameters over it.
 #pragma once
 
-#include "family.hpp"
+#include "study/family.hpp"
 
 #include <QWidget>
 

@@ -1,5 +1,5 @@
 // The background study runner (see studyrunner.hpp).
-#include "studyrunner.hpp"
+#include "study/studyrunner.hpp"
 
 #include <QMetaObject>
 

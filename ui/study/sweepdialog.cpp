@@ -1,8 +1,8 @@
 // The parameter sweep dialog (see sweepdialog.hpp).
-#include "sweepdialog.hpp"
+#include "study/sweepdialog.hpp"
 
 #include "qtext.hpp"
-#include "studyrunner.hpp"
+#include "study/studyrunner.hpp"
 
 #include <QComboBox>
 #include <QDialogButtonBox>

@@ -9,7 +9,7 @@
 // show stays as it was, and the dialog says how many runs had finished.
 #pragma once
 
-#include "family.hpp"
+#include "study/family.hpp"
 
 #include <QDialog>
 

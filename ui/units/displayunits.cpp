@@ -1,5 +1,5 @@
 // Nondimensional or physical display units (see displayunits.hpp).
-#include "displayunits.hpp"
+#include "units/displayunits.hpp"
 
 #include "qtext.hpp"
 

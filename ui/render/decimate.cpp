@@ -1,5 +1,5 @@
-// One-pass min/max decimation and flag shading of a history window (see decimate.hpp).
-#include "decimate.hpp"
+// One-pass min/max decimation and flag shading of a window of samples (see decimate.hpp).
+#include "render/decimate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +25,7 @@ void extend(Range& r, double v)
 
 } // namespace
 
-void digest(const History& history, std::size_t first, std::size_t last, const DigestRequest& request, Digest& out)
+void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestRequest& request, Digest& out)
 {
     const std::size_t nSignals = request.values.size();
     const std::size_t nFlags = request.flags.size();
@@ -45,7 +45,10 @@ void digest(const History& history, std::size_t first, std::size_t last, const D
     std::vector<int> allCount(static_cast<std::size_t>(columns), 0);
 
     // Few samples: every one is a point.
-    const bool everyPoint = last - first <= 2 * static_cast<std::size_t>(columns);
+    std::size_t count = 0;
+    for (const auto& piece : pieces)
+        count += piece.size();
+    const bool everyPoint = count <= 2 * static_cast<std::size_t>(columns);
     std::vector<ColumnExtremes> ext(nSignals);
     long column = -1;
     auto flush = [&] {
@@ -65,7 +68,7 @@ void digest(const History& history, std::size_t first, std::size_t last, const D
     };
 
     std::size_t index = 0;
-    for (const auto& segment : history.segments(first, last)) {
+    for (const auto& segment : pieces) {
         for (const hs::Sample& s : segment) {
             const long c = std::clamp(static_cast<long>(std::floor((s.t - request.t0) / columnTime)), 0L,
                                       static_cast<long>(columns) - 1);

@@ -1,0 +1,144 @@
+// A layer of frozen runs in the live plots (see staticlayer.hpp).
+#include "plot/staticlayer.hpp"
+
+#include "plot/signalchart.hpp"
+#include "render/figurestyle.hpp"
+#include "units/displayunits.hpp"
+
+#include <QChart>
+#include <QLegend>
+#include <QLegendMarker>
+#include <QLineSeries>
+
+#include <algorithm>
+
+namespace hsui {
+
+StaticLayer::StaticLayer(PlotPanel& plots, const DisplayUnits& units, QObject* parent)
+    : QObject(parent), m_plots(plots), m_units(units)
+{
+    for (const char* key : style::plottedKeys) {
+        m_request.values.push_back(hs::findSignal(key)->read);
+        m_request.yFactors.push_back(1.0);
+    }
+    m_plots.addLayer(this);
+}
+
+StaticLayer::~StaticLayer() = default;
+
+void StaticLayer::attach(QChart* chart, QLineSeries* series)
+{
+    chart->addSeries(series);
+    for (QAbstractAxis* axis : chart->axes())
+        series->attachAxis(axis);
+    for (QLegendMarker* marker : chart->legend()->markers(series))
+        marker->setVisible(false);
+    attached(chart, series);
+}
+
+void StaticLayer::attached(QChart*, QLineSeries*) {}
+
+StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces)
+{
+    std::size_t count = 0;
+    for (const auto& piece : pieces)
+        count += piece.size();
+    Run& run = m_runs.emplace_back();
+    run.label = label;
+    run.history = History(std::max<std::size_t>(1, count));
+    for (const auto& piece : pieces)
+        run.history.append(piece);
+    for (int i = 0; i < PlotPanel::plotCount; ++i) {
+        QChart* chart = m_plots.chart(i)->chart();
+        auto* series = new QLineSeries(chart);
+        series->setName(label);
+        series->setPen(pen(m_runs.size() - 1, i, false));
+        attach(chart, series);
+        run.series[static_cast<std::size_t>(i)] = series;
+    }
+    m_dirty = true;
+    return run;
+}
+
+void StaticLayer::clearRuns()
+{
+    for (Run& run : m_runs)
+        for (QLineSeries* series : run.series) {
+            if (series && series->chart())
+                series->chart()->removeSeries(series);
+            delete series;
+        }
+    m_runs.clear();
+    m_ranges = {};
+    m_dirty = true;
+}
+
+QList<QPointF> StaticLayer::points(int run, int plot) const
+{
+    const QLineSeries* s = m_runs.at(static_cast<std::size_t>(run)).series[static_cast<std::size_t>(plot)];
+    return s ? s->points() : QList<QPointF>{};
+}
+
+void StaticLayer::update(double t0, double t1, int columns, bool overlayPressures)
+{
+    if (m_runs.empty())
+        return;
+    std::array<double, PlotPanel::plotCount + 1> factors{m_units.timeFactor()};
+    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
+        factors[k + 1] = m_units.factor(*hs::findSignal(style::plottedKeys[k]));
+    if (!m_dirty && t0 == m_t0 && t1 == m_t1 && columns == m_columns && factors == m_factors &&
+        overlayPressures == m_overlay)
+        return;
+    m_t0 = t0;
+    m_t1 = t1;
+    m_columns = columns;
+    m_factors = factors;
+    m_overlay = overlayPressures;
+    m_dirty = false;
+
+    // Decimate every run over the window, all four signals in one pass.
+    m_request.t0 = t0;
+    m_request.t1 = t1;
+    m_request.columns = columns;
+    m_request.xFactor = factors[0];
+    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
+        m_request.yFactors[k] = factors[k + 1];
+    m_ranges = {};
+    for (std::size_t r = 0; r < m_runs.size(); ++r) {
+        Run& run = m_runs[r];
+        const auto [first, last] = run.history.spanning(t0, t1);
+        digest(run.history, first, last, m_request, m_digest);
+        for (int i = 0; i < PlotPanel::plotCount; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            QLineSeries* series = run.series[k];
+            series->replace(m_digest.points[k]);
+            // The plot that shows this signal now (P2 joins P1's plot when they are overlaid).
+            const int shown = PlotPanel::plotShowing(i, overlayPressures);
+            QChart* wanted = m_plots.chart(shown)->chart();
+            if (series->chart() != wanted) {
+                series->chart()->removeSeries(series);
+                attach(wanted, series);
+            }
+            series->setPen(pen(r, i, shown != i));
+            const Range range = m_digest.ranges[k];
+            Range& total = m_ranges[static_cast<std::size_t>(shown)];
+            if (range.valid)
+                total = total.valid ? Range{std::min(total.min, range.min), std::max(total.max, range.max), true}
+                                    : range;
+        }
+    }
+}
+
+Range StaticLayer::extendRange(int plot, Range live) const
+{
+    if (m_runs.empty())
+        return live;
+    const Range r = m_ranges[static_cast<std::size_t>(plot)];
+    if (!r.valid)
+        return live;
+    if (!live.valid)
+        return r;
+    return {std::min(live.min, r.min), std::max(live.max, r.max), true};
+}
+
+} // namespace hsui

@@ -1,0 +1,88 @@
+// A layer of frozen runs drawn into the four live plots: a family of runs (the paper's Figs 7, 9,
+// 13, 14) or a pinned reference run. Each run is its own copy of the samples (nothing is shared
+// with the live history, which goes on and may be reset) with one line series per plot, attached
+// to the plot's own axes so that the layer and the live run share the time and value axes. Like
+// the live curves, each run is decimated to at most two points per pixel column (the one digest of
+// render/decimate.hpp) and handed to its series in one replace(), and only when the visible window,
+// the plot width, the units or the overlay of the pressures changed, not on every frame. Its value
+// ranges widen each plot's autoscale (extendRange).
+//
+// The panel owns the list of layers (a layer adds itself on construction) and calls update() and
+// extendRange() on refresh; what differs between a family and a reference (pens, the order of
+// drawing, a legend) is the subclass's.
+#pragma once
+
+#include "plot/decimate.hpp"
+#include "plot/plotpanel.hpp"
+#include "sim/history.hpp"
+
+#include <QList>
+#include <QObject>
+#include <QPen>
+#include <QPointF>
+#include <QString>
+
+#include <array>
+#include <span>
+#include <vector>
+
+class QChart;
+class QLineSeries;
+
+namespace hsui {
+
+class DisplayUnits;
+
+class StaticLayer : public QObject {
+    Q_OBJECT
+public:
+    StaticLayer(PlotPanel& plots, const DisplayUnits& units, QObject* parent = nullptr);
+    ~StaticLayer() override;
+
+    // Bring the series up to date with the plots' window [t0, t1] (nondimensional) and their width
+    // in pixel columns; re-decimates only when something changed.
+    void update(double t0, double t1, int columns, bool overlayPressures);
+    // The live range of a plot widened by the layer's values in the window (display units).
+    Range extendRange(int plot, Range live) const;
+
+    int runCount() const { return static_cast<int>(m_runs.size()); }
+    // The points on show of a run in a plot (display units), for the tests.
+    QList<QPointF> points(int run, int plot) const;
+
+protected:
+    struct Run {
+        QString label;
+        History history;
+        std::array<QLineSeries*, PlotPanel::plotCount> series{};
+    };
+
+    // A run: a copy of the samples in `pieces` (time order) and one series per plot.
+    Run& addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces);
+    void clearRuns();
+    const std::vector<Run>& runs() const { return m_runs; }
+    PlotPanel& plots() const { return m_plots; }
+
+    // The pen of a run's series in a plot; `overlaid` is true for P2 drawn in the P1 plot.
+    virtual QPen pen(std::size_t run, int plot, bool overlaid) const = 0;
+    // Called when a series has been added to a chart (on its axes, without a legend entry).
+    virtual void attached(QChart* chart, QLineSeries* series);
+
+private:
+    void attach(QChart* chart, QLineSeries* series);
+
+    PlotPanel& m_plots;
+    const DisplayUnits& m_units;
+    std::vector<Run> m_runs;
+    std::array<Range, PlotPanel::plotCount> m_ranges{};
+    // What the series were last decimated for: the window, the width, the factors of time and
+    // of the four signals, and the overlay.
+    double m_t0 = 0, m_t1 = 0;
+    int m_columns = 0;
+    std::array<double, PlotPanel::plotCount + 1> m_factors{};
+    bool m_overlay = false;
+    bool m_dirty = true;
+    DigestRequest m_request;
+    Digest m_digest;
+};
+
+} // namespace hsui

@@ -1,0 +1,61 @@
+// Reduction of a window of samples to what a plot can show, in one pass over the samples; the one
+// decimator of the live plots, the overlays, the friction views and the rendered figures:
+//   - each signal to at most two points per pixel column (the minimum and the maximum of the
+//     column, in time order), so Qt Charts never draws more than about twice the plot width;
+//   - each flag (stuck, at a stop, cavitating) to shading: its runs, merged across gaps under one
+//     column; or, when the runs are too many to tell apart (a long window), one interval per
+//     column weighted by the flagged fraction of its samples, so 10 % stuck never looks 100 %.
+// One pass matters: a long window holds hundreds of thousands of 96-byte samples, and memory
+// traffic, not arithmetic, sets the cost.
+#pragma once
+
+#include "signals.hpp"
+
+#include <QList>
+#include <QPointF>
+
+#include <span>
+#include <vector>
+
+namespace hsui {
+
+struct Interval {
+    double from = 0;
+    double to = 0;
+};
+
+// Intervals (nondimensional time), each with a weight in (0, 1].
+struct Shading {
+    std::vector<Interval> intervals;
+    std::vector<float> weights;
+};
+
+struct Range {
+    double min = 0;
+    double max = 0;
+    bool valid = false;
+};
+
+using SignalRead = double (*)(const hs::Sample&);
+using FlagRead = bool (*)(const hs::Sample&);
+
+struct DigestRequest {
+    double t0 = 0, t1 = 1;          // the window, nondimensional
+    int columns = 1;                // pixel columns of the plot area
+    double xFactor = 1;             // display factor of time
+    std::vector<SignalRead> values;
+    std::vector<double> yFactors;   // display factor per signal
+    std::vector<FlagRead> flags;
+};
+
+struct Digest {
+    std::vector<QList<QPointF>> points; // per signal, display units
+    std::vector<Range> ranges;          // per signal, display units
+    std::vector<Shading> shadings;      // per flag
+};
+
+// The samples in `pieces`, in time order (a ring buffer's window comes in two pieces); `out` keeps
+// its allocations from frame to frame.
+void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestRequest& request, Digest& out);
+
+} // namespace hsui
