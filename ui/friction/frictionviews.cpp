@@ -9,6 +9,8 @@
 #include "sim/simcontroller.hpp"
 #include "plot/xychart.hpp"
 
+#include "friction.hpp"
+
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QVBoxLayout>
@@ -55,6 +57,8 @@ void extend(Range& r, double v)
 }
 
 bool isStuck(const hs::Sample& s) { return s.stuck(); }
+// The state (p1, p2, y, v) of a sample, for the friction law's state-dependent terms.
+hs::StateVector stateOf(const hs::Sample& s) { return {s.p1, s.p2, s.y, s.v}; }
 double drivingForce(const hs::Sample& s) { return s.drivingForce; }
 
 // A titled column of the views.
@@ -165,8 +169,10 @@ void FrictionViews::drawTrajectories()
     const double fv = m_units.factor(hs::PhysicalDim::Velocity);
     const double fy = m_units.factor(hs::PhysicalDim::Displacement);
     const double ff = m_units.factor(hs::PhysicalDim::Force);
-    const double fc = p.coulomb * ff;
-    const double fs = p.stiction * ff;
+    // The threshold of the newest state (the law may move it with the pressures).
+    const hs::StateVector now = history.empty() ? hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}
+                                                : stateOf(history.back());
+    const double fs = hs::stictionLimit(p, now) * ff;
 
     // The recent trajectories, walking back from the newest sample until the window or the budget
     // ends; thinned to a pixel with the current axes.
@@ -213,10 +219,18 @@ void FrictionViews::drawTrajectories()
     // Axes first: the characteristic's branches run to the edges of the velocity axis.
     m_fv->fit(vRange, fRange, true, true);
     m_phase->fit(yRange, vRange, false, true);
-    const double vLeft = m_fv->xMin(), vRight = m_fv->xMax();
-    m_fv->replace(m_fvNegative, {QPointF(vLeft, -fc), QPointF(0.0, -fc)});
-    m_fv->replace(m_fvSegment, {QPointF(0.0, -fs), QPointF(0.0, fs)});
-    m_fv->replace(m_fvPositive, {QPointF(0.0, fc), QPointF(vRight, fc)});
+    // The characteristic of the law (friction.hpp) over the velocity axis.
+    const hs::FrictionCharacteristic law = hs::frictionCharacteristic(p, m_fv->xMin() / fv, m_fv->xMax() / fv, now);
+    const auto scaled = [fv, ff](const std::vector<hs::FrictionCharacteristic::Point>& points) {
+        QList<QPointF> out;
+        out.reserve(static_cast<qsizetype>(points.size()));
+        for (const auto& [v, f] : points)
+            out.append(QPointF(v * fv, f * ff));
+        return out;
+    };
+    m_fv->replace(m_fvNegative, scaled(law.backward));
+    m_fv->replace(m_fvSegment, scaled(law.stick));
+    m_fv->replace(m_fvPositive, scaled(law.forward));
     m_fv->replace(m_fvTrajectory, m_fvPoints);
     m_phase->replace(m_phTrajectory, m_phPoints);
     m_phase->replace(m_phStuck, m_stuckPoints);
@@ -227,9 +241,9 @@ void FrictionViews::drawTrajectories()
         m_phase->replace(m_phLive, {});
         return;
     }
-    const hs::Sample& now = history.back();
-    m_fv->replace(m_fvLive, {QPointF(now.v * fv, now.friction * ff)});
-    m_phase->replace(m_phLive, {QPointF(now.y * fy, now.v * fv)});
+    const hs::Sample& newest = history.back();
+    m_fv->replace(m_fvLive, {QPointF(newest.v * fv, newest.friction * ff)});
+    m_phase->replace(m_phLive, {QPointF(newest.y * fy, newest.v * fv)});
 }
 
 void FrictionViews::drawDrivingForce()
@@ -237,7 +251,9 @@ void FrictionViews::drawDrivingForce()
     const History& history = m_controller.history();
     const double ff = m_units.factor(hs::PhysicalDim::Force);
     const double tf = m_units.timeFactor();
-    const double fs = m_controller.parameters().stiction * ff;
+    const hs::Parameters& p = m_controller.parameters();
+    const double fs = hs::stictionLimit(p, history.empty() ? hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}
+                                                           : stateOf(history.back())) * ff;
 
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
     // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
@@ -292,7 +308,7 @@ void FrictionViews::drawDrivingForce()
     else if (now.atStop())
         m_margin->setText(tr("at an end stop"));
     else
-        m_margin->setText(tr("slipping: F_f = f_c sgn(v) = %1").arg(formatDisplay(now.friction * ff)));
+        m_margin->setText(tr("slipping: F_f = %1").arg(formatDisplay(now.friction * ff)));
 }
 
 QList<QPointF> FrictionViews::characteristicLine(int index) const

@@ -1,11 +1,12 @@
 // The friction views, for seeing why and when the piston sticks and breaks away (MODEL.md section 3):
 //   1. friction force against velocity (the paper's Fig. 4): the static characteristic of the
-//      current parameters (F_f = +-f_c for v != 0, the segment from -f_s to +f_s at v = 0), the
-//      recent trajectory (v, F_f) faint under it, and the live operating point;
+//      current parameters as the friction law gives it (model/friction.hpp: the sliding branches
+//      for v < 0 and v > 0, the stick band from -f_s to +f_s at v = 0), the recent trajectory
+//      (v, F_f) faint under it, and the live operating point;
 //   2. the phase portrait, velocity against displacement: recent trajectory, a marker where each
 //      stick phase held the piston, and the live point;
 //   3. the driving force F_d = p1 - p2 - K y over the scrolling time window against the lines
-//      +f_s and -f_s, stuck intervals shaded, and the current margin |F_d| - f_s while stuck.
+//      +f_s and -f_s (the law's stiction threshold at the newest state), stuck intervals shaded, and the current margin |F_d| - f_s while stuck.
 // They draw the samples the main plots draw (the controller's history, no second simulation),
 // once per frame, decimated: the trajectories to about one point per pixel travelled, newest first
 // within a point budget; the driving force to two points per pixel column. Values follow the
