@@ -86,16 +86,16 @@ Json fundamentalJson(const Fundamental& f)
 }
 
 // The summary: what was run, the analysis, the counters and events, warnings, wall time.
-std::string summaryJson(const Scenario& scenario, const std::string& source, const Simulator& sim,
-                        const std::vector<Sample>& samples, double simulationSeconds,
-                        double totalSeconds)
+std::string summaryJson(const Scenario& scenario, const std::string& source, const RunOutcome& run,
+                        double simulationSeconds, double totalSeconds)
 {
+    const std::vector<Sample>& samples = run.samples;
     const Analysis a = analyse(samples, scenario.parameters);
     Json j;
     j["scenario"] = scenario.name;
     j["source"] = source;
     j["duration"] = scenario.effectiveDuration();
-    j["output_step"] = sim.outputStep();
+    j["output_step"] = run.outputStep;
     j["samples"] = samples.size();
     j["wall_time_s"] = {{"simulation", simulationSeconds}, {"total", totalSeconds}};
 
@@ -136,7 +136,7 @@ std::string summaryJson(const Scenario& scenario, const std::string& source, con
           {"last_change", a.steady.lastChange}}},
     };
 
-    const Counters& c = sim.counters();
+    const Counters& c = run.counters;
     j["counters"] = {
         {"accepted_steps", c.acceptedSteps}, {"rejected_steps", c.rejectedSteps},
         {"rhs_evaluations", c.rhsEvaluations}, {"restarts", c.restarts},
@@ -149,7 +149,7 @@ std::string summaryJson(const Scenario& scenario, const std::string& source, con
         events[std::string(eventKindName(kind))] = c.eventCount(kind);
     }
     j["events"] = std::move(events);
-    j["warnings"] = sim.warnings();
+    j["warnings"] = run.warnings;
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
@@ -267,29 +267,19 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
 // Run, then write the CSV and the summary.
 std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 {
-    SimulatorOptions options;
-    options.outputStep = m_scenario.effectiveOutputStep();
-    options.recordEvents = false;
-    options.cancel = &InterruptScope::flag();
-    Simulator sim(m_scenario.parameters, options);
-
     const double duration = m_scenario.effectiveDuration();
-    std::vector<Sample> samples;
-    samples.reserve(static_cast<std::size_t>(duration / options.outputStep) + 2);
+    RunOutcome run;
     const Clock::time_point simStart = Clock::now();
-    const AdvanceResult result = runWithProgress(sim, duration, samples, m_err);
+    const std::optional<Failure> failed = simulateScenario(m_scenario, run, &m_err);
     const double simulationSeconds = secondsSince(simStart);
-    if (auto f = InterruptScope::failure("at t = " + formatNumber(sim.time())))
-        return f;
-    if (result.status != AdvanceStatus::Ok) {
-        return Failure{kExitSimulation,
-                       simulationFailureMessage(result.message, sim.time(), sim.state(), sim.mode().motion)};
-    }
+    if (failed)
+        return failed;
+    const std::vector<Sample>& samples = run.samples;
 
     // Both outputs are complete and synced before either replaces its file.
     writeCsvTo(csv, samples);
     if (summary)
-        summary->write(summaryJson(m_scenario, m_source, sim, samples, simulationSeconds, secondsSince(m_start)));
+        summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start)));
     if (auto f = csv.finish())
         return f;
     if (summary)
@@ -309,7 +299,7 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
         notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
     }
-    for (const std::string& warning : sim.warnings())
+    for (const std::string& warning : run.warnings)
         m_err << kProgram << ": warning: " << warning << '\n';
     return std::nullopt;
 }

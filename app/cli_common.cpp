@@ -15,6 +15,7 @@
 #include <cerrno>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <cstdio>
 
 #include <unistd.h>
@@ -39,6 +40,22 @@ std::optional<Failure> parsePositive(std::string_view option, const QString& tex
                                        formatNumber(hi) + "]"};
     out = v;
     return std::nullopt;
+}
+
+std::optional<Failure> parseNumber(std::string_view option, const QString& text, double& out)
+{
+    const std::string s = str(text);
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
+        return Failure{kExitUsage, "--" + std::string(option) + " " + s + ": must be a number"};
+    out = v;
+    return std::nullopt;
+}
+
+std::optional<Failure> parseWhole(std::string_view option, const QString& text, int& out)
+{
+    return parseCount(option, text, std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), out);
 }
 
 std::optional<Failure> parseCount(std::string_view option, const QString& text, int lo, int hi, int& out)
@@ -345,43 +362,26 @@ void ProgressBar::finish()
     m_drawn = false;
 }
 
-AdvanceResult runWithProgress(Simulator& sim, double tEnd, std::vector<Sample>& samples, std::ostream& err)
+std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress)
 {
-    ProgressBar bar(err, tEnd);
-    const double slice = std::max(tEnd / 1000.0, sim.outputStep());
-    const auto sink = [&](const Sample& s) { samples.push_back(s); };
-    AdvanceResult result;
-    // Slices of a thousandth of the run, the last one ending on tEnd exactly.
-    for (int k = 1; result.status == AdvanceStatus::Ok; ++k) {
-        const double target = std::min(tEnd, k * slice);
-        result = sim.advanceTo(target, sink);
-        bar.update(target);
-        if (target >= tEnd)
-            break;
-    }
-    bar.finish();
-    return result;
-}
-
-std::optional<Failure> simulateScenario(const Scenario& scenario, std::vector<Sample>& samples,
-                                        std::vector<std::string>* warnings, std::ostream* progress)
-{
-    SimulatorOptions options;
-    options.outputStep = scenario.effectiveOutputStep();
+    RunOptions options;
     options.recordEvents = false;
     options.cancel = &InterruptScope::flag();
-    Simulator sim(scenario.parameters, options);
-    const double length = scenario.effectiveDuration();
-    samples.clear();
-    samples.reserve(static_cast<std::size_t>(length / options.outputStep) + 2);
-    const AdvanceResult result = progress ? runWithProgress(sim, length, samples, *progress) : sim.runTo(length, samples);
-    if (warnings)
-        *warnings = sim.warnings();
-    if (auto f = InterruptScope::failure("at t = " + formatNumber(sim.time())))
+    std::optional<ProgressBar> bar;
+    if (progress) {
+        const double length = scenario.effectiveDuration();
+        bar.emplace(*progress, length);
+        options.slice = std::max(length / 1000.0, scenario.effectiveOutputStep());
+        options.progress = [&](double t) { bar->update(t); };
+    }
+    outcome = runScenario(scenario, options);
+    if (bar)
+        bar->finish();
+    if (auto f = InterruptScope::failure("at t = " + formatNumber(outcome.time)))
         return f;
-    if (result.status != AdvanceStatus::Ok)
+    if (!outcome.ok())
         return Failure{kExitSimulation,
-                       simulationFailureMessage(result.message, sim.time(), sim.state(), sim.mode().motion)};
+                       simulationFailureMessage(outcome.message, outcome.time, outcome.state, outcome.motion)};
     return std::nullopt;
 }
 

@@ -9,6 +9,7 @@
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
+#include "study.hpp"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -55,6 +56,10 @@ std::string fixed(double value, int decimals);
 
 // A number from option text, in (0, hi], read locale-independently.
 std::optional<Failure> parsePositive(std::string_view option, const QString& text, double hi, double& out);
+// A finite number, or a whole number, from option text (read locale-independently), for an option
+// whose limits the model checks (e.g. hs::checkFrequencyLimits).
+std::optional<Failure> parseNumber(std::string_view option, const QString& text, double& out);
+std::optional<Failure> parseWhole(std::string_view option, const QString& text, int& out);
 // A whole number from option text, in [lo, hi].
 std::optional<Failure> parseCount(std::string_view option, const QString& text, int lo, int hi, int& out);
 
@@ -165,13 +170,10 @@ private:
     Clock::time_point m_lastDraw{};
 };
 
-// Advance sim to tEnd in slices, appending the samples, with the progress bar and Ctrl+C. The
-// samples are the same bits as one runTo (the simulator does not depend on the slicing).
-AdvanceResult runWithProgress(Simulator& sim, double tEnd, std::vector<Sample>& samples, std::ostream& err);
-
-// Run one scenario to its duration, collecting the samples; a failure names the time and state.
-std::optional<Failure> simulateScenario(const Scenario& scenario, std::vector<Sample>& samples,
-                                        std::vector<std::string>* warnings = nullptr, std::ostream* progress = nullptr);
+// Run one scenario (hs::runScenario) with Ctrl+C, and with the progress bar on *progress when
+// given (slices of a thousandth of the run; the samples are the same bits as one run). A failure
+// names the time and state; an interrupt is reported as InterruptScope::failure.
+std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr);
 
 // The message for a failed run, naming the last good time and state.
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);

@@ -10,6 +10,7 @@
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "study.hpp"
+#include "study_io.hpp"
 
 #include <QCommandLineParser>
 #include <QDir>
@@ -54,21 +55,22 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
     if (scenario.family.empty()) {
         if (auto f = ScenarioOptions::checkRun(scenario, "preset " + name))
             return f;
-        runs.samples.emplace_back();
-        if (auto f = simulateScenario(scenario, runs.samples.back(), &runs.warnings))
-            return Failure{f->code, "preset " + name + ": " + f->message};
+        RunOutcome run;
+        const std::optional<Failure> failed = simulateScenario(scenario, run);
+        runs.warnings = std::move(run.warnings);
+        if (failed)
+            return Failure{failed->code, "preset " + name + ": " + failed->message};
+        runs.samples.push_back(std::move(run.samples));
         runs.labels.push_back(QString());
         return std::nullopt;
     }
-    for (std::size_t i = 0; i < scenario.family.values.size(); ++i)
-        if (auto f = ScenarioOptions::checkRun(scenario.member(i), "preset " + name))
-            return f;
+    // Every member is checked by runFamily (hs::sweepMember) before anything runs.
     SweepResult result = runFamily(scenario);
     if (!result.error.empty())
         return Failure{kExitUsage, "preset " + name + ": " + result.error};
     const ParamSpec& spec = *findParameter(scenario.family.parameter);
     for (SweepRun& r : result.runs) {
-        const std::string shown = std::string(spec.key) + " = " + formatValue(r.parameters, spec);
+        const std::string shown = memberLabel(spec, r.value);
         if (r.status != AdvanceStatus::Ok)
             return Failure{kExitSimulation, "preset " + name + ", " + shown + ": simulation failed: " + r.message};
         runs.samples.push_back(std::move(r.samples));

@@ -1,7 +1,8 @@
 // hydroservo-cli freqresp: the frequency response of the fundamental (study.hpp frequencyResponse:
 // per input frequency a sine run to steady state, the amplitude ratio |X1| / A and the phase of
-// the fundamental of v, y, p1 and p2), next to the linearised model's response of v at the same
-// frequencies (linear.hpp). The CSV is a plain table, one row per frequency in increasing order;
+// the fundamental of v, y, p1 and p2), next to the linearised model's response of v, p1 and p2 at the same
+// frequencies (linear.hpp). The CSV is a plain table, one row per frequency in increasing order
+// (study_io.hpp frequencyResponseCsv: the columns, shared with the GUI's export);
 // the linear natural frequency, damping ratio and eigenvalues go to the notice stream (stdout, or
 // stderr when the CSV is on stdout).
 //
@@ -13,6 +14,7 @@
 #include "linear.hpp"
 #include "parameters.hpp"
 #include "study.hpp"
+#include "study_io.hpp"
 
 #include <QCommandLineParser>
 
@@ -34,32 +36,6 @@ std::string shortNumber(double v)
     char text[32];
     std::snprintf(text, sizeof text, "%.6g", std::abs(v) < 1e-12 ? 0.0 : v);
     return text;
-}
-
-// Every digit, with -0 written as 0.
-std::string cell(double v)
-{
-    return formatNumber(v == 0.0 ? 0.0 : v);
-}
-
-std::string csvHeader()
-{
-    return "omega,cycles,steady,v_ratio,v_phase,y_ratio,y_phase,p1_ratio,p1_phase,p2_ratio,p2_phase,"
-           "linear_v_ratio,linear_v_phase\n";
-}
-
-// One row; the linear columns stay empty where the linear model was refused.
-std::string csvRow(const FrequencyPoint& pt, const ResponsePoint* linear)
-{
-    const ResponsePoint& r = pt.response;
-    std::string row = cell(pt.omega) + "," + std::to_string(pt.cycles) + "," + (pt.steady ? "1" : "0");
-    for (const Gain& g : {r.velocity, r.displacement, r.pressure1, r.pressure2})
-        row += "," + cell(g.amplitude) + "," + cell(g.phase);
-    if (linear)
-        row += "," + cell(linear->velocity.amplitude) + "," + cell(linear->velocity.phase);
-    else
-        row += ",,";
-    return row + "\n";
 }
 
 // The linear model in words: operating point, natural frequency, damping, eigenvalues.
@@ -94,7 +70,7 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
         "hydroservo-cli freqresp: frequency response of the fundamental. For each input frequency "
         "the sine run goes to steady state; the CSV gives the amplitude ratio (to the spool "
         "amplitude A) and phase (radians, negative = lag) of v, y, p1, p2, and the linearised "
-        "model's response of v."));
+        "model's response of v, p1 and p2."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption from(QStringLiteral("omega-from"), QStringLiteral("Lowest input frequency."),
                                   QStringLiteral("A"));
@@ -137,34 +113,27 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
     if (!parser.isSet(from) || !parser.isSet(to))
         return Failure{kExitUsage, "freqresp: --omega-from A and --omega-to B are required"};
 
+    // The numbers of the options; their limits are the model's (hs::checkFrequencyLimits).
     FrequencyResponseOptions fr;
-    const ParamSpec& omegaSpec = *findParameter("omega");
-    if (auto f = parsePositive("omega-from", parser.value(from), omegaSpec.maximum, fr.omegaFrom))
+    if (auto f = parseNumber("omega-from", parser.value(from), fr.omegaFrom))
         return f;
-    if (auto f = parsePositive("omega-to", parser.value(to), omegaSpec.maximum, fr.omegaTo))
+    if (auto f = parseNumber("omega-to", parser.value(to), fr.omegaTo))
         return f;
-    for (const auto& [option, value] : {std::pair{&from, fr.omegaFrom}, std::pair{&to, fr.omegaTo}})
-        if (std::string e = checkRange(omegaSpec, value); !e.empty())
-            return Failure{kExitUsage, "--" + str(option->names().first()) + ": " + e};
     if (parser.isSet(points))
-        if (auto f = parseCount("points", parser.value(points), 1, 10000, fr.points))
+        if (auto f = parseWhole("points", parser.value(points), fr.points))
             return f;
-    if (fr.points > 1 && !(fr.omegaTo > fr.omegaFrom))
-        return Failure{kExitUsage, "--omega-to " + formatNumber(fr.omegaTo) + " must be above --omega-from " +
-                                       formatNumber(fr.omegaFrom) + " for more than one point"};
     fr.logarithmic = !parser.isSet(linearSpacing);
     if (parser.isSet(minCycles))
-        if (auto f = parseCount("min-cycles", parser.value(minCycles), 2, 100000, fr.minCycles))
+        if (auto f = parseWhole("min-cycles", parser.value(minCycles), fr.minCycles))
             return f;
     if (parser.isSet(maxCycles))
-        if (auto f = parseCount("max-cycles", parser.value(maxCycles), 2, 100000, fr.maxCycles))
+        if (auto f = parseWhole("max-cycles", parser.value(maxCycles), fr.maxCycles))
             return f;
-    if (fr.maxCycles < fr.minCycles)
-        return Failure{kExitUsage, "--max-cycles " + std::to_string(fr.maxCycles) + " is below --min-cycles " +
-                                       std::to_string(fr.minCycles)};
     if (parser.isSet(tolerance))
-        if (auto f = parsePositive("tolerance", parser.value(tolerance), 1.0, fr.steadyTolerance))
+        if (auto f = parseNumber("tolerance", parser.value(tolerance), fr.steadyTolerance))
             return f;
+    if (std::string e = checkFrequencyLimits(fr); !e.empty())
+        return Failure{kExitUsage, "--" + e};
 
     Scenario base;
     std::string source;
@@ -188,12 +157,8 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
             return Failure{kExitSimulation, "freqresp at omega = " + formatNumber(pt.omega) +
                                                 ": simulation failed: " + pt.message};
 
-    // The table, one row per frequency; the linear response is indexed like the frequency grid.
-    csv.write(csvHeader());
-    for (const FrequencyPoint& pt : result.points) {
-        const ResponsePoint* linear = pt.index < result.linearPoints.size() ? &result.linearPoints[pt.index] : nullptr;
-        csv.write(csvRow(pt, linear));
-    }
+    // The table, one row per frequency (study_io.hpp, the same bytes as the GUI's export).
+    csv.write(frequencyResponseCsv(result));
     if (auto f = InterruptScope::failure("while writing"))
         return f;
     if (auto f = csv.commit())

@@ -1,8 +1,9 @@
 // hydroservo-cli sweep: one scenario run for several values of one parameter (study.hpp runSweep,
 // in parallel), written as one CSV per value, DIR/<KEY>=<value>.csv, each the same bytes as the
 // plain run with --set KEY=value, and a summary table DIR/summary.csv with one row per value
-// (stuck fraction, fundamental of v, amplitude of y, extreme pressures, stick phases, cavitation
-// time, end-stop contacts, steady state). Without --param the family of the scenario is swept.
+// (study_io.hpp: the names of the members and the summary's columns, shared with the GUI's family
+// export; study.hpp: the value list and the checks of each member). Without --param the family of
+// the scenario is swept.
 //
 //   hydroservo-cli sweep [--param KEY --values V1,V2,...] --out DIR
 //                        [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
@@ -14,6 +15,7 @@
 #include "csv.hpp"
 #include "parameters.hpp"
 #include "study.hpp"
+#include "study_io.hpp"
 
 #include <QCommandLineParser>
 #include <QDir>
@@ -22,61 +24,6 @@
 #include <vector>
 
 namespace hs::cli {
-
-namespace {
-
-// The values of --values, each read through the parameter table (a number, or a choice name).
-std::optional<Failure> parseValues(const ParamSpec& spec, const QString& text, std::vector<double>& values)
-{
-    const std::string all = str(text);
-    const QStringList items = text.split(QLatin1Char(','));
-    for (const QString& item : items) {
-        const std::string one = str(item.trimmed());
-        if (one.empty())
-            return Failure{kExitUsage, "--values " + all + ": an empty value (expected V1,V2,...)"};
-        const ParseResult parsed = parseValue(spec, one);
-        if (!parsed.error.empty())
-            return Failure{kExitUsage, "--values " + all + ": " + parsed.error};
-        if (std::string e = checkRange(spec, parsed.value); !e.empty())
-            return Failure{kExitUsage, "--values " + all + ": " + e};
-        values.push_back(parsed.value);
-    }
-    return std::nullopt;
-}
-
-// One row of the summary table.
-std::string summaryRow(const std::string& valueText, const Analysis& a)
-{
-    const std::vector<std::string> cells = {
-        valueText,
-        formatNumber(a.stuckFraction),
-        formatNumber(a.velocity.amplitude),
-        formatNumber(a.velocity.phase),
-        formatNumber(a.displacement.amplitude),
-        formatNumber(a.peakP1),
-        formatNumber(a.minP1),
-        formatNumber(a.peakP2),
-        formatNumber(a.minP2),
-        std::to_string(a.stickPhases),
-        std::to_string(a.breakaways),
-        formatNumber(a.cavitationTime),
-        std::to_string(a.endStopContacts),
-        a.steady.reached ? "1" : "0",
-    };
-    std::string row;
-    for (const std::string& cell : cells)
-        row += (row.empty() ? "" : ",") + cell;
-    return row + "\n";
-}
-
-std::string summaryHeader(std::string_view key)
-{
-    return std::string(key) +
-           ",stuck_fraction,v_amplitude,v_phase,y_amplitude,peak_p1,min_p1,peak_p2,min_p2,stick_phases,"
-           "breakaways,cavitation_time,end_stop_contacts,steady\n";
-}
-
-} // namespace
 
 std::optional<Failure> sweepCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                     std::ostream& out, std::ostream& err)
@@ -132,8 +79,10 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         const ParamSpec* spec = findParameter(key);
         if (!spec)
             return Failure{kExitUsage, "--param " + key + ": unknown parameter (see --list-params)"};
-        if (auto f = parseValues(*spec, parser.value(valuesOption), values))
-            return f;
+        const ValueList list = parseValueList(*spec, str(parser.value(valuesOption)));
+        if (!list.error.empty())
+            return Failure{kExitUsage, "--values " + str(parser.value(valuesOption)) + ": " + list.error};
+        values = list.values;
     } else if (!base.family.empty()) {
         key = base.family.parameter;
         values = base.family.values;
@@ -144,18 +93,9 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
     const ParamSpec& spec = *findParameter(key);
 
     // Every member is checked (parameters and run length) before anything runs.
-    std::vector<std::string> valueTexts;
-    for (double v : values) {
-        Scenario member = base;
-        member.family = {};
-        setValue(member.parameters, spec, v);
-        const std::string shown = key + "=" + formatValue(member.parameters, spec);
-        if (const auto problems = validate(member.parameters); !problems.empty())
-            return Failure{kExitUsage, "sweep " + shown + ": " + problems.front()};
-        if (auto f = ScenarioOptions::checkRun(member, "sweep " + shown))
-            return f;
-        valueTexts.push_back(formatValue(member.parameters, spec));
-    }
+    for (double v : values)
+        if (const SweepMember member = sweepMember(base, spec, v); !member.error.empty())
+            return Failure{kExitUsage, "sweep " + memberFileStem(spec, v) + ": " + member.problem};
     const QString dir = parser.value(outDir);
     if (auto f = prepareDirectory("out", dir))
         return f;
@@ -169,23 +109,21 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
     if (!result.error.empty())
         return Failure{kExitUsage, "sweep: " + result.error};
     // The files are written as one set: all of them, or none changed.
-    std::string summary = summaryHeader(key);
     std::optional<Failure> failed;
     FileSet files;
     std::vector<std::string> lines;
     for (const SweepRun& r : result.runs) {
-        const std::string shown = key + "=" + valueTexts[r.index];
+        const std::string shown = memberFileStem(spec, r.value);
         if (r.status != AdvanceStatus::Ok) {
             if (!failed)
                 failed = Failure{kExitSimulation, "sweep " + shown + ": simulation failed: " + r.message};
             continue;
         }
-        const std::string file = str(QDir(dir).filePath(QString::fromStdString(shown + ".csv")));
+        const std::string file = str(QDir(dir).filePath(QString::fromStdString(memberFileName(spec, r.value))));
         AtomicFile* csv = nullptr;
         if (std::string e = files.add(file, csv); !e.empty())
             return Failure{kExitUsage, e};
         writeCsv(csv->stream(), r.samples);
-        summary += summaryRow(valueTexts[r.index], r.analysis);
         lines.push_back(file + " (" + std::to_string(r.samples.size()) + " samples, stuck " +
                         fixed(100.0 * r.analysis.stuckFraction, 1) + " %)");
         for (const std::string& warning : r.warnings)
@@ -195,7 +133,7 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
     AtomicFile* summaryOut = nullptr;
     if (std::string e = files.add(summaryFile, summaryOut); !e.empty())
         return Failure{kExitUsage, e};
-    summaryOut->write(summary);
+    summaryOut->write(sweepSummaryCsv(result));
     if (auto f = InterruptScope::failure("while writing"))
         return f;
     if (std::string e = files.commit(); !e.empty())

@@ -198,8 +198,10 @@ void unwrapPhases(std::vector<ResponsePoint>& points)
         for (size_t i = 1; i < points.size(); ++i) {
             const double previous = (points[i - 1].*member).phase;
             double& phase = (points[i].*member).phase;
+            // The step brought into (-3 pi / 2, pi / 2]: a rise of more than a quarter turn is a pole
+            // passed (a lag), as at an undamped pole where the step is +-pi and its sign is noise.
             if (std::isfinite(phase) && std::isfinite(previous))
-                phase -= twoPi * std::round((phase - previous) / twoPi);
+                phase -= twoPi * std::ceil((phase - previous - std::numbers::pi / 2) / twoPi);
         }
     }
 }

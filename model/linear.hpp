@@ -87,7 +87,11 @@ std::vector<ResponsePoint> linearResponse(const Linearisation& lin, std::span<co
 // Frequencies from `from` to `to` (inclusive), n points, logarithmic or linear spacing.
 std::vector<double> frequencyGrid(double from, double to, int n, bool logarithmic = true);
 
-// Unwrap the phases of each output along the list (jumps of more than pi taken out by 2 pi).
+// Unwrap the phases of each output along the list, the one rule for the linear and the measured
+// responses (CLI and GUI): each step between neighbours is brought into (-3 pi / 2, pi / 2] by
+// multiples of 2 pi, i.e. a rise of more than pi / 2 is taken as a lag of a pole passed (the phase
+// of a stable lumped system falls through its resonances; at an undamped pole the step is +-pi
+// and its sign is round-off).
 void unwrapPhases(std::vector<ResponsePoint>& points);
 
 } // namespace hs

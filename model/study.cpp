@@ -5,6 +5,8 @@
 // a condition variable and reports progress; workers never call back into the caller.
 #include "study.hpp"
 
+#include "study_io.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
@@ -112,43 +114,25 @@ std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std:
     return done;
 }
 
-// Apply one value of the swept parameter to the scenario; an error names key and value.
-std::string applyValue(Scenario& s, const ParamSpec& spec, double value)
-{
-    if (std::string e = checkRange(spec, value); !e.empty())
-        return e;
-    setValue(s.parameters, spec, value);
-    if (const auto problems = validate(s.parameters); !problems.empty())
-        return std::string(spec.key) + " = " + formatNumber(value) + ": " + problems.front();
-    if (!(s.effectiveDuration() > 0))
-        return std::string(spec.key) + " = " + formatNumber(value)
-               + ": the scenario has no duration (set duration, or cycles for a sine input)";
-    return {};
-}
-
-// One sweep run, in chunks of about a thousand samples so that a cancel is seen soon. The
-// simulator's output does not depend on how a run is split, so this equals runTo(duration).
+// One sweep run, in chunks of a thousand output steps so that a cancel is seen soon (runScenario:
+// the same samples as one runTo(duration)). Returns false when cancelled.
 bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel)
 {
-    SimulatorOptions so;
-    so.outputStep = run.outputStep;
-    Simulator sim(run.parameters, so);
-    const double chunk = 1000.0 * run.outputStep;
-    for (std::size_t k = 1;; ++k) {
-        if (isCancelled(cancel))
-            return false;
-        const double tEnd = std::min(run.duration, static_cast<double>(k) * chunk);
-        const AdvanceResult r = sim.runTo(tEnd, run.samples);
-        if (r.status != AdvanceStatus::Ok) {
-            run.status = r.status;
-            run.message = r.message;
-            break;
-        }
-        if (tEnd >= run.duration)
-            break;
-    }
-    run.counters = sim.counters();
-    run.warnings = sim.warnings();
+    Scenario s;
+    s.parameters = run.parameters;
+    s.duration = run.duration;
+    s.outputStep = run.outputStep;
+    RunOptions options;
+    options.slice = 1000.0 * run.outputStep;
+    options.cancel = cancel;
+    RunOutcome outcome = runScenario(s, options);
+    if (outcome.status == AdvanceStatus::Cancelled)
+        return false;
+    run.samples = std::move(outcome.samples);
+    run.status = outcome.status;
+    run.message = std::move(outcome.message);
+    run.counters = outcome.counters;
+    run.warnings = std::move(outcome.warnings);
     run.analysis = analyse(run.samples, run.parameters);
     return true;
 }
@@ -169,25 +153,6 @@ std::string prepareFrequency(const Parameters& base, double omega, const Frequen
     }
     if (const auto problems = validate(p); !problems.empty())
         return "omega = " + formatNumber(omega) + ": " + problems.front();
-    return {};
-}
-
-std::string checkOptions(const FrequencyResponseOptions& fr)
-{
-    if (!(fr.omegaFrom > 0) || !(fr.omegaTo >= fr.omegaFrom) || !std::isfinite(fr.omegaTo))
-        return "the frequency range must satisfy 0 < omega-from <= omega-to, got " + formatNumber(fr.omegaFrom) + " .. "
-               + formatNumber(fr.omegaTo);
-    if (fr.points < 1 || fr.points > 10000)
-        return "points must be in [1, 10000], got " + std::to_string(fr.points);
-    if (fr.minCycles < 2 || fr.maxCycles < fr.minCycles || fr.maxCycles > 100000)
-        return "cycles must satisfy 2 <= min-cycles <= max-cycles <= 100000, got " + std::to_string(fr.minCycles)
-               + " .. " + std::to_string(fr.maxCycles);
-    if (fr.windowCycles < 1)
-        return "window-cycles must be >= 1, got " + std::to_string(fr.windowCycles);
-    if (fr.samplesPerCycle < 20 || fr.samplesPerCycle > 100000)
-        return "samples-per-cycle must be in [20, 100000], got " + std::to_string(fr.samplesPerCycle);
-    if (!(fr.steadyTolerance > 0))
-        return "the steady tolerance must be > 0, got " + formatNumber(fr.steadyTolerance);
     return {};
 }
 
@@ -246,7 +211,174 @@ bool runFrequencyPoint(FrequencyPoint& pt, const FrequencyResponseOptions& fr, c
     return true;
 }
 
+// The items of a list, split at the commas and trimmed of blanks.
+std::vector<std::string_view> splitItems(std::string_view text)
+{
+    std::vector<std::string_view> items;
+    for (std::size_t from = 0;;) {
+        const std::size_t comma = text.find(',', from);
+        std::string_view item = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+        const std::size_t first = item.find_first_not_of(" \t\r\n");
+        item = first == std::string_view::npos ? std::string_view() : item.substr(first, item.find_last_not_of(" \t\r\n") - first + 1);
+        items.push_back(item);
+        if (comma == std::string_view::npos)
+            return items;
+        from = comma + 1;
+    }
+}
+
+// One item of a list or an end of a range: read through the table and range-checked. `what`
+// names the item in a message ("value 2", "from").
+std::string readItem(const ParamSpec& spec, std::string_view what, std::string_view item, double& value)
+{
+    const std::string key(spec.key);
+    if (item.empty())
+        return key + ": " + std::string(what) + " is an empty value (expected a list such as 0.5, 1, 2)";
+    const ParseResult parsed = parseValue(spec, item);
+    if (!parsed.error.empty())
+        return key + ": " + std::string(what) + " '" + std::string(item) + "': " + parsed.error;
+    if (std::string e = checkRange(spec, parsed.value); !e.empty())
+        return key + ": " + std::string(what) + " '" + std::string(item) + "': " + e;
+    value = parsed.value;
+    return {};
+}
+
 } // namespace
+
+RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
+{
+    RunOutcome outcome;
+    SimulatorOptions so;
+    so.outputStep = scenario.effectiveOutputStep();
+    so.recordEvents = options.recordEvents;
+    so.cancel = options.cancel;
+    Simulator sim(scenario.parameters, so);
+    const double length = scenario.effectiveDuration();
+    outcome.outputStep = sim.outputStep();
+    if (!options.sink && outcome.outputStep > 0 && length > 0)
+        outcome.samples.reserve(static_cast<std::size_t>(std::min(length / outcome.outputStep, kMaxSamples)) + 2);
+    const std::function<void(const Sample&)> collect = [&](const Sample& s) { outcome.samples.push_back(s); };
+    const std::function<void(const Sample&)>& sink = options.sink ? options.sink : collect;
+
+    // One advance, or slices k * slice, the last one ending on the duration exactly.
+    AdvanceResult result;
+    const double slice = options.slice > 0 ? options.slice : length;
+    for (std::size_t k = 1;; ++k) {
+        if (isCancelled(options.cancel)) {
+            result = {AdvanceStatus::Cancelled, "cancelled"};
+            break;
+        }
+        const double target = std::min(length, static_cast<double>(k) * slice);
+        result = sim.advanceTo(target, sink);
+        if (options.progress)
+            options.progress(target);
+        if (result.status != AdvanceStatus::Ok || target >= length)
+            break;
+    }
+    outcome.status = result.status;
+    outcome.message = result.message;
+    outcome.time = sim.time();
+    outcome.state = sim.state();
+    outcome.motion = sim.mode().motion;
+    outcome.counters = sim.counters();
+    outcome.warnings = sim.warnings();
+    return outcome;
+}
+
+ValueList parseValueList(const ParamSpec& spec, std::string_view text)
+{
+    ValueList out;
+    const std::vector<std::string_view> items = splitItems(text);
+    if (items.size() > kMaxSweepValues) {
+        out.error = std::string(spec.key) + ": " + std::to_string(items.size()) + " values, at most "
+                    + std::to_string(kMaxSweepValues);
+        return out;
+    }
+    for (std::size_t i = 0; i < items.size(); ++i) {
+        double v = 0;
+        if (std::string e = readItem(spec, "value " + std::to_string(i + 1), items[i], v); !e.empty())
+            return {{}, e};
+        out.values.push_back(v);
+    }
+    return out;
+}
+
+ValueList parseValueRange(const ParamSpec& spec, std::string_view fromText, std::string_view toText, int count,
+                          bool logarithmic)
+{
+    const std::string key(spec.key);
+    if (spec.isChoice())
+        return {{}, key + ": a choice takes a list of its choices, not a range"};
+    if (count < 2 || static_cast<std::size_t>(count) > kMaxSweepValues)
+        return {{}, key + ": count " + std::to_string(count) + " must be in [2, " + std::to_string(kMaxSweepValues) + "]"};
+    const auto trimmed = [](std::string_view t) {
+        const std::vector<std::string_view> one = splitItems(t);
+        return one.size() == 1 ? one.front() : t;
+    };
+    double from = 0, to = 0;
+    if (std::string e = readItem(spec, "from", trimmed(fromText), from); !e.empty())
+        return {{}, e};
+    if (std::string e = readItem(spec, "to", trimmed(toText), to); !e.empty())
+        return {{}, e};
+    if (logarithmic && !(from > 0 && to > 0))
+        return {{}, key + ": a log spacing needs both ends above 0 (from = " + formatNumber(from) + ", to = "
+                        + formatNumber(to) + ")"};
+    return {frequencyGrid(from, to, count, logarithmic), {}};
+}
+
+std::string memberValueText(const ParamSpec& spec, double value)
+{
+    if (!checkRange(spec, value).empty())
+        return formatNumber(value);
+    Parameters p;
+    setValue(p, spec, value);
+    return formatValue(p, spec);
+}
+
+SweepMember sweepMember(const Scenario& base, const ParamSpec& spec, double value)
+{
+    SweepMember m{base, {}, {}};
+    m.scenario.family = {};
+    const auto refuse = [&](std::string problem) {
+        return SweepMember{{}, problem, memberLabel(spec, value) + ": " + problem};
+    };
+    if (std::string e = checkRange(spec, value); !e.empty())
+        return refuse(e);
+    setValue(m.scenario.parameters, spec, value);
+    if (const auto problems = validate(m.scenario.parameters); !problems.empty())
+        return refuse(problems.front());
+    if (!(m.scenario.effectiveDuration() > 0))
+        return refuse("the scenario has no duration (set duration, or cycles for a sine input)");
+    if (std::string e = checkRunLength(m.scenario); !e.empty())
+        return refuse(e);
+    return m;
+}
+
+std::string checkFrequencyLimits(const FrequencyResponseOptions& fr)
+{
+    const ParamSpec& omega = *findParameter("omega");
+    if (std::string e = checkRange(omega, fr.omegaFrom); !e.empty())
+        return "omega-from " + formatNumber(fr.omegaFrom) + ": " + e;
+    if (std::string e = checkRange(omega, fr.omegaTo); !e.empty())
+        return "omega-to " + formatNumber(fr.omegaTo) + ": " + e;
+    if (fr.points < 1 || fr.points > kMaxFrequencyPoints)
+        return "points " + std::to_string(fr.points) + ": must be in [1, " + std::to_string(kMaxFrequencyPoints) + "]";
+    if (fr.omegaTo < fr.omegaFrom || (fr.points > 1 && !(fr.omegaTo > fr.omegaFrom)))
+        return "omega-to " + formatNumber(fr.omegaTo) + " must be above omega-from " + formatNumber(fr.omegaFrom)
+               + (fr.points > 1 ? " for more than one point" : "");
+    if (fr.minCycles < 2 || fr.minCycles > 100000)
+        return "min-cycles " + std::to_string(fr.minCycles) + ": must be in [2, 100000]";
+    if (fr.maxCycles < fr.minCycles || fr.maxCycles > 100000)
+        return "max-cycles " + std::to_string(fr.maxCycles) + ": must be in [min-cycles = "
+               + std::to_string(fr.minCycles) + ", 100000]";
+    if (fr.windowCycles < 1)
+        return "window-cycles " + std::to_string(fr.windowCycles) + ": must be >= 1";
+    if (fr.samplesPerCycle < 20 || fr.samplesPerCycle > 100000)
+        return "samples-per-cycle " + std::to_string(fr.samplesPerCycle) + ": must be in [20, 100000]";
+    if (!(fr.steadyTolerance > 0 && fr.steadyTolerance <= 1))
+        return "tolerance " + formatNumber(fr.steadyTolerance) + ": must be in (0, 1]";
+    return {};
+}
 
 SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const double> values, const StudyOptions& options)
 {
@@ -266,12 +398,12 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
     // Every value is checked before any run starts.
     std::vector<SweepRun> slots(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) {
-        Scenario s = base;
-        s.family = {};
-        if (std::string e = applyValue(s, *spec, values[i]); !e.empty()) {
-            result.error = "sweep value " + std::to_string(i + 1) + " of " + std::string(key) + ": " + e;
+        const SweepMember member = sweepMember(base, *spec, values[i]);
+        if (!member.error.empty()) {
+            result.error = "sweep value " + std::to_string(i + 1) + " of " + std::string(key) + ": " + member.error;
             return result;
         }
+        const Scenario& s = member.scenario;
         slots[i].index = i;
         slots[i].value = values[i];
         slots[i].parameters = s.parameters;
@@ -308,7 +440,7 @@ FrequencyPoint frequencyPoint(const Parameters& base, double omega, const Freque
 {
     FrequencyPoint pt;
     pt.omega = omega;
-    std::string e = checkOptions(fr);
+    std::string e = checkFrequencyLimits(fr);
     if (e.empty())
         e = prepareFrequency(base, omega, fr, pt.parameters);
     if (!e.empty()) {
@@ -323,7 +455,7 @@ FrequencyPoint frequencyPoint(const Parameters& base, double omega, const Freque
 FrequencyResponse frequencyResponse(const Parameters& base, const FrequencyResponseOptions& fr, const StudyOptions& options)
 {
     FrequencyResponse result;
-    if (result.error = checkOptions(fr); !result.error.empty())
+    if (result.error = checkFrequencyLimits(fr); !result.error.empty())
         return result;
 
     // Every frequency is checked before any run starts.

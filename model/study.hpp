@@ -19,6 +19,19 @@
 // swings about mid-stroke instead of drifting into an end stop at low frequency. Where an
 // amplitude is zero (the piston held by stiction throughout) its phase is 0 and carries no meaning.
 //
+// One run of a scenario (runScenario): the Simulator with the scenario's parameters and output
+// step, advanced to the effective duration, in slices when asked (for a progress bar, or to see a
+// cancel between chunks). The simulator's output does not depend on how a run is split, so the
+// samples are bitwise those of one Simulator::runTo(duration). The CLI's run, its figures and
+// sweeps, the GUI's sweeps and the test suites all run a scenario through it.
+//
+// Study inputs are checked here, once, for the CLI and the GUI: a value list ("0.5, 1, 2": each
+// item read through the parameter table, range-checked, at most kMaxSweepValues items), a
+// from / to / count range of values (the grid of frequencyGrid), a sweep member (range, the
+// cross-parameter rules, the run length of checkRunLength), and the limits of a frequency
+// response (checkFrequencyLimits). Messages name the key (or the limit), the bad item and the
+// range.
+//
 // Threads: up to std::thread::hardware_concurrency() workers take the runs in turn; every run owns
 // its Simulator, so nothing mutable is shared. The progress callback is called on the calling
 // thread (the one inside runSweep / frequencyResponse), never on a worker. Cancellation is
@@ -39,6 +52,75 @@
 #include <vector>
 
 namespace hs {
+
+// The most values of one sweep (a value list or a range).
+inline constexpr std::size_t kMaxSweepValues = 32;
+// The most frequencies of one frequency response.
+inline constexpr int kMaxFrequencyPoints = 10000;
+
+// --- One run of a scenario ---
+
+struct RunOptions {
+    // Where the samples go; when empty they are collected in RunOutcome::samples.
+    std::function<void(const Sample&)> sink;
+    // > 0: advance in slices of this length (the last one ends on the duration exactly).
+    double slice = 0;
+    // Called after each slice with the time reached.
+    std::function<void(double t)> progress;
+    // Checked between steps and between slices: a set flag ends the run with status Cancelled.
+    const std::atomic<bool>* cancel = nullptr;
+    bool recordEvents = true;
+};
+
+struct RunOutcome {
+    std::vector<Sample> samples;     // empty when RunOptions::sink took them
+    AdvanceStatus status = AdvanceStatus::Ok;
+    std::string message;             // on failure: the simulator's message
+    double time = 0;                 // where the run ended (the last good time on a failure)
+    StateVector state{};             // the state there
+    Motion motion = Motion::Stuck;   // and its motion
+    double outputStep = 0;
+    Counters counters;
+    std::vector<std::string> warnings;
+    bool ok() const { return status == AdvanceStatus::Ok; }
+};
+
+// Run `scenario` for its effective duration at its effective output step (see the file header).
+// The run length is not checked here: checkRunLength() before, where the scenario came from outside.
+RunOutcome runScenario(const Scenario& scenario, const RunOptions& options = {});
+
+// --- Study inputs ---
+
+struct ValueList {
+    std::vector<double> values;
+    std::string error;   // empty on success: names the key, the bad item and the range
+};
+
+// "0.5, 1, 2" (numbers, or choice names for a choice parameter), split at the commas, each item
+// trimmed, read through the table (parseValue) and range-checked (checkRange). An empty item, a
+// bad item or more than kMaxSweepValues items is refused, naming the key and the item.
+ValueList parseValueList(const ParamSpec& spec, std::string_view text);
+// `count` values from `from` to `to` (inclusive, the ends as text read like the items of a list),
+// spaced linearly or logarithmically (frequencyGrid). A choice parameter, a count outside
+// [2, kMaxSweepValues] or a log spacing with an end <= 0 is refused.
+ValueList parseValueRange(const ParamSpec& spec, std::string_view fromText, std::string_view toText, int count,
+                          bool logarithmic);
+
+// The value of a member as the table writes it ("2", "sine"); a value outside the range as a number.
+std::string memberValueText(const ParamSpec& spec, double value);
+
+// Member `value` of a sweep of `spec` over `base`: the scenario, or an error that names the member
+// ("coulomb = 0.5: stiction must be >= coulomb ...") when the value is out of range, breaks a
+// cross-parameter rule, or gives a run without a duration or over the limits of checkRunLength().
+struct SweepMember {
+    Scenario scenario;
+    std::string problem;  // what is wrong, without the member's name
+    std::string error;    // "key = value: " + problem
+};
+SweepMember sweepMember(const Scenario& base, const ParamSpec& spec, double value);
+
+
+// --- Studies ---
 
 // done runs out of total; called on the calling thread after each run ends.
 using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
@@ -73,7 +155,7 @@ struct SweepResult {
 
 // Run `base` once per value of the parameter `key`. An unknown key, an out-of-range value, or a
 // value that breaks a cross-parameter rule (stiction >= coulomb, y_initial inside the stops) is
-// an error naming the key and the value, and nothing is run.
+// an error naming the key and the value (sweepMember), and nothing is run.
 SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const double> values,
                      const StudyOptions& options = {});
 
@@ -92,6 +174,13 @@ struct FrequencyResponseOptions {
     int samplesPerCycle = 200;      // output step = period / samplesPerCycle
     bool centreStroke = true;       // y(0) = -A / w, clamped inside the stops
 };
+
+// The limits of a frequency response: both ends inside the table's range of omega, from <= to
+// (strictly below for more than one point), 1 to kMaxFrequencyPoints points, 2 <= min-cycles <=
+// max-cycles <= 100000, window-cycles >= 1, 20 to 100000 samples per cycle, a tolerance in (0, 1].
+// The message begins with the name of the limit and the bad value ("omega-from 0: ...",
+// "points 0: ..."), the names of the CLI's options.
+std::string checkFrequencyLimits(const FrequencyResponseOptions& fr);
 
 // One frequency of the describing function.
 struct FrequencyPoint {

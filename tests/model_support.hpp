@@ -1,7 +1,10 @@
-// Test support for the model suites: one run collected into samples, and bitwise comparison.
+// Test support for the model suites: one run collected into samples (hs::runScenario), and bitwise
+// comparison over the signal table.
 #pragma once
 
+#include "signals.hpp"
 #include "simulator.hpp"
+#include "study.hpp"
 
 #include <QtGlobal>
 
@@ -15,28 +18,30 @@
 
 namespace hstest {
 
-// A run of `duration` at the given output step (0: the default); a failure ends the test program.
+// A run of `duration` at the given output step (0: the default), through hs::runScenario; a
+// failure ends the test program.
 inline std::vector<hs::Sample> runSamples(const hs::Parameters& p, double duration, double outputStep = 0)
 {
-    hs::SimulatorOptions o;
-    o.outputStep = outputStep;
-    hs::Simulator sim(p, o);
-    std::vector<hs::Sample> out;
-    const hs::AdvanceResult r = sim.runTo(duration, out);
-    if (r.status != hs::AdvanceStatus::Ok)
+    hs::Scenario s;
+    s.parameters = p;
+    s.duration = duration;
+    s.outputStep = outputStep;
+    hs::RunOutcome r = hs::runScenario(s);
+    if (!r.ok())
         qFatal("simulation failed: %s", r.message.c_str());
-    return out;
+    return std::move(r.samples);
 }
 
 inline bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
-// Every field of two samples equal bit for bit.
+// Every signal of two samples equal bit for bit: the loop over the signal table covers every field
+// of hs::Sample (t, the state, the flows, the forces, the motion as stuck / at_stop / mode, and the
+// cavitation flags cav1 / cav2), so a new signal is compared without a change here.
 inline bool sameSample(const hs::Sample& a, const hs::Sample& b)
 {
-    return sameBits(a.t, b.t) && sameBits(a.z, b.z) && sameBits(a.y, b.y) && sameBits(a.v, b.v) && sameBits(a.p1, b.p1)
-           && sameBits(a.p2, b.p2) && sameBits(a.friction, b.friction) && sameBits(a.drivingForce, b.drivingForce)
-           && sameBits(a.qa, b.qa) && sameBits(a.qb, b.qb) && sameBits(a.u, b.u) && a.motion == b.motion
-           && a.cavitating1 == b.cavitating1 && a.cavitating2 == b.cavitating2;
+    const auto table = hs::signalTable();
+    return std::all_of(table.begin(), table.end(),
+                       [&](const hs::SignalSpec& s) { return sameBits(s.read(a), s.read(b)); });
 }
 
 // A random valid parameter set: each number uniform over its range (log-uniform where the table's

@@ -172,7 +172,7 @@ void TestCliStudy::freqrespRows()
     QCOMPARE(rows.size(), points);
     double previous = 0;
     for (const QStringList& row : rows) {
-        QCOMPARE(row.size(), 13);
+        QCOMPARE(row.size(), 17); // hs::frequencyResponseCsv: with the linear p1 and p2 (as the GUI's export)
         const double omega = row[0].toDouble();
         QVERIFY(omega > previous);
         previous = omega;
@@ -185,6 +185,10 @@ void TestCliStudy::freqrespRows()
     QVERIFY(std::abs(rows.first()[4].toDouble()) < 0.05);
     // The linear model agrees there.
     QVERIFY(std::abs(rows.first()[11].toDouble() - 1.0) < 0.01);
+    // The linear pressures are filled in, and are not the velocity's columns.
+    for (int column = 13; column < 17; ++column)
+        QVERIFY2(!rows.first()[column].isEmpty(), qPrintable(QString::number(column)));
+    QVERIFY(rows.first()[13] != rows.first()[11]);
 
     // To standard output: the same table, the linear summary on stderr.
     const Run toStdout = runCli({"freqresp", "--omega-from", "0.01", "--omega-to", "2", "--points",

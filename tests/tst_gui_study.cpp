@@ -16,7 +16,12 @@
 #include "study/studyrunner.hpp"
 #include "study/sweepdialog.hpp"
 
+#include "cli_support.hpp"
+#include "study_io.hpp"
+
+#include <QDir>
 #include <QLabel>
+#include <QTemporaryDir>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -58,6 +63,7 @@ private slots:
     void familyPresetDrawsItsMembers();
     void clearFamilyRemovesTheCurves();
     void frequencyWindowFirstPointEqualsFrequencyPoint();
+    void familyExportEqualsCliSweep();
 };
 
 void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
@@ -233,6 +239,51 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
     QVERIFY(fw.numbersText().contains(QString::number(lin.naturalFrequency, 'g', 5)));
     QVERIFY(fw.numbersText().contains(QStringLiteral("resonance peak")));
     QVERIFY(fw.csvText().find("omega,cycles") == 0);
+}
+
+// The GUI's family export and `hydroservo-cli sweep` of the same scenario and values write the
+// same summary.csv (hs::sweepSummaryCsv) and the same member CSVs, byte for byte.
+void TestGuiStudy::familyExportEqualsCliSweep()
+{
+    MainWindow w(testOptions());
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    QSignalSpy ready(&dialog, &hsui::SweepDialog::familyReady);
+    QVERIFY(dialog.setParameter(QStringLiteral("mass")));
+    dialog.setValuesText(QStringLiteral("0.5, 2, 4"));
+    dialog.setDuration(40);
+    QCOMPARE(dialog.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 60000);
+    hs::Scenario base = w.controller().recordedScenario();
+    base.family = {};
+    const hsui::Family family{QStringLiteral("sweep"), base, dialog.runner().sweepResult()};
+    QCOMPARE(family.sweep.runs.size(), std::size_t{3});
+
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString gui = dir.filePath(QStringLiteral("gui")), cli = dir.filePath(QStringLiteral("cli"));
+    QVERIFY(QDir().mkpath(gui));
+    const hsui::ExportResult exported = hsui::exportFamilyCsv(gui, family, hsui::FamilyFiles::MembersAndSummary);
+    QVERIFY2(exported.ok, qPrintable(exported.message));
+
+    hs::Scenario file = base;
+    file.duration = 40;
+    file.cycles = 0;
+    const QString scenarioPath = dir.filePath(QStringLiteral("base.json"));
+    QVERIFY(hstest::writeAll(scenarioPath, QByteArray::fromStdString(hs::serializeScenario(file))));
+    const hstest::CliRun r = hstest::runCli({QStringLiteral("sweep"), QStringLiteral("--scenario"), scenarioPath,
+                                             QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
+                                             QStringLiteral("0.5,2,4"), QStringLiteral("--out"), cli});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+
+    const QByteArray summary = hstest::readAll(QDir(gui).filePath(QStringLiteral("summary.csv")));
+    QCOMPARE(summary.count('\n'), 4); // the header and one row per value
+    QVERIFY(summary.startsWith("mass,stuck_fraction,"));
+    QCOMPARE(summary, hstest::readAll(QDir(cli).filePath(QStringLiteral("summary.csv"))));
+    for (const char* member : {"mass=0.5.csv", "mass=2.csv", "mass=4.csv"}) {
+        const QByteArray csv = hstest::readAll(QDir(gui).filePath(QLatin1String(member)));
+        QVERIFY2(csv.count('\n') > 100, member);
+        QVERIFY2(csv == hstest::readAll(QDir(cli).filePath(QLatin1String(member))), member);
+    }
 }
 
 QTEST_MAIN(TestGuiStudy)

@@ -5,6 +5,7 @@
 #include "analysis.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
+#include "study.hpp"
 
 #include <QtTest>
 
@@ -42,14 +43,10 @@ std::vector<Scenario> members(const Scenario& s)
 
 std::vector<Sample> run(const Scenario& s)
 {
-    SimulatorOptions o;
-    o.outputStep = s.effectiveOutputStep();
-    Simulator sim(s.parameters, o);
-    std::vector<Sample> out;
-    const AdvanceResult r = sim.runTo(s.effectiveDuration(), out);
-    if (r.status != AdvanceStatus::Ok)
+    RunOutcome r = runScenario(s);
+    if (!r.ok())
         qFatal("%s: simulation failed: %s", s.name.c_str(), r.message.c_str());
-    return out;
+    return std::move(r.samples);
 }
 
 double period(const Parameters& p) { return 2 * pi / p.omega; }

@@ -4,6 +4,7 @@
 // linear.hpp; with friction the velocity vanishes at high frequency (paper conclusion 4).
 #include "model_support.hpp"
 #include "study.hpp"
+#include "study_io.hpp"
 
 #include <QtTest>
 
@@ -66,6 +67,19 @@ Parameters smallSignal()
 class TestStudy : public QObject {
     Q_OBJECT
 private slots:
+    void runScenarioSlicesAreOneRun_data();
+    void runScenarioSlicesAreOneRun();
+    void sameSampleSeesEveryField_data();
+    void sameSampleSeesEveryField();
+    void valueListRefuses_data();
+    void valueListRefuses();
+    void valueListAndRange();
+    void frequencyLimitsRefuse_data();
+    void frequencyLimitsRefuse();
+    void memberNames();
+    void summaryTableFromOneList();
+    void frequencyTablePairsByGridIndex();
+    void unwrapTakesARiseAsALag();
     void sweepEqualsSingleRuns_data();
     void sweepEqualsSingleRuns();
     void sweepRefusesBadValues_data();
@@ -358,6 +372,285 @@ void TestStudy::frequencyResponseRefuses()
     QVERIFY(!r.error.empty());
     QVERIFY2(QString::fromStdString(r.error).contains(mentions), r.error.c_str());
     QVERIFY(r.points.empty());
+}
+
+// runScenario in slices (with progress) or through a sink gives the samples of one run, bit for bit.
+void TestStudy::runScenarioSlicesAreOneRun_data()
+{
+    QTest::addColumn<double>("slice");
+    QTest::addColumn<bool>("useSink");
+    QTest::newRow("one advance") << 0.0 << false;
+    QTest::newRow("slices of 0.37") << 0.37 << false;
+    QTest::newRow("slices of 7, into a sink") << 7.0 << true;
+}
+
+void TestStudy::runScenarioSlicesAreOneRun()
+{
+    QFETCH(double, slice);
+    QFETCH(bool, useSink);
+    Scenario s = baseScenario();
+    Simulator sim(s.parameters, SimulatorOptions{.outputStep = s.effectiveOutputStep()});
+    std::vector<Sample> single;
+    QVERIFY(sim.runTo(s.effectiveDuration(), single).status == AdvanceStatus::Ok);
+
+    RunOptions o;
+    o.slice = slice;
+    std::vector<double> reached;
+    o.progress = [&](double t) { reached.push_back(t); };
+    std::vector<Sample> sunk;
+    if (useSink)
+        o.sink = [&](const Sample& x) { sunk.push_back(x); };
+    const RunOutcome r = runScenario(s, o);
+    QVERIFY(r.ok());
+    const std::vector<Sample>& got = useSink ? sunk : r.samples;
+    QVERIFY(!useSink || r.samples.empty());
+    QCOMPARE(got.size(), single.size());
+    for (std::size_t i = 0; i < single.size(); ++i)
+        QVERIFY2(sameSample(got[i], single[i]), qPrintable(QString("sample %1 differs").arg(i)));
+    QCOMPARE(reached.back(), s.effectiveDuration());
+    if (slice > 0)
+        QCOMPARE(reached.size(), static_cast<std::size_t>(std::ceil(s.effectiveDuration() / slice)));
+    QCOMPARE(r.time, sim.time());
+    QCOMPARE(r.counters.acceptedSteps, sim.counters().acceptedSteps);
+    QCOMPARE(r.outputStep, s.effectiveOutputStep());
+}
+
+// sameSample loops over the signal table: a change of any one field of a sample is seen.
+void TestStudy::sameSampleSeesEveryField_data()
+{
+    QTest::addColumn<int>("field");
+    const char* names[] = {"t", "z", "y", "v", "p1", "p2", "friction", "drivingForce", "qa", "qb", "u",
+                           "motion", "cavitating1", "cavitating2"};
+    for (int k = 0; k < 14; ++k)
+        QTest::newRow(names[k]) << k;
+}
+
+void TestStudy::sameSampleSeesEveryField()
+{
+    QFETCH(int, field);
+    Sample a;
+    a.t = 1; a.z = 0.1; a.y = 0.2; a.v = 0.3; a.p1 = 0.4; a.p2 = 0.5; a.friction = 0.6;
+    a.drivingForce = 0.7; a.qa = 0.8; a.qb = 0.9; a.u = 0.15; a.motion = Motion::SlipForward;
+    Sample b = a;
+    QVERIFY(sameSample(a, b));
+    double* numbers[] = {&b.t, &b.z, &b.y, &b.v, &b.p1, &b.p2, &b.friction, &b.drivingForce, &b.qa, &b.qb, &b.u};
+    if (field < 11)
+        *numbers[field] = std::nextafter(*numbers[field], 10.0);
+    else if (field == 11)
+        b.motion = Motion::SlipBackward;
+    else if (field == 12)
+        b.cavitating1 = true;
+    else
+        b.cavitating2 = true;
+    QVERIFY(!sameSample(a, b));
+    // Motions that differ in neither stuck nor at-stop are told apart by the mode.
+    Sample stop = a, other = a;
+    stop.motion = Motion::StopHigh;
+    other.motion = Motion::StopLow;
+    QVERIFY(!sameSample(stop, other));
+}
+
+// A value list is refused with the key and the bad item named.
+void TestStudy::valueListRefuses_data()
+{
+    QTest::addColumn<QString>("key");
+    QTest::addColumn<QString>("text");
+    QTest::addColumn<QStringList>("mentions");
+    QTest::newRow("empty item") << "mass" << "1,,2" << QStringList{"mass", "value 2", "empty"};
+    QTest::newRow("empty text") << "mass" << "" << QStringList{"mass", "value 1", "empty"};
+    QTest::newRow("not a number") << "k2" << "200, abc" << QStringList{"k2", "value 2", "abc"};
+    QTest::newRow("out of range") << "mass" << "1, -3" << QStringList{"mass", "-3", "[0.01, 100]"};
+    QTest::newRow("bad choice") << "input" << "sine, ramp" << QStringList{"input", "ramp"};
+    QTest::newRow("too many") << "mass" << QString("1,").repeated(40) + "1" << QStringList{"mass", "41", "at most 32"};
+}
+
+void TestStudy::valueListRefuses()
+{
+    QFETCH(QString, key);
+    QFETCH(QString, text);
+    QFETCH(QStringList, mentions);
+    const ValueList list = parseValueList(*findParameter(key.toStdString()), text.toStdString());
+    QVERIFY(!list.error.empty());
+    QVERIFY(list.values.empty());
+    for (const QString& m : mentions)
+        QVERIFY2(QString::fromStdString(list.error).contains(m), list.error.c_str());
+}
+
+void TestStudy::valueListAndRange()
+{
+    const ValueList list = parseValueList(*findParameter("input"), " step ,sine");
+    QVERIFY2(list.error.empty(), list.error.c_str());
+    QCOMPARE(list.values, (std::vector<double>{1, 0}));
+    const ValueList numbers = parseValueList(*findParameter("mass"), "0.5, 1,\t2");
+    QCOMPARE(numbers.values, (std::vector<double>{0.5, 1, 2}));
+    // A range is the frequency grid, its ends exact.
+    const ValueList log = parseValueRange(*findParameter("mass"), "0.5", " 8", 5, true);
+    QVERIFY2(log.error.empty(), log.error.c_str());
+    QCOMPARE(log.values, frequencyGrid(0.5, 8, 5, true));
+    QCOMPARE(log.values.back(), 8.0);
+    QVERIFY(std::abs(log.values[1] - 1.0) < 1e-15);
+    const ValueList lin = parseValueRange(*findParameter("viscous"), "0", "1", 3, false);
+    QCOMPARE(lin.values, (std::vector<double>{0, 0.5, 1}));
+    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("viscous"), "0", "1", 3, true).error).contains("log"));
+    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("mass"), "1", "2", 1, false).error).contains("count 1"));
+    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("input"), "0", "1", 2, false).error).contains("choice"));
+    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("mass"), "1", "", 2, false).error).contains("to"));
+}
+
+// The limits of a frequency response name the limit and its value, as the CLI's option names.
+void TestStudy::frequencyLimitsRefuse_data()
+{
+    QTest::addColumn<double>("from");
+    QTest::addColumn<double>("to");
+    QTest::addColumn<int>("points");
+    QTest::addColumn<int>("minCycles");
+    QTest::addColumn<int>("maxCycles");
+    QTest::addColumn<double>("tolerance");
+    QTest::addColumn<QString>("mentions");
+    QTest::newRow("from 0") << 0.0 << 1.0 << 3 << 5 << 200 << 1e-3 << "omega-from 0";
+    QTest::newRow("to above the table") << 1.0 << 200.0 << 3 << 5 << 200 << 1e-3 << "omega-to 200";
+    QTest::newRow("reversed") << 2.0 << 1.0 << 3 << 5 << 200 << 1e-3 << "omega-to 1 must be above omega-from 2";
+    QTest::newRow("reversed, one point") << 2.0 << 1.0 << 1 << 5 << 200 << 1e-3 << "omega-to 1";
+    QTest::newRow("equal ends, 3 points") << 1.0 << 1.0 << 3 << 5 << 200 << 1e-3
+                                             << "omega-to 1 must be above omega-from 1 for more than one point";
+    QTest::newRow("points 0") << 1.0 << 2.0 << 0 << 5 << 200 << 1e-3 << "points 0";
+    QTest::newRow("points 10001") << 1.0 << 2.0 << 10001 << 5 << 200 << 1e-3 << "points 10001";
+    QTest::newRow("min-cycles 1") << 1.0 << 2.0 << 3 << 1 << 200 << 1e-3 << "min-cycles 1";
+    QTest::newRow("max below min") << 1.0 << 2.0 << 3 << 10 << 5 << 1e-3 << "max-cycles 5";
+    QTest::newRow("tolerance 0") << 1.0 << 2.0 << 3 << 5 << 200 << 0.0 << "tolerance 0";
+    QTest::newRow("tolerance 2") << 1.0 << 2.0 << 3 << 5 << 200 << 2.0 << "tolerance 2";
+}
+
+void TestStudy::frequencyLimitsRefuse()
+{
+    QFETCH(double, from);
+    QFETCH(double, to);
+    QFETCH(int, points);
+    QFETCH(int, minCycles);
+    QFETCH(int, maxCycles);
+    QFETCH(double, tolerance);
+    QFETCH(QString, mentions);
+    FrequencyResponseOptions fr;
+    fr.omegaFrom = from;
+    fr.omegaTo = to;
+    fr.points = points;
+    fr.minCycles = minCycles;
+    fr.maxCycles = maxCycles;
+    fr.steadyTolerance = tolerance;
+    const std::string e = checkFrequencyLimits(fr);
+    QVERIFY2(QString::fromStdString(e).startsWith(mentions.section(' ', 0, 0)), e.c_str());
+    QVERIFY2(QString::fromStdString(e).contains(mentions), e.c_str());
+    // The valid neighbour: one point at equal ends, and the defaults.
+    fr = {};
+    fr.omegaFrom = fr.omegaTo = 1;
+    fr.points = 1;
+    QCOMPARE(checkFrequencyLimits(fr), std::string());
+    QCOMPARE(checkFrequencyLimits(FrequencyResponseOptions{}), std::string());
+}
+
+// Labels and file names of members; a member refused names itself.
+void TestStudy::memberNames()
+{
+    const ParamSpec& mass = *findParameter("mass");
+    const ParamSpec& input = *findParameter("input");
+    QCOMPARE(memberLabel(mass, 2), std::string("mass = 2"));
+    QCOMPARE(memberFileStem(mass, 0.05), std::string("mass=0.05"));
+    QCOMPARE(memberFileName(input, 1), std::string("input=step.csv"));
+    QCOMPARE(memberLabel(input, 0), std::string("input = sine"));
+    QCOMPARE(memberValueText(mass, -3), std::string("-3"));
+    const SweepMember ok = sweepMember(baseScenario(), mass, 2);
+    QVERIFY2(ok.error.empty(), ok.error.c_str());
+    QCOMPARE(ok.scenario.parameters.mass, 2.0);
+    QVERIFY(ok.scenario.family.empty());
+    const SweepMember bad = sweepMember(baseScenario(), *findParameter("coulomb"), 0.5);
+    QVERIFY(QString::fromStdString(bad.error).startsWith("coulomb = 0.5: "));
+    QCOMPARE(bad.error, "coulomb = 0.5: " + bad.problem);
+    // Too many samples for one run (checkRunLength).
+    Scenario longRun = baseScenario();
+    longRun.cycles = 0;
+    longRun.duration = 1e6;
+    longRun.outputStep = 0.01;
+    const SweepMember tooLong = sweepMember(longRun, mass, 2);
+    QVERIFY2(QString::fromStdString(tooLong.error).contains("samples"), tooLong.error.c_str());
+}
+
+// Header and rows of the summary come from one column list: same count, in its order.
+void TestStudy::summaryTableFromOneList()
+{
+    const std::vector<double> values{0.5, 2};
+    const SweepResult r = runSweep(baseScenario(), "mass", values);
+    QVERIFY2(r.error.empty(), r.error.c_str());
+    const QStringList lines = QString::fromStdString(sweepSummaryCsv(r)).split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), 3);
+    QStringList header{"mass"};
+    for (const SummaryColumn& c : summaryColumns())
+        header << QString::fromUtf8(c.name.data(), static_cast<qsizetype>(c.name.size()));
+    QCOMPARE(lines[0], header.join(','));
+    QCOMPARE(lines[0], QStringLiteral("mass,stuck_fraction,v_amplitude,v_phase,y_amplitude,peak_p1,min_p1,peak_p2,"
+                                      "min_p2,stick_phases,breakaways,cavitation_time,end_stop_contacts,steady"));
+    for (int k = 1; k <= 2; ++k) {
+        const QStringList cells = lines[k].split(',');
+        QCOMPARE(cells.size(), header.size());
+        QCOMPARE(cells[0], QString::fromStdString(memberValueText(*findParameter("mass"), values[k - 1])));
+        QCOMPARE(cells[1], QString::fromStdString(formatNumber(r.runs[k - 1].analysis.stuckFraction)));
+    }
+}
+
+// The frequency table: 17 columns; the linear point of a row is the one at its grid index, and a
+// non-finite linear value leaves its cells empty.
+void TestStudy::frequencyTablePairsByGridIndex()
+{
+    FrequencyResponse fr;
+    for (std::size_t i = 0; i < 3; ++i) {
+        FrequencyPoint pt;
+        pt.index = i;
+        pt.omega = 0.1 * double(i + 1);
+        pt.cycles = 5;
+        pt.steady = true;
+        pt.response.velocity = {1.0 + double(i), -0.5};
+        fr.points.push_back(pt);
+        ResponsePoint lin;
+        lin.omega = pt.omega;
+        lin.velocity = {10.0 + double(i), -0.25};
+        lin.pressure1 = {i == 1 ? INFINITY : 0.5, 0.125};
+        fr.linearPoints.push_back(lin);
+    }
+    fr.points.erase(fr.points.begin()); // a point that did not finish: the rows are 1 and 2
+    const QStringList lines = QString::fromStdString(frequencyResponseCsv(fr)).split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), 3);
+    QCOMPARE(lines[0], QStringLiteral("omega,cycles,steady,v_ratio,v_phase,y_ratio,y_phase,p1_ratio,p1_phase,p2_ratio,"
+                                      "p2_phase,linear_v_ratio,linear_v_phase,linear_p1_ratio,linear_p1_phase,"
+                                      "linear_p2_ratio,linear_p2_phase"));
+    const QStringList row1 = lines[1].split(','), row2 = lines[2].split(',');
+    QCOMPARE(row1.size(), 17);
+    QCOMPARE(row1[0], QStringLiteral("0.2"));
+    QCOMPARE(row1[11], QStringLiteral("11"));
+    QCOMPARE(row1[13], QString());
+    QCOMPARE(row1[14], QString());
+    QCOMPARE(row2[11], QStringLiteral("12"));
+    QCOMPARE(row2[13], QStringLiteral("0.5"));
+}
+
+// One unwrap rule: a step is brought into (-3 pi / 2, pi / 2]; a rise of more than pi / 2 is a lag.
+void TestStudy::unwrapTakesARiseAsALag()
+{
+    const double phases[] = {-0.1, -1.5, -1.5 + 0.9 * pi, -1.5 + 0.9 * pi + 0.4 * pi, 2.9, -2.9};
+    std::vector<ResponsePoint> points;
+    for (double p : phases) {
+        ResponsePoint r;
+        r.velocity.phase = p;
+        points.push_back(r);
+    }
+    unwrapPhases(points);
+    QCOMPARE(points[1].velocity.phase, -1.5);
+    QVERIFY(std::abs(points[2].velocity.phase - (-1.5 - 1.1 * pi)) < 1e-12);  // +0.9 pi taken as -1.1 pi
+    QVERIFY(std::abs(points[3].velocity.phase - (-1.5 - 0.7 * pi)) < 1e-12);  // +0.4 pi kept
+    for (std::size_t k = 1; k < points.size(); ++k) {
+        const double step = points[k].velocity.phase - points[k - 1].velocity.phase;
+        QVERIFY2(step > -1.5 * pi && step <= 0.5 * pi, qPrintable(QString::number(step)));
+        const double turns = (points[k].velocity.phase - phases[k]) / (2 * pi);
+        QVERIFY(std::abs(turns - std::round(turns)) < 1e-12);
+    }
 }
 
 QTEST_APPLESS_MAIN(TestStudy)

@@ -3,24 +3,19 @@
 
 #include "render/figurerenderer.hpp"
 #include "qtext.hpp"
+#include "study_io.hpp"
 
 #include <QDir>
+#include <QFile>
 
 namespace hsui {
-
-namespace {
-QString valueText(const hs::SweepResult& sweep, const hs::SweepRun& run)
-{
-    const hs::ParamSpec* spec = hs::findParameter(sweep.key);
-    return spec ? qs(hs::formatValue(run.parameters, *spec)) : QString::number(run.value);
-}
-} // namespace
 
 QStringList familyLabels(const hs::SweepResult& sweep)
 {
     QStringList labels;
+    const hs::ParamSpec* spec = hs::findParameter(sweep.key);
     for (const hs::SweepRun& run : sweep.runs)
-        labels << QStringLiteral("%1 = %2").arg(qs(sweep.key), valueText(sweep, run));
+        labels << (spec ? qs(hs::memberLabel(*spec, run.value)) : qs(sweep.key));
     return labels;
 }
 
@@ -36,10 +31,11 @@ std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep)
 
 QString familyFileName(const hs::SweepResult& sweep, std::size_t run)
 {
-    return QStringLiteral("%1=%2.csv").arg(qs(sweep.key), valueText(sweep, sweep.runs.at(run)));
+    const hs::ParamSpec* spec = hs::findParameter(sweep.key);
+    return spec ? qs(hs::memberFileName(*spec, sweep.runs.at(run).value)) : qs(sweep.key) + QStringLiteral(".csv");
 }
 
-ExportResult exportFamilyCsv(const QString& folder, const Family& family)
+ExportResult exportFamilyCsv(const QString& folder, const Family& family, FamilyFiles what)
 {
     if (family.empty())
         return {false, QStringLiteral("No family to export")};
@@ -61,10 +57,19 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
             !e.empty())
             return {false, qs(e)};
     }
+    // The summary table, the same bytes as `hydroservo-cli sweep` writes for the same runs.
+    if (what == FamilyFiles::MembersAndSummary) {
+        hs::AtomicFile* summary = nullptr;
+        if (std::string e = files.add(QFile::encodeName(dir.filePath(QStringLiteral("summary.csv"))).toStdString(), summary);
+            !e.empty())
+            return {false, qs(e)};
+        summary->write(hs::sweepSummaryCsv(family.sweep));
+    }
     if (std::string e = files.commit(); !e.empty())
         return {false, qs(e)};
-    return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios) to %2")
+    return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios)%2 to %3")
                       .arg(family.sweep.runs.size())
+                      .arg(what == FamilyFiles::MembersAndSummary ? QStringLiteral(" and summary.csv") : QString())
                       .arg(QDir::toNativeSeparators(dir.absolutePath()))};
 }
 

@@ -1,7 +1,9 @@
 // A family of runs as the GUI shows and exports it: the result of a sweep (hs::SweepResult) with a
 // legend label per member ("mass = 2", "input = step"), the curves handed to the plots, and the
 // exports: one CSV per member into a folder (hsui::exportCsv, so each CSV is the CLI's bytes and
-// carries its scenario file beside it) and the figure through the headless renderer.
+// carries its scenario file beside it) with the sweep's summary.csv (hs::sweepSummaryCsv, the
+// CLI's bytes), and the figure through the headless renderer. Labels and file names are the
+// model's (study_io.hpp memberLabel, memberFileName).
 #pragma once
 
 #include "io/exporter.hpp"
@@ -29,8 +31,11 @@ std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep);
 // The CSV file name of a member: "<key>=<value>.csv", as `hydroservo-cli sweep` names it.
 QString familyFileName(const hs::SweepResult& sweep, std::size_t run);
 
-// One CSV (and its scenario file) per member into folder.
-ExportResult exportFamilyCsv(const QString& folder, const Family& family);
+// What a family export writes: one CSV (and its scenario file) per member, and with
+// MembersAndSummary also the sweep's summary.csv (the GUI's Export CSVs).
+enum class FamilyFiles { Members, MembersAndSummary };
+// The files into folder, all replaced together.
+ExportResult exportFamilyCsv(const QString& folder, const Family& family, FamilyFiles what = FamilyFiles::Members);
 // The four-panel figure with one curve per member and a legend, PNG or SVG by the suffix.
 ExportResult exportFamilyFigure(const QString& path, const Family& family);
 

@@ -3,6 +3,7 @@
 
 #include "appsettings.hpp"
 #include "atomic_file.hpp"
+#include "study_io.hpp"
 #include "render/figurestyle.hpp"
 #include "plot/frequencychart.hpp"
 #include "qtext.hpp"
@@ -42,27 +43,14 @@ QString complexText(std::complex<double> z)
         .arg(std::abs(z.imag()), 0, 'g', 5);
 }
 
-// The linear response on a fine grid over the measured range, so that a sharp resonance shows.
-// A jump of more than 90 degrees between neighbours (an undamped pole, where the unwrapping cannot
-// tell the direction) is taken as a lag, as a lightly damped pole would give.
+// The linear response on a fine grid over the measured range, so that a sharp resonance shows
+// (its phases unwrapped by the model's one rule, hs::unwrapPhases).
 std::vector<hs::ResponsePoint> fineLinearResponse(const hs::FrequencyResponse& r, bool logarithmic)
 {
     if (!r.linear.error.empty() || r.points.empty())
         return {};
     const double from = r.points.front().omega, to = r.points.back().omega;
-    std::vector<hs::ResponsePoint> fine =
-        hs::linearResponse(r.linear, hs::frequencyGrid(from, to, to > from ? 400 : 1, logarithmic));
-    for (hs::Gain hs::ResponsePoint::*g : {&hs::ResponsePoint::velocity, &hs::ResponsePoint::displacement,
-                                           &hs::ResponsePoint::pressure1, &hs::ResponsePoint::pressure2})
-        for (std::size_t k = 1; k < fine.size(); ++k)
-            while ((fine[k].*g).phase - (fine[k - 1].*g).phase > std::numbers::pi / 2)
-                (fine[k].*g).phase -= 2 * std::numbers::pi;
-    return fine;
-}
-
-std::string cell(double v)
-{
-    return std::isfinite(v) ? hs::formatNumber(v == 0.0 ? 0.0 : v) : std::string();
+    return hs::linearResponse(r.linear, hs::frequencyGrid(from, to, to > from ? 400 : 1, logarithmic));
 }
 } // namespace
 
@@ -162,25 +150,17 @@ void FrequencyWindow::setSweep(double from, double to, int points, bool logarith
 
 QString FrequencyWindow::readOptions(hs::FrequencyResponseOptions& out) const
 {
-    // Both ends inside the table's range of omega, from below to.
-    const hs::ParamSpec* omega = hs::findParameter("omega");
+    // The numbers; their limits are the model's (hs::checkFrequencyLimits, as for the CLI).
     bool ok = false;
-    const double from = m_from->text().toDouble(&ok);
+    out.omegaFrom = m_from->text().toDouble(&ok);
     if (!ok)
         return tr("w from = '%1': not a number").arg(m_from->text());
-    const double to = m_to->text().toDouble(&ok);
+    out.omegaTo = m_to->text().toDouble(&ok);
     if (!ok)
         return tr("w to = '%1': not a number").arg(m_to->text());
-    for (const double w : {from, to})
-        if (std::string e = hs::checkRange(*omega, w); !e.empty())
-            return qs(e);
-    if (m_points->value() > 1 && !(to > from))
-        return tr("omega: 'to' (%1) must be above 'from' (%2)").arg(to).arg(from);
-    out.omegaFrom = from;
-    out.omegaTo = to;
     out.points = m_points->value();
     out.logarithmic = m_log->isChecked();
-    return {};
+    return qs(hs::checkFrequencyLimits(out));
 }
 
 QString FrequencyWindow::start()
@@ -335,28 +315,7 @@ QString FrequencyWindow::message() const
 
 std::string FrequencyWindow::csvText() const
 {
-    std::string text =
-        "omega,cycles,steady,v_ratio,v_phase,y_ratio,y_phase,p1_ratio,p1_phase,p2_ratio,p2_phase,"
-        "linear_v_ratio,linear_v_phase,linear_p1_ratio,linear_p1_phase,linear_p2_ratio,linear_p2_phase\n";
-    for (std::size_t k = 0; k < m_result.points.size(); ++k) {
-        const hs::FrequencyPoint& pt = m_result.points[k];
-        const hs::ResponsePoint& r = pt.response;
-        std::string row = cell(pt.omega) + "," + std::to_string(pt.cycles) + "," + (pt.steady ? "1" : "0");
-        for (const hs::Gain& g : {r.velocity, r.displacement, r.pressure1, r.pressure2})
-            row += "," + cell(g.amplitude) + "," + cell(g.phase);
-        // The linear response at the same frequency (the lists run in the same order).
-        const hs::ResponsePoint* lin = nullptr;
-        for (const hs::ResponsePoint& l : m_result.linearPoints)
-            if (l.omega == pt.omega)
-                lin = &l;
-        if (lin)
-            for (const hs::Gain& g : {lin->velocity, lin->pressure1, lin->pressure2})
-                row += "," + cell(g.amplitude) + "," + cell(g.phase);
-        else
-            row += ",,,,,,";
-        text += row + "\n";
-    }
-    return text;
+    return hs::frequencyResponseCsv(m_result);
 }
 
 QString FrequencyWindow::exportCsv(const QString& path) const

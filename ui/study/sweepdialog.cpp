@@ -21,23 +21,6 @@
 
 namespace hsui {
 
-namespace {
-// One value read through the table and range-checked; the error names the key.
-QString readValue(const hs::ParamSpec& spec, const QString& text, double& value)
-{
-    const std::string item = stdString(text.trimmed());
-    if (item.empty())
-        return QStringLiteral("%1: an empty value (expected a list such as 0.5, 1, 2)").arg(qs(spec.key));
-    const hs::ParseResult parsed = hs::parseValue(spec, item);
-    if (!parsed.error.empty())
-        return qs(parsed.error);
-    if (std::string e = hs::checkRange(spec, parsed.value); !e.empty())
-        return qs(e);
-    value = parsed.value;
-    return {};
-}
-} // namespace
-
 SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
 {
     setWindowTitle(tr("Parameter sweep"));
@@ -186,38 +169,15 @@ void SweepDialog::setDuration(double duration)
 
 SweepValues SweepDialog::values() const
 {
-    SweepValues out;
     const hs::ParamSpec* spec = hs::findParameter(stdString(parameter()));
     if (!spec)
         return {{}, tr("No parameter chosen")};
-    if (m_listMode->isChecked() || spec->isChoice()) {
-        const QStringList items = m_list->text().split(QLatin1Char(','));
-        if (items.size() > maxValues)
-            return {{}, tr("%1: %2 values, at most %3").arg(qs(spec->key)).arg(items.size()).arg(maxValues)};
-        for (const QString& item : items) {
-            double v = 0;
-            if (QString e = readValue(*spec, item, v); !e.isEmpty())
-                return {{}, e};
-            out.values.push_back(v);
-        }
-        return out;
-    }
-    // From / to / count: both ends checked; a log spacing needs positive ends.
-    double from = 0, to = 0;
-    if (QString e = readValue(*spec, m_from->text(), from); !e.isEmpty())
-        return {{}, e};
-    if (QString e = readValue(*spec, m_to->text(), to); !e.isEmpty())
-        return {{}, e};
-    const bool logarithmic = m_spacing->currentIndex() == 1;
-    if (logarithmic && !(from > 0 && to > 0))
-        return {{}, tr("%1: a log spacing needs both ends above 0 (from = %2, to = %3)").arg(qs(spec->key)).arg(from).arg(to)};
-    const int n = m_count->value();
-    for (int i = 0; i < n; ++i) {
-        const double f = static_cast<double>(i) / (n - 1);
-        const double v = logarithmic ? from * std::pow(to / from, f) : from + (to - from) * f;
-        out.values.push_back(i == n - 1 ? to : v);
-    }
-    return out;
+    // A list, or from / to / count; read and checked by the model (as the CLI's --values).
+    const hs::ValueList list = m_listMode->isChecked() || spec->isChoice()
+                                   ? hs::parseValueList(*spec, stdString(m_list->text()))
+                                   : hs::parseValueRange(*spec, stdString(m_from->text()), stdString(m_to->text()),
+                                                         m_count->value(), m_spacing->currentIndex() == 1);
+    return {list.values, qs(list.error)};
 }
 
 QString SweepDialog::start()

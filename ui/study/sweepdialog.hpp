@@ -38,7 +38,7 @@ struct SweepValues {
 class SweepDialog : public QDialog {
     Q_OBJECT
 public:
-    static constexpr int maxValues = 32;
+    static constexpr int maxValues = static_cast<int>(hs::kMaxSweepValues);
 
     explicit SweepDialog(QWidget* parent = nullptr);
 
