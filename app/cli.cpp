@@ -41,15 +41,10 @@ void listParams(std::ostream& out)
     std::vector<std::array<std::string, 6>> rows;
     rows.push_back({"KEY", "SYMBOL", "UNIT", "DEFAULT", "RANGE", "DESCRIPTION"});
     for (const ParamSpec& spec : parameterTable()) {
-        std::string defaultText, range;
-        if (spec.isChoice()) {
-            defaultText = spec.choices.at(static_cast<std::size_t>(spec.defaultValue));
-            for (const auto& choice : spec.choices)
-                range += (range.empty() ? "" : "|") + std::string(choice);
-        } else {
-            defaultText = formatNumber(spec.defaultValue);
-            range = "[" + formatNumber(spec.minimum) + ", " + formatNumber(spec.maximum) + "]";
-        }
+        const std::string defaultText = spec.isChoice()
+                                            ? std::string(spec.choices.at(static_cast<std::size_t>(spec.defaultValue)))
+                                            : formatNumber(spec.defaultValue);
+        const std::string range = rangeText(spec, RangeForm::Listing);
         rows.push_back({std::string(spec.key), std::string(spec.symbol), std::string(spec.unit),
                         defaultText, range, std::string(spec.description)});
     }

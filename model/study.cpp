@@ -143,7 +143,7 @@ std::string prepareFrequency(const Parameters& base, double omega, const Frequen
     p = base;
     p.input = InputKind::Sine;
     p.omega = omega;
-    if (std::string e = checkRange(*findParameter("omega"), omega); !e.empty())
+    if (std::string e = checkRange(specOf(&Parameters::omega), omega); !e.empty())
         return e;
     if (!(p.amplitude > 0))
         return "amplitude must be > 0 for a frequency response, got " + formatNumber(p.amplitude);
@@ -356,7 +356,7 @@ SweepMember sweepMember(const Scenario& base, const ParamSpec& spec, double valu
 
 std::string checkFrequencyLimits(const FrequencyResponseOptions& fr)
 {
-    const ParamSpec& omega = *findParameter("omega");
+    const ParamSpec& omega = specOf(&Parameters::omega);
     if (std::string e = checkRange(omega, fr.omegaFrom); !e.empty())
         return "omega-from " + formatNumber(fr.omegaFrom) + ": " + e;
     if (std::string e = checkRange(omega, fr.omegaTo); !e.empty())

@@ -142,8 +142,7 @@ void TestAtomicFile::fullDisk()
     QFETCH(qint64, size);
     QFETCH(qint64, free);
     hstest::SmallDisk disk;
-    if (const QString why = disk.mount(1 << 20); !why.isEmpty())
-        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    HS_MOUNT_SMALL_DISK(disk, 1 << 20);
     const QString path = disk.file(QStringLiteral("out.csv"));
     const QByteArray old = "the old file\n";
     QVERIFY(hs::writeFileAtomically(fsPath(path), old.toStdString()).empty());
@@ -166,8 +165,7 @@ void TestAtomicFile::fullDisk()
 void TestAtomicFile::fullDiskThroughTheStream()
 {
     hstest::SmallDisk disk;
-    if (const QString why = disk.mount(256 << 10); !why.isEmpty())
-        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    HS_MOUNT_SMALL_DISK(disk, 256 << 10);
     const QString path = disk.file(QStringLiteral("new.csv"));
     for (const qint64 free : {qint64(0), qint64(5000), qint64(60000), qint64(130000)}) {
         disk.leaveFree(free);
@@ -187,38 +185,32 @@ void TestAtomicFile::fullDiskThroughTheStream()
 void TestAtomicFile::fileSetIsAllOrNothing()
 {
     hstest::SmallDisk disk;
-    if (const QString why = disk.mount(512 << 10); !why.isEmpty())
-        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    HS_MOUNT_SMALL_DISK(disk, 512 << 10);
     const QString a = disk.file(QStringLiteral("a.csv")), b = disk.file(QStringLiteral("b.csv"));
     QVERIFY(hs::writeFileAtomically(fsPath(a), "old a").empty());
     QVERIFY(hs::writeFileAtomically(fsPath(b), "old b").empty());
-    // The first member fits, the second does not: neither changes.
-    disk.leaveFree(100000);
-    {
+    // A set of the two files with this data; the message of its commit.
+    const auto writeBoth = [&](const std::string& da, const std::string& db) {
         hs::FileSet set;
         hs::AtomicFile* fa = nullptr;
         hs::AtomicFile* fb = nullptr;
-        QVERIFY(set.add(fsPath(a), fa).empty());
-        QVERIFY(set.add(fsPath(b), fb).empty());
-        fa->write(pattern(50000));
-        fb->write(pattern(90000));
-        const QString error = QString::fromStdString(set.commit());
-        QVERIFY2(error.contains(QStringLiteral("no space left on device")), qPrintable(error));
-        QVERIFY2(error.contains(QStringLiteral("none of the 2 files")), qPrintable(error));
-    }
+        if (!set.add(fsPath(a), fa).empty() || !set.add(fsPath(b), fb).empty())
+            return QStringLiteral("cannot open");
+        fa->write(da);
+        fb->write(db);
+        return QString::fromStdString(set.commit());
+    };
+    // The first member fits, the second does not: neither changes.
+    disk.leaveFree(100000);
+    const QString error = writeBoth(pattern(50000), pattern(90000));
+    QVERIFY2(error.contains(QStringLiteral("no space left on device")), qPrintable(error));
+    QVERIFY2(error.contains(QStringLiteral("none of the 2 files")), qPrintable(error));
     QCOMPARE(readAll(a), QByteArray("old a"));
     QCOMPARE(readAll(b), QByteArray("old b"));
     QCOMPARE(disk.entries(), (QStringList{QStringLiteral("a.csv"), QStringLiteral("b.csv")}));
     // With room for both, both are replaced.
     disk.leaveFree(300000);
-    hs::FileSet set;
-    hs::AtomicFile* fa = nullptr;
-    hs::AtomicFile* fb = nullptr;
-    QVERIFY(set.add(fsPath(a), fa).empty());
-    QVERIFY(set.add(fsPath(b), fb).empty());
-    fa->write("new a");
-    fb->write("new b");
-    QCOMPARE(QString::fromStdString(set.commit()), QString());
+    QCOMPARE(writeBoth("new a", "new b"), QString());
     QCOMPARE(readAll(a), QByteArray("new a"));
     QCOMPARE(readAll(b), QByteArray("new b"));
 }

@@ -327,8 +327,7 @@ void TestCli::outputsOnAFullDisk()
     QFETCH(QString, kind);
     QFETCH(int, free);
     hstest::SmallDisk disk;
-    if (const QString why = disk.mount(2 << 20); !why.isEmpty())
-        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    HS_MOUNT_SMALL_DISK(disk, 2 << 20);
     // The old files, and the command that replaces them.
     hstest::OldFiles old(disk);
     const auto put = [&](const QString& name) { QVERIFY(old.put(name)); };

@@ -258,8 +258,7 @@ void TestGuiModel::exportsOnAFullDisk()
     QFETCH(QString, kind);
     QFETCH(int, free);
     hstest::SmallDisk disk;
-    if (const QString why = disk.mount(2 << 20); !why.isEmpty())
-        QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why));
+    HS_MOUNT_SMALL_DISK(disk, 2 << 20);
     hs::Scenario scenario = defaultPreset();
     std::vector<hs::Sample> samples;
     {
@@ -302,6 +301,7 @@ void TestGuiModel::exportsOnAFullDisk()
             put(name);
             put(QFileInfo(name).completeBaseName() + QStringLiteral(".json"));
         }
+        put(QStringLiteral("summary.csv"));
         disk.leaveFree(free);
         result = hsui::exportFamilyCsv(disk.path(), family);
     } else {

@@ -262,7 +262,7 @@ void TestGuiStudy::familyExportEqualsCliSweep()
     QVERIFY(dir.isValid());
     const QString gui = dir.filePath(QStringLiteral("gui")), cli = dir.filePath(QStringLiteral("cli"));
     QVERIFY(QDir().mkpath(gui));
-    const hsui::ExportResult exported = hsui::exportFamilyCsv(gui, family, hsui::FamilyFiles::MembersAndSummary);
+    const hsui::ExportResult exported = hsui::exportFamilyCsv(gui, family);
     QVERIFY2(exported.ok, qPrintable(exported.message));
 
     hs::Scenario file = base;

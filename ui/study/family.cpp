@@ -35,7 +35,7 @@ QString familyFileName(const hs::SweepResult& sweep, std::size_t run)
     return spec ? qs(hs::memberFileName(*spec, sweep.runs.at(run).value)) : qs(sweep.key) + QStringLiteral(".csv");
 }
 
-ExportResult exportFamilyCsv(const QString& folder, const Family& family, FamilyFiles what)
+ExportResult exportFamilyCsv(const QString& folder, const Family& family)
 {
     if (family.empty())
         return {false, QStringLiteral("No family to export")};
@@ -58,18 +58,15 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family, Family
             return {false, qs(e)};
     }
     // The summary table, the same bytes as `hydroservo-cli sweep` writes for the same runs.
-    if (what == FamilyFiles::MembersAndSummary) {
-        hs::AtomicFile* summary = nullptr;
-        if (std::string e = files.add(QFile::encodeName(dir.filePath(QStringLiteral("summary.csv"))).toStdString(), summary);
-            !e.empty())
-            return {false, qs(e)};
-        summary->write(hs::sweepSummaryCsv(family.sweep));
-    }
+    hs::AtomicFile* summary = nullptr;
+    if (std::string e = files.add(QFile::encodeName(dir.filePath(QStringLiteral("summary.csv"))).toStdString(), summary);
+        !e.empty())
+        return {false, qs(e)};
+    summary->write(hs::sweepSummaryCsv(family.sweep));
     if (std::string e = files.commit(); !e.empty())
         return {false, qs(e)};
-    return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios)%2 to %3")
+    return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios) and summary.csv to %2")
                       .arg(family.sweep.runs.size())
-                      .arg(what == FamilyFiles::MembersAndSummary ? QStringLiteral(" and summary.csv") : QString())
                       .arg(QDir::toNativeSeparators(dir.absolutePath()))};
 }
 

@@ -31,11 +31,9 @@ std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep);
 // The CSV file name of a member: "<key>=<value>.csv", as `hydroservo-cli sweep` names it.
 QString familyFileName(const hs::SweepResult& sweep, std::size_t run);
 
-// What a family export writes: one CSV (and its scenario file) per member, and with
-// MembersAndSummary also the sweep's summary.csv (the GUI's Export CSVs).
-enum class FamilyFiles { Members, MembersAndSummary };
-// The files into folder, all replaced together.
-ExportResult exportFamilyCsv(const QString& folder, const Family& family, FamilyFiles what = FamilyFiles::Members);
+// One CSV (and its scenario file) per member and the sweep's summary.csv (the same bytes as
+// `hydroservo-cli sweep` writes) into folder, all replaced together.
+ExportResult exportFamilyCsv(const QString& folder, const Family& family);
 // The four-panel figure with one curve per member and a legend, PNG or SVG by the suffix.
 ExportResult exportFamilyFigure(const QString& path, const Family& family);
 

@@ -195,7 +195,7 @@ void StudyPanel::exportCsvFiles()
     if (folder.isEmpty())
         return;
     AppSettings::setExportFolder(folder);
-    emit exported(exportFamilyCsv(folder, m_family, FamilyFiles::MembersAndSummary));
+    emit exported(exportFamilyCsv(folder, m_family));
 }
 
 void StudyPanel::exportFigure()
