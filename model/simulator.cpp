@@ -238,6 +238,11 @@ struct Simulator::Impl {
     // pressure has fallen to p_drained and the inflow cannot lift it (both, so min of the two).
     double cavitationGuard(StateIndex chamber, bool held, double t, const StateVector& x) const
     {
+        // A free chamber above p_drained: the first term is negative and decides the sign, so the
+        // refill rate (one more evaluation of the model, with its sine) is not needed. The value
+        // then differs from the min only while both are negative, so no crossing moves.
+        if (!held && x[chamber] > kDrainedPressure)
+            return kDrainedPressure - x[chamber];
         const double refill = model.refillRate(chamber, mode, t, x);
         return held ? refill : std::min(kDrainedPressure - x[chamber], -refill);
     }
