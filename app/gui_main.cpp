@@ -19,7 +19,9 @@
 #include <QCommandLineParser>
 #include <QTimer>
 
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <exception>
 
 namespace {
@@ -47,13 +49,14 @@ public:
 int main(int argc, char** argv)
 {
     try {
-        Application app(argc, argv);
-        QApplication::setOrganizationName(QStringLiteral("HydroServo"));
-        QApplication::setApplicationName(QStringLiteral("hydroservo"));
-        QApplication::setApplicationDisplayName(QStringLiteral("HydroServo"));
-        QApplication::setApplicationVersion(QStringLiteral(HYDROSERVO_VERSION));
-        QApplication::setDesktopFileName(QStringLiteral("hydroservo"));
-
+        // The options are parsed before the GUI exists: --help, --version and a bad option answer
+        // on a terminal without a display (QApplication would abort first without one).
+        const auto describe = [] {
+            QCoreApplication::setOrganizationName(QStringLiteral("HydroServo"));
+            QCoreApplication::setApplicationName(QStringLiteral("hydroservo"));
+            QCoreApplication::setApplicationVersion(QStringLiteral(HYDROSERVO_VERSION));
+        };
+        describe();
         QCommandLineParser parser;
         parser.setApplicationDescription(QStringLiteral("Interactive simulator of a hydraulic servo with stick-slip friction"));
         parser.addHelpOption();
@@ -68,28 +71,56 @@ int main(int argc, char** argv)
                                             QStringLiteral("FILE"));
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
         parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter});
-        parser.process(app);
+        // A number option: its value, or a message naming the option, what was given and what is valid.
+        std::map<QString, double> numbers;
+        {
+            QCoreApplication parsing(argc, argv);
+            parser.process(parsing);
+            struct NumberOption {
+                const QCommandLineOption& option;
+                double min, max;
+            };
+            for (const NumberOption& n : {NumberOption{speed, hsui::ControlBar::minSpeed, hsui::ControlBar::maxSpeedFactor},
+                                          NumberOption{window, 1.0, 1e6}, NumberOption{quitAfter, 0.0, 1e6}}) {
+                const QString name = n.option.names().constFirst();
+                if (!parser.isSet(n.option))
+                    continue;
+                bool ok = false;
+                const double v = parser.value(n.option).toDouble(&ok);
+                if (!ok || !std::isfinite(v) || v < n.min || v > n.max) {
+                    std::fprintf(stderr, "hydroservo: --%s %s: expected a number from %g to %g\n", qPrintable(name),
+                                 qPrintable(parser.value(n.option)), n.min, n.max);
+                    return 2;
+                }
+                numbers[name] = v;
+            }
+        }
+
+        Application app(argc, argv);
+        describe();
+        QApplication::setApplicationDisplayName(QStringLiteral("HydroServo"));
+        QApplication::setDesktopFileName(QStringLiteral("hydroservo"));
 
         hsui::MainWindow mainWindow;
         if (parser.isSet(preset) && !mainWindow.loadPreset(parser.value(preset)))
             return 2;
         if (parser.isSet(speed))
-            mainWindow.controlBar().setSpeed(parser.value(speed).toDouble());
+            mainWindow.controlBar().setSpeed(numbers.at(QStringLiteral("speed")));
         if (parser.isSet(maxSpeed))
             mainWindow.controlBar().maxSpeedAction()->setChecked(true);
         if (parser.isSet(physical))
             mainWindow.controlBar().physicalUnitsAction()->setChecked(true);
         if (parser.isSet(overlay))
-            mainWindow.plotPanel().setOverlayPressures(true);
+            mainWindow.overlayAction()->setChecked(true);
         if (parser.isSet(window))
-            mainWindow.controlBar().setWindowLength(parser.value(window).toDouble());
+            mainWindow.controlBar().setWindowLength(numbers.at(QStringLiteral("window")));
         mainWindow.show();
 
-        const double seconds = parser.isSet(quitAfter) ? parser.value(quitAfter).toDouble() : (parser.isSet(screenshot) ? 5.0 : 0.0);
+        const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (parser.isSet(screenshot) ? 5.0 : 0.0);
         if (seconds > 0) {
             QTimer::singleShot(static_cast<int>(seconds * 1000), &app, [&] {
                 if (parser.isSet(screenshot)) {
-                    const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow);
+                    const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
                     std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
                 }
                 mainWindow.close();

@@ -118,6 +118,14 @@ std::string formatNumber(double value)
     return std::string(buf, end);
 }
 
+std::string formatReadable(double value)
+{
+    // std::to_chars, not printf: the GUI runs under the user's locale, a message keeps its '.'.
+    char buf[64];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value == 0.0 ? 0.0 : value, std::chars_format::general, 6);
+    return ec == std::errc() ? std::string(buf, end) : std::string("nan");
+}
+
 std::string formatValue(const Parameters& p, const ParamSpec& spec)
 {
     if (spec.isChoice())

@@ -174,5 +174,7 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
 
 // Shortest text that reads back to exactly the same double (std::to_chars), locale-independent.
 std::string formatNumber(double value);
+// Six significant digits, for messages a person reads ("t = 2904.29"), never for files.
+std::string formatReadable(double value);
 
 } // namespace hs

@@ -294,7 +294,7 @@ struct Simulator::Impl {
         const ModeSpec& entered = modeSpec(to.motion);
         if (entered.friction == FrictionBranch::None && !stopWarned) {
             stopWarned = true;
-            warnings.push_back("end stop reached at t = " + formatNumber(t) + " (y = " + formatNumber(entered.direction > 0 ? model.strokeLimit() : -model.strokeLimit()) + ")");
+            warnings.push_back("end stop reached at t = " + formatReadable(t) + " (y = " + formatReadable(entered.direction > 0 ? model.strokeLimit() : -model.strokeLimit()) + ")");
         }
     }
 
@@ -310,8 +310,8 @@ struct Simulator::Impl {
             recentEvents.clear();
             if (counters.chatterWarnings <= 10)
                 warnings.push_back("chattering: more than " + std::to_string(opt.chatterEvents) + " mode changes within "
-                                   + formatNumber(opt.chatterSpan) + " at t = " + formatNumber(t) + "; events held off for "
-                                   + formatNumber(opt.chatterHold) + " (" + std::string(motionName(mode.motion)) + ")");
+                                   + formatReadable(opt.chatterSpan) + " at t = " + formatReadable(t) + "; events held off for "
+                                   + formatReadable(opt.chatterHold) + " (" + std::string(motionName(mode.motion)) + ")");
         }
     }
 

@@ -14,7 +14,9 @@
 #include "sim/simcontroller.hpp"
 #include "params/valuespinbox.hpp"
 
+#include <QApplication>
 #include <QFile>
+#include <QMouseEvent>
 #include <QImage>
 #include <QLabel>
 #include <QSettings>
@@ -227,11 +229,17 @@ void TestGui::cursorReadsOutEverySignal()
 
     // The mouse in the middle of the velocity plot: the read-out shows the sample at that time.
     const QRect area = w.plotPanel().plotArea(0);
-    QTest::mouseMove(w.plotPanel().plotViewport(0), area.center());
+    // A mouse move as the window system delivers it (QTest::mouseMove only moves the cursor on the
+    // offscreen platform, which sends no move event to a widget).
+    QWidget* viewport = w.plotPanel().plotViewport(0);
+    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())), Qt::NoButton,
+                     Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(viewport, &move);
     QTRY_VERIFY(w.readoutPanel().valueText(0).toDouble() < w.controller().history().back().t);
     const double tEnd = w.controller().history().back().t;
     const double tCursor = w.readoutPanel().valueText(0).toDouble();
-    QVERIFY(qAbs(tCursor - (tEnd - 0.5 * w.plotPanel().windowLength())) < 0.02 * w.plotPanel().windowLength());
+    QVERIFY2(qAbs(tCursor - (tEnd - 0.5 * w.plotPanel().windowLength())) < 0.02 * w.plotPanel().windowLength(),
+             qPrintable(QStringLiteral("cursor at t = %1, the window ends at %2 and is %3 long").arg(tCursor).arg(tEnd).arg(w.plotPanel().windowLength())));
     const auto& h = w.controller().history();
     const hs::Sample& s = h.at(h.nearest(tCursor));
     const auto signals_ = hs::signalTable();
@@ -248,13 +256,22 @@ void TestGui::plotsExportAsPngAndSvg()
     QTemporaryDir dir;
     const QString png = dir.filePath(QStringLiteral("plots.png"));
     const QString svg = dir.filePath(QStringLiteral("plots.svg"));
+    const auto labels = w.plotPanel().findChildren<QLabel*>();
+    const auto hint = std::find_if(labels.begin(), labels.end(), [](const QLabel* l) { return l->text().contains(QStringLiteral("wheel")); });
+    QVERIFY(hint != labels.end());
+    const bool hintShown = (*hint)->isVisible();
     QVERIFY(hsui::exportPng(png, w.plotPanel()).ok);
     QVERIFY(hsui::exportSvg(svg, w.plotPanel()).ok);
     const QImage image(png);
-    QCOMPARE(image.size(), w.plotPanel().size());
+    // At least twice the panel's pixels, for slides.
+    QCOMPARE(image.size(), w.plotPanel().size() * hsui::minimumPngScale);
     QFile file(svg);
     QVERIFY(file.open(QIODevice::ReadOnly));
     const QByteArray text = file.readAll();
+    // The mouse hint is for the screen only: in neither image, and shown again afterwards.
+    QVERIFY(!text.contains("wheel or right click"));
+    QVERIFY(text.contains("stuck"));
+    QCOMPARE((*hint)->isVisible(), hintShown);
     QVERIFY(text.contains("<svg"));
     QVERIFY(text.contains("<polyline") || text.contains("<path"));
     // A folder that does not exist: an error, no file.

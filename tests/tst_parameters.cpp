@@ -21,6 +21,7 @@ private slots:
     void stictionBelowCoulombRefused();
     void initialPositionInsideStroke();
     void numbersRoundTrip();
+    void readableNumbers();
     void choiceParameter();
     void choiceBindingGeneric();
     void lookUpByMember();
@@ -128,6 +129,16 @@ void TestParameters::numbersRoundTrip()
         QCOMPARE(std::strtod(t.c_str(), nullptr), v);
         QVERIFY(t.find(',') == std::string::npos);
     }
+}
+
+void TestParameters::readableNumbers()
+{
+    // Six significant digits, the C locale's '.', no negative zero: what a message shows.
+    QCOMPARE(formatReadable(2904.2880645319156), std::string("2904.29"));
+    QCOMPARE(formatReadable(0.18), std::string("0.18"));
+    QCOMPARE(formatReadable(-0.0), std::string("0"));
+    QCOMPARE(formatReadable(1.23456789e-7), std::string("1.23457e-07"));
+    QCOMPARE(formatReadable(250000.0), std::string("250000"));
 }
 
 void TestParameters::choiceParameter()

@@ -16,6 +16,7 @@ add_library(hs_ui STATIC
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
   plot/decimate.hpp
+  plot/axisticks.cpp plot/axisticks.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp
   plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp

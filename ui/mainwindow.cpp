@@ -31,6 +31,8 @@
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QGuiApplication>
+#include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
 
@@ -116,14 +118,15 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     // Start: the last session's scenario, or the default preset.
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
-            resize(1500, 900);
+            fitToScreen();
         restoreState(AppSettings::windowState());
+        keepOnScreen();
         const ViewSettings view = AppSettings::view();
         m_controls->setSpeed(view.speed);
         m_controls->setWindowLength(view.windowLength);
         m_controls->physicalUnitsAction()->setChecked(view.physicalUnits);
     } else {
-        resize(1500, 900);
+        fitToScreen();
     }
     m_controller->setSpeed(m_controls->speed());
     m_plots->setWindowLength(m_controls->windowLength());
@@ -141,6 +144,33 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
 }
 
 MainWindow::~MainWindow() = default;
+
+QRect MainWindow::availableArea() const
+{
+    const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
+    return screen ? screen->availableGeometry() : QRect(0, 0, preferredSize.width(), preferredSize.height());
+}
+
+void MainWindow::fitToScreen()
+{
+    // The preferred size where it fits; on a smaller screen (1280x720, 1366x768) all of the screen.
+    const QRect area = availableArea();
+    const QSize size = preferredSize.boundedTo(area.size());
+    resize(size); // the window manager places it
+}
+
+void MainWindow::keepOnScreen()
+{
+    // A geometry saved on a larger (or another) screen: shrink and move it into this one.
+    const QRect area = availableArea();
+    if (isMaximized() || isFullScreen() || area.contains(frameGeometry()))
+        return;
+    const QSize size = this->size().boundedTo(area.size());
+    resize(size);
+    const QPoint topLeft(std::clamp(x(), area.left(), std::max(area.left(), area.right() - size.width() + 1)),
+                         std::clamp(y(), area.top(), std::max(area.top(), area.bottom() - size.height() + 1)));
+    move(topLeft);
+}
 
 void MainWindow::buildDocks()
 {
@@ -168,7 +198,7 @@ void MainWindow::buildDocks()
     addDockWidget(Qt::RightDockWidgetArea, studyDock);
 
     m_readout = new ReadoutPanel(*m_units, this);
-    m_readout->setMinimumWidth(250);
+    m_readout->setMinimumWidth(200);
     auto* readoutDock = new QDockWidget(tr("Cursor"), this);
     readoutDock->setObjectName(QStringLiteral("cursor"));
     readoutDock->setWidget(m_readout);
@@ -231,9 +261,9 @@ void MainWindow::buildMenus()
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(m_controls->physicalUnitsAction());
-    QAction* overlay = view->addAction(tr("&Overlay P1 and P2"));
-    overlay->setCheckable(true);
-    connect(overlay, &QAction::toggled, this, [this](bool on) {
+    m_overlay = view->addAction(tr("&Overlay P1 and P2"));
+    m_overlay->setCheckable(true);
+    connect(m_overlay, &QAction::toggled, this, [this](bool on) {
         m_plots->setOverlayPressures(on);
         m_plots->refresh(m_controller->history());
     });

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QRect>
+#include <QSize>
 #include <QUndoStack>
 
 #include <cmath>
@@ -55,6 +57,9 @@ public:
     SweepDialog& sweepDialog();
     FrequencyWindow& frequencyWindow();
     QAction* clearFamilyAction() const { return m_clearFamily; }
+    QAction* overlayAction() const { return m_overlay; }
+    // The size the window opens at where the screen has room for it.
+    static constexpr QSize preferredSize{1500, 900};
 
     // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
     bool loadPreset(const QString& name);
@@ -65,6 +70,9 @@ protected:
 private:
     void buildMenus();
     void buildDocks();
+    QRect availableArea() const;
+    void fitToScreen();
+    void keepOnScreen();
     void buildStudyMenu();
     void onFrame();
     void showReadout();
@@ -91,6 +99,7 @@ private:
     SweepDialog* m_sweep = nullptr;
     FrequencyWindow* m_frequency = nullptr;
     QAction* m_clearFamily = nullptr;
+    QAction* m_overlay = nullptr;
     double m_cursorTime = std::nan("");
 };
 

@@ -92,7 +92,7 @@ void ControlBar::setSpeed(double realTimeFactor)
 
 void ControlBar::showSpeed()
 {
-    m_speedLabel->setText(QStringLiteral("%1x").arg(QString::number(speed(), 'g', 3)));
+    m_speedLabel->setText(formatSpeed(speed()));
 }
 
 void ControlBar::setWindowLength(double length)

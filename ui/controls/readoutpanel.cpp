@@ -14,6 +14,8 @@ ReadoutPanel::ReadoutPanel(const DisplayUnits& units, QWidget* parent) : QWidget
     auto* grid = new QGridLayout(this);
     grid->setContentsMargins(6, 4, 6, 4);
     grid->setVerticalSpacing(1);
+    // A clear gap between a value and its unit, however narrow the dock ("1 0/1", not "10/1").
+    grid->setHorizontalSpacing(10);
     m_heading = new QLabel(this);
     grid->addWidget(m_heading, 0, 0, 1, 3);
     int row = 1;

@@ -21,8 +21,18 @@ public:
     // window: the plotted time span (nondimensional), for the stuck fraction.
     void update(const ModelStatus& status, const History& history, double timeScale, double window);
     QString warningsText() const;
+    QString speedText() const;
+
+    // The widest the warnings label gets (the whole text is its tooltip).
+    static constexpr int warningWidth = 320;
+    // How long a message cut to fit stays (Qt does not tell the original timeout).
+    static constexpr int elidedMessageMs = 12000;
 
 private:
+    void showSpeed(const ModelStatus& status);
+
+    bool m_eliding = false;
+    QString m_warningsText;
     QLabel* m_time = nullptr;
     QLabel* m_speed = nullptr;
     QLabel* m_stuck = nullptr;

@@ -12,6 +12,7 @@
 #include "friction.hpp"
 
 #include <QHBoxLayout>
+#include <QScreen>
 #include <QLabel>
 #include <QVBoxLayout>
 
@@ -61,8 +62,9 @@ bool isStuck(const hs::Sample& s) { return s.stuck(); }
 hs::StateVector stateOf(const hs::Sample& s) { return {s.p1, s.p2, s.y, s.v}; }
 double drivingForce(const hs::Sample& s) { return s.drivingForce; }
 
-// A titled column of the views.
-QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* parent)
+// A titled column of the views: the title, an optional line of text, the legend (wrapped, never
+// cut) and the chart.
+QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* parent, const QString& legend = {})
 {
     auto* box = new QWidget(parent);
     auto* layout = new QVBoxLayout(box);
@@ -74,6 +76,14 @@ QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* pa
     layout->addWidget(label);
     if (extra)
         layout->addWidget(extra);
+    if (!legend.isEmpty()) {
+        auto* key = new QLabel(legend, box);
+        key->setWordWrap(true);
+        QFont small = key->font();
+        small.setPointSizeF(small.pointSizeF() * 0.85);
+        key->setFont(small);
+        layout->addWidget(key);
+    }
     layout->addWidget(chart, 1);
     return box;
 }
@@ -99,7 +109,7 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     // Driving force against the stiction threshold.
     m_driving = new SignalChart(this);
     m_driving->setSeriesCount(3);
-    m_driving->setMinimumHeight(160);
+    m_driving->setMinimumHeight(120);
     m_margin = new QLabel(this);
     m_margin->setTextFormat(Qt::RichText);
     m_margin->setWordWrap(true);
@@ -107,8 +117,8 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(4);
-    layout->addWidget(titled(tr("Friction force against velocity (paper Fig. 4)"), m_fv, nullptr, this), 2);
-    layout->addWidget(titled(tr("Phase portrait: velocity against displacement"), m_phase, nullptr, this), 2);
+    layout->addWidget(titled(tr("Friction force against velocity (paper Fig. 4)"), m_fv, nullptr, this, m_fv->legendHtml()), 2);
+    layout->addWidget(titled(tr("Phase portrait: velocity against displacement"), m_phase, nullptr, this, m_phase->legendHtml()), 2);
     layout->addWidget(titled(tr("Driving force F_d = p1 - p2 - K y against the stiction threshold"), m_driving, m_margin, this), 3);
 
     connect(&controller, &SimController::frameReady, this, &FrictionViews::refresh);
@@ -132,14 +142,17 @@ void FrictionViews::restyle()
     m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
     m_driving->setTimeAxisVisible(true, QStringLiteral("t - t_now [%1]").arg(m_units.timeUnit()));
     m_driving->setSeriesStyle(0, QStringLiteral("F_d"), forceColor);
-    m_driving->setSeriesStyle(1, QStringLiteral("+f_s"), thresholdColor);
-    m_driving->setSeriesStyle(2, QStringLiteral("-f_s"), thresholdColor);
+    m_driving->setSeriesStyle(1, QStringLiteral("\u00b1f_s"), thresholdColor);
+    m_driving->setSeriesStyle(2, QString(), thresholdColor);
     m_driving->refitValues();
 }
 
 QSize FrictionViews::sizeHint() const
 {
-    return {1000, 330};
+    // A third of a 1000-pixel screen; less on a small one, where the four plots need the height.
+    const QScreen* s = screen();
+    const int available = s ? s->availableGeometry().height() : 1000;
+    return {1000, std::clamp(available * 30 / 100, 190, 330)};
 }
 
 void FrictionViews::setWindowLength(double length)

@@ -13,7 +13,9 @@
 #include <QSvgGenerator>
 #include <QWidget>
 
+#include <algorithm>
 #include <exception>
+#include <vector>
 #include <ostream>
 
 namespace hsui {
@@ -86,13 +88,39 @@ ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> sampl
     return {true, QStringLiteral("Wrote %1 samples to %2 and the scenario to %3").arg(samples.size()).arg(csvPath, jsonPath)};
 }
 
-ExportResult exportPng(const QString& path, QWidget& widget)
+namespace {
+// Hides the screen-only children of a widget while it is rendered into a file.
+class ScreenOnlyHidden {
+public:
+    explicit ScreenOnlyHidden(QWidget& widget)
+    {
+        for (QWidget* child : widget.findChildren<QWidget*>())
+            if (child->property(screenOnlyProperty).toBool() && child->isVisible()) {
+                child->setVisible(false);
+                m_hidden.push_back(child);
+            }
+    }
+    ~ScreenOnlyHidden()
+    {
+        for (QWidget* child : m_hidden)
+            child->setVisible(true);
+    }
+    ScreenOnlyHidden(const ScreenOnlyHidden&) = delete;
+    ScreenOnlyHidden& operator=(const ScreenOnlyHidden&) = delete;
+
+private:
+    std::vector<QWidget*> m_hidden;
+};
+} // namespace
+
+ExportResult exportPng(const QString& path, QWidget& widget, double minimumScale)
 {
-    const qreal dpr = widget.devicePixelRatioF();
+    const qreal dpr = std::max<qreal>(widget.devicePixelRatioF(), minimumScale);
     QImage image((widget.size() * dpr), QImage::Format_ARGB32_Premultiplied);
     image.setDevicePixelRatio(dpr);
     image.fill(Qt::white);
     {
+        const ScreenOnlyHidden hidden(widget);
         QPainter painter(&image);
         widget.render(&painter);
     }
@@ -115,6 +143,7 @@ ExportResult exportSvg(const QString& path, QWidget& widget)
         generator.setSize(widget.size());
         generator.setViewBox(QRect(QPoint(0, 0), widget.size()));
         generator.setTitle(QStringLiteral("HydroServo plots"));
+        const ScreenOnlyHidden hidden(widget);
         QPainter painter(&generator);
         widget.render(&painter);
     }

@@ -32,7 +32,11 @@ QString scenarioPathFor(const QString& csvPath);
 std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<const hs::Sample> samples,
                           const hs::Scenario& scenario);
 ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario);
-ExportResult exportPng(const QString& path, QWidget& widget);
+// A widget whose property screenOnlyProperty is true (a hint on the mouse) is left out of the
+// images. A PNG has at least twice the widget's pixels (crisp on a slide or a HiDPI screen).
+inline constexpr char screenOnlyProperty[] = "hs_screenOnly";
+inline constexpr double minimumPngScale = 2.0;
+ExportResult exportPng(const QString& path, QWidget& widget, double minimumScale = minimumPngScale);
 ExportResult exportSvg(const QString& path, QWidget& widget);
 
 } // namespace hsui

@@ -1,6 +1,7 @@
 // The four live plots (see plotpanel.hpp).
 #include "plot/plotpanel.hpp"
 
+#include "io/exporter.hpp"
 #include "plot/decimate.hpp"
 #include "units/displayunits.hpp"
 #include "render/figurestyle.hpp"
@@ -8,6 +9,7 @@
 #include "plot/staticlayer.hpp"
 #include "plot/signalchart.hpp"
 
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QVBoxLayout>
 
@@ -36,14 +38,25 @@ PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(paren
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
+    // The key of the shadings, and a hint on the mouse that gives way (clipped) in a narrow window
+    // and is left out of exported images (the screenOnly property, see exporter.hpp).
+    auto* keyRow = new QHBoxLayout();
+    keyRow->setContentsMargins(SignalChart::leftMargin, 2, SignalChart::rightMargin, 2);
     m_legend = new QLabel(this);
     m_legend->setText(QStringLiteral(
         "<span style='background-color:rgba(90,140,255,0.35)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> stuck &nbsp; "
-        "<span style='background-color:rgb(255,140,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> end stop (top strip) &nbsp; "
-        "<span style='background-color:rgb(230,0,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> cavitation (bottom strip) &nbsp; "
-        "&nbsp; wheel or right click on a plot: its value range"));
-    m_legend->setContentsMargins(SignalChart::leftMargin, 2, 0, 2);
-    layout->addWidget(m_legend);
+        "<span style='background-color:rgb(255,140,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> end stop (top) &nbsp; "
+        "<span style='background-color:rgb(230,0,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> cavitation (bottom)"));
+    m_legend->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    m_legend->setMinimumWidth(0);
+    keyRow->addWidget(m_legend, 1);
+    m_hint = new QLabel(tr("wheel or right click on a plot: its value range"), this);
+    m_hint->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    m_hint->setStyleSheet(QStringLiteral("color: #606060"));
+    m_hint->setProperty(screenOnlyProperty, true);
+    m_hint->setToolTip(tr("The mouse wheel zooms a plot's value axis; a right click sets autoscale or a fixed range"));
+    keyRow->addWidget(m_hint);
+    layout->addLayout(keyRow);
     for (int i = 0; i < plotCount; ++i) {
         auto* chart = new SignalChart(this);
         m_charts[static_cast<std::size_t>(i)] = chart;
@@ -78,6 +91,14 @@ void PlotPanel::restyle()
         chart->refitValues();
     }
     m_charts[pressure2Plot]->setVisible(!m_overlay);
+}
+
+void PlotPanel::resizeEvent(QResizeEvent* event)
+{
+    QWidget::resizeEvent(event);
+    // The hint only where the key keeps all of its room.
+    const int room = width() - SignalChart::leftMargin - SignalChart::rightMargin;
+    m_hint->setVisible(m_legend->sizeHint().width() + m_hint->sizeHint().width() + 24 <= room);
 }
 
 void PlotPanel::setWindowLength(double length)
@@ -204,6 +225,12 @@ void PlotPanel::refresh(const History& history)
         chart->fitValues(range);
         chart->setBands(std::move(bands));
     }
+    // The window moved under a still mouse: the cursor is the time now under it.
+    for (const SignalChart* chart : m_charts)
+        if (const double t = chart->hoverTime(); std::isfinite(t) && chart->isVisible()) {
+            emit cursorMoved(t / tf);
+            break;
+        }
 }
 
 } // namespace hsui

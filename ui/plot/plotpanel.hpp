@@ -71,6 +71,9 @@ signals:
     void cursorLeft();
     void autoscaleChanged(bool on);
 
+protected:
+    void resizeEvent(QResizeEvent* event) override;
+
 private:
     void restyle();
 
@@ -81,6 +84,7 @@ private:
     DigestRequest m_request;
     Digest m_digest;
     QLabel* m_legend = nullptr;
+    QLabel* m_hint = nullptr;
     double m_window = 100.0;
     bool m_overlay = false;
     double m_cursorTime = std::nan("");

@@ -1,7 +1,7 @@
 // One live plot with overlay bands and a cursor (see signalchart.hpp).
 #include "plot/signalchart.hpp"
 
-#include "render/figurestyle.hpp"
+#include "plot/axisticks.hpp"
 
 #include <QChart>
 #include <QContextMenuEvent>
@@ -13,7 +13,10 @@
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLineSeries>
+#include <QFontMetricsF>
 #include <QImage>
+#include <QLabel>
+#include <QPushButton>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QValueAxis>
@@ -23,24 +26,6 @@
 
 namespace hsui {
 
-namespace {
-
-// Change range and tick interval in the order that never asks for more ticks than either state;
-// labels get as many decimals as the interval needs, never an exponent (t = 14038110 stays legible).
-void setNiceRange(QValueAxis* axis, double min, double max, int ticks)
-{
-    const double interval = style::niceInterval(max - min, ticks);
-    const int decimals = std::clamp(static_cast<int>(-std::floor(std::log10(interval) + 1e-9)), 0, 12);
-    axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
-    if (interval > axis->tickInterval()) {
-        axis->setTickInterval(interval);
-        axis->setRange(min, max);
-    } else {
-        axis->setRange(min, max);
-        axis->setTickInterval(interval);
-    }
-}
-} // namespace
 
 SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
 {
@@ -54,70 +39,102 @@ SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
     m_timeAxis = new QValueAxis(chart);
     m_valueAxis = new QValueAxis(chart);
     m_timeAxis->setLabelsVisible(false);
-    m_timeAxis->setTickType(QValueAxis::TicksDynamic);
-    m_timeAxis->setTickAnchor(0.0);
-    m_valueAxis->setTickType(QValueAxis::TicksDynamic);
-    m_valueAxis->setTickAnchor(0.0);
-    setNiceRange(m_timeAxis, 0.0, 100.0, 10);
-    setNiceRange(m_valueAxis, -1.0, 1.0, 4);
+    setAxisTicks(m_timeAxis, 0.0, 100.0, 10);
+    setAxisTicks(m_valueAxis, -1.0, 1.0, 4);
     chart->addAxis(m_timeAxis, Qt::AlignBottom);
     chart->addAxis(m_valueAxis, Qt::AlignLeft);
     setChart(chart);
     setRenderHint(QPainter::Antialiasing, false);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    // On the viewport, which receives the mouse: Qt Charts' series used to turn it on as a side
+    // effect of their hover handling, and the curves are no longer series.
     setMouseTracking(true);
-    setMinimumHeight(120);
+    viewport()->setMouseTracking(true);
+    // Low enough that four plots and the friction views fit a 1280x720 screen.
+    setMinimumHeight(minimumPlotHeight);
     setSeriesCount(1);
 }
 
 void SignalChart::setSeriesCount(int count)
 {
-    while (m_series.size() < count) {
-        auto* series = new QLineSeries(chart());
-        chart()->addSeries(series);
-        series->attachAxis(m_timeAxis);
-        series->attachAxis(m_valueAxis);
-        m_series.append(series);
-    }
-    while (m_series.size() > count) {
-        QLineSeries* series = m_series.takeLast();
-        chart()->removeSeries(series);
-        delete series;
-    }
+    m_curves.resize(static_cast<std::size_t>(std::max(0, count)));
     // Qt Charts' legend does not follow a fixed plot area: drawForeground draws its own.
     chart()->legend()->setVisible(false);
     layoutPlotArea();
+    viewport()->update();
 }
 
 void SignalChart::setSeriesStyle(int index, const QString& name, const QColor& color)
 {
-    QLineSeries* series = m_series.value(index);
-    if (!series)
+    if (index < 0 || static_cast<std::size_t>(index) >= m_curves.size())
         return;
-    series->setName(name);
-    // A cosmetic one-pixel pen takes the raster engine's fast line path; wider pens are stroked.
-    QPen pen(color);
-    pen.setWidth(1);
-    pen.setCosmetic(true);
-    series->setPen(pen);
+    m_curves[static_cast<std::size_t>(index)].name = name;
+    m_curves[static_cast<std::size_t>(index)].color = color;
+    viewport()->update();
 }
 
 void SignalChart::replaceSeries(int index, const QList<QPointF>& points)
 {
-    if (QLineSeries* series = m_series.value(index))
-        series->replace(points);
+    if (index < 0 || static_cast<std::size_t>(index) >= m_curves.size())
+        return;
+    m_curves[static_cast<std::size_t>(index)].points = points;
+    viewport()->update();
+}
+
+QList<QPointF> SignalChart::seriesPoints(int index) const
+{
+    return index >= 0 && static_cast<std::size_t>(index) < m_curves.size() ? m_curves[static_cast<std::size_t>(index)].points
+                                                                           : QList<QPointF>{};
+}
+
+int SignalChart::seriesCount() const
+{
+    return static_cast<int>(m_curves.size());
+}
+
+void SignalChart::drawCurves(QPainter* painter, const QRectF& area)
+{
+    // The live curves are painted here rather than as QLineSeries: Qt Charts rebuilds and strokes
+    // a hit-test shape for every series on every replace(), which cost most of a frame at a long
+    // window. The same mapping as the grid's (plot area and axis ranges) puts every point, and
+    // the threshold lines, exactly at their values; a cosmetic one-pixel pen without antialiasing
+    // takes the raster engine's fast line path.
+    const double t0 = m_timeAxis->min(), t1 = m_timeAxis->max();
+    const double v0 = m_valueAxis->min(), v1 = m_valueAxis->max();
+    if (!(t1 > t0) || !(v1 > v0))
+        return;
+    const double sx = area.width() / (t1 - t0), sy = area.height() / (v1 - v0);
+    for (const Curve& curve : m_curves) {
+        if (curve.points.size() < 2)
+            continue;
+        m_polyline.resize(curve.points.size());
+        for (qsizetype i = 0; i < curve.points.size(); ++i) {
+            const QPointF& p = curve.points[i];
+            // Far outside the plot (a zoomed value axis) is clamped: the raster engine clips the rest.
+            m_polyline[i] = QPointF(area.left() + (p.x() - t0) * sx,
+                                    std::clamp(area.top() + (v1 - p.y()) * sy, area.top() - 1e4, area.bottom() + 1e4));
+        }
+        QPen pen(curve.color);
+        pen.setWidth(1);
+        pen.setCosmetic(true);
+        painter->setPen(pen);
+        painter->setBrush(Qt::NoBrush);
+        painter->drawPolyline(m_polyline);
+    }
 }
 
 void SignalChart::setTimeRange(double from, double to)
 {
     // About ten intervals, fewer in a narrow plot (room for labels such as "-0.110").
-    setNiceRange(m_timeAxis, from, to, std::clamp(plotWidth() / 75, 3, 10));
+    setAxisTicks(m_timeAxis, from, to, ticksForLength(plotWidth(), 75, 10));
 }
 
 void SignalChart::setTimeAxisVisible(bool visible, const QString& title)
 {
     m_timeLabels = visible;
+    // The plot with the time labels keeps the same room for its curve as the others.
+    setMinimumHeight(minimumPlotHeight + (visible ? bottomMarginWithLabels - bottomMargin : 0));
     m_timeAxis->setLabelsVisible(visible);
     m_timeAxis->setTitleVisible(visible);
     m_timeAxis->setTitleText(title);
@@ -126,7 +143,26 @@ void SignalChart::setTimeAxisVisible(bool visible, const QString& title)
 
 void SignalChart::setValueTitle(const QString& title)
 {
-    m_valueAxis->setTitleText(title);
+    m_valueTitle = title;
+    fitValueTitle();
+}
+
+void SignalChart::fitValueTitle()
+{
+    // The rotated title must fit the plot's height: "v [Z_max/T_c]" on one line where it does,
+    // the unit on a second line where it does not (Qt Charts would cut it to "v [Z_ma...").
+    // A plot too low for it shows the title upright in its top left corner instead.
+    const QFontMetricsF fm(m_valueAxis->titleFont());
+    const double room = chart()->plotArea().height() - 4;
+    m_titleInPlot = fm.horizontalAdvance(m_valueTitle) > room;
+    m_valueAxis->setTitleVisible(!m_titleInPlot);
+    if (m_valueAxis->titleText() != m_valueTitle)
+        m_valueAxis->setTitleText(m_valueTitle);
+}
+
+QString SignalChart::valueTitle() const
+{
+    return m_valueTitle;
 }
 
 void SignalChart::setAutoscale(bool on)
@@ -149,14 +185,14 @@ void SignalChart::fitValues(Range range)
     const bool outside = lo < curLo || hi > curHi;
     const bool tooLoose = (hi - lo) < 0.5 * (curHi - curLo);
     if (outside || tooLoose || m_refit)
-        setNiceRange(m_valueAxis, lo, hi, valueTicks());
+        setAxisTicks(m_valueAxis, lo, hi, valueTicks());
     m_refit = false;
 }
 
 void SignalChart::setValueRange(double min, double max)
 {
     if (max > min)
-        setNiceRange(m_valueAxis, min, max, valueTicks());
+        setAxisTicks(m_valueAxis, min, max, valueTicks());
 }
 
 double SignalChart::valueMin() const { return m_valueAxis->min(); }
@@ -172,7 +208,7 @@ void SignalChart::setBands(std::vector<Band> bands)
 // closer than their height.
 int SignalChart::valueTicks() const
 {
-    return std::clamp(static_cast<int>(chart()->plotArea().height() / 40), 2, 4);
+    return ticksForLength(chart()->plotArea().height(), 40, 4);
 }
 
 int SignalChart::plotWidth() const
@@ -195,6 +231,7 @@ void SignalChart::layoutPlotArea()
     const QSizeF size = chart()->size();
     chart()->setPlotArea(QRectF(leftMargin, topMargin + legend, std::max(10.0, size.width() - leftMargin - rightMargin),
                                 std::max(10.0, size.height() - topMargin - legend - bottom)));
+    fitValueTitle();
 }
 
 void SignalChart::resizeEvent(QResizeEvent* event)
@@ -267,23 +304,38 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         if (band.place == Band::Place::Full)
             painter->drawImage(QRectF(area.left(), area.top(), width, area.height()), row);
     }
-    // The legend of overlaid series, in the top left corner of the plot on a light backing.
-    if (m_series.size() > 1) {
-        double legendWidth = 8;
-        for (const QLineSeries* series : m_series)
-            legendWidth += 22 + painter->fontMetrics().horizontalAdvance(series->name()) + 16;
+    drawCurves(painter, area);
+    // The title of a low plot, upright in its top left corner on a light backing.
+    double legendLeft = area.left() + 2;
+    if (m_titleInPlot) {
+        const double w = painter->fontMetrics().horizontalAdvance(m_valueTitle) + 10;
         painter->setPen(Qt::NoPen);
         painter->setBrush(QColor(255, 255, 255, 210));
-        painter->drawRect(QRectF(area.left() + 2, area.top() + 2, legendWidth, 18));
-        double x = area.left() + 6;
+        painter->drawRect(QRectF(legendLeft, area.top() + 2, w, 18));
+        painter->setPen(QColor(40, 40, 40));
+        painter->drawText(QRectF(legendLeft + 5, area.top() + 2, w, 18), Qt::AlignLeft | Qt::AlignVCenter, m_valueTitle);
+        legendLeft += w + 4;
+    }
+    // The legend of overlaid series, beside it on the same backing.
+    if (m_curves.size() > 1) {
+        double legendWidth = 8;
+        for (const Curve& series : m_curves)
+            if (!series.name.isEmpty())
+                legendWidth += 22 + painter->fontMetrics().horizontalAdvance(series.name) + 16;
+        painter->setPen(Qt::NoPen);
+        painter->setBrush(QColor(255, 255, 255, 210));
+        painter->drawRect(QRectF(legendLeft, area.top() + 2, legendWidth, 18));
+        double x = legendLeft + 4;
         const double y = area.top() + 11;
-        for (const QLineSeries* series : m_series) {
-            painter->setPen(QPen(series->pen().color(), 2));
+        for (const Curve& series : m_curves) {
+            if (series.name.isEmpty())
+                continue; // drawn, not in the legend (the second of two threshold lines)
+            painter->setPen(QPen(series.color, 2));
             painter->drawLine(QPointF(x, y), QPointF(x + 18, y));
             painter->setPen(QColor(40, 40, 40));
             const QRectF text(x + 22, y - 9, 120, 18);
-            painter->drawText(text, Qt::AlignLeft | Qt::AlignVCenter, series->name());
-            x += 22 + painter->fontMetrics().horizontalAdvance(series->name()) + 16;
+            painter->drawText(text, Qt::AlignLeft | Qt::AlignVCenter, series.name);
+            x += 22 + painter->fontMetrics().horizontalAdvance(series.name) + 16;
         }
     }
     // The cursor.
@@ -299,15 +351,24 @@ void SignalChart::mouseMoveEvent(QMouseEvent* event)
 {
     const QRectF area = chart()->plotArea();
     const QPointF pos = event->position();
-    if (pos.x() >= area.left() && pos.x() <= area.right())
+    if (pos.x() >= area.left() && pos.x() <= area.right()) {
+        m_mouseX = pos.x();
         emit cursorMoved(timeAt(pos.x()));
-    else
+    } else {
+        m_mouseX = std::nan("");
         emit cursorLeft();
+    }
     QChartView::mouseMoveEvent(event);
+}
+
+double SignalChart::hoverTime() const
+{
+    return std::isfinite(m_mouseX) ? timeAt(m_mouseX) : std::nan("");
 }
 
 void SignalChart::leaveEvent(QEvent* event)
 {
+    m_mouseX = std::nan("");
     emit cursorLeft();
     QChartView::leaveEvent(event);
 }
@@ -344,7 +405,7 @@ void SignalChart::contextMenuEvent(QContextMenuEvent* event)
     } else if (chosen == rangeAction) {
         // A small dialog: minimum and maximum in the displayed unit.
         QDialog dialog(this);
-        dialog.setWindowTitle(tr("Value range of %1").arg(m_valueAxis->titleText()));
+        dialog.setWindowTitle(tr("Value range of %1").arg(m_valueTitle));
         auto* form = new QFormLayout(&dialog);
         auto* low = new QDoubleSpinBox(&dialog);
         auto* high = new QDoubleSpinBox(&dialog);
@@ -356,10 +417,23 @@ void SignalChart::contextMenuEvent(QContextMenuEvent* event)
         high->setValue(valueMax());
         form->addRow(tr("Minimum"), low);
         form->addRow(tr("Maximum"), high);
+        auto* problem = new QLabel(&dialog);
+        problem->setStyleSheet(QStringLiteral("color: #b00000"));
+        form->addRow(problem);
         auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
         form->addRow(buttons);
         connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
         connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+        // A range the axis cannot show is refused where it is typed, with the reason.
+        const auto check = [low, high, problem, buttons] {
+            const bool ok = high->value() > low->value();
+            problem->setText(ok ? QString() : tr("The minimum (%1) must be below the maximum (%2).").arg(low->text(), high->text()));
+            problem->setVisible(!ok);
+            buttons->button(QDialogButtonBox::Ok)->setEnabled(ok);
+        };
+        connect(low, &QDoubleSpinBox::valueChanged, &dialog, check);
+        connect(high, &QDoubleSpinBox::valueChanged, &dialog, check);
+        check();
         if (dialog.exec() == QDialog::Accepted && high->value() > low->value()) {
             m_autoscale = false;
             setValueRange(low->value(), high->value());

@@ -11,6 +11,8 @@
 #include <QColor>
 #include <QList>
 #include <QPointF>
+#include <QPolygonF>
+#include <QString>
 
 #include <cmath>
 #include <vector>
@@ -36,6 +38,7 @@ public:
     static constexpr int topMargin = 8;
     static constexpr int bottomMargin = 8;
     static constexpr int bottomMarginWithLabels = 40;
+    static constexpr int minimumPlotHeight = 80;
 
     explicit SignalChart(QWidget* parent = nullptr);
 
@@ -43,9 +46,14 @@ public:
     void setSeriesCount(int count);
     void setSeriesStyle(int index, const QString& name, const QColor& color);
     void replaceSeries(int index, const QList<QPointF>& points);
+    QList<QPointF> seriesPoints(int index) const;
+    int seriesCount() const;
     void setTimeRange(double from, double to);
     void setTimeAxisVisible(bool visible, const QString& title);
     void setValueTitle(const QString& title);
+    QString valueTitle() const; // as set, one line
+    // True when the plot is too low for the rotated title: it is drawn upright inside the plot.
+    bool titleInPlot() const { return m_titleInPlot; }
 
     // Value axis: autoscale (grow at once, shrink when the data fill less than half) or fixed.
     void setAutoscale(bool on);
@@ -62,6 +70,9 @@ public:
     int plotWidth() const;
     int valueTicks() const;
     QRect plotAreaRect() const;
+    // The display time under a mouse that rests on the plot area, NaN when the mouse is elsewhere:
+    // as the window scrolls under a still mouse, the cursor follows the time under it.
+    double hoverTime() const;
     // Number of times the view has been painted (the redraw-rate measurement counts these).
     quint64 paintCount() const { return m_paints; }
 
@@ -81,10 +92,19 @@ protected:
 
 private:
     void layoutPlotArea();
+    void drawCurves(QPainter* painter, const QRectF& area);
+    void fitValueTitle();
     double timeAt(double x) const;
     double xAt(double t) const;
 
-    QList<QLineSeries*> m_series;
+    // The live curves, in display units, painted by drawForeground (not Qt Charts series).
+    struct Curve {
+        QString name;
+        QColor color;
+        QList<QPointF> points;
+    };
+    std::vector<Curve> m_curves;
+    QPolygonF m_polyline; // reused between frames
     QValueAxis* m_timeAxis = nullptr;
     QValueAxis* m_valueAxis = nullptr;
     bool m_timeLabels = false;
@@ -92,6 +112,9 @@ private:
     bool m_refit = true;
     std::vector<Band> m_bands;
     double m_cursorTime = std::nan("");
+    double m_mouseX = std::nan("");
+    QString m_valueTitle;
+    bool m_titleInPlot = false;
     quint64 m_paints = 0;
 };
 

@@ -1,12 +1,15 @@
 // An x-y plot with line and marker series (see xychart.hpp).
 #include "plot/xychart.hpp"
 
+#include "plot/axisticks.hpp"
+
 #include <QChart>
 #include <QFont>
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLegendMarker>
 #include <QLineSeries>
+#include <QStringList>
 #include <QScatterSeries>
 #include <QValueAxis>
 
@@ -29,9 +32,7 @@ XYChart::XYChart(QWidget* parent) : QChartView(parent)
     m_x = new QValueAxis(chart);
     m_y = new QValueAxis(chart);
     for (QValueAxis* axis : {m_x, m_y}) {
-        axis->setLabelFormat(QStringLiteral("%g"));
-        axis->setRange(-1.0, 1.0);
-        axis->setTickCount(5);
+        setAxisTicks(axis, -1.0, 1.0, 4);
         QFont title = axis->titleFont();
         title.setPointSizeF(title.pointSizeF() * 0.85);
         title.setBold(false);
@@ -44,7 +45,7 @@ XYChart::XYChart(QWidget* parent) : QChartView(parent)
     setRenderHint(QPainter::Antialiasing, true);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    setMinimumSize(220, 180);
+    setMinimumSize(160, 120);
 }
 
 int XYChart::adopt(QXYSeries* series)
@@ -53,13 +54,6 @@ int XYChart::adopt(QXYSeries* series)
     series->attachAxis(m_x);
     series->attachAxis(m_y);
     m_series.append(series);
-    // Only named series appear in the legend.
-    const bool named = !series->name().isEmpty();
-    const auto markers = chart()->legend()->markers(series);
-    for (QLegendMarker* marker : markers)
-        marker->setVisible(named);
-    if (named)
-        chart()->legend()->setVisible(true);
     return static_cast<int>(m_series.size()) - 1;
 }
 
@@ -122,9 +116,10 @@ void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
     const bool tooLoose = (hi - lo) < 0.5 * (curHi - curLo);
     if (!outside && !tooLoose)
         return;
-    axis->setRange(lo, hi);
-    axis->setTickCount(5);
-    axis->applyNiceNumbers();
+    // Labels ("-2000", "0.15") need about 60 px across and 30 px up the axis.
+    const QSizeF size = plotSize();
+    const bool horizontal = axis == m_x;
+    setAxisTicks(axis, lo, hi, horizontal ? ticksForLength(size.width(), 60, 5) : ticksForLength(size.height(), 30, 5));
 }
 
 void XYChart::fit(Range x, Range y, bool symmetricX, bool symmetricY)
@@ -137,6 +132,17 @@ double XYChart::xMin() const { return m_x->min(); }
 double XYChart::xMax() const { return m_x->max(); }
 double XYChart::yMin() const { return m_y->min(); }
 double XYChart::yMax() const { return m_y->max(); }
+
+QString XYChart::legendHtml() const
+{
+    QStringList items;
+    for (const QXYSeries* series : m_series)
+        if (!series->name().isEmpty()) {
+            const QColor c = series->type() == QAbstractSeries::SeriesTypeScatter ? series->color() : series->pen().color();
+            items << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(c.name(), series->name().toHtmlEscaped());
+        }
+    return items.join(QStringLiteral(" &nbsp; "));
+}
 
 QSizeF XYChart::plotSize() const
 {

@@ -38,6 +38,9 @@ public:
     double yMax() const;
     // Plot-area size in pixels (the trajectory decimation uses it).
     QSizeF plotSize() const;
+    // The legend of the named series as rich text for a word-wrapped label beside the chart (Qt
+    // Charts' own legend cuts its names to "char..." in a narrow chart, and is not shown).
+    QString legendHtml() const;
 
 private:
     // Attach a new series to the axes and the legend; its index.

@@ -178,7 +178,7 @@ Layout computeLayout(const Figure& figure, QSize size)
     }
     L.figure.t0 = t0;
     L.figure.t1 = t1;
-    L.timeTicks = ticksIn(t0, t1, style::niceInterval(t1 - t0, style::timeTicks));
+    L.timeTicks = ticksIn(t0, t1, style::tickInterval(t0, t1, style::timeTicks));
 
     // Value ranges: all curves, 6 % headroom as in the GUI, ticks at round multiples.
     double labelWidth = 0;
@@ -202,7 +202,7 @@ Layout computeLayout(const Figure& figure, QSize size)
         Axis& axis = L.values[p];
         axis.min = lo - 0.06 * span;
         axis.max = hi + 0.06 * span;
-        axis.ticks = ticksIn(axis.min, axis.max, style::niceInterval(axis.max - axis.min, style::valueTicks));
+        axis.ticks = ticksIn(axis.min, axis.max, style::tickInterval(axis.min, axis.max, style::valueTicks));
         for (double t : axis.ticks)
             labelWidth = std::max(labelWidth, tickFm.horizontalAdvance(tickText(t, 3)));
     }

@@ -77,4 +77,42 @@ inline double niceInterval(double span, int ticks)
     return nice * magnitude;
 }
 
+// Multiples of interval inside [min, max].
+inline int ticksInside(double min, double max, double interval)
+{
+    if (!(interval > 0) || !(max >= min))
+        return 0;
+    return static_cast<int>(std::floor(max / interval + 1e-9) - std::ceil(min / interval - 1e-9)) + 1;
+}
+
+// The tick interval of an axis from min to max with about `ticks` intervals, and at least two
+// labelled ticks inside the range: a nice interval a little over half the span would leave only
+// one (v from -480 to 480 mm/s with interval 500 showed nothing but "0").
+inline double tickInterval(double min, double max, int ticks)
+{
+    double interval = niceInterval(max - min, ticks);
+    for (int k = 0; k < 6 && ticksInside(min, max, interval) < 2; ++k) {
+        // The next smaller nice value, in small steps so that the labels stay few: 10 -> 5 -> 2.5
+        // -> 2 -> 1 (-480..480 gets -250, 0, 250, not five labels at 200).
+        const double magnitude = std::pow(10.0, std::floor(std::log10(interval) + 1e-9));
+        const double mantissa = interval / magnitude;
+        interval = mantissa > 4 ? 2.5 * magnitude : mantissa > 2.2 ? 2 * magnitude : mantissa > 1.5 ? magnitude : 0.5 * magnitude;
+    }
+    return interval;
+}
+
+// Decimals a tick label needs at this interval (0.05 -> 2, 20 -> 0), never an exponent.
+inline int tickDecimals(double interval)
+{
+    if (!(interval > 0) || !std::isfinite(interval))
+        return 0;
+    // The fewest decimals that write the interval exactly (0.25 -> 2, 0.5 -> 1, 250 -> 0).
+    for (int d = 0; d < 12; ++d) {
+        const double scaled = interval * std::pow(10.0, d);
+        if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled))
+            return d;
+    }
+    return 12;
+}
+
 } // namespace hsui::style

@@ -23,6 +23,10 @@ struct ModelStatus {
     double time = 0;               // simulated (nondimensional) time of the last sample
     double outputStep = 0;
     double achievedSpeed = 0;      // simulated physical seconds per wall second, recent average
+    double targetSpeed = 0;        // the speed asked for (times real time); 0 at max speed
+    // What held the achieved speed below the target over the same recent window, if anything.
+    enum class Limit { None, Machine, Display };
+    Limit limit = Limit::None;
     bool running = false;          // as seen by the model thread
     hs::Counters counters;
     std::vector<std::string> warnings;

@@ -144,6 +144,8 @@ void SimWorker::tick()
     if (!running) {
         // Tell the GUI once that the model thread has stopped.
         m_achievedSpeed = 0;
+        m_limit = ModelStatus::Limit::None;
+        m_heldByDisplay = m_heldByMachine = false;
         if (wasRunning)
             publish();
         return;
@@ -164,6 +166,7 @@ void SimWorker::tick()
         if (room < 1) {
             // The GUI is not draining: hold, and start afresh when it catches up.
             reanchor(Clock::now());
+            m_heldByDisplay = true;
             break;
         }
         double dt = std::min(chunkSteps, room) * step;
@@ -172,13 +175,23 @@ void SimWorker::tick()
         advanceBy(dt);
     }
 
-    // Achieved speed in physical seconds per wall second, over about half a second.
+    // Out of this tick's budget while still behind the wall clock: the machine is the limit.
     const Clock::time_point end = Clock::now();
+    if (!m_failed && (maxSpeed || m_clock < target) && end - start >= tickBudget)
+        m_heldByMachine = true;
+
+    // Achieved speed in physical seconds per wall second, over about half a second, and what
+    // held it back over the same half second.
+
     const double wall = seconds(end - m_rateWall);
     if (wall >= 0.5) {
         m_achievedSpeed = (m_clock - m_rateSim) * m_timeScale / wall;
         m_rateWall = end;
         m_rateSim = m_clock;
+        m_limit = m_heldByDisplay ? ModelStatus::Limit::Display
+                  : m_heldByMachine ? ModelStatus::Limit::Machine
+                                    : ModelStatus::Limit::None;
+        m_heldByDisplay = m_heldByMachine = false;
     }
     publish();
 }
@@ -188,6 +201,8 @@ void SimWorker::publish()
     ModelStatus status;
     status.running = m_running.load() && !m_failed;
     status.achievedSpeed = m_achievedSpeed;
+    status.targetSpeed = m_maxSpeed.load() ? 0.0 : m_speed.load();
+    status.limit = m_limit;
     status.parameterVersion = m_parameterVersion;
     if (m_sim) {
         status.time = m_sim->time();

@@ -84,6 +84,9 @@ private:
     Clock::time_point m_rateWall;
     double m_rateSim = 0;
     double m_achievedSpeed = 0;
+    ModelStatus::Limit m_limit = ModelStatus::Limit::None;
+    bool m_heldByMachine = false;
+    bool m_heldByDisplay = false;
 };
 
 } // namespace hsui

@@ -44,4 +44,13 @@ QString formatDisplay(double value)
     return QString::number(value, 'g', 6);
 }
 
+QString formatSpeed(double timesRealTime)
+{
+    // Three significant digits below 100, whole numbers above.
+    const QString number = timesRealTime >= 99.95 ? QString::number(timesRealTime, 'f', 0)
+                           : timesRealTime >= 0.001 ? QString::number(timesRealTime, 'g', 3)
+                                                    : QString::number(timesRealTime, 'g', 2);
+    return number + QLatin1Char('x');
+}
+
 } // namespace hsui

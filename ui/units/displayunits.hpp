@@ -42,5 +42,7 @@ private:
 
 // Number formatting shared by the panel, the read-out and the status bar (6 significant digits).
 QString formatDisplay(double value);
+// A speed in times real time: "0.02x", "24.3x", "1000x" (never an exponent).
+QString formatSpeed(double timesRealTime);
 
 } // namespace hsui

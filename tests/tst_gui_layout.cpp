@@ -1,0 +1,259 @@
+// The main window as a new user meets it, at the two screen sizes the project supports
+// (1280x720 and 1600x1000): the window fits, nothing is off the window, every axis of every plot
+// has readable (never elided) tick labels in both unit systems, the stiction threshold lines sit
+// at their values (mapped through the axis and found in the painted pixels) after a reset and
+// after a unit switch, and the small read-outs (speed, warnings, cursor) read as numbers.
+#include "controls/controlbar.hpp"
+#include "controls/statusview.hpp"
+#include "friction/frictionviews.hpp"
+#include "mainwindow.hpp"
+#include "plot/plotpanel.hpp"
+#include "plot/signalchart.hpp"
+#include "render/figurestyle.hpp"
+#include "sim/simcontroller.hpp"
+#include "units/displayunits.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QMouseEvent>
+#include <QChart>
+#include <QChartView>
+#include <QDockWidget>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
+#include <QLabel>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTest>
+
+#include <algorithm>
+#include <cmath>
+
+using hsui::MainWindow;
+
+namespace {
+
+hsui::MainWindowOptions testOptions()
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    return o;
+}
+
+// The text items Qt Charts draws for a chart: tick labels and axis titles.
+struct ChartTexts {
+    QStringList valueLabels; // left of the plot area, upright
+    QStringList timeLabels;  // under the plot area
+    QStringList all;
+};
+
+ChartTexts textsOf(const QChartView& view)
+{
+    ChartTexts out;
+    const QRectF area = view.chart()->plotArea();
+    for (QGraphicsItem* item : view.chart()->scene()->items()) {
+        auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+        if (!text || !text->isVisible() || text->toPlainText().isEmpty())
+            continue;
+        const QRectF box = text->sceneBoundingRect();
+        out.all << text->toPlainText();
+        const bool upright = std::abs(text->rotation()) < 1.0;
+        if (upright && box.right() <= area.left() + 1 && box.center().y() >= area.top() - 2 && box.center().y() <= area.bottom() + 2)
+            out.valueLabels << text->toPlainText();
+        else if (upright && box.top() >= area.bottom() - 1 && box.bottom() <= area.bottom() + 24)
+            out.timeLabels << text->toPlainText();
+    }
+    return out;
+}
+
+QString describe(const ChartTexts& t)
+{
+    return QStringLiteral("value labels [%1], time labels [%2], all [%3]")
+        .arg(t.valueLabels.join(QLatin1Char('|')), t.timeLabels.join(QLatin1Char('|')), t.all.join(QLatin1Char('|')));
+}
+
+// Readable: no label cut to "..." by Qt Charts, at least two value labels, and each label a number.
+void checkAxes(const QChartView& view, bool timeAxis, const QString& what)
+{
+    const ChartTexts t = textsOf(view);
+    for (const QString& s : t.all)
+        QVERIFY2(!s.contains(QStringLiteral("...")) && !s.contains(QChar(0x2026)),
+                 qPrintable(QStringLiteral("%1: elided text '%2'; %3").arg(what, s, describe(t))));
+    QVERIFY2(t.valueLabels.size() >= 2, qPrintable(QStringLiteral("%1: fewer than two value ticks; %2").arg(what, describe(t))));
+    for (const QString& s : t.valueLabels + t.timeLabels) {
+        bool ok = false;
+        s.toDouble(&ok);
+        QVERIFY2(ok, qPrintable(QStringLiteral("%1: tick label '%2' is not a number; %3").arg(what, s, describe(t))));
+    }
+    if (timeAxis)
+        QVERIFY2(t.timeLabels.size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t))));
+}
+
+// The +-f_s lines in the painted driving-force plot, within 2 px of where the axis maps f_s.
+void checkThresholdRows(const hsui::FrictionViews& views, double fs, const QString& what)
+{
+    const QImage image = views.drivingImage();
+    const QRect area = views.drivingPlotArea();
+    const auto [lo, hi] = views.drivingValueRange();
+    const QColor orange(230, 120, 0);
+    const int x = area.left() + area.width() / 2;
+    QList<int> rows;
+    for (int y = area.top(); y <= area.bottom(); ++y)
+        if (image.pixelColor(x, y) == orange)
+            rows << y;
+    for (double value : {fs, -fs}) {
+        const double expected = area.top() + (hi - value) / (hi - lo) * area.height();
+        bool found = false;
+        for (int y : rows)
+            found = found || std::abs(y - expected) <= 2.0;
+        QStringList seen;
+        for (int y : rows)
+            seen << QString::number(y);
+        QVERIFY2(found, qPrintable(QStringLiteral("%1: no threshold line within 2 px of row %2 (value %3); orange rows %4")
+                                       .arg(what).arg(expected).arg(value).arg(seen.join(QLatin1Char(',')))));
+    }
+}
+
+} // namespace
+
+class TestGuiLayout : public QObject {
+    Q_OBJECT
+private slots:
+    void ticksAreRoundAndAtLeastTwo_data();
+    void ticksAreRoundAndAtLeastTwo();
+    void fitsTheScreen_data();
+    void fitsTheScreen();
+    void speedReadsAsANumber();
+    void cursorFollowsTheTimeUnderAStillMouse();
+};
+
+void TestGuiLayout::ticksAreRoundAndAtLeastTwo_data()
+{
+    QTest::addColumn<double>("min");
+    QTest::addColumn<double>("max");
+    QTest::addColumn<int>("ticks");
+    // The reported case: v in mm/s from -480 to 480 in a low plot (two intervals wanted).
+    QTest::newRow("v mm/s, low plot") << -480.0 << 480.0 << 2;
+    QTest::newRow("nondimensional v") << -1.1 << 1.1 << 2;
+    QTest::newRow("pressure bar") << 18.0 << 52.0 << 4;
+    QTest::newRow("small positive") << 0.0012 << 0.0019 << 3;
+    QTest::newRow("time window s") << 0.0 << 0.116349 << 7;
+    QTest::newRow("force N, wide") << -2700.0 << 2700.0 << 2;
+}
+
+void TestGuiLayout::ticksAreRoundAndAtLeastTwo()
+{
+    QFETCH(double, min);
+    QFETCH(double, max);
+    QFETCH(int, ticks);
+    const double interval = hsui::style::tickInterval(min, max, ticks);
+    const int inside = hsui::style::ticksInside(min, max, interval);
+    QVERIFY2(inside >= 2, qPrintable(QStringLiteral("interval %1 leaves %2 ticks").arg(interval).arg(inside)));
+    // Few enough to be read in a low plot: at most the intervals asked for, plus the ends and one.
+    QVERIFY2(inside <= ticks + 3, qPrintable(QStringLiteral("interval %1 gives %2 ticks").arg(interval).arg(inside)));
+    // A round number: 1, 2, 2.5 or 5 times a power of ten, written exactly with tickDecimals.
+    const double magnitude = std::pow(10.0, std::floor(std::log10(interval) + 1e-9));
+    const double mantissa = interval / magnitude;
+    QVERIFY2(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 || std::abs(mantissa - 2.5) < 1e-9 ||
+                 std::abs(mantissa - 5) < 1e-9,
+             qPrintable(QString::number(interval)));
+    const int decimals = hsui::style::tickDecimals(interval);
+    QCOMPARE(QString::number(interval, 'f', decimals).toDouble(), interval);
+}
+
+void TestGuiLayout::fitsTheScreen_data()
+{
+    QTest::addColumn<QSize>("size");
+    QTest::addColumn<bool>("physical");
+    QTest::newRow("1280x720 nondimensional") << QSize(1280, 720) << false;
+    QTest::newRow("1280x720 physical") << QSize(1280, 720) << true;
+    QTest::newRow("1600x1000 nondimensional") << QSize(1600, 1000) << false;
+    QTest::newRow("1600x1000 physical") << QSize(1600, 1000) << true;
+}
+
+void TestGuiLayout::fitsTheScreen()
+{
+    QFETCH(QSize, size);
+    QFETCH(bool, physical);
+    MainWindow w(testOptions());
+    w.resize(size);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // The window takes the size of the screen: no dock, plot or tool bar asks for more.
+    QVERIFY2(w.minimumSizeHint().width() <= size.width() && w.minimumSizeHint().height() <= size.height(),
+             qPrintable(QStringLiteral("minimum size %1x%2").arg(w.minimumSizeHint().width()).arg(w.minimumSizeHint().height())));
+    QTRY_COMPARE(w.size(), size);
+    const QRect inside(QPoint(0, 0), w.size());
+    for (QDockWidget* dock : w.findChildren<QDockWidget*>())
+        if (dock->isVisible())
+            QVERIFY2(inside.contains(dock->geometry()), qPrintable(dock->windowTitle()));
+    QVERIFY(inside.contains(w.statusBar()->geometry()));
+
+    w.controlBar().physicalUnitsAction()->setChecked(physical);
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 600, 20000);
+    const QString where = QStringLiteral("%1x%2 %3").arg(size.width()).arg(size.height()).arg(physical ? "physical" : "nondimensional");
+    auto checkAll = [&](const QString& when) {
+        hsui::PlotPanel& plots = w.plotPanel();
+        for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
+            if (plots.chart(i)->isVisible()) {
+                QVERIFY2(plots.chart(i)->plotAreaRect().height() >= 40, qPrintable(QStringLiteral("%1 %2: plot %3 is %4 px high").arg(where, when).arg(i).arg(plots.chart(i)->plotAreaRect().height())));
+                checkAxes(*plots.chart(i), i == hsui::PlotPanel::plotCount - 1, QStringLiteral("%1 %2: plot %3").arg(where, when).arg(i));
+            }
+        for (QChartView* view : w.frictionViews().findChildren<QChartView*>())
+            checkAxes(*view, false, QStringLiteral("%1 %2: friction view %3").arg(where, when, view->chart()->axes().value(0) ? view->chart()->axes().value(0)->titleText() : QString()));
+    };
+    checkAll(QStringLiteral("running"));
+    if (QTest::currentTestFailed())
+        return;
+    const double fs = w.controller().parameters().stiction * w.units().factor(hs::PhysicalDim::Force);
+    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" running"));
+
+    // After a reset, and after switching the units back and forth, the lines sit at their values.
+    w.controller().reset();
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
+    QTest::qWait(300);
+    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a reset"));
+    checkAll(QStringLiteral("after a reset"));
+    w.controlBar().physicalUnitsAction()->setChecked(!physical);
+    w.controlBar().physicalUnitsAction()->setChecked(physical);
+    QTest::qWait(600);
+    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a unit switch"));
+    checkAll(QStringLiteral("after a unit switch"));
+}
+
+void TestGuiLayout::speedReadsAsANumber()
+{
+    QCOMPARE(hsui::formatSpeed(1000.0), QStringLiteral("1000x"));
+    QCOMPARE(hsui::formatSpeed(0.02), QStringLiteral("0.02x"));
+    QCOMPARE(hsui::formatSpeed(24.31), QStringLiteral("24.3x"));
+    QCOMPARE(hsui::formatSpeed(123.4), QStringLiteral("123x"));
+    MainWindow w(testOptions());
+    w.show();
+    w.controlBar().setSpeed(1000.0);
+    const auto labels = w.controlBar().findChildren<QLabel*>();
+    QVERIFY(std::any_of(labels.begin(), labels.end(), [](const QLabel* l) { return l->text() == QStringLiteral("1000x"); }));
+}
+
+void TestGuiLayout::cursorFollowsTheTimeUnderAStillMouse()
+{
+    MainWindow w(testOptions());
+    w.resize(1280, 720);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.controlBar().setSpeed(1.0); // the window scrolls visibly within a second
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
+    hsui::PlotPanel& plots = w.plotPanel();
+    const QRect area = plots.plotArea(0);
+    QSignalSpy spy(&plots, &hsui::PlotPanel::cursorMoved);
+    QWidget* viewport = plots.plotViewport(0);
+    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())), Qt::NoButton,
+                     Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(viewport, &move);
+    // The mouse does not move; the plot scrolls under it: the cursor time must advance.
+    QTRY_VERIFY_WITH_TIMEOUT(spy.size() >= 2, 5000);
+    const double first = spy.first().at(0).toDouble();
+    QTRY_VERIFY_WITH_TIMEOUT(spy.last().at(0).toDouble() > first, 5000);
+}
+
+QTEST_MAIN(TestGuiLayout)
+#include "tst_gui_layout.moc"
