@@ -35,6 +35,11 @@ std::string csvRow(const Sample& s)
 
 void writeCsv(std::ostream& out, std::span<const Sample> samples)
 {
+    writeCsv(out, samples, {});
+}
+
+bool writeCsv(std::ostream& out, std::span<const Sample> samples, const CsvProgress& progress)
+{
     // The hot loop of a long run: each number goes straight from std::to_chars into one buffer
     // (the same shortest round-trip text as formatNumber, without a string per field), and the
     // buffer is written in large pieces.
@@ -44,6 +49,7 @@ void writeCsv(std::ostream& out, std::span<const Sample> samples)
     buffer += '\n';
     buffer.reserve(kFlushSize + 4096);
     char number[64];
+    std::size_t done = 0;
     for (const Sample& s : samples) {
         for (std::size_t i = 0; i < signals.size(); ++i) {
             if (i > 0)
@@ -66,8 +72,12 @@ void writeCsv(std::ostream& out, std::span<const Sample> samples)
             out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
             buffer.clear();
         }
+        // A long export reports its progress and can be stopped between two rows.
+        if (++done % csvProgressRows == 0 && progress && !progress(done, samples.size()))
+            return false;
     }
     out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    return !progress || progress(samples.size(), samples.size());
 }
 
 } // namespace hs

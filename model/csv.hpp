@@ -4,6 +4,8 @@
 
 #include "signals.hpp"
 
+#include <cstddef>
+#include <functional>
 #include <ostream>
 #include <span>
 #include <string>
@@ -13,5 +15,12 @@ namespace hs {
 std::string csvHeader();
 std::string csvRow(const Sample& s);
 void writeCsv(std::ostream& out, std::span<const Sample> samples);
+
+// Called between rows with the rows written so far and the total; false stops the writing.
+using CsvProgress = std::function<bool(std::size_t done, std::size_t total)>;
+// As above, calling `progress` every `csvProgressRows` rows and after the last; false when the
+// callback stopped it (the stream then holds a partial file, which the caller discards).
+inline constexpr std::size_t csvProgressRows = 16'384;
+bool writeCsv(std::ostream& out, std::span<const Sample> samples, const CsvProgress& progress);
 
 } // namespace hs

@@ -67,6 +67,7 @@ private slots:
     void header();
     void rowsRoundTrip();
     void file();
+    void progressAndStop();
     void locale();
 };
 
@@ -119,6 +120,31 @@ void TestCsv::file()
     for (const Sample& s : samples)
         expected += csvRow(s) + "\n";
     QCOMPARE(text, expected);
+}
+
+// writeCsv with a progress callback: the same text, calls every csvProgressRows rows and after
+// the last, rising counts; a false from the callback stops the writing there.
+void TestCsv::progressAndStop()
+{
+    std::vector<Sample> samples;
+    for (std::size_t i = 0; i < 2 * csvProgressRows + 5; ++i)
+        samples.push_back(awkwardSamples()[i % 10]);
+    std::ostringstream plain;
+    writeCsv(plain, samples);
+
+    std::ostringstream out;
+    std::vector<std::size_t> calls;
+    QVERIFY(writeCsv(out, samples, [&](std::size_t done, std::size_t total) {
+        calls.push_back(done);
+        return total == samples.size();
+    }));
+    QCOMPARE(out.str(), plain.str());
+    const std::vector<std::size_t> expected{csvProgressRows, 2 * csvProgressRows, samples.size()};
+    QCOMPARE(calls, expected);
+
+    std::ostringstream stopped;
+    QVERIFY(!writeCsv(stopped, samples, [](std::size_t, std::size_t) { return false; }));
+    QVERIFY(stopped.str().size() < plain.str().size());
 }
 
 // Switch the C locale to German: an installed one, or else one compiled with localedef into a
