@@ -5,7 +5,13 @@
 
 namespace hsui {
 
-History::History(std::size_t capacity) : m_capacity(std::max<std::size_t>(capacity, 1)) {}
+History::History(std::size_t capacity) : m_capacity(std::max<std::size_t>(capacity, 1))
+{
+    // The whole capacity at once, as address space only: the pages are touched as samples arrive.
+    // Growing by doubling instead copied the whole history in one frame (the step from 524,288 to
+    // 1,000,000 samples moved 48 MiB and faulted in 92 MiB: a GUI stall of several hundred ms).
+    m_data.reserve(m_capacity);
+}
 
 void History::clear()
 {
@@ -26,11 +32,8 @@ void History::append(std::span<const hs::Sample> samples)
         m_data.clear();
     }
     for (const hs::Sample& s : samples) {
-        // Grow lazily up to the cap, then overwrite the oldest.
+        // Fill up to the cap (within the reserved storage), then overwrite the oldest.
         if (m_data.size() < m_capacity) {
-            // Grow by doubling, but never past the cap.
-            if (m_data.size() == m_data.capacity())
-                m_data.reserve(std::min(m_capacity, std::max<std::size_t>(4096, 2 * m_data.size())));
             m_data.push_back(s);
             ++m_size;
         } else if (m_size < m_capacity) {
