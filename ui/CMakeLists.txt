@@ -27,6 +27,8 @@ add_library(hs_ui STATIC
   controls/statusview.cpp controls/statusview.hpp
   controls/readoutpanel.cpp controls/readoutpanel.hpp
   io/exporter.cpp io/exporter.hpp
+  io/csvexport.cpp io/csvexport.hpp
+  io/exportdialog.cpp io/exportdialog.hpp
   plot/familyoverlay.cpp plot/familyoverlay.hpp
   plot/frequencychart.cpp plot/frequencychart.hpp
   study/studyrunner.cpp study/studyrunner.hpp

@@ -4,6 +4,8 @@
 #include "appsettings.hpp"
 #include "controls/controlbar.hpp"
 #include "units/displayunits.hpp"
+#include "io/csvexport.hpp"
+#include "io/exportdialog.hpp"
 #include "io/exporter.hpp"
 #include "plot/familyoverlay.hpp"
 #include "study/frequencywindow.hpp"
@@ -27,10 +29,10 @@
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QScrollArea>
 #include <QStatusBar>
 
@@ -140,7 +142,11 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_controller->setRunning(options.startRunning);
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow()
+{
+    // A running export reads the controller's history: cancel and wait for it first.
+    delete m_csvExport;
+}
 
 void MainWindow::buildDocks()
 {
@@ -365,39 +371,71 @@ void MainWindow::showError(const QString& title, const QString& message)
 
 void MainWindow::exportCsv()
 {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), QDir(AppSettings::exportFolder()).filePath(QStringLiteral("hydroservo.csv")),
-                                                      tr("CSV files (*.csv)"));
-    if (path.isEmpty())
+    if (m_csvExport)
         return;
-    AppSettings::setExportFolder(QFileInfo(path).absolutePath());
-    QApplication::setOverrideCursor(Qt::WaitCursor);
-    const ExportResult result = hsui::exportCsv(path, m_controller->historySamples(), m_controller->recordedScenario());
-    QApplication::restoreOverrideCursor();
-    if (!result.ok) {
-        showError(tr("Export failed"), result.message);
+    const QString path = askSavePath(this, tr("Export CSV"), QStringLiteral("hydroservo.csv"), tr("CSV files (*.csv)"));
+    if (!path.isEmpty())
+        exportCsvTo(path);
+}
+
+void MainWindow::exportCsvTo(const QString& path)
+{
+    if (m_csvExport)
         return;
-    }
-    QString note = result.message;
+    // The history at this moment is what the file will hold (copied on the writing thread).
+    QString note;
     if (!m_controller->historyReproducible())
-        note += tr(". Note: parameters changed during the recording (last at t = %1) or its start was dropped by the "
-                   "history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only after a Reset.")
-                    .arg(formatDisplay(m_controller->lastParameterChangeTime()));
-    statusBar()->showMessage(note, 15000);
+        note = tr(". Note: parameters changed during the recording (last at t = %1) or its start was dropped by the "
+                  "history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only after a Reset.")
+                   .arg(formatDisplay(m_controller->lastParameterChangeTime()));
+    const std::size_t count = m_controller->history().size();
+    const hs::Scenario scenario = m_controller->recordedScenario();
+    m_csvExport = new CsvExport(path, [controller = m_controller, g = m_controller->generation(), until = scenario.duration] {
+        return controller->copyHistory(g, until);
+    }, scenario, this);
+
+    // Shown only when the writing takes longer than a moment; window-modal, so the plots go on.
+    auto* progress = new QProgressDialog(tr("Writing %1 samples to %2 ...").arg(count).arg(path),
+                                         tr("Cancel"), 0, 1000, this);
+    progress->setWindowTitle(tr("Export CSV"));
+    progress->setWindowModality(Qt::WindowModal);
+    progress->setMinimumDuration(400);
+    progress->setAutoClose(false);
+    progress->setAutoReset(false);
+    progress->setValue(0);
+    connect(m_csvExport, &CsvExport::progress, progress, &QProgressDialog::setValue);
+    connect(progress, &QProgressDialog::canceled, m_csvExport, &CsvExport::cancel);
+    connect(m_csvExport, &CsvExport::finished, this, [this, progress, note, path](const ExportResult& result) {
+        progress->deleteLater();
+        m_csvExport->deleteLater();
+        m_csvExport = nullptr;
+        if (result.ok) {
+            rememberExportFolder(path);
+            statusBar()->showMessage(result.message + note, 15000);
+        } else if (result.cancelled) {
+            statusBar()->showMessage(result.message, 8000);
+        } else {
+            showError(tr("Export failed"), result.message);
+        }
+        emit csvExportFinished(result);
+    });
+    m_csvExport->start();
 }
 
 void MainWindow::exportImage(bool svg)
 {
     const QString filter = svg ? tr("SVG images (*.svg)") : tr("PNG images (*.png)");
-    const QString suggested = QDir(AppSettings::exportFolder()).filePath(svg ? QStringLiteral("hydroservo.svg") : QStringLiteral("hydroservo.png"));
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), suggested, filter);
+    const QString path = askSavePath(this, tr("Export plots"), svg ? QStringLiteral("hydroservo.svg") : QStringLiteral("hydroservo.png"), filter);
     if (path.isEmpty())
         return;
-    AppSettings::setExportFolder(QFileInfo(path).absolutePath());
+    // PNG and SVG take a few tens of milliseconds: written here, at once.
     const ExportResult result = svg ? exportSvg(path, *m_plots) : exportPng(path, *m_plots);
-    if (!result.ok)
+    if (!result.ok) {
         showError(tr("Export failed"), result.message);
-    else
-        statusBar()->showMessage(result.message, 8000);
+        return;
+    }
+    rememberExportFolder(path);
+    statusBar()->showMessage(result.message, 8000);
 }
 
 void MainWindow::about()

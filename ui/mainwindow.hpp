@@ -3,6 +3,8 @@
 // names; each of those lives in the panel or module that owns it.
 #pragma once
 
+#include "io/exporter.hpp"
+
 #include <QMainWindow>
 #include <QUndoStack>
 
@@ -12,6 +14,7 @@
 namespace hsui {
 
 class ControlBar;
+class CsvExport;
 class FamilyOverlay;
 class FrequencyWindow;
 class StudyPanel;
@@ -58,6 +61,14 @@ public:
 
     // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
     bool loadPreset(const QString& name);
+    // Export the history as CSV (and its scenario) to `path` on a writing thread, with a progress
+    // dialog that can cancel it; what the File menu does after its dialog. Ignored while an export
+    // runs. csvExportFinished() reports the outcome (also shown to the user).
+    void exportCsvTo(const QString& path);
+    CsvExport* runningCsvExport() const { return m_csvExport; }
+
+signals:
+    void csvExportFinished(const hsui::ExportResult& result);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -91,6 +102,7 @@ private:
     SweepDialog* m_sweep = nullptr;
     FrequencyWindow* m_frequency = nullptr;
     QAction* m_clearFamily = nullptr;
+    CsvExport* m_csvExport = nullptr;
     double m_cursorTime = std::nan("");
 };
 

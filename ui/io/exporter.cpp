@@ -57,12 +57,13 @@ QString scenarioPathFor(const QString& csvPath)
 }
 
 std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<const hs::Sample> samples,
-                          const hs::Scenario& scenario)
+                          const hs::Scenario& scenario, const hs::CsvProgress& progress)
 {
     hs::AtomicFile* csv = nullptr;
     if (std::string e = files.add(path8(csvPath), csv); !e.empty())
         return e;
-    hs::writeCsv(csv->stream(), samples);
+    if (!hs::writeCsv(csv->stream(), samples, progress))
+        return "the export of " + path8(csvPath) + " was cancelled";
     hs::AtomicFile* json = nullptr;
     if (std::string e = files.add(path8(scenarioPathFor(csvPath)), json); !e.empty())
         return e;
@@ -70,14 +71,26 @@ std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<
     return {};
 }
 
-ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario)
+ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario,
+                       const hs::CsvProgress& progress)
 {
     const QString jsonPath = scenarioPathFor(csvPath);
+    bool stopped = false;
+    const hs::CsvProgress watched = [&](std::size_t done, std::size_t total) {
+        stopped = progress && !progress(done, total);
+        return !stopped;
+    };
     try {
-        // The CSV and its scenario are replaced together, or neither is.
+        // The CSV and its scenario are replaced together, or neither is; the FileSet's
+        // destructor removes the temporaries of a failed or cancelled export.
         hs::FileSet files;
-        if (std::string e = writeRunFiles(files, csvPath, samples, scenario); !e.empty())
-            return failed(e);
+        if (std::string e = writeRunFiles(files, csvPath, samples, scenario, watched); !e.empty()) {
+            ExportResult result = failed(e);
+            result.cancelled = stopped;
+            if (stopped)
+                result.message = QStringLiteral("Export cancelled; %1 was not changed.").arg(csvPath);
+            return result;
+        }
         if (std::string e = files.commit(); !e.empty())
             return failed(e);
     } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "atomic_file.hpp"
+#include "csv.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 
@@ -23,15 +24,18 @@ namespace hsui {
 struct ExportResult {
     bool ok = false;
     QString message; // what was written, or why nothing was
+    bool cancelled = false; // stopped by the user: nothing was written, any old file is unchanged
 };
 
 // The scenario file that goes beside a CSV file: same folder and base name, suffix .json.
 QString scenarioPathFor(const QString& csvPath);
 
 // The CSV and its scenario added to a set of files (for a family export); empty or the message.
+// progress: called between rows (hs::writeCsv); false stops the export, which then writes nothing.
 std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<const hs::Sample> samples,
-                          const hs::Scenario& scenario);
-ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario);
+                          const hs::Scenario& scenario, const hs::CsvProgress& progress = {});
+ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario,
+                       const hs::CsvProgress& progress = {});
 ExportResult exportPng(const QString& path, QWidget& widget);
 ExportResult exportSvg(const QString& path, QWidget& widget);
 

@@ -6,6 +6,8 @@
 
 #include <QMetaObject>
 
+#include <cmath>
+
 namespace hsui {
 
 SimController::SimController(std::size_t historyCapacity, hs::SimulatorOptions options, QObject* parent)
@@ -44,8 +46,11 @@ SimController::~SimController()
 
 void SimController::restart(const hs::Parameters& p, double outputStep)
 {
-    ++m_generation;
-    m_history.clear();
+    {
+        const std::lock_guard lock(m_historyCopy);
+        ++m_generation;
+        m_history.clear();
+    }
     m_changesSinceReset = 0;
     m_lastChangeTime = 0;
     m_status = ModelStatus{};
@@ -112,6 +117,10 @@ void SimController::setMaxSpeed(bool on)
 
 void SimController::drain()
 {
+    // The history is being copied for an export: these samples wait in the channel.
+    const std::unique_lock lock(m_historyCopy, std::try_to_lock);
+    if (!lock.owns_lock())
+        return;
     m_drained.samples.clear();
     m_channel.drain(m_drained);
     // Samples of a run that has since been reset are stale.
@@ -124,6 +133,19 @@ void SimController::drain()
     if (m_drained.hasStatus)
         m_status = std::move(m_drained.status);
     emit frameReady();
+}
+
+std::optional<std::vector<hs::Sample>> SimController::copyHistory(std::uint64_t generation, double until) const
+{
+    const std::lock_guard lock(m_historyCopy);
+    if (generation != m_generation)
+        return std::nullopt;
+    const std::size_t last = m_history.lowerBound(std::nextafter(until, HUGE_VAL));
+    std::vector<hs::Sample> copy;
+    copy.reserve(last);
+    for (const std::span<const hs::Sample> piece : m_history.segments(0, last))
+        copy.insert(copy.end(), piece.begin(), piece.end());
+    return copy;
 }
 
 hs::Scenario SimController::recordedScenario() const

@@ -14,6 +14,9 @@
 #include <QTimer>
 
 #include <cstdint>
+#include <mutex>
+#include <optional>
+#include <vector>
 
 namespace hsui {
 
@@ -58,7 +61,19 @@ public:
     bool historyReproducible() const;
     double lastParameterChangeTime() const { return m_lastChangeTime; }
     // Contiguous samples in time order, for export.
-    std::span<const hs::Sample> historySamples() { return m_history.linearized(); }
+    std::span<const hs::Sample> historySamples()
+    {
+        const std::lock_guard lock(m_historyCopy);
+        return m_history.linearized();
+    }
+    // A copy of the history in time order, for an export: callable from any thread. It is meant
+    // for the export's own thread, since a full history (1,000,000 samples, 92 MiB) takes 0.1 to
+    // 0.5 s to copy. Meanwhile the history holds still: a frame that finds it being copied leaves
+    // the new samples in the channel (the model thread waits when that is full, then goes on),
+    // and a reset waits for the copy to end. The copy holds the samples up to `until` of the run
+    // `generation`; none (nullopt) when that run has since been reset.
+    std::optional<std::vector<hs::Sample>> copyHistory(std::uint64_t generation, double until) const;
+    std::uint64_t generation() const { return m_generation; }
 
 signals:
     void parametersChanged(const hs::Parameters& p); // GUI-side parameters, after any change
@@ -76,6 +91,8 @@ private:
     SimWorker* m_worker = nullptr;
     QTimer m_frameTimer;
     History m_history;
+    // Held by copyHistory(); the GUI thread takes it to change m_history (see copyHistory).
+    mutable std::mutex m_historyCopy;
     SampleChannel::Drained m_drained;
     ModelStatus m_status;
     hs::Parameters m_parameters;

@@ -1,7 +1,7 @@
 // The frequency response window (see frequencywindow.hpp).
 #include "study/frequencywindow.hpp"
 
-#include "appsettings.hpp"
+#include "io/exportdialog.hpp"
 #include "atomic_file.hpp"
 #include "study_io.hpp"
 #include "render/figurestyle.hpp"
@@ -11,7 +11,6 @@
 
 #include <QCheckBox>
 #include <QDir>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -115,13 +114,12 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     connect(m_run, &QPushButton::clicked, this, [this] { start(); });
     connect(m_cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
     connect(m_export, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export frequency response"),
-                                                          QDir(AppSettings::exportFolder()).filePath(QStringLiteral("freqresp.csv")),
-                                                          tr("CSV files (*.csv)"));
+        const QString path = askSavePath(this, tr("Export frequency response"), QStringLiteral("freqresp.csv"), tr("CSV files (*.csv)"));
         if (path.isEmpty())
             return;
-        AppSettings::setExportFolder(QFileInfo(path).absolutePath());
         const QString error = exportCsv(path);
+        if (error.isEmpty())
+            rememberExportFolder(path);
         showMessage(error.isEmpty() ? tr("Wrote %1").arg(QDir::toNativeSeparators(path)) : error, !error.isEmpty());
     });
     connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {

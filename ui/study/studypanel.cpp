@@ -1,13 +1,12 @@
 // The study panel: description, family legend, family computation and export (see studypanel.hpp).
 #include "study/studypanel.hpp"
 
-#include "appsettings.hpp"
+#include "io/exportdialog.hpp"
 #include "plot/familyoverlay.hpp"
 #include "qtext.hpp"
 #include "study/studyrunner.hpp"
 
 #include <QDir>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -191,22 +190,25 @@ void StudyPanel::showLegend()
 
 void StudyPanel::exportCsvFiles()
 {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Folder for the family's CSV files"), AppSettings::exportFolder());
+    const QString folder = askExportFolder(this, tr("Folder for the family's CSV files"));
     if (folder.isEmpty())
         return;
-    AppSettings::setExportFolder(folder);
-    emit exported(exportFamilyCsv(folder, m_family));
+    const ExportResult result = exportFamilyCsv(folder, m_family);
+    if (result.ok)
+        rememberExportFolder(folder);
+    emit exported(result);
 }
 
 void StudyPanel::exportFigure()
 {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export family figure"),
-                                                      QDir(AppSettings::exportFolder()).filePath(QStringLiteral("family.png")),
-                                                      tr("PNG images (*.png);;SVG images (*.svg)"));
+    const QString path = askSavePath(this, tr("Export family figure"), QStringLiteral("family.png"),
+                                     tr("PNG images (*.png);;SVG images (*.svg)"));
     if (path.isEmpty())
         return;
-    AppSettings::setExportFolder(QFileInfo(path).absolutePath());
-    emit exported(exportFamilyFigure(path, m_family));
+    const ExportResult result = exportFamilyFigure(path, m_family);
+    if (result.ok)
+        rememberExportFolder(path);
+    emit exported(result);
 }
 
 } // namespace hsui

@@ -1,0 +1,445 @@
+// The GUI thread never blocks on an export or a stiff run:
+//   - an export dialog lists a folder without opening any file in it (a FIFO named like a data
+//     file, files whose name does not tell their type, /proc): the listing runs in a child
+//     process, which the test kills after a timeout, so a regression fails instead of hanging;
+//   - the export folder is remembered only after a successful write, never on /proc, and a
+//     remembered folder that is missing or virtual gives way to the home folder;
+//   - a CSV export of 1,000,000 samples runs while the event loop goes on ticking, writes the
+//     complete file, and a cancel leaves no file, no temporary and the old target as it was;
+//   - the stiff case M = 0.01, K1 = 1000, K2 = 10, w = 100 keeps every GUI-thread stall short.
+// The time bounds are generous behaviour bounds for loaded machines, not benchmarks; the measured
+// figures are printed (qInfo) for docs/performance.md.
+#include "appsettings.hpp"
+#include "controls/controlbar.hpp"
+#include "csv.hpp"
+#include "io/csvexport.hpp"
+#include "io/exportdialog.hpp"
+#include "mainwindow.hpp"
+#include "sim/history.hpp"
+#include "sim/simcontroller.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileSystemModel>
+#include <QProcess>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+
+#include <sys/inotify.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace {
+
+// A GUI-thread stall: the longest gap between the ticks of a 10 ms timer.
+constexpr int stallBoundMs = 250;
+
+// Gaps between the ticks of a 10 ms timer on the GUI thread, from construction to stop().
+class TickGaps : public QObject {
+public:
+    TickGaps()
+    {
+        m_clock.start();
+        m_timer.setTimerType(Qt::PreciseTimer);
+        m_timer.setInterval(10);
+        connect(&m_timer, &QTimer::timeout, this, [this] {
+            const qint64 now = m_clock.nsecsElapsed();
+            m_gaps.push_back(static_cast<double>(now - m_last) / 1e6);
+            m_last = now;
+        });
+        m_timer.start();
+    }
+    void stop()
+    {
+        m_timer.stop();
+        m_gaps.push_back(static_cast<double>(m_clock.nsecsElapsed() - m_last) / 1e6);
+    }
+    double max() const { return m_gaps.empty() ? 0.0 : *std::max_element(m_gaps.begin(), m_gaps.end()); }
+    double percentile(double q) const
+    {
+        std::vector<double> v = m_gaps;
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+    }
+
+private:
+    QElapsedTimer m_clock;
+    qint64 m_last = 0;
+    QTimer m_timer;
+    std::vector<double> m_gaps;
+};
+
+void runEventLoop(int ms)
+{
+    QEventLoop loop;
+    QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+    loop.exec();
+}
+
+// The child process: list `folder` in a non-native save dialog with the program's icon provider
+// (or Qt's own with "qt"), and print the longest tick gap and the files of the folder that were
+// opened meanwhile (inotify IN_OPEN on anything but the folder itself).
+int listFolderChild(const QString& folder, bool qtProvider)
+{
+    const int watch = inotify_init1(IN_NONBLOCK);
+    const bool watching = watch >= 0 && inotify_add_watch(watch, QFile::encodeName(folder).constData(), IN_OPEN) >= 0;
+    TickGaps gaps;
+    QFileDialog dialog(nullptr, QStringLiteral("listing"), folder, QStringLiteral("CSV files (*.csv)"));
+    dialog.setOption(QFileDialog::DontUseNativeDialog);
+    if (!qtProvider)
+        hsui::makeListingSafe(dialog);
+    dialog.setAcceptMode(QFileDialog::AcceptSave);
+    dialog.setNameFilter(QString()); // list every entry, not only *.csv
+    dialog.open();
+    auto* model = dialog.findChild<QFileSystemModel*>();
+    bool loaded = false;
+    if (model)
+        QObject::connect(model, &QFileSystemModel::directoryLoaded, [&loaded](const QString&) { loaded = true; });
+    QElapsedTimer waited;
+    waited.start();
+    while (!loaded && waited.elapsed() < 10000)
+        runEventLoop(20);
+    runEventLoop(1000); // icons and types are asked for as the view paints
+    gaps.stop();
+    dialog.reject();
+
+    QStringList opened;
+    if (watching) {
+        alignas(inotify_event) char buffer[16384];
+        for (ssize_t n; (n = read(watch, buffer, sizeof buffer)) > 0;)
+            for (char* p = buffer; p < buffer + n;) {
+                const auto* event = reinterpret_cast<const inotify_event*>(p);
+                if (!(event->mask & IN_ISDIR) && event->len > 0)
+                    opened << QString::fromLocal8Bit(event->name);
+                p += sizeof(inotify_event) + event->len;
+            }
+    }
+    opened.removeDuplicates();
+    std::printf("loaded=%d watching=%d gap=%.1f opened=%s\n", loaded ? 1 : 0, watching ? 1 : 0, gaps.max(),
+                qPrintable(opened.join(QLatin1Char(','))));
+    return 0;
+}
+
+struct ChildReport {
+    bool finished = false;
+    bool loaded = false;
+    bool watching = false;
+    double gapMs = 0;
+    QStringList opened;
+};
+
+ChildReport listFolderInChild(const QString& folder, bool qtProvider)
+{
+    QProcess child;
+    QStringList args{QStringLiteral("--list-folder"), folder};
+    if (qtProvider)
+        args << QStringLiteral("qt");
+    child.start(QCoreApplication::applicationFilePath(), args);
+    ChildReport report;
+    if (!child.waitForFinished(30000)) {
+        child.kill();
+        child.waitForFinished(5000);
+        return report;
+    }
+    report.finished = true;
+    const QString line = QString::fromLocal8Bit(child.readAllStandardOutput()).trimmed().section(QLatin1Char('\n'), -1);
+    for (const QString& field : line.split(QLatin1Char(' '))) {
+        const QString key = field.section(QLatin1Char('='), 0, 0);
+        const QString value = field.section(QLatin1Char('='), 1);
+        if (key == QLatin1String("loaded"))
+            report.loaded = value == QLatin1String("1");
+        else if (key == QLatin1String("watching"))
+            report.watching = value == QLatin1String("1");
+        else if (key == QLatin1String("gap"))
+            report.gapMs = value.toDouble();
+        else if (key == QLatin1String("opened") && !value.isEmpty())
+            report.opened = value.split(QLatin1Char(','));
+    }
+    return report;
+}
+
+// A folder of traps: FIFOs named like data files, and regular files whose names do not tell
+// their type (so Qt's provider sniffs their contents).
+void fillTrapFolder(const QTemporaryDir& dir)
+{
+    for (const char* name : {"data.csv", "kmsg"})
+        QVERIFY(::mkfifo(QFile::encodeName(dir.filePath(QString::fromLatin1(name))).constData(), 0600) == 0);
+    for (const char* name : {"notes", "run.dat", "hydroservo.csv"}) {
+        QFile file(dir.filePath(QString::fromLatin1(name)));
+        QVERIFY(file.open(QIODevice::WriteOnly));
+        file.write("t,z\n0,1\n");
+    }
+}
+
+std::vector<hs::Sample> syntheticSamples(std::size_t count)
+{
+    std::vector<hs::Sample> samples(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        hs::Sample& s = samples[i];
+        s.t = static_cast<double>(i) * 0.01;
+        s.z = std::sin(s.t);
+        s.y = std::cos(s.t) / 3.0;
+        s.v = s.z * s.y;
+        s.p1 = 0.5 + 0.25 * s.z;
+        s.p2 = 0.5 - 0.25 * s.z;
+    }
+    return samples;
+}
+
+QByteArray readFile(const QString& path)
+{
+    QFile file(path);
+    return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+}
+
+void useTestSettings()
+{
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("HydroServoTest"));
+    QCoreApplication::setApplicationName(QStringLiteral("tst_gui_responsive"));
+    QSettings().clear();
+}
+
+hsui::MainWindowOptions windowOptions(bool running)
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    o.startRunning = running;
+    return o;
+}
+
+} // namespace
+
+class TestGuiResponsive : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { useTestSettings(); }
+    void cleanupTestCase() { QSettings().clear(); }
+    void dialogListsWithoutOpeningFiles();
+    void dialogListsProcWithoutBlocking();
+    void exportFolderRule();
+    void failedExportKeepsRememberedFolder();
+    void csvExportKeepsEventLoopRunning();
+    void cancelledExportLeavesNothing();
+    void stiffRunKeepsGuiResponsive_data();
+    void stiffRunKeepsGuiResponsive();
+};
+
+void TestGuiResponsive::dialogListsWithoutOpeningFiles()
+{
+    QTemporaryDir dir;
+    fillTrapFolder(dir);
+    const ChildReport report = listFolderInChild(dir.path(), false);
+    QVERIFY2(report.finished, "the dialog blocked the GUI thread for 30 s (child killed)");
+    QVERIFY2(report.loaded, "the dialog never finished listing the folder");
+    QVERIFY2(report.opened.isEmpty(), qPrintable(QStringLiteral("listing opened %1").arg(report.opened.join(QStringLiteral(", ")))));
+    QVERIFY2(report.gapMs < stallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
+    qInfo("safe provider: longest tick gap %.1f ms, files opened: none", report.gapMs);
+
+    // The same listing with Qt's own provider opens files: the check above can see a regression.
+    if (!report.watching)
+        QSKIP("inotify unavailable: cannot show that Qt's provider would be caught");
+    const ChildReport qt = listFolderInChild(dir.path(), true);
+    if (qt.finished && qt.opened.isEmpty())
+        QSKIP("this Qt lists a folder without reading files; the check has nothing to catch");
+    qInfo("Qt's provider: finished %d, files opened: %s", qt.finished ? 1 : 0, qPrintable(qt.opened.join(QStringLiteral(", "))));
+}
+
+void TestGuiResponsive::dialogListsProcWithoutBlocking()
+{
+    // /proc holds /proc/kmsg, whose read blocks until the kernel logs something.
+    if (!QFileInfo(QStringLiteral("/proc/kmsg")).exists())
+        QSKIP("no /proc/kmsg here");
+    const ChildReport report = listFolderInChild(QStringLiteral("/proc"), false);
+    QVERIFY2(report.finished, "listing /proc blocked the GUI thread for 30 s (child killed)");
+    QVERIFY(report.loaded);
+    QVERIFY2(report.gapMs < stallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
+}
+
+void TestGuiResponsive::exportFolderRule()
+{
+    QTemporaryDir dir;
+    const QString home = QDir::homePath();
+    hsui::AppSettings::setExportFolder(dir.path());
+    QCOMPARE(hsui::exportStartFolder(), dir.path());
+    // Stored by an older version or by hand: a virtual, a missing folder, a file.
+    hsui::AppSettings::setExportFolder(QStringLiteral("/proc"));
+    QCOMPARE(hsui::exportStartFolder(), home);
+    hsui::AppSettings::setExportFolder(dir.filePath(QStringLiteral("gone")));
+    QCOMPARE(hsui::exportStartFolder(), home);
+    QFile file(dir.filePath(QStringLiteral("file.csv")));
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.close();
+    hsui::AppSettings::setExportFolder(file.fileName());
+    QCOMPARE(hsui::exportStartFolder(), home);
+    // Remembering: the folder of a written file, or a written folder; never one in /proc or /sys.
+    hsui::rememberExportFolder(file.fileName());
+    QCOMPARE(hsui::AppSettings::exportFolder(), dir.path());
+    hsui::rememberExportFolder(QStringLiteral("/proc/x.csv"));
+    hsui::rememberExportFolder(QStringLiteral("/sys"));
+    QCOMPARE(hsui::AppSettings::exportFolder(), dir.path());
+    QVERIFY(QDir(dir.path()).mkdir(QStringLiteral("family")));
+    hsui::rememberExportFolder(dir.filePath(QStringLiteral("family")));
+    QCOMPARE(hsui::AppSettings::exportFolder(), dir.filePath(QStringLiteral("family")));
+}
+
+void TestGuiResponsive::failedExportKeepsRememberedFolder()
+{
+    QTemporaryDir first;
+    QTemporaryDir second;
+    hsui::AppSettings::setExportFolder(first.path());
+    hsui::MainWindow window(windowOptions(false));
+    QSignalSpy done(&window, &hsui::MainWindow::csvExportFinished);
+    QTRY_VERIFY(!window.controller().history().empty());
+
+    window.exportCsvTo(QStringLiteral("/proc/x.csv"));
+    QVERIFY(done.wait(10000));
+    QVERIFY(!done.takeFirst().at(0).value<hsui::ExportResult>().ok);
+    QCOMPARE(hsui::AppSettings::exportFolder(), first.path());
+    QCOMPARE(hsui::exportStartFolder(), first.path());
+
+    window.exportCsvTo(second.filePath(QStringLiteral("run.csv")));
+    QVERIFY(done.wait(10000));
+    const auto result = done.takeFirst().at(0).value<hsui::ExportResult>();
+    QVERIFY2(result.ok, qPrintable(result.message));
+    QCOMPARE(hsui::AppSettings::exportFolder(), second.path());
+    QVERIFY(QFile::exists(second.filePath(QStringLiteral("run.json"))));
+}
+
+void TestGuiResponsive::csvExportKeepsEventLoopRunning()
+{
+    constexpr std::size_t count = 1'000'000;
+    const std::vector<hs::Sample> samples = syntheticSamples(count);
+    hsui::History history(count);
+    history.append(samples);
+    // The copy of a full history, as SimController::copyHistory makes it: measured here on the
+    // GUI thread only to show why the export makes it on its own thread.
+    const auto copyOf = [&history] {
+        std::vector<hs::Sample> copy;
+        copy.reserve(history.size());
+        for (const auto piece : history.segments(0, history.size()))
+            copy.insert(copy.end(), piece.begin(), piece.end());
+        return std::optional(std::move(copy));
+    };
+    QElapsedTimer copyClock;
+    copyClock.start();
+    QCOMPARE(copyOf()->size(), count);
+    qInfo("copy of a full history (%zu samples): %.1f ms", count, static_cast<double>(copyClock.nsecsElapsed()) / 1e6);
+
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("big.csv"));
+    hsui::CsvExport job(path, copyOf, hs::Scenario{});
+    QSignalSpy finished(&job, &hsui::CsvExport::finished);
+    QSignalSpy progress(&job, &hsui::CsvExport::progress);
+    TickGaps gaps;
+    QElapsedTimer clock;
+    clock.start();
+    job.start();
+    QVERIFY(finished.wait(300000));
+    gaps.stop();
+    const auto result = finished.at(0).at(0).value<hsui::ExportResult>();
+    QVERIFY2(result.ok, qPrintable(result.message));
+    qInfo("export of %zu samples: %.2f s, longest tick gap %.1f ms, p99 %.1f ms, %lld progress signals", count,
+          static_cast<double>(clock.elapsed()) / 1e3, gaps.max(), gaps.percentile(0.99), static_cast<long long>(progress.size()));
+    QVERIFY2(gaps.max() < stallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms during the export").arg(gaps.max())));
+    QVERIFY(progress.size() > 10);
+    QCOMPARE(progress.last().at(0).toInt(), 1000);
+
+    // Complete and correct: the header, every row, the first and the last exactly.
+    const QByteArray text = readFile(path);
+    QCOMPARE(text.count('\n'), static_cast<qsizetype>(count + 1));
+    const QList<QByteArray> lines = text.left(4096).split('\n');
+    QCOMPARE(lines.at(0).toStdString(), hs::csvHeader());
+    QCOMPARE(lines.at(1).toStdString(), hs::csvRow(samples.front()));
+    QVERIFY(text.endsWith(QByteArray::fromStdString("\n" + hs::csvRow(samples.back()) + "\n")));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("big.json"))));
+}
+
+void TestGuiResponsive::cancelledExportLeavesNothing()
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("old.csv"));
+    {
+        QFile old(path);
+        QVERIFY(old.open(QIODevice::WriteOnly));
+        old.write("the previous export\n");
+    }
+    hsui::CsvExport job(path, [] { return std::optional(syntheticSamples(400'000)); }, hs::Scenario{});
+    QSignalSpy finished(&job, &hsui::CsvExport::finished);
+    connect(&job, &hsui::CsvExport::progress, &job, &hsui::CsvExport::cancel);
+    job.start();
+    QVERIFY(finished.wait(60000));
+    const auto result = finished.at(0).at(0).value<hsui::ExportResult>();
+    QVERIFY(!result.ok);
+    QVERIFY2(result.cancelled, qPrintable(result.message));
+    QCOMPARE(readFile(path), QByteArray("the previous export\n"));
+    // No temporary, no scenario: the folder holds the old file only.
+    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{QStringLiteral("old.csv")});
+}
+
+void TestGuiResponsive::stiffRunKeepsGuiResponsive_data()
+{
+    QTest::addColumn<bool>("maxSpeed");
+    QTest::addColumn<bool>("reset"); // after Reset the output step follows w = 100 (1/200 period)
+    QTest::newRow("default speed, slider values") << false << false;
+    QTest::newRow("default speed, after reset") << false << true;
+    QTest::newRow("max speed, after reset") << true << true;
+}
+
+void TestGuiResponsive::stiffRunKeepsGuiResponsive()
+{
+    QFETCH(bool, maxSpeed);
+    QFETCH(bool, reset);
+    const int seconds = qEnvironmentVariableIsSet("HS_STALL_SECONDS") ? qEnvironmentVariableIntValue("HS_STALL_SECONDS") : 6;
+    hsui::MainWindow window(windowOptions(true));
+    window.resize(1400, 900);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    hsui::SimController& controller = window.controller();
+    hs::Parameters p = controller.parameters();
+    p.mass = 0.01;
+    p.k1 = 1000;
+    p.k2 = 10;
+    p.omega = 100;
+    controller.setParameters(p);
+    if (reset)
+        controller.reset();
+    window.controlBar().maxSpeedAction()->setChecked(maxSpeed);
+    runEventLoop(300);
+
+    TickGaps gaps;
+    const std::uint64_t before = controller.samplesReceived();
+    runEventLoop(seconds * 1000);
+    gaps.stop();
+    const std::uint64_t received = controller.samplesReceived() - before;
+    qInfo("stiff case %s: longest GUI stall %.1f ms, p99 %.1f ms, median %.1f ms; %llu samples in %d s, t = %g",
+          QTest::currentDataTag(), gaps.max(), gaps.percentile(0.99), gaps.percentile(0.5),
+          static_cast<unsigned long long>(received), seconds, controller.modelStatus().time);
+    QVERIFY2(received > 0, "the stiff run produced no samples");
+    QVERIFY2(gaps.max() < stallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(gaps.max())));
+}
+
+int main(int argc, char** argv)
+{
+    QApplication app(argc, argv);
+    if (argc >= 3 && QByteArray(argv[1]) == "--list-folder")
+        return listFolderChild(QString::fromLocal8Bit(argv[2]), argc >= 4 && QByteArray(argv[3]) == "qt");
+    TestGuiResponsive test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_gui_responsive.moc"
