@@ -34,16 +34,23 @@ void SampleChannel::restart(std::uint64_t generation)
     m_statusFresh = false;
 }
 
-void SampleChannel::drain(Drained& out)
+void SampleChannel::drain(Drained& out, std::size_t limit)
 {
     std::lock_guard lock(m_mutex);
     out.generation = m_generation;
-    // Swap rather than copy: the two buffers trade places, and both keep their capacity.
-    if (out.samples.empty())
+    if (m_pending.size() > limit) {
+        // A frame's worth from the front; the rest moves up and waits.
+        const auto end = m_pending.begin() + static_cast<std::ptrdiff_t>(limit);
+        out.samples.insert(out.samples.end(), m_pending.begin(), end);
+        m_pending.erase(m_pending.begin(), end);
+    } else if (out.samples.empty()) {
+        // Swap rather than copy: the two buffers trade places, and both keep their capacity.
         out.samples.swap(m_pending);
-    else
+        m_pending.clear();
+    } else {
         out.samples.insert(out.samples.end(), m_pending.begin(), m_pending.end());
-    m_pending.clear();
+        m_pending.clear();
+    }
     out.hasStatus = m_statusFresh;
     if (m_statusFresh)
         out.status = m_status;

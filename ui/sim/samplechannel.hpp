@@ -1,6 +1,6 @@
 // The one channel from the model thread to the GUI thread: a bounded buffer of output samples plus
 // the latest status of the model thread. The worker publishes a batch once per tick; the GUI
-// drains everything once per frame. Nothing else is shared between the two threads.
+// drains once per frame, at most a frame's worth (see drain). Nothing else is shared between the two threads.
 //
 // The generation number tells the GUI that the run restarted (reset, preset): samples of an older
 // generation still in the buffer are discarded, and the GUI clears its history.
@@ -43,14 +43,16 @@ public:
     // Worker side: start a new generation, discarding samples not yet drained.
     void restart(std::uint64_t generation);
 
-    // GUI side: take all pending samples (appended to out, in time order) and the latest status.
+    // GUI side: take the oldest pending samples, at most `limit` (appended to out, in time order),
+    // and the latest status. Samples beyond the limit wait for the next frame, and the model thread
+    // waits while the channel is full: the GUI's work per frame is bounded, and no sample is lost.
     struct Drained {
         std::vector<hs::Sample> samples;
         ModelStatus status;
         bool hasStatus = false;
         std::uint64_t generation = 0;
     };
-    void drain(Drained& out);
+    void drain(Drained& out, std::size_t limit = static_cast<std::size_t>(-1));
 
 private:
     mutable std::mutex m_mutex;

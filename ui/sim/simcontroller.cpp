@@ -122,7 +122,7 @@ void SimController::drain()
     if (!lock.owns_lock())
         return;
     m_drained.samples.clear();
-    m_channel.drain(m_drained);
+    m_channel.drain(m_drained, samplesPerFrame);
     // Samples of a run that has since been reset are stale.
     if (m_drained.generation != m_generation)
         return;

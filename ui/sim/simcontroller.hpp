@@ -27,6 +27,10 @@ class SimController : public QObject {
 public:
     // Samples in flight between the threads: several frames' worth at full speed (about 6 MiB).
     static constexpr std::size_t channelCapacity = 65'536;
+    // Samples the GUI takes into the history per frame at most (3 MiB): the bound of a frame's
+    // work on new samples. At 60 frames/s that is 1.9 million samples/s, above what the model
+    // thread makes at max speed in the stiffest preset-range case.
+    static constexpr std::size_t samplesPerFrame = 32'768;
 
     // options: the simulator's options for every run (the tests use them to provoke a failure).
     explicit SimController(std::size_t historyCapacity = History::defaultCapacity, hs::SimulatorOptions options = {},
