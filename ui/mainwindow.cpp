@@ -30,6 +30,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
+#include <QLocale>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
@@ -395,7 +396,7 @@ void MainWindow::exportCsvTo(const QString& path)
     }, scenario, this);
 
     // Shown only when the writing takes longer than a moment; window-modal, so the plots go on.
-    auto* progress = new QProgressDialog(tr("Writing %1 samples to %2 ...").arg(count).arg(path),
+    auto* progress = new QProgressDialog(tr("Writing %1 samples to %2 ...").arg(QLocale().toString(static_cast<qulonglong>(count)), path),
                                          tr("Cancel"), 0, 1000, this);
     progress->setWindowTitle(tr("Export CSV"));
     progress->setWindowModality(Qt::WindowModal);
