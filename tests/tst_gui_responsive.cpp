@@ -15,6 +15,7 @@
 #include "io/csvexport.hpp"
 #include "io/exportdialog.hpp"
 #include "mainwindow.hpp"
+#include "plot/plotpanel.hpp"
 #include "sim/history.hpp"
 #include "sim/simcontroller.hpp"
 
@@ -258,6 +259,7 @@ private slots:
     void failedExportKeepsRememberedFolder();
     void csvExportKeepsEventLoopRunning();
     void cancelledExportLeavesNothing();
+    void imageExportsAreQuick();
     void stiffRunKeepsGuiResponsive_data();
     void stiffRunKeepsGuiResponsive();
 };
@@ -414,6 +416,30 @@ void TestGuiResponsive::cancelledExportLeavesNothing()
     QCOMPARE(readFile(path), QByteArray("the previous export\n"));
     // No temporary, no scenario: the folder holds the old file only.
     QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{QStringLiteral("old.csv")});
+}
+
+// PNG and SVG stay on the GUI thread: a rendering of the plot panel, measured here.
+void TestGuiResponsive::imageExportsAreQuick()
+{
+    hsui::MainWindow window(windowOptions(true));
+    window.resize(1400, 900);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.controlBar().maxSpeedAction()->setChecked(true);
+    QTRY_VERIFY_WITH_TIMEOUT(window.controller().history().size() > 200'000, 30000);
+    QTemporaryDir dir;
+    for (const bool svg : {false, true}) {
+        const QString path = dir.filePath(svg ? QStringLiteral("plots.svg") : QStringLiteral("plots.png"));
+        const qint64 cpu = threadCpuNs();
+        QElapsedTimer clock;
+        clock.start();
+        const hsui::ExportResult result = svg ? hsui::exportSvg(path, window.plotPanel()) : hsui::exportPng(path, window.plotPanel());
+        const double cpuMs = static_cast<double>(threadCpuNs() - cpu) / 1e6;
+        qInfo("%s export of the plots: %.1f ms (GUI CPU %.1f ms), %lld bytes", svg ? "SVG" : "PNG",
+              static_cast<double>(clock.nsecsElapsed()) / 1e6, cpuMs, static_cast<long long>(QFileInfo(path).size()));
+        QVERIFY2(result.ok, qPrintable(result.message));
+        QVERIFY2(cpuMs < stallBoundMs, qPrintable(QStringLiteral("the %1 export took %2 ms of the GUI thread").arg(svg ? "SVG" : "PNG").arg(cpuMs)));
+    }
 }
 
 void TestGuiResponsive::stiffRunKeepsGuiResponsive_data()

@@ -22,6 +22,8 @@ class AppSettings {
 public:
     static std::optional<hs::Scenario> lastScenario();
     static void setLastScenario(const hs::Scenario& scenario);
+    // The stored export folder as it is; which folder to offer or remember is the rule of
+    // io/exportdialog.hpp (exportStartFolder, rememberExportFolder), which every export uses.
     static QString exportFolder();
     static void setExportFolder(const QString& folder);
     static QByteArray geometry();

@@ -429,7 +429,8 @@ void MainWindow::exportImage(bool svg)
     const QString path = askSavePath(this, tr("Export plots"), svg ? QStringLiteral("hydroservo.svg") : QStringLiteral("hydroservo.png"), filter);
     if (path.isEmpty())
         return;
-    // PNG and SVG take a few tens of milliseconds: written here, at once.
+    // Written here, at once: rendering and encoding take 10-30 ms of the GUI thread; the fsync of
+    // the write can add a few hundred ms on a busy disk (docs/performance.md).
     const ExportResult result = svg ? exportSvg(path, *m_plots) : exportPng(path, *m_plots);
     if (!result.ok) {
         showError(tr("Export failed"), result.message);

@@ -4,6 +4,7 @@
 #include "appsettings.hpp"
 #include "atomic_file.hpp"
 
+#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileDialog>
@@ -20,6 +21,11 @@ QMimeType mimeTypeByName(const QFileInfo& info)
 {
     const QList<QMimeType> types = QMimeDatabase().mimeTypesForFileName(info.fileName());
     return types.isEmpty() ? QMimeType() : types.front();
+}
+
+QString text(const char* source)
+{
+    return QCoreApplication::translate("MetadataIconProvider", source);
 }
 
 bool isVirtual(const QString& folder)
@@ -56,15 +62,15 @@ QIcon MetadataIconProvider::icon(const QFileInfo& info) const
 QString MetadataIconProvider::type(const QFileInfo& info) const
 {
     if (info.isRoot())
-        return QFileDialog::tr("Drive");
+        return text("Drive");
     if (info.isDir())
-        return QFileDialog::tr("Folder");
+        return text("Folder");
     if (!info.isFile())
-        return QFileDialog::tr("Special file");
+        return text("Special file");
     const QMimeType type = mimeTypeByName(info);
     if (type.isValid() && !type.comment().isEmpty())
         return type.comment();
-    return info.suffix().isEmpty() ? QFileDialog::tr("File") : QFileDialog::tr("%1 File").arg(info.suffix().toUpper());
+    return info.suffix().isEmpty() ? text("File") : text("%1 File").arg(info.suffix().toUpper());
 }
 
 bool unsuitableExportFolder(const QString& folder)
