@@ -127,11 +127,46 @@ std::string formatValue(const Parameters& p, const ParamSpec& spec)
 
 std::string checkRange(const ParamSpec& spec, double value)
 {
+    return checkRange(spec, value, ShownUnits{1.0, spec.unit});
+}
+
+namespace {
+// A range end as a view shows it: exact in table units, 6 significant digits after a conversion.
+std::string shownNumber(double tableValue, const ShownUnits& shown)
+{
+    if (shown.factor == 1.0)
+        return formatNumber(tableValue);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", tableValue * shown.factor);
+    return buf;
+}
+
+std::string shownRange(const ParamSpec& spec, const ShownUnits& shown)
+{
+    return "[" + shownNumber(spec.minimum, shown) + ", " + shownNumber(spec.maximum, shown) + "] (" +
+           std::string(shown.unit) + ")";
+}
+} // namespace
+
+std::string checkRange(const ParamSpec& spec, double value, const ShownUnits& shown)
+{
     if (!std::isfinite(value))
-        return std::string(spec.key) + " must be a finite number in " + rangeText(spec) + ", got " + formatNumber(value);
-    if (value < spec.minimum || value > spec.maximum)
-        return std::string(spec.key) + " must be in " + rangeText(spec) + ", got " + formatNumber(value);
+        return std::string(spec.key) + " must be a finite number in " + shownRange(spec, shown) + ", got " + formatNumber(value);
+    if (value < spec.minimum * shown.factor || value > spec.maximum * shown.factor)
+        return std::string(spec.key) + " must be in " + shownRange(spec, shown) + ", got " + formatNumber(value);
     return {};
+}
+
+ParseResult parseShown(const ParamSpec& spec, std::string_view text, const ShownUnits& shown)
+{
+    ParseResult r;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), r.value);
+    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
+        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" + std::string(text) + "'";
+        return r;
+    }
+    r.error = checkRange(spec, r.value, shown);
+    return r;
 }
 
 ParseResult parseValue(const ParamSpec& spec, std::string_view text)
@@ -146,15 +181,7 @@ ParseResult parseValue(const ParamSpec& spec, std::string_view text)
         r.error = std::string(spec.key) + " must be " + rangeText(spec) + ", got '" + std::string(text) + "'";
         return r;
     }
-    double v = 0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
-        r.error = std::string(spec.key) + " must be a number in " + rangeText(spec) + ", got '" + std::string(text) + "'";
-        return r;
-    }
-    r.error = checkRange(spec, v);
-    r.value = v;
-    return r;
+    return parseShown(spec, text, ShownUnits{1.0, spec.unit});
 }
 
 std::string setFromText(Parameters& p, std::string_view key, std::string_view text)

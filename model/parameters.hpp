@@ -165,6 +165,16 @@ std::string rangeText(double minimum, double maximum, std::string_view unit);
 // value and the allowed range with its unit.
 std::string checkRange(const ParamSpec& spec, double value);
 
+// The same check and wording for a value as a view shows it: value and range in display units
+// (the table's range times factor, in unit; range ends to 6 significant digits when factor != 1).
+// parseShown reads such a value from text, with parseValue's message for text that is no number.
+struct ShownUnits {
+    double factor = 1.0;
+    std::string_view unit = "-";
+};
+std::string checkRange(const ParamSpec& spec, double shownValue, const ShownUnits& shown);
+ParseResult parseShown(const ParamSpec& spec, std::string_view text, const ShownUnits& shown);
+
 // Whole-set validation: every range, finiteness, stiction >= coulomb, |y_initial| inside the
 // stroke, p_initial >= 0. Returns all problems, one message each (empty when valid).
 std::vector<std::string> validate(const Parameters& p);
