@@ -76,11 +76,18 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
     m_editor = new ParameterEditor([this]() -> const hs::Parameters& { return m_controller->parameters(); },
                                    [this](const hs::Parameters& p) { m_controller->setParameters(p); }, m_undo, this);
+    // Refusals and notes show at the field and in the status bar.
     connect(m_parameters, &ParameterPanel::edited, m_editor, &ParameterEditor::edit);
-    connect(m_editor, &ParameterEditor::rejected, this, [this](const QString& message) {
+    connect(m_parameters, &ParameterPanel::typed, m_editor, &ParameterEditor::editTyped);
+    connect(m_editor, &ParameterEditor::rejected, this, [this](int specIndex, const QString& message) {
         m_parameters->setValues(m_controller->parameters());
-        statusBar()->showMessage(message, 8000);
+        m_parameters->showProblem(specIndex, message);
     });
+    connect(m_editor, &ParameterEditor::followed, m_parameters, &ParameterPanel::announce);
+    const auto toStatusBar = [this](const QString& message) { statusBar()->showMessage(message, 10000); };
+    connect(m_parameters, &ParameterPanel::refused, this, toStatusBar);
+    connect(m_parameters, &ParameterPanel::announced, this, toStatusBar);
+    connect(m_controls, &ControlBar::refused, this, toStatusBar);
     connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
 
     // Controls.

@@ -3,9 +3,11 @@
 
 #include "units/displayunits.hpp"
 #include "params/valuespinbox.hpp"
+#include "parameters.hpp"
 
 #include <QAction>
 #include <QLabel>
+#include <QLocale>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QStyle>
@@ -61,6 +63,17 @@ ControlBar::ControlBar(DisplayUnits& units, QWidget* parent) : QToolBar(tr("Cont
     addWidget(m_windowBox);
     m_windowUnit = new QLabel(this);
     addWidget(m_windowUnit);
+    m_windowBox->setCheck([this](const QString& text) {
+        bool ok = false;
+        const double shown = QLocale::c().toDouble(text, &ok);
+        const double f = m_units.timeFactor();
+        if (ok && shown >= minWindowLength * f && shown <= maxWindowLength * f)
+            return QString();
+        const QString range = QString::fromStdString(hs::rangeText(minWindowLength * f, maxWindowLength * f,
+                                                                   m_units.timeUnit().toStdString()));
+        return tr("Window = %1 not changed: the window length must be a number in %2, got '%1'").arg(text, range);
+    });
+    connect(m_windowBox, &ValueSpinBox::refused, this, &ControlBar::refused);
     connect(m_windowBox, &QDoubleSpinBox::valueChanged, this, [this](double display) {
         m_window = display / m_units.timeFactor();
         emit windowLengthChanged(m_window);
@@ -106,7 +119,7 @@ void ControlBar::showWindow()
 {
     const double f = m_units.timeFactor();
     const QSignalBlocker block(m_windowBox);
-    m_windowBox->setRange(1.0 * f, 1e6 * f);
+    m_windowBox->setRange(minWindowLength * f, maxWindowLength * f);
     m_windowBox->setValue(m_window * f);
     m_windowUnit->setText(QLatin1Char(' ') + m_units.timeUnit() + QLatin1Char(' '));
 }

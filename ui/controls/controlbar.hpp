@@ -1,7 +1,8 @@
 // The run controls: run/pause (Space), single step, reset, the speed (from 0.001 times real time,
 // slow enough to follow one stick phase, up to 1000 times, or as fast as the machine goes), the
 // length of the scrolling time window, and the unit switch. Speeds are in physical real time:
-// 1x means one simulated second (t T_c) per wall second.
+// 1x means one simulated second (t T_c) per wall second. A typed window length outside its range
+// is refused at the field (ValueSpinBox), and Enter returns the focus to the plots.
 #pragma once
 
 #include <QToolBar>
@@ -20,6 +21,10 @@ class ControlBar : public QToolBar {
 public:
     static constexpr double minSpeed = 1e-3;
     static constexpr double maxSpeedFactor = 1e3;
+    // The time window, nondimensional: what a preset without a family shows, and the range.
+    static constexpr double defaultWindowLength = 100.0;
+    static constexpr double minWindowLength = 1.0;
+    static constexpr double maxWindowLength = 1e6;
 
     explicit ControlBar(DisplayUnits& units, QWidget* parent = nullptr);
 
@@ -38,6 +43,8 @@ public:
 signals:
     void speedChanged(double realTimeFactor);
     void windowLengthChanged(double length);
+    // A typed window length was refused (the message names the range).
+    void refused(const QString& message);
 
 private:
     void showSpeed();
@@ -53,7 +60,7 @@ private:
     QLabel* m_speedLabel = nullptr;
     ValueSpinBox* m_windowBox = nullptr;
     QLabel* m_windowUnit = nullptr;
-    double m_window = 100.0;
+    double m_window = defaultWindowLength;
 };
 
 } // namespace hsui

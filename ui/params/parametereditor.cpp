@@ -58,19 +58,45 @@ void ParameterEditor::keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& 
 void ParameterEditor::edit(int specIndex, double value, std::uint64_t dragId)
 {
     const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
-    const hs::Parameters before = m_current();
-    hs::Parameters after = before;
+    hs::Parameters after = m_current();
     hs::setValue(after, spec, value);
+    const hs::Parameters unordered = after;
     keepFrictionOrder(after, spec);
+    apply(specIndex, after, dragId);
+    if (after == unordered)
+        return;
+    // Say which one moved and why: the other friction slider is not the one in the user's hand.
+    const auto& stiction = hs::specOf(&hs::Parameters::stiction);
+    const auto& coulomb = hs::specOf(&hs::Parameters::coulomb);
+    const bool stictionEdited = spec.member == stiction.member;
+    const hs::ParamSpec& follower = stictionEdited ? coulomb : stiction;
+    const auto table = hs::parameterTable();
+    const int followerIndex = static_cast<int>(&follower - table.data());
+    emit followed(followerIndex, tr("%1 %2 with %3 to keep %4 >= %5")
+                                     .arg(qs(follower.symbol), stictionEdited ? tr("lowered") : tr("raised"),
+                                          qs(spec.symbol), qs(stiction.symbol), qs(coulomb.symbol)));
+}
+
+void ParameterEditor::editTyped(int specIndex, double value, std::uint64_t editId)
+{
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
+    hs::Parameters after = m_current();
+    hs::setValue(after, spec, value);
+    apply(specIndex, after, editId);
+}
+
+void ParameterEditor::apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId)
+{
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
+    const hs::Parameters before = m_current();
     if (after == before)
         return;
-
     const std::vector<std::string> problems = hs::validate(after);
     if (!problems.empty()) {
         QStringList lines;
         for (const auto& problem : problems)
             lines << QString::fromStdString(problem);
-        emit rejected(lines.join(QLatin1Char('\n')));
+        emit rejected(specIndex, tr("%1 not changed: %2").arg(qs(spec.symbol), lines.join(QLatin1Char('\n'))));
         return;
     }
     const QString text = QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(hs::formatValue(after, spec)));

@@ -1,7 +1,10 @@
 // Turns edits from the parameter panel into undoable parameter snapshots for the running
-// simulation: keeps stiction >= coulomb while either is dragged (the other follows), validates
-// the whole set with hs::validate, and pushes one QUndoCommand per edit, merging all the moves of
-// one slider drag into one undo step.
+// simulation: validates the whole set with hs::validate, and pushes one QUndoCommand per edit,
+// merging all the moves of one slider drag into one undo step.
+//
+// The friction order f_s >= f_c (hs::validate's rule, as the CLI's --set applies it): a typed
+// value that breaks it is refused with that rule's message, as the CLI refuses it; while a
+// friction slider moves, the other friction parameter follows it, and followed() says so.
 #pragma once
 
 #include "parameters.hpp"
@@ -24,17 +27,25 @@ public:
 
     ParameterEditor(Getter current, Setter apply, QUndoStack& stack, QObject* parent = nullptr);
 
-    // specIndex into hs::parameterTable(), nondimensional value, drag id (equal ids merge).
+    // A slider move: specIndex into hs::parameterTable(), nondimensional value, drag id (equal ids
+    // merge). The friction order is kept by moving the other friction parameter.
     void edit(int specIndex, double value, std::uint64_t dragId);
+    // A typed value (its own undo step, id as for edit): applied as it is, or refused; nothing
+    // else changes.
+    void editTyped(int specIndex, double value, std::uint64_t editId);
 
     // Keep the friction order f_s >= f_c: the parameter not being edited follows the one that is.
     static void keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& edited);
 
 signals:
-    // The edit was refused (hs::validate's messages); the current parameters stay.
-    void rejected(const QString& message);
+    // The edit of specIndex was refused (hs::validate's messages); the current parameters stay.
+    void rejected(int specIndex, const QString& message);
+    // A slider edit moved another parameter too (followerIndex), for the reason given.
+    void followed(int followerIndex, const QString& reason);
 
 private:
+    void apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId);
+
     Getter m_current;
     Setter m_apply;
     QUndoStack& m_stack;

@@ -11,6 +11,7 @@
 #include <QLabel>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QToolTip>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -145,6 +146,10 @@ void ParameterPanel::buildRow(int index, const hs::ParamSpec& spec, QGridLayout*
         }
         emit edited(index, value, r.dragging ? m_currentDragId : m_nextDragId++);
     });
+    // A typed value: checked at the field before it is committed, then sent as typed (no other
+    // parameter moves with it).
+    row.spin->setCheck([this, index](const QString& text) { return problemWith(index, text); });
+    connect(row.spin, &ValueSpinBox::refused, this, &ParameterPanel::refused);
     connect(row.spin, &QDoubleSpinBox::valueChanged, this, [this, index](double display) {
         const hs::ParamSpec& s = hs::parameterTable()[static_cast<std::size_t>(index)];
         Row& r = m_rows[static_cast<std::size_t>(index)];
@@ -153,8 +158,55 @@ void ParameterPanel::buildRow(int index, const hs::ParamSpec& spec, QGridLayout*
             const QSignalBlocker block(r.slider);
             r.slider->setValue(valueToSlider(s, value));
         }
-        emit edited(index, value, m_nextDragId++);
+        emit typed(index, value, m_nextDragId++);
     });
+}
+
+QString ParameterPanel::problemWith(int index, const QString& text) const
+{
+    // The CLI's wording and rules: the table's range (in the units shown) and hs::validate.
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(index)];
+    const double factor = m_units.factor(spec);
+    const QString unit = m_units.unit(spec);
+    const std::string unitText = unit.toStdString();
+    const hs::ParseResult parsed = hs::parseShown(spec, text.toStdString(), hs::ShownUnits{factor, unitText});
+    const bool withUnit = unit != QLatin1String("-") && !unit.isEmpty();
+    const QString what = QStringLiteral("%1 = %2%3").arg(qs(spec.symbol), text, withUnit ? QLatin1Char(' ') + unit : QString());
+    if (!parsed.error.empty())
+        return tr("%1 not changed: %2").arg(what, qs(parsed.error));
+    hs::Parameters candidate = m_shown;
+    hs::setValue(candidate, spec, parsed.value / factor);
+    const std::vector<std::string> problems = hs::validate(candidate);
+    if (problems.empty())
+        return {};
+    QStringList lines;
+    for (const auto& problem : problems)
+        lines << qs(problem);
+    // The rules speak nondimensional values: give the typed one in those terms too.
+    const QString nondim = factor != 1.0 ? tr(" (%1 nondimensional)").arg(qs(hs::formatNumber(parsed.value / factor))) : QString();
+    return tr("%1%2 not changed: %3").arg(what, nondim, lines.join(QLatin1Char('\n')));
+}
+
+void ParameterPanel::showProblem(int index, const QString& message)
+{
+    if (ValueSpinBox* spin = m_rows.at(static_cast<std::size_t>(index)).spin)
+        spin->showProblem(message);
+    else
+        emit refused(message);
+}
+
+void ParameterPanel::announce(int index, const QString& message)
+{
+    const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(index)];
+    const Row& row = m_rows.at(static_cast<std::size_t>(index));
+    QString text = message;
+    if (row.spin) {
+        const QString unit = m_units.unit(spec);
+        text += tr(": now %1 = %2%3").arg(qs(spec.symbol), row.spin->text(),
+                                          unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit);
+        QToolTip::showText(row.spin->mapToGlobal(QPoint(0, row.spin->height())), text, row.spin);
+    }
+    emit announced(text);
 }
 
 void ParameterPanel::showValue(int index, double value)
@@ -172,6 +224,9 @@ void ParameterPanel::showValue(int index, double value)
     if (!row.dragging)
         row.slider->setValue(valueToSlider(spec, value));
     row.spin->setValue(value * m_units.factor(spec));
+    // A value shown anew ends a refusal's mark (unless the user is still typing in the field).
+    if (!row.spin->editing())
+        row.spin->clearProblem();
 }
 
 void ParameterPanel::setValues(const hs::Parameters& p)

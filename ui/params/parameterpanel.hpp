@@ -4,7 +4,9 @@
 // parameters (the input kind) get a combo box. Nothing here names a parameter.
 //
 // Values are shown in the DisplayUnits' system; edits are reported nondimensional, with a drag id
-// that stays the same for all the moves of one slider drag (one undo step).
+// that stays the same for all the moves of one slider drag (one undo step). A typed value is
+// checked at its field before it is sent (the table's range in the shown units, hs::validate's
+// rules); a refused one stays in the field, marked, with the message (see ValueSpinBox).
 #pragma once
 
 #include "parameters.hpp"
@@ -42,9 +44,18 @@ public:
     static double sliderToValue(const hs::ParamSpec& spec, int position);
     static int valueToSlider(const hs::ParamSpec& spec, double value);
 
+    // The message at a parameter's field: refused (marked red) or a note (balloon only); both
+    // also go out through refused() / announced() for the status bar.
+    void showProblem(int specIndex, const QString& message);
+    void announce(int specIndex, const QString& message);
+
 signals:
-    // specIndex into hs::parameterTable(), the new nondimensional value, the drag id.
+    // specIndex into hs::parameterTable(), the new nondimensional value, the drag id: a slider
+    // move or choice (edited) or a typed value (typed).
     void edited(int specIndex, double value, std::uint64_t dragId);
+    void typed(int specIndex, double value, std::uint64_t editId);
+    void refused(const QString& message);
+    void announced(const QString& message);
 
 private:
     struct Row {
@@ -58,6 +69,7 @@ private:
     void buildRow(int index, const hs::ParamSpec& spec, QGridLayout* grid, int gridRow);
     void refreshUnits();
     void showValue(int index, double value);
+    QString problemWith(int index, const QString& text) const;
 
     const DisplayUnits& m_units;
     std::vector<Row> m_rows;
