@@ -120,7 +120,14 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         showError(tr("Simulation stopped"), tr("The simulation failed and was paused; the data so far are kept.\n\n%1").arg(message));
     });
 
-    // Start: the last session's scenario, or the default preset.
+    // Start: the last session's scenario and view, or the default preset and view.
+    const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
+    if (last) {
+        m_controller->loadScenario(*last);
+        m_study->showScenario(*last);
+    } else {
+        openPreset(QStringLiteral("default"), options.startRunning);
+    }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
             resize(1500, 900);
@@ -136,13 +143,6 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_plots->setWindowLength(m_controls->windowLength());
     m_friction->setWindowLength(m_controls->windowLength());
     connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
-    const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
-    if (last) {
-        m_controller->loadScenario(*last);
-        m_study->showScenario(*last);
-    } else {
-        loadPreset(QStringLiteral("default"));
-    }
     m_parameters->setValues(m_controller->parameters());
     m_controller->setRunning(options.startRunning);
 }
@@ -269,7 +269,7 @@ void MainWindow::buildStudyMenu()
     study->addAction(tr("Parameter &sweep..."), this, [this] {
         SweepDialog& dialog = sweepDialog();
         if (!dialog.runner().busy())
-            dialog.setBaseScenario(m_controller->recordedScenario());
+            dialog.setBaseScenario(m_controller->studyScenario());
         dialog.show();
         dialog.raise();
     });
@@ -308,7 +308,7 @@ SweepDialog& MainWindow::sweepDialog()
 {
     if (!m_sweep) {
         m_sweep = new SweepDialog(this);
-        m_sweep->setBaseScenario(m_controller->recordedScenario());
+        m_sweep->setBaseScenario(m_controller->studyScenario());
         connect(m_sweep, &SweepDialog::familyReady, m_study, &StudyPanel::showFamily);
     }
     return *m_sweep;
@@ -325,6 +325,11 @@ FrequencyWindow& MainWindow::frequencyWindow()
 
 bool MainWindow::loadPreset(const QString& name)
 {
+    return openPreset(name, true);
+}
+
+bool MainWindow::openPreset(const QString& name, bool run)
+{
     hs::ScenarioResult result;
     try {
         result = hs::loadPreset(presetFolder(), name.toStdString());
@@ -335,9 +340,13 @@ bool MainWindow::loadPreset(const QString& name)
         showError(tr("Preset"), QString::fromStdString(result.error));
         return false;
     }
+    // A preset sets every view state it shows: the default window and running, no family; a
+    // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
     m_controller->loadScenario(result.scenario);
     m_study->showScenario(result.scenario);
+    m_controls->setWindowLength(ControlBar::defaultWindowLength);
+    m_controller->setRunning(run);
     statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
     return true;
 }

@@ -56,13 +56,15 @@ public:
     FrequencyWindow& frequencyWindow();
     QAction* clearFamilyAction() const { return m_clearFamily; }
 
-    // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
+    // Load a preset by name from the preset folder and run it; false (and a message) when it
+    // cannot be read.
     bool loadPreset(const QString& name);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    bool openPreset(const QString& name, bool run);
     void buildMenus();
     void buildDocks();
     void buildStudyMenu();

@@ -136,6 +136,14 @@ hs::Scenario SimController::recordedScenario() const
     return s;
 }
 
+hs::Scenario SimController::studyScenario() const
+{
+    hs::Scenario s = m_scenario;
+    s.parameters = m_parameters;
+    s.outputStep = m_status.outputStep > 0 ? m_status.outputStep : m_scenario.outputStep;
+    return s;
+}
+
 bool SimController::historyReproducible() const
 {
     return m_changesSinceReset == 0 && m_history.dropped() == 0 && !m_history.empty() && m_history.at(0).t == 0.0;

@@ -52,6 +52,9 @@ public:
     std::uint64_t samplesReceived() const { return m_samplesReceived; }
     double timeScale() const { return m_timeScale; } // T_c [s]
 
+    // The loaded scenario with the current parameters: its own duration (or number of input
+    // cycles), the base of a sweep.
+    hs::Scenario studyScenario() const;
     // The scenario that reproduces the recorded history from t = 0 with the CLI, and whether it
     // does: false after a parameter change since the reset, or when the cap dropped the start.
     hs::Scenario recordedScenario() const;

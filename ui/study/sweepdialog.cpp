@@ -167,6 +167,11 @@ void SweepDialog::setDuration(double duration)
     m_duration->setValue(duration);
 }
 
+double SweepDialog::duration() const
+{
+    return m_duration->value();
+}
+
 SweepValues SweepDialog::values() const
 {
     const hs::ParamSpec* spec = hs::findParameter(stdString(parameter()));

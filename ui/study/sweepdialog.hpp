@@ -1,6 +1,6 @@
 // The parameter sweep dialog: choose a parameter of the table and its values (a list such as
-// "0.5, 1, 2", or from / to / count spaced linearly or logarithmically), the duration (from the
-// current scenario), then Run. The runs are computed in the background (StudyRunner) with a
+// "0.5, 1, 2", or from / to / count spaced linearly or logarithmically), the duration (by default
+// the loaded scenario's own: its duration or its number of input cycles), then Run. The runs are computed in the background (StudyRunner) with a
 // progress bar and Cancel; a finished sweep is handed to the main window as a Family to draw.
 //
 // Every value is read through the parameter table (a number, or a choice name for a choice
@@ -49,6 +49,7 @@ public:
     void setValuesText(const QString& text);
     void setRange(const QString& from, const QString& to, int count, bool logarithmic);
     void setDuration(double duration);
+    double duration() const;
     QString parameter() const;
     SweepValues values() const;
 
