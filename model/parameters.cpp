@@ -200,8 +200,11 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
     return {};
 }
 
-std::vector<std::string> validate(const Parameters& p)
+std::vector<std::string> validate(const Parameters& p, const ValueFormat& format)
 {
+    const auto shown = [&format](double Parameters::*member, double value) {
+        return format ? format(specOf(member), value) : formatNumber(value);
+    };
     std::vector<std::string> problems;
     for (const auto& spec : table()) {
         if (spec.isChoice())
@@ -213,12 +216,12 @@ std::vector<std::string> validate(const Parameters& p)
         return problems;
     // Cross-parameter constraints (MODEL.md 3 and 4).
     if (p.stiction < p.coulomb)
-        problems.push_back("stiction must be >= coulomb (" + formatNumber(p.coulomb) + "), got " + formatNumber(p.stiction)
-                           + ": the static friction force cannot be below the sliding one");
+        problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
+                           shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
     const double yStop = p.stroke * p.k2;
     if (std::abs(p.y_initial) > yStop)
-        problems.push_back("y_initial must be inside the end stops [" + formatNumber(-yStop) + ", " + formatNumber(yStop)
-                           + "] (stroke * k2), got " + formatNumber(p.y_initial));
+        problems.push_back("y_initial must be inside the end stops [" + shown(&P::y_initial, -yStop) + ", " +
+                           shown(&P::y_initial, yStop) + "] (stroke * k2), got " + shown(&P::y_initial, p.y_initial));
     return problems;
 }
 

@@ -9,6 +9,7 @@
 // nothing else spells a parameter name.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -176,8 +177,10 @@ std::string checkRange(const ParamSpec& spec, double shownValue, const ShownUnit
 ParseResult parseShown(const ParamSpec& spec, std::string_view text, const ShownUnits& shown);
 
 // Whole-set validation: every range, finiteness, stiction >= coulomb, |y_initial| inside the
-// stroke, p_initial >= 0. Returns all problems, one message each (empty when valid).
-std::vector<std::string> validate(const Parameters& p);
+// stroke, p_initial >= 0. Returns all problems, one message each (empty when valid). The rules'
+// messages give the values through format (a view's units: "1260 N"); by default as numbers.
+using ValueFormat = std::function<std::string(const ParamSpec& spec, double value)>;
+std::vector<std::string> validate(const Parameters& p, const ValueFormat& format = {});
 
 // Set key=value from text (the CLI's --set): error message or empty.
 std::string setFromText(Parameters& p, std::string_view key, std::string_view text);

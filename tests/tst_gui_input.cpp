@@ -75,6 +75,7 @@ private slots:
     void outOfRangeIsRefusedAtTheField_data();
     void outOfRangeIsRefusedAtTheField();
     void stictionBelowCoulombIsRefusedAsInTheCli();
+    void refusalSpeaksTheShownUnits();
     void typedValueChangesOnlyItsParameter();
     void frictionSliderSaysWhatFollowed();
     void presetsSetTheViewTheyShow();
@@ -151,6 +152,31 @@ void TestGuiInput::stictionBelowCoulombIsRefusedAsInTheCli()
     QVERIFY(stiction->problem().isEmpty());
     QCOMPARE(w.controller().parameters().stiction, 0.3);
     QCOMPARE(w.controller().parameters().coulomb, before.coulomb);
+}
+
+void TestGuiInput::refusalSpeaksTheShownUnits()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    w.controlBar().physicalUnitsAction()->setChecked(true);
+    const hs::Parameters before = w.controller().parameters();
+    const hs::ParamSpec& coulomb = hs::specOf(&hs::Parameters::coulomb);
+    const QString fc = hsui::formatDisplay(before.coulomb * w.units().factor(coulomb));
+
+    // The range and the rule in newtons, as the fields show them.
+    ValueSpinBox* stiction = w.parameterPanel().spinBox(specIndex("stiction"));
+    typeInto(stiction, QStringLiteral("100"));
+    QCOMPARE(stiction->problem(), QStringLiteral("f_s = 100 N not changed: stiction must be >= coulomb (%1 N), got 100 N: "
+                                                 "the static friction force cannot be below the sliding one")
+                                      .arg(fc));
+    QTest::keyClick(stiction, Qt::Key_Escape);
+    ValueSpinBox* mass = w.parameterPanel().spinBox(specIndex("mass"));
+    typeInto(mass, QStringLiteral("1e9"));
+    QVERIFY2(mass->problem().startsWith(QStringLiteral("M = 1e9 kg not changed: mass must be in [")), qPrintable(mass->problem()));
+    QVERIFY(mass->problem().endsWith(QStringLiteral("] (kg), got ") + QString::fromStdString(hs::formatNumber(1e9))));
+    QVERIFY(w.controller().parameters() == before);
+    // Closing the window with a refused text in a field is quiet (no message into a dying window).
 }
 
 void TestGuiInput::typedValueChangesOnlyItsParameter()

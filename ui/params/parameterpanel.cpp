@@ -176,15 +176,19 @@ QString ParameterPanel::problemWith(int index, const QString& text) const
         return tr("%1 not changed: %2").arg(what, qs(parsed.error));
     hs::Parameters candidate = m_shown;
     hs::setValue(candidate, spec, parsed.value / factor);
-    const std::vector<std::string> problems = hs::validate(candidate);
+    // The rules' values as the panel shows them (in physical units "1260 N", else as numbers).
+    const hs::ValueFormat shownValue = [this](const hs::ParamSpec& s, double value) -> std::string {
+        if (!m_units.physical())
+            return hs::formatNumber(value);
+        return (formatDisplay(value * m_units.factor(s)) + QLatin1Char(' ') + m_units.unit(s)).toStdString();
+    };
+    const std::vector<std::string> problems = hs::validate(candidate, shownValue);
     if (problems.empty())
         return {};
     QStringList lines;
     for (const auto& problem : problems)
         lines << qs(problem);
-    // The rules speak nondimensional values: give the typed one in those terms too.
-    const QString nondim = factor != 1.0 ? tr(" (%1 nondimensional)").arg(qs(hs::formatNumber(parsed.value / factor))) : QString();
-    return tr("%1%2 not changed: %3").arg(what, nondim, lines.join(QLatin1Char('\n')));
+    return tr("%1 not changed: %2").arg(what, lines.join(QLatin1Char('\n')));
 }
 
 void ParameterPanel::showProblem(int index, const QString& message)

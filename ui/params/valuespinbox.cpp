@@ -1,6 +1,7 @@
 // Spin box with significant-digit formatting and visible refusals (see valuespinbox.hpp).
 #include "params/valuespinbox.hpp"
 
+#include <QCoreApplication>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QLocale>
@@ -153,6 +154,13 @@ void ValueSpinBox::keyPressEvent(QKeyEvent* event)
 
 void ValueSpinBox::focusOutEvent(QFocusEvent* event)
 {
+    // Another window or a popup took the focus (also while this window closes): the typed text
+    // stays as it is, unjudged (QAbstractSpinBox would revert it), until the user comes back.
+    if (editing() && (event->reason() == Qt::ActiveWindowFocusReason || event->reason() == Qt::PopupFocusReason)) {
+        QCoreApplication::sendEvent(lineEdit(), event);
+        QWidget::focusOutEvent(event);
+        return;
+    }
     // Leaving with a refused text: the value stays as it was, and the message says why.
     if (editing()) {
         if (const QString problem = checkText(); !problem.isEmpty()) {

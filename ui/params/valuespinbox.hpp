@@ -6,7 +6,8 @@
 // without a word. Here Enter first asks the check (set by the owner: the table's range and
 // rules); a refused text stays in the field, which turns red and shows the message in a balloon
 // and its tooltip, until the user fixes it or presses Escape (which restores the value). Leaving
-// the field with a refused text restores the value and shows the message too. Every message goes
+// the field for another field with a refused text restores the value and shows the message too;
+// switching to another window keeps the typed text as it is. Every message goes
 // out through refused() as well (for the status bar).
 //
 // Keys: after Enter or Escape the focus leaves the field (to the main window's central widget),
