@@ -24,8 +24,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QLineEdit>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QTest>
 
@@ -79,6 +81,7 @@ private slots:
     void typedValueChangesOnlyItsParameter();
     void frictionSliderSaysWhatFollowed();
     void presetsSetTheViewTheyShow();
+    void nextSessionSweepsTheScenarioDuration();
     void shortcutsWorkAfterEnter();
 };
 
@@ -245,6 +248,29 @@ void TestGuiInput::presetsSetTheViewTheyShow()
     hsui::SweepDialog& dialog = w.sweepDialog();
     QCOMPARE(dialog.duration(), preset.scenario.effectiveDuration());
     QVERIFY(dialog.duration() != w.controller().recordedScenario().duration);
+}
+
+void TestGuiInput::nextSessionSweepsTheScenarioDuration()
+{
+    // QSettings in the test-mode location, never the user's.
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("HydroServoTest"));
+    QSettings().clear();
+    hsui::MainWindowOptions o;
+    o.useSettings = true;
+    const hs::ScenarioResult preset = hs::loadPreset(HS_PRESET_DIR, "step-hunting");
+    QVERIFY(preset.error.empty());
+    {
+        MainWindow w(o);
+        w.show();
+        QVERIFY(w.loadPreset(QStringLiteral("step-hunting")));
+        w.controller().setMaxSpeed(true);
+        QTRY_VERIFY(w.controller().modelStatus().time > 5);
+        w.close();
+    }
+    MainWindow again(o);
+    QCOMPARE(again.sweepDialog().duration(), preset.scenario.effectiveDuration());
+    QSettings().clear();
 }
 
 void TestGuiInput::shortcutsWorkAfterEnter()

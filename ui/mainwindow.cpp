@@ -432,7 +432,8 @@ void MainWindow::saveSettings()
     if (!m_options.useSettings)
         return;
     AppSettings::setWindowLayout(saveGeometry(), saveState());
-    AppSettings::setLastScenario(m_controller->recordedScenario());
+    // The scenario with its own duration (or cycles), not the time run so far.
+    AppSettings::setLastScenario(m_controller->studyScenario());
     AppSettings::setView({m_controls->speed(), m_controls->windowLength(), m_units->physical()});
 }
 
