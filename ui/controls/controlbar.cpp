@@ -71,7 +71,7 @@ ControlBar::ControlBar(DisplayUnits& units, QWidget* parent) : QToolBar(tr("Cont
             return QString();
         const QString range = QString::fromStdString(hs::rangeText(minWindowLength * f, maxWindowLength * f,
                                                                    m_units.timeUnit().toStdString()));
-        return tr("Window = %1 not changed: the window length must be a number in %2, got '%1'").arg(text, range);
+        return tr("Window = %1 not changed: the window length must be in %2, got %1").arg(text, range);
     });
     connect(m_windowBox, &ValueSpinBox::refused, this, &ControlBar::refused);
     connect(m_windowBox, &QDoubleSpinBox::valueChanged, this, [this](double display) {

@@ -7,6 +7,7 @@
 #include <QLocale>
 #include <QMainWindow>
 #include <QSignalBlocker>
+#include <QTimer>
 #include <QToolTip>
 
 namespace hsui {
@@ -76,7 +77,7 @@ void ValueSpinBox::showProblem(const QString& message)
     red.setColor(QPalette::Text, QColor(120, 0, 0));
     setPalette(red);
     setToolTip(message.toHtmlEscaped());
-    QToolTip::showText(mapToGlobal(QPoint(0, height())), message, this);
+    showBalloon(message);
     emit refused(message);
 }
 
@@ -152,6 +153,23 @@ void ValueSpinBox::keyPressEvent(QKeyEvent* event)
     }
 }
 
+void ValueSpinBox::keyReleaseEvent(QKeyEvent* event)
+{
+    // Any key release hides a tooltip; the balloon of a refusal made on Enter's press comes back.
+    QDoubleSpinBox::keyReleaseEvent(event);
+    if (!m_problem.isEmpty() && (event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter))
+        showBalloon(m_problem);
+}
+
+void ValueSpinBox::showBalloon(const QString& message)
+{
+    // After the events now queued (a status bar update, a toolbar's relayout), which would hide it.
+    QTimer::singleShot(0, this, [this, message] {
+        if (isVisible())
+            QToolTip::showText(mapToGlobal(QPoint(0, height())), message, this);
+    });
+}
+
 void ValueSpinBox::focusOutEvent(QFocusEvent* event)
 {
     // Another window or a popup took the focus (also while this window closes): the typed text
@@ -166,7 +184,7 @@ void ValueSpinBox::focusOutEvent(QFocusEvent* event)
         if (const QString problem = checkText(); !problem.isEmpty()) {
             clearProblem();
             restoreValue();
-            QToolTip::showText(mapToGlobal(QPoint(0, height())), problem, this);
+            showBalloon(problem);
             emit refused(problem);
         }
     }

@@ -49,10 +49,12 @@ signals:
 protected:
     bool event(QEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
+    void keyReleaseEvent(QKeyEvent* event) override;
     void focusOutEvent(QFocusEvent* event) override;
 
 private:
     QString checkText() const;
+    void showBalloon(const QString& message);
     void restoreValue();
     void leaveField();
 
