@@ -30,6 +30,7 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTest>
+#include <QToolTip>
 
 using hsui::MainWindow;
 using hsui::ValueSpinBox;
@@ -112,6 +113,7 @@ void TestGuiInput::outOfRangeIsRefusedAtTheField()
     QVERIFY(mass->problem().startsWith(QStringLiteral("M = %1 not changed").arg(typed)));
     QCOMPARE(w.statusBar()->currentMessage(), mass->problem());
     QVERIFY(mass->toolTip().contains(QStringLiteral("not changed")));
+    QTRY_COMPARE(QToolTip::text(), mass->problem());
     // The typed text stays and keeps the focus; nothing changed.
     QCOMPARE(mass->text(), typed);
     QVERIFY(hasFocusIn(mass));
@@ -280,6 +282,14 @@ void TestGuiInput::shortcutsWorkAfterEnter()
     QVERIFY(QTest::qWaitForWindowActive(&w));
     auto* window = w.controlBar().findChild<ValueSpinBox*>();
     QVERIFY(window);
+
+    // A window length out of range is refused at the box, with the range.
+    typeInto(window, QStringLiteral("0.5"));
+    QVERIFY2(window->problem().startsWith(QStringLiteral("Window = 0.5 not changed: the window length must be in [1, ")),
+             qPrintable(window->problem()));
+    QCOMPARE(w.statusBar()->currentMessage(), window->problem());
+    QCOMPARE(w.plotPanel().windowLength(), hsui::ControlBar::defaultWindowLength);
+    QTest::keyClick(window, Qt::Key_Escape);
 
     // Enter in the Window box: the window changes and the focus goes back to the plots.
     typeInto(window, QStringLiteral("250"));
