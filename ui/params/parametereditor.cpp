@@ -62,8 +62,7 @@ void ParameterEditor::edit(int specIndex, double value, std::uint64_t dragId)
     hs::setValue(after, spec, value);
     const hs::Parameters unordered = after;
     keepFrictionOrder(after, spec);
-    apply(specIndex, after, dragId);
-    if (after == unordered)
+    if (!apply(specIndex, after, dragId) || after == unordered)
         return;
     // Say which one moved and why: the other friction slider is not the one in the user's hand.
     const auto& stiction = hs::specOf(&hs::Parameters::stiction);
@@ -85,22 +84,23 @@ void ParameterEditor::editTyped(int specIndex, double value, std::uint64_t editI
     apply(specIndex, after, editId);
 }
 
-void ParameterEditor::apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId)
+bool ParameterEditor::apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId)
 {
     const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
     const hs::Parameters before = m_current();
     if (after == before)
-        return;
+        return false;
     const std::vector<std::string> problems = hs::validate(after);
     if (!problems.empty()) {
         QStringList lines;
         for (const auto& problem : problems)
             lines << QString::fromStdString(problem);
         emit rejected(specIndex, tr("%1 not changed: %2").arg(qs(spec.symbol), lines.join(QLatin1Char('\n'))));
-        return;
+        return false;
     }
     const QString text = QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(hs::formatValue(after, spec)));
     m_stack.push(new ParameterCommand(m_apply, before, after, dragId, text));
+    return true;
 }
 
 } // namespace hsui

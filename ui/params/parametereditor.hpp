@@ -44,7 +44,8 @@ signals:
     void followed(int followerIndex, const QString& reason);
 
 private:
-    void apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId);
+    // Validate and push; false when nothing changed or the set was refused.
+    bool apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId);
 
     Getter m_current;
     Setter m_apply;
