@@ -135,11 +135,46 @@ std::string formatValue(const Parameters& p, const ParamSpec& spec)
 
 std::string checkRange(const ParamSpec& spec, double value)
 {
+    return checkRange(spec, value, ShownUnits{1.0, spec.unit});
+}
+
+namespace {
+// A range end as a view shows it: exact in table units, 6 significant digits after a conversion.
+std::string shownNumber(double tableValue, const ShownUnits& shown)
+{
+    if (shown.factor == 1.0)
+        return formatNumber(tableValue);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", tableValue * shown.factor);
+    return buf;
+}
+
+std::string shownRange(const ParamSpec& spec, const ShownUnits& shown)
+{
+    return "[" + shownNumber(spec.minimum, shown) + ", " + shownNumber(spec.maximum, shown) + "] (" +
+           std::string(shown.unit) + ")";
+}
+} // namespace
+
+std::string checkRange(const ParamSpec& spec, double value, const ShownUnits& shown)
+{
     if (!std::isfinite(value))
-        return std::string(spec.key) + " must be a finite number in " + rangeText(spec) + ", got " + formatNumber(value);
-    if (value < spec.minimum || value > spec.maximum)
-        return std::string(spec.key) + " must be in " + rangeText(spec) + ", got " + formatNumber(value);
+        return std::string(spec.key) + " must be a finite number in " + shownRange(spec, shown) + ", got " + formatNumber(value);
+    if (value < spec.minimum * shown.factor || value > spec.maximum * shown.factor)
+        return std::string(spec.key) + " must be in " + shownRange(spec, shown) + ", got " + formatNumber(value);
     return {};
+}
+
+ParseResult parseShown(const ParamSpec& spec, std::string_view text, const ShownUnits& shown)
+{
+    ParseResult r;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), r.value);
+    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
+        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" + std::string(text) + "'";
+        return r;
+    }
+    r.error = checkRange(spec, r.value, shown);
+    return r;
 }
 
 ParseResult parseValue(const ParamSpec& spec, std::string_view text)
@@ -154,15 +189,7 @@ ParseResult parseValue(const ParamSpec& spec, std::string_view text)
         r.error = std::string(spec.key) + " must be " + rangeText(spec) + ", got '" + std::string(text) + "'";
         return r;
     }
-    double v = 0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
-        r.error = std::string(spec.key) + " must be a number in " + rangeText(spec) + ", got '" + std::string(text) + "'";
-        return r;
-    }
-    r.error = checkRange(spec, v);
-    r.value = v;
-    return r;
+    return parseShown(spec, text, ShownUnits{1.0, spec.unit});
 }
 
 std::string setFromText(Parameters& p, std::string_view key, std::string_view text)
@@ -181,8 +208,11 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
     return {};
 }
 
-std::vector<std::string> validate(const Parameters& p)
+std::vector<std::string> validate(const Parameters& p, const ValueFormat& format)
 {
+    const auto shown = [&format](double Parameters::*member, double value) {
+        return format ? format(specOf(member), value) : formatNumber(value);
+    };
     std::vector<std::string> problems;
     for (const auto& spec : table()) {
         if (spec.isChoice())
@@ -194,12 +224,12 @@ std::vector<std::string> validate(const Parameters& p)
         return problems;
     // Cross-parameter constraints (MODEL.md 3 and 4).
     if (p.stiction < p.coulomb)
-        problems.push_back("stiction must be >= coulomb (" + formatNumber(p.coulomb) + "), got " + formatNumber(p.stiction)
-                           + ": the static friction force cannot be below the sliding one");
+        problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
+                           shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
     const double yStop = p.stroke * p.k2;
     if (std::abs(p.y_initial) > yStop)
-        problems.push_back("y_initial must be inside the end stops [" + formatNumber(-yStop) + ", " + formatNumber(yStop)
-                           + "] (stroke * k2), got " + formatNumber(p.y_initial));
+        problems.push_back("y_initial must be inside the end stops [" + shown(&P::y_initial, -yStop) + ", " +
+                           shown(&P::y_initial, yStop) + "] (stroke * k2), got " + shown(&P::y_initial, p.y_initial));
     return problems;
 }
 

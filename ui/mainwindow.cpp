@@ -81,11 +81,18 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
     m_editor = new ParameterEditor([this]() -> const hs::Parameters& { return m_controller->parameters(); },
                                    [this](const hs::Parameters& p) { m_controller->setParameters(p); }, m_undo, this);
+    // Refusals and notes show at the field and in the status bar.
     connect(m_parameters, &ParameterPanel::edited, m_editor, &ParameterEditor::edit);
-    connect(m_editor, &ParameterEditor::rejected, this, [this](const QString& message) {
+    connect(m_parameters, &ParameterPanel::typed, m_editor, &ParameterEditor::editTyped);
+    connect(m_editor, &ParameterEditor::rejected, this, [this](int specIndex, const QString& message) {
         m_parameters->setValues(m_controller->parameters());
-        statusBar()->showMessage(message, 8000);
+        m_parameters->showProblem(specIndex, message);
     });
+    connect(m_editor, &ParameterEditor::followed, m_parameters, &ParameterPanel::announce);
+    const auto toStatusBar = [this](const QString& message) { statusBar()->showMessage(message, 10000); };
+    connect(m_parameters, &ParameterPanel::refused, this, toStatusBar);
+    connect(m_parameters, &ParameterPanel::announced, this, toStatusBar);
+    connect(m_controls, &ControlBar::refused, this, toStatusBar);
     connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
 
     // Controls.
@@ -118,7 +125,14 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         showError(tr("Simulation stopped"), tr("The simulation failed and was paused; the data so far are kept.\n\n%1").arg(message));
     });
 
-    // Start: the last session's scenario, or the default preset.
+    // Start: the last session's scenario and view, or the default preset and view.
+    const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
+    if (last) {
+        m_controller->loadScenario(*last);
+        m_study->showScenario(*last);
+    } else {
+        openPreset(QStringLiteral("default"), options.startRunning);
+    }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
             fitToScreen();
@@ -135,13 +149,6 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_plots->setWindowLength(m_controls->windowLength());
     m_friction->setWindowLength(m_controls->windowLength());
     connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
-    const auto last = options.useSettings ? AppSettings::lastScenario() : std::nullopt;
-    if (last) {
-        m_controller->loadScenario(*last);
-        m_study->showScenario(*last);
-    } else {
-        loadPreset(QStringLiteral("default"));
-    }
     m_parameters->setValues(m_controller->parameters());
     m_controller->setRunning(options.startRunning);
 }
@@ -299,7 +306,7 @@ void MainWindow::buildStudyMenu()
     study->addAction(tr("Parameter &sweep..."), this, [this] {
         SweepDialog& dialog = sweepDialog();
         if (!dialog.runner().busy())
-            dialog.setBaseScenario(m_controller->recordedScenario());
+            dialog.setBaseScenario(m_controller->studyScenario());
         dialog.show();
         dialog.raise();
     });
@@ -338,7 +345,7 @@ SweepDialog& MainWindow::sweepDialog()
 {
     if (!m_sweep) {
         m_sweep = new SweepDialog(this);
-        m_sweep->setBaseScenario(m_controller->recordedScenario());
+        m_sweep->setBaseScenario(m_controller->studyScenario());
         connect(m_sweep, &SweepDialog::familyReady, m_study, &StudyPanel::showFamily);
     }
     return *m_sweep;
@@ -355,6 +362,11 @@ FrequencyWindow& MainWindow::frequencyWindow()
 
 bool MainWindow::loadPreset(const QString& name)
 {
+    return openPreset(name, true);
+}
+
+bool MainWindow::openPreset(const QString& name, bool run)
+{
     hs::ScenarioResult result;
     try {
         result = hs::loadPreset(presetFolder(), name.toStdString());
@@ -365,9 +377,13 @@ bool MainWindow::loadPreset(const QString& name)
         showError(tr("Preset"), QString::fromStdString(result.error));
         return false;
     }
+    // A preset sets every view state it shows: the default window and running, no family; a
+    // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
     m_controller->loadScenario(result.scenario);
     m_study->showScenario(result.scenario);
+    m_controls->setWindowLength(ControlBar::defaultWindowLength);
+    m_controller->setRunning(run);
     statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
     return true;
 }
@@ -486,7 +502,8 @@ void MainWindow::saveSettings()
     if (!m_options.useSettings)
         return;
     AppSettings::setWindowLayout(saveGeometry(), saveState());
-    AppSettings::setLastScenario(m_controller->recordedScenario());
+    // The scenario with its own duration (or cycles), not the time run so far.
+    AppSettings::setLastScenario(m_controller->studyScenario());
     AppSettings::setView({m_controls->speed(), m_controls->windowLength(), m_units->physical()});
 }
 

@@ -64,7 +64,8 @@ public:
     // The size the window opens at where the screen has room for it.
     static constexpr QSize preferredSize{1500, 900};
 
-    // Load a preset by name from the preset folder; false (and a message) when it cannot be read.
+    // Load a preset by name from the preset folder and run it; false (and a message) when it
+    // cannot be read.
     bool loadPreset(const QString& name);
     // Export the history as CSV (and its scenario) to `path` on a writing thread, with a progress
     // dialog that can cancel it; what the File menu does after its dialog. Ignored while an export
@@ -79,6 +80,7 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    bool openPreset(const QString& name, bool run);
     void buildMenus();
     void buildDocks();
     QRect availableArea() const;
