@@ -1,12 +1,15 @@
 // hydroservo-cli figures: renders presets headlessly to DIR/NAME.png (or .svg) with hs_render,
 // looking like the GUI's four plots. Each preset is run as the plain run would run it; a preset
 // with a family runs every member (in parallel, study.hpp runFamily) and draws one curve per member
-// with a legend. Every file is written atomically; one line per figure is printed.
+// with a legend naming each member by its symbol ("M = 2", study_io.hpp memberLegend). A sine run
+// shows its last periods (render/figurewindow.hpp, the window the GUI's family view shows too).
+// Every file is written atomically; one line per figure is printed.
 //
 //   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
 #include "cli_commands.hpp"
 
 #include "render/figurerenderer.hpp"
+#include "render/figurewindow.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "study.hpp"
@@ -18,7 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -74,22 +77,11 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
         if (r.status != AdvanceStatus::Ok)
             return Failure{kExitSimulation, "preset " + name + ", " + shown + ": simulation failed: " + r.message};
         runs.samples.push_back(std::move(r.samples));
-        runs.labels.push_back(QString::fromStdString(shown));
+        runs.labels.push_back(QString::fromStdString(memberLegend(spec, r.value)));
         for (const std::string& w : r.warnings)
             runs.warnings.push_back(shown + ": " + w);
     }
     return std::nullopt;
-}
-
-// The samples of the last `cycles` input periods of a sine run (all of them for a step run or 0).
-std::vector<Sample> lastPeriods(const std::vector<Sample>& samples, const Parameters& p, double cycles)
-{
-    if (cycles <= 0 || p.input != InputKind::Sine || samples.empty())
-        return samples;
-    const double from = samples.back().t - cycles * 2.0 * std::numbers::pi / p.omega;
-    auto first = std::lower_bound(samples.begin(), samples.end(), from,
-                                  [](const Sample& s, double t) { return s.t < t - 1e-9 * std::max(1.0, std::abs(t)); });
-    return {first, samples.end()};
 }
 
 } // namespace
@@ -132,7 +124,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
                                        "' (see figures --help)"};
     if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption}))
         return f;
-    double lastCycles = 3;
+    double lastCycles = hsui::figurePeriods;
     if (parser.isSet(cyclesOption)) {
         bool ok = false;
         lastCycles = parser.value(cyclesOption).toDouble(&ok);
@@ -197,11 +189,17 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         hsui::Figure figure;
         figure.title = QString::fromStdString(loaded.scenario.name + " (" + name + ")");
         figure.subtitle = QString::fromStdString(loaded.scenario.description);
-        const Parameters& base = loaded.scenario.parameters;
-        for (std::size_t i = 0; i < runs.samples.size(); ++i) {
-            runs.samples[i] = lastPeriods(runs.samples[i], base, lastCycles);
+        // One window for all the runs: the base's last periods, ending where the longest ends.
+        double runStart = std::numeric_limits<double>::infinity(), end = -runStart;
+        for (const std::vector<Sample>& s : runs.samples)
+            if (!s.empty()) {
+                runStart = std::min(runStart, s.front().t);
+                end = std::max(end, s.back().t);
+            }
+        if (end >= runStart)
+            figure.window = hsui::figureWindow(loaded.scenario.parameters, runStart, end, lastCycles);
+        for (std::size_t i = 0; i < runs.samples.size(); ++i)
             figure.curves.push_back({runs.labels[i], runs.samples[i]});
-        }
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
         const QByteArray bytes = hsui::encodeFigure(figure, size, format);
         if (bytes.isEmpty())

@@ -2,6 +2,7 @@
 #include "study_io.hpp"
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <utility>
 
@@ -52,6 +53,19 @@ constexpr std::array<std::pair<std::string_view, Gain ResponsePoint::*>, 3> kLin
 std::string memberLabel(const ParamSpec& spec, double value)
 {
     return std::string(spec.key) + " = " + memberValueText(spec, value);
+}
+
+std::string memberLegend(const ParamSpec& spec, double value, double factor, std::string_view unit)
+{
+    const std::string head = std::string(spec.symbol) + " = ";
+    const std::string tail = unit.empty() || unit == "-" || spec.isChoice() ? "" : " " + std::string(unit);
+    if (spec.isChoice() || factor == 1.0)
+        return head + memberValueText(spec, value) + tail;
+    // A converted value: 6 significant digits, locale-independent (to_chars).
+    std::array<char, 32> text{};
+    const auto [end, ec] =
+        std::to_chars(text.data(), text.data() + text.size(), value * factor, std::chars_format::general, 6);
+    return head + (ec == std::errc() ? std::string(text.data(), end) : formatNumber(value * factor)) + tail;
 }
 
 std::string memberFileStem(const ParamSpec& spec, double value)

@@ -2,9 +2,11 @@
 // member (its legend label and its CSV file name), the sweep's summary table, and the frequency
 // response table.
 //
-// Member names: the label is "key = value" (legends, messages, figures), the file stem "key=value"
-// and the file "key=value.csv", the value as the parameter table writes it (memberValueText:
-// "2", "0.05", "sine").
+// Member names: the label is "key = value" (messages), the file stem "key=value" and the file
+// "key=value.csv", the value as the parameter table writes it (memberValueText: "2", "0.05",
+// "sine"). The legend of a family (the GUI's panel, its exported figure and `hydroservo-cli
+// figures`) names a member by the symbol the parameter panel shows: "M = 2", "B = 0.5", or with
+// the physical unit of the GUI's unit switch "M = 1.23 kg" (memberLegend).
 //
 // Sweep summary (summary.csv): a header "<key>," + the column names, then one row per run that
 // finished without a failure, in the order of the values: the value text, then each column of
@@ -38,6 +40,9 @@ namespace hs {
 std::string memberLabel(const ParamSpec& spec, double value);
 std::string memberFileStem(const ParamSpec& spec, double value);
 std::string memberFileName(const ParamSpec& spec, double value);
+// "M = 2" (nondimensional: factor 1, the table's unit "-" left out), or "M = 1.23 kg" with the
+// display factor and unit of a physical view (6 significant digits).
+std::string memberLegend(const ParamSpec& spec, double value, double factor = 1.0, std::string_view unit = {});
 
 // One column of the sweep summary: its name and the cell of a run's analysis.
 struct SummaryColumn {

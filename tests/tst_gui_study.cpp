@@ -79,7 +79,7 @@ void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
     QCOMPARE(dialog.start(), QString());
     QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 60000);
     QTRY_COMPARE(w.familyOverlay().curveCount(), 3);
-    QCOMPARE(w.familyOverlay().labels(), QStringList({"mass = 0.5", "mass = 2", "mass = 4"}));
+    QCOMPARE(w.familyOverlay().labels(), QStringList({"M = 0.5", "M = 2", "M = 4"}));
 
     // Each member equals a single run with that mass, and is drawn decimated in all four plots.
     const hs::Scenario base = w.controller().recordedScenario();
@@ -176,7 +176,7 @@ void TestGuiStudy::familyPresetDrawsItsMembers()
     // One curve per member, legend labels "mass = value", in the plots and the panel's legend.
     QSignalSpy shown(&w.studyPanel(), &hsui::StudyPanel::familyShown);
     QTRY_COMPARE_WITH_TIMEOUT(w.familyOverlay().curveCount(), 4, 60000);
-    const QStringList labels{"mass = 0.5", "mass = 2", "mass = 4", "mass = 6"};
+    const QStringList labels{"M = 0.5", "M = 2", "M = 4", "M = 6"};
     QCOMPARE(w.familyOverlay().labels(), labels);
     for (const QString& label : labels)
         QVERIFY2(w.studyPanel().legendText().contains(label), qPrintable(w.studyPanel().legendText()));
@@ -255,7 +255,7 @@ void TestGuiStudy::familyExportEqualsCliSweep()
     QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 60000);
     hs::Scenario base = w.controller().recordedScenario();
     base.family = {};
-    const hsui::Family family{QStringLiteral("sweep"), base, dialog.runner().sweepResult()};
+    const hsui::Family family{QStringLiteral("sweep"), base, dialog.runner().sweepResult(), {}};
     QCOMPARE(family.sweep.runs.size(), std::size_t{3});
 
     QTemporaryDir dir;

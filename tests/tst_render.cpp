@@ -94,7 +94,7 @@ void TestRender::imageSize()
     QFETCH(QSize, size);
     const std::vector<hs::Sample> samples = stickSlipRun(2);
     QVERIFY(!samples.empty());
-    const hsui::Figure figure{QStringLiteral("title"), QStringLiteral("subtitle"), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("title"), QStringLiteral("subtitle"), {{QString(), samples}}, {}, {}, {}};
     const QImage image = hsui::renderFigure(figure, size);
     QCOMPARE(image.size(), size);
     // The panels lie inside the image, top to bottom, and share the time axis.
@@ -117,7 +117,7 @@ void TestRender::stuckShadingWhereStuck()
     QVERIFY(!samples.empty());
     const auto [stuckTime, slipTime] = stuckAndSlipTimes(samples);
     QVERIFY(stuckTime > 0 && slipTime > 0);
-    const hsui::Figure figure{QStringLiteral("stick-slip"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("stick-slip"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QSize size(1600, 1000);
     const QImage image = hsui::renderFigure(figure, size);
     const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
@@ -138,7 +138,7 @@ void TestRender::familyLanes()
     const std::vector<hs::Sample> light = stickSlipRun(2, 0.5);
     const std::vector<hs::Sample> heavy = stickSlipRun(2, 4.0);
     const hsui::Figure figure{QStringLiteral("family"), QString(),
-                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}};
+                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}, {}, {}, {}};
     QVERIFY(figure.family());
     const QSize size(1600, 1000);
     const QImage image = hsui::renderFigure(figure, size);
@@ -159,7 +159,7 @@ void TestRender::familyLanes()
 void TestRender::encodings()
 {
     const std::vector<hs::Sample> samples = stickSlipRun(1);
-    const hsui::Figure figure{QStringLiteral("enc"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("enc"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QByteArray png = hsui::encodeFigure(figure, QSize(640, 400), hsui::FigureFormat::Png);
     QVERIFY(png.startsWith("\x89PNG"));
     QBuffer buffer(const_cast<QByteArray*>(&png));
@@ -174,7 +174,7 @@ void TestRender::saveRefusesUnwritable()
 {
     QTemporaryDir dir;
     const std::vector<hs::Sample> samples = stickSlipRun(1);
-    const hsui::Figure figure{QStringLiteral("save"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("save"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QString good = dir.filePath(QStringLiteral("a.png"));
     QCOMPARE(hsui::saveFigure(figure, QSize(400, 300), hsui::FigureFormat::Png, good), std::string());
     QCOMPARE(QImage(good).size(), QSize(400, 300));

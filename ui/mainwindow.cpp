@@ -156,15 +156,11 @@ void MainWindow::buildDocks()
     addDockWidget(Qt::LeftDockWidgetArea, paramDock);
 
     // What to look for and the family on show, beside the plots, above the cursor read-out.
-    m_study = new StudyPanel(*m_family, this);
+    // (The panel scrolls its texts and keeps its buttons in sight.)
+    m_study = new StudyPanel(*m_family, *m_units, this);
     auto* studyDock = new QDockWidget(tr("What to look for"), this);
     studyDock->setObjectName(QStringLiteral("study"));
-    // Scrolled, so that a long description or family is never cut off in a short dock.
-    auto* studyScroll = new QScrollArea(this);
-    studyScroll->setWidget(m_study);
-    studyScroll->setWidgetResizable(true);
-    studyScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    studyDock->setWidget(studyScroll);
+    studyDock->setWidget(m_study);
     addDockWidget(Qt::RightDockWidgetArea, studyDock);
 
     m_readout = new ReadoutPanel(*m_units, this);
@@ -275,15 +271,27 @@ void MainWindow::buildStudyMenu()
     m_clearFamily = study->addAction(tr("&Clear family"), m_study, &StudyPanel::clearFamily);
     m_clearFamily->setEnabled(false);
 
-    // A family on show: the live run goes back to t = 0 and waits there, and the time window spans
-    // the family, so the axis holds still over it and Run draws the current parameters over it.
-    connect(m_study, &StudyPanel::familyShown, this, [this](double duration) {
+    // A family on show: the live run goes back to t = 0 and waits there; the window (its end held
+    // at the family's end by the plots) takes the length the family asks for: the CLI figure's
+    // last periods, or the whole run. Run draws the current parameters over it.
+    connect(m_study, &StudyPanel::familyShown, this, [this] {
         m_clearFamily->setEnabled(true);
         m_controller->setRunning(false);
         m_controller->reset();
-        if (duration > 0)
-            m_controls->setWindowLength(duration);
+    });
+    connect(m_study, &StudyPanel::familyWindowWanted, this, [this](double length) {
+        if (length > 0)
+            m_controls->setWindowLength(length);
         onFrame();
+    });
+    // Export figure takes the live run's samples in the window it shows.
+    m_study->setLiveSource([this](TimeWindow window) {
+        const History& history = m_controller->history();
+        const auto [first, last] = history.spanning(window.t0, window.t1);
+        std::vector<hs::Sample> samples;
+        for (const std::span<const hs::Sample>& piece : history.segments(first, last))
+            samples.insert(samples.end(), piece.begin(), piece.end());
+        return samples;
     });
     connect(m_study, &StudyPanel::familyCleared, this, [this] {
         m_clearFamily->setEnabled(false);

@@ -16,6 +16,7 @@ void FamilyOverlay::clear()
 {
     clearRuns();
     m_colors.clear();
+    m_legendLabels.clear();
     m_duration = 0;
 }
 
@@ -39,6 +40,33 @@ QPen FamilyOverlay::pen(std::size_t run, int, bool overlaid) const
     pen.setCosmetic(true);
     pen.setStyle(overlaid ? Qt::DashLine : Qt::SolidLine);
     return pen;
+}
+
+void FamilyOverlay::addBands(int, double tf, std::vector<Band>& bands) const
+{
+    // One lane per member in its colour; the live run takes the lane after the last member.
+    const int lanes = curveCount() + 1;
+    for (std::size_t k = 0; k < runs().size(); ++k) {
+        Shading shading = stuck(k);
+        for (Interval& iv : shading.intervals) {
+            iv.from *= tf;
+            iv.to *= tf;
+        }
+        QColor color = m_colors[k];
+        color.setAlpha(style::laneAlpha);
+        bands.push_back({std::move(shading.intervals), std::move(shading.weights), color, Band::Place::Lane,
+                         static_cast<int>(k), lanes});
+    }
+}
+
+QString FamilyOverlay::legendHtml() const
+{
+    const QStringList shown = m_legendLabels.size() == curveCount() ? m_legendLabels : labels();
+    QString html;
+    for (int i = 0; i < shown.size(); ++i)
+        html += QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>&nbsp;%2 &nbsp; ")
+                    .arg(color(i).name(), shown[i].toHtmlEscaped());
+    return html;
 }
 
 QStringList FamilyOverlay::labels() const

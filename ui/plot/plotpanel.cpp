@@ -37,11 +37,7 @@ PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(paren
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
     m_legend = new QLabel(this);
-    m_legend->setText(QStringLiteral(
-        "<span style='background-color:rgba(90,140,255,0.35)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> stuck &nbsp; "
-        "<span style='background-color:rgb(255,140,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> end stop (top strip) &nbsp; "
-        "<span style='background-color:rgb(230,0,0)'>&nbsp;&nbsp;&nbsp;&nbsp;</span> cavitation (bottom strip) &nbsp; "
-        "&nbsp; wheel or right click on a plot: its value range"));
+    m_legend->setWordWrap(true);
     m_legend->setContentsMargins(SignalChart::leftMargin, 2, 0, 2);
     layout->addWidget(m_legend);
     for (int i = 0; i < plotCount; ++i) {
@@ -58,8 +54,34 @@ PlotPanel::PlotPanel(const DisplayUnits& units, QWidget* parent) : QWidget(paren
     restyle();
 }
 
+QColor PlotPanel::liveColor(int plot) const
+{
+    return m_lanes > 0 ? style::liveOverFamilyColor : plotColors[static_cast<std::size_t>(plot)];
+}
+
+void PlotPanel::showLegend()
+{
+    // The band legend; over a family, its members, the live run and the lanes.
+    QString members;
+    for (const StaticLayer* layer : m_layers)
+        if (layer)
+            members += layer->legendHtml();
+    const QString swatch = QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;&nbsp;</span>");
+    const QString stuck = m_lanes > 0
+        ? members + QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>").arg(style::liveOverFamilyColor.name()) +
+              tr(" live run (current parameters) &nbsp; <br>") + swatch.arg(style::familyColor(0, 2).name()) +
+              tr(" stuck: one lane per member (top), the live run's last &nbsp; ")
+        : swatch.arg(QStringLiteral("rgba(90,140,255,0.35)")) + tr(" stuck &nbsp; ");
+    const QString text = stuck + swatch.arg(QStringLiteral("rgb(255,140,0)")) + tr(" end stop (top strip) &nbsp; ") +
+                      swatch.arg(QStringLiteral("rgb(230,0,0)")) + tr(" cavitation (bottom strip) &nbsp; &nbsp; ") +
+                      tr("wheel or right click on a plot: its value range");
+    if (m_legend->text() != text)
+        m_legend->setText(text);
+}
+
 void PlotPanel::restyle()
 {
+    showLegend();
     for (int i = 0; i < plotCount; ++i) {
         const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
         SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
@@ -69,9 +91,9 @@ void PlotPanel::restyle()
                      : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
         chart->setValueTitle(m_titles[static_cast<std::size_t>(i)]);
         chart->setSeriesCount(overlaid ? 2 : 1);
-        chart->setSeriesStyle(0, qs(spec->key), plotColors[static_cast<std::size_t>(i)]);
+        chart->setSeriesStyle(0, qs(spec->key), liveColor(i));
         if (overlaid)
-            chart->setSeriesStyle(1, qs(m_signals[pressure2Plot]->key), plotColors[pressure2Plot]);
+            chart->setSeriesStyle(1, qs(m_signals[pressure2Plot]->key), liveColor(pressure2Plot));
         const bool bottom = i == plotShowing(plotCount - 1, m_overlay);
         chart->setTimeAxisVisible(bottom, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
         // A unit switch changes every value: autoscale again from the data.
@@ -101,6 +123,11 @@ void PlotPanel::setAutoscale(bool on)
 bool PlotPanel::autoscale() const
 {
     return std::all_of(m_charts.begin(), m_charts.end(), [](const SignalChart* c) { return c->autoscale(); });
+}
+
+QString PlotPanel::legendText() const
+{
+    return m_legend->text();
 }
 
 QString PlotPanel::valueTitle(int index) const
@@ -143,7 +170,25 @@ void PlotPanel::addLayer(StaticLayer* layer)
 
 void PlotPanel::refresh(const History& history)
 {
-    const auto [t0, t1] = history.windowEndingNow(m_window);
+    // The window ends now, or at the end of a layer that asks for it (a family), and the live
+    // run's look follows whether a family is on show.
+    auto [t0, t1] = history.windowEndingNow(m_window);
+    int lanes = 0;
+    for (const StaticLayer* layer : m_layers)
+        if (layer) {
+            lanes += layer->lanes();
+            if (layer->windowEnd() > t1) {
+                t1 = layer->windowEnd();
+                t0 = t1 - m_window;
+            }
+        }
+    m_shown = {t0, t1};
+    if (lanes != m_lanes) {
+        m_lanes = lanes;
+        restyle();
+    } else if (m_lanes > 0) {
+        showLegend();
+    }
     const auto [first, last] = history.spanning(t0, t1);
     const double tf = m_units.timeFactor();
 
@@ -169,7 +214,7 @@ void PlotPanel::refresh(const History& history)
             iv.from *= tf;
             iv.to *= tf;
         }
-        return Band{std::move(sh.intervals), std::move(sh.weights), color, place};
+        return Band{std::move(sh.intervals), std::move(sh.weights), color, place, 0, 1};
     };
     const Shading& stuck = m_digest.shadings[0];
     const Shading& stops = m_digest.shadings[1];
@@ -181,7 +226,21 @@ void PlotPanel::refresh(const History& history)
         SignalChart* chart = m_charts[k];
         if (plotShowing(i, m_overlay) != i)
             continue;
-        std::vector<Band> bands{band(stuck, stuckColor, Band::Place::Full), band(stops, stopColor, Band::Place::Top)};
+        std::vector<Band> bands;
+        for (const StaticLayer* layer : m_layers)
+            if (layer)
+                layer->addBands(i, tf, bands);
+        if (m_lanes > 0) {
+            QColor live = style::liveOverFamilyColor;
+            live.setAlpha(style::laneAlpha);
+            Band lane = band(stuck, live, Band::Place::Lane);
+            lane.lane = m_lanes;
+            lane.lanes = m_lanes + 1;
+            bands.push_back(std::move(lane));
+        } else {
+            bands.push_back(band(stuck, stuckColor, Band::Place::Full));
+        }
+        bands.push_back(band(stops, stopColor, Band::Place::Top));
         Range range = m_digest.ranges[k];
         if (i == pressure1Plot) {
             bands.push_back(band(cav1, cavitationColor, Band::Place::Bottom));

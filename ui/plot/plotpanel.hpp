@@ -3,9 +3,15 @@
 // decimated to two points per pixel column and handed to each series in one replace(); stuck
 // intervals are shaded on all plots, end-stop contacts marked as a strip at the top and cavitation
 // as a strip at the bottom of the pressure plots. A cursor line follows the mouse on all plots.
+//
+// With a family on show (a layer with lanes), the live run is drawn in style::liveOverFamilyColor,
+// a colour no member takes, and shades its stuck intervals in the lane under the members' lanes;
+// the window ends no earlier than the family's end (its length is the Window box's), so that the
+// last periods of the family stay on show while the live run catches up with them.
 #pragma once
 
 #include "plot/decimate.hpp"
+#include "render/figurewindow.hpp"
 #include "sim/history.hpp"
 
 #include <QList>
@@ -41,6 +47,10 @@ public:
 
     explicit PlotPanel(const DisplayUnits& units, QWidget* parent = nullptr);
 
+    // The window on show after the last refresh, nondimensional.
+    TimeWindow shownWindow() const { return m_shown; }
+    // The colour of the live curve in a plot (the signal's, or the live colour over a family).
+    QColor liveColor(int plot) const;
     // Length of the scrolling time window, nondimensional.
     void setWindowLength(double length);
     double windowLength() const { return m_window; }
@@ -65,6 +75,8 @@ public:
     quint64 paintCount() const;
     int pointsInSeries(int index) const;
     QString valueTitle(int index) const;
+    // The legend above the plots (rich text).
+    QString legendText() const;
 
 signals:
     void cursorMoved(double time);   // nondimensional
@@ -73,6 +85,7 @@ signals:
 
 private:
     void restyle();
+    void showLegend();
 
     const DisplayUnits& m_units;
     std::vector<QPointer<StaticLayer>> m_layers;
@@ -82,6 +95,8 @@ private:
     Digest m_digest;
     QLabel* m_legend = nullptr;
     double m_window = 100.0;
+    TimeWindow m_shown;
+    int m_lanes = 0;   // the stuck lanes the layers take (0: no family on show)
     bool m_overlay = false;
     double m_cursorTime = std::nan("");
     std::array<QString, plotCount> m_titles;

@@ -227,7 +227,7 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
     // Bands: full height (stuck) or a strip at the top or bottom (stops, cavitation). Full-height
     // bands go through a one-pixel-high image stretched over the plot: Qt's raster engine farms
     // every tall translucent rectangle out to its thread pool, which costs far more than the fill.
-    const double strip = std::min(8.0, area.height() / 6);
+    const double strip = style::bandStripHeight(1.0, area.height());
     const int width = std::max(1, static_cast<int>(std::ceil(area.width())));
     for (const Band& band : m_bands) {
         QImage row;
@@ -258,10 +258,14 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
             }
             painter->setBrush(color);
             QRectF r(x0, area.top(), x1 - x0, area.height());
-            if (band.place == Band::Place::Top)
+            if (band.place == Band::Place::Top) {
                 r.setHeight(strip);
-            else
+            } else if (band.place == Band::Place::Lane) {
+                const double lane = style::laneHeight(1.0, area.height(), static_cast<std::size_t>(band.lanes));
+                r = QRectF(x0, area.top() + strip + band.lane * lane, x1 - x0, lane);
+            } else {
                 r.setTop(area.bottom() - strip);
+            }
             painter->drawRect(r);
         }
         if (band.place == Band::Place::Full)

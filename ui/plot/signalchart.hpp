@@ -1,7 +1,7 @@
 // One live plot: a QChartView with one or two line series against time, a fixed plot-area margin
 // (so that the four plots stay time-aligned pixel for pixel), and an overlay drawn in the
 // foreground: shaded bands (stuck intervals over the full height, cavitation and end-stop contacts
-// as strips), and the cursor line. The mouse reports the time under it; the wheel zooms the value
+// as strips, a family's stuck lanes), and the cursor line. The mouse reports the time under it; the wheel zooms the value
 // axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
 #pragma once
 
@@ -20,12 +20,16 @@ class QValueAxis;
 
 namespace hsui {
 
+// Shading: over the full height (stuck), a strip at the top (end stop) or the bottom (cavitation),
+// or one of `lanes` family lanes under the top strip (style::laneHeight, the renderer's rule).
 struct Band {
-    enum class Place { Full, Top, Bottom };
+    enum class Place { Full, Top, Bottom, Lane };
     std::vector<Interval> intervals; // in display time units
     std::vector<float> weights;      // opacity factor per interval (empty: all 1)
     QColor color;
     Place place = Place::Full;
+    int lane = 0;
+    int lanes = 1;
 };
 
 class SignalChart : public QChartView {

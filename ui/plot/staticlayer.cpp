@@ -21,6 +21,7 @@ StaticLayer::StaticLayer(PlotPanel& plots, const DisplayUnits& units, QObject* p
         m_request.values.push_back(hs::findSignal(key)->read);
         m_request.yFactors.push_back(1.0);
     }
+    m_request.flags = {[](const hs::Sample& x) { return x.stuck(); }};
     m_plots.addLayer(this);
 }
 
@@ -37,6 +38,14 @@ void StaticLayer::attach(QChart* chart, QLineSeries* series)
 }
 
 void StaticLayer::attached(QChart*, QLineSeries*) {}
+
+void StaticLayer::addBands(int, double, std::vector<Band>&) const {}
+
+const Shading& StaticLayer::stuck(std::size_t run) const
+{
+    static const Shading none;
+    return run < m_stuck.size() ? m_stuck[run] : none;
+}
 
 StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces)
 {
@@ -69,6 +78,7 @@ void StaticLayer::clearRuns()
             delete series;
         }
     m_runs.clear();
+    m_stuck.clear();
     m_ranges = {};
     m_dirty = true;
 }
@@ -104,10 +114,12 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
     for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
         m_request.yFactors[k] = factors[k + 1];
     m_ranges = {};
+    m_stuck.resize(m_runs.size());
     for (std::size_t r = 0; r < m_runs.size(); ++r) {
         Run& run = m_runs[r];
         const auto [first, last] = run.history.spanning(t0, t1);
         digest(run.history, first, last, m_request, m_digest);
+        m_stuck[r] = m_digest.shadings[0];
         for (int i = 0; i < PlotPanel::plotCount; ++i) {
             const auto k = static_cast<std::size_t>(i);
             QLineSeries* series = run.series[k];

@@ -5,15 +5,18 @@
 // the live curves, each run is decimated to at most two points per pixel column (the one digest of
 // render/decimate.hpp) and handed to its series in one replace(), and only when the visible window,
 // the plot width, the units or the overlay of the pressures changed, not on every frame. Its value
-// ranges widen each plot's autoscale (extendRange).
+// ranges widen each plot's autoscale (extendRange). The stuck intervals of each run in the window
+// are kept (stuck(run)) for a subclass that shades them (a family's lanes).
 //
 // The panel owns the list of layers (a layer adds itself on construction) and calls update() and
 // extendRange() on refresh; what differs between a family and a reference (pens, the order of
-// drawing, a legend) is the subclass's.
+// drawing, a legend, lanes, holding the window's end) is the subclass's.
 #pragma once
 
 #include "plot/decimate.hpp"
 #include "plot/plotpanel.hpp"
+#include "plot/signalchart.hpp"
+#include "render/figurewindow.hpp"
 #include "sim/history.hpp"
 
 #include <QList>
@@ -46,6 +49,18 @@ public:
     Range extendRange(int plot, Range live) const;
 
     int runCount() const { return static_cast<int>(m_runs.size()); }
+    // The window the series were last drawn for (nondimensional).
+    TimeWindow shownWindow() const { return {m_t0, m_t1}; }
+
+    // Bands the layer adds to a plot (display time factor tf): none unless a subclass has some.
+    virtual void addBands(int plot, double tf, std::vector<Band>& bands) const;
+    // Stuck lanes the layer takes at the top of the plots (0: none, the live run shades the full
+    // height).
+    virtual int lanes() const { return 0; }
+    // The time the plots' window must reach to show the layer's end (0: no such wish).
+    virtual double windowEnd() const { return 0; }
+    // Entries for the legend above the plots (rich text; empty: none).
+    virtual QString legendHtml() const { return {}; }
     // The points on show of a run in a plot (display units), for the tests.
     QList<QPointF> points(int run, int plot) const;
 
@@ -60,6 +75,8 @@ protected:
     Run& addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces);
     void clearRuns();
     const std::vector<Run>& runs() const { return m_runs; }
+    // A run's stuck intervals in the shown window (nondimensional; none before the first update).
+    const Shading& stuck(std::size_t run) const;
     PlotPanel& plots() const { return m_plots; }
 
     // The pen of a run's series in a plot; `overlaid` is true for P2 drawn in the P1 plot.
@@ -73,6 +90,7 @@ private:
     PlotPanel& m_plots;
     const DisplayUnits& m_units;
     std::vector<Run> m_runs;
+    std::vector<Shading> m_stuck;
     std::array<Range, PlotPanel::plotCount> m_ranges{};
     // What the series were last decimated for: the window, the width, the factors of time and
     // of the four signals, and the overlay.

@@ -4,6 +4,7 @@ add_library(hs_render STATIC
   figurestyle.hpp
   decimate.cpp decimate.hpp
   figurerenderer.cpp figurerenderer.hpp
+  figurewindow.cpp figurewindow.hpp
 )
 # Included by path from ui/: "render/figurerenderer.hpp".
 target_include_directories(hs_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

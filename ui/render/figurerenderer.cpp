@@ -47,7 +47,7 @@ struct Layout {
     QRectF titleRect, subtitleRect, legendRect;
     FigureLayout figure;
     std::array<Axis, 4> values;
-    std::vector<double> timeTicks;
+    std::vector<double> timeTicks;   // display units
     double timeTickLabelTop = 0;
     double timeTitleTop = 0;
     double tickLabelRight = 0;   // right edge of the value tick labels
@@ -85,22 +85,32 @@ const hs::SignalSpec& panelSignal(std::size_t panel)
     return *hs::findSignal(style::plottedKeys[panel]);
 }
 
-double readSignal(std::size_t panel, const hs::Sample& s)
+QString text(std::string_view view)
 {
-    return panelSignal(panel).read(s);
+    return QString::fromUtf8(view.data(), static_cast<qsizetype>(view.size()));
 }
 
-QString valueTitle(std::size_t panel)
+QString valueTitle(const Figure& figure, std::size_t panel)
 {
-    const hs::SignalSpec& spec = panelSignal(panel);
-    return QStringLiteral("%1 [%2]").arg(QString::fromUtf8(spec.key.data(), static_cast<qsizetype>(spec.key.size())),
-                                         QString::fromUtf8(spec.unit.data(), static_cast<qsizetype>(spec.unit.size())));
+    const QString& unit = figure.units.valueUnits[panel];
+    return QStringLiteral("%1 [%2]").arg(text(panelSignal(panel).key), unit.isEmpty() ? text(panelSignal(panel).unit) : unit);
 }
 
-QString timeTitle()
+QString timeTitle(const Figure& figure)
 {
-    const hs::SignalSpec& spec = *hs::findSignal("t");
-    return QStringLiteral("t [%1]").arg(QString::fromUtf8(spec.unit.data(), static_cast<qsizetype>(spec.unit.size())));
+    const QString& unit = figure.units.timeUnit;
+    return QStringLiteral("t [%1]").arg(unit.isEmpty() ? text(hs::findSignal("t")->unit) : unit);
+}
+
+// The curves a panel draws: the members, then the live run; each cut to the window.
+std::vector<std::span<const hs::Sample>> shownCurves(const Figure& figure, TimeWindow window)
+{
+    std::vector<std::span<const hs::Sample>> shown;
+    for (const FigureCurve& c : figure.curves)
+        shown.push_back(samplesIn(c.samples, window));
+    if (figure.hasLive())
+        shown.push_back(samplesIn(figure.live.samples, window));
+    return shown;
 }
 
 // One legend entry: a swatch (a line for a curve, a block for a band) and its text.
@@ -116,6 +126,8 @@ std::vector<LegendEntry> legendEntries(const Figure& figure)
     if (figure.family())
         for (std::size_t i = 0; i < figure.curves.size(); ++i)
             entries.push_back({figure.curves[i].label, style::familyColor(i, figure.curves.size()), true});
+    if (figure.hasLive())
+        entries.push_back({figure.live.label, style::liveOverFamilyColor, true});
     entries.push_back({figure.family() ? QStringLiteral("stuck (one lane per member, top)") : QStringLiteral("stuck"),
                        figure.family() ? QColor(90, 140, 255, 160) : style::stuckColor, false});
     entries.push_back({QStringLiteral("end stop (top strip)"), style::stopColor, false});
@@ -165,28 +177,36 @@ Layout computeLayout(const Figure& figure, QSize size)
     const double margin = 14 * s;
     L.gap = 12 * s;
 
-    // Time range over all curves.
+    // Time range: the figure's window, or all of every curve; ticks in display units.
     double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
-    for (const FigureCurve& c : figure.curves)
-        if (!c.samples.empty()) {
-            t0 = std::min(t0, c.samples.front().t);
-            t1 = std::max(t1, c.samples.back().t);
-        }
+    if (figure.window) {
+        t0 = figure.window->t0;
+        t1 = figure.window->t1;
+    } else {
+        for (const FigureCurve& c : figure.curves)
+            if (!c.samples.empty()) {
+                t0 = std::min(t0, c.samples.front().t);
+                t1 = std::max(t1, c.samples.back().t);
+            }
+    }
     if (!(t1 > t0)) {
         t0 = std::isfinite(t0) ? t0 : 0.0;
         t1 = t0 + 1.0;
     }
     L.figure.t0 = t0;
     L.figure.t1 = t1;
-    L.timeTicks = ticksIn(t0, t1, style::niceInterval(t1 - t0, style::timeTicks));
+    const double tf = figure.units.time;
+    L.timeTicks = ticksIn(t0 * tf, t1 * tf, style::niceInterval((t1 - t0) * tf, style::timeTicks));
 
-    // Value ranges: all curves, 6 % headroom as in the GUI, ticks at round multiples.
+    // Value ranges (display units): every curve in the window, 6 % headroom as in the GUI, ticks
+    // at round multiples.
+    const std::vector<std::span<const hs::Sample>> shown = shownCurves(figure, {t0, t1});
     double labelWidth = 0;
     for (std::size_t p = 0; p < 4; ++p) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const FigureCurve& c : figure.curves)
-            for (const hs::Sample& smp : c.samples) {
-                const double v = readSignal(p, smp);
+        for (const std::span<const hs::Sample>& c : shown)
+            for (const hs::Sample& smp : c) {
+                const double v = panelSignal(p).read(smp) * figure.units.values[p];
                 if (std::isfinite(v)) {
                     lo = std::min(lo, v);
                     hi = std::max(hi, v);
@@ -255,7 +275,7 @@ struct PanelDigest {
     Shading stuck, stop, cavitation;
 };
 
-PanelDigest panelDigest(std::span<const hs::Sample> samples, std::size_t panel, const FigureLayout& fig,
+PanelDigest panelDigest(std::span<const hs::Sample> samples, std::size_t panel, double factor, const FigureLayout& fig,
                         const Axis& axis, const QRectF& area)
 {
     DigestRequest request;
@@ -263,7 +283,7 @@ PanelDigest panelDigest(std::span<const hs::Sample> samples, std::size_t panel, 
     request.t1 = fig.t1;
     request.columns = std::max(1, static_cast<int>(std::lround(area.width())));
     request.values = {panelSignal(panel).read};
-    request.yFactors = {1.0};
+    request.yFactors = {factor};
     request.flags = {[](const hs::Sample& x) { return x.stuck(); }, [](const hs::Sample& x) { return x.atStop(); },
                      panel == 2 ? FlagRead([](const hs::Sample& x) { return x.cavitating1; })
                                 : FlagRead([](const hs::Sample& x) { return x.cavitating2; })};
@@ -324,6 +344,7 @@ void drawLegend(QPainter& painter, const Figure& figure, const Layout& L)
 
 void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::size_t p)
 {
+    const std::vector<std::span<const hs::Sample>> shown = shownCurves(figure, {L.figure.t0, L.figure.t1});
     const double s = L.scale;
     const QRectF area = L.figure.panels[p];
     const Axis& axis = L.values[p];
@@ -332,24 +353,29 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     // Grid at the ticks of both axes.
     painter.setPen(QPen(style::gridColor, 1));
     for (double t : L.timeTicks)
-        painter.drawLine(QPointF(fig.xAt(t), area.top()), QPointF(fig.xAt(t), area.bottom()));
+        painter.drawLine(QPointF(fig.xAt(t / figure.units.time), area.top()),
+                         QPointF(fig.xAt(t / figure.units.time), area.bottom()));
     for (double v : axis.ticks)
         painter.drawLine(QPointF(area.left(), axis.toY(v, area)), QPointF(area.right(), axis.toY(v, area)));
 
     // Bands: stuck (full height, or one lane per member), end stop (top strip), cavitation
     // (bottom strip of the pressure panels).
-    const double strip = std::min(style::bandStrip * s, area.height() / 6);
+    // The curves are the members and then the live run, whose lane is the last.
+    const double strip = style::bandStripHeight(s, area.height());
     painter.setPen(Qt::NoPen);
     const std::size_t members = figure.curves.size();
-    const double lane = figure.family() ? std::min(5.0 * s, area.height() / 3 / static_cast<double>(members)) : 0;
+    const double lane = figure.family() ? style::laneHeight(s, area.height(), shown.size()) : 0;
+    auto colorOf = [&](std::size_t k) {
+        return k < members ? style::familyColor(k, members) : style::liveOverFamilyColor;
+    };
     std::vector<PanelDigest> digests;
-    digests.reserve(members);
-    for (std::size_t k = 0; k < members; ++k) {
-        digests.push_back(panelDigest(figure.curves[k].samples, p, fig, axis, area));
+    digests.reserve(shown.size());
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+        digests.push_back(panelDigest(shown[k], p, figure.units.values[p], fig, axis, area));
         const PanelDigest& d = digests.back();
         if (figure.family()) {
-            QColor c = style::familyColor(k, members);
-            c.setAlpha(170);
+            QColor c = colorOf(k);
+            c.setAlpha(style::laneAlpha);
             const double y0 = area.top() + strip + static_cast<double>(k) * lane;
             fillShading(painter, fig, area, d.stuck, c, y0, y0 + lane);
         } else {
@@ -365,8 +391,8 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     painter.setClipRect(area);
     painter.setRenderHint(QPainter::Antialiasing, true);
     painter.setBrush(Qt::NoBrush);
-    for (std::size_t k = 0; k < members; ++k) {
-        const QColor color = figure.family() ? style::familyColor(k, members) : style::signalColors[p];
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+        const QColor color = figure.family() ? colorOf(k) : style::signalColors[p];
         const double width = (figure.family() ? style::familyCurveWidth : style::curveWidth) * s;
         QPen pen(color, std::max(1.0, width));
         pen.setJoinStyle(Qt::RoundJoin);
@@ -397,11 +423,11 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     painter.rotate(-90);
     const double titleHeight = QFontMetricsF(L.axisTitleFont).height();
     painter.drawText(QRectF(-area.height() / 2, -titleHeight / 2, area.height(), titleHeight), Qt::AlignCenter,
-                     valueTitle(p));
+                     valueTitle(figure, p));
     painter.restore();
 }
 
-void drawTimeAxis(QPainter& painter, const Layout& L)
+void drawTimeAxis(QPainter& painter, const Figure& figure, const Layout& L)
 {
     const double s = L.scale;
     const QRectF area = L.figure.panels[3];
@@ -411,7 +437,7 @@ void drawTimeAxis(QPainter& painter, const Layout& L)
     // Labels centred on their ticks; one that would overlap the previous label is left out.
     double lastRight = -std::numeric_limits<double>::infinity();
     for (double t : L.timeTicks) {
-        const double x = L.figure.xAt(t);
+        const double x = L.figure.xAt(t / figure.units.time);
         painter.drawLine(QPointF(x, area.bottom()), QPointF(x, area.bottom() + 4 * s));
         const QString text = tickText(t, 4);
         const double w = fm.horizontalAdvance(text);
@@ -423,7 +449,7 @@ void drawTimeAxis(QPainter& painter, const Layout& L)
     painter.setFont(L.axisTitleFont);
     painter.setPen(style::titleColor);
     painter.drawText(QRectF(area.left(), L.timeTitleTop, area.width(), QFontMetricsF(L.axisTitleFont).height()),
-                     Qt::AlignCenter, timeTitle());
+                     Qt::AlignCenter, timeTitle(figure));
 }
 
 } // namespace
@@ -462,7 +488,7 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
     drawLegend(painter, figure, L);
     for (std::size_t p = 0; p < 4; ++p)
         drawPanel(painter, figure, L, p);
-    drawTimeAxis(painter, L);
+    drawTimeAxis(painter, figure, L);
     painter.restore();
 }
 

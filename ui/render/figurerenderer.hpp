@@ -7,9 +7,13 @@
 //
 // A single run shades its stuck intervals over the full height of every panel, as the GUI does.
 // In a family every member has its own lane: a thin strip of the member's colour along the top of
-// each panel, so that the stick phases of the members can be told apart.
+// each panel, so that the stick phases of the members can be told apart. A family figure may carry
+// the live run of the GUI, drawn over the members in style::liveOverFamilyColor with the last lane.
+// The time window (figurewindow.hpp) and the display units are the caller's, so that the GUI
+// exports what its plots show.
 #pragma once
 
+#include "render/figurewindow.hpp"
 #include "signals.hpp"
 
 #include <QByteArray>
@@ -19,6 +23,7 @@
 #include <QString>
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,15 +38,28 @@ struct FigureCurve {
     std::span<const hs::Sample> samples;
 };
 
+// The units of the axes: display value = nondimensional value * factor (default: nondimensional,
+// the units of the signal table).
+struct FigureUnits {
+    double time = 1;
+    QString timeUnit;                  // empty: the signal table's
+    std::array<double, 4> values{1, 1, 1, 1};
+    std::array<QString, 4> valueUnits; // empty: the signal table's
+};
+
 struct Figure {
     QString title;
     QString subtitle;                 // one line under the title (may be empty)
     std::vector<FigureCurve> curves;  // one: a single run; more: a family
+    FigureCurve live;                 // a family's live run over the members (no samples: none)
+    std::optional<TimeWindow> window; // the time range shown (unset: all of every curve)
+    FigureUnits units;
     bool family() const { return curves.size() > 1; }
+    bool hasLive() const { return family() && !live.samples.empty(); }
 };
 
 // Where the panels are, for a figure of a given size: the plot areas (top to bottom v, y, p1, p2)
-// and the shared time range.
+// and the shared time range (nondimensional).
 struct FigureLayout {
     std::array<QRectF, 4> panels;
     double t0 = 0, t1 = 1;

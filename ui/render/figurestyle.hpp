@@ -41,6 +41,11 @@ inline QColor familyColor(std::size_t i, std::size_t n)
     return familyColors[(i * last + (n - 1) / 2) / (n - 1)];
 }
 
+// The live run drawn over a family (the GUI's plots and an exported family figure): near-black,
+// a colour the family palette never takes (its darkest members are a blue and a wine red), so that
+// the live run cannot be mistaken for a member. Its stuck lane is the last one, under the members'.
+inline const QColor liveOverFamilyColor(25, 25, 25);
+
 // The frame around a plot, the grid and the text (Qt Charts light theme).
 inline const QColor background(255, 255, 255);
 inline const QColor plotFrame(180, 180, 186);
@@ -52,6 +57,19 @@ inline const QColor titleColor(30, 30, 34);
 inline constexpr double curveWidth = 1.5;
 inline constexpr double familyCurveWidth = 1.6;
 inline constexpr double bandStrip = 8.0;
+
+// Stuck lanes of a family, one per member (and the live run's): thin strips under the end-stop
+// strip at the top of each plot, each in its member's colour at laneAlpha. The height of one lane
+// in a plot area of `height` pixels, for `lanes` lanes, at a figure scale (1 in the GUI).
+inline constexpr int laneAlpha = 170;
+inline double laneHeight(double scale, double height, std::size_t lanes)
+{
+    return std::min(5.0 * scale, height / 3 / static_cast<double>(std::max<std::size_t>(1, lanes)));
+}
+inline double bandStripHeight(double scale, double height)
+{
+    return std::min(bandStrip * scale, height / 6);
+}
 
 // Font pixel sizes at a 1000 pixel high figure, scaled with the figure height.
 inline constexpr double titleFontPx = 24.0;

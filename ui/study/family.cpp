@@ -2,7 +2,9 @@
 #include "study/family.hpp"
 
 #include "render/figurerenderer.hpp"
+#include "render/figurestyle.hpp"
 #include "qtext.hpp"
+#include "units/displayunits.hpp"
 #include "study_io.hpp"
 
 #include <QDir>
@@ -10,13 +12,49 @@
 
 namespace hsui {
 
-QStringList familyLabels(const hs::SweepResult& sweep)
+QStringList familyLabels(const hs::SweepResult& sweep, const DisplayUnits* units)
 {
     QStringList labels;
     const hs::ParamSpec* spec = hs::findParameter(sweep.key);
-    for (const hs::SweepRun& run : sweep.runs)
-        labels << (spec ? qs(hs::memberLabel(*spec, run.value)) : qs(sweep.key));
+    for (const hs::SweepRun& run : sweep.runs) {
+        if (!spec)
+            labels << qs(sweep.key);
+        else if (units)
+            labels << qs(hs::memberLegend(*spec, run.value, units->factor(*spec), units->unit(*spec).toStdString()));
+        else
+            labels << qs(hs::memberLegend(*spec, run.value));
+    }
     return labels;
+}
+
+QString sweepDescription(const Family& family, const DisplayUnits& units)
+{
+    const hs::ParamSpec* spec = hs::findParameter(family.sweep.key);
+    if (!spec)
+        return {};
+    const QStringList labels = familyLabels(family.sweep, &units);
+    QStringList values;
+    for (const QString& label : labels)
+        values << label.section(QStringLiteral(" = "), 1);
+    const double duration = family.sweep.runs.empty() ? 0.0 : family.sweep.runs.front().duration;
+    return QObject::tr("Custom sweep of %1 (%2: %3) over %4 = %5, every other parameter as in the base scenario "
+                       "\"%6\"; each run lasts %7 %8. Compare the members in the plots: one curve and one stuck "
+                       "lane per value.")
+        .arg(qs(spec->symbol), qs(spec->key), qs(spec->description), qs(spec->symbol), values.join(QStringLiteral(", ")),
+             qs(family.base.name), formatDisplay(duration * units.timeFactor()), units.timeUnit());
+}
+
+FigureUnits figureUnits(const DisplayUnits& units)
+{
+    FigureUnits out;
+    out.time = units.timeFactor();
+    out.timeUnit = units.timeUnit();
+    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k) {
+        const hs::SignalSpec& spec = *hs::findSignal(style::plottedKeys[k]);
+        out.values[k] = units.factor(spec);
+        out.valueUnits[k] = units.unit(spec);
+    }
+    return out;
 }
 
 std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep)
@@ -70,15 +108,10 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
                       .arg(QDir::toNativeSeparators(dir.absolutePath()))};
 }
 
-ExportResult exportFamilyFigure(const QString& path, const Family& family)
+ExportResult exportFamilyFigure(const QString& path, const Figure& figure)
 {
-    if (family.empty())
+    if (figure.curves.empty())
         return {false, QStringLiteral("No family to export")};
-    Figure figure;
-    figure.title = family.title;
-    figure.subtitle = QStringLiteral("one curve per value of %1").arg(qs(family.sweep.key));
-    for (const FamilyCurve& c : familyCurves(family.sweep))
-        figure.curves.push_back({c.label, c.samples});
     const FigureFormat format = path.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? FigureFormat::Svg : FigureFormat::Png;
     const std::string error = saveFigure(figure, QSize(1600, 1000), format, path);
     if (!error.empty())

@@ -4,8 +4,13 @@
 #include "appsettings.hpp"
 #include "plot/familyoverlay.hpp"
 #include "qtext.hpp"
+#include "render/figurestyle.hpp"
+#include "render/figurewindow.hpp"
 #include "study/studyrunner.hpp"
+#include "study_io.hpp"
+#include "units/displayunits.hpp"
 
+#include <QCheckBox>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -14,56 +19,100 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QVBoxLayout>
 
 namespace hsui {
 
-StudyPanel::StudyPanel(FamilyOverlay& overlay, QWidget* parent) : QWidget(parent), m_overlay(overlay)
+namespace {
+
+// The parameters worth naming for a scenario: the load, friction and valve, and the input's own
+// (the sine's or the step's, the dither when it is on), in the panel's order.
+bool worthNaming(const hs::ParamSpec& spec, const hs::Parameters& p)
+{
+    if (spec.isChoice())
+        return false;
+    const bool sine = p.input == hs::InputKind::Sine;
+    if (spec.group == "Load" || spec.group == "Friction" || spec.group == "Valve")
+        return true;
+    if (spec.key == "amplitude" || spec.key == "omega")
+        return sine;
+    if (spec.key == "step" || spec.key == "feedback_gain")
+        return !sine;
+    if (spec.key == "dither_amplitude" || spec.key == "dither_omega")
+        return p.dither_amplitude > 0;
+    return false;
+}
+
+} // namespace
+
+StudyPanel::StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidget* parent)
+    : QWidget(parent), m_overlay(overlay), m_units(units)
 {
     m_runner = new StudyRunner(this);
-    auto* layout = new QVBoxLayout(this);
+    auto* outer = new QVBoxLayout(this);
+    outer->setContentsMargins(0, 0, 0, 0);
 
-    // What is loaded and what to look for.
-    m_title = new QLabel(this);
-    m_title->setWordWrap(true);
+    // The texts, scrolled, so that a long description or family is never cut off in a short dock.
+    m_scroll = new QScrollArea(this);
+    m_scroll->setWidgetResizable(true);
+    m_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_scroll->setFrameShape(QFrame::NoFrame);
+    auto* texts = new QWidget(m_scroll);
+    auto* layout = new QVBoxLayout(texts);
+    auto wrapped = [texts] {
+        auto* label = new QLabel(texts);
+        label->setWordWrap(true);
+        label->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+        return label;
+    };
+
+    // What is loaded and what to look for, and its values in the display units.
+    m_title = wrapped();
     QFont bold = m_title->font();
     bold.setBold(true);
     m_title->setFont(bold);
-    m_description = new QLabel(this);
-    m_description->setWordWrap(true);
+    m_description = wrapped();
     m_description->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_description->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    m_values = wrapped();
+    m_values->setTextInteractionFlags(Qt::TextSelectableByMouse);
     layout->addWidget(m_title);
     layout->addWidget(m_description);
+    layout->addWidget(m_values);
     layout->addSpacing(8);
-
-    // The family: legend, progress, actions.
-    m_legend = new QLabel(this);
-    m_legend->setWordWrap(true);
-    m_note = new QLabel(this);
-    m_note->setWordWrap(true);
-    m_progress = new QProgressBar(this);
-    m_progress->setVisible(false);
-    m_cancel = new QPushButton(tr("Cancel"), this);
-    m_cancel->setVisible(false);
-    m_clear = new QPushButton(tr("Clear family"), this);
-    m_exportCsv = new QPushButton(tr("Export CSVs..."), this);
-    m_exportCsv->setToolTip(tr("One CSV per member (and its scenario file) into a folder"));
-    m_exportFigure = new QPushButton(tr("Export figure..."), this);
-    m_exportFigure->setToolTip(tr("The four plots with one curve per member and a legend (PNG or SVG)"));
+    // The family: legend and notes.
+    m_legend = wrapped();
+    m_note = wrapped();
     layout->addWidget(m_legend);
     layout->addWidget(m_note);
-    auto* progressRow = new QHBoxLayout();
-    progressRow->addWidget(m_progress, 1);
-    progressRow->addWidget(m_cancel);
-    layout->addLayout(progressRow);
-    // Two rows, so that the panel stays narrow beside the plots.
-    auto* buttons = new QGridLayout();
-    buttons->addWidget(m_clear, 0, 0);
-    buttons->addWidget(m_exportCsv, 1, 0);
-    buttons->addWidget(m_exportFigure, 1, 1);
-    layout->addLayout(buttons);
     layout->addStretch(1);
+    m_scroll->setWidget(texts);
+    outer->addWidget(m_scroll, 1);
+
+    // Progress and actions, always in sight under the texts; two buttons a row, so that the panel
+    // stays narrow beside the plots (the dock cannot get narrower than they are).
+    m_buttons = new QWidget(this);
+    auto* bar = new QGridLayout(m_buttons);
+    m_progress = new QProgressBar(m_buttons);
+    m_progress->setVisible(false);
+    m_cancel = new QPushButton(tr("Cancel"), m_buttons);
+    m_cancel->setVisible(false);
+    m_wholeRun = new QCheckBox(tr("Whole run"), m_buttons);
+    m_wholeRun->setToolTip(tr("Show the family from t = 0; unticked, the plots show its last %1 input periods, "
+                              "as hydroservo-cli figures does").arg(figurePeriods));
+    m_clear = new QPushButton(tr("Clear family"), m_buttons);
+    m_exportCsv = new QPushButton(tr("Export CSVs..."), m_buttons);
+    m_exportCsv->setToolTip(tr("One CSV per member (and its scenario file) into a folder"));
+    m_exportFigure = new QPushButton(tr("Export figure..."), m_buttons);
+    m_exportFigure->setToolTip(tr("What the plots show: the window, one curve and stuck lane per member, the live "
+                                  "run, a legend (PNG or SVG)"));
+    bar->addWidget(m_progress, 0, 0);
+    bar->addWidget(m_cancel, 0, 1);
+    bar->addWidget(m_wholeRun, 1, 0);
+    bar->addWidget(m_clear, 1, 1);
+    bar->addWidget(m_exportCsv, 2, 0);
+    bar->addWidget(m_exportFigure, 2, 1);
+    outer->addWidget(m_buttons);
 
     connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
         m_progress->setRange(0, total);
@@ -74,6 +123,15 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, QWidget* parent) : QWidget(parent
     connect(m_clear, &QPushButton::clicked, this, &StudyPanel::clearFamily);
     connect(m_exportCsv, &QPushButton::clicked, this, &StudyPanel::exportCsvFiles);
     connect(m_exportFigure, &QPushButton::clicked, this, &StudyPanel::exportFigure);
+    connect(m_wholeRun, &QCheckBox::toggled, this, [this] {
+        if (!m_family.empty())
+            emit familyWindowWanted(familyWindowLength());
+    });
+    connect(&m_units, &DisplayUnits::changed, this, [this] {
+        showTexts();
+        showLegend();
+    });
+    showTexts();
     showLegend();
 }
 
@@ -82,24 +140,50 @@ const QString& StudyPanel::description() const
     return m_descriptionText;
 }
 
+QString StudyPanel::valuesText() const
+{
+    return m_values->text();
+}
+
 void StudyPanel::showScenario(const hs::Scenario& scenario)
 {
-    m_title->setText(qs(scenario.name));
-    m_descriptionText = qs(scenario.description);
-    m_description->setText(m_descriptionText.isEmpty() ? tr("(no description)") : m_descriptionText);
     clearFamily();
+    m_scenario = scenario;
+    showTexts();
     if (scenario.family.empty())
         return;
 
     // Compute the family in the background; the runner refuses while a cancelled run winds down,
     // in which case the new family starts when that one has ended.
-    m_pending = Family{qs(scenario.name), scenario, {}};
-    m_note->setText(tr("Computing the family of %1...").arg(qs(scenario.family.parameter)));
+    m_pending = Family{qs(scenario.name), scenario, {}, qs(scenario.description)};
+    const hs::ParamSpec* spec = hs::findParameter(scenario.family.parameter);
+    m_note->setText(tr("Computing the family of %1...").arg(spec ? qs(spec->symbol) : qs(scenario.family.parameter)));
     m_progress->setRange(0, static_cast<int>(scenario.family.values.size()));
     m_progress->setValue(0);
     m_progress->setVisible(true);
     m_cancel->setVisible(true);
     m_pendingRunning = !m_runner->busy() && m_runner->startFamily(scenario);
+}
+
+// The title, the description and the values: the family's when a custom sweep is on show,
+// otherwise the scenario's. Preset texts are written in nondimensional values; in physical units
+// the values line gives them converted.
+void StudyPanel::showTexts()
+{
+    const bool sweep = !m_family.empty() && m_family.description.isEmpty();
+    const hs::Scenario& shown = sweep ? m_family.base : m_scenario;
+    m_title->setText(sweep ? m_family.title : qs(m_scenario.name));
+    m_descriptionText = sweep ? sweepDescription(m_family, m_units) : qs(m_scenario.description);
+    m_description->setText(m_descriptionText.isEmpty() ? tr("(no description)") : m_descriptionText);
+    QStringList values;
+    for (const hs::ParamSpec& spec : hs::parameterTable())
+        if (worthNaming(spec, shown.parameters) && !(sweep && spec.key == m_family.sweep.key))
+            values << qs(hs::memberLegend(spec, hs::getValue(shown.parameters, spec), m_units.factor(spec),
+                                          m_units.unit(spec).toStdString()));
+    const QString header = m_units.physical()
+        ? tr("<i>Numbers in the text are nondimensional (MODEL.md). In physical units:</i>")
+        : tr("<i>Values (nondimensional, as in the text):</i>");
+    m_values->setText(header + QStringLiteral("<br>") + values.join(QStringLiteral(", ")).toHtmlEscaped());
 }
 
 void StudyPanel::onFamilyComputed()
@@ -139,13 +223,26 @@ void StudyPanel::showFamily(Family family)
     m_overlay.setFamily(familyCurves(m_family.sweep));
     // Runs that failed are named; the others are drawn.
     QStringList failed;
-    for (const hs::SweepRun& run : m_family.sweep.runs)
-        if (run.status != hs::AdvanceStatus::Ok)
-            failed << QStringLiteral("%1 = %2: %3").arg(qs(m_family.sweep.key)).arg(run.value).arg(qs(run.message));
-    m_note->setText(failed.isEmpty() ? tr("Live run: rewound and paused; press Run to draw it over the family.")
-                                     : tr("Failed runs (drawn up to the failure): %1").arg(failed.join(QStringLiteral("; "))));
+    const QStringList labels = familyLabels(m_family.sweep, &m_units);
+    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k)
+        if (const hs::SweepRun& run = m_family.sweep.runs[k]; run.status != hs::AdvanceStatus::Ok)
+            failed << QStringLiteral("%1: %2").arg(labels[static_cast<qsizetype>(k)], qs(run.message));
+    m_note->setText(failed.isEmpty()
+                        ? tr("Live run: rewound and paused at t = 0; press Run to draw the current parameters over "
+                             "the family (it enters the window when it reaches its start).")
+                        : tr("Failed runs (drawn up to the failure): %1").arg(failed.join(QStringLiteral("; "))));
+    showTexts();
     showLegend();
     emit familyShown(m_overlay.duration());
+    emit familyWindowWanted(familyWindowLength());
+}
+
+double StudyPanel::familyWindowLength() const
+{
+    const double end = m_overlay.duration();
+    if (m_wholeRun->isChecked())
+        return end;
+    return figureWindow(m_family.base.parameters, 0.0, end).length();
 }
 
 void StudyPanel::clearFamily()
@@ -159,6 +256,7 @@ void StudyPanel::clearFamily()
     m_note->clear();
     m_progress->setVisible(false);
     m_cancel->setVisible(false);
+    showTexts();
     showLegend();
     if (had)
         emit familyCleared();
@@ -175,18 +273,50 @@ void StudyPanel::showLegend()
     m_clear->setEnabled(any);
     m_exportCsv->setEnabled(any);
     m_exportFigure->setEnabled(any);
+    m_wholeRun->setEnabled(any);
     if (!any) {
         m_legend->setText(tr("No family on show. Presets with several values, and Study > Parameter sweep, draw one."));
         return;
     }
-    // One swatch per member, in the colour of its curves.
-    QString html = tr("<b>Family: %1</b><br>").arg(qs(m_family.sweep.key).toHtmlEscaped());
-    const QStringList labels = m_overlay.labels();
-    for (int i = 0; i < labels.size(); ++i)
+    // One swatch per member, in the colour of its curves and lane, labelled with the panel's
+    // symbol in the display units; then the live run.
+    const hs::ParamSpec* spec = hs::findParameter(m_family.sweep.key);
+    QString html = tr("<b>Family: %1</b> (%2)<br>")
+                       .arg(spec ? qs(spec->symbol).toHtmlEscaped() : qs(m_family.sweep.key),
+                            qs(m_family.sweep.key).toHtmlEscaped());
+    const QStringList labels = familyLabels(m_family.sweep, &m_units);
+    QStringList drawn;
+    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k) {
+        if (m_family.sweep.runs[k].samples.empty())
+            continue;
+        const QString& label = labels[static_cast<qsizetype>(k)];
         html += QStringLiteral("<span style='color:%1'>&#9644;&#9644;</span>&nbsp;%2<br>")
-                    .arg(m_overlay.color(i).name(), labels[i].toHtmlEscaped());
-    html += tr("<span style='color:gray'>live run in the signal colours</span>");
+                    .arg(m_overlay.color(static_cast<int>(drawn.size())).name(), label.toHtmlEscaped());
+        drawn << label;
+    }
+    m_overlay.setLegendLabels(drawn);
+    html += tr("<span style='color:%1'><b>&#9644;&#9644;</b></span>&nbsp;live run (current parameters)<br>")
+                .arg(style::liveOverFamilyColor.name());
+    html += tr("<span style='color:gray'>Stuck: one lane per member at the top of each plot, the live run's last.</span>");
     m_legend->setText(html);
+}
+
+Figure StudyPanel::figureOnShow(std::vector<hs::Sample>& live) const
+{
+    Figure figure;
+    if (m_family.empty())
+        return figure;
+    figure.title = m_family.title;
+    figure.subtitle = m_descriptionText;
+    figure.window = m_overlay.shownWindow();
+    figure.units = figureUnits(m_units);
+    const QStringList labels = familyLabels(m_family.sweep, &m_units);
+    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k)
+        if (!m_family.sweep.runs[k].samples.empty())
+            figure.curves.push_back({labels[static_cast<qsizetype>(k)], m_family.sweep.runs[k].samples});
+    live = m_liveSource ? m_liveSource(*figure.window) : std::vector<hs::Sample>{};
+    figure.live = {tr("live run (current parameters)"), live};
+    return figure;
 }
 
 void StudyPanel::exportCsvFiles()
@@ -206,7 +336,8 @@ void StudyPanel::exportFigure()
     if (path.isEmpty())
         return;
     AppSettings::setExportFolder(QFileInfo(path).absolutePath());
-    emit exported(exportFamilyFigure(path, m_family));
+    std::vector<hs::Sample> live;
+    emit exported(exportFamilyFigure(path, figureOnShow(live)));
 }
 
 } // namespace hsui

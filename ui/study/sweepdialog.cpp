@@ -224,7 +224,10 @@ void SweepDialog::onFinished()
         return;
     }
     showMessage(tr("%1 runs of %2 done and drawn.").arg(result.runs.size()).arg(qs(result.key)), false);
-    emit familyReady(Family{tr("Sweep of %1 (%2)").arg(qs(result.key), qs(m_base.name)), m_base, result});
+    // A custom sweep has no preset text: the study panel describes it from its values.
+    const hs::ParamSpec* spec = hs::findParameter(result.key);
+    const QString symbol = spec ? qs(spec->symbol) : qs(result.key);
+    emit familyReady(Family{tr("Sweep of %1 (%2), from %3").arg(symbol, qs(result.key), qs(m_base.name)), m_base, result, {}});
 }
 
 void SweepDialog::showMessage(const QString& text, bool error)
