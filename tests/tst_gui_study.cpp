@@ -3,6 +3,10 @@
 // and leaves the family on show as it was; a bad value is refused with a message naming the key;
 // a family preset draws one curve per member with "key = value" legend labels and shows what to
 // look for; the frequency window's first point equals hs::frequencyPoint for the same parameters.
+// The family view reads like `hydroservo-cli figures`: the same window (the last periods), a stuck
+// lane per member, members in colours the live run never takes, the panel's symbols in the legends,
+// which follow the unit switch; Export figure draws that window; a custom sweep replaces the
+// preset's text with its own, and the buttons stay in sight at 1280 x 720.
 #include "plot/familyoverlay.hpp"
 #include "plot/frequencychart.hpp"
 #include "study/frequencywindow.hpp"
@@ -15,16 +19,29 @@
 #include "study/studypanel.hpp"
 #include "study/studyrunner.hpp"
 #include "study/sweepdialog.hpp"
+#include "controls/controlbar.hpp"
+#include "render/figurerenderer.hpp"
+#include "render/figurestyle.hpp"
+#include "render/figurewindow.hpp"
+#include "units/displayunits.hpp"
 
 #include "cli_support.hpp"
 #include "study_io.hpp"
 
+#include <QAction>
+#include <QCheckBox>
 #include <QDir>
+#include <QDockWidget>
+#include <QImage>
 #include <QLabel>
+#include <QPushButton>
 #include <QTemporaryDir>
 #include <QSignalSpy>
 #include <QTest>
 
+#include <QElapsedTimer>
+
+#include <cmath>
 #include <numbers>
 
 using hsui::MainWindow;
@@ -51,6 +68,24 @@ bool sameSamples(std::span<const hs::Sample> a, std::span<const hs::Sample> b)
     return true;
 }
 
+// fig07 loaded, its family computed and drawn.
+bool showFig07(MainWindow& w)
+{
+    if (!w.loadPreset(QStringLiteral("fig07")))
+        return false;
+    QElapsedTimer timer;
+    timer.start();
+    while (w.familyOverlay().curveCount() != 4 && timer.elapsed() < 60000)
+        QTest::qWait(20);
+    QTest::qWait(50);
+    return w.familyOverlay().curveCount() == 4;
+}
+
+bool near(double a, double b)
+{
+    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
 } // namespace
 
 class TestGuiStudy : public QObject {
@@ -64,6 +99,10 @@ private slots:
     void clearFamilyRemovesTheCurves();
     void frequencyWindowFirstPointEqualsFrequencyPoint();
     void familyExportEqualsCliSweep();
+    void familyViewIsTheCliFigures();
+    void exportedFigureShowsTheWindow();
+    void customSweepDescribesItself();
+    void unitSwitchChangesTheLegendNumbers();
 };
 
 void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
@@ -284,6 +323,168 @@ void TestGuiStudy::familyExportEqualsCliSweep()
         QVERIFY2(csv.count('\n') > 100, member);
         QVERIFY2(csv == hstest::readAll(QDir(cli).filePath(QLatin1String(member))), member);
     }
+}
+
+// The family view shows what `hydroservo-cli figures` draws: its window (the last 3 periods, at
+// the family's end), a stuck lane per member and the live run's under them, member colours that
+// are not the live run's, and the panel's symbols in both legends. "Whole run" shows it all.
+void TestGuiStudy::familyViewIsTheCliFigures()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(showFig07(w));
+    const hs::ScenarioResult preset = hs::loadPreset(HS_PRESET_DIR, "fig07");
+    const double end = w.familyOverlay().duration();
+    QVERIFY(near(end, 30 * 2 * std::numbers::pi / 0.2));
+
+    // The window: the CLI figure's (figureWindow with its default periods), 3 periods of w = 0.2.
+    const hsui::TimeWindow cli = hsui::figureWindow(preset.scenario.parameters, 0.0, end);
+    QVERIFY(near(cli.length(), 3 * 2 * std::numbers::pi / 0.2));
+    QTRY_VERIFY(near(w.plotPanel().shownWindow().t1, end));
+    QVERIFY(near(w.plotPanel().shownWindow().t0, cli.t0));
+    QVERIFY(near(w.controlBar().windowLength(), cli.length()));
+    QVERIFY(near(w.familyOverlay().shownWindow().t0, cli.t0));
+
+    // Member colours are never the live run's, in any plot, and far from it.
+    for (int plot = 0; plot < hsui::PlotPanel::plotCount; ++plot) {
+        const QColor live = w.plotPanel().liveColor(plot);
+        QCOMPARE(live, hsui::style::liveOverFamilyColor);
+        for (int m = 0; m < 4; ++m) {
+            const QColor c = w.familyOverlay().color(m);
+            const int distance = std::abs(c.red() - live.red()) + std::abs(c.green() - live.green()) +
+                                 std::abs(c.blue() - live.blue());
+            QVERIFY2(distance > 120, qPrintable(c.name()));
+        }
+    }
+
+    // A stuck lane per member and one for the live run, in every plot; the light member sticks.
+    QCOMPARE(w.plotPanel().plotCount, 4);
+    for (int plot = 0; plot < hsui::PlotPanel::plotCount; ++plot) {
+        int lanes = 0;
+        bool lightSticks = false;
+        for (const hsui::Band& band : w.plotPanel().chart(plot)->bands()) {
+            QVERIFY(band.place != hsui::Band::Place::Full);
+            if (band.place == hsui::Band::Place::Lane) {
+                ++lanes;
+                QCOMPARE(band.lanes, 5);
+                lightSticks |= band.lane == 0 && !band.intervals.empty();
+            }
+        }
+        QCOMPARE(lanes, 5);
+        QVERIFY(lightSticks);
+    }
+
+    // The panel's symbols, not the keys, in the panel's legend and above the plots.
+    for (const QString& text : {w.studyPanel().legendText(), w.plotPanel().legendText()}) {
+        for (const char* label : {"M = 0.5", "M = 2", "M = 4", "M = 6"})
+            QVERIFY2(text.contains(QLatin1String(label)), qPrintable(text));
+        QVERIFY2(!text.contains(QStringLiteral("mass =")), qPrintable(text));
+        QVERIFY(text.contains(QStringLiteral("live run")));
+    }
+
+    // Whole run: from t = 0; unticked again, the CLI figure's window.
+    w.studyPanel().wholeRunBox()->setChecked(true);
+    QTRY_VERIFY(near(w.plotPanel().shownWindow().t0, 0.0));
+    QVERIFY(near(w.plotPanel().shownWindow().t1, end));
+    w.studyPanel().wholeRunBox()->setChecked(false);
+    QTRY_VERIFY(near(w.plotPanel().shownWindow().t0, cli.t0));
+
+    // Without a family the live run shades the full height in its signal colours again.
+    w.clearFamilyAction()->trigger();
+    QTRY_VERIFY(w.plotPanel().liveColor(0) == hsui::style::signalColors[0]);
+}
+
+// Export figure draws the window the plots show, the members under the panel's labels.
+void TestGuiStudy::exportedFigureShowsTheWindow()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(showFig07(w));
+    for (bool whole : {false, true}) {
+        w.studyPanel().wholeRunBox()->setChecked(whole);
+        QTest::qWait(50);
+        const hsui::TimeWindow shown = w.plotPanel().shownWindow();
+        std::vector<hs::Sample> live;
+        const hsui::Figure figure = w.studyPanel().figureOnShow(live);
+        const hsui::FigureLayout layout = hsui::layoutFigure(figure, QSize(1600, 1000));
+        QVERIFY(near(layout.t0, shown.t0));
+        QVERIFY(near(layout.t1, shown.t1));
+        QCOMPARE(figure.curves.size(), std::size_t{4});
+        QCOMPARE(figure.curves[1].label, QStringLiteral("M = 2"));
+    }
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("family.png"));
+    std::vector<hs::Sample> live;
+    const hsui::ExportResult r = hsui::exportFamilyFigure(path, w.studyPanel().figureOnShow(live));
+    QVERIFY2(r.ok, qPrintable(r.message));
+    QCOMPARE(QImage(path).size(), QSize(1600, 1000));
+}
+
+// After a custom sweep the panel describes the sweep (its parameter, values and base scenario),
+// not the preset loaded before it, and its buttons lie inside the visible dock at 1280 x 720.
+void TestGuiStudy::customSweepDescribesItself()
+{
+    MainWindow w(testOptions());
+    w.resize(1280, 720);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(showFig07(w));
+    const QString presetText = w.studyPanel().description();
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    QSignalSpy ready(&dialog, &hsui::SweepDialog::familyReady);
+    QVERIFY(dialog.setParameter(QStringLiteral("coulomb")));
+    dialog.setValuesText(QStringLiteral("0.05, 0.1"));
+    dialog.setDuration(30);
+    QCOMPARE(dialog.start(), QString());
+    QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 60000);
+    QTRY_COMPARE(w.familyOverlay().curveCount(), 2);
+    dialog.hide();
+
+    const QString text = w.studyPanel().description();
+    QVERIFY(text != presetText);
+    QVERIFY2(text.contains(QStringLiteral("f_c")) && text.contains(QStringLiteral("coulomb")), qPrintable(text));
+    QVERIFY2(text.contains(QStringLiteral("0.05, 0.1")), qPrintable(text));
+    const QString baseName = QString::fromStdString(w.studyPanel().family().base.name);
+    QVERIFY(!baseName.isEmpty());
+    QVERIFY2(text.contains(baseName), qPrintable(text));
+    QVERIFY(w.studyPanel().descriptionLabel()->text() == text);
+
+    // The buttons: visible, inside the dock and inside the window.
+    QTest::qWait(50);
+    const auto* dock = qobject_cast<QDockWidget*>(w.studyPanel().parentWidget());
+    QVERIFY(dock);
+    const QRect dockArea(dock->mapTo(&w, QPoint(0, 0)), dock->size());
+    QVERIFY(w.rect().contains(dockArea));
+    for (QPushButton* button : w.studyPanel().buttonBar()->findChildren<QPushButton*>()) {
+        if (!button->isVisible())
+            continue;
+        const QRect r(button->mapTo(&w, QPoint(0, 0)), button->size());
+        QVERIFY2(dockArea.contains(r), qPrintable(button->text()));
+    }
+    // A preset again: its own text.
+    QVERIFY(w.loadPreset(QStringLiteral("fig09")));
+    QVERIFY(w.studyPanel().description().startsWith(QStringLiteral("Slow sine input")));
+}
+
+// The family legend and the values line give parameter values in the display units.
+void TestGuiStudy::unitSwitchChangesTheLegendNumbers()
+{
+    MainWindow w(testOptions());
+    w.show();
+    QVERIFY(showFig07(w));
+    QVERIFY(w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
+    const QString values = w.studyPanel().valuesText();
+    w.controlBar().physicalUnitsAction()->setChecked(true);
+    const hs::ParamSpec& mass = *hs::findParameter("mass");
+    const QString physical2 = QString::fromStdString(hs::memberLegend(mass, 2.0, w.units().factor(mass), "kg"));
+    QVERIFY(physical2 != QStringLiteral("M = 2 kg"));
+    QVERIFY2(w.studyPanel().legendText().contains(physical2), qPrintable(w.studyPanel().legendText()));
+    QVERIFY(!w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
+    QTRY_VERIFY(w.plotPanel().legendText().contains(physical2));
+    QVERIFY(w.studyPanel().valuesText() != values);
+    QVERIFY(w.studyPanel().valuesText().contains(QStringLiteral("nondimensional (MODEL.md)")));
+    w.controlBar().physicalUnitsAction()->setChecked(false);
+    QVERIFY(w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
 }
 
 QTEST_MAIN(TestGuiStudy)

@@ -31,6 +31,7 @@
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
 
@@ -49,6 +50,13 @@ std::filesystem::path presetFolder()
     return hs::presetDirectory(QCoreApplication::applicationDirPath().toStdString());
 }
 } // namespace
+
+// The first size: 1500 x 900, or the screen's available area when that is smaller (1280 x 720).
+QSize MainWindow::firstSize() const
+{
+    const QScreen* shown = screen();
+    return shown ? QSize(1500, 900).boundedTo(shown->availableSize()) : QSize(1500, 900);
+}
 
 MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow(parent), m_options(options)
 {
@@ -116,14 +124,14 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     // Start: the last session's scenario, or the default preset.
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
-            resize(1500, 900);
+            resize(firstSize());
         restoreState(AppSettings::windowState());
         const ViewSettings view = AppSettings::view();
         m_controls->setSpeed(view.speed);
         m_controls->setWindowLength(view.windowLength);
         m_controls->physicalUnitsAction()->setChecked(view.physicalUnits);
     } else {
-        resize(1500, 900);
+        resize(firstSize());
     }
     m_controller->setSpeed(m_controls->speed());
     m_plots->setWindowLength(m_controls->windowLength());

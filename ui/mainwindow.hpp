@@ -63,6 +63,7 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
+    QSize firstSize() const;
     void buildMenus();
     void buildDocks();
     void buildStudyMenu();

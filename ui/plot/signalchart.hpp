@@ -62,6 +62,7 @@ public:
     double valueMax() const;
 
     void setBands(std::vector<Band> bands);
+    const std::vector<Band>& bands() const { return m_bands; }
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
     int plotWidth() const;
     int valueTicks() const;
