@@ -389,6 +389,19 @@ void TestGuiStudy::familyViewIsTheCliFigures()
     w.studyPanel().wholeRunBox()->setChecked(false);
     QTRY_VERIFY(near(w.plotPanel().shownWindow().t0, cli.t0));
 
+    // Run: the live run enters the window, in its own colour, and pauses at the family's end with
+    // the window held there.
+    w.controlBar().maxSpeedAction()->setChecked(true);
+    w.controlBar().runAction()->setChecked(true);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.controller().isRunning(), 60000);
+    QVERIFY(w.controller().history().back().t >= end);
+    QVERIFY(near(w.plotPanel().shownWindow().t1, end));
+    QTRY_VERIFY(!w.plotPanel().chart(0)->chart()->series().isEmpty());
+    std::vector<hs::Sample> live;
+    const hsui::Figure figure = w.studyPanel().figureOnShow(live);
+    QVERIFY(figure.hasLive());
+    QVERIFY(live.front().t >= cli.t0 - 1 && live.back().t <= end + 1e-9);
+
     // Without a family the live run shades the full height in its signal colours again.
     w.clearFamilyAction()->trigger();
     QTRY_VERIFY(w.plotPanel().liveColor(0) == hsui::style::signalColors[0]);

@@ -353,6 +353,14 @@ bool MainWindow::loadPreset(const QString& name)
 
 void MainWindow::onFrame()
 {
+    // Over a family the live run stops where the family ends, so that they compare over the same
+    // time and the window holds still.
+    const History& history = m_controller->history();
+    if (m_family->curveCount() > 0 && m_controller->isRunning() && !history.empty() &&
+        history.back().t >= m_family->duration()) {
+        m_controller->setRunning(false);
+        statusBar()->showMessage(tr("The live run reached the end of the family and was paused."), 8000);
+    }
     m_plots->refresh(m_controller->history());
     m_status->update(m_controller->modelStatus(), m_controller->history(), m_controller->timeScale(),
                      m_plots->windowLength());

@@ -170,14 +170,14 @@ void PlotPanel::addLayer(StaticLayer* layer)
 
 void PlotPanel::refresh(const History& history)
 {
-    // The window ends now, or at the end of a layer that asks for it (a family), and the live
+    // The window ends now, or at the end of a layer that holds it there (a family), and the live
     // run's look follows whether a family is on show.
     auto [t0, t1] = history.windowEndingNow(m_window);
     int lanes = 0;
     for (const StaticLayer* layer : m_layers)
         if (layer) {
             lanes += layer->lanes();
-            if (layer->windowEnd() > t1) {
+            if (layer->windowEnd() > 0) {
                 t1 = layer->windowEnd();
                 t0 = t1 - m_window;
             }

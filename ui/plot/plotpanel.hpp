@@ -6,8 +6,9 @@
 //
 // With a family on show (a layer with lanes), the live run is drawn in style::liveOverFamilyColor,
 // a colour no member takes, and shades its stuck intervals in the lane under the members' lanes;
-// the window ends no earlier than the family's end (its length is the Window box's), so that the
-// last periods of the family stay on show while the live run catches up with them.
+// the window ends at the family's end (its length is the Window box's), so that the last periods
+// of the family stay on show while the live run catches up with them (the main window pauses the
+// live run there).
 #pragma once
 
 #include "plot/decimate.hpp"

@@ -57,7 +57,7 @@ public:
     // Stuck lanes the layer takes at the top of the plots (0: none, the live run shades the full
     // height).
     virtual int lanes() const { return 0; }
-    // The time the plots' window must reach to show the layer's end (0: no such wish).
+    // The time the plots' window ends at while the layer is shown (0: no such wish).
     virtual double windowEnd() const { return 0; }
     // Entries for the legend above the plots (rich text; empty: none).
     virtual QString legendHtml() const { return {}; }

@@ -229,7 +229,7 @@ void StudyPanel::showFamily(Family family)
             failed << QStringLiteral("%1: %2").arg(labels[static_cast<qsizetype>(k)], qs(run.message));
     m_note->setText(failed.isEmpty()
                         ? tr("Live run: rewound and paused at t = 0; press Run to draw the current parameters over "
-                             "the family (it enters the window when it reaches its start).")
+                             "the family (it enters the window when it reaches its start and pauses at its end).")
                         : tr("Failed runs (drawn up to the failure): %1").arg(failed.join(QStringLiteral("; "))));
     showTexts();
     showLegend();
