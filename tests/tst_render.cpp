@@ -77,6 +77,7 @@ private slots:
     void imageSize();
     void stuckShadingWhereStuck();
     void familyLanes();
+    void windowAndLiveRun();
     void encodings();
     void saveRefusesUnwritable();
 };
@@ -154,6 +155,40 @@ void TestRender::familyLanes()
     QVERIFY(found);
     // No full-height shading in a family.
     QCOMPARE(shadedFraction(image, qRound(layout.xAt(stuckTime)), panel), 0.0);
+}
+
+// A figure with a window shows that time range; a family's live run is drawn in the live colour
+// (never a member's) and listed in the legend.
+void TestRender::windowAndLiveRun()
+{
+    const std::vector<hs::Sample> light = stickSlipRun(4, 0.5);
+    const std::vector<hs::Sample> heavy = stickSlipRun(4, 4.0);
+    const std::vector<hs::Sample> live = stickSlipRun(4, 1.0);
+    hsui::Figure figure{QStringLiteral("family"), QString(),
+                        {{QStringLiteral("M = 0.5"), light}, {QStringLiteral("M = 4"), heavy}}, {}, {}, {}};
+    const hsui::TimeWindow window = hsui::figureWindow(hs::Parameters{}, 0.0, light.back().t, 2);
+    QVERIFY(window.t0 > 0);
+    figure.window = window;
+    figure.live = {QStringLiteral("live run"), live};
+    QVERIFY(figure.hasLive());
+    const QSize size(1600, 1000);
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+    QCOMPARE(layout.t0, window.t0);
+    QCOMPARE(layout.t1, window.t1);
+    for (std::size_t k = 0; k < 2; ++k)
+        QVERIFY(hsui::style::familyColor(k, 2) != hsui::style::liveOverFamilyColor);
+
+    // Pixels of the live colour inside the displacement panel.
+    const QImage image = hsui::renderFigure(figure, size);
+    const QRect panel = layout.panels[1].toRect();
+    const QColor c = hsui::style::liveOverFamilyColor;
+    int dark = 0;
+    for (int x = panel.left() + 2; x < panel.right() - 2; x += 2)
+        for (int y = panel.top() + 30; y < panel.bottom() - 2; ++y) {
+            const QColor p = image.pixelColor(x, y);
+            dark += std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) + std::abs(p.blue() - c.blue()) < 30;
+        }
+    QVERIFY2(dark > 100, qPrintable(QString::number(dark)));
 }
 
 void TestRender::encodings()
