@@ -17,7 +17,7 @@ add_library(hs_ui STATIC
   params/parametereditor.cpp params/parametereditor.hpp
   plot/decimate.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp
-  plot/signalchart.cpp plot/signalchart.hpp
+  plot/band.hpp plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
   plot/xychart.cpp plot/xychart.hpp
   plot/referenceoverlay.cpp plot/referenceoverlay.hpp

@@ -5,6 +5,7 @@
 // axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
 #pragma once
 
+#include "plot/band.hpp"
 #include "plot/decimate.hpp"
 
 #include <QChartView>
@@ -19,18 +20,6 @@ class QLineSeries;
 class QValueAxis;
 
 namespace hsui {
-
-// Shading: over the full height (stuck), a strip at the top (end stop) or the bottom (cavitation),
-// or one of `lanes` family lanes under the top strip (style::laneHeight, the renderer's rule).
-struct Band {
-    enum class Place { Full, Top, Bottom, Lane };
-    std::vector<Interval> intervals; // in display time units
-    std::vector<float> weights;      // opacity factor per interval (empty: all 1)
-    QColor color;
-    Place place = Place::Full;
-    int lane = 0;
-    int lanes = 1;
-};
 
 class SignalChart : public QChartView {
     Q_OBJECT

@@ -15,7 +15,7 @@
 
 #include "plot/decimate.hpp"
 #include "plot/plotpanel.hpp"
-#include "plot/signalchart.hpp"
+#include "plot/band.hpp"
 #include "render/figurewindow.hpp"
 #include "sim/history.hpp"
 

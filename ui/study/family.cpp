@@ -10,6 +10,8 @@
 #include <QDir>
 #include <QFile>
 
+#include <algorithm>
+
 namespace hsui {
 
 QStringList familyLabels(const hs::SweepResult& sweep, const DisplayUnits* units)
@@ -106,6 +108,25 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
     return {true, QStringLiteral("Wrote %1 CSV files (and their scenarios) and summary.csv to %2")
                       .arg(family.sweep.runs.size())
                       .arg(QDir::toNativeSeparators(dir.absolutePath()))};
+}
+
+Figure familyFigure(const Family& family)
+{
+    Figure figure;
+    figure.title = family.title;
+    figure.subtitle = family.description;
+    double end = 0;
+    for (const FamilyCurve& c : familyCurves(family.sweep)) {
+        figure.curves.push_back({c.label, c.samples});
+        end = std::max(end, c.samples.back().t);
+    }
+    figure.window = figureWindow(family.base.parameters, 0.0, end);
+    return figure;
+}
+
+ExportResult exportFamilyFigure(const QString& path, const Family& family)
+{
+    return exportFamilyFigure(path, familyFigure(family));
 }
 
 ExportResult exportFamilyFigure(const QString& path, const Figure& figure)

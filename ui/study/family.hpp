@@ -45,7 +45,11 @@ QString familyFileName(const hs::SweepResult& sweep, std::size_t run);
 // One CSV (and its scenario file) per member and the sweep's summary.csv (the same bytes as
 // `hydroservo-cli sweep` writes) into folder, all replaced together.
 ExportResult exportFamilyCsv(const QString& folder, const Family& family);
+// The figure `hydroservo-cli figures` draws of a family: its window (figureWindow of the base),
+// one curve per member under its symbol label, nondimensional, no live run.
+Figure familyFigure(const Family& family);
 // The four-panel figure with one curve per member and a legend, PNG or SVG by the suffix.
 ExportResult exportFamilyFigure(const QString& path, const Figure& figure);
+ExportResult exportFamilyFigure(const QString& path, const Family& family);
 
 } // namespace hsui
