@@ -345,6 +345,10 @@ void TestGuiStudy::familyViewIsTheCliFigures()
     QVERIFY(near(w.controlBar().windowLength(), cli.length()));
     QVERIFY(near(w.familyOverlay().shownWindow().t0, cli.t0));
 
+    // The live run is drawn over the members in every plot.
+    for (int plot = 0; plot < hsui::PlotPanel::plotCount; ++plot)
+        QVERIFY(w.plotPanel().chart(plot)->seriesOnTop());
+
     // Member colours are never the live run's, in any plot, and far from it.
     for (int plot = 0; plot < hsui::PlotPanel::plotCount; ++plot) {
         const QColor live = w.plotPanel().liveColor(plot);

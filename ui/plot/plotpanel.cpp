@@ -208,6 +208,11 @@ void PlotPanel::refresh(const History& history)
     for (StaticLayer* layer : m_layers)
         if (layer)
             layer->update(t0, t1, m_request.columns, m_overlay);
+    // Over a family the live run is drawn above its members.
+    if (m_lanes > 0)
+        for (SignalChart* chart : m_charts)
+            if (!chart->seriesOnTop())
+                chart->raiseSeries();
 
     auto band = [tf](Shading sh, const QColor& color, Band::Place place) {
         for (Interval& iv : sh.intervals) {

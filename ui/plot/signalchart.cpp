@@ -71,6 +71,23 @@ SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
     setSeriesCount(1);
 }
 
+void SignalChart::raiseSeries()
+{
+    for (QLineSeries* series : m_series) {
+        chart()->removeSeries(series);
+        chart()->addSeries(series);
+        series->attachAxis(m_timeAxis);
+        series->attachAxis(m_valueAxis);
+    }
+    chart()->legend()->setVisible(false);
+}
+
+bool SignalChart::seriesOnTop() const
+{
+    const QList<QAbstractSeries*> all = chart()->series();
+    return !all.isEmpty() && !m_series.isEmpty() && all.last() == m_series.last();
+}
+
 void SignalChart::setSeriesCount(int count)
 {
     while (m_series.size() < count) {

@@ -35,6 +35,10 @@ public:
     // Series 0 always; series 1 for the overlaid second pressure.
     void setSeriesCount(int count);
     void setSeriesStyle(int index, const QString& name, const QColor& color);
+    // Draw this plot's own series above every other series of the chart (Qt Charts draws in the
+    // order of addition: they are added again, with their points).
+    void raiseSeries();
+    bool seriesOnTop() const;
     void replaceSeries(int index, const QList<QPointF>& points);
     void setTimeRange(double from, double to);
     void setTimeAxisVisible(bool visible, const QString& title);
