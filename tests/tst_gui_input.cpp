@@ -30,6 +30,8 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTest>
+
+#include <cmath>
 #include <QToolTip>
 
 using hsui::MainWindow;
@@ -37,6 +39,13 @@ using hsui::ValueSpinBox;
 using hstest::specIndex;
 
 namespace {
+
+// The status bar's message in full: a message wider than the room left of the read-outs is shown
+// cut with an ellipsis, the whole text in the status bar's tooltip (StatusView).
+QString statusMessage(const MainWindow& w)
+{
+    return w.statusBar()->toolTip();
+}
 
 hsui::MainWindowOptions testOptions()
 {
@@ -111,7 +120,7 @@ void TestGuiInput::outOfRangeIsRefusedAtTheField()
     QVERIFY(!expected.empty());
     QVERIFY2(mass->problem().contains(QString::fromStdString(expected)), qPrintable(mass->problem()));
     QVERIFY(mass->problem().startsWith(QStringLiteral("M = %1 not changed").arg(typed)));
-    QCOMPARE(w.statusBar()->currentMessage(), mass->problem());
+    QCOMPARE(statusMessage(w), mass->problem());
     QVERIFY(mass->toolTip().contains(QStringLiteral("not changed")));
     QTRY_COMPARE(QToolTip::text(), mass->problem());
     // The typed text stays and keeps the focus; nothing changed.
@@ -144,7 +153,7 @@ void TestGuiInput::stictionBelowCoulombIsRefusedAsInTheCli()
     QCOMPARE(rule.size(), std::size_t(1));
     QVERIFY2(stiction->problem().contains(QString::fromStdString(rule[0])), qPrintable(stiction->problem()));
     QVERIFY(stiction->problem().contains(QStringLiteral("stiction must be >= coulomb (0.18)")));
-    QCOMPARE(w.statusBar()->currentMessage(), stiction->problem());
+    QCOMPARE(statusMessage(w), stiction->problem());
     QCOMPARE(stiction->text(), QStringLiteral("0.1"));
     // Neither friction parameter moved.
     QVERIFY(w.controller().parameters() == before);
@@ -213,7 +222,7 @@ void TestGuiInput::frictionSliderSaysWhatFollowed()
     stiction->setSliderDown(false);
     const hs::Parameters p = w.controller().parameters();
     QCOMPARE(p.coulomb, p.stiction);
-    const QString message = w.statusBar()->currentMessage();
+    const QString message = statusMessage(w);
     QVERIFY2(message.startsWith(QStringLiteral("f_c lowered with f_s to keep f_s >= f_c: now f_c = ")), qPrintable(message));
     QVERIFY(message.endsWith(w.parameterPanel().spinBox(specIndex("coulomb"))->text()));
 }
@@ -224,12 +233,13 @@ void TestGuiInput::presetsSetTheViewTheyShow()
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
 
-    // A family preset: its family drawn, the window spanning it, the run waiting at t = 0.
+    // A family preset: its family drawn, the window its figure's (not the default), the run waiting.
     QSignalSpy shown(&w.studyPanel(), &hsui::StudyPanel::familyShown);
     QVERIFY(w.loadPreset(QStringLiteral("lap")));
     QTRY_COMPARE_WITH_TIMEOUT(shown.count(), 1, 60000);
     QVERIFY(w.familyOverlay().curveCount() > 1);
-    QVERIFY(w.plotPanel().windowLength() > 2 * hsui::ControlBar::defaultWindowLength);
+    QVERIFY(std::abs(w.plotPanel().windowLength() - w.plotPanel().shownWindow().length()) < 1e-9 * w.plotPanel().windowLength());
+    QVERIFY(w.plotPanel().windowLength() != hsui::ControlBar::defaultWindowLength);
     QVERIFY(!w.controller().isRunning());
 
     // Presets without a family: the default window, running, no family.
@@ -287,7 +297,7 @@ void TestGuiInput::shortcutsWorkAfterEnter()
     typeInto(window, QStringLiteral("0.5"));
     QVERIFY2(window->problem().startsWith(QStringLiteral("Window = 0.5 not changed: the window length must be in [1, ")),
              qPrintable(window->problem()));
-    QCOMPARE(w.statusBar()->currentMessage(), window->problem());
+    QCOMPARE(statusMessage(w), window->problem());
     QCOMPARE(w.plotPanel().windowLength(), hsui::ControlBar::defaultWindowLength);
     QTest::keyClick(window, Qt::Key_Escape);
 

@@ -77,6 +77,7 @@ private slots:
     void imageSize();
     void stuckShadingWhereStuck();
     void familyLanes();
+    void windowAndLiveRun();
     void encodings();
     void saveRefusesUnwritable();
 };
@@ -94,7 +95,7 @@ void TestRender::imageSize()
     QFETCH(QSize, size);
     const std::vector<hs::Sample> samples = stickSlipRun(2);
     QVERIFY(!samples.empty());
-    const hsui::Figure figure{QStringLiteral("title"), QStringLiteral("subtitle"), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("title"), QStringLiteral("subtitle"), {{QString(), samples}}, {}, {}, {}};
     const QImage image = hsui::renderFigure(figure, size);
     QCOMPARE(image.size(), size);
     // The panels lie inside the image, top to bottom, and share the time axis.
@@ -117,7 +118,7 @@ void TestRender::stuckShadingWhereStuck()
     QVERIFY(!samples.empty());
     const auto [stuckTime, slipTime] = stuckAndSlipTimes(samples);
     QVERIFY(stuckTime > 0 && slipTime > 0);
-    const hsui::Figure figure{QStringLiteral("stick-slip"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("stick-slip"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QSize size(1600, 1000);
     const QImage image = hsui::renderFigure(figure, size);
     const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
@@ -138,7 +139,7 @@ void TestRender::familyLanes()
     const std::vector<hs::Sample> light = stickSlipRun(2, 0.5);
     const std::vector<hs::Sample> heavy = stickSlipRun(2, 4.0);
     const hsui::Figure figure{QStringLiteral("family"), QString(),
-                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}};
+                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}, {}, {}, {}};
     QVERIFY(figure.family());
     const QSize size(1600, 1000);
     const QImage image = hsui::renderFigure(figure, size);
@@ -156,10 +157,44 @@ void TestRender::familyLanes()
     QCOMPARE(shadedFraction(image, qRound(layout.xAt(stuckTime)), panel), 0.0);
 }
 
+// A figure with a window shows that time range; a family's live run is drawn in the live colour
+// (never a member's) and listed in the legend.
+void TestRender::windowAndLiveRun()
+{
+    const std::vector<hs::Sample> light = stickSlipRun(4, 0.5);
+    const std::vector<hs::Sample> heavy = stickSlipRun(4, 4.0);
+    const std::vector<hs::Sample> live = stickSlipRun(4, 1.0);
+    hsui::Figure figure{QStringLiteral("family"), QString(),
+                        {{QStringLiteral("M = 0.5"), light}, {QStringLiteral("M = 4"), heavy}}, {}, {}, {}};
+    const hsui::TimeWindow window = hsui::figureWindow(hs::Parameters{}, 0.0, light.back().t, 2);
+    QVERIFY(window.t0 > 0);
+    figure.window = window;
+    figure.live = {QStringLiteral("live run"), live};
+    QVERIFY(figure.hasLive());
+    const QSize size(1600, 1000);
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+    QCOMPARE(layout.t0, window.t0);
+    QCOMPARE(layout.t1, window.t1);
+    for (std::size_t k = 0; k < 2; ++k)
+        QVERIFY(hsui::style::familyColor(k, 2) != hsui::style::liveOverFamilyColor);
+
+    // Pixels of the live colour inside the displacement panel.
+    const QImage image = hsui::renderFigure(figure, size);
+    const QRect panel = layout.panels[1].toRect();
+    const QColor c = hsui::style::liveOverFamilyColor;
+    int dark = 0;
+    for (int x = panel.left() + 2; x < panel.right() - 2; x += 2)
+        for (int y = panel.top() + 30; y < panel.bottom() - 2; ++y) {
+            const QColor p = image.pixelColor(x, y);
+            dark += std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) + std::abs(p.blue() - c.blue()) < 30;
+        }
+    QVERIFY2(dark > 100, qPrintable(QString::number(dark)));
+}
+
 void TestRender::encodings()
 {
     const std::vector<hs::Sample> samples = stickSlipRun(1);
-    const hsui::Figure figure{QStringLiteral("enc"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("enc"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QByteArray png = hsui::encodeFigure(figure, QSize(640, 400), hsui::FigureFormat::Png);
     QVERIFY(png.startsWith("\x89PNG"));
     QBuffer buffer(const_cast<QByteArray*>(&png));
@@ -174,7 +209,7 @@ void TestRender::saveRefusesUnwritable()
 {
     QTemporaryDir dir;
     const std::vector<hs::Sample> samples = stickSlipRun(1);
-    const hsui::Figure figure{QStringLiteral("save"), QString(), {{QString(), samples}}};
+    const hsui::Figure figure{QStringLiteral("save"), QString(), {{QString(), samples}}, {}, {}, {}};
     const QString good = dir.filePath(QStringLiteral("a.png"));
     QCOMPARE(hsui::saveFigure(figure, QSize(400, 300), hsui::FigureFormat::Png, good), std::string());
     QCOMPARE(QImage(good).size(), QSize(400, 300));

@@ -36,9 +36,13 @@ StatusView::StatusView(QStatusBar& bar, QObject* parent) : QObject(parent)
 
     // A temporary message longer than the room left of the read-outs is cut with an ellipsis (the
     // whole text in the status bar's tooltip) instead of running into "no warnings".
-    connect(&bar, &QStatusBar::messageChanged, this, [this, &bar](const QString& message) {
+    // (By value: the signal passes a reference to the bar's own text, which showMessage replaces.)
+    connect(&bar, &QStatusBar::messageChanged, this, [this, &bar](QString message) {
+        if (m_eliding || (!m_elidedShown.isEmpty() && message == m_elidedShown))
+            return; // the cut text this handler showed: the tooltip keeps the whole one
+        m_elidedShown.clear();
         bar.setToolTip(message);
-        if (m_eliding || message.isEmpty())
+        if (message.isEmpty())
             return;
         int room = bar.width() - 16;
         for (const QLabel* label : {m_warnings, m_time, m_speed, m_stuck, m_events, m_history})
@@ -48,6 +52,7 @@ StatusView::StatusView(QStatusBar& bar, QObject* parent) : QObject(parent)
         if (elided == message)
             return;
         m_eliding = true;
+        m_elidedShown = elided;
         bar.showMessage(elided, elidedMessageMs);
         m_eliding = false;
         bar.setToolTip(message);

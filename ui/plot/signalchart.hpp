@@ -1,10 +1,11 @@
 // One live plot: a QChartView with one or two line series against time, a fixed plot-area margin
 // (so that the four plots stay time-aligned pixel for pixel), and an overlay drawn in the
 // foreground: shaded bands (stuck intervals over the full height, cavitation and end-stop contacts
-// as strips), and the cursor line. The mouse reports the time under it; the wheel zooms the value
+// as strips, a family's stuck lanes), and the cursor line. The mouse reports the time under it; the wheel zooms the value
 // axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
 #pragma once
 
+#include "plot/band.hpp"
 #include "plot/decimate.hpp"
 
 #include <QChartView>
@@ -21,14 +22,6 @@ class QLineSeries;
 class QValueAxis;
 
 namespace hsui {
-
-struct Band {
-    enum class Place { Full, Top, Bottom };
-    std::vector<Interval> intervals; // in display time units
-    std::vector<float> weights;      // opacity factor per interval (empty: all 1)
-    QColor color;
-    Place place = Place::Full;
-};
 
 class SignalChart : public QChartView {
     Q_OBJECT
@@ -66,6 +59,7 @@ public:
     double valueMax() const;
 
     void setBands(std::vector<Band> bands);
+    const std::vector<Band>& bands() const { return m_bands; }
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
     int plotWidth() const;
     int valueTicks() const;
