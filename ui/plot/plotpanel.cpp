@@ -11,6 +11,7 @@
 
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QTextDocument>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -87,8 +88,10 @@ void PlotPanel::showLegend()
     // (The hint on the mouse is its own label, m_hint: left out of exported images.)
     const QString text = stuck + swatch.arg(QStringLiteral("rgb(255,140,0)")) + tr(" end stop (top) &nbsp; ") +
                          swatch.arg(QStringLiteral("rgb(230,0,0)")) + tr(" cavitation (bottom)");
-    if (m_legend->text() != text)
+    if (m_legend->text() != text) {
         m_legend->setText(text);
+        fitHint();
+    }
 }
 
 void PlotPanel::restyle()
@@ -117,9 +120,17 @@ void PlotPanel::restyle()
 void PlotPanel::resizeEvent(QResizeEvent* event)
 {
     QWidget::resizeEvent(event);
-    // The hint only where the key keeps all of its room.
+    fitHint();
+}
+
+void PlotPanel::fitHint()
+{
+    // The hint only where the key keeps one line of its own (a family's key wraps: no hint).
+    QTextDocument key;
+    key.setDefaultFont(m_legend->font());
+    key.setHtml(m_legend->text());
     const int room = width() - SignalChart::leftMargin - SignalChart::rightMargin;
-    m_hint->setVisible(m_legend->sizeHint().width() + m_hint->sizeHint().width() + 24 <= room);
+    m_hint->setVisible(key.idealWidth() + m_hint->sizeHint().width() + 24 <= room);
 }
 
 void PlotPanel::setWindowLength(double length)

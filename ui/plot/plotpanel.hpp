@@ -86,6 +86,7 @@ signals:
 
 protected:
     void resizeEvent(QResizeEvent* event) override;
+    void fitHint();
 
 private:
     void restyle();

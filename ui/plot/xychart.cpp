@@ -106,7 +106,7 @@ void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
     }
     double span = range.max - range.min;
     if (span <= 1e-12 * std::max(1.0, std::abs(range.max)))
-        span = std::max(1e-3, std::abs(range.max) * 0.2);
+        span = std::max(1.0, std::abs(range.max) * 0.2); // one unit around a point at rest, not +-0.0005
     const double mid = 0.5 * (range.min + range.max);
     const double lo = std::min(range.min, mid - 0.5 * span) - 0.08 * span;
     const double hi = std::max(range.max, mid + 0.5 * span) + 0.08 * span;
@@ -132,6 +132,14 @@ double XYChart::xMin() const { return m_x->min(); }
 double XYChart::xMax() const { return m_x->max(); }
 double XYChart::yMin() const { return m_y->min(); }
 double XYChart::yMax() const { return m_y->max(); }
+
+void XYChart::resizeEvent(QResizeEvent* event)
+{
+    QChartView::resizeEvent(event);
+    const QSizeF size = plotSize();
+    setAxisTicks(m_x, m_x->min(), m_x->max(), ticksForLength(size.width(), 60, 5));
+    setAxisTicks(m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
+}
 
 QString XYChart::legendHtml() const
 {

@@ -42,6 +42,10 @@ public:
     // Charts' own legend cuts its names to "char..." in a narrow chart, and is not shown).
     QString legendHtml() const;
 
+protected:
+    // The tick count follows the plot's size: a narrower plot gets fewer labels, never cut ones.
+    void resizeEvent(QResizeEvent* event) override;
+
 private:
     // Attach a new series to the axes and the legend; its index.
     int adopt(QXYSeries* series);
