@@ -5,6 +5,7 @@
 //   - a pinned reference keeps its samples while the live run goes on and after a reset, is drawn
 //     in the plots, is named by the parameter that differs from now, and clearing removes it.
 #include "controls/controlbar.hpp"
+#include "gui_support.hpp"
 #include "model_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
@@ -192,30 +193,8 @@ void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
     // Several seconds of the default run, so that the value axis has settled after growing.
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 700, 20000);
     QTRY_VERIFY(thresholdsAre(views, w.controller().parameters().stiction));
-    const QImage image = views.drivingImage();
-    const QRect area = views.drivingPlotArea();
-    QVERIFY(area.height() > 60);
-    const double fs = w.controller().parameters().stiction;
-    const auto [lo, hi] = views.drivingValueRange();
-    const QColor orange(230, 120, 0);
-    const int x = area.left() + area.width() / 2;
-    QList<int> rows;
-    for (int y = area.top(); y <= area.bottom(); ++y)
-        if (image.pixelColor(x, y) == orange)
-            rows << y;
-    for (double value : {fs, -fs}) {
-        const double expected = area.top() + (hi - value) / (hi - lo) * area.height();
-        bool found = false;
-        for (int y : rows)
-            found = found || std::abs(y - expected) <= 2.0;
-        QVERIFY2(found, qPrintable(QString("no threshold line within 2 px of row %1 (value %2); orange rows %3")
-                                       .arg(expected).arg(value).arg([&] {
-                                           QStringList t;
-                                           for (int y : rows)
-                                               t << QString::number(y);
-                                           return t.join(',');
-                                       }())));
-    }
+    QVERIFY(views.drivingPlotArea().height() > 60);
+    hstest::checkThresholdRows(views, w.controller().parameters().stiction, QStringLiteral("1500x900"));
 }
 
 void TestGuiFriction::referenceIsASnapshot()

@@ -5,6 +5,7 @@
 // after a unit switch, and the small read-outs (speed, warnings, cursor) read as numbers.
 #include "controls/controlbar.hpp"
 #include "controls/statusview.hpp"
+#include "gui_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
@@ -87,31 +88,6 @@ void checkAxes(const QChartView& view, bool timeAxis, const QString& what)
     }
     if (timeAxis)
         QVERIFY2(t.timeLabels.size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t))));
-}
-
-// The +-f_s lines in the painted driving-force plot, within 2 px of where the axis maps f_s.
-void checkThresholdRows(const hsui::FrictionViews& views, double fs, const QString& what)
-{
-    const QImage image = views.drivingImage();
-    const QRect area = views.drivingPlotArea();
-    const auto [lo, hi] = views.drivingValueRange();
-    const QColor orange(230, 120, 0);
-    const int x = area.left() + area.width() / 2;
-    QList<int> rows;
-    for (int y = area.top(); y <= area.bottom(); ++y)
-        if (image.pixelColor(x, y) == orange)
-            rows << y;
-    for (double value : {fs, -fs}) {
-        const double expected = area.top() + (hi - value) / (hi - lo) * area.height();
-        bool found = false;
-        for (int y : rows)
-            found = found || std::abs(y - expected) <= 2.0;
-        QStringList seen;
-        for (int y : rows)
-            seen << QString::number(y);
-        QVERIFY2(found, qPrintable(QStringLiteral("%1: no threshold line within 2 px of row %2 (value %3); orange rows %4")
-                                       .arg(what).arg(expected).arg(value).arg(seen.join(QLatin1Char(',')))));
-    }
 }
 
 } // namespace
@@ -206,18 +182,18 @@ void TestGuiLayout::fitsTheScreen()
     if (QTest::currentTestFailed())
         return;
     const double fs = w.controller().parameters().stiction * w.units().factor(hs::PhysicalDim::Force);
-    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" running"));
+    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" running"));
 
     // After a reset, and after switching the units back and forth, the lines sit at their values.
     w.controller().reset();
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
     QTest::qWait(300);
-    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a reset"));
+    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a reset"));
     checkAll(QStringLiteral("after a reset"));
     w.controlBar().physicalUnitsAction()->setChecked(!physical);
     w.controlBar().physicalUnitsAction()->setChecked(physical);
     QTest::qWait(600);
-    checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a unit switch"));
+    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a unit switch"));
     checkAll(QStringLiteral("after a unit switch"));
 }
 

@@ -17,6 +17,7 @@ add_library(hs_ui STATIC
   params/parametereditor.cpp params/parametereditor.hpp
   plot/decimate.hpp
   plot/axisticks.cpp plot/axisticks.hpp
+  plot/windowdigest.cpp plot/windowdigest.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp
   plot/band.hpp plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp

@@ -3,6 +3,7 @@
 
 #include "io/exporter.hpp"
 #include "plot/decimate.hpp"
+#include "plot/windowdigest.hpp"
 #include "units/displayunits.hpp"
 #include "render/figurestyle.hpp"
 #include "qtext.hpp"
@@ -203,14 +204,18 @@ void PlotPanel::refresh(const History& history)
 {
     // The window ends now, or at the end of a layer that holds it there (a family), and the live
     // run's look follows whether a family is on show.
-    auto [t0, t1] = history.windowEndingNow(m_window);
+    // A scrolling window moves in whole pixel columns (WindowDigest keeps its columns).
+    const int columns = m_charts[0]->plotWidth();
+    auto [t0, t1] = WindowDigest::window(history, m_window, columns);
     int lanes = 0;
+    bool held = false;
     for (const StaticLayer* layer : m_layers)
         if (layer) {
             lanes += layer->lanes();
             if (layer->windowEnd() > 0) {
                 t1 = layer->windowEnd();
                 t0 = t1 - m_window;
+                held = true;
             }
         }
     m_shown = {t0, t1};
@@ -220,13 +225,13 @@ void PlotPanel::refresh(const History& history)
     } else if (m_lanes > 0) {
         showLegend();
     }
-    const auto [first, last] = history.spanning(t0, t1);
     const double tf = m_units.timeFactor();
 
-    // One pass over the window: decimated signals and the flag shadings.
+    // The decimated signals and the flag shadings: of the new samples only while the window
+    // scrolls, of the whole window when a layer holds it still.
     m_request.t0 = t0;
     m_request.t1 = t1;
-    m_request.columns = m_charts[0]->plotWidth();
+    m_request.columns = columns;
     m_request.xFactor = tf;
     m_request.values.clear();
     m_request.yFactors.clear();
@@ -235,7 +240,12 @@ void PlotPanel::refresh(const History& history)
         m_request.yFactors.push_back(m_units.factor(*spec));
     }
     m_request.flags = {isStuck, isAtStop, isCavitating1, isCavitating2};
-    digest(history, first, last, m_request, m_digest);
+    if (held) {
+        const auto [first, last] = history.spanning(t0, t1);
+        digest(history, first, last, m_request, m_digest);
+    } else {
+        m_windowDigest.update(history, m_window, m_request, m_digest);
+    }
     for (StaticLayer* layer : m_layers)
         if (layer)
             layer->update(t0, t1, m_request.columns, m_overlay);

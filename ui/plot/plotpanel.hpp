@@ -12,6 +12,7 @@
 #pragma once
 
 #include "plot/decimate.hpp"
+#include "plot/windowdigest.hpp"
 #include "render/figurewindow.hpp"
 #include "sim/history.hpp"
 
@@ -98,6 +99,7 @@ private:
     std::array<const hs::SignalSpec*, plotCount> m_signals{};
     DigestRequest m_request;
     Digest m_digest;
+    WindowDigest m_windowDigest;
     QLabel* m_legend = nullptr;
     QLabel* m_hint = nullptr;
     double m_window = 100.0;

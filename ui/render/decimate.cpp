@@ -8,20 +8,13 @@ namespace hsui {
 
 namespace {
 
-// Extremes of one signal inside the current column.
-struct ColumnExtremes {
-    double tMin = 0, vMin = 0, tMax = 0, vMax = 0;
-    std::size_t iMin = 0, iMax = 0;
+// Extremes of one signal inside the current column, and whether it has any sample yet.
+struct OpenColumn {
+    ColumnExtremes e;
     bool any = false;
 };
 
-void extend(Range& r, double v)
-{
-    if (!r.valid)
-        r = {v, v, true};
-    r.min = std::min(r.min, v);
-    r.max = std::max(r.max, v);
-}
+void extend(Range& r, double v) { extendRange(r, v); }
 
 } // namespace
 
@@ -49,20 +42,13 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
     for (const auto& piece : pieces)
         count += piece.size();
     const bool everyPoint = count <= 2 * static_cast<std::size_t>(columns);
-    std::vector<ColumnExtremes> ext(nSignals);
+    std::vector<OpenColumn> ext(nSignals);
     long column = -1;
     auto flush = [&] {
         for (std::size_t k = 0; k < nSignals; ++k) {
-            const ColumnExtremes& e = ext[k];
-            if (!e.any)
+            if (!ext[k].any)
                 continue;
-            const double yf = request.yFactors[k];
-            const bool minFirst = e.iMin <= e.iMax;
-            out.points[k].append(QPointF((minFirst ? e.tMin : e.tMax) * xf, (minFirst ? e.vMin : e.vMax) * yf));
-            if (e.iMin != e.iMax)
-                out.points[k].append(QPointF((minFirst ? e.tMax : e.tMin) * xf, (minFirst ? e.vMax : e.vMin) * yf));
-            extend(out.ranges[k], e.vMin * yf);
-            extend(out.ranges[k], e.vMax * yf);
+            appendColumn(ext[k].e, xf, request.yFactors[k], out.points[k], out.ranges[k]);
             ext[k].any = false;
         }
     };
@@ -99,11 +85,11 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
                 }
                 for (std::size_t k = 0; k < nSignals; ++k) {
                     const double v = request.values[k](s);
-                    ColumnExtremes& e = ext[k];
-                    if (!e.any) {
-                        e = {s.t, v, s.t, v, index, index, true};
+                    if (!ext[k].any) {
+                        ext[k] = {{s.t, v, s.t, v, index, index}, true};
                         continue;
                     }
+                    ColumnExtremes& e = ext[k].e;
                     if (v < e.vMin)
                         e.vMin = v, e.tMin = s.t, e.iMin = index;
                     if (v > e.vMax)

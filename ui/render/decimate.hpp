@@ -14,6 +14,7 @@
 #include <QList>
 #include <QPointF>
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -53,6 +54,31 @@ struct Digest {
     std::vector<Range> ranges;          // per signal, display units
     std::vector<Shading> shadings;      // per flag
 };
+
+// Widen r to hold v.
+inline void extendRange(Range& r, double v)
+{
+    if (!r.valid)
+        r = {v, v, true};
+    r.min = v < r.min ? v : r.min;
+    r.max = v > r.max ? v : r.max;
+}
+
+// The points of one column of one signal: its minimum and its maximum in the order they came
+// (one point when they are the same sample), in display units; the range grows to hold both.
+struct ColumnExtremes {
+    double tMin = 0, vMin = 0, tMax = 0, vMax = 0;
+    std::uint64_t iMin = 0, iMax = 0; // sample order
+};
+inline void appendColumn(const ColumnExtremes& e, double xf, double yf, QList<QPointF>& points, Range& range)
+{
+    const bool minFirst = e.iMin <= e.iMax;
+    points.append(QPointF((minFirst ? e.tMin : e.tMax) * xf, (minFirst ? e.vMin : e.vMax) * yf));
+    if (e.iMin != e.iMax)
+        points.append(QPointF((minFirst ? e.tMax : e.tMin) * xf, (minFirst ? e.vMax : e.vMin) * yf));
+    extendRange(range, e.vMin * yf);
+    extendRange(range, e.vMax * yf);
+}
 
 // The samples in `pieces`, in time order (a ring buffer's window comes in two pieces); `out` keeps
 // its allocations from frame to frame.

@@ -18,6 +18,7 @@ void History::clear()
     m_head = 0;
     m_size = 0;
     m_dropped = 0;
+    ++m_clears;
     m_data.clear();
 }
 

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -26,6 +27,8 @@ public:
     bool empty() const { return m_size == 0; }
     // Samples dropped from the front because the cap was reached, since the last clear().
     std::size_t dropped() const { return m_dropped; }
+    // How many times clear() was called: a cache of the samples is valid for one of these only.
+    std::uint64_t clears() const { return m_clears; }
 
     void clear();
     void append(std::span<const hs::Sample> samples);
@@ -57,6 +60,7 @@ private:
     std::size_t m_head = 0;
     std::size_t m_size = 0;
     std::size_t m_dropped = 0;
+    std::uint64_t m_clears = 0;
 };
 
 } // namespace hsui
