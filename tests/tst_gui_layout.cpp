@@ -25,6 +25,7 @@
 #include <QLabel>
 #include <QSignalSpy>
 #include <QStatusBar>
+#include <QValueAxis>
 #include <QTest>
 
 #include <algorithm>
@@ -44,6 +45,7 @@ hsui::MainWindowOptions testOptions()
 // The text items Qt Charts draws for a chart: tick labels and axis titles.
 struct ChartTexts {
     QStringList valueLabels; // left of the plot area, upright
+    QList<double> valueRows; // the centre of each, in scene coordinates
     QStringList timeLabels;  // under the plot area
     QStringList all;
 };
@@ -54,13 +56,16 @@ ChartTexts textsOf(const QChartView& view)
     const QRectF area = view.chart()->plotArea();
     for (QGraphicsItem* item : view.chart()->scene()->items()) {
         auto* text = dynamic_cast<QGraphicsTextItem*>(item);
-        if (!text || !text->isVisible() || text->toPlainText().isEmpty())
+        // Unseen: the still time axis of a live plot keeps its room with transparent labels.
+        if (!text || !text->isVisible() || text->toPlainText().isEmpty() || text->defaultTextColor().alpha() == 0)
             continue;
         const QRectF box = text->sceneBoundingRect();
         out.all << text->toPlainText();
         const bool upright = std::abs(text->rotation()) < 1.0;
-        if (upright && box.right() <= area.left() + 1 && box.center().y() >= area.top() - 2 && box.center().y() <= area.bottom() + 2)
+        if (upright && box.right() <= area.left() + 1 && box.center().y() >= area.top() - 2 && box.center().y() <= area.bottom() + 2) {
             out.valueLabels << text->toPlainText();
+            out.valueRows << box.center().y();
+        }
         else if (upright && box.top() >= area.bottom() - 1 && box.bottom() <= area.bottom() + 24)
             out.timeLabels << text->toPlainText();
     }
@@ -86,8 +91,40 @@ void checkAxes(const QChartView& view, bool timeAxis, const QString& what)
         s.toDouble(&ok);
         QVERIFY2(ok, qPrintable(QStringLiteral("%1: tick label '%2' is not a number; %3").arg(what, s, describe(t))));
     }
-    if (timeAxis)
+    // Each value label sits at the row of its value, as the curves are mapped (the plot area and
+    // the axis range): Qt Charts 6.4 kept an old layout of the axis after a resize.
+    if (const auto* axis = qobject_cast<const QValueAxis*>(view.chart()->axes(Qt::Vertical).value(0))) {
+        const QRectF area = view.chart()->plotArea();
+        for (qsizetype k = 0; k < t.valueLabels.size(); ++k) {
+            const double expected = area.top() + (axis->max() - t.valueLabels[k].toDouble()) / (axis->max() - axis->min()) * area.height();
+            QVERIFY2(std::abs(t.valueRows[k] - expected) <= 3.0,
+                     qPrintable(QStringLiteral("%1: label '%2' at row %3, its value maps to row %4 (plot area %5..%6, axis %7..%8)")
+                                    .arg(what, t.valueLabels[k]).arg(t.valueRows[k]).arg(expected).arg(area.top()).arg(area.bottom())
+                                    .arg(axis->min()).arg(axis->max())));
+        }
+    }
+    // A live plot paints its own time labels: numbers at least 6 px apart, inside the view.
+    if (const auto* chart = qobject_cast<const hsui::SignalChart*>(&view); chart && chart->timeLabelsShown()) {
+        const std::vector<QRectF> rects = chart->timeLabelRects();
+        QVERIFY2(rects.size() == chart->timeTicks().size() + (chart->timeTitle().isEmpty() ? 0 : 1), qPrintable(what));
+        for (std::size_t k = 0; k < chart->timeTicks().size(); ++k) {
+            bool ok = false;
+            chart->timeTicks()[k].label.toDouble(&ok);
+            QVERIFY2(ok, qPrintable(QStringLiteral("%1: time label '%2'").arg(what, chart->timeTicks()[k].label)));
+            QVERIFY2(rects[k].left() >= 0 && rects[k].right() <= chart->width(),
+                     qPrintable(QStringLiteral("%1: time label '%2' leaves the view").arg(what, chart->timeTicks()[k].label)));
+            if (k > 0)
+                QVERIFY2(rects[k].left() >= rects[k - 1].right() + 6,
+                         qPrintable(QStringLiteral("%1: time labels '%2' and '%3' touch").arg(what, chart->timeTicks()[k - 1].label, chart->timeTicks()[k].label)));
+        }
+        if (timeAxis)
+            QVERIFY2(chart->timeTicks().size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks").arg(what)));
+        if (!chart->timeTitle().isEmpty())
+            QVERIFY2(rects.back().left() >= 0 && rects.back().right() <= chart->width() && rects.back().bottom() <= chart->height(),
+                     qPrintable(QStringLiteral("%1: the time title is cut").arg(what)));
+    } else if (timeAxis) {
         QVERIFY2(t.timeLabels.size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t))));
+    }
 }
 
 } // namespace

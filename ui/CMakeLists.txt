@@ -19,6 +19,7 @@ add_library(hs_ui STATIC
   plot/axisticks.cpp plot/axisticks.hpp
   plot/windowdigest.cpp plot/windowdigest.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp
+  plot/layeredchartview.cpp plot/layeredchartview.hpp
   plot/band.hpp plot/signalchart.cpp plot/signalchart.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
   plot/xychart.cpp plot/xychart.hpp

@@ -102,11 +102,14 @@ ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> sampl
 }
 
 namespace {
+int g_renderingToFile = 0;
+
 // Hides the screen-only children of a widget while it is rendered into a file.
 class ScreenOnlyHidden {
 public:
     explicit ScreenOnlyHidden(QWidget& widget)
     {
+        ++g_renderingToFile;
         for (QWidget* child : widget.findChildren<QWidget*>())
             if (child->property(screenOnlyProperty).toBool() && child->isVisible()) {
                 child->setVisible(false);
@@ -115,6 +118,7 @@ public:
     }
     ~ScreenOnlyHidden()
     {
+        --g_renderingToFile;
         for (QWidget* child : m_hidden)
             child->setVisible(true);
     }
@@ -125,6 +129,11 @@ private:
     std::vector<QWidget*> m_hidden;
 };
 } // namespace
+
+bool renderingToFile()
+{
+    return g_renderingToFile > 0;
+}
 
 ExportResult exportPng(const QString& path, QWidget& widget, double minimumScale)
 {

@@ -39,6 +39,11 @@ ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> sampl
 // A widget whose property screenOnlyProperty is true (a hint on the mouse) is left out of the
 // images. A PNG has at least twice the widget's pixels (crisp on a slide or a HiDPI screen).
 inline constexpr char screenOnlyProperty[] = "hs_screenOnly";
+
+// True while a widget is being rendered into a file (exportPng, exportSvg, the --screenshot of
+// the GUI): a view that reuses an image of itself on screen paints the ordinary way then, at the
+// file's resolution and, for SVG, as vectors.
+bool renderingToFile();
 inline constexpr double minimumPngScale = 2.0;
 ExportResult exportPng(const QString& path, QWidget& widget, double minimumScale = minimumPngScale);
 ExportResult exportSvg(const QString& path, QWidget& widget);

@@ -27,7 +27,7 @@
 namespace hsui {
 
 
-SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
+SignalChart::SignalChart(QWidget* parent) : LayeredChartView(parent)
 {
     auto* chart = new QChart();
     chart->legend()->hide();
@@ -38,12 +38,25 @@ SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
     chart->layout()->setContentsMargins(0, 0, 0, 0);
     m_timeAxis = new QValueAxis(chart);
     m_valueAxis = new QValueAxis(chart);
+    // Qt Charts' time axis stands still and draws nothing: the time grid, ticks and labels
+    // scroll with the window and are painted in drawForeground.
+    // Its labels and title keep their room in Qt Charts' layout (hidden, Qt Charts 6.4 lays the
+    // value axis' grid out against a different height than the plot area it reports), unseen.
     m_timeAxis->setLabelsVisible(false);
-    setAxisTicks(m_timeAxis, 0.0, 100.0, 10);
+    m_timeAxis->setLabelsBrush(Qt::transparent);
+    m_timeAxis->setTitleBrush(Qt::transparent);
+    m_timeAxis->setGridLineVisible(false);
+    m_timeAxis->setMinorGridLineVisible(false);
+    m_timeAxis->setLineVisible(false);
+    m_timeAxis->setTickType(QValueAxis::TicksFixed);
+    m_timeAxis->setTickCount(2);
+    m_timeAxis->setRange(m_t0, m_t1);
     setAxisTicks(m_valueAxis, -1.0, 1.0, 4);
     chart->addAxis(m_timeAxis, Qt::AlignBottom);
     chart->addAxis(m_valueAxis, Qt::AlignLeft);
     setChart(chart);
+    watchChart();
+    watchAxis(m_valueAxis);
     setRenderHint(QPainter::Antialiasing, false);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
@@ -54,6 +67,7 @@ SignalChart::SignalChart(QWidget* parent) : QChartView(parent)
     // Low enough that four plots and the friction views fit a 1280x720 screen.
     setMinimumHeight(minimumPlotHeight);
     setSeriesCount(1);
+    updateTimeTicks();
 }
 
 void SignalChart::setSeriesCount(int count)
@@ -100,7 +114,7 @@ void SignalChart::drawCurves(QPainter* painter, const QRectF& area)
     // window. The same mapping as the grid's (plot area and axis ranges) puts every point, and
     // the threshold lines, exactly at their values; a cosmetic one-pixel pen without antialiasing
     // takes the raster engine's fast line path.
-    const double t0 = m_timeAxis->min(), t1 = m_timeAxis->max();
+    const double t0 = m_t0, t1 = m_t1;
     const double v0 = m_valueAxis->min(), v1 = m_valueAxis->max();
     if (!(t1 > t0) || !(v1 > v0))
         return;
@@ -126,19 +140,54 @@ void SignalChart::drawCurves(QPainter* painter, const QRectF& area)
 
 void SignalChart::setTimeRange(double from, double to)
 {
-    // About ten intervals, fewer in a narrow plot (room for labels such as "-0.110").
-    setAxisTicks(m_timeAxis, from, to, ticksForLength(plotWidth(), 75, 10));
+    if (!(to > from) || !std::isfinite(from) || !std::isfinite(to))
+        return;
+    if (from == m_t0 && to == m_t1)
+        return;
+    m_t0 = from;
+    m_t1 = to;
+    updateTimeTicks();
+    syncScene();
+    viewport()->update();
+}
+
+void SignalChart::updateTimeTicks()
+{
+    // The tick rule of every value axis (axisticks.hpp): about ten intervals, fewer in a narrow
+    // plot (room for labels such as "-0.110"), round multiples of the interval.
+    m_timeTicks.clear();
+    const double interval = style::tickInterval(m_t0, m_t1, ticksForLength(plotWidth(), 75, 10));
+    if (!(interval > 0) || !std::isfinite(interval))
+        return;
+    const int decimals = style::tickDecimals(interval);
+    const double first = std::ceil(m_t0 / interval - 1e-9);
+    const int count = style::ticksInside(m_t0, m_t1, interval);
+    for (int k = 0; k < count && k < 1000; ++k) {
+        const double t = (first + k) * interval;
+        // + 0.0: never "-0.000"
+        m_timeTicks.push_back({t, QString::number(t + 0.0, 'f', decimals)});
+    }
+}
+
+void SignalChart::syncScene()
+{
+    // Frozen runs (a family, a reference) are Qt Charts series mapped through its time axis.
+    if (chart()->series().isEmpty() || (m_timeAxis->min() == m_t0 && m_timeAxis->max() == m_t1))
+        return;
+    m_timeAxis->setRange(m_t0, m_t1);
 }
 
 void SignalChart::setTimeAxisVisible(bool visible, const QString& title)
 {
     m_timeLabels = visible;
+    m_timeTitle = title;
     // The plot with the time labels keeps the same room for its curve as the others.
     setMinimumHeight(minimumPlotHeight + (visible ? bottomMarginWithLabels - bottomMargin : 0));
     m_timeAxis->setLabelsVisible(visible);
     m_timeAxis->setTitleVisible(visible);
     m_timeAxis->setTitleText(title);
     layoutPlotArea();
+    viewport()->update();
 }
 
 void SignalChart::setValueTitle(const QString& title)
@@ -155,6 +204,8 @@ void SignalChart::fitValueTitle()
     const QFontMetricsF fm(m_valueAxis->titleFont());
     const double room = chart()->plotArea().height() - 4;
     m_titleInPlot = fm.horizontalAdvance(m_valueTitle) > room;
+    if (m_valueAxis->isTitleVisible() != !m_titleInPlot || m_valueAxis->titleText() != m_valueTitle)
+        markSceneStale();
     m_valueAxis->setTitleVisible(!m_titleInPlot);
     if (m_valueAxis->titleText() != m_valueTitle)
         m_valueAxis->setTitleText(m_valueTitle);
@@ -231,33 +282,93 @@ void SignalChart::layoutPlotArea()
     const QSizeF size = chart()->size();
     chart()->setPlotArea(QRectF(leftMargin, topMargin + legend, std::max(10.0, size.width() - leftMargin - rightMargin),
                                 std::max(10.0, size.height() - topMargin - legend - bottom)));
+    // Qt Charts 6.4 keeps the axes laid out for the previous plot area until something else
+    // changes (the time axis used to change on every frame, now nothing does), and a range set
+    // before the next layout pass is laid out against the old area: lay out at once.
+    chart()->layout()->invalidate();
+    chart()->layout()->activate();
     fitValueTitle();
+    updateTimeTicks();
 }
 
 void SignalChart::resizeEvent(QResizeEvent* event)
 {
-    QChartView::resizeEvent(event);
+    LayeredChartView::resizeEvent(event);
     layoutPlotArea();
 }
 
 double SignalChart::timeAt(double x) const
 {
     const QRectF area = chart()->plotArea();
-    return m_timeAxis->min() + (x - area.left()) / area.width() * (m_timeAxis->max() - m_timeAxis->min());
+    return m_t0 + (x - area.left()) / area.width() * (m_t1 - m_t0);
 }
 
 double SignalChart::xAt(double t) const
 {
     const QRectF area = chart()->plotArea();
-    const double span = m_timeAxis->max() - m_timeAxis->min();
-    return area.left() + (span > 0 ? (t - m_timeAxis->min()) / span : 0.0) * area.width();
+    const double span = m_t1 - m_t0;
+    return area.left() + (span > 0 ? (t - m_t0) / span : 0.0) * area.width();
+}
+
+std::vector<QRectF> SignalChart::timeLabelRects() const
+{
+    std::vector<QRectF> rects;
+    if (!m_timeLabels)
+        return rects;
+    const QRectF area = chart()->plotArea();
+    const QFontMetricsF labels(m_valueAxis->labelsFont());
+    for (const TimeTick& tick : m_timeTicks) {
+        const double w = labels.horizontalAdvance(tick.label);
+        rects.emplace_back(xAt(tick.t) - w / 2, area.bottom() + 5, w, labels.height());
+    }
+    if (!m_timeTitle.isEmpty()) {
+        const QFontMetricsF title(m_valueAxis->titleFont());
+        const double w = title.horizontalAdvance(m_timeTitle);
+        rects.emplace_back(area.center().x() - w / 2, area.bottom() + 5 + labels.height() + 2, w, title.height());
+    }
+    return rects;
+}
+
+void SignalChart::drawTimeAxis(QPainter* painter, const QRectF& area)
+{
+    // The grid in the value axis' grid pen, the axis line and tick marks in its line pen, the
+    // labels and title in its fonts: the same look as Qt Charts' axes.
+    painter->save();
+    QPen grid = m_valueAxis->gridLinePen();
+    grid.setCosmetic(true);
+    painter->setPen(grid);
+    for (const TimeTick& tick : m_timeTicks) {
+        const double x = std::round(xAt(tick.t)) + 0.5;
+        painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+    }
+    QPen line = m_valueAxis->linePen();
+    line.setCosmetic(true);
+    painter->setPen(line);
+    painter->drawLine(area.bottomLeft(), area.bottomRight());
+    if (m_timeLabels) {
+        for (const TimeTick& tick : m_timeTicks) {
+            const double x = std::round(xAt(tick.t)) + 0.5;
+            painter->drawLine(QPointF(x, area.bottom()), QPointF(x, area.bottom() + 4));
+        }
+        const std::vector<QRectF> rects = timeLabelRects();
+        painter->setFont(m_valueAxis->labelsFont());
+        painter->setPen(m_valueAxis->labelsBrush().color());
+        for (std::size_t k = 0; k < m_timeTicks.size() && k < rects.size(); ++k)
+            painter->drawText(rects[k], Qt::AlignCenter, m_timeTicks[k].label);
+        if (!m_timeTitle.isEmpty() && rects.size() > m_timeTicks.size()) {
+            painter->setFont(m_valueAxis->titleFont());
+            painter->setPen(m_valueAxis->titleBrush().color());
+            painter->drawText(rects.back(), Qt::AlignCenter, m_timeTitle);
+        }
+    }
+    painter->restore();
 }
 
 void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
 {
-    QChartView::drawForeground(painter, rect);
-    ++m_paints;
+    LayeredChartView::drawForeground(painter, rect);
     const QRectF area = chart()->plotArea();
+    drawTimeAxis(painter, area);
     painter->save();
     painter->setClipRect(area);
     painter->setPen(Qt::NoPen);
@@ -362,7 +473,7 @@ void SignalChart::mouseMoveEvent(QMouseEvent* event)
         m_mouseX = std::nan("");
         emit cursorLeft();
     }
-    QChartView::mouseMoveEvent(event);
+    LayeredChartView::mouseMoveEvent(event);
 }
 
 double SignalChart::hoverTime() const
@@ -374,7 +485,7 @@ void SignalChart::leaveEvent(QEvent* event)
 {
     m_mouseX = std::nan("");
     emit cursorLeft();
-    QChartView::leaveEvent(event);
+    LayeredChartView::leaveEvent(event);
 }
 
 void SignalChart::wheelEvent(QWheelEvent* event)

@@ -1,14 +1,20 @@
-// One live plot: a QChartView with one or two line series against time, a fixed plot-area margin
+// One live plot: a QChartView with one or two curves against time, a fixed plot-area margin
 // (so that the four plots stay time-aligned pixel for pixel), and an overlay drawn in the
-// foreground: shaded bands (stuck intervals over the full height, cavitation and end-stop contacts
-// as strips, a family's stuck lanes), and the cursor line. The mouse reports the time under it; the wheel zooms the value
-// axis and switches this plot to a fixed range; the context menu sets a typed range or autoscale.
+// foreground: the time grid, ticks and labels, shaded bands (stuck intervals over the full height,
+// cavitation and end-stop contacts as strips, a family's stuck lanes), the curves and the cursor
+// line.
+//
+// (decision) What scrolls is painted by this class; Qt Charts draws only what stands still (the
+// value axis, its grid and title, and the frozen runs of a family or reference), as the image of
+// LayeredChartView. With Qt Charts' time axis scrolling, every frame re-laid the rich-text labels
+// of four axes and repainted four scenes (docs/performance.md).
 #pragma once
 
 #include "plot/band.hpp"
 #include "plot/decimate.hpp"
 
-#include <QChartView>
+#include "plot/layeredchartview.hpp"
+
 #include <QColor>
 #include <QList>
 #include <QPointF>
@@ -23,7 +29,7 @@ class QValueAxis;
 
 namespace hsui {
 
-class SignalChart : public QChartView {
+class SignalChart : public LayeredChartView {
     Q_OBJECT
 public:
     static constexpr int leftMargin = 84;
@@ -43,6 +49,19 @@ public:
     int seriesCount() const;
     void setTimeRange(double from, double to);
     void setTimeAxisVisible(bool visible, const QString& title);
+    double timeMin() const { return m_t0; }
+    double timeMax() const { return m_t1; }
+    // The time ticks as painted: positions (display time) and labels; the labels are shown only
+    // on the plot with the time axis (setTimeAxisVisible), the grid lines on every plot.
+    struct TimeTick {
+        double t;
+        QString label;
+    };
+    const std::vector<TimeTick>& timeTicks() const { return m_timeTicks; }
+    bool timeLabelsShown() const { return m_timeLabels; }
+    QString timeTitle() const { return m_timeTitle; }
+    // The rectangle of each painted time label and of the title, in view coordinates.
+    std::vector<QRectF> timeLabelRects() const;
     void setValueTitle(const QString& title);
     QString valueTitle() const; // as set, one line
     // True when the plot is too low for the rotated title: it is drawn upright inside the plot.
@@ -67,8 +86,6 @@ public:
     // The display time under a mouse that rests on the plot area, NaN when the mouse is elsewhere:
     // as the window scrolls under a still mouse, the cursor follows the time under it.
     double hoverTime() const;
-    // Number of times the view has been painted (the redraw-rate measurement counts these).
-    quint64 paintCount() const { return m_paints; }
 
 signals:
     void cursorMoved(double displayTime);
@@ -87,6 +104,9 @@ protected:
 private:
     void layoutPlotArea();
     void drawCurves(QPainter* painter, const QRectF& area);
+    void drawTimeAxis(QPainter* painter, const QRectF& area);
+    void updateTimeTicks();
+    void syncScene() override;
     void fitValueTitle();
     double timeAt(double x) const;
     double xAt(double t) const;
@@ -99,7 +119,12 @@ private:
     };
     std::vector<Curve> m_curves;
     QPolygonF m_polyline; // reused between frames
+    // Qt Charts' time axis draws nothing; it follows the window only while frozen runs (series)
+    // are attached to it, which Qt Charts maps through it.
     QValueAxis* m_timeAxis = nullptr;
+    double m_t0 = 0.0, m_t1 = 100.0;
+    std::vector<TimeTick> m_timeTicks;
+    QString m_timeTitle;
     QValueAxis* m_valueAxis = nullptr;
     bool m_timeLabels = false;
     bool m_autoscale = true;
@@ -109,7 +134,6 @@ private:
     double m_mouseX = std::nan("");
     QString m_valueTitle;
     bool m_titleInPlot = false;
-    quint64 m_paints = 0;
 };
 
 } // namespace hsui

@@ -8,17 +8,18 @@
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLegendMarker>
-#include <QLineSeries>
+#include <QPainter>
 #include <QStringList>
-#include <QScatterSeries>
 #include <QValueAxis>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_set>
 
 namespace hsui {
 
-XYChart::XYChart(QWidget* parent) : QChartView(parent)
+XYChart::XYChart(QWidget* parent) : LayeredChartView(parent)
 {
     auto* chart = new QChart();
     chart->setMargins(QMargins(4, 4, 8, 4));
@@ -41,59 +42,152 @@ XYChart::XYChart(QWidget* parent) : QChartView(parent)
     chart->addAxis(m_x, Qt::AlignBottom);
     chart->addAxis(m_y, Qt::AlignLeft);
     setChart(chart);
-    // Few points per series: antialiased curves cost little here.
+    watchChart();
+    watchAxis(m_x);
+    watchAxis(m_y);
     setRenderHint(QPainter::Antialiasing, true);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     setMinimumSize(160, 120);
 }
 
-int XYChart::adopt(QXYSeries* series)
-{
-    chart()->addSeries(series);
-    series->attachAxis(m_x);
-    series->attachAxis(m_y);
-    m_series.append(series);
-    return static_cast<int>(m_series.size()) - 1;
-}
-
 int XYChart::addLine(const QString& name, const QColor& color, double width, Qt::PenStyle style)
 {
-    auto* series = new QLineSeries(chart());
-    series->setName(name);
-    QPen pen(color, width, style, Qt::RoundCap, Qt::RoundJoin);
-    series->setPen(pen);
-    return adopt(series);
+    Curve c;
+    c.name = name;
+    c.color = color;
+    c.size = width;
+    c.style = style;
+    m_curves.push_back(std::move(c));
+    return static_cast<int>(m_curves.size()) - 1;
 }
 
 int XYChart::addMarkers(const QString& name, const QColor& color, double size)
 {
-    auto* series = new QScatterSeries(chart());
-    series->setName(name);
-    series->setMarkerShape(QScatterSeries::MarkerShapeCircle);
-    series->setMarkerSize(size);
-    series->setColor(color);
-    series->setBorderColor(color.darker(140));
-    return adopt(series);
+    Curve c;
+    c.name = name;
+    c.color = color;
+    c.markers = true;
+    c.size = size;
+    m_curves.push_back(std::move(c));
+    return static_cast<int>(m_curves.size()) - 1;
 }
 
 void XYChart::replace(int index, const QList<QPointF>& points)
 {
-    if (QXYSeries* series = m_series.value(index))
-        series->replace(points);
+    if (index < 0 || static_cast<std::size_t>(index) >= m_curves.size())
+        return;
+    m_curves[static_cast<std::size_t>(index)].points = points;
+    viewport()->update();
 }
 
 QList<QPointF> XYChart::points(int index) const
 {
-    if (const QXYSeries* series = m_series.value(index))
-        return series->points();
-    return {};
+    if (index < 0 || static_cast<std::size_t>(index) >= m_curves.size())
+        return {};
+    return m_curves[static_cast<std::size_t>(index)].points;
+}
+
+QPointF XYChart::mapToView(QPointF value) const
+{
+    const QRectF area = chart()->plotArea();
+    const double sx = area.width() / std::max(1e-300, m_x->max() - m_x->min());
+    const double sy = area.height() / std::max(1e-300, m_y->max() - m_y->min());
+    return {area.left() + (value.x() - m_x->min()) * sx, area.top() + (m_y->max() - value.y()) * sy};
+}
+
+void XYChart::drawLine(QPainter* painter, const QList<QPointF>& points, const QPen& pen, double cell)
+{
+    painter->setPen(pen);
+    painter->setBrush(Qt::NoBrush);
+    if (cell <= 0) {
+        m_run.resize(points.size());
+        for (qsizetype i = 0; i < points.size(); ++i)
+            m_run[i] = mapToView(points[i]);
+        painter->drawPolyline(m_run);
+        m_segmentsDrawn += static_cast<int>(std::max<qsizetype>(0, points.size() - 1));
+        return;
+    }
+    // Each pair of neighbouring cells is stroked once; runs of new segments are one polyline.
+    const QRectF area = chart()->plotArea();
+    const auto cellOf = [&](QPointF p) {
+        const auto cx = static_cast<std::uint64_t>(std::clamp((p.x() - area.left()) / cell + 1024.0, 0.0, 65535.0));
+        const auto cy = static_cast<std::uint64_t>(std::clamp((p.y() - area.top()) / cell + 1024.0, 0.0, 65535.0));
+        return (cx << 16) | cy;
+    };
+    std::unordered_set<std::uint64_t> drawn;
+    m_run.clear();
+    std::uint64_t last = 0;
+    QPointF previous;
+    bool have = false;
+    const auto flush = [&] {
+        if (m_run.size() >= 2) {
+            painter->drawPolyline(m_run);
+            m_segmentsDrawn += static_cast<int>(m_run.size() - 1);
+        }
+        m_run.clear();
+    };
+    for (const QPointF& value : points) {
+        const QPointF p = mapToView(value);
+        const std::uint64_t c = cellOf(p);
+        if (have && c == last)
+            continue; // within the cell of the previous point
+        if (have) {
+            const std::uint64_t key = c < last ? (c << 32) | last : (last << 32) | c;
+            if (drawn.insert(key).second) {
+                if (m_run.isEmpty())
+                    m_run.append(previous);
+                m_run.append(p);
+            } else {
+                flush(); // drawn before: a new run may start at p
+            }
+        }
+        previous = p;
+        last = c;
+        have = true;
+    }
+    flush();
+}
+
+void XYChart::drawForeground(QPainter* painter, const QRectF& rect)
+{
+    LayeredChartView::drawForeground(painter, rect);
+    m_segmentsDrawn = 0;
+    const QRectF area = chart()->plotArea();
+    if (!(m_x->max() > m_x->min()) || !(m_y->max() > m_y->min()))
+        return;
+    painter->save();
+    painter->setClipRect(area.adjusted(-1, -1, 1, 1));
+    painter->setRenderHint(QPainter::Antialiasing, true);
+    for (const Curve& c : m_curves) {
+        if (c.points.isEmpty())
+            continue;
+        if (c.markers) {
+            painter->setPen(QPen(c.color.darker(140), 1.0));
+            painter->setBrush(c.color);
+            const double r = 0.5 * c.size;
+            for (const QPointF& value : c.points)
+                painter->drawEllipse(mapToView(value), r, r);
+            continue;
+        }
+        if (c.points.size() < 2)
+            continue;
+        if (c.size > 1.5) {
+            drawLine(painter, c.points, QPen(c.color, c.size, c.style, Qt::RoundCap, Qt::RoundJoin), 0.5 * c.size);
+        } else {
+            QPen pen(c.color, 1.0, c.style, Qt::RoundCap, Qt::RoundJoin);
+            pen.setCosmetic(true);
+            drawLine(painter, c.points, pen, 0.0);
+        }
+    }
+    painter->restore();
 }
 
 void XYChart::setAxisTitles(const QString& x, const QString& y)
 {
     m_x->setTitleText(x);
     m_y->setTitleText(y);
+    markSceneStale();
 }
 
 void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
@@ -135,7 +229,7 @@ double XYChart::yMax() const { return m_y->max(); }
 
 void XYChart::resizeEvent(QResizeEvent* event)
 {
-    QChartView::resizeEvent(event);
+    LayeredChartView::resizeEvent(event);
     const QSizeF size = plotSize();
     setAxisTicks(m_x, m_x->min(), m_x->max(), ticksForLength(size.width(), 60, 5));
     setAxisTicks(m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
@@ -144,11 +238,9 @@ void XYChart::resizeEvent(QResizeEvent* event)
 QString XYChart::legendHtml() const
 {
     QStringList items;
-    for (const QXYSeries* series : m_series)
-        if (!series->name().isEmpty()) {
-            const QColor c = series->type() == QAbstractSeries::SeriesTypeScatter ? series->color() : series->pen().color();
-            items << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(c.name(), series->name().toHtmlEscaped());
-        }
+    for (const Curve& c : m_curves)
+        if (!c.name.isEmpty())
+            items << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(c.color.name(), c.name.toHtmlEscaped());
     return items.join(QStringLiteral(" &nbsp; "));
 }
 

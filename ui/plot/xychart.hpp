@@ -1,23 +1,33 @@
-// A small x-y plot for the friction views (friction against velocity, the phase portrait): line
-// series and marker series against two value axes, added in drawing order (first added is drawn
-// lowest), each fed with one replace() per frame. The axes follow the data with the same hysteresis
+// A small x-y plot for the friction views (friction against velocity, the phase portrait): lines
+// and markers against two value axes, added in drawing order (first added is drawn lowest), each
+// fed with one replace() per frame. Qt Charts draws the axes (as LayeredChartView's image); the
+// lines and markers are painted here: a Qt Charts series strokes a hit-test shape on every
+// replace() and strokes a wide antialiased pen through every point, which cost a third of the GUI
+// thread at a long window. A line wider than 1.5 px is drawn once through each pair of grid cells
+// of half its width (a trajectory that goes round the same loop a thousand times is stroked once
+// per cell, looking the same); a thinner one is a one-pixel cosmetic line (the raster engine's
+// fast path). The axes follow the data with the same hysteresis
 // as the time plots: grow at once, shrink only when the data fill less than half of an axis. The
 // API names no Qt Charts type, so the views that use it stay free of Qt Charts.
 #pragma once
 
 #include "plot/decimate.hpp"
 
-#include <QChartView>
+#include "plot/layeredchartview.hpp"
+
 #include <QColor>
 #include <QList>
 #include <QPointF>
+#include <QPolygonF>
+#include <QString>
 
-class QXYSeries;
+#include <vector>
+
 class QValueAxis;
 
 namespace hsui {
 
-class XYChart : public QChartView {
+class XYChart : public LayeredChartView {
     Q_OBJECT
 public:
     explicit XYChart(QWidget* parent = nullptr);
@@ -38,6 +48,10 @@ public:
     double yMax() const;
     // Plot-area size in pixels (the trajectory decimation uses it).
     QSizeF plotSize() const;
+    // Where a point in axis units is drawn, in view coordinates.
+    QPointF mapToView(QPointF value) const;
+    // Line segments stroked in the last paint (the pixel-cell rule keeps it bounded).
+    int segmentsDrawn() const { return m_segmentsDrawn; }
     // The legend of the named series as rich text for a word-wrapped label beside the chart (Qt
     // Charts' own legend cuts its names to "char..." in a narrow chart, and is not shown).
     QString legendHtml() const;
@@ -45,13 +59,23 @@ public:
 protected:
     // The tick count follows the plot's size: a narrower plot gets fewer labels, never cut ones.
     void resizeEvent(QResizeEvent* event) override;
+    void drawForeground(QPainter* painter, const QRectF& rect) override;
 
 private:
-    // Attach a new series to the axes and the legend; its index.
-    int adopt(QXYSeries* series);
     void fitAxis(QValueAxis* axis, Range range, bool symmetric);
+    void drawLine(QPainter* painter, const QList<QPointF>& points, const QPen& pen, double cell);
 
-    QList<QXYSeries*> m_series;
+    struct Curve {
+        QString name;
+        QColor color;
+        bool markers = false;
+        double size = 1.0; // pen width or marker diameter, px
+        Qt::PenStyle style = Qt::SolidLine;
+        QList<QPointF> points;
+    };
+    std::vector<Curve> m_curves;
+    QPolygonF m_run; // reused between paints
+    int m_segmentsDrawn = 0;
     QValueAxis* m_x = nullptr;
     QValueAxis* m_y = nullptr;
 };

@@ -3,6 +3,11 @@
 
 #include <QTimer>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
+
 #include <algorithm>
 #include <exception>
 
@@ -35,6 +40,14 @@ SimWorker::~SimWorker() = default;
 
 void SimWorker::start()
 {
+    // (decision) The model thread yields to the GUI thread when both want a core: at max speed
+    // it would otherwise take the time the frames need (on this 2-vCPU machine two busy threads
+    // get about 0.7 of a core each), and the plots would fall below 60 frames/s. Nice 5 gives
+    // the GUI thread about three times the model's share under contention and costs nothing
+    // when a core is free (docs/performance.md).
+#ifdef __linux__
+    setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 5);
+#endif
     m_timer = new QTimer(this);
     m_timer->setTimerType(Qt::PreciseTimer);
     m_timer->setInterval(pacedIntervalMs);
