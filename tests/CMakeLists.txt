@@ -52,6 +52,7 @@ hs_add_test(tst_gui_responsive SOURCES tst_gui_responsive.cpp LIBS hs_ui Qt6::Wi
 hs_add_test(tst_gui_study SOURCES tst_gui_study.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
 add_dependencies(tst_gui_study hydroservo-cli)
 hs_add_test(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS hs_ui Qt6::Widgets)
+hs_add_test(tst_gui_charts SOURCES tst_gui_charts.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
 hs_add_test(tst_gui_layout SOURCES tst_gui_layout.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
 hs_add_test(tst_gui_input SOURCES tst_gui_input.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_window_digest SOURCES tst_window_digest.cpp LIBS hs_ui)

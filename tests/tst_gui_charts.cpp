@@ -1,0 +1,158 @@
+// The two layers of the live charts (plot/layeredchartview.hpp): Qt Charts' part is rendered again
+// only when it changes, not on every frame, and a file gets the ordinary painting; and the friction
+// views' own line painting (plot/xychart.hpp): a wide line that goes round the same loop many times
+// is stroked about once per loop and looks the same, a thin one keeps every segment, and a point
+// is drawn where the axes put it.
+#include "plot/signalchart.hpp"
+#include "plot/xychart.hpp"
+
+#include <QApplication>
+#include <QImage>
+#include <QList>
+#include <QPointF>
+#include <QTest>
+
+#include <cmath>
+#include <numbers>
+
+using hsui::SignalChart;
+using XYPlot = hsui::XYChart;
+
+namespace {
+
+// n points round an ellipse of radii (0.8, 0.6) about the origin, repeated `loops` times.
+QList<QPointF> loop(int n, int loops)
+{
+    QList<QPointF> out;
+    for (int k = 0; k < loops; ++k)
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * std::numbers::pi * i / n;
+            out.append(QPointF(0.8 * std::cos(a), 0.6 * std::sin(a)));
+        }
+    out.append(QPointF(0.8, 0.0));
+    return out;
+}
+
+// Fraction of the pixels of two equal-sized images that differ by more than `tolerance` in a channel.
+double differingFraction(const QImage& a, const QImage& b, int tolerance)
+{
+    if (a.size() != b.size())
+        return 1.0;
+    qint64 differing = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const QColor p = a.pixelColor(x, y), q = b.pixelColor(x, y);
+            if (std::abs(p.red() - q.red()) > tolerance || std::abs(p.green() - q.green()) > tolerance ||
+                std::abs(p.blue() - q.blue()) > tolerance)
+                ++differing;
+        }
+    return static_cast<double>(differing) / (a.width() * a.height());
+}
+
+} // namespace
+
+class TestGuiCharts : public QObject {
+    Q_OBJECT
+private slots:
+    void wideLineStrokedOncePerCellPair();
+    void thinLineKeepsEverySegment();
+    void pointsDrawnWhereTheAxesPutThem();
+    void stillLayerRenderedOnlyWhenItChanges();
+};
+
+void TestGuiCharts::wideLineStrokedOncePerCellPair()
+{
+    XYPlot chart;
+    chart.resize(320, 260);
+    const int line = chart.addLine(QStringLiteral("recent"), QColor(20, 90, 200, 90), 5.0);
+    chart.fit({-1, 1, true}, {-1, 1, true}, true, true);
+    chart.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&chart));
+
+    chart.replace(line, loop(400, 1));
+    const QImage once = chart.grab().toImage();
+    const int segmentsOnce = chart.segmentsDrawn();
+    chart.replace(line, loop(400, 300));
+    const QImage many = chart.grab().toImage();
+    const int segmentsMany = chart.segmentsDrawn();
+    // 120,000 segments of input: the same loop's cells, stroked once (plus a few at the seam).
+    QVERIFY2(segmentsOnce > 50, qPrintable(QString::number(segmentsOnce)));
+    QVERIFY2(segmentsMany <= segmentsOnce + 10, qPrintable(QStringLiteral("%1 segments for 300 loops, %2 for one").arg(segmentsMany).arg(segmentsOnce)));
+    // And it looks the same: a translucent line is not darkened by going round again.
+    QVERIFY2(differingFraction(once, many, 12) < 0.002, qPrintable(QString::number(differingFraction(once, many, 12))));
+}
+
+void TestGuiCharts::thinLineKeepsEverySegment()
+{
+    XYPlot chart;
+    chart.resize(320, 260);
+    const int line = chart.addLine(QStringLiteral("recent"), Qt::blue, 1.2);
+    chart.fit({-1, 1, true}, {-1, 1, true}, true, true);
+    chart.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&chart));
+    const QList<QPointF> points = loop(400, 3);
+    chart.replace(line, points);
+    chart.grab();
+    QCOMPARE(chart.segmentsDrawn(), static_cast<int>(points.size()) - 1);
+}
+
+void TestGuiCharts::pointsDrawnWhereTheAxesPutThem()
+{
+    XYPlot chart;
+    chart.resize(320, 260);
+    const int markers = chart.addMarkers(QStringLiteral("now"), QColor(220, 30, 30), 10.0);
+    chart.fit({-2, 3, true}, {-1, 5, true});
+    chart.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&chart));
+    QCoreApplication::processEvents();
+    // The axes' corners map to the plot area's corners (the plot size is what the axes span).
+    const QSizeF size = chart.plotSize();
+    const QPointF topLeft = chart.mapToView(QPointF(chart.xMin(), chart.yMax()));
+    const QPointF bottomRight = chart.mapToView(QPointF(chart.xMax(), chart.yMin()));
+    QCOMPARE(bottomRight.x() - topLeft.x(), size.width());
+    QCOMPARE(bottomRight.y() - topLeft.y(), size.height());
+    // A marker at (1, 2) is painted red at its mapped position, and nowhere near the opposite one.
+    chart.replace(markers, {QPointF(1.0, 2.0)});
+    const QImage image = chart.grab().toImage();
+    const QPoint at = chart.mapToView(QPointF(1.0, 2.0)).toPoint() * image.devicePixelRatio();
+    const QColor c = image.pixelColor(at);
+    QVERIFY2(c.red() > 180 && c.green() < 90 && c.blue() < 90, qPrintable(c.name()));
+    const QPoint away = chart.mapToView(QPointF(-1.0, 0.0)).toPoint() * image.devicePixelRatio();
+    QVERIFY(image.pixelColor(away).red() < 180 || image.pixelColor(away).green() > 90);
+}
+
+void TestGuiCharts::stillLayerRenderedOnlyWhenItChanges()
+{
+    SignalChart chart;
+    chart.resize(600, 200);
+    chart.setValueRange(-1.0, 1.0);
+    chart.setAutoscale(false);
+    chart.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&chart));
+    QTest::qWait(50);
+    // Thirty frames of a scrolling curve: the time axis moves, Qt Charts' part does not.
+    const quint64 renders0 = chart.sceneRenders();
+    const quint64 paints0 = chart.paintCount();
+    for (int frame = 0; frame < 30; ++frame) {
+        QList<QPointF> points;
+        for (int i = 0; i <= 200; ++i)
+            points.append(QPointF(frame + i * 0.5, std::sin(0.1 * (frame + i * 0.5))));
+        chart.setTimeRange(frame, frame + 100.0);
+        chart.replaceSeries(0, points);
+        chart.viewport()->repaint();
+    }
+    QVERIFY(chart.paintCount() - paints0 >= 30);
+    QVERIFY2(chart.sceneRenders() - renders0 <= 3, qPrintable(QString::number(chart.sceneRenders() - renders0)));
+    // The time ticks follow the window: round multiples inside it.
+    QVERIFY(!chart.timeTicks().empty());
+    for (const auto& tick : chart.timeTicks())
+        QVERIFY(tick.t >= chart.timeMin() - 1e-9 && tick.t <= chart.timeMax() + 1e-9);
+    // A new value range is a change of Qt Charts' part: rendered again in the next frame.
+    const quint64 renders1 = chart.sceneRenders();
+    chart.setValueRange(-3.0, 3.0);
+    chart.viewport()->repaint();
+    QVERIFY(chart.sceneRenders() > renders1);
+}
+
+QTEST_MAIN(TestGuiCharts)
+#include "tst_gui_charts.moc"
