@@ -2,6 +2,7 @@
 #pragma once
 
 #include "friction/frictionviews.hpp"
+#include "mainwindow.hpp"
 
 #include <QColor>
 #include <QImage>
@@ -11,6 +12,15 @@
 #include <cmath>
 
 namespace hstest {
+
+// A main window for a test: no saved settings read or written; running from the start or not.
+inline hsui::MainWindowOptions testOptions(bool startRunning = true)
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    o.startRunning = startRunning;
+    return o;
+}
 
 // The +-f_s lines in the painted driving-force plot lie within 2 px of where the axis maps f_s
 // (found in the pixels of the window as painted, in the threshold colour).

@@ -6,6 +6,7 @@
 #include "model_support.hpp"
 #include "units/displayunits.hpp"
 #include "io/exporter.hpp"
+#include "gui_support.hpp"
 #include "mainwindow.hpp"
 #include "params/parameterpanel.hpp"
 #include "plot/plotpanel.hpp"
@@ -43,13 +44,6 @@ void drag(QSlider* slider, int to)
     slider->setSliderDown(false);
 }
 
-MainWindowOptions testOptions()
-{
-    MainWindowOptions o;
-    o.useSettings = false;
-    return o;
-}
-
 // Wait until the model thread runs the parameters the GUI last sent.
 bool modelCaughtUp(const hsui::SimController& c)
 {
@@ -74,7 +68,7 @@ private slots:
 
 void TestGui::opensAndReceivesSamples()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.controller().isRunning());
@@ -101,7 +95,7 @@ void TestGui::sliderChangesExactlyThatParameter()
 {
     QFETCH(QString, key);
     QFETCH(int, position);
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     QTRY_VERIFY(w.controller().samplesReceived() > 5);
     QTRY_VERIFY(modelCaughtUp(w.controller()));
@@ -126,7 +120,7 @@ void TestGui::sliderChangesExactlyThatParameter()
 
 void TestGui::frictionOrderKeptWhileDragging()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const int coulomb = specIndex("coulomb");
     const int stiction = specIndex("stiction");
@@ -151,7 +145,7 @@ void TestGui::frictionOrderKeptWhileDragging()
 
 void TestGui::oneDragIsOneUndoStep()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const int mass = specIndex("mass");
     const hs::Parameters start = w.controller().parameters();
@@ -173,7 +167,7 @@ void TestGui::oneDragIsOneUndoStep()
 
 void TestGui::unitSwitchIsConsistent()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     QTRY_VERIFY(w.controller().samplesReceived() > 20);
     w.controller().setRunning(false);
@@ -217,7 +211,7 @@ void TestGui::unitSwitchIsConsistent()
 
 void TestGui::cursorReadsOutEverySignal()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1400, 900);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -249,7 +243,7 @@ void TestGui::cursorReadsOutEverySignal()
 
 void TestGui::plotsExportAsPngAndSvg()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1200, 800);
     w.show();
     QTRY_VERIFY(w.plotPanel().pointsInSeries(0) > 20);

@@ -25,13 +25,6 @@ using hsui::MainWindow;
 
 namespace {
 
-hsui::MainWindowOptions testOptions()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    return o;
-}
-
 using hstest::specIndex;
 
 // A user drag of a parameter slider; returns the value the slider stands for.
@@ -96,7 +89,7 @@ private slots:
 
 void TestGuiFriction::viewsAreADockInTheViewMenu()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     auto* dock = w.findChild<QDockWidget*>(QStringLiteral("friction"));
     QVERIFY(dock);
@@ -111,7 +104,7 @@ void TestGuiFriction::viewsAreADockInTheViewMenu()
 
 void TestGuiFriction::characteristicFollowsParameters()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     QTRY_VERIFY(w.controller().samplesReceived() > 5);
@@ -134,7 +127,7 @@ void TestGuiFriction::characteristicFollowsParameters()
 
 void TestGuiFriction::operatingPointIsNewestSample()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     const hsui::History& history = w.controller().history();
@@ -158,7 +151,7 @@ void TestGuiFriction::operatingPointIsNewestSample()
 
 void TestGuiFriction::drivingForceAgainstThreshold()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     QTRY_VERIFY(w.controller().samplesReceived() > 5);
@@ -186,7 +179,7 @@ void TestGuiFriction::drivingForceAgainstThreshold()
 // +-0.18; this test, offscreen, did not reproduce that case, which was found by looking.)
 void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1500, 900);
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
@@ -199,7 +192,7 @@ void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
 
 void TestGuiFriction::referenceIsASnapshot()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QVERIFY(!reference.pinned());
@@ -242,7 +235,7 @@ void TestGuiFriction::referenceIsASnapshot()
 
 void TestGuiFriction::referenceLabelNamesTheChange()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QTRY_VERIFY(w.controller().history().size() > 20);
@@ -256,7 +249,7 @@ void TestGuiFriction::referenceLabelNamesTheChange()
 
 void TestGuiFriction::clearingRemovesReference()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QVERIFY(!reference.clearAction()->isEnabled());

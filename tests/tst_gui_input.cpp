@@ -9,6 +9,7 @@
 //  - After Enter the focus leaves the field, and the shortcuts (Ctrl+U, Space) work; a field with
 //    an uncommitted edit keeps its editing keys.
 #include "controls/controlbar.hpp"
+#include "gui_support.hpp"
 #include "mainwindow.hpp"
 #include "model_support.hpp"
 #include "params/parameterpanel.hpp"
@@ -45,14 +46,6 @@ namespace {
 QString statusMessage(const MainWindow& w)
 {
     return w.statusBar()->toolTip();
-}
-
-hsui::MainWindowOptions testOptions()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    o.startRunning = false;
-    return o;
 }
 
 // What a user does: click into the field, select its text, type, press Enter.
@@ -107,7 +100,7 @@ void TestGuiInput::outOfRangeIsRefusedAtTheField_data()
 void TestGuiInput::outOfRangeIsRefusedAtTheField()
 {
     QFETCH(QString, typed);
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowActive(&w));
     const hs::Parameters before = w.controller().parameters();
@@ -139,7 +132,7 @@ void TestGuiInput::outOfRangeIsRefusedAtTheField()
 
 void TestGuiInput::stictionBelowCoulombIsRefusedAsInTheCli()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowActive(&w));
     const hs::Parameters before = w.controller().parameters();
@@ -170,7 +163,7 @@ void TestGuiInput::stictionBelowCoulombIsRefusedAsInTheCli()
 
 void TestGuiInput::refusalSpeaksTheShownUnits()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowActive(&w));
     w.controlBar().physicalUnitsAction()->setChecked(true);
@@ -195,7 +188,7 @@ void TestGuiInput::refusalSpeaksTheShownUnits()
 
 void TestGuiInput::typedValueChangesOnlyItsParameter()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowActive(&w));
     hs::Parameters expected = w.controller().parameters();
@@ -214,7 +207,7 @@ void TestGuiInput::typedValueChangesOnlyItsParameter()
 
 void TestGuiInput::frictionSliderSaysWhatFollowed()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QSlider* stiction = w.parameterPanel().slider(specIndex("stiction"));
     stiction->setSliderDown(true);
@@ -229,7 +222,7 @@ void TestGuiInput::frictionSliderSaysWhatFollowed()
 
 void TestGuiInput::presetsSetTheViewTheyShow()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
 
@@ -287,7 +280,7 @@ void TestGuiInput::nextSessionSweepsTheScenarioDuration()
 
 void TestGuiInput::shortcutsWorkAfterEnter()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowActive(&w));
     auto* window = w.controlBar().findChild<ValueSpinBox*>();

@@ -35,13 +35,6 @@ using hsui::MainWindow;
 
 namespace {
 
-hsui::MainWindowOptions testOptions()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    return o;
-}
-
 // The text items Qt Charts draws for a chart: tick labels and axis titles.
 struct ChartTexts {
     QStringList valueLabels; // left of the plot area, upright
@@ -188,7 +181,7 @@ void TestGuiLayout::fitsTheScreen()
 {
     QFETCH(QSize, size);
     QFETCH(bool, physical);
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(size);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -240,7 +233,7 @@ void TestGuiLayout::speedReadsAsANumber()
     QCOMPARE(hsui::formatSpeed(0.02), QStringLiteral("0.02x"));
     QCOMPARE(hsui::formatSpeed(24.31), QStringLiteral("24.3x"));
     QCOMPARE(hsui::formatSpeed(123.4), QStringLiteral("123x"));
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     w.controlBar().setSpeed(1000.0);
     const auto labels = w.controlBar().findChildren<QLabel*>();
@@ -249,7 +242,7 @@ void TestGuiLayout::speedReadsAsANumber()
 
 void TestGuiLayout::cursorFollowsTheTimeUnderAStillMouse()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1280, 720);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));

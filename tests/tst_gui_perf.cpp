@@ -7,6 +7,7 @@
 // window and the max-speed rows.
 #include "controls/controlbar.hpp"
 #include "model_support.hpp"
+#include "gui_support.hpp"
 #include "mainwindow.hpp"
 #include "params/parameterpanel.hpp"
 #include "plot/plotpanel.hpp"
@@ -28,13 +29,6 @@ using hsui::MainWindow;
 namespace {
 
 using hstest::specIndex;
-
-hsui::MainWindowOptions options()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    return o;
-}
 
 double seconds()
 {
@@ -92,7 +86,7 @@ void TestGuiPerf::redrawRate()
 {
     QFETCH(double, window);
     QFETCH(double, speed);
-    MainWindow w(options());
+    MainWindow w(hstest::testOptions());
     w.resize(1500, 900);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -146,7 +140,7 @@ void TestGuiPerf::sliderLatency()
 {
     QFETCH(bool, maxSpeed);
     QFETCH(double, speed);
-    MainWindow w(options());
+    MainWindow w(hstest::testOptions());
     w.resize(1500, 900);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));

@@ -10,6 +10,7 @@
 #include "plot/familyoverlay.hpp"
 #include "plot/frequencychart.hpp"
 #include "study/frequencywindow.hpp"
+#include "gui_support.hpp"
 #include "mainwindow.hpp"
 #include "presets.hpp"
 #include "plot/plotpanel.hpp"
@@ -47,14 +48,6 @@
 using hsui::MainWindow;
 
 namespace {
-
-hsui::MainWindowOptions testOptions()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    o.startRunning = false;
-    return o;
-}
 
 // The same samples, bit for bit, in the plotted signals and the mode.
 bool sameSamples(std::span<const hs::Sample> a, std::span<const hs::Sample> b)
@@ -107,7 +100,7 @@ private slots:
 
 void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     hsui::SweepDialog& dialog = w.sweepDialog();
@@ -144,7 +137,7 @@ void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
 
 void TestGuiStudy::cancelStopsAndKeepsTheFamily()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     hsui::SweepDialog& dialog = w.sweepDialog();
     QSignalSpy finished(&dialog.runner(), &hsui::StudyRunner::finished);
@@ -186,7 +179,7 @@ void TestGuiStudy::badValueIsRefused()
     QFETCH(QString, key);
     QFETCH(QString, values);
     QFETCH(QString, mentions);
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     hsui::SweepDialog& dialog = w.sweepDialog();
     QVERIFY(dialog.setParameter(key));
     dialog.setValuesText(values);
@@ -200,7 +193,7 @@ void TestGuiStudy::badValueIsRefused()
 
 void TestGuiStudy::familyPresetDrawsItsMembers()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.loadPreset(QStringLiteral("fig07")));
@@ -229,7 +222,7 @@ void TestGuiStudy::familyPresetDrawsItsMembers()
 
 void TestGuiStudy::clearFamilyRemovesTheCurves()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     hsui::SweepDialog& dialog = w.sweepDialog();
     dialog.setParameter(QStringLiteral("coulomb"));
@@ -246,7 +239,7 @@ void TestGuiStudy::clearFamilyRemovesTheCurves()
 
 void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     hsui::FrequencyWindow& fw = w.frequencyWindow();
     const hs::Parameters base = w.controller().parameters();
     QVERIFY(fw.baseParameters() == base);
@@ -284,7 +277,7 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
 // same summary.csv (hs::sweepSummaryCsv) and the same member CSVs, byte for byte.
 void TestGuiStudy::familyExportEqualsCliSweep()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     hsui::SweepDialog& dialog = w.sweepDialog();
     QSignalSpy ready(&dialog, &hsui::SweepDialog::familyReady);
     QVERIFY(dialog.setParameter(QStringLiteral("mass")));
@@ -330,7 +323,7 @@ void TestGuiStudy::familyExportEqualsCliSweep()
 // are not the live run's, and the panel's symbols in both legends. "Whole run" shows it all.
 void TestGuiStudy::familyViewIsTheCliFigures()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(showFig07(w));
     const hs::ScenarioResult preset = hs::loadPreset(HS_PRESET_DIR, "fig07");
@@ -410,7 +403,7 @@ void TestGuiStudy::familyViewIsTheCliFigures()
 // Export figure draws the window the plots show, the members under the panel's labels.
 void TestGuiStudy::exportedFigureShowsTheWindow()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(showFig07(w));
     for (bool whole : {false, true}) {
@@ -437,7 +430,7 @@ void TestGuiStudy::exportedFigureShowsTheWindow()
 // not the preset loaded before it, and its buttons lie inside the visible dock at 1280 x 720.
 void TestGuiStudy::customSweepDescribesItself()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.resize(1280, 720);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -482,7 +475,7 @@ void TestGuiStudy::customSweepDescribesItself()
 // The family legend and the values line give parameter values in the display units.
 void TestGuiStudy::unitSwitchChangesTheLegendNumbers()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(showFig07(w));
     QVERIFY(w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
