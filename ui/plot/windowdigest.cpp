@@ -156,26 +156,15 @@ void WindowDigest::update(const History& history, double length, DigestRequest& 
             runs += static_cast<std::size_t>(c.flag[f].runStarts);
         if (!m_cols.empty() && m_cols.front().flag[f].firstContinues)
             ++runs;
-        if (runs * 3 <= static_cast<std::size_t>(columns)) {
-            for (const Column& c : m_cols) {
-                const FlagColumn& fc = c.flag[f];
-                if (fc.on == 0)
-                    continue;
-                if (!sh.intervals.empty() && fc.firstOn - sh.intervals.back().to < ct)
-                    sh.intervals.back().to = fc.lastOn;
-                else
-                    sh.intervals.push_back({fc.firstOn, fc.lastOn});
-            }
-            sh.weights.assign(sh.intervals.size(), 1.0f);
+        if (shadeAsRuns(runs, columns)) {
+            for (const Column& c : m_cols)
+                if (c.flag[f].on > 0)
+                    appendRun(sh, {c.flag[f].firstOn, c.flag[f].lastOn}, ct);
             continue;
         }
-        for (const Column& c : m_cols) {
-            const FlagColumn& fc = c.flag[f];
-            if (fc.on == 0)
-                continue;
-            sh.intervals.push_back({static_cast<double>(c.k) * ct, static_cast<double>(c.k + 1) * ct});
-            sh.weights.push_back(static_cast<float>(fc.on) / static_cast<float>(c.count));
-        }
+        for (const Column& c : m_cols)
+            appendDensity(sh, {static_cast<double>(c.k) * ct, static_cast<double>(c.k + 1) * ct}, static_cast<std::size_t>(c.flag[f].on),
+                          static_cast<std::size_t>(c.count));
     }
 }
 

@@ -101,27 +101,19 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
     }
     flush();
 
-    // Shading: the runs if they are few enough to see, else the per-column density.
+    // Shading: the runs if they are few enough to see, else the per-column density (decimate.hpp).
     for (std::size_t f = 0; f < nFlags; ++f) {
         Shading& sh = out.shadings[f];
         sh.intervals.clear();
         sh.weights.clear();
-        if (runs[f].size() * 3 <= static_cast<std::size_t>(columns)) {
-            for (const Interval& iv : runs[f]) {
-                if (!sh.intervals.empty() && iv.from - sh.intervals.back().to < columnTime)
-                    sh.intervals.back().to = iv.to;
-                else
-                    sh.intervals.push_back(iv);
-            }
-            sh.weights.assign(sh.intervals.size(), 1.0f);
+        if (shadeAsRuns(runs[f].size(), columns)) {
+            for (const Interval& iv : runs[f])
+                appendRun(sh, iv, columnTime);
             continue;
         }
         for (int c = 0; c < columns; ++c) {
             const std::size_t k = static_cast<std::size_t>(c);
-            if (onCount[f][k] == 0)
-                continue;
-            sh.intervals.push_back({request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime});
-            sh.weights.push_back(static_cast<float>(onCount[f][k]) / static_cast<float>(allCount[k]));
+            appendDensity(sh, {request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime}, onCount[f][k], allCount[k]);
         }
     }
 }

@@ -70,6 +70,35 @@ struct ColumnExtremes {
     double tMin = 0, vMin = 0, tMax = 0, vMax = 0;
     std::uint64_t iMin = 0, iMax = 0; // sample order
 };
+// The shading rule of both decimators (digest() and WindowDigest): a flag's runs are drawn as
+// intervals if they are few enough to see (at most one per three columns), merged across gaps
+// shorter than a column; otherwise each column is shaded by the fraction of its samples that
+// have the flag on.
+inline bool shadeAsRuns(std::size_t runs, int columns)
+{
+    return runs * 3 <= static_cast<std::size_t>(std::max(columns, 0));
+}
+
+// Add a run (weight 1), merged into the previous one across a gap shorter than a column.
+inline void appendRun(Shading& sh, Interval run, double columnTime)
+{
+    if (!sh.intervals.empty() && run.from - sh.intervals.back().to < columnTime) {
+        sh.intervals.back().to = run.to;
+        return;
+    }
+    sh.intervals.push_back(run);
+    sh.weights.push_back(1.0f);
+}
+
+// Add a column shaded by the fraction of its samples with the flag on (nothing when none is).
+inline void appendDensity(Shading& sh, Interval column, std::size_t on, std::size_t all)
+{
+    if (on == 0 || all == 0)
+        return;
+    sh.intervals.push_back(column);
+    sh.weights.push_back(static_cast<float>(on) / static_cast<float>(all));
+}
+
 inline void appendColumn(const ColumnExtremes& e, double xf, double yf, QList<QPointF>& points, Range& range)
 {
     const bool minFirst = e.iMin <= e.iMax;
