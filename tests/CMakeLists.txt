@@ -55,3 +55,4 @@ hs_add_test(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS hs_ui Qt6::Widget
 hs_add_test(tst_gui_layout SOURCES tst_gui_layout.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
 hs_add_test(tst_gui_input SOURCES tst_gui_input.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_window_digest SOURCES tst_window_digest.cpp LIBS hs_ui)
+hs_add_test(tst_servo_maps SOURCES tst_servo_maps.cpp LIBS hs_ui)

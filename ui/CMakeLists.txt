@@ -24,6 +24,9 @@ add_library(hs_ui STATIC
   plot/xychart.cpp plot/xychart.hpp
   plot/referenceoverlay.cpp plot/referenceoverlay.hpp
   friction/frictionviews.cpp friction/frictionviews.hpp
+  servo/servomaps.cpp servo/servomaps.hpp
+  servo/servoscene.cpp servo/servoscene.hpp
+  servo/servoview.cpp servo/servoview.hpp
   reference/referencerun.cpp reference/referencerun.hpp
   controls/controlbar.cpp controls/controlbar.hpp
   controls/statusview.cpp controls/statusview.hpp
