@@ -56,3 +56,4 @@ hs_add_test(tst_gui_layout SOURCES tst_gui_layout.cpp LIBS hs_ui Qt6::Widgets Qt
 hs_add_test(tst_gui_input SOURCES tst_gui_input.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_window_digest SOURCES tst_window_digest.cpp LIBS hs_ui)
 hs_add_test(tst_servo_maps SOURCES tst_servo_maps.cpp LIBS hs_ui)
+hs_add_test(tst_gui_servo SOURCES tst_gui_servo.cpp LIBS hs_ui Qt6::Widgets)

@@ -17,6 +17,7 @@
 #include "qtext.hpp"
 #include "controls/readoutpanel.hpp"
 #include "reference/referencerun.hpp"
+#include "servo/servoview.hpp"
 #include "sim/simcontroller.hpp"
 #include "controls/statusview.hpp"
 #include "study/studypanel.hpp"
@@ -94,6 +95,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     connect(m_parameters, &ParameterPanel::announced, this, toStatusBar);
     connect(m_controls, &ControlBar::refused, this, toStatusBar);
     connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
+    connect(m_controller, &SimController::parametersChanged, m_servo, [this](const hs::Parameters& p) {
+        m_servo->setParameters(p);
+        showReadout();
+    });
 
     // Controls.
     connect(m_controls->runAction(), &QAction::toggled, m_controller, &SimController::setRunning);
@@ -150,6 +155,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_friction->setWindowLength(m_controls->windowLength());
     connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
     m_parameters->setValues(m_controller->parameters());
+    m_servo->setParameters(m_controller->parameters());
     m_controller->setRunning(options.startRunning);
 }
 
@@ -222,6 +228,19 @@ void MainWindow::buildDocks()
     setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     addDockWidget(Qt::BottomDockWidgetArea, frictionDock);
+
+    // The animated servo shows the instant the read-out shows: a tab beside it, in front at the
+    // start (there is no room for a readable picture of its own at 1280x720).
+    m_servo = new ServoView(*m_units, this);
+    auto* servoDock = new QDockWidget(tr("Animated servo"), this);
+    servoDock->setObjectName(QStringLiteral("servo"));
+    servoDock->setWidget(m_servo);
+    tabifyDockWidget(readoutDock, servoDock);
+    servoDock->raise();
+    connect(servoDock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+        if (visible)
+            showReadout();
+    });
 }
 
 void MainWindow::buildMenus()
@@ -229,8 +248,10 @@ void MainWindow::buildMenus()
     QMenu* file = menuBar()->addMenu(tr("&File"));
     QAction* csv = file->addAction(tr("Export &CSV and scenario..."), this, &MainWindow::exportCsv);
     csv->setShortcut(QKeySequence::Save);
-    file->addAction(tr("Export plots as &PNG..."), this, [this] { exportImage(false); });
-    file->addAction(tr("Export plots as &SVG..."), this, [this] { exportImage(true); });
+    file->addAction(tr("Export plots as &PNG..."), this, [this] { exportImage(false, *m_plots, QStringLiteral("hydroservo")); });
+    file->addAction(tr("Export plots as &SVG..."), this, [this] { exportImage(true, *m_plots, QStringLiteral("hydroservo")); });
+    file->addAction(tr("Export animated servo as P&NG..."), this, [this] { exportImage(false, *m_servo, QStringLiteral("servo")); });
+    file->addAction(tr("Export animated servo as S&VG..."), this, [this] { exportImage(true, *m_servo, QStringLiteral("servo")); });
     file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
@@ -420,7 +441,10 @@ void MainWindow::showReadout()
         return;
     }
     const bool atCursor = std::isfinite(m_cursorTime);
-    m_readout->show(atCursor ? history.at(history.nearest(m_cursorTime)) : history.back(), atCursor);
+    const hs::Sample& sample = atCursor ? history.at(history.nearest(m_cursorTime)) : history.back();
+    m_readout->show(sample, atCursor);
+    if (m_servo->isVisible())
+        m_servo->showSample(sample);
 }
 
 void MainWindow::showError(const QString& title, const QString& message)
@@ -485,15 +509,15 @@ void MainWindow::exportCsvTo(const QString& path)
     m_csvExport->start();
 }
 
-void MainWindow::exportImage(bool svg)
+void MainWindow::exportImage(bool svg, QWidget& what, const QString& name)
 {
     const QString filter = svg ? tr("SVG images (*.svg)") : tr("PNG images (*.png)");
-    const QString path = askSavePath(this, tr("Export plots"), svg ? QStringLiteral("hydroservo.svg") : QStringLiteral("hydroservo.png"), filter);
+    const QString path = askSavePath(this, tr("Export image"), name + (svg ? QStringLiteral(".svg") : QStringLiteral(".png")), filter);
     if (path.isEmpty())
         return;
     // Written here, at once: rendering and encoding take 10-30 ms of the GUI thread; the fsync of
     // the write can add a few hundred ms on a busy disk (docs/performance.md).
-    const ExportResult result = svg ? exportSvg(path, *m_plots) : exportPng(path, *m_plots);
+    const ExportResult result = svg ? exportSvg(path, what) : exportPng(path, what);
     if (!result.ok) {
         showError(tr("Export failed"), result.message);
         return;

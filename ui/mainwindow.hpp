@@ -28,6 +28,7 @@ class ParameterPanel;
 class PlotPanel;
 class ReadoutPanel;
 class ReferenceRun;
+class ServoView;
 class SimController;
 class StatusView;
 
@@ -49,6 +50,8 @@ public:
     PlotPanel& plotPanel() const { return *m_plots; }
     ReadoutPanel& readoutPanel() const { return *m_readout; }
     FrictionViews& frictionViews() const { return *m_friction; }
+    // The animated servo: the instant the read-out shows (the newest sample, or the cursor's).
+    ServoView& servoView() const { return *m_servo; }
     ReferenceRun& reference() const { return *m_reference; }
     ControlBar& controlBar() const { return *m_controls; }
     DisplayUnits& units() const { return *m_units; }
@@ -91,7 +94,7 @@ private:
     void showReadout();
     void showError(const QString& title, const QString& message);
     void exportCsv();
-    void exportImage(bool svg);
+    void exportImage(bool svg, QWidget& what, const QString& name);
     void about();
     void saveSettings();
 
@@ -104,6 +107,7 @@ private:
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
     FrictionViews* m_friction = nullptr;
+    ServoView* m_servo = nullptr;
     ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;
     StatusView* m_status = nullptr;

@@ -25,7 +25,7 @@ constexpr double wallX = 620;
 constexpr double flowMin = 6, flowMaxGap = 34, flowMaxLine = 40;
 constexpr double velocityMax = 44;
 // Free-body diagram.
-constexpr double blockLeft = 260, blockWidth = 60, firstRow = 296, rowStep = 20;
+constexpr double blockLeft = 300, blockWidth = 60, firstRow = 296, rowStep = 20;
 constexpr double forceMaxLength = 130;
 
 SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive)
@@ -154,7 +154,7 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     }
     s.block = QRectF(blockLeft, firstRow - 12, blockWidth, std::max(1, row) * rowStep + 4);
     s.lockOnBlock = QRectF(s.block.center().x() - 9, s.block.center().y() - 11, 18, 22);
-    s.marginBar = QRectF(500, 318, 120, 14);
+    s.marginBar = QRectF(130, 432, 300, 14);
     s.marginFill = std::clamp(stictionUse(state), 0.0, 1.2);
 
     // The legend: P_s at the top, 0 at the bottom.

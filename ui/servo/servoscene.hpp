@@ -23,7 +23,7 @@
 
 namespace hsui::servo {
 
-inline constexpr QSizeF canvasSize{640, 420};
+inline constexpr QSizeF canvasSize{640, 476};
 
 struct SceneArrow {
     bool shown = false;

@@ -145,9 +145,15 @@ void drawDamper(QPainter& p, double x0, double x1, double y)
     p.drawLine(QPointF(plunger, y - 4), QPointF(plunger, y + 4));
 }
 
+// Three significant digits: a picture's label, not a read-out (the Cursor tab has six).
+QString short3(double value)
+{
+    return QString::number(value, 'g', 3);
+}
+
 QString withUnit(double shown, const QString& unit)
 {
-    return unit == QStringLiteral("-") ? formatDisplay(shown) : QStringLiteral("%1 %2").arg(formatDisplay(shown), unit);
+    return unit == QStringLiteral("-") ? short3(shown) : QStringLiteral("%1 %2").arg(short3(shown), unit);
 }
 
 } // namespace
@@ -161,7 +167,7 @@ ServoView::ServoView(const DisplayUnits& units, QWidget* parent) : QWidget(paren
 
 QSize ServoView::sizeHint() const
 {
-    return {480, 315};
+    return {340, 260};
 }
 
 QSize ServoView::minimumSizeHint() const
@@ -219,11 +225,12 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
                 target.top() + (target.height() - canvasSize.height() * scale) / 2);
     p.scale(scale, scale);
     p.setRenderHint(QPainter::Antialiasing);
+    // Text keeps at least 9 (small 8) device pixels when the canvas is drawn small.
     QFont font = p.font();
-    font.setPixelSize(11);
+    font.setPixelSize(static_cast<int>(std::lround(std::max(11.0, 9.0 / scale))));
     p.setFont(font);
     QFont small = font;
-    small.setPixelSize(9);
+    small.setPixelSize(static_cast<int>(std::lround(std::max(9.0, 8.0 / scale))));
     QFont bold = font;
     bold.setBold(true);
 
@@ -357,6 +364,7 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.setPen(textColour);
     p.drawText(QRectF(s.load.center().x() - 20, s.load.bottom() - 20, 40, 14), Qt::AlignCenter, s.lockShown ? QString() : QStringLiteral("M"));
     drawArrow(p, s.velocity, slipColour, 2.2);
+    p.setPen(textColour);
     p.drawText(QRectF(s.load.left() - 30, s.load.top() - 38, 130, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
 
     // Flows: black arrows with a white halo, over the oil.
@@ -388,16 +396,20 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
         p.drawText(box, (f.arrow.direction < 0 ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignVCenter, value);
     }
 
-    // The stiction margin: |F_d| against f_s (the lock breaks at 1).
+    // The stiction margin: |F_d| against f_s (the lock breaks at 1), on a bar to 1.2 f_s.
     const QRectF bar = s.marginBar;
-    p.setPen(textColour);
+    const bool held = st.atStopHigh() || st.atStopLow();
     p.setFont(bold);
-    p.drawText(QRectF(bar.left(), bar.top() - 36, 140, 14), Qt::AlignLeft,
-               st.stuck() ? tr("STUCK") : st.atStopHigh() || st.atStopLow() ? tr("at an end stop") : tr("slipping"));
+    p.setPen(st.stuck() ? stuckColour : held ? stopHitColour : slipColour);
+    p.drawText(QRectF(8, bar.top() - 22, 120, 16), Qt::AlignLeft | Qt::AlignVCenter,
+               st.stuck() ? tr("STUCK") : held ? tr("AT A STOP") : tr("SLIPPING"));
     p.setFont(font);
-    p.drawText(QRectF(bar.left(), bar.top() - 20, 140, 14), Qt::AlignLeft,
-               QStringLiteral("|F_d| = %1").arg(shown("friction", std::abs(st.drivingForce))));
-    const double full = 1.2; // the bar spans 0 .. 1.2 f_s
+    p.setPen(textColour);
+    p.drawText(QRectF(bar.left(), bar.top() - 22, 500, 16), Qt::AlignLeft | Qt::AlignVCenter,
+               tr("|F_d| = %1 against f_s = %2: %3 of f_s")
+                   .arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit))
+                   .arg(QString::number(stictionUse(st), 'f', 2)));
+    const double full = 1.2;
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(235, 235, 240));
     p.drawRect(bar);
@@ -407,8 +419,10 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.setPen(QPen(textColour, 1.5));
     p.drawLine(QPointF(fsX, bar.top() - 3), QPointF(fsX, bar.bottom() + 3));
     p.setFont(small);
-    p.drawText(QRectF(bar.left() - 10, bar.bottom() + 3, 150, 12), Qt::AlignLeft,
-               QStringLiteral("f_s = %1, |F_d|/f_s = %2").arg(shown("friction", st.stictionLimit), QString::number(stictionUse(st), 'f', 2)));
+    p.drawText(QRectF(8, bar.top(), bar.left() - 12, bar.height()), Qt::AlignRight | Qt::AlignVCenter, tr("|F_d| / f_s"));
+    p.drawText(QRectF(fsX + 4, bar.top(), 120, bar.height()), Qt::AlignLeft | Qt::AlignVCenter, tr("breakaway"));
+    p.drawText(QRectF(bar.left() - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("0"));
+    p.drawText(QRectF(fsX - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("1"));
 
     // The pressure legend: 0 .. P_s, above supply, cavitation.
     const QRectF lb = s.legendBar;
@@ -427,7 +441,7 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     for (double v : {0.0, 0.5, 1.0}) {
         const double y = s.legendY(v);
         p.drawLine(QPointF(lb.right(), y), QPointF(lb.right() + 3, y));
-        p.drawText(QRectF(lb.right() + 5, y - 6, 60, 12), Qt::AlignLeft | Qt::AlignVCenter, formatDisplay(v * m_units.factor(pressure)));
+        p.drawText(QRectF(lb.right() + 5, y - 6, 60, 12), Qt::AlignLeft | Qt::AlignVCenter, short3(v * m_units.factor(pressure)));
     }
     p.drawText(QRectF(lb.right() + 5, s.legendAbove.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("> P_s"));
     p.drawText(QRectF(lb.right() + 5, s.legendCavitation.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("cav."));

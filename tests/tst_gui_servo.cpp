@@ -1,0 +1,278 @@
+// The animated servo rendered offscreen: at a stuck instant the lock is drawn (its colour found at
+// the lock's mapped place) and the friction arrow balances the driving force; at a slipping
+// instant there is no lock and the arrows point as the state says (friction against the motion,
+// velocity along it, flows by their signs); the chambers are painted in their pressure colours at
+// their mapped places; PNG and SVG exports; the dock in the main window shows the newest sample;
+// the paint time per frame. Set HS_SERVO_PNG_DIR to keep the pictures.
+#include "io/exporter.hpp"
+#include "mainwindow.hpp"
+#include "servo/servoview.hpp"
+#include "sim/simcontroller.hpp"
+#include "units/displayunits.hpp"
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QImage>
+#include <QPainter>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+
+using namespace hsui::servo;
+
+namespace {
+
+// A stuck instant of the default regime: F_d = 0.15 below f_s = 0.18, the spool open (z = 0.3)
+// so that supply flows into chamber 1 and chamber 2 drains: Q1, Q4 > 0, Q2 = Q3 = 0.
+hs::Sample stuckSample()
+{
+    hs::Sample s;
+    s.t = 12.5;
+    s.z = 0.3;
+    s.y = -4.0;
+    s.v = 0.0;
+    s.p1 = 0.6;
+    s.p2 = 0.45;
+    s.motion = hs::Motion::Stuck;
+    s.drivingForce = 0.15;
+    s.friction = 0.15;
+    return s;
+}
+
+// Slipping backward: v < 0, friction -f_c, the spool reversed (z = -0.5): Q2, Q3 > 0.
+hs::Sample slippingSample()
+{
+    hs::Sample s;
+    s.t = 30.0;
+    s.z = -0.5;
+    s.y = 3.0;
+    s.v = -0.45;
+    s.p1 = 0.3;
+    s.p2 = 0.7;
+    s.motion = hs::Motion::SlipBackward;
+    s.drivingForce = -0.4;
+    s.friction = -0.18;
+    return s;
+}
+
+QImage render(hsui::ServoView& view)
+{
+    QImage image(view.size(), QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    QPainter painter(&image);
+    view.paintInto(painter, QRectF(QPointF(0, 0), QSizeF(view.size())));
+    painter.end();
+    return image;
+}
+
+void keep(const QImage& image, const QString& name)
+{
+    const QString dir = qEnvironmentVariable("HS_SERVO_PNG_DIR");
+    if (!dir.isEmpty())
+        image.save(dir + QLatin1Char('/') + name);
+}
+
+// Pixels of a colour (within a tolerance) in a rectangle of canvas coordinates.
+int countColour(const QImage& image, const QTransform& toWidget, const QRectF& canvasRect, const QColor& colour, int tolerance = 12)
+{
+    const QRect r = toWidget.mapRect(canvasRect).toAlignedRect().intersected(image.rect());
+    int n = 0;
+    for (int y = r.top(); y <= r.bottom(); ++y)
+        for (int x = r.left(); x <= r.right(); ++x) {
+            const QColor c = image.pixelColor(x, y);
+            if (std::abs(c.red() - colour.red()) <= tolerance && std::abs(c.green() - colour.green()) <= tolerance &&
+                std::abs(c.blue() - colour.blue()) <= tolerance)
+                ++n;
+        }
+    return n;
+}
+
+const SceneForce& force(const ServoScene& s, Force which)
+{
+    return s.forces[static_cast<std::size_t>(which)];
+}
+
+const QColor lockColour(220, 90, 0);
+
+} // namespace
+
+class TestGuiServo : public QObject {
+    Q_OBJECT
+private slots:
+    void stuckInstantShowsTheLock();
+    void slippingInstantHasNoLock();
+    void chambersInTheirPressureColours();
+    void exportsPngAndSvg();
+    void dockShowsTheNewestSample();
+    void paintTimePerFrame();
+};
+
+void TestGuiServo::stuckInstantShowsTheLock()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.setParameters(hs::Parameters{}); // f_s = 0.18, K = B = 0
+    view.resize(960, 630);
+    view.showSample(stuckSample());
+    const ServoScene& s = view.scene();
+    QVERIFY(s.lockShown);
+    // Friction balances the driving force: the pressure arrow points to +y, friction to -y, equal.
+    const SceneForce& pressure = force(s, Force::Pressure);
+    const SceneForce& friction = force(s, Force::Friction);
+    QCOMPARE(pressure.arrow.direction, +1);
+    QCOMPARE(friction.arrow.direction, -1);
+    QVERIFY(std::abs(QLineF(pressure.arrow.tail, pressure.arrow.head).length() - QLineF(friction.arrow.tail, friction.arrow.head).length()) < 1e-9);
+    QVERIFY(pressure.arrow.head.x() > pressure.arrow.tail.x());
+    QVERIFY(friction.arrow.head.x() < friction.arrow.tail.x());
+    QVERIFY(!force(s, Force::Net).arrow.shown); // held: no net force
+    // The margin |F_d| / f_s = 0.15 / 0.18.
+    QVERIFY(std::abs(s.marginFill - 0.15 / 0.18) < 1e-9);
+    // No velocity arrow while stuck; supply flows into chamber 1 (Q1 down into port A), chamber 2
+    // drains (Q4 up out of port B); the closed edges carry nothing.
+    QVERIFY(!s.velocity.shown);
+    QVERIFY(s.flows[int(Flow::Q1)].shown && s.flows[int(Flow::Q1)].head.y() > s.flows[int(Flow::Q1)].tail.y());
+    QVERIFY(s.flows[int(Flow::Q4)].shown && s.flows[int(Flow::Q4)].head.y() < s.flows[int(Flow::Q4)].tail.y());
+    QVERIFY(!s.flows[int(Flow::Q2)].shown && !s.flows[int(Flow::Q3)].shown);
+    QVERIFY(!s.flows[int(Flow::Qi)].shown && !s.flows[int(Flow::Qo1)].shown); // no leakage
+
+    // The lock's colour where the scene puts it.
+    const QImage image = render(view);
+    keep(image, QStringLiteral("servo-stuck.png"));
+    const int lockPixels = countColour(image, view.canvasToWidget(), s.lockOnLoad, lockColour);
+    QVERIFY2(lockPixels > 40, qPrintable(QString::number(lockPixels)));
+    QVERIFY(countColour(image, view.canvasToWidget(), s.lockOnBlock, lockColour) > 40);
+}
+
+void TestGuiServo::slippingInstantHasNoLock()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.setParameters(hs::Parameters{});
+    view.resize(960, 630);
+    view.showSample(stuckSample());
+    const QRectF lockPlace = view.scene().lockOnLoad;
+    view.showSample(slippingSample());
+    const ServoScene& s = view.scene();
+    QVERIFY(!s.lockShown);
+    // Friction against the motion (v < 0: friction on the load points to +y), velocity along it.
+    QCOMPARE(force(s, Force::Friction).arrow.direction, +1);
+    QVERIFY(force(s, Force::Friction).arrow.head.x() > force(s, Force::Friction).arrow.tail.x());
+    QCOMPARE(force(s, Force::Pressure).arrow.direction, -1);
+    QVERIFY(s.velocity.shown && s.velocity.head.x() < s.velocity.tail.x());
+    // Net = -0.4 + 0.18 = -0.22: towards -y.
+    QCOMPARE(force(s, Force::Net).arrow.direction, -1);
+    // The reversed spool: P -> B (Q3 down) and A -> T (Q2 up); Q1, Q4 closed.
+    QVERIFY(s.flows[int(Flow::Q3)].shown && s.flows[int(Flow::Q3)].head.y() > s.flows[int(Flow::Q3)].tail.y());
+    QVERIFY(s.flows[int(Flow::Q2)].shown && s.flows[int(Flow::Q2)].head.y() < s.flows[int(Flow::Q2)].tail.y());
+    QVERIFY(!s.flows[int(Flow::Q1)].shown && !s.flows[int(Flow::Q4)].shown);
+
+    const QImage image = render(view);
+    keep(image, QStringLiteral("servo-slipping.png"));
+    const QTransform toWidget = view.canvasToWidget();
+    QCOMPARE(countColour(image, toWidget, s.lockOnLoad, lockColour), 0);
+    QCOMPARE(countColour(image, toWidget, lockPlace, lockColour), 0);
+    QCOMPARE(countColour(image, toWidget, s.lockOnBlock, lockColour), 0);
+}
+
+void TestGuiServo::chambersInTheirPressureColours()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.setParameters(hs::Parameters{});
+    view.resize(640, 420);
+    hs::Sample sample = stuckSample();
+    sample.p1 = 0.125; // halfway between the first two stops: (83, 114, 179)
+    sample.p2 = 1.3;   // above supply
+    view.showSample(sample);
+    const ServoScene& s = view.scene();
+    const QImage image = render(view);
+    const QTransform toWidget = view.canvasToWidget();
+    // A patch in chamber 1 above the rod, clear of the lines' drops.
+    const QRectF c1(s.chamber1.center().x() - 4, s.chamber1.top() + 3, 8, 6);
+    QVERIFY2(countColour(image, toWidget, c1, QColor(83, 114, 179), 3) > 10,
+             qPrintable(image.pixelColor(toWidget.map(c1.center()).toPoint()).name()));
+    // Chamber 2 above supply: the above-supply colour under its hatch.
+    const QRectF c2(s.chamber2.center().x() - 8, s.chamber2.top() + 3, 16, 6);
+    QVERIFY(countColour(image, toWidget, c2, QColor(120, 0, 150), 6) > 5);
+    QVERIFY(s.chamber2Band == PressureBand::AboveSupply);
+    // Cavitation: drawn white with a grey dot pattern, no scale colour.
+    sample.p1 = 0.0;
+    sample.cavitating1 = true;
+    view.showSample(sample);
+    QVERIFY(view.scene().chamber1Band == PressureBand::Cavitation);
+    const QImage cav = render(view);
+    QCOMPARE(countColour(cav, toWidget, c1, QColor(49, 54, 149), 20), 0);
+    QVERIFY(countColour(cav, toWidget, c1, QColor(255, 255, 255), 3) > 0);
+}
+
+void TestGuiServo::exportsPngAndSvg()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.resize(480, 315);
+    view.showSample(stuckSample());
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString png = dir.filePath(QStringLiteral("servo.png"));
+    const QString svg = dir.filePath(QStringLiteral("servo.svg"));
+    QVERIFY(hsui::exportPng(png, view).ok);
+    QVERIFY(hsui::exportSvg(svg, view).ok);
+    const QImage image(png);
+    QCOMPARE(image.size(), QSize(960, 630)); // twice the widget's pixels
+    QFile file(svg);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QByteArray text = file.readAll();
+    QVERIFY(text.contains("<svg"));
+    QVERIFY(text.contains("STUCK")); // text stays text: vector output
+}
+
+void TestGuiServo::dockShowsTheNewestSample()
+{
+    hsui::MainWindowOptions o;
+    o.useSettings = false;
+    hsui::MainWindow w(o);
+    w.resize(1280, 720);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* dock = w.findChild<QDockWidget*>(QStringLiteral("servo"));
+    QVERIFY(dock);
+    QVERIFY(dock->isVisible());
+    QVERIFY(w.servoView().isVisible());
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().history().size() > 50, 20000);
+    QTest::qWait(100);
+    w.controller().setRunning(false);
+    QTest::qWait(100);
+    QTRY_COMPARE(w.servoView().scene().state.t, w.controller().history().back().t);
+    const hs::Sample& last = w.controller().history().back();
+    QCOMPARE(w.servoView().scene().state.p1, last.p1);
+    QCOMPARE(w.servoView().scene().lockShown, last.stuck());
+}
+
+void TestGuiServo::paintTimePerFrame()
+{
+    // The widget painted as a frame does (a full repaint into an image the size of the dock at
+    // 1600x1000), alternating a stuck and a slipping instant.
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.resize(480, 320);
+    QImage image(view.size(), QImage::Format_ARGB32_Premultiplied);
+    const hs::Sample a = stuckSample(), b = slippingSample();
+    const int frames = 300;
+    QElapsedTimer timer;
+    timer.start();
+    for (int i = 0; i < frames; ++i) {
+        view.showSample(i % 2 ? a : b);
+        image.fill(Qt::white);
+        QPainter painter(&image);
+        view.paintInto(painter, QRectF(image.rect()));
+    }
+    const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
+    qInfo("servo view: %.3f ms per frame (state, scene and paint, 480x320)", ms);
+    // A frame at 60 frames/s has 16.7 ms for everything; the servo may take a small part of it.
+    QVERIFY2(ms < 8.0, qPrintable(QString::number(ms)));
+}
+
+QTEST_MAIN(TestGuiServo)
+#include "tst_gui_servo.moc"
