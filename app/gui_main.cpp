@@ -7,6 +7,10 @@
 //   --physical           show physical units
 //   --overlay            P1 and P2 in one plot
 //   --window T           time window length (nondimensional)
+//   --view NAME          bring a dock to the front: servo (the animated servo), cursor, friction,
+//                        study or parameters
+//   --view-image FILE    with --view: after --quit-after seconds, save that view alone (PNG, or SVG
+//                        when FILE ends in .svg) and quit
 //   --screenshot FILE    after --quit-after seconds, save the window as PNG and quit
 //   --quit-after S       quit after S seconds
 #include "controls/controlbar.hpp"
@@ -17,6 +21,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDockWidget>
 #include <QTimer>
 
 #include <cmath>
@@ -70,7 +75,15 @@ int main(int argc, char** argv)
         const QCommandLineOption screenshot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG, then quit."),
                                             QStringLiteral("FILE"));
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
-        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter});
+        // The docks by object name (mainwindow.cpp).
+        const QStringList views{QStringLiteral("servo"), QStringLiteral("cursor"), QStringLiteral("friction"), QStringLiteral("study"),
+                                QStringLiteral("parameters")};
+        const QCommandLineOption view(QStringLiteral("view"), QStringLiteral("Bring a view to the front: %1.").arg(views.join(QStringLiteral(", "))),
+                                      QStringLiteral("NAME"));
+        const QCommandLineOption viewImage(QStringLiteral("view-image"),
+                                           QStringLiteral("With --view: save that view alone (PNG, or SVG for *.svg), then quit."),
+                                           QStringLiteral("FILE"));
+        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage});
         // A number option: its value, or a message naming the option, what was given and what is valid.
         std::map<QString, double> numbers;
         {
@@ -94,6 +107,15 @@ int main(int argc, char** argv)
                 }
                 numbers[name] = v;
             }
+            if (parser.isSet(view) && !views.contains(parser.value(view))) {
+                std::fprintf(stderr, "hydroservo: --view %s: expected one of %s\n", qPrintable(parser.value(view)),
+                             qPrintable(views.join(QLatin1Char('|'))));
+                return 2;
+            }
+            if (parser.isSet(viewImage) && !parser.isSet(view)) {
+                std::fprintf(stderr, "hydroservo: --view-image needs --view NAME\n");
+                return 2;
+            }
         }
 
         Application app(argc, argv);
@@ -115,12 +137,26 @@ int main(int argc, char** argv)
         if (parser.isSet(window))
             mainWindow.controlBar().setWindowLength(numbers.at(QStringLiteral("window")));
         mainWindow.show();
+        QDockWidget* shownDock = parser.isSet(view) ? mainWindow.findChild<QDockWidget*>(parser.value(view)) : nullptr;
+        if (shownDock) {
+            shownDock->show();
+            shownDock->raise();
+        }
 
-        const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (parser.isSet(screenshot) ? 5.0 : 0.0);
+        const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage);
+        const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (saves ? 5.0 : 0.0);
         if (seconds > 0) {
             QTimer::singleShot(static_cast<int>(seconds * 1000), &app, [&] {
                 if (parser.isSet(screenshot)) {
                     const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
+                    std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+                }
+                if (parser.isSet(viewImage) && shownDock && shownDock->widget()) {
+                    const QString file = parser.value(viewImage);
+                    QWidget& shown = *shownDock->widget();
+                    const hsui::ExportResult r = file.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive)
+                                                     ? hsui::exportSvg(file, shown)
+                                                     : hsui::exportPng(file, shown);
                     std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
                 }
                 mainWindow.close();

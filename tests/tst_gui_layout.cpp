@@ -160,9 +160,13 @@ void TestGuiLayout::fitsTheScreen()
              qPrintable(QStringLiteral("minimum size %1x%2").arg(w.minimumSizeHint().width()).arg(w.minimumSizeHint().height())));
     QTRY_COMPARE(w.size(), size);
     const QRect inside(QPoint(0, 0), w.size());
-    for (QDockWidget* dock : w.findChildren<QDockWidget*>())
-        if (dock->isVisible())
+    for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+        // A dock behind another's tab is parked off the window by Qt and shows nowhere; the tab
+        // in front of it is checked.
+        const bool behindATab = !w.tabifiedDockWidgets(dock).isEmpty() && dock->visibleRegion().isEmpty();
+        if (dock->isVisible() && !behindATab)
             QVERIFY2(inside.contains(dock->geometry()), qPrintable(dock->windowTitle()));
+    }
     QVERIFY(inside.contains(w.statusBar()->geometry()));
 
     w.controlBar().physicalUnitsAction()->setChecked(physical);

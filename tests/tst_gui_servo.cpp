@@ -240,6 +240,9 @@ void TestGuiServo::dockShowsTheNewestSample()
     QVERIFY(dock);
     QVERIFY(dock->isVisible());
     QVERIFY(w.servoView().isVisible());
+    // The cursor read-out is the other tab of the group, a click away.
+    auto* cursor = w.findChild<QDockWidget*>(QStringLiteral("cursor"));
+    QVERIFY(cursor && w.tabifiedDockWidgets(dock).contains(cursor));
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().history().size() > 50, 20000);
     QTest::qWait(100);
     w.controller().setRunning(false);

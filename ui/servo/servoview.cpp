@@ -10,7 +10,9 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QPaintEvent>
+#include <QScreen>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hsui {
@@ -167,7 +169,11 @@ ServoView::ServoView(const DisplayUnits& units, QWidget* parent) : QWidget(paren
 
 QSize ServoView::sizeHint() const
 {
-    return {340, 260};
+    // A fifth of the screen's width (the right column at 1280x720 keeps its width, so that the
+    // plots and friction views keep theirs), in the canvas's proportions.
+    const QScreen* where = screen();
+    const int width = where ? std::clamp(where->availableGeometry().width() / 5, 250, 400) : 250;
+    return {width, static_cast<int>(width * canvasSize.height() / canvasSize.width())};
 }
 
 QSize ServoView::minimumSizeHint() const
