@@ -39,6 +39,7 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QTimer>
 
 // The icon lives in the resources of the hs_ui static library; Q_INIT_RESOURCE must be called
 // outside any namespace.
@@ -177,6 +178,12 @@ void MainWindow::fitToScreen()
     const QRect area = availableArea();
     const QSize size = preferredSize.boundedTo(area.size());
     resize(size); // the window manager places it
+    // The right column (the animated servo's tab) a fifth of the width, 256 px at 1280x720, once
+    // the docks are laid out at this size.
+    QTimer::singleShot(0, this, [this, width = size.width() / 5] {
+        if (auto* servo = findChild<QDockWidget*>(QStringLiteral("servo")))
+            resizeDocks({servo}, {width}, Qt::Horizontal);
+    });
 }
 
 void MainWindow::keepOnScreen()

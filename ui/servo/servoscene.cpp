@@ -9,24 +9,23 @@ namespace hsui::servo {
 namespace {
 
 // The canvas plan (logical units of the 640 x 420 canvas).
-constexpr double sleeveLeft = 170, sleeveRight = 470, sleeveTop = 70, sleeveBottom = 110;
+constexpr double sleeveLeft = 60, sleeveRight = 360, sleeveTop = 70, sleeveBottom = 110;
 constexpr double spoolHalfUnits = 4.75; // the sleeve's bore spans +-4.75 Z_max
 constexpr double spoolScale = (sleeveRight - sleeveLeft) / (2 * spoolHalfUnits);
 constexpr double spoolCentre = (sleeveLeft + sleeveRight) / 2;
-constexpr double supplyPortUnits = 4.25;  // P ports near both ends of the sleeve
-constexpr double supplyY = 40, pumpX = 60;
+constexpr double supplyY = 40, pumpX = 26;
 constexpr double lineBendY = 160;          // lines A and B turn towards the cylinder here
-constexpr double boreLeft = 110, boreRight = 330, boreTop = 190, boreBottom = 246;
+constexpr double boreLeft = 30, boreRight = 210, boreTop = 190, boreBottom = 246;
 constexpr double pistonWidth = 20;
 constexpr double rodHeight = 10;
-constexpr double loadWidth = 60, loadHeight = 46, loadGapAtMid = 200; // rod length piston -> load
-constexpr double leftRodLength = 210;
-constexpr double wallX = 620;
+constexpr double loadWidth = 50, loadHeight = 46, loadGapAtMid = 160; // rod length piston -> load
+constexpr double leftRodLength = 170;
+constexpr double wallX = 436;
 constexpr double flowMin = 6, flowMaxGap = 34, flowMaxLine = 40;
 constexpr double velocityMax = 44;
 // Free-body diagram.
-constexpr double blockLeft = 300, blockWidth = 60, firstRow = 296, rowStep = 20;
-constexpr double forceMaxLength = 130;
+constexpr double blockLeft = 200, blockWidth = 50, firstRow = 306, rowStep = 20;
+constexpr double forceMaxLength = 110;
 
 SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive)
 {
@@ -120,9 +119,9 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     s.flows[int(Flow::Q3)] = gapArrow(state.q3, sp.portBRight, sp.landBRight, +1);
     s.flows[int(Flow::Q4)] = gapArrow(state.q4, sp.portBLeft, sp.landBLeft, -1);
     const double lineMid = (sleeveBottom + 6 + lineBendY) / 2;
-    s.flows[int(Flow::QA)] = vertical(flowArrow(state.q1 - state.q2, flowMin, flowMaxLine), s.lineA.center().x() + 14, lineMid, +1);
-    s.flows[int(Flow::QB)] = vertical(flowArrow(state.q4 - state.q3, flowMin, flowMaxLine), s.lineB.center().x() + 14, lineMid, -1);
-    s.flows[int(Flow::Supply)] = horizontal(flowArrow(state.q1 + state.q3, flowMin, flowMaxLine), 115, supplyY - 10);
+    s.flows[int(Flow::QA)] = vertical(flowArrow(state.q1 - state.q2, flowMin, flowMaxLine), s.lineA.center().x() - 12, lineMid, +1);
+    s.flows[int(Flow::QB)] = vertical(flowArrow(state.q4 - state.q3, flowMin, flowMaxLine), s.lineB.center().x() - 12, lineMid, -1);
+    s.flows[int(Flow::Supply)] = horizontal(flowArrow(state.q1 + state.q3, flowMin, flowMaxLine), pumpX + 40, supplyY - 10);
     s.flows[int(Flow::Return)] = vertical(flowArrow(state.q2 + state.q4, flowMin, 24), spoolCentre + 12, 128, +1);
     s.flows[int(Flow::Qi)] = horizontal(flowArrow(state.qi, flowMin, 30), s.pistonRect.center().x(), boreBottom - 8);
     s.flows[int(Flow::Qo1)] = vertical(flowArrow(state.qo1, flowMin, 20), boreLeft + 14, boreBottom + 14, +1);
@@ -154,13 +153,13 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     }
     s.block = QRectF(blockLeft, firstRow - 12, blockWidth, std::max(1, row) * rowStep + 4);
     s.lockOnBlock = QRectF(s.block.center().x() - 9, s.block.center().y() - 11, 18, 22);
-    s.marginBar = QRectF(130, 432, 300, 14);
+    s.marginBar = QRectF(100, s.block.bottom() + 36, 300, 14); // under the free body
     s.marginFill = std::clamp(stictionUse(state), 0.0, 1.2);
 
     // The legend: P_s at the top, 0 at the bottom.
-    s.legendBar = QRectF(560, 36, 14, 100);
-    s.legendAbove = QRectF(560, 20, 14, 12);
-    s.legendCavitation = QRectF(560, 140, 14, 12);
+    s.legendBar = QRectF(404, 36, 14, 100);
+    s.legendAbove = QRectF(404, 20, 14, 12);
+    s.legendCavitation = QRectF(404, 140, 14, 12);
     return s;
 }
 

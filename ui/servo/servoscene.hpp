@@ -23,7 +23,7 @@
 
 namespace hsui::servo {
 
-inline constexpr QSizeF canvasSize{640, 476};
+inline constexpr QSizeF canvasSize{456, 488};
 
 struct SceneArrow {
     bool shown = false;

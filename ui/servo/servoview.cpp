@@ -231,20 +231,24 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
                 target.top() + (target.height() - canvasSize.height() * scale) / 2);
     p.scale(scale, scale);
     p.setRenderHint(QPainter::Antialiasing);
-    // Text keeps at least 9 (small 8) device pixels when the canvas is drawn small.
+    // Text keeps at least 8 (small 7) device pixels when the canvas is drawn small.
     QFont font = p.font();
-    font.setPixelSize(static_cast<int>(std::lround(std::max(11.0, 9.0 / scale))));
+    font.setPixelSize(static_cast<int>(std::lround(std::max(11.0, 8.0 / scale))));
     p.setFont(font);
     QFont small = font;
-    small.setPixelSize(static_cast<int>(std::lround(std::max(9.0, 8.0 / scale))));
+    small.setPixelSize(static_cast<int>(std::lround(std::max(9.0, 7.0 / scale))));
     QFont bold = font;
     bold.setBold(true);
 
     // Units of the read-outs.
+    // Drawn small (a narrow dock), the labels drop their units: the pressure unit is on the
+    // legend, the force unit in the free-body diagram's title, the others on the read-out tab.
+    const bool compact = scale < 0.75;
     const auto shown = [&](std::string_view key, double value) {
         const hs::SignalSpec& spec = *hs::findSignal(key);
-        return withUnit(value * m_units.factor(spec), m_units.unit(spec));
+        return compact ? short3(value * m_units.factor(spec)) : withUnit(value * m_units.factor(spec), m_units.unit(spec));
     };
+    const QString forceUnit = m_units.unit(*hs::findSignal("friction"));
     const QColor supplyColour = toQColor(pressureColour(1.0, false).rgb);
     const QColor returnColour = toQColor(pressureStops[0]);
 
@@ -260,7 +264,7 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.setBrush(metal);
     p.drawPolygon(QPolygonF{s.supplyIn + QPointF(-5, 5), s.supplyIn + QPointF(5, 5), s.supplyIn + QPointF(0, -7)});
     p.setPen(textColour);
-    p.drawText(QRectF(s.supplyIn.x() - 40, s.supplyIn.y() + 13, 80, 14), Qt::AlignCenter, tr("supply P_s"));
+    p.drawText(QRectF(4, s.supplyIn.y() + 13, 120, 14), Qt::AlignLeft, tr("supply P_s"));
     p.setPen(QPen(returnColour, 4));
     p.drawLine(QPointF(s.returnOut.x(), s.sleeve.bottom()), s.returnOut);
     p.setPen(QPen(metal, 1.4));
@@ -286,8 +290,8 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
         p.drawRect(QRectF(x - 3, bend - 3, 6, s.bore.top() - bend + 3));
     p.setFont(font);
     p.setPen(textColour);
-    p.drawText(QRectF(s.lineA.center().x() - 22, s.sleeve.bottom() + 2, 18, 14), Qt::AlignRight, QStringLiteral("A"));
-    p.drawText(QRectF(s.lineB.center().x() - 22, s.sleeve.bottom() + 2, 18, 14), Qt::AlignRight, QStringLiteral("B"));
+    p.drawText(QRectF(s.lineA.right() + 3, s.sleeve.bottom() + 8, 18, 14), Qt::AlignLeft, QStringLiteral("A"));
+    p.drawText(QRectF(s.lineB.right() + 3, s.sleeve.bottom() + 8, 18, 14), Qt::AlignLeft, QStringLiteral("B"));
 
     // The sleeve: supply regions outside the lands, return between them, port A and B in their
     // chambers' colours; the lands over the ports show the lap (gap or overlap) to scale.
@@ -315,11 +319,10 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.drawLine(bore.topLeft(), bore.bottomLeft());
     p.drawLine(bore.topRight(), bore.bottomRight());
     p.setPen(textColour);
-    p.drawText(QRectF(s.sleeve.right() + 6, s.sleeve.top(), 80, 16), Qt::AlignLeft, QStringLiteral("z = ") + shown("z", st.z));
+    // The spool position and the lap, above the sleeve.
     const QString lap = s.geometry.lap > 0 ? tr("underlap") : s.geometry.lap < 0 ? tr("overlap") : tr("critical centre");
-    p.setFont(small);
-    p.drawText(QRectF(s.sleeve.right() + 6, s.sleeve.top() + 16, 84, 12), Qt::AlignLeft,
-               s.geometry.lap != 0 ? QStringLiteral("%1 Y = %2").arg(lap, shown("z", s.geometry.lap)) : lap);
+    p.drawText(QRectF(s.sleeve.left() + 20, s.sleeve.top() - 18, s.sleeve.width() - 40, 14), Qt::AlignRight | Qt::AlignVCenter,
+               QStringLiteral("z = %1, %2").arg(shown("z", st.z), s.geometry.lap != 0 ? QStringLiteral("%1 Y = %2").arg(lap, shown("z", s.geometry.lap)) : lap));
     p.setFont(font);
 
     // Cylinder: chambers, stops, piston with a through rod, end caps.
@@ -341,15 +344,11 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.setBrush(Qt::NoBrush);
     p.drawRect(s.bore.adjusted(-1.5, -1.5, 1.5, 1.5));
     p.setPen(textColour);
-    p.drawText(QRectF(s.bore.left() - 108, s.bore.top() - 34, 100, 16), Qt::AlignRight, QStringLiteral("p1 = ") + shown("p1", st.p1));
-    p.drawText(QRectF(s.bore.right() - 2, s.bore.top() - 34, 110, 16), Qt::AlignLeft, QStringLiteral("p2 = ") + shown("p2", st.p2));
-    if (st.cavitating1 || st.cavitating2) {
-        p.setFont(small);
-        p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 2, s.bore.width(), 12), Qt::AlignCenter,
-                   st.cavitating1 && st.cavitating2 ? tr("both chambers cavitate (p = 0)")
-                                                    : st.cavitating1 ? tr("chamber 1 cavitates (p = 0)") : tr("chamber 2 cavitates (p = 0)"));
-        p.setFont(font);
-    }
+    const QString cavitates = tr(" (cav.)");
+    p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 4, 120, 14), Qt::AlignLeft,
+               QStringLiteral("p1 = ") + shown("p1", st.p1) + (st.cavitating1 ? cavitates : QString()));
+    p.drawText(QRectF(s.bore.right() - 120, s.bore.bottom() + 4, 120, 14), Qt::AlignRight,
+               QStringLiteral("p2 = ") + shown("p2", st.p2) + (st.cavitating2 ? cavitates : QString()));
 
     // The load on its surface, the spring and damper to the wall, the lock while stuck.
     drawHatchedGround(p, s.ground);
@@ -371,7 +370,7 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.drawText(QRectF(s.load.center().x() - 20, s.load.bottom() - 20, 40, 14), Qt::AlignCenter, s.lockShown ? QString() : QStringLiteral("M"));
     drawArrow(p, s.velocity, slipColour, 2.2);
     p.setPen(textColour);
-    p.drawText(QRectF(s.load.left() - 30, s.load.top() - 38, 130, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
+    p.drawText(QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
 
     // Flows: black arrows with a white halo, over the oil.
     for (const SceneArrow& a : s.flows)
@@ -380,7 +379,7 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     // Free-body diagram.
     p.setFont(bold);
     p.setPen(textColour);
-    p.drawText(QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft, tr("Forces on the load (one scale)"));
+    p.drawText(QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft, tr("Forces on the load [%1], one scale").arg(forceUnit));
     p.setFont(font);
     p.setPen(QPen(metal, 1.2));
     p.setBrush(st.stuck() ? stuckFill : loadFill);
@@ -393,13 +392,14 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
         const QColor c = forceColour(f.item.which, st.stuck());
         const bool net = f.item.which == Force::Net;
         drawArrow(p, f.arrow, c, net ? 3.0 : 2.2);
+        // Name and value on the side away from the arrow.
         p.setPen(c);
-        p.drawText(QRectF(8, f.row - 8, 120, 16), Qt::AlignLeft | Qt::AlignVCenter,
-                   f.item.which == Force::Friction && st.stuck() ? tr("-F_f (stiction)") : qs(f.item.name));
-        const QString value = shown("friction", f.item.value);
-        const double x = f.arrow.shown ? f.arrow.head.x() : (s.block.right());
-        const QRectF box = f.arrow.direction < 0 ? QRectF(x - 84, f.row - 8, 80, 16) : QRectF(x + 4, f.row - 8, 84, 16);
-        p.drawText(box, (f.arrow.direction < 0 ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignVCenter, value);
+        const QString name = f.item.which == Force::Friction && st.stuck() ? tr("-F_f (stiction)") : qs(f.item.name);
+        const QString text = QStringLiteral("%1  %2").arg(name, shown("friction", f.item.value));
+        if (f.arrow.direction < 0)
+            p.drawText(QRectF(s.block.right() + 5, f.row - 8, 200, 16), Qt::AlignLeft | Qt::AlignVCenter, text);
+        else
+            p.drawText(QRectF(s.block.left() - 205, f.row - 8, 200, 16), Qt::AlignRight | Qt::AlignVCenter, text);
     }
 
     // The stiction margin: |F_d| against f_s (the lock breaks at 1), on a bar to 1.2 f_s.
@@ -411,10 +411,8 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
                st.stuck() ? tr("STUCK") : held ? tr("AT A STOP") : tr("SLIPPING"));
     p.setFont(font);
     p.setPen(textColour);
-    p.drawText(QRectF(bar.left(), bar.top() - 22, 500, 16), Qt::AlignLeft | Qt::AlignVCenter,
-               tr("|F_d| = %1 against f_s = %2: %3 of f_s")
-                   .arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit))
-                   .arg(QString::number(stictionUse(st), 'f', 2)));
+    p.drawText(QRectF(bar.left(), bar.top() - 22, 400, 16), Qt::AlignLeft | Qt::AlignVCenter,
+               QStringLiteral("|F_d| = %1, f_s = %2").arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit)));
     const double full = 1.2;
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(235, 235, 240));
@@ -425,7 +423,8 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
     p.setPen(QPen(textColour, 1.5));
     p.drawLine(QPointF(fsX, bar.top() - 3), QPointF(fsX, bar.bottom() + 3));
     p.setFont(small);
-    p.drawText(QRectF(8, bar.top(), bar.left() - 12, bar.height()), Qt::AlignRight | Qt::AlignVCenter, tr("|F_d| / f_s"));
+    p.drawText(QRectF(0, bar.top(), bar.left() - 4, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
+               QStringLiteral("|F_d|/f_s %1").arg(QString::number(stictionUse(st), 'f', 2)));
     p.drawText(QRectF(fsX + 4, bar.top(), 120, bar.height()), Qt::AlignLeft | Qt::AlignVCenter, tr("breakaway"));
     p.drawText(QRectF(bar.left() - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("0"));
     p.drawText(QRectF(fsX - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("1"));
