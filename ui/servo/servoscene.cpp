@@ -8,7 +8,7 @@ namespace hsui::servo {
 
 namespace {
 
-// The canvas plan (logical units of the 640 x 420 canvas).
+// The canvas plan (logical units of the canvas, canvasSize).
 constexpr double sleeveLeft = 60, sleeveRight = 360, sleeveTop = 70, sleeveBottom = 110;
 constexpr double spoolHalfUnits = 4.75; // the sleeve's bore spans +-4.75 Z_max
 constexpr double spoolScale = (sleeveRight - sleeveLeft) / (2 * spoolHalfUnits);
