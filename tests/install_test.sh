@@ -77,6 +77,12 @@ if [ "$with_gui" = 1 ]; then
   step "hydroservo --preset fig06 --screenshot (offscreen)"
   "$bin/hydroservo" --preset fig06 --screenshot gui.png --quit-after 1 || fail "hydroservo --preset fig06"
   [ -s gui.png ] || fail "hydroservo wrote no screenshot"
+  step "hydroservo --view servo --view-image (offscreen)"
+  "$bin/hydroservo" --view servo --view-image servo.svg --quit-after 1 || fail "hydroservo --view servo"
+  grep -q "<svg" servo.svg || fail "hydroservo wrote no SVG of the animated servo"
+  step "hydroservo --view nonsense is refused"
+  if "$bin/hydroservo" --view nonsense --quit-after 1 2> view.err; then fail "--view nonsense was accepted"; fi
+  grep -q "servo|cursor|friction|study|parameters" view.err || fail "--view nonsense: no list of views"
 fi
 
 # Nothing was written beside the installed programs.

@@ -7,6 +7,7 @@
 #include "io/exporter.hpp"
 #include "mainwindow.hpp"
 #include "servo/servoview.hpp"
+#include "simulator.hpp"
 #include "sim/simcontroller.hpp"
 #include "units/displayunits.hpp"
 
@@ -104,6 +105,8 @@ private slots:
     void stuckInstantShowsTheLock();
     void slippingInstantHasNoLock();
     void chambersInTheirPressureColours();
+    void simulatedStickAndSlip();
+    void lapDrawnToScale();
     void exportsPngAndSvg();
     void dockShowsTheNewestSample();
     void paintTimePerFrame();
@@ -205,6 +208,76 @@ void TestGuiServo::chambersInTheirPressureColours()
     const QImage cav = render(view);
     QCOMPARE(countColour(cav, toWidget, c1, QColor(49, 54, 149), 20), 0);
     QVERIFY(countColour(cav, toWidget, c1, QColor(255, 255, 255), 3) > 0);
+}
+
+void TestGuiServo::simulatedStickAndSlip()
+{
+    // The default regime run by the simulator: a stuck and a slipping sample after the first cycle.
+    const hs::Parameters p;
+    hs::Simulator sim(p);
+    std::vector<hs::Sample> samples;
+    QVERIFY(sim.runTo(80.0, samples).status == hs::AdvanceStatus::Ok);
+    const hs::Sample* stuck = nullptr;
+    const hs::Sample* slipping = nullptr;
+    for (const hs::Sample& s : samples) {
+        if (s.t < 35)
+            continue;
+        if (!stuck && s.stuck() && std::abs(s.drivingForce) > 0.05)
+            stuck = &s;
+        if (!slipping && s.motion == hs::Motion::SlipForward && s.v > 0.3)
+            slipping = &s;
+    }
+    QVERIFY(stuck && slipping);
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.setParameters(p);
+    view.resize(640, 680);
+
+    view.showSample(*stuck);
+    const ServoScene& a = view.scene();
+    QVERIFY(a.lockShown);
+    // K = 0: the friction arrow is the pressure arrow turned round.
+    const SceneForce& pressure = force(a, Force::Pressure);
+    const SceneForce& friction = force(a, Force::Friction);
+    QCOMPARE(friction.arrow.direction, -pressure.arrow.direction);
+    QVERIFY(std::abs(std::abs(friction.arrow.head.x() - friction.arrow.tail.x()) - std::abs(pressure.arrow.head.x() - pressure.arrow.tail.x())) < 1e-6);
+    QVERIFY(a.marginFill > 0 && a.marginFill <= 1.0 + 1e-9);
+    // The line flows drawn are those the run recorded: Q1 - Q2 = qa, Q4 - Q3 = qb.
+    QVERIFY(std::abs(a.state.q1 - a.state.q2 - stuck->qa) < 1e-9);
+    QVERIFY(std::abs(a.state.q4 - a.state.q3 - stuck->qb) < 1e-9);
+    QVERIFY(countColour(render(view), view.canvasToWidget(), a.lockOnLoad, lockColour) > 20);
+
+    view.showSample(*slipping);
+    const ServoScene& b = view.scene();
+    QVERIFY(!b.lockShown);
+    QCOMPARE(force(b, Force::Friction).arrow.direction, -1); // against v > 0
+    QVERIFY(b.velocity.shown && b.velocity.head.x() > b.velocity.tail.x());
+    QVERIFY(std::abs(b.state.q1 - b.state.q2 - slipping->qa) < 1e-9);
+    QCOMPARE(countColour(render(view), view.canvasToWidget(), b.lockOnLoad, lockColour), 0);
+}
+
+void TestGuiServo::lapDrawnToScale()
+{
+    // At z = 0 an overlap of 0.25 Z_max covers each port edge by 0.25 of the spool scale; an
+    // underlap of 0.25 leaves each open by as much; the piston and the ports do not move.
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    hs::Sample sample = stuckSample();
+    sample.z = 0;
+    hs::Parameters p;
+    p.underlap = -0.25;
+    view.setParameters(p);
+    view.showSample(sample);
+    const SpoolPlace overlap = view.scene().spool;
+    const double scale = (overlap.portARight - overlap.portALeft) / portWidth; // canvas units per Z_max
+    QVERIFY(std::abs(overlap.landALeft - (overlap.portALeft - 0.25 * scale)) < 1e-9);
+    QVERIFY(std::abs(overlap.landBRight - (overlap.portBRight + 0.25 * scale)) < 1e-9);
+    p.underlap = 0.25;
+    view.setParameters(p);
+    const SpoolPlace underlap = view.scene().spool;
+    QVERIFY(std::abs(underlap.landALeft - (underlap.portALeft + 0.25 * scale)) < 1e-9);
+    QVERIFY(std::abs(underlap.gapAReturn - 0.25 * scale) < 1e-9);
+    QCOMPARE(underlap.portALeft, overlap.portALeft);
 }
 
 void TestGuiServo::exportsPngAndSvg()
