@@ -108,6 +108,7 @@ private slots:
     void simulatedStickAndSlip();
     void lapDrawnToScale();
     void exportsPngAndSvg();
+    void labelsFollowTheUnitSystem();
     void dockShowsTheNewestSample();
     void paintTimePerFrame();
 };
@@ -299,6 +300,31 @@ void TestGuiServo::exportsPngAndSvg()
     const QByteArray text = file.readAll();
     QVERIFY(text.contains("<svg"));
     QVERIFY(text.contains("STUCK")); // text stays text: vector output
+}
+
+void TestGuiServo::labelsFollowTheUnitSystem()
+{
+    // Physical units at the default base: P_s = 70 bar, P_s A_p = 7000 N; p1 = 0.6 -> 42 bar,
+    // f_s = 0.18 -> 1260 N (whole numbers, no exponent). Drawn large: every label has its unit.
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.resize(912, 976);
+    view.showSample(stuckSample());
+    const auto svgText = [&view] {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("servo.svg"));
+        if (!hsui::exportSvg(path, view).ok)
+            return QByteArray();
+        QFile file(path);
+        return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+    };
+    const QByteArray nondimensional = svgText();
+    QVERIFY(nondimensional.contains("p1 = 0.6 P_s"));
+    units.setPhysical(true);
+    const QByteArray physical = svgText();
+    QVERIFY2(physical.contains("p1 = 42 bar"), physical.left(200).constData());
+    QVERIFY(physical.contains("f_s = 1260 N"));
+    QVERIFY(!physical.contains("e+03"));
 }
 
 void TestGuiServo::dockShowsTheNewestSample()

@@ -150,7 +150,8 @@ void drawDamper(QPainter& p, double x0, double x1, double y)
 // Three significant digits: a picture's label, not a read-out (the Cursor tab has six).
 QString short3(double value)
 {
-    return QString::number(value, 'g', 3);
+    // Whole numbers from 1000 on (1260 N, not 1.26e+03).
+    return std::abs(value) >= 999.5 ? QString::number(value, 'f', 0) : QString::number(value, 'g', 3);
 }
 
 QString withUnit(double shown, const QString& unit)
