@@ -28,6 +28,7 @@ private slots:
     void stateOfASlippingSample();
     void stateAtAStop();
     void flowsOfTheValve();
+    void positionRuler();
 };
 
 void TestServoMaps::pistonChambersFollowTheVolumes_data()
@@ -306,6 +307,31 @@ void TestServoMaps::flowsOfTheValve()
     QCOMPARE(st.q1, 0.0);
     QVERIFY(std::abs(st.q2 - 0.4) < 1e-12);
     QVERIFY(std::abs(st.q3 - 0.4) < 1e-12);
+}
+
+void TestServoMaps::positionRuler()
+{
+    hs::Parameters p; // sine A = 1, w = 0.2: travel 2 A / w = 10
+    QCOMPARE(rulerRange(p), 10.0);
+    p.amplitude = 0.5; // 5
+    QCOMPARE(rulerRange(p), 5.0);
+    p.amplitude = 1;
+    p.omega = 0.03; // 66.7 -> 100
+    QCOMPARE(rulerRange(p), 100.0);
+    p.amplitude = 5;
+    p.omega = 0.001; // 10000, beyond the stop 0.9 * 200 = 180
+    QCOMPARE(rulerRange(p), 180.0);
+    p.input = hs::InputKind::Step; // r = 20: 1.25 * 20 = 25
+    QCOMPARE(rulerRange(p), 25.0);
+    p.y_initial = 15; // 40 -> 50
+    QCOMPARE(rulerRange(p), 50.0);
+    p.step = 0;
+    p.y_initial = 0; // at least 1
+    QCOMPARE(rulerRange(p), 1.0);
+    // On a ruler 0 .. 200 px for -10 .. 10: y = 5 at 150, beyond the end at the end.
+    QCOMPARE(rulerPosition(5, 10, 0, 200), 150.0);
+    QCOMPARE(rulerPosition(-20, 10, 0, 200), 0.0);
+    QCOMPARE(rulerPosition(0, 10, 0, 200), 100.0);
 }
 
 QTEST_APPLESS_MAIN(TestServoMaps)

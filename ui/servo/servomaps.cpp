@@ -56,7 +56,27 @@ ServoGeometry servoGeometryOf(const hs::Parameters& p)
     g.lap = p.underlap;
     g.spring = p.spring != 0;
     g.damper = p.viscous != 0;
+    g.rulerRange = rulerRange(p);
     return g;
+}
+
+double rulerRange(const hs::Parameters& p)
+{
+    const double travel = (p.input == hs::InputKind::Step ? 1.25 * std::abs(p.step) : 2.0 * p.amplitude / p.omega) + std::abs(p.y_initial);
+    const double wanted = std::clamp(travel, 1.0, p.stroke * p.k2);
+    if (!std::isfinite(wanted))
+        return p.stroke * p.k2;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(wanted)));
+    for (double step : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (step * magnitude >= wanted * (1 - 1e-12))
+            return std::min(step * magnitude, p.stroke * p.k2);
+    return p.stroke * p.k2;
+}
+
+double rulerPosition(double y, double range, double left, double right)
+{
+    const double f = std::clamp(y / range, -1.0, 1.0);
+    return (left + right) / 2 + f * (right - left) / 2;
 }
 
 PistonPlace placePiston(double y, const ServoGeometry& g, const PistonLayout& layout)

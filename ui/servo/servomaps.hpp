@@ -63,8 +63,19 @@ struct ServoGeometry {
     double yStop = 180; // end stops at y = +-yStop
     double lap = 0;     // Y: > 0 underlap, < 0 overlap
     bool spring = false, damper = false;
+    double rulerRange = 10; // the zoomed position ruler spans y = -range .. +range (rulerRange())
 };
 ServoGeometry servoGeometryOf(const hs::Parameters& p);
+
+// The zoomed position ruler under the load: to scale with the stroke the piston of the default
+// regime moves +-5 of +-180, so a second scale shows y over the travel the input asks for. Its
+// half range is the smallest 1, 2, 2.5 or 5 times a power of ten at or above the expected travel:
+// sine 2 A / w (the no-load travel of the spool command, v = z integrated over a half period),
+// step 1.25 |r|, plus |y(0)|; never beyond the stop y_stop, never below 1.
+double rulerRange(const hs::Parameters& p);
+// The position of y on a ruler from `left` to `right` (pixels) spanning -range .. +range,
+// clamped to its ends.
+double rulerPosition(double y, double range, double left, double right);
 
 // A linear map of a 1-D interval onto another.
 struct LinearMap {

@@ -24,7 +24,7 @@ constexpr double wallX = 436;
 constexpr double flowMin = 6, flowMaxGap = 34, flowMaxLine = 40;
 constexpr double velocityMax = 44;
 // Free-body diagram.
-constexpr double blockLeft = 200, blockWidth = 50, firstRow = 306, rowStep = 20;
+constexpr double blockLeft = 200, blockWidth = 50, firstRow = 318, rowStep = 20;
 constexpr double forceMaxLength = 110;
 
 SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive)
@@ -98,6 +98,8 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     s.load = QRectF(loadLeft, boreBottom - loadHeight, loadWidth, loadHeight);
     s.ground = QRectF(QPointF(boreRight + 6, boreBottom), QPointF(wallX + 8, boreBottom + 8));
     s.wall = QRectF(QPointF(wallX, boreTop - 6), QPointF(wallX + 8, boreBottom));
+    s.ruler = QRectF(QPointF(boreRight + 40, boreBottom + 14), QPointF(wallX - 10, boreBottom + 20));
+    s.rulerPointer = rulerPosition(state.y, geometry.rulerRange, s.ruler.left(), s.ruler.right());
     s.lineA = QRectF(QPointF(s.portA.center().x() - 3, sleeveBottom), QPointF(s.portA.center().x() + 3, lineBendY));
     s.lineB = QRectF(QPointF(s.portB.center().x() - 3, sleeveBottom), QPointF(s.portB.center().x() + 3, lineBendY));
     s.stopHitLow = state.atStopLow();

@@ -23,7 +23,7 @@
 
 namespace hsui::servo {
 
-inline constexpr QSizeF canvasSize{456, 488};
+inline constexpr QSizeF canvasSize{456, 498};
 
 struct SceneArrow {
     bool shown = false;
@@ -60,6 +60,8 @@ struct ServoScene {
     QColor chamber1Colour, chamber2Colour;
     PressureBand chamber1Band = PressureBand::Normal, chamber2Band = PressureBand::Normal;
     QRectF load, ground, wall;
+    QRectF ruler;                      // the zoomed position ruler under the ground (-range .. range)
+    double rulerPointer = 0;           // x of y on it
     QRectF lineA, lineB;               // the vertical parts of lines A and B
     // Marks.
     bool lockShown = false;            // stuck: a lock on the load and on the free-body block

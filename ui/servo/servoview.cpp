@@ -369,6 +369,25 @@ void ServoView::paintInto(QPainter& p, const QRectF& target) const
         drawLock(p, s.lockOnLoad, stuckColour);
     p.setPen(textColour);
     p.drawText(QRectF(s.load.center().x() - 20, s.load.bottom() - 20, 40, 14), Qt::AlignCenter, s.lockShown ? QString() : QStringLiteral("M"));
+    // The zoomed position ruler: y over the travel the input asks for, ticks at -range, 0, range.
+    {
+        const QRectF& r = s.ruler;
+        const double range = s.geometry.rulerRange;
+        p.setPen(QPen(metal, 1));
+        p.drawLine(QPointF(r.left(), r.center().y()), QPointF(r.right(), r.center().y()));
+        p.setFont(small);
+        for (double f : {-1.0, 0.0, 1.0}) {
+            const double x = rulerPosition(f * range, range, r.left(), r.right());
+            p.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()));
+            p.drawText(QRectF(x - 30, r.bottom() + 1, 60, 11), Qt::AlignCenter, short3(f * range * m_units.factor(*hs::findSignal("y"))));
+        }
+        p.drawText(QRectF(r.left() - 40, r.top() - 5, 36, 11), Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("y"));
+        p.setFont(font);
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(20, 140, 60)); // the y plot's colour
+        p.drawPolygon(QPolygonF{QPointF(s.rulerPointer, r.center().y()), QPointF(s.rulerPointer - 5, r.top() - 6),
+                                QPointF(s.rulerPointer + 5, r.top() - 6)});
+    }
     drawArrow(p, s.velocity, slipColour, 2.2);
     p.setPen(textColour);
     p.drawText(QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
