@@ -57,6 +57,8 @@ void describeLinear(const Linearisation& lin, std::ostream& notice)
         notice << ' ' << shortNumber(e.real()) << (e.imag() < 0 ? " - " : " + ") << shortNumber(std::abs(e.imag()))
                << 'j';
     notice << '\n';
+    if (!lin.frictionNote.empty())
+        notice << "  friction: " << lin.frictionNote << '\n';
 }
 
 } // namespace

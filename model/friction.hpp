@@ -1,18 +1,28 @@
-// The friction law, in one place (MODEL.md section 3): the force of each branch, the stiction
-// threshold and the breakaway event function, the motion that a force starts from rest, and the
-// static characteristic F_f(v) that the friction views draw.
+// The friction law, in one place (MODEL.md sections 3 and 7): the force of each branch, the
+// stiction threshold and the breakaway event function, the motion that a force starts from rest,
+// the slope of the sliding force (for the linearised model) and the static characteristic F_f(v)
+// that the friction views draw.
 //
 //   F_d = p1 - p2 - K y                       the driving force (the force on the load at v = 0)
-//   sliding (direction s = +-1):  F_f = s f_c  (f_c sgn(v) while v != 0; the branch keeps its
-//                                               sign at v = 0, where the velocity event ends it)
-//   sticking:                     F_f = F_d, held while |F_d| <= f_s
-//   breakaway: the root of |F_d| - f_s (fires when it turns positive), in the direction of F_d
-//   from rest (v = 0): F_d > f_s slides forward, F_d < -f_s backward, otherwise it sticks
+//   seal friction:  f_c(p) = f_c + c (p1 + p2),  f_s(p) = f_s + c (p1 + p2)   (c = seal_friction)
+//   sliding (direction s = +-1; the branch keeps its sign at v = 0, where the velocity event ends it):
+//       coulomb    F_f = s f_c(p)
+//       stribeck   F_f = s [f_c(p) + (f_s - f_c) exp(-(|v| / v_s)^delta)]   (= s f_s(p) at v = 0)
+//   sticking:                     F_f = F_d, held while |F_d| <= f_s(p)
+//   breakaway: the root of |F_d| - f_s(p) (fires when it turns positive), in the direction of F_d
+//   from rest (v = 0): F_d > f_s(p) slides forward, F_d < -f_s(p) backward, otherwise it sticks
+//
+// Stick and breakaway are the same for every law: the Stribeck force starts at breakaway
+// continuous at f_s(p), and during a stick phase the seal-friction threshold moves with the
+// pressures, which the breakaway event function follows (the Simulator locates its root on the
+// dense output like any other).
 //
 // (decision) Everything the law needs comes in as the parameters and the state x = (p1, p2, y, v),
-// so that a law whose threshold moves with the pressures (seal friction, MODEL.md section 7) or
-// whose sliding force depends on |v| (Stribeck) changes this file and its parameters only: the
-// mode table of servo_model.hpp, the Simulator and the views call these functions and nothing else.
+// so that a law whose threshold moves with the pressures or whose sliding force depends on |v|
+// changes this file and its parameters only: the mode table of servo_model.hpp, the Simulator,
+// the linearisation and the views call these functions and nothing else. With c = 0 and
+// friction_model = coulomb every value is the one of MODEL.md section 3, bit for bit (the seal
+// and Stribeck terms are skipped, not added as zeros).
 #pragma once
 
 #include "parameters.hpp"
@@ -21,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace hs {
@@ -37,6 +48,15 @@ double breakawayMargin(const Parameters& p, double fd, const StateVector& x);
 
 // The motion that the driving force fd starts from rest (v = 0, away from the stops).
 Motion motionFromRest(const Parameters& p, double fd, const StateVector& x);
+
+// The slope of the sliding force at state x, (dF_f/dp1, dF_f/dp2, dF_f/dy, dF_f/dv): the row that
+// the linearised model subtracts (over M) from dv/dt. On the branch of s = sgn(v) the seal term
+// gives dF_f/dp1 = dF_f/dp2 = s c, and Stribeck adds
+//   dF_f/dv = -(f_s - f_c) (delta / v_s) (|v| / v_s)^(delta - 1) exp(-(|v| / v_s)^delta),
+// negative (a negative damping) on the whole falling branch, the same on both branches (F_f is odd
+// in v). At v = 0 the slope is the mean of the two branches: 0 in the pressures, and in v 0 for
+// delta > 1, -(f_s - f_c) / v_s for delta = 1, -infinity for delta < 1.
+StateVector slidingFrictionSlope(const Parameters& p, const StateVector& x);
 
 // The static characteristic F_f(v) at the state x (its pressures, for a threshold that depends on
 // them): the backward branch over [vMin, 0], the stick band at v = 0 from -f_s to +f_s, and the
@@ -55,10 +75,28 @@ FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, 
 
 namespace friction_detail {
 
-// The sliding friction of direction s at state x: s f_c.
-inline double slidingFriction(const Parameters& p, int direction, const StateVector&)
+// The seal friction c (p1 + p2) that f_c and f_s both grow by.
+inline double sealFriction(const Parameters& p, const StateVector& x)
 {
-    return direction > 0 ? p.coulomb : -p.coulomb;
+    return p.seal_friction * (x[P1] + x[P2]);
+}
+
+// The Stribeck term exp(-(|v| / v_s)^delta) (the square written out for the default delta = 2).
+inline double stribeckDecay(const Parameters& p, double v)
+{
+    const double r = std::abs(v) / p.stribeck_velocity;
+    return std::exp(-(p.stribeck_exponent == 2.0 ? r * r : std::pow(r, p.stribeck_exponent)));
+}
+
+// The sliding friction of direction s at state x: s f_c(p) (coulomb), or with the Stribeck term.
+inline double slidingFriction(const Parameters& p, int direction, const StateVector& x)
+{
+    double f = p.coulomb;
+    if (p.seal_friction != 0.0)
+        f += sealFriction(p, x);
+    if (p.friction_model == FrictionModel::Stribeck && p.stiction != p.coulomb)
+        f += (p.stiction - p.coulomb) * stribeckDecay(p, x[V]);
+    return direction > 0 ? f : -f;
 }
 
 // The points of one branch over [from, to], constant stretches reduced to their ends.
@@ -66,9 +104,15 @@ inline std::vector<FrictionCharacteristic::Point> branch(const Parameters& p, in
                                                          const StateVector& x, int samples)
 {
     std::vector<FrictionCharacteristic::Point> points;
-    const int n = std::max(samples, 2);
+    // The Stribeck dip sits within a few v_s of v = 0: four times the samples, spaced
+    // quadratically from v = 0 (a step of |v_end| / (4 n - 1)^2 there).
+    const bool dip = p.friction_model == FrictionModel::Stribeck && p.stiction != p.coulomb;
+    const int n = std::max(dip ? 4 * samples : samples, 2);
     for (int i = 0; i < n; ++i) {
-        const double v = i == n - 1 ? to : from + (to - from) * static_cast<double>(i) / (n - 1);
+        const double q = static_cast<double>(i) / (n - 1);
+        double v = i == n - 1 ? to : from + (to - from) * q;
+        if (dip && i != 0 && i != n - 1)
+            v = from == 0.0 ? to * q * q : from * (1.0 - q) * (1.0 - q);
         StateVector at = x;
         at[V] = v;
         const double f = slidingFriction(p, direction, at);
@@ -93,7 +137,10 @@ inline double frictionForce(const Parameters& p, FrictionBranch branch, int dire
     return 0.0;
 }
 
-inline double stictionLimit(const Parameters& p, const StateVector&) { return p.stiction; }
+inline double stictionLimit(const Parameters& p, const StateVector& x)
+{
+    return p.seal_friction != 0.0 ? p.stiction + friction_detail::sealFriction(p, x) : p.stiction;
+}
 
 inline double breakawayMargin(const Parameters& p, double fd, const StateVector& x) { return std::abs(fd) - stictionLimit(p, x); }
 
@@ -105,6 +152,20 @@ inline Motion motionFromRest(const Parameters& p, double fd, const StateVector& 
     if (fd < -limit)
         return Motion::SlipBackward;
     return Motion::Stuck;
+}
+
+inline StateVector slidingFrictionSlope(const Parameters& p, const StateVector& x)
+{
+    const double s = x[V] < 0 ? -1.0 : x[V] > 0 ? 1.0 : 0.0;
+    StateVector slope{s * p.seal_friction, s * p.seal_friction, 0.0, 0.0};
+    if (p.friction_model == FrictionModel::Stribeck && p.stiction != p.coulomb) {
+        const double r = std::abs(x[V]) / p.stribeck_velocity;
+        const double delta = p.stribeck_exponent;
+        // (|v| / v_s)^(delta - 1) at v = 0: 0, 1 or infinity as delta > 1, = 1 or < 1.
+        const double power = r == 0.0 ? (delta > 1.0 ? 0.0 : delta == 1.0 ? 1.0 : std::numeric_limits<double>::infinity()) : std::pow(r, delta - 1.0);
+        slope[V] = -(p.stiction - p.coulomb) * delta / p.stribeck_velocity * power * friction_detail::stribeckDecay(p, x[V]);
+    }
+    return slope;
 }
 
 inline FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, double vMax, const StateVector& x,

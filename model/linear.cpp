@@ -2,6 +2,8 @@
 // with Eigen, natural frequency, damping ratio and the linear frequency response.
 #include "linear.hpp"
 
+#include "friction.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
@@ -32,6 +34,8 @@ struct HeldSpool {
     {
         p.coulomb = 0.0;
         p.stiction = 0.0;
+        p.seal_friction = 0.0;
+        p.friction_model = FrictionModel::Coulomb;
         return p;
     }
 
@@ -62,6 +66,30 @@ std::string checkPoint(const Parameters& p, const OperatingPoint& op)
         return "the valve flows have a square-root singularity at this operating point (an open edge with "
                "p = 0 or p = 1: p1 = " + formatNumber(op.x[P1]) + ", p2 = " + formatNumber(op.x[P2]) + ")";
     return {};
+}
+
+// Why the friction law makes the linear model meaningless at x, or empty.
+std::string frictionNote(const Parameters& p, const StateVector& x)
+{
+    std::string note;
+    const double limit = stictionLimit(p, x);
+    if (x[V] == 0.0 && limit > 0.0)
+        note = "at v = 0 the load sticks while |F_d| <= f_s = " + formatReadable(limit) +
+               ": the linear model holds for a load that keeps slipping, not for stick phases (small amplitudes, "
+               "low frequencies), where only the measured response means something.";
+    if (p.friction_model != FrictionModel::Stribeck || p.stiction == p.coulomb)
+        return note;
+    // The steepest point of the falling Stribeck branch: |v| = v_s ((delta - 1) / delta)^(1/delta)
+    // for delta > 1 (where d2F_f/dv2 = 0), v = 0 for delta <= 1.
+    const double delta = p.stribeck_exponent;
+    StateVector steepest = x;
+    steepest[V] = delta > 1.0 ? p.stribeck_velocity * std::pow((delta - 1.0) / delta, 1.0 / delta) : 0.0;
+    const double damping = p.viscous + slidingFrictionSlope(p, steepest)[V];
+    if (damping < 0.0)
+        note += std::string(note.empty() ? "" : " ") + "The Stribeck branch falls faster than the viscous term rises: " +
+                "B + dF_f/dv = " + formatReadable(damping) + " at |v| = " + formatReadable(steepest[V]) +
+                ", a negative damping that drives stick-slip at low speed, which no linear model describes.";
+    return note;
 }
 
 } // namespace
@@ -100,6 +128,13 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
         for (int i = 0; i < kStateCount; ++i)
             lin.a[i][j] = (fu[i] - fd[i]) / span;
     }
+
+    // The friction law's slope (set aside above): -(dF_f/dx) / M in dv/dt.
+    const StateVector slope = slidingFrictionSlope(p, point.x);
+    for (int j = 0; j < kStateCount; ++j)
+        if (slope[j] != 0.0)
+            lin.a[V][j] -= slope[j] / p.mass;
+    lin.frictionNote = frictionNote(p, point.x);
 
     // B: the same in the spool position.
     const HeldSpool open(p, point.z + spoolStep), closed(p, point.z - spoolStep);

@@ -4,7 +4,13 @@
 //
 // The smooth part of the model is linearised: the load slipping (mode SlipForward, no end stop,
 // no cavitation) with the Coulomb and stiction terms set aside (f_c = f_s = 0). A constant Coulomb
-// force would not change the Jacobian anyway; it only moves the equilibrium. With the state
+// force would not change the Jacobian anyway; it only moves the equilibrium. What the friction law
+// does change is added from its slope (friction.hpp, slidingFrictionSlope): the row
+// -(dF_f/dx) / M in dv/dt, i.e. the local slope of the Stribeck curve at the operating velocity
+// as a (negative) damping and the seal friction's c (p1 + p2) with the sign of the velocity; with
+// friction_model = coulomb and no seal friction the row is zero and A is unchanged. Where the law
+// makes the linear model meaningless (the stick band at v = 0, the falling Stribeck branch that
+// is negative damping) Linearisation::frictionNote says so. With the state
 // x = (p1, p2, y, v), the spool position z as the input and f(x, z) the right-hand side of
 // servo_model.hpp,
 //
@@ -59,6 +65,9 @@ struct Linearisation {
     double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part
     double dampingRatio = 0;      // -Re(lambda) / |lambda| of that pair
     std::string error;            // empty on success; the point or the parameters that were refused
+    // Empty when the friction law leaves the linear model meaningful; otherwise why not, in words
+    // (the stick band at v = 0, the negative damping of a Stribeck branch).
+    std::string frictionNote;
 };
 
 Linearisation linearise(const Parameters& p);

@@ -23,8 +23,14 @@ namespace hs {
     X(Sine, "sine")       \
     X(Step, "step")
 
+// The friction laws of MODEL.md sections 3 and 7 (the law itself: friction.hpp).
+#define HS_FRICTION_MODELS(X) \
+    X(Coulomb, "coulomb")     \
+    X(Stribeck, "stribeck")
+
 #define HS_ENUM_VALUE(name, text) name,
 enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
+enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
 
 // Every model parameter, nondimensional as in MODEL.md, declared once, in display order. The
 // struct Parameters (with its defaults) and the table parameterTable() are both generated from
@@ -48,6 +54,14 @@ enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
            "Coulomb (sliding) friction force, f_c = F_c / (P_s A_p)")                                                 \
     NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                               \
            "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                 \
+    CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                            \
+           "Friction law while slipping: coulomb (f_c) or stribeck (falls from f_s to f_c as |v| grows past v_s)")    \
+    NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity,                                    \
+           "Stribeck velocity v_s (> 0): the speed scale of the fall from f_s to f_c, in Z_max / T_c")                 \
+    NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None,                                      \
+           "Stribeck exponent delta: F_f = f_c + (f_s - f_c) exp(-(|v| / v_s)^delta)")                                \
+    NUMBER(seal_friction, "c", "Friction", 0.0, 0.0, 0.5, Linear, SealFriction,                                      \
+           "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
     NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
            "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")     \
     NUMBER(k1, "K1", "Cylinder", 95.3, 1.0, 1000.0, Log, None,                                                       \
@@ -110,6 +124,7 @@ enum class PhysicalDim {
     Leakage,     // (l/min)/bar
     Pressure,    // bar
     FeedbackGain,// spool mm per piston mm (nondimensional, same value)
+    SealFriction,// N/bar: friction force per bar of p1 + p2
     Velocity,    // mm/s (output signals)
     Flow,        // l/min (output signals)
     Time         // s (output signals)

@@ -56,6 +56,8 @@ double Scales::factor(PhysicalDim dim) const
         return qmax / pressure * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar;
     // p = p_bar P_s, shown in bar
     case PhysicalDim::Pressure: return pressure / kPascalPerBar;
+    // seal friction: f = c (p1 + p2) is F = c A_p (p_A + p_B), so C = c P_s A_p / P_s, in N/bar
+    case PhysicalDim::SealFriction: return force / pressure * kPascalPerBar;
     // v = v_bar Z_max / T_c, shown in mm/s
     case PhysicalDim::Velocity: return velocity * kMillimetresPerMetre;
     // Q = Q_bar Q_max, shown in l/min
@@ -79,6 +81,7 @@ std::string_view physicalUnit(PhysicalDim dim)
     case PhysicalDim::Displacement: return "mm";
     case PhysicalDim::Frequency: return "rad/s";
     case PhysicalDim::Leakage: return "(l/min)/bar";
+    case PhysicalDim::SealFriction: return "N/bar";
     case PhysicalDim::Pressure: return "bar";
     case PhysicalDim::Velocity: return "mm/s";
     case PhysicalDim::Flow: return "l/min";

@@ -280,6 +280,9 @@ void FrequencyWindow::showNumbers()
                         .arg(std::abs(lin.dampingRatio) < 1e-12 ? 0.0 : lin.dampingRatio, 0, 'g', 4);
         else
             html += tr("<br>no oscillatory pole pair (overdamped)");
+        // Where the friction law makes the linear model meaningless (model/linear.hpp).
+        if (!lin.frictionNote.empty())
+            html += tr("<br><span style='color:#a04000'>Friction: %1</span>").arg(qs(lin.frictionNote).toHtmlEscaped());
     }
     // The measured peak of the velocity ratio, and whether it sits at an end of the range.
     html += tr("<br><br><b>Measured (describing function)</b>");
