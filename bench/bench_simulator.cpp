@@ -15,6 +15,7 @@
 
 #include <numbers>
 #include <sstream>
+#include <string>
 
 namespace {
 
@@ -23,9 +24,8 @@ constexpr double cycles = 50;
 double period(const hs::Parameters& p) { return 2 * std::numbers::pi / p.omega; }
 
 // The whole run; counters per cycle and per step.
-void runDefault(benchmark::State& state, double samplesPerCycle)
+void runCycles(benchmark::State& state, const hs::Parameters& p, double samplesPerCycle)
 {
-    const hs::Parameters p;
     hs::SimulatorOptions o;
     o.outputStep = period(p) / samplesPerCycle;
     std::uint64_t steps = 0, rhs = 0, events = 0, samples = 0;
@@ -48,9 +48,26 @@ void runDefault(benchmark::State& state, double samplesPerCycle)
                                                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_Default50Cycles200PerCycle(benchmark::State& state) { runDefault(state, 200); }
-void BM_Default50Cycles2PerCycle(benchmark::State& state) { runDefault(state, 2); }
-void BM_Default50Cycles2000PerCycle(benchmark::State& state) { runDefault(state, 2000); }
+void BM_Default50Cycles200PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 200); }
+void BM_Default50Cycles2PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 2); }
+void BM_Default50Cycles2000PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 2000); }
+
+// The friction ladder on one system (the stribeck preset's: A = 0.2, w = 0.2, f_c = 0.1, f_s = 0.2,
+// v_s = 0.05), 50 cycles at 200 samples per cycle: 0 coulomb, 1 stribeck, 2 coulomb with seal
+// friction c = 0.08, 3 stribeck with the same seal friction. Cost per cycle = time / 50.
+void BM_FrictionLaw50Cycles(benchmark::State& state)
+{
+    hs::Parameters p;
+    p.amplitude = 0.2;
+    p.coulomb = 0.1;
+    p.stiction = 0.2;
+    p.stribeck_velocity = 0.05;
+    const auto law = state.range(0);
+    p.friction_model = law % 2 ? hs::FrictionModel::Stribeck : hs::FrictionModel::Coulomb;
+    p.seal_friction = law >= 2 ? 0.08 : 0.0;
+    state.SetLabel(std::string(law % 2 ? "stribeck" : "coulomb") + (law >= 2 ? " + seal" : ""));
+    runCycles(state, p, 200);
+}
 
 // CSV of the 50-cycle run: 10,001 rows.
 void BM_CsvWrite(benchmark::State& state)
@@ -141,6 +158,7 @@ void BM_StepHunting300(benchmark::State& state)
 BENCHMARK(BM_Default50Cycles200PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2000PerCycle)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrictionLaw50Cycles)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvWrite)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvToAtomicFile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DrainedChamber50)->Unit(benchmark::kMillisecond);

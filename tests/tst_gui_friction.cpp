@@ -89,6 +89,7 @@ private slots:
     void operatingPointIsNewestSample();
     void drivingForceAgainstThreshold();
     void thresholdLinesDrawnAtTheirValues();
+    void stribeckDipAndSealThreshold();
     void referenceIsASnapshot();
     void referenceLabelNamesTheChange();
     void clearingRemovesReference();
@@ -195,6 +196,36 @@ void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
     QTRY_VERIFY(thresholdsAre(views, w.controller().parameters().stiction));
     QVERIFY(views.drivingPlotArea().height() > 60);
     hstest::checkThresholdRows(views, w.controller().parameters().stiction, QStringLiteral("1500x900"));
+}
+
+// The friction ladder's presets: the characteristic drawn is the Stribeck dip (forward branch from
+// f_s at v = 0 down to about f_c), and under seal friction the threshold lines are the law's
+// f_s + c (p1 + p2) at the newest sample's pressures, painted where the axis maps them.
+void TestGuiFriction::stribeckDipAndSealThreshold()
+{
+    MainWindow w(testOptions());
+    w.resize(1500, 900);
+    w.show();
+    const hsui::FrictionViews& views = w.frictionViews();
+    QVERIFY(w.loadPreset(QStringLiteral("stribeck")));
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
+    const hs::Parameters& p = w.controller().parameters();
+    QCOMPARE(p.friction_model, hs::FrictionModel::Stribeck);
+    QTRY_VERIFY(views.characteristicLine(2).size() > 10);
+    const QList<QPointF> forward = views.characteristicLine(2);
+    QCOMPARE(forward.front().y(), p.stiction);
+    QVERIFY(std::abs(forward.back().y() - p.coulomb) < 0.01 * p.coulomb);
+    QTRY_VERIFY(thresholdsAre(views, p.stiction));
+    hstest::checkThresholdRows(views, p.stiction, QStringLiteral("stribeck"));
+
+    QVERIFY(w.loadPreset(QStringLiteral("seal-friction")));
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300 && w.controller().history().back().t > 20, 20000);
+    w.controller().setRunning(false);
+    QTest::qWait(200);
+    const hs::Sample& now = w.controller().history().back();
+    const double fs = w.controller().parameters().stiction + w.controller().parameters().seal_friction * (now.p1 + now.p2);
+    QTRY_VERIFY(thresholdsAre(views, fs));
+    hstest::checkThresholdRows(views, fs, QStringLiteral("seal-friction"));
 }
 
 void TestGuiFriction::referenceIsASnapshot()
