@@ -22,7 +22,8 @@ hs_add_test(tst_analysis SOURCES tst_analysis.cpp LIBS hs_model)
 hs_add_test(tst_paper SOURCES tst_paper.cpp LIBS hs_model)
 hs_add_test(tst_linear SOURCES tst_linear.cpp LIBS hs_model)
 hs_add_test(tst_friction SOURCES tst_friction.cpp LIBS hs_model)
-hs_add_test(tst_friction_ladder SOURCES tst_friction_ladder.cpp model_support.hpp LIBS hs_model)
+hs_add_test(tst_friction_ladder SOURCES tst_friction_ladder.cpp model_support.hpp cli_support.hpp LIBS hs_model)
+add_dependencies(tst_friction_ladder hydroservo-cli)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 
 # --- scenario files, CSV, units, CLI ---

@@ -4,6 +4,7 @@
 // run bit for bit) and v_s -> infinity (the Coulomb run with f_c raised to f_s, with the error
 // falling as v_s^-delta), the slope of the Stribeck curve against the derivative of the formula and
 // its place in the linearised model, the validation messages and the physical unit of c.
+#include "cli_support.hpp"
 #include "friction.hpp"
 #include "linear.hpp"
 #include "model_support.hpp"
@@ -93,6 +94,7 @@ private slots:
     void oldScenariosLoadAsCoulomb();
     void sealFrictionUnit();
     void presetsShowTheirClaims();
+    void cliTakesTheNewKeys();
 };
 
 void TestFrictionLadder::stribeckForceIsTheFormula_data()
@@ -433,6 +435,27 @@ void TestFrictionLadder::presetsShowTheirClaims()
     QVERIFY(thresholds.front() < q.stiction + q.seal_friction * 0.3);
     for (std::size_t i = 1; i < thresholds.size(); ++i)
         QVERIFY(thresholds[i] > q.stiction + q.seal_friction * 0.9);
+}
+
+// The CLI: the keys are listed and set through the table, a bad v_s is refused with the key and
+// its range, and freqresp states why the linear model means little with the Stribeck dip.
+void TestFrictionLadder::cliTakesTheNewKeys()
+{
+    const hstest::CliRun list = hstest::runCli({"--list-params"});
+    QCOMPARE(list.exitCode, 0);
+    for (const char* key : {"friction_model", "stribeck_velocity", "stribeck_exponent", "seal_friction"})
+        QVERIFY2(list.out.contains(key), key);
+    QVERIFY(list.out.contains("coulomb|stribeck"));
+    const hstest::CliRun bad = hstest::runCli({"--preset", "stribeck", "--set", "stribeck_velocity=0", "--csv", "-"});
+    QVERIFY(bad.exitCode != 0);
+    QVERIFY2(bad.err.contains("stribeck_velocity must be in [0.001, 100]"), bad.err.constData());
+    QTemporaryDir dir;
+    const hstest::CliRun fr = hstest::runCli({"freqresp", "--preset", "stribeck", "--omega-from", "0.1", "--omega-to", "1",
+                                              "--points", "2", "--csv", dir.filePath("fr.csv")});
+    QCOMPARE(fr.exitCode, 0);
+    // The notices go to standard output when the CSV goes to a file.
+    const QByteArray notice = fr.out + fr.err;
+    QVERIFY2(notice.contains("friction: ") && notice.contains("negative damping"), notice.constData());
 }
 
 QTEST_APPLESS_MAIN(TestFrictionLadder)

@@ -1,7 +1,8 @@
 // The friction views, for seeing why and when the piston sticks and breaks away (MODEL.md section 3):
 //   1. friction force against velocity (the paper's Fig. 4): the static characteristic of the
 //      current parameters as the friction law gives it (model/friction.hpp: the sliding branches
-//      for v < 0 and v > 0, the stick band from -f_s to +f_s at v = 0), the recent trajectory
+//      for v < 0 and v > 0 - flat for coulomb, the dip for stribeck - and the stick band from
+//      -f_s to +f_s at v = 0, both at the newest state's pressures under seal friction), the recent trajectory
 //      (v, F_f) faint under it, and the live operating point;
 //   2. the phase portrait, velocity against displacement: recent trajectory, a marker where each
 //      stick phase held the piston, and the live point;
