@@ -277,6 +277,9 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
     const hs::Linearisation lin = hs::linearise(base);
     QVERIFY(fw.numbersText().contains(QString::number(lin.naturalFrequency, 'g', 5)));
     QVERIFY(fw.numbersText().contains(QStringLiteral("resonance peak")));
+    // With stiction at v = 0 the linear model's friction note (why it holds only while slipping).
+    QVERIFY(!lin.frictionNote.empty());
+    QVERIFY(fw.numbersText().contains(QString::fromStdString(fw.result().linear.frictionNote).toHtmlEscaped()));
     QVERIFY(fw.csvText().find("omega,cycles") == 0);
 }
 
