@@ -25,13 +25,6 @@ using hsui::MainWindow;
 
 namespace {
 
-hsui::MainWindowOptions testOptions()
-{
-    hsui::MainWindowOptions o;
-    o.useSettings = false;
-    return o;
-}
-
 using hstest::specIndex;
 
 // A user drag of a parameter slider; returns the value the slider stands for.
@@ -97,7 +90,7 @@ private slots:
 
 void TestGuiFriction::viewsAreADockInTheViewMenu()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     auto* dock = w.findChild<QDockWidget*>(QStringLiteral("friction"));
     QVERIFY(dock);
@@ -112,7 +105,7 @@ void TestGuiFriction::viewsAreADockInTheViewMenu()
 
 void TestGuiFriction::characteristicFollowsParameters()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     QTRY_VERIFY(w.controller().samplesReceived() > 5);
@@ -135,7 +128,7 @@ void TestGuiFriction::characteristicFollowsParameters()
 
 void TestGuiFriction::operatingPointIsNewestSample()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     const hsui::History& history = w.controller().history();
@@ -159,7 +152,7 @@ void TestGuiFriction::operatingPointIsNewestSample()
 
 void TestGuiFriction::drivingForceAgainstThreshold()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
     QTRY_VERIFY(w.controller().samplesReceived() > 5);
@@ -187,7 +180,7 @@ void TestGuiFriction::drivingForceAgainstThreshold()
 // +-0.18; this test, offscreen, did not reproduce that case, which was found by looking.)
 void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1500, 900);
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
@@ -203,7 +196,7 @@ void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
 // f_s + c (p1 + p2) at the newest sample's pressures, painted where the axis maps them.
 void TestGuiFriction::stribeckDipAndSealThreshold()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.resize(1500, 900);
     w.show();
     const hsui::FrictionViews& views = w.frictionViews();
@@ -230,7 +223,7 @@ void TestGuiFriction::stribeckDipAndSealThreshold()
 
 void TestGuiFriction::referenceIsASnapshot()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QVERIFY(!reference.pinned());
@@ -273,7 +266,7 @@ void TestGuiFriction::referenceIsASnapshot()
 
 void TestGuiFriction::referenceLabelNamesTheChange()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QTRY_VERIFY(w.controller().history().size() > 20);
@@ -287,7 +280,7 @@ void TestGuiFriction::referenceLabelNamesTheChange()
 
 void TestGuiFriction::clearingRemovesReference()
 {
-    MainWindow w(testOptions());
+    MainWindow w(hstest::testOptions());
     w.show();
     hsui::ReferenceRun& reference = w.reference();
     QVERIFY(!reference.clearAction()->isEnabled());
