@@ -101,13 +101,13 @@ void TestGuiPerf::redrawRate()
     runEventLoop(500);
 
     // Frames actually painted per second while the model runs at full speed.
-    const quint64 paints0 = w.plotPanel().paintCount();
+    const quint64 paints0 = w.plotPanel().framesPainted();
     const std::uint64_t samples0 = w.controller().samplesReceived();
     QElapsedTimer clock;
     clock.start();
     runEventLoop(static_cast<int>(seconds() * 1000));
     const double elapsed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
-    const double fps = static_cast<double>(w.plotPanel().paintCount() - paints0) / elapsed;
+    const double fps = static_cast<double>(w.plotPanel().framesPainted() - paints0) / elapsed;
     const double samplesPerSecond = static_cast<double>(w.controller().samplesReceived() - samples0) / elapsed;
 
     // Cost of one full frame: decimate all four plots and repaint them synchronously.

@@ -2,7 +2,8 @@
 // of the same window computed afresh: the same points, ranges and shadings frame after frame,
 // while samples arrive in chunks of any size, the ring buffer drops its oldest, the history is
 // cleared and refilled with other values at the same times, and the column count changes; and a
-// frame visits only the samples that arrived since the last.
+// frame visits only the samples that arrived since the last. The sliding count of flagged samples
+// (SlidingCount: the status bar's stuck fraction) against a count of the window afresh.
 #include "plot/windowdigest.hpp"
 
 #include <QTest>
@@ -93,6 +94,7 @@ private slots:
     void sameAsAFreshDigestFrameAfterFrame_data();
     void sameAsAFreshDigestFrameAfterFrame();
     void aFrameVisitsOnlyTheNewSamples();
+    void slidingCountEqualsACountAfresh();
 };
 
 void TestWindowDigest::sameAsAFreshDigestFrameAfterFrame_data()
@@ -168,6 +170,38 @@ void TestWindowDigest::aFrameVisitsOnlyTheNewSamples()
     QCOMPARE(incremental.visited(), std::size_t(123));
     incremental.update(history, 500.0, r, out);
     QCOMPARE(incremental.visited(), std::size_t(0));
+}
+
+void TestWindowDigest::slidingCountEqualsACountAfresh()
+{
+    // A small ring (it drops its oldest), chunks of any size, window changes, a clear and refill.
+    History history(5000);
+    hsui::SlidingCount count;
+    std::mt19937 random(11);
+    std::uniform_int_distribution<int> chunk(0, 1500);
+    const double dt = 0.0101234567;
+    std::size_t next = 0;
+    double length = 20.0;
+    for (int frame = 0; frame < 200; ++frame) {
+        if (frame == 80) {
+            history.clear();
+            next = 0;
+        }
+        if (frame % 37 == 0)
+            length = frame % 74 == 0 ? 35.0 : 12.5;
+        std::vector<hs::Sample> samples;
+        const int n = chunk(random);
+        for (int k = 0; k < n; ++k)
+            samples.push_back(sampleAt(next++, dt, frame >= 80 ? 1.0 : 0.0));
+        history.append(samples);
+        const auto got = count.update(history, length, stuck);
+        std::size_t on = 0, total = 0;
+        if (!history.empty())
+            for (std::size_t i = history.lowerBound(history.back().t - length); i < history.size(); ++i, ++total)
+                on += stuck(history.at(i)) ? 1 : 0;
+        QVERIFY2(got.on == on && got.total == total,
+                 qPrintable(QStringLiteral("frame %1: %2 of %3, afresh %4 of %5").arg(frame).arg(got.on).arg(got.total).arg(on).arg(total)));
+    }
 }
 
 QTEST_APPLESS_MAIN(TestWindowDigest)

@@ -59,17 +59,20 @@ StatusView::StatusView(QStatusBar& bar, QObject* parent) : QObject(parent)
     });
 }
 
+namespace {
+bool isStuck(const hs::Sample& s)
+{
+    return s.stuck();
+}
+} // namespace
+
 void StatusView::update(const ModelStatus& status, const History& history, double timeScale, double window)
 {
     m_time->setText(tr("t = %1 T_c = %2 s").arg(formatDisplay(status.time), formatDisplay(status.time * timeScale)));
     showSpeed(status);
 
-    // Stuck fraction over the plotted window.
-    std::size_t stuck = 0, total = 0;
-    if (!history.empty()) {
-        for (std::size_t i = history.lowerBound(history.back().t - window); i < history.size(); ++i, ++total)
-            stuck += history.at(i).stuck() ? 1 : 0;
-    }
+    // Stuck fraction over the plotted window (counted incrementally).
+    const auto [stuck, total] = m_stuckCount.update(history, window, isStuck);
     m_stuck->setText(tr("stuck %1 %").arg(total ? QString::number(100.0 * static_cast<double>(stuck) / static_cast<double>(total), 'f', 1) : QStringLiteral("-")));
 
     const hs::Counters& c = status.counters;

@@ -32,6 +32,7 @@ private:
     void showSpeed(const ModelStatus& status);
 
     bool m_eliding = false;
+    SlidingCount m_stuckCount;
     QString m_elidedShown;
     QString m_warningsText;
     QLabel* m_time = nullptr;

@@ -271,19 +271,18 @@ void FrictionViews::drawDrivingForce()
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
     // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
     // plot: "-100 ... 0").
+    // Decimated incrementally, as the main plots are (WindowDigest: a frame visits only the new
+    // samples); the window moves in whole pixel columns.
     const double tEnd = history.empty() ? 0.0 : history.back().t;
-    const auto [t0, t1] = history.windowEndingNow(m_window);
-    const auto [first, last] = history.spanning(t0, t1);
     DigestRequest request;
-    request.t0 = t0;
-    request.t1 = t1;
     request.columns = m_driving->plotWidth();
     request.xFactor = tf;
     request.values = {drivingForce};
     request.yFactors = {ff};
     request.flags = {isStuck};
-    Digest result;
-    digest(history, first, last, request, result);
+    Digest& result = m_drivingResult;
+    m_drivingDigest.update(history, m_window, request, result);
+    const double t0 = request.t0, t1 = request.t1;
 
     std::vector<Band> bands(1);
     bands[0].color = style::stuckColor;

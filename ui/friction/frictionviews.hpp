@@ -14,6 +14,8 @@
 // nondimensional / physical switch. A hidden view costs nothing.
 #pragma once
 
+#include "plot/windowdigest.hpp"
+
 #include <QList>
 #include <QPointF>
 #include <QSize>
@@ -71,6 +73,8 @@ private:
     const SimController& m_controller;
     const DisplayUnits& m_units;
     double m_window = 100.0;
+    WindowDigest m_drivingDigest;
+    Digest m_drivingResult;
 
     XYChart* m_fv = nullptr;
     XYChart* m_phase = nullptr;

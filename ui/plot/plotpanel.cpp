@@ -182,6 +182,11 @@ quint64 PlotPanel::paintCount() const
     return m_charts[0]->paintCount();
 }
 
+quint64 PlotPanel::framesPainted() const
+{
+    return m_charts[0]->framesPainted();
+}
+
 void PlotPanel::setCursorTime(double t)
 {
     m_cursorTime = t;

@@ -75,6 +75,7 @@ public:
     QWidget* plotViewport(int index) const;
     QRect plotArea(int index) const;
     quint64 paintCount() const;
+    quint64 framesPainted() const; // of the velocity plot: paints with new curve data
     int pointsInSeries(int index) const;
     QString valueTitle(int index) const;
     // The legend above the plots (rich text).

@@ -93,6 +93,7 @@ void SignalChart::replaceSeries(int index, const QList<QPointF>& points)
     if (index < 0 || static_cast<std::size_t>(index) >= m_curves.size())
         return;
     m_curves[static_cast<std::size_t>(index)].points = points;
+    ++m_curvesVersion;
     viewport()->update();
 }
 
@@ -367,6 +368,10 @@ void SignalChart::drawTimeAxis(QPainter* painter, const QRectF& area)
 void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
 {
     LayeredChartView::drawForeground(painter, rect);
+    if (m_paintedVersion != m_curvesVersion) {
+        m_paintedVersion = m_curvesVersion;
+        ++m_frames;
+    }
     const QRectF area = chart()->plotArea();
     drawTimeAxis(painter, area);
     painter->save();

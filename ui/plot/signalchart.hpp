@@ -86,6 +86,9 @@ public:
     // The display time under a mouse that rests on the plot area, NaN when the mouse is elsewhere:
     // as the window scrolls under a still mouse, the cursor follows the time under it.
     double hoverTime() const;
+    // Frames painted: paints that showed new curve data (a repaint of the same data, e.g. after a
+    // change of Qt Charts' layer, is not a frame). The redraw-rate measurement counts these.
+    quint64 framesPainted() const { return m_frames; }
 
 signals:
     void cursorMoved(double displayTime);
@@ -118,6 +121,7 @@ private:
         QList<QPointF> points;
     };
     std::vector<Curve> m_curves;
+    quint64 m_curvesVersion = 0, m_paintedVersion = 0, m_frames = 0;
     QPolygonF m_polyline; // reused between frames
     // Qt Charts' time axis draws nothing; it follows the window only while frozen runs (series)
     // are attached to it, which Qt Charts maps through it.

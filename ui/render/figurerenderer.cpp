@@ -307,7 +307,7 @@ void fillShading(QPainter& painter, const FigureLayout& fig, const QRectF& area,
 {
     const int alpha = color.alpha();
     for (std::size_t i = 0; i < shading.intervals.size(); ++i) {
-        color.setAlpha(std::max(1, static_cast<int>(std::lround(alpha * shading.weights[i]))));
+        color.setAlpha(std::max(1, static_cast<int>(std::lround(static_cast<double>(alpha) * static_cast<double>(shading.weights[i])))));
         painter.setBrush(color);
         fillInterval(painter, fig, area, {shading.intervals[i].from, shading.intervals[i].to}, y0, y1);
     }

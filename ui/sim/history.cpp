@@ -113,4 +113,29 @@ std::span<const hs::Sample> History::linearized()
     return {m_data.data(), m_size};
 }
 
+SlidingCount::Result SlidingCount::update(const History& history, double length, Flag flag)
+{
+    if (history.empty()) {
+        m_clears = ~std::uint64_t(0);
+        return {};
+    }
+    const std::size_t base = history.dropped(); // absolute index of at(0)
+    const std::size_t start = base + history.lowerBound(history.back().t - length);
+    const std::size_t end = base + history.size();
+    if (history.clears() != m_clears || length != m_length || flag != m_flag || m_front < base || start < m_front || end < m_end) {
+        m_clears = history.clears();
+        m_length = length;
+        m_flag = flag;
+        m_front = m_end = start;
+        m_on = 0;
+    }
+    for (std::size_t a = m_end; a < end; ++a)
+        m_on += flag(history.at(a - base)) ? 1 : 0;
+    m_end = end;
+    for (std::size_t a = m_front; a < start; ++a)
+        m_on -= flag(history.at(a - base)) ? 1 : 0;
+    m_front = start;
+    return {m_on, m_end - m_front};
+}
+
 } // namespace hsui

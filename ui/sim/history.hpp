@@ -63,4 +63,26 @@ private:
     std::uint64_t m_clears = 0;
 };
 
+// How many samples of the window [newest - length, newest] have a flag on, kept from frame to frame:
+// each update visits the samples added since the last one and those that left the window, not the
+// whole window (320,000 samples at a 50,000 T_c window). A clear, a change of length or of the
+// flag, or samples that left the ring before they left the window, start it afresh.
+class SlidingCount {
+public:
+    using Flag = bool (*)(const hs::Sample&);
+    struct Result {
+        std::size_t on = 0;
+        std::size_t total = 0;
+    };
+    Result update(const History& history, double length, Flag flag);
+
+private:
+    std::uint64_t m_clears = ~std::uint64_t(0);
+    double m_length = -1;
+    Flag m_flag = nullptr;
+    std::size_t m_front = 0; // absolute index (dropped() + i) of the oldest sample counted
+    std::size_t m_end = 0;   // one past the newest counted
+    std::size_t m_on = 0;
+};
+
 } // namespace hsui
