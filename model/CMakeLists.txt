@@ -5,6 +5,8 @@ add_library(hs_model STATIC
   servo_model.cpp servo_model.hpp
   signals.cpp signals.hpp
   simulator.cpp simulator.hpp
+  integrator.cpp integrator.hpp
+  stiff_stepper.cpp stiff_stepper.hpp
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
   atomic_file.cpp atomic_file.hpp
@@ -20,3 +22,6 @@ target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_model
   PUBLIC Threads::Threads
   PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)
+# Boost 1.74's ublas (under odeint's rosenbrock4) calls std::allocator::construct, gone in C++20:
+# its one file is compiled as C++17 (stiff_stepper.hpp).
+set_source_files_properties(stiff_stepper.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")

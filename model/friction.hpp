@@ -8,6 +8,9 @@
 //   sliding (direction s = +-1; the branch keeps its sign at v = 0, where the velocity event ends it):
 //       coulomb    F_f = s f_c(p)
 //       stribeck   F_f = s [f_c(p) + (f_s - f_c) exp(-(|v| / v_s)^delta)]   (= s f_s(p) at v = 0)
+//       lugre      F_f = sigma0 z + sigma1 dz/dt,  dz/dt = v - sigma0 |v| z / g(v),
+//                  g(v) = f_c(p) + (f_s - f_c) exp(-(v / v_s)^2)   (z: the state's fifth entry;
+//                  smooth, no stick mode: from rest it moves the way F_d - sigma0 z pushes)
 //   sticking:                     F_f = F_d, held while |F_d| <= f_s(p)
 //   breakaway: the root of |F_d| - f_s(p) (fires when it turns positive), in the direction of F_d
 //   from rest (v = 0): F_d > f_s(p) slides forward, F_d < -f_s(p) backward, otherwise it sticks
@@ -40,6 +43,9 @@ namespace hs {
 // force fd. `direction` is the sliding direction (+1 forward, -1 backward) of a sliding branch.
 double frictionForce(const Parameters& p, FrictionBranch branch, int direction, double fd, const StateVector& x);
 
+// LuGre's bristle rate dz/dt = v - sigma0 |v| z / g(v) at state x (0 for the hybrid laws).
+double bristleRate(const Parameters& p, const StateVector& x);
+
 // The stiction threshold f_s at state x: a stuck load is held while |F_d| <= f_s.
 double stictionLimit(const Parameters& p, const StateVector& x);
 
@@ -60,7 +66,7 @@ StateVector slidingFrictionSlope(const Parameters& p, const StateVector& x);
 
 // The static characteristic F_f(v) at the state x (its pressures, for a threshold that depends on
 // them): the backward branch over [vMin, 0], the stick band at v = 0 from -f_s to +f_s, and the
-// forward branch over [0, vMax]. Each branch is sampled at `samples` velocities and thinned:
+// forward branch over [0, vMax] (LuGre: its steady state g(v) sgn(v), and no stick band). Each branch is sampled at `samples` velocities and thinned:
 // an interior point whose force equals both neighbours' is dropped, so a constant branch
 // (Coulomb) is its two end points.
 struct FrictionCharacteristic {
@@ -88,9 +94,27 @@ inline double stribeckDecay(const Parameters& p, double v)
     return std::exp(-(p.stribeck_exponent == 2.0 ? r * r : std::pow(r, p.stribeck_exponent)));
 }
 
-// The sliding friction of direction s at state x: s f_c(p) (coulomb), or with the Stribeck term.
+// LuGre's steady-state friction g(v) = f_c(p) + (f_s - f_c) exp(-(v / v_s)^2) (> 0: f_c > 0).
+inline double lugreSteady(const Parameters& p, const StateVector& x)
+{
+    const double r = x[V] / p.stribeck_velocity;
+    double g = p.coulomb + (p.stiction - p.coulomb) * std::exp(-r * r);
+    if (p.seal_friction != 0.0)
+        g += sealFriction(p, x);
+    return g;
+}
+
+inline double lugreRate(const Parameters& p, const StateVector& x)
+{
+    return x[V] - p.lugre_stiffness * std::abs(x[V]) * x[Z] / lugreSteady(p, x);
+}
+
+// The sliding friction of direction s at state x: s f_c(p) (coulomb), or with the Stribeck term;
+// LuGre's bristle force sigma0 z + sigma1 dz/dt whatever the direction.
 inline double slidingFriction(const Parameters& p, int direction, const StateVector& x)
 {
+    if (p.friction_model == FrictionModel::LuGre)
+        return p.lugre_stiffness * x[Z] + p.lugre_damping * lugreRate(p, x);
     double f = p.coulomb;
     if (p.seal_friction != 0.0)
         f += sealFriction(p, x);
@@ -106,7 +130,7 @@ inline std::vector<FrictionCharacteristic::Point> branch(const Parameters& p, in
     std::vector<FrictionCharacteristic::Point> points;
     // The Stribeck dip sits within a few v_s of v = 0: four times the samples, spaced
     // quadratically from v = 0 (a step of |v_end| / (4 n - 1)^2 there).
-    const bool dip = p.friction_model == FrictionModel::Stribeck && p.stiction != p.coulomb;
+    const bool dip = p.friction_model != FrictionModel::Coulomb && p.stiction != p.coulomb;
     const int n = std::max(dip ? 4 * samples : samples, 2);
     for (int i = 0; i < n; ++i) {
         const double q = static_cast<double>(i) / (n - 1);
@@ -115,7 +139,9 @@ inline std::vector<FrictionCharacteristic::Point> branch(const Parameters& p, in
             v = from == 0.0 ? to * q * q : from * (1.0 - q) * (1.0 - q);
         StateVector at = x;
         at[V] = v;
-        const double f = slidingFriction(p, direction, at);
+        // LuGre's steady state (dz/dt = 0): F_f = g(v) sgn(v).
+        const double f = p.friction_model == FrictionModel::LuGre ? direction * lugreSteady(p, at)
+                                                                  : slidingFriction(p, direction, at);
         // Drop the middle one of three points of equal force.
         if (points.size() >= 2 && points[points.size() - 1][1] == f && points[points.size() - 2][1] == f)
             points.back() = {v, f};
@@ -137,6 +163,11 @@ inline double frictionForce(const Parameters& p, FrictionBranch branch, int dire
     return 0.0;
 }
 
+inline double bristleRate(const Parameters& p, const StateVector& x)
+{
+    return p.friction_model == FrictionModel::LuGre ? friction_detail::lugreRate(p, x) : 0.0;
+}
+
 inline double stictionLimit(const Parameters& p, const StateVector& x)
 {
     return p.seal_friction != 0.0 ? p.stiction + friction_detail::sealFriction(p, x) : p.stiction;
@@ -146,6 +177,9 @@ inline double breakawayMargin(const Parameters& p, double fd, const StateVector&
 
 inline Motion motionFromRest(const Parameters& p, double fd, const StateVector& x)
 {
+    // LuGre has no stick mode: at v = 0, F_f = sigma0 z, and the load moves the way the rest pushes.
+    if (p.friction_model == FrictionModel::LuGre)
+        return fd - p.lugre_stiffness * x[Z] >= 0.0 ? Motion::SlipForward : Motion::SlipBackward;
     const double limit = stictionLimit(p, x);
     if (fd > limit)
         return Motion::SlipForward;
@@ -158,12 +192,14 @@ inline StateVector slidingFrictionSlope(const Parameters& p, const StateVector& 
 {
     const double s = x[V] < 0 ? -1.0 : x[V] > 0 ? 1.0 : 0.0;
     StateVector slope{s * p.seal_friction, s * p.seal_friction, 0.0, 0.0};
-    if (p.friction_model == FrictionModel::Stribeck && p.stiction != p.coulomb) {
+    if (p.friction_model != FrictionModel::Coulomb && p.stiction != p.coulomb) {
         const double r = std::abs(x[V]) / p.stribeck_velocity;
-        const double delta = p.stribeck_exponent;
+        // LuGre: the slope of its steady-state curve g(v) sgn(v) (delta = 2).
+        const double delta = p.friction_model == FrictionModel::LuGre ? 2.0 : p.stribeck_exponent;
         // (|v| / v_s)^(delta - 1) at v = 0: 0, 1 or infinity as delta > 1, = 1 or < 1.
         const double power = r == 0.0 ? (delta > 1.0 ? 0.0 : delta == 1.0 ? 1.0 : std::numeric_limits<double>::infinity()) : std::pow(r, delta - 1.0);
-        slope[V] = -(p.stiction - p.coulomb) * delta / p.stribeck_velocity * power * friction_detail::stribeckDecay(p, x[V]);
+        const double decay = delta == 2.0 ? std::exp(-r * r) : std::exp(-std::pow(r, delta));
+        slope[V] = -(p.stiction - p.coulomb) * delta / p.stribeck_velocity * power * decay;
     }
     return slope;
 }
@@ -174,7 +210,9 @@ inline FrictionCharacteristic frictionCharacteristic(const Parameters& p, double
     FrictionCharacteristic c;
     c.backward = friction_detail::branch(p, -1, std::min(vMin, 0.0), 0.0, x, samples);
     const double limit = stictionLimit(p, x);
-    c.stick = {{0.0, -limit}, {0.0, limit}};
+    // LuGre has no stick band: the bristles cross between -g(0) and +g(0) in presliding motion.
+    if (p.friction_model != FrictionModel::LuGre)
+        c.stick = {{0.0, -limit}, {0.0, limit}};
     c.forward = friction_detail::branch(p, +1, 0.0, std::max(vMax, 0.0), x, samples);
     return c;
 }

@@ -19,9 +19,9 @@ namespace {
 constexpr double relativeStep = 1e-6;
 constexpr double spoolStep = 1e-6;
 
-using StateMatrix = Eigen::Matrix<double, kStateCount, kStateCount>;
-using ComplexStateMatrix = Eigen::Matrix<std::complex<double>, kStateCount, kStateCount>;
-using ComplexStateVector = Eigen::Matrix<std::complex<double>, kStateCount, 1>;
+using StateMatrix = Eigen::Matrix<double, kLinearStates, kLinearStates>;
+using ComplexStateMatrix = Eigen::Matrix<std::complex<double>, kLinearStates, kLinearStates>;
+using ComplexStateVector = Eigen::Matrix<std::complex<double>, kLinearStates, 1>;
 
 // The model with the spool held at z (ServoModel::evaluateAtSpool) and friction set aside.
 struct HeldSpool {
@@ -73,15 +73,18 @@ std::string frictionNote(const Parameters& p, const StateVector& x)
 {
     std::string note;
     const double limit = stictionLimit(p, x);
-    if (x[V] == 0.0 && limit > 0.0)
+    if (p.friction_model == FrictionModel::LuGre)
+        note = "LuGre's bristle state z is not in the linear model (its friction enters as the slope of the "
+               "steady-state curve g(v) sgn(v)); presliding motion and hysteresis are outside it.";
+    else if (x[V] == 0.0 && limit > 0.0)
         note = "at v = 0 the load sticks while |F_d| <= f_s = " + formatReadable(limit) +
                ": the linear model holds for a load that keeps slipping, not for stick phases (small amplitudes, "
                "low frequencies), where only the measured response means something.";
-    if (p.friction_model != FrictionModel::Stribeck || p.stiction == p.coulomb)
+    if (p.friction_model == FrictionModel::Coulomb || p.stiction == p.coulomb)
         return note;
     // The steepest point of the falling Stribeck branch: |v| = v_s ((delta - 1) / delta)^(1/delta)
     // for delta > 1 (where d2F_f/dv2 = 0), v = 0 for delta <= 1.
-    const double delta = p.stribeck_exponent;
+    const double delta = p.friction_model == FrictionModel::LuGre ? 2.0 : p.stribeck_exponent;
     StateVector steepest = x;
     steepest[V] = delta > 1.0 ? p.stribeck_velocity * std::pow((delta - 1.0) / delta, 1.0 / delta) : 0.0;
     const double damping = p.viscous + slidingFrictionSlope(p, steepest)[V];
@@ -118,20 +121,20 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     // A: column j from f(x + h e_j) - f(x - h e_j) over 2 h.
     const HeldSpool at(p, point.z);
     lin.f0 = at.f(point.x);
-    for (int j = 0; j < kStateCount; ++j) {
+    for (int j = 0; j < kLinearStates; ++j) {
         const double h = relativeStep * std::max(1.0, std::abs(point.x[j]));
         StateVector up = point.x, down = point.x;
         up[j] += h;
         down[j] -= h;
         const StateVector fu = at.f(up), fd = at.f(down);
         const double span = up[j] - down[j]; // the step actually represented in double
-        for (int i = 0; i < kStateCount; ++i)
+        for (int i = 0; i < kLinearStates; ++i)
             lin.a[i][j] = (fu[i] - fd[i]) / span;
     }
 
     // The friction law's slope (set aside above): -(dF_f/dx) / M in dv/dt.
     const StateVector slope = slidingFrictionSlope(p, point.x);
-    for (int j = 0; j < kStateCount; ++j)
+    for (int j = 0; j < kLinearStates; ++j)
         if (slope[j] != 0.0)
             lin.a[V][j] -= slope[j] / p.mass;
     lin.frictionNote = frictionNote(p, point.x);
@@ -140,20 +143,20 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     const HeldSpool open(p, point.z + spoolStep), closed(p, point.z - spoolStep);
     const StateVector fu = open.f(point.x), fd = closed.f(point.x);
     const double span = (point.z + spoolStep) - (point.z - spoolStep);
-    for (int i = 0; i < kStateCount; ++i)
+    for (int i = 0; i < kLinearStates; ++i)
         lin.b[i] = (fu[i] - fd[i]) / span;
 
     // Eigenvalues, sorted for a stable read-out.
     StateMatrix a;
-    for (int i = 0; i < kStateCount; ++i)
-        for (int j = 0; j < kStateCount; ++j)
+    for (int i = 0; i < kLinearStates; ++i)
+        for (int j = 0; j < kLinearStates; ++j)
             a(i, j) = lin.a[i][j];
     Eigen::EigenSolver<StateMatrix> solver(a, false);
     if (solver.info() != Eigen::Success) {
         lin.error = "the eigenvalue solver did not converge at this operating point";
         return lin;
     }
-    for (int i = 0; i < kStateCount; ++i)
+    for (int i = 0; i < kLinearStates; ++i)
         lin.eigenvalues[i] = solver.eigenvalues()(i);
     std::sort(lin.eigenvalues.begin(), lin.eigenvalues.end(), [](std::complex<double> l, std::complex<double> r) {
         return std::abs(l) != std::abs(r) ? std::abs(l) < std::abs(r) : l.imag() < r.imag();
@@ -173,25 +176,25 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     return lin;
 }
 
-std::array<std::complex<double>, kStateCount> transferAt(const Linearisation& lin, double omega)
+std::array<std::complex<double>, kLinearStates> transferAt(const Linearisation& lin, double omega)
 {
     // Solve (jw I - A) X = B: X is H(jw) with C = I.
     ComplexStateMatrix m;
     ComplexStateVector rhs;
-    for (int i = 0; i < kStateCount; ++i) {
-        for (int j = 0; j < kStateCount; ++j)
+    for (int i = 0; i < kLinearStates; ++i) {
+        for (int j = 0; j < kLinearStates; ++j)
             m(i, j) = -lin.a[i][j];
         m(i, i) += std::complex<double>(0.0, omega);
         rhs(i) = lin.b[i];
     }
-    std::array<std::complex<double>, kStateCount> h;
+    std::array<std::complex<double>, kLinearStates> h;
     const Eigen::FullPivLU<ComplexStateMatrix> lu(m);
     if (!lu.isInvertible()) {
         h.fill(std::numeric_limits<double>::infinity());
         return h;
     }
     const ComplexStateVector x = lu.solve(rhs);
-    for (int i = 0; i < kStateCount; ++i)
+    for (int i = 0; i < kLinearStates; ++i)
         h[i] = x(i);
     return h;
 }

@@ -14,7 +14,7 @@
 // x = (p1, p2, y, v), the spool position z as the input and f(x, z) the right-hand side of
 // servo_model.hpp,
 //
-//     d(dx)/dt = A dx + B dz,   A = df/dx (n x n),  B = df/dz (n), n = kStateCount = 4,
+//     d(dx)/dt = A dx + B dz,   A = df/dx (n x n),  B = df/dz (n), n = kLinearStates = 4 (without LuGre's z),
 //     H(jw) = C (jw I - A)^-1 B with C = I: the response of p1, p2, y and v to z.
 //
 // A and B are central differences of ServoModel::evaluateAtSpool (the spool held at z), so the
@@ -53,14 +53,17 @@ struct OperatingPoint {
 // (0.5, 0.5, y_initial, 0) with z = 0.
 OperatingPoint defaultOperatingPoint(const Parameters& p);
 
-using Matrix4 = std::array<std::array<double, kStateCount>, kStateCount>; // row i, column j: d f_i / d x_j
+// The linear model's states: (p1, p2, y, v). LuGre's bristle state z (the fifth entry of
+// StateVector) is left out: its slope enters as the steady-state curve's (frictionNote says so).
+inline constexpr int kLinearStates = 4;
+using Matrix4 = std::array<std::array<double, kLinearStates>, kLinearStates>; // row i, column j: d f_i / d x_j
 
 struct Linearisation {
     OperatingPoint point;
     Matrix4 a{};          // A = df/dx
     StateVector b{};      // B = df/dz
     StateVector f0{};     // f at the point (zero when it is an equilibrium)
-    std::array<std::complex<double>, kStateCount> eigenvalues{}; // sorted by |lambda|, then by imaginary part
+    std::array<std::complex<double>, kLinearStates> eigenvalues{}; // sorted by |lambda|, then by imaginary part
     bool oscillatory = false;     // a complex pair exists
     double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part
     double dampingRatio = 0;      // -Re(lambda) / |lambda| of that pair
@@ -87,7 +90,7 @@ struct ResponsePoint {
 
 // H(jw) for the outputs (p1, p2, y, v), indexed like the state. Where jw I - A is singular (an
 // undamped pole at exactly this frequency) the entries are infinite.
-std::array<std::complex<double>, kStateCount> transferAt(const Linearisation& lin, double omega);
+std::array<std::complex<double>, kLinearStates> transferAt(const Linearisation& lin, double omega);
 
 // The linear response over a list of frequencies, the phases unwrapped along the list (starting
 // from the principal value at the first frequency).

@@ -226,6 +226,9 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     if (p.stiction < p.coulomb)
         problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
                            shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
+    if (p.friction_model == FrictionModel::LuGre && p.coulomb <= 0.0)
+        problems.push_back("friction_model = lugre needs coulomb > 0, got " + shown(&P::coulomb, p.coulomb) +
+                           ": g(v) >= f_c divides the bristle rate dz/dt = v - sigma0 |v| z / g(v)");
     const double yStop = p.stroke * p.k2;
     if (std::abs(p.y_initial) > yStop)
         problems.push_back("y_initial must be inside the end stops [" + shown(&P::y_initial, -yStop) + ", " +

@@ -26,7 +26,8 @@ namespace hs {
 // The friction laws of MODEL.md sections 3 and 7 (the law itself: friction.hpp).
 #define HS_FRICTION_MODELS(X) \
     X(Coulomb, "coulomb")     \
-    X(Stribeck, "stribeck")
+    X(Stribeck, "stribeck")   \
+    X(LuGre, "lugre")
 
 #define HS_ENUM_VALUE(name, text) name,
 enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
@@ -55,11 +56,15 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
     NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                               \
            "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                 \
     CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                            \
-           "Friction law while slipping: coulomb (f_c) or stribeck (falls from f_s to f_c as |v| grows past v_s)")    \
+           "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, no stick)")     \
     NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity,                                    \
            "Stribeck velocity v_s (> 0): the speed scale of the fall from f_s to f_c, in Z_max / T_c")                 \
     NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None,                                      \
            "Stribeck exponent delta: F_f = f_c + (f_s - f_c) exp(-(|v| / v_s)^delta)")                                \
+    NUMBER(lugre_stiffness, "sigma0", "Friction", 100.0, 1.0, 1e4, Log, Spring,                                      \
+           "LuGre bristle stiffness sigma0: presliding displacement ~ F / sigma0, in P_s A_p / Z_max")                \
+    NUMBER(lugre_damping, "sigma1", "Friction", 10.0, 0.0, 1000.0, Linear, Viscous,                                  \
+           "LuGre bristle damping sigma1: F_f = sigma0 z + sigma1 dz/dt")                                              \
     NUMBER(seal_friction, "c", "Friction", 0.0, 0.0, 0.5, Linear, SealFriction,                                      \
            "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
     NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \

@@ -124,6 +124,8 @@ Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const Sta
     // Load (eq. 8) with the friction branch of the mode (the law: friction.hpp).
     e.drivingForce = drivingForce(x);
     e.friction = frictionForce(m_p, spec.friction, spec.direction, e.drivingForce, x);
+    // LuGre's bristles (friction.hpp); frozen while held at a stop, 0 for the hybrid laws.
+    e.dxdt[Z] = held ? 0.0 : bristleRate(m_p, x);
     if (held) {
         e.dxdt[Y] = 0.0;
         e.dxdt[V] = 0.0;

@@ -34,7 +34,9 @@
 
 namespace hs {
 
-inline constexpr int kStateCount = 4; // x = (p1, p2, y, v)
+// x = (p1, p2, y, v, z): z is LuGre's bristle deflection (friction.hpp), constant 0 with zero
+// derivative for the hybrid laws, so that their error norms and steps are those of (p1, p2, y, v).
+inline constexpr int kStateCount = 5;
 using StateVector = std::array<double, kStateCount>;
 
 // The pressure below which a chamber counts as drained (1e-9 of the supply pressure).
@@ -46,7 +48,7 @@ using StateVector = std::array<double, kStateCount>;
 // it above p_drained is therefore held at exactly 0, as cavitation is: the error is below 1e-9 P_s
 // (7 mPa at 70 bar), far below what the orifice law means at such pressures.
 inline constexpr double kDrainedPressure = 1e-9;
-enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3 };
+enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3, Z = 4 };
 
 // Mechanical mode of the load.
 enum class Motion {

@@ -21,9 +21,9 @@
 #include "simulator.hpp"
 
 #include "friction.hpp"
+#include "integrator.hpp"
 
 #include <boost/math/tools/toms748_solve.hpp>
-#include <boost/numeric/odeint.hpp>
 
 #include <algorithm>
 #include <array>
@@ -34,8 +34,6 @@
 #include <sstream>
 
 namespace hs {
-
-namespace odeint = boost::numeric::odeint;
 
 std::string_view eventKindName(EventKind k)
 {
@@ -69,21 +67,6 @@ double defaultOutputStep(const Parameters& p)
 
 namespace {
 
-using Stepper = odeint::runge_kutta_dopri5<StateVector>;
-using DenseStepper = odeint::result_of::make_dense_output<Stepper>::type;
-
-// The right-hand side handed to Odeint: the model in a fixed mode, counting evaluations.
-struct Rhs {
-    const ServoModel* model;
-    const Mode* mode;
-    std::uint64_t* evaluations;
-    void operator()(const StateVector& x, StateVector& dxdt, double t) const
-    {
-        ++*evaluations;
-        model->derivatives(*mode, t, x, dxdt);
-    }
-};
-
 bool finite(const StateVector& x)
 {
     return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
@@ -107,7 +90,7 @@ struct Simulator::Impl {
     double h = 0.01;   // output step
     double maxDt = 1.0;
 
-    DenseStepper stepper;
+    ModeIntegrator stepper;
     Mode mode;
     std::uint64_t nextIndex = 0; // index of the next sample to emit: t = gridOrigin + index h
     double gridOrigin = 0;
@@ -146,7 +129,8 @@ struct Simulator::Impl {
         maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0 : 1.0;
         if (params.dither_amplitude > 0)
             maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
-        stepper = odeint::make_dense_output(params.atol, params.rtol, maxDt, Stepper());
+        // LuGre is stiff (its bristles): Rosenbrock 4 for it, DOPRI5 otherwise (integrator.hpp).
+        stepper.configure(params.atol, params.rtol, maxDt, params.friction_model == FrictionModel::LuGre);
     }
 
     void restart(double t, const StateVector& x)
@@ -179,8 +163,6 @@ struct Simulator::Impl {
 
     double sampleTime(std::uint64_t k) const { return gridOrigin + static_cast<double>(k) * h; }
 
-    Rhs rhs() { return Rhs{&model, &mode, &counters.rhsEvaluations}; }
-
     Sample makeSample(double t, StateVector x, const Mode& m) const
     {
         const Evaluation e = model.evaluate(m, t, x);
@@ -207,10 +189,10 @@ struct Simulator::Impl {
     // restart) the integrator's own state, since the interpolant divides by the segment length.
     StateVector stateAt(double t) const
     {
-        if (t >= stepper.current_time() || stepper.previous_time() >= stepper.current_time())
-            return stepper.current_state();
+        if (t >= stepper.currentTime() || stepper.previousTime() >= stepper.currentTime())
+            return stepper.currentState();
         StateVector x;
-        stepper.calc_state(t, x);
+        stepper.calcState(t, x);
         return x;
     }
 
@@ -330,15 +312,20 @@ struct Simulator::Impl {
     // One accepted step, with event location and restart. Returns false on failure.
     bool step()
     {
-        const double t0 = stepper.current_time();
-        const StateVector x0 = stepper.current_state();
-        stepper.do_step(rhs());
+        const double t0 = stepper.currentTime();
+        const StateVector x0 = stepper.currentState();
+        const std::uint64_t tries = stepper.doStep(model, mode, &counters.rhsEvaluations);
         ++counters.acceptedSteps;
-        // Each Dormand-Prince attempt costs 6 evaluations (FSAL), each restart one.
-        const std::uint64_t attempts = (counters.rhsEvaluations - counters.restarts) / 6;
-        counters.rejectedSteps = attempts > counters.acceptedSteps ? attempts - counters.acceptedSteps : 0;
-        const double t1 = stepper.current_time();
-        const StateVector x1 = stepper.current_state();
+        if (stepper.stiff()) {
+            // Rosenbrock 4 reports its attempts (one Jacobian each).
+            counters.rejectedSteps += tries - 1;
+        } else {
+            // Each Dormand-Prince attempt costs 6 evaluations (FSAL), each restart one.
+            const std::uint64_t attempts = (counters.rhsEvaluations - counters.restarts) / 6;
+            counters.rejectedSteps = attempts > counters.acceptedSteps ? attempts - counters.acceptedSteps : 0;
+        }
+        const double t1 = stepper.currentTime();
+        const StateVector x1 = stepper.currentState();
         if (!finite(x1) || !(t1 > t0)) {
             failed = true;
             failure = "integration failed (non-finite state or no progress) after " + describeState(t0, x0, mode);
@@ -425,7 +412,7 @@ struct Simulator::Impl {
     bool withinWorkBudget(std::uint64_t startAttempts)
     {
         const std::uint64_t done = attempts();
-        const double t = stepper.current_time();
+        const double t = stepper.currentTime();
         if (done - startAttempts > opt.maxAttemptsPerAdvance) {
             failed = true;
             failure = "more than " + std::to_string(opt.maxAttemptsPerAdvance) + " step attempts for one advance; " +
@@ -450,8 +437,8 @@ struct Simulator::Impl {
     // Why steps are small: mode changes in the window, or the fastest local rate of the state.
     std::string costDiagnosis(std::uint64_t spent, double span) const
     {
-        const double t = stepper.current_time();
-        const StateVector x = stepper.current_state();
+        const double t = stepper.currentTime();
+        const StateVector x = stepper.currentState();
         std::string text = "over the last " + formatNumber(span) + " time units before " + describeState(t, x, mode) +
                            " the steps averaged " + formatNumber(span / std::max<double>(1.0, static_cast<double>(spent)));
         const std::uint64_t restarts = counters.restarts - costMark.restarts;
@@ -507,7 +494,7 @@ struct Simulator::Impl {
                 pending.pop_front();
                 continue;
             }
-            if (ts <= stepper.current_time()) {
+            if (ts <= stepper.currentTime()) {
                 const StateVector x = stateAt(ts);
                 emit(makeSample(ts, x, mode), x, sink);
                 continue;

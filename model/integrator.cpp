@@ -1,0 +1,125 @@
+// The integrator inside one mode (see integrator.hpp).
+#include "integrator.hpp"
+
+#include "stiff_stepper.hpp"
+
+#include <boost/numeric/odeint.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace hs {
+
+namespace odeint = boost::numeric::odeint;
+
+namespace {
+
+using Stepper = odeint::runge_kutta_dopri5<StateVector>;
+using DenseStepper = odeint::result_of::make_dense_output<Stepper>::type;
+
+// The right-hand side handed to Odeint: the model in a fixed mode, counting evaluations.
+struct Rhs {
+    const ServoModel* model;
+    const Mode* mode;
+    std::uint64_t* evaluations;
+    void operator()(const StateVector& x, StateVector& dxdt, double t) const
+    {
+        ++*evaluations;
+        model->derivatives(*mode, t, x, dxdt);
+    }
+};
+
+static_assert(kStiffStates == kStateCount, "the stiff stepper's state is the model's");
+
+// The model for Rosenbrock 4, with its Jacobian by forward differences: column j from one more
+// evaluation at x + h_j e_j, h_j = 1e-7 max(|x_j|, s_j) (the step represented in double), with
+// s_j = 1e-3 for pressures, position and velocity and 1e-3 f_s / sigma0 for the bristle
+// deflection (its steady value is at most f_s / sigma0); df/dt likewise, for the input's time.
+struct StiffModel final : StiffSystem {
+    explicit StiffModel(const Rhs& rhs) : f(rhs) {}
+    Rhs f;
+    void rhs(const StiffState& x, StiffState& dxdt, double t) const override { f(x, dxdt, t); }
+    void jacobian(const StiffState& x, double t, StiffMatrix& dfdx, StiffState& dfdt) const override
+    {
+        StateVector f0{}, f1{};
+        f(x, f0, t);
+        const Parameters& p = f.model->parameters();
+        const double zScale = 1e-3 * std::max(p.stiction, 1e-3) / std::max(p.lugre_stiffness, 1.0);
+        for (int j = 0; j < kStateCount; ++j) {
+            StateVector xp = x;
+            xp[j] = x[j] + 1e-7 * std::max(std::abs(x[j]), j == Z ? zScale : 1e-3);
+            const double h = xp[j] - x[j];
+            f(xp, f1, t);
+            for (int i = 0; i < kStateCount; ++i)
+                dfdx[i][j] = (f1[i] - f0[i]) / h;
+        }
+        const double tp = t + 1e-7 * std::max(std::abs(t), 1.0);
+        f(x, f1, tp);
+        for (int i = 0; i < kStateCount; ++i)
+            dfdt[i] = (f1[i] - f0[i]) / (tp - t);
+    }
+};
+
+} // namespace
+
+struct ModeIntegrator::Impl {
+    bool stiff = false;
+    DenseStepper dense;
+    std::unique_ptr<StiffDenseStepper> stiffDense;
+};
+
+ModeIntegrator::ModeIntegrator() : m(std::make_unique<Impl>()) {}
+ModeIntegrator::~ModeIntegrator() = default;
+ModeIntegrator::ModeIntegrator(ModeIntegrator&&) noexcept = default;
+ModeIntegrator& ModeIntegrator::operator=(ModeIntegrator&&) noexcept = default;
+
+void ModeIntegrator::configure(double atol, double rtol, double maxDt, bool stiff)
+{
+    m->stiff = stiff;
+    if (stiff)
+        m->stiffDense = std::make_unique<StiffDenseStepper>(atol, rtol, maxDt);
+    else
+        m->dense = odeint::make_dense_output(atol, rtol, maxDt, Stepper());
+}
+
+bool ModeIntegrator::stiff() const { return m->stiff; }
+
+void ModeIntegrator::initialize(const StateVector& x, double t, double dt0)
+{
+    if (!m->stiff) {
+        m->dense.initialize(x, t, dt0);
+        return;
+    }
+    m->stiffDense->initialize(x, t, dt0);
+}
+
+std::uint64_t ModeIntegrator::doStep(const ServoModel& model, const Mode& mode, std::uint64_t* evaluations)
+{
+    const Rhs rhs{&model, &mode, evaluations};
+    if (!m->stiff) {
+        m->dense.do_step(rhs);
+        return 1;
+    }
+    return m->stiffDense->doStep(StiffModel(rhs));
+}
+
+double ModeIntegrator::currentTime() const { return m->stiff ? m->stiffDense->currentTime() : m->dense.current_time(); }
+
+double ModeIntegrator::previousTime() const { return m->stiff ? m->stiffDense->previousTime() : m->dense.previous_time(); }
+
+StateVector ModeIntegrator::currentState() const
+{
+    return m->stiff ? m->stiffDense->currentState() : m->dense.current_state();
+}
+
+void ModeIntegrator::calcState(double t, StateVector& x) const
+{
+    if (!m->stiff) {
+        m->dense.calc_state(t, x);
+        return;
+    }
+    m->stiffDense->calcState(t, x);
+}
+
+} // namespace hs

@@ -1,0 +1,55 @@
+// The integrator inside one mode of the hybrid Simulator (simulator.cpp): a dense-output stepper
+// with error control over the model's right-hand side in a fixed mode.
+//
+//   coulomb, stribeck   Boost.Odeint's Dormand-Prince 5(4) (runge_kutta_dopri5, explicit; FSAL:
+//                       6 right-hand sides per attempt). The calls are those the Simulator made
+//                       before this file existed, so these runs are the same bit for bit.
+//   lugre               Boost.Odeint's Rosenbrock 4 (rosenbrock4 with rosenbrock4_controller and
+//                       its dense output; ublas vector and matrix), linearly implicit: the bristle
+//                       state relaxes at a rate sigma0 |v| / g(v) (up to ~1e5 at sigma0 = 1e4),
+//                       where the explicit method is held to its stability limit (docs/friction.md:
+//                       8x, 55x, 380x the Coulomb cycle at sigma0 = 100, 1e3, 1e4). Its Jacobian
+//                       is a forward difference of the model's right-hand side (one more
+//                       evaluation per state, and one in t for the input's time dependence).
+//
+// (decision) One class with both steppers, chosen at configure(): the Simulator keeps one code
+// path for events, samples and work guards; an attempt is one step try of either method.
+#pragma once
+
+#include "servo_model.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace hs {
+
+class ModeIntegrator {
+public:
+    ModeIntegrator();
+    ~ModeIntegrator();
+    ModeIntegrator(ModeIntegrator&&) noexcept;
+    ModeIntegrator& operator=(ModeIntegrator&&) noexcept;
+
+    // Tolerances, largest step and the method (stiff: Rosenbrock 4, otherwise DOPRI5).
+    void configure(double atol, double rtol, double maxDt, bool stiff);
+    bool stiff() const;
+
+    void initialize(const StateVector& x, double t, double dt0);
+    // One accepted step of the model in `mode`; each right-hand side evaluation (Jacobian
+    // differences included) is counted in *evaluations. Returns the attempts it took (accepted
+    // and rejected) for the stiff method, 1 for DOPRI5 (whose attempts the Simulator derives from
+    // the evaluations, 6 each).
+    std::uint64_t doStep(const ServoModel& model, const Mode& mode, std::uint64_t* evaluations);
+
+    double currentTime() const;
+    double previousTime() const;
+    StateVector currentState() const;
+    // The dense output between previousTime() and currentTime().
+    void calcState(double t, StateVector& x) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m;
+};
+
+} // namespace hs
