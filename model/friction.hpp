@@ -109,6 +109,22 @@ inline double lugreRate(const Parameters& p, const StateVector& x)
     return x[V] - p.lugre_stiffness * std::abs(x[V]) * x[Z] / lugreSteady(p, x);
 }
 
+// The gradient of LuGre's bristle rate r = dz/dt = v - sigma0 |v| z / g over x (for the stiff
+// integrator's Jacobian): dr/dz = -sigma0 |v| / g, dr/dv = 1 - sigma0 z (sgn(v) g - |v| g') / g^2
+// with g' = -2 v / v_s^2 (f_s - f_c) exp(-(v / v_s)^2), dr/dp_i = sigma0 |v| z c / g^2, dr/dy = 0.
+inline StateVector lugreRateGradient(const Parameters& p, const StateVector& x)
+{
+    const double v = x[V], r = v / p.stribeck_velocity;
+    const double g = lugreSteady(p, x);
+    const double gv = -2.0 * v / (p.stribeck_velocity * p.stribeck_velocity) * (p.stiction - p.coulomb) * std::exp(-r * r);
+    const double s0 = p.lugre_stiffness, a = std::abs(v), sgn = v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0;
+    StateVector d{};
+    d[Z] = -s0 * a / g;
+    d[V] = 1.0 - s0 * x[Z] * (sgn * g - a * gv) / (g * g);
+    d[P1] = d[P2] = s0 * a * x[Z] * p.seal_friction / (g * g);
+    return d;
+}
+
 // The sliding friction of direction s at state x: s f_c(p) (coulomb), or with the Stribeck term;
 // LuGre's bristle force sigma0 z + sigma1 dz/dt whatever the direction.
 inline double slidingFriction(const Parameters& p, int direction, const StateVector& x)

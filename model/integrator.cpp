@@ -1,6 +1,7 @@
 // The integrator inside one mode (see integrator.hpp).
 #include "integrator.hpp"
 
+#include "friction.hpp"
 #include "stiff_stepper.hpp"
 
 #include <boost/numeric/odeint.hpp>
@@ -32,10 +33,12 @@ struct Rhs {
 
 static_assert(kStiffStates == kStateCount, "the stiff stepper's state is the model's");
 
-// The model for Rosenbrock 4, with its Jacobian by forward differences: column j from one more
-// evaluation at x + h_j e_j, h_j = 1e-7 max(|x_j|, s_j) (the step represented in double), with
-// s_j = 1e-3 for pressures, position and velocity and 1e-3 f_s / sigma0 for the bristle
-// deflection (its steady value is at most f_s / sigma0); df/dt likewise, for the input's time.
+// The model for Rosenbrock 4 (LuGre) with its Jacobian. The load and bristle rows are exact
+// (friction.hpp's lugreRateGradient; zero while held at a stop): dy/dt = v, dz/dt = r(x) and
+// M dv/dt = p1 - p2 - K y - B v - sigma0 z - sigma1 r(x). The chamber rows, which hold the valve's
+// orifices, are forward differences: column j from one more evaluation at x + h_j e_j,
+// h_j = 1e-7 max(|x_j|, 1e-3) (the step represented in double); they do not depend on z. df/dt
+// likewise, for the input's time dependence.
 struct StiffModel final : StiffSystem {
     explicit StiffModel(const Rhs& rhs) : f(rhs) {}
     Rhs f;
@@ -44,15 +47,29 @@ struct StiffModel final : StiffSystem {
     {
         StateVector f0{}, f1{};
         f(x, f0, t);
-        const Parameters& p = f.model->parameters();
-        const double zScale = 1e-3 * std::max(p.stiction, 1e-3) / std::max(p.lugre_stiffness, 1.0);
-        for (int j = 0; j < kStateCount; ++j) {
+        for (auto& row : dfdx)
+            row.fill(0.0);
+        for (int j : {P1, P2, Y, V}) {
             StateVector xp = x;
-            xp[j] = x[j] + 1e-7 * std::max(std::abs(x[j]), j == Z ? zScale : 1e-3);
+            xp[j] = x[j] + 1e-7 * std::max(std::abs(x[j]), 1e-3);
             const double h = xp[j] - x[j];
             f(xp, f1, t);
-            for (int i = 0; i < kStateCount; ++i)
+            for (int i : {P1, P2})
                 dfdx[i][j] = (f1[i] - f0[i]) / h;
+        }
+        if (!isHeld(f.mode->motion)) {
+            const Parameters& p = f.model->parameters();
+            const StateVector dr = friction_detail::lugreRateGradient(p, x);
+            dfdx[Y][V] = 1.0;
+            for (int j = 0; j < kStateCount; ++j) {
+                dfdx[Z][j] = dr[j];
+                dfdx[V][j] = -p.lugre_damping * dr[j] / p.mass;
+            }
+            dfdx[V][P1] += 1.0 / p.mass;
+            dfdx[V][P2] -= 1.0 / p.mass;
+            dfdx[V][Y] -= p.spring / p.mass;
+            dfdx[V][V] -= p.viscous / p.mass;
+            dfdx[V][Z] -= p.lugre_stiffness / p.mass;
         }
         const double tp = t + 1e-7 * std::max(std::abs(t), 1.0);
         f(x, f1, tp);

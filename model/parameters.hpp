@@ -56,15 +56,15 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
     NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                               \
            "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                 \
     CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                            \
-           "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, no stick)")     \
+           "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, smooth: no stick)")\
     NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity,                                    \
            "Stribeck velocity v_s (> 0): the speed scale of the fall from f_s to f_c, in Z_max / T_c")                 \
     NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None,                                      \
            "Stribeck exponent delta: F_f = f_c + (f_s - f_c) exp(-(|v| / v_s)^delta)")                                \
-    NUMBER(lugre_stiffness, "sigma0", "Friction", 100.0, 1.0, 1e4, Log, Spring,                                      \
-           "LuGre bristle stiffness sigma0: presliding displacement ~ F / sigma0, in P_s A_p / Z_max")                \
-    NUMBER(lugre_damping, "sigma1", "Friction", 10.0, 0.0, 1000.0, Linear, Viscous,                                  \
-           "LuGre bristle damping sigma1: F_f = sigma0 z + sigma1 dz/dt")                                              \
+    NUMBER(lugre_stiffness, "sigma0", "Friction", 1000.0, 1.0, 1e4, Log, Spring,                                     \
+           "LuGre bristle stiffness sigma0 (lugre only): presliding displacement ~ F / sigma0 below f_s")              \
+    NUMBER(lugre_damping, "sigma1", "Friction", 45.0, 0.0, 200.0, Linear, Viscous,                                   \
+           "LuGre bristle damping sigma1 (lugre only): F_f = sigma0 z + sigma1 dz/dt; 2 sqrt(sigma0 M) is critical")   \
     NUMBER(seal_friction, "c", "Friction", 0.0, 0.0, 0.5, Linear, SealFriction,                                      \
            "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
     NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
@@ -99,9 +99,9 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
     NUMBER(y_initial, "y(0)", "Initial state", 0.0, -9900.0, 9900.0, Linear, Displacement,                           \
            "Initial piston position from mid-stroke, in Z_max (inside the end stops)")                                \
     NUMBER(rtol, "rtol", "Solver", 1e-8, 1e-12, 1e-3, Log, None,                                                     \
-           "Relative error tolerance of the Dormand-Prince integrator")                                               \
+           "Relative error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")                     \
     NUMBER(atol, "atol", "Solver", 1e-10, 1e-14, 1e-3, Log, None,                                                    \
-           "Absolute error tolerance of the Dormand-Prince integrator")
+           "Absolute error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")
 
 #define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, description) double member = def;
 #define HS_CHOICE_MEMBER(member, type, list, symbol, group, def, description) type member = type::def;

@@ -1,4 +1,5 @@
-// The hybrid integrator: Boost.Odeint's dense-output Dormand-Prince 5(4) inside one mode, every
+// The hybrid integrator: Boost.Odeint's dense-output Dormand-Prince 5(4) inside one mode (Rosenbrock 4
+// for friction_model = lugre, whose bristle state is stiff: integrator.hpp), every
 // mode transition (stick, breakaway, reversal, end stop, cavitation start and end) located as a
 // root of an event function on the dense output with Boost.Math's TOMS 748, then a restart in the
 // new mode. Output samples are taken at t_k = k * outputStep from the dense output, so the

@@ -46,7 +46,7 @@ inline bool sameSample(const hs::Sample& a, const hs::Sample& b)
 
 // A random valid parameter set: each number uniform over its range (log-uniform where the table's
 // slider is logarithmic), zero one time in five where zero is allowed, any choice; then
-// stiction >= coulomb and y_initial inside the stops, as validate() requires.
+// stiction >= coulomb, coulomb > 0 for LuGre and y_initial inside the stops, as validate() requires.
 inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
 {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -67,6 +67,11 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
     }
     if (p.stiction < p.coulomb)
         std::swap(p.stiction, p.coulomb);
+    // LuGre divides by g(v) >= f_c: f_c > 0.
+    if (p.friction_model == hs::FrictionModel::LuGre && p.coulomb <= 0) {
+        p.coulomb = p.stiction > 0 ? 0.5 * p.stiction : 0.05;
+        p.stiction = std::max(p.stiction, p.coulomb);
+    }
     const double yStop = p.stroke * p.k2;
     if (std::abs(p.y_initial) > yStop)
         p.y_initial = (2 * unit(rng) - 1) * yStop;

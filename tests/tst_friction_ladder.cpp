@@ -354,7 +354,7 @@ void TestFrictionLadder::validationNamesTheKey()
     const std::string c = setFromText(p, "seal_friction", "-0.1");
     QVERIFY2(c.find("seal_friction") != std::string::npos && c.find("[0, 0.5]") != std::string::npos, c.c_str());
     const std::string law = setFromText(p, "friction_model", "dahl");
-    QVERIFY2(law.find("friction_model must be one of coulomb|stribeck") != std::string::npos, law.c_str());
+    QVERIFY2(law.find("friction_model must be one of coulomb|stribeck|lugre") != std::string::npos, law.c_str());
     QVERIFY(setFromText(p, "friction_model", "stribeck").empty());
     QCOMPARE(p.friction_model, FrictionModel::Stribeck);
     QVERIFY(setFromText(p, "stribeck_exponent", "1.5").empty());
