@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -54,7 +55,8 @@ void BM_Default50Cycles2000PerCycle(benchmark::State& state) { runCycles(state, 
 
 // The friction ladder on one system (the stribeck preset's: A = 0.2, w = 0.2, f_c = 0.1, f_s = 0.2,
 // v_s = 0.05), 50 cycles at 200 samples per cycle: 0 coulomb, 1 stribeck, 2 coulomb with seal
-// friction c = 0.08, 3 stribeck with the same seal friction. Cost per cycle = time / 50.
+// friction c = 0.08, 3 stribeck with the same seal friction, 4-6 lugre at sigma0 = 100, 1000 (the
+// lugre preset), 10000 with sigma1 = 2 sqrt(sigma0 M) (Rosenbrock 4). Cost per cycle = time / 50.
 void BM_FrictionLaw50Cycles(benchmark::State& state)
 {
     hs::Parameters p;
@@ -64,8 +66,16 @@ void BM_FrictionLaw50Cycles(benchmark::State& state)
     p.stribeck_velocity = 0.05;
     const auto law = state.range(0);
     p.friction_model = law % 2 ? hs::FrictionModel::Stribeck : hs::FrictionModel::Coulomb;
-    p.seal_friction = law >= 2 ? 0.08 : 0.0;
-    state.SetLabel(std::string(law % 2 ? "stribeck" : "coulomb") + (law >= 2 ? " + seal" : ""));
+    p.seal_friction = law >= 2 && law < 4 ? 0.08 : 0.0;
+    if (law >= 4) {
+        p.friction_model = hs::FrictionModel::LuGre;
+        p.lugre_stiffness = law == 4 ? 100 : law == 5 ? 1000 : 10000;
+        p.lugre_damping = 2 * std::sqrt(p.lugre_stiffness * p.mass);
+    }
+    if (law >= 4)
+        state.SetLabel("lugre, sigma0 = " + std::to_string(static_cast<int>(p.lugre_stiffness)));
+    else
+        state.SetLabel(std::string(law % 2 ? "stribeck" : "coulomb") + (law >= 2 ? " + seal" : ""));
     runCycles(state, p, 200);
 }
 
@@ -158,7 +168,7 @@ void BM_StepHunting300(benchmark::State& state)
 BENCHMARK(BM_Default50Cycles200PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2000PerCycle)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FrictionLaw50Cycles)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrictionLaw50Cycles)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvWrite)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvToAtomicFile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DrainedChamber50)->Unit(benchmark::kMillisecond);

@@ -315,7 +315,13 @@ void FrictionViews::drawDrivingForce()
     }
     const hs::Sample& now = history.back();
     const double margin = std::abs(now.drivingForce) * ff - fs;
-    if (now.stuck())
+    if (p.friction_model == hs::FrictionModel::LuGre)
+        // LuGre is smooth: never stuck, no breakaway; its characteristic is the steady state.
+        m_margin->setText(tr("LuGre: <b>no stick mode</b>, no breakaway (the bristles deflect: presliding below f_s); "
+                             "the characteristic drawn is the steady state g(v) sgn(v), the recent loop of F_f "
+                             "against v its hysteresis: F_f = %1")
+                              .arg(formatDisplay(now.friction * ff)));
+    else if (now.stuck())
         m_margin->setText(tr("<b>stuck</b>: |F_d| - f_s = %1 %2 (breaks away when it reaches 0)")
                               .arg(formatDisplay(margin), m_units.unit(*hs::findSignal("friction"))));
     else if (now.atStop())
