@@ -141,8 +141,9 @@ void TestLuGre::presliding()
     const double expected = std::copysign(lo, force);
     qInfo("sigma0 %g, F %g: rest at y = %.6g, worked out %.6g, F / sigma0 = %.6g", sigma0, force, y, expected,
           force / sigma0);
-    QVERIFY2(std::abs(y - expected) <= 0.02 * std::abs(expected), qPrintable(QString::number(y)));
-    QVERIFY(std::abs(y - force / sigma0) <= 0.15 * std::abs(force / sigma0));
+    QVERIFY2(std::abs(y - expected) <= 0.005 * std::abs(expected), qPrintable(QString::number(y)));
+    // F / sigma0 to first order in F / f_s: -ln(1 - F / f_s) f_s / F is 1.15 at F / f_s = 0.25.
+    QVERIFY(std::abs(y - force / sigma0) <= 0.2 * std::abs(force / sigma0));
     // At rest: v ~ 0 and the friction carries the remaining force (no breakaway, no stick mode).
     QVERIFY(std::abs(s.back().v) < 1e-6);
     QVERIFY(std::abs(s.back().friction - s.back().drivingForce) < 1e-6);
