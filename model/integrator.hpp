@@ -8,9 +8,9 @@
 //                       its dense output; ublas vector and matrix), linearly implicit: the bristle
 //                       state relaxes at a rate sigma0 |v| / g(v) (up to ~1e5 at sigma0 = 1e4),
 //                       where the explicit method is held to its stability limit (docs/friction.md:
-//                       8x, 55x, 380x the Coulomb cycle at sigma0 = 100, 1e3, 1e4). Its Jacobian
-//                       is a forward difference of the model's right-hand side (one more
-//                       evaluation per state, and one in t for the input's time dependence).
+//                       8x, 55x, 380x the Coulomb cycle at sigma0 = 100, 1e3, 1e4; Rosenbrock 4:
+//                       56x, 65x, 57x, flat). Its Jacobian: the load and bristle rows exact
+//                       (friction.hpp), the chamber rows forward differences (integrator.cpp).
 //
 // (decision) One class with both steppers, chosen at configure(): the Simulator keeps one code
 // path for events, samples and work guards; an attempt is one step try of either method.
