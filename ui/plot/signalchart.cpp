@@ -66,8 +66,7 @@ SignalChart::SignalChart(QWidget* parent) : LayeredChartView(parent)
     viewport()->setMouseTracking(true);
     // Low enough that four plots and the friction views fit a 1280x720 screen.
     setMinimumHeight(minimumPlotHeight);
-    setSeriesCount(1);
-    updateTimeTicks();
+    setSeriesCount(1); // lays out the plot area and its time ticks
 }
 
 void SignalChart::setSeriesCount(int count)

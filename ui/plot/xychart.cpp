@@ -53,23 +53,13 @@ XYChart::XYChart(QWidget* parent) : LayeredChartView(parent)
 
 int XYChart::addLine(const QString& name, const QColor& color, double width, Qt::PenStyle style)
 {
-    Curve c;
-    c.name = name;
-    c.color = color;
-    c.size = width;
-    c.style = style;
-    m_curves.push_back(std::move(c));
+    m_curves.push_back({name, color, false, width, style, {}});
     return static_cast<int>(m_curves.size()) - 1;
 }
 
 int XYChart::addMarkers(const QString& name, const QColor& color, double size)
 {
-    Curve c;
-    c.name = name;
-    c.color = color;
-    c.markers = true;
-    c.size = size;
-    m_curves.push_back(std::move(c));
+    m_curves.push_back({name, color, true, size, Qt::SolidLine, {}});
     return static_cast<int>(m_curves.size()) - 1;
 }
 
