@@ -16,6 +16,7 @@ add_library(hs_model STATIC
   linear.cpp linear.hpp
   study.cpp study.hpp
   study_io.cpp study_io.hpp
+  measurement.cpp measurement.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Boost (Odeint, Math) and Eigen are used inside model/ only: no public header includes them.
