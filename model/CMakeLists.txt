@@ -9,6 +9,7 @@ add_library(hs_model STATIC
   stiff_stepper.cpp stiff_stepper.hpp
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
+  json_read.cpp json_read.hpp
   atomic_file.cpp atomic_file.hpp
   csv.cpp csv.hpp
   text.cpp text.hpp
