@@ -75,11 +75,6 @@ void listPresetsTo(std::ostream& out, const std::filesystem::path& dir)
         out << "  (none)\n";
 }
 
-Json fundamentalJson(const Fundamental& f)
-{
-    return Json{{"a1", f.a1}, {"b1", f.b1}, {"amplitude", f.amplitude}, {"phase", f.phase}};
-}
-
 // The summary: what was run, the analysis, the counters and events, warnings, wall time.
 std::string summaryJson(const Scenario& scenario, const std::string& source, const RunOutcome& run,
                         double simulationSeconds, double totalSeconds)
@@ -103,33 +98,18 @@ std::string summaryJson(const Scenario& scenario, const std::string& source, con
     }
     j["parameters"] = std::move(params);
 
-    j["analysis"] = {
-        {"window_from", a.windowFrom},
-        {"window_to", a.windowTo},
-        {"omega", a.omega},
-        {"whole_cycles", a.wholeCycles},
-        {"velocity", fundamentalJson(a.velocity)},
-        {"displacement", fundamentalJson(a.displacement)},
-        {"pressure1", fundamentalJson(a.pressure1)},
-        {"pressure2", fundamentalJson(a.pressure2)},
-        {"peak_p1", a.peakP1},
-        {"peak_p2", a.peakP2},
-        {"min_p1", a.minP1},
-        {"min_p2", a.minP2},
-        {"peak_velocity", a.peakVelocity},
-        {"min_velocity", a.minVelocity},
-        {"peak_displacement", a.peakDisplacement},
-        {"min_displacement", a.minDisplacement},
-        {"stuck_fraction", a.stuckFraction},
-        {"stick_phases", a.stickPhases},
-        {"breakaways", a.breakaways},
-        {"cavitation_time", a.cavitationTime},
-        {"end_stop_contacts", a.endStopContacts},
-        {"steady_state",
-         {{"reached", a.steady.reached},
-          {"after_cycles", a.steady.afterCycles},
-          {"last_change", a.steady.lastChange}}},
-    };
+    // The analysis object from the measure table: "velocity.amplitude" nests as velocity.amplitude.
+    Json analysis = Json::object();
+    for (const AnalysisMeasure& m : analysisMeasures()) {
+        const double value = m.read(a);
+        const Json entry = m.kind == MeasureKind::Flag    ? Json(value != 0)
+                           : m.kind == MeasureKind::Count ? Json(static_cast<long long>(value))
+                                                          : Json(value);
+        std::string pointer = "/" + std::string(m.path);
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        analysis[Json::json_pointer(pointer)] = entry;
+    }
+    j["analysis"] = std::move(analysis);
 
     const Counters& c = run.counters;
     j["counters"] = {

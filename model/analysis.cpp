@@ -181,4 +181,66 @@ Analysis analyse(std::span<const Sample> all, const Parameters& p, AnalysisWindo
     return a;
 }
 
+namespace {
+
+template <Fundamental Analysis::*signal, double Fundamental::*part>
+double fundamentalPart(const Analysis& a)
+{
+    return (a.*signal).*part;
+}
+
+#define HS_FUNDAMENTAL_MEASURES(key, member, what)                                                                     \
+    AnalysisMeasure{key ".a1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::a1>,              \
+                    "sine coefficient of the fundamental of " what},                                                   \
+        AnalysisMeasure{key ".b1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::b1>,          \
+                        "cosine coefficient of the fundamental of " what},                                             \
+        AnalysisMeasure{key ".amplitude", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::amplitude>, \
+                        "amplitude of the fundamental of " what},                                                      \
+        AnalysisMeasure{key ".phase", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::phase>,    \
+                        "phase of the fundamental of " what " against the input (rad, negative = lag)"}
+
+const AnalysisMeasure kMeasures[] = {
+    {"window_from", MeasureKind::Number, [](const Analysis& a) { return a.windowFrom; }, "start of the analysed window"},
+    {"window_to", MeasureKind::Number, [](const Analysis& a) { return a.windowTo; }, "end of the analysed window"},
+    {"omega", MeasureKind::Number, [](const Analysis& a) { return a.omega; }, "input frequency of the fundamentals (0: not a sine run)"},
+    {"whole_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.wholeCycles); }, "whole input periods analysed"},
+    HS_FUNDAMENTAL_MEASURES("velocity", velocity, "v"),
+    HS_FUNDAMENTAL_MEASURES("displacement", displacement, "y"),
+    HS_FUNDAMENTAL_MEASURES("pressure1", pressure1, "p1"),
+    HS_FUNDAMENTAL_MEASURES("pressure2", pressure2, "p2"),
+    {"peak_p1", MeasureKind::Number, [](const Analysis& a) { return a.peakP1; }, "highest p1"},
+    {"peak_p2", MeasureKind::Number, [](const Analysis& a) { return a.peakP2; }, "highest p2"},
+    {"min_p1", MeasureKind::Number, [](const Analysis& a) { return a.minP1; }, "lowest p1"},
+    {"min_p2", MeasureKind::Number, [](const Analysis& a) { return a.minP2; }, "lowest p2"},
+    {"peak_velocity", MeasureKind::Number, [](const Analysis& a) { return a.peakVelocity; }, "highest v"},
+    {"min_velocity", MeasureKind::Number, [](const Analysis& a) { return a.minVelocity; }, "lowest v"},
+    {"peak_displacement", MeasureKind::Number, [](const Analysis& a) { return a.peakDisplacement; }, "highest y"},
+    {"min_displacement", MeasureKind::Number, [](const Analysis& a) { return a.minDisplacement; }, "lowest y"},
+    {"stuck_fraction", MeasureKind::Number, [](const Analysis& a) { return a.stuckFraction; }, "fraction of the window the load is stuck"},
+    {"stick_phases", MeasureKind::Count, [](const Analysis& a) { return double(a.stickPhases); }, "stick phases in the window"},
+    {"breakaways", MeasureKind::Count, [](const Analysis& a) { return double(a.breakaways); }, "breakaways in the window"},
+    {"cavitation_time", MeasureKind::Number, [](const Analysis& a) { return a.cavitationTime; }, "time with a chamber at p = 0"},
+    {"end_stop_contacts", MeasureKind::Count, [](const Analysis& a) { return double(a.endStopContacts); }, "contacts with an end stop"},
+    {"steady_state.reached", MeasureKind::Flag, [](const Analysis& a) { return a.steady.reached ? 1.0 : 0.0; }, "the cycle-to-cycle change fell below the tolerance"},
+    {"steady_state.after_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.steady.afterCycles); }, "first steady cycle (-1: none)"},
+    {"steady_state.last_change", MeasureKind::Number, [](const Analysis& a) { return a.steady.lastChange; }, "relative change of the last two cycles"},
+};
+
+#undef HS_FUNDAMENTAL_MEASURES
+
+} // namespace
+
+std::span<const AnalysisMeasure> analysisMeasures()
+{
+    return kMeasures;
+}
+
+const AnalysisMeasure* findAnalysisMeasure(std::string_view path)
+{
+    for (const AnalysisMeasure& m : kMeasures)
+        if (m.path == path)
+            return &m;
+    return nullptr;
+}
+
 } // namespace hs

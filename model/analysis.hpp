@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace hs {
@@ -53,5 +54,18 @@ Fundamental fundamental(std::span<const Sample> samples, double omega, double fr
 // backwards); for a step run the fundamental fields stay zero.
 Analysis analyse(std::span<const Sample> samples, const Parameters& p, AnalysisWindow window = {},
                  double steadyTolerance = 1e-3);
+
+// The analysis as named measures, each with its dotted path ("velocity.amplitude", "stuck_fraction"):
+// the one list behind the "analysis" object of the CLI's summary JSON and the measures a lesson's
+// check may name.
+enum class MeasureKind { Number, Count, Flag };
+struct AnalysisMeasure {
+    std::string_view path;
+    MeasureKind kind;
+    double (*read)(const Analysis&); // a Count as a whole number, a Flag as 0 or 1
+    std::string_view meaning;
+};
+std::span<const AnalysisMeasure> analysisMeasures();
+const AnalysisMeasure* findAnalysisMeasure(std::string_view path); // null when there is none
 
 } // namespace hs
