@@ -28,15 +28,26 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS ${HS_QT_COMPONENTS})
 add_library(hs_warnings INTERFACE)
 target_compile_options(hs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-# Presets: copied beside the built executables, installed beside the installed ones.
+# Data files (resources/presets/*.json, resources/lessons/*.json): copied beside the built
+# executables (<build>/share/hydroservo/KIND, target hs_KIND), installed beside the installed ones.
+function(hs_data_files kind)
+  set(build_dir ${CMAKE_BINARY_DIR}/share/hydroservo/${kind})
+  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/${kind}/*.json)
+  set(copy)
+  if(files)
+    set(copy COMMAND ${CMAKE_COMMAND} -E copy_if_different ${files} ${build_dir})
+  endif()
+  add_custom_target(hs_${kind} ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${build_dir}
+    ${copy}
+    DEPENDS ${files}
+    COMMENT "Copying ${kind}")
+  install(FILES ${files} DESTINATION ${CMAKE_INSTALL_DATADIR}/hydroservo/${kind})
+endfunction()
 set(HS_PRESET_BUILD_DIR ${CMAKE_BINARY_DIR}/share/hydroservo/presets)
-file(GLOB HS_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/presets/*.json)
-add_custom_target(hs_presets ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${HS_PRESET_BUILD_DIR}
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${HS_PRESET_FILES} ${HS_PRESET_BUILD_DIR}
-  DEPENDS ${HS_PRESET_FILES}
-  COMMENT "Copying presets")
-install(FILES ${HS_PRESET_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/hydroservo/presets)
+set(HS_LESSON_BUILD_DIR ${CMAKE_BINARY_DIR}/share/hydroservo/lessons)
+hs_data_files(presets)
+hs_data_files(lessons)
 
 add_subdirectory(model)
 add_subdirectory(ui/render)

@@ -5,10 +5,10 @@ target_include_directories(hs_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_cli_common PUBLIC hs_model Qt6::Core PRIVATE hs_warnings)
 
 # hydroservo-cli: headless, links the model and QtCore only (command-line parsing).
-add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_freqresp.cpp)
+add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_freqresp.cpp cli_lesson.cpp)
 target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hydroservo-cli PRIVATE hs_cli_common hs_model Qt6::Core nlohmann_json::nlohmann_json hs_warnings)
-add_dependencies(hydroservo-cli hs_presets hydroservo-figures)
+add_dependencies(hydroservo-cli hs_presets hs_lessons hydroservo-figures)
 install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # hydroservo-figures: `hydroservo-cli figures` (Qt Gui on the offscreen platform, no Widgets), a
@@ -25,7 +25,7 @@ if(HYDROSERVO_BUILD_GUI)
   add_executable(hydroservo gui_main.cpp)
   target_compile_definitions(hydroservo PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hydroservo PRIVATE hs_ui Qt6::Widgets hs_warnings)
-  add_dependencies(hydroservo hs_presets)
+  add_dependencies(hydroservo hs_presets hs_lessons)
   install(TARGETS hydroservo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(FILES ${PROJECT_SOURCE_DIR}/resources/hydroservo.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
   install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hydroservo.svg

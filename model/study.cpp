@@ -282,6 +282,8 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     outcome.motion = sim.mode().motion;
     outcome.counters = sim.counters();
     outcome.warnings = sim.warnings();
+    if (options.recordEvents)
+        outcome.events = sim.events();
     return outcome;
 }
 

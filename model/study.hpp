@@ -82,6 +82,7 @@ struct RunOutcome {
     double outputStep = 0;
     Counters counters;
     std::vector<std::string> warnings;
+    std::vector<Event> events;       // every mode transition, when RunOptions::recordEvents
     bool ok() const { return status == AdvanceStatus::Ok; }
 };
 

@@ -8,8 +8,9 @@ function(hs_add_test name)
   target_link_libraries(${name} PRIVATE Qt6::Test ${ARG_LIBS} hs_warnings)
   target_compile_definitions(${name} PRIVATE
     HS_PRESET_DIR="${HS_PRESET_BUILD_DIR}"
+    HS_LESSON_DIR="${HS_LESSON_BUILD_DIR}"
     HS_CLI_PATH="$<TARGET_FILE:hydroservo-cli>")
-  add_dependencies(${name} hs_presets)
+  add_dependencies(${name} hs_presets hs_lessons)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${HS_TEST_ENV}" TIMEOUT 600)
 endfunction()
@@ -31,6 +32,8 @@ hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_mo
 # --- scenario files, CSV, units, CLI ---
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
 hs_add_test(tst_units SOURCES tst_units.cpp LIBS hs_model)
+hs_add_test(tst_lesson SOURCES tst_lesson.cpp cli_support.hpp LIBS hs_model)
+add_dependencies(tst_lesson hydroservo-cli)
 hs_add_test(tst_measurement SOURCES tst_measurement.cpp model_support.hpp LIBS hs_model)
 hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
 hs_add_test(tst_atomic_file SOURCES tst_atomic_file.cpp small_disk.hpp LIBS hs_model)

@@ -1,0 +1,484 @@
+// Guided lessons: the strict reader, the chain of step setups, and the verification of every
+// check and seek on the step's run. See lesson.hpp for the format.
+#include "lesson.hpp"
+
+#include "json_read.hpp"
+#include "presets.hpp"
+#include "simulator.hpp"
+#include "study.hpp"
+#include "text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+namespace hs {
+
+namespace {
+
+constexpr std::string_view kFormat = "hydroservo-lesson";
+constexpr int kVersion = 1;
+constexpr std::string_view kDefaultPreset = "default";
+
+// A reading error: the place ("step 2: check[1]") and the reason.
+struct Refusal {
+    std::string text;
+};
+
+[[noreturn]] void refuse(const std::string& where, const std::string& reason)
+{
+    throw Refusal{where.empty() ? reason : where + ": " + reason};
+}
+
+void allowOnly(const Json& object, const std::string& where, std::initializer_list<std::string_view> keys)
+{
+    for (const auto& [key, value] : object.items()) {
+        if (std::find(keys.begin(), keys.end(), key) != keys.end())
+            continue;
+        std::string allowed;
+        for (std::string_view k : keys)
+            allowed += (allowed.empty() ? "" : ", ") + std::string(k);
+        refuse(where, "unknown key '" + key + "' (allowed: " + allowed + ")");
+    }
+}
+
+std::string readString(const Json& object, std::string_view key, const std::string& where, bool required)
+{
+    const auto it = object.find(key);
+    if (it == object.end()) {
+        if (required)
+            refuse(where, std::string(key) + " is missing (a string)");
+        return {};
+    }
+    if (!it->is_string())
+        refuse(where, std::string(key) + " must be a string, got " + typeName(*it) + " " + shown(*it));
+    return it->get<std::string>();
+}
+
+double readNumberIn(const Json& value, const std::string& where, std::string_view key, double lo, double hi,
+                    std::string_view unit)
+{
+    double out = 0;
+    if (std::string error = readNumber(value, key, lo, hi, unit, out); !error.empty())
+        refuse(where, error);
+    return out;
+}
+
+std::optional<EventKind> findEventKind(std::string_view name)
+{
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+        if (eventKindName(static_cast<EventKind>(k)) == name)
+            return static_cast<EventKind>(k);
+    return std::nullopt;
+}
+
+std::string eventKindList()
+{
+    std::string list;
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+        list += (list.empty() ? "" : ", ") + std::string(eventKindName(static_cast<EventKind>(k)));
+    return list;
+}
+
+LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
+{
+    if (!j.is_object())
+        refuse(where, "a check must be an object {\"measure\", \"compare\", \"than\", \"tolerance\"}, got " + typeName(j));
+    allowOnly(j, where, {"measure", "compare", "than", "tolerance", "claim"});
+    LessonCheck c;
+    c.measure = readString(j, "measure", where, true);
+    if (!findAnalysisMeasure(c.measure)) {
+        std::string known;
+        for (const AnalysisMeasure& m : analysisMeasures())
+            known += (known.empty() ? "" : ", ") + std::string(m.path);
+        refuse(where, "measure '" + printableText(c.measure) + "' does not exist (the analysis has: " + known + ")");
+    }
+    const std::string compare = readString(j, "compare", where, true);
+    if (compare == "greater")
+        c.compare = LessonCompare::Greater;
+    else if (compare == "less")
+        c.compare = LessonCompare::Less;
+    else if (compare == "about")
+        c.compare = LessonCompare::About;
+    else
+        refuse(where, "compare must be \"greater\", \"less\" or \"about\", got \"" + printableText(compare) + "\"");
+    const auto than = j.find("than");
+    if (than == j.end())
+        refuse(where, "than is missing (\"previous\" or a number)");
+    if (than->is_string() && than->get<std::string>() == "previous") {
+        if (!hasPrevious)
+            refuse(where, "than \"previous\" in the first step: there is no step before to compare with");
+        c.thanPrevious = true;
+    } else if (than->is_number()) {
+        c.than = readNumberIn(*than, where, "than", -1e300, 1e300, "");
+    } else {
+        refuse(where, "than must be \"previous\" or a number, got " + shown(*than));
+    }
+    if (const auto tol = j.find("tolerance"); tol != j.end())
+        c.tolerance = readNumberIn(*tol, where, "tolerance", 0.0, 1e300, "");
+    if (c.compare == LessonCompare::About && !(c.tolerance > 0))
+        refuse(where, "compare \"about\" needs a tolerance > 0 (|value - than| <= tolerance)");
+    c.claim = readString(j, "claim", where, false);
+    return c;
+}
+
+LessonStep readStep(const Json& j, std::size_t index)
+{
+    const std::string where = "step " + std::to_string(index + 1);
+    if (!j.is_object())
+        refuse(where, "a step must be an object, got " + typeName(j));
+    allowOnly(j, where, {"title", "text", "preset", "set", "run", "predict", "check", "explain", "seek"});
+    LessonStep s;
+    s.title = readString(j, "title", where, false);
+    s.text = readString(j, "text", where, true);
+    s.preset = readString(j, "preset", where, false);
+    s.explain = readString(j, "explain", where, false);
+    if (const auto set = j.find("set"); set != j.end()) {
+        if (!set->is_object())
+            refuse(where, "set must be an object {key: value} of parameters (see --list-params), got " + typeName(*set));
+        for (const auto& [key, value] : set->items()) {
+            const ParamSpec* spec = findParameter(key);
+            if (!spec)
+                refuse(where, "set: unknown parameter '" + printableText(key) + "' (see hydroservo-cli --list-params)");
+            Parameters probe;
+            if (std::string error = readParameter(probe, *spec, value); !error.empty())
+                refuse(where, "set: " + error);
+            s.set.push_back({key, getValue(probe, *spec)});
+        }
+    }
+    if (const auto run = j.find("run"); run != j.end()) {
+        if (!run->is_object() || run->size() != 1 || (!run->contains("duration") && !run->contains("cycles")))
+            refuse(where, "run must be {\"cycles\": N} or {\"duration\": T}, got " + shown(*run));
+        if (run->contains("duration"))
+            s.duration = readNumberIn(run->at("duration"), where, "run.duration", 0.0, kMaxDuration, "T_c");
+        else
+            s.cycles = readNumberIn(run->at("cycles"), where, "run.cycles", 0.0, kMaxCycles, "input periods");
+        if (!(s.duration > 0) && !(s.cycles > 0))
+            refuse(where, "run must be longer than 0");
+    }
+    if (const auto p = j.find("predict"); p != j.end()) {
+        const std::string pw = where + ": predict";
+        if (!p->is_object())
+            refuse(pw, "must be an object {\"question\", \"choices\", \"answer\"}, got " + typeName(*p));
+        allowOnly(*p, pw, {"question", "choices", "answer"});
+        LessonPredict predict;
+        predict.question = readString(*p, "question", pw, true);
+        const auto choices = p->find("choices");
+        if (choices == p->end() || !choices->is_array() || choices->size() < 2 || choices->size() > 8)
+            refuse(pw, "choices must be an array of 2 to 8 strings");
+        for (const Json& c : *choices) {
+            if (!c.is_string())
+                refuse(pw, "choices must be strings, got " + shown(c));
+            predict.choices.push_back(c.get<std::string>());
+        }
+        const auto answer = p->find("answer");
+        if (answer == p->end() || !answer->is_number_integer() || answer->get<long long>() < 0 ||
+            answer->get<long long>() >= static_cast<long long>(predict.choices.size()))
+            refuse(pw, "answer must be the index of the right choice, 0 to " + std::to_string(predict.choices.size() - 1) +
+                           (answer == p->end() ? std::string(", missing") : ", got " + shown(*answer)));
+        predict.answer = static_cast<int>(answer->get<long long>());
+        s.predict = std::move(predict);
+    }
+    if (const auto c = j.find("check"); c != j.end()) {
+        if (c->is_array()) {
+            if (c->empty())
+                refuse(where, "check must be a check object or a non-empty array of them");
+            for (std::size_t k = 0; k < c->size(); ++k)
+                s.checks.push_back(readCheck((*c)[k], where + ": check[" + std::to_string(k + 1) + "]", index > 0));
+        } else {
+            s.checks.push_back(readCheck(*c, where + ": check", index > 0));
+        }
+    }
+    if (const auto seek = j.find("seek"); seek != j.end()) {
+        const std::string sw = where + ": seek";
+        if (!seek->is_object())
+            refuse(sw, "must be {\"event\": KIND, \"number\": N} or {\"time\": T}, got " + shown(*seek));
+        LessonSeek target;
+        if (seek->contains("time")) {
+            allowOnly(*seek, sw, {"time"});
+            target.byEvent = false;
+            target.time = readNumberIn(seek->at("time"), sw, "time", 0.0, kMaxDuration, "T_c");
+        } else {
+            allowOnly(*seek, sw, {"event", "number"});
+            const std::string kind = readString(*seek, "event", sw, true);
+            const std::optional<EventKind> k = findEventKind(kind);
+            if (!k)
+                refuse(sw, "event '" + printableText(kind) + "' is no event kind (one of " + eventKindList() + ")");
+            target.kind = *k;
+            if (const auto n = seek->find("number"); n != seek->end()) {
+                if (!n->is_number_integer() || n->get<long long>() < 1 || n->get<long long>() > 1'000'000)
+                    refuse(sw, "number must be a whole number from 1 (the first " + kind + "), got " + shown(*n));
+                target.number = static_cast<int>(n->get<long long>());
+            }
+        }
+        s.seek = target;
+    }
+    return s;
+}
+
+Lesson readLesson(const Json& doc)
+{
+    if (!doc.is_object())
+        refuse("", "a lesson must be a JSON object, got " + typeName(doc));
+    const auto format = doc.find("format");
+    if (format == doc.end() || !format->is_string() || format->get<std::string>() != kFormat)
+        refuse("", "format must be \"" + std::string(kFormat) + "\"" +
+                       (format == doc.end() ? std::string(", missing") : ", got " + shown(*format)));
+    const auto version = doc.find("version");
+    if (version == doc.end() || !version->is_number_integer() || version->get<long long>() != kVersion)
+        refuse("", "version must be " + std::to_string(kVersion) +
+                       (version == doc.end() ? std::string(", missing") : ", got " + shown(*version)));
+    allowOnly(doc, "", {"format", "version", "title", "summary", "author", "steps"});
+    Lesson lesson;
+    lesson.title = readString(doc, "title", "", true);
+    lesson.summary = readString(doc, "summary", "", false);
+    lesson.author = readString(doc, "author", "", false);
+    const auto steps = doc.find("steps");
+    if (steps == doc.end() || !steps->is_array() || steps->empty() || steps->size() > kMaxLessonSteps)
+        refuse("", "steps must be an array of 1 to " + std::to_string(kMaxLessonSteps) + " steps");
+    for (std::size_t i = 0; i < steps->size(); ++i)
+        lesson.steps.push_back(readStep((*steps)[i], i));
+    return lesson;
+}
+
+double measureOf(const Analysis& a, const std::string& path)
+{
+    const AnalysisMeasure* m = findAnalysisMeasure(path);
+    return m ? m->read(a) : std::nan("");
+}
+
+} // namespace
+
+std::string_view lessonCompareName(LessonCompare c)
+{
+    switch (c) {
+    case LessonCompare::Greater: return "greater";
+    case LessonCompare::Less: return "less";
+    case LessonCompare::About: return "about";
+    }
+    return "?";
+}
+
+LessonResult parseLesson(std::string_view jsonText, std::string_view sourceName)
+{
+    LessonResult result;
+    const std::string prefix = std::string(sourceName) + ": ";
+    JsonDocument parsed = parseStrictJson(jsonText, kMaxLessonBytes, 16, "a lesson file",
+                                          "a lesson is an object of steps, four levels deep");
+    if (!parsed.error.empty()) {
+        result.error = printableText(prefix + parsed.error);
+        return result;
+    }
+    try {
+        result.lesson = readLesson(parsed.doc);
+    } catch (const Refusal& r) {
+        result.error = printableText(prefix + r.text);
+    } catch (const Json::exception& e) {
+        result.error = printableText(prefix + e.what());
+    }
+    if (!result.error.empty())
+        result.lesson = Lesson{};
+    return result;
+}
+
+LessonResult loadLessonFile(const std::filesystem::path& file)
+{
+    LessonResult result;
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (ec) {
+        result.error = printableText(file.string() + ": cannot read: " + ec.message());
+        return result;
+    }
+    if (size > kMaxLessonBytes) {
+        result.error = printableText(file.string() + ": is " + std::to_string(size) + " bytes; a lesson file is at most " +
+                                     std::to_string(kMaxLessonBytes) + " bytes (1 MiB)");
+        return result;
+    }
+    std::ifstream in(file, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) {
+        result.error = printableText(file.string() + ": cannot read");
+        return result;
+    }
+    return parseLesson(text, file.string());
+}
+
+std::vector<std::filesystem::path> lessonDirectories(const std::filesystem::path& exeDir)
+{
+    std::vector<std::filesystem::path> dirs;
+    if (const char* overridden = std::getenv("HYDROSERVO_LESSON_DIR"); overridden && *overridden)
+        dirs.emplace_back(overridden);
+    if (const char* data = std::getenv("XDG_DATA_HOME"); data && *data)
+        dirs.push_back(std::filesystem::path(data) / "hydroservo" / "lessons");
+    else if (const char* home = std::getenv("HOME"); home && *home)
+        dirs.push_back(std::filesystem::path(home) / ".local" / "share" / "hydroservo" / "lessons");
+    dirs.push_back((exeDir / ".." / "share" / "hydroservo" / "lessons").lexically_normal());
+    return dirs;
+}
+
+std::vector<LessonInfo> listLessons(const std::vector<std::filesystem::path>& dirs)
+{
+    std::map<std::string, LessonInfo> found;
+    for (const std::filesystem::path& dir : dirs) {
+        std::error_code ec;
+        for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::filesystem::path& file = it->path();
+            if (file.extension() != ".json" || !it->is_regular_file(ec) || found.contains(file.stem().string()))
+                continue;
+            LessonInfo info;
+            info.name = file.stem().string();
+            info.file = file;
+            const LessonResult r = loadLessonFile(file);
+            info.title = r.lesson.title;
+            info.error = r.error;
+            found.emplace(info.name, std::move(info));
+        }
+    }
+    std::vector<LessonInfo> out;
+    for (auto& [name, info] : found)
+        out.push_back(std::move(info));
+    return out;
+}
+
+ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const std::filesystem::path& presetDir)
+{
+    ScenarioResult result;
+    if (step >= lesson.steps.size()) {
+        result.error = "no step " + std::to_string(step + 1) + " (the lesson has " + std::to_string(lesson.steps.size()) + ")";
+        return result;
+    }
+    // The last step at or before `step` that names a preset starts the chain.
+    std::size_t first = step;
+    while (first > 0 && lesson.steps[first].preset.empty())
+        --first;
+    const std::string& presetName = lesson.steps[first].preset.empty() ? std::string(kDefaultPreset) : lesson.steps[first].preset;
+    result = loadPreset(presetDir, presetName);
+    if (!result.error.empty()) {
+        result.error = "step " + std::to_string(first + 1) + ": preset " + presetName + ": " + result.error;
+        return result;
+    }
+    Scenario& s = result.scenario;
+    for (std::size_t i = first; i <= step; ++i) {
+        const LessonStep& st = lesson.steps[i];
+        for (const LessonSetting& setting : st.set)
+            if (const ParamSpec* spec = findParameter(setting.key))
+                setValue(s.parameters, *spec, setting.value);
+        if (st.duration > 0 || st.cycles > 0) {
+            s.duration = st.duration;
+            s.cycles = st.cycles;
+        }
+        const std::vector<std::string> problems = validate(s.parameters);
+        if (!problems.empty()) {
+            result.error = "step " + std::to_string(i + 1) + ": the settings give an invalid set: " + problems.front();
+            return result;
+        }
+    }
+    // A family in the preset is not a lesson step's run: the step runs the scenario itself.
+    s.family = {};
+    if (std::string error = checkRunLength(s); !error.empty())
+        result.error = "step " + std::to_string(step + 1) + ": " + error;
+    return result;
+}
+
+bool checkHolds(const LessonCheck& check, double value, double than)
+{
+    if (!std::isfinite(value) || !std::isfinite(than))
+        return false;
+    switch (check.compare) {
+    case LessonCompare::Greater: return value > than + check.tolerance;
+    case LessonCompare::Less: return value < than - check.tolerance;
+    case LessonCompare::About: return std::abs(value - than) <= check.tolerance;
+    }
+    return false;
+}
+
+std::string describeCheck(const LessonCheck& check, double than)
+{
+    std::string text = check.measure + " " + std::string(lessonCompareName(check.compare)) + " than ";
+    if (check.compare == LessonCompare::About)
+        text = check.measure + " about ";
+    text += check.thanPrevious ? "the previous step's (" + formatReadable(than) + ")" : formatReadable(than);
+    if (check.tolerance > 0)
+        text += (check.compare == LessonCompare::About ? " +- " : " by more than ") + formatReadable(check.tolerance);
+    return text;
+}
+
+bool StepVerification::ok() const
+{
+    return error.empty() && seekProblem.empty() &&
+           std::all_of(checks.begin(), checks.end(), [](const CheckOutcome& c) { return c.held; });
+}
+
+bool LessonVerification::ok() const
+{
+    return std::all_of(steps.begin(), steps.end(), [](const StepVerification& s) { return s.ok(); });
+}
+
+LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::path& presetDir,
+                                const std::function<bool(std::size_t step)>& progress, const std::atomic<bool>* cancel)
+{
+    LessonVerification out;
+    for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
+        if ((progress && !progress(i)) || (cancel && cancel->load()))
+            break;
+        const LessonStep& step = lesson.steps[i];
+        StepVerification v;
+        const ScenarioResult setup = lessonStepScenario(lesson, i, presetDir);
+        if (!setup.error.empty()) {
+            v.error = setup.error;
+        } else {
+            RunOptions options;
+            options.cancel = cancel;
+            const RunOutcome run = runScenario(setup.scenario, options);
+            if (run.status == AdvanceStatus::Cancelled)
+                break;
+            if (!run.ok())
+                v.error = "step " + std::to_string(i + 1) + ": the run failed: " + run.message;
+            else {
+                v.analysis = analyse(run.samples, setup.scenario.parameters);
+                if (step.seek) {
+                    if (!step.seek->byEvent) {
+                        if (step.seek->time > run.time)
+                            v.seekProblem = "seek: time " + formatReadable(step.seek->time) + " is after the end of the run (" +
+                                            formatReadable(run.time) + ")";
+                        else
+                            v.seekTime = step.seek->time;
+                    } else {
+                        int seen = 0;
+                        for (const Event& e : run.events)
+                            if (e.kind == step.seek->kind && ++seen == step.seek->number) {
+                                v.seekTime = e.t;
+                                break;
+                            }
+                        if (!v.seekTime)
+                            v.seekProblem = "seek: the run has " + std::to_string(seen) + " " +
+                                            std::string(eventKindName(step.seek->kind)) + " event(s), not " +
+                                            std::to_string(step.seek->number);
+                    }
+                }
+            }
+        }
+        for (const LessonCheck& check : step.checks) {
+            CheckOutcome c;
+            c.check = &check;
+            c.value = v.error.empty() ? measureOf(v.analysis, check.measure) : std::nan("");
+            if (check.thanPrevious) {
+                const StepVerification& before = out.steps.back();
+                c.than = before.error.empty() ? measureOf(before.analysis, check.measure) : std::nan("");
+            } else {
+                c.than = check.than;
+            }
+            c.held = v.error.empty() && checkHolds(check, c.value, c.than);
+            v.checks.push_back(c);
+        }
+        out.steps.push_back(std::move(v));
+    }
+    return out;
+}
+
+} // namespace hs

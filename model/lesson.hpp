@@ -1,0 +1,158 @@
+// Guided lessons: JSON files of steps (set up, predict, run, look, explain) whose claims are
+// checked against the simulation.
+//
+//   {"format": "hydroservo-lesson", "version": 1, "title": ..., "summary": ..., "author": ...,
+//    "steps": [{"title": ..., "text": ...,
+//               "preset": NAME, "set": {KEY: VALUE, ...}, "run": {"cycles": N} | {"duration": T},
+//               "predict": {"question": ..., "choices": [...], "answer": INDEX},
+//               "check": CHECK | [CHECK, ...],
+//               "explain": ...,
+//               "seek": {"event": KIND, "number": N} | {"time": T}}, ...]}
+//   CHECK = {"measure": PATH, "compare": "greater" | "less" | "about",
+//            "than": "previous" | NUMBER, "tolerance": X, "claim": TEXT}
+//
+// A step's setup: its preset if it names one, else the setup of the step before (the first step
+// starts from the preset "default"); then its "set" (keys and values as in a scenario's
+// "parameters"); then its "run" (else the preset's duration or cycles). PATH is a measure of the
+// run's analysis (analysisMeasures(): "stuck_fraction", "velocity.amplitude", "peak_p1", ...), the
+// same paths as the "analysis" object of hydroservo-cli --summary. "previous" is the same measure
+// in the step before. "greater": value > than + tolerance; "less": value < than - tolerance (the
+// tolerance is a margin, default 0); "about": |value - than| <= tolerance (required, > 0). A
+// seek names an event kind (stick, breakaway, reversal, stop_hit, stop_release, cavitation_start,
+// cavitation_end) and its 1-based number in the run, or a time; verifying a lesson also checks that
+// the run has that event.
+//
+// Reading is strict, as for scenarios: unknown keys, a measure that does not exist, a choice index
+// out of range, a "previous" in the first step are refused with the step, the key and the reason.
+#pragma once
+
+#include "analysis.hpp"
+#include "parameters.hpp"
+#include "scenario.hpp"
+#include "servo_model.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hs {
+
+inline constexpr std::size_t kMaxLessonSteps = 64;
+inline constexpr std::size_t kMaxLessonBytes = 1u << 20;
+
+enum class LessonCompare { Greater, Less, About };
+std::string_view lessonCompareName(LessonCompare c);
+
+struct LessonCheck {
+    std::string measure;          // a path of analysisMeasures()
+    LessonCompare compare = LessonCompare::Greater;
+    bool thanPrevious = false;    // against the same measure in the step before
+    double than = 0;              // the number, when !thanPrevious
+    double tolerance = 0;
+    std::string claim;            // what the check says, in words (optional)
+    bool operator==(const LessonCheck&) const = default;
+};
+
+struct LessonPredict {
+    std::string question;
+    std::vector<std::string> choices;
+    int answer = 0;               // index into choices
+    bool operator==(const LessonPredict&) const = default;
+};
+
+struct LessonSeek {
+    bool byEvent = true;
+    EventKind kind = EventKind::Breakaway;
+    int number = 1;               // 1-based, among the events of that kind
+    double time = 0;              // when !byEvent
+    bool operator==(const LessonSeek&) const = default;
+};
+
+struct LessonSetting {
+    std::string key;
+    double value = 0;             // a choice parameter: the index of the choice
+    bool operator==(const LessonSetting&) const = default;
+};
+
+struct LessonStep {
+    std::string title;
+    std::string text;
+    std::string preset;           // empty: the setup of the step before
+    std::vector<LessonSetting> set;
+    double duration = 0;          // run: 0 and cycles 0: the preset's
+    double cycles = 0;
+    std::optional<LessonPredict> predict;
+    std::vector<LessonCheck> checks;
+    std::string explain;
+    std::optional<LessonSeek> seek;
+    bool operator==(const LessonStep&) const = default;
+};
+
+struct Lesson {
+    std::string title;
+    std::string summary;
+    std::string author;
+    std::vector<LessonStep> steps;
+    bool operator==(const Lesson&) const = default;
+};
+
+struct LessonResult {
+    Lesson lesson;
+    std::string error; // empty on success: "SOURCE: step N: key: reason"
+};
+
+LessonResult parseLesson(std::string_view jsonText, std::string_view sourceName = "lesson");
+LessonResult loadLessonFile(const std::filesystem::path& file);
+
+// Where lessons are found, in search order: HYDROSERVO_LESSON_DIR if set, the user folder
+// ($XDG_DATA_HOME/hydroservo/lessons, else ~/.local/share/hydroservo/lessons), and the installed
+// ones beside the executable (<exe dir>/../share/hydroservo/lessons).
+std::vector<std::filesystem::path> lessonDirectories(const std::filesystem::path& exeDir);
+struct LessonInfo {
+    std::string name;             // file stem
+    std::filesystem::path file;
+    std::string title;            // empty when the file does not read
+    std::string error;
+};
+// Every lesson of those folders (a name found twice: the first folder wins), sorted by name.
+std::vector<LessonInfo> listLessons(const std::vector<std::filesystem::path>& dirs);
+
+// The scenario of step i: the chain of presets and settings described above. Error text when a
+// preset is missing or the settings make an invalid set.
+ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const std::filesystem::path& presetDir);
+
+// The outcome of one check on the runs of its step (and the step before).
+struct CheckOutcome {
+    const LessonCheck* check = nullptr;
+    double value = 0;             // the measure in this step's run
+    double than = 0;              // the number compared with (resolved "previous")
+    bool held = false;
+};
+bool checkHolds(const LessonCheck& check, double value, double than);
+std::string describeCheck(const LessonCheck& check, double than); // "stuck_fraction greater than 0.2"
+
+struct StepVerification {
+    std::string error;            // setup or run failure; the step's checks are then not held
+    Analysis analysis;
+    std::vector<CheckOutcome> checks;
+    std::string seekProblem;      // the seek names an event the run does not have
+    std::optional<double> seekTime; // where the seek lands (the event's exact time, or the time)
+    bool ok() const;
+};
+struct LessonVerification {
+    std::vector<StepVerification> steps;
+    bool ok() const;
+};
+// Run every step and evaluate its checks and seek (CheckOutcome::check points into `lesson`).
+// `progress` is told each step before it runs; returning false, or a set `cancel` (also seen
+// inside a run), stops: the remaining steps are left out.
+LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::path& presetDir,
+                                const std::function<bool(std::size_t step)>& progress = {},
+                                const std::atomic<bool>* cancel = nullptr);
+
+} // namespace hs
