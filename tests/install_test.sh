@@ -2,13 +2,14 @@
 # Install test (CTest "install"): `cmake --install BUILD --prefix TMP`, then the installed
 # hydroservo-cli, hydroservo-figures (also through `hydroservo-cli figures`) and, when built,
 # hydroservo (offscreen) run from another working directory and find their presets beside
-# themselves (<prefix>/share/hydroservo/presets), HYDROSERVO_PRESET_DIR unset.
+# themselves (<prefix>/share/hydroservo/presets, .../lessons), HYDROSERVO_PRESET_DIR unset.
 # Writes only into a temporary directory, removed at the end (the build tree's install_manifest.txt,
 # which cmake --install rewrites, is put back as it was).
 #   usage: install_test.sh CMAKE BUILD_DIR WITH_GUI(0|1)
 set -eu
 cmake=$1 build=$2 with_gui=$3
 presets_src=$(cd "$(dirname "$0")/../resources/presets" && pwd)
+lessons_src=$(cd "$(dirname "$0")/../resources/lessons" && pwd)
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/hydroservo-install-test.XXXXXX")
 manifest=$build/install_manifest.txt
@@ -32,6 +33,7 @@ expect_file bin/hydroservo-cli
 expect_file bin/hydroservo-figures
 # Every preset of the source tree (resources/presets, beside this script's directory).
 for f in "$presets_src"/*.json; do expect_file "share/hydroservo/presets/${f##*/}"; done
+for f in "$lessons_src"/*.json; do expect_file "share/hydroservo/lessons/${f##*/}"; done
 if [ "$with_gui" = 1 ]; then
   expect_file bin/hydroservo
   expect_file share/applications/hydroservo.desktop
@@ -54,6 +56,11 @@ real_prefix=$(cd "$prefix" && pwd -P)
 grep -qx "Presets in $real_prefix/share/hydroservo/presets:" presets.txt ||
   { cat presets.txt; fail "the presets are not looked up in $real_prefix/share/hydroservo/presets"; }
 for p in default fig06 fig07; do grep -q "^  $p " presets.txt || { cat presets.txt; fail "preset $p not listed"; }; done
+
+step "hydroservo-cli lesson --verify --all (the installed lessons, found beside the program)"
+"$bin/hydroservo-cli" lesson --verify --all > lessons.txt || { cat lessons.txt; fail "hydroservo-cli lesson --verify --all"; }
+grep -q "$real_prefix/share/hydroservo/lessons/01-stick-slip.json" lessons.txt ||
+  { cat lessons.txt; fail "the lessons are not looked up in $real_prefix/share/hydroservo/lessons"; }
 
 step "hydroservo-cli --preset fig06"
 "$bin/hydroservo-cli" --preset fig06 --duration 20 --csv run.csv --summary summary.json ||
