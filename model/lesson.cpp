@@ -419,6 +419,68 @@ bool LessonVerification::ok() const
     return std::all_of(steps.begin(), steps.end(), [](const StepVerification& s) { return s.ok(); });
 }
 
+StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std::filesystem::path& presetDir,
+                                  const StepVerification* previous, const std::atomic<bool>* cancel,
+                                  std::vector<Sample>* samples)
+{
+    StepVerification v;
+    if (i >= lesson.steps.size()) {
+        v.error = "no step " + std::to_string(i + 1);
+        return v;
+    }
+    const LessonStep& step = lesson.steps[i];
+    const ScenarioResult setup = lessonStepScenario(lesson, i, presetDir);
+    if (!setup.error.empty()) {
+        v.error = setup.error;
+    } else {
+        RunOptions options;
+        options.cancel = cancel;
+        RunOutcome run = runScenario(setup.scenario, options);
+        if (run.status == AdvanceStatus::Cancelled) {
+            v.error = "cancelled";
+            v.cancelled = true;
+        } else if (!run.ok()) {
+            v.error = "step " + std::to_string(i + 1) + ": the run failed: " + run.message;
+        } else {
+            v.analysis = analyse(run.samples, setup.scenario.parameters);
+            if (step.seek) {
+                if (!step.seek->byEvent) {
+                    if (step.seek->time > run.time)
+                        v.seekProblem = "seek: time " + formatReadable(step.seek->time) + " is after the end of the run (" +
+                                        formatReadable(run.time) + ")";
+                    else
+                        v.seekTime = step.seek->time;
+                } else {
+                    int seen = 0;
+                    for (const Event& e : run.events)
+                        if (e.kind == step.seek->kind && ++seen == step.seek->number) {
+                            v.seekTime = e.t;
+                            break;
+                        }
+                    if (!v.seekTime)
+                        v.seekProblem = "seek: the run has " + std::to_string(seen) + " " +
+                                        std::string(eventKindName(step.seek->kind)) + " event(s), not " +
+                                        std::to_string(step.seek->number);
+                }
+            }
+            if (samples)
+                *samples = std::move(run.samples);
+        }
+    }
+    for (const LessonCheck& check : step.checks) {
+        CheckOutcome c;
+        c.check = &check;
+        c.value = v.error.empty() ? measureOf(v.analysis, check.measure) : std::nan("");
+        if (check.thanPrevious)
+            c.than = previous && previous->error.empty() ? measureOf(previous->analysis, check.measure) : std::nan("");
+        else
+            c.than = check.than;
+        c.held = v.error.empty() && checkHolds(check, c.value, c.than);
+        v.checks.push_back(c);
+    }
+    return v;
+}
+
 LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::path& presetDir,
                                 const std::function<bool(std::size_t step)>& progress, const std::atomic<bool>* cancel)
 {
@@ -426,56 +488,9 @@ LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::pat
     for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
         if ((progress && !progress(i)) || (cancel && cancel->load()))
             break;
-        const LessonStep& step = lesson.steps[i];
-        StepVerification v;
-        const ScenarioResult setup = lessonStepScenario(lesson, i, presetDir);
-        if (!setup.error.empty()) {
-            v.error = setup.error;
-        } else {
-            RunOptions options;
-            options.cancel = cancel;
-            const RunOutcome run = runScenario(setup.scenario, options);
-            if (run.status == AdvanceStatus::Cancelled)
-                break;
-            if (!run.ok())
-                v.error = "step " + std::to_string(i + 1) + ": the run failed: " + run.message;
-            else {
-                v.analysis = analyse(run.samples, setup.scenario.parameters);
-                if (step.seek) {
-                    if (!step.seek->byEvent) {
-                        if (step.seek->time > run.time)
-                            v.seekProblem = "seek: time " + formatReadable(step.seek->time) + " is after the end of the run (" +
-                                            formatReadable(run.time) + ")";
-                        else
-                            v.seekTime = step.seek->time;
-                    } else {
-                        int seen = 0;
-                        for (const Event& e : run.events)
-                            if (e.kind == step.seek->kind && ++seen == step.seek->number) {
-                                v.seekTime = e.t;
-                                break;
-                            }
-                        if (!v.seekTime)
-                            v.seekProblem = "seek: the run has " + std::to_string(seen) + " " +
-                                            std::string(eventKindName(step.seek->kind)) + " event(s), not " +
-                                            std::to_string(step.seek->number);
-                    }
-                }
-            }
-        }
-        for (const LessonCheck& check : step.checks) {
-            CheckOutcome c;
-            c.check = &check;
-            c.value = v.error.empty() ? measureOf(v.analysis, check.measure) : std::nan("");
-            if (check.thanPrevious) {
-                const StepVerification& before = out.steps.back();
-                c.than = before.error.empty() ? measureOf(before.analysis, check.measure) : std::nan("");
-            } else {
-                c.than = check.than;
-            }
-            c.held = v.error.empty() && checkHolds(check, c.value, c.than);
-            v.checks.push_back(c);
-        }
+        StepVerification v = verifyLessonStep(lesson, i, presetDir, out.steps.empty() ? nullptr : &out.steps.back(), cancel);
+        if (v.cancelled)
+            break;
         out.steps.push_back(std::move(v));
     }
     return out;

@@ -30,6 +30,7 @@
 #include "parameters.hpp"
 #include "scenario.hpp"
 #include "servo_model.hpp"
+#include "signals.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -138,6 +139,7 @@ std::string describeCheck(const LessonCheck& check, double than); // "stuck_frac
 
 struct StepVerification {
     std::string error;            // setup or run failure; the step's checks are then not held
+    bool cancelled = false;
     Analysis analysis;
     std::vector<CheckOutcome> checks;
     std::string seekProblem;      // the seek names an event the run does not have
@@ -148,6 +150,13 @@ struct LessonVerification {
     std::vector<StepVerification> steps;
     bool ok() const;
 };
+// Run step i and evaluate its checks and seek; `previous` is the verification of step i - 1 (for
+// checks against "previous"; null: they do not hold). The run's samples go to *samples when given
+// (the GUI's report draws them). A set `cancel` ends the run: the result then has error "cancelled".
+StepVerification verifyLessonStep(const Lesson& lesson, std::size_t step, const std::filesystem::path& presetDir,
+                                  const StepVerification* previous, const std::atomic<bool>* cancel = nullptr,
+                                  std::vector<Sample>* samples = nullptr);
+
 // Run every step and evaluate its checks and seek (CheckOutcome::check points into `lesson`).
 // `progress` is told each step before it runs; returning false, or a set `cancel` (also seen
 // inside a run), stops: the remaining steps are left out.
