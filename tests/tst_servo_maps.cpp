@@ -26,6 +26,7 @@ private slots:
     void forceArrowsOnOneScale();
     void stateOfAStuckSample();
     void stateOfASlippingSample();
+    void netForceAtABreakaway();
     void stateAtAStop();
     void flowsOfTheValve();
     void positionRuler();
@@ -255,6 +256,23 @@ void TestServoMaps::stateOfASlippingSample()
     QVERIFY(forces[int(Force::Damper)].present);
     QVERIFY(!forces[int(Force::Spring)].present);
     QVERIFY(forces[int(Force::Friction)].value < 0); // against the motion
+}
+
+void TestServoMaps::netForceAtABreakaway()
+{
+    // Just after a breakaway onto f_c = f_s the pressure force and the friction are equal: the net
+    // force is 0, not the round-off of p1 - p2 - F_f; a small real net force stays.
+    hs::Parameters p;
+    hs::Sample s;
+    s.p1 = 0.55;
+    s.p2 = 0.37;
+    s.friction = 0.18;
+    s.drivingForce = 0.18;
+    s.motion = hs::Motion::SlipForward;
+    QVERIFY((s.p1 - s.p2) - s.friction != 0.0); // the round-off is there
+    QVERIFY(servoStateOf(s, p).netForce == 0.0); // exactly (QCOMPARE would take 5e-17 for 0)
+    s.friction = 0.18 - 1e-9;
+    QVERIFY(std::abs(servoStateOf(s, p).netForce - 1e-9) < 1e-15);
 }
 
 void TestServoMaps::stateAtAStop()
