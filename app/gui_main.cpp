@@ -13,19 +13,29 @@
 //                        when FILE ends in .svg) and quit
 //   --screenshot FILE    after --quit-after seconds, save the window as PNG and quit
 //   --quit-after S       quit after S seconds
+//   --seek T             run to time T (nondimensional) at max speed, then pause with the time
+//                        cursor there (the views show that instant)
+//   --seek-event KIND:N  the same, at the exact time and state of the N-th event of a kind
+//                        (stick, breakaway, reversal, stop_hit, stop_release, cavitation_start,
+//                        cavitation_end); a screenshot waits for the seek
 #include "controls/controlbar.hpp"
 #include "io/exporter.hpp"
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
+#include "sim/simcontroller.hpp"
+#include "timeline/seekoptions.hpp"
+#include "timeline/timecursor.hpp"
 
 #include <QAction>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QTimer>
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <exception>
 
@@ -83,7 +93,15 @@ int main(int argc, char** argv)
         const QCommandLineOption viewImage(QStringLiteral("view-image"),
                                            QStringLiteral("With --view: save that view alone (PNG, or SVG for *.svg), then quit."),
                                            QStringLiteral("FILE"));
-        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage});
+        const QCommandLineOption seek(QStringLiteral("seek"), QStringLiteral("Run to time T, then pause with the time cursor there."),
+                                      QStringLiteral("T"));
+        const QCommandLineOption seekEvent(
+            QStringLiteral("seek-event"),
+            QStringLiteral("Run to the N-th event of a kind (%1), then pause on its exact instant.").arg(hsui::eventKindList()),
+            QStringLiteral("KIND:N"));
+        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage, seek, seekEvent});
+        hsui::SeekTimeParse seekTime;
+        hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
         std::map<QString, double> numbers;
         {
@@ -112,6 +130,18 @@ int main(int argc, char** argv)
                              qPrintable(views.join(QLatin1Char('|'))));
                 return 2;
             }
+            if (parser.isSet(seek) && parser.isSet(seekEvent)) {
+                std::fprintf(stderr, "hydroservo: --seek and --seek-event: give one of them\n");
+                return 2;
+            }
+            if (parser.isSet(seek) && !(seekTime = hsui::parseSeekTime(parser.value(seek))).time) {
+                std::fprintf(stderr, "hydroservo: %s\n", qPrintable(seekTime.error));
+                return 2;
+            }
+            if (parser.isSet(seekEvent) && !(seekTo = hsui::parseSeekEvent(parser.value(seekEvent))).event) {
+                std::fprintf(stderr, "hydroservo: %s\n", qPrintable(seekTo.error));
+                return 2;
+            }
             if (parser.isSet(viewImage) && !parser.isSet(view)) {
                 std::fprintf(stderr, "hydroservo: --view-image needs --view NAME\n");
                 return 2;
@@ -136,6 +166,22 @@ int main(int argc, char** argv)
             mainWindow.overlayAction()->setChecked(true);
         if (parser.isSet(window))
             mainWindow.controlBar().setWindowLength(numbers.at(QStringLiteral("window")));
+        // A seek runs there at max speed (unless a speed was given), then pauses on the instant.
+        hsui::TimeCursor& cursor = mainWindow.timeCursor();
+        if (seekTime.time || seekTo.event) {
+            const bool fast = !parser.isSet(speed) && !parser.isSet(maxSpeed);
+            if (fast)
+                mainWindow.controlBar().maxSpeedAction()->setChecked(true);
+            QObject::connect(&cursor, &hsui::TimeCursor::seekDone, &mainWindow, [&mainWindow, fast] {
+                if (fast)
+                    mainWindow.controlBar().maxSpeedAction()->setChecked(false);
+            });
+            if (seekTime.time)
+                cursor.seekWhenReached(*seekTime.time);
+            else
+                cursor.seekEventWhenReached(seekTo.event->kind, seekTo.event->n);
+            mainWindow.controller().setRunning(true);
+        }
         mainWindow.show();
         QDockWidget* shownDock = parser.isSet(view) ? mainWindow.findChild<QDockWidget*>(parser.value(view)) : nullptr;
         if (shownDock) {
@@ -145,8 +191,24 @@ int main(int argc, char** argv)
 
         const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage);
         const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (saves ? 5.0 : 0.0);
-        if (seconds > 0) {
-            QTimer::singleShot(static_cast<int>(seconds * 1000), &app, [&] {
+        // A screenshot waits for a pending seek, up to a minute more.
+        constexpr int seekWaitMs = 60'000;
+        QElapsedTimer waited;
+        std::function<void()> finish;
+        finish = [&] {
+            if (cursor.seekPending()) {
+                if (!waited.isValid())
+                    waited.start();
+                if (waited.elapsed() < seekWaitMs) {
+                    QTimer::singleShot(200, &app, finish);
+                    return;
+                }
+                std::fprintf(stderr, "hydroservo: seek to %s not reached within %g s; nothing saved\n",
+                             qPrintable(cursor.pendingText()), seconds + seekWaitMs / 1000.0);
+                QCoreApplication::exit(3);
+                return;
+            }
+            {
                 if (parser.isSet(screenshot)) {
                     const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
                     std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
@@ -160,8 +222,10 @@ int main(int argc, char** argv)
                     std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
                 }
                 mainWindow.close();
-            });
-        }
+            }
+        };
+        if (seconds > 0)
+            QTimer::singleShot(static_cast<int>(seconds * 1000), &app, finish);
         return app.exec();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "hydroservo: %s\n", e.what());

@@ -1,6 +1,7 @@
 // The output signal table: one row per CSV column, in CSV order.
 #include "signals.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace hs {
@@ -44,6 +45,28 @@ const SignalSpec* findSignal(std::string_view key)
         if (s.key == key)
             return &s;
     return nullptr;
+}
+
+Sample sampleAt(const ServoModel& model, double t, const StateVector& x, const Mode& mode)
+{
+    const Evaluation e = model.evaluate(mode, t, x);
+    Sample s;
+    s.t = t;
+    s.z = e.z;
+    s.u = e.u;
+    s.y = x[Y];
+    s.v = isHeld(mode.motion) ? 0.0 : x[V];
+    // Within the root bracket (~1e-13) of a cavitation event a pressure may dip below zero.
+    s.p1 = mode.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
+    s.p2 = mode.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
+    s.friction = e.friction;
+    s.drivingForce = e.drivingForce;
+    s.qa = e.qa;
+    s.qb = e.qb;
+    s.motion = mode.motion;
+    s.cavitating1 = mode.cavitating1;
+    s.cavitating2 = mode.cavitating2;
+    return s;
 }
 
 } // namespace hs

@@ -24,6 +24,10 @@ struct Sample {
     bool atStop() const { return motion == Motion::StopHigh || motion == Motion::StopLow; }
 };
 
+// The output sample of state x in mode `mode` at time t: the equations of `model` evaluated there
+// (the Simulator's samples, and the sample of a recorded event's exact state).
+Sample sampleAt(const ServoModel& model, double t, const StateVector& x, const Mode& mode);
+
 struct SignalSpec {
     std::string_view key;         // CSV column
     std::string_view name;        // human name

@@ -32,6 +32,7 @@
 #include <numbers>
 #include <span>
 #include <sstream>
+#include <utility>
 
 namespace hs {
 
@@ -163,27 +164,7 @@ struct Simulator::Impl {
 
     double sampleTime(std::uint64_t k) const { return gridOrigin + static_cast<double>(k) * h; }
 
-    Sample makeSample(double t, StateVector x, const Mode& m) const
-    {
-        const Evaluation e = model.evaluate(m, t, x);
-        Sample s;
-        s.t = t;
-        s.z = e.z;
-        s.u = e.u;
-        s.y = x[Y];
-        s.v = isHeld(m.motion) ? 0.0 : x[V];
-        // Within the root bracket (~1e-13) of a cavitation event a pressure may dip below zero.
-        s.p1 = m.cavitating1 ? 0.0 : std::max(x[P1], 0.0);
-        s.p2 = m.cavitating2 ? 0.0 : std::max(x[P2], 0.0);
-        s.friction = e.friction;
-        s.drivingForce = e.drivingForce;
-        s.qa = e.qa;
-        s.qb = e.qb;
-        s.motion = m.motion;
-        s.cavitating1 = m.cavitating1;
-        s.cavitating2 = m.cavitating2;
-        return s;
-    }
+    Sample makeSample(double t, const StateVector& x, const Mode& m) const { return sampleAt(model, t, x, m); }
 
     // State on the current segment; at its end (or on a segment of zero length, just after a
     // restart) the integrator's own state, since the interpolant divides by the segment length.
@@ -265,7 +246,7 @@ struct Simulator::Impl {
         auto add = [&](EventKind k) {
             ++counters.events[static_cast<int>(k)];
             if (opt.recordEvents)
-                events.push_back({t, k, from.motion, to.motion, x});
+                events.push_back({t, k, from.motion, to.motion, x, to.cavitating1, to.cavitating2});
         };
         if (from.motion != to.motion)
             add(transitionKind(from.motion, to.motion));
@@ -594,6 +575,7 @@ Mode Simulator::mode() const
 double Simulator::outputStep() const { return m->h; }
 const Counters& Simulator::counters() const { return m->counters; }
 const std::vector<Event>& Simulator::events() const { return m->events; }
+std::vector<Event> Simulator::takeEvents() { return std::exchange(m->events, {}); }
 std::vector<std::string> Simulator::warnings() const { return m->warnings; }
 
 } // namespace hs

@@ -27,6 +27,10 @@ struct Event {
     EventKind kind;
     Motion from, to;
     StateVector state; // after the transition (the constraint of the new mode applied)
+    bool cavitating1 = false, cavitating2 = false; // the chambers held after the transition
+
+    // The whole mode after the transition: the one to evaluate `state` in (sampleAt, signals.hpp).
+    Mode modeAfter() const { return {to, cavitating1, cavitating2}; }
 };
 
 struct Counters {
@@ -98,6 +102,9 @@ public:
     double outputStep() const;
     const Counters& counters() const;
     const std::vector<Event>& events() const; // every event since reset (if recordEvents)
+    // The events recorded since the last call (or the reset), handed over and forgotten here: a
+    // caller that runs for ever keeps the record bounded on its side (the GUI's EventLog).
+    std::vector<Event> takeEvents();
     std::vector<std::string> warnings() const;   // chattering, end-stop contact, ...
 
 private:

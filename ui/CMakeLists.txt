@@ -8,6 +8,7 @@ add_library(hs_ui STATIC
   appsettings.cpp appsettings.hpp
   mainwindow.cpp mainwindow.hpp
   sim/history.cpp sim/history.hpp
+  sim/eventlog.cpp sim/eventlog.hpp
   sim/samplechannel.cpp sim/samplechannel.hpp
   sim/simworker.cpp sim/simworker.hpp
   sim/simcontroller.cpp sim/simcontroller.hpp
@@ -28,6 +29,10 @@ add_library(hs_ui STATIC
   servo/servomaps.cpp servo/servomaps.hpp
   servo/servoscene.cpp servo/servoscene.hpp
   servo/servoview.cpp servo/servoview.hpp
+  timeline/seekoptions.cpp timeline/seekoptions.hpp
+  timeline/statestrip.cpp timeline/statestrip.hpp
+  timeline/timecursor.cpp timeline/timecursor.hpp
+  timeline/timelinewidget.cpp timeline/timelinewidget.hpp
   reference/referencerun.cpp reference/referencerun.hpp
   controls/controlbar.cpp controls/controlbar.hpp
   controls/statusview.cpp controls/statusview.hpp

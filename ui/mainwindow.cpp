@@ -23,6 +23,9 @@
 #include "study/studypanel.hpp"
 #include "study/studyrunner.hpp"
 #include "study/sweepdialog.hpp"
+#include "timeline/statestrip.hpp"
+#include "timeline/timecursor.hpp"
+#include "timeline/timelinewidget.hpp"
 
 #include <QAction>
 #include <QActionGroup>
@@ -40,6 +43,7 @@
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QTimer>
+#include <QVBoxLayout>
 
 // The icon lives in the resources of the hs_ui static library; Q_INIT_RESOURCE must be called
 // outside any namespace.
@@ -66,7 +70,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_units = new DisplayUnits(this);
     m_controller = new SimController(options.historyCapacity, {}, this);
     m_plots = new PlotPanel(*m_units, this);
-    setCentralWidget(m_plots);
+    m_timeCursor = new TimeCursor(*m_controller, this);
+    buildTimeline();
     m_family = new FamilyOverlay(*m_plots, *m_units, this);
     m_controls = new ControlBar(*m_units, this);
     addToolBar(m_controls);
@@ -76,6 +81,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_controls->addAction(m_reference->pinAction());
     m_controls->addAction(m_reference->clearAction());
     connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
+    m_controls->addSeparator();
+    for (QAction* a : {m_timeCursor->previousAction(), m_timeCursor->nextAction(), m_timeCursor->replayBackAction(),
+                       m_timeCursor->replayForwardAction(), m_timeCursor->liveAction()})
+        m_controls->addAction(a);
     m_status = new StatusView(*statusBar(), this);
     buildDocks();
     buildMenus();
@@ -123,7 +132,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     });
     connect(m_plots, &PlotPanel::cursorLeft, this, [this] {
         m_cursorTime = std::nan("");
-        m_plots->setCursorTime(m_cursorTime);
+        m_plots->setCursorTime(m_timeCursor->time());
         showReadout();
     });
     connect(m_units, &DisplayUnits::changed, this, &MainWindow::onFrame);
@@ -275,6 +284,11 @@ void MainWindow::buildMenus()
     sim->addAction(m_controls->stepAction());
     sim->addAction(m_controls->resetAction());
     sim->addAction(m_controls->maxSpeedAction());
+    sim->addSeparator();
+    for (QAction* a : {m_timeCursor->previousAction(), m_timeCursor->nextAction(), m_timeCursor->replayBackAction(),
+                       m_timeCursor->replayForwardAction(), m_timeCursor->liveAction(), m_timeCursor->mark1Action(),
+                       m_timeCursor->mark2Action(), m_timeCursor->clearMarksAction()})
+        sim->addAction(a);
     sim->addSeparator();
     sim->addAction(m_reference->pinAction());
     sim->addAction(m_reference->clearAction());
@@ -435,9 +449,48 @@ void MainWindow::onFrame()
         statusBar()->showMessage(tr("The live run reached the end of the family and was paused."), 8000);
     }
     m_plots->refresh(m_controller->history());
+    const TimeWindow shown = m_plots->shownWindow();
+    m_timeline->refresh(shown.t0, shown.t1);
+    m_plots->setMarkers(m_timeline->markersIn(shown.t0, shown.t1));
     m_status->update(m_controller->modelStatus(), m_controller->history(), m_controller->timeScale(),
                      m_plots->windowLength());
     showReadout();
+}
+
+void MainWindow::buildTimeline()
+{
+    // The plots and, under them, the timeline over the whole history.
+    m_timeline = new TimelineWidget(*m_controller, *m_timeCursor, *m_units, this);
+    auto* centre = new QWidget(this);
+    auto* column = new QVBoxLayout(centre);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    column->addWidget(m_plots, 1);
+    column->addWidget(m_timeline);
+    setCentralWidget(centre);
+    connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showCursor);
+    connect(m_timeCursor, &TimeCursor::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
+}
+
+void MainWindow::showCursor()
+{
+    // The plots hold their window while the cursor is on, and follow it when it leaves the window.
+    const History& history = m_controller->history();
+    if (m_timeCursor->live()) {
+        m_plots->setWindowEnd(std::nan(""));
+    } else {
+        const TimeWindow shown = m_plots->shownWindow();
+        const double newestEnd = history.empty() ? 0.0 : history.back().t;
+        m_plots->setWindowEnd(followWindowEnd(shown.t0, shown.t1, m_timeCursor->time(), newestEnd));
+    }
+    if (!std::isfinite(m_cursorTime))
+        m_plots->setCursorTime(m_timeCursor->time());
+    onFrame();
+}
+
+std::optional<std::pair<double, double>> MainWindow::markedRange() const
+{
+    return m_timeCursor->markedRange();
 }
 
 void MainWindow::showReadout()
@@ -447,11 +500,14 @@ void MainWindow::showReadout()
         m_readout->clear();
         return;
     }
-    const bool atCursor = std::isfinite(m_cursorTime);
-    const hs::Sample& sample = atCursor ? history.at(history.nearest(m_cursorTime)) : history.back();
-    m_readout->show(sample, atCursor);
+    // The mouse on the plots, else the time cursor (an event's exact state), else the newest sample.
+    const bool hovering = std::isfinite(m_cursorTime);
+    const std::optional<hs::Sample> cursor = m_timeCursor->sample();
+    const hs::Sample& sample = hovering ? history.at(history.nearest(m_cursorTime)) : cursor ? *cursor : history.back();
+    m_readout->show(sample, hovering || cursor);
     if (m_servo->isVisible())
         m_servo->showSample(sample);
+    m_friction->setCursorSample(hovering || cursor ? std::optional<hs::Sample>(sample) : std::nullopt);
 }
 
 void MainWindow::showError(const QString& title, const QString& message)

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <optional>
+#include <utility>
 
 namespace hsui {
 
@@ -31,6 +33,8 @@ class ReferenceRun;
 class ServoView;
 class SimController;
 class StatusView;
+class TimeCursor;
+class TimelineWidget;
 
 struct MainWindowOptions {
     bool useSettings = true;          // restore and save QSettings
@@ -64,6 +68,12 @@ public:
     FrequencyWindow& frequencyWindow();
     QAction* clearFamilyAction() const { return m_clearFamily; }
     QAction* overlayAction() const { return m_overlay; }
+    // The time cursor over the whole history (replay, event steps, marks) and its timeline.
+    TimeCursor& timeCursor() const { return *m_timeCursor; }
+    TimelineWidget& timeline() const { return *m_timeline; }
+    // The range between the two marks on the timeline (nondimensional, earlier first), when both
+    // are set: what an export can take as "between two cursor marks".
+    std::optional<std::pair<double, double>> markedRange() const;
     // The size the window opens at where the screen has room for it.
     static constexpr QSize preferredSize{1500, 900};
 
@@ -90,6 +100,8 @@ private:
     void fitToScreen();
     void keepOnScreen();
     void buildStudyMenu();
+    void buildTimeline();
+    void showCursor();
     void onFrame();
     void showReadout();
     void showError(const QString& title, const QString& message);
@@ -111,6 +123,8 @@ private:
     ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;
     StatusView* m_status = nullptr;
+    TimeCursor* m_timeCursor = nullptr;
+    TimelineWidget* m_timeline = nullptr;
     FamilyOverlay* m_family = nullptr;
     StudyPanel* m_study = nullptr;
     SweepDialog* m_sweep = nullptr;

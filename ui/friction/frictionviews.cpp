@@ -175,6 +175,26 @@ void FrictionViews::refresh()
     drawDrivingForce();
 }
 
+void FrictionViews::setCursorSample(std::optional<hs::Sample> sample)
+{
+    // Redrawn only when the instant changes (the main window sets it on every frame).
+    const auto same = [](const hs::Sample& a, const hs::Sample& b) {
+        return a.t == b.t && a.y == b.y && a.v == b.v && a.p1 == b.p1 && a.p2 == b.p2 && a.motion == b.motion;
+    };
+    const bool changed = sample.has_value() != m_cursorSample.has_value() || (sample && !same(*sample, *m_cursorSample));
+    m_cursorSample = sample;
+    if (changed)
+        refresh();
+}
+
+const hs::Sample* FrictionViews::shownSample() const
+{
+    const History& history = m_controller.history();
+    if (m_cursorSample)
+        return &*m_cursorSample;
+    return history.empty() ? nullptr : &history.back();
+}
+
 void FrictionViews::drawTrajectories()
 {
     const History& history = m_controller.history();
@@ -182,9 +202,9 @@ void FrictionViews::drawTrajectories()
     const double fv = m_units.factor(hs::PhysicalDim::Velocity);
     const double fy = m_units.factor(hs::PhysicalDim::Displacement);
     const double ff = m_units.factor(hs::PhysicalDim::Force);
-    // The threshold of the newest state (the law may move it with the pressures).
-    const hs::StateVector now = history.empty() ? hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}
-                                                : stateOf(history.back());
+    // The threshold of the state on show (the law may move it with the pressures).
+    const hs::Sample* shown = shownSample();
+    const hs::StateVector now = shown ? stateOf(*shown) : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0};
     const double fs = hs::stictionLimit(p, now) * ff;
 
     // The recent trajectories, walking back from the newest sample until the window or the budget
@@ -249,12 +269,12 @@ void FrictionViews::drawTrajectories()
     m_phase->replace(m_phStuck, m_stuckPoints);
 
     // The live points.
-    if (history.empty()) {
+    if (!shown) {
         m_fv->replace(m_fvLive, {});
         m_phase->replace(m_phLive, {});
         return;
     }
-    const hs::Sample& newest = history.back();
+    const hs::Sample& newest = *shown;
     m_fv->replace(m_fvLive, {QPointF(newest.v * fv, newest.friction * ff)});
     m_phase->replace(m_phLive, {QPointF(newest.y * fy, newest.v * fv)});
 }
@@ -265,8 +285,8 @@ void FrictionViews::drawDrivingForce()
     const double ff = m_units.factor(hs::PhysicalDim::Force);
     const double tf = m_units.timeFactor();
     const hs::Parameters& p = m_controller.parameters();
-    const double fs = hs::stictionLimit(p, history.empty() ? hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}
-                                                           : stateOf(history.back())) * ff;
+    const hs::Sample* shown = shownSample();
+    const double fs = hs::stictionLimit(p, shown ? stateOf(*shown) : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) * ff;
 
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
     // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
@@ -306,13 +326,14 @@ void FrictionViews::drawDrivingForce()
     m_driving->replaceSeries(2, m_thresholds[1]);
     m_driving->fitValues(range);
     m_driving->setBands(std::move(bands));
+    m_driving->setCursorTime(m_cursorSample ? (m_cursorSample->t - tEnd) * tf : std::nan(""));
 
     // The margin to breakaway: the piston breaks away when |F_d| - f_s reaches zero.
-    if (history.empty()) {
+    if (!shown) {
         m_margin->setText(QString());
         return;
     }
-    const hs::Sample& now = history.back();
+    const hs::Sample& now = *shown;
     const double margin = std::abs(now.drivingForce) * ff - fs;
     if (p.friction_model == hs::FrictionModel::LuGre)
         // LuGre is smooth: never stuck, no breakaway; its characteristic is the steady state.

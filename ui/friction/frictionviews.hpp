@@ -23,6 +23,7 @@
 #include <QWidget>
 
 #include <array>
+#include <optional>
 
 class QLabel;
 
@@ -45,12 +46,15 @@ public:
     void setWindowLength(double length);
     // Redraw from the controller's history and parameters (connected to its frames).
     void refresh();
+    // The instant the live points, the threshold and the margin show: the time cursor's state
+    // (its event's exact state on an event), or none for the newest sample.
+    void setCursorSample(std::optional<hs::Sample> sample);
 
     // What is on show, in display units, for the tests.
     // The characteristic: 0 = v < 0 branch, 1 = the segment at v = 0, 2 = v > 0 branch.
     QList<QPointF> characteristicLine(int index) const;
-    QPointF operatingPoint() const;      // (v, F_f) of the newest sample
-    QPointF phasePoint() const;          // (y, v) of the newest sample
+    QPointF operatingPoint() const;      // (v, F_f) of the newest sample (or the cursor's)
+    QPointF phasePoint() const;          // (y, v) of the newest sample (or the cursor's)
     int trajectoryPoints() const;        // of the friction-velocity plot
     // The threshold lines of the driving-force plot: 0 = +f_s, 1 = -f_s.
     QList<QPointF> thresholdLine(int index) const { return m_thresholds[static_cast<std::size_t>(index)]; }
@@ -70,7 +74,10 @@ private:
     void drawTrajectories();
     void drawDrivingForce();
 
+    const hs::Sample* shownSample() const;
+
     const SimController& m_controller;
+    std::optional<hs::Sample> m_cursorSample;
     const DisplayUnits& m_units;
     double m_window = 100.0;
     WindowDigest m_drivingDigest;

@@ -22,4 +22,10 @@ struct Band {
     int lanes = 1;
 };
 
+// A mark on the time axis (a recorded event): its time in display units and its colour.
+struct Marker {
+    double t = 0;
+    QColor color;
+};
+
 } // namespace hsui

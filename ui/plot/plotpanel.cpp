@@ -187,6 +187,14 @@ quint64 PlotPanel::framesPainted() const
     return m_charts[0]->framesPainted();
 }
 
+void PlotPanel::setMarkers(std::vector<Marker> markers)
+{
+    for (Marker& m : markers)
+        m.t *= m_units.timeFactor();
+    for (SignalChart* chart : m_charts)
+        chart->setMarkers(markers);
+}
+
 void PlotPanel::setCursorTime(double t)
 {
     m_cursorTime = t;
@@ -214,6 +222,11 @@ void PlotPanel::refresh(const History& history)
     auto [t0, t1] = WindowDigest::window(history, m_window, columns);
     int lanes = 0;
     bool held = false;
+    if (std::isfinite(m_windowEnd)) {
+        t1 = m_windowEnd;
+        t0 = t1 - m_window;
+        held = true;
+    }
     for (const StaticLayer* layer : m_layers)
         if (layer) {
             lanes += layer->lanes();

@@ -11,6 +11,7 @@
 // live run there).
 #pragma once
 
+#include "plot/band.hpp"
 #include "plot/decimate.hpp"
 #include "plot/windowdigest.hpp"
 #include "render/figurewindow.hpp"
@@ -68,6 +69,12 @@ public:
     void addLayer(StaticLayer* layer);
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
+    // The recorded events as marks on the time axis (nondimensional times).
+    void setMarkers(std::vector<Marker> markers);
+    // Hold the window's end at t (the time cursor's view: the plots follow the cursor); NaN: the
+    // window scrolls with the newest sample again. A layer that holds the window (a family) wins.
+    void setWindowEnd(double t) { m_windowEnd = t; }
+    double windowEnd() const { return m_windowEnd; }
 
     // For the tests and the measurements.
     SignalChart* chart(int index) const { return m_charts[static_cast<std::size_t>(index)]; }
@@ -108,6 +115,7 @@ private:
     int m_lanes = 0;   // the stuck lanes the layers take (0: no family on show)
     bool m_overlay = false;
     double m_cursorTime = std::nan("");
+    double m_windowEnd = std::nan("");
     std::array<QString, plotCount> m_titles;
 };
 

@@ -364,6 +364,12 @@ void SignalChart::drawTimeAxis(QPainter* painter, const QRectF& area)
     painter->restore();
 }
 
+void SignalChart::setMarkers(std::vector<Marker> markers)
+{
+    m_markers = std::move(markers);
+    viewport()->update();
+}
+
 void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
 {
     LayeredChartView::drawForeground(painter, rect);
@@ -424,6 +430,17 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
             painter->drawImage(QRectF(area.left(), area.top(), width, area.height()), row);
     }
     drawCurves(painter, area);
+    // The event marks, on the time axis of the plot that labels it.
+    if (m_timeLabels) {
+        painter->setPen(Qt::NoPen);
+        for (const Marker& m : m_markers) {
+            const double x = xAt(m.t);
+            if (x < area.left() || x > area.right())
+                continue;
+            painter->setBrush(m.color);
+            painter->drawPolygon(QPolygonF({QPointF(x - 3.5, area.bottom()), QPointF(x + 3.5, area.bottom()), QPointF(x, area.bottom() - 6)}));
+        }
+    }
     // The title of a low plot, upright in its top left corner on a light backing.
     double legendLeft = area.left() + 2;
     if (m_titleInPlot) {

@@ -79,6 +79,9 @@ public:
 
     void setBands(std::vector<Band> bands);
     const std::vector<Band>& bands() const { return m_bands; }
+    // Event marks, drawn as small triangles on the time axis (on the plot that shows its labels).
+    void setMarkers(std::vector<Marker> markers);
+    const std::vector<Marker>& markers() const { return m_markers; }
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
     int plotWidth() const;
     int valueTicks() const;
@@ -134,6 +137,7 @@ private:
     bool m_autoscale = true;
     bool m_refit = true;
     std::vector<Band> m_bands;
+    std::vector<Marker> m_markers;
     double m_cursorTime = std::nan("");
     double m_mouseX = std::nan("");
     QString m_valueTitle;

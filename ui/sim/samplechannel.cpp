@@ -11,13 +11,20 @@ std::size_t SampleChannel::freeSpace() const
     return m_capacity - std::min(m_capacity, m_pending.size());
 }
 
-void SampleChannel::publish(std::vector<hs::Sample>& batch, const ModelStatus& status, std::uint64_t generation)
+void SampleChannel::publish(std::vector<hs::Sample>& batch, std::vector<RecordedEvent>& events, const ModelStatus& status,
+                            std::uint64_t generation)
 {
     std::lock_guard lock(m_mutex);
     if (generation != m_generation) {
         batch.clear();
+        events.clear();
         return;
     }
+    const std::size_t eventRoom = eventCapacity - std::min(eventCapacity, m_pendingEvents.size());
+    const std::size_t taken = std::min(eventRoom, events.size());
+    m_pendingEvents.insert(m_pendingEvents.end(), events.begin(), events.begin() + static_cast<std::ptrdiff_t>(taken));
+    m_eventsDropped += events.size() - taken;
+    events.clear();
     const std::size_t room = m_capacity - std::min(m_capacity, m_pending.size());
     const std::size_t n = std::min(room, batch.size());
     m_pending.insert(m_pending.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(n));
@@ -30,6 +37,8 @@ void SampleChannel::restart(std::uint64_t generation)
 {
     std::lock_guard lock(m_mutex);
     m_pending.clear();
+    m_pendingEvents.clear();
+    m_eventsDropped = 0;
     m_generation = generation;
     m_statusFresh = false;
 }
@@ -51,6 +60,9 @@ void SampleChannel::drain(Drained& out, std::size_t limit)
         out.samples.insert(out.samples.end(), m_pending.begin(), m_pending.end());
         m_pending.clear();
     }
+    out.events.insert(out.events.end(), m_pendingEvents.begin(), m_pendingEvents.end());
+    m_pendingEvents.clear();
+    out.eventsDropped = m_eventsDropped;
     out.hasStatus = m_statusFresh;
     if (m_statusFresh)
         out.status = m_status;

@@ -1,5 +1,5 @@
-// The one channel from the model thread to the GUI thread: a bounded buffer of output samples plus
-// the latest status of the model thread. The worker publishes a batch once per tick; the GUI
+// The one channel from the model thread to the GUI thread: a bounded buffer of output samples, a
+// bounded buffer of the events recorded with them, plus the latest status of the model thread. The worker publishes a batch once per tick; the GUI
 // drains once per frame, at most a frame's worth (see drain). Nothing else is shared between the two threads.
 //
 // The generation number tells the GUI that the run restarted (reset, preset): samples of an older
@@ -7,6 +7,7 @@
 #pragma once
 
 #include "parameters.hpp"
+#include "sim/eventlog.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
 
@@ -36,14 +37,20 @@ struct ModelStatus {
 
 class SampleChannel {
 public:
+    // Events in flight at most: far more than a frame makes outside a chattering burst (which the
+    // simulator's guard cuts off); beyond it the newest are dropped and counted.
+    static constexpr std::size_t eventCapacity = 16'384;
+
     explicit SampleChannel(std::size_t capacity) : m_capacity(capacity) {}
 
     std::size_t capacity() const { return m_capacity; }
     std::size_t freeSpace() const;
 
-    // Worker side: move a batch in (beyond the free space it is cut, the caller limits production to
-    // freeSpace()) and replace the status. Samples of a generation other than the current are dropped.
-    void publish(std::vector<hs::Sample>& batch, const ModelStatus& status, std::uint64_t generation);
+    // Worker side: move a batch and its events in (beyond the free space the samples are cut, the
+    // caller limits production to freeSpace()) and replace the status. Samples and events of a
+    // generation other than the current are dropped.
+    void publish(std::vector<hs::Sample>& batch, std::vector<RecordedEvent>& events, const ModelStatus& status,
+                 std::uint64_t generation);
     // Worker side: start a new generation, discarding samples not yet drained.
     void restart(std::uint64_t generation);
 
@@ -52,6 +59,8 @@ public:
     // waits while the channel is full: the GUI's work per frame is bounded, and no sample is lost.
     struct Drained {
         std::vector<hs::Sample> samples;
+        std::vector<RecordedEvent> events; // all pending (bounded by eventCapacity)
+        std::uint64_t eventsDropped = 0;   // by the channel's cap, since the generation started
         ModelStatus status;
         bool hasStatus = false;
         std::uint64_t generation = 0;
@@ -62,6 +71,8 @@ private:
     mutable std::mutex m_mutex;
     std::size_t m_capacity;
     std::vector<hs::Sample> m_pending;
+    std::vector<RecordedEvent> m_pendingEvents;
+    std::uint64_t m_eventsDropped = 0;
     ModelStatus m_status;
     bool m_statusFresh = false;
     std::uint64_t m_generation = 0;

@@ -51,6 +51,8 @@ void SimController::restart(const hs::Parameters& p, double outputStep)
         ++m_generation;
         m_history.clear();
     }
+    m_events.clear();
+    m_eventsLost = 0;
     m_changesSinceReset = 0;
     m_lastChangeTime = 0;
     m_status = ModelStatus{};
@@ -122,13 +124,19 @@ void SimController::drain()
     if (!lock.owns_lock())
         return;
     m_drained.samples.clear();
+    m_drained.events.clear();
     m_channel.drain(m_drained, samplesPerFrame);
     // Samples of a run that has since been reset are stale.
     if (m_drained.generation != m_generation)
         return;
-    if (m_drained.samples.empty() && !m_drained.hasStatus)
+    if (m_drained.samples.empty() && !m_drained.hasStatus && m_drained.events.empty())
         return;
     m_history.append(m_drained.samples);
+    // The event record goes as far back as the samples.
+    m_events.append(m_drained.events);
+    if (m_history.dropped() > 0)
+        m_events.dropBefore(m_history.at(0).t);
+    m_eventsLost = m_drained.eventsDropped;
     m_samplesReceived += m_drained.samples.size();
     if (m_drained.hasStatus)
         m_status = std::move(m_drained.status);

@@ -4,6 +4,7 @@
 // is visible through the accessors and signals below).
 #pragma once
 
+#include "sim/eventlog.hpp"
 #include "sim/history.hpp"
 #include "sim/samplechannel.hpp"
 #include "scenario.hpp"
@@ -54,6 +55,10 @@ public:
     const hs::Parameters& parameters() const { return m_parameters; }
     std::uint64_t parameterVersion() const { return m_parameterVersion; }
     const History& history() const { return m_history; }
+    // The model's events since the reset, as far back as the history goes (cleared with it).
+    const EventLog& events() const { return m_events; }
+    // Events the channel had to drop (a chattering burst), since the reset.
+    std::uint64_t eventsLost() const { return m_eventsLost; }
     // The latest status from the model thread (parameters as applied there, counters, time).
     const ModelStatus& modelStatus() const { return m_status; }
     std::uint64_t samplesReceived() const { return m_samplesReceived; }
@@ -98,6 +103,8 @@ private:
     SimWorker* m_worker = nullptr;
     QTimer m_frameTimer;
     History m_history;
+    EventLog m_events;
+    std::uint64_t m_eventsLost = 0;
     // Held by copyHistory(); the GUI thread takes it to change m_history (see copyHistory).
     mutable std::mutex m_historyCopy;
     SampleChannel::Drained m_drained;

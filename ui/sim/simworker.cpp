@@ -33,7 +33,9 @@ double seconds(std::chrono::steady_clock::duration d)
 SimWorker::SimWorker(SampleChannel& channel, double timeScale, hs::SimulatorOptions options)
     : m_channel(channel), m_timeScale(timeScale), m_options(options)
 {
-    m_options.recordEvents = false;
+    // The events go to the GUI (the time cursor steps to them); takeEvents() keeps the
+    // simulator's own record empty.
+    m_options.recordEvents = true;
 }
 
 SimWorker::~SimWorker() = default;
@@ -72,6 +74,8 @@ void SimWorker::resetTo(const hs::Parameters& p, double outputStep, std::uint64_
         hs::SimulatorOptions options = m_options;
         options.outputStep = outputStep;
         m_sim = std::make_unique<hs::Simulator>(p, options);
+        m_model = std::make_unique<hs::ServoModel>(m_sim->parameters());
+        m_events.clear();
         // The initial sample at t = 0 comes with the first advance.
         advanceBy(0.0);
     } catch (const std::exception& e) {
@@ -92,6 +96,7 @@ void SimWorker::applyParameters(const hs::Parameters& p, std::uint64_t version)
         // The simulator continues from its last good sample, so a failed run can go on with the
         // new parameters.
         m_sim->setParameters(p);
+        m_model = std::make_unique<hs::ServoModel>(m_sim->parameters());
         m_clock = m_sim->time();
         m_failed = false;
     } catch (const std::exception& e) {
@@ -126,6 +131,7 @@ void SimWorker::advanceBy(double dt)
         result.status = hs::AdvanceStatus::Failed;
         result.message = e.what();
     }
+    takeEvents();
     if (result.status == hs::AdvanceStatus::Failed) {
         m_failed = true;
         m_running.store(false);
@@ -209,6 +215,14 @@ void SimWorker::tick()
     publish();
 }
 
+void SimWorker::takeEvents()
+{
+    // Each event's exact state as an output sample, with the parameters it happened under (an
+    // advance runs with one parameter set).
+    for (const hs::Event& e : m_sim->takeEvents())
+        m_events.push_back({e, hs::sampleAt(*m_model, e.t, e.state, e.modeAfter())});
+}
+
 void SimWorker::publish()
 {
     ModelStatus status;
@@ -224,7 +238,7 @@ void SimWorker::publish()
         status.warnings = m_sim->warnings();
         status.parameters = m_sim->parameters();
     }
-    m_channel.publish(m_batch, status, m_generation);
+    m_channel.publish(m_batch, m_events, status, m_generation);
 }
 
 } // namespace hsui

@@ -57,6 +57,7 @@ private:
     void advanceBy(double dt);
     void reanchor(Clock::time_point now);
     void publish();
+    void takeEvents();
 
     SampleChannel& m_channel;
     double m_timeScale;
@@ -68,6 +69,9 @@ private:
     std::unique_ptr<hs::Simulator> m_sim;
     QTimer* m_timer = nullptr;
     std::vector<hs::Sample> m_batch;
+    // The events of the batch with their samples, evaluated with the parameters in force.
+    std::vector<RecordedEvent> m_events;
+    std::unique_ptr<hs::ServoModel> m_model;
     std::uint64_t m_generation = 0;
     std::uint64_t m_parameterVersion = 0;
     bool m_failed = false;

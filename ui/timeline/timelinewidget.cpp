@@ -1,0 +1,307 @@
+// The timeline over the whole history (see timelinewidget.hpp).
+#include "timeline/timelinewidget.hpp"
+
+#include "plot/signalchart.hpp"
+#include "qtext.hpp"
+#include "render/figurestyle.hpp"
+#include "sim/simcontroller.hpp"
+#include "timeline/timecursor.hpp"
+#include "units/displayunits.hpp"
+
+#include <QContextMenuEvent>
+#include <QHelpEvent>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QToolTip>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hsui {
+
+namespace {
+constexpr int axisTop = TimelineWidget::eventTop + TimelineWidget::eventHeight + 1;
+constexpr int leftMargin = SignalChart::leftMargin;
+constexpr int rightMargin = SignalChart::rightMargin;
+const QColor cursorColor(200, 20, 20);
+const QColor markColor(120, 40, 160);
+} // namespace
+
+TimelineWidget::TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units, QWidget* parent)
+    : QWidget(parent), m_controller(controller), m_cursor(cursor), m_units(units)
+{
+    setObjectName(QStringLiteral("timeline"));
+    setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    setMouseTracking(false);
+    setCursor(Qt::SizeHorCursor);
+    connect(&m_cursor, &TimeCursor::changed, this, qOverload<>(&QWidget::update));
+    connect(&m_units, &DisplayUnits::changed, this, [this] {
+        m_drawnSize = {};
+        update();
+    });
+}
+
+QSize TimelineWidget::sizeHint() const
+{
+    return {600, axisTop + fontMetrics().height() + 6};
+}
+
+QSize TimelineWidget::minimumSizeHint() const
+{
+    return {200, sizeHint().height()};
+}
+
+QColor TimelineWidget::stateColor(StripState state)
+{
+    switch (state) {
+    case StripState::SlipForward: return {70, 170, 100};
+    case StripState::SlipBackward: return {160, 110, 210};
+    case StripState::Stuck: return {90, 140, 255};
+    case StripState::AtStop: return style::stopColor;
+    case StripState::Cavitating: return style::cavitationColor;
+    }
+    return Qt::gray;
+}
+
+QColor TimelineWidget::eventColor(hs::EventKind kind)
+{
+    switch (kind) {
+    case hs::EventKind::Stick: return {40, 80, 220};
+    case hs::EventKind::Breakaway: return {20, 130, 60};
+    case hs::EventKind::Reversal: return {110, 110, 110};
+    case hs::EventKind::StopHit:
+    case hs::EventKind::StopRelease: return {230, 120, 0};
+    case hs::EventKind::CavitationStart:
+    case hs::EventKind::CavitationEnd: return {210, 0, 0};
+    case hs::EventKind::Count: break;
+    }
+    return Qt::black;
+}
+
+std::vector<Marker> TimelineWidget::markersIn(double t0, double t1) const
+{
+    const EventLog& events = m_controller.events();
+    std::vector<Marker> out;
+    for (std::size_t i = events.firstAtOrAfter(t0); i < events.size() && events.at(i).event.t <= t1; ++i)
+        out.push_back({events.at(i).event.t, eventColor(events.at(i).event.kind)});
+    return out;
+}
+
+TimeAxisMap TimelineWidget::map() const
+{
+    return timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+}
+
+QRect TimelineWidget::stripRect() const
+{
+    return {leftMargin, stripTop, std::max(width() - leftMargin - rightMargin, 1), stripHeight};
+}
+
+void TimelineWidget::refresh(double windowFrom, double windowTo)
+{
+    m_windowFrom = windowFrom;
+    m_windowTo = windowTo;
+    const History& history = m_controller.history();
+    if (m_controller.samplesReceived() != m_drawnSamples || history.clears() != m_drawnClears ||
+        m_controller.events().size() != m_drawnEvents || size() != m_drawnSize)
+        rebuild();
+    update();
+}
+
+void TimelineWidget::resizeEvent(QResizeEvent* event)
+{
+    QWidget::resizeEvent(event);
+    rebuild();
+}
+
+void TimelineWidget::rebuild()
+{
+    const History& history = m_controller.history();
+    m_drawnSamples = m_controller.samplesReceived();
+    m_drawnClears = history.clears();
+    m_drawnEvents = m_controller.events().size();
+    m_drawnSize = size();
+    m_runs.update(history);
+    const QRect strip = stripRect();
+    const TimeAxisMap span = map();
+    m_runs.columns(span, strip.width(), m_columns);
+
+    m_image = QImage(size(), QImage::Format_ARGB32_Premultiplied);
+    m_image.fill(Qt::transparent);
+    QPainter p(&m_image);
+    p.fillRect(strip, QColor(245, 245, 247));
+    // Each column stacks the shares of its states, in the legend's order, from the bottom.
+    for (int k = 0; k < static_cast<int>(m_columns.size()); ++k) {
+        const auto& shares = m_columns[static_cast<std::size_t>(k)];
+        float total = 0;
+        for (float f : shares)
+            total += f;
+        if (total <= 0)
+            continue;
+        double bottom = strip.bottom() + 1;
+        for (std::size_t s = 0; s < kStripStates; ++s) {
+            if (shares[s] <= 0)
+                continue;
+            const double h = strip.height() * static_cast<double>(shares[s] / total);
+            p.fillRect(QRectF(strip.left() + k, bottom - h, 1, h), stateColor(static_cast<StripState>(s)));
+            bottom -= h;
+        }
+    }
+    p.setPen(style::plotFrame);
+    p.drawRect(strip.adjusted(0, 0, -1, -1));
+
+    // One tick per event, in its kind's colour (the later one where several share a column).
+    const EventLog& events = m_controller.events();
+    const QRect row(strip.left(), eventTop, strip.width(), eventHeight);
+    p.fillRect(row, QColor(250, 250, 252));
+    int lastX = -1;
+    hs::EventKind lastKind = hs::EventKind::Count;
+    for (std::size_t i = 0; i < events.size(); ++i) {
+        const hs::Event& e = events.at(i).event;
+        if (e.t > span.t1)
+            break;
+        const int x = static_cast<int>(std::floor(span.x(e.t)));
+        if (x == lastX && e.kind == lastKind)
+            continue;
+        lastX = x;
+        lastKind = e.kind;
+        p.setPen(eventColor(e.kind));
+        p.drawLine(x, row.top(), x, row.bottom());
+    }
+
+    // The time axis: round ticks over the whole span, in the units on show.
+    const double tf = m_units.timeFactor();
+    const double interval = style::tickInterval(span.t0 * tf, span.t1 * tf, std::clamp(strip.width() / 110, 2, 10));
+    const int decimals = style::tickDecimals(interval);
+    p.setPen(style::textColor);
+    const QFontMetrics fm = fontMetrics();
+    if (interval > 0)
+        for (double v = std::ceil(span.t0 * tf / interval - 1e-9) * interval; v <= span.t1 * tf + 1e-9 * interval; v += interval) {
+            const double x = span.x(v / tf);
+            p.drawLine(QPointF(x, axisTop), QPointF(x, axisTop + 3));
+            const QString label = QString::number(v, 'f', decimals);
+            const int w = fm.horizontalAdvance(label);
+            p.drawText(QRectF(std::clamp(x - w / 2.0, 0.0, width() - w - 1.0), axisTop + 3, w + 1, fm.height()),
+                       Qt::AlignCenter, label);
+        }
+    p.drawText(QRect(2, stripTop, leftMargin - 6, stripHeight), Qt::AlignRight | Qt::AlignVCenter, tr("state"));
+    p.drawText(QRect(2, eventTop - 1, leftMargin - 6, eventHeight + 2), Qt::AlignRight | Qt::AlignVCenter, tr("events"));
+    p.drawText(QRect(2, axisTop + 3, leftMargin - 6, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
+               QStringLiteral("t [%1]").arg(m_units.timeUnit()));
+}
+
+void TimelineWidget::paintEvent(QPaintEvent*)
+{
+    QPainter p(this);
+    p.drawImage(0, 0, m_image);
+    const TimeAxisMap span = map();
+    const QRect strip = stripRect();
+    const int top = strip.top() - 2, bottom = eventTop + eventHeight + 1;
+
+    // The plotted window.
+    if (m_windowTo > m_windowFrom) {
+        const double x0 = std::max(span.x(m_windowFrom), span.x0), x1 = std::min(span.x(m_windowTo), span.x1);
+        p.setPen(QPen(QColor(30, 30, 34), 1.5));
+        p.setBrush(QColor(30, 30, 34, 25));
+        p.drawRect(QRectF(x0, top, std::max(x1 - x0, 2.0), bottom - top));
+    }
+    // The marks, and the range between them.
+    if (const auto range = m_cursor.markedRange()) {
+        QColor fill = markColor;
+        fill.setAlpha(40);
+        p.fillRect(QRectF(span.x(range->first), top, span.x(range->second) - span.x(range->first), bottom - top), fill);
+    }
+    for (int which : {1, 2})
+        if (const auto t = m_cursor.mark(which)) {
+            const double x = span.x(*t);
+            p.setPen(QPen(markColor, 1.5));
+            p.drawLine(QPointF(x, top), QPointF(x, bottom));
+            p.drawText(QRectF(x + 2, top - 1, 12, 12), Qt::AlignLeft | Qt::AlignTop, QString::number(which));
+        }
+    // The cursor: a line with a handle.
+    if (!m_cursor.live()) {
+        const double x = span.x(m_cursor.time());
+        p.setPen(QPen(cursorColor, 2));
+        p.drawLine(QPointF(x, top), QPointF(x, bottom));
+        p.setBrush(cursorColor);
+        p.setPen(Qt::NoPen);
+        p.drawPolygon(QPolygonF({QPointF(x - 5, top - 4), QPointF(x + 5, top - 4), QPointF(x, top + 2)}));
+    }
+}
+
+void TimelineWidget::scrubTo(double x)
+{
+    if (m_controller.history().empty())
+        return;
+    // Snap to an event within a few pixels: the cursor then shows its exact instant.
+    const TimeAxisMap span = map();
+    const EventLog& events = m_controller.events();
+    const double t = span.t(x);
+    const double reach = snapPixels * (span.t1 - span.t0) / std::max(span.x1 - span.x0, 1.0);
+    const std::size_t after = events.firstAtOrAfter(t);
+    std::optional<std::size_t> best;
+    for (std::size_t i : {after, after - 1})
+        if (i < events.size() && events.at(i).event.t <= span.t1 && std::abs(events.at(i).event.t - t) <= reach &&
+            (!best || std::abs(events.at(i).event.t - t) < std::abs(events.at(*best).event.t - t)))
+            best = i;
+    m_cursor.replay(0);
+    if (best)
+        m_cursor.seekEvent(*best);
+    else
+        m_cursor.seek(t);
+}
+
+void TimelineWidget::mousePressEvent(QMouseEvent* event)
+{
+    if (event->button() == Qt::LeftButton)
+        scrubTo(event->position().x());
+}
+
+void TimelineWidget::mouseMoveEvent(QMouseEvent* event)
+{
+    if (event->buttons() & Qt::LeftButton)
+        scrubTo(event->position().x());
+}
+
+void TimelineWidget::contextMenuEvent(QContextMenuEvent* event)
+{
+    QMenu menu(this);
+    const double x = event->pos().x();
+    menu.addAction(tr("Move the cursor here"), this, [this, x] { scrubTo(x); });
+    menu.addSeparator();
+    menu.addAction(m_cursor.mark1Action());
+    menu.addAction(m_cursor.mark2Action());
+    menu.addAction(m_cursor.clearMarksAction());
+    menu.addSeparator();
+    menu.addAction(m_cursor.liveAction());
+    menu.exec(event->globalPos());
+}
+
+QString TimelineWidget::tipAt(double x) const
+{
+    const TimeAxisMap span = map();
+    const double t = span.t(x);
+    const double tf = m_units.timeFactor();
+    QString legend;
+    for (std::size_t s = 0; s < kStripStates; ++s)
+        legend += QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;</span> %2&nbsp; ")
+                      .arg(stateColor(static_cast<StripState>(s)).name(), qs(stripStateName(static_cast<StripState>(s))));
+    return tr("<p>The whole recorded history. t = %1 %2 here.</p><p>State: %3</p><p>Press or drag: pause and move the "
+              "time cursor (it snaps to an event within %4 px). Right button: marks, Live. Keys: E / Shift+E next / "
+              "previous event, R / Shift+R replay forwards / backwards, L live, Ctrl+1 / Ctrl+2 marks.</p>")
+        .arg(formatDisplay(t * tf), m_units.timeUnit(), legend)
+        .arg(snapPixels);
+}
+
+bool TimelineWidget::event(QEvent* event)
+{
+    if (event->type() == QEvent::ToolTip) {
+        auto* help = static_cast<QHelpEvent*>(event);
+        QToolTip::showText(help->globalPos(), tipAt(help->pos().x()), this);
+        return true;
+    }
+    return QWidget::event(event);
+}
+
+} // namespace hsui
