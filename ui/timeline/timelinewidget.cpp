@@ -187,7 +187,8 @@ void TimelineWidget::rebuild()
         }
     p.drawText(QRect(2, stripTop, leftMargin - 6, stripHeight), Qt::AlignRight | Qt::AlignVCenter, tr("state"));
     p.drawText(QRect(2, eventTop - 1, leftMargin - 6, eventHeight + 2), Qt::AlignRight | Qt::AlignVCenter, tr("events"));
-    p.drawText(QRect(2, axisTop + 3, leftMargin - 6, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
+    // (Clear of the first tick's label, which may stand at the left end.)
+    p.drawText(QRect(2, axisTop + 3, leftMargin - 14, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
                QStringLiteral("t [%1]").arg(m_units.timeUnit()));
 }
 
