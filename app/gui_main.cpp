@@ -208,21 +208,19 @@ int main(int argc, char** argv)
                 QCoreApplication::exit(3);
                 return;
             }
-            {
-                if (parser.isSet(screenshot)) {
-                    const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
-                    std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
-                }
-                if (parser.isSet(viewImage) && shownDock && shownDock->widget()) {
-                    const QString file = parser.value(viewImage);
-                    QWidget& shown = *shownDock->widget();
-                    const hsui::ExportResult r = file.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive)
-                                                     ? hsui::exportSvg(file, shown)
-                                                     : hsui::exportPng(file, shown);
-                    std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
-                }
-                mainWindow.close();
+            if (parser.isSet(screenshot)) {
+                const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
+                std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
             }
+            if (parser.isSet(viewImage) && shownDock && shownDock->widget()) {
+                const QString file = parser.value(viewImage);
+                QWidget& shown = *shownDock->widget();
+                const hsui::ExportResult r = file.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive)
+                                                 ? hsui::exportSvg(file, shown)
+                                                 : hsui::exportPng(file, shown);
+                std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+            }
+            mainWindow.close();
         };
         if (seconds > 0)
             QTimer::singleShot(static_cast<int>(seconds * 1000), &app, finish);

@@ -23,6 +23,7 @@
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QStatusBar>
 #include <QSignalSpy>
 #include <QTest>
@@ -91,6 +92,8 @@ private slots:
     void followWindowEnd();
     void seekParsing_data();
     void seekParsing();
+    void commandLineRefusesBadSeek_data();
+    void commandLineRefusesBadSeek();
     void seekEventIsExact_data();
     void seekEventIsExact();
     void seekTimePauses();
@@ -290,6 +293,31 @@ void TestTimeline::seekParsing()
         else
             QVERIFY2(r.error.contains(needle), qPrintable(r.error));
     }
+}
+
+void TestTimeline::commandLineRefusesBadSeek_data()
+{
+    QTest::addColumn<QStringList>("arguments");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("negative time") << QStringList{"--seek", "-5"} << "hydroservo: --seek -5: expected a time from 0 to 1e+07";
+    QTest::newRow("unknown kind") << QStringList{"--seek-event", "slip:2"}
+                                  << "hydroservo: --seek-event slip:2: unknown event kind 'slip'; expected KIND:N with KIND one of stick|";
+    QTest::newRow("no count") << QStringList{"--seek-event", "breakaway"} << "--seek-event breakaway: no ':N'";
+    QTest::newRow("both") << QStringList{"--seek", "10", "--seek-event", "stick:1"} << "--seek and --seek-event: give one of them";
+}
+
+void TestTimeline::commandLineRefusesBadSeek()
+{
+    // Refused before the GUI starts (no display needed), with exit status 2 and what is valid.
+    QFETCH(QStringList, arguments);
+    QFETCH(QString, message);
+    QProcess gui;
+    gui.start(QStringLiteral(HS_GUI_PATH), arguments);
+    QVERIFY(gui.waitForFinished(20000));
+    QCOMPARE(gui.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(gui.exitCode(), 2);
+    const QString err = QString::fromUtf8(gui.readAllStandardError());
+    QVERIFY2(err.contains(message), qPrintable(err));
 }
 
 void TestTimeline::seekEventIsExact_data()

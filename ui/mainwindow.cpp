@@ -82,9 +82,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_controls->addAction(m_reference->clearAction());
     connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
     m_controls->addSeparator();
-    for (QAction* a : {m_timeCursor->previousAction(), m_timeCursor->nextAction(), m_timeCursor->replayBackAction(),
-                       m_timeCursor->replayForwardAction(), m_timeCursor->liveAction()})
-        m_controls->addAction(a);
+    m_controls->addActions(m_timeCursor->toolbarActions());
     m_status = new StatusView(*statusBar(), this);
     buildDocks();
     buildMenus();
@@ -285,10 +283,7 @@ void MainWindow::buildMenus()
     sim->addAction(m_controls->resetAction());
     sim->addAction(m_controls->maxSpeedAction());
     sim->addSeparator();
-    for (QAction* a : {m_timeCursor->previousAction(), m_timeCursor->nextAction(), m_timeCursor->replayBackAction(),
-                       m_timeCursor->replayForwardAction(), m_timeCursor->liveAction(), m_timeCursor->mark1Action(),
-                       m_timeCursor->mark2Action(), m_timeCursor->clearMarksAction()})
-        sim->addAction(a);
+    sim->addActions(m_timeCursor->menuActions());
     sim->addSeparator();
     sim->addAction(m_reference->pinAction());
     sim->addAction(m_reference->clearAction());

@@ -10,6 +10,7 @@
 #include "sim/eventlog.hpp"
 
 #include <QElapsedTimer>
+#include <QList>
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -69,6 +70,9 @@ public:
     // The status text of an event: "breakaway 3 at t = 12.5 T_c (stuck -> slipping forward)".
     QString describe(std::size_t index) const;
 
+    // The toolbar's buttons (event steps, replay, Live), and the menu's entries (those and the marks).
+    QList<QAction*> toolbarActions() const { return {m_previous, m_next, m_back, m_forward, m_live}; }
+    QList<QAction*> menuActions() const { return toolbarActions() << m_mark1 << m_mark2 << m_clearMarks; }
     QAction* previousAction() const { return m_previous; }
     QAction* nextAction() const { return m_next; }
     QAction* replayBackAction() const { return m_back; }
