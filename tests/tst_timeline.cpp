@@ -102,6 +102,7 @@ private slots:
     void stepOrderAndEnds();
     void replayDirection();
     void marksAndReset();
+    void keysStepAndMark();
     void scrubFullHistory();
 };
 
@@ -553,6 +554,34 @@ void TestTimeline::marksAndReset()
     QVERIFY(!cursor.mark(1));
     QVERIFY(cursor.live());
     QVERIFY(w.controller().events().empty());
+}
+
+void TestTimeline::keysStepAndMark()
+{
+    // The keys, typed at the plots (where the keyboard is after an edit): E, Shift+E, Ctrl+1, Ctrl+2, L.
+    hsui::MainWindow w(hstest::testOptions(false));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    runUntil(w, 300.0);
+    w.plotPanel().setFocus();
+    QWidget* at = QApplication::focusWidget() ? QApplication::focusWidget() : &w;
+    hsui::TimeCursor& cursor = w.timeCursor();
+    const hsui::EventLog& events = w.controller().events();
+    cursor.seek(100.0);
+    QTest::keyClick(at, Qt::Key_E);
+    QVERIFY(cursor.eventIndex());
+    const std::size_t next = *cursor.eventIndex();
+    QCOMPARE(next, events.firstAfter(100.0));
+    QTest::keyClick(at, Qt::Key_1, Qt::ControlModifier);
+    QTest::keyClick(at, Qt::Key_E, Qt::ShiftModifier);
+    QCOMPARE(*cursor.eventIndex(), next - 1);
+    QTest::keyClick(at, Qt::Key_2, Qt::ControlModifier);
+    QVERIFY(w.markedRange());
+    QCOMPARE(w.markedRange()->first, events.at(next - 1).event.t);
+    QCOMPARE(w.markedRange()->second, events.at(next).event.t);
+    QTest::keyClick(at, Qt::Key_L);
+    QVERIFY(cursor.live());
+    QVERIFY(w.controller().isRunning());
 }
 
 void TestTimeline::scrubFullHistory()

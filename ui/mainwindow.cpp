@@ -462,6 +462,8 @@ void MainWindow::buildTimeline()
     column->setSpacing(0);
     column->addWidget(m_plots, 1);
     column->addWidget(m_timeline);
+    // The keyboard goes to the plots, as before (an edited field hands it to the central widget).
+    centre->setFocusProxy(m_plots);
     setCentralWidget(centre);
     connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showCursor);
     connect(m_timeCursor, &TimeCursor::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
