@@ -2,10 +2,18 @@
 //
 //   {"format": "hydroservo-scenario", "version": 1, "name": ..., "description": ...,
 //    "duration": ..., "cycles": ..., "output_step": ..., "parameters": {key: value, ...},
-//    "family": {"parameter": key, "values": [v1, v2, ...]}}        (family optional)
+//    "family": {"parameter": key, "values": [v1, v2, ...]},        (family optional)
+//    "physical": {key: SI value, ...}}                              (physical optional)
 //
 // Every key of parameterTable() may appear in "parameters" (missing ones keep their defaults; the
-// writer writes all). Errors are returned as one line naming the key, the value and the range.
+// writer writes all). Every key of physicalKeys() may appear in "physical": the base constants
+// (missing ones keep the default base) and the load, valve and leakage in SI, each converted once
+// (applyPhysical) into its parameter. A quantity given both ways (physical.mass and
+// parameters.mass, physical.bulk_modulus and parameters.k1, physical.total_volume and
+// parameters.k2) or the spool both as spool_diameter and port_width is refused. With a physical
+// section and no parameters.k1, K1 = beta / P_s (beta: the given or the default bulk modulus). The
+// writer writes the base's scale constants (C_d, D, rho, P_s, A_p, Z_max) and every parameter
+// nondimensional, so that a read gives back the same scenario bit for bit. Errors are returned as one line naming the key, the value and the range.
 #include "scenario.hpp"
 
 #include "simulator.hpp"
@@ -173,6 +181,48 @@ std::string readParameters(const Json& object, Parameters& p)
         if (!error.empty())
             return error;
     }
+    return {};
+}
+
+// "physical": {key: SI value}, converted once into the base and the parameters (units.hpp).
+// `parameters` is the file's "parameters" object (or null), for the conflicts.
+std::string readPhysical(const Json& object, const Json* parameters, Scenario& s)
+{
+    if (!object.is_object())
+        return "physical must be an object of SI values {\"supply_pressure\": 7e6, \"mass\": 12, ...}, got " +
+               typeName(object);
+    std::vector<PhysicalValue> values;
+    for (const auto& [key, value] : object.items()) {
+        const PhysicalKey* k = findPhysicalKey(key);
+        if (!k) {
+            std::string known;
+            for (const PhysicalKey& each : physicalKeys())
+                known += (known.empty() ? "" : ", ") + std::string(each.key);
+            return "unknown key 'physical." + key + "' (allowed: " + known + ")";
+        }
+        if (!value.is_number() || !std::isfinite(value.get<double>()))
+            return "physical." + key + " must be a finite number in " + std::string(k->unit) + ", got " +
+                   typeName(value) + " " + shown(value);
+        if (k->parameter && parameters && parameters->contains(specOf(k->parameter).key))
+            return "physical." + key + " and parameters." + std::string(specOf(k->parameter).key) + " both set " +
+                   std::string(specOf(k->parameter).symbol) + "; give it once (in SI in physical, or nondimensional in parameters)";
+        values.push_back({k, value.get<double>()});
+    }
+    if (object.contains("spool_diameter") && object.contains("port_width"))
+        return "physical.spool_diameter and physical.port_width both give the spool (W = pi D); give one of them";
+    // K1 follows the base's bulk modulus unless the parameters give it.
+    const PhysicalKey* beta = findPhysicalKey("bulk_modulus");
+    if (!object.contains("bulk_modulus") && !(parameters && parameters->contains("k1")))
+        values.push_back({beta, PhysicalBase{}.bulkModulus});
+    PhysicalBase base;
+    if (std::string error = applyPhysical(values, base, s.parameters); !error.empty())
+        return "physical." + error;
+    s.physical = base;
+    return {};
+}
+
+std::string validateParameters(const Parameters& p)
+{
     const std::vector<std::string> problems = validate(p);
     std::string joined;
     for (const auto& problem : problems)
@@ -245,16 +295,24 @@ std::string readDocument(const Json& doc, Scenario& s)
             error = readNumber(value, key, 0.0, kMaxOutputStep, "T_c", s.outputStep);
         } else if (key == "parameters") {
             error = readParameters(value, s.parameters);
-        } else if (key == "family") {
-            continue; // read after the parameters, which its members vary
+        } else if (key == "family" || key == "physical") {
+            continue; // read after the parameters, which they vary or convert into
         } else {
             return "unknown key '" + key +
                    "' (allowed: format, version, name, description, duration, cycles, "
-                   "output_step, parameters, family)";
+                   "output_step, physical, parameters, family)";
         }
         if (!error.empty())
             return error;
     }
+    if (const auto physical = doc.find("physical"); physical != doc.end()) {
+        const auto parameters = doc.find("parameters");
+        if (std::string error = readPhysical(*physical, parameters != doc.end() ? &*parameters : nullptr, s);
+            !error.empty())
+            return error;
+    }
+    if (std::string error = validateParameters(s.parameters); !error.empty())
+        return error;
     if (std::string error = checkDuration(s); !error.empty())
         return error;
     if (const auto family = doc.find("family"); family != doc.end())
@@ -299,6 +357,13 @@ Scenario Scenario::member(std::size_t i) const
     if (const ParamSpec* spec = findParameter(family.parameter); spec && i < family.values.size())
         setValue(m.parameters, *spec, family.values[i]);
     return m;
+}
+
+PhysicalBase Scenario::base() const
+{
+    PhysicalBase b = physical.value_or(PhysicalBase{});
+    b.bulkModulus = parameters.k1 * b.supplyPressure;
+    return b;
 }
 
 double Scenario::effectiveDuration() const
@@ -412,6 +477,14 @@ std::string serializeScenario(const Scenario& s)
     doc["duration"] = s.duration;
     doc["cycles"] = s.cycles;
     doc["output_step"] = s.outputStep;
+    // The base's scale constants; beta and V_t are K1 and K2 among the parameters.
+    if (s.physical) {
+        OrderedJson physical = OrderedJson::object();
+        for (const PhysicalKey& key : physicalKeys())
+            if (key.isBase() && key.perMember == 1.0 && !key.parameter)
+                physical[std::string(key.key)] = *s.physical.*key.base;
+        doc["physical"] = std::move(physical);
+    }
     OrderedJson params = OrderedJson::object();
     for (const ParamSpec& spec : parameterTable()) {
         if (spec.isChoice())

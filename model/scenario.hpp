@@ -1,14 +1,17 @@
 // Scenario files (JSON): a name, a description ("what to look for"), the parameters (every key of
 // the parameter table, nondimensional), the duration (or a number of input cycles) and the output
-// step. Reading is strict: unknown keys, wrong types, non-finite or out-of-range values and
+// step, and optionally a physical section (the base that fixes the scales, and any of the load,
+// valve and leakage in SI, see units.hpp physicalKeys()). Reading is strict: unknown keys, wrong types, non-finite or out-of-range values and
 // stiction < coulomb are refused with a message naming the key, the value and the allowed range;
 // a syntax error gives line and column. A text over kMaxScenarioBytes or nested deeper than
 // kMaxScenarioNesting is refused before parsing; bytes of the file shown in a message are escaped. Writing then reading gives back the same scenario exactly.
 #pragma once
 
 #include "parameters.hpp"
+#include "units.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,6 +47,12 @@ struct Scenario {
     double cycles = 0;           // input periods (sine); used when duration == 0
     double outputStep = 0;       // 0: defaultOutputStep(parameters)
     Family family;               // optional: run once per value of one parameter
+    // The physical base the scenario was written with (its "physical" section), or none: then the
+    // default base. Its bulkModulus is K1 P_s (the parameters stay the truth of the run).
+    std::optional<PhysicalBase> physical;
+
+    // The base of every physical view of this scenario (GUI units, measurement units, the fit).
+    PhysicalBase base() const;
 
     // The scenario of member i of the family (the parameter set to values[i]).
     Scenario member(std::size_t i) const;

@@ -3,8 +3,11 @@
 // dimension (mm, bar, N, kg, rad/s, (l/min)/bar, mm/s, l/min, s).
 #include "units.hpp"
 
+#include "servo_model.hpp"
+
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace hs {
 
@@ -137,6 +140,171 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p)
     load.leakExternal = p.leak_external * s.qmax / s.pressure;
     load.omega = p.omega / s.tc;
     return load;
+}
+
+namespace {
+
+using B = PhysicalBase;
+using L = PhysicalLoad;
+using P = Parameters;
+constexpr double kPi = std::numbers::pi;
+
+// The physical section's keys: base constants (SI range), then the load, valve and leakage (their
+// range is their parameter's, converted with the base). A load key has its parameter's name.
+const std::vector<PhysicalKey>& keyTable()
+{
+    static const std::vector<PhysicalKey> keys = {
+        {"discharge_coefficient", "C_d", "-", "Discharge coefficient of the valve ports", 0.1, 1.0,
+         &B::dischargeCoefficient, 1.0, nullptr, nullptr},
+        {"spool_diameter", "D", "m", "Spool diameter; the port width is W = pi D (give D or W, not both)", 1e-4, 0.1,
+         &B::spoolDiameter, 1.0, nullptr, nullptr},
+        {"port_width", "W", "m", "Port width W = pi D (full annulus), instead of spool_diameter", kPi * 1e-4,
+         kPi * 0.1, &B::spoolDiameter, kPi, nullptr, nullptr},
+        {"density", "rho", "kg/m^3", "Oil density", 500.0, 2000.0, &B::density, 1.0, nullptr, nullptr},
+        {"bulk_modulus", "beta", "Pa", "Oil bulk modulus; sets K1 = beta / P_s", 1e7, 1e10, &B::bulkModulus, 1.0,
+         nullptr, &P::k1},
+        {"supply_pressure", "P_s", "Pa", "Supply pressure (gauge, against the return line)", 1e5, 1e8,
+         &B::supplyPressure, 1.0, nullptr, nullptr},
+        {"piston_area", "A_p", "m^2", "Piston area (both sides)", 1e-6, 1.0, &B::pistonArea, 1.0, nullptr, nullptr},
+        {"max_spool_travel", "Z_max", "m", "Spool travel at full command (the length scale)", 1e-5, 1e-2,
+         &B::maxSpoolTravel, 1.0, nullptr, nullptr},
+        {"total_volume", "V_t", "m^3", "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / (2 A_p Z_max)",
+         0, 0, nullptr, 1.0, &L::totalVolume, &P::k2},
+        {"mass", "M", "kg", "Mass of the load and piston", 0, 0, nullptr, 1.0, &L::mass, &P::mass},
+        {"viscous", "B", "N s/m", "Viscous friction coefficient", 0, 0, nullptr, 1.0, &L::viscous, &P::viscous},
+        {"spring", "K", "N/m", "Spring stiffness of the load", 0, 0, nullptr, 1.0, &L::spring, &P::spring},
+        {"coulomb", "F_c", "N", "Coulomb (sliding) friction force", 0, 0, nullptr, 1.0, &L::coulombForce,
+         &P::coulomb},
+        {"stiction", "F_s", "N", "Static friction (stiction) force", 0, 0, nullptr, 1.0, &L::stictionForce,
+         &P::stiction},
+        {"underlap", "Y", "m", "Lap of the spool edges (> 0 underlap, < 0 overlap)", 0, 0, nullptr, 1.0,
+         &L::underlap, &P::underlap},
+        {"leak_internal", "C_i", "m^3/(s Pa)", "Laminar leakage coefficient across the piston", 0, 0, nullptr, 1.0,
+         &L::leakInternal, &P::leak_internal},
+        {"leak_external", "C_o", "m^3/(s Pa)", "Laminar leakage coefficient of each chamber to outside", 0, 0,
+         nullptr, 1.0, &L::leakExternal, &P::leak_external},
+        {"omega", "w", "rad/s", "Frequency of the sine input", 0, 0, nullptr, 1.0, &L::omega, &P::omega},
+    };
+    return keys;
+}
+
+std::string siText(double value, std::string_view unit)
+{
+    return formatReadable(value) + (unit == "-" ? std::string() : " " + std::string(unit));
+}
+
+} // namespace
+
+PhysicalRange physicalRange(const PhysicalKey& key, const PhysicalBase& base)
+{
+    if (key.isBase())
+        return {key.minimum, key.maximum};
+    // The SI values of the parameter's range ends.
+    const ParamSpec& spec = specOf(key.parameter);
+    Parameters lo, hi;
+    lo.*key.parameter = spec.minimum;
+    hi.*key.parameter = spec.maximum;
+    return {toPhysical(base, lo).*key.load, toPhysical(base, hi).*key.load};
+}
+
+std::span<const PhysicalKey> physicalKeys() { return keyTable(); }
+
+const PhysicalKey* findPhysicalKey(std::string_view key)
+{
+    for (const PhysicalKey& k : keyTable())
+        if (k.key == key)
+            return &k;
+    return nullptr;
+}
+
+double physicalValue(const PhysicalKey& key, const PhysicalBase& base, const Parameters& p)
+{
+    // beta = K1 P_s: the run's K1 is the truth
+    if (key.parameter == &Parameters::k1)
+        return p.k1 * base.supplyPressure;
+    if (key.isBase())
+        return key.perMember * (base.*key.base);
+    return toPhysical(base, p).*key.load;
+}
+
+std::string applyPhysical(std::span<const PhysicalValue> values, PhysicalBase& base, Parameters& p)
+{
+    // The base constants first: they fix the scales every load quantity converts with.
+    PhysicalBase next = base;
+    bool bulkModulusGiven = false;
+    for (const PhysicalValue& v : values) {
+        const PhysicalKey& key = *v.key;
+        if (!key.isBase())
+            continue;
+        if (!std::isfinite(v.value) || v.value < key.minimum || v.value > key.maximum)
+            return std::string(key.key) + " must be in [" + formatReadable(key.minimum) + ", " +
+                   formatReadable(key.maximum) + "] (" + std::string(key.unit) + "), got " + formatNumber(v.value);
+        next.*key.base = v.value / key.perMember;
+        bulkModulusGiven = bulkModulusGiven || key.parameter == &Parameters::k1;
+    }
+    Parameters q = p;
+    if (bulkModulusGiven)
+        q.k1 = computeScales(next).k1;
+
+    // The load, valve and leakage: one conversion, each into its own parameter.
+    PhysicalLoad load;
+    for (const PhysicalValue& v : values)
+        if (!v.key->isBase())
+            load.*v.key->load = v.value;
+    const Parameters converted = toNondimensional(next, load, q);
+    for (const PhysicalValue& v : values) {
+        const PhysicalKey& key = *v.key;
+        if (key.isBase())
+            continue;
+        const ParamSpec& spec = specOf(key.parameter);
+        const double x = converted.*key.parameter;
+        if (!std::isfinite(v.value) || !std::isfinite(x) || x < spec.minimum || x > spec.maximum) {
+            const PhysicalRange range = physicalRange(key, next);
+            return std::string(key.key) + " = " + siText(v.value, key.unit) + " is " + std::string(spec.symbol) +
+                   " = " + formatReadable(x) + " nondimensional; with this base it must be in [" +
+                   formatReadable(range.minimum) + ", " + formatReadable(range.maximum) + "] (" +
+                   std::string(key.unit) + ")";
+        }
+        q.*key.parameter = x;
+    }
+    if (const ParamSpec& k1 = specOf(&Parameters::k1); q.k1 < k1.minimum || q.k1 > k1.maximum)
+        return "bulk_modulus / supply_pressure = K1 = " + formatReadable(q.k1) + " must be in [" +
+               formatNumber(k1.minimum) + ", " + formatNumber(k1.maximum) + "]";
+    next.bulkModulus = q.k1 * next.supplyPressure;
+    base = next;
+    p = q;
+    return {};
+}
+
+Parameters rebase(const PhysicalBase& from, const PhysicalBase& to, const Parameters& p)
+{
+    // beta = K1 P_s and the SI load stay; K1 = beta / P_s on the new base
+    Parameters q = toNondimensional(to, toPhysical(from, p), p);
+    q.k1 = p.k1 * from.supplyPressure / to.supplyPressure;
+    return q;
+}
+
+std::string setPhysical(const PhysicalKey& key, double value, PhysicalBase& base, Parameters& p)
+{
+    const PhysicalValue given[] = {{&key, value}};
+    PhysicalBase to = base;
+    Parameters q = p;
+    if (std::string error = applyPhysical(given, to, q); !error.empty())
+        return error;
+    // A scale constant: the same servo (SI load, beta, V_t) on the new base.
+    if (key.isBase() && !key.parameter)
+        q = rebase(base, to, p);
+    if (const std::vector<std::string> problems = validate(q); !problems.empty())
+        return std::string(key.key) + " = " + siText(value, key.unit) + ": " + problems.front();
+    to.bulkModulus = q.k1 * to.supplyPressure;
+    base = to;
+    p = q;
+    return {};
+}
+
+double hydraulicNaturalFrequency(const PhysicalBase& base, const Parameters& p)
+{
+    return ServoModel(p).hydraulicNaturalFrequency(p.y_initial) / computeScales(base).tc;
 }
 
 } // namespace hs

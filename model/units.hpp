@@ -6,12 +6,20 @@
 //   f = F / (P_s A_p),  Y_bar = Y / Z_max,  C_bar = C P_s / Q_max,  w_bar = w T_c
 //   K1 = beta / P_s,  K2 = V_t / (2 A_p Z_max)
 //
+// The physical section of a scenario (scenario.hpp) is declared here once, as the table
+// physicalKeys(): the base constants that fix the scales and the load, valve and leakage in SI,
+// each with the nondimensional parameter it sets. applyPhysical() is its one conversion.
+//
 // Defaults: paper Table 1 (C_d = 0.61, D = 5 mm, rho = 870 kg/m^3, beta = 6.67e8 Pa, P_s = 70 bar)
 // and, for what the paper leaves out, A_p = 10 cm^2 and Z_max = 0.5 mm, which give
 // Q_max = 25.8 l/min and T_c = 1.16 ms.
 #pragma once
 
 #include "parameters.hpp"
+
+#include <span>
+#include <string>
+#include <string_view>
 
 namespace hs {
 
@@ -24,6 +32,8 @@ struct PhysicalBase {
     double pistonArea = 10e-4;              // A_p [m^2]
     double maxSpoolTravel = 0.5e-3;         // Z_max [m]
     double bulkModulus = 6.67e8;            // beta [Pa]; K1 in Parameters takes precedence in a run
+
+    bool operator==(const PhysicalBase&) const = default;
 };
 
 // Derived scales (SI).
@@ -65,5 +75,61 @@ struct PhysicalLoad {
 
 Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, Parameters into = {});
 PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p);
+
+// The keys of a scenario's physical section, in SI units, declared once: a base constant (it fixes
+// the scales) or a load, valve or leakage quantity (it sets one nondimensional parameter). The
+// port width W = pi D is a second way to give the spool diameter; the bulk modulus sets K1.
+struct PhysicalKey {
+    std::string_view key;         // "supply_pressure"
+    std::string_view symbol;      // "P_s"
+    std::string_view unit;        // SI: "Pa"
+    std::string_view description;
+    double minimum = 0;           // SI range of a base constant (a load quantity: the range of its
+    double maximum = 0;           // parameter, converted with the base)
+    double PhysicalBase::*base = nullptr;    // a base constant's member (null for a load quantity)
+    double perMember = 1.0;                  // value = perMember * member (W = pi D)
+    double PhysicalLoad::*load = nullptr;    // a load quantity's member
+    double Parameters::*parameter = nullptr; // the parameter the key sets (null: the scales only)
+
+    bool isBase() const { return base != nullptr; }
+};
+std::span<const PhysicalKey> physicalKeys();
+const PhysicalKey* findPhysicalKey(std::string_view key);
+
+// A key's value (SI) as the base and the parameters give it (a load quantity through toPhysical,
+// beta as K1 P_s).
+double physicalValue(const PhysicalKey& key, const PhysicalBase& base, const Parameters& p);
+
+// The SI range of a key: a base constant's own, a load quantity's parameter range at this base.
+struct PhysicalRange {
+    double minimum = 0;
+    double maximum = 0;
+};
+PhysicalRange physicalRange(const PhysicalKey& key, const PhysicalBase& base);
+
+// Values of physical keys applied at once: the base constants set first (they fix the scales),
+// then each load quantity converted through toNondimensional into its parameter and beta into
+// K1 = beta / P_s; the other parameters stay. Empty on success, else the message naming the key,
+// the value in SI and the range (a load quantity's range in SI for this base). The base's
+// bulkModulus ends as K1 P_s.
+struct PhysicalValue {
+    const PhysicalKey* key = nullptr;
+    double value = 0;
+};
+std::string applyPhysical(std::span<const PhysicalValue> values, PhysicalBase& base, Parameters& p);
+
+// The same servo on another base: the load, valve and leakage in SI, beta and V_t stay, their
+// nondimensional groups follow the new scales (a base edit in the GUI, --set-physical of a base key).
+Parameters rebase(const PhysicalBase& from, const PhysicalBase& to, const Parameters& p);
+
+// One physical value set as an edit (the GUI's base group, --set-physical): a base constant moves
+// the servo to the new base (rebase), beta sets K1, a load quantity its parameter. Empty on
+// success, else applyPhysical's message; nothing changes then.
+std::string setPhysical(const PhysicalKey& key, double value, PhysicalBase& base, Parameters& p);
+
+// The hydraulic natural frequency [rad/s] at y_initial: w_h / T_c with
+// w_h = sqrt((K1 / M)(1/(K2 + y) + 1/(K2 - y))) (servo_model.hpp), i.e. sqrt(4 beta A_p^2 / (V_t M))
+// at mid-stroke.
+double hydraulicNaturalFrequency(const PhysicalBase& base, const Parameters& p);
 
 } // namespace hs
