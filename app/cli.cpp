@@ -9,6 +9,7 @@
 #include "analysis.hpp"
 #include "cli_commands.hpp"
 #include "cli_common.hpp"
+#include "measurement.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "scenario.hpp"
@@ -35,19 +36,10 @@ using Json = nlohmann::ordered_json;
 
 constexpr std::string_view kDefaultCsv = "hydroservo.csv";
 
-// --list-params: the parameter table in aligned columns.
-void listParams(std::ostream& out)
+using Rows = std::vector<std::array<std::string, 6>>;
+
+void printAligned(std::ostream& out, const Rows& rows)
 {
-    std::vector<std::array<std::string, 6>> rows;
-    rows.push_back({"KEY", "SYMBOL", "UNIT", "DEFAULT", "RANGE", "DESCRIPTION"});
-    for (const ParamSpec& spec : parameterTable()) {
-        const std::string defaultText = spec.isChoice()
-                                            ? std::string(spec.choices.at(static_cast<std::size_t>(spec.defaultValue)))
-                                            : formatNumber(spec.defaultValue);
-        const std::string range = rangeText(spec, RangeForm::Listing);
-        rows.push_back({std::string(spec.key), std::string(spec.symbol), std::string(spec.unit),
-                        defaultText, range, std::string(spec.description)});
-    }
     std::array<std::size_t, 6> width{};
     for (const auto& row : rows)
         for (std::size_t c = 0; c < row.size(); ++c)
@@ -59,6 +51,39 @@ void listParams(std::ostream& out)
         line += row.back();
         out << line << '\n';
     }
+}
+
+// --list-params: the parameter table in aligned columns, then the physical keys (SI, default base).
+void listParams(std::ostream& out)
+{
+    Rows rows;
+    rows.push_back({"KEY", "SYMBOL", "UNIT", "DEFAULT", "RANGE", "DESCRIPTION"});
+    for (const ParamSpec& spec : parameterTable()) {
+        const std::string defaultText = spec.isChoice()
+                                            ? std::string(spec.choices.at(static_cast<std::size_t>(spec.defaultValue)))
+                                            : formatNumber(spec.defaultValue);
+        const std::string range = rangeText(spec, RangeForm::Listing);
+        rows.push_back({std::string(spec.key), std::string(spec.symbol), std::string(spec.unit),
+                        defaultText, range, std::string(spec.description)});
+    }
+    printAligned(out, rows);
+
+    out << "\nPhysical keys, in SI (the scenario's \"physical\" section, --set-physical); defaults and the ranges "
+           "of the load keys at the default base:\n";
+    const PhysicalBase base;
+    const Parameters defaults;
+    Rows physical;
+    physical.push_back({"KEY", "SYMBOL", "UNIT", "DEFAULT", "RANGE", "DESCRIPTION"});
+    for (const PhysicalKey& key : physicalKeys()) {
+        const PhysicalRange r = physicalRange(key, base);
+        const std::string range = "[" + formatReadable(r.minimum) + ", " + formatReadable(r.maximum) + "]";
+        std::string description(key.description);
+        if (key.parameter)
+            description += " (sets " + std::string(specOf(key.parameter).key) + ")";
+        physical.push_back({std::string(key.key), std::string(key.symbol), std::string(key.unit),
+                            formatReadable(physicalValue(key, base, defaults)), range, description});
+    }
+    printAligned(out, physical);
 }
 
 // --list-presets: name and title, aligned.
@@ -80,9 +105,43 @@ Json fundamentalJson(const Fundamental& f)
     return Json{{"a1", f.a1}, {"b1", f.b1}, {"amplitude", f.amplitude}, {"phase", f.phase}};
 }
 
-// The summary: what was run, the analysis, the counters and events, warnings, wall time.
+// --measured: per signal of the measurement, the points compared, RMS (nondimensional, as the
+// CSV) and R^2.
+Json measurementJson(const Measurement& m, const MeasurementComparison& c)
+{
+    Json j;
+    j["source"] = m.source;
+    j["rows"] = m.size();
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const SignalComparison& s = c.channels[k];
+        if (s.present)
+            j[std::string(measuredKey(static_cast<Measured>(k)))] = {
+                {"points", s.points}, {"rms", s.rms}, {"r2", s.r2}, {"range", s.range}};
+    }
+    return j;
+}
+
+// The same as lines a person reads: "measured y (rig.csv): 2001 points, RMS 0.0123 = 0.00615 mm, R^2 0.9987".
+void printComparison(std::ostream& out, const Measurement& m, const MeasurementComparison& c, const Scales& scales)
+{
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const SignalComparison& s = c.channels[k];
+        if (!s.present)
+            continue;
+        const std::string_view key = measuredKey(static_cast<Measured>(k));
+        const SignalSpec& signal = *findSignal(key);
+        out << "measured " << key << " (" << m.source << "): " << s.points << " points, RMS "
+            << formatReadable(s.rms);
+        if (signal.dim != PhysicalDim::None)
+            out << " = " << formatReadable(s.rms * scales.factor(signal.dim)) << ' ' << physicalUnit(signal.dim);
+        out << ", R^2 " << formatReadable(s.r2) << '\n';
+    }
+}
+
+// The summary: what was run, the analysis, the counters and events, warnings, wall time, and the
+// comparison with a measurement when there is one.
 std::string summaryJson(const Scenario& scenario, const std::string& source, const RunOutcome& run,
-                        double simulationSeconds, double totalSeconds)
+                        double simulationSeconds, double totalSeconds, const Json& measured)
 {
     const std::vector<Sample>& samples = run.samples;
     const Analysis a = analyse(samples, scenario.parameters);
@@ -102,6 +161,11 @@ std::string summaryJson(const Scenario& scenario, const std::string& source, con
             params[std::string(spec.key)] = getValue(scenario.parameters, spec);
     }
     j["parameters"] = std::move(params);
+    // The scales of the scenario's physical base, in SI: a nondimensional value times its scale.
+    const Scales scales = computeScales(scenario.base());
+    j["scales"] = {{"time_s", scales.tc},          {"length_m", scales.length},
+                   {"velocity_m_per_s", scales.velocity}, {"pressure_Pa", scales.pressure},
+                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force}};
 
     j["analysis"] = {
         {"window_from", a.windowFrom},
@@ -145,6 +209,8 @@ std::string summaryJson(const Scenario& scenario, const std::string& source, con
     }
     j["events"] = std::move(events);
     j["warnings"] = run.warnings;
+    if (!measured.is_null())
+        j["measurement"] = measured;
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
@@ -167,6 +233,7 @@ private:
     Clock::time_point m_start = Clock::now();
     Scenario m_scenario;
     std::string m_source;
+    std::optional<Measurement> m_measured;
 
     // Options, declared once.
     ScenarioOptions m_scenarioOptions;
@@ -180,6 +247,11 @@ private:
     QCommandLineOption m_saveScenario{
         QStringLiteral("save-scenario"),
         QStringLiteral("Save the scenario actually run (with overrides) to FILE."),
+        QStringLiteral("FILE")};
+    QCommandLineOption m_measuredFile{
+        QStringLiteral("measured"),
+        QStringLiteral("Compare the run with the measurement FILE (CSV: t and any of y, v, p1, p2; units in "
+                       "brackets through the scenario's physical base): RMS and R^2 per signal, also in --summary."),
         QStringLiteral("FILE")};
     QCommandLineOption m_listPresets{QStringLiteral("list-presets"),
                                      QStringLiteral("List the presets and exit.")};
@@ -197,7 +269,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
-    parser.addOptions({m_csv, m_summary, m_saveScenario, m_listPresets, m_listParams});
+    parser.addOptions({m_csv, m_summary, m_saveScenario, m_measuredFile, m_listPresets, m_listParams});
 
     // Usage checks: parse errors, stray arguments, options given twice or together.
     if (!parser.parse(arguments))
@@ -215,7 +287,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
                                        "' (see --help)"};
     if (auto f = m_scenarioOptions.checkUsage(parser))
         return f;
-    if (auto f = checkSingle(parser, {&m_csv, &m_summary, &m_saveScenario}))
+    if (auto f = checkSingle(parser, {&m_csv, &m_summary, &m_saveScenario, &m_measuredFile}))
         return f;
 
     // Listings end the program.
@@ -229,6 +301,14 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
 
     if (auto f = m_scenarioOptions.load(parser, m_exeDir, m_scenario, m_source))
         return f;
+    // The measurement is read before the run (its units through the scenario's base).
+    if (parser.isSet(m_measuredFile)) {
+        try {
+            m_measured = readMeasurementFile(str(parser.value(m_measuredFile)), m_scenario.base());
+        } catch (const MeasurementError& e) {
+            return Failure{kExitUsage, "--measured: " + std::string(e.what())};
+        }
+    }
 
     // Outputs are opened before the run, so that a bad path fails at once.
     const std::string csvTarget =
@@ -271,10 +351,17 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
         return failed;
     const std::vector<Sample>& samples = run.samples;
 
+    std::optional<MeasurementComparison> comparison;
+    Json measured;
+    if (m_measured) {
+        comparison = compareToMeasurement(samples, *m_measured);
+        measured = measurementJson(*m_measured, *comparison);
+    }
+
     // Both outputs are complete and synced before either replaces its file.
     writeCsvTo(csv, samples);
     if (summary)
-        summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start)));
+        summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
     if (auto f = csv.finish())
         return f;
     if (summary)
@@ -293,6 +380,10 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
         std::ostream& notice = (summary && summary->toStdout()) ? m_err : m_out;
         notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
+    }
+    if (comparison) {
+        std::ostream& notice = (csv.toStdout() || (summary && summary->toStdout())) ? m_err : m_out;
+        printComparison(notice, *m_measured, *comparison, computeScales(m_scenario.base()));
     }
     for (const std::string& warning : run.warnings)
         m_err << kProgram << ": warning: " << warning << '\n';

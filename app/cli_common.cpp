@@ -5,6 +5,7 @@
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
+#include "units.hpp"
 
 #include <QDir>
 #include <QFileInfo>
@@ -176,7 +177,7 @@ std::optional<Failure> prepareDirectory(std::string_view option, const QString& 
 
 void ScenarioOptions::addTo(QCommandLineParser& parser) const
 {
-    parser.addOptions({preset, scenarioFile, set});
+    parser.addOptions({preset, scenarioFile, set, setPhysical});
     if (m_withRunLength)
         parser.addOptions({duration, cycles, outputStep});
 }
@@ -231,6 +232,29 @@ std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser,
         for (const auto& problem : problems)
             joined += (joined.empty() ? "" : "; ") + problem;
         return Failure{kExitUsage, (parser.isSet(set) ? "after --set: " : source + ": ") + joined};
+    }
+    // --set-physical, in SI, each one edit of the scenario's base or load (units.hpp setPhysical).
+    for (const QString& assignment : parser.values(setPhysical)) {
+        const std::string text = str(assignment);
+        const auto eq = text.find('=');
+        if (eq == std::string::npos || eq == 0)
+            return Failure{kExitUsage, "--set-physical " + text + ": expected KEY=VALUE"};
+        const PhysicalKey* key = findPhysicalKey(std::string_view(text).substr(0, eq));
+        if (!key) {
+            std::string known;
+            for (const PhysicalKey& k : physicalKeys())
+                known += (known.empty() ? "" : ", ") + std::string(k.key);
+            return Failure{kExitUsage, "--set-physical " + text + ": unknown physical key (known: " + known + ")"};
+        }
+        double value = 0;
+        const std::string number = text.substr(eq + 1);
+        const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
+        if (number.empty() || ec != std::errc() || ptr != number.data() + number.size())
+            return Failure{kExitUsage, "--set-physical " + text + ": expected a number in " + std::string(key->unit)};
+        PhysicalBase base = scenario.base();
+        if (std::string error = hs::setPhysical(*key, value, base, p); !error.empty())
+            return Failure{kExitUsage, "--set-physical " + text + ": " + error};
+        scenario.physical = base;
     }
 
     // The length of the run and the output step.

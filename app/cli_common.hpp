@@ -124,6 +124,11 @@ public:
     QCommandLineOption set{QStringLiteral("set"),
                            QStringLiteral("Override a parameter (see --list-params); repeatable."),
                            QStringLiteral("KEY=VALUE")};
+    QCommandLineOption setPhysical{
+        QStringLiteral("set-physical"),
+        QStringLiteral("Set a physical value in SI (see --list-params): a base constant (the load in SI stays), "
+                       "or a load, valve or leakage quantity; after --set; repeatable."),
+        QStringLiteral("KEY=VALUE")};
     QCommandLineOption duration{QStringLiteral("duration"),
                                 QStringLiteral("Simulated time T (nondimensional)."), QStringLiteral("T")};
     QCommandLineOption cycles{QStringLiteral("cycles"),
