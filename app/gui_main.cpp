@@ -67,6 +67,10 @@ int main(int argc, char** argv)
         parser.addHelpOption();
         parser.addVersionOption();
         const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Start this preset."), QStringLiteral("NAME"));
+        const QCommandLineOption scenarioFile(QStringLiteral("scenario"), QStringLiteral("Start this scenario file."),
+                                              QStringLiteral("FILE"));
+        const QCommandLineOption measured(QStringLiteral("measured"), QStringLiteral("Import this measurement (CSV)."),
+                                          QStringLiteral("FILE"));
         const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Speed, times real time."), QStringLiteral("X"));
         const QCommandLineOption maxSpeed(QStringLiteral("max-speed"), QStringLiteral("Run as fast as possible."));
         const QCommandLineOption physical(QStringLiteral("physical"), QStringLiteral("Physical units."));
@@ -77,13 +81,13 @@ int main(int argc, char** argv)
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
         // The docks by object name (mainwindow.cpp).
         const QStringList views{QStringLiteral("servo"), QStringLiteral("cursor"), QStringLiteral("friction"), QStringLiteral("study"),
-                                QStringLiteral("parameters")};
+                                QStringLiteral("parameters"), QStringLiteral("measured")};
         const QCommandLineOption view(QStringLiteral("view"), QStringLiteral("Bring a view to the front: %1.").arg(views.join(QStringLiteral(", "))),
                                       QStringLiteral("NAME"));
         const QCommandLineOption viewImage(QStringLiteral("view-image"),
                                            QStringLiteral("With --view: save that view alone (PNG, or SVG for *.svg), then quit."),
                                            QStringLiteral("FILE"));
-        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage});
+        parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage});
         // A number option: its value, or a message naming the option, what was given and what is valid.
         std::map<QString, double> numbers;
         {
@@ -126,6 +130,10 @@ int main(int argc, char** argv)
         hsui::MainWindow mainWindow;
         if (parser.isSet(preset) && !mainWindow.loadPreset(parser.value(preset)))
             return 2;
+        if (parser.isSet(scenarioFile) && !mainWindow.openScenarioFile(parser.value(scenarioFile)))
+            return 2;
+        if (parser.isSet(measured))
+            mainWindow.importMeasurementFrom(parser.value(measured));
         if (parser.isSet(speed))
             mainWindow.controlBar().setSpeed(numbers.at(QStringLiteral("speed")));
         if (parser.isSet(maxSpeed))

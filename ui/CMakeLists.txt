@@ -24,6 +24,9 @@ add_library(hs_ui STATIC
   plot/plotpanel.cpp plot/plotpanel.hpp
   plot/xychart.cpp plot/xychart.hpp
   plot/referenceoverlay.cpp plot/referenceoverlay.hpp
+  plot/measurementoverlay.cpp plot/measurementoverlay.hpp
+  measured/measureddata.cpp measured/measureddata.hpp
+  params/physicalbasepanel.cpp params/physicalbasepanel.hpp
   friction/frictionviews.cpp friction/frictionviews.hpp
   servo/servomaps.cpp servo/servomaps.hpp
   servo/servoscene.cpp servo/servoscene.hpp

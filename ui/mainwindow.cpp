@@ -10,6 +10,8 @@
 #include "plot/familyoverlay.hpp"
 #include "study/frequencywindow.hpp"
 #include "friction/frictionviews.hpp"
+#include "measured/measureddata.hpp"
+#include "params/physicalbasepanel.hpp"
 #include "params/parametereditor.hpp"
 #include "params/parameterpanel.hpp"
 #include "plot/plotpanel.hpp"
@@ -30,6 +32,7 @@
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QLocale>
 #include <QMenuBar>
@@ -40,6 +43,7 @@
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QTimer>
+#include <QVBoxLayout>
 
 // The icon lives in the resources of the hs_ui static library; Q_INIT_RESOURCE must be called
 // outside any namespace.
@@ -77,6 +81,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_controls->addAction(m_reference->clearAction());
     connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
     m_status = new StatusView(*statusBar(), this);
+    m_measured = new MeasuredData(*m_controller, *m_plots, *m_units, this);
     buildDocks();
     buildMenus();
 
@@ -96,6 +101,42 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     connect(m_parameters, &ParameterPanel::announced, this, toStatusBar);
     connect(m_controls, &ControlBar::refused, this, toStatusBar);
     connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
+
+    // The physical base: the scenario's (SimController) is the one the units, the base group and
+    // an imported measurement use; a base edit goes back to it with the parameters it rescales.
+    const auto showBase = [this] { m_basePanel->setState(m_controller->physicalBase(), m_controller->parameters()); };
+    connect(m_controller, &SimController::baseChanged, m_units, &DisplayUnits::setBase);
+    connect(m_controller, &SimController::baseChanged, this, showBase);
+    connect(m_controller, &SimController::parametersChanged, this, showBase);
+    connect(m_basePanel, &PhysicalBasePanel::edited, this, [this](const hs::PhysicalKey* key, double value) {
+        hs::PhysicalBase base = m_controller->physicalBase();
+        hs::Parameters p = m_controller->parameters();
+        if (const std::string error = hs::setPhysical(*key, value, base, p); !error.empty()) {
+            statusBar()->showMessage(QString::fromStdString(error), 10000);
+            return;
+        }
+        m_controller->setPhysical(base, p);
+    });
+    connect(m_basePanel, &PhysicalBasePanel::refused, this, toStatusBar);
+    const auto showBaseGroup = [this] { m_basePanel->setVisible(m_units->physical()); };
+    connect(m_units, &DisplayUnits::changed, this, showBaseGroup);
+    showBaseGroup();
+
+    // Measured data: failures keep the previous measurement and say why.
+    connect(m_measured, &MeasuredData::measurementChanged, this, [this] {
+        if (const hs::Measurement* m = measurement())
+            statusBar()->showMessage(tr("Measurement %1: %2 rows read in %3 s")
+                                         .arg(QString::fromStdString(m->source))
+                                         .arg(m->size())
+                                         .arg(m_measured->lastReadSeconds(), 0, 'f', 2),
+                                     10000);
+        onFrame();
+        emit measurementChanged();
+    });
+    connect(m_measured, &MeasuredData::importFailed, this, [this](const QString& message) {
+        showError(tr("Measurement not imported"),
+                  tr("The file was not imported; the previous measurement (if any) is kept.\n\n%1").arg(message));
+    });
     connect(m_controller, &SimController::parametersChanged, m_servo, [this](const hs::Parameters& p) {
         m_servo->setParameters(p);
         showReadout();
@@ -202,8 +243,15 @@ void MainWindow::keepOnScreen()
 void MainWindow::buildDocks()
 {
     m_parameters = new ParameterPanel(*m_units, this);
+    m_basePanel = new PhysicalBasePanel(this);
+    auto* parameterColumn = new QWidget(this);
+    auto* column = new QVBoxLayout(parameterColumn);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    column->addWidget(m_basePanel);
+    column->addWidget(m_parameters);
     auto* scroll = new QScrollArea(this);
-    scroll->setWidget(m_parameters);
+    scroll->setWidget(parameterColumn);
     scroll->setWidgetResizable(true);
     scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     scroll->setMinimumWidth(m_parameters->sizeHint().width() + 24);
@@ -243,6 +291,15 @@ void MainWindow::buildDocks()
     servoDock->setObjectName(QStringLiteral("servo"));
     servoDock->setWidget(m_servo);
     tabifyDockWidget(readoutDock, servoDock);
+    // The comparison with a measurement: a third tab, in front when one is imported.
+    auto* measuredDock = new QDockWidget(tr("Measured"), this);
+    measuredDock->setObjectName(QStringLiteral("measured"));
+    measuredDock->setWidget(m_measured->tableWidget());
+    tabifyDockWidget(servoDock, measuredDock);
+    connect(m_measured, &MeasuredData::measurementChanged, measuredDock, [this, measuredDock] {
+        if (measurement())
+            measuredDock->raise();
+    });
     servoDock->raise();
     connect(servoDock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
         if (visible)
@@ -253,6 +310,21 @@ void MainWindow::buildDocks()
 void MainWindow::buildMenus()
 {
     QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(tr("&Open scenario..."), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QString(),
+                                                          tr("Scenarios (*.json);;All files (*)"));
+        if (!path.isEmpty())
+            openScenarioFile(path);
+    })->setShortcut(QKeySequence::Open);
+    file->addAction(m_measured->importAction());
+    connect(m_measured->importAction(), &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Import measurement"), QString(),
+                                                          tr("CSV files (*.csv *.txt);;All files (*)"));
+        if (!path.isEmpty())
+            importMeasurementFrom(path);
+    });
+    file->addAction(m_measured->clearAction());
+    file->addSeparator();
     QAction* csv = file->addAction(tr("Export &CSV and scenario..."), this, &MainWindow::exportCsv);
     csv->setShortcut(QKeySequence::Save);
     file->addAction(tr("Export plots as &PNG..."), this, [this] { exportImage(false, *m_plots, QStringLiteral("hydroservo")); });
@@ -299,6 +371,8 @@ void MainWindow::buildMenus()
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(m_controls->physicalUnitsAction());
+    view->addAction(m_measured->residualsAction());
+    connect(m_measured->residualsAction(), &QAction::toggled, this, &MainWindow::onFrame);
     m_overlay = view->addAction(tr("&Overlay P1 and P2"));
     m_overlay->setCheckable(true);
     connect(m_overlay, &QAction::toggled, this, [this](bool on) {
@@ -409,8 +483,18 @@ bool MainWindow::openPreset(const QString& name, bool run)
     } catch (const std::exception& e) {
         result.error = e.what();
     }
+    return startScenario(result, tr("Preset"), run);
+}
+
+bool MainWindow::openScenarioFile(const QString& path)
+{
+    return startScenario(hs::loadScenarioFile(path.toStdString()), tr("Scenario"), true);
+}
+
+bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& what, bool run)
+{
     if (!result.error.empty()) {
-        showError(tr("Preset"), QString::fromStdString(result.error));
+        showError(what, QString::fromStdString(result.error));
         return false;
     }
     // A preset sets every view state it shows: the default window and running, no family; a
@@ -434,10 +518,22 @@ void MainWindow::onFrame()
         m_controller->setRunning(false);
         statusBar()->showMessage(tr("The live run reached the end of the family and was paused."), 8000);
     }
+    m_measured->update();
     m_plots->refresh(m_controller->history());
-    m_status->update(m_controller->modelStatus(), m_controller->history(), m_controller->timeScale(),
+    m_status->update(m_controller->modelStatus(), m_controller->history(), m_units->scales().tc,
                      m_plots->windowLength());
     showReadout();
+}
+
+const hs::Measurement* MainWindow::measurement() const
+{
+    return m_measured->measurement();
+}
+
+void MainWindow::importMeasurementFrom(const QString& path)
+{
+    statusBar()->showMessage(tr("Reading the measurement %1...").arg(path));
+    m_measured->importFile(path);
 }
 
 void MainWindow::showReadout()

@@ -13,6 +13,11 @@
 #include <cmath>
 #include <cstddef>
 
+namespace hs {
+struct Measurement;
+struct ScenarioResult;
+}
+
 namespace hsui {
 
 class ControlBar;
@@ -23,6 +28,8 @@ class StudyPanel;
 class SweepDialog;
 class DisplayUnits;
 class FrictionViews;
+class MeasuredData;
+class PhysicalBasePanel;
 class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
@@ -63,6 +70,17 @@ public:
     SweepDialog& sweepDialog();
     FrequencyWindow& frequencyWindow();
     QAction* clearFamilyAction() const { return m_clearFamily; }
+    // The physical base group of the parameter dock (shown with physical units).
+    PhysicalBasePanel& basePanel() const { return *m_basePanel; }
+    // The imported measurement (File > Import measurement...), or null; measurementChanged() when
+    // another is imported or it is cleared. Its values are nondimensional (converted once, on
+    // import, through controller().physicalBase()). measuredData(): the import, the overlay, the
+    // comparison with the recorded run and the table.
+    const hs::Measurement* measurement() const;
+    MeasuredData& measuredData() const { return *m_measured; }
+    // Import a measurement from a file on the reading thread (what the File menu does after its
+    // dialog); a file that cannot be read keeps the previous measurement and shows why.
+    void importMeasurementFrom(const QString& path);
     QAction* overlayAction() const { return m_overlay; }
     // The size the window opens at where the screen has room for it.
     static constexpr QSize preferredSize{1500, 900};
@@ -70,6 +88,8 @@ public:
     // Load a preset by name from the preset folder and run it; false (and a message) when it
     // cannot be read.
     bool loadPreset(const QString& name);
+    // The same for a scenario file (File > Open scenario...), in SI or nondimensional.
+    bool openScenarioFile(const QString& path);
     // Export the history as CSV (and its scenario) to `path` on a writing thread, with a progress
     // dialog that can cancel it; what the File menu does after its dialog. Ignored while an export
     // runs. csvExportFinished() reports the outcome (also shown to the user).
@@ -78,12 +98,14 @@ public:
 
 signals:
     void csvExportFinished(const hsui::ExportResult& result);
+    void measurementChanged();
 
 protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
     bool openPreset(const QString& name, bool run);
+    bool startScenario(const hs::ScenarioResult& result, const QString& what, bool run);
     void buildMenus();
     void buildDocks();
     QRect availableArea() const;
@@ -107,6 +129,8 @@ private:
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
     FrictionViews* m_friction = nullptr;
+    PhysicalBasePanel* m_basePanel = nullptr;
+    MeasuredData* m_measured = nullptr;
     ServoView* m_servo = nullptr;
     ReferenceRun* m_reference = nullptr;
     ControlBar* m_controls = nullptr;

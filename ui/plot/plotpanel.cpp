@@ -85,7 +85,7 @@ void PlotPanel::showLegend()
         ? members + QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>").arg(style::liveOverFamilyColor.name()) +
               tr(" live run (current parameters) &nbsp; <br>") + swatch.arg(style::familyColor(0, 2).name()) +
               tr(" stuck: one lane per member (top), the live run's last &nbsp; ")
-        : swatch.arg(QStringLiteral("rgba(90,140,255,0.35)")) + tr(" stuck &nbsp; ");
+        : members + swatch.arg(QStringLiteral("rgba(90,140,255,0.35)")) + tr(" stuck &nbsp; ");
     // (The hint on the mouse is its own label, m_hint: left out of exported images.)
     const QString text = stuck + swatch.arg(QStringLiteral("rgb(255,140,0)")) + tr(" end stop (top) &nbsp; ") +
                          swatch.arg(QStringLiteral("rgb(230,0,0)")) + tr(" cavitation (bottom)");

@@ -66,6 +66,8 @@ public:
     void refresh(const History& history);
     // A static layer drawn into these plots; a StaticLayer adds itself when it is made.
     void addLayer(StaticLayer* layer);
+    // The legend above the plots anew (a layer's legendHtml() changed).
+    void refreshLegend() { showLegend(); }
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
 

@@ -93,26 +93,16 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
 {
     if (m_runs.empty())
         return;
-    std::array<double, PlotPanel::plotCount + 1> factors{m_units.timeFactor()};
-    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
-        factors[k + 1] = m_units.factor(*hs::findSignal(style::plottedKeys[k]));
-    if (!m_dirty && t0 == m_t0 && t1 == m_t1 && columns == m_columns && factors == m_factors &&
-        overlayPressures == m_overlay)
+    if (!needsRedraw(t0, t1, columns, overlayPressures))
         return;
-    m_t0 = t0;
-    m_t1 = t1;
-    m_columns = columns;
-    m_factors = factors;
-    m_overlay = overlayPressures;
-    m_dirty = false;
 
     // Decimate every run over the window, all four signals in one pass.
     m_request.t0 = t0;
     m_request.t1 = t1;
     m_request.columns = columns;
-    m_request.xFactor = factors[0];
+    m_request.xFactor = m_factors[0];
     for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
-        m_request.yFactors[k] = factors[k + 1];
+        m_request.yFactors[k] = m_factors[k + 1];
     m_ranges = {};
     m_stuck.resize(m_runs.size());
     for (std::size_t r = 0; r < m_runs.size(); ++r) {
@@ -139,6 +129,23 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
                                     : range;
         }
     }
+}
+
+bool StaticLayer::needsRedraw(double t0, double t1, int columns, bool overlayPressures)
+{
+    std::array<double, PlotPanel::plotCount + 1> factors{m_units.timeFactor()};
+    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k)
+        factors[k + 1] = m_units.factor(*hs::findSignal(style::plottedKeys[k]));
+    if (!m_dirty && t0 == m_t0 && t1 == m_t1 && columns == m_columns && factors == m_factors &&
+        overlayPressures == m_overlay)
+        return false;
+    m_t0 = t0;
+    m_t1 = t1;
+    m_columns = columns;
+    m_factors = factors;
+    m_overlay = overlayPressures;
+    m_dirty = false;
+    return true;
 }
 
 Range StaticLayer::extendRange(int plot, Range live) const

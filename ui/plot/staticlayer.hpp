@@ -44,9 +44,9 @@ public:
 
     // Bring the series up to date with the plots' window [t0, t1] (nondimensional) and their width
     // in pixel columns; re-decimates only when something changed.
-    void update(double t0, double t1, int columns, bool overlayPressures);
+    virtual void update(double t0, double t1, int columns, bool overlayPressures);
     // The live range of a plot widened by the layer's values in the window (display units).
-    Range extendRange(int plot, Range live) const;
+    virtual Range extendRange(int plot, Range live) const;
 
     int runCount() const { return static_cast<int>(m_runs.size()); }
     // The window the series were last drawn for (nondimensional).
@@ -78,6 +78,12 @@ protected:
     // A run's stuck intervals in the shown window (nondimensional; none before the first update).
     const Shading& stuck(std::size_t run) const;
     PlotPanel& plots() const { return m_plots; }
+    const DisplayUnits& units() const { return m_units; }
+    // Whether the window, the width, the units or the overlay changed since the last redraw (or
+    // markDirty() was called); notes them as drawn. factors(): the time factor, then v, y, p1, p2.
+    bool needsRedraw(double t0, double t1, int columns, bool overlayPressures);
+    void markDirty() { m_dirty = true; }
+    const std::array<double, PlotPanel::plotCount + 1>& factors() const { return m_factors; }
 
     // The pen of a run's series in a plot; `overlaid` is true for P2 drawn in the P1 plot.
     virtual QPen pen(std::size_t run, int plot, bool overlaid) const = 0;

@@ -118,4 +118,37 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
     }
 }
 
+void digestRecord(std::span<const double> t, std::span<const double> values, double t0, double t1, int columns,
+                  double xFactor, double yFactor, QList<QPointF>& points, Range& range)
+{
+    points.clear();
+    range = {};
+    columns = std::max(columns, 1);
+    const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
+    const std::size_t last = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t1) - t.begin());
+    const double columnTime = (t1 - t0) / columns;
+    // One column's extremes at a time, as digest() does for the samples.
+    ColumnExtremes e;
+    long column = -1;
+    for (std::size_t i = first; i < last; ++i) {
+        const double v = values[i];
+        if (std::isnan(v))
+            continue;
+        const long c = columnTime > 0 ? static_cast<long>((t[i] - t0) / columnTime) : 0;
+        if (c != column) {
+            if (column >= 0)
+                appendColumn(e, xFactor, yFactor, points, range);
+            column = c;
+            e = {t[i], v, t[i], v, i, i};
+            continue;
+        }
+        if (v < e.vMin)
+            e = {t[i], v, e.tMax, e.vMax, i, e.iMax};
+        if (v > e.vMax)
+            e = {e.tMin, e.vMin, t[i], v, e.iMin, i};
+    }
+    if (column >= 0)
+        appendColumn(e, xFactor, yFactor, points, range);
+}
+
 } // namespace hsui

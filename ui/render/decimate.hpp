@@ -109,6 +109,11 @@ inline void appendColumn(const ColumnExtremes& e, double xf, double yf, QList<QP
     extendRange(range, e.vMax * yf);
 }
 
+// A record (a measurement) as the plots show it: the values whose times fall in [t0, t1] (time
+// order; NaN values skipped), at most two points per pixel column, in display units.
+void digestRecord(std::span<const double> t, std::span<const double> values, double t0, double t1, int columns,
+                  double xFactor, double yFactor, QList<QPointF>& points, Range& range);
+
 // The samples in `pieces`, in time order (a ring buffer's window comes in two pieces); `out` keeps
 // its allocations from frame to frame.
 void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestRequest& request, Digest& out);

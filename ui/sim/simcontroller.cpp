@@ -67,6 +67,21 @@ void SimController::loadScenario(const hs::Scenario& scenario)
     ++m_parameterVersion;
     restart(m_parameters, scenario.outputStep);
     emit parametersChanged(m_parameters);
+    emit baseChanged(physicalBase());
+}
+
+hs::PhysicalBase SimController::physicalBase() const
+{
+    hs::Scenario s = m_scenario;
+    s.parameters = m_parameters;
+    return s.base();
+}
+
+void SimController::setPhysical(const hs::PhysicalBase& base, const hs::Parameters& p)
+{
+    m_scenario.physical = base;
+    setParameters(p);
+    emit baseChanged(physicalBase());
 }
 
 void SimController::setParameters(const hs::Parameters& p)

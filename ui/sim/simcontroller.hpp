@@ -59,6 +59,13 @@ public:
     std::uint64_t samplesReceived() const { return m_samplesReceived; }
     double timeScale() const { return m_timeScale; } // T_c [s]
 
+    // The physical base of the loaded scenario (its "physical" section, else the default base;
+    // bulkModulus = K1 P_s of the current parameters): the one base of the GUI's physical units,
+    // of an imported measurement's units and of a fit. A base edit (the parameter panel's
+    // Physical base group) sets it with the parameters it rescales; basesChanged() follows.
+    hs::PhysicalBase physicalBase() const;
+    void setPhysical(const hs::PhysicalBase& base, const hs::Parameters& p);
+
     // The loaded scenario with the current parameters: its own duration (or number of input
     // cycles), the base of a sweep.
     hs::Scenario studyScenario() const;
@@ -88,6 +95,7 @@ signals:
     void historyCleared();
     void frameReady();                 // new samples or status arrived this frame
     void failed(const QString& message);
+    void baseChanged(const hs::PhysicalBase& base);
 
 private:
     void drain();

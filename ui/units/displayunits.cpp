@@ -5,7 +5,16 @@
 
 namespace hsui {
 
-DisplayUnits::DisplayUnits(QObject* parent) : QObject(parent), m_scales(hs::computeScales(hs::PhysicalBase{})) {}
+DisplayUnits::DisplayUnits(QObject* parent) : QObject(parent), m_scales(hs::computeScales(m_base)) {}
+
+void DisplayUnits::setBase(const hs::PhysicalBase& base)
+{
+    if (base == m_base)
+        return;
+    m_base = base;
+    m_scales = hs::computeScales(base);
+    emit changed();
+}
 
 void DisplayUnits::setPhysical(bool physical)
 {

@@ -1,5 +1,6 @@
 // The unit system the GUI shows: nondimensional (as inside the model) or physical, with the
-// scales of the default hs::PhysicalBase (paper Table 1 and the documented defaults). One object
+// scales of the scenario's hs::PhysicalBase (SimController::physicalBase(); the default base of
+// paper Table 1 and the documented defaults when the scenario has none). One object
 // serves the parameter panel, the plots, the cursor read-out and the status bar, so that all of
 // them switch together and show the same run.
 #pragma once
@@ -31,11 +32,15 @@ public:
     double timeFactor() const { return factor(hs::PhysicalDim::Time); }
     QString timeUnit() const;
     const hs::Scales& scales() const { return m_scales; }
+    // The base the physical scales come from (changed() when it changes).
+    const hs::PhysicalBase& base() const { return m_base; }
+    void setBase(const hs::PhysicalBase& base);
 
 signals:
     void changed();
 
 private:
+    hs::PhysicalBase m_base;
     hs::Scales m_scales;
     bool m_physical = false;
 };

@@ -1,0 +1,161 @@
+// Measured data in the GUI: import, overlay and comparison (see measureddata.hpp).
+#include "measured/measureddata.hpp"
+
+#include "plot/measurementoverlay.hpp"
+#include "plot/plotpanel.hpp"
+#include "qtext.hpp"
+#include "sim/simcontroller.hpp"
+#include "units/displayunits.hpp"
+
+#include <QAction>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPointer>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <chrono>
+
+namespace hsui {
+
+MeasuredTable::MeasuredTable(const DisplayUnits& units, QWidget* parent) : QWidget(parent), m_units(units)
+{
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);
+    m_title = new QLabel(this);
+    m_title->setWordWrap(true);
+    m_table = new QTableWidget(static_cast<int>(hs::measuredCount), 3, this);
+    m_table->setHorizontalHeaderLabels({tr("points"), tr("RMS error"), tr("R\u00B2")});
+    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_table->setMaximumHeight(150);
+    layout->addWidget(m_title);
+    layout->addWidget(m_table);
+    layout->addStretch(1);
+    show(nullptr, {});
+}
+
+void MeasuredTable::show(const hs::Measurement* m, const hs::MeasurementComparison& c)
+{
+    m_title->setText(m ? tr("%1: %2 rows, compared with the recorded run at the measured times")
+                             .arg(QFileInfo(QString::fromStdString(m->source)).fileName())
+                             .arg(m->size())
+                       : tr("No measurement. File > Import measurement... reads a CSV with a t column and any of "
+                            "y, v, p1, p2 (units in brackets: t[s], y[mm], p1[bar], ...)."));
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        const auto row = static_cast<int>(k);
+        const std::string_view key = hs::measuredKey(static_cast<hs::Measured>(k));
+        const hs::SignalSpec& spec = *hs::findSignal(key);
+        m_table->setVerticalHeaderItem(row, new QTableWidgetItem(qs(key)));
+        const hs::SignalComparison& s = c.channels[k];
+        const bool shown = m && s.present;
+        const QString unit = m_units.unit(spec);
+        const QString rms = shown && s.points > 0
+                                ? formatDisplay(s.rms * m_units.factor(spec)) + (unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit)
+                                : QStringLiteral("-");
+        m_table->setItem(row, 0, new QTableWidgetItem(shown ? QString::number(s.points) : QStringLiteral("-")));
+        m_table->setItem(row, 1, new QTableWidgetItem(rms));
+        m_table->setItem(row, 2, new QTableWidgetItem(shown && s.points > 0 ? QString::number(s.r2, 'f', 4) : QStringLiteral("-")));
+    }
+}
+
+MeasuredData::MeasuredData(SimController& controller, PlotPanel& plots, const DisplayUnits& units, QObject* parent)
+    : QObject(parent), m_controller(controller), m_units(units)
+{
+    m_overlay = new MeasurementOverlay(plots, units, this);
+    m_table = new MeasuredTable(units);
+    m_import = new QAction(tr("&Import measurement..."), this);
+    m_clear = new QAction(tr("Clear &measurement"), this);
+    m_clear->setEnabled(false);
+    m_residuals = new QAction(tr("Show &residuals"), this);
+    m_residuals->setCheckable(true);
+    m_residuals->setToolTip(tr("Draw model - measured at the measured times in each plot"));
+    connect(m_clear, &QAction::triggered, this, [this] { setMeasurement(nullptr); });
+    connect(m_residuals, &QAction::toggled, this, [this, &plots](bool on) {
+        m_overlay->setShowResiduals(on);
+        plots.refreshLegend();
+        compareNow();
+    });
+    connect(&units, &DisplayUnits::changed, this, [this] { m_table->show(measurement(), m_comparison); });
+    m_sinceCompare.start();
+}
+
+MeasuredData::~MeasuredData()
+{
+    // The reading thread ends before the object it reports to.
+    if (m_reader.joinable())
+        m_reader.join();
+    if (m_table && !m_table->parent())
+        delete m_table;
+}
+
+void MeasuredData::importFile(const QString& path)
+{
+    if (m_reading.exchange(true))
+        return;
+    if (m_reader.joinable())
+        m_reader.join();
+    const hs::PhysicalBase base = m_controller.physicalBase();
+    const std::string file = path.toStdString();
+    m_reader = std::jthread([this, base, file] {
+        const auto start = std::chrono::steady_clock::now();
+        std::shared_ptr<const hs::Measurement> m;
+        QString error;
+        try {
+            m = std::make_shared<const hs::Measurement>(hs::readMeasurementFile(file, base));
+        } catch (const std::exception& e) {
+            error = QString::fromStdString(e.what());
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        QMetaObject::invokeMethod(this, [this, m, error, seconds] { finishImport(m, error, seconds); },
+                                  Qt::QueuedConnection);
+    });
+}
+
+void MeasuredData::finishImport(std::shared_ptr<const hs::Measurement> m, const QString& error, double seconds)
+{
+    m_reading = false;
+    m_readSeconds = seconds;
+    if (!m) {
+        emit importFailed(error);
+        return;
+    }
+    setMeasurement(std::move(m));
+}
+
+void MeasuredData::setMeasurement(std::shared_ptr<const hs::Measurement> m)
+{
+    m_measurement = std::move(m);
+    m_comparison = {};
+    m_overlay->setMeasurement(m_measurement);
+    m_clear->setEnabled(m_measurement != nullptr);
+    compareNow();
+    emit measurementChanged();
+}
+
+void MeasuredData::update()
+{
+    const bool changed =
+        m_controller.generation() != m_comparedGeneration || m_controller.samplesReceived() != m_comparedSamples;
+    // At most once a second, and never more than 5 % of the GUI thread's time (a long record).
+    const qint64 due = std::max<qint64>(1000, 20 * m_compareMilliseconds);
+    if (m_measurement && changed && m_sinceCompare.elapsed() >= due)
+        compareNow();
+}
+
+void MeasuredData::compareNow()
+{
+    m_sinceCompare.restart();
+    m_comparedGeneration = m_controller.generation();
+    m_comparedSamples = m_controller.samplesReceived();
+    m_comparison = m_measurement ? hs::compareToMeasurement(m_controller.historySamples(), *m_measurement)
+                                 : hs::MeasurementComparison{};
+    m_overlay->setResiduals(&m_comparison.residual);
+    m_table->show(measurement(), m_comparison);
+    m_compareMilliseconds = m_sinceCompare.elapsed();
+    emit compared();
+}
+
+} // namespace hsui
