@@ -62,6 +62,7 @@ private slots:
     void importOverlaysTheMeasurement();
     void badFileKeepsThePrevious();
     void bigImportStaysResponsive();
+    void comparisonFollowsTheRun();
 
 private:
     QTemporaryDir m_dir;
@@ -158,7 +159,7 @@ void TestGuiMeasured::importOverlaysTheMeasurement()
     QVERIFY(table->item(0, 0)->text().toInt() > 100);
     const double rms = w.measuredData().comparison().channels[0].rms;
     QVERIFY(rms > 0);
-    QVERIFY2(std::abs(table->item(0, 1)->text().section(QLatin1Char(' '), 0, 0).toDouble() / rms - 1) < 1e-5,
+    QVERIFY2(std::abs(table->item(0, 1)->text().section(QLatin1Char(' '), 0, 0).toDouble() / rms - 1) < 1e-3,
              qPrintable(table->item(0, 1)->text()));
     // In physical units the RMS is in mm.
     w.controlBar().physicalUnitsAction()->setChecked(true);
@@ -235,6 +236,20 @@ void TestGuiMeasured::bigImportStaysResponsive()
     qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms", seconds, turns,
           compareSeconds * 1e3);
     QVERIFY(compareSeconds < 2.0);
+}
+
+// While the run goes on, the comparison is made again (about once a second) and the frames go on.
+void TestGuiMeasured::comparisonFollowsTheRun()
+{
+    MainWindow w(hstest::testOptions());
+    w.show();
+    const QString file = m_dir.filePath("run.csv");
+    std::ofstream(file.toStdString()) << "t,y\n0,0\n50,1\n100,2\n";
+    QSignalSpy compared(&w.measuredData(), &hsui::MeasuredData::compared);
+    w.importMeasurementFrom(file);
+    QTRY_VERIFY_WITH_TIMEOUT(compared.count() >= 3, 10000);
+    const auto received = w.controller().samplesReceived();
+    QTRY_VERIFY(w.controller().samplesReceived() > received);
 }
 
 QTEST_MAIN(TestGuiMeasured)

@@ -126,7 +126,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     connect(m_measured, &MeasuredData::measurementChanged, this, [this] {
         if (const hs::Measurement* m = measurement())
             statusBar()->showMessage(tr("Measurement %1: %2 rows read in %3 s")
-                                         .arg(QString::fromStdString(m->source))
+                                         .arg(QFileInfo(QString::fromStdString(m->source)).fileName())
                                          .arg(m->size())
                                          .arg(m_measured->lastReadSeconds(), 0, 'f', 2),
                                      10000);

@@ -13,6 +13,7 @@
 #include <QLabel>
 #include <QPointer>
 #include <QTableWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <chrono>
@@ -28,7 +29,9 @@ MeasuredTable::MeasuredTable(const DisplayUnits& units, QWidget* parent) : QWidg
     m_table = new QTableWidget(static_cast<int>(hs::measuredCount), 3, this);
     m_table->setHorizontalHeaderLabels({tr("points"), tr("RMS error"), tr("R\u00B2")});
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_table->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+    m_table->setWordWrap(false);
     m_table->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_table->setMaximumHeight(150);
     layout->addWidget(m_title);
@@ -53,7 +56,7 @@ void MeasuredTable::show(const hs::Measurement* m, const hs::MeasurementComparis
         const bool shown = m && s.present;
         const QString unit = m_units.unit(spec);
         const QString rms = shown && s.points > 0
-                                ? formatDisplay(s.rms * m_units.factor(spec)) + (unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit)
+                                ? QString::number(s.rms * m_units.factor(spec), 'g', 4) + (unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit)
                                 : QStringLiteral("-");
         m_table->setItem(row, 0, new QTableWidgetItem(shown ? QString::number(s.points) : QStringLiteral("-")));
         m_table->setItem(row, 1, new QTableWidgetItem(rms));
@@ -141,12 +144,17 @@ void MeasuredData::update()
         m_controller.generation() != m_comparedGeneration || m_controller.samplesReceived() != m_comparedSamples;
     // At most once a second, and never more than 5 % of the GUI thread's time (a long record).
     const qint64 due = std::max<qint64>(1000, 20 * m_compareMilliseconds);
-    if (m_measurement && changed && m_sinceCompare.elapsed() >= due)
-        compareNow();
+    // Later, not here: a frame runs while the controller holds the history still, and the
+    // comparison takes the history in time order (SimController::historySamples).
+    if (m_measurement && changed && m_sinceCompare.elapsed() >= due && !m_comparePending) {
+        m_comparePending = true;
+        QTimer::singleShot(0, this, &MeasuredData::compareNow);
+    }
 }
 
 void MeasuredData::compareNow()
 {
+    m_comparePending = false;
     m_sinceCompare.restart();
     m_comparedGeneration = m_controller.generation();
     m_comparedSamples = m_controller.samplesReceived();

@@ -66,7 +66,8 @@ public:
     void setMeasurement(std::shared_ptr<const hs::Measurement> m);
     // The last comparison with the recorded run (refreshed by update()).
     const hs::MeasurementComparison& comparison() const { return m_comparison; }
-    // Each frame: compare anew when due (at most once a second, when something changed).
+    // Each frame: compare anew when due (at most once a second, when something changed), soon
+    // after the frame. compareNow() compares at once: never from within a frame (frameReady).
     void update();
     void compareNow();
 
@@ -100,6 +101,7 @@ private:
     double m_readSeconds = 0;
     QElapsedTimer m_sinceCompare;
     qint64 m_compareMilliseconds = 0; // the last comparison's wall time
+    bool m_comparePending = false;
     std::uint64_t m_comparedGeneration = 0;
     std::uint64_t m_comparedSamples = 0;
 };
