@@ -77,6 +77,10 @@ int main(int argc, char** argv)
         parser.addHelpOption();
         parser.addVersionOption();
         const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Start this preset."), QStringLiteral("NAME"));
+        const QCommandLineOption scenarioFile(QStringLiteral("scenario"), QStringLiteral("Start this scenario file."),
+                                              QStringLiteral("FILE"));
+        const QCommandLineOption measured(QStringLiteral("measured"), QStringLiteral("Import this measurement (CSV)."),
+                                          QStringLiteral("FILE"));
         const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Speed, times real time."), QStringLiteral("X"));
         const QCommandLineOption maxSpeed(QStringLiteral("max-speed"), QStringLiteral("Run as fast as possible."));
         const QCommandLineOption physical(QStringLiteral("physical"), QStringLiteral("Physical units."));
@@ -87,7 +91,7 @@ int main(int argc, char** argv)
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
         // The docks by object name (mainwindow.cpp).
         const QStringList views{QStringLiteral("servo"), QStringLiteral("cursor"), QStringLiteral("friction"), QStringLiteral("study"),
-                                QStringLiteral("parameters")};
+                                QStringLiteral("parameters"), QStringLiteral("measured")};
         const QCommandLineOption view(QStringLiteral("view"), QStringLiteral("Bring a view to the front: %1.").arg(views.join(QStringLiteral(", "))),
                                       QStringLiteral("NAME"));
         const QCommandLineOption viewImage(QStringLiteral("view-image"),
@@ -99,7 +103,8 @@ int main(int argc, char** argv)
             QStringLiteral("seek-event"),
             QStringLiteral("Run to the N-th event of a kind (%1), then pause on its exact instant.").arg(hsui::eventKindList()),
             QStringLiteral("KIND:N"));
-        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage, seek, seekEvent});
+        parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
+                           viewImage, seek, seekEvent});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -156,6 +161,10 @@ int main(int argc, char** argv)
         hsui::MainWindow mainWindow;
         if (parser.isSet(preset) && !mainWindow.loadPreset(parser.value(preset)))
             return 2;
+        if (parser.isSet(scenarioFile) && !mainWindow.openScenarioFile(parser.value(scenarioFile)))
+            return 2;
+        if (parser.isSet(measured))
+            mainWindow.importMeasurementFrom(parser.value(measured));
         if (parser.isSet(speed))
             mainWindow.controlBar().setSpeed(numbers.at(QStringLiteral("speed")));
         if (parser.isSet(maxSpeed))

@@ -216,6 +216,11 @@ std::string readParameters(const Json& object, Parameters& p)
         if (!error.empty())
             return error;
     }
+    return {};
+}
+
+std::string validateParameters(const Parameters& p)
+{
     const std::vector<std::string> problems = validate(p);
     std::string joined;
     for (const auto& problem : problems)

@@ -38,8 +38,10 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
 std::string readNumber(const Json& value, std::string_view key, double lo, double hi, std::string_view unit,
                        double& out);
 // One entry of a "parameters" object through the table, and the whole object (every key known,
-// every value in range, then the whole set validated).
+// every value in range); then the rules of the whole set (validate(), one line), checked after
+// everything that sets parameters (a scenario's physical section) has been read.
 std::string readParameter(Parameters& p, const ParamSpec& spec, const Json& value);
 std::string readParameters(const Json& object, Parameters& p);
+std::string validateParameters(const Parameters& p);
 
 } // namespace hs
