@@ -18,6 +18,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+# NLopt (Debian's libnlopt-cxx-dev: nlopt.hpp and NLopt::nlopt_cxx), for the fit (model/fit.cpp).
+# Debian ships two NLoptConfig.cmake (cmake/nlopt and cmake/nlopt_cxx); either target carries the
+# C API that nlopt.hpp wraps inline.
+find_package(NLopt 2.7 REQUIRED CONFIG)
+if(TARGET NLopt::nlopt_cxx)
+  set(HS_NLOPT NLopt::nlopt_cxx)
+else()
+  set(HS_NLOPT NLopt::nlopt)
+endif()
 set(HS_QT_COMPONENTS Core Gui Svg Test) # Gui and Svg for the headless figures (ui/render)
 if(HYDROSERVO_BUILD_GUI)
   list(APPEND HS_QT_COMPONENTS Widgets Charts)

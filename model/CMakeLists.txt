@@ -17,12 +17,13 @@ add_library(hs_model STATIC
   study.cpp study.hpp
   study_io.cpp study_io.hpp
   measurement.cpp measurement.hpp
+  fit.cpp fit.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Boost (Odeint, Math) and Eigen are used inside model/ only: no public header includes them.
+# Boost (Odeint, Math), Eigen and NLopt are used inside model/ only: no public header includes them.
 target_link_libraries(hs_model
   PUBLIC Threads::Threads
-  PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json hs_warnings)
+  PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json ${HS_NLOPT} hs_warnings)
 # Boost 1.74's ublas (under odeint's rosenbrock4) calls std::allocator::construct, gone in C++20:
 # its one file is compiled as C++17 (stiff_stepper.hpp).
 set_source_files_properties(stiff_stepper.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")

@@ -25,9 +25,8 @@ constexpr double twoPi = 2.0 * std::numbers::pi;
 
 bool isCancelled(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
 
-// Run job(i) for every i in [0, n) on worker threads. job returns false when it was cancelled.
-// Returns the number of jobs that finished; an exception inside a job ends the study with its
-// message in `failure`.
+} // namespace
+
 std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
                           std::string& failure)
 {
@@ -113,6 +112,8 @@ std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std:
     threads.clear();
     return done;
 }
+
+namespace {
 
 // One sweep run, in chunks of a thousand output steps so that a cancel is seen soon (runScenario:
 // the same samples as one runTo(duration)). Returns false when cancelled.

@@ -131,6 +131,13 @@ struct StudyOptions {
     const std::atomic<bool>* cancel = nullptr; // optional; true stops the study soon
 };
 
+// Run job(i) for every i in [0, n) on up to options.workers threads (the runs of a sweep, of a
+// frequency response, the Jacobian columns of a fit). job returns false when it was cancelled.
+// Returns the number of jobs that finished; an exception inside a job ends the study with its
+// message in `failure`. options.progress is called on the calling thread.
+std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
+                          std::string& failure);
+
 // One run of a sweep.
 struct SweepRun {
     std::size_t index = 0;          // position in the list of values

@@ -12,6 +12,8 @@ packages=(
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libgl1-mesa-dev
   # Libraries of the model, the scenario files and the benchmarks.
   libeigen3-dev libboost-dev libboost-math-dev nlohmann-json3-dev libbenchmark-dev
+  # The fit's optimiser (model/fit.cpp): nlopt.hpp and libnlopt_cxx.
+  libnlopt-cxx-dev
   # At run time, GUI and figures. Debian 12 has the xcb and offscreen platform plugins in
   # libqt6gui6 (which depends on the xcb and xkbcommon libraries); qt6-qpa-plugins holds the others
   # and is named so the platform plugins are there whichever package carries them. A font:

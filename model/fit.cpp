@@ -1,0 +1,766 @@
+// Fitting parameters to a measurement (see fit.hpp for the residuals, the coordinates, the two
+// NLopt stages and the statistics at the optimum).
+#include "fit.hpp"
+
+#include "parameters.hpp"
+#include "study.hpp"
+
+#include <Eigen/Dense>
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+namespace hs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A value this close to 0 or 1 in x is on its bound.
+constexpr double kOnBound = 1e-6;
+
+struct NamedGlobal {
+    FitGlobal value;
+    std::string_view name;
+};
+struct NamedLocal {
+    FitLocal value;
+    std::string_view name;
+};
+#define HS_FIT_ROW_G(name, text) NamedGlobal{FitGlobal::name, text},
+#define HS_FIT_ROW_L(name, text) NamedLocal{FitLocal::name, text},
+constexpr NamedGlobal kGlobals[] = {HS_FIT_GLOBALS(HS_FIT_ROW_G)};
+constexpr NamedLocal kLocals[] = {HS_FIT_LOCALS(HS_FIT_ROW_L)};
+#undef HS_FIT_ROW_G
+#undef HS_FIT_ROW_L
+
+// One coordinate of the search: a parameter (or the excess of stiction over coulomb) on [lo, hi].
+struct Coordinate {
+    const ParamSpec* spec = nullptr;
+    double lo = 0, hi = 0;   // of u: the parameter's value, or the excess
+    bool logScale = false;
+    bool excess = false;     // u = stiction - coulomb
+    FitBounds shown;         // the bounds of the parameter itself (for the report)
+    double initial = 0;      // the parameter's start value
+    double x0 = 0;           // the start in [0, 1]
+
+    double toU(double x) const
+    {
+        x = std::clamp(x, 0.0, 1.0);
+        return logScale ? lo * std::exp(x * std::log(hi / lo)) : lo + x * (hi - lo);
+    }
+    double toX(double u) const
+    {
+        const double x = logScale ? std::log(u / lo) / std::log(hi / lo) : (u - lo) / (hi - lo);
+        return std::clamp(x, 0.0, 1.0);
+    }
+};
+
+// Everything a fit needs, checked: the coordinates, the weights, the scenario of every run.
+struct Plan {
+    std::vector<Coordinate> coords;
+    std::array<double, measuredCount> weights{};
+    Scenario base;       // duration = the measurement's end, output step fine enough
+    std::vector<std::string> warnings;
+    std::string error;
+};
+
+std::string joinChoices(const ParamSpec& spec)
+{
+    std::string s;
+    for (std::string_view c : spec.choices)
+        s += (s.empty() ? "" : "|") + std::string(c);
+    return s;
+}
+
+std::string boundsText(FitBounds b)
+{
+    return formatNumber(b.lo) + ":" + formatNumber(b.hi);
+}
+
+double medianSpacing(const std::vector<double>& t)
+{
+    std::vector<double> d;
+    d.reserve(t.size());
+    for (std::size_t i = 1; i < t.size(); ++i)
+        d.push_back(t[i] - t[i - 1]);
+    if (d.empty())
+        return 0;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+}
+
+Plan makePlan(const FitProblem& problem)
+{
+    Plan plan;
+    auto fail = [&](std::string message) {
+        plan.error = std::move(message);
+        return plan;
+    };
+    const Measurement& m = problem.measurement;
+    const FitOptions& o = problem.options;
+    const Parameters& start = problem.start.parameters;
+
+    // The keys: known, numeric, each once, not too many.
+    if (problem.keys.empty())
+        return fail("no parameters to fit: name at least one numeric key of the parameter table (see --list-params), "
+                    "e.g. coulomb,stiction,viscous");
+    if (problem.keys.size() > static_cast<std::size_t>(kMaxFitParameters))
+        return fail(std::to_string(problem.keys.size()) + " parameters to fit: at most " +
+                    std::to_string(kMaxFitParameters) + " at a time");
+    std::vector<const ParamSpec*> specs;
+    for (const std::string& key : problem.keys) {
+        const ParamSpec* spec = findParameter(key);
+        if (!spec)
+            return fail("unknown parameter '" + key + "' to fit (see --list-params for the keys)");
+        if (spec->isChoice())
+            return fail("'" + key + "' is a choice (" + joinChoices(*spec) +
+                        "), not a number: it cannot be fitted (set it with --set " + key + "=...)");
+        if (std::find(specs.begin(), specs.end(), spec) != specs.end())
+            return fail("parameter '" + key + "' named twice in the keys to fit");
+        specs.push_back(spec);
+    }
+    if (const auto problems = validate(start); !problems.empty())
+        return fail("the start scenario is invalid: " + problems.front());
+
+    // The bounds: for fitted keys, inside the table's range, LO < HI.
+    std::vector<FitBounds> bounds;
+    for (const ParamSpec* spec : specs)
+        bounds.push_back({spec->minimum, spec->maximum});
+    for (const auto& [key, b] : problem.bounds) {
+        const auto it = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec* s) { return s->key == key; });
+        if (it == specs.end())
+            return fail("bounds given for '" + key + "', which is not among the parameters to fit (add it to them, or "
+                        "drop its bounds)");
+        const ParamSpec& spec = **it;
+        if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo < b.hi))
+            return fail("bounds of " + key + " " + boundsText(b) + ": need finite LO < HI");
+        if (b.lo < spec.minimum || b.hi > spec.maximum)
+            return fail("bounds of " + key + " " + boundsText(b) + ": must lie inside the table's range " +
+                        rangeText(spec));
+        bounds[static_cast<std::size_t>(it - specs.begin())] = b;
+    }
+
+    // Coulomb and stiction: stiction >= coulomb by construction (fit.hpp).
+    const ParamSpec& coulombSpec = specOf(&Parameters::coulomb);
+    const ParamSpec& stictionSpec = specOf(&Parameters::stiction);
+    const auto indexOf = [&](const ParamSpec& s) -> std::ptrdiff_t {
+        const auto it = std::find(specs.begin(), specs.end(), &s);
+        return it == specs.end() ? -1 : it - specs.begin();
+    };
+    const std::ptrdiff_t ic = indexOf(coulombSpec), is = indexOf(stictionSpec);
+    if (ic >= 0 && is >= 0) {
+        const FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
+        const FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        if (bc.hi > bs.hi)
+            return fail("bounds of coulomb " + boundsText(bc) + " reach above those of stiction " + boundsText(bs) +
+                        ": stiction >= coulomb needs coulomb's HI <= stiction's HI");
+    } else if (ic >= 0) {
+        FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
+        bc.hi = std::min(bc.hi, start.stiction);
+        if (!(bc.lo < bc.hi))
+            return fail("bounds of coulomb: with stiction fixed at " + formatNumber(start.stiction) +
+                        " (stiction >= coulomb) no room is left above LO " + formatNumber(bc.lo) +
+                        "; fit stiction too, or lower coulomb's LO");
+    } else if (is >= 0) {
+        FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        bs.lo = std::max(bs.lo, start.coulomb);
+        if (!(bs.lo < bs.hi))
+            return fail("bounds of stiction: with coulomb fixed at " + formatNumber(start.coulomb) +
+                        " (stiction >= coulomb) no room is left below HI " + formatNumber(bs.hi) +
+                        "; fit coulomb too, or raise stiction's HI");
+    }
+
+    // The coordinates and the start point.
+    for (std::size_t j = 0; j < specs.size(); ++j) {
+        Coordinate c;
+        c.spec = specs[j];
+        c.shown = bounds[j];
+        c.initial = getValue(start, *specs[j]);
+        c.excess = static_cast<std::ptrdiff_t>(j) == is && ic >= 0;
+        double u = c.initial;
+        if (c.excess) {
+            c.lo = 0;
+            c.hi = bounds[j].hi - bounds[static_cast<std::size_t>(ic)].lo;
+            u = c.initial - start.coulomb;
+        } else {
+            c.lo = bounds[j].lo;
+            c.hi = bounds[j].hi;
+            c.logScale = c.lo > 0 && c.hi / c.lo >= kLogSpan;
+        }
+        if (c.initial < c.shown.lo || c.initial > c.shown.hi)
+            plan.warnings.push_back("the start " + std::string(c.spec->key) + " = " + formatNumber(c.initial) +
+                                    " lies outside its bounds " + boundsText(c.shown) + ": started at the nearest bound");
+        c.x0 = c.toX(std::clamp(u, c.lo, c.hi));
+        plan.coords.push_back(c);
+    }
+
+    // The signals and their weights.
+    if (m.size() < 2)
+        return fail("the measurement has " + std::to_string(m.size()) + " rows: a fit needs at least two times");
+    int matched = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const auto signal = static_cast<Measured>(k);
+        const std::string name(measuredKey(signal));
+        const std::optional<double>& w = problem.weights[k];
+        if (w && (!std::isfinite(*w) || *w < 0))
+            return fail("weight of " + name + " " + formatNumber(*w) + ": must be a finite number >= 0 (0: not matched)");
+        if (w && *w > 0 && !m.has(signal))
+            return fail("weight given for " + name + ", which the measurement " + m.source +
+                        " does not have (its signals are the columns y, v, p1, p2 it holds)");
+        if (!m.has(signal) || (w && *w == 0))
+            continue;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (double value : m.of(signal))
+            if (std::isfinite(value)) {
+                lo = std::min(lo, value);
+                hi = std::max(hi, value);
+            }
+        if (!(hi >= lo))
+            return fail("signal " + name + " of the measurement has no values: give it weight 0");
+        if (w)
+            plan.weights[k] = *w;
+        else if (hi > lo)
+            plan.weights[k] = 1.0 / (hi - lo);
+        else
+            return fail("signal " + name + " of the measurement is constant (range 0): give it an explicit weight, or 0");
+        ++matched;
+    }
+    if (matched == 0)
+        return fail("no signals to match: the measurement must hold at least one of y, v, p1, p2 with a weight > 0");
+
+    // The options.
+    if (o.maxEvaluations < 1 || o.maxEvaluations > kMaxFitEvaluations)
+        return fail("maximum evaluations " + std::to_string(o.maxEvaluations) + ": must be in [1, " +
+                    std::to_string(kMaxFitEvaluations) + "]");
+    if (!(o.maxSeconds > 0) || !std::isfinite(o.maxSeconds))
+        return fail("maximum time " + formatNumber(o.maxSeconds) + " s: must be a finite number > 0");
+    if (!(o.globalShare >= 0 && o.globalShare <= 1))
+        return fail("global share " + formatNumber(o.globalShare) + ": must be in [0, 1]");
+    if (!(o.xTolerance > 0 && o.xTolerance < 0.1) || !(o.costTolerance >= 0 && o.costTolerance < 1))
+        return fail("tolerances: the x tolerance must be in (0, 0.1) and the cost tolerance in [0, 1)");
+    if (!(o.jacobianStep > 0 && o.jacobianStep <= 0.1))
+        return fail("Jacobian step " + formatNumber(o.jacobianStep) + ": must be in (0, 0.1]");
+
+    // The runs: from t = 0 to the measurement's end, sampled at least as finely as it.
+    plan.base = problem.start;
+    plan.base.family = {};
+    if (!(m.t.back() > 0))
+        return fail("the measurement ends at t = " + formatNumber(m.t.back()) +
+                    ": the runs start at t = 0, so its times must reach past 0");
+    plan.base.duration = m.t.back();
+    plan.base.cycles = 0;
+    const double spacing = medianSpacing(m.t);
+    plan.base.outputStep = std::min(problem.start.effectiveOutputStep(), spacing > 0 ? spacing : kMaxOutputStep);
+    if (std::string e = checkRunLength(plan.base); !e.empty())
+        return fail("the runs over the measurement's span: " + e);
+    return plan;
+}
+
+// Apply x (the search's coordinates) to a parameter set.
+Parameters parametersAt(const Plan& plan, std::span<const double> x)
+{
+    Parameters p = plan.base.parameters;
+    for (std::size_t j = 0; j < plan.coords.size(); ++j)
+        if (!plan.coords[j].excess)
+            setValue(p, *plan.coords[j].spec, plan.coords[j].toU(x[j]));
+    for (std::size_t j = 0; j < plan.coords.size(); ++j)
+        if (plan.coords[j].excess) {
+            const Coordinate& c = plan.coords[j];
+            p.stiction = std::clamp(p.coulomb + c.toU(x[j]), std::max(c.shown.lo, p.coulomb), c.shown.hi);
+        }
+    return p;
+}
+
+// The parameters' own values at x (stiction, not its excess).
+std::vector<double> valuesAt(const Plan& plan, std::span<const double> x)
+{
+    const Parameters p = parametersAt(plan, x);
+    std::vector<double> v;
+    for (const Coordinate& c : plan.coords)
+        v.push_back(getValue(p, *c.spec));
+    return v;
+}
+
+struct Trial {
+    bool ok = false;         // the run finished (else: failed or refused; cost = kFailedCost)
+    bool cancelled = false;
+    double cost = kFailedCost;
+    std::vector<double> residuals; // weighted, per matched signal, NaN where not compared
+    std::vector<Sample> run;
+    MeasurementComparison comparison;
+};
+
+Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x, const std::atomic<bool>* cancel,
+                    bool keepRun = false)
+{
+    Trial e;
+    Scenario s = plan.base;
+    s.parameters = parametersAt(plan, x);
+    if (!validate(s.parameters).empty())
+        return e;
+    RunOptions options;
+    options.recordEvents = false;
+    options.cancel = cancel;
+    RunOutcome outcome = runScenario(s, options);
+    if (outcome.status == AdvanceStatus::Cancelled) {
+        e.cancelled = true;
+        return e;
+    }
+    if (!outcome.ok())
+        return e;
+    e.comparison = compareToMeasurement(outcome.samples, m);
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        if (plan.weights[k] == 0)
+            continue;
+        for (double r : e.comparison.residual[k]) {
+            const double wr = plan.weights[k] * r;
+            e.residuals.push_back(wr);
+            if (std::isfinite(wr)) {
+                sum += wr * wr;
+                ++n;
+            }
+        }
+    }
+    if (n == 0)
+        return e;
+    e.ok = true;
+    e.cost = sum / static_cast<double>(n);
+    if (keepRun)
+        e.run = std::move(outcome.samples);
+    return e;
+}
+
+// The state of one search: the best point, the history, the stop conditions.
+struct Search {
+    const Plan* plan = nullptr;
+    const Measurement* measurement = nullptr;
+    const FitProgress* progress = nullptr;
+    Clock::time_point deadline;
+    std::atomic<bool> stop{false};
+    std::atomic<bool> timeUp{false}; // set by the watchdog at the deadline (or between evaluations)
+    bool cancelled = false;
+    nlopt::opt* opt = nullptr;
+    std::vector<double> bestX;
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<double> history;
+    int evaluations = 0;
+};
+
+double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*/, void* data)
+{
+    Search& s = *static_cast<Search*>(data);
+    if (s.stop.load()) {
+        s.opt->force_stop();
+        return s.best;
+    }
+    // BOBYQA may step a rounding error outside the box: evaluate the nearest point inside.
+    std::vector<double> x(xIn, xIn + n);
+    for (double& v : x)
+        v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.5;
+    const Trial e = evaluate(*s.plan, *s.measurement, x, &s.stop);
+    if (e.cancelled) {
+        s.opt->force_stop();
+        return s.best;
+    }
+    ++s.evaluations;
+    if (e.cost < s.best) {
+        s.best = e.cost;
+        s.bestX = x;
+    }
+    s.history.push_back(s.best);
+    if (s.progress && *s.progress && !(*s.progress)(s.evaluations, s.best)) {
+        s.cancelled = true;
+        s.stop = true;
+    }
+    if (Clock::now() >= s.deadline) {
+        s.timeUp = true;
+        s.stop = true;
+    }
+    if (s.stop.load())
+        s.opt->force_stop();
+    return e.cost;
+}
+
+std::string resultName(nlopt::result r)
+{
+    switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "cost target reached";
+    case nlopt::FTOL_REACHED: return "cost tolerance reached";
+    case nlopt::XTOL_REACHED: return "x tolerance reached";
+    case nlopt::MAXEVAL_REACHED: return "evaluation budget used";
+    case nlopt::MAXTIME_REACHED: return "time limit reached";
+    case nlopt::ROUNDOFF_LIMITED: return "roundoff-limited (the best point is kept)";
+    case nlopt::FORCED_STOP: return "stopped";
+    default: return "failed";
+    }
+}
+
+// One NLopt stage from s.bestX (or x0) with `budget` evaluations. Returns how it ended.
+nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o, double initialStep,
+                       std::string& failure)
+{
+    const auto n = static_cast<unsigned>(s.bestX.size());
+    nlopt::opt opt(algorithm, n);
+    s.opt = &opt;
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_min_objective(objective, &s);
+    opt.set_maxeval(std::max(1, budget));
+    const double left = std::chrono::duration<double>(s.deadline - Clock::now()).count();
+    opt.set_maxtime(std::max(left, 1e-3));
+    opt.set_xtol_abs(o.xTolerance);
+    opt.set_ftol_rel(o.costTolerance);
+    if (initialStep > 0)
+        opt.set_initial_step(initialStep);
+    std::vector<double> x = s.bestX;
+    double f = 0;
+    nlopt::result r = nlopt::FAILURE;
+    try {
+        r = opt.optimize(x, f);
+    } catch (const nlopt::roundoff_limited&) {
+        r = nlopt::ROUNDOFF_LIMITED;
+    } catch (const nlopt::forced_stop&) {
+        r = nlopt::FORCED_STOP;
+    } catch (const std::exception& e) {
+        failure = e.what();
+        r = nlopt::FAILURE;
+    }
+    s.opt = nullptr;
+    return r;
+}
+
+// The Jacobian of the weighted residuals with respect to u (the coordinates' own units), by
+// central differences in x (one-sided at a bound), the 2p runs in parallel. Rows where a residual
+// is not finite are dropped; returns false when a run failed.
+bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double>& x, const std::vector<double>& r0,
+                const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations)
+{
+    const std::size_t p = x.size();
+    std::vector<Trial> runs(2 * p);
+    std::vector<std::array<double, 2>> xs(p);
+    for (std::size_t j = 0; j < p; ++j) {
+        const double h = o.jacobianStep;
+        xs[j] = {std::min(1.0, x[j] + h), std::max(0.0, x[j] - h)};
+        if (xs[j][0] - xs[j][1] < h) // pinned at a bound on both sides: cannot happen for h < 0.5
+            return false;
+    }
+    StudyOptions study;
+    study.workers = o.threads;
+    std::string failure;
+    runInParallel(
+        2 * p, study,
+        [&](std::size_t i) {
+            std::vector<double> xi = x;
+            xi[i / 2] = xs[i / 2][i % 2];
+            runs[i] = evaluate(plan, m, xi, nullptr);
+            return true;
+        },
+        failure);
+    evaluations += static_cast<int>(2 * p);
+    for (const Trial& e : runs)
+        if (!e.ok || e.residuals.size() != r0.size())
+            return false;
+    jacobian.clear();
+    residuals.clear();
+    for (std::size_t i = 0; i < r0.size(); ++i) {
+        bool finite = std::isfinite(r0[i]);
+        for (const Trial& e : runs)
+            finite = finite && std::isfinite(e.residuals[i]);
+        if (!finite)
+            continue;
+        residuals.push_back(r0[i]);
+        for (std::size_t j = 0; j < p; ++j) {
+            const Coordinate& c = plan.coords[j];
+            const double du = c.toU(xs[j][0]) - c.toU(xs[j][1]);
+            jacobian.push_back((runs[2 * j].residuals[i] - runs[2 * j + 1].residuals[i]) / du);
+        }
+    }
+    return !residuals.empty();
+}
+
+} // namespace
+
+std::string_view fitGlobalName(FitGlobal g)
+{
+    for (const auto& row : kGlobals)
+        if (row.value == g)
+            return row.name;
+    return "?";
+}
+
+std::string_view fitLocalName(FitLocal l)
+{
+    for (const auto& row : kLocals)
+        if (row.value == l)
+            return row.name;
+    return "?";
+}
+
+std::optional<FitGlobal> findFitGlobal(std::string_view name)
+{
+    for (const auto& row : kGlobals)
+        if (row.name == name)
+            return row.value;
+    return std::nullopt;
+}
+
+std::optional<FitLocal> findFitLocal(std::string_view name)
+{
+    for (const auto& row : kLocals)
+        if (row.name == name)
+            return row.value;
+    return std::nullopt;
+}
+
+std::string checkFitProblem(const FitProblem& problem)
+{
+    return makePlan(problem).error;
+}
+
+LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
+                                              std::span<const double> residuals)
+{
+    LeastSquaresStatistics out;
+    const std::size_t n = residuals.size();
+    out.covariance.assign(p, std::vector<double>(p, kNaN));
+    out.correlation.assign(p, std::vector<double>(p, kNaN));
+    out.stdErrors.assign(p, kNaN);
+    if (p == 0 || n <= p || jacobian.size() != n * p) {
+        out.singular = true;
+        return out;
+    }
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+        jacobian.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
+    const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), static_cast<Eigen::Index>(n));
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    // Scaled to a unit diagonal, so that the singularity test does not depend on the units.
+    const Eigen::VectorXd d = JtJ.diagonal().cwiseSqrt();
+    if ((d.array() <= 0).any() || !d.allFinite()) {
+        out.singular = true;
+        return out;
+    }
+    const Eigen::MatrixXd A = d.cwiseInverse().asDiagonal() * JtJ * d.cwiseInverse().asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
+    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= 1e-12 * eig.eigenvalues().maxCoeff()) {
+        out.singular = true;
+        return out;
+    }
+    const double s2 = r.squaredNorm() / static_cast<double>(n - p);
+    const Eigen::MatrixXd Ainv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+                                 eig.eigenvectors().transpose();
+    const Eigen::MatrixXd cov = s2 * d.cwiseInverse().asDiagonal() * Ainv * d.cwiseInverse().asDiagonal();
+    for (std::size_t i = 0; i < p; ++i)
+        out.stdErrors[i] = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+    for (std::size_t i = 0; i < p; ++i)
+        for (std::size_t j = 0; j < p; ++j) {
+            const double c = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+            out.covariance[i][j] = c;
+            out.correlation[i][j] = c / (out.stdErrors[i] * out.stdErrors[j]);
+        }
+    return out;
+}
+
+BoundsText parseBoundsText(std::string_view text)
+{
+    BoundsText out;
+    const auto eq = text.find('=');
+    const auto colon = text.find(':', eq == std::string_view::npos ? 0 : eq);
+    if (eq == std::string_view::npos || eq == 0 || colon == std::string_view::npos) {
+        out.error = "'" + std::string(text) + "': expected KEY=LO:HI (e.g. mass=0.2:2)";
+        return out;
+    }
+    out.key = std::string(text.substr(0, eq));
+    const auto number = [&](std::string_view s, double& v) {
+        const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
+    };
+    const std::string_view lo = text.substr(eq + 1, colon - eq - 1), hi = text.substr(colon + 1);
+    if (!number(lo, out.bounds.lo) || !number(hi, out.bounds.hi))
+        out.error = "'" + std::string(text) + "': LO and HI must be numbers (KEY=LO:HI, e.g. mass=0.2:2)";
+    else if (!(out.bounds.lo < out.bounds.hi))
+        out.error = "'" + std::string(text) + "': LO must be below HI";
+    return out;
+}
+
+FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progress)
+{
+    const Clock::time_point started = Clock::now();
+    FitResult result;
+    Plan plan = makePlan(problem);
+    if (!plan.error.empty()) {
+        result.error = plan.error;
+        return result;
+    }
+    const FitOptions& o = problem.options;
+    const Measurement& m = problem.measurement;
+    const std::size_t p = plan.coords.size();
+    result.weights = plan.weights;
+    result.warnings = plan.warnings;
+
+    // The start point.
+    Search s;
+    s.plan = &plan;
+    s.measurement = &m;
+    s.progress = &progress;
+    s.deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.maxSeconds));
+    std::vector<double> x0;
+    for (const Coordinate& c : plan.coords)
+        x0.push_back(c.x0);
+    s.bestX = x0;
+    // The watchdog: at the deadline it stops the run in progress (SimulatorOptions::cancel).
+    std::mutex watchMutex;
+    std::condition_variable watchWake;
+    bool searchDone = false;
+    std::jthread watchdog([&] {
+        std::unique_lock lock(watchMutex);
+        if (!watchWake.wait_until(lock, s.deadline, [&] { return searchDone; })) {
+            s.timeUp = true;
+            s.stop = true;
+        }
+    });
+    {
+        const Trial e0 = evaluate(plan, m, x0, &s.stop);
+        ++s.evaluations;
+        s.best = e0.cost;
+        s.history.push_back(s.best);
+        result.initialCost = e0.cost;
+        if (progress && !progress(s.evaluations, s.best))
+            s.cancelled = true;
+    }
+
+    // The global stage, then the local one from the best point found.
+    nlopt::srand(o.seed);
+    std::string failure;
+    std::string message;
+    const int globalBudget = static_cast<int>(std::lround(o.globalShare * o.maxEvaluations));
+    if (o.global != FitGlobal::None && globalBudget > 0 && !s.cancelled) {
+        const nlopt::algorithm a = o.global == FitGlobal::Crs2 ? nlopt::GN_CRS2_LM : nlopt::GN_DIRECT_L;
+        const nlopt::result r = runStage(s, a, globalBudget, o, 0, failure);
+        result.globalEvaluations = s.evaluations - 1;
+        message = "global stage (" + std::string(fitGlobalName(o.global)) + "): " + resultName(r) + " after " +
+                  std::to_string(result.globalEvaluations) + " evaluations";
+    }
+    bool converged = false;
+    const int localBudget = o.maxEvaluations - s.evaluations;
+    if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && localBudget > 0 && failure.empty()) {
+        const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
+        const int before = s.evaluations;
+        const double step = o.global != FitGlobal::None ? 0.02 : 0.05;
+        const nlopt::result r = runStage(s, a, localBudget, o, step, failure);
+        converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
+                    r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
+        message += (message.empty() ? "" : "; ") + std::string("local stage (") + std::string(fitLocalName(o.local)) +
+                   "): " + resultName(r) + " after " + std::to_string(s.evaluations - before) + " evaluations";
+    }
+    {
+        const std::lock_guard lock(watchMutex);
+        searchDone = true;
+    }
+    watchWake.notify_all();
+    watchdog.join();
+    if (!failure.empty())
+        result.warnings.push_back("NLopt failed: " + failure + " (the best point so far is reported)");
+    if (s.cancelled)
+        message += (message.empty() ? "" : "; ") + std::string("cancelled");
+    else if (s.timeUp)
+        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
+                                  " s ran out before the search converged");
+    else if (!converged && s.evaluations >= o.maxEvaluations)
+        result.warnings.push_back("the budget of " + std::to_string(o.maxEvaluations) +
+                                  " evaluations ran out before the search converged");
+    result.converged = converged && !s.cancelled && !s.timeUp;
+    result.cancelled = s.cancelled;
+    result.message = message;
+    result.history = std::move(s.history);
+
+    // The best point: its run, the Jacobian there and the statistics.
+    const Trial best = evaluate(plan, m, s.bestX, nullptr, true);
+    ++s.evaluations;
+    result.cost = best.cost;
+    result.fitted = problem.start;
+    result.fitted.parameters = parametersAt(plan, s.bestX);
+    result.run = best.run;
+    result.comparison = best.comparison;
+    const std::vector<double> values = valuesAt(plan, s.bestX);
+    LeastSquaresStatistics stats;
+    stats.singular = true;
+    std::vector<double> jacobian, residuals;
+    int evaluations = s.evaluations;
+    if (best.ok && !s.cancelled) {
+        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations)) {
+            stats = leastSquaresStatistics(jacobian, p, residuals);
+            result.residuals = residuals.size();
+        } else {
+            result.warnings.push_back("a run of the Jacobian failed: no standard errors");
+        }
+    }
+    if (!best.ok)
+        result.warnings.push_back("the run at the best point failed: no fit");
+    result.evaluations = evaluations;
+
+    // Carry the covariance from the excess coordinate to stiction: stiction = coulomb + e.
+    if (!stats.singular) {
+        Eigen::MatrixXd T = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+        Eigen::MatrixXd C(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+        for (std::size_t i = 0; i < p; ++i)
+            for (std::size_t j = 0; j < p; ++j)
+                C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = stats.covariance[i][j];
+        for (std::size_t j = 0; j < p; ++j)
+            if (plan.coords[j].excess)
+                for (std::size_t i = 0; i < p; ++i)
+                    if (plan.coords[i].spec->member == &Parameters::coulomb)
+                        T(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = 1;
+        const Eigen::MatrixXd Cv = T * C * T.transpose();
+        for (std::size_t i = 0; i < p; ++i)
+            stats.stdErrors[i] = std::sqrt(Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+        for (std::size_t i = 0; i < p; ++i)
+            for (std::size_t j = 0; j < p; ++j)
+                stats.correlation[i][j] = Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) /
+                                          (stats.stdErrors[i] * stats.stdErrors[j]);
+    } else if (best.ok && !s.cancelled && result.residuals > 0) {
+        result.warnings.push_back("J^T J is singular at the optimum: some fitted parameter does not change the matched "
+                                  "signals (no standard errors)");
+    }
+    result.correlation = stats.correlation;
+
+    // The report per parameter and the warnings.
+    for (std::size_t j = 0; j < p; ++j) {
+        const Coordinate& c = plan.coords[j];
+        FitParameter fp;
+        fp.key = std::string(c.spec->key);
+        fp.initial = c.initial;
+        fp.value = values[j];
+        fp.stdError = stats.stdErrors[j];
+        fp.bounds = c.shown;
+        fp.logScale = c.logScale;
+        fp.atBound = s.bestX[j] <= kOnBound || s.bestX[j] >= 1 - kOnBound;
+        if (fp.atBound)
+            result.warnings.push_back(c.excess && s.bestX[j] <= kOnBound
+                                          ? "stiction sits on coulomb (its excess over coulomb is at the bound 0)"
+                                          : fp.key + " = " + formatNumber(fp.value) + " sits on a bound of " +
+                                                boundsText(c.shown) + ": widen the bounds or question the model");
+        result.parameters.push_back(fp);
+    }
+    for (std::size_t i = 0; i < p; ++i)
+        for (std::size_t j = i + 1; j < p; ++j)
+            if (std::abs(stats.correlation[i][j]) > kIdentifiableCorrelation)
+                result.warnings.push_back(result.parameters[i].key + " and " + result.parameters[j].key +
+                                          " are not separately identifiable from these signals (correlation " +
+                                          formatReadable(stats.correlation[i][j]) + ")");
+    result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    return result;
+}
+
+} // namespace hs

@@ -1,0 +1,165 @@
+// Fitting model parameters to a measured record (issue 12 section 3): find the values of a few
+// numeric parameters of the table that bring a simulated run closest to a measurement, with
+// their standard errors and correlations.
+//
+// Residuals. A candidate parameter set is run from t = 0 to the measurement's last time (the
+// start scenario's other parameters, its output step or the measurement's median spacing if that
+// is finer) and compared with compareToMeasurement() (measurement.hpp): per matched signal k the
+// residuals r_i = w_k (model - measured) at every measured time, w_k = 1 / (range of signal k) by
+// default or the user's weight. The cost is the mean square of all weighted residuals,
+// C = SSR / n; a run that fails or is refused scores kFailedCost.
+//
+// Coordinates. Each fitted parameter is mapped to x in [0, 1] of its bounds: linearly, or
+// logarithmically when both bounds are positive and span at least a factor kLogSpan (mass and K1
+// over the table's ranges). When coulomb and stiction are both fitted, the second coordinate is
+// the excess e = stiction - coulomb in [0, HI_s - LO_c] (stiction = coulomb + e, kept inside its
+// own bounds), so stiction >= coulomb holds for every candidate by construction; when one of them
+// is fitted alone, its bounds are narrowed by the other's fixed value.
+//
+// Search (NLopt). A global derivative-free stage (CRS2 with local mutation, or DIRECT-L) over the
+// whole box, on a share of the evaluation budget, then a local stage (Sbplx or BOBYQA) from the
+// best point found. Both see the cost through one objective that clamps x into [0, 1] (BOBYQA may
+// step a rounding error outside a bound) and keeps the best point itself, so the result is the
+// best evaluated point whatever NLopt returns or throws (roundoff_limited, forced_stop). Each run
+// ends in bounded time: a cap on evaluations, a wall-time limit (checked inside each simulation
+// through SimulatorOptions::cancel as well), and the progress callback, which can cancel.
+//
+// Statistics at the optimum. The Jacobian J (n x p) of the weighted residual vector with respect
+// to the fitted parameters in their own units is taken by central differences in x (one-sided at
+// a bound), its 2p runs on worker threads. With s^2 = SSR / (n - p), Cov = s^2 (J^T J)^-1; the
+// standard errors are sqrt(diag Cov) and the correlations Cov_ij / (se_i se_j). For the excess
+// coordinate the covariance is carried to stiction (Cov_s = T Cov T^T, stiction = coulomb + e).
+// Warnings: a pair with |correlation| > kIdentifiableCorrelation, a value on a bound, a singular
+// J^T J (a parameter the signals do not see), the budget or the time running out.
+#pragma once
+
+#include "measurement.hpp"
+#include "scenario.hpp"
+#include "signals.hpp"
+#include "units.hpp"
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hs {
+
+inline constexpr double kFailedCost = 1e6;           // the cost of a run that fails or is refused
+inline constexpr double kLogSpan = 100.0;            // bounds hi / lo >= this: log scale
+inline constexpr double kIdentifiableCorrelation = 0.95;
+inline constexpr int kMaxFitParameters = 12;
+inline constexpr int kMaxFitEvaluations = 100'000;
+
+#define HS_FIT_GLOBALS(X) \
+    X(None, "none")       \
+    X(Crs2, "crs2")       \
+    X(DirectL, "direct-l")
+#define HS_FIT_LOCALS(X) \
+    X(None, "none")      \
+    X(Sbplx, "sbplx")    \
+    X(Bobyqa, "bobyqa")
+#define HS_FIT_ENUM(name, text) name,
+enum class FitGlobal { HS_FIT_GLOBALS(HS_FIT_ENUM) };
+enum class FitLocal { HS_FIT_LOCALS(HS_FIT_ENUM) };
+#undef HS_FIT_ENUM
+std::string_view fitGlobalName(FitGlobal g);
+std::string_view fitLocalName(FitLocal l);
+std::optional<FitGlobal> findFitGlobal(std::string_view name);
+std::optional<FitLocal> findFitLocal(std::string_view name);
+
+struct FitBounds {
+    double lo = 0, hi = 0;
+};
+
+struct FitOptions {
+    FitGlobal global = FitGlobal::Crs2;
+    FitLocal local = FitLocal::Bobyqa;
+    int maxEvaluations = 1500;     // both stages together (the Jacobian's 2p runs come on top)
+    double globalShare = 0.3;      // of maxEvaluations for the global stage
+    double maxSeconds = 300;       // wall time of both stages; the Jacobian is not cut short
+    double xTolerance = 1e-7;      // absolute, in the scaled coordinates x in [0, 1]
+    double costTolerance = 1e-10;  // relative change of the cost
+    double jacobianStep = 1e-4;    // finite-difference step in x
+    unsigned threads = 0;          // Jacobian workers; 0: std::thread::hardware_concurrency()
+    unsigned seed = 1;             // NLopt's random stages (CRS2)
+};
+
+struct FitProblem {
+    Scenario start;                    // the start values and everything not fitted
+    std::vector<std::string> keys;     // the parameters to fit (numeric keys of the table)
+    // Bounds per key (absent: the table's range), in the key's nondimensional value.
+    std::vector<std::pair<std::string, FitBounds>> bounds;
+    // Per signal (y, v, p1, p2): absent = matched with 1 / range when the measurement has it;
+    // 0 = not matched; > 0 = matched with this weight (the signal must be in the measurement).
+    std::array<std::optional<double>, measuredCount> weights;
+    Measurement measurement;
+    FitOptions options;
+};
+
+// One evaluation reported as it happens: the count so far and the best cost. Return false to
+// cancel (the fit ends with the best point so far and converged = false).
+using FitProgress = std::function<bool(int evaluations, double bestCost)>;
+
+struct FitParameter {
+    std::string key;
+    double initial = 0;
+    double value = 0;
+    double stdError = 0;   // NaN when J^T J is singular
+    FitBounds bounds;      // as searched (after the coulomb / stiction narrowing)
+    bool logScale = false;
+    bool atBound = false;
+};
+
+struct FitResult {
+    std::string error;                     // refused before any run: what is wrong and what is right
+    std::vector<FitParameter> parameters;  // in the order of the keys
+    std::vector<std::vector<double>> correlation; // p x p
+    std::array<double, measuredCount> weights{};  // used (0: not matched)
+    std::size_t residuals = 0;             // n
+    double initialCost = 0, cost = 0;
+    std::vector<double> history;           // best cost after each evaluation
+    int evaluations = 0;                   // both stages and the Jacobian
+    int globalEvaluations = 0;
+    bool converged = false;                // the local stage met its tolerance
+    bool cancelled = false;
+    std::string message;                   // how the search ended
+    std::vector<std::string> warnings;
+    double seconds = 0;
+    Scenario fitted;                       // the start with the fitted values
+    std::vector<Sample> run;               // its run over the measurement's span
+    MeasurementComparison comparison;      // against the measurement
+    bool ok() const { return error.empty(); }
+};
+
+// The checks of a problem (keys, bounds, signals, measurement, options): empty when it can run,
+// else one message naming what is wrong and what is right.
+std::string checkFitProblem(const FitProblem& problem);
+
+// Run the fit (see the file header). The progress callback is called on the calling thread.
+FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progress = {});
+
+// The statistics of a least-squares fit from the Jacobian (n rows of p, row-major) of the residual
+// vector at the optimum and the residuals: Cov = s^2 (J^T J)^-1, s^2 = SSR / (n - p).
+struct LeastSquaresStatistics {
+    std::vector<std::vector<double>> covariance;  // p x p; NaN when J^T J is singular
+    std::vector<double> stdErrors;
+    std::vector<std::vector<double>> correlation;
+    bool singular = false;
+};
+LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t parameters,
+                                              std::span<const double> residuals);
+
+// "KEY=LO:HI" (the CLI's --bounds): the key and the bounds, or the error.
+struct BoundsText {
+    std::string key;
+    FitBounds bounds;
+    std::string error;
+};
+BoundsText parseBoundsText(std::string_view text);
+
+} // namespace hs
