@@ -694,8 +694,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     result.run = best.run;
     result.comparison = best.comparison;
     const std::vector<double> values = valuesAt(plan, s.bestX);
-    LeastSquaresStatistics stats;
-    stats.singular = true;
+    // Without a Jacobian (cancelled, or a failed run): no standard errors.
+    LeastSquaresStatistics stats = leastSquaresStatistics({}, p, {});
     std::vector<double> jacobian, residuals;
     int evaluations = s.evaluations;
     if (best.ok && !s.cancelled) {

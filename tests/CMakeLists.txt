@@ -32,6 +32,7 @@ hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_mo
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
 hs_add_test(tst_units SOURCES tst_units.cpp LIBS hs_model)
 hs_add_test(tst_measurement SOURCES tst_measurement.cpp model_support.hpp LIBS hs_model)
+hs_add_test(tst_fit SOURCES tst_fit.cpp fit_case.hpp LIBS hs_model)
 hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
 hs_add_test(tst_atomic_file SOURCES tst_atomic_file.cpp small_disk.hpp LIBS hs_model)
 hs_add_test(tst_cli SOURCES tst_cli.cpp LIBS hs_model)
