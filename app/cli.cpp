@@ -193,7 +193,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Simulates a hydraulic servo (servovalve, double-acting cylinder, load with Coulomb "
         "friction and stiction) and writes the samples as CSV.\n"
-        "Subcommands (each with its own --help): sweep, freqresp, figures."));
+        "Subcommands (each with its own --help): sweep, freqresp, fit, figures."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
@@ -303,9 +303,10 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 
 const Subcommand* findSubcommand(const QStringList& arguments)
 {
-    static constexpr std::array<Subcommand, 3> commands{{
+    static constexpr std::array<Subcommand, 4> commands{{
         {"sweep", sweepCommand},
         {"freqresp", freqrespCommand},
+        {"fit", fitCommand},
         {"figures", figuresViaHelper},
     }};
     if (arguments.size() < 2)

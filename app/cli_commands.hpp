@@ -2,6 +2,7 @@
 //
 //   hydroservo-cli sweep    --param KEY --values V1,V2,... --out DIR [scenario options]
 //   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--csv FILE|-] [scenario options]
+//   hydroservo-cli fit      --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]... [--summary FILE|-]
 //   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
 //
 // Each gets the arguments without its own name (arguments[0] stays the program name) and returns
@@ -31,6 +32,8 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
                                 std::ostream& out, std::ostream& err);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                    std::ostream& out, std::ostream& err);
+std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                  std::ostream& out, std::ostream& err);
 // Drawing needs Qt Gui, whose start-up would cost every other command of hydroservo-cli about
 // 15 ms: figuresCommand lives in hydroservo-figures (figures_main.cpp), and the CLI's figures
 // subcommand runs that executable from its own directory with the same arguments.

@@ -322,8 +322,8 @@ std::optional<Failure> InterruptScope::failure(std::string_view what)
                        std::string(what) + "; no output was written"};
 }
 
-ProgressBar::ProgressBar(std::ostream& err, double total)
-    : m_err(err), m_total(total), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
+ProgressBar::ProgressBar(std::ostream& err, double total, std::string label)
+    : m_err(err), m_total(total), m_label(std::move(label)), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
 {
 }
 
@@ -346,7 +346,7 @@ void ProgressBar::update(double t)
     const int filled = static_cast<int>(share * kWidth);
     std::string line = "\r[" + std::string(static_cast<std::size_t>(filled), '#') +
                        std::string(static_cast<std::size_t>(kWidth - filled), ' ') + "] " + fixed(100 * share, 1) +
-                       " %  t = " + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
+                       " %  " + m_label + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
                        fixed(elapsed, 1) + " s";
     if (share > 0.01 && elapsed > 0.5)
         line += ", about " + fixed(elapsed * (1 - share) / share, 0) + " s left";

@@ -156,7 +156,8 @@ public:
 // a second; erased at the end).
 class ProgressBar {
 public:
-    ProgressBar(std::ostream& err, double total);
+    // label: what is counted, before "x of total" ("t = " by default: simulated time).
+    ProgressBar(std::ostream& err, double total, std::string label = "t = ");
     ~ProgressBar();
     void update(double t);
     void finish();
@@ -164,6 +165,7 @@ public:
 private:
     std::ostream& m_err;
     double m_total;
+    std::string m_label;
     bool m_enabled;
     bool m_drawn = false;
     Clock::time_point m_start = Clock::now();

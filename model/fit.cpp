@@ -670,6 +670,34 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     }
     watchWake.notify_all();
     watchdog.join();
+    // f_s = f_c is a kink of the model (no stiction peak at all), and a local minimum the search
+    // can settle in (the default preset starts there): when the excess ends within a hundredth of
+    // its range of 0, one more local stage from an excess of a tenth of it; the better is kept.
+    for (std::size_t j = 0; j < p; ++j) {
+        const int left = o.maxEvaluations - s.evaluations;
+        if (!plan.coords[j].excess || s.bestX[j] > 0.01 || o.local == FitLocal::None || s.stop.load() ||
+            s.cancelled || left <= 0 || !failure.empty())
+            continue;
+        const std::vector<double> kept = s.bestX;
+        const double keptCost = s.best;
+        const int before = s.evaluations;
+        s.bestX[j] = 0.1;
+        s.best = std::numeric_limits<double>::infinity();
+        const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
+        const nlopt::result r = runStage(s, a, left, o, 0.02, failure);
+        if (s.best >= keptCost) {
+            s.bestX = kept;
+            s.best = keptCost;
+        } else {
+            converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
+                        r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
+        }
+        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
+            s.history[i] = std::min(s.history[i], keptCost);
+        message += "; restart with stiction above coulomb: " + resultName(r) + " after " +
+                   std::to_string(s.evaluations - before) + " evaluations, " +
+                   (s.bestX == kept ? "no better" : "better");
+    }
     if (!failure.empty())
         result.warnings.push_back("NLopt failed: " + failure + " (the best point so far is reported)");
     if (s.cancelled)

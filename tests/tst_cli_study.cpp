@@ -11,6 +11,9 @@
 #include <QImage>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTest>
 
 #include <cmath>
@@ -48,6 +51,9 @@ private slots:
     void figuresPng();
     void figuresUnwritable();
     void figuresUnknownPreset();
+    void fitRecoversFriction();
+    void fitErrors_data();
+    void fitErrors();
 
 private:
     std::unique_ptr<QTemporaryDir> m_dir;
@@ -121,6 +127,69 @@ void TestCliStudy::sweepOfPresetFamily()
     const Run none = runCli({"sweep", "--out", out});
     QCOMPARE(none.exitCode, 2);
     QVERIFY(none.err.contains("--param"));
+}
+
+// A record of the model with known friction (the plain run's CSV is a valid measurement), fitted
+// back in one command; the summary's keys of issue 12.
+void TestCliStudy::fitRecoversFriction()
+{
+    const QString record = path(QStringLiteral("record.csv"));
+    QCOMPARE(runCli({"--cycles", "5", "--set", "stiction=0.24", "--set", "viscous=0.3", "--csv", record}).exitCode, 0);
+    const QString summary = path(QStringLiteral("fit.json"));
+    const Run r = runCli({"fit", "--measured", record, "--fit", "coulomb,stiction,viscous", "--weight", "v=0",
+                          "--summary", summary, "--csv", path(QStringLiteral("fitted.csv"))});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(r.out.contains("stiction"));
+    const QJsonObject fit = QJsonDocument::fromJson(readAll(summary)).object().value("fit").toObject();
+    const QJsonObject params = fit.value("parameters").toObject();
+    for (const auto& [key, truth] : {std::pair{"coulomb", 0.18}, {"stiction", 0.24}, {"viscous", 0.3}}) {
+        const QJsonObject p = params.value(QLatin1String(key)).toObject();
+        QVERIFY2(std::abs(p.value("value").toDouble() - truth) < 0.005 * truth, key);
+        QVERIFY(p.value("std_error").isDouble());
+        QVERIFY(p.value("initial").isDouble());
+        QCOMPARE(p.value("bounds").toArray().size(), 2);
+    }
+    QVERIFY(fit.value("cost").toDouble() < 1e-8);
+    QVERIFY(fit.value("evaluations").toInt() > 0);
+    QVERIFY(fit.value("converged").toBool());
+    QVERIFY(!fit.value("weights").toObject().contains("v"));
+    QVERIFY(readAll(path(QStringLiteral("fitted.csv"))).startsWith("t,"));
+}
+
+void TestCliStudy::fitErrors_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QStringList>("mentions");
+    QTest::newRow("unknown key") << QStringList{"--fit", "coulom"} << QStringList{"coulom", "unknown", "--list-params"};
+    QTest::newRow("choice key") << QStringList{"--fit", "input"} << QStringList{"input", "not a number"};
+    QTest::newRow("bounds lo >= hi") << QStringList{"--fit", "mass", "--bounds", "mass=2:1"}
+                                     << QStringList{"mass=2:1", "LO must be below HI"};
+    QTest::newRow("bounds outside the range") << QStringList{"--fit", "mass", "--bounds", "mass=0:1"}
+                                              << QStringList{"mass", "[0.01, 100]"};
+    QTest::newRow("no signals") << QStringList{"--fit", "mass", "--weight", "y=0", "--weight", "v=0", "--weight",
+                                               "p1=0", "--weight", "p2=0"}
+                                << QStringList{"no signals to match"};
+    QTest::newRow("bad signal") << QStringList{"--fit", "mass", "--weight", "x=1"} << QStringList{"x=1", "y, v, p1, p2"};
+    QTest::newRow("no --fit") << QStringList{} << QStringList{"--fit"};
+    QTest::newRow("missing file") << QStringList{"--fit", "mass", "--measured", "/nonexistent/rig.csv"}
+                                  << QStringList{"/nonexistent/rig.csv", "cannot open"};
+}
+
+void TestCliStudy::fitErrors()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QStringList, mentions);
+    const QString record = path(QStringLiteral("record.csv"));
+    QCOMPARE(runCli({"--cycles", "1", "--csv", record}).exitCode, 0);
+    QStringList all = QStringList{"fit"} + args + QStringList{"--summary", path(QStringLiteral("fit.json"))};
+    if (!all.contains(QStringLiteral("--measured")))
+        all << QStringLiteral("--measured") << record;
+    const Run r = runCli(all);
+    QCOMPARE(r.exitCode, 2);
+    QCOMPARE(r.err.count('\n'), 1);
+    for (const QString& word : mentions)
+        QVERIFY2(r.err.contains(word.toUtf8()), r.err.constData());
+    QVERIFY(!QFileInfo::exists(path(QStringLiteral("fit.json"))));
 }
 
 void TestCliStudy::sweepErrors_data()

@@ -1,0 +1,305 @@
+// hydroservo-cli fit: the parameters named by --fit, identified from a measured record (fit.hpp:
+// CRS2 over the bounds, then BOBYQA; standard errors and correlations from the Jacobian at the
+// optimum). The start is the scenario (--preset / --scenario / --set); the bounds default to the
+// table's ranges; every signal the measurement holds is matched with weight 1 / its range unless
+// --weight says otherwise. The result goes to stdout as a table (value, std error, start, bounds,
+// then the correlation matrix and the warnings), the JSON summary (--summary, the keys
+// fit.parameters.KEY.{value,std_error,initial,bounds}, fit.cost, fit.evaluations, fit.converged,
+// ...) and optionally the fitted run as CSV (--csv) and the fitted scenario (--save-scenario); every
+// file is written atomically, all of them or none.
+//
+//   hydroservo-cli fit --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]...
+//                      [--weight SIGNAL=W]... [--global crs2|direct-l|none] [--local bobyqa|sbplx|none]
+//                      [--max-evaluations N] [--max-time S] [--summary FILE|-] [--csv FILE|-]
+//                      [--save-scenario FILE] [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
+#include "cli_commands.hpp"
+
+#include "fit.hpp"
+#include "measurement.hpp"
+#include "parameters.hpp"
+
+#include <QCommandLineParser>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace hs::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A number or null (JSON has no NaN).
+Json number(double v)
+{
+    return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+std::string shown(double v)
+{
+    if (!std::isfinite(v))
+        return "-";
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+}
+
+std::string pad(std::string s, std::size_t width)
+{
+    if (s.size() < width)
+        s += std::string(width - s.size(), ' ');
+    return s;
+}
+
+Json summaryJson(const FitProblem& problem, const FitResult& r, const std::string& source)
+{
+    Json j;
+    j["scenario"] = problem.start.name;
+    j["source"] = source;
+    j["measurement"] = {{"source", problem.measurement.source}, {"rows", problem.measurement.size()},
+                        {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
+    Json fit;
+    Json params = Json::object();
+    for (const FitParameter& p : r.parameters)
+        params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
+                         {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
+                         {"log_scale", p.logScale},  {"at_bound", p.atBound}};
+    fit["parameters"] = std::move(params);
+    fit["cost"] = number(r.cost);
+    fit["initial_cost"] = number(r.initialCost);
+    fit["evaluations"] = r.evaluations;
+    fit["global_evaluations"] = r.globalEvaluations;
+    fit["converged"] = r.converged;
+    fit["message"] = r.message;
+    fit["seconds"] = r.seconds;
+    fit["algorithms"] = {{"global", fitGlobalName(problem.options.global)},
+                         {"local", fitLocalName(problem.options.local)}};
+    fit["residuals"] = r.residuals;
+    Json weights = Json::object(), compared = Json::object();
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const std::string name(measuredKey(static_cast<Measured>(k)));
+        if (r.weights[k] <= 0)
+            continue;
+        weights[name] = r.weights[k];
+        const SignalComparison& c = r.comparison.channels[k];
+        compared[name] = {{"rms", c.rms}, {"r2", c.r2}, {"points", c.points}};
+    }
+    fit["weights"] = std::move(weights);
+    fit["signals"] = std::move(compared);
+    Json keys = Json::array(), matrix = Json::array();
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+        keys.push_back(r.parameters[i].key);
+        Json row = Json::array();
+        for (double c : r.correlation[i])
+            row.push_back(number(c));
+        matrix.push_back(std::move(row));
+    }
+    fit["correlation"] = {{"keys", std::move(keys)}, {"matrix", std::move(matrix)}};
+    fit["history"] = r.history;
+    fit["warnings"] = r.warnings;
+    j["fit"] = std::move(fit);
+    return j;
+}
+
+// The result as a person reads it.
+void writeTable(const FitResult& r, std::ostream& out)
+{
+    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("START", 14) << "BOUNDS\n";
+    for (const FitParameter& p : r.parameters)
+        out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14) << pad(shown(p.initial), 14)
+            << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi) << ']' << (p.logScale ? " log" : "")
+            << (p.atBound ? "  ON A BOUND" : "") << '\n';
+    if (r.parameters.size() > 1) {
+        out << "correlation:\n" << pad("", 18);
+        for (const FitParameter& p : r.parameters)
+            out << pad(p.key, 10);
+        out << '\n';
+        for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+            out << pad(r.parameters[i].key, 18);
+            for (double c : r.correlation[i])
+                out << pad(std::isfinite(c) ? fixed(c, 3) : "-", 10);
+            out << '\n';
+        }
+    }
+    out << "cost " << shown(r.cost) << " (start " << shown(r.initialCost) << "), " << r.evaluations
+        << " evaluations, " << fixed(r.seconds, 2) << " s, " << (r.converged ? "converged" : "NOT converged") << ": "
+        << r.message << '\n';
+}
+
+} // namespace
+
+std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                  std::ostream& out, std::ostream& err)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "hydroservo-cli fit: identifies the parameters named by --fit from a measured record (CSV: t and any "
+        "of y, v, p1, p2; units in brackets, e.g. t[s], y[mm], p1[bar]), starting from the scenario. "
+        "Prints the fitted values with standard errors and correlations."));
+    const QCommandLineOption help = parser.addHelpOption();
+    const QCommandLineOption measured(QStringLiteral("measured"), QStringLiteral("The measurement (CSV)."),
+                                      QStringLiteral("FILE"));
+    const QCommandLineOption fitKeys(QStringLiteral("fit"),
+                                     QStringLiteral("The parameters to fit, comma-separated (numeric keys of "
+                                                    "--list-params), e.g. coulomb,stiction,viscous."),
+                                     QStringLiteral("KEY[,KEY...]"));
+    const QCommandLineOption bounds(QStringLiteral("bounds"),
+                                    QStringLiteral("Bounds of a fitted key (default: the table's range); repeatable."),
+                                    QStringLiteral("KEY=LO:HI"));
+    const QCommandLineOption weight(QStringLiteral("weight"),
+                                    QStringLiteral("Weight of a signal (y, v, p1, p2; default 1 / its range, 0: not "
+                                                   "matched); repeatable."),
+                                    QStringLiteral("SIGNAL=W"));
+    const QCommandLineOption global(QStringLiteral("global"),
+                                    QStringLiteral("Global stage: crs2 (default), direct-l or none."),
+                                    QStringLiteral("ALG"));
+    const QCommandLineOption local(QStringLiteral("local"),
+                                   QStringLiteral("Local stage: bobyqa (default), sbplx or none."),
+                                   QStringLiteral("ALG"));
+    const QCommandLineOption maxEvaluations(QStringLiteral("max-evaluations"),
+                                            QStringLiteral("Runs of both stages at most (default 1500)."),
+                                            QStringLiteral("N"));
+    const QCommandLineOption maxTime(QStringLiteral("max-time"),
+                                     QStringLiteral("Wall time of the search at most, in s (default 300)."),
+                                     QStringLiteral("S"));
+    const QCommandLineOption summaryOption(QStringLiteral("summary"),
+                                           QStringLiteral("Write the JSON summary to FILE, or - for stdout."),
+                                           QStringLiteral("FILE|-"));
+    const QCommandLineOption csvOption(QStringLiteral("csv"),
+                                       QStringLiteral("Write the fitted run as CSV to FILE, or - for stdout."),
+                                       QStringLiteral("FILE|-"));
+    const QCommandLineOption saveScenario(QStringLiteral("save-scenario"),
+                                          QStringLiteral("Save the start scenario with the fitted values to FILE."),
+                                          QStringLiteral("FILE"));
+    const ScenarioOptions scenarioOptions(false);
+    parser.addOptions({measured, fitKeys, bounds, weight, global, local, maxEvaluations, maxTime, summaryOption,
+                       csvOption, saveScenario});
+    scenarioOptions.addTo(parser);
+
+    // Usage.
+    if (!parser.parse(arguments))
+        return Failure{kExitUsage, "fit: " + str(parser.errorText()) + " (see fit --help)"};
+    if (parser.isSet(help)) {
+        out << str(parser.helpText());
+        return std::nullopt;
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Failure{kExitUsage, "fit: unexpected argument '" + str(parser.positionalArguments().first()) +
+                                       "' (see fit --help)"};
+    if (auto f = checkSingle(parser, {&measured, &fitKeys, &global, &local, &maxEvaluations, &maxTime,
+                                      &summaryOption, &csvOption, &saveScenario}))
+        return f;
+    if (auto f = scenarioOptions.checkUsage(parser))
+        return f;
+    if (!parser.isSet(measured))
+        return Failure{kExitUsage, "fit: --measured FILE is required (a CSV with t and any of y, v, p1, p2)"};
+    if (!parser.isSet(fitKeys))
+        return Failure{kExitUsage, "fit: --fit KEY[,KEY...] is required (numeric keys of --list-params)"};
+
+    FitProblem problem;
+    std::string source;
+    if (auto f = scenarioOptions.load(parser, exeDir, problem.start, source))
+        return f;
+    for (const QString& key : parser.value(fitKeys).split(','))
+        problem.keys.push_back(str(key.trimmed()));
+    for (const QString& text : parser.values(bounds)) {
+        const BoundsText b = parseBoundsText(str(text));
+        if (!b.error.empty())
+            return Failure{kExitUsage, "--bounds " + b.error};
+        problem.bounds.emplace_back(b.key, b.bounds);
+    }
+    for (const QString& text : parser.values(weight)) {
+        const qsizetype eq = text.indexOf('=');
+        const std::optional<Measured> signal = findMeasured(str(text.left(eq)));
+        double w = 0;
+        if (eq <= 0 || !signal)
+            return Failure{kExitUsage, "--weight " + str(text) + ": expected SIGNAL=W with SIGNAL one of y, v, p1, p2"};
+        if (auto f = parseNumber("weight", text.mid(eq + 1), w))
+            return f;
+        problem.weights[static_cast<std::size_t>(*signal)] = w;
+    }
+    if (parser.isSet(global)) {
+        const auto g = findFitGlobal(str(parser.value(global)));
+        if (!g)
+            return Failure{kExitUsage, "--global " + str(parser.value(global)) + ": one of crs2, direct-l, none"};
+        problem.options.global = *g;
+    }
+    if (parser.isSet(local)) {
+        const auto l = findFitLocal(str(parser.value(local)));
+        if (!l)
+            return Failure{kExitUsage, "--local " + str(parser.value(local)) + ": one of bobyqa, sbplx, none"};
+        problem.options.local = *l;
+    }
+    if (parser.isSet(maxEvaluations))
+        if (auto f = parseCount("max-evaluations", parser.value(maxEvaluations), 1, kMaxFitEvaluations,
+                                problem.options.maxEvaluations))
+            return f;
+    if (parser.isSet(maxTime))
+        if (auto f = parsePositive("max-time", parser.value(maxTime), 86400, problem.options.maxSeconds))
+            return f;
+
+    // The measurement (units through the physical base), then the whole problem, before any run.
+    try {
+        problem.measurement = readMeasurementFile(str(parser.value(measured)), PhysicalBase{});
+    } catch (const MeasurementError& e) {
+        return Failure{kExitUsage, std::string("--measured ") + e.what()};
+    }
+    if (std::string e = checkFitProblem(problem); !e.empty())
+        return Failure{kExitUsage, "fit: " + e};
+
+    // Outputs opened before the search, so that a bad path fails at once.
+    std::optional<Output> summary, csv, saved;
+    if (parser.isSet(summaryOption))
+        summary.emplace(str(parser.value(summaryOption)), out);
+    if (parser.isSet(csvOption))
+        csv.emplace(str(parser.value(csvOption)), out);
+    if (parser.isSet(saveScenario))
+        saved.emplace(str(parser.value(saveScenario)), out);
+    if (summary && csv && summary->toStdout() && csv->toStdout())
+        return Failure{kExitUsage, "--csv - and --summary - cannot both use standard output"};
+    for (std::optional<Output>* o : {&summary, &csv, &saved})
+        if (*o)
+            if (auto f = (*o)->open())
+                return f;
+
+    // The search, with a progress bar of evaluations against the budget.
+    ProgressBar bar(err, problem.options.maxEvaluations, "evaluations ");
+    const FitResult result = fitToMeasurement(problem, [&](int evaluations, double) {
+        bar.update(evaluations);
+        return !InterruptScope::flag().load();
+    });
+    bar.finish();
+    if (auto f = InterruptScope::failure("during the fit"))
+        return f;
+    if (!result.ok())
+        return Failure{kExitUsage, "fit: " + result.error};
+    if (result.run.empty())
+        return Failure{kExitSimulation, "fit: the run at the best point failed: " + result.message};
+
+    // The outputs: all complete and synced, then all replaced.
+    if (summary)
+        summary->write(summaryJson(problem, result, source).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+    if (csv)
+        writeCsvTo(*csv, result.run);
+    if (saved)
+        saved->write(serializeScenario(result.fitted));
+    for (std::optional<Output>* o : {&summary, &csv, &saved})
+        if (*o)
+            if (auto f = (*o)->finish())
+                return f;
+    for (std::optional<Output>* o : {&summary, &csv, &saved})
+        if (*o)
+            if (auto f = (*o)->publish())
+                return f;
+    std::ostream& notice = (summary && summary->toStdout()) || (csv && csv->toStdout()) ? err : out;
+    writeTable(result, notice);
+    for (const std::string& w : result.warnings)
+        err << kProgram << ": warning: " << w << '\n';
+    return std::nullopt;
+}
+
+} // namespace hs::cli
