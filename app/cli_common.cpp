@@ -70,6 +70,24 @@ std::optional<Failure> parseCount(std::string_view option, const QString& text, 
     return std::nullopt;
 }
 
+std::optional<Failure> parseSubcommand(QCommandLineParser& parser, const QStringList& arguments, std::string_view name,
+                                       const QCommandLineOption& help, std::ostream& out, bool& helpShown)
+{
+    const std::string command(name);
+    helpShown = false;
+    if (!parser.parse(arguments))
+        return Failure{kExitUsage, command + ": " + str(parser.errorText()) + " (see " + command + " --help)"};
+    if (parser.isSet(help)) {
+        out << str(parser.helpText());
+        helpShown = true;
+        return std::nullopt;
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Failure{kExitUsage, command + ": unexpected argument '" + str(parser.positionalArguments().first()) +
+                                       "' (see " + command + " --help)"};
+    return std::nullopt;
+}
+
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options)
 {

@@ -63,6 +63,11 @@ std::optional<Failure> parseWhole(std::string_view option, const QString& text, 
 // A whole number from option text, in [lo, hi].
 std::optional<Failure> parseCount(std::string_view option, const QString& text, int lo, int hi, int& out);
 
+// Parse a subcommand's arguments: a parse error or a stray argument is a Failure naming the
+// subcommand ("sweep: ... (see sweep --help)"); --help prints the help and sets helpShown.
+std::optional<Failure> parseSubcommand(QCommandLineParser& parser, const QStringList& arguments, std::string_view name,
+                                       const QCommandLineOption& help, std::ostream& out, bool& helpShown);
+
 // Reject an option given more than once.
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options);

@@ -113,15 +113,11 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     parser.addOptions({outDir, presetOption, formatOption, sizeOption, cyclesOption});
 
     // Usage: parse errors, stray arguments, options given twice, format and size.
-    if (!parser.parse(arguments))
-        return Failure{kExitUsage, "figures: " + str(parser.errorText()) + " (see figures --help)"};
-    if (parser.isSet(help)) {
-        out << str(parser.helpText());
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "figures", help, out, helpShown))
+        return f;
+    if (helpShown)
         return std::nullopt;
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "figures: unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see figures --help)"};
     if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption}))
         return f;
     double lastCycles = hsui::figurePeriods;

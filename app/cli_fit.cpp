@@ -181,15 +181,11 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     scenarioOptions.addTo(parser);
 
     // Usage.
-    if (!parser.parse(arguments))
-        return Failure{kExitUsage, "fit: " + str(parser.errorText()) + " (see fit --help)"};
-    if (parser.isSet(help)) {
-        out << str(parser.helpText());
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "fit", help, out, helpShown))
+        return f;
+    if (helpShown)
         return std::nullopt;
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "fit: unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see fit --help)"};
     if (auto f = checkSingle(parser, {&measured, &fitKeys, &global, &local, &maxEvaluations, &maxTime,
                                       &summaryOption, &csvOption, &saveScenario}))
         return f;

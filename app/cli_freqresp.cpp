@@ -99,15 +99,11 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
     scenarioOptions.addTo(parser);
 
     // Usage: parse errors, stray arguments, options given twice, the frequency range.
-    if (!parser.parse(arguments))
-        return Failure{kExitUsage, "freqresp: " + str(parser.errorText()) + " (see freqresp --help)"};
-    if (parser.isSet(help)) {
-        out << str(parser.helpText());
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "freqresp", help, out, helpShown))
+        return f;
+    if (helpShown)
         return std::nullopt;
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "freqresp: unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see freqresp --help)"};
     if (auto f = checkSingle(parser, {&from, &to, &points, &minCycles, &maxCycles, &tolerance, &csvOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))

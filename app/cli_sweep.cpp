@@ -48,15 +48,11 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
     scenarioOptions.addTo(parser);
 
     // Usage: parse errors, stray arguments, options given twice, a parameter without values.
-    if (!parser.parse(arguments))
-        return Failure{kExitUsage, "sweep: " + str(parser.errorText()) + " (see sweep --help)"};
-    if (parser.isSet(help)) {
-        out << str(parser.helpText());
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "sweep", help, out, helpShown))
+        return f;
+    if (helpShown)
         return std::nullopt;
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "sweep: unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see sweep --help)"};
     if (auto f = checkSingle(parser, {&param, &valuesOption, &outDir}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
