@@ -12,6 +12,20 @@ using namespace hs;
 
 namespace {
 
+// Under AddressSanitizer or ThreadSanitizer (.ci/run's asan and tsan presets) a run costs 2 to 15
+// times more: the wall-time target is not asserted there, and one noise seed stands for three.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 const std::vector<std::string> kFive{"coulomb", "stiction", "viscous", "mass", "k1"};
 
 FitProblem problemFor(const std::vector<std::string>& keys, unsigned seed)
@@ -205,6 +219,8 @@ void TestFit::recoversWithNoise_data()
 void TestFit::recoversWithNoise()
 {
     QFETCH(unsigned, seed);
+    if (kSanitized && seed != 1)
+        QSKIP("one noise seed under a sanitizer (the three take minutes there)");
     const FitResult r = fitToMeasurement(problemFor(kFive, seed));
     QVERIFY2(r.ok(), r.error.c_str());
     for (const auto& [key, tolerance] : {std::pair{"coulomb", 0.05}, {"stiction", 0.05}, {"mass", 0.05}, {"viscous", 0.10}})
@@ -218,7 +234,9 @@ void TestFit::threeParametersInUnderTwentySeconds()
 {
     const FitResult r = fitToMeasurement(problemFor({"coulomb", "stiction", "mass"}, 0));
     QVERIFY2(r.ok(), r.error.c_str());
-    QVERIFY2(r.seconds < 20, std::to_string(r.seconds).c_str());
+    // The target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s).
+    if (!kSanitized)
+        QVERIFY2(r.seconds < 20, std::to_string(r.seconds).c_str());
     for (const char* key : {"coulomb", "stiction", "mass"})
         QVERIFY(relativeError(r, key) < 0.005);
 }
