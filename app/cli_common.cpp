@@ -71,6 +71,24 @@ std::optional<Failure> parseCount(std::string_view option, const QString& text, 
     return std::nullopt;
 }
 
+std::optional<Failure> parseSubcommand(QCommandLineParser& parser, const QStringList& arguments, std::string_view name,
+                                       const QCommandLineOption& help, std::ostream& out, bool& helpShown)
+{
+    const std::string command(name);
+    helpShown = false;
+    if (!parser.parse(arguments))
+        return Failure{kExitUsage, command + ": " + str(parser.errorText()) + " (see " + command + " --help)"};
+    if (parser.isSet(help)) {
+        out << str(parser.helpText());
+        helpShown = true;
+        return std::nullopt;
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Failure{kExitUsage, command + ": unexpected argument '" + str(parser.positionalArguments().first()) +
+                                       "' (see " + command + " --help)"};
+    return std::nullopt;
+}
+
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options)
 {
@@ -346,8 +364,8 @@ std::optional<Failure> InterruptScope::failure(std::string_view what)
                        std::string(what) + "; no output was written"};
 }
 
-ProgressBar::ProgressBar(std::ostream& err, double total)
-    : m_err(err), m_total(total), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
+ProgressBar::ProgressBar(std::ostream& err, double total, std::string label)
+    : m_err(err), m_total(total), m_label(std::move(label)), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
 {
 }
 
@@ -370,7 +388,7 @@ void ProgressBar::update(double t)
     const int filled = static_cast<int>(share * kWidth);
     std::string line = "\r[" + std::string(static_cast<std::size_t>(filled), '#') +
                        std::string(static_cast<std::size_t>(kWidth - filled), ' ') + "] " + fixed(100 * share, 1) +
-                       " %  t = " + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
+                       " %  " + m_label + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
                        fixed(elapsed, 1) + " s";
     if (share > 0.01 && elapsed > 0.5)
         line += ", about " + fixed(elapsed * (1 - share) / share, 0) + " s left";

@@ -63,6 +63,11 @@ std::optional<Failure> parseWhole(std::string_view option, const QString& text, 
 // A whole number from option text, in [lo, hi].
 std::optional<Failure> parseCount(std::string_view option, const QString& text, int lo, int hi, int& out);
 
+// Parse a subcommand's arguments: a parse error or a stray argument is a Failure naming the
+// subcommand ("sweep: ... (see sweep --help)"); --help prints the help and sets helpShown.
+std::optional<Failure> parseSubcommand(QCommandLineParser& parser, const QStringList& arguments, std::string_view name,
+                                       const QCommandLineOption& help, std::ostream& out, bool& helpShown);
+
 // Reject an option given more than once.
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options);
@@ -161,7 +166,8 @@ public:
 // a second; erased at the end).
 class ProgressBar {
 public:
-    ProgressBar(std::ostream& err, double total);
+    // label: what is counted, before "x of total" ("t = " by default: simulated time).
+    ProgressBar(std::ostream& err, double total, std::string label = "t = ");
     ~ProgressBar();
     void update(double t);
     void finish();
@@ -169,6 +175,7 @@ public:
 private:
     std::ostream& m_err;
     double m_total;
+    std::string m_label;
     bool m_enabled;
     bool m_drawn = false;
     Clock::time_point m_start = Clock::now();
