@@ -307,52 +307,100 @@ double interpolateRun(std::span<const Sample> run, Measured signal, double t)
 
 MeasurementComparison compareToMeasurement(std::span<const Sample> run, const Measurement& m)
 {
-    MeasurementComparison out;
+    // A non-owning pointer: the comparison does not outlive this call.
+    RunningComparison running(std::shared_ptr<const Measurement>(&m, [](const Measurement*) {}));
+    running.advance(run.size(), [&run](std::size_t i) -> const Sample& { return run[i]; });
+    return running.comparison();
+}
+
+void RunningComparison::reset(std::shared_ptr<const Measurement> m)
+{
+    m_measurement = std::move(m);
+    m_out = {};
+    m_spread = {};
+    m_next = 0;
+    if (!m_measurement)
+        return;
     for (std::size_t k = 0; k < measuredCount; ++k) {
-        const Measured signal = static_cast<Measured>(k);
-        SignalComparison& c = out.channels[k];
-        c.present = m.has(signal);
-        if (!c.present || run.empty())
-            continue;
-        const std::vector<double>& measured = m.of(signal);
-        std::vector<double>& residual = out.residual[k];
-        residual.assign(m.size(), std::numeric_limits<double>::quiet_NaN());
-        // Both in time order: one pass with a moving bracket.
-        std::size_t j = 0;
-        double sumRes2 = 0, sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (std::size_t i = 0; i < m.size(); ++i) {
-            const double t = m.t[i];
-            if (std::isnan(measured[i]) || t < run.front().t || t > run.back().t)
-                continue;
-            while (j + 1 < run.size() && run[j + 1].t < t)
-                ++j;
-            double model;
-            if (run[j].t >= t || j + 1 == run.size())
-                model = measuredValue(run[j], signal);
-            else {
-                const Sample& a = run[j];
-                const Sample& b = run[j + 1];
-                model = measuredValue(a, signal) + (t - a.t) / (b.t - a.t) * (measuredValue(b, signal) - measuredValue(a, signal));
-            }
-            residual[i] = model - measured[i];
-            sumRes2 += residual[i] * residual[i];
-            sum += measured[i];
-            lo = std::min(lo, measured[i]);
-            hi = std::max(hi, measured[i]);
-            ++c.points;
+        m_out.channels[k].present = m_measurement->has(static_cast<Measured>(k));
+        if (m_out.channels[k].present)
+            m_out.residual[k].assign(m_measurement->size(), std::numeric_limits<double>::quiet_NaN());
+    }
+}
+
+bool RunningComparison::advance(std::size_t size, const SampleAt& sampleAt, std::size_t maxRows)
+{
+    if (!m_measurement || size == 0)
+        return true;
+    const Measurement& m = *m_measurement;
+    const double front = sampleAt(0).t;
+    const double back = sampleAt(size - 1).t;
+    // Rows before the run's first sample are never compared; skip them.
+    while (m_next < m.size() && m.t[m_next] < front)
+        ++m_next;
+    if (m_next >= m.size() || m.t[m_next] > back)
+        return true;
+    // The bracket of the first row by binary search, then forwards with the rows.
+    std::size_t lo = 0, hi = size - 1;
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (sampleAt(mid).t < m.t[m_next])
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    std::size_t j = lo > 0 ? lo - 1 : 0; // sampleAt(j).t < t <= sampleAt(j + 1).t, or j = 0
+    std::size_t done = 0;
+    for (; m_next < m.size() && m.t[m_next] <= back; ++m_next) {
+        if (maxRows > 0 && done == maxRows) {
+            finish();
+            return false;
         }
+        ++done;
+        const double t = m.t[m_next];
+        while (j + 1 < size && sampleAt(j + 1).t < t)
+            ++j;
+        const Sample& a = sampleAt(j);
+        const bool exact = a.t >= t || j + 1 == size;
+        const Sample* b = exact ? nullptr : &sampleAt(j + 1);
+        for (std::size_t k = 0; k < measuredCount; ++k) {
+            SignalComparison& c = m_out.channels[k];
+            if (!c.present)
+                continue;
+            const double measured = m.values[k][m_next];
+            if (std::isnan(measured))
+                continue;
+            const Measured signal = static_cast<Measured>(k);
+            const double model = exact ? measuredValue(a, signal)
+                                       : measuredValue(a, signal) + (t - a.t) / (b->t - a.t) *
+                                                                        (measuredValue(*b, signal) - measuredValue(a, signal));
+            const double r = model - measured;
+            m_out.residual[k][m_next] = r;
+            Spread& s = m_spread[k];
+            ++c.points;
+            s.sumRes2 += r * r;
+            const double delta = measured - s.mean;
+            s.mean += delta / static_cast<double>(c.points);
+            s.m2 += delta * (measured - s.mean);
+            s.lo = c.points == 1 ? measured : std::min(s.lo, measured);
+            s.hi = c.points == 1 ? measured : std::max(s.hi, measured);
+        }
+    }
+    finish();
+    return true;
+}
+
+void RunningComparison::finish()
+{
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        SignalComparison& c = m_out.channels[k];
         if (c.points == 0)
             continue;
-        const double mean = sum / static_cast<double>(c.points);
-        double sumTot2 = 0;
-        for (std::size_t i = 0; i < m.size(); ++i)
-            if (!std::isnan(residual[i]))
-                sumTot2 += (measured[i] - mean) * (measured[i] - mean);
-        c.rms = std::sqrt(sumRes2 / static_cast<double>(c.points));
-        c.r2 = sumTot2 > 0 ? 1.0 - sumRes2 / sumTot2 : 0.0;
-        c.range = hi - lo;
+        const Spread& s = m_spread[k];
+        c.rms = std::sqrt(s.sumRes2 / static_cast<double>(c.points));
+        c.r2 = s.m2 > 0 ? 1.0 - s.sumRes2 / s.m2 : 0.0;
+        c.range = s.hi - s.lo;
     }
-    return out;
 }
 
 } // namespace hs

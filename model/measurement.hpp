@@ -18,7 +18,9 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <istream>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -86,6 +88,37 @@ struct MeasurementComparison {
     std::array<std::vector<double>, measuredCount> residual;
 };
 MeasurementComparison compareToMeasurement(std::span<const Sample> run, const Measurement& m);
+
+// The same comparison kept up to date while a run grows (the GUI's recorded history): each
+// advance() compares only the measurement's rows that the run has reached since the last call, at
+// most maxRows of them, so a frame costs its new rows, not the whole record. The run is read
+// through sampleAt(i), i in [0, size), in time order, so a ring buffer needs no copy. The measured
+// spread for R^2 is kept with Welford's update. compareToMeasurement is one advance over a span.
+class RunningComparison {
+public:
+    using SampleAt = std::function<const Sample&(std::size_t)>;
+
+    RunningComparison() = default;
+    explicit RunningComparison(std::shared_ptr<const Measurement> m) { reset(std::move(m)); }
+    // Start again (a new measurement, or the run was reset); null: nothing to compare.
+    void reset(std::shared_ptr<const Measurement> m);
+    // Compare the next rows the run reaches (0: no limit). True when no reached row is left.
+    bool advance(std::size_t size, const SampleAt& sampleAt, std::size_t maxRows = 0);
+    const MeasurementComparison& comparison() const { return m_out; }
+    const Measurement* measurement() const { return m_measurement.get(); }
+    std::size_t rowsDone() const { return m_next; } // rows passed (compared or skipped)
+
+private:
+    void finish(); // rms, r2 and range from the sums
+    struct Spread {
+        double sumRes2 = 0, mean = 0, m2 = 0;
+        double lo = 0, hi = 0;
+    };
+    std::shared_ptr<const Measurement> m_measurement;
+    MeasurementComparison m_out;
+    std::array<Spread, measuredCount> m_spread{};
+    std::size_t m_next = 0;
+};
 
 // The run's value of a signal at time t, linear between the samples around it (the samples are in
 // time order; t inside [run.front().t, run.back().t]).

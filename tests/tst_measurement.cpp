@@ -9,7 +9,9 @@
 
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -56,6 +58,7 @@ private slots:
     void comparisonWithAKnownOffset();
     void comparisonSkipsTimesOutsideTheRun();
     void interpolation();
+    void runningComparisonFollowsAGrowingRun();
 };
 
 void TestMeasurement::unitsConvertThroughThePhysicalBase()
@@ -258,6 +261,44 @@ void TestMeasurement::interpolation()
     QCOMPARE(interpolateRun(run, Measured::P2, 0.625), (0.25 + 0.5625) / 2);
     QCOMPARE(interpolateRun(run, Measured::V, 0.0), 0.0);
     QCOMPARE(interpolateRun(run, Measured::V, 1.0), -1.0);
+}
+
+void TestMeasurement::runningComparisonFollowsAGrowingRun()
+{
+    // A run that grows in pieces and a row budget per call: the same residuals and statistics as
+    // the known offset of comparisonWithAKnownOffset, whatever the pieces.
+    const std::vector<Sample> run = linearRun(0, 10, 0.1);
+    auto m = std::make_shared<Measurement>();
+    std::vector<double>& y = m->values[static_cast<std::size_t>(Measured::Y)];
+    for (double t = 0.013; t < 9.99; t += 0.0731 + 0.05 * std::sin(t)) {
+        m->t.push_back(t);
+        y.push_back(2 * t + 1 - 0.25);
+    }
+    RunningComparison running(m);
+    std::size_t calls = 0;
+    for (std::size_t size = 1; size <= run.size(); size += 7) {
+        while (!running.advance(size, [&run](std::size_t i) -> const Sample& { return run[i]; }, 3))
+            ++calls;
+        // Every row the run has reached is compared, no other.
+        const double back = run[size - 1].t;
+        const std::size_t reached = static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t <= back; }));
+        QCOMPARE(running.comparison().channels[0].points, reached);
+    }
+    running.advance(run.size(), [&run](std::size_t i) -> const Sample& { return run[i]; });
+    QVERIFY(calls > 10);
+    const MeasurementComparison& c = running.comparison();
+    QCOMPARE(c.channels[0].points, m->size());
+    QVERIFY(std::abs(c.channels[0].rms - 0.25) < 1e-12);
+    const MeasurementComparison batch = compareToMeasurement(run, *m);
+    QVERIFY(std::abs(c.channels[0].r2 - batch.channels[0].r2) < 1e-12);
+    for (std::size_t i = 0; i < m->size(); ++i)
+        QVERIFY(std::abs(c.residual[0][i] - 0.25) < 1e-12);
+    // A run whose first samples were dropped (a full ring): the rows before its front are skipped.
+    RunningComparison late(m);
+    late.advance(run.size() - 50, [&run](std::size_t i) -> const Sample& { return run[i + 50]; });
+    QCOMPARE(late.comparison().channels[0].points,
+             static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t >= run[50].t; })));
+    QVERIFY(std::isnan(late.comparison().residual[0][0]));
 }
 
 QTEST_APPLESS_MAIN(TestMeasurement)

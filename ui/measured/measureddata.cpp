@@ -79,10 +79,10 @@ MeasuredData::MeasuredData(SimController& controller, PlotPanel& plots, const Di
     connect(m_residuals, &QAction::toggled, this, [this, &plots](bool on) {
         m_overlay->setShowResiduals(on);
         plots.refreshLegend();
-        compareNow();
+        showComparison();
     });
-    connect(&units, &DisplayUnits::changed, this, [this] { m_table->show(measurement(), m_comparison); });
-    m_sinceCompare.start();
+    connect(&units, &DisplayUnits::changed, this, [this] { m_table->show(measurement(), comparison()); });
+    m_sinceShown.start();
 }
 
 MeasuredData::~MeasuredData()
@@ -131,38 +131,60 @@ void MeasuredData::finishImport(std::shared_ptr<const hs::Measurement> m, const 
 void MeasuredData::setMeasurement(std::shared_ptr<const hs::Measurement> m)
 {
     m_measurement = std::move(m);
-    m_comparison = {};
+    m_running.reset(m_measurement);
     m_overlay->setMeasurement(m_measurement);
     m_clear->setEnabled(m_measurement != nullptr);
-    compareNow();
+    advance(kRowsPerFrame);
+    showComparison();
     emit measurementChanged();
 }
 
 void MeasuredData::update()
 {
-    const bool changed =
-        m_controller.generation() != m_comparedGeneration || m_controller.samplesReceived() != m_comparedSamples;
-    // At most once a second, and never more than 5 % of the GUI thread's time (a long record).
-    const qint64 due = std::max<qint64>(1000, 20 * m_compareMilliseconds);
-    // Later, not here: a frame runs while the controller holds the history still, and the
-    // comparison takes the history in time order (SimController::historySamples).
-    if (m_measurement && changed && m_sinceCompare.elapsed() >= due && !m_comparePending) {
-        m_comparePending = true;
-        QTimer::singleShot(0, this, &MeasuredData::compareNow);
-    }
+    advance(kRowsPerFrame);
 }
 
 void MeasuredData::compareNow()
 {
-    m_comparePending = false;
-    m_sinceCompare.restart();
-    m_comparedGeneration = m_controller.generation();
-    m_comparedSamples = m_controller.samplesReceived();
-    m_comparison = m_measurement ? hs::compareToMeasurement(m_controller.historySamples(), *m_measurement)
-                                 : hs::MeasurementComparison{};
-    m_overlay->setResiduals(&m_comparison.residual);
-    m_table->show(measurement(), m_comparison);
-    m_compareMilliseconds = m_sinceCompare.elapsed();
+    advance(0);
+    showComparison();
+}
+
+void MeasuredData::advance(std::size_t maxRows)
+{
+    if (!m_measurement)
+        return;
+    const History& history = m_controller.history();
+    // A reset (or any clear of the history) starts the comparison again.
+    if (m_controller.generation() != m_comparedGeneration || history.clears() != m_comparedClears) {
+        m_comparedGeneration = m_controller.generation();
+        m_comparedClears = history.clears();
+        m_running.reset(m_measurement);
+        m_shownCurrent = false;
+    }
+    const std::size_t before = m_running.rowsDone();
+    const bool caughtUp = m_running.advance(history.size(), [&history](std::size_t i) -> const hs::Sample& { return history.at(i); },
+                                            maxRows);
+    m_shownCurrent = m_shownCurrent && m_running.rowsDone() == before;
+    // Rows left over: go on in the next turn of the event loop, even with no new frame (paused).
+    if (!caughtUp && !m_continuePending) {
+        m_continuePending = true;
+        QTimer::singleShot(16, this, [this] {
+            m_continuePending = false;
+            advance(kRowsPerFrame);
+        });
+    }
+    // The table and the residual traces (a redraw of the whole record) at most every 250 ms.
+    if (!m_shownCurrent && (caughtUp || m_sinceShown.elapsed() >= 250) && m_sinceShown.elapsed() >= 250)
+        showComparison();
+}
+
+void MeasuredData::showComparison()
+{
+    m_sinceShown.restart();
+    m_shownCurrent = true;
+    m_overlay->setResiduals(&m_running.comparison().residual);
+    m_table->show(measurement(), comparison());
     emit compared();
 }
 

@@ -5,9 +5,11 @@
 // signal in a small table, the residuals in the plots on demand (View > Show residuals). A file
 // that cannot be read leaves the previous measurement as it was and says why (line and reason).
 //
-// The comparison runs on the GUI thread when the history or the measurement changed, at most once
-// a second and at most 5 % of the thread's time: it is one pass over both
-// (hs::compareToMeasurement), 0.1 to 0.45 s for a million measured rows on a loaded 2-core machine.
+// The comparison follows the run (hs::RunningComparison): each frame compares only the measured
+// rows the run has reached since the last frame, at most kRowsPerFrame of them, reading the
+// history in place (no copy, no reordering of the ring), so a frame's cost is bounded whatever the
+// record's length; a million-row record is caught up over a few frames. A reset of the run starts
+// the comparison again. The table and the residual traces are refreshed at most every 250 ms.
 #pragma once
 
 #include "measurement.hpp"
@@ -64,10 +66,11 @@ public:
     bool importing() const { return m_reading.load(); }
     // Use this measurement (e.g. from a test); null clears.
     void setMeasurement(std::shared_ptr<const hs::Measurement> m);
-    // The last comparison with the recorded run (refreshed by update()).
-    const hs::MeasurementComparison& comparison() const { return m_comparison; }
-    // Each frame: compare anew when due (at most once a second, when something changed), soon
-    // after the frame. compareNow() compares at once: never from within a frame (frameReady).
+    // The comparison with the recorded run so far (advanced by update()).
+    const hs::MeasurementComparison& comparison() const { return m_running.comparison(); }
+    // Each frame: compare the rows the run reached since the last frame (at most kRowsPerFrame).
+    // compareNow() catches up at once (every reached row; a test, or a single explicit request).
+    static constexpr std::size_t kRowsPerFrame = 100'000;
     void update();
     void compareNow();
 
@@ -95,15 +98,17 @@ private:
     QAction* m_clear = nullptr;
     QAction* m_residuals = nullptr;
     std::shared_ptr<const hs::Measurement> m_measurement;
-    hs::MeasurementComparison m_comparison;
+    hs::RunningComparison m_running;
+    void advance(std::size_t maxRows);
+    void showComparison();
     std::jthread m_reader;
     std::atomic<bool> m_reading{false};
     double m_readSeconds = 0;
-    QElapsedTimer m_sinceCompare;
-    qint64 m_compareMilliseconds = 0; // the last comparison's wall time
-    bool m_comparePending = false;
+    QElapsedTimer m_sinceShown;
+    bool m_shownCurrent = true;
+    bool m_continuePending = false;     // the table and the residuals show the comparison as it is
     std::uint64_t m_comparedGeneration = 0;
-    std::uint64_t m_comparedSamples = 0;
+    std::uint64_t m_comparedClears = 0;
 };
 
 } // namespace hsui
