@@ -9,6 +9,8 @@ add_library(hs_model STATIC
   stiff_stepper.cpp stiff_stepper.hpp
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
+  json_read.cpp json_read.hpp
+  lesson.cpp lesson.hpp
   atomic_file.cpp atomic_file.hpp
   csv.cpp csv.hpp
   text.cpp text.hpp
