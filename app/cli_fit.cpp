@@ -240,7 +240,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
 
     // The measurement (units through the physical base), then the whole problem, before any run.
     try {
-        problem.measurement = readMeasurementFile(str(parser.value(measured)), PhysicalBase{});
+        problem.measurement = readMeasurementFile(str(parser.value(measured)), problem.start.base());
     } catch (const MeasurementError& e) {
         return Failure{kExitUsage, std::string("--measured ") + e.what()};
     }
