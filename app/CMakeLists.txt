@@ -11,9 +11,9 @@ target_link_libraries(hydroservo-cli PRIVATE hs_cli_common hs_model Qt6::Core nl
 add_dependencies(hydroservo-cli hs_presets hydroservo-figures)
 install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# hydroservo-figures: `hydroservo-cli figures` (Qt Gui on the offscreen platform, no Widgets), a
+# hydroservo-figures: `hydroservo-cli figures` and `hydroservo-cli animate` (Qt Gui on the offscreen platform, no Widgets), a
 # separate executable so that the CLI's other commands do not load Qt Gui.
-add_executable(hydroservo-figures figures_main.cpp cli_figures.cpp cli_commands.hpp)
+add_executable(hydroservo-figures figures_main.cpp cli_figures.cpp cli_animate.cpp cli_render.hpp cli_commands.hpp)
 target_compile_definitions(hydroservo-figures PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hydroservo-figures PRIVATE hs_cli_common hs_model hs_render Qt6::Core Qt6::Gui
   nlohmann_json::nlohmann_json hs_warnings)

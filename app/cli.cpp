@@ -193,7 +193,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Simulates a hydraulic servo (servovalve, double-acting cylinder, load with Coulomb "
         "friction and stiction) and writes the samples as CSV.\n"
-        "Subcommands (each with its own --help): sweep, freqresp, figures."));
+        "Subcommands (each with its own --help): sweep, freqresp, figures, animate."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
@@ -303,10 +303,11 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
 
 const Subcommand* findSubcommand(const QStringList& arguments)
 {
-    static constexpr std::array<Subcommand, 3> commands{{
+    static constexpr std::array<Subcommand, 4> commands{{
         {"sweep", sweepCommand},
         {"freqresp", freqrespCommand},
         {"figures", figuresViaHelper},
+        {"animate", animateViaHelper},
     }};
     if (arguments.size() < 2)
         return nullptr;
@@ -337,6 +338,14 @@ std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std:
     if (process.exitCode() != 0)
         return Failure{process.exitCode(), {}}; // the helper has printed its own message
     return std::nullopt;
+}
+
+std::optional<Failure> animateViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                        std::ostream& out, std::ostream& err)
+{
+    QStringList forwarded = arguments;
+    forwarded.insert(1, QStringLiteral("animate"));
+    return figuresViaHelper(forwarded, exeDir, out, err);
 }
 
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,

@@ -2,7 +2,8 @@
 //
 //   hydroservo-cli sweep    --param KEY --values V1,V2,... --out DIR [scenario options]
 //   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--csv FILE|-] [scenario options]
-//   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
+//   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--views LIST] ...
+//   hydroservo-cli animate  --out DIR|FILE.mp4|FILE.gif [--from T0 --to T1] [--fps N] [--speed S] ...
 //
 // Each gets the arguments without its own name (arguments[0] stays the program name) and returns
 // a Failure, reported by run() like those of the plain run.
@@ -36,7 +37,13 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
 // subcommand runs that executable from its own directory with the same arguments.
 std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                   std::ostream& out, std::ostream& err);
+// hydroservo-cli animate (cli_animate.cpp), in hydroservo-figures too: `hydroservo-figures animate ...`.
+std::optional<Failure> animateCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                      std::ostream& out, std::ostream& err);
+// Run hydroservo-figures with the arguments (for animate, with "animate" first).
 std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                        std::ostream& out, std::ostream& err);
+std::optional<Failure> animateViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
                                         std::ostream& out, std::ostream& err);
 
 // The subcommand named by arguments[1], or null for the plain run.

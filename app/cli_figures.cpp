@@ -5,11 +5,15 @@
 // shows its last periods (render/figurewindow.hpp, the window the GUI's family view shows too).
 // Every file is written atomically; one line per figure is printed.
 //
-//   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg] [--size WxH]
-#include "cli_commands.hpp"
+//   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--dpi N]
+//                          [--views servo,v,y,p1,p2,friction] [--physical]
+// With --views (or --physical) each figure is a slide (render/slide.hpp): the chosen views, the
+// preset's name as title and its parameters as caption, the servo at the end of the window.
+#include "cli_render.hpp"
 
 #include "render/figurerenderer.hpp"
 #include "render/figurewindow.hpp"
+#include "render/slide.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "study.hpp"
@@ -28,23 +32,6 @@
 namespace hs::cli {
 
 namespace {
-
-constexpr int kMinSide = 200;
-constexpr int kMaxSide = 8000;
-
-// --size WxH, each side in [kMinSide, kMaxSide].
-std::optional<Failure> parseSize(const QString& text, QSize& size)
-{
-    static const QRegularExpression pattern(QStringLiteral("^(\\d{1,5})x(\\d{1,5})$"));
-    const QRegularExpressionMatch m = pattern.match(text);
-    const int w = m.hasMatch() ? m.captured(1).toInt() : 0;
-    const int h = m.hasMatch() ? m.captured(2).toInt() : 0;
-    if (w < kMinSide || w > kMaxSide || h < kMinSide || h > kMaxSide)
-        return Failure{kExitUsage, "--size " + str(text) + ": expected WIDTHxHEIGHT in pixels, each in [" +
-                                       std::to_string(kMinSide) + ", " + std::to_string(kMaxSide) + "]"};
-    size = QSize(w, h);
-    return std::nullopt;
-}
 
 // The runs of one preset: its samples, one vector per member (one for a single run), and labels.
 struct PresetRuns {
@@ -100,8 +87,12 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     const QCommandLineOption presetOption(QStringLiteral("preset"),
                                           QStringLiteral("Render only this preset; repeatable (default: all)."),
                                           QStringLiteral("NAME"));
-    const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("png (default) or svg."),
-                                          QStringLiteral("png|svg"));
+    const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("png (default), svg or pdf."),
+                                          QStringLiteral("png|svg|pdf"));
+    const QCommandLineOption dpiOption(QStringLiteral("dpi"),
+                                       QStringLiteral("Resolution written into a PNG and the page size of a PDF (default 96)."),
+                                       QStringLiteral("N"));
+    const FigureOptions slideOptions;
     const QCommandLineOption sizeOption(QStringLiteral("size"),
                                         QStringLiteral("Figure size in pixels (default 1600x1000)."),
                                         QStringLiteral("WxH"));
@@ -110,7 +101,8 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         QStringLiteral("For a sine input, show only the last N input periods, the steady state the paper's "
                        "figures show (default 3; 0 shows the whole run)."),
         QStringLiteral("N"));
-    parser.addOptions({outDir, presetOption, formatOption, sizeOption, cyclesOption});
+    parser.addOptions({outDir, presetOption, formatOption, sizeOption, cyclesOption, dpiOption, slideOptions.views,
+                       slideOptions.physical});
 
     // Usage: parse errors, stray arguments, options given twice, format and size.
     if (!parser.parse(arguments))
@@ -122,8 +114,21 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     if (!parser.positionalArguments().isEmpty())
         return Failure{kExitUsage, "figures: unexpected argument '" + str(parser.positionalArguments().first()) +
                                        "' (see figures --help)"};
-    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption}))
+    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption, &dpiOption, &slideOptions.views}))
         return f;
+    double dpi = 96;
+    if (parser.isSet(dpiOption))
+        if (auto f = parsePositive("dpi", parser.value(dpiOption), hsui::maxSlideDpi, dpi))
+            return f;
+    const bool asSlide = parser.isSet(slideOptions.views) || parser.isSet(slideOptions.physical);
+    hsui::SlideViews views;
+    if (parser.isSet(slideOptions.views)) {
+        std::string error;
+        const std::optional<hsui::SlideViews> chosen = hsui::parseViews(parser.value(slideOptions.views), error);
+        if (!chosen)
+            return Failure{kExitUsage, "--views " + str(parser.value(slideOptions.views)) + ": " + error};
+        views = *chosen;
+    }
     double lastCycles = hsui::figurePeriods;
     if (parser.isSet(cyclesOption)) {
         bool ok = false;
@@ -139,8 +144,10 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         const QString f = parser.value(formatOption);
         if (f == QLatin1String("svg"))
             format = hsui::FigureFormat::Svg;
+        else if (f == QLatin1String("pdf"))
+            format = hsui::FigureFormat::Pdf;
         else if (f != QLatin1String("png"))
-            return Failure{kExitUsage, "--format " + str(f) + ": expected png or svg"};
+            return Failure{kExitUsage, "--format " + str(f) + ": expected png, svg or pdf"};
     }
     QSize size(1600, 1000);
     if (parser.isSet(sizeOption))
@@ -176,7 +183,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     // Each preset: load, run, draw; the files are written together at the end.
     FileSet files;
     std::vector<std::string> lines;
-    const char* extension = format == hsui::FigureFormat::Png ? ".png" : ".svg";
+    const char* extension = format == hsui::FigureFormat::Png ? ".png" : format == hsui::FigureFormat::Svg ? ".svg" : ".pdf";
     for (const std::string& name : names) {
         const Clock::time_point figureStart = Clock::now();
         const ScenarioResult loaded = loadPreset(presetDir, name);
@@ -201,7 +208,26 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         for (std::size_t i = 0; i < runs.samples.size(); ++i)
             figure.curves.push_back({runs.labels[i], runs.samples[i]});
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
-        const QByteArray bytes = hsui::encodeFigure(figure, size, format);
+        QByteArray bytes;
+        if (asSlide) {
+            // A slide: the chosen views, the preset as title, its parameters as caption.
+            hsui::Slide slide;
+            slide.parameters = loaded.scenario.parameters;
+            hsui::setViews(slide, views);
+            figure.units = slideOptions.units(parser);
+            figure.panels = slide.figure.panels;
+            figure.stictionLine = slide.figure.stictionLine;
+            slide.title = figure.title;
+            figure.title.clear();
+            slide.caption = hsui::parameterCaption(loaded.scenario.parameters, loaded.scenario.parameters,
+                                                   QString::fromStdString(name), figure.units);
+            slide.figure = figure;
+            slide.servoRun = runs.samples.front();
+            slide.servoTime = figure.window ? figure.window->t1 : (slide.servoRun.empty() ? 0.0 : slide.servoRun.back().t);
+            bytes = hsui::encodeSlide(slide, size, format, dpi);
+        } else {
+            bytes = hsui::encodeFigure(figure, size, format);
+        }
         if (bytes.isEmpty())
             return Failure{kExitSimulation, "cannot encode the figure for " + str(file)};
         AtomicFile* output = nullptr;

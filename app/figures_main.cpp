@@ -1,5 +1,6 @@
 // Entry point of hydroservo-figures, which `hydroservo-cli figures` runs: a QGuiApplication on the
-// "offscreen" platform (fonts without a display), then the figures command (cli_figures.cpp).
+// "offscreen" platform (fonts without a display), then the figures command (cli_figures.cpp) or,
+// with "animate" first, the animate command (cli_animate.cpp).
 #include "cli_commands.hpp"
 
 #include <QGuiApplication>
@@ -17,8 +18,14 @@ int main(int argc, char** argv)
     std::ios::sync_with_stdio(false);
     std::optional<hs::cli::Failure> failure;
     try {
-        failure = hs::cli::figuresCommand(QCoreApplication::arguments(),
-                                          QCoreApplication::applicationDirPath().toStdString(), std::cout, std::cerr);
+        // `hydroservo-figures animate ...` is the animate command, anything else the figures command.
+        QStringList arguments = QCoreApplication::arguments();
+        const bool animate = arguments.size() > 1 && arguments.at(1) == QLatin1String("animate");
+        if (animate)
+            arguments.removeAt(1);
+        const std::filesystem::path exeDir = QCoreApplication::applicationDirPath().toStdString();
+        failure = animate ? hs::cli::animateCommand(arguments, exeDir, std::cout, std::cerr)
+                          : hs::cli::figuresCommand(arguments, exeDir, std::cout, std::cerr);
     } catch (const std::exception& e) {
         failure = hs::cli::Failure{hs::cli::kExitSimulation, std::string("internal error: ") + e.what()};
     }

@@ -2,7 +2,9 @@
 // per value, each byte for byte the plain run with --set KEY=value, and a summary row per value;
 // bad --param / --values exit 2 naming them; freqresp writes one row per frequency in increasing
 // order, and a frictionless critical-centre valve follows v -> z at low frequency (MODEL.md 6);
-// figures writes a PNG of the requested size, and refuses an unwritable --out with exit 2.
+// figures writes a PNG of the requested size, and refuses an unwritable --out with exit 2; with
+// --views a slide (PNG, PDF) of that size; animate writes the asked number of frames and refuses
+// bad views, sizes, ranges and a missing ffmpeg with exit 2, naming the value.
 #include "cli_support.hpp"
 
 #include <QDir>
@@ -48,6 +50,10 @@ private slots:
     void figuresPng();
     void figuresUnwritable();
     void figuresUnknownPreset();
+    void figuresSlides();
+    void animateFrames();
+    void animateErrors_data();
+    void animateErrors();
 
 private:
     std::unique_ptr<QTemporaryDir> m_dir;
@@ -256,6 +262,66 @@ void TestCliStudy::figuresUnknownPreset()
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("nope"));
     QVERIFY(r.err.contains("default"));
+}
+
+void TestCliStudy::figuresSlides()
+{
+    const QString out = path(QStringLiteral("slides"));
+    Run r = runCli({"figures", "--out", out, "--preset", "default", "--size", "1000x600", "--views", "servo,v,friction"});
+    QCOMPARE(r.exitCode, 0);
+    const QImage image(out + QStringLiteral("/default.png"));
+    QCOMPARE(image.size(), QSize(1000, 600));
+    r = runCli({"figures", "--out", out, "--preset", "fig07", "--format", "pdf", "--views", "v,y"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(readAll(out + QStringLiteral("/fig07.pdf")).startsWith("%PDF"));
+}
+
+void TestCliStudy::animateFrames()
+{
+    const QString out = path(QStringLiteral("frames"));
+    const Run r = runCli({"animate", "--out", out, "--from", "0", "--to", "20", "--fps", "5", "--speed", "10", "--size",
+                          "320x200", "--views", "servo,v"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY2(r.out.contains("wrote 10 frames"), r.out.constData());
+    const QStringList files = QDir(out).entryList(QDir::Files, QDir::Name);
+    QCOMPARE(files.size(), 10);
+    QCOMPARE(files.back(), QStringLiteral("frame_00009.png"));
+    for (const QString& f : files)
+        QCOMPARE(QImage(out + QLatin1Char('/') + f).size(), QSize(320, 200));
+}
+
+void TestCliStudy::animateErrors_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("mentions");
+    QTest::newRow("unknown view") << QStringList{"--views", "servo,torque"} << "unknown view 'torque'";
+    QTest::newRow("size 0") << QStringList{"--size", "0x720"} << "--size 0x720";
+    QTest::newRow("fps 0") << QStringList{"--fps", "0"} << "--fps 0";
+    QTest::newRow("empty range") << QStringList{"--from", "30", "--to", "10"} << "the end must be after the start";
+    QTest::newRow("no ffmpeg") << QStringList{"--out", "PLACEHOLDER.mp4"} << "MP4/GIF need ffmpeg: apt-get install ffmpeg";
+}
+
+void TestCliStudy::animateErrors()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QString, mentions);
+    QStringList all{"animate"};
+    if (!args.contains(QStringLiteral("--out")))
+        all << "--out" << path(QStringLiteral("never"));
+    for (QString a : args)
+        all << a.replace(QStringLiteral("PLACEHOLDER"), path(QStringLiteral("never")));
+    // Without ffmpeg on PATH (the program finds it there at run time).
+    QProcess process;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert(QStringLiteral("PATH"), QStringLiteral("/nonexistent"));
+    process.setProcessEnvironment(env);
+    process.start(QStringLiteral(HS_CLI_PATH), all);
+    QVERIFY(process.waitForFinished(120000));
+    const QByteArray err = process.readAllStandardError();
+    QCOMPARE(process.exitCode(), 2);
+    QVERIFY2(err.contains(mentions.toUtf8()), err.constData());
+    QVERIFY(!QFileInfo::exists(path(QStringLiteral("never"))));
+    QVERIFY(!QFileInfo::exists(path(QStringLiteral("never.mp4"))));
 }
 
 QTEST_GUILESS_MAIN(TestCliStudy)

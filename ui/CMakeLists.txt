@@ -12,6 +12,7 @@ add_library(hs_ui STATIC
   sim/simworker.cpp sim/simworker.hpp
   sim/simcontroller.cpp sim/simcontroller.hpp
   units/displayunits.cpp units/displayunits.hpp
+  units/figureunits.cpp units/figureunits.hpp
   params/valuespinbox.cpp params/valuespinbox.hpp
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
@@ -25,8 +26,6 @@ add_library(hs_ui STATIC
   plot/xychart.cpp plot/xychart.hpp
   plot/referenceoverlay.cpp plot/referenceoverlay.hpp
   friction/frictionviews.cpp friction/frictionviews.hpp
-  servo/servomaps.cpp servo/servomaps.hpp
-  servo/servoscene.cpp servo/servoscene.hpp
   servo/servoview.cpp servo/servoview.hpp
   reference/referencerun.cpp reference/referencerun.hpp
   controls/controlbar.cpp controls/controlbar.hpp
@@ -35,6 +34,8 @@ add_library(hs_ui STATIC
   io/exporter.cpp io/exporter.hpp
   io/csvexport.cpp io/csvexport.hpp
   io/exportdialog.cpp io/exportdialog.hpp
+  io/slidedialog.cpp io/slidedialog.hpp
+  io/slideexport.cpp io/slideexport.hpp
   plot/familyoverlay.cpp plot/familyoverlay.hpp
   plot/frequencychart.cpp plot/frequencychart.hpp
   study/studyrunner.cpp study/studyrunner.hpp

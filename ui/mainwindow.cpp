@@ -7,6 +7,7 @@
 #include "io/csvexport.hpp"
 #include "io/exportdialog.hpp"
 #include "io/exporter.hpp"
+#include "io/slideexport.hpp"
 #include "plot/familyoverlay.hpp"
 #include "study/frequencywindow.hpp"
 #include "friction/frictionviews.hpp"
@@ -78,6 +79,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     connect(m_reference, &ReferenceRun::changed, this, &MainWindow::onFrame);
     m_status = new StatusView(*statusBar(), this);
     buildDocks();
+    m_slides = new SlideExporter(*m_controller, *m_plots, *m_study, *m_family, *m_units, this);
+    connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) {
+        if (result.ok || result.cancelled)
+            statusBar()->showMessage(result.message, 10000);
+        else
+            showError(tr("Export failed"), result.message);
+    });
     buildMenus();
 
     // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
@@ -260,6 +268,9 @@ void MainWindow::buildMenus()
     file->addAction(tr("Export animated servo as P&NG..."), this, [this] { exportImage(false, *m_servo, QStringLiteral("servo")); });
     file->addAction(tr("Export animated servo as S&VG..."), this, [this] { exportImage(true, *m_servo, QStringLiteral("servo")); });
     file->addSeparator();
+    file->addAction(tr("Export &figure (slide)..."), m_slides, &SlideExporter::exportFigure);
+    file->addAction(tr("Export &animation (PNG, MP4, GIF)..."), m_slides, &SlideExporter::exportAnimation);
+    file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
@@ -357,14 +368,7 @@ void MainWindow::buildStudyMenu()
         onFrame();
     });
     // Export figure takes the live run's samples in the window it shows.
-    m_study->setLiveSource([this](TimeWindow window) {
-        const History& history = m_controller->history();
-        const auto [first, last] = history.spanning(window.t0, window.t1);
-        std::vector<hs::Sample> samples;
-        for (const std::span<const hs::Sample>& piece : history.segments(first, last))
-            samples.insert(samples.end(), piece.begin(), piece.end());
-        return samples;
-    });
+    m_study->setLiveSource([this](TimeWindow window) { return samplesBetween(m_controller->history(), window); });
     connect(m_study, &StudyPanel::familyCleared, this, [this] {
         m_clearFamily->setEnabled(false);
         onFrame();
@@ -416,6 +420,7 @@ bool MainWindow::openPreset(const QString& name, bool run)
     // A preset sets every view state it shows: the default window and running, no family; a
     // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
+    m_slides->setPreset(name, result.scenario.parameters);
     m_controller->loadScenario(result.scenario);
     m_study->showScenario(result.scenario);
     m_controls->setWindowLength(ControlBar::defaultWindowLength);

@@ -30,6 +30,7 @@ class ReadoutPanel;
 class ReferenceRun;
 class ServoView;
 class SimController;
+class SlideExporter;
 class StatusView;
 
 struct MainWindowOptions {
@@ -75,6 +76,8 @@ public:
     // runs. csvExportFinished() reports the outcome (also shown to the user).
     void exportCsvTo(const QString& path);
     CsvExport* runningCsvExport() const { return m_csvExport; }
+    // File > Export figure... / Export animation...: slides and animations of the recorded run.
+    SlideExporter& slideExporter() const { return *m_slides; }
 
 signals:
     void csvExportFinished(const hsui::ExportResult& result);
@@ -118,6 +121,7 @@ private:
     QAction* m_clearFamily = nullptr;
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;
+    SlideExporter* m_slides = nullptr;
     double m_cursorTime = std::nan("");
 };
 

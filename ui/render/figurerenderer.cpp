@@ -17,6 +17,8 @@
 #include <QFontMetricsF>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPageSize>
+#include <QPdfWriter>
 #include <QPolygonF>
 #include <QSvgGenerator>
 
@@ -46,7 +48,7 @@ struct Layout {
     QFont titleFont, subtitleFont, axisTitleFont, tickFont, legendFont;
     QRectF titleRect, subtitleRect, legendRect;
     FigureLayout figure;
-    std::array<Axis, 4> values;
+    std::vector<Axis> values;
     std::vector<double> timeTicks;   // display units
     double timeTickLabelTop = 0;
     double timeTitleTop = 0;
@@ -80,9 +82,9 @@ QFont fontPx(double px)
     return font;
 }
 
-const hs::SignalSpec& panelSignal(std::size_t panel)
+const hs::SignalSpec& panelSignal(const Figure& figure, std::size_t panel)
 {
-    return *hs::findSignal(style::plottedKeys[panel]);
+    return *hs::findSignal(figure.panels[panel]);
 }
 
 QString text(std::string_view view)
@@ -92,14 +94,30 @@ QString text(std::string_view view)
 
 QString valueTitle(const Figure& figure, std::size_t panel)
 {
-    const QString& unit = figure.units.valueUnits[panel];
-    return QStringLiteral("%1 [%2]").arg(text(panelSignal(panel).key), unit.isEmpty() ? text(panelSignal(panel).unit) : unit);
+    const hs::SignalSpec& spec = panelSignal(figure, panel);
+    const QString name = spec.key == "friction" ? QStringLiteral("F_f") : spec.key == "driving_force" ? QStringLiteral("F_d") : text(spec.key);
+    return QStringLiteral("%1 [%2]").arg(name, figure.units.unit(spec.dim, spec.unit));
 }
 
 QString timeTitle(const Figure& figure)
 {
-    const QString& unit = figure.units.timeUnit;
-    return QStringLiteral("t [%1]").arg(unit.isEmpty() ? text(hs::findSignal("t")->unit) : unit);
+    return QStringLiteral("t [%1]").arg(figure.units.timeUnit());
+}
+
+double panelFactor(const Figure& figure, std::size_t panel)
+{
+    return figure.units.factor(panelSignal(figure, panel).dim);
+}
+
+bool isPressure(const Figure& figure, std::size_t panel)
+{
+    return figure.panels[panel] == "p1" || figure.panels[panel] == "p2";
+}
+
+// The dashed +-f_s lines of the driving-force panel, nondimensional (none when not asked for).
+std::optional<double> thresholdOf(const Figure& figure, std::size_t panel)
+{
+    return figure.panels[panel] == "driving_force" ? figure.stictionLine : std::nullopt;
 }
 
 // The curves a panel draws: the members, then the live run; each cut to the window.
@@ -195,23 +213,30 @@ Layout computeLayout(const Figure& figure, QSize size)
     }
     L.figure.t0 = t0;
     L.figure.t1 = t1;
-    const double tf = figure.units.time;
+    const double tf = figure.units.time();
     L.timeTicks = ticksIn(t0 * tf, t1 * tf, style::tickInterval(t0 * tf, t1 * tf, style::timeTicks));
 
     // Value ranges (display units): every curve in the window, 6 % headroom as in the GUI, ticks
     // at round multiples.
     const std::vector<std::span<const hs::Sample>> shown = shownCurves(figure, {t0, t1});
     double labelWidth = 0;
-    for (std::size_t p = 0; p < 4; ++p) {
+    const std::size_t panels = figure.panels.size();
+    L.values.resize(panels);
+    for (std::size_t p = 0; p < panels; ++p) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        const double factor = panelFactor(figure, p);
         for (const std::span<const hs::Sample>& c : shown)
             for (const hs::Sample& smp : c) {
-                const double v = panelSignal(p).read(smp) * figure.units.values[p];
+                const double v = panelSignal(figure, p).read(smp) * factor;
                 if (std::isfinite(v)) {
                     lo = std::min(lo, v);
                     hi = std::max(hi, v);
                 }
             }
+        if (const std::optional<double> fs = thresholdOf(figure, p); fs && hi >= lo) {
+            lo = std::min(lo, -*fs * factor);
+            hi = std::max(hi, *fs * factor);
+        }
         if (!(hi >= lo)) {
             lo = -1;
             hi = 1;
@@ -227,10 +252,11 @@ Layout computeLayout(const Figure& figure, QSize size)
             labelWidth = std::max(labelWidth, tickFm.horizontalAdvance(tickText(t, 3)));
     }
 
-    // Title, subtitle and legend rows from the top.
+    // Title (when there is one), subtitle and legend rows from the top.
     double y = margin;
-    L.titleRect = QRectF(margin, y, w - 2 * margin, titleFm.height());
-    y += titleFm.height() + 2 * s;
+    L.titleRect = QRectF(margin, y, w - 2 * margin, figure.title.isEmpty() ? 0.0 : titleFm.height());
+    if (!figure.title.isEmpty())
+        y += titleFm.height() + 2 * s;
     if (!figure.subtitle.isEmpty()) {
         // Word-wrapped, at most kSubtitleLines lines.
         const QRectF room(margin, y, w - 2 * margin, 1e6);
@@ -249,11 +275,13 @@ Layout computeLayout(const Figure& figure, QSize size)
 
     // Panels between the legend and the time axis labels.
     const double bottom = h - margin - axisFm.height() - tickFm.height() - 8 * s;
-    const double panelHeight = std::max(10.0, (bottom - y - 3 * L.gap) / 4);
-    for (std::size_t p = 0; p < 4; ++p)
+    const double count = static_cast<double>(std::max<std::size_t>(1, panels));
+    const double panelHeight = std::max(10.0, (bottom - y - (count - 1) * L.gap) / count);
+    L.figure.panels.resize(panels);
+    for (std::size_t p = 0; p < panels; ++p)
         L.figure.panels[p] = QRectF(left, y + static_cast<double>(p) * (panelHeight + L.gap),
                                     std::max(10.0, right - left), panelHeight);
-    L.timeTickLabelTop = L.figure.panels[3].bottom() + 4 * s;
+    L.timeTickLabelTop = (panels ? L.figure.panels.back().bottom() : y) + 4 * s;
     L.timeTitleTop = L.timeTickLabelTop + tickFm.height() + 2 * s;
     return L;
 }
@@ -275,18 +303,18 @@ struct PanelDigest {
     Shading stuck, stop, cavitation;
 };
 
-PanelDigest panelDigest(std::span<const hs::Sample> samples, std::size_t panel, double factor, const FigureLayout& fig,
+PanelDigest panelDigest(std::span<const hs::Sample> samples, const Figure& figure, std::size_t panel, const FigureLayout& fig,
                         const Axis& axis, const QRectF& area)
 {
     DigestRequest request;
     request.t0 = fig.t0;
     request.t1 = fig.t1;
     request.columns = std::max(1, static_cast<int>(std::lround(area.width())));
-    request.values = {panelSignal(panel).read};
-    request.yFactors = {factor};
+    request.values = {panelSignal(figure, panel).read};
+    request.yFactors = {panelFactor(figure, panel)};
     request.flags = {[](const hs::Sample& x) { return x.stuck(); }, [](const hs::Sample& x) { return x.atStop(); },
-                     panel == 2 ? FlagRead([](const hs::Sample& x) { return x.cavitating1; })
-                                : FlagRead([](const hs::Sample& x) { return x.cavitating2; })};
+                     figure.panels[panel] == "p1" ? FlagRead([](const hs::Sample& x) { return x.cavitating1; })
+                                                  : FlagRead([](const hs::Sample& x) { return x.cavitating2; })};
     Digest d;
     const std::span<const hs::Sample> pieces[] = {samples};
     digest(pieces, request, d);
@@ -353,8 +381,8 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     // Grid at the ticks of both axes.
     painter.setPen(QPen(style::gridColor, 1));
     for (double t : L.timeTicks)
-        painter.drawLine(QPointF(fig.xAt(t / figure.units.time), area.top()),
-                         QPointF(fig.xAt(t / figure.units.time), area.bottom()));
+        painter.drawLine(QPointF(fig.xAt(t / figure.units.time()), area.top()),
+                         QPointF(fig.xAt(t / figure.units.time()), area.bottom()));
     for (double v : axis.ticks)
         painter.drawLine(QPointF(area.left(), axis.toY(v, area)), QPointF(area.right(), axis.toY(v, area)));
 
@@ -371,7 +399,7 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     std::vector<PanelDigest> digests;
     digests.reserve(shown.size());
     for (std::size_t k = 0; k < shown.size(); ++k) {
-        digests.push_back(panelDigest(shown[k], p, figure.units.values[p], fig, axis, area));
+        digests.push_back(panelDigest(shown[k], figure, p, fig, axis, area));
         const PanelDigest& d = digests.back();
         if (figure.family()) {
             QColor c = colorOf(k);
@@ -382,7 +410,7 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
             fillShading(painter, fig, area, d.stuck, style::stuckColor, area.top(), area.bottom());
         }
         fillShading(painter, fig, area, d.stop, style::stopColor, area.top(), area.top() + strip);
-        if (p >= 2)
+        if (isPressure(figure, p))
             fillShading(painter, fig, area, d.cavitation, style::cavitationColor, area.bottom() - strip, area.bottom());
     }
 
@@ -392,12 +420,20 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
     painter.setRenderHint(QPainter::Antialiasing, true);
     painter.setBrush(Qt::NoBrush);
     for (std::size_t k = 0; k < shown.size(); ++k) {
-        const QColor color = figure.family() ? colorOf(k) : style::signalColors[p];
+        const QColor color = figure.family() ? colorOf(k) : style::signalColor(figure.panels[p]);
         const double width = (figure.family() ? style::familyCurveWidth : style::curveWidth) * s;
         QPen pen(color, std::max(1.0, width));
         pen.setJoinStyle(Qt::RoundJoin);
         painter.setPen(pen);
         painter.drawPolyline(digests[k].curve);
+    }
+    // The stiction threshold +-f_s of the driving-force panel, dashed.
+    if (const std::optional<double> fs = thresholdOf(figure, p)) {
+        painter.setPen(QPen(style::thresholdColor, std::max(1.0, 1.5 * s), Qt::DashLine));
+        for (double sign : {1.0, -1.0}) {
+            const double y = axis.toY(sign * *fs * panelFactor(figure, p), area);
+            painter.drawLine(QPointF(area.left(), y), QPointF(area.right(), y));
+        }
     }
     painter.restore();
 
@@ -430,14 +466,16 @@ void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::si
 void drawTimeAxis(QPainter& painter, const Figure& figure, const Layout& L)
 {
     const double s = L.scale;
-    const QRectF area = L.figure.panels[3];
+    if (L.figure.panels.empty())
+        return;
+    const QRectF area = L.figure.panels.back();
     const QFontMetricsF fm(L.tickFont);
     painter.setFont(L.tickFont);
     painter.setPen(style::textColor);
     // Labels centred on their ticks; one that would overlap the previous label is left out.
     double lastRight = -std::numeric_limits<double>::infinity();
     for (double t : L.timeTicks) {
-        const double x = L.figure.xAt(t / figure.units.time);
+        const double x = L.figure.xAt(t / figure.units.time());
         painter.drawLine(QPointF(x, area.bottom()), QPointF(x, area.bottom() + 4 * s));
         const QString text = tickText(t, 4);
         const double w = fm.horizontalAdvance(text);
@@ -454,8 +492,21 @@ void drawTimeAxis(QPainter& painter, const Figure& figure, const Layout& L)
 
 } // namespace
 
+QString FigureUnits::unit(hs::PhysicalDim dim, std::string_view nondimensional) const
+{
+    const QString named = unitOf ? unitOf(dim) : QString();
+    return named.isEmpty() ? text(nondimensional) : named;
+}
+
+QString FigureUnits::timeUnit() const
+{
+    return unit(hs::PhysicalDim::Time, hs::findSignal("t")->unit);
+}
+
 double FigureLayout::xAt(double t) const
 {
+    if (panels.empty())
+        return 0;
     const QRectF& area = panels[0];
     return area.left() + (t1 > t0 ? (t - t0) / (t1 - t0) : 0.0) * area.width();
 }
@@ -475,7 +526,8 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
     // Title and subtitle, elided to the width.
     painter.setPen(style::titleColor);
     painter.setFont(L.titleFont);
-    painter.drawText(L.titleRect, Qt::AlignLeft | Qt::AlignVCenter,
+    if (!figure.title.isEmpty())
+        painter.drawText(L.titleRect, Qt::AlignLeft | Qt::AlignVCenter,
                      QFontMetricsF(L.titleFont).elidedText(figure.title, Qt::ElideRight, L.titleRect.width()));
     if (!figure.subtitle.isEmpty()) {
         painter.save();
@@ -486,7 +538,7 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
         painter.restore();
     }
     drawLegend(painter, figure, L);
-    for (std::size_t p = 0; p < 4; ++p)
+    for (std::size_t p = 0; p < figure.panels.size(); ++p)
         drawPanel(painter, figure, L, p);
     drawTimeAxis(painter, figure, L);
     painter.restore();
@@ -502,29 +554,65 @@ QImage renderFigure(const Figure& figure, QSize size)
     return image;
 }
 
-QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format)
+QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
+                          const std::function<void(QPainter&)>& paint)
 {
     QByteArray bytes;
     QBuffer buffer(&bytes);
-    if (!buffer.open(QIODevice::WriteOnly))
+    if (size.isEmpty() || !(dpi > 0) || !buffer.open(QIODevice::WriteOnly))
         return {};
     if (format == FigureFormat::Png) {
-        if (!renderFigure(figure, size).save(&buffer, "PNG"))
+        QImage image(size, QImage::Format_ARGB32_Premultiplied);
+        if (image.isNull())
+            return {};
+        image.fill(style::background);
+        const int dotsPerMetre = static_cast<int>(std::lround(dpi / 0.0254));
+        image.setDotsPerMeterX(dotsPerMetre);
+        image.setDotsPerMeterY(dotsPerMetre);
+        QPainter painter(&image);
+        paint(painter);
+        painter.end();
+        if (!image.save(&buffer, "PNG"))
             return {};
         return bytes;
     }
-    QSvgGenerator svg;
-    svg.setOutputDevice(&buffer);
-    svg.setSize(size);
-    svg.setViewBox(QRect(QPoint(0, 0), size));
-    svg.setTitle(figure.title);
-    svg.setDescription(figure.subtitle);
     QPainter painter;
-    if (!painter.begin(&svg))
+    if (format == FigureFormat::Svg) {
+        QSvgGenerator svg;
+        svg.setOutputDevice(&buffer);
+        svg.setSize(size);
+        svg.setViewBox(QRect(QPoint(0, 0), size));
+        svg.setResolution(static_cast<int>(std::lround(dpi)));
+        svg.setTitle(title);
+        svg.setDescription(description);
+        if (!painter.begin(&svg))
+            return {};
+        paint(painter);
+        painter.end();
+        return bytes;
+    }
+    // PDF: one page of the size at the resolution, no margins; the painting scaled onto it.
+    QPdfWriter pdf(&buffer);
+    pdf.setTitle(title);
+    pdf.setCreator(QStringLiteral("HydroServo"));
+    pdf.setResolution(static_cast<int>(std::lround(dpi)));
+    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
+    // In millimetres: a size in points would be rounded to whole points.
+    if (!pdf.setPageSize(QPageSize(QSizeF(size.width() * 25.4 / dpi, size.height() * 25.4 / dpi), QPageSize::Millimeter,
+                                   QString(), QPageSize::ExactMatch)))
         return {};
-    paintFigure(painter, figure, size);
+    if (!painter.begin(&pdf))
+        return {};
+    painter.scale(pdf.width() / static_cast<double>(size.width()), pdf.height() / static_cast<double>(size.height()));
+    paint(painter);
     painter.end();
     return bytes;
+}
+
+QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format)
+{
+    return encodePainting(size, format, 96, figure.title, figure.subtitle,
+                          [&](QPainter& painter) { paintFigure(painter, figure, size); });
 }
 
 std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, const QString& path)

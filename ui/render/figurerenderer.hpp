@@ -23,6 +23,7 @@
 #include <QString>
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -38,14 +39,22 @@ struct FigureCurve {
     std::span<const hs::Sample> samples;
 };
 
-// The units of the axes: display value = nondimensional value * factor (default: nondimensional,
-// the units of the signal table).
+// The units of the axes and labels: display value = nondimensional value * factor(dim), named
+// unit(dim) (default: nondimensional, the units of the signal and parameter tables). The GUI fills
+// it from its DisplayUnits (study/family.hpp figureUnits), the CLI from --physical.
 struct FigureUnits {
-    double time = 1;
-    QString timeUnit;                  // empty: the signal table's
-    std::array<double, 4> values{1, 1, 1, 1};
-    std::array<QString, 4> valueUnits; // empty: the signal table's
+    std::function<double(hs::PhysicalDim)> factorOf; // unset: 1
+    std::function<QString(hs::PhysicalDim)> unitOf;  // unset or empty result: the table's unit
+    double factor(hs::PhysicalDim dim) const { return factorOf ? factorOf(dim) : 1.0; }
+    QString unit(hs::PhysicalDim dim, std::string_view nondimensional) const;
+    double time() const { return factor(hs::PhysicalDim::Time); }
+    QString timeUnit() const;
 };
+
+// The signals a figure can plot against time, top to bottom in this order when chosen: the GUI's
+// four plots and the friction view's two forces (F_f, and F_d against +-f_s).
+inline const std::vector<std::string> allPanelKeys = {"v", "y", "p1", "p2", "friction", "driving_force"};
+inline const std::vector<std::string> defaultPanelKeys = {"v", "y", "p1", "p2"};
 
 struct Figure {
     QString title;
@@ -54,19 +63,21 @@ struct Figure {
     FigureCurve live;                 // a family's live run over the members (no samples: none)
     std::optional<TimeWindow> window; // the time range shown (unset: all of every curve)
     FigureUnits units;
+    std::vector<std::string> panels = defaultPanelKeys; // signal keys, top to bottom (allPanelKeys)
+    std::optional<double> stictionLine; // f_s: dashed +-f_s on the driving-force panel (unset: none)
     bool family() const { return curves.size() > 1; }
     bool hasLive() const { return family() && !live.samples.empty(); }
 };
 
-// Where the panels are, for a figure of a given size: the plot areas (top to bottom v, y, p1, p2)
-// and the shared time range (nondimensional).
+// Where the panels are, for a figure of a given size: the plot areas (top to bottom, as
+// Figure::panels) and the shared time range (nondimensional).
 struct FigureLayout {
-    std::array<QRectF, 4> panels;
+    std::vector<QRectF> panels;
     double t0 = 0, t1 = 1;
     double xAt(double t) const;
 };
 
-enum class FigureFormat { Png, Svg };
+enum class FigureFormat { Png, Svg, Pdf };
 
 FigureLayout layoutFigure(const Figure& figure, QSize size);
 
@@ -76,7 +87,12 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size);
 // The figure as an image (ARGB32, white background).
 QImage renderFigure(const Figure& figure, QSize size);
 
-// The figure encoded as PNG or SVG; empty on failure.
+// A painting of `size` pixels encoded as PNG (an ARGB image on white, tagged with dpi), SVG or PDF
+// (a page of size at dpi); empty on failure. Figures and slides (slide.hpp) are encoded by it.
+QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
+                          const std::function<void(QPainter&)>& paint);
+
+// The figure encoded as PNG, SVG or PDF; empty on failure.
 QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format);
 
 // Write the figure to path atomically; an error message naming the file, or empty on success.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string_view>
 
 namespace hsui::style {
 
@@ -18,6 +19,21 @@ inline constexpr std::array<const char*, 4> plottedKeys = {"v", "y", "p1", "p2"}
 // Curve colours of the signals.
 inline const std::array<QColor, 4> signalColors = {QColor(20, 90, 200), QColor(20, 140, 60),
                                                    QColor(200, 40, 40), QColor(130, 40, 170)};
+
+// The friction view's forces: the friction force F_f and the driving force F_d (as in the GUI's
+// friction views) against the stiction threshold +-f_s.
+inline const QColor frictionColor(150, 90, 20);
+inline const QColor drivingForceColor(20, 120, 120);
+inline const QColor thresholdColor(230, 120, 0);
+
+// The curve colour of a plotted signal (dark grey for one without a colour of its own).
+inline QColor signalColor(std::string_view key)
+{
+    for (std::size_t i = 0; i < plottedKeys.size(); ++i)
+        if (key == plottedKeys[i])
+            return signalColors[i];
+    return key == "friction" ? frictionColor : key == "driving_force" ? drivingForceColor : QColor(60, 60, 60);
+}
 
 // Bands: stuck shading over the full height, end stop as a strip at the top, cavitation as a
 // strip at the bottom of the pressure plots.

@@ -46,19 +46,6 @@ QString sweepDescription(const Family& family, const DisplayUnits& units)
              qs(family.base.name), formatDisplay(duration * units.timeFactor()), units.timeUnit());
 }
 
-FigureUnits figureUnits(const DisplayUnits& units)
-{
-    FigureUnits out;
-    out.time = units.timeFactor();
-    out.timeUnit = units.timeUnit();
-    for (std::size_t k = 0; k < style::plottedKeys.size(); ++k) {
-        const hs::SignalSpec& spec = *hs::findSignal(style::plottedKeys[k]);
-        out.values[k] = units.factor(spec);
-        out.valueUnits[k] = units.unit(spec);
-    }
-    return out;
-}
-
 std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep)
 {
     const QStringList labels = familyLabels(sweep);

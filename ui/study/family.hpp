@@ -11,6 +11,7 @@
 #include "io/exporter.hpp"
 #include "plot/familyoverlay.hpp"
 #include "render/figurerenderer.hpp"
+#include "units/figureunits.hpp"
 #include "study.hpp"
 
 #include <QString>
@@ -35,8 +36,6 @@ QStringList familyLabels(const hs::SweepResult& sweep, const DisplayUnits* units
 // What a custom sweep is: the parameter (symbol, key, meaning), its values and the base scenario,
 // the values in the display units.
 QString sweepDescription(const Family& family, const DisplayUnits& units);
-// The axes' factors and units of a figure in the display units.
-FigureUnits figureUnits(const DisplayUnits& units);
 // The curves of the runs that produced samples (spans into sweep).
 std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep);
 // The CSV file name of a member: "<key>=<value>.csv", as `hydroservo-cli sweep` names it.

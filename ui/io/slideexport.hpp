@@ -1,0 +1,113 @@
+// File > Export figure... and File > Export animation...: the slide-ready exports of what the GUI
+// recorded (render/slide.hpp, render/animation.hpp), composed from the history, the parameters,
+// the display units and the family on show (the same options for a family: its members, lanes and
+// legend, with the live run), after the options of a SlideDialog.
+//
+//   figure     written at once (a slide renders in tens of milliseconds), atomically
+//   animation  the samples of the range (and a family's) are copied on the GUI thread, then the
+//              frames are rendered and written on a thread of its own (AnimationExport, as
+//              CsvExport does for a CSV), with a progress dialog that can cancel it; the plots
+//              and the run go on meanwhile
+//   caption    the parameters that differ from the preset last opened (setPreset), or "no preset"
+//   range      the window shown, the last N input cycles, or from t0 to t1; setMarkedRange
+//              prefills "from t0 to t1" (the timeline's two cursor marks)
+#pragma once
+
+#include "io/exporter.hpp"
+#include "io/slidedialog.hpp"
+#include "render/animation.hpp"
+
+#include <QObject>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+class QThread;
+class QWidget;
+
+namespace hsui {
+
+class DisplayUnits;
+class FamilyOverlay;
+class History;
+class PlotPanel;
+class SimController;
+class StudyPanel;
+
+// The samples of the history inside the window (copied).
+std::vector<hs::Sample> samplesBetween(const History& history, TimeWindow window);
+
+// An animation written on a thread of its own; finished() comes exactly once, on the GUI thread.
+class AnimationExport : public QObject {
+    Q_OBJECT
+public:
+    // The request's slide refers to the samples in `store`, which the export keeps.
+    AnimationExport(AnimationRequest request, std::vector<std::vector<hs::Sample>> store, QObject* parent = nullptr);
+    ~AnimationExport() override; // a running export is cancelled and waited for
+    void start();
+    void cancel() { m_cancel.store(true); }
+    const AnimationRequest& request() const { return m_request; }
+
+signals:
+    void progress(int done, int total);
+    void finished(const hsui::ExportResult& result);
+
+private:
+    AnimationRequest m_request;
+    std::vector<std::vector<hs::Sample>> m_store;
+    std::atomic<bool> m_cancel{false};
+    QThread* m_thread = nullptr;
+};
+
+class SlideExporter : public QObject {
+    Q_OBJECT
+public:
+    SlideExporter(const SimController& controller, const PlotPanel& plots, const StudyPanel& study,
+                  const FamilyOverlay& family, const DisplayUnits& units, QWidget* window);
+    ~SlideExporter() override;
+
+    // The preset the caption compares with (empty name: none, compared with the defaults).
+    void setPreset(const QString& name, const hs::Parameters& parameters);
+    // Prefill "from t0 to t1" (nondimensional) in the next dialogs; nullopt: the window shown.
+    // The hook for the timeline's cursor marks (MainWindow::markedRange()).
+    void setMarkedRange(std::optional<std::pair<double, double>> range) { m_marked = range; }
+
+    // The dialogs, then the file dialog, then the export.
+    void exportFigure();
+    void exportAnimation();
+    // The same without any dialog (tests, scripted use). A figure is written at once; an
+    // animation starts on its thread (finished() of running() reports it). The result's message
+    // names what is wrong when nothing was written or started.
+    ExportResult writeFigure(const SlideChoice& choice, const QString& path);
+    ExportResult startAnimation(const SlideChoice& choice, const QString& target);
+    AnimationExport* running() const { return m_animation; }
+
+    // The defaults of a dialog: the scenario's name and the parameter caption.
+    QString defaultTitle() const;
+    QString defaultCaption() const;
+
+signals:
+    void exported(const hsui::ExportResult& result);
+
+private:
+    // The slide of a choice over the recorded run; the samples it shows go into store.
+    std::optional<Slide> compose(const SlideChoice& choice, std::vector<std::vector<hs::Sample>>& store,
+                                 bool animation, QString& error) const;
+    void prepare(SlideDialog& dialog) const;
+
+    const SimController& m_controller;
+    const PlotPanel& m_plots;
+    const StudyPanel& m_study;
+    const FamilyOverlay& m_family;
+    const DisplayUnits& m_units;
+    QWidget* m_window;
+    QString m_presetName;
+    hs::Parameters m_presetParameters;
+    std::optional<std::pair<double, double>> m_marked;
+    AnimationExport* m_animation = nullptr;
+};
+
+} // namespace hsui

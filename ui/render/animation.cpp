@@ -1,0 +1,389 @@
+// Animations of a recorded run (see animation.hpp): frames painted over a static slide, written as
+// a PNG sequence or handed to ffmpeg.
+#include "render/animation.hpp"
+
+#include "atomic_file.hpp"
+#include "render/figurestyle.hpp"
+
+#include <QBuffer>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QImage>
+#include <QPainter>
+#include <QProcess>
+#include <QRegularExpression>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+namespace hsui {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string str(const QString& s)
+{
+    return s.toStdString();
+}
+
+std::string path8(const QString& path)
+{
+    return QFile::encodeName(path).toStdString();
+}
+
+QString frameName(int k)
+{
+    return QStringLiteral("frame_%1.png").arg(k, 5, 10, QLatin1Char('0'));
+}
+
+// The slide's static part painted once; each frame is a copy with the instant painted over it.
+class FramePainter {
+public:
+    explicit FramePainter(const AnimationRequest& request)
+        : m_request(request), m_layout(layoutSlide(request.slide, request.size)),
+          m_base(request.size, QImage::Format_ARGB32_Premultiplied)
+    {
+        m_base.fill(style::background);
+        QPainter painter(&m_base);
+        paintSlideStatic(painter, request.slide, m_layout, request.size);
+    }
+    bool valid() const { return !m_base.isNull(); }
+    const QImage& frame(double t)
+    {
+        m_frame = m_base.copy();
+        QPainter painter(&m_frame);
+        paintSlideInstant(painter, m_request.slide, m_layout, t);
+        return m_frame;
+    }
+
+private:
+    const AnimationRequest& m_request;
+    SlideLayout m_layout;
+    QImage m_base, m_frame;
+};
+
+std::string writePng(const QImage& image, const QString& path)
+{
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+        return "cannot encode the frame " + str(path);
+    return hs::writeFileAtomically(path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+}
+
+AnimationResult failure(std::string message)
+{
+    AnimationResult r;
+    r.message = std::move(message);
+    return r;
+}
+
+AnimationResult cancelled(const QString& target)
+{
+    AnimationResult r;
+    r.cancelled = true;
+    r.message = "export cancelled; " + str(target) + " was not changed";
+    return r;
+}
+
+bool stopped(const std::atomic<bool>* cancel)
+{
+    return cancel && cancel->load();
+}
+
+// A temporary folder beside the target (same file system, so that the final moves are renames).
+std::optional<std::string> makeTemporary(const QString& target, std::unique_ptr<QTemporaryDir>& dir)
+{
+    const QFileInfo info(target);
+    const QString parent = info.absolutePath();
+    if (!QFileInfo(parent).isDir())
+        return "cannot write " + str(target) + ": the folder " + str(parent) + " does not exist";
+    if (hs::isVirtualFileSystem(path8(parent)))
+        return "cannot write " + str(target) + ": " + str(parent) + " is on a virtual file system";
+    dir = std::make_unique<QTemporaryDir>(QDir(parent).filePath(QStringLiteral(".") + info.fileName() +
+                                                                 QStringLiteral(".partial-XXXXXX")));
+    if (!dir->isValid())
+        return "cannot write " + str(target) + ": cannot create a temporary folder in " + str(parent) + ": " +
+               str(dir->errorString());
+    return std::nullopt;
+}
+
+// Render every frame into folder as frame_00000.png ...
+std::optional<AnimationResult> renderPngFrames(const AnimationRequest& request, int frames, const QString& folder,
+                                               const AnimationProgress& progress, const std::atomic<bool>* cancel)
+{
+    FramePainter painter(request);
+    if (!painter.valid())
+        return failure("cannot allocate a frame of " + std::to_string(request.size.width()) + " x " +
+                       std::to_string(request.size.height()) + " pixels");
+    for (int k = 0; k < frames; ++k) {
+        if (stopped(cancel))
+            return cancelled(request.target);
+        if (std::string e = writePng(painter.frame(frameTime(request, k)), QDir(folder).filePath(frameName(k))); !e.empty())
+            return failure(e);
+        if (progress)
+            progress(k + 1, frames);
+    }
+    return std::nullopt;
+}
+
+// Move the frames of `from` into the folder `to` (created when missing), and remove frames of an
+// earlier export beyond the last new one.
+std::string publishFrames(QTemporaryDir& from, const QString& to, int frames)
+{
+    std::error_code ec;
+    const std::filesystem::path target(path8(to));
+    if (!std::filesystem::exists(target, ec)) {
+        std::filesystem::rename(path8(from.path()), target, ec);
+        if (ec)
+            return "cannot move the frames to " + str(to) + ": " + ec.message();
+        from.setAutoRemove(false);
+        return {};
+    }
+    for (int k = 0; k < frames; ++k) {
+        const QString name = frameName(k);
+        std::filesystem::rename(path8(QDir(from.path()).filePath(name)), path8(QDir(to).filePath(name)), ec);
+        if (ec)
+            return "cannot move " + str(name) + " to " + str(to) + " (frames before it are in place): " + ec.message();
+    }
+    static const QRegularExpression framePattern(QStringLiteral("^frame_(\\d{5})\\.png$"));
+    for (const QString& name : QDir(to).entryList(QDir::Files)) {
+        const QRegularExpressionMatch m = framePattern.match(name);
+        if (m.hasMatch() && m.captured(1).toInt() >= frames)
+            QFile::remove(QDir(to).filePath(name));
+    }
+    return {};
+}
+
+// Run ffmpeg with `arguments`, feeding it `feed` (frames on its standard input) when given; the
+// message of a failure quotes its stderr.
+std::optional<AnimationResult> runFfmpeg(const QString& ffmpeg, const QStringList& arguments, const QString& target,
+                                         const std::function<std::optional<AnimationResult>(QProcess&)>& feed,
+                                         const std::atomic<bool>* cancel)
+{
+    QProcess process;
+    process.setProcessChannelMode(QProcess::SeparateChannels);
+    process.start(ffmpeg, arguments);
+    if (!process.waitForStarted(-1))
+        return failure("cannot start " + str(ffmpeg) + ": " + str(process.errorString()));
+    std::optional<AnimationResult> fed;
+    if (feed) {
+        fed = feed(process);
+        process.closeWriteChannel();
+    }
+    while (!process.waitForFinished(200))
+        if (stopped(cancel)) {
+            process.kill();
+            process.waitForFinished(-1);
+            return cancelled(target);
+        }
+    if (fed && fed->cancelled)
+        return fed;
+    const QString errors = QString::fromUtf8(process.readAllStandardError()).trimmed();
+    if (process.exitStatus() != QProcess::NormalExit || process.exitCode() != 0)
+        return failure("ffmpeg failed for " + str(target) + " (exit status " + std::to_string(process.exitCode()) +
+                       ")" + (errors.isEmpty() ? std::string() : ": " + str(errors.right(800))));
+    if (fed)
+        return fed;
+    return std::nullopt;
+}
+
+// The file ffmpeg wrote, read back and written to the target atomically.
+std::string publishFile(const QString& written, const QString& target)
+{
+    QFile file(written);
+    if (!file.open(QIODevice::ReadOnly))
+        return "ffmpeg wrote no file for " + str(target);
+    const QByteArray bytes = file.readAll();
+    if (bytes.isEmpty() || bytes.size() != file.size())
+        return "ffmpeg wrote an empty or unreadable file for " + str(target);
+    return hs::writeFileAtomically(path8(target), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+}
+
+QString fpsText(double fps)
+{
+    return QString::number(fps, 'g', 10);
+}
+
+AnimationResult exportVideo(const AnimationRequest& request, int frames, const AnimationProgress& progress,
+                            const std::atomic<bool>* cancel)
+{
+    const QString ffmpeg = ffmpegPath();
+    if (ffmpeg.isEmpty())
+        return failure(ffmpegMissingMessage);
+    if (std::string why = hs::unwritableReason(path8(request.target)); !why.empty())
+        return failure(why);
+    std::unique_ptr<QTemporaryDir> temporary;
+    if (auto e = makeTemporary(request.target, temporary))
+        return failure(*e);
+    const QDir tmp(temporary->path());
+    const bool gif = request.format == AnimationFormat::Gif;
+    const QString written = tmp.filePath(gif ? QStringLiteral("out.gif") : QStringLiteral("out.mp4"));
+    const QStringList quiet = {QStringLiteral("-hide_banner"), QStringLiteral("-nostdin"), QStringLiteral("-loglevel"),
+                               QStringLiteral("error"), QStringLiteral("-y")};
+    if (gif) {
+        // A palette of the whole animation, then the frames mapped onto it, from a PNG sequence.
+        if (auto r = renderPngFrames(request, frames, tmp.path(), progress, cancel))
+            return *r;
+        const QString pattern = tmp.filePath(QStringLiteral("frame_%05d.png"));
+        const QString palette = tmp.filePath(QStringLiteral("palette.png"));
+        const QStringList input = {QStringLiteral("-framerate"), fpsText(request.fps), QStringLiteral("-i"), pattern};
+        if (auto r = runFfmpeg(ffmpeg, quiet + input + QStringList{QStringLiteral("-vf"), QStringLiteral("palettegen"), palette},
+                               request.target, {}, cancel))
+            return *r;
+        if (auto r = runFfmpeg(ffmpeg,
+                               quiet + input + QStringList{QStringLiteral("-i"), palette, QStringLiteral("-lavfi"),
+                                                           QStringLiteral("paletteuse"), QStringLiteral("-loop"),
+                                                           QStringLiteral("0"), written},
+                               request.target, {}, cancel))
+            return *r;
+    } else {
+        // Raw frames on a pipe; H.264 needs even sides: an odd one is padded with white.
+        FramePainter painter(request);
+        if (!painter.valid())
+            return failure("cannot allocate a frame of the requested size");
+        const QString size = QStringLiteral("%1x%2").arg(request.size.width()).arg(request.size.height());
+        const QStringList arguments =
+            quiet + QStringList{QStringLiteral("-f"), QStringLiteral("rawvideo"), QStringLiteral("-pix_fmt"),
+                                QStringLiteral("bgra"), QStringLiteral("-s"), size, QStringLiteral("-r"),
+                                fpsText(request.fps), QStringLiteral("-i"), QStringLiteral("-"),
+                                QStringLiteral("-vf"), QStringLiteral("pad=ceil(iw/2)*2:ceil(ih/2)*2:0:0:white"),
+                                QStringLiteral("-c:v"), QStringLiteral("libx264"), QStringLiteral("-preset"),
+                                QStringLiteral("veryfast"), QStringLiteral("-pix_fmt"), QStringLiteral("yuv420p"),
+                                QStringLiteral("-movflags"), QStringLiteral("+faststart"), QStringLiteral("-f"),
+                                QStringLiteral("mp4"), written};
+        const auto feed = [&](QProcess& process) -> std::optional<AnimationResult> {
+            for (int k = 0; k < frames; ++k) {
+                if (stopped(cancel))
+                    return cancelled(request.target);
+                const QImage& frame = painter.frame(frameTime(request, k));
+                const qint64 bytes = frame.sizeInBytes();
+                if (process.write(reinterpret_cast<const char*>(frame.constBits()), bytes) != bytes)
+                    return failure("ffmpeg stopped reading frames: " + str(process.errorString()));
+                while (process.bytesToWrite() > 0)
+                    if (!process.waitForBytesWritten(-1))
+                        return failure("ffmpeg stopped reading frames at frame " + std::to_string(k) + ": " +
+                                       str(QString::fromUtf8(process.readAllStandardError()).trimmed().right(800)));
+                if (progress)
+                    progress(k + 1, frames);
+            }
+            return std::nullopt;
+        };
+        if (auto r = runFfmpeg(ffmpeg, arguments, request.target, feed, cancel))
+            return *r;
+    }
+    if (stopped(cancel))
+        return cancelled(request.target);
+    if (std::string e = publishFile(written, request.target); !e.empty())
+        return failure(e);
+    AnimationResult r;
+    r.ok = true;
+    return r;
+}
+
+} // namespace
+
+std::optional<int> animationFrames(const AnimationRequest& request, std::string& error)
+{
+    const auto number = [](double v) { return hs::formatReadable(v); };
+    if (!(request.fps >= minAnimationFps && request.fps <= maxAnimationFps)) {
+        error = "frame rate " + number(request.fps) + " is out of range: expected " + number(minAnimationFps) + " to " +
+                number(maxAnimationFps) + " frames/s";
+        return std::nullopt;
+    }
+    if (!(request.speed > 0) || !std::isfinite(request.speed)) {
+        error = "speed " + number(request.speed) + ": expected simulated time per second of video > 0";
+        return std::nullopt;
+    }
+    if (!request.slide.figure.window || !(request.slide.figure.window->length() > 0)) {
+        error = "the time range is empty";
+        return std::nullopt;
+    }
+    const double count = std::round(request.slide.figure.window->length() * request.fps / request.speed);
+    if (count > maxAnimationFrames) {
+        error = "the animation would have " + number(count) + " frames, more than " + std::to_string(maxAnimationFrames) +
+                ": raise the speed or shorten the range";
+        return std::nullopt;
+    }
+    if (request.slide.servo == false && request.slide.figure.panels.empty()) {
+        error = "no view: choose the servo or at least one plot";
+        return std::nullopt;
+    }
+    return std::max(1, static_cast<int>(count));
+}
+
+double frameTime(const AnimationRequest& request, int k)
+{
+    return request.slide.figure.window->t0 + k * request.speed / request.fps;
+}
+
+AnimationFormat animationFormatOf(const QString& target)
+{
+    const QString suffix = QFileInfo(target).suffix().toLower();
+    return suffix == QLatin1String("mp4") ? AnimationFormat::Mp4
+           : suffix == QLatin1String("gif") ? AnimationFormat::Gif
+                                            : AnimationFormat::PngSequence;
+}
+
+QString animationFormatName(AnimationFormat format)
+{
+    switch (format) {
+    case AnimationFormat::PngSequence: return QStringLiteral("PNG sequence");
+    case AnimationFormat::Mp4: return QStringLiteral("MP4");
+    case AnimationFormat::Gif: return QStringLiteral("GIF");
+    }
+    return {};
+}
+
+QString ffmpegPath()
+{
+    return QStandardPaths::findExecutable(QStringLiteral("ffmpeg"));
+}
+
+AnimationResult exportAnimation(const AnimationRequest& request, const AnimationProgress& progress,
+                                const std::atomic<bool>* cancel)
+{
+    const Clock::time_point start = Clock::now();
+    std::string error;
+    const std::optional<int> frames = animationFrames(request, error);
+    if (!frames)
+        return failure(error);
+    if (request.size.width() < minSlideSide || request.size.height() < minSlideSide ||
+        request.size.width() > maxSlideSide || request.size.height() > maxSlideSide)
+        return failure("size " + std::to_string(request.size.width()) + " x " + std::to_string(request.size.height()) +
+                       ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) + " pixels");
+    AnimationResult result;
+    if (request.format == AnimationFormat::PngSequence) {
+        const QFileInfo info(request.target);
+        if (info.exists() && !info.isDir())
+            return failure("cannot write the frames to " + str(request.target) + ": it exists and is not a folder");
+        std::unique_ptr<QTemporaryDir> temporary;
+        if (auto e = makeTemporary(request.target, temporary))
+            return failure(*e);
+        if (auto r = renderPngFrames(request, *frames, temporary->path(), progress, cancel))
+            return *r;
+        if (stopped(cancel))
+            return cancelled(request.target);
+        if (std::string e = publishFrames(*temporary, request.target, *frames); !e.empty())
+            return failure(e);
+        result.ok = true;
+    } else {
+        result = exportVideo(request, *frames, progress, cancel);
+        if (!result.ok)
+            return result;
+    }
+    result.frames = *frames;
+    result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    result.message = "wrote " + std::to_string(*frames) + " frames (" + std::to_string(request.size.width()) + "x" +
+                     std::to_string(request.size.height()) + ", " + hs::formatReadable(request.fps) + " frames/s) to " +
+                     str(request.target) + " as " + str(animationFormatName(request.format));
+    return result;
+}
+
+} // namespace hsui

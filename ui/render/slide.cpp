@@ -1,0 +1,355 @@
+// Slide-ready pages (see slide.hpp): the layout of title, servo, plots and caption on a page, the
+// caption of the parameters that differ from the preset, and the checks of size, range and views.
+#include "render/slide.hpp"
+
+#include "atomic_file.hpp"
+#include "render/figurestyle.hpp"
+#include "servo/servopainter.hpp"
+#include "servo/servoscene.hpp"
+#include "study_io.hpp"
+
+#include <QFileInfo>
+#include <QFont>
+#include <QFontMetricsF>
+#include <QPainter>
+#include <QStringList>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace hsui {
+
+namespace {
+
+QString text(std::string_view view)
+{
+    return QString::fromUtf8(view.data(), static_cast<qsizetype>(view.size()));
+}
+
+std::string number(double v)
+{
+    return hs::formatReadable(v);
+}
+
+QFont fontPx(double px, bool bold = false)
+{
+    QFont font;
+    font.setPixelSize(std::max(6, static_cast<int>(std::lround(px))));
+    font.setBold(bold);
+    return font;
+}
+
+// The fonts of a page, scaled as the figure's (figurerenderer.cpp): text shrinks more slowly than
+// the page, so that a small slide stays readable.
+double fontScale(double scale)
+{
+    return scale >= 1 ? scale : std::sqrt(scale);
+}
+
+constexpr int kCaptionLines = 4;
+
+} // namespace
+
+std::optional<SlideViews> parseViews(const QString& textList, std::string& error)
+{
+    SlideViews views;
+    views.panels.clear();
+    std::vector<bool> chosen(slideViewNames.size(), false);
+    const QStringList names = textList.split(QLatin1Char(','), Qt::SkipEmptyParts);
+    for (const QString& raw : names) {
+        const std::string name = raw.trimmed().toStdString();
+        const auto it = std::find(slideViewNames.begin(), slideViewNames.end(), name);
+        if (it == slideViewNames.end()) {
+            error = "unknown view '" + name + "': expected a comma-separated list of servo, v, y, p1, p2, friction";
+            return std::nullopt;
+        }
+        chosen[static_cast<std::size_t>(it - slideViewNames.begin())] = true;
+    }
+    if (std::none_of(chosen.begin(), chosen.end(), [](bool c) { return c; })) {
+        error = "no view: expected a comma-separated list of servo, v, y, p1, p2, friction";
+        return std::nullopt;
+    }
+    views.servo = chosen[0];
+    for (std::size_t i = 1; i < slideViewNames.size(); ++i) {
+        if (!chosen[i])
+            continue;
+        if (slideViewNames[i] == "friction") {
+            views.panels.push_back("friction");
+            views.panels.push_back("driving_force");
+        } else {
+            views.panels.push_back(slideViewNames[i]);
+        }
+    }
+    return views;
+}
+
+QString viewsText(const SlideViews& views)
+{
+    QStringList names;
+    if (views.servo)
+        names << QStringLiteral("servo");
+    for (const std::string& key : views.panels)
+        if (key != "driving_force")
+            names << text(key);
+    return names.join(QLatin1Char(','));
+}
+
+std::optional<QSize> pixelsOf(double width, double height, bool centimetres, double dpi, std::string& error)
+{
+    if (centimetres && !(dpi >= minSlideDpi && dpi <= maxSlideDpi)) {
+        error = "DPI " + number(dpi) + " is out of range: expected " + number(minSlideDpi) + " to " + number(maxSlideDpi);
+        return std::nullopt;
+    }
+    const double f = centimetres ? dpi / 2.54 : 1.0;
+    const double w = std::round(width * f), h = std::round(height * f);
+    const std::string unit = centimetres ? " cm at " + number(dpi) + " DPI" : " pixels";
+    if (!(w >= minSlideSide && w <= maxSlideSide && h >= minSlideSide && h <= maxSlideSide)) {
+        error = "size " + number(width) + " x " + number(height) + unit + " is " + number(w) + " x " + number(h) +
+                " pixels: each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
+                " pixels" + (centimetres ? " (" + number(minSlideSide * 2.54 / dpi) + " to " + number(maxSlideSide * 2.54 / dpi) + " cm at this DPI)" : "");
+        return std::nullopt;
+    }
+    return QSize(static_cast<int>(w), static_cast<int>(h));
+}
+
+std::optional<TimeWindow> slideRange(const SlideRange& range, const hs::Parameters& p, double start, double end,
+                                     TimeWindow shown, std::string& error)
+{
+    TimeWindow w = shown;
+    switch (range.kind) {
+    case RangeKind::Window:
+        break;
+    case RangeKind::LastCycles:
+        if (p.input != hs::InputKind::Sine || !(p.omega > 0)) {
+            error = "the last N input cycles need a sine input (this run's input is a step): choose the window or a time range";
+            return std::nullopt;
+        }
+        if (!(range.cycles > 0)) {
+            error = "last " + number(range.cycles) + " cycles: expected a number of cycles > 0";
+            return std::nullopt;
+        }
+        w = figureWindow(p, start, end, range.cycles);
+        break;
+    case RangeKind::Between:
+        if (!(range.to > range.from)) {
+            error = "from " + number(range.from) + " to " + number(range.to) + ": the end must be after the start";
+            return std::nullopt;
+        }
+        if (range.to <= start || range.from >= end) {
+            error = "from " + number(range.from) + " to " + number(range.to) + " is outside the run, which spans " +
+                    number(start) + " to " + number(end);
+            return std::nullopt;
+        }
+        w = {std::max(range.from, start), std::min(range.to, end)};
+        break;
+    }
+    if (!(w.t1 > w.t0)) {
+        error = "the range is empty: there are no samples to show yet";
+        return std::nullopt;
+    }
+    return w;
+}
+
+QString parameterCaption(const hs::Parameters& p, const hs::Parameters& reference, const QString& presetName,
+                         const FigureUnits& units)
+{
+    QStringList differing;
+    for (const hs::ParamSpec& spec : hs::parameterTable()) {
+        const double value = hs::getValue(p, spec);
+        if (value == hs::getValue(reference, spec))
+            continue;
+        // A choice is named ("law = lugre"), a number in the figure's units ("M = 2 kg").
+        if (spec.isChoice()) {
+            differing << QStringLiteral("%1 = %2").arg(text(spec.symbol), text(spec.choices[static_cast<std::size_t>(value)]));
+            continue;
+        }
+        const QString unit = units.unit(spec.dim, spec.unit);
+        differing << text(hs::memberLegend(spec, value, units.factor(spec.dim),
+                                          unit == QLatin1String("-") ? std::string() : unit.toStdString()));
+    }
+    const QString list = differing.join(QStringLiteral(", "));
+    if (presetName.isEmpty())
+        return differing.isEmpty() ? QStringLiteral("No preset; the default parameters")
+                                   : QStringLiteral("No preset; differs from the defaults: %1").arg(list);
+    return differing.isEmpty() ? QStringLiteral("Parameters of preset %1").arg(presetName)
+                               : QStringLiteral("Differs from preset %1: %2").arg(presetName, list);
+}
+
+void setViews(Slide& slide, const SlideViews& views)
+{
+    slide.servo = views.servo;
+    slide.figure.panels = views.panels;
+    const hs::Parameters& p = slide.parameters;
+    slide.figure.stictionLine.reset();
+    if (p.seal_friction == 0 && p.friction_model != hs::FrictionModel::LuGre)
+        slide.figure.stictionLine = p.stiction;
+}
+
+SlideLayout layoutSlide(const Slide& slide, QSize size)
+{
+    SlideLayout L;
+    const double w = size.width(), h = size.height();
+    L.scale = std::clamp(std::min(w / 1600.0, h / 1000.0), 0.1, 4.0);
+    const double f = fontScale(L.scale);
+    const double margin = 14 * L.scale;
+    const QFontMetricsF titleFm(fontPx(style::titleFontPx * f, true)), captionFm(fontPx(style::subtitleFontPx * f));
+    double top = margin;
+    if (!slide.title.isEmpty()) {
+        L.title = QRectF(margin, top, w - 2 * margin, titleFm.height());
+        top = L.title.bottom() + 4 * L.scale;
+    }
+    double bottom = h - margin;
+    if (!slide.caption.isEmpty()) {
+        const QRectF room(margin, 0, w - 2 * margin, 1e6);
+        const double used = captionFm.boundingRect(room, Qt::TextWordWrap, slide.caption).height();
+        const double height = std::min(used, kCaptionLines * captionFm.lineSpacing()) + 2 * L.scale;
+        L.caption = QRectF(margin, bottom - height, w - 2 * margin, height);
+        bottom = L.caption.top() - 4 * L.scale;
+    }
+    const QRectF body(0, top, w, std::max(1.0, bottom - top));
+    const bool plots = !slide.figure.panels.empty();
+    if (slide.servo) {
+        // The servo in its canvas's proportions, at most 45 % of the width beside plots.
+        const double aspect = servo::canvasSize.width() / servo::canvasSize.height();
+        const double width = plots ? std::min(body.height() * aspect, w * 0.45) : body.width();
+        L.servo = QRectF(body.left() + (plots ? margin : 0), body.top(), width - (plots ? margin : 0), body.height());
+    }
+    if (plots) {
+        const double left = slide.servo ? L.servo.right() : 0.0;
+        L.plots = QRectF(left, body.top(), w - left, body.height());
+        L.figure = layoutFigure(slide.figure, L.plots.size().toSize());
+        for (QRectF& panel : L.figure.panels)
+            panel.translate(L.plots.topLeft());
+    }
+    return L;
+}
+
+hs::Sample sampleAt(std::span<const hs::Sample> samples, double t)
+{
+    if (samples.empty())
+        return {};
+    const auto after = std::lower_bound(samples.begin(), samples.end(), t, [](const hs::Sample& s, double x) { return s.t < x; });
+    if (after == samples.begin())
+        return samples.front();
+    if (after == samples.end())
+        return samples.back();
+    const hs::Sample& a = *(after - 1);
+    const hs::Sample& b = *after;
+    if (!(b.t > a.t))
+        return b;
+    const double u = (t - a.t) / (b.t - a.t);
+    const auto mix = [u](double x, double y) { return x + u * (y - x); };
+    hs::Sample s = a; // the mode and flags of the earlier sample
+    s.t = t;
+    s.z = mix(a.z, b.z);
+    s.y = mix(a.y, b.y);
+    s.v = a.stuck() ? a.v : mix(a.v, b.v); // a stuck piston does not move until its breakaway sample
+    s.p1 = mix(a.p1, b.p1);
+    s.p2 = mix(a.p2, b.p2);
+    s.friction = mix(a.friction, b.friction);
+    s.drivingForce = mix(a.drivingForce, b.drivingForce);
+    s.qa = mix(a.qa, b.qa);
+    s.qb = mix(a.qb, b.qb);
+    s.u = mix(a.u, b.u);
+    if (a.stuck())
+        s.y = a.y;
+    return s;
+}
+
+void paintSlideStatic(QPainter& painter, const Slide& slide, const SlideLayout& L, QSize size)
+{
+    painter.save();
+    painter.fillRect(QRectF(0, 0, size.width(), size.height()), style::background);
+    painter.setRenderHint(QPainter::TextAntialiasing, true);
+    const double f = fontScale(L.scale);
+    if (!slide.title.isEmpty()) {
+        const QFont font = fontPx(style::titleFontPx * f, true);
+        painter.setFont(font);
+        painter.setPen(style::titleColor);
+        painter.drawText(L.title, Qt::AlignLeft | Qt::AlignVCenter,
+                         QFontMetricsF(font).elidedText(slide.title, Qt::ElideRight, L.title.width()));
+    }
+    if (!slide.caption.isEmpty()) {
+        painter.save();
+        painter.setFont(fontPx(style::subtitleFontPx * f));
+        painter.setPen(style::textColor);
+        painter.setClipRect(L.caption);
+        painter.drawText(L.caption, Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, slide.caption);
+        painter.restore();
+    }
+    if (!slide.figure.panels.empty()) {
+        painter.save();
+        painter.translate(L.plots.topLeft());
+        Figure plots = slide.figure;
+        plots.title.clear();
+        paintFigure(painter, plots, L.plots.size().toSize());
+        painter.restore();
+    }
+    painter.restore();
+}
+
+void paintSlideInstant(QPainter& painter, const Slide& slide, const SlideLayout& L, double t)
+{
+    painter.save();
+    if (slide.servo && !L.servo.isEmpty()) {
+        painter.fillRect(L.servo, style::background);
+        const servo::ServoGeometry geometry = servo::servoGeometryOf(slide.parameters);
+        const servo::ServoState state = servo::servoStateOf(sampleAt(slide.servoRun, t), slide.parameters);
+        const servo::ServoScene scene = servo::buildScene(state, geometry, servo::forceFullScale(slide.parameters));
+        paintServo(painter, scene, slide.figure.units, L.servo);
+    }
+    if (slide.cursor && !L.figure.panels.empty() && t >= L.figure.t0 && t <= L.figure.t1) {
+        const double x = L.figure.xAt(t);
+        painter.setRenderHint(QPainter::Antialiasing, true);
+        painter.setPen(QPen(QColor(20, 20, 20), std::max(1.5, 2.0 * L.scale)));
+        for (const QRectF& panel : L.figure.panels)
+            painter.drawLine(QPointF(x, panel.top()), QPointF(x, panel.bottom()));
+    }
+    painter.restore();
+}
+
+void paintSlide(QPainter& painter, const Slide& slide, QSize size)
+{
+    const SlideLayout L = layoutSlide(slide, size);
+    paintSlideStatic(painter, slide, L, size);
+    paintSlideInstant(painter, slide, L, slide.servoTime);
+}
+
+QImage renderSlide(const Slide& slide, QSize size)
+{
+    QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    image.fill(style::background);
+    QPainter painter(&image);
+    paintSlide(painter, slide, size);
+    painter.end();
+    return image;
+}
+
+QByteArray encodeSlide(const Slide& slide, QSize size, FigureFormat format, double dpi)
+{
+    return encodePainting(size, format, dpi, slide.title, slide.caption,
+                          [&](QPainter& painter) { paintSlide(painter, slide, size); });
+}
+
+std::string saveSlide(const Slide& slide, QSize size, FigureFormat format, double dpi, const QString& path)
+{
+    const QByteArray bytes = encodeSlide(slide, size, format, dpi);
+    if (bytes.isEmpty())
+        return "cannot encode the slide for " + path.toStdString();
+    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+}
+
+std::optional<FigureFormat> formatOfSuffix(const QString& path)
+{
+    const QString suffix = QFileInfo(path).suffix().toLower();
+    if (suffix == QLatin1String("png"))
+        return FigureFormat::Png;
+    if (suffix == QLatin1String("svg"))
+        return FigureFormat::Svg;
+    if (suffix == QLatin1String("pdf"))
+        return FigureFormat::Pdf;
+    return std::nullopt;
+}
+
+} // namespace hsui
