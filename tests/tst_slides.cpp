@@ -49,6 +49,18 @@ hsui::Slide slideOf(const std::vector<hs::Sample>& run, const hsui::SlideViews& 
     return slide;
 }
 
+// A small animation of the four plots of `run` to `target` at `speed`.
+hsui::AnimationRequest smallRequest(const std::vector<hs::Sample>& run, const QString& target, double speed)
+{
+    hsui::AnimationRequest request;
+    request.slide = slideOf(run, {});
+    request.size = QSize(320, 180);
+    request.speed = speed;
+    request.target = target;
+    request.format = hsui::animationFormatOf(target);
+    return request;
+}
+
 // Pixels of exactly this colour inside rect.
 int countColour(const QImage& image, const QRect& rect, QColor colour)
 {
@@ -308,11 +320,7 @@ void TestSlides::animationCancelled()
 {
     const std::vector<hs::Sample> run = defaultRun(40);
     QTemporaryDir dir;
-    hsui::AnimationRequest request;
-    request.slide = slideOf(run, {});
-    request.size = QSize(320, 180);
-    request.speed = 1;
-    request.target = dir.filePath(QStringLiteral("frames"));
+    hsui::AnimationRequest request = smallRequest(run, dir.filePath(QStringLiteral("frames")), 1);
     std::atomic<bool> cancel{false};
     const hsui::AnimationResult result = hsui::exportAnimation(request, [&](int done, int) { cancel = done >= 3; }, &cancel);
     QVERIFY(!result.ok);
@@ -364,12 +372,7 @@ void TestSlides::ffmpegMissingMessage()
     qputenv("PATH", "/nonexistent");
     const std::vector<hs::Sample> run = defaultRun(20);
     QTemporaryDir dir;
-    hsui::AnimationRequest request;
-    request.slide = slideOf(run, {});
-    request.size = QSize(320, 180);
-    request.speed = 10;
-    request.target = dir.filePath(QStringLiteral("a.mp4"));
-    request.format = hsui::AnimationFormat::Mp4;
+    const hsui::AnimationRequest request = smallRequest(run, dir.filePath(QStringLiteral("a.mp4")), 10);
     const hsui::AnimationResult result = hsui::exportAnimation(request);
     qputenv("PATH", path);
     QVERIFY(!result.ok);

@@ -1,4 +1,5 @@
-# hs_render: headless static figures, slides (figures with the animated servo) and animations (QImage + QPainter, SVG through QSvgGenerator). Qt Gui and
+# hs_render: headless static figures, slides (figures with the animated servo) and animations
+# (QImage + QPainter, SVG through QSvgGenerator, PDF through QPdfWriter). Qt Gui and
 # Qt Svg only, no Widgets and no Charts, so that hydroservo-cli can draw without a display.
 add_library(hs_render STATIC
   figurestyle.hpp
@@ -16,4 +17,4 @@ add_library(hs_render STATIC
 target_include_directories(hs_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hs_render
   PUBLIC hs_model Qt6::Gui
-  PRIVATE Qt6::Svg hs_warnings)
+  PRIVATE Qt6::Svg Threads::Threads hs_warnings)

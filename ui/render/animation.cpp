@@ -15,11 +15,16 @@
 #include <QRegularExpression>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QThread>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
+#include <thread>
+#include <vector>
 
 namespace hsui {
 
@@ -114,22 +119,49 @@ std::optional<std::string> makeTemporary(const QString& target, std::unique_ptr<
     return std::nullopt;
 }
 
-// Render every frame into folder as frame_00000.png ...
+// Render every frame into folder as frame_00000.png ... on a few threads (each with its own
+// painter; frame k on thread k mod n): the encoding dominates, and frames are independent.
 std::optional<AnimationResult> renderPngFrames(const AnimationRequest& request, int frames, const QString& folder,
                                                const AnimationProgress& progress, const std::atomic<bool>* cancel)
 {
-    FramePainter painter(request);
-    if (!painter.valid())
-        return failure("cannot allocate a frame of " + std::to_string(request.size.width()) + " x " +
-                       std::to_string(request.size.height()) + " pixels");
-    for (int k = 0; k < frames; ++k) {
-        if (stopped(cancel))
-            return cancelled(request.target);
-        if (std::string e = writePng(painter.frame(frameTime(request, k)), QDir(folder).filePath(frameName(k))); !e.empty())
-            return failure(e);
-        if (progress)
-            progress(k + 1, frames);
-    }
+    const int threads = std::clamp(QThread::idealThreadCount(), 1, 4);
+    std::mutex mutex; // guards error, done and the progress callback
+    std::optional<AnimationResult> error;
+    int done = 0;
+    std::atomic<bool> failed{false};
+    const auto work = [&](int first) {
+        FramePainter painter(request);
+        if (!painter.valid()) {
+            const std::lock_guard lock(mutex);
+            error = failure("cannot allocate a frame of " + std::to_string(request.size.width()) + " x " +
+                            std::to_string(request.size.height()) + " pixels");
+            failed = true;
+            return;
+        }
+        for (int k = first; k < frames && !failed.load() && !stopped(cancel); k += threads) {
+            const std::string e = writePng(painter.frame(frameTime(request, k)), QDir(folder).filePath(frameName(k)));
+            const std::lock_guard lock(mutex);
+            if (!e.empty()) {
+                if (!error)
+                    error = failure(e);
+                failed = true;
+                return;
+            }
+            ++done;
+            if (progress)
+                progress(done, frames);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i)
+        pool.emplace_back(work, i);
+    work(0);
+    for (std::thread& t : pool)
+        t.join();
+    if (error)
+        return error;
+    if (stopped(cancel))
+        return cancelled(request.target);
     return std::nullopt;
 }
 

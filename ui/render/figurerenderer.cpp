@@ -544,14 +544,21 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
     painter.restore();
 }
 
-QImage renderFigure(const Figure& figure, QSize size)
+QImage renderPainting(QSize size, const std::function<void(QPainter&)>& paint)
 {
     QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    if (image.isNull())
+        return image;
     image.fill(style::background);
     QPainter painter(&image);
-    paintFigure(painter, figure, size);
+    paint(painter);
     painter.end();
     return image;
+}
+
+QImage renderFigure(const Figure& figure, QSize size)
+{
+    return renderPainting(size, [&](QPainter& painter) { paintFigure(painter, figure, size); });
 }
 
 QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
@@ -562,16 +569,12 @@ QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QSt
     if (size.isEmpty() || !(dpi > 0) || !buffer.open(QIODevice::WriteOnly))
         return {};
     if (format == FigureFormat::Png) {
-        QImage image(size, QImage::Format_ARGB32_Premultiplied);
+        QImage image = renderPainting(size, paint);
         if (image.isNull())
             return {};
-        image.fill(style::background);
         const int dotsPerMetre = static_cast<int>(std::lround(dpi / 0.0254));
         image.setDotsPerMeterX(dotsPerMetre);
         image.setDotsPerMeterY(dotsPerMetre);
-        QPainter painter(&image);
-        paint(painter);
-        painter.end();
         if (!image.save(&buffer, "PNG"))
             return {};
         return bytes;

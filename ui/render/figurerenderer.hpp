@@ -84,6 +84,9 @@ FigureLayout layoutFigure(const Figure& figure, QSize size);
 // Draw the whole figure into the rectangle (0, 0, size) of the painter.
 void paintFigure(QPainter& painter, const Figure& figure, QSize size);
 
+// A painting as an image of `size` (ARGB32, white background); figures and slides are drawn so.
+QImage renderPainting(QSize size, const std::function<void(QPainter&)>& paint);
+
 // The figure as an image (ARGB32, white background).
 QImage renderFigure(const Figure& figure, QSize size);
 

@@ -105,8 +105,8 @@ std::optional<QSize> pixelsOf(double width, double height, bool centimetres, dou
     const double w = std::round(width * f), h = std::round(height * f);
     const std::string unit = centimetres ? " cm at " + number(dpi) + " DPI" : " pixels";
     if (!(w >= minSlideSide && w <= maxSlideSide && h >= minSlideSide && h <= maxSlideSide)) {
-        error = "size " + number(width) + " x " + number(height) + unit + " is " + number(w) + " x " + number(h) +
-                " pixels: each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
+        error = "size " + number(width) + " x " + number(height) + unit +
+                (centimetres ? " is " + number(w) + " x " + number(h) + " pixels" : std::string()) + ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
                 " pixels" + (centimetres ? " (" + number(minSlideSide * 2.54 / dpi) + " to " + number(maxSlideSide * 2.54 / dpi) + " cm at this DPI)" : "");
         return std::nullopt;
     }
@@ -318,12 +318,7 @@ void paintSlide(QPainter& painter, const Slide& slide, QSize size)
 
 QImage renderSlide(const Slide& slide, QSize size)
 {
-    QImage image(size, QImage::Format_ARGB32_Premultiplied);
-    image.fill(style::background);
-    QPainter painter(&image);
-    paintSlide(painter, slide, size);
-    painter.end();
-    return image;
+    return renderPainting(size, [&](QPainter& painter) { paintSlide(painter, slide, size); });
 }
 
 QByteArray encodeSlide(const Slide& slide, QSize size, FigureFormat format, double dpi)
