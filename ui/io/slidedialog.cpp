@@ -139,7 +139,9 @@ SlideDialog::SlideDialog(Kind kind, const DisplayUnits& units, QWidget* parent)
                 model->item(row)->setEnabled(false);
             m_ffmpegNote = new QLabel(QString::fromLatin1(ffmpegMissingMessage) + QLatin1Char('.'), output);
             m_ffmpegNote->setWordWrap(true);
-            out->addRow(QString(), m_ffmpegNote);
+            m_ffmpegNote->setMinimumHeight(m_ffmpegNote->fontMetrics().lineSpacing() * 2 + 4);
+            out->addRow(m_ffmpegNote); // the whole width: two lines, never cut
+
         }
     } else {
         m_format->addItems({tr("PNG"), tr("SVG (vectors)"), tr("PDF (vectors)")});

@@ -77,7 +77,9 @@ std::string writePng(const QImage& image, const QString& path)
 {
     QByteArray bytes;
     QBuffer buffer(&bytes);
-    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+    // Light compression (zlib level 1: Qt's quality 80): frames are many, and a plot page is
+    // mostly white; the encoding is most of a frame's cost.
+    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG", 80))
         return "cannot encode the frame " + str(path);
     return hs::writeFileAtomically(path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 }
