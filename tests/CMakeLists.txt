@@ -46,6 +46,7 @@ add_dependencies(tst_cli_physical hydroservo-cli)
 hs_add_test(tst_cli_study SOURCES tst_cli_study.cpp LIBS hs_model Qt6::Gui)
 add_dependencies(tst_cli_study hydroservo-cli)
 hs_add_test(tst_render SOURCES tst_render.cpp LIBS hs_render Qt6::Gui)
+hs_add_test(tst_slides SOURCES tst_slides.cpp LIBS hs_render Qt6::Gui)
 
 # --- installation: the installed programs, run from elsewhere, find their presets ---
 add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
@@ -74,3 +75,4 @@ hs_add_test(tst_timeline SOURCES tst_timeline.cpp gui_support.hpp LIBS hs_ui Qt6
 target_compile_definitions(tst_timeline PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")
 add_dependencies(tst_timeline hydroservo)
 hs_add_test(tst_gui_measured SOURCES tst_gui_measured.cpp LIBS hs_ui Qt6::Widgets)
+hs_add_test(tst_gui_slides SOURCES tst_gui_slides.cpp LIBS hs_ui Qt6::Widgets)

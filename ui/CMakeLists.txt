@@ -13,6 +13,7 @@ add_library(hs_ui STATIC
   sim/simworker.cpp sim/simworker.hpp
   sim/simcontroller.cpp sim/simcontroller.hpp
   units/displayunits.cpp units/displayunits.hpp
+  units/figureunits.cpp units/figureunits.hpp
   params/valuespinbox.cpp params/valuespinbox.hpp
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
@@ -29,8 +30,6 @@ add_library(hs_ui STATIC
   measured/measureddata.cpp measured/measureddata.hpp
   params/physicalbasepanel.cpp params/physicalbasepanel.hpp
   friction/frictionviews.cpp friction/frictionviews.hpp
-  servo/servomaps.cpp servo/servomaps.hpp
-  servo/servoscene.cpp servo/servoscene.hpp
   servo/servoview.cpp servo/servoview.hpp
   timeline/seekoptions.cpp timeline/seekoptions.hpp
   timeline/statestrip.cpp timeline/statestrip.hpp
@@ -43,6 +42,8 @@ add_library(hs_ui STATIC
   io/exporter.cpp io/exporter.hpp
   io/csvexport.cpp io/csvexport.hpp
   io/exportdialog.cpp io/exportdialog.hpp
+  io/slidedialog.cpp io/slidedialog.hpp
+  io/slideexport.cpp io/slideexport.hpp
   plot/familyoverlay.cpp plot/familyoverlay.hpp
   plot/frequencychart.cpp plot/frequencychart.hpp
   study/studyrunner.cpp study/studyrunner.hpp

@@ -39,6 +39,7 @@ class ReadoutPanel;
 class ReferenceRun;
 class ServoView;
 class SimController;
+class SlideExporter;
 class StatusView;
 class TimeCursor;
 class TimelineWidget;
@@ -105,6 +106,8 @@ public:
     // runs. csvExportFinished() reports the outcome (also shown to the user).
     void exportCsvTo(const QString& path);
     CsvExport* runningCsvExport() const { return m_csvExport; }
+    // File > Export figure... / Export animation...: slides and animations of the recorded run.
+    SlideExporter& slideExporter() const { return *m_slides; }
 
 signals:
     void csvExportFinished(const hsui::ExportResult& result);
@@ -156,6 +159,7 @@ private:
     QAction* m_clearFamily = nullptr;
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;
+    SlideExporter* m_slides = nullptr;
     double m_cursorTime = std::nan("");
 };
 
