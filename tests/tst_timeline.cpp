@@ -6,6 +6,7 @@
 // replay runs both ways, and a reset clears the events and the marks.
 #include "controls/controlbar.hpp"
 #include "friction/frictionviews.hpp"
+#include "io/slideexport.hpp"
 #include "gui_support.hpp"
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
@@ -547,10 +548,13 @@ void TestTimeline::marksAndReset()
     QVERIFY(w.markedRange());
     QCOMPARE(w.markedRange()->first, 120.0); // earlier first
     QCOMPARE(w.markedRange()->second, 200.0);
+    // The slide and animation exports take the marked range as their "from t0 to t1".
+    QVERIFY(w.slideExporter().markedRange() == w.markedRange());
     QVERIFY(!w.controller().events().empty());
     // A reset clears the history, the events, the marks and the cursor.
     w.controlBar().resetAction()->trigger();
     QVERIFY(!w.markedRange());
+    QVERIFY(!w.slideExporter().markedRange());
     QVERIFY(!cursor.mark(1));
     QVERIFY(cursor.live());
     QVERIFY(w.controller().events().empty());

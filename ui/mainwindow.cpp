@@ -97,6 +97,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         else
             showError(tr("Export failed"), result.message);
     });
+    // The two marks of the timeline are the export's "from t0 to t1" range when both are set.
+    connect(m_timeCursor, &TimeCursor::changed, m_slides, [this] { m_slides->setMarkedRange(m_timeCursor->markedRange()); });
     buildMenus();
 
     // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.

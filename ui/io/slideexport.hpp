@@ -74,6 +74,7 @@ public:
     // Prefill "from t0 to t1" (nondimensional) in the next dialogs; nullopt: the window shown.
     // The hook for the timeline's cursor marks (MainWindow::markedRange()).
     void setMarkedRange(std::optional<std::pair<double, double>> range) { m_marked = range; }
+    std::optional<std::pair<double, double>> markedRange() const { return m_marked; }
 
     // The dialogs, then the file dialog, then the export.
     void exportFigure();
