@@ -50,6 +50,7 @@ add_library(hs_ui STATIC
   study/family.cpp study/family.hpp
   study/studypanel.cpp study/studypanel.hpp
   study/sweepdialog.cpp study/sweepdialog.hpp
+  study/fitdialog.cpp study/fitdialog.hpp
   study/frequencywindow.cpp study/frequencywindow.hpp
   hydroservo.qrc
 )

@@ -9,6 +9,7 @@
 #include "io/exporter.hpp"
 #include "io/slideexport.hpp"
 #include "plot/familyoverlay.hpp"
+#include "study/fitdialog.hpp"
 #include "study/frequencywindow.hpp"
 #include "friction/frictionviews.hpp"
 #include "measured/measureddata.hpp"
@@ -109,7 +110,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     connect(m_parameters, &ParameterPanel::typed, m_editor, &ParameterEditor::editTyped);
     connect(m_editor, &ParameterEditor::rejected, this, [this](int specIndex, const QString& message) {
         m_parameters->setValues(m_controller->parameters());
-        m_parameters->showProblem(specIndex, message);
+        if (specIndex >= 0)
+            m_parameters->showProblem(specIndex, message);
+        else
+            statusBar()->showMessage(message, 15000);
     });
     connect(m_editor, &ParameterEditor::followed, m_parameters, &ParameterPanel::announce);
     const auto toStatusBar = [this](const QString& message) { statusBar()->showMessage(message, 10000); };
@@ -429,6 +433,13 @@ void MainWindow::buildStudyMenu()
         dialog.show();
         dialog.raise();
     });
+    study->addAction(tr("Fit to &measurement..."), this, [this] {
+        FitDialog& dialog = fitDialog();
+        if (!dialog.running())
+            dialog.refresh();
+        dialog.show();
+        dialog.raise();
+    });
     study->addAction(tr("&Frequency response..."), this, [this] {
         FrequencyWindow& window = frequencyWindow();
         window.setBaseParameters(m_controller->parameters());
@@ -475,6 +486,25 @@ SweepDialog& MainWindow::sweepDialog()
     return *m_sweep;
 }
 
+FitDialog& MainWindow::fitDialog()
+{
+    if (!m_fit) {
+        // The imported measurement and the current scenario; Apply sets the fitted values (one undo
+        // step) and runs again from t = 0, so that the plots compare the fitted run with the record.
+        m_fit = new FitDialog([this] { return m_measured->shared(); }, [this] { return m_controller->studyScenario(); },
+                              [this](const hs::Parameters& p, const QString& what) {
+                                  if (!m_editor->applySet(p, what))
+                                      return false;
+                                  m_controls->resetAction()->trigger();
+                                  m_controller->setRunning(true);
+                                  statusBar()->showMessage(tr("%1 applied; the run starts again from t = 0.").arg(what), 10000);
+                                  return true;
+                              },
+                              this);
+    }
+    return *m_fit;
+}
+
 FrequencyWindow& MainWindow::frequencyWindow()
 {
     if (!m_frequency) {
@@ -497,15 +527,15 @@ bool MainWindow::openPreset(const QString& name, bool run)
     } catch (const std::exception& e) {
         result.error = e.what();
     }
-    return startScenario(result, tr("Preset"), run);
+    return startScenario(result, tr("Preset"), run, name);
 }
 
 bool MainWindow::openScenarioFile(const QString& path)
 {
-    return startScenario(hs::loadScenarioFile(path.toStdString()), tr("Scenario"), true);
+    return startScenario(hs::loadScenarioFile(path.toStdString()), tr("Scenario"), true, QString());
 }
 
-bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& what, bool run)
+bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& what, bool run, const QString& preset)
 {
     if (!result.error.empty()) {
         showError(what, QString::fromStdString(result.error));
@@ -514,7 +544,8 @@ bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& 
     // A preset sets every view state it shows: the default window and running, no family; a
     // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
-    m_slides->setPreset(name, result.scenario.parameters);
+    // The caption of an exported slide lists what differs from this preset (a scenario file: none).
+    m_slides->setPreset(preset, result.scenario.parameters);
     m_controller->loadScenario(result.scenario);
     m_study->showScenario(result.scenario);
     m_controls->setWindowLength(ControlBar::defaultWindowLength);

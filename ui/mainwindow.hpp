@@ -25,6 +25,7 @@ namespace hsui {
 class ControlBar;
 class CsvExport;
 class FamilyOverlay;
+class FitDialog;
 class FrequencyWindow;
 class StudyPanel;
 class SweepDialog;
@@ -74,6 +75,7 @@ public:
     FamilyOverlay& familyOverlay() const { return *m_family; }
     SweepDialog& sweepDialog();
     FrequencyWindow& frequencyWindow();
+    FitDialog& fitDialog();
     QAction* clearFamilyAction() const { return m_clearFamily; }
     // The physical base group of the parameter dock (shown with physical units).
     PhysicalBasePanel& basePanel() const { return *m_basePanel; }
@@ -118,7 +120,8 @@ protected:
 
 private:
     bool openPreset(const QString& name, bool run);
-    bool startScenario(const hs::ScenarioResult& result, const QString& what, bool run);
+    // Load a scenario read from a preset (its name) or a file (empty name) and start it.
+    bool startScenario(const hs::ScenarioResult& result, const QString& what, bool run, const QString& preset);
     void buildMenus();
     void buildDocks();
     QRect availableArea() const;
@@ -156,6 +159,7 @@ private:
     StudyPanel* m_study = nullptr;
     SweepDialog* m_sweep = nullptr;
     FrequencyWindow* m_frequency = nullptr;
+    FitDialog* m_fit = nullptr;
     QAction* m_clearFamily = nullptr;
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;

@@ -84,6 +84,24 @@ void ParameterEditor::editTyped(int specIndex, double value, std::uint64_t editI
     apply(specIndex, after, editId);
 }
 
+bool ParameterEditor::applySet(const hs::Parameters& after, const QString& what)
+{
+    const hs::Parameters before = m_current();
+    if (after == before)
+        return false;
+    const std::vector<std::string> problems = hs::validate(after);
+    if (!problems.empty()) {
+        QStringList lines;
+        for (const auto& problem : problems)
+            lines << QString::fromStdString(problem);
+        emit rejected(-1, tr("%1 not applied: %2").arg(what, lines.join(QLatin1Char('\n'))));
+        return false;
+    }
+    // Its own step: a drag id no slider uses.
+    m_stack.push(new ParameterCommand(m_apply, before, after, ~std::uint64_t{0} - m_stack.count(), what));
+    return true;
+}
+
 bool ParameterEditor::apply(int specIndex, const hs::Parameters& after, std::uint64_t dragId)
 {
     const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];

@@ -34,6 +34,10 @@ public:
     // else changes.
     void editTyped(int specIndex, double value, std::uint64_t editId);
 
+    // A whole parameter set at once (a fit's values), one undo step named `what`: applied when the
+    // set is valid, else refused (rejected() with specIndex -1); false when nothing changed or refused.
+    bool applySet(const hs::Parameters& after, const QString& what);
+
     // Keep the friction order f_s >= f_c: the parameter not being edited follows the one that is.
     static void keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& edited);
 

@@ -1,0 +1,128 @@
+// Study > Fit to measurement...: a record made by the model with known friction (f_c = 0.1,
+// f_s = 0.24, not the current scenario's 0.18 / 0.18) is imported, the dialog fits coulomb and
+// stiction on its thread and finds the known values; the fitted run is drawn over the measured
+// points; Apply sets them as one undo step and restarts the run; Cancel ends a long fit with the
+// best point so far; without a measurement the dialog says what to do.
+#include "gui_support.hpp"
+#include "model_support.hpp"
+
+#include "mainwindow.hpp"
+#include "measured/measureddata.hpp"
+#include "sim/simcontroller.hpp"
+#include "study/fitdialog.hpp"
+
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTest>
+#include <QUndoStack>
+
+#include <cmath>
+#include <memory>
+
+using namespace hsui;
+
+namespace {
+
+std::shared_ptr<const hs::Measurement> knownRecord()
+{
+    hs::Parameters p;
+    p.coulomb = 0.1;
+    p.stiction = 0.24;
+    const std::vector<hs::Sample> run = hstest::runSamples(p, 2 * 31.4159, 0.25); // two input periods
+    const hs::Measured recorded[] = {hs::Measured::Y, hs::Measured::P1, hs::Measured::P2};
+    auto m = std::make_shared<hs::Measurement>(hs::measurementFromSamples(run, recorded));
+    m->source = "known.csv";
+    return m;
+}
+
+} // namespace
+
+class TestGuiFit : public QObject {
+    Q_OBJECT
+private slots:
+    void fitsKnownFrictionAndApplies();
+    void cancelKeepsTheBestPoint();
+    void withoutAMeasurement();
+};
+
+void TestGuiFit::fitsKnownFrictionAndApplies()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.show();
+    w.measuredData().setMeasurement(knownRecord());
+    FitDialog& dialog = w.fitDialog();
+    dialog.refresh();
+    dialog.show();
+    QVERIFY(dialog.runButton()->isEnabled());
+    QSignalSpy finished(&dialog, &FitDialog::finished);
+    dialog.run();
+    QVERIFY(dialog.running() || finished.count() == 1);
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 300000);
+    QVERIFY(finished.first().first().toBool());
+    const hs::FitResult& r = *dialog.result();
+    QVERIFY2(r.ok(), r.error.c_str());
+    QCOMPARE(r.parameters.size(), std::size_t(2));
+    QCOMPARE(r.parameters[0].key, std::string("coulomb"));
+    // The known values, from the current scenario's 0.18 / 0.18.
+    QVERIFY2(std::abs(r.parameters[0].value / 0.1 - 1) < 0.01, qPrintable(QString::number(r.parameters[0].value)));
+    QVERIFY2(std::abs(r.parameters[1].value / 0.24 - 1) < 0.01, qPrintable(QString::number(r.parameters[1].value)));
+    QCOMPARE(dialog.resultTable()->rowCount(), 2);
+    QVERIFY(dialog.messageLabel()->text().contains(QStringLiteral("Cost")));
+    // The fitted run over the measured points, in the plots of the signals the record has.
+    QTRY_VERIFY(dialog.plot(hs::Measured::Y)->pointsDrawn() > 50);
+    QVERIFY(dialog.plot(hs::Measured::Y)->lineVertices() > 50);
+    QVERIFY(!dialog.plot(hs::Measured::V)->isVisible());
+
+    // Apply: one undo step, the run again from t = 0 with the fitted values.
+    const int steps = w.undoStack().count();
+    QVERIFY(dialog.applyButton()->isEnabled());
+    QVERIFY(dialog.applyResult());
+    QCOMPARE(w.undoStack().count(), steps + 1);
+    QCOMPARE(w.controller().parameters().coulomb, r.parameters[0].value);
+    QCOMPARE(w.controller().parameters().stiction, r.parameters[1].value);
+    QVERIFY(w.undoStack().text(steps).contains(QStringLiteral("fit: coulomb, stiction")));
+    w.undoStack().undo();
+    QCOMPARE(w.controller().parameters().coulomb, 0.18);
+}
+
+void TestGuiFit::cancelKeepsTheBestPoint()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.measuredData().setMeasurement(knownRecord());
+    FitDialog& dialog = w.fitDialog();
+    dialog.refresh();
+    dialog.setFitted("mass", true);
+    dialog.setFitted("viscous", true);
+    dialog.evaluationsBox()->setValue(50000);
+    QSignalSpy finished(&dialog, &FitDialog::finished);
+    dialog.run();
+    QTest::qWait(300);
+    dialog.cancel();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+    QVERIFY(dialog.result()->cancelled);
+    QVERIFY(!finished.first().first().toBool());
+    QCOMPARE(dialog.result()->parameters.size(), std::size_t(4));
+    QVERIFY(dialog.runButton()->isEnabled());
+}
+
+void TestGuiFit::withoutAMeasurement()
+{
+    MainWindow w(hstest::testOptions(false));
+    FitDialog& dialog = w.fitDialog();
+    dialog.refresh();
+    QVERIFY(!dialog.runButton()->isEnabled());
+    dialog.run();
+    QVERIFY(!dialog.running());
+    QVERIFY(dialog.messageLabel()->text().contains(QStringLiteral("import one first")));
+    // A bound that is no number is named.
+    w.measuredData().setMeasurement(knownRecord());
+    dialog.refresh();
+    QString error;
+    QVERIFY(dialog.problem(error));
+}
+
+QTEST_MAIN(TestGuiFit)
+#include "tst_gui_fit.moc"

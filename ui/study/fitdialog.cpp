@@ -1,0 +1,525 @@
+// Study > Fit to measurement...: see fitdialog.hpp.
+#include "study/fitdialog.hpp"
+
+#include "parameters.hpp"
+#include "qtext.hpp"
+#include "study.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPainter>
+#include <QPainterPath>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hsui {
+
+namespace {
+
+constexpr std::array<const char*, hs::measuredCount> kSignalNames = {"y", "v", "p1", "p2"};
+
+QString number(double v)
+{
+    return std::isfinite(v) ? QString::number(v, 'g', 5) : QStringLiteral("-");
+}
+
+// The numeric parameters a fit may identify, in table order.
+std::vector<const hs::ParamSpec*> fittableParameters()
+{
+    std::vector<const hs::ParamSpec*> out;
+    for (const hs::ParamSpec& spec : hs::parameterTable())
+        if (!spec.isChoice())
+            out.push_back(&spec);
+    return out;
+}
+
+} // namespace
+
+FitPlot::FitPlot(QWidget* parent) : QWidget(parent)
+{
+    setMinimumHeight(110);
+}
+
+void FitPlot::show(const hs::Measurement* m, hs::Measured signal, const std::vector<hs::Sample>* fitted,
+                   const std::vector<hs::Sample>* start)
+{
+    m_measurement = m;
+    m_signal = signal;
+    m_fitted = fitted;
+    m_start = start;
+    update();
+}
+
+void FitPlot::paintEvent(QPaintEvent*)
+{
+    QPainter p(this);
+    p.fillRect(rect(), Qt::white);
+    m_points = 0;
+    m_vertices = 0;
+    if (!m_measurement || !m_measurement->has(m_signal) || m_measurement->size() < 2)
+        return;
+    const std::vector<double>& values = m_measurement->of(m_signal);
+    const double t0 = m_measurement->t.front();
+    const double t1 = m_measurement->t.back();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double v : values)
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    for (const auto* run : {m_fitted, m_start})
+        if (run)
+            for (const hs::Sample& s : *run) {
+                lo = std::min(lo, hs::measuredValue(s, m_signal));
+                hi = std::max(hi, hs::measuredValue(s, m_signal));
+            }
+    if (!(hi > lo))
+        hi = lo + 1;
+    const QRectF area = QRectF(rect()).adjusted(44, 8, -8, -18);
+    const auto at = [&](double t, double v) {
+        return QPointF(area.left() + (t - t0) / (t1 - t0) * area.width(), area.bottom() - (v - lo) / (hi - lo) * area.height());
+    };
+    p.setPen(QColor(200, 200, 205));
+    p.drawRect(area);
+    p.setPen(Qt::black);
+    p.drawText(QRectF(0, area.top() - 2, 40, 14), Qt::AlignRight, number(hi));
+    p.drawText(QRectF(0, area.bottom() - 12, 40, 14), Qt::AlignRight, number(lo));
+    p.drawText(QRectF(area.left(), area.bottom() + 2, area.width(), 14), Qt::AlignCenter,
+               tr("%1: measured (dots), start (dashed), fitted (line), t = %2 .. %3 T_c")
+                   .arg(QLatin1String(kSignalNames[static_cast<std::size_t>(m_signal)]), number(t0), number(t1)));
+    p.setRenderHint(QPainter::Antialiasing);
+    // Measured points: at most about one per pixel column.
+    const std::size_t stride = std::max<std::size_t>(1, values.size() / static_cast<std::size_t>(std::max(1.0, area.width())));
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(140, 60, 170));
+    for (std::size_t i = 0; i < values.size(); i += stride)
+        if (std::isfinite(values[i])) {
+            p.drawEllipse(at(m_measurement->t[i], values[i]), 1.8, 1.8);
+            ++m_points;
+        }
+    // The runs: two vertices per pixel column at most (every sample when fewer).
+    const auto drawRun = [&](const std::vector<hs::Sample>* run, const QPen& pen) {
+        if (!run || run->empty())
+            return;
+        QPainterPath path;
+        const std::size_t step = std::max<std::size_t>(1, run->size() / static_cast<std::size_t>(2 * std::max(1.0, area.width())));
+        bool first = true;
+        for (std::size_t i = 0; i < run->size(); i += step) {
+            const hs::Sample& s = (*run)[i];
+            if (s.t < t0 || s.t > t1)
+                continue;
+            const QPointF q = at(s.t, hs::measuredValue(s, m_signal));
+            first ? path.moveTo(q) : path.lineTo(q);
+            first = false;
+            ++m_vertices;
+        }
+        p.setBrush(Qt::NoBrush);
+        p.setPen(pen);
+        p.drawPath(path);
+    };
+    drawRun(m_start, QPen(QColor(120, 120, 120), 1.2, Qt::DashLine));
+    drawRun(m_fitted, QPen(QColor(20, 90, 200), 1.6));
+}
+
+FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, Apply apply, QWidget* parent)
+    : QDialog(parent), m_measurementSource(std::move(measurement)), m_scenarioSource(std::move(scenario)), m_apply(std::move(apply))
+{
+    setWindowTitle(tr("Fit to measurement"));
+    auto* top = new QVBoxLayout(this);
+    m_source = new QLabel(this);
+    m_source->setWordWrap(true);
+    top->addWidget(m_source);
+
+    auto* columns = new QHBoxLayout;
+    top->addLayout(columns, 1);
+    // Left: what to fit and how.
+    auto* left = new QVBoxLayout;
+    columns->addLayout(left, 1);
+    auto* paramBox = new QGroupBox(tr("Parameters to identify (start: the current scenario)"), this);
+    auto* paramLayout = new QVBoxLayout(paramBox);
+    m_parameters = new QTableWidget(this);
+    paramLayout->addWidget(m_parameters);
+    left->addWidget(paramBox, 1);
+    buildParameterTable();
+
+    auto* signalBox = new QGroupBox(tr("Signals to match and their weights (empty: 1 / range)"), this);
+    auto* signalLayout = new QGridLayout(signalBox);
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        m_match[k] = new QCheckBox(QLatin1String(kSignalNames[k]), this);
+        m_weight[k] = new QLineEdit(this);
+        m_weight[k]->setPlaceholderText(tr("1 / range"));
+        signalLayout->addWidget(m_match[k], 0, static_cast<int>(2 * k));
+        signalLayout->addWidget(m_weight[k], 0, static_cast<int>(2 * k + 1));
+    }
+    left->addWidget(signalBox);
+
+    auto* optionBox = new QGroupBox(tr("Search (NLopt)"), this);
+    auto* options = new QFormLayout(optionBox);
+    m_global = new QComboBox(this);
+    m_global->addItems({QStringLiteral("crs2"), QStringLiteral("direct-l"), QStringLiteral("none")});
+    m_local = new QComboBox(this);
+    m_local->addItems({QStringLiteral("bobyqa"), QStringLiteral("sbplx"), QStringLiteral("none")});
+    m_evaluations = new QSpinBox(this);
+    m_evaluations->setRange(10, hs::kMaxFitEvaluations);
+    m_evaluations->setValue(hs::FitOptions{}.maxEvaluations);
+    m_seconds = new QSpinBox(this);
+    m_seconds->setRange(1, 86400);
+    m_seconds->setValue(static_cast<int>(hs::FitOptions{}.maxSeconds));
+    m_seconds->setSuffix(tr(" s"));
+    options->addRow(tr("Global stage"), m_global);
+    options->addRow(tr("Local stage"), m_local);
+    options->addRow(tr("Most evaluations"), m_evaluations);
+    options->addRow(tr("Most wall time"), m_seconds);
+    left->addWidget(optionBox);
+
+    auto* buttons = new QHBoxLayout;
+    m_run = new QPushButton(tr("Run fit"), this);
+    m_cancel = new QPushButton(tr("Cancel"), this);
+    m_cancel->setEnabled(false);
+    m_progress = new QProgressBar(this);
+    m_status = new QLabel(this);
+    buttons->addWidget(m_run);
+    buttons->addWidget(m_cancel);
+    buttons->addWidget(m_progress, 1);
+    left->addLayout(buttons);
+    left->addWidget(m_status);
+
+    // Right: the result.
+    auto* right = new QVBoxLayout;
+    columns->addLayout(right, 1);
+    m_results = new QTableWidget(0, 6, this);
+    m_results->setHorizontalHeaderLabels({tr("Parameter"), tr("Fitted"), tr("Std error"), tr("Start"), tr("Bounds"), tr("Note")});
+    m_results->verticalHeader()->hide();
+    m_results->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_results->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    right->addWidget(new QLabel(tr("Fitted values"), this));
+    right->addWidget(m_results, 1);
+    m_correlation = new QTableWidget(this);
+    m_correlation->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    right->addWidget(new QLabel(tr("Correlations (|r| > 0.95: not identifiable apart)"), this));
+    right->addWidget(m_correlation, 1);
+    m_message = new QLabel(this);
+    m_message->setWordWrap(true);
+    m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    right->addWidget(m_message);
+    auto* plots = new QWidget(this);
+    auto* plotLayout = new QVBoxLayout(plots);
+    plotLayout->setContentsMargins(0, 0, 0, 0);
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        m_plots[k] = new FitPlot(plots);
+        plotLayout->addWidget(m_plots[k]);
+    }
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidget(plots);
+    scroll->setWidgetResizable(true);
+    right->addWidget(scroll, 2);
+    auto* close = new QHBoxLayout;
+    m_applyButton = new QPushButton(tr("Apply fitted values"), this);
+    m_applyButton->setEnabled(false);
+    m_applyButton->setToolTip(tr("Set the fitted values (one undo step) and run again from t = 0 over the measurement"));
+    auto* closeButton = new QPushButton(tr("Close"), this);
+    close->addStretch(1);
+    close->addWidget(m_applyButton);
+    close->addWidget(closeButton);
+    top->addLayout(close);
+
+    connect(m_run, &QPushButton::clicked, this, &FitDialog::run);
+    connect(m_cancel, &QPushButton::clicked, this, &FitDialog::cancel);
+    connect(m_applyButton, &QPushButton::clicked, this, &FitDialog::applyResult);
+    connect(closeButton, &QPushButton::clicked, this, &QDialog::close);
+    // Progress from the fit's thread: read every 100 ms.
+    m_poll.setInterval(100);
+    connect(&m_poll, &QTimer::timeout, this, [this] {
+        m_progress->setValue(std::min(m_evaluationsDone.load(), m_progress->maximum()));
+        m_status->setText(tr("%1 evaluations, best cost %2").arg(m_evaluationsDone.load()).arg(number(m_bestCost.load())));
+    });
+    setFitted("coulomb", true);
+    setFitted("stiction", true);
+    resize(1100, 720);
+}
+
+FitDialog::~FitDialog()
+{
+    m_cancelled = true;
+    if (m_thread.joinable())
+        m_thread.join();
+}
+
+void FitDialog::buildParameterTable()
+{
+    const std::vector<const hs::ParamSpec*> specs = fittableParameters();
+    m_parameters->setColumnCount(4);
+    m_parameters->setHorizontalHeaderLabels({tr("Parameter"), tr("Start"), tr("Low"), tr("High")});
+    m_parameters->verticalHeader()->hide();
+    m_parameters->setRowCount(static_cast<int>(specs.size()));
+    for (int row = 0; row < static_cast<int>(specs.size()); ++row) {
+        const hs::ParamSpec& spec = *specs[static_cast<std::size_t>(row)];
+        auto* name = new QTableWidgetItem(QStringLiteral("%1  %2").arg(qs(spec.key), qs(spec.symbol)));
+        name->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
+        name->setCheckState(Qt::Unchecked);
+        name->setData(Qt::UserRole, qs(spec.key));
+        name->setToolTip(qs(spec.description));
+        m_parameters->setItem(row, 0, name);
+        auto* start = new QTableWidgetItem;
+        start->setFlags(Qt::ItemIsEnabled);
+        m_parameters->setItem(row, 1, start);
+        m_parameters->setItem(row, 2, new QTableWidgetItem(number(spec.minimum)));
+        m_parameters->setItem(row, 3, new QTableWidgetItem(number(spec.maximum)));
+    }
+    m_parameters->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+}
+
+void FitDialog::setFitted(std::string_view key, bool on)
+{
+    for (int row = 0; row < m_parameters->rowCount(); ++row)
+        if (m_parameters->item(row, 0)->data(Qt::UserRole).toString() == qs(key))
+            m_parameters->item(row, 0)->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+}
+
+void FitDialog::refresh()
+{
+    m_measurement = m_measurementSource();
+    m_start = m_scenarioSource();
+    if (!m_measurement) {
+        m_source->setText(tr("No measurement: import one first (File > Import measurement...), a CSV with t and any of "
+                             "y, v, p1, p2, units in brackets such as t[s], y[mm], p1[bar]."));
+    } else {
+        QStringList signalsFound;
+        for (std::size_t k = 0; k < hs::measuredCount; ++k)
+            if (m_measurement->has(static_cast<hs::Measured>(k)))
+                signalsFound << QLatin1String(kSignalNames[k]);
+        m_source->setText(tr("Measurement %1: %2 rows of %3, t = %4 .. %5 T_c. The start is the current scenario; each run "
+                             "goes from t = 0 to the last measured time.")
+                              .arg(QString::fromStdString(m_measurement->source))
+                              .arg(m_measurement->size())
+                              .arg(signalsFound.join(QStringLiteral(", ")), number(m_measurement->t.front()),
+                                   number(m_measurement->t.back())));
+    }
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        const bool has = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
+        m_match[k]->setEnabled(has);
+        m_match[k]->setChecked(has);
+        m_weight[k]->setEnabled(has);
+    }
+    const std::vector<const hs::ParamSpec*> specs = fittableParameters();
+    for (int row = 0; row < m_parameters->rowCount(); ++row)
+        m_parameters->item(row, 1)->setText(number(hs::getValue(m_start.parameters, *specs[static_cast<std::size_t>(row)])));
+    m_run->setEnabled(m_measurement != nullptr && !running());
+}
+
+std::optional<hs::FitProblem> FitDialog::problem(QString& error) const
+{
+    if (!m_measurement) {
+        error = tr("No measurement to fit: import one first (File > Import measurement...).");
+        return std::nullopt;
+    }
+    hs::FitProblem problem;
+    problem.start = m_start;
+    problem.measurement = *m_measurement;
+    const std::vector<const hs::ParamSpec*> specs = fittableParameters();
+    for (int row = 0; row < m_parameters->rowCount(); ++row) {
+        if (m_parameters->item(row, 0)->checkState() != Qt::Checked)
+            continue;
+        const hs::ParamSpec& spec = *specs[static_cast<std::size_t>(row)];
+        problem.keys.emplace_back(spec.key);
+        bool okLo = false, okHi = false;
+        const double lo = m_parameters->item(row, 2)->text().toDouble(&okLo);
+        const double hi = m_parameters->item(row, 3)->text().toDouble(&okHi);
+        if (!okLo || !okHi) {
+            error = tr("%1: the bounds must be numbers, got \"%2\" and \"%3\"")
+                        .arg(qs(spec.key), m_parameters->item(row, 2)->text(), m_parameters->item(row, 3)->text());
+            return std::nullopt;
+        }
+        if (lo != spec.minimum || hi != spec.maximum)
+            problem.bounds.push_back({std::string(spec.key), hs::FitBounds{lo, hi}});
+    }
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        if (!m_match[k]->isEnabled())
+            continue;
+        if (!m_match[k]->isChecked()) {
+            problem.weights[k] = 0.0;
+            continue;
+        }
+        const QString text = m_weight[k]->text().trimmed();
+        if (text.isEmpty())
+            continue;
+        bool ok = false;
+        const double w = text.toDouble(&ok);
+        if (!ok || !(w > 0)) {
+            error = tr("weight of %1: \"%2\" is not a number > 0 (leave it empty for 1 / range)").arg(QLatin1String(kSignalNames[k]), text);
+            return std::nullopt;
+        }
+        problem.weights[k] = w;
+    }
+    problem.options.global = *hs::findFitGlobal(m_global->currentText().toStdString());
+    problem.options.local = *hs::findFitLocal(m_local->currentText().toStdString());
+    problem.options.maxEvaluations = m_evaluations->value();
+    problem.options.maxSeconds = m_seconds->value();
+    if (const std::string e = hs::checkFitProblem(problem); !e.empty()) {
+        error = QString::fromStdString(e);
+        return std::nullopt;
+    }
+    return problem;
+}
+
+void FitDialog::run()
+{
+    if (running())
+        return;
+    refresh();
+    QString error;
+    std::optional<hs::FitProblem> p = problem(error);
+    if (!p) {
+        m_message->setText(error);
+        return;
+    }
+    if (m_thread.joinable())
+        m_thread.join();
+    m_result.reset();
+    m_applyButton->setEnabled(false);
+    m_message->setText(tr("Fitting %1 ...").arg(QString::fromStdString([&] {
+        std::string keys;
+        for (const auto& k : p->keys)
+            keys += (keys.empty() ? "" : ", ") + k;
+        return keys;
+    }())));
+    m_cancelled = false;
+    m_done = false;
+    m_evaluationsDone = 0;
+    m_bestCost = 0;
+    m_progress->setRange(0, p->options.maxEvaluations);
+    m_progress->setValue(0);
+    m_run->setEnabled(false);
+    m_cancel->setEnabled(true);
+    m_poll.start();
+    m_thread = std::jthread([this, problem = std::move(*p)] {
+        // The start's run over the record, for the plots (dashed), then the fit.
+        hs::Scenario start = problem.start;
+        start.duration = problem.measurement.t.back();
+        start.cycles = 0;
+        start.family = {};
+        hs::RunOptions options;
+        options.cancel = &m_cancelled;
+        std::vector<hs::Sample> startRun = hs::runScenario(start, options).samples;
+        hs::FitResult result = hs::fitToMeasurement(problem, [this](int evaluations, double best) {
+            m_evaluationsDone = evaluations;
+            m_bestCost = best;
+            return !m_cancelled.load();
+        });
+        QMetaObject::invokeMethod(
+            this,
+            [this, result = std::move(result), startRun = std::move(startRun)]() mutable {
+                m_startRun = std::move(startRun);
+                finish(std::move(result));
+            },
+            Qt::QueuedConnection);
+    });
+}
+
+void FitDialog::cancel()
+{
+    m_cancelled = true;
+    m_status->setText(tr("Cancelling: the best point so far is kept ..."));
+}
+
+void FitDialog::finish(hs::FitResult result)
+{
+    m_done = true;
+    m_poll.stop();
+    m_run->setEnabled(true);
+    m_cancel->setEnabled(false);
+    m_result = std::move(result);
+    m_progress->setValue(m_progress->maximum());
+    showResult();
+    emit finished(m_result->ok() && !m_result->cancelled);
+}
+
+void FitDialog::showResult()
+{
+    const hs::FitResult& r = *m_result;
+    if (!r.ok()) {
+        m_message->setText(QString::fromStdString(r.error));
+        return;
+    }
+    m_results->setRowCount(static_cast<int>(r.parameters.size()));
+    for (int row = 0; row < static_cast<int>(r.parameters.size()); ++row) {
+        const hs::FitParameter& fp = r.parameters[static_cast<std::size_t>(row)];
+        const hs::ParamSpec* spec = hs::findParameter(fp.key);
+        const QStringList cells{QStringLiteral("%1  %2").arg(qs(fp.key), spec ? qs(spec->symbol) : QString()),
+                                number(fp.value),
+                                number(fp.stdError),
+                                number(fp.initial),
+                                QStringLiteral("[%1, %2]%3").arg(number(fp.bounds.lo), number(fp.bounds.hi), fp.logScale ? tr(" log") : QString()),
+                                fp.atBound ? tr("on a bound") : QString()};
+        for (int c = 0; c < cells.size(); ++c)
+            m_results->setItem(row, c, new QTableWidgetItem(cells[c]));
+    }
+    const int n = static_cast<int>(r.correlation.size());
+    m_correlation->setRowCount(n);
+    m_correlation->setColumnCount(n);
+    QStringList names;
+    for (const hs::FitParameter& fp : r.parameters)
+        names << qs(fp.key);
+    m_correlation->setHorizontalHeaderLabels(names);
+    m_correlation->setVerticalHeaderLabels(names);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const double c = r.correlation[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+            auto* item = new QTableWidgetItem(number(c));
+            if (i != j && std::abs(c) > hs::kIdentifiableCorrelation)
+                item->setBackground(QColor(255, 220, 200));
+            m_correlation->setItem(i, j, item);
+        }
+    QStringList lines;
+    lines << tr("Cost %1 -> %2 in %3 evaluations (%4 global), %5 s; %6%7.")
+                 .arg(number(r.initialCost), number(r.cost))
+                 .arg(r.evaluations)
+                 .arg(r.globalEvaluations)
+                 .arg(QString::number(r.seconds, 'f', 1), QString::fromStdString(r.message),
+                      r.cancelled ? tr(" (cancelled: the best point so far)") : r.converged ? tr(", converged") : tr(", not converged"));
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        const hs::SignalComparison& c = r.comparison.channels[k];
+        if (c.present && c.points > 0)
+            lines << tr("%1: RMS %2, R^2 %3 over %4 points").arg(QLatin1String(kSignalNames[k]), number(c.rms), number(c.r2)).arg(c.points);
+    }
+    for (const std::string& w : r.warnings)
+        lines << tr("Warning: %1").arg(QString::fromStdString(w));
+    m_message->setText(lines.join(QLatin1Char('\n')));
+    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
+        const bool shown = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
+        m_plots[k]->setVisible(shown);
+        if (shown)
+            m_plots[k]->show(m_measurement.get(), static_cast<hs::Measured>(k), &m_result->run, &m_startRun);
+    }
+    m_applyButton->setEnabled(!r.parameters.empty());
+}
+
+bool FitDialog::applyResult()
+{
+    if (!m_result || !m_result->ok() || m_result->parameters.empty())
+        return false;
+    QStringList keys;
+    for (const hs::FitParameter& fp : m_result->parameters)
+        keys << qs(fp.key);
+    const bool ok = m_apply(m_result->fitted.parameters, tr("fit: %1").arg(keys.join(QStringLiteral(", "))));
+    if (!ok)
+        m_message->setText(m_message->text() + tr("\nThe fitted values were refused (see the status bar)."));
+    return ok;
+}
+
+} // namespace hsui

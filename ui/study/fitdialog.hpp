@@ -1,0 +1,131 @@
+// Study > Fit to measurement...: the parameters that bring the run closest to the imported
+// measurement (hs::fitToMeasurement, model/fit.hpp), chosen, bounded and weighted here; the search
+// runs on a thread of its own with progress and Cancel; the result shows the fitted values with
+// their standard errors, the correlations and the warnings, and the fitted run drawn over the
+// measured points per signal (FitPlot). Apply sets the fitted values as one undo step and starts
+// the live run again from t = 0, so that the plots and the Measured tab compare it with the record.
+#pragma once
+
+#include "fit.hpp"
+#include "measurement.hpp"
+
+#include <QDialog>
+#include <QTimer>
+#include <QWidget>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <thread>
+
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QTableWidget;
+class QCheckBox;
+
+namespace hsui {
+
+class DisplayUnits;
+
+// The fitted run (a line) over the measured points (dots) of one signal, and the start run (dashed).
+class FitPlot : public QWidget {
+    Q_OBJECT
+public:
+    explicit FitPlot(QWidget* parent = nullptr);
+    void show(const hs::Measurement* m, hs::Measured signal, const std::vector<hs::Sample>* fitted,
+              const std::vector<hs::Sample>* start);
+    QSize sizeHint() const override { return {360, 150}; }
+    int pointsDrawn() const { return m_points; }
+    int lineVertices() const { return m_vertices; }
+
+protected:
+    void paintEvent(QPaintEvent* event) override;
+
+private:
+    const hs::Measurement* m_measurement = nullptr;
+    hs::Measured m_signal = hs::Measured::Y;
+    const std::vector<hs::Sample>* m_fitted = nullptr;
+    const std::vector<hs::Sample>* m_start = nullptr;
+    int m_points = 0;
+    int m_vertices = 0;
+};
+
+class FitDialog : public QDialog {
+    Q_OBJECT
+public:
+    // The measurement and the start scenario are asked for when the dialog opens and when Run is
+    // pressed; apply sets a parameter set (one undo step) and returns false when it was refused.
+    using MeasurementSource = std::function<std::shared_ptr<const hs::Measurement>()>;
+    using ScenarioSource = std::function<hs::Scenario()>;
+    using Apply = std::function<bool(const hs::Parameters&, const QString& what)>;
+    FitDialog(MeasurementSource measurement, ScenarioSource scenario, Apply apply, QWidget* parent = nullptr);
+    ~FitDialog() override;
+
+    // Take the measurement and the scenario as they are now (called when the dialog is shown).
+    void refresh();
+    // Tick a parameter to fit (tests, and the defaults: coulomb and stiction).
+    void setFitted(std::string_view key, bool on);
+    // The problem as the dialog describes it, or the message naming what is wrong.
+    std::optional<hs::FitProblem> problem(QString& error) const;
+
+    void run();
+    void cancel();
+    bool running() const { return m_thread.joinable() && !m_done; }
+    const std::optional<hs::FitResult>& result() const { return m_result; }
+    bool applyResult();
+
+    QPushButton* runButton() const { return m_run; }
+    QPushButton* applyButton() const { return m_applyButton; }
+    QTableWidget* resultTable() const { return m_results; }
+    QLabel* messageLabel() const { return m_message; }
+    FitPlot* plot(hs::Measured signal) const { return m_plots[static_cast<std::size_t>(signal)]; }
+    QSpinBox* evaluationsBox() const { return m_evaluations; }
+
+signals:
+    void finished(bool ok);
+
+private:
+    void buildParameterTable();
+    void finish(hs::FitResult result);
+    void showResult();
+
+    MeasurementSource m_measurementSource;
+    ScenarioSource m_scenarioSource;
+    Apply m_apply;
+    std::shared_ptr<const hs::Measurement> m_measurement;
+    hs::Scenario m_start;
+    std::vector<hs::Sample> m_startRun;
+
+    QLabel* m_source = nullptr;
+    QTableWidget* m_parameters = nullptr;
+    std::array<QCheckBox*, hs::measuredCount> m_match{};
+    std::array<QLineEdit*, hs::measuredCount> m_weight{};
+    QComboBox* m_global = nullptr;
+    QComboBox* m_local = nullptr;
+    QSpinBox* m_evaluations = nullptr;
+    QSpinBox* m_seconds = nullptr;
+    QPushButton* m_run = nullptr;
+    QPushButton* m_cancel = nullptr;
+    QPushButton* m_applyButton = nullptr;
+    QProgressBar* m_progress = nullptr;
+    QLabel* m_status = nullptr;
+    QTableWidget* m_results = nullptr;
+    QTableWidget* m_correlation = nullptr;
+    QLabel* m_message = nullptr;
+    std::array<FitPlot*, hs::measuredCount> m_plots{};
+
+    std::jthread m_thread;
+    std::atomic<bool> m_cancelled{false};
+    std::atomic<int> m_evaluationsDone{0};
+    std::atomic<double> m_bestCost{0};
+    std::atomic<bool> m_done{true};
+    QTimer m_poll;
+    std::optional<hs::FitResult> m_result;
+};
+
+} // namespace hsui
