@@ -75,6 +75,9 @@ void TestGuiFit::fitsKnownFrictionAndApplies()
     QTRY_VERIFY(dialog.plot(hs::Measured::Y)->pointsDrawn() > 50);
     QVERIFY(dialog.plot(hs::Measured::Y)->lineVertices() > 50);
     QVERIFY(!dialog.plot(hs::Measured::V)->isVisible());
+    // HS_DIALOG_SHOTS=DIR: the dialog as a picture for the documentation (docs/fit/fit-dialog.png).
+    if (const QString shot = qEnvironmentVariable("HS_DIALOG_SHOTS"); !shot.isEmpty())
+        dialog.grab().save(shot + QStringLiteral("/fit-dialog.png"));
 
     // Apply: one undo step, the run again from t = 0 with the fitted values.
     const int steps = w.undoStack().count();

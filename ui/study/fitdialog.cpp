@@ -90,15 +90,15 @@ void FitPlot::paintEvent(QPaintEvent*)
             }
     if (!(hi > lo))
         hi = lo + 1;
-    const QRectF area = QRectF(rect()).adjusted(44, 8, -8, -18);
+    const QRectF area = QRectF(rect()).adjusted(60, 8, -8, -18);
     const auto at = [&](double t, double v) {
         return QPointF(area.left() + (t - t0) / (t1 - t0) * area.width(), area.bottom() - (v - lo) / (hi - lo) * area.height());
     };
     p.setPen(QColor(200, 200, 205));
     p.drawRect(area);
     p.setPen(Qt::black);
-    p.drawText(QRectF(0, area.top() - 2, 40, 14), Qt::AlignRight, number(hi));
-    p.drawText(QRectF(0, area.bottom() - 12, 40, 14), Qt::AlignRight, number(lo));
+    p.drawText(QRectF(0, area.top() - 2, 56, 14), Qt::AlignRight, QString::number(hi, 'g', 4));
+    p.drawText(QRectF(0, area.bottom() - 12, 56, 14), Qt::AlignRight, QString::number(lo, 'g', 4));
     p.drawText(QRectF(area.left(), area.bottom() + 2, area.width(), 14), Qt::AlignCenter,
                tr("%1: measured (dots), start (dashed), fitted (line), t = %2 .. %3 T_c")
                    .arg(QLatin1String(kSignalNames[static_cast<std::size_t>(m_signal)]), number(t0), number(t1)));
@@ -445,6 +445,7 @@ void FitDialog::finish(hs::FitResult result)
     m_cancel->setEnabled(false);
     m_result = std::move(result);
     m_progress->setValue(m_progress->maximum());
+    m_status->setText(tr("%1 evaluations in all (the Jacobian's included)").arg(m_result->evaluations));
     showResult();
     emit finished(m_result->ok() && !m_result->cancelled);
 }
