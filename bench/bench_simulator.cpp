@@ -4,6 +4,7 @@
 // (the random set that once took 112 s). Figures in docs/performance.md.
 #include "atomic_file.hpp"
 #include "csv.hpp"
+#include "measurement.hpp"
 #include "parameters.hpp"
 #include "simulator.hpp"
 
@@ -14,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -165,6 +167,34 @@ void BM_StepHunting300(benchmark::State& state)
 
 } // namespace
 
+// The GUI's comparison with a measurement (ui/measured): a history of 1,000,000 samples read
+// through an accessor as the ring is, a record of 1,000,000 rows (y, p1, p2) at times between the
+// samples; Arg(0) catches up at once, Arg(N) advances one frame's budget of N rows.
+void BM_RunningComparison(benchmark::State& state)
+{
+    std::vector<hs::Sample> run(1'000'000);
+    for (std::size_t i = 0; i < run.size(); ++i) {
+        run[i].t = 0.05 * static_cast<double>(i);
+        run[i].y = std::sin(run[i].t * 0.01);
+        run[i].p1 = 0.5 + 0.1 * run[i].y;
+        run[i].p2 = 0.5 - 0.1 * run[i].y;
+    }
+    const hs::Measured recorded[] = {hs::Measured::Y, hs::Measured::P1, hs::Measured::P2};
+    auto m = std::make_shared<hs::Measurement>(hs::measurementFromSamples(run, recorded));
+    for (double& t : m->t)
+        t += 0.02;
+    const auto budget = static_cast<std::size_t>(state.range(0));
+    const hs::RunningComparison::SampleAt at = [&run](std::size_t i) -> const hs::Sample& { return run[i]; };
+    for (auto _ : state) {
+        state.PauseTiming();
+        hs::RunningComparison c(m);
+        state.ResumeTiming();
+        c.advance(run.size(), at, budget);
+        benchmark::DoNotOptimize(c.comparison().channels[0].rms);
+    }
+    state.counters["rows"] = static_cast<double>(budget > 0 ? budget : m->size());
+}
+
 BENCHMARK(BM_Default50Cycles200PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2PerCycle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default50Cycles2000PerCycle)->Unit(benchmark::kMillisecond);
@@ -173,4 +203,5 @@ BENCHMARK(BM_CsvWrite)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvToAtomicFile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DrainedChamber50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StepHunting300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RunningComparison)->Arg(0)->Arg(100'000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

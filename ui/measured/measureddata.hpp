@@ -6,7 +6,7 @@
 // that cannot be read leaves the previous measurement as it was and says why (line and reason).
 //
 // The comparison follows the run (hs::RunningComparison): each frame compares only the measured
-// rows the run has reached since the last frame, at most kRowsPerFrame of them, reading the
+// rows the run has reached since the last frame, at most kRowsPerFrame (50,000, about 2.5 ms) of them, reading the
 // history in place (no copy, no reordering of the ring), so a frame's cost is bounded whatever the
 // record's length; a million-row record is caught up over a few frames. A reset of the run starts
 // the comparison again. The table and the residual traces are refreshed at most every 250 ms.
@@ -70,7 +70,7 @@ public:
     const hs::MeasurementComparison& comparison() const { return m_running.comparison(); }
     // Each frame: compare the rows the run reached since the last frame (at most kRowsPerFrame).
     // compareNow() catches up at once (every reached row; a test, or a single explicit request).
-    static constexpr std::size_t kRowsPerFrame = 100'000;
+    static constexpr std::size_t kRowsPerFrame = 50'000;
     void update();
     void compareNow();
 
