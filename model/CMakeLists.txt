@@ -9,6 +9,8 @@ add_library(hs_model STATIC
   stiff_stepper.cpp stiff_stepper.hpp
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
+  json_read.cpp json_read.hpp
+  lesson.cpp lesson.hpp
   atomic_file.cpp atomic_file.hpp
   csv.cpp csv.hpp
   text.cpp text.hpp
@@ -16,6 +18,7 @@ add_library(hs_model STATIC
   linear.cpp linear.hpp
   study.cpp study.hpp
   study_io.cpp study_io.hpp
+  measurement.cpp measurement.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Boost (Odeint, Math) and Eigen are used inside model/ only: no public header includes them.
