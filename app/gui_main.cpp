@@ -18,8 +18,14 @@
 //   --seek-event KIND:N  the same, at the exact time and state of the N-th event of a kind
 //                        (stick, breakaway, reversal, stop_hit, stop_release, cavitation_start,
 //                        cavitation_end); a screenshot waits for the seek
+//   --lesson NAME|FILE   open a guided lesson (a name of `hydroservo-cli lesson --list`, or a file)
+//                        and run its first step (or --lesson-step N); a screenshot waits for the run
+//   --lesson-step N      with --lesson: the step to show and run (from 1)
+//   --lesson-predict K   with --lesson: choose answer K (from 1) of the step's question first
 #include "controls/controlbar.hpp"
 #include "io/exporter.hpp"
+#include "lesson/lessonsession.hpp"
+#include "lesson/lessonui.hpp"
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "sim/simcontroller.hpp"
@@ -86,8 +92,8 @@ int main(int argc, char** argv)
                                             QStringLiteral("FILE"));
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
         // The docks by object name (mainwindow.cpp).
-        const QStringList views{QStringLiteral("servo"), QStringLiteral("cursor"), QStringLiteral("friction"), QStringLiteral("study"),
-                                QStringLiteral("parameters")};
+        const QStringList views{QStringLiteral("servo"),  QStringLiteral("cursor"),     QStringLiteral("marks"), QStringLiteral("lesson"),
+                                QStringLiteral("friction"), QStringLiteral("study"), QStringLiteral("parameters")};
         const QCommandLineOption view(QStringLiteral("view"), QStringLiteral("Bring a view to the front: %1.").arg(views.join(QStringLiteral(", "))),
                                       QStringLiteral("NAME"));
         const QCommandLineOption viewImage(QStringLiteral("view-image"),
@@ -99,7 +105,15 @@ int main(int argc, char** argv)
             QStringLiteral("seek-event"),
             QStringLiteral("Run to the N-th event of a kind (%1), then pause on its exact instant.").arg(hsui::eventKindList()),
             QStringLiteral("KIND:N"));
-        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage, seek, seekEvent});
+        const QCommandLineOption lesson(QStringLiteral("lesson"), QStringLiteral("Open a guided lesson (a name or a file) and run its first step."),
+                                        QStringLiteral("NAME|FILE"));
+        const QCommandLineOption lessonStep(QStringLiteral("lesson-step"), QStringLiteral("With --lesson: the step to show and run (from 1)."),
+                                            QStringLiteral("N"));
+        const QCommandLineOption lessonPredict(QStringLiteral("lesson-predict"),
+                                               QStringLiteral("With --lesson: choose answer K (from 1) of the step's question first."),
+                                               QStringLiteral("K"));
+        parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage, seek, seekEvent,
+                           lesson, lessonStep, lessonPredict});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -112,7 +126,9 @@ int main(int argc, char** argv)
                 double min, max;
             };
             for (const NumberOption& n : {NumberOption{speed, hsui::ControlBar::minSpeed, hsui::ControlBar::maxSpeedFactor},
-                                          NumberOption{window, 1.0, 1e6}, NumberOption{quitAfter, 0.0, 1e6}}) {
+                                          NumberOption{window, 1.0, 1e6}, NumberOption{quitAfter, 0.0, 1e6},
+                                          NumberOption{lessonStep, 1.0, static_cast<double>(hs::kMaxLessonSteps)},
+                                          NumberOption{lessonPredict, 1.0, 8.0}}) {
                 const QString name = n.option.names().constFirst();
                 if (!parser.isSet(n.option))
                     continue;
@@ -140,6 +156,14 @@ int main(int argc, char** argv)
             }
             if (parser.isSet(seekEvent) && !(seekTo = hsui::parseSeekEvent(parser.value(seekEvent))).event) {
                 std::fprintf(stderr, "hydroservo: %s\n", qPrintable(seekTo.error));
+                return 2;
+            }
+            if ((parser.isSet(lessonStep) || parser.isSet(lessonPredict)) && !parser.isSet(lesson)) {
+                std::fprintf(stderr, "hydroservo: --lesson-step and --lesson-predict need --lesson NAME|FILE\n");
+                return 2;
+            }
+            if ((parser.isSet(lesson)) && (parser.isSet(seek) || parser.isSet(seekEvent))) {
+                std::fprintf(stderr, "hydroservo: --lesson: the step puts the cursor itself; leave out --seek and --seek-event\n");
                 return 2;
             }
             if (parser.isSet(viewImage) && !parser.isSet(view)) {
@@ -182,6 +206,31 @@ int main(int argc, char** argv)
                 cursor.seekEventWhenReached(seekTo.event->kind, seekTo.event->n);
             mainWindow.controller().setRunning(true);
         }
+        // A lesson at a step, run (its checks verified meanwhile); a screenshot waits for the run.
+        hsui::LessonSession& session = mainWindow.lessons().session();
+        if (parser.isSet(lesson)) {
+            if (const QString error = mainWindow.lessons().open(parser.value(lesson)); !error.isEmpty()) {
+                std::fprintf(stderr, "hydroservo: --lesson %s: %s\n", qPrintable(parser.value(lesson)), qPrintable(error));
+                return 2;
+            }
+            const auto step = static_cast<std::size_t>(parser.isSet(lessonStep) ? numbers.at(QStringLiteral("lesson-step")) : 1.0);
+            if (step > session.stepCount()) {
+                std::fprintf(stderr, "hydroservo: --lesson-step %zu: the lesson has %zu steps\n", step, session.stepCount());
+                return 2;
+            }
+            session.goTo(step - 1);
+            if (parser.isSet(lessonPredict)) {
+                const int choice = static_cast<int>(numbers.at(QStringLiteral("lesson-predict"))) - 1;
+                const auto& predict = session.step().predict;
+                if (!predict || choice >= static_cast<int>(predict->choices.size())) {
+                    std::fprintf(stderr, "hydroservo: --lesson-predict %d: step %zu has %zu choices\n", choice + 1, step,
+                                 predict ? predict->choices.size() : std::size_t{0});
+                    return 2;
+                }
+                session.setPrediction(choice);
+            }
+            session.run();
+        }
         mainWindow.show();
         QDockWidget* shownDock = parser.isSet(view) ? mainWindow.findChild<QDockWidget*>(parser.value(view)) : nullptr;
         if (shownDock) {
@@ -196,7 +245,7 @@ int main(int argc, char** argv)
         QElapsedTimer waited;
         std::function<void()> finish;
         finish = [&] {
-            if (cursor.seekPending()) {
+            if (cursor.seekPending() || session.state() == hsui::LessonSession::State::Running) {
                 if (!waited.isValid())
                     waited.start();
                 if (waited.elapsed() < seekWaitMs) {

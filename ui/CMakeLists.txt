@@ -37,6 +37,7 @@ add_library(hs_ui STATIC
   controls/controlbar.cpp controls/controlbar.hpp
   controls/statusview.cpp controls/statusview.hpp
   controls/readoutpanel.cpp controls/readoutpanel.hpp
+  controls/marksreadout.cpp controls/marksreadout.hpp
   io/exporter.cpp io/exporter.hpp
   io/csvexport.cpp io/csvexport.hpp
   io/exportdialog.cpp io/exportdialog.hpp
@@ -47,6 +48,11 @@ add_library(hs_ui STATIC
   study/studypanel.cpp study/studypanel.hpp
   study/sweepdialog.cpp study/sweepdialog.hpp
   study/frequencywindow.cpp study/frequencywindow.hpp
+  lesson/lessontext.cpp lesson/lessontext.hpp
+  lesson/lessonsession.cpp lesson/lessonsession.hpp
+  lesson/lessonpanel.cpp lesson/lessonpanel.hpp
+  lesson/lessonreport.cpp lesson/lessonreport.hpp
+  lesson/lessonui.cpp lesson/lessonui.hpp
   hydroservo.qrc
 )
 # One include root: a header is named by its layer ("plot/signalchart.hpp", "sim/history.hpp").

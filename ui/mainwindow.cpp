@@ -15,7 +15,9 @@
 #include "plot/plotpanel.hpp"
 #include "presets.hpp"
 #include "qtext.hpp"
+#include "controls/marksreadout.hpp"
 #include "controls/readoutpanel.hpp"
+#include "lesson/lessonui.hpp"
 #include "reference/referencerun.hpp"
 #include "servo/servoview.hpp"
 #include "sim/simcontroller.hpp"
@@ -145,6 +147,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         m_study->showScenario(*last);
     } else {
         openPreset(QStringLiteral("default"), options.startRunning);
+        // A first start: the guided lessons are the way in.
+        if (options.useSettings)
+            statusBar()->showMessage(tr("New to HydroServo? Help > Lessons walks you through stick-slip step by step."), 30000);
     }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
@@ -250,6 +255,13 @@ void MainWindow::buildDocks()
     servoDock->setObjectName(QStringLiteral("servo"));
     servoDock->setWidget(m_servo);
     tabifyDockWidget(readoutDock, servoDock);
+    // The instruments between the marks, a tab beside them.
+    m_marks = new MarksReadout(*m_units, this);
+    auto* marksDock = new QDockWidget(tr("Marks"), this);
+    marksDock->setObjectName(QStringLiteral("marks"));
+    marksDock->setWidget(m_marks);
+    tabifyDockWidget(readoutDock, marksDock);
+    buildLessons(*readoutDock);
     servoDock->raise();
     connect(servoDock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
         if (visible)
@@ -266,6 +278,8 @@ void MainWindow::buildMenus()
     file->addAction(tr("Export plots as &SVG..."), this, [this] { exportImage(true, *m_plots, QStringLiteral("hydroservo")); });
     file->addAction(tr("Export animated servo as P&NG..."), this, [this] { exportImage(false, *m_servo, QStringLiteral("servo")); });
     file->addAction(tr("Export animated servo as S&VG..."), this, [this] { exportImage(true, *m_servo, QStringLiteral("servo")); });
+    file->addSeparator();
+    file->addAction(m_lessons->reportAction());
     file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
@@ -328,6 +342,8 @@ void MainWindow::buildMenus()
         view->addAction(dock->toggleViewAction());
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
+    m_lessons->addMenu(*help);
+    help->addSeparator();
     help->addAction(tr("&About HydroServo"), this, &MainWindow::about);
     help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 }
@@ -422,15 +438,44 @@ bool MainWindow::openPreset(const QString& name, bool run)
         showError(tr("Preset"), QString::fromStdString(result.error));
         return false;
     }
+    setUpScenario(result.scenario, run);
+    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
+    return true;
+}
+
+void MainWindow::setUpScenario(const hs::Scenario& scenario, bool run)
+{
     // A preset sets every view state it shows: the default window and running, no family; a
     // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
-    m_controller->loadScenario(result.scenario);
-    m_study->showScenario(result.scenario);
+    m_controller->loadScenario(scenario);
+    m_study->showScenario(scenario);
     m_controls->setWindowLength(ControlBar::defaultWindowLength);
     m_controller->setRunning(run);
-    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
-    return true;
+}
+
+void MainWindow::buildLessons(QDockWidget& besideDock)
+{
+    // A lesson step is set up as a preset is, with the window over its whole run (the run its
+    // checks measure), and runs at the control bar's max speed.
+    LessonHost host;
+    host.setUp = [this](const hs::Scenario& scenario) {
+        setUpScenario(scenario, false);
+        m_controls->setWindowLength(std::clamp(scenario.effectiveDuration(), 1.0, 1e6));
+    };
+    host.setMaxSpeed = [this](bool on) { m_controls->maxSpeedAction()->setChecked(on); };
+    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this);
+    tabifyDockWidget(&besideDock, &m_lessons->dock());
+    m_lessons->dock().hide();
+    connect(m_lessons, &LessonUi::failed, this, &MainWindow::showError);
+    connect(m_lessons, &LessonUi::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
+    connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showMarks);
+    connect(m_units, &DisplayUnits::changed, this, &MainWindow::showMarks);
+}
+
+void MainWindow::showMarks()
+{
+    m_marks->show(readMarks(m_controller->history(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
 }
 
 void MainWindow::onFrame()

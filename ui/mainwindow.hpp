@@ -4,11 +4,14 @@
 #pragma once
 
 #include "io/exporter.hpp"
+#include "scenario.hpp"
 
 #include <QMainWindow>
 #include <QRect>
 #include <QSize>
 #include <QUndoStack>
+
+class QDockWidget;
 
 #include <cmath>
 #include <cstddef>
@@ -25,6 +28,8 @@ class StudyPanel;
 class SweepDialog;
 class DisplayUnits;
 class FrictionViews;
+class LessonUi;
+class MarksReadout;
 class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
@@ -71,6 +76,10 @@ public:
     // The time cursor over the whole history (replay, event steps, marks) and its timeline.
     TimeCursor& timeCursor() const { return *m_timeCursor; }
     TimelineWidget& timeline() const { return *m_timeline; }
+    // The instruments between the two marks (stopwatch, values and differences).
+    MarksReadout& marksReadout() const { return *m_marks; }
+    // The guided lessons: session, panel (the "Lesson" dock tab), menu and report.
+    LessonUi& lessons() const { return *m_lessons; }
     // The range between the two marks on the timeline (nondimensional, earlier first), when both
     // are set: what an export can take as "between two cursor marks".
     std::optional<std::pair<double, double>> markedRange() const;
@@ -94,6 +103,10 @@ protected:
 
 private:
     bool openPreset(const QString& name, bool run);
+    // A scenario set up as a preset is (the lessons' steps too): parameters, undo, study panel.
+    void setUpScenario(const hs::Scenario& scenario, bool run);
+    void buildLessons(QDockWidget& besideDock);
+    void showMarks();
     void buildMenus();
     void buildDocks();
     QRect availableArea() const;
@@ -125,6 +138,8 @@ private:
     StatusView* m_status = nullptr;
     TimeCursor* m_timeCursor = nullptr;
     TimelineWidget* m_timeline = nullptr;
+    MarksReadout* m_marks = nullptr;
+    LessonUi* m_lessons = nullptr;
     FamilyOverlay* m_family = nullptr;
     StudyPanel* m_study = nullptr;
     SweepDialog* m_sweep = nullptr;

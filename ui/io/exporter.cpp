@@ -41,6 +41,8 @@ ExportResult failed(const std::string& error)
     return {false, text + QLatin1Char('.')};
 }
 
+} // namespace
+
 // Bytes produced by Qt (an encoded image, an SVG) written atomically.
 ExportResult writeBytes(const QString& path, const QByteArray& bytes)
 {
@@ -49,8 +51,6 @@ ExportResult writeBytes(const QString& path, const QByteArray& bytes)
         return failed(e);
     return {true, QStringLiteral("Wrote %1").arg(path)};
 }
-
-} // namespace
 
 QString scenarioPathFor(const QString& csvPath)
 {

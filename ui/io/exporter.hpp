@@ -13,6 +13,7 @@
 #include "scenario.hpp"
 #include "signals.hpp"
 
+#include <QByteArray>
 #include <QString>
 
 #include <span>
@@ -36,6 +37,8 @@ std::string writeRunFiles(hs::FileSet& files, const QString& csvPath, std::span<
                           const hs::Scenario& scenario, const hs::CsvProgress& progress = {});
 ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> samples, const hs::Scenario& scenario,
                        const hs::CsvProgress& progress = {});
+// Bytes produced by Qt (an encoded image, an SVG, a report) written atomically.
+ExportResult writeBytes(const QString& path, const QByteArray& bytes);
 // A widget whose property screenOnlyProperty is true (a hint on the mouse) is left out of the
 // images. A PNG has at least twice the widget's pixels (crisp on a slide or a HiDPI screen).
 inline constexpr char screenOnlyProperty[] = "hs_screenOnly";

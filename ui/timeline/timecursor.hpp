@@ -65,6 +65,8 @@ public:
     void seekWhenReached(double t);
     void seekEventWhenReached(hs::EventKind kind, std::size_t n);
     bool seekPending() const { return m_pending != Pending::None; }
+    // Forget a scripted seek not yet arrived (a lesson step left before its run ended).
+    void cancelPendingSeek() { m_pending = Pending::None; }
     QString pendingText() const;
 
     // The status text of an event: "breakaway 3 at t = 12.5 T_c (stuck -> slipping forward)".

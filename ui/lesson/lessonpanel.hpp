@@ -1,0 +1,69 @@
+// The lesson panel (the "Lesson" dock tab): one step of the LessonSession at a time. From the top:
+// the lesson's title, "Step i of n" and the step's title, its text, the prediction (a question and
+// its choices, answered before the run), the Run button, then after the run the answer beside the
+// student's choice, the explanation, each check with its measured value and whether it held, and
+// where the cursor was put; at the bottom Back, Next, Restart and "Let me explore". Everything it
+// shows comes from the session; the buttons call the session.
+#pragma once
+
+#include <QStringList>
+#include <QWidget>
+
+class QButtonGroup;
+class QGroupBox;
+class QLabel;
+class QPushButton;
+class QVBoxLayout;
+
+namespace hsui {
+
+class LessonSession;
+
+class LessonPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit LessonPanel(LessonSession& session, QWidget* parent = nullptr);
+
+    // What is shown, for the tests.
+    QString headingText() const;         // "Step 1 of 2: A slow sine with friction"
+    QString stepText() const;
+    QString statusText() const;
+    bool resultsVisible() const;         // the answer, explanation and checks (only after the run)
+    QString answerText() const;
+    QString explanationText() const;
+    QStringList checkTexts() const;      // one line per check (lessontext.hpp's checkLine)
+    QString seekText() const;
+    QPushButton* runButton() const { return m_run; }
+    QPushButton* backButton() const { return m_back; }
+    QPushButton* nextButton() const { return m_next; }
+    QPushButton* restartButton() const { return m_restart; }
+    QPushButton* exploreButton() const { return m_explore; }
+    QButtonGroup* choices() const { return m_choices; }
+
+private:
+    void showStep();
+    void showState();
+
+    LessonSession& m_session;
+    QLabel* m_lessonTitle = nullptr;
+    QLabel* m_heading = nullptr;
+    QLabel* m_text = nullptr;
+    QGroupBox* m_predictBox = nullptr;
+    QLabel* m_question = nullptr;
+    QVBoxLayout* m_choiceColumn = nullptr;
+    QButtonGroup* m_choices = nullptr;
+    QPushButton* m_run = nullptr;
+    QLabel* m_status = nullptr;
+    QWidget* m_results = nullptr;
+    QLabel* m_answer = nullptr;
+    QLabel* m_explain = nullptr;
+    QLabel* m_checks = nullptr;
+    QStringList m_checkLines;
+    QLabel* m_seek = nullptr;
+    QPushButton* m_back = nullptr;
+    QPushButton* m_next = nullptr;
+    QPushButton* m_restart = nullptr;
+    QPushButton* m_explore = nullptr;
+};
+
+} // namespace hsui

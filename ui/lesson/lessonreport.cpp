@@ -1,0 +1,160 @@
+// The lab report of a lesson (see lessonreport.hpp).
+#include "lesson/lessonreport.hpp"
+
+#include "lesson/lessonsession.hpp"
+#include "lesson/lessontext.hpp"
+#include "qtext.hpp"
+#include "render/figurerenderer.hpp"
+
+#include <QBuffer>
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QFileInfo>
+#include <QImage>
+#include <QPageLayout>
+#include <QPageSize>
+#include <QPdfWriter>
+#include <QTextDocument>
+#include <QUrl>
+
+#include <functional>
+
+namespace hsui {
+
+namespace {
+
+QString tr(const char* text)
+{
+    return QCoreApplication::translate("LessonReport", text);
+}
+
+constexpr QSize figureSize{1000, 700};
+
+QString esc(const std::string& text)
+{
+    return qs(text).toHtmlEscaped();
+}
+
+// The figure of step i's run, or a null image when it has not run.
+QImage stepFigure(const LessonSession& session, std::size_t i)
+{
+    const std::vector<hs::Sample>& samples = session.samples(i);
+    if (samples.empty())
+        return {};
+    Figure figure;
+    figure.title = tr("Step %1: %2").arg(i + 1).arg(qs(session.lesson().steps[i].title));
+    figure.curves.push_back({qs(session.lesson().steps[i].title), samples});
+    return renderFigure(figure, figureSize);
+}
+
+// The document, with each figure's <img src> given by `imageSource` (a data: URL for HTML, a
+// resource name for the PDF's QTextDocument).
+QString reportHtml(const LessonSession& session, const std::function<QString(std::size_t, const QImage&)>& imageSource)
+{
+    const hs::Lesson& lesson = session.lesson();
+    QString html = QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>"
+                                  "<style>body{font-family:sans-serif;max-width:60em;margin:auto}"
+                                  ".held{color:#1a7f37}.failed{color:#c62828}img{max-width:100%}</style></head><body>\n")
+                       .arg(esc(lesson.title));
+    html += QStringLiteral("<h1>%1</h1>\n").arg(esc(lesson.title));
+    html += QStringLiteral("<p>%1</p>\n").arg(esc(lesson.summary));
+    html += QStringLiteral("<p><i>%1</i></p>\n")
+                .arg(tr("Lab report of the lesson %1, HydroServo %2, %3. Values are nondimensional, as the simulation computes them.")
+                         .arg(session.name().toHtmlEscaped(), QCoreApplication::applicationVersion(),
+                              QDateTime::currentDateTime().toString(Qt::ISODate)));
+    for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
+        const hs::LessonStep& step = lesson.steps[i];
+        html += QStringLiteral("<h2>%1</h2>\n").arg(tr("Step %1: %2").arg(i + 1).arg(esc(step.title)));
+        html += QStringLiteral("<p>%1</p>\n").arg(esc(step.text));
+        const hs::StepVerification* v = session.verification(i);
+        if (step.predict) {
+            html += QStringLiteral("<p><b>%1</b> %2</p>\n").arg(tr("Prediction:"), esc(step.predict->question));
+            html += QStringLiteral("<p>%1</p>\n")
+                        .arg(v ? predictionLine(*step.predict, session.prediction(i)).toHtmlEscaped()
+                               : session.prediction(i) ? tr("You predicted: %1.").arg(esc(step.predict->choices.at(
+                                                              static_cast<std::size_t>(*session.prediction(i)))))
+                                                       : tr("No prediction given."));
+        }
+        if (!v) {
+            html += QStringLiteral("<p><i>%1</i></p>\n").arg(tr("This step was not run."));
+            continue;
+        }
+        if (!v->error.empty())
+            html += QStringLiteral("<p class=\"failed\">%1</p>\n").arg(esc(v->error));
+        if (!v->checks.empty()) {
+            html += QStringLiteral("<p><b>%1</b></p>\n<ul>\n").arg(tr("Measured in the run:"));
+            for (const hs::CheckOutcome& c : v->checks)
+                html += QStringLiteral("<li class=\"%1\">%2</li>\n").arg(c.held ? QStringLiteral("held") : QStringLiteral("failed"),
+                                                                       checkLine(c).toHtmlEscaped());
+            html += QStringLiteral("</ul>\n");
+        }
+        if (const QString seek = seekLine(step, *v); !seek.isEmpty())
+            html += QStringLiteral("<p>%1</p>\n").arg(seek.toHtmlEscaped());
+        if (!step.explain.empty())
+            html += QStringLiteral("<p><b>%1</b> %2</p>\n").arg(tr("Explanation:"), esc(step.explain));
+        if (const QImage figure = stepFigure(session, i); !figure.isNull())
+            html += QStringLiteral("<p><img src=\"%1\" width=\"%2\" alt=\"%3\"></p>\n")
+                        .arg(imageSource(i, figure))
+                        .arg(figureSize.width() * 3 / 5)
+                        .arg(tr("the run of step %1: v, y, p1 and p2 over t").arg(i + 1));
+    }
+    html += QStringLiteral("</body></html>\n");
+    return html;
+}
+
+} // namespace
+
+QString lessonReportHtml(const LessonSession& session)
+{
+    return reportHtml(session, [](std::size_t, const QImage& image) {
+        QByteArray png;
+        QBuffer buffer(&png);
+        buffer.open(QIODevice::WriteOnly);
+        image.save(&buffer, "PNG");
+        return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64());
+    });
+}
+
+QByteArray lessonReportPdf(const LessonSession& session)
+{
+    QTextDocument document;
+    const QString html = reportHtml(session, [&document](std::size_t i, const QImage& image) {
+        const QString name = QStringLiteral("step%1.png").arg(i + 1);
+        document.addResource(QTextDocument::ImageResource, QUrl(name), image);
+        return name;
+    });
+    document.setHtml(html);
+    QByteArray pdf;
+    QBuffer buffer(&pdf);
+    buffer.open(QIODevice::WriteOnly);
+    {
+        QPdfWriter writer(&buffer);
+        writer.setTitle(qs(session.lesson().title));
+        writer.setCreator(QStringLiteral("HydroServo"));
+        writer.setPageLayout(QPageLayout(QPageSize(QPageSize::A4), QPageLayout::Portrait, QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter));
+        writer.setResolution(150);
+        document.print(&writer);
+    }
+    return pdf;
+}
+
+ReportFormat reportFormatFor(const QString& path)
+{
+    return path.endsWith(QStringLiteral(".pdf"), Qt::CaseInsensitive) ? ReportFormat::Pdf : ReportFormat::Html;
+}
+
+ExportResult exportLessonReport(const LessonSession& session, const QString& path, ReportFormat format)
+{
+    if (!session.isOpen())
+        return {false, tr("No lesson is open: nothing to report.")};
+    const QByteArray bytes = format == ReportFormat::Pdf ? lessonReportPdf(session) : lessonReportHtml(session).toUtf8();
+    if (bytes.isEmpty() || (format == ReportFormat::Pdf && !bytes.startsWith("%PDF")))
+        return {false, tr("Could not render the report for %1.").arg(path)};
+    ExportResult result = writeBytes(path, bytes);
+    // The file as it lies on disk must hold every byte rendered.
+    if (result.ok && QFileInfo(path).size() != bytes.size())
+        return {false, tr("%1 was written short (%2 of %3 bytes).").arg(path).arg(QFileInfo(path).size()).arg(bytes.size())};
+    return result;
+}
+
+} // namespace hsui

@@ -1,0 +1,56 @@
+// The lessons in the main window: the session and its panel in the "Lesson" dock tab (shown when a
+// lesson opens), the Help > Lessons menu (one entry per lesson found by hs::listLessons, and
+// "Open lesson file..."), and File > Export lesson report (HTML or PDF). The main window only
+// composes it; it reaches the simulation through the LessonHost.
+#pragma once
+
+#include "io/exporter.hpp"
+#include "lesson/lessonsession.hpp"
+
+#include <QObject>
+#include <QString>
+
+class QAction;
+class QDockWidget;
+class QMainWindow;
+class QMenu;
+
+namespace hsui {
+
+class LessonPanel;
+
+class LessonUi : public QObject {
+    Q_OBJECT
+public:
+    LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window);
+
+    LessonSession& session() const { return *m_session; }
+    LessonPanel& panel() const { return *m_panel; }
+    QDockWidget& dock() const { return *m_dock; }
+    QAction* reportAction() const { return m_report; }
+    // Help > Lessons, added to `help`.
+    void addMenu(QMenu& help);
+
+    // Open a lesson by name (a file stem of the lesson folders) or by file path, at its first step,
+    // and show the panel. The reader's message (step, key, reason) when it cannot be read: the
+    // lesson open before, if any, stays open.
+    QString open(const QString& nameOrFile);
+    // Export the report of the open lesson to `path` (.pdf: PDF, else HTML).
+    ExportResult exportReport(const QString& path);
+
+signals:
+    void failed(const QString& title, const QString& message);
+    void message(const QString& text);
+
+private:
+    void openFromDialog();
+    void exportFromDialog();
+
+    QMainWindow& m_window;
+    LessonSession* m_session = nullptr;
+    LessonPanel* m_panel = nullptr;
+    QDockWidget* m_dock = nullptr;
+    QAction* m_report = nullptr;
+};
+
+} // namespace hsui
