@@ -236,6 +236,8 @@ int main(int argc, char** argv)
         if (shownDock) {
             shownDock->show();
             shownDock->raise();
+        } else if (session.isOpen()) {
+            mainWindow.lessons().showPanel();
         }
 
         const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage);

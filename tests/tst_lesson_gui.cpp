@@ -130,7 +130,12 @@ void TestLessonGui::walkLesson()
     QVERIFY(w.timeCursor().eventIndex());
     QCOMPARE(w.controller().events().at(*w.timeCursor().eventIndex()).event.kind, hs::EventKind::Stick);
     QVERIFY(panel.seekText().contains(QStringLiteral("stick 3")));
-    QVERIFY(w.controller().history().back().t >= setup.scenario.effectiveDuration());
+    // The run held at the step's length, as the verification's run: the same samples.
+    const double length = setup.scenario.effectiveDuration();
+    QVERIFY2(w.controller().history().back().t <= length + 1e-9 * length, qPrintable(QStringLiteral("%1 > %2").arg(w.controller().history().back().t, 0, 'g', 17).arg(length, 0, 'g', 17)));
+    QVERIFY(w.controller().history().back().t >= length - setup.scenario.effectiveOutputStep());
+    QCOMPARE(w.controller().history().size(), session.samples(0).size());
+    QCOMPARE(w.controller().history().back().v, session.samples(0).back().v);
 
     // Next: step 2, not run; its check against "previous" uses step 1's run.
     panel.nextButton()->click();

@@ -147,9 +147,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         m_study->showScenario(*last);
     } else {
         openPreset(QStringLiteral("default"), options.startRunning);
-        // A first start: the guided lessons are the way in.
+        // A first start: the guided lessons are the way in (the Lesson tab says how to open one).
         if (options.useSettings)
-            statusBar()->showMessage(tr("New to HydroServo? Help > Lessons walks you through stick-slip step by step."), 30000);
+            m_lessons->showPanel();
     }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
@@ -464,7 +464,7 @@ void MainWindow::buildLessons(QDockWidget& besideDock)
         m_controls->setWindowLength(std::clamp(scenario.effectiveDuration(), 1.0, 1e6));
     };
     host.setMaxSpeed = [this](bool on) { m_controls->maxSpeedAction()->setChecked(on); };
-    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this);
+    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(QStringLiteral("study")));
     tabifyDockWidget(&besideDock, &m_lessons->dock());
     m_lessons->dock().hide();
     connect(m_lessons, &LessonUi::failed, this, &MainWindow::showError);

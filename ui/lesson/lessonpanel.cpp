@@ -13,6 +13,7 @@
 #include <QPushButton>
 #include <QRadioButton>
 #include <QScrollArea>
+#include <QTimer>
 #include <QVBoxLayout>
 
 namespace hsui {
@@ -33,7 +34,7 @@ LessonPanel::LessonPanel(LessonSession& session, QWidget* parent) : QWidget(pare
     // The step scrolls; the buttons that move between steps stay in sight under it.
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(4, 4, 4, 4);
-    auto* scroll = new QScrollArea(this);
+    auto* scroll = m_scroll = new QScrollArea(this);
     scroll->setWidgetResizable(true);
     scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     scroll->setFrameShape(QFrame::NoFrame);
@@ -125,9 +126,11 @@ void LessonPanel::showStep()
         delete button;
     }
     if (!m_session.isOpen()) {
-        m_lessonTitle->setText(tr("No lesson open"));
-        m_heading->setText(tr("Help > Lessons opens one."));
-        m_text->clear();
+        m_lessonTitle->setText(tr("Guided lessons"));
+        m_heading->setText(tr("No lesson open: Help > Lessons opens one."));
+        m_text->setText(tr("A lesson sets the simulation up step by step, asks what you expect, runs, puts the cursor on "
+                           "the instant to look at, and explains what the simulation measured. Start with "
+                           "\"01-stick-slip\"."));
         m_predictBox->hide();
         m_run->setEnabled(false);
         m_status->clear();
@@ -207,6 +210,8 @@ void LessonPanel::showState()
     m_checks->setVisible(!html.isEmpty());
     m_seek->setText(seekLine(step, *verification));
     m_seek->setVisible(!m_seek->text().isEmpty());
+    // The results in sight once laid out (they are at the bottom of the step).
+    QTimer::singleShot(0, this, [this] { m_scroll->ensureWidgetVisible(m_results, 0, 0); });
 }
 
 QString LessonPanel::headingText() const

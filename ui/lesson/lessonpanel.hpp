@@ -13,6 +13,7 @@ class QButtonGroup;
 class QGroupBox;
 class QLabel;
 class QPushButton;
+class QScrollArea;
 class QVBoxLayout;
 
 namespace hsui {
@@ -45,6 +46,7 @@ private:
     void showState();
 
     LessonSession& m_session;
+    QScrollArea* m_scroll = nullptr;
     QLabel* m_lessonTitle = nullptr;
     QLabel* m_heading = nullptr;
     QLabel* m_text = nullptr;

@@ -149,7 +149,11 @@ void LessonSession::run()
     m_state = State::Running;
     m_host.setMaxSpeed(true);
     m_awaitingRun = true;
-    m_cursor.seekWhenReached(setup.scenario.effectiveDuration());
+    // The run holds at the step's length, as the verification's run ends there; the seek waits for
+    // the last sample (within half an output step of the end).
+    const double length = setup.scenario.effectiveDuration();
+    m_controller.setStopTime(length);
+    m_cursor.seekWhenReached(length - 0.5 * setup.scenario.effectiveOutputStep());
     m_controller.setRunning(true);
 
     // The verification, on its own thread: this step, after the step before when a check needs it.

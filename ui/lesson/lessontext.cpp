@@ -29,9 +29,10 @@ QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chos
     const QString answer = qs(predict.choices.at(static_cast<std::size_t>(predict.answer)));
     if (!chosen)
         return tr("No prediction given. The answer: %1.").arg(answer);
-    return tr("You predicted: %1. The answer: %2 (%3).")
-        .arg(qs(predict.choices.at(static_cast<std::size_t>(*chosen))), answer,
-             *chosen == predict.answer ? tr("right") : tr("not this time"));
+    const QString mine = qs(predict.choices.at(static_cast<std::size_t>(*chosen)));
+    if (*chosen == predict.answer)
+        return tr("You predicted: %1. Right!").arg(mine);
+    return tr("You predicted: %1. The answer: %2.").arg(mine, answer);
 }
 
 QString seekLine(const hs::LessonStep& step, const hs::StepVerification& verification)

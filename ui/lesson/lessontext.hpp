@@ -15,7 +15,8 @@ namespace hsui {
 
 // "held: two stick phases per period (stick_phases about 20 +- 0.5): measured 20"
 QString checkLine(const hs::CheckOutcome& outcome);
-// "You predicted: Twice. The answer: Twice (right)." or "No prediction given. The answer: ..."
+// "You predicted: Twice. Right!", "You predicted: Once. The answer: Twice." or "No prediction
+// given. The answer: Twice."
 QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen);
 // "The cursor is on stick 3 at t = 47.0058 T_c." (empty for a step without a seek)
 QString seekLine(const hs::LessonStep& step, const hs::StepVerification& verification);

@@ -16,6 +16,7 @@
 #include <QGuiApplication>
 #include <QMainWindow>
 #include <QMenu>
+#include <QTimer>
 
 #include <algorithm>
 #include <utility>
@@ -29,8 +30,8 @@ std::vector<std::filesystem::path> lessonFolders()
 }
 } // namespace
 
-LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window)
-    : QObject(&window), m_window(window)
+LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window, QDockWidget* makeRoom)
+    : QObject(&window), m_window(window), m_makeRoom(makeRoom)
 {
     const std::filesystem::path presets = hs::presetDirectory(QCoreApplication::applicationDirPath().toStdString());
     m_session = new LessonSession(controller, cursor, std::move(host), presets, this);
@@ -44,14 +45,17 @@ LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost hos
     connect(m_report, &QAction::triggered, this, &LessonUi::exportFromDialog);
     connect(m_session, &LessonSession::opened, this, [this] {
         m_report->setEnabled(true);
-        m_dock->show();
-        m_dock->raise();
-        // Room for the step's text: two sevenths of the window's width, most of its height.
-        m_window.resizeDocks({m_dock}, {std::max(m_dock->width(), m_window.width() * 2 / 7)}, Qt::Horizontal);
-        m_window.resizeDocks({m_dock}, {m_window.height() * 3 / 4}, Qt::Vertical);
+        if (m_makeRoom && !m_roomWasShown) {
+            m_roomWasShown = m_makeRoom->isVisibleTo(&m_window);
+            m_makeRoom->hide();
+        }
+        showPanel();
     });
     connect(m_session, &LessonSession::closed, this, [this] {
         m_report->setEnabled(false);
+        if (m_makeRoom && m_roomWasShown)
+            m_makeRoom->show();
+        m_roomWasShown = false;
         emit message(tr("Lesson closed: the simulation keeps its setup. Help > Lessons opens one again."));
     });
 }
@@ -73,6 +77,21 @@ void LessonUi::addMenu(QMenu& help)
             lessons->addAction(tr("(no lessons found)"))->setEnabled(false);
         lessons->addSeparator();
         lessons->addAction(tr("&Open lesson file..."), this, &LessonUi::openFromDialog);
+    });
+}
+
+void LessonUi::showPanel()
+{
+    m_dock->show();
+    m_dock->raise();
+    // Room for the step's text: two sevenths of the window's width; after the
+    // window's own first layout of its docks (queued at its start), which would undo it.
+    QTimer::singleShot(0, m_dock, [this] {
+        // A tab is brought to the front by a raise that changes its stacking; one made before the
+        // window was shown left it on top without making it the current tab.
+        m_dock->lower();
+        m_dock->raise();
+        m_window.resizeDocks({m_dock}, {std::max(m_dock->width(), m_window.width() * 2 / 7)}, Qt::Horizontal);
     });
 }
 

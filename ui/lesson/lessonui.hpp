@@ -22,12 +22,17 @@ class LessonPanel;
 class LessonUi : public QObject {
     Q_OBJECT
 public:
-    LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window);
+    // `makeRoom`: a dock in the same column that is hidden while a lesson is open (and shown again
+    // after, if it was shown), so that the step and its results fit at 1280x720.
+    LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window, QDockWidget* makeRoom = nullptr);
 
     LessonSession& session() const { return *m_session; }
     LessonPanel& panel() const { return *m_panel; }
     QDockWidget& dock() const { return *m_dock; }
     QAction* reportAction() const { return m_report; }
+    // The Lesson tab in front, with room for its text (done when a lesson opens; again once the
+    // window is shown, when it opened before that).
+    void showPanel();
     // Help > Lessons, added to `help`.
     void addMenu(QMenu& help);
 
@@ -50,6 +55,8 @@ private:
     LessonSession* m_session = nullptr;
     LessonPanel* m_panel = nullptr;
     QDockWidget* m_dock = nullptr;
+    QDockWidget* m_makeRoom = nullptr;
+    bool m_roomWasShown = false;
     QAction* m_report = nullptr;
 };
 

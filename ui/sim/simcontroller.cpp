@@ -7,6 +7,7 @@
 #include <QMetaObject>
 
 #include <cmath>
+#include <limits>
 
 namespace hsui {
 
@@ -56,6 +57,7 @@ void SimController::restart(const hs::Parameters& p, double outputStep)
     m_changesSinceReset = 0;
     m_lastChangeTime = 0;
     m_status = ModelStatus{};
+    m_worker->setStopTime(std::numeric_limits<double>::infinity());
     emit historyCleared();
     QMetaObject::invokeMethod(m_worker, [w = m_worker, p, outputStep, g = m_generation, v = m_parameterVersion] {
         w->resetTo(p, outputStep, g, v);
@@ -83,6 +85,11 @@ void SimController::setParameters(const hs::Parameters& p)
         w->applyParameters(p, v);
     }, Qt::QueuedConnection);
     emit parametersChanged(m_parameters);
+}
+
+void SimController::setStopTime(double t)
+{
+    m_worker->setStopTime(t);
 }
 
 void SimController::reset()

@@ -48,6 +48,9 @@ public:
     void step();
     void setSpeed(double realTimeFactor);
     void setMaxSpeed(bool on);
+    // Hold the run at time t (a lesson step's length): the model thread stops advancing there. A
+    // reset or a new scenario clears it.
+    void setStopTime(double t);
 
     bool isRunning() const { return m_running; }
     double speed() const { return m_speed; }

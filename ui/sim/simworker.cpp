@@ -179,8 +179,9 @@ void SimWorker::tick()
         target = m_clock + farBehindSeconds * unitsPerSecond;
     }
 
-    // Integrate in chunks until on time, out of budget, out of channel space, or failed.
-    while (!m_failed && (maxSpeed || m_clock < target) && Clock::now() - start < tickBudget) {
+    // Integrate in chunks until on time, out of budget, out of channel space, at the stop time, or failed.
+    const double stopTime = m_stopTime.load();
+    while (!m_failed && (maxSpeed || m_clock < target) && m_clock < stopTime && Clock::now() - start < tickBudget) {
         const double room = static_cast<double>(m_channel.freeSpace()) - static_cast<double>(m_batch.size());
         if (room < 1) {
             // The GUI is not draining: hold, and start afresh when it catches up.
@@ -191,7 +192,7 @@ void SimWorker::tick()
         double dt = std::min(chunkSteps, room) * step;
         if (!maxSpeed)
             dt = std::min(dt, target - m_clock);
-        advanceBy(dt);
+        advanceBy(std::min(dt, stopTime - m_clock));
     }
 
     // Out of this tick's budget while still behind the wall clock: the machine is the limit.

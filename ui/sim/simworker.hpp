@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -36,6 +37,8 @@ public:
     bool isRunning() const { return m_running.load(); }
     void setSpeed(double realTimeFactor) { m_speed.store(realTimeFactor); }
     void setMaxSpeed(bool on) { m_maxSpeed.store(on); }
+    // The run holds at this time (the last advance ends on it); infinity: no end.
+    void setStopTime(double t) { m_stopTime.store(t); }
 
     // The following run in the model thread (invoke them queued).
     // Build a fresh simulator at t = 0 (outputStep <= 0: the model's default).
@@ -64,6 +67,7 @@ private:
     std::atomic<bool> m_running{false};
     std::atomic<double> m_speed{0.02};
     std::atomic<bool> m_maxSpeed{false};
+    std::atomic<double> m_stopTime{std::numeric_limits<double>::infinity()};
 
     hs::SimulatorOptions m_options;
     std::unique_ptr<hs::Simulator> m_sim;
