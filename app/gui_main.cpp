@@ -22,6 +22,8 @@
 //                        and run its first step (or --lesson-step N); a screenshot waits for the run
 //   --lesson-step N      with --lesson: the step to show and run (from 1)
 //   --lesson-predict K   with --lesson: choose answer K (from 1) of the step's question first
+//   --lesson-report FILE with --lesson: after the run, export the lesson report (HTML, or PDF for
+//                        *.pdf) and quit
 #include "controls/controlbar.hpp"
 #include "io/exporter.hpp"
 #include "lesson/lessonsession.hpp"
@@ -112,8 +114,11 @@ int main(int argc, char** argv)
         const QCommandLineOption lessonPredict(QStringLiteral("lesson-predict"),
                                                QStringLiteral("With --lesson: choose answer K (from 1) of the step's question first."),
                                                QStringLiteral("K"));
+        const QCommandLineOption lessonReport(QStringLiteral("lesson-report"),
+                                              QStringLiteral("With --lesson: after the run, export the lesson report (HTML, or PDF for *.pdf), then quit."),
+                                              QStringLiteral("FILE"));
         parser.addOptions({preset, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view, viewImage, seek, seekEvent,
-                           lesson, lessonStep, lessonPredict});
+                           lesson, lessonStep, lessonPredict, lessonReport});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -158,8 +163,8 @@ int main(int argc, char** argv)
                 std::fprintf(stderr, "hydroservo: %s\n", qPrintable(seekTo.error));
                 return 2;
             }
-            if ((parser.isSet(lessonStep) || parser.isSet(lessonPredict)) && !parser.isSet(lesson)) {
-                std::fprintf(stderr, "hydroservo: --lesson-step and --lesson-predict need --lesson NAME|FILE\n");
+            if ((parser.isSet(lessonStep) || parser.isSet(lessonPredict) || parser.isSet(lessonReport)) && !parser.isSet(lesson)) {
+                std::fprintf(stderr, "hydroservo: --lesson-step, --lesson-predict and --lesson-report need --lesson NAME|FILE\n");
                 return 2;
             }
             if ((parser.isSet(lesson)) && (parser.isSet(seek) || parser.isSet(seekEvent))) {
@@ -240,7 +245,7 @@ int main(int argc, char** argv)
             mainWindow.lessons().showPanel();
         }
 
-        const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage);
+        const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage) || parser.isSet(lessonReport);
         const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (saves ? 5.0 : 0.0);
         // A screenshot waits for a pending seek, up to a minute more.
         constexpr int seekWaitMs = 60'000;
@@ -262,6 +267,14 @@ int main(int argc, char** argv)
             if (parser.isSet(screenshot)) {
                 const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
                 std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+            }
+            if (parser.isSet(lessonReport)) {
+                const hsui::ExportResult r = mainWindow.lessons().exportReport(parser.value(lessonReport));
+                std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+                if (!r.ok) {
+                    QCoreApplication::exit(1);
+                    return;
+                }
             }
             if (parser.isSet(viewImage) && shownDock && shownDock->widget()) {
                 const QString file = parser.value(viewImage);
