@@ -24,6 +24,8 @@
 #include <QButtonGroup>
 #include <QDockWidget>
 #include <QFile>
+#include <QMenu>
+#include <QMenuBar>
 #include <QPushButton>
 #include <QTemporaryDir>
 #include <QTest>
@@ -75,6 +77,21 @@ void TestLessonGui::walkLesson()
     const hs::Lesson lesson = readLesson();
     QVERIFY(!session.isOpen());
     QVERIFY(!w.lessons().reportAction()->isEnabled());
+
+    // Help > Lessons lists the shipped lessons, then "Open lesson file...".
+    QMenu* menu = nullptr;
+    for (QMenu* m : w.menuBar()->findChildren<QMenu*>())
+        if (m->title() == QStringLiteral("&Lessons"))
+            menu = m;
+    QVERIFY(menu);
+    emit menu->aboutToShow();
+    QStringList entries;
+    for (QAction* a : menu->actions())
+        if (!a->isSeparator())
+            entries << a->text();
+    QCOMPARE(entries.size(), 9);
+    QVERIFY(entries.front().startsWith(QStringLiteral("01-stick-slip - What stick-slip is")));
+    QCOMPARE(entries.back(), QStringLiteral("&Open lesson file..."));
 
     // Opened: step 1 on show, the panel's tab shown, the answer hidden.
     QCOMPARE(w.lessons().open(lessonFile), QString());

@@ -99,13 +99,13 @@ QString LessonUi::open(const QString& nameOrFile)
 {
     // A name of the lesson folders first, else a path.
     std::filesystem::path file = nameOrFile.toStdString();
-    for (const hs::LessonInfo& info : hs::listLessons(lessonFolders()))
+    QStringList names;
+    for (const hs::LessonInfo& info : hs::listLessons(lessonFolders())) {
+        names << qs(info.name);
         if (qs(info.name) == nameOrFile)
             file = info.file;
+    }
     if (!std::filesystem::is_regular_file(file)) {
-        QStringList names;
-        for (const hs::LessonInfo& info : hs::listLessons(lessonFolders()))
-            names << qs(info.name);
         const QString error = tr("No lesson '%1': give a lesson file or one of: %2").arg(nameOrFile, names.join(QStringLiteral(", ")));
         emit failed(tr("Lesson"), error);
         return error;
