@@ -239,8 +239,13 @@ int main(int argc, char** argv)
         mainWindow.show();
         QDockWidget* shownDock = parser.isSet(view) ? mainWindow.findChild<QDockWidget*>(parser.value(view)) : nullptr;
         if (shownDock) {
+            // Also after the window's first layout, over a tab brought forward at the start.
             shownDock->show();
             shownDock->raise();
+            QTimer::singleShot(0, shownDock, [shownDock] {
+                shownDock->lower();
+                shownDock->raise();
+            });
         } else if (session.isOpen()) {
             mainWindow.lessons().showPanel();
         }

@@ -15,6 +15,7 @@
 #include "lesson/lessonui.hpp"
 #include "mainwindow.hpp"
 #include "controls/controlbar.hpp"
+#include "sim/eventlog.hpp"
 #include "sim/simcontroller.hpp"
 #include "timeline/timecursor.hpp"
 #include "units/displayunits.hpp"
@@ -196,6 +197,13 @@ void TestLessonGui::walkLesson()
     QCOMPARE(w.controller().parameters(), hs::lessonStepScenario(lesson, 1, presetDir).scenario.parameters);
     QVERIFY(w.controller().isRunning());
     QVERIFY(!panel.runButton()->isEnabled());
+
+    // With no lesson open the panel offers the first lesson.
+    QVERIFY(panel.startButton()->isVisibleTo(&panel));
+    panel.startButton()->click();
+    QVERIFY(session.isOpen());
+    QCOMPARE(session.name(), QStringLiteral("01-stick-slip"));
+    QVERIFY(!panel.startButton()->isVisibleTo(&panel));
 }
 
 void TestLessonGui::stepWithoutItsPreviousRun()
@@ -299,7 +307,7 @@ void TestLessonGui::marksReadout()
     const hsui::History& history = w.controller().history();
     const hs::Sample& s1 = history.at(history.nearest(t1));
     const hs::Sample& s2 = history.at(history.nearest(t2));
-    const hsui::MarkReadings r = hsui::readMarks(history, cursor.mark(1), cursor.mark(2));
+    const hsui::MarkReadings r = hsui::readMarks(history, w.controller().events(), cursor.mark(1), cursor.mark(2));
     QCOMPARE(*r.dt(), t2 - t1);
     const auto& specs = hsui::markSignals();
     QCOMPARE(specs.size(), std::size_t{6});
@@ -315,11 +323,30 @@ void TestLessonGui::marksReadout()
     QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(t2 - t1) + QStringLiteral(" T_c")), qPrintable(readout.stopwatchText()));
     QVERIFY(!readout.stopwatchText().contains(QStringLiteral(" s")));
 
+    // A mark on an event reads the event's exact state: v = 0 at a stick; the stopwatch from a stick
+    // to the next breakaway is the stick phase's dwell time.
+    const hsui::EventLog& events = w.controller().events();
+    const std::size_t stick = *events.nth(hs::EventKind::Stick, 3);
+    std::size_t breakaway = stick;
+    while (events.at(breakaway).event.kind != hs::EventKind::Breakaway)
+        ++breakaway; // the breakaway that ends this stick phase
+    cursor.seekEvent(stick);
+    cursor.setMark(1);
+    cursor.seekEvent(breakaway);
+    cursor.setMark(2);
+    const hsui::MarkReadings dwell = hsui::readMarks(history, events, cursor.mark(1), cursor.mark(2));
+    QCOMPARE(*dwell.dt(), events.at(breakaway).event.t - events.at(stick).event.t);
+    QVERIFY(*dwell.dt() > 0);
+    QCOMPARE(dwell.values[0][0], events.at(stick).sample.v);
+    QCOMPARE(dwell.values[0][0], 0.0);
+    QCOMPARE(dwell.values[5][1], events.at(breakaway).sample.drivingForce);
+    QCOMPARE(readout.cellText(0, 0), QStringLiteral("0"));
+
     // Physical units: the stopwatch also in seconds, the values scaled.
     w.controlBar().physicalUnitsAction()->setChecked(true);
-    const double seconds = (t2 - t1) * w.units().timeFactor();
+    const double seconds = *dwell.dt() * w.units().timeFactor();
     QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(seconds) + QStringLiteral(" s")), qPrintable(readout.stopwatchText()));
-    QCOMPARE(readout.cellText(2, 1), QString::number(specs[2]->read(s2) * w.units().factor(*specs[2]), 'g', 4));
+    QCOMPARE(readout.cellText(2, 1), QString::number(events.at(breakaway).sample.p1 * w.units().factor(*specs[2]), 'g', 4));
     // A reset clears the marks and the readout.
     w.controller().reset();
     QTRY_VERIFY(readout.stopwatchText().contains(QStringLiteral("needs both marks")));

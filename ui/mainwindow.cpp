@@ -475,7 +475,7 @@ void MainWindow::buildLessons(QDockWidget& besideDock)
 
 void MainWindow::showMarks()
 {
-    m_marks->show(readMarks(m_controller->history(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
+    m_marks->show(readMarks(m_controller->history(), m_controller->events(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
 }
 
 void MainWindow::onFrame()

@@ -2,6 +2,7 @@
 #include "controls/marksreadout.hpp"
 
 #include "qtext.hpp"
+#include "sim/eventlog.hpp"
 #include "sim/history.hpp"
 #include "units/displayunits.hpp"
 
@@ -37,19 +38,22 @@ std::optional<double> MarkReadings::difference(std::size_t signal) const
     return values[signal][1] - values[signal][0];
 }
 
-MarkReadings readMarks(const History& history, std::optional<double> mark1, std::optional<double> mark2)
+MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1, std::optional<double> mark2)
 {
     MarkReadings r;
     r.t1 = mark1;
     r.t2 = mark2;
+    // The sample each mark reads: an event's at its exact time, else the nearest recorded one.
+    std::optional<hs::Sample> at[2];
     const std::optional<double> marks[2] = {mark1, mark2};
-    for (const hs::SignalSpec* spec : markSignals()) {
-        std::array<double, 2> values{std::nan(""), std::nan("")};
-        for (int m = 0; m < 2; ++m)
-            if (marks[m] && !history.empty())
-                values[m] = spec->read(history.at(history.nearest(*marks[m])));
-        r.values.push_back(values);
+    for (int m = 0; m < 2; ++m) {
+        if (!marks[m] || history.empty())
+            continue;
+        const std::size_t e = events.firstAtOrAfter(*marks[m]);
+        at[m] = e < events.size() && events.at(e).event.t == *marks[m] ? events.at(e).sample : history.at(history.nearest(*marks[m]));
     }
+    for (const hs::SignalSpec* spec : markSignals())
+        r.values.push_back({at[0] ? spec->read(*at[0]) : std::nan(""), at[1] ? spec->read(*at[1]) : std::nan("")});
     return r;
 }
 

@@ -1,7 +1,8 @@
 // The instruments between the two cursor marks (the "Marks" dock tab): the stopwatch
 // dt = t2 - t1 (the dwell time of a stick phase, the time between two breakaways), and for the
 // signals a class measures (v, y, p1, p2, friction, driving force) the value at mark 1, at mark 2
-// and the difference. A value at a mark is the history's sample nearest to the mark's time.
+// and the difference. A value at a mark is the event's own sample when the mark is on an event, else
+// the history's sample nearest to the mark's time.
 // Values in the display units (the stopwatch also in seconds when physical units are on).
 #pragma once
 
@@ -18,6 +19,7 @@ class QLabel;
 namespace hsui {
 
 class DisplayUnits;
+class EventLog;
 class History;
 
 // The readings, nondimensional: the marks' times and, per signal of markSignals(), the values at
@@ -30,7 +32,9 @@ struct MarkReadings {
 };
 // The signals of the readout: v, y, p1, p2, friction, driving_force.
 const std::vector<const hs::SignalSpec*>& markSignals();
-MarkReadings readMarks(const History& history, std::optional<double> mark1, std::optional<double> mark2);
+// A mark on an event (set with the cursor on it) reads the event's own sample, its exact state
+// (v = 0 at a stick); any other mark the history's nearest sample.
+MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1, std::optional<double> mark2);
 
 class MarksReadout : public QWidget {
     Q_OBJECT

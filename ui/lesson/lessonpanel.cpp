@@ -69,6 +69,9 @@ LessonPanel::LessonPanel(LessonSession& session, QWidget* parent) : QWidget(pare
     connect(m_choices, &QButtonGroup::idClicked, &m_session, &LessonSession::setPrediction);
     column->addWidget(m_predictBox);
 
+    m_start = new QPushButton(tr("Start the first lesson"), page);
+    connect(m_start, &QPushButton::clicked, this, &LessonPanel::startWanted);
+    column->addWidget(m_start);
     m_run = new QPushButton(tr("Run this step"), page);
     m_run->setToolTip(tr("Set the step up, run it at full speed and put the cursor where the step says"));
     connect(m_run, &QPushButton::clicked, &m_session, &LessonSession::run);
@@ -125,6 +128,8 @@ void LessonPanel::showStep()
         m_choices->removeButton(button);
         delete button;
     }
+    m_start->setVisible(!m_session.isOpen());
+    m_run->setVisible(m_session.isOpen());
     if (!m_session.isOpen()) {
         m_lessonTitle->setText(tr("Guided lessons"));
         m_heading->setText(tr("No lesson open: Help > Lessons opens one."));

@@ -35,11 +35,16 @@ public:
     QStringList checkTexts() const;      // one line per check (lessontext.hpp's checkLine)
     QString seekText() const;
     QPushButton* runButton() const { return m_run; }
+    QPushButton* startButton() const { return m_start; }
     QPushButton* backButton() const { return m_back; }
     QPushButton* nextButton() const { return m_next; }
     QPushButton* restartButton() const { return m_restart; }
     QPushButton* exploreButton() const { return m_explore; }
     QButtonGroup* choices() const { return m_choices; }
+
+signals:
+    // "Start the first lesson", offered while no lesson is open.
+    void startWanted();
 
 private:
     void showStep();
@@ -55,6 +60,7 @@ private:
     QVBoxLayout* m_choiceColumn = nullptr;
     QButtonGroup* m_choices = nullptr;
     QPushButton* m_run = nullptr;
+    QPushButton* m_start = nullptr;
     QLabel* m_status = nullptr;
     QWidget* m_results = nullptr;
     QLabel* m_answer = nullptr;

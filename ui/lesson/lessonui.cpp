@@ -43,6 +43,13 @@ LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost hos
     m_report->setToolTip(tr("Each step's text, your prediction, the measured result, the check and a figure (HTML or PDF)"));
     m_report->setEnabled(false);
     connect(m_report, &QAction::triggered, this, &LessonUi::exportFromDialog);
+    connect(m_panel, &LessonPanel::startWanted, this, [this] {
+        const std::vector<hs::LessonInfo> lessons = hs::listLessons(lessonFolders());
+        if (lessons.empty())
+            emit failed(tr("Lesson"), tr("No lessons found (hydroservo-cli lesson --list shows where they are looked for)."));
+        else
+            open(qs(lessons.front().name));
+    });
     connect(m_session, &LessonSession::opened, this, [this] {
         m_report->setEnabled(true);
         if (m_makeRoom && !m_roomWasShown) {
