@@ -89,7 +89,7 @@ if [ "$with_gui" = 1 ]; then
   grep -q "<svg" servo.svg || fail "hydroservo wrote no SVG of the animated servo"
   step "hydroservo --view nonsense is refused"
   if "$bin/hydroservo" --view nonsense --quit-after 1 2> view.err; then fail "--view nonsense was accepted"; fi
-  grep -q "servo|cursor|friction|study|parameters" view.err || fail "--view nonsense: no list of views"
+  grep -q "servo|cursor|marks|lesson|friction|study|parameters" view.err || fail "--view nonsense: no list of views"
 fi
 
 # Nothing was written beside the installed programs.
