@@ -70,3 +70,5 @@ hs_add_test(tst_timeline SOURCES tst_timeline.cpp gui_support.hpp LIBS hs_ui Qt6
 target_compile_definitions(tst_timeline PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")
 add_dependencies(tst_timeline hydroservo)
 hs_add_test(tst_lesson_gui SOURCES tst_lesson_gui.cpp gui_support.hpp LIBS hs_ui Qt6::Widgets)
+target_compile_definitions(tst_lesson_gui PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")
+add_dependencies(tst_lesson_gui hydroservo)

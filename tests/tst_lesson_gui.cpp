@@ -27,6 +27,7 @@
 #include <QFile>
 #include <QMenu>
 #include <QMenuBar>
+#include <QProcess>
 #include <QPushButton>
 #include <QTemporaryDir>
 #include <QTest>
@@ -67,6 +68,8 @@ private slots:
     void malformedLessonChangesNothing();
     void marksReadout();
     void report();
+    void commandLineRefusesBadLesson_data();
+    void commandLineRefusesBadLesson();
 };
 
 void TestLessonGui::walkLesson()
@@ -403,6 +406,43 @@ void TestLessonGui::report()
     const hsui::ExportResult folder = w.lessons().exportReport(dir.path());
     QVERIFY(!folder.ok);
     QVERIFY(!folder.message.isEmpty());
+}
+
+void TestLessonGui::commandLineRefusesBadLesson_data()
+{
+    QTest::addColumn<QStringList>("arguments");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("step without lesson") << QStringList{QStringLiteral("--lesson-step"), QStringLiteral("2")}
+                                         << QStringLiteral("need --lesson NAME|FILE");
+    QTest::newRow("step 0") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"), QStringLiteral("--lesson-step"),
+                                           QStringLiteral("0")}
+                            << QStringLiteral("--lesson-step 0: expected a number from 1");
+    QTest::newRow("with a seek") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"), QStringLiteral("--seek"),
+                                                QStringLiteral("5")}
+                                 << QStringLiteral("leave out --seek");
+    QTest::newRow("no such lesson") << QStringList{QStringLiteral("--lesson"), QStringLiteral("nope")} << QStringLiteral("01-stick-slip");
+    QTest::newRow("step past the end") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"),
+                                                      QStringLiteral("--lesson-step"), QStringLiteral("3")}
+                                       << QStringLiteral("the lesson has 2 steps");
+}
+
+void TestLessonGui::commandLineRefusesBadLesson()
+{
+    // Exit status 2 and what is valid (the last two once the window exists, offscreen).
+    QFETCH(QStringList, arguments);
+    QFETCH(QString, message);
+    QProcess gui;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    QTemporaryDir home;
+    env.insert(QStringLiteral("HOME"), home.path());
+    env.insert(QStringLiteral("XDG_CONFIG_HOME"), home.path());
+    gui.setProcessEnvironment(env);
+    gui.start(QStringLiteral(HS_GUI_PATH), arguments);
+    QVERIFY(gui.waitForFinished(30000));
+    QCOMPARE(gui.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(gui.exitCode(), 2);
+    const QString err = QString::fromUtf8(gui.readAllStandardError());
+    QVERIFY2(err.contains(message), qPrintable(err));
 }
 
 QTEST_MAIN(TestLessonGui)
