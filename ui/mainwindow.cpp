@@ -19,7 +19,9 @@
 #include "plot/plotpanel.hpp"
 #include "presets.hpp"
 #include "qtext.hpp"
+#include "controls/marksreadout.hpp"
 #include "controls/readoutpanel.hpp"
+#include "lesson/lessonui.hpp"
 #include "reference/referencerun.hpp"
 #include "servo/servoview.hpp"
 #include "sim/simcontroller.hpp"
@@ -199,6 +201,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         m_study->showScenario(*last);
     } else {
         openPreset(QStringLiteral("default"), options.startRunning);
+        // A first start: the guided lessons are the way in (the Lesson tab says how to open one).
+        if (options.useSettings)
+            m_lessons->showPanel();
     }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
@@ -320,6 +325,13 @@ void MainWindow::buildDocks()
         if (measurement())
             measuredDock->raise();
     });
+    // The instruments between the marks, a tab beside them.
+    m_marks = new MarksReadout(*m_units, this);
+    auto* marksDock = new QDockWidget(tr("Marks"), this);
+    marksDock->setObjectName(QStringLiteral("marks"));
+    marksDock->setWidget(m_marks);
+    tabifyDockWidget(readoutDock, marksDock);
+    buildLessons(*readoutDock);
     servoDock->raise();
     connect(servoDock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
         if (visible)
@@ -354,6 +366,7 @@ void MainWindow::buildMenus()
     file->addSeparator();
     file->addAction(tr("Export &figure (slide)..."), m_slides, &SlideExporter::exportFigure);
     file->addAction(tr("Export &animation (PNG, MP4, GIF)..."), m_slides, &SlideExporter::exportAnimation);
+    file->addAction(m_lessons->reportAction());
     file->addSeparator();
     file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
@@ -418,6 +431,8 @@ void MainWindow::buildMenus()
         view->addAction(dock->toggleViewAction());
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
+    m_lessons->addMenu(*help);
+    help->addSeparator();
     help->addAction(tr("&About HydroServo"), this, &MainWindow::about);
     help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 }
@@ -541,17 +556,46 @@ bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& 
         showError(what, QString::fromStdString(result.error));
         return false;
     }
+    setUpScenario(result.scenario, run);
+    // The caption of an exported slide lists what differs from this preset (a scenario file: none).
+    m_slides->setPreset(preset, result.scenario.parameters);
+    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
+    return true;
+}
+
+void MainWindow::setUpScenario(const hs::Scenario& scenario, bool run)
+{
     // A preset sets every view state it shows: the default window and running, no family; a
     // family preset then spans its family and waits at t = 0 once the family is drawn.
     m_undo.clear();
-    // The caption of an exported slide lists what differs from this preset (a scenario file: none).
-    m_slides->setPreset(preset, result.scenario.parameters);
-    m_controller->loadScenario(result.scenario);
-    m_study->showScenario(result.scenario);
+    m_controller->loadScenario(scenario);
+    m_study->showScenario(scenario);
     m_controls->setWindowLength(ControlBar::defaultWindowLength);
     m_controller->setRunning(run);
-    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
-    return true;
+}
+
+void MainWindow::buildLessons(QDockWidget& besideDock)
+{
+    // A lesson step is set up as a preset is, with the window over its whole run (the run its
+    // checks measure), and runs at the control bar's max speed.
+    LessonHost host;
+    host.setUp = [this](const hs::Scenario& scenario) {
+        setUpScenario(scenario, false);
+        m_controls->setWindowLength(std::clamp(scenario.effectiveDuration(), 1.0, 1e6));
+    };
+    host.setMaxSpeed = [this](bool on) { m_controls->maxSpeedAction()->setChecked(on); };
+    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(QStringLiteral("study")));
+    tabifyDockWidget(&besideDock, &m_lessons->dock());
+    m_lessons->dock().hide();
+    connect(m_lessons, &LessonUi::failed, this, &MainWindow::showError);
+    connect(m_lessons, &LessonUi::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
+    connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showMarks);
+    connect(m_units, &DisplayUnits::changed, this, &MainWindow::showMarks);
+}
+
+void MainWindow::showMarks()
+{
+    m_marks->show(readMarks(m_controller->history(), m_controller->events(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
 }
 
 void MainWindow::onFrame()
