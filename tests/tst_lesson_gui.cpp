@@ -30,6 +30,7 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QTemporaryDir>
+#include <QSignalSpy>
 #include <QTest>
 
 #include <fstream>
@@ -401,6 +402,21 @@ void TestLessonGui::report()
     const QByteArray bytes = pdfFile.readAll();
     QVERIFY(bytes.size() > 10000); // two figures
     QVERIFY(bytes.startsWith("%PDF"));
+
+    // As the menu does it: on a thread of its own; the same document.
+    const QString backgroundPath = dir.filePath(QStringLiteral("background.html"));
+    QSignalSpy finished(&w.lessons(), &hsui::LessonUi::reportFinished);
+    QVERIFY(w.lessons().exportReportInBackground(backgroundPath));
+    QVERIFY(w.lessons().reportBusy());
+    QVERIFY(!w.lessons().exportReportInBackground(backgroundPath)); // one at a time
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+    QVERIFY(!w.lessons().reportBusy());
+    QFile backgroundFile(backgroundPath);
+    QVERIFY(backgroundFile.open(QIODevice::ReadOnly));
+    const QString again = QString::fromUtf8(backgroundFile.readAll());
+    QCOMPARE(again.count(QStringLiteral("<img src=\"data:image/png;base64,")), 2);
+    for (std::size_t i = 0; i < lesson.steps.size(); ++i)
+        QVERIFY(again.contains(QString::fromStdString(lesson.steps[i].text).toHtmlEscaped()));
 
     // A path that cannot be a file: refused, with the reason.
     const hsui::ExportResult folder = w.lessons().exportReport(dir.path());

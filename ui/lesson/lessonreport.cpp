@@ -17,6 +17,7 @@
 #include <QTextDocument>
 #include <QUrl>
 
+#include <atomic>
 #include <functional>
 
 namespace hsui {
@@ -35,22 +36,28 @@ QString esc(const std::string& text)
     return qs(text).toHtmlEscaped();
 }
 
-// The figure of step i's run, or a null image when it has not run.
-QImage stepFigure(const LessonSession& session, std::size_t i)
+// Where figure n goes in the document, until it is drawn.
+QString figureToken(std::size_t n)
 {
-    const std::vector<hs::Sample>& samples = session.samples(i);
-    if (samples.empty())
-        return {};
+    return QStringLiteral("hydroservo-figure-%1").arg(n);
+}
+
+// A step's run as the four panels v, y, p1, p2.
+QImage drawFigure(const ReportSnapshot::StepFigure& f)
+{
     Figure figure;
-    figure.title = tr("Step %1: %2").arg(i + 1).arg(qs(session.lesson().steps[i].title));
-    figure.curves.push_back({qs(session.lesson().steps[i].title), samples});
+    figure.title = f.title;
+    figure.curves.push_back({f.label, f.samples});
     return renderFigure(figure, figureSize);
 }
 
-// The document, with each figure's <img src> given by `imageSource` (a data: URL for HTML, a
-// resource name for the PDF's QTextDocument).
-QString reportHtml(const LessonSession& session, const std::function<QString(std::size_t, const QImage&)>& imageSource)
+} // namespace
+
+// The document with a placeholder for each figure, and the runs to draw them from.
+ReportSnapshot reportSnapshot(const LessonSession& session)
 {
+    ReportSnapshot snapshot;
+    snapshot.title = qs(session.lesson().title);
     const hs::Lesson& lesson = session.lesson();
     QString html = QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>"
                                   "<style>body{font-family:sans-serif;max-width:60em;margin:auto}"
@@ -92,50 +99,65 @@ QString reportHtml(const LessonSession& session, const std::function<QString(std
             html += QStringLiteral("<p>%1</p>\n").arg(seek.toHtmlEscaped());
         if (!step.explain.empty())
             html += QStringLiteral("<p><b>%1</b> %2</p>\n").arg(tr("Explanation:"), esc(step.explain));
-        if (const QImage figure = stepFigure(session, i); !figure.isNull())
+        if (!session.samples(i).empty()) {
+            // The figure is drawn later, off the GUI thread: a placeholder and a copy of the run.
             html += QStringLiteral("<p><img src=\"%1\" width=\"%2\" alt=\"%3\"></p>\n")
-                        .arg(imageSource(i, figure))
+                        .arg(figureToken(snapshot.figures.size()))
                         .arg(figureSize.width() * 3 / 5)
                         .arg(tr("the run of step %1: v, y, p1 and p2 over t").arg(i + 1));
+            snapshot.figures.push_back({tr("Step %1: %2").arg(i + 1).arg(qs(step.title)), qs(step.title), session.samples(i)});
+        }
     }
     html += QStringLiteral("</body></html>\n");
-    return html;
+    snapshot.html = std::move(html);
+    return snapshot;
 }
 
-} // namespace
-
-QString lessonReportHtml(const LessonSession& session)
+QByteArray renderReport(const ReportSnapshot& snapshot, ReportFormat format, const std::atomic<bool>* cancel)
 {
-    return reportHtml(session, [](std::size_t, const QImage& image) {
-        QByteArray png;
-        QBuffer buffer(&png);
-        buffer.open(QIODevice::WriteOnly);
-        image.save(&buffer, "PNG");
-        return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64());
-    });
-}
-
-QByteArray lessonReportPdf(const LessonSession& session)
-{
+    const auto cancelled = [cancel] { return cancel && cancel->load(); };
+    if (format == ReportFormat::Html) {
+        QString html = snapshot.html;
+        for (std::size_t n = 0; n < snapshot.figures.size(); ++n) {
+            if (cancelled())
+                return {};
+            QByteArray png;
+            QBuffer buffer(&png);
+            buffer.open(QIODevice::WriteOnly);
+            drawFigure(snapshot.figures[n]).save(&buffer, "PNG");
+            html.replace(figureToken(n), QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64()));
+        }
+        return html.toUtf8();
+    }
     QTextDocument document;
-    const QString html = reportHtml(session, [&document](std::size_t i, const QImage& image) {
-        const QString name = QStringLiteral("step%1.png").arg(i + 1);
-        document.addResource(QTextDocument::ImageResource, QUrl(name), image);
-        return name;
-    });
-    document.setHtml(html);
+    for (std::size_t n = 0; n < snapshot.figures.size(); ++n) {
+        if (cancelled())
+            return {};
+        document.addResource(QTextDocument::ImageResource, QUrl(figureToken(n)), drawFigure(snapshot.figures[n]));
+    }
+    document.setHtml(snapshot.html);
     QByteArray pdf;
     QBuffer buffer(&pdf);
     buffer.open(QIODevice::WriteOnly);
     {
         QPdfWriter writer(&buffer);
-        writer.setTitle(qs(session.lesson().title));
+        writer.setTitle(snapshot.title);
         writer.setCreator(QStringLiteral("HydroServo"));
         writer.setPageLayout(QPageLayout(QPageSize(QPageSize::A4), QPageLayout::Portrait, QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter));
         writer.setResolution(150);
         document.print(&writer);
     }
     return pdf;
+}
+
+QString lessonReportHtml(const LessonSession& session)
+{
+    return QString::fromUtf8(renderReport(reportSnapshot(session), ReportFormat::Html));
+}
+
+QByteArray lessonReportPdf(const LessonSession& session)
+{
+    return renderReport(reportSnapshot(session), ReportFormat::Pdf);
 }
 
 ReportFormat reportFormatFor(const QString& path)
@@ -147,7 +169,14 @@ ExportResult exportLessonReport(const LessonSession& session, const QString& pat
 {
     if (!session.isOpen())
         return {false, tr("No lesson is open: nothing to report.")};
-    const QByteArray bytes = format == ReportFormat::Pdf ? lessonReportPdf(session) : lessonReportHtml(session).toUtf8();
+    return writeReport(reportSnapshot(session), path, format);
+}
+
+ExportResult writeReport(const ReportSnapshot& snapshot, const QString& path, ReportFormat format, const std::atomic<bool>* cancel)
+{
+    const QByteArray bytes = renderReport(snapshot, format, cancel);
+    if (cancel && cancel->load())
+        return {false, tr("The report was not written (cancelled)."), true};
     if (bytes.isEmpty() || (format == ReportFormat::Pdf && !bytes.startsWith("%PDF")))
         return {false, tr("Could not render the report for %1.").arg(path)};
     ExportResult result = writeBytes(path, bytes);

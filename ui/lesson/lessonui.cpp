@@ -16,9 +16,11 @@
 #include <QGuiApplication>
 #include <QMainWindow>
 #include <QMenu>
+#include <QProgressDialog>
 #include <QTimer>
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 
 namespace hsui {
@@ -132,20 +134,62 @@ void LessonUi::openFromDialog()
         open(dialog.selectedFiles().front());
 }
 
+LessonUi::~LessonUi()
+{
+    // A report being written is abandoned (nothing is written) before this object goes.
+    m_reportCancel = true;
+    if (m_reportThread.joinable())
+        m_reportThread.join();
+}
+
 ExportResult LessonUi::exportReport(const QString& path)
 {
-    // Rendering takes the GUI thread for about 40 ms per step that has run (a figure each), a few
-    // hundred ms for a long lesson: the wait cursor says so.
-    QGuiApplication::setOverrideCursor(Qt::WaitCursor);
     const ExportResult result = exportLessonReport(*m_session, path, reportFormatFor(path));
-    QGuiApplication::restoreOverrideCursor();
+    finishReport(path, result);
+    return result;
+}
+
+bool LessonUi::exportReportInBackground(const QString& path)
+{
+    if (!m_reportDone || !m_session->isOpen())
+        return false;
+    if (m_reportThread.joinable())
+        m_reportThread.join();
+    // Taken here, in well under a millisecond: the text and a copy of each run step's samples.
+    auto snapshot = std::make_shared<const ReportSnapshot>(reportSnapshot(*m_session));
+    m_reportCancel = false;
+    m_reportDone = false;
+    auto* busy = new QProgressDialog(tr("Writing the lesson report %1 ...").arg(QFileInfo(path).fileName()), tr("Cancel"), 0, 0, &m_window);
+    busy->setWindowModality(Qt::WindowModal);
+    busy->setMinimumDuration(400);
+    connect(busy, &QProgressDialog::canceled, this, [this] { m_reportCancel = true; });
+    const ReportFormat format = reportFormatFor(path);
+    m_reportThread = std::jthread([this, snapshot, path, format, busy] {
+        const ExportResult result = writeReport(*snapshot, path, format, &m_reportCancel);
+        QMetaObject::invokeMethod(
+            this,
+            [this, result, path, busy] {
+                m_reportDone = true;
+                busy->reset();
+                busy->deleteLater();
+                finishReport(path, result);
+            },
+            Qt::QueuedConnection);
+    });
+    return true;
+}
+
+void LessonUi::finishReport(const QString& path, const ExportResult& result)
+{
     if (result.ok) {
         rememberExportFolder(path);
+        emit message(result.message);
+    } else if (result.cancelled) {
         emit message(result.message);
     } else {
         emit failed(tr("Export failed"), result.message);
     }
-    return result;
+    emit reportFinished(result);
 }
 
 void LessonUi::exportFromDialog()
@@ -155,7 +199,7 @@ void LessonUi::exportFromDialog()
     const QString path = askSavePath(&m_window, tr("Export lesson report"), m_session->name() + QStringLiteral("-report.html"),
                                      tr("HTML report (*.html);;PDF report (*.pdf)"));
     if (!path.isEmpty())
-        exportReport(path);
+        exportReportInBackground(path);
 }
 
 } // namespace hsui

@@ -10,6 +10,9 @@
 #include <QObject>
 #include <QString>
 
+#include <atomic>
+#include <thread>
+
 class QAction;
 class QDockWidget;
 class QMainWindow;
@@ -40,12 +43,20 @@ public:
     // and show the panel. The reader's message (step, key, reason) when it cannot be read: the
     // lesson open before, if any, stays open.
     QString open(const QString& nameOrFile);
-    // Export the report of the open lesson to `path` (.pdf: PDF, else HTML).
+    // Export the report of the open lesson to `path` (.pdf: PDF, else HTML), on this thread (the
+    // scripted --lesson-report, which quits after it).
     ExportResult exportReport(const QString& path);
+    // The same as File > Export lesson report does it: the text and the runs taken here, the
+    // figures, the layout and the write on a thread of their own, with a busy dialog and Cancel;
+    // message() or failed() when it is done (reportFinished() in any case). False when one is
+    // already being written or no lesson is open.
+    bool exportReportInBackground(const QString& path);
+    bool reportBusy() const { return !m_reportDone; }
 
 signals:
     void failed(const QString& title, const QString& message);
     void message(const QString& text);
+    void reportFinished(const hsui::ExportResult& result);
 
 private:
     void openFromDialog();
@@ -58,6 +69,13 @@ private:
     QDockWidget* m_makeRoom = nullptr;
     bool m_roomWasShown = false;
     QAction* m_report = nullptr;
+    void finishReport(const QString& path, const ExportResult& result);
+    std::jthread m_reportThread;
+    std::atomic<bool> m_reportCancel{false};
+    bool m_reportDone = true;
+
+public:
+    ~LessonUi() override;
 };
 
 } // namespace hsui
