@@ -108,6 +108,7 @@ private slots:
     void animationCancelled();
     void animationMp4();
     void ffmpegMissingMessage();
+    void frameStateAcrossAnEvent();
 };
 
 void TestSlides::viewsShown_data()
@@ -378,6 +379,39 @@ void TestSlides::ffmpegMissingMessage()
     QVERIFY(!result.ok);
     QCOMPARE(QString::fromStdString(result.message), QString::fromLatin1(hsui::ffmpegMissingMessage));
     QVERIFY(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).isEmpty());
+}
+
+void TestSlides::frameStateAcrossAnEvent()
+{
+    // Within one mode the frame's state is the blend of the samples around it; across a breakaway
+    // (stuck, F_f = 0.08, then slipping, F_f = f_c = 0.18) it is the nearer sample, never a
+    // slipping state with a friction between the two.
+    hs::Sample a, b, c;
+    a.t = 0;
+    a.motion = hs::Motion::Stuck;
+    a.friction = 0.08;
+    a.p1 = 0.5;
+    b.t = 1;
+    b.motion = hs::Motion::SlipForward;
+    b.friction = 0.18;
+    b.p1 = 0.6;
+    b.v = 0.2;
+    c = b;
+    c.t = 2;
+    c.p1 = 0.7;
+    c.v = 0.4;
+    const std::vector<hs::Sample> run{a, b, c};
+    const hs::Sample early = hsui::sampleAt(run, 0.4);
+    QCOMPARE(early.motion, hs::Motion::Stuck);
+    QCOMPARE(early.friction, 0.08);
+    QCOMPARE(early.p1, 0.5);
+    const hs::Sample late = hsui::sampleAt(run, 0.6);
+    QCOMPARE(late.motion, hs::Motion::SlipForward);
+    QCOMPARE(late.friction, 0.18);
+    const hs::Sample within = hsui::sampleAt(run, 1.5);
+    QCOMPARE(within.p1, 0.65);
+    QCOMPARE(within.v, 0.3);
+    QCOMPARE(within.t, 1.5);
 }
 
 QTEST_MAIN(TestSlides)

@@ -263,6 +263,9 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
                                QStringLiteral("error"), QStringLiteral("-y")};
     if (gif) {
         // A palette of the whole animation, then the frames mapped onto it, from a PNG sequence.
+        // Ordered (Bayer) dithering, and only the rectangle that changed from the frame before
+        // re-encoded (the plots stand still; the servo and the cursor move): 2.4 times faster
+        // than the default error diffusion here, and a smaller file (docs/performance.md).
         if (auto r = renderPngFrames(request, frames, tmp.path(), progress, cancel))
             return *r;
         const QString pattern = tmp.filePath(QStringLiteral("frame_%05d.png"));
@@ -273,7 +276,8 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
             return *r;
         if (auto r = runFfmpeg(ffmpeg,
                                quiet + input + QStringList{QStringLiteral("-i"), palette, QStringLiteral("-lavfi"),
-                                                           QStringLiteral("paletteuse"), QStringLiteral("-loop"),
+                                                           QStringLiteral("paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"),
+                                                           QStringLiteral("-loop"),
                                                            QStringLiteral("0"), written},
                                request.target, {}, cancel))
             return *r;

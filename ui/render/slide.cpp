@@ -239,6 +239,11 @@ hs::Sample sampleAt(std::span<const hs::Sample> samples, double t)
     if (!(b.t > a.t))
         return b;
     const double u = (t - a.t) / (b.t - a.t);
+    // A mode change between the two (a stick, a breakaway, a stop, cavitation): the friction and
+    // the flags jump there, so a blend would show a state the model never had (slipping with
+    // F_f = 0.13 between stuck 0.08 and slipping 0.18). The nearer sample is shown whole.
+    if (a.motion != b.motion || a.cavitating1 != b.cavitating1 || a.cavitating2 != b.cavitating2)
+        return u < 0.5 ? a : b;
     const auto mix = [u](double x, double y) { return x + u * (y - x); };
     hs::Sample s = a; // the mode and flags of the earlier sample
     s.t = t;

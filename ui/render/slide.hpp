@@ -101,7 +101,8 @@ struct SlideLayout {
 SlideLayout layoutSlide(const Slide& slide, QSize size);
 
 // The servo's state at time t: the recorded sample at t, interpolated linearly between the two
-// around it (the mode and the cavitation flags of the earlier one).
+// around it (the mode and the cavitation flags of the earlier one); when the mode or a cavitation
+// flag changes between them, the nearer of the two as it is (no blend across a jump).
 hs::Sample sampleAt(std::span<const hs::Sample> samples, double t);
 
 // The whole slide; or its static part (everything but the servo and the cursor) and its instant.
