@@ -6,7 +6,7 @@ set(CMAKE_AUTORCC ON)
 add_library(hs_ui STATIC
   qtext.hpp
   appsettings.cpp appsettings.hpp
-  mainwindow.cpp mainwindow.hpp
+  mainwindow.cpp mainwindow_build.cpp mainwindow.hpp
   sim/history.cpp sim/history.hpp
   sim/eventlog.cpp sim/eventlog.hpp
   sim/samplechannel.cpp sim/samplechannel.hpp

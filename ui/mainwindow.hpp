@@ -14,6 +14,7 @@
 class QDockWidget;
 
 #include <cmath>
+#include <filesystem>
 #include <cstddef>
 #include <optional>
 #include <utility>
@@ -24,6 +25,9 @@ struct ScenarioResult;
 }
 
 namespace hsui {
+
+// The presets beside the program (hs::presetDirectory of the executable's folder).
+std::filesystem::path presetFolder();
 
 class ControlBar;
 class CsvExport;
