@@ -135,7 +135,10 @@ Plan makePlan(const FitProblem& problem)
     std::vector<FitBounds> bounds;
     for (const ParamSpec* spec : specs)
         bounds.push_back({spec->minimum, spec->maximum});
-    for (const auto& [key, b] : problem.bounds) {
+    for (const auto& entry : problem.bounds) {
+        // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
+        const std::string& key = entry.first;
+        const FitBounds& b = entry.second;
         const auto it = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec* s) { return s->key == key; });
         if (it == specs.end())
             return fail("bounds given for '" + key + "', which is not among the parameters to fit (add it to them, or "
