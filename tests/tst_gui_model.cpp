@@ -6,6 +6,7 @@
 #include "plot/decimate.hpp"
 #include "io/exporter.hpp"
 #include "presets.hpp"
+#include "sim/pagewarmer.hpp"
 #include "sim/simcontroller.hpp"
 #include "simulator.hpp"
 #include "small_disk.hpp"
@@ -22,7 +23,13 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 using hsui::SimController;
 
@@ -64,6 +71,8 @@ private slots:
     void resetRestartsFromInitialState();
     void parameterSnapshotAppliedInModelThread();
     void historyStaysWithinCap();
+    void pageWarmerWarmsAheadAndNeverBehind();
+    void largeHistoryKeepsEverySample();
     void exportedCsvEqualsCli();
     void failingExportLeavesOldFile();
     void exportsOnAFullDisk_data();
@@ -164,6 +173,74 @@ void TestGuiModel::historyStaysWithinCap()
         QVERIFY(std::abs(c.history().at(i).t - c.history().at(i - 1).t - step) < 1e-9 * c.history().at(i).t + 1e-12);
     QCOMPARE(c.history().back().t, c.modelStatus().time);
     QVERIFY(!c.historyReproducible());
+}
+
+// The warmer makes pages resident ahead of the writer's claim, not far beyond it, and never writes
+// into claimed bytes: the writer's pattern survives whole whatever the interleaving.
+void TestGuiModel::pageWarmerWarmsAheadAndNeverBehind()
+{
+    const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    constexpr std::size_t bytes = std::size_t(48) << 20, ahead = std::size_t(8) << 20, batch = 3'000'017;
+    void* region = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    QVERIFY(region != MAP_FAILED);
+    auto* base = static_cast<unsigned char*>(region);
+    const auto resident = [&](std::size_t from, std::size_t to) { // pages of [from, to) resident
+        std::vector<unsigned char> in((to - from + page - 1) / page);
+        if (mincore(base + from, to - from, in.data()) != 0)
+            return std::size_t(0);
+        return static_cast<std::size_t>(std::count_if(in.begin(), in.end(), [](unsigned char c) { return c & 1; }));
+    };
+    {
+        hsui::PageWarmer warmer(region, bytes, ahead);
+        warmer.waitIdle();
+        // Before any write: the first `ahead` bytes are resident, the far end is not.
+        QCOMPARE(resident(0, ahead), ahead / page);
+        QCOMPARE(resident(bytes - ahead, bytes), std::size_t(0));
+        std::size_t written = 0;
+        for (int k = 0; written < bytes; ++k) {
+            const std::size_t end = std::min(bytes, written + batch);
+            warmer.claim(end);
+            std::memset(base + written, 0xA5, end - written);
+            written = end;
+            if (k == 3) {
+                warmer.waitIdle();
+                QVERIFY(warmer.covered() >= std::min(bytes, written + ahead) - page);
+                const std::size_t aheadFrom = (written + page - 1) / page * page;
+                QCOMPARE(resident(aheadFrom, aheadFrom + ahead - page), (ahead - page) / page);
+                // Bounded: nothing warmed beyond the claim plus `ahead` (4 MiB of margin: a system
+                // with transparent huge pages always on makes a whole 2 MiB page resident at once).
+                const std::size_t far = aheadFrom + ahead + (std::size_t(4) << 20);
+                QCOMPARE(resident(far, bytes), std::size_t(0));
+            }
+        }
+    }
+    QVERIFY(std::all_of(base, base + bytes, [](unsigned char c) { return c == 0xA5; }));
+    munmap(region, bytes);
+}
+
+// A live-sized history fed frame by frame (warmed, and wrapping twice) keeps every sample in order.
+void TestGuiModel::largeHistoryKeepsEverySample()
+{
+    hsui::History h; // the default capacity: the warmer is on
+    std::vector<hs::Sample> batch(32'768);
+    std::size_t n = 0;
+    const std::size_t total = 2 * h.capacity() + 123'457;
+    while (n < total) {
+        batch.resize(std::min<std::size_t>(32'768, total - n));
+        for (hs::Sample& s : batch) {
+            s.t = static_cast<double>(n);
+            s.y = -static_cast<double>(n);
+            ++n;
+        }
+        h.append(batch);
+    }
+    QCOMPARE(h.size(), h.capacity());
+    QCOMPARE(h.dropped(), total - h.capacity());
+    for (std::size_t i = 0; i < h.size(); ++i) {
+        const double expected = static_cast<double>(total - h.capacity() + i);
+        if (h.at(i).t != expected || h.at(i).y != -expected)
+            QFAIL(qPrintable(QStringLiteral("sample %1 holds t = %2, y = %3").arg(i).arg(h.at(i).t).arg(h.at(i).y)));
+    }
 }
 
 void TestGuiModel::exportedCsvEqualsCli()

@@ -7,7 +7,7 @@ add_library(hs_ui STATIC
   qtext.hpp
   appsettings.cpp appsettings.hpp
   mainwindow.cpp mainwindow_build.cpp mainwindow.hpp
-  sim/history.cpp sim/history.hpp
+  sim/history.cpp sim/history.hpp sim/pagewarmer.cpp sim/pagewarmer.hpp
   sim/eventlog.cpp sim/eventlog.hpp
   sim/samplechannel.cpp sim/samplechannel.hpp
   sim/simworker.cpp sim/simworker.hpp

@@ -346,7 +346,7 @@ void MainWindow::onFrame()
     m_plots->refresh(m_controller->history());
     const TimeWindow shown = m_plots->shownWindow();
     m_timeline->refresh(shown.t0, shown.t1);
-    m_plots->setMarkers(m_timeline->markersIn(shown.t0, shown.t1));
+    m_plots->setMarkers(m_timeline->markersIn(shown.t0, shown.t1, std::max(1, m_plots->plotArea(0).width())));
     m_status->update(m_controller->modelStatus(), m_controller->history(), m_units->scales().tc,
                      m_plots->windowLength());
     showReadout();

@@ -23,6 +23,7 @@
 #include <QWheelEvent>
 
 #include <algorithm>
+#include <utility>
 
 namespace hsui {
 
@@ -433,10 +434,22 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
     // The event marks, on the time axis of the plot that labels it.
     if (m_timeLabels) {
         painter->setPen(Qt::NoPen);
+        // One mark per pixel column and colour: a fast stick-slip puts thousands of events into a
+        // window, and marks closer than a pixel look the same as one.
+        std::vector<std::pair<QRgb, int>> lastColumn; // per colour, the column of its last mark
         for (const Marker& m : m_markers) {
             const double x = xAt(m.t);
             if (x < area.left() || x > area.right())
                 continue;
+            const QRgb rgb = m.color.rgba();
+            const int column = static_cast<int>(std::floor(x));
+            auto last = std::find_if(lastColumn.begin(), lastColumn.end(), [rgb](const auto& c) { return c.first == rgb; });
+            if (last == lastColumn.end())
+                lastColumn.emplace_back(rgb, column);
+            else if (last->second == column)
+                continue;
+            else
+                last->second = column;
             painter->setBrush(m.color);
             painter->drawPolygon(QPolygonF({QPointF(x - 3.5, area.bottom()), QPointF(x + 3.5, area.bottom()), QPointF(x, area.bottom() - 6)}));
         }

@@ -5,6 +5,11 @@
 
 namespace hsui {
 
+namespace {
+constexpr std::size_t warmFrom = std::size_t(8) << 20;
+constexpr std::size_t warmAhead = std::size_t(16) << 20;
+} // namespace
+
 History::History(std::size_t capacity) : m_capacity(std::max<std::size_t>(capacity, 1))
 {
     // The whole capacity at once, as address space only: the pages are touched as samples arrive.
@@ -32,6 +37,14 @@ void History::append(std::span<const hs::Sample> samples)
         m_size = 0;
         m_data.clear();
     }
+    // A large ring that is going to fill batch by batch (the live history, not a run recorded in
+    // one go) has its pages made resident a little ahead of the samples, off the GUI thread
+    // (pagewarmer.hpp): 16 MiB ahead, five frames at the most a frame drains.
+    if (!m_warmer && m_capacity * sizeof(hs::Sample) >= warmFrom && m_data.size() + samples.size() < m_capacity)
+        m_warmer = std::make_unique<PageWarmer>(m_data.data(), m_capacity * sizeof(hs::Sample), warmAhead,
+                                                m_data.size() * sizeof(hs::Sample));
+    if (m_warmer && m_data.size() < m_capacity)
+        m_warmer->claim(std::min(m_capacity, m_data.size() + samples.size()) * sizeof(hs::Sample));
     for (const hs::Sample& s : samples) {
         // Fill up to the cap (within the reserved storage), then overwrite the oldest.
         if (m_data.size() < m_capacity) {

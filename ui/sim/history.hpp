@@ -5,10 +5,12 @@
 #pragma once
 
 #include "signals.hpp"
+#include "sim/pagewarmer.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -21,6 +23,11 @@ public:
     static constexpr std::size_t defaultCapacity = 1'000'000;
 
     explicit History(std::size_t capacity = defaultCapacity);
+    // Moved, never copied: the warmer holds the address of the storage, which a move keeps.
+    History(const History&) = delete;
+    History& operator=(const History&) = delete;
+    History(History&&) noexcept = default;
+    History& operator=(History&&) noexcept = default;
 
     std::size_t capacity() const { return m_capacity; }
     std::size_t size() const { return m_size; }
@@ -56,7 +63,8 @@ public:
 
 private:
     std::size_t m_capacity;
-    std::vector<hs::Sample> m_data;
+    std::vector<hs::Sample> m_data; // reserved once: its storage never moves
+    std::unique_ptr<PageWarmer> m_warmer; // a large ring that fills batch by batch only
     std::size_t m_head = 0;
     std::size_t m_size = 0;
     std::size_t m_dropped = 0;

@@ -79,12 +79,27 @@ QColor TimelineWidget::eventColor(hs::EventKind kind)
     return Qt::black;
 }
 
-std::vector<Marker> TimelineWidget::markersIn(double t0, double t1) const
+std::vector<Marker> TimelineWidget::markersIn(double t0, double t1, int columns) const
 {
+    // At most one mark per kind in each of `columns` equal parts of [t0, t1] (the first there):
+    // a fast stick-slip puts thousands of events into a window, and marks closer than a pixel
+    // look like one.
     const EventLog& events = m_controller.events();
     std::vector<Marker> out;
-    for (std::size_t i = events.firstAtOrAfter(t0); i < events.size() && events.at(i).event.t <= t1; ++i)
-        out.push_back({events.at(i).event.t, eventColor(events.at(i).event.kind)});
+    std::array<long long, static_cast<std::size_t>(hs::EventKind::Count) + 1> lastColumn;
+    lastColumn.fill(-1);
+    const double perColumn = columns > 0 && t1 > t0 ? columns / (t1 - t0) : 0.0;
+    for (std::size_t i = events.firstAtOrAfter(t0); i < events.size() && events.at(i).event.t <= t1; ++i) {
+        const hs::Event& e = events.at(i).event;
+        if (perColumn > 0) {
+            const auto column = static_cast<long long>((e.t - t0) * perColumn);
+            long long& last = lastColumn[static_cast<std::size_t>(e.kind)];
+            if (column == last)
+                continue;
+            last = column;
+        }
+        out.push_back({e.t, eventColor(e.kind)});
+    }
     return out;
 }
 
@@ -127,48 +142,80 @@ void TimelineWidget::rebuild()
     const TimeAxisMap span = map();
     m_runs.columns(span, strip.width(), m_columns);
 
-    m_image = QImage(size(), QImage::Format_ARGB32_Premultiplied);
+    // The strip and the event row are written pixel by pixel: a fillRect or a drawLine per column
+    // and state cost most of a frame of a long stick-slip run (tens of thousands of events).
+    if (m_image.size() != size())
+        m_image = QImage(size(), QImage::Format_ARGB32_Premultiplied);
     m_image.fill(Qt::transparent);
-    QPainter p(&m_image);
-    p.fillRect(strip, QColor(245, 245, 247));
-    // Each column stacks the shares of its states, in the legend's order, from the bottom.
-    for (int k = 0; k < static_cast<int>(m_columns.size()); ++k) {
+    const auto fillColumn = [this](int x, int top, int bottom, QRgb color) { // rows [top, bottom)
+        if (x < 0 || x >= m_image.width())
+            return;
+        for (int y = std::max(top, 0); y < std::min(bottom, m_image.height()); ++y)
+            reinterpret_cast<QRgb*>(m_image.scanLine(y))[x] = color;
+    };
+    // Each column stacks the shares of its states, in the legend's order, from the bottom (a state's
+    // rows are its share of the column's height, rounded at the running sum so that they add up).
+    // A translucent state colour is laid over the strip's background here, as a fill would.
+    const QColor background(245, 245, 247);
+    const QRgb stripBackground = background.rgba();
+    std::array<QRgb, kStripStates> stateRgb{};
+    for (std::size_t s = 0; s < kStripStates; ++s) {
+        const QColor c = stateColor(static_cast<StripState>(s));
+        const double a = c.alphaF();
+        stateRgb[s] = qRgb(static_cast<int>(std::lround(c.red() * a + background.red() * (1 - a))),
+                           static_cast<int>(std::lround(c.green() * a + background.green() * (1 - a))),
+                           static_cast<int>(std::lround(c.blue() * a + background.blue() * (1 - a))));
+    }
+    for (int k = 0; k < strip.width(); ++k) {
+        const int x = strip.left() + k;
+        fillColumn(x, strip.top(), strip.bottom() + 1, stripBackground);
+        if (k >= static_cast<int>(m_columns.size()))
+            continue;
         const auto& shares = m_columns[static_cast<std::size_t>(k)];
         float total = 0;
         for (float f : shares)
             total += f;
         if (total <= 0)
             continue;
-        double bottom = strip.bottom() + 1;
+        double below = 0;
+        int bottom = strip.bottom() + 1;
         for (std::size_t s = 0; s < kStripStates; ++s) {
             if (shares[s] <= 0)
                 continue;
-            const double h = strip.height() * static_cast<double>(shares[s] / total);
-            p.fillRect(QRectF(strip.left() + k, bottom - h, 1, h), stateColor(static_cast<StripState>(s)));
-            bottom -= h;
+            below += static_cast<double>(shares[s] / total);
+            const int top = strip.bottom() + 1 - static_cast<int>(std::lround(below * strip.height()));
+            fillColumn(x, top, bottom, stateRgb[s]);
+            bottom = top;
         }
     }
-    p.setPen(style::plotFrame);
-    p.drawRect(strip.adjusted(0, 0, -1, -1));
 
-    // One tick per event, in its kind's colour (the later one where several share a column).
+    // One tick per column with events, in the colour of the latest event in it.
     const EventLog& events = m_controller.events();
     const QRect row(strip.left(), eventTop, strip.width(), eventHeight);
-    p.fillRect(row, QColor(250, 250, 252));
-    int lastX = -1;
-    hs::EventKind lastKind = hs::EventKind::Count;
+    const QRgb rowBackground = QColor(250, 250, 252).rgba();
+    for (int x = row.left(); x <= row.right(); ++x)
+        fillColumn(x, row.top(), row.bottom() + 1, rowBackground);
+    std::array<QRgb, static_cast<std::size_t>(hs::EventKind::Count) + 1> kindRgb{};
+    for (std::size_t k = 0; k < kindRgb.size(); ++k)
+        kindRgb[k] = qPremultiply(eventColor(static_cast<hs::EventKind>(k)).rgba());
+    int pendingX = -1;
+    QRgb pendingColor = 0;
     for (std::size_t i = 0; i < events.size(); ++i) {
         const hs::Event& e = events.at(i).event;
         if (e.t > span.t1)
             break;
-        const int x = static_cast<int>(std::floor(span.x(e.t)));
-        if (x == lastX && e.kind == lastKind)
-            continue;
-        lastX = x;
-        lastKind = e.kind;
-        p.setPen(eventColor(e.kind));
-        p.drawLine(x, row.top(), x, row.bottom());
+        const int x = std::clamp(static_cast<int>(std::floor(span.x(e.t))), row.left(), row.right());
+        if (x != pendingX && pendingX >= 0)
+            fillColumn(pendingX, row.top(), row.bottom() + 1, pendingColor);
+        pendingX = x;
+        pendingColor = kindRgb[static_cast<std::size_t>(e.kind)];
     }
+    if (pendingX >= 0)
+        fillColumn(pendingX, row.top(), row.bottom() + 1, pendingColor);
+
+    QPainter p(&m_image);
+    p.setPen(style::plotFrame);
+    p.drawRect(strip.adjusted(0, 0, -1, -1));
 
     // The time axis: round ticks over the whole span, in the units on show.
     const double tf = m_units.timeFactor();

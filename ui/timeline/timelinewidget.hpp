@@ -38,8 +38,9 @@ public:
     // Bring the strip up to date with the history (once per frame) and show the plotted window.
     void refresh(double windowFrom, double windowTo);
 
-    // The recorded events in [t0, t1] as marks for the plots' time axis, in their kinds' colours.
-    std::vector<Marker> markersIn(double t0, double t1) const;
+    // The recorded events in [t0, t1] as marks for the plots' time axis, in their kinds' colours;
+    // with `columns`, at most one of each kind per column of that many (the plot's pixels).
+    std::vector<Marker> markersIn(double t0, double t1, int columns = 0) const;
 
     // Time <-> x over the whole history, in widget pixels.
     TimeAxisMap map() const;
