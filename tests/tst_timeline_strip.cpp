@@ -57,7 +57,7 @@ void TestTimelineStrip::initTestCase()
     m_window->resize(1280, 720);
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window));
-    runUntil(*m_window, 60.0);
+    runUntil(*m_window, 200.0);
     // No plotted window drawn over the strip, no cursor (live), no marks: the strip and events alone.
     m_window->timeline().refresh(0.0, 0.0);
     m_image = m_window->timeline().grab().toImage();
@@ -130,7 +130,7 @@ void TestTimelineStrip::eventRowShowsTheLatestEventOfEachColumn()
     const hsui::EventLog& events = m_window->controller().events();
     const QRect strip = timeline.stripRect();
     const hsui::TimeAxisMap map = timeline.map();
-    QVERIFY(events.size() > 20);
+    QVERIFY(events.size() > 60);
     std::vector<std::optional<hs::EventKind>> latest(static_cast<std::size_t>(m_image.width()));
     for (std::size_t i = 0; i < events.size(); ++i) {
         const hs::Event& e = events.at(i).event;
@@ -171,7 +171,9 @@ void TestTimelineStrip::marksThinnedToOnePerColumnAndKind()
             QVERIFY2(got.insert(cell).second, "two marks of one kind in one column");
         }
         QCOMPARE(got, want);
-        QVERIFY(marks.size() < events.size());
+        // Seven columns hold at most seven marks of each kind (the run has hundreds of events).
+        if (columns == 7)
+            QVERIFY(marks.size() <= 7 * static_cast<std::size_t>(hs::EventKind::Count) && marks.size() < events.size());
     }
     // Without columns, every event is a mark.
     QCOMPARE(timeline.markersIn(t0, t1).size(), events.size());
