@@ -4,7 +4,7 @@
 // Progress on stderr (a terminal only); Ctrl+C stops between frames and writes nothing.
 //
 //   hydroservo-cli animate --out DIR|FILE.mp4|FILE.gif [--from T0] [--to T1] [--last-cycles N]
-//                          [--fps N] [--speed S] [--size WxH] [--views servo,v,y,p1,p2,friction]
+//                          [--fps N] [--speed S] [--size WxH] [--views servo,v,y,p1,p2,friction,fv,phase]
 //                          [--title TEXT] [--caption TEXT] [--physical] [scenario options]
 #include "cli_render.hpp"
 
@@ -24,7 +24,7 @@ namespace hs::cli {
 
 FigureOptions::FigureOptions()
     : views(QStringLiteral("views"),
-            QStringLiteral("What to draw: a comma-separated list of servo, v, y, p1, p2, friction (F_f and F_d)."),
+            QStringLiteral("What to draw: a comma-separated list of servo, v, y, p1, p2, friction (F_f and F_d against time), fv (F_f against v) and phase (v against y)."),
             QStringLiteral("LIST")),
       title(QStringLiteral("title"), QStringLiteral("Title over the page (default: the scenario's name)."),
             QStringLiteral("TEXT")),

@@ -6,7 +6,7 @@
 // Every file is written atomically; one line per figure is printed.
 //
 //   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--dpi N]
-//                          [--views servo,v,y,p1,p2,friction] [--physical]
+//                          [--views servo,v,y,p1,p2,friction,fv,phase] [--physical]
 // With --views (or --physical) each figure is a slide (render/slide.hpp): the chosen views, the
 // preset's name as title and its parameters as caption, the servo at the end of the window.
 #include "cli_render.hpp"

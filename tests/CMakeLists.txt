@@ -46,7 +46,8 @@ add_dependencies(tst_cli_physical hydroservo-cli)
 hs_add_test(tst_cli_study SOURCES tst_cli_study.cpp LIBS hs_model Qt6::Gui)
 add_dependencies(tst_cli_study hydroservo-cli)
 hs_add_test(tst_render SOURCES tst_render.cpp LIBS hs_render Qt6::Gui)
-hs_add_test(tst_slides SOURCES tst_slides.cpp LIBS hs_render Qt6::Gui)
+hs_add_test(tst_slides SOURCES tst_slides.cpp image_support.hpp LIBS hs_render Qt6::Gui)
+hs_add_test(tst_slides_xy SOURCES tst_slides_xy.cpp image_support.hpp LIBS hs_render Qt6::Gui)
 
 # --- installation: the installed programs, run from elsewhere, find their presets ---
 add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh

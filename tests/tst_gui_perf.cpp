@@ -80,6 +80,7 @@ void TestGuiPerf::redrawRate_data()
     QTest::newRow("window 50000 (320k samples per plot), 1x") << 50000.0 << 1.0;
     QTest::newRow("window 100, max speed") << 100.0 << 0.0;
     QTest::newRow("window 5000 (32k samples per plot), max speed") << 5000.0 << 0.0;
+    QTest::newRow("window 50000 (320k samples per plot), max speed") << 50000.0 << 0.0;
 }
 
 void TestGuiPerf::redrawRate()

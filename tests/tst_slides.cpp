@@ -8,6 +8,7 @@
 // count ffprobe confirms (skipped only when ffmpeg is not installed).
 #include "render/animation.hpp"
 #include "render/figurestyle.hpp"
+#include "image_support.hpp"
 #include "render/slide.hpp"
 #include "servo/servomaps.hpp"
 #include "simulator.hpp"
@@ -72,18 +73,7 @@ int countColour(const QImage& image, const QRect& rect, QColor colour)
     return n;
 }
 
-// Pixels within a small distance of this colour inside rect (antialiased curves).
-int countNear(const QImage& image, const QRect& rect, QColor colour)
-{
-    int n = 0;
-    const QRect r = rect & image.rect();
-    for (int y = r.top(); y <= r.bottom(); ++y)
-        for (int x = r.left(); x <= r.right(); ++x) {
-            const QColor c(image.pixel(x, y));
-            n += std::abs(c.red() - colour.red()) + std::abs(c.green() - colour.green()) + std::abs(c.blue() - colour.blue()) < 60;
-        }
-    return n;
-}
+using hstest::countNear;
 
 // The servo's supply pressure colour (its supply lines and the spool's outer chambers).
 QColor supplyColour()

@@ -20,6 +20,8 @@
 #include <QStandardItemModel>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
 namespace hsui {
 
 namespace {
@@ -42,6 +44,10 @@ QString viewLabel(const std::string& name)
         return QObject::tr("Animated servo");
     if (name == "friction")
         return QObject::tr("Friction (F_f, F_d against f_s)");
+    if (name == "fv")
+        return QObject::tr("F_f against v (with the law)");
+    if (name == "phase")
+        return QObject::tr("Phase portrait (v against y)");
     return QString::fromStdString(name);
 }
 
@@ -67,7 +73,8 @@ SlideDialog::SlideDialog(Kind kind, const DisplayUnits& units, QWidget* parent)
     for (std::size_t i = 0; i < slideViewNames.size(); ++i) {
         auto* box = new QCheckBox(viewLabel(slideViewNames[i]), views);
         const std::string& name = slideViewNames[i];
-        box->setChecked(name == "servo" ? kind == Kind::Animation : name != "friction");
+        box->setChecked(name == "servo" ? kind == Kind::Animation
+                                        : std::find(defaultPanelKeys.begin(), defaultPanelKeys.end(), name) != defaultPanelKeys.end());
         viewGrid->addWidget(box, static_cast<int>(i) / 3, static_cast<int>(i) % 3);
         m_views.push_back(box);
         connect(box, &QCheckBox::toggled, this, &SlideDialog::updateEnabled);
@@ -205,7 +212,7 @@ SlideChoice SlideDialog::choice() const
     if (const std::optional<SlideViews> v = parseViews(names.join(QLatin1Char(',')), error))
         c.views = *v;
     else
-        c.views = {false, {}};
+        c.views = {false, {}, {}};
     c.range.kind = m_window->isChecked() ? RangeKind::Window : m_cycles->isChecked() ? RangeKind::LastCycles : RangeKind::Between;
     c.range.cycles = m_cycleCount->value();
     c.range.from = m_from->value() / m_units.timeFactor();

@@ -1,6 +1,6 @@
 // The options of a slide-ready export (render/slide.hpp, render/animation.hpp), one dialog for both
 // File > Export figure... and File > Export animation...: the title, the caption (prefilled with
-// the parameters that differ from the preset), the views (servo, v, y, p1, p2, friction), the
+// the parameters that differ from the preset), the views (servo, v, y, p1, p2, friction, fv, phase), the
 // range (the window shown, the last N input cycles, or from t0 to t1 in the units on show), the
 // size in pixels or in cm at a DPI, and the format: PNG, SVG or PDF for a figure; a PNG sequence,
 // MP4 or GIF, the frame rate and the speed for an animation (MP4 and GIF offered only when ffmpeg

@@ -7,6 +7,7 @@ add_library(hs_render STATIC
   figurerenderer.cpp figurerenderer.hpp
   figurewindow.cpp figurewindow.hpp
   slide.cpp slide.hpp
+  xyfigure.cpp xyfigure.hpp
   animation.cpp animation.hpp
   # The animated servo's scene and picture, headless too (slides, animation frames).
   ../servo/servomaps.cpp ../servo/servomaps.hpp

@@ -349,7 +349,7 @@ std::optional<int> animationFrames(const AnimationRequest& request, std::string&
                 ": raise the speed or shorten the range";
         return std::nullopt;
     }
-    if (request.slide.servo == false && request.slide.figure.panels.empty()) {
+    if (request.slide.servo == false && request.slide.figure.panels.empty() && request.slide.xy.empty()) {
         error = "no view: choose the servo or at least one plot";
         return std::nullopt;
     }

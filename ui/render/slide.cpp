@@ -49,6 +49,15 @@ double fontScale(double scale)
 
 constexpr int kCaptionLines = 4;
 
+// "servo, v, y, p1, p2, friction, fv, phase"
+std::string viewList()
+{
+    std::string list;
+    for (const std::string& name : slideViewNames)
+        list += (list.empty() ? "" : ", ") + name;
+    return list;
+}
+
 } // namespace
 
 std::optional<SlideViews> parseViews(const QString& textList, std::string& error)
@@ -61,13 +70,13 @@ std::optional<SlideViews> parseViews(const QString& textList, std::string& error
         const std::string name = raw.trimmed().toStdString();
         const auto it = std::find(slideViewNames.begin(), slideViewNames.end(), name);
         if (it == slideViewNames.end()) {
-            error = "unknown view '" + name + "': expected a comma-separated list of servo, v, y, p1, p2, friction";
+            error = "unknown view '" + name + "': expected a comma-separated list of " + viewList();
             return std::nullopt;
         }
         chosen[static_cast<std::size_t>(it - slideViewNames.begin())] = true;
     }
     if (std::none_of(chosen.begin(), chosen.end(), [](bool c) { return c; })) {
-        error = "no view: expected a comma-separated list of servo, v, y, p1, p2, friction";
+        error = "no view: expected a comma-separated list of " + viewList();
         return std::nullopt;
     }
     views.servo = chosen[0];
@@ -77,6 +86,8 @@ std::optional<SlideViews> parseViews(const QString& textList, std::string& error
         if (slideViewNames[i] == "friction") {
             views.panels.push_back("friction");
             views.panels.push_back("driving_force");
+        } else if (std::find(xyViewKeys.begin(), xyViewKeys.end(), slideViewNames[i]) != xyViewKeys.end()) {
+            views.xy.push_back(slideViewNames[i]);
         } else {
             views.panels.push_back(slideViewNames[i]);
         }
@@ -92,6 +103,8 @@ QString viewsText(const SlideViews& views)
     for (const std::string& key : views.panels)
         if (key != "driving_force")
             names << text(key);
+    for (const std::string& key : views.xy)
+        names << text(key);
     return names.join(QLatin1Char(','));
 }
 
@@ -180,6 +193,7 @@ void setViews(Slide& slide, const SlideViews& views)
 {
     slide.servo = views.servo;
     slide.figure.panels = views.panels;
+    slide.xy = views.xy;
     const hs::Parameters& p = slide.parameters;
     slide.figure.stictionLine.reset();
     if (p.seal_friction == 0 && p.friction_model != hs::FrictionModel::LuGre)
@@ -208,7 +222,7 @@ SlideLayout layoutSlide(const Slide& slide, QSize size)
         bottom = L.caption.top() - 4 * L.scale;
     }
     const QRectF body(0, top, w, std::max(1.0, bottom - top));
-    const bool plots = !slide.figure.panels.empty();
+    const bool plots = !slide.figure.panels.empty() || !slide.xy.empty();
     if (slide.servo) {
         // The servo in its canvas's proportions, at most 45 % of the width beside plots.
         const double aspect = servo::canvasSize.width() / servo::canvasSize.height();
@@ -217,10 +231,26 @@ SlideLayout layoutSlide(const Slide& slide, QSize size)
     }
     if (plots) {
         const double left = slide.servo ? L.servo.right() : 0.0;
-        L.plots = QRectF(left, body.top(), w - left, body.height());
-        L.figure = layoutFigure(slide.figure, L.plots.size().toSize());
-        for (QRectF& panel : L.figure.panels)
-            panel.translate(L.plots.topLeft());
+        QRectF column(left, body.top(), w - left, body.height());
+        if (!slide.xy.empty()) {
+            // A row of XY plots under the time panels (the whole column without them), each at
+            // most a little wider than high.
+            const double rowHeight = slide.figure.panels.empty() ? column.height() : std::round(column.height() * 0.42);
+            const double each = column.width() / static_cast<double>(slide.xy.size());
+            const double width = std::min(each, rowHeight * 1.5);
+            for (std::size_t i = 0; i < slide.xy.size(); ++i) {
+                const QRectF frame(column.left() + margin + static_cast<double>(i) * each, column.bottom() - rowHeight,
+                                   width - 2 * margin, rowHeight);
+                L.xy.push_back(layoutXY(slide.xy[i], slide.figure, slide.parameters, frame, fontScale(L.scale)));
+            }
+            column.setBottom(column.bottom() - rowHeight - 6 * L.scale);
+        }
+        if (!slide.figure.panels.empty()) {
+            L.plots = column;
+            L.figure = layoutFigure(slide.figure, L.plots.size().toSize());
+            for (QRectF& panel : L.figure.panels)
+                panel.translate(L.plots.topLeft());
+        }
     }
     return L;
 }
@@ -291,6 +321,8 @@ void paintSlideStatic(QPainter& painter, const Slide& slide, const SlideLayout& 
         paintFigure(painter, plots, L.plots.size().toSize());
         painter.restore();
     }
+    for (const XYLayout& xy : L.xy)
+        paintXY(painter, xy, slide.figure, slide.parameters);
     painter.restore();
 }
 
@@ -310,6 +342,12 @@ void paintSlideInstant(QPainter& painter, const Slide& slide, const SlideLayout&
         painter.setPen(QPen(QColor(20, 20, 20), std::max(1.5, 2.0 * L.scale)));
         for (const QRectF& panel : L.figure.panels)
             painter.drawLine(QPointF(x, panel.top()), QPointF(x, panel.bottom()));
+    }
+    // The instant on the XY plots: an animation's frame, or the servo's instant on a figure.
+    if ((slide.cursor || slide.servo) && !L.xy.empty() && !slide.servoRun.empty()) {
+        const hs::Sample s = sampleAt(slide.servoRun, t);
+        for (const XYLayout& xy : L.xy)
+            paintXYInstant(painter, xy, s, slide.figure.units);
     }
     painter.restore();
 }

@@ -2,20 +2,25 @@
 // CLI's `figures --views ...` and `animate`, and every frame of an animation: a title at the top,
 // the animated servo at the left (when chosen), the chosen time plots at the right (the figure
 // renderer's panels: any of v, y, p1, p2 and the friction view's forces F_f and F_d against
-// +-f_s), and a caption at the bottom (by default the parameters that differ from the preset).
+// +-f_s) with, under them, the friction views' XY plots when chosen (xyfigure.hpp: F_f against v
+// with the law's characteristic, and the phase portrait v against y), and a caption at the bottom
+// (by default the parameters that differ from the preset).
 // No UI hints: nothing of the screen (mouse hints, buttons) is drawn, only what a slide shows.
 //
 //   size     pixels, or centimetres at a DPI (pixelsOf); each side in [minSlideSide, maxSlideSide]
 //   range    the GUI's window, the last N input cycles of the run, or from t0 to t1 (slideRange)
-//   views    "servo,v,y,p1,p2,friction" (parseViews); friction = the two panels F_f and F_d
+//   views    "servo,v,y,p1,p2,friction,fv,phase" (parseViews); friction = the two time panels F_f
+//            and F_d, fv = F_f against v, phase = v against y
 //   formats  PNG (ARGB image), SVG (vectors, text as text), PDF (vectors, page of the size at the DPI)
 //
 // An animation frame is the static part (title, caption, plots over the range) painted once and
-// the instant (the servo at t and a cursor line over the plots) painted over it (animation.hpp).
+// the instant (the servo at t, a cursor line over the plots and the point of t on the XY plots)
+// painted over it (animation.hpp).
 #pragma once
 
 #include "render/figurerenderer.hpp"
 #include "render/figurewindow.hpp"
+#include "render/xyfigure.hpp"
 
 #include "parameters.hpp"
 #include "signals.hpp"
@@ -39,17 +44,19 @@ inline constexpr int maxSlideSide = 8000;
 inline constexpr double minSlideDpi = 10;
 inline constexpr double maxSlideDpi = 2400;
 
-// What a slide shows: the animated servo or not, and the time panels top to bottom.
+// What a slide shows: the animated servo or not, the time panels top to bottom, and the XY plots
+// left to right (xyViewKeys: "fv", "phase").
 struct SlideViews {
     bool servo = false;
     std::vector<std::string> panels = defaultPanelKeys;
-    bool empty() const { return !servo && panels.empty(); }
+    std::vector<std::string> xy;
+    bool empty() const { return !servo && panels.empty() && xy.empty(); }
     bool operator==(const SlideViews&) const = default;
 };
-// The view names, in the order of a list: servo, v, y, p1, p2, friction.
-inline const std::vector<std::string> slideViewNames = {"servo", "v", "y", "p1", "p2", "friction"};
-// "servo,v,friction" -> views (panels in the canonical order); an error naming the bad name and
-// the valid ones, or "no view" for an empty list.
+// The view names, in the order of a list: servo, v, y, p1, p2, friction, fv, phase.
+inline const std::vector<std::string> slideViewNames = {"servo", "v", "y", "p1", "p2", "friction", "fv", "phase"};
+// "servo,v,friction,fv" -> views (panels and XY plots in the canonical order); an error naming the
+// bad name and the valid ones, or "no view" for an empty list.
 std::optional<SlideViews> parseViews(const QString& text, std::string& error);
 QString viewsText(const SlideViews& views);
 
@@ -86,9 +93,10 @@ struct Slide {
     std::span<const hs::Sample> servoRun; // the samples the servo's instant is read from
     double servoTime = 0;                // the instant the servo and the cursor line show
     bool cursor = false;                 // draw the cursor line at servoTime over the plots
+    std::vector<std::string> xy;         // the XY plots, left to right (xyViewKeys)
 };
 
-// Give a slide its views: the servo, the panels, and the +-f_s lines of the driving-force panel
+// Give a slide its views: the servo, the panels, the XY plots, and the +-f_s lines of the driving-force panel
 // where f_s is a constant of slide.parameters (no seal friction, not LuGre). Set the parameters first.
 void setViews(Slide& slide, const SlideViews& views);
 
@@ -97,6 +105,7 @@ struct SlideLayout {
     double scale = 1;
     QRectF title, caption, servo, plots;
     FigureLayout figure; // the panels in page coordinates
+    std::vector<XYLayout> xy; // the XY plots, in page coordinates (a row under the time panels)
 };
 SlideLayout layoutSlide(const Slide& slide, QSize size);
 
