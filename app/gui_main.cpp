@@ -265,6 +265,11 @@ int main(int argc, char** argv)
         QElapsedTimer waited;
         std::function<void()> finish;
         finish = [&] {
+            if (!cursor.seekFailed().isEmpty()) {
+                std::fprintf(stderr, "hydroservo: %s; nothing saved\n", qPrintable(cursor.seekFailed()));
+                QCoreApplication::exit(3);
+                return;
+            }
             if (cursor.seekPending() || session.state() == hsui::LessonSession::State::Running) {
                 if (!waited.isValid())
                     waited.start();

@@ -76,6 +76,8 @@ hs_add_test(tst_timeline SOURCES tst_timeline.cpp gui_support.hpp LIBS hs_ui Qt6
 target_compile_definitions(tst_timeline PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")
 add_dependencies(tst_timeline hydroservo)
 hs_add_test(tst_timeline_strip SOURCES tst_timeline_strip.cpp gui_support.hpp LIBS hs_ui Qt6::Widgets)
+target_compile_definitions(tst_timeline_strip PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")
+add_dependencies(tst_timeline_strip hydroservo)
 hs_add_test(tst_gui_measured SOURCES tst_gui_measured.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_gui_slides SOURCES tst_gui_slides.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_gui_fit SOURCES tst_gui_fit.cpp gui_support.hpp model_support.hpp LIBS hs_ui Qt6::Widgets)

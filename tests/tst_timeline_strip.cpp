@@ -13,6 +13,11 @@
 #include "timeline/timelinewidget.hpp"
 
 #include <QApplication>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QProcess>
+#include <QProcessEnvironment>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include <algorithm>
@@ -44,6 +49,7 @@ private slots:
     void stripShowsTheShareOfEachStateInEachColumn();
     void eventRowShowsTheLatestEventOfEachColumn();
     void marksThinnedToOnePerColumnAndKind();
+    void seekOnAFamilyPreset();
     void cleanupTestCase();
 
 private:
@@ -177,6 +183,40 @@ void TestTimelineStrip::marksThinnedToOnePerColumnAndKind()
     }
     // Without columns, every event is a mark.
     QCOMPARE(timeline.markersIn(t0, t1).size(), events.size());
+}
+
+// A scripted seek on a family preset (fig13: four members over 150 T_c): within the family it
+// arrives and the live run stops at the family's end (the model thread stops there, so the
+// timeline spans the family); past it, it is refused at once, saying where the family ends.
+void TestTimelineStrip::seekOnAFamilyPreset()
+{
+    QTemporaryDir dir;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert(QStringLiteral("HOME"), dir.path()); // no saved settings
+    env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+    const auto runGui = [&](const QString& seek, const QString& shot, QString& err) {
+        QProcess gui;
+        gui.setProcessEnvironment(env);
+        gui.start(QStringLiteral(HS_GUI_PATH), {QStringLiteral("--preset"), QStringLiteral("fig13"), QStringLiteral("--seek"), seek,
+                                                 QStringLiteral("--screenshot"), shot});
+        if (!gui.waitForFinished(90000))
+            return -1;
+        err = QString::fromUtf8(gui.readAllStandardError());
+        return gui.exitStatus() == QProcess::NormalExit ? gui.exitCode() : -2;
+    };
+    QString err;
+    const QString inside = dir.filePath(QStringLiteral("inside.png"));
+    QCOMPARE(runGui(QStringLiteral("40"), inside, err), 0);
+    QVERIFY2(!QImage(inside).isNull(), qPrintable(err));
+
+    QElapsedTimer clock;
+    clock.start();
+    const QString past = dir.filePath(QStringLiteral("past.png"));
+    QCOMPARE(runGui(QStringLiteral("5000"), past, err), 3);
+    QVERIFY2(err.contains(QStringLiteral("the live run stops where the family ends, at t = 150")), qPrintable(err));
+    QVERIFY(!QFile::exists(past));
+    // Refused when the run reaches the family's end, not after the minute a seek may wait.
+    QVERIFY2(clock.elapsed() < 40000, qPrintable(QStringLiteral("%1 ms").arg(clock.elapsed())));
 }
 
 void TestTimelineStrip::cleanupTestCase()

@@ -341,6 +341,10 @@ void MainWindow::onFrame()
         history.back().t >= m_family->duration()) {
         m_controller->setRunning(false);
         statusBar()->showMessage(tr("The live run reached the end of the family and was paused."), 8000);
+        // A scripted seek past the family's end cannot arrive: say so now, not after a wait.
+        m_timeCursor->abandonPendingSeek(
+            tr("the live run stops where the family ends, at t = %1 %2 (seek within it, or clear the family)")
+                .arg(formatDisplay(m_family->duration() * m_units->timeFactor()), m_units->timeUnit()));
     }
     m_measured->update();
     m_plots->refresh(m_controller->history());

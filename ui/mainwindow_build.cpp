@@ -34,6 +34,8 @@
 #include "timeline/timelinewidget.hpp"
 
 #include <QAction>
+
+#include <limits>
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
@@ -258,8 +260,16 @@ void MainWindow::buildStudyMenu()
     // last periods, or the whole run. Run draws the current parameters over it.
     connect(m_study, &StudyPanel::familyShown, this, [this] {
         m_clearFamily->setEnabled(true);
+        // A scripted seek (--seek) waiting meanwhile goes on from t = 0 with the family on show.
+        const bool seeking = m_timeCursor->seekPending();
         m_controller->setRunning(false);
         m_controller->reset();
+        // The model thread itself stops at the family's end (the frame's check alone let a run at
+        // max speed overshoot by a batch).
+        if (m_family->duration() > 0)
+            m_controller->setStopTime(m_family->duration());
+        if (seeking)
+            m_controller->setRunning(true);
     });
     connect(m_study, &StudyPanel::familyWindowWanted, this, [this](double length) {
         if (length > 0)
@@ -270,6 +280,7 @@ void MainWindow::buildStudyMenu()
     m_study->setLiveSource([this](TimeWindow window) { return samplesBetween(m_controller->history(), window); });
     connect(m_study, &StudyPanel::familyCleared, this, [this] {
         m_clearFamily->setEnabled(false);
+        m_controller->setStopTime(std::numeric_limits<double>::infinity());
         onFrame();
     });
     connect(m_study, &StudyPanel::exported, this, [this](const ExportResult& result) {

@@ -247,8 +247,18 @@ std::optional<std::pair<double, double>> TimeCursor::markedRange() const
     return std::pair{std::min(*m_marks[0], *m_marks[1]), std::max(*m_marks[0], *m_marks[1])};
 }
 
+void TimeCursor::abandonPendingSeek(const QString& why)
+{
+    if (m_pending == Pending::None)
+        return;
+    m_seekFailed = tr("seek to %1 not possible: %2").arg(pendingText(), why);
+    m_pending = Pending::None;
+    emit message(m_seekFailed);
+}
+
 void TimeCursor::seekWhenReached(double t)
 {
+    m_seekFailed.clear();
     m_pending = Pending::Time;
     m_pendingTime = t;
     onFrame();
@@ -256,6 +266,7 @@ void TimeCursor::seekWhenReached(double t)
 
 void TimeCursor::seekEventWhenReached(hs::EventKind kind, std::size_t n)
 {
+    m_seekFailed.clear();
     m_pending = Pending::Event;
     m_pendingKind = kind;
     m_pendingN = n;

@@ -67,6 +67,10 @@ public:
     bool seekPending() const { return m_pending != Pending::None; }
     // Forget a scripted seek not yet arrived (a lesson step left before its run ended).
     void cancelPendingSeek() { m_pending = Pending::None; }
+    // Give a scripted seek up because the run cannot get there (it paused at the end of a family
+    // before the target): seekFailed() says why, and seekPending() is false.
+    void abandonPendingSeek(const QString& why);
+    QString seekFailed() const { return m_seekFailed; }
     QString pendingText() const;
 
     // The status text of an event: "breakaway 3 at t = 12.5 T_c (stuck -> slipping forward)".
@@ -108,6 +112,7 @@ private:
     QElapsedTimer m_wall;
     enum class Pending { None, Time, Event };
     Pending m_pending = Pending::None;
+    QString m_seekFailed;
     double m_pendingTime = 0;
     hs::EventKind m_pendingKind = hs::EventKind::Stick;
     std::size_t m_pendingN = 0;
