@@ -19,7 +19,7 @@ add_library(hs_model STATIC
   study.cpp study.hpp
   study_io.cpp study_io.hpp
   measurement.cpp measurement.hpp
-  fit.cpp fit.hpp
+  fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Boost (Odeint, Math), Eigen and NLopt are used inside model/ only: no public header includes them.

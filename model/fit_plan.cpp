@@ -1,0 +1,237 @@
+// The plan of a fit (see fit_plan.hpp).
+#include "fit_plan.hpp"
+
+#include "parameters.hpp"
+#include "study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hs::fit_detail {
+
+namespace {
+
+std::string joinChoices(const ParamSpec& spec)
+{
+    std::string s;
+    for (std::string_view c : spec.choices)
+        s += (s.empty() ? "" : "|") + std::string(c);
+    return s;
+}
+
+double medianSpacing(const std::vector<double>& t)
+{
+    std::vector<double> d;
+    d.reserve(t.size());
+    for (std::size_t i = 1; i < t.size(); ++i)
+        d.push_back(t[i] - t[i - 1]);
+    if (d.empty())
+        return 0;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+}
+
+} // namespace
+
+std::string boundsText(FitBounds b)
+{
+    return formatNumber(b.lo) + ":" + formatNumber(b.hi);
+}
+
+Plan makePlan(const FitProblem& problem)
+{
+    Plan plan;
+    auto fail = [&](std::string message) {
+        plan.error = std::move(message);
+        return plan;
+    };
+    const Measurement& m = problem.measurement;
+    const FitOptions& o = problem.options;
+    const Parameters& start = problem.start.parameters;
+
+    // The keys: known, numeric, each once, not too many.
+    if (problem.keys.empty())
+        return fail("no parameters to fit: name at least one numeric key of the parameter table (see --list-params), "
+                    "e.g. coulomb,stiction,viscous");
+    if (problem.keys.size() > static_cast<std::size_t>(kMaxFitParameters))
+        return fail(std::to_string(problem.keys.size()) + " parameters to fit: at most " +
+                    std::to_string(kMaxFitParameters) + " at a time");
+    std::vector<const ParamSpec*> specs;
+    for (const std::string& key : problem.keys) {
+        const ParamSpec* spec = findParameter(key);
+        if (!spec)
+            return fail("unknown parameter '" + key + "' to fit (see --list-params for the keys)");
+        if (spec->isChoice())
+            return fail("'" + key + "' is a choice (" + joinChoices(*spec) +
+                        "), not a number: it cannot be fitted (set it with --set " + key + "=...)");
+        if (std::find(specs.begin(), specs.end(), spec) != specs.end())
+            return fail("parameter '" + key + "' named twice in the keys to fit");
+        specs.push_back(spec);
+    }
+    if (const auto problems = validate(start); !problems.empty())
+        return fail("the start scenario is invalid: " + problems.front());
+
+    // The bounds: for fitted keys, inside the table's range, LO < HI.
+    std::vector<FitBounds> bounds;
+    for (const ParamSpec* spec : specs)
+        bounds.push_back({spec->minimum, spec->maximum});
+    for (const auto& entry : problem.bounds) {
+        // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
+        const std::string& key = entry.first;
+        const FitBounds& b = entry.second;
+        const auto it = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec* s) { return s->key == key; });
+        if (it == specs.end())
+            return fail("bounds given for '" + key + "', which is not among the parameters to fit (add it to them, or "
+                        "drop its bounds)");
+        const ParamSpec& spec = **it;
+        if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo < b.hi))
+            return fail("bounds of " + key + " " + boundsText(b) + ": need finite LO < HI");
+        if (b.lo < spec.minimum || b.hi > spec.maximum)
+            return fail("bounds of " + key + " " + boundsText(b) + ": must lie inside the table's range " +
+                        rangeText(spec));
+        bounds[static_cast<std::size_t>(it - specs.begin())] = b;
+    }
+
+    // Coulomb and stiction: stiction >= coulomb by construction (fit.hpp).
+    const ParamSpec& coulombSpec = specOf(&Parameters::coulomb);
+    const ParamSpec& stictionSpec = specOf(&Parameters::stiction);
+    const auto indexOf = [&](const ParamSpec& s) -> std::ptrdiff_t {
+        const auto it = std::find(specs.begin(), specs.end(), &s);
+        return it == specs.end() ? -1 : it - specs.begin();
+    };
+    const std::ptrdiff_t ic = indexOf(coulombSpec), is = indexOf(stictionSpec);
+    if (ic >= 0 && is >= 0) {
+        const FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
+        const FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        if (bc.hi > bs.hi)
+            return fail("bounds of coulomb " + boundsText(bc) + " reach above those of stiction " + boundsText(bs) +
+                        ": stiction >= coulomb needs coulomb's HI <= stiction's HI");
+    } else if (ic >= 0) {
+        FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
+        bc.hi = std::min(bc.hi, start.stiction);
+        if (!(bc.lo < bc.hi))
+            return fail("bounds of coulomb: with stiction fixed at " + formatNumber(start.stiction) +
+                        " (stiction >= coulomb) no room is left above LO " + formatNumber(bc.lo) +
+                        "; fit stiction too, or lower coulomb's LO");
+    } else if (is >= 0) {
+        FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        bs.lo = std::max(bs.lo, start.coulomb);
+        if (!(bs.lo < bs.hi))
+            return fail("bounds of stiction: with coulomb fixed at " + formatNumber(start.coulomb) +
+                        " (stiction >= coulomb) no room is left below HI " + formatNumber(bs.hi) +
+                        "; fit coulomb too, or raise stiction's HI");
+    }
+
+    // The coordinates and the start point.
+    for (std::size_t j = 0; j < specs.size(); ++j) {
+        Coordinate c;
+        c.spec = specs[j];
+        c.shown = bounds[j];
+        c.initial = getValue(start, *specs[j]);
+        c.excess = static_cast<std::ptrdiff_t>(j) == is && ic >= 0;
+        double u = c.initial;
+        if (c.excess) {
+            c.lo = 0;
+            c.hi = bounds[j].hi - bounds[static_cast<std::size_t>(ic)].lo;
+            u = c.initial - start.coulomb;
+        } else {
+            c.lo = bounds[j].lo;
+            c.hi = bounds[j].hi;
+            c.logScale = c.lo > 0 && c.hi / c.lo >= kLogSpan;
+        }
+        if (c.initial < c.shown.lo || c.initial > c.shown.hi)
+            plan.warnings.push_back("the start " + std::string(c.spec->key) + " = " + formatNumber(c.initial) +
+                                    " lies outside its bounds " + boundsText(c.shown) + ": started at the nearest bound");
+        c.x0 = c.toX(std::clamp(u, c.lo, c.hi));
+        plan.coords.push_back(c);
+    }
+
+    // The signals and their weights.
+    if (m.size() < 2)
+        return fail("the measurement has " + std::to_string(m.size()) + " rows: a fit needs at least two times");
+    int matched = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const auto signal = static_cast<Measured>(k);
+        const std::string name(measuredKey(signal));
+        const std::optional<double>& w = problem.weights[k];
+        if (w && (!std::isfinite(*w) || *w < 0))
+            return fail("weight of " + name + " " + formatNumber(*w) + ": must be a finite number >= 0 (0: not matched)");
+        if (w && *w > 0 && !m.has(signal))
+            return fail("weight given for " + name + ", which the measurement " + m.source +
+                        " does not have (its signals are the columns y, v, p1, p2 it holds)");
+        if (!m.has(signal) || (w && *w == 0))
+            continue;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (double value : m.of(signal))
+            if (std::isfinite(value)) {
+                lo = std::min(lo, value);
+                hi = std::max(hi, value);
+            }
+        if (!(hi >= lo))
+            return fail("signal " + name + " of the measurement has no values: give it weight 0");
+        if (w)
+            plan.weights[k] = *w;
+        else if (hi > lo)
+            plan.weights[k] = 1.0 / (hi - lo);
+        else
+            return fail("signal " + name + " of the measurement is constant (range 0): give it an explicit weight, or 0");
+        ++matched;
+    }
+    if (matched == 0)
+        return fail("no signals to match: the measurement must hold at least one of y, v, p1, p2 with a weight > 0");
+
+    // The options.
+    if (o.maxEvaluations < 1 || o.maxEvaluations > kMaxFitEvaluations)
+        return fail("maximum evaluations " + std::to_string(o.maxEvaluations) + ": must be in [1, " +
+                    std::to_string(kMaxFitEvaluations) + "]");
+    if (!(o.maxSeconds > 0) || !std::isfinite(o.maxSeconds))
+        return fail("maximum time " + formatNumber(o.maxSeconds) + " s: must be a finite number > 0");
+    if (!(o.globalShare >= 0 && o.globalShare <= 1))
+        return fail("global share " + formatNumber(o.globalShare) + ": must be in [0, 1]");
+    if (!(o.xTolerance > 0 && o.xTolerance < 0.1) || !(o.costTolerance >= 0 && o.costTolerance < 1))
+        return fail("tolerances: the x tolerance must be in (0, 0.1) and the cost tolerance in [0, 1)");
+    if (!(o.jacobianStep > 0 && o.jacobianStep <= 0.1))
+        return fail("Jacobian step " + formatNumber(o.jacobianStep) + ": must be in (0, 0.1]");
+
+    // The runs: from t = 0 to the measurement's end, sampled at least as finely as it.
+    plan.base = problem.start;
+    plan.base.family = {};
+    if (!(m.t.back() > 0))
+        return fail("the measurement ends at t = " + formatNumber(m.t.back()) +
+                    ": the runs start at t = 0, so its times must reach past 0");
+    plan.base.duration = m.t.back();
+    plan.base.cycles = 0;
+    const double spacing = medianSpacing(m.t);
+    plan.base.outputStep = std::min(problem.start.effectiveOutputStep(), spacing > 0 ? spacing : kMaxOutputStep);
+    if (std::string e = checkRunLength(plan.base); !e.empty())
+        return fail("the runs over the measurement's span: " + e);
+    return plan;
+}
+
+// Apply x (the search's coordinates) to a parameter set.
+Parameters parametersAt(const Plan& plan, std::span<const double> x)
+{
+    Parameters p = plan.base.parameters;
+    for (std::size_t j = 0; j < plan.coords.size(); ++j)
+        if (!plan.coords[j].excess)
+            setValue(p, *plan.coords[j].spec, plan.coords[j].toU(x[j]));
+    for (std::size_t j = 0; j < plan.coords.size(); ++j)
+        if (plan.coords[j].excess) {
+            const Coordinate& c = plan.coords[j];
+            p.stiction = std::clamp(p.coulomb + c.toU(x[j]), std::max(c.shown.lo, p.coulomb), c.shown.hi);
+        }
+    return p;
+}
+
+// The parameters' own values at x (stiction, not its excess).
+std::vector<double> valuesAt(const Plan& plan, std::span<const double> x)
+{
+    const Parameters p = parametersAt(plan, x);
+    std::vector<double> v;
+    for (const Coordinate& c : plan.coords)
+        v.push_back(getValue(p, *c.spec));
+    return v;
+}
+
+} // namespace hs::fit_detail
