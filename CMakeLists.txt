@@ -7,6 +7,20 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 include(GNUInstallDirs)
+
+# Compiler cache (Debian's ccache), used when it is installed (docs/testing.md, "The compiler
+# cache"). Absolute paths under the source tree are rewritten relative to it and the working
+# directory is left out of the hash, so every clone and build folder of the same sources (a
+# developer's tree, CI's clean clone, the fresh-machine chroot, a second worktree) shares one
+# cache. The price: a cached object's debug info names the folder that first compiled it.
+option(HYDROSERVO_CCACHE "Compile through ccache when it is installed" ON)
+if(HYDROSERVO_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(HS_CCACHE_PROGRAM ccache)
+  if(HS_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${HS_CCACHE_PROGRAM})
+  endif()
+endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HYDROSERVO_BUILD_GUI "Build the Qt Widgets GUI" ON)
