@@ -17,6 +17,8 @@
 # Environment (defaults in brackets):
 #   HS_FRESH_CACHE   [/var/cache/hydroservo-fresh] pristine chroot tarball, downloaded .debs, lock
 #   HS_FRESH_WORK    [/var/tmp] where the throw-away chroot directory is made
+#   HS_FRESH_CCACHE  [the host's ccache folder, else $HS_FRESH_CACHE/ccache] the compiler cache
+#                    bound into the chroot (shared with the host's builds)
 #   HS_FRESH_TMPFS   [auto] yes/no: the chroot on a tmpfs (auto: when 10 GB of memory are available)
 #   HS_FRESH_MIRROR  [http://deb.debian.org/debian]
 #   HS_FRESH_SECURITY_MIRROR [http://deb.debian.org/debian-security]
@@ -36,6 +38,9 @@ readonly CACHE=${HS_FRESH_CACHE:-/var/cache/hydroservo-fresh}
 readonly WORKBASE=${HS_FRESH_WORK:-/var/tmp}
 readonly RUN_PREFIX=hydroservo-fresh-run.
 readonly CLONE_IN_CHROOT=/root/hydroservo
+# The host's ccache folder (its own setting, or ccache's default), else one in the cache.
+ccache_dir=${HS_FRESH_CCACHE:-$(ccache -k cache_dir 2>/dev/null || true)}
+readonly ccache_dir=${ccache_dir:-${HS_FRESH_CACHE:-/var/cache/hydroservo-fresh}/ccache}
 
 gui_check=1 rebuild=0 keep=0 t_start=$SECONDS
 for arg in "$@"; do
@@ -48,6 +53,18 @@ for arg in "$@"; do
   esac
 done
 
+# The compiler cache's hits and misses so far (direct + preprocessed hits, misses), and since then.
+ccache_counts() {
+  CCACHE_DIR=$ccache_dir ccache --print-stats 2>/dev/null | awk '
+    $1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 } $1 == "cache_miss" { m = $2 }
+    END { print h + 0, m + 0 }' || echo "0 0"
+}
+ccache_delta() {
+  local now; now=$(ccache_counts)
+  set -- $ccache_before $now
+  [ $(( $3 - $1 + $4 - $2 )) -gt 0 ] && printf ' (ccache: %d hits, %d misses)' $(( $3 - $1 )) $(( $4 - $2 ))
+  return 0
+}
 say() { printf '[fresh %s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 die() { printf '\ncheck-fresh-machine: FAILED: %s\n' "$*" >&2; exit 1; }
 
@@ -224,6 +241,13 @@ mount --bind /dev "$root/dev"
 mount --bind /dev/pts "$root/dev/pts"
 mount -t tmpfs -o mode=1777,nosuid,nodev tmpfs "$root/dev/shm"
 mount --bind "$CACHE/apt-archives" "$root/var/cache/apt/archives"
+# The compiler cache: the host's ccache folder is bound on the chroot root's default one
+# (~/.cache/ccache), so the build there reuses what the host's builds compiled and leaves what it
+# compiles for the next check. Only the cache is shared; the chroot itself stays pristine (ccache
+# is one of the packages install-deps.sh installs there). Hits need the same compiler, which a
+# chroot of the same Debian 12 release has; CMakeLists.txt makes the paths relative.
+mkdir -p "$ccache_dir" "$root/root/.cache/ccache"
+mount --bind "$ccache_dir" "$root/root/.cache/ccache"
 # apt downloads as the chroot's _apt user (its uid, not necessarily the host's).
 chroot "$root" chown _apt:root /var/cache/apt/archives/partial
 
@@ -251,6 +275,7 @@ in_chroot() { "${chroot_cmd[@]}" "$@" 9>&-; }
 say "phase README command, as root in $CLONE_IN_CHROOT:"
 printf '    %s\n' "$readme_cmd"
 printf 'set -e\ncd %s\n%s\n' "$CLONE_IN_CHROOT" "$readme_cmd" > "$root/root/readme-test-command.sh"
+ccache_before=$(ccache_counts)
 t=$SECONDS
 # In the background and waited for, so that a signal to this script (CI's timeout, Ctrl+C) runs the
 # clean-up at once instead of after the build; the clean-up kills what runs in the chroot.
@@ -259,7 +284,10 @@ if ! wait $!; then
   die "the README's test command failed in a fresh Debian 12 (minbase) after $((SECONDS - t)) s; if a
 package is missing, add it to tools/install-deps.sh (rerun with --keep to inspect the chroot)"
 fi
-say "phase README command: $((SECONDS - t)) s"
+say "phase README command: $((SECONDS - t)) s$(ccache_delta)"
+# Nothing was skipped that tests/allowed-skips.txt does not allow (the tool of the tested commit).
+"$root$CLONE_IN_CHROOT/tools/check-skips.sh" "$root$CLONE_IN_CHROOT/build" default ||
+  die "the README's test command skipped tests that tests/allowed-skips.txt does not allow (above)"
 
 # --- phase 5: the GUI opens a window on an X display ---------------------------------------------
 if [ "$gui_check" -eq 1 ]; then

@@ -6,8 +6,9 @@
 # To add a package: append it to the group it belongs to, with the reason if it is not obvious.
 set -euo pipefail
 packages=(
-  # Build tools (cmake brings ctest).
-  cmake ninja-build g++ pkg-config
+  # Build tools (cmake brings ctest). ccache: CMake compiles through it when it is there
+  # (CMakeLists.txt), so a rebuild of unchanged sources takes seconds (docs/testing.md).
+  cmake ninja-build g++ pkg-config ccache
   # Qt 6.4. Qt6Charts' CMake package needs Qt6OpenGL (libqt6opengl6-dev), and Qt6Gui's needs OpenGL.
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libgl1-mesa-dev
   # Libraries of the model, the scenario files and the benchmarks.
@@ -19,6 +20,9 @@ packages=(
   # and is named so the platform plugins are there whichever package carries them. A font:
   # without one Qt draws no text (fontconfig only depends on "some font").
   qt6-qpa-plugins fonts-dejavu-core
+  # The MP4 and GIF animations (hydroservo-cli animate, the GUI's animation export) are encoded
+  # by ffmpeg; without it those exports fail with a message, and their tests would skip.
+  ffmpeg
   # Tests: tst_csv compiles a German locale with localedef, which needs the locale sources.
   locales
 )
