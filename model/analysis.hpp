@@ -1,4 +1,4 @@
-// Analysis of a recorded run over a chosen window (MODEL.md section 6): the fundamental of
+// Analysis of a recorded run over a chosen window (docs/model.md section 9): the fundamental of
 // v, y, p1, p2 against the input sine, a1 = (2/T) int x sin(w t) dt, b1 = (2/T) int x cos(w t) dt,
 // amplitude sqrt(a1^2 + b1^2), phase atan2(b1, a1) (negative = lag); extreme pressures; the stuck
 // time fraction, stick phases and breakaways; cavitation time; end-stop contacts; and the steady

@@ -1,4 +1,4 @@
-// The friction law, in one place (MODEL.md sections 3 and 7): the force of each branch, the
+// The friction law, in one place (docs/model.md sections 3 and 7): the force of each branch, the
 // stiction threshold and the breakaway event function, the motion that a force starts from rest,
 // the slope of the sliding force (for the linearised model) and the static characteristic F_f(v)
 // that the friction views draw.
@@ -24,7 +24,7 @@
 // so that a law whose threshold moves with the pressures or whose sliding force depends on |v|
 // changes this file and its parameters only: the mode table of servo_model.hpp, the Simulator,
 // the linearisation and the views call these functions and nothing else. With c = 0 and
-// friction_model = coulomb every value is the one of MODEL.md section 3, bit for bit (the seal
+// friction_model = coulomb every value is the one of docs/model.md section 3, bit for bit (the seal
 // and Stribeck terms are skipped, not added as zeros).
 #pragma once
 

@@ -222,7 +222,7 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     }
     if (!problems.empty())
         return problems;
-    // Cross-parameter constraints (MODEL.md 3 and 4).
+    // Cross-parameter constraints (docs/model.md section 5.1: (3.5), section 7.3, (4.4)).
     if (p.stiction < p.coulomb)
         problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
                            shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");

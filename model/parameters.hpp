@@ -1,6 +1,6 @@
 // The one table of model parameters.
 //
-// Every parameter of the nondimensional model (MODEL.md sections 1-5) is declared once, in one
+// Every parameter of the nondimensional model (docs/model.md sections 1-5) is declared once, in one
 // row of the X-macro list HS_PARAMETERS (as MuJoCo's mjxmacro.h lists its fields): key, symbol,
 // default, range, slider scale, group, description, the physical dimension used for the unit
 // switch, and the member of Parameters it binds to. The struct's members and defaults and the
@@ -23,7 +23,7 @@ namespace hs {
     X(Sine, "sine")       \
     X(Step, "step")
 
-// The friction laws of MODEL.md sections 3 and 7 (the law itself: friction.hpp).
+// The friction laws of docs/model.md sections 3 and 7 (the law itself: friction.hpp).
 #define HS_FRICTION_MODELS(X) \
     X(Coulomb, "coulomb")     \
     X(Stribeck, "stribeck")   \
@@ -33,10 +33,10 @@ namespace hs {
 enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
 enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
 
-// Every model parameter, nondimensional as in MODEL.md, declared once, in display order. The
-// struct Parameters (with its defaults) and the table parameterTable() are both generated from
-// this list, so a default cannot be written twice. Defaults: the stick-slip regime at the end of
-// MODEL.md (sine, A = 1, w = 0.2, M = 0.5, f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
+// Every model parameter, nondimensional as in docs/model.md (section 5.1), declared once, in
+// display order. The struct Parameters (with its defaults) and the table parameterTable() are both
+// generated from this list, so a default cannot be written twice. Defaults: the stick-slip regime
+// of docs/model.md section 6.7 (sine, A = 1, w = 0.2, M = 0.5, f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
 //
 //   NUMBER(member, symbol, group, default, min, max, slider, dimension, description)
 //   CHOICE(member, enum type, choices list, symbol, group, default enumerator, description)

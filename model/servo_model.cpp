@@ -1,4 +1,4 @@
-// The equations of MODEL.md sections 2-4 (listed in servo_model.hpp), one smooth right-hand side
+// The equations of docs/model.md sections 2-4 (listed in servo_model.hpp), one smooth right-hand side
 // per mode, the mode table, and the rule that decides which mode a state is in.
 #include "servo_model.hpp"
 

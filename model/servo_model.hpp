@@ -1,4 +1,4 @@
-// The equations of the servovalve, the double-acting cylinder and the load (MODEL.md section 2-4),
+// The equations of the servovalve, the double-acting cylinder and the load (docs/model.md sections 2-4),
 // nondimensional, state x = (p1, p2, y, v).
 //
 //   spool      z = clamp(u, -1, 1)
@@ -154,8 +154,8 @@ public:
     // kDrainedPressure, the rest of the state as it is. A drained chamber is held while it is <= 0.
     double refillRate(StateIndex chamber, const Mode& mode, double t, const StateVector& x) const;
 
-    // The mode a state starts in (MODEL.md 3, 4): decided from the velocity, then from the force
-    // against stiction and the stops, then from the sign of the raw pressure derivative.
+    // The mode a state starts in (docs/model.md section 8.3): decided from the velocity, then from
+    // the force against stiction and the stops, then from the sign of the raw pressure derivative.
     Mode decideMode(double t, const StateVector& x) const;
 
     // Small-signal frequency of the trapped oil column at position y with mass M:

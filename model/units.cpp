@@ -1,4 +1,4 @@
-// Physical units <-> the nondimensional groups of MODEL.md section 5 (see units.hpp for the
+// Physical units <-> the nondimensional groups of docs/model.md section 5 (see units.hpp for the
 // formulas). Scales are SI; factor() turns a nondimensional value into the display unit of its
 // dimension (mm, bar, N, kg, rad/s, (l/min)/bar, mm/s, l/min, s).
 #include "units.hpp"

@@ -1,4 +1,4 @@
-// Physical units <-> the nondimensional groups of MODEL.md section 5.
+// Physical units <-> the nondimensional groups of docs/model.md section 5.
 //
 //   B_v = C_d W sqrt(2/rho),  W = pi D
 //   T_c = sqrt(2) A_p / (B_v sqrt(P_s)),  Q_max = B_v Z_max sqrt(P_s/2)

@@ -1,7 +1,7 @@
 // hydroservo-cli's subcommands end to end, through QProcess (HS_CLI_PATH): sweep writes one CSV
 // per value, each byte for byte the plain run with --set KEY=value, and a summary row per value;
 // bad --param / --values exit 2 naming them; freqresp writes one row per frequency in increasing
-// order, and a frictionless critical-centre valve follows v -> z at low frequency (MODEL.md 6);
+// order, and a frictionless critical-centre valve follows v -> z at low frequency (docs/model.md (6.1));
 // figures writes a PNG of the requested size, and refuses an unwritable --out with exit 2; with
 // --views a slide (PNG, PDF) of that size; animate writes the asked number of frames and refuses
 // bad views, sizes, ranges and a missing ffmpeg with exit 2, naming the value.
@@ -234,7 +234,7 @@ void TestCliStudy::sweepErrors()
 void TestCliStudy::freqrespRows()
 {
     // A frictionless critical-centre valve without leakage: at a slow sine v follows z, so the
-    // velocity amplitude ratio at the lowest frequency is near 1 (MODEL.md 6).
+    // velocity amplitude ratio at the lowest frequency is near 1 (docs/model.md (6.1)).
     const int points = 6;
     const QString csv = path(QStringLiteral("fr.csv"));
     const Run r = runCli({"freqresp", "--omega-from", "0.01", "--omega-to", "2", "--points", QString::number(points),

@@ -151,7 +151,7 @@ void TestFrequencyResponse::describingFunctionIsLinearAtSmallAmplitude()
 
 void TestFrequencyResponse::frictionStopsVelocityAtHighFrequency()
 {
-    const Parameters p; // the stick-slip regime of MODEL.md
+    const Parameters p; // the stick-slip regime of docs/model.md section 6.7
     FrequencyResponseOptions fr;
     fr.omegaFrom = 0.2;
     fr.omegaTo = 20;

@@ -1,7 +1,7 @@
 // The friction home (model/friction.hpp) and the mode table (servo_model.hpp): the force of every
-// mode equals MODEL.md section 3's law at sampled states, the table describes every Motion once and
-// consistently, the event kinds of every transition are those of MODEL.md's event list, and the
-// characteristic that the views draw is the law's.
+// mode equals the law of docs/model.md section 3 at sampled states, the table describes every Motion
+// once and consistently, the event kinds of every transition are those of the event table of
+// docs/model.md section 8.5, and the characteristic that the views draw is the law's.
 #include "friction.hpp"
 #include "servo_model.hpp"
 #include "simulator.hpp"
@@ -31,8 +31,8 @@ bool has(const ModeSpec& spec, Guard g)
     return std::find(guards.begin(), guards.end(), g) != guards.end();
 }
 
-// MODEL.md section 3 written out: slipping F_f = f_c sgn(v) (the branch's sign), stuck F_f = F_d,
-// at a stop the stop takes the force.
+// docs/model.md (3.1) and (3.2) written out: slipping F_f = f_c sgn(v) (the branch's sign), stuck
+// F_f = F_d; at a stop the stop takes the force (section 4.2).
 double lawOfModelMd(const Parameters& p, Motion m, const StateVector& x)
 {
     switch (m) {
@@ -45,7 +45,7 @@ double lawOfModelMd(const Parameters& p, Motion m, const StateVector& x)
     return std::nan("");
 }
 
-// The event names of MODEL.md / simulator.hpp for a change of motion.
+// The event names of docs/model.md section 8.5 / simulator.hpp for a change of motion.
 EventKind expectedKind(Motion from, Motion to)
 {
     const auto stop = [](Motion m) { return m == Motion::StopHigh || m == Motion::StopLow; };
@@ -150,7 +150,8 @@ void TestFriction::tableCoversEveryMotion()
     QCOMPARE(modeSpec(Motion::StopLow).direction, -1);
 }
 
-// Each mode watches the events that can end it (MODEL.md 3, 4) and both chambers' cavitation.
+// Each mode watches the events that can end it (docs/model.md section 8.1) and both chambers'
+// cavitation.
 void TestFriction::tableGuardsAndSnaps()
 {
     for (Motion m : allMotions()) {

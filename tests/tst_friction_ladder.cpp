@@ -1,4 +1,4 @@
-// The friction ladder (MODEL.md section 7), checked against results that do not come from the
+// The friction ladder (docs/model.md section 7), checked against results that do not come from the
 // program: the Stribeck formula written out here, the breakaway threshold |F_d| = f_s (+ c (p1 + p2)
 // with seal friction) at the located events, the limits f_s = f_c (a Stribeck run is the Coulomb
 // run bit for bit) and v_s -> infinity (the Coulomb run with f_c raised to f_s, with the error
@@ -26,7 +26,7 @@ using hstest::sameSample;
 
 namespace {
 
-// MODEL.md section 7 written out: the Stribeck sliding force of direction s at |v|.
+// docs/model.md (7.3) written out: the Stribeck sliding force of direction s at |v|.
 double stribeckOfModelMd(double fc, double fs, double vs, double delta, int s, double v)
 {
     return s * (fc + (fs - fc) * std::exp(-std::pow(std::abs(v) / vs, delta)));

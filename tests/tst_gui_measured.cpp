@@ -1,6 +1,6 @@
 // The physical description and measured data in the GUI: with physical units the panel edits in
 // SI units and the Physical base group shows the scenario's base; an SI edit sets the right
-// nondimensional value (worked out here from MODEL.md section 5); a base edit changes T_c on show
+// nondimensional value (worked out here from docs/model.md section 5); a base edit changes T_c on show
 // and keeps the servo's SI load; an imported measurement is drawn in the plots (its series and
 // their point counts) and compared with the run in the table; a bad file says why and keeps the
 // previous measurement; the residuals show on demand.

@@ -491,7 +491,7 @@ void TestGuiStudy::unitSwitchChangesTheLegendNumbers()
     QVERIFY(!w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
     QTRY_VERIFY(w.plotPanel().legendText().contains(physical2));
     QVERIFY(w.studyPanel().valuesText() != values);
-    QVERIFY(w.studyPanel().valuesText().contains(QStringLiteral("nondimensional (MODEL.md)")));
+    QVERIFY(w.studyPanel().valuesText().contains(QStringLiteral("nondimensional (docs/model.md)")));
     w.controlBar().physicalUnitsAction()->setChecked(false);
     QVERIFY(w.studyPanel().legendText().contains(QStringLiteral("M = 2<")));
 }

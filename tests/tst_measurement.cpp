@@ -1,4 +1,4 @@
-// Measured records: the CSV reader's unit conversion against the scales of MODEL.md section 5
+// Measured records: the CSV reader's unit conversion against the scales of docs/model.md section 5
 // worked out here from the physical constants (not through units.cpp), a hydroservo-cli CSV read
 // back exactly, every refusal with its line, and the comparison with a run against residuals
 // known in closed form.
@@ -67,7 +67,7 @@ void TestMeasurement::unitsConvertThroughThePhysicalBase()
     base.supplyPressure = 100e5;
     base.pistonArea = 8e-4;
     base.maxSpoolTravel = 0.4e-3;
-    // MODEL.md section 5: B_v = C_d pi D sqrt(2/rho), T_c = sqrt(2) A_p / (B_v sqrt(P_s)).
+    // docs/model.md (1.2), (1.4): B_v = C_d pi D sqrt(2/rho), T_c = sqrt(2) A_p / (B_v sqrt(P_s)).
     const double bv = base.dischargeCoefficient * std::numbers::pi * base.spoolDiameter * std::sqrt(2.0 / base.density);
     const double tc = std::sqrt(2.0) * base.pistonArea / (bv * std::sqrt(base.supplyPressure));
     const Measurement m = read("t[ms],y[mm],v[mm/s],p1[bar],p2[MPa]\n"

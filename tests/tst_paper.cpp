@@ -165,7 +165,7 @@ void TestPaper::presetsLoadAndSay_data()
 }
 
 // Every study preset loads, names itself, tells what to look for and keeps the friction of
-// MODEL.md's regime (f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
+// the stick-slip regime of docs/model.md section 6.7 (f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
 void TestPaper::presetsLoadAndSay()
 {
     QFETCH(QString, name);

@@ -1,5 +1,5 @@
 // The physical section of a scenario (units.hpp physicalKeys(), scenario.hpp): a servo written in
-// SI converts once into the nondimensional parameters, checked against the formulas of MODEL.md
+// SI converts once into the nondimensional parameters, checked against the formulas of docs/model.md
 // section 5 worked out here (not by the units module); a scenario with a physical base round-trips
 // bit for bit; an SI scenario runs bit for bit like its nondimensional twin; every conflict and bad
 // value is refused with the key, the value and what is allowed.
@@ -67,8 +67,8 @@ private slots:
     void rebaseKeepsTheServo();
 };
 
-// MODEL.md section 5 by hand: B_v = C_d pi D sqrt(2/rho), T_c = sqrt(2) A_p / (B_v sqrt(P_s)),
-// Q_max = B_v Z_max sqrt(P_s / 2), then each group.
+// docs/model.md (1.2)-(1.4) by hand: B_v = C_d pi D sqrt(2/rho), T_c = sqrt(2) A_p / (B_v sqrt(P_s)),
+// Q_max = B_v Z_max sqrt(P_s / 2), then each group of section 5.3.
 void TestPhysical::handWorkedConversion()
 {
     const ScenarioResult r = parseScenario(document(kServo));

@@ -1,4 +1,4 @@
-// The analytic results of MODEL.md section 6, each against a value derived by hand (never from an
+// The analytic results of docs/model.md section 6, each against a value derived by hand (never from an
 // earlier run): no-load velocity, hydraulic natural frequency, Coulomb decay with blocked ports,
 // and the valve flow equations at points where they can be evaluated exactly.
 #include "model_support.hpp"
@@ -108,7 +108,8 @@ void TestPhysics::valveFlows()
     QCOMPARE_LE(std::abs(e.qb - qb), 1e-12);
 }
 
-// MODEL.md 6: v -> z with no load, v -> z sqrt(1 - f_c) slipping against Coulomb friction.
+// docs/model.md (6.1), (6.2): v -> z with no load, v -> z sqrt(1 - f_c) slipping against Coulomb
+// friction.
 // Quasi-static derivation: QA = QB = v and p1 + p2 = 1 (symmetric flows), p1 - p2 = f_c,
 // hence v = z sqrt(2 (1 - p1)) = z sqrt(1 - f_c).
 void TestPhysics::noLoadVelocity_data()
@@ -147,7 +148,7 @@ void TestPhysics::noLoadVelocity()
     QVERIFY(checked > 200);
 }
 
-// MODEL.md 6: blocked ports oscillate at w_h = sqrt((K1 / M) (1/(K2 + y0) + 1/(K2 - y0))).
+// docs/model.md (6.4): blocked ports oscillate at w_h = sqrt((K1 / M) (1/(K2 + y0) + 1/(K2 - y0))).
 void TestPhysics::hydraulicNaturalFrequency_data()
 {
     QTest::addColumn<double>("k1");
@@ -186,8 +187,9 @@ void TestPhysics::hydraulicNaturalFrequency()
     QVERIFY(std::abs(lastPeak - first) < 1e-3 * first);
 }
 
-// MODEL.md 6: with blocked ports and Coulomb friction, displacement peaks fall by 4 f_c / k_h per
-// cycle and the motion stops inside |k_h (y - y_eq)| <= f_s, k_h = K1 (1/(K2+y) + 1/(K2-y)).
+// docs/model.md (6.5), (6.6): with blocked ports and Coulomb friction, displacement peaks fall by
+// 4 f_c / k_h per cycle and the motion stops inside |k_h (y - y_eq)| <= f_s,
+// k_h = K1 (1/(K2+y) + 1/(K2-y)).
 void TestPhysics::coulombDecay_data()
 {
     QTest::addColumn<double>("coulomb");

@@ -296,7 +296,7 @@ void TestScenario::presetsLoad()
         QVERIFY(r.scenario.effectiveDuration() > 0);
     }
 
-    // default: the stick-slip regime at the end of MODEL.md, 10 input periods.
+    // default: the stick-slip regime of docs/model.md section 6.7, 10 input periods.
     const ScenarioResult def = loadPreset(HS_PRESET_DIR, "default");
     QVERIFY2(def.error.empty(), def.error.c_str());
     const Parameters& p = def.scenario.parameters;

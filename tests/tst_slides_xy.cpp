@@ -2,7 +2,7 @@
 // views, the animated servo"), read back from the rendered pixels against what the physics says
 // they must show, not against the renderer's own numbers:
 // - F_f against v under Coulomb friction with f_s > f_c: the stick band is a vertical line at v = 0
-//   reaching +-f_s, the sliding branches are flat at +-f_c (MODEL.md section 3), and every slipping
+//   reaching +-f_s, the sliding branches are flat at +-f_c (docs/model.md section 3), and every slipping
 //   sample of the run lies on them;
 // - the phase portrait: a stuck piston has v = 0, so every stick ring sits on the v = 0 line, at
 //   the displacement where it stuck;

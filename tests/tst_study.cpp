@@ -29,7 +29,7 @@ void verifyEqualsSingleRun(const SweepRun& run)
     QVERIFY(sameBits(run.analysis.stuckFraction, a.stuckFraction));
 }
 
-// The stick-slip regime of MODEL.md over one and a half input periods.
+// The stick-slip regime of docs/model.md section 6.7 over one and a half input periods.
 Scenario baseScenario()
 {
     Scenario s;

@@ -1,4 +1,4 @@
-// Physical units: the scales of MODEL.md section 5 at the paper's Table 1 values (C_d = 0.61,
+// Physical units: the scales of docs/model.md section 5 at the paper's Table 1 values (C_d = 0.61,
 // D = 5 mm, rho = 870 kg/m^3, beta = 6.67e8 Pa) with A_p = 10 cm^2 and Z_max = 0.5 mm, checked
 // against values worked out by hand, and the conversion to nondimensional groups and back.
 #include "units.hpp"
@@ -67,7 +67,7 @@ void TestUnits::scales()
     QVERIFY2(closeRel(s.qmax * 6e4, qmaxLitresPerMinute, 1e-3), qPrintable(QString::number(s.qmax * 6e4)));
     QVERIFY2(closeRel(s.tc * 1e3, tcMilliseconds, 1e-3), qPrintable(QString::number(s.tc * 1e3)));
     QVERIFY2(closeRel(s.k1, k1, 1e-3), qPrintable(QString::number(s.k1)));
-    // One decimal as in MODEL.md / the paper.
+    // One decimal as in docs/model.md section 5.2 / the paper.
     if (supplyBar == 70.0) {
         QCOMPARE(std::round(s.qmax * 6e4 * 10) / 10, 25.8);
         QCOMPARE(std::round(s.tc * 1e5) / 100, 1.16);
@@ -75,7 +75,7 @@ void TestUnits::scales()
     }
 }
 
-// The two forms of T_c in MODEL.md section 1 agree, and the derived scales are consistent.
+// The two forms of T_c in docs/model.md (1.4) agree, and the derived scales are consistent.
 void TestUnits::identities()
 {
     const PhysicalBase base;

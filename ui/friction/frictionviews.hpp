@@ -1,4 +1,5 @@
-// The friction views, for seeing why and when the piston sticks and breaks away (MODEL.md section 3):
+// The friction views, for seeing why and when the piston sticks and breaks away (docs/model.md
+// section 3):
 //   1. friction force against velocity (the paper's Fig. 4): the static characteristic of the
 //      current parameters as the friction law gives it (model/friction.hpp: the sliding branches
 //      for v < 0 and v > 0 - flat for coulomb, the dip for stribeck - and the stick band from

@@ -35,7 +35,7 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
     s.qo1 = e.qo1;
     s.qo2 = e.qo2;
 
-    // The forces on the load (MODEL.md 2, eq. 8): M dv/dt = p1 - p2 - B v - K y - F_f.
+    // The forces on the load (docs/model.md (2.11)): M dv/dt = p1 - p2 - B v - K y - F_f.
     const bool held = hs::isHeld(sample.motion);
     const double v = held ? 0.0 : sample.v;
     s.friction = sample.friction;

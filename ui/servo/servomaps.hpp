@@ -5,7 +5,8 @@
 //   ServoState     one instant: t, z, y, v, p1, p2, the flows Q1..Q4, the leakages Qi, Qo1, Qo2,
 //                  the forces on the load and the mode (stuck, at a stop, cavitating), nondimensional
 //   servoStateOf   a recorded hs::Sample with the parameters of its run -> ServoState; the flows
-//                  come from the valve equations at the sample's z and pressures (MODEL.md 2)
+//                  come from the valve equations at the sample's z and pressures (docs/model.md
+//                  (2.4)-(2.7))
 //   piston         the bore is drawn so that chamber 1's length is proportional to its volume
 //                  K2 + y and chamber 2's to K2 - y (both vanish at |y| = K2); the end stops at
 //                  y = +-y_stop are drawn where the piston face meets them
@@ -32,11 +33,11 @@
 
 namespace hsui::servo {
 
-// One instant of the machine, nondimensional (MODEL.md section 1).
+// One instant of the machine, nondimensional (docs/model.md section 1).
 struct ServoState {
     double t = 0;
     double z = 0, y = 0, v = 0, p1 = 0.5, p2 = 0.5;
-    double q1 = 0, q2 = 0, q3 = 0, q4 = 0; // valve flows (MODEL.md 2): P->1, 1->T, P->2, 2->T
+    double q1 = 0, q2 = 0, q3 = 0, q4 = 0; // valve flows (docs/model.md (2.5)): P->1, 1->T, P->2, 2->T
     double qi = 0, qo1 = 0, qo2 = 0;       // leakage: across the piston 1->2, chambers to outside
     double friction = 0;                   // F_f (the force friction takes, opposing motion)
     double drivingForce = 0;               // F_d = p1 - p2 - K y
@@ -130,7 +131,7 @@ inline constexpr Rgb cavitationColour{255, 255, 255};
 PressureColour pressureColour(double p, bool cavitating);
 
 // --- flow arrows ---
-inline constexpr double flowReference = 1.0;  // a = 1 at dp = 0.5: Q = 1 (MODEL.md 2)
+inline constexpr double flowReference = 1.0;  // a = 1 at dp = 0.5: Q = 1 (docs/model.md (2.5))
 inline constexpr double flowThreshold = 1e-6; // below this no arrow
 struct Arrow {
     bool shown = false;

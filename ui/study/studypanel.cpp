@@ -180,7 +180,7 @@ void StudyPanel::showTexts()
             values << qs(hs::memberLegend(spec, hs::getValue(shown.parameters, spec), m_units.factor(spec),
                                           m_units.unit(spec).toStdString()));
     const QString header = m_units.physical()
-        ? tr("<i>Numbers in the text are nondimensional (MODEL.md). In physical units:</i>")
+        ? tr("<i>Numbers in the text are nondimensional (docs/model.md). In physical units:</i>")
         : tr("<i>Values (nondimensional, as in the text):</i>");
     m_values->setText(header + QStringLiteral("<br>") + values.join(QStringLiteral(", ")).toHtmlEscaped());
 }
