@@ -82,6 +82,7 @@ struct StiffModel final : StiffSystem {
 
 struct ModeIntegrator::Impl {
     bool stiff = false;
+    bool held = false; // the last step's mode holds y, v and z (at a stop, or stuck)
     DenseStepper dense;
     std::unique_ptr<StiffDenseStepper> stiffDense;
 };
@@ -109,11 +110,13 @@ void ModeIntegrator::initialize(const StateVector& x, double t, double dt0)
         return;
     }
     m->stiffDense->initialize(x, t, dt0);
+    m->held = false;
 }
 
 std::uint64_t ModeIntegrator::doStep(const ServoModel& model, const Mode& mode, std::uint64_t* evaluations)
 {
     const Rhs rhs{&model, &mode, evaluations};
+    m->held = isHeld(mode.motion);
     if (!m->stiff) {
         m->dense.do_step(rhs);
         return 1;
@@ -137,6 +140,15 @@ void ModeIntegrator::calcState(double t, StateVector& x) const
         return;
     }
     m->stiffDense->calcState(t, x);
+    // Held entries are constant over the step (their stage increments are exactly 0: zero rows
+    // of f, df/dt and the Jacobian), but Rosenbrock 4's interpolant (1 - s) x_old + s x_new + ...
+    // is not exact for a constant: it can put y a rounding error past its stop. They are the
+    // step's end values, as DOPRI5's interpolant (x_old + dt sum b_i(s) k_i) gives them.
+    if (m->held) {
+        const StateVector end = m->stiffDense->currentState();
+        for (int i : {Y, V, Z})
+            x[i] = end[i];
+    }
 }
 
 } // namespace hs

@@ -11,6 +11,8 @@
 //                       8x, 55x, 380x the Coulomb cycle at sigma0 = 100, 1e3, 1e4; Rosenbrock 4:
 //                       56x, 65x, 57x, flat). Its Jacobian: the load and bristle rows exact
 //                       (friction.hpp), the chamber rows forward differences (integrator.cpp).
+//                       In a held mode the dense output's y, v and z are the step's (constant) end
+//                       values: Rosenbrock's interpolant is not exact for a constant (calcState).
 //
 // (decision) One class with both steppers, chosen at configure(): the Simulator keeps one code
 // path for events, samples and work guards; an attempt is one step try of either method.
