@@ -151,4 +151,29 @@ void ModeIntegrator::calcState(double t, StateVector& x) const
     }
 }
 
+namespace integrator_detail {
+
+StateVector dopri5FixedSteps(const Rhs& f, StateVector x, double t0, double dt, int n, double s, StateVector* dense)
+{
+    if (n < 1)
+        return x;
+    Stepper stepper;
+    StateVector from = x, to{}, dfrom{}, dto{};
+    f(from, dfrom, t0);
+    double t = t0;
+    for (int k = 0; k < n; ++k) {
+        t = t0 + k * dt;
+        stepper.do_step(f, from, dfrom, t, to, dto, dt);
+        if (k + 1 < n) {
+            from = to;
+            dfrom = dto;
+        }
+    }
+    if (dense)
+        stepper.calc_state(t + s * dt, *dense, from, dfrom, t, to, dto, t + dt);
+    return to;
+}
+
+} // namespace integrator_detail
+
 } // namespace hs

@@ -9,8 +9,12 @@
 //                       state relaxes at a rate sigma0 |v| / g(v) (up to ~1e5 at sigma0 = 1e4),
 //                       where the explicit method is held to its stability limit (docs/friction.md:
 //                       8x, 55x, 380x the Coulomb cycle at sigma0 = 100, 1e3, 1e4; Rosenbrock 4:
-//                       56x, 65x, 57x, flat). Its Jacobian: the load and bristle rows exact
+//                       39x, 46x, 31x, flat). Its Jacobian: the load and bristle rows exact
 //                       (friction.hpp), the chamber rows forward differences (integrator.cpp).
+//                       Not Boost 1.74's coefficient table: its d4 has the wrong sign, which made
+//                       any time-dependent input (sine, dither) first order, off by 2e-5 to 1e-4 of
+//                       range at the default tolerances; the corrected table (stiff_stepper.hpp) is
+//                       order 4 and within 1.1e-7 of range of a tight run (tst_lugre, tst_steppers).
 //                       In a held mode the dense output's y, v and z are the step's (constant) end
 //                       values: Rosenbrock's interpolant is not exact for a constant (calcState).
 //
@@ -21,6 +25,7 @@
 #include "servo_model.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace hs {
@@ -53,5 +58,14 @@ private:
     struct Impl;
     std::unique_ptr<Impl> m;
 };
+
+// Test hook (tests/tst_steppers.cpp): n steps of dt from (x, t0) with the bare DOPRI5 step that
+// ModeIntegrator uses (no error control); when dense is not null it is set to the dense output of
+// the last step at t0 + (n - 1 + s) dt. (The Rosenbrock 4 hooks are in stiff_stepper.hpp.)
+namespace integrator_detail {
+using Rhs = std::function<void(const StateVector& x, StateVector& dxdt, double t)>;
+StateVector dopri5FixedSteps(const Rhs& f, StateVector x, double t0, double dt, int n, double s = 0.5,
+                             StateVector* dense = nullptr);
+} // namespace integrator_detail
 
 } // namespace hs

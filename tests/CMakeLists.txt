@@ -26,6 +26,7 @@ hs_add_test(tst_friction SOURCES tst_friction.cpp LIBS hs_model)
 hs_add_test(tst_friction_ladder SOURCES tst_friction_ladder.cpp model_support.hpp cli_support.hpp LIBS hs_model)
 add_dependencies(tst_friction_ladder hydroservo-cli)
 hs_add_test(tst_lugre SOURCES tst_lugre.cpp LIBS hs_model)
+hs_add_test(tst_steppers SOURCES tst_steppers.cpp LIBS hs_model)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_model)
 
