@@ -3,7 +3,8 @@
 // g(v) sgn(v) / sigma0, F_f = g(v) sgn(v), with g written out here), presliding under a constant
 // small force (the rest position from the bristle and oil balance solved here by bisection, and
 // ~F / sigma0), the limit sigma0 -> infinity (the hybrid Stribeck run, by a convergence study), no
-// stick mode and no breakaway, the key ranges and the end stops.
+// stick mode and no breakaway, the key ranges and the end stops; and the accuracy at the default
+// tolerances against a tight run.
 #include "friction.hpp"
 #include "parameters.hpp"
 #include "servo_model.hpp"
@@ -16,6 +17,8 @@
 #include <numbers>
 
 using namespace hs;
+
+Q_DECLARE_METATYPE(hs::Parameters)
 
 namespace {
 
@@ -63,6 +66,8 @@ private slots:
     void keysAreValidated();
     void endStopsStillHold();
     void coulombKeepsItsSteps();
+    void accurateAtDefaultTolerances_data();
+    void accurateAtDefaultTolerances();
 };
 
 void TestLuGre::steadyStateIsTheFixedPoint_data()
@@ -243,6 +248,79 @@ void TestLuGre::coulombKeepsItsSteps()
     const double perCycle = static_cast<double>(sim->counters().acceptedSteps) / 50;
     QVERIFY2(std::abs(perCycle - 344) < 1, qPrintable(QString::number(perCycle)));
     QVERIFY(std::all_of(s.begin(), s.end(), [](const Sample& x) { return std::isfinite(x.y); }));
+}
+
+void TestLuGre::accurateAtDefaultTolerances_data()
+{
+    QTest::addColumn<Parameters>("p");
+    QTest::addColumn<double>("duration");
+    Parameters preset = lugreSystem(1e3); // the lugre preset (sigma1 = 45)
+    preset.lugre_damping = 45;
+    const double cycle = 2 * std::numbers::pi / preset.omega;
+    QTest::newRow("lugre preset, sine") << preset << 2 * cycle;
+    Parameters stiff = lugreSystem(1e4);
+    QTest::newRow("sigma0 1e4, sine") << stiff << 2 * cycle;
+    Parameters dither = preset;
+    dither.dither_amplitude = 0.05;
+    dither.dither_omega = 5;
+    QTest::newRow("sine with dither") << dither << 2 * cycle;
+    Parameters step = preset;
+    step.input = InputKind::Step;
+    step.step = 2;
+    QTest::newRow("step with feedback") << step << 40.0;
+    Parameters stepDither = step;
+    stepDither.dither_amplitude = 0.2;
+    stepDither.dither_omega = 2;
+    QTest::newRow("step with feedback and dither") << stepDither << 40.0;
+}
+
+// Every LuGre run within 1e-6 of its range of a tight run (rtol 1e-12, atol 1e-14, the table's
+// lower bounds) at the default tolerances (rtol 1e-8, atol 1e-10), signal by signal (y, v, p1, p2)
+// at the common output times: measured 6e-9 to 1.1e-7. The tight runs are not only the method's
+// own: an explicit DOPRI5 run at rtol 1e-12 (by hand, with the stiff switch off) matched the
+// sine, sigma0 1e4 and dither ones to 1e-9 of range. With Boost's own Rosenbrock table
+// (stiff_stepper.hpp) every run with a time-dependent input was off by 1.6e-5 to 1.4e-4 of range
+// (first order in time); the step input without dither was the same bit for bit.
+void TestLuGre::accurateAtDefaultTolerances()
+{
+    QFETCH(Parameters, p);
+    QFETCH(double, duration);
+    Parameters tight = p;
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    Simulator* sim = nullptr;
+    const std::vector<Sample> s = run(p, duration, &sim);
+    const std::uint64_t steps = sim->counters().acceptedSteps;
+    const std::vector<Sample> ref = run(tight, duration, &sim);
+    const std::uint64_t tightSteps = sim->counters().acceptedSteps;
+    QCOMPARE(s.size(), ref.size());
+    qInfo("accepted steps %llu at the default tolerances, %llu at the tight ones", static_cast<unsigned long long>(steps),
+          static_cast<unsigned long long>(tightSteps));
+    struct Signal {
+        const char* name;
+        double Sample::*field;
+        bool checked;
+    };
+    // The friction force is shown, not checked: sigma0 z + sigma1 dz/dt carries the bristle state
+    // with a gain of about sigma0 + sigma1 sigma0 |v| / g(v) (~2e5 on the preset), so its error at
+    // the default atol 1e-10 on z is a few 1e-6 of its range, with either table.
+    QString failed;
+    for (const Signal& signal : {Signal{"y", &Sample::y, true}, Signal{"v", &Sample::v, true}, Signal{"p1", &Sample::p1, true},
+                                 Signal{"p2", &Sample::p2, true}, Signal{"friction", &Sample::friction, false}}) {
+        double lo = 1e300, hi = -1e300, diff = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            QCOMPARE(s[i].t, ref[i].t);
+            lo = std::min(lo, ref[i].*signal.field);
+            hi = std::max(hi, ref[i].*signal.field);
+            diff = std::max(diff, std::abs(s[i].*signal.field - ref[i].*signal.field));
+        }
+        const double relative = diff / (hi - lo);
+        qInfo("%s: max |diff| %.3g, range %.4g: %.3g of range%s", signal.name, diff, hi - lo, relative,
+              signal.checked ? "" : " (not checked)");
+        if (signal.checked && !(relative <= 1e-6))
+            failed += QStringLiteral(" %1 (%2)").arg(signal.name).arg(relative, 0, 'g', 3);
+    }
+    QVERIFY2(failed.isEmpty(), qPrintable(failed));
 }
 
 QTEST_APPLESS_MAIN(TestLuGre)
