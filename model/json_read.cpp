@@ -1,6 +1,8 @@
 // Strict reading of the project's JSON files (scenarios, lessons): see json_read.hpp.
 #include "json_read.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -79,11 +81,11 @@ std::string overflowMessage(std::string_view text, const char* what)
     const auto open = message.find('\'');
     const auto close = message.rfind('\'');
     if (open == std::string::npos || close <= open)
-        return "number out of range: " + message;
+        return "number out of range: " + excerptText(message, 200);
     const std::string number = message.substr(open + 1, close - open - 1);
     const auto at = text.find(number);
     if (at == std::string_view::npos)
-        return number + " is not a finite number";
+        return excerptText(number) + " is not a finite number";
     // The key is the last string literal before the ':' in front of the number.
     std::string key = "value";
     const auto colon = text.rfind(':', at);
@@ -96,7 +98,7 @@ std::string overflowMessage(std::string_view text, const char* what)
             key = std::string(text.substr(keyStart + 1, keyEnd - keyStart - 1));
     }
     const auto [line, column] = lineColumn(text, at);
-    return key + " must be a finite number, got " + number + " (line " + std::to_string(line) +
+    return excerptText(key) + " must be a finite number, got " + excerptText(number) + " (line " + std::to_string(line) +
            ", column " + std::to_string(column) + ")";
 }
 
@@ -148,7 +150,7 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
         const std::size_t index = e.byte > 0 ? e.byte - 1 : 0;
         const auto [line, column] = lineColumn(text, index);
         result.error = "JSON syntax error at line " + std::to_string(line) + ", column " +
-                       std::to_string(column) + ": " + parseErrorDetail(e.what());
+                       std::to_string(column) + ": " + excerptText(parseErrorDetail(e.what()), 200);
         return result;
     } catch (const Json::out_of_range& e) {
         result.error = overflowMessage(text, e.what());
@@ -158,7 +160,7 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
         return result;
     }
     if (!duplicate.empty()) {
-        result.error = "duplicate key '" + duplicate + "'";
+        result.error = "duplicate key '" + excerptText(duplicate) + "'";
         return result;
     }
 
@@ -211,7 +213,7 @@ std::string readParameters(const Json& object, Parameters& p)
     for (const auto& [key, value] : object.items()) {
         const ParamSpec* spec = findParameter(key);
         if (!spec)
-            return "unknown parameter '" + key + "'";
+            return "unknown parameter '" + excerptText(key) + "'";
         std::string error = readParameter(p, *spec, value);
         if (!error.empty())
             return error;

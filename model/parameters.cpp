@@ -2,6 +2,8 @@
 // parsing and validation that loop over it.
 #include "parameters.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -170,7 +172,7 @@ ParseResult parseShown(const ParamSpec& spec, std::string_view text, const Shown
     ParseResult r;
     auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), r.value);
     if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
-        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" + std::string(text) + "'";
+        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" + excerptText(text) + "'";
         return r;
     }
     r.error = checkRange(spec, r.value, shown);
@@ -186,7 +188,7 @@ ParseResult parseValue(const ParamSpec& spec, std::string_view text)
                 r.value = static_cast<double>(i);
                 return r;
             }
-        r.error = std::string(spec.key) + " must be " + rangeText(spec) + ", got '" + std::string(text) + "'";
+        r.error = std::string(spec.key) + " must be " + rangeText(spec) + ", got '" + excerptText(text) + "'";
         return r;
     }
     return parseShown(spec, text, ShownUnits{1.0, spec.unit});
@@ -199,7 +201,7 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
         std::string known;
         for (const auto& s : table())
             known += (known.empty() ? "" : ", ") + std::string(s.key);
-        return "unknown parameter '" + std::string(key) + "' (known: " + known + ")";
+        return "unknown parameter '" + excerptText(key) + "' (known: " + known + ")";
     }
     ParseResult r = parseValue(*spec, text);
     if (!r.error.empty())

@@ -104,7 +104,7 @@ ScenarioResult loadPreset(const std::filesystem::path& dir, const std::string& n
         for (const PresetInfo& info : listPresets(dir))
             available += (available.empty() ? "" : ", ") + info.name;
         ScenarioResult result;
-        result.error = "unknown preset '" + name + "' in " + dir.string() + " (available: " +
+        result.error = "unknown preset '" + excerptText(name) + "' in " + printableText(dir.string()) + " (available: " +
                        (available.empty() ? std::string("none") : available) + ")";
         return result;
     }

@@ -52,7 +52,7 @@ std::string readPhysical(const Json& object, const Json* parameters, Scenario& s
             std::string known;
             for (const PhysicalKey& each : physicalKeys())
                 known += (known.empty() ? "" : ", ") + std::string(each.key);
-            return "unknown key 'physical." + key + "' (allowed: " + known + ")";
+            return "unknown key 'physical." + excerptText(key) + "' (allowed: " + known + ")";
         }
         if (!value.is_number() || !std::isfinite(value.get<double>()))
             return "physical." + key + " must be a finite number in " + std::string(k->unit) + ", got " +
@@ -82,13 +82,13 @@ std::string readFamily(const Json& object, const Parameters& base, Family& famil
         return "family must be an object {\"parameter\": key, \"values\": [...]}, got " + typeName(object);
     for (const auto& [key, value] : object.items())
         if (key != "parameter" && key != "values")
-            return "unknown key 'family." + key + "' (allowed: parameter, values)";
+            return "unknown key 'family." + excerptText(key) + "' (allowed: parameter, values)";
     const auto name = object.find("parameter");
     if (name == object.end() || !name->is_string())
         return "family.parameter must be a parameter key (see --list-params)";
     const ParamSpec* spec = findParameter(name->get<std::string>());
     if (!spec)
-        return "family.parameter: unknown parameter '" + name->get<std::string>() + "'";
+        return "family.parameter: unknown parameter '" + excerptText(name->get<std::string>()) + "'";
     const auto values = object.find("values");
     if (values == object.end() || !values->is_array() || values->empty() || values->size() > kMaxFamilyMembers)
         return "family.values must be an array of 1 to " + std::to_string(kMaxFamilyMembers) + " values of " +
@@ -143,7 +143,7 @@ std::string readDocument(const Json& doc, Scenario& s)
         } else if (key == "family" || key == "physical") {
             continue; // read after the parameters, which they vary or convert into
         } else {
-            return "unknown key '" + key +
+            return "unknown key '" + excerptText(key) +
                    "' (allowed: format, version, name, description, duration, cycles, "
                    "output_step, physical, parameters, family)";
         }

@@ -33,31 +33,54 @@ std::size_t utf8Length(std::string_view text, std::size_t i)
     return n;
 }
 
+// The escaped form of the character at text[i], appended to out; returns the bytes it used.
+std::size_t appendPrintable(std::string& out, std::string_view text, std::size_t i)
+{
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+        out += static_cast<char>(c);
+        return 1;
+    }
+    if (c >= 0x80) {
+        // U+0080..U+009F (C2 80..C2 9F) are the C1 controls: escaped like C0.
+        if (const std::size_t n = utf8Length(text, i);
+            n > 0 && !(c == 0xc2 && static_cast<unsigned char>(text[i + 1]) <= 0x9f)) {
+            out.append(text.substr(i, n));
+            return n;
+        }
+    }
+    char escaped[8];
+    std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+    out += escaped;
+    return 1;
+}
+
 } // namespace
 
 std::string printableText(std::string_view text)
 {
     std::string out;
     out.reserve(text.size());
-    for (std::size_t i = 0; i < text.size();) {
-        const auto c = static_cast<unsigned char>(text[i]);
-        if (c >= 0x20 && c < 0x7f) {
-            out += static_cast<char>(c);
-            ++i;
-            continue;
-        }
-        if (c >= 0x80) {
-            if (const std::size_t n = utf8Length(text, i); n > 0) {
-                out.append(text.substr(i, n));
-                i += n;
-                continue;
-            }
-        }
-        char escaped[8];
-        std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
-        out += escaped;
-        ++i;
+    for (std::size_t i = 0; i < text.size();)
+        i += appendPrintable(out, text, i);
+    return out;
+}
+
+std::string excerptText(std::string_view text, std::size_t maxBytes)
+{
+    std::string out;
+    std::string piece;
+    std::size_t i = 0;
+    while (i < text.size()) {
+        piece.clear();
+        const std::size_t used = appendPrintable(piece, text, i);
+        if (out.size() + piece.size() > maxBytes)
+            break;
+        out += piece;
+        i += used;
     }
+    if (i < text.size())
+        out += "\u2026";
     return out;
 }
 
