@@ -7,17 +7,29 @@
 // nondimensional; a unit in brackets converts through the physical base (units.hpp):
 //   t[s] t[ms] t[us]     y[m] y[mm] y[um]     v[m/s] v[mm/s]     p1[Pa] p1[kPa] p1[bar] p1[MPa]
 // (pressures are gauge pressures against the return line). Fields are separated by ',', ';' or a
-// tab (whichever the header uses); numbers use a decimal point. Blank lines and lines starting
-// with '#' are skipped. An empty value field is a missing value (sensors logged at different rates
-// may share one file); times must be finite and strictly increasing. Anything else is refused
-// with the line number and the reason.
+// tab (whichever the header uses first, outside quotes); numbers use a decimal point. Any field,
+// of the header or of a row, may be quoted as in RFC 4180 ("1.5", "t[s]", "a, b" with the
+// separator inside, "say ""hi""" with a doubled quote, a line break inside the quotes); spaces
+// around a field and inside the quotes around a name or a number are ignored. Blank lines and
+// lines starting with '#' are skipped. An empty value field is a missing value (sensors logged at
+// different rates may share one file); times must be finite and strictly increasing. The text is
+// UTF-8 (a byte-order mark is skipped); UTF-16 and UTF-32 (a byte-order mark, or NUL bytes
+// between the characters of the header) are refused naming the encoding. Anything else is
+// refused with the line number, the column and the reason; a message quotes at most
+// kExcerptBytes of a field, escaped (text.hpp).
+//
+// The reader is bounded (MeasurementLimits): the bytes read (a FIFO or a device too), a line, a
+// field, the columns and the rows, each refused with a message naming the limit; every check is
+// linear in the size of the text.
 #pragma once
 
 #include "signals.hpp"
 #include "units.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <istream>
 #include <memory>
@@ -53,22 +65,51 @@ struct Measurement {
 class MeasurementError : public std::runtime_error {
 public:
     // what(): "SOURCE: line N: REASON" (the parts that are known).
-    MeasurementError(std::size_t line, const std::string& reason, const std::string& source = {});
+    MeasurementError(std::size_t line, const std::string& reason, const std::string& source = {},
+                     bool cancelled = false);
     std::size_t line() const { return m_line; }
     const std::string& reason() const { return m_reason; }
+    // The read was stopped by MeasurementReadOptions::cancel, not refused.
+    bool cancelled() const { return m_cancelled; }
 
 private:
     std::size_t m_line;
     std::string m_reason;
+    bool m_cancelled = false;
 };
 
 // At most this many data rows (about 40 bytes each in memory).
 inline constexpr std::size_t maxMeasurementRows = 20'000'000;
 
+// The bounds of one read; each is refused with a message naming it and what was found.
+struct MeasurementLimits {
+    // Bytes read in all (4 GiB): twice the largest CSV hydroservo-cli writes (5 million samples of
+    // 16 signals, at most about 400 bytes a row), and what stops an endless FIFO or /dev/zero.
+    std::uint64_t maxBytes = std::uint64_t(4) << 30;
+    // One line (16 MiB; a quoted field's line breaks make one record of several lines): room
+    // for a header of maxColumns short names, and what stops a file without line breaks.
+    std::size_t maxLineBytes = std::size_t(16) << 20;
+    // One field (64 KiB): a number is a few dozen bytes; a note in an ignored column may be long.
+    std::size_t maxFieldBytes = std::size_t(64) << 10;
+    // Columns of the header (a million): far more than any logger writes (hundreds of channels).
+    std::size_t maxColumns = 1'000'000;
+    std::size_t maxRows = maxMeasurementRows;
+};
+
+struct MeasurementReadOptions {
+    MeasurementLimits limits;
+    // Polled while reading (every 64 KiB, and when a read from a FIFO is interrupted by a signal):
+    // set, the read ends with a MeasurementError whose cancelled() is true.
+    const std::atomic<bool>* cancel = nullptr;
+};
+
 // Read a measurement; units in brackets convert through `base`. Throws MeasurementError.
-Measurement readMeasurementCsv(std::istream& in, const PhysicalBase& base, std::string source = {});
-// The same from a file (a missing or unreadable file is a MeasurementError at line 0).
-Measurement readMeasurementFile(const std::string& path, const PhysicalBase& base);
+Measurement readMeasurementCsv(std::istream& in, const PhysicalBase& base, std::string source = {},
+                               const MeasurementReadOptions& options = {});
+// The same from a file, a FIFO or a device (a missing or unreadable file, or a folder, is a
+// MeasurementError at line 0; a regular file larger than maxBytes is refused before reading).
+Measurement readMeasurementFile(const std::string& path, const PhysicalBase& base,
+                                const MeasurementReadOptions& options = {});
 
 // The given signals of a run, as a measurement taken at every sample (a synthetic record).
 Measurement measurementFromSamples(std::span<const Sample> run, std::span<const Measured> which);
@@ -78,7 +119,7 @@ Measurement measurementFromSamples(std::span<const Sample> run, std::span<const 
 struct SignalComparison {
     bool present = false;   // the measurement has this signal
     std::size_t points = 0; // values compared
-    double rms = 0;         // sqrt(mean((model - measured)^2))
+    double rms = 0;         // sqrt(mean((model - measured)^2)), summed in a scaled form (no overflow)
     double r2 = 0;          // 1 - SS_res / SS_tot about the measured mean (0 when SS_tot = 0)
     double range = 0;       // max - min of the measured values compared
 };
@@ -110,8 +151,17 @@ public:
 
 private:
     void finish(); // rms, r2 and range from the sums
+    // A sum of squares kept as scale^2 * ssq (scale: the largest magnitude added), so that values
+    // near the largest double neither overflow nor lose their small neighbours (LAPACK's dnrm2).
+    struct ScaledSquares {
+        double scale = 0, ssq = 0;
+        void add(double x);
+        double ratio(const ScaledSquares& other) const; // this sum / other's (other non-zero)
+    };
     struct Spread {
-        double sumRes2 = 0, mean = 0, m2 = 0;
+        ScaledSquares res;     // sum of residual^2
+        ScaledSquares spread;  // sum of (x - mean)^2 / 4 by Welford's update on halved values
+        double mean = 0;
         double lo = 0, hi = 0;
     };
     std::shared_ptr<const Measurement> m_measurement;
