@@ -14,6 +14,7 @@
 #include "presets.hpp"
 #include "scenario.hpp"
 #include "simulator.hpp"
+#include "text.hpp"
 
 #include <QCommandLineParser>
 #include <QProcess>
@@ -95,7 +96,7 @@ void listPresetsTo(std::ostream& out, const std::filesystem::path& dir)
         width = std::max(width, p.name.size());
     out << "Presets in " << dir.string() << ":\n";
     for (const auto& p : presets)
-        out << "  " << p.name << std::string(width - p.name.size() + 2, ' ') << p.title << '\n';
+        out << "  " << printableText(p.name) << std::string(width - p.name.size() + 2, ' ') << printableText(p.title) << '\n';
     if (presets.empty())
         out << "  (none)\n";
 }
@@ -125,7 +126,7 @@ void printComparison(std::ostream& out, const Measurement& m, const MeasurementC
             continue;
         const std::string_view key = measuredKey(static_cast<Measured>(k));
         const SignalSpec& signal = *findSignal(key);
-        out << "measured " << key << " (" << m.source << "): " << s.points << " points, RMS "
+        out << "measured " << key << " (" << printableText(m.source) << "): " << s.points << " points, RMS "
             << formatReadable(s.rms);
         if (signal.dim != PhysicalDim::None)
             out << " = " << formatReadable(s.rms * scales.factor(signal.dim)) << ' ' << physicalUnit(signal.dim);
@@ -283,11 +284,10 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         return f;
     // The measurement is read before the run (its units through the scenario's base).
     if (parser.isSet(m_measuredFile)) {
-        try {
-            m_measured = readMeasurementFile(str(parser.value(m_measuredFile)), m_scenario.base());
-        } catch (const MeasurementError& e) {
-            return Failure{kExitUsage, "--measured: " + std::string(e.what())};
-        }
+        Measurement m;
+        if (auto f = readMeasured(str(parser.value(m_measuredFile)), m_scenario.base(), "--measured: ", m))
+            return f;
+        m_measured = std::move(m);
     }
 
     // Outputs are opened before the run, so that a bad path fails at once.

@@ -5,6 +5,7 @@
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
+#include "text.hpp"
 #include "units.hpp"
 
 #include <QDir>
@@ -427,13 +428,28 @@ std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& ou
     return std::nullopt;
 }
 
+std::optional<Failure> readMeasured(const std::string& file, const PhysicalBase& base, std::string_view prefix,
+                                    Measurement& out)
+{
+    MeasurementReadOptions options;
+    options.cancel = &InterruptScope::flag();
+    try {
+        out = readMeasurementFile(file, base, options);
+    } catch (const MeasurementError& e) {
+        if (auto f = InterruptScope::failure("while reading the measurement"))
+            return f;
+        return Failure{kExitUsage, std::string(prefix) + e.what()};
+    }
+    return std::nullopt;
+}
+
 int report(const std::optional<Failure>& failure, std::ostream& err)
 {
     if (!failure)
         return kExitOk;
     // An empty message: already reported (by hydroservo-figures, for the figures subcommand).
     if (!failure->message.empty())
-        err << kProgram << ": " << failure->message << std::endl;
+        err << kProgram << ": " << printableText(failure->message) << std::endl; // file content escaped
     return failure->code;
 }
 

@@ -6,6 +6,7 @@
 
 #include "atomic_file.hpp"
 #include "cli.hpp"
+#include "measurement.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
@@ -186,6 +187,12 @@ private:
 // given (slices of a thousandth of the run; the samples are the same bits as one run). A failure
 // names the time and state; an interrupt is reported as InterruptScope::failure.
 std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr);
+
+// Read the measurement FILE (--measured) through the scenario's base: a refusal is a usage
+// Failure ("PREFIX FILE: line N: reason"); Ctrl+C or SIGTERM during the read (a FIFO, a large
+// file) ends it at once, reported as InterruptScope::failure.
+std::optional<Failure> readMeasured(const std::string& file, const PhysicalBase& base, std::string_view prefix,
+                                    Measurement& out);
 
 // The message for a failed run, naming the last good time and state.
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);

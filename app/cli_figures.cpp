@@ -18,6 +18,7 @@
 #include "presets.hpp"
 #include "study.hpp"
 #include "study_io.hpp"
+#include "text.hpp"
 
 #include <QCommandLineParser>
 #include <QDir>
@@ -231,7 +232,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
             return Failure{kExitUsage, e};
         output->write(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 
-        lines.push_back(str(file) + ": " + loaded.scenario.name + " (" + std::to_string(runs.samples.size()) +
+        lines.push_back(str(file) + ": " + printableText(loaded.scenario.name) + " (" + std::to_string(runs.samples.size()) +
                         (runs.samples.size() == 1 ? " run, " : " runs, ") + fixed(secondsSince(figureStart), 2) + " s)");
         for (const std::string& w : runs.warnings)
             err << kProgram << ": warning: " << name << ": " << w << '\n';

@@ -239,11 +239,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
             return f;
 
     // The measurement (units through the physical base), then the whole problem, before any run.
-    try {
-        problem.measurement = readMeasurementFile(str(parser.value(measured)), problem.start.base());
-    } catch (const MeasurementError& e) {
-        return Failure{kExitUsage, std::string("--measured ") + e.what()};
-    }
+    if (auto f = readMeasured(str(parser.value(measured)), problem.start.base(), "--measured ", problem.measurement))
+        return f;
     if (std::string e = checkFitProblem(problem); !e.empty())
         return Failure{kExitUsage, "fit: " + e};
 
