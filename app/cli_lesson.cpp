@@ -13,6 +13,7 @@
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
+#include "text.hpp"
 
 #include <QCommandLineParser>
 
@@ -30,7 +31,7 @@ std::string setupText(const Lesson& lesson, std::size_t i, const Scenario& s)
     while (first > 0 && lesson.steps[first].preset.empty())
         --first;
     const std::string preset = lesson.steps[first].preset.empty() ? std::string(kDefaultPreset) : lesson.steps[first].preset;
-    std::string text = "preset " + preset;
+    std::string text = "preset " + printableText(preset);
     std::vector<std::string> keys; // each key set since the preset, once, with its value now
     for (std::size_t k = first; k <= i; ++k)
         for (const LessonSetting& setting : lesson.steps[k].set)
@@ -79,8 +80,8 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
         for (const LessonInfo& l : found)
             width = std::max(width, l.name.size());
         for (const LessonInfo& l : found)
-            out << "  " << l.name << std::string(width - l.name.size() + 2, ' ')
-                << (l.error.empty() ? l.title : "(does not read: " + l.error + ")") << '\n';
+            out << "  " << printableText(l.name) << std::string(width - l.name.size() + 2, ' ')
+                << (l.error.empty() ? printableText(l.title) : "(does not read: " + l.error + ")") << '\n';
         if (found.empty())
             out << "  (none)\n";
         return std::nullopt;
@@ -113,31 +114,35 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
         if (files.empty())
             return Failure{kExitUsage, "lesson: --verify needs lesson files or names, or --all"};
     }
+    // A lesson that does not read, or whose steps cannot be set up (an unknown preset, settings
+    // that make an invalid set, a run too long), is malformed: refused before any runs.
+    const std::filesystem::path presetDir = presetDirectory(exeDir);
     std::vector<Lesson> lessons;
     for (const auto& file : files) {
         LessonResult r = loadLessonFile(file);
         if (!r.error.empty())
             return Failure{kExitUsage, "lesson: " + r.error};
+        if (std::string e = checkLessonSetups(r.lesson, presetDir); !e.empty())
+            return Failure{kExitUsage, "lesson: " + printableText(file.string()) + ": " + e + " (the lesson is malformed; nothing was run)"};
         lessons.push_back(std::move(r.lesson));
     }
 
-    const std::filesystem::path presetDir = presetDirectory(exeDir);
     InterruptScope interrupts;
     std::vector<std::string> failed;
     std::size_t checks = 0, held = 0;
     for (std::size_t n = 0; n < lessons.size(); ++n) {
         const Lesson& lesson = lessons[n];
-        out << files[n].string() << ": \"" << lesson.title << "\" (" << lesson.steps.size() << " steps)\n";
+        out << printableText(files[n].string()) << ": \"" << printableText(lesson.title) << "\" (" << lesson.steps.size() << " steps)\n";
         const LessonVerification v = verifyLesson(lesson, presetDir, {}, &InterruptScope::flag());
         if (auto f = InterruptScope::failure("lesson"))
             return f;
         for (std::size_t i = 0; i < v.steps.size(); ++i) {
             const LessonStep& step = lesson.steps[i];
             const StepVerification& sv = v.steps[i];
-            const std::string where = files[n].string() + " step " + std::to_string(i + 1);
-            out << "  step " << (i + 1) << (step.title.empty() ? "" : " \"" + step.title + "\"");
+            const std::string where = printableText(files[n].string()) + " step " + std::to_string(i + 1);
+            out << "  step " << (i + 1) << (step.title.empty() ? "" : " \"" + printableText(step.title) + "\"");
             if (!sv.error.empty()) {
-                out << ": " << sv.error << '\n';
+                out << ": " << printableText(sv.error) << '\n';
                 failed.push_back(where + ": " + sv.error);
             } else {
                 out << " (" << setupText(lesson, i, lessonStepScenario(lesson, i, presetDir).scenario) << ")\n";

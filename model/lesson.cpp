@@ -42,7 +42,7 @@ void allowOnly(const Json& object, const std::string& where, std::initializer_li
         std::string allowed;
         for (std::string_view k : keys)
             allowed += (allowed.empty() ? "" : ", ") + std::string(k);
-        refuse(where, "unknown key '" + key + "' (allowed: " + allowed + ")");
+        refuse(where, "unknown key '" + excerptText(key) + "' (allowed: " + allowed + ")");
     }
 }
 
@@ -95,7 +95,7 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
         std::string known;
         for (const AnalysisMeasure& m : analysisMeasures())
             known += (known.empty() ? "" : ", ") + std::string(m.path);
-        refuse(where, "measure '" + printableText(c.measure) + "' does not exist (the analysis has: " + known + ")");
+        refuse(where, "measure '" + excerptText(c.measure) + "' does not exist (the analysis has: " + known + ")");
     }
     const std::string compare = readString(j, "compare", where, true);
     if (compare == "greater")
@@ -105,7 +105,7 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
     else if (compare == "about")
         c.compare = LessonCompare::About;
     else
-        refuse(where, "compare must be \"greater\", \"less\" or \"about\", got \"" + printableText(compare) + "\"");
+        refuse(where, "compare must be \"greater\", \"less\" or \"about\", got \"" + excerptText(compare) + "\"");
     const auto than = j.find("than");
     if (than == j.end())
         refuse(where, "than is missing (\"previous\" or a number)");
@@ -143,7 +143,7 @@ LessonStep readStep(const Json& j, std::size_t index)
         for (const auto& [key, value] : set->items()) {
             const ParamSpec* spec = findParameter(key);
             if (!spec)
-                refuse(where, "set: unknown parameter '" + printableText(key) + "' (see hydroservo-cli --list-params)");
+                refuse(where, "set: unknown parameter '" + excerptText(key) + "' (see hydroservo-cli --list-params)");
             Parameters probe;
             if (std::string error = readParameter(probe, *spec, value); !error.empty())
                 refuse(where, "set: " + error);
@@ -207,7 +207,7 @@ LessonStep readStep(const Json& j, std::size_t index)
             const std::string kind = readString(*seek, "event", sw, true);
             const std::optional<EventKind> k = findEventKind(kind);
             if (!k)
-                refuse(sw, "event '" + printableText(kind) + "' is no event kind (one of " + eventKindList() + ")");
+                refuse(sw, "event '" + excerptText(kind) + "' is no event kind (one of " + eventKindList() + ")");
             target.kind = *k;
             if (const auto n = seek->find("number"); n != seek->end()) {
                 if (!n->is_number_integer() || n->get<long long>() < 1 || n->get<long long>() > 1'000'000)
@@ -359,7 +359,7 @@ ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const 
     const std::string& presetName = lesson.steps[first].preset.empty() ? std::string(kDefaultPreset) : lesson.steps[first].preset;
     result = loadPreset(presetDir, presetName);
     if (!result.error.empty()) {
-        result.error = "step " + std::to_string(first + 1) + ": preset " + presetName + ": " + result.error;
+        result.error = "step " + std::to_string(first + 1) + ": preset " + excerptText(presetName) + ": " + result.error;
         return result;
     }
     Scenario& s = result.scenario;
@@ -383,6 +383,14 @@ ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const 
     if (std::string error = checkRunLength(s); !error.empty())
         result.error = "step " + std::to_string(step + 1) + ": " + error;
     return result;
+}
+
+std::string checkLessonSetups(const Lesson& lesson, const std::filesystem::path& presetDir)
+{
+    for (std::size_t i = 0; i < lesson.steps.size(); ++i)
+        if (const ScenarioResult r = lessonStepScenario(lesson, i, presetDir); !r.error.empty())
+            return printableText(r.error);
+    return {};
 }
 
 bool checkHolds(const LessonCheck& check, double value, double than)

@@ -127,6 +127,12 @@ std::vector<LessonInfo> listLessons(const std::vector<std::filesystem::path>& di
 // preset is missing or the settings make an invalid set.
 ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const std::filesystem::path& presetDir);
 
+// Every step's setup (lessonStepScenario), before anything runs: the first error (an unknown
+// preset, settings that make an invalid set, a run too long or with too many samples), escaped;
+// empty when every step can be set up. A lesson with such an error is malformed, not a claim that
+// did not hold.
+std::string checkLessonSetups(const Lesson& lesson, const std::filesystem::path& presetDir);
+
 // The outcome of one check on the runs of its step (and the step before).
 struct CheckOutcome {
     const LessonCheck* check = nullptr;
