@@ -29,6 +29,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <string>
 
 using hsui::MainWindow;
 
@@ -62,6 +63,7 @@ private slots:
     void importOverlaysTheMeasurement();
     void badFileKeepsThePrevious();
     void bigImportStaysResponsive();
+    void hugeBadFieldGivesAShortMessage();
     void comparisonFollowsTheRun();
 
 private:
@@ -236,6 +238,31 @@ void TestGuiMeasured::bigImportStaysResponsive()
     qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms", seconds, turns,
           compareSeconds * 1e3);
     QVERIFY(compareSeconds < 2.0);
+}
+
+// A bad field of 20 MB (once a message box of 20 MB, laid out for more than 5 minutes): the
+// message quotes at most an excerpt, so the box is short and shows at once.
+void TestGuiMeasured::hugeBadFieldGivesAShortMessage()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.show();
+    for (const std::size_t size : {std::size_t(20'000'000), std::size_t(60'000)}) {
+        const QString bad = m_dir.filePath("huge-field.csv");
+        std::ofstream(bad.toStdString()) << "t,y\n0,0\n1," << std::string(size, 'x') << "\n";
+        QSignalSpy failed(&w.measuredData(), &hsui::MeasuredData::importFailed);
+        w.importMeasurementFrom(bad);
+        QTRY_COMPARE_WITH_TIMEOUT(failed.count(), 1, 30000);
+        const QString message = failed.front().front().toString();
+        QVERIFY2(message.size() < 300, qPrintable(message.left(400)));
+        QVERIFY2(message.contains(QStringLiteral("line 3")), qPrintable(message));
+        bool shown = false;
+        for (const QMessageBox* box : w.findChildren<QMessageBox*>())
+            if (box->text().contains(message)) {
+                shown = true;
+                QVERIFY2(box->text().size() < 500, qPrintable(QString::number(box->text().size())));
+            }
+        QVERIFY(shown);
+    }
 }
 
 // While the run goes on, the comparison is made again (about once a second) and the frames go on.

@@ -87,7 +87,8 @@ MeasuredData::MeasuredData(SimController& controller, PlotPanel& plots, const Di
 
 MeasuredData::~MeasuredData()
 {
-    // The reading thread ends before the object it reports to.
+    // The reading thread ends before the object it reports to (told to stop reading first).
+    m_cancel = true;
     if (m_reader.joinable())
         m_reader.join();
     if (m_table && !m_table->parent())
@@ -107,7 +108,9 @@ void MeasuredData::importFile(const QString& path)
         std::shared_ptr<const hs::Measurement> m;
         QString error;
         try {
-            m = std::make_shared<const hs::Measurement>(hs::readMeasurementFile(file, base));
+            hs::MeasurementReadOptions options;
+            options.cancel = &m_cancel;
+            m = std::make_shared<const hs::Measurement>(hs::readMeasurementFile(file, base, options));
         } catch (const std::exception& e) {
             error = QString::fromStdString(e.what());
         }

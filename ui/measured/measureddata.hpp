@@ -103,6 +103,7 @@ private:
     void showComparison();
     std::jthread m_reader;
     std::atomic<bool> m_reading{false};
+    std::atomic<bool> m_cancel{false}; // set on destruction: a long read (a FIFO) ends at once
     double m_readSeconds = 0;
     QElapsedTimer m_sinceShown;
     bool m_shownCurrent = true;
