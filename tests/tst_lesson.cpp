@@ -48,6 +48,7 @@ private slots:
     void refusals();
     void measuresAreTheSummaryPaths();
     void setupChain();
+    void setupsAreCheckedBeforeRuns();
     void comparisons();
     void physicsClaimsHold();
     void contradictedClaimFails();
@@ -185,6 +186,24 @@ void TestLesson::setupChain()
     QVERIFY2(QString::fromStdString(r.error).startsWith("step 1: the settings give an invalid set"), r.error.c_str());
     QVERIFY(QString::fromStdString(lessonStepScenario(parsed(R"({"text": "a", "preset": "nonesuch"})"), 0, HS_PRESET_DIR).error)
                 .startsWith("step 1: preset nonesuch"));
+}
+
+void TestLesson::setupsAreCheckedBeforeRuns()
+{
+    // Every step that cannot be set up makes the lesson malformed (the CLI refuses it, exit 2).
+    QCOMPARE(checkLessonSetups(parsed(R"({"text": "a"}, {"text": "b", "set": {"mass": 6}})"), HS_PRESET_DIR), std::string());
+    const std::string unknown = checkLessonSetups(parsed(R"({"text": "a"}, {"text": "b", "preset": "no\u001bne"})"), HS_PRESET_DIR);
+    QVERIFY2(QString::fromStdString(unknown).startsWith("step 2: preset no\\x1bne: unknown preset 'no\\x1bne'"), unknown.c_str());
+    const std::string invalid = checkLessonSetups(parsed(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})"), HS_PRESET_DIR);
+    QVERIFY2(QString::fromStdString(invalid).startsWith("step 1: the settings give an invalid set"), invalid.c_str());
+    const std::string tooLong = checkLessonSetups(parsed(R"({"text": "a", "run": {"duration": 1e7}})"), HS_PRESET_DIR);
+    QVERIFY2(QString::fromStdString(tooLong).contains("step 1: duration 1e+07 / output step"), tooLong.c_str());
+    // The shipped lessons all set up.
+    for (const QString& f : QDir(HS_LESSON_DIR).entryList({"*.json"}, QDir::Files)) {
+        const LessonResult r = loadLessonFile((QString(HS_LESSON_DIR) + "/" + f).toStdString());
+        QVERIFY2(r.error.empty(), r.error.c_str());
+        QCOMPARE(checkLessonSetups(r.lesson, HS_PRESET_DIR), std::string());
+    }
 }
 
 void TestLesson::comparisons()
