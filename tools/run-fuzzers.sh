@@ -41,6 +41,8 @@ build=build-fuzz
 targets=(
   "fuzz_scenario:resources/presets:tests/fuzz/corpus/scenario"
   "fuzz_csv:tests/fuzz/corpus/csv"
+  "fuzz_lesson:resources/lessons:tests/fuzz/corpus/lesson"
+  "fuzz_measured:tests/fuzz/corpus/measured"
 )
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"

@@ -1,20 +1,15 @@
 // libFuzzer target: the CSV writer (model/csv.hpp), through a round trip of its numbers.
 //
-// The model has no CSV reader today, only the writer of output samples; the measured-data reader
-// (model/measurement.*) comes with a later issue. Until then this target fuzzes the writer:
-// the input bytes are decoded into samples (every double field raw bits, a small multiple of 1/4,
-// a float, or one of the awkward values: +-0, +-inf, NaN of both signs, subnormals, extremes),
-// and then
+// This target fuzzes the writer of output samples (the measured-data reader has its own target,
+// fuzz_measured.cpp): the input bytes are decoded into samples (every double field raw bits, a
+// small multiple of 1/4, a float, or one of the awkward values: +-0, +-inf, NaN of both signs,
+// subnormals, extremes), and then
 //   1. writeCsv (the fast path: a single digit for small integers, std::to_chars into one buffer,
 //      flushed in 64 KiB pieces) must give exactly csvHeader() + '\n' + csvRow(s) + '\n' per sample
 //      (csvRow goes through formatNumber), and
 //   2. every field must read back with std::from_chars to the same double, bit for bit (NaN: a NaN
 //      of the same sign), one row per sample, one field per column of signalTable().
 // Anything else is a finding: __builtin_trap() after printing the offending line.
-//
-// When model/measurement.* lands, its reader gets its own text-input target beside this one
-// (fuzz_measurement.cpp in tests/fuzz/CMakeLists.txt, seeds in tests/fuzz/corpus/measurement/,
-// a line in tools/run-fuzzers.sh), and the writer's output here can be fed to it as a third check.
 #include "csv.hpp"
 
 #include <fuzzer/FuzzedDataProvider.h>
