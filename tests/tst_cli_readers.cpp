@@ -14,6 +14,7 @@
 #include <QTest>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <string>
 #include <thread>
@@ -195,7 +196,9 @@ void TestCliReaders::interruptDuringARead()
     std::thread writer;
     int fd = -1;
     if (how != "open") {
-        fd = ::open(fifo.c_str(), O_WRONLY); // waits for hydroservo-cli to open its end
+        // Read and write, not blocking: the open does not wait for hydroservo-cli, and no write
+        // blocks once it is gone.
+        fd = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
         QVERIFY(fd >= 0);
         QVERIFY(::write(fd, "t,y\n", 4) == 4);
         if (how == "endless")
@@ -203,24 +206,37 @@ void TestCliReaders::interruptDuringARead()
                 std::string rows;
                 for (long i = 0; !stop; ++i) {
                     rows += std::to_string(i) + ",1\n";
-                    if (rows.size() >= 1 << 16) {
-                        if (::write(fd, rows.data(), rows.size()) < 0)
-                            break;
-                        rows.clear();
+                    if (rows.size() < 1 << 12)
+                        continue;
+                    // About 4 MB/s: far from the limits of rows and bytes in the time the test
+                    // waits, so that only the signal ends the read.
+                    while (!stop && !rows.empty()) {
+                        const ssize_t n = ::write(fd, rows.data(), rows.size()); // may be partial
+                        if (n > 0)
+                            rows.erase(0, static_cast<std::size_t>(n));
+                        std::this_thread::sleep_for(std::chrono::milliseconds(1));
                     }
                 }
             });
     }
-    QTest::qWait(1000);
-    QCOMPARE(process.state(), QProcess::Running);
+    // The writer stops and the FIFO closes however the test ends.
+    struct Cleanup {
+        std::atomic<bool>& stop;
+        std::thread& writer;
+        int fd;
+        ~Cleanup()
+        {
+            stop = true;
+            if (writer.joinable())
+                writer.join();
+            if (fd >= 0)
+                ::close(fd);
+        }
+    } cleanup{stop, writer, fd};
+    QTest::qWait(1500);
+    QVERIFY2(process.state() == QProcess::Running, process.readAllStandardError().constData());
     ::kill(static_cast<pid_t>(process.processId()), signo);
-    const bool finished = process.waitForFinished(20000);
-    stop = true;
-    if (writer.joinable())
-        writer.join();
-    if (fd >= 0)
-        ::close(fd);
-    QVERIFY(finished);
+    QVERIFY(process.waitForFinished(20000));
     QCOMPARE(process.exitStatus(), QProcess::NormalExit);
     QCOMPARE(process.exitCode(), exitCode);
     const QByteArray err = process.readAllStandardError();
