@@ -299,9 +299,18 @@ LessonResult loadLessonFile(const std::filesystem::path& file)
                                      std::to_string(kMaxLessonBytes) + " bytes (1 MiB)");
         return result;
     }
+    // Read at most one byte past the limit, whatever the file claims its size is (/proc, a file
+    // that grows): parseLesson then refuses it by its size.
     std::ifstream in(file, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) {
+    if (!in.is_open()) {
+        result.error = printableText(file.string() + ": cannot read");
+        return result;
+    }
+    std::string text;
+    char chunk[1 << 14];
+    while (text.size() <= kMaxLessonBytes && (in.read(chunk, sizeof chunk), in.gcount() > 0))
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) {
         result.error = printableText(file.string() + ": cannot read");
         return result;
     }
