@@ -18,7 +18,7 @@ add_library(hs_model STATIC
   linear.cpp linear.hpp
   study.cpp study.hpp
   study_io.cpp study_io.hpp
-  measurement.cpp measurement.hpp
+  measurement.cpp measurement_read.cpp measurement.hpp
   fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
