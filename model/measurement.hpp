@@ -83,8 +83,8 @@ inline constexpr std::size_t maxMeasurementRows = 20'000'000;
 
 // The bounds of one read; each is refused with a message naming it and what was found.
 struct MeasurementLimits {
-    // Bytes read in all (4 GiB): twice the largest CSV hydroservo-cli writes (5 million samples of
-    // 16 signals, at most about 400 bytes a row), and what stops an endless FIFO or /dev/zero.
+    // Bytes read in all (4 GiB): room for the largest CSV hydroservo-cli writes (5 million samples
+    // of 16 signals: about 160 bytes a row, at most about 400), and what stops an endless FIFO.
     std::uint64_t maxBytes = std::uint64_t(4) << 30;
     // One line (16 MiB; a quoted field's line breaks make one record of several lines): room
     // for a header of maxColumns short names, and what stops a file without line breaks.

@@ -134,7 +134,6 @@ public:
     }
 
     void setSeparators(std::string_view separators) { m_separators = separators; }
-    std::size_t lines() const { return m_lines; }
 
     // The next record that is not blank or a comment, false at the end; `line`: its first line.
     bool next(std::string& record, std::size_t& line)
@@ -143,7 +142,7 @@ public:
             record.clear();
             if (!nextLine(record, 0))
                 return false;
-            line = m_lines;
+            line = m_recordLine = m_lines;
             if (line == 1)
                 checkEncoding(record);
             const std::string_view text = trim(record);
@@ -183,7 +182,9 @@ private:
             const char* stop = static_cast<const char*>(std::memchr(begin, '\n', m_end - m_pos));
             const std::size_t n = stop ? static_cast<std::size_t>(stop - begin) : m_end - m_pos;
             if (used + out.size() + n > limit)
-                throw MeasurementError(m_lines + 1, std::string(used > 0 ? "the record (a quoted field with line breaks)" : "the line") +
+                throw MeasurementError(m_lines + 1, (used > 0 ? "the record from line " + std::to_string(m_recordLine) +
+                                                                    " (a quoted field with line breaks)"
+                                                              : std::string("the line")) +
                                                         " is longer than the limit of " + bytesText(limit) +
                                                         (m_lines == 0 ? " (is this a CSV file?)" : ""));
             out.append(begin, n);
@@ -253,6 +254,7 @@ private:
     std::size_t m_pos = 0, m_end = 0;
     std::uint64_t m_total = 0;
     std::size_t m_lines = 0;
+    std::size_t m_recordLine = 0; // the first line of the record being read
     bool m_eof = false;
     std::string_view m_separators = ",;\t";
 };

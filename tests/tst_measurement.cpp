@@ -468,7 +468,7 @@ void TestMeasurement::limitsOfBytesLinesAndRows()
              message.c_str());
     // A quoted field with line breaks: the record as a whole is bounded.
     message = refusal("t,y,note\n0,1,\"" + std::string(600, 'n') + "\n" + std::string(600, 'n') + "\"\n1,2,x\n", options);
-    QVERIFY2(message.find("line 3: the record (a quoted field with line breaks) is longer than the limit of 1024 bytes") !=
+    QVERIFY2(message.find("line 3: the record from line 2 (a quoted field with line breaks) is longer than the limit of 1024 bytes") !=
                  std::string::npos,
              message.c_str());
 }
