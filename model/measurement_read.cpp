@@ -570,11 +570,11 @@ Measurement readMeasurementFile(const std::string& path, const PhysicalBase& bas
     // the wait when the cancel flag is set).
     int fd = -1;
     while (true) {
+        if (options.cancel && options.cancel->load()) // set before the open: it would wait unseen
+            throw MeasurementError(0, "reading cancelled", path, true);
         fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
         if (fd >= 0 || errno != EINTR)
             break;
-        if (options.cancel && options.cancel->load())
-            throw MeasurementError(0, "reading cancelled", path, true);
     }
     if (fd < 0)
         throw MeasurementError(0, std::string("cannot open: ") + std::generic_category().message(errno), path);
