@@ -7,6 +7,9 @@
 #include "plot/xychart.hpp"
 
 #include <QApplication>
+#include <QChart>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
 #include <QImage>
 #include <QList>
 #include <QPointF>
@@ -58,6 +61,8 @@ private slots:
     void thinLineKeepsEverySegment();
     void pointsDrawnWhereTheAxesPutThem();
     void stillLayerRenderedOnlyWhenItChanges();
+    void valueLabelsFitWhateverTheFrames_data();
+    void valueLabelsFitWhateverTheFrames();
 };
 
 void TestGuiCharts::wideLineStrokedOncePerCellPair()
@@ -152,6 +157,90 @@ void TestGuiCharts::stillLayerRenderedOnlyWhenItChanges()
     chart.setValueRange(-3.0, 3.0);
     chart.viewport()->repaint();
     QVERIFY(chart.sceneRenders() > renders1);
+}
+
+// The value labels of a chart as Qt Charts laid them out (visible, non-empty text items left of
+// the plot area), and every visible text of the scene.
+QStringList valueLabels(const QChartView& view, QStringList* all)
+{
+    QStringList labels;
+    const QRectF area = view.chart()->plotArea();
+    for (QGraphicsItem* item : view.chart()->scene()->items()) {
+        auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+        if (!text || !text->isVisible() || text->toPlainText().isEmpty() || text->defaultTextColor().alpha() == 0)
+            continue;
+        *all << text->toPlainText();
+        if (std::abs(text->rotation()) < 1.0 && text->sceneBoundingRect().right() <= area.left() + 1)
+            labels << text->toPlainText();
+    }
+    return labels;
+}
+
+// Issue 27: after a unit switch at 1280x720 the driving-force plot showed '0...' and '-...' when
+// few frames came between the switch and the look (AddressSanitizer, a loaded machine). Qt Charts
+// 6.4 lays the value axis out against the labels it had at its last layout pass; labels that grow
+// later ("0" -> "-0.0125") are elided until something else asks for a layout. Here the range
+// changes with no event loop turn in between, the slowest possible frames: the labels must fit
+// at once. Each row: a first range with short labels, then one with long labels, at the size of
+// the friction views' plots at 1280x720 and smaller.
+void TestGuiCharts::valueLabelsFitWhateverTheFrames_data()
+{
+    QTest::addColumn<QSize>("size");
+    QTest::addColumn<double>("lo0");
+    QTest::addColumn<double>("hi0");
+    QTest::addColumn<double>("lo1");
+    QTest::addColumn<double>("hi1");
+    QTest::newRow("friction view at 1280x720, to small forces") << QSize(420, 150) << -1.0 << 1.0 << -0.0125 << 0.0125;
+    QTest::newRow("friction view at 1280x720, to newtons") << QSize(420, 150) << -0.25 << 0.25 << -2500.0 << 2500.0;
+    QTest::newRow("a low plot") << QSize(300, 110) << -1.0 << 1.0 << -0.035 << 0.035;
+    QTest::newRow("time plot") << QSize(900, 160) << 0.0 << 1.0 << -12.5 << 1012.5;
+}
+
+void TestGuiCharts::valueLabelsFitWhateverTheFrames()
+{
+    QFETCH(QSize, size);
+    QFETCH(double, lo0);
+    QFETCH(double, hi0);
+    QFETCH(double, lo1);
+    QFETCH(double, hi1);
+    for (int kind = 0; kind < 2; ++kind) {
+        SignalChart signal;
+        XYPlot xy;
+        QChartView& view = kind == 0 ? static_cast<QChartView&>(signal) : static_cast<QChartView&>(xy);
+        const QString what = kind == 0 ? QStringLiteral("time plot") : QStringLiteral("XY plot");
+        if (kind == 0) {
+            signal.setValueTitle(QStringLiteral("F_d [P_s A_p]"));
+            signal.setAutoscale(false);
+            signal.setValueRange(lo0, hi0);
+        } else {
+            xy.setAxisTitles(QStringLiteral("v [Z_max/T_c]"), QStringLiteral("F_f [P_s A_p]"));
+            xy.fit({lo0, hi0, true}, {lo0, hi0, true}, true, true);
+        }
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QCoreApplication::processEvents();
+        if (kind == 0)
+            signal.setValueRange(lo1, hi1);
+        else
+            xy.fit({lo1, hi1, true}, {lo1, hi1, true}, true, true);
+        QStringList all;
+        const QStringList labels = valueLabels(view, &all);
+        QVERIFY2(labels.size() >= 2, qPrintable(what + QStringLiteral(": labels [%1]").arg(all.join(QLatin1Char('|')))));
+        for (const QString& s : all)
+            QVERIFY2(!s.contains(QStringLiteral("...")) && !s.contains(QChar(0x2026)),
+                     qPrintable(what + QStringLiteral(": elided '%1' in [%2]").arg(s, all.join(QLatin1Char('|')))));
+        for (const QString& s : labels) {
+            bool ok = false;
+            const double value = s.toDouble(&ok);
+            // The XY plot is fitted symmetric about 0 here.
+            const double m = std::max(std::abs(lo1), std::abs(hi1)), span = hi1 - lo1;
+            const bool inRange = kind == 0 ? value >= lo1 - 1e-9 * span && value <= hi1 + 1e-9 * span
+                                           : std::abs(value) <= 1.2 * m;
+            QVERIFY2(ok && inRange,
+                     qPrintable(what + QStringLiteral(": label '%1' is not a tick of the new range [%2]").arg(s, all.join(QLatin1Char('|')))));
+        }
+    }
 }
 
 QTEST_MAIN(TestGuiCharts)

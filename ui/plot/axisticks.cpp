@@ -3,6 +3,8 @@
 
 #include "render/figurestyle.hpp"
 
+#include <QChart>
+#include <QGraphicsLayout>
 #include <QValueAxis>
 
 #include <algorithm>
@@ -10,14 +12,18 @@
 
 namespace hsui {
 
-void setAxisTicks(QValueAxis* axis, double min, double max, int ticks)
+bool setAxisTicks(QChart* chart, QValueAxis* axis, double min, double max, int ticks)
 {
     if (!(max > min) || !std::isfinite(min) || !std::isfinite(max))
-        return;
+        return false;
     const double interval = style::tickInterval(min, max, ticks);
+    const QString format = QStringLiteral("%.%1f").arg(style::tickDecimals(interval));
+    if (axis->tickType() == QValueAxis::TicksDynamic && axis->tickAnchor() == 0.0 && axis->labelFormat() == format &&
+        axis->tickInterval() == interval && axis->min() == min && axis->max() == max)
+        return false;
     axis->setTickType(QValueAxis::TicksDynamic);
     axis->setTickAnchor(0.0);
-    axis->setLabelFormat(QStringLiteral("%.%1f").arg(style::tickDecimals(interval)));
+    axis->setLabelFormat(format);
     if (interval > axis->tickInterval()) {
         axis->setTickInterval(interval);
         axis->setRange(min, max);
@@ -25,6 +31,16 @@ void setAxisTicks(QValueAxis* axis, double min, double max, int ticks)
         axis->setRange(min, max);
         axis->setTickInterval(interval);
     }
+    relayoutAxes(chart);
+    return true;
+}
+
+void relayoutAxes(QChart* chart)
+{
+    if (!chart || !chart->layout())
+        return;
+    chart->layout()->invalidate();
+    chart->layout()->activate();
 }
 
 int ticksForLength(double pixels, double minSpacing, int maxTicks)

@@ -4,13 +4,21 @@
 // and a tick count that suits the axis length in pixels so that Qt Charts never elides a label.
 #pragma once
 
+class QChart;
 class QValueAxis;
 
 namespace hsui {
 
 // Set the range and the dynamic ticks of axis together, in the order that never asks Qt Charts
-// for more ticks than either the old or the new state has.
-void setAxisTicks(QValueAxis* axis, double min, double max, int ticks);
+// for more ticks than either the old or the new state has. When anything changed, the chart's
+// layout is run at once (relayoutAxes): Qt Charts 6.4 lays an axis out against the labels it had
+// at its last layout pass, so labels that grew since ("0" -> "-2500") were elided to "-2..." until
+// some later event asked for a layout, which on a slow or loaded machine could be never before the
+// user (or a test) looked. Returns whether anything changed.
+bool setAxisTicks(QChart* chart, QValueAxis* axis, double min, double max, int ticks);
+
+// Lay the chart's axes out now against their current labels, title and plot area.
+void relayoutAxes(QChart* chart);
 
 // About how many intervals fit along an axis of this many pixels: one per minSpacing, 2 to maxTicks.
 int ticksForLength(double pixels, double minSpacing, int maxTicks);

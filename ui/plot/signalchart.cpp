@@ -52,7 +52,7 @@ SignalChart::SignalChart(QWidget* parent) : LayeredChartView(parent)
     m_timeAxis->setTickType(QValueAxis::TicksFixed);
     m_timeAxis->setTickCount(2);
     m_timeAxis->setRange(m_t0, m_t1);
-    setAxisTicks(m_valueAxis, -1.0, 1.0, 4);
+    setAxisTicks(chart, m_valueAxis, -1.0, 1.0, 4);
     chart->addAxis(m_timeAxis, Qt::AlignBottom);
     chart->addAxis(m_valueAxis, Qt::AlignLeft);
     setChart(chart);
@@ -237,14 +237,14 @@ void SignalChart::fitValues(Range range)
     const bool outside = lo < curLo || hi > curHi;
     const bool tooLoose = (hi - lo) < 0.5 * (curHi - curLo);
     if (outside || tooLoose || m_refit)
-        setAxisTicks(m_valueAxis, lo, hi, valueTicks());
+        setAxisTicks(chart(), m_valueAxis, lo, hi, valueTicks());
     m_refit = false;
 }
 
 void SignalChart::setValueRange(double min, double max)
 {
     if (max > min)
-        setAxisTicks(m_valueAxis, min, max, valueTicks());
+        setAxisTicks(chart(), m_valueAxis, min, max, valueTicks());
 }
 
 double SignalChart::valueMin() const { return m_valueAxis->min(); }

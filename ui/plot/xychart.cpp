@@ -33,7 +33,7 @@ XYChart::XYChart(QWidget* parent) : LayeredChartView(parent)
     m_x = new QValueAxis(chart);
     m_y = new QValueAxis(chart);
     for (QValueAxis* axis : {m_x, m_y}) {
-        setAxisTicks(axis, -1.0, 1.0, 4);
+        setAxisTicks(chart, axis, -1.0, 1.0, 4);
         QFont title = axis->titleFont();
         title.setPointSizeF(title.pointSizeF() * 0.85);
         title.setBold(false);
@@ -203,7 +203,7 @@ void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
     // Labels ("-2000", "0.15") need about 60 px across and 30 px up the axis.
     const QSizeF size = plotSize();
     const bool horizontal = axis == m_x;
-    setAxisTicks(axis, lo, hi, horizontal ? ticksForLength(size.width(), 60, 5) : ticksForLength(size.height(), 30, 5));
+    setAxisTicks(chart(), axis, lo, hi, horizontal ? ticksForLength(size.width(), 60, 5) : ticksForLength(size.height(), 30, 5));
 }
 
 void XYChart::fit(Range x, Range y, bool symmetricX, bool symmetricY)
@@ -221,8 +221,8 @@ void XYChart::resizeEvent(QResizeEvent* event)
 {
     LayeredChartView::resizeEvent(event);
     const QSizeF size = plotSize();
-    setAxisTicks(m_x, m_x->min(), m_x->max(), ticksForLength(size.width(), 60, 5));
-    setAxisTicks(m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
+    setAxisTicks(chart(), m_x, m_x->min(), m_x->max(), ticksForLength(size.width(), 60, 5));
+    setAxisTicks(chart(), m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
 }
 
 QString XYChart::legendHtml() const
