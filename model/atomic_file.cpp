@@ -76,28 +76,102 @@ bool isVirtualFileSystem(const std::filesystem::path& folder)
     return inDev && !inShm;
 }
 
-std::string unwritableReason(const std::filesystem::path& target)
+namespace {
+
+// What a target is, and so how it is written.
+enum class TargetKind { Refused, File, Stream, StandardStream };
+
+struct TargetInfo {
+    TargetKind kind = TargetKind::Refused;
+    std::string reason; // why it is refused
+    int standardFd = -1; // StandardStream: 1 or 2
+};
+
+// The standard descriptor (1, then 2) that is the same file as `st`, or -1.
+int sameStandardFile(const struct stat& st)
 {
-    if (target.empty())
-        return "no file name given";
-    struct stat st {};
-    if (::stat(target.c_str(), &st) == 0) {
-        if (S_ISDIR(st.st_mode))
-            return shown(target) + " is a folder, not a file";
-        if (!S_ISREG(st.st_mode))
-            return shown(target) + " is not a regular file (a device, FIFO or socket)";
+    for (int fd : {STDOUT_FILENO, STDERR_FILENO}) {
+        struct stat std {};
+        if (::fstat(fd, &std) == 0 && std.st_dev == st.st_dev && std.st_ino == st.st_ino)
+            return fd;
+    }
+    return -1;
+}
+
+TargetInfo classify(const std::filesystem::path& target, Streams streams)
+{
+    TargetInfo info;
+    if (target.empty()) {
+        info.reason = "no file name given";
+        return info;
     }
     const std::filesystem::path folder = folderOf(target);
+    struct stat st {};
+    if (::stat(target.c_str(), &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            info.reason = shown(target) + " is a folder, not a file";
+            return info;
+        }
+        if (streams == Streams::Direct) {
+            // /dev/stdout and its kin: the process's own output, through its descriptor.
+            if (!S_ISREG(st.st_mode) || isVirtualFileSystem(folder)) {
+                if (const int fd = sameStandardFile(st); fd >= 0) {
+                    info.kind = TargetKind::StandardStream;
+                    info.standardFd = fd;
+                    return info;
+                }
+            }
+            if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+                info.kind = TargetKind::Stream;
+                return info;
+            }
+            if (S_ISSOCK(st.st_mode)) {
+                info.reason = shown(target) + " is a socket, not a file";
+                return info;
+            }
+            if (S_ISBLK(st.st_mode)) {
+                info.reason = shown(target) + " is a block device (a disk or partition), not a file";
+                return info;
+            }
+        }
+        if (!S_ISREG(st.st_mode)) {
+            info.reason = shown(target) + " is not a regular file (a device, FIFO or socket)";
+            return info;
+        }
+    }
     if (::stat(folder.c_str(), &st) != 0)
-        return "the folder " + shown(folder) + " does not exist";
-    if (!S_ISDIR(st.st_mode))
-        return shown(folder) + " is not a folder";
-    if (isVirtualFileSystem(folder))
-        return shown(folder) + " is on a virtual file system of the kernel, which holds no files; "
-                               "choose a folder on a disk";
-    if (::access(folder.c_str(), W_OK) != 0)
-        return "the folder " + shown(folder) + " is not writable (" + errorText(errno) + ")";
-    return {};
+        info.reason = "the folder " + shown(folder) + " does not exist";
+    else if (!S_ISDIR(st.st_mode))
+        info.reason = shown(folder) + " is not a folder";
+    else if (isVirtualFileSystem(folder))
+        info.reason = shown(folder) + " is on a virtual file system of the kernel, which holds no files; "
+                                      "choose a folder on a disk";
+    else if (::access(folder.c_str(), W_OK) != 0)
+        info.reason = "the folder " + shown(folder) + " is not writable (" + errorText(errno) + ")";
+    else
+        info.kind = TargetKind::File;
+    return info;
+}
+
+std::atomic<const std::atomic<bool>*> g_streamCancel{nullptr};
+
+// A blocked open or write of a stream interrupted by a signal: give up (true) once the cancel flag is set.
+bool streamCancelled()
+{
+    const std::atomic<bool>* flag = g_streamCancel.load();
+    return flag && flag->load();
+}
+
+} // namespace
+
+std::string unwritableReason(const std::filesystem::path& target, Streams streams)
+{
+    return classify(target, streams).reason;
+}
+
+void setStreamCancel(const std::atomic<bool>* flag)
+{
+    g_streamCancel.store(flag);
 }
 
 // --- AtomicFile ---
@@ -130,7 +204,10 @@ private:
     char m_area[kBufferBytes];
 };
 
-AtomicFile::AtomicFile(std::filesystem::path target) : m_target(std::move(target)) {}
+AtomicFile::AtomicFile(std::filesystem::path target, Streams streams)
+    : m_target(std::move(target)), m_streams(streams)
+{
+}
 
 AtomicFile::~AtomicFile()
 {
@@ -139,8 +216,11 @@ AtomicFile::~AtomicFile()
 
 std::string AtomicFile::open()
 {
-    if (const std::string why = unwritableReason(m_target); !why.empty())
-        return "cannot write " + shown(m_target) + ": " + why;
+    const TargetInfo info = classify(m_target, m_streams);
+    if (info.kind == TargetKind::Refused)
+        return "cannot write " + shown(m_target) + ": " + info.reason;
+    if (info.kind != TargetKind::File)
+        return openDirect(info.kind == TargetKind::StandardStream ? info.standardFd : -1);
     // An existing file keeps its permissions; a new one gets 0666 less the umask.
     struct stat existing {};
     const bool exists = ::stat(m_target.c_str(), &existing) == 0;
@@ -165,12 +245,36 @@ std::string AtomicFile::open()
     return "cannot write " + shown(m_target) + ": no free temporary name in " + shown(folderOf(m_target));
 }
 
+// A device or a FIFO opened for writing (a FIFO waits for its reader), or a copy of the standard
+// descriptor that the target names.
+std::string AtomicFile::openDirect(int standardFd)
+{
+    int fd = -1;
+    if (standardFd >= 0) {
+        fd = ::fcntl(standardFd, F_DUPFD_CLOEXEC, 3);
+    } else {
+        do
+            fd = ::open(m_target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+        while (fd < 0 && errno == EINTR && !streamCancelled());
+    }
+    if (fd < 0)
+        return "cannot write " + shown(m_target) + ": " + errorText(errno);
+    struct stat opened {};
+    struct stat out {};
+    m_sharesStdout = ::fstat(fd, &opened) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
+                     opened.st_dev == out.st_dev && opened.st_ino == out.st_ino;
+    m_fd = fd;
+    m_direct = true;
+    m_buffer.reserve(kBufferBytes);
+    return {};
+}
+
 bool AtomicFile::flushBuffer()
 {
     std::size_t done = 0;
     while (m_errno == 0 && done < m_buffer.size()) {
         const ssize_t n = ::write(m_fd, m_buffer.data() + done, m_buffer.size() - done);
-        if (n < 0 && errno == EINTR)
+        if (n < 0 && errno == EINTR && !(m_direct && streamCancelled()))
             continue;
         if (n < 0)
             m_errno = errno;
@@ -214,7 +318,10 @@ std::ostream& AtomicFile::stream()
 
 std::string AtomicFile::fail(std::string_view what, int errnoValue)
 {
+    const bool direct = m_direct;
     discard();
+    if (direct)
+        return "cannot write " + shown(m_target) + ": " + std::string(what) + errorText(errnoValue);
     std::error_code ec;
     const bool existed = std::filesystem::exists(m_target, ec);
     return "cannot write " + shown(m_target) + ": " + std::string(what) + errorText(errnoValue) +
@@ -233,7 +340,8 @@ std::string AtomicFile::finish()
         flushBuffer();
     if (m_errno != 0)
         return fail("", m_errno);
-    if (::fsync(m_fd) != 0 && errno != EINVAL && errno != ENOTSUP)
+    // A stream has nothing to sync (a pipe or a terminal refuses; the data are its reader's now).
+    if (!m_direct && ::fsync(m_fd) != 0 && errno != EINVAL && errno != ENOTSUP)
         return fail("cannot sync to disk: ", errno);
     const int fd = m_fd;
     m_fd = -1;
@@ -250,6 +358,10 @@ std::string AtomicFile::publish()
 {
     if (!m_finished)
         return "cannot write " + shown(m_target) + ": not finished";
+    if (m_direct) {
+        m_finished = false;
+        return {};
+    }
     if (::rename(m_temporary.c_str(), m_target.c_str()) != 0)
         return fail("cannot replace it: ", errno);
     m_temporary.clear();
@@ -284,9 +396,9 @@ void AtomicFile::discard()
     m_finished = false;
 }
 
-std::string writeFileAtomically(const std::filesystem::path& target, std::string_view data)
+std::string writeFileAtomically(const std::filesystem::path& target, std::string_view data, Streams streams)
 {
-    AtomicFile file(target);
+    AtomicFile file(target, streams);
     if (std::string error = file.open(); !error.empty())
         return error;
     file.write(data);
@@ -297,7 +409,7 @@ std::string writeFileAtomically(const std::filesystem::path& target, std::string
 
 std::string FileSet::add(const std::filesystem::path& target, AtomicFile*& file)
 {
-    auto member = std::make_unique<AtomicFile>(target);
+    auto member = std::make_unique<AtomicFile>(target, m_streams);
     if (std::string error = member->open(); !error.empty()) {
         file = nullptr;
         return error;
@@ -326,7 +438,8 @@ std::string FileSet::commit()
                 list += (list.empty() ? "" : ", ") + name;
             return error + "; already written: " + (list.empty() ? std::string("none") : list);
         }
-        placed.push_back(member->target().filename().string());
+        if (!member->direct())
+            placed.push_back(member->target().filename().string());
     }
     return {};
 }
