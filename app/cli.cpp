@@ -205,7 +205,7 @@ public:
     std::optional<Failure> execute(const QStringList& arguments);
 
 private:
-    std::optional<Failure> simulate(Output& csv, Output* summary);
+    std::optional<Failure> simulate(Output& csv, Output* summary, Output* saved);
 
     std::filesystem::path m_exeDir;
     std::ostream& m_out;
@@ -290,37 +290,30 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         }
     }
 
-    // Outputs are opened before the run, so that a bad path fails at once.
+    // Outputs are opened before the run, so that a bad path fails at once; they are written and
+    // replaced together after it (simulate).
     const std::string csvTarget =
         parser.isSet(m_csv) ? str(parser.value(m_csv)) : std::string(kDefaultCsv);
     Output csv(csvTarget, m_out);
-    std::optional<Output> summary;
+    std::optional<Output> summary, saved;
     if (parser.isSet(m_summary))
         summary.emplace(str(parser.value(m_summary)), m_out);
+    if (parser.isSet(m_saveScenario))
+        saved.emplace(str(parser.value(m_saveScenario)), m_out);
     if (csv.toStdout() && summary && summary->toStdout())
         return Failure{kExitUsage, "--csv - and --summary - cannot both use standard output"};
-    if (auto f = csv.open())
-        return f;
-    if (summary)
-        if (auto f = summary->open())
-            return f;
+    for (Output* output : {&csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr})
+        if (output)
+            if (auto f = output->open())
+                return f;
+    if (csv.sharesStdout() && summary && summary->sharesStdout())
+        return Failure{kExitUsage, "--csv and --summary cannot both use standard output"};
 
-    if (parser.isSet(m_saveScenario)) {
-        Output saved(str(parser.value(m_saveScenario)), m_out);
-        if (auto f = saved.open())
-            return f;
-        saved.write(serializeScenario(m_scenario));
-        if (auto f = saved.commit())
-            return f;
-    }
-
-    if (auto f = simulate(csv, summary ? &*summary : nullptr))
-        return f;
-    return std::nullopt;
+    return simulate(csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr);
 }
 
-// Run, then write the CSV and the summary.
-std::optional<Failure> Program::simulate(Output& csv, Output* summary)
+// Run, then write the CSV, the summary and the scenario, all or none.
+std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* saved)
 {
     const double duration = m_scenario.effectiveDuration();
     RunOutcome run;
@@ -338,33 +331,24 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
         measured = measurementJson(*m_measured, *comparison);
     }
 
-    // Both outputs are complete and synced before either replaces its file.
+    // Every output complete and synced before any replaces its file.
     writeCsvTo(csv, samples);
     if (summary)
         summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
-    if (auto f = csv.finish())
+    if (saved)
+        saved->write(serializeScenario(m_scenario));
+    if (auto f = commitTogether({&csv, summary, saved}, "while writing"))
         return f;
-    if (summary)
-        if (auto f = summary->finish())
-            return f;
-    if (auto f = InterruptScope::failure("while writing"))
-        return f;
-    if (auto f = csv.publish())
-        return f;
-    if (summary)
-        if (auto f = summary->publish())
-            return Failure{f->code, f->message + " (the CSV " + csv.displayName() + " was written)"};
 
     // Where the CSV went: on stdout unless stdout carries data.
-    if (!csv.toStdout()) {
-        std::ostream& notice = (summary && summary->toStdout()) ? m_err : m_out;
+    const bool stdoutCarriesData =
+        csv.sharesStdout() || (summary && summary->sharesStdout()) || (saved && saved->sharesStdout());
+    std::ostream& notice = stdoutCarriesData ? m_err : m_out;
+    if (!csv.sharesStdout())
         notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
-    }
-    if (comparison) {
-        std::ostream& notice = (csv.toStdout() || (summary && summary->toStdout())) ? m_err : m_out;
+    if (comparison)
         printComparison(notice, *m_measured, *comparison, computeScales(m_scenario.base()));
-    }
     for (const std::string& warning : run.warnings)
         m_err << kProgram << ": warning: " << warning << '\n';
     return std::nullopt;
@@ -441,15 +425,8 @@ int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::
         failure = Failure{kExitSimulation, std::string("internal error: ") + e.what()};
     }
     // The last of standard output is checked too (a full disk, a closed pipe, /dev/full).
-    int why = out ? 0 : errno; // a write that failed before left its errno
-    if (out) {
-        errno = 0;
-        out.flush();
-        why = errno;
-    }
-    if (!out && !failure)
-        failure = Failure{kExitUsage, "cannot write to standard output" +
-                                          (why != 0 ? ": " + errorText(why) : std::string())};
+    if (auto f = checkStandardOutput(out); f && !failure)
+        failure = f;
     return report(failure, err);
 }
 

@@ -110,9 +110,13 @@ std::optional<Failure> Output::open()
 {
     if (toStdout())
         return std::nullopt;
-    m_file = std::make_unique<AtomicFile>(m_target);
-    if (std::string error = m_file->open(); !error.empty())
+    m_file = std::make_unique<AtomicFile>(m_target, Streams::Direct);
+    if (std::string error = m_file->open(); !error.empty()) {
+        // Ctrl+C while a FIFO waited for its reader.
+        if (auto f = InterruptScope::failure("while opening " + m_target))
+            return f;
         return Failure{kExitUsage, error};
+    }
     return std::nullopt;
 }
 
@@ -153,12 +157,40 @@ std::optional<Failure> Output::finish()
             why = errno;
         }
         if (!m_out)
-            return Failure{kExitUsage, "cannot write to standard output" +
-                                           (why != 0 ? ": " + errorText(why) : std::string())};
+            return Failure{kExitUsage,
+                           "cannot write to standard output" + (why != 0 ? ": " + errorText(why) : std::string()),
+                           why == EPIPE};
         return std::nullopt;
     }
     if (std::string error = m_file->finish(); !error.empty())
-        return Failure{kExitUsage, error};
+        return Failure{kExitUsage, error, m_file->error() == EPIPE};
+    return std::nullopt;
+}
+
+std::optional<Failure> commitTogether(std::initializer_list<Output*> outputs, std::string_view what)
+{
+    for (Output* output : outputs)
+        if (output)
+            if (auto f = output->finish()) {
+                // A write that Ctrl+C cut short is the interrupt, not an error of its own.
+                if (auto interrupted = InterruptScope::failure(what))
+                    return interrupted;
+                return f;
+            }
+    if (auto f = InterruptScope::failure(what))
+        return f;
+    std::string replaced;
+    for (Output* output : outputs) {
+        if (!output)
+            continue;
+        if (auto f = output->publish()) {
+            f->message += replaced.empty() ? std::string("; no other file was replaced")
+                                           : "; already replaced: " + replaced;
+            return f;
+        }
+        if (output->replacesFile())
+            replaced += (replaced.empty() ? "" : ", ") + output->displayName();
+    }
     return std::nullopt;
 }
 
@@ -316,12 +348,23 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 std::atomic<int> g_signal{0};
-struct sigaction g_previousInt {}, g_previousTerm {};
+std::atomic<pid_t> g_childGroup{0};
+struct sigaction g_previousInt {}, g_previousTerm {}, g_previousPipe {};
+static_assert(std::atomic<pid_t>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
-// The first signal asks the command to stop; a second one ends the process at once.
+std::atomic<bool> g_childKilled{false};
+
+// The first signal asks the command to stop. A second one kills the process group of the child
+// being waited for, whose waiter then cleans up at once; with no child (or at a third signal) it
+// ends the process at once.
 extern "C" void onInterrupt(int signo)
 {
     if (g_interrupted.load()) {
+        if (const pid_t group = g_childGroup.load(); group > 0 && !g_childKilled.load()) {
+            ::kill(-group, SIGKILL);
+            g_childKilled.store(true);
+            return;
+        }
         ::signal(signo, SIG_DFL);
         ::raise(signo);
         return;
@@ -336,22 +379,61 @@ InterruptScope::InterruptScope()
 {
     g_interrupted.store(false);
     g_signal.store(0);
+    g_childGroup.store(0);
+    g_childKilled.store(false);
     struct sigaction action {};
     action.sa_handler = onInterrupt;
     sigemptyset(&action.sa_mask);
     ::sigaction(SIGINT, &action, &g_previousInt);
     ::sigaction(SIGTERM, &action, &g_previousTerm);
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    ::sigaction(SIGPIPE, &ignore, &g_previousPipe);
+    setStreamCancel(&g_interrupted);
 }
 
 InterruptScope::~InterruptScope()
 {
+    setStreamCancel(nullptr);
     ::sigaction(SIGINT, &g_previousInt, nullptr);
     ::sigaction(SIGTERM, &g_previousTerm, nullptr);
+    ::sigaction(SIGPIPE, &g_previousPipe, nullptr);
 }
 
 const std::atomic<bool>& InterruptScope::flag()
 {
     return g_interrupted;
+}
+
+int InterruptScope::signalNumber()
+{
+    return g_signal.load();
+}
+
+void InterruptScope::setChild(long processGroup)
+{
+    g_childKilled.store(false);
+    g_childGroup.store(static_cast<pid_t>(processGroup));
+}
+
+bool InterruptScope::childKilled()
+{
+    return g_childKilled.load();
+}
+
+std::optional<Failure> checkStandardOutput(std::ostream& out)
+{
+    int why = out ? 0 : errno; // a write that failed before left its errno
+    if (out) {
+        errno = 0;
+        out.flush();
+        why = errno;
+    }
+    if (out)
+        return std::nullopt;
+    return Failure{kExitUsage, "cannot write to standard output" + (why != 0 ? ": " + errorText(why) : std::string()),
+                   why == EPIPE};
 }
 
 std::optional<Failure> InterruptScope::failure(std::string_view what)
@@ -431,6 +513,8 @@ int report(const std::optional<Failure>& failure, std::ostream& err)
 {
     if (!failure)
         return kExitOk;
+    if (failure->brokenPipe)
+        return kExitBrokenPipe;
     // An empty message: already reported (by hydroservo-figures, for the figures subcommand).
     if (!failure->message.empty())
         err << kProgram << ": " << failure->message << std::endl;

@@ -35,10 +35,13 @@ inline constexpr std::string_view kDefaultPreset = "default";
 
 using Clock = std::chrono::steady_clock;
 
-// An error on its way to stderr: an exit code and one line of text.
+// An error on its way to stderr: an exit code and one line of text. brokenPipe: the reader of
+// standard output or of a pipe closed it (EPIPE): exit 141 (128 + SIGPIPE) without a message, as
+// a program ended by SIGPIPE would, but only after every temporary was removed.
 struct Failure {
     int code = kExitUsage;
     std::string message;
+    bool brokenPipe = false;
 };
 
 inline std::string str(const QString& s)
@@ -72,13 +75,19 @@ std::optional<Failure> parseSubcommand(QCommandLineParser& parser, const QString
 std::optional<Failure> checkSingle(const QCommandLineParser& parser,
                                    std::initializer_list<const QCommandLineOption*> options);
 
-// One output: standard output ("-") or a file replaced atomically on commit() (hs::AtomicFile).
-// Data written before a failed commit never reaches the target; an existing file stays as it was.
+// One output: standard output ("-"), a file replaced atomically on commit() (hs::AtomicFile), or a
+// stream written directly (a device such as /dev/null, a FIFO, /dev/stdout: hs::Streams::Direct).
+// Data written to a file before a failed commit never reach it; an existing file stays as it was.
 class Output {
 public:
     Output(std::string target, std::ostream& out) : m_target(std::move(target)), m_out(out) {}
 
     bool toStdout() const { return m_target == kStdStream; }
+    // "-", or (after open) a target that is the same file as standard output (/dev/stdout): the
+    // command's notices then go to stderr.
+    bool sharesStdout() const { return toStdout() || (m_file && m_file->sharesStandardOutput()); }
+    // A regular file, replaced by publish() (not "-", not a stream).
+    bool replacesFile() const { return m_file && !m_file->direct(); }
     std::string displayName() const;
     std::optional<Failure> open();
     void write(std::string_view data);
@@ -94,6 +103,12 @@ private:
     std::ostream& m_out;
     std::unique_ptr<AtomicFile> m_file;
 };
+
+// Outputs of one command committed together (null ones skipped), in order: every one finished
+// (complete and synced) before any replaces its file, so that a failure (a full disk, Ctrl+C,
+// named by `what`) leaves every file as it was; a rename that fails after others says which files
+// were already replaced.
+std::optional<Failure> commitTogether(std::initializer_list<Output*> outputs, std::string_view what);
 
 // The samples as CSV (csv.hpp), into an opened Output.
 void writeCsvTo(Output& output, std::span<const Sample> samples);
@@ -149,7 +164,12 @@ private:
 
 // Ctrl+C (SIGINT) or SIGTERM while the scope is alive sets a flag instead of ending the process:
 // the simulator stops between steps, nothing is committed (so no output is half-written), and the
-// command exits 128 + the signal's number. The previous handlers come back at the end of the scope.
+// command exits 128 + the signal's number. A second signal ends the process at once; while a
+// child named by setChild runs (hydroservo-figures), it kills the child's process group (its
+// ffmpeg too) instead, so that nothing goes on writing, and the waiter removes what it left
+// (a third signal ends the process at once). SIGPIPE is ignored meanwhile (a closed pipe is an EPIPE that the
+// writer reports after removing its temporaries), and a write blocked on a stream gives up once
+// the flag is set (hs::setStreamCancel). The previous handlers come back at the end of the scope.
 class InterruptScope {
 public:
     InterruptScope();
@@ -157,9 +177,19 @@ public:
     InterruptScope(const InterruptScope&) = delete;
     InterruptScope& operator=(const InterruptScope&) = delete;
     static const std::atomic<bool>& flag();
+    // The signal received (SIGINT or SIGTERM), or 0.
+    static int signalNumber();
+    // The running child whose process group a second signal kills (0: none).
+    static void setChild(long processGroup);
+    // Whether a second signal killed that child.
+    static bool childKilled();
     // The Failure to report when interrupted, or nothing.
     static std::optional<Failure> failure(std::string_view what);
 };
+
+// The last of standard output flushed and checked (a full disk, a closed pipe, /dev/full): the
+// Failure when it could not take the data.
+std::optional<Failure> checkStandardOutput(std::ostream& out);
 
 // A progress bar on stderr, drawn only when stderr is a terminal: the simulated time against the
 // whole run, the share done, the elapsed time and an estimate of what is left (at most 10 redraws

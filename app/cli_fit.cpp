@@ -283,15 +283,13 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         writeCsvTo(*csv, result.run);
     if (saved)
         saved->write(serializeScenario(result.fitted));
-    for (std::optional<Output>* o : {&summary, &csv, &saved})
-        if (*o)
-            if (auto f = (*o)->finish())
-                return f;
-    for (std::optional<Output>* o : {&summary, &csv, &saved})
-        if (*o)
-            if (auto f = (*o)->publish())
-                return f;
-    std::ostream& notice = (summary && summary->toStdout()) || (csv && csv->toStdout()) ? err : out;
+    if (auto f = commitTogether({summary ? &*summary : nullptr, csv ? &*csv : nullptr, saved ? &*saved : nullptr},
+                                "while writing"))
+        return f;
+    std::ostream& notice = (summary && summary->sharesStdout()) || (csv && csv->sharesStdout()) ||
+                                   (saved && saved->sharesStdout())
+                               ? err
+                               : out;
     writeTable(result, notice);
     for (const std::string& w : result.warnings)
         err << kProgram << ": warning: " << w << '\n';

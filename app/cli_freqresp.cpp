@@ -157,16 +157,14 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
 
     // The table, one row per frequency (study_io.hpp, the same bytes as the GUI's export).
     csv.write(frequencyResponseCsv(result));
-    if (auto f = InterruptScope::failure("while writing"))
-        return f;
-    if (auto f = csv.commit())
+    if (auto f = commitTogether({&csv}, "while writing"))
         return f;
 
-    std::ostream& notice = csv.toStdout() ? err : out;
+    std::ostream& notice = csv.sharesStdout() ? err : out;
     std::size_t unsteady = 0;
     for (const FrequencyPoint& pt : result.points)
         unsteady += pt.steady ? 0 : 1;
-    if (!csv.toStdout())
+    if (!csv.sharesStdout())
         notice << "CSV written to " << csv.displayName() << " (" << result.points.size() << " frequencies from "
                << formatNumber(fr.omegaFrom) << " to " << formatNumber(fr.omegaTo) << ", "
                << fixed(secondsSince(start), 2) << " s)\n";

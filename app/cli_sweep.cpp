@@ -106,7 +106,7 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         return Failure{kExitUsage, "sweep: " + result.error};
     // The files are written as one set: all of them, or none changed.
     std::optional<Failure> failed;
-    FileSet files;
+    FileSet files(Streams::Direct);
     std::vector<std::string> lines;
     for (const SweepRun& r : result.runs) {
         const std::string shown = memberFileStem(spec, r.value);

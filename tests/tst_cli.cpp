@@ -409,7 +409,7 @@ void TestCli::targetsThatAreNotFiles_data()
     QTest::newRow("proc new file") << "/proc/x.csv" << "virtual file system";
     QTest::newRow("sysfs") << "/sys/x.csv" << "virtual file system";
     QTest::newRow("folder") << "@DIR@" << "is a folder, not a file";
-    QTest::newRow("device") << "/dev/zero" << "is not a regular file";
+    QTest::newRow("new file in /dev") << "/dev/x.csv" << "virtual file system"; // a device is written (tst_cli_outputs)
     QTest::newRow("missing folder") << "@DIR@/no/such/x.csv" << "does not exist";
 }
 
