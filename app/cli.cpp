@@ -16,8 +16,11 @@
 #include "simulator.hpp"
 
 #include <QCommandLineParser>
-#include <QProcess>
 #include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QProcess>
+#include <QRegularExpression>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +30,10 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <csignal>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 namespace hs::cli {
 
@@ -375,25 +382,104 @@ const Subcommand* findSubcommand(const QStringList& arguments)
     return nullptr;
 }
 
+namespace {
+
+// The value of --out in a helper's arguments ("--out X" or "--out=X"), or empty.
+QString outArgument(const QStringList& arguments)
+{
+    for (qsizetype i = 0; i < arguments.size(); ++i) {
+        if (arguments[i] == QLatin1String("--out") && i + 1 < arguments.size())
+            return arguments[i + 1];
+        if (arguments[i].startsWith(QLatin1String("--out=")))
+            return arguments[i].mid(6);
+    }
+    return {};
+}
+
+// What a helper that did not exit by itself (a crash, SIGKILL) left beside its outputs: the
+// temporary files of hs::AtomicFile (.NAME.PID-N.tmp) and the temporary folders of an animation
+// (.NAME.partial-PID-XXXXXX) in the --out folder and in the folder that holds --out. Returns how
+// many were removed.
+int removeHelperTemporaries(const QStringList& arguments, qint64 pid)
+{
+    const QString out = outArgument(arguments);
+    if (out.isEmpty())
+        return 0;
+    const QString id = QString::number(pid);
+    const QRegularExpression file(QStringLiteral("^\\..+\\.%1-\\d+\\.tmp$").arg(id));
+    const QRegularExpression folder(QStringLiteral("^\\..+\\.partial-%1-[A-Za-z0-9]+$").arg(id));
+    int removed = 0;
+    const QFileInfo info(out);
+    for (const QString& place : {info.absoluteFilePath(), info.absolutePath()}) {
+        QDir dir(place);
+        if (!QFileInfo(place).isDir())
+            continue;
+        for (const QFileInfo& entry : dir.entryInfoList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System)) {
+            if (entry.isDir() && !entry.isSymLink() && folder.match(entry.fileName()).hasMatch())
+                removed += QDir(entry.absoluteFilePath()).removeRecursively() ? 1 : 0;
+            else if (!entry.isDir() && file.match(entry.fileName()).hasMatch())
+                removed += QFile::remove(entry.absoluteFilePath()) ? 1 : 0;
+        }
+    }
+    return removed;
+}
+
+} // namespace
+
+// hydroservo-figures runs in a process group of its own: a terminal's Ctrl+C reaches this program
+// alone, which forwards it (and SIGTERM) to the helper once and waits for it to clean up and exit
+// 130 or 143; a second signal kills the helper's group (its ffmpeg too). Should the helper die
+// without cleaning up (killed, crashed), the temporaries it left are removed here.
 std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
                                         std::ostream& out, std::ostream& err)
 {
     const std::filesystem::path helper = exeDir / "hydroservo-figures";
+    const std::string name = arguments.size() > 1 && arguments[1] == QLatin1String("animate") ? "animate" : "figures";
     if (!std::filesystem::exists(helper))
-        return Failure{kExitUsage, "figures: " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
+        return Failure{kExitUsage, name + ": " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
     out.flush();
     err.flush();
     QProcess process;
     process.setProcessChannelMode(QProcess::ForwardedChannels);
     process.setInputChannelMode(QProcess::ForwardedInputChannel);
+    const pid_t parent = ::getpid();
+    process.setChildProcessModifier([parent] {
+        ::setpgid(0, 0);
+        // A background group may write to the terminal even with `stty tostop`.
+        ::signal(SIGTTOU, SIG_IGN);
+        // SIGPIPE as a program normally starts (this program ignores it meanwhile).
+        ::signal(SIGPIPE, SIG_DFL);
+        // Told to stop (SIGTERM: it cleans up) should this program die without forwarding.
+        ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (::getppid() != parent)
+            ::_exit(kExitSimulation);
+    });
     process.start(QString::fromStdString(helper.string()), arguments.mid(1));
     if (!process.waitForStarted(-1))
-        return Failure{kExitUsage, "figures: cannot start " + helper.string() + ": " + str(process.errorString())};
-    process.waitForFinished(-1);
-    if (process.exitStatus() != QProcess::NormalExit)
-        return Failure{kExitSimulation, "figures: " + helper.string() + " crashed"};
-    if (process.exitCode() != 0)
+        return Failure{kExitUsage, name + ": cannot start " + helper.string() + ": " + str(process.errorString())};
+    const qint64 pid = process.processId();
+    InterruptScope::setChild(static_cast<long>(pid));
+    bool forwarded = false;
+    while (!process.waitForFinished(50) && process.state() != QProcess::NotRunning)
+        if (!forwarded && InterruptScope::flag().load()) {
+            ::kill(static_cast<pid_t>(pid), InterruptScope::signalNumber());
+            forwarded = true;
+        }
+    const bool killed = InterruptScope::childKilled();
+    InterruptScope::setChild(0);
+    if (process.exitStatus() != QProcess::NormalExit || killed) {
+        const int removed = removeHelperTemporaries(arguments, pid);
+        const std::string cleaned = std::string(killed ? " (a second signal killed it" : "") +
+                                    (removed > 0 ? (killed ? "; " : " (") + std::string("the temporaries it left were removed)")
+                                                 : (killed ? ")" : ""));
+        if (auto f = InterruptScope::failure("while " + helper.filename().string() + " ran"))
+            return Failure{f->code, name + ": " + f->message + cleaned};
+        return Failure{kExitSimulation, name + ": " + helper.string() + " crashed" + cleaned};
+    }
+    if (process.exitCode() != 0) {
+        removeHelperTemporaries(arguments, pid);
         return Failure{process.exitCode(), {}}; // the helper has printed its own message
+    }
     return std::nullopt;
 }
 

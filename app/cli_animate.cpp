@@ -1,7 +1,8 @@
 // hydroservo-cli animate: runs one scenario headlessly and renders a time range of it frame by
 // frame (render/animation.hpp: the animated servo and the chosen plots side by side, the cursor
 // moving) to a numbered PNG sequence, or to MP4 or GIF through ffmpeg when it is installed.
-// Progress on stderr (a terminal only); Ctrl+C stops between frames and writes nothing.
+// Progress on stderr (a terminal only); Ctrl+C or SIGTERM (the InterruptScope of hydroservo-figures'
+// main) stops between frames and writes nothing.
 //
 //   hydroservo-cli animate --out DIR|FILE.mp4|FILE.gif [--from T0] [--to T1] [--last-cycles N]
 //                          [--fps N] [--speed S] [--size WxH] [--views servo,v,y,p1,p2,friction,fv,phase]
@@ -94,7 +95,6 @@ std::optional<Failure> parseSize(const QString& text, QSize& size)
 std::optional<Failure> animateCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                       std::ostream& out, std::ostream& err)
 {
-    const InterruptScope interrupts; // Ctrl+C: stop between frames, write nothing
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
         "hydroservo-cli animate: runs the scenario and renders a time range frame by frame (the animated servo and "
@@ -141,6 +141,7 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
 
     hsui::AnimationRequest request;
     request.target = parser.value(outOption);
+    request.streams = Streams::Direct; // a video into a FIFO or a device is copied there whole
     request.format = hsui::animationFormatOf(request.target);
     if (request.format != hsui::AnimationFormat::PngSequence && hsui::ffmpegPath().isEmpty())
         return Failure{kExitUsage, "animate --out " + str(request.target) + ": " + hsui::ffmpegMissingMessage};

@@ -3,7 +3,8 @@
 // with a family runs every member (in parallel, study.hpp runFamily) and draws one curve per member
 // with a legend naming each member by its symbol ("M = 2", study_io.hpp memberLegend). A sine run
 // shows its last periods (render/figurewindow.hpp, the window the GUI's family view shows too).
-// Every file is written atomically; one line per figure is printed.
+// Every file is written atomically; one line per figure is printed. Ctrl+C or SIGTERM (the
+// InterruptScope of hydroservo-figures' main) stops between presets and runs and writes nothing.
 //
 //   hydroservo-cli figures --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--dpi N]
 //                          [--views servo,v,y,p1,p2,friction,fv,phase] [--physical]
@@ -48,6 +49,8 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
         RunOutcome run;
         const std::optional<Failure> failed = simulateScenario(scenario, run);
         runs.warnings = std::move(run.warnings);
+        if (auto f = InterruptScope::failure("while running preset " + name))
+            return f;
         if (failed)
             return Failure{failed->code, "preset " + name + ": " + failed->message};
         runs.samples.push_back(std::move(run.samples));
@@ -55,7 +58,11 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
         return std::nullopt;
     }
     // Every member is checked by runFamily (hs::sweepMember) before anything runs.
-    SweepResult result = runFamily(scenario);
+    StudyOptions study;
+    study.cancel = &InterruptScope::flag();
+    SweepResult result = runFamily(scenario, study);
+    if (auto f = InterruptScope::failure("while running preset " + name))
+        return f;
     if (!result.error.empty())
         return Failure{kExitUsage, "preset " + name + ": " + result.error};
     const ParamSpec& spec = *findParameter(scenario.family.parameter);
@@ -176,11 +183,14 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     if (auto f = prepareDirectory("out", dir))
         return f;
 
-    // Each preset: load, run, draw; the files are written together at the end.
-    FileSet files;
+    // Each preset: load, run, draw; the files are written together at the end. Ctrl+C (or
+    // SIGTERM) stops between presets and runs, and nothing is written.
+    FileSet files(Streams::Direct);
     std::vector<std::string> lines;
     const char* extension = format == hsui::FigureFormat::Png ? ".png" : format == hsui::FigureFormat::Svg ? ".svg" : ".pdf";
     for (const std::string& name : names) {
+        if (auto f = InterruptScope::failure("before preset " + name))
+            return f;
         const Clock::time_point figureStart = Clock::now();
         const ScenarioResult loaded = loadPreset(presetDir, name);
         if (!loaded.error.empty())
@@ -237,6 +247,8 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
             err << kProgram << ": warning: " << name << ": " << w << '\n';
     }
     // The figures replace their files together: all of them, or none.
+    if (auto f = InterruptScope::failure("while drawing the figures"))
+        return f;
     if (std::string e = files.commit(); !e.empty())
         return Failure{kExitUsage, e};
     for (const std::string& line : lines)

@@ -17,6 +17,9 @@ int main(int argc, char** argv)
     QCoreApplication::setApplicationVersion(QStringLiteral(HYDROSERVO_VERSION));
     std::ios::sync_with_stdio(false);
     std::optional<hs::cli::Failure> failure;
+    // Ctrl+C or SIGTERM (forwarded by hydroservo-cli, which puts this program in a process group
+    // of its own) stops the command, which removes its temporaries and exits 130 or 143.
+    const hs::cli::InterruptScope interrupts;
     try {
         // `hydroservo-figures animate ...` is the animate command, anything else the figures command.
         QStringList arguments = QCoreApplication::arguments();
@@ -29,6 +32,7 @@ int main(int argc, char** argv)
     } catch (const std::exception& e) {
         failure = hs::cli::Failure{hs::cli::kExitSimulation, std::string("internal error: ") + e.what()};
     }
-    std::cout.flush();
+    if (auto f = hs::cli::checkStandardOutput(std::cout); f && !failure)
+        failure = f;
     return hs::cli::report(failure, std::cerr);
 }

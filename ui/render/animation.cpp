@@ -26,6 +26,11 @@
 #include <thread>
 #include <vector>
 
+#include <csignal>
+#include <sys/prctl.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 namespace hsui {
 
 namespace {
@@ -104,17 +109,23 @@ bool stopped(const std::atomic<bool>* cancel)
     return cancel && cancel->load();
 }
 
-// A temporary folder beside the target (same file system, so that the final moves are renames).
-std::optional<std::string> makeTemporary(const QString& target, std::unique_ptr<QTemporaryDir>& dir)
+// A temporary folder beside the target (same file system, so that the final moves are renames),
+// named with the process id; for a stream target in a virtual folder (/dev), in the system's
+// temporary folder.
+std::optional<std::string> makeTemporary(const QString& target, bool stream, std::unique_ptr<QTemporaryDir>& dir)
 {
     const QFileInfo info(target);
-    const QString parent = info.absolutePath();
+    QString parent = info.absolutePath();
     if (!QFileInfo(parent).isDir())
         return "cannot write " + str(target) + ": the folder " + str(parent) + " does not exist";
-    if (hs::isVirtualFileSystem(path8(parent)))
-        return "cannot write " + str(target) + ": " + str(parent) + " is on a virtual file system";
-    dir = std::make_unique<QTemporaryDir>(QDir(parent).filePath(QStringLiteral(".") + info.fileName() +
-                                                                 QStringLiteral(".partial-XXXXXX")));
+    if (hs::isVirtualFileSystem(path8(parent))) {
+        if (!stream)
+            return "cannot write " + str(target) + ": " + str(parent) + " is on a virtual file system";
+        parent = QDir::tempPath();
+    }
+    dir = std::make_unique<QTemporaryDir>(QDir(parent).filePath(QStringLiteral(".%1.partial-%2-XXXXXX")
+                                                                     .arg(info.fileName())
+                                                                     .arg(static_cast<qint64>(::getpid()))));
     if (!dir->isValid())
         return "cannot write " + str(target) + ": cannot create a temporary folder in " + str(parent) + ": " +
                str(dir->errorString());
@@ -195,23 +206,62 @@ std::string publishFrames(QTemporaryDir& from, const QString& to, int frames)
     return {};
 }
 
-// Run ffmpeg with `arguments`, feeding it `feed` (frames on its standard input) when given; the
-// message of a failure quotes its stderr.
+// What ffmpeg says when it could not write its output. It may still exit 0 then (a full disk at
+// the trailer: "Error writing trailer of out.mp4: No space left on device"), leaving a short file.
+bool ffmpegWriteFailed(const QString& errors)
+{
+    for (const char* sign : {"No space left on device", "Error writing trailer", "Error closing file",
+                             "Input/output error", "Disk quota exceeded"})
+        if (errors.contains(QLatin1String(sign), Qt::CaseInsensitive))
+            return true;
+    return false;
+}
+
+// The message of a failed ffmpeg: its exit, its stderr, and first the cause when it is a full disk
+// (its own words, or no space left in the folder it wrote into).
+AnimationResult ffmpegFailure(const QString& target, const QString& folder, const QProcess& process, const QString& errors)
+{
+    const std::string what = process.exitStatus() != QProcess::NormalExit ? std::string("ffmpeg crashed")
+                             : process.exitCode() != 0
+                                 ? "ffmpeg failed (exit status " + std::to_string(process.exitCode()) + ")"
+                                 : std::string("ffmpeg could not write its file");
+    // ffmpeg's lines as one line of the message.
+    QString oneLine = errors.right(800);
+    oneLine.replace(QLatin1Char('\n'), QLatin1String("; "));
+    const std::string quoted = errors.isEmpty() ? std::string() : ": " + str(oneLine);
+    struct statvfs fs {};
+    const bool full = errors.contains(QLatin1String("No space left on device"), Qt::CaseInsensitive) ||
+                      (::statvfs(path8(folder).c_str(), &fs) == 0 && fs.f_bavail == 0);
+    if (full)
+        return failure("cannot write " + str(target) + ": " + hs::errorText(ENOSPC) + " (" + what + quoted + ")");
+    return failure(what + " for " + str(target) + quoted);
+}
+
+// Run ffmpeg with `arguments` (writing into `folder`), feeding it (frames on its standard input)
+// when given; its stderr is gathered as it comes, and quoted when it fails.
+using FfmpegFeed = std::function<std::optional<AnimationResult>(QProcess&, QByteArray& errors)>;
 std::optional<AnimationResult> runFfmpeg(const QString& ffmpeg, const QStringList& arguments, const QString& target,
-                                         const std::function<std::optional<AnimationResult>(QProcess&)>& feed,
-                                         const std::atomic<bool>* cancel)
+                                         const QString& folder, const FfmpegFeed& feed, const std::atomic<bool>* cancel)
 {
     QProcess process;
     process.setProcessChannelMode(QProcess::SeparateChannels);
+    // Ended with the thread that started it, should that thread's process die unprepared.
+    const pid_t parent = ::getpid();
+    process.setChildProcessModifier([parent] {
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent)
+            ::_exit(127);
+    });
     process.start(ffmpeg, arguments);
     if (!process.waitForStarted(-1))
         return failure("cannot start " + str(ffmpeg) + ": " + str(process.errorString()));
+    QByteArray errors;
     std::optional<AnimationResult> fed;
     if (feed) {
-        fed = feed(process);
+        fed = feed(process, errors);
         process.closeWriteChannel();
     }
-    while (!process.waitForFinished(200))
+    while (!process.waitForFinished(200) && process.state() != QProcess::NotRunning)
         if (stopped(cancel)) {
             process.kill();
             process.waitForFinished(-1);
@@ -219,17 +269,17 @@ std::optional<AnimationResult> runFfmpeg(const QString& ffmpeg, const QStringLis
         }
     if (fed && fed->cancelled)
         return fed;
-    const QString errors = QString::fromUtf8(process.readAllStandardError()).trimmed();
-    if (process.exitStatus() != QProcess::NormalExit || process.exitCode() != 0)
-        return failure("ffmpeg failed for " + str(target) + " (exit status " + std::to_string(process.exitCode()) +
-                       ")" + (errors.isEmpty() ? std::string() : ": " + str(errors.right(800))));
+    errors += process.readAllStandardError();
+    const QString said = QString::fromUtf8(errors).trimmed();
+    if (process.exitStatus() != QProcess::NormalExit || process.exitCode() != 0 || ffmpegWriteFailed(said))
+        return ffmpegFailure(target, folder, process, said);
     if (fed)
         return fed;
     return std::nullopt;
 }
 
-// The file ffmpeg wrote, read back and written to the target atomically.
-std::string publishFile(const QString& written, const QString& target)
+// The file ffmpeg wrote, read back and written to the target atomically (or into a stream).
+std::string publishFile(const QString& written, const QString& target, hs::Streams streams)
 {
     QFile file(written);
     if (!file.open(QIODevice::ReadOnly))
@@ -237,7 +287,8 @@ std::string publishFile(const QString& written, const QString& target)
     const QByteArray bytes = file.readAll();
     if (bytes.isEmpty() || bytes.size() != file.size())
         return "ffmpeg wrote an empty or unreadable file for " + str(target);
-    return hs::writeFileAtomically(path8(target), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return hs::writeFileAtomically(path8(target), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
+                                   streams);
 }
 
 QString fpsText(double fps)
@@ -251,10 +302,11 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
     const QString ffmpeg = ffmpegPath();
     if (ffmpeg.isEmpty())
         return failure(ffmpegMissingMessage);
-    if (std::string why = hs::unwritableReason(path8(request.target)); !why.empty())
+    if (std::string why = hs::unwritableReason(path8(request.target), request.streams); !why.empty())
         return failure(why);
     std::unique_ptr<QTemporaryDir> temporary;
-    if (auto e = makeTemporary(request.target, temporary))
+    const bool stream = QFileInfo::exists(request.target) && !QFileInfo(request.target).isFile();
+    if (auto e = makeTemporary(request.target, stream, temporary))
         return failure(*e);
     const QDir tmp(temporary->path());
     const bool gif = request.format == AnimationFormat::Gif;
@@ -272,14 +324,14 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
         const QString palette = tmp.filePath(QStringLiteral("palette.png"));
         const QStringList input = {QStringLiteral("-framerate"), fpsText(request.fps), QStringLiteral("-i"), pattern};
         if (auto r = runFfmpeg(ffmpeg, quiet + input + QStringList{QStringLiteral("-vf"), QStringLiteral("palettegen"), palette},
-                               request.target, {}, cancel))
+                               request.target, tmp.path(), {}, cancel))
             return *r;
         if (auto r = runFfmpeg(ffmpeg,
                                quiet + input + QStringList{QStringLiteral("-i"), palette, QStringLiteral("-lavfi"),
                                                            QStringLiteral("paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"),
                                                            QStringLiteral("-loop"),
                                                            QStringLiteral("0"), written},
-                               request.target, {}, cancel))
+                               request.target, tmp.path(), {}, cancel))
             return *r;
     } else {
         // Raw frames on a pipe; H.264 needs even sides: an odd one is padded with white.
@@ -296,7 +348,9 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
                                 QStringLiteral("veryfast"), QStringLiteral("-pix_fmt"), QStringLiteral("yuv420p"),
                                 QStringLiteral("-movflags"), QStringLiteral("+faststart"), QStringLiteral("-f"),
                                 QStringLiteral("mp4"), written};
-        const auto feed = [&](QProcess& process) -> std::optional<AnimationResult> {
+        // A failed write stops the feed at once (writing on loses what ffmpeg said); its exit
+        // status and stderr then tell why (runFfmpeg).
+        const auto feed = [&](QProcess& process, QByteArray& errors) -> std::optional<AnimationResult> {
             for (int k = 0; k < frames; ++k) {
                 if (stopped(cancel))
                     return cancelled(request.target);
@@ -306,19 +360,19 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
                     return failure("ffmpeg stopped reading frames: " + str(process.errorString()));
                 while (process.bytesToWrite() > 0)
                     if (!process.waitForBytesWritten(-1))
-                        return failure("ffmpeg stopped reading frames at frame " + std::to_string(k) + ": " +
-                                       str(QString::fromUtf8(process.readAllStandardError()).trimmed().right(800)));
+                        return failure("ffmpeg stopped reading frames at frame " + std::to_string(k));
+                errors += process.readAllStandardError();
                 if (progress)
                     progress(k + 1, frames);
             }
             return std::nullopt;
         };
-        if (auto r = runFfmpeg(ffmpeg, arguments, request.target, feed, cancel))
+        if (auto r = runFfmpeg(ffmpeg, arguments, request.target, tmp.path(), feed, cancel))
             return *r;
     }
     if (stopped(cancel))
         return cancelled(request.target);
-    if (std::string e = publishFile(written, request.target); !e.empty())
+    if (std::string e = publishFile(written, request.target, request.streams); !e.empty())
         return failure(e);
     AnimationResult r;
     r.ok = true;
@@ -402,7 +456,7 @@ AnimationResult exportAnimation(const AnimationRequest& request, const Animation
         if (info.exists() && !info.isDir())
             return failure("cannot write the frames to " + str(request.target) + ": it exists and is not a folder");
         std::unique_ptr<QTemporaryDir> temporary;
-        if (auto e = makeTemporary(request.target, temporary))
+        if (auto e = makeTemporary(request.target, false, temporary))
             return failure(*e);
         if (auto r = renderPngFrames(request, *frames, temporary->path(), progress, cancel))
             return *r;

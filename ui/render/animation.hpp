@@ -17,11 +17,20 @@
 //   files    ffmpeg writes a temporary file beside the target, which is then written to the target
 //            atomically (hs::writeFileAtomically) and removed: a failed or cancelled export
 //            leaves no file, no temporary, and an existing target as it was. ffmpeg's stderr is
-//            part of the message when it fails
+//            part of the message when it fails, after the cause when it is a full disk ("cannot
+//            write a.mp4: no space left on device (ffmpeg ...)"). The temporaries' names carry the
+//            process id (.NAME.partial-PID-XXXXXX), so that a parent can remove those of a helper
+//            that died. With streams = hs::Streams::Direct (the CLI) a video target that is a FIFO
+//            or a device gets the finished file copied into it (MP4's index comes at the end, so
+//            ffmpeg cannot stream it), its temporary folder beside it or, in /dev, in the system's
+//            temporary folder
+//   ffmpeg   runs in the caller's process group and dies with the thread that started it
+//            (PR_SET_PDEATHSIG), so that no encoder outlives an export that was killed
 //   ffmpeg   an optional tool, found on PATH at run time (ffmpegPath); without it MP4 and GIF
 //            are refused with ffmpegMissingMessage, and the PNG sequence still works
 #pragma once
 
+#include "atomic_file.hpp"
 #include "render/slide.hpp"
 
 #include <QSize>
@@ -47,6 +56,7 @@ struct AnimationRequest {
     double speed = 1;       // simulated time (nondimensional) per second of video
     AnimationFormat format = AnimationFormat::PngSequence;
     QString target;         // a folder (PNG sequence) or a .mp4 / .gif file
+    hs::Streams streams = hs::Streams::Refused; // Direct: a video may go to a FIFO or a device
 };
 
 // The number of frames of a request, or empty and an error (fps, speed, range, frame cap).

@@ -1,0 +1,710 @@
+// hydroservo-cli's outputs end to end, through QProcess (HS_CLI_PATH):
+//   sinks     /dev/null, /dev/stdout, a FIFO and a pipe take any output (checked writes, no
+//             atomic replace), byte for byte what a regular file gets; a folder and a socket are
+//             refused naming them; /dev/full is "no space left on device" and never a success; a
+//             reader that closes the pipe early ends the run with 141 and leaves nothing behind
+//   sets      --csv, --summary and --save-scenario are replaced together or not at all, on a small
+//             disk filled to many levels and on Ctrl+C
+//   signals   SIGINT and SIGTERM reach hydroservo-figures (figures, animate with ffmpeg): the
+//             command exits 130 or 143, no process of it is left, no temporary either, and the
+//             old targets are unchanged; a helper that dies on its own or is killed by a second
+//             signal has its temporaries removed by the CLI
+//   animate   on a full disk the cause is named ("no space left on device"), not only ffmpeg's exit
+// Each wait is on a state (a temporary appearing, a process running, a signal pending), never on
+// a fixed sleep.
+#include "cli_support.hpp"
+#include "small_disk.hpp"
+
+#include <QDir>
+#include <QDirIterator>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QProcessEnvironment>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <csignal>
+#include <cstring>
+#include <functional>
+
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+namespace {
+
+using hstest::readAll;
+using hstest::runCli;
+using hstest::writeAll;
+using Run = hstest::CliRun;
+
+// Everything in a folder, hidden names included, sorted.
+QStringList entries(const QString& dir)
+{
+    QStringList names = QDir(dir).entryList(QDir::AllEntries | QDir::Hidden | QDir::System | QDir::NoDotAndDotDot);
+    names.sort();
+    return names;
+}
+
+// Whether `pred` holds within `ms`, polled every 20 ms (a wait on a state, not a sleep).
+bool waitFor(const std::function<bool()>& pred, int ms = 60000)
+{
+    QElapsedTimer timer;
+    timer.start();
+    while (!pred()) {
+        if (timer.elapsed() > ms)
+            return false;
+        QTest::qSleep(20);
+    }
+    return true;
+}
+
+// A process from /proc: its state letter, parent and process group (-1 when it is gone).
+struct ProcInfo {
+    char state = '?';
+    qint64 ppid = -1, pgrp = -1;
+};
+
+ProcInfo procInfo(qint64 pid)
+{
+    QFile f(QStringLiteral("/proc/%1/stat").arg(pid));
+    ProcInfo info;
+    if (!f.open(QIODevice::ReadOnly))
+        return info;
+    const QByteArray text = f.readAll();
+    const qsizetype close = text.lastIndexOf(')');
+    const QList<QByteArray> fields = text.mid(close + 2).split(' ');
+    if (close < 0 || fields.size() < 3)
+        return info;
+    info.state = fields[0].isEmpty() ? '?' : fields[0][0];
+    info.ppid = fields[1].toLongLong();
+    info.pgrp = fields[2].toLongLong();
+    return info;
+}
+
+bool alive(qint64 pid)
+{
+    const ProcInfo info = procInfo(pid);
+    return info.ppid >= 0 && info.state != 'Z' && info.state != 'X';
+}
+
+// The live processes for which `match` holds.
+QList<qint64> processes(const std::function<bool(const ProcInfo&)>& match)
+{
+    QList<qint64> found;
+    for (const QString& name : QDir(QStringLiteral("/proc")).entryList(QDir::Dirs)) {
+        bool ok = false;
+        const qint64 pid = name.toLongLong(&ok);
+        if (!ok)
+            continue;
+        const ProcInfo info = procInfo(pid);
+        if (info.ppid >= 0 && info.state != 'Z' && info.state != 'X' && match(info))
+            found << pid;
+    }
+    return found;
+}
+
+QList<qint64> childrenOf(qint64 pid)
+{
+    return processes([pid](const ProcInfo& p) { return p.ppid == pid; });
+}
+
+QList<qint64> inGroup(qint64 pgrp)
+{
+    return processes([pgrp](const ProcInfo& p) { return p.pgrp == pgrp; });
+}
+
+// The executable name of a process ("ffmpeg"), or empty.
+QString commandOf(qint64 pid)
+{
+    return QString::fromUtf8(readAll(QStringLiteral("/proc/%1/comm").arg(pid))).trimmed();
+}
+
+// Whether `signo` is pending for the process (it is stopped, say).
+bool pending(qint64 pid, int signo)
+{
+    const QList<QByteArray> lines = readAll(QStringLiteral("/proc/%1/status").arg(pid)).split('\n');
+    for (const QByteArray& line : lines)
+        if (line.startsWith("ShdPnd:") || line.startsWith("SigPnd:")) {
+            bool ok = false;
+            const qulonglong mask = line.mid(7).trimmed().toULongLong(&ok, 16);
+            if (ok && (mask & (1ull << (signo - 1))))
+                return true;
+        }
+    return false;
+}
+
+// A scenario that takes long (a minute), for a run to interrupt.
+constexpr char kSlowPreset[] = R"({"format": "hydroservo-scenario", "version": 1, "name": "slow", "duration": 1e7,
+ "output_step": 5, "parameters": {}})";
+constexpr char kQuickPreset[] = R"({"format": "hydroservo-scenario", "version": 1, "name": "quick", "duration": 20,
+ "output_step": 0.5, "parameters": {}})";
+
+} // namespace
+
+class TestCliOutputs : public QObject {
+    Q_OBJECT
+private slots:
+    void init();
+    void standardSinks_data();
+    void standardSinks();
+    void summaryToDevStdout();
+    void readmeCheckCommand();
+    void fifoGetsTheWholeFile_data();
+    void fifoGetsTheWholeFile();
+    void pipeGetsTheWholeFile_data();
+    void pipeGetsTheWholeFile();
+    void closedPipeLeavesNothing_data();
+    void closedPipeLeavesNothing();
+    void folderRefused_data();
+    void folderRefused();
+    void socketRefused();
+    void fullDevice_data();
+    void fullDevice();
+    void outputsAllOrNothingOnAFullDisk_data();
+    void outputsAllOrNothingOnAFullDisk();
+    void interruptKeepsEveryOutput_data();
+    void interruptKeepsEveryOutput();
+    void signalsReachTheHelper_data();
+    void signalsReachTheHelper();
+    void helperThatDiesLeavesNothing();
+    void secondSignalKillsTheHelper();
+    void animationIntoAFifo();
+    void animateOnAFullDisk_data();
+    void animateOnAFullDisk();
+
+private:
+    std::unique_ptr<QTemporaryDir> m_dir;
+    QString path(const QString& name) const { return m_dir->filePath(name); }
+    QString figuresPresets(); // a preset folder with "a" (quick) and "b" (slow)
+    static bool haveFfmpeg() { return !QStandardPaths::findExecutable(QStringLiteral("ffmpeg")).isEmpty(); }
+};
+
+void TestCliOutputs::init()
+{
+    m_dir = std::make_unique<QTemporaryDir>();
+    QVERIFY(m_dir->isValid());
+}
+
+QString TestCliOutputs::figuresPresets()
+{
+    const QString dir = path(QStringLiteral("presets"));
+    if (!QDir().mkpath(dir) || !writeAll(dir + "/a.json", kQuickPreset) || !writeAll(dir + "/b.json", kSlowPreset))
+        return {};
+    return dir;
+}
+
+// Every output into /dev/null: exit 0, nothing written anywhere else, nothing on stderr.
+void TestCliOutputs::standardSinks_data()
+{
+    QTest::addColumn<QStringList>("args");
+    const QStringList run{"--cycles", "2"};
+    QTest::newRow("csv") << run + QStringList{"--csv", "/dev/null"};
+    QTest::newRow("summary") << run + QStringList{"--csv", "/dev/null", "--summary", "/dev/null"};
+    QTest::newRow("save-scenario") << run + QStringList{"--csv", "/dev/null", "--save-scenario", "/dev/null"};
+    QTest::newRow("freqresp") << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1",
+                                             "--csv", "/dev/null"};
+    QTest::newRow("zero") << run + QStringList{"--csv", "/dev/zero"};
+}
+
+void TestCliOutputs::standardSinks()
+{
+    QFETCH(QStringList, args);
+    const Run r = runCli(args, m_dir->path());
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.err.isEmpty(), r.err.constData());
+    QCOMPARE(entries(m_dir->path()), QStringList());
+}
+
+// --summary /dev/stdout: stdout is the JSON and nothing else (the notice goes to stderr).
+void TestCliOutputs::summaryToDevStdout()
+{
+    const Run r = runCli({"--cycles", "2", "--csv", path("run.csv"), "--summary", "/dev/stdout"});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QJsonParseError error;
+    const QJsonObject summary = QJsonDocument::fromJson(r.out, &error).object();
+    QVERIFY2(error.error == QJsonParseError::NoError, qPrintable(error.errorString() + ": " + r.out));
+    QCOMPARE(summary["samples"].toInt(), 401);
+    QVERIFY2(r.err.contains("CSV written to"), r.err.constData());
+    QVERIFY(readAll(path("run.csv")).startsWith("t,z,y,v"));
+}
+
+// The README's check of a scenario in SI: the scenario on stdout, the CSV discarded.
+void TestCliOutputs::readmeCheckCommand()
+{
+    QVERIFY(QFile::copy(QStringLiteral(HS_SOURCE_DIR "/docs/examples/servo-si.json"), path("mine.json")));
+    const Run r = runCli({"--scenario", "mine.json", "--save-scenario", "/dev/stdout", "--duration", "1", "--csv",
+                          "/dev/null"},
+                         m_dir->path());
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    const QJsonObject scenario = QJsonDocument::fromJson(r.out).object();
+    QCOMPARE(scenario["format"].toString(), QStringLiteral("hydroservo-scenario"));
+    QVERIFY(scenario["parameters"].toObject().contains("mass"));
+    QCOMPARE(entries(m_dir->path()), QStringList{"mine.json"});
+}
+
+// A FIFO with a reader (cat) receives the whole output, the same bytes as a regular file.
+void TestCliOutputs::fifoGetsTheWholeFile_data()
+{
+    QTest::addColumn<QString>("option");
+    QTest::addColumn<QStringList>("args");
+    QTest::newRow("csv") << "--csv" << QStringList{"--cycles", "5"};
+    QTest::newRow("save-scenario") << "--save-scenario"
+                                   << QStringList{"--set", "mass=2", "--cycles", "1", "--csv", "@DIR@/x.csv"};
+    QTest::newRow("freqresp") << "--csv"
+                              << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1"};
+}
+
+void TestCliOutputs::fifoGetsTheWholeFile()
+{
+    QFETCH(QString, option);
+    QFETCH(QStringList, args);
+    args.replaceInStrings("@DIR@", m_dir->path());
+    const Run reference = runCli(args + QStringList{option, path("reference")});
+    QVERIFY2(reference.exitCode == 0, reference.err.constData());
+    const QByteArray expected = readAll(path("reference"));
+    QVERIFY(expected.size() > 100);
+
+    const QString fifo = path("fifo");
+    QVERIFY(::mkfifo(QFile::encodeName(fifo).constData(), 0600) == 0);
+    // The reader's output goes to a file, so that it never waits for this process to read it.
+    QProcess reader;
+    reader.setStandardOutputFile(path("received"));
+    reader.start(QStringLiteral("cat"), {fifo});
+    QVERIFY(reader.waitForStarted());
+    const Run r = runCli(args + QStringList{option, fifo});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(reader.waitForFinished(30000));
+    QCOMPARE(reader.exitCode(), 0);
+    QVERIFY(readAll(path("received")) == expected);
+    QStringList left = entries(m_dir->path());
+    left.removeAll("x.csv");
+    QCOMPARE(left, (QStringList{"fifo", "received", "reference"}));
+}
+
+// /dev/stdout and - into a pipe (QProcess's): the same bytes as the file, nothing else on stdout.
+void TestCliOutputs::pipeGetsTheWholeFile_data()
+{
+    QTest::addColumn<QString>("target");
+    QTest::newRow("/dev/stdout") << "/dev/stdout";
+    QTest::newRow("/dev/fd/1") << "/dev/fd/1";
+    QTest::newRow("-") << "-";
+}
+
+void TestCliOutputs::pipeGetsTheWholeFile()
+{
+    QFETCH(QString, target);
+    const QStringList args{"--cycles", "5", "--summary", path("s.json"), "--csv"};
+    QVERIFY(runCli(args + QStringList{path("reference.csv")}).exitCode == 0);
+    const Run r = runCli(args + QStringList{target});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(r.out == readAll(path("reference.csv")));
+    QCOMPARE(entries(m_dir->path()), (QStringList{"reference.csv", "s.json"}));
+}
+
+// A reader that stops early (head): the run ends with 141 (as SIGPIPE would end it), without a
+// message, and the summary's temporary is gone with the old summary kept.
+void TestCliOutputs::closedPipeLeavesNothing_data()
+{
+    QTest::addColumn<QString>("target");
+    QTest::newRow("/dev/stdout") << "/dev/stdout";
+    QTest::newRow("-") << "-";
+}
+
+void TestCliOutputs::closedPipeLeavesNothing()
+{
+    QFETCH(QString, target);
+    QVERIFY(writeAll(path("s.json"), "old\n"));
+    QProcess cli, head;
+    cli.setStandardOutputProcess(&head);
+    head.start(QStringLiteral("head"), {"-c", "100"});
+    cli.start(QStringLiteral(HS_CLI_PATH), {"--duration", "2e5", "--output-step", "1", "--summary", path("s.json"),
+                                            "--csv", target});
+    QVERIFY(head.waitForFinished(60000));
+    QCOMPARE(head.readAllStandardOutput().size(), 100);
+    QVERIFY(cli.waitForFinished(60000));
+    QCOMPARE(cli.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(cli.exitCode(), 141);
+    QCOMPARE(cli.readAllStandardError(), QByteArray());
+    QCOMPARE(readAll(path("s.json")), QByteArray("old\n"));
+    QCOMPARE(entries(m_dir->path()), QStringList{"s.json"});
+}
+
+// A folder as a file output: exit 2, the message names the folder.
+void TestCliOutputs::folderRefused_data()
+{
+    QTest::addColumn<QString>("option");
+    QTest::newRow("csv") << "--csv";
+    QTest::newRow("summary") << "--summary";
+    QTest::newRow("save-scenario") << "--save-scenario";
+}
+
+void TestCliOutputs::folderRefused()
+{
+    QFETCH(QString, option);
+    const QString folder = path("a folder");
+    QVERIFY(QDir().mkpath(folder));
+    QStringList args{"--duration", "2", option, folder};
+    if (option != "--csv")
+        args << "--csv" << path("x.csv");
+    const Run r = runCli(args);
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains((folder + " is a folder, not a file").toUtf8()), r.err.constData());
+    QCOMPARE(QString::fromUtf8(r.err).count('\n'), 1);
+    QCOMPARE(entries(m_dir->path()), QStringList{"a folder"});
+}
+
+void TestCliOutputs::socketRefused()
+{
+    const QString socketPath = path("socket");
+    const int sock = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    QVERIFY(sock >= 0);
+    struct sockaddr_un address {};
+    address.sun_family = AF_UNIX;
+    const QByteArray bytes = QFile::encodeName(socketPath);
+    QVERIFY(std::size_t(bytes.size()) < sizeof address.sun_path);
+    std::memcpy(address.sun_path, bytes.constData(), std::size_t(bytes.size()));
+    QVERIFY(::bind(sock, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0);
+    const Run r = runCli({"--duration", "2", "--csv", socketPath});
+    ::close(sock);
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains((socketPath + " is a socket, not a file").toUtf8()), r.err.constData());
+}
+
+// /dev/full (every write ENOSPC) as one output of three: exit 2 with the reason, and the other
+// two targets unchanged (the old file of the third too), no temporary left.
+void TestCliOutputs::fullDevice_data()
+{
+    QTest::addColumn<QString>("option");
+    QTest::newRow("csv") << "--csv";
+    QTest::newRow("summary") << "--summary";
+    QTest::newRow("save-scenario") << "--save-scenario";
+}
+
+void TestCliOutputs::fullDevice()
+{
+    QFETCH(QString, option);
+    QMap<QString, QString> targets{{"--csv", path("out.csv")}, {"--summary", path("s.json")},
+                                   {"--save-scenario", path("scen.json")}};
+    for (const QString& file : targets)
+        QVERIFY(writeAll(file, "old\n"));
+    targets[option] = QStringLiteral("/dev/full");
+    QStringList args{"--cycles", "3"};
+    for (auto it = targets.begin(); it != targets.end(); ++it)
+        args << it.key() << it.value();
+    const Run r = runCli(args);
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("cannot write /dev/full: no space left on device"), r.err.constData());
+    QCOMPARE(QString::fromUtf8(r.err).count("hydroservo-cli: "), 1);
+    for (const QString& file : targets)
+        if (file != "/dev/full")
+            QCOMPARE(readAll(file), QByteArray("old\n"));
+    QCOMPARE(entries(m_dir->path()), (QStringList{"out.csv", "s.json", "scen.json"})); // no temporary
+}
+
+// --csv, --summary and --save-scenario on a small disk filled to many levels (the 5-cycle CSV is
+// 208,529 bytes, the summary and the scenario a few kB): all three are the new files, or all
+// three the old ones with exit 2, "no space left on device" and no temporary.
+void TestCliOutputs::outputsAllOrNothingOnAFullDisk_data()
+{
+    QTest::addColumn<int>("free");
+    QList<int> levels{0, 1000, 4096, 8192, 12288, 100000, 180000};
+    for (int free = 200704; free <= 237568; free += 4096)
+        levels << free;
+    levels << 300000 << 800000;
+    for (const int free : levels)
+        QTest::addRow("%d bytes free", free) << free;
+}
+
+void TestCliOutputs::outputsAllOrNothingOnAFullDisk()
+{
+    QFETCH(int, free);
+    hstest::SmallDisk disk;
+    HS_MOUNT_SMALL_DISK(disk, 2 << 20);
+    hstest::OldFiles old(disk);
+    for (const char* name : {"out.csv", "s.json", "scen.json"})
+        QVERIFY(old.put(QString::fromLatin1(name)));
+    disk.leaveFree(free);
+    const Run r = runCli({"--cycles", "5", "--set", "mass=0.6", "--csv", disk.file("out.csv"), "--summary",
+                          disk.file("s.json"), "--save-scenario", disk.file("scen.json")});
+    QVERIFY2(r.exitCode == 0 || r.exitCode == 2, r.err.constData());
+    QCOMPARE(old.found(), old.names());
+    if (r.exitCode == 0) {
+        QCOMPARE(old.changed(), 3);
+        QVERIFY(readAll(disk.file("scen.json")).contains("\"mass\": 0.6"));
+    } else {
+        QVERIFY2(r.err.contains("no space left on device"), r.err.constData());
+        QCOMPARE(QString::fromUtf8(r.err).count("hydroservo-cli: "), 1);
+        QCOMPARE(old.changed(), 0);
+    }
+    if (free == 0)
+        QCOMPARE(r.exitCode, 2);
+    if (free >= 800000)
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+}
+
+// Ctrl+C or SIGTERM during the run, once the three outputs' temporaries exist: exit 130 or 143,
+// every old file as it was (the scenario too: it is written after the run), no temporary.
+void TestCliOutputs::interruptKeepsEveryOutput_data()
+{
+    QTest::addColumn<int>("signo");
+    QTest::addColumn<int>("exitCode");
+    QTest::newRow("SIGINT") << int(SIGINT) << 130;
+    QTest::newRow("SIGTERM") << int(SIGTERM) << 143;
+}
+
+void TestCliOutputs::interruptKeepsEveryOutput()
+{
+    QFETCH(int, signo);
+    QFETCH(int, exitCode);
+    const QStringList names{"out.csv", "s.json", "scen.json"};
+    for (const QString& name : names)
+        QVERIFY(writeAll(path(name), "old\n"));
+    QProcess process;
+    process.start(QStringLiteral(HS_CLI_PATH), {"--duration", "1e7", "--output-step", "5", "--csv", path("out.csv"),
+                                                "--summary", path("s.json"), "--save-scenario", path("scen.json")});
+    QVERIFY(process.waitForStarted());
+    QVERIFY(waitFor([&] { return entries(m_dir->path()).size() == 6; })); // the three and their temporaries
+    QCOMPARE(process.state(), QProcess::Running);
+    ::kill(static_cast<pid_t>(process.processId()), signo);
+    QVERIFY(process.waitForFinished(20000));
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(process.exitCode(), exitCode);
+    const QByteArray err = process.readAllStandardError();
+    QVERIFY2(err.contains("interrupted") && err.contains("no output was written"), err.constData());
+    for (const QString& name : names)
+        QCOMPARE(readAll(path(name)), QByteArray("old\n"));
+    QCOMPARE(entries(m_dir->path()), (QStringList{"out.csv", "s.json", "scen.json"}));
+}
+
+// SIGINT or SIGTERM to hydroservo-cli while hydroservo-figures works (figures on a slow preset,
+// animate into MP4 with ffmpeg running, animate into PNG frames): exit 130 or 143 with the
+// message, the helper and its ffmpeg gone, no temporary, the old outputs unchanged.
+void TestCliOutputs::signalsReachTheHelper_data()
+{
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<int>("signo");
+    QTest::addColumn<int>("exitCode");
+    for (const char* kind : {"figures", "mp4", "png"}) {
+        QTest::addRow("%s, SIGINT", kind) << QString::fromLatin1(kind) << int(SIGINT) << 130;
+        QTest::addRow("%s, SIGTERM", kind) << QString::fromLatin1(kind) << int(SIGTERM) << 143;
+    }
+}
+
+void TestCliOutputs::signalsReachTheHelper()
+{
+    QFETCH(QString, kind);
+    QFETCH(int, signo);
+    QFETCH(int, exitCode);
+    if (kind == "mp4" && !haveFfmpeg())
+        QSKIP("no ffmpeg here (tools/install-deps.sh installs it)");
+    QProcess process;
+    QStringList args;
+    QString folder = m_dir->path(); // where the outputs and the temporaries are
+    std::function<bool(qint64 helper)> busy; // the state to wait for before the signal
+    if (kind == "figures") {
+        const QString presets = figuresPresets();
+        QVERIFY(!presets.isEmpty());
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("HYDROSERVO_PRESET_DIR", presets);
+        process.setProcessEnvironment(env);
+        folder = path("figs");
+        QVERIFY(QDir().mkpath(folder));
+        QVERIFY(writeAll(folder + "/a.png", "old a\n") && writeAll(folder + "/b.png", "old b\n"));
+        args = QStringList{"figures", "--preset", "a", "--preset", "b", "--size", "400x300", "--out", folder};
+        // a.png drawn and waiting as a temporary; b running.
+        busy = [&](qint64) { return entries(folder).size() == 3; };
+    } else if (kind == "mp4") {
+        QVERIFY(writeAll(path("a.mp4"), "old\n"));
+        args = QStringList{"animate", "--from", "200", "--to", "300", "--speed", "1", "--size", "320x180",
+                           "--out", path("a.mp4")};
+        busy = [&](qint64 helper) {
+            const QList<qint64> children = childrenOf(helper);
+            return !children.isEmpty() && commandOf(children.first()) == "ffmpeg" && entries(folder).size() == 2;
+        };
+    } else {
+        QVERIFY(QDir().mkpath(path("frames")));
+        QVERIFY(writeAll(path("frames/frame_00000.png"), "old\n"));
+        args = QStringList{"animate", "--from", "200", "--to", "300", "--speed", "1", "--size", "320x180",
+                           "--out", path("frames")};
+        // The temporary folder beside frames/, with a frame in it.
+        busy = [&](qint64) {
+            for (const QString& name : entries(folder))
+                if (name.startsWith(".frames.partial-") && !entries(path(name)).isEmpty())
+                    return true;
+            return false;
+        };
+    }
+    const QStringList before = entries(folder);
+    process.start(QStringLiteral(HS_CLI_PATH), args);
+    QVERIFY(process.waitForStarted());
+    const qint64 cli = process.processId();
+    qint64 helper = -1;
+    QVERIFY(waitFor([&] {
+        const QList<qint64> children = childrenOf(cli);
+        helper = children.isEmpty() ? -1 : children.first();
+        return helper > 0 && busy(helper);
+    }));
+    QCOMPARE(procInfo(helper).pgrp, helper); // a process group of its own
+    QCOMPARE(process.state(), QProcess::Running);
+    ::kill(static_cast<pid_t>(cli), signo);
+    QVERIFY(process.waitForFinished(30000));
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    const QByteArray err = process.readAllStandardError();
+    QVERIFY2(process.exitCode() == exitCode, err.constData());
+    QVERIFY2(err.contains("interrupted") && err.contains("no output was written"), err.constData());
+    QCOMPARE(QString::fromUtf8(err).count("hydroservo-cli: "), 1);
+    // Nothing of it runs on: not the helper, nothing in its group (ffmpeg).
+    QVERIFY(waitFor([&] { return !alive(helper) && inGroup(helper).isEmpty(); }, 10000));
+    QCOMPARE(entries(folder), before);
+    if (kind == "figures") {
+        QCOMPARE(readAll(folder + "/a.png"), QByteArray("old a\n"));
+        QCOMPARE(readAll(folder + "/b.png"), QByteArray("old b\n"));
+    } else if (kind == "mp4") {
+        QCOMPARE(readAll(path("a.mp4")), QByteArray("old\n"));
+    } else {
+        QCOMPARE(entries(path("frames")), QStringList{"frame_00000.png"});
+        QCOMPARE(readAll(path("frames/frame_00000.png")), QByteArray("old\n"));
+    }
+}
+
+// The helper killed outright (SIGKILL, no handler runs): the CLI says it crashed and removes the
+// temporaries it left (its process id is in their names); ffmpeg dies with it.
+void TestCliOutputs::helperThatDiesLeavesNothing()
+{
+    const QString presets = figuresPresets();
+    QVERIFY(!presets.isEmpty());
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("HYDROSERVO_PRESET_DIR", presets);
+    const QString folder = path("figs");
+    QVERIFY(QDir().mkpath(folder));
+    QVERIFY(writeAll(folder + "/a.png", "old a\n"));
+    QProcess process;
+    process.setProcessEnvironment(env);
+    process.start(QStringLiteral(HS_CLI_PATH),
+                  {"figures", "--preset", "a", "--preset", "b", "--size", "400x300", "--out", folder});
+    QVERIFY(process.waitForStarted());
+    qint64 helper = -1;
+    QVERIFY(waitFor([&] {
+        const QList<qint64> children = childrenOf(process.processId());
+        helper = children.isEmpty() ? -1 : children.first();
+        return helper > 0 && entries(folder).size() == 2;
+    }));
+    ::kill(static_cast<pid_t>(helper), SIGKILL);
+    QVERIFY(process.waitForFinished(30000));
+    const QByteArray err = process.readAllStandardError();
+    QCOMPARE(process.exitCode(), 3);
+    QVERIFY2(err.contains("crashed (the temporaries it left were removed)"), err.constData());
+    QCOMPARE(entries(folder), QStringList{"a.png"});
+    QCOMPARE(readAll(folder + "/a.png"), QByteArray("old a\n"));
+}
+
+// A second signal while the helper has not ended yet (here it is stopped, the forwarded SIGINT
+// pending): the helper's group is killed, the CLI removes what it left and exits 130.
+void TestCliOutputs::secondSignalKillsTheHelper()
+{
+    if (!haveFfmpeg())
+        QSKIP("no ffmpeg here (tools/install-deps.sh installs it)");
+    QVERIFY(writeAll(path("a.mp4"), "old\n"));
+    QProcess process;
+    process.start(QStringLiteral(HS_CLI_PATH), {"animate", "--from", "200", "--to", "300", "--speed", "1", "--size",
+                                                "320x180", "--out", path("a.mp4")});
+    QVERIFY(process.waitForStarted());
+    const qint64 cli = process.processId();
+    qint64 helper = -1, ffmpeg = -1;
+    QVERIFY(waitFor([&] {
+        const QList<qint64> children = childrenOf(cli);
+        helper = children.isEmpty() ? -1 : children.first();
+        const QList<qint64> grandchildren = helper > 0 ? childrenOf(helper) : QList<qint64>();
+        ffmpeg = grandchildren.isEmpty() ? -1 : grandchildren.first();
+        return ffmpeg > 0 && commandOf(ffmpeg) == "ffmpeg";
+    }));
+    ::kill(static_cast<pid_t>(helper), SIGSTOP);
+    QVERIFY(waitFor([&] { return procInfo(helper).state == 'T'; }));
+    ::kill(static_cast<pid_t>(cli), SIGINT);
+    QVERIFY(waitFor([&] { return pending(helper, SIGINT); })); // forwarded, not handled yet
+    ::kill(static_cast<pid_t>(cli), SIGINT);
+    QVERIFY(process.waitForFinished(30000));
+    const QByteArray err = process.readAllStandardError();
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(process.exitCode(), 130);
+    QVERIFY2(err.contains("a second signal killed it; the temporaries it left were removed"), err.constData());
+    QVERIFY(waitFor([&] { return !alive(helper) && !alive(ffmpeg); }, 10000));
+    QCOMPARE(entries(m_dir->path()), QStringList{"a.mp4"});
+    QCOMPARE(readAll(path("a.mp4")), QByteArray("old\n"));
+}
+
+// An MP4 into a FIFO: ffmpeg renders into a temporary folder, the finished file is copied into
+// the FIFO (an MP4's index comes last, so it cannot be streamed); no temporary is left.
+void TestCliOutputs::animationIntoAFifo()
+{
+    if (!haveFfmpeg())
+        QSKIP("no ffmpeg here (tools/install-deps.sh installs it)");
+    const QString fifo = path("live.mp4");
+    QVERIFY(::mkfifo(QFile::encodeName(fifo).constData(), 0600) == 0);
+    QProcess reader;
+    reader.setStandardOutputFile(path("received.mp4"));
+    reader.start(QStringLiteral("cat"), {fifo});
+    QVERIFY(reader.waitForStarted());
+    const Run r = runCli({"animate", "--from", "200", "--to", "210", "--size", "320x180", "--out", fifo});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(reader.waitForFinished(30000));
+    const QByteArray video = readAll(path("received.mp4"));
+    QVERIFY(video.size() > 1000);
+    QCOMPARE(video.mid(4, 4), QByteArray("ftyp"));
+    QCOMPARE(entries(m_dir->path()), (QStringList{"live.mp4", "received.mp4"}));
+}
+
+// An animation on a small disk filled to several levels: it fits, or it fails saying "no space
+// left on device" in one line (for MP4 too, whose ffmpeg exits 1 without a word when its frames
+// do not fit, and 0 when only its trailer does not), keeping the old target and leaving no
+// temporary.
+void TestCliOutputs::animateOnAFullDisk_data()
+{
+    QTest::addColumn<QString>("target");
+    QTest::addColumn<int>("free");
+    for (const char* target : {"a.mp4", "a.gif", "frames"})
+        for (const int free : {0, 4096, 20000, 40000, 60000, 100000, 150000, 400000, 1000000, 3500000})
+            QTest::addRow("%s, %d bytes free", target, free) << QString::fromLatin1(target) << free;
+}
+
+void TestCliOutputs::animateOnAFullDisk()
+{
+    QFETCH(QString, target);
+    QFETCH(int, free);
+    if (target != "frames" && !haveFfmpeg())
+        QSKIP("no ffmpeg here (tools/install-deps.sh installs it)");
+    hstest::SmallDisk disk;
+    HS_MOUNT_SMALL_DISK(disk, 6 << 20);
+    hstest::OldFiles old(disk);
+    QVERIFY(old.put(target == "frames" ? QStringLiteral("frames/frame_00000.png") : target));
+    disk.leaveFree(free);
+    // 50 frames: about 35 kB of MP4, 70 kB of GIF, 1.4 MB of PNG frames.
+    const Run r = runCli({"animate", "--from", "200", "--to", "206", "--fps", "5", "--size", "320x180", "--out",
+                          disk.file(target)});
+    QVERIFY2(r.exitCode == 0 || r.exitCode == 2, r.err.constData());
+    QCOMPARE(disk.entries(), QStringList{target});
+    if (r.exitCode == 0) {
+        QCOMPARE(old.changed(), 1);
+    } else {
+        QVERIFY2(r.err.contains("no space left on device"), r.err.constData());
+        const QList<QByteArray> lines = r.err.trimmed().split('\n');
+        QVERIFY2(lines.last().startsWith("hydroservo-cli: animate: cannot write ") && r.err.count("hydroservo-cli") == 1,
+                 r.err.constData());
+        QCOMPARE(old.changed(), 0);
+        QCOMPARE(old.found(), old.names());
+    }
+    if (free == 0)
+        QCOMPARE(r.exitCode, 2);
+    if (free >= 3500000)
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+}
+
+QTEST_GUILESS_MAIN(TestCliOutputs)
+#include "tst_cli_outputs.moc"
