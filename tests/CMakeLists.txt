@@ -57,6 +57,16 @@ add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
   ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} $<BOOL:${HYDROSERVO_BUILD_GUI}>)
 set_tests_properties(tst_install PROPERTIES TIMEOUT 600)
 
+# --- the README's own commands: every command of its sh blocks run headless (or skipped by the
+# script's list, with the reason), exit status 0 and the outputs it names present. Not in the
+# sanitizer builds: it checks the README against the programs, which the default build does, and
+# its renders, animation and fit would take minutes there.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME tst_readme COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE_DIR:hydroservo-cli>)
+  set_tests_properties(tst_readme PROPERTIES ENVIRONMENT "${HS_TEST_ENV}" TIMEOUT 600)
+endif()
+
 # --- GUI --- (only when the GUI is built)
 if(NOT HYDROSERVO_BUILD_GUI)
   return()
