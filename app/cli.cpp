@@ -1,9 +1,12 @@
 // hydroservo-cli: reads a preset or scenario file, applies --set overrides, runs the Simulator for
 // the requested time and writes the CSV of samples and a JSON summary (analysis figures, counters,
 // events, warnings, wall time). Arguments are parsed with QCommandLineParser; every output file is
-// replaced atomically (hs::AtomicFile). Errors are one line on stderr and an exit code:
-// 0 ok, 2 usage / parameter / scenario / output file, 3 simulation failure. A first argument
-// naming a subcommand (sweep, freqresp, figures) hands the rest to that command (cli_commands.hpp).
+// replaced atomically (hs::AtomicFile), the CSV, the summary and the saved scenario together after
+// the run, and a device or a FIFO (/dev/null, /dev/stdout, a named pipe) is written directly.
+// Errors are one line on stderr and an exit code: 0 ok, 2 usage / parameter / scenario / output
+// file, 3 simulation failure, 130 / 143 interrupted, 141 a closed pipe. A first argument naming a
+// subcommand (sweep, freqresp, figures, ...) hands the rest to that command (cli_commands.hpp);
+// figures and animate run in hydroservo-figures, to which SIGINT and SIGTERM are passed on.
 #include "cli.hpp"
 
 #include "analysis.hpp"
