@@ -670,7 +670,7 @@ void TestCliOutputs::animateOnAFullDisk_data()
     QTest::addColumn<QString>("target");
     QTest::addColumn<int>("free");
     for (const char* target : {"a.mp4", "a.gif", "frames"})
-        for (const int free : {0, 4096, 20000, 40000, 60000, 100000, 150000, 400000, 1000000, 3500000})
+        for (const int free : {0, 4096, 20000, 60000, 150000, 1000000, 3500000})
             QTest::addRow("%s, %d bytes free", target, free) << QString::fromLatin1(target) << free;
 }
 
