@@ -1,9 +1,12 @@
 // hydroservo-cli: reads a preset or scenario file, applies --set overrides, runs the Simulator for
 // the requested time and writes the CSV of samples and a JSON summary (analysis figures, counters,
 // events, warnings, wall time). Arguments are parsed with QCommandLineParser; every output file is
-// replaced atomically (hs::AtomicFile). Errors are one line on stderr and an exit code:
-// 0 ok, 2 usage / parameter / scenario / output file, 3 simulation failure. A first argument
-// naming a subcommand (sweep, freqresp, figures) hands the rest to that command (cli_commands.hpp).
+// replaced atomically (hs::AtomicFile), the CSV, the summary and the saved scenario together after
+// the run, and a device or a FIFO (/dev/null, /dev/stdout, a named pipe) is written directly.
+// Errors are one line on stderr and an exit code: 0 ok, 2 usage / parameter / scenario / output
+// file, 3 simulation failure, 130 / 143 interrupted, 141 a closed pipe. A first argument naming a
+// subcommand (sweep, freqresp, figures, ...) hands the rest to that command (cli_commands.hpp);
+// figures and animate run in hydroservo-figures, to which SIGINT and SIGTERM are passed on.
 #include "cli.hpp"
 
 #include "analysis.hpp"
@@ -17,8 +20,11 @@
 #include "text.hpp"
 
 #include <QCommandLineParser>
-#include <QProcess>
 #include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QProcess>
+#include <QRegularExpression>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +34,10 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <csignal>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 namespace hs::cli {
 
@@ -206,7 +216,7 @@ public:
     std::optional<Failure> execute(const QStringList& arguments);
 
 private:
-    std::optional<Failure> simulate(Output& csv, Output* summary);
+    std::optional<Failure> simulate(Output& csv, Output* summary, Output* saved);
 
     std::filesystem::path m_exeDir;
     std::ostream& m_out;
@@ -290,37 +300,30 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         m_measured = std::move(m);
     }
 
-    // Outputs are opened before the run, so that a bad path fails at once.
+    // Outputs are opened before the run, so that a bad path fails at once; they are written and
+    // replaced together after it (simulate).
     const std::string csvTarget =
         parser.isSet(m_csv) ? str(parser.value(m_csv)) : std::string(kDefaultCsv);
     Output csv(csvTarget, m_out);
-    std::optional<Output> summary;
+    std::optional<Output> summary, saved;
     if (parser.isSet(m_summary))
         summary.emplace(str(parser.value(m_summary)), m_out);
+    if (parser.isSet(m_saveScenario))
+        saved.emplace(str(parser.value(m_saveScenario)), m_out);
     if (csv.toStdout() && summary && summary->toStdout())
         return Failure{kExitUsage, "--csv - and --summary - cannot both use standard output"};
-    if (auto f = csv.open())
-        return f;
-    if (summary)
-        if (auto f = summary->open())
-            return f;
+    for (Output* output : {&csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr})
+        if (output)
+            if (auto f = output->open())
+                return f;
+    if (csv.sharesStdout() && summary && summary->sharesStdout())
+        return Failure{kExitUsage, "--csv and --summary cannot both use standard output"};
 
-    if (parser.isSet(m_saveScenario)) {
-        Output saved(str(parser.value(m_saveScenario)), m_out);
-        if (auto f = saved.open())
-            return f;
-        saved.write(serializeScenario(m_scenario));
-        if (auto f = saved.commit())
-            return f;
-    }
-
-    if (auto f = simulate(csv, summary ? &*summary : nullptr))
-        return f;
-    return std::nullopt;
+    return simulate(csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr);
 }
 
-// Run, then write the CSV and the summary.
-std::optional<Failure> Program::simulate(Output& csv, Output* summary)
+// Run, then write the CSV, the summary and the scenario, all or none.
+std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* saved)
 {
     const double duration = m_scenario.effectiveDuration();
     RunOutcome run;
@@ -338,33 +341,24 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
         measured = measurementJson(*m_measured, *comparison);
     }
 
-    // Both outputs are complete and synced before either replaces its file.
+    // Every output complete and synced before any replaces its file.
     writeCsvTo(csv, samples);
     if (summary)
         summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
-    if (auto f = csv.finish())
+    if (saved)
+        saved->write(serializeScenario(m_scenario));
+    if (auto f = commitTogether({&csv, summary, saved}, "while writing"))
         return f;
-    if (summary)
-        if (auto f = summary->finish())
-            return f;
-    if (auto f = InterruptScope::failure("while writing"))
-        return f;
-    if (auto f = csv.publish())
-        return f;
-    if (summary)
-        if (auto f = summary->publish())
-            return Failure{f->code, f->message + " (the CSV " + csv.displayName() + " was written)"};
 
     // Where the CSV went: on stdout unless stdout carries data.
-    if (!csv.toStdout()) {
-        std::ostream& notice = (summary && summary->toStdout()) ? m_err : m_out;
+    const bool stdoutCarriesData =
+        csv.sharesStdout() || (summary && summary->sharesStdout()) || (saved && saved->sharesStdout());
+    std::ostream& notice = stdoutCarriesData ? m_err : m_out;
+    if (!csv.sharesStdout())
         notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
-    }
-    if (comparison) {
-        std::ostream& notice = (csv.toStdout() || (summary && summary->toStdout())) ? m_err : m_out;
+    if (comparison)
         printComparison(notice, *m_measured, *comparison, computeScales(m_scenario.base()));
-    }
     for (const std::string& warning : run.warnings)
         m_err << kProgram << ": warning: " << warning << '\n';
     return std::nullopt;
@@ -391,25 +385,104 @@ const Subcommand* findSubcommand(const QStringList& arguments)
     return nullptr;
 }
 
+namespace {
+
+// The value of --out in a helper's arguments ("--out X" or "--out=X"), or empty.
+QString outArgument(const QStringList& arguments)
+{
+    for (qsizetype i = 0; i < arguments.size(); ++i) {
+        if (arguments[i] == QLatin1String("--out") && i + 1 < arguments.size())
+            return arguments[i + 1];
+        if (arguments[i].startsWith(QLatin1String("--out=")))
+            return arguments[i].mid(6);
+    }
+    return {};
+}
+
+// What a helper that did not exit by itself (a crash, SIGKILL) left beside its outputs: the
+// temporary files of hs::AtomicFile (.NAME.PID-N.tmp) and the temporary folders of an animation
+// (.NAME.partial-PID-XXXXXX) in the --out folder and in the folder that holds --out. Returns how
+// many were removed.
+int removeHelperTemporaries(const QStringList& arguments, qint64 pid)
+{
+    const QString out = outArgument(arguments);
+    if (out.isEmpty())
+        return 0;
+    const QString id = QString::number(pid);
+    const QRegularExpression file(QStringLiteral("^\\..+\\.%1-\\d+\\.tmp$").arg(id));
+    const QRegularExpression folder(QStringLiteral("^\\..+\\.partial-%1-[A-Za-z0-9]+$").arg(id));
+    int removed = 0;
+    const QFileInfo info(out);
+    for (const QString& place : {info.absoluteFilePath(), info.absolutePath()}) {
+        QDir dir(place);
+        if (!QFileInfo(place).isDir())
+            continue;
+        for (const QFileInfo& entry : dir.entryInfoList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System)) {
+            if (entry.isDir() && !entry.isSymLink() && folder.match(entry.fileName()).hasMatch())
+                removed += QDir(entry.absoluteFilePath()).removeRecursively() ? 1 : 0;
+            else if (!entry.isDir() && file.match(entry.fileName()).hasMatch())
+                removed += QFile::remove(entry.absoluteFilePath()) ? 1 : 0;
+        }
+    }
+    return removed;
+}
+
+} // namespace
+
+// hydroservo-figures runs in a process group of its own: a terminal's Ctrl+C reaches this program
+// alone, which forwards it (and SIGTERM) to the helper once and waits for it to clean up and exit
+// 130 or 143; a second signal kills the helper's group (its ffmpeg too). Should the helper die
+// without cleaning up (killed, crashed), the temporaries it left are removed here.
 std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
                                         std::ostream& out, std::ostream& err)
 {
     const std::filesystem::path helper = exeDir / "hydroservo-figures";
+    const std::string name = arguments.size() > 1 && arguments[1] == QLatin1String("animate") ? "animate" : "figures";
     if (!std::filesystem::exists(helper))
-        return Failure{kExitUsage, "figures: " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
+        return Failure{kExitUsage, name + ": " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
     out.flush();
     err.flush();
     QProcess process;
     process.setProcessChannelMode(QProcess::ForwardedChannels);
     process.setInputChannelMode(QProcess::ForwardedInputChannel);
+    const pid_t parent = ::getpid();
+    process.setChildProcessModifier([parent] {
+        ::setpgid(0, 0);
+        // A background group may write to the terminal even with `stty tostop`.
+        ::signal(SIGTTOU, SIG_IGN);
+        // SIGPIPE as a program normally starts (this program ignores it meanwhile).
+        ::signal(SIGPIPE, SIG_DFL);
+        // Told to stop (SIGTERM: it cleans up) should this program die without forwarding.
+        ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (::getppid() != parent)
+            ::_exit(kExitSimulation);
+    });
     process.start(QString::fromStdString(helper.string()), arguments.mid(1));
     if (!process.waitForStarted(-1))
-        return Failure{kExitUsage, "figures: cannot start " + helper.string() + ": " + str(process.errorString())};
-    process.waitForFinished(-1);
-    if (process.exitStatus() != QProcess::NormalExit)
-        return Failure{kExitSimulation, "figures: " + helper.string() + " crashed"};
-    if (process.exitCode() != 0)
+        return Failure{kExitUsage, name + ": cannot start " + helper.string() + ": " + str(process.errorString())};
+    const qint64 pid = process.processId();
+    InterruptScope::setChild(static_cast<long>(pid));
+    bool forwarded = false;
+    while (!process.waitForFinished(50) && process.state() != QProcess::NotRunning)
+        if (!forwarded && InterruptScope::flag().load()) {
+            ::kill(static_cast<pid_t>(pid), InterruptScope::signalNumber());
+            forwarded = true;
+        }
+    const bool killed = InterruptScope::childKilled();
+    InterruptScope::setChild(0);
+    if (process.exitStatus() != QProcess::NormalExit || killed) {
+        const int removed = removeHelperTemporaries(arguments, pid);
+        const std::string cleaned = std::string(killed ? " (a second signal killed it" : "") +
+                                    (removed > 0 ? (killed ? "; " : " (") + std::string("the temporaries it left were removed)")
+                                                 : (killed ? ")" : ""));
+        if (auto f = InterruptScope::failure("while " + helper.filename().string() + " ran"))
+            return Failure{f->code, name + ": " + f->message + cleaned};
+        return Failure{kExitSimulation, name + ": " + helper.string() + " crashed" + cleaned};
+    }
+    if (process.exitCode() != 0) {
+        removeHelperTemporaries(arguments, pid);
         return Failure{process.exitCode(), {}}; // the helper has printed its own message
+    }
     return std::nullopt;
 }
 
@@ -441,15 +514,8 @@ int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::
         failure = Failure{kExitSimulation, std::string("internal error: ") + e.what()};
     }
     // The last of standard output is checked too (a full disk, a closed pipe, /dev/full).
-    int why = out ? 0 : errno; // a write that failed before left its errno
-    if (out) {
-        errno = 0;
-        out.flush();
-        why = errno;
-    }
-    if (!out && !failure)
-        failure = Failure{kExitUsage, "cannot write to standard output" +
-                                          (why != 0 ? ": " + errorText(why) : std::string())};
+    if (auto f = checkStandardOutput(out); f && !failure)
+        failure = f;
     return report(failure, err);
 }
 

@@ -44,6 +44,9 @@ hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
 hs_add_test(tst_atomic_file SOURCES tst_atomic_file.cpp small_disk.hpp LIBS hs_model)
 hs_add_test(tst_cli SOURCES tst_cli.cpp LIBS hs_model)
 add_dependencies(tst_cli hydroservo-cli)
+hs_add_test(tst_cli_outputs SOURCES tst_cli_outputs.cpp cli_support.hpp small_disk.hpp LIBS hs_model)
+target_compile_definitions(tst_cli_outputs PRIVATE HS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_cli_outputs hydroservo-cli)
 hs_add_test(tst_cli_physical SOURCES tst_cli_physical.cpp LIBS hs_model)
 add_dependencies(tst_cli_physical hydroservo-cli)
 hs_add_test(tst_cli_study SOURCES tst_cli_study.cpp LIBS hs_model Qt6::Gui)
@@ -56,6 +59,16 @@ hs_add_test(tst_slides_xy SOURCES tst_slides_xy.cpp image_support.hpp LIBS hs_re
 add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
   ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} $<BOOL:${HYDROSERVO_BUILD_GUI}>)
 set_tests_properties(tst_install PROPERTIES TIMEOUT 600)
+
+# --- the README's own commands: every command of its sh blocks run headless (or skipped by the
+# script's list, with the reason), exit status 0 and the outputs it names present. Not in the
+# sanitizer builds: it checks the README against the programs, which the default build does, and
+# its renders, animation and fit would take minutes there.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME tst_readme COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE_DIR:hydroservo-cli>)
+  set_tests_properties(tst_readme PROPERTIES ENVIRONMENT "${HS_TEST_ENV}" TIMEOUT 600)
+endif()
 
 # --- GUI --- (only when the GUI is built)
 if(NOT HYDROSERVO_BUILD_GUI)
