@@ -6,3 +6,10 @@ target_link_libraries(hs_bench PRIVATE hs_model benchmark::benchmark hs_warnings
 # The fit's accuracy table and timings (docs/performance.md); a plain program, not a Google Benchmark.
 add_executable(hs_fit_accuracy fit_accuracy.cpp ../tests/fit_case.hpp)
 target_link_libraries(hs_fit_accuracy PRIVATE hs_model hs_warnings)
+
+# The GUI thread's longest block while a sweep's family arrives and its CSVs are exported
+# (docs/performance.md); a plain Qt program, built with the GUI.
+if(HYDROSERVO_BUILD_GUI)
+  add_executable(hs_gui_family_block gui_family_block.cpp)
+  target_link_libraries(hs_gui_family_block PRIVATE hs_ui hs_warnings)
+endif()

@@ -1,0 +1,152 @@
+// The GUI thread's longest block while a sweep's family arrives and while its CSVs are exported
+// (docs/performance.md, issue 27 item 6). A timer that fires every millisecond on the GUI thread
+// records the longest gap between two of its ticks (wall time) and the GUI thread's own CPU time
+// in that gap (CLOCK_THREAD_CPUTIME_ID): what the GUI thread did instead of handling events.
+//
+//   hs_gui_family_block [--members N] [--duration T] [--out DIR]
+//
+// The main window offscreen at 1280 x 720, a sweep of mass over N values (log-spaced from 0.5
+// to 8, the default preset, each run T long) from the sweep dialog; measured from the start of
+// the sweep until 2 s after the family is shown. Then the family's CSVs into DIR (a temporary
+// folder by default): measured from the click until the files are written.
+#include "mainwindow.hpp"
+#include "plot/familyoverlay.hpp"
+#include "study/family.hpp"
+#include "study/studypanel.hpp"
+#include "study/studyrunner.hpp"
+#include "study/sweepdialog.hpp"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QTemporaryDir>
+#include <QTimer>
+
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+
+namespace {
+
+double threadCpuSeconds()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The longest gap between ticks of a 1 ms timer, and the GUI thread's CPU time in it.
+class BlockMeter : public QObject {
+public:
+    BlockMeter()
+    {
+        m_timer.setTimerType(Qt::PreciseTimer);
+        m_timer.setInterval(1);
+        connect(&m_timer, &QTimer::timeout, this, [this] { tick(); });
+    }
+    void start()
+    {
+        m_longestWall = m_longestCpu = 0;
+        m_clock.start();
+        m_lastWall = 0;
+        m_lastCpu = threadCpuSeconds();
+        m_timer.start();
+    }
+    void stop() { m_timer.stop(); tick(); }
+    double longestWall() const { return m_longestWall; }
+    double longestCpu() const { return m_longestCpu; }
+
+private:
+    void tick()
+    {
+        const double wall = static_cast<double>(m_clock.nsecsElapsed()) * 1e-9;
+        const double cpu = threadCpuSeconds();
+        if (wall - m_lastWall > m_longestWall) {
+            m_longestWall = wall - m_lastWall;
+            m_cpuOfLongest = cpu - m_lastCpu;
+        }
+        m_longestCpu = std::max(m_longestCpu, cpu - m_lastCpu);
+        m_lastWall = wall;
+        m_lastCpu = cpu;
+    }
+    QTimer m_timer;
+    QElapsedTimer m_clock;
+    double m_lastWall = 0, m_lastCpu = 0;
+    double m_longestWall = 0, m_longestCpu = 0, m_cpuOfLongest = 0;
+};
+
+void waitFor(int ms)
+{
+    QEventLoop loop;
+    QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+    loop.exec();
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    int members = 32;
+    double duration = 5000;
+    QString out;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string arg = argv[i];
+        if (arg == "--members")
+            members = std::atoi(argv[i + 1]);
+        else if (arg == "--duration")
+            duration = std::atof(argv[i + 1]);
+        else if (arg == "--out")
+            out = QString::fromLocal8Bit(argv[i + 1]);
+    }
+    QTemporaryDir temporary;
+    if (out.isEmpty())
+        out = temporary.path();
+
+    hsui::MainWindowOptions options;
+    options.useSettings = false;
+    options.startRunning = false;
+    hsui::MainWindow w(options);
+    w.resize(1280, 720);
+    w.show();
+    waitFor(300);
+
+    // The sweep.
+    hsui::SweepDialog& dialog = w.sweepDialog();
+    dialog.setParameter(QStringLiteral("mass"));
+    dialog.setRange(QStringLiteral("0.5"), QStringLiteral("8"), members, true);
+    dialog.setDuration(duration);
+    BlockMeter meter;
+    bool shown = false;
+    QObject::connect(&w.studyPanel(), &hsui::StudyPanel::familyShown, &app, [&] { shown = true; });
+    meter.start();
+    QElapsedTimer clock;
+    clock.start();
+    if (const QString e = dialog.start(); !e.isEmpty()) {
+        std::fprintf(stderr, "sweep refused: %s\n", qPrintable(e));
+        return 2;
+    }
+    while (!shown)
+        waitFor(10);
+    const double computed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    waitFor(2000);
+    meter.stop();
+    std::printf("sweep of %d members x %g T_c (%d curves): family shown after %.2f s; GUI thread's longest "
+                "block %.3f s wall, longest CPU between two ticks %.3f s\n",
+                members, duration, w.familyOverlay().curveCount(), computed, meter.longestWall(), meter.longestCpu());
+
+    // The CSVs, on the GUI thread (as StudyPanel's Export CSVs did it).
+    meter.start();
+    QElapsedTimer exportClock;
+    exportClock.start();
+    const hsui::ExportResult result = hsui::exportFamilyCsv(out, w.studyPanel().family());
+    const double exported = static_cast<double>(exportClock.nsecsElapsed()) * 1e-9;
+    waitFor(200);
+    meter.stop();
+    std::printf("export of the CSVs: %s in %.2f s; GUI thread's longest block %.3f s wall, longest CPU between "
+                "two ticks %.3f s\n",
+                result.ok ? "written" : qPrintable(result.message), exported, meter.longestWall(), meter.longestCpu());
+    return result.ok ? 0 : 1;
+}
