@@ -20,6 +20,8 @@ add_library(hs_model STATIC
   study_io.cpp study_io.hpp
   measurement.cpp measurement.hpp
   fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
+  memory_budget.cpp memory_budget.hpp
+  cost_estimate.cpp cost_estimate.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Boost (Odeint, Math), Eigen and NLopt are used inside model/ only: no public header includes them.

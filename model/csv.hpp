@@ -23,4 +23,23 @@ using CsvProgress = std::function<bool(std::size_t done, std::size_t total)>;
 inline constexpr std::size_t csvProgressRows = 16'384;
 bool writeCsv(std::ostream& out, std::span<const Sample> samples, const CsvProgress& progress);
 
+// The same bytes written a sample at a time, as a run produces them (a run streamed to its file
+// instead of held: the CLI's plain run with --csv FILE): the header at construction, the rows
+// buffered and written in pieces of 64 KiB, the rest at finish() (or destruction).
+class CsvWriter {
+public:
+    explicit CsvWriter(std::ostream& out);
+    ~CsvWriter();
+    CsvWriter(const CsvWriter&) = delete;
+    CsvWriter& operator=(const CsvWriter&) = delete;
+    void add(const Sample& s);
+    void finish();
+    std::size_t rows() const { return m_rows; }
+
+private:
+    std::ostream& m_out;
+    std::string m_buffer;
+    std::size_t m_rows = 0;
+};
+
 } // namespace hs

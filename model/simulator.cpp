@@ -480,8 +480,12 @@ struct Simulator::Impl {
                 emit(makeSample(ts, x, mode), x, sink);
                 continue;
             }
-            if (opt.cancel && (++stepsSinceCheck & 255u) == 0 && opt.cancel->load(std::memory_order_relaxed))
-                return {AdvanceStatus::Cancelled, "cancelled at t = " + formatNumber(last.t)};
+            if ((opt.cancel || opt.watch) && (++stepsSinceCheck & 255u) == 0) {
+                if (opt.cancel && opt.cancel->load(std::memory_order_relaxed))
+                    return {AdvanceStatus::Cancelled, "cancelled at t = " + formatNumber(last.t)};
+                if (opt.watch)
+                    opt.watch(stepper.currentTime(), attempts());
+            }
             if (!step())
                 return {AdvanceStatus::Failed, failure};
             if (!withinWorkBudget(startAttempts))

@@ -63,6 +63,10 @@ struct SimulatorOptions {
     // Checked between steps: when set, advance() returns Cancelled at the last emitted sample
     // (nothing lost; a later advance() goes on from there).
     const std::atomic<bool>* cancel = nullptr;
+    // Optional: called between steps every 256 steps, on the thread that advances, with the
+    // integrator's time and the step attempts (accepted and rejected) since the reset: the
+    // progress and the cost estimate of a long run (cost_estimate.hpp). It changes no result.
+    std::function<void(double t, std::uint64_t attempts)> watch{};
 };
 
 enum class AdvanceStatus { Ok, Failed, Cancelled };

@@ -8,6 +8,7 @@
 #include "study_io.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
@@ -28,7 +29,7 @@ bool isCancelled(const std::atomic<bool>* cancel) { return cancel && cancel->loa
 } // namespace
 
 std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
-                          std::string& failure)
+                          std::string& failure, const std::function<void()>& tick)
 {
     if (n == 0)
         return 0;
@@ -94,8 +95,18 @@ std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std:
     // Report progress on this thread until every worker has ended.
     std::size_t reported = 0;
     std::unique_lock lock(mutex);
+    const auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(std::max(options.tickSeconds, 0.01)));
     for (;;) {
-        changed.wait(lock, [&] { return done != reported || running == 0; });
+        const auto woken = [&] { return done != reported || running == 0; };
+        if (!tick) {
+            changed.wait(lock, woken);
+        } else if (!changed.wait_for(lock, interval, woken)) {
+            lock.unlock();
+            tick();
+            lock.lock();
+            continue;
+        }
         if (done != reported) {
             reported = done;
             if (options.progress) {
@@ -115,9 +126,17 @@ std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std:
 
 namespace {
 
+// Where one member of a sweep has got to, written by its worker (SimulatorOptions::watch) and
+// read by the calling thread for StudyOptions::tick.
+struct MemberMeter {
+    std::atomic<double> reached{0};
+    std::atomic<std::uint64_t> steps{0};
+};
+
 // One sweep run, in chunks of a thousand output steps so that a cancel is seen soon (runScenario:
-// the same samples as one runTo(duration)). Returns false when cancelled.
-bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel)
+// the same samples as one runTo(duration)). Without keepSamples the samples are analysed and
+// dropped here. The event record is off: a sweep keeps no events. Returns false when cancelled.
+bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel, bool keepSamples, MemberMeter* meter)
 {
     Scenario s;
     s.parameters = run.parameters;
@@ -126,7 +145,17 @@ bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel)
     RunOptions options;
     options.slice = 1000.0 * run.outputStep;
     options.cancel = cancel;
+    options.recordEvents = false;
+    if (meter)
+        options.watch = [meter, end = run.duration](double t, std::uint64_t attempts) {
+            meter->reached.store(std::min(t, end), std::memory_order_relaxed);
+            meter->steps.store(attempts, std::memory_order_relaxed);
+        };
     RunOutcome outcome = runScenario(s, options);
+    if (meter) {
+        meter->reached.store(outcome.time, std::memory_order_relaxed);
+        meter->steps.store(outcome.counters.acceptedSteps + outcome.counters.rejectedSteps, std::memory_order_relaxed);
+    }
     if (outcome.status == AdvanceStatus::Cancelled)
         return false;
     run.samples = std::move(outcome.samples);
@@ -135,6 +164,8 @@ bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel)
     run.counters = outcome.counters;
     run.warnings = std::move(outcome.warnings);
     run.analysis = analyse(run.samples, run.parameters);
+    if (!keepSamples)
+        std::vector<Sample>().swap(run.samples);
     return true;
 }
 
@@ -253,6 +284,7 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     so.outputStep = scenario.effectiveOutputStep();
     so.recordEvents = options.recordEvents;
     so.cancel = options.cancel;
+    so.watch = options.watch;
     Simulator sim(scenario.parameters, so);
     const double length = scenario.effectiveDuration();
     outcome.outputStep = sim.outputStep();
@@ -414,14 +446,31 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
         slots[i].outputStep = s.effectiveOutputStep();
     }
 
+    // The tick sums where the members have got to (their workers write it as they go).
+    std::vector<MemberMeter> meters(options.tick ? values.size() : 0);
+    double total = 0;
+    for (const SweepRun& slot : slots)
+        total += slot.duration;
+    const std::function<void()> tick = [&] {
+        StudyMeter m;
+        m.total = total;
+        for (const MemberMeter& member : meters) {
+            m.done += member.reached.load(std::memory_order_relaxed);
+            m.steps += member.steps.load(std::memory_order_relaxed);
+        }
+        options.tick(m);
+    };
     std::vector<char> finished(values.size(), 0);
     const std::size_t done = runInParallel(
         values.size(), options,
         [&](std::size_t i) {
-            finished[i] = runSweepMember(slots[i], options.cancel) ? 1 : 0;
+            finished[i] = runSweepMember(slots[i], options.cancel, options.keepSamples,
+                                         meters.empty() ? nullptr : &meters[i])
+                              ? 1
+                              : 0;
             return finished[i] != 0;
         },
-        result.error);
+        result.error, options.tick ? tick : std::function<void()>{});
     result.cancelled = done < values.size() && result.error.empty();
     for (std::size_t i = 0; i < slots.size(); ++i)
         if (finished[i])

@@ -45,6 +45,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -70,6 +71,9 @@ struct RunOptions {
     // Checked between steps and between slices: a set flag ends the run with status Cancelled.
     const std::atomic<bool>* cancel = nullptr;
     bool recordEvents = true;
+    // Optional: SimulatorOptions::watch (every 256 steps: the integrator's time and the step
+    // attempts), for the progress and the cost estimate of a long run.
+    std::function<void(double t, std::uint64_t attempts)> watch{};
 };
 
 struct RunOutcome {
@@ -126,18 +130,34 @@ SweepMember sweepMember(const Scenario& base, const ParamSpec& spec, double valu
 // done runs out of total; called on the calling thread after each run ends.
 using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
 
+// What a sweep has done so far, summed over its runs, for its cost estimate (cost_estimate.hpp).
+struct StudyMeter {
+    double done = 0;           // simulated time done
+    double total = 0;          // simulated time in all
+    std::uint64_t steps = 0;   // step attempts
+};
+
 struct StudyOptions {
     unsigned workers = 0;                  // 0: std::thread::hardware_concurrency()
     StudyProgress progress;                // optional
     const std::atomic<bool>* cancel = nullptr; // optional; true stops the study soon
+    // Optional (a sweep): called on the calling thread about every tickSeconds while its runs go
+    // on, with what they have done so far.
+    std::function<void(const StudyMeter&)> tick{};
+    double tickSeconds = 0.25;
+    // A sweep: false analyses each member's samples on its worker and drops them (a sweep whose
+    // output is the summary table): SweepRun::samples stays empty, and at most one run per worker
+    // is held at a time (memory_budget.hpp).
+    bool keepSamples = true;
 };
 
 // Run job(i) for every i in [0, n) on up to options.workers threads (the runs of a sweep, of a
 // frequency response, the Jacobian columns of a fit). job returns false when it was cancelled.
 // Returns the number of jobs that finished; an exception inside a job ends the study with its
-// message in `failure`. options.progress is called on the calling thread.
+// message in `failure`. options.progress is called on the calling thread, and so is `tick`,
+// about every options.tickSeconds while jobs go on.
 std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
-                          std::string& failure);
+                          std::string& failure, const std::function<void()>& tick = {});
 
 // One run of a sweep.
 struct SweepRun {
@@ -145,7 +165,7 @@ struct SweepRun {
     double value = 0;               // the swept parameter's value
     Parameters parameters;
     double duration = 0, outputStep = 0;
-    std::vector<Sample> samples;
+    std::vector<Sample> samples;    // empty when the sweep kept summaries only (keepSamples)
     Analysis analysis;              // analyse(samples, parameters) over the whole run
     AdvanceStatus status = AdvanceStatus::Ok;
     std::string message;            // on failure: the simulator's message

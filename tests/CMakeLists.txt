@@ -28,6 +28,7 @@ add_dependencies(tst_friction_ladder hydroservo-cli)
 hs_add_test(tst_lugre SOURCES tst_lugre.cpp LIBS hs_model)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_model)
+hs_add_test(tst_budget SOURCES tst_budget.cpp LIBS hs_model)
 
 # --- scenario files, CSV, units, CLI ---
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
