@@ -2,6 +2,7 @@
 // NLopt stages and the statistics at the optimum).
 #include "fit.hpp"
 #include "fit_plan.hpp"
+#include "memory_budget.hpp"
 
 #include "parameters.hpp"
 #include "study.hpp"
@@ -59,20 +60,32 @@ struct Trial {
     MeasurementComparison comparison;
 };
 
+// The runs of a fit against its deadline: how many started after it (none, when every stage
+// checks it) and how many it stopped while they ran.
+struct DeadlineTally {
+    const std::atomic<bool>* timeUp = nullptr;
+    std::atomic<int> startedLate{0};
+    std::atomic<int> stopped{0};
+};
+
 Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x, const std::atomic<bool>* cancel,
-                    bool keepRun = false)
+               bool keepRun = false, DeadlineTally* tally = nullptr)
 {
     Trial e;
     Scenario s = plan.base;
     s.parameters = parametersAt(plan, x);
     if (!validate(s.parameters).empty())
         return e;
+    if (tally && tally->timeUp && tally->timeUp->load())
+        ++tally->startedLate;
     RunOptions options;
     options.recordEvents = false;
     options.cancel = cancel;
     RunOutcome outcome = runScenario(s, options);
     if (outcome.status == AdvanceStatus::Cancelled) {
         e.cancelled = true;
+        if (tally && tally->timeUp && tally->timeUp->load())
+            ++tally->stopped;
         return e;
     }
     if (!outcome.ok())
@@ -113,6 +126,8 @@ struct Search {
     nlopt::opt* opt = nullptr;
     std::vector<double> bestX;
     double best = std::numeric_limits<double>::infinity();
+    Trial bestTrial;                 // the run at bestX, kept for a fit that runs out of time
+    DeadlineTally tally;
     std::vector<double> history;
     int evaluations = 0;
 };
@@ -128,15 +143,17 @@ double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*
     std::vector<double> x(xIn, xIn + n);
     for (double& v : x)
         v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.5;
-    const Trial e = evaluate(*s.plan, *s.measurement, x, &s.stop);
+    Trial e = evaluate(*s.plan, *s.measurement, x, &s.stop, true, &s.tally);
     if (e.cancelled) {
         s.opt->force_stop();
         return s.best;
     }
     ++s.evaluations;
-    if (e.cost < s.best) {
-        s.best = e.cost;
+    const double cost = e.cost;
+    if (cost < s.best) {
+        s.best = cost;
         s.bestX = x;
+        s.bestTrial = std::move(e);
     }
     s.history.push_back(s.best);
     if (s.progress && *s.progress && !(*s.progress)(s.evaluations, s.best)) {
@@ -149,7 +166,7 @@ double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*
     }
     if (s.stop.load())
         s.opt->force_stop();
-    return e.cost;
+    return cost;
 }
 
 std::string resultName(nlopt::result r)
@@ -205,7 +222,8 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
 // central differences in x (one-sided at a bound), the 2p runs in parallel. Rows where a residual
 // is not finite are dropped; returns false when a run failed.
 bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double>& x, const std::vector<double>& r0,
-                const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations)
+                const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations,
+                DeadlineTally& tally)
 {
     const std::size_t p = x.size();
     std::vector<Trial> runs(2 * p);
@@ -216,19 +234,21 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
         if (xs[j][0] - xs[j][1] < h) // pinned at a bound on both sides: cannot happen for h < 0.5
             return false;
     }
+    // The deadline stops the runs in progress and the ones not started yet.
     StudyOptions study;
     study.workers = o.threads;
+    study.cancel = tally.timeUp;
     std::string failure;
-    runInParallel(
+    const std::size_t finished = runInParallel(
         2 * p, study,
         [&](std::size_t i) {
             std::vector<double> xi = x;
             xi[i / 2] = xs[i / 2][i % 2];
-            runs[i] = evaluate(plan, m, xi, nullptr);
-            return true;
+            runs[i] = evaluate(plan, m, xi, tally.timeUp, false, &tally);
+            return !runs[i].cancelled;
         },
         failure);
-    evaluations += static_cast<int>(2 * p);
+    evaluations += static_cast<int>(finished);
     for (const Trial& e : runs)
         if (!e.ok || e.residuals.size() != r0.size())
             return false;
@@ -287,6 +307,24 @@ std::optional<FitLocal> findFitLocal(std::string_view name)
 std::string checkFitProblem(const FitProblem& problem)
 {
     return makePlan(problem).error;
+}
+
+MemoryEstimate fitMemory(const FitProblem& problem)
+{
+    const Plan plan = makePlan(problem);
+    if (!plan.error.empty())
+        return {};
+    const double samples = runSampleCount(plan.base.effectiveDuration(), plan.base.effectiveOutputStep());
+    const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
+    double residuals = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k)
+        if (plan.weights[k] != 0)
+            residuals += static_cast<double>(problem.measurement.size());
+    const double trials = 2.0 * static_cast<double>(plan.coords.size()) + 2;
+    const double bytes = runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
+    return {bytes, formatNumber(runs) + " runs at once x " + formatNumber(samples) + " samples x " +
+                       std::to_string(kBytesPerSample) + " bytes, and " + formatNumber(trials) + " x " +
+                       formatNumber(residuals) + " residuals"};
 }
 
 LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
@@ -390,12 +428,14 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
             s.stop = true;
         }
     });
+    s.tally.timeUp = &s.timeUp;
     {
-        const Trial e0 = evaluate(plan, m, x0, &s.stop);
+        Trial e0 = evaluate(plan, m, x0, &s.stop, true, &s.tally);
         ++s.evaluations;
         s.best = e0.cost;
         s.history.push_back(s.best);
         result.initialCost = e0.cost;
+        s.bestTrial = std::move(e0);
         if (progress && !progress(s.evaluations, s.best))
             s.cancelled = true;
     }
@@ -424,12 +464,6 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         message += (message.empty() ? "" : "; ") + std::string("local stage (") + std::string(fitLocalName(o.local)) +
                    "): " + resultName(r) + " after " + std::to_string(s.evaluations - before) + " evaluations";
     }
-    {
-        const std::lock_guard lock(watchMutex);
-        searchDone = true;
-    }
-    watchWake.notify_all();
-    watchdog.join();
     // f_s = f_c is a kink of the model (no stiction peak at all), and a local minimum the search
     // can settle in (the default preset starts there): when the excess ends within a hundredth of
     // its range of 0, one more local stage from an excess of a tenth of it; the better is kept.
@@ -440,6 +474,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
             continue;
         const std::vector<double> kept = s.bestX;
         const double keptCost = s.best;
+        Trial keptTrial = std::move(s.bestTrial);
         const int before = s.evaluations;
         s.bestX[j] = 0.1;
         s.best = std::numeric_limits<double>::infinity();
@@ -448,6 +483,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         if (s.best >= keptCost) {
             s.bestX = kept;
             s.best = keptCost;
+            s.bestTrial = std::move(keptTrial);
         } else {
             converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
                         r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
@@ -460,43 +496,76 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     }
     if (!failure.empty())
         result.warnings.push_back("NLopt failed: " + failure + " (the best point so far is reported)");
+    const bool searchTimedOut = s.timeUp.load() && !s.cancelled;
     if (s.cancelled)
         message += (message.empty() ? "" : "; ") + std::string("cancelled");
-    else if (s.timeUp)
+    else if (searchTimedOut)
         result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
                                   " s ran out before the search converged");
     else if (!converged && s.evaluations >= o.maxEvaluations)
         result.warnings.push_back("the budget of " + std::to_string(o.maxEvaluations) +
                                   " evaluations ran out before the search converged");
-    result.converged = converged && !s.cancelled && !s.timeUp;
+    result.converged = converged && !s.cancelled && !searchTimedOut;
     result.cancelled = s.cancelled;
     result.message = message;
     result.history = std::move(s.history);
 
-    // The best point: its run, the Jacobian there and the statistics.
-    const Trial best = evaluate(plan, m, s.bestX, nullptr, true);
-    ++s.evaluations;
+    // The best point: its run, the Jacobian there and the statistics, within the time limit too.
+    // The run is taken again while there is time (the same bits as the search's); once the time
+    // is up the search's own run of that point is reported.
+    Trial best;
+    if (!s.timeUp.load()) {
+        best = evaluate(plan, m, s.bestX, &s.timeUp, true, &s.tally);
+        if (!best.cancelled)
+            ++s.evaluations;
+    }
+    if (s.timeUp.load() && (best.cancelled || !best.ok))
+        best = std::move(s.bestTrial);
     result.cost = best.cost;
     result.fitted = problem.start;
     result.fitted.parameters = parametersAt(plan, s.bestX);
-    result.run = best.run;
+    result.run = std::move(best.run);
     result.comparison = best.comparison;
     const std::vector<double> values = valuesAt(plan, s.bestX);
     // Without a Jacobian (cancelled, or a failed run): no standard errors.
     LeastSquaresStatistics stats = leastSquaresStatistics({}, p, {});
     std::vector<double> jacobian, residuals;
     int evaluations = s.evaluations;
-    if (best.ok && !s.cancelled) {
-        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations)) {
+    bool jacobianTimedOut = false;
+    if (best.ok && !s.cancelled && s.timeUp.load()) {
+        jacobianTimedOut = true;
+    } else if (best.ok && !s.cancelled) {
+        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally)) {
             stats = leastSquaresStatistics(jacobian, p, residuals);
             result.residuals = residuals.size();
+        } else if (s.timeUp.load()) {
+            jacobianTimedOut = true;
         } else {
             result.warnings.push_back("a run of the Jacobian failed: no standard errors");
         }
     }
-    if (!best.ok)
+    {
+        const std::lock_guard lock(watchMutex);
+        searchDone = true;
+    }
+    watchWake.notify_all();
+    watchdog.join();
+    if (jacobianTimedOut)
+        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
+                                  " s ran out before the Jacobian at the best point: no standard errors");
+    if (!best.ok && s.timeUp.load() && s.evaluations <= 1)
+        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
+                                  " s ran out during the first run, before any evaluation finished: no fit (a run "
+                                  "takes longer than the limit; raise it)");
+    else if (!best.ok)
         result.warnings.push_back("the run at the best point failed: no fit");
     result.evaluations = evaluations;
+    result.timedOut = s.timeUp.load() && !s.cancelled;
+    result.runsStartedLate = s.tally.startedLate.load();
+    result.runsStopped = s.tally.stopped.load();
+    if (result.timedOut)
+        result.message += (result.message.empty() ? "" : "; ") + std::string("stopped at the time limit of ") +
+                          formatReadable(o.maxSeconds) + " s";
 
     // Carry the covariance from the excess coordinate to stiction: stiction = coulomb + e.
     if (!stats.singular) {

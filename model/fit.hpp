@@ -21,8 +21,12 @@
 // best point found. Both see the cost through one objective that clamps x into [0, 1] (BOBYQA may
 // step a rounding error outside a bound) and keeps the best point itself, so the result is the
 // best evaluated point whatever NLopt returns or throws (roundoff_limited, forced_stop). Each run
-// ends in bounded time: a cap on evaluations, a wall-time limit (checked inside each simulation
-// through SimulatorOptions::cancel as well), and the progress callback, which can cancel.
+// ends in bounded time: a cap on evaluations, a wall-time limit, and the progress callback, which
+// can cancel. The wall-time limit holds for the whole fit: a watchdog thread sets a flag at the
+// deadline that every run checks between its steps (SimulatorOptions::cancel), so the run going on
+// then stops within a few milliseconds; the search stages, the run at the best point and the
+// Jacobian each check it before they start a run, and a fit out of time reports the best point the
+// search evaluated (its own run of it), without standard errors.
 //
 // Statistics at the optimum. The Jacobian J (n x p) of the weighted residual vector with respect
 // to the fitted parameters in their own units is taken by central differences in x (one-sided at
@@ -34,6 +38,7 @@
 #pragma once
 
 #include "measurement.hpp"
+#include "memory_budget.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "units.hpp"
@@ -81,7 +86,7 @@ struct FitOptions {
     FitLocal local = FitLocal::Bobyqa;
     int maxEvaluations = 1500;     // both stages together (the Jacobian's 2p runs come on top)
     double globalShare = 0.3;      // of maxEvaluations for the global stage
-    double maxSeconds = 300;       // wall time of both stages; the Jacobian is not cut short
+    double maxSeconds = 300;       // wall time of the whole fit: every stage stops at it (FitResult::timedOut)
     double xTolerance = 1e-7;      // absolute, in the scaled coordinates x in [0, 1]
     double costTolerance = 1e-10;  // relative change of the cost
     double jacobianStep = 1e-4;    // finite-difference step in x
@@ -127,6 +132,12 @@ struct FitResult {
     int globalEvaluations = 0;
     bool converged = false;                // the local stage met its tolerance
     bool cancelled = false;
+    // Stopped at the time limit (maxSeconds): the message ends "stopped at the time limit of S s",
+    // and what was not done is in the warnings (the Jacobian: no standard errors). No run starts
+    // after the deadline (runsStartedLate = 0), and a run going on then is stopped (runsStopped).
+    bool timedOut = false;
+    int runsStartedLate = 0;
+    int runsStopped = 0;
     std::string message;                   // how the search ended
     std::vector<std::string> warnings;
     double seconds = 0;
@@ -139,6 +150,11 @@ struct FitResult {
 // The checks of a problem (keys, bounds, signals, measurement, options): empty when it can run,
 // else one message naming what is wrong and what is right.
 std::string checkFitProblem(const FitProblem& problem);
+
+// What a fit holds at most (memory_budget.hpp): the runs going at once (one per Jacobian worker,
+// and the search's best kept beside its current one), each over the measurement's span at the
+// plan's output step, and the residual vectors of the Jacobian. Zero bytes for a refused problem.
+MemoryEstimate fitMemory(const FitProblem& problem);
 
 // Run the fit (see the file header). The progress callback is called on the calling thread.
 FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progress = {});

@@ -1,7 +1,8 @@
 // The fit (model/fit.hpp) against results that do not come from it: the covariance of a straight
 // line fitted by least squares (closed form), and parameters recovered from synthetic records of
 // the model with known values (tests/fit_case.hpp), noiseless and with 1 % noise, from a start 30 %
-// off; every refusal with its message; a cancel and a time limit that end the fit at once.
+// off; every refusal with its message; a cancel and a time limit that end the fit at once, the
+// time limit holding for every stage (no run starts after it, a run going on is stopped).
 #include "fit_case.hpp"
 
 #include <QTest>
@@ -74,6 +75,8 @@ private slots:
     void valueOnABoundIsReported();
     void cancelEndsTheFit();
     void timeLimitEndsTheFit();
+    void timeLimitStopsEveryStage();
+    void timeLimitStopsARunInProgress();
 };
 
 // y = a + b x at x = 0..n-1: Cov = s^2 (X^T X)^-1 with X^T X = [[n, Sx], [Sx, Sxx]], worked out here.
@@ -295,8 +298,54 @@ void TestFit::timeLimitEndsTheFit()
     const FitResult r = fitToMeasurement(problem);
     QVERIFY(r.ok());
     QVERIFY(!r.converged);
-    QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str()); // 1 s, then the Jacobian's 10 runs
+    QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str()); // 1 s: every stage stops there
     QVERIFY(hasWarning(r, "time limit"));
+}
+
+// The time limit holds for the whole fit (issue 27): cut in the search, nothing runs after it (the
+// best point is not run again, the Jacobian not at all), and the fit says where it stopped. Asserted
+// through counts, not the clock: every evaluation counted is one of the search's, and no run began
+// after the deadline.
+void TestFit::timeLimitStopsEveryStage()
+{
+    FitProblem problem = problemFor(kFive, 0);
+    problem.options.maxSeconds = 0.3; // five parameters take 10 s and more here
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    QVERIFY(r.timedOut);
+    QVERIFY(!r.converged);
+    QVERIFY2(r.message.find("stopped at the time limit of 0.3 s") != std::string::npos, r.message.c_str());
+    QCOMPARE(r.runsStartedLate, 0);
+    QCOMPARE(r.evaluations, static_cast<int>(r.history.size()));
+    QVERIFY(hasWarning(r, "ran out before the Jacobian at the best point: no standard errors"));
+    for (const FitParameter& p : r.parameters)
+        QVERIFY(std::isnan(p.stdError));
+    // The best point the search evaluated is reported, with its own run.
+    QVERIFY(!r.run.empty());
+    QCOMPARE(r.cost, r.history.back());
+    QVERIFY(r.cost <= r.initialCost);
+}
+
+// One run far longer than the limit (a stiff LuGre start: about 13,000 steps per time unit over the
+// record's 157) is stopped in progress at the deadline, between its steps: the fit ends without an
+// evaluation and says why, instead of finishing that run (and the Jacobian's) first.
+void TestFit::timeLimitStopsARunInProgress()
+{
+    FitProblem problem = problemFor({"coulomb"}, 0);
+    Parameters& p = problem.start.parameters;
+    p.friction_model = FrictionModel::LuGre;
+    p.lugre_stiffness = 1e4;
+    p.rtol = 1e-12;
+    p.atol = 1e-14;
+    problem.options.maxSeconds = 0.2;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    QVERIFY(r.timedOut);
+    QVERIFY(r.runsStopped >= 1);
+    QCOMPARE(r.runsStartedLate, 0);
+    QVERIFY(r.run.empty());
+    QVERIFY(hasWarning(r, "ran out during the first run"));
+    QVERIFY2(r.message.find("stopped at the time limit of 0.2 s") != std::string::npos, r.message.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFit)
