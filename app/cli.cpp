@@ -9,6 +9,7 @@
 #include "analysis.hpp"
 #include "cli_commands.hpp"
 #include "cli_common.hpp"
+#include "csv.hpp"
 #include "measurement.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
@@ -206,6 +207,7 @@ public:
 
 private:
     std::optional<Failure> simulate(Output& csv, Output* summary);
+    bool m_stream = false;   // the samples go straight to the CSV file
 
     std::filesystem::path m_exeDir;
     std::ostream& m_out;
@@ -217,6 +219,7 @@ private:
 
     // Options, declared once.
     ScenarioOptions m_scenarioOptions;
+    MemoryOption m_memory;
     QCommandLineOption m_csv{QStringLiteral("csv"),
                              QStringLiteral("Write the samples as CSV to FILE, or - for stdout "
                                             "(default: ./hydroservo.csv)."),
@@ -250,6 +253,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
     parser.addOptions({m_csv, m_summary, m_saveScenario, m_measuredFile, m_listPresets, m_listParams});
+    m_memory.addTo(parser);
 
     // Usage checks: parse errors, stray arguments, options given twice or together.
     if (!parser.parse(arguments))
@@ -299,6 +303,26 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         summary.emplace(str(parser.value(m_summary)), m_out);
     if (csv.toStdout() && summary && summary->toStdout())
         return Failure{kExitUsage, "--csv - and --summary - cannot both use standard output"};
+
+    // The samples are streamed to a CSV file as they come, unless the summary, a measurement or
+    // standard output (nothing reaches it from a run that fails) needs them held: then what they
+    // will take is checked against the memory cap first.
+    MemoryCap cap;
+    if (auto f = m_memory.read(parser, cap))
+        return f;
+    m_stream = !csv.toStdout() && !summary && !m_measured;
+    if (!m_stream) {
+        const double step = m_scenario.effectiveOutputStep();
+        const MemoryEstimate need = runMemory(m_scenario);
+        const double ratio = cap.bytes > 0 ? need.bytes / static_cast<double>(cap.bytes) : 0;
+        std::string waysOut = "use a coarser --output-step (at least " + formatReadable(roundUp3(step * ratio)) +
+                              "), a shorter --duration (at most " +
+                              formatReadable(roundDown3(m_scenario.effectiveDuration() / std::max(ratio, 1e-300))) +
+                              "), or --csv FILE without --summary and --measured (the samples are then streamed to "
+                              "the file, not held); or raise the cap with " + capWaysOut();
+        if (auto f = checkMemoryCap("the run", need, cap, waysOut))
+            return f;
+    }
     if (auto f = csv.open())
         return f;
     if (summary)
@@ -325,11 +349,18 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
     const double duration = m_scenario.effectiveDuration();
     RunOutcome run;
     const Clock::time_point simStart = Clock::now();
-    const std::optional<Failure> failed = simulateScenario(m_scenario, run, &m_err);
+    std::optional<CsvWriter> streamed;
+    if (m_stream)
+        streamed.emplace(csv.stream());
+    const std::optional<Failure> failed =
+        simulateScenario(m_scenario, run, &m_err,
+                         streamed ? std::function<void(const Sample&)>([&](const Sample& s) { streamed->add(s); })
+                                  : std::function<void(const Sample&)>());
     const double simulationSeconds = secondsSince(simStart);
     if (failed)
         return failed;
     const std::vector<Sample>& samples = run.samples;
+    const std::size_t sampleCount = streamed ? streamed->rows() : samples.size();
 
     std::optional<MeasurementComparison> comparison;
     Json measured;
@@ -339,7 +370,10 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
     }
 
     // Both outputs are complete and synced before either replaces its file.
-    writeCsvTo(csv, samples);
+    if (streamed)
+        streamed->finish();
+    else
+        writeCsvTo(csv, samples);
     if (summary)
         summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
     if (auto f = csv.finish())
@@ -358,7 +392,7 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary)
     // Where the CSV went: on stdout unless stdout carries data.
     if (!csv.toStdout()) {
         std::ostream& notice = (summary && summary->toStdout()) ? m_err : m_out;
-        notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
+        notice << "CSV written to " << csv.displayName() << " (" << sampleCount << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
     }
     if (comparison) {

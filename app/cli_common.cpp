@@ -1,6 +1,7 @@
 // Pieces shared by hydroservo-cli's commands (see cli_common.hpp).
 #include "cli_common.hpp"
 
+#include "cost_estimate.hpp"
 #include "csv.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
@@ -301,6 +302,26 @@ std::optional<Failure> ScenarioOptions::checkRun(const Scenario& scenario, const
     return std::nullopt;
 }
 
+// --- memory ---
+
+std::optional<Failure> MemoryOption::read(const QCommandLineParser& parser, MemoryCap& cap) const
+{
+    if (auto f = checkSingle(parser, {&option}))
+        return f;
+    cap = memoryCap(parser.isSet(option) ? str(parser.value(option)) : std::string(), "--max-memory");
+    if (!cap.error.empty())
+        return Failure{kExitUsage, cap.error};
+    return std::nullopt;
+}
+
+std::optional<Failure> checkMemoryCap(const std::string& what, const MemoryEstimate& estimate, const MemoryCap& cap,
+                                      const std::string& waysOut)
+{
+    if (std::string e = checkMemory(what, estimate, cap, waysOut); !e.empty())
+        return Failure{kExitUsage, e};
+    return std::nullopt;
+}
+
 // --- runs ---
 
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion)
@@ -404,17 +425,30 @@ void ProgressBar::finish()
     m_drawn = false;
 }
 
-std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress)
+std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress,
+                                        const std::function<void(const Sample&)>& sink)
 {
     RunOptions options;
     options.recordEvents = false;
     options.cancel = &InterruptScope::flag();
+    options.sink = sink;
     std::optional<ProgressBar> bar;
+    const double length = scenario.effectiveDuration();
+    CostWatch cost(length);
+    const Clock::time_point start = Clock::now();
     if (progress) {
-        const double length = scenario.effectiveDuration();
         bar.emplace(*progress, length);
         options.slice = std::max(length / 1000.0, scenario.effectiveOutputStep());
         options.progress = [&](double t) { bar->update(t); };
+        options.watch = [&](double t, std::uint64_t attempts) {
+            bar->update(std::min(t, length));
+            if (cost.decided())
+                return;
+            if (const std::optional<CostEstimate> e = cost.observe(secondsSince(start), t, attempts)) {
+                bar->finish();
+                *progress << kProgram << ": warning: " << costWarning("this run", *e) << std::endl;
+            }
+        };
     }
     outcome = runScenario(scenario, options);
     if (bar)

@@ -6,6 +6,7 @@
 
 #include "atomic_file.hpp"
 #include "cli.hpp"
+#include "memory_budget.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
@@ -17,6 +18,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -147,6 +149,26 @@ private:
     bool m_withRunLength = true;
 };
 
+// --max-memory SIZE, declared once for the commands that hold runs in memory (the plain run, sweep,
+// freqresp, fit): the cap of memory_budget.hpp, else HYDROSERVO_MAX_MEMORY, else half of the
+// memory available at start.
+class MemoryOption {
+public:
+    void addTo(QCommandLineParser& parser) const { parser.addOption(option); }
+    // The cap in force, or a usage failure for a bad SIZE (of the option or of the variable).
+    std::optional<Failure> read(const QCommandLineParser& parser, MemoryCap& cap) const;
+
+    QCommandLineOption option{
+        QStringLiteral("max-memory"),
+        QStringLiteral("Refuse a run or study that would hold more than SIZE in memory (bytes, or with K, M, G or T: "
+                       "8G; 0: no cap). Default: $HYDROSERVO_MAX_MEMORY, else half of the memory available at start."),
+        QStringLiteral("SIZE")};
+};
+
+// A usage failure when the estimate is over the cap (hs::checkMemory's message), else nothing.
+std::optional<Failure> checkMemoryCap(const std::string& what, const MemoryEstimate& estimate, const MemoryCap& cap,
+                                      const std::string& waysOut);
+
 // Ctrl+C (SIGINT) or SIGTERM while the scope is alive sets a flag instead of ending the process:
 // the simulator stops between steps, nothing is committed (so no output is half-written), and the
 // command exits 128 + the signal's number. The previous handlers come back at the end of the scope.
@@ -183,9 +205,14 @@ private:
 };
 
 // Run one scenario (hs::runScenario) with Ctrl+C, and with the progress bar on *progress when
-// given (slices of a thousandth of the run; the samples are the same bits as one run). A failure
-// names the time and state; an interrupt is reported as InterruptScope::failure.
-std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr);
+// given (slices of a thousandth of the run, and redrawn as the run goes, every 256 steps; the
+// samples are the same bits as one run). With *progress, a run expected to take longer than
+// hs::kLongRunSeconds says so there once, after its first half second (cost_estimate.hpp): a
+// warning with the estimate and "Ctrl+C to stop". With a sink the samples go there as they come
+// (RunOutcome::samples stays empty). A failure names the time and state; an interrupt is reported
+// as InterruptScope::failure.
+std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr,
+                                        const std::function<void(const Sample&)>& sink = {});
 
 // The message for a failed run, naming the last good time and state.
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);

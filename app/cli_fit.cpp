@@ -74,6 +74,7 @@ Json summaryJson(const FitProblem& problem, const FitResult& r, const std::strin
     fit["evaluations"] = r.evaluations;
     fit["global_evaluations"] = r.globalEvaluations;
     fit["converged"] = r.converged;
+    fit["timed_out"] = r.timedOut;
     fit["message"] = r.message;
     fit["seconds"] = r.seconds;
     fit["algorithms"] = {{"global", fitGlobalName(problem.options.global)},
@@ -164,7 +165,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                             QStringLiteral("Runs of both stages at most (default 1500)."),
                                             QStringLiteral("N"));
     const QCommandLineOption maxTime(QStringLiteral("max-time"),
-                                     QStringLiteral("Wall time of the search at most, in s (default 300)."),
+                                     QStringLiteral("Wall time of the whole fit at most, in s (default 300): the search, the run at the best point and the Jacobian all stop at it."),
                                      QStringLiteral("S"));
     const QCommandLineOption summaryOption(QStringLiteral("summary"),
                                            QStringLiteral("Write the JSON summary to FILE, or - for stdout."),
@@ -176,9 +177,11 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                           QStringLiteral("Save the start scenario with the fitted values to FILE."),
                                           QStringLiteral("FILE"));
     const ScenarioOptions scenarioOptions(false);
+    const MemoryOption memory;
     parser.addOptions({measured, fitKeys, bounds, weight, global, local, maxEvaluations, maxTime, summaryOption,
                        csvOption, saveScenario});
     scenarioOptions.addTo(parser);
+    memory.addTo(parser);
 
     // Usage.
     bool helpShown = false;
@@ -246,6 +249,13 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     }
     if (std::string e = checkFitProblem(problem); !e.empty())
         return Failure{kExitUsage, "fit: " + e};
+    MemoryCap cap;
+    if (auto f = memory.read(parser, cap))
+        return f;
+    if (auto f = checkMemoryCap("fit: the runs", fitMemory(problem), cap,
+                                "use a shorter measurement or a coarser one (the run's output step follows its "
+                                "spacing); or raise the cap with " + capWaysOut()))
+        return f;
 
     // Outputs opened before the search, so that a bad path fails at once.
     std::optional<Output> summary, csv, saved;
@@ -273,6 +283,10 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         return f;
     if (!result.ok())
         return Failure{kExitUsage, "fit: " + result.error};
+    if (result.run.empty() && result.timedOut && result.evaluations <= 1)
+        return Failure{kExitSimulation, "fit: the time limit of " + formatReadable(problem.options.maxSeconds) +
+                                            " s ran out during the first run, before any evaluation finished (one run "
+                                            "takes longer): raise --max-time"};
     if (result.run.empty())
         return Failure{kExitSimulation, "fit: the run at the best point failed: " + result.message};
 

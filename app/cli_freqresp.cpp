@@ -95,8 +95,10 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
                                        QStringLiteral("Write the table to FILE, or - for stdout (default: ./freqresp.csv)."),
                                        QStringLiteral("FILE|-"));
     const ScenarioOptions scenarioOptions(false);
+    const MemoryOption memory;
     parser.addOptions({from, to, points, linearSpacing, minCycles, maxCycles, tolerance, csvOption});
     scenarioOptions.addTo(parser);
+    memory.addTo(parser);
 
     // Usage: parse errors, stray arguments, options given twice, the frequency range.
     bool helpShown = false;
@@ -137,6 +139,22 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
     std::string source;
     if (auto f = scenarioOptions.load(parser, exeDir, base, source))
         return f;
+
+    // What the runs may hold (every point running to max-cycles at worst) against the memory cap.
+    MemoryCap cap;
+    if (auto f = memory.read(parser, cap))
+        return f;
+    const std::size_t workers = studyWorkers();
+    const MemoryEstimate need = frequencyResponseMemory(fr, workers);
+    if (cap.bytes > 0 && need.bytes > static_cast<double>(cap.bytes)) {
+        const double ratio = need.bytes / static_cast<double>(cap.bytes);
+        const int cycles = static_cast<int>(std::floor(fr.maxCycles / ratio));
+        std::string ways = "raise the cap with " + capWaysOut();
+        if (cycles >= fr.minCycles)
+            ways = "use a lower --max-cycles (at most " + std::to_string(cycles) + ") or " + ways;
+        if (auto f = checkMemoryCap("freqresp: the runs", need, cap, ways))
+            return f;
+    }
 
     // The output is opened before the runs, so that a bad path fails at once.
     Output csv(parser.isSet(csvOption) ? str(parser.value(csvOption)) : std::string(kDefaultCsv), out);

@@ -5,13 +5,21 @@
 // export; study.hpp: the value list and the checks of each member). Without --param the family of
 // the scenario is swept.
 //
-//   hydroservo-cli sweep [--param KEY --values V1,V2,...] --out DIR
+// Memory and time (memory_budget.hpp, cost_estimate.hpp): the files are written together once
+// every run has finished, so the runs' samples are all held until then; what they will take is
+// estimated before anything runs and refused beyond the cap (--max-memory) with the ways out.
+// --summary-only writes summary.csv alone and drops each run's samples once it is analysed (one
+// run per worker held at a time). A sweep expected to take longer than hs::kLongRunSeconds says so
+// on stderr after its first half second.
+//
+//   hydroservo-cli sweep [--param KEY --values V1,V2,...] --out DIR [--summary-only]
 //                        [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
-//                        [--duration T | --cycles N] [--output-step DT]
+//                        [--duration T | --cycles N] [--output-step DT] [--max-memory SIZE]
 #include "cli_commands.hpp"
 
 #include "analysis.hpp"
 #include "atomic_file.hpp"
+#include "cost_estimate.hpp"
 #include "csv.hpp"
 #include "parameters.hpp"
 #include "study.hpp"
@@ -43,9 +51,15 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
                                           QStringLiteral("V1,V2,..."));
     const QCommandLineOption outDir(QStringLiteral("out"), QStringLiteral("Directory for the CSV files."),
                                     QStringLiteral("DIR"));
+    const QCommandLineOption summaryOnly(
+        QStringLiteral("summary-only"),
+        QStringLiteral("Write DIR/summary.csv alone: each run's samples are dropped once analysed, so that a long "
+                       "sweep holds one run per worker in memory instead of all of them."));
     const ScenarioOptions scenarioOptions;
-    parser.addOptions({param, valuesOption, outDir});
+    const MemoryOption memory;
+    parser.addOptions({param, valuesOption, outDir, summaryOnly});
     scenarioOptions.addTo(parser);
+    memory.addTo(parser);
 
     // Usage: parse errors, stray arguments, options given twice, a parameter without values.
     bool helpShown = false;
@@ -88,17 +102,56 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
     }
     const ParamSpec& spec = *findParameter(key);
 
-    // Every member is checked (parameters and run length) before anything runs.
+    // Every member is checked (parameters and run length) before anything runs, then what the
+    // runs will hold against the memory cap.
     for (double v : values)
         if (const SweepMember member = sweepMember(base, spec, v); !member.error.empty())
             return Failure{kExitUsage, "sweep " + memberFileStem(spec, v) + ": " + member.problem};
+    MemoryCap cap;
+    if (auto f = memory.read(parser, cap))
+        return f;
+    const bool keepSamples = !parser.isSet(summaryOnly);
+    const std::size_t workers = studyWorkers();
+    const MemoryEstimate need = sweepMemory(base, spec, values, keepSamples ? 0 : workers);
+    if (!checkMemory("", need, cap, "").empty()) {
+        const SweepLimits limits = sweepLimits(base, spec, values, cap, workers);
+        std::vector<std::string> ways;
+        if (limits.outputStep > 0)
+            ways.push_back("a coarser --output-step (at least " + formatReadable(limits.outputStep) + ")");
+        if (limits.values > 0 && limits.values < values.size())
+            ways.push_back("fewer values (at most " + std::to_string(limits.values) + ")");
+        if (limits.duration > 0)
+            ways.push_back("a shorter --duration (at most " + formatReadable(limits.duration) + ")");
+        if (keepSamples)
+            ways.push_back("--summary-only (summary.csv alone, about " + formatBytes(limits.summaryOnly.bytes) + ": " +
+                           limits.summaryOnly.detail + ")");
+        std::string text;
+        for (std::size_t i = 0; i < ways.size(); ++i)
+            text += (i == 0 ? "use " : i + 1 == ways.size() ? " or " : ", ") + ways[i];
+        text += std::string(text.empty() ? "" : "; or ") + "raise the cap with " + capWaysOut();
+        if (auto f = checkMemoryCap("sweep: the " + std::to_string(values.size()) + " runs", need, cap, text))
+            return f;
+    }
     const QString dir = parser.value(outDir);
     if (auto f = prepareDirectory("out", dir))
         return f;
 
-    // The runs, in parallel; their files and the summary, each written atomically.
+    // The runs, in parallel; their files and the summary, each written atomically. A long sweep
+    // says so once, from the first half second of all its runs together.
     StudyOptions study;
     study.cancel = &InterruptScope::flag();
+    study.keepSamples = keepSamples;
+    std::optional<CostWatch> cost;
+    const Clock::time_point runStart = Clock::now();
+    study.tick = [&](const StudyMeter& m) {
+        if (!cost)
+            cost.emplace(m.total);
+        if (cost->decided())
+            return;
+        if (const std::optional<CostEstimate> e = cost->observe(secondsSince(runStart), m.done, m.steps))
+            err << kProgram << ": warning: " << costWarning("this sweep of " + std::to_string(values.size()) + " runs", *e)
+                << std::endl;
+    };
     const SweepResult result = runSweep(base, key, values, study);
     if (auto f = InterruptScope::failure("during the sweep"))
         return f;
@@ -115,13 +168,15 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
                 failed = Failure{kExitSimulation, "sweep " + shown + ": simulation failed: " + r.message};
             continue;
         }
-        const std::string file = str(QDir(dir).filePath(QString::fromStdString(memberFileName(spec, r.value))));
-        AtomicFile* csv = nullptr;
-        if (std::string e = files.add(file, csv); !e.empty())
-            return Failure{kExitUsage, e};
-        writeCsv(csv->stream(), r.samples);
-        lines.push_back(file + " (" + std::to_string(r.samples.size()) + " samples, stuck " +
-                        fixed(100.0 * r.analysis.stuckFraction, 1) + " %)");
+        if (keepSamples) {
+            const std::string file = str(QDir(dir).filePath(QString::fromStdString(memberFileName(spec, r.value))));
+            AtomicFile* csv = nullptr;
+            if (std::string e = files.add(file, csv); !e.empty())
+                return Failure{kExitUsage, e};
+            writeCsv(csv->stream(), r.samples);
+            lines.push_back(file + " (" + std::to_string(r.samples.size()) + " samples, stuck " +
+                            fixed(100.0 * r.analysis.stuckFraction, 1) + " %)");
+        }
         for (const std::string& warning : r.warnings)
             err << kProgram << ": warning: " << shown << ": " << warning << '\n';
     }
