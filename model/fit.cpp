@@ -2,7 +2,6 @@
 // NLopt stages and the statistics at the optimum).
 #include "fit.hpp"
 #include "fit_plan.hpp"
-#include "memory_budget.hpp"
 
 #include "parameters.hpp"
 #include "study.hpp"
@@ -12,7 +11,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cmath>
@@ -76,7 +74,8 @@ Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x
     s.parameters = parametersAt(plan, x);
     if (!validate(s.parameters).empty())
         return e;
-    if (tally && tally->timeUp && tally->timeUp->load())
+    const auto late = [&] { return tally && tally->timeUp && tally->timeUp->load(); };
+    if (late())
         ++tally->startedLate;
     RunOptions options;
     options.recordEvents = false;
@@ -84,7 +83,7 @@ Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x
     RunOutcome outcome = runScenario(s, options);
     if (outcome.status == AdvanceStatus::Cancelled) {
         e.cancelled = true;
-        if (tally && tally->timeUp && tally->timeUp->load())
+        if (late())
             ++tally->stopped;
         return e;
     }
@@ -309,24 +308,6 @@ std::string checkFitProblem(const FitProblem& problem)
     return makePlan(problem).error;
 }
 
-MemoryEstimate fitMemory(const FitProblem& problem)
-{
-    const Plan plan = makePlan(problem);
-    if (!plan.error.empty())
-        return {};
-    const double samples = runSampleCount(plan.base.effectiveDuration(), plan.base.effectiveOutputStep());
-    const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
-    double residuals = 0;
-    for (std::size_t k = 0; k < measuredCount; ++k)
-        if (plan.weights[k] != 0)
-            residuals += static_cast<double>(problem.measurement.size());
-    const double trials = 2.0 * static_cast<double>(plan.coords.size()) + 2;
-    const double bytes = runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
-    return {bytes, formatNumber(runs) + " runs at once x " + formatNumber(samples) + " samples x " +
-                       std::to_string(kBytesPerSample) + " bytes, and " + formatNumber(trials) + " x " +
-                       formatNumber(residuals) + " residuals"};
-}
-
 LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
                                               std::span<const double> residuals)
 {
@@ -367,28 +348,6 @@ LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, 
             out.covariance[i][j] = c;
             out.correlation[i][j] = c / (out.stdErrors[i] * out.stdErrors[j]);
         }
-    return out;
-}
-
-BoundsText parseBoundsText(std::string_view text)
-{
-    BoundsText out;
-    const auto eq = text.find('=');
-    const auto colon = text.find(':', eq == std::string_view::npos ? 0 : eq);
-    if (eq == std::string_view::npos || eq == 0 || colon == std::string_view::npos) {
-        out.error = "'" + std::string(text) + "': expected KEY=LO:HI (e.g. mass=0.2:2)";
-        return out;
-    }
-    out.key = std::string(text.substr(0, eq));
-    const auto number = [&](std::string_view s, double& v) {
-        const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-        return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
-    };
-    const std::string_view lo = text.substr(eq + 1, colon - eq - 1), hi = text.substr(colon + 1);
-    if (!number(lo, out.bounds.lo) || !number(hi, out.bounds.hi))
-        out.error = "'" + std::string(text) + "': LO and HI must be numbers (KEY=LO:HI, e.g. mass=0.2:2)";
-    else if (!(out.bounds.lo < out.bounds.hi))
-        out.error = "'" + std::string(text) + "': LO must be below HI";
     return out;
 }
 
@@ -513,14 +472,18 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     // The best point: its run, the Jacobian there and the statistics, within the time limit too.
     // The run is taken again while there is time (the same bits as the search's); once the time
     // is up the search's own run of that point is reported.
+    // `cut`: a stage was cut short or skipped by the time limit.
+    bool cut = searchTimedOut;
     Trial best;
     if (!s.timeUp.load()) {
         best = evaluate(plan, m, s.bestX, &s.timeUp, true, &s.tally);
         if (!best.cancelled)
             ++s.evaluations;
     }
-    if (s.timeUp.load() && (best.cancelled || !best.ok))
+    if (best.cancelled || (!best.ok && s.timeUp.load())) {
+        cut = true;
         best = std::move(s.bestTrial);
+    }
     result.cost = best.cost;
     result.fitted = problem.start;
     result.fitted.parameters = parametersAt(plan, s.bestX);
@@ -531,15 +494,13 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     LeastSquaresStatistics stats = leastSquaresStatistics({}, p, {});
     std::vector<double> jacobian, residuals;
     int evaluations = s.evaluations;
-    bool jacobianTimedOut = false;
-    if (best.ok && !s.cancelled && s.timeUp.load()) {
-        jacobianTimedOut = true;
-    } else if (best.ok && !s.cancelled) {
+    bool jacobianCut = best.ok && !s.cancelled && s.timeUp.load();
+    if (best.ok && !s.cancelled && !jacobianCut) {
         if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally)) {
             stats = leastSquaresStatistics(jacobian, p, residuals);
             result.residuals = residuals.size();
         } else if (s.timeUp.load()) {
-            jacobianTimedOut = true;
+            jacobianCut = true;
         } else {
             result.warnings.push_back("a run of the Jacobian failed: no standard errors");
         }
@@ -549,18 +510,17 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         searchDone = true;
     }
     watchWake.notify_all();
-    watchdog.join();
-    if (jacobianTimedOut)
-        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
-                                  " s ran out before the Jacobian at the best point: no standard errors");
-    if (!best.ok && s.timeUp.load() && s.evaluations <= 1)
-        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
-                                  " s ran out during the first run, before any evaluation finished: no fit (a run "
-                                  "takes longer than the limit; raise it)");
+    watchdog.join(); // every stage is over
+    const std::string limit = "the time limit of " + formatReadable(o.maxSeconds) + " s ran out ";
+    if (jacobianCut)
+        result.warnings.push_back(limit + "before the Jacobian at the best point: no standard errors");
+    if (best.cancelled) // the search's only run, stopped
+        result.warnings.push_back(limit + "during the first run, before any evaluation finished: no fit (a run takes "
+                                          "longer than the limit; raise it)");
     else if (!best.ok)
         result.warnings.push_back("the run at the best point failed: no fit");
     result.evaluations = evaluations;
-    result.timedOut = s.timeUp.load() && !s.cancelled;
+    result.timedOut = (cut || jacobianCut) && !s.cancelled;
     result.runsStartedLate = s.tally.startedLate.load();
     result.runsStopped = s.tally.stopped.load();
     if (result.timedOut)

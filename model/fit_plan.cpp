@@ -1,10 +1,12 @@
 // The plan of a fit (see fit_plan.hpp).
 #include "fit_plan.hpp"
 
+#include "memory_budget.hpp"
 #include "parameters.hpp"
 #include "study.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -235,3 +237,49 @@ std::vector<double> valuesAt(const Plan& plan, std::span<const double> x)
 }
 
 } // namespace hs::fit_detail
+
+namespace hs {
+
+// "KEY=LO:HI" (fit.hpp), the CLI's --bounds.
+BoundsText parseBoundsText(std::string_view text)
+{
+    BoundsText out;
+    const auto eq = text.find('=');
+    const auto colon = text.find(':', eq == std::string_view::npos ? 0 : eq);
+    if (eq == std::string_view::npos || eq == 0 || colon == std::string_view::npos) {
+        out.error = "'" + std::string(text) + "': expected KEY=LO:HI (e.g. mass=0.2:2)";
+        return out;
+    }
+    out.key = std::string(text.substr(0, eq));
+    const auto number = [&](std::string_view s, double& v) {
+        const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
+    };
+    const std::string_view lo = text.substr(eq + 1, colon - eq - 1), hi = text.substr(colon + 1);
+    if (!number(lo, out.bounds.lo) || !number(hi, out.bounds.hi))
+        out.error = "'" + std::string(text) + "': LO and HI must be numbers (KEY=LO:HI, e.g. mass=0.2:2)";
+    else if (!(out.bounds.lo < out.bounds.hi))
+        out.error = "'" + std::string(text) + "': LO must be below HI";
+    return out;
+}
+
+// What a fit holds at most (fit.hpp).
+MemoryEstimate fitMemory(const FitProblem& problem)
+{
+    const fit_detail::Plan plan = fit_detail::makePlan(problem);
+    if (!plan.error.empty())
+        return {};
+    const double samples = runSampleCount(plan.base.effectiveDuration(), plan.base.effectiveOutputStep());
+    const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
+    double residuals = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k)
+        if (plan.weights[k] != 0)
+            residuals += static_cast<double>(problem.measurement.size());
+    const double trials = 2.0 * static_cast<double>(plan.coords.size()) + 2;
+    const double bytes = runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
+    return {bytes, formatNumber(runs) + " runs at once x " + formatNumber(samples) + " samples x " +
+                       std::to_string(kBytesPerSample) + " bytes, and " + formatNumber(trials) + " x " +
+                       formatNumber(residuals) + " residuals"};
+}
+
+} // namespace hs
