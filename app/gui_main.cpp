@@ -28,6 +28,7 @@
 #include "io/exporter.hpp"
 #include "lesson/lessonsession.hpp"
 #include "lesson/lessonui.hpp"
+#include "memory_budget.hpp"
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "sim/simcontroller.hpp"
@@ -80,6 +81,9 @@ int main(int argc, char** argv)
             QCoreApplication::setApplicationVersion(QStringLiteral(HYDROSERVO_VERSION));
         };
         describe();
+        // The studies' memory cap defaults to half of the memory available now, at start
+        // (memory_budget.hpp; HYDROSERVO_MAX_MEMORY overrides it).
+        hs::defaultMemoryCap();
         QCommandLineParser parser;
         parser.setApplicationDescription(QStringLiteral("Interactive simulator of a hydraulic servo with stick-slip friction"));
         parser.addHelpOption();

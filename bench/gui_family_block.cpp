@@ -8,7 +8,8 @@
 // The main window offscreen at 1280 x 720, a sweep of mass over N values (log-spaced from 0.5
 // to 8, the default preset, each run T long) from the sweep dialog; measured from the start of
 // the sweep until 2 s after the family is shown. Then the family's CSVs into DIR (a temporary
-// folder by default): measured from the click until the files are written.
+// folder by default) as Export CSVs writes them (StudyPanel::exportCsvInBackground): measured
+// from the click until the files are written.
 #include "mainwindow.hpp"
 #include "plot/familyoverlay.hpp"
 #include "study/family.hpp"
@@ -137,11 +138,22 @@ int main(int argc, char** argv)
                 "block %.3f s wall, longest CPU between two ticks %.3f s\n",
                 members, duration, w.familyOverlay().curveCount(), computed, meter.longestWall(), meter.longestCpu());
 
-    // The CSVs, on the GUI thread (as StudyPanel's Export CSVs did it).
+    // The CSVs, as Export CSVs writes them: on a thread of the study panel's own.
     meter.start();
     QElapsedTimer exportClock;
     exportClock.start();
-    const hsui::ExportResult result = hsui::exportFamilyCsv(out, w.studyPanel().family());
+    bool written = false;
+    hsui::ExportResult result;
+    QObject::connect(&w.studyPanel(), &hsui::StudyPanel::exported, &app, [&](const hsui::ExportResult& r) {
+        result = r;
+        written = true;
+    });
+    if (!w.studyPanel().exportCsvInBackground(out)) {
+        std::fprintf(stderr, "the export did not start\n");
+        return 2;
+    }
+    while (!written)
+        waitFor(10);
     const double exported = static_cast<double>(exportClock.nsecsElapsed()) * 1e-9;
     waitFor(200);
     meter.stop();

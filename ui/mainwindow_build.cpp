@@ -284,7 +284,9 @@ void MainWindow::buildStudyMenu()
         onFrame();
     });
     connect(m_study, &StudyPanel::exported, this, [this](const ExportResult& result) {
-        if (!result.ok)
+        if (result.cancelled)
+            statusBar()->showMessage(result.message, 8000);
+        else if (!result.ok)
             showError(tr("Export failed"), result.message);
         else
             statusBar()->showMessage(result.message, 8000);

@@ -20,14 +20,17 @@ void FamilyOverlay::clear()
     m_duration = 0;
 }
 
-void FamilyOverlay::setFamily(const std::vector<FamilyCurve>& curves)
+void FamilyOverlay::setFamily(const std::vector<FamilyCurve>& curves, std::shared_ptr<const void> owner)
 {
     clear();
     for (std::size_t k = 0; k < curves.size(); ++k)
         m_colors.push_back(style::familyColor(k, curves.size()));
     for (const FamilyCurve& curve : curves) {
         const std::span<const hs::Sample> pieces[] = {curve.samples};
-        addRun(curve.label, pieces);
+        if (owner)
+            addSharedRun(curve.label, curve.samples, owner);
+        else
+            addRun(curve.label, pieces);
         if (!curve.samples.empty())
             m_duration = std::max(m_duration, curve.samples.back().t);
     }
@@ -84,8 +87,8 @@ QColor FamilyOverlay::color(int member) const
 
 std::span<const hs::Sample> FamilyOverlay::samples(int member) const
 {
-    const History& h = runs().at(static_cast<std::size_t>(member)).history;
-    return h.segments(0, h.size())[0];
+    const Run& run = runs().at(static_cast<std::size_t>(member));
+    return run.segments(0, run.size())[0];
 }
 
 } // namespace hsui

@@ -14,7 +14,8 @@
 
 namespace hsui {
 
-// One member as handed over: its legend label and its samples (copied by setFamily).
+// One member as handed over: its legend label and its samples (copied by setFamily, or drawn as
+// they are when setFamily is given their owner).
 struct FamilyCurve {
     QString label;
     std::span<const hs::Sample> samples;
@@ -25,7 +26,9 @@ class FamilyOverlay : public StaticLayer {
 public:
     FamilyOverlay(PlotPanel& plots, const DisplayUnits& units, QObject* parent = nullptr);
 
-    void setFamily(const std::vector<FamilyCurve>& curves);
+    // With an owner, the curves' samples are drawn without a copy: `owner` keeps them alive and
+    // unchanged for as long as the family is shown (the study's Family).
+    void setFamily(const std::vector<FamilyCurve>& curves, std::shared_ptr<const void> owner = {});
     void clear();
 
     int curveCount() const { return runCount(); }

@@ -47,6 +47,43 @@ const Shading& StaticLayer::stuck(std::size_t run) const
     return run < m_stuck.size() ? m_stuck[run] : none;
 }
 
+std::pair<std::size_t, std::size_t> StaticLayer::Run::spanning(double t0, double t1) const
+{
+    if (!owner)
+        return history.spanning(t0, t1);
+    const auto lower = [&](double time) {
+        return static_cast<std::size_t>(
+            std::lower_bound(shared.begin(), shared.end(), time, [](const hs::Sample& s, double t) { return s.t < t; }) -
+            shared.begin());
+    };
+    std::size_t first = lower(t0);
+    if (first > 0)
+        --first;
+    std::size_t last = lower(t1);
+    if (last < shared.size())
+        ++last;
+    return {first, last};
+}
+
+std::array<std::span<const hs::Sample>, 2> StaticLayer::Run::segments(std::size_t first, std::size_t last) const
+{
+    if (!owner)
+        return history.segments(first, last);
+    return {shared.subspan(first, last - first), std::span<const hs::Sample>()};
+}
+
+StaticLayer::Run& StaticLayer::addSharedRun(const QString& label, std::span<const hs::Sample> samples,
+                                            std::shared_ptr<const void> owner)
+{
+    Run& run = m_runs.emplace_back();
+    run.label = label;
+    run.history = History(1);
+    run.shared = samples;
+    run.owner = std::move(owner);
+    addSeries(run);
+    return run;
+}
+
 StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces)
 {
     std::size_t count = 0;
@@ -57,6 +94,13 @@ StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std:
     run.history = History(std::max<std::size_t>(1, count));
     for (const auto& piece : pieces)
         run.history.append(piece);
+    addSeries(run);
+    return run;
+}
+
+void StaticLayer::addSeries(Run& run)
+{
+    const QString& label = run.label;
     for (int i = 0; i < PlotPanel::plotCount; ++i) {
         QChart* chart = m_plots.chart(i)->chart();
         auto* series = new QLineSeries(chart);
@@ -66,7 +110,6 @@ StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std:
         run.series[static_cast<std::size_t>(i)] = series;
     }
     m_dirty = true;
-    return run;
 }
 
 void StaticLayer::clearRuns()
@@ -107,8 +150,9 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
     m_stuck.resize(m_runs.size());
     for (std::size_t r = 0; r < m_runs.size(); ++r) {
         Run& run = m_runs[r];
-        const auto [first, last] = run.history.spanning(t0, t1);
-        digest(run.history, first, last, m_request, m_digest);
+        const auto [first, last] = run.spanning(t0, t1);
+        const auto pieces = run.segments(first, last);
+        digest(std::span<const std::span<const hs::Sample>>(pieces), m_request, m_digest);
         m_stuck[r] = m_digest.shadings[0];
         for (int i = 0; i < PlotPanel::plotCount; ++i) {
             const auto k = static_cast<std::size_t>(i);

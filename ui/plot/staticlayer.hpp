@@ -1,6 +1,8 @@
 // A layer of frozen runs drawn into the four live plots: a family of runs (the paper's Figs 7, 9,
-// 13, 14) or a pinned reference run. Each run is its own copy of the samples (nothing is shared
-// with the live history, which goes on and may be reset) with one line series per plot, attached
+// 13, 14) or a pinned reference run. A reference is its own copy of the samples (nothing is shared
+// with the live history, which goes on and may be reset); a family's run draws the study's own
+// samples, which never change, kept alive by a share of their owner (no copy on the GUI thread:
+// 32 runs of 5,000 T_c are 98 MB). Each run has one line series per plot, attached
 // to the plot's own axes so that the layer and the live run share the time and value axes. Like
 // the live curves, each run is decimated to at most two points per pixel column (the one digest of
 // render/decimate.hpp) and handed to its series in one replace(), and only when the visible window,
@@ -26,6 +28,7 @@
 #include <QString>
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -67,12 +70,22 @@ public:
 protected:
     struct Run {
         QString label;
-        History history;
+        History history;                      // a copy (when `owner` is null)
+        std::span<const hs::Sample> shared;   // else the owner's samples, in time order
+        std::shared_ptr<const void> owner;
         std::array<QLineSeries*, PlotPanel::plotCount> series{};
+
+        std::size_t size() const { return owner ? shared.size() : history.size(); }
+        // The samples [first, last) that draw the window [t0, t1] (History::spanning).
+        std::pair<std::size_t, std::size_t> spanning(double t0, double t1) const;
+        // Samples [first, last) as at most two contiguous pieces.
+        std::array<std::span<const hs::Sample>, 2> segments(std::size_t first, std::size_t last) const;
     };
 
     // A run: a copy of the samples in `pieces` (time order) and one series per plot.
     Run& addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces);
+    // A run drawing `samples` (time order) themselves, which `owner` keeps alive and unchanged.
+    Run& addSharedRun(const QString& label, std::span<const hs::Sample> samples, std::shared_ptr<const void> owner);
     void clearRuns();
     const std::vector<Run>& runs() const { return m_runs; }
     // A run's stuck intervals in the shown window (nondimensional; none before the first update).
@@ -92,6 +105,7 @@ protected:
 
 private:
     void attach(QChart* chart, QLineSeries* series);
+    void addSeries(Run& run);
 
     PlotPanel& m_plots;
     const DisplayUnits& m_units;

@@ -62,13 +62,22 @@ QString familyFileName(const hs::SweepResult& sweep, std::size_t run)
     return spec ? qs(hs::memberFileName(*spec, sweep.runs.at(run).value)) : qs(sweep.key) + QStringLiteral(".csv");
 }
 
-ExportResult exportFamilyCsv(const QString& folder, const Family& family)
+ExportResult exportFamilyCsv(const QString& folder, const Family& family, const hs::CsvProgress& progress)
 {
     if (family.empty())
         return {false, QStringLiteral("No family to export")};
     const QDir dir(folder);
     if (!dir.exists())
         return {false, QStringLiteral("%1: the folder does not exist").arg(QDir::toNativeSeparators(folder))};
+    // The progress over all the members' rows.
+    std::size_t total = 0, before = 0;
+    for (const hs::SweepRun& run : family.sweep.runs)
+        total += run.samples.size();
+    bool stopped = false;
+    const hs::CsvProgress overall = [&](std::size_t done, std::size_t) {
+        stopped = progress && !progress(before + done, total);
+        return !stopped;
+    };
     // Each member with the scenario that reproduces it (the base with the swept value), all the
     // files replaced together.
     hs::FileSet files;
@@ -80,9 +89,15 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family)
         scenario.duration = run.duration;
         scenario.cycles = 0;
         scenario.outputStep = run.outputStep;
-        if (std::string e = writeRunFiles(files, dir.filePath(familyFileName(family.sweep, k)), run.samples, scenario);
-            !e.empty())
+        if (std::string e = writeRunFiles(files, dir.filePath(familyFileName(family.sweep, k)), run.samples, scenario,
+                                          progress ? overall : hs::CsvProgress());
+            !e.empty()) {
+            if (stopped)
+                return {false, QStringLiteral("Export cancelled; nothing was written to %1.")
+                                   .arg(QDir::toNativeSeparators(dir.absolutePath())), true};
             return {false, qs(e)};
+        }
+        before += run.samples.size();
     }
     // The summary table, the same bytes as `hydroservo-cli sweep` writes for the same runs.
     hs::AtomicFile* summary = nullptr;

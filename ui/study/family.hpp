@@ -42,8 +42,10 @@ std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep);
 QString familyFileName(const hs::SweepResult& sweep, std::size_t run);
 
 // One CSV (and its scenario file) per member and the sweep's summary.csv (the same bytes as
-// `hydroservo-cli sweep` writes) into folder, all replaced together.
-ExportResult exportFamilyCsv(const QString& folder, const Family& family);
+// `hydroservo-cli sweep` writes) into folder, all replaced together. progress: the rows written
+// of all the members' (every hs::csvProgressRows rows); false stops the export, which then
+// writes nothing (ExportResult::cancelled). Any thread (the study panel writes on one of its own).
+ExportResult exportFamilyCsv(const QString& folder, const Family& family, const hs::CsvProgress& progress = {});
 // The figure `hydroservo-cli figures` draws of a family: its window (figureWindow of the base),
 // one curve per member under its symbol label, nondimensional, no live run.
 Figure familyFigure(const Family& family);

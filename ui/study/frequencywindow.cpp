@@ -3,6 +3,7 @@
 
 #include "io/exportdialog.hpp"
 #include "atomic_file.hpp"
+#include "memory_budget.hpp"
 #include "study_io.hpp"
 #include "render/figurestyle.hpp"
 #include "plot/frequencychart.hpp"
@@ -169,6 +170,15 @@ QString FrequencyWindow::start()
     if (QString e = readOptions(fr); !e.isEmpty()) {
         showMessage(e, true);
         return e;
+    }
+    // What the runs may hold (memory_budget.hpp) against the cap, before anything runs.
+    if (std::string e = hs::checkMemory("The frequency response", hs::frequencyResponseMemory(fr, hs::studyWorkers()),
+                                        hs::memoryCap(), "");
+        !e.empty()) {
+        const QString text = qs(e) + tr(". Nothing was started: use fewer points, or raise the cap with %1 (set "
+                                        "before the GUI starts).").arg(qs(hs::capWaysOut({})));
+        showMessage(text, true);
+        return text;
     }
     m_runner->startFrequencyResponse(m_base, fr);
     m_progress->setRange(0, fr.points);

@@ -4,7 +4,8 @@
 // ratio |X1| / A of the fundamental of the velocity and of the chamber pressures, and its phase in
 // degrees (negative = lag), with the linearised model's response as dashed lines. A box gives the
 // linear model's eigenvalues, hydraulic natural frequency and damping ratio, and the measured
-// resonance peak. The table exports as CSV.
+// resonance peak. The table exports as CSV. What the runs may hold (every point going to its most
+// cycles, memory_budget.hpp) is checked against the memory cap before anything starts.
 #pragma once
 
 #include "study.hpp"

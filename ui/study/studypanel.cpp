@@ -2,6 +2,7 @@
 #include "study/studypanel.hpp"
 
 #include "io/exportdialog.hpp"
+#include "memory_budget.hpp"
 #include "plot/familyoverlay.hpp"
 #include "qtext.hpp"
 #include "render/figurestyle.hpp"
@@ -17,6 +18,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QProgressBar>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QVBoxLayout>
@@ -118,12 +120,16 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidge
         m_progress->setValue(done);
     });
     connect(m_runner, &StudyRunner::finished, this, &StudyPanel::onFamilyComputed);
+    connect(m_runner, &StudyRunner::estimate, this, [this](const QString& text) {
+        if (m_pendingRunning && !m_pendingNote.isEmpty())
+            m_note->setText(m_pendingNote + QStringLiteral(" ") + text);
+    });
     connect(m_cancel, &QPushButton::clicked, m_runner, &StudyRunner::cancel);
     connect(m_clear, &QPushButton::clicked, this, &StudyPanel::clearFamily);
     connect(m_exportCsv, &QPushButton::clicked, this, &StudyPanel::exportCsvFiles);
     connect(m_exportFigure, &QPushButton::clicked, this, &StudyPanel::exportFigure);
     connect(m_wholeRun, &QCheckBox::toggled, this, [this] {
-        if (!m_family.empty())
+        if (!family().empty())
             emit familyWindowWanted(familyWindowLength());
     });
     connect(&m_units, &DisplayUnits::changed, this, [this] {
@@ -132,6 +138,20 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidge
     });
     showTexts();
     showLegend();
+}
+
+StudyPanel::~StudyPanel()
+{
+    // An export being written is abandoned (nothing is written) before the panel goes.
+    m_csvCancel = true;
+    if (m_csvThread.joinable())
+        m_csvThread.join();
+}
+
+const Family& StudyPanel::family() const
+{
+    static const Family none;
+    return m_family ? *m_family : none;
 }
 
 const QString& StudyPanel::description() const
@@ -144,6 +164,11 @@ QString StudyPanel::valuesText() const
     return m_values->text();
 }
 
+QString StudyPanel::noteText() const
+{
+    return m_note->text();
+}
+
 void StudyPanel::showScenario(const hs::Scenario& scenario)
 {
     clearFamily();
@@ -152,16 +177,30 @@ void StudyPanel::showScenario(const hs::Scenario& scenario)
     if (scenario.family.empty())
         return;
 
+    // Every member's samples are held: against the memory cap before anything runs.
+    const hs::ParamSpec* spec = hs::findParameter(scenario.family.parameter);
+    if (spec) {
+        const hs::MemoryEstimate need = hs::sweepMemory(scenario, *spec, scenario.family.values);
+        if (std::string e = hs::checkMemory("The family's " + std::to_string(scenario.family.values.size()) + " runs",
+                                            need, hs::memoryCap(), "");
+            !e.empty()) {
+            m_note->setText(tr("%1. Nothing was computed: give the scenario fewer values, a shorter duration or a "
+                               "coarser output step, or raise the cap with %2 (set before the GUI starts).")
+                                .arg(qs(e), qs(hs::capWaysOut({}))));
+            return;
+        }
+    }
+
     // Compute the family in the background; the runner refuses while a cancelled run winds down,
     // in which case the new family starts when that one has ended.
     m_pending = Family{qs(scenario.name), scenario, {}, qs(scenario.description)};
-    const hs::ParamSpec* spec = hs::findParameter(scenario.family.parameter);
-    m_note->setText(tr("Computing the family of %1...").arg(spec ? qs(spec->symbol) : qs(scenario.family.parameter)));
+    m_pendingNote = tr("Computing the family of %1...").arg(spec ? qs(spec->symbol) : qs(scenario.family.parameter));
+    m_note->setText(m_pendingNote);
     m_progress->setRange(0, static_cast<int>(scenario.family.values.size()));
     m_progress->setValue(0);
     m_progress->setVisible(true);
     m_cancel->setVisible(true);
-    m_pendingRunning = !m_runner->busy() && m_runner->startFamily(scenario);
+    m_pendingRunning = !m_runner->busy() && m_runner->startFamily(scenario, m_pending);
 }
 
 // The title, the description and the values: the family's when a custom sweep is on show,
@@ -169,14 +208,15 @@ void StudyPanel::showScenario(const hs::Scenario& scenario)
 // the values line gives them converted.
 void StudyPanel::showTexts()
 {
-    const bool sweep = !m_family.empty() && m_family.description.isEmpty();
-    const hs::Scenario& shown = sweep ? m_family.base : m_scenario;
-    m_title->setText(sweep ? m_family.title : qs(m_scenario.name));
-    m_descriptionText = sweep ? sweepDescription(m_family, m_units) : qs(m_scenario.description);
+    const Family& f = family();
+    const bool sweep = !f.empty() && f.description.isEmpty();
+    const hs::Scenario& shown = sweep ? f.base : m_scenario;
+    m_title->setText(sweep ? f.title : qs(m_scenario.name));
+    m_descriptionText = sweep ? sweepDescription(f, m_units) : qs(m_scenario.description);
     m_description->setText(m_descriptionText.isEmpty() ? tr("(no description)") : m_descriptionText);
     QStringList values;
     for (const hs::ParamSpec& spec : hs::parameterTable())
-        if (worthNaming(spec, shown.parameters) && !(sweep && spec.key == m_family.sweep.key))
+        if (worthNaming(spec, shown.parameters) && !(sweep && spec.key == f.sweep.key))
             values << qs(hs::memberLegend(spec, hs::getValue(shown.parameters, spec), m_units.factor(spec),
                                           m_units.unit(spec).toStdString()));
     const QString header = m_units.physical()
@@ -195,15 +235,21 @@ void StudyPanel::onFamilyComputed()
     }
     // A superseded family has wound down: start the one now wanted.
     if (!m_pendingRunning) {
-        m_pendingRunning = m_runner->startFamily(m_pending.base);
+        m_pendingRunning = m_runner->startFamily(m_pending.base, m_pending);
         return;
     }
-    hs::SweepResult result = m_runner->sweepResult();
+    // The family as the study thread built it (the pending texts and base, the runs moved in):
+    // taken over, not copied; the runner keeps no share of it.
+    std::shared_ptr<const Family> computed = m_runner->sweepFamily();
+    m_runner->releaseSweep();
     m_progress->setVisible(false);
     m_cancel->setVisible(false);
-    Family family = std::move(m_pending);
     m_pending = {};
     m_pendingRunning = false;
+    m_pendingNote.clear();
+    if (!computed)
+        return;
+    const hs::SweepResult& result = computed->sweep;
     if (!result.error.empty()) {
         m_note->setText(qs(result.error));
         return;
@@ -212,19 +258,23 @@ void StudyPanel::onFamilyComputed()
         m_note->setText(tr("Family cancelled after %1 of %2 runs; nothing drawn.").arg(result.runs.size()).arg(result.values.size()));
         return;
     }
-    family.sweep = std::move(result);
-    showFamily(std::move(family));
+    showFamily(std::move(computed));
 }
 
-void StudyPanel::showFamily(Family family)
+void StudyPanel::showFamily(std::shared_ptr<const Family> family)
 {
+    if (!family) {
+        clearFamily();
+        return;
+    }
     m_family = std::move(family);
-    m_overlay.setFamily(familyCurves(m_family.sweep));
+    // The overlay draws the family's own samples (it keeps a share of the family alive).
+    m_overlay.setFamily(familyCurves(m_family->sweep), m_family);
     // Runs that failed are named; the others are drawn.
     QStringList failed;
-    const QStringList labels = familyLabels(m_family.sweep, &m_units);
-    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k)
-        if (const hs::SweepRun& run = m_family.sweep.runs[k]; run.status != hs::AdvanceStatus::Ok)
+    const QStringList labels = familyLabels(m_family->sweep, &m_units);
+    for (std::size_t k = 0; k < m_family->sweep.runs.size(); ++k)
+        if (const hs::SweepRun& run = m_family->sweep.runs[k]; run.status != hs::AdvanceStatus::Ok)
             failed << QStringLiteral("%1: %2").arg(labels[static_cast<qsizetype>(k)], qs(run.message));
     m_note->setText(failed.isEmpty()
                         ? tr("Live run: rewound and paused at t = 0; press Run to draw the current parameters over "
@@ -241,16 +291,17 @@ double StudyPanel::familyWindowLength() const
     const double end = m_overlay.duration();
     if (m_wholeRun->isChecked())
         return end;
-    return figureWindow(m_family.base.parameters, 0.0, end).length();
+    return figureWindow(family().base.parameters, 0.0, end).length();
 }
 
 void StudyPanel::clearFamily()
 {
-    const bool had = !m_family.empty();
+    const bool had = !family().empty();
     m_runner->cancel();
-    m_family = {};
+    m_family.reset();
     m_pending = {};
     m_pendingRunning = false;
+    m_pendingNote.clear();
     m_overlay.clear();
     m_note->clear();
     m_progress->setVisible(false);
@@ -279,14 +330,15 @@ void StudyPanel::showLegend()
     }
     // One swatch per member, in the colour of its curves and lane, labelled with the panel's
     // symbol in the display units; then the live run.
-    const hs::ParamSpec* spec = hs::findParameter(m_family.sweep.key);
+    const hs::SweepResult& sweep = family().sweep;
+    const hs::ParamSpec* spec = hs::findParameter(sweep.key);
     QString html = tr("<b>Family: %1</b> (%2)<br>")
-                       .arg(spec ? qs(spec->symbol).toHtmlEscaped() : qs(m_family.sweep.key),
-                            qs(m_family.sweep.key).toHtmlEscaped());
-    const QStringList labels = familyLabels(m_family.sweep, &m_units);
+                       .arg(spec ? qs(spec->symbol).toHtmlEscaped() : qs(sweep.key),
+                            qs(sweep.key).toHtmlEscaped());
+    const QStringList labels = familyLabels(sweep, &m_units);
     QStringList drawn;
-    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k) {
-        if (m_family.sweep.runs[k].samples.empty())
+    for (std::size_t k = 0; k < sweep.runs.size(); ++k) {
+        if (sweep.runs[k].samples.empty())
             continue;
         const QString& label = labels[static_cast<qsizetype>(k)];
         html += QStringLiteral("<span style='color:%1'>&#9644;&#9644;</span>&nbsp;%2<br>")
@@ -303,16 +355,17 @@ void StudyPanel::showLegend()
 Figure StudyPanel::figureOnShow(std::vector<hs::Sample>& live) const
 {
     Figure figure;
-    if (m_family.empty())
+    const Family& f = family();
+    if (f.empty())
         return figure;
-    figure.title = m_family.title;
+    figure.title = f.title;
     figure.subtitle = m_descriptionText;
     figure.window = m_overlay.shownWindow();
     figure.units = figureUnits(m_units);
-    const QStringList labels = familyLabels(m_family.sweep, &m_units);
-    for (std::size_t k = 0; k < m_family.sweep.runs.size(); ++k)
-        if (!m_family.sweep.runs[k].samples.empty())
-            figure.curves.push_back({labels[static_cast<qsizetype>(k)], m_family.sweep.runs[k].samples});
+    const QStringList labels = familyLabels(f.sweep, &m_units);
+    for (std::size_t k = 0; k < f.sweep.runs.size(); ++k)
+        if (!f.sweep.runs[k].samples.empty())
+            figure.curves.push_back({labels[static_cast<qsizetype>(k)], f.sweep.runs[k].samples});
     live = m_liveSource ? m_liveSource(*figure.window) : std::vector<hs::Sample>{};
     figure.live = {tr("live run (current parameters)"), live};
     return figure;
@@ -323,10 +376,58 @@ void StudyPanel::exportCsvFiles()
     const QString folder = askExportFolder(this, tr("Folder for the family's CSV files"));
     if (folder.isEmpty())
         return;
-    const ExportResult result = exportFamilyCsv(folder, m_family);
-    if (result.ok)
-        rememberExportFolder(folder);
-    emit exported(result);
+    exportCsvInBackground(folder);
+}
+
+bool StudyPanel::exportCsvInBackground(const QString& folder)
+{
+    if (!m_csvDone || !m_family || m_family->empty())
+        return false;
+    if (m_csvThread.joinable())
+        m_csvThread.join();
+    m_csvCancel = false;
+    m_csvDone = false;
+    // The thread holds its own share of the family: a family cleared meanwhile is still written.
+    std::shared_ptr<const Family> family = m_family;
+    std::size_t rows = 0;
+    for (const hs::SweepRun& run : family->sweep.runs)
+        rows += run.samples.size();
+    auto* busy = new QProgressDialog(tr("Writing the family's %1 CSV files (%2 rows) to %3 ...")
+                                         .arg(family->sweep.runs.size())
+                                         .arg(rows)
+                                         .arg(QDir::toNativeSeparators(folder)),
+                                     tr("Cancel"), 0, 1000, this);
+    busy->setWindowTitle(tr("Export CSVs"));
+    busy->setWindowModality(Qt::WindowModal);
+    busy->setMinimumDuration(400);
+    busy->setAutoClose(false);
+    busy->setAutoReset(false);
+    busy->setValue(0);
+    connect(busy, &QProgressDialog::canceled, this, [this] { m_csvCancel = true; });
+    m_csvThread = std::jthread([this, family, folder, busy] {
+        int reported = -1;
+        const hs::CsvProgress progress = [&](std::size_t done, std::size_t total) {
+            const int permille = total ? static_cast<int>(1000 * done / total) : 1000;
+            if (permille != reported) {
+                reported = permille;
+                QMetaObject::invokeMethod(busy, [busy, permille] { busy->setValue(permille); }, Qt::QueuedConnection);
+            }
+            return !m_csvCancel.load();
+        };
+        const ExportResult result = exportFamilyCsv(folder, *family, progress);
+        QMetaObject::invokeMethod(
+            this,
+            [this, result, folder, busy] {
+                m_csvDone = true;
+                busy->reset();
+                busy->deleteLater();
+                if (result.ok)
+                    rememberExportFolder(folder);
+                emit exported(result);
+            },
+            Qt::QueuedConnection);
+    });
+    return true;
 }
 
 void StudyPanel::exportFigure()

@@ -13,6 +13,12 @@
 // figurePeriods periods of a sine input, render/figurewindow.hpp), or the whole run when "Whole
 // run" is ticked. Export figure draws what the plots show: that window, the members with their
 // lanes, the live run, in the display units (figureOnShow).
+//
+// The family is held once, shared (std::shared_ptr<const Family>, built on the study thread): the
+// overlay draws from its samples without a copy, and Export CSVs writes them on a thread of its
+// own (a busy dialog with Cancel; exported() when done), so the GUI thread neither copies nor
+// writes a study. A family preset is checked against the memory cap before it is computed
+// (memory_budget.hpp), and its progress shows the expected time left (cost_estimate.hpp).
 #pragma once
 
 #include "render/figurerenderer.hpp"
@@ -20,7 +26,10 @@
 
 #include <QWidget>
 
+#include <atomic>
 #include <functional>
+#include <memory>
+#include <thread>
 
 class QCheckBox;
 class QLabel;
@@ -38,12 +47,18 @@ class StudyPanel : public QWidget {
     Q_OBJECT
 public:
     StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidget* parent = nullptr);
+    ~StudyPanel() override;
 
     // A newly loaded scenario: its name and description; its family, if any, is computed and
     // shown, otherwise the family on show is cleared.
     void showScenario(const hs::Scenario& scenario);
-    void showFamily(Family family);
+    void showFamily(std::shared_ptr<const hsui::Family> family);
     void clearFamily();
+    // Export CSVs into `folder` on a thread of its own (the busy dialog shows after 0.4 s, with
+    // Cancel); exported() when done. False when an export is going on or no family is on show.
+    bool exportCsvInBackground(const QString& folder);
+    bool csvExportBusy() const { return !m_csvDone; }
+    void cancelCsvExport() { m_csvCancel = true; }
 
     // The live run's samples in a window, for the exported figure (set by the main window).
     using LiveSource = std::function<std::vector<hs::Sample>(TimeWindow)>;
@@ -54,7 +69,8 @@ public:
     // The window length the family asks for: the CLI figure's, or the whole run.
     double familyWindowLength() const;
 
-    const Family& family() const { return m_family; }
+    const Family& family() const;
+    std::shared_ptr<const Family> sharedFamily() const { return m_family; }
     const QString& description() const;
     QLabel* descriptionLabel() const { return m_description; }
     QCheckBox* wholeRunBox() const { return m_wholeRun; }
@@ -62,6 +78,8 @@ public:
     StudyRunner& runner() const { return *m_runner; }
     QString legendText() const;
     QString valuesText() const;
+    // The note under the legend (a family being computed, refused, failed runs).
+    QString noteText() const;
 
 signals:
     void familyShown(double duration);
@@ -83,9 +101,13 @@ private:
     StudyRunner* m_runner = nullptr;
     LiveSource m_liveSource;
     hs::Scenario m_scenario;    // the scenario loaded last (its texts until a custom sweep)
-    Family m_family;
-    Family m_pending;           // a family being computed, or waiting for the runner
+    std::shared_ptr<const Family> m_family;
+    Family m_pending;           // a family being computed, or waiting for the runner (no runs)
     bool m_pendingRunning = false;
+    QString m_pendingNote;      // "Computing the family of M..."
+    std::jthread m_csvThread;   // Export CSVs
+    std::atomic<bool> m_csvCancel{false};
+    bool m_csvDone = true;
     QString m_descriptionText;
     QScrollArea* m_scroll = nullptr;
     QLabel* m_title = nullptr;

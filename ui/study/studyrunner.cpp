@@ -1,8 +1,12 @@
 // The background study runner (see studyrunner.hpp).
 #include "study/studyrunner.hpp"
 
+#include "cost_estimate.hpp"
+#include "qtext.hpp"
+
 #include <QMetaObject>
 
+#include <chrono>
 #include <utility>
 
 namespace hsui {
@@ -46,16 +50,35 @@ hs::StudyOptions StudyRunner::options()
     return o;
 }
 
-bool StudyRunner::startSweep(const hs::Scenario& base, const std::string& key, std::vector<double> values)
+const hs::SweepResult& StudyRunner::sweepResult() const
+{
+    static const hs::SweepResult none;
+    return m_sweep ? m_sweep->sweep : none;
+}
+
+bool StudyRunner::startSweep(const hs::Scenario& base, const std::string& key, std::vector<double> values, Family shell)
 {
     if (!launch(Kind::Sweep))
         return false;
-    m_thread = std::thread([this, base, key, values = std::move(values), o = options()] {
-        hs::SweepResult result = hs::runSweep(base, key, values, o);
+    m_sweep.reset();
+    hs::StudyOptions o = options();
+    // The cost estimate, worked out on the study thread from the sums of its runs.
+    const auto started = std::chrono::steady_clock::now();
+    o.tick = [this, started](const hs::StudyMeter& m) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const hs::CostEstimate e = hs::estimateCost(elapsed, m.done, m.total, m.steps);
+        if (!e.ready)
+            return;
+        const QString text = qs(hs::costProgressText(e));
+        QMetaObject::invokeMethod(this, [this, text] { emit estimate(text); }, Qt::QueuedConnection);
+    };
+    m_thread = std::thread([this, base, key, values = std::move(values), o = std::move(o), shell = std::move(shell)]() mutable {
+        shell.sweep = hs::runSweep(base, key, values, o);
+        auto family = std::make_shared<const Family>(std::move(shell));
         QMetaObject::invokeMethod(
             this,
-            [this, r = std::move(result)]() mutable {
-                m_sweep = std::move(r);
+            [this, family = std::move(family)]() mutable {
+                m_sweep = std::move(family);
                 m_busy = false;
                 emit finished();
             },
@@ -64,11 +87,11 @@ bool StudyRunner::startSweep(const hs::Scenario& base, const std::string& key, s
     return true;
 }
 
-bool StudyRunner::startFamily(const hs::Scenario& scenario)
+bool StudyRunner::startFamily(const hs::Scenario& scenario, Family shell)
 {
     if (scenario.family.empty())
         return false;
-    return startSweep(scenario, scenario.family.parameter, scenario.family.values);
+    return startSweep(scenario, scenario.family.parameter, scenario.family.values, std::move(shell));
 }
 
 bool StudyRunner::startFrequencyResponse(const hs::Parameters& base, const hs::FrequencyResponseOptions& fr)

@@ -3,12 +3,17 @@
 //
 // Threads: the study's inputs are copied into the thread when it starts; the thread owns the
 // result until the study ends and then hands it over, moved into a queued call, to the GUI
-// thread. Progress goes the same way (queued calls carrying two integers). The only state both
+// thread. A sweep's result is moved into its Family on the study thread and handed over as a
+// std::shared_ptr<const Family>: the GUI thread never copies a study's samples (the study panel,
+// the plots' overlay and the CSV export share that one copy). Progress goes the same way (queued
+// calls carrying two integers), and so does the sweep's cost estimate (cost_estimate.hpp: from
+// about every quarter second of its runs, the text "about 3 h left (...)"). The only state both
 // threads touch is the std::atomic<bool> cancel flag. Destroying the runner cancels the study and
 // joins the thread; queued calls to a destroyed runner are dropped by Qt.
 #pragma once
 
 #include "study.hpp"
+#include "study/family.hpp"
 
 #include <QObject>
 #include <QString>
@@ -27,21 +32,28 @@ public:
     explicit StudyRunner(QObject* parent = nullptr);
     ~StudyRunner() override;
 
-    // Start a study; false (and nothing started) while another one runs.
-    bool startSweep(const hs::Scenario& base, const std::string& key, std::vector<double> values);
-    bool startFamily(const hs::Scenario& scenario);
+    // Start a study; false (and nothing started) while another one runs. A sweep's family is
+    // `shell` (its title, base and description) with the result moved in.
+    bool startSweep(const hs::Scenario& base, const std::string& key, std::vector<double> values, Family shell = {});
+    bool startFamily(const hs::Scenario& scenario, Family shell = {});
     bool startFrequencyResponse(const hs::Parameters& base, const hs::FrequencyResponseOptions& options);
     // Ask the running study to stop soon; it ends with cancelled = true and the runs done so far.
     void cancel();
 
     bool busy() const { return m_busy; }
     Kind kind() const { return m_kind; }
-    // The last finished study of each kind (valid after finished()).
-    const hs::SweepResult& sweepResult() const { return m_sweep; }
+    // The last finished study of each kind (valid after finished()); a sweep as its family, shared.
+    const hs::SweepResult& sweepResult() const;
+    std::shared_ptr<const Family> sweepFamily() const { return m_sweep; }
+    // Drop the runner's share of the last sweep (a family on show keeps its own).
+    void releaseSweep() { m_sweep.reset(); }
     const hs::FrequencyResponse& frequencyResult() const { return m_frequency; }
 
 signals:
     void progress(int done, int total);
+    // A sweep's expected time left, once its runs have gone for half a second ("about 3 h left
+    // (82,000 steps per time unit)"), then about every quarter second.
+    void estimate(const QString& text);
     // The study ended (normally, cancelled or refused): read the result of kind().
     void finished();
 
@@ -54,7 +66,7 @@ private:
     std::atomic<bool> m_cancel{false};
     bool m_busy = false;
     Kind m_kind = Kind::None;
-    hs::SweepResult m_sweep;
+    std::shared_ptr<const Family> m_sweep;
     hs::FrequencyResponse m_frequency;
 };
 

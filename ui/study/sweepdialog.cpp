@@ -1,6 +1,7 @@
 // The parameter sweep dialog (see sweepdialog.hpp).
 #include "study/sweepdialog.hpp"
 
+#include "memory_budget.hpp"
 #include "qtext.hpp"
 #include "study/studyrunner.hpp"
 
@@ -93,7 +94,15 @@ SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
     connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
         m_progress->setRange(0, total);
         m_progress->setValue(done);
-        m_message->setText(tr("%1 of %2 runs done").arg(done).arg(total));
+        m_done = done;
+        m_total = total;
+        showProgress();
+    });
+    connect(m_runner, &StudyRunner::estimate, this, [this](const QString& text) {
+        if (!m_runner->busy())
+            return;
+        m_estimate = text;
+        showProgress();
     });
     connect(m_runner, &StudyRunner::finished, this, &SweepDialog::onFinished);
     setParameter(QStringLiteral("mass"));
@@ -200,12 +209,50 @@ QString SweepDialog::start()
         base.duration = m_duration->value();
         base.cycles = 0;
     }
-    m_runner->startSweep(base, stdString(parameter()), v.values);
+    // Every member's samples are held (the plots draw them all): against the memory cap first.
+    const hs::ParamSpec& spec = *hs::findParameter(stdString(parameter()));
+    const hs::MemoryCap cap = hs::memoryCap();
+    const hs::MemoryEstimate need = hs::sweepMemory(base, spec, v.values);
+    if (!hs::checkMemory("", need, cap, "").empty()) {
+        const hs::SweepLimits limits = hs::sweepLimits(base, spec, v.values, cap, hs::studyWorkers());
+        QStringList ways;
+        if (limits.values > 0 && limits.values < v.values.size())
+            ways << tr("fewer values (at most %1)").arg(limits.values);
+        if (limits.duration > 0)
+            ways << tr("a shorter duration (at most %1)").arg(qs(hs::formatReadable(limits.duration)));
+        if (limits.outputStep > 0)
+            ways << tr("a scenario with a coarser output step (at least %1)").arg(qs(hs::formatReadable(limits.outputStep)));
+        ways << tr("hydroservo-cli sweep --summary-only for the summary table alone (about %1)")
+                    .arg(qs(hs::formatBytes(limits.summaryOnly.bytes)));
+        const QString last = ways.takeLast();
+        const QString text =
+            qs(hs::checkMemory(tr("The %1 runs").arg(v.values.size()).toStdString(), need, cap, {})) +
+            tr(". Nothing was started. Use %1 or %2; or raise the cap with %3 (set before the GUI starts).")
+                .arg(ways.join(QStringLiteral(", ")), last, qs(hs::capWaysOut({})));
+        showMessage(text, true);
+        return text;
+    }
+    Family shell;
+    // A custom sweep has no preset text: the study panel describes it from its values.
+    shell.title = tr("Sweep of %1 (%2), from %3").arg(qs(spec.symbol), qs(spec.key), qs(m_base.name));
+    shell.base = m_base;
+    m_runner->startSweep(base, stdString(parameter()), v.values, std::move(shell));
     m_progress->setRange(0, static_cast<int>(v.values.size()));
     m_progress->setValue(0);
+    m_done = 0;
+    m_total = static_cast<int>(v.values.size());
+    m_estimate.clear();
     showMessage(tr("Running %1 values of %2...").arg(v.values.size()).arg(parameter()), false);
     setRunning(true);
     return {};
+}
+
+void SweepDialog::showProgress()
+{
+    QString text = tr("%1 of %2 runs done").arg(m_done).arg(m_total);
+    if (!m_estimate.isEmpty())
+        text += QStringLiteral("; ") + m_estimate;
+    m_message->setText(text);
 }
 
 void SweepDialog::cancel()
@@ -216,6 +263,7 @@ void SweepDialog::cancel()
 void SweepDialog::onFinished()
 {
     setRunning(false);
+    const std::shared_ptr<const Family> family = m_runner->sweepFamily();
     const hs::SweepResult& result = m_runner->sweepResult();
     if (!result.error.empty()) {
         showMessage(qs(result.error), true);
@@ -229,10 +277,8 @@ void SweepDialog::onFinished()
         return;
     }
     showMessage(tr("%1 runs of %2 done and drawn.").arg(result.runs.size()).arg(qs(result.key)), false);
-    // A custom sweep has no preset text: the study panel describes it from its values.
-    const hs::ParamSpec* spec = hs::findParameter(result.key);
-    const QString symbol = spec ? qs(spec->symbol) : qs(result.key);
-    emit familyReady(Family{tr("Sweep of %1 (%2), from %3").arg(symbol, qs(result.key), qs(m_base.name)), m_base, result, {}});
+    // The family as the study thread built it: shared, not copied.
+    emit familyReady(family);
 }
 
 void SweepDialog::showMessage(const QString& text, bool error)

@@ -5,14 +5,20 @@
 //
 // Every value is read through the parameter table (a number, or a choice name for a choice
 // parameter) and checked against its range before anything runs: a refused value gives a message
-// that names the key, the value and the range. A cancelled sweep draws nothing: the family on
-// show stays as it was, and the dialog says how many runs had finished.
+// that names the key, the value and the range. So is the memory the runs will hold (every
+// member's samples, memory_budget.hpp) against the cap (HYDROSERVO_MAX_MEMORY, else half of the
+// memory available when the GUI started): beyond it the dialog says so, with the estimate, the cap
+// and the ways out, and nothing starts. While the runs go the progress line gives the expected
+// time left (cost_estimate.hpp). A cancelled sweep draws nothing: the family on show stays as it
+// was, and the dialog says how many runs had finished. The finished family is handed over shared
+// (std::shared_ptr<const Family>, built on the study thread): the GUI thread copies no sample.
 #pragma once
 
 #include "study/family.hpp"
 
 #include <QDialog>
 
+#include <memory>
 #include <vector>
 
 class QButtonGroup;
@@ -60,13 +66,14 @@ public:
     QString message() const;
 
 signals:
-    void familyReady(const hsui::Family& family);
+    void familyReady(std::shared_ptr<const hsui::Family> family);
 
 private:
     void onParameterChanged();
     void onFinished();
     void showMessage(const QString& text, bool error);
     void setRunning(bool running);
+    void showProgress();
 
     hs::Scenario m_base;
     StudyRunner* m_runner = nullptr;
@@ -84,6 +91,8 @@ private:
     QProgressBar* m_progress = nullptr;
     QPushButton* m_run = nullptr;
     QPushButton* m_cancel = nullptr;
+    int m_done = 0, m_total = 0;
+    QString m_estimate;
 };
 
 } // namespace hsui
