@@ -12,6 +12,7 @@
 #include "analysis.hpp"
 #include "cli_commands.hpp"
 #include "cli_common.hpp"
+#include "csv.hpp"
 #include "measurement.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
@@ -217,6 +218,7 @@ public:
 
 private:
     std::optional<Failure> simulate(Output& csv, Output* summary, Output* saved);
+    bool m_stream = false;   // the samples go straight to the CSV file
 
     std::filesystem::path m_exeDir;
     std::ostream& m_out;
@@ -228,6 +230,7 @@ private:
 
     // Options, declared once.
     ScenarioOptions m_scenarioOptions;
+    MemoryOption m_memory;
     QCommandLineOption m_csv{QStringLiteral("csv"),
                              QStringLiteral("Write the samples as CSV to FILE, or - for stdout "
                                             "(default: ./hydroservo.csv)."),
@@ -261,6 +264,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
     parser.addOptions({m_csv, m_summary, m_saveScenario, m_measuredFile, m_listPresets, m_listParams});
+    m_memory.addTo(parser);
 
     // Usage checks: parse errors, stray arguments, options given twice or together.
     if (!parser.parse(arguments))
@@ -312,12 +316,40 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         saved.emplace(str(parser.value(m_saveScenario)), m_out);
     if (csv.toStdout() && summary && summary->toStdout())
         return Failure{kExitUsage, "--csv - and --summary - cannot both use standard output"};
+    // The samples are streamed to the CSV as they come (into its temporary file, committed with
+    // the other outputs at the end), unless the summary, a measurement or standard output (nothing
+    // reaches it from a run that fails) needs them held: then what they will take is checked
+    // against the memory cap, before any output is opened (a FIFO's open waits for its reader),
+    // and again once /dev/stdout and the like are known to be standard output.
+    MemoryCap cap;
+    if (auto f = m_memory.read(parser, cap))
+        return f;
+    const auto checkHeld = [&]() -> std::optional<Failure> {
+        const double step = m_scenario.effectiveOutputStep();
+        const MemoryEstimate need = runMemory(m_scenario);
+        const double ratio = cap.bytes > 0 ? need.bytes / static_cast<double>(cap.bytes) : 0;
+        std::string waysOut = "use a coarser --output-step (at least " + formatReadable(roundUp3(step * ratio)) +
+                              "), a shorter --duration (at most " +
+                              formatReadable(roundDown3(m_scenario.effectiveDuration() / std::max(ratio, 1e-300))) +
+                              "), or --csv FILE without --summary and --measured (the samples are then streamed to "
+                              "the file, not held); or raise the cap with " + capWaysOut();
+        return checkMemoryCap("the run", need, cap, waysOut);
+    };
+    m_stream = !csv.toStdout() && !summary && !m_measured;
+    if (!m_stream)
+        if (auto f = checkHeld())
+            return f;
     for (Output* output : {&csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr})
         if (output)
             if (auto f = output->open())
                 return f;
     if (csv.sharesStdout() && summary && summary->sharesStdout())
         return Failure{kExitUsage, "--csv and --summary cannot both use standard output"};
+    if (m_stream && csv.sharesStdout()) {
+        m_stream = false;
+        if (auto f = checkHeld())
+            return f;
+    }
 
     return simulate(csv, summary ? &*summary : nullptr, saved ? &*saved : nullptr);
 }
@@ -328,11 +360,18 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
     const double duration = m_scenario.effectiveDuration();
     RunOutcome run;
     const Clock::time_point simStart = Clock::now();
-    const std::optional<Failure> failed = simulateScenario(m_scenario, run, &m_err);
+    std::optional<CsvWriter> streamed;
+    if (m_stream)
+        streamed.emplace(csv.stream());
+    const std::optional<Failure> failed =
+        simulateScenario(m_scenario, run, &m_err,
+                         streamed ? std::function<void(const Sample&)>([&](const Sample& s) { streamed->add(s); })
+                                  : std::function<void(const Sample&)>());
     const double simulationSeconds = secondsSince(simStart);
     if (failed)
         return failed;
     const std::vector<Sample>& samples = run.samples;
+    const std::size_t sampleCount = streamed ? streamed->rows() : samples.size();
 
     std::optional<MeasurementComparison> comparison;
     Json measured;
@@ -342,7 +381,10 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
     }
 
     // Every output complete and synced before any replaces its file.
-    writeCsvTo(csv, samples);
+    if (streamed)
+        streamed->finish();
+    else
+        writeCsvTo(csv, samples);
     if (summary)
         summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
     if (saved)
@@ -355,7 +397,7 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
         csv.sharesStdout() || (summary && summary->sharesStdout()) || (saved && saved->sharesStdout());
     std::ostream& notice = stdoutCarriesData ? m_err : m_out;
     if (!csv.sharesStdout())
-        notice << "CSV written to " << csv.displayName() << " (" << samples.size() << " samples, t = 0 to "
+        notice << "CSV written to " << csv.displayName() << " (" << sampleCount << " samples, t = 0 to "
                << formatNumber(duration) << ")\n";
     if (comparison)
         printComparison(notice, *m_measured, *comparison, computeScales(m_scenario.base()));
