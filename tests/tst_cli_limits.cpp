@@ -228,7 +228,9 @@ void TestCliLimits::longStiffRunWarnsWithItsCost()
     QVERIFY2(warned, err.constData());
     QVERIFY2(err.contains("hydroservo-cli: warning: this run will take about "), err.constData());
     QVERIFY2(err.contains(" steps per time unit over the first "), err.constData());
-    QVERIFY2(err.contains(" days (") || err.contains(" years ("), err.constData());
+    // Hours at least (5.6 h measured with the corrected Rosenbrock table, 1,527 steps per time unit;
+    // days with Boost's, whose first-order steps were many more).
+    QVERIFY2(err.contains(" h (") || err.contains(" days (") || err.contains(" years ("), err.constData());
     QCOMPARE(process.exitCode(), 143);
     QVERIFY2(err.contains("interrupted (SIGTERM)"), err.constData());
     QVERIFY(!QFile::exists(csv));
@@ -239,7 +241,9 @@ void TestCliLimits::fitTimeLimitStopsARunInProgress()
 {
     QTemporaryDir dir;
     const QString measured = dir.filePath(QStringLiteral("measured.csv"));
-    Run r = cli({QStringLiteral("--duration"), QStringLiteral("150"), QStringLiteral("--csv"), measured}, QString());
+    // 3,000 T_c: the first LuGre run at rtol 1e-12 takes seconds (about 1,500 steps per time unit
+    // at 1.3 us), ten times the limit at least.
+    Run r = cli({QStringLiteral("--duration"), QStringLiteral("3000"), QStringLiteral("--csv"), measured}, QString());
     QVERIFY2(r.exitCode == 0, r.err.constData());
     r = cli({QStringLiteral("fit"), QStringLiteral("--measured"), measured, QStringLiteral("--fit"), QStringLiteral("coulomb"),
              QStringLiteral("--set"), QStringLiteral("friction_model=lugre"), QStringLiteral("--set"),
