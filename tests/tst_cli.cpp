@@ -21,6 +21,7 @@
 
 #include <csignal>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace {
 
@@ -28,6 +29,33 @@ using hstest::readAll;
 using hstest::runCli;
 using hstest::writeAll;
 using Run = hstest::CliRun;
+
+// The signals process `pid` has a handler for (SigCgt in /proc/PID/status, bit n - 1 for signal
+// n), or 0 when that cannot be read.
+quint64 caughtSignals(qint64 pid)
+{
+    QFile status(QStringLiteral("/proc/%1/status").arg(pid));
+    if (!status.open(QIODevice::ReadOnly))
+        return 0;
+    for (QByteArray line = status.readLine(); !line.isEmpty(); line = status.readLine())
+        if (line.startsWith("SigCgt:"))
+            return line.mid(7).trimmed().toULongLong(nullptr, 16);
+    return 0;
+}
+
+// The CPU time process `pid` has used so far [s] (utime + stime in /proc/PID/stat), or 0.
+double cpuSeconds(qint64 pid)
+{
+    QFile stat(QStringLiteral("/proc/%1/stat").arg(pid));
+    if (!stat.open(QIODevice::ReadOnly))
+        return 0;
+    const QByteArray line = stat.readAll();
+    // After the command name in parentheses: state is field 3, utime 14 and stime 15.
+    const QList<QByteArray> fields = line.mid(line.lastIndexOf(')') + 2).split(' ');
+    if (fields.size() < 13)
+        return 0;
+    return static_cast<double>(fields[11].toLongLong() + fields[12].toLongLong()) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
 
 } // namespace
 
@@ -523,7 +551,13 @@ void TestCli::interruptWritesNothing()
     QProcess process;
     process.start(QStringLiteral(HS_CLI_PATH), command);
     QVERIFY(process.waitForStarted());
-    QTest::qWait(1500);
+    // The signal is sent once the command has taken over SIGINT and SIGTERM (its InterruptScope,
+    // installed before the run starts) and is running: 0.3 s of its own CPU time, far more than
+    // reading the arguments takes, however loaded the machine.
+    const qint64 pid = process.processId();
+    const quint64 both = (quint64{1} << (SIGINT - 1)) | (quint64{1} << (SIGTERM - 1));
+    QTRY_VERIFY_WITH_TIMEOUT(process.state() != QProcess::Running || ((caughtSignals(pid) & both) == both && cpuSeconds(pid) >= 0.3),
+                             60000);
     QCOMPARE(process.state(), QProcess::Running);
     ::kill(static_cast<pid_t>(process.processId()), signo);
     QVERIFY(process.waitForFinished(10000));
