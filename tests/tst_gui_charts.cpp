@@ -7,6 +7,7 @@
 #include "plot/xychart.hpp"
 
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QList>
 #include <QPointF>
@@ -129,10 +130,20 @@ void TestGuiCharts::stillLayerRenderedOnlyWhenItChanges()
     chart.setAutoscale(false);
     chart.show();
     QVERIFY(QTest::qWaitForWindowExposed(&chart));
-    QTest::qWait(50);
-    // Thirty frames of a scrolling curve: the time axis moves, Qt Charts' part does not.
+    // Settled: the first paints have rendered Qt Charts' layer (and again in the next frame, after
+    // Qt Charts' own layout pass), so that a repaint now reuses the image.
+    QTRY_VERIFY(chart.paintCount() > 0 && [&chart] {
+        const quint64 renders = chart.sceneRenders();
+        chart.viewport()->repaint();
+        return chart.sceneRenders() == renders;
+    }());
+    // Thirty frames of a scrolling curve: the time axis moves, Qt Charts' part does not. The layer
+    // is also renewed at least every half second of wall time (layeredchartview.hpp): on a loaded
+    // machine the thirty frames may take longer than that, and each half second allows one render.
     const quint64 renders0 = chart.sceneRenders();
     const quint64 paints0 = chart.paintCount();
+    QElapsedTimer clock;
+    clock.start();
     for (int frame = 0; frame < 30; ++frame) {
         QList<QPointF> points;
         for (int i = 0; i <= 200; ++i)
@@ -141,8 +152,10 @@ void TestGuiCharts::stillLayerRenderedOnlyWhenItChanges()
         chart.replaceSeries(0, points);
         chart.viewport()->repaint();
     }
+    const quint64 halfSeconds = static_cast<quint64>(clock.elapsed() / 500);
     QVERIFY(chart.paintCount() - paints0 >= 30);
-    QVERIFY2(chart.sceneRenders() - renders0 <= 3, qPrintable(QString::number(chart.sceneRenders() - renders0)));
+    QVERIFY2(chart.sceneRenders() - renders0 <= 3 + halfSeconds,
+             qPrintable(QStringLiteral("%1 renders in 30 frames (%2 ms)").arg(chart.sceneRenders() - renders0).arg(clock.elapsed())));
     // The time ticks follow the window: round multiples inside it.
     QVERIFY(!chart.timeTicks().empty());
     for (const auto& tick : chart.timeTicks())
