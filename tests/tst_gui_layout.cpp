@@ -72,17 +72,20 @@ QString describe(const ChartTexts& t)
 }
 
 // Readable: no label cut to "..." by Qt Charts, at least two value labels, and each label a number.
-void checkAxes(const QChartView& view, bool timeAxis, const QString& what)
+// What is wrong, or an empty string (a QTRY_VERIFY2 can wait for it to be empty).
+QString axesProblem(const QChartView& view, bool timeAxis, const QString& what)
 {
     const ChartTexts t = textsOf(view);
     for (const QString& s : t.all)
-        QVERIFY2(!s.contains(QStringLiteral("...")) && !s.contains(QChar(0x2026)),
-                 qPrintable(QStringLiteral("%1: elided text '%2'; %3").arg(what, s, describe(t))));
-    QVERIFY2(t.valueLabels.size() >= 2, qPrintable(QStringLiteral("%1: fewer than two value ticks; %2").arg(what, describe(t))));
+        if (s.contains(QStringLiteral("...")) || s.contains(QChar(0x2026)))
+            return QStringLiteral("%1: elided text '%2'; %3").arg(what, s, describe(t));
+    if (t.valueLabels.size() < 2)
+        return QStringLiteral("%1: fewer than two value ticks; %2").arg(what, describe(t));
     for (const QString& s : t.valueLabels + t.timeLabels) {
         bool ok = false;
         s.toDouble(&ok);
-        QVERIFY2(ok, qPrintable(QStringLiteral("%1: tick label '%2' is not a number; %3").arg(what, s, describe(t))));
+        if (!ok)
+            return QStringLiteral("%1: tick label '%2' is not a number; %3").arg(what, s, describe(t));
     }
     // Each value label sits at the row of its value, as the curves are mapped (the plot area and
     // the axis range): Qt Charts 6.4 kept an old layout of the axis after a resize.
@@ -90,34 +93,36 @@ void checkAxes(const QChartView& view, bool timeAxis, const QString& what)
         const QRectF area = view.chart()->plotArea();
         for (qsizetype k = 0; k < t.valueLabels.size(); ++k) {
             const double expected = area.top() + (axis->max() - t.valueLabels[k].toDouble()) / (axis->max() - axis->min()) * area.height();
-            QVERIFY2(std::abs(t.valueRows[k] - expected) <= 3.0,
-                     qPrintable(QStringLiteral("%1: label '%2' at row %3, its value maps to row %4 (plot area %5..%6, axis %7..%8)")
-                                    .arg(what, t.valueLabels[k]).arg(t.valueRows[k]).arg(expected).arg(area.top()).arg(area.bottom())
-                                    .arg(axis->min()).arg(axis->max())));
+            if (std::abs(t.valueRows[k] - expected) > 3.0)
+                return QStringLiteral("%1: label '%2' at row %3, its value maps to row %4 (plot area %5..%6, axis %7..%8)")
+                    .arg(what, t.valueLabels[k]).arg(t.valueRows[k]).arg(expected).arg(area.top()).arg(area.bottom())
+                    .arg(axis->min()).arg(axis->max());
         }
     }
     // A live plot paints its own time labels: numbers at least 6 px apart, inside the view.
     if (const auto* chart = qobject_cast<const hsui::SignalChart*>(&view); chart && chart->timeLabelsShown()) {
         const std::vector<QRectF> rects = chart->timeLabelRects();
-        QVERIFY2(rects.size() == chart->timeTicks().size() + (chart->timeTitle().isEmpty() ? 0 : 1), qPrintable(what));
+        if (rects.size() != chart->timeTicks().size() + (chart->timeTitle().isEmpty() ? 0 : 1))
+            return QStringLiteral("%1: %2 time label boxes for %3 ticks").arg(what).arg(rects.size()).arg(chart->timeTicks().size());
         for (std::size_t k = 0; k < chart->timeTicks().size(); ++k) {
             bool ok = false;
             chart->timeTicks()[k].label.toDouble(&ok);
-            QVERIFY2(ok, qPrintable(QStringLiteral("%1: time label '%2'").arg(what, chart->timeTicks()[k].label)));
-            QVERIFY2(rects[k].left() >= 0 && rects[k].right() <= chart->width(),
-                     qPrintable(QStringLiteral("%1: time label '%2' leaves the view").arg(what, chart->timeTicks()[k].label)));
-            if (k > 0)
-                QVERIFY2(rects[k].left() >= rects[k - 1].right() + 6,
-                         qPrintable(QStringLiteral("%1: time labels '%2' and '%3' touch").arg(what, chart->timeTicks()[k - 1].label, chart->timeTicks()[k].label)));
+            if (!ok)
+                return QStringLiteral("%1: time label '%2'").arg(what, chart->timeTicks()[k].label);
+            if (rects[k].left() < 0 || rects[k].right() > chart->width())
+                return QStringLiteral("%1: time label '%2' leaves the view").arg(what, chart->timeTicks()[k].label);
+            if (k > 0 && rects[k].left() < rects[k - 1].right() + 6)
+                return QStringLiteral("%1: time labels '%2' and '%3' touch").arg(what, chart->timeTicks()[k - 1].label, chart->timeTicks()[k].label);
         }
-        if (timeAxis)
-            QVERIFY2(chart->timeTicks().size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks").arg(what)));
-        if (!chart->timeTitle().isEmpty())
-            QVERIFY2(rects.back().left() >= 0 && rects.back().right() <= chart->width() && rects.back().bottom() <= chart->height(),
-                     qPrintable(QStringLiteral("%1: the time title is cut").arg(what)));
-    } else if (timeAxis) {
-        QVERIFY2(t.timeLabels.size() >= 3, qPrintable(QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t))));
+        if (timeAxis && chart->timeTicks().size() < 3)
+            return QStringLiteral("%1: fewer than three time ticks").arg(what);
+        if (!chart->timeTitle().isEmpty() &&
+            !(rects.back().left() >= 0 && rects.back().right() <= chart->width() && rects.back().bottom() <= chart->height()))
+            return QStringLiteral("%1: the time title is cut").arg(what);
+    } else if (timeAxis && t.timeLabels.size() < 3) {
+        return QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t));
     }
+    return {};
 }
 
 } // namespace
@@ -202,33 +207,41 @@ void TestGuiLayout::fitsTheScreen()
     w.controlBar().physicalUnitsAction()->setChecked(physical);
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 600, 20000);
     const QString where = QStringLiteral("%1x%2 %3").arg(size.width()).arg(size.height()).arg(physical ? "physical" : "nondimensional");
-    auto checkAll = [&](const QString& when) {
+    const double fs = w.controller().parameters().stiction * w.units().factor(hs::PhysicalDim::Force);
+    // Every axis of every plot readable, and the threshold lines at their values: the first
+    // problem found, or an empty string.
+    auto problems = [&](const QString& when) {
         hsui::PlotPanel& plots = w.plotPanel();
         for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
             if (plots.chart(i)->isVisible()) {
-                QVERIFY2(plots.chart(i)->plotAreaRect().height() >= 40, qPrintable(QStringLiteral("%1 %2: plot %3 is %4 px high").arg(where, when).arg(i).arg(plots.chart(i)->plotAreaRect().height())));
-                checkAxes(*plots.chart(i), i == hsui::PlotPanel::plotCount - 1, QStringLiteral("%1 %2: plot %3").arg(where, when).arg(i));
+                if (plots.chart(i)->plotAreaRect().height() < 40)
+                    return QStringLiteral("%1 %2: plot %3 is %4 px high").arg(where, when).arg(i).arg(plots.chart(i)->plotAreaRect().height());
+                if (QString p = axesProblem(*plots.chart(i), i == hsui::PlotPanel::plotCount - 1, QStringLiteral("%1 %2: plot %3").arg(where, when).arg(i)); !p.isEmpty())
+                    return p;
             }
         for (QChartView* view : w.frictionViews().findChildren<QChartView*>())
-            checkAxes(*view, false, QStringLiteral("%1 %2: friction view %3").arg(where, when, view->chart()->axes().value(0) ? view->chart()->axes().value(0)->titleText() : QString()));
+            if (QString p = axesProblem(*view, false, QStringLiteral("%1 %2: friction view %3").arg(where, when, view->chart()->axes().value(0) ? view->chart()->axes().value(0)->titleText() : QString())); !p.isEmpty())
+                return p;
+        return hstest::thresholdRowsProblem(w.frictionViews(), fs, where + QLatin1Char(' ') + when);
     };
-    checkAll(QStringLiteral("running"));
-    if (QTest::currentTestFailed())
-        return;
-    const double fs = w.controller().parameters().stiction * w.units().factor(hs::PhysicalDim::Force);
-    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" running"));
+    QString problem = problems(QStringLiteral("running"));
+    QVERIFY2(problem.isEmpty(), qPrintable(problem));
 
     // After a reset, and after switching the units back and forth, the lines sit at their values.
+    // Each time the window has settled when the new run (or the new units) is in frames painted
+    // since: the value axes rescale, and Qt Charts lays out their labels in a later pass of the
+    // event loop; then the checks hold.
+    const auto framesSince = [&w](quint64 frames) { return w.plotPanel().framesPainted() >= frames + 3; };
     w.controller().reset();
-    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
-    QTest::qWait(300);
-    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a reset"));
-    checkAll(QStringLiteral("after a reset"));
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller().history().size() > 20, 20000);
+    quint64 frames = w.plotPanel().framesPainted();
+    QTRY_VERIFY_WITH_TIMEOUT(framesSince(frames), 20000);
+    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a reset"))).isEmpty(), qPrintable(problem), 10000);
     w.controlBar().physicalUnitsAction()->setChecked(!physical);
     w.controlBar().physicalUnitsAction()->setChecked(physical);
-    QTest::qWait(600);
-    hstest::checkThresholdRows(w.frictionViews(), fs, where + QStringLiteral(" after a unit switch"));
-    checkAll(QStringLiteral("after a unit switch"));
+    frames = w.plotPanel().framesPainted();
+    QTRY_VERIFY_WITH_TIMEOUT(framesSince(frames), 20000);
+    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a unit switch"))).isEmpty(), qPrintable(problem), 10000);
 }
 
 void TestGuiLayout::speedReadsAsANumber()
