@@ -107,7 +107,8 @@ void TestGuiModel::pauseStopsSamples()
     pauseAndSettle(c);
     const std::uint64_t before = c.samplesReceived();
     const double t = c.modelStatus().time;
-    QTest::qWait(400); // nothing may arrive while paused: waiting is the test
+    // About elapsed time: nothing may arrive while paused, so an interval is watched.
+    QTest::qWait(400);
     QCOMPARE(c.samplesReceived(), before);
     QCOMPARE(c.modelStatus().time, t);
     // Running again continues from the same time.
@@ -475,8 +476,14 @@ void TestGuiModel::failurePausesAndKeepsData()
     c.setRunning(true);
     QTRY_COMPARE(failed.count(), 2);
     QVERIFY(!c.isRunning());
+    // About elapsed time: that nothing arrives after the refusal. The model thread refuses inside
+    // its tick and publishes nothing, so there is no state to wait for. A correct program passes
+    // however loaded the machine; a regression (a refused run that computes anyway) would publish
+    // at the end of that tick and show within a few frames.
+    const double t = c.modelStatus().time;
     QTest::qWait(100);
     QCOMPARE(c.samplesReceived(), kept);
+    QCOMPARE(c.modelStatus().time, t);
 }
 
 QTEST_MAIN(TestGuiModel)
