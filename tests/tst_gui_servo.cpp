@@ -4,11 +4,13 @@
 // velocity along it, flows by their signs); the chambers are painted in their pressure colours at
 // their mapped places; PNG and SVG exports; the dock in the main window shows the newest sample;
 // the paint time per frame. Set HS_SERVO_PNG_DIR to keep the pictures.
+#include "gui_support.hpp"
 #include "io/exporter.hpp"
 #include "mainwindow.hpp"
 #include "servo/servoview.hpp"
 #include "simulator.hpp"
 #include "sim/simcontroller.hpp"
+#include "timing_support.hpp"
 #include "units/displayunits.hpp"
 
 #include <QDockWidget>
@@ -343,9 +345,10 @@ void TestGuiServo::dockShowsTheNewestSample()
     auto* cursor = w.findChild<QDockWidget*>(QStringLiteral("cursor"));
     QVERIFY(cursor && w.tabifiedDockWidgets(dock).contains(cursor));
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().history().size() > 50, 20000);
-    QTest::qWait(100);
+    // Fed while running: the dock shows samples of the run.
+    QTRY_VERIFY(w.servoView().scene().state.t > 0);
     w.controller().setRunning(false);
-    QTest::qWait(100);
+    QTRY_VERIFY(hstest::pausedAndDrained(w.controller()));
     QTRY_COMPARE(w.servoView().scene().state.t, w.controller().history().back().t);
     const hs::Sample& last = w.controller().history().back();
     QCOMPARE(w.servoView().scene().state.p1, last.p1);
@@ -355,7 +358,8 @@ void TestGuiServo::dockShowsTheNewestSample()
 void TestGuiServo::paintTimePerFrame()
 {
     // The widget painted as a frame does (a full repaint into an image the size of the dock at
-    // 1600x1000), alternating a stuck and a slipping instant.
+    // 1600x1000), alternating a stuck and a slipping instant. CTest bounds the GUI thread's own CPU
+    // time per frame; the wall time is printed, and bounded in the perf mode (HS_PERF_FULL=1).
     hsui::DisplayUnits units;
     hsui::ServoView view(units);
     view.resize(480, 320);
@@ -364,16 +368,24 @@ void TestGuiServo::paintTimePerFrame()
     const int frames = 300;
     QElapsedTimer timer;
     timer.start();
+    const qint64 cpu0 = hstest::threadCpuNs();
     for (int i = 0; i < frames; ++i) {
         view.showSample(i % 2 ? a : b);
         image.fill(Qt::white);
         QPainter painter(&image);
         view.paintInto(painter, QRectF(image.rect()));
     }
+    const double cpuMs = static_cast<double>(hstest::threadCpuNs() - cpu0) / 1e6 / frames;
     const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
-    qInfo("servo view: %.3f ms per frame (state, scene and paint, 480x320)", ms);
-    // A frame at 60 frames/s has 16.7 ms for everything; the servo may take a small part of it.
-    QVERIFY2(ms < 8.0, qPrintable(QString::number(ms)));
+    qInfo("servo view: %.3f ms per frame, %.3f ms of it GUI thread CPU (state, scene and paint, 480x320); load %s", ms, cpuMs,
+          hstest::loadAverage().constData());
+    // A frame at 60 frames/s has 16.7 ms for everything; the servo may take a small part of it
+    // (0.5-1.2 ms measured, docs/performance.md), never the whole: the CPU bound is the frame's
+    // budget, room for a sanitizer build (2-3 times slower) with more to spare; the perf mode asks
+    // for the 8 ms of wall time this test used to assert.
+    QVERIFY2(cpuMs < 16.0, qPrintable(QString::number(cpuMs)));
+    if (hstest::perfMode())
+        QVERIFY2(ms < 8.0, qPrintable(QString::number(ms)));
 }
 
 QTEST_MAIN(TestGuiServo)
