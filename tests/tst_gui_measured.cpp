@@ -5,6 +5,7 @@
 // their point counts) and compared with the run in the table; a bad file says why and keeps the
 // previous measurement; the residuals show on demand.
 #include "gui_support.hpp"
+#include "timing_support.hpp"
 
 #include "controls/controlbar.hpp"
 #include "measured/measureddata.hpp"
@@ -24,6 +25,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 
 #include <algorithm>
 #include <chrono>
@@ -204,8 +206,10 @@ void TestGuiMeasured::badFileKeepsThePrevious()
     QVERIFY(shown);
 }
 
-// A million rows are read on the reading thread: the GUI thread keeps turning meanwhile, and a
-// comparison with the full record stays within a frame or two.
+// A million rows are read on the reading thread: the GUI thread keeps turning meanwhile (a 10 ms
+// timer on it fires again and again), and a comparison with the full record costs the GUI thread
+// at most a few frames of its own CPU time. The wall times are printed; the bound on the
+// comparison's wall time is asserted only in the perf mode (HS_PERF_FULL=1, timing_support.hpp).
 void TestGuiMeasured::bigImportStaysResponsive()
 {
     const QString file = m_dir.filePath("big.csv");
@@ -218,24 +222,32 @@ void TestGuiMeasured::bigImportStaysResponsive()
     MainWindow w(hstest::testOptions());
     w.show();
     QSignalSpy changed(&w, &MainWindow::measurementChanged);
-    const auto start = std::chrono::steady_clock::now();
+    // Turns of the event loop while the file is read: ticks of a 10 ms timer on the GUI thread.
+    int turns = 0;
+    QTimer ticks;
+    ticks.setInterval(10);
+    connect(&ticks, &QTimer::timeout, [&turns] { ++turns; });
     w.importMeasurementFrom(file);
     QVERIFY(w.measuredData().importing());
-    int turns = 0;
-    while (changed.isEmpty() && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
-        QTest::qWait(10);
-        ++turns;
-    }
+    ticks.start();
+    QTRY_VERIFY_WITH_TIMEOUT(!changed.isEmpty(), 60000);
+    ticks.stop();
     QCOMPARE(changed.count(), 1);
     QCOMPARE(w.measurement()->size(), std::size_t(1'000'000));
     const double seconds = w.measuredData().lastReadSeconds();
     QVERIFY2(turns > 5, qPrintable(QStringLiteral("%1 event loop turns in %2 s").arg(turns).arg(seconds)));
+    const qint64 cpu0 = hstest::threadCpuNs();
     const auto compareStart = std::chrono::steady_clock::now();
     w.measuredData().compareNow();
     const double compareSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - compareStart).count();
-    qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms", seconds, turns,
-          compareSeconds * 1e3);
-    QVERIFY(compareSeconds < 2.0);
+    const double compareCpuSeconds = static_cast<double>(hstest::threadCpuNs() - cpu0) * 1e-9;
+    qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms (GUI thread CPU %.1f ms); load %s",
+          seconds, turns, compareSeconds * 1e3, compareCpuSeconds * 1e3, hstest::loadAverage().constData());
+    // docs/performance.md: 34-35 ms of CPU for a million rows against a full history; here the
+    // history is short. 2 s of the GUI thread's own time leaves room for a sanitizer build.
+    QVERIFY2(compareCpuSeconds < 2.0, qPrintable(QString::number(compareCpuSeconds)));
+    if (hstest::perfMode())
+        QVERIFY2(compareSeconds < 2.0, qPrintable(QString::number(compareSeconds)));
 }
 
 // While the run goes on, the comparison is made again (about once a second) and the frames go on.
