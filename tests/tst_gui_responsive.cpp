@@ -7,8 +7,10 @@
 //   - a CSV export of 1,000,000 samples runs while the event loop goes on ticking, writes the
 //     complete file, and a cancel leaves no file, no temporary and the old target as it was;
 //   - the stiff case M = 0.01, K1 = 1000, K2 = 10, w = 100 keeps every GUI-thread stall short.
-// The time bounds are generous behaviour bounds for loaded machines, not benchmarks; the measured
-// figures are printed (qInfo) for docs/performance.md.
+// The bounds are on what a loaded machine does not inflate (timing_support.hpp): the GUI thread's
+// own CPU time between two ticks, and the time it spent blocked (off the CPU, not waiting for
+// one). The wall-time gaps are printed (qInfo) for docs/performance.md, and bounded only in the
+// perf mode (HS_PERF_FULL=1).
 #include "appsettings.hpp"
 #include "controls/controlbar.hpp"
 #include "csv.hpp"
@@ -18,7 +20,9 @@
 #include "plot/plotpanel.hpp"
 #include "sim/history.hpp"
 #include "sim/simcontroller.hpp"
+#include "timing_support.hpp"
 
+#include <QAbstractItemView>
 #include <QAction>
 #include <QApplication>
 #include <QDir>
@@ -36,7 +40,6 @@
 #include <QTimer>
 
 #include <sys/inotify.h>
-#include <time.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -46,29 +49,27 @@
 
 namespace {
 
-// A GUI-thread stall: the longest gap between the ticks of a 10 ms timer. The bound is on the
-// GUI thread's work between two ticks (its CPU time); the wall-time gap gets a looser bound, since
-// on a loaded machine (other builds on the same cores) the thread also waits for a core.
+using hstest::threadCpuNs;
+
+// A GUI-thread stall: the longest gap between the ticks of a 10 ms timer. CTest bounds the GUI
+// thread's work between two ticks (its CPU time) and the time it was blocked meanwhile (in a read,
+// on a lock: the gap less its CPU time and less its wait for a CPU); neither grows with the other
+// processes of a loaded machine, which only make the thread wait for a core. The wall-time gap,
+// which does, is bounded in the perf mode (HS_PERF_FULL=1).
 constexpr int stallBoundMs = 250;
+constexpr int blockedBoundMs = 1000;
 constexpr int wallStallBoundMs = 1000;
 
-// The GUI thread's own CPU time so far [ns] (user and system, e.g. page faults), which the other
-// processes of a loaded machine do not inflate.
-qint64 threadCpuNs()
-{
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<qint64>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 // Gaps between the ticks of a 10 ms timer on the GUI thread, from construction to stop(): in wall
-// time (what the user sees) and in the GUI thread's CPU time (the work done between two ticks).
+// time (what the user sees), in the GUI thread's CPU time (the work done between two ticks), and
+// blocked (wall less CPU less the wait for a CPU; the timer's own 10 ms included).
 class TickGaps : public QObject {
 public:
     TickGaps()
     {
         m_clock.start();
         m_lastCpu = threadCpuNs();
+        m_lastWait = hstest::threadRunQueueWaitNs();
         m_timer.setTimerType(Qt::PreciseTimer);
         m_timer.setInterval(10);
         connect(&m_timer, &QTimer::timeout, this, [this] { record(); });
@@ -79,8 +80,10 @@ public:
         m_timer.stop();
         record();
     }
-    double max() const { return m_gaps.empty() ? 0.0 : *std::max_element(m_gaps.begin(), m_gaps.end()); }
-    double maxCpu() const { return m_cpuGaps.empty() ? 0.0 : *std::max_element(m_cpuGaps.begin(), m_cpuGaps.end()); }
+    double max() const { return maxOf(m_gaps); }
+    double maxCpu() const { return maxOf(m_cpuGaps); }
+    // Negative when the kernel does not report the wait for a CPU.
+    double maxBlocked() const { return m_lastWait < 0 ? -1.0 : maxOf(m_blockedGaps); }
     double percentile(double q) const
     {
         std::vector<double> v = m_gaps;
@@ -89,22 +92,46 @@ public:
     }
 
 private:
+    static double maxOf(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
     void record()
     {
         const qint64 now = m_clock.nsecsElapsed();
         const qint64 cpu = threadCpuNs();
-        m_gaps.push_back(static_cast<double>(now - m_last) / 1e6);
-        m_cpuGaps.push_back(static_cast<double>(cpu - m_lastCpu) / 1e6);
+        const qint64 wait = hstest::threadRunQueueWaitNs();
+        const double gap = static_cast<double>(now - m_last) / 1e6;
+        const double cpuGap = static_cast<double>(cpu - m_lastCpu) / 1e6;
+        m_gaps.push_back(gap);
+        m_cpuGaps.push_back(cpuGap);
+        if (wait >= 0 && m_lastWait >= 0)
+            m_blockedGaps.push_back(gap - cpuGap - static_cast<double>(wait - m_lastWait) / 1e6);
         m_last = now;
         m_lastCpu = cpu;
+        m_lastWait = wait;
     }
 
     QElapsedTimer m_clock;
     qint64 m_last = 0;
     qint64 m_lastCpu = 0;
+    qint64 m_lastWait = 0;
     QTimer m_timer;
     std::vector<double> m_gaps;
     std::vector<double> m_cpuGaps;
+    std::vector<double> m_blockedGaps;
+};
+
+// Counts the paint events of the widgets it filters.
+class PaintCounter : public QObject {
+public:
+    explicit PaintCounter(int& paints) : m_paints(paints) {}
+    bool eventFilter(QObject* watched, QEvent* event) override
+    {
+        if (event->type() == QEvent::Paint)
+            ++m_paints;
+        return QObject::eventFilter(watched, event);
+    }
+
+private:
+    int& m_paints;
 };
 
 void runEventLoop(int ms)
@@ -133,11 +160,20 @@ int listFolderChild(const QString& folder, bool qtProvider)
     bool loaded = false;
     if (model)
         QObject::connect(model, &QFileSystemModel::directoryLoaded, [&loaded](const QString&) { loaded = true; });
-    QElapsedTimer waited;
-    waited.start();
-    while (!loaded && waited.elapsed() < 10000)
-        runEventLoop(20);
-    runEventLoop(1000); // icons and types are asked for as the view paints
+    static_cast<void>(QTest::qWaitFor([&loaded] { return loaded; }, 10000)); // reported below
+    // Icons and types are asked for as the view paints: wait for a paint of the listing after the
+    // folder is loaded. Then, about elapsed time: a second in which the view and Qt's file info
+    // thread may go on asking (whatever they open shows in the report; nothing to wait for when
+    // nothing is opened).
+    int paints = 0;
+    PaintCounter counter(paints);
+    for (QAbstractItemView* view : dialog.findChildren<QAbstractItemView*>())
+        if (view->isVisible()) {
+            view->viewport()->installEventFilter(&counter);
+            view->viewport()->update();
+        }
+    static_cast<void>(QTest::qWaitFor([&paints] { return paints > 0; }, 10000)); // reported below
+    runEventLoop(1000);
     gaps.stop();
     dialog.reject();
 
@@ -153,8 +189,8 @@ int listFolderChild(const QString& folder, bool qtProvider)
             }
     }
     opened.removeDuplicates();
-    std::printf("loaded=%d watching=%d gap=%.1f opened=%s\n", loaded ? 1 : 0, watching ? 1 : 0, gaps.max(),
-                qPrintable(opened.join(QLatin1Char(','))));
+    std::printf("loaded=%d watching=%d painted=%d gap=%.1f cpu=%.1f blocked=%.1f opened=%s\n", loaded ? 1 : 0, watching ? 1 : 0,
+                paints > 0 ? 1 : 0, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), qPrintable(opened.join(QLatin1Char(','))));
     return 0;
 }
 
@@ -162,9 +198,22 @@ struct ChildReport {
     bool finished = false;
     bool loaded = false;
     bool watching = false;
+    bool painted = false;
     double gapMs = 0;
+    double cpuMs = 0;
+    double blockedMs = 0; // negative: not known here
     QStringList opened;
 };
+
+// The child's GUI thread stalls, against the load-independent bounds (and the wall-time bound
+// in the perf mode).
+void checkStalls(const ChildReport& report)
+{
+    QVERIFY2(report.cpuMs < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(report.cpuMs)));
+    QVERIFY2(report.blockedMs < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(report.blockedMs)));
+    if (hstest::perfMode())
+        QVERIFY2(report.gapMs < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
+}
 
 ChildReport listFolderInChild(const QString& folder, bool qtProvider)
 {
@@ -188,8 +237,14 @@ ChildReport listFolderInChild(const QString& folder, bool qtProvider)
             report.loaded = value == QLatin1String("1");
         else if (key == QLatin1String("watching"))
             report.watching = value == QLatin1String("1");
+        else if (key == QLatin1String("painted"))
+            report.painted = value == QLatin1String("1");
         else if (key == QLatin1String("gap"))
             report.gapMs = value.toDouble();
+        else if (key == QLatin1String("cpu"))
+            report.cpuMs = value.toDouble();
+        else if (key == QLatin1String("blocked"))
+            report.blockedMs = value.toDouble();
         else if (key == QLatin1String("opened") && !value.isEmpty())
             report.opened = value.split(QLatin1Char(','));
     }
@@ -271,9 +326,11 @@ void TestGuiResponsive::dialogListsWithoutOpeningFiles()
     const ChildReport report = listFolderInChild(dir.path(), false);
     QVERIFY2(report.finished, "the dialog blocked the GUI thread for 30 s (child killed)");
     QVERIFY2(report.loaded, "the dialog never finished listing the folder");
+    QVERIFY2(report.painted, "the listing was never painted");
     QVERIFY2(report.opened.isEmpty(), qPrintable(QStringLiteral("listing opened %1").arg(report.opened.join(QStringLiteral(", ")))));
-    QVERIFY2(report.gapMs < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
-    qInfo("safe provider: longest tick gap %.1f ms, files opened: none", report.gapMs);
+    qInfo("safe provider: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), files opened: none; load %s", report.gapMs,
+          report.cpuMs, report.blockedMs, hstest::loadAverage().constData());
+    checkStalls(report);
 
     // The same listing with Qt's own provider opens files: the check above can see a regression.
     if (!report.watching)
@@ -292,7 +349,10 @@ void TestGuiResponsive::dialogListsProcWithoutBlocking()
     const ChildReport report = listFolderInChild(QStringLiteral("/proc"), false);
     QVERIFY2(report.finished, "listing /proc blocked the GUI thread for 30 s (child killed)");
     QVERIFY(report.loaded);
-    QVERIFY2(report.gapMs < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
+    QVERIFY(report.painted);
+    qInfo("/proc: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms); load %s", report.gapMs, report.cpuMs, report.blockedMs,
+          hstest::loadAverage().constData());
+    checkStalls(report);
 }
 
 void TestGuiResponsive::exportFolderRule()
@@ -378,11 +438,14 @@ void TestGuiResponsive::csvExportKeepsEventLoopRunning()
     gaps.stop();
     const auto result = finished.at(0).at(0).value<hsui::ExportResult>();
     QVERIFY2(result.ok, qPrintable(result.message));
-    qInfo("export of %zu samples: %.2f s, longest tick gap %.1f ms (CPU %.1f ms), p99 %.1f ms, %lld progress signals", count,
-          static_cast<double>(clock.elapsed()) / 1e3, gaps.max(), gaps.maxCpu(), gaps.percentile(0.99),
-          static_cast<long long>(progress.size()));
+    qInfo("export of %zu samples: %.2f s, longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, %lld progress "
+          "signals; load %s",
+          count, static_cast<double>(clock.elapsed()) / 1e3, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), gaps.percentile(0.99),
+          static_cast<long long>(progress.size()), hstest::loadAverage().constData());
     QVERIFY2(gaps.maxCpu() < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
-    QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms during the export").arg(gaps.max())));
+    QVERIFY2(gaps.maxBlocked() < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms during the export").arg(gaps.maxBlocked())));
+    if (hstest::perfMode())
+        QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms during the export").arg(gaps.max())));
     QVERIFY(progress.size() > 10);
     QCOMPARE(progress.last().at(0).toInt(), 1000);
 
@@ -435,8 +498,9 @@ void TestGuiResponsive::imageExportsAreQuick()
         clock.start();
         const hsui::ExportResult result = svg ? hsui::exportSvg(path, window.plotPanel()) : hsui::exportPng(path, window.plotPanel());
         const double cpuMs = static_cast<double>(threadCpuNs() - cpu) / 1e6;
-        qInfo("%s export of the plots: %.1f ms (GUI CPU %.1f ms), %lld bytes", svg ? "SVG" : "PNG",
-              static_cast<double>(clock.nsecsElapsed()) / 1e6, cpuMs, static_cast<long long>(QFileInfo(path).size()));
+        qInfo("%s export of the plots: %.1f ms (GUI CPU %.1f ms), %lld bytes; load %s", svg ? "SVG" : "PNG",
+              static_cast<double>(clock.nsecsElapsed()) / 1e6, cpuMs, static_cast<long long>(QFileInfo(path).size()),
+              hstest::loadAverage().constData());
         QVERIFY2(result.ok, qPrintable(result.message));
         QVERIFY2(cpuMs < stallBoundMs, qPrintable(QStringLiteral("the %1 export took %2 ms of the GUI thread").arg(svg ? "SVG" : "PNG").arg(cpuMs)));
     }
@@ -470,22 +534,24 @@ void TestGuiResponsive::stiffRunKeepsGuiResponsive()
     if (reset)
         controller.reset();
     window.controlBar().maxSpeedAction()->setChecked(maxSpeed);
-    runEventLoop(300);
+    // The model thread on the stiff parameters before the measurement starts.
+    QTRY_VERIFY(controller.modelStatus().parameterVersion == controller.parameterVersion() && controller.modelStatus().running);
 
     TickGaps gaps;
     const std::uint64_t before = controller.samplesReceived();
+    // About elapsed time: the stalls are measured over `seconds` of the stiff run.
     runEventLoop(seconds * 1000);
     gaps.stop();
     const std::uint64_t received = controller.samplesReceived() - before;
-    QFile loadavg(QStringLiteral("/proc/loadavg"));
-    const QByteArray load = loadavg.open(QIODevice::ReadOnly) ? loadavg.readLine().trimmed() : QByteArray("?");
-    qInfo("stiff case %s: longest GUI stall %.1f ms (CPU %.1f ms), p99 %.1f ms, median %.1f ms; %llu samples in %d s, "
+    qInfo("stiff case %s: longest GUI stall %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, median %.1f ms; %llu samples in %d s, "
           "t = %g; load %s",
-          QTest::currentDataTag(), gaps.max(), gaps.maxCpu(), gaps.percentile(0.99), gaps.percentile(0.5),
-          static_cast<unsigned long long>(received), seconds, controller.modelStatus().time, load.constData());
+          QTest::currentDataTag(), gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), gaps.percentile(0.99), gaps.percentile(0.5),
+          static_cast<unsigned long long>(received), seconds, controller.modelStatus().time, hstest::loadAverage().constData());
     QVERIFY2(received > 0, "the stiff run produced no samples");
     QVERIFY2(gaps.maxCpu() < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
-    QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(gaps.max())));
+    QVERIFY2(gaps.maxBlocked() < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(gaps.maxBlocked())));
+    if (hstest::perfMode())
+        QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(gaps.max())));
 }
 
 int main(int argc, char** argv)
