@@ -1,13 +1,16 @@
-// Measurements of the GUI (figures for docs/performance.md; the checks are only sanity
-// bounds, the targets are reported, not asserted):
+// Measurements of the GUI (figures for docs/performance.md; the targets are reported, not
+// asserted):
 //   - redraw rate of the four plots with a full, decimated time window while the model runs
 //     at full speed, and the cost of one refresh + repaint of all four plots;
 //   - latency from a slider move to the first repaint that shows samples of the new parameters.
 // HS_PERF_SECONDS lengthens the redraw measurement (default 4 s); HS_PERF_FULL=1 adds the long
-// window and the max-speed rows.
+// window and the max-speed rows, and the sanity bounds on wall time (more than 2 frames/s, a
+// median latency under 2 s). Under CTest the checks are load-independent: frames with new data
+// keep being painted, and every slider move reaches the screen.
 #include "controls/controlbar.hpp"
 #include "model_support.hpp"
 #include "gui_support.hpp"
+#include "timing_support.hpp"
 #include "mainwindow.hpp"
 #include "params/parameterpanel.hpp"
 #include "plot/plotpanel.hpp"
@@ -45,11 +48,7 @@ void runEventLoop(int ms)
 }
 
 // The machine's load while measuring (other builds on the same 2 cores skew every figure).
-QByteArray loadAverage()
-{
-    QFile f(QStringLiteral("/proc/loadavg"));
-    return f.open(QIODevice::ReadOnly) ? f.readLine().trimmed() : QByteArray("?");
-}
+using hstest::loadAverage;
 
 double percentile(std::vector<double> v, double q)
 {
@@ -75,7 +74,7 @@ void TestGuiPerf::redrawRate_data()
     QTest::newRow("window 100, 1x") << 100.0 << 1.0;
     QTest::newRow("window 5000 (32k samples per plot), 1x") << 5000.0 << 1.0;
     // The long rows only on request (HS_PERF_FULL=1): CTest, and the sanitizer build, skip them.
-    if (!qEnvironmentVariableIsSet("HS_PERF_FULL"))
+    if (!hstest::perfMode())
         return;
     QTest::newRow("window 50000 (320k samples per plot), 1x") << 50000.0 << 1.0;
     QTest::newRow("window 100, max speed") << 100.0 << 0.0;
@@ -98,7 +97,10 @@ void TestGuiPerf::redrawRate()
     if (speed > 0) {
         w.controlBar().setSpeed(speed);
         w.controlBar().maxSpeedAction()->setChecked(false);
+        QTRY_COMPARE(w.controller().modelStatus().targetSpeed, speed); // the model thread paces at it
     }
+    // About elapsed time: half a second at that speed before measuring (the backlog of the
+    // max-speed fill drained), a warm-up of the measurement, not a wait for a state.
     runEventLoop(500);
 
     // Frames actually painted per second while the model runs at full speed.
@@ -125,7 +127,11 @@ void TestGuiPerf::redrawRate()
     qInfo("PERF redraw %s: %.1f frames/s painted while the model produced %.0f samples/s; "
           "one refresh+repaint of 4 plots: median %.2f ms, 90%% %.2f ms (%d points in the velocity series); load %s",
           QTest::currentDataTag(), fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9), w.plotPanel().pointsInSeries(0), loadAverage().constData());
-    QVERIFY(fps > 2);
+    if (hstest::perfMode())
+        QVERIFY(fps > 2);
+    // Frames with new curve data go on being painted while the model runs (counted, not timed).
+    const quint64 paints1 = w.plotPanel().framesPainted();
+    QTRY_VERIFY_WITH_TIMEOUT(w.plotPanel().framesPainted() >= paints1 + 10, 60000);
 }
 
 void TestGuiPerf::sliderLatency_data()
@@ -150,27 +156,35 @@ void TestGuiPerf::sliderLatency()
     QTRY_VERIFY(w.controller().modelStatus().time > 20);
     QSlider* slider = w.parameterPanel().slider(specIndex("coulomb"));
 
-    // Move the slider, then wait for the first repaint after samples of the new set arrived.
+    // Move the slider, then wait for the first repaint after samples of the new set arrived. The
+    // waits spin the event loop themselves (a QTRY's sleeps would add to the latency measured);
+    // their 30 s limit only stops a move that never shows, which fails the test.
     std::vector<double> latencies;
     for (int trial = 0; trial < 20; ++trial) {
+        // About elapsed time: the moves are spaced 50 ms apart, as a hand would move the slider.
         runEventLoop(50);
         QElapsedTimer clock;
         clock.start();
         slider->setValue(trial % 2 ? 150 : 250);
         const std::uint64_t version = w.controller().parameterVersion();
         const double changedAt = w.controller().history().back().t;
-        while (!(w.controller().modelStatus().parameterVersion == version && w.controller().history().back().t > changedAt)
-               && clock.elapsed() < 5000)
+        const auto applied = [&] {
+            return w.controller().modelStatus().parameterVersion == version && w.controller().history().back().t > changedAt;
+        };
+        while (!applied() && clock.elapsed() < 30000)
             QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
         const quint64 paints = w.plotPanel().paintCount();
-        while (w.plotPanel().paintCount() == paints && clock.elapsed() < 5000)
+        while (w.plotPanel().paintCount() == paints && clock.elapsed() < 30000)
             QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+        QVERIFY2(applied() && w.plotPanel().paintCount() != paints,
+                 qPrintable(QStringLiteral("move %1 did not reach the screen in 30 s").arg(trial + 1)));
         latencies.push_back(static_cast<double>(clock.nsecsElapsed()) * 1e-6);
     }
     qInfo("PERF slider-to-curve %s: median %.1f ms, 90%% %.1f ms, max %.1f ms over %zu moves; load %s",
           QTest::currentDataTag(), percentile(latencies, 0.5), percentile(latencies, 0.9),
           percentile(latencies, 1.0), latencies.size(), loadAverage().constData());
-    QVERIFY(percentile(latencies, 0.5) < 2000);
+    if (hstest::perfMode())
+        QVERIFY(percentile(latencies, 0.5) < 2000);
 }
 
 QTEST_MAIN(TestGuiPerf)
