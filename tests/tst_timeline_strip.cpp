@@ -6,6 +6,7 @@
 // the plots' marks, thinned to one per kind and pixel column, still mark every column and kind
 // that has an event.
 #include "gui_support.hpp"
+#include "timing_support.hpp"
 #include "mainwindow.hpp"
 #include "sim/eventlog.hpp"
 #include "sim/simcontroller.hpp"
@@ -37,7 +38,7 @@ void runUntil(hsui::MainWindow& w, double t)
     w.controller().setRunning(true);
     QTRY_VERIFY_WITH_TIMEOUT(!w.controller().history().empty() && w.controller().history().back().t >= t, 60000);
     w.controller().setRunning(false);
-    QTest::qWait(150); // the model thread's last batch
+    QTRY_VERIFY(hstest::pausedAndDrained(w.controller())); // the model thread's last batch is in
 }
 
 } // namespace
@@ -215,8 +216,14 @@ void TestTimelineStrip::seekOnAFamilyPreset()
     QCOMPARE(runGui(QStringLiteral("5000"), past, err), 3);
     QVERIFY2(err.contains(QStringLiteral("the live run stops where the family ends, at t = 150")), qPrintable(err));
     QVERIFY(!QFile::exists(past));
-    // Refused when the run reaches the family's end, not after the minute a seek may wait.
-    QVERIFY2(clock.elapsed() < 40000, qPrintable(QStringLiteral("%1 ms").arg(clock.elapsed())));
+    // Refused when the run reaches the family's end, not after the minute a seek may wait: the
+    // message above is the one of that refusal (the wait's own ends "not reached within"). The
+    // wall time is printed, and bounded only in the perf mode (HS_PERF_FULL=1).
+    QVERIFY2(!err.contains(QStringLiteral("not reached within")), qPrintable(err));
+    qInfo("a seek past the family's end refused after %.1f s (the GUI's start, the family and the run included); load %s",
+          static_cast<double>(clock.elapsed()) / 1e3, hstest::loadAverage().constData());
+    if (hstest::perfMode())
+        QVERIFY2(clock.elapsed() < 40000, qPrintable(QStringLiteral("%1 ms").arg(clock.elapsed())));
 }
 
 void TestTimelineStrip::cleanupTestCase()
