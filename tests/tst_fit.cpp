@@ -3,10 +3,13 @@
 // the model with known values (tests/fit_case.hpp), noiseless and with 1 % noise, from a start 30 %
 // off; every refusal with its message; a cancel and a time limit that end the fit at once.
 #include "fit_case.hpp"
+#include "timing_support.hpp"
 
 #include <QTest>
 
+#include <chrono>
 #include <cmath>
+#include <optional>
 
 using namespace hs;
 
@@ -69,7 +72,7 @@ private slots:
     void recoversFiveParametersNoiseless();
     void recoversWithNoise_data();
     void recoversWithNoise();
-    void threeParametersInUnderTwentySeconds();
+    void threeParametersWithinHalfAPercent();
     void stictionNeverBelowCoulomb();
     void valueOnABoundIsReported();
     void cancelEndsTheFit();
@@ -230,12 +233,14 @@ void TestFit::recoversWithNoise()
     QVERIFY(r.cost > 0.5e-4 && r.cost < 2e-4);
 }
 
-void TestFit::threeParametersInUnderTwentySeconds()
+void TestFit::threeParametersWithinHalfAPercent()
 {
     const FitResult r = fitToMeasurement(problemFor({"coulomb", "stiction", "mass"}, 0));
     QVERIFY2(r.ok(), r.error.c_str());
-    // The target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s).
-    if (!kSanitized)
+    // The target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s): a wall
+    // time, printed, and asserted only in the perf mode (HS_PERF_FULL=1, timing_support.hpp).
+    qInfo("3-parameter fit: %d evaluations in %.1f s; load %s", r.evaluations, r.seconds, hstest::loadAverage().constData());
+    if (hstest::perfMode() && !kSanitized)
         QVERIFY2(r.seconds < 20, std::to_string(r.seconds).c_str());
     for (const char* key : {"coulomb", "stiction", "mass"})
         QVERIFY(relativeError(r, key) < 0.005);
@@ -292,11 +297,32 @@ void TestFit::timeLimitEndsTheFit()
 {
     FitProblem problem = problemFor(kFive, 0);
     problem.options.maxSeconds = 1;
-    const FitResult r = fitToMeasurement(problem);
+    // The search's evaluations that end after the limit, counted (a loaded machine stretches the
+    // second, not this count): those reported more than a second after the first one, which comes
+    // after the fit's start, so each of them ended past the deadline. At most the one under way
+    // then ends (the watchdog cuts a run short, and then none is reported); without the limit the
+    // search would go on to the end of its evaluation budget.
+    using Clock = std::chrono::steady_clock;
+    std::optional<Clock::time_point> first;
+    int late = 0;
+    const FitResult r = fitToMeasurement(problem, [&](int, double) {
+        const Clock::time_point now = Clock::now();
+        if (!first)
+            first = now;
+        else if (now - *first > std::chrono::seconds(1))
+            ++late;
+        return true;
+    });
     QVERIFY(r.ok());
     QVERIFY(!r.converged);
-    QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str()); // 1 s, then the Jacobian's 10 runs
     QVERIFY(hasWarning(r, "time limit"));
+    QVERIFY2(late <= 1, qPrintable(QStringLiteral("%1 evaluations ended after the limit").arg(late)));
+    // 1 s, then the best point's run and the Jacobian's 10 runs: the wall time is printed, and
+    // bounded in the perf mode (HS_PERF_FULL=1).
+    qInfo("fit with a 1 s limit: %d evaluations in %.2f s (%d after the limit); load %s", r.evaluations, r.seconds, late,
+          hstest::loadAverage().constData());
+    if (hstest::perfMode())
+        QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFit)
