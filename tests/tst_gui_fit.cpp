@@ -2,7 +2,8 @@
 // f_s = 0.24, not the current scenario's 0.18 / 0.18) is imported, the dialog fits coulomb and
 // stiction on its thread and finds the known values; the fitted run is drawn over the measured
 // points; Apply sets them as one undo step and restarts the run; Cancel ends a long fit with the
-// best point so far; without a measurement the dialog says what to do.
+// best point so far; without a measurement the dialog says what to do (these two on the dialog
+// alone, with a SimController: only Apply needs the main window's undo stack and run).
 #include "gui_support.hpp"
 #include "model_support.hpp"
 
@@ -12,6 +13,7 @@
 #include "study/fitdialog.hpp"
 
 #include <QLabel>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -91,18 +93,32 @@ void TestGuiFit::fitsKnownFrictionAndApplies()
     QCOMPARE(w.controller().parameters().coulomb, 0.18);
 }
 
+// The dialog alone, as the main window makes it (fitDialog()): the imported record, the
+// controller's scenario (the default preset), and an Apply that this test never reaches.
+struct StandaloneFit {
+    SimController controller;
+    std::shared_ptr<const hs::Measurement> record;
+    FitDialog dialog{[this] { return record; }, [this] { return controller.studyScenario(); },
+                     [](const hs::Parameters&, const QString&) { return false; }};
+    StandaloneFit() { controller.loadScenario(hstest::defaultPreset()); }
+};
+
 void TestGuiFit::cancelKeepsTheBestPoint()
 {
-    MainWindow w(hstest::testOptions(false));
-    w.measuredData().setMeasurement(knownRecord());
-    FitDialog& dialog = w.fitDialog();
+    StandaloneFit fit;
+    fit.record = knownRecord();
+    FitDialog& dialog = fit.dialog;
     dialog.refresh();
     dialog.setFitted("mass", true);
     dialog.setFitted("viscous", true);
     dialog.evaluationsBox()->setValue(50000);
     QSignalSpy finished(&dialog, &FitDialog::finished);
     dialog.run();
-    QTest::qWait(300);
+    // Cancelled once the search has a best point: evaluations counted in the progress bar (the
+    // dialog polls the fit's count every 100 ms).
+    const auto* progress = dialog.findChild<QProgressBar*>();
+    QVERIFY(progress);
+    QTRY_VERIFY_WITH_TIMEOUT(progress->value() > 0, 60000);
     dialog.cancel();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
     QVERIFY(dialog.result()->cancelled);
@@ -113,15 +129,15 @@ void TestGuiFit::cancelKeepsTheBestPoint()
 
 void TestGuiFit::withoutAMeasurement()
 {
-    MainWindow w(hstest::testOptions(false));
-    FitDialog& dialog = w.fitDialog();
+    StandaloneFit fit;
+    FitDialog& dialog = fit.dialog;
     dialog.refresh();
     QVERIFY(!dialog.runButton()->isEnabled());
     dialog.run();
     QVERIFY(!dialog.running());
     QVERIFY(dialog.messageLabel()->text().contains(QStringLiteral("import one first")));
     // A bound that is no number is named.
-    w.measuredData().setMeasurement(knownRecord());
+    fit.record = knownRecord();
     dialog.refresh();
     QString error;
     QVERIFY(dialog.problem(error));
