@@ -1,4 +1,6 @@
-// The friction views and the reference run, offscreen on the main window:
+// The friction views and the reference run, offscreen on the main window (or on the views alone
+// with a SimController where nothing else of the window takes part: the operating point, the
+// Stribeck and seal-friction presets):
 //   - the friction characteristic sits at +-f_c and +-f_s of the current parameters and moves with
 //     the sliders; the operating point and the phase point are the newest sample's; the driving-
 //     force view's threshold lines are +-f_s, and its margin text matches the newest stuck sample;
@@ -14,6 +16,7 @@
 #include "reference/referencerun.hpp"
 #include "plot/referenceoverlay.hpp"
 #include "sim/simcontroller.hpp"
+#include "units/displayunits.hpp"
 
 #include <QAction>
 #include <QDockWidget>
@@ -72,6 +75,21 @@ double fingerprint(const hsui::History& h)
     return sum;
 }
 
+// The views alone, as the main window makes them (on its controller and display units, at about
+// the size of their dock): they redraw from the controller's frames themselves. The default
+// preset, not running.
+struct StandaloneViews {
+    hsui::DisplayUnits units;
+    hsui::SimController controller;
+    hsui::FrictionViews views{controller, units};
+    StandaloneViews()
+    {
+        controller.loadScenario(hstest::defaultPreset());
+        views.resize(520, 760);
+        views.show();
+    }
+};
+
 } // namespace
 
 class TestGuiFriction : public QObject {
@@ -128,24 +146,25 @@ void TestGuiFriction::characteristicFollowsParameters()
 
 void TestGuiFriction::operatingPointIsNewestSample()
 {
-    MainWindow w(hstest::testOptions());
-    w.show();
-    const hsui::FrictionViews& views = w.frictionViews();
-    const hsui::History& history = w.controller().history();
+    StandaloneViews standalone;
+    const hsui::FrictionViews& views = standalone.views;
+    hsui::SimController& controller = standalone.controller;
+    const hsui::History& history = controller.history();
     auto onNewest = [&] {
         if (history.empty())
             return false;
         const hs::Sample& s = history.back();
         return views.operatingPoint() == QPointF(s.v, s.friction) && views.phasePoint() == QPointF(s.y, s.v);
     };
-    QTRY_VERIFY(w.controller().samplesReceived() > 50);
+    controller.setRunning(true);
+    QTRY_VERIFY(controller.samplesReceived() > 50);
     QTRY_VERIFY(onNewest());
     // Paused: the point stays on the last sample; one step moves it to the new one.
-    w.controller().setRunning(false);
+    controller.setRunning(false);
+    QTRY_VERIFY(hstest::pausedAndDrained(controller));
     QTRY_VERIFY(onNewest());
     const double before = history.back().t;
-    QSignalSpy frames(&w.controller(), &hsui::SimController::frameReady);
-    w.controller().step();
+    controller.step();
     QTRY_VERIFY(history.back().t > before);
     QTRY_VERIFY(onNewest());
 }
@@ -196,13 +215,20 @@ void TestGuiFriction::thresholdLinesDrawnAtTheirValues()
 // f_s + c (p1 + p2) at the newest sample's pressures, painted where the axis maps them.
 void TestGuiFriction::stribeckDipAndSealThreshold()
 {
-    MainWindow w(hstest::testOptions());
-    w.resize(1500, 900);
-    w.show();
-    const hsui::FrictionViews& views = w.frictionViews();
-    QVERIFY(w.loadPreset(QStringLiteral("stribeck")));
-    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300, 20000);
-    const hs::Parameters& p = w.controller().parameters();
+    StandaloneViews standalone;
+    const hsui::FrictionViews& views = standalone.views;
+    hsui::SimController& controller = standalone.controller;
+    const auto load = [&controller](const char* name) {
+        const hs::ScenarioResult r = hs::loadPreset(HS_PRESET_DIR, name);
+        if (!r.error.empty())
+            return false;
+        controller.loadScenario(r.scenario);
+        return true;
+    };
+    QVERIFY(load("stribeck"));
+    controller.setRunning(true);
+    QTRY_VERIFY_WITH_TIMEOUT(controller.history().size() > 300, 20000);
+    const hs::Parameters& p = controller.parameters();
     QCOMPARE(p.friction_model, hs::FrictionModel::Stribeck);
     QTRY_VERIFY(views.characteristicLine(2).size() > 10);
     const QList<QPointF> forward = views.characteristicLine(2);
@@ -211,12 +237,13 @@ void TestGuiFriction::stribeckDipAndSealThreshold()
     QTRY_VERIFY(thresholdsAre(views, p.stiction));
     hstest::checkThresholdRows(views, p.stiction, QStringLiteral("stribeck"));
 
-    QVERIFY(w.loadPreset(QStringLiteral("seal-friction")));
-    QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 300 && w.controller().history().back().t > 20, 20000);
-    w.controller().setRunning(false);
-    QTest::qWait(200);
-    const hs::Sample& now = w.controller().history().back();
-    const double fs = w.controller().parameters().stiction + w.controller().parameters().seal_friction * (now.p1 + now.p2);
+    QVERIFY(load("seal-friction"));
+    QTRY_VERIFY_WITH_TIMEOUT(!controller.history().empty() && controller.history().back().t > 20, 20000);
+    controller.setRunning(false);
+    // The threshold of the last sample of the paused run: wait until it is in.
+    QTRY_VERIFY(hstest::pausedAndDrained(controller));
+    const hs::Sample& now = controller.history().back();
+    const double fs = controller.parameters().stiction + controller.parameters().seal_friction * (now.p1 + now.p2);
     QTRY_VERIFY(thresholdsAre(views, fs));
     hstest::checkThresholdRows(views, fs, QStringLiteral("seal-friction"));
 }
