@@ -6,7 +6,8 @@
 // The family view reads like `hydroservo-cli figures`: the same window (the last periods), a stuck
 // lane per member, members in colours the live run never takes, the panel's symbols in the legends,
 // which follow the unit switch; Export figure draws that window; a custom sweep replaces the
-// preset's text with its own, and the buttons stay in sight at 1280 x 720.
+// preset's text with its own, and the buttons stay in sight at 1280 x 720. The sweep dialog's
+// refusals and the frequency window are tested on their own, with a SimController.
 #include "plot/familyoverlay.hpp"
 #include "plot/frequencychart.hpp"
 #include "study/frequencywindow.hpp"
@@ -40,8 +41,6 @@
 #include <QSignalSpy>
 #include <QTest>
 
-#include <QElapsedTimer>
-
 #include <cmath>
 #include <numbers>
 
@@ -61,23 +60,37 @@ bool sameSamples(std::span<const hs::Sample> a, std::span<const hs::Sample> b)
     return true;
 }
 
-// fig07 loaded, its family computed and drawn.
-bool showFig07(MainWindow& w)
-{
-    if (!w.loadPreset(QStringLiteral("fig07")))
-        return false;
-    QElapsedTimer timer;
-    timer.start();
-    while (w.familyOverlay().curveCount() != 4 && timer.elapsed() < 60000)
-        QTest::qWait(20);
-    QTest::qWait(50);
-    return w.familyOverlay().curveCount() == 4;
-}
-
 bool near(double a, double b)
 {
     return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
 }
+
+// fig07 loaded, its family computed and drawn, the plots on the window it asks for, and the live
+// run rewound under it (its first sample in).
+bool showFig07(MainWindow& w)
+{
+    if (!w.loadPreset(QStringLiteral("fig07")))
+        return false;
+    return QTest::qWaitFor(
+        [&w] {
+            const hsui::TimeWindow shown = w.plotPanel().shownWindow();
+            return w.familyOverlay().curveCount() == 4 && near(shown.t1, w.familyOverlay().duration()) &&
+                   near(shown.length(), w.studyPanel().familyWindowLength()) && !w.controller().history().empty();
+        },
+        60000);
+}
+
+// The sweep dialog alone, on a controller with the default preset (as the main window's
+// sweepDialog() makes it): for what concerns the dialog only.
+struct StandaloneSweep {
+    hsui::SimController controller;
+    hsui::SweepDialog dialog;
+    StandaloneSweep()
+    {
+        controller.loadScenario(hstest::defaultPreset());
+        dialog.setBaseScenario(controller.studyScenario());
+    }
+};
 
 } // namespace
 
@@ -103,6 +116,8 @@ void TestGuiStudy::sweepFromDialogEqualsSingleRuns()
     MainWindow w(hstest::testOptions(false));
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // The study windows start from the controller's scenario and parameters.
+    QVERIFY(w.frequencyWindow().baseParameters() == w.controller().parameters());
     hsui::SweepDialog& dialog = w.sweepDialog();
     QSignalSpy ready(&dialog, &hsui::SweepDialog::familyReady);
     QVERIFY(dialog.setParameter(QStringLiteral("mass")));
@@ -179,8 +194,8 @@ void TestGuiStudy::badValueIsRefused()
     QFETCH(QString, key);
     QFETCH(QString, values);
     QFETCH(QString, mentions);
-    MainWindow w(hstest::testOptions(false));
-    hsui::SweepDialog& dialog = w.sweepDialog();
+    StandaloneSweep sweep;
+    hsui::SweepDialog& dialog = sweep.dialog;
     QVERIFY(dialog.setParameter(key));
     dialog.setValuesText(values);
     const QString error = dialog.start();
@@ -239,9 +254,13 @@ void TestGuiStudy::clearFamilyRemovesTheCurves()
 
 void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
 {
-    MainWindow w(hstest::testOptions(false));
-    hsui::FrequencyWindow& fw = w.frequencyWindow();
-    const hs::Parameters base = w.controller().parameters();
+    // The window alone, with the parameters of a controller on the default preset (the main
+    // window hands it its controller's: checked in sweepFromDialogEqualsSingleRuns).
+    hsui::SimController controller;
+    controller.loadScenario(hstest::defaultPreset());
+    hsui::FrequencyWindow fw;
+    fw.setBaseParameters(controller.parameters());
+    const hs::Parameters base = controller.parameters();
     QVERIFY(fw.baseParameters() == base);
     fw.setSweep(0.3, 1.2, 3, true);
     QSignalSpy done(&fw, &hsui::FrequencyWindow::done);
@@ -411,7 +430,8 @@ void TestGuiStudy::exportedFigureShowsTheWindow()
     QVERIFY(showFig07(w));
     for (bool whole : {false, true}) {
         w.studyPanel().wholeRunBox()->setChecked(whole);
-        QTest::qWait(50);
+        // The plots on the window the family now asks for (the whole run, or the CLI figure's).
+        QTRY_VERIFY(near(w.plotPanel().shownWindow().length(), w.studyPanel().familyWindowLength()));
         const hsui::TimeWindow shown = w.plotPanel().shownWindow();
         std::vector<hs::Sample> live;
         const hsui::Figure figure = w.studyPanel().figureOnShow(live);
@@ -458,18 +478,25 @@ void TestGuiStudy::customSweepDescribesItself()
     QVERIFY2(text.contains(baseName), qPrintable(text));
     QVERIFY(w.studyPanel().descriptionLabel()->text() == text);
 
-    // The buttons: visible, inside the dock and inside the window.
-    QTest::qWait(50);
+    // The buttons: visible, inside the dock and inside the window, once the layouts have taken
+    // the new text (a layout request is handled in a later pass of the event loop).
     const auto* dock = qobject_cast<QDockWidget*>(w.studyPanel().parentWidget());
     QVERIFY(dock);
-    const QRect dockArea(dock->mapTo(&w, QPoint(0, 0)), dock->size());
-    QVERIFY(w.rect().contains(dockArea));
-    for (QPushButton* button : w.studyPanel().buttonBar()->findChildren<QPushButton*>()) {
-        if (!button->isVisible())
-            continue;
-        const QRect r(button->mapTo(&w, QPoint(0, 0)), button->size());
-        QVERIFY2(dockArea.contains(r), qPrintable(button->text()));
-    }
+    const auto outside = [&w, dock]() -> QString {
+        const QRect dockArea(dock->mapTo(&w, QPoint(0, 0)), dock->size());
+        if (!w.rect().contains(dockArea))
+            return QStringLiteral("the dock leaves the window");
+        for (QPushButton* button : w.studyPanel().buttonBar()->findChildren<QPushButton*>()) {
+            if (!button->isVisible())
+                continue;
+            const QRect r(button->mapTo(&w, QPoint(0, 0)), button->size());
+            if (!dockArea.contains(r))
+                return button->text();
+        }
+        return {};
+    };
+    QString problem;
+    QTRY_VERIFY2((problem = outside()).isEmpty(), qPrintable(problem));
     // A preset again: its own text.
     QVERIFY(w.loadPreset(QStringLiteral("fig09")));
     QVERIFY(w.studyPanel().description().startsWith(QStringLiteral("Slow sine input")));
