@@ -3,7 +3,8 @@
 // --seek / --seek-event parsing, and in the main window: a seek to an event lands on the exact
 // time and state of the event as an independent Simulator run records it, dragging the timeline
 // pauses and moves the cursor, the plots follow it, event steps go in order and stop at the ends,
-// replay runs both ways, and a reset clears the events and the marks.
+// replay runs both ways, and a reset clears the events and the marks. (The seek to a time and
+// the replay need no window: they are tested on the time cursor alone, with a SimController.)
 #include "controls/controlbar.hpp"
 #include "friction/frictionviews.hpp"
 #include "io/slideexport.hpp"
@@ -70,15 +71,29 @@ std::vector<hs::Event> referenceEvents(double tEnd)
     return sim.events();
 }
 
-// A main window paused, with the default preset run at max speed until `t` is recorded.
+// A controller paused, with the default preset run at max speed until `t` is recorded and the
+// model thread's last batch in the history.
+void runUntil(hsui::SimController& c, double t)
+{
+    c.setMaxSpeed(true);
+    c.setRunning(true);
+    QTRY_VERIFY_WITH_TIMEOUT(!c.history().empty() && c.history().back().t >= t, 60000);
+    c.setRunning(false);
+    QTRY_VERIFY(hstest::pausedAndDrained(c));
+}
+
 void runUntil(hsui::MainWindow& w, double t)
 {
-    w.controller().setMaxSpeed(true);
-    w.controller().setRunning(true);
-    QTRY_VERIFY_WITH_TIMEOUT(!w.controller().history().empty() && w.controller().history().back().t >= t, 60000);
-    w.controller().setRunning(false);
-    QTest::qWait(100); // the model thread's last batch
+    runUntil(w.controller(), t);
 }
+
+// The time cursor alone, on a controller with the default preset (as the main window makes it):
+// for what the cursor does by itself (seeks, replay), without the views that follow it.
+struct StandaloneCursor {
+    hsui::SimController controller;
+    hsui::TimeCursor cursor{controller};
+    StandaloneCursor() { controller.loadScenario(defaultScenario()); }
+};
 
 } // namespace
 
@@ -384,20 +399,20 @@ void TestTimeline::seekEventIsExact()
 
 void TestTimeline::seekTimePauses()
 {
-    hsui::MainWindow w(hstest::testOptions(false));
-    w.show();
-    hsui::TimeCursor& cursor = w.timeCursor();
+    StandaloneCursor standalone;
+    hsui::SimController& controller = standalone.controller;
+    hsui::TimeCursor& cursor = standalone.cursor;
     cursor.seekWhenReached(300.0);
-    w.controller().setMaxSpeed(true);
-    w.controller().setRunning(true);
+    controller.setMaxSpeed(true);
+    controller.setRunning(true);
     QTRY_VERIFY_WITH_TIMEOUT(!cursor.seekPending(), 60000);
-    QVERIFY(!w.controller().isRunning());
+    QVERIFY(!controller.isRunning());
     QCOMPARE(cursor.time(), 300.0);
     // Not on an event: the nearest sample.
-    const hsui::History& history = w.controller().history();
+    const hsui::History& history = controller.history();
     QVERIFY(!cursor.eventIndex());
     QCOMPARE(cursor.sample()->t, history.at(history.nearest(300.0)).t);
-    QVERIFY(std::abs(cursor.sample()->t - 300.0) <= 0.5 * w.controller().modelStatus().outputStep + 1e-12);
+    QVERIFY(std::abs(cursor.sample()->t - 300.0) <= 0.5 * controller.modelStatus().outputStep + 1e-12);
 }
 
 void TestTimeline::dragPausesAndMoves()
@@ -451,7 +466,7 @@ void TestTimeline::plotsFollowCursor()
     // Live: the window ends at the newest sample again.
     w.timeCursor().goLive();
     w.controller().setRunning(false);
-    QTest::qWait(100);
+    QTRY_VERIFY(hstest::pausedAndDrained(w.controller()));
     QTRY_VERIFY(w.plotPanel().shownWindow().t1 >= w.controller().history().back().t - length / 100);
 }
 
@@ -509,28 +524,33 @@ void TestTimeline::stepOrderAndEnds()
 
 void TestTimeline::replayDirection()
 {
-    hsui::MainWindow w(hstest::testOptions(false));
-    w.show();
-    runUntil(w, 2000.0);
-    hsui::TimeCursor& cursor = w.timeCursor();
+    StandaloneCursor standalone;
+    hsui::SimController& controller = standalone.controller;
+    hsui::TimeCursor& cursor = standalone.cursor;
+    runUntil(controller, 2000.0);
     // 0.1x real time: 86 T_c per wall second (1x is one second of T_c = 1.16 ms units).
-    w.controller().setSpeed(0.1);
+    controller.setSpeed(0.1);
     cursor.seek(1000.0);
     cursor.replay(+1);
     QTRY_VERIFY_WITH_TIMEOUT(cursor.time() > 1010.0, 5000);
-    QVERIFY(!w.controller().isRunning());
+    QVERIFY(!controller.isRunning());
     cursor.replay(-1);
     const double turned = cursor.time();
     QTRY_VERIFY_WITH_TIMEOUT(cursor.time() < turned - 10.0, 5000);
     cursor.replay(0);
     const double stopped = cursor.time();
-    QTest::qWait(100);
+    QCOMPARE(cursor.replayDirection(), 0);
+    QVERIFY(!cursor.replayBackAction()->isChecked() && !cursor.replayForwardAction()->isChecked());
+    // About elapsed time: the cursor stays where it stopped. Counted in turns of the event loop,
+    // not in wall time: six ticks of a timer with the replay's own 16 ms interval, in which a
+    // replay that went on would have moved the cursor six times.
+    QVERIFY(hstest::waitTimerTicks(16, 6));
     QCOMPARE(cursor.time(), stopped);
     // Backwards it stops by itself at the oldest sample.
-    w.controller().setSpeed(10.0);
+    controller.setSpeed(10.0);
     cursor.replay(-1);
     QTRY_COMPARE_WITH_TIMEOUT(cursor.replayDirection(), 0, 10000);
-    QCOMPARE(cursor.time(), w.controller().history().at(0).t);
+    QCOMPARE(cursor.time(), controller.history().at(0).t);
 }
 
 void TestTimeline::marksAndReset()
@@ -604,7 +624,7 @@ void TestTimeline::scrubFullHistory()
     w.controller().setRunning(true);
     QTRY_VERIFY_WITH_TIMEOUT(history.size() == history.capacity() && history.dropped() > 0, 180000);
     w.controller().setRunning(false);
-    QTest::qWait(200);
+    QTRY_VERIFY(hstest::pausedAndDrained(w.controller()));
     const hsui::TimelineWidget& timeline = w.timeline();
     const QRect strip = timeline.stripRect();
     std::vector<double> ms;
