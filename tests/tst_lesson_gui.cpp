@@ -51,12 +51,29 @@ hs::Lesson readLesson()
 // Wait for the step on show to finish its run (and its verification).
 bool waitDone(const hsui::LessonSession& session)
 {
-    QElapsedTimer waited;
-    waited.start();
-    while (session.state() == hsui::LessonSession::State::Running && waited.elapsed() < 90000)
-        QTest::qWait(20);
-    return session.state() == hsui::LessonSession::State::Done;
+    const bool ended = QTest::qWaitFor([&session] { return session.state() != hsui::LessonSession::State::Running; }, 90000);
+    return ended && session.state() == hsui::LessonSession::State::Done;
 }
+
+// The session alone, as the main window's LessonUi makes it: on a controller (the default preset)
+// and a time cursor, with a host that loads a step's scenario into the controller, paused, and
+// holds the max-speed switch (the control bar's action in the window).
+struct StandaloneSession {
+    hsui::SimController controller;
+    hsui::TimeCursor cursor{controller};
+    bool maxSpeed = false;
+    hsui::LessonSession session{controller, cursor,
+                                hsui::LessonHost{[this](const hs::Scenario& s) {
+                                                     controller.loadScenario(s);
+                                                     controller.setRunning(false);
+                                                 },
+                                                 [this](bool on) {
+                                                     maxSpeed = on;
+                                                     controller.setMaxSpeed(on);
+                                                 }},
+                                presetDir};
+    StandaloneSession() { controller.loadScenario(hstest::defaultPreset()); }
+};
 
 } // namespace
 
@@ -213,10 +230,10 @@ void TestLessonGui::walkLesson()
 void TestLessonGui::stepWithoutItsPreviousRun()
 {
     // Step 2 run first: its "previous" check is measured against step 1 verified on the side.
-    hsui::MainWindow w(hstest::testOptions(false));
-    hsui::LessonSession& session = w.lessons().session();
+    StandaloneSession standalone;
+    hsui::LessonSession& session = standalone.session;
     const hs::Lesson lesson = readLesson();
-    QCOMPARE(w.lessons().open(lessonFile), QString());
+    QCOMPARE(session.openFile(lessonFile.toStdString()), QString());
     session.goTo(1);
     session.run();
     QVERIFY(waitDone(session));
@@ -229,37 +246,42 @@ void TestLessonGui::stepWithoutItsPreviousRun()
 
 void TestLessonGui::leavingCancels()
 {
-    hsui::MainWindow w(hstest::testOptions(false));
-    hsui::LessonSession& session = w.lessons().session();
-    QCOMPARE(w.lessons().open(lessonFile), QString());
+    StandaloneSession standalone;
+    hsui::LessonSession& session = standalone.session;
+    hsui::SimController& controller = standalone.controller;
+    QCOMPARE(session.openFile(lessonFile.toStdString()), QString());
     session.run();
     QCOMPARE(session.state(), hsui::LessonSession::State::Running);
+    QVERIFY(standalone.maxSpeed);
     session.next();
     QCOMPARE(session.stepIndex(), std::size_t{1});
     QCOMPARE(session.state(), hsui::LessonSession::State::NotRun);
-    QVERIFY(!w.timeCursor().seekPending());
-    QVERIFY(!w.controlBar().maxSpeedAction()->isChecked());
-    QVERIFY(!w.controller().isRunning());
-    // A result of the cancelled run arriving late is dropped.
-    QTest::qWait(500);
+    QVERIFY(!standalone.cursor.seekPending());
+    QVERIFY(!standalone.maxSpeed);
+    QVERIFY(!controller.isRunning());
+    // A result of the cancelled run arriving late is dropped. Leaving joined the verification's
+    // thread, whose last act is to post its result: deliver every posted event, that result
+    // among them (the GUI's run, paused, has nothing more to report to the session).
+    QCoreApplication::sendPostedEvents();
     QVERIFY(!session.hasRun(0));
     QCOMPARE(session.state(), hsui::LessonSession::State::NotRun);
     // A reset during the run ends the step: it failed, saying why, and nothing waits on.
     session.run();
-    w.controller().reset();
+    controller.reset();
     QCOMPARE(session.state(), hsui::LessonSession::State::Failed);
     QVERIFY(session.failure().contains(QStringLiteral("reset")));
-    QVERIFY(!w.timeCursor().seekPending());
-    QVERIFY(!w.controlBar().maxSpeedAction()->isChecked());
-    QTest::qWait(300);
+    QVERIFY(!standalone.cursor.seekPending());
+    QVERIFY(!standalone.maxSpeed);
+    // The failure joined the verification's thread too: its posted result, delivered, changes nothing.
+    QCoreApplication::sendPostedEvents();
     QCOMPARE(session.state(), hsui::LessonSession::State::Failed);
     QVERIFY(!session.hasRun(1));
     // Closing while running leaves nothing running either.
     session.run();
     session.close();
     QVERIFY(!session.isOpen());
-    QVERIFY(!w.timeCursor().seekPending());
-    QVERIFY(!w.controller().isRunning());
+    QVERIFY(!standalone.cursor.seekPending());
+    QVERIFY(!controller.isRunning());
 }
 
 void TestLessonGui::malformedLessonChangesNothing()
