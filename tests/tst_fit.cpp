@@ -4,10 +4,13 @@
 // off; every refusal with its message; a cancel and a time limit that end the fit at once, the
 // time limit holding for every stage (no run starts after it, a run going on is stopped).
 #include "fit_case.hpp"
+#include "timing_support.hpp"
 
 #include <QTest>
 
+#include <chrono>
 #include <cmath>
+#include <optional>
 
 using namespace hs;
 
@@ -70,7 +73,7 @@ private slots:
     void recoversFiveParametersNoiseless();
     void recoversWithNoise_data();
     void recoversWithNoise();
-    void threeParametersInUnderTwentySeconds();
+    void threeParametersWithinHalfAPercent();
     void stictionNeverBelowCoulomb();
     void valueOnABoundIsReported();
     void cancelEndsTheFit();
@@ -233,12 +236,14 @@ void TestFit::recoversWithNoise()
     QVERIFY(r.cost > 0.5e-4 && r.cost < 2e-4);
 }
 
-void TestFit::threeParametersInUnderTwentySeconds()
+void TestFit::threeParametersWithinHalfAPercent()
 {
     const FitResult r = fitToMeasurement(problemFor({"coulomb", "stiction", "mass"}, 0));
     QVERIFY2(r.ok(), r.error.c_str());
-    // The issue's target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s).
-    if (!kSanitized)
+    // The issue's target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s): a wall
+    // time, printed, and asserted only in the perf mode (HS_PERF_FULL=1, timing_support.hpp).
+    qInfo("3-parameter fit: %d evaluations in %.1f s; load %s", r.evaluations, r.seconds, hstest::loadAverage().constData());
+    if (hstest::perfMode() && !kSanitized)
         QVERIFY2(r.seconds < 20, std::to_string(r.seconds).c_str());
     for (const char* key : {"coulomb", "stiction", "mass"})
         QVERIFY(relativeError(r, key) < 0.005);
@@ -295,11 +300,32 @@ void TestFit::timeLimitEndsTheFit()
 {
     FitProblem problem = problemFor(kFive, 0);
     problem.options.maxSeconds = 1;
-    const FitResult r = fitToMeasurement(problem);
+    // The search's evaluations that end after the limit, counted (a loaded machine stretches the
+    // second, not this count): those reported more than a second after the first one, which comes
+    // after the fit's start, so each of them ended past the deadline. At most the one under way
+    // then ends (the watchdog cuts a run short, and then none is reported); without the limit the
+    // search would go on to the end of its evaluation budget.
+    using Clock = std::chrono::steady_clock;
+    std::optional<Clock::time_point> first;
+    int late = 0;
+    const FitResult r = fitToMeasurement(problem, [&](int, double) {
+        const Clock::time_point now = Clock::now();
+        if (!first)
+            first = now;
+        else if (now - *first > std::chrono::seconds(1))
+            ++late;
+        return true;
+    });
     QVERIFY(r.ok());
     QVERIFY(!r.converged);
-    QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str()); // 1 s: every stage stops there
     QVERIFY(hasWarning(r, "time limit"));
+    QVERIFY2(late <= 1, qPrintable(QStringLiteral("%1 evaluations ended after the limit").arg(late)));
+    // 1 s: every stage stops there (timeLimitStopsEveryStage); the wall time is printed, and
+    // bounded in the perf mode (HS_PERF_FULL=1).
+    qInfo("fit with a 1 s limit: %d evaluations in %.2f s (%d after the limit); load %s", r.evaluations, r.seconds, late,
+          hstest::loadAverage().constData());
+    if (hstest::perfMode())
+        QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str());
 }
 
 // The time limit holds for the whole fit (issue 27): cut in the search, nothing runs after it (the
@@ -326,8 +352,8 @@ void TestFit::timeLimitStopsEveryStage()
     QVERIFY(r.cost <= r.initialCost);
 }
 
-// One run far longer than the limit (a stiff LuGre start: about 13,000 steps per time unit over the
-// record's 157) is stopped in progress at the deadline, between its steps: the fit ends without an
+// One run far longer than the limit (a stiff LuGre start at rtol 1e-12: about 1,500 steps per time
+// unit over the record's 157, 0.3 s and more, against a limit of 0.05 s) is stopped in progress at the deadline, between its steps: the fit ends without an
 // evaluation and says why, instead of finishing that run (and the Jacobian's) first.
 void TestFit::timeLimitStopsARunInProgress()
 {
@@ -337,7 +363,7 @@ void TestFit::timeLimitStopsARunInProgress()
     p.lugre_stiffness = 1e4;
     p.rtol = 1e-12;
     p.atol = 1e-14;
-    problem.options.maxSeconds = 0.2;
+    problem.options.maxSeconds = 0.05;
     const FitResult r = fitToMeasurement(problem);
     QVERIFY2(r.ok(), r.error.c_str());
     QVERIFY(r.timedOut);
@@ -345,7 +371,7 @@ void TestFit::timeLimitStopsARunInProgress()
     QCOMPARE(r.runsStartedLate, 0);
     QVERIFY(r.run.empty());
     QVERIFY(hasWarning(r, "ran out during the first run"));
-    QVERIFY2(r.message.find("stopped at the time limit of 0.2 s") != std::string::npos, r.message.c_str());
+    QVERIFY2(r.message.find("stopped at the time limit of 0.05 s") != std::string::npos, r.message.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFit)
