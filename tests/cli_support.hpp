@@ -9,6 +9,19 @@
 
 namespace hstest {
 
+// The signals process `pid` has a handler for (SigCgt in /proc/PID/status, bit n - 1 for signal
+// n), or 0 when that cannot be read: a test signals a child once its handlers are in place.
+inline quint64 caughtSignals(qint64 pid)
+{
+    QFile status(QStringLiteral("/proc/%1/status").arg(pid));
+    if (!status.open(QIODevice::ReadOnly))
+        return 0;
+    for (QByteArray line = status.readLine(); !line.isEmpty(); line = status.readLine())
+        if (line.startsWith("SigCgt:"))
+            return line.mid(7).trimmed().toULongLong(nullptr, 16);
+    return 0;
+}
+
 struct CliRun {
     int exitCode = -1; // -1: did not finish normally
     QByteArray out, err;

@@ -25,23 +25,11 @@
 
 namespace {
 
+using hstest::caughtSignals;
 using hstest::readAll;
 using hstest::runCli;
 using hstest::writeAll;
 using Run = hstest::CliRun;
-
-// The signals process `pid` has a handler for (SigCgt in /proc/PID/status, bit n - 1 for signal
-// n), or 0 when that cannot be read.
-quint64 caughtSignals(qint64 pid)
-{
-    QFile status(QStringLiteral("/proc/%1/status").arg(pid));
-    if (!status.open(QIODevice::ReadOnly))
-        return 0;
-    for (QByteArray line = status.readLine(); !line.isEmpty(); line = status.readLine())
-        if (line.startsWith("SigCgt:"))
-            return line.mid(7).trimmed().toULongLong(nullptr, 16);
-    return 0;
-}
 
 // The CPU time process `pid` has used so far [s] (utime + stime in /proc/PID/stat), or 0.
 double cpuSeconds(qint64 pid)

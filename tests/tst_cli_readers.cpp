@@ -233,7 +233,11 @@ void TestCliReaders::interruptDuringARead()
                 ::close(fd);
         }
     } cleanup{stop, writer, fd};
-    QTest::qWait(1500);
+    // Signalled once its SIGINT and SIGTERM handlers are in place (the reader's interrupt scope),
+    // not after a fixed time: it is then in the open or the read of the FIFO, which nothing ends.
+    const quint64 both = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
+    const qint64 pid = process.processId();
+    QTRY_VERIFY_WITH_TIMEOUT(process.state() != QProcess::Running || (hstest::caughtSignals(pid) & both) == both, 20000);
     QVERIFY2(process.state() == QProcess::Running, process.readAllStandardError().constData());
     ::kill(static_cast<pid_t>(process.processId()), signo);
     QVERIFY(process.waitForFinished(20000));

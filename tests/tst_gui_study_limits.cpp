@@ -111,7 +111,9 @@ void TestGuiStudyLimits::dialogRefusesTheIssuesSweeps()
         QVERIFY2(message.contains(part), qPrintable(message));
     QCOMPARE(dialog.message(), message);
     QVERIFY(!dialog.runner().busy());
-    QTest::qWait(50);
+    // Nothing was started, so no thread can post a result: what is queued is delivered now.
+    QCoreApplication::sendPostedEvents();
+    QCoreApplication::processEvents();
     QCOMPARE(started.count(), 0);
     QVERIFY(!dialog.runner().sweepFamily());
 }
@@ -126,7 +128,9 @@ void TestGuiStudyLimits::familyPresetOverTheCapIsNotComputed()
     QVERIFY2(note.contains(QStringLiteral("(HYDROSERVO_MAX_MEMORY=100K)")), qPrintable(note));
     QVERIFY2(note.contains(QStringLiteral("Nothing was computed")), qPrintable(note));
     QVERIFY(!w.studyPanel().runner().busy());
-    QTest::qWait(50);
+    // Nothing was started, so no thread can post a result: what is queued is delivered now.
+    QCoreApplication::sendPostedEvents();
+    QCoreApplication::processEvents();
     QCOMPARE(w.familyOverlay().curveCount(), 0);
 }
 
