@@ -4,6 +4,7 @@
 #include <QByteArray>
 #include <QFile>
 #include <QProcess>
+#include <QProcessEnvironment>
 #include <QString>
 #include <QStringList>
 
@@ -27,9 +28,13 @@ struct CliRun {
     QByteArray out, err;
 };
 
-inline CliRun runCli(const QStringList& args, const QString& workDir = {}, int timeoutMs = 300000)
+// hydroservo-cli with `args`, in `workDir` (empty: this one), with the environment `env` (none
+// given: this process's).
+inline CliRun runCli(const QStringList& args, const QString& workDir = {}, int timeoutMs = 300000,
+                     const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment())
 {
     QProcess process;
+    process.setProcessEnvironment(env);
     if (!workDir.isEmpty())
         process.setWorkingDirectory(workDir);
     process.start(QStringLiteral(HS_CLI_PATH), args);

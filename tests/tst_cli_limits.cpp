@@ -20,30 +20,16 @@ namespace {
 
 using hstest::readAll;
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out, err;
-};
+using Run = hstest::CliRun;
 
 // The CLI with HYDROSERVO_MAX_MEMORY set to `cap` (empty: unset).
 Run cli(const QStringList& args, const QString& cap, const QString& workDir = {})
 {
-    QProcess process;
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.remove(QStringLiteral("HYDROSERVO_MAX_MEMORY"));
     if (!cap.isEmpty())
         env.insert(QStringLiteral("HYDROSERVO_MAX_MEMORY"), cap);
-    process.setProcessEnvironment(env);
-    if (!workDir.isEmpty())
-        process.setWorkingDirectory(workDir);
-    process.start(QStringLiteral(HS_CLI_PATH), args);
-    Run r;
-    if (!process.waitForFinished(300000) || process.exitStatus() != QProcess::NormalExit)
-        return r;
-    r.exitCode = process.exitCode();
-    r.out = process.readAllStandardOutput();
-    r.err = process.readAllStandardError();
-    return r;
+    return hstest::runCli(args, workDir, 300000, env);
 }
 
 // 0.5, 0.75, ..., 8.25: 32 masses.

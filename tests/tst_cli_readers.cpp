@@ -33,19 +33,10 @@ using Run = hstest::CliRun;
 // Run with extra environment variables.
 Run runWith(const QStringList& args, const QStringList& environment)
 {
-    QProcess process;
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     for (const QString& entry : environment)
         env.insert(entry.section('=', 0, 0), entry.section('=', 1));
-    process.setProcessEnvironment(env);
-    process.start(QStringLiteral(HS_CLI_PATH), args);
-    Run r;
-    if (!process.waitForFinished(300000) || process.exitStatus() != QProcess::NormalExit)
-        return r;
-    r.exitCode = process.exitCode();
-    r.out = process.readAllStandardOutput();
-    r.err = process.readAllStandardError();
-    return r;
+    return runCli(args, {}, 300000, env);
 }
 
 // A byte a terminal would act on: C0 but newline, DEL, or the start of a C1 control in UTF-8.
