@@ -16,6 +16,7 @@
 #include "measurement.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
+#include "run_summary.hpp"
 #include "scenario.hpp"
 #include "simulator.hpp"
 #include "text.hpp"
@@ -145,67 +146,6 @@ void printComparison(std::ostream& out, const Measurement& m, const MeasurementC
     }
 }
 
-// The summary: what was run, the analysis, the counters and events, warnings, wall time, and the
-// comparison with a measurement when there is one.
-std::string summaryJson(const Scenario& scenario, const std::string& source, const RunOutcome& run,
-                        double simulationSeconds, double totalSeconds, const Json& measured)
-{
-    const std::vector<Sample>& samples = run.samples;
-    const Analysis a = analyse(samples, scenario.parameters);
-    Json j;
-    j["scenario"] = scenario.name;
-    j["source"] = source;
-    j["duration"] = scenario.effectiveDuration();
-    j["output_step"] = run.outputStep;
-    j["samples"] = samples.size();
-    j["wall_time_s"] = {{"simulation", simulationSeconds}, {"total", totalSeconds}};
-
-    Json params = Json::object();
-    for (const ParamSpec& spec : parameterTable()) {
-        if (spec.isChoice())
-            params[std::string(spec.key)] = formatValue(scenario.parameters, spec);
-        else
-            params[std::string(spec.key)] = getValue(scenario.parameters, spec);
-    }
-    j["parameters"] = std::move(params);
-    // The scales of the scenario's physical base, in SI: a nondimensional value times its scale.
-    const Scales scales = computeScales(scenario.base());
-    j["scales"] = {{"time_s", scales.tc},          {"length_m", scales.length},
-                   {"velocity_m_per_s", scales.velocity}, {"pressure_Pa", scales.pressure},
-                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force}};
-
-    // The analysis object from the measure table: "velocity.amplitude" nests as velocity.amplitude.
-    Json analysis = Json::object();
-    for (const AnalysisMeasure& m : analysisMeasures()) {
-        const double value = m.read(a);
-        const Json entry = m.kind == MeasureKind::Flag    ? Json(value != 0)
-                           : m.kind == MeasureKind::Count ? Json(static_cast<long long>(value))
-                                                          : Json(value);
-        std::string pointer = "/" + std::string(m.path);
-        std::replace(pointer.begin(), pointer.end(), '.', '/');
-        analysis[Json::json_pointer(pointer)] = entry;
-    }
-    j["analysis"] = std::move(analysis);
-
-    const Counters& c = run.counters;
-    j["counters"] = {
-        {"accepted_steps", c.acceptedSteps}, {"rejected_steps", c.rejectedSteps},
-        {"rhs_evaluations", c.rhsEvaluations}, {"restarts", c.restarts},
-        {"chatter_warnings", c.chatterWarnings}, {"samples", c.samples},
-        {"total_events", c.totalEvents()},
-    };
-    Json events = Json::object();
-    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k) {
-        const auto kind = static_cast<EventKind>(k);
-        events[std::string(eventKindName(kind))] = c.eventCount(kind);
-    }
-    j["events"] = std::move(events);
-    j["warnings"] = run.warnings;
-    if (!measured.is_null())
-        j["measurement"] = measured;
-    return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
-}
-
 // The whole program; a Failure is reported by run().
 class Program {
 public:
@@ -259,7 +199,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Simulates a hydraulic servo (servovalve, double-acting cylinder, load with Coulomb "
         "friction and stiction) and writes the samples as CSV.\n"
-        "Subcommands (each with its own --help): sweep, freqresp, fit, figures, animate, lesson."));
+        "Subcommands (each with its own --help): sweep, batch, freqresp, fit, figures, animate, lesson."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
@@ -386,7 +326,8 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
     else
         writeCsvTo(csv, samples);
     if (summary)
-        summary->write(summaryJson(m_scenario, m_source, run, simulationSeconds, secondsSince(m_start), measured));
+        summary->write(summaryJson(m_scenario, m_source, run, samples, simulationSeconds, secondsSince(m_start),
+                                   measured.is_null() ? std::string() : measured.dump()));
     if (saved)
         saved->write(serializeScenario(m_scenario));
     if (auto f = commitTogether({&csv, summary, saved}, "while writing"))
@@ -410,8 +351,9 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
 
 const Subcommand* findSubcommand(const QStringList& arguments)
 {
-    static constexpr std::array<Subcommand, 6> commands{{
+    static constexpr std::array<Subcommand, 7> commands{{
         {"sweep", sweepCommand},
+        {"batch", batchCommand},
         {"freqresp", freqrespCommand},
         {"fit", fitCommand},
         {"figures", figuresViaHelper},

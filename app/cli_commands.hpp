@@ -1,6 +1,7 @@
 // The subcommands of hydroservo-cli, chosen by the first argument:
 //
 //   hydroservo-cli sweep    --param KEY --values V1,V2,... --out DIR [scenario options]
+//   hydroservo-cli batch    --overrides ROWS.csv [--threads N] [--csv FILE|-] [scenario options]
 //   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--csv FILE|-] [scenario options]
 //   hydroservo-cli fit      --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]... [--summary FILE|-]
 //   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--views LIST] ...
@@ -32,6 +33,8 @@ struct Subcommand {
 
 std::optional<Failure> sweepCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                 std::ostream& out, std::ostream& err);
+std::optional<Failure> batchCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                    std::ostream& out, std::ostream& err);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                    std::ostream& out, std::ostream& err);
 std::optional<Failure> lessonCommand(const QStringList& arguments, const std::filesystem::path& exeDir,

@@ -357,13 +357,6 @@ std::optional<Failure> checkMemoryCap(const std::string& what, const MemoryEstim
 
 // --- runs ---
 
-std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion)
-{
-    return "simulation failed: " + what + " (last good state at t = " + formatNumber(t) + ": p1 = " +
-           formatNumber(x[P1]) + ", p2 = " + formatNumber(x[P2]) + ", y = " + formatNumber(x[Y]) +
-           ", v = " + formatNumber(x[V]) + ", " + std::string(motionName(motion)) + ")";
-}
-
 // --- interrupts and progress ---
 
 namespace {

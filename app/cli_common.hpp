@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "measurement.hpp"
 #include "memory_budget.hpp"
+#include "run_summary.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
@@ -252,7 +253,6 @@ std::optional<Failure> readMeasured(const std::string& file, const PhysicalBase&
                                     Measurement& out);
 
 // The message for a failed run, naming the last good time and state.
-std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);
 
 // Report a Failure as run() does: one line on err, the exit code returned.
 int report(const std::optional<Failure>& failure, std::ostream& err);

@@ -22,8 +22,12 @@ add_library(hs_model STATIC
   fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
   memory_budget.cpp memory_budget.hpp
   cost_estimate.cpp cost_estimate.hpp
+  run_summary.cpp run_summary.hpp
+  batch.cpp batch.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Position-independent: the Python module (python/) links it into a shared object.
+set_target_properties(hs_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Boost (Odeint, Math), Eigen and NLopt are used inside model/ only: no public header includes them.
 target_link_libraries(hs_model
   PUBLIC Threads::Threads

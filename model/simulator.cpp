@@ -400,6 +400,12 @@ struct Simulator::Impl {
                       costDiagnosis(done - costMark.attempts, t - costMark.t);
             return false;
         }
+        if (opt.maxAttemptsPerRun > 0 && done > opt.maxAttemptsPerRun) {
+            failed = true;
+            failure = "more than " + std::to_string(opt.maxAttemptsPerRun) + " step attempts for the run (its work cap); " +
+                      costDiagnosis(done - costMark.attempts, t - costMark.t);
+            return false;
+        }
         if (done - costMark.attempts < opt.costWindow)
             return true;
         const double span = t - costMark.t;

@@ -59,6 +59,9 @@ struct SimulatorOptions {
     std::uint64_t maxAttemptsPerAdvance = 200'000'000;
     double maxAttemptsPerTime = 1e6;
     std::uint64_t costWindow = 1'000'000;
+    // > 0: a cap on the step attempts of the whole run since the reset, however it is sliced (a
+    // batch's or a Python run's work cap): past it the run ends Failed with what it did kept.
+    std::uint64_t maxAttemptsPerRun = 0;
     bool recordEvents = true;
     // Checked between steps: when set, advance() returns Cancelled at the last emitted sample
     // (nothing lost; a later advance() goes on from there).

@@ -285,6 +285,7 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     so.recordEvents = options.recordEvents;
     so.cancel = options.cancel;
     so.watch = options.watch;
+    so.maxAttemptsPerRun = options.maxAttempts;
     Simulator sim(scenario.parameters, so);
     const double length = scenario.effectiveDuration();
     outcome.outputStep = sim.outputStep();

@@ -74,6 +74,8 @@ struct RunOptions {
     // Optional: SimulatorOptions::watch (every 256 steps: the integrator's time and the step
     // attempts), for the progress and the cost estimate of a long run.
     std::function<void(double t, std::uint64_t attempts)> watch{};
+    // > 0: SimulatorOptions::maxAttemptsPerRun, the run's work cap in step attempts.
+    std::uint64_t maxAttempts = 0;
 };
 
 struct RunOutcome {

@@ -30,6 +30,8 @@ hs_add_test(tst_steppers SOURCES tst_steppers.cpp LIBS hs_model)
 hs_add_test(tst_study SOURCES tst_study.cpp LIBS hs_model)
 hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_model)
 hs_add_test(tst_budget SOURCES tst_budget.cpp LIBS hs_model)
+hs_add_test(tst_batch SOURCES tst_batch.cpp model_support.hpp cli_support.hpp LIBS hs_model)
+add_dependencies(tst_batch hydroservo-cli)
 
 # --- scenario files, CSV, units, CLI ---
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)

@@ -1,0 +1,186 @@
+// The summary of one run: the CLI's JSON and the batch's flat row (run_summary.hpp).
+#include "run_summary.hpp"
+
+#include "parameters.hpp"
+#include "servo_model.hpp"
+#include "units.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+namespace hs {
+
+namespace {
+using Json = nlohmann::ordered_json;
+} // namespace
+
+std::string summaryJson(const Scenario& scenario, std::string_view source, const RunOutcome& run,
+                        std::span<const Sample> samples, double simulationSeconds, double totalSeconds,
+                        std::string_view measurementJson)
+{
+    const Analysis a = analyse(samples, scenario.parameters);
+    Json j;
+    j["scenario"] = scenario.name;
+    j["source"] = std::string(source);
+    j["duration"] = scenario.effectiveDuration();
+    j["output_step"] = run.outputStep;
+    j["samples"] = samples.size();
+    j["wall_time_s"] = {{"simulation", simulationSeconds}, {"total", totalSeconds}};
+
+    Json params = Json::object();
+    for (const ParamSpec& spec : parameterTable()) {
+        if (spec.isChoice())
+            params[std::string(spec.key)] = formatValue(scenario.parameters, spec);
+        else
+            params[std::string(spec.key)] = getValue(scenario.parameters, spec);
+    }
+    j["parameters"] = std::move(params);
+    // The scales of the scenario's physical base, in SI: a nondimensional value times its scale.
+    const Scales scales = computeScales(scenario.base());
+    j["scales"] = {{"time_s", scales.tc},          {"length_m", scales.length},
+                   {"velocity_m_per_s", scales.velocity}, {"pressure_Pa", scales.pressure},
+                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force}};
+
+    // The analysis object from the measure table: "velocity.amplitude" nests as velocity.amplitude.
+    Json analysis = Json::object();
+    for (const AnalysisMeasure& m : analysisMeasures()) {
+        const double value = m.read(a);
+        const Json entry = m.kind == MeasureKind::Flag    ? Json(value != 0)
+                           : m.kind == MeasureKind::Count ? Json(static_cast<long long>(value))
+                                                          : Json(value);
+        std::string pointer = "/" + std::string(m.path);
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        analysis[Json::json_pointer(pointer)] = entry;
+    }
+    j["analysis"] = std::move(analysis);
+
+    const Counters& c = run.counters;
+    j["counters"] = {
+        {"accepted_steps", c.acceptedSteps}, {"rejected_steps", c.rejectedSteps},
+        {"rhs_evaluations", c.rhsEvaluations}, {"restarts", c.restarts},
+        {"chatter_warnings", c.chatterWarnings}, {"samples", c.samples},
+        {"total_events", c.totalEvents()},
+    };
+    Json events = Json::object();
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k) {
+        const auto kind = static_cast<EventKind>(k);
+        events[std::string(eventKindName(kind))] = c.eventCount(kind);
+    }
+    j["events"] = std::move(events);
+    j["warnings"] = run.warnings;
+    if (!measurementJson.empty())
+        j["measurement"] = Json::parse(measurementJson);
+    return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion)
+{
+    return "simulation failed: " + what + " (last good state at t = " + formatNumber(t) + ": p1 = " +
+           formatNumber(x[P1]) + ", p2 = " + formatNumber(x[P2]) + ", y = " + formatNumber(x[Y]) +
+           ", v = " + formatNumber(x[V]) + ", " + std::string(motionName(motion)) + ")";
+}
+
+std::string_view runStatusName(RunStatus s)
+{
+    switch (s) {
+    case RunStatus::Ok: return "ok";
+    case RunStatus::Refused: return "refused";
+    case RunStatus::Failed: return "failed";
+    case RunStatus::Cancelled: return "cancelled";
+    }
+    return "?";
+}
+
+namespace {
+
+// The counters of a row, in the order of the summary JSON's "counters".
+struct CounterColumn {
+    std::string_view name;
+    std::uint64_t (*read)(const Counters&);
+};
+constexpr CounterColumn kCounterColumns[] = {
+    {"accepted_steps", [](const Counters& c) { return c.acceptedSteps; }},
+    {"rejected_steps", [](const Counters& c) { return c.rejectedSteps; }},
+    {"rhs_evaluations", [](const Counters& c) { return c.rhsEvaluations; }},
+    {"restarts", [](const Counters& c) { return c.restarts; }},
+    {"chatter_warnings", [](const Counters& c) { return c.chatterWarnings; }},
+    {"total_events", [](const Counters& c) { return c.totalEvents(); }},
+};
+
+ColumnKind columnKind(MeasureKind k)
+{
+    return k == MeasureKind::Flag ? ColumnKind::Flag : k == MeasureKind::Count ? ColumnKind::Count : ColumnKind::Number;
+}
+
+} // namespace
+
+const std::vector<RunColumn>& runColumns()
+{
+    static const std::vector<RunColumn> columns = [] {
+        std::vector<RunColumn> c{{"status", ColumnKind::Text},
+                                 {"message", ColumnKind::Text},
+                                 {"time", ColumnKind::Number},
+                                 {"duration", ColumnKind::Number},
+                                 {"output_step", ColumnKind::Number},
+                                 {"samples", ColumnKind::Count}};
+        for (const AnalysisMeasure& m : analysisMeasures())
+            c.push_back({std::string(m.path), columnKind(m.kind)});
+        for (const CounterColumn& k : kCounterColumns)
+            c.push_back({"counters." + std::string(k.name), ColumnKind::Count});
+        for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+            c.push_back({"events." + std::string(eventKindName(static_cast<EventKind>(k))), ColumnKind::Count});
+        c.push_back({"warnings", ColumnKind::Text});
+        return c;
+    }();
+    return columns;
+}
+
+std::vector<RunCell> runRow(const RunSummary& run)
+{
+    std::vector<RunCell> row;
+    row.reserve(runColumns().size());
+    const bool ran = run.status == RunStatus::Ok || run.status == RunStatus::Failed || run.time > 0 || run.samples > 0;
+    const auto number = [&row](double x) { row.push_back({x, {}, false}); };
+    const auto measured = [&row, ran](double x) { row.push_back({ran ? x : 0.0, {}, !ran}); };
+    row.push_back({0, std::string(runStatusName(run.status))});
+    row.push_back({0, run.message});
+    measured(run.time);
+    number(run.duration);
+    number(run.outputStep);
+    measured(static_cast<double>(run.samples));
+    for (const AnalysisMeasure& m : analysisMeasures())
+        measured(m.read(run.analysis));
+    for (const CounterColumn& k : kCounterColumns)
+        measured(static_cast<double>(k.read(run.counters)));
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+        measured(static_cast<double>(run.counters.eventCount(static_cast<EventKind>(k))));
+    std::string warnings;
+    for (const std::string& w : run.warnings)
+        warnings += (warnings.empty() ? "" : "; ") + w;
+    row.push_back({0, std::move(warnings)});
+    return row;
+}
+
+std::string runCellText(const RunColumn& column, const RunCell& cell)
+{
+    if (cell.missing)
+        return {};
+    switch (column.kind) {
+    case ColumnKind::Number:
+        return formatNumber(cell.number);
+    case ColumnKind::Count:
+    case ColumnKind::Flag:
+        return std::to_string(static_cast<long long>(cell.number));
+    case ColumnKind::Text:
+        break;
+    }
+    if (cell.text.find_first_of(",\"\r\n") == std::string::npos)
+        return cell.text;
+    std::string quoted = "\"";
+    for (char ch : cell.text)
+        quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return quoted + "\"";
+}
+
+} // namespace hs
