@@ -17,10 +17,9 @@
 #include "fit.hpp"
 #include "measurement.hpp"
 #include "parameters.hpp"
+#include "run_summary.hpp"
 
 #include <QCommandLineParser>
-
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -30,14 +29,6 @@
 namespace hs::cli {
 
 namespace {
-
-using Json = nlohmann::ordered_json;
-
-// A number or null (JSON has no NaN).
-Json number(double v)
-{
-    return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
 
 std::string shown(double v)
 {
@@ -53,57 +44,6 @@ std::string pad(std::string s, std::size_t width)
     if (s.size() < width)
         s += std::string(width - s.size(), ' ');
     return s;
-}
-
-Json summaryJson(const FitProblem& problem, const FitResult& r, const std::string& source)
-{
-    Json j;
-    j["scenario"] = problem.start.name;
-    j["source"] = source;
-    j["measurement"] = {{"source", problem.measurement.source}, {"rows", problem.measurement.size()},
-                        {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
-    Json fit;
-    Json params = Json::object();
-    for (const FitParameter& p : r.parameters)
-        params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
-                         {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
-                         {"log_scale", p.logScale},  {"at_bound", p.atBound}};
-    fit["parameters"] = std::move(params);
-    fit["cost"] = number(r.cost);
-    fit["initial_cost"] = number(r.initialCost);
-    fit["evaluations"] = r.evaluations;
-    fit["global_evaluations"] = r.globalEvaluations;
-    fit["converged"] = r.converged;
-    fit["timed_out"] = r.timedOut;
-    fit["message"] = r.message;
-    fit["seconds"] = r.seconds;
-    fit["algorithms"] = {{"global", fitGlobalName(problem.options.global)},
-                         {"local", fitLocalName(problem.options.local)}};
-    fit["residuals"] = r.residuals;
-    Json weights = Json::object(), compared = Json::object();
-    for (std::size_t k = 0; k < measuredCount; ++k) {
-        const std::string name(measuredKey(static_cast<Measured>(k)));
-        if (r.weights[k] <= 0)
-            continue;
-        weights[name] = r.weights[k];
-        const SignalComparison& c = r.comparison.channels[k];
-        compared[name] = {{"rms", c.rms}, {"r2", c.r2}, {"points", c.points}};
-    }
-    fit["weights"] = std::move(weights);
-    fit["signals"] = std::move(compared);
-    Json keys = Json::array(), matrix = Json::array();
-    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
-        keys.push_back(r.parameters[i].key);
-        Json row = Json::array();
-        for (double c : r.correlation[i])
-            row.push_back(number(c));
-        matrix.push_back(std::move(row));
-    }
-    fit["correlation"] = {{"keys", std::move(keys)}, {"matrix", std::move(matrix)}};
-    fit["history"] = r.history;
-    fit["warnings"] = r.warnings;
-    j["fit"] = std::move(fit);
-    return j;
 }
 
 // The result as a person reads it.
@@ -289,7 +229,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
 
     // The outputs: all complete and synced, then all replaced.
     if (summary)
-        summary->write(summaryJson(problem, result, source).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+        summary->write(fitSummaryJson(problem, result, source));
     if (csv)
         writeCsvTo(*csv, result.run);
     if (saved)

@@ -1,6 +1,7 @@
 // The summary of one run: the CLI's JSON and the batch's flat row (run_summary.hpp).
 #include "run_summary.hpp"
 
+#include "fit.hpp"
 #include "parameters.hpp"
 #include "servo_model.hpp"
 #include "units.hpp"
@@ -8,11 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace hs {
 
 namespace {
 using Json = nlohmann::ordered_json;
+
+// A number or null (JSON has no NaN).
+Json number(double v)
+{
+    return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
 } // namespace
 
 std::string summaryJson(const Scenario& scenario, std::string_view source, const RunOutcome& run,
@@ -71,6 +79,58 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
     j["warnings"] = run.warnings;
     if (!measurementJson.empty())
         j["measurement"] = Json::parse(measurementJson);
+    return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+// The fit's summary (fit.hpp), as hydroservo-cli fit --summary writes it.
+std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source)
+{
+    Json j;
+    j["scenario"] = problem.start.name;
+    j["source"] = std::string(source);
+    j["measurement"] = {{"source", problem.measurement.source}, {"rows", problem.measurement.size()},
+                        {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
+    Json fit;
+    Json params = Json::object();
+    for (const FitParameter& p : r.parameters)
+        params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
+                         {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
+                         {"log_scale", p.logScale},  {"at_bound", p.atBound}};
+    fit["parameters"] = std::move(params);
+    fit["cost"] = number(r.cost);
+    fit["initial_cost"] = number(r.initialCost);
+    fit["evaluations"] = r.evaluations;
+    fit["global_evaluations"] = r.globalEvaluations;
+    fit["converged"] = r.converged;
+    fit["timed_out"] = r.timedOut;
+    fit["message"] = r.message;
+    fit["seconds"] = r.seconds;
+    fit["algorithms"] = {{"global", fitGlobalName(problem.options.global)},
+                         {"local", fitLocalName(problem.options.local)}};
+    fit["residuals"] = r.residuals;
+    Json weights = Json::object(), compared = Json::object();
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const std::string name(measuredKey(static_cast<Measured>(k)));
+        if (r.weights[k] <= 0)
+            continue;
+        weights[name] = r.weights[k];
+        const SignalComparison& c = r.comparison.channels[k];
+        compared[name] = {{"rms", c.rms}, {"r2", c.r2}, {"points", c.points}};
+    }
+    fit["weights"] = std::move(weights);
+    fit["signals"] = std::move(compared);
+    Json keys = Json::array(), matrix = Json::array();
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+        keys.push_back(r.parameters[i].key);
+        Json row = Json::array();
+        for (double c : r.correlation[i])
+            row.push_back(number(c));
+        matrix.push_back(std::move(row));
+    }
+    fit["correlation"] = {{"keys", std::move(keys)}, {"matrix", std::move(matrix)}};
+    fit["history"] = r.history;
+    fit["warnings"] = r.warnings;
+    j["fit"] = std::move(fit);
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 

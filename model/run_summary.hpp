@@ -31,6 +31,12 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
                         std::span<const Sample> samples, double simulationSeconds, double totalSeconds,
                         std::string_view measurementJson = {});
 
+struct FitProblem;
+struct FitResult;
+// hydroservo-cli fit --summary: the fitted parameters with their errors, bounds and correlations,
+// the cost, the evaluations, how the search ended, the signals compared.
+std::string fitSummaryJson(const FitProblem& problem, const FitResult& result, std::string_view source);
+
 // "simulation failed: WHAT (last good state at t = ...: p1 = ..., p2 = ..., y = ..., v = ..., MOTION)".
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);
 
