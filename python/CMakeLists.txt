@@ -48,8 +48,12 @@ if(NOT HYDROSERVO_PYTHON_INSTALL_DIR)
       "import sys, sysconfig; p = sys.argv[1].rstrip('/'); d = sysconfig.get_path('platlib'); print(d if d.startswith(p + '/lib/') else sysconfig.get_path('platlib', 'posix_prefix', vars={'base': p, 'platbase': p}))"
       ${CMAKE_INSTALL_PREFIX}
     OUTPUT_VARIABLE HS_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(HYDROSERVO_PYTHON_INSTALL_DIR ${HS_PYTHON_SITE} CACHE PATH "Where cmake --install puts the hydroservo package")
+  # Relative to the prefix, so that `cmake --install --prefix P` puts it under P too.
+  file(RELATIVE_PATH HS_PYTHON_SITE_RELATIVE ${CMAKE_INSTALL_PREFIX} ${HS_PYTHON_SITE})
+  set(HYDROSERVO_PYTHON_INSTALL_DIR ${HS_PYTHON_SITE_RELATIVE} CACHE STRING
+      "Where cmake --install puts the hydroservo package (relative: under the install prefix)")
 endif()
+set(HS_PYTHON_SITE_DIR ${HYDROSERVO_PYTHON_INSTALL_DIR} PARENT_SCOPE)
 install(TARGETS hs_python_core LIBRARY DESTINATION ${HYDROSERVO_PYTHON_INSTALL_DIR}/hydroservo)
 install(FILES ${HS_PYTHON_FILES} DESTINATION ${HYDROSERVO_PYTHON_INSTALL_DIR}/hydroservo)
 

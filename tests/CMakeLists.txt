@@ -61,8 +61,13 @@ hs_add_test(tst_slides SOURCES tst_slides.cpp image_support.hpp LIBS hs_render Q
 hs_add_test(tst_slides_xy SOURCES tst_slides_xy.cpp image_support.hpp LIBS hs_render Qt6::Gui)
 
 # --- installation: the installed programs, run from elsewhere, find their presets ---
+if(HS_PYTHON_BUILT)
+  set(HS_INSTALL_TEST_PYTHON ${HS_PYTHON_EXECUTABLE} ${HS_PYTHON_SITE_DIR})
+else()
+  set(HS_INSTALL_TEST_PYTHON)
+endif()
 add_test(NAME tst_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
-  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} $<BOOL:${HYDROSERVO_BUILD_GUI}>)
+  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} $<BOOL:${HYDROSERVO_BUILD_GUI}> ${HS_INSTALL_TEST_PYTHON})
 set_tests_properties(tst_install PROPERTIES TIMEOUT 600)
 
 # --- the README's own commands: every command of its sh blocks run headless (or skipped by the

@@ -5,9 +5,11 @@
 # themselves (<prefix>/share/hydroservo/presets, .../lessons), HYDROSERVO_PRESET_DIR unset.
 # Writes only into a temporary directory, removed at the end (the build tree's install_manifest.txt,
 # which cmake --install rewrites, is put back as it was).
-#   usage: install_test.sh CMAKE BUILD_DIR WITH_GUI(0|1)
+# With the Python module built, the installed package imports from <prefix>/SITE_DIR (the path
+# `cmake --install` used) and runs the default preset it finds beside itself.
+#   usage: install_test.sh CMAKE BUILD_DIR WITH_GUI(0|1) [PYTHON SITE_DIR]
 set -eu
-cmake=$1 build=$2 with_gui=$3
+cmake=$1 build=$2 with_gui=$3 python=${4:-} site_dir=${5:-}
 presets_src=$(cd "$(dirname "$0")/../resources/presets" && pwd)
 lessons_src=$(cd "$(dirname "$0")/../resources/lessons" && pwd)
 
@@ -90,6 +92,19 @@ if [ "$with_gui" = 1 ]; then
   step "hydroservo --view nonsense is refused"
   if "$bin/hydroservo" --view nonsense --quit-after 1 2> view.err; then fail "--view nonsense was accepted"; fi
   grep -q "servo|cursor|marks|lesson|friction|study|parameters" view.err || fail "--view nonsense: no list of views"
+fi
+
+if [ -n "$python" ]; then
+  step "$python: import hydroservo from $prefix/$site_dir, run its default preset"
+  expect_file "$site_dir/hydroservo/__init__.py"
+  expect_file "$site_dir/hydroservo/dask.py"
+  PYTHONPATH="$prefix/$site_dir" PYTHONDONTWRITEBYTECODE=1 "$python" -c "
+import hydroservo, os, sys
+assert os.path.realpath(hydroservo.__file__).startswith(os.path.realpath(sys.argv[1]) + '/'), hydroservo.__file__
+r = hydroservo.run('default')
+assert r.ok and len(r.samples) == 2001, r
+print('hydroservo', hydroservo.__version__, 'from', hydroservo.__file__, ':', r)
+" "$real_prefix" || fail "the installed Python module"
 fi
 
 # Nothing was written beside the installed programs.
