@@ -63,7 +63,7 @@ void checkCap(const std::string& what, const MemoryEstimate& need, const MemoryC
 // Progress and Ctrl+C of a long call: `callback(done, total)` with the GIL, and a pending
 // KeyboardInterrupt sets the cancel flag (raised once the C++ work has returned).
 struct Watch {
-    py::object callback;
+    py::object callback = py::none();
     std::atomic<bool> cancel{false};
     std::optional<py::error_already_set> error;
 
