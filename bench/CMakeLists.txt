@@ -13,3 +13,15 @@ if(HYDROSERVO_BUILD_GUI)
   add_executable(hs_gui_family_block gui_family_block.cpp)
   target_link_libraries(hs_gui_family_block PRIVATE hs_ui hs_warnings)
 endif()
+
+# How long a window takes to answer _NET_WM_PING (docs/performance.md): run by hand under X with a
+# window manager, beside hs_gui_family_block; not a test.
+if(HYDROSERVO_BUILD_GUI)
+  find_library(HS_XCB_LIBRARY xcb)
+  find_path(HS_XCB_INCLUDE xcb/xcb.h)
+  if(HS_XCB_LIBRARY AND HS_XCB_INCLUDE)
+    add_executable(hs_wm_ping_probe wm_ping_probe.cpp)
+    target_include_directories(hs_wm_ping_probe PRIVATE ${HS_XCB_INCLUDE})
+    target_link_libraries(hs_wm_ping_probe PRIVATE ${HS_XCB_LIBRARY} hs_warnings)
+  endif()
+endif()

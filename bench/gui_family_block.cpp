@@ -5,6 +5,10 @@
 //
 //   hs_gui_family_block [--members N] [--duration T] [--out DIR]
 //
+// Offscreen unless QT_QPA_PLATFORM says otherwise (QT_QPA_PLATFORM=xcb under Xvfb and a window
+// manager, with hs_wm_ping_probe --pid beside it: bench/wm_ping_probe.cpp). The phases are printed
+// with their CLOCK_MONOTONIC times, the probe's clock, to tell its replies apart.
+//
 // The main window offscreen at 1280 x 720, a sweep of mass over N values (log-spaced from 0.5
 // to 8, the default preset, each run T long) from the sweep dialog; measured from the start of
 // the sweep until 2 s after the family is shown. Then the family's CSVs into DIR (a temporary
@@ -29,6 +33,13 @@
 #include <string>
 
 namespace {
+
+double monotonic()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double threadCpuSeconds()
 {
@@ -88,7 +99,8 @@ void waitFor(int ms)
 
 int main(int argc, char** argv)
 {
-    qputenv("QT_QPA_PLATFORM", "offscreen");
+    if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
     int members = 32;
     double duration = 5000;
@@ -125,6 +137,7 @@ int main(int argc, char** argv)
     meter.start();
     QElapsedTimer clock;
     clock.start();
+    std::printf("monotonic %.3f: the sweep starts\n", monotonic());
     if (const QString e = dialog.start(); !e.isEmpty()) {
         std::fprintf(stderr, "sweep refused: %s\n", qPrintable(e));
         return 2;
@@ -132,6 +145,7 @@ int main(int argc, char** argv)
     while (!shown)
         waitFor(10);
     const double computed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    std::printf("monotonic %.3f: the family is shown\n", monotonic());
     waitFor(2000);
     meter.stop();
     std::printf("sweep of %d members x %g T_c (%d curves): family shown after %.2f s; GUI thread's longest "
@@ -142,6 +156,7 @@ int main(int argc, char** argv)
     meter.start();
     QElapsedTimer exportClock;
     exportClock.start();
+    std::printf("monotonic %.3f: Export CSVs\n", monotonic());
     bool written = false;
     hsui::ExportResult result;
     QObject::connect(&w.studyPanel(), &hsui::StudyPanel::exported, &app, [&](const hsui::ExportResult& r) {
@@ -155,10 +170,12 @@ int main(int argc, char** argv)
     while (!written)
         waitFor(10);
     const double exported = static_cast<double>(exportClock.nsecsElapsed()) * 1e-9;
+    std::printf("monotonic %.3f: the CSVs are written\n", monotonic());
     waitFor(200);
     meter.stop();
     std::printf("export of the CSVs: %s in %.2f s; GUI thread's longest block %.3f s wall, longest CPU between "
                 "two ticks %.3f s\n",
                 result.ok ? "written" : qPrintable(result.message), exported, meter.longestWall(), meter.longestCpu());
+    std::fflush(stdout);
     return result.ok ? 0 : 1;
 }
