@@ -11,7 +11,7 @@ target_link_libraries(hs_fit_accuracy PRIVATE hs_model hs_warnings)
 # (docs/performance.md); a plain Qt program, built with the GUI.
 if(HYDROSERVO_BUILD_GUI)
   add_executable(hs_gui_family_block gui_family_block.cpp)
-  target_link_libraries(hs_gui_family_block PRIVATE hs_ui hs_warnings)
+  target_link_libraries(hs_gui_family_block PRIVATE hs_ui Qt6::Charts hs_warnings)
 endif()
 
 # How long a window takes to answer _NET_WM_PING (docs/performance.md): run by hand under X with a

@@ -11,11 +11,14 @@
 //
 // The main window offscreen at 1280 x 720, a sweep of mass over N values (log-spaced from 0.5
 // to 8, the default preset, each run T long) from the sweep dialog; measured from the start of
-// the sweep until 2 s after the family is shown. Then the family's CSVs into DIR (a temporary
+// the sweep until 2 s after the family is shown; and when the family's curves were on screen (the
+// plots paint them from an image made off the GUI thread: frozencurves.hpp). Then the family's CSVs into DIR (a temporary
 // folder by default) as Export CSVs writes them (StudyPanel::exportCsvInBackground): measured
 // from the click until the files are written.
 #include "mainwindow.hpp"
 #include "plot/familyoverlay.hpp"
+#include "plot/plotpanel.hpp"
+#include "plot/signalchart.hpp"
 #include "study/family.hpp"
 #include "study/studypanel.hpp"
 #include "study/studyrunner.hpp"
@@ -146,11 +149,25 @@ int main(int argc, char** argv)
         waitFor(10);
     const double computed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
     std::printf("monotonic %.3f: the family is shown\n", monotonic());
+    // Until every plot on show has painted the image of the family's curves for its window.
+    const auto onScreen = [&] {
+        for (int i = 0; i < hsui::PlotPanel::plotCount; ++i) {
+            const hsui::SignalChart* chart = w.plotPanel().chart(i);
+            if (chart->isVisible() && (chart->frozenCurveCount() == 0 || !chart->frozenUpToDate()))
+                return false;
+        }
+        return true;
+    };
+    while (!onScreen() && clock.nsecsElapsed() < 60'000'000'000LL)
+        waitFor(2);
+    const double painted = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+    std::printf("monotonic %.3f: the family's curves are on screen\n", monotonic());
     waitFor(2000);
     meter.stop();
-    std::printf("sweep of %d members x %g T_c (%d curves): family shown after %.2f s; GUI thread's longest "
-                "block %.3f s wall, longest CPU between two ticks %.3f s\n",
-                members, duration, w.familyOverlay().curveCount(), computed, meter.longestWall(), meter.longestCpu());
+    std::printf("sweep of %d members x %g T_c (%d curves): family shown after %.2f s, its curves on screen "
+                "%.0f ms later; GUI thread's longest block %.3f s wall, longest CPU between two ticks %.3f s\n",
+                members, duration, w.familyOverlay().curveCount(), computed, 1e3 * (painted - computed), meter.longestWall(),
+                meter.longestCpu());
 
     // The CSVs, as Export CSVs writes them: on a thread of the study panel's own.
     meter.start();

@@ -245,10 +245,10 @@ void TestGuiStudy::clearFamilyRemovesTheCurves()
     dialog.setDuration(30);
     QCOMPARE(dialog.start(), QString());
     QTRY_COMPARE_WITH_TIMEOUT(w.familyOverlay().curveCount(), 2, 60000);
-    const qsizetype withFamily = w.plotPanel().chart(0)->chart()->series().size();
+    QCOMPARE(w.plotPanel().chart(0)->frozenCurveCount(), 2);
     w.clearFamilyAction()->trigger();
     QCOMPARE(w.familyOverlay().curveCount(), 0);
-    QCOMPARE(w.plotPanel().chart(0)->chart()->series().size(), withFamily - 2);
+    QCOMPARE(w.plotPanel().chart(0)->frozenCurveCount(), 0);
     QVERIFY(!w.clearFamilyAction()->isEnabled());
 }
 
@@ -411,7 +411,7 @@ void TestGuiStudy::familyViewIsTheCliFigures()
     QTRY_VERIFY_WITH_TIMEOUT(!w.controller().isRunning(), 60000);
     QVERIFY(w.controller().history().back().t >= end);
     QVERIFY(near(w.plotPanel().shownWindow().t1, end));
-    QTRY_VERIFY(!w.plotPanel().chart(0)->chart()->series().isEmpty());
+    QTRY_VERIFY(w.plotPanel().chart(0)->frozenCurveCount() > 0);
     std::vector<hs::Sample> live;
     const hsui::Figure figure = w.studyPanel().figureOnShow(live);
     QVERIFY(figure.hasLive());

@@ -22,7 +22,8 @@ add_library(hs_ui STATIC
   plot/windowdigest.cpp plot/windowdigest.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp
   plot/layeredchartview.cpp plot/layeredchartview.hpp
-  plot/band.hpp plot/signalchart.cpp plot/signalchart.hpp
+  plot/band.hpp plot/signalchart.cpp plot/signalchart_input.cpp plot/signalchart.hpp
+  plot/frozencurves.cpp plot/frozencurves.hpp
   plot/plotpanel.cpp plot/plotpanel.hpp
   plot/xychart.cpp plot/xychart.hpp
   plot/referenceoverlay.cpp plot/referenceoverlay.hpp

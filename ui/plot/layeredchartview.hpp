@@ -7,10 +7,10 @@
 // stroked hit-test shapes of every series, cost most of the GUI thread at a long window
 // (docs/performance.md). The image is renewed when a watched axis changes (range, ticks, label
 // format), when the plot area moves, when a subclass says so (markSceneStale), on every frame
-// while the chart holds series (frozen runs that scroll with the window), and at the latest every
-// half second (a change that no trigger names shows for at most that long). Painting into a file
-// (renderingToFile(): PNG, SVG, the --screenshot) takes the ordinary path: vectors, the file's
-// resolution.
+// while the chart holds series (a measured record's markers; a family's or a reference's runs are
+// painted by SignalChart, frozencurves.hpp), and at the latest every half second (a change that
+// no trigger names shows for at most that long). Painting into a file (renderingToFile(): PNG,
+// SVG, the --screenshot) takes the ordinary path: vectors, the file's resolution.
 #pragma once
 
 #include <QChartView>

@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+class QLineSeries;
 class QScatterSeries;
 
 namespace hsui {

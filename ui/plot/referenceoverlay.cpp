@@ -6,9 +6,6 @@
 
 #include <QChart>
 #include <QGraphicsSimpleTextItem>
-#include <QLegend>
-#include <QLegendMarker>
-#include <QLineSeries>
 
 namespace hsui {
 
@@ -30,26 +27,6 @@ QPen ReferenceOverlay::pen(std::size_t, int plot, bool) const
     pen.setCosmetic(true);
     pen.setStyle(Qt::DashLine);
     return pen;
-}
-
-// Qt Charts draws series in the order they were added and has no z order for them: take the
-// chart's other series off and put them back, so that they are drawn over the reference.
-void ReferenceOverlay::attached(QChart* chart, QLineSeries* below)
-{
-    const QList<QAbstractSeries*> all = chart->series();
-    for (QAbstractSeries* series : all) {
-        if (series == below)
-            continue;
-        const QList<QAbstractAxis*> axes = series->attachedAxes();
-        const QList<QLegendMarker*> markers = chart->legend()->markers(series);
-        const bool inLegend = !markers.isEmpty() && markers.front()->isVisible();
-        chart->removeSeries(series);
-        chart->addSeries(series);
-        for (QAbstractAxis* axis : axes)
-            series->attachAxis(axis);
-        for (QLegendMarker* marker : chart->legend()->markers(series))
-            marker->setVisible(inLegend);
-    }
 }
 
 void ReferenceOverlay::clear()

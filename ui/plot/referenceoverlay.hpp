@@ -28,8 +28,8 @@ public:
 
 protected:
     QPen pen(std::size_t run, int plot, bool overlaid) const override;
-    // Drawn under the live curves: every other series of the chart goes back on top.
-    void attached(QChart* chart, QLineSeries* series) override;
+    // Drawn under the live curves and under a family.
+    int depth() const override { return -1; }
 
 private:
     void placeLegend();

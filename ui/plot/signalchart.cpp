@@ -2,25 +2,17 @@
 #include "plot/signalchart.hpp"
 
 #include "plot/axisticks.hpp"
+#include "io/exporter.hpp"
 #include "render/figurestyle.hpp"
 
 #include <QChart>
-#include <QContextMenuEvent>
-#include <QDialog>
-#include <QDialogButtonBox>
-#include <QDoubleSpinBox>
-#include <QFormLayout>
-#include <QMenu>
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QFontMetricsF>
 #include <QImage>
-#include <QLabel>
-#include <QPushButton>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QValueAxis>
-#include <QWheelEvent>
 
 #include <algorithm>
 #include <utility>
@@ -28,7 +20,10 @@
 namespace hsui {
 
 
-SignalChart::SignalChart(QWidget* parent) : LayeredChartView(parent)
+SignalChart::SignalChart(QWidget* parent)
+    : LayeredChartView(parent),
+      // An image of the frozen curves is done (on the raster's thread): repaint on the GUI thread.
+      m_frozen([this] { QMetaObject::invokeMethod(this, [this] { viewport()->update(); }, Qt::QueuedConnection); })
 {
     auto* chart = new QChart();
     chart->legend()->hide();
@@ -108,6 +103,14 @@ int SignalChart::seriesCount() const
     return static_cast<int>(m_curves.size());
 }
 
+void SignalChart::setFrozenCurves(const void* layer, int depth, std::uint64_t content, std::vector<FrozenCurve> curves)
+{
+    if (curves.empty() && m_frozen.count() == 0)
+        return;
+    m_frozen.set(layer, depth, content, std::move(curves));
+    viewport()->update();
+}
+
 void SignalChart::drawCurves(QPainter* painter, const QRectF& area)
 {
     // The live curves are painted here rather than as QLineSeries: Qt Charts rebuilds and strokes
@@ -172,7 +175,8 @@ void SignalChart::updateTimeTicks()
 
 void SignalChart::syncScene()
 {
-    // Frozen runs (a family, a reference) are Qt Charts series mapped through its time axis.
+    // Qt Charts series (a measured record's markers and residuals) are mapped through its time
+    // axis; the frozen runs of a family or a reference are painted by this class (frozencurves.hpp).
     if (chart()->series().isEmpty() || (m_timeAxis->min() == m_t0 && m_timeAxis->max() == m_t1))
         return;
     m_timeAxis->setRange(m_t0, m_t1);
@@ -379,6 +383,9 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         ++m_frames;
     }
     const QRectF area = chart()->plotArea();
+    // The frozen runs first (under the time grid, as Qt Charts' series were).
+    m_frozen.paint(*painter, {m_t0, m_t1, m_valueAxis->min(), m_valueAxis->max(), area},
+                   painter->device()->devicePixelRatioF(), renderingToFile());
     drawTimeAxis(painter, area);
     painter->save();
     painter->setClipRect(area);
@@ -520,76 +527,6 @@ void SignalChart::leaveEvent(QEvent* event)
     m_mouseX = std::nan("");
     emit cursorLeft();
     LayeredChartView::leaveEvent(event);
-}
-
-void SignalChart::wheelEvent(QWheelEvent* event)
-{
-    // Zoom the value axis about its centre; this plot keeps the range from now on.
-    const double notches = event->angleDelta().y() / 120.0;
-    if (notches == 0)
-        return;
-    const double factor = std::pow(0.8, notches);
-    const double mid = 0.5 * (valueMin() + valueMax());
-    const double half = 0.5 * (valueMax() - valueMin()) * factor;
-    if (m_autoscale) {
-        m_autoscale = false;
-        emit autoscaleToggled(false);
-    }
-    setValueRange(mid - half, mid + half);
-    event->accept();
-}
-
-void SignalChart::contextMenuEvent(QContextMenuEvent* event)
-{
-    QMenu menu(this);
-    QAction* autoscaleAction = menu.addAction(tr("Autoscale"));
-    autoscaleAction->setCheckable(true);
-    autoscaleAction->setChecked(m_autoscale);
-    QAction* rangeAction = menu.addAction(tr("Fixed range..."));
-    QAction* chosen = menu.exec(event->globalPos());
-    if (chosen == autoscaleAction) {
-        m_autoscale = autoscaleAction->isChecked();
-        m_refit = m_autoscale;
-        emit autoscaleToggled(m_autoscale);
-    } else if (chosen == rangeAction) {
-        // A small dialog: minimum and maximum in the displayed unit.
-        QDialog dialog(this);
-        dialog.setWindowTitle(tr("Value range of %1").arg(m_valueTitle));
-        auto* form = new QFormLayout(&dialog);
-        auto* low = new QDoubleSpinBox(&dialog);
-        auto* high = new QDoubleSpinBox(&dialog);
-        for (QDoubleSpinBox* box : {low, high}) {
-            box->setDecimals(6);
-            box->setRange(-1e12, 1e12);
-        }
-        low->setValue(valueMin());
-        high->setValue(valueMax());
-        form->addRow(tr("Minimum"), low);
-        form->addRow(tr("Maximum"), high);
-        auto* problem = new QLabel(&dialog);
-        problem->setStyleSheet(QStringLiteral("color: #b00000"));
-        form->addRow(problem);
-        auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-        form->addRow(buttons);
-        connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-        connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-        // A range the axis cannot show is refused where it is typed, with the reason.
-        const auto check = [low, high, problem, buttons] {
-            const bool ok = high->value() > low->value();
-            problem->setText(ok ? QString() : tr("The minimum (%1) must be below the maximum (%2).").arg(low->text(), high->text()));
-            problem->setVisible(!ok);
-            buttons->button(QDialogButtonBox::Ok)->setEnabled(ok);
-        };
-        connect(low, &QDoubleSpinBox::valueChanged, &dialog, check);
-        connect(high, &QDoubleSpinBox::valueChanged, &dialog, check);
-        check();
-        if (dialog.exec() == QDialog::Accepted && high->value() > low->value()) {
-            m_autoscale = false;
-            setValueRange(low->value(), high->value());
-            emit autoscaleToggled(false);
-        }
-    }
-    event->accept();
 }
 
 } // namespace hsui

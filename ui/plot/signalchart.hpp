@@ -5,13 +5,15 @@
 // line.
 //
 // (decision) What scrolls is painted by this class; Qt Charts draws only what stands still (the
-// value axis, its grid and title, and the frozen runs of a family or reference), as the image of
-// LayeredChartView. With Qt Charts' time axis scrolling, every frame re-laid the rich-text labels
-// of four axes and repainted four scenes (docs/performance.md).
+// value axis, its grid and title), as the image of LayeredChartView. With Qt Charts' time axis
+// scrolling, every frame re-laid the rich-text labels of four axes and repainted four scenes
+// (docs/performance.md). The frozen runs of a family or a reference are no Qt Charts series
+// either: this class paints them from an image made off the GUI thread (frozencurves.hpp).
 #pragma once
 
 #include "plot/band.hpp"
 #include "plot/decimate.hpp"
+#include "plot/frozencurves.hpp"
 
 #include "plot/layeredchartview.hpp"
 
@@ -22,6 +24,7 @@
 #include <QString>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 class QLineSeries;
@@ -77,6 +80,19 @@ public:
     double valueMin() const;
     double valueMax() const;
 
+    // The frozen runs of the static layers (a family, a reference) in this plot, painted under the
+    // live curves from an image made by a thread of the plot's own (frozencurves.hpp): a layer's
+    // curves in display units, `depth` its order among the layers (lower first), `content` a
+    // number that changes with its runs. No curves: the layer has none here.
+    void setFrozenCurves(const void* layer, int depth, std::uint64_t content, std::vector<FrozenCurve> curves);
+    std::vector<FrozenCurve> frozenCurves() const { return m_frozen.curves(); }
+    int frozenCurveCount() const { return m_frozen.count(); }
+    // Whether the last paint showed the image of the frozen curves for its own window and value
+    // range (not an older one moved, nor none while it is painted); true without frozen curves.
+    bool frozenUpToDate() const { return m_frozen.upToDate(); }
+    // For the tests: the image of the frozen curves over the plot area, once it is painted.
+    QImage frozenImage() const { return m_frozen.image(); }
+
     void setBands(std::vector<Band> bands);
     const std::vector<Band>& bands() const { return m_bands; }
     // Event marks, drawn as small triangles on the time axis (on the plot that shows its labels).
@@ -124,10 +140,12 @@ private:
         QList<QPointF> points;
     };
     std::vector<Curve> m_curves;
+    FrozenCurves m_frozen;
     quint64 m_curvesVersion = 0, m_paintedVersion = 0, m_frames = 0;
     QPolygonF m_polyline; // reused between frames
-    // Qt Charts' time axis draws nothing; it follows the window only while frozen runs (series)
-    // are attached to it, which Qt Charts maps through it.
+    // Qt Charts' time axis draws nothing; it follows the window only while series are attached to
+    // it, which Qt Charts maps through it (a measured record's markers; the frozen runs of a
+    // family or a reference are painted by this class).
     QValueAxis* m_timeAxis = nullptr;
     double m_t0 = 0.0, m_t1 = 100.0;
     std::vector<TimeTick> m_timeTicks;

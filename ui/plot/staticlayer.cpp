@@ -5,11 +5,6 @@
 #include "render/figurestyle.hpp"
 #include "units/displayunits.hpp"
 
-#include <QChart>
-#include <QLegend>
-#include <QLegendMarker>
-#include <QLineSeries>
-
 #include <algorithm>
 
 namespace hsui {
@@ -26,18 +21,6 @@ StaticLayer::StaticLayer(PlotPanel& plots, const DisplayUnits& units, QObject* p
 }
 
 StaticLayer::~StaticLayer() = default;
-
-void StaticLayer::attach(QChart* chart, QLineSeries* series)
-{
-    chart->addSeries(series);
-    for (QAbstractAxis* axis : chart->axes())
-        series->attachAxis(axis);
-    for (QLegendMarker* marker : chart->legend()->markers(series))
-        marker->setVisible(false);
-    attached(chart, series);
-}
-
-void StaticLayer::attached(QChart*, QLineSeries*) {}
 
 void StaticLayer::addBands(int, double, std::vector<Band>&) const {}
 
@@ -77,10 +60,9 @@ StaticLayer::Run& StaticLayer::addSharedRun(const QString& label, std::span<cons
 {
     Run& run = m_runs.emplace_back();
     run.label = label;
-    run.history = History(1);
     run.shared = samples;
     run.owner = std::move(owner);
-    addSeries(run);
+    runsChanged();
     return run;
 }
 
@@ -94,42 +76,29 @@ StaticLayer::Run& StaticLayer::addRun(const QString& label, std::span<const std:
     run.history = History(std::max<std::size_t>(1, count));
     for (const auto& piece : pieces)
         run.history.append(piece);
-    addSeries(run);
+    runsChanged();
     return run;
 }
 
-void StaticLayer::addSeries(Run& run)
+void StaticLayer::runsChanged()
 {
-    const QString& label = run.label;
-    for (int i = 0; i < PlotPanel::plotCount; ++i) {
-        QChart* chart = m_plots.chart(i)->chart();
-        auto* series = new QLineSeries(chart);
-        series->setName(label);
-        series->setPen(pen(m_runs.size() - 1, i, false));
-        attach(chart, series);
-        run.series[static_cast<std::size_t>(i)] = series;
-    }
+    ++m_content;
     m_dirty = true;
+    for (int i = 0; i < PlotPanel::plotCount; ++i)
+        m_plots.chart(i)->setFrozenCurves(this, depth(), m_content, {});
 }
 
 void StaticLayer::clearRuns()
 {
-    for (Run& run : m_runs)
-        for (QLineSeries* series : run.series) {
-            if (series && series->chart())
-                series->chart()->removeSeries(series);
-            delete series;
-        }
     m_runs.clear();
     m_stuck.clear();
     m_ranges = {};
-    m_dirty = true;
+    runsChanged();
 }
 
 QList<QPointF> StaticLayer::points(int run, int plot) const
 {
-    const QLineSeries* s = m_runs.at(static_cast<std::size_t>(run)).series[static_cast<std::size_t>(plot)];
-    return s ? s->points() : QList<QPointF>{};
+    return m_runs.at(static_cast<std::size_t>(run)).points.at(static_cast<std::size_t>(plot));
 }
 
 void StaticLayer::update(double t0, double t1, int columns, bool overlayPressures)
@@ -156,23 +125,26 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
         m_stuck[r] = m_digest.shadings[0];
         for (int i = 0; i < PlotPanel::plotCount; ++i) {
             const auto k = static_cast<std::size_t>(i);
-            QLineSeries* series = run.series[k];
-            series->replace(m_digest.points[k]);
+            run.points[k] = m_digest.points[k];
             // The plot that shows this signal now (P2 joins P1's plot when they are overlaid).
-            const int shown = PlotPanel::plotShowing(i, overlayPressures);
-            QChart* wanted = m_plots.chart(shown)->chart();
-            if (series->chart() != wanted) {
-                series->chart()->removeSeries(series);
-                attach(wanted, series);
-            }
-            series->setPen(pen(r, i, shown != i));
             const Range range = m_digest.ranges[k];
-            Range& total = m_ranges[static_cast<std::size_t>(shown)];
+            Range& total = m_ranges[static_cast<std::size_t>(PlotPanel::plotShowing(i, overlayPressures))];
             if (range.valid)
                 total = total.valid ? Range{std::min(total.min, range.min), std::max(total.max, range.max), true}
                                     : range;
         }
     }
+    // Each plot's curves in the order Qt Charts drew the series before: the plot's own signal,
+    // run by run, then P2's when it is overlaid on P1's plot.
+    std::array<std::vector<FrozenCurve>, PlotPanel::plotCount> curves;
+    for (int i = 0; i < PlotPanel::plotCount; ++i) {
+        const int shown = PlotPanel::plotShowing(i, overlayPressures);
+        for (std::size_t r = 0; r < m_runs.size(); ++r)
+            curves[static_cast<std::size_t>(shown)].push_back(
+                {pen(r, i, shown != i), m_runs[r].points[static_cast<std::size_t>(i)]});
+    }
+    for (int i = 0; i < PlotPanel::plotCount; ++i)
+        m_plots.chart(i)->setFrozenCurves(this, depth(), m_content, std::move(curves[static_cast<std::size_t>(i)]));
 }
 
 bool StaticLayer::needsRedraw(double t0, double t1, int columns, bool overlayPressures)

@@ -2,13 +2,13 @@
 // 13, 14) or a pinned reference run. A reference is its own copy of the samples (nothing is shared
 // with the live history, which goes on and may be reset); a family's run draws the study's own
 // samples, which never change, kept alive by a share of their owner (no copy on the GUI thread:
-// 32 runs of 5,000 T_c are 98 MB). Each run has one line series per plot, attached
-// to the plot's own axes so that the layer and the live run share the time and value axes. Like
-// the live curves, each run is decimated to at most two points per pixel column (the one digest of
-// render/decimate.hpp) and handed to its series in one replace(), and only when the visible window,
-// the plot width, the units or the overlay of the pressures changed, not on every frame. Its value
-// ranges widen each plot's autoscale (extendRange). The stuck intervals of each run in the window
-// are kept (stuck(run)) for a subclass that shades them (a family's lanes).
+// 32 runs of 5,000 T_c are 98 MB). Like the live curves, each run is decimated to at most two
+// points per pixel column (the one digest of render/decimate.hpp), and only when the visible
+// window, the plot width, the units or the overlay of the pressures changed, not on every frame;
+// the points go to each plot as its frozen curves (SignalChart::setFrozenCurves), which the plot
+// paints off the GUI thread into an image (frozencurves.hpp), not as Qt Charts series. Their
+// value ranges widen each plot's autoscale (extendRange). The stuck intervals of each run in the
+// window are kept (stuck(run)) for a subclass that shades them (a family's lanes).
 //
 // The panel owns the list of layers (a layer adds itself on construction) and calls update() and
 // extendRange() on refresh; what differs between a family and a reference (pens, the order of
@@ -28,12 +28,10 @@
 #include <QString>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
-
-class QChart;
-class QLineSeries;
 
 namespace hsui {
 
@@ -70,10 +68,11 @@ public:
 protected:
     struct Run {
         QString label;
-        History history;                      // a copy (when `owner` is null)
+        History history{1};                   // a copy (when `owner` is null; not 92 MiB reserved)
         std::span<const hs::Sample> shared;   // else the owner's samples, in time order
         std::shared_ptr<const void> owner;
-        std::array<QLineSeries*, PlotPanel::plotCount> series{};
+        // The decimated points of each signal (display units), as last handed to the plots.
+        std::array<QList<QPointF>, PlotPanel::plotCount> points;
 
         std::size_t size() const { return owner ? shared.size() : history.size(); }
         // The samples [first, last) that draw the window [t0, t1] (History::spanning).
@@ -82,7 +81,7 @@ protected:
         std::array<std::span<const hs::Sample>, 2> segments(std::size_t first, std::size_t last) const;
     };
 
-    // A run: a copy of the samples in `pieces` (time order) and one series per plot.
+    // A run: a copy of the samples in `pieces` (time order).
     Run& addRun(const QString& label, std::span<const std::span<const hs::Sample>> pieces);
     // A run drawing `samples` (time order) themselves, which `owner` keeps alive and unchanged.
     Run& addSharedRun(const QString& label, std::span<const hs::Sample> samples, std::shared_ptr<const void> owner);
@@ -100,12 +99,12 @@ protected:
 
     // The pen of a run's series in a plot; `overlaid` is true for P2 drawn in the P1 plot.
     virtual QPen pen(std::size_t run, int plot, bool overlaid) const = 0;
-    // Called when a series has been added to a chart (on its axes, without a legend entry).
-    virtual void attached(QChart* chart, QLineSeries* series);
+    // The order of drawing among the layers of a plot: lower first (all under the live curves).
+    virtual int depth() const { return 0; }
 
 private:
-    void attach(QChart* chart, QLineSeries* series);
-    void addSeries(Run& run);
+    // The runs were added or removed: the plots drop the layer's curves until the next update.
+    void runsChanged();
 
     PlotPanel& m_plots;
     const DisplayUnits& m_units;
@@ -119,6 +118,7 @@ private:
     std::array<double, PlotPanel::plotCount + 1> m_factors{};
     bool m_overlay = false;
     bool m_dirty = true;
+    std::uint64_t m_content = 0; // counts the changes of the set of runs
     DigestRequest m_request;
     Digest m_digest;
 };
