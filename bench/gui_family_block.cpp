@@ -14,7 +14,8 @@
 // the sweep until 2 s after the family is shown; and when the family's curves were on screen (the
 // plots paint them from an image made off the GUI thread: frozencurves.hpp). Then the family's CSVs into DIR (a temporary
 // folder by default) as Export CSVs writes them (StudyPanel::exportCsvInBackground): measured
-// from the click until the files are written.
+// from the click until the files are written. Then Whole run on and off (the window of the whole
+// runs, then of their last periods again), measured each until 0.5 s after the curves are on screen.
 #include "mainwindow.hpp"
 #include "plot/familyoverlay.hpp"
 #include "plot/plotpanel.hpp"
@@ -24,7 +25,14 @@
 #include "study/studyrunner.hpp"
 #include "study/sweepdialog.hpp"
 
+#if __has_include("plot/frozencurves.hpp")
+#define HS_FROZEN_CURVES 1
+#else
+#define HS_FROZEN_CURVES 0
+#endif
+
 #include <QApplication>
+#include <QCheckBox>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTemporaryDir>
@@ -149,13 +157,16 @@ int main(int argc, char** argv)
         waitFor(10);
     const double computed = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
     std::printf("monotonic %.3f: the family is shown\n", monotonic());
-    // Until every plot on show has painted the image of the family's curves for its window.
+    // Until every plot on show has painted the image of the family's curves for its window (a
+    // build from before the frozen curves painted them in the first paint after the family came).
     const auto onScreen = [&] {
+#if HS_FROZEN_CURVES
         for (int i = 0; i < hsui::PlotPanel::plotCount; ++i) {
             const hsui::SignalChart* chart = w.plotPanel().chart(i);
             if (chart->isVisible() && (chart->frozenCurveCount() == 0 || !chart->frozenUpToDate()))
                 return false;
         }
+#endif
         return true;
     };
     while (!onScreen() && clock.nsecsElapsed() < 60'000'000'000LL)
@@ -193,6 +204,26 @@ int main(int argc, char** argv)
     std::printf("export of the CSVs: %s in %.2f s; GUI thread's longest block %.3f s wall, longest CPU between "
                 "two ticks %.3f s\n",
                 result.ok ? "written" : qPrintable(result.message), exported, meter.longestWall(), meter.longestCpu());
+
+    // Whole run and back: the plots' window becomes the whole 5,000 T_c of the members, then the
+    // last periods again (every member decimated anew, its curves painted anew).
+    for (const bool whole : {true, false}) {
+        meter.start();
+        QElapsedTimer toggleClock;
+        toggleClock.start();
+        std::printf("monotonic %.3f: Whole run %s\n", monotonic(), whole ? "on" : "off");
+        w.studyPanel().wholeRunBox()->setChecked(whole);
+        waitFor(20);
+        while (!onScreen() && toggleClock.nsecsElapsed() < 60'000'000'000LL)
+            waitFor(2);
+        const double onScreenAfter = static_cast<double>(toggleClock.nsecsElapsed()) * 1e-9;
+        waitFor(500);
+        meter.stop();
+        std::printf("Whole run %s: curves on screen after %.0f ms; GUI thread's longest block %.3f s wall, longest "
+                    "CPU between two ticks %.3f s\n",
+                    whole ? "on" : "off", 1e3 * onScreenAfter, meter.longestWall(), meter.longestCpu());
+    }
+    std::printf("monotonic %.3f: done\n", monotonic());
     std::fflush(stdout);
     return result.ok ? 0 : 1;
 }

@@ -397,7 +397,7 @@ void TestGuiStudyLimits::decimatedMemberKeepsEachColumnsExtremes()
     QVERIFY(!image.isNull());
     const double dpr = image.devicePixelRatio();
     const double v0 = chart->valueMin(), v1 = chart->valueMax();
-    const double rowsPerUnit = image.height() / (v1 - v0);
+    const double rowsPerUnit = chart->plotAreaRect().height() * dpr / (v1 - v0);
     const auto row = [&](double v) { return (v1 - v) * rowsPerUnit; };
     const std::vector<std::pair<int, int>> painted = paintedRows(image);
     const double slack = 2 * dpr + 1; // the 2-pixel pen, and rounding

@@ -1,6 +1,7 @@
 // Frozen curves painted into an image on a thread of their own (see frozencurves.hpp).
 #include "plot/frozencurves.hpp"
 
+#include <QLineF>
 #include <QPainter>
 #include <QPolygonF>
 
@@ -9,6 +10,11 @@
 
 namespace hsui {
 
+QRectF frozenClip(const QRectF& area)
+{
+    return area.adjusted(0, 0, 0.5, 0.5);
+}
+
 void paintFrozenCurves(QPainter& painter, const std::vector<FrozenCurve>& curves, const FrozenMapping& m)
 {
     const QRectF& area = m.area;
@@ -16,6 +22,7 @@ void paintFrozenCurves(QPainter& painter, const std::vector<FrozenCurve>& curves
         return;
     const double sx = area.width() / (m.t1 - m.t0), sy = area.height() / (m.v1 - m.v0);
     QPolygonF polyline;
+    QList<QLineF> lines;
     painter.setBrush(Qt::NoBrush);
     for (const FrozenCurve& curve : curves) {
         if (curve.points.size() < 2)
@@ -27,7 +34,19 @@ void paintFrozenCurves(QPainter& painter, const std::vector<FrozenCurve>& curves
                                   std::clamp(area.top() + (m.v1 - p.y()) * sy, area.top() - 1e4, area.bottom() + 1e4));
         }
         painter.setPen(curve.pen);
-        painter.drawPolyline(polyline);
+        // A solid line segment by segment, as Qt Charts drew its series: as one polyline, a wide
+        // pen strokes the whole zigzag of a dense curve (two points a pixel column) as one
+        // self-overlapping outline, which cost 45 ms a curve at a 476-pixel plot of the whole
+        // run, against 0.5 ms for its segments. A dashed line stays one polyline, so that the
+        // dashes run on across the points (Qt Charts did the same).
+        if (curve.pen.style() == Qt::SolidLine) {
+            lines.resize(polyline.size() - 1);
+            for (qsizetype i = 0; i + 1 < polyline.size(); ++i)
+                lines[i] = QLineF(polyline[i], polyline[i + 1]);
+            painter.drawLines(lines);
+        } else {
+            painter.drawPolyline(polyline);
+        }
     }
 }
 
@@ -92,15 +111,18 @@ void FrozenRaster::run()
         lock.unlock();
 
         // The plot area from its top left corner, in device pixels (cosmetic pens keep their
-        // width in device pixels, as in the plot's own painting).
+        // width in device pixels, as in the plot's own painting), and the half pixel more of
+        // frozenClip.
         const QRectF& area = key.mapping.area;
-        const QSize pixels(std::max(1, static_cast<int>(std::ceil(area.width() * key.dpr))),
-                           std::max(1, static_cast<int>(std::ceil(area.height() * key.dpr))));
+        const QRectF clip = frozenClip(QRectF(QPointF(0, 0), area.size()));
+        const QSize pixels(std::max(1, static_cast<int>(std::ceil(clip.width() * key.dpr))),
+                           std::max(1, static_cast<int>(std::ceil(clip.height() * key.dpr))));
         QImage image(pixels, QImage::Format_ARGB32_Premultiplied);
         image.setDevicePixelRatio(key.dpr);
         image.fill(Qt::transparent);
         {
             QPainter painter(&image);
+            painter.setClipRect(clip);
             FrozenMapping local = key.mapping;
             local.area = QRectF(QPointF(0, 0), area.size());
             paintFrozenCurves(painter, curves, local);
@@ -171,7 +193,7 @@ void FrozenCurves::paint(QPainter& painter, const FrozenMapping& mapping, double
     if (m_layers.empty())
         return;
     painter.save();
-    painter.setClipRect(mapping.area);
+    painter.setClipRect(frozenClip(mapping.area));
     if (toFile) {
         paintFrozenCurves(painter, curves(), mapping);
         painter.restore();

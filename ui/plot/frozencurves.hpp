@@ -46,8 +46,10 @@ struct FrozenMapping {
     bool operator==(const FrozenMapping&) const = default;
 };
 
-// Paint the curves as SignalChart paints its live curves: the same mapping, values far outside
-// the plot clamped (the painter clips the rest).
+// Paint the curves with the mapping of SignalChart's live curves, values far outside the plot
+// clamped; clipped (by the caller) to frozenClip, the plot area and half a pixel to the right and
+// below, as Qt Charts clipped its series (so that a line along the area's edge shows).
+QRectF frozenClip(const QRectF& area);
 void paintFrozenCurves(QPainter& painter, const std::vector<FrozenCurve>& curves, const FrozenMapping& mapping);
 
 // A thread that paints frozen curves into images, the newest request first: a request that has
@@ -66,7 +68,7 @@ public:
     };
     struct Image {
         Key key;
-        QImage image; // of mapping.area's size in device pixels, transparent where no curve is
+        QImage image; // of frozenClip(mapping.area) in device pixels, transparent where no curve is
     };
 
     // `ready` is called on the raster's thread after each image (it may only post to the GUI).
