@@ -1,7 +1,7 @@
 // The GUI thread's longest block while a sweep's family arrives and while its CSVs are exported
-// (docs/performance.md, issue 27 item 6). A timer that fires every millisecond on the GUI thread
-// records the longest gap between two of its ticks (wall time) and the GUI thread's own CPU time
-// in that gap (CLOCK_THREAD_CPUTIME_ID): what the GUI thread did instead of handling events.
+// (docs/performance-studies.md, issue 27 item 6). A timer that fires every millisecond on the GUI
+// thread records the longest gap between two of its ticks (wall time) and the GUI thread's own CPU
+// time in that gap (CLOCK_THREAD_CPUTIME_ID): what the GUI thread did instead of handling events.
 //
 //   hs_gui_family_block [--members N] [--duration T] [--out DIR]
 //
@@ -11,11 +11,12 @@
 //
 // The main window offscreen at 1280 x 720, a sweep of mass over N values (log-spaced from 0.5
 // to 8, the default preset, each run T long) from the sweep dialog; measured from the start of
-// the sweep until 2 s after the family is shown; and when the family's curves were on screen (the
-// plots paint them from an image made off the GUI thread: frozencurves.hpp). Then the family's CSVs into DIR (a temporary
-// folder by default) as Export CSVs writes them (StudyPanel::exportCsvInBackground): measured
-// from the click until the files are written. Then Whole run on and off (the window of the whole
-// runs, then of their last periods again), measured each until 0.5 s after the curves are on screen.
+// the sweep until 2 s after the family is shown; and when the family's curves were on screen
+// (the plots paint them from an image made off the GUI thread: frozencurves.hpp). Then the
+// family's CSVs into DIR (a temporary folder by default) as Export CSVs writes them
+// (StudyPanel::exportCsvInBackground): measured from the click until the files are written. Then
+// Whole run on and off (the window of the whole runs, then of their last periods again), each
+// measured until 0.5 s after the curves are on screen.
 #include "mainwindow.hpp"
 #include "plot/familyoverlay.hpp"
 #include "plot/plotpanel.hpp"

@@ -1,6 +1,7 @@
 // How long a window takes to answer _NET_WM_PING (the window manager's "is it responding?"): a
-// probe for the GUI thread's blocks as a user's desktop sees them (docs/performance.md, issue 27
-// item 6). Not a test: run by hand under an X server with a window manager (Xvfb and openbox).
+// probe for the GUI thread's blocks as a user's desktop sees them (docs/performance-studies.md,
+// issue 27 item 6). Not a test: run by hand under an X server with a window manager (Xvfb and
+// openbox).
 //
 //   hs_wm_ping_probe --pid PID [--interval-ms 5] [--seconds 60] [--log FILE]
 //
