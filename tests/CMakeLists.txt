@@ -75,8 +75,12 @@ set_tests_properties(tst_install PROPERTIES TIMEOUT 600)
 # sanitizer builds: it checks the README against the programs, which the default build does, and
 # its renders, animation and fit would take minutes there.
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(HS_README_PYTHON)
+  if(HS_PYTHON_BUILT)
+    set(HS_README_PYTHON ${HS_PYTHON_EXECUTABLE} ${CMAKE_BINARY_DIR}/python)
+  endif()
   add_test(NAME tst_readme COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}
-    $<TARGET_FILE_DIR:hydroservo-cli>)
+    $<TARGET_FILE_DIR:hydroservo-cli> ${HS_README_PYTHON})
   set_tests_properties(tst_readme PROPERTIES ENVIRONMENT "${HS_TEST_ENV}" TIMEOUT 600)
 endif()
 

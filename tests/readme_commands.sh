@@ -11,10 +11,15 @@
 # lesson). A bare `hydroservo-cli` is found on PATH (the build's bin folder).
 # A command must exit 0, and every output it names (--csv, --summary, --save-scenario FILE, --out
 # DIR, and ./hydroservo.csv for a plain run without --csv) must exist and not be empty afterwards.
+# Every ```python block runs too, whole, with PYTHON and the build tree's package
+# (PYTHONPATH=PYTHON_DIR), in such a folder; it must exit 0. A block that reads HYDROSERVO_DASK
+# gets the address of a real scheduler started here (`dask scheduler` and `dask worker` with two
+# worker processes on 127.0.0.1, the commands the README shows for machines), stopped at the end.
+# Without PYTHON (the module not built) the blocks are counted as skipped.
 # Writes only into its temporary folder, removed at the end.
-#   usage: readme_commands.sh SOURCE_DIR BIN_DIR
+#   usage: readme_commands.sh SOURCE_DIR BIN_DIR [PYTHON PYTHON_DIR]
 set -eu
-src=$(cd "$1" && pwd) bin=$(cd "$2" && pwd)
+src=$(cd "$1" && pwd) bin=$(cd "$2" && pwd) python=${3:-} pythondir=${4:-}
 readme=$src/README.md
 
 # Lines that are not run, as a prefix of the line and the reason.
@@ -23,7 +28,8 @@ tools/install-deps.sh && cmake --preset default && cmake --build --preset defaul
 build/bin/hydroservo --|the GUI (a window, not built by the asan preset; tst_install and the GUI suites run its command line offscreen)'
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/hydroservo-readme-test.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
+daskpids=
+trap '[ -z "$daskpids" ] || kill $daskpids 2>/dev/null; rm -rf "$tmp"' EXIT
 trap 'exit 1' INT TERM HUP
 export PATH="$bin:$PATH" QT_QPA_PLATFORM=offscreen HOME="$tmp/home" XDG_RUNTIME_DIR="$tmp/home/run"
 mkdir -p "$tmp/home/run" && chmod 700 "$tmp/home/run"
@@ -55,6 +61,17 @@ outputs() {
   return 0
 }
 
+# A checkout-like folder of its own, with the files the README tells the user to make first.
+checkout() {
+  mkdir -p "$1/build"
+  ln -s "$bin" "$1/build/bin"
+  for d in docs resources tools; do ln -s "$src/$d" "$1/$d"; done
+  cp "$src/docs/examples/servo-si.json" "$1/mine.json"
+  cp "$src/docs/examples/servo-si.json" "$1/run.json"
+  cp "$src/docs/examples/servo-si-measured.csv" "$1/rig.csv"
+  cp "$src/resources/lessons/01-stick-slip.json" "$1/my-lesson.json"
+}
+
 ran=0 skipped=0 failed=0 n=0
 while IFS= read -r line; do
   n=$((n + 1))
@@ -72,15 +89,8 @@ while IFS= read -r line; do
     *) echo "README test FAILED: neither run nor skipped (add it to the list in $0 with a reason): $line" >&2
        failed=$((failed + 1)); continue ;;
   esac
-  # A checkout-like folder of its own.
   work=$tmp/run$n
-  mkdir -p "$work/build"
-  ln -s "$bin" "$work/build/bin"
-  for d in docs resources tools; do ln -s "$src/$d" "$work/$d"; done
-  cp "$src/docs/examples/servo-si.json" "$work/mine.json"
-  cp "$src/docs/examples/servo-si.json" "$work/run.json"
-  cp "$src/docs/examples/servo-si-measured.csv" "$work/rig.csv"
-  cp "$src/resources/lessons/01-stick-slip.json" "$work/my-lesson.json"
+  checkout "$work"
   echo "--- $line"
   start=$(date +%s)
   if (cd "$work" && sh -c "$line" > "$tmp/out" 2> "$tmp/err"); then
@@ -107,6 +117,58 @@ while IFS= read -r line; do
   fi
   rm -rf "$work"
 done < "$tmp/commands"
+
+# The python blocks, each a file.
+awk -v dir="$tmp" '/^[[:space:]]*```python[[:space:]]*$/ { inside = 1; k++; next }
+     /^[[:space:]]*```/ { inside = 0 }
+     inside { print > (dir "/block" k ".py") }' "$readme"
+for block in "$tmp"/block*.py; do
+  [ -e "$block" ] || break
+  name=${block##*/}
+  if [ -z "$python" ]; then
+    echo "--- skipped: python $name (the Python module is not built)"
+    skipped=$((skipped + 1))
+    continue
+  fi
+  if grep -q HYDROSERVO_DASK "$block" && [ -z "$daskpids" ]; then
+    echo "--- dask scheduler and dask worker (2 processes) on 127.0.0.1"
+    (cd "$tmp" && PYTHONPATH="$pythondir" exec dask scheduler --host 127.0.0.1 --port 0 --no-dashboard \
+       --scheduler-file "$tmp/scheduler.json" > "$tmp/scheduler.log" 2>&1) &
+    daskpids=$!
+    PYTHONPATH="$pythondir" "$python" -c "
+import sys, time, os
+for _ in range(600):
+    if os.path.exists(sys.argv[1]): break
+    time.sleep(0.1)
+" "$tmp/scheduler.json"
+    (cd "$tmp" && PYTHONPATH="$pythondir" exec dask worker --scheduler-file "$tmp/scheduler.json" --nworkers 2 \
+       --nthreads 1 --no-dashboard > "$tmp/worker.log" 2>&1) &
+    daskpids="$daskpids $!"
+    address=$(PYTHONPATH="$pythondir" "$python" -c "
+import sys
+from distributed import Client
+with Client(scheduler_file=sys.argv[1], timeout=60) as c:
+    c.wait_for_workers(2, timeout=120)
+    print(c.scheduler.address)
+" "$tmp/scheduler.json") || { cat "$tmp/scheduler.log" "$tmp/worker.log" >&2; echo "README test FAILED: no Dask cluster" >&2; exit 1; }
+    export HYDROSERVO_DASK="$address"
+  fi
+  n=$((n + 1))
+  work=$tmp/run$n
+  checkout "$work"
+  echo "--- python $name ($(head -n 1 "$block"))"
+  start=$(date +%s)
+  if (cd "$work" && PYTHONPATH="$pythondir" "$python" "$block" > "$tmp/out" 2> "$tmp/err"); then
+    echo "    ok in $(( $(date +%s) - start )) s"
+    ran=$((ran + 1))
+  else
+    status=$?
+    echo "README test FAILED (exit status $status): python $name" >&2
+    tail -n 20 "$tmp/err" >&2
+    failed=$((failed + 1))
+  fi
+  rm -rf "$work"
+done
 
 echo "README commands: $ran run, $skipped skipped, $failed failed"
 [ $failed = 0 ]

@@ -23,6 +23,9 @@ packages=(
   # The MP4 and GIF animations (hydroservo-cli animate, the GUI's animation export) are encoded
   # by ffmpeg; without it those exports fail with a message, and their tests would skip.
   ffmpeg
+  # The Python module (python/): pybind11 and Python's headers to build it, numpy and pandas at run
+  # time, pytest for its suite (tst_python), dask.distributed for hydroservo.dask and its tests.
+  python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pandas python3-pytest python3-distributed
   # Tests: tst_csv compiles a German locale with localedef, which needs the locale sources.
   locales
 )

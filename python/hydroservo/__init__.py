@@ -292,7 +292,9 @@ def _run_rows(plan, start, stop, threads, max_steps, progress=None, max_memory=N
         cs = [_core.scenario_from_json(t, "scenario") for t in plan["scenarios"][start:stop]]
         return _core.batch_scenarios(cs, threads, max_steps, progress, max_memory)
     base = _core.scenario_from_json(plan["base"], "base")
-    return _core.batch_overrides(base, plan["keys"], plan["rows"][start:stop], threads, max_steps, progress, max_memory)
+    first = plan.get("first_row", 1) + start
+    return _core.batch_overrides(base, plan["keys"], plan["rows"][start:stop], threads, max_steps, progress, max_memory,
+                                 first)
 
 
 def _size(plan):

@@ -29,7 +29,8 @@ def _chunks(plan, chunk):
         if plan["kind"] == "scenarios":
             yield {"kind": "scenarios", "scenarios": plan["scenarios"][start:stop]}
         else:
-            yield {"kind": "overrides", "base": plan["base"], "keys": plan["keys"], "rows": plan["rows"][start:stop]}
+            yield {"kind": "overrides", "base": plan["base"], "keys": plan["keys"], "rows": plan["rows"][start:stop],
+                   "first_row": start + 1}
 
 
 def batch(client, scenarios_or_overrides, base=None, *, chunk=256, threads_per_task=1, retries=3, duration=None,

@@ -157,7 +157,9 @@ std::vector<BatchCase> casesOf(const py::list& scenarios)
 }
 
 // A table of overrides: keys, rows of numbers or texts (a choice by name).
-std::vector<BatchCase> overrideCases(const Scenario& base, const std::vector<std::string>& keys, const py::list& rows)
+// `firstRow`: the number of the first row in messages (a chunk of a larger table: its place there).
+std::vector<BatchCase> overrideCases(const Scenario& base, const std::vector<std::string>& keys, const py::list& rows,
+                                     std::size_t firstRow)
 {
     // The header's checks (unknown or repeated keys) are the table's.
     OverrideTable header;
@@ -166,7 +168,7 @@ std::vector<BatchCase> overrideCases(const Scenario& base, const std::vector<std
         valueError(checked.error);
     std::vector<BatchCase> cases;
     cases.reserve(rows.size());
-    std::size_t r = 0;
+    std::size_t r = firstRow - 1;
     for (const py::handle& rowObject : rows) {
         ++r;
         const py::sequence row = py::reinterpret_borrow<py::sequence>(rowObject);
@@ -380,11 +382,13 @@ PYBIND11_MODULE(_core, m)
           py::arg("max_memory") = py::none());
     m.def("batch_overrides",
           [](const Scenario& base, const std::vector<std::string>& keys, const py::list& rows, unsigned threads,
-             std::uint64_t maxSteps, const py::object& progress, const py::object& maxMemory) {
-              return batchRows(overrideCases(base, keys, rows), threads, maxSteps, progress, maxMemory);
+             std::uint64_t maxSteps, const py::object& progress, const py::object& maxMemory, std::size_t firstRow) {
+              if (firstRow < 1)
+                  valueError("first_row must be >= 1");
+              return batchRows(overrideCases(base, keys, rows, firstRow), threads, maxSteps, progress, maxMemory);
           },
           py::arg("base"), py::arg("keys"), py::arg("rows"), py::arg("threads") = 0, py::arg("max_steps") = 0,
-          py::arg("progress") = py::none(), py::arg("max_memory") = py::none());
+          py::arg("progress") = py::none(), py::arg("max_memory") = py::none(), py::arg("first_row") = 1);
     m.def("frequency_response", &frequencyResponseTable);
     m.def("fit", &fitRecord);
     m.def("hardware_threads", [] { return studyWorkers(0); });

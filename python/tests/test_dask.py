@@ -13,7 +13,9 @@ from distributed import Client, LocalCluster  # noqa: E402
 import hydroservo as hs  # noqa: E402
 import hydroservo.dask  # noqa: E402
 
-ROWS = [{"coulomb": 0.01 * k, "stiction": 0.015 * k} for k in range(1, 41)]
+# Rows 39 and 40 are refused (stiction over its range): their messages name their rows in the
+# whole table, whatever chunk they were in.
+ROWS = [{"coulomb": 0.01 * k, "stiction": 0.026 * k} for k in range(1, 41)]
 BASE = hs.Scenario.preset("default").with_run(cycles=1)
 
 
@@ -24,6 +26,7 @@ def test_dask_batch_equals_the_local_batch(processes):
             Client(cluster) as client:
         got = hydroservo.dask.batch(client, ROWS, base=BASE, chunk=7)
         pd.testing.assert_frame_equal(got, expected)
+        assert list(got["status"][-2:]) == ["refused", "refused"] and got["message"][39].startswith("row 40: ")
         scenarios = [BASE.with_params(**r) for r in ROWS[:9]]
         pd.testing.assert_frame_equal(hydroservo.dask.batch(client, scenarios, chunk=4), hs.batch(scenarios))
 
