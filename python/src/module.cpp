@@ -20,6 +20,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <optional>
 
@@ -392,4 +393,18 @@ PYBIND11_MODULE(_core, m)
     m.def("frequency_response", &frequencyResponseTable);
     m.def("fit", &fitRecord);
     m.def("hardware_threads", [] { return studyWorkers(0); });
+    // The benchmark's in-process reference (bench/python_batch.py): `n` runs of the scenario made
+    // by runScenario() in C++, without Python between them; returns their wall time in seconds.
+    m.def("bench_cpp_runs", [](const Scenario& s, int n) {
+        const py::gil_scoped_release release;
+        const auto start = std::chrono::steady_clock::now();
+        std::size_t samples = 0;
+        for (int i = 0; i < n; ++i) {
+            RunOptions ro;
+            ro.recordEvents = true;
+            samples += runScenario(s, ro).samples.size();
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return samples > 0 ? seconds : -1.0;
+    });
 }
