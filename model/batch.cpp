@@ -337,9 +337,23 @@ BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t in
         ro.cancel = options.cancel;
         ro.recordEvents = options.keepEvents;
         ro.maxAttempts = options.maxAttempts;
+        // Without keepSamples the samples go to this thread's scratch vector, reused from run to
+        // run: a fresh vector per run would be allocated (and, past glibc's mmap threshold, mapped
+        // and faulted in page by page) for every run. In a Dask worker, whose nanny sets
+        // MALLOC_TRIM_THRESHOLD_ and so fixes that threshold at 128 KiB, that cost made each run
+        // 45 % slower (docs/performance.md). The samples are the same either way.
+        thread_local std::vector<Sample> scratch;
+        scratch.clear();
+        if (!options.keepSamples) {
+            ro.sink = [](const Sample& x) { scratch.push_back(x); };
+            const double expected = runSampleCount(s.duration, s.outputStep);
+            if (expected > static_cast<double>(scratch.capacity()) && expected < kMaxSamples)
+                scratch.reserve(static_cast<std::size_t>(expected) + 2);
+        }
         RunOutcome outcome = runScenario(c.scenario, ro);
+        const std::vector<Sample>& samples = options.keepSamples ? outcome.samples : scratch;
         s.time = outcome.time;
-        s.samples = outcome.samples.size();
+        s.samples = samples.size();
         s.counters = outcome.counters;
         s.warnings = std::move(outcome.warnings);
         run.state = outcome.state;
@@ -351,7 +365,8 @@ BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t in
             s.status = RunStatus::Failed;
             s.message = simulationFailureMessage(outcome.message, outcome.time, outcome.state, outcome.motion);
         }
-        s.analysis = analyse(outcome.samples, c.scenario.parameters);
+        s.analysis = analyse(samples, c.scenario.parameters);
+        scratch.clear();
         if (options.keepSamples)
             run.samples = std::move(outcome.samples);
         if (options.keepEvents)
