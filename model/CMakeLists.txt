@@ -16,6 +16,7 @@ add_library(hs_model STATIC
   text.cpp text.hpp
   presets.cpp presets.hpp
   linear.cpp linear.hpp
+  run.cpp run.hpp
   study.cpp study.hpp
   study_io.cpp study_io.hpp
   measurement.cpp measurement_read.cpp measurement.hpp

@@ -319,7 +319,27 @@ OverrideCases applyOverrides(const Scenario& base, const OverrideTable& table)
     return out;
 }
 
+namespace {
+
+// Where one run has got to, written by its worker (SimulatorOptions::watch) and read by the
+// calling thread for BatchOptions::tick.
+struct RunMeter {
+    std::atomic<double> reached{0};
+    std::atomic<std::uint64_t> steps{0};
+};
+
+BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t index, RunMeter* meter);
+
+} // namespace
+
 BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t index)
+{
+    return runMetered(c, options, index, nullptr);
+}
+
+namespace {
+
+BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t index, RunMeter* meter)
 {
     BatchRun run;
     run.index = index;
@@ -337,6 +357,11 @@ BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t in
         ro.cancel = options.cancel;
         ro.recordEvents = options.keepEvents;
         ro.maxAttempts = options.maxAttempts;
+        if (meter)
+            ro.watch = [meter, end = s.duration](double t, std::uint64_t attempts) {
+                meter->reached.store(std::min(t, end), std::memory_order_relaxed);
+                meter->steps.store(attempts, std::memory_order_relaxed);
+            };
         // Without keepSamples the samples go to this thread's scratch vector, reused from run to
         // run: a fresh vector per run would be allocated (and, past glibc's mmap threshold, mapped
         // and faulted in page by page) for every run. In a Dask worker, whose nanny sets
@@ -346,11 +371,16 @@ BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t in
         scratch.clear();
         if (!options.keepSamples) {
             ro.sink = [](const Sample& x) { scratch.push_back(x); };
-            const double expected = runSampleCount(s.duration, s.outputStep);
+            const double expected = s.outputStep > 0 ? std::floor(s.duration / s.outputStep) + 1 : 0;
             if (expected > static_cast<double>(scratch.capacity()) && expected < kMaxSamples)
                 scratch.reserve(static_cast<std::size_t>(expected) + 2);
         }
         RunOutcome outcome = runScenario(c.scenario, ro);
+        if (meter) {
+            meter->reached.store(outcome.time, std::memory_order_relaxed);
+            meter->steps.store(outcome.counters.acceptedSteps + outcome.counters.rejectedSteps, std::memory_order_relaxed);
+        }
+        run.failure = outcome.message;
         const std::vector<Sample>& samples = options.keepSamples ? outcome.samples : scratch;
         s.time = outcome.time;
         s.samples = samples.size();
@@ -378,9 +408,12 @@ BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t in
         run.events.clear();
         s.status = RunStatus::Failed;
         s.message = std::string("simulation failed: ") + e.what();
+        run.failure = e.what();
     }
     return run;
 }
+
+} // namespace
 
 BatchResult runBatch(std::span<const BatchCase> cases, const BatchOptions& options)
 {
@@ -393,15 +426,29 @@ BatchResult runBatch(std::span<const BatchCase> cases, const BatchOptions& optio
     study.cancel = options.cancel;
     study.tickSeconds = options.tickSeconds;
     std::string failure;
+    // The tick sums where the runs have got to.
+    std::vector<RunMeter> meters(options.tick ? cases.size() : 0);
+    double total = 0;
+    for (const BatchCase& c : cases)
+        total += c.error.empty() ? c.scenario.effectiveDuration() : 0.0;
+    const std::function<void()> tick = [&] {
+        StudyMeter m;
+        m.total = total;
+        for (const RunMeter& meter : meters) {
+            m.done += meter.reached.load(std::memory_order_relaxed);
+            m.steps += meter.steps.load(std::memory_order_relaxed);
+        }
+        options.tick(m);
+    };
     runInParallel(
         cases.size(), study,
         [&](std::size_t i) {
-            result.runs[i] = runCase(cases[i], options, i);
+            result.runs[i] = runMetered(cases[i], options, i, meters.empty() ? nullptr : &meters[i]);
             const bool cancelled = result.runs[i].summary.status == RunStatus::Cancelled;
             finished[i] = cancelled ? 0 : 1;
             return !cancelled;
         },
-        failure);
+        failure, options.tick ? tick : std::function<void()>{});
     // Rows that never started (a cancel) or were stopped say so; runCase catches every exception,
     // so `failure` stays empty.
     for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -417,27 +464,6 @@ BatchResult runBatch(std::span<const BatchCase> cases, const BatchOptions& optio
         result.cancelled = true;
     }
     return result;
-}
-
-MemoryEstimate batchMemory(std::span<const BatchCase> cases, bool keepSamples, unsigned workers)
-{
-    std::vector<double> counts;
-    counts.reserve(cases.size());
-    for (const BatchCase& c : cases)
-        if (c.error.empty())
-            counts.push_back(runSampleCount(c.scenario.effectiveDuration(), c.scenario.effectiveOutputStep()));
-    std::size_t held = counts.size();
-    if (!keepSamples) {
-        held = std::min<std::size_t>(counts.size(), std::max(1u, workers));
-        std::partial_sort(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(held), counts.end(),
-                          std::greater<>());
-    }
-    double samples = 0;
-    for (std::size_t i = 0; i < held; ++i)
-        samples += counts[i];
-    return {samples * static_cast<double>(kBytesPerSample),
-            std::to_string(held) + (keepSamples ? " runs held" : " runs at once (one per worker)") + ", " +
-                formatReadable(samples) + " samples x " + std::to_string(kBytesPerSample) + " bytes"};
 }
 
 } // namespace hs

@@ -27,11 +27,10 @@
 // message "row N: KEY = VALUE: why" (N counting the data rows from 1).
 #pragma once
 
-#include "memory_budget.hpp"
+#include "run.hpp"
 #include "run_summary.hpp"
 #include "scenario.hpp"
 #include "simulator.hpp"
-#include "study.hpp"
 
 #include <atomic>
 #include <filesystem>
@@ -98,6 +97,9 @@ struct BatchOptions {
     const std::atomic<bool>* cancel = nullptr;  // optional
     double tickSeconds = 0.25;                  // how often progress is looked at
     std::uint64_t maxAttempts = 0;              // > 0: each run's work cap in step attempts
+    // Optional: called on the calling thread about every tickSeconds while runs go on, with the
+    // simulated time and step attempts done so far over all runs (a sweep's cost estimate).
+    std::function<void(const StudyMeter&)> tick{};
 };
 
 struct BatchRun {
@@ -107,6 +109,7 @@ struct BatchRun {
     std::vector<Event> events;     // with keepEvents
     StateVector state{};           // where the run ended
     Motion motion = Motion::Stuck;
+    std::string failure;           // a failed run: the simulator's own message (summary.message adds the state)
 };
 
 struct BatchResult {
@@ -118,8 +121,5 @@ BatchResult runBatch(std::span<const BatchCase> cases, const BatchOptions& optio
 
 // One case run as the batch runs it, on the calling thread (runBatch's worker job).
 BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t index = 0);
-
-// What a batch will hold: with keepSamples every run's samples, else the largest run per worker.
-MemoryEstimate batchMemory(std::span<const BatchCase> cases, bool keepSamples, unsigned workers);
 
 } // namespace hs

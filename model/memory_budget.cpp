@@ -284,4 +284,25 @@ std::string capWaysOut(std::string_view optionName)
     return (optionName.empty() ? std::string() : std::string(optionName) + " SIZE or ") + kMaxMemoryVariable + "=SIZE";
 }
 
+MemoryEstimate batchMemory(std::span<const BatchCase> cases, bool keepSamples, unsigned workers)
+{
+    std::vector<double> counts;
+    counts.reserve(cases.size());
+    for (const BatchCase& c : cases)
+        if (c.error.empty())
+            counts.push_back(runSampleCount(c.scenario.effectiveDuration(), c.scenario.effectiveOutputStep()));
+    std::size_t held = counts.size();
+    if (!keepSamples) {
+        held = std::min<std::size_t>(counts.size(), std::max(1u, workers));
+        std::partial_sort(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(held), counts.end(),
+                          std::greater<>());
+    }
+    double samples = 0;
+    for (std::size_t i = 0; i < held; ++i)
+        samples += counts[i];
+    return {samples * static_cast<double>(kBytesPerSample),
+            std::to_string(held) + (keepSamples ? " runs held" : " runs at once (one per worker)") + ", " +
+                formatReadable(samples) + " samples x " + std::to_string(kBytesPerSample) + " bytes"};
+}
+
 } // namespace hs

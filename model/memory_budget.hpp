@@ -25,6 +25,7 @@
 // (powers of 1024; "8G", "512M", "1.5GiB"); 0 or "none" turns the cap off.
 #pragma once
 
+#include "batch.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
 #include "study.hpp"
@@ -75,6 +76,9 @@ MemoryEstimate runMemory(const Scenario& scenario);
 // the largest ones (a sweep keeping summaries only, `held` = its workers).
 MemoryEstimate sweepMemory(const Scenario& base, const ParamSpec& spec, std::span<const double> values,
                            std::size_t held = 0);
+// What a batch (batch.hpp) will hold: with keepSamples every run's samples, else the largest run
+// per worker.
+MemoryEstimate batchMemory(std::span<const BatchCase> cases, bool keepSamples, unsigned workers);
 MemoryEstimate frequencyResponseMemory(const FrequencyResponseOptions& fr, std::size_t workers);
 
 // What would bring a sweep within a cap (for the message that refuses it).

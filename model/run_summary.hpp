@@ -17,7 +17,7 @@
 #include "analysis.hpp"
 #include "scenario.hpp"
 #include "simulator.hpp"
-#include "study.hpp"
+#include "run.hpp"
 
 #include <span>
 #include <string>

@@ -1,10 +1,9 @@
-// Parameter sweeps and the frequency response of the fundamental (see study.hpp).
-//
-// Both are lists of independent runs. runInParallel() hands the indices to worker threads through
-// an atomic counter; each job writes only its own slot of the result. The calling thread waits on
-// a condition variable and reports progress; workers never call back into the caller.
+// Parameter sweeps and the frequency response of the fundamental (see study.hpp): lists of
+// independent runs, a sweep's through the batch runner (batch.hpp), a frequency response's points
+// on the worker pool (run.hpp runInParallel).
 #include "study.hpp"
 
+#include "batch.hpp"
 #include "study_io.hpp"
 
 #include <algorithm>
@@ -24,150 +23,9 @@ namespace {
 
 constexpr double twoPi = 2.0 * std::numbers::pi;
 
-bool isCancelled(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
-
 } // namespace
 
-std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
-                          std::string& failure, const std::function<void()>& tick)
-{
-    if (n == 0)
-        return 0;
-    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned wanted = options.workers > 0 ? std::min(options.workers, hardware) : hardware;
-    const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(wanted, n));
-
-    std::mutex mutex;
-    std::condition_variable changed;
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> abort{false};
-    std::size_t done = 0;
-    unsigned running = 0;
-
-    // One worker: take the next index until none is left or the study is cancelled.
-    auto work = [&] {
-        for (;;) {
-            if (abort.load() || isCancelled(options.cancel))
-                break;
-            const std::size_t i = next.fetch_add(1);
-            if (i >= n)
-                break;
-            bool finished = false;
-            try {
-                finished = job(i);
-            } catch (const std::exception& e) {
-                const std::lock_guard lock(mutex);
-                if (failure.empty())
-                    failure = std::string("run ") + std::to_string(i) + " failed: " + e.what();
-                abort = true;
-            }
-            const std::lock_guard lock(mutex);
-            if (finished)
-                ++done;
-            changed.notify_all();
-        }
-        const std::lock_guard lock(mutex);
-        --running;
-        changed.notify_all();
-    };
-
-    // Start the workers; if no thread can be created, run the jobs on the calling thread.
-    std::vector<std::jthread> threads;
-    {
-        const std::lock_guard lock(mutex);
-        for (unsigned w = 0; w < workers; ++w) {
-            try {
-                threads.emplace_back(work);
-                ++running;
-            } catch (const std::system_error&) {
-                break;
-            }
-        }
-    }
-    if (threads.empty()) {
-        running = 1;
-        work();
-        if (options.progress && done > 0)
-            options.progress(done, n);
-        return done;
-    }
-
-    // Report progress on this thread until every worker has ended.
-    std::size_t reported = 0;
-    std::unique_lock lock(mutex);
-    const auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(std::max(options.tickSeconds, 0.01)));
-    for (;;) {
-        const auto woken = [&] { return done != reported || running == 0; };
-        if (!tick) {
-            changed.wait(lock, woken);
-        } else if (!changed.wait_for(lock, interval, woken)) {
-            lock.unlock();
-            tick();
-            lock.lock();
-            continue;
-        }
-        if (done != reported) {
-            reported = done;
-            if (options.progress) {
-                lock.unlock();
-                options.progress(reported, n);
-                lock.lock();
-            }
-            continue;
-        }
-        if (running == 0)
-            break;
-    }
-    lock.unlock();
-    threads.clear();
-    return done;
-}
-
 namespace {
-
-// Where one member of a sweep has got to, written by its worker (SimulatorOptions::watch) and
-// read by the calling thread for StudyOptions::tick.
-struct MemberMeter {
-    std::atomic<double> reached{0};
-    std::atomic<std::uint64_t> steps{0};
-};
-
-// One sweep run, in chunks of a thousand output steps so that a cancel is seen soon (runScenario:
-// the same samples as one runTo(duration)). Without keepSamples the samples are analysed and
-// dropped here. The event record is off: a sweep keeps no events. Returns false when cancelled.
-bool runSweepMember(SweepRun& run, const std::atomic<bool>* cancel, bool keepSamples, MemberMeter* meter)
-{
-    Scenario s;
-    s.parameters = run.parameters;
-    s.duration = run.duration;
-    s.outputStep = run.outputStep;
-    RunOptions options;
-    options.slice = 1000.0 * run.outputStep;
-    options.cancel = cancel;
-    options.recordEvents = false;
-    if (meter)
-        options.watch = [meter, end = run.duration](double t, std::uint64_t attempts) {
-            meter->reached.store(std::min(t, end), std::memory_order_relaxed);
-            meter->steps.store(attempts, std::memory_order_relaxed);
-        };
-    RunOutcome outcome = runScenario(s, options);
-    if (meter) {
-        meter->reached.store(outcome.time, std::memory_order_relaxed);
-        meter->steps.store(outcome.counters.acceptedSteps + outcome.counters.rejectedSteps, std::memory_order_relaxed);
-    }
-    if (outcome.status == AdvanceStatus::Cancelled)
-        return false;
-    run.samples = std::move(outcome.samples);
-    run.status = outcome.status;
-    run.message = std::move(outcome.message);
-    run.counters = outcome.counters;
-    run.warnings = std::move(outcome.warnings);
-    run.analysis = analyse(run.samples, run.parameters);
-    if (!keepSamples)
-        std::vector<Sample>().swap(run.samples);
-    return true;
-}
 
 // The parameters of one frequency point, or an error.
 std::string prepareFrequency(const Parameters& base, double omega, const FrequencyResponseOptions& fr, Parameters& p)
@@ -276,50 +134,6 @@ std::string readItem(const ParamSpec& spec, std::string_view what, std::string_v
 }
 
 } // namespace
-
-RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
-{
-    RunOutcome outcome;
-    SimulatorOptions so;
-    so.outputStep = scenario.effectiveOutputStep();
-    so.recordEvents = options.recordEvents;
-    so.cancel = options.cancel;
-    so.watch = options.watch;
-    so.maxAttemptsPerRun = options.maxAttempts;
-    Simulator sim(scenario.parameters, so);
-    const double length = scenario.effectiveDuration();
-    outcome.outputStep = sim.outputStep();
-    if (!options.sink && outcome.outputStep > 0 && length > 0)
-        outcome.samples.reserve(static_cast<std::size_t>(std::min(length / outcome.outputStep, kMaxSamples)) + 2);
-    const std::function<void(const Sample&)> collect = [&](const Sample& s) { outcome.samples.push_back(s); };
-    const std::function<void(const Sample&)>& sink = options.sink ? options.sink : collect;
-
-    // One advance, or slices k * slice, the last one ending on the duration exactly.
-    AdvanceResult result;
-    const double slice = options.slice > 0 ? options.slice : length;
-    for (std::size_t k = 1;; ++k) {
-        if (isCancelled(options.cancel)) {
-            result = {AdvanceStatus::Cancelled, "cancelled"};
-            break;
-        }
-        const double target = std::min(length, static_cast<double>(k) * slice);
-        result = sim.advanceTo(target, sink);
-        if (options.progress)
-            options.progress(target);
-        if (result.status != AdvanceStatus::Ok || target >= length)
-            break;
-    }
-    outcome.status = result.status;
-    outcome.message = result.message;
-    outcome.time = sim.time();
-    outcome.state = sim.state();
-    outcome.motion = sim.mode().motion;
-    outcome.counters = sim.counters();
-    outcome.warnings = sim.warnings();
-    if (options.recordEvents)
-        outcome.events = sim.events();
-    return outcome;
-}
 
 ValueList parseValueList(const ParamSpec& spec, std::string_view text)
 {
@@ -431,8 +245,9 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
         return result;
     }
 
-    // Every value is checked before any run starts.
+    // Every value is checked before any run starts; the members run as one batch (batch.hpp).
     std::vector<SweepRun> slots(values.size());
+    std::vector<BatchCase> cases(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) {
         const SweepMember member = sweepMember(base, *spec, values[i]);
         if (!member.error.empty()) {
@@ -440,42 +255,37 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
             return result;
         }
         const Scenario& s = member.scenario;
+        cases[i].scenario = s;
+        cases[i].scenario.family = {};
         slots[i].index = i;
         slots[i].value = values[i];
         slots[i].parameters = s.parameters;
         slots[i].duration = s.effectiveDuration();
         slots[i].outputStep = s.effectiveOutputStep();
     }
-
-    // The tick sums where the members have got to (their workers write it as they go).
-    std::vector<MemberMeter> meters(options.tick ? values.size() : 0);
-    double total = 0;
-    for (const SweepRun& slot : slots)
-        total += slot.duration;
-    const std::function<void()> tick = [&] {
-        StudyMeter m;
-        m.total = total;
-        for (const MemberMeter& member : meters) {
-            m.done += member.reached.load(std::memory_order_relaxed);
-            m.steps += member.steps.load(std::memory_order_relaxed);
-        }
-        options.tick(m);
-    };
-    std::vector<char> finished(values.size(), 0);
-    const std::size_t done = runInParallel(
-        values.size(), options,
-        [&](std::size_t i) {
-            finished[i] = runSweepMember(slots[i], options.cancel, options.keepSamples,
-                                         meters.empty() ? nullptr : &meters[i])
-                              ? 1
-                              : 0;
-            return finished[i] != 0;
-        },
-        result.error, options.tick ? tick : std::function<void()>{});
-    result.cancelled = done < values.size() && result.error.empty();
-    for (std::size_t i = 0; i < slots.size(); ++i)
-        if (finished[i])
-            result.runs.push_back(std::move(slots[i]));
+    BatchOptions batch;
+    batch.threads = options.workers;
+    batch.keepSamples = options.keepSamples;
+    batch.keepEvents = false;   // a sweep keeps no events
+    batch.progress = options.progress;
+    batch.cancel = options.cancel;
+    batch.tickSeconds = options.tickSeconds;
+    batch.tick = options.tick;
+    BatchResult runs = runBatch(cases, batch);
+    result.cancelled = runs.cancelled;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+        BatchRun& run = runs.runs[i];
+        if (run.summary.status == RunStatus::Cancelled)
+            continue;
+        SweepRun& slot = slots[i];
+        slot.samples = std::move(run.samples);
+        slot.status = run.summary.status == RunStatus::Ok ? AdvanceStatus::Ok : AdvanceStatus::Failed;
+        slot.message = std::move(run.failure);
+        slot.counters = run.summary.counters;
+        slot.warnings = std::move(run.summary.warnings);
+        slot.analysis = run.summary.analysis;
+        result.runs.push_back(std::move(slot));
+    }
     return result;
 }
 
