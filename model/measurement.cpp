@@ -3,11 +3,23 @@
 // measurement_read.cpp; see measurement.hpp for the file format.
 #include "measurement.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace hs {
+
+MeasurementError::MeasurementError(std::size_t line, const std::string& reason, const std::string& source, bool cancelled)
+    : std::runtime_error((source.empty() ? std::string() : printableText(source) + ": ")
+                         + (line > 0 ? "line " + std::to_string(line) + ": " : std::string()) + reason)
+    , m_line(line)
+    , m_reason(reason)
+    , m_cancelled(cancelled)
+{
+}
+
 
 namespace {
 

@@ -400,18 +400,6 @@ std::optional<double> parseNumber(const Field& f, std::size_t line, const std::s
     return value;
 }
 
-} // namespace
-
-MeasurementError::MeasurementError(std::size_t line, const std::string& reason, const std::string& source, bool cancelled)
-    : std::runtime_error((source.empty() ? std::string() : printableText(source) + ": ")
-                         + (line > 0 ? "line " + std::to_string(line) + ": " : std::string()) + reason)
-    , m_line(line)
-    , m_reason(reason)
-    , m_cancelled(cancelled)
-{
-}
-
-namespace {
 
 // The header: the separator (the first of ',', ';', tab used outside quotes, in that order of
 // preference) and the columns. Linear in the header's length.

@@ -4,7 +4,7 @@
 add_library(hs_render STATIC
   figurestyle.hpp
   decimate.cpp decimate.hpp
-  figurerenderer.cpp figurerenderer.hpp
+  figurerenderer.cpp figurerenderer.hpp figureencode.cpp
   figurewindow.cpp figurewindow.hpp
   slide.cpp slide.hpp
   xyfigure.cpp xyfigure.hpp
