@@ -21,7 +21,6 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QProcessEnvironment>
-#include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -71,22 +70,12 @@ private slots:
 private:
     std::unique_ptr<QTemporaryDir> m_dir;
     QString path(const QString& name) const { return m_dir->filePath(name); }
-    QString figuresPresets(); // a preset folder with "a" (quick) and "b" (slow)
-    static bool haveFfmpeg() { return !QStandardPaths::findExecutable(QStringLiteral("ffmpeg")).isEmpty(); }
 };
 
 void TestCliOutputs::init()
 {
     m_dir = std::make_unique<QTemporaryDir>();
     QVERIFY(m_dir->isValid());
-}
-
-QString TestCliOutputs::figuresPresets()
-{
-    const QString dir = path(QStringLiteral("presets"));
-    if (!QDir().mkpath(dir) || !writeAll(dir + "/a.json", kQuickPreset) || !writeAll(dir + "/b.json", kSlowPreset))
-        return {};
-    return dir;
 }
 
 // Every output into /dev/null: exit 0, nothing written anywhere else, nothing on stderr.
