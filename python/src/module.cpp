@@ -83,6 +83,17 @@ struct Watch {
             cancel = true;
         }
     }
+    // A pending Ctrl+C (or another signal's exception), looked at from the C++ side now and then.
+    void checkSignals()
+    {
+        const py::gil_scoped_acquire gil;
+        if (error)
+            return;
+        if (PyErr_CheckSignals() != 0) {
+            error.emplace();
+            cancel = true;
+        }
+    }
     void rethrow()
     {
         if (error)
@@ -97,14 +108,26 @@ py::dict runOne(const Scenario& s, std::uint64_t maxSteps, bool events, const py
     checkCap("the run", runMemory(s), capOf(maxMemory),
              "use a coarser output_step or a shorter duration; or raise the cap with max_memory= or " +
                  std::string(kMaxMemoryVariable));
+    // Ctrl+C stops the run: its watch (every 256 steps) looks for a signal every 0.1 s.
+    Watch watch;
     RunOutcome outcome;
     {
         const py::gil_scoped_release release;
         RunOptions ro;
         ro.recordEvents = events;
         ro.maxAttempts = maxSteps;
+        ro.cancel = &watch.cancel;
+        auto last = std::chrono::steady_clock::now();
+        ro.watch = [&watch, &last](double, std::uint64_t) {
+            const auto now = std::chrono::steady_clock::now();
+            if (now - last < std::chrono::milliseconds(100))
+                return;
+            last = now;
+            watch.checkSignals();
+        };
         outcome = runScenario(s, ro);
     }
+    watch.rethrow();
     py::dict d;
     RunSummary summary;
     summary.status = outcome.status == AdvanceStatus::Ok ? RunStatus::Ok : RunStatus::Failed;
@@ -132,6 +155,8 @@ py::list batchRows(const std::vector<BatchCase>& cases, unsigned threads, std::u
     options.maxAttempts = maxSteps;
     options.cancel = &watch.cancel;
     options.progress = [&watch](std::size_t done, std::size_t total) { watch(done, total); };
+    options.tick = [&watch](const StudyMeter&) { watch.checkSignals(); };   // Ctrl+C between completions
+    options.tickSeconds = 0.1;
     BatchResult result;
     {
         const py::gil_scoped_release release;

@@ -160,3 +160,33 @@ def test_fit_equals_the_clis(cli, tmp_path):
     assert f.summary["fit"]["cost"] == cli_fit["cost"]
     assert f.fitted.params["coulomb"] == f.parameters["coulomb"]
     assert abs(f.parameters["coulomb"] - 0.12) < 0.01
+
+
+@pytest.mark.parametrize("call", ["run", "batch"])
+def test_ctrl_c_stops_a_long_call(call):
+    """SIGINT while the C++ works: the call stops at once and raises KeyboardInterrupt (the run's
+    watch and the batch's tick look for a signal every 0.1 s). Without that, the interrupt would
+    only be raised after the whole call: the test compares the time to the interrupt with the
+    time a twentieth of the work takes, measured here (a ratio, not a fixed bound)."""
+    import os
+    import signal
+    import threading
+    import time
+    base = hs.Scenario.preset("default")
+    t = time.perf_counter()
+    hs.run(base.with_run(duration=5e4, output_step=1.0))
+    twentieth = time.perf_counter() - t
+    long_run = base.with_run(duration=1e6, output_step=1.0)
+    timer = threading.Timer(twentieth, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            if call == "run":
+                hs.run(long_run)
+            else:
+                hs.batch([long_run, long_run], threads=1)
+    finally:
+        timer.cancel()
+    # The whole call: 20 (run) or 40 (batch) twentieths; stopped after about 1 plus 0.1 s.
+    assert time.perf_counter() - start < 10 * twentieth + 0.5
