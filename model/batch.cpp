@@ -328,17 +328,6 @@ struct RunMeter {
     std::atomic<std::uint64_t> steps{0};
 };
 
-BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t index, RunMeter* meter);
-
-} // namespace
-
-BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t index)
-{
-    return runMetered(c, options, index, nullptr);
-}
-
-namespace {
-
 BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t index, RunMeter* meter)
 {
     BatchRun run;
@@ -414,6 +403,11 @@ BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t
 }
 
 } // namespace
+
+BatchRun runCase(const BatchCase& c, const BatchOptions& options, std::size_t index)
+{
+    return runMetered(c, options, index, nullptr);
+}
 
 BatchResult runBatch(std::span<const BatchCase> cases, const BatchOptions& options)
 {
