@@ -5,7 +5,7 @@ target_include_directories(hs_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_cli_common PUBLIC hs_model Qt6::Core PRIVATE hs_warnings)
 
 # hydroservo-cli: headless, links the model and QtCore only (command-line parsing).
-add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_batch.cpp cli_freqresp.cpp cli_fit.cpp cli_lesson.cpp)
+add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_batch.cpp cli_map.cpp cli_freqresp.cpp cli_fit.cpp cli_lesson.cpp)
 target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hydroservo-cli PRIVATE hs_cli_common hs_model Qt6::Core nlohmann_json::nlohmann_json hs_warnings)
 add_dependencies(hydroservo-cli hs_presets hs_lessons hydroservo-figures)

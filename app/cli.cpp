@@ -199,7 +199,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Simulates a hydraulic servo (servovalve, double-acting cylinder, load with Coulomb "
         "friction and stiction) and writes the samples as CSV.\n"
-        "Subcommands (each with its own --help): sweep, batch, freqresp, fit, figures, animate, lesson."));
+        "Subcommands (each with its own --help): sweep, batch, map, freqresp, fit, figures, animate, lesson."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption version = parser.addVersionOption();
     m_scenarioOptions.addTo(parser);
@@ -351,9 +351,10 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
 
 const Subcommand* findSubcommand(const QStringList& arguments)
 {
-    static constexpr std::array<Subcommand, 7> commands{{
+    static constexpr std::array<Subcommand, 8> commands{{
         {"sweep", sweepCommand},
         {"batch", batchCommand},
+        {"map", mapCommand},
         {"freqresp", freqrespCommand},
         {"fit", fitCommand},
         {"figures", figuresViaHelper},

@@ -2,6 +2,7 @@
 //
 //   hydroservo-cli sweep    --param KEY --values V1,V2,... --out DIR [scenario options]
 //   hydroservo-cli batch    --overrides ROWS.csv [--threads N] [--csv FILE|-] [scenario options]
+//   hydroservo-cli map      --x KEY=LO:HI[:log] --y KEY=LO:HI[:log] [--n N] [--refine L] [--csv FILE|-] ...
 //   hydroservo-cli freqresp --omega-from A --omega-to B --points N [--csv FILE|-] [scenario options]
 //   hydroservo-cli fit      --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]... [--summary FILE|-]
 //   hydroservo-cli figures  --out DIR [--preset NAME]... [--format png|svg|pdf] [--size WxH] [--views LIST] ...
@@ -35,6 +36,8 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
                                 std::ostream& out, std::ostream& err);
 std::optional<Failure> batchCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                     std::ostream& out, std::ostream& err);
+std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                  std::ostream& out, std::ostream& err);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                    std::ostream& out, std::ostream& err);
 std::optional<Failure> lessonCommand(const QStringList& arguments, const std::filesystem::path& exeDir,

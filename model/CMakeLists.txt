@@ -25,6 +25,8 @@ add_library(hs_model STATIC
   cost_estimate.cpp cost_estimate.hpp
   run_summary.cpp run_summary.hpp
   batch.cpp batch.hpp
+  regime_map.cpp regime_map.hpp
+  map_overlay.cpp map_overlay.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Position-independent: the Python module (python/) links it into a shared object.

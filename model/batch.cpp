@@ -396,6 +396,8 @@ BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t
             s.message = simulationFailureMessage(outcome.message, outcome.time, outcome.state, outcome.motion);
         }
         s.analysis = analyse(samples, c.scenario.parameters);
+        if (options.reduce)
+            options.reduce(index, c.scenario, samples, run);
         scratch.clear();
         if (options.keepSamples)
             run.samples = std::move(outcome.samples);

@@ -89,6 +89,8 @@ bool isOverrideKey(std::string_view key);
 // The cross-parameter and run-length checks of a scenario made by overrides: empty when it can run.
 std::string checkCase(const Scenario& scenario);
 
+struct BatchRun;
+
 struct BatchOptions {
     unsigned threads = 0;                       // 0: std::thread::hardware_concurrency()
     bool keepSamples = false;                   // BatchRun::samples
@@ -100,6 +102,14 @@ struct BatchOptions {
     // Optional: called on the calling thread about every tickSeconds while runs go on, with the
     // simulated time and step attempts done so far over all runs (a sweep's cost estimate).
     std::function<void(const StudyMeter&)> tick{};
+    // Optional: called on the run's worker thread once its analysis is done, with the case's
+    // index, its scenario and its samples (also those not kept), before they are dropped: for a
+    // caller that reduces the samples to its own numbers (the regime map's metrics) without
+    // holding them. Called for every case that ran (ok, failed or cancelled), never for a
+    // refused one; concurrent calls have different indices.
+    std::function<void(std::size_t index, const Scenario& scenario, std::span<const Sample> samples,
+                       const BatchRun& run)>
+        reduce{};
 };
 
 struct BatchRun {

@@ -1,0 +1,166 @@
+// hydroservo-cli map: a regime map over two parameters (regime_map.hpp buildMap), each point a
+// run of the scenario with the two axis keys applied, on worker threads (the batch runner), the
+// coarse grid refined where the class (or --metric by more than --tolerance) changes. One CSV row
+// per evaluated point, in the order run: the two values under their keys, the grid coordinates i
+// and j at the finest level, the level, the status, every metric, the class and the message.
+//
+//   hydroservo-cli map --x KEY=LO:HI[:log] --y KEY=LO:HI[:log] [--n N] [--refine LEVELS]
+//                      [--metric M] [--tolerance TOL] [--threads N] [--csv OUT.csv|-]
+//                      [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--set-physical KEY=VALUE]...
+//                      [--duration T | --cycles N] [--output-step DT]
+//
+// A point refused (a value out of its range, a run too long) or failed has its status and message
+// in its row, class "none", and does not stop the map; the command then exits 3 after writing the
+// whole table.
+#include "cli_commands.hpp"
+
+#include "batch.hpp"
+#include "regime_map.hpp"
+#include "text.hpp"
+
+#include <QCommandLineParser>
+
+#include <string>
+#include <vector>
+
+namespace hs::cli {
+
+namespace {
+
+constexpr std::string_view kDefaultCsv = "map.csv";
+
+std::string csvCell(const std::string& text)
+{
+    return runCellText({"", ColumnKind::Text}, {0, text});
+}
+
+} // namespace
+
+std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                  std::ostream& err)
+{
+    const Clock::time_point start = Clock::now();
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "hydroservo-cli map: a regime map of the scenario over two parameters (parameters or physical.KEY "
+        "in SI, see --list-params): an N x N grid, refined where the regime class changes, one CSV row "
+        "per point run (the two values, i, j, level, status, the metrics, the class)."));
+    const QCommandLineOption help = parser.addHelpOption();
+    const QCommandLineOption xOption(QStringLiteral("x"), QStringLiteral("The x axis: KEY=LO:HI, or KEY=LO:HI:log."),
+                                     QStringLiteral("KEY=LO:HI[:log]"));
+    const QCommandLineOption yOption(QStringLiteral("y"), QStringLiteral("The y axis: KEY=LO:HI, or KEY=LO:HI:log."),
+                                     QStringLiteral("KEY=LO:HI[:log]"));
+    const QCommandLineOption nOption(QStringLiteral("n"), QStringLiteral("Coarse points per axis (default 17)."),
+                                     QStringLiteral("N"));
+    const QCommandLineOption refine(QStringLiteral("refine"),
+                                    QStringLiteral("Refinement levels: each halves the cells where the class "
+                                                   "changes (default 0)."),
+                                    QStringLiteral("LEVELS"));
+    const QCommandLineOption metric(QStringLiteral("metric"),
+                                    QStringLiteral("Refine also where this metric differs by more than --tolerance."),
+                                    QStringLiteral("M"));
+    const QCommandLineOption tolerance(QStringLiteral("tolerance"),
+                                       QStringLiteral("The metric's tolerance for --metric (default 0.1)."),
+                                       QStringLiteral("TOL"));
+    const QCommandLineOption threads(QStringLiteral("threads"),
+                                     QStringLiteral("Worker threads (default: one per core)."), QStringLiteral("N"));
+    const QCommandLineOption csvOption(QStringLiteral("csv"),
+                                       QStringLiteral("Write the points to FILE, or - for stdout (default: ./map.csv)."),
+                                       QStringLiteral("FILE|-"));
+    const ScenarioOptions scenarioOptions;
+    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption});
+    scenarioOptions.addTo(parser);
+
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "map", help, out, helpShown))
+        return f;
+    if (helpShown)
+        return std::nullopt;
+    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption}))
+        return f;
+    if (auto f = scenarioOptions.checkUsage(parser))
+        return f;
+
+    MapOptions options;
+    for (const auto& [option, name, axis] : {std::tuple{&xOption, "--x", &options.x}, std::tuple{&yOption, "--y", &options.y}}) {
+        if (!parser.isSet(*option))
+            return Failure{kExitUsage, std::string("map: ") + name + " KEY=LO:HI[:log] is required (e.g. " + name +
+                                           (std::string_view(name) == "--x" ? " stiction=0.18:0.5" : " omega=0.05:1:log") + ")"};
+        if (std::string e = parseMapAxis(str(parser.value(*option)), *axis); !e.empty())
+            return Failure{kExitUsage, std::string(name) + " " + printableText(str(parser.value(*option))) + ": " + e};
+    }
+    if (parser.isSet(nOption))
+        if (auto f = parseCount("n", parser.value(nOption), 2, 1025, options.n))
+            return f;
+    if (parser.isSet(refine))
+        if (auto f = parseCount("refine", parser.value(refine), 0, 12, options.levels))
+            return f;
+    if (parser.isSet(metric))
+        options.metric = str(parser.value(metric));
+    if (parser.isSet(tolerance)) {
+        if (!parser.isSet(metric))
+            return Failure{kExitUsage, "--tolerance applies to --metric: give --metric M too"};
+        if (auto f = parseNumber("tolerance", parser.value(tolerance), options.tolerance))
+            return f;
+    }
+    if (std::string e = checkMapOptions(options); !e.empty())
+        return Failure{kExitUsage, e};
+    int threadCount = 0;
+    if (parser.isSet(threads)) {
+        if (auto f = parseWhole("threads", parser.value(threads), threadCount))
+            return f;
+        if (threadCount < 1 || threadCount > 1024)
+            return Failure{kExitUsage, "--threads " + str(parser.value(threads)) + ": expected a whole number in [1, 1024]"};
+    }
+
+    Scenario base;
+    std::string source;
+    if (auto f = scenarioOptions.load(parser, exeDir, base, source))
+        return f;
+
+    Output csv(parser.isSet(csvOption) ? str(parser.value(csvOption)) : std::string(kDefaultCsv), out);
+    if (auto f = csv.open())
+        return f;
+
+    BatchOptions batch;
+    batch.threads = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(threadCount)));
+    batch.cancel = &InterruptScope::flag();
+    const MapResult map = buildMap(options, scenarioEvaluator(base, options, batch), {}, batch.cancel);
+    if (auto f = InterruptScope::failure("during the map"))
+        return f;
+
+    std::string text = csvCell(options.x.key) + ',' + csvCell(options.y.key) + ",i,j,level,status";
+    for (const MapMetricSpec& m : mapMetricTable())
+        text += ',' + std::string(m.name);
+    text += ",class,message\n";
+    std::size_t problems = 0;
+    std::string firstProblem;
+    for (const MapPoint& p : map.points) {
+        text += formatNumber(p.x) + ',' + formatNumber(p.y) + ',' + std::to_string(p.i) + ',' + std::to_string(p.j) +
+                ',' + std::to_string(p.level) + ',' + std::string(runStatusName(p.value.status));
+        for (const MapMetricSpec& m : mapMetricTable())
+            text += ',' + formatNumber(m.read(p.value.metrics));
+        text += ',' + std::string(regimeName(p.value.regime)) + ',' + csvCell(p.value.message) + '\n';
+        if (p.value.status != RunStatus::Ok && problems++ == 0)
+            firstProblem = p.value.message;
+    }
+    csv.write(text);
+    if (auto f = commitTogether({&csv}, "while writing"))
+        return f;
+
+    const int finest = finestPoints(options);
+    std::ostream& notice = csv.sharesStdout() ? err : out;
+    notice << "map: " << map.points.size() << " runs of the " << finest << " x " << finest << " finest grid ("
+           << fixed(100.0 * double(map.points.size()) / (double(finest) * finest), 1) << " %), " << batch.threads
+           << (batch.threads == 1 ? " thread, " : " threads, ") << fixed(secondsSince(start), 2) << " s";
+    if (!csv.sharesStdout())
+        notice << "; CSV written to " << csv.displayName();
+    notice << '\n';
+    if (problems > 0)
+        return Failure{kExitSimulation, "map: " + std::to_string(problems) + " point(s) refused or failed of " +
+                                            std::to_string(map.points.size()) +
+                                            " (see the status and message columns); the first: " + firstProblem};
+    return std::nullopt;
+}
+
+} // namespace hs::cli
