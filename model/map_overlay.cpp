@@ -18,9 +18,9 @@ double loadForce(const Parameters& p, double v)
 
 } // namespace
 
-double heldSpool(const Parameters& p)
+double heldSpool(const Parameters& p, double y)
 {
-    return p.feedback_gain * (p.step - p.y_initial);
+    return p.feedback_gain * (p.step - y);
 }
 
 SlidingStability slidingStability(const Parameters& p, double z0)
@@ -61,7 +61,8 @@ SlidingStability slidingStability(const Parameters& p, double z0)
     return s;
 }
 
-std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& o, int samples, int scan)
+std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& o, double position,
+                                                   int samples, int scan)
 {
     std::vector<std::array<double, 2>> out;
     const auto margin = [&](double x, double y, bool& ok) {
@@ -69,7 +70,7 @@ std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const M
         ok = c.error.empty();
         if (!ok)
             return 0.0;
-        const SlidingStability s = slidingStability(c.scenario.parameters, heldSpool(c.scenario.parameters));
+        const SlidingStability s = slidingStability(c.scenario.parameters, heldSpool(c.scenario.parameters, position));
         ok = s.exists;
         return s.margin;
     };

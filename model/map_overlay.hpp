@@ -36,13 +36,14 @@ struct SlidingStability {
 SlidingStability slidingStability(const Parameters& p, double z0);
 
 // The spool opening a map's scenario holds: a step input with feedback, K_R (r - y0) at the
-// initial position y0 (the opening changes by K_R per unit of travel: use a small K_R and a far r).
-double heldSpool(const Parameters& p);
+// position y (the opening changes by K_R per unit of travel: use a small K_R and a far r).
+double heldSpool(const Parameters& p, double y);
 
 // The boundary margin = 0 over a map's axes: for each of `samples` x values along the x axis, the
-// y values where the margin of mapCase(base, x, y) changes sign along the y axis (found on a scan
-// of `scan` points, then bisected to a relative 1e-10 of the axis). Points (x, y) in order of x.
-std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& options, int samples = 64,
-                                                   int scan = 256);
+// y values where the margin of mapCase(base, x, y) at the opening heldSpool(p, position) changes
+// sign along the y axis (found on a scan of `scan` points, then bisected to a relative 1e-10 of
+// the axis). Points (x, y) in order of x.
+std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& options, double position,
+                                                   int samples = 64, int scan = 256);
 
 } // namespace hs

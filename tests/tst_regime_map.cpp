@@ -13,6 +13,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 using namespace hs;
@@ -84,10 +85,24 @@ Scenario slidingScenario()
     p.k1 = 953;
     p.step = 1000;
     p.feedback_gain = 0.2 / 1000;
-    p.y_initial = 0;
+    p.y_initial = -20;   // the compared quarters of the run are about y = 0
     s.cycles = 0;
     s.duration = 300;
     return s;
+}
+
+// The swing (max - min) over [from, to) of the change of v from one sample to the next: the
+// oscillation about a steady sliding, without the slow drift of v that follows the held opening.
+double swing(std::span<const Sample> samples, double from, double to)
+{
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t k = 1; k < samples.size(); ++k)
+        if (samples[k - 1].t >= from && samples[k].t < to) {
+            const double d = samples[k].v - samples[k - 1].v;
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
+        }
+    return hi > lo ? hi - lo : 0.0;
 }
 
 } // namespace
@@ -101,6 +116,7 @@ private slots:
     void pointsEqualSingleRuns();
     void classesOfKnownCases();
     void overlayAgreesWithTheLinearModel();
+    void overlayAgreesWithTheMap();
 };
 
 void TestRegimeMap::axes()
@@ -325,6 +341,99 @@ void TestRegimeMap::overlayAgreesWithTheLinearModel()
     Parameters leaky = s.parameters;
     leaky.leak_internal = 0.01;
     QVERIFY(!slidingStability(leaky, 0.2).why.empty());
+}
+
+void TestRegimeMap::overlayAgreesWithTheMap()
+{
+    // A map over (v_s, B) of sliding at a held opening z0 = K_R (r - y0) = 0.1: a point is
+    // "oscillating" (StickSlip here) when the velocity's swing over the last quarter of the run is
+    // at least 0.95 times its swing over the third quarter (a growing or saturated oscillation),
+    // else "steady" (NoStick: the start's transient decays). The evaluator is the batch runner's,
+    // with its reduce hook, so the refinement is the one of a real map.
+    Scenario base = slidingScenario();
+    base.parameters.feedback_gain = 0.1 / 1000;
+    MapOptions o;
+    QVERIFY(parseMapAxis("stribeck_velocity=0.02:1:log", o.x).empty());
+    QVERIFY(parseMapAxis("viscous=0:0.8", o.y).empty());
+    o.n = 9;
+    o.levels = 2;
+    const MapEvaluator evaluate = [&](std::span<const std::array<double, 2>> points) {
+        std::vector<BatchCase> cases;
+        for (const auto& q : points)
+            cases.push_back(mapCase(base, o, q[0], q[1]));
+        std::vector<MapValue> out(points.size());
+        BatchOptions batch;
+        batch.threads = 2;
+        batch.reduce = [&](std::size_t index, const Scenario&, std::span<const Sample> samples, const BatchRun&) {
+            const double end = samples.back().t;
+            const double third = swing(samples, 0.5 * end, 0.75 * end), fourth = swing(samples, 0.75 * end, end);
+            out[index].regime = fourth > 1e-6 && fourth >= 0.95 * third ? Regime::StickSlip : Regime::NoStick;
+        };
+        const BatchResult r = runBatch(cases, batch);
+        for (std::size_t k = 0; k < out.size(); ++k)
+            out[k].status = r.runs[k].summary.status;
+        return out;
+    };
+    const MapResult map = buildMap(o, evaluate);
+    const int n = finestPoints(o);
+    QVERIFY(map.points.size() < std::size_t(n * n) / 2);
+    std::map<int, std::map<int, Regime>> columns;
+    for (const MapPoint& p : map.points) {
+        QCOMPARE(p.value.status, RunStatus::Ok);
+        columns[p.i][p.j] = p.value.regime;
+    }
+    // The analytic line at the opening of the compared quarters' middle (y = 0).
+    const std::vector<std::array<double, 2>> line = slidingBoundary(base, o, 0.0, n, 512);
+    const double h = (o.y.hi - o.y.lo) / (n - 1);
+    int compared = 0, subcritical = 0;
+    for (const auto& [i, column] : columns) {
+        const double x = axisValue(o.x, i / double(n - 1));
+        std::vector<double> analytic;
+        for (const auto& q : line)
+            if (q[0] == x)
+                analytic.push_back(q[1]);
+        QVERIFY(analytic.size() <= 1);   // the margin grows with B: one crossing at most
+        // The numerical boundary: the highest oscillating point and the lowest steady one above it.
+        double oscillating = -1, steady = -1;
+        for (const auto& [j, regime] : column)
+            if (regime == Regime::StickSlip)
+                oscillating = o.y.lo + j * h;
+        for (const auto& [j, regime] : column)
+            if (regime == Regime::NoStick && o.y.lo + j * h > oscillating) {
+                steady = o.y.lo + j * h;
+                break;
+            }
+        if (analytic.empty())
+            continue;
+        const double b = analytic.front();
+        // Below the line steady sliding is linearly unstable: every point there oscillates.
+        for (const auto& [j, regime] : column)
+            if (o.y.lo + j * h < b - h)
+                QVERIFY2(regime == Regime::StickSlip, qPrintable(QString("v_s %1, B %2 below the line %3 is steady")
+                                                                     .arg(x).arg(o.y.lo + j * h).arg(b)));
+        // Where steady sliding sits on the rising side of the slope's magnitude (v0 <= v_s) the
+        // instability is born small (supercritical): the map's boundary is the line, within one
+        // finest cell. Beyond (v0 > v_s, the falling branch's tail) the breakaway's large swing
+        // reaches the steeper slope at lower speed, and stick-slip goes on above the line
+        // (subcritical, stable sliding and a limit cycle side by side): the map's boundary lies higher.
+        Parameters p = mapCase(base, o, x, b).scenario.parameters;
+        const SlidingStability st = slidingStability(p, heldSpool(p, 0.0));
+        QVERIFY(st.exists);
+        if (st.velocity > p.stribeck_velocity) {
+            QVERIFY(oscillating < 0 || oscillating >= b - h);
+            ++subcritical;
+            continue;
+        }
+        ++compared;
+        const double top = oscillating < 0 ? o.y.lo : oscillating;
+        const double bottom = steady < 0 ? o.y.hi : steady;
+        QVERIFY2(bottom - top <= h * (1 + 1e-9), qPrintable(QString("v_s %1: the boundary is not resolved").arg(x)));
+        QVERIFY2(b >= top - h && b <= bottom + h,
+                 qPrintable(QString("v_s %1: map boundary in [%2, %3], analytic %4").arg(x).arg(top).arg(bottom).arg(b)));
+    }
+    qInfo("overlay: %d columns within one finest cell of the line, %d subcritical columns above it, %zu runs of %d",
+          compared, subcritical, map.points.size(), n * n);
+    QVERIFY(compared >= 10);
 }
 
 QTEST_GUILESS_MAIN(TestRegimeMap)
