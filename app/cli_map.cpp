@@ -9,8 +9,9 @@
 //                      [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--set-physical KEY=VALUE]...
 //                      [--duration T | --cycles N] [--output-step DT]
 //
-// A point refused (a value out of its range, a run too long) or failed has its status and message
-// in its row, class "none", and does not stop the map; the command then exits 3 after writing the
+// An axis end outside its parameter's range is refused before anything runs. A point refused
+// (e.g. coulomb above stiction, a run too long) or failed has its status and message in its row,
+// class "none" (a refused point: empty metric cells), and does not stop the map; the command then exits 3 after writing the
 // whole table.
 #include "cli_commands.hpp"
 
@@ -138,8 +139,10 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     for (const MapPoint& p : map.points) {
         text += formatNumber(p.x) + ',' + formatNumber(p.y) + ',' + std::to_string(p.i) + ',' + std::to_string(p.j) +
                 ',' + std::to_string(p.level) + ',' + std::string(runStatusName(p.value.status));
+        // A point that never ran (refused, or cancelled before it started) has empty cells.
+        const bool ran = p.value.status == RunStatus::Ok || p.value.status == RunStatus::Failed;
         for (const MapMetricSpec& m : mapMetricTable())
-            text += ',' + formatNumber(m.read(p.value.metrics));
+            text += ',' + (ran ? formatNumber(m.read(p.value.metrics)) : std::string());
         text += ',' + std::string(regimeName(p.value.regime)) + ',' + csvCell(p.value.message) + '\n';
         if (p.value.status != RunStatus::Ok && problems++ == 0)
             firstProblem = p.value.message;

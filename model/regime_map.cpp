@@ -80,6 +80,10 @@ std::string parseMapAxis(std::string_view text, MapAxis& axis)
         return "LO must be below HI, got " + formatNumber(a.lo) + ":" + formatNumber(a.hi);
     if (a.log && !(a.lo > 0))
         return "a log axis needs LO > 0, got " + formatNumber(a.lo);
+    if (const ParamSpec* spec = findParameter(key))
+        for (const double end : {a.lo, a.hi})
+            if (std::string e = checkRange(*spec, end); !e.empty())
+                return e;
     axis = std::move(a);
     return {};
 }

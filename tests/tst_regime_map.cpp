@@ -136,6 +136,7 @@ void TestRegimeMap::axes()
     QVERIFY(parseMapAxis("nonsense=0:1", a).find("unknown key 'nonsense'") != std::string::npos);
     QVERIFY(parseMapAxis("input=0:1", a).find("choice") != std::string::npos);
     QVERIFY(parseMapAxis("omega=0:1:log", a).find("LO > 0") != std::string::npos);
+    QVERIFY(parseMapAxis("stiction=0.5:2", a).find("stiction must be in [0, 1]") != std::string::npos);
     QVERIFY(parseMapAxis("omega=1:0.5", a).find("below HI") != std::string::npos);
     QVERIFY(parseMapAxis("omega=a:1", a).find("LO: expected a number, got 'a'") != std::string::npos);
     QVERIFY(parseMapAxis("omega=0.1:1:cubic", a).find("log or lin") != std::string::npos);

@@ -1,0 +1,162 @@
+// `hydroservo-cli map` (app/cli_map.cpp) against the model's map (regime_map.hpp): the CSV's
+// header and rows are buildMap's points with every digit, a physical axis, standard output, the
+// presets of the map, and the refusals (exit 2, naming the option, the value and what is valid).
+#include "cli_support.hpp"
+#include "model_support.hpp"
+#include "presets.hpp"
+#include "regime_map.hpp"
+#include "text.hpp"
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace hs;
+
+namespace {
+
+QList<QByteArray> lines(const QByteArray& text)
+{
+    QList<QByteArray> out = text.split('\n');
+    if (!out.isEmpty() && out.back().isEmpty())
+        out.pop_back();
+    return out;
+}
+
+} // namespace
+
+class TestCliMap : public QObject {
+    Q_OBJECT
+private slots:
+    void rowsAreTheModelsPoints();
+    void physicalAxisAndStdout();
+    void presetsMapTheirRegimes();
+    void refusals_data();
+    void refusals();
+};
+
+void TestCliMap::rowsAreTheModelsPoints()
+{
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("map.csv");
+    const hstest::CliRun cli =
+        hstest::runCli({"map", "--x", "stiction=0.18:0.6", "--y", "omega=0.2:3:log", "--n", "4", "--refine", "1",
+                        "--cycles", "4", "--threads", "2", "--csv", csv});
+    QCOMPARE(cli.exitCode, 0);
+    QVERIFY(cli.out.contains("runs of the 7 x 7 finest grid"));
+    const QList<QByteArray> rows = lines(hstest::readAll(csv));
+    QCOMPARE(rows.front(), QByteArray("stiction,omega,i,j,level,status,stuck_fraction,stick_phases_per_cycle,breakaways,"
+                                      "hunting_amplitude,end_stop_fraction,cavitation_fraction,late_stick_phases,class,message"));
+
+    const ScenarioResult base = loadPreset(HS_PRESET_DIR, "default");
+    QVERIFY(base.error.empty());
+    Scenario s = base.scenario;
+    s.cycles = 4;
+    MapOptions o;
+    QVERIFY(parseMapAxis("stiction=0.18:0.6", o.x).empty());
+    QVERIFY(parseMapAxis("omega=0.2:3:log", o.y).empty());
+    o.n = 4;
+    o.levels = 1;
+    BatchOptions batch;
+    batch.threads = 1;
+    const MapResult map = buildMap(o, scenarioEvaluator(s, o, batch));
+    QCOMPARE(rows.size(), qsizetype(map.points.size() + 1));
+    for (std::size_t k = 0; k < map.points.size(); ++k) {
+        const MapPoint& p = map.points[k];
+        std::string expected = formatNumber(p.x) + ',' + formatNumber(p.y) + ',' + std::to_string(p.i) + ',' +
+                               std::to_string(p.j) + ',' + std::to_string(p.level) + ",ok";
+        for (const MapMetricSpec& m : mapMetricTable())
+            expected += ',' + formatNumber(m.read(p.value.metrics));
+        expected += ',' + std::string(regimeName(p.value.regime)) + ',';
+        QCOMPARE(rows[qsizetype(k) + 1], QByteArray::fromStdString(expected));
+        // The values read back are the bits of the run's (round-trip printing).
+        const QList<QByteArray> cells = rows[qsizetype(k) + 1].split(',');
+        QVERIFY(hstest::sameBits(cells[0].toDouble(), p.x));
+        QVERIFY(hstest::sameBits(cells[1].toDouble(), p.y));
+    }
+    QVERIFY(rows.join('\n').contains(",stick_slip,"));
+    QVERIFY(rows.join('\n').contains(",no_stick,"));
+}
+
+void TestCliMap::physicalAxisAndStdout()
+{
+    const hstest::CliRun cli = hstest::runCli({"map", "--x", "physical.mass=5:50:log", "--y", "coulomb=0:0.18", "--n",
+                                               "2", "--cycles", "2", "--csv", "-"});
+    QCOMPARE(cli.exitCode, 0);
+    const QList<QByteArray> rows = lines(cli.out);
+    QCOMPARE(rows.size(), qsizetype(5));
+    QVERIFY(rows[0].startsWith("physical.mass,coulomb,i,j,level,"));
+    QVERIFY(rows[1].startsWith("5,0,0,0,0,ok,"));
+    QVERIFY(rows[4].startsWith("50,0.18,1,1,0,ok,"));
+    QVERIFY(cli.err.contains("map: 4 runs of the 2 x 2 finest grid"));
+
+    // A point refused by the model keeps its row (status, message, class none); exit 3.
+    const hstest::CliRun refused = hstest::runCli({"map", "--x", "coulomb=0.1:0.3", "--y", "omega=0.2:0.3", "--n",
+                                                   "2", "--cycles", "1", "--csv", "-"});
+    QCOMPARE(refused.exitCode, 3);
+    QVERIFY(refused.out.contains(",refused,,,,,,,,none,"));
+    QVERIFY(refused.out.contains(",none,"));
+    QVERIFY(refused.err.contains("2 point(s) refused or failed of 4"));
+}
+
+void TestCliMap::presetsMapTheirRegimes()
+{
+    const hstest::CliRun sine = hstest::runCli({"map", "--preset", "map-stick-slip", "--x", "stiction=0.18:0.6", "--y",
+                                                "omega=0.05:2:log", "--n", "3", "--cycles", "6", "--csv", "-"});
+    QCOMPARE(sine.exitCode, 0);
+    QVERIFY(sine.out.contains(",stick_slip,"));
+    QVERIFY(sine.out.contains(",no_stick,"));
+    const hstest::CliRun step = hstest::runCli({"map", "--preset", "map-hunting", "--x", "feedback_gain=0.05:1.2",
+                                                "--y", "stiction=0.18:0.6", "--n", "3", "--csv", "-"});
+    QCOMPARE(step.exitCode, 0);
+    QVERIFY(step.out.contains(",hunting,"));
+    QVERIFY(step.out.contains(",cavitating,"));
+}
+
+void TestCliMap::refusals_data()
+{
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("message");
+    const QStringList y{"--y", "omega=0.1:1"};
+    QTest::newRow("no --x") << y << "map: --x KEY=LO:HI[:log] is required";
+    QTest::newRow("no --y") << QStringList{"--x", "stiction=0.2:0.3"} << "map: --y KEY=LO:HI[:log] is required";
+    QTest::newRow("unknown key") << (QStringList{"--x", "nonsense=0:1"} + y)
+                                 << "--x nonsense=0:1: unknown key 'nonsense' (a parameter of --list-params";
+    QTest::newRow("choice key") << (QStringList{"--x", "input=0:1"} + y) << "'input' is a choice, not a number";
+    QTest::newRow("bad number") << (QStringList{"--x", "stiction=x:1"} + y)
+                                << "--x stiction=x:1: LO: expected a number, got 'x'";
+    QTest::newRow("reversed") << (QStringList{"--x", "stiction=0.5:0.2"} + y)
+                              << "--x stiction=0.5:0.2: LO must be below HI, got 0.5:0.2";
+    QTest::newRow("log at zero") << (QStringList{"--x", "viscous=0:1:log"} + y) << "a log axis needs LO > 0, got 0";
+    QTest::newRow("bad scale") << (QStringList{"--x", "viscous=0:1:exp"} + y) << "the scale must be log or lin, got 'exp'";
+    QTest::newRow("out of range") << (QStringList{"--x", "stiction=0.2:3"} + y)
+                                  << "--x stiction=0.2:3: stiction must be in [0, 1] (-), got 3";
+    QTest::newRow("same keys") << QStringList{"--x", "omega=0.1:0.2", "--y", "omega=0.1:1"}
+                               << "--x and --y both vary 'omega'";
+    QTest::newRow("n too small") << (QStringList{"--x", "stiction=0.2:0.3", "--n", "1"} + y) << "--n";
+    QTest::newRow("refine too deep") << (QStringList{"--x", "stiction=0.2:0.3", "--refine", "13"} + y) << "--refine";
+    QTest::newRow("grid too fine") << (QStringList{"--x", "stiction=0.2:0.3", "--n", "1025", "--refine", "7"} + y)
+                                   << "the finest grid would have more than 65537 points per axis";
+    QTest::newRow("unknown metric") << (QStringList{"--x", "stiction=0.2:0.3", "--metric", "speed"} + y)
+                                    << "--metric 'speed': unknown metric (one of stuck_fraction,";
+    QTest::newRow("tolerance alone") << (QStringList{"--x", "stiction=0.2:0.3", "--tolerance", "0.1"} + y)
+                                     << "--tolerance applies to --metric";
+    QTest::newRow("threads") << (QStringList{"--x", "stiction=0.2:0.3", "--threads", "0"} + y)
+                             << "--threads 0: expected a whole number in [1, 1024]";
+    QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y) << "--x given more than once";
+    QTest::newRow("both lengths") << (QStringList{"--x", "stiction=0.2:0.3", "--cycles", "2", "--duration", "3"} + y)
+                                  << "--duration and --cycles exclude each other";
+}
+
+void TestCliMap::refusals()
+{
+    QFETCH(QStringList, args);
+    QFETCH(QString, message);
+    QTemporaryDir dir;
+    const hstest::CliRun cli = hstest::runCli(QStringList{"map"} + args + QStringList{"--csv", dir.filePath("m.csv")});
+    QCOMPARE(cli.exitCode, 2);
+    QVERIFY2(cli.err.contains(message.toUtf8()), cli.err.constData());
+    QVERIFY(!QFile::exists(dir.filePath("m.csv")));
+}
+
+QTEST_GUILESS_MAIN(TestCliMap)
+#include "tst_cli_map.moc"
