@@ -6,6 +6,7 @@
 #include "units.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -248,45 +249,60 @@ public:
         for (int j = 0; j < m_o.n; ++j)
             for (int i = 0; i < m_o.n; ++i)
                 coarse.push_back({i * s0, j * s0});
-        if (!evaluate(coarse, 0))
+        if (!evaluate(coarse, std::vector<int>(coarse.size(), 0)))
             return std::move(m_result);
-        std::vector<Cell> cells;
+        // The leaves of the quadtree. Each round splits every leaf (larger than a finest cell)
+        // whose boundary disagrees, and runs the new points as one batch; a leaf is looked at
+        // again whenever a split neighbour puts new points on its edges, so that a boundary that
+        // enters a cell between its corners is followed into it (the corners alone miss a thin
+        // tongue of one class in another).
+        std::vector<Cell> leaves;
         for (int j = 0; j + 1 < m_o.n; ++j)
             for (int i = 0; i + 1 < m_o.n; ++i)
-                cells.push_back({i * s0, j * s0, s0});
-        for (int level = 1; level <= m_o.levels && !cells.empty(); ++level) {
-            std::vector<char> split(cells.size(), 0);
-            std::vector<Cell> children;
-            // Split the cells that disagree; the new points on their edges may show that a
-            // neighbour of the same size disagrees too: repeat until no cell of this size is left.
-            for (;;) {
-                std::vector<std::array<int, 2>> fresh;
-                std::unordered_set<long long> queued;
-                for (std::size_t c = 0; c < cells.size(); ++c) {
-                    if (split[c] || !disagrees(cells[c]))
-                        continue;
-                    split[c] = 1;
-                    const Cell& p = cells[c];
-                    const int h = p.size / 2;
-                    for (int dj = 0; dj <= 2; ++dj)
-                        for (int di = 0; di <= 2; ++di) {
-                            const std::array<int, 2> q{p.i + di * h, p.j + dj * h};
-                            if (!m_known.count(key(q)) && queued.insert(key(q)).second)
-                                fresh.push_back(q);
-                        }
-                    for (int dj = 0; dj < 2; ++dj)
-                        for (int di = 0; di < 2; ++di)
-                            children.push_back({p.i + di * h, p.j + dj * h, h});
+                leaves.push_back({i * s0, j * s0, s0});
+        for (;;) {
+            std::vector<Cell> next;
+            std::vector<std::array<int, 2>> fresh;
+            std::vector<int> freshLevel;
+            std::unordered_set<long long> queued;
+            for (const Cell& p : leaves) {
+                if (p.size < 2 || !disagrees(p)) {
+                    next.push_back(p);
+                    continue;
                 }
-                if (fresh.empty())
-                    break;
-                std::sort(fresh.begin(), fresh.end(), [](const auto& a, const auto& b) {
-                    return a[1] != b[1] ? a[1] < b[1] : a[0] < b[0];
-                });
-                if (!evaluate(fresh, level))
-                    return std::move(m_result);
+                const int h = p.size / 2;
+                const int level = m_o.levels - std::countr_zero(static_cast<unsigned>(h));
+                for (int dj = 0; dj <= 2; ++dj)
+                    for (int di = 0; di <= 2; ++di) {
+                        const std::array<int, 2> q{p.i + di * h, p.j + dj * h};
+                        if (!m_known.count(key(q)) && queued.insert(key(q)).second) {
+                            fresh.push_back(q);
+                            freshLevel.push_back(level);
+                        }
+                    }
+                for (int dj = 0; dj < 2; ++dj)
+                    for (int di = 0; di < 2; ++di)
+                        next.push_back({p.i + di * h, p.j + dj * h, h});
             }
-            cells = std::move(children);
+            leaves = std::move(next);
+            if (fresh.empty())
+                break;
+            std::vector<std::size_t> order(fresh.size());
+            for (std::size_t k = 0; k < order.size(); ++k)
+                order[k] = k;
+            std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+                if (freshLevel[a] != freshLevel[b])
+                    return freshLevel[a] < freshLevel[b];
+                return fresh[a][1] != fresh[b][1] ? fresh[a][1] < fresh[b][1] : fresh[a][0] < fresh[b][0];
+            });
+            std::vector<std::array<int, 2>> points;
+            std::vector<int> levels;
+            for (std::size_t k : order) {
+                points.push_back(fresh[k]);
+                levels.push_back(freshLevel[k]);
+            }
+            if (!evaluate(points, levels))
+                return std::move(m_result);
         }
         return std::move(m_result);
     }
@@ -300,18 +316,16 @@ private:
         return it == m_known.end() ? nullptr : &m_result.points[it->second];
     }
 
-    // Whether the points known on the cell's boundary (its corners, and the midpoints of its edges
-    // that a split neighbour has run) disagree in class, or in the metric by more than the tolerance.
+    // Whether the points known on the cell's boundary (its corners, and any point that a split
+    // neighbour has run on its edges) disagree in class, or in the metric by more than the tolerance.
     bool disagrees(const Cell& c) const
     {
-        const int h = c.size / 2;
-        const int at[8][2] = {{0, 0}, {2, 0}, {0, 2}, {2, 2}, {1, 0}, {0, 1}, {2, 1}, {1, 2}};
         const MapPoint* first = nullptr;
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto& d : at) {
-            const MapPoint* p = find(c.i + d[0] * h, c.j + d[1] * h);
+        const auto look = [&](int i, int j) {
+            const MapPoint* p = find(i, j);
             if (!p)
-                continue;
+                return false;
             if (!first)
                 first = p;
             else if (p->value.regime != first->value.regime)
@@ -321,11 +335,16 @@ private:
                 lo = std::min(lo, v);
                 hi = std::max(hi, v);
             }
-        }
+            return false;
+        };
+        for (int k = 0; k < c.size; ++k)
+            if (look(c.i + k, c.j) || look(c.i + c.size, c.j + k) || look(c.i + c.size - k, c.j + c.size) ||
+                look(c.i, c.j + c.size - k))
+                return true;
         return m_metric && hi - lo > m_o.tolerance;
     }
 
-    bool evaluate(const std::vector<std::array<int, 2>>& grid, int level)
+    bool evaluate(const std::vector<std::array<int, 2>>& grid, const std::vector<int>& levels)
     {
         if (isCancelled(m_cancel)) {
             m_result.cancelled = true;
@@ -341,7 +360,7 @@ private:
             MapPoint p;
             p.i = grid[k][0];
             p.j = grid[k][1];
-            p.level = level;
+            p.level = levels[k];
             p.x = values[k][0];
             p.y = values[k][1];
             if (k < out.size())
@@ -351,9 +370,11 @@ private:
             m_known.emplace(key(grid[k]), m_result.points.size());
             m_result.points.push_back(std::move(p));
         }
-        if (static_cast<int>(m_result.runsPerLevel.size()) <= level)
-            m_result.runsPerLevel.resize(level + 1, 0);
-        m_result.runsPerLevel[level] += grid.size();
+        for (const int level : levels) {
+            if (static_cast<int>(m_result.runsPerLevel.size()) <= level)
+                m_result.runsPerLevel.resize(static_cast<std::size_t>(level) + 1, 0);
+            ++m_result.runsPerLevel[static_cast<std::size_t>(level)];
+        }
         if (m_progress)
             m_progress(m_result.points.size());
         return !m_result.cancelled;
