@@ -33,6 +33,7 @@ private slots:
     void refusedAndFailedRowsKeepTheirMessage();
     void cancelEndsTheBatchAndMarksTheRest();
     void progressOnTheCallingThread();
+    void reduceSeesEachRunsSamples();
     void overrideTables();
     void overrideKeys();
 };
@@ -181,6 +182,45 @@ void TestBatch::progressOnTheCallingThread()
     runBatch(cases, options);
     QVERIFY(!elsewhere && !backwards && calls > 0);
     QCOMPARE(last, cases.size());
+}
+
+// BatchOptions::reduce: once per case that ran (never a refused one), on a worker, with the
+// run's own samples (those a keepSamples batch keeps) before they are dropped.
+void TestBatch::reduceSeesEachRunsSamples()
+{
+    std::vector<BatchCase> cases = mixedCases();
+    cases.push_back({cases.front().scenario, "refused before the batch"});
+    const BatchResult kept = [&] {
+        BatchOptions o;
+        o.keepSamples = true;
+        return runBatch(cases, o);
+    }();
+    std::vector<int> calls(cases.size(), 0);
+    std::vector<char> same(cases.size(), 0);
+    BatchOptions options;
+    options.threads = 2;
+    options.reduce = [&](std::size_t index, const Scenario& scenario, std::span<const Sample> samples, const BatchRun& run) {
+        ++calls[index];
+        const std::vector<Sample>& expected = kept.runs[index].samples;
+        bool equal = samples.size() == expected.size() && &scenario == &cases[index].scenario &&
+                     run.summary.samples == samples.size();
+        for (std::size_t k = 0; equal && k < samples.size(); ++k)
+            equal = sameSample(samples[k], expected[k]);
+        same[index] = equal ? 1 : 0;
+    };
+    const BatchResult result = runBatch(cases, options);
+    std::size_t refused = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (!cases[i].error.empty()) {
+            ++refused;
+            QCOMPARE(calls[i], 0);
+            continue;
+        }
+        QCOMPARE(calls[i], 1);
+        QVERIFY2(same[i], qPrintable(QString("case %1").arg(i)));
+        QVERIFY(result.runs[i].samples.empty());
+    }
+    QVERIFY(refused > 0 && refused < cases.size());
 }
 
 void TestBatch::overrideTables()
