@@ -395,6 +395,11 @@ private:
 MapResult buildMap(const MapOptions& options, const MapEvaluator& evaluate,
                    const std::function<void(std::size_t)>& progress, const std::atomic<bool>* cancel)
 {
+    if (std::string e = checkMapOptions(options); !e.empty()) {
+        MapResult refused;
+        refused.error = std::move(e);
+        return refused;
+    }
     return Refiner(options, evaluate, progress, cancel).run();
 }
 

@@ -120,6 +120,7 @@ struct MapResult {
     std::vector<MapPoint> points;   // in the order run: by level, each level by (j, i)
     std::vector<std::size_t> runsPerLevel;
     bool cancelled = false;
+    std::string error;              // the options were refused (checkMapOptions): nothing ran
 };
 
 // The map (see the file header); `progress` (optional) after each round with the points run so far.

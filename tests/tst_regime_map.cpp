@@ -148,6 +148,12 @@ void TestRegimeMap::axes()
     QVERIFY(checkMapOptions(o).find("--metric 'nope'") != std::string::npos);
     o = unitOptions(1, 0);
     QVERIFY(checkMapOptions(o).find("--n 1") != std::string::npos);
+    bool ran = false;
+    const MapResult refused = buildMap(o, [&](std::span<const std::array<double, 2>>) {
+        ran = true;
+        return std::vector<MapValue>{};
+    });
+    QVERIFY(!ran && refused.points.empty() && !refused.error.empty());
 }
 
 void TestRegimeMap::refinementResolvesACircle()
