@@ -117,7 +117,7 @@ std::string checkMapOptions(const MapOptions& options);
 int finestPoints(const MapOptions& options);
 
 struct MapResult {
-    std::vector<MapPoint> points;   // in the order run: by level, each level by (j, i)
+    std::vector<MapPoint> points;   // in the order run: round by round, each round by (level, j, i)
     std::vector<std::size_t> runsPerLevel;
     bool cancelled = false;
     std::string error;              // the options were refused (checkMapOptions): nothing ran
