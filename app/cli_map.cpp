@@ -7,7 +7,11 @@
 //   hydroservo-cli map --x KEY=LO:HI[:log] --y KEY=LO:HI[:log] [--n N] [--refine LEVELS]
 //                      [--metric M] [--tolerance TOL] [--threads N] [--csv OUT.csv|-]
 //                      [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--set-physical KEY=VALUE]...
-//                      [--duration T | --cycles N] [--output-step DT]
+//                      [--duration T | --cycles N] [--output-step DT] [--overlay LINE.csv]
+//
+// --overlay writes the analytic boundary of steady sliding (map_overlay.hpp, docs/model.md 12.4)
+// over the map's axes: the points (x, y) where its margin changes sign, for a step input with
+// feedback (the spool held at K_R (r - y0)); empty (a header only) where it has no such point.
 //
 // An axis end outside its parameter's range is refused before anything runs. A point refused
 // (e.g. coulomb above stiction, a run too long) or failed has its status and message in its row,
@@ -16,7 +20,9 @@
 #include "cli_commands.hpp"
 
 #include "batch.hpp"
+#include "map_overlay.hpp"
 #include "regime_map.hpp"
+#include "parameters.hpp"
 #include "text.hpp"
 
 #include <QCommandLineParser>
@@ -68,8 +74,13 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the points to FILE, or - for stdout (default: ./map.csv)."),
                                        QStringLiteral("FILE|-"));
+    const QCommandLineOption overlay(
+        QStringLiteral("overlay"),
+        QStringLiteral("Write the analytic boundary of steady sliding (docs/model.md 12.4: a step input with "
+                       "feedback holding the spool, critical valve, no leakage) over the map's axes to FILE."),
+        QStringLiteral("FILE"));
     const ScenarioOptions scenarioOptions;
-    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption});
+    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption, overlay});
     scenarioOptions.addTo(parser);
 
     bool helpShown = false;
@@ -77,7 +88,7 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption}))
+    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption, &overlay}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
@@ -122,6 +133,17 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     Output csv(parser.isSet(csvOption) ? str(parser.value(csvOption)) : std::string(kDefaultCsv), out);
     if (auto f = csv.open())
         return f;
+    std::optional<Output> line;
+    if (parser.isSet(overlay)) {
+        if (base.parameters.input != InputKind::Step || !(base.parameters.feedback_gain > 0))
+            return Failure{kExitUsage, "--overlay: the steady-sliding line needs a step input with feedback_gain > 0 "
+                                       "(the held spool opening K_R (r - y)); this scenario's input is " +
+                                           std::string(base.parameters.input == InputKind::Step ? "a step without feedback"
+                                                                                                : "a sine")};
+        line.emplace(str(parser.value(overlay)), out);
+        if (auto f = line->open())
+            return f;
+    }
 
     BatchOptions batch;
     batch.threads = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(threadCount)));
@@ -148,7 +170,18 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
             firstProblem = p.value.message;
     }
     csv.write(text);
-    if (auto f = commitTogether({&csv}, "while writing"))
+    std::size_t linePoints = 0;
+    if (line) {
+        // The line at the opening of the start position, 4 samples per finest point along x.
+        const std::vector<std::array<double, 2>> points =
+            slidingBoundary(base, options, base.parameters.y_initial, 4 * finestPoints(options) - 3, 512);
+        std::string lineText = csvCell(options.x.key) + ',' + csvCell(options.y.key) + '\n';
+        for (const auto& q : points)
+            lineText += formatNumber(q[0]) + ',' + formatNumber(q[1]) + '\n';
+        line->write(lineText);
+        linePoints = points.size();
+    }
+    if (auto f = commitTogether({&csv, line ? &*line : nullptr}, "while writing"))
         return f;
 
     const int finest = finestPoints(options);
@@ -158,6 +191,8 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
            << (batch.threads == 1 ? " thread, " : " threads, ") << fixed(secondsSince(start), 2) << " s";
     if (!csv.sharesStdout())
         notice << "; CSV written to " << csv.displayName();
+    if (line)
+        notice << "; the overlay's " << linePoints << " points written to " << line->displayName();
     notice << '\n';
     if (problems > 0)
         return Failure{kExitSimulation, "map: " + std::to_string(problems) + " point(s) refused or failed of " +

@@ -2,6 +2,7 @@
 // header and rows are buildMap's points with every digit, a physical axis, standard output, the
 // presets of the map, and the refusals (exit 2, naming the option, the value and what is valid).
 #include "cli_support.hpp"
+#include "map_overlay.hpp"
 #include "model_support.hpp"
 #include "presets.hpp"
 #include "regime_map.hpp"
@@ -30,6 +31,7 @@ private slots:
     void rowsAreTheModelsPoints();
     void physicalAxisAndStdout();
     void presetsMapTheirRegimes();
+    void overlayIsTheModelsLine();
     void refusals_data();
     void refusals();
 };
@@ -112,6 +114,40 @@ void TestCliMap::presetsMapTheirRegimes()
     QVERIFY(step.out.contains(",cavitating,"));
 }
 
+void TestCliMap::overlayIsTheModelsLine()
+{
+    QTemporaryDir dir;
+    const QStringList set{"--set", "input=step", "--set", "friction_model=stribeck", "--set", "coulomb=0.1",
+                          "--set", "stiction=0.2", "--set", "step=1000", "--set", "feedback_gain=0.0001"};
+    const hstest::CliRun cli = hstest::runCli(QStringList{"map", "--x", "stribeck_velocity=0.02:1:log", "--y",
+                                                          "viscous=0:0.8", "--n", "3", "--duration", "20", "--csv",
+                                                          dir.filePath("m.csv"), "--overlay", dir.filePath("line.csv")} +
+                                              set);
+    QCOMPARE(cli.exitCode, 0);
+    const QList<QByteArray> rows = lines(hstest::readAll(dir.filePath("line.csv")));
+    QCOMPARE(rows.front(), QByteArray("stribeck_velocity,viscous"));
+    Scenario base = loadPreset(HS_PRESET_DIR, "default").scenario;
+    base.parameters.input = InputKind::Step;
+    base.parameters.friction_model = FrictionModel::Stribeck;
+    base.parameters.coulomb = 0.1;
+    base.parameters.stiction = 0.2;
+    base.parameters.step = 1000;
+    base.parameters.feedback_gain = 0.0001;
+    base.cycles = 0;
+    base.duration = 20;
+    MapOptions o;
+    QVERIFY(parseMapAxis("stribeck_velocity=0.02:1:log", o.x).empty());
+    QVERIFY(parseMapAxis("viscous=0:0.8", o.y).empty());
+    o.n = 3;
+    const std::vector<std::array<double, 2>> line = slidingBoundary(base, o, 0.0, 4 * finestPoints(o) - 3, 512);
+    QVERIFY(line.size() > 2);
+    QCOMPARE(rows.size(), qsizetype(line.size() + 1));
+    for (std::size_t k = 0; k < line.size(); ++k)
+        QCOMPARE(rows[qsizetype(k) + 1],
+                 QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
+    QVERIFY(cli.out.contains("the overlay's " + QByteArray::number(qsizetype(line.size())) + " points written to"));
+}
+
 void TestCliMap::refusals_data()
 {
     QTest::addColumn<QStringList>("args");
@@ -143,6 +179,8 @@ void TestCliMap::refusals_data()
     QTest::newRow("threads") << (QStringList{"--x", "stiction=0.2:0.3", "--threads", "0"} + y)
                              << "--threads 0: expected a whole number in [1, 1024]";
     QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y) << "--x given more than once";
+    QTest::newRow("overlay of a sine") << (QStringList{"--x", "stiction=0.2:0.3", "--overlay", "line.csv"} + y)
+                                       << "--overlay: the steady-sliding line needs a step input with feedback_gain > 0";
     QTest::newRow("both lengths") << (QStringList{"--x", "stiction=0.2:0.3", "--cycles", "2", "--duration", "3"} + y)
                                   << "--duration and --cycles exclude each other";
 }
