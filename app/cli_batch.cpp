@@ -31,11 +31,6 @@ namespace {
 
 constexpr std::string_view kDefaultCsv = "batch.csv";
 
-std::string csvCell(const std::string& text)
-{
-    return runCellText({"", ColumnKind::Text}, {0, text});
-}
-
 } // namespace
 
 std::optional<Failure> batchCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
@@ -127,7 +122,7 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
     // The table: the override keys, then the summary columns; a row per override row.
     std::string text;
     for (const std::string& key : read.table.keys)
-        text += csvCell(key) + ',';
+        text += csvTextCell(key) + ',';
     const std::vector<RunColumn>& columns = runColumns();
     for (std::size_t c = 0; c < columns.size(); ++c)
         text += (c ? "," : "") + columns[c].name;
@@ -136,7 +131,7 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
     std::string firstProblem;
     for (std::size_t r = 0; r < result.runs.size(); ++r) {
         for (const std::string& cell : read.table.rows[r])
-            text += csvCell(cell) + ',';
+            text += csvTextCell(cell) + ',';
         const RunSummary& s = result.runs[r].summary;
         const std::vector<RunCell> cells = runRow(s);
         for (std::size_t c = 0; c < columns.size(); ++c)

@@ -36,11 +36,6 @@ namespace {
 
 constexpr std::string_view kDefaultCsv = "map.csv";
 
-std::string csvCell(const std::string& text)
-{
-    return runCellText({"", ColumnKind::Text}, {0, text});
-}
-
 } // namespace
 
 std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
@@ -152,7 +147,7 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     if (auto f = InterruptScope::failure("during the map"))
         return f;
 
-    std::string text = csvCell(options.x.key) + ',' + csvCell(options.y.key) + ",i,j,level,status";
+    std::string text = csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + ",i,j,level,status";
     for (const MapMetricSpec& m : mapMetricTable())
         text += ',' + std::string(m.name);
     text += ",class,message\n";
@@ -165,7 +160,7 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         const bool ran = p.value.status == RunStatus::Ok || p.value.status == RunStatus::Failed;
         for (const MapMetricSpec& m : mapMetricTable())
             text += ',' + (ran ? formatNumber(m.read(p.value.metrics)) : std::string());
-        text += ',' + std::string(regimeName(p.value.regime)) + ',' + csvCell(p.value.message) + '\n';
+        text += ',' + std::string(regimeName(p.value.regime)) + ',' + csvTextCell(p.value.message) + '\n';
         if (p.value.status != RunStatus::Ok && problems++ == 0)
             firstProblem = p.value.message;
     }
@@ -175,7 +170,7 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         // The line at the opening of the start position, 4 samples per finest point along x.
         const std::vector<std::array<double, 2>> points =
             slidingBoundary(base, options, base.parameters.y_initial, 4 * finestPoints(options) - 3, 512);
-        std::string lineText = csvCell(options.x.key) + ',' + csvCell(options.y.key) + '\n';
+        std::string lineText = csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + '\n';
         for (const auto& q : points)
             lineText += formatNumber(q[0]) + ',' + formatNumber(q[1]) + '\n';
         line->write(lineText);

@@ -235,10 +235,15 @@ std::string runCellText(const RunColumn& column, const RunCell& cell)
     case ColumnKind::Text:
         break;
     }
-    if (cell.text.find_first_of(",\"\r\n") == std::string::npos)
-        return cell.text;
+    return csvTextCell(cell.text);
+}
+
+std::string csvTextCell(const std::string& text)
+{
+    if (text.find_first_of(",\"\r\n") == std::string::npos)
+        return text;
     std::string quoted = "\"";
-    for (char ch : cell.text)
+    for (char ch : text)
         quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
     return quoted + "\"";
 }

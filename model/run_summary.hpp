@@ -75,5 +75,7 @@ std::vector<RunCell> runRow(const RunSummary& run);
 // A value as a CSV cell: numbers shortest round-trip (formatNumber), counts and flags as whole
 // numbers, texts quoted when they hold a comma, a quote or a line break.
 std::string runCellText(const RunColumn& column, const RunCell& cell);
+// A text as a CSV cell (quoted when it holds a comma, a quote or a line break): runCellText's texts.
+std::string csvTextCell(const std::string& text);
 
 } // namespace hs
