@@ -9,9 +9,11 @@
 //                      [--preset NAME | --scenario FILE] [--set KEY=VALUE]... [--set-physical KEY=VALUE]...
 //                      [--duration T | --cycles N] [--output-step DT] [--overlay LINE.csv]
 //
-// --overlay writes the analytic boundary of steady sliding (map_overlay.hpp, docs/model.md 12.4)
-// over the map's axes: the points (x, y) where its margin changes sign, for a step input with
-// feedback (the spool held at K_R (r - y0)); empty (a header only) where it has no such point.
+// --overlay writes the analytic lines of the map's axes (map_overlay.hpp mapOverlays): the boundary
+// of steady sliding (docs/model.md 12.4, the points where its margin changes sign, for a step input
+// with feedback holding the spool at K_R (r - y0)) and the frictionless limit (12.5), one row per
+// point: line, segment (a polyline's number within its line), x, y. A line that does not apply has
+// no rows; when none applies the option is refused, with each line's reason.
 //
 // An axis end outside its parameter's range is refused before anything runs. A point refused
 // (e.g. coulomb above stiction, a run too long) or failed has its status and message in its row,
@@ -129,12 +131,17 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     if (auto f = csv.open())
         return f;
     std::optional<Output> line;
+    std::vector<OverlayLine> overlays;
     if (parser.isSet(overlay)) {
-        if (base.parameters.input != InputKind::Step || !(base.parameters.feedback_gain > 0))
-            return Failure{kExitUsage, "--overlay: the steady-sliding line needs a step input with feedback_gain > 0 "
-                                       "(the held spool opening K_R (r - y)); this scenario's input is " +
-                                           std::string(base.parameters.input == InputKind::Step ? "a step without feedback"
-                                                                                                : "a sine")};
+        overlays = mapOverlays(base, options);
+        std::string whys;
+        bool any = false;
+        for (const OverlayLine& l : overlays) {
+            any = any || l.why.empty();
+            whys += (whys.empty() ? "" : "; ") + l.name + ": " + l.why;
+        }
+        if (!any)
+            return Failure{kExitUsage, "--overlay: no analytic line applies to this map (" + whys + ")"};
         line.emplace(str(parser.value(overlay)), out);
         if (auto f = line->open())
             return f;
@@ -167,14 +174,14 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     csv.write(text);
     std::size_t linePoints = 0;
     if (line) {
-        // The line at the opening of the start position, 4 samples per finest point along x.
-        const std::vector<std::array<double, 2>> points =
-            slidingBoundary(base, options, base.parameters.y_initial, 4 * finestPoints(options) - 3, 512);
-        std::string lineText = csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + '\n';
-        for (const auto& q : points)
-            lineText += formatNumber(q[0]) + ',' + formatNumber(q[1]) + '\n';
+        std::string lineText = "line,segment," + csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + '\n';
+        for (const OverlayLine& l : overlays)
+            for (std::size_t s = 0; s < l.segments.size(); ++s)
+                for (const auto& q : l.segments[s]) {
+                    lineText += l.name + ',' + std::to_string(s) + ',' + formatNumber(q[0]) + ',' + formatNumber(q[1]) + '\n';
+                    ++linePoints;
+                }
         line->write(lineText);
-        linePoints = points.size();
     }
     if (auto f = commitTogether({&csv, line ? &*line : nullptr}, "while writing"))
         return f;

@@ -61,11 +61,13 @@ SlidingStability slidingStability(const Parameters& p, double z0)
     return s;
 }
 
-std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& o, double position,
-                                                   int samples, int scan)
+namespace {
+
+// The y values where the margin changes sign along the y axis at one x (a scan, then bisection).
+std::vector<double> slidingRoots(const Scenario& base, const MapOptions& o, double position, double x, int scan)
 {
-    std::vector<std::array<double, 2>> out;
-    const auto margin = [&](double x, double y, bool& ok) {
+    std::vector<double> roots;
+    const auto margin = [&](double y, bool& ok) {
         const BatchCase c = mapCase(base, o, x, y);
         ok = c.error.empty();
         if (!ok)
@@ -74,31 +76,82 @@ std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const M
         ok = s.exists;
         return s.margin;
     };
-    for (int a = 0; a < samples; ++a) {
-        const double x = axisValue(o.x, samples > 1 ? double(a) / (samples - 1) : 0.0);
-        bool okPrev = false;
-        double fPrev = 0, prev = 0;
-        for (int b = 0; b < scan; ++b) {
-            const double fb = scan > 1 ? double(b) / (scan - 1) : 0.0;
-            bool ok = false;
-            const double m = margin(x, axisValue(o.y, fb), ok);
-            if (ok && okPrev && (m > 0) != (prev > 0)) {
-                double lo = fPrev, hi = fb;
-                const bool loPositive = prev > 0;
-                for (int k = 0; k < 100 && hi - lo > 1e-10; ++k) {
-                    const double mid = 0.5 * (lo + hi);
-                    bool okMid = false;
-                    const double mm = margin(x, axisValue(o.y, mid), okMid);
-                    ((mm > 0) == loPositive ? lo : hi) = mid;
-                }
-                out.push_back({x, axisValue(o.y, 0.5 * (lo + hi))});
+    bool okPrev = false;
+    double fPrev = 0, prev = 0;
+    for (int b = 0; b < scan; ++b) {
+        const double fb = scan > 1 ? double(b) / (scan - 1) : 0.0;
+        bool ok = false;
+        const double m = margin(axisValue(o.y, fb), ok);
+        if (ok && okPrev && (m > 0) != (prev > 0)) {
+            double lo = fPrev, hi = fb;
+            const bool loPositive = prev > 0;
+            for (int k = 0; k < 100 && hi - lo > 1e-10; ++k) {
+                const double mid = 0.5 * (lo + hi);
+                bool okMid = false;
+                const double mm = margin(axisValue(o.y, mid), okMid);
+                ((mm > 0) == loPositive ? lo : hi) = mid;
             }
-            okPrev = ok;
-            prev = m;
-            fPrev = fb;
+            roots.push_back(axisValue(o.y, 0.5 * (lo + hi)));
         }
+        okPrev = ok;
+        prev = m;
+        fPrev = fb;
+    }
+    return roots;
+}
+
+double sampleX(const MapOptions& o, int a, int samples)
+{
+    return axisValue(o.x, samples > 1 ? double(a) / (samples - 1) : 0.0);
+}
+
+} // namespace
+
+std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& o, double position,
+                                                   int samples, int scan)
+{
+    std::vector<std::array<double, 2>> out;
+    for (int a = 0; a < samples; ++a) {
+        const double x = sampleX(o, a, samples);
+        for (double y : slidingRoots(base, o, position, x, scan))
+            out.push_back({x, y});
     }
     return out;
+}
+
+std::vector<OverlayLine> mapOverlays(const Scenario& base, const MapOptions& o, int samples)
+{
+    if (samples <= 0)
+        samples = 4 * finestPoints(o) - 3;
+    std::vector<OverlayLine> lines;
+    OverlayLine sliding{"sliding", "steady sliding: margin (12.3) = 0", {}, {}};
+    if (base.parameters.input != InputKind::Step || !(base.parameters.feedback_gain > 0)) {
+        sliding.why = "the steady-sliding line needs a step input with feedback_gain > 0 (the held spool opening "
+                      "K_R (r - y))";
+    } else {
+        // One polyline while each x sample has one root; a sample without a root (or with more
+        // than one, a fold of the line) ends it, and a lone point stays a segment of one point.
+        std::vector<std::array<double, 2>> run;
+        for (int a = 0; a < samples; ++a) {
+            const double x = sampleX(o, a, samples);
+            const std::vector<double> roots = slidingRoots(base, o, base.parameters.y_initial, x, 512);
+            if (roots.size() != 1 && !run.empty())
+                sliding.segments.push_back(std::move(run)), run.clear();
+            if (roots.size() == 1)
+                run.push_back({x, roots.front()});
+            else
+                for (double y : roots)
+                    sliding.segments.push_back({{x, y}});
+        }
+        if (!run.empty())
+            sliding.segments.push_back(std::move(run));
+        if (sliding.segments.empty())
+            sliding.why = "margin (12.3) does not change sign inside this map";
+    }
+    lines.push_back(std::move(sliding));
+    OverlayLine frictionless{"frictionless", "frictionless limit (12.5)", {}, "not computed yet"};
+    lines.push_back(std::move(frictionless));
+    return lines;
 }
 
 } // namespace hs

@@ -46,4 +46,18 @@ double heldSpool(const Parameters& p, double y);
 std::vector<std::array<double, 2>> slidingBoundary(const Scenario& base, const MapOptions& options, double position,
                                                    int samples = 64, int scan = 256);
 
+// The analytic lines a map can be drawn with (the GUI, the PNG, --overlay), each as polylines in
+// the axes' values.
+struct OverlayLine {
+    std::string name;     // "sliding" (12.4) or "frictionless" (12.5): the overlay CSV's `line` column
+    std::string label;    // the legend's text
+    std::vector<std::vector<std::array<double, 2>>> segments;  // each a polyline in order of x
+    std::string why;      // not empty: the line does not apply to this map's scenario, and why
+};
+
+// Every line for the map's scenario and axes, in a fixed order (sliding, frictionless); a line that
+// does not apply has no segments and says why. `samples` x values along the x axis (0: four per
+// finest cell, 4 (N - 1) + 1).
+std::vector<OverlayLine> mapOverlays(const Scenario& base, const MapOptions& options, int samples = 0);
+
 } // namespace hs

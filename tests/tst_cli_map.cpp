@@ -125,7 +125,7 @@ void TestCliMap::overlayIsTheModelsLine()
                                               set);
     QCOMPARE(cli.exitCode, 0);
     const QList<QByteArray> rows = lines(hstest::readAll(dir.filePath("line.csv")));
-    QCOMPARE(rows.front(), QByteArray("stribeck_velocity,viscous"));
+    QCOMPARE(rows.front(), QByteArray("line,segment,stribeck_velocity,viscous"));
     Scenario base = loadPreset(HS_PRESET_DIR, "default").scenario;
     base.parameters.input = InputKind::Step;
     base.parameters.friction_model = FrictionModel::Stribeck;
@@ -139,13 +139,17 @@ void TestCliMap::overlayIsTheModelsLine()
     QVERIFY(parseMapAxis("stribeck_velocity=0.02:1:log", o.x).empty());
     QVERIFY(parseMapAxis("viscous=0:0.8", o.y).empty());
     o.n = 3;
+    // The sliding line's rows are slidingBoundary's points, in order, every sample with one root.
     const std::vector<std::array<double, 2>> line = slidingBoundary(base, o, 0.0, 4 * finestPoints(o) - 3, 512);
     QVERIFY(line.size() > 2);
-    QCOMPARE(rows.size(), qsizetype(line.size() + 1));
+    QList<QByteArray> sliding;
+    for (const QByteArray& row : rows.mid(1))
+        if (row.startsWith("sliding,"))
+            sliding.push_back(row.mid(row.indexOf(',', 8) + 1));
+    QCOMPARE(sliding.size(), qsizetype(line.size()));
     for (std::size_t k = 0; k < line.size(); ++k)
-        QCOMPARE(rows[qsizetype(k) + 1],
-                 QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
-    QVERIFY(cli.out.contains("the overlay's " + QByteArray::number(qsizetype(line.size())) + " points written to"));
+        QCOMPARE(sliding[qsizetype(k)], QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
+    QVERIFY(cli.out.contains("the overlay's " + QByteArray::number(rows.size() - 1) + " points written to"));
 }
 
 void TestCliMap::refusals_data()
@@ -180,7 +184,7 @@ void TestCliMap::refusals_data()
                              << "--threads 0: expected a whole number in [1, 1024]";
     QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y) << "--x given more than once";
     QTest::newRow("overlay of a sine") << (QStringList{"--x", "stiction=0.2:0.3", "--overlay", "line.csv"} + y)
-                                       << "--overlay: the steady-sliding line needs a step input with feedback_gain > 0";
+                                       << "--overlay: no analytic line applies to this map (sliding: the steady-sliding line needs a step input with feedback_gain > 0";
     QTest::newRow("both lengths") << (QStringList{"--x", "stiction=0.2:0.3", "--cycles", "2", "--duration", "3"} + y)
                                   << "--duration and --cycles exclude each other";
 }
