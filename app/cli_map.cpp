@@ -23,6 +23,7 @@
 
 #include "batch.hpp"
 #include "map_overlay.hpp"
+#include "map_table.hpp"
 #include "regime_map.hpp"
 #include "parameters.hpp"
 #include "text.hpp"
@@ -154,34 +155,18 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     if (auto f = InterruptScope::failure("during the map"))
         return f;
 
-    std::string text = csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + ",i,j,level,status";
-    for (const MapMetricSpec& m : mapMetricTable())
-        text += ',' + std::string(m.name);
-    text += ",class,message\n";
     std::size_t problems = 0;
     std::string firstProblem;
-    for (const MapPoint& p : map.points) {
-        text += formatNumber(p.x) + ',' + formatNumber(p.y) + ',' + std::to_string(p.i) + ',' + std::to_string(p.j) +
-                ',' + std::to_string(p.level) + ',' + std::string(runStatusName(p.value.status));
-        // A point that never ran (refused, or cancelled before it started) has empty cells.
-        const bool ran = p.value.status == RunStatus::Ok || p.value.status == RunStatus::Failed;
-        for (const MapMetricSpec& m : mapMetricTable())
-            text += ',' + (ran ? formatNumber(m.read(p.value.metrics)) : std::string());
-        text += ',' + std::string(regimeName(p.value.regime)) + ',' + csvTextCell(p.value.message) + '\n';
+    for (const MapPoint& p : map.points)
         if (p.value.status != RunStatus::Ok && problems++ == 0)
             firstProblem = p.value.message;
-    }
-    csv.write(text);
+    csv.write(mapCsv(options, map.points));
     std::size_t linePoints = 0;
     if (line) {
-        std::string lineText = "line,segment," + csvTextCell(options.x.key) + ',' + csvTextCell(options.y.key) + '\n';
         for (const OverlayLine& l : overlays)
-            for (std::size_t s = 0; s < l.segments.size(); ++s)
-                for (const auto& q : l.segments[s]) {
-                    lineText += l.name + ',' + std::to_string(s) + ',' + formatNumber(q[0]) + ',' + formatNumber(q[1]) + '\n';
-                    ++linePoints;
-                }
-        line->write(lineText);
+            for (const auto& segment : l.segments)
+                linePoints += segment.size();
+        line->write(overlayCsv(options, overlays));
     }
     if (auto f = commitTogether({&csv, line ? &*line : nullptr}, "while writing"))
         return f;

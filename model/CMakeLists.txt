@@ -27,6 +27,7 @@ add_library(hs_model STATIC
   batch.cpp batch.hpp
   regime_map.cpp regime_map.hpp
   map_overlay.cpp map_overlay.hpp
+  map_table.cpp map_table.hpp
 )
 target_include_directories(hs_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Position-independent: the Python module (python/) links it into a shared object.

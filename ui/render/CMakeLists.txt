@@ -5,6 +5,7 @@ add_library(hs_render STATIC
   figurestyle.hpp
   decimate.cpp decimate.hpp
   figurerenderer.cpp figurerenderer.hpp figureencode.cpp
+  mapfigure.cpp mapfigure.hpp
   figurewindow.cpp figurewindow.hpp
   slide.cpp slide.hpp
   xyfigure.cpp xyfigure.hpp
