@@ -1,11 +1,13 @@
 # What the CLI's commands share (options, outputs, runs, interrupts), compiled once for
 # hydroservo-cli and hydroservo-figures. QtCore only.
-add_library(hs_cli_common STATIC cli_common.cpp cli_common.hpp cli.hpp)
+add_library(hs_cli_common STATIC cli_common.cpp cli_common.hpp cli.hpp
+  # The map command, also in hydroservo-figures (map --png).
+  cli_map.cpp cli_commands.hpp)
 target_include_directories(hs_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_cli_common PUBLIC hs_model Qt6::Core PRIVATE hs_warnings)
 
 # hydroservo-cli: headless, links the model and QtCore only (command-line parsing).
-add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_batch.cpp cli_map.cpp cli_freqresp.cpp cli_fit.cpp cli_lesson.cpp)
+add_executable(hydroservo-cli cli_main.cpp cli.cpp cli.hpp cli_commands.hpp cli_sweep.cpp cli_batch.cpp cli_freqresp.cpp cli_fit.cpp cli_lesson.cpp)
 target_compile_definitions(hydroservo-cli PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hydroservo-cli PRIVATE hs_cli_common hs_model Qt6::Core nlohmann_json::nlohmann_json hs_warnings)
 add_dependencies(hydroservo-cli hs_presets hs_lessons hydroservo-figures)
@@ -13,7 +15,7 @@ install(TARGETS hydroservo-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # hydroservo-figures: `hydroservo-cli figures` and `hydroservo-cli animate` (Qt Gui on the offscreen platform, no Widgets), a
 # separate executable so that the CLI's other commands do not load Qt Gui.
-add_executable(hydroservo-figures figures_main.cpp cli_figures.cpp cli_animate.cpp cli_render.hpp cli_commands.hpp)
+add_executable(hydroservo-figures figures_main.cpp cli_figures.cpp cli_animate.cpp cli_mapfigure.cpp cli_render.hpp cli_commands.hpp)
 target_compile_definitions(hydroservo-figures PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hydroservo-figures PRIVATE hs_cli_common hs_model hs_render Qt6::Core Qt6::Gui
   nlohmann_json::nlohmann_json hs_warnings)

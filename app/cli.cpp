@@ -422,7 +422,9 @@ std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std:
                                         std::ostream& out, std::ostream& err)
 {
     const std::filesystem::path helper = exeDir / "hydroservo-figures";
-    const std::string name = arguments.size() > 1 && arguments[1] == QLatin1String("animate") ? "animate" : "figures";
+    const std::string name = arguments.size() > 1 && (arguments[1] == QLatin1String("animate") || arguments[1] == QLatin1String("map"))
+                                 ? str(arguments[1])
+                                 : "figures";
     if (!std::filesystem::exists(helper))
         return Failure{kExitUsage, name + ": " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
     out.flush();
@@ -477,6 +479,20 @@ std::optional<Failure> animateViaHelper(const QStringList& arguments, const std:
     QStringList forwarded = arguments;
     forwarded.insert(1, QStringLiteral("animate"));
     return figuresViaHelper(forwarded, exeDir, out, err);
+}
+
+std::optional<Failure> mapViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                    std::ostream& out, std::ostream& err)
+{
+    QStringList forwarded = arguments;
+    forwarded.insert(1, QStringLiteral("map"));
+    return figuresViaHelper(forwarded, exeDir, out, err);
+}
+
+std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                  std::ostream& err)
+{
+    return mapCommandWith(arguments, exeDir, out, err, nullptr, &mapViaHelper);
 }
 
 int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,

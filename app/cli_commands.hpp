@@ -15,11 +15,17 @@
 
 #include "cli_common.hpp"
 
+#include "map_overlay.hpp"
+#include "regime_map.hpp"
+#include "scenario.hpp"
+
 #include <QStringList>
 
 #include <filesystem>
 #include <optional>
 #include <ostream>
+#include <string>
+#include <vector>
 
 namespace hs::cli {
 
@@ -38,6 +44,27 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
                                     std::ostream& out, std::ostream& err);
 std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                   std::ostream& out, std::ostream& err);
+
+// What `map --png` draws. hydroservo-cli has no Qt Gui: its map command (mapCommand) hands a map
+// with --png to hydroservo-figures (mapViaHelper), whose map command runs the same code with an
+// encoder (cli_mapfigure.cpp encodeMapPng).
+struct MapPicture {
+    const MapOptions& options;
+    const MapResult& map;
+    const std::vector<OverlayLine>& overlays;
+    const Scenario& base;
+    std::string metric;   // colour by this metric (empty: by class)
+    bool physical = false;
+    std::string title;
+    int width = 1200, height = 900;
+};
+// The PNG's bytes, or nullopt with the reason in error.
+using MapEncoder = std::optional<std::string> (*)(const MapPicture& picture, std::string& error);
+std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                      std::ostream& err, MapEncoder encoder, CommandFunction forward);
+std::optional<Failure> mapViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                    std::ostream& err);
+std::optional<std::string> encodeMapPng(const MapPicture& picture, std::string& error);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                    std::ostream& out, std::ostream& err);
 std::optional<Failure> lessonCommand(const QStringList& arguments, const std::filesystem::path& exeDir,

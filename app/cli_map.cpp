@@ -41,8 +41,8 @@ constexpr std::string_view kDefaultCsv = "map.csv";
 
 } // namespace
 
-std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-                                  std::ostream& err)
+std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                      std::ostream& err, MapEncoder encoder, CommandFunction forward)
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
@@ -77,8 +77,19 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         QStringLiteral("Write the analytic boundary of steady sliding (docs/model.md 12.4: a step input with "
                        "feedback holding the spool, critical valve, no leakage) over the map's axes to FILE."),
         QStringLiteral("FILE"));
+    const QCommandLineOption pngOption(
+        QStringLiteral("png"),
+        QStringLiteral("Draw the map to FILE (PNG), or - for stdout: the cells coloured by class (or by --metric), a "
+                       "legend or colour bar, the axes in the chosen units, and the analytic lines that apply."),
+        QStringLiteral("FILE|-"));
+    const QCommandLineOption sizeOption(QStringLiteral("size"),
+                                        QStringLiteral("The PNG's size in pixels (default 1200x900)."),
+                                        QStringLiteral("WxH"));
+    const QCommandLineOption physical(QStringLiteral("physical"),
+                                      QStringLiteral("The PNG's axes in physical units (the scenario's physical base)."));
     const ScenarioOptions scenarioOptions;
-    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption, overlay});
+    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption, overlay, pngOption,
+                       sizeOption, physical});
     scenarioOptions.addTo(parser);
 
     bool helpShown = false;
@@ -86,7 +97,8 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption, &overlay}))
+    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption,
+                                      &overlay, &pngOption, &sizeOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
@@ -123,6 +135,30 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
             return Failure{kExitUsage, "--threads " + str(parser.value(threads)) + ": expected a whole number in [1, 1024]"};
     }
 
+    int width = 1200, height = 900;
+    if (parser.isSet(sizeOption) || parser.isSet(physical)) {
+        if (!parser.isSet(pngOption))
+            return Failure{kExitUsage, std::string(parser.isSet(sizeOption) ? "--size" : "--physical") +
+                                           " applies to the picture: give --png FILE too"};
+    }
+    if (parser.isSet(sizeOption)) {
+        const QStringList parts = parser.value(sizeOption).split(QLatin1Char('x'));
+        bool okW = false, okH = false;
+        if (parts.size() == 2) {
+            width = parts[0].toInt(&okW);
+            height = parts[1].toInt(&okH);
+        }
+        if (!okW || !okH || width < 320 || height < 240 || width > 8000 || height > 8000)
+            return Failure{kExitUsage, "--size " + printableText(str(parser.value(sizeOption))) +
+                                           ": expected WIDTHxHEIGHT in whole pixels from 320x240 to 8000x8000, e.g. 1200x900"};
+    }
+    const bool csvToStdout = !parser.isSet(csvOption) ? false : parser.value(csvOption) == QLatin1String("-");
+    if (parser.isSet(pngOption) && parser.value(pngOption) == QLatin1String("-") && csvToStdout)
+        return Failure{kExitUsage, "--csv - and --png -: only one of them can go to standard output"};
+    // Drawing needs Qt Gui: hydroservo-cli runs the whole command in hydroservo-figures instead.
+    if (parser.isSet(pngOption) && !encoder)
+        return forward(arguments, exeDir, out, err);
+
     Scenario base;
     std::string source;
     if (auto f = scenarioOptions.load(parser, exeDir, base, source))
@@ -133,8 +169,17 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         return f;
     std::optional<Output> line;
     std::vector<OverlayLine> overlays;
+    if (parser.isSet(pngOption))
+        overlays = mapOverlays(base, options); // drawn when they apply
+    std::optional<Output> png;
+    if (parser.isSet(pngOption)) {
+        png.emplace(str(parser.value(pngOption)), out);
+        if (auto f = png->open())
+            return f;
+    }
     if (parser.isSet(overlay)) {
-        overlays = mapOverlays(base, options);
+        if (overlays.empty())
+            overlays = mapOverlays(base, options);
         std::string whys;
         bool any = false;
         for (const OverlayLine& l : overlays) {
@@ -168,11 +213,20 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
                 linePoints += segment.size();
         line->write(overlayCsv(options, overlays));
     }
-    if (auto f = commitTogether({&csv, line ? &*line : nullptr}, "while writing"))
+    if (png) {
+        std::string why;
+        const std::string title = base.name.empty() ? "Regime map" : "Regime map: " + base.name;
+        const std::optional<std::string> bytes = encoder(
+            MapPicture{options, map, overlays, base, options.metric, parser.isSet(physical), title, width, height}, why);
+        if (!bytes)
+            return Failure{kExitSimulation, "--png: " + why};
+        png->write(*bytes);
+    }
+    if (auto f = commitTogether({&csv, line ? &*line : nullptr, png ? &*png : nullptr}, "while writing"))
         return f;
 
     const int finest = finestPoints(options);
-    std::ostream& notice = csv.sharesStdout() ? err : out;
+    std::ostream& notice = csv.sharesStdout() || (png && png->sharesStdout()) ? err : out;
     notice << "map: " << map.points.size() << " runs of the " << finest << " x " << finest << " finest grid ("
            << fixed(100.0 * double(map.points.size()) / (double(finest) * finest), 1) << " %), " << batch.threads
            << (batch.threads == 1 ? " thread, " : " threads, ") << fixed(secondsSince(start), 2) << " s";
@@ -180,6 +234,8 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
         notice << "; CSV written to " << csv.displayName();
     if (line)
         notice << "; the overlay's " << linePoints << " points written to " << line->displayName();
+    if (png)
+        notice << "; the picture written to " << png->displayName();
     notice << '\n';
     if (problems > 0)
         return Failure{kExitSimulation, "map: " + std::to_string(problems) + " point(s) refused or failed of " +

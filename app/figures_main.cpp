@@ -1,6 +1,7 @@
 // Entry point of hydroservo-figures, which `hydroservo-cli figures` runs: a QGuiApplication on the
-// "offscreen" platform (fonts without a display), then the figures command (cli_figures.cpp) or,
-// with "animate" first, the animate command (cli_animate.cpp).
+// "offscreen" platform (fonts without a display), then the figures command (cli_figures.cpp), with
+// "animate" first the animate command (cli_animate.cpp), with "map" first the map command with its
+// picture (cli_map.cpp, cli_mapfigure.cpp).
 #include "cli_commands.hpp"
 
 #include <QGuiApplication>
@@ -21,13 +22,16 @@ int main(int argc, char** argv)
     // of its own) stops the command, which removes its temporaries and exits 130 or 143.
     const hs::cli::InterruptScope interrupts;
     try {
-        // `hydroservo-figures animate ...` is the animate command, anything else the figures command.
+        // `hydroservo-figures animate ...` is the animate command, `hydroservo-figures map ...` the map
+        // command with its picture (hydroservo-cli map --png), anything else the figures command.
         QStringList arguments = QCoreApplication::arguments();
-        const bool animate = arguments.size() > 1 && arguments.at(1) == QLatin1String("animate");
-        if (animate)
+        const QString first = arguments.size() > 1 ? arguments.at(1) : QString();
+        const bool animate = first == QLatin1String("animate"), map = first == QLatin1String("map");
+        if (animate || map)
             arguments.removeAt(1);
         const std::filesystem::path exeDir = QCoreApplication::applicationDirPath().toStdString();
         failure = animate ? hs::cli::animateCommand(arguments, exeDir, std::cout, std::cerr)
+                  : map   ? hs::cli::mapCommandWith(arguments, exeDir, std::cout, std::cerr, &hs::cli::encodeMapPng, nullptr)
                           : hs::cli::figuresCommand(arguments, exeDir, std::cout, std::cerr);
     } catch (const std::exception& e) {
         failure = hs::cli::Failure{hs::cli::kExitSimulation, std::string("internal error: ") + e.what()};

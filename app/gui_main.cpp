@@ -24,6 +24,8 @@
 //   --lesson-predict K   with --lesson: choose answer K (from 1) of the step's question first
 //   --lesson-report FILE with --lesson: after the run, export the lesson report (HTML, or PDF for
 //                        *.pdf) and quit
+//   --map                open Study > Regime map with the scenario's map (a map preset's command)
+//                        and run it
 #include "controls/controlbar.hpp"
 #include "io/exporter.hpp"
 #include "lesson/lessonsession.hpp"
@@ -32,6 +34,7 @@
 #include "mainwindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "sim/simcontroller.hpp"
+#include "study/mapdialog.hpp"
 #include "timeline/seekoptions.hpp"
 #include "timeline/timecursor.hpp"
 
@@ -125,8 +128,10 @@ int main(int argc, char** argv)
         const QCommandLineOption lessonReport(QStringLiteral("lesson-report"),
                                               QStringLiteral("With --lesson: after the run, export the lesson report (HTML, or PDF for *.pdf), then quit."),
                                               QStringLiteral("FILE"));
+        const QCommandLineOption map(QStringLiteral("map"),
+                                     QStringLiteral("Open Study > Regime map with the scenario's map and run it."));
         parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
-                           viewImage, seek, seekEvent, lesson, lessonStep, lessonPredict, lessonReport});
+                           viewImage, seek, seekEvent, lesson, lessonStep, lessonPredict, lessonReport, map});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -260,6 +265,16 @@ int main(int argc, char** argv)
             });
         } else if (session.isOpen()) {
             mainWindow.lessons().showPanel();
+        }
+
+        if (parser.isSet(map)) {
+            hsui::MapDialog& dialog = mainWindow.mapDialog();
+            dialog.setBaseScenario(mainWindow.controller().studyScenario());
+            dialog.show();
+            if (const QString error = dialog.start(); !error.isEmpty()) {
+                std::fprintf(stderr, "hydroservo: --map: %s\n", qPrintable(error));
+                return 2;
+            }
         }
 
         const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage) || parser.isSet(lessonReport);

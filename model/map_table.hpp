@@ -7,7 +7,9 @@
 #include "map_overlay.hpp"
 #include "regime_map.hpp"
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hs {
@@ -21,5 +23,10 @@ std::string mapCsv(const MapOptions& options, const std::vector<MapPoint>& point
 
 // The overlay lines as a table: line,segment,x,y (x and y under the axes' keys).
 std::string overlayCsv(const MapOptions& options, const std::vector<OverlayLine>& lines);
+
+// The map options of a `hydroservo-cli map` command written in a text (a map preset's description
+// names the command that draws it): --x, --y, --n, --refine and --metric, each as the CLI reads it.
+// Nullopt unless both axes are there and the options pass checkMapOptions.
+std::optional<MapOptions> mapOptionsInText(std::string_view text);
 
 } // namespace hs

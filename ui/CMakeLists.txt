@@ -53,6 +53,9 @@ add_library(hs_ui STATIC
   study/studypanel.cpp study/studypanel.hpp
   study/sweepdialog.cpp study/sweepdialog.hpp
   study/fitdialog.cpp study/fitdialog.hpp
+  study/maprunner.cpp study/maprunner.hpp
+  study/mapview.cpp study/mapview.hpp
+  study/mapdialog.cpp study/mapdialog.hpp
   study/frequencywindow.cpp study/frequencywindow.hpp
   lesson/lessontext.cpp lesson/lessontext.hpp
   lesson/lessonsession.cpp lesson/lessonsession.hpp

@@ -33,6 +33,7 @@ class ControlBar;
 class CsvExport;
 class FamilyOverlay;
 class FitDialog;
+class MapDialog;
 class FrequencyWindow;
 class StudyPanel;
 class SweepDialog;
@@ -85,6 +86,8 @@ public:
     SweepDialog& sweepDialog();
     FrequencyWindow& frequencyWindow();
     FitDialog& fitDialog();
+    // Study > Regime map (made on first use).
+    MapDialog& mapDialog();
     QAction* clearFamilyAction() const { return m_clearFamily; }
     // The physical base group of the parameter dock (shown with physical units).
     PhysicalBasePanel& basePanel() const { return *m_basePanel; }
@@ -179,6 +182,7 @@ private:
     SweepDialog* m_sweep = nullptr;
     FrequencyWindow* m_frequency = nullptr;
     FitDialog* m_fit = nullptr;
+    MapDialog* m_map = nullptr;
     QAction* m_clearFamily = nullptr;
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;

@@ -10,6 +10,8 @@
 #include "io/slideexport.hpp"
 #include "plot/familyoverlay.hpp"
 #include "study/fitdialog.hpp"
+#include "study/mapdialog.hpp"
+#include "study/maprunner.hpp"
 #include "study/frequencywindow.hpp"
 #include "friction/frictionviews.hpp"
 #include "measured/measureddata.hpp"
@@ -246,6 +248,13 @@ void MainWindow::buildStudyMenu()
         dialog.show();
         dialog.raise();
     });
+    study->addAction(tr("Regime &map..."), this, [this] {
+        MapDialog& dialog = mapDialog();
+        if (!dialog.runner().busy())
+            dialog.setBaseScenario(m_controller->studyScenario());
+        dialog.show();
+        dialog.raise();
+    });
     study->addAction(tr("&Frequency response..."), this, [this] {
         FrequencyWindow& window = frequencyWindow();
         window.setBaseParameters(m_controller->parameters());
@@ -320,6 +329,23 @@ FitDialog& MainWindow::fitDialog()
                               this);
     }
     return *m_fit;
+}
+
+MapDialog& MainWindow::mapDialog()
+{
+    if (!m_map) {
+        m_map = new MapDialog(*m_units, this);
+        m_map->setBaseScenario(m_controller->studyScenario());
+        // A clicked point: its parameters as one undo step, run again from t = 0.
+        connect(m_map, &MapDialog::pointChosen, this, [this](const hs::Scenario& scenario, const QString& what) {
+            if (!m_editor->applySet(scenario.parameters, what))
+                return;
+            m_controls->resetAction()->trigger();
+            m_controller->setRunning(true);
+            statusBar()->showMessage(tr("%1 applied; the run starts again from t = 0.").arg(what), 10000);
+        });
+    }
+    return *m_map;
 }
 
 FrequencyWindow& MainWindow::frequencyWindow()
