@@ -1,6 +1,7 @@
 // `hydroservo-cli map` (app/cli_map.cpp) against the model's map (regime_map.hpp): the CSV's
 // header and rows are buildMap's points with every digit, a physical axis, standard output, the
-// presets of the map, and the refusals (exit 2, naming the option, the value and what is valid).
+// presets of the map, the picture (--png through hydroservo-figures: the same CSV, the asked size,
+// standard output), and the refusals (exit 2, naming the option, the value and what is valid).
 #include "cli_support.hpp"
 #include "map_overlay.hpp"
 #include "model_support.hpp"
@@ -32,6 +33,7 @@ private slots:
     void physicalAxisAndStdout();
     void presetsMapTheirRegimes();
     void overlayIsTheModelsLine();
+    void pictureIsWritten();
     void refusals_data();
     void refusals();
 };
@@ -152,6 +154,43 @@ void TestCliMap::overlayIsTheModelsLine()
     QVERIFY(cli.out.contains("the overlay's " + QByteArray::number(rows.size() - 1) + " points written to"));
 }
 
+// The PNG's width and height from its IHDR chunk (bytes 16 to 23, big-endian).
+static QSize pngSize(const QByteArray& bytes)
+{
+    if (bytes.size() < 24 || !bytes.startsWith("\x89PNG\r\n\x1a\n") || bytes.mid(12, 4) != "IHDR")
+        return {};
+    const auto word = [&](int at) {
+        return int((uchar(bytes[at]) << 24) | (uchar(bytes[at + 1]) << 16) | (uchar(bytes[at + 2]) << 8) | uchar(bytes[at + 3]));
+    };
+    return {word(16), word(20)};
+}
+
+void TestCliMap::pictureIsWritten()
+{
+    // hydroservo-cli hands a map with --png to hydroservo-figures, which runs the same map: the CSV
+    // is the one without --png, and the PNG has the asked size.
+    QTemporaryDir dir;
+    const QStringList map{"map", "--preset", "map-stick-slip", "--x", "stiction=0.18:0.6", "--y", "omega=0.05:2:log",
+                          "--n", "3", "--refine", "1", "--cycles", "3"};
+    const hstest::CliRun plain = hstest::runCli(map + QStringList{"--csv", dir.filePath("plain.csv")});
+    QCOMPARE(plain.exitCode, 0);
+    const hstest::CliRun drawn = hstest::runCli(map + QStringList{"--csv", dir.filePath("drawn.csv"), "--png",
+                                                                    dir.filePath("map.png"), "--size", "800x600", "--physical"});
+    QCOMPARE(drawn.exitCode, 0);
+    QVERIFY(drawn.out.contains("the picture written to " + dir.filePath("map.png").toUtf8()));
+    QCOMPARE(hstest::readAll(dir.filePath("drawn.csv")), hstest::readAll(dir.filePath("plain.csv")));
+    QCOMPARE(pngSize(hstest::readAll(dir.filePath("map.png"))), QSize(800, 600));
+    // To standard output, with the notice on stderr; the default size.
+    const hstest::CliRun piped = hstest::runCli(map + QStringList{"--csv", dir.filePath("p.csv"), "--png", "-"});
+    QCOMPARE(piped.exitCode, 0);
+    QCOMPARE(pngSize(piped.out), QSize(1200, 900));
+    QVERIFY(piped.err.contains("map: "));
+    const hstest::CliRun both = hstest::runCli(map + QStringList{"--csv", "-", "--png", "-"});
+    QCOMPARE(both.exitCode, 2);
+    QVERIFY(both.err.contains("--csv - and --png -: only one of them can go to standard output"));
+    QVERIFY(piped.err.contains("the picture written to standard output") || piped.err.contains("the picture written to"));
+}
+
 void TestCliMap::refusals_data()
 {
     QTest::addColumn<QStringList>("args");
@@ -185,6 +224,12 @@ void TestCliMap::refusals_data()
     QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y) << "--x given more than once";
     QTest::newRow("overlay of a sine") << (QStringList{"--x", "stiction=0.2:0.3", "--overlay", "line.csv"} + y)
                                        << "--overlay: no analytic line applies to this map (sliding: the steady-sliding line needs a step input with feedback_gain > 0";
+    QTest::newRow("size without png") << (QStringList{"--x", "stiction=0.2:0.3", "--size", "800x600"} + y)
+                                      << "--size applies to the picture: give --png FILE too";
+    QTest::newRow("physical without png") << (QStringList{"--x", "stiction=0.2:0.3", "--physical"} + y)
+                                          << "--physical applies to the picture: give --png FILE too";
+    QTest::newRow("tiny size") << (QStringList{"--x", "stiction=0.2:0.3", "--png", "m.png", "--size", "100x100"} + y)
+                               << "--size 100x100: expected WIDTHxHEIGHT in whole pixels from 320x240 to 8000x8000";
     QTest::newRow("both lengths") << (QStringList{"--x", "stiction=0.2:0.3", "--cycles", "2", "--duration", "3"} + y)
                                   << "--duration and --cycles exclude each other";
 }

@@ -27,6 +27,7 @@
 #include <QTest>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <cstring>
 
 namespace {
@@ -66,6 +67,7 @@ private slots:
     void hoverAndClickLoadThePoint();
     void exports();
     void presetFillsTheForm();
+    void pictureShowsEachPointsColour();
 };
 
 void TestGuiMap::mapIsTheModelsMap()
@@ -287,6 +289,53 @@ void TestGuiMap::presetFillsTheForm()
     // A scenario without a command: the sine's default axes.
     QVERIFY(!hs::mapOptionsInText("no command here"));
     QVERIFY(!hs::mapOptionsInText("hydroservo-cli map --x stiction=0.5:0.2 --y omega=0.1:1"));
+}
+
+void TestGuiMap::pictureShowsEachPointsColour()
+{
+    // A synthetic 3 x 3 map, a class per column: every cell shows its point's class colour (a
+    // refined map's leaves at their size: the nearest point's), by a metric its place on the ramp,
+    // and an overlay line is drawn dark over the cells.
+    hsui::MapFigure f;
+    QVERIFY(hs::parseMapAxis("stiction=0.2:0.6", f.options.x).empty());
+    QVERIFY(hs::parseMapAxis("omega=0.1:10:log", f.options.y).empty());
+    f.options.n = 3;
+    const hs::Regime classes[3] = {hs::Regime::NoStick, hs::Regime::StickSlip, hs::Regime::Cavitating};
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            hs::MapPoint p;
+            p.i = i, p.j = j;
+            p.x = hs::axisValue(f.options.x, i / 2.0);
+            p.y = hs::axisValue(f.options.y, j / 2.0);
+            p.value.regime = classes[i];
+            p.value.metrics.stuckFraction = j / 2.0;
+            f.points.push_back(p);
+        }
+    const QSize size(900, 700);
+    const hsui::MapLayout layout = hsui::layoutMap(f, size);
+    QVERIFY(layout.area.width() > 400 && layout.area.height() > 400);
+    const auto colourAt = [&](const QImage& image, double fx, double fy) {
+        return image.pixelColor(layout.at(fx, fy).toPoint());
+    };
+    const QImage byClass = hsui::renderMap(f, size);
+    for (int i = 0; i < 3; ++i)
+        for (double fy : {0.1, 0.5, 0.9}) {
+            // A little off the point itself, inside its cell (the nearest-point fill).
+            const double fx = std::clamp(i / 2.0 + 0.1, 0.05, 0.95);
+            QCOMPARE(colourAt(byClass, fx, fy), hsui::regimeColor(classes[i]));
+        }
+    f.metric = "stuck_fraction";
+    const QImage byMetric = hsui::renderMap(f, size);
+    QCOMPARE(colourAt(byMetric, 0.5, 0.02), hsui::metricColor(0));
+    QCOMPARE(colourAt(byMetric, 0.5, 0.98), hsui::metricColor(1));
+    QCOMPARE(colourAt(byMetric, 0.5, 0.5), hsui::metricColor(0.5));
+    // A horizontal line at omega = 1 (the middle of the log axis).
+    f.metric.clear();
+    f.overlays.push_back({"sliding", "a line", {{{0.2, 1.0}, {0.6, 1.0}}}, {}});
+    const QImage withLine = hsui::renderMap(f, size);
+    const QColor onLine = colourAt(withLine, 0.3, 0.5);
+    QVERIFY2(onLine.lightness() < hsui::regimeColor(classes[0]).lightness() / 2, qPrintable(onLine.name()));
+    QCOMPARE(colourAt(withLine, 0.3, 0.6), hsui::regimeColor(classes[0]));
 }
 
 QTEST_MAIN(TestGuiMap)
