@@ -333,9 +333,9 @@ void TestGuiMap::pictureShowsEachPointsColour()
     f.metric.clear();
     f.overlays.push_back({"sliding", "a line", {{{0.2, 1.0}, {0.6, 1.0}}}, {}});
     const QImage withLine = hsui::renderMap(f, size);
-    const QColor onLine = colourAt(withLine, 0.3, 0.5);
+    const QColor onLine = colourAt(withLine, 0.15, 0.5);
     QVERIFY2(onLine.lightness() < hsui::regimeColor(classes[0]).lightness() / 2, qPrintable(onLine.name()));
-    QCOMPARE(colourAt(withLine, 0.3, 0.6), hsui::regimeColor(classes[0]));
+    QCOMPARE(colourAt(withLine, 0.15, 0.6), hsui::regimeColor(classes[0]));
 }
 
 QTEST_MAIN(TestGuiMap)
