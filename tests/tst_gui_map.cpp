@@ -333,8 +333,12 @@ void TestGuiMap::pictureShowsEachPointsColour()
     f.metric.clear();
     f.overlays.push_back({"sliding", "a line", {{{0.2, 1.0}, {0.6, 1.0}}}, {}});
     const QImage withLine = hsui::renderMap(f, size);
-    const QColor onLine = colourAt(withLine, 0.15, 0.5);
-    QVERIFY2(onLine.lightness() < hsui::regimeColor(classes[0]).lightness() / 2, qPrintable(onLine.name()));
+    // The darkest pixel within 3 pixels of the line's centre (it is antialiased).
+    const QPoint centre = layout.at(0.15, 0.5).toPoint();
+    int darkest = 255;
+    for (int dy = -3; dy <= 3; ++dy)
+        darkest = std::min(darkest, withLine.pixelColor(centre + QPoint(0, dy)).lightness());
+    QVERIFY2(darkest < 40, qPrintable(QString::number(darkest)));
     QCOMPARE(colourAt(withLine, 0.15, 0.6), hsui::regimeColor(classes[0]));
 }
 
