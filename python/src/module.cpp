@@ -4,6 +4,7 @@
 // so other Python threads run while a batch goes on. Errors are ValueError (bad input: the CLI's
 // messages) or MemoryError (over the memory cap, with the ways out).
 #include "convert.hpp"
+#include "watch.hpp"
 
 #include "batch.hpp"
 #include "fit.hpp"
@@ -60,46 +61,6 @@ void checkCap(const std::string& what, const MemoryEstimate& need, const MemoryC
         throw py::error_already_set();
     }
 }
-
-// Progress and Ctrl+C of a long call: `callback(done, total)` with the GIL, and a pending
-// KeyboardInterrupt sets the cancel flag (raised once the C++ work has returned).
-struct Watch {
-    py::object callback = py::none();
-    std::atomic<bool> cancel{false};
-    std::optional<py::error_already_set> error;
-
-    void operator()(std::size_t done, std::size_t total)
-    {
-        const py::gil_scoped_acquire gil;
-        if (error)
-            return;
-        try {
-            if (PyErr_CheckSignals() != 0)
-                throw py::error_already_set();
-            if (!callback.is_none())
-                callback(done, total);
-        } catch (py::error_already_set& e) {
-            error.emplace(std::move(e));
-            cancel = true;
-        }
-    }
-    // A pending Ctrl+C (or another signal's exception), looked at from the C++ side now and then.
-    void checkSignals()
-    {
-        const py::gil_scoped_acquire gil;
-        if (error)
-            return;
-        if (PyErr_CheckSignals() != 0) {
-            error.emplace();
-            cancel = true;
-        }
-    }
-    void rethrow()
-    {
-        if (error)
-            throw std::move(*error);
-    }
-};
 
 py::dict runOne(const Scenario& s, std::uint64_t maxSteps, bool events, const py::object& maxMemory)
 {
