@@ -25,7 +25,8 @@ set(HS_PYTHON_BUILT ON PARENT_SCOPE)
 set(HS_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
 set(HS_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/hydroservo)
-pybind11_add_module(hs_python_core MODULE src/module.cpp src/convert.cpp src/convert.hpp)
+pybind11_add_module(hs_python_core MODULE src/module.cpp src/convert.cpp src/convert.hpp src/map.cpp src/map.hpp
+  src/watch.hpp)
 set_target_properties(hs_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HS_PYTHON_PACKAGE_DIR})
 target_link_libraries(hs_python_core PRIVATE hs_model hs_warnings)
 target_compile_definitions(hs_python_core PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")

@@ -22,8 +22,8 @@ import numpy as np
 from . import _core
 
 __version__ = _core.__version__
-__all__ = ["Scenario", "Result", "FitResult", "run", "batch", "frequency_response", "fit", "presets",
-           "parameters", "physical_keys", "preset_directory"]
+__all__ = ["Scenario", "Result", "FitResult", "run", "batch", "map", "map_overlays", "map_metrics",
+           "frequency_response", "fit", "presets", "parameters", "physical_keys", "preset_directory"]
 
 
 def preset_directory():
@@ -347,6 +347,118 @@ def batch(scenarios_or_overrides, base=None, *, threads=None, duration=None, cyc
     plan = _plan(scenarios_or_overrides, base, duration, cycles, output_step)
     rows = _run_rows(plan, 0, _size(plan), _threads(threads), _steps(max_steps), progress, max_memory)
     return _frame(plan, rows)
+
+
+# --- regime maps ---
+
+def _axis_text(name, axis):
+    """A map axis as --x / --y take it: "KEY=LO:HI[:log]", or (key, lo, hi) or (key, lo, hi, "log")."""
+    if isinstance(axis, str):
+        return axis
+    if isinstance(axis, (tuple, list)) and len(axis) in (3, 4):
+        key, lo, hi = axis[:3]
+        try:
+            lo, hi = float(lo), float(hi)
+        except (TypeError, ValueError):
+            raise ValueError("%s %r: LO and HI must be numbers" % (name, tuple(axis))) from None
+        # repr() of a float is its shortest round-trip text: the axis ends are these doubles exactly.
+        return "%s=%r:%r%s" % (key, lo, hi, ":%s" % axis[3] if len(axis) == 4 else "")
+    raise TypeError("%s: expected 'KEY=LO:HI[:log]' or (key, lo, hi[, 'log']), got %r" % (name, axis))
+
+
+def _whole(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) and not (
+            isinstance(value, (float, np.floating)) and float(value).is_integer()):
+        raise ValueError("%s %r: expected a whole number" % (name, value))
+    return int(value)
+
+
+def map_metrics():
+    """The metrics of a map point, in the map's column order: [(name, meaning)] (docs/model.md 12.2)."""
+    return _core.map_metrics()
+
+
+def _map_frame(d):
+    import pandas as pd
+    metrics = [name for name, _ in _core.map_metrics()]
+    names = [d["x_key"], d["y_key"], "i", "j", "level", "status"] + metrics + ["class", "message"]
+    columns = list(zip(*d["rows"])) if d["rows"] else [[] for _ in names]
+    data = {}
+    for c, name in enumerate(names):
+        values = columns[c]
+        if c < 2:
+            data[name] = np.array(values, dtype=np.float64)
+        elif name in ("i", "j", "level"):
+            data[name] = np.array(values, dtype=np.int64)
+        elif name in ("status", "class", "message"):
+            data[name] = pd.array(values, dtype=object)
+        else:
+            data[name] = np.array([np.nan if v is None else v for v in values], dtype=np.float64)
+    df = pd.DataFrame(data, columns=names)
+    df.attrs["runs_per_level"] = list(d["runs_per_level"])
+    df.attrs["finest"] = d["finest"]
+    return df
+
+
+def map(scenario, x, y, *, n=17, refine=0, metric=None, tolerance=None, threads=None, duration=None, cycles=None,
+        output_step=None, client=None, chunk_size=None, retries=3, progress=None):
+    """The regime map of `hydroservo-cli map` (docs/model.md section 12) as a DataFrame.
+
+    x, y: "KEY=LO:HI" or "KEY=LO:HI:log" as --x / --y (a parameter, "physical.KEY" in SI, or
+    duration, cycles, output_step), or (key, lo, hi) / (key, lo, hi, "log"). The scenario is run on
+    n x n points and each cell whose known boundary points differ in class (or in `metric` by more
+    than `tolerance`, 0.1) is split in four, down to `refine` levels; a round's new points are one
+    batch on `threads` C++ worker threads (None: one per core), with the GIL released.
+
+    client: a dask.distributed Client: each round's points go to the cluster in chunks of
+    `chunk_size` points (None: about two chunks per worker thread, at most 256), each task running
+    its chunk on `threads` C++ threads (None: 1); the same map as without a client.
+
+    Returns one row per point run, in the order run, with the CLI CSV's columns: the two axis
+    keys, i, j (on the finest grid), level, status, the metrics of map_metrics() (float64; NaN
+    where a point did not run), class, message. df.attrs: runs_per_level, finest (points per axis).
+    progress(done) is called after each round with the points run so far. Bad options raise
+    ValueError with the CLI's message; Ctrl+C stops the map and raises KeyboardInterrupt.
+    """
+    s = _scenario(scenario)
+    if duration is not None or cycles is not None or output_step is not None:
+        s = s.with_run(duration, cycles, output_step)
+    xt, yt = _axis_text("--x", x), _axis_text("--y", y)
+    evaluate = None
+    if client is not None:
+        from . import dask as _dask
+        evaluate = _dask._map_evaluator(client, s.to_json(), xt, yt, _threads(threads) or 1, chunk_size, retries)
+    elif chunk_size is not None:
+        raise ValueError("chunk_size applies to a map with client=")
+    callback = None if progress is None else (lambda done, _total: progress(done))
+    d = _core.map(s._c, xt, yt, _whole("--n", n), _whole("--refine", refine), "" if metric is None else str(metric),
+                  None if tolerance is None else float(tolerance), _threads(threads) if client is None else 0,
+                  evaluate, callback)
+    return _map_frame(d)
+
+
+def map_overlays(scenario, x, y, *, n=17, refine=0, samples=None, duration=None, cycles=None, output_step=None):
+    """The analytic lines over a map's axes (`hydroservo-cli map --overlay`, docs/model.md 12.4) as
+    a DataFrame of the overlay CSV's columns: line, segment (a polyline's number in its line), then
+    the points under the two axis keys. df.attrs["lines"]: {name: {"label", "why"}} for every line
+    (why: not empty when the line does not apply). samples: x values along the x axis (None: four
+    per finest cell). ValueError (the CLI's message) when no line applies."""
+    import pandas as pd
+    s = _scenario(scenario)
+    if duration is not None or cycles is not None or output_step is not None:
+        s = s.with_run(duration, cycles, output_step)
+    xt, yt = _axis_text("--x", x), _axis_text("--y", y)
+    lines = _core.map_overlays(s._c, xt, yt, _whole("--n", n), _whole("--refine", refine),
+                               0 if samples is None else _whole("samples", samples))
+    xkey, ykey = xt.split("=", 1)[0].strip(), yt.split("=", 1)[0].strip()
+    rows = [(name, k, p[0], p[1]) for name, _label, segments, _why in lines
+            for k, segment in enumerate(segments) for p in segment]
+    df = pd.DataFrame({"line": pd.array([r[0] for r in rows], dtype=object),
+                       "segment": np.array([r[1] for r in rows], dtype=np.int64),
+                       xkey: np.array([r[2] for r in rows], dtype=np.float64),
+                       ykey: np.array([r[3] for r in rows], dtype=np.float64)})
+    df.attrs["lines"] = {name: {"label": label, "why": why} for name, label, _segments, why in lines}
+    return df
 
 
 def frequency_response(scenario, omega_from, omega_to, points=20, *, linear_spacing=False, tolerance=1e-3,

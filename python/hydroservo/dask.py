@@ -1,4 +1,4 @@
-"""A batch across machines, over a dask.distributed client.
+"""A batch or a regime map across machines, over a dask.distributed client.
 
     from dask.distributed import Client
     import hydroservo as hs, hydroservo.dask
@@ -11,6 +11,12 @@ rows, so the scheduler's per-task overhead (a few hundred microseconds to millis
 per chunk, not per run. A worker lost mid-batch has its chunks run again elsewhere (the scheduler
 reschedules a lost worker's tasks; `retries` covers a task that raised); the rows are put together
 by chunk index, so nothing is lost or counted twice. The DataFrame equals `hydroservo.batch`'s.
+
+A regime map (`hydroservo.map(..., client=client)`, or `map(client, ...)` here) refines on the
+calling machine and sends each round's new points to the cluster in chunks; a task carries the
+scenario's JSON, the two axes and its chunk's (x, y) values, and returns the points' statuses,
+metrics and classes. The rounds depend on each other (a round's points are where the previous
+rounds' classes disagree), so a map has as many waits for the cluster as it has rounds.
 """
 
 import hydroservo as _hs
@@ -73,3 +79,48 @@ def batch(client, scenarios_or_overrides, base=None, *, chunk=256, threads_per_t
 def _token():
     import uuid
     return uuid.uuid4().hex[:12]
+
+
+# --- regime maps ---
+
+def _map_chunk(plan, points, threads):
+    """One task: the values of a chunk of a map's points (map_points' tuples), run on a worker."""
+    import hydroservo as hs
+    base = hs._core.scenario_from_json(plan["scenario"], "scenario")
+    return hs._core.map_points(base, plan["x"], plan["y"], points, threads)
+
+
+def _map_evaluator(client, scenario_json, x, y, threads, chunk_size, retries):
+    """The evaluator of hydroservo.map over `client`: called with a round's points [(x, y)], it
+    submits them in chunks and returns their values in the points' order."""
+    if chunk_size is not None and (isinstance(chunk_size, bool) or int(chunk_size) != chunk_size or chunk_size < 1):
+        raise ValueError("chunk_size %r: expected a whole number >= 1 (or None: about two chunks per worker thread)"
+                         % (chunk_size,))
+    if isinstance(retries, bool) or int(retries) != retries or retries < 0:
+        raise ValueError("retries %r: expected a whole number >= 0" % (retries,))
+    plan = {"scenario": scenario_json, "x": x, "y": y}
+    token = _token()
+    rounds = [0]
+
+    def evaluate(points):
+        size = chunk_size
+        if size is None:
+            workers = max(1, sum(client.nthreads().values()))
+            size = min(256, max(1, -(-len(points) // (2 * workers))))
+        size = int(size)
+        chunks = [points[k:k + size] for k in range(0, len(points), size)]
+        rounds[0] += 1
+        futures = client.map(_map_chunk, [plan] * len(chunks), chunks, threads=threads, retries=int(retries),
+                             pure=False, key=["hydroservo-map-%s-%d-%d" % (token, rounds[0], k)
+                                              for k in range(len(chunks))])
+        try:
+            parts = client.gather(futures)
+        finally:
+            client.cancel([f for f in futures if not f.done()])
+        return [value for part in parts for value in part]
+    return evaluate
+
+
+def map(client, scenario, x, y, **options):
+    """`hydroservo.map(scenario, x, y, client=client, **options)`."""
+    return _hs.map(scenario, x, y, client=client, **options)

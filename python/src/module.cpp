@@ -4,6 +4,7 @@
 // so other Python threads run while a batch goes on. Errors are ValueError (bad input: the CLI's
 // messages) or MemoryError (over the memory cap, with the ways out).
 #include "convert.hpp"
+#include "map.hpp"
 #include "watch.hpp"
 
 #include "batch.hpp"
@@ -310,7 +311,7 @@ py::list parameterList()
 
 PYBIND11_MODULE(_core, m)
 {
-    m.doc() = "HydroServo's model (C++): runs, batches, frequency responses, fits";
+    m.doc() = "HydroServo's model (C++): runs, batches, regime maps, frequency responses, fits";
     m.attr("__version__") = HYDROSERVO_VERSION;
 
     py::class_<Scenario>(m, "CScenario")
@@ -378,6 +379,7 @@ PYBIND11_MODULE(_core, m)
           py::arg("progress") = py::none(), py::arg("max_memory") = py::none(), py::arg("first_row") = 1);
     m.def("frequency_response", &frequencyResponseTable);
     m.def("fit", &fitRecord);
+    bindMap(m);
     m.def("hardware_threads", [] { return studyWorkers(0); });
     // The benchmark's in-process reference (bench/python_batch.py): `n` runs of the scenario made
     // by runScenario() in C++, without Python between them; returns their wall time in seconds.

@@ -1,4 +1,4 @@
-// The watch of a long call of the hydroservo module (module.cpp): progress reported to a
+// The watch of a long call of the hydroservo module (module.cpp, map.cpp): progress reported to a
 // Python callback, and Ctrl+C (or another signal's exception) turned into the C++ work's cancel
 // flag, the exception kept and raised once the work has returned.
 #pragma once
