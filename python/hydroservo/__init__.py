@@ -357,12 +357,17 @@ def _axis_text(name, axis):
         return axis
     if isinstance(axis, (tuple, list)) and len(axis) in (3, 4):
         key, lo, hi = axis[:3]
-        try:
-            lo, hi = float(lo), float(hi)
-        except (TypeError, ValueError):
-            raise ValueError("%s %r: LO and HI must be numbers" % (name, tuple(axis))) from None
-        # repr() of a float is its shortest round-trip text: the axis ends are these doubles exactly.
-        return "%s=%r:%r%s" % (key, lo, hi, ":%s" % axis[3] if len(axis) == 4 else "")
+
+        def end(v):
+            # A whole number as written; a float as repr(), its shortest round-trip text, so that
+            # the axis ends are these doubles exactly.
+            if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
+                return str(int(v))
+            try:
+                return repr(float(v))
+            except (TypeError, ValueError):
+                raise ValueError("%s %r: LO and HI must be numbers" % (name, tuple(axis))) from None
+        return "%s=%s:%s%s" % (key, end(lo), end(hi), ":%s" % axis[3] if len(axis) == 4 else "")
     raise TypeError("%s: expected 'KEY=LO:HI[:log]' or (key, lo, hi[, 'log']), got %r" % (name, axis))
 
 
