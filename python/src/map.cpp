@@ -163,8 +163,8 @@ py::dict mapRecord(const Scenario& base, const std::string& x, const std::string
     const MapOptions options = mapOptions(x, y, n, refine, metric, tolerance);
     Watch watch;
     watch.callback = progress;
-    const MapEvaluator evaluator =
-        evaluate.is_none() ? scenarioEvaluator(base, options, watchedBatch(threads, watch)) : pythonEvaluator(evaluate, watch);
+    const MapEvaluator evaluator = evaluate.is_none() ? scenarioEvaluator(base, options, watchedBatch(threads, watch))
+                                                      : pythonEvaluator(evaluate, watch);
     MapResult map;
     {
         const py::gil_scoped_release release;
