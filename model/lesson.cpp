@@ -169,11 +169,17 @@ LessonStep readStep(const Json& j, std::size_t index)
         predict.question = readString(*p, "question", pw, true);
         const auto choices = p->find("choices");
         if (choices == p->end() || !choices->is_array() || choices->size() < 2 || choices->size() > 8)
-            refuse(pw, "choices must be an array of 2 to 8 strings");
+            refuse(pw, "choices must be an array of 2 to 8 strings or {\"text\", \"because\"} objects");
         for (const Json& c : *choices) {
-            if (!c.is_string())
-                refuse(pw, "choices must be strings, got " + shown(c));
-            predict.choices.push_back(c.get<std::string>());
+            if (c.is_string()) {
+                predict.choices.push_back({c.get<std::string>(), {}});
+            } else if (c.is_object()) {
+                const std::string cw = pw + ": choice " + std::to_string(predict.choices.size());
+                allowOnly(c, cw, {"text", "because"});
+                predict.choices.push_back({readString(c, "text", cw, true), readString(c, "because", cw, false)});
+            } else {
+                refuse(pw, "choices must be strings or {\"text\", \"because\"} objects, got " + shown(c));
+            }
         }
         const auto answer = p->find("answer");
         if (answer == p->end() || !answer->is_number_integer() || answer->get<long long>() < 0 ||
@@ -275,6 +281,11 @@ LessonResult parseLesson(std::string_view jsonText, std::string_view sourceName)
     }
     try {
         result.lesson = readLesson(parsed.doc);
+        // FNV-1a, 64 bits, of the file's bytes.
+        std::uint64_t h = 14695981039346656037ull;
+        for (const unsigned char c : jsonText)
+            h = (h ^ c) * 1099511628211ull;
+        result.lesson.seed = h;
     } catch (const Refusal& r) {
         result.error = printableText(prefix + r.text);
     } catch (const Json::exception& e) {
@@ -511,6 +522,27 @@ LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::pat
         out.steps.push_back(std::move(v));
     }
     return out;
+}
+
+std::vector<std::size_t> choiceOrder(const Lesson& lesson, std::size_t step)
+{
+    std::vector<std::size_t> order;
+    if (step >= lesson.steps.size() || !lesson.steps[step].predict)
+        return order;
+    const std::size_t n = lesson.steps[step].predict->choices.size();
+    for (std::size_t k = 0; k < n; ++k)
+        order.push_back(k);
+    // splitmix64 from the seed and the step.
+    std::uint64_t state = lesson.seed ^ (0x9e3779b97f4a7c15ull * (step + 1));
+    const auto next = [&state] {
+        std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    };
+    for (std::size_t k = n; k > 1; --k)
+        std::swap(order[k - 1], order[static_cast<std::size_t>(next() % k)]);
+    return order;
 }
 
 } // namespace hs

@@ -34,6 +34,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -59,9 +60,17 @@ struct LessonCheck {
     bool operator==(const LessonCheck&) const = default;
 };
 
+// A choice of a prediction: its text and why it is right or wrong (shown after the run; may be
+// empty). In the file a choice is a string, or {"text": ..., "because": ...}.
+struct LessonChoice {
+    std::string text;
+    std::string because;
+    bool operator==(const LessonChoice&) const = default;
+};
+
 struct LessonPredict {
     std::string question;
-    std::vector<std::string> choices;
+    std::vector<LessonChoice> choices;
     int answer = 0;               // index into choices
     bool operator==(const LessonPredict&) const = default;
 };
@@ -99,6 +108,7 @@ struct Lesson {
     std::string summary;
     std::string author;
     std::vector<LessonStep> steps;
+    std::uint64_t seed = 0;       // FNV-1a of the file's bytes: the choices' shown order (choiceOrder)
     bool operator==(const Lesson&) const = default;
 };
 
@@ -108,6 +118,11 @@ struct LessonResult {
 };
 
 LessonResult parseLesson(std::string_view jsonText, std::string_view sourceName = "lesson");
+
+// The order in which step i's choices are shown: a permutation of 0 .. n - 1, fixed by the lesson's
+// seed and the step (a Fisher-Yates shuffle on splitmix64, the same on every platform), so that
+// the panel, the report and a re-run agree. Empty for a step without a prediction.
+std::vector<std::size_t> choiceOrder(const Lesson& lesson, std::size_t step);
 LessonResult loadLessonFile(const std::filesystem::path& file);
 
 // Where lessons are found, in search order: HYDROSERVO_LESSON_DIR if set, the user folder

@@ -16,6 +16,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -44,6 +45,7 @@ class TestLesson : public QObject {
     Q_OBJECT
 private slots:
     void readsEveryField();
+    void choicesAndTheirOrder();
     void refusals_data();
     void refusals();
     void measuresAreTheSummaryPaths();
@@ -115,7 +117,7 @@ void TestLesson::refusals_data()
     QTest::newRow("answer out of range") << step(R"({"text": "a", "predict": {"question": "q", "choices": ["x", "y"], "answer": 2}})")
                                          << "step 1: predict: answer must be the index of the right choice, 0 to 1, got 2";
     QTest::newRow("one choice") << step(R"({"text": "a", "predict": {"question": "q", "choices": ["x"], "answer": 0}})")
-                                << "choices must be an array of 2 to 8 strings";
+                                << "choices must be an array of 2 to 8 strings or {\"text\", \"because\"} objects";
     QTest::newRow("unknown measure") << step(R"({"text": "a", "check": {"measure": "stick_time", "compare": "less", "than": 1}})")
                                      << "step 1: check: measure 'stick_time' does not exist (the analysis has: window_from";
     QTest::newRow("compare") << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "equal", "than": 1}})")
@@ -342,6 +344,41 @@ void TestLesson::cliLists()
     QVERIFY(run.out.contains("01-stick-slip"));
     QVERIFY(run.out.contains("What stick-slip is"));
     QVERIFY(run.out.contains("zz-mine"));
+}
+
+void TestLesson::choicesAndTheirOrder()
+{
+    // A choice is a string or {"text", "because"}; the shown order is a permutation fixed by the
+    // file's bytes: the same on every read, another for another file.
+    const auto lessonText = [](const std::string& title) {
+        return R"({"format": "hydroservo-lesson", "version": 1, "title": ")" + title +
+               R"(", "steps": [{"text": "t", "predict": {"question": "q", "choices": ["a", {"text": "b", "because": "why b"},
+               "c", "d", "e", "f", "g", "h"], "answer": 1}}]})";
+    };
+    const hs::LessonResult r = hs::parseLesson(lessonText("one"));
+    QVERIFY2(r.error.empty(), r.error.c_str());
+    const hs::LessonPredict& p = *r.lesson.steps[0].predict;
+    QCOMPARE(p.choices[0].text, std::string("a"));
+    QCOMPARE(p.choices[0].because, std::string());
+    QCOMPARE(p.choices[1].text, std::string("b"));
+    QCOMPARE(p.choices[1].because, std::string("why b"));
+    const std::vector<std::size_t> order = hs::choiceOrder(r.lesson, 0);
+    std::vector<std::size_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    QCOMPARE(sorted, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+    QCOMPARE(hs::choiceOrder(hs::parseLesson(lessonText("one")).lesson, 0), order);
+    // Over a few files the order changes (8! orders: the same one twice in 20 is unlikely, and it
+    // is a fixed outcome of fixed bytes, so this cannot flake).
+    int same = 0;
+    for (int k = 0; k < 20; ++k)
+        same += hs::choiceOrder(hs::parseLesson(lessonText("file " + std::to_string(k))).lesson, 0) == order ? 1 : 0;
+    QVERIFY(same <= 1);
+    QVERIFY(hs::choiceOrder(r.lesson, 5).empty());
+    // A choice object with an unknown key or without text is refused.
+    QVERIFY(hs::parseLesson(R"({"format": "hydroservo-lesson", "version": 1, "title": "x", "steps": [{"text": "t",
+        "predict": {"question": "q", "choices": [{"text": "a", "why": "w"}, "b"], "answer": 0}}]})").error.find("why") != std::string::npos);
+    QVERIFY(!hs::parseLesson(R"({"format": "hydroservo-lesson", "version": 1, "title": "x", "steps": [{"text": "t",
+        "predict": {"question": "q", "choices": [{"because": "w"}, "b"], "answer": 0}}]})").error.empty());
 }
 
 QTEST_GUILESS_MAIN(TestLesson)

@@ -153,7 +153,7 @@ void TestLessonGui::walkLesson()
     QVERIFY(panel.checkTexts().front().startsWith(QStringLiteral("held: ")));
     QVERIFY(panel.resultsVisible());
     QVERIFY(panel.answerText().contains(QStringLiteral("You predicted: Once per period")));
-    QVERIFY(panel.answerText().contains(QString::fromStdString(lesson.steps[0].predict->choices[2])));
+    QVERIFY(panel.answerText().contains(QString::fromStdString(lesson.steps[0].predict->choices[2].text)));
     QCOMPARE(panel.explanationText(), QString::fromStdString(lesson.steps[0].explain));
     // Once run, the prediction stays as it was.
     session.setPrediction(2);

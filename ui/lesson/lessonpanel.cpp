@@ -154,7 +154,7 @@ void LessonPanel::showStep()
         m_question->setText(qs(step.predict->question));
         const std::optional<int> chosen = m_session.prediction(i);
         for (std::size_t c = 0; c < step.predict->choices.size(); ++c) {
-            auto* button = new QRadioButton(qs(step.predict->choices[c]), m_predictBox);
+            auto* button = new QRadioButton(qs(step.predict->choices[c].text), m_predictBox);
             button->setChecked(chosen && *chosen == static_cast<int>(c));
             m_choices->addButton(button, static_cast<int>(c));
             m_choiceColumn->addWidget(button);

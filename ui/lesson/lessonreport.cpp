@@ -79,7 +79,7 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
             html += QStringLiteral("<p>%1</p>\n")
                         .arg(v ? predictionLine(*step.predict, session.prediction(i)).toHtmlEscaped()
                                : session.prediction(i) ? tr("You predicted: %1.").arg(esc(step.predict->choices.at(
-                                                              static_cast<std::size_t>(*session.prediction(i)))))
+                                                              static_cast<std::size_t>(*session.prediction(i))).text))
                                                        : tr("No prediction given."));
         }
         if (!v) {

@@ -26,10 +26,10 @@ QString checkLine(const hs::CheckOutcome& outcome)
 
 QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen)
 {
-    const QString answer = qs(predict.choices.at(static_cast<std::size_t>(predict.answer)));
+    const QString answer = qs(predict.choices.at(static_cast<std::size_t>(predict.answer)).text);
     if (!chosen)
         return tr("No prediction given. The answer: %1.").arg(answer);
-    const QString mine = qs(predict.choices.at(static_cast<std::size_t>(*chosen)));
+    const QString mine = qs(predict.choices.at(static_cast<std::size_t>(*chosen)).text);
     if (*chosen == predict.answer)
         return tr("You predicted: %1. Right!").arg(mine);
     return tr("You predicted: %1. The answer: %2.").arg(mine, answer);
