@@ -149,8 +149,21 @@ MapMetrics mapMetrics(const Scenario& scenario, const Analysis& a, std::span<con
         if (k > 0 && s.stuck() && !samples[k - 1].stuck())
             ++m.lateStickPhases;
     }
-    if (step && p.feedback_gain > 0 && yMax >= yMin)
+    if (step && p.feedback_gain > 0 && yMax >= yMin) {
         m.huntingAmplitude = yMax - yMin;
+        // Is the late motion dying out? The swing of y over the last quarter against the quarter
+        // before it (a decaying oscillation shrinks from one to the next, a sustained one does
+        // not, as long as a quarter holds a whole cycle of it).
+        const double third = late - kLateShare * (samples.back().t - samples.front().t);
+        double lo3 = std::numeric_limits<double>::infinity(), hi3 = -lo3;
+        for (const Sample& s : samples)
+            if (s.t >= third && s.t <= late) {
+                lo3 = std::min(lo3, s.y);
+                hi3 = std::max(hi3, s.y);
+            }
+        const double s3 = hi3 >= lo3 ? hi3 - lo3 : 0.0, s4 = m.huntingAmplitude;
+        m.lateSwingTrend = std::max(s3, s4) > 0 ? (s4 - s3) / std::max(s3, s4) : 0.0;
+    }
     return m;
 }
 
@@ -163,7 +176,7 @@ Regime classify(const Scenario& scenario, const MapMetrics& m, const MapThreshol
         return Regime::EndStops;
     if (p.input == InputKind::Step) {
         const bool moving = m.huntingAmplitude > t.hunting * std::max(1.0, std::abs(p.step));
-        return moving && m.lateStickPhases >= t.lateStickPhases ? Regime::Hunting : Regime::Settled;
+        return moving && m.lateSwingTrend >= t.sustained ? Regime::Hunting : Regime::Settled;
     }
     return m.stickPhasesPerCycle >= t.stickPerCycle ? Regime::StickSlip : Regime::NoStick;
 }
@@ -182,6 +195,8 @@ std::span<const MapMetricSpec> mapMetricTable()
          "fraction of the window with a chamber cavitating"},
         {"late_stick_phases", [](const MapMetrics& m) { return double(m.lateStickPhases); },
          "stick phases starting in the last quarter"},
+        {"late_swing_trend", [](const MapMetrics& m) { return m.lateSwingTrend; },
+         "step with feedback: (s4 - s3) / max(s3, s4), s3, s4 the peak-to-peak y over the third and last quarter"},
     };
     return table;
 }

@@ -8,11 +8,13 @@
 //   the finest level, so a point shared by cells (or levels) is one run.
 // - Metrics of a run (mapMetrics): stuck fraction, stick phases per input cycle, breakaways,
 //   hunting amplitude (step input with feedback: peak-to-peak y over the last quarter of the run),
-//   end-stop fraction, cavitation fraction, and the stick phases of the last quarter; computed from
+//   end-stop fraction, cavitation fraction, the stick phases of the last quarter, and the late
+//   swing trend (the last quarter's peak-to-peak y against the third quarter's); computed from
 //   the run's analysis (analysis.hpp) and its samples, so they are those of the single run at that
 //   point, bit for bit (a map point is runCase() of its scenario, the batch runner's own run).
 // - Classes (classify): cavitating, end_stops, then for a sine no_stick / stick_slip and for a
-//   step hunting / settled, with the thresholds of MapThresholds (docs/model.md 12.2).
+//   step hunting (a late motion that does not die out, with or without stick) / settled, with the
+//   thresholds of MapThresholds (docs/model.md 12.3).
 // - Refinement (buildMap): a coarse grid of n x n points, the corners of (n-1)^2 cells; a cell is
 //   split in four (a quadtree) when the points known on its boundary disagree in class (or in the
 //   chosen metric by more than a tolerance), down to `levels` splits. Each round's new points are
@@ -61,13 +63,18 @@ struct MapMetrics {
     double endStopFraction = 0;      // time at a stop / the analysis window
     double cavitationFraction = 0;   // cavitation_time / the analysis window
     int lateStickPhases = 0;         // stick phases starting in the last quarter of the run
+    // Step input with feedback_gain > 0: (s4 - s3) / max(s3, s4) with s3, s4 the peak-to-peak y over
+    // the third and the last quarter of the run (s4 = huntingAmplitude; 0 when both are 0, and for
+    // any other input): in [-1, 1], about 0 for a sustained oscillation, negative for a decaying
+    // one, positive for a growing one.
+    double lateSwingTrend = 0;
 };
 
 struct MapThresholds {
     double cavitation = 0.01;        // cavitating: cavitation fraction above this
     double endStop = 0.01;           // end_stops: end-stop fraction above this
     double hunting = 1e-3;           // hunting: amplitude above hunting * max(1, |r|) ...
-    int lateStickPhases = 1;         // ... and at least this many stick phases in the last quarter
+    double sustained = -0.2;         // ... and the late swing trend at least this (not decaying)
     double stickPerCycle = 1;        // stick_slip: at least this many stick phases per cycle
 };
 

@@ -47,7 +47,8 @@ void TestCliMap::rowsAreTheModelsPoints()
     QVERIFY(cli.out.contains("runs of the 7 x 7 finest grid"));
     const QList<QByteArray> rows = lines(hstest::readAll(csv));
     QCOMPARE(rows.front(), QByteArray("stiction,omega,i,j,level,status,stuck_fraction,stick_phases_per_cycle,breakaways,"
-                                      "hunting_amplitude,end_stop_fraction,cavitation_fraction,late_stick_phases,class,message"));
+                                      "hunting_amplitude,end_stop_fraction,cavitation_fraction,late_stick_phases,"
+                                      "late_swing_trend,class,message"));
 
     const ScenarioResult base = loadPreset(HS_PRESET_DIR, "default");
     QVERIFY(base.error.empty());
@@ -95,7 +96,7 @@ void TestCliMap::physicalAxisAndStdout()
     const hstest::CliRun refused = hstest::runCli({"map", "--x", "coulomb=0.1:0.3", "--y", "omega=0.2:0.3", "--n",
                                                    "2", "--cycles", "1", "--csv", "-"});
     QCOMPARE(refused.exitCode, 3);
-    QVERIFY(refused.out.contains(",refused,,,,,,,,none,"));
+    QVERIFY(refused.out.contains(",refused,,,,,,,,,none,"));
     QVERIFY(refused.out.contains(",none,"));
     QVERIFY(refused.err.contains("2 point(s) refused or failed of 4"));
 }

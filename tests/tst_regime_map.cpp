@@ -285,14 +285,53 @@ void TestRegimeMap::classesOfKnownCases()
     free.parameters.coulomb = free.parameters.stiction = 0;
     QCOMPARE(classOf(free), Regime::NoStick);
 
-    const Scenario hunting = preset("step-hunting");
-    const MapMetrics m = singleRun(hunting);
-    QVERIFY(m.huntingAmplitude > 1e-3 * 20);
-    QVERIFY(m.lateStickPhases >= 1);
-    QCOMPARE(classify(hunting, m), Regime::Hunting);
-    Scenario damped = hunting;
+    // Hunting is a late oscillation that does not die out, with or without stick. The swing of y
+    // over [from, to), from the samples alone, shows which runs die out.
+    const auto ySwing = [](std::span<const Sample> samples, double from, double to) {
+        double lo = 1e300, hi = -1e300;
+        for (const Sample& x : samples)
+            if (x.t >= from && x.t < to) {
+                lo = std::min(lo, x.y);
+                hi = std::max(hi, x.y);
+            }
+        return hi > lo ? hi - lo : 0.0;
+    };
+    // f_s > f_c: each stick leaves an error that the feedback builds up to f_s again, for ever (on a
+    // run twice as long, the second half's last quarter swings as much as the first's).
+    Scenario sticky = preset("map-hunting");
+    sticky.parameters.stiction = 0.3;
+    sticky.parameters.feedback_gain = 0.16;
+    const MapMetrics ms = singleRun(sticky);
+    QVERIFY(ms.huntingAmplitude > 1e-3 * 20);
+    QVERIFY(ms.lateStickPhases >= 1);
+    QCOMPARE(classify(sticky, ms), Regime::Hunting);
+    Scenario longer = sticky;
+    longer.duration = 2 * sticky.duration;
+    const std::vector<Sample> ls = runScenario(longer).samples;
+    QVERIFY(ySwing(ls, 450, 600) >= 0.9 * ySwing(ls, 150, 300));
+    // f_s = f_c (the step-hunting preset): the load still sticks and breaks away around r in the
+    // last quarter, but every stick error is smaller than the one before: a decaying transient.
+    const Scenario dying = preset("step-hunting");
+    const MapMetrics md = singleRun(dying);
+    QVERIFY(md.lateStickPhases >= 1);
+    QVERIFY(md.huntingAmplitude > 1e-3 * 20);
+    const std::vector<Sample> ds = runScenario(dying).samples;
+    QVERIFY(ySwing(ds, 225, 301) < 0.8 * ySwing(ds, 150, 225));
+    QCOMPARE(classify(dying, md), Regime::Settled);
+    Scenario damped = dying;
     damped.parameters.viscous = 5;                     // stuck short of the target for good
     QCOMPARE(classOf(damped), Regime::Settled);
+    // No friction: the linearised loop is unstable for K_R > B / M (docs/model.md 12.5) and hunts
+    // in a limit cycle without ever sticking; above the line the oscillation dies out.
+    Scenario smooth = preset("map-hunting");
+    smooth.parameters.coulomb = smooth.parameters.stiction = 0;
+    smooth.parameters.feedback_gain = 0.8;
+    smooth.parameters.viscous = 0.3;                   // B / M = 0.6 < K_R
+    const MapMetrics mf = singleRun(smooth);
+    QCOMPARE(mf.lateStickPhases, 0);
+    QCOMPARE(classify(smooth, mf), Regime::Hunting);
+    smooth.parameters.viscous = 0.5;                   // B / M = 1 > K_R
+    QCOMPARE(classOf(smooth), Regime::Settled);
 
     Scenario pumped = s;                               // a slow, large sine drives the piston into a stop
     pumped.parameters.amplitude = 2;
