@@ -11,7 +11,8 @@
 //
 // --overlay writes the analytic lines of the map's axes (map_overlay.hpp mapOverlays): the boundary
 // of steady sliding (docs/model.md 12.4, the points where its margin changes sign, for a step input
-// with feedback holding the spool at K_R (r - y0)) and the frictionless limit (12.5), one row per
+// with feedback holding the spool at K_R (r - y0)) and the frictionless limit (12.5, where the
+// Hurwitz determinant of the step loop linearised at its target changes sign), one row per
 // point: line, segment (a polyline's number within its line), x, y. A line that does not apply has
 // no rows; when none applies the option is refused, with each line's reason.
 //
@@ -73,8 +74,9 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
                                        QStringLiteral("FILE|-"));
     const QCommandLineOption overlay(
         QStringLiteral("overlay"),
-        QStringLiteral("Write the analytic boundary of steady sliding (docs/model.md 12.4: a step input with "
-                       "feedback holding the spool, critical valve, no leakage) over the map's axes to FILE."),
+        QStringLiteral("Write the analytic lines over the map's axes to FILE (docs/model.md 12.4, 12.5): the "
+                       "boundary of steady sliding (a step input with feedback holding the spool, critical valve, "
+                       "no leakage) and the frictionless limit (the step loop's linearised stability at its target)."),
         QStringLiteral("FILE"));
     const ScenarioOptions scenarioOptions;
     parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption, overlay});

@@ -32,6 +32,7 @@ hs_add_test(tst_frequency_response SOURCES tst_frequency_response.cpp LIBS hs_mo
 hs_add_test(tst_budget SOURCES tst_budget.cpp LIBS hs_model)
 hs_add_test(tst_batch SOURCES tst_batch.cpp batch_cases.hpp model_support.hpp LIBS hs_model)
 hs_add_test(tst_regime_map SOURCES tst_regime_map.cpp model_support.hpp LIBS hs_model)
+hs_add_test(tst_map_overlay SOURCES tst_map_overlay.cpp LIBS hs_model Eigen3::Eigen)
 
 # --- scenario files, CSV, units, CLI ---
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)

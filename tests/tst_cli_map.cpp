@@ -32,6 +32,7 @@ private slots:
     void physicalAxisAndStdout();
     void presetsMapTheirRegimes();
     void overlayIsTheModelsLine();
+    void overlayHasTheFrictionlessLine();
     void refusals_data();
     void refusals();
 };
@@ -150,7 +151,44 @@ void TestCliMap::overlayIsTheModelsLine()
     QCOMPARE(sliding.size(), qsizetype(line.size()));
     for (std::size_t k = 0; k < line.size(); ++k)
         QCOMPARE(sliding[qsizetype(k)], QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
+    // The frictionless line does not apply: the target r = 1000 is beyond the end stops.
+    for (const QByteArray& row : rows.mid(1))
+        QVERIFY(row.startsWith("sliding,"));
     QVERIFY(cli.out.contains("the overlay's " + QByteArray::number(rows.size() - 1) + " points written to"));
+}
+
+void TestCliMap::overlayHasTheFrictionlessLine()
+{
+    // map-hunting without friction over (K_R, B): the frictionless line's rows are
+    // frictionlessBoundary's points, on B = M K_R (a critical valve without leakage, docs/model.md 12.5).
+    QTemporaryDir dir;
+    const hstest::CliRun cli = hstest::runCli({"map", "--preset", "map-hunting", "--set", "coulomb=0", "--set",
+                                               "stiction=0", "--x", "feedback_gain=0.05:1.2", "--y", "viscous=0:0.8",
+                                               "--n", "3", "--duration", "20", "--csv", dir.filePath("m.csv"),
+                                               "--overlay", dir.filePath("line.csv")});
+    QCOMPARE(cli.exitCode, 0);
+    const QList<QByteArray> rows = lines(hstest::readAll(dir.filePath("line.csv")));
+    QCOMPARE(rows.front(), QByteArray("line,segment,feedback_gain,viscous"));
+    Scenario base = loadPreset(HS_PRESET_DIR, "map-hunting").scenario;
+    base.parameters.coulomb = base.parameters.stiction = 0;
+    base.duration = 20;
+    MapOptions o;
+    QVERIFY(parseMapAxis("feedback_gain=0.05:1.2", o.x).empty());
+    QVERIFY(parseMapAxis("viscous=0:0.8", o.y).empty());
+    o.n = 3;
+    const int samples = 4 * finestPoints(o) - 3;
+    const std::vector<std::array<double, 2>> limit = frictionlessBoundary(base, o, samples, 512);
+    QCOMPARE(limit.size(), std::size_t(samples));
+    QList<QByteArray> frictionless;
+    for (const QByteArray& row : rows.mid(1))
+        if (row.startsWith("frictionless,0,"))
+            frictionless.push_back(row.mid(15));
+    QCOMPARE(frictionless.size(), qsizetype(limit.size()));
+    for (std::size_t k = 0; k < limit.size(); ++k) {
+        QCOMPARE(frictionless[qsizetype(k)],
+                 QByteArray::fromStdString(formatNumber(limit[k][0]) + ',' + formatNumber(limit[k][1])));
+        QVERIFY(std::abs(limit[k][1] - base.parameters.mass * limit[k][0]) < 1e-8);
+    }
 }
 
 void TestCliMap::refusals_data()
