@@ -120,11 +120,41 @@ MapMetrics mapMetrics(const Scenario& scenario, const Analysis& a, std::span<con
     const bool step = p.input == InputKind::Step;
     MapMetrics m;
     m.stuckFraction = a.stuckFraction;
-    m.stickPhasesPerCycle = !step && a.wholeCycles > 0 ? double(a.stickPhases) / double(a.wholeCycles)
-                                                       : double(a.stickPhases);
-    m.breakaways = a.breakaways;
     const double span = a.windowTo - a.windowFrom;
     m.cavitationFraction = span > 0 ? a.cavitationTime / span : 0.0;
+    // The stick phases and breakaways of the analysis (9.3), less the slips that did not move the
+    // load: a breakaway and the stick after it count only when y moved away from where it was stuck
+    // by more than the integrator's own tolerance for y (atol + rtol |y|) on the way. (With
+    // f_s = f_c a load held at its target breaks away at |F_d| = f_s with no net force, creeps by
+    // round-off and sticks again: a stick phase in the samples, but no motion.)
+    std::vector<bool> unmoved(samples.size(), false);   // a stick sample that ends such a slip
+    int stickPhases = a.stickPhases, breakaways = a.breakaways;
+    const auto inWindow = [&](std::size_t k) { return samples[k].t >= a.windowFrom && samples[k].t <= a.windowTo; };
+    std::size_t breakaway = 0;   // the first sample of the current slip (0: none seen yet)
+    double excursion = 0;
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+        const Sample& s0 = samples[k - 1];
+        const Sample& s1 = samples[k];
+        if (s0.stuck() && !s1.stuck()) {
+            breakaway = k;
+            excursion = 0;
+        }
+        if (breakaway > 0)
+            excursion = std::max(excursion, std::abs(s1.y - samples[breakaway - 1].y));
+        if (!s0.stuck() && s1.stuck()) {
+            if (breakaway > 0 && excursion <= p.atol + p.rtol * std::abs(samples[breakaway - 1].y)) {
+                unmoved[k] = true;
+                if (inWindow(k - 1) && inWindow(k))
+                    --stickPhases;
+                if (inWindow(breakaway - 1) && inWindow(breakaway))
+                    --breakaways;
+            }
+            breakaway = 0;
+        }
+    }
+    m.stickPhasesPerCycle = !step && a.wholeCycles > 0 ? double(stickPhases) / double(a.wholeCycles)
+                                                       : double(stickPhases);
+    m.breakaways = breakaways;
     if (samples.empty())
         return m;
     // The end-stop time over the window, trapezoidal over the 0/1 flag as the stuck fraction is.
@@ -146,7 +176,7 @@ MapMetrics mapMetrics(const Scenario& scenario, const Analysis& a, std::span<con
             continue;
         yMin = std::min(yMin, s.y);
         yMax = std::max(yMax, s.y);
-        if (k > 0 && s.stuck() && !samples[k - 1].stuck())
+        if (k > 0 && s.stuck() && !samples[k - 1].stuck() && !unmoved[k])
             ++m.lateStickPhases;
     }
     if (step && p.feedback_gain > 0 && yMax >= yMin) {

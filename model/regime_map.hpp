@@ -57,6 +57,8 @@ std::string_view regimeName(Regime r);
 
 struct MapMetrics {
     double stuckFraction = 0;
+    // Without the motionless slips (a breakaway and the stick after it, y never moving by more
+    // than atol + rtol |y| in between; docs/model.md 12.2):
     double stickPhasesPerCycle = 0;  // sine: stick phases / whole cycles; step: the run's stick phases
     int breakaways = 0;
     double huntingAmplitude = 0;     // step input with feedback_gain > 0; else 0

@@ -115,6 +115,7 @@ private slots:
     void refinementOnAMetric();
     void pointsEqualSingleRuns();
     void classesOfKnownCases();
+    void motionlessSlipsAreNotCounted();
     void overlayAgreesWithTheLinearModel();
     void overlayAgreesWithTheMap();
 };
@@ -344,6 +345,65 @@ void TestRegimeMap::classesOfKnownCases()
     MapThresholds noCavitation;
     noCavitation.cavitation = 1;
     QCOMPARE(classify(pumped, mp, noCavitation), Regime::EndStops);
+}
+
+void TestRegimeMap::motionlessSlipsAreNotCounted()
+{
+    // f_s = f_c, K_R = 0.3: the hunting dies out, the load comes to rest at r to round-off, and
+    // then it "breaks away" at |F_d| = f_s with no net force, creeps by round-off and sticks again,
+    // over and over. From the samples: every slip, its largest |y - y_stuck| and whether it counts.
+    Scenario s = preset("map-hunting");
+    s.parameters.feedback_gain = 0.3;
+    const RunOutcome run = runScenario(s);
+    const std::vector<Sample>& x = run.samples;
+    const Analysis a = analyse(x, s.parameters);
+    const double late = x.back().t - 0.25 * (x.back().t - x.front().t);
+    int slips = 0, motionless = 0, lateMoved = 0, lateMotionless = 0, roundoff = 0;
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        if (!(x[k - 1].stuck() && !x[k].stuck()))
+            continue;
+        const double y0 = x[k - 1].y;
+        double excursion = 0;
+        std::size_t e = k;
+        for (; e < x.size() && !x[e].stuck(); ++e)
+            excursion = std::max(excursion, std::abs(x[e].y - y0));
+        if (e == x.size())
+            break;
+        excursion = std::max(excursion, std::abs(x[e].y - y0));
+        ++slips;
+        const bool moved = excursion > s.parameters.atol + s.parameters.rtol * std::abs(y0);
+        motionless += moved ? 0 : 1;
+        if (x[e].t >= late) {
+            ++(moved ? lateMoved : lateMotionless);
+            roundoff += excursion < 1e-12 ? 1 : 0;
+        }
+    }
+    // It is real: the slips of the last quarter move nothing at all (below 1e-12, round-off of
+    // y = 20); earlier ones that move less than the integrator's tolerance are not resolved either.
+    QVERIFY2(roundoff >= 5 && roundoff == lateMotionless,
+             qPrintable(QString("%1 slips late without motion, %2 within the tolerance").arg(roundoff).arg(lateMotionless)));
+    QCOMPARE(slips, a.stickPhases);
+    const MapMetrics m = mapMetrics(s, a, x);
+    QCOMPARE(m.lateStickPhases, lateMoved);
+    QCOMPARE(m.stickPhasesPerCycle, double(a.stickPhases - motionless));
+    QCOMPARE(m.breakaways, a.breakaways - motionless);
+    QCOMPARE(classify(s, m), Regime::Settled);
+    // Where every slip moves the load (stick-slip hunting, f_s > f_c; the default sine), the counts
+    // are the analysis's.
+    Scenario sticky = s;
+    sticky.parameters.stiction = 0.3;
+    Scenario sine = preset("default");
+    sine.cycles = 6;
+    for (const Scenario& c : {sticky, sine}) {
+        const RunOutcome r = runScenario(c);
+        const Analysis ca = analyse(r.samples, c.parameters);
+        const MapMetrics cm = mapMetrics(c, ca, r.samples);
+        QVERIFY(ca.stickPhases > 5);
+        QCOMPARE(cm.breakaways, ca.breakaways);
+        QCOMPARE(cm.stickPhasesPerCycle, c.parameters.input == InputKind::Step
+                                             ? double(ca.stickPhases)
+                                             : double(ca.stickPhases) / double(ca.wholeCycles));
+    }
 }
 
 void TestRegimeMap::overlayAgreesWithTheLinearModel()
