@@ -94,7 +94,7 @@ FrictionlessStability frictionlessStability(const Parameters& p)
     const double Y = p.underlap, ci = p.leak_internal, co = p.leak_external;
     double ps = 0.5;
     if (Y > 0 && co > 0) {
-        // Q_A(0, p) = Y (sqrt(2 (1 - p)) - sqrt(2 p)) = C_o p: positive minus zero at 0, negative at 1/2.
+        // Q_A(0, p) - C_o p = Y (sqrt(2 (1 - p)) - sqrt(2 p)) - C_o p: Y sqrt(2) at 0, -C_o / 2 at 1/2.
         double lo = 0, hi = 0.5;
         for (int k = 0; k < 200 && hi - lo > 1e-16; ++k) {
             const double mid = 0.5 * (lo + hi);
