@@ -115,6 +115,7 @@ private slots:
     void refinementOnAMetric();
     void pointsEqualSingleRuns();
     void classesOfKnownCases();
+    void motionlessSlipsAreNotCounted();
     void overlayAgreesWithTheLinearModel();
     void overlayAgreesWithTheMap();
 };
@@ -285,14 +286,53 @@ void TestRegimeMap::classesOfKnownCases()
     free.parameters.coulomb = free.parameters.stiction = 0;
     QCOMPARE(classOf(free), Regime::NoStick);
 
-    const Scenario hunting = preset("step-hunting");
-    const MapMetrics m = singleRun(hunting);
-    QVERIFY(m.huntingAmplitude > 1e-3 * 20);
-    QVERIFY(m.lateStickPhases >= 1);
-    QCOMPARE(classify(hunting, m), Regime::Hunting);
-    Scenario damped = hunting;
+    // Hunting is a late oscillation that does not die out, with or without stick. The swing of y
+    // over [from, to), from the samples alone, shows which runs die out.
+    const auto ySwing = [](std::span<const Sample> samples, double from, double to) {
+        double lo = 1e300, hi = -1e300;
+        for (const Sample& x : samples)
+            if (x.t >= from && x.t < to) {
+                lo = std::min(lo, x.y);
+                hi = std::max(hi, x.y);
+            }
+        return hi > lo ? hi - lo : 0.0;
+    };
+    // f_s > f_c: each stick leaves an error that the feedback builds up to f_s again, for ever (on a
+    // run twice as long, the second half's last quarter swings as much as the first's).
+    Scenario sticky = preset("map-hunting");
+    sticky.parameters.stiction = 0.3;
+    sticky.parameters.feedback_gain = 0.16;
+    const MapMetrics ms = singleRun(sticky);
+    QVERIFY(ms.huntingAmplitude > 1e-3 * 20);
+    QVERIFY(ms.lateStickPhases >= 1);
+    QCOMPARE(classify(sticky, ms), Regime::Hunting);
+    Scenario longer = sticky;
+    longer.duration = 2 * sticky.duration;
+    const std::vector<Sample> ls = runScenario(longer).samples;
+    QVERIFY(ySwing(ls, 450, 600) >= 0.9 * ySwing(ls, 150, 300));
+    // f_s = f_c (the step-hunting preset): the load still sticks and breaks away around r in the
+    // last quarter, but every stick error is smaller than the one before: a decaying transient.
+    const Scenario dying = preset("step-hunting");
+    const MapMetrics md = singleRun(dying);
+    QVERIFY(md.lateStickPhases >= 1);
+    QVERIFY(md.huntingAmplitude > 1e-3 * 20);
+    const std::vector<Sample> ds = runScenario(dying).samples;
+    QVERIFY(ySwing(ds, 225, 301) < 0.8 * ySwing(ds, 150, 225));
+    QCOMPARE(classify(dying, md), Regime::Settled);
+    Scenario damped = dying;
     damped.parameters.viscous = 5;                     // stuck short of the target for good
     QCOMPARE(classOf(damped), Regime::Settled);
+    // No friction: the linearised loop is unstable for K_R > B / M (docs/model.md 12.5) and hunts
+    // in a limit cycle without ever sticking; above the line the oscillation dies out.
+    Scenario smooth = preset("map-hunting");
+    smooth.parameters.coulomb = smooth.parameters.stiction = 0;
+    smooth.parameters.feedback_gain = 0.8;
+    smooth.parameters.viscous = 0.3;                   // B / M = 0.6 < K_R
+    const MapMetrics mf = singleRun(smooth);
+    QCOMPARE(mf.lateStickPhases, 0);
+    QCOMPARE(classify(smooth, mf), Regime::Hunting);
+    smooth.parameters.viscous = 0.5;                   // B / M = 1 > K_R
+    QCOMPARE(classOf(smooth), Regime::Settled);
 
     Scenario pumped = s;                               // a slow, large sine drives the piston into a stop
     pumped.parameters.amplitude = 2;
@@ -305,6 +345,65 @@ void TestRegimeMap::classesOfKnownCases()
     MapThresholds noCavitation;
     noCavitation.cavitation = 1;
     QCOMPARE(classify(pumped, mp, noCavitation), Regime::EndStops);
+}
+
+void TestRegimeMap::motionlessSlipsAreNotCounted()
+{
+    // f_s = f_c, K_R = 0.3: the hunting dies out, the load comes to rest at r to round-off, and
+    // then it "breaks away" at |F_d| = f_s with no net force, creeps by round-off and sticks again,
+    // over and over. From the samples: every slip, its largest |y - y_stuck| and whether it counts.
+    Scenario s = preset("map-hunting");
+    s.parameters.feedback_gain = 0.3;
+    const RunOutcome run = runScenario(s);
+    const std::vector<Sample>& x = run.samples;
+    const Analysis a = analyse(x, s.parameters);
+    const double late = x.back().t - 0.25 * (x.back().t - x.front().t);
+    int slips = 0, motionless = 0, lateMoved = 0, lateMotionless = 0, roundoff = 0;
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        if (!(x[k - 1].stuck() && !x[k].stuck()))
+            continue;
+        const double y0 = x[k - 1].y;
+        double excursion = 0;
+        std::size_t e = k;
+        for (; e < x.size() && !x[e].stuck(); ++e)
+            excursion = std::max(excursion, std::abs(x[e].y - y0));
+        if (e == x.size())
+            break;
+        excursion = std::max(excursion, std::abs(x[e].y - y0));
+        ++slips;
+        const bool moved = excursion > s.parameters.atol + s.parameters.rtol * std::abs(y0);
+        motionless += moved ? 0 : 1;
+        if (x[e].t >= late) {
+            ++(moved ? lateMoved : lateMotionless);
+            roundoff += excursion < 1e-12 ? 1 : 0;
+        }
+    }
+    // It is real: the slips of the last quarter move nothing at all (below 1e-12, round-off of
+    // y = 20); earlier ones that move less than the integrator's tolerance are not resolved either.
+    QVERIFY2(roundoff >= 5 && roundoff == lateMotionless,
+             qPrintable(QString("%1 slips late without motion, %2 within the tolerance").arg(roundoff).arg(lateMotionless)));
+    QCOMPARE(slips, a.stickPhases);
+    const MapMetrics m = mapMetrics(s, a, x);
+    QCOMPARE(m.lateStickPhases, lateMoved);
+    QCOMPARE(m.stickPhasesPerCycle, double(a.stickPhases - motionless));
+    QCOMPARE(m.breakaways, a.breakaways - motionless);
+    QCOMPARE(classify(s, m), Regime::Settled);
+    // Where every slip moves the load (stick-slip hunting, f_s > f_c; the default sine), the counts
+    // are the analysis's.
+    Scenario sticky = s;
+    sticky.parameters.stiction = 0.3;
+    Scenario sine = preset("default");
+    sine.cycles = 6;
+    for (const Scenario& c : {sticky, sine}) {
+        const RunOutcome r = runScenario(c);
+        const Analysis ca = analyse(r.samples, c.parameters);
+        const MapMetrics cm = mapMetrics(c, ca, r.samples);
+        QVERIFY(ca.stickPhases > 5);
+        QCOMPARE(cm.breakaways, ca.breakaways);
+        QCOMPARE(cm.stickPhasesPerCycle, c.parameters.input == InputKind::Step
+                                             ? double(ca.stickPhases)
+                                             : double(ca.stickPhases) / double(ca.wholeCycles));
+    }
 }
 
 void TestRegimeMap::overlayAgreesWithTheLinearModel()
