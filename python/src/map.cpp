@@ -66,10 +66,10 @@ BatchOptions watchedBatch(unsigned threads, Watch& watch)
 // A map value as it travels from a worker to the map (map_points, then valueOf): the status, the
 // message, MapMetrics field by field, the class. Every field, so that the map refines on and prints
 // what the local evaluator would have given it.
-// (This compiles only while MapMetrics has seven fields: one added must be carried here too.)
+// (This compiles only while MapMetrics has eight fields: one added must be carried here too.)
 [[maybe_unused]] void carriesEveryField(const MapMetrics& m)
 {
-    [[maybe_unused]] const auto& [stuck, perCycle, breakaways, hunting, endStop, cavitation, late] = m;
+    [[maybe_unused]] const auto& [stuck, perCycle, breakaways, hunting, endStop, cavitation, late, trend] = m;
 }
 
 py::tuple valueTuple(const MapValue& v)
@@ -77,18 +77,18 @@ py::tuple valueTuple(const MapValue& v)
     const MapMetrics& m = v.metrics;
     return py::make_tuple(std::string(runStatusName(v.status)), v.message, m.stuckFraction, m.stickPhasesPerCycle,
                           m.breakaways, m.huntingAmplitude, m.endStopFraction, m.cavitationFraction,
-                          m.lateStickPhases, std::string(regimeName(v.regime)));
+                          m.lateStickPhases, m.lateSwingTrend, std::string(regimeName(v.regime)));
 }
 
 MapValue valueOf(const py::handle& item, std::size_t k)
 {
     const auto t = py::reinterpret_borrow<py::sequence>(item);
-    if (t.size() != 10)
+    if (t.size() != 11)
         throw py::value_error("map evaluator: value " + std::to_string(k) + " has " + std::to_string(t.size()) +
-                              " fields, expected 10 (map_points' tuples)");
+                              " fields, expected 11 (map_points' tuples)");
     MapValue v;
     const std::string status = t[0].cast<std::string>();
-    const std::string regime = t[9].cast<std::string>();
+    const std::string regime = t[10].cast<std::string>();
     bool knownStatus = false, knownRegime = false;
     for (const RunStatus s : {RunStatus::Ok, RunStatus::Refused, RunStatus::Failed, RunStatus::Cancelled})
         if (runStatusName(s) == status) {
@@ -112,6 +112,7 @@ MapValue valueOf(const py::handle& item, std::size_t k)
     m.endStopFraction = t[6].cast<double>();
     m.cavitationFraction = t[7].cast<double>();
     m.lateStickPhases = t[8].cast<int>();
+    m.lateSwingTrend = t[9].cast<double>();
     return v;
 }
 

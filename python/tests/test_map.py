@@ -80,7 +80,7 @@ def test_axes_as_tuples_threads_and_the_frame():
                                   [m for m, _ in hs.map_metrics()] + ["class", "message"])
     assert [m for m, _ in hs.map_metrics()] == ["stuck_fraction", "stick_phases_per_cycle", "breakaways",
                                                 "hunting_amplitude", "end_stop_fraction", "cavitation_fraction",
-                                                "late_stick_phases"]
+                                                "late_stick_phases", "late_swing_trend"]
     tuples = call(STICK_SLIP, x=("stiction", 0.18, 0.6), y=("omega", 0.05, 2, "log"), threads=2)
     pd.testing.assert_frame_equal(text, tuples)
     # The scenario as a Scenario with its run length set, instead of a preset name and cycles=.
@@ -101,11 +101,30 @@ def test_axes_as_tuples_threads_and_the_frame():
     assert progress == list(np.cumsum(text.attrs["runs_per_level"]))
 
 
-def late_stick_phases(samples):
+def unmoved_slips(samples, atol, rtol):
+    """The slips that did not move the load (docs/model.md 12.2): (b, k) pairs of the first sample
+    of a slip and the stuck sample that ends it, y never farther than atol + rtol |y| from where it
+    was stuck in between."""
+    y, stuck = samples["y"], samples["stuck"].astype(bool)
+    pairs, start, excursion = [], None, 0.0
+    for k in range(1, len(y)):
+        if stuck[k - 1] and not stuck[k]:
+            start, excursion = k, 0.0
+        if start is not None:
+            excursion = max(excursion, abs(y[k] - y[start - 1]))
+        if not stuck[k - 1] and stuck[k]:
+            if start is not None and excursion <= atol + rtol * abs(y[start - 1]):
+                pairs.append((start, k))
+            start = None
+    return pairs
+
+
+def late_stick_phases(samples, unmoved=()):
     t = samples["t"]
     late = t[-1] - 0.25 * (t[-1] - t[0])
     stuck = samples["stuck"].astype(bool)
-    return sum(1 for k in range(1, len(t)) if t[k] >= late and stuck[k] and not stuck[k - 1])
+    ends = {k for _, k in unmoved}
+    return sum(1 for k in range(1, len(t)) if t[k] >= late and stuck[k] and not stuck[k - 1] and k not in ends)
 
 
 def end_stop_fraction(samples, window_from, window_to):
@@ -140,12 +159,17 @@ def test_a_map_point_is_the_single_run_of_its_parameters(case):
         span = a["window_to"] - a["window_from"]
         assert r.ok and point["status"] == "ok"
         assert same_bits(point["stuck_fraction"], a["stuck_fraction"])
-        assert same_bits(point["stick_phases_per_cycle"],
-                         a["stick_phases"] if step else a["stick_phases"] / a["whole_cycles"])
-        assert point["breakaways"] == a["breakaways"]
+        # The analysis's stick phases and breakaways less the slips that did not move the load.
+        t = r.samples["t"]
+        inside = lambda k: a["window_from"] <= t[k] <= a["window_to"]
+        unmoved = unmoved_slips(r.samples, r.scenario.params["atol"], r.scenario.params["rtol"])
+        sticks = a["stick_phases"] - sum(1 for _, k in unmoved if inside(k - 1) and inside(k))
+        breaks = a["breakaways"] - sum(1 for b, _ in unmoved if inside(b - 1) and inside(b))
+        assert same_bits(point["stick_phases_per_cycle"], sticks if step else sticks / a["whole_cycles"])
+        assert point["breakaways"] == breaks
         assert same_bits(point["cavitation_fraction"], a["cavitation_time"] / span)
         assert same_bits(point["end_stop_fraction"], end_stop_fraction(r.samples, a["window_from"], a["window_to"]))
-        assert point["late_stick_phases"] == late_stick_phases(r.samples)
+        assert point["late_stick_phases"] == late_stick_phases(r.samples, unmoved)
         if step:
             y = r.samples["y"][r.samples["t"] >= r.samples["t"][-1] - 0.25 * (r.samples["t"][-1] - r.samples["t"][0])]
             assert same_bits(point["hunting_amplitude"], y.max() - y.min())
@@ -251,13 +275,13 @@ def test_an_evaluators_error_stops_the_map():
         c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=failing)
     assert rounds == [25, 21]
     with pytest.raises(ValueError, match="map evaluator: 24 values for 25 points"):
-        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("ok", "", 0, 0, 0, 0, 0, 0, 0,
+        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("ok", "", 0, 0, 0, 0, 0, 0, 0, 0,
                                                                                     "no_stick")] * (len(p) - 1))
     with pytest.raises(ValueError, match="unknown status 'fine'"):
-        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("fine", "", 0, 0, 0, 0, 0, 0, 0,
+        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("fine", "", 0, 0, 0, 0, 0, 0, 0, 0,
                                                                                     "no_stick")] * len(p))
     with pytest.raises(TypeError, match="map evaluator"):
-        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("ok", "", "x", 0, 0, 0, 0, 0, 0,
+        c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p: [("ok", "", "x", 0, 0, 0, 0, 0, 0, 0,
                                                                                     "no_stick")] * len(p))
     # The evaluator that map_points is, called directly: the local map.
     pd.testing.assert_frame_equal(hs._map_frame(c.map(s._c, STICK_SLIP["x"], STICK_SLIP["y"], 5, 1, evaluate=lambda p:
