@@ -217,7 +217,9 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     }
     if (png) {
         std::string why;
-        const std::string title = base.name.empty() ? "Regime map" : "Regime map: " + base.name;
+        const std::string title = base.name.empty()                 ? std::string("Regime map")
+                                  : base.name.starts_with("Regime map") ? base.name
+                                                                        : "Regime map: " + base.name;
         const std::optional<std::string> bytes = encoder(
             MapPicture{options, map, overlays, base, options.metric, parser.isSet(physical), title, width, height}, why);
         if (!bytes)

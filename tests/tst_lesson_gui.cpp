@@ -23,6 +23,11 @@
 #include <QAbstractButton>
 #include <QAction>
 #include <QButtonGroup>
+#include <QDate>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QTextBlock>
+#include <QTextDocument>
 #include <QDockWidget>
 #include <QFile>
 #include <QMenu>
@@ -86,6 +91,7 @@ private slots:
     void malformedLessonChangesNothing();
     void marksReadout();
     void report();
+    void studentsOwnWork();
     void commandLineRefusesBadLesson_data();
     void commandLineRefusesBadLesson();
 };
@@ -379,6 +385,77 @@ void TestLessonGui::marksReadout()
     QCOMPARE(readout.cellText(0, 0), QStringLiteral("-"));
 }
 
+void TestLessonGui::studentsOwnWork()
+{
+    // The choices in the lesson's fixed order; after the run a verdict for every choice, the
+    // student's wrong one marked; the student's name, date and explanation kept through Next,
+    // Back and Restart and printed in the report; the report's figures in their own ratio.
+    hsui::MainWindow w(hstest::testOptions(false));
+    hsui::LessonSession& session = w.lessons().session();
+    hsui::LessonPanel& panel = w.lessons().panel();
+    const hs::Lesson lesson = readLesson();
+    QCOMPARE(w.lessons().open(lessonFile), QString());
+    const hs::LessonPredict& predict = *lesson.steps[0].predict;
+    const std::vector<std::size_t> order = hs::choiceOrder(session.lesson(), 0);
+    std::vector<int> expected(order.begin(), order.end());
+    QCOMPARE(panel.shownChoices(), expected);
+    QVERIFY(panel.verdictTexts().isEmpty()); // nothing said before the run
+    QCOMPARE(panel.dateField()->text(), QDate::currentDate().toString(Qt::ISODate));
+
+    QTest::keyClicks(panel.nameField(), QStringLiteral("Ada Student"));
+    QCOMPARE(session.studentName(), QStringLiteral("Ada Student"));
+    panel.explanationField()->setPlainText(QStringLiteral("The force must build up to f_s again."));
+    const int wrong = predict.answer == 0 ? 1 : 0;
+    panel.choices()->button(wrong)->click();
+    panel.runButton()->click();
+    QVERIFY(waitDone(session));
+    const QStringList verdicts = panel.verdictTexts();
+    QCOMPARE(verdicts.size(), qsizetype(predict.choices.size()));
+    for (qsizetype k = 0; k < verdicts.size(); ++k) {
+        const int index = expected[static_cast<std::size_t>(k)];
+        QVERIFY(verdicts[k].contains(index == predict.answer ? QStringLiteral("Right.") : QStringLiteral("Wrong.")));
+        QCOMPARE(verdicts[k].contains(QStringLiteral("Your choice.")), index == wrong);
+    }
+    QVERIFY(panel.answerText().contains(QStringLiteral("Wrong")));
+    QVERIFY(panel.answerText().contains(QStringLiteral("The cursor is on the evidence")));
+
+    panel.nextButton()->click();
+    QVERIFY(panel.explanationField()->toPlainText().isEmpty());
+    panel.explanationField()->setPlainText(QStringLiteral("Without friction nothing holds it."));
+    panel.backButton()->click();
+    QCOMPARE(panel.explanationField()->toPlainText(), QStringLiteral("The force must build up to f_s again."));
+    panel.restartButton()->click();
+    QCOMPARE(session.prediction(0), std::nullopt);
+    QCOMPARE(session.explanation(1), QStringLiteral("Without friction nothing holds it."));
+    QCOMPARE(panel.nameField()->text(), QStringLiteral("Ada Student"));
+    panel.choices()->button(wrong)->click();
+    session.run();
+    QVERIFY(waitDone(session));
+
+    const QString html = hsui::lessonReportHtml(session);
+    QVERIFY(html.contains(QStringLiteral("Ada Student")));
+    QVERIFY(html.contains(QDate::currentDate().toString(Qt::ISODate)));
+    QVERIFY(html.contains(QStringLiteral("The force must build up to f_s again.")));
+    QVERIFY(html.contains(QStringLiteral("Without friction nothing holds it.")));
+    QVERIFY(html.contains(QStringLiteral("[your choice]")));
+    for (const hs::LessonChoice& c : predict.choices)
+        QVERIFY(html.contains(QString::fromStdString(c.text).toHtmlEscaped()));
+    // Every figure of the document is shown in the ratio it is drawn in (no stretched image).
+    const hsui::ReportSnapshot snapshot = hsui::reportSnapshot(session);
+    QCOMPARE(snapshot.figures.size(), std::size_t{1});
+    QTextDocument document;
+    document.setHtml(snapshot.html);
+    int images = 0;
+    for (QTextBlock b = document.begin(); b != document.end(); b = b.next())
+        for (auto it = b.begin(); !it.atEnd(); ++it)
+            if (const QTextImageFormat f = it.fragment().charFormat().toImageFormat(); f.isValid()) {
+                ++images;
+                QVERIFY(f.width() > 0 && f.height() > 0);
+                QCOMPARE(f.width() / f.height(), 1000.0 / 700.0);
+            }
+    QCOMPARE(images, 1);
+}
+
 void TestLessonGui::report()
 {
     hsui::MainWindow w(hstest::testOptions(false));
@@ -408,7 +485,9 @@ void TestLessonGui::report()
         const hs::LessonStep& step = lesson.steps[i];
         QVERIFY(text.contains(QString::fromStdString(step.text).toHtmlEscaped()));
         QVERIFY(text.contains(QString::fromStdString(step.explain).toHtmlEscaped()));
-        QVERIFY(text.contains(hsui::predictionLine(*step.predict, session.prediction(i)).toHtmlEscaped()));
+        QVERIFY(text.contains(
+            hsui::predictionLine(*step.predict, session.prediction(i), session.verification(i)->seekTime.has_value())
+                .toHtmlEscaped()));
         for (const hs::CheckOutcome& c : session.verification(i)->checks)
             QVERIFY(text.contains(hsui::checkLine(c).toHtmlEscaped()));
     }

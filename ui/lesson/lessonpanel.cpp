@@ -8,7 +8,11 @@
 #include <QAbstractButton>
 #include <QButtonGroup>
 #include <QGridLayout>
+#include <QFormLayout>
 #include <QGroupBox>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QSignalBlocker>
 #include <QLabel>
 #include <QPushButton>
 #include <QRadioButton>
@@ -55,6 +59,17 @@ LessonPanel::LessonPanel(LessonSession& session, QWidget* parent) : QWidget(pare
     m_heading->setFont(headingFont);
     m_text = wrappedLabel(page);
     column->addWidget(m_lessonTitle);
+    // The report's fields of the whole lesson: the student's name and the date.
+    m_studentBox = new QGroupBox(tr("Your report"), page);
+    auto* studentForm = new QFormLayout(m_studentBox);
+    m_name = new QLineEdit(m_studentBox);
+    m_name->setPlaceholderText(tr("your name"));
+    m_date = new QLineEdit(m_studentBox);
+    studentForm->addRow(tr("Name"), m_name);
+    studentForm->addRow(tr("Date"), m_date);
+    connect(m_name, &QLineEdit::textEdited, &m_session, &LessonSession::setStudentName);
+    connect(m_date, &QLineEdit::textEdited, &m_session, &LessonSession::setStudentDate);
+    column->addWidget(m_studentBox);
     column->addWidget(m_heading);
     column->addWidget(m_text);
 
@@ -91,6 +106,19 @@ LessonPanel::LessonPanel(LessonSession& session, QWidget* parent) : QWidget(pare
     for (QLabel* label : {m_answer, m_explain, m_checks, m_seek})
         results->addWidget(label);
     column->addWidget(m_results);
+    // The student's own explanation of the step, for the report.
+    m_ownLabel = wrappedLabel(page);
+    m_ownLabel->setText(tr("<b>Your explanation</b> (goes into the report):"));
+    m_ownExplanation = new QPlainTextEdit(page);
+    m_ownExplanation->setPlaceholderText(tr("What did you see, and why does it happen?"));
+    m_ownExplanation->setTabChangesFocus(true);
+    m_ownExplanation->setFixedHeight(m_ownExplanation->fontMetrics().lineSpacing() * 4 + 12);
+    connect(m_ownExplanation, &QPlainTextEdit::textChanged, this, [this] {
+        if (m_session.isOpen())
+            m_session.setExplanation(m_session.stepIndex(), m_ownExplanation->toPlainText());
+    });
+    column->addWidget(m_ownLabel);
+    column->addWidget(m_ownExplanation);
     column->addStretch(1);
 
     auto* buttons = new QGridLayout;
@@ -128,7 +156,13 @@ void LessonPanel::showStep()
         m_choices->removeButton(button);
         delete button;
     }
+    for (const auto& [index, label] : m_verdicts)
+        delete label;
+    m_verdicts.clear();
     m_start->setVisible(!m_session.isOpen());
+    m_studentBox->setVisible(m_session.isOpen());
+    m_ownLabel->setVisible(m_session.isOpen());
+    m_ownExplanation->setVisible(m_session.isOpen());
     m_run->setVisible(m_session.isOpen());
     if (!m_session.isOpen()) {
         m_lessonTitle->setText(tr("Guided lessons"));
@@ -153,13 +187,25 @@ void LessonPanel::showStep()
     if (step.predict) {
         m_question->setText(qs(step.predict->question));
         const std::optional<int> chosen = m_session.prediction(i);
-        for (std::size_t c = 0; c < step.predict->choices.size(); ++c) {
+        // In the lesson's fixed shuffled order; a button's id is the choice's index in the file.
+        for (const std::size_t c : hs::choiceOrder(m_session.lesson(), i)) {
             auto* button = new QRadioButton(qs(step.predict->choices[c].text), m_predictBox);
             button->setChecked(chosen && *chosen == static_cast<int>(c));
             m_choices->addButton(button, static_cast<int>(c));
             m_choiceColumn->addWidget(button);
+            auto* verdict = wrappedLabel(m_predictBox);
+            verdict->setContentsMargins(22, 0, 0, 4);
+            verdict->hide();
+            m_choiceColumn->addWidget(verdict);
+            m_verdicts.emplace_back(static_cast<int>(c), verdict);
         }
     }
+    {
+        const QSignalBlocker block(m_ownExplanation);
+        m_ownExplanation->setPlainText(m_session.explanation(i));
+    }
+    m_name->setText(m_session.studentName());
+    m_date->setText(m_session.studentDate());
     m_back->setEnabled(i > 0);
     m_next->setEnabled(i + 1 < m_session.stepCount());
     m_restart->setEnabled(true);
@@ -192,6 +238,19 @@ void LessonPanel::showState()
 
     m_results->setVisible(verification != nullptr);
     m_checkLines.clear();
+    // What the lesson says of every choice, once the step has run; the student's own in bold.
+    for (const auto& [index, label] : m_verdicts) {
+        label->setVisible(verification != nullptr && step.predict);
+        if (!verification || !step.predict)
+            continue;
+        const bool right = index == step.predict->answer;
+        const bool mine = m_session.prediction(i) == index;
+        const QString text = choiceVerdict(*step.predict, static_cast<std::size_t>(index)).toHtmlEscaped();
+        label->setText(QStringLiteral("<span style=\"color:%1\">%2</span> %3%4")
+                           .arg(right ? QStringLiteral("#1a7f37") : QStringLiteral("#c62828"),
+                                right ? QStringLiteral("&#10004;") : QStringLiteral("&#10008;"),
+                                mine ? QStringLiteral("<b>%1</b> ").arg(tr("Your choice.")) : QString(), text));
+    }
     if (!verification) {
         m_answer->clear();
         m_explain->clear();
@@ -199,7 +258,9 @@ void LessonPanel::showState()
         m_seek->clear();
         return;
     }
-    m_answer->setText(step.predict ? predictionLine(*step.predict, m_session.prediction(i)) : QString());
+    m_answer->setText(step.predict ? predictionLine(*step.predict, m_session.prediction(i),
+                                                    verification->seekTime.has_value())
+                                   : QString());
     m_answer->setVisible(step.predict.has_value());
     m_explain->setText(qs(step.explain));
     m_explain->setVisible(!step.explain.empty());
@@ -252,6 +313,23 @@ QString LessonPanel::explanationText() const
 QStringList LessonPanel::checkTexts() const
 {
     return m_checkLines;
+}
+
+std::vector<int> LessonPanel::shownChoices() const
+{
+    std::vector<int> out;
+    for (const auto& [index, label] : m_verdicts)
+        out.push_back(index);
+    return out;
+}
+
+QStringList LessonPanel::verdictTexts() const
+{
+    QStringList out;
+    for (const auto& [index, label] : m_verdicts)
+        if (!label->isHidden())
+            out << label->text();
+    return out;
 }
 
 QString LessonPanel::seekText() const

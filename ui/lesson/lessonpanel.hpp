@@ -1,15 +1,23 @@
 // The lesson panel (the "Lesson" dock tab): one step of the LessonSession at a time. From the top:
 // the lesson's title, "Step i of n" and the step's title, its text, the prediction (a question and
-// its choices, answered before the run), the Run button, then after the run the answer beside the
-// student's choice, the explanation, each check with its measured value and whether it held, and
-// where the cursor was put; at the bottom Back, Next, Restart and "Let me explore". Everything it
+// its choices in the lesson's fixed shuffled order, answered before the run), the Run button, then
+// after the run what the lesson says of each choice, the answer beside the student's choice, the
+// explanation, each check with its measured value and whether it held, and where the cursor was
+// put; then the student's own explanation of the step (kept in the report), and at the top the
+// student's name and the date for the report; at the bottom Back, Next, Restart and "Let me
+// explore". Everything it
 // shows comes from the session; the buttons call the session.
 #pragma once
 
 #include <QStringList>
 #include <QWidget>
 
+#include <utility>
+#include <vector>
+
 class QButtonGroup;
+class QLineEdit;
+class QPlainTextEdit;
 class QGroupBox;
 class QLabel;
 class QPushButton;
@@ -41,6 +49,14 @@ public:
     QPushButton* restartButton() const { return m_restart; }
     QPushButton* exploreButton() const { return m_explore; }
     QButtonGroup* choices() const { return m_choices; }
+    // The choices' indices in the order shown (hs::choiceOrder) and, after the run, what the lesson
+    // says of each ("Right. ..." / "Wrong. ..."), in that order.
+    std::vector<int> shownChoices() const;
+    QStringList verdictTexts() const;
+    // The student's fields: name and date (the lesson's), and this step's explanation.
+    QLineEdit* nameField() const { return m_name; }
+    QLineEdit* dateField() const { return m_date; }
+    QPlainTextEdit* explanationField() const { return m_ownExplanation; }
 
 signals:
     // "Start the first lesson", offered while no lesson is open.
@@ -59,6 +75,12 @@ private:
     QLabel* m_question = nullptr;
     QVBoxLayout* m_choiceColumn = nullptr;
     QButtonGroup* m_choices = nullptr;
+    std::vector<std::pair<int, QLabel*>> m_verdicts; // a choice's index and its label
+    QGroupBox* m_studentBox = nullptr;
+    QLineEdit* m_name = nullptr;
+    QLineEdit* m_date = nullptr;
+    QPlainTextEdit* m_ownExplanation = nullptr;
+    QLabel* m_ownLabel = nullptr;
     QPushButton* m_run = nullptr;
     QPushButton* m_start = nullptr;
     QLabel* m_status = nullptr;

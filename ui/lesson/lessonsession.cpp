@@ -5,6 +5,7 @@
 #include "sim/simcontroller.hpp"
 #include "timeline/timecursor.hpp"
 
+#include <QDate>
 #include <QMetaObject>
 
 #include <utility>
@@ -35,6 +36,7 @@ void LessonSession::open(hs::Lesson lesson, const QString& name)
     m_lesson = std::make_shared<const hs::Lesson>(std::move(lesson));
     m_name = name;
     m_records.assign(m_lesson->steps.size(), {});
+    m_studentDate = QDate::currentDate().toString(Qt::ISODate);
     m_step = 0;
     m_state = State::NotRun;
     m_failure.clear();
@@ -79,6 +81,17 @@ void LessonSession::setPrediction(int choice)
 std::optional<int> LessonSession::prediction(std::size_t i) const
 {
     return i < m_records.size() ? m_records[i].prediction : std::nullopt;
+}
+
+void LessonSession::setExplanation(std::size_t i, const QString& text)
+{
+    if (i < m_records.size())
+        m_records[i].explanation = text;
+}
+
+QString LessonSession::explanation(std::size_t i) const
+{
+    return i < m_records.size() ? m_records[i].explanation : QString();
 }
 
 bool LessonSession::hasRun(std::size_t i) const
@@ -264,7 +277,13 @@ void LessonSession::restart()
     if (!isOpen())
         return;
     leaveStep();
+    // Predictions and results go; the student's explanations stay.
+    std::vector<QString> explanations;
+    for (const StepRecord& r : m_records)
+        explanations.push_back(r.explanation);
     m_records.assign(m_lesson->steps.size(), {});
+    for (std::size_t i = 0; i < m_records.size() && i < explanations.size(); ++i)
+        m_records[i].explanation = explanations[i];
     m_step = 0;
     m_state = State::NotRun;
     emit stepChanged();

@@ -75,6 +75,15 @@ public:
     // The student's choice for the step on show (ignored once the step has run: the answer is out).
     void setPrediction(int choice);
     std::optional<int> prediction(std::size_t step) const;
+    // The student's own words for the report: a name, a date (today's, ISO, when the lesson opens)
+    // and an explanation per step. Kept when the student restarts the lesson (they are the
+    // student's work); cleared when another lesson opens.
+    void setStudentName(const QString& name) { m_studentName = name; }
+    QString studentName() const { return m_studentName; }
+    void setStudentDate(const QString& date) { m_studentDate = date; }
+    QString studentDate() const { return m_studentDate; }
+    void setExplanation(std::size_t step, const QString& text);
+    QString explanation(std::size_t step) const;
     // True once step i has run here: its verification and its samples exist.
     bool hasRun(std::size_t step) const;
     const hs::StepVerification* verification(std::size_t step) const;
@@ -100,6 +109,7 @@ signals:
 private:
     struct StepRecord {
         std::optional<int> prediction;
+        QString explanation;
         std::optional<hs::StepVerification> verification;
         std::vector<hs::Sample> samples;
     };
@@ -117,6 +127,7 @@ private:
     // Shared with the verification thread (CheckOutcome::check points into it).
     std::shared_ptr<const hs::Lesson> m_lesson;
     QString m_name;
+    QString m_studentName, m_studentDate;
     std::size_t m_step = 0;
     std::optional<std::size_t> m_shownStep; // the step whose setup the simulation has
     std::vector<StepRecord> m_records;

@@ -24,15 +24,33 @@ QString checkLine(const hs::CheckOutcome& outcome)
         .arg(outcome.held ? tr("held") : tr("did not hold"), what, qs(hs::formatReadable(outcome.value)));
 }
 
-QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen)
+namespace {
+// " Because ..." of a choice, or nothing.
+QString because(const hs::LessonChoice& c)
 {
-    const QString answer = qs(predict.choices.at(static_cast<std::size_t>(predict.answer)).text);
+    return c.because.empty() ? QString() : QLatin1Char(' ') + qs(c.because);
+}
+} // namespace
+
+QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen, bool evidence)
+{
+    const hs::LessonChoice& right = predict.choices.at(static_cast<std::size_t>(predict.answer));
+    const QString answer = qs(right.text);
     if (!chosen)
-        return tr("No prediction given. The answer: %1.").arg(answer);
-    const QString mine = qs(predict.choices.at(static_cast<std::size_t>(*chosen)).text);
+        return tr("No prediction given. The answer: %1.%2").arg(answer, because(right));
+    const hs::LessonChoice& mine = predict.choices.at(static_cast<std::size_t>(*chosen));
     if (*chosen == predict.answer)
-        return tr("You predicted: %1. Right!").arg(mine);
-    return tr("You predicted: %1. The answer: %2.").arg(mine, answer);
+        return tr("You predicted: %1. Right!%2").arg(qs(mine.text), because(mine));
+    return tr("You predicted: %1. Wrong:%2 The answer: %3.%4%5")
+        .arg(qs(mine.text), because(mine), answer, because(right),
+             evidence ? tr(" The cursor is on the evidence: look at the plots there.") : QString());
+}
+
+QString choiceVerdict(const hs::LessonPredict& predict, std::size_t choice)
+{
+    const hs::LessonChoice& c = predict.choices.at(choice);
+    const bool right = static_cast<int>(choice) == predict.answer;
+    return (right ? tr("Right.") : tr("Wrong.")) + because(c);
 }
 
 QString seekLine(const hs::LessonStep& step, const hs::StepVerification& verification)

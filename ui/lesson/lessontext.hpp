@@ -15,9 +15,12 @@ namespace hsui {
 
 // "held: two stick phases per period (stick_phases about 20 +- 0.5): measured 20"
 QString checkLine(const hs::CheckOutcome& outcome);
-// "You predicted: Twice. Right!", "You predicted: Once. The answer: Twice." or "No prediction
-// given. The answer: Twice."
-QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen);
+// "You predicted: Twice. Right! <because>", "You predicted: Once. Wrong: <because> The answer:
+// Twice. <because>" (with `evidence`, the step puts the cursor on it: " The cursor is on the
+// evidence: ...") or "No prediction given. The answer: Twice. <because>".
+QString predictionLine(const hs::LessonPredict& predict, std::optional<int> chosen, bool evidence = false);
+// What the lesson says of one choice after the run: "Right. <because>" or "Wrong. <because>".
+QString choiceVerdict(const hs::LessonPredict& predict, std::size_t choice);
 // "The cursor is on stick 3 at t = 47.0058 T_c." (empty for a step without a seek)
 QString seekLine(const hs::LessonStep& step, const hs::StepVerification& verification);
 
