@@ -14,11 +14,19 @@
 #include <QPageLayout>
 #include <QPageSize>
 #include <QPdfWriter>
+#include <QAbstractTextDocumentLayout>
+#include <QTextBlock>
+#include <QTextCursor>
 #include <QTextDocument>
 #include <QUrl>
 
 #include <atomic>
+#include <cmath>
 #include <functional>
+
+// Qt Gui's default DPI (exported by Qt Gui, declared in its private qfont_p.h), which its rich
+// text scales images by.
+Q_GUI_EXPORT int qt_defaultDpiY();
 
 namespace hsui {
 
@@ -53,6 +61,31 @@ QImage drawFigure(const ReportSnapshot::StepFigure& f)
     return renderFigure(figure, figureSize);
 }
 
+// A step (from its heading to the next) that fits on one page but would be split over two starts a
+// new page when less than half a page is left under the step before: no step split that need not
+// be, and no more than half a page left blank for it. A longer step starts where it is.
+void paginateSteps(QTextDocument& document, double pageHeight)
+{
+    QAbstractTextDocumentLayout* layout = document.documentLayout();
+    std::vector<QTextBlock> headings;
+    for (QTextBlock b = document.begin(); b.isValid(); b = b.next())
+        if (b.blockFormat().headingLevel() == 2)
+            headings.push_back(b);
+    for (std::size_t k = 0; k < headings.size(); ++k) {
+        const double top = layout->blockBoundingRect(headings[k]).top();
+        const double end = k + 1 < headings.size() ? layout->blockBoundingRect(headings[k + 1]).top()
+                                                    : layout->documentSize().height();
+        const double onPage = std::fmod(top, pageHeight);
+        const bool split = std::floor(top / pageHeight) != std::floor((end - 1) / pageHeight);
+        if (onPage > 0 && split && end - top <= pageHeight && pageHeight - onPage < 0.5 * pageHeight) {
+            QTextCursor cursor(headings[k]);
+            QTextBlockFormat f = headings[k].blockFormat();
+            f.setPageBreakPolicy(QTextFormat::PageBreak_AlwaysBefore);
+            cursor.setBlockFormat(f);
+        }
+    }
+}
+
 } // namespace
 
 // The document with a placeholder for each figure, and the runs to draw them from.
@@ -78,11 +111,7 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
                               QDateTime::currentDateTime().toString(Qt::ISODate)));
     for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
         const hs::LessonStep& step = lesson.steps[i];
-        // In the PDF every step after the first starts a page, so that a figure never leaves the
-        // rest of a page blank by not fitting under the step before.
-        html += QStringLiteral("<h2%1>%2</h2>\n")
-                    .arg(i > 0 ? QStringLiteral(" style=\"page-break-before: always\"") : QString(),
-                         tr("Step %1: %2").arg(i + 1).arg(esc(step.title)));
+        html += QStringLiteral("<h2>%1</h2>\n").arg(tr("Step %1: %2").arg(i + 1).arg(esc(step.title)));
         html += QStringLiteral("<p>%1</p>\n").arg(esc(step.text));
         // The figure right under the step's text, near the top of its page, where it fits; the
         // words after it flow on (no half page left blank by a figure pushed to the next one).
@@ -166,13 +195,6 @@ QByteArray renderReport(const ReportSnapshot& snapshot, ReportFormat format, con
         }
         return html.toUtf8();
     }
-    QTextDocument document;
-    for (std::size_t n = 0; n < snapshot.figures.size(); ++n) {
-        if (cancelled())
-            return {};
-        document.addResource(QTextDocument::ImageResource, QUrl(figureToken(n)), drawFigure(snapshot.figures[n]));
-    }
-    document.setHtml(snapshot.html);
     QByteArray pdf;
     QBuffer buffer(&pdf);
     buffer.open(QIODevice::WriteOnly);
@@ -182,6 +204,30 @@ QByteArray renderReport(const ReportSnapshot& snapshot, ReportFormat format, con
         writer.setCreator(QStringLiteral("HydroServo"));
         writer.setPageLayout(QPageLayout(QPageSize(QPageSize::A4), QPageLayout::Portrait, QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter));
         writer.setResolution(150);
+        // The document is laid out on the page itself (the writer's paint rectangle, in its pixels),
+        // so that its pages are known before it prints.
+        QTextDocument document;
+        document.documentLayout()->setPaintDevice(&writer);
+        const QSizeF page = writer.pageLayout().paintRectPixels(writer.resolution()).size();
+        document.setPageSize(page);
+        document.setDocumentMargin(0);
+        for (std::size_t n = 0; n < snapshot.figures.size(); ++n) {
+            if (cancelled())
+                return {};
+            document.addResource(QTextDocument::ImageResource, QUrl(figureToken(n)), drawFigure(snapshot.figures[n]));
+        }
+        // The figures across the text width, in their own ratio. Qt's rich text scales an image's
+        // width and height by the device's DPI over its default DPI (QTextImageHandler): the sizes
+        // are given in those default pixels.
+        const double perDevicePixel = double(qt_defaultDpiY()) / writer.logicalDpiY();
+        const int width = static_cast<int>(page.width() * 0.92 * perDevicePixel);
+        QString html = snapshot.html;
+        html.replace(QStringLiteral("width=\"%1\" height=\"%2\"").arg(figureShown.width()).arg(figureShown.height()),
+                     QStringLiteral("width=\"%1\" height=\"%2\"")
+                         .arg(width)
+                         .arg(width * figureSize.height() / figureSize.width()));
+        document.setHtml(html);
+        paginateSteps(document, page.height());
         document.print(&writer);
     }
     return pdf;
