@@ -7,7 +7,6 @@
 // what the GUI shows.
 #include "render/figurerenderer.hpp"
 
-#include "atomic_file.hpp"
 
 #include "render/decimate.hpp"
 #include "render/figurestyle.hpp"
@@ -553,10 +552,8 @@ QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format)
 
 std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, const QString& path)
 {
-    const QByteArray bytes = encodeFigure(figure, size, format);
-    if (bytes.isEmpty())
-        return "cannot encode the figure for " + path.toStdString();
-    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return savePainting(size, format, figure.title, figure.subtitle,
+                        [&](QPainter& painter) { paintFigure(painter, figure, size); }, path, "the figure");
 }
 
 } // namespace hsui

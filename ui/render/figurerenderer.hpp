@@ -95,6 +95,10 @@ QImage renderFigure(const Figure& figure, QSize size);
 QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
                           const std::function<void(QPainter&)>& paint);
 
+// encodePainting written to path atomically; an error message naming `what` and the file, or empty.
+std::string savePainting(QSize size, FigureFormat format, const QString& title, const QString& description,
+                         const std::function<void(QPainter&)>& paint, const QString& path, std::string_view what);
+
 // The figure encoded as PNG, SVG or PDF; empty on failure.
 QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format);
 

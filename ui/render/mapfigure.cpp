@@ -3,7 +3,6 @@
 
 #include "render/figurestyle.hpp"
 
-#include "atomic_file.hpp"
 #include "parameters.hpp"
 #include "text.hpp"
 #include "units.hpp"
@@ -578,10 +577,8 @@ QByteArray encodeMap(const MapFigure& figure, QSize size, FigureFormat format)
 
 std::string saveMap(const MapFigure& figure, QSize size, FigureFormat format, const QString& path)
 {
-    const QByteArray bytes = encodeMap(figure, size, format);
-    if (bytes.isEmpty())
-        return "cannot encode the map for " + path.toStdString();
-    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return savePainting(size, format, figure.title, figure.subtitle,
+                        [&](QPainter& painter) { paintMap(painter, figure, size); }, path, "the map");
 }
 
 } // namespace hsui
