@@ -121,6 +121,10 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     // A: column j from f(x + h e_j) - f(x - h e_j) over 2 h.
     const HeldSpool at(p, point.z);
     lin.f0 = at.f(point.x);
+    // f0 is f itself, friction included: a load slipping at v != 0 feels the sliding force of its
+    // branch (at v = 0 the friction is whatever holds it, and f0 stays without it).
+    if (point.x[V] != 0.0 && p.friction_model != FrictionModel::LuGre)
+        lin.f0[V] -= friction_detail::slidingFriction(p, point.x[V] > 0 ? +1 : -1, point.x) / p.mass;
     for (int j = 0; j < kLinearStates; ++j) {
         const double h = relativeStep * std::max(1.0, std::abs(point.x[j]));
         StateVector up = point.x, down = point.x;

@@ -62,7 +62,7 @@ struct Linearisation {
     OperatingPoint point;
     Matrix4 a{};          // A = df/dx
     StateVector b{};      // B = df/dz
-    StateVector f0{};     // f at the point (zero when it is an equilibrium)
+    StateVector f0{};     // f at the point, with the sliding friction of the branch when v != 0 (zero at an equilibrium)
     std::array<std::complex<double>, kLinearStates> eigenvalues{}; // sorted by |lambda|, then by imaginary part
     bool oscillatory = false;     // a complex pair exists
     double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part

@@ -426,10 +426,10 @@ void TestRegimeMap::overlayAgreesWithTheLinearModel()
             op.z = z0;
             const Linearisation lin = linearise(p, op);
             QVERIFY2(lin.error.empty(), lin.error.c_str());
-            // At the steady point the pressures do not change (f0's dv/dt is without the friction
-            // force, which linear.hpp sets aside: only its slope enters).
-            QVERIFY2(std::abs(lin.f0[P1]) < 1e-9 && std::abs(lin.f0[P2]) < 1e-9,
-                     qPrintable(QString("f0 %1 %2").arg(lin.f0[P1]).arg(lin.f0[P2])));
+            // The steady sliding of (12.1) is an equilibrium of the full right-hand side: the
+            // pressures hold and the load force (viscous and Stribeck friction) balances p1 - p2.
+            QVERIFY2(std::abs(lin.f0[P1]) < 1e-9 && std::abs(lin.f0[P2]) < 1e-9 && std::abs(lin.f0[V]) < 1e-9,
+                     qPrintable(QString("f0 %1 %2 %3").arg(lin.f0[P1]).arg(lin.f0[P2]).arg(lin.f0[V])));
             double maxRe = -1e300;
             for (const auto& l : lin.eigenvalues)
                 if (std::abs(l.imag()) > 1e-9)
