@@ -6,7 +6,8 @@
 //
 // Per check it prints the measure, the value, the comparison and "held" or "did not hold"; per
 // seek, where it lands. Exit 0 when every check holds and every seek finds its event, 1 when one
-// does not (naming it), 2 for a malformed lesson or a usage error, 130 on Ctrl+C.
+// does not (naming it), 2 for a malformed lesson (also a check at an event the run does not have:
+// found only once the step has run) or a usage error, 130 on Ctrl+C.
 #include "cli_commands.hpp"
 
 #include "lesson.hpp"
@@ -18,6 +19,7 @@
 #include <QCommandLineParser>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -129,6 +131,7 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
 
     InterruptScope interrupts;
     std::vector<std::string> failed;
+    std::vector<std::string> malformed; // checks that name an event the run does not have
     std::size_t checks = 0, held = 0;
     for (std::size_t n = 0; n < lessons.size(); ++n) {
         const Lesson& lesson = lessons[n];
@@ -150,8 +153,16 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
             for (const CheckOutcome& c : sv.checks) {
                 ++checks;
                 held += c.held ? 1 : 0;
-                out << "    check " << describeCheck(*c.check, c.than) << ": " << c.check->measure << " = "
-                    << formatReadable(c.value) << ", " << (c.held ? "held" : "did not hold") << '\n';
+                if (!c.problem.empty()) {
+                    out << "    check " << printableText(checkQuantityText(*c.check)) << ": " << printableText(c.problem)
+                        << ", cannot be evaluated\n";
+                    malformed.push_back(where + ": check " + checkQuantityText(*c.check) + ": " + c.problem);
+                    continue;
+                }
+                out << "    check " << printableText(describeCheck(*c.check, c.than)) << ": "
+                    << printableText(checkQuantityText(*c.check)) << " = " << formatReadable(c.value)
+                    << (c.check->compare == LessonCompare::About ? " (off by " + formatReadable(std::abs(c.value - c.than)) + ")" : "")
+                    << ", " << (c.held ? "held" : "did not hold") << '\n';
                 if (!c.held)
                     failed.push_back(where + ": " + describeCheck(*c.check, c.than) + " (measured " + formatReadable(c.value) + ")");
             }
@@ -169,6 +180,12 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
         }
     }
     out << held << " of " << checks << " checks held in " << lessons.size() << " lesson(s)\n";
+    if (!malformed.empty()) {
+        std::string message = "lesson: " + printableText(malformed.front()) + " (the lesson is malformed)";
+        if (malformed.size() > 1)
+            message += " (and " + std::to_string(malformed.size() - 1) + " more above)";
+        return Failure{kExitUsage, message};
+    }
     if (!failed.empty()) {
         std::string message = "lesson: " + std::to_string(failed.size()) + " claim(s) did not hold: " + failed.front();
         if (failed.size() > 1)

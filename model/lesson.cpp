@@ -84,18 +84,98 @@ std::string eventKindList()
     return list;
 }
 
+// The names of the event kinds a check's "at" takes: the short ones, then the full ones.
+struct KindAlias {
+    std::string_view name;
+    EventKind kind;
+};
+constexpr KindAlias kKindAliases[] = {
+    {"stick", EventKind::Stick}, {"breakaway", EventKind::Breakaway}, {"reversal", EventKind::Reversal},
+    {"stop", EventKind::StopHit}, {"cavitation", EventKind::CavitationStart},
+};
+constexpr std::string_view kDrivingForceSymbol = "F_d"; // docs/model.md (2.10): the signal driving_force
+constexpr std::string_view kDwell = "dwell";
+
+std::string eventAliasList()
+{
+    std::string list;
+    for (const KindAlias& a : kKindAliases)
+        list += (list.empty() ? "" : ", ") + std::string(a.name);
+    return list + " (or a full event kind: " + eventKindList() + ")";
+}
+
+// The signal an event quantity reads; null for "dwell" and unknown names.
+const SignalSpec* eventSignal(std::string_view quantity)
+{
+    return findSignal(quantity == kDrivingForceSymbol ? std::string_view("driving_force") : quantity);
+}
+
+bool isEventQuantity(std::string_view quantity) { return quantity == kDwell || eventSignal(quantity); }
+
+std::string joined(const std::vector<std::string>& items)
+{
+    std::string out;
+    for (const std::string& i : items)
+        out += (out.empty() ? "" : ", ") + i;
+    return out;
+}
+
+LessonEventRef readEventRef(const Json& at, const std::string& where)
+{
+    const std::string form = "at must be \"KIND:N\" (KIND one of " + eventAliasList() + ", N a whole number from 1)";
+    if (!at.is_string())
+        refuse(where, form + ", got " + shown(at));
+    const std::string text = at.get<std::string>();
+    const std::size_t colon = text.find(':');
+    if (colon == std::string::npos)
+        refuse(where, form + ", got \"" + excerptText(text) + "\"");
+    const std::string kind = text.substr(0, colon);
+    const std::string number = text.substr(colon + 1);
+    const std::optional<EventKind> k = findEventKindAlias(kind);
+    if (!k)
+        refuse(where, "at: '" + excerptText(kind) + "' is no event kind (one of " + eventAliasList() + ")");
+    if (number.empty() || number.size() > 7 || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+        std::stoll(number) < 1 || std::stoll(number) > 1'000'000)
+        refuse(where, "at: N must be a whole number from 1 (the first " + kind + ") to 1000000, got \"" + excerptText(number) + "\"");
+    return {*k, static_cast<int>(std::stoll(number))};
+}
+
+const ParamSpec& readNumericParameter(const std::string& key, const std::string& where)
+{
+    const ParamSpec* spec = findParameter(key);
+    if (!spec)
+        refuse(where, "than: '" + excerptText(key) + "' is neither \"previous\" nor a parameter (see hydroservo-cli --list-params)");
+    if (spec->isChoice())
+        refuse(where, "than: '" + excerptText(key) + "' is a choice parameter, not a number to compare with");
+    return *spec;
+}
+
 LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
 {
     if (!j.is_object())
         refuse(where, "a check must be an object {\"measure\", \"compare\", \"than\", \"tolerance\"}, got " + typeName(j));
-    allowOnly(j, where, {"measure", "compare", "than", "tolerance", "claim"});
+    allowOnly(j, where, {"measure", "at", "abs", "compare", "than", "tolerance", "claim"});
     LessonCheck c;
     c.measure = readString(j, "measure", where, true);
-    if (!findAnalysisMeasure(c.measure)) {
+    if (const auto at = j.find("at"); at != j.end()) {
+        c.at = readEventRef(*at, where);
+        if (!isEventQuantity(c.measure))
+            refuse(where, "measure '" + excerptText(c.measure) + "' cannot be read at an event (" +
+                              (findAnalysisMeasure(c.measure) ? "it is a measure of the whole run; " : "") +
+                              "at an event: " + joined(eventQuantities()) + ")");
+    } else if (!findAnalysisMeasure(c.measure)) {
+        if (isEventQuantity(c.measure))
+            refuse(where, "measure '" + excerptText(c.measure) + "' is read at an event: give \"at\": \"KIND:N\"");
         std::string known;
         for (const AnalysisMeasure& m : analysisMeasures())
             known += (known.empty() ? "" : ", ") + std::string(m.path);
-        refuse(where, "measure '" + excerptText(c.measure) + "' does not exist (the analysis has: " + known + ")");
+        refuse(where, "measure '" + excerptText(c.measure) + "' does not exist (the analysis has: " + known +
+                          "; with \"at\": " + joined(eventQuantities()) + ")");
+    }
+    if (const auto abs = j.find("abs"); abs != j.end()) {
+        if (!abs->is_boolean())
+            refuse(where, "abs must be true or false, got " + shown(*abs));
+        c.absolute = abs->get<bool>();
     }
     const std::string compare = readString(j, "compare", where, true);
     if (compare == "greater")
@@ -108,15 +188,22 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
         refuse(where, "compare must be \"greater\", \"less\" or \"about\", got \"" + excerptText(compare) + "\"");
     const auto than = j.find("than");
     if (than == j.end())
-        refuse(where, "than is missing (\"previous\" or a number)");
+        refuse(where, "than is missing (\"previous\", a number, a parameter or {\"param\", \"times\"})");
     if (than->is_string() && than->get<std::string>() == "previous") {
         if (!hasPrevious)
             refuse(where, "than \"previous\" in the first step: there is no step before to compare with");
         c.thanPrevious = true;
+    } else if (than->is_string()) {
+        c.thanParam = std::string(readNumericParameter(than->get<std::string>(), where).key);
+    } else if (than->is_object()) {
+        allowOnly(*than, where + ": than", {"param", "times"});
+        c.thanParam = std::string(readNumericParameter(readString(*than, "param", where + ": than", true), where).key);
+        if (const auto times = than->find("times"); times != than->end())
+            c.thanTimes = readNumberIn(*times, where, "than.times", -1e6, 1e6, "");
     } else if (than->is_number()) {
         c.than = readNumberIn(*than, where, "than", -1e300, 1e300, "");
     } else {
-        refuse(where, "than must be \"previous\" or a number, got " + shown(*than));
+        refuse(where, "than must be \"previous\", a number, a parameter or {\"param\": KEY, \"times\": X}, got " + shown(*than));
     }
     if (const auto tol = j.find("tolerance"); tol != j.end())
         c.tolerance = readNumberIn(*tol, where, "tolerance", 0.0, 1e300, "");
@@ -257,7 +344,82 @@ double measureOf(const Analysis& a, const std::string& path)
     return m ? m->read(a) : std::nan("");
 }
 
+// The quantity of an event check on a step's run: the event's exact state evaluated in the step's
+// parameters (as the GUI's seek-event does), or the dwell to the next change of motion. NaN with
+// *problem set when the run has no such event (or the dwell does not end within the run).
+double eventValueOf(const StepVerification& v, const LessonCheck& check, std::string* problem)
+{
+    const LessonEventRef& at = *check.at;
+    int seen = 0;
+    std::size_t index = v.events.size();
+    for (std::size_t k = 0; k < v.events.size(); ++k)
+        if (v.events[k].kind == at.kind && ++seen == at.number) {
+            index = k;
+            break;
+        }
+    if (index == v.events.size()) {
+        *problem = "at " + eventRefText(at) + ": the run has " + std::to_string(seen) + " " +
+                   std::string(eventKindName(at.kind)) + " event(s), not " + std::to_string(at.number);
+        return std::nan("");
+    }
+    const Event& e = v.events[index];
+    if (check.measure == kDwell) {
+        for (std::size_t k = index + 1; k < v.events.size(); ++k)
+            if (v.events[k].from != v.events[k].to)
+                return v.events[k].t - e.t;
+        *problem = "at " + eventRefText(at) + ": the run ends before the motion entered there changes (no dwell to measure)";
+        return std::nan("");
+    }
+    const SignalSpec* signal = eventSignal(check.measure);
+    if (!signal) {
+        *problem = "no quantity '" + check.measure + "' at an event";
+        return std::nan("");
+    }
+    const ServoModel model(v.parameters);
+    return signal->read(sampleAt(model, e.t, e.state, e.modeAfter()));
+}
+
+// The value a check reads on a step's verification (|value| with "abs").
+double checkValueOf(const StepVerification& v, const LessonCheck& check, std::string* problem)
+{
+    const double value = check.at ? eventValueOf(v, check, problem) : measureOf(v.analysis, check.measure);
+    return check.absolute ? std::abs(value) : value;
+}
+
 } // namespace
+
+std::vector<std::string> eventQuantities()
+{
+    std::vector<std::string> out;
+    for (const SignalSpec& s : signalTable()) {
+        out.emplace_back(s.key);
+        if (s.key == "driving_force")
+            out.emplace_back(kDrivingForceSymbol);
+    }
+    out.emplace_back(kDwell);
+    return out;
+}
+
+std::optional<EventKind> findEventKindAlias(std::string_view name)
+{
+    for (const KindAlias& a : kKindAliases)
+        if (a.name == name)
+            return a.kind;
+    return findEventKind(name);
+}
+
+std::string eventRefText(const LessonEventRef& at)
+{
+    return std::string(eventKindName(at.kind)) + " " + std::to_string(at.number);
+}
+
+std::string checkQuantityText(const LessonCheck& check)
+{
+    std::string text = check.absolute ? "|" + check.measure + "|" : check.measure;
+    if (check.at)
+        text += " at " + eventRefText(*check.at);
+    return text;
+}
 
 std::string_view lessonCompareName(LessonCompare c)
 {
@@ -427,10 +589,17 @@ bool checkHolds(const LessonCheck& check, double value, double than)
 
 std::string describeCheck(const LessonCheck& check, double than)
 {
-    std::string text = check.measure + " " + std::string(lessonCompareName(check.compare)) + " than ";
+    const std::string quantity = checkQuantityText(check);
+    std::string text = quantity + " " + std::string(lessonCompareName(check.compare)) + " than ";
     if (check.compare == LessonCompare::About)
-        text = check.measure + " about ";
-    text += check.thanPrevious ? "the previous step's (" + formatReadable(than) + ")" : formatReadable(than);
+        text = quantity + " about ";
+    if (check.thanPrevious)
+        text += "the previous step's (" + formatReadable(than) + ")";
+    else if (!check.thanParam.empty())
+        text += (check.thanTimes == 1 ? "" : formatReadable(check.thanTimes) + " ") + check.thanParam + " (" +
+                formatReadable(than) + ")";
+    else
+        text += formatReadable(than);
     if (check.tolerance > 0)
         text += (check.compare == LessonCompare::About ? " +- " : " by more than ") + formatReadable(check.tolerance);
     return text;
@@ -442,9 +611,19 @@ bool StepVerification::ok() const
            std::all_of(checks.begin(), checks.end(), [](const CheckOutcome& c) { return c.held; });
 }
 
+bool StepVerification::malformed() const
+{
+    return std::any_of(checks.begin(), checks.end(), [](const CheckOutcome& c) { return !c.problem.empty(); });
+}
+
 bool LessonVerification::ok() const
 {
     return std::all_of(steps.begin(), steps.end(), [](const StepVerification& s) { return s.ok(); });
+}
+
+bool LessonVerification::malformed() const
+{
+    return std::any_of(steps.begin(), steps.end(), [](const StepVerification& s) { return s.malformed(); });
 }
 
 StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std::filesystem::path& presetDir,
@@ -471,6 +650,8 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             v.error = "step " + std::to_string(i + 1) + ": the run failed: " + run.message;
         } else {
             v.analysis = analyse(run.samples, setup.scenario.parameters);
+            v.parameters = setup.scenario.parameters;
+            v.events = std::move(run.events);
             if (step.seek) {
                 if (!step.seek->byEvent) {
                     if (step.seek->time > run.time)
@@ -480,7 +661,7 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
                         v.seekTime = step.seek->time;
                 } else {
                     int seen = 0;
-                    for (const Event& e : run.events)
+                    for (const Event& e : v.events)
                         if (e.kind == step.seek->kind && ++seen == step.seek->number) {
                             v.seekTime = e.t;
                             break;
@@ -498,12 +679,19 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
     for (const LessonCheck& check : step.checks) {
         CheckOutcome c;
         c.check = &check;
-        c.value = v.error.empty() ? measureOf(v.analysis, check.measure) : std::nan("");
-        if (check.thanPrevious)
-            c.than = previous && previous->error.empty() ? measureOf(previous->analysis, check.measure) : std::nan("");
-        else
+        c.value = v.error.empty() ? checkValueOf(v, check, &c.problem) : std::nan("");
+        if (check.thanPrevious) {
+            std::string problemBefore;
+            c.than = previous && previous->error.empty() ? checkValueOf(*previous, check, &problemBefore) : std::nan("");
+            if (!problemBefore.empty() && c.problem.empty())
+                c.problem = "in the step before: " + problemBefore;
+        } else if (!check.thanParam.empty()) {
+            const ParamSpec* spec = findParameter(check.thanParam);
+            c.than = v.error.empty() && spec ? check.thanTimes * getValue(v.parameters, *spec) : std::nan("");
+        } else {
             c.than = check.than;
-        c.held = v.error.empty() && checkHolds(check, c.value, c.than);
+        }
+        c.held = v.error.empty() && c.problem.empty() && checkHolds(check, c.value, c.than);
         v.checks.push_back(c);
     }
     return v;

@@ -8,8 +8,10 @@
 //               "check": CHECK | [CHECK, ...],
 //               "explain": ...,
 //               "seek": {"event": KIND, "number": N} | {"time": T}}, ...]}
-//   CHECK = {"measure": PATH, "compare": "greater" | "less" | "about",
-//            "than": "previous" | NUMBER, "tolerance": X, "claim": TEXT}
+//   CHECK = {"measure": PATH | QUANTITY, "at": "KIND:N", "abs": BOOL,
+//            "compare": "greater" | "less" | "about",
+//            "than": "previous" | NUMBER | PARAM | {"param": PARAM, "times": X},
+//            "tolerance": X, "claim": TEXT}
 //
 // A step's setup: its preset if it names one, else the setup of the step before (the first step
 // starts from the preset "default"); then its "set" (keys and values as in a scenario's
@@ -17,7 +19,19 @@
 // run's analysis (analysisMeasures(): "stuck_fraction", "velocity.amplitude", "peak_p1", ...), the
 // same paths as the "analysis" object of hydroservo-cli --summary. "previous" is the same measure
 // in the step before. "greater": value > than + tolerance; "less": value < than - tolerance (the
-// tolerance is a margin, default 0); "about": |value - than| <= tolerance (required, > 0). A
+// tolerance is a margin, default 0); "about": |value - than| <= tolerance (required, > 0).
+//
+// An event check: "at": "KIND:N" (KIND stick, breakaway, reversal, stop = stop_hit, cavitation =
+// cavitation_start, or any event kind by its full name; N from 1, among the run's events of that
+// kind) reads QUANTITY from the exact state the simulator recorded at that event (the state after
+// the transition, evaluated as the GUI's seek-event evaluates it: sampleAt of signals.hpp).
+// QUANTITY is a signal of signalTable() by its key (t, z, y, v, p1, p2, friction, driving_force,
+// ...), "F_d" (= driving_force, p1 - p2 - K y, docs/model.md (2.10)), or "dwell": the time from
+// the event to the next change of motion (at a stick: the dwell until its breakaway). Signals are
+// signed (F_d > 0 pushes forward); "abs": true compares |value| (and |the previous step's value|).
+// "than" may name a numeric parameter of the step's setup, "stiction", or a multiple of one,
+// {"param": "stiction", "times": 0.9}. An event the run does not have makes the lesson malformed
+// (CheckOutcome::problem), not a claim that did not hold. A
 // seek names an event kind (stick, breakaway, reversal, stop_hit, stop_release, cavitation_start,
 // cavitation_end) and its 1-based number in the run, or a time; verifying a lesson also checks that
 // the run has that event.
@@ -31,6 +45,7 @@
 #include "scenario.hpp"
 #include "servo_model.hpp"
 #include "signals.hpp"
+#include "simulator.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -50,11 +65,30 @@ inline constexpr std::size_t kMaxLessonBytes = 1u << 20;
 enum class LessonCompare { Greater, Less, About };
 std::string_view lessonCompareName(LessonCompare c);
 
+// The event an event check reads at: the number-th event of `kind` in the run (1-based).
+struct LessonEventRef {
+    EventKind kind = EventKind::Breakaway;
+    int number = 1;
+    bool operator==(const LessonEventRef&) const = default;
+};
+
+// The quantities a check with "at" can read: the signal keys of signalTable(), "F_d" and "dwell".
+std::vector<std::string> eventQuantities();
+// "stick", "breakaway", "reversal", "stop", "cavitation" and the full event kind names; null when
+// `name` is none of them.
+std::optional<EventKind> findEventKindAlias(std::string_view name);
+// "breakaway 3" style text of an event reference ("breakaway:3").
+std::string eventRefText(const LessonEventRef& at);
+
 struct LessonCheck {
-    std::string measure;          // a path of analysisMeasures()
+    std::string measure;          // a path of analysisMeasures(); with `at`, one of eventQuantities()
+    std::optional<LessonEventRef> at; // "at": read `measure` at this event of the run
+    bool absolute = false;        // "abs": compare |value| (and |previous|)
     LessonCompare compare = LessonCompare::Greater;
     bool thanPrevious = false;    // against the same measure in the step before
-    double than = 0;              // the number, when !thanPrevious
+    std::string thanParam;        // against a parameter of the step's setup (times thanTimes)
+    double thanTimes = 1;
+    double than = 0;              // the number, when !thanPrevious and thanParam is empty
     double tolerance = 0;
     std::string claim;            // what the check says, in words (optional)
     bool operator==(const LessonCheck&) const = default;
@@ -151,12 +185,17 @@ std::string checkLessonSetups(const Lesson& lesson, const std::filesystem::path&
 // The outcome of one check on the runs of its step (and the step before).
 struct CheckOutcome {
     const LessonCheck* check = nullptr;
-    double value = 0;             // the measure in this step's run
-    double than = 0;              // the number compared with (resolved "previous")
+    double value = 0;             // the measure in this step's run (|value| with "abs")
+    double than = 0;              // the number compared with (resolved "previous" or parameter)
     bool held = false;
+    // Not empty: the check cannot be evaluated on this run (it names an event the run does not
+    // have): the lesson is malformed. `held` is then false.
+    std::string problem;
 };
 bool checkHolds(const LessonCheck& check, double value, double than);
 std::string describeCheck(const LessonCheck& check, double than); // "stuck_fraction greater than 0.2"
+// What a check measures: "stuck_fraction", "|F_d| at breakaway 3".
+std::string checkQuantityText(const LessonCheck& check);
 
 struct StepVerification {
     std::string error;            // setup or run failure; the step's checks are then not held
@@ -165,11 +204,15 @@ struct StepVerification {
     std::vector<CheckOutcome> checks;
     std::string seekProblem;      // the seek names an event the run does not have
     std::optional<double> seekTime; // where the seek lands (the event's exact time, or the time)
+    Parameters parameters;        // the step's setup (event checks evaluate the event states in it)
+    std::vector<Event> events;    // the run's event record
     bool ok() const;
+    bool malformed() const;       // a check has a problem
 };
 struct LessonVerification {
     std::vector<StepVerification> steps;
     bool ok() const;
+    bool malformed() const;
 };
 // Run step i and evaluate its checks and seek; `previous` is the verification of step i - 1 (for
 // checks against "previous"; null: they do not hold). The run's samples go to *samples when given
