@@ -37,6 +37,7 @@ hs_add_test(tst_regime_map SOURCES tst_regime_map.cpp model_support.hpp LIBS hs_
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
 hs_add_test(tst_units SOURCES tst_units.cpp LIBS hs_model)
 hs_add_test(tst_lesson SOURCES tst_lesson.cpp cli_support.hpp LIBS hs_model)
+target_compile_definitions(tst_lesson PRIVATE HS_TEST_LESSON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lessons")
 add_dependencies(tst_lesson hydroservo-cli)
 hs_add_test(tst_cli_readers SOURCES tst_cli_readers.cpp cli_support.hpp LIBS hs_model)
 add_dependencies(tst_cli_readers hydroservo-cli)
