@@ -154,7 +154,7 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
 {
     if (!j.is_object())
         refuse(where, "a check must be an object {\"measure\", \"compare\", \"than\", \"tolerance\"}, got " + typeName(j));
-    allowOnly(j, where, {"measure", "at", "abs", "compare", "than", "tolerance", "claim"});
+    allowOnly(j, where, {"measure", "at", "abs", "from", "compare", "than", "tolerance", "claim"});
     LessonCheck c;
     c.measure = readString(j, "measure", where, true);
     if (const auto at = j.find("at"); at != j.end()) {
@@ -171,6 +171,20 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
             known += (known.empty() ? "" : ", ") + std::string(m.path);
         refuse(where, "measure '" + excerptText(c.measure) + "' does not exist (the analysis has: " + known +
                           "; with \"at\": " + joined(eventQuantities()) + ")");
+    }
+    if (const auto from = j.find("from"); from != j.end()) {
+        if (c.at)
+            refuse(where, "from is for a measure of the run; a check with \"at\" reads one instant");
+        if (from->is_object()) {
+            allowOnly(*from, where + ": from", {"cycles"});
+            if (!from->contains("cycles"))
+                refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(*from));
+            c.fromCycles = readNumberIn(from->at("cycles"), where, "from.cycles", 0.0, kMaxCycles, "input periods");
+        } else if (from->is_number()) {
+            c.fromTime = readNumberIn(*from, where, "from", 0.0, kMaxDuration, "T_c");
+        } else {
+            refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(*from));
+        }
     }
     if (const auto abs = j.find("abs"); abs != j.end()) {
         if (!abs->is_boolean())
@@ -379,10 +393,38 @@ double eventValueOf(const StepVerification& v, const LessonCheck& check, std::st
     return signal->read(sampleAt(model, e.t, e.state, e.modeAfter()));
 }
 
+// Where a check's analysis starts in a step of these parameters (0: the whole run).
+double windowStart(const LessonCheck& check, const Parameters& p)
+{
+    if (check.fromCycles > 0)
+        return check.fromCycles * 2 * std::acos(-1.0) / p.omega;
+    return check.fromTime;
+}
+
+// The analysis a check reads in a step: the whole run's, or the one from its "from".
+const Analysis* analysisFor(const StepVerification& v, const LessonCheck& check, std::string* problem)
+{
+    const double from = windowStart(check, v.parameters);
+    if (!(from > 0))
+        return &v.analysis;
+    for (const auto& [start, analysis] : v.windows)
+        if (start == from)
+            return &analysis;
+    *problem = from >= v.analysis.windowTo
+                   ? "from t = " + formatReadable(from) + " is not before the end of the run (" + formatReadable(v.analysis.windowTo) + ")"
+                   : "from t = " + formatReadable(from) + ": not analysed in this step";
+    return nullptr;
+}
+
 // The value a check reads on a step's verification (|value| with "abs").
 double checkValueOf(const StepVerification& v, const LessonCheck& check, std::string* problem)
 {
-    const double value = check.at ? eventValueOf(v, check, problem) : measureOf(v.analysis, check.measure);
+    double value = std::nan("");
+    if (check.at) {
+        value = eventValueOf(v, check, problem);
+    } else if (const Analysis* a = analysisFor(v, check, problem)) {
+        value = measureOf(*a, check.measure);
+    }
     return check.absolute ? std::abs(value) : value;
 }
 
@@ -418,6 +460,10 @@ std::string checkQuantityText(const LessonCheck& check)
     std::string text = check.absolute ? "|" + check.measure + "|" : check.measure;
     if (check.at)
         text += " at " + eventRefText(*check.at);
+    if (check.fromCycles > 0)
+        text += " after " + formatReadable(check.fromCycles) + " cycle(s)";
+    else if (check.fromTime > 0)
+        text += " from t = " + formatReadable(check.fromTime);
     return text;
 }
 
@@ -652,6 +698,19 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             v.analysis = analyse(run.samples, setup.scenario.parameters);
             v.parameters = setup.scenario.parameters;
             v.events = std::move(run.events);
+            // The windows of this step's checks and of the next step's (their "previous").
+            std::vector<const LessonCheck*> windowed;
+            for (std::size_t k = i; k < std::min(i + 2, lesson.steps.size()); ++k)
+                for (const LessonCheck& c : lesson.steps[k].checks)
+                    if (!c.at && (k == i || c.thanPrevious) && windowStart(c, v.parameters) > 0)
+                        windowed.push_back(&c);
+            for (const LessonCheck* c : windowed) {
+                const double from = windowStart(*c, v.parameters);
+                if (from >= run.time ||
+                    std::any_of(v.windows.begin(), v.windows.end(), [from](const auto& w) { return w.first == from; }))
+                    continue;
+                v.windows.emplace_back(from, analyse(run.samples, setup.scenario.parameters, {from, 0}));
+            }
             if (step.seek) {
                 if (!step.seek->byEvent) {
                     if (step.seek->time > run.time)

@@ -8,7 +8,7 @@
 //               "check": CHECK | [CHECK, ...],
 //               "explain": ...,
 //               "seek": {"event": KIND, "number": N} | {"time": T}}, ...]}
-//   CHECK = {"measure": PATH | QUANTITY, "at": "KIND:N", "abs": BOOL,
+//   CHECK = {"measure": PATH | QUANTITY, "at": "KIND:N", "abs": BOOL, "from": T | {"cycles": N},
 //            "compare": "greater" | "less" | "about",
 //            "than": "previous" | NUMBER | PARAM | {"param": PARAM, "times": X},
 //            "tolerance": X, "claim": TEXT}
@@ -31,7 +31,12 @@
 // signed (F_d > 0 pushes forward); "abs": true compares |value| (and |the previous step's value|).
 // "than" may name a numeric parameter of the step's setup, "stiction", or a multiple of one,
 // {"param": "stiction", "times": 0.9}. An event the run does not have makes the lesson malformed
-// (CheckOutcome::problem), not a claim that did not hold. A
+// (CheckOutcome::problem), not a claim that did not hold.
+//
+// "from" (a measure of the run, not with "at") takes the analysis over [from, end of the run]
+// instead of the whole run: T in T_c, or {"cycles": N}, N periods of the step's input sine, to
+// leave the start out (for a sine the window is then trimmed to whole periods from its end, as
+// docs/model.md (9.1)). Against "previous", the step before is analysed over its own "from". A
 // seek names an event kind (stick, breakaway, reversal, stop_hit, stop_release, cavitation_start,
 // cavitation_end) and its 1-based number in the run, or a time; verifying a lesson also checks that
 // the run has that event.
@@ -55,6 +60,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace hs {
@@ -84,6 +90,8 @@ struct LessonCheck {
     std::string measure;          // a path of analysisMeasures(); with `at`, one of eventQuantities()
     std::optional<LessonEventRef> at; // "at": read `measure` at this event of the run
     bool absolute = false;        // "abs": compare |value| (and |previous|)
+    double fromTime = 0;          // "from": T: the analysis over [T, end]
+    double fromCycles = 0;        // "from": {"cycles": N}: over [N 2 pi / w, end]
     LessonCompare compare = LessonCompare::Greater;
     bool thanPrevious = false;    // against the same measure in the step before
     std::string thanParam;        // against a parameter of the step's setup (times thanTimes)
@@ -205,6 +213,9 @@ struct StepVerification {
     std::string seekProblem;      // the seek names an event the run does not have
     std::optional<double> seekTime; // where the seek lands (the event's exact time, or the time)
     Parameters parameters;        // the step's setup (event checks evaluate the event states in it)
+    // The analyses from a later start, for the checks with "from" of this step and of the next
+    // (its "previous"): (start time, analysis over [start, end]).
+    std::vector<std::pair<double, Analysis>> windows;
     std::vector<Event> events;    // the run's event record
     bool ok() const;
     bool malformed() const;       // a check has a problem

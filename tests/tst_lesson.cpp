@@ -84,6 +84,7 @@ private slots:
     void thanAParameter();
     void eventBeyondTheRunIsMalformed();
     void cliFailsAFalseEventClaim();
+    void fromLeavesTheStartOut();
 };
 
 void TestLesson::readsEveryField()
@@ -431,6 +432,10 @@ void TestLesson::eventCheckRefusals_data()
                                        << "than: 'f_s' is neither \"previous\" nor a parameter";
     QTest::newRow("choice parameter") << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": "input"})"
                                       << "than: 'input' is a choice parameter";
+    QTest::newRow("from with at") << R"({"measure": "F_d", "at": "stick:1", "from": 10, "compare": "less", "than": 1})"
+                                  << "from is for a measure of the run";
+    QTest::newRow("from keys") << R"({"measure": "peak_p1", "from": {"periods": 1}, "compare": "less", "than": 1})"
+                               << "step 1: check: from: unknown key 'periods' (allowed: cycles)";
     QTest::newRow("than keys") << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": {"param": "stiction", "factor": 2}})"
                                << "step 1: check: than: unknown key 'factor' (allowed: param, times)";
 }
@@ -611,6 +616,42 @@ void TestLesson::cliFailsAFalseEventClaim()
     QVERIFY(run.out.contains("1 of 2 checks held"));
     QVERIFY2(run.err.contains("false-breakaway-force.json step 1: |F_d| at breakaway 3 about 0.9 stiction (0.162) +- 1e-06 (measured 0.18)"),
              run.err.constData());
+}
+
+void TestLesson::fromLeavesTheStartOut()
+{
+    // With M = 2 the load starts from rest and the first period's p1 peak is the run's highest;
+    // "from": {"cycles": 1} takes the analysis over the periods after it: the highest p1 of the
+    // samples from t = 2 pi / w on, computed here from the simulator's own samples.
+    const Lesson l = parsed(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
+        "check": [{"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": 0},
+                  {"measure": "whole_cycles", "from": {"cycles": 1}, "compare": "about", "than": 5, "tolerance": 0.5},
+                  {"measure": "peak_p1", "from": 20, "compare": "greater", "than": 0}]},
+        {"text": "b", "set": {"mass": 6}, "check": {"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": "previous"}})");
+    const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
+    QVERIFY(v.ok());
+    Scenario sc = lessonStepScenario(l, 0, HS_PRESET_DIR).scenario;
+    Simulator sim(sc.parameters);
+    std::vector<Sample> out;
+    QVERIFY(sim.runTo(sc.effectiveDuration(), out).status == AdvanceStatus::Ok);
+    const double period = 2 * M_PI / sc.parameters.omega;
+    double later = 0, all = 0;
+    for (const Sample& s : out) {
+        all = std::max(all, s.p1);
+        if (s.t >= period - 1e-9)
+            later = std::max(later, s.p1);
+    }
+    QCOMPARE(v.steps[0].checks[0].value, later);
+    QVERIFY(all > later + 0.01); // the start is what "from" leaves out
+    QCOMPARE(v.steps[0].analysis.peakP1, all);
+    // The previous step is analysed over its own window.
+    QCOMPARE(v.steps[1].checks[0].than, later);
+    // "from" past the end of the run: malformed.
+    const Lesson past = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 2},
+        "check": {"measure": "peak_p1", "from": {"cycles": 3}, "compare": "greater", "than": 0}})");
+    const LessonVerification p = verifyLesson(past, HS_PRESET_DIR);
+    QVERIFY(p.malformed());
+    QVERIFY2(QString::fromStdString(p.steps[0].checks[0].problem).contains("is not before the end of the run"), p.steps[0].checks[0].problem.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestLesson)
