@@ -209,6 +209,11 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
         c.thanPrevious = true;
     } else if (than->is_string()) {
         c.thanParam = std::string(readNumericParameter(than->get<std::string>(), where).key);
+    } else if (than->is_object() && than->contains("at")) {
+        allowOnly(*than, where + ": than", {"at"});
+        if (!c.at)
+            refuse(where, "than {\"at\": ...} compares with another event: the check needs its own \"at\"");
+        c.thanAt = readEventRef(than->at("at"), where + ": than");
     } else if (than->is_object()) {
         allowOnly(*than, where + ": than", {"param", "times"});
         c.thanParam = std::string(readNumericParameter(readString(*than, "param", where + ": than", true), where).key);
@@ -217,7 +222,7 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
     } else if (than->is_number()) {
         c.than = readNumberIn(*than, where, "than", -1e300, 1e300, "");
     } else {
-        refuse(where, "than must be \"previous\", a number, a parameter or {\"param\": KEY, \"times\": X}, got " + shown(*than));
+        refuse(where, "than must be \"previous\", a number, a parameter, {\"param\": KEY, \"times\": X} or {\"at\": \"KIND:N\"}, got " + shown(*than));
     }
     if (const auto tol = j.find("tolerance"); tol != j.end())
         c.tolerance = readNumberIn(*tol, where, "tolerance", 0.0, 1e300, "");
@@ -641,6 +646,8 @@ std::string describeCheck(const LessonCheck& check, double than)
         text = quantity + " about ";
     if (check.thanPrevious)
         text += "the previous step's (" + formatReadable(than) + ")";
+    else if (check.thanAt)
+        text += "the value at " + eventRefText(*check.thanAt) + " (" + formatReadable(than) + ")";
     else if (!check.thanParam.empty())
         text += (check.thanTimes == 1 ? "" : formatReadable(check.thanTimes) + " ") + check.thanParam + " (" +
                 formatReadable(than) + ")";
@@ -736,6 +743,7 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
         }
     }
     for (const LessonCheck& check : step.checks) {
+        std::string problemOther;
         CheckOutcome c;
         c.check = &check;
         c.value = v.error.empty() ? checkValueOf(v, check, &c.problem) : std::nan("");
@@ -744,6 +752,10 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             c.than = previous && previous->error.empty() ? checkValueOf(*previous, check, &problemBefore) : std::nan("");
             if (!problemBefore.empty() && c.problem.empty())
                 c.problem = "in the step before: " + problemBefore;
+        } else if (check.thanAt) {
+            LessonCheck other = check;
+            other.at = check.thanAt;
+            c.than = v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
         } else if (!check.thanParam.empty()) {
             const ParamSpec* spec = findParameter(check.thanParam);
             c.than = v.error.empty() && spec ? check.thanTimes * getValue(v.parameters, *spec) : std::nan("");

@@ -436,6 +436,10 @@ void TestLesson::eventCheckRefusals_data()
                                   << "from is for a measure of the run";
     QTest::newRow("from keys") << R"({"measure": "peak_p1", "from": {"periods": 1}, "compare": "less", "than": 1})"
                                << "step 1: check: from: unknown key 'periods' (allowed: cycles)";
+    QTest::newRow("than at without at") << R"({"measure": "peak_p1", "compare": "less", "than": {"at": "stick:1"}})"
+                                        << "than {\"at\": ...} compares with another event: the check needs its own \"at\"";
+    QTest::newRow("than at kind") << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"at": "stuck:1"}})"
+                                  << "step 1: check: than: at: 'stuck' is no event kind";
     QTest::newRow("than keys") << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": {"param": "stiction", "factor": 2}})"
                                << "step 1: check: than: unknown key 'factor' (allowed: param, times)";
 }
@@ -546,7 +550,8 @@ void TestLesson::dwellIsStickToBreakaway()
     // the run the dwells add up to the time stuck (9.4), to the output grid (one step per phase).
     const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
         "check": [{"measure": "dwell", "at": "stick:2", "compare": "greater", "than": 0},
-                  {"measure": "dwell", "at": "stick:5", "compare": "greater", "than": 0}]})");
+                  {"measure": "dwell", "at": "stick:5", "compare": "greater", "than": 0},
+                  {"measure": "dwell", "at": "stick:5", "compare": "about", "than": {"at": "stick:3"}, "tolerance": 0.01}]})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(v.ok());
     Scenario sc = lessonStepScenario(l, 0, HS_PRESET_DIR).scenario;
@@ -562,6 +567,9 @@ void TestLesson::dwellIsStickToBreakaway()
     QVERIFY(dwells.size() >= 5);
     QCOMPARE(v.steps[0].checks[0].value, dwells[1]);
     QCOMPARE(v.steps[0].checks[1].value, dwells[4]);
+    // "than": {"at": ...}: the same quantity at another event of the run.
+    QCOMPARE(v.steps[0].checks[2].than, dwells[2]);
+    QCOMPARE(describeCheck(l.steps[0].checks[2], dwells[2]).substr(0, 45), std::string("dwell at stick 5 about the value at stick 3 ("));
     double stuck = 0;
     for (double d : dwells)
         stuck += d;
