@@ -150,6 +150,21 @@ const ParamSpec& readNumericParameter(const std::string& key, const std::string&
     return *spec;
 }
 
+// "from": T or {"cycles": N}.
+void readFrom(const Json& from, const std::string& where, double& time, double& cycles)
+{
+    if (from.is_object()) {
+        allowOnly(from, where + ": from", {"cycles"});
+        if (!from.contains("cycles"))
+            refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(from));
+        cycles = readNumberIn(from.at("cycles"), where, "from.cycles", 0.0, kMaxCycles, "input periods");
+    } else if (from.is_number()) {
+        time = readNumberIn(from, where, "from", 0.0, kMaxDuration, "T_c");
+    } else {
+        refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(from));
+    }
+}
+
 LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
 {
     if (!j.is_object())
@@ -175,16 +190,7 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
     if (const auto from = j.find("from"); from != j.end()) {
         if (c.at)
             refuse(where, "from is for a measure of the run; a check with \"at\" reads one instant");
-        if (from->is_object()) {
-            allowOnly(*from, where + ": from", {"cycles"});
-            if (!from->contains("cycles"))
-                refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(*from));
-            c.fromCycles = readNumberIn(from->at("cycles"), where, "from.cycles", 0.0, kMaxCycles, "input periods");
-        } else if (from->is_number()) {
-            c.fromTime = readNumberIn(*from, where, "from", 0.0, kMaxDuration, "T_c");
-        } else {
-            refuse(where, "from must be a time T or {\"cycles\": N}, got " + shown(*from));
-        }
+        readFrom(*from, where, c.fromTime, c.fromCycles);
     }
     if (const auto abs = j.find("abs"); abs != j.end()) {
         if (!abs->is_boolean())
@@ -209,6 +215,12 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
         c.thanPrevious = true;
     } else if (than->is_string()) {
         c.thanParam = std::string(readNumericParameter(than->get<std::string>(), where).key);
+    } else if (than->is_object() && than->contains("from")) {
+        allowOnly(*than, where + ": than", {"from"});
+        if (c.at)
+            refuse(where, "than {\"from\": ...} compares a measure of the run over another window; a check with \"at\" reads one instant");
+        c.thanWindow = true;
+        readFrom(than->at("from"), where + ": than", c.thanFromTime, c.thanFromCycles);
     } else if (than->is_object() && than->contains("at")) {
         allowOnly(*than, where + ": than", {"at"});
         if (!c.at)
@@ -646,6 +658,10 @@ std::string describeCheck(const LessonCheck& check, double than)
         text = quantity + " about ";
     if (check.thanPrevious)
         text += "the previous step's (" + formatReadable(than) + ")";
+    else if (check.thanWindow)
+        text += "the same " + (check.thanFromCycles > 0 ? "after " + formatReadable(check.thanFromCycles) + " cycle(s)"
+                                                       : "from t = " + formatReadable(check.thanFromTime)) +
+                " (" + formatReadable(than) + ")";
     else if (check.thanAt)
         text += "the value at " + eventRefText(*check.thanAt) + " (" + formatReadable(than) + ")";
     else if (!check.thanParam.empty())
@@ -706,13 +722,21 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             v.parameters = setup.scenario.parameters;
             v.events = std::move(run.events);
             // The windows of this step's checks and of the next step's (their "previous").
-            std::vector<const LessonCheck*> windowed;
+            std::vector<double> starts;
             for (std::size_t k = i; k < std::min(i + 2, lesson.steps.size()); ++k)
                 for (const LessonCheck& c : lesson.steps[k].checks)
-                    if (!c.at && (k == i || c.thanPrevious) && windowStart(c, v.parameters) > 0)
-                        windowed.push_back(&c);
-            for (const LessonCheck* c : windowed) {
-                const double from = windowStart(*c, v.parameters);
+                    if (!c.at && (k == i || c.thanPrevious)) {
+                        starts.push_back(windowStart(c, v.parameters));
+                        if (k == i && c.thanWindow) {
+                            LessonCheck other = c;
+                            other.fromTime = c.thanFromTime;
+                            other.fromCycles = c.thanFromCycles;
+                            starts.push_back(windowStart(other, v.parameters));
+                        }
+                    }
+            for (const double from : starts) {
+                if (!(from > 0))
+                    continue;
                 if (from >= run.time ||
                     std::any_of(v.windows.begin(), v.windows.end(), [from](const auto& w) { return w.first == from; }))
                     continue;
@@ -752,6 +776,11 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             c.than = previous && previous->error.empty() ? checkValueOf(*previous, check, &problemBefore) : std::nan("");
             if (!problemBefore.empty() && c.problem.empty())
                 c.problem = "in the step before: " + problemBefore;
+        } else if (check.thanWindow) {
+            LessonCheck other = check;
+            other.fromTime = check.thanFromTime;
+            other.fromCycles = check.thanFromCycles;
+            c.than = v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
         } else if (check.thanAt) {
             LessonCheck other = check;
             other.at = check.thanAt;

@@ -10,7 +10,8 @@
 //               "seek": {"event": KIND, "number": N} | {"time": T}}, ...]}
 //   CHECK = {"measure": PATH | QUANTITY, "at": "KIND:N", "abs": BOOL, "from": T | {"cycles": N},
 //            "compare": "greater" | "less" | "about",
-//            "than": "previous" | NUMBER | PARAM | {"param": PARAM, "times": X} | {"at": "KIND:N"},
+//            "than": "previous" | NUMBER | PARAM | {"param": PARAM, "times": X} | {"at": "KIND:N"}
+//                    | {"from": T | {"cycles": N}},
 //            "tolerance": X, "claim": TEXT}
 //
 // A step's setup: its preset if it names one, else the setup of the step before (the first step
@@ -31,7 +32,8 @@
 // signed (F_d > 0 pushes forward); "abs": true compares |value| (and |the previous step's value|).
 // "than" may name a numeric parameter of the step's setup, "stiction", or a multiple of one,
 // {"param": "stiction", "times": 0.9}; an event check may compare with the same quantity at another
-// event of the same run, {"at": "stick:17"}. An event the run does not have makes the lesson malformed
+// event of the same run, {"at": "stick:17"}, and a measure of the run with the same measure over
+// another window of it, {"from": {"cycles": 9}}. An event the run does not have makes the lesson malformed
 // (CheckOutcome::problem), not a claim that did not hold.
 //
 // "from" (a measure of the run, not with "at") takes the analysis over [from, end of the run]
@@ -97,6 +99,9 @@ struct LessonCheck {
     bool thanPrevious = false;    // against the same measure in the step before
     std::string thanParam;        // against a parameter of the step's setup (times thanTimes)
     std::optional<LessonEventRef> thanAt; // against the same quantity at another event of the run
+    bool thanWindow = false;      // against the same measure over another window of the run:
+    double thanFromTime = 0;      //   "than": {"from": T | {"cycles": N}}
+    double thanFromCycles = 0;
     double thanTimes = 1;
     double than = 0;              // the number, when !thanPrevious and thanParam is empty
     double tolerance = 0;

@@ -440,6 +440,8 @@ void TestLesson::eventCheckRefusals_data()
                                         << "than {\"at\": ...} compares with another event: the check needs its own \"at\"";
     QTest::newRow("than at kind") << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"at": "stuck:1"}})"
                                   << "step 1: check: than: at: 'stuck' is no event kind";
+    QTest::newRow("than from with at") << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"from": 3}})"
+                                       << "than {\"from\": ...} compares a measure of the run over another window";
     QTest::newRow("than keys") << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": {"param": "stiction", "factor": 2}})"
                                << "step 1: check: than: unknown key 'factor' (allowed: param, times)";
 }
@@ -634,7 +636,8 @@ void TestLesson::fromLeavesTheStartOut()
     const Lesson l = parsed(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
         "check": [{"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": 0},
                   {"measure": "whole_cycles", "from": {"cycles": 1}, "compare": "about", "than": 5, "tolerance": 0.5},
-                  {"measure": "peak_p1", "from": 20, "compare": "greater", "than": 0}]},
+                  {"measure": "peak_p1", "from": 20, "compare": "greater", "than": 0},
+                  {"measure": "peak_p1", "compare": "greater", "than": {"from": {"cycles": 5}}}]},
         {"text": "b", "set": {"mass": 6}, "check": {"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": "previous"}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(v.ok());
@@ -643,12 +646,17 @@ void TestLesson::fromLeavesTheStartOut()
     std::vector<Sample> out;
     QVERIFY(sim.runTo(sc.effectiveDuration(), out).status == AdvanceStatus::Ok);
     const double period = 2 * M_PI / sc.parameters.omega;
-    double later = 0, all = 0;
+    double later = 0, all = 0, last = 0;
     for (const Sample& s : out) {
         all = std::max(all, s.p1);
         if (s.t >= period - 1e-9)
             later = std::max(later, s.p1);
+        if (s.t >= 5 * period - 1e-9)
+            last = std::max(last, s.p1);
     }
+    // "than": {"from": ...}: the same measure over another window of the same run.
+    QCOMPARE(v.steps[0].checks[3].than, last);
+    QCOMPARE(v.steps[0].checks[3].value, all);
     QCOMPARE(v.steps[0].checks[0].value, later);
     QVERIFY(all > later + 0.01); // the start is what "from" leaves out
     QCOMPARE(v.steps[0].analysis.peakP1, all);
