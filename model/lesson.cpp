@@ -110,8 +110,6 @@ const SignalSpec* eventSignal(std::string_view quantity)
     return findSignal(quantity == kDrivingForceSymbol ? std::string_view("driving_force") : quantity);
 }
 
-bool isEventQuantity(std::string_view quantity) { return quantity == kDwell || eventSignal(quantity); }
-
 std::string joined(const std::vector<std::string>& items)
 {
     std::string out;
@@ -458,6 +456,8 @@ std::vector<std::string> eventQuantities()
     out.emplace_back(kDwell);
     return out;
 }
+
+bool isEventQuantity(std::string_view quantity) { return quantity == kDwell || eventSignal(quantity); }
 
 std::optional<EventKind> findEventKindAlias(std::string_view name)
 {

@@ -83,6 +83,7 @@ struct LessonEventRef {
 
 // The quantities a check with "at" can read: the signal keys of signalTable(), "F_d" and "dwell".
 std::vector<std::string> eventQuantities();
+bool isEventQuantity(std::string_view name);
 // "stick", "breakaway", "reversal", "stop", "cavitation" and the full event kind names; null when
 // `name` is none of them.
 std::optional<EventKind> findEventKindAlias(std::string_view name);

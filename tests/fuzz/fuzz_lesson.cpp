@@ -4,7 +4,8 @@
 // (ASan + UBSan are on). A refusal's message has no control byte and is at most 2,000 bytes (it
 // quotes excerpts of the file, escaped). A lesson that reads has 1 to kMaxLessonSteps steps, a
 // prediction's answer indexes its 2 to 8 choices, an "about" check has a tolerance > 0, no check
-// of the first step compares with "previous", and a seek's number is at least 1. Parsing the same
+// of the first step compares with "previous", an event check reads an event quantity at an event
+// numbered from 1 and takes no window, and a seek's number is at least 1. Parsing the same
 // text twice gives the same lesson (operator==). Anything else is a finding: __builtin_trap()
 // after printing what was wrong.
 //
@@ -57,6 +58,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 fail("an \"about\" check without a tolerance", c.measure);
             if (c.thanPrevious && i == 0)
                 fail("a check of the first step against \"previous\"", c.measure);
+            if ((c.at && c.at->number < 1) || (c.thanAt && c.thanAt->number < 1))
+                fail("an event check at an event number below 1", c.measure);
+            if ((c.thanAt && !c.at) || (c.at && (c.fromTime > 0 || c.fromCycles > 0 || c.thanWindow)))
+                fail("an event check mixed with a window of the run", c.measure);
+            if (c.at ? !hs::isEventQuantity(c.measure) : !hs::findAnalysisMeasure(c.measure))
+                fail("a check of a quantity that does not exist", c.measure);
         }
         if (step.seek && step.seek->byEvent && step.seek->number < 1)
             fail("a seek to an event number below 1", std::to_string(step.seek->number));
