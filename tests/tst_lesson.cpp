@@ -2,7 +2,12 @@
 // chain of step setups, the comparisons, a seek landing on the simulator's own event time, the
 // claims of physics a lesson can make (two stick phases per period under the slow sine; more
 // stiction, more time stuck) holding and a contradicted claim failing, and `hydroservo-cli lesson`
-// on every shipped lesson and on a deliberately wrong one.
+// on every shipped lesson and on a deliberately wrong one. Event checks ("at": "KIND:N") against
+// the stick-slip rules of docs/model.md section 3, judged here on the simulator's own event record:
+// |F_d| = f_s at every breakaway (with a spring, so K y counts, and f_s > f_c, so friction is not
+// F_d), v = 0 and |F_d| <= f_s at a stick, |F_d| > f_s at a reversal, the dwell from a stick to its
+// breakaway; an event beyond the run is a malformed lesson (exit 2), a false claim at an exact
+// event fails (exit 1, tests/lessons/false-breakaway-force.json); "from" against the samples.
 #include "analysis.hpp"
 #include "cli_support.hpp"
 #include "lesson.hpp"
