@@ -192,8 +192,9 @@ void TestLessonGui::walkLesson()
     QVERIFY(waitDone(session));
     const hs::StepVerification expected2 = hs::verifyLessonStep(lesson, 1, presetDir, &expected);
     QVERIFY(expected2.ok());
-    QCOMPARE(session.verification(1)->checks.size(), std::size_t{2});
-    for (std::size_t k = 0; k < 2; ++k) {
+    QCOMPARE(session.verification(1)->checks.size(), expected2.checks.size());
+    QVERIFY(expected2.checks.size() >= 2);
+    for (std::size_t k = 0; k < expected2.checks.size(); ++k) {
         QCOMPARE(session.verification(1)->checks[k].value, expected2.checks[k].value);
         QCOMPARE(session.verification(1)->checks[k].than, expected2.checks[k].than);
         QVERIFY(session.verification(1)->checks[k].held);

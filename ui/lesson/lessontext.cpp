@@ -20,6 +20,8 @@ QString checkLine(const hs::CheckOutcome& outcome)
     const hs::LessonCheck& check = *outcome.check;
     const QString test = qs(hs::describeCheck(check, outcome.than));
     const QString what = check.claim.empty() ? test : tr("%1 (%2)").arg(qs(check.claim), test);
+    if (!outcome.problem.empty())
+        return tr("cannot be evaluated: %1: %2").arg(what, qs(outcome.problem));
     return tr("%1: %2: measured %3")
         .arg(outcome.held ? tr("held") : tr("did not hold"), what, qs(hs::formatReadable(outcome.value)));
 }

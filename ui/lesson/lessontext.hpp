@@ -13,7 +13,8 @@
 
 namespace hsui {
 
-// "held: two stick phases per period (stick_phases about 20 +- 0.5): measured 20"
+// "held: two stick phases per period (stick_phases about 20 +- 0.5): measured 20", or for a check
+// that names an event the run does not have "cannot be evaluated: ...: <why>"
 QString checkLine(const hs::CheckOutcome& outcome);
 // "You predicted: Twice. Right! <because>", "You predicted: Once. Wrong: <because> The answer:
 // Twice. <because>" (with `evidence`, the step puts the cursor on it: " The cursor is on the
