@@ -21,6 +21,8 @@
 //   --lesson NAME|FILE   open a guided lesson (a name of `hydroservo-cli lesson --list`, or a file)
 //                        and run its first step (or --lesson-step N); a screenshot waits for the run
 //   --lesson-step N      with --lesson: the step to show and run (from 1)
+//   --lesson-all         with --lesson: run every step in turn from the first (or from --lesson-step),
+//                        e.g. for a whole lab report
 //   --lesson-predict K   with --lesson: choose answer K (from 1) of the step's question first
 //   --lesson-report FILE with --lesson: after the run, export the lesson report (HTML, or PDF for
 //                        *.pdf) and quit
@@ -122,6 +124,8 @@ int main(int argc, char** argv)
                                         QStringLiteral("NAME|FILE"));
         const QCommandLineOption lessonStep(QStringLiteral("lesson-step"), QStringLiteral("With --lesson: the step to show and run (from 1)."),
                                             QStringLiteral("N"));
+        const QCommandLineOption lessonAll(QStringLiteral("lesson-all"),
+                                           QStringLiteral("With --lesson: run every step in turn (a whole lab report)."));
         const QCommandLineOption lessonPredict(QStringLiteral("lesson-predict"),
                                                QStringLiteral("With --lesson: choose answer K (from 1) of the step's question first."),
                                                QStringLiteral("K"));
@@ -131,7 +135,7 @@ int main(int argc, char** argv)
         const QCommandLineOption map(QStringLiteral("map"),
                                      QStringLiteral("Open Study > Regime map with the scenario's map and run it."));
         parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
-                           viewImage, seek, seekEvent, lesson, lessonStep, lessonPredict, lessonReport, map});
+                           viewImage, seek, seekEvent, lesson, lessonStep, lessonAll, lessonPredict, lessonReport, map});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -176,8 +180,9 @@ int main(int argc, char** argv)
                 std::fprintf(stderr, "hydroservo: %s\n", qPrintable(seekTo.error));
                 return 2;
             }
-            if ((parser.isSet(lessonStep) || parser.isSet(lessonPredict) || parser.isSet(lessonReport)) && !parser.isSet(lesson)) {
-                std::fprintf(stderr, "hydroservo: --lesson-step, --lesson-predict and --lesson-report need --lesson NAME|FILE\n");
+            if ((parser.isSet(lessonStep) || parser.isSet(lessonAll) || parser.isSet(lessonPredict) || parser.isSet(lessonReport)) &&
+                !parser.isSet(lesson)) {
+                std::fprintf(stderr, "hydroservo: --lesson-step, --lesson-all, --lesson-predict and --lesson-report need --lesson NAME|FILE\n");
                 return 2;
             }
             if ((parser.isSet(lesson)) && (parser.isSet(seek) || parser.isSet(seekEvent))) {
@@ -252,6 +257,15 @@ int main(int argc, char** argv)
                 session.setPrediction(choice);
             }
             session.run();
+            if (parser.isSet(lessonAll))
+                // Each step done, the next one runs, to the last.
+                QObject::connect(&session, &hsui::LessonSession::stateChanged, &session, [&session] {
+                    if (session.state() == hsui::LessonSession::State::Done && session.stepIndex() + 1 < session.stepCount())
+                        QTimer::singleShot(0, &session, [&session] {
+                            session.next();
+                            session.run();
+                        });
+                });
         }
         mainWindow.show();
         QDockWidget* shownDock = parser.isSet(view) ? mainWindow.findChild<QDockWidget*>(parser.value(view)) : nullptr;
@@ -289,10 +303,14 @@ int main(int argc, char** argv)
                 QCoreApplication::exit(3);
                 return;
             }
-            if (cursor.seekPending() || session.state() == hsui::LessonSession::State::Running) {
+            const bool stepsLeft = parser.isSet(lessonAll) && session.isOpen() &&
+                                   session.state() != hsui::LessonSession::State::Failed &&
+                                   session.stepIndex() + 1 < session.stepCount();
+            if (cursor.seekPending() || session.state() == hsui::LessonSession::State::Running || stepsLeft) {
                 if (!waited.isValid())
                     waited.start();
-                if (waited.elapsed() < seekWaitMs) {
+                // A whole lesson may take longer than one seek: ten minutes.
+                if (waited.elapsed() < (parser.isSet(lessonAll) ? 10 * seekWaitMs : seekWaitMs)) {
                     QTimer::singleShot(200, &app, finish);
                     return;
                 }
