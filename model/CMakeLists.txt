@@ -10,7 +10,7 @@ add_library(hs_model STATIC
   analysis.cpp analysis.hpp
   scenario.cpp scenario.hpp
   json_read.cpp json_read.hpp
-  lesson.cpp lesson.hpp
+  lesson.cpp lesson.hpp lesson_verify.cpp
   atomic_file.cpp atomic_file.hpp
   csv.cpp csv.hpp
   text.cpp text.hpp

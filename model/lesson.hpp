@@ -84,6 +84,12 @@ struct LessonEventRef {
 // The quantities a check with "at" can read: the signal keys of signalTable(), "F_d" and "dwell".
 std::vector<std::string> eventQuantities();
 bool isEventQuantity(std::string_view name);
+// "dwell": the time from the event to the next change of motion (not a signal).
+inline constexpr std::string_view kDwellQuantity = "dwell";
+// The signal an event quantity reads ("F_d" is driving_force); null for "dwell" and unknown names.
+const SignalSpec* eventQuantitySignal(std::string_view name);
+// The preset of a lesson's first step when it names none.
+inline constexpr std::string_view kLessonDefaultPreset = "default";
 // "stick", "breakaway", "reversal", "stop", "cavitation" and the full event kind names; null when
 // `name` is none of them.
 std::optional<EventKind> findEventKindAlias(std::string_view name);
