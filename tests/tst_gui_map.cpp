@@ -286,6 +286,21 @@ void TestGuiMap::presetFillsTheForm()
         QCOMPARE(form->n, o->n);
         QCOMPARE(form->levels, o->levels);
     }
+    // The same scenario again (the parameters changed) keeps the user's form; another one fills it.
+    {
+        hsui::DisplayUnits units;
+        hsui::MapDialog dialog(units);
+        hs::Scenario base = mapPreset("map-stick-slip");
+        dialog.setBaseScenario(base);
+        QVERIFY(dialog.setAxis(0, {"viscous", 0.0, 0.5, false}));
+        base.parameters.mass = 1.0;
+        dialog.setBaseScenario(base);
+        QString error;
+        QCOMPARE(dialog.options(error)->x.key, std::string("viscous"));
+        QCOMPARE(dialog.baseScenario().parameters.mass, 1.0);
+        dialog.setBaseScenario(mapPreset("map-hunting"));
+        QCOMPARE(dialog.options(error)->x.key, std::string("feedback_gain"));
+    }
     // A scenario without a command: the sine's default axes.
     QVERIFY(!hs::mapOptionsInText("no command here"));
     QVERIFY(!hs::mapOptionsInText("hydroservo-cli map --x stiction=0.5:0.2 --y omega=0.1:1"));

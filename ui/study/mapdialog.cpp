@@ -195,7 +195,16 @@ void MapDialog::buildForm()
 
 void MapDialog::setBaseScenario(const hs::Scenario& base)
 {
+    // The form is filled for a new scenario (another preset or file: its name or description
+    // differ); the same scenario with other parameters keeps what the user set up.
+    const bool sameScenario = m_formFilled && base.name == m_base.name && base.description == m_base.description &&
+                              base.parameters.input == m_base.parameters.input;
     m_base = base;
+    if (sameScenario) {
+        updateCommand();
+        return;
+    }
+    m_formFilled = true;
     const hs::MapOptions o = hs::mapOptionsInText(base.description).value_or(defaultOptions(base));
     setAxis(0, o.x);
     setAxis(1, o.y);

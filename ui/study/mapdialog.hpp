@@ -42,7 +42,8 @@ public:
     explicit MapDialog(const DisplayUnits& units, QWidget* parent = nullptr);
     ~MapDialog() override;
 
-    // The scenario the map varies (the current parameters); fills the form (see the header).
+    // The scenario the map varies (the current parameters). The form is filled (see the header)
+    // the first time and for another scenario; for the same one with other parameters it stays.
     void setBaseScenario(const hs::Scenario& base);
     const hs::Scenario& baseScenario() const { return m_base; }
 
@@ -110,6 +111,7 @@ private:
     QLabel* m_hover = nullptr;
     QLineEdit* m_command = nullptr;
     bool m_messageIsError = false;
+    bool m_formFilled = false;
 };
 
 } // namespace hsui
