@@ -37,10 +37,10 @@ hs_add_test(tst_map_overlay SOURCES tst_map_overlay.cpp LIBS hs_model Eigen3::Ei
 # --- scenario files, CSV, units, CLI ---
 hs_add_test(tst_scenario SOURCES tst_scenario.cpp LIBS hs_model)
 hs_add_test(tst_units SOURCES tst_units.cpp LIBS hs_model)
-hs_add_test(tst_lesson SOURCES tst_lesson.cpp cli_support.hpp LIBS hs_model)
+hs_add_test(tst_lesson SOURCES tst_lesson.cpp cli_support.hpp lesson_support.hpp LIBS hs_model)
 target_compile_definitions(tst_lesson PRIVATE HS_TEST_LESSON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lessons")
 add_dependencies(tst_lesson hydroservo-cli)
-hs_add_test(tst_lesson_events SOURCES tst_lesson_events.cpp cli_support.hpp LIBS hs_model)
+hs_add_test(tst_lesson_events SOURCES tst_lesson_events.cpp cli_support.hpp lesson_support.hpp LIBS hs_model)
 target_compile_definitions(tst_lesson_events PRIVATE HS_TEST_LESSON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lessons")
 add_dependencies(tst_lesson_events hydroservo-cli)
 hs_add_test(tst_cli_readers SOURCES tst_cli_readers.cpp cli_support.hpp LIBS hs_model)

@@ -7,6 +7,7 @@
 #include "analysis.hpp"
 #include "cli_support.hpp"
 #include "lesson.hpp"
+#include "lesson_support.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
 #include "study.hpp"
@@ -22,25 +23,7 @@
 #include <string>
 
 using namespace hs;
-
-namespace {
-
-const std::string kHeader = R"("format": "hydroservo-lesson", "version": 1, "title": "T", )";
-
-std::string lessonText(const std::string& steps)
-{
-    return "{" + kHeader + R"("steps": [)" + steps + "]}";
-}
-
-Lesson parsed(const std::string& steps)
-{
-    const LessonResult r = parseLesson(lessonText(steps), "t.json");
-    if (!r.error.empty())
-        qFatal("lesson refused: %s", r.error.c_str());
-    return r.lesson;
-}
-
-} // namespace
+using hstest::lessonText;
 
 class TestLesson : public QObject {
     Q_OBJECT
@@ -106,9 +89,9 @@ void TestLesson::refusals_data()
     const auto step = [](const char* s) { return QString::fromStdString(lessonText(s)); };
     QTest::newRow("format") << R"({"format": "hydroservo-scenario", "version": 1})" << "t.json: format must be \"hydroservo-lesson\"";
     QTest::newRow("version") << R"({"format": "hydroservo-lesson", "version": 2})" << "version must be 1, got 2";
-    QTest::newRow("unknown top key") << QString::fromStdString("{" + kHeader + R"("steps": [{"text": "a"}], "level": 3})")
+    QTest::newRow("unknown top key") << QString::fromStdString("{" + hstest::kLessonHeader + R"("steps": [{"text": "a"}], "level": 3})")
                                      << "unknown key 'level' (allowed: format, version, title, summary, author, steps)";
-    QTest::newRow("no steps") << QString::fromStdString("{" + kHeader + R"("steps": []})") << "steps must be an array of 1 to 64 steps";
+    QTest::newRow("no steps") << QString::fromStdString("{" + hstest::kLessonHeader + R"("steps": []})") << "steps must be an array of 1 to 64 steps";
     QTest::newRow("step key") << step(R"({"text": "a", "cheque": {}})") << "step 1: unknown key 'cheque'";
     QTest::newRow("no text") << step(R"({"title": "a"})") << "step 1: text is missing";
     QTest::newRow("unknown parameter") << step(R"({"text": "a", "set": {"mas": 2}})") << "step 1: set: unknown parameter 'mas'";
@@ -167,7 +150,7 @@ void TestLesson::measuresAreTheSummaryPaths()
 
 void TestLesson::setupChain()
 {
-    const Lesson l = parsed(R"({"text": "a", "set": {"mass": 2}, "run": {"cycles": 3}},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "set": {"mass": 2}, "run": {"cycles": 3}},
                                {"text": "b", "set": {"coulomb": 0.1}},
                                {"text": "c", "preset": "fig06", "set": {"viscous": 1}},
                                {"text": "d", "run": {"duration": 50}})");
@@ -184,22 +167,22 @@ void TestLesson::setupChain()
     QCOMPARE(s3.parameters.viscous, 1.0);
     QCOMPARE(s3.duration, 50.0);
     // Settings that break a cross-parameter rule are refused at setup, naming the step.
-    const Lesson bad = parsed(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})");
+    const Lesson bad = hstest::parsedLesson(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})");
     const ScenarioResult r = lessonStepScenario(bad, 0, HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(r.error).startsWith("step 1: the settings give an invalid set"), r.error.c_str());
-    QVERIFY(QString::fromStdString(lessonStepScenario(parsed(R"({"text": "a", "preset": "nonesuch"})"), 0, HS_PRESET_DIR).error)
+    QVERIFY(QString::fromStdString(lessonStepScenario(hstest::parsedLesson(R"({"text": "a", "preset": "nonesuch"})"), 0, HS_PRESET_DIR).error)
                 .startsWith("step 1: preset nonesuch"));
 }
 
 void TestLesson::setupsAreCheckedBeforeRuns()
 {
     // Every step that cannot be set up makes the lesson malformed (the CLI refuses it, exit 2).
-    QCOMPARE(checkLessonSetups(parsed(R"({"text": "a"}, {"text": "b", "set": {"mass": 6}})"), HS_PRESET_DIR), std::string());
-    const std::string unknown = checkLessonSetups(parsed(R"({"text": "a"}, {"text": "b", "preset": "no\u001bne"})"), HS_PRESET_DIR);
+    QCOMPARE(checkLessonSetups(hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "set": {"mass": 6}})"), HS_PRESET_DIR), std::string());
+    const std::string unknown = checkLessonSetups(hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "preset": "no\u001bne"})"), HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(unknown).startsWith("step 2: preset no\\x1bne: unknown preset 'no\\x1bne'"), unknown.c_str());
-    const std::string invalid = checkLessonSetups(parsed(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})"), HS_PRESET_DIR);
+    const std::string invalid = checkLessonSetups(hstest::parsedLesson(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})"), HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(invalid).startsWith("step 1: the settings give an invalid set"), invalid.c_str());
-    const std::string tooLong = checkLessonSetups(parsed(R"({"text": "a", "run": {"duration": 1e7}})"), HS_PRESET_DIR);
+    const std::string tooLong = checkLessonSetups(hstest::parsedLesson(R"({"text": "a", "run": {"duration": 1e7}})"), HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(tooLong).contains("step 1: duration 1e+07 / output step"), tooLong.c_str());
     // The shipped lessons all set up.
     for (const QString& f : QDir(HS_LESSON_DIR).entryList({"*.json"}, QDir::Files)) {
@@ -233,7 +216,7 @@ void TestLesson::physicsClaimsHold()
     // Under the slow sine the piston stops at each reversal of the valve: two stick phases a
     // period, so 2 N in N periods; with no friction at all it never sticks; with more stiction the
     // driving force takes longer to reach it, so more of the run is spent stuck.
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
                                 "check": {"measure": "stick_phases", "compare": "about", "than": 12, "tolerance": 0.5}},
                                {"text": "b", "set": {"stiction": 0.3},
                                 "check": {"measure": "stuck_fraction", "compare": "greater", "than": "previous"}},
@@ -249,7 +232,7 @@ void TestLesson::physicsClaimsHold()
 
 void TestLesson::contradictedClaimFails()
 {
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6}},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 6}},
                                {"text": "b", "set": {"stiction": 0.3},
                                 "check": {"measure": "stuck_fraction", "compare": "less", "than": "previous", "claim": "more stiction, less sticking"}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
@@ -261,7 +244,7 @@ void TestLesson::contradictedClaimFails()
 
 void TestLesson::seekLandsOnTheEventTime()
 {
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 3}, "seek": {"event": "breakaway", "number": 2}})");
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 3}, "seek": {"event": "breakaway", "number": 2}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(v.ok() && v.steps[0].seekTime);
     // The simulator's own event record, from a run made here.
@@ -284,7 +267,7 @@ void TestLesson::seekLandsOnTheEventTime()
 
 void TestLesson::seekOfAMissingEventFails()
 {
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 2}, "seek": {"event": "stop_hit", "number": 1}})");
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 2}, "seek": {"event": "stop_hit", "number": 1}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(!v.ok());
     QVERIFY2(QString::fromStdString(v.steps[0].seekProblem).contains("has 0 stop_hit event(s), not 1"), v.steps[0].seekProblem.c_str());

@@ -8,6 +8,7 @@
 #include "analysis.hpp"
 #include "cli_support.hpp"
 #include "lesson.hpp"
+#include "lesson_support.hpp"
 #include "presets.hpp"
 #include "simulator.hpp"
 #include "study.hpp"
@@ -23,15 +24,9 @@
 #include <string>
 
 using namespace hs;
+using hstest::lessonText;
 
 namespace {
-
-const std::string kHeader = R"("format": "hydroservo-lesson", "version": 1, "title": "T", )";
-
-std::string lessonText(const std::string& steps)
-{
-    return "{" + kHeader + R"("steps": [)" + steps + "]}";
-}
 
 // The events of a run of `s` made here, by the Simulator itself (not through the lesson code).
 std::vector<Event> eventsOf(const Scenario& s)
@@ -47,14 +42,6 @@ std::vector<Event> eventsOf(const Scenario& s)
 double drivingForceOf(const Event& e, const Parameters& p)
 {
     return e.state[P1] - e.state[P2] - p.spring * e.state[Y];
-}
-
-Lesson parsed(const std::string& steps)
-{
-    const LessonResult r = parseLesson(lessonText(steps), "t.json");
-    if (!r.error.empty())
-        qFatal("lesson refused: %s", r.error.c_str());
-    return r.lesson;
 }
 
 } // namespace
@@ -133,7 +120,7 @@ void TestLessonEvents::forceAtBreakawayIsStiction()
     // Breakaway (docs/model.md section 3): the load leaves stuck when |F_d| rises past f_s, so at
     // every breakaway |F_d| = f_s, to the event's bracket (1e-13 in time). A spring makes
     // F_d = p1 - p2 - K y differ from p1 - p2, so the check must read the spring term too.
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
         "check": [{"measure": "F_d", "at": "breakaway:1", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "F_d", "at": "breakaway:2", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "F_d", "at": "breakaway:3", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
@@ -170,7 +157,7 @@ void TestLessonEvents::forceAtBreakawayIsStiction()
     // Breakaways alternate in direction: the third forward (F_d = +f_s), the fourth backward.
     QVERIFY(drivingForceOf(*breakaways[2], p) > 0 && drivingForceOf(*breakaways[3], p) < 0);
     // A claim of 0.9 f_s at the same instant does not hold.
-    const Lesson wrong = parsed(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
+    const Lesson wrong = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
         "check": {"measure": "F_d", "at": "breakaway:3", "abs": true, "compare": "about", "than": {"param": "stiction", "times": 0.9}, "tolerance": 1e-6}})");
     const LessonVerification w = verifyLesson(wrong, HS_PRESET_DIR);
     QVERIFY(!w.ok() && !w.malformed());
@@ -181,7 +168,7 @@ void TestLessonEvents::stickAndReversalByTheRules()
 {
     // Stick: v reaches 0 with |F_d| <= f_s, and the stuck load's friction is F_d (3.2).
     // Reversal: v reaches 0 with |F_d| > f_s (the load turns at once): w = 0.7 has only reversals.
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
         "check": [{"measure": "v", "at": "stick:3", "compare": "about", "than": 0, "tolerance": 1e-300},
                   {"measure": "F_d", "at": "stick:3", "abs": true, "compare": "less", "than": "stiction"},
                   {"measure": "friction", "at": "stick:3", "compare": "greater", "than": -1e9},
@@ -208,7 +195,7 @@ void TestLessonEvents::stickAndReversalByTheRules()
         }
     QVERIFY(reversals >= 5);
     // A stick claimed where there is none (|F_d| above f_s at a stick) does not hold.
-    const Lesson wrong = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
+    const Lesson wrong = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
         "check": {"measure": "F_d", "at": "stick:3", "abs": true, "compare": "greater", "than": "stiction"}})");
     QVERIFY(!verifyLesson(wrong, HS_PRESET_DIR).ok());
 }
@@ -217,7 +204,7 @@ void TestLessonEvents::dwellIsStickToBreakaway()
 {
     // The dwell at a stick is the time to its breakaway, both from the simulator's record; over
     // the run the dwells add up to the time stuck (9.4), to the output grid (one step per phase).
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 6},
         "check": [{"measure": "dwell", "at": "stick:2", "compare": "greater", "than": 0},
                   {"measure": "dwell", "at": "stick:5", "compare": "greater", "than": 0},
                   {"measure": "dwell", "at": "stick:5", "compare": "about", "than": {"at": "stick:3"}, "tolerance": 0.01}]})");
@@ -249,7 +236,7 @@ void TestLessonEvents::dwellIsStickToBreakaway()
 void TestLessonEvents::thanAParameter()
 {
     // "than" a parameter is its value in the step's own setup, times "times".
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "set": {"stiction": 0.3}, "run": {"cycles": 2},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"stiction": 0.3}, "run": {"cycles": 2},
         "check": [{"measure": "F_d", "at": "breakaway:1", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "peak_p1", "compare": "greater", "than": {"param": "stiction", "times": 2}}]})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
@@ -300,7 +287,7 @@ void TestLessonEvents::fromLeavesTheStartOut()
     // With M = 2 the load starts from rest and the first period's p1 peak is the run's highest;
     // "from": {"cycles": 1} takes the analysis over the periods after it: the highest p1 of the
     // samples from t = 2 pi / w on, computed here from the simulator's own samples.
-    const Lesson l = parsed(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
         "check": [{"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": 0},
                   {"measure": "whole_cycles", "from": {"cycles": 1}, "compare": "about", "than": 5, "tolerance": 0.5},
                   {"measure": "peak_p1", "from": 20, "compare": "greater", "than": 0},
@@ -330,7 +317,7 @@ void TestLessonEvents::fromLeavesTheStartOut()
     // The previous step is analysed over its own window.
     QCOMPARE(v.steps[1].checks[0].than, later);
     // "from" past the end of the run: malformed.
-    const Lesson past = parsed(R"({"text": "a", "preset": "default", "run": {"cycles": 2},
+    const Lesson past = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 2},
         "check": {"measure": "peak_p1", "from": {"cycles": 3}, "compare": "greater", "than": 0}})");
     const LessonVerification p = verifyLesson(past, HS_PRESET_DIR);
     QVERIFY(p.malformed());
