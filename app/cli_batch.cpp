@@ -46,14 +46,14 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
     const QCommandLineOption overrides(QStringLiteral("overrides"),
                                        QStringLiteral("The override CSV (a header of keys, a row per run), or - for stdin."),
                                        QStringLiteral("ROWS.csv|-"));
-    const QCommandLineOption threads(QStringLiteral("threads"),
-                                     QStringLiteral("Worker threads (default: one per core)."), QStringLiteral("N"));
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the summary table to FILE, or - for stdout (default: ./batch.csv)."),
                                        QStringLiteral("FILE|-"));
     const ScenarioOptions scenarioOptions;
     const MemoryOption memory;
-    parser.addOptions({overrides, threads, csvOption});
+    const ThreadsOption threadsOption;
+    parser.addOptions({overrides, csvOption});
+    threadsOption.addTo(parser);
     scenarioOptions.addTo(parser);
     memory.addTo(parser);
 
@@ -62,19 +62,15 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&overrides, &threads, &csvOption}))
+    if (auto f = checkSingle(parser, {&overrides, &threadsOption.option, &csvOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
     if (!parser.isSet(overrides))
         return Failure{kExitUsage, "batch: --overrides ROWS.csv is required (a header of keys, then a row per run)"};
-    int threadCount = 0;
-    if (parser.isSet(threads)) {
-        if (auto f = parseWhole("threads", parser.value(threads), threadCount))
-            return f;
-        if (threadCount < 1 || threadCount > 1024)
-            return Failure{kExitUsage, "--threads " + str(parser.value(threads)) + ": expected a whole number in [1, 1024]"};
-    }
+    unsigned workers = 1;
+    if (auto f = threadsOption.read(parser, workers))
+        return f;
 
     Scenario base;
     std::string source;
@@ -94,7 +90,6 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
     MemoryCap cap;
     if (auto f = memory.read(parser, cap))
         return f;
-    const unsigned workers = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(threadCount)));
     const MemoryEstimate need = batchMemory(cases.cases, false, workers);
     if (auto f = checkMemoryCap("batch: the runs going at once", need, cap,
                                 "use a coarser output_step or fewer --threads; or raise the cap with " + capWaysOut()))

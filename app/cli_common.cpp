@@ -337,6 +337,19 @@ std::optional<Failure> ScenarioOptions::checkRun(const Scenario& scenario, const
 
 // --- memory ---
 
+std::optional<Failure> ThreadsOption::read(const QCommandLineParser& parser, unsigned& workers) const
+{
+    int count = 0;
+    if (parser.isSet(option)) {
+        if (auto f = parseWhole("threads", parser.value(option), count))
+            return f;
+        if (count < 1 || count > 1024)
+            return Failure{kExitUsage, "--threads " + str(parser.value(option)) + ": expected a whole number in [1, 1024]"};
+    }
+    workers = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(count)));
+    return std::nullopt;
+}
+
 std::optional<Failure> MemoryOption::read(const QCommandLineParser& parser, MemoryCap& cap) const
 {
     if (auto f = checkSingle(parser, {&option}))

@@ -182,6 +182,18 @@ public:
         QStringLiteral("SIZE")};
 };
 
+// --threads N of the commands that run on the batch runner's workers (batch, map).
+class ThreadsOption {
+public:
+    void addTo(QCommandLineParser& parser) const { parser.addOption(option); }
+    // The workers to use: N in [1, 1024], or one per core without the option (hs::studyWorkers);
+    // a usage failure for a bad N.
+    std::optional<Failure> read(const QCommandLineParser& parser, unsigned& workers) const;
+
+    QCommandLineOption option{QStringLiteral("threads"), QStringLiteral("Worker threads (default: one per core)."),
+                              QStringLiteral("N")};
+};
+
 // A usage failure when the estimate is over the cap (hs::checkMemory's message), else nothing.
 std::optional<Failure> checkMemoryCap(const std::string& what, const MemoryEstimate& estimate, const MemoryCap& cap,
                                       const std::string& waysOut);

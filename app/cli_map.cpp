@@ -68,8 +68,6 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     const QCommandLineOption tolerance(QStringLiteral("tolerance"),
                                        QStringLiteral("The metric's tolerance for --metric (default 0.1)."),
                                        QStringLiteral("TOL"));
-    const QCommandLineOption threads(QStringLiteral("threads"),
-                                     QStringLiteral("Worker threads (default: one per core)."), QStringLiteral("N"));
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the points to FILE, or - for stdout (default: ./map.csv)."),
                                        QStringLiteral("FILE|-"));
@@ -90,8 +88,10 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     const QCommandLineOption physical(QStringLiteral("physical"),
                                       QStringLiteral("The PNG's axes in physical units (the scenario's physical base)."));
     const ScenarioOptions scenarioOptions;
-    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, threads, csvOption, overlay, pngOption,
+    const ThreadsOption threadsOption;
+    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, csvOption, overlay, pngOption,
                        sizeOption, physical});
+    threadsOption.addTo(parser);
     scenarioOptions.addTo(parser);
 
     bool helpShown = false;
@@ -99,7 +99,7 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threads, &csvOption,
+    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threadsOption.option, &csvOption,
                                       &overlay, &pngOption, &sizeOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
@@ -129,13 +129,9 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     }
     if (std::string e = checkMapOptions(options); !e.empty())
         return Failure{kExitUsage, e};
-    int threadCount = 0;
-    if (parser.isSet(threads)) {
-        if (auto f = parseWhole("threads", parser.value(threads), threadCount))
-            return f;
-        if (threadCount < 1 || threadCount > 1024)
-            return Failure{kExitUsage, "--threads " + str(parser.value(threads)) + ": expected a whole number in [1, 1024]"};
-    }
+    unsigned workers = 1;
+    if (auto f = threadsOption.read(parser, workers))
+        return f;
 
     int width = 1200, height = 900;
     if (parser.isSet(sizeOption) || parser.isSet(physical)) {
@@ -196,7 +192,7 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     }
 
     BatchOptions batch;
-    batch.threads = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(threadCount)));
+    batch.threads = workers;
     batch.cancel = &InterruptScope::flag();
     const MapResult map = buildMap(options, scenarioEvaluator(base, options, batch), {}, batch.cancel);
     if (auto f = InterruptScope::failure("during the map"))
