@@ -1,7 +1,6 @@
 // The time cursor over the whole recorded history (issue 10, section 2): the state strip's
-// classification and runs, the timeline's time <-> x mapping, the bounded event record, the
-// --seek / --seek-event parsing, and in the main window: a seek to an event lands on the exact
-// time and state of the event as an independent Simulator run records it, dragging the timeline
+// classification and runs, the timeline's time <-> x mapping, the bounded event record, and in
+// the main window (the seeks are in tst_timeline_seek.cpp): dragging the timeline
 // pauses and moves the cursor, the plots follow it, event steps go in order and stop at the ends,
 // replay runs both ways, and a reset clears the events and the marks. (The seek to a time and
 // the replay need no window: they are tested on the time cursor alone, with a SimController.)
@@ -38,64 +37,7 @@ Q_DECLARE_METATYPE(hs::Motion)
 Q_DECLARE_METATYPE(hs::EventKind)
 Q_DECLARE_METATYPE(hsui::StripState)
 
-namespace {
-
-hs::Sample sampleAt(double t, hs::Motion motion, bool cav1 = false, bool cav2 = false)
-{
-    hs::Sample s;
-    s.t = t;
-    s.motion = motion;
-    s.cavitating1 = cav1;
-    s.cavitating2 = cav2;
-    return s;
-}
-
-hs::Scenario defaultScenario()
-{
-    const hs::ScenarioResult r = hs::loadPreset(HS_PRESET_DIR, "default");
-    if (!r.error.empty())
-        qFatal("default preset: %s", r.error.c_str());
-    return r.scenario;
-}
-
-// The events of the default preset up to tEnd, from a Simulator of the test's own.
-std::vector<hs::Event> referenceEvents(double tEnd)
-{
-    const hs::Scenario scenario = defaultScenario();
-    hs::SimulatorOptions options;
-    options.outputStep = scenario.outputStep;
-    options.recordEvents = true;
-    hs::Simulator sim(scenario.parameters, options);
-    std::vector<hs::Sample> samples;
-    sim.runTo(tEnd, samples);
-    return sim.events();
-}
-
-// A controller paused, with the default preset run at max speed until `t` is recorded and the
-// model thread's last batch in the history.
-void runUntil(hsui::SimController& c, double t)
-{
-    c.setMaxSpeed(true);
-    c.setRunning(true);
-    QTRY_VERIFY_WITH_TIMEOUT(!c.history().empty() && c.history().back().t >= t, 60000);
-    c.setRunning(false);
-    QTRY_VERIFY(hstest::pausedAndDrained(c));
-}
-
-void runUntil(hsui::MainWindow& w, double t)
-{
-    runUntil(w.controller(), t);
-}
-
-// The time cursor alone, on a controller with the default preset (as the main window makes it):
-// for what the cursor does by itself (seeks, replay), without the views that follow it.
-struct StandaloneCursor {
-    hsui::SimController controller;
-    hsui::TimeCursor cursor{controller};
-    StandaloneCursor() { controller.loadScenario(defaultScenario()); }
-};
-
-} // namespace
+#include "timeline_support.hpp"
 
 class TestTimeline : public QObject {
     Q_OBJECT
@@ -106,13 +48,6 @@ private slots:
     void timeAxisMap();
     void eventLogBounded();
     void followWindowEnd();
-    void seekParsing_data();
-    void seekParsing();
-    void commandLineRefusesBadSeek_data();
-    void commandLineRefusesBadSeek();
-    void seekEventIsExact_data();
-    void seekEventIsExact();
-    void seekTimePauses();
     void dragPausesAndMoves();
     void plotsFollowCursor();
     void stepOrderAndEnds();
@@ -263,156 +198,6 @@ void TestTimeline::followWindowEnd()
     QCOMPARE(hsui::followWindowEnd(100, 200, 300, 500), 350.0);
     // Never past the newest window end.
     QCOMPARE(hsui::followWindowEnd(100, 200, 480, 500), 500.0);
-}
-
-void TestTimeline::seekParsing_data()
-{
-    QTest::addColumn<QString>("option");
-    QTest::addColumn<QString>("value");
-    QTest::addColumn<bool>("ok");
-    QTest::addColumn<QString>("needle"); // in the message, or the parsed kind:n / time
-    QTest::newRow("time") << "seek" << "250.5" << true << "250.5";
-    QTest::newRow("time zero") << "seek" << "0" << true << "0";
-    QTest::newRow("time negative") << "seek" << "-1" << false << "--seek -1: expected a time from 0 to 1e+07";
-    QTest::newRow("time text") << "seek" << "soon" << false << "--seek soon: expected a time from 0";
-    QTest::newRow("time nan") << "seek" << "nan" << false << "expected a time";
-    QTest::newRow("time too large") << "seek" << "2e7" << false << "expected a time from 0 to 1e+07";
-    QTest::newRow("event") << "seek-event" << "stick:3" << true << "stick:3";
-    QTest::newRow("event upper case") << "seek-event" << "Breakaway:1" << true << "breakaway:1";
-    QTest::newRow("event cavitation") << "seek-event" << "cavitation_start:2" << true << "cavitation_start:2";
-    QTest::newRow("event unknown kind") << "seek-event" << "slip:2" << false
-                                        << "unknown event kind 'slip'; expected KIND:N with KIND one of "
-                                           "stick|breakaway|reversal|stop_hit|stop_release|cavitation_start|cavitation_end";
-    QTest::newRow("event no count") << "seek-event" << "stick" << false << "--seek-event stick: no ':N'";
-    QTest::newRow("event zero") << "seek-event" << "stick:0" << false << "bad count '0'";
-    QTest::newRow("event fraction") << "seek-event" << "stick:1.5" << false << "bad count '1.5'";
-    QTest::newRow("event negative") << "seek-event" << "stick:-2" << false << "N a whole number from 1 to 1000000";
-}
-
-void TestTimeline::seekParsing()
-{
-    QFETCH(QString, option);
-    QFETCH(QString, value);
-    QFETCH(bool, ok);
-    QFETCH(QString, needle);
-    if (option == QLatin1String("seek")) {
-        const hsui::SeekTimeParse r = hsui::parseSeekTime(value);
-        QCOMPARE(r.time.has_value(), ok);
-        if (ok)
-            QCOMPARE(*r.time, needle.toDouble());
-        else
-            QVERIFY2(r.error.contains(needle), qPrintable(r.error));
-    } else {
-        const hsui::SeekEventParse r = hsui::parseSeekEvent(value);
-        QCOMPARE(r.event.has_value(), ok);
-        if (ok)
-            QCOMPARE(QStringLiteral("%1:%2").arg(QString::fromUtf8(hs::eventKindName(r.event->kind).data())).arg(r.event->n), needle);
-        else
-            QVERIFY2(r.error.contains(needle), qPrintable(r.error));
-    }
-}
-
-void TestTimeline::commandLineRefusesBadSeek_data()
-{
-    QTest::addColumn<QStringList>("arguments");
-    QTest::addColumn<QString>("message");
-    QTest::newRow("negative time") << QStringList{"--seek", "-5"} << "hydroservo: --seek -5: expected a time from 0 to 1e+07";
-    QTest::newRow("unknown kind") << QStringList{"--seek-event", "slip:2"}
-                                  << "hydroservo: --seek-event slip:2: unknown event kind 'slip'; expected KIND:N with KIND one of stick|";
-    QTest::newRow("no count") << QStringList{"--seek-event", "breakaway"} << "--seek-event breakaway: no ':N'";
-    QTest::newRow("both") << QStringList{"--seek", "10", "--seek-event", "stick:1"} << "--seek and --seek-event: give one of them";
-}
-
-void TestTimeline::commandLineRefusesBadSeek()
-{
-    // Refused before the GUI starts (no display needed), with exit status 2 and what is valid.
-    QFETCH(QStringList, arguments);
-    QFETCH(QString, message);
-    QProcess gui;
-    gui.start(QStringLiteral(HS_GUI_PATH), arguments);
-    QVERIFY(gui.waitForFinished(20000));
-    QCOMPARE(gui.exitStatus(), QProcess::NormalExit);
-    QCOMPARE(gui.exitCode(), 2);
-    const QString err = QString::fromUtf8(gui.readAllStandardError());
-    QVERIFY2(err.contains(message), qPrintable(err));
-}
-
-void TestTimeline::seekEventIsExact_data()
-{
-    QTest::addColumn<hs::EventKind>("kind");
-    QTest::addColumn<int>("n");
-    QTest::newRow("stick 1") << hs::EventKind::Stick << 1;
-    QTest::newRow("stick 4") << hs::EventKind::Stick << 4;
-    QTest::newRow("breakaway 3") << hs::EventKind::Breakaway << 3;
-}
-
-void TestTimeline::seekEventIsExact()
-{
-    QFETCH(hs::EventKind, kind);
-    QFETCH(int, n);
-    hsui::MainWindow w(hstest::testOptions(false));
-    w.show();
-    hsui::TimeCursor& cursor = w.timeCursor();
-    QSignalSpy done(&cursor, &hsui::TimeCursor::seekDone);
-    cursor.seekEventWhenReached(kind, static_cast<std::size_t>(n));
-    w.controller().setMaxSpeed(true);
-    w.controller().setRunning(true);
-    QTRY_VERIFY_WITH_TIMEOUT(!cursor.seekPending(), 60000);
-    QCOMPARE(done.count(), 1);
-    QVERIFY(!w.controller().isRunning());
-
-    // The n-th event of the kind in a run of the test's own.
-    const std::vector<hs::Event> reference = referenceEvents(cursor.time() + 1.0);
-    const hs::Event* expected = nullptr;
-    int seen = 0;
-    for (const hs::Event& e : reference)
-        if (e.kind == kind && ++seen == n) {
-            expected = &e;
-            break;
-        }
-    QVERIFY(expected);
-    QCOMPARE(cursor.time(), expected->t);
-    QVERIFY(cursor.eventIndex());
-    const hs::Event& shown = w.controller().events().at(*cursor.eventIndex()).event;
-    QVERIFY(shown.state == expected->state);
-    QCOMPARE(shown.to, expected->to);
-    // The state on show is the event's, not the nearest output sample's: the event is off the grid.
-    const hsui::History& history = w.controller().history();
-    QVERIFY(history.at(history.nearest(expected->t)).t != expected->t);
-    const std::optional<hs::Sample> sample = cursor.sample();
-    QVERIFY(sample);
-    QCOMPARE(sample->t, expected->t);
-    QCOMPARE(sample->y, expected->state[hs::Y]);
-    QCOMPARE(sample->p1, std::max(expected->state[hs::P1], 0.0));
-    QCOMPARE(sample->p2, std::max(expected->state[hs::P2], 0.0));
-    QCOMPARE(sample->motion, expected->to);
-    // At a stick the velocity is exactly 0 and the piston is held; at a breakaway |F_d| = f_s.
-    if (kind == hs::EventKind::Stick)
-        QCOMPARE(sample->v, 0.0);
-    // The friction views' operating point is that instant's (v, F_f).
-    const QPointF point = w.frictionViews().operatingPoint();
-    QCOMPARE(point.x(), sample->v);
-    QCOMPARE(point.y(), sample->friction);
-    // And the plots' window shows it.
-    QVERIFY(w.plotPanel().shownWindow().t0 <= expected->t && expected->t <= w.plotPanel().shownWindow().t1);
-}
-
-void TestTimeline::seekTimePauses()
-{
-    StandaloneCursor standalone;
-    hsui::SimController& controller = standalone.controller;
-    hsui::TimeCursor& cursor = standalone.cursor;
-    cursor.seekWhenReached(300.0);
-    controller.setMaxSpeed(true);
-    controller.setRunning(true);
-    QTRY_VERIFY_WITH_TIMEOUT(!cursor.seekPending(), 60000);
-    QVERIFY(!controller.isRunning());
-    QCOMPARE(cursor.time(), 300.0);
-    // Not on an event: the nearest sample.
-    const hsui::History& history = controller.history();
-    QVERIFY(!cursor.eventIndex());
-    QCOMPARE(cursor.sample()->t, history.at(history.nearest(300.0)).t);
-    QVERIFY(std::abs(cursor.sample()->t - 300.0) <= 0.5 * controller.modelStatus().outputStep + 1e-12);
 }
 
 void TestTimeline::dragPausesAndMoves()
