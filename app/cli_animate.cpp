@@ -197,7 +197,7 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     }
 
     RunOutcome run;
-    if (auto f = simulateScenario(scenario, run, &err))
+    if (auto f = simulateScenario(scenario, run, &err, {}, true))
         return f;
     for (const std::string& w : run.warnings)
         err << kProgram << ": warning: " << w << '\n';
@@ -213,7 +213,7 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     hsui::setViews(slide, views);
     slide.figure.units = figure.units(parser);
     slide.figure.window = window;
-    slide.figure.curves.push_back({QString(), run.samples});
+    slide.figure.curves.push_back({QString(), run.samples, run.events});
     slide.servoRun = run.samples;
     slide.cursor = true;
     slide.title = parser.isSet(figure.title) ? parser.value(figure.title) : QString::fromStdString(scenario.name);

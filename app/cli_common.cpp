@@ -515,10 +515,10 @@ void ProgressBar::finish()
 }
 
 std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress,
-                                        const std::function<void(const Sample&)>& sink)
+                                        const std::function<void(const Sample&)>& sink, bool recordEvents)
 {
     RunOptions options;
-    options.recordEvents = false;
+    options.recordEvents = recordEvents;
     options.cancel = &InterruptScope::flag();
     options.sink = sink;
     std::optional<ProgressBar> bar;

@@ -256,7 +256,8 @@ private:
 // (RunOutcome::samples stays empty). A failure names the time and state; an interrupt is reported
 // as InterruptScope::failure.
 std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr,
-                                        const std::function<void(const Sample&)>& sink = {});
+                                        const std::function<void(const Sample&)>& sink = {},
+                                        bool recordEvents = false);
 
 // Read the measurement FILE (--measured) through the scenario's base: a refusal is a usage
 // Failure ("PREFIX FILE: line N: reason"); Ctrl+C or SIGTERM during the read (a FIFO, a large

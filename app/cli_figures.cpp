@@ -38,6 +38,7 @@ namespace {
 // The runs of one preset: its samples, one vector per member (one for a single run), and labels.
 struct PresetRuns {
     std::vector<std::vector<Sample>> samples;
+    std::vector<std::vector<Event>> events; // of a single run (a family's members keep none)
     std::vector<QString> labels;
     std::vector<std::string> warnings;
 };
@@ -48,13 +49,14 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
         if (auto f = ScenarioOptions::checkRun(scenario, "preset " + name))
             return f;
         RunOutcome run;
-        const std::optional<Failure> failed = simulateScenario(scenario, run);
+        const std::optional<Failure> failed = simulateScenario(scenario, run, nullptr, {}, true);
         runs.warnings = std::move(run.warnings);
         if (auto f = InterruptScope::failure("while running preset " + name))
             return f;
         if (failed)
             return Failure{failed->code, "preset " + name + ": " + failed->message};
         runs.samples.push_back(std::move(run.samples));
+        runs.events.push_back(std::move(run.events));
         runs.labels.push_back(QString());
         return std::nullopt;
     }
@@ -213,7 +215,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         if (end >= runStart)
             figure.window = hsui::figureWindow(loaded.scenario.parameters, runStart, end, lastCycles);
         for (std::size_t i = 0; i < runs.samples.size(); ++i)
-            figure.curves.push_back({runs.labels[i], runs.samples[i]});
+            figure.curves.push_back({runs.labels[i], runs.samples[i], i < runs.events.size() ? std::span<const Event>(runs.events[i]) : std::span<const Event>{}});
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
         QByteArray bytes;
         if (asSlide) {

@@ -12,6 +12,9 @@
 //   --view-image FILE    with --view: after --quit-after seconds, save that view alone (PNG, or SVG
 //                        when FILE ends in .svg) and quit
 //   --screenshot FILE    after --quit-after seconds, save the window as PNG and quit
+//   --export-slide FILE  the same, but write the slide of File > Export figure at the time cursor's
+//                        instant (PNG, SVG or PDF by the suffix; 1600x1000 of the window on show)
+//   --slide-views LIST   with --export-slide: the views (default servo,v,y,friction,fv)
 //   --quit-after S       quit after S seconds
 //   --seek T             run to time T (nondimensional) at max speed, then pause with the time
 //                        cursor there (the views show that instant)
@@ -30,6 +33,7 @@
 //                        and run it
 #include "controls/controlbar.hpp"
 #include "io/exporter.hpp"
+#include "io/slideexport.hpp"
 #include "lesson/lessonsession.hpp"
 #include "lesson/lessonui.hpp"
 #include "memory_budget.hpp"
@@ -105,6 +109,18 @@ int main(int argc, char** argv)
         const QCommandLineOption window(QStringLiteral("window"), QStringLiteral("Time window length."), QStringLiteral("T"));
         const QCommandLineOption screenshot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG, then quit."),
                                             QStringLiteral("FILE"));
+        const QCommandLineOption exportSlide(QStringLiteral("export-slide"),
+                                             QStringLiteral("Write the slide at the time cursor's instant (PNG, SVG or PDF by the suffix), then quit."),
+                                             QStringLiteral("FILE"));
+        const QCommandLineOption slideViews(QStringLiteral("slide-views"),
+                                            QStringLiteral("With --export-slide: the views (%1; default servo,v,y,friction,fv).")
+                                                .arg(QString::fromStdString([] {
+                                                    std::string all;
+                                                    for (const std::string& v : hsui::slideViewNames)
+                                                        all += (all.empty() ? "" : ",") + v;
+                                                    return all;
+                                                }())),
+                                            QStringLiteral("LIST"));
         const QCommandLineOption quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S"));
         // The docks by object name (mainwindow.cpp).
         const QStringList views{QStringLiteral("servo"),    QStringLiteral("cursor"), QStringLiteral("marks"),      QStringLiteral("lesson"),
@@ -135,7 +151,8 @@ int main(int argc, char** argv)
         const QCommandLineOption map(QStringLiteral("map"),
                                      QStringLiteral("Open Study > Regime map with the scenario's map and run it."));
         parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
-                           viewImage, seek, seekEvent, lesson, lessonStep, lessonAll, lessonPredict, lessonReport, map});
+                           viewImage, seek, seekEvent, lesson, lessonStep, lessonAll, lessonPredict, lessonReport, map,
+                           exportSlide, slideViews});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -162,6 +179,22 @@ int main(int argc, char** argv)
                     return 2;
                 }
                 numbers[name] = v;
+            }
+            if (parser.isSet(exportSlide) && !hsui::formatOfSuffix(parser.value(exportSlide))) {
+                std::fprintf(stderr, "hydroservo: --export-slide %s: expected a file ending in .png, .svg or .pdf\n",
+                             qPrintable(parser.value(exportSlide)));
+                return 2;
+            }
+            if (parser.isSet(slideViews)) {
+                std::string why;
+                if (!parser.isSet(exportSlide)) {
+                    std::fprintf(stderr, "hydroservo: --slide-views needs --export-slide FILE\n");
+                    return 2;
+                }
+                if (!hsui::parseViews(parser.value(slideViews), why)) {
+                    std::fprintf(stderr, "hydroservo: --slide-views %s: %s\n", qPrintable(parser.value(slideViews)), why.c_str());
+                    return 2;
+                }
             }
             if (parser.isSet(view) && !views.contains(parser.value(view))) {
                 std::fprintf(stderr, "hydroservo: --view %s: expected one of %s\n", qPrintable(parser.value(view)),
@@ -291,7 +324,7 @@ int main(int argc, char** argv)
             }
         }
 
-        const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage) || parser.isSet(lessonReport);
+        const bool saves = parser.isSet(screenshot) || parser.isSet(viewImage) || parser.isSet(lessonReport) || parser.isSet(exportSlide);
         const double seconds = parser.isSet(quitAfter) ? numbers.at(QStringLiteral("quit-after")) : (saves ? 5.0 : 0.0);
         // A screenshot waits for a pending seek, up to a minute more.
         constexpr int seekWaitMs = 60'000;
@@ -322,6 +355,20 @@ int main(int argc, char** argv)
             if (parser.isSet(screenshot)) {
                 const hsui::ExportResult r = hsui::exportPng(parser.value(screenshot), mainWindow, 1.0);
                 std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+            }
+            if (parser.isSet(exportSlide)) {
+                hsui::SlideChoice choice;
+                choice.title = mainWindow.slideExporter().defaultTitle();
+                choice.caption = mainWindow.slideExporter().defaultCaption();
+                std::string why;
+                choice.views = *hsui::parseViews(parser.isSet(slideViews) ? parser.value(slideViews) : QStringLiteral("servo,v,y,friction,fv"), why);
+                choice.format = *hsui::formatOfSuffix(parser.value(exportSlide));
+                const hsui::ExportResult r = mainWindow.slideExporter().writeFigure(choice, parser.value(exportSlide));
+                std::fprintf(stderr, "%s\n", r.message.toUtf8().constData());
+                if (!r.ok) {
+                    QCoreApplication::exit(1);
+                    return;
+                }
             }
             if (parser.isSet(lessonReport)) {
                 const hsui::ExportResult r = mainWindow.lessons().exportReport(parser.value(lessonReport));

@@ -2,8 +2,10 @@
 // drawn exactly where the samples are stuck (pixel colours at a stuck time against a slipping
 // time, in every panel); family lanes in the members' colours; PNG and SVG encodings; atomic save
 // refusing an unwritable path.
+#include "render/decimate.hpp"
 #include "render/figurerenderer.hpp"
 #include "render/figurestyle.hpp"
+#include "run.hpp"
 #include "simulator.hpp"
 
 #include <QBuffer>
@@ -76,6 +78,8 @@ private slots:
     void imageSize_data();
     void imageSize();
     void stuckShadingWhereStuck();
+    void runsSnapToEdges();
+    void stuckShadingFromTheEvents();
     void familyLanes();
     void windowAndLiveRun();
     void encodings();
@@ -131,6 +135,73 @@ void TestRender::stuckShadingWhereStuck()
         QVERIFY2(shadedFraction(image, xStuck, panel) > 0.7, qPrintable(QString::number(stuckTime)));
         QCOMPARE(shadedFraction(image, xSlip, panel), 0.0);
     }
+}
+
+void TestRender::runsSnapToEdges()
+{
+    // Samples every 1.0; stuck from the event at 2.3 to the one at 5.6 (samples 3..5), from 7.2 to
+    // the window's end (samples 8..9), and stuck from the start with no event (samples 0..0).
+    const hsui::FlagEdges edges{{-4.0, 2.3, 7.2}, {-3.0, 0.4, 5.6}};
+    hsui::Shading runs{{{0, 0}, {3, 5}, {8, 9}}, {1, 1, 1}, true};
+    hsui::snapRuns(runs, edges, 0.0, 9.5);
+    QCOMPARE(runs.intervals[0].from, 0.0); // the on edge at -4 was followed by an off edge at -3
+    QCOMPARE(runs.intervals[0].to, 0.4);
+    QCOMPARE(runs.intervals[1].from, 2.3);
+    QCOMPARE(runs.intervals[1].to, 5.6);
+    QCOMPARE(runs.intervals[2].from, 7.2);
+    QCOMPARE(runs.intervals[2].to, 9.0); // still stuck: no off edge
+    // Clipped to the window; a density shading is left alone.
+    hsui::Shading clipped{{{3, 5}}, {1}, true};
+    hsui::snapRuns(clipped, edges, 2.5, 5.2);
+    QCOMPARE(clipped.intervals[0].from, 2.5);
+    QCOMPARE(clipped.intervals[0].to, 5.2);
+    hsui::Shading density{{{3, 4}}, {0.5f}, false};
+    hsui::snapRuns(density, edges, 0.0, 10.0);
+    QCOMPARE(density.intervals[0].from, 3.0);
+    QCOMPARE(density.intervals[0].to, 4.0);
+}
+
+void TestRender::stuckShadingFromTheEvents()
+{
+    // A coarse output step (0.5 T_c): the first stuck sample comes up to 0.5 after the stick.
+    hs::Scenario scenario;
+    scenario.parameters.mass = 0.5;
+    scenario.duration = 2 * 2 * 3.14159265358979 / scenario.parameters.omega;
+    scenario.outputStep = 0.5;
+    const hs::RunOutcome run = hs::runScenario(scenario);
+    QVERIFY(run.ok());
+    // The stick whose first stuck sample lies furthest after it, and the breakaway furthest
+    // after the last stuck sample.
+    double stickT = 0, stickGap = 0, breakT = 0, breakGap = 0;
+    for (const hs::Event& e : run.events) {
+        const auto after = std::lower_bound(run.samples.begin(), run.samples.end(), e.t,
+                                            [](const hs::Sample& s, double t) { return s.t < t; });
+        if (after == run.samples.begin() || after == run.samples.end())
+            continue;
+        if (e.to == hs::Motion::Stuck && after->t - e.t > stickGap && after->stuck())
+            stickGap = after->t - e.t, stickT = e.t;
+        if (e.from == hs::Motion::Stuck && e.t - (after - 1)->t > breakGap && (after - 1)->stuck())
+            breakGap = e.t - (after - 1)->t, breakT = e.t;
+    }
+    QVERIFY2(stickGap > 0.3 && breakGap > 0.3, qPrintable(QStringLiteral("%1 %2").arg(stickGap).arg(breakGap)));
+    const QSize size(1600, 1000);
+    hsui::Figure figure{QStringLiteral("exact"), QString(), {{QString(), run.samples, run.events}}, {}, {}, {}};
+    figure.window = hsui::TimeWindow{run.samples.front().t, run.samples.back().t};
+    const QImage exact = hsui::renderFigure(figure, size);
+    figure.curves[0].events = {};
+    const QImage bySamples = hsui::renderFigure(figure, size);
+    const hsui::FigureLayout layout = hsui::layoutFigure(figure, size);
+    const QRectF panel = layout.panels[0];
+    // Just after the stick and just before the breakaway: shaded from the events, not by samples.
+    const double pixel = (layout.t1 - layout.t0) / panel.width();
+    for (double t : {stickT + 0.5 * stickGap, breakT - 0.5 * breakGap}) {
+        const int x = qRound(layout.xAt(t));
+        QVERIFY2(shadedFraction(exact, x, panel) > 0.7, qPrintable(QString::number(t)));
+        QVERIFY2(shadedFraction(bySamples, x, panel) < 0.1, qPrintable(QString::number(t)));
+    }
+    // Just before the stick and just after the breakaway: not shaded.
+    for (double t : {stickT - 3 * pixel, breakT + 3 * pixel})
+        QVERIFY2(shadedFraction(exact, qRound(layout.xAt(t)), panel) < 0.1, qPrintable(QString::number(t)));
 }
 
 void TestRender::familyLanes()

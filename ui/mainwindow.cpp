@@ -75,6 +75,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_units = new DisplayUnits(this);
     m_controller = new SimController(options.historyCapacity, {}, this);
     m_plots = new PlotPanel(*m_units, this);
+    m_plots->setEventLog(&m_controller->events());
     m_timeCursor = new TimeCursor(*m_controller, this);
     buildTimeline();
     m_family = new FamilyOverlay(*m_plots, *m_units, this);
@@ -99,7 +100,11 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
             showError(tr("Export failed"), result.message);
     });
     // The two marks of the timeline are the export's "from t0 to t1" range when both are set.
-    connect(m_timeCursor, &TimeCursor::changed, m_slides, [this] { m_slides->setMarkedRange(m_timeCursor->markedRange()); });
+    connect(m_timeCursor, &TimeCursor::changed, m_slides, [this] {
+        m_slides->setMarkedRange(m_timeCursor->markedRange());
+        m_slides->setInstant(m_timeCursor->sample());
+        m_slides->setMarks(m_timeCursor->markTimes());
+    });
     buildMenus();
 
     // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
@@ -351,6 +356,9 @@ void MainWindow::onFrame()
     const TimeWindow shown = m_plots->shownWindow();
     m_timeline->refresh(shown.t0, shown.t1);
     m_plots->setMarkers(m_timeline->markersIn(shown.t0, shown.t1, std::max(1, m_plots->plotArea(0).width())));
+    // The time cursor's marks on every time plot.
+    m_plots->setMarkTimes(m_timeCursor->markTimes());
+    m_friction->setMarkTimes(m_timeCursor->markTimes());
     m_status->update(m_controller->modelStatus(), m_controller->history(), m_units->scales().tc,
                      m_plots->windowLength());
     showReadout();
@@ -384,6 +392,8 @@ void MainWindow::showCursor()
         const double newestEnd = history.empty() ? 0.0 : history.back().t;
         m_plots->setWindowEnd(followWindowEnd(shown.t0, shown.t1, m_timeCursor->time(), newestEnd));
     }
+    // The friction views' driving force over the same window as the plots.
+    m_friction->setWindowEnd(m_plots->windowEnd());
     if (!std::isfinite(m_cursorTime))
         m_plots->setCursorTime(m_timeCursor->time());
     onFrame();

@@ -140,7 +140,7 @@ void FrictionViews::restyle()
     m_fv->setAxisTitles(QStringLiteral("v [%1]").arg(m_units.unit(*v)), QStringLiteral("F_f [%1]").arg(force));
     m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)), QStringLiteral("v [%1]").arg(m_units.unit(*v)));
     m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
-    m_driving->setTimeAxisVisible(true, QStringLiteral("t - t_now [%1]").arg(m_units.timeUnit()));
+    m_driving->setTimeAxisVisible(true, QStringLiteral("%1 [%2]").arg(m_relativeToCursor ? QStringLiteral("t - t_cursor") : QStringLiteral("t - t_now"), m_units.timeUnit()));
     m_driving->setSeriesStyle(0, QStringLiteral("F_d"), forceColor);
     m_driving->setSeriesStyle(1, QStringLiteral("\u00b1f_s"), thresholdColor);
     m_driving->setSeriesStyle(2, QString(), thresholdColor);
@@ -159,6 +159,27 @@ void FrictionViews::setWindowLength(double length)
 {
     m_window = std::max(length, 1e-6);
     refresh();
+}
+
+void FrictionViews::setWindowEnd(double t)
+{
+    if (t == m_windowEnd || (std::isnan(t) && std::isnan(m_windowEnd)))
+        return;
+    m_windowEnd = t;
+    refresh();
+}
+
+void FrictionViews::setMarkTimes(std::vector<double> times)
+{
+    if (times == m_markTimes)
+        return;
+    m_markTimes = std::move(times);
+    refresh();
+}
+
+std::pair<double, double> FrictionViews::drivingTimeRange() const
+{
+    return {m_driving->timeMin(), m_driving->timeMax()};
 }
 
 void FrictionViews::showEvent(QShowEvent* event)
@@ -223,7 +244,9 @@ void FrictionViews::drawTrajectories()
     extend(fRange, fs);
     extend(fRange, -fs);
     if (!history.empty()) {
-        const auto [first, last] = history.spanning(history.back().t - m_window, history.back().t);
+        // The trail that led to the instant on show (the cursor's), not to the newest sample.
+        const double end = shown ? std::min(shown->t, history.back().t) : history.back().t;
+        const auto [first, last] = history.spanning(end - m_window, end);
         const auto segments = history.segments(first, last);
         bool newerStuck = false;
         bool full = false;
@@ -289,11 +312,19 @@ void FrictionViews::drawDrivingForce()
     const double fs = hs::stictionLimit(p, shown ? stateOf(*shown) : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) * ff;
 
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
-    // start of a run). Time is drawn relative to the newest sample (short tick labels in a narrow
-    // plot: "-100 ... 0").
-    // Decimated incrementally, as the main plots are (WindowDigest: a frame visits only the new
-    // samples); the window moves in whole pixel columns.
-    const double tEnd = history.empty() ? 0.0 : history.back().t;
+    // start of a run), or where the main window holds it for the time cursor. Time is drawn relative
+    // to the cursor's instant, or to the newest sample (short tick labels in a narrow plot:
+    // "-100 ... 0"). While scrolling it is decimated incrementally, as the main plots are
+    // (WindowDigest: a frame visits only the new samples); the window moves in whole pixel columns.
+    const double newest = history.empty() ? 0.0 : history.back().t;
+    const bool relative = m_cursorSample.has_value();
+    const double origin = relative ? m_cursorSample->t : newest;
+    if (relative != m_relativeToCursor) {
+        m_relativeToCursor = relative;
+        restyle();
+    }
+    m_axisOrigin = origin;
+    const double tEnd = origin;
     DigestRequest request;
     request.columns = m_driving->plotWidth();
     request.xFactor = tf;
@@ -301,9 +332,18 @@ void FrictionViews::drawDrivingForce()
     request.yFactors = {ff};
     request.flags = {isStuck};
     Digest& result = m_drivingResult;
-    m_drivingDigest.update(history, m_window, request, result);
+    if (std::isfinite(m_windowEnd) && !history.empty()) {
+        request.t1 = std::min(m_windowEnd, newest);
+        request.t0 = request.t1 - m_window;
+        const auto [first, last] = history.spanning(request.t0, request.t1);
+        digest(history, first, last, request, result);
+    } else {
+        m_drivingDigest.update(history, m_window, request, result);
+    }
     const double t0 = request.t0, t1 = request.t1;
 
+    if (result.shadings[0].runs)
+        snapRuns(result.shadings[0], m_controller.events().stuckEdges(t0, t1), t0, t1);
     std::vector<Band> bands(1);
     bands[0].color = style::stuckColor;
     bands[0].weights = std::move(result.shadings[0].weights);
@@ -327,6 +367,10 @@ void FrictionViews::drawDrivingForce()
     m_driving->fitValues(range);
     m_driving->setBands(std::move(bands));
     m_driving->setCursorTime(m_cursorSample ? (m_cursorSample->t - tEnd) * tf : std::nan(""));
+    std::vector<double> marks;
+    for (double m : m_markTimes)
+        marks.push_back((m - tEnd) * tf);
+    m_driving->setMarkTimes(std::move(marks));
 
     // The margin to breakaway: the piston breaks away when |F_d| - f_s reaches zero.
     if (!shown) {

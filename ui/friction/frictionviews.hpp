@@ -24,6 +24,8 @@
 #include <QWidget>
 
 #include <array>
+#include <cmath>
+#include <vector>
 #include <optional>
 
 class QLabel;
@@ -50,6 +52,15 @@ public:
     // The instant the live points, the threshold and the margin show: the time cursor's state
     // (its event's exact state on an event), or none for the newest sample.
     void setCursorSample(std::optional<hs::Sample> sample);
+    // Hold the driving-force window's end at t, as the main plots do (PlotPanel::setWindowEnd: the
+    // time cursor's view); NaN: it scrolls with the newest sample. Never past the newest sample.
+    void setWindowEnd(double t);
+    // The time cursor's marks (nondimensional; empty: none), dashed on the driving-force plot.
+    void setMarkTimes(std::vector<double> times);
+    // The driving-force plot's time axis is relative to this instant (the cursor's, or the newest
+    // sample's), in display units: "t - t_cursor" or "t - t_now".
+    double axisOrigin() const { return m_axisOrigin; }
+    std::pair<double, double> drivingTimeRange() const; // display units, relative to axisOrigin
 
     // What is on show, in display units, for the tests.
     // The characteristic: 0 = v < 0 branch, 1 = the segment at v = 0, 2 = v > 0 branch.
@@ -81,6 +92,10 @@ private:
     std::optional<hs::Sample> m_cursorSample;
     const DisplayUnits& m_units;
     double m_window = 100.0;
+    double m_windowEnd = std::nan("");
+    double m_axisOrigin = 0; // nondimensional
+    bool m_relativeToCursor = false;
+    std::vector<double> m_markTimes;
     WindowDigest m_drivingDigest;
     Digest m_drivingResult;
 

@@ -154,7 +154,19 @@ std::optional<Slide> SlideExporter::compose(const SlideChoice& choice, std::vect
                 curve.samples = store.back();
             }
     } else {
-        slide.figure.curves.push_back({QString(), store.front()});
+        // The exact stick and breakaway instants of the range (the shading's edges).
+        auto events = std::make_shared<std::vector<hs::Event>>();
+        const EventLog& log = m_controller.events();
+        for (std::size_t i = log.firstAtOrAfter(window->t0 - 1e-9 * (1 + std::abs(window->t0))), n = log.size(); i < n; ++i) {
+            const hs::Event& e = log.at(i).event;
+            events->push_back(e);
+            if (e.t > window->t1)
+                break; // one past the range: the breakaway of a stick that runs out of it
+        }
+        if (log.firstAtOrAfter(window->t0) > 0)
+            events->insert(events->begin(), log.at(log.firstAtOrAfter(window->t0) - 1).event);
+        slide.eventStore = events;
+        slide.figure.curves.push_back({QString(), store.front(), *events});
     }
     slide.title = choice.title;
     slide.caption = choice.caption;
@@ -166,6 +178,16 @@ std::optional<Slide> SlideExporter::compose(const SlideChoice& choice, std::vect
     slide.servoRun = store.front();
     slide.servoTime = window->t1;
     slide.cursor = animation;
+    slide.marks = m_markTimes;
+    if (!animation) {
+        // The time cursor's instant, exactly, when it lies in the range.
+        slide.instantLine = true;
+        if (m_instant && m_instant->t >= window->t0 && m_instant->t <= window->t1) {
+            slide.servoTime = m_instant->t;
+            slide.instant = m_instant;
+            slide.cursor = true;
+        }
+    }
     if (slide.servoRun.empty()) {
         error = tr("The live run has no samples in this range: choose another range.");
         return std::nullopt;

@@ -75,6 +75,11 @@ public:
     // The hook for the timeline's cursor marks (MainWindow::markedRange()).
     void setMarkedRange(std::optional<std::pair<double, double>> range) { m_marked = range; }
     std::optional<std::pair<double, double>> markedRange() const { return m_marked; }
+    // The time cursor's instant (its exact state; nullopt: live): a figure's servo and XY plots
+    // show it, with the cursor line over the plots and a line of text naming it; without one they
+    // show the range's last instant. The cursor's marks are drawn dashed on the time plots.
+    void setInstant(std::optional<hs::Sample> instant) { m_instant = std::move(instant); }
+    void setMarks(std::vector<double> marks) { m_markTimes = std::move(marks); }
 
     // The dialogs, then the file dialog, then the export.
     void exportFigure();
@@ -108,6 +113,8 @@ private:
     QString m_presetName;
     hs::Parameters m_presetParameters;
     std::optional<std::pair<double, double>> m_marked;
+    std::optional<hs::Sample> m_instant;
+    std::vector<double> m_markTimes;
     AnimationExport* m_animation = nullptr;
 };
 

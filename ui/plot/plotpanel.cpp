@@ -1,6 +1,8 @@
 // The four live plots (see plotpanel.hpp).
 #include "plot/plotpanel.hpp"
 
+#include "sim/eventlog.hpp"
+
 #include "io/exporter.hpp"
 #include "plot/decimate.hpp"
 #include "plot/windowdigest.hpp"
@@ -202,6 +204,16 @@ void PlotPanel::setCursorTime(double t)
         chart->setCursorTime(t * m_units.timeFactor());
 }
 
+void PlotPanel::setMarkTimes(std::vector<double> times)
+{
+    m_markTimes = std::move(times);
+    std::vector<double> shown = m_markTimes;
+    for (double& t : shown)
+        t *= m_units.timeFactor();
+    for (SignalChart* chart : m_charts)
+        chart->setMarkTimes(shown);
+}
+
 int PlotPanel::pointsInSeries(int index) const
 {
     const auto i = static_cast<std::size_t>(index);
@@ -276,6 +288,8 @@ void PlotPanel::refresh(const History& history)
         }
         return Band{std::move(sh.intervals), std::move(sh.weights), color, place, 0, 1};
     };
+    if (m_events && m_digest.shadings[0].runs)
+        snapRuns(m_digest.shadings[0], m_events->stuckEdges(t0, t1), t0, t1);
     const Shading& stuck = m_digest.shadings[0];
     const Shading& stops = m_digest.shadings[1];
     const Shading& cav1 = m_digest.shadings[2];

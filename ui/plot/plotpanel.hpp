@@ -31,6 +31,7 @@ class QLabel;
 namespace hsui {
 
 class DisplayUnits;
+class EventLog;
 class SignalChart;
 class StaticLayer;
 
@@ -71,6 +72,11 @@ public:
     void refreshLegend() { showLegend(); }
     // Cursor at a nondimensional time; NaN hides it.
     void setCursorTime(double t);
+    // The events the stuck shading takes its exact edges from (render/decimate.hpp snapRuns); none:
+    // from the first to the last stuck sample.
+    void setEventLog(const EventLog* events) { m_events = events; }
+    // The time cursor's marks (nondimensional times; empty: none), dashed on every plot.
+    void setMarkTimes(std::vector<double> times);
     // The recorded events as marks on the time axis (nondimensional times).
     void setMarkers(std::vector<Marker> markers);
     // Hold the window's end at t (the time cursor's view: the plots follow the cursor); NaN: the
@@ -105,6 +111,7 @@ private:
 
     const DisplayUnits& m_units;
     std::vector<QPointer<StaticLayer>> m_layers;
+    const EventLog* m_events = nullptr;
     std::array<SignalChart*, plotCount> m_charts{};
     std::array<const hs::SignalSpec*, plotCount> m_signals{};
     DigestRequest m_request;
@@ -117,6 +124,7 @@ private:
     int m_lanes = 0;   // the stuck lanes the layers take (0: no family on show)
     bool m_overlay = false;
     double m_cursorTime = std::nan("");
+    std::vector<double> m_markTimes;
     double m_windowEnd = std::nan("");
     std::array<QString, plotCount> m_titles;
 };

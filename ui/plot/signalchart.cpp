@@ -494,13 +494,25 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
             x += 22 + painter->fontMetrics().horizontalAdvance(series.name) + 16;
         }
     }
-    // The cursor.
+    // The marks and the cursor.
+    painter->setPen(QPen(style::markColor, 1.5, Qt::DashLine));
+    for (double t : m_markTimes)
+        if (const double x = xAt(t); x >= area.left() && x <= area.right())
+            painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
     if (std::isfinite(m_cursorTime)) {
         const double x = xAt(m_cursorTime);
         painter->setPen(QPen(QColor(40, 40, 40), 1, Qt::DashLine));
         painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
     }
     painter->restore();
+}
+
+void SignalChart::setMarkTimes(std::vector<double> times)
+{
+    if (times == m_markTimes)
+        return;
+    m_markTimes = std::move(times);
+    viewport()->update();
 }
 
 void SignalChart::mouseMoveEvent(QMouseEvent* event)

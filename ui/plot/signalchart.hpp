@@ -99,6 +99,9 @@ public:
     void setMarkers(std::vector<Marker> markers);
     const std::vector<Marker>& markers() const { return m_markers; }
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
+    // The time cursor's marks (display time; empty: none), dashed lines in style::markColor.
+    void setMarkTimes(std::vector<double> times);
+    const std::vector<double>& markTimes() const { return m_markTimes; }
     int plotWidth() const;
     int valueTicks() const;
     QRect plotAreaRect() const;
@@ -157,6 +160,7 @@ private:
     std::vector<Band> m_bands;
     std::vector<Marker> m_markers;
     double m_cursorTime = std::nan("");
+    std::vector<double> m_markTimes;
     double m_mouseX = std::nan("");
     QString m_valueTitle;
     bool m_titleInPlot = false;

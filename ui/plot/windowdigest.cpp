@@ -156,7 +156,8 @@ void WindowDigest::update(const History& history, double length, DigestRequest& 
             runs += static_cast<std::size_t>(c.flag[f].runStarts);
         if (!m_cols.empty() && m_cols.front().flag[f].firstContinues)
             ++runs;
-        if (shadeAsRuns(runs, columns)) {
+        sh.runs = shadeAsRuns(runs, columns);
+        if (sh.runs) {
             for (const Column& c : m_cols)
                 if (c.flag[f].on > 0)
                     appendRun(sh, {c.flag[f].firstOn, c.flag[f].lastOn}, ct);

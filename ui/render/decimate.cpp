@@ -106,7 +106,8 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
         Shading& sh = out.shadings[f];
         sh.intervals.clear();
         sh.weights.clear();
-        if (shadeAsRuns(runs[f].size(), columns)) {
+        sh.runs = shadeAsRuns(runs[f].size(), columns);
+        if (sh.runs) {
             for (const Interval& iv : runs[f])
                 appendRun(sh, iv, columnTime);
             continue;
@@ -114,6 +115,44 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
         for (int c = 0; c < columns; ++c) {
             const std::size_t k = static_cast<std::size_t>(c);
             appendDensity(sh, {request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime}, onCount[f][k], allCount[k]);
+        }
+    }
+}
+
+FlagEdges stuckEdges(std::span<const hs::Event> events)
+{
+    FlagEdges edges;
+    for (const hs::Event& e : events) {
+        if (e.to == hs::Motion::Stuck && e.from != hs::Motion::Stuck)
+            edges.on.push_back(e.t);
+        else if (e.from == hs::Motion::Stuck && e.to != hs::Motion::Stuck)
+            edges.off.push_back(e.t);
+    }
+    return edges;
+}
+
+void snapRuns(Shading& shading, const FlagEdges& edges, double t0, double t1)
+{
+    if (!shading.runs)
+        return;
+    const auto& on = edges.on;
+    const auto& off = edges.off;
+    for (Interval& iv : shading.intervals) {
+        // The last on edge at or before the run's first sample, and the last off edge before that.
+        const auto onIt = std::upper_bound(on.begin(), on.end(), iv.from);
+        if (onIt != on.begin()) {
+            const double start = *(onIt - 1);
+            const auto offIt = std::upper_bound(off.begin(), off.end(), iv.from);
+            if (offIt == off.begin() || *(offIt - 1) <= start)
+                iv.from = std::max(start, t0);
+        }
+        // The first off edge at or after the run's last sample, and no on edge before it.
+        const auto offAfter = std::lower_bound(off.begin(), off.end(), iv.to);
+        if (offAfter != off.end()) {
+            const double end = *offAfter;
+            const auto onAfter = std::upper_bound(on.begin(), on.end(), iv.to);
+            if (onAfter == on.end() || *onAfter >= end)
+                iv.to = std::min(end, t1);
         }
     }
 }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "signals.hpp"
+#include "simulator.hpp"
 
 #include <QList>
 #include <QPointF>
@@ -29,7 +30,21 @@ struct Interval {
 struct Shading {
     std::vector<Interval> intervals;
     std::vector<float> weights;
+    bool runs = false; // the intervals are the flag's runs (not the per-column density)
 };
+
+// The exact instants a flag turns on and off (the model's events), each list in time order.
+struct FlagEdges {
+    std::vector<double> on, off;
+};
+// The stuck edges of a run's events: on = a transition into Motion::Stuck, off = one out of it.
+FlagEdges stuckEdges(std::span<const hs::Event> events);
+// A flag's runs reach from its first to its last flagged sample; the flag really turned on and off
+// between samples, at the events. Move each run's start to the last `on` edge at or before it (when
+// no `off` edge lies between) and its end to the first `off` edge at or after it (when no `on` edge
+// lies between), clipped to [t0, t1]: stuck shading from the exact stick to the exact breakaway.
+// Nothing changes on a density shading (runs = false) or for a run without its edge.
+void snapRuns(Shading& shading, const FlagEdges& edges, double t0, double t1);
 
 struct Range {
     double min = 0;

@@ -116,13 +116,13 @@ std::optional<double> thresholdOf(const Figure& figure, std::size_t panel)
 }
 
 // The curves a panel draws: the members, then the live run; each cut to the window.
-std::vector<std::span<const hs::Sample>> shownCurves(const Figure& figure, TimeWindow window)
+std::vector<FigureCurve> shownCurves(const Figure& figure, TimeWindow window)
 {
-    std::vector<std::span<const hs::Sample>> shown;
+    std::vector<FigureCurve> shown;
     for (const FigureCurve& c : figure.curves)
-        shown.push_back(samplesIn(c.samples, window));
+        shown.push_back({c.label, samplesIn(c.samples, window), c.events});
     if (figure.hasLive())
-        shown.push_back(samplesIn(figure.live.samples, window));
+        shown.push_back({figure.live.label, samplesIn(figure.live.samples, window), figure.live.events});
     return shown;
 }
 
@@ -213,15 +213,15 @@ Layout computeLayout(const Figure& figure, QSize size)
 
     // Value ranges (display units): every curve in the window, 6 % headroom as in the GUI, ticks
     // at round multiples.
-    const std::vector<std::span<const hs::Sample>> shown = shownCurves(figure, {t0, t1});
+    const std::vector<FigureCurve> shown = shownCurves(figure, {t0, t1});
     double labelWidth = 0;
     const std::size_t panels = figure.panels.size();
     L.values.resize(panels);
     for (std::size_t p = 0; p < panels; ++p) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         const double factor = panelFactor(figure, p);
-        for (const std::span<const hs::Sample>& c : shown)
-            for (const hs::Sample& smp : c) {
+        for (const FigureCurve& c : shown)
+            for (const hs::Sample& smp : c.samples) {
                 const double v = panelSignal(figure, p).read(smp) * factor;
                 if (std::isfinite(v)) {
                     lo = std::min(lo, v);
@@ -298,7 +298,7 @@ struct PanelDigest {
     Shading stuck, stop, cavitation;
 };
 
-PanelDigest panelDigest(std::span<const hs::Sample> samples, const Figure& figure, std::size_t panel, const FigureLayout& fig,
+PanelDigest panelDigest(const FigureCurve& curve, const Figure& figure, std::size_t panel, const FigureLayout& fig,
                         const Axis& axis, const QRectF& area)
 {
     DigestRequest request;
@@ -311,8 +311,10 @@ PanelDigest panelDigest(std::span<const hs::Sample> samples, const Figure& figur
                      figure.panels[panel] == "p1" ? FlagRead([](const hs::Sample& x) { return x.cavitating1; })
                                                   : FlagRead([](const hs::Sample& x) { return x.cavitating2; })};
     Digest d;
-    const std::span<const hs::Sample> pieces[] = {samples};
+    const std::span<const hs::Sample> pieces[] = {curve.samples};
     digest(pieces, request, d);
+    if (!curve.events.empty())
+        snapRuns(d.shadings[0], stuckEdges(curve.events), fig.t0, fig.t1);
     PanelDigest out;
     out.curve.reserve(d.points[0].size());
     for (const QPointF& pt : d.points[0])
@@ -367,7 +369,7 @@ void drawLegend(QPainter& painter, const Figure& figure, const Layout& L)
 
 void drawPanel(QPainter& painter, const Figure& figure, const Layout& L, std::size_t p)
 {
-    const std::vector<std::span<const hs::Sample>> shown = shownCurves(figure, {L.figure.t0, L.figure.t1});
+    const std::vector<FigureCurve> shown = shownCurves(figure, {L.figure.t0, L.figure.t1});
     const double s = L.scale;
     const QRectF area = L.figure.panels[p];
     const Axis& axis = L.values[p];

@@ -15,6 +15,7 @@
 
 #include "render/figurewindow.hpp"
 #include "signals.hpp"
+#include "simulator.hpp"
 
 #include <QByteArray>
 #include <QImage>
@@ -27,6 +28,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 class QPainter;
@@ -35,8 +37,14 @@ namespace hsui {
 
 // One curve of a figure: a label for the legend and the samples (owned by the caller).
 struct FigureCurve {
+    FigureCurve() = default;
+    FigureCurve(QString text, std::span<const hs::Sample> run, std::span<const hs::Event> transitions = {})
+        : label(std::move(text)), samples(run), events(transitions) {}
     QString label;
     std::span<const hs::Sample> samples;
+    // The run's events (time order; may be empty): the stuck shading runs from the exact stick to
+    // the exact breakaway (decimate.hpp snapRuns), not from the first to the last stuck sample.
+    std::span<const hs::Event> events;
 };
 
 // The units of the axes and labels: display value = nondimensional value * factor(dim), named

@@ -63,6 +63,8 @@ inline QColor familyColor(std::size_t i, std::size_t n)
 inline const QColor liveOverFamilyColor(25, 25, 25);
 
 // The frame around a plot, the grid and the text (Qt Charts light theme).
+// The time cursor's two marks (the timeline, the plots, the friction views, slides).
+inline const QColor markColor(120, 40, 160);
 inline const QColor background(255, 255, 255);
 inline const QColor plotFrame(180, 180, 186);
 inline const QColor gridColor(226, 226, 230);

@@ -3,6 +3,7 @@
 #include "render/slide.hpp"
 
 #include "atomic_file.hpp"
+#include "friction.hpp"
 #include "render/figurestyle.hpp"
 #include "servo/servopainter.hpp"
 #include "servo/servoscene.hpp"
@@ -213,6 +214,10 @@ SlideLayout layoutSlide(const Slide& slide, QSize size)
         L.title = QRectF(margin, top, w - 2 * margin, titleFm.height());
         top = L.title.bottom() + 4 * L.scale;
     }
+    if (slide.instantLine) {
+        L.instant = QRectF(margin, top, w - 2 * margin, captionFm.height());
+        top = L.instant.bottom() + 4 * L.scale;
+    }
     double bottom = h - margin;
     if (!slide.caption.isEmpty()) {
         const QRectF room(margin, 0, w - 2 * margin, 1e6);
@@ -292,6 +297,32 @@ hs::Sample sampleAt(std::span<const hs::Sample> samples, double t)
     return s;
 }
 
+hs::Sample slideSample(const Slide& slide, double t)
+{
+    if (slide.instant && t == slide.servoTime)
+        return *slide.instant;
+    return sampleAt(slide.servoRun, t);
+}
+
+QString instantText(const Slide& slide, const hs::Sample& s)
+{
+    const FigureUnits& u = slide.figure.units;
+    QString state = s.stuck() ? QStringLiteral("stuck") : s.atStop() ? QStringLiteral("at an end stop") : QStringLiteral("slipping");
+    QString text = QStringLiteral("t = %1 %2 \u00b7 %3").arg(QString::number(s.t * u.time(), 'f', 2), u.timeUnit(), state);
+    const hs::Parameters& p = slide.parameters;
+    if (p.friction_model != hs::FrictionModel::LuGre) {
+        const double fs = hs::stictionLimit(p, {s.p1, s.p2, s.y, s.v});
+        if (fs > 0) {
+            // Rounded to the digits shown: an event's |F_d| = f_s to the last bit reads 1.00.
+            double ratio = std::abs(s.drivingForce) / fs;
+            if (s.stuck())
+                ratio = std::min(ratio, 1.0); // stuck means |F_d| <= f_s; 1 + 1e-15 is rounding
+            text += QStringLiteral(" \u00b7 |F_d|/f_s = %1").arg(QString::number(ratio, 'f', 2));
+        }
+    }
+    return text;
+}
+
 void paintSlideStatic(QPainter& painter, const Slide& slide, const SlideLayout& L, QSize size)
 {
     painter.save();
@@ -323,6 +354,14 @@ void paintSlideStatic(QPainter& painter, const Slide& slide, const SlideLayout& 
     }
     for (const XYLayout& xy : L.xy)
         paintXY(painter, xy, slide.figure, slide.parameters);
+    // The timeline's marks: dashed lines over the time panels.
+    if (!slide.marks.empty() && !L.figure.panels.empty()) {
+        painter.setPen(QPen(style::markColor, std::max(1.0, 1.5 * L.scale), Qt::DashLine));
+        for (double m : slide.marks)
+            if (m >= L.figure.t0 && m <= L.figure.t1)
+                for (const QRectF& panel : L.figure.panels)
+                    painter.drawLine(QPointF(L.figure.xAt(m), panel.top()), QPointF(L.figure.xAt(m), panel.bottom()));
+    }
     painter.restore();
 }
 
@@ -332,7 +371,7 @@ void paintSlideInstant(QPainter& painter, const Slide& slide, const SlideLayout&
     if (slide.servo && !L.servo.isEmpty()) {
         painter.fillRect(L.servo, style::background);
         const servo::ServoGeometry geometry = servo::servoGeometryOf(slide.parameters);
-        const servo::ServoState state = servo::servoStateOf(sampleAt(slide.servoRun, t), slide.parameters);
+        const servo::ServoState state = servo::servoStateOf(slideSample(slide, t), slide.parameters);
         const servo::ServoScene scene = servo::buildScene(state, geometry, servo::forceFullScale(slide.parameters));
         paintServo(painter, scene, slide.figure.units, L.servo);
     }
@@ -345,9 +384,16 @@ void paintSlideInstant(QPainter& painter, const Slide& slide, const SlideLayout&
     }
     // The instant on the XY plots: an animation's frame, or the servo's instant on a figure.
     if ((slide.cursor || slide.servo) && !L.xy.empty() && !slide.servoRun.empty()) {
-        const hs::Sample s = sampleAt(slide.servoRun, t);
+        const hs::Sample s = slideSample(slide, t);
         for (const XYLayout& xy : L.xy)
             paintXYInstant(painter, xy, s, slide.figure.units);
+    }
+    if (slide.instantLine && !L.instant.isEmpty() && !slide.servoRun.empty()) {
+        const QFont font = fontPx(style::subtitleFontPx * fontScale(L.scale), true);
+        painter.setFont(font);
+        painter.setPen(style::titleColor);
+        painter.drawText(L.instant, Qt::AlignLeft | Qt::AlignVCenter,
+                         QFontMetricsF(font).elidedText(instantText(slide, slideSample(slide, t)), Qt::ElideRight, L.instant.width()));
     }
     painter.restore();
 }

@@ -30,6 +30,7 @@
 #include <QSize>
 #include <QString>
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -92,9 +93,23 @@ struct Slide {
     hs::Parameters parameters;           // of the run the servo shows (geometry, force scale)
     std::span<const hs::Sample> servoRun; // the samples the servo's instant is read from
     double servoTime = 0;                // the instant the servo and the cursor line show
+    // The exact state at servoTime (the time cursor's: an event's own state, v = 0 and |F_d| = f_s
+    // at a breakaway); unset: sampleAt(servoRun, servoTime). Only used at that instant.
+    std::optional<hs::Sample> instant;
     bool cursor = false;                 // draw the cursor line at servoTime over the plots
+    // A line of text under the title naming the instant: its time, the state (stuck, slipping, at
+    // an end stop) and |F_d|/f_s (instantText); figures at an instant, not animations.
+    bool instantLine = false;
+    std::vector<double> marks;           // the timeline's marks (nondimensional), dashed on the plots
     std::vector<std::string> xy;         // the XY plots, left to right (xyViewKeys)
+    // Owns the events a curve's `events` span may point to (copies of a slide share it).
+    std::shared_ptr<const std::vector<hs::Event>> eventStore;
 };
+
+// The state of the slide at time t: its exact instant when t is servoTime, else sampleAt.
+hs::Sample slideSample(const Slide& slide, double t);
+// "t = 33.09 s · stuck · |F_d|/f_s = 0.87" in the slide's units (the line under the title).
+QString instantText(const Slide& slide, const hs::Sample& s);
 
 // Give a slide its views: the servo, the panels, the XY plots, and the +-f_s lines of the driving-force panel
 // where f_s is a constant of slide.parameters (no seal friction, not LuGre). Set the parameters first.
@@ -103,7 +118,7 @@ void setViews(Slide& slide, const SlideViews& views);
 // Where the parts go on a page of `size`.
 struct SlideLayout {
     double scale = 1;
-    QRectF title, caption, servo, plots;
+    QRectF title, instant, caption, servo, plots;
     FigureLayout figure; // the panels in page coordinates
     std::vector<XYLayout> xy; // the XY plots, in page coordinates (a row under the time panels)
 };

@@ -63,4 +63,25 @@ std::size_t EventLog::count(hs::EventKind kind) const
         std::count_if(m_events.begin(), m_events.end(), [kind](const RecordedEvent& e) { return e.event.kind == kind; }));
 }
 
+FlagEdges EventLog::stuckEdges(double t0, double t1) const
+{
+    const auto touchesStuck = [](const hs::Event& e) { return (e.from == hs::Motion::Stuck) != (e.to == hs::Motion::Stuck); };
+    std::size_t first = firstAtOrAfter(t0);
+    while (first > 0 && !touchesStuck(m_events[first - 1].event))
+        --first;
+    if (first > 0)
+        --first;
+    std::size_t last = firstAfter(t1);
+    while (last < m_events.size() && !touchesStuck(m_events[last].event))
+        ++last;
+    if (last < m_events.size())
+        ++last;
+    std::vector<hs::Event> window;
+    window.reserve(last - first);
+    for (std::size_t i = first; i < last; ++i)
+        if (touchesStuck(m_events[i].event))
+            window.push_back(m_events[i].event);
+    return hsui::stuckEdges(window);
+}
+
 } // namespace hsui

@@ -6,6 +6,7 @@
 // `capacity` events are kept (the oldest go first).
 #pragma once
 
+#include "render/decimate.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
 
@@ -50,6 +51,9 @@ public:
     std::optional<std::size_t> nth(hs::EventKind kind, std::size_t n) const;
     // Events of a kind since the reset (those dropped included).
     std::size_t count(hs::EventKind kind) const;
+    // The instants the piston sticks and breaks away (render/decimate.hpp FlagEdges) in [t0, t1],
+    // and the nearest of either before t0 and after t1: what snapRuns needs for a window's shading.
+    FlagEdges stuckEdges(double t0, double t1) const;
 
 private:
     std::size_t m_capacity;

@@ -235,6 +235,15 @@ void TimeCursor::clearMarks()
     emit changed();
 }
 
+std::vector<double> TimeCursor::markTimes() const
+{
+    std::vector<double> out;
+    for (const std::optional<double>& m : m_marks)
+        if (m)
+            out.push_back(*m);
+    return out;
+}
+
 std::optional<double> TimeCursor::mark(int which) const
 {
     return which >= 1 && which <= 2 ? m_marks[which - 1] : std::nullopt;

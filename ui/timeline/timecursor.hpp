@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <vector>
 #include <utility>
 
 class QAction;
@@ -57,6 +58,8 @@ public:
     void setMark(int which);
     void clearMarks();
     std::optional<double> mark(int which) const;
+    // The marks that are set, mark 1 first (nondimensional).
+    std::vector<double> markTimes() const;
     // The time range between the two marks, earlier first, when both are set.
     std::optional<std::pair<double, double>> markedRange() const;
 

@@ -25,7 +25,7 @@ constexpr int axisTop = TimelineWidget::eventTop + TimelineWidget::eventHeight +
 constexpr int leftMargin = SignalChart::leftMargin;
 constexpr int rightMargin = SignalChart::rightMargin;
 const QColor cursorColor(200, 20, 20);
-const QColor markColor(120, 40, 160);
+const QColor& markColor = style::markColor;
 } // namespace
 
 TimelineWidget::TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units, QWidget* parent)
