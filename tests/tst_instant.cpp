@@ -15,10 +15,13 @@
 #include "sim/eventlog.hpp"
 #include "sim/simcontroller.hpp"
 #include "timeline/timecursor.hpp"
+#include "timeline/timelinewidget.hpp"
 
 #include <QDockWidget>
 #include <QFile>
 #include <QProcess>
+#include <QSlider>
+#include <QWheelEvent>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
@@ -78,6 +81,8 @@ private slots:
     void slideAtTheInstant_data();
     void slideAtTheInstant();
     void scriptedSlide();
+    void keysStepTheCursor();
+    void timelineZooms();
 };
 
 void TestInstant::frictionViewsFollowTheCursor()
@@ -237,6 +242,97 @@ void TestInstant::scriptedSlide()
     QVERIFY(bad.waitForFinished(30000));
     QCOMPARE(bad.exitCode(), 2);
     QVERIFY(QString::fromUtf8(bad.readAllStandardError()).contains(QStringLiteral(".png, .svg or .pdf")));
+}
+
+// A key as the user types it: to the focused widget, through the shortcut map.
+void press(hsui::MainWindow& w, int key, Qt::KeyboardModifiers modifiers = Qt::NoModifier)
+{
+    QWidget* focus = QApplication::focusWidget() ? QApplication::focusWidget() : &w;
+    QTest::keyClick(focus, static_cast<Qt::Key>(key), modifiers);
+}
+
+void TestInstant::keysStepTheCursor()
+{
+    hsui::MainWindow w(hstest::testOptions(false));
+    w.resize(1400, 900);
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    runUntil(w.controller(), 60.0);
+    const auto index = w.controller().events().nth(hs::EventKind::Breakaway, 2);
+    QVERIFY(index);
+    hsui::TimeCursor& cursor = w.timeCursor();
+    cursor.seekEvent(*index);
+    const double event = cursor.time();
+    w.plotPanel().setFocus();
+    const hsui::History& history = w.controller().history();
+    // Right: the first sample after the event's instant; Left twice: the sample before it.
+    press(w, Qt::Key_Right);
+    const std::size_t after = history.lowerBound(event);
+    QCOMPARE(cursor.time(), history.at(after).t);
+    QVERIFY(cursor.time() > event);
+    press(w, Qt::Key_Left);
+    press(w, Qt::Key_Left);
+    QCOMPARE(cursor.time(), history.at(after - 2).t);
+    // "." steps the cursor (not the run) while it is set.
+    const std::uint64_t received = w.controller().samplesReceived();
+    press(w, Qt::Key_Period);
+    QCOMPARE(cursor.time(), history.at(after - 1).t);
+    QCOMPARE(w.controller().samplesReceived(), received);
+    // Shift+Right: the next event, exactly (from just before breakaway 2: itself, then the one
+    // after); Shift+Left: back to breakaway 2.
+    press(w, Qt::Key_Right, Qt::ShiftModifier);
+    QVERIFY(cursor.eventIndex());
+    QCOMPARE(*cursor.eventIndex(), *index);
+    press(w, Qt::Key_Right, Qt::ShiftModifier);
+    QCOMPARE(*cursor.eventIndex(), *index + 1);
+    QCOMPARE(cursor.time(), w.controller().events().at(*index + 1).event.t);
+    press(w, Qt::Key_Left, Qt::ShiftModifier);
+    QCOMPARE(*cursor.eventIndex(), *index);
+    // A focused slider keeps its arrow keys.
+    auto* slider = w.findChild<QSlider*>();
+    QVERIFY(slider);
+    slider->setFocus();
+    const double before = cursor.time();
+    const int value = slider->value();
+    QTest::keyClick(slider, Qt::Key_Right);
+    QCOMPARE(cursor.time(), before);
+    QVERIFY(slider->value() != value);
+}
+
+void TestInstant::timelineZooms()
+{
+    hsui::MainWindow w(hstest::testOptions(false));
+    w.resize(1400, 900);
+    w.show();
+    runUntil(w.controller(), 300.0);
+    hsui::TimelineWidget* timeline = w.findChild<hsui::TimelineWidget*>();
+    QVERIFY(timeline);
+    const hsui::TimeAxisMap whole = timeline->map();
+    // Three notches in about the middle: the span shrinks by 1.25^3 and keeps the time under the mouse.
+    const QPointF at((whole.x0 + whole.x1) / 2, timeline->stripRect().center().y());
+    const double tAt = whole.t(at.x());
+    for (int i = 0; i < 3; ++i) {
+        QWheelEvent wheel(at, timeline->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier,
+                          Qt::NoScrollPhase, false);
+        QApplication::sendEvent(timeline, &wheel);
+    }
+    const hsui::TimeAxisMap zoomed = timeline->map();
+    QCOMPARE((zoomed.t1 - zoomed.t0) * std::pow(1.25, 3), whole.t1 - whole.t0);
+    QVERIFY(std::abs(zoomed.t(at.x()) - tAt) < 1e-9 * tAt);
+    // A press now seeks at the zoomed scale.
+    QTest::mouseClick(timeline, Qt::LeftButton, {}, QPoint(qRound(zoomed.x(tAt + 1.0)), qRound(at.y())));
+    // (Within a pixel, or on an event within the snap reach of it.)
+    const double pixel = (zoomed.t1 - zoomed.t0) / (zoomed.x1 - zoomed.x0);
+    QVERIFY2(std::abs(w.timeCursor().time() - (tAt + 1.0)) <= (hsui::TimelineWidget::snapPixels + 1) * pixel,
+             qPrintable(QStringLiteral("%1 %2 %3").arg(w.timeCursor().time()).arg(tAt + 1.0).arg(pixel)));
+    // Zoomed out past the whole history: the whole history again.
+    for (int i = 0; i < 6; ++i) {
+        QWheelEvent wheel(at, timeline->mapToGlobal(at), QPoint(), QPoint(0, -120), Qt::NoButton, Qt::NoModifier,
+                          Qt::NoScrollPhase, false);
+        QApplication::sendEvent(timeline, &wheel);
+    }
+    QVERIFY(!timeline->zoom());
 }
 
 QTEST_MAIN(TestInstant)

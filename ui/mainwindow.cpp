@@ -169,7 +169,15 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
 
     // Controls.
     connect(m_controls->runAction(), &QAction::toggled, m_controller, &SimController::setRunning);
-    connect(m_controls->stepAction(), &QAction::triggered, m_controller, &SimController::step);
+    for (QWidget* view : {static_cast<QWidget*>(m_friction), static_cast<QWidget*>(m_servo)})
+        view->addActions({m_timeCursor->sampleBackAction(), m_timeCursor->sampleForwardAction()});
+    // Step ("."): with the time cursor set, it steps the cursor by a sample; live, the run by one.
+    connect(m_controls->stepAction(), &QAction::triggered, this, [this] {
+        if (m_timeCursor->live())
+            m_controller->step();
+        else
+            statusBar()->showMessage(m_timeCursor->stepSample(+1), 10000);
+    });
     connect(m_controls->resetAction(), &QAction::triggered, m_controller, &SimController::reset);
     connect(m_controls->maxSpeedAction(), &QAction::toggled, m_controller, &SimController::setMaxSpeed);
     connect(m_controls, &ControlBar::speedChanged, m_controller, &SimController::setSpeed);
@@ -377,6 +385,8 @@ void MainWindow::buildTimeline()
     // The keyboard goes to the plots, as before (an edited field hands it to the central widget).
     centre->setFocusProxy(m_plots);
     setCentralWidget(centre);
+    // The arrow keys step the cursor where the time is on show (timecursor.hpp).
+    centre->addActions({m_timeCursor->sampleBackAction(), m_timeCursor->sampleForwardAction()});
     connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showCursor);
     connect(m_timeCursor, &TimeCursor::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
 }

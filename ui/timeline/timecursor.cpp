@@ -25,6 +25,12 @@ TimeCursor::TimeCursor(SimController& controller, QObject* parent) : QObject(par
         connect(a, &QAction::triggered, this, slot);
         return a;
     };
+    m_sampleBack = action(tr("\u25C2 Sample"), QKeySequence(Qt::Key_Left), tr("Step the time cursor back by one output sample"),
+                          [this] { emit message(stepSample(-1)); });
+    m_sampleForward = action(tr("Sample \u25B8"), QKeySequence(Qt::Key_Right), tr("Step the time cursor on by one output sample"),
+                             [this] { emit message(stepSample(+1)); });
+    m_sampleBack->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    m_sampleForward->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     m_previous = action(tr("\u25C2 Event"), QKeySequence(Qt::SHIFT | Qt::Key_E),
                         tr("Step back to the previous event (stick, breakaway, reversal, end stop, cavitation)"),
                         [this] { emit message(stepEvent(-1)); });
@@ -46,6 +52,9 @@ TimeCursor::TimeCursor(SimController& controller, QObject* parent) : QObject(par
     m_clearMarks = action(tr("Clear marks"), QKeySequence(), tr("Remove both marks"), [this] { clearMarks(); });
     m_back->setCheckable(true);
     m_forward->setCheckable(true);
+    // Shift+arrows step by an event as E / Shift+E do.
+    m_previous->setShortcuts({QKeySequence(Qt::SHIFT | Qt::Key_E), QKeySequence(Qt::SHIFT | Qt::Key_Left)});
+    m_next->setShortcuts({QKeySequence(Qt::Key_E), QKeySequence(Qt::SHIFT | Qt::Key_Right)});
 
     m_timer.setTimerType(Qt::PreciseTimer);
     m_timer.setInterval(replayIntervalMs);
@@ -95,6 +104,34 @@ void TimeCursor::moveTo(double t, std::optional<std::size_t> event)
     m_eventDropped = m_controller.events().dropped();
     showActions();
     emit changed();
+}
+
+QString TimeCursor::stepSample(int direction)
+{
+    const History& history = m_controller.history();
+    if (history.empty())
+        return tr("No history yet: nothing to step to.");
+    std::size_t target;
+    if (live()) {
+        if (direction > 0)
+            return tr("No sample after the newest one yet.");
+        target = history.size() >= 2 ? history.size() - 2 : 0;
+    } else {
+        const std::size_t at = history.lowerBound(m_time); // the first sample at or after the cursor
+        const bool onSample = at < history.size() && history.at(at).t == m_time;
+        if (direction > 0) {
+            target = onSample ? at + 1 : at;
+            if (target >= history.size())
+                return tr("No later sample: the cursor is on the newest one (Live goes back to running).");
+        } else {
+            if (at == 0)
+                return tr("No earlier sample: the cursor is on the oldest one kept.");
+            target = at - 1;
+        }
+    }
+    replay(0);
+    moveTo(history.at(target).t, std::nullopt);
+    return tr("Sample at t = %1 T_c").arg(formatDisplay(history.at(target).t));
 }
 
 void TimeCursor::seek(double t)

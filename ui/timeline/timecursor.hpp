@@ -48,6 +48,10 @@ public:
     // live); at either end of the record the cursor stays and the message says so. Returns the
     // status-bar message naming the event.
     QString stepEvent(int direction);
+    // Step to the next (+1) or previous (-1) output sample from the cursor (from the newest sample
+    // when live; from an event, the sample after or before its instant). The message names the
+    // time, or why the cursor stays (at either end of the record).
+    QString stepSample(int direction);
     // Replay: +1 forwards, -1 backwards, 0 stop; it stops by itself at either end of the history.
     void replay(int direction);
     int replayDirection() const { return m_replay; }
@@ -81,8 +85,13 @@ public:
 
     // The toolbar's buttons (event steps, replay, Live), and the menu's entries (those and the marks).
     QList<QAction*> toolbarActions() const { return {m_previous, m_next, m_back, m_forward, m_live}; }
-    QList<QAction*> menuActions() const { return toolbarActions() << m_mark1 << m_mark2 << m_clearMarks; }
+    QList<QAction*> menuActions() const { return toolbarActions() << m_sampleBack << m_sampleForward << m_mark1 << m_mark2 << m_clearMarks; }
     QAction* previousAction() const { return m_previous; }
+    // \u2190 / \u2192: one sample back / forward. Their shortcut is Qt::WidgetWithChildrenShortcut: the
+    // main window adds them to the views whose keys they are (the plots and the timeline, the
+    // servo, the friction views), so that a focused slider or text field keeps its arrow keys.
+    QAction* sampleBackAction() const { return m_sampleBack; }
+    QAction* sampleForwardAction() const { return m_sampleForward; }
     QAction* nextAction() const { return m_next; }
     QAction* replayBackAction() const { return m_back; }
     QAction* replayForwardAction() const { return m_forward; }
@@ -120,6 +129,8 @@ private:
     hs::EventKind m_pendingKind = hs::EventKind::Stick;
     std::size_t m_pendingN = 0;
     QAction* m_previous = nullptr;
+    QAction* m_sampleBack = nullptr;
+    QAction* m_sampleForward = nullptr;
     QAction* m_next = nullptr;
     QAction* m_back = nullptr;
     QAction* m_forward = nullptr;

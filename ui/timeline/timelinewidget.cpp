@@ -14,6 +14,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolTip>
+#include <QWheelEvent>
 
 #include <algorithm>
 #include <cmath>
@@ -105,7 +106,49 @@ std::vector<Marker> TimelineWidget::markersIn(double t0, double t1, int columns)
 
 TimeAxisMap TimelineWidget::map() const
 {
-    return timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+    TimeAxisMap whole = timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+    if (m_zoom) {
+        // Inside the history: a zoom outlives samples dropped from the front.
+        const double length = std::min(m_zoom->second - m_zoom->first, whole.t1 - whole.t0);
+        const double from = std::clamp(m_zoom->first, whole.t0, whole.t1 - length);
+        whole.t0 = from;
+        whole.t1 = from + length;
+    }
+    return whole;
+}
+
+void TimelineWidget::zoomTo(double t0, double t1)
+{
+    const TimeAxisMap whole = timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+    // At least ten output steps (or a thousandth of the history) across: a sample stays visible.
+    const History& history = m_controller.history();
+    const double step = history.size() >= 2 ? history.at(1).t - history.at(0).t : 0.0;
+    const double minimum = std::max(10 * step, 1e-3 * (whole.t1 - whole.t0));
+    if (t1 - t0 < minimum) {
+        const double mid = 0.5 * (t0 + t1);
+        t0 = mid - 0.5 * minimum;
+        t1 = mid + 0.5 * minimum;
+    }
+    if (t0 <= whole.t0 && t1 >= whole.t1)
+        m_zoom.reset();
+    else
+        m_zoom = std::pair{t0, t1};
+    rebuild();
+    update();
+}
+
+void TimelineWidget::wheelEvent(QWheelEvent* event)
+{
+    const int notches = event->angleDelta().y() / 120;
+    if (notches == 0 || m_controller.history().empty()) {
+        event->ignore();
+        return;
+    }
+    const TimeAxisMap span = map();
+    const double at = span.t(event->position().x());
+    const double factor = std::pow(1.25, -notches);
+    zoomTo(at - (at - span.t0) * factor, at + (span.t1 - at) * factor);
+    event->accept();
 }
 
 QRect TimelineWidget::stripRect() const
@@ -323,6 +366,13 @@ void TimelineWidget::contextMenuEvent(QContextMenuEvent* event)
     menu.addAction(m_cursor.clearMarksAction());
     menu.addSeparator();
     menu.addAction(m_cursor.liveAction());
+    menu.addSeparator();
+    menu.addAction(tr("Zoom in here (wheel)"), this, [this, x] {
+        const TimeAxisMap span = map();
+        const double at = span.t(x);
+        zoomTo(at - 0.25 * (span.t1 - span.t0), at + 0.25 * (span.t1 - span.t0));
+    });
+    menu.addAction(tr("Whole history"), this, [this] { zoomOut(); })->setEnabled(m_zoom.has_value());
     menu.exec(event->globalPos());
 }
 
@@ -336,7 +386,7 @@ QString TimelineWidget::tipAt(double x) const
         legend += QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;</span> %2&nbsp; ")
                       .arg(stateColor(static_cast<StripState>(s)).name(), qs(stripStateName(static_cast<StripState>(s))));
     return tr("<p>The whole recorded history. t = %1 %2 here.</p><p>State: %3</p><p>Press or drag: pause and move the "
-              "time cursor (it snaps to an event within %4 px). Right button: marks, Live. Keys: E / Shift+E next / "
+              "time cursor (it snaps to an event within %4 px). Right button: marks, Live. Wheel: zoom about the mouse. Keys: \u2190 / \u2192 one sample, Shift+\u2190 / Shift+\u2192 or E / Shift+E next / "
               "previous event, R / Shift+R replay forwards / backwards, L live, Ctrl+1 / Ctrl+2 marks.</p>")
         .arg(formatDisplay(t * tf), m_units.timeUnit(), legend)
         .arg(snapPixels);

@@ -16,6 +16,8 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace hsui {
@@ -42,8 +44,15 @@ public:
     // with `columns`, at most one of each kind per column of that many (the plot's pixels).
     std::vector<Marker> markersIn(double t0, double t1, int columns = 0) const;
 
-    // Time <-> x over the whole history, in widget pixels.
+    // Time <-> x over the whole history (or the zoomed part of it), in widget pixels.
     TimeAxisMap map() const;
+    // Zoom: the wheel zooms in and out about the time under the mouse (a factor of 1.25 a notch),
+    // so that a single stick can be dragged through slowly; zoomed out to the whole history (or
+    // "Whole history" in the menu) it follows the history again. The zoomed span stays inside the
+    // recorded history. zoomTo(t0, t1) sets it; an empty optional: the whole history.
+    void zoomTo(double t0, double t1);
+    void zoomOut() { m_zoom.reset(); rebuild(); update(); }
+    std::optional<std::pair<double, double>> zoom() const { return m_zoom; }
     QRect stripRect() const;
     static QColor stateColor(StripState state);
     static QColor eventColor(hs::EventKind kind);
@@ -57,6 +66,7 @@ protected:
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void contextMenuEvent(QContextMenuEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
     bool event(QEvent* event) override;
 
 private:
@@ -76,6 +86,7 @@ private:
     std::size_t m_drawnEvents = 0;
     QSize m_drawnSize;
     double m_windowFrom = 0, m_windowTo = 0;
+    std::optional<std::pair<double, double>> m_zoom;
 };
 
 } // namespace hsui
