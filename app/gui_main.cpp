@@ -29,6 +29,7 @@
 //   --lesson-predict K   with --lesson: choose answer K (from 1) of the step's question first
 //   --lesson-report FILE with --lesson: after the run, export the lesson report (HTML, or PDF for
 //                        *.pdf) and quit
+//   --present            start in View > Present, the classroom layout (F5)
 //   --map                open Study > Regime map with the scenario's map (a map preset's command)
 //                        and run it
 #include "controls/controlbar.hpp"
@@ -38,6 +39,7 @@
 #include "lesson/lessonui.hpp"
 #include "memory_budget.hpp"
 #include "mainwindow.hpp"
+#include "present/presentmode.hpp"
 #include "plot/plotpanel.hpp"
 #include "sim/simcontroller.hpp"
 #include "study/mapdialog.hpp"
@@ -148,11 +150,12 @@ int main(int argc, char** argv)
         const QCommandLineOption lessonReport(QStringLiteral("lesson-report"),
                                               QStringLiteral("With --lesson: after the run, export the lesson report (HTML, or PDF for *.pdf), then quit."),
                                               QStringLiteral("FILE"));
+        const QCommandLineOption present(QStringLiteral("present"), QStringLiteral("Start in View > Present, the classroom layout (F5)."));
         const QCommandLineOption map(QStringLiteral("map"),
                                      QStringLiteral("Open Study > Regime map with the scenario's map and run it."));
         parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
                            viewImage, seek, seekEvent, lesson, lessonStep, lessonAll, lessonPredict, lessonReport, map,
-                           exportSlide, slideViews});
+                           exportSlide, slideViews, present});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -313,6 +316,9 @@ int main(int argc, char** argv)
         } else if (session.isOpen()) {
             mainWindow.lessons().showPanel();
         }
+
+        if (parser.isSet(present))
+            mainWindow.presentMode().enter();
 
         if (parser.isSet(map)) {
             hsui::MapDialog& dialog = mainWindow.mapDialog();

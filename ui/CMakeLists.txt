@@ -31,6 +31,7 @@ add_library(hs_ui STATIC
   measured/measureddata.cpp measured/measureddata.hpp
   params/physicalbasepanel.cpp params/physicalbasepanel.hpp
   friction/frictionviews.cpp friction/frictionviews.hpp
+  present/presentmode.cpp present/presentmode.hpp
   servo/servoview.cpp servo/servoview.hpp
   timeline/seekoptions.cpp timeline/seekoptions.hpp
   timeline/statestrip.cpp timeline/statestrip.hpp

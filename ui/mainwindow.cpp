@@ -49,6 +49,7 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QStyle>
 #include <QTimer>
 #include <QVBoxLayout>
 
@@ -252,9 +253,14 @@ QRect MainWindow::availableArea() const
 void MainWindow::fitToScreen()
 {
     // The preferred size where it fits; on a smaller screen (1280x720, 1366x768) all of the screen.
+    // The frame (title bar, borders) is the window manager's and not known before the window is
+    // shown: leave room for a usual one here; the first show corrects it (showEvent).
     const QRect area = availableArea();
-    const QSize size = preferredSize.boundedTo(area.size());
+    const int title = style()->pixelMetric(QStyle::PM_TitleBarHeight);
+    const QSize decoration(8, std::max(title, 24) + 12);
+    const QSize size = preferredSize.boundedTo(area.size() - decoration);
     resize(size); // the window manager places it
+    m_fittedSize = size;
     // The right column (the animated servo's tab) a fifth of the width, 256 px at 1280x720, once
     // the docks are laid out at this size.
     QTimer::singleShot(0, this, [this, width = size.width() / 5] {
@@ -269,11 +275,31 @@ void MainWindow::keepOnScreen()
     const QRect area = availableArea();
     if (isMaximized() || isFullScreen() || area.contains(frameGeometry()))
         return;
-    const QSize size = this->size().boundedTo(area.size());
+    // The client size that puts the whole frame, title bar and status bar included, inside.
+    const QSize margins = frameGeometry().size() - size();
+    const QSize size = this->size().boundedTo(area.size() - margins);
     resize(size);
-    const QPoint topLeft(std::clamp(x(), area.left(), std::max(area.left(), area.right() - size.width() + 1)),
-                         std::clamp(y(), area.top(), std::max(area.top(), area.bottom() - size.height() + 1)));
+    const QSize frame = size + margins;
+    const QPoint topLeft(std::clamp(x(), area.left(), std::max(area.left(), area.right() - frame.width() + 1)),
+                         std::clamp(y(), area.top(), std::max(area.top(), area.bottom() - frame.height() + 1)));
     move(topLeft);
+}
+
+void MainWindow::showEvent(QShowEvent* event)
+{
+    QMainWindow::showEvent(event);
+    // Once the window manager has framed the window (its extents come after the map), the whole
+    // frame must lie on the screen: at 1280x720 a title bar pushed the status bar off it.
+    // (Only the size fitToScreen chose: a size set by the caller, a test's, is left alone.)
+    if (!m_framed) {
+        m_framed = true;
+        for (int ms : {0, 150, 500})
+            QTimer::singleShot(ms, this, [this] {
+                if (size() == m_fittedSize)
+                    keepOnScreen();
+                m_fittedSize = size();
+            });
+    }
 }
 
 bool MainWindow::loadPreset(const QString& name)

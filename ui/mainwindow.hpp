@@ -51,6 +51,7 @@ class ReferenceRun;
 class ServoView;
 class SimController;
 class SlideExporter;
+class PresentMode;
 class StatusView;
 class TimeCursor;
 class TimelineWidget;
@@ -126,6 +127,7 @@ public:
     CsvExport* runningCsvExport() const { return m_csvExport; }
     // File > Export figure... / Export animation...: slides and animations of the recorded run.
     SlideExporter& slideExporter() const { return *m_slides; }
+    PresentMode& presentMode() const { return *m_present; }
 
 signals:
     void csvExportFinished(const hsui::ExportResult& result);
@@ -146,6 +148,7 @@ private:
     void buildDocks();
     QRect availableArea() const;
     void fitToScreen();
+    void showEvent(QShowEvent* event) override;
     void keepOnScreen();
     void buildStudyMenu();
     void buildTimeline();
@@ -187,6 +190,9 @@ private:
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;
     SlideExporter* m_slides = nullptr;
+    bool m_framed = false;
+    QSize m_fittedSize; // the size fitToScreen gave the window (empty: none)
+    PresentMode* m_present = nullptr;
     double m_cursorTime = std::nan("");
 };
 

@@ -22,6 +22,7 @@
 #include "presets.hpp"
 #include "qtext.hpp"
 #include "controls/marksreadout.hpp"
+#include "present/presentmode.hpp"
 #include "controls/readoutpanel.hpp"
 #include "lesson/lessonui.hpp"
 #include "reference/referencerun.hpp"
@@ -219,6 +220,11 @@ void MainWindow::buildMenus()
         const QSignalBlocker block(autoscale);
         autoscale->setChecked(m_plots->autoscale());
     });
+    view->addSeparator();
+    m_present = new PresentMode(*this, *m_plots, *m_friction, *findChild<QDockWidget*>(QStringLiteral("servo")),
+                                *findChild<QDockWidget*>(QStringLiteral("friction")));
+    view->addAction(m_present->action());
+    view->addMenu(m_present->plotMenu());
     view->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>())
         view->addAction(dock->toggleViewAction());

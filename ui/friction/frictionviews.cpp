@@ -71,7 +71,9 @@ QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* pa
     layout->setContentsMargins(2, 2, 2, 2);
     layout->setSpacing(1);
     auto* label = new QLabel(title, box);
-    label->setStyleSheet(QStringLiteral("font-weight: bold"));
+    QFont bold = label->font();
+    bold.setBold(true);
+    label->setFont(bold); // (a style sheet would keep the font from following the window's)
     label->setWordWrap(true); // a long title must not widen the main window
     layout->addWidget(label);
     if (extra)
@@ -117,9 +119,20 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(4);
-    layout->addWidget(titled(tr("Friction force against velocity (paper Fig. 4)"), m_fv, nullptr, this, m_fv->legendHtml()), 2);
-    layout->addWidget(titled(tr("Phase portrait: velocity against displacement"), m_phase, nullptr, this, m_phase->legendHtml()), 2);
-    layout->addWidget(titled(tr("Driving force F_d = p1 - p2 - K y against the stiction threshold"), m_driving, m_margin, this), 3);
+    // Short titles (a narrow dock at 1280x720 must not wrap them into the plot's room); the long
+    // form is the tooltip.
+    QWidget* fv = titled(tr("F<sub>f</sub> against v (paper Fig. 4)"), m_fv, nullptr, this, m_fv->legendHtml());
+    fv->setToolTip(tr("Friction force against velocity: the law's characteristic, the recent trajectory and the instant on show"));
+    QWidget* phase = titled(tr("Phase portrait: v against y"), m_phase, nullptr, this, m_phase->legendHtml());
+    phase->setToolTip(tr("Phase portrait: velocity against displacement; the stick phases are points on v = 0"));
+    QWidget* driving = titled(tr("F<sub>d</sub> = p<sub>1</sub> \u2212 p<sub>2</sub> \u2212 K y against \u00b1f<sub>s</sub>"), m_driving, m_margin, this);
+    driving->setToolTip(tr("Driving force against the stiction threshold: the piston breaks away when |F_d| reaches f_s"));
+    m_driving->setMinimumWidth(200);
+    m_fvColumn = fv;
+    m_phaseColumn = phase;
+    layout->addWidget(fv, 2);
+    layout->addWidget(phase, 2);
+    layout->addWidget(driving, 3);
 
     connect(&controller, &SimController::frameReady, this, &FrictionViews::refresh);
     connect(&controller, &SimController::historyCleared, this, &FrictionViews::refresh);
@@ -145,6 +158,14 @@ void FrictionViews::restyle()
     m_driving->setSeriesStyle(1, QStringLiteral("\u00b1f_s"), thresholdColor);
     m_driving->setSeriesStyle(2, QString(), thresholdColor);
     m_driving->refitValues();
+}
+
+void FrictionViews::setPresentation(bool drivingOnly, double scale)
+{
+    m_fvColumn->setVisible(!drivingOnly);
+    m_phaseColumn->setVisible(!drivingOnly);
+    m_driving->setFontScale(scale);
+    refresh();
 }
 
 QSize FrictionViews::sizeHint() const

@@ -76,6 +76,10 @@ public:
     QRect drivingPlotArea() const;
     std::pair<double, double> drivingValueRange() const;
 
+    // The classroom view (View > Present): the driving force against +-f_s alone, its fonts at
+    // `scale` times their size; false and 1: the three views as normal.
+    void setPresentation(bool drivingOnly, double scale);
+
     QSize sizeHint() const override;
 
 protected:
@@ -103,6 +107,8 @@ private:
     XYChart* m_phase = nullptr;
     SignalChart* m_driving = nullptr;
     QLabel* m_margin = nullptr;
+    QWidget* m_fvColumn = nullptr;
+    QWidget* m_phaseColumn = nullptr;
     // Series indices in the x-y charts.
     int m_fvTrajectory = 0, m_fvNegative = 0, m_fvSegment = 0, m_fvPositive = 0, m_fvLive = 0;
     int m_phTrajectory = 0, m_phStuck = 0, m_phLive = 0;

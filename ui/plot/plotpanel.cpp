@@ -112,12 +112,25 @@ void PlotPanel::restyle()
         chart->setSeriesStyle(0, qs(spec->key), liveColor(i));
         if (overlaid)
             chart->setSeriesStyle(1, qs(m_signals[pressure2Plot]->key), liveColor(pressure2Plot));
-        const bool bottom = i == plotShowing(plotCount - 1, m_overlay);
+        const bool bottom = m_only >= 0 ? i == m_only : i == plotShowing(plotCount - 1, m_overlay);
         chart->setTimeAxisVisible(bottom, QStringLiteral("t [%1]").arg(m_units.timeUnit()));
         // A unit switch changes every value: autoscale again from the data.
         chart->refitValues();
+        chart->setVisible(m_only >= 0 ? i == m_only : !(m_overlay && i == pressure2Plot));
     }
-    m_charts[pressure2Plot]->setVisible(!m_overlay);
+}
+
+void PlotPanel::setOnlyPlot(int index)
+{
+    m_only = index >= 0 && index < plotCount ? plotShowing(index, m_overlay) : -1;
+    restyle();
+}
+
+void PlotPanel::setFontScale(double scale)
+{
+    // (The key above the plots takes the window's font.)
+    for (SignalChart* chart : m_charts)
+        chart->setFontScale(scale);
 }
 
 void PlotPanel::resizeEvent(QResizeEvent* event)

@@ -61,6 +61,12 @@ public:
     void setOverlayPressures(bool on);
     bool overlayPressures() const { return m_overlay; }
     void setAutoscale(bool on);
+    // Show one plot alone (an index of plottedKeys; -1: all of them), with the time axis under it:
+    // the classroom view (View > Present).
+    void setOnlyPlot(int index);
+    int onlyPlot() const { return m_only; }
+    // The plots' tick labels and titles at `scale` times their size (1: as Qt Charts draws them).
+    void setFontScale(double scale);
     bool autoscale() const;
 
     // Redraw from the history (call once per frame when new samples arrived): the live curves and
@@ -123,6 +129,7 @@ private:
     TimeWindow m_shown;
     int m_lanes = 0;   // the stuck lanes the layers take (0: no family on show)
     bool m_overlay = false;
+    int m_only = -1;
     double m_cursorTime = std::nan("");
     std::vector<double> m_markTimes;
     double m_windowEnd = std::nan("");

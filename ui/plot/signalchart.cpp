@@ -283,7 +283,8 @@ void SignalChart::layoutPlotArea()
     // down, Qt Charts 6.4 maps the series against a different height than the grid (threshold
     // lines at +-0.18 were drawn at +0.20 and -0.13). The legend is drawn inside the plot instead.
     const int legend = 0;
-    const int bottom = m_timeLabels ? bottomMarginWithLabels : bottomMargin;
+    // (The room for the time labels and title grows with their fonts.)
+    const double bottom = m_timeLabels ? bottomMarginWithLabels * m_fontScale : bottomMargin;
     const QSizeF size = chart()->size();
     chart()->setPlotArea(QRectF(leftMargin, topMargin + legend, std::max(10.0, size.width() - leftMargin - rightMargin),
                                 std::max(10.0, size.height() - topMargin - legend - bottom)));
@@ -463,13 +464,14 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
     }
     // The title of a low plot, upright in its top left corner on a light backing.
     double legendLeft = area.left() + 2;
+    const double row = std::max(18.0, painter->fontMetrics().height() + 4.0);
     if (m_titleInPlot) {
         const double w = painter->fontMetrics().horizontalAdvance(m_valueTitle) + 10;
         painter->setPen(Qt::NoPen);
         painter->setBrush(QColor(255, 255, 255, 210));
-        painter->drawRect(QRectF(legendLeft, area.top() + 2, w, 18));
+        painter->drawRect(QRectF(legendLeft, area.top() + 2, w, row));
         painter->setPen(QColor(40, 40, 40));
-        painter->drawText(QRectF(legendLeft + 5, area.top() + 2, w, 18), Qt::AlignLeft | Qt::AlignVCenter, m_valueTitle);
+        painter->drawText(QRectF(legendLeft + 5, area.top() + 2, w, row), Qt::AlignLeft | Qt::AlignVCenter, m_valueTitle);
         legendLeft += w + 4;
     }
     // The legend of overlaid series, beside it on the same backing.
@@ -480,16 +482,16 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
                 legendWidth += 22 + painter->fontMetrics().horizontalAdvance(series.name) + 16;
         painter->setPen(Qt::NoPen);
         painter->setBrush(QColor(255, 255, 255, 210));
-        painter->drawRect(QRectF(legendLeft, area.top() + 2, legendWidth, 18));
+        painter->drawRect(QRectF(legendLeft, area.top() + 2, legendWidth, row));
         double x = legendLeft + 4;
-        const double y = area.top() + 11;
+        const double y = area.top() + 2 + row / 2;
         for (const Curve& series : m_curves) {
             if (series.name.isEmpty())
                 continue; // drawn, not in the legend (the second of two threshold lines)
             painter->setPen(QPen(series.color, 2));
             painter->drawLine(QPointF(x, y), QPointF(x + 18, y));
             painter->setPen(QColor(40, 40, 40));
-            const QRectF text(x + 22, y - 9, 120, 18);
+            const QRectF text(x + 22, y - row / 2, 120 * m_fontScale, row);
             painter->drawText(text, Qt::AlignLeft | Qt::AlignVCenter, series.name);
             x += 22 + painter->fontMetrics().horizontalAdvance(series.name) + 16;
         }
@@ -505,6 +507,29 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
     }
     painter->restore();
+}
+
+void SignalChart::setFontScale(double scale)
+{
+    if (scale == m_fontScale)
+        return;
+    if (m_fontScale == 1.0) {
+        m_labelsFont = m_valueAxis->labelsFont();
+        m_titleFont = m_valueAxis->titleFont();
+    }
+    m_fontScale = scale;
+    QFont labels = m_labelsFont, title = m_titleFont;
+    labels.setPointSizeF(m_labelsFont.pointSizeF() * scale);
+    title.setPointSizeF(m_titleFont.pointSizeF() * scale);
+    for (QValueAxis* axis : {m_valueAxis, m_timeAxis}) {
+        axis->setLabelsFont(labels);
+        axis->setTitleFont(title);
+    }
+    QFont own = font();
+    own.setPointSizeF(QFont().pointSizeF() * scale);
+    setFont(own); // the in-plot title and the legend
+    layoutPlotArea();
+    viewport()->update();
 }
 
 void SignalChart::setMarkTimes(std::vector<double> times)

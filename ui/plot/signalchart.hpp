@@ -18,6 +18,7 @@
 #include "plot/layeredchartview.hpp"
 
 #include <QColor>
+#include <QFont>
 #include <QList>
 #include <QPointF>
 #include <QPolygonF>
@@ -99,6 +100,9 @@ public:
     void setMarkers(std::vector<Marker> markers);
     const std::vector<Marker>& markers() const { return m_markers; }
     void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
+    // Tick labels and axis titles at `scale` times their normal size (the classroom view).
+    void setFontScale(double scale);
+    double fontScale() const { return m_fontScale; }
     // The time cursor's marks (display time; empty: none), dashed lines in style::markColor.
     void setMarkTimes(std::vector<double> times);
     const std::vector<double>& markTimes() const { return m_markTimes; }
@@ -161,6 +165,8 @@ private:
     std::vector<Marker> m_markers;
     double m_cursorTime = std::nan("");
     std::vector<double> m_markTimes;
+    double m_fontScale = 1.0;
+    QFont m_labelsFont, m_titleFont; // the normal fonts, taken at the first scaling
     double m_mouseX = std::nan("");
     QString m_valueTitle;
     bool m_titleInPlot = false;
