@@ -8,6 +8,7 @@
 #include "gui_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
+#include "study/frequencywindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "plot/signalchart.hpp"
 #include "render/figurestyle.hpp"
@@ -23,6 +24,8 @@
 #include <QGraphicsScene>
 #include <QGraphicsTextItem>
 #include <QLabel>
+#include <QPushButton>
+#include <QScreen>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QValueAxis>
@@ -136,6 +139,7 @@ private slots:
     void fitsTheScreen();
     void speedReadsAsANumber();
     void cursorFollowsTheTimeUnderAStillMouse();
+    void frequencyWindowFitsAndCloses();
 };
 
 void TestGuiLayout::ticksAreRoundAndAtLeastTwo_data()
@@ -276,6 +280,34 @@ void TestGuiLayout::cursorFollowsTheTimeUnderAStillMouse()
     QTRY_VERIFY_WITH_TIMEOUT(spy.size() >= 2, 5000);
     const double first = spy.first().at(0).toDouble();
     QTRY_VERIFY_WITH_TIMEOUT(spy.last().at(0).toDouble() > first, 5000);
+}
+
+void TestGuiLayout::frequencyWindowFitsAndCloses()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.show();
+    hsui::FrequencyWindow& window = w.frequencyWindow();
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // Inside the screen's available area, its frame included (the offscreen screen is smaller
+    // than 1280x720, the harder case).
+    const QRect area = window.screen()->availableGeometry();
+    QVERIFY2(window.frameGeometry().width() <= area.width() && window.frameGeometry().height() <= area.height(),
+             qPrintable(QStringLiteral("%1x%2 in %3x%4").arg(window.frameGeometry().width()).arg(window.frameGeometry().height())
+                            .arg(area.width()).arg(area.height())));
+    // A Close button, and Escape closes it.
+    QPushButton* close = nullptr;
+    for (QPushButton* b : window.findChildren<QPushButton*>())
+        if (b->text() == QLatin1String("Close"))
+            close = b;
+    QVERIFY(close);
+    close->click();
+    QTRY_VERIFY(!window.isVisible());
+    window.show();
+    window.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&window));
+    QTest::keyClick(&window, Qt::Key_Escape);
+    QTRY_VERIFY(!window.isVisible());
 }
 
 QTEST_MAIN(TestGuiLayout)

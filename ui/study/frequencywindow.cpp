@@ -21,6 +21,9 @@
 #include <QFile>
 #include <QSpinBox>
 #include <QSplitter>
+#include <QGuiApplication>
+#include <QScreen>
+#include <QShortcut>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -83,6 +86,12 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     form->addWidget(m_cancel);
     form->addWidget(m_export);
     form->addStretch(1);
+    // A window of its own: a Close button and Escape close it (a running sweep goes on).
+    m_close = new QPushButton(tr("Close"), this);
+    form->addWidget(m_close);
+    connect(m_close, &QPushButton::clicked, this, &QWidget::close);
+    auto* escape = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    connect(escape, &QShortcut::activated, this, &QWidget::close);
     layout->addLayout(form);
     auto* status = new QHBoxLayout();
     m_progress = new QProgressBar(this);
@@ -110,7 +119,10 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     body->addWidget(plots, 1);
     body->addWidget(m_numbers);
     layout->addLayout(body, 1);
-    resize(1200, 800);
+    // 1200x800 where it fits; on a smaller screen all of it, its frame included.
+    const QScreen* screen = parent && parent->screen() ? parent->screen() : QGuiApplication::primaryScreen();
+    const QSize room = screen ? screen->availableGeometry().size() - QSize(16, 48) : QSize(1200, 800);
+    resize(QSize(1200, 800).boundedTo(room));
 
     connect(m_run, &QPushButton::clicked, this, [this] { start(); });
     connect(m_cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
