@@ -3,8 +3,8 @@
 // the slope of the sliding force (for the linearised model) and the static characteristic F_f(v)
 // that the friction views draw.
 //
-//   F_d = p1 - p2 - K y                       the driving force (the force on the load at v = 0)
-//   seal friction:  f_c(p) = f_c + c (p1 + p2),  f_s(p) = f_s + c (p1 + p2)   (c = seal_friction)
+//   F_d = p1 - alpha p2 - K y                 the driving force (the force on the load at v = 0)
+//   seal friction:  f_c(p) = f_c + c (p1 + alpha p2),  f_s(p) = f_s + c (p1 + alpha p2)   (c = seal_friction)
 //   sliding (direction s = +-1; the branch keeps its sign at v = 0, where the velocity event ends it):
 //       coulomb    F_f = s f_c(p)
 //       stribeck   F_f = s [f_c(p) + (f_s - f_c) exp(-(|v| / v_s)^delta)]   (= s f_s(p) at v = 0)
@@ -81,10 +81,11 @@ FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, 
 
 namespace friction_detail {
 
-// The seal friction c (p1 + p2) that f_c and f_s both grow by.
+// The seal friction c (p1 + alpha p2) that f_c and f_s both grow by: c times the sum of the two
+// chambers' pressure forces (docs/model.md (7.1), (13.4)).
 inline double sealFriction(const Parameters& p, const StateVector& x)
 {
-    return p.seal_friction * (x[P1] + x[P2]);
+    return p.seal_friction * (x[P1] + p.area_ratio * x[P2]);
 }
 
 // The Stribeck term exp(-(|v| / v_s)^delta) (the square written out for the default delta = 2).
@@ -121,7 +122,8 @@ inline StateVector lugreRateGradient(const Parameters& p, const StateVector& x)
     StateVector d{};
     d[Z] = -s0 * a / g;
     d[V] = 1.0 - s0 * x[Z] * (sgn * g - a * gv) / (g * g);
-    d[P1] = d[P2] = s0 * a * x[Z] * p.seal_friction / (g * g);
+    d[P1] = s0 * a * x[Z] * p.seal_friction / (g * g);
+    d[P2] = p.area_ratio * d[P1];
     return d;
 }
 
@@ -207,7 +209,7 @@ inline Motion motionFromRest(const Parameters& p, double fd, const StateVector& 
 inline StateVector slidingFrictionSlope(const Parameters& p, const StateVector& x)
 {
     const double s = x[V] < 0 ? -1.0 : x[V] > 0 ? 1.0 : 0.0;
-    StateVector slope{s * p.seal_friction, s * p.seal_friction, 0.0, 0.0};
+    StateVector slope{s * p.seal_friction, s * p.seal_friction * p.area_ratio, 0.0, 0.0};
     if (p.friction_model != FrictionModel::Coulomb && p.stiction != p.coulomb) {
         const double r = std::abs(x[V]) / p.stribeck_velocity;
         // LuGre: the slope of its steady-state curve g(v) sgn(v) (delta = 2).

@@ -35,7 +35,7 @@ static_assert(kStiffStates == kStateCount, "the stiff stepper's state is the mod
 
 // The model for Rosenbrock 4 (LuGre) with its Jacobian. The load and bristle rows are exact
 // (friction.hpp's lugreRateGradient; zero while held at a stop): dy/dt = v, dz/dt = r(x) and
-// M dv/dt = p1 - p2 - K y - B v - sigma0 z - sigma1 r(x). The chamber rows, which hold the valve's
+// M dv/dt = p1 - alpha p2 - K y - B v - sigma0 z - sigma1 r(x). The chamber rows, which hold the valve's
 // orifices, are forward differences: column j from one more evaluation at x + h_j e_j,
 // h_j = 1e-7 max(|x_j|, 1e-3) (the step represented in double); they do not depend on z. df/dt
 // likewise, for the input's time dependence.
@@ -66,7 +66,7 @@ struct StiffModel final : StiffSystem {
                 dfdx[V][j] = -p.lugre_damping * dr[j] / p.mass;
             }
             dfdx[V][P1] += 1.0 / p.mass;
-            dfdx[V][P2] -= 1.0 / p.mass;
+            dfdx[V][P2] -= p.area_ratio / p.mass; // the annulus: alpha p2
             dfdx[V][Y] -= p.spring / p.mass;
             dfdx[V][V] -= p.viscous / p.mass;
             dfdx[V][Z] -= p.lugre_stiffness / p.mass;

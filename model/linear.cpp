@@ -100,7 +100,10 @@ std::string frictionNote(const Parameters& p, const StateVector& x)
 OperatingPoint defaultOperatingPoint(const Parameters& p)
 {
     OperatingPoint op;
-    op.x = {0.5, 0.5, p.y_initial, 0.0};
+    // The chambers balance at no load, p1 = alpha p2, with p1 + p2 = 1: (alpha, 1) / (1 + alpha)
+    // (0.5 and 0.5 exactly for the double-rod cylinder).
+    const double alpha = p.area_ratio;
+    op.x = {alpha / (1.0 + alpha), 1.0 / (1.0 + alpha), p.y_initial, 0.0};
     op.z = 0.0;
     return op;
 }

@@ -25,13 +25,15 @@
 // opening exactly at z0, i.e. z0 = +-Y) the difference is the mean of the slopes either side: at a
 // critical valve (Y = 0, z0 = 0) with p = 0.5 both sides have the same flow gain, so it is exact.
 //
-// Default operating point: p1 = p2 = 0.5, y = y_initial (mid-stroke by default), v = 0, z = 0. At
+// Default operating point: p1 = alpha / (1 + alpha), p2 = 1 / (1 + alpha) (the no-load balance
+// p1 = alpha p2; 0.5 both for alpha = 1), y = y_initial (mid-stroke by default), v = 0, z = 0. At
 // z = 0 the flows of an open edge have a square-root singularity in p where p = 0 or p = 1; an
 // operating point there is refused.
 //
 // From the eigenvalues of A (Eigen::EigenSolver), the oscillatory pair lambda gives the natural
 // frequency |lambda| and the damping ratio -Re(lambda) / |lambda|. For the critical valve with no
-// leakage and no viscous friction the pair is +-j w_h with w_h = sqrt((K1/M)(1/(K2+y)+1/(K2-y))).
+// leakage and no viscous friction the pair is +-j w_h with
+// w_h = sqrt((K1/M)(1/(K2+y)+alpha^2/(K2-alpha y))) (docs/model.md (13.6)).
 #pragma once
 
 #include "parameters.hpp"
@@ -50,7 +52,7 @@ struct OperatingPoint {
     double z = 0.0;                    // spool position, inside (-1, 1)
 };
 
-// (0.5, 0.5, y_initial, 0) with z = 0.
+// (alpha / (1 + alpha), 1 / (1 + alpha), y_initial, 0) with z = 0.
 OperatingPoint defaultOperatingPoint(const Parameters& p);
 
 // The linear model's states: (p1, p2, y, v). LuGre's bristle state z (the fifth entry of

@@ -75,6 +75,8 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
            "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max")              \
     NUMBER(stroke, "y_stop/K2", "Cylinder", 0.9, 0.1, 0.99, Linear, None,                                            \
            "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                         \
+    NUMBER(area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None,                                           \
+           "Area ratio alpha = A_B / A_A: annulus over bore; 1 a double-rod cylinder, < 1 single-rod (rod in chamber 2)")\
     NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
            "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max")                                            \
     NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \

@@ -10,9 +10,9 @@
 //              QA = Q1 - Q2, QB = Q4 - Q3
 //   leakage    Qi = C_i (p1 - p2), Qo1 = C_o p1, Qo2 = C_o p2
 //   chambers   dp1/dt = K1 / (K2 + y) ( QA - Qi - Qo1 - v)
-//              dp2/dt = K1 / (K2 - y) (-QB + Qi - Qo2 + v)
-//   load       dy/dt = v,  M dv/dt = p1 - p2 - B v - K y - F_f
-//   friction   F_d = p1 - p2 - K y;  the branch of the mode's ModeSpec, the law in friction.hpp
+//              dp2/dt = K1 / (K2 - alpha y) (-QB + Qi - Qo2 + alpha v)   (alpha = A_B / A_A, section 13)
+//   load       dy/dt = v,  M dv/dt = p1 - alpha p2 - B v - K y - F_f
+//   friction   F_d = p1 - alpha p2 - K y;  the branch of the mode's ModeSpec, the law in friction.hpp
 //              (slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0)
 //   cavitation a chamber held at p = 0 has dp/dt = 0 while its refill rate r_i <= 0, where r_i is
 //              the raw dp_i/dt with p_i = p_drained (kDrainedPressure); a free chamber is held when
@@ -125,7 +125,7 @@ struct Evaluation {
     double u = 0, z = 0;             // spool command and saturated spool position
     double q1 = 0, q2 = 0, q3 = 0, q4 = 0, qa = 0, qb = 0;
     double qi = 0, qo1 = 0, qo2 = 0;
-    double drivingForce = 0;         // F_d = p1 - p2 - K y
+    double drivingForce = 0;         // F_d = p1 - alpha p2 - K y
     double friction = 0;             // F_f
     double dp1Raw = 0, dp2Raw = 0;   // before the cavitation hold
     StateVector dxdt{};              // the derivative actually integrated
@@ -148,7 +148,8 @@ public:
     // command at a time: the linearisation's input (linear.hpp).
     Evaluation evaluateAtSpool(const Mode& mode, double z, const StateVector& x) const;
 
-    double drivingForce(const StateVector& x) const { return x[P1] - x[P2] - m_p.spring * x[Y]; }
+    // F_d = p1 - alpha p2 - K y: the pressures on the bore (area 1) and the annulus (area alpha).
+    double drivingForce(const StateVector& x) const { return x[P1] - m_p.area_ratio * x[P2] - m_p.spring * x[Y]; }
 
     // The refill rate of chamber `chamber` (P1 or P2): its raw dp/dt were its pressure at
     // kDrainedPressure, the rest of the state as it is. A drained chamber is held while it is <= 0.
@@ -159,7 +160,7 @@ public:
     Mode decideMode(double t, const StateVector& x) const;
 
     // Small-signal frequency of the trapped oil column at position y with mass M:
-    // w_h = sqrt( (K1 / M) (1/(K2 + y) + 1/(K2 - y)) ).
+    // w_h = sqrt( (K1 / M) (1/(K2 + y) + alpha^2/(K2 - alpha y)) ) (docs/model.md (13.6)).
     double hydraulicNaturalFrequency(double y) const;
 
 private:

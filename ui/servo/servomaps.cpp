@@ -35,12 +35,12 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
     s.qo1 = e.qo1;
     s.qo2 = e.qo2;
 
-    // The forces on the load (docs/model.md (2.11)): M dv/dt = p1 - p2 - B v - K y - F_f.
+    // The forces on the load (docs/model.md (2.11), (13.3)): M dv/dt = p1 - alpha p2 - B v - K y - F_f.
     const bool held = hs::isHeld(sample.motion);
     const double v = held ? 0.0 : sample.v;
     s.friction = sample.friction;
     s.drivingForce = sample.drivingForce;
-    s.pressureForce = sample.p1 - sample.p2;
+    s.pressureForce = sample.p1 - p.area_ratio * sample.p2;
     s.springForce = -p.spring * sample.y;
     s.damperForce = -p.viscous * v;
     s.stopForce = sample.atStop() ? -sample.drivingForce : 0.0;
@@ -62,6 +62,7 @@ ServoGeometry servoGeometryOf(const hs::Parameters& p)
     g.lap = p.underlap;
     g.spring = p.spring != 0;
     g.damper = p.viscous != 0;
+    g.areaRatio = p.area_ratio;
     g.rulerRange = rulerRange(p);
     return g;
 }
@@ -177,7 +178,7 @@ Arrow forceArrow(double f, double fullScale, double maxLength)
 std::array<ForceItem, forceCount> forcesOn(const ServoState& s, const ServoGeometry& g)
 {
     return {{
-        {Force::Pressure, "p1 - p2", s.pressureForce, true},
+        {Force::Pressure, g.areaRatio == 1.0 ? "p1 - p2" : "p1 - alpha p2", s.pressureForce, true},
         {Force::Spring, "-K y", s.springForce, g.spring},
         {Force::Damper, "-B v", s.damperForce, g.damper},
         {Force::Friction, "-F_f", -s.friction, true},

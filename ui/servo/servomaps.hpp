@@ -20,7 +20,7 @@
 //                  one scale (flowReference = the flow of a full opening at half the supply
 //                  pressure), none for |q| below flowThreshold
 //   forces         the forces on the load, each an arrow to one scale with its value:
-//                  pressure p1 - p2, spring -K y, damper -B v, friction -F_f, at a stop the stop's
+//                  pressure p1 - alpha p2, spring -K y, damper -B v, friction -F_f, at a stop the stop's
 //                  reaction, and the net force (= M dv/dt, 0 while the load is held)
 #pragma once
 
@@ -40,12 +40,12 @@ struct ServoState {
     double q1 = 0, q2 = 0, q3 = 0, q4 = 0; // valve flows (docs/model.md (2.5)): P->1, 1->T, P->2, 2->T
     double qi = 0, qo1 = 0, qo2 = 0;       // leakage: across the piston 1->2, chambers to outside
     double friction = 0;                   // F_f (the force friction takes, opposing motion)
-    double drivingForce = 0;               // F_d = p1 - p2 - K y
-    double pressureForce = 0;              // p1 - p2
+    double drivingForce = 0;               // F_d = p1 - alpha p2 - K y
+    double pressureForce = 0;              // p1 - alpha p2 (alpha = area_ratio)
     double springForce = 0;                // -K y
     double damperForce = 0;                // -B v
     double stopForce = 0;                  // the end stop's reaction while held there: -F_d
-    double netForce = 0;                   // p1 - p2 - B v - K y - F_f + stop (0 while held)
+    double netForce = 0;                   // p1 - alpha p2 - B v - K y - F_f + stop (0 while held)
     double stictionLimit = 0;              // f_s at this state (friction.hpp)
     hs::Motion motion = hs::Motion::Stuck;
     bool cavitating1 = false, cavitating2 = false;
@@ -64,6 +64,7 @@ struct ServoGeometry {
     double yStop = 180; // end stops at y = +-yStop
     double lap = 0;     // Y: > 0 underlap, < 0 overlap
     bool spring = false, damper = false;
+    double areaRatio = 1; // alpha = A_B / A_A: 1 double-rod, < 1 single-rod (the rod on chamber 2's side)
     double rulerRange = 10; // the zoomed position ruler spans y = -range .. +range (rulerRange())
 };
 ServoGeometry servoGeometryOf(const hs::Parameters& p);

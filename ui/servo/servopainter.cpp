@@ -279,8 +279,17 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     }
     p.setPen(QPen(metal, 1));
     p.setBrush(spoolFill);
-    p.drawRect(s.rodLeft);
-    p.drawRect(s.rodRight);
+    // A single-rod cylinder (alpha < 1) has no rod through chamber 1, and its rod in chamber 2 is
+    // drawn to scale: diameter sqrt(1 - alpha) of the bore's (A_B = A_A - A_rod).
+    const double alpha = s.geometry.areaRatio;
+    if (alpha == 1.0)
+        p.drawRect(s.rodLeft);
+    QRectF rod = s.rodRight;
+    if (alpha < 1.0) {
+        const double h = std::max(rod.height(), s.bore.height() * std::sqrt(1.0 - alpha));
+        rod = QRectF(rod.left(), s.bore.center().y() - h / 2, rod.width(), h);
+    }
+    p.drawRect(rod);
     p.setBrush(QColor(120, 125, 135));
     p.drawRect(s.pistonRect);
     p.setPen(QPen(metal, 3));
