@@ -18,6 +18,7 @@ endfunction()
 # --- model and physics (no Qt Widgets) ---
 hs_add_test(tst_parameters SOURCES tst_parameters.cpp LIBS hs_model)
 hs_add_test(tst_physics SOURCES tst_physics.cpp LIBS hs_model)
+hs_add_test(tst_single_rod SOURCES tst_single_rod.cpp LIBS hs_model)
 hs_add_test(tst_events SOURCES tst_events.cpp LIBS hs_model)
 hs_add_test(tst_analysis SOURCES tst_analysis.cpp LIBS hs_model)
 hs_add_test(tst_paper SOURCES tst_paper.cpp LIBS hs_model)
