@@ -97,6 +97,11 @@ void listParams(std::ostream& out)
                             formatReadable(physicalValue(key, base, defaults)), range, description});
     }
     printAligned(out, physical);
+    const Scales scales = computeScales(base);
+    out << "\nDerived at the default base: orifice coefficient B_v = " << formatReadable(scales.bv)
+        << " m^2/(s sqrt(Pa)) (Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), or with rated_flow > 0 "
+           "Q_N / (Z_max sqrt(dp_N / 2))), Q_max = "
+        << formatReadable(scales.qmax * 6e4) << " l/min, T_c = " << formatReadable(scales.tc * 1e3) << " ms\n";
 }
 
 // --list-presets: name and title, aligned.

@@ -48,7 +48,9 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
     const Scales scales = computeScales(scenario.base());
     j["scales"] = {{"time_s", scales.tc},          {"length_m", scales.length},
                    {"velocity_m_per_s", scales.velocity}, {"pressure_Pa", scales.pressure},
-                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force}};
+                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force},
+                   // B_v: Q = B_v x sqrt(dp) through one land (from C_d, D, rho or the datasheet's Q_N)
+                   {"orifice_coefficient_m2_per_s_sqrt_Pa", scales.bv}};
 
     // The analysis object from the measure table: "velocity.amplitude" nests as velocity.amplitude.
     Json analysis = Json::object();

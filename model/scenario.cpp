@@ -10,9 +10,11 @@
 // (missing ones keep the default base) and the load, valve and leakage in SI, each converted once
 // (applyPhysical) into its parameter. A quantity given both ways (physical.mass and
 // parameters.mass, physical.bulk_modulus and parameters.k1, physical.total_volume and
-// parameters.k2) or the spool both as spool_diameter and port_width is refused. With a physical
+// parameters.k2, physical.rod_diameter and parameters.area_ratio), the spool both as spool_diameter
+// and port_width or the bore both as piston_area and bore_diameter is refused. With a physical
 // section and no parameters.k1, K1 = beta / P_s (beta: the given or the default bulk modulus). The
-// writer writes the base's scale constants (C_d, D, rho, P_s, A_p, Z_max) and every parameter
+// writer writes the base's scale constants (C_d, D, rho, P_s, A_p, Z_max, and Q_N, dp_N of a valve given by
+// its datasheet) and every parameter
 // nondimensional, so that a read gives back the same scenario bit for bit. Errors are returned as one line naming the key, the value and the range.
 #include "scenario.hpp"
 
@@ -64,6 +66,9 @@ std::string readPhysical(const Json& object, const Json* parameters, Scenario& s
     }
     if (object.contains("spool_diameter") && object.contains("port_width"))
         return "physical.spool_diameter and physical.port_width both give the spool (W = pi D); give one of them";
+    if (object.contains("piston_area") && object.contains("bore_diameter"))
+        return "physical.piston_area and physical.bore_diameter both give the bore side's area (A_A = pi D_bore^2 / 4); "
+               "give one of them";
     // K1 follows the base's bulk modulus unless the parameters give it.
     const PhysicalKey* beta = findPhysicalKey("bulk_modulus");
     if (!object.contains("bulk_modulus") && !(parameters && parameters->contains("k1")))
@@ -278,8 +283,10 @@ std::string serializeScenario(const Scenario& s)
     if (s.physical) {
         OrderedJson physical = OrderedJson::object();
         for (const PhysicalKey& key : physicalKeys())
-            if (key.isBase() && key.perMember == 1.0 && !key.parameter)
-                physical[std::string(key.key)] = *s.physical.*key.base;
+            if (key.isBase() && key.perMember == 1.0 && !key.fromMember && !key.parameter &&
+                (s.physical->ratedFlow > 0 || (key.base != &PhysicalBase::ratedFlow &&
+                                               key.base != &PhysicalBase::ratedPressureDrop)))
+                physical[std::string(key.key)] = *s.physical.*key.base; // the datasheet's keys only when given
         doc["physical"] = std::move(physical);
     }
     OrderedJson params = OrderedJson::object();

@@ -5,6 +5,7 @@
 
 #include "servo_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -21,9 +22,12 @@ constexpr double kLitresPerMinutePerCubicMetrePerSecond = 6e4;
 
 Scales computeScales(const PhysicalBase& base)
 {
-    // B_v = C_d W sqrt(2 / rho), W = pi D
+    // B_v = C_d W sqrt(2 / rho), W = pi D; from the datasheet B_v = Q_N / (Z_max sqrt(dp_N / 2)):
+    // Q_N through each land at its share dp_N / 2 of the rated drop (docs/model.md (13.11)).
     const double width = std::numbers::pi * base.spoolDiameter;
-    const double bv = base.dischargeCoefficient * width * std::sqrt(2.0 / base.density);
+    const double bv = base.ratedFlow > 0
+                          ? base.ratedFlow / (base.maxSpoolTravel * std::sqrt(base.ratedPressureDrop / 2.0))
+                          : base.dischargeCoefficient * width * std::sqrt(2.0 / base.density);
 
     Scales s{};
     s.bv = bv;
@@ -118,6 +122,8 @@ Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, 
     into.stiction = load.stictionForce / s.force;
     into.underlap = load.underlap / s.length;
     into.k2 = k2FromTotalVolume(base, load.totalVolume);
+    // alpha = A_B / A_A = 1 - A_rod / A_A
+    into.area_ratio = 1.0 - std::numbers::pi * load.rodDiameter * load.rodDiameter / (4.0 * base.pistonArea);
     into.leak_internal = load.leakInternal * s.pressure / s.qmax;
     into.leak_external = load.leakExternal * s.pressure / s.qmax;
     into.omega = load.omega * s.tc;
@@ -136,6 +142,8 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p)
     load.stictionForce = p.stiction * s.force;
     load.underlap = p.underlap * s.length;
     load.totalVolume = totalVolumeFromK2(base, p.k2);
+    // A_rod = A_A (1 - alpha) = pi d^2 / 4
+    load.rodDiameter = std::sqrt(4.0 * base.pistonArea * (1.0 - p.area_ratio) / std::numbers::pi);
     load.leakInternal = p.leak_internal * s.qmax / s.pressure;
     load.leakExternal = p.leak_external * s.qmax / s.pressure;
     load.omega = p.omega / s.tc;
@@ -148,6 +156,10 @@ using B = PhysicalBase;
 using L = PhysicalLoad;
 using P = Parameters;
 constexpr double kPi = std::numbers::pi;
+
+// The bore diameter of the piston area: A_A = pi D^2 / 4.
+double boreFromArea(double area) { return std::sqrt(4.0 * area / kPi); }
+double areaFromBore(double bore) { return kPi * bore * bore / 4.0; }
 
 // The physical section's keys: base constants (SI range), then the load, valve and leakage (their
 // range is their parameter's, converted with the base). A load key has its parameter's name.
@@ -165,9 +177,19 @@ const std::vector<PhysicalKey>& keyTable()
          nullptr, &P::k1},
         {"supply_pressure", "P_s", "Pa", "Supply pressure (gauge, against the return line)", 1e5, 1e8,
          &B::supplyPressure, 1.0, nullptr, nullptr},
-        {"piston_area", "A_p", "m^2", "Piston area (both sides)", 1e-6, 1.0, &B::pistonArea, 1.0, nullptr, nullptr},
-        {"max_spool_travel", "Z_max", "m", "Spool travel at full command (the length scale)", 1e-5, 1e-2,
-         &B::maxSpoolTravel, 1.0, nullptr, nullptr},
+        {"piston_area", "A_p", "m^2", "Piston area of the bore side A_A (both sides of a double-rod cylinder)", 1e-6,
+         1.0, &B::pistonArea, 1.0, nullptr, nullptr},
+        {"bore_diameter", "D_bore", "m", "Bore diameter, instead of piston_area: A_A = pi D_bore^2 / 4",
+         boreFromArea(1e-6), boreFromArea(1.0), &B::pistonArea, 1.0, nullptr, nullptr, &boreFromArea, &areaFromBore},
+        {"rod_diameter", "d_rod", "m", "Rod diameter of a single-rod cylinder (chamber 2): alpha = 1 - (d_rod / D_bore)^2",
+         0, 0, nullptr, 1.0, &L::rodDiameter, &P::area_ratio},
+        {"max_spool_travel", "Z_max", "m", "Spool travel at full command (the length scale; a datasheet's rated travel)",
+         1e-5, 1e-2, &B::maxSpoolTravel, 1.0, nullptr, nullptr},
+        {"rated_flow", "Q_N", "m^3/s",
+         "Valve datasheet: rated flow at rated_pressure_drop and full travel; > 0 replaces C_d, D, rho in B_v "
+         "(0: not given)", 0, 1.0, &B::ratedFlow, 1.0, nullptr, nullptr},
+        {"rated_pressure_drop", "dp_N", "Pa", "Valve datasheet: rated total pressure drop of Q_N, both lands (dp_N / 2 each)",
+         1e5, 1e8, &B::ratedPressureDrop, 1.0, nullptr, nullptr},
         {"total_volume", "V_t", "m^3", "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / (2 A_p Z_max)",
          0, 0, nullptr, 1.0, &L::totalVolume, &P::k2},
         {"mass", "M", "kg", "Mass of the load and piston", 0, 0, nullptr, 1.0, &L::mass, &P::mass},
@@ -199,12 +221,13 @@ PhysicalRange physicalRange(const PhysicalKey& key, const PhysicalBase& base)
 {
     if (key.isBase())
         return {key.minimum, key.maximum};
-    // The SI values of the parameter's range ends.
+    // The SI values of the parameter's range ends (in order: the rod diameter falls as alpha grows).
     const ParamSpec& spec = specOf(key.parameter);
     Parameters lo, hi;
     lo.*key.parameter = spec.minimum;
     hi.*key.parameter = spec.maximum;
-    return {toPhysical(base, lo).*key.load, toPhysical(base, hi).*key.load};
+    const double a = toPhysical(base, lo).*key.load, b = toPhysical(base, hi).*key.load;
+    return {std::min(a, b), std::max(a, b)};
 }
 
 std::span<const PhysicalKey> physicalKeys() { return keyTable(); }
@@ -223,7 +246,7 @@ double physicalValue(const PhysicalKey& key, const PhysicalBase& base, const Par
     if (key.parameter == &Parameters::k1)
         return p.k1 * base.supplyPressure;
     if (key.isBase())
-        return key.perMember * (base.*key.base);
+        return key.valueOf(base.*key.base);
     return toPhysical(base, p).*key.load;
 }
 
@@ -239,7 +262,7 @@ std::string applyPhysical(std::span<const PhysicalValue> values, PhysicalBase& b
         if (!std::isfinite(v.value) || v.value < key.minimum || v.value > key.maximum)
             return std::string(key.key) + " must be in [" + formatReadable(key.minimum) + ", " +
                    formatReadable(key.maximum) + "] (" + std::string(key.unit) + "), got " + formatNumber(v.value);
-        next.*key.base = v.value / key.perMember;
+        next.*key.base = key.memberOf(v.value);
         bulkModulusGiven = bulkModulusGiven || key.parameter == &Parameters::k1;
     }
     Parameters q = p;
@@ -281,6 +304,9 @@ Parameters rebase(const PhysicalBase& from, const PhysicalBase& to, const Parame
     // beta = K1 P_s and the SI load stay; K1 = beta / P_s on the new base
     Parameters q = toNondimensional(to, toPhysical(from, p), p);
     q.k1 = p.k1 * from.supplyPressure / to.supplyPressure;
+    // The rod in SI stays: alpha changes only with the bore (kept exactly on the same bore).
+    if (to.pistonArea == from.pistonArea)
+        q.area_ratio = p.area_ratio;
     return q;
 }
 

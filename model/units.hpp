@@ -1,10 +1,11 @@
 // Physical units <-> the nondimensional groups of docs/model.md section 5.
 //
-//   B_v = C_d W sqrt(2/rho),  W = pi D
+//   B_v = C_d W sqrt(2/rho),  W = pi D;  or from a datasheet: B_v = Q_N / (Z_max sqrt(dp_N / 2))
 //   T_c = sqrt(2) A_p / (B_v sqrt(P_s)),  Q_max = B_v Z_max sqrt(P_s/2)
 //   M_bar = M Z_max / (P_s A_p T_c^2),  B_bar = B Z_max / (P_s A_p T_c),  K_bar = K Z_max / (P_s A_p)
 //   f = F / (P_s A_p),  Y_bar = Y / Z_max,  C_bar = C P_s / Q_max,  w_bar = w T_c
 //   K1 = beta / P_s,  K2 = V_t / (2 A_p Z_max)
+//   A_p = A_A = pi D_bore^2 / 4 (the bore side),  alpha = A_B / A_A = 1 - (d_rod / D_bore)^2
 //
 // The physical section of a scenario (scenario.hpp) is declared here once, as the table
 // physicalKeys(): the base constants that fix the scales and the load, valve and leakage in SI,
@@ -32,13 +33,19 @@ struct PhysicalBase {
     double pistonArea = 10e-4;              // A_p [m^2]
     double maxSpoolTravel = 0.5e-3;         // Z_max [m]
     double bulkModulus = 6.67e8;            // beta [Pa]; K1 in Parameters takes precedence in a run
+    // The valve by its datasheet (docs/model.md section 13.5): rated flow Q_N [m^3/s] at the rated
+    // total pressure drop dp_N [Pa] (both lands, dp_N / 2 each) with the spool at its rated travel
+    // Z_max. Q_N = 0: not given, the orifice coefficient is C_d pi D sqrt(2 / rho).
+    double ratedFlow = 0.0;                 // Q_N [m^3/s]
+    double ratedPressureDrop = 70e5;        // dp_N [Pa], used only with Q_N > 0
 
     bool operator==(const PhysicalBase&) const = default;
 };
 
 // Derived scales (SI).
 struct Scales {
-    double bv;        // B_v [m^2 / (s sqrt(Pa))] per metre of port width times sqrt(2/rho)
+    double bv;        // B_v [m^2 / (s sqrt(Pa))]: the orifice coefficient per metre of opening,
+                      // Q = B_v x sqrt(dp) through one land (C_d W sqrt(2/rho), or from Q_N)
     double tc;        // T_c [s]
     double qmax;      // Q_max [m^3/s]
     double force;     // P_s A_p [N]
@@ -68,6 +75,7 @@ struct PhysicalLoad {
     double stictionForce = 0;    // F_s [N]
     double underlap = 0;         // Y [m]
     double totalVolume = 0;      // V_t [m^3]
+    double rodDiameter = 0;      // d_rod [m] (0: double-rod cylinder, alpha = 1)
     double leakInternal = 0;     // C_i [m^3/(s Pa)]
     double leakExternal = 0;     // C_o [m^3/(s Pa)]
     double omega = 0;            // w [rad/s]
@@ -90,8 +98,14 @@ struct PhysicalKey {
     double perMember = 1.0;                  // value = perMember * member (W = pi D)
     double PhysicalLoad::*load = nullptr;    // a load quantity's member
     double Parameters::*parameter = nullptr; // the parameter the key sets (null: the scales only)
+    // A base constant given through a nonlinear function of its member (the bore diameter of the
+    // piston area): value = fromMember(member), member = toMember(value); null: perMember.
+    double (*fromMember)(double) = nullptr;
+    double (*toMember)(double) = nullptr;
 
     bool isBase() const { return base != nullptr; }
+    double valueOf(double member) const { return fromMember ? fromMember(member) : perMember * member; }
+    double memberOf(double value) const { return toMember ? toMember(value) : value / perMember; }
 };
 std::span<const PhysicalKey> physicalKeys();
 const PhysicalKey* findPhysicalKey(std::string_view key);

@@ -20,9 +20,10 @@ struct Shown {
     double siPerShown;
 };
 constexpr Shown kShown[] = {
-    {"supply_pressure", "bar", 1e5},   {"piston_area", "cm\u00B2", 1e-4},   {"spool_diameter", "mm", 1e-3},
-    {"max_spool_travel", "mm", 1e-3},  {"bulk_modulus", "MPa", 1e6},        {"total_volume", "cm\u00B3", 1e-6},
-    {"discharge_coefficient", "-", 1}, {"density", "kg/m\u00B3", 1},
+    {"supply_pressure", "bar", 1e5},   {"piston_area", "cm\u00B2", 1e-4},   {"bore_diameter", "mm", 1e-3},
+    {"rod_diameter", "mm", 1e-3},      {"spool_diameter", "mm", 1e-3},      {"max_spool_travel", "mm", 1e-3},
+    {"bulk_modulus", "MPa", 1e6},      {"total_volume", "cm\u00B3", 1e-6}, {"discharge_coefficient", "-", 1},
+    {"density", "kg/m\u00B3", 1},     {"rated_flow", "l/min", 1.0 / 6e4},  {"rated_pressure_drop", "bar", 1e5},
 };
 
 } // namespace
@@ -85,6 +86,8 @@ PhysicalBasePanel::PhysicalBasePanel(QWidget* parent) : QGroupBox(tr("Physical b
     };
     m_tc = derived(QStringLiteral("T_c"), tr("Time scale T_c = A_p Z_max / Q_max"));
     m_qmax = derived(QStringLiteral("Q_max"), tr("Flow scale Q_max = C_d pi D sqrt(2/rho) Z_max sqrt(P_s/2)"));
+    m_bv = derived(QStringLiteral("B_v"), tr("Orifice coefficient: Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), "
+                                             "or from the datasheet Q_N / (Z_max sqrt(dp_N / 2)) when Q_N > 0"));
     m_omega = derived(QStringLiteral("\u03C9_h"),
                       tr("Hydraulic natural frequency at y(0): sqrt(4 beta A_p^2 / (V_t M)) at mid-stroke"));
 }
@@ -104,6 +107,7 @@ void PhysicalBasePanel::setState(const hs::PhysicalBase& base, const hs::Paramet
     const hs::Scales s = hs::computeScales(base);
     m_tc->setText(tr("%1 ms").arg(formatDisplay(s.tc * 1e3)));
     m_qmax->setText(tr("%1 l/min").arg(formatDisplay(s.qmax * 6e4)));
+    m_bv->setText(tr("%1 m\u00B2/(s \u221APa)").arg(formatDisplay(s.bv)));
     const double omega = hs::hydraulicNaturalFrequency(base, p);
     m_omega->setText(tr("%1 rad/s (%2 Hz)").arg(formatDisplay(omega), formatDisplay(omega / (2 * M_PI))));
 }

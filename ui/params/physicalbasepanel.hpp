@@ -49,6 +49,7 @@ private:
     hs::Parameters m_parameters;
     QLabel* m_tc = nullptr;
     QLabel* m_qmax = nullptr;
+    QLabel* m_bv = nullptr; // the orifice coefficient B_v
     QLabel* m_omega = nullptr;
 };
 
