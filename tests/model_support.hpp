@@ -52,6 +52,8 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     hs::Parameters p;
     for (const hs::ParamSpec& spec : hs::parameterTable()) {
+        if (spec.member == &hs::Parameters::area_ratio)
+            continue; // drawn below, from a copy of the generator
         if (spec.isChoice()) {
             hs::setValue(p, spec, std::floor(unit(rng) * static_cast<double>(spec.choices.size())));
             continue;
@@ -65,6 +67,12 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
             v = spec.minimum + (spec.maximum - spec.minimum) * unit(rng);
         hs::setValue(p, spec, std::clamp(v, spec.minimum, spec.maximum));
     }
+    // The area ratio (docs/model.md section 13): half the sets double-rod, half single-rod with
+    // alpha in [0.05, 1]. Drawn from a copy of the generator, so that the other parameters' sets
+    // are the ones drawn before the single-rod cylinder existed (the stream does not shift).
+    std::mt19937_64 side = rng;
+    side.discard(3);
+    p.area_ratio = unit(side) < 0.5 ? 1.0 : 0.05 + 0.95 * unit(side);
     if (p.stiction < p.coulomb)
         std::swap(p.stiction, p.coulomb);
     // LuGre divides by g(v) >= f_c: f_c > 0.
