@@ -4,11 +4,14 @@
 // spring load (13.10); the position-dependent hydraulic natural frequency (13.6), from a simulated
 // oscillation and from the linear model; the seal friction of both chambers' forces (13.4); and
 // alpha = 1 giving the double-rod equations (2.8), (2.9), (2.10) bit for bit.
+#include "fit_case.hpp"
 #include "friction.hpp"
 #include "linear.hpp"
 #include "model_support.hpp"
+#include "presets.hpp"
 #include "servo_model.hpp"
 #include "simulator.hpp"
+#include "units.hpp"
 
 #include <QtTest>
 
@@ -67,6 +70,11 @@ private slots:
     void linearNaturalFrequency();
     void sealFriction();
     void doubleRodBitForBit();
+    void datasheetValve();
+    void rodDiameter();
+    void scenarioKeys();
+    void industrialPreset();
+    void fitAreaRatio();
 };
 
 void TestSingleRod::steadyVelocity_data()
@@ -299,6 +307,125 @@ void TestSingleRod::doubleRodBitForBit()
     }
     const Linearisation lin = linearise(p);
     QVERIFY(lin.point.x[P1] == 0.5 && lin.point.x[P2] == 0.5);
+}
+
+// The valve by its datasheet (13.11): Q_N at the total drop dp_N, dp_N / 2 per land. Independent
+// check: with P_s = dp_N, a double-rod cylinder with no load runs at v = 1 with the valve fully
+// open (13.8), each land dropping P_s / 2, so the flow it passes, v (Z_max / T_c) A_p, is Q_N.
+void TestSingleRod::datasheetValve()
+{
+    PhysicalBase base;
+    base.supplyPressure = 70e5;
+    base.ratedPressureDrop = 70e5;
+    base.ratedFlow = 40.0 / 6e4; // 40 l/min
+    base.maxSpoolTravel = 0.5e-3;
+    const Scales s = computeScales(base);
+    QVERIFY(std::abs(s.bv - base.ratedFlow / (0.5e-3 * std::sqrt(35e5))) < 1e-15);
+    const auto run = hstest::runSamples(fullOpening(1.0, 1.0), 150, 0.5);
+    const double flow = run.back().v * s.velocity * base.pistonArea;
+    QVERIFY2(std::abs(flow - base.ratedFlow) < 1e-9 * base.ratedFlow,
+             qPrintable(QString("flow %1 m^3/s, rated %2").arg(flow).arg(base.ratedFlow)));
+    // At 210 bar the same valve passes sqrt(3) times more: Q_max = Q_N sqrt(P_s / dp_N).
+    base.supplyPressure = 210e5;
+    QVERIFY(std::abs(computeScales(base).qmax - std::sqrt(3.0) * base.ratedFlow) < 1e-12 * base.ratedFlow);
+    // Q_N = 0: the valve from C_d, D, rho as before, bit for bit.
+    QCOMPARE(computeScales(PhysicalBase{}).bv, 0.61 * pi * 5e-3 * std::sqrt(2.0 / 870.0));
+}
+
+// Bore and rod diameters (13.12): alpha = 1 - (d / D)^2, 0.6864 for 50/28 mm, and back.
+void TestSingleRod::rodDiameter()
+{
+    PhysicalBase base;
+    Parameters p;
+    const PhysicalValue given[] = {{findPhysicalKey("bore_diameter"), 0.05}, {findPhysicalKey("rod_diameter"), 0.028}};
+    QVERIFY(given[0].key && given[1].key);
+    QVERIFY(applyPhysical(given, base, p).empty());
+    QVERIFY(std::abs(base.pistonArea - pi * 0.05 * 0.05 / 4) < 1e-18);
+    QVERIFY(std::abs(p.area_ratio - 0.6864) < 1e-14);
+    QVERIFY(std::abs(physicalValue(*given[1].key, base, p) - 0.028) < 1e-15);
+    QVERIFY(std::abs(physicalValue(*given[0].key, base, p) - 0.05) < 1e-15);
+    // A rod as wide as the bore leaves no annulus: refused, with the range in SI.
+    Parameters q;
+    PhysicalBase b2 = base;
+    const std::string error = setPhysical(*given[1].key, 0.05, b2, q);
+    QVERIFY2(error.find("rod_diameter") != std::string::npos && error.find("must be in [0, ") != std::string::npos, error.c_str());
+    // A base change other than the bore keeps alpha exactly; a bigger bore with the same rod raises it.
+    Parameters r = rebase(base, PhysicalBase{base.dischargeCoefficient, base.spoolDiameter, base.density, 140e5,
+                                             base.pistonArea, base.maxSpoolTravel, base.bulkModulus}, p);
+    QCOMPARE(r.area_ratio, p.area_ratio);
+    PhysicalBase wider = base;
+    wider.pistonArea = pi * 0.063 * 0.063 / 4;
+    r = rebase(base, wider, p);
+    QVERIFY(std::abs(r.area_ratio - (1 - (0.028 / 0.063) * (0.028 / 0.063))) < 1e-12);
+}
+
+// Scenario files: the new keys read, older files (no area_ratio) load as double-rod, a quantity
+// given twice is refused, and the writer's file reads back to the same scenario.
+void TestSingleRod::scenarioKeys()
+{
+    const ScenarioResult old = loadPreset(HS_PRESET_DIR, "default");
+    QVERIFY2(old.error.empty(), old.error.c_str());
+    QCOMPARE(old.scenario.parameters.area_ratio, 1.0);
+    const ScenarioResult both = parseScenario(R"({"format": "hydroservo-scenario", "version": 1,
+        "physical": {"rod_diameter": 0.01}, "parameters": {"area_ratio": 0.5}})");
+    QVERIFY2(both.error.find("physical.rod_diameter and parameters.area_ratio both set alpha") != std::string::npos,
+             both.error.c_str());
+    const ScenarioResult bore = parseScenario(R"({"format": "hydroservo-scenario", "version": 1,
+        "physical": {"piston_area": 1e-3, "bore_diameter": 0.05}})");
+    QVERIFY2(bore.error.find("piston_area and physical.bore_diameter") != std::string::npos, bore.error.c_str());
+    const ScenarioResult industrial = loadPreset(HS_PRESET_DIR, "industrial");
+    QVERIFY2(industrial.error.empty(), industrial.error.c_str());
+    const ScenarioResult again = parseScenario(serializeScenario(industrial.scenario));
+    QVERIFY2(again.error.empty(), again.error.c_str());
+    QVERIFY(again.scenario.parameters == industrial.scenario.parameters);
+    QVERIFY(again.scenario.base() == industrial.scenario.base());
+}
+
+// The preset `industrial`: 50/28 mm, 210 bar, 40 l/min at 70 bar, 60 kg, as the datasheets give
+// them, and its stick-slip at slow motion.
+void TestSingleRod::industrialPreset()
+{
+    const ScenarioResult r = loadPreset(HS_PRESET_DIR, "industrial");
+    QVERIFY2(r.error.empty(), r.error.c_str());
+    const Parameters& p = r.scenario.parameters;
+    const PhysicalBase base = r.scenario.base();
+    QVERIFY(std::abs(p.area_ratio - 0.6864) < 1e-12);
+    QCOMPARE(base.supplyPressure, 210e5);
+    QVERIFY(std::abs(computeScales(base).bv - (40.0 / 6e4) / (0.5e-3 * std::sqrt(35e5))) < 1e-15);
+    QVERIFY(std::abs(p.mass * computeScales(base).factor(PhysicalDim::Mass) - 60) < 1e-9);
+    // 200 mm stroke: the stops at +-100 mm from mid-stroke.
+    QVERIFY(std::abs(p.stroke * p.k2 * base.maxSpoolTravel - 0.1) < 1e-12);
+    const RunOutcome run = runScenario(r.scenario);
+    QVERIFY2(run.ok(), run.message.c_str());
+    const int sticks = static_cast<int>(run.counters.eventCount(EventKind::Stick));
+    int stuck = 0;
+    for (const Sample& x : run.samples)
+        stuck += x.stuck() ? 1 : 0;
+    qInfo("industrial: %d sticks in %g cycles, stuck in %d of %zu samples", sticks, r.scenario.cycles, stuck,
+          run.samples.size());
+    QVERIFY(sticks >= 40 * r.scenario.cycles); // stick-slip, many times a cycle
+    QVERIFY(stuck > static_cast<int>(run.samples.size()) / 5);
+    QCOMPARE(run.counters.eventCount(EventKind::StopHit), std::uint64_t{0});
+}
+
+// alpha is fittable like any numeric key: recovered from a noiseless record of a run at 0.6.
+void TestSingleRod::fitAreaRatio()
+{
+    Scenario truth = fitcase::truth();
+    truth.cycles = 2;
+    truth.parameters.area_ratio = 0.6;
+    truth.parameters.p1_initial = 0.6 / 1.6;
+    truth.parameters.p2_initial = 1 / 1.6;
+    FitProblem problem;
+    problem.start = truth;
+    problem.start.parameters.area_ratio = 0.85;
+    problem.keys = {"area_ratio"};
+    problem.measurement = fitcase::record(truth, 0);
+    problem.options.maxEvaluations = 200;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    QVERIFY2(std::abs(r.parameters[0].value - 0.6) < 1e-3,
+             qPrintable(QString("alpha fitted %1").arg(r.parameters[0].value)));
 }
 
 QTEST_APPLESS_MAIN(TestSingleRod)
