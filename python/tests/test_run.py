@@ -190,3 +190,21 @@ def test_ctrl_c_stops_a_long_call(call):
         timer.cancel()
     # The whole call: 20 (run) or 40 (batch) twentieths; stopped after about 1 plus 0.1 s.
     assert time.perf_counter() - start < 10 * twentieth + 0.5
+
+
+def test_single_rod_cylinder_and_datasheet_valve(cli):
+    # The industrial preset: 50/28 mm bore/rod (alpha = 1 - (28/50)^2), a valve rated 40 l/min at 70 bar.
+    s = hs.Scenario.preset("industrial")
+    assert s.params["area_ratio"] == pytest.approx(1 - (28 / 50) ** 2, rel=1e-12)
+    assert s.physical["rated_flow"] == pytest.approx(40 / 6e4, rel=1e-12)
+    r = hs.run(s, cycles=0.5)
+    assert r.summary["scales"]["orifice_coefficient_m2_per_s_sqrt_Pa"] == pytest.approx(
+        (40 / 6e4) / (0.5e-3 * (35e5) ** 0.5), rel=1e-12)
+    assert r.summary["events"]["stick"] > 10
+    # The same edits as the CLI's --set-physical, bit for bit.
+    e = hs.Scenario.preset("default").with_physical(bore_diameter=0.05, rod_diameter=0.028)
+    code, out, err = cli("--set-physical", "bore_diameter=0.05", "--set-physical", "rod_diameter=0.028",
+                         "--cycles", 0.1, "--csv", "/dev/null", "--summary", "-")
+    assert code == 0, err
+    assert json.loads(out)["parameters"]["area_ratio"] == e.params["area_ratio"]
+    assert e.with_params(area_ratio=1).params["area_ratio"] == 1
