@@ -109,6 +109,7 @@ private slots:
     void chambersInTheirPressureColours();
     void simulatedStickAndSlip();
     void lapDrawnToScale();
+    void singleRodDrawn();
     void exportsPngAndSvg();
     void labelsFollowTheUnitSystem();
     void dockShowsTheNewestSample();
@@ -281,6 +282,39 @@ void TestGuiServo::lapDrawnToScale()
     QVERIFY(std::abs(underlap.landALeft - (underlap.portALeft + 0.25 * scale)) < 1e-9);
     QVERIFY(std::abs(underlap.gapAReturn - 0.25 * scale) < 1e-9);
     QCOMPARE(underlap.portALeft, overlap.portALeft);
+}
+
+// A single-rod cylinder (area_ratio < 1): no rod through chamber 1, where the chamber's colour
+// shows instead, and the rod in chamber 2 sqrt(1 - alpha) of the bore wide; the free-body view's
+// pressure force is p1 - alpha p2.
+void TestGuiServo::singleRodDrawn()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.resize(640, 420);
+    const auto pixelsAt = [&](double alpha) {
+        hs::Parameters p;
+        p.area_ratio = alpha;
+        view.setParameters(p);
+        view.showSample(stuckSample());
+        const ServoScene& s = view.scene();
+        const QImage image = render(view);
+        keep(image, QStringLiteral("servo-alpha-%1.png").arg(alpha));
+        const QTransform toWidget = view.canvasToWidget();
+        const auto at = [&](QPointF canvas) { return image.pixelColor(toWidget.map(canvas).toPoint()); };
+        const QPointF chamber1(s.chamber1.center().x(), s.chamber1.top() + 6);
+        const QPointF leftRod = s.rodLeft.center();
+        const QPointF rodInChamber2(s.chamber2.center().x(), s.rodRight.center().y());
+        const QPointF offRod(s.chamber2.center().x(), s.bore.center().y() - 0.3 * s.bore.height());
+        return std::array<QColor, 4>{at(chamber1), at(leftRod), at(rodInChamber2), at(offRod)};
+    };
+    const auto doubleRod = pixelsAt(1.0);
+    const auto singleRod = pixelsAt(0.5);
+    QVERIFY(doubleRod[1] != doubleRod[0]);             // the through rod in chamber 1
+    QCOMPARE(singleRod[1], singleRod[0]);              // none: chamber 1's colour
+    QCOMPARE(doubleRod[3] == doubleRod[2], false);     // a thin rod: chamber 2 above it
+    QCOMPARE(singleRod[3], singleRod[2]);              // sqrt(0.5) of the bore: the rod reaches there
+    QCOMPARE(forcesOn(view.scene().state, view.scene().geometry)[0].name, std::string_view("p1 - alpha p2"));
 }
 
 void TestGuiServo::exportsPngAndSvg()
