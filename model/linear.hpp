@@ -33,7 +33,7 @@
 // From the eigenvalues of A (Eigen::EigenSolver), the oscillatory pair lambda gives the natural
 // frequency |lambda| and the damping ratio -Re(lambda) / |lambda|. For the critical valve with no
 // leakage and no viscous friction the pair is +-j w_h with
-// w_h = sqrt((K1/M)(1/(K2+y)+alpha^2/(K2-alpha y))) (docs/model.md (13.6)).
+// w_h = sqrt((K1/M)(1/(K2+y)+alpha^2/(r K2-alpha y))) (docs/model.md (13.6)).
 #pragma once
 
 #include "parameters.hpp"

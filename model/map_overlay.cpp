@@ -36,8 +36,8 @@ SlidingStability slidingStability(const Parameters& p, double z0)
         s.why = "LuGre has no stick mode: the overlay is for the hybrid laws";
         return s;
     }
-    if (p.area_ratio != 1) {
-        s.why = "the overlay assumes a double-rod cylinder (area_ratio = 1, docs/model.md section 13)";
+    if (p.area_ratio != 1 || p.volume_ratio != 1) {
+        s.why = "the overlay assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
         return s;
     }
     if (p.underlap != 0 || p.leak_internal != 0 || p.leak_external != 0 || p.spring != 0 || p.seal_friction != 0) {
@@ -82,8 +82,8 @@ FrictionlessStability frictionlessStability(const Parameters& p)
         s.why = "an overlapped valve has a dead band at the target: no linear loop there";
         return s;
     }
-    if (p.area_ratio != 1) {
-        s.why = "the frictionless line assumes a double-rod cylinder (area_ratio = 1, docs/model.md section 13)";
+    if (p.area_ratio != 1 || p.volume_ratio != 1) {
+        s.why = "the frictionless line assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
         return s;
     }
     if (p.underlap == 0 && p.leak_external != 0) {

@@ -231,6 +231,11 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     if (p.friction_model == FrictionModel::LuGre && p.coulomb <= 0.0)
         problems.push_back("friction_model = lugre needs coulomb > 0, got " + shown(&P::coulomb, p.coulomb) +
                            ": g(v) >= f_c divides the bristle rate dz/dt = v - sigma0 |v| z / g(v)");
+    // Chamber 2 holds K2 (volume_ratio - alpha y / K2): it must keep oil at the upper stop (13.1).
+    if (p.volume_ratio <= p.area_ratio * p.stroke)
+        problems.push_back("volume_ratio must be > area_ratio * stroke = " + formatNumber(p.area_ratio * p.stroke) +
+                           ", got " + formatNumber(p.volume_ratio) +
+                           ": chamber 2 (volume K2 volume_ratio - area_ratio y) would empty before the upper end stop");
     const double yStop = p.stroke * p.k2;
     if (std::abs(p.y_initial) > yStop)
         problems.push_back("y_initial must be inside the end stops [" + shown(&P::y_initial, -yStop) + ", " +

@@ -77,6 +77,8 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
            "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                         \
     NUMBER(area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None,                                           \
            "Area ratio alpha = A_B / A_A: annulus over bore; 1 a double-rod cylinder, < 1 single-rod (rod in chamber 2)")\
+    NUMBER(volume_ratio, "V_B0/V_A0", "Cylinder", 1.0, 0.1, 10.0, Log, None,                                         \
+           "Chamber 2's oil volume at mid-stroke over chamber 1's (1: V_t / 2 each); must exceed area_ratio * stroke") \
     NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
            "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max")                                            \
     NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \

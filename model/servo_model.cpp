@@ -114,10 +114,11 @@ Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const Sta
     e.qo2 = m_p.leak_external * p2;
 
     // Chambers: continuity with compressibility (eq. 6), on the bore side's scale: chamber 1 (bore,
-    // area 1) holds K2 + y, chamber 2 (annulus, area alpha) K2 - alpha y (docs/model.md (13.1), (13.2)).
+    // area 1) holds K2 + y, chamber 2 (annulus, area alpha) r K2 - alpha y, r = V_B0 / V_A0
+    // (docs/model.md (13.1), (13.2)).
     const double alpha = m_p.area_ratio;
     e.dp1Raw = m_p.k1 / (m_p.k2 + y) * (e.qa - e.qi - e.qo1 - v);
-    e.dp2Raw = m_p.k1 / (m_p.k2 - alpha * y) * (-e.qb + e.qi - e.qo2 + alpha * v);
+    e.dp2Raw = m_p.k1 / (m_p.volume_ratio * m_p.k2 - alpha * y) * (-e.qb + e.qi - e.qo2 + alpha * v);
     // Cavitation: a chamber held at zero pressure stays there until its refill rate turns positive
     // (an event of the Simulator).
     e.dxdt[P1] = mode.cavitating1 ? 0.0 : e.dp1Raw;
@@ -178,7 +179,7 @@ double ServoModel::refillRate(StateIndex chamber, const Mode& mode, double t, co
 double ServoModel::hydraulicNaturalFrequency(double y) const
 {
     const double alpha = m_p.area_ratio;
-    return std::sqrt(m_p.k1 / m_p.mass * (1.0 / (m_p.k2 + y) + alpha * alpha / (m_p.k2 - alpha * y)));
+    return std::sqrt(m_p.k1 / m_p.mass * (1.0 / (m_p.k2 + y) + alpha * alpha / (m_p.volume_ratio * m_p.k2 - alpha * y)));
 }
 
 } // namespace hs

@@ -10,7 +10,8 @@
 //              QA = Q1 - Q2, QB = Q4 - Q3
 //   leakage    Qi = C_i (p1 - p2), Qo1 = C_o p1, Qo2 = C_o p2
 //   chambers   dp1/dt = K1 / (K2 + y) ( QA - Qi - Qo1 - v)
-//              dp2/dt = K1 / (K2 - alpha y) (-QB + Qi - Qo2 + alpha v)   (alpha = A_B / A_A, section 13)
+//              dp2/dt = K1 / (r K2 - alpha y) (-QB + Qi - Qo2 + alpha v)   (alpha = A_B / A_A,
+//              r = V_B0 / V_A0, docs/model.md section 13)
 //   load       dy/dt = v,  M dv/dt = p1 - alpha p2 - B v - K y - F_f
 //   friction   F_d = p1 - alpha p2 - K y;  the branch of the mode's ModeSpec, the law in friction.hpp
 //              (slipping: F_f = f_c sgn(v); stuck: F_f = F_d, v = dv/dt = 0)
@@ -160,7 +161,7 @@ public:
     Mode decideMode(double t, const StateVector& x) const;
 
     // Small-signal frequency of the trapped oil column at position y with mass M:
-    // w_h = sqrt( (K1 / M) (1/(K2 + y) + alpha^2/(K2 - alpha y)) ) (docs/model.md (13.6)).
+    // w_h = sqrt( (K1 / M) (1/(K2 + y) + alpha^2/(r K2 - alpha y)) ) (docs/model.md (13.6)).
     double hydraulicNaturalFrequency(double y) const;
 
 private:

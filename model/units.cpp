@@ -100,14 +100,15 @@ std::string_view physicalUnit(PhysicalDim dim)
 }
 
 // K2 = V_t / (2 A_p Z_max)
-double totalVolumeFromK2(const PhysicalBase& base, double k2)
+// K2 = V_t / ((1 + r) A_p Z_max): V_A0 = A_p Z_max K2, V_B0 = r V_A0 (1 + 1.0 = 2.0 exactly).
+double totalVolumeFromK2(const PhysicalBase& base, double k2, double volumeRatio)
 {
-    return k2 * 2.0 * base.pistonArea * base.maxSpoolTravel;
+    return k2 * (1.0 + volumeRatio) * base.pistonArea * base.maxSpoolTravel;
 }
 
-double k2FromTotalVolume(const PhysicalBase& base, double totalVolume)
+double k2FromTotalVolume(const PhysicalBase& base, double totalVolume, double volumeRatio)
 {
-    return totalVolume / (2.0 * base.pistonArea * base.maxSpoolTravel);
+    return totalVolume / ((1.0 + volumeRatio) * base.pistonArea * base.maxSpoolTravel);
 }
 
 // Physical load -> nondimensional groups. K1 is left as it is in `into`: the run's K1 is a
@@ -121,7 +122,7 @@ Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, 
     into.coulomb = load.coulombForce / s.force;
     into.stiction = load.stictionForce / s.force;
     into.underlap = load.underlap / s.length;
-    into.k2 = k2FromTotalVolume(base, load.totalVolume);
+    into.k2 = k2FromTotalVolume(base, load.totalVolume, into.volume_ratio);
     // alpha = A_B / A_A = 1 - A_rod / A_A
     into.area_ratio = 1.0 - std::numbers::pi * load.rodDiameter * load.rodDiameter / (4.0 * base.pistonArea);
     into.leak_internal = load.leakInternal * s.pressure / s.qmax;
@@ -141,7 +142,7 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p)
     load.coulombForce = p.coulomb * s.force;
     load.stictionForce = p.stiction * s.force;
     load.underlap = p.underlap * s.length;
-    load.totalVolume = totalVolumeFromK2(base, p.k2);
+    load.totalVolume = totalVolumeFromK2(base, p.k2, p.volume_ratio);
     // A_rod = A_A (1 - alpha) = pi d^2 / 4
     load.rodDiameter = std::sqrt(4.0 * base.pistonArea * (1.0 - p.area_ratio) / std::numbers::pi);
     load.leakInternal = p.leak_internal * s.qmax / s.pressure;
@@ -190,7 +191,8 @@ const std::vector<PhysicalKey>& keyTable()
          "(0: not given)", 0, 1.0, &B::ratedFlow, 1.0, nullptr, nullptr},
         {"rated_pressure_drop", "dp_N", "Pa", "Valve datasheet: rated total pressure drop of Q_N, both lands (dp_N / 2 each)",
          1e5, 1e8, &B::ratedPressureDrop, 1.0, nullptr, nullptr},
-        {"total_volume", "V_t", "m^3", "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / (2 A_p Z_max)",
+        {"total_volume", "V_t", "m^3",
+         "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / ((1 + volume_ratio) A_p Z_max)",
          0, 0, nullptr, 1.0, &L::totalVolume, &P::k2},
         {"mass", "M", "kg", "Mass of the load and piston", 0, 0, nullptr, 1.0, &L::mass, &P::mass},
         {"viscous", "B", "N s/m", "Viscous friction coefficient", 0, 0, nullptr, 1.0, &L::viscous, &P::viscous},

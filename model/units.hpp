@@ -63,8 +63,9 @@ Scales computeScales(const PhysicalBase& base);
 std::string_view physicalUnit(PhysicalDim dim);
 
 // The volume V_t [m^3] that a K2 means for this base, and back.
-double totalVolumeFromK2(const PhysicalBase& base, double k2);
-double k2FromTotalVolume(const PhysicalBase& base, double totalVolume);
+// V_t = V_A0 + V_B0 = (1 + r) A_p Z_max K2 with r = volume_ratio (2 A_p Z_max K2 for equal chambers).
+double totalVolumeFromK2(const PhysicalBase& base, double k2, double volumeRatio = 1.0);
+double k2FromTotalVolume(const PhysicalBase& base, double totalVolume, double volumeRatio = 1.0);
 
 // A load and valve given in physical units (SI), converted to the nondimensional Parameters.
 struct PhysicalLoad {

@@ -52,7 +52,7 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     hs::Parameters p;
     for (const hs::ParamSpec& spec : hs::parameterTable()) {
-        if (spec.member == &hs::Parameters::area_ratio)
+        if (spec.member == &hs::Parameters::area_ratio || spec.member == &hs::Parameters::volume_ratio)
             continue; // drawn below, from a copy of the generator
         if (spec.isChoice()) {
             hs::setValue(p, spec, std::floor(unit(rng) * static_cast<double>(spec.choices.size())));
@@ -73,6 +73,9 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
     std::mt19937_64 side = rng;
     side.discard(3);
     p.area_ratio = unit(side) < 0.5 ? 1.0 : 0.05 + 0.95 * unit(side);
+    // Chamber 2's volume ratio r > alpha stroke (it keeps oil at the upper stop), up to 3.
+    const double rMin = p.area_ratio * p.stroke + 0.05;
+    p.volume_ratio = unit(side) < 0.5 ? 1.0 : rMin + (3.0 - rMin) * unit(side);
     if (p.stiction < p.coulomb)
         std::swap(p.stiction, p.coulomb);
     // LuGre divides by g(v) >= f_c: f_c > 0.

@@ -33,7 +33,7 @@ void TestParameters::keysSpelledExactly()
     const QStringList expected = {"mass", "viscous", "spring", "coulomb", "stiction", "friction_model",
                                   "stribeck_velocity", "stribeck_exponent", "lugre_stiffness",
                                   "lugre_damping", "seal_friction", "underlap", "k1", "k2",
-                                  "stroke", "area_ratio", "leak_internal", "leak_external", "input", "amplitude", "omega", "step",
+                                  "stroke", "area_ratio", "volume_ratio", "leak_internal", "leak_external", "input", "amplitude", "omega", "step",
                                   "feedback_gain", "dither_amplitude", "dither_omega", "p1_initial", "p2_initial",
                                   "y_initial", "rtol", "atol"};
     QStringList keys;

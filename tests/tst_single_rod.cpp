@@ -68,6 +68,7 @@ private slots:
     void naturalFrequency_data();
     void naturalFrequency();
     void linearNaturalFrequency();
+    void volumeRatioRefused();
     void sealFriction();
     void doubleRodBitForBit();
     void datasheetValve();
@@ -81,10 +82,14 @@ void TestSingleRod::steadyVelocity_data()
 {
     QTest::addColumn<double>("alpha");
     QTest::addColumn<double>("direction");
+    QTest::addColumn<double>("r");
     for (double alpha : {1.0, 0.6864, 0.5, 0.25}) {
-        QTest::addRow("extend alpha = %g", alpha) << alpha << 1.0;
-        QTest::addRow("retract alpha = %g", alpha) << alpha << -1.0;
+        QTest::addRow("extend alpha = %g", alpha) << alpha << 1.0 << 1.0;
+        QTest::addRow("retract alpha = %g", alpha) << alpha << -1.0 << 1.0;
     }
+    // The steady state does not depend on the dead volumes (dp/dt = 0 whatever they are).
+    QTest::addRow("extend alpha = 0.5, r = 0.7") << 0.5 << 1.0 << 0.7;
+    QTest::addRow("retract alpha = 0.5, r = 2") << 0.5 << -1.0 << 2.0;
 }
 
 // With tank at 0 and no load, extension (z = 1): Q_A = sqrt(2 (1 - p_A)) = v, Q_B = sqrt(2 p_B) =
@@ -97,7 +102,9 @@ void TestSingleRod::steadyVelocity()
 {
     QFETCH(double, alpha);
     QFETCH(double, direction);
-    const Parameters p = fullOpening(alpha, direction);
+    QFETCH(double, r);
+    Parameters p = fullOpening(alpha, direction);
+    p.volume_ratio = r;
     const double a3 = alpha * alpha * alpha;
     const double speed = direction > 0 ? std::sqrt(2 / (1 + a3)) : std::sqrt(2 * alpha / (1 + a3));
     const double pA = direction > 0 ? a3 * speed * speed / 2 : speed * speed / 2;
@@ -196,28 +203,34 @@ void TestSingleRod::pressuresAtRest()
 void TestSingleRod::naturalFrequency_data()
 {
     QTest::addColumn<double>("alpha");
+    QTest::addColumn<double>("r");
     QTest::addColumn<double>("y0");
     for (double alpha : {0.69, 0.4})
         for (double y0 : {-120.0, 0.0, 120.0})
-            QTest::addRow("alpha = %g, y0 = %g", alpha, y0) << alpha << y0;
+            QTest::addRow("alpha = %g, y0 = %g", alpha, y0) << alpha << 1.0 << y0;
+    // Dead volumes given per chamber: chamber 2 with 0.6 and 2.5 times chamber 1's oil.
+    QTest::addRow("alpha = 0.69, r = 0.6, y0 = 100") << 0.69 << 0.6 << 100.0;
+    QTest::addRow("alpha = 0.69, r = 2.5, y0 = -100") << 0.69 << 2.5 << -100.0;
 }
 
 // Blocked ports (z = 0, Y = 0), no friction or leakage: a displacement dy changes p_A by
-// -K1 dy / (K2 + y) and p_B by +K1 alpha dy / (K2 - alpha y), the force p_A - alpha p_B by -k_h dy,
-// k_h(y) = K1 (1 / (K2 + y) + alpha^2 / (K2 - alpha y)), and the load oscillates at sqrt(k_h / M).
+// -K1 dy / (K2 + y) and p_B by +K1 alpha dy / (r K2 - alpha y), the force p_A - alpha p_B by -k_h dy,
+// k_h(y) = K1 (1 / (K2 + y) + alpha^2 / (r K2 - alpha y)), and the load oscillates at sqrt(k_h / M).
 void TestSingleRod::naturalFrequency()
 {
     QFETCH(double, alpha);
+    QFETCH(double, r);
     QFETCH(double, y0);
     Parameters p;
     p.area_ratio = alpha;
+    p.volume_ratio = r;
     p.coulomb = p.stiction = 0;
     p.amplitude = 0;
     p.y_initial = y0;
     const double dp = 1e-5;
     p.p1_initial = alpha / (1 + alpha) + dp; // the balance p1 = alpha p2, slightly disturbed
     p.p2_initial = 1 / (1 + alpha) - dp;
-    const double wh = std::sqrt(p.k1 / p.mass * (1 / (p.k2 + y0) + alpha * alpha / (p.k2 - alpha * y0)));
+    const double wh = std::sqrt(p.k1 / p.mass * (1 / (p.k2 + y0) + alpha * alpha / (r * p.k2 - alpha * y0)));
     const double period = 2 * pi / wh;
     const auto s = hstest::runSamples(p, 20.5 * period, period / 400);
     const auto t = downCrossings(s);
@@ -257,6 +270,21 @@ void TestSingleRod::linearNaturalFrequency()
 }
 
 // Seal friction grows with both chambers' pressure forces: c (p1 + alpha p2) (13.4).
+// A chamber 2 too small to reach the upper stop is refused, naming both parameters and the bound.
+void TestSingleRod::volumeRatioRefused()
+{
+    Parameters p;
+    p.area_ratio = 0.5;
+    p.stroke = 0.9;
+    p.volume_ratio = 0.4;
+    const auto problems = validate(p);
+    QCOMPARE(problems.size(), std::size_t{1});
+    QVERIFY2(problems[0].find("volume_ratio must be > area_ratio * stroke = 0.45, got 0.4") != std::string::npos,
+             problems[0].c_str());
+    p.volume_ratio = 0.46;
+    QVERIFY(validate(p).empty());
+}
+
 void TestSingleRod::sealFriction()
 {
     Parameters p;
@@ -393,8 +421,13 @@ void TestSingleRod::industrialPreset()
     QCOMPARE(base.supplyPressure, 210e5);
     QVERIFY(std::abs(computeScales(base).bv - (40.0 / 6e4) / (0.5e-3 * std::sqrt(35e5))) < 1e-15);
     QVERIFY(std::abs(p.mass * computeScales(base).factor(PhysicalDim::Mass) - 60) < 1e-9);
-    // 200 mm stroke: the stops at +-100 mm from mid-stroke.
+    // 200 mm stroke: the stops at +-100 mm from mid-stroke; 30 cm^3 of dead volume in each chamber
+    // beyond its swept half: V_A0 = A_A 100 mm + 30 cm^3, V_B0 = A_B 100 mm + 30 cm^3.
     QVERIFY(std::abs(p.stroke * p.k2 * base.maxSpoolTravel - 0.1) < 1e-12);
+    const double aA = pi * 0.05 * 0.05 / 4, aB = aA - pi * 0.028 * 0.028 / 4;
+    const double vA0 = p.k2 * base.pistonArea * base.maxSpoolTravel, vB0 = p.volume_ratio * vA0;
+    QVERIFY(std::abs(vA0 - (aA * 0.1 + 30e-6)) < 1e-12);
+    QVERIFY(std::abs(vB0 - (aB * 0.1 + 30e-6)) < 1e-12);
     const RunOutcome run = runScenario(r.scenario);
     QVERIFY2(run.ok(), run.message.c_str());
     const int sticks = static_cast<int>(run.counters.eventCount(EventKind::Stick));
