@@ -43,6 +43,9 @@ Parameters randomParameters(std::mt19937_64& rng)
     }
     const ParamSpec& stiction = specOf(&Parameters::stiction);
     p.stiction = p.coulomb + unit(rng) * (stiction.maximum - p.coulomb);
+    // Chamber 2 must keep oil at the upper stop: volume_ratio > area_ratio * stroke.
+    if (p.volume_ratio <= p.area_ratio * p.stroke)
+        p.volume_ratio = 2 * p.area_ratio * p.stroke;
     const double yStop = p.stroke * p.k2;
     const ParamSpec& y0 = specOf(&Parameters::y_initial);
     p.y_initial = std::clamp((2 * unit(rng) - 1) * yStop, std::max(-yStop, y0.minimum),
