@@ -28,6 +28,7 @@
 #include <QScreen>
 #include <QSignalSpy>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QValueAxis>
 #include <QTest>
 
@@ -207,6 +208,17 @@ void TestGuiLayout::fitsTheScreen()
             QVERIFY2(inside.contains(dock->geometry()), qPrintable(dock->windowTitle()));
     }
     QVERIFY(inside.contains(w.statusBar()->geometry()));
+    // Every dock tab shows its whole title: none is cut to "Cu..." nor scrolled out of the bar.
+    QTRY_VERIFY2([&] {
+        for (QTabBar* bar : w.findChildren<QTabBar*>())
+            if (bar->isVisible())
+                for (int i = 0; i < bar->count(); ++i) {
+                    const QRect tab = bar->tabRect(i);
+                    if (!bar->rect().contains(tab) || tab.width() < bar->fontMetrics().horizontalAdvance(bar->tabText(i)))
+                        return false;
+                }
+        return true;
+    }(), "a dock tab's title is cut");
 
     w.controlBar().physicalUnitsAction()->setChecked(physical);
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 600, 20000);

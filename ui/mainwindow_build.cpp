@@ -106,7 +106,9 @@ void MainWindow::buildDocks()
     // The animated servo shows the instant the read-out shows: a tab beside it, in front at the
     // start (there is no room for a readable picture of its own at 1280x720).
     m_servo = new ServoView(*m_units, this);
-    auto* servoDock = new QDockWidget(tr("Animated servo"), this);
+    // (A short title: five tabs share the right column at 1280x720.)
+    auto* servoDock = new QDockWidget(tr("Servo"), this);
+    servoDock->setToolTip(tr("The animated servo at the instant on show"));
     servoDock->setObjectName(QStringLiteral("servo"));
     servoDock->setWidget(m_servo);
     tabifyDockWidget(readoutDock, servoDock);
