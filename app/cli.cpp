@@ -14,6 +14,7 @@
 #include "cli_common.hpp"
 #include "csv.hpp"
 #include "measurement.hpp"
+#include "record_run.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "run_summary.hpp"
@@ -241,6 +242,13 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         Measurement m;
         if (auto f = readMeasured(str(parser.value(m_measuredFile)), m_scenario.base(), "--measured: ", m))
             return f;
+        if (const std::string notice = unusedColumnsNotice(m); !notice.empty())
+            m_err << kProgram << ": notice: " << notice << '\n';
+        const RecordSpan span = recordSpan(m, m_scenario.effectiveDuration(), computeScales(m_scenario.base()));
+        if (!span.error.empty())
+            return Failure{kExitUsage, "--measured: " + span.error};
+        if (!span.notice.empty())
+            m_err << kProgram << ": notice: " << span.notice << '\n';
         m_measured = std::move(m);
     }
 
@@ -316,7 +324,14 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
     std::optional<MeasurementComparison> comparison;
     Json measured;
     if (m_measured) {
-        comparison = compareToMeasurement(samples, *m_measured);
+        // At the record's own times: a second run sampled there (record_run.hpp).
+        RunOptions atRecord;
+        atRecord.recordEvents = false;
+        atRecord.cancel = &InterruptScope::flag();
+        const RecordRun recordRun = runAtRecordTimes(m_scenario, *m_measured, atRecord);
+        if (auto f = InterruptScope::failure("during the comparison with the measurement"))
+            return f;
+        comparison = recordRun.outcome.ok() ? recordRun.comparison : compareToMeasurement(samples, *m_measured);
         measured = measurementJson(*m_measured, *comparison);
     }
 

@@ -66,6 +66,14 @@ void writeTable(const FitResult& r, std::ostream& out)
             out << '\n';
         }
     }
+    // The signals matched, with their weights and how close the fitted run comes (at the record's times).
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        if (r.weights[k] <= 0)
+            continue;
+        const SignalComparison& c = r.comparison.channels[k];
+        out << "signal " << pad(std::string(measuredKey(static_cast<Measured>(k))), 4) << " weight " << shown(r.weights[k])
+            << ", " << c.points << " points, RMS " << shown(c.rms) << ", R^2 " << shown(c.r2) << '\n';
+    }
     out << "cost " << shown(r.cost) << " (start " << shown(r.initialCost) << "), " << r.evaluations
         << " evaluations, " << fixed(r.seconds, 2) << " s, " << (r.converged ? "converged" : "NOT converged") << ": "
         << r.message << '\n';
@@ -184,6 +192,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     // The measurement (units through the physical base), then the whole problem, before any run.
     if (auto f = readMeasured(str(parser.value(measured)), problem.start.base(), "--measured ", problem.measurement))
         return f;
+    if (const std::string notice = unusedColumnsNotice(problem.measurement); !notice.empty())
+        err << kProgram << ": notice: " << notice << '\n';
     if (std::string e = checkFitProblem(problem); !e.empty())
         return Failure{kExitUsage, "fit: " + e};
     MemoryCap cap;

@@ -21,6 +21,7 @@ add_library(hs_model STATIC
   study_io.cpp study_io.hpp
   measurement.cpp measurement_read.cpp measurement.hpp
   fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
+  record_run.cpp record_run.hpp
   memory_budget.cpp memory_budget.hpp
   cost_estimate.cpp cost_estimate.hpp
   run_summary.cpp run_summary.hpp

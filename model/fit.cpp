@@ -80,6 +80,7 @@ Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x
     RunOptions options;
     options.recordEvents = false;
     options.cancel = cancel;
+    options.sampleTimes = plan.sampleTimes;
     RunOutcome outcome = runScenario(s, options);
     if (outcome.status == AdvanceStatus::Cancelled) {
         e.cancelled = true;

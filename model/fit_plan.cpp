@@ -3,6 +3,7 @@
 
 #include "memory_budget.hpp"
 #include "parameters.hpp"
+#include "record_run.hpp"
 #include "study.hpp"
 
 #include <algorithm>
@@ -202,6 +203,10 @@ Plan makePlan(const FitProblem& problem)
     if (!(m.t.back() > 0))
         return fail("the measurement ends at t = " + formatNumber(m.t.back()) +
                     ": the runs start at t = 0, so its times must reach past 0");
+    if (m.t.front() < 0)
+        return fail(recordSpan(m, m.t.back(), computeScales(problem.start.base())).notice +
+                    ": shift the record's times so that it starts at t >= 0 (the runs start at t = 0)");
+    plan.sampleTimes = recordSampleTimes(m, m.t.back());
     plan.base.duration = m.t.back();
     plan.base.cycles = 0;
     const double spacing = medianSpacing(m.t);
@@ -269,7 +274,7 @@ MemoryEstimate fitMemory(const FitProblem& problem)
     const fit_detail::Plan plan = fit_detail::makePlan(problem);
     if (!plan.error.empty())
         return {};
-    const double samples = runSampleCount(plan.base.effectiveDuration(), plan.base.effectiveOutputStep());
+    const double samples = static_cast<double>(plan.sampleTimes->size() + 1);
     const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
     double residuals = 0;
     for (std::size_t k = 0; k < measuredCount; ++k)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ struct Plan {
     std::vector<Coordinate> coords;
     std::array<double, measuredCount> weights{};
     Scenario base;       // duration = the measurement's end, output step fine enough
+    // The run's samples: at the measurement's own times (record_run.hpp), so the residuals carry
+    // no interpolation error between output samples.
+    std::shared_ptr<const std::vector<double>> sampleTimes;
     std::vector<std::string> warnings;
     std::string error;
 };

@@ -48,6 +48,30 @@ double measuredValue(const Sample& s, Measured signal)
     return 0;
 }
 
+std::string columnName(std::string_view field)
+{
+    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+    field = field.substr(0, field.find('['));
+    while (!field.empty() && blank(field.front()))
+        field.remove_prefix(1);
+    while (!field.empty() && blank(field.back()))
+        field.remove_suffix(1);
+    return std::string(field);
+}
+
+std::string unusedColumnsNotice(const Measurement& m)
+{
+    if (m.unknownColumns.empty())
+        return {};
+    std::string names;
+    for (const std::string& c : m.unknownColumns)
+        names += (names.empty() ? "\"" : ", \"") + c + "\"";
+    return printableText(m.source) + ": column" + (m.unknownColumns.size() > 1 ? "s " : " ") + names +
+           " not used: the accepted columns are t, y, v, p1 and p2, nondimensional or with a unit in brackets "
+           "(t[s], t[ms], y[mm], y[m], v[mm/s], v[m/s], p1[bar], p1[MPa], ...); the other outputs of hydroservo-cli's "
+           "CSV (z, friction, ...) are ignored";
+}
+
 Measurement measurementFromSamples(std::span<const Sample> run, std::span<const Measured> which)
 {
     Measurement m;

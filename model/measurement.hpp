@@ -38,6 +38,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hs {
 
@@ -55,6 +56,9 @@ struct Measurement {
     // Per signal: empty when the file has no such column, else one value per time (NaN: missing).
     std::array<std::vector<double>, measuredCount> values;
     std::string source; // where it came from (file name), for messages and legends
+    // Header names that are neither t, y, v, p1, p2 nor another output of hydroservo-cli's CSV
+    // (z, friction, ...): not used, named in unusedColumnsNotice() (a typo such as "p_1").
+    std::vector<std::string> unknownColumns;
 
     std::size_t size() const { return t.size(); }
     bool has(Measured s) const { return !values[static_cast<std::size_t>(s)].empty(); }
@@ -102,6 +106,11 @@ struct MeasurementReadOptions {
     // set, the read ends with a MeasurementError whose cancelled() is true.
     const std::atomic<bool>* cancel = nullptr;
 };
+
+// A header field's name without its unit in brackets and the blanks around it ("y[mm] " -> "y").
+std::string columnName(std::string_view field);
+// Empty when every column is known, else one line naming the unknown columns and the accepted ones.
+std::string unusedColumnsNotice(const Measurement& m);
 
 // Read a measurement; units in brackets convert through `base`. Throws MeasurementError.
 Measurement readMeasurementCsv(std::istream& in, const PhysicalBase& base, std::string source = {},

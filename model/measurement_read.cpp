@@ -400,7 +400,6 @@ std::optional<double> parseNumber(const Field& f, std::size_t line, const std::s
     return value;
 }
 
-
 // The header: the separator (the first of ',', ';', tab used outside quotes, in that order of
 // preference) and the columns. Linear in the header's length.
 struct Header {
@@ -408,6 +407,7 @@ struct Header {
     std::vector<Column> columns;
     std::array<std::size_t, measuredCount + 1> used{}; // per quantity (t first): 1-based column, 0: none
     std::array<std::string, measuredCount + 1> names{}; // "column 2 (y[mm])" for messages
+    std::vector<std::string> unknown; // names neither measured nor of the signal table
     std::size_t timeColumn = 0;
 };
 
@@ -456,6 +456,8 @@ Header readHeader(std::string_view whole, std::size_t line, const Scales& scales
             first = i + 1;
             h.names[quantitySlot(c.quantity)] =
                 "column " + std::to_string(i + 1) + " (" + excerptText(trim(fieldValue(fields[i]))) + ")";
+        } else if (const std::string name = columnName(fieldValue(fields[i])); !findSignal(name) && h.unknown.size() < 20) {
+            h.unknown.push_back(excerptText(name));
         }
         h.columns.push_back(c);
     }
@@ -514,6 +516,8 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
             m.values[k - 1].push_back(value ? *value * h.columns[i].factor : std::numeric_limits<double>::quiet_NaN());
         }
     }
+    if (header)
+        m.unknownColumns = header->unknown;
     if (!header)
         throw MeasurementError(0, "empty file: a measurement needs a header line (t and any of y, v, p1, p2) and rows");
     if (m.t.size() < 2)

@@ -120,10 +120,13 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     so.cancel = options.cancel;
     so.watch = options.watch;
     so.maxAttemptsPerRun = options.maxAttempts;
+    so.sampleTimes = options.sampleTimes;
     Simulator sim(scenario.parameters, so);
     const double length = scenario.effectiveDuration();
     outcome.outputStep = sim.outputStep();
-    if (!options.sink && outcome.outputStep > 0 && length > 0)
+    if (options.sampleTimes && !options.sink)
+        outcome.samples.reserve(options.sampleTimes->size() + 1);
+    else if (!options.sink && outcome.outputStep > 0 && length > 0)
         outcome.samples.reserve(static_cast<std::size_t>(std::min(length / outcome.outputStep, kMaxSamples)) + 2);
     const std::function<void(const Sample&)> collect = [&](const Sample& s) { outcome.samples.push_back(s); };
     const std::function<void(const Sample&)>& sink = options.sink ? options.sink : collect;

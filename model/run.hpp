@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct RunOptions {
     std::function<void(double t, std::uint64_t attempts)> watch{};
     // > 0: SimulatorOptions::maxAttemptsPerRun, the run's work cap in step attempts.
     std::uint64_t maxAttempts = 0;
+    // Optional: SimulatorOptions::sampleTimes, the samples at t = 0 and at these times (a record's
+    // own times) instead of the output step; the run ends at the last of them.
+    std::shared_ptr<const std::vector<double>> sampleTimes{};
 };
 
 struct RunOutcome {

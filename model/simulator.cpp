@@ -29,6 +29,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <sstream>
@@ -162,7 +163,13 @@ struct Simulator::Impl {
         restart(0.0, x0);
     }
 
-    double sampleTime(std::uint64_t k) const { return gridOrigin + static_cast<double>(k) * h; }
+    double sampleTime(std::uint64_t k) const
+    {
+        if (!opt.sampleTimes)
+            return gridOrigin + static_cast<double>(k) * h;
+        const std::vector<double>& at = *opt.sampleTimes; // t = 0, then the given times, then none
+        return k == 0 ? 0.0 : k <= at.size() ? at[k - 1] : std::numeric_limits<double>::infinity();
+    }
 
     Sample makeSample(double t, const StateVector& x, const Mode& m) const { return sampleAt(model, t, x, m); }
 
@@ -533,7 +540,7 @@ struct Simulator::Impl {
         if (haveLast) {
             clock = last.t;
             // Samples go on from the restart time, on the new output step.
-            if (h != oldStep) {
+            if (h != oldStep && !opt.sampleTimes) {
                 gridOrigin = last.t;
                 nextIndex = 1;
             }

@@ -48,6 +48,9 @@ struct Counters {
 
 struct SimulatorOptions {
     double outputStep = 0.0;   // <= 0: 1/200 of the input period (sine) or 0.05 (step)
+    // Optional: the output samples at t = 0 and at these times (increasing, > 0) instead of the
+    // grid k * outputStep, each from the dense output (a fit's comparison at a record's own times).
+    std::shared_ptr<const std::vector<double>> sampleTimes{};
     // chattering guard: more than chatterEvents events within chatterSpan time units
     int chatterEvents = 200;
     double chatterSpan = 1e-6;

@@ -1,0 +1,150 @@
+// The fit and the comparison against records made by an independent model
+// (tests/reference_servo.hpp: fixed-step RK4 and a stick-slip switch, no code of model/): the
+// comparison at the record's own times (a perfect model scores R^2 = 1 whatever the output step),
+// a record outside the run refused naming both ranges, unknown columns named, and three friction
+// parameters fitted back from 30 % off.
+#include "fit.hpp"
+#include "record_run.hpp"
+#include "reference_servo.hpp"
+
+#include <QTest>
+
+#include <cmath>
+#include <sstream>
+
+using namespace hs;
+
+namespace {
+
+reference::ServoSpec truthSpec()
+{
+    reference::ServoSpec s;
+    s.coulomb = 0.18;
+    s.stiction = 0.24;
+    s.viscous = 0.3;
+    return s;
+}
+
+Scenario scenarioOf(const reference::ServoSpec& s, double duration)
+{
+    Scenario sc;
+    sc.name = "reference";
+    sc.duration = duration;
+    sc.parameters.coulomb = s.coulomb;
+    sc.parameters.stiction = s.stiction;
+    sc.parameters.viscous = s.viscous;
+    sc.parameters.mass = s.mass;
+    sc.parameters.k1 = s.k1;
+    sc.parameters.k2 = s.k2;
+    sc.parameters.amplitude = s.amplitude;
+    sc.parameters.omega = s.omega;
+    return sc;
+}
+
+// 5 input cycles (157.08 time units) sampled every 0.1234: off the simulator's output grid.
+constexpr double kDuration = 157.0;
+constexpr double kEvery = 0.1234;
+
+const Measurement& truthRecord()
+{
+    static const Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    return m;
+}
+
+} // namespace
+
+class TestFitRecord : public QObject {
+    Q_OBJECT
+private slots:
+    void perfectModelScoresOneAtTheRecordTimes();
+    void recordOutsideTheRunIsRefused();
+    void unknownColumnsAreNamed();
+    void threeFrictionParametersWithinATenthOfAPercent();
+};
+
+void TestFitRecord::perfectModelScoresOneAtTheRecordTimes()
+{
+    // A coarse output step (2 time units): interpolating between its samples costs accuracy, the
+    // samples at the record's times do not.
+    Scenario s = scenarioOf(truthSpec(), kDuration);
+    s.outputStep = 2.0;
+    const RecordRun atRecord = runAtRecordTimes(s, truthRecord());
+    QVERIFY(atRecord.outcome.ok());
+    QCOMPARE(atRecord.outcome.samples.size(), truthRecord().size()); // t = 0 and every record time > 0
+    const MeasurementComparison onGrid = compareToMeasurement(runScenario(s).samples, truthRecord());
+    for (Measured k : {Measured::Y, Measured::P1, Measured::P2}) {
+        const SignalComparison& c = atRecord.comparison.channels[static_cast<std::size_t>(k)];
+        QCOMPARE(c.points, truthRecord().size());
+        qInfo("%s: R^2 %.8f at the record's times, %.6f interpolated from an output step of 2",
+              std::string(measuredKey(k)).c_str(), c.r2, onGrid.channels[static_cast<std::size_t>(k)].r2);
+        QVERIFY2(c.r2 > 0.99999, std::to_string(c.r2).c_str());
+        QVERIFY(c.rms < onGrid.channels[static_cast<std::size_t>(k)].rms);
+    }
+    QVERIFY(onGrid.channels[static_cast<std::size_t>(Measured::P1)].r2 < 0.999);
+}
+
+void TestFitRecord::recordOutsideTheRunIsRefused()
+{
+    Measurement late = truthRecord();
+    for (double& t : late.t)
+        t += 1000;
+    late.source = "late.csv";
+    const RecordSpan span = recordSpan(late, 100, computeScales(PhysicalBase{}));
+    QCOMPARE(span.inside, std::size_t(0));
+    QVERIFY2(span.error.find("late.csv spans t = 1000 to 1156.96") != std::string::npos, span.error.c_str());
+    QVERIFY2(span.error.find("the run spans t = 0 to 100") != std::string::npos, span.error.c_str());
+    QVERIFY2(span.error.find(" s to ") != std::string::npos, span.error.c_str()); // and in seconds
+    const RecordSpan part = recordSpan(truthRecord(), 100, computeScales(PhysicalBase{}));
+    QVERIFY(part.error.empty());
+    QVERIFY2(part.notice.find("after it") != std::string::npos, part.notice.c_str());
+
+    // The fit refuses a record that starts before t = 0.
+    Measurement early = truthRecord();
+    for (double& t : early.t)
+        t -= 10;
+    FitProblem problem;
+    problem.start = scenarioOf(truthSpec(), kDuration);
+    problem.keys = {"coulomb"};
+    problem.measurement = early;
+    const std::string e = checkFitProblem(problem);
+    QVERIFY2(e.find("starts at t >= 0") != std::string::npos, e.c_str());
+}
+
+void TestFitRecord::unknownColumnsAreNamed()
+{
+    std::istringstream csv("t,y,p_1,z,friction,temp[C]\n0,0,0.5,0,0,20\n1,0.1,0.6,0.1,0,20\n");
+    const Measurement m = readMeasurementCsv(csv, PhysicalBase{}, "rig.csv");
+    QCOMPARE(m.unknownColumns, (std::vector<std::string>{"p_1", "temp"})); // z, friction: outputs of the CLI
+    const std::string notice = unusedColumnsNotice(m);
+    QVERIFY2(notice.find("rig.csv: columns \"p_1\", \"temp\" not used") != std::string::npos, notice.c_str());
+    QVERIFY2(notice.find("accepted columns are t, y, v, p1 and p2") != std::string::npos, notice.c_str());
+    std::istringstream clean("t,y\n0,0\n1,1\n");
+    QVERIFY(unusedColumnsNotice(readMeasurementCsv(clean, PhysicalBase{}, "clean.csv")).empty());
+}
+
+void TestFitRecord::threeFrictionParametersWithinATenthOfAPercent()
+{
+    const reference::ServoSpec truth = truthSpec();
+    FitProblem problem;
+    problem.start = scenarioOf(truth, kDuration);
+    problem.start.parameters.coulomb = truth.coulomb * 0.7;
+    problem.start.parameters.stiction = truth.stiction * 1.3;
+    problem.start.parameters.viscous = truth.viscous * 0.7;
+    problem.keys = {"coulomb", "stiction", "viscous"};
+    problem.measurement = truthRecord();
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    const double want[] = {truth.coulomb, truth.stiction, truth.viscous};
+    for (std::size_t j = 0; j < 3; ++j) {
+        const double error = std::abs(r.parameters[j].value / want[j] - 1);
+        qInfo("%s: %.7g (true %.7g, %+.4f %%), std error %.3g", r.parameters[j].key.c_str(), r.parameters[j].value,
+              want[j], 100 * (r.parameters[j].value / want[j] - 1), r.parameters[j].stdError);
+        QVERIFY2(error < 0.001, (r.parameters[j].key + " off by " + std::to_string(100 * error) + " %").c_str());
+    }
+    for (Measured k : {Measured::Y, Measured::P1, Measured::P2})
+        QVERIFY(r.comparison.channels[static_cast<std::size_t>(k)].r2 > 0.99999);
+    QCOMPARE(r.run.size(), truthRecord().size()); // the fitted run is sampled at the record's times
+}
+
+QTEST_GUILESS_MAIN(TestFitRecord)
+#include "tst_fit_record.moc"
