@@ -285,7 +285,10 @@ std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser,
             joined += (joined.empty() ? "" : "; ") + problem;
         return Failure{kExitUsage, (parser.isSet(set) ? "after --set: " : source + ": ") + joined};
     }
-    // --set-physical, in SI, each one edit of the scenario's base or load (units.hpp setPhysical).
+    // --set-physical, in SI, each one edit of the scenario's base or load, the whole set checked
+    // once after all of them (units.hpp setPhysicalAll).
+    std::vector<PhysicalValue> physical;
+    std::vector<std::string> physicalTexts;
     for (const QString& assignment : parser.values(setPhysical)) {
         const std::string text = str(assignment);
         const auto eq = text.find('=');
@@ -303,9 +306,19 @@ std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser,
         const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
         if (number.empty() || ec != std::errc() || ptr != number.data() + number.size())
             return Failure{kExitUsage, "--set-physical " + text + ": expected a number in " + std::string(key->unit)};
+        physical.push_back({key, value});
+        physicalTexts.push_back(text);
+    }
+    if (!physical.empty()) {
         PhysicalBase base = scenario.base();
-        if (std::string error = hs::setPhysical(*key, value, base, p); !error.empty())
-            return Failure{kExitUsage, "--set-physical " + text + ": " + error};
+        const PhysicalKey* failed = nullptr;
+        if (std::string error = setPhysicalAll(physical, base, p, &failed); !error.empty()) {
+            std::string which;
+            for (std::size_t i = 0; i < physical.size(); ++i)
+                if (!failed || physical[i].key == failed)
+                    which += (which.empty() ? "" : " ") + physicalTexts[i];
+            return Failure{kExitUsage, "--set-physical " + which + ": " + error};
+        }
         scenario.physical = base;
     }
 

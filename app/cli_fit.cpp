@@ -15,6 +15,7 @@
 #include "cli_commands.hpp"
 
 #include "fit.hpp"
+#include "fit_units.hpp"
 #include "measurement.hpp"
 #include "parameters.hpp"
 #include "run_summary.hpp"
@@ -46,14 +47,15 @@ std::string pad(std::string s, std::size_t width)
     return s;
 }
 
-// The result as a person reads it.
-void writeTable(const FitResult& r, std::ostream& out)
+// The result as a person reads it, in `units`.
+void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
 {
-    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("START", 14) << "BOUNDS\n";
-    for (const FitParameter& p : r.parameters)
+    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("START", 14) << pad("UNIT", 12)
+        << "BOUNDS\n";
+    for (const FitParameter& p : parametersInUnits(r, units))
         out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14) << pad(shown(p.initial), 14)
-            << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi) << ']' << (p.logScale ? " log" : "")
-            << (p.atBound ? "  ON A BOUND" : "") << '\n';
+            << pad(units.unit(*findParameter(p.key)), 12) << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi)
+            << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "") << '\n';
     if (r.parameters.size() > 1) {
         out << "correlation:\n" << pad("", 18);
         for (const FitParameter& p : r.parameters)
@@ -124,10 +126,16 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     const QCommandLineOption saveScenario(QStringLiteral("save-scenario"),
                                           QStringLiteral("Save the start scenario with the fitted values to FILE."),
                                           QStringLiteral("FILE"));
+    const QCommandLineOption unitsOption(
+        QStringLiteral("units"),
+        QStringLiteral("Units of --bounds and of every value reported: physical (N, kg, N s/m, mm, bar, ... at the "
+                       "scenario's physical base; the default when the scenario has a physical section or "
+                       "--set-physical is given) or nondimensional (the default otherwise)."),
+        QStringLiteral("physical|nondimensional"));
     const ScenarioOptions scenarioOptions(false);
     const MemoryOption memory;
     parser.addOptions({measured, fitKeys, bounds, weight, global, local, maxEvaluations, maxTime, summaryOption,
-                       csvOption, saveScenario});
+                       csvOption, saveScenario, unitsOption});
     scenarioOptions.addTo(parser);
     memory.addTo(parser);
 
@@ -138,7 +146,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     if (helpShown)
         return std::nullopt;
     if (auto f = checkSingle(parser, {&measured, &fitKeys, &global, &local, &maxEvaluations, &maxTime,
-                                      &summaryOption, &csvOption, &saveScenario}))
+                                      &summaryOption, &csvOption, &saveScenario, &unitsOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
@@ -153,11 +161,23 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         return f;
     for (const QString& key : parser.value(fitKeys).split(','))
         problem.keys.push_back(str(key.trimmed()));
+    bool physical = problem.start.physical.has_value();
+    if (parser.isSet(unitsOption)) {
+        const QString u = parser.value(unitsOption);
+        if (u != QStringLiteral("physical") && u != QStringLiteral("nondimensional"))
+            return Failure{kExitUsage, "--units " + str(u) + ": one of physical, nondimensional"};
+        physical = u == QStringLiteral("physical");
+    }
+    const FitUnits units = fitUnits(problem.start, physical);
     for (const QString& text : parser.values(bounds)) {
         const BoundsText b = parseBoundsText(str(text));
         if (!b.error.empty())
             return Failure{kExitUsage, "--bounds " + b.error};
-        problem.bounds.emplace_back(b.key, b.bounds);
+        FitBounds nondimensional = b.bounds;
+        if (const ParamSpec* spec = findParameter(b.key); spec && !spec->isChoice())
+            if (std::string e = boundsFromUnits(*spec, b.bounds, units, nondimensional); !e.empty())
+                return Failure{kExitUsage, "--" + e};
+        problem.bounds.emplace_back(b.key, nondimensional);
     }
     for (const QString& text : parser.values(weight)) {
         const qsizetype eq = text.indexOf('=');
@@ -239,8 +259,10 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
 
     // The outputs: all complete and synced, then all replaced.
     if (summary)
-        summary->write(fitSummaryJson(problem, result, source));
-    if (csv)
+        summary->write(fitSummaryJson(problem, result, source, &units));
+    if (csv && units.physical)
+        csv->write(physicalCsv(result.run, units.scales));
+    else if (csv)
         writeCsvTo(*csv, result.run);
     if (saved)
         saved->write(serializeScenario(result.fitted));
@@ -251,7 +273,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                    (saved && saved->sharesStdout())
                                ? err
                                : out;
-    writeTable(result, notice);
+    writeTable(result, units, notice);
     for (const std::string& w : result.warnings)
         err << kProgram << ": warning: " << w << '\n';
     return std::nullopt;

@@ -22,6 +22,7 @@ add_library(hs_model STATIC
   measurement.cpp measurement_read.cpp measurement.hpp
   fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp
   record_run.cpp record_run.hpp
+  fit_units.cpp fit_units.hpp
   memory_budget.cpp memory_budget.hpp
   cost_estimate.cpp cost_estimate.hpp
   run_summary.cpp run_summary.hpp

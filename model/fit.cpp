@@ -22,6 +22,7 @@ namespace hs {
 
 using fit_detail::boundsText;
 using fit_detail::Coordinate;
+using fit_detail::initialSteps;
 using fit_detail::makePlan;
 using fit_detail::parametersAt;
 using fit_detail::Plan;
@@ -185,8 +186,8 @@ std::string resultName(nlopt::result r)
 }
 
 // One NLopt stage from s.bestX (or x0) with `budget` evaluations. Returns how it ended.
-nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o, double initialStep,
-                       std::string& failure)
+nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o,
+                       const std::vector<double>& initialStep, std::string& failure)
 {
     const auto n = static_cast<unsigned>(s.bestX.size());
     nlopt::opt opt(algorithm, n);
@@ -199,7 +200,7 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
     opt.set_maxtime(std::max(left, 1e-3));
     opt.set_xtol_abs(o.xTolerance);
     opt.set_ftol_rel(o.costTolerance);
-    if (initialStep > 0)
+    if (!initialStep.empty())
         opt.set_initial_step(initialStep);
     std::vector<double> x = s.bestX;
     double f = 0;
@@ -407,7 +408,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     const int globalBudget = static_cast<int>(std::lround(o.globalShare * o.maxEvaluations));
     if (o.global != FitGlobal::None && globalBudget > 0 && !s.cancelled) {
         const nlopt::algorithm a = o.global == FitGlobal::Crs2 ? nlopt::GN_CRS2_LM : nlopt::GN_DIRECT_L;
-        const nlopt::result r = runStage(s, a, globalBudget, o, 0, failure);
+        const nlopt::result r = runStage(s, a, globalBudget, o, {}, failure);
         result.globalEvaluations = s.evaluations - 1;
         message = "global stage (" + std::string(fitGlobalName(o.global)) + "): " + resultName(r) + " after " +
                   std::to_string(result.globalEvaluations) + " evaluations";
@@ -417,7 +418,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && localBudget > 0 && failure.empty()) {
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
         const int before = s.evaluations;
-        const double step = o.global != FitGlobal::None ? 0.02 : 0.05;
+        // The first step relative to the values (fit_plan.hpp): a tenth of each after the global
+        // stage, a quarter from the start alone.
+        const std::vector<double> step = initialSteps(plan, s.bestX, o.global != FitGlobal::None ? 0.1 : 0.25);
         const nlopt::result r = runStage(s, a, localBudget, o, step, failure);
         converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
                     r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
@@ -425,21 +428,23 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                    "): " + resultName(r) + " after " + std::to_string(s.evaluations - before) + " evaluations";
     }
     // f_s = f_c is a kink of the model (no stiction peak at all), and a local minimum the search
-    // can settle in (the default preset starts there): when the excess ends within a hundredth of
-    // its range of 0, one more local stage from an excess of a tenth of it; the better is kept.
+    // can settle in (the default preset starts there): when the excess ends within 1 % of the
+    // coulomb value, one more local stage from an excess of 10 % of it; the better is kept.
     for (std::size_t j = 0; j < p; ++j) {
         const int left = o.maxEvaluations - s.evaluations;
-        if (!plan.coords[j].excess || s.bestX[j] > 0.01 || o.local == FitLocal::None || s.stop.load() ||
-            s.cancelled || left <= 0 || !failure.empty())
+        const double coulomb = parametersAt(plan, s.bestX).coulomb;
+        const double scale = coulomb > 0 ? coulomb : plan.coords[j].hi;
+        if (!plan.coords[j].excess || plan.coords[j].toU(s.bestX[j]) > 0.01 * scale || o.local == FitLocal::None ||
+            s.stop.load() || s.cancelled || left <= 0 || !failure.empty())
             continue;
         const std::vector<double> kept = s.bestX;
         const double keptCost = s.best;
         Trial keptTrial = std::move(s.bestTrial);
         const int before = s.evaluations;
-        s.bestX[j] = 0.1;
+        s.bestX[j] = plan.coords[j].toX(0.1 * scale);
         s.best = std::numeric_limits<double>::infinity();
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
-        const nlopt::result r = runStage(s, a, left, o, 0.02, failure);
+        const nlopt::result r = runStage(s, a, left, o, initialSteps(plan, s.bestX, 0.1), failure);
         if (s.best >= keptCost) {
             s.bestX = kept;
             s.best = keptCost;

@@ -76,9 +76,17 @@ Plan makePlan(const FitProblem& problem)
         return fail("the start scenario is invalid: " + problems.front());
 
     // The bounds: for fitted keys, inside the table's range, LO < HI.
+    // Not given: a factor 10 either side of a positive start (log scale), clipped to the table's
+    // range; the table's range for a start at 0 or a parameter that may be negative.
     std::vector<FitBounds> bounds;
-    for (const ParamSpec* spec : specs)
-        bounds.push_back({spec->minimum, spec->maximum});
+    std::vector<bool> given(specs.size(), false);
+    for (const ParamSpec* spec : specs) {
+        const double u = getValue(start, *spec);
+        if (spec->minimum >= 0 && u > 0)
+            bounds.push_back({std::max(spec->minimum, u / 10), std::min(spec->maximum, u * 10)});
+        else
+            bounds.push_back({spec->minimum, spec->maximum});
+    }
     for (const auto& entry : problem.bounds) {
         // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
         const std::string& key = entry.first;
@@ -94,6 +102,7 @@ Plan makePlan(const FitProblem& problem)
             return fail("bounds of " + key + " " + boundsText(b) + ": must lie inside the table's range " +
                         rangeText(spec));
         bounds[static_cast<std::size_t>(it - specs.begin())] = b;
+        given[static_cast<std::size_t>(it - specs.begin())] = true;
     }
 
     // Coulomb and stiction: stiction >= coulomb by construction (fit.hpp).
@@ -105,8 +114,13 @@ Plan makePlan(const FitProblem& problem)
     };
     const std::ptrdiff_t ic = indexOf(coulombSpec), is = indexOf(stictionSpec);
     if (ic >= 0 && is >= 0) {
-        const FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
-        const FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
+        FitBounds& bs = bounds[static_cast<std::size_t>(is)];
+        // Default bounds give way: stiction's reach at least coulomb's.
+        if (bc.hi > bs.hi && !given[static_cast<std::size_t>(is)])
+            bs.hi = bc.hi;
+        else if (bc.hi > bs.hi && !given[static_cast<std::size_t>(ic)])
+            bc.hi = std::max(bs.hi, bc.lo * 1.0000001);
         if (bc.hi > bs.hi)
             return fail("bounds of coulomb " + boundsText(bc) + " reach above those of stiction " + boundsText(bs) +
                         ": stiction >= coulomb needs coulomb's HI <= stiction's HI");
@@ -141,7 +155,8 @@ Plan makePlan(const FitProblem& problem)
         } else {
             c.lo = bounds[j].lo;
             c.hi = bounds[j].hi;
-            c.logScale = c.lo > 0 && c.hi / c.lo >= kLogSpan;
+            c.defaultBounds = !given[j] && c.initial > 0 && specs[j]->minimum >= 0;
+            c.logScale = c.lo > 0 && (c.hi / c.lo >= kLogSpan || c.defaultBounds);
         }
         if (c.initial < c.shown.lo || c.initial > c.shown.hi)
             plan.warnings.push_back("the start " + std::string(c.spec->key) + " = " + formatNumber(c.initial) +
@@ -214,6 +229,25 @@ Plan makePlan(const FitProblem& problem)
     if (std::string e = checkRunLength(plan.base); !e.empty())
         return fail("the runs over the measurement's span: " + e);
     return plan;
+}
+
+std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share)
+{
+    const Parameters p = parametersAt(plan, x);
+    std::vector<double> steps;
+    for (std::size_t j = 0; j < plan.coords.size(); ++j) {
+        const Coordinate& c = plan.coords[j];
+        const double u = c.toU(x[j]);
+        double dx = 0.01;
+        if (c.logScale)
+            dx = std::log1p(share) / std::log(c.hi / c.lo);
+        else if (u != 0)
+            dx = share * std::abs(u) / (c.hi - c.lo);
+        else if (c.excess && p.coulomb > 0)
+            dx = share * p.coulomb / (c.hi - c.lo);
+        steps.push_back(std::clamp(dx, 1e-4, 0.25));
+    }
+    return steps;
 }
 
 // Apply x (the search's coordinates) to a parameter set.

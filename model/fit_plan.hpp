@@ -21,6 +21,7 @@ struct Coordinate {
     double lo = 0, hi = 0;   // of u: the parameter's value, or the excess
     bool logScale = false;
     bool excess = false;     // u = stiction - coulomb
+    bool defaultBounds = false; // not given: start / 10 to start x 10 (log scale), clipped to the table's range
     FitBounds shown;         // the bounds of the parameter itself (for the report)
     double initial = 0;      // the parameter's start value
     double x0 = 0;           // the start in [0, 1]
@@ -53,6 +54,11 @@ struct Plan {
 std::string boundsText(FitBounds b);
 // The problem checked: a plan, or one with error set (naming the key and what is valid).
 Plan makePlan(const FitProblem& problem);
+// The local stage's first step in x per coordinate: `share` of the coordinate's value at x (on a
+// log scale: a factor 1 + share), so that the first step follows the value, not the width of its
+// bounds; a coordinate at 0 (an excess of stiction, viscous friction) steps by `share` of the
+// coulomb value, or 1 % of its range. Clamped to [1e-4, 0.25].
+std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share);
 // Apply x (the search's coordinates) to a parameter set.
 Parameters parametersAt(const Plan& plan, std::span<const double> x);
 // The parameters' own values at x (stiction, not its excess).

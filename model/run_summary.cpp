@@ -2,6 +2,7 @@
 #include "run_summary.hpp"
 
 #include "fit.hpp"
+#include "fit_units.hpp"
 #include "parameters.hpp"
 #include "servo_model.hpp"
 #include "units.hpp"
@@ -83,8 +84,12 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
 }
 
 // The fit's summary (fit.hpp), as hydroservo-cli fit --summary writes it.
-std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source)
+std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source,
+                           const FitUnits* units)
 {
+    const FitUnits plain = fitUnits(problem.start, false);
+    const FitUnits& u = units ? *units : plain;
+    const std::vector<FitParameter> shownParams = parametersInUnits(r, u);
     Json j;
     j["scenario"] = problem.start.name;
     j["source"] = std::string(source);
@@ -92,11 +97,21 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
                         {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
     Json fit;
     Json params = Json::object();
-    for (const FitParameter& p : r.parameters)
+    for (std::size_t i = 0; i < shownParams.size(); ++i) {
+        const FitParameter& p = shownParams[i];
         params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
                          {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
-                         {"log_scale", p.logScale},  {"at_bound", p.atBound}};
+                         {"log_scale", p.logScale},  {"at_bound", p.atBound},
+                         {"unit", u.unit(*findParameter(p.key))}};
+        if (u.physical)
+            params[p.key]["nondimensional"] = {{"value", r.parameters[i].value},
+                                               {"std_error", number(r.parameters[i].stdError)}};
+    }
     fit["parameters"] = std::move(params);
+    fit["units"] = u.name();
+    fit["scales"] = {{"time_s", u.scales.tc},         {"force_n", u.scales.force},
+                     {"length_m", u.scales.length},   {"pressure_pa", u.scales.pressure},
+                     {"velocity_m_per_s", u.scales.velocity}, {"flow_m3_per_s", u.scales.qmax}};
     fit["cost"] = number(r.cost);
     fit["initial_cost"] = number(r.initialCost);
     fit["evaluations"] = r.evaluations;

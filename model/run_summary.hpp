@@ -35,7 +35,12 @@ struct FitProblem;
 struct FitResult;
 // hydroservo-cli fit --summary: the fitted parameters with their errors, bounds and correlations,
 // the cost, the evaluations, how the search ended, the signals compared.
-std::string fitSummaryJson(const FitProblem& problem, const FitResult& result, std::string_view source);
+// With `units` (fit_units.hpp) the values, errors, starts and bounds are in its units, each with
+// its "unit" and its "nondimensional" value and error beside; fit.units names them, fit.scales
+// gives the scales of the base (T_c, P_s A_p, Z_max, P_s, ...).
+struct FitUnits;
+std::string fitSummaryJson(const FitProblem& problem, const FitResult& result, std::string_view source,
+                           const FitUnits* units = nullptr);
 
 // "simulation failed: WHAT (last good state at t = ...: p1 = ..., p2 = ..., y = ..., v = ..., MOTION)".
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion);

@@ -302,6 +302,41 @@ std::string setPhysical(const PhysicalKey& key, double value, PhysicalBase& base
     return {};
 }
 
+std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& base, Parameters& p,
+                           const PhysicalKey** failedKey)
+{
+    PhysicalBase to = base;
+    Parameters q = p;
+    for (const PhysicalValue& v : values) {
+        const PhysicalValue one[] = {v};
+        PhysicalBase next = to;
+        Parameters r = q;
+        if (std::string error = applyPhysical(one, next, r); !error.empty()) {
+            if (failedKey)
+                *failedKey = v.key;
+            return error;
+        }
+        if (v.key->isBase() && !v.key->parameter)
+            r = rebase(to, next, q);
+        next.bulkModulus = r.k1 * next.supplyPressure;
+        to = next;
+        q = r;
+    }
+    if (failedKey)
+        *failedKey = nullptr;
+    if (q.stiction < q.coulomb) {
+        const PhysicalLoad load = toPhysical(to, q);
+        return "stiction = " + siText(load.stictionForce, "N") + " is below coulomb = " +
+               siText(load.coulombForce, "N") + " once every key is set: the static friction force cannot be below the "
+               "sliding one (raise stiction or lower coulomb)";
+    }
+    if (const std::vector<std::string> problems = validate(q); !problems.empty())
+        return "once every key is set: " + problems.front();
+    base = to;
+    p = q;
+    return {};
+}
+
 double hydraulicNaturalFrequency(const PhysicalBase& base, const Parameters& p)
 {
     return ServoModel(p).hydraulicNaturalFrequency(p.y_initial) / computeScales(base).tc;

@@ -127,6 +127,14 @@ Parameters rebase(const PhysicalBase& from, const PhysicalBase& to, const Parame
 // success, else applyPhysical's message; nothing changes then.
 std::string setPhysical(const PhysicalKey& key, double value, PhysicalBase& base, Parameters& p);
 
+// Several physical values set as edits in their order (--set-physical ...), each as setPhysical
+// but the rules across parameters (stiction >= coulomb, ...) checked once, after all of them, so
+// that the order of the keys does not matter; the messages give the values in SI. `failedKey`:
+// the key whose own range refused it (null when the whole set was refused). Nothing changes on
+// an error.
+std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& base, Parameters& p,
+                           const PhysicalKey** failedKey = nullptr);
+
 // The hydraulic natural frequency [rad/s] at y_initial: w_h / T_c with
 // w_h = sqrt((K1 / M)(1/(K2 + y) + 1/(K2 - y))) (servo_model.hpp), i.e. sqrt(4 beta A_p^2 / (V_t M))
 // at mid-stroke.

@@ -5,9 +5,13 @@
 #include "reference_servo.hpp"
 #include "units.hpp"
 
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -45,6 +49,8 @@ class TestCliFit : public QObject {
 private slots:
     void recordOutsideTheRunIsAUsageError();
     void fitListsItsSignalsAndNamesUnknownColumns();
+    void fitInPhysicalUnits();
+    void boundsInPhysicalUnitsRefused();
 };
 
 void TestCliFit::recordOutsideTheRunIsAUsageError()
@@ -82,6 +88,61 @@ void TestCliFit::fitListsItsSignalsAndNamesUnknownColumns()
         QVERIFY2(r.out.contains(signal), r.out.constData());
     QVERIFY2(r.out.contains("1273 points"), r.out.constData());
     QVERIFY2(r.out.contains("R^2 1\n") || r.out.contains("R^2 0.99999"), r.out.constData());
+}
+
+// --set-physical makes the fit physical: bounds in N, values in N and N s/m, the JSON with its
+// units and scales, the fitted CSV in s, mm and bar, read back by --measured as it is.
+void TestCliFit::fitInPhysicalUnits()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun())));
+    const QString summary = dir.filePath(QStringLiteral("fit.json")), fitted = dir.filePath(QStringLiteral("fitted.csv"));
+    // 0.18 x 7000 N = 1260 N (the default base: P_s A_p = 70 bar x 10 cm^2); stiction 0.24: 1680 N.
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"),
+                           QStringLiteral("coulomb=1000"), QStringLiteral("--set-physical"),
+                           QStringLiteral("stiction=1300"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--bounds"), QStringLiteral("coulomb=100:1500"), QStringLiteral("--summary"),
+                           summary, QStringLiteral("--csv"), fitted});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("coulomb           1260          "), r.out.constData());
+    QVERIFY2(r.out.contains("stiction          1680          "), r.out.constData());
+    QVERIFY2(r.out.contains("N           [100, 1500]"), r.out.constData());
+    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    QCOMPARE(fit[QStringLiteral("units")].toString(), QStringLiteral("physical"));
+    QCOMPARE(fit[QStringLiteral("scales")].toObject()[QStringLiteral("force_n")].toDouble(), 7000.0);
+    const QJsonObject coulomb = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject();
+    QCOMPARE(coulomb[QStringLiteral("unit")].toString(), QStringLiteral("N"));
+    QVERIFY(std::abs(coulomb[QStringLiteral("value")].toDouble() / 1260 - 1) < 1e-4);
+    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 - 1) < 1e-4);
+    QCOMPARE(coulomb[QStringLiteral("bounds")].toArray().at(0).toDouble(), 100.0);
+    QCOMPARE(coulomb[QStringLiteral("initial")].toDouble(), 1000.0);
+    const QByteArray csv = hstest::readAll(fitted);
+    QVERIFY2(csv.startsWith("t[s],z[mm],y[mm],v[mm/s],p1[bar],p2[bar],friction[N]"), csv.left(100).constData());
+    // The fitted CSV is a measurement in those units: the record compared with it at its own times.
+    const auto back = runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
+                              QStringLiteral("stiction=0.24"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                              QStringLiteral("--measured"), fitted, QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
+    QVERIFY2(back.exitCode == 0, back.err.constData());
+    QVERIFY2(back.out.contains("R^2 1\n"), back.out.constData());
+}
+
+void TestCliFit::boundsInPhysicalUnitsRefused()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun())));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("physical"),
+                           QStringLiteral("--bounds"), QStringLiteral("coulomb=100:8000")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--bounds coulomb=100:8000 N: must lie inside the table's range 0 to 7000 N (at this physical base)"),
+             r.err.constData());
+    const auto u = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("si")});
+    QCOMPARE(u.exitCode, 2);
+    QVERIFY2(u.err.contains("--units si: one of physical, nondimensional"), u.err.constData());
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)

@@ -23,6 +23,7 @@ private slots:
     void setPhysical();
     void setPhysicalRefusals_data();
     void setPhysicalRefusals();
+    void setPhysicalOrderFree();
     void measuredSameRunIsExact();
     void measuredInPhysicalUnits();
     void measuredRefused();
@@ -75,13 +76,32 @@ void TestCliPhysical::setPhysicalRefusals_data()
     QTest::newRow("no equals") << "mass" << "expected KEY=VALUE";
     QTest::newRow("out of range") << "supply_pressure=1" << "supply_pressure must be in [100000, 1e+08] (Pa), got 1";
     QTest::newRow("mass too big") << "mass=1e9" << "with this base it must be in";
+    // The whole set is checked once, after every key, in the units given (N here).
+    QTest::newRow("stiction below coulomb") << "stiction=1000 coulomb=1500"
+                                            << "--set-physical stiction=1000 coulomb=1500: stiction = 1000 N is below "
+                                               "coulomb = 1500 N once every key is set";
+}
+
+// The order of the keys does not matter: coulomb above the default stiction first, then stiction.
+void TestCliPhysical::setPhysicalOrderFree()
+{
+    const QString saved = m_dir.filePath("order.json");
+    const auto r = runCli({"--set-physical", "coulomb=1500", "--set-physical", "stiction=1800", "--duration", "1",
+                           "--csv", m_dir.filePath("o.csv"), "--save-scenario", saved});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    const QJsonObject p = QJsonDocument::fromJson(readAll(saved)).object()["parameters"].toObject();
+    QVERIFY(std::abs(p["coulomb"].toDouble() - 1500.0 / 7000) < 1e-12); // F / (P_s A_p), 70 bar x 10 cm^2
+    QVERIFY(std::abs(p["stiction"].toDouble() - 1800.0 / 7000) < 1e-12);
 }
 
 void TestCliPhysical::setPhysicalRefusals()
 {
     QFETCH(QString, assignment);
     QFETCH(QString, expected);
-    const auto r = runCli({"--set-physical", assignment, "--duration", "1", "--csv", m_dir.filePath("x.csv")});
+    QStringList args;
+    for (const QString& a : assignment.split(' '))
+        args << "--set-physical" << a;
+    const auto r = runCli(args + QStringList{"--duration", "1", "--csv", m_dir.filePath("x.csv")});
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains(expected.toUtf8()), r.err.constData());
 }

@@ -156,8 +156,10 @@ void TestFit::refusals_data()
     QTest::newRow("bounds outside the table") << "mass" << "mass=0.001:2" << "" << "inside the table's range [0.01, 100]";
     QTest::newRow("bounds of an unfitted key") << "mass" << "k1=10:100" << "" << "not among the parameters to fit";
     QTest::newRow("coulomb above stiction") << "coulomb,stiction" << "coulomb=0:0.5" << "" << "";
-    QTest::newRow("coulomb HI above stiction HI") << "coulomb,stiction" << "stiction=0.1:0.3" << ""
+    QTest::newRow("coulomb HI above stiction HI") << "coulomb,stiction" << "stiction=0.1:0.3;coulomb=0:0.5" << ""
                                                   << "coulomb's HI <= stiction's HI";
+    // Default bounds (start / 10 to start x 10) give way to the other's given ones.
+    QTest::newRow("default coulomb bounds follow stiction's") << "coulomb,stiction" << "stiction=0.1:0.3" << "" << "";
     QTest::newRow("no signals") << "mass" << "" << "0,-1,0,0" << "no signals to match";
     QTest::newRow("absent signal") << "mass" << "" << "-1,1,-1,-1" << "weight given for v";
     QTest::newRow("negative weight") << "mass" << "" << "-1,-1,-2,-1" << "weight of p1 -2";
@@ -172,8 +174,8 @@ void TestFit::refusals()
     FitProblem problem = problemFor({}, 0);
     for (const QString& k : keys.split(',', Qt::SkipEmptyParts))
         problem.keys.push_back(k.toStdString());
-    if (!bounds.isEmpty()) {
-        const BoundsText b = parseBoundsText(bounds.toStdString());
+    for (const QString& text : bounds.split(';', Qt::SkipEmptyParts)) {
+        const BoundsText b = parseBoundsText(text.toStdString());
         QVERIFY(b.error.empty());
         problem.bounds.emplace_back(b.key, b.bounds);
     }

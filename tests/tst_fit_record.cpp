@@ -4,6 +4,7 @@
 // a record outside the run refused naming both ranges, unknown columns named, and three friction
 // parameters fitted back from 30 % off.
 #include "fit.hpp"
+#include "fit_plan.hpp"
 #include "record_run.hpp"
 #include "reference_servo.hpp"
 
@@ -60,6 +61,7 @@ private slots:
     void recordOutsideTheRunIsRefused();
     void unknownColumnsAreNamed();
     void threeFrictionParametersWithinATenthOfAPercent();
+    void defaultBoundsAndStepsFollowTheStart();
 };
 
 void TestFitRecord::perfectModelScoresOneAtTheRecordTimes()
@@ -144,6 +146,48 @@ void TestFitRecord::threeFrictionParametersWithinATenthOfAPercent()
     for (Measured k : {Measured::Y, Measured::P1, Measured::P2})
         QVERIFY(r.comparison.channels[static_cast<std::size_t>(k)].r2 > 0.99999);
     QCOMPARE(r.run.size(), truthRecord().size()); // the fitted run is sampled at the record's times
+}
+
+// Bounds not given: start / 10 to start x 10 on a log scale, clipped to the table's range (coulomb:
+// 0.018 to 1.8, clipped to 1 and to the fixed stiction); the table's range for a start at 0 (viscous). The local stage's first step is a
+// share of the value (a factor 1.1 on the log scale), not of the bounds' width.
+void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
+{
+    FitProblem problem;
+    problem.start = scenarioOf(truthSpec(), kDuration);
+    problem.start.parameters.viscous = 0;
+    problem.keys = {"mass", "coulomb", "viscous"};
+    problem.measurement = truthRecord();
+    problem.options.global = FitGlobal::None;
+    problem.options.local = FitLocal::None;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    QCOMPARE(r.parameters[0].bounds.lo, 0.05);
+    QCOMPARE(r.parameters[0].bounds.hi, 5.0);
+    QVERIFY(r.parameters[0].logScale);
+    QCOMPARE(r.parameters[1].bounds.lo, 0.018);
+    QCOMPARE(r.parameters[1].bounds.hi, 0.24); // 1.8, clipped to the table's 1, then to the fixed stiction
+    QVERIFY(r.parameters[1].logScale);
+    QCOMPARE(r.parameters[2].bounds.lo, 0.0);
+    QCOMPARE(r.parameters[2].bounds.hi, 50.0);
+    QVERIFY(!r.parameters[2].logScale);
+
+    const fit_detail::Plan plan = fit_detail::makePlan(problem);
+    std::vector<double> x0;
+    for (const fit_detail::Coordinate& c : plan.coords)
+        x0.push_back(c.x0);
+    const std::vector<double> steps = fit_detail::initialSteps(plan, x0, 0.1);
+    QVERIFY(std::abs(steps[0] - std::log(1.1) / std::log(100.0)) < 1e-12);       // mass: x 1.1
+    QVERIFY(std::abs(steps[1] - std::log(1.1) / std::log(0.24 / 0.018)) < 1e-12); // coulomb: x 1.1
+    QCOMPARE(steps[2], 0.01);                                                    // viscous at 0
+    // A given linear range: a tenth of the value, whatever the width (viscous 20 in [0, 50]).
+    problem.start.parameters.viscous = 20;
+    problem.bounds = {{"viscous", {0, 50}}};
+    const fit_detail::Plan wide = fit_detail::makePlan(problem);
+    std::vector<double> xw;
+    for (const fit_detail::Coordinate& c : wide.coords)
+        xw.push_back(c.x0);
+    QVERIFY(std::abs(fit_detail::initialSteps(wide, xw, 0.1)[2] - 0.1 * 20 / 50) < 1e-12);
 }
 
 QTEST_GUILESS_MAIN(TestFitRecord)
