@@ -97,7 +97,7 @@ struct FitOptions {
 struct FitProblem {
     Scenario start;                    // the start values and everything not fitted
     std::vector<std::string> keys;     // the parameters to fit (numeric keys of the table)
-    // Bounds per key (absent: the table's range), in the key's nondimensional value.
+    // Bounds per key (absent: defaultFitBounds), in the key's nondimensional value.
     std::vector<std::pair<std::string, FitBounds>> bounds;
     // Per signal (y, v, p1, p2): absent = matched with 1 / range when the measurement has it;
     // 0 = not matched; > 0 = matched with this weight (the signal must be in the measurement).
@@ -146,6 +146,11 @@ struct FitResult {
     MeasurementComparison comparison;      // against the measurement
     bool ok() const { return error.empty(); }
 };
+
+// The bounds of a key the problem gives none for: a factor 10 either side of a positive start,
+// clipped to the table's range (searched on a log scale), or the table's range for a start at 0
+// or a parameter that may be negative.
+FitBounds defaultFitBounds(const ParamSpec& spec, double start);
 
 // The checks of a problem (keys, bounds, signals, measurement, options): empty when it can run,
 // else one message naming what is wrong and what is right.

@@ -80,13 +80,8 @@ Plan makePlan(const FitProblem& problem)
     // range; the table's range for a start at 0 or a parameter that may be negative.
     std::vector<FitBounds> bounds;
     std::vector<bool> given(specs.size(), false);
-    for (const ParamSpec* spec : specs) {
-        const double u = getValue(start, *spec);
-        if (spec->minimum >= 0 && u > 0)
-            bounds.push_back({std::max(spec->minimum, u / 10), std::min(spec->maximum, u * 10)});
-        else
-            bounds.push_back({spec->minimum, spec->maximum});
-    }
+    for (const ParamSpec* spec : specs)
+        bounds.push_back(defaultFitBounds(*spec, getValue(start, *spec)));
     for (const auto& entry : problem.bounds) {
         // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
         const std::string& key = entry.first;
@@ -278,6 +273,13 @@ std::vector<double> valuesAt(const Plan& plan, std::span<const double> x)
 } // namespace hs::fit_detail
 
 namespace hs {
+
+FitBounds defaultFitBounds(const ParamSpec& spec, double start)
+{
+    if (spec.minimum >= 0 && start > 0)
+        return {std::max(spec.minimum, start / 10), std::min(spec.maximum, start * 10)};
+    return {spec.minimum, spec.maximum};
+}
 
 // "KEY=LO:HI" (fit.hpp), the CLI's --bounds.
 BoundsText parseBoundsText(std::string_view text)

@@ -11,6 +11,7 @@
 #include "measured/measureddata.hpp"
 #include "sim/simcontroller.hpp"
 #include "study/fitdialog.hpp"
+#include "units/displayunits.hpp"
 
 #include <QLabel>
 #include <QProgressBar>
@@ -48,6 +49,7 @@ private slots:
     void fitsKnownFrictionAndApplies();
     void cancelKeepsTheBestPoint();
     void withoutAMeasurement();
+    void physicalUnitsShowSI();
 };
 
 void TestGuiFit::fitsKnownFrictionAndApplies()
@@ -141,6 +143,46 @@ void TestGuiFit::withoutAMeasurement()
     dialog.refresh();
     QString error;
     QVERIFY(dialog.problem(error));
+}
+
+// With View > Physical units on, the dialog reads and shows SI: the start and default bounds of
+// coulomb in N (0.18 x P_s A_p = 1260 N at the default base, 7000 N per unit), a bound typed in N,
+// the fitted values in N.
+void TestGuiFit::physicalUnitsShowSI()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.units().setPhysical(true);
+    w.measuredData().setMeasurement(knownRecord());
+    FitDialog& dialog = w.fitDialog();
+    dialog.refresh();
+    QVERIFY(dialog.fitUnits().physical);
+    QTableWidget* table = dialog.parameterTable();
+    int row = -1;
+    for (int i = 0; i < table->rowCount(); ++i)
+        if (table->item(i, 0)->data(Qt::UserRole).toString() == QStringLiteral("coulomb"))
+            row = i;
+    QVERIFY(row >= 0);
+    QCOMPARE(table->item(row, 1)->text(), QStringLiteral("1260"));
+    QCOMPARE(table->item(row, 2)->text(), QStringLiteral("126")); // start / 10
+    QCOMPARE(table->item(row, 4)->text(), QStringLiteral("N"));
+    table->item(row, 3)->setText(QStringLiteral("1500"));
+    QString error;
+    const std::optional<hs::FitProblem> p = dialog.problem(error);
+    QVERIFY2(p, qPrintable(error));
+    QCOMPARE(p->bounds.size(), std::size_t(1));
+    QVERIFY(std::abs(p->bounds[0].second.hi - 1500.0 / 7000) < 1e-12);
+    table->item(row, 3)->setText(QStringLiteral("8000"));
+    QVERIFY(!dialog.problem(error));
+    QVERIFY2(error.contains(QStringLiteral("inside the table's range 0 to 7000 N")), qPrintable(error));
+    table->item(row, 3)->setText(QStringLiteral("1500"));
+    QSignalSpy finished(&dialog, &FitDialog::finished);
+    dialog.run();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 300000);
+    QVERIFY(dialog.result()->ok());
+    QVERIFY2(dialog.resultTable()->item(0, 0)->text().contains(QStringLiteral("[N]")),
+             qPrintable(dialog.resultTable()->item(0, 0)->text()));
+    const double shown = dialog.resultTable()->item(0, 1)->text().toDouble();
+    QVERIFY2(std::abs(shown / 700 - 1) < 0.01, qPrintable(dialog.resultTable()->item(0, 1)->text())); // 0.1 x 7000 N
 }
 
 QTEST_MAIN(TestGuiFit)

@@ -1,6 +1,8 @@
 // Study > Fit to measurement...: see fitdialog.hpp.
 #include "study/fitdialog.hpp"
 
+#include "units/displayunits.hpp"
+
 #include "parameters.hpp"
 #include "qtext.hpp"
 #include "study.hpp"
@@ -263,8 +265,8 @@ FitDialog::~FitDialog()
 void FitDialog::buildParameterTable()
 {
     const std::vector<const hs::ParamSpec*> specs = fittableParameters();
-    m_parameters->setColumnCount(4);
-    m_parameters->setHorizontalHeaderLabels({tr("Parameter"), tr("Start"), tr("Low"), tr("High")});
+    m_parameters->setColumnCount(5);
+    m_parameters->setHorizontalHeaderLabels({tr("Parameter"), tr("Start"), tr("Low"), tr("High"), tr("Unit")});
     m_parameters->verticalHeader()->hide();
     m_parameters->setRowCount(static_cast<int>(specs.size()));
     for (int row = 0; row < static_cast<int>(specs.size()); ++row) {
@@ -280,6 +282,9 @@ void FitDialog::buildParameterTable()
         m_parameters->setItem(row, 1, start);
         m_parameters->setItem(row, 2, new QTableWidgetItem(number(spec.minimum)));
         m_parameters->setItem(row, 3, new QTableWidgetItem(number(spec.maximum)));
+        auto* unit = new QTableWidgetItem;
+        unit->setFlags(Qt::ItemIsEnabled);
+        m_parameters->setItem(row, 4, unit);
     }
     m_parameters->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
 }
@@ -291,10 +296,31 @@ void FitDialog::setFitted(std::string_view key, bool on)
             m_parameters->item(row, 0)->setCheckState(on ? Qt::Checked : Qt::Unchecked);
 }
 
+void FitDialog::setUnits(const DisplayUnits* units)
+{
+    if (m_units)
+        disconnect(m_units, nullptr, this, nullptr);
+    m_units = units;
+    if (m_units)
+        connect(m_units, &DisplayUnits::changed, this, [this] {
+            refresh();
+            if (m_result)
+                showResult();
+        });
+}
+
 void FitDialog::refresh()
 {
+    if (!m_units && parentWidget())
+        if (const auto* units = parentWidget()->findChild<DisplayUnits*>(QString(), Qt::FindDirectChildrenOnly))
+            setUnits(units);
     m_measurement = m_measurementSource();
     m_start = m_scenarioSource();
+    m_fitUnits = hs::fitUnits(m_start, m_units && m_units->physical());
+    if (m_units) {
+        m_fitUnits.base = m_units->base();
+        m_fitUnits.scales = m_units->scales();
+    }
     if (!m_measurement) {
         m_source->setText(tr("No measurement: import one first (File > Import measurement...), a CSV with t and any of "
                              "y, v, p1, p2, units in brackets such as t[s], y[mm], p1[bar]."));
@@ -317,8 +343,20 @@ void FitDialog::refresh()
         m_weight[k]->setEnabled(has);
     }
     const std::vector<const hs::ParamSpec*> specs = fittableParameters();
-    for (int row = 0; row < m_parameters->rowCount(); ++row)
-        m_parameters->item(row, 1)->setText(number(hs::getValue(m_start.parameters, *specs[static_cast<std::size_t>(row)])));
+    // The starts and the default bounds (start / 10 to start x 10, clipped) in the units shown; an
+    // edited bound differs from the text kept in its item's data and is then given to the fit.
+    for (int row = 0; row < m_parameters->rowCount(); ++row) {
+        const hs::ParamSpec& spec = *specs[static_cast<std::size_t>(row)];
+        const double u = hs::getValue(m_start.parameters, spec), f = m_fitUnits.factor(spec);
+        const hs::FitBounds b = hs::defaultFitBounds(spec, u);
+        m_parameters->item(row, 1)->setText(number(u * f));
+        for (const auto& [column, value] : {std::pair{2, b.lo}, std::pair{3, b.hi}}) {
+            QTableWidgetItem* item = m_parameters->item(row, column);
+            item->setText(number(value * f));
+            item->setData(Qt::UserRole, item->text());
+        }
+        m_parameters->item(row, 4)->setText(qs(m_fitUnits.unit(spec)));
+    }
     m_run->setEnabled(m_measurement != nullptr && !running());
 }
 
@@ -345,8 +383,17 @@ std::optional<hs::FitProblem> FitDialog::problem(QString& error) const
                         .arg(qs(spec.key), m_parameters->item(row, 2)->text(), m_parameters->item(row, 3)->text());
             return std::nullopt;
         }
-        if (lo != spec.minimum || hi != spec.maximum)
-            problem.bounds.push_back({std::string(spec.key), hs::FitBounds{lo, hi}});
+        const auto edited = [&](int column) {
+            return m_parameters->item(row, column)->text() != m_parameters->item(row, column)->data(Qt::UserRole).toString();
+        };
+        if (!edited(2) && !edited(3))
+            continue; // the default bounds
+        hs::FitBounds nondimensional;
+        if (const std::string e = hs::boundsFromUnits(spec, hs::FitBounds{lo, hi}, m_fitUnits, nondimensional); !e.empty()) {
+            error = QString::fromStdString(e);
+            return std::nullopt;
+        }
+        problem.bounds.push_back({std::string(spec.key), nondimensional});
     }
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         if (!m_match[k]->isEnabled())
@@ -457,11 +504,14 @@ void FitDialog::showResult()
         m_message->setText(QString::fromStdString(r.error));
         return;
     }
-    m_results->setRowCount(static_cast<int>(r.parameters.size()));
-    for (int row = 0; row < static_cast<int>(r.parameters.size()); ++row) {
-        const hs::FitParameter& fp = r.parameters[static_cast<std::size_t>(row)];
+    // In the units shown (physical: N, kg, mm, ...), each named in the first column.
+    const std::vector<hs::FitParameter> shown = hs::parametersInUnits(r, m_fitUnits);
+    m_results->setRowCount(static_cast<int>(shown.size()));
+    for (int row = 0; row < static_cast<int>(shown.size()); ++row) {
+        const hs::FitParameter& fp = shown[static_cast<std::size_t>(row)];
         const hs::ParamSpec* spec = hs::findParameter(fp.key);
-        const QStringList cells{QStringLiteral("%1  %2").arg(qs(fp.key), spec ? qs(spec->symbol) : QString()),
+        const QString unit = spec ? qs(m_fitUnits.unit(*spec)) : QString();
+        const QStringList cells{QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
                                 number(fp.value),
                                 number(fp.stdError),
                                 number(fp.initial),

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "fit.hpp"
+#include "fit_units.hpp"
 #include "measurement.hpp"
 
 #include <QDialog>
@@ -68,6 +69,10 @@ public:
 
     // Take the measurement and the scenario as they are now (called when the dialog is shown).
     void refresh();
+    // The units the dialog shows and reads (the main window's; found among the parent's children
+    // when not set): physical units show starts, bounds, values and errors in N, kg, mm, ...
+    void setUnits(const DisplayUnits* units);
+    const hs::FitUnits& fitUnits() const { return m_fitUnits; }
     // Tick a parameter to fit (tests, and the defaults: coulomb and stiction).
     void setFitted(std::string_view key, bool on);
     // The problem as the dialog describes it, or the message naming what is wrong.
@@ -82,6 +87,7 @@ public:
     QPushButton* runButton() const { return m_run; }
     QPushButton* applyButton() const { return m_applyButton; }
     QTableWidget* resultTable() const { return m_results; }
+    QTableWidget* parameterTable() const { return m_parameters; }
     QLabel* messageLabel() const { return m_message; }
     FitPlot* plot(hs::Measured signal) const { return m_plots[static_cast<std::size_t>(signal)]; }
     QSpinBox* evaluationsBox() const { return m_evaluations; }
@@ -97,6 +103,8 @@ private:
     MeasurementSource m_measurementSource;
     ScenarioSource m_scenarioSource;
     Apply m_apply;
+    const DisplayUnits* m_units = nullptr;
+    hs::FitUnits m_fitUnits;
     std::shared_ptr<const hs::Measurement> m_measurement;
     hs::Scenario m_start;
     std::vector<hs::Sample> m_startRun;
