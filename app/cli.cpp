@@ -251,6 +251,14 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
             m_err << kProgram << ": notice: " << span.notice << '\n';
         m_measured = std::move(m);
     }
+    // input = measured replays the record's spool command: it needs a record that has one.
+    if (m_scenario.parameters.input == InputKind::Measured && (!m_measured || !m_measured->command)) {
+        return Failure{kExitUsage, m_measured ? "input = measured: the record " + m_measured->source +
+                                                    " has no spool command column (z, or u; nondimensional, in mm or "
+                                                    "in % of the full travel)"
+                                              : std::string("input = measured replays a record's spool command: give "
+                                                            "--measured FILE with a column z or u")};
+    }
 
     // Outputs are opened before the run, so that a bad path fails at once; they are written and
     // replaced together after it (simulate).
@@ -314,7 +322,8 @@ std::optional<Failure> Program::simulate(Output& csv, Output* summary, Output* s
     const std::optional<Failure> failed =
         simulateScenario(m_scenario, run, &m_err,
                          streamed ? std::function<void(const Sample&)>([&](const Sample& s) { streamed->add(s); })
-                                  : std::function<void(const Sample&)>());
+                                  : std::function<void(const Sample&)>(),
+                         m_measured ? m_measured->command : nullptr);
     const double simulationSeconds = secondsSince(simStart);
     if (failed)
         return failed;

@@ -528,9 +528,11 @@ void ProgressBar::finish()
 }
 
 std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress,
-                                        const std::function<void(const Sample&)>& sink)
+                                        const std::function<void(const Sample&)>& sink,
+                                        std::shared_ptr<const CommandTrace> command)
 {
     RunOptions options;
+    options.command = std::move(command);
     options.recordEvents = false;
     options.cancel = &InterruptScope::flag();
     options.sink = sink;

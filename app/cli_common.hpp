@@ -255,8 +255,10 @@ private:
 // warning with the estimate and "Ctrl+C to stop". With a sink the samples go there as they come
 // (RunOutcome::samples stays empty). A failure names the time and state; an interrupt is reported
 // as InterruptScope::failure.
+// `command`: input = measured's spool command (RunOptions::command).
 std::optional<Failure> simulateScenario(const Scenario& scenario, RunOutcome& outcome, std::ostream* progress = nullptr,
-                                        const std::function<void(const Sample&)>& sink = {});
+                                        const std::function<void(const Sample&)>& sink = {},
+                                        std::shared_ptr<const CommandTrace> command = {});
 
 // Read the measurement FILE (--measured) through the scenario's base: a refusal is a usage
 // Failure ("PREFIX FILE: line N: reason"); Ctrl+C or SIGTERM during the read (a FIFO, a large

@@ -82,6 +82,7 @@ Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x
     options.recordEvents = false;
     options.cancel = cancel;
     options.sampleTimes = plan.sampleTimes;
+    options.command = plan.command;
     RunOutcome outcome = runScenario(s, options);
     if (outcome.status == AdvanceStatus::Cancelled) {
         e.cancelled = true;

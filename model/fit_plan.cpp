@@ -217,6 +217,13 @@ Plan makePlan(const FitProblem& problem)
         return fail(recordSpan(m, m.t.back(), computeScales(problem.start.base())).notice +
                     ": shift the record's times so that it starts at t >= 0 (the runs start at t = 0)");
     plan.sampleTimes = recordSampleTimes(m, m.t.back());
+    if (start.input == InputKind::Measured) {
+        if (!m.command)
+            return fail("input = measured replays the record's spool command, but the measurement " + m.source +
+                        " has no command column: add a column z (the spool position) or u (the command), "
+                        "nondimensional, in mm or in % of the full travel; or set input to sine or step");
+        plan.command = m.command;
+    }
     plan.base.duration = m.t.back();
     plan.base.cycles = 0;
     const double spacing = medianSpacing(m.t);

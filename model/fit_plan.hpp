@@ -46,6 +46,7 @@ struct Plan {
     // The run's samples: at the measurement's own times (record_run.hpp), so the residuals carry
     // no interpolation error between output samples.
     std::shared_ptr<const std::vector<double>> sampleTimes;
+    std::shared_ptr<const CommandTrace> command; // input = measured: the record's spool command
     std::vector<std::string> warnings;
     std::string error;
 };

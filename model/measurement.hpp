@@ -59,6 +59,12 @@ struct Measurement {
     // Header names that are neither t, y, v, p1, p2 nor another output of hydroservo-cli's CSV
     // (z, friction, ...): not used, named in unusedColumnsNotice() (a typo such as "p_1").
     std::vector<std::string> unknownColumns;
+    // The spool command of the rig, when the record has a column z (the spool position) or u
+    // (the command before saturation; z is preferred when both are there), nondimensional (a
+    // length unit: Z_max is 1; u[%] or z[%]: 100 % is Z_max). input = measured replays it,
+    // linearly between its samples (missing values skipped), held outside them.
+    std::shared_ptr<const CommandTrace> command;
+    std::string commandColumn; // "column 3 (z[mm])", for messages
 
     std::size_t size() const { return t.size(); }
     bool has(Measured s) const { return !values[static_cast<std::size_t>(s)].empty(); }

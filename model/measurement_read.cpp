@@ -5,6 +5,7 @@
 // one pass (a slot per quantity finds a repeated one); messages that quote an escaped excerpt.
 #include "measurement.hpp"
 
+#include "measurement_columns.hpp"
 #include "text.hpp"
 
 #include <cerrno>
@@ -23,26 +24,7 @@ namespace hs {
 
 namespace {
 
-// A unit a column may carry, as the factor from the unit to the SI base unit of its quantity.
-struct UnitSpec {
-    std::string_view name;
-    double toSi;
-};
-constexpr UnitSpec kTimeUnits[] = {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}};
-constexpr UnitSpec kLengthUnits[] = {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}};
-constexpr UnitSpec kVelocityUnits[] = {{"m/s", 1.0}, {"mm/s", 1e-3}};
-constexpr UnitSpec kPressureUnits[] = {{"Pa", 1.0}, {"kPa", 1e3}, {"bar", 1e5}, {"MPa", 1e6}};
-
-std::string unitList(std::span<const UnitSpec> units)
-{
-    std::string list;
-    for (const UnitSpec& u : units) {
-        if (!list.empty())
-            list += ", ";
-        list += u.name;
-    }
-    return list;
-}
+using namespace measurement_detail;
 
 std::string_view trim(std::string_view s)
 {
@@ -319,18 +301,6 @@ std::size_t splitFields(std::string_view record, std::string_view separators, st
     }
 }
 
-// The column a header field names: which quantity (-1: time, 0..3: Measured, -2: ignored) and
-// the factor from the file's numbers to nondimensional values.
-struct Column {
-    int quantity = -2;
-    double factor = 1.0;
-};
-
-std::string quantityName(int quantity)
-{
-    return quantity == -1 ? std::string("t") : std::string(measuredKey(static_cast<Measured>(quantity)));
-}
-
 Column parseHeaderField(const Field& raw, const Scales& scales, std::size_t line, std::size_t column)
 {
     const std::string value = fieldValue(raw);
@@ -344,34 +314,11 @@ Column parseHeaderField(const Field& raw, const Scales& scales, std::size_t line
         name = trim(field.substr(0, open));
         unit = trim(field.substr(open + 1, field.size() - open - 2));
     }
-    Column c;
-    std::span<const UnitSpec> units;
-    double siScale = 1.0; // SI value of one nondimensional unit
-    if (name == "t") {
-        c.quantity = -1;
-        units = kTimeUnits;
-        siScale = scales.tc;
-    } else if (const std::optional<Measured> m = findMeasured(name)) {
-        c.quantity = static_cast<int>(*m);
-        switch (*m) {
-        case Measured::Y: units = kLengthUnits; siScale = scales.length; break;
-        case Measured::V: units = kVelocityUnits; siScale = scales.velocity; break;
-        case Measured::P1:
-        case Measured::P2: units = kPressureUnits; siScale = scales.pressure; break;
-        }
-    } else {
-        return c; // another column (z, friction, ... of a hydroservo-cli CSV): ignored
-    }
-    if (!unit || unit->empty() || *unit == "-")
-        return c; // nondimensional
-    for (const UnitSpec& u : units)
-        if (*unit == u.name) {
-            c.factor = u.toSi / siScale;
-            return c;
-        }
-    throw MeasurementError(line, "column " + std::to_string(column) + " \"" + excerptText(field) + "\": unknown unit \""
-                                  + excerptText(*unit) + "\" for " + std::string(name) + " (known: " + unitList(units)
-                                  + ", or no unit for nondimensional values)");
+    std::string reason;
+    const Column c = resolveColumn(name, unit, scales, reason);
+    if (!reason.empty())
+        throw MeasurementError(line, "column " + std::to_string(column) + " \"" + excerptText(field) + "\": " + reason);
+    return c;
 }
 
 // A number field: nullopt when empty; throws with the reason otherwise. `column`: "column 2 (y)".
@@ -405,13 +352,13 @@ std::optional<double> parseNumber(const Field& f, std::size_t line, const std::s
 struct Header {
     char separator = ',';
     std::vector<Column> columns;
-    std::array<std::size_t, measuredCount + 1> used{}; // per quantity (t first): 1-based column, 0: none
-    std::array<std::string, measuredCount + 1> names{}; // "column 2 (y[mm])" for messages
+    std::array<std::size_t, kQuantitySlots> used{}; // per quantity (t first): 1-based column, 0: none
+    std::array<std::string, kQuantitySlots> names{}; // "column 2 (y[mm])" for messages
     std::vector<std::string> unknown; // names neither measured nor of the signal table
     std::size_t timeColumn = 0;
 };
 
-std::size_t quantitySlot(int quantity)
+std::size_t quantitySlot(int quantity) // t first, then y, v, p1, p2, z, u
 {
     return static_cast<std::size_t>(quantity + 1);
 }
@@ -448,7 +395,7 @@ Header readHeader(std::string_view whole, std::size_t line, const Scales& scales
     h.columns.reserve(count);
     for (std::size_t i = 0; i < count; ++i) {
         const Column c = parseHeaderField(fields[i], scales, line, i + 1);
-        if (c.quantity != -2) {
+        if (c.quantity != kIgnoredQuantity) {
             std::size_t& first = h.used[quantitySlot(c.quantity)];
             if (first != 0)
                 throw MeasurementError(line, "columns " + std::to_string(first) + " and " + std::to_string(i + 1) +
@@ -465,7 +412,7 @@ Header readHeader(std::string_view whole, std::size_t line, const Scales& scales
         throw MeasurementError(line, "no time column: the header needs a column t (or t[s], t[ms], t[us])");
     h.timeColumn = h.used[0] - 1;
     bool anySignal = false;
-    for (std::size_t k = 1; k < h.used.size(); ++k)
+    for (std::size_t k = 1; k <= measuredCount; ++k)
         anySignal = anySignal || h.used[k] != 0;
     if (!anySignal)
         throw MeasurementError(line, "no measured signal: the header needs at least one of the columns y, v, p1, p2 (with or without a unit, like y[mm] or p1[bar])");
@@ -480,13 +427,17 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
     std::string record;
     std::size_t line = 0;
     std::vector<Field> fields;
+    CommandTrace command;
+    std::size_t commandSlot = 0;
     while (reader.next(record, line)) {
         if (!header) {
             header = readHeader(record, line, scales, limits, fields);
             reader.setSeparators(std::string_view(&header->separator, 1));
-            for (std::size_t k = 1; k < header->used.size(); ++k)
+            for (std::size_t k = 1; k <= measuredCount; ++k)
                 if (header->used[k] != 0)
                     m.values[k - 1].reserve(1024);
+            // The spool command: z, else u (a hydroservo-cli CSV has both).
+            commandSlot = header->used[kSpoolQuantity + 1] != 0 ? kSpoolQuantity + 1 : kCommandQuantity + 1;
             continue;
         }
         const Header& h = *header;
@@ -509,15 +460,24 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
         }
         m.t.push_back(time);
         for (std::size_t k = 1; k < h.used.size(); ++k) {
-            if (h.used[k] == 0)
+            if (h.used[k] == 0 || (k > measuredCount && k != commandSlot))
                 continue;
             const std::size_t i = h.used[k] - 1;
             const std::optional<double> value = parseNumber(fields[i], line, h.names[k]);
-            m.values[k - 1].push_back(value ? *value * h.columns[i].factor : std::numeric_limits<double>::quiet_NaN());
+            if (k <= measuredCount)
+                m.values[k - 1].push_back(value ? *value * h.columns[i].factor : std::numeric_limits<double>::quiet_NaN());
+            else if (value) { // a missing command value: the command is interpolated across it
+                command.t.push_back(time);
+                command.u.push_back(*value * h.columns[i].factor);
+            }
         }
     }
     if (header)
         m.unknownColumns = header->unknown;
+    if (header && header->used[commandSlot] != 0 && !command.t.empty()) {
+        m.command = std::make_shared<const CommandTrace>(std::move(command));
+        m.commandColumn = header->names[commandSlot];
+    }
     if (!header)
         throw MeasurementError(0, "empty file: a measurement needs a header line (t and any of y, v, p1, p2) and rows");
     if (m.t.size() < 2)

@@ -21,7 +21,8 @@ namespace hs {
 // The choices of a choice parameter, each declared once: X(enumerator, text).
 #define HS_INPUT_KINDS(X) \
     X(Sine, "sine")       \
-    X(Step, "step")
+    X(Step, "step")       \
+    X(Measured, "measured")
 
 // The friction laws of docs/model.md sections 3 and 7 (the law itself: friction.hpp).
 #define HS_FRICTION_MODELS(X) \
@@ -80,7 +81,7 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
     NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
            "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max")                                 \
     CHOICE(input, InputKind, HS_INPUT_KINDS, "input", "Input", Sine,                                                 \
-           "Input: sine (open loop spool command) or step (position feedback)")                                       \
+           "Input: sine (open loop spool command), step (position feedback) or measured (a record's spool command replayed)")                                       \
     NUMBER(amplitude, "A", "Input", 1.0, 0.0, 5.0, Linear, SpoolLength,                                              \
            "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)")                                \
     NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency, "Frequency of the sine input, w_bar = w T_c")      \

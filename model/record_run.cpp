@@ -59,6 +59,8 @@ RecordRun runAtRecordTimes(const Scenario& scenario, const Measurement& m, RunOp
 {
     RecordRun r;
     options.sampleTimes = recordSampleTimes(m, scenario.effectiveDuration());
+    if (scenario.parameters.input == InputKind::Measured && !options.command)
+        options.command = m.command;
     r.outcome = runScenario(scenario, options);
     if (r.outcome.ok())
         r.comparison = compareToMeasurement(r.outcome.samples, m);

@@ -30,7 +30,8 @@ RecordSpan recordSpan(const Measurement& m, double runEnd, const Scales& scales)
 std::shared_ptr<const std::vector<double>> recordSampleTimes(const Measurement& m, double runEnd);
 
 // The scenario run up to its effective duration with its samples at the record's times inside it
-// (options.sampleTimes is set here), then compared with the record.
+// (options.sampleTimes is set here; with input = measured, options.command is the record's command
+// unless given), then compared with the record.
 struct RecordRun {
     RunOutcome outcome;
     MeasurementComparison comparison;

@@ -121,6 +121,7 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     so.watch = options.watch;
     so.maxAttemptsPerRun = options.maxAttempts;
     so.sampleTimes = options.sampleTimes;
+    so.command = options.command;
     Simulator sim(scenario.parameters, so);
     const double length = scenario.effectiveDuration();
     outcome.outputStep = sim.outputStep();
@@ -153,6 +154,9 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     outcome.motion = sim.mode().motion;
     outcome.counters = sim.counters();
     outcome.warnings = sim.warnings();
+    if (scenario.parameters.input == InputKind::Measured && !options.command)
+        outcome.warnings.push_back("input = measured without a measured command: the spool command is 0 (give a record "
+                                   "with a command column z or u)");
     if (options.recordEvents)
         outcome.events = sim.events();
     return outcome;

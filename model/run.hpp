@@ -49,6 +49,8 @@ struct RunOptions {
     // Optional: SimulatorOptions::sampleTimes, the samples at t = 0 and at these times (a record's
     // own times) instead of the output step; the run ends at the last of them.
     std::shared_ptr<const std::vector<double>> sampleTimes{};
+    // input = measured: SimulatorOptions::command, the record's spool command.
+    std::shared_ptr<const CommandTrace> command{};
 };
 
 struct RunOutcome {

@@ -66,7 +66,34 @@ bool isHeld(Motion m) { return modeSpec(m).held; }
 
 std::string_view motionName(Motion m) { return modeSpec(m).name; }
 
-ServoModel::ServoModel(const Parameters& p) : m_p(p), m_yStop(p.stroke * p.k2) {}
+ServoModel::ServoModel(const Parameters& p, std::shared_ptr<const CommandTrace> command)
+    : m_p(p), m_yStop(p.stroke * p.k2), m_command(std::move(command))
+{
+}
+
+double CommandTrace::at(double time) const
+{
+    if (t.empty())
+        return 0.0;
+    const auto after = std::lower_bound(t.begin(), t.end(), time);
+    if (after == t.begin())
+        return u.front();
+    if (after == t.end())
+        return u.back();
+    const auto i = static_cast<std::size_t>(after - t.begin());
+    return u[i - 1] + (time - t[i - 1]) / (t[i] - t[i - 1]) * (u[i] - u[i - 1]);
+}
+
+double CommandTrace::stepBound() const
+{
+    std::vector<double> d;
+    for (std::size_t i = 1; i < t.size(); ++i)
+        d.push_back(t[i] - t[i - 1]);
+    if (d.empty())
+        return 1.0;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return std::clamp(2.0 * d[d.size() / 2], 1e-6, 1.0);
+}
 
 double ServoModel::saturate(double u) { return std::clamp(u, -1.0, 1.0); }
 
@@ -75,6 +102,8 @@ double ServoModel::spoolCommand(double t, double y) const
     const double dither = m_p.dither_amplitude != 0 ? m_p.dither_amplitude * std::sin(m_p.dither_omega * t) : 0.0;
     if (m_p.input == InputKind::Step)
         return m_p.feedback_gain * (m_p.step - y) + dither;
+    if (m_p.input == InputKind::Measured)
+        return (m_command ? m_command->at(t) : 0.0) + dither;
     return m_p.amplitude * std::sin(m_p.omega * t) + dither;
 }
 

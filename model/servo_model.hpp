@@ -4,6 +4,8 @@
 //   spool      z = clamp(u, -1, 1)
 //              sine: u = A sin(w t) + A_d sin(w_d t)
 //              step: u = K_R (r - y) + A_d sin(w_d t)
+//              measured: u = the record's command at t (CommandTrace, linear between its samples,
+//              held at its first and last value outside them) + A_d sin(w_d t); 0 without a trace
 //   valve      a = max(Y + z, 0), b = max(Y - z, 0)
 //              Q1 = a sgn(1 - p1) sqrt(2 |1 - p1|)   Q2 = b sqrt(2 p1)
 //              Q3 = b sgn(1 - p2) sqrt(2 |1 - p2|)   Q4 = a sqrt(2 p2)
@@ -28,6 +30,8 @@
 #include "parameters.hpp"
 
 #include <array>
+#include <memory>
+#include <vector>
 #include <cstddef>
 #include <span>
 #include <string_view>
@@ -131,9 +135,18 @@ struct Evaluation {
     StateVector dxdt{};              // the derivative actually integrated
 };
 
+// A measured spool command (input = measured): u at the times t (increasing), nondimensional.
+struct CommandTrace {
+    std::vector<double> t, u;
+    double at(double time) const; // linear between the samples, held outside them
+    // A step bound for the integrator: twice the median spacing of the samples (at most 1), so
+    // that no event function crosses twice unseen between two samples of the command.
+    double stepBound() const;
+};
+
 class ServoModel {
 public:
-    explicit ServoModel(const Parameters& p);
+    explicit ServoModel(const Parameters& p, std::shared_ptr<const CommandTrace> command = {});
 
     const Parameters& parameters() const { return m_p; }
     double strokeLimit() const { return m_yStop; } // y_stop = stroke * K2
@@ -167,6 +180,7 @@ private:
 
     Parameters m_p;
     double m_yStop;
+    std::shared_ptr<const CommandTrace> m_command;
 };
 
 } // namespace hs

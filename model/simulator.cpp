@@ -124,11 +124,12 @@ struct Simulator::Impl {
 
     void configure()
     {
-        model = ServoModel(params);
+        model = ServoModel(params, opt.command);
         h = opt.outputStep > 0 ? opt.outputStep : defaultOutputStep(params);
         // The step size is limited to a fraction of the input and dither periods so that no
         // event function can cross twice unseen within one step of a slow, stuck segment.
-        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0 : 1.0;
+        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0
+                : params.input == InputKind::Measured && opt.command ? opt.command->stepBound() : 1.0;
         if (params.dither_amplitude > 0)
             maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
         // LuGre is stiff (its bristles): Rosenbrock 4 for it, DOPRI5 otherwise (integrator.hpp).

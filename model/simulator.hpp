@@ -51,6 +51,8 @@ struct SimulatorOptions {
     // Optional: the output samples at t = 0 and at these times (increasing, > 0) instead of the
     // grid k * outputStep, each from the dense output (a fit's comparison at a record's own times).
     std::shared_ptr<const std::vector<double>> sampleTimes{};
+    // input = measured: the spool command replayed (servo_model.hpp; none: u = 0 and a warning).
+    std::shared_ptr<const CommandTrace> command{};
     // chattering guard: more than chatterEvents events within chatterSpan time units
     int chatterEvents = 200;
     double chatterSpan = 1e-6;

@@ -3,7 +3,7 @@
 // with model/ (no Simulator, ServoModel, friction law or integrator): a fixed-step classical RK4
 // on (p1, p2, y, v), and a plain stick-slip switch whose transitions (stick, reversal, breakaway)
 // are located by bisecting the step that crosses them. Open-loop sine command (2.1) with an
-// optional dead time, critical or lapped centre (2.4), turbulent orifices (2.5), no leakage, no
+// optional dead time (or any command function), critical or lapped centre (2.4), turbulent orifices (2.5), no leakage, no
 // end stops (the records stay in mid-stroke); a chamber pressure is kept >= 0.
 //
 // Equations (nondimensional, docs/model.md):
@@ -21,6 +21,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -32,6 +34,8 @@ struct ServoSpec {
     double stribeckVelocity = 0.1, stribeckExponent = 2;
     double k1 = 95.3, k2 = 200, underlap = 0;
     double amplitude = 1, omega = 0.2, delay = 0;
+    // Set: the spool command u(t) instead of the sine (a rig's own command), before the delay.
+    std::function<double(double)> command{};
     double p1Initial = 0.5, p2Initial = 0.5, yInitial = 0;
 };
 
@@ -71,7 +75,8 @@ private:
 
     double spool(double t) const
     {
-        const double u = t >= m_s.delay ? m_s.amplitude * std::sin(m_s.omega * (t - m_s.delay)) : 0.0;
+        const double td = t - m_s.delay;
+        const double u = td < 0 ? 0.0 : m_s.command ? m_s.command(td) : m_s.amplitude * std::sin(m_s.omega * td);
         return std::clamp(u, -1.0, 1.0);
     }
     double drive(const State& x) const { return x[0] - x[1] - m_s.spring * x[2]; }
@@ -159,10 +164,20 @@ private:
     }
 };
 
-// The record of a reference run (nondimensional): y, p1 and p2 at every point.
-inline Measurement record(const std::vector<Point>& points)
+// The record of a reference run (nondimensional): y, p1 and p2 at every point, and the spool
+// position z as the record's command when asked.
+inline Measurement record(const std::vector<Point>& points, bool withCommand = false)
 {
     Measurement m;
+    if (withCommand) {
+        auto trace = std::make_shared<CommandTrace>();
+        for (const Point& p : points) {
+            trace->t.push_back(p.t);
+            trace->u.push_back(p.z);
+        }
+        m.command = trace;
+        m.commandColumn = "z";
+    }
     for (const Point& p : points) {
         m.t.push_back(p.t);
         m.values[static_cast<std::size_t>(Measured::Y)].push_back(p.y);

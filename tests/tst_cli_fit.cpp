@@ -20,16 +20,22 @@ using hstest::runCli;
 
 namespace {
 
-// The reference run as a CSV in s, mm and bar (plus a column `extra` when asked), times shifted by `shift`.
-QByteArray siCsv(const std::vector<reference::Point>& points, double shift = 0, bool extra = false)
+// The reference run as a CSV in s, mm and bar (plus a column `extra` when asked, and the spool
+// position in % of its full travel), times shifted by `shift`.
+QByteArray siCsv(const std::vector<reference::Point>& points, double shift = 0, bool extra = false, bool spool = false)
 {
     const Scales sc = computeScales(PhysicalBase{});
-    std::string text = std::string("t[s],y[mm],p1[bar],p2[bar]") + (extra ? ",extra" : "") + "\n";
-    char line[160];
+    std::string text = std::string("t[s],y[mm],p1[bar],p2[bar]") + (extra ? ",extra" : "") + (spool ? ",z[%]" : "") + "\n";
+    char line[200];
     for (const reference::Point& p : points) {
-        std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g%s\n", (p.t + shift) * sc.tc, p.y * sc.length * 1e3,
+        std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g%s", (p.t + shift) * sc.tc, p.y * sc.length * 1e3,
                       p.p1 * sc.pressure * 1e-5, p.p2 * sc.pressure * 1e-5, extra ? ",1" : "");
         text += line;
+        if (spool) {
+            std::snprintf(line, sizeof line, ",%.9g", 100 * p.z);
+            text += line;
+        }
+        text += '\n';
     }
     return QByteArray::fromStdString(text);
 }
@@ -51,6 +57,7 @@ private slots:
     void fitListsItsSignalsAndNamesUnknownColumns();
     void fitInPhysicalUnits();
     void boundsInPhysicalUnitsRefused();
+    void measuredCommandReplayed();
 };
 
 void TestCliFit::recordOutsideTheRunIsAUsageError()
@@ -143,6 +150,46 @@ void TestCliFit::boundsInPhysicalUnitsRefused()
                            QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("si")});
     QCOMPARE(u.exitCode, 2);
     QVERIFY2(u.err.contains("--units si: one of physical, nondimensional"), u.err.constData());
+}
+
+// A record with the rig's spool command (z[%], a command unlike the preset's sine): --set
+// input=measured replays it in the plain run's comparison and in the fit; without the column, or
+// without a record, input=measured is a usage error.
+void TestCliFit::measuredCommandReplayed()
+{
+    reference::ServoSpec spec;
+    spec.stiction = 0.24;
+    spec.viscous = 0.3;
+    spec.command = [](double t) { return 0.7 * std::sin(0.11 * t) + 0.5 * std::sin(0.37 * t); };
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(reference::ReferenceServo(spec).run(157, 0.1234), 0, false, true)));
+    const auto run = runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
+                             QStringLiteral("input=measured"), QStringLiteral("--set"), QStringLiteral("stiction=0.24"),
+                             QStringLiteral("--set"), QStringLiteral("viscous=0.3"), QStringLiteral("--measured"), rec,
+                             QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
+    QVERIFY2(run.exitCode == 0, run.err.constData());
+    QVERIFY2(run.out.contains("R^2 1\n") || run.out.contains("R^2 0.99999"), run.out.constData());
+    const auto fit = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                             QStringLiteral("coulomb,stiction,viscous"), QStringLiteral("--set"),
+                             QStringLiteral("input=measured"), QStringLiteral("--set"), QStringLiteral("viscous=0.2"),
+                             QStringLiteral("--summary"), dir.filePath(QStringLiteral("fit.json"))});
+    QVERIFY2(fit.exitCode == 0, fit.err.constData());
+    const QJsonObject params = QJsonDocument::fromJson(hstest::readAll(dir.filePath(QStringLiteral("fit.json"))))
+                                   .object()[QStringLiteral("fit")].toObject()[QStringLiteral("parameters")].toObject();
+    QVERIFY(std::abs(params[QStringLiteral("stiction")].toObject()[QStringLiteral("value")].toDouble() / 0.24 - 1) < 0.005);
+    QVERIFY(std::abs(params[QStringLiteral("viscous")].toObject()[QStringLiteral("value")].toDouble() / 0.3 - 1) < 0.005);
+    // No command column; no record at all.
+    const QString plain = dir.filePath(QStringLiteral("plain.csv"));
+    QVERIFY(hstest::writeAll(plain, siCsv(truthRun())));
+    const auto noColumn = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), plain, QStringLiteral("--fit"),
+                                  QStringLiteral("coulomb"), QStringLiteral("--set"), QStringLiteral("input=measured")});
+    QCOMPARE(noColumn.exitCode, 2);
+    QVERIFY2(noColumn.err.contains("has no command column: add a column z"), noColumn.err.constData());
+    const auto noRecord = runCli({QStringLiteral("--set"), QStringLiteral("input=measured"), QStringLiteral("--duration"),
+                                  QStringLiteral("1"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("y.csv"))});
+    QCOMPARE(noRecord.exitCode, 2);
+    QVERIFY2(noRecord.err.contains("give --measured FILE with a column z or u"), noRecord.err.constData());
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)

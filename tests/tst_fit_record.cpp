@@ -62,6 +62,7 @@ private slots:
     void unknownColumnsAreNamed();
     void threeFrictionParametersWithinATenthOfAPercent();
     void defaultBoundsAndStepsFollowTheStart();
+    void measuredCommandIsReplayed();
 };
 
 void TestFitRecord::perfectModelScoresOneAtTheRecordTimes()
@@ -120,6 +121,26 @@ void TestFitRecord::unknownColumnsAreNamed()
     const std::string notice = unusedColumnsNotice(m);
     QVERIFY2(notice.find("rig.csv: columns \"p_1\", \"temp\" not used") != std::string::npos, notice.c_str());
     QVERIFY2(notice.find("accepted columns are t, y, v, p1 and p2") != std::string::npos, notice.c_str());
+    // The spool command: z preferred to u; in mm (Z_max = 0.5 mm at the default base) or in %.
+    std::istringstream both("t,y,u[%],z[mm]\n0,0,50,0.25\n2,0.1,,0.5\n4,0.2,100,0.1\n");
+    const Measurement withBoth = readMeasurementCsv(both, PhysicalBase{}, "both.csv");
+    QVERIFY(withBoth.command && withBoth.unknownColumns.empty());
+    QCOMPARE(withBoth.command->u, (std::vector<double>{0.5, 1.0, 0.2}));
+    QCOMPARE(withBoth.command->at(1.0), 0.75);
+    QCOMPARE(withBoth.command->at(9.0), 0.2); // held after the last sample
+    std::istringstream percent("t,y,u[%]\n0,0,50\n2,0.1,\n4,0.2,100\n");
+    const Measurement withU = readMeasurementCsv(percent, PhysicalBase{}, "u.csv");
+    QCOMPARE(withU.command->t, (std::vector<double>{0, 4})); // a missing value is skipped
+    QCOMPARE(withU.command->at(2.0), 0.75);
+    std::istringstream badUnit("t,y,u[V]\n0,0,1\n1,1,1\n");
+    try {
+        readMeasurementCsv(badUnit, PhysicalBase{}, "volts.csv");
+        QFAIL("u[V] accepted");
+    } catch (const MeasurementError& e) {
+        QVERIFY2(std::string(e.what()).find("unknown unit \"V\" for u (known: m, mm, um, % of the full spool travel") !=
+                     std::string::npos,
+                 e.what());
+    }
     std::istringstream clean("t,y\n0,0\n1,1\n");
     QVERIFY(unusedColumnsNotice(readMeasurementCsv(clean, PhysicalBase{}, "clean.csv")).empty());
 }
@@ -188,6 +209,51 @@ void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
     for (const fit_detail::Coordinate& c : wide.coords)
         xw.push_back(c.x0);
     QVERIFY(std::abs(fit_detail::initialSteps(wide, xw, 0.1)[2] - 0.1 * 20 / 50) < 1e-12);
+}
+
+// A rig's own command (two sines, not the scenario's sine) in the record's z column: input =
+// measured replays it, in the comparison and in the fit, which finds the friction from 30 % off.
+void TestFitRecord::measuredCommandIsReplayed()
+{
+    reference::ServoSpec spec = truthSpec();
+    spec.command = [](double t) { return 0.8 * std::sin(0.13 * t) + 0.4 * std::sin(0.47 * t + 1); };
+    const Measurement m = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery), true);
+    QVERIFY(m.command);
+    Scenario s = scenarioOf(spec, kDuration);
+    s.parameters.input = InputKind::Measured;
+    const RecordRun replayed = runAtRecordTimes(s, m);
+    QVERIFY(replayed.outcome.ok());
+    QVERIFY(replayed.outcome.warnings.empty());
+    s.parameters.input = InputKind::Sine;
+    const RecordRun sine = runAtRecordTimes(s, m);
+    for (Measured k : {Measured::Y, Measured::P1, Measured::P2}) {
+        const double r2 = replayed.comparison.channels[static_cast<std::size_t>(k)].r2;
+        qInfo("%s: R^2 %.7f replayed, %.4f with the built-in sine", std::string(measuredKey(k)).c_str(), r2,
+              sine.comparison.channels[static_cast<std::size_t>(k)].r2);
+        QVERIFY2(r2 > 0.9999, std::to_string(r2).c_str());
+        QVERIFY(sine.comparison.channels[static_cast<std::size_t>(k)].r2 < 0.9);
+    }
+
+    FitProblem problem;
+    problem.start = scenarioOf(spec, kDuration);
+    problem.start.parameters.input = InputKind::Measured;
+    problem.start.parameters.coulomb = spec.coulomb * 0.7;
+    problem.start.parameters.stiction = spec.stiction * 1.3;
+    problem.keys = {"coulomb", "stiction"};
+    problem.measurement = m;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    for (std::size_t j = 0; j < 2; ++j) {
+        const double want = j == 0 ? spec.coulomb : spec.stiction;
+        const double error = std::abs(r.parameters[j].value / want - 1);
+        qInfo("measured command: %s %.7g (true %.7g, %+.3f %%)", r.parameters[j].key.c_str(), r.parameters[j].value, want,
+              100 * (r.parameters[j].value / want - 1));
+        QVERIFY2(error < 0.005, (r.parameters[j].key + " off by " + std::to_string(100 * error) + " %").c_str());
+    }
+    // Without a command column the fit is refused, naming the columns that would do.
+    problem.measurement.command.reset();
+    const std::string e = checkFitProblem(problem);
+    QVERIFY2(e.find("has no command column: add a column z") != std::string::npos, e.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFitRecord)

@@ -462,6 +462,8 @@ void FitDialog::run()
         start.family = {};
         hs::RunOptions options;
         options.cancel = &m_cancelled;
+        if (start.parameters.input == hs::InputKind::Measured)
+            options.command = problem.measurement.command;
         std::vector<hs::Sample> startRun = hs::runScenario(start, options).samples;
         hs::FitResult result = hs::fitToMeasurement(problem, [this](int evaluations, double best) {
             m_evaluationsDone = evaluations;
