@@ -50,10 +50,11 @@ std::string pad(std::string s, std::size_t width)
 // The result as a person reads it, in `units`.
 void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
 {
-    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("START", 14) << pad("UNIT", 12)
-        << "BOUNDS\n";
+    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("CORRECTED", 14) << pad("START", 14)
+        << pad("UNIT", 12) << "BOUNDS\n";
     for (const FitParameter& p : parametersInUnits(r, units))
-        out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14) << pad(shown(p.initial), 14)
+        out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14)
+            << pad(shown(p.stdErrorCorrected), 14) << pad(shown(p.initial), 14)
             << pad(units.unit(*findParameter(p.key)), 12) << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi)
             << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "") << '\n';
     if (r.parameters.size() > 1) {
@@ -274,8 +275,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                ? err
                                : out;
     writeTable(result, units, notice);
-    for (const std::string& w : result.warnings)
-        err << kProgram << ": warning: " << w << '\n';
+    for (const FitWarning& w : result.warnings)
+        err << kProgram << ": warning: " << w.message << " [" << w.kind << "]\n";
     return std::nullopt;
 }
 

@@ -73,8 +73,8 @@ int main(int argc, char** argv)
         std::printf("| %s | cost %.4g (start %.4g) | %d evaluations (%d global) | %.2f s | %s | %s | |\n",
                     name.c_str(), r.cost, r.initialCost, r.evaluations, r.globalEvaluations, r.seconds,
                     r.converged ? "converged" : "not converged", r.message.c_str());
-        for (const std::string& w : r.warnings)
-            std::printf("<!-- warning: %s -->\n", w.c_str());
+        for (const hs::FitWarning& w : r.warnings)
+            std::printf("<!-- warning (%s): %s -->\n", w.kind.c_str(), w.message.c_str());
         std::fflush(stdout);
     }
     return 0;

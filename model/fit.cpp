@@ -35,21 +35,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A value this close to 0 or 1 in x is on its bound.
 constexpr double kOnBound = 1e-6;
 
-struct NamedGlobal {
-    FitGlobal value;
-    std::string_view name;
-};
-struct NamedLocal {
-    FitLocal value;
-    std::string_view name;
-};
-#define HS_FIT_ROW_G(name, text) NamedGlobal{FitGlobal::name, text},
-#define HS_FIT_ROW_L(name, text) NamedLocal{FitLocal::name, text},
-constexpr NamedGlobal kGlobals[] = {HS_FIT_GLOBALS(HS_FIT_ROW_G)};
-constexpr NamedLocal kLocals[] = {HS_FIT_LOCALS(HS_FIT_ROW_L)};
-#undef HS_FIT_ROW_G
-#undef HS_FIT_ROW_L
-
 struct Trial {
     bool ok = false;         // the run finished (else: failed or refused; cost = kFailedCost)
     bool cancelled = false;
@@ -130,6 +115,9 @@ struct Search {
     double best = std::numeric_limits<double>::infinity();
     Trial bestTrial;                 // the run at bestX, kept for a fit that runs out of time
     DeadlineTally tally;
+    bool global = false;             // the global stage is on: its best points are kept as seeds
+    std::vector<std::pair<double, std::vector<double>>> seeds; // (cost, x) of every global evaluation, best first
+    std::vector<FitResult::Start> starts;
     std::vector<double> history;
     int evaluations = 0;
 };
@@ -152,6 +140,11 @@ double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*
     }
     ++s.evaluations;
     const double cost = e.cost;
+    if (s.global && e.ok) {
+        const auto at = std::lower_bound(s.seeds.begin(), s.seeds.end(), cost,
+                                         [](const auto& seed, double c) { return seed.first < c; });
+        s.seeds.insert(at, {cost, x});
+    }
     if (cost < s.best) {
         s.best = cost;
         s.bestX = x;
@@ -274,84 +267,9 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
 
 } // namespace
 
-std::string_view fitGlobalName(FitGlobal g)
-{
-    for (const auto& row : kGlobals)
-        if (row.value == g)
-            return row.name;
-    return "?";
-}
-
-std::string_view fitLocalName(FitLocal l)
-{
-    for (const auto& row : kLocals)
-        if (row.value == l)
-            return row.name;
-    return "?";
-}
-
-std::optional<FitGlobal> findFitGlobal(std::string_view name)
-{
-    for (const auto& row : kGlobals)
-        if (row.name == name)
-            return row.value;
-    return std::nullopt;
-}
-
-std::optional<FitLocal> findFitLocal(std::string_view name)
-{
-    for (const auto& row : kLocals)
-        if (row.name == name)
-            return row.value;
-    return std::nullopt;
-}
-
 std::string checkFitProblem(const FitProblem& problem)
 {
     return makePlan(problem).error;
-}
-
-LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
-                                              std::span<const double> residuals)
-{
-    LeastSquaresStatistics out;
-    const std::size_t n = residuals.size();
-    out.covariance.assign(p, std::vector<double>(p, kNaN));
-    out.correlation.assign(p, std::vector<double>(p, kNaN));
-    out.stdErrors.assign(p, kNaN);
-    if (p == 0 || n <= p || jacobian.size() != n * p) {
-        out.singular = true;
-        return out;
-    }
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
-        jacobian.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
-    const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), static_cast<Eigen::Index>(n));
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    // Scaled to a unit diagonal, so that the singularity test does not depend on the units.
-    const Eigen::VectorXd d = JtJ.diagonal().cwiseSqrt();
-    if ((d.array() <= 0).any() || !d.allFinite()) {
-        out.singular = true;
-        return out;
-    }
-    const Eigen::MatrixXd A = d.cwiseInverse().asDiagonal() * JtJ * d.cwiseInverse().asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
-    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= 1e-12 * eig.eigenvalues().maxCoeff()) {
-        out.singular = true;
-        return out;
-    }
-    const double s2 = r.squaredNorm() / static_cast<double>(n - p);
-    const Eigen::MatrixXd Ainv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-                                 eig.eigenvectors().transpose();
-    const Eigen::MatrixXd cov = s2 * d.cwiseInverse().asDiagonal() * Ainv * d.cwiseInverse().asDiagonal();
-    for (std::size_t i = 0; i < p; ++i)
-        out.stdErrors[i] = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
-    for (std::size_t i = 0; i < p; ++i)
-        for (std::size_t j = 0; j < p; ++j) {
-            const double c = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-            out.covariance[i][j] = c;
-            out.correlation[i][j] = c / (out.stdErrors[i] * out.stdErrors[j]);
-        }
-    return out;
 }
 
 FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progress)
@@ -367,7 +285,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     const Measurement& m = problem.measurement;
     const std::size_t p = plan.coords.size();
     result.weights = plan.weights;
-    result.warnings = plan.warnings;
+    for (const std::string& w : plan.warnings)
+        result.warnings.push_back({"start_outside_bounds", w});
 
     // The start point.
     Search s;
@@ -409,7 +328,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     const int globalBudget = static_cast<int>(std::lround(o.globalShare * o.maxEvaluations));
     if (o.global != FitGlobal::None && globalBudget > 0 && !s.cancelled) {
         const nlopt::algorithm a = o.global == FitGlobal::Crs2 ? nlopt::GN_CRS2_LM : nlopt::GN_DIRECT_L;
+        s.global = true;
         const nlopt::result r = runStage(s, a, globalBudget, o, {}, failure);
+        s.global = false;
         result.globalEvaluations = s.evaluations - 1;
         message = "global stage (" + std::string(fitGlobalName(o.global)) + "): " + resultName(r) + " after " +
                   std::to_string(result.globalEvaluations) + " evaluations";
@@ -460,17 +381,68 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                    std::to_string(s.evaluations - before) + " evaluations, " +
                    (s.bestX == kept ? "no better" : "better");
     }
+    // Further local starts from the global stage's next best points that lie apart from the ones
+    // started from (FitOptions::localStarts), each on a share of the budget left; the best end is
+    // kept, every end reported (FitResult::starts) and compared (addMisfitWarnings).
+    s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
+    std::vector<std::vector<double>> startedFrom{s.seeds.empty() ? s.bestX : s.seeds.front().second};
+    for (int k = 1; k < o.localStarts && o.local != FitLocal::None; ++k) {
+        const int left = o.maxEvaluations - s.evaluations;
+        if (s.stop.load() || s.cancelled || left <= 0 || !failure.empty())
+            break;
+        const std::vector<double>* next = nullptr;
+        for (const auto& seed : s.seeds) {
+            bool apart = true;
+            for (const std::vector<double>& x : startedFrom) {
+                double d = 0;
+                for (std::size_t j = 0; j < p; ++j)
+                    d = std::max(d, std::abs(seed.second[j] - x[j]));
+                apart = apart && d > 0.05;
+            }
+            if (apart) {
+                next = &seed.second;
+                break;
+            }
+        }
+        if (!next)
+            break;
+        startedFrom.push_back(*next);
+        const std::vector<double> kept = s.bestX;
+        const double keptCost = s.best;
+        Trial keptTrial = std::move(s.bestTrial);
+        const int before = s.evaluations;
+        s.bestX = *next;
+        s.best = std::numeric_limits<double>::infinity();
+        const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
+        const nlopt::result r =
+            runStage(s, a, std::max(1, left / (o.localStarts - k)), o, initialSteps(plan, s.bestX, 0.1), failure);
+        s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
+        const bool better = s.best < keptCost;
+        if (!better) {
+            s.bestX = kept;
+            s.best = keptCost;
+            s.bestTrial = std::move(keptTrial);
+        } else {
+            converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
+                        r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
+        }
+        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
+            s.history[i] = std::min(s.history[i], keptCost);
+        message += "; local start " + std::to_string(k + 1) + ": " + resultName(r) + " after " +
+                   std::to_string(s.evaluations - before) + " evaluations, " + (better ? "better" : "no better");
+    }
+    result.starts = s.starts;
     if (!failure.empty())
-        result.warnings.push_back("NLopt failed: " + failure + " (the best point so far is reported)");
+        result.warnings.push_back({"nlopt", "NLopt failed: " + failure + " (the best point so far is reported)"});
     const bool searchTimedOut = s.timeUp.load() && !s.cancelled;
     if (s.cancelled)
         message += (message.empty() ? "" : "; ") + std::string("cancelled");
     else if (searchTimedOut)
-        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
-                                  " s ran out before the search converged");
+        result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(o.maxSeconds) +
+                                  " s ran out before the search converged"});
     else if (!converged && s.evaluations >= o.maxEvaluations)
-        result.warnings.push_back("the budget of " + std::to_string(o.maxEvaluations) +
-                                  " evaluations ran out before the search converged");
+        result.warnings.push_back({"budget", "the budget of " + std::to_string(o.maxEvaluations) +
+                                  " evaluations ran out before the search converged"});
     result.converged = converged && !s.cancelled && !searchTimedOut;
     result.cancelled = s.cancelled;
     result.message = message;
@@ -509,7 +481,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         } else if (s.timeUp.load()) {
             jacobianCut = true;
         } else {
-            result.warnings.push_back("a run of the Jacobian failed: no standard errors");
+            result.warnings.push_back({"run_failed", "a run of the Jacobian failed: no standard errors"});
         }
     }
     {
@@ -520,12 +492,12 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     watchdog.join(); // every stage is over
     const std::string limit = "the time limit of " + formatReadable(o.maxSeconds) + " s ran out ";
     if (jacobianCut)
-        result.warnings.push_back(limit + "before the Jacobian at the best point: no standard errors");
+        result.warnings.push_back({"time_limit", limit + "before the Jacobian at the best point: no standard errors"});
     if (best.cancelled) // the search's only run, stopped
-        result.warnings.push_back(limit + "during the first run, before any evaluation finished: no fit (a run takes "
-                                          "longer than the limit; raise it)");
+        result.warnings.push_back({"time_limit", limit + "during the first run, before any evaluation finished: no fit (a run takes "
+                                          "longer than the limit; raise it)"});
     else if (!best.ok)
-        result.warnings.push_back("the run at the best point failed: no fit");
+        result.warnings.push_back({"run_failed", "the run at the best point failed: no fit"});
     result.evaluations = evaluations;
     result.timedOut = (cut || jacobianCut) && !s.cancelled;
     result.runsStartedLate = s.tally.startedLate.load();
@@ -554,8 +526,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                 stats.correlation[i][j] = Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) /
                                           (stats.stdErrors[i] * stats.stdErrors[j]);
     } else if (best.ok && !s.cancelled && result.residuals > 0) {
-        result.warnings.push_back("J^T J is singular at the optimum: some fitted parameter does not change the matched "
-                                  "signals (no standard errors)");
+        result.warnings.push_back({"singular", "J^T J is singular at the optimum: some fitted parameter does not change the matched "
+                                  "signals (no standard errors)"});
     }
     result.correlation = stats.correlation;
 
@@ -570,19 +542,26 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         fp.bounds = c.shown;
         fp.logScale = c.logScale;
         fp.atBound = s.bestX[j] <= kOnBound || s.bestX[j] >= 1 - kOnBound;
-        if (fp.atBound)
-            result.warnings.push_back(c.excess && s.bestX[j] <= kOnBound
-                                          ? "stiction sits on coulomb (its excess over coulomb is at the bound 0)"
-                                          : fp.key + " = " + formatNumber(fp.value) + " sits on a bound of " +
-                                                boundsText(c.shown) + ": widen the bounds or question the model");
+        if (fp.atBound && c.excess && s.bestX[j] <= kOnBound)
+            result.warnings.push_back(
+                {"stiction_on_coulomb", "stiction sits on coulomb (its excess over coulomb is at the bound 0)"});
+        else if (fp.atBound)
+            result.warnings.push_back({"on_bound",
+                                       fp.key + " = " + formatNumber(fp.value) + " sits on a bound of " +
+                                           boundsText(c.shown) + ": widen the bounds or question the model",
+                                       {{"value", fp.value}, {"lo", c.shown.lo}, {"hi", c.shown.hi}}});
         result.parameters.push_back(fp);
     }
     for (std::size_t i = 0; i < p; ++i)
         for (std::size_t j = i + 1; j < p; ++j)
             if (std::abs(stats.correlation[i][j]) > kIdentifiableCorrelation)
-                result.warnings.push_back(result.parameters[i].key + " and " + result.parameters[j].key +
-                                          " are not separately identifiable from these signals (correlation " +
-                                          formatReadable(stats.correlation[i][j]) + ")");
+                result.warnings.push_back({"not_identifiable",
+                                           result.parameters[i].key + " and " + result.parameters[j].key +
+                                               " are not separately identifiable from these signals (correlation " +
+                                               formatReadable(stats.correlation[i][j]) + ")",
+                                           {{"correlation", stats.correlation[i][j]}}});
+    if (best.ok)
+        fit_detail::addMisfitWarnings(m, result);
     result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     return result;
 }

@@ -50,6 +50,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace hs {
@@ -59,6 +60,14 @@ inline constexpr double kLogSpan = 100.0;            // bounds hi / lo >= this: 
 inline constexpr double kIdentifiableCorrelation = 0.95;
 inline constexpr int kMaxFitParameters = 12;
 inline constexpr int kMaxFitEvaluations = 100'000;
+// Misfit: the residual RMS of a signal above this many times the noise estimated from the record.
+inline constexpr double kMisfitRatio = 3.0;
+// Correlated residuals: a lag-1 autocorrelation above this.
+inline constexpr double kCorrelatedResiduals = 0.5;
+// Two local starts disagree: costs within this factor of each other, values apart by more than
+// kStartsApart times the larger standard error (or 1 % of the value without one).
+inline constexpr double kStartsCostFactor = 1.5;
+inline constexpr double kStartsApart = 3.0;
 
 #define HS_FIT_GLOBALS(X) \
     X(None, "none")       \
@@ -92,6 +101,9 @@ struct FitOptions {
     double jacobianStep = 1e-4;    // finite-difference step in x
     unsigned threads = 0;          // Jacobian workers; 0: std::thread::hardware_concurrency()
     unsigned seed = 1;             // NLopt's random stages (CRS2)
+    // Local stages in all: the first from the global stage's best point, the others from its next
+    // best points that lie apart (at least 0.05 in some coordinate x), each on the budget left.
+    int localStarts = 3;
 };
 
 struct FitProblem {
@@ -110,11 +122,45 @@ struct FitProblem {
 // cancel (the fit ends with the best point so far and converged = false).
 using FitProgress = std::function<bool(int evaluations, double bestCost)>;
 
+// A warning, keyed: what kind ("misfit", "residuals_correlated", "starts_disagree",
+// "local_minimum", "not_identifiable", "on_bound", "stiction_on_coulomb", "singular", "budget",
+// "time_limit", "run_failed", "nlopt", "start_outside_bounds"), the sentence, and the figures
+// behind it by name.
+struct FitWarning {
+    std::string kind;
+    std::string message;
+    std::vector<std::pair<std::string, double>> figures{};
+};
+
+// The evidence of a misfit for one matched signal at the optimum (fit_statistics.cpp).
+struct SignalDiagnostics {
+    Measured signal = Measured::Y;
+    double noise = 0;        // the record's noise deviation, from its second differences
+    double noisePhi = 0;     // and its AR(1) coefficient
+    double residualRms = 0;  // model - measured
+    double ratio = 0;        // residualRms / noise
+    double lag1 = 0;         // the residuals' lag-1 autocorrelation
+    double inflation = 1;    // (1 + rho) / (1 - rho), rho = max(lag1, 0): the variance factor
+};
+// The noise of a record's signal from itself (NaN values skipped): its deviation and AR(1) coefficient.
+struct NoiseEstimate {
+    double sigma = 0;
+    double phi = 0;
+};
+NoiseEstimate estimateNoise(std::span<const double> values);
+double recordNoise(std::span<const double> values);
+double lag1Autocorrelation(std::span<const double> residuals);
+std::vector<SignalDiagnostics> fitDiagnostics(const Measurement& m, const MeasurementComparison& c,
+                                              const std::array<double, measuredCount>& weights);
+
 struct FitParameter {
     std::string key;
     double initial = 0;
     double value = 0;
     double stdError = 0;   // NaN when J^T J is singular
+    // The standard error for correlated residuals: stdError times the square root of the
+    // largest variance inflation of the matched signals (SignalDiagnostics::inflation).
+    double stdErrorCorrected = 0;
     FitBounds bounds;      // as searched (after the coulomb / stiction narrowing)
     bool logScale = false;
     bool atBound = false;
@@ -139,7 +185,14 @@ struct FitResult {
     int runsStartedLate = 0;
     int runsStopped = 0;
     std::string message;                   // how the search ended
-    std::vector<std::string> warnings;
+    std::vector<FitWarning> warnings;
+    std::vector<SignalDiagnostics> diagnostics; // per matched signal, at the optimum
+    // Where each local start ended: its cost and the parameters' values (the first: the main one).
+    struct Start {
+        double cost = 0;
+        std::vector<double> values;
+    };
+    std::vector<Start> starts;
     double seconds = 0;
     Scenario fitted;                       // the start with the fitted values
     std::vector<Sample> run;               // its run over the measurement's span

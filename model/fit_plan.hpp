@@ -60,6 +60,9 @@ Plan makePlan(const FitProblem& problem);
 // bounds; a coordinate at 0 (an excess of stiction, viscous friction) steps by `share` of the
 // coulomb value, or 1 % of its range. Clamped to [1e-4, 0.25].
 std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share);
+// At the optimum (fit_statistics.cpp): the diagnostics per signal, the corrected standard
+// errors, and the warnings of a misfit, of correlated residuals and of local starts that disagree.
+void addMisfitWarnings(const Measurement& m, FitResult& result);
 // Apply x (the search's coordinates) to a parameter set.
 Parameters parametersAt(const Plan& plan, std::span<const double> x);
 // The parameters' own values at x (stiction, not its excess).

@@ -49,6 +49,7 @@ std::vector<FitParameter> parametersInUnits(const FitResult& r, const FitUnits& 
         const double f = units.factor(*findParameter(p.key));
         p.value *= f;
         p.stdError *= f;
+        p.stdErrorCorrected *= f;
         p.initial *= f;
         p.bounds = {p.bounds.lo * f, p.bounds.hi * f};
     }

@@ -100,6 +100,7 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     for (std::size_t i = 0; i < shownParams.size(); ++i) {
         const FitParameter& p = shownParams[i];
         params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
+                         {"std_error_corrected", number(p.stdErrorCorrected)},
                          {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
                          {"log_scale", p.logScale},  {"at_bound", p.atBound},
                          {"unit", u.unit(*findParameter(p.key))}};
@@ -144,7 +145,24 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     }
     fit["correlation"] = {{"keys", std::move(keys)}, {"matrix", std::move(matrix)}};
     fit["history"] = r.history;
-    fit["warnings"] = r.warnings;
+    Json warnings = Json::array();
+    for (const FitWarning& w : r.warnings) {
+        Json figures = Json::object();
+        for (const auto& [name, value] : w.figures)
+            figures[name] = number(value);
+        warnings.push_back({{"kind", w.kind}, {"message", w.message}, {"figures", std::move(figures)}});
+    }
+    fit["warnings"] = std::move(warnings);
+    Json diagnostics = Json::object();
+    for (const SignalDiagnostics& d : r.diagnostics)
+        diagnostics[std::string(measuredKey(d.signal))] = {{"noise", number(d.noise)},   {"rms", number(d.residualRms)},
+                                                           {"ratio", number(d.ratio)},   {"lag1", number(d.lag1)},
+                                                           {"inflation", number(d.inflation)}};
+    fit["diagnostics"] = std::move(diagnostics);
+    Json starts = Json::array();
+    for (const FitResult::Start& st : r.starts)
+        starts.push_back({{"cost", number(st.cost)}, {"values", st.values}});
+    fit["starts"] = std::move(starts);
     j["fit"] = std::move(fit);
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

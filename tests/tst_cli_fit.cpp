@@ -58,6 +58,7 @@ private slots:
     void fitInPhysicalUnits();
     void boundsInPhysicalUnitsRefused();
     void measuredCommandReplayed();
+    void misfitWarningIsKeyed();
 };
 
 void TestCliFit::recordOutsideTheRunIsAUsageError()
@@ -190,6 +191,35 @@ void TestCliFit::measuredCommandReplayed()
                                   QStringLiteral("1"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("y.csv"))});
     QCOMPARE(noRecord.exitCode, 2);
     QVERIFY2(noRecord.err.contains("give --measured FILE with a column z or u"), noRecord.err.constData());
+}
+
+// A record delayed by 50 ms: the fit warns of a misfit, printed with its kind and written to the
+// summary as a keyed object with its figures; the diagnostics and the corrected errors beside.
+void TestCliFit::misfitWarningIsKeyed()
+{
+    reference::ServoSpec spec;
+    spec.stiction = 0.24;
+    spec.viscous = 0.3;
+    spec.delay = 0.050 / computeScales(PhysicalBase{}).tc;
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("late.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(reference::ReferenceServo(spec).run(157, 0.1234))));
+    const QString summary = dir.filePath(QStringLiteral("fit.json"));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--summary"), summary});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.err.contains("times the noise the record shows by itself") && r.err.contains("[misfit]"), r.err.constData());
+    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    bool misfit = false;
+    for (const QJsonValue& w : fit[QStringLiteral("warnings")].toArray())
+        if (w.toObject()[QStringLiteral("kind")].toString() == QStringLiteral("misfit"))
+            misfit = w.toObject()[QStringLiteral("figures")].toObject()[QStringLiteral("ratio")].toDouble() > 3;
+    QVERIFY(misfit);
+    QVERIFY(fit[QStringLiteral("diagnostics")].toObject()[QStringLiteral("p1")].toObject()[QStringLiteral("lag1")].toDouble() > 0.5);
+    QVERIFY(fit[QStringLiteral("starts")].toArray().size() >= 2);
+    QVERIFY(fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject().contains(
+        QStringLiteral("std_error_corrected")));
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)

@@ -53,8 +53,8 @@ double relativeError(const FitResult& r, const std::string& key)
 
 bool hasWarning(const FitResult& r, const std::string& part)
 {
-    for (const std::string& w : r.warnings)
-        if (w.find(part) != std::string::npos)
+    for (const hs::FitWarning& w : r.warnings)
+        if (w.message.find(part) != std::string::npos)
             return true;
     return false;
 }

@@ -515,7 +515,7 @@ void FitDialog::showResult()
         const QString unit = spec ? qs(m_fitUnits.unit(*spec)) : QString();
         const QStringList cells{QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
                                 number(fp.value),
-                                number(fp.stdError),
+                                tr("%1 (corr. %2)").arg(number(fp.stdError), number(fp.stdErrorCorrected)),
                                 number(fp.initial),
                                 QStringLiteral("[%1, %2]%3").arg(number(fp.bounds.lo), number(fp.bounds.hi), fp.logScale ? tr(" log") : QString()),
                                 fp.atBound ? tr("on a bound") : QString()};
@@ -550,8 +550,8 @@ void FitDialog::showResult()
         if (c.present && c.points > 0)
             lines << tr("%1: RMS %2, R^2 %3 over %4 points").arg(QLatin1String(kSignalNames[k]), number(c.rms), number(c.r2)).arg(c.points);
     }
-    for (const std::string& w : r.warnings)
-        lines << tr("Warning: %1").arg(QString::fromStdString(w));
+    for (const hs::FitWarning& w : r.warnings)
+        lines << tr("Warning (%1): %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message));
     m_message->setText(lines.join(QLatin1Char('\n')));
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const bool shown = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
