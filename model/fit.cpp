@@ -218,8 +218,9 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
 // is not finite are dropped; returns false when a run failed.
 bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double>& x, const std::vector<double>& r0,
                 const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations,
-                DeadlineTally& tally)
+                DeadlineTally& tally, std::vector<std::size_t>& blocks)
 {
+    blocks.assign(m.size() > 0 ? r0.size() / m.size() : 0, 0); // the rows kept per matched signal
     const std::size_t p = x.size();
     std::vector<Trial> runs(2 * p);
     std::vector<std::array<double, 2>> xs(p);
@@ -256,6 +257,7 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
         if (!finite)
             continue;
         residuals.push_back(r0[i]);
+        ++blocks[std::min(i / m.size(), blocks.size() - 1)];
         for (std::size_t j = 0; j < p; ++j) {
             const Coordinate& c = plan.coords[j];
             const double du = c.toU(xs[j][0]) - c.toU(xs[j][1]);
@@ -472,11 +474,15 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     // Without a Jacobian (cancelled, or a failed run): no standard errors.
     LeastSquaresStatistics stats = leastSquaresStatistics({}, p, {});
     std::vector<double> jacobian, residuals;
+    std::vector<std::size_t> blocks;
+    std::vector<std::vector<double>> correlated; // the AR(1) sandwich covariance (fit_statistics.cpp)
+    std::vector<double> corrected(p, std::numeric_limits<double>::quiet_NaN());
     int evaluations = s.evaluations;
     bool jacobianCut = best.ok && !s.cancelled && s.timeUp.load();
     if (best.ok && !s.cancelled && !jacobianCut) {
-        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally)) {
+        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally, blocks)) {
             stats = leastSquaresStatistics(jacobian, p, residuals);
+            correlated = correlatedCovariance(jacobian, p, residuals, blocks);
             result.residuals = residuals.size();
         } else if (s.timeUp.load()) {
             jacobianCut = true;
@@ -519,6 +525,14 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                     if (plan.coords[i].spec->member == &Parameters::coulomb)
                         T(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = 1;
         const Eigen::MatrixXd Cv = T * C * T.transpose();
+        if (correlated.size() == p) {
+            for (std::size_t i = 0; i < p; ++i)
+                for (std::size_t j = 0; j < p; ++j)
+                    C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = correlated[i][j];
+            const Eigen::MatrixXd Cc = T * C * T.transpose();
+            for (std::size_t i = 0; i < p; ++i)
+                corrected[i] = std::sqrt(Cc(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+        }
         for (std::size_t i = 0; i < p; ++i)
             stats.stdErrors[i] = std::sqrt(Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
         for (std::size_t i = 0; i < p; ++i)
@@ -539,6 +553,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         fp.initial = c.initial;
         fp.value = values[j];
         fp.stdError = stats.stdErrors[j];
+        fp.stdErrorCorrected = corrected[j];
         fp.bounds = c.shown;
         fp.logScale = c.logScale;
         fp.atBound = s.bestX[j] <= kOnBound || s.bestX[j] >= 1 - kOnBound;

@@ -46,6 +46,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -158,9 +159,9 @@ struct FitParameter {
     double initial = 0;
     double value = 0;
     double stdError = 0;   // NaN when J^T J is singular
-    // The standard error for correlated residuals: stdError times the square root of the
-    // largest variance inflation of the matched signals (SignalDiagnostics::inflation).
-    double stdErrorCorrected = 0;
+    // The standard error for residuals correlated in time (correlatedCovariance: each signal's
+    // residuals as AR(1)); NaN without a Jacobian.
+    double stdErrorCorrected = std::numeric_limits<double>::quiet_NaN();
     FitBounds bounds;      // as searched (after the coulomb / stiction narrowing)
     bool logScale = false;
     bool atBound = false;
@@ -227,6 +228,14 @@ struct LeastSquaresStatistics {
 };
 LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t parameters,
                                               std::span<const double> residuals);
+
+// The covariance for residuals correlated within each block (a matched signal), as AR(1) with the
+// block's own lag-1 autocorrelation rho_b >= 0 and variance s_b^2 (a sandwich):
+// Cov = A^-1 B A^-1, A = J^T J, B = sum_b sum_i,j in b s_b^2 rho_b^|i-j| J_i J_j^T (lags while
+// rho^k > 1e-4). `blocks`: the rows of each block, in order. Empty when A is singular.
+std::vector<std::vector<double>> correlatedCovariance(std::span<const double> jacobian, std::size_t parameters,
+                                                      std::span<const double> residuals,
+                                                      std::span<const std::size_t> blocks);
 
 // "KEY=LO:HI" (the CLI's --bounds): the key and the bounds, or the error.
 struct BoundsText {

@@ -10,9 +10,12 @@
 // noise is not taken for a misfit. A floor of 1e-6 of the signal's range stands for the noise of
 // a noiseless record (the integrator's tolerance).
 //
-// Effective sample size. With residuals of lag-1 autocorrelation rho > 0 (an AR(1) reading), n
-// residuals carry about n (1 - rho) / (1 + rho) independent ones, and the covariance of the
-// estimates grows by (1 + rho) / (1 - rho): the corrected standard errors.
+// Correlated residuals. With residuals of lag-1 autocorrelation rho > 0 (an AR(1) reading), n
+// residuals carry about n (1 - rho) / (1 + rho) independent ones (the effective sample size; the
+// variance of a mean grows by (1 + rho) / (1 - rho), SignalDiagnostics::inflation). The corrected
+// standard errors take the AR(1) covariance of each signal's residuals into the least-squares
+// covariance itself (correlatedCovariance, a sandwich A^-1 B A^-1), since for regressors that
+// vary slowly themselves the plain inflation factor overstates the errors.
 #include "fit.hpp"
 #include "fit_plan.hpp"
 
@@ -242,15 +245,59 @@ LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, 
     return out;
 }
 
+std::vector<std::vector<double>> correlatedCovariance(std::span<const double> jacobian, std::size_t p,
+                                                      std::span<const double> residuals,
+                                                      std::span<const std::size_t> blocks)
+{
+    const std::size_t n = residuals.size();
+    if (p == 0 || n <= p || jacobian.size() != n * p)
+        return {};
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::Map<const RowMajor> J(jacobian.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+    if (!lu.isInvertible())
+        return {};
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+    std::size_t first = 0;
+    for (const std::size_t size : blocks) {
+        if (size < 3 || first + size > n) {
+            first += size;
+            continue;
+        }
+        const std::span<const double> r = residuals.subspan(first, size);
+        const double rho = std::clamp(lag1Autocorrelation(r), 0.0, 0.99);
+        double s2 = 0;
+        for (double v : r)
+            s2 += v * v;
+        s2 /= static_cast<double>(size);
+        const auto rows = J.middleRows(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(size));
+        double weight = 1;
+        for (std::size_t lag = 0; lag < size && weight > 1e-4; ++lag, weight *= rho) {
+            const auto len = static_cast<Eigen::Index>(size - lag);
+            const Eigen::MatrixXd S = rows.topRows(len).transpose() * rows.bottomRows(len);
+            B += s2 * weight * (lag == 0 ? S : Eigen::MatrixXd(S + S.transpose()));
+            if (rho == 0)
+                break;
+        }
+        first += size;
+    }
+    const Eigen::MatrixXd Ai = lu.inverse();
+    const Eigen::MatrixXd C = Ai * B * Ai;
+    std::vector<std::vector<double>> out(p, std::vector<double>(p));
+    for (std::size_t i = 0; i < p; ++i)
+        for (std::size_t j = 0; j < p; ++j)
+            out[i][j] = C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    return out;
+}
+
 namespace fit_detail {
 
 void addMisfitWarnings(const Measurement& m, FitResult& r)
 {
     r.diagnostics = fitDiagnostics(m, r.comparison, r.weights);
-    double inflation = 1;
     for (const SignalDiagnostics& d : r.diagnostics) {
         const std::string name(measuredKey(d.signal));
-        inflation = std::max(inflation, d.inflation);
         if (d.ratio > kMisfitRatio)
             r.warnings.push_back(
                 {"misfit",
@@ -263,12 +310,10 @@ void addMisfitWarnings(const Measurement& m, FitResult& r)
             r.warnings.push_back(
                 {"residuals_correlated",
                  "the residuals of " + name + " are correlated (lag-1 autocorrelation " + formatReadable(d.lag1) +
-                     "): correlated sensor noise, or a structure the model misses; the standard errors are corrected "
-                     "for it (std_error_corrected: the variance " + formatReadable(d.inflation) + " times larger)",
+                     "): correlated sensor noise, or a structure the model misses; read std_error_corrected (the "
+                     "errors for AR(1) residuals) rather than std_error",
                  {{"lag1", d.lag1}, {"inflation", d.inflation}}});
     }
-    for (FitParameter& p : r.parameters)
-        p.stdErrorCorrected = p.stdError * std::sqrt(inflation);
     // The local starts: a better end than the first one's, or ends of about the same cost apart.
     if (r.starts.size() < 2)
         return;

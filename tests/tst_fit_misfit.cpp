@@ -66,6 +66,7 @@ private slots:
     void stribeckFittedWithCoulombIsAMisfit();
     void delayIsAMisfit();
     void correlatedNoiseIsNamed();
+    void correctedErrorsCoverTheTruth();
 };
 
 void TestFitMisfit::rightModelNoMisfit()
@@ -124,7 +125,42 @@ void TestFitMisfit::correlatedNoiseIsNamed()
     const FitWarning* w = findWarning(r, "residuals_correlated");
     QVERIFY(w);
     for (const FitParameter& p : r.parameters)
-        QVERIFY(p.stdErrorCorrected > 2.5 * p.stdError); // (1 + 0.8) / (1 - 0.8) = 9: about 3 times
+        QVERIFY(p.stdErrorCorrected > 2 * p.stdError); // a variance (1 + 0.8) / (1 - 0.8) = 9 times at most
+}
+
+// 1 % AR(1) noise (phi = 0.8) over 20 seeds: the share of truths within one corrected standard
+// error should be near 68 % (the issue accepts 50 % to 85 %); the uncorrected errors cover far
+// fewer. The local stage alone from 10 % off (the global stage is tested elsewhere), to stay quick.
+void TestFitMisfit::correctedErrorsCoverTheTruth()
+{
+    const reference::ServoSpec spec = truthSpec();
+    const Measurement clean = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
+    const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
+    int inside = 0, insideRaw = 0, total = 0;
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+        Measurement m = clean;
+        reference::addAr1Noise(m, 0.01, 0.8, 100 + seed);
+        FitProblem problem = problemOf(spec, m);
+        problem.keys = {"coulomb", "stiction", "viscous"};
+        problem.start.parameters.coulomb = spec.coulomb * 0.9;
+        problem.start.parameters.stiction = spec.stiction * 1.1;
+        problem.start.parameters.viscous = spec.viscous * 0.9;
+        problem.options.global = FitGlobal::None;
+        problem.options.localStarts = 1;
+        const FitResult r = fitToMeasurement(problem);
+        QVERIFY2(r.ok(), r.error.c_str());
+        for (std::size_t j = 0; j < 3; ++j) {
+            const FitParameter& p = r.parameters[j];
+            inside += std::abs(p.value - truth[j]) <= p.stdErrorCorrected;
+            insideRaw += std::abs(p.value - truth[j]) <= p.stdError;
+            ++total;
+        }
+    }
+    const double share = static_cast<double>(inside) / total, shareRaw = static_cast<double>(insideRaw) / total;
+    qInfo("AR(1) 0.8, 20 seeds: %.0f %% of the truths within 1 corrected standard error, %.0f %% within 1 uncorrected",
+          100 * share, 100 * shareRaw);
+    QVERIFY2(share >= 0.5 && share <= 0.85, std::to_string(share).c_str());
+    QVERIFY(shareRaw < share);
 }
 
 QTEST_GUILESS_MAIN(TestFitMisfit)
