@@ -33,6 +33,7 @@ FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
     problem.start.parameters.coulomb = 0.18 * 0.8;
     problem.start.parameters.stiction = 0.24 * 1.2;
     problem.start.parameters.viscous = spec.viscous;
+    problem.start.parameters.amplitude = spec.amplitude;
     problem.keys = {"coulomb", "stiction"};
     problem.measurement = m;
     return problem;
@@ -67,6 +68,7 @@ private slots:
     void delayIsAMisfit();
     void correlatedNoiseIsNamed();
     void correctedErrorsCoverTheTruth();
+    void stickSlipRecord();
 };
 
 void TestFitMisfit::rightModelNoMisfit()
@@ -161,6 +163,36 @@ void TestFitMisfit::correctedErrorsCoverTheTruth()
           100 * share, 100 * shareRaw);
     QVERIFY2(share >= 0.5 && share <= 0.85, std::to_string(share).c_str());
     QVERIFY(shareRaw < share);
+}
+
+// The stick-slip regime (issue 24, item 7, not solved yet): a record stuck 64 % of the time
+// (amplitude 0.1, stiction 0.3), three friction parameters from 30 % off, 1 % white noise. The fit
+// does not find the truth (coulomb about -36 %, viscous on its default bound), but it no longer
+// looks like a good one: the evidence is in its warnings.
+void TestFitMisfit::stickSlipRecord()
+{
+    reference::ServoSpec spec = truthSpec();
+    spec.stiction = 0.3;
+    spec.viscous = 0.1;
+    spec.amplitude = 0.1;
+    const std::vector<reference::Point> points = reference::ReferenceServo(spec).run(kDuration, kEvery);
+    const double stuck = reference::stuckFraction(points);
+    QVERIFY(stuck > 0.55);
+    Measurement m = reference::record(points);
+    reference::addAr1Noise(m, 0.01, 0.0, 21);
+    FitProblem problem = problemOf(spec, m);
+    problem.keys = {"coulomb", "stiction", "viscous"};
+    problem.start.parameters.coulomb = spec.coulomb * 0.7;
+    problem.start.parameters.stiction = spec.stiction * 1.3;
+    problem.start.parameters.viscous = spec.viscous * 0.7;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("stick-slip", r);
+    const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
+    for (std::size_t j = 0; j < 3; ++j)
+        qInfo("stuck %.0f %%: %s %+.2f %%", 100 * stuck, r.parameters[j].key.c_str(),
+              100 * (r.parameters[j].value / truth[j] - 1));
+    QVERIFY(findWarning(r, "misfit") || findWarning(r, "starts_disagree") || findWarning(r, "not_identifiable"));
 }
 
 QTEST_GUILESS_MAIN(TestFitMisfit)
