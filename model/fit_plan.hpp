@@ -29,7 +29,8 @@ struct Coordinate {
     double toU(double x) const
     {
         x = std::clamp(x, 0.0, 1.0);
-        return logScale ? lo * std::exp(x * std::log(hi / lo)) : lo + x * (hi - lo);
+        // Clamped: exp(log(hi / lo)) may round above hi (a coulomb bound of the fixed stiction).
+        return std::clamp(logScale ? lo * std::exp(x * std::log(hi / lo)) : lo + x * (hi - lo), lo, hi);
     }
     double toX(double u) const
     {

@@ -36,8 +36,8 @@ std::string boundsFromUnits(const ParamSpec& spec, FitBounds given, const FitUni
     const std::string shown = std::string(spec.key) + "=" + formatReadable(given.lo) + ":" + formatReadable(given.hi) + unit;
     const double lo = spec.minimum * f, hi = spec.maximum * f;
     if (given.lo < lo * (1 - 1e-12) - 1e-300 || given.hi > hi * (1 + 1e-12) + 1e-300)
-        return "bounds " + shown + ": must lie inside the table's range " + formatReadable(lo) + " to " +
-               formatReadable(hi) + unit + (units.physical ? " (at this physical base)" : "");
+        return "bounds " + shown + ": must lie inside the table's range [" + formatReadable(lo) + ", " +
+               formatReadable(hi) + "]" + unit + (units.physical ? " (at this physical base)" : "");
     out = {std::max(given.lo / f, spec.minimum), std::min(given.hi / f, spec.maximum)};
     return {};
 }

@@ -145,7 +145,7 @@ void TestCliFit::boundsInPhysicalUnitsRefused()
                            QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("physical"),
                            QStringLiteral("--bounds"), QStringLiteral("coulomb=100:8000")});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("--bounds coulomb=100:8000 N: must lie inside the table's range 0 to 7000 N (at this physical base)"),
+    QVERIFY2(r.err.contains("--bounds coulomb=100:8000 N: must lie inside the table's range [0, 7000] N (at this physical base)"),
              r.err.constData());
     const auto u = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
                            QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("si")});

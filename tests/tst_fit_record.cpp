@@ -193,6 +193,15 @@ void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
     QCOMPARE(r.parameters[2].bounds.hi, 50.0);
     QVERIFY(!r.parameters[2].logScale);
 
+    // Coulomb alone at the fixed stiction (0.18 = 0.18): its start is the upper end of a log-scale
+    // coordinate, whose round trip must not step above stiction (the first run was refused).
+    FitProblem atStiction = problem;
+    atStiction.keys = {"coulomb"};
+    atStiction.start.parameters.stiction = atStiction.start.parameters.coulomb;
+    const FitResult first = fitToMeasurement(atStiction);
+    QVERIFY2(first.ok(), first.error.c_str());
+    QVERIFY(first.initialCost < kFailedCost);
+
     const fit_detail::Plan plan = fit_detail::makePlan(problem);
     std::vector<double> x0;
     for (const fit_detail::Coordinate& c : plan.coords)

@@ -173,7 +173,7 @@ void TestGuiFit::physicalUnitsShowSI()
     QVERIFY(std::abs(p->bounds[0].second.hi - 1500.0 / 7000) < 1e-12);
     table->item(row, 3)->setText(QStringLiteral("8000"));
     QVERIFY(!dialog.problem(error));
-    QVERIFY2(error.contains(QStringLiteral("inside the table's range 0 to 7000 N")), qPrintable(error));
+    QVERIFY2(error.contains(QStringLiteral("inside the table's range [0, 7000] N")), qPrintable(error));
     table->item(row, 3)->setText(QStringLiteral("1500"));
     QSignalSpy finished(&dialog, &FitDialog::finished);
     dialog.run();

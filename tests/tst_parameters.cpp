@@ -204,8 +204,8 @@ void TestParameters::rangeTexts()
     QCOMPARE(rangeText(mass, RangeForm::Listing), std::string("[0.01, 100]"));
     const ParamSpec* input = findParameter("input");
     QVERIFY(input);
-    QCOMPARE(rangeText(*input), std::string("one of sine|step"));
-    QCOMPARE(rangeText(*input, RangeForm::Listing), std::string("sine|step"));
+    QCOMPARE(rangeText(*input), std::string("one of sine|step|measured"));
+    QCOMPARE(rangeText(*input, RangeForm::Listing), std::string("sine|step|measured"));
     QCOMPARE(rangeText(0, 2.5, "input periods"), std::string("[0, 2.5] (input periods)"));
 }
 

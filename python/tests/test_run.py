@@ -131,7 +131,7 @@ def test_listings():
     names = [p[0] for p in hs.presets()]
     assert "default" in names and "fig06" in names
     keys = {p["key"]: p for p in hs.parameters()}
-    assert keys["coulomb"]["minimum"] == 0 and keys["input"]["choices"] == ["sine", "step"]
+    assert keys["coulomb"]["minimum"] == 0 and keys["input"]["choices"] == ["sine", "step", "measured"]
     assert "mass" in [k[0] for k in hs.physical_keys()]
 
 

@@ -507,10 +507,10 @@ void FitDialog::showResult()
         return;
     }
     // In the units shown (physical: N, kg, mm, ...), each named in the first column.
-    const std::vector<hs::FitParameter> shown = hs::parametersInUnits(r, m_fitUnits);
-    m_results->setRowCount(static_cast<int>(shown.size()));
-    for (int row = 0; row < static_cast<int>(shown.size()); ++row) {
-        const hs::FitParameter& fp = shown[static_cast<std::size_t>(row)];
+    const std::vector<hs::FitParameter> inUnits = hs::parametersInUnits(r, m_fitUnits);
+    m_results->setRowCount(static_cast<int>(inUnits.size()));
+    for (int row = 0; row < static_cast<int>(inUnits.size()); ++row) {
+        const hs::FitParameter& fp = inUnits[static_cast<std::size_t>(row)];
         const hs::ParamSpec* spec = hs::findParameter(fp.key);
         const QString unit = spec ? qs(m_fitUnits.unit(*spec)) : QString();
         const QStringList cells{QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
