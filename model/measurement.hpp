@@ -2,10 +2,13 @@
 // model's nondimensional units once, on reading (the nondimensional run stays the single truth),
 // and compared with a simulated run at the measurement's own times.
 //
-// The CSV: a header line naming a `t` column and at least one of `y`, `v`, `p1`, `p2`; other
-// columns are ignored, so a CSV written by hydroservo-cli is a valid measurement. A plain name is
+// The CSV: a header line naming a `t` column and at least one of `y`, `v`, `p1`, `p2`, and
+// optionally the spool command `z` or `u` (Measurement::command, replayed by input = measured);
+// other columns are ignored (unknown names listed in unknownColumns), so a CSV written by
+// hydroservo-cli is a valid measurement. A plain name is
 // nondimensional; a unit in brackets converts through the physical base (units.hpp):
 //   t[s] t[ms] t[us]     y[m] y[mm] y[um]     v[m/s] v[mm/s]     p1[Pa] p1[kPa] p1[bar] p1[MPa]
+//   z[m] z[mm] z[um] z[%] (and u: a length over Z_max, or a percentage of the full travel)
 // (pressures are gauge pressures against the return line). Fields are separated by ',', ';' or a
 // tab (whichever the header uses first, outside quotes); numbers use a decimal point. Any field,
 // of the header or of a row, may be quoted as in RFC 4180 ("1.5", "t[s]", "a, b" with the
