@@ -22,6 +22,7 @@ namespace hs {
 
 using fit_detail::boundsText;
 using fit_detail::Coordinate;
+using fit_detail::initialSteps;
 using fit_detail::makePlan;
 using fit_detail::parametersAt;
 using fit_detail::Plan;
@@ -33,21 +34,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A value this close to 0 or 1 in x is on its bound.
 constexpr double kOnBound = 1e-6;
-
-struct NamedGlobal {
-    FitGlobal value;
-    std::string_view name;
-};
-struct NamedLocal {
-    FitLocal value;
-    std::string_view name;
-};
-#define HS_FIT_ROW_G(name, text) NamedGlobal{FitGlobal::name, text},
-#define HS_FIT_ROW_L(name, text) NamedLocal{FitLocal::name, text},
-constexpr NamedGlobal kGlobals[] = {HS_FIT_GLOBALS(HS_FIT_ROW_G)};
-constexpr NamedLocal kLocals[] = {HS_FIT_LOCALS(HS_FIT_ROW_L)};
-#undef HS_FIT_ROW_G
-#undef HS_FIT_ROW_L
 
 struct Trial {
     bool ok = false;         // the run finished (else: failed or refused; cost = kFailedCost)
@@ -80,6 +66,8 @@ Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x
     RunOptions options;
     options.recordEvents = false;
     options.cancel = cancel;
+    options.sampleTimes = plan.sampleTimes;
+    options.command = plan.command;
     RunOutcome outcome = runScenario(s, options);
     if (outcome.status == AdvanceStatus::Cancelled) {
         e.cancelled = true;
@@ -127,6 +115,9 @@ struct Search {
     double best = std::numeric_limits<double>::infinity();
     Trial bestTrial;                 // the run at bestX, kept for a fit that runs out of time
     DeadlineTally tally;
+    bool global = false;             // the global stage is on: its best points are kept as seeds
+    std::vector<std::pair<double, std::vector<double>>> seeds; // (cost, x) of every global evaluation, best first
+    std::vector<FitResult::Start> starts;
     std::vector<double> history;
     int evaluations = 0;
 };
@@ -149,6 +140,11 @@ double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*
     }
     ++s.evaluations;
     const double cost = e.cost;
+    if (s.global && e.ok) {
+        const auto at = std::lower_bound(s.seeds.begin(), s.seeds.end(), cost,
+                                         [](const auto& seed, double c) { return seed.first < c; });
+        s.seeds.insert(at, {cost, x});
+    }
     if (cost < s.best) {
         s.best = cost;
         s.bestX = x;
@@ -184,8 +180,8 @@ std::string resultName(nlopt::result r)
 }
 
 // One NLopt stage from s.bestX (or x0) with `budget` evaluations. Returns how it ended.
-nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o, double initialStep,
-                       std::string& failure)
+nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o,
+                       const std::vector<double>& initialStep, std::string& failure)
 {
     const auto n = static_cast<unsigned>(s.bestX.size());
     nlopt::opt opt(algorithm, n);
@@ -198,7 +194,7 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
     opt.set_maxtime(std::max(left, 1e-3));
     opt.set_xtol_abs(o.xTolerance);
     opt.set_ftol_rel(o.costTolerance);
-    if (initialStep > 0)
+    if (!initialStep.empty())
         opt.set_initial_step(initialStep);
     std::vector<double> x = s.bestX;
     double f = 0;
@@ -222,8 +218,9 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
 // is not finite are dropped; returns false when a run failed.
 bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double>& x, const std::vector<double>& r0,
                 const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations,
-                DeadlineTally& tally)
+                DeadlineTally& tally, std::vector<std::size_t>& blocks)
 {
+    blocks.assign(m.size() > 0 ? r0.size() / m.size() : 0, 0); // the rows kept per matched signal
     const std::size_t p = x.size();
     std::vector<Trial> runs(2 * p);
     std::vector<std::array<double, 2>> xs(p);
@@ -260,6 +257,7 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
         if (!finite)
             continue;
         residuals.push_back(r0[i]);
+        ++blocks[std::min(i / m.size(), blocks.size() - 1)];
         for (std::size_t j = 0; j < p; ++j) {
             const Coordinate& c = plan.coords[j];
             const double du = c.toU(xs[j][0]) - c.toU(xs[j][1]);
@@ -271,84 +269,9 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
 
 } // namespace
 
-std::string_view fitGlobalName(FitGlobal g)
-{
-    for (const auto& row : kGlobals)
-        if (row.value == g)
-            return row.name;
-    return "?";
-}
-
-std::string_view fitLocalName(FitLocal l)
-{
-    for (const auto& row : kLocals)
-        if (row.value == l)
-            return row.name;
-    return "?";
-}
-
-std::optional<FitGlobal> findFitGlobal(std::string_view name)
-{
-    for (const auto& row : kGlobals)
-        if (row.name == name)
-            return row.value;
-    return std::nullopt;
-}
-
-std::optional<FitLocal> findFitLocal(std::string_view name)
-{
-    for (const auto& row : kLocals)
-        if (row.name == name)
-            return row.value;
-    return std::nullopt;
-}
-
 std::string checkFitProblem(const FitProblem& problem)
 {
     return makePlan(problem).error;
-}
-
-LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
-                                              std::span<const double> residuals)
-{
-    LeastSquaresStatistics out;
-    const std::size_t n = residuals.size();
-    out.covariance.assign(p, std::vector<double>(p, kNaN));
-    out.correlation.assign(p, std::vector<double>(p, kNaN));
-    out.stdErrors.assign(p, kNaN);
-    if (p == 0 || n <= p || jacobian.size() != n * p) {
-        out.singular = true;
-        return out;
-    }
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
-        jacobian.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
-    const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), static_cast<Eigen::Index>(n));
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    // Scaled to a unit diagonal, so that the singularity test does not depend on the units.
-    const Eigen::VectorXd d = JtJ.diagonal().cwiseSqrt();
-    if ((d.array() <= 0).any() || !d.allFinite()) {
-        out.singular = true;
-        return out;
-    }
-    const Eigen::MatrixXd A = d.cwiseInverse().asDiagonal() * JtJ * d.cwiseInverse().asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
-    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= 1e-12 * eig.eigenvalues().maxCoeff()) {
-        out.singular = true;
-        return out;
-    }
-    const double s2 = r.squaredNorm() / static_cast<double>(n - p);
-    const Eigen::MatrixXd Ainv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-                                 eig.eigenvectors().transpose();
-    const Eigen::MatrixXd cov = s2 * d.cwiseInverse().asDiagonal() * Ainv * d.cwiseInverse().asDiagonal();
-    for (std::size_t i = 0; i < p; ++i)
-        out.stdErrors[i] = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
-    for (std::size_t i = 0; i < p; ++i)
-        for (std::size_t j = 0; j < p; ++j) {
-            const double c = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-            out.covariance[i][j] = c;
-            out.correlation[i][j] = c / (out.stdErrors[i] * out.stdErrors[j]);
-        }
-    return out;
 }
 
 FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progress)
@@ -364,7 +287,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     const Measurement& m = problem.measurement;
     const std::size_t p = plan.coords.size();
     result.weights = plan.weights;
-    result.warnings = plan.warnings;
+    for (const std::string& w : plan.warnings)
+        result.warnings.push_back({"start_outside_bounds", w});
 
     // The start point.
     Search s;
@@ -406,7 +330,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     const int globalBudget = static_cast<int>(std::lround(o.globalShare * o.maxEvaluations));
     if (o.global != FitGlobal::None && globalBudget > 0 && !s.cancelled) {
         const nlopt::algorithm a = o.global == FitGlobal::Crs2 ? nlopt::GN_CRS2_LM : nlopt::GN_DIRECT_L;
-        const nlopt::result r = runStage(s, a, globalBudget, o, 0, failure);
+        s.global = true;
+        const nlopt::result r = runStage(s, a, globalBudget, o, {}, failure);
+        s.global = false;
         result.globalEvaluations = s.evaluations - 1;
         message = "global stage (" + std::string(fitGlobalName(o.global)) + "): " + resultName(r) + " after " +
                   std::to_string(result.globalEvaluations) + " evaluations";
@@ -416,7 +342,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && localBudget > 0 && failure.empty()) {
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
         const int before = s.evaluations;
-        const double step = o.global != FitGlobal::None ? 0.02 : 0.05;
+        // The first step relative to the values (fit_plan.hpp): a tenth of each after the global
+        // stage, a quarter from the start alone.
+        const std::vector<double> step = initialSteps(plan, s.bestX, o.global != FitGlobal::None ? 0.1 : 0.25);
         const nlopt::result r = runStage(s, a, localBudget, o, step, failure);
         converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
                     r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
@@ -424,21 +352,23 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                    "): " + resultName(r) + " after " + std::to_string(s.evaluations - before) + " evaluations";
     }
     // f_s = f_c is a kink of the model (no stiction peak at all), and a local minimum the search
-    // can settle in (the default preset starts there): when the excess ends within a hundredth of
-    // its range of 0, one more local stage from an excess of a tenth of it; the better is kept.
+    // can settle in (the default preset starts there): when the excess ends within 1 % of the
+    // coulomb value, one more local stage from an excess of 10 % of it; the better is kept.
     for (std::size_t j = 0; j < p; ++j) {
         const int left = o.maxEvaluations - s.evaluations;
-        if (!plan.coords[j].excess || s.bestX[j] > 0.01 || o.local == FitLocal::None || s.stop.load() ||
-            s.cancelled || left <= 0 || !failure.empty())
+        const double coulomb = parametersAt(plan, s.bestX).coulomb;
+        const double scale = coulomb > 0 ? coulomb : plan.coords[j].hi;
+        if (!plan.coords[j].excess || plan.coords[j].toU(s.bestX[j]) > 0.01 * scale || o.local == FitLocal::None ||
+            s.stop.load() || s.cancelled || left <= 0 || !failure.empty())
             continue;
         const std::vector<double> kept = s.bestX;
         const double keptCost = s.best;
         Trial keptTrial = std::move(s.bestTrial);
         const int before = s.evaluations;
-        s.bestX[j] = 0.1;
+        s.bestX[j] = plan.coords[j].toX(0.1 * scale);
         s.best = std::numeric_limits<double>::infinity();
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
-        const nlopt::result r = runStage(s, a, left, o, 0.02, failure);
+        const nlopt::result r = runStage(s, a, left, o, initialSteps(plan, s.bestX, 0.1), failure);
         if (s.best >= keptCost) {
             s.bestX = kept;
             s.best = keptCost;
@@ -453,17 +383,68 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                    std::to_string(s.evaluations - before) + " evaluations, " +
                    (s.bestX == kept ? "no better" : "better");
     }
+    // Further local starts from the global stage's next best points that lie apart from the ones
+    // started from (FitOptions::localStarts), each on a share of the budget left; the best end is
+    // kept, every end reported (FitResult::starts) and compared (addMisfitWarnings).
+    s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
+    std::vector<std::vector<double>> startedFrom{s.seeds.empty() ? s.bestX : s.seeds.front().second};
+    for (int k = 1; k < o.localStarts && o.local != FitLocal::None; ++k) {
+        const int left = o.maxEvaluations - s.evaluations;
+        if (s.stop.load() || s.cancelled || left <= 0 || !failure.empty())
+            break;
+        const std::vector<double>* next = nullptr;
+        for (const auto& seed : s.seeds) {
+            bool apart = true;
+            for (const std::vector<double>& x : startedFrom) {
+                double d = 0;
+                for (std::size_t j = 0; j < p; ++j)
+                    d = std::max(d, std::abs(seed.second[j] - x[j]));
+                apart = apart && d > 0.05;
+            }
+            if (apart) {
+                next = &seed.second;
+                break;
+            }
+        }
+        if (!next)
+            break;
+        startedFrom.push_back(*next);
+        const std::vector<double> kept = s.bestX;
+        const double keptCost = s.best;
+        Trial keptTrial = std::move(s.bestTrial);
+        const int before = s.evaluations;
+        s.bestX = *next;
+        s.best = std::numeric_limits<double>::infinity();
+        const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
+        const nlopt::result r =
+            runStage(s, a, std::max(1, left / (o.localStarts - k)), o, initialSteps(plan, s.bestX, 0.1), failure);
+        s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
+        const bool better = s.best < keptCost;
+        if (!better) {
+            s.bestX = kept;
+            s.best = keptCost;
+            s.bestTrial = std::move(keptTrial);
+        } else {
+            converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
+                        r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
+        }
+        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
+            s.history[i] = std::min(s.history[i], keptCost);
+        message += "; local start " + std::to_string(k + 1) + ": " + resultName(r) + " after " +
+                   std::to_string(s.evaluations - before) + " evaluations, " + (better ? "better" : "no better");
+    }
+    result.starts = s.starts;
     if (!failure.empty())
-        result.warnings.push_back("NLopt failed: " + failure + " (the best point so far is reported)");
+        result.warnings.push_back({"nlopt", "NLopt failed: " + failure + " (the best point so far is reported)"});
     const bool searchTimedOut = s.timeUp.load() && !s.cancelled;
     if (s.cancelled)
         message += (message.empty() ? "" : "; ") + std::string("cancelled");
     else if (searchTimedOut)
-        result.warnings.push_back("the time limit of " + formatReadable(o.maxSeconds) +
-                                  " s ran out before the search converged");
+        result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(o.maxSeconds) +
+                                  " s ran out before the search converged"});
     else if (!converged && s.evaluations >= o.maxEvaluations)
-        result.warnings.push_back("the budget of " + std::to_string(o.maxEvaluations) +
-                                  " evaluations ran out before the search converged");
+        result.warnings.push_back({"budget", "the budget of " + std::to_string(o.maxEvaluations) +
+                                  " evaluations ran out before the search converged"});
     result.converged = converged && !s.cancelled && !searchTimedOut;
     result.cancelled = s.cancelled;
     result.message = message;
@@ -493,16 +474,20 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     // Without a Jacobian (cancelled, or a failed run): no standard errors.
     LeastSquaresStatistics stats = leastSquaresStatistics({}, p, {});
     std::vector<double> jacobian, residuals;
+    std::vector<std::size_t> blocks;
+    std::vector<std::vector<double>> correlated; // the AR(1) sandwich covariance (fit_statistics.cpp)
+    std::vector<double> corrected(p, std::numeric_limits<double>::quiet_NaN());
     int evaluations = s.evaluations;
     bool jacobianCut = best.ok && !s.cancelled && s.timeUp.load();
     if (best.ok && !s.cancelled && !jacobianCut) {
-        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally)) {
+        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally, blocks)) {
             stats = leastSquaresStatistics(jacobian, p, residuals);
+            correlated = correlatedCovariance(jacobian, p, residuals, blocks);
             result.residuals = residuals.size();
         } else if (s.timeUp.load()) {
             jacobianCut = true;
         } else {
-            result.warnings.push_back("a run of the Jacobian failed: no standard errors");
+            result.warnings.push_back({"run_failed", "a run of the Jacobian failed: no standard errors"});
         }
     }
     {
@@ -513,12 +498,12 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     watchdog.join(); // every stage is over
     const std::string limit = "the time limit of " + formatReadable(o.maxSeconds) + " s ran out ";
     if (jacobianCut)
-        result.warnings.push_back(limit + "before the Jacobian at the best point: no standard errors");
+        result.warnings.push_back({"time_limit", limit + "before the Jacobian at the best point: no standard errors"});
     if (best.cancelled) // the search's only run, stopped
-        result.warnings.push_back(limit + "during the first run, before any evaluation finished: no fit (a run takes "
-                                          "longer than the limit; raise it)");
+        result.warnings.push_back({"time_limit", limit + "during the first run, before any evaluation finished: no fit (a run takes "
+                                          "longer than the limit; raise it)"});
     else if (!best.ok)
-        result.warnings.push_back("the run at the best point failed: no fit");
+        result.warnings.push_back({"run_failed", "the run at the best point failed: no fit"});
     result.evaluations = evaluations;
     result.timedOut = (cut || jacobianCut) && !s.cancelled;
     result.runsStartedLate = s.tally.startedLate.load();
@@ -540,6 +525,14 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                     if (plan.coords[i].spec->member == &Parameters::coulomb)
                         T(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = 1;
         const Eigen::MatrixXd Cv = T * C * T.transpose();
+        if (correlated.size() == p) {
+            for (std::size_t i = 0; i < p; ++i)
+                for (std::size_t j = 0; j < p; ++j)
+                    C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = correlated[i][j];
+            const Eigen::MatrixXd Cc = T * C * T.transpose();
+            for (std::size_t i = 0; i < p; ++i)
+                corrected[i] = std::sqrt(Cc(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+        }
         for (std::size_t i = 0; i < p; ++i)
             stats.stdErrors[i] = std::sqrt(Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
         for (std::size_t i = 0; i < p; ++i)
@@ -547,8 +540,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                 stats.correlation[i][j] = Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) /
                                           (stats.stdErrors[i] * stats.stdErrors[j]);
     } else if (best.ok && !s.cancelled && result.residuals > 0) {
-        result.warnings.push_back("J^T J is singular at the optimum: some fitted parameter does not change the matched "
-                                  "signals (no standard errors)");
+        result.warnings.push_back({"singular", "J^T J is singular at the optimum: some fitted parameter does not change the matched "
+                                  "signals (no standard errors)"});
     }
     result.correlation = stats.correlation;
 
@@ -560,22 +553,30 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         fp.initial = c.initial;
         fp.value = values[j];
         fp.stdError = stats.stdErrors[j];
+        fp.stdErrorCorrected = corrected[j];
         fp.bounds = c.shown;
         fp.logScale = c.logScale;
         fp.atBound = s.bestX[j] <= kOnBound || s.bestX[j] >= 1 - kOnBound;
-        if (fp.atBound)
-            result.warnings.push_back(c.excess && s.bestX[j] <= kOnBound
-                                          ? "stiction sits on coulomb (its excess over coulomb is at the bound 0)"
-                                          : fp.key + " = " + formatNumber(fp.value) + " sits on a bound of " +
-                                                boundsText(c.shown) + ": widen the bounds or question the model");
+        if (fp.atBound && c.excess && s.bestX[j] <= kOnBound)
+            result.warnings.push_back(
+                {"stiction_on_coulomb", "stiction sits on coulomb (its excess over coulomb is at the bound 0)"});
+        else if (fp.atBound)
+            result.warnings.push_back({"on_bound",
+                                       fp.key + " = " + formatNumber(fp.value) + " sits on a bound of " +
+                                           boundsText(c.shown) + ": widen the bounds or question the model",
+                                       {{"value", fp.value}, {"lo", c.shown.lo}, {"hi", c.shown.hi}}});
         result.parameters.push_back(fp);
     }
     for (std::size_t i = 0; i < p; ++i)
         for (std::size_t j = i + 1; j < p; ++j)
             if (std::abs(stats.correlation[i][j]) > kIdentifiableCorrelation)
-                result.warnings.push_back(result.parameters[i].key + " and " + result.parameters[j].key +
-                                          " are not separately identifiable from these signals (correlation " +
-                                          formatReadable(stats.correlation[i][j]) + ")");
+                result.warnings.push_back({"not_identifiable",
+                                           result.parameters[i].key + " and " + result.parameters[j].key +
+                                               " are not separately identifiable from these signals (correlation " +
+                                               formatReadable(stats.correlation[i][j]) + ")",
+                                           {{"correlation", stats.correlation[i][j]}}});
+    if (best.ok)
+        fit_detail::addMisfitWarnings(m, result);
     result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     return result;
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ struct Coordinate {
     double lo = 0, hi = 0;   // of u: the parameter's value, or the excess
     bool logScale = false;
     bool excess = false;     // u = stiction - coulomb
+    bool defaultBounds = false; // not given: start / 10 to start x 10 (log scale), clipped to the table's range
     FitBounds shown;         // the bounds of the parameter itself (for the report)
     double initial = 0;      // the parameter's start value
     double x0 = 0;           // the start in [0, 1]
@@ -27,7 +29,8 @@ struct Coordinate {
     double toU(double x) const
     {
         x = std::clamp(x, 0.0, 1.0);
-        return logScale ? lo * std::exp(x * std::log(hi / lo)) : lo + x * (hi - lo);
+        // Clamped: exp(log(hi / lo)) may round above hi (a coulomb bound of the fixed stiction).
+        return std::clamp(logScale ? lo * std::exp(x * std::log(hi / lo)) : lo + x * (hi - lo), lo, hi);
     }
     double toX(double u) const
     {
@@ -41,6 +44,10 @@ struct Plan {
     std::vector<Coordinate> coords;
     std::array<double, measuredCount> weights{};
     Scenario base;       // duration = the measurement's end, output step fine enough
+    // The run's samples: at the measurement's own times (record_run.hpp), so the residuals carry
+    // no interpolation error between output samples.
+    std::shared_ptr<const std::vector<double>> sampleTimes;
+    std::shared_ptr<const CommandTrace> command; // input = measured: the record's spool command
     std::vector<std::string> warnings;
     std::string error;
 };
@@ -49,6 +56,14 @@ struct Plan {
 std::string boundsText(FitBounds b);
 // The problem checked: a plan, or one with error set (naming the key and what is valid).
 Plan makePlan(const FitProblem& problem);
+// The local stage's first step in x per coordinate: `share` of the coordinate's value at x (on a
+// log scale: a factor 1 + share), so that the first step follows the value, not the width of its
+// bounds; a coordinate at 0 (an excess of stiction, viscous friction) steps by `share` of the
+// coulomb value, or 1 % of its range. Clamped to [1e-4, 0.25].
+std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share);
+// At the optimum (fit_statistics.cpp): the diagnostics per signal, the corrected standard
+// errors, and the warnings of a misfit, of correlated residuals and of local starts that disagree.
+void addMisfitWarnings(const Measurement& m, FitResult& result);
 // Apply x (the search's coordinates) to a parameter set.
 Parameters parametersAt(const Plan& plan, std::span<const double> x);
 // The parameters' own values at x (stiction, not its excess).

@@ -2,10 +2,13 @@
 // model's nondimensional units once, on reading (the nondimensional run stays the single truth),
 // and compared with a simulated run at the measurement's own times.
 //
-// The CSV: a header line naming a `t` column and at least one of `y`, `v`, `p1`, `p2`; other
-// columns are ignored, so a CSV written by hydroservo-cli is a valid measurement. A plain name is
+// The CSV: a header line naming a `t` column and at least one of `y`, `v`, `p1`, `p2`, and
+// optionally the spool command `z` or `u` (Measurement::command, replayed by input = measured);
+// other columns are ignored (unknown names listed in unknownColumns), so a CSV written by
+// hydroservo-cli is a valid measurement. A plain name is
 // nondimensional; a unit in brackets converts through the physical base (units.hpp):
 //   t[s] t[ms] t[us]     y[m] y[mm] y[um]     v[m/s] v[mm/s]     p1[Pa] p1[kPa] p1[bar] p1[MPa]
+//   z[m] z[mm] z[um] z[%] (and u: a length over Z_max, or a percentage of the full travel)
 // (pressures are gauge pressures against the return line). Fields are separated by ',', ';' or a
 // tab (whichever the header uses first, outside quotes); numbers use a decimal point. Any field,
 // of the header or of a row, may be quoted as in RFC 4180 ("1.5", "t[s]", "a, b" with the
@@ -38,6 +41,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hs {
 
@@ -55,6 +59,15 @@ struct Measurement {
     // Per signal: empty when the file has no such column, else one value per time (NaN: missing).
     std::array<std::vector<double>, measuredCount> values;
     std::string source; // where it came from (file name), for messages and legends
+    // Header names that are neither t, y, v, p1, p2 nor another output of hydroservo-cli's CSV
+    // (z, friction, ...): not used, named in unusedColumnsNotice() (a typo such as "p_1").
+    std::vector<std::string> unknownColumns;
+    // The spool command of the rig, when the record has a column z (the spool position) or u
+    // (the command before saturation; z is preferred when both are there), nondimensional (a
+    // length unit: Z_max is 1; u[%] or z[%]: 100 % is Z_max). input = measured replays it,
+    // linearly between its samples (missing values skipped), held outside them.
+    std::shared_ptr<const CommandTrace> command;
+    std::string commandColumn; // "column 3 (z[mm])", for messages
 
     std::size_t size() const { return t.size(); }
     bool has(Measured s) const { return !values[static_cast<std::size_t>(s)].empty(); }
@@ -102,6 +115,11 @@ struct MeasurementReadOptions {
     // set, the read ends with a MeasurementError whose cancelled() is true.
     const std::atomic<bool>* cancel = nullptr;
 };
+
+// A header field's name without its unit in brackets and the blanks around it ("y[mm] " -> "y").
+std::string columnName(std::string_view field);
+// Empty when every column is known, else one line naming the unknown columns and the accepted ones.
+std::string unusedColumnsNotice(const Measurement& m);
 
 // Read a measurement; units in brackets convert through `base`. Throws MeasurementError.
 Measurement readMeasurementCsv(std::istream& in, const PhysicalBase& base, std::string source = {},

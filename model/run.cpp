@@ -120,10 +120,14 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     so.cancel = options.cancel;
     so.watch = options.watch;
     so.maxAttemptsPerRun = options.maxAttempts;
+    so.sampleTimes = options.sampleTimes;
+    so.command = options.command;
     Simulator sim(scenario.parameters, so);
     const double length = scenario.effectiveDuration();
     outcome.outputStep = sim.outputStep();
-    if (!options.sink && outcome.outputStep > 0 && length > 0)
+    if (options.sampleTimes && !options.sink)
+        outcome.samples.reserve(options.sampleTimes->size() + 1);
+    else if (!options.sink && outcome.outputStep > 0 && length > 0)
         outcome.samples.reserve(static_cast<std::size_t>(std::min(length / outcome.outputStep, kMaxSamples)) + 2);
     const std::function<void(const Sample&)> collect = [&](const Sample& s) { outcome.samples.push_back(s); };
     const std::function<void(const Sample&)>& sink = options.sink ? options.sink : collect;
@@ -150,6 +154,9 @@ RunOutcome runScenario(const Scenario& scenario, const RunOptions& options)
     outcome.motion = sim.mode().motion;
     outcome.counters = sim.counters();
     outcome.warnings = sim.warnings();
+    if (scenario.parameters.input == InputKind::Measured && !options.command)
+        outcome.warnings.push_back("input = measured without a measured command: the spool command is 0 (give a record "
+                                   "with a command column z or u)");
     if (options.recordEvents)
         outcome.events = sim.events();
     return outcome;

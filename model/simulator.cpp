@@ -29,6 +29,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <sstream>
@@ -123,11 +124,12 @@ struct Simulator::Impl {
 
     void configure()
     {
-        model = ServoModel(params);
+        model = ServoModel(params, opt.command);
         h = opt.outputStep > 0 ? opt.outputStep : defaultOutputStep(params);
         // The step size is limited to a fraction of the input and dither periods so that no
         // event function can cross twice unseen within one step of a slow, stuck segment.
-        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0 : 1.0;
+        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0
+                : params.input == InputKind::Measured && opt.command ? opt.command->stepBound() : 1.0;
         if (params.dither_amplitude > 0)
             maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
         // LuGre is stiff (its bristles): Rosenbrock 4 for it, DOPRI5 otherwise (integrator.hpp).
@@ -162,7 +164,13 @@ struct Simulator::Impl {
         restart(0.0, x0);
     }
 
-    double sampleTime(std::uint64_t k) const { return gridOrigin + static_cast<double>(k) * h; }
+    double sampleTime(std::uint64_t k) const
+    {
+        if (!opt.sampleTimes)
+            return gridOrigin + static_cast<double>(k) * h;
+        const std::vector<double>& at = *opt.sampleTimes; // t = 0, then the given times, then none
+        return k == 0 ? 0.0 : k <= at.size() ? at[k - 1] : std::numeric_limits<double>::infinity();
+    }
 
     Sample makeSample(double t, const StateVector& x, const Mode& m) const { return sampleAt(model, t, x, m); }
 
@@ -533,7 +541,7 @@ struct Simulator::Impl {
         if (haveLast) {
             clock = last.t;
             // Samples go on from the restart time, on the new output step.
-            if (h != oldStep) {
+            if (h != oldStep && !opt.sampleTimes) {
                 gridOrigin = last.t;
                 nextIndex = 1;
             }
