@@ -197,7 +197,7 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     }
 
     RunOutcome run;
-    if (auto f = simulateScenario(scenario, run, &err, {}, true))
+    if (auto f = simulateScenario(scenario, run, &err, {}, {}, true))
         return f;
     for (const std::string& w : run.warnings)
         err << kProgram << ": warning: " << w << '\n';

@@ -49,7 +49,7 @@ std::optional<Failure> runPreset(const std::string& name, const Scenario& scenar
         if (auto f = ScenarioOptions::checkRun(scenario, "preset " + name))
             return f;
         RunOutcome run;
-        const std::optional<Failure> failed = simulateScenario(scenario, run, nullptr, {}, true);
+        const std::optional<Failure> failed = simulateScenario(scenario, run, nullptr, {}, {}, true);
         runs.warnings = std::move(run.warnings);
         if (auto f = InterruptScope::failure("while running preset " + name))
             return f;

@@ -2,6 +2,7 @@
 #include "run_summary.hpp"
 
 #include "fit.hpp"
+#include "fit_units.hpp"
 #include "parameters.hpp"
 #include "servo_model.hpp"
 #include "units.hpp"
@@ -85,8 +86,12 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
 }
 
 // The fit's summary (fit.hpp), as hydroservo-cli fit --summary writes it.
-std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source)
+std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source,
+                           const FitUnits* units)
 {
+    const FitUnits plain = fitUnits(problem.start, false);
+    const FitUnits& u = units ? *units : plain;
+    const std::vector<FitParameter> shownParams = parametersInUnits(r, u);
     Json j;
     j["scenario"] = problem.start.name;
     j["source"] = std::string(source);
@@ -94,11 +99,22 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
                         {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
     Json fit;
     Json params = Json::object();
-    for (const FitParameter& p : r.parameters)
+    for (std::size_t i = 0; i < shownParams.size(); ++i) {
+        const FitParameter& p = shownParams[i];
         params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
+                         {"std_error_corrected", number(p.stdErrorCorrected)},
                          {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
-                         {"log_scale", p.logScale},  {"at_bound", p.atBound}};
+                         {"log_scale", p.logScale},  {"at_bound", p.atBound},
+                         {"unit", u.unit(*findParameter(p.key))}};
+        if (u.physical)
+            params[p.key]["nondimensional"] = {{"value", r.parameters[i].value},
+                                               {"std_error", number(r.parameters[i].stdError)}};
+    }
     fit["parameters"] = std::move(params);
+    fit["units"] = u.name();
+    fit["scales"] = {{"time_s", u.scales.tc},         {"force_n", u.scales.force},
+                     {"length_m", u.scales.length},   {"pressure_pa", u.scales.pressure},
+                     {"velocity_m_per_s", u.scales.velocity}, {"flow_m3_per_s", u.scales.qmax}};
     fit["cost"] = number(r.cost);
     fit["initial_cost"] = number(r.initialCost);
     fit["evaluations"] = r.evaluations;
@@ -131,7 +147,24 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     }
     fit["correlation"] = {{"keys", std::move(keys)}, {"matrix", std::move(matrix)}};
     fit["history"] = r.history;
-    fit["warnings"] = r.warnings;
+    Json warnings = Json::array();
+    for (const FitWarning& w : r.warnings) {
+        Json figures = Json::object();
+        for (const auto& [name, value] : w.figures)
+            figures[name] = number(value);
+        warnings.push_back({{"kind", w.kind}, {"message", w.message}, {"figures", std::move(figures)}});
+    }
+    fit["warnings"] = std::move(warnings);
+    Json diagnostics = Json::object();
+    for (const SignalDiagnostics& d : r.diagnostics)
+        diagnostics[std::string(measuredKey(d.signal))] = {{"noise", number(d.noise)},   {"rms", number(d.residualRms)},
+                                                           {"ratio", number(d.ratio)},   {"lag1", number(d.lag1)},
+                                                           {"inflation", number(d.inflation)}};
+    fit["diagnostics"] = std::move(diagnostics);
+    Json starts = Json::array();
+    for (const FitResult::Start& st : r.starts)
+        starts.push_back({{"cost", number(st.cost)}, {"values", st.values}});
+    fit["starts"] = std::move(starts);
     j["fit"] = std::move(fit);
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

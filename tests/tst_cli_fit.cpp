@@ -1,0 +1,226 @@
+// hydroservo-cli with records made by the independent model (tests/reference_servo.hpp) written as
+// a rig would, in SI units: a record outside the run refused (exit 2, both ranges named), unknown
+// columns named, the fit's table listing the signals used with their R^2.
+#include "cli_support.hpp"
+#include "reference_servo.hpp"
+#include "units.hpp"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+using namespace hs;
+using hstest::runCli;
+
+namespace {
+
+// The reference run as a CSV in s, mm and bar (plus a column `extra` when asked, and the spool
+// position in % of its full travel), times shifted by `shift`.
+QByteArray siCsv(const std::vector<reference::Point>& points, double shift = 0, bool extra = false, bool spool = false)
+{
+    const Scales sc = computeScales(PhysicalBase{});
+    std::string text = std::string("t[s],y[mm],p1[bar],p2[bar]") + (extra ? ",extra" : "") + (spool ? ",z[%]" : "") + "\n";
+    char line[200];
+    for (const reference::Point& p : points) {
+        std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g%s", (p.t + shift) * sc.tc, p.y * sc.length * 1e3,
+                      p.p1 * sc.pressure * 1e-5, p.p2 * sc.pressure * 1e-5, extra ? ",1" : "");
+        text += line;
+        if (spool) {
+            std::snprintf(line, sizeof line, ",%.9g", 100 * p.z);
+            text += line;
+        }
+        text += '\n';
+    }
+    return QByteArray::fromStdString(text);
+}
+
+std::vector<reference::Point> truthRun()
+{
+    reference::ServoSpec s;
+    s.stiction = 0.24;
+    s.viscous = 0.3;
+    return reference::ReferenceServo(s).run(157, 0.1234);
+}
+
+} // namespace
+
+class TestCliFit : public QObject {
+    Q_OBJECT
+private slots:
+    void recordOutsideTheRunIsAUsageError();
+    void fitListsItsSignalsAndNamesUnknownColumns();
+    void fitInPhysicalUnits();
+    void boundsInPhysicalUnitsRefused();
+    void measuredCommandReplayed();
+    void misfitWarningIsKeyed();
+};
+
+void TestCliFit::recordOutsideTheRunIsAUsageError()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("late.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun(), 1000)));
+    const auto r = runCli({QStringLiteral("--duration"), QStringLiteral("100"), QStringLiteral("--measured"), rec,
+                           QStringLiteral("--csv"), dir.filePath(QStringLiteral("run.csv"))});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("spans t = 1000 to 1156.96 (1.16349 s to 1.34611 s), outside the run: the run spans t = 0 to "
+                            "100 (0 s to 0.116349 s)"),
+             r.err.constData());
+    // Partly inside: compared where it overlaps, with a notice of the rest.
+    const QString ok = dir.filePath(QStringLiteral("ok.csv"));
+    QVERIFY(hstest::writeAll(ok, siCsv(truthRun())));
+    const auto part = runCli({QStringLiteral("--duration"), QStringLiteral("100"), QStringLiteral("--measured"), ok,
+                              QStringLiteral("--csv"), dir.filePath(QStringLiteral("run.csv"))});
+    QCOMPARE(part.exitCode, 0);
+    QVERIFY2(part.err.contains("lie outside the run and are not compared (0 before it, 462 after it)"), part.err.constData());
+}
+
+void TestCliFit::fitListsItsSignalsAndNamesUnknownColumns()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun(), 0, true)));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--global"), QStringLiteral("none")});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.err.contains("rig.csv: column \"extra\" not used: the accepted columns are t, y, v, p1 and p2"),
+             r.err.constData());
+    for (const char* signal : {"signal y ", "signal p1 ", "signal p2 "})
+        QVERIFY2(r.out.contains(signal), r.out.constData());
+    QVERIFY2(r.out.contains("1273 points"), r.out.constData());
+    QVERIFY2(r.out.contains("R^2 1\n") || r.out.contains("R^2 0.99999"), r.out.constData());
+}
+
+// --set-physical makes the fit physical: bounds in N, values in N and N s/m, the JSON with its
+// units and scales, the fitted CSV in s, mm and bar, read back by --measured as it is.
+void TestCliFit::fitInPhysicalUnits()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun())));
+    const QString summary = dir.filePath(QStringLiteral("fit.json")), fitted = dir.filePath(QStringLiteral("fitted.csv"));
+    // 0.18 x 7000 N = 1260 N (the default base: P_s A_p = 70 bar x 10 cm^2); stiction 0.24: 1680 N.
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"),
+                           QStringLiteral("coulomb=1000"), QStringLiteral("--set-physical"),
+                           QStringLiteral("stiction=1300"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--bounds"), QStringLiteral("coulomb=100:1500"), QStringLiteral("--summary"),
+                           summary, QStringLiteral("--csv"), fitted});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("coulomb           1260          "), r.out.constData());
+    QVERIFY2(r.out.contains("stiction          1680          "), r.out.constData());
+    QVERIFY2(r.out.contains("N           [100, 1500]"), r.out.constData());
+    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    QCOMPARE(fit[QStringLiteral("units")].toString(), QStringLiteral("physical"));
+    QCOMPARE(fit[QStringLiteral("scales")].toObject()[QStringLiteral("force_n")].toDouble(), 7000.0);
+    const QJsonObject coulomb = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject();
+    QCOMPARE(coulomb[QStringLiteral("unit")].toString(), QStringLiteral("N"));
+    QVERIFY(std::abs(coulomb[QStringLiteral("value")].toDouble() / 1260 - 1) < 1e-4);
+    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 - 1) < 1e-4);
+    QCOMPARE(coulomb[QStringLiteral("bounds")].toArray().at(0).toDouble(), 100.0);
+    QCOMPARE(coulomb[QStringLiteral("initial")].toDouble(), 1000.0);
+    const QByteArray csv = hstest::readAll(fitted);
+    QVERIFY2(csv.startsWith("t[s],z[mm],y[mm],v[mm/s],p1[bar],p2[bar],friction[N]"), csv.left(100).constData());
+    // The fitted CSV is a measurement in those units: the record compared with it at its own times.
+    const auto back = runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
+                              QStringLiteral("stiction=0.24"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                              QStringLiteral("--measured"), fitted, QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
+    QVERIFY2(back.exitCode == 0, back.err.constData());
+    QVERIFY2(back.out.contains("R^2 1\n"), back.out.constData());
+}
+
+void TestCliFit::boundsInPhysicalUnitsRefused()
+{
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(truthRun())));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("physical"),
+                           QStringLiteral("--bounds"), QStringLiteral("coulomb=100:8000")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--bounds coulomb=100:8000 N: must lie inside the table's range [0, 7000] N (at this physical base)"),
+             r.err.constData());
+    const auto u = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("si")});
+    QCOMPARE(u.exitCode, 2);
+    QVERIFY2(u.err.contains("--units si: one of physical, nondimensional"), u.err.constData());
+}
+
+// A record with the rig's spool command (z[%], a command unlike the preset's sine): --set
+// input=measured replays it in the plain run's comparison and in the fit; without the column, or
+// without a record, input=measured is a usage error.
+void TestCliFit::measuredCommandReplayed()
+{
+    reference::ServoSpec spec;
+    spec.stiction = 0.24;
+    spec.viscous = 0.3;
+    spec.command = [](double t) { return 0.7 * std::sin(0.11 * t) + 0.5 * std::sin(0.37 * t); };
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("rig.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(reference::ReferenceServo(spec).run(157, 0.1234), 0, false, true)));
+    const auto run = runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
+                             QStringLiteral("input=measured"), QStringLiteral("--set"), QStringLiteral("stiction=0.24"),
+                             QStringLiteral("--set"), QStringLiteral("viscous=0.3"), QStringLiteral("--measured"), rec,
+                             QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
+    QVERIFY2(run.exitCode == 0, run.err.constData());
+    QVERIFY2(run.out.contains("R^2 1\n") || run.out.contains("R^2 0.99999"), run.out.constData());
+    const auto fit = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                             QStringLiteral("coulomb,stiction,viscous"), QStringLiteral("--set"),
+                             QStringLiteral("input=measured"), QStringLiteral("--set"), QStringLiteral("viscous=0.2"),
+                             QStringLiteral("--summary"), dir.filePath(QStringLiteral("fit.json"))});
+    QVERIFY2(fit.exitCode == 0, fit.err.constData());
+    const QJsonObject params = QJsonDocument::fromJson(hstest::readAll(dir.filePath(QStringLiteral("fit.json"))))
+                                   .object()[QStringLiteral("fit")].toObject()[QStringLiteral("parameters")].toObject();
+    QVERIFY(std::abs(params[QStringLiteral("stiction")].toObject()[QStringLiteral("value")].toDouble() / 0.24 - 1) < 0.005);
+    QVERIFY(std::abs(params[QStringLiteral("viscous")].toObject()[QStringLiteral("value")].toDouble() / 0.3 - 1) < 0.005);
+    // No command column; no record at all.
+    const QString plain = dir.filePath(QStringLiteral("plain.csv"));
+    QVERIFY(hstest::writeAll(plain, siCsv(truthRun())));
+    const auto noColumn = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), plain, QStringLiteral("--fit"),
+                                  QStringLiteral("coulomb"), QStringLiteral("--set"), QStringLiteral("input=measured")});
+    QCOMPARE(noColumn.exitCode, 2);
+    QVERIFY2(noColumn.err.contains("has no command column: add a column z"), noColumn.err.constData());
+    const auto noRecord = runCli({QStringLiteral("--set"), QStringLiteral("input=measured"), QStringLiteral("--duration"),
+                                  QStringLiteral("1"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("y.csv"))});
+    QCOMPARE(noRecord.exitCode, 2);
+    QVERIFY2(noRecord.err.contains("give --measured FILE with a column z or u"), noRecord.err.constData());
+}
+
+// A record delayed by 50 ms: the fit warns of a misfit, printed with its kind and written to the
+// summary as a keyed object with its figures; the diagnostics and the corrected errors beside.
+void TestCliFit::misfitWarningIsKeyed()
+{
+    reference::ServoSpec spec;
+    spec.stiction = 0.24;
+    spec.viscous = 0.3;
+    spec.delay = 0.050 / computeScales(PhysicalBase{}).tc;
+    QTemporaryDir dir;
+    const QString rec = dir.filePath(QStringLiteral("late.csv"));
+    QVERIFY(hstest::writeAll(rec, siCsv(reference::ReferenceServo(spec).run(157, 0.1234))));
+    const QString summary = dir.filePath(QStringLiteral("fit.json"));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--summary"), summary});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.err.contains("times the noise the record shows by itself") && r.err.contains("[misfit]"), r.err.constData());
+    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    bool misfit = false;
+    for (const QJsonValue& w : fit[QStringLiteral("warnings")].toArray())
+        if (w.toObject()[QStringLiteral("kind")].toString() == QStringLiteral("misfit"))
+            misfit = w.toObject()[QStringLiteral("figures")].toObject()[QStringLiteral("ratio")].toDouble() > 3;
+    QVERIFY(misfit);
+    QVERIFY(fit[QStringLiteral("diagnostics")].toObject()[QStringLiteral("p1")].toObject()[QStringLiteral("lag1")].toDouble() > 0.5);
+    QVERIFY(fit[QStringLiteral("starts")].toArray().size() >= 2);
+    QVERIFY(fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject().contains(
+        QStringLiteral("std_error_corrected")));
+}
+
+QTEST_GUILESS_MAIN(TestCliFit)
+#include "tst_cli_fit.moc"

@@ -1,0 +1,199 @@
+// When the fit cannot be trusted (issue 24, item 4), on records made by the independent model
+// (tests/reference_servo.hpp) with 1 % noise: the right model gives residuals at the noise level
+// the record shows by itself and no misfit warning; a Stribeck record fitted with the Coulomb
+// law, and a record delayed by 50 ms, each give a keyed "misfit" warning with its figures; AR(1)
+// sensor noise shows as correlated residuals, with corrected standard errors.
+#include "fit.hpp"
+#include "reference_servo.hpp"
+
+#include <QTest>
+
+#include <cmath>
+
+using namespace hs;
+
+namespace {
+
+constexpr double kDuration = 157.0;
+constexpr double kEvery = 0.1234;
+
+reference::ServoSpec truthSpec()
+{
+    reference::ServoSpec s;
+    s.coulomb = 0.18;
+    s.stiction = 0.24;
+    s.viscous = 0.3;
+    return s;
+}
+
+FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
+{
+    FitProblem problem;
+    problem.start.duration = kDuration;
+    problem.start.parameters.coulomb = 0.18 * 0.8;
+    problem.start.parameters.stiction = 0.24 * 1.2;
+    problem.start.parameters.viscous = spec.viscous;
+    problem.start.parameters.amplitude = spec.amplitude;
+    problem.keys = {"coulomb", "stiction"};
+    problem.measurement = m;
+    return problem;
+}
+
+const FitWarning* findWarning(const FitResult& r, const std::string& kind)
+{
+    for (const FitWarning& w : r.warnings)
+        if (w.kind == kind)
+            return &w;
+    return nullptr;
+}
+
+void report(const char* what, const FitResult& r)
+{
+    for (const SignalDiagnostics& d : r.diagnostics)
+        qInfo("%s: %s noise %.3g (phi %.2f), residual RMS %.3g, ratio %.2f, lag-1 %.2f", what,
+              std::string(measuredKey(d.signal)).c_str(), d.noise, d.noisePhi, d.residualRms, d.ratio, d.lag1);
+    for (const FitParameter& p : r.parameters)
+        qInfo("%s: %s = %.5g (se %.3g, corrected %.3g)", what, p.key.c_str(), p.value, p.stdError, p.stdErrorCorrected);
+    for (const FitWarning& w : r.warnings)
+        qInfo("%s: warning %s", what, w.kind.c_str());
+}
+
+} // namespace
+
+class TestFitMisfit : public QObject {
+    Q_OBJECT
+private slots:
+    void rightModelNoMisfit();
+    void stribeckFittedWithCoulombIsAMisfit();
+    void delayIsAMisfit();
+    void correlatedNoiseIsNamed();
+    void correctedErrorsCoverTheTruth();
+    void stickSlipRecord();
+};
+
+void TestFitMisfit::rightModelNoMisfit()
+{
+    Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    reference::addAr1Noise(m, 0.01, 0.0, 7);
+    const FitResult r = fitToMeasurement(problemOf(truthSpec(), m));
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("right model", r);
+    QVERIFY(!findWarning(r, "misfit"));
+    QVERIFY(!findWarning(r, "residuals_correlated"));
+    QVERIFY(!findWarning(r, "local_minimum"));
+    QVERIFY(!findWarning(r, "starts_disagree"));
+    for (const SignalDiagnostics& d : r.diagnostics)
+        QVERIFY2(d.ratio > 0.7 && d.ratio < 1.5, std::to_string(d.ratio).c_str());
+    QVERIFY2(r.starts.size() >= 2, r.message.c_str()); // several local starts from the global stage's points
+}
+
+void TestFitMisfit::stribeckFittedWithCoulombIsAMisfit()
+{
+    reference::ServoSpec spec = truthSpec();
+    spec.stribeck = true;
+    spec.stiction = 0.3;
+    spec.stribeckVelocity = 0.5;
+    Measurement m = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
+    reference::addAr1Noise(m, 0.01, 0.0, 8);
+    const FitResult r = fitToMeasurement(problemOf(spec, m));
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("stribeck", r);
+    const FitWarning* w = findWarning(r, "misfit");
+    QVERIFY(w);
+    QVERIFY2(w->message.find("times the noise the record shows by itself") != std::string::npos, w->message.c_str());
+    QCOMPARE(w->figures.at(2).first, std::string("ratio"));
+    QVERIFY(w->figures.at(2).second > kMisfitRatio);
+}
+
+void TestFitMisfit::delayIsAMisfit()
+{
+    reference::ServoSpec spec = truthSpec();
+    spec.delay = 0.050 / computeScales(PhysicalBase{}).tc; // 50 ms at the default base (T_c = 1.16 ms)
+    Measurement m = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
+    reference::addAr1Noise(m, 0.01, 0.0, 9);
+    const FitResult r = fitToMeasurement(problemOf(spec, m));
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("delay", r);
+    QVERIFY(findWarning(r, "misfit"));
+}
+
+void TestFitMisfit::correlatedNoiseIsNamed()
+{
+    Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    reference::addAr1Noise(m, 0.01, 0.8, 10);
+    const FitResult r = fitToMeasurement(problemOf(truthSpec(), m));
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("AR(1) 0.8", r);
+    const FitWarning* w = findWarning(r, "residuals_correlated");
+    QVERIFY(w);
+    for (const FitParameter& p : r.parameters)
+        QVERIFY(p.stdErrorCorrected > 2 * p.stdError); // a variance (1 + 0.8) / (1 - 0.8) = 9 times at most
+}
+
+// 1 % AR(1) noise (phi = 0.8) over 20 seeds: the share of truths within one corrected standard
+// error should be near 68 % (the issue accepts 50 % to 85 %); the uncorrected errors cover far
+// fewer. The local stage alone from 10 % off (the global stage is tested elsewhere), to stay quick.
+void TestFitMisfit::correctedErrorsCoverTheTruth()
+{
+    const reference::ServoSpec spec = truthSpec();
+    const Measurement clean = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
+    const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
+    int inside = 0, insideRaw = 0, total = 0;
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+        Measurement m = clean;
+        reference::addAr1Noise(m, 0.01, 0.8, 100 + seed);
+        FitProblem problem = problemOf(spec, m);
+        problem.keys = {"coulomb", "stiction", "viscous"};
+        problem.start.parameters.coulomb = spec.coulomb * 0.9;
+        problem.start.parameters.stiction = spec.stiction * 1.1;
+        problem.start.parameters.viscous = spec.viscous * 0.9;
+        problem.options.global = FitGlobal::None;
+        problem.options.localStarts = 1;
+        const FitResult r = fitToMeasurement(problem);
+        QVERIFY2(r.ok(), r.error.c_str());
+        for (std::size_t j = 0; j < 3; ++j) {
+            const FitParameter& p = r.parameters[j];
+            inside += std::abs(p.value - truth[j]) <= p.stdErrorCorrected;
+            insideRaw += std::abs(p.value - truth[j]) <= p.stdError;
+            ++total;
+        }
+    }
+    const double share = static_cast<double>(inside) / total, shareRaw = static_cast<double>(insideRaw) / total;
+    qInfo("AR(1) 0.8, 20 seeds: %.0f %% of the truths within 1 corrected standard error, %.0f %% within 1 uncorrected",
+          100 * share, 100 * shareRaw);
+    QVERIFY2(share >= 0.5 && share <= 0.85, std::to_string(share).c_str());
+    QVERIFY(shareRaw < share);
+}
+
+// The stick-slip regime (issue 24, item 7, not solved yet): a record stuck 64 % of the time
+// (amplitude 0.1, stiction 0.3), three friction parameters from 30 % off, 1 % white noise. The fit
+// does not find the truth (coulomb about -36 %, viscous on its default bound), but it no longer
+// looks like a good one: the evidence is in its warnings.
+void TestFitMisfit::stickSlipRecord()
+{
+    reference::ServoSpec spec = truthSpec();
+    spec.stiction = 0.3;
+    spec.viscous = 0.1;
+    spec.amplitude = 0.1;
+    const std::vector<reference::Point> points = reference::ReferenceServo(spec).run(kDuration, kEvery);
+    const double stuck = reference::stuckFraction(points);
+    QVERIFY(stuck > 0.55);
+    Measurement m = reference::record(points);
+    reference::addAr1Noise(m, 0.01, 0.0, 21);
+    FitProblem problem = problemOf(spec, m);
+    problem.keys = {"coulomb", "stiction", "viscous"};
+    problem.start.parameters.coulomb = spec.coulomb * 0.7;
+    problem.start.parameters.stiction = spec.stiction * 1.3;
+    problem.start.parameters.viscous = spec.viscous * 0.7;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    report("stick-slip", r);
+    const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
+    for (std::size_t j = 0; j < 3; ++j)
+        qInfo("stuck %.0f %%: %s %+.2f %%", 100 * stuck, r.parameters[j].key.c_str(),
+              100 * (r.parameters[j].value / truth[j] - 1));
+    QVERIFY(findWarning(r, "misfit") || findWarning(r, "starts_disagree") || findWarning(r, "not_identifiable"));
+}
+
+QTEST_GUILESS_MAIN(TestFitMisfit)
+#include "tst_fit_misfit.moc"
