@@ -110,11 +110,74 @@ private slots:
     void simulatedStickAndSlip();
     void lapDrawnToScale();
     void singleRodDrawn();
+    void flowDashesMoveWithTheFlow();
     void exportsPngAndSvg();
     void labelsFollowTheUnitSystem();
     void dockShowsTheNewestSample();
     void paintTimePerFrame();
 };
+
+// Brightness down the middle of line A's first (vertical) run, from the valve towards the bend.
+std::vector<double> lineAProfile(hsui::ServoView& view, double t, hs::Sample sample)
+{
+    sample.t = t;
+    view.showSample(sample);
+    const QImage image = render(view);
+    const ServoScene& s = view.scene();
+    const QTransform m = view.canvasToWidget();
+    const QPointF top = m.map(QPointF(s.lineA.center().x(), s.sleeve.bottom() + 2));
+    const QPointF bottom = m.map(QPointF(s.lineA.center().x(), s.lineA.bottom() - 4));
+    std::vector<double> out;
+    for (int y = qRound(top.y()); y <= qRound(bottom.y()); ++y)
+        out.push_back(image.pixelColor(qRound(top.x()), y).lightnessF());
+    return out;
+}
+
+void TestGuiServo::flowDashesMoveWithTheFlow()
+{
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.setParameters(hs::Parameters{});
+    view.resize(960, 630);
+    const hs::Sample sample = stuckSample(); // supply into chamber 1: Q1 - Q2 > 0 down line A
+    view.showSample(sample);
+    const double q = view.scene().state.q1 - view.scene().state.q2;
+    QVERIFY(q > 0.01);
+    const double period = 1.0 / std::min(q, 1.0); // the pattern travels its length per period
+    const std::vector<double> a = lineAProfile(view, 10.0, sample);
+    QVERIFY(a.size() > 20);
+    // Dashes are there (light and dark along the line), and a whole period later they are back.
+    QVERIFY(*std::max_element(a.begin(), a.end()) - *std::min_element(a.begin(), a.end()) > 0.15);
+    const std::vector<double> again = lineAProfile(view, 10.0 + period, sample);
+    double most = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        most = std::max(most, std::abs(a[i] - again[i]));
+    QVERIFY2(most < 0.05, qPrintable(QString::number(most)));
+    // A quarter period later they have moved down the line (with the flow), by a quarter pattern.
+    const std::vector<double> later = lineAProfile(view, 10.0 + period / 4, sample);
+    const double pattern = 16 * view.canvasToWidget().m22(); // 8 pen widths of 2 canvas units
+    int best = 0;
+    double bestError = 1e9;
+    for (int k = -qRound(pattern / 2); k <= qRound(pattern / 2); ++k) {
+        double error = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            const long j = static_cast<long>(i) + k;
+            if (j >= 0 && j < static_cast<long>(later.size())) {
+                error += std::pow(later[static_cast<std::size_t>(j)] - a[i], 2);
+                ++n;
+            }
+        }
+        if (n > 10 && error / n < bestError)
+            bestError = error / n, best = k;
+    }
+    QVERIFY2(std::abs(best - pattern / 4) <= 1.5, qPrintable(QStringLiteral("moved %1 px, expected %2").arg(best).arg(pattern / 4)));
+    // No flow (a closed, critically lapped valve): no dashes.
+    hs::Sample closed = sample;
+    closed.z = 0;
+    const std::vector<double> still = lineAProfile(view, 10.0, closed);
+    QVERIFY(*std::max_element(still.begin(), still.end()) - *std::min_element(still.begin(), still.end()) < 0.05);
+}
 
 void TestGuiServo::stuckInstantShowsTheLock()
 {

@@ -12,6 +12,9 @@
 #include "units/displayunits.hpp"
 
 #include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QSettings>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QImage>
@@ -26,6 +29,7 @@ private slots:
     void figureOfRecordedRun();
     void animationOnItsThread();
     void dialogRefusesBadInput();
+    void dialogRemembersItsChoices();
 };
 
 namespace {
@@ -138,6 +142,45 @@ void TestGuiSlides::dialogRefusesBadInput()
             dialog.grab().save(QStringLiteral("%1/dialog-%2.png").arg(shot, kind == hsui::SlideDialog::Kind::Figure ? "figure" : "animation"));
         }
     }
+}
+
+void TestGuiSlides::dialogRemembersItsChoices()
+{
+    // Settings of the test's own, in a temporary folder.
+    QTemporaryDir dir;
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, dir.path());
+    hsui::DisplayUnits units;
+    {
+        hsui::SlideDialog first(hsui::SlideDialog::Kind::Figure, units);
+        first.setRemember(true); // nothing stored yet: the defaults
+        QCOMPARE(first.choice().size, QSize(1600, 1000));
+        auto* width = first.findChildren<QDoubleSpinBox*>().value(0);
+        for (QCheckBox* box : first.findChildren<QCheckBox*>())
+            box->setChecked(box->text().contains(QStringLiteral("servo"), Qt::CaseInsensitive));
+        for (QDoubleSpinBox* spin : first.findChildren<QDoubleSpinBox*>())
+            if (spin->value() == 1600)
+                width = spin;
+        width->setValue(1280);
+        for (QComboBox* combo : first.findChildren<QComboBox*>())
+            if (combo->itemText(0) == QLatin1String("PNG"))
+                combo->setCurrentIndex(1); // SVG
+        first.accept();
+        QCOMPARE(first.result(), int(QDialog::Accepted));
+    }
+    hsui::SlideDialog second(hsui::SlideDialog::Kind::Figure, units);
+    second.setRemember(true);
+    const hsui::SlideChoice c = second.choice();
+    QCOMPARE(c.size, QSize(1280, 1000));
+    QCOMPARE(c.format, hsui::FigureFormat::Svg);
+    QVERIFY(c.views.servo);
+    QVERIFY(c.views.panels.empty());
+    // Not asked to remember (tests, scripted use): the defaults; the animation dialog its own.
+    hsui::SlideDialog plain(hsui::SlideDialog::Kind::Figure, units);
+    QCOMPARE(plain.choice().size, QSize(1600, 1000));
+    hsui::SlideDialog animation(hsui::SlideDialog::Kind::Animation, units);
+    animation.setRemember(true);
+    QCOMPARE(animation.choice().size, QSize(1280, 720));
 }
 
 QTEST_MAIN(TestGuiSlides)

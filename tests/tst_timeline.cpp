@@ -45,6 +45,7 @@ private slots:
     void stripState_data();
     void stripState();
     void stateRunsAndColumns();
+    void stateRunsMeetAtTheEvents();
     void timeAxisMap();
     void eventLogBounded();
     void followWindowEnd();
@@ -83,6 +84,42 @@ void TestTimeline::stripState()
     QFETCH(bool, cav2);
     QFETCH(hsui::StripState, expected);
     QCOMPARE(hsui::stripState(sampleAt(1.0, motion, cav1, cav2)), expected);
+}
+
+void TestTimeline::stateRunsMeetAtTheEvents()
+{
+    // Samples every 1.0: forward at 0..3, stuck at 4..6, forward again from 7; the stick happened
+    // at 3.4 and the breakaway at 6.7, between samples.
+    hsui::History history(100);
+    std::vector<hs::Sample> samples;
+    for (int i = 0; i < 10; ++i)
+        samples.push_back(sampleAt(i, i >= 4 && i <= 6 ? hs::Motion::Stuck : hs::Motion::SlipForward));
+    history.append(samples);
+    hsui::EventLog events;
+    hsui::RecordedEvent stick, breakaway;
+    stick.event.t = 3.4;
+    stick.event.kind = hs::EventKind::Stick;
+    stick.event.from = hs::Motion::SlipForward;
+    stick.event.to = hs::Motion::Stuck;
+    breakaway.event.t = 6.7;
+    breakaway.event.kind = hs::EventKind::Breakaway;
+    breakaway.event.from = hs::Motion::Stuck;
+    breakaway.event.to = hs::Motion::SlipForward;
+    const hsui::RecordedEvent both[] = {stick, breakaway};
+    events.append(both);
+    hsui::StateRuns runs;
+    runs.update(history, &events);
+    QCOMPARE(runs.runs().size(), std::size_t(3));
+    QCOMPARE(runs.runs()[0].to, 3.4);
+    QCOMPARE(runs.runs()[1].state, hsui::StripState::Stuck);
+    QCOMPARE(runs.runs()[1].from, 3.4);
+    QCOMPARE(runs.runs()[1].to, 6.7);
+    QCOMPARE(runs.runs()[2].from, 6.7);
+    // Without the events: at the samples.
+    hsui::StateRuns bySamples;
+    bySamples.update(history);
+    QCOMPARE(bySamples.runs()[1].from, 4.0);
+    QCOMPARE(bySamples.runs()[1].to, 7.0);
 }
 
 void TestTimeline::stateRunsAndColumns()

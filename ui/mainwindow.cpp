@@ -79,6 +79,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_plots = new PlotPanel(*m_units, this);
     m_plots->setEventLog(&m_controller->events());
     m_timeCursor = new TimeCursor(*m_controller, this);
+    m_timeCursor->setTimeFormat([this](double t) {
+        return QStringLiteral("%1 %2").arg(formatDisplay(t * m_units->timeFactor()), m_units->timeUnit());
+    });
     buildTimeline();
     m_family = new FamilyOverlay(*m_plots, *m_units, this);
     m_controls = new ControlBar(*m_units, this);
@@ -95,6 +98,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_measured = new MeasuredData(*m_controller, *m_plots, *m_units, this);
     buildDocks();
     m_slides = new SlideExporter(*m_controller, *m_plots, *m_study, *m_family, *m_units, this);
+    m_slides->setRememberSettings(options.useSettings);
     connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) {
         if (result.ok || result.cancelled)
             statusBar()->showMessage(result.message, 10000);

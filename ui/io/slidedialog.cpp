@@ -17,6 +17,7 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QSettings>
 #include <QStandardItemModel>
 #include <QVBoxLayout>
 
@@ -262,7 +263,78 @@ void SlideDialog::accept()
         m_problem->setText(why);
         return;
     }
+    if (m_remember)
+        store();
     QDialog::accept();
+}
+
+void SlideDialog::setRemember(bool on)
+{
+    m_remember = on;
+    if (on)
+        restore();
+}
+
+QString SlideDialog::settingsGroup() const
+{
+    return m_kind == Kind::Figure ? QStringLiteral("exportFigure") : QStringLiteral("exportAnimation");
+}
+
+void SlideDialog::store() const
+{
+    QSettings settings;
+    settings.beginGroup(settingsGroup());
+    QStringList views;
+    for (std::size_t i = 0; i < m_views.size(); ++i)
+        if (m_views[i]->isChecked())
+            views << QString::fromStdString(slideViewNames[i]);
+    settings.setValue(QStringLiteral("views"), views.join(QLatin1Char(',')));
+    settings.setValue(QStringLiteral("range"), m_cycles->isChecked() ? QStringLiteral("cycles") : QStringLiteral("window"));
+    settings.setValue(QStringLiteral("cycles"), m_cycleCount->value());
+    settings.setValue(QStringLiteral("width"), m_width->value());
+    settings.setValue(QStringLiteral("height"), m_height->value());
+    settings.setValue(QStringLiteral("sizeUnit"), m_sizeUnit->currentIndex());
+    settings.setValue(QStringLiteral("dpi"), m_dpi->value());
+    settings.setValue(QStringLiteral("format"), m_format->currentIndex());
+    if (m_fps)
+        settings.setValue(QStringLiteral("fps"), m_fps->value());
+    if (m_speed && m_speedTouched)
+        settings.setValue(QStringLiteral("speed"), m_speed->value());
+}
+
+void SlideDialog::restore()
+{
+    QSettings settings;
+    settings.beginGroup(settingsGroup());
+    if (!settings.contains(QStringLiteral("views")))
+        return;
+    // Each value is taken only when the widget accepts it (a spin box clamps, an index is checked).
+    const QStringList views = settings.value(QStringLiteral("views")).toString().split(QLatin1Char(','), Qt::SkipEmptyParts);
+    if (!views.isEmpty())
+        for (std::size_t i = 0; i < m_views.size(); ++i)
+            m_views[i]->setChecked(views.contains(QString::fromStdString(slideViewNames[i])));
+    if (settings.value(QStringLiteral("range")).toString() == QLatin1String("cycles"))
+        m_cycles->setChecked(true);
+    m_cycleCount->setValue(settings.value(QStringLiteral("cycles"), m_cycleCount->value()).toDouble());
+    const int unit = settings.value(QStringLiteral("sizeUnit"), 0).toInt();
+    if (unit >= 0 && unit < m_sizeUnit->count()) {
+        const QSignalBlocker block(m_sizeUnit); // the stored numbers are already in that unit
+        m_sizeUnit->setCurrentIndex(unit);
+    }
+    m_width->setValue(settings.value(QStringLiteral("width"), m_width->value()).toDouble());
+    m_height->setValue(settings.value(QStringLiteral("height"), m_height->value()).toDouble());
+    m_dpi->setValue(settings.value(QStringLiteral("dpi"), m_dpi->value()).toDouble());
+    const int format = settings.value(QStringLiteral("format"), 0).toInt();
+    const auto* model = qobject_cast<const QStandardItemModel*>(m_format->model());
+    if (format >= 0 && format < m_format->count() && (!model || model->item(format)->isEnabled()))
+        m_format->setCurrentIndex(format);
+    if (m_fps)
+        m_fps->setValue(settings.value(QStringLiteral("fps"), m_fps->value()).toDouble());
+    if (m_speed && settings.contains(QStringLiteral("speed"))) {
+        m_speed->setValue(settings.value(QStringLiteral("speed")).toDouble());
+        m_speedTouched = true;
+    }
+    updateEnabled();
 }
 
 } // namespace hsui

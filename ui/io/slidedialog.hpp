@@ -56,10 +56,22 @@ public:
 
     void accept() override;
 
+    // Remember the choices of an accepted dialog (QSettings, one group per kind: the views, the
+    // range kind and cycles, the size and its unit, the DPI, the format, the frame rate and speed)
+    // and start the next dialog of the kind from them. Off by default (tests, scripted use); the
+    // main window turns it on with its settings. The title, the caption and a from-to range are
+    // the run's, not remembered.
+    void setRemember(bool on);
+
 private:
+    QString settingsGroup() const;
+    void restore();
+    void store() const;
+
     void updateEnabled();
 
     Kind m_kind;
+    bool m_remember = false;
     const DisplayUnits& m_units;
     QLineEdit* m_title = nullptr;
     QPlainTextEdit* m_caption = nullptr;

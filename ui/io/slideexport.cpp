@@ -244,6 +244,7 @@ ExportResult SlideExporter::startAnimation(const SlideChoice& choice, const QStr
 void SlideExporter::prepare(SlideDialog& dialog) const
 {
     dialog.setDefaults(defaultTitle(), defaultCaption());
+    dialog.setRemember(m_remember);
     if (m_marked)
         dialog.setRange(m_marked->first, m_marked->second);
     dialog.suggestSpeed(m_plots.shownWindow().length());

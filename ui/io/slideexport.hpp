@@ -80,6 +80,8 @@ public:
     // show the range's last instant. The cursor's marks are drawn dashed on the time plots.
     void setInstant(std::optional<hs::Sample> instant) { m_instant = std::move(instant); }
     void setMarks(std::vector<double> marks) { m_markTimes = std::move(marks); }
+    // The dialogs start from the last accepted choices (SlideDialog::setRemember); off for tests.
+    void setRememberSettings(bool on) { m_remember = on; }
 
     // The dialogs, then the file dialog, then the export.
     void exportFigure();
@@ -115,6 +117,7 @@ private:
     std::optional<std::pair<double, double>> m_marked;
     std::optional<hs::Sample> m_instant;
     std::vector<double> m_markTimes;
+    bool m_remember = false;
     AnimationExport* m_animation = nullptr;
 };
 

@@ -227,6 +227,26 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setPen(QPen(s.chamber2Colour, 6, Qt::SolidLine, Qt::FlatCap, Qt::MiterJoin));
     p.drawPolyline(QPolygonF{QPointF(s.lineB.center().x(), s.sleeve.bottom()), QPointF(s.lineB.center().x(), bend),
                              QPointF(dropB, bend), QPointF(dropB, s.bore.top())});
+    // The oil moving: dashes along each line that travel with its flow (the valve's Q_1 - Q_2 into
+    // chamber 1, Q_4 - Q_3 out of chamber 2), by a pattern length per unit of time at full flow,
+    // so that a replay or an animation shows the flow's direction and size; none without flow.
+    const auto movingDashes = [&](const QPolygonF& line, double q) {
+        if (std::abs(q) < 1e-3)
+            return;
+        constexpr double pattern = 8; // dash 3 + gap 5, in pen widths
+        const double phase = std::fmod(st.t * std::min(std::abs(q), 1.0) * pattern, pattern);
+        QPen dashes(QColor(255, 255, 255, 170), 2, Qt::CustomDashLine, Qt::FlatCap, Qt::MiterJoin);
+        dashes.setDashPattern({3, 5});
+        dashes.setDashOffset(q > 0 ? pattern - phase : phase); // along the line when q > 0
+        p.setPen(dashes);
+        p.drawPolyline(line);
+    };
+    movingDashes(QPolygonF{QPointF(s.lineA.center().x(), s.sleeve.bottom()), QPointF(s.lineA.center().x(), bend),
+                           QPointF(dropA, bend), QPointF(dropA, s.bore.top())},
+                 st.q1 - st.q2);
+    movingDashes(QPolygonF{QPointF(dropB, s.bore.top()), QPointF(dropB, bend), QPointF(s.lineB.center().x(), bend),
+                           QPointF(s.lineB.center().x(), s.sleeve.bottom())},
+                 st.q4 - st.q3);
     p.setPen(QPen(metal, 0.8));
     p.setBrush(Qt::NoBrush);
     for (double x : {dropA, dropB})

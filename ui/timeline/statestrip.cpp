@@ -1,6 +1,8 @@
 // The timeline's state strip and time mapping (see statestrip.hpp).
 #include "timeline/statestrip.hpp"
 
+#include "sim/eventlog.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -47,7 +49,7 @@ TimeAxisMap timelineSpan(const History& history, double x0, double x1, double mi
     return {t0, std::max(t1, t0 + minimum), x0, x1};
 }
 
-void StateRuns::update(const History& history)
+void StateRuns::update(const History& history, const EventLog* events)
 {
     // A clear, or samples that left the ring before they were visited: start afresh.
     const std::size_t front = history.dropped();
@@ -62,8 +64,19 @@ void StateRuns::update(const History& history)
         const StripState state = stripState(s);
         if (!m_runs.empty())
             m_runs.back().to = s.t;
-        if (m_runs.empty() || m_runs.back().state != state)
-            m_runs.push_back({state, s.t, s.t});
+        if (m_runs.empty() || m_runs.back().state != state) {
+            // The state changed at an event between the previous sample and this one: the runs
+            // meet at the event's exact time (the last event there, the one that left this state).
+            double from = s.t;
+            if (events && !m_runs.empty() && m_end > front) {
+                const double previous = history.at(m_end - front - 1).t;
+                const std::size_t after = events->firstAfter(s.t);
+                if (after > 0 && events->at(after - 1).event.t > previous)
+                    from = events->at(after - 1).event.t;
+                m_runs.back().to = from;
+            }
+            m_runs.push_back({state, from, s.t});
+        }
     }
     // Runs that ended before the oldest sample kept.
     if (!history.empty()) {

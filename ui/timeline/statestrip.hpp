@@ -15,6 +15,8 @@
 
 namespace hsui {
 
+class EventLog;
+
 // (decision) A cavitating chamber is named before the motion: it is the rarer and the more
 // important thing to see (the motion goes on in the plots), and a strip has one state per instant.
 enum class StripState { SlipForward, SlipBackward, Stuck, AtStop, Cavitating };
@@ -43,7 +45,9 @@ public:
         StripState state;
         double from, to; // a run lasts until the next one starts
     };
-    void update(const History& history);
+    // With the events, two runs meet at the exact time of the event between their samples (a
+    // stick or a breakaway as the model located it), not at the later sample.
+    void update(const History& history, const EventLog* events = nullptr);
     const std::deque<Run>& runs() const { return m_runs; }
     // The share of each state in each of `columns` equal columns of the span of `map`.
     void columns(const TimeAxisMap& map, int columns, std::vector<std::array<float, kStripStates>>& out) const;

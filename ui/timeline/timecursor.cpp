@@ -106,6 +106,11 @@ void TimeCursor::moveTo(double t, std::optional<std::size_t> event)
     emit changed();
 }
 
+QString TimeCursor::timeText(double t) const
+{
+    return m_timeText ? m_timeText(t) : QStringLiteral("%1 T_c").arg(formatDisplay(t));
+}
+
 QString TimeCursor::stepSample(int direction)
 {
     const History& history = m_controller.history();
@@ -131,7 +136,7 @@ QString TimeCursor::stepSample(int direction)
     }
     replay(0);
     moveTo(history.at(target).t, std::nullopt);
-    return tr("Sample at t = %1 T_c").arg(formatDisplay(history.at(target).t));
+    return tr("Sample at t = %1").arg(timeText(history.at(target).t));
 }
 
 void TimeCursor::seek(double t)
@@ -159,10 +164,10 @@ QString TimeCursor::describe(std::size_t index) const
     std::size_t later = 0;
     for (std::size_t i = index + 1; i < events.size(); ++i)
         later += events.at(i).event.kind == e.kind;
-    return tr("%1 %2 at t = %3 T_c (%4 -> %5)")
+    return tr("%1 %2 at t = %3 (%4 -> %5)")
         .arg(qs(hs::eventKindName(e.kind)))
         .arg(events.count(e.kind) - later)
-        .arg(formatDisplay(e.t), qs(hs::motionName(e.from)), qs(hs::motionName(e.to)));
+        .arg(timeText(e.t), qs(hs::motionName(e.from)), qs(hs::motionName(e.to)));
 }
 
 QString TimeCursor::stepEvent(int direction)
@@ -174,7 +179,7 @@ QString TimeCursor::stepEvent(int direction)
     // Only events whose samples have arrived (the record can run a frame ahead of them).
     const std::size_t usable = events.firstAfter(history.back().t);
     if (usable == 0)
-        return tr("No events recorded yet (the record goes back to t = %1 T_c).").arg(formatDisplay(history.at(0).t));
+        return tr("No events recorded yet (the record goes back to t = %1).").arg(timeText(history.at(0).t));
     const double from = anchorTime();
     std::optional<std::size_t> target;
     if (direction > 0) {
@@ -192,8 +197,8 @@ QString TimeCursor::stepEvent(int direction)
         if (live() && direction > 0)
             return tr("No event after the newest sample yet.");
         return direction > 0 ? tr("No later event: the cursor is at or after the last one recorded (Live goes back to the newest sample).")
-                             : tr("No earlier event: the cursor is at or before the first one kept (t = %1 T_c).")
-                                   .arg(formatDisplay(events.at(0).event.t));
+                             : tr("No earlier event: the cursor is at or before the first one kept (t = %1).")
+                                   .arg(timeText(events.at(0).event.t));
     }
     replay(0);
     seekEvent(*target);
@@ -237,7 +242,7 @@ void TimeCursor::tick()
     m_event.reset();
     if (t <= first || t >= last) {
         emit message(t >= last ? tr("Replay reached the newest sample (Live runs on from there).")
-                               : tr("Replay reached the oldest sample kept (t = %1 T_c).").arg(formatDisplay(first)));
+                               : tr("Replay reached the oldest sample kept (t = %1).").arg(timeText(first)));
         replay(0);
         return;
     }
@@ -259,7 +264,7 @@ void TimeCursor::setMark(int which)
     if (which < 1 || which > 2 || m_controller.history().empty())
         return;
     m_marks[which - 1] = anchorTime();
-    emit message(tr("Mark %1 at t = %2 T_c").arg(which).arg(formatDisplay(anchorTime())));
+    emit message(tr("Mark %1 at t = %2").arg(which).arg(timeText(anchorTime())));
     showActions();
     emit changed();
 }

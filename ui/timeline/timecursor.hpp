@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <vector>
 #include <utility>
@@ -48,6 +49,10 @@ public:
     // live); at either end of the record the cursor stays and the message says so. Returns the
     // status-bar message naming the event.
     QString stepEvent(int direction);
+    // How the messages write a time (nondimensional t in): "33.09 T_c" by default; the main window
+    // gives the display units' ("0.0385 s" in physical units).
+    void setTimeFormat(std::function<QString(double)> format) { m_timeText = std::move(format); }
+    QString timeText(double t) const;
     // Step to the next (+1) or previous (-1) output sample from the cursor (from the newest sample
     // when live; from an event, the sample after or before its instant). The message names the
     // time, or why the cursor stays (at either end of the record).
@@ -129,6 +134,7 @@ private:
     hs::EventKind m_pendingKind = hs::EventKind::Stick;
     std::size_t m_pendingN = 0;
     QAction* m_previous = nullptr;
+    std::function<QString(double)> m_timeText;
     QAction* m_sampleBack = nullptr;
     QAction* m_sampleForward = nullptr;
     QAction* m_next = nullptr;

@@ -180,7 +180,7 @@ void TimelineWidget::rebuild()
     m_drawnClears = history.clears();
     m_drawnEvents = m_controller.events().size();
     m_drawnSize = size();
-    m_runs.update(history);
+    m_runs.update(history, &m_controller.events());
     const QRect strip = stripRect();
     const TimeAxisMap span = map();
     m_runs.columns(span, strip.width(), m_columns);
