@@ -268,12 +268,12 @@ void MainWindow::fitToScreen()
     m_fittedSize = size;
     // The right column (the animated servo's tab) a fifth of the width, 256 px at 1280x720, once
     // the docks are laid out at this size.
-    QTimer::singleShot(0, this, [this, width = size.width() / 5, most = size.width() * 3 / 10] {
+    QTimer::singleShot(0, this, [this, width = size.width() / 5, most = size.width() / 3] {
         auto* servo = findChild<QDockWidget*>(QStringLiteral("servo"));
         if (!servo)
             return;
         resizeDocks({servo}, {width}, Qt::Horizontal);
-        // Wider where the tabs under it need it (up to 30 %), so that no tab title is cut to "Cu...".
+        // Wider where the tabs under it need it (up to a third), so that no tab title is cut to "Cu...".
         int tabs = 0;
         for (QTabBar* bar : findChildren<QTabBar*>()) {
             bar->setElideMode(Qt::ElideNone);

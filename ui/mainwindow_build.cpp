@@ -126,7 +126,9 @@ void MainWindow::buildDocks()
     auto* marksDock = new QDockWidget(tr("Marks"), this);
     marksDock->setObjectName(QStringLiteral("marks"));
     marksDock->setWidget(m_marks);
-    tabifyDockWidget(readoutDock, marksDock);
+    // A tab beside What to look for: five tabs under one another would not fit 1280x720 uncut.
+    tabifyDockWidget(studyDock, marksDock);
+    studyDock->raise();
     buildLessons(*readoutDock);
     servoDock->raise();
     connect(servoDock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
