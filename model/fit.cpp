@@ -179,6 +179,36 @@ std::string resultName(nlopt::result r)
     }
 }
 
+// Whether a local stage ended on its own criteria (not out of evaluations, time or stopped).
+bool reachedTolerance(nlopt::result r)
+{
+    return r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED || r == nlopt::STOPVAL_REACHED ||
+           r == nlopt::ROUNDOFF_LIMITED;
+}
+
+// The best point so far, put aside while one more local stage runs from elsewhere (the stiction
+// restart, the further local starts): settle() keeps the better of the two, and the evaluation
+// history never rises above the kept cost. True when the new stage was better.
+struct KeptBest {
+    std::vector<double> x;
+    double cost;
+    Trial trial;
+    int before;
+    explicit KeptBest(Search& s) : x(s.bestX), cost(s.best), trial(std::move(s.bestTrial)), before(s.evaluations) {}
+    bool settle(Search& s)
+    {
+        const bool better = s.best < cost;
+        if (!better) {
+            s.bestX = x;
+            s.best = cost;
+            s.bestTrial = std::move(trial);
+        }
+        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
+            s.history[i] = std::min(s.history[i], cost);
+        return better;
+    }
+};
+
 // One NLopt stage from s.bestX (or x0) with `budget` evaluations. Returns how it ended.
 nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const FitOptions& o,
                        const std::vector<double>& initialStep, std::string& failure)
@@ -346,8 +376,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         // stage, a quarter from the start alone.
         const std::vector<double> step = initialSteps(plan, s.bestX, o.global != FitGlobal::None ? 0.1 : 0.25);
         const nlopt::result r = runStage(s, a, localBudget, o, step, failure);
-        converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
-                    r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
+        converged = reachedTolerance(r);
         message += (message.empty() ? "" : "; ") + std::string("local stage (") + std::string(fitLocalName(o.local)) +
                    "): " + resultName(r) + " after " + std::to_string(s.evaluations - before) + " evaluations";
     }
@@ -361,27 +390,16 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         if (!plan.coords[j].excess || plan.coords[j].toU(s.bestX[j]) > 0.01 * scale || o.local == FitLocal::None ||
             s.stop.load() || s.cancelled || left <= 0 || !failure.empty())
             continue;
-        const std::vector<double> kept = s.bestX;
-        const double keptCost = s.best;
-        Trial keptTrial = std::move(s.bestTrial);
-        const int before = s.evaluations;
+        KeptBest kept(s);
         s.bestX[j] = plan.coords[j].toX(0.1 * scale);
         s.best = std::numeric_limits<double>::infinity();
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
         const nlopt::result r = runStage(s, a, left, o, initialSteps(plan, s.bestX, 0.1), failure);
-        if (s.best >= keptCost) {
-            s.bestX = kept;
-            s.best = keptCost;
-            s.bestTrial = std::move(keptTrial);
-        } else {
-            converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
-                        r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
-        }
-        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
-            s.history[i] = std::min(s.history[i], keptCost);
+        const bool better = kept.settle(s);
+        if (better)
+            converged = reachedTolerance(r);
         message += "; restart with stiction above coulomb: " + resultName(r) + " after " +
-                   std::to_string(s.evaluations - before) + " evaluations, " +
-                   (s.bestX == kept ? "no better" : "better");
+                   std::to_string(s.evaluations - kept.before) + " evaluations, " + (better ? "better" : "no better");
     }
     // Further local starts from the global stage's next best points that lie apart from the ones
     // started from (FitOptions::localStarts), each on a share of the budget left; the best end is
@@ -409,29 +427,18 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         if (!next)
             break;
         startedFrom.push_back(*next);
-        const std::vector<double> kept = s.bestX;
-        const double keptCost = s.best;
-        Trial keptTrial = std::move(s.bestTrial);
-        const int before = s.evaluations;
+        KeptBest kept(s);
         s.bestX = *next;
         s.best = std::numeric_limits<double>::infinity();
         const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
         const nlopt::result r =
             runStage(s, a, std::max(1, left / (o.localStarts - k)), o, initialSteps(plan, s.bestX, 0.1), failure);
         s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
-        const bool better = s.best < keptCost;
-        if (!better) {
-            s.bestX = kept;
-            s.best = keptCost;
-            s.bestTrial = std::move(keptTrial);
-        } else {
-            converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED ||
-                        r == nlopt::STOPVAL_REACHED || r == nlopt::ROUNDOFF_LIMITED;
-        }
-        for (std::size_t i = static_cast<std::size_t>(before); i < s.history.size(); ++i)
-            s.history[i] = std::min(s.history[i], keptCost);
+        const bool better = kept.settle(s);
+        if (better)
+            converged = reachedTolerance(r);
         message += "; local start " + std::to_string(k + 1) + ": " + resultName(r) + " after " +
-                   std::to_string(s.evaluations - before) + " evaluations, " + (better ? "better" : "no better");
+                   std::to_string(s.evaluations - kept.before) + " evaluations, " + (better ? "better" : "no better");
     }
     result.starts = s.starts;
     if (!failure.empty())
