@@ -39,6 +39,16 @@ struct ServoSpec {
     double p1Initial = 0.5, p2Initial = 0.5, yInitial = 0;
 };
 
+// The truth the fit suites recover: the default servo with stiction 0.24 and viscous 0.3.
+inline ServoSpec truthSpec()
+{
+    ServoSpec s;
+    s.coulomb = 0.18;
+    s.stiction = 0.24;
+    s.viscous = 0.3;
+    return s;
+}
+
 struct Point {
     double t, p1, p2, y, v, z;
     bool stuck;

@@ -17,15 +17,6 @@ namespace {
 constexpr double kDuration = 157.0;
 constexpr double kEvery = 0.1234;
 
-reference::ServoSpec truthSpec()
-{
-    reference::ServoSpec s;
-    s.coulomb = 0.18;
-    s.stiction = 0.24;
-    s.viscous = 0.3;
-    return s;
-}
-
 FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
 {
     FitProblem problem;
@@ -73,9 +64,9 @@ private slots:
 
 void TestFitMisfit::rightModelNoMisfit()
 {
-    Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    Measurement m = reference::record(reference::ReferenceServo(reference::truthSpec()).run(kDuration, kEvery));
     reference::addAr1Noise(m, 0.01, 0.0, 7);
-    const FitResult r = fitToMeasurement(problemOf(truthSpec(), m));
+    const FitResult r = fitToMeasurement(problemOf(reference::truthSpec(), m));
     QVERIFY2(r.ok(), r.error.c_str());
     report("right model", r);
     QVERIFY(!findWarning(r, "misfit"));
@@ -89,7 +80,7 @@ void TestFitMisfit::rightModelNoMisfit()
 
 void TestFitMisfit::stribeckFittedWithCoulombIsAMisfit()
 {
-    reference::ServoSpec spec = truthSpec();
+    reference::ServoSpec spec = reference::truthSpec();
     spec.stribeck = true;
     spec.stiction = 0.3;
     spec.stribeckVelocity = 0.5;
@@ -107,7 +98,7 @@ void TestFitMisfit::stribeckFittedWithCoulombIsAMisfit()
 
 void TestFitMisfit::delayIsAMisfit()
 {
-    reference::ServoSpec spec = truthSpec();
+    reference::ServoSpec spec = reference::truthSpec();
     spec.delay = 0.050 / computeScales(PhysicalBase{}).tc; // 50 ms at the default base (T_c = 1.16 ms)
     Measurement m = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
     reference::addAr1Noise(m, 0.01, 0.0, 9);
@@ -119,9 +110,9 @@ void TestFitMisfit::delayIsAMisfit()
 
 void TestFitMisfit::correlatedNoiseIsNamed()
 {
-    Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    Measurement m = reference::record(reference::ReferenceServo(reference::truthSpec()).run(kDuration, kEvery));
     reference::addAr1Noise(m, 0.01, 0.8, 10);
-    const FitResult r = fitToMeasurement(problemOf(truthSpec(), m));
+    const FitResult r = fitToMeasurement(problemOf(reference::truthSpec(), m));
     QVERIFY2(r.ok(), r.error.c_str());
     report("AR(1) 0.8", r);
     const FitWarning* w = findWarning(r, "residuals_correlated");
@@ -135,7 +126,7 @@ void TestFitMisfit::correlatedNoiseIsNamed()
 // fewer. The local stage alone from 10 % off (the global stage is tested elsewhere), to stay quick.
 void TestFitMisfit::correctedErrorsCoverTheTruth()
 {
-    const reference::ServoSpec spec = truthSpec();
+    const reference::ServoSpec spec = reference::truthSpec();
     const Measurement clean = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery));
     const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
     int inside = 0, insideRaw = 0, total = 0;
@@ -171,7 +162,7 @@ void TestFitMisfit::correctedErrorsCoverTheTruth()
 // looks like a good one: the evidence is in its warnings.
 void TestFitMisfit::stickSlipRecord()
 {
-    reference::ServoSpec spec = truthSpec();
+    reference::ServoSpec spec = reference::truthSpec();
     spec.stiction = 0.3;
     spec.viscous = 0.1;
     spec.amplitude = 0.1;

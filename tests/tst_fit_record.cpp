@@ -17,15 +17,6 @@ using namespace hs;
 
 namespace {
 
-reference::ServoSpec truthSpec()
-{
-    reference::ServoSpec s;
-    s.coulomb = 0.18;
-    s.stiction = 0.24;
-    s.viscous = 0.3;
-    return s;
-}
-
 Scenario scenarioOf(const reference::ServoSpec& s, double duration)
 {
     Scenario sc;
@@ -48,7 +39,7 @@ constexpr double kEvery = 0.1234;
 
 const Measurement& truthRecord()
 {
-    static const Measurement m = reference::record(reference::ReferenceServo(truthSpec()).run(kDuration, kEvery));
+    static const Measurement m = reference::record(reference::ReferenceServo(reference::truthSpec()).run(kDuration, kEvery));
     return m;
 }
 
@@ -69,7 +60,7 @@ void TestFitRecord::perfectModelScoresOneAtTheRecordTimes()
 {
     // A coarse output step (2 time units): interpolating between its samples costs accuracy, the
     // samples at the record's times do not.
-    Scenario s = scenarioOf(truthSpec(), kDuration);
+    Scenario s = scenarioOf(reference::truthSpec(), kDuration);
     s.outputStep = 2.0;
     const RecordRun atRecord = runAtRecordTimes(s, truthRecord());
     QVERIFY(atRecord.outcome.ok());
@@ -106,7 +97,7 @@ void TestFitRecord::recordOutsideTheRunIsRefused()
     for (double& t : early.t)
         t -= 10;
     FitProblem problem;
-    problem.start = scenarioOf(truthSpec(), kDuration);
+    problem.start = scenarioOf(reference::truthSpec(), kDuration);
     problem.keys = {"coulomb"};
     problem.measurement = early;
     const std::string e = checkFitProblem(problem);
@@ -147,7 +138,7 @@ void TestFitRecord::unknownColumnsAreNamed()
 
 void TestFitRecord::threeFrictionParametersWithinATenthOfAPercent()
 {
-    const reference::ServoSpec truth = truthSpec();
+    const reference::ServoSpec truth = reference::truthSpec();
     FitProblem problem;
     problem.start = scenarioOf(truth, kDuration);
     problem.start.parameters.coulomb = truth.coulomb * 0.7;
@@ -175,7 +166,7 @@ void TestFitRecord::threeFrictionParametersWithinATenthOfAPercent()
 void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
 {
     FitProblem problem;
-    problem.start = scenarioOf(truthSpec(), kDuration);
+    problem.start = scenarioOf(reference::truthSpec(), kDuration);
     problem.start.parameters.viscous = 0;
     problem.keys = {"mass", "coulomb", "viscous"};
     problem.measurement = truthRecord();
@@ -224,7 +215,7 @@ void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
 // measured replays it, in the comparison and in the fit, which finds the friction from 30 % off.
 void TestFitRecord::measuredCommandIsReplayed()
 {
-    reference::ServoSpec spec = truthSpec();
+    reference::ServoSpec spec = reference::truthSpec();
     spec.command = [](double t) { return 0.8 * std::sin(0.13 * t) + 0.4 * std::sin(0.47 * t + 1); };
     const Measurement m = reference::record(reference::ReferenceServo(spec).run(kDuration, kEvery), true);
     QVERIFY(m.command);
