@@ -32,7 +32,9 @@
 //   --present            start in View > Present, the classroom layout (F5)
 //   --map                open Study > Regime map with the scenario's map (a map preset's command)
 //                        and run it
+//   --frequency          open Study > Frequency response with the current parameters and run it
 #include "controls/controlbar.hpp"
+#include "study/frequencywindow.hpp"
 #include "io/exporter.hpp"
 #include "io/slideexport.hpp"
 #include "lesson/lessonsession.hpp"
@@ -153,9 +155,11 @@ int main(int argc, char** argv)
         const QCommandLineOption present(QStringLiteral("present"), QStringLiteral("Start in View > Present, the classroom layout (F5)."));
         const QCommandLineOption map(QStringLiteral("map"),
                                      QStringLiteral("Open Study > Regime map with the scenario's map and run it."));
+        const QCommandLineOption frequency(QStringLiteral("frequency"),
+                                           QStringLiteral("Open Study > Frequency response with the current parameters and run it."));
         parser.addOptions({preset, scenarioFile, measured, speed, maxSpeed, physical, overlay, window, screenshot, quitAfter, view,
                            viewImage, seek, seekEvent, lesson, lessonStep, lessonAll, lessonPredict, lessonReport, map,
-                           exportSlide, slideViews, present});
+                           frequency, exportSlide, slideViews, present});
         hsui::SeekTimeParse seekTime;
         hsui::SeekEventParse seekTo;
         // A number option: its value, or a message naming the option, what was given and what is valid.
@@ -326,6 +330,16 @@ int main(int argc, char** argv)
             dialog.show();
             if (const QString error = dialog.start(); !error.isEmpty()) {
                 std::fprintf(stderr, "hydroservo: --map: %s\n", qPrintable(error));
+                return 2;
+            }
+        }
+
+        if (parser.isSet(frequency)) {
+            hsui::FrequencyWindow& window = mainWindow.frequencyWindow();
+            window.setBaseParameters(mainWindow.controller().parameters());
+            window.show();
+            if (const QString error = window.start(); !error.isEmpty()) {
+                std::fprintf(stderr, "hydroservo: --frequency: %s\n", qPrintable(error));
                 return 2;
             }
         }

@@ -293,6 +293,33 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
     QVERIFY(!lin.frictionNote.empty());
     QVERIFY(fw.numbersText().contains(QString::fromStdString(fw.result().linear.frictionNote).toHtmlEscaped()));
     QVERIFY(fw.csvText().find("omega,cycles") == 0);
+
+    // Physical display units: w in rad/s (w / T_c), |v_1| / A in (mm/s) per mm of spool amplitude
+    // (Z_max / T_c over Z_max: 1 / T_c), |p_1| / A in bar per mm (P_s / Z_max), the form's w in
+    // rad/s reading back the same sweep; and back. The scales from the paper's base (Table 1).
+    hsui::DisplayUnits units;
+    fw.setUnits(&units);
+    units.setPhysical(true);
+    const hs::PhysicalBase& pb = units.base();
+    const double tc = hs::computeScales(pb).tc;
+    const QList<QPointF> vPhysical = fw.amplitudeChart().curvePoints(0);
+    QCOMPARE(vPhysical.size(), 3);
+    QVERIFY(qFuzzyCompare(vPhysical[0].x(), 0.3 / tc));
+    QVERIFY(qFuzzyCompare(vPhysical[0].y(), single.response.velocity.amplitude / tc));
+    const double barPerMm = pb.supplyPressure / 1e5 / (pb.maxSpoolTravel * 1e3);
+    QVERIFY(qFuzzyCompare(fw.amplitudeChart().curvePoints(2)[0].y(), single.response.pressure1.amplitude * barPerMm));
+    QCOMPARE(fw.phaseChart().curvePoints(0)[0].y(), single.response.velocity.phase * 180 / std::numbers::pi);
+    hs::FrequencyResponseOptions physicalForm;
+    QCOMPARE(fw.readOptions(physicalForm), QString());
+    QVERIFY(std::abs(physicalForm.omegaFrom - 0.3) < 1e-5 && std::abs(physicalForm.omegaTo - 1.2) < 1e-5);
+    QVERIFY2(fw.numbersText().contains(QString::number(lin.naturalFrequency / tc, 'g', 5) + QStringLiteral(" rad/s")),
+             qPrintable(fw.numbersText()));
+    QVERIFY(fw.numbersText().contains(QStringLiteral(" bar")));
+    units.setPhysical(false);
+    QCOMPARE(fw.amplitudeChart().curvePoints(0)[0], QPointF(0.3, single.response.velocity.amplitude));
+    hs::FrequencyResponseOptions back;
+    QCOMPARE(fw.readOptions(back), QString());
+    QVERIFY(std::abs(back.omegaFrom - 0.3) < 1e-5 && std::abs(back.omegaTo - 1.2) < 1e-5);
 }
 
 // The GUI's family export and `hydroservo-cli sweep` of the same scenario and values write the

@@ -363,6 +363,7 @@ FrequencyWindow& MainWindow::frequencyWindow()
     if (!m_frequency) {
         m_frequency = new FrequencyWindow(this);
         m_frequency->setBaseParameters(m_controller->parameters());
+        m_frequency->setUnits(m_units);
     }
     return *m_frequency;
 }

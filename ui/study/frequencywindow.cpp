@@ -9,6 +9,7 @@
 #include "plot/frequencychart.hpp"
 #include "qtext.hpp"
 #include "study/studyrunner.hpp"
+#include "units/displayunits.hpp"
 
 #include <QCheckBox>
 #include <QDir>
@@ -79,6 +80,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     form->addWidget(m_from);
     form->addWidget(new QLabel(tr("to"), this));
     form->addWidget(m_to);
+    m_frequencyUnit = new QLabel(this);
+    form->addWidget(m_frequencyUnit);
     form->addWidget(new QLabel(tr("points"), this));
     form->addWidget(m_points);
     form->addWidget(m_log);
@@ -105,9 +108,7 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     auto* body = new QHBoxLayout();
     auto* plots = new QSplitter(Qt::Vertical, this);
     m_amplitude = new FrequencyChart(plots);
-    m_amplitude->setAxisTitles(tr("input frequency w (nondimensional, log)"), tr("|X1| / A"));
     m_phase = new FrequencyChart(plots);
-    m_phase->setAxisTitles(tr("input frequency w (nondimensional, log)"), tr("phase of X1 [deg]"));
     plots->addWidget(m_amplitude);
     plots->addWidget(m_phase);
     m_numbers = new QLabel(this);
@@ -142,6 +143,70 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     });
     connect(m_runner, &StudyRunner::finished, this, &FrequencyWindow::onFinished);
     setRunning(false);
+    showUnits();
+}
+
+void FrequencyWindow::setUnits(const DisplayUnits* units)
+{
+    if (m_units == units)
+        return;
+    if (m_units)
+        disconnect(m_units, nullptr, this, nullptr);
+    m_units = units;
+    if (m_units)
+        connect(m_units, &DisplayUnits::changed, this, &FrequencyWindow::showUnits);
+    showUnits();
+}
+
+double FrequencyWindow::frequencyFactor() const
+{
+    return m_units ? m_units->factor(hs::PhysicalDim::Frequency) : 1.0;
+}
+
+double FrequencyWindow::velocityRatioFactor() const
+{
+    return m_units ? m_units->factor(hs::PhysicalDim::Velocity) / m_units->factor(hs::PhysicalDim::SpoolLength) : 1.0;
+}
+
+double FrequencyWindow::pressureRatioFactor() const
+{
+    return m_units ? m_units->factor(hs::PhysicalDim::Pressure) / m_units->factor(hs::PhysicalDim::SpoolLength) : 1.0;
+}
+
+QString FrequencyWindow::frequencyAxisTitle(bool logarithmic) const
+{
+    if (m_units && m_units->physical())
+        return logarithmic ? tr("input frequency w [rad/s] (log)") : tr("input frequency w [rad/s]");
+    return logarithmic ? tr("input frequency w (nondimensional, log)") : tr("input frequency w (nondimensional)");
+}
+
+QString FrequencyWindow::ratioAxisTitle() const
+{
+    if (m_units && m_units->physical())
+        return tr("|X<sub>1</sub>| / A per mm");
+    return tr("|X<sub>1</sub>| / A");
+}
+
+void FrequencyWindow::showUnits()
+{
+    // The form's frequencies keep their value: read in the units they were typed in, shown anew.
+    const double factor = frequencyFactor();
+    if (factor != m_shownFrequencyFactor) {
+        for (QLineEdit* field : {m_from, m_to}) {
+            bool ok = false;
+            const double shown = field->text().toDouble(&ok);
+            if (ok)
+                field->setText(QString::number(shown / m_shownFrequencyFactor * factor, 'g', 6));
+        }
+        m_shownFrequencyFactor = factor;
+    }
+    const bool physical = m_units && m_units->physical();
+    m_frequencyUnit->setText(physical ? tr("rad/s") : QString());
+    m_frequencyUnit->setVisible(physical);
+    const bool logarithmic = m_result.points.empty() ? m_log->isChecked() : m_resultLogarithmic;
+    m_amplitude->setAxisTitles(frequencyAxisTitle(logarithmic), ratioAxisTitle());
+    m_phase->setAxisTitles(frequencyAxisTitle(logarithmic), tr("phase of X<sub>1</sub> [deg]"));
+    showResult();
     showNumbers();
 }
 
@@ -153,8 +218,8 @@ void FrequencyWindow::setBaseParameters(const hs::Parameters& p)
 
 void FrequencyWindow::setSweep(double from, double to, int points, bool logarithmic)
 {
-    m_from->setText(QString::number(from, 'g', 17));
-    m_to->setText(QString::number(to, 'g', 17));
+    m_from->setText(QString::number(from * m_shownFrequencyFactor, 'g', 17));
+    m_to->setText(QString::number(to * m_shownFrequencyFactor, 'g', 17));
     m_points->setValue(points);
     m_log->setChecked(logarithmic);
 }
@@ -163,10 +228,10 @@ QString FrequencyWindow::readOptions(hs::FrequencyResponseOptions& out) const
 {
     // The numbers; their limits are the model's (hs::checkFrequencyLimits, as for the CLI).
     bool ok = false;
-    out.omegaFrom = m_from->text().toDouble(&ok);
+    out.omegaFrom = m_from->text().toDouble(&ok) / m_shownFrequencyFactor;
     if (!ok)
         return tr("w from = '%1': not a number").arg(m_from->text());
-    out.omegaTo = m_to->text().toDouble(&ok);
+    out.omegaTo = m_to->text().toDouble(&ok) / m_shownFrequencyFactor;
     if (!ok)
         return tr("w to = '%1': not a number").arg(m_to->text());
     out.points = m_points->value();
@@ -196,11 +261,11 @@ QString FrequencyWindow::start()
     m_progress->setRange(0, fr.points);
     m_progress->setValue(0);
     showMessage(tr("Running %1 frequencies...").arg(fr.points), false);
+    m_runLogarithmic = fr.logarithmic;
     m_amplitude->setLogarithmic(fr.logarithmic);
     m_phase->setLogarithmic(fr.logarithmic);
-    const QString axis = fr.logarithmic ? tr("input frequency w (nondimensional, log)") : tr("input frequency w (nondimensional)");
-    m_amplitude->setAxisTitles(axis, tr("|X1| / A"));
-    m_phase->setAxisTitles(axis, tr("phase of X1 [deg]"));
+    m_amplitude->setAxisTitles(frequencyAxisTitle(fr.logarithmic), ratioAxisTitle());
+    m_phase->setAxisTitles(frequencyAxisTitle(fr.logarithmic), tr("phase of X<sub>1</sub> [deg]"));
     setRunning(true);
     return {};
 }
@@ -214,6 +279,7 @@ void FrequencyWindow::onFinished()
 {
     setRunning(false);
     m_result = m_runner->frequencyResult();
+    m_resultLogarithmic = m_runLogarithmic;
     if (!m_result.error.empty()) {
         showMessage(qs(m_result.error), true);
     } else {
@@ -221,9 +287,9 @@ void FrequencyWindow::onFinished()
         QStringList notes;
         for (const hs::FrequencyPoint& pt : m_result.points) {
             if (pt.status != hs::AdvanceStatus::Ok)
-                notes << tr("w = %1: %2").arg(pt.omega).arg(qs(pt.message));
+                notes << tr("w = %1: %2").arg(frequencyText(pt.omega)).arg(qs(pt.message));
             else if (!pt.steady)
-                notes << tr("w = %1 not steady after %2 cycles").arg(pt.omega).arg(pt.cycles);
+                notes << tr("w = %1 not steady after %2 cycles").arg(frequencyText(pt.omega)).arg(pt.cycles);
         }
         QString text = m_result.cancelled ? tr("Cancelled: %1 frequencies done.").arg(m_result.points.size())
                                           : tr("%1 frequencies done.").arg(m_result.points.size());
@@ -239,33 +305,43 @@ void FrequencyWindow::onFinished()
 void FrequencyWindow::showResult()
 {
     // Measured ratios and phases of v, p1, p2 with markers; the linear model dashed.
+    // In the display units: w times 1/T_c, the ratios per mm of spool amplitude.
     struct Output {
-        const char* name;
+        QString name;
         QColor color;
         hs::Gain hs::ResponsePoint::*gain;
+        double factor;
+        const char* unit;
     };
-    const Output outputs[] = {{"v", style::signalColors[0], &hs::ResponsePoint::velocity},
-                              {"p1", style::signalColors[2], &hs::ResponsePoint::pressure1},
-                              {"p2", style::signalColors[3], &hs::ResponsePoint::pressure2}};
+    const double fw = frequencyFactor();
+    const bool physical = m_units && m_units->physical();
+    const Output outputs[] = {{QStringLiteral("v"), style::signalColors[0], &hs::ResponsePoint::velocity, velocityRatioFactor(), " [(mm/s)/mm]"},
+                              {QStringLiteral("p<sub>1</sub>"), style::signalColors[2], &hs::ResponsePoint::pressure1, pressureRatioFactor(), " [bar/mm]"},
+                              {QStringLiteral("p<sub>2</sub>"), style::signalColors[3], &hs::ResponsePoint::pressure2, pressureRatioFactor(), " [bar/mm]"}};
     std::vector<FrequencyCurve> amplitude, phase;
-    const std::vector<hs::ResponsePoint> fine = fineLinearResponse(m_result, m_log->isChecked());
+    const std::vector<hs::ResponsePoint> fine = fineLinearResponse(m_result, m_resultLogarithmic);
     for (const Output& o : outputs) {
-        FrequencyCurve a{QStringLiteral("|%1_1| / A").arg(QLatin1String(o.name)), o.color, false, true, true, {}};
-        FrequencyCurve p{QStringLiteral("%1_1").arg(QLatin1String(o.name)), o.color, false, true, true, {}};
+        // X_1: the fundamental of X (p_1's is |p_1,1|).
+        const QString fundamental = o.name.contains(QLatin1String("<sub>"))
+                                        ? QString(o.name).replace(QLatin1String("</sub>"), QLatin1String(",1</sub>"))
+                                        : o.name + QStringLiteral("<sub>1</sub>");
+        FrequencyCurve a{QStringLiteral("|%1| / A").arg(fundamental) + (physical ? QLatin1String(o.unit) : QLatin1String("")), o.color,
+                         false, true, true, {}};
+        FrequencyCurve p{fundamental, o.color, false, true, true, {}};
         for (const hs::FrequencyPoint& pt : m_result.points) {
             if (pt.status != hs::AdvanceStatus::Ok)
                 continue;
             const hs::Gain& g = pt.response.*o.gain;
-            a.points.append(QPointF(pt.omega, g.amplitude));
-            p.points.append(QPointF(pt.omega, g.phase * kDegrees));
+            a.points.append(QPointF(pt.omega * fw, g.amplitude * o.factor));
+            p.points.append(QPointF(pt.omega * fw, g.phase * kDegrees));
         }
-        FrequencyCurve la{a.name + tr(" linear"), o.color, true, false, false, {}};
+        FrequencyCurve la{QStringLiteral("|%1| / A").arg(fundamental) + tr(" linear"), o.color, true, false, false, {}};
         FrequencyCurve lp{p.name + tr(" linear"), o.color, true, false, true, {}};
         for (const hs::ResponsePoint& r : fine) {
             const hs::Gain& g = r.*o.gain;
             if (std::isfinite(g.amplitude)) {
-                la.points.append(QPointF(r.omega, g.amplitude));
-                lp.points.append(QPointF(r.omega, g.phase * kDegrees));
+                la.points.append(QPointF(r.omega * fw, g.amplitude * o.factor));
+                lp.points.append(QPointF(r.omega * fw, g.phase * kDegrees));
             }
         }
         amplitude.push_back(std::move(a));
@@ -288,17 +364,20 @@ void FrequencyWindow::showNumbers()
     if (!lin.error.empty()) {
         html += QStringLiteral("<br>%1").arg(qs(lin.error).toHtmlEscaped());
     } else {
-        html += tr("<br>at p1 = %1, p2 = %2, y = %3, z = %4")
-                    .arg(lin.point.x[0], 0, 'g', 4)
-                    .arg(lin.point.x[1], 0, 'g', 4)
-                    .arg(lin.point.x[2], 0, 'g', 4)
-                    .arg(lin.point.z, 0, 'g', 4);
-        html += tr("<br>eigenvalues:");
+        const bool physical = m_units && m_units->physical();
+        const auto value = [&](double v, hs::PhysicalDim dim) {
+            const QString number = QString::number(v * (m_units ? m_units->factor(dim) : 1.0), 'g', 4);
+            return physical ? number + QLatin1Char(' ') + qs(hs::physicalUnit(dim)) : number;
+        };
+        html += tr("<br>at p<sub>1</sub> = %1, p<sub>2</sub> = %2, y = %3, z = %4")
+                    .arg(value(lin.point.x[0], hs::PhysicalDim::Pressure), value(lin.point.x[1], hs::PhysicalDim::Pressure),
+                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.z, hs::PhysicalDim::SpoolLength));
+        html += physical ? tr("<br>eigenvalues [1/s]:") : tr("<br>eigenvalues:");
         for (const std::complex<double>& e : lin.eigenvalues)
-            html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e));
+            html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
         if (lin.oscillatory)
-            html += tr("<br>hydraulic natural frequency w_h = <b>%1</b><br>damping ratio zeta = <b>%2</b>")
-                        .arg(lin.naturalFrequency, 0, 'g', 5)
+            html += tr("<br>hydraulic natural frequency w<sub>h</sub> = <b>%1</b><br>damping ratio &zeta; = <b>%2</b>")
+                        .arg(frequencyText(lin.naturalFrequency))
                         .arg(std::abs(lin.dampingRatio) < 1e-12 ? 0.0 : lin.dampingRatio, 0, 'g', 4);
         else
             html += tr("<br>no oscillatory pole pair (overdamped)");
@@ -315,15 +394,26 @@ void FrequencyWindow::showNumbers()
     if (!peak) {
         html += tr("<br>no run yet");
     } else {
-        html += tr("<br>resonance peak of |v_1| / A = <b>%1</b> at w = <b>%2</b>")
-                    .arg(peak->response.velocity.amplitude, 0, 'g', 4)
-                    .arg(peak->omega, 0, 'g', 4);
+        const bool physical = m_units && m_units->physical();
+        html += tr("<br>resonance peak of |v<sub>1</sub>| / A = <b>%1</b> at w = <b>%2</b>")
+                    .arg(QString::number(peak->response.velocity.amplitude * velocityRatioFactor(), 'g', 4) +
+                         (physical ? tr(" (mm/s)/mm") : QString()))
+                    .arg(frequencyText(peak->omega));
         if (peak == &m_result.points.front() || peak == &m_result.points.back())
             html += tr("<br>(at an end of the range: widen it to see the peak)");
         html += tr("<br>phase there: %1 deg").arg(peak->response.velocity.phase * kDegrees, 0, 'f', 1);
     }
     html += tr("<br><br><span style='color:gray'>Phases of a zero amplitude (the piston held by stiction) mean nothing.</span>");
     m_numbers->setText(html);
+}
+
+QString FrequencyWindow::frequencyText(double omega) const
+{
+    // Nondimensional w, or rad/s with the same in Hz.
+    if (!m_units || !m_units->physical())
+        return QString::number(omega, 'g', 5);
+    const double radPerSecond = omega * frequencyFactor();
+    return tr("%1 rad/s (%2 Hz)").arg(radPerSecond, 0, 'g', 5).arg(radPerSecond / (2 * std::numbers::pi), 0, 'g', 4);
 }
 
 QString FrequencyWindow::numbersText() const
