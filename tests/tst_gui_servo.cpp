@@ -18,6 +18,7 @@
 #include <QFile>
 #include <QImage>
 #include <QPainter>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -113,6 +114,7 @@ private slots:
     void flowDashesMoveWithTheFlow();
     void exportsPngAndSvg();
     void labelsFollowTheUnitSystem();
+    void labelsUseSubscripts();
     void dockShowsTheNewestSample();
     void paintTimePerFrame();
 };
@@ -417,13 +419,44 @@ void TestGuiServo::labelsFollowTheUnitSystem()
         QFile file(path);
         return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
     };
+    // The symbols' indices are subscripts: "p" then a smaller "1" then " = 42 bar" (three text
+    // runs in the SVG), never a raw "p1" or "P_s" (checked in labelsUseSubscripts).
     const QByteArray nondimensional = svgText();
-    QVERIFY(nondimensional.contains("p1 = 0.6 P_s"));
+    QVERIFY2(nondimensional.contains(">1</text>") && nondimensional.contains("> = 0.6 P</text>"), nondimensional.constData());
     units.setPhysical(true);
     const QByteArray physical = svgText();
-    QVERIFY2(physical.contains("p1 = 42 bar"), physical.left(200).constData());
-    QVERIFY(physical.contains("f_s = 1260 N"));
+    QVERIFY2(physical.contains("> = 42 bar</text>"), physical.left(200).constData());
+    QVERIFY(physical.contains("> = 1260 N</text>"));
     QVERIFY(!physical.contains("e+03"));
+}
+
+void TestGuiServo::labelsUseSubscripts()
+{
+    // Every text of the drawing, in both unit systems, stuck and slipping: no raw "P_s", "F_d",
+    // "f_s", "T_c" and no "p1" / "p2" written flat (the "never raw P s").
+    hsui::DisplayUnits units;
+    hsui::ServoView view(units);
+    view.resize(912, 976);
+    for (bool physical : {false, true}) {
+        units.setPhysical(physical);
+        for (const hs::Sample& state : {stuckSample(), slippingSample()}) {
+            view.showSample(state);
+            QTemporaryDir dir;
+            const QString path = dir.filePath(QStringLiteral("servo.svg"));
+            QVERIFY(hsui::exportSvg(path, view).ok);
+            QFile file(path);
+            QVERIFY(file.open(QIODevice::ReadOnly));
+            const QString svg = QString::fromUtf8(file.readAll());
+            static const QRegularExpression text(QStringLiteral(">([^<]*)</text>"));
+            static const QRegularExpression raw(QStringLiteral("[A-Za-z]_[A-Za-z0-9]|\\bp[12]\\b"));
+            int texts = 0;
+            for (const QRegularExpressionMatch& m : text.globalMatch(svg)) {
+                ++texts;
+                QVERIFY2(!raw.match(m.captured(1)).hasMatch(), qPrintable(m.captured(1)));
+            }
+            QVERIFY(texts > 20);
+        }
+    }
 }
 
 void TestGuiServo::dockShowsTheNewestSample()

@@ -30,6 +30,7 @@ private slots:
     void stateAtAStop();
     void flowsOfTheValve();
     void positionRuler();
+    void travelIsMagnifiedToShow();
 };
 
 void TestServoMaps::pistonChambersFollowTheVolumes_data()
@@ -59,6 +60,45 @@ void TestServoMaps::pistonChambersFollowTheVolumes()
     QCOMPARE(place.chamber1, chamber1);
     QCOMPARE(place.chamber2, chamber2);
     QVERIFY(!place.clamped);
+}
+
+void TestServoMaps::travelIsMagnifiedToShow()
+{
+    // The default regime: sine A = 1, w = 0.2 asks for 2 A / w = 10 of travel (ruler +-10) on a
+    // stroke of 0.9 K2 = 180; 60 % of it over the ruler's range is 10.8, so the piston is drawn
+    // x10 (the largest 1, 2, 5 x 10^k at or under it).
+    hs::Parameters p;
+    p.k2 = 200;
+    p.stroke = 0.9;
+    p.input = hs::InputKind::Sine;
+    p.amplitude = 1;
+    p.omega = 0.2;
+    p.y_initial = 0;
+    QCOMPARE(rulerRange(p), 10.0);
+    QCOMPARE(travelMagnification(p), 10.0);
+    ServoGeometry g = servoGeometryOf(p);
+    QCOMPARE(g.travelScale, 10.0);
+    // y = 5 drawn as 50: the left face at 100 + (200 + 50) / 400 * 360 = 325 (45 px from mid,
+    // where to scale it would move 4.5 px); the stops stay where they are.
+    const PistonLayout layout{100, 500, 40};
+    QCOMPARE(placePiston(5, g, layout).left, 325.0);
+    QCOMPARE(placePiston(0, g, layout).stopLow, 118.0);
+    // Over the ruler's whole range the drawn piston stays inside the stops, unclamped.
+    QVERIFY(!placePiston(10, g, layout).clamped && !placePiston(-10, g, layout).clamped);
+    QVERIFY(placePiston(20, g, layout).clamped);
+    // A step to near the stop asks for the stroke: drawn to scale.
+    p.input = hs::InputKind::Step;
+    p.step = 150;
+    QCOMPARE(travelMagnification(p), 1.0);
+    // A slower sine (A = 1, w = 0.02: 100 of travel): 0.6 * 180 / 100 = 1.08 < 2, to scale.
+    p.input = hs::InputKind::Sine;
+    p.omega = 0.02;
+    QCOMPARE(travelMagnification(p), 1.0);
+    // A small step (0.25: ruler 1 from the floor of 1): 108, drawn x100.
+    p.input = hs::InputKind::Step;
+    p.step = 0.25;
+    QCOMPARE(rulerRange(p), 1.0);
+    QCOMPARE(travelMagnification(p), 100.0);
 }
 
 void TestServoMaps::pistonStopsAndClamp()

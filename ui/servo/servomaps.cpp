@@ -64,7 +64,20 @@ ServoGeometry servoGeometryOf(const hs::Parameters& p)
     g.damper = p.viscous != 0;
     g.areaRatio = p.area_ratio;
     g.rulerRange = rulerRange(p);
+    g.travelScale = travelMagnification(p);
     return g;
+}
+
+double travelMagnification(const hs::Parameters& p)
+{
+    const double room = 0.6 * p.stroke * p.k2 / rulerRange(p);
+    if (!std::isfinite(room) || room < 2)
+        return 1;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(room)));
+    for (double step : {5.0, 2.0, 1.0})
+        if (step * magnitude <= room * (1 + 1e-12))
+            return step * magnitude;
+    return 1;
 }
 
 double rulerRange(const hs::Parameters& p)
@@ -92,8 +105,9 @@ PistonPlace placePiston(double y, const ServoGeometry& g, const PistonLayout& la
     const double free = std::max(layout.boreRight - layout.boreLeft - layout.pistonWidth, 0.0);
     const LinearMap face{-g.k2, g.k2, layout.boreLeft, layout.boreLeft + free};
     PistonPlace place;
-    const double shown = std::clamp(y, -g.yStop, g.yStop);
-    place.clamped = shown != y;
+    const double drawn = y * g.travelScale;
+    const double shown = std::clamp(drawn, -g.yStop, g.yStop);
+    place.clamped = shown != drawn;
     place.left = face(shown);
     place.right = place.left + layout.pistonWidth;
     place.stopLow = face(-g.yStop);

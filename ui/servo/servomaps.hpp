@@ -66,6 +66,7 @@ struct ServoGeometry {
     bool spring = false, damper = false;
     double areaRatio = 1; // alpha = A_B / A_A: 1 double-rod, < 1 single-rod (the rod on chamber 2's side)
     double rulerRange = 10; // the zoomed position ruler spans y = -range .. +range (rulerRange())
+    double travelScale = 1; // the piston is drawn at y * travelScale (travelMagnification())
 };
 ServoGeometry servoGeometryOf(const hs::Parameters& p);
 
@@ -75,6 +76,11 @@ ServoGeometry servoGeometryOf(const hs::Parameters& p);
 // sine 2 A / w (the no-load travel of the spool command, v = z integrated over a half period),
 // step 1.25 |r|, plus |y(0)|; never beyond the stop y_stop, never below 1.
 double rulerRange(const hs::Parameters& p);
+// The piston's drawn travel: to scale the default regime's +-5 of +-180 would move it a few
+// pixels, so the drawing magnifies y by the largest 1, 2 or 5 times a power of ten that keeps the
+// ruler's range inside 60 % of the stroke (never below 1: a run that asks for the stops is drawn
+// to scale). The drawing says so ("piston travel x5"); the ruler stays to scale.
+double travelMagnification(const hs::Parameters& p);
 // The position of y on a ruler from `left` to `right` (pixels) spanning -range .. +range,
 // clamped to its ends.
 double rulerPosition(double y, double range, double left, double right);
@@ -94,7 +100,7 @@ struct PistonPlace {
     double left = 0, right = 0;        // the piston's faces
     double stopLow = 0, stopHigh = 0;  // where the left face is at y = -yStop, the right face at +yStop
     double chamber1 = 0, chamber2 = 0; // chamber lengths (pixels)
-    bool clamped = false;              // y was outside the stroke and is drawn at the stop
+    bool clamped = false;              // y (times the travel scale) was outside the stroke: drawn at the stop
 };
 PistonPlace placePiston(double y, const ServoGeometry& g, const PistonLayout& layout);
 

@@ -5,10 +5,13 @@
 #include "qtext.hpp"
 #include "signals.hpp"
 
+#include <QAbstractTextDocumentLayout>
 #include <QCoreApplication>
 #include <QLinearGradient>
 #include <QPainter>
 #include <QPainterPath>
+#include <QRegularExpression>
+#include <QTextDocument>
 
 #include <algorithm>
 #include <cmath>
@@ -163,6 +166,46 @@ QString withUnit(double shown, const QString& unit)
     return unit == QStringLiteral("-") ? short3(shown) : QStringLiteral("%1 %2").arg(short3(shown), unit);
 }
 
+// A label's symbols with subscripts: P_s, F_d, f_s, T_c, Z_max and p1, p2 (the rest escaped).
+QString subscripted(const QString& plain)
+{
+    static const QRegularExpression letterIndex(QStringLiteral("\\b([A-Za-z])_([A-Za-z0-9]+)\\b"));
+    static const QRegularExpression chamber(QStringLiteral("\\bp([12])\\b"));
+    QString html = plain.toHtmlEscaped();
+    html.replace(letterIndex, QStringLiteral("\\1<sub>\\2</sub>"));
+    html.replace(chamber, QStringLiteral("p<sub>\\1</sub>"));
+    return html;
+}
+
+// drawText for a label with symbols: in the painter's font and pen colour, aligned in `box` by
+// `flags` as drawText aligns, with the symbols' indices as subscripts. Plain text is drawn as is.
+void drawLabel(QPainter& p, const QRectF& box, int flags, const QString& plain)
+{
+    const QString html = subscripted(plain);
+    if (!html.contains(QLatin1String("<sub>"))) {
+        p.drawText(box, flags, plain);
+        return;
+    }
+    QTextDocument doc;
+    doc.documentLayout()->setPaintDevice(p.device());
+    doc.setDocumentMargin(0);
+    doc.setDefaultFont(p.font());
+    doc.setHtml(html);
+    const QSizeF size(doc.idealWidth(), doc.size().height());
+    const double x = flags & Qt::AlignRight     ? box.right() - size.width()
+                     : flags & Qt::AlignHCenter ? box.center().x() - size.width() / 2
+                                                : box.left();
+    const double y = flags & Qt::AlignBottom    ? box.bottom() - size.height()
+                     : flags & Qt::AlignVCenter ? box.center().y() - size.height() / 2
+                                                : box.top();
+    p.save();
+    p.translate(x, y);
+    QAbstractTextDocumentLayout::PaintContext context;
+    context.palette.setColor(QPalette::Text, p.pen().color());
+    doc.documentLayout()->draw(&p, context);
+    p.restore();
+}
+
 } // namespace
 
 void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, const QRectF& target)
@@ -207,7 +250,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setBrush(metal);
     p.drawPolygon(QPolygonF{s.supplyIn + QPointF(-5, 5), s.supplyIn + QPointF(5, 5), s.supplyIn + QPointF(0, -7)});
     p.setPen(textColour);
-    p.drawText(QRectF(4, s.supplyIn.y() + 13, 120, 14), Qt::AlignLeft, tr("supply P_s"));
+    drawLabel(p, QRectF(4, s.supplyIn.y() + 13, 120, 14), Qt::AlignLeft, tr("supply P_s"));
     p.setPen(QPen(returnColour, 4));
     p.drawLine(QPointF(s.returnOut.x(), s.sleeve.bottom()), s.returnOut);
     p.setPen(QPen(metal, 1.4));
@@ -216,7 +259,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
                              s.returnOut + QPointF(12, -6)});
     p.setPen(textColour);
     p.setFont(small);
-    p.drawText(QRectF(s.returnOut.x() - 14, s.returnOut.y() - 5, 28, 11), Qt::AlignCenter, tr("tank"));
+    p.drawText(QRectF(s.returnOut.x() + 15, s.returnOut.y() - 6, 40, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("tank"));
 
     // Lines A and B to the chambers, in the chambers' colours.
     const double bend = s.lineA.bottom();
@@ -284,7 +327,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setPen(textColour);
     // The spool position and the lap, above the sleeve.
     const QString lap = s.geometry.lap > 0 ? tr("underlap") : s.geometry.lap < 0 ? tr("overlap") : tr("critical centre");
-    p.drawText(QRectF(s.sleeve.left() + 20, s.sleeve.top() - 18, s.sleeve.width() - 40, 14), Qt::AlignRight | Qt::AlignVCenter,
+    drawLabel(p, QRectF(s.sleeve.left() + 20, s.sleeve.top() - 18, s.sleeve.width() - 40, 14), Qt::AlignRight | Qt::AlignVCenter,
                QStringLiteral("z = %1, %2").arg(shown("z", st.z), s.geometry.lap != 0 ? QStringLiteral("%1 Y = %2").arg(lap, shown("z", s.geometry.lap)) : lap));
     p.setFont(font);
 
@@ -317,9 +360,9 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.drawRect(s.bore.adjusted(-1.5, -1.5, 1.5, 1.5));
     p.setPen(textColour);
     const QString cavitates = tr(" (cav.)");
-    p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 4, 120, 14), Qt::AlignLeft,
+    drawLabel(p, QRectF(s.bore.left(), s.bore.bottom() + 4, 120, 14), Qt::AlignLeft,
                QStringLiteral("p1 = ") + shown("p1", st.p1) + (st.cavitating1 ? cavitates : QString()));
-    p.drawText(QRectF(s.bore.right() - 120, s.bore.bottom() + 4, 120, 14), Qt::AlignRight,
+    drawLabel(p, QRectF(s.bore.right() - 120, s.bore.bottom() + 4, 120, 14), Qt::AlignRight,
                QStringLiteral("p2 = ") + shown("p2", st.p2) + (st.cavitating2 ? cavitates : QString()));
 
     // The load on its surface, the spring and damper to the wall, the lock while stuck.
@@ -353,6 +396,10 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
             p.drawText(QRectF(x - 30, r.bottom() + 1, 60, 11), Qt::AlignCenter, short3(f * range * units.factor(hs::findSignal("y")->dim)));
         }
         p.drawText(QRectF(r.left() - 40, r.top() - 5, 36, 11), Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("y"));
+        // The piston's drawn travel is magnified (servomaps.hpp); the ruler is to scale.
+        if (s.geometry.travelScale > 1)
+            p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 19, s.bore.width(), 11), Qt::AlignHCenter | Qt::AlignTop,
+                       tr("piston travel drawn \u00d7%1").arg(s.geometry.travelScale));
         p.setFont(font);
         p.setPen(Qt::NoPen);
         p.setBrush(QColor(20, 140, 60)); // the y plot's colour
@@ -361,7 +408,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     }
     drawArrow(p, s.velocity, slipColour, 2.2);
     p.setPen(textColour);
-    p.drawText(QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
+    drawLabel(p, QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
 
     // Flows: black arrows with a white halo, over the oil.
     for (const SceneArrow& a : s.flows)
@@ -370,7 +417,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     // Free-body diagram.
     p.setFont(bold);
     p.setPen(textColour);
-    p.drawText(QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft, tr("Forces on the load [%1], one scale").arg(forceUnit));
+    drawLabel(p, QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft, tr("Forces on the load [%1], one scale").arg(forceUnit));
     p.setFont(font);
     p.setPen(QPen(metal, 1.2));
     p.setBrush(st.stuck() ? stuckFill : loadFill);
@@ -388,9 +435,9 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
         const QString name = f.item.which == Force::Friction && st.stuck() ? tr("-F_f (stiction)") : qs(f.item.name);
         const QString text = QStringLiteral("%1  %2").arg(name, shown("friction", f.item.value));
         if (f.arrow.direction < 0)
-            p.drawText(QRectF(s.block.right() + 5, f.row - 8, 200, 16), Qt::AlignLeft | Qt::AlignVCenter, text);
+            drawLabel(p, QRectF(s.block.right() + 5, f.row - 8, 200, 16), Qt::AlignLeft | Qt::AlignVCenter, text);
         else
-            p.drawText(QRectF(s.block.left() - 205, f.row - 8, 200, 16), Qt::AlignRight | Qt::AlignVCenter, text);
+            drawLabel(p, QRectF(s.block.left() - 205, f.row - 8, 200, 16), Qt::AlignRight | Qt::AlignVCenter, text);
     }
 
     // The stiction margin: |F_d| against f_s (the lock breaks at 1), on a bar to 1.2 f_s.
@@ -402,7 +449,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
                st.stuck() ? tr("STUCK") : held ? tr("AT A STOP") : tr("SLIPPING"));
     p.setFont(font);
     p.setPen(textColour);
-    p.drawText(QRectF(bar.left(), bar.top() - 22, 400, 16), Qt::AlignLeft | Qt::AlignVCenter,
+    drawLabel(p, QRectF(bar.left(), bar.top() - 22, 400, 16), Qt::AlignLeft | Qt::AlignVCenter,
                QStringLiteral("|F_d| = %1, f_s = %2").arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit)));
     const double full = 1.2;
     p.setPen(Qt::NoPen);
@@ -414,7 +461,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setPen(QPen(textColour, 1.5));
     p.drawLine(QPointF(fsX, bar.top() - 3), QPointF(fsX, bar.bottom() + 3));
     p.setFont(small);
-    p.drawText(QRectF(0, bar.top(), bar.left() - 4, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
+    drawLabel(p, QRectF(0, bar.top(), bar.left() - 4, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
                QStringLiteral("|F_d|/f_s %1").arg(QString::number(stictionUse(st), 'f', 2)));
     p.drawText(QRectF(fsX + 4, bar.top(), 120, bar.height()), Qt::AlignLeft | Qt::AlignVCenter, tr("breakaway"));
     p.drawText(QRectF(bar.left() - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("0"));
@@ -439,11 +486,11 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
         p.drawLine(QPointF(lb.right(), y), QPointF(lb.right() + 3, y));
         p.drawText(QRectF(lb.right() + 5, y - 6, 60, 12), Qt::AlignLeft | Qt::AlignVCenter, short3(v * units.factor(pressure.dim)));
     }
-    p.drawText(QRectF(lb.right() + 5, s.legendAbove.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("> P_s"));
+    drawLabel(p, QRectF(lb.right() + 5, s.legendAbove.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("> P_s"));
     p.drawText(QRectF(lb.right() + 5, s.legendCavitation.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("cav."));
-    p.drawText(QRectF(lb.left() - 20, s.legendCavitation.bottom() + 2, 80, 12), Qt::AlignLeft, QStringLiteral("p [%1]").arg(units.unit(pressure.dim, pressure.unit)));
+    drawLabel(p, QRectF(lb.left() - 20, s.legendCavitation.bottom() + 2, 80, 12), Qt::AlignLeft, QStringLiteral("p [%1]").arg(units.unit(pressure.dim, pressure.unit)));
     p.setFont(font);
-    p.drawText(QRectF(8, 4, 200, 14), Qt::AlignLeft, QStringLiteral("t = ") + withUnit(st.t * units.time(), units.timeUnit()));
+    drawLabel(p, QRectF(8, 4, 200, 14), Qt::AlignLeft, QStringLiteral("t = ") + withUnit(st.t * units.time(), units.timeUnit()));
     p.restore();
 }
 
