@@ -10,6 +10,7 @@
 #include "plot/xychart.hpp"
 
 #include "friction.hpp"
+#include "roundoff.hpp"
 
 #include <QHBoxLayout>
 #include <QScreen>
@@ -399,7 +400,8 @@ void FrictionViews::drawDrivingForce()
         return;
     }
     const hs::Sample& now = *shown;
-    const double margin = std::abs(now.drivingForce) * ff - fs;
+    // At a breakaway instant the two are equal: 0, not their round-off (hs::withoutRoundoff).
+    const double margin = hs::withoutRoundoff(std::abs(now.drivingForce) * ff - fs, std::abs(now.drivingForce) * ff + fs);
     if (p.friction_model == hs::FrictionModel::LuGre)
         // LuGre is smooth: never stuck, no breakaway; its characteristic is the steady state.
         m_margin->setText(tr("LuGre: <b>no stick mode</b>, no breakaway (the bristles deflect: presliding below f_s); "

@@ -2,6 +2,7 @@
 #include "servo/servomaps.hpp"
 
 #include "friction.hpp"
+#include "roundoff.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -45,11 +46,9 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
     s.damperForce = -p.viscous * v;
     s.stopForce = sample.atStop() ? -sample.drivingForce : 0.0;
     s.netForce = held ? 0.0 : s.pressureForce + s.springForce + s.damperForce - s.friction;
-    // A sum of terms that cancel (at a breakaway onto f_c = f_s, F_d = F_f) leaves the round-off
-    // of the terms, 1e-16 of them: that is no force, and the picture shows 0, not "5e-16".
+    // Terms that cancel (at a breakaway onto f_c = f_s, F_d = F_f): no force, drawn as 0.
     const double terms = std::abs(s.pressureForce) + std::abs(s.springForce) + std::abs(s.damperForce) + std::abs(s.friction);
-    if (std::abs(s.netForce) <= 64 * std::numeric_limits<double>::epsilon() * terms)
-        s.netForce = 0.0;
+    s.netForce = hs::withoutRoundoff(s.netForce, terms);
     s.stictionLimit = hs::stictionLimit(p, x);
     return s;
 }
