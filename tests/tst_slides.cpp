@@ -93,6 +93,7 @@ private slots:
     void badInputRefused();
     void captionListsDifferences();
     void encodings();
+    void longTitleWraps();
     void rangeKinds();
     void animationFrames();
     void animationCancelled();
@@ -230,6 +231,35 @@ void TestSlides::encodings()
     QVERIFY(hsui::encodeSlide(slide, QSize(640, 360), hsui::FigureFormat::Pdf).startsWith("%PDF"));
     QCOMPARE(hsui::formatOfSuffix(QStringLiteral("a/b.PDF")), std::optional(hsui::FigureFormat::Pdf));
     QVERIFY(!hsui::formatOfSuffix(QStringLiteral("b.jpg")));
+}
+
+void TestSlides::longTitleWraps()
+{
+    // A title longer than the page is wide wraps onto a second line (every word in the SVG, no
+    // ellipsis), the panels move down to make room; a far longer one ends in an ellipsis on the
+    // second line, and nothing is drawn over the plots.
+    const std::vector<hs::Sample> run = defaultRun(20);
+    hsui::Slide slide = slideOf(run, *[] { std::string e; return hsui::parseViews(QStringLiteral("v"), e); }());
+    const QSize size(640, 360);
+    const hsui::SlideLayout one = hsui::layoutSlide(slide, size);
+    const QStringList words = {"Stick-slip", "under", "a", "slow", "sine:", "the", "piston", "sticks", "at", "every",
+                               "reversal", "while", "both", "chamber", "pressures", "keep", "building", "up"};
+    slide.title = words.join(QLatin1Char(' '));
+    const hsui::SlideLayout two = hsui::layoutSlide(slide, size);
+    QVERIFY2(two.title.height() > 1.8 * one.title.height(), qPrintable(QStringLiteral("%1 vs %2").arg(two.title.height()).arg(one.title.height())));
+    QVERIFY(two.title.height() < 2.6 * one.title.height());
+    QVERIFY(two.figure.panels.front().top() >= two.title.bottom());
+    const QByteArray svg = hsui::encodeSlide(slide, size, hsui::FigureFormat::Svg);
+    for (const QString& word : words)
+        QVERIFY2(svg.contains(word.toUtf8()), qPrintable(word));
+    QVERIFY(!svg.contains("\u2026"));
+    QStringList many;
+    for (int i = 0; i < 8; ++i)
+        many += words;
+    slide.title = many.join(QLatin1Char(' '));
+    const hsui::SlideLayout cut = hsui::layoutSlide(slide, size);
+    QCOMPARE(cut.title.height(), two.title.height());
+    QVERIFY(hsui::encodeSlide(slide, size, hsui::FigureFormat::Svg).contains("\u2026"));
 }
 
 void TestSlides::rangeKinds()

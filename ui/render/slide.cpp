@@ -201,6 +201,37 @@ void setViews(Slide& slide, const SlideViews& views)
         slide.figure.stictionLine = p.stiction;
 }
 
+namespace {
+// Lines a title or the instant line may take before the rest is cut.
+constexpr double kTitleLines = 2;
+
+// Text wrapped at word boundaries inside `box` (its height from layoutSlide); a last line that
+// does not fit ends in an ellipsis rather than being cut through.
+void drawWrapped(QPainter& painter, const QRectF& box, const QString& text)
+{
+    const QFontMetricsF fm(painter.font());
+    const QRectF all = fm.boundingRect(QRectF(box.left(), box.top(), box.width(), 1e6), Qt::TextWordWrap, text);
+    if (all.height() <= box.height() + 0.5) {
+        painter.drawText(box, Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap, text);
+        return;
+    }
+    // Too long: the words of the first line(s), then the rest elided on the last line.
+    const int lines = std::max(1, static_cast<int>(box.height() / fm.lineSpacing()));
+    QStringList words = text.split(QLatin1Char(' '));
+    QString head;
+    for (int line = 0; line < lines - 1 && !words.isEmpty(); ++line) {
+        QString current;
+        while (!words.isEmpty() && fm.horizontalAdvance(current.isEmpty() ? words.front() : current + QLatin1Char(' ') + words.front()) <= box.width())
+            current += (current.isEmpty() ? QString() : QStringLiteral(" ")) + words.takeFirst();
+        if (current.isEmpty())
+            break;
+        head += current + QLatin1Char('\n');
+    }
+    const QString shown = head + fm.elidedText(words.join(QLatin1Char(' ')), Qt::ElideRight, box.width());
+    painter.drawText(box, Qt::AlignLeft | Qt::AlignTop, shown);
+}
+} // namespace
+
 SlideLayout layoutSlide(const Slide& slide, QSize size)
 {
     SlideLayout L;
@@ -210,12 +241,20 @@ SlideLayout layoutSlide(const Slide& slide, QSize size)
     const double margin = 14 * L.scale;
     const QFontMetricsF titleFm(fontPx(style::titleFontPx * f, true)), captionFm(fontPx(style::subtitleFontPx * f));
     double top = margin;
+    // A long title or instant line wraps (to two lines; beyond that it is cut with an ellipsis).
+    const auto wrapped = [&](const QFontMetricsF& fm, const QString& text) {
+        const QRectF room(margin, 0, w - 2 * margin, 1e6);
+        const double used = text.isEmpty() ? fm.height() : fm.boundingRect(room, Qt::TextWordWrap, text).height();
+        return std::clamp(used, fm.height(), kTitleLines * fm.lineSpacing());
+    };
     if (!slide.title.isEmpty()) {
-        L.title = QRectF(margin, top, w - 2 * margin, titleFm.height());
+        L.title = QRectF(margin, top, w - 2 * margin, wrapped(titleFm, slide.title));
         top = L.title.bottom() + 4 * L.scale;
     }
     if (slide.instantLine) {
-        L.instant = QRectF(margin, top, w - 2 * margin, captionFm.height());
+        const QFontMetricsF instantFm(fontPx(style::subtitleFontPx * f, true));
+        const QString text = slide.servoRun.empty() ? QString() : instantText(slide, slideSample(slide, slide.servoTime));
+        L.instant = QRectF(margin, top, w - 2 * margin, wrapped(instantFm, text));
         top = L.instant.bottom() + 4 * L.scale;
     }
     double bottom = h - margin;
@@ -333,8 +372,7 @@ void paintSlideStatic(QPainter& painter, const Slide& slide, const SlideLayout& 
         const QFont font = fontPx(style::titleFontPx * f, true);
         painter.setFont(font);
         painter.setPen(style::titleColor);
-        painter.drawText(L.title, Qt::AlignLeft | Qt::AlignVCenter,
-                         QFontMetricsF(font).elidedText(slide.title, Qt::ElideRight, L.title.width()));
+        drawWrapped(painter, L.title, slide.title);
     }
     if (!slide.caption.isEmpty()) {
         painter.save();
@@ -392,8 +430,7 @@ void paintSlideInstant(QPainter& painter, const Slide& slide, const SlideLayout&
         const QFont font = fontPx(style::subtitleFontPx * fontScale(L.scale), true);
         painter.setFont(font);
         painter.setPen(style::titleColor);
-        painter.drawText(L.instant, Qt::AlignLeft | Qt::AlignVCenter,
-                         QFontMetricsF(font).elidedText(instantText(slide, slideSample(slide, t)), Qt::ElideRight, L.instant.width()));
+        drawWrapped(painter, L.instant, instantText(slide, slideSample(slide, t)));
     }
     painter.restore();
 }
