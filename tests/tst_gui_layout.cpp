@@ -8,6 +8,7 @@
 #include "gui_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
+#include "plot/axisticks.hpp"
 #include "study/frequencywindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "plot/signalchart.hpp"
@@ -136,6 +137,8 @@ class TestGuiLayout : public QObject {
 private slots:
     void ticksAreRoundAndAtLeastTwo_data();
     void ticksAreRoundAndAtLeastTwo();
+    void horizontalLabelsNeverOverlap_data();
+    void horizontalLabelsNeverOverlap();
     void fitsTheScreen_data();
     void fitsTheScreen();
     void speedReadsAsANumber();
@@ -175,6 +178,47 @@ void TestGuiLayout::ticksAreRoundAndAtLeastTwo()
              qPrintable(QString::number(interval)));
     const int decimals = hsui::style::tickDecimals(interval);
     QCOMPARE(QString::number(interval, 'f', decimals).toDouble(), interval);
+}
+
+void TestGuiLayout::horizontalLabelsNeverOverlap_data()
+{
+    QTest::addColumn<double>("min");
+    QTest::addColumn<double>("max");
+    QTest::addColumn<double>("pixels");
+    // The reported case: F_f against v in mm/s on the friction view at 1280x720 (about 110 px
+    // wide), -250, 0, 250 drawn as "-2500 250"; and wider or nondimensional ones.
+    QTest::newRow("v mm/s, narrow") << -446.0 << 446.0 << 108.0;
+    QTest::newRow("v mm/s, very narrow") << -446.0 << 446.0 << 60.0;
+    QTest::newRow("v mm/s, wide") << -446.0 << 446.0 << 400.0;
+    QTest::newRow("y mm, one side") << -0.3 << 4.7 << 110.0;
+    QTest::newRow("nondimensional v") << -1.1 << 1.1 << 108.0;
+    QTest::newRow("force N") << -2700.0 << 2700.0 << 120.0;
+}
+
+void TestGuiLayout::horizontalLabelsNeverOverlap()
+{
+    QFETCH(double, min);
+    QFETCH(double, max);
+    QFETCH(double, pixels);
+    QFont font;
+    font.setPixelSize(12);
+    const QFontMetricsF fm(font);
+    double lo = min, hi = max;
+    const double interval = hsui::fitHorizontalLabels(lo, hi, hsui::ticksForLength(pixels, 60, 5), pixels, fm);
+    // Never narrower than the data; at least two labelled ticks inside; every pair of neighbouring
+    // labels (centred on their ticks) apart by more than their half widths.
+    QVERIFY(lo <= min && hi >= max);
+    QVERIFY(hsui::style::ticksInside(lo, hi, interval) >= 2);
+    const int decimals = hsui::style::tickDecimals(interval);
+    const double first = std::ceil(lo / interval - 1e-9), last = std::floor(hi / interval + 1e-9);
+    for (double k = first; k < last; k += 1) {
+        const double gap = pixels * interval / (hi - lo);
+        const double a = fm.horizontalAdvance(QString::number(k * interval, 'f', decimals));
+        const double b = fm.horizontalAdvance(QString::number((k + 1) * interval, 'f', decimals));
+        QVERIFY2(gap > (a + b) / 2, qPrintable(QStringLiteral("%1 px between %2 and %3").arg(gap).arg(k * interval).arg((k + 1) * interval)));
+    }
+    // Not wider than it must be: the range grows by less than two intervals on each side.
+    QVERIFY(min - lo < 2 * interval && hi - max < 2 * interval);
 }
 
 void TestGuiLayout::fitsTheScreen_data()

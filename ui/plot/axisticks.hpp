@@ -5,6 +5,7 @@
 #pragma once
 
 class QChart;
+class QFontMetricsF;
 class QValueAxis;
 
 namespace hsui {
@@ -16,6 +17,15 @@ namespace hsui {
 // some later event asked for a layout, which on a slow or loaded machine could be never before the
 // user (or a test) looked. Returns whether anything changed.
 bool setAxisTicks(QChart* chart, QValueAxis* axis, double min, double max, int ticks);
+// The same with the interval given (a multiple of it labelled from 0).
+bool setAxisTicksEvery(QChart* chart, QValueAxis* axis, double min, double max, double interval);
+
+// A horizontal axis whose labels must not run into each other ("-2500 250" for -250, 0, 250 on
+// a narrow friction view): from the interval of about `ticks` intervals, the next nice intervals
+// up (1, 2, 5 x 10^k) until the widest label, 1.3 times over, fits between two ticks, the range
+// widened to whole intervals so that two labelled ticks stay inside. Returns the interval; min and
+// max come back widened (never narrowed).
+double fitHorizontalLabels(double& min, double& max, int ticks, double pixels, const QFontMetricsF& labels);
 
 // Lay the chart's axes out now against their current labels, title and plot area.
 void relayoutAxes(QChart* chart);

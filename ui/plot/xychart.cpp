@@ -5,6 +5,7 @@
 
 #include <QChart>
 #include <QFont>
+#include <QFontMetricsF>
 #include <QGraphicsLayout>
 #include <QLegend>
 #include <QLegendMarker>
@@ -202,8 +203,13 @@ void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
         return;
     // Labels ("-2000", "0.15") need about 60 px across and 30 px up the axis.
     const QSizeF size = plotSize();
-    const bool horizontal = axis == m_x;
-    setAxisTicks(chart(), axis, lo, hi, horizontal ? ticksForLength(size.width(), 60, 5) : ticksForLength(size.height(), 30, 5));
+    if (axis == m_x) {
+        double left = lo, right = hi;
+        const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(), QFontMetricsF(axis->labelsFont()));
+        setAxisTicksEvery(chart(), axis, left, right, every);
+    } else {
+        setAxisTicks(chart(), axis, lo, hi, ticksForLength(size.height(), 30, 5));
+    }
 }
 
 void XYChart::fit(Range x, Range y, bool symmetricX, bool symmetricY)
@@ -221,7 +227,9 @@ void XYChart::resizeEvent(QResizeEvent* event)
 {
     LayeredChartView::resizeEvent(event);
     const QSizeF size = plotSize();
-    setAxisTicks(chart(), m_x, m_x->min(), m_x->max(), ticksForLength(size.width(), 60, 5));
+    double left = m_x->min(), right = m_x->max();
+    const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(), QFontMetricsF(m_x->labelsFont()));
+    setAxisTicksEvery(chart(), m_x, left, right, every);
     setAxisTicks(chart(), m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
 }
 
