@@ -54,6 +54,15 @@ void TestGuiPresent::presentAndBack()
         return out;
     };
     const QStringList docksBefore = docks();
+    // The servo's label size on screen: canvas pixels max(11, 8 / scale) (servopainter.cpp) times
+    // the text scale, times the canvas's scale into the widget.
+    const auto servoTextPixels = [](const hsui::ServoView& view) {
+        const double scale = view.canvasToWidget().m11();
+        return std::max(11.0, 8.0 / scale) * view.textScale() * scale;
+    };
+    auto* normalServo = w.findChild<hsui::ServoView*>();
+    QVERIFY(normalServo);
+    const double normalServoText = servoTextPixels(*normalServo);
 
     hsui::PresentMode& present = w.presentMode();
     present.action()->trigger();
@@ -62,6 +71,10 @@ void TestGuiPresent::presentAndBack()
     QVERIFY(servo);
     // The servo large (a third of the width or more), the other docks gone, one plot, large fonts.
     QTRY_VERIFY2(servo->width() >= size.width() / 3, qPrintable(QString::number(servo->width())));
+    // Its labels at least 1.5 times their size in the tab.
+    QCOMPARE(servo->textScale(), hsui::PresentMode::servoTextScale);
+    QTRY_VERIFY2(servoTextPixels(*servo) >= 1.5 * normalServoText,
+                 qPrintable(QStringLiteral("%1 px against %2 px in the tab").arg(servoTextPixels(*servo)).arg(normalServoText)));
     for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
         const bool kept = dock->objectName() == QLatin1String("servo") || dock->objectName() == QLatin1String("friction");
         QCOMPARE(dock->isVisible(), kept);
@@ -100,6 +113,7 @@ void TestGuiPresent::presentAndBack()
     for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
         QCOMPARE(plots.chart(i)->isVisible(), true);
     QCOMPARE(plots.chart(0)->fontScale(), 1.0);
+    QCOMPARE(servo->textScale(), 1.0);
 }
 
 QTEST_MAIN(TestGuiPresent)

@@ -3,6 +3,7 @@
 
 #include "friction/frictionviews.hpp"
 #include "plot/plotpanel.hpp"
+#include "servo/servoview.hpp"
 
 #include <QAction>
 #include <QActionGroup>
@@ -78,6 +79,8 @@ void PresentMode::enter()
     m_plots.setOnlyPlot(m_plot);
     m_plots.setFontScale(fontScale);
     m_friction.setPresentation(true, fontScale);
+    if (auto* servo = m_servoDock.findChild<ServoView*>())
+        servo->setTextScale(servoTextScale);
     m_escape->setEnabled(true);
     // The status bar's figures are for the desk, not the room (and at this size they crowd it).
     m_statusShown = m_window.statusBar()->isVisible();
@@ -104,6 +107,8 @@ void PresentMode::leave()
     m_plots.setOnlyPlot(-1);
     m_plots.setFontScale(1.0);
     m_friction.setPresentation(false, 1.0);
+    if (auto* servo = m_servoDock.findChild<ServoView*>())
+        servo->setTextScale(1.0);
     for (int i = 0; i < 4; ++i)
         m_window.setCorner(corners[i], static_cast<Qt::DockWidgetArea>(m_corners[i]));
     m_window.restoreState(m_state);

@@ -28,6 +28,10 @@ class PresentMode : public QObject {
     Q_OBJECT
 public:
     static constexpr double fontScale = 1.6;
+    // The servo's labels: its canvas is drawn about twice as large as in its tab (half the window
+    // instead of a side column), and 1.25 times larger text on top of that is what its fixed layout
+    // holds without labels running into each other (1.6 overlaps p1 and p2 at 1280x720).
+    static constexpr double servoTextScale = 1.25;
 
     PresentMode(QMainWindow& window, PlotPanel& plots, FrictionViews& friction, QDockWidget& servoDock,
                 QDockWidget& frictionDock);

@@ -7,6 +7,7 @@
 
 #include <QAbstractTextDocumentLayout>
 #include <QCoreApplication>
+#include <QFontMetricsF>
 #include <QLinearGradient>
 #include <QPainter>
 #include <QPainterPath>
@@ -208,7 +209,7 @@ void drawLabel(QPainter& p, const QRectF& box, int flags, const QString& plain)
 
 } // namespace
 
-void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, const QRectF& target)
+void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, const QRectF& target, double textScale)
 {
     const ServoState& st = s.state;
     p.save();
@@ -219,10 +220,11 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setRenderHint(QPainter::Antialiasing);
     // Text keeps at least 8 (small 7) device pixels when the canvas is drawn small.
     QFont font = p.font();
-    font.setPixelSize(static_cast<int>(std::lround(std::max(11.0, 8.0 / scale))));
+    textScale = std::clamp(textScale, 0.5, 3.0);
+    font.setPixelSize(static_cast<int>(std::lround(std::max(11.0, 8.0 / scale) * textScale)));
     p.setFont(font);
     QFont small = font;
-    small.setPixelSize(static_cast<int>(std::lround(std::max(9.0, 7.0 / scale))));
+    small.setPixelSize(static_cast<int>(std::lround(std::max(9.0, 7.0 / scale) * textScale)));
     QFont bold = font;
     bold.setBold(true);
 
@@ -360,10 +362,22 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.drawRect(s.bore.adjusted(-1.5, -1.5, 1.5, 1.5));
     p.setPen(textColour);
     const QString cavitates = tr(" (cav.)");
-    drawLabel(p, QRectF(s.bore.left(), s.bore.bottom() + 4, 120, 14), Qt::AlignLeft,
-               QStringLiteral("p1 = ") + shown("p1", st.p1) + (st.cavitating1 ? cavitates : QString()));
-    drawLabel(p, QRectF(s.bore.right() - 120, s.bore.bottom() + 4, 120, 14), Qt::AlignRight,
-               QStringLiteral("p2 = ") + shown("p2", st.p2) + (st.cavitating2 ? cavitates : QString()));
+    // p1 under the left end, p2 under the right; where the two would meet (large text, a narrow
+    // bore) they drop their unit, which the legend carries.
+    const auto pressureLabel = [&](const char* name, double value, bool cavitating, bool withUnit) {
+        const hs::SignalSpec& spec = *hs::findSignal(name);
+        const QString number = withUnit && !compact ? shown(name, value) : short3(value * units.factor(spec.dim));
+        return QString::fromLatin1(name) + QStringLiteral(" = ") + number + (cavitating ? cavitates : QString());
+    };
+    QString p1Text = pressureLabel("p1", st.p1, st.cavitating1, true), p2Text = pressureLabel("p2", st.p2, st.cavitating2, true);
+    const QFontMetricsF labelFm(p.font());
+    if (labelFm.horizontalAdvance(p1Text) + labelFm.horizontalAdvance(p2Text) + 12 > s.bore.width()) {
+        p1Text = pressureLabel("p1", st.p1, st.cavitating1, false);
+        p2Text = pressureLabel("p2", st.p2, st.cavitating2, false);
+    }
+    const double labelHeight = std::max(14.0, labelFm.height());
+    drawLabel(p, QRectF(s.bore.left(), s.bore.bottom() + 4, s.bore.width() / 2, labelHeight), Qt::AlignLeft, p1Text);
+    drawLabel(p, QRectF(s.bore.center().x(), s.bore.bottom() + 4, s.bore.width() / 2, labelHeight), Qt::AlignRight, p2Text);
 
     // The load on its surface, the spring and damper to the wall, the lock while stuck.
     drawHatchedGround(p, s.ground);
@@ -398,7 +412,9 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
         p.drawText(QRectF(r.left() - 40, r.top() - 5, 36, 11), Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("y"));
         // The piston's drawn travel is magnified (servomaps.hpp); the ruler is to scale.
         if (s.geometry.travelScale > 1)
-            p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 19, s.bore.width(), 11), Qt::AlignHCenter | Qt::AlignTop,
+            p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 5 + std::max(14.0, QFontMetricsF(font).height()), s.bore.width(),
+                              QFontMetricsF(small).height()),
+                       Qt::AlignHCenter | Qt::AlignTop,
                        tr("piston travel drawn \u00d7%1").arg(s.geometry.travelScale));
         p.setFont(font);
         p.setPen(Qt::NoPen);

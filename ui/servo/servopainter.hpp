@@ -13,6 +13,8 @@ class QPainter;
 
 namespace hsui {
 
-void paintServo(QPainter& painter, const servo::ServoScene& scene, const FigureUnits& units, const QRectF& target);
+// textScale enlarges every label (Present mode's 1.6x; 1 elsewhere), the drawing itself unchanged.
+void paintServo(QPainter& painter, const servo::ServoScene& scene, const FigureUnits& units, const QRectF& target,
+                double textScale = 1.0);
 
 } // namespace hsui

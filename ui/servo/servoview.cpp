@@ -70,6 +70,14 @@ QTransform ServoView::canvasToWidget() const
     return QTransform::fromTranslate(offset.x(), offset.y()).scale(scale, scale);
 }
 
+void ServoView::setTextScale(double scale)
+{
+    if (scale == m_textScale)
+        return;
+    m_textScale = scale;
+    update();
+}
+
 void ServoView::paintEvent(QPaintEvent*)
 {
     QPainter painter(this);
@@ -79,7 +87,7 @@ void ServoView::paintEvent(QPaintEvent*)
 
 void ServoView::paintInto(QPainter& p, const QRectF& target) const
 {
-    paintServo(p, m_scene, figureUnits(m_units), target);
+    paintServo(p, m_scene, figureUnits(m_units), target, m_textScale);
 }
 
 } // namespace hsui

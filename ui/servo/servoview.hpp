@@ -33,6 +33,9 @@ public:
     QTransform canvasToWidget() const;
     // Paint the scene into `target` (the widget's paint event, an export, a benchmark).
     void paintInto(QPainter& painter, const QRectF& target) const;
+    // Every label this many times its size (Present mode), the drawing unchanged.
+    void setTextScale(double scale);
+    double textScale() const { return m_textScale; }
 
     QSize sizeHint() const override;
     QSize minimumSizeHint() const override;
@@ -47,6 +50,7 @@ private:
     hs::Parameters m_parameters;
     servo::ServoGeometry m_geometry;
     double m_forceScale = 0.54;
+    double m_textScale = 1.0;
     servo::ServoState m_state;
     servo::ServoScene m_scene;
 };
