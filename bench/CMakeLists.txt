@@ -25,3 +25,8 @@ if(HYDROSERVO_BUILD_GUI)
     target_link_libraries(hs_wm_ping_probe PRIVATE ${HS_XCB_LIBRARY} hs_warnings)
   endif()
 endif()
+
+# The stick-slip regime of the fit (docs/fitting.md): the cost about the truth on a heavily stuck
+# record of the independent reference model, and the fit from 30 % off.
+add_executable(hs_fit_stickslip fit_stickslip.cpp ../tests/reference_servo.hpp)
+target_link_libraries(hs_fit_stickslip PRIVATE hs_model hs_warnings)
