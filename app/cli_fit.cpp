@@ -55,7 +55,7 @@ void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
     for (const FitParameter& p : parametersInUnits(r, units))
         out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14)
             << pad(shown(p.stdErrorCorrected), 14) << pad(shown(p.initial), 14)
-            << pad(units.unit(*findParameter(p.key)), 12) << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi)
+            << pad(units.unit(fitKeySpec(p.key)), 12) << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi)
             << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "") << '\n';
     if (r.parameters.size() > 1) {
         out << "correlation:\n" << pad("", 18);

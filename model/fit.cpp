@@ -2,6 +2,7 @@
 // NLopt stages and the statistics at the optimum).
 #include "fit.hpp"
 #include "fit_plan.hpp"
+#include "fit_records.hpp"
 
 #include "parameters.hpp"
 #include "study.hpp"
@@ -22,10 +23,13 @@ namespace hs {
 
 using fit_detail::boundsText;
 using fit_detail::Coordinate;
+using fit_detail::DeadlineTally;
+using fit_detail::evaluate;
 using fit_detail::initialSteps;
 using fit_detail::makePlan;
 using fit_detail::parametersAt;
 using fit_detail::Plan;
+using fit_detail::Trial;
 using fit_detail::valuesAt;
 
 namespace {
@@ -34,72 +38,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A value this close to 0 or 1 in x is on its bound.
 constexpr double kOnBound = 1e-6;
-
-struct Trial {
-    bool ok = false;         // the run finished (else: failed or refused; cost = kFailedCost)
-    bool cancelled = false;
-    double cost = kFailedCost;
-    std::vector<double> residuals; // weighted, per matched signal, NaN where not compared
-    std::vector<Sample> run;
-    MeasurementComparison comparison;
-};
-
-// The runs of a fit against its deadline: how many started after it (none, when every stage
-// checks it) and how many it stopped while they ran.
-struct DeadlineTally {
-    const std::atomic<bool>* timeUp = nullptr;
-    std::atomic<int> startedLate{0};
-    std::atomic<int> stopped{0};
-};
-
-Trial evaluate(const Plan& plan, const Measurement& m, std::span<const double> x, const std::atomic<bool>* cancel,
-               bool keepRun = false, DeadlineTally* tally = nullptr)
-{
-    Trial e;
-    Scenario s = plan.base;
-    s.parameters = parametersAt(plan, x);
-    if (!validate(s.parameters).empty())
-        return e;
-    const auto late = [&] { return tally && tally->timeUp && tally->timeUp->load(); };
-    if (late())
-        ++tally->startedLate;
-    RunOptions options;
-    options.recordEvents = false;
-    options.cancel = cancel;
-    options.sampleTimes = plan.sampleTimes;
-    options.command = plan.command;
-    RunOutcome outcome = runScenario(s, options);
-    if (outcome.status == AdvanceStatus::Cancelled) {
-        e.cancelled = true;
-        if (late())
-            ++tally->stopped;
-        return e;
-    }
-    if (!outcome.ok())
-        return e;
-    e.comparison = compareToMeasurement(outcome.samples, m);
-    double sum = 0;
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < measuredCount; ++k) {
-        if (plan.weights[k] == 0)
-            continue;
-        for (double r : e.comparison.residual[k]) {
-            const double wr = plan.weights[k] * r;
-            e.residuals.push_back(wr);
-            if (std::isfinite(wr)) {
-                sum += wr * wr;
-                ++n;
-            }
-        }
-    }
-    if (n == 0)
-        return e;
-    e.ok = true;
-    e.cost = sum / static_cast<double>(n);
-    if (keepRun)
-        e.run = std::move(outcome.samples);
-    return e;
-}
 
 // The state of one search: the best point, the history, the stop conditions.
 struct Search {
@@ -133,7 +71,7 @@ double objective(unsigned n, const double* xIn, double* /*grad: derivative-free*
     std::vector<double> x(xIn, xIn + n);
     for (double& v : x)
         v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.5;
-    Trial e = evaluate(*s.plan, *s.measurement, x, &s.stop, true, &s.tally);
+    Trial e = evaluate(*s.plan, x, &s.stop, true, &s.tally);
     if (e.cancelled) {
         s.opt->force_stop();
         return s.best;
@@ -246,11 +184,17 @@ nlopt::result runStage(Search& s, nlopt::algorithm algorithm, int budget, const 
 // The Jacobian of the weighted residuals with respect to u (the coordinates' own units), by
 // central differences in x (one-sided at a bound), the 2p runs in parallel. Rows where a residual
 // is not finite are dropped; returns false when a run failed.
-bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double>& x, const std::vector<double>& r0,
-                const FitOptions& o, std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations,
-                DeadlineTally& tally, std::vector<std::size_t>& blocks)
+bool jacobianAt(const Plan& plan, const std::vector<double>& x, const Trial& at, const FitOptions& o,
+                std::vector<double>& jacobian, std::vector<double>& residuals, int& evaluations, DeadlineTally& tally,
+                std::vector<std::size_t>& blocks)
 {
-    blocks.assign(m.size() > 0 ? r0.size() / m.size() : 0, 0); // the rows kept per matched signal
+    const std::vector<double>& r0 = at.residuals;
+    std::vector<std::size_t> blockOf; // the (record, signal) block of each row
+    for (std::size_t b = 0; b < at.blocks.size(); ++b)
+        blockOf.insert(blockOf.end(), at.blocks[b], b);
+    if (blockOf.size() != r0.size())
+        return false;
+    blocks.assign(at.blocks.size(), 0); // the rows kept per block
     const std::size_t p = x.size();
     std::vector<Trial> runs(2 * p);
     std::vector<std::array<double, 2>> xs(p);
@@ -270,7 +214,7 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
         [&](std::size_t i) {
             std::vector<double> xi = x;
             xi[i / 2] = xs[i / 2][i % 2];
-            runs[i] = evaluate(plan, m, xi, tally.timeUp, false, &tally);
+            runs[i] = evaluate(plan, xi, tally.timeUp, false, &tally);
             return !runs[i].cancelled;
         },
         failure);
@@ -287,7 +231,7 @@ bool jacobianAt(const Plan& plan, const Measurement& m, const std::vector<double
         if (!finite)
             continue;
         residuals.push_back(r0[i]);
-        ++blocks[std::min(i / m.size(), blocks.size() - 1)];
+        ++blocks[blockOf[i]];
         for (std::size_t j = 0; j < p; ++j) {
             const Coordinate& c = plan.coords[j];
             const double du = c.toU(xs[j][0]) - c.toU(xs[j][1]);
@@ -343,7 +287,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     });
     s.tally.timeUp = &s.timeUp;
     {
-        Trial e0 = evaluate(plan, m, x0, &s.stop, true, &s.tally);
+        Trial e0 = evaluate(plan, x0, &s.stop, true, &s.tally);
         ++s.evaluations;
         s.best = e0.cost;
         s.history.push_back(s.best);
@@ -464,7 +408,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     bool cut = searchTimedOut;
     Trial best;
     if (!s.timeUp.load()) {
-        best = evaluate(plan, m, s.bestX, &s.timeUp, true, &s.tally);
+        best = evaluate(plan, s.bestX, &s.timeUp, true, &s.tally);
         if (!best.cancelled)
             ++s.evaluations;
     }
@@ -487,7 +431,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     int evaluations = s.evaluations;
     bool jacobianCut = best.ok && !s.cancelled && s.timeUp.load();
     if (best.ok && !s.cancelled && !jacobianCut) {
-        if (jacobianAt(plan, m, s.bestX, best.residuals, o, jacobian, residuals, evaluations, s.tally, blocks)) {
+        if (jacobianAt(plan, s.bestX, best, o, jacobian, residuals, evaluations, s.tally, blocks)) {
             stats = leastSquaresStatistics(jacobian, p, residuals);
             correlated = correlatedCovariance(jacobian, p, residuals, blocks);
             result.residuals = residuals.size();
@@ -556,7 +500,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     for (std::size_t j = 0; j < p; ++j) {
         const Coordinate& c = plan.coords[j];
         FitParameter fp;
-        fp.key = std::string(c.spec->key);
+        fp.key = c.name;
         fp.initial = c.initial;
         fp.value = values[j];
         fp.stdError = stats.stdErrors[j];
@@ -582,8 +526,11 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                                                " are not separately identifiable from these signals (correlation " +
                                                formatReadable(stats.correlation[i][j]) + ")",
                                            {{"correlation", stats.correlation[i][j]}}});
-    if (best.ok)
-        fit_detail::addMisfitWarnings(m, result);
+    if (best.ok) {
+        const bool several = plan.records.size() > 1;
+        fit_detail::addMisfitWarnings(m, result, several ? "record 1 (" + m.source + "): " : std::string());
+        fit_detail::addRecordReports(plan, best, result);
+    }
     result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     return result;
 }

@@ -117,7 +117,36 @@ struct FitProblem {
     std::array<std::optional<double>, measuredCount> weights;
     Measurement measurement;
     FitOptions options;
+    // Several records at once (issue 24, item 1): records 2, 3, ... fitted with the same
+    // parameters as `measurement` (record 1), each with its own command (input = measured), its
+    // own weights (1 / its own ranges) and its own nuisance parameters (see parseFitKey).
+    std::vector<Measurement> moreMeasurements{};
 };
+
+// Nuisance parameters per record (issue 24, item 1), fitted with the physical ones when named in
+// the keys: time_offset (tau: the record's y, v, p1, p2 at time t are compared with the model at
+// t - tau; the command, built-in or measured, is not shifted, so tau > 0 is a record lagging its
+// command; before the run's start the model holds its initial state), y_offset (a sensor offset:
+// the model's y + y_offset is compared with the measured y), and the initial state (the table's
+// y_initial, p1_initial, p2_initial). Each is per record: KEY alone fits one per record (named KEY
+// with one record, KEY@1, KEY@2, ... with several), KEY@N the one of record N only (from 1).
+// Default bounds: time_offset +-10 % of the record's span, y_offset +-10 % of its y range (or of
+// the stroke), the initial state as defaultFitBounds.
+inline constexpr std::string_view kTimeOffsetKey = "time_offset";
+inline constexpr std::string_view kYOffsetKey = "y_offset";
+// A key of the fit or of its bounds: a numeric key of the table or a nuisance key, with an
+// optional "@N". `spec` is null (and `error` says why) for an unknown key or a bad record number.
+struct FitKeyName {
+    const ParamSpec* spec = nullptr;
+    std::string base;    // without "@N"
+    int record = 0;      // N, from 1; 0: not given
+    std::string error;
+};
+FitKeyName parseFitKey(std::string_view key);
+// The spec of a reported key (a FitParameter's key: table keys, nuisance keys, "KEY@N").
+const ParamSpec& fitKeySpec(std::string_view key);
+// time_offset, y_offset and the table's Initial state group: one per record.
+bool isPerRecordKey(const ParamSpec& spec);
 
 // One evaluation reported as it happens: the count so far and the best cost. Return false to
 // cancel (the fit ends with the best point so far and converged = false).
@@ -195,9 +224,19 @@ struct FitResult {
     };
     std::vector<Start> starts;
     double seconds = 0;
-    Scenario fitted;                       // the start with the fitted values
-    std::vector<Sample> run;               // its run over the measurement's span
-    MeasurementComparison comparison;      // against the measurement
+    // Per record (record 1 first; one entry with one record): how the fitted runs compare.
+    struct Record {
+        std::string source;
+        std::size_t rows = 0;
+        std::array<double, measuredCount> weights{};  // used (0: not matched)
+        MeasurementComparison comparison;
+        std::vector<SignalDiagnostics> diagnostics;
+    };
+    std::vector<Record> records;
+    Scenario fitted;                       // the start with the fitted values (record 1's initial state)
+    std::vector<Sample> run;               // its run over the measurement's span (record 1's; in the
+                                           // record's time and with its y offset when those are fitted)
+    MeasurementComparison comparison;      // against the measurement (record 1)
     bool ok() const { return error.empty(); }
 };
 

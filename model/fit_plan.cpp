@@ -1,5 +1,6 @@
 // The plan of a fit (see fit_plan.hpp).
 #include "fit_plan.hpp"
+#include "fit_records.hpp"
 
 #include "memory_budget.hpp"
 #include "parameters.hpp"
@@ -14,14 +15,6 @@
 namespace hs::fit_detail {
 
 namespace {
-
-std::string joinChoices(const ParamSpec& spec)
-{
-    std::string s;
-    for (std::string_view c : spec.choices)
-        s += (s.empty() ? "" : "|") + std::string(c);
-    return s;
-}
 
 double medianSpacing(const std::vector<double>& t)
 {
@@ -53,51 +46,55 @@ Plan makePlan(const FitProblem& problem)
     const FitOptions& o = problem.options;
     const Parameters& start = problem.start.parameters;
 
-    // The keys: known, numeric, each once, not too many.
+    // The keys: known, numeric, each once, not too many; a per-record key once per record (fit_records.cpp).
     if (problem.keys.empty())
         return fail("no parameters to fit: name at least one numeric key of the parameter table (see --list-params), "
                     "e.g. coulomb,stiction,viscous");
-    if (problem.keys.size() > static_cast<std::size_t>(kMaxFitParameters))
-        return fail(std::to_string(problem.keys.size()) + " parameters to fit: at most " +
+    std::vector<Coordinate> stubs;
+    if (std::string e = expandKeys(problem, stubs); !e.empty())
+        return fail(e);
+    if (stubs.size() > static_cast<std::size_t>(kMaxFitParameters))
+        return fail(std::to_string(stubs.size()) + " parameters to fit: at most " +
                     std::to_string(kMaxFitParameters) + " at a time");
     std::vector<const ParamSpec*> specs;
-    for (const std::string& key : problem.keys) {
-        const ParamSpec* spec = findParameter(key);
-        if (!spec)
-            return fail("unknown parameter '" + key + "' to fit (see --list-params for the keys)");
-        if (spec->isChoice())
-            return fail("'" + key + "' is a choice (" + joinChoices(*spec) +
-                        "), not a number: it cannot be fitted (set it with --set " + key + "=...)");
-        if (std::find(specs.begin(), specs.end(), spec) != specs.end())
-            return fail("parameter '" + key + "' named twice in the keys to fit");
-        specs.push_back(spec);
-    }
+    for (const Coordinate& c : stubs)
+        specs.push_back(c.spec);
     if (const auto problems = validate(start); !problems.empty())
         return fail("the start scenario is invalid: " + problems.front());
 
-    // The bounds: for fitted keys, inside the table's range, LO < HI.
+    // The bounds: for fitted keys, inside the table's range, LO < HI ("KEY" for every record's
+    // KEY, "KEY@N" for record N's).
     // Not given: a factor 10 either side of a positive start (log scale), clipped to the table's
-    // range; the table's range for a start at 0 or a parameter that may be negative.
+    // range; the table's range for a start at 0 or a parameter that may be negative; a nuisance
+    // key's own (nuisanceBounds).
     std::vector<FitBounds> bounds;
     std::vector<bool> given(specs.size(), false);
-    for (const ParamSpec* spec : specs)
-        bounds.push_back(defaultFitBounds(*spec, getValue(start, *spec)));
+    for (const Coordinate& c : stubs)
+        bounds.push_back(c.spec->member ? defaultFitBounds(*c.spec, getValue(start, *c.spec))
+                                        : nuisanceBounds(*c.spec, c.record > 0 ? problem.moreMeasurements[static_cast<std::size_t>(c.record - 1)]
+                                                                               : m, start));
     for (const auto& entry : problem.bounds) {
         // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
         const std::string& key = entry.first;
         const FitBounds& b = entry.second;
-        const auto it = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec* s) { return s->key == key; });
-        if (it == specs.end())
+        const FitKeyName name = parseFitKey(key);
+        bool found = false;
+        for (std::size_t j = 0; j < stubs.size(); ++j) {
+            if (!name.spec || name.spec != stubs[j].spec || (name.record > 0 && name.record != stubs[j].record + 1))
+                continue;
+            const ParamSpec& spec = *stubs[j].spec;
+            if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo < b.hi))
+                return fail("bounds of " + key + " " + boundsText(b) + ": need finite LO < HI");
+            if (b.lo < spec.minimum || b.hi > spec.maximum)
+                return fail("bounds of " + key + " " + boundsText(b) + ": must lie inside the table's range " +
+                            rangeText(spec));
+            bounds[j] = b;
+            given[j] = true;
+            found = true;
+        }
+        if (!found)
             return fail("bounds given for '" + key + "', which is not among the parameters to fit (add it to them, or "
                         "drop its bounds)");
-        const ParamSpec& spec = **it;
-        if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo < b.hi))
-            return fail("bounds of " + key + " " + boundsText(b) + ": need finite LO < HI");
-        if (b.lo < spec.minimum || b.hi > spec.maximum)
-            return fail("bounds of " + key + " " + boundsText(b) + ": must lie inside the table's range " +
-                        rangeText(spec));
-        bounds[static_cast<std::size_t>(it - specs.begin())] = b;
-        given[static_cast<std::size_t>(it - specs.begin())] = true;
     }
 
     // Coulomb and stiction: stiction >= coulomb by construction (fit.hpp).
@@ -137,10 +134,9 @@ Plan makePlan(const FitProblem& problem)
 
     // The coordinates and the start point.
     for (std::size_t j = 0; j < specs.size(); ++j) {
-        Coordinate c;
-        c.spec = specs[j];
+        Coordinate c = stubs[j];
         c.shown = bounds[j];
-        c.initial = getValue(start, *specs[j]);
+        c.initial = specs[j]->member ? getValue(start, *specs[j]) : 0.0;
         c.excess = static_cast<std::ptrdiff_t>(j) == is && ic >= 0;
         double u = c.initial;
         if (c.excess) {
@@ -163,36 +159,8 @@ Plan makePlan(const FitProblem& problem)
     // The signals and their weights.
     if (m.size() < 2)
         return fail("the measurement has " + std::to_string(m.size()) + " rows: a fit needs at least two times");
-    int matched = 0;
-    for (std::size_t k = 0; k < measuredCount; ++k) {
-        const auto signal = static_cast<Measured>(k);
-        const std::string name(measuredKey(signal));
-        const std::optional<double>& w = problem.weights[k];
-        if (w && (!std::isfinite(*w) || *w < 0))
-            return fail("weight of " + name + " " + formatNumber(*w) + ": must be a finite number >= 0 (0: not matched)");
-        if (w && *w > 0 && !m.has(signal))
-            return fail("weight given for " + name + ", which the measurement " + m.source +
-                        " does not have (its signals are the columns y, v, p1, p2 it holds)");
-        if (!m.has(signal) || (w && *w == 0))
-            continue;
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (double value : m.of(signal))
-            if (std::isfinite(value)) {
-                lo = std::min(lo, value);
-                hi = std::max(hi, value);
-            }
-        if (!(hi >= lo))
-            return fail("signal " + name + " of the measurement has no values: give it weight 0");
-        if (w)
-            plan.weights[k] = *w;
-        else if (hi > lo)
-            plan.weights[k] = 1.0 / (hi - lo);
-        else
-            return fail("signal " + name + " of the measurement is constant (range 0): give it an explicit weight, or 0");
-        ++matched;
-    }
-    if (matched == 0)
-        return fail("no signals to match: the measurement must hold at least one of y, v, p1, p2 with a weight > 0");
+    if (std::string e = recordWeights(problem, m, plan.weights); !e.empty())
+        return fail(e);
 
     // The options.
     if (o.maxEvaluations < 1 || o.maxEvaluations > kMaxFitEvaluations)
@@ -230,7 +198,45 @@ Plan makePlan(const FitProblem& problem)
     plan.base.outputStep = std::min(problem.start.effectiveOutputStep(), spacing > 0 ? spacing : kMaxOutputStep);
     if (std::string e = checkRunLength(plan.base); !e.empty())
         return fail("the runs over the measurement's span: " + e);
+    if (std::string e = planRecords(problem, plan); !e.empty())
+        return fail(e);
     return plan;
+}
+
+std::string recordWeights(const FitProblem& problem, const Measurement& m, std::array<double, measuredCount>& weights)
+{
+    int matched = 0;
+    for (std::size_t k = 0; k < measuredCount; ++k) {
+        const auto signal = static_cast<Measured>(k);
+        const std::string name(measuredKey(signal));
+        const std::optional<double>& w = problem.weights[k];
+        if (w && (!std::isfinite(*w) || *w < 0))
+            return "weight of " + name + " " + formatNumber(*w) + ": must be a finite number >= 0 (0: not matched)";
+        if (w && *w > 0 && !m.has(signal))
+            return "weight given for " + name + ", which the measurement " + m.source +
+                   " does not have (its signals are the columns y, v, p1, p2 it holds)";
+        if (!m.has(signal) || (w && *w == 0))
+            continue;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (double value : m.of(signal))
+            if (std::isfinite(value)) {
+                lo = std::min(lo, value);
+                hi = std::max(hi, value);
+            }
+        if (!(hi >= lo))
+            return "signal " + name + " of the measurement has no values: give it weight 0";
+        if (w)
+            weights[k] = *w;
+        else if (hi > lo)
+            weights[k] = 1.0 / (hi - lo);
+        else
+            return "signal " + name + " of the measurement is constant (range 0): give it an explicit weight, or 0";
+        ++matched;
+    }
+    if (matched == 0)
+        return "no signals to match: the measurement must hold at least one of y, v, p1, p2 with a weight > 0";
+
+    return {};
 }
 
 std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share)
@@ -253,12 +259,14 @@ std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, do
 }
 
 // Apply x (the search's coordinates) to a parameter set.
-Parameters parametersAt(const Plan& plan, std::span<const double> x)
+Parameters parametersAt(const Plan& plan, std::span<const double> x, int record)
 {
     Parameters p = plan.base.parameters;
-    for (std::size_t j = 0; j < plan.coords.size(); ++j)
-        if (!plan.coords[j].excess)
-            setValue(p, *plan.coords[j].spec, plan.coords[j].toU(x[j]));
+    for (std::size_t j = 0; j < plan.coords.size(); ++j) {
+        const Coordinate& c = plan.coords[j];
+        if (!c.excess && c.spec->member && (c.record < 0 || c.record == record))
+            setValue(p, *c.spec, c.toU(x[j]));
+    }
     for (std::size_t j = 0; j < plan.coords.size(); ++j)
         if (plan.coords[j].excess) {
             const Coordinate& c = plan.coords[j];
@@ -270,10 +278,11 @@ Parameters parametersAt(const Plan& plan, std::span<const double> x)
 // The parameters' own values at x (stiction, not its excess).
 std::vector<double> valuesAt(const Plan& plan, std::span<const double> x)
 {
-    const Parameters p = parametersAt(plan, x);
     std::vector<double> v;
-    for (const Coordinate& c : plan.coords)
-        v.push_back(getValue(p, *c.spec));
+    for (std::size_t j = 0; j < plan.coords.size(); ++j) {
+        const Coordinate& c = plan.coords[j];
+        v.push_back(c.spec->member ? getValue(parametersAt(plan, x, std::max(c.record, 0)), *c.spec) : c.toU(x[j]));
+    }
     return v;
 }
 

@@ -25,6 +25,8 @@ struct Coordinate {
     FitBounds shown;         // the bounds of the parameter itself (for the report)
     double initial = 0;      // the parameter's start value
     double x0 = 0;           // the start in [0, 1]
+    std::string name;        // as reported: the key, or KEY@N for a per-record key of several records
+    int record = -1;         // a per-record key (fit.hpp parseFitKey): its record from 0; -1: shared
 
     double toU(double x) const
     {
@@ -39,6 +41,17 @@ struct Coordinate {
     }
 };
 
+// One record of a fit (fit_records.cpp): its measurement, weights and runs.
+struct RecordPlan {
+    const Measurement* measurement = nullptr;
+    std::array<double, measuredCount> weights{};
+    Scenario base;       // duration = the record's end (and the time offset's reach), output step
+    std::shared_ptr<const std::vector<double>> sampleTimes;
+    std::shared_ptr<const CommandTrace> command;
+    int timeOffset = -1; // the coordinate of its time_offset, y_offset (-1: not fitted)
+    int yOffset = -1;
+};
+
 // Everything a fit needs, checked: the coordinates, the weights, the scenario of every run.
 struct Plan {
     std::vector<Coordinate> coords;
@@ -50,6 +63,7 @@ struct Plan {
     std::shared_ptr<const CommandTrace> command; // input = measured: the record's spool command
     std::vector<std::string> warnings;
     std::string error;
+    std::vector<RecordPlan> records; // record 1 (the fields above) first, then the problem's moreMeasurements
 };
 
 // "lo:hi", as the CLI's --bounds writes them.
@@ -63,9 +77,12 @@ Plan makePlan(const FitProblem& problem);
 std::vector<double> initialSteps(const Plan& plan, std::span<const double> x, double share);
 // At the optimum (fit_statistics.cpp): the diagnostics per signal, the corrected standard
 // errors, and the warnings of a misfit, of correlated residuals and of local starts that disagree.
-void addMisfitWarnings(const Measurement& m, FitResult& result);
-// Apply x (the search's coordinates) to a parameter set.
-Parameters parametersAt(const Plan& plan, std::span<const double> x);
+void addMisfitWarnings(const Measurement& m, FitResult& result, const std::string& where = {});
+// The misfit and correlated-residual warnings of one record's signals, their messages after `where`.
+void addSignalWarnings(const std::vector<SignalDiagnostics>& diagnostics, const std::string& where,
+                       std::vector<FitWarning>& warnings);
+// Apply x (the search's coordinates) to a parameter set: the shared ones and record's own initial state.
+Parameters parametersAt(const Plan& plan, std::span<const double> x, int record = 0);
 // The parameters' own values at x (stiction, not its excess).
 std::vector<double> valuesAt(const Plan& plan, std::span<const double> x);
 

@@ -293,27 +293,33 @@ std::vector<std::vector<double>> correlatedCovariance(std::span<const double> ja
 
 namespace fit_detail {
 
-void addMisfitWarnings(const Measurement& m, FitResult& r)
+void addSignalWarnings(const std::vector<SignalDiagnostics>& diagnostics, const std::string& where,
+                       std::vector<FitWarning>& warnings)
 {
-    r.diagnostics = fitDiagnostics(m, r.comparison, r.weights);
-    for (const SignalDiagnostics& d : r.diagnostics) {
+    for (const SignalDiagnostics& d : diagnostics) {
         const std::string name(measuredKey(d.signal));
         if (d.ratio > kMisfitRatio)
-            r.warnings.push_back(
+            warnings.push_back(
                 {"misfit",
-                 "the residuals of " + name + " (RMS " + formatReadable(d.residualRms) + ") are " +
+                 where + "the residuals of " + name + " (RMS " + formatReadable(d.residualRms) + ") are " +
                      formatReadable(d.ratio) + " times the noise the record shows by itself (" +
                      formatReadable(d.noise) + "): the model does not explain the data (a wrong friction law, a delay, "
                      "missing dynamics), or the noise is strongly correlated (see the residuals' autocorrelation)",
                  {{"rms", d.residualRms}, {"noise", d.noise}, {"ratio", d.ratio}, {"lag1", d.lag1}}});
         if (d.lag1 > kCorrelatedResiduals)
-            r.warnings.push_back(
+            warnings.push_back(
                 {"residuals_correlated",
-                 "the residuals of " + name + " are correlated (lag-1 autocorrelation " + formatReadable(d.lag1) +
+                 where + "the residuals of " + name + " are correlated (lag-1 autocorrelation " + formatReadable(d.lag1) +
                      "): correlated sensor noise, or a structure the model misses; read std_error_corrected (the "
                      "errors for AR(1) residuals) rather than std_error",
                  {{"lag1", d.lag1}, {"inflation", d.inflation}}});
     }
+}
+
+void addMisfitWarnings(const Measurement& m, FitResult& r, const std::string& where)
+{
+    r.diagnostics = fitDiagnostics(m, r.comparison, r.weights);
+    addSignalWarnings(r.diagnostics, where, r.warnings);
     // The local starts: a better end than the first one's, or ends of about the same cost apart.
     if (r.starts.size() < 2)
         return;

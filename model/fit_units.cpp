@@ -46,7 +46,7 @@ std::vector<FitParameter> parametersInUnits(const FitResult& r, const FitUnits& 
 {
     std::vector<FitParameter> out = r.parameters;
     for (FitParameter& p : out) {
-        const double f = units.factor(*findParameter(p.key));
+        const double f = units.factor(fitKeySpec(p.key));
         p.value *= f;
         p.stdError *= f;
         p.stdErrorCorrected *= f;

@@ -105,7 +105,7 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
                          {"std_error_corrected", number(p.stdErrorCorrected)},
                          {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
                          {"log_scale", p.logScale},  {"at_bound", p.atBound},
-                         {"unit", u.unit(*findParameter(p.key))}};
+                         {"unit", u.unit(fitKeySpec(p.key))}};
         if (u.physical)
             params[p.key]["nondimensional"] = {{"value", r.parameters[i].value},
                                                {"std_error", number(r.parameters[i].stdError)}};
