@@ -8,7 +8,7 @@
 // ...) and optionally the fitted run as CSV (--csv) and the fitted scenario (--save-scenario); every
 // file is written atomically, all of them or none.
 //
-//   hydroservo-cli fit --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]...
+//   hydroservo-cli fit --measured FILE [--measured FILE]... --fit KEY[,KEY...] [--bounds KEY=LO:HI]...
 //                      [--weight SIGNAL=W]... [--global crs2|direct-l|none] [--local bobyqa|sbplx|none]
 //                      [--max-evaluations N] [--max-time S] [--summary FILE|-] [--csv FILE|-]
 //                      [--save-scenario FILE] [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
@@ -22,6 +22,7 @@
 
 #include <QCommandLineParser>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -69,13 +70,22 @@ void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
             out << '\n';
         }
     }
-    // The signals matched, with their weights and how close the fitted run comes (at the record's times).
-    for (std::size_t k = 0; k < measuredCount; ++k) {
-        if (r.weights[k] <= 0)
-            continue;
-        const SignalComparison& c = r.comparison.channels[k];
-        out << "signal " << pad(std::string(measuredKey(static_cast<Measured>(k))), 4) << " weight " << shown(r.weights[k])
-            << ", " << c.points << " points, RMS " << shown(c.rms) << ", R^2 " << shown(c.r2) << '\n';
+    // The signals matched, with their weights and how close the fitted run comes (at the record's
+    // times); with several records, per record.
+    for (std::size_t ri = 0; ri < std::max<std::size_t>(r.records.size(), 1); ++ri) {
+        const bool several = r.records.size() > 1;
+        const auto& weights = several ? r.records[ri].weights : r.weights;
+        const MeasurementComparison& comparison = several ? r.records[ri].comparison : r.comparison;
+        if (several)
+            out << "record " << ri + 1 << " " << r.records[ri].source << ":\n";
+        for (std::size_t k = 0; k < measuredCount; ++k) {
+            if (weights[k] <= 0)
+                continue;
+            const SignalComparison& c = comparison.channels[k];
+            out << (several ? "  " : "") << "signal " << pad(std::string(measuredKey(static_cast<Measured>(k))), 4)
+                << " weight " << shown(weights[k]) << ", " << c.points << " points, RMS " << shown(c.rms) << ", R^2 "
+                << shown(c.r2) << '\n';
+        }
     }
     out << "cost " << shown(r.cost) << " (start " << shown(r.initialCost) << "), " << r.evaluations
         << " evaluations, " << fixed(r.seconds, 2) << " s, " << (r.converged ? "converged" : "NOT converged") << ": "
@@ -93,14 +103,22 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         "of y, v, p1, p2; units in brackets, e.g. t[s], y[mm], p1[bar]), starting from the scenario. "
         "Prints the fitted values with standard errors and correlations."));
     const QCommandLineOption help = parser.addHelpOption();
-    const QCommandLineOption measured(QStringLiteral("measured"), QStringLiteral("The measurement (CSV)."),
-                                      QStringLiteral("FILE"));
+    const QCommandLineOption measured(
+        QStringLiteral("measured"),
+        QStringLiteral("The measurement (CSV). Repeatable: several records fitted with one parameter set, each with "
+                       "its own command and nuisance keys (time_offset@N, y_offset@N, y_initial@N, ...)."),
+        QStringLiteral("FILE"));
     const QCommandLineOption fitKeys(QStringLiteral("fit"),
                                      QStringLiteral("The parameters to fit, comma-separated (numeric keys of "
-                                                    "--list-params), e.g. coulomb,stiction,viscous."),
+                                                    "--list-params), e.g. coulomb,stiction,viscous; and per record "
+                                                    "time_offset (the record's lag behind the model, s), y_offset (the "
+                                                    "position sensor's offset), y_initial, p1_initial, p2_initial: KEY "
+                                                    "for every record, KEY@N for the N-th --measured only."),
                                      QStringLiteral("KEY[,KEY...]"));
     const QCommandLineOption bounds(QStringLiteral("bounds"),
-                                    QStringLiteral("Bounds of a fitted key (default: the table's range); repeatable."),
+                                    QStringLiteral("Bounds of a fitted key (default: start / 10 to start x 10, log "
+                                                   "scale, clipped to the table's range; time_offset +-10 % of the "
+                                                   "record's span, y_offset +-10 % of its y range); repeatable."),
                                     QStringLiteral("KEY=LO:HI"));
     const QCommandLineOption weight(QStringLiteral("weight"),
                                     QStringLiteral("Weight of a signal (y, v, p1, p2; default 1 / its range, 0: not "
@@ -146,7 +164,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&measured, &fitKeys, &global, &local, &maxEvaluations, &maxTime,
+    if (auto f = checkSingle(parser, {&fitKeys, &global, &local, &maxEvaluations, &maxTime,
                                       &summaryOption, &csvOption, &saveScenario, &unitsOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
@@ -175,7 +193,7 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         if (!b.error.empty())
             return Failure{kExitUsage, "--bounds " + b.error};
         FitBounds nondimensional = b.bounds;
-        if (const ParamSpec* spec = findParameter(b.key); spec && !spec->isChoice())
+        if (const ParamSpec* spec = parseFitKey(b.key).spec; spec && !spec->isChoice())
             if (std::string e = boundsFromUnits(*spec, b.bounds, units, nondimensional); !e.empty())
                 return Failure{kExitUsage, "--" + e};
         problem.bounds.emplace_back(b.key, nondimensional);
@@ -211,10 +229,14 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
             return f;
 
     // The measurement (units through the physical base), then the whole problem, before any run.
-    if (auto f = readMeasured(str(parser.value(measured)), problem.start.base(), "--measured ", problem.measurement))
-        return f;
-    if (const std::string notice = unusedColumnsNotice(problem.measurement); !notice.empty())
-        err << kProgram << ": notice: " << notice << '\n';
+    const QStringList records = parser.values(measured);
+    for (qsizetype i = 0; i < records.size(); ++i) {
+        Measurement& m = i == 0 ? problem.measurement : problem.moreMeasurements.emplace_back();
+        if (auto f = readMeasured(str(records[i]), problem.start.base(), "--measured ", m))
+            return f;
+        if (const std::string notice = unusedColumnsNotice(m); !notice.empty())
+            err << kProgram << ": notice: " << notice << '\n';
+    }
     if (std::string e = checkFitProblem(problem); !e.empty())
         return Failure{kExitUsage, "fit: " + e};
     MemoryCap cap;

@@ -384,6 +384,23 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         message += "; local start " + std::to_string(k + 1) + ": " + resultName(r) + " after " +
                    std::to_string(s.evaluations - kept.before) + " evaluations, " + (better ? "better" : "no better");
     }
+    // A stick-slip record: when the best end is a misfit, one more local stage from the stiction
+    // the record's driving force shows (fit_stickslip.cpp); the better end is kept.
+    if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && failure.empty() && o.maxEvaluations > s.evaluations)
+        if (const auto from = fit_detail::stickSlipStart(plan, x0, s.best)) {
+            KeptBest kept(s);
+            s.bestX = *from;
+            s.best = std::numeric_limits<double>::infinity();
+            const nlopt::algorithm a = o.local == FitLocal::Sbplx ? nlopt::LN_SBPLX : nlopt::LN_BOBYQA;
+            const nlopt::result r =
+                runStage(s, a, o.maxEvaluations - s.evaluations, o, initialSteps(plan, s.bestX, 0.1), failure);
+            s.starts.push_back({s.best, valuesAt(plan, s.bestX)});
+            const bool better = kept.settle(s);
+            if (better)
+                converged = reachedTolerance(r);
+            message += "; stick-slip start (stiction from the record's driving force): " + resultName(r) + " after " +
+                       std::to_string(s.evaluations - kept.before) + " evaluations, " + (better ? "better" : "no better");
+        }
     result.starts = s.starts;
     if (!failure.empty())
         result.warnings.push_back({"nlopt", "NLopt failed: " + failure + " (the best point so far is reported)"});

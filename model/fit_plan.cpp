@@ -326,12 +326,15 @@ MemoryEstimate fitMemory(const FitProblem& problem)
     const fit_detail::Plan plan = fit_detail::makePlan(problem);
     if (!plan.error.empty())
         return {};
-    const double samples = static_cast<double>(plan.sampleTimes->size() + 1);
+    // Several records: one run at a time per trial (the longest), the residuals of all of them.
+    double samples = 0, residuals = 0;
+    for (const fit_detail::RecordPlan& r : plan.records) {
+        samples = std::max(samples, static_cast<double>(r.measurement->size() + 2));
+        for (std::size_t k = 0; k < measuredCount; ++k)
+            if (r.weights[k] != 0)
+                residuals += static_cast<double>(r.measurement->size());
+    }
     const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
-    double residuals = 0;
-    for (std::size_t k = 0; k < measuredCount; ++k)
-        if (plan.weights[k] != 0)
-            residuals += static_cast<double>(problem.measurement.size());
     const double trials = 2.0 * static_cast<double>(plan.coords.size()) + 2;
     const double bytes = runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
     return {bytes, formatNumber(runs) + " runs at once x " + formatNumber(samples) + " samples x " +

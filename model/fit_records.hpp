@@ -7,6 +7,7 @@
 #include "fit_plan.hpp"
 
 #include <atomic>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,5 +50,14 @@ FitBounds nuisanceBounds(const ParamSpec& spec, const Measurement& m, const Para
 std::string planRecords(const FitProblem& problem, Plan& plan);
 // The misfit warnings of records 2, 3, ... and every record's report (FitResult::records).
 void addRecordReports(const Plan& plan, const Trial& best, FitResult& result);
+
+// The cost of a model that meets every record's own noise (estimateNoise), weighted as the fit's.
+double noiseCost(const Plan& plan);
+// A start for one more local stage when the best end is a misfit on a stick-slip record
+// (fit_stickslip.cpp): x0 with stiction at 0.9 times the 99th percentile of record 1's driving
+// force |p1 - alpha p2 - K y| (coulomb below it). None when stiction is not fitted, record 1 lacks
+// p1 or p2, or bestCost is within kStickSlipCostFactor of noiseCost.
+inline constexpr double kStickSlipCostFactor = 1.5;
+std::optional<std::vector<double>> stickSlipStart(const Plan& plan, std::span<const double> x0, double bestCost);
 
 } // namespace hs::fit_detail

@@ -330,8 +330,9 @@ void addMisfitWarnings(const Measurement& m, FitResult& r, const std::string& wh
     if (bestStart != 0 && r.starts[0].cost > 1.01 * r.starts[bestStart].cost)
         r.warnings.push_back({"local_minimum",
                               "the first local stage ended at a cost of " + formatReadable(r.starts[0].cost) +
-                                  ", local start " + std::to_string(bestStart + 1) + " from another of the global "
-                                  "stage's points at " + formatReadable(r.starts[bestStart].cost) +
+                                  ", local start " + std::to_string(bestStart + 1) + " (from another of the global "
+                                  "stage's points, or the stick-slip start: see the message) at " +
+                                  formatReadable(r.starts[bestStart].cost) +
                                   " (kept): the cost has several minima; more starts or a wider global stage may find "
                                   "a better one",
                               {{"first_cost", r.starts[0].cost}, {"best_cost", r.starts[bestStart].cost}}});

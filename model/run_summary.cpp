@@ -137,6 +137,23 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     }
     fit["weights"] = std::move(weights);
     fit["signals"] = std::move(compared);
+    // Per record (record 1 first): its source and each matched signal's RMS, R^2 and diagnostics.
+    Json records = Json::array();
+    for (const FitResult::Record& rec : r.records) {
+        Json signals = Json::object();
+        for (std::size_t k = 0; k < measuredCount; ++k) {
+            if (rec.weights[k] <= 0)
+                continue;
+            const SignalComparison& c = rec.comparison.channels[k];
+            signals[std::string(measuredKey(static_cast<Measured>(k)))] = {
+                {"rms", c.rms}, {"r2", c.r2}, {"points", c.points}, {"weight", rec.weights[k]}};
+        }
+        for (const SignalDiagnostics& d : rec.diagnostics)
+            signals[std::string(measuredKey(d.signal))]["diagnostics"] = {
+                {"noise", number(d.noise)}, {"ratio", number(d.ratio)}, {"lag1", number(d.lag1)}};
+        records.push_back({{"source", rec.source}, {"rows", rec.rows}, {"signals", std::move(signals)}});
+    }
+    fit["records"] = std::move(records);
     Json keys = Json::array(), matrix = Json::array();
     for (std::size_t i = 0; i < r.parameters.size(); ++i) {
         keys.push_back(r.parameters[i].key);

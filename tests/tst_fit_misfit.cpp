@@ -59,6 +59,7 @@ private slots:
     void delayIsAMisfit();
     void correlatedNoiseIsNamed();
     void correctedErrorsCoverTheTruth();
+    void stickSlipRecord_data();
     void stickSlipRecord();
 };
 
@@ -156,19 +157,30 @@ void TestFitMisfit::correctedErrorsCoverTheTruth()
     QVERIFY(shareRaw < share);
 }
 
-// The stick-slip regime (issue 24, item 7, not solved yet): a record stuck 64 % of the time
-// (amplitude 0.1, stiction 0.3), three friction parameters from 30 % off, 1 % white noise. The fit
-// does not find the truth (coulomb about -36 %, viscous on its default bound), but it no longer
-// looks like a good one: the evidence is in its warnings.
+// The stick-slip regime (issue 24, item 7): records stuck 54 % and 64 % of the time (amplitude
+// 0.14 and 0.1, stiction 0.3, viscous 0.1), three friction parameters from 30 % off (stiction
+// above the record's largest driving force: the start's piston never breaks away), 1 % white
+// noise. The cost is a narrow valley in stiction between two plateaus (bench/fit_stickslip.cpp,
+// docs/fitting.md); the stick-slip start (fit_stickslip.cpp) finds it: all three within 5 %.
+void TestFitMisfit::stickSlipRecord_data()
+{
+    QTest::addColumn<double>("amplitude");
+    QTest::addColumn<double>("stuckAtLeast");
+    QTest::newRow("54 % stuck") << 0.14 << 0.53;
+    QTest::newRow("64 % stuck") << 0.1 << 0.63;
+}
+
 void TestFitMisfit::stickSlipRecord()
 {
+    QFETCH(double, amplitude);
+    QFETCH(double, stuckAtLeast);
     reference::ServoSpec spec = reference::truthSpec();
     spec.stiction = 0.3;
     spec.viscous = 0.1;
-    spec.amplitude = 0.1;
+    spec.amplitude = amplitude;
     const std::vector<reference::Point> points = reference::ReferenceServo(spec).run(kDuration, kEvery);
     const double stuck = reference::stuckFraction(points);
-    QVERIFY(stuck > 0.55);
+    QVERIFY(stuck > stuckAtLeast);
     Measurement m = reference::record(points);
     reference::addAr1Noise(m, 0.01, 0.0, 21);
     FitProblem problem = problemOf(spec, m);
@@ -180,10 +192,13 @@ void TestFitMisfit::stickSlipRecord()
     QVERIFY2(r.ok(), r.error.c_str());
     report("stick-slip", r);
     const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
-    for (std::size_t j = 0; j < 3; ++j)
-        qInfo("stuck %.0f %%: %s %+.2f %%", 100 * stuck, r.parameters[j].key.c_str(),
-              100 * (r.parameters[j].value / truth[j] - 1));
-    QVERIFY(findWarning(r, "misfit") || findWarning(r, "starts_disagree") || findWarning(r, "not_identifiable"));
+    for (std::size_t j = 0; j < 3; ++j) {
+        const double error = r.parameters[j].value / truth[j] - 1;
+        qInfo("stuck %.1f %%: %s %+.2f %% (%.2f s)", 100 * stuck, r.parameters[j].key.c_str(), 100 * error, r.seconds);
+        QVERIFY2(std::abs(error) < 0.05, r.parameters[j].key.c_str());
+    }
+    QVERIFY2(r.message.find("stick-slip start") != std::string::npos, r.message.c_str());
+    QVERIFY(!findWarning(r, "misfit"));
 }
 
 QTEST_GUILESS_MAIN(TestFitMisfit)
