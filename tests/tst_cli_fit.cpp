@@ -58,6 +58,7 @@ private slots:
     void fitInPhysicalUnits();
     void boundsInPhysicalUnitsRefused();
     void measuredCommandReplayed();
+    void severalRecordsWithTimeOffset();
     void misfitWarningIsKeyed();
 };
 
@@ -220,6 +221,41 @@ void TestCliFit::misfitWarningIsKeyed()
     QVERIFY(fit[QStringLiteral("starts")].toArray().size() >= 2);
     QVERIFY(fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject().contains(
         QStringLiteral("std_error_corrected")));
+}
+
+// Two --measured records of the same servo, the second 20 T_c (23.3 ms) late: one parameter set,
+// time_offset@2 in s within 0.5 ms, each record's RMS and R^2 in the table and the JSON.
+void TestCliFit::severalRecordsWithTimeOffset()
+{
+    QTemporaryDir dir;
+    const QString a = dir.filePath(QStringLiteral("a.csv")), b = dir.filePath(QStringLiteral("b.csv"));
+    QVERIFY(hstest::writeAll(a, siCsv(truthRun())));
+    QVERIFY(hstest::writeAll(b, siCsv(truthRun(), 20)));
+    const QString summary = dir.filePath(QStringLiteral("fit.json"));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), a, QStringLiteral("--measured"), b,
+                           QStringLiteral("--fit"), QStringLiteral("coulomb,stiction,time_offset@2"),
+                           QStringLiteral("--set"), QStringLiteral("coulomb=0.15"), QStringLiteral("--set"),
+                           QStringLiteral("stiction=0.28"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--units"), QStringLiteral("physical"), QStringLiteral("--bounds"),
+                           QStringLiteral("time_offset@2=0:0.04"), QStringLiteral("--summary"), summary});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("time_offset@2"), r.out.constData());
+    QVERIFY2(r.out.contains("record 2 " + b.toUtf8() + ":\n  signal y"), r.out.constData());
+    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    const QJsonObject tau = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("time_offset@2")].toObject();
+    QCOMPARE(tau[QStringLiteral("unit")].toString(), QStringLiteral("s"));
+    const double expected = 20 * computeScales(PhysicalBase{}).tc;
+    QVERIFY2(std::abs(tau[QStringLiteral("value")].toDouble() - expected) < 0.5e-3,
+             QByteArray::number(tau[QStringLiteral("value")].toDouble()).constData());
+    QCOMPARE(tau[QStringLiteral("bounds")].toArray().at(1).toDouble(), 0.04);
+    const QJsonArray records = fit[QStringLiteral("records")].toArray();
+    QCOMPARE(records.size(), 2);
+    QCOMPARE(records.at(1).toObject()[QStringLiteral("source")].toString(), b);
+    for (const QJsonValue& rec : records)
+        for (const QString& signal : {QStringLiteral("y"), QStringLiteral("p1"), QStringLiteral("p2")})
+            QVERIFY(rec.toObject()[QStringLiteral("signals")].toObject()[signal].toObject()[QStringLiteral("r2")].toDouble() > 0.9999);
+    const QJsonObject coulomb = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject();
+    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 - 1) < 1e-3);
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)
