@@ -7,7 +7,10 @@
 // is finer) and compared with compareToMeasurement() (measurement.hpp): per matched signal k the
 // residuals r_i = w_k (model - measured) at every measured time, w_k = 1 / (range of signal k) by
 // default or the user's weight. The cost is the mean square of all weighted residuals,
-// C = SSR / n; a run that fails or is refused scores kFailedCost.
+// C = SSR / n; a run that fails or is refused scores kFailedCost. With several records
+// (FitProblem::moreMeasurements) each is run to its own end with its own command and weights, and
+// C is the mean square of all their residuals stacked; nuisance keys (time_offset, y_offset, the
+// initial state) are per record (parseFitKey; fit_records.cpp).
 //
 // Coordinates. Each fitted parameter is mapped to x in [0, 1] of its bounds: linearly, or
 // logarithmically when both bounds are positive and span at least a factor kLogSpan (mass and K1
