@@ -4,6 +4,7 @@
 // cost split into the record's stuck and slipping samples, and the fit from 30 % off.
 //
 //   hs_fit_stickslip [--amplitude A] [--stiction FS] [--viscous B] [--seed N] [--scan 0|1] [--fit 0|1]
+//                    [--global 0|1] [--start-stiction FS] (the fit's start stiction; default 1.3 x the truth)
 //                    [--evals N]
 #include "fit.hpp"
 #include "../tests/reference_servo.hpp"
