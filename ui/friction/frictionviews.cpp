@@ -80,11 +80,9 @@ QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* pa
     if (extra)
         layout->addWidget(extra);
     if (!legend.isEmpty()) {
+        // In the window's font, so that Present's larger font reaches it too.
         auto* key = new QLabel(legend, box);
         key->setWordWrap(true);
-        QFont small = key->font();
-        small.setPointSizeF(small.pointSizeF() * 0.85);
-        key->setFont(small);
         layout->addWidget(key);
     }
     layout->addWidget(chart, 1);
@@ -98,7 +96,9 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     // Friction against velocity: the visited part of the characteristic glows under it.
     m_fv = new XYChart(this);
     m_fvTrajectory = m_fv->addLine(tr("recent"), trajectoryColor, 5.0);
-    m_fvNegative = m_fv->addLine(tr("characteristic"), characteristicColor, 1.6);
+    // "law": the friction law's characteristic (the tooltip says so); one short word keeps the
+    // legend on one line in the narrow dock at 1280x720, where a second line cost the axis title.
+    m_fvNegative = m_fv->addLine(tr("law"), characteristicColor, 1.6);
     m_fvSegment = m_fv->addLine(QString(), characteristicColor, 1.6);
     m_fvPositive = m_fv->addLine(QString(), characteristicColor, 1.6);
     m_fvLive = m_fv->addMarkers(tr("now"), liveColor, 10.0);
@@ -122,11 +122,17 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     layout->setSpacing(4);
     // Short titles (a narrow dock at 1280x720 must not wrap them into the plot's room); the long
     // form is the tooltip.
-    QWidget* fv = titled(tr("F<sub>f</sub> against v (paper Fig. 4)"), m_fv, nullptr, this, m_fv->legendHtml());
-    fv->setToolTip(tr("Friction force against velocity: the law's characteristic, the recent trajectory and the instant on show"));
-    QWidget* phase = titled(tr("Phase portrait: v against y"), m_phase, nullptr, this, m_phase->legendHtml());
+    QWidget* fv = titled(tr("F<sub>f</sub> against v"), m_fv, nullptr, this, m_fv->legendHtml());
+    fv->setToolTip(tr("Friction force against velocity (paper Fig. 4): the law's characteristic, the recent trajectory and "
+                      "the instant on show"));
+    QWidget* phase = titled(tr("Phase portrait (v, y)"), m_phase, nullptr, this, m_phase->legendHtml());
     phase->setToolTip(tr("Phase portrait: velocity against displacement; the stick phases are points on v = 0"));
-    QWidget* driving = titled(tr("F<sub>d</sub> = p<sub>1</sub> \u2212 p<sub>2</sub> \u2212 K y against \u00b1f<sub>s</sub>"), m_driving, m_margin, this);
+    // Its key above the plot as the other two views have it: inside the plot, at 1280x720, it ran
+    // past the plot's right edge ("\u00b1f" for "\u00b1f_s") or, stacked, over the +f_s line.
+    const QString key = QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;F<sub>d</sub> &nbsp; "
+                                       "<span style='color:%2'>&#9632;</span>&nbsp;\u00b1f<sub>s</sub>")
+                            .arg(forceColor.name(), thresholdColor.name());
+    QWidget* driving = titled(tr("F<sub>d</sub> = p<sub>1</sub> \u2212 p<sub>2</sub> \u2212 K y against \u00b1f<sub>s</sub>"), m_driving, m_margin, this, key);
     driving->setToolTip(tr("Driving force against the stiction threshold: the piston breaks away when |F_d| reaches f_s"));
     m_driving->setMinimumWidth(200);
     m_fvColumn = fv;
@@ -155,8 +161,8 @@ void FrictionViews::restyle()
     m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)), QStringLiteral("v [%1]").arg(m_units.unit(*v)));
     m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
     m_driving->setTimeAxisVisible(true, QStringLiteral("%1 [%2]").arg(m_relativeToCursor ? QStringLiteral("t - t_cursor") : QStringLiteral("t - t_now"), m_units.timeUnit()));
-    m_driving->setSeriesStyle(0, QStringLiteral("F_d"), forceColor);
-    m_driving->setSeriesStyle(1, QStringLiteral("\u00b1f_s"), thresholdColor);
+    m_driving->setSeriesStyle(0, QString(), forceColor); // the key is above the plot
+    m_driving->setSeriesStyle(1, QString(), thresholdColor);
     m_driving->setSeriesStyle(2, QString(), thresholdColor);
     m_driving->refitValues();
 }

@@ -475,7 +475,7 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         legendLeft += w + 4;
     }
     // The legend of overlaid series, beside it on the same backing.
-    if (m_curves.size() > 1) {
+    if (std::any_of(m_curves.begin(), m_curves.end(), [](const Curve& c) { return !c.name.isEmpty(); }) && m_curves.size() > 1) {
         double legendWidth = 8;
         for (const Curve& series : m_curves)
             if (!series.name.isEmpty())
