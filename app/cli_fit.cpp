@@ -11,10 +11,11 @@
 //   hydroservo-cli fit --measured FILE --fit KEY[,KEY...] [--bounds KEY=LO:HI]...
 //                      [--weight SIGNAL=W]... [--global crs2|direct-l|none] [--local bobyqa|sbplx|none]
 //                      [--max-evaluations N] [--max-time S] [--summary FILE|-] [--csv FILE|-]
-//                      [--save-scenario FILE] [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
+//                      [--save-scenario FILE] [--profile] [--preset NAME | --scenario FILE] [--set KEY=VALUE]...
 #include "cli_commands.hpp"
 
 #include "fit.hpp"
+#include "fit_profile.hpp"
 #include "fit_units.hpp"
 #include "measurement.hpp"
 #include "parameters.hpp"
@@ -47,16 +48,32 @@ std::string pad(std::string s, std::size_t width)
     return s;
 }
 
+// One side of a profile interval: its value, "unbounded" or "-" (not completed).
+std::string profileSide(double v, bool unbounded)
+{
+    return unbounded ? "unbounded" : shown(v);
+}
+
 // The result as a person reads it, in `units`.
 void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
 {
-    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("CORRECTED", 14) << pad("START", 14)
+    const bool profiled = !r.parameters.empty() && r.parameters.front().profile.done;
+    out << pad("KEY", 18) << pad("VALUE", 14) << pad("STD ERROR", 14) << pad("CORRECTED", 14)
+        << (profiled ? pad("PROFILE LOWER", 15) + pad("PROFILE UPPER", 15) : std::string()) << pad("START", 14)
         << pad("UNIT", 12) << "BOUNDS\n";
     for (const FitParameter& p : parametersInUnits(r, units))
         out << pad(p.key, 18) << pad(shown(p.value), 14) << pad(shown(p.stdError), 14)
-            << pad(shown(p.stdErrorCorrected), 14) << pad(shown(p.initial), 14)
-            << pad(units.unit(*findParameter(p.key)), 12) << '[' << shown(p.bounds.lo) << ", " << shown(p.bounds.hi)
-            << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "") << '\n';
+            << pad(shown(p.stdErrorCorrected), 14)
+            << (profiled ? pad(profileSide(p.profile.lower, p.profile.lowerUnbounded), 15) +
+                               pad(profileSide(p.profile.upper, p.profile.upperUnbounded), 15)
+                         : std::string())
+            << pad(shown(p.initial), 14) << pad(units.unit(*findParameter(p.key)), 12) << '[' << shown(p.bounds.lo)
+            << ", " << shown(p.bounds.hi) << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "")
+            << '\n';
+    if (profiled)
+        out << "profile: " << fixed(100 * r.parameters.front().profile.level, 0)
+            << " % profile-likelihood intervals (the others fitted again at each point; chi-square threshold "
+            << shown(r.parameters.front().profile.threshold) << ", residuals' AR(1) effective sample size)\n";
     if (r.parameters.size() > 1) {
         out << "correlation:\n" << pad("", 18);
         for (const FitParameter& p : r.parameters)
@@ -135,8 +152,15 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         QStringLiteral("physical|nondimensional"));
     const ScenarioOptions scenarioOptions(false);
     const MemoryOption memory;
+    const QCommandLineOption profileOption(
+        QStringLiteral("profile"),
+        QStringLiteral("After the fit, a 95 % profile-likelihood interval per parameter (each held on a grid about its "
+                       "value while the others are fitted again, until the cost rises by the chi-square threshold; "
+                       "the sides in parallel): columns PROFILE LOWER / UPPER ('unbounded' when the cost does not "
+                       "rise enough within the bounds), fit.parameters.KEY.profile in the summary. The time limit "
+                       "--max-time holds for it again."));
     parser.addOptions({measured, fitKeys, bounds, weight, global, local, maxEvaluations, maxTime, summaryOption,
-                       csvOption, saveScenario, unitsOption});
+                       csvOption, saveScenario, unitsOption, profileOption});
     scenarioOptions.addTo(parser);
     memory.addTo(parser);
 
@@ -242,13 +266,32 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
 
     // The search, with a progress bar of evaluations against the budget.
     ProgressBar bar(err, problem.options.maxEvaluations, "evaluations ");
-    const FitResult result = fitToMeasurement(problem, [&](int evaluations, double) {
+    FitResult result = fitToMeasurement(problem, [&](int evaluations, double) {
         bar.update(evaluations);
         return !InterruptScope::flag().load();
     });
     bar.finish();
     if (auto f = InterruptScope::failure("during the fit"))
         return f;
+    if (parser.isSet(profileOption) && result.ok() && !result.run.empty()) {
+        ProfileOptions po;
+        po.maxSeconds = problem.options.maxSeconds;
+        po.threads = problem.options.threads;
+        ProgressBar profileBar(err, 2 * static_cast<int>(result.parameters.size()) * (po.maxSteps + 2),
+                               "profile points ");
+        const ProfileOutcome outcome = profileFit(problem, result, po, [&](int done, int) {
+            profileBar.update(done);
+            return !InterruptScope::flag().load();
+        });
+        profileBar.finish();
+        if (auto f = InterruptScope::failure("during the profiles"))
+            return f;
+        if (!outcome.ok())
+            err << kProgram << ": warning: no profiles: " << outcome.error << " [profile_incomplete]\n";
+        else if (outcome.timedOut)
+            result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(po.maxSeconds) +
+                                                         " s ran out during the profiles (some sides are incomplete)"});
+    }
     if (!result.ok())
         return Failure{kExitUsage, "fit: " + result.error};
     if (result.run.empty() && result.timedOut && result.evaluations <= 1)

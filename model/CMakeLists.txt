@@ -20,7 +20,7 @@ add_library(hs_model STATIC
   study.cpp study.hpp
   study_io.cpp study_io.hpp
   measurement.cpp measurement_read.cpp measurement.hpp measurement_columns.cpp measurement_columns.hpp
-  fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp fit_statistics.cpp
+  fit.cpp fit.hpp fit_plan.cpp fit_plan.hpp fit_profile.cpp fit_profile.hpp fit_statistics.cpp
   record_run.cpp record_run.hpp
   fit_units.cpp fit_units.hpp
   memory_budget.cpp memory_budget.hpp

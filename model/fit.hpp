@@ -154,6 +154,22 @@ double lag1Autocorrelation(std::span<const double> residuals);
 std::vector<SignalDiagnostics> fitDiagnostics(const Measurement& m, const MeasurementComparison& c,
                                               const std::array<double, measuredCount>& weights);
 
+// A profile-likelihood interval of one parameter (fit_profile.hpp): the parameter held at values
+// on either side of the optimum, the others fitted again, until the statistic
+// (n - p) (n_eff / n) (C / C_min - 1) rises above the chi-square threshold. Empty (done = false) unless
+// profileFit() ran.
+struct FitProfile {
+    bool done = false;
+    double lower = std::numeric_limits<double>::quiet_NaN(); // the interval; NaN on an unbounded side
+    double upper = std::numeric_limits<double>::quiet_NaN();
+    bool lowerUnbounded = false;   // the statistic stays below the threshold down to the bound
+    bool upperUnbounded = false;
+    double level = 0;              // of the interval (0.95)
+    double threshold = 0;          // the chi-square quantile (1 dof) of the level
+    // (value, statistic) at every point of the profile, ascending in value, the optimum's (v, 0) among them.
+    std::vector<std::pair<double, double>> points;
+};
+
 struct FitParameter {
     std::string key;
     double initial = 0;
@@ -165,6 +181,7 @@ struct FitParameter {
     FitBounds bounds;      // as searched (after the coulomb / stiction narrowing)
     bool logScale = false;
     bool atBound = false;
+    FitProfile profile{};  // profileFit() (fit_profile.hpp)
 };
 
 struct FitResult {

@@ -52,6 +52,10 @@ std::vector<FitParameter> parametersInUnits(const FitResult& r, const FitUnits& 
         p.stdErrorCorrected *= f;
         p.initial *= f;
         p.bounds = {p.bounds.lo * f, p.bounds.hi * f};
+        p.profile.lower *= f;
+        p.profile.upper *= f;
+        for (auto& point : p.profile.points)
+            point.first *= f;
     }
     return out;
 }

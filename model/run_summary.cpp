@@ -85,6 +85,25 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
     return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
+namespace {
+
+// A profile-likelihood interval (fit_profile.hpp): an unbounded side as "unbounded", one that
+// could not be completed as null.
+Json profileJson(const FitProfile& pr)
+{
+    const auto side = [](double v, bool unbounded) { return unbounded ? Json("unbounded") : number(v); };
+    Json points = Json::array();
+    for (const auto& [v, d] : pr.points)
+        points.push_back({number(v), number(d)});
+    return {{"lower", side(pr.lower, pr.lowerUnbounded)},
+            {"upper", side(pr.upper, pr.upperUnbounded)},
+            {"level", pr.level},
+            {"threshold", pr.threshold},
+            {"points", std::move(points)}};
+}
+
+} // namespace
+
 // The fit's summary (fit.hpp), as hydroservo-cli fit --summary writes it.
 std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::string_view source,
                            const FitUnits* units)
@@ -109,6 +128,11 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
         if (u.physical)
             params[p.key]["nondimensional"] = {{"value", r.parameters[i].value},
                                                {"std_error", number(r.parameters[i].stdError)}};
+        if (p.profile.done) {
+            params[p.key]["profile"] = profileJson(p.profile);
+            if (u.physical)
+                params[p.key]["nondimensional"]["profile"] = profileJson(r.parameters[i].profile);
+        }
     }
     fit["parameters"] = std::move(params);
     fit["units"] = u.name();

@@ -52,6 +52,7 @@ hs_add_test(tst_measurement_read SOURCES tst_measurement_read.cpp measurement_su
 hs_add_test(tst_fit SOURCES tst_fit.cpp fit_case.hpp LIBS hs_model)
 hs_add_test(tst_fit_record SOURCES tst_fit_record.cpp reference_servo.hpp LIBS hs_model)
 hs_add_test(tst_fit_misfit SOURCES tst_fit_misfit.cpp reference_servo.hpp LIBS hs_model)
+hs_add_test(tst_fit_profile SOURCES tst_fit_profile.cpp reference_servo.hpp LIBS hs_model)
 hs_add_test(tst_csv SOURCES tst_csv.cpp LIBS hs_model)
 hs_add_test(tst_atomic_file SOURCES tst_atomic_file.cpp small_disk.hpp LIBS hs_model)
 hs_add_test(tst_cli SOURCES tst_cli.cpp LIBS hs_model)

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 
 using namespace hs;
@@ -59,6 +60,7 @@ private slots:
     void boundsInPhysicalUnitsRefused();
     void measuredCommandReplayed();
     void misfitWarningIsKeyed();
+    void profileIntervalsInPhysicalUnits();
 };
 
 void TestCliFit::recordOutsideTheRunIsAUsageError()
@@ -220,6 +222,50 @@ void TestCliFit::misfitWarningIsKeyed()
     QVERIFY(fit[QStringLiteral("starts")].toArray().size() >= 2);
     QVERIFY(fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject().contains(
         QStringLiteral("std_error_corrected")));
+}
+
+// --profile: the 95 % profile-likelihood intervals in the table and the JSON, in N with the
+// nondimensional ones beside them (a factor of the force scale, 7000 N at the default base),
+// each about the value (within +-3 standard errors: the quadratic limit gives +-1.96).
+void TestCliFit::profileIntervalsInPhysicalUnits()
+{
+    QTemporaryDir dir;
+    std::vector<reference::Point> points = truthRun();
+    std::mt19937 gen(5);
+    std::normal_distribution<double> noise(0, 0.005);
+    for (reference::Point& p : points) {
+        p.y += noise(gen);
+        p.p1 += noise(gen);
+        p.p2 += noise(gen);
+    }
+    const QString rec = dir.filePath(QStringLiteral("rig.csv")), summary = dir.filePath(QStringLiteral("fit.json"));
+    QVERIFY(hstest::writeAll(rec, siCsv(points)));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"),
+                           QStringLiteral("coulomb=1100"), QStringLiteral("--set-physical"),
+                           QStringLiteral("stiction=1800"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                           QStringLiteral("--global"), QStringLiteral("none"), QStringLiteral("--profile"),
+                           QStringLiteral("--summary"), summary});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("PROFILE LOWER  PROFILE UPPER"), r.out.constData());
+    QVERIFY2(r.out.contains("95 % profile-likelihood intervals"), r.out.constData());
+    const QJsonObject params = QJsonDocument::fromJson(hstest::readAll(summary))
+                                   .object()[QStringLiteral("fit")]
+                                   .toObject()[QStringLiteral("parameters")]
+                                   .toObject();
+    for (const QString& key : {QStringLiteral("coulomb"), QStringLiteral("stiction")}) {
+        const QJsonObject p = params[key].toObject();
+        const QJsonObject profile = p[QStringLiteral("profile")].toObject();
+        const QJsonObject nd = p[QStringLiteral("nondimensional")].toObject()[QStringLiteral("profile")].toObject();
+        const double value = p[QStringLiteral("value")].toDouble(), se = p[QStringLiteral("std_error")].toDouble();
+        const double lower = profile[QStringLiteral("lower")].toDouble(), upper = profile[QStringLiteral("upper")].toDouble();
+        QVERIFY2(lower < value && value < upper, qPrintable(key));
+        QVERIFY2(value - lower < 3 * se && upper - value < 3 * se, qPrintable(key));
+        QVERIFY2(value - lower > 1.5 * se && upper - value > 1.5 * se, qPrintable(key));
+        QVERIFY(std::abs(nd[QStringLiteral("lower")].toDouble() * 7000 / lower - 1) < 1e-12);
+        QVERIFY(std::abs(profile[QStringLiteral("threshold")].toDouble() - 3.841458820694124) < 1e-9);
+        QVERIFY(profile[QStringLiteral("points")].toArray().size() >= 3);
+    }
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)
