@@ -141,6 +141,8 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
         return outcome.error = "profiles need more residuals than parameters and a cost > 0 (cost " +
                                formatNumber(result.cost) + ", " + std::to_string(n) + " residuals)",
                outcome;
+    // A profile run again replaces the warnings of the last one.
+    std::erase_if(result.warnings, [](const FitWarning& w) { return w.kind.rfind("profile_", 0) == 0; });
     const double threshold = profileThreshold(options.level);
     const double inflation = profileInflation(result);
     const double bestCost = result.cost;

@@ -53,7 +53,8 @@ add_library(hs_ui STATIC
   study/family.cpp study/family.hpp
   study/studypanel.cpp study/studypanel.hpp
   study/sweepdialog.cpp study/sweepdialog.hpp
-  study/fitdialog.cpp study/fitdialog.hpp
+  study/fitdialog.cpp study/fitdialog.hpp study/fitdialog_profile.cpp study/fitplot.cpp study/fitplot.hpp
+  study/fitreport.cpp study/fitreport.hpp
   study/maprunner.cpp study/maprunner.hpp
   study/mapview.cpp study/mapview.hpp
   study/mapdialog.cpp study/mapdialog.hpp

@@ -16,12 +16,14 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
-#include <QPainter>
-#include <QPainterPath>
+#include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSpinBox>
+#include <QSplitter>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -52,92 +54,6 @@ std::vector<const hs::ParamSpec*> fittableParameters()
 
 } // namespace
 
-FitPlot::FitPlot(QWidget* parent) : QWidget(parent)
-{
-    setMinimumHeight(110);
-}
-
-void FitPlot::show(const hs::Measurement* m, hs::Measured signal, const std::vector<hs::Sample>* fitted,
-                   const std::vector<hs::Sample>* start)
-{
-    m_measurement = m;
-    m_signal = signal;
-    m_fitted = fitted;
-    m_start = start;
-    update();
-}
-
-void FitPlot::paintEvent(QPaintEvent*)
-{
-    QPainter p(this);
-    p.fillRect(rect(), Qt::white);
-    m_points = 0;
-    m_vertices = 0;
-    if (!m_measurement || !m_measurement->has(m_signal) || m_measurement->size() < 2)
-        return;
-    const std::vector<double>& values = m_measurement->of(m_signal);
-    const double t0 = m_measurement->t.front();
-    const double t1 = m_measurement->t.back();
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (double v : values)
-        if (std::isfinite(v)) {
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        }
-    for (const auto* run : {m_fitted, m_start})
-        if (run)
-            for (const hs::Sample& s : *run) {
-                lo = std::min(lo, hs::measuredValue(s, m_signal));
-                hi = std::max(hi, hs::measuredValue(s, m_signal));
-            }
-    if (!(hi > lo))
-        hi = lo + 1;
-    const QRectF area = QRectF(rect()).adjusted(60, 8, -8, -18);
-    const auto at = [&](double t, double v) {
-        return QPointF(area.left() + (t - t0) / (t1 - t0) * area.width(), area.bottom() - (v - lo) / (hi - lo) * area.height());
-    };
-    p.setPen(QColor(200, 200, 205));
-    p.drawRect(area);
-    p.setPen(Qt::black);
-    p.drawText(QRectF(0, area.top() - 2, 56, 14), Qt::AlignRight, QString::number(hi, 'g', 4));
-    p.drawText(QRectF(0, area.bottom() - 12, 56, 14), Qt::AlignRight, QString::number(lo, 'g', 4));
-    p.drawText(QRectF(area.left(), area.bottom() + 2, area.width(), 14), Qt::AlignCenter,
-               tr("%1: measured (dots), start (dashed), fitted (line), t = %2 .. %3 T_c")
-                   .arg(QLatin1String(kSignalNames[static_cast<std::size_t>(m_signal)]), number(t0), number(t1)));
-    p.setRenderHint(QPainter::Antialiasing);
-    // Measured points: at most about one per pixel column.
-    const std::size_t stride = std::max<std::size_t>(1, values.size() / static_cast<std::size_t>(std::max(1.0, area.width())));
-    p.setPen(Qt::NoPen);
-    p.setBrush(QColor(140, 60, 170));
-    for (std::size_t i = 0; i < values.size(); i += stride)
-        if (std::isfinite(values[i])) {
-            p.drawEllipse(at(m_measurement->t[i], values[i]), 1.8, 1.8);
-            ++m_points;
-        }
-    // The runs: two vertices per pixel column at most (every sample when fewer).
-    const auto drawRun = [&](const std::vector<hs::Sample>* run, const QPen& pen) {
-        if (!run || run->empty())
-            return;
-        QPainterPath path;
-        const std::size_t step = std::max<std::size_t>(1, run->size() / static_cast<std::size_t>(2 * std::max(1.0, area.width())));
-        bool first = true;
-        for (std::size_t i = 0; i < run->size(); i += step) {
-            const hs::Sample& s = (*run)[i];
-            if (s.t < t0 || s.t > t1)
-                continue;
-            const QPointF q = at(s.t, hs::measuredValue(s, m_signal));
-            first ? path.moveTo(q) : path.lineTo(q);
-            first = false;
-            ++m_vertices;
-        }
-        p.setBrush(Qt::NoBrush);
-        p.setPen(pen);
-        p.drawPath(path);
-    };
-    drawRun(m_start, QPen(QColor(120, 120, 120), 1.2, Qt::DashLine));
-    drawRun(m_fitted, QPen(QColor(20, 90, 200), 1.6));
-}
-
 FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, Apply apply, QWidget* parent)
     : QDialog(parent), m_measurementSource(std::move(measurement)), m_scenarioSource(std::move(scenario)), m_apply(std::move(apply))
 {
@@ -151,7 +67,7 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     top->addLayout(columns, 1);
     // Left: what to fit and how.
     auto* left = new QVBoxLayout;
-    columns->addLayout(left, 1);
+    columns->addLayout(left, 2);
     auto* paramBox = new QGroupBox(tr("Parameters to identify (start: the current scenario)"), this);
     auto* paramLayout = new QVBoxLayout(paramBox);
     m_parameters = new QTableWidget(this);
@@ -201,40 +117,94 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     left->addLayout(buttons);
     left->addWidget(m_status);
 
-    // Right: the result.
-    auto* right = new QVBoxLayout;
-    columns->addLayout(right, 1);
-    m_results = new QTableWidget(0, 6, this);
-    m_results->setHorizontalHeaderLabels({tr("Parameter"), tr("Fitted"), tr("Std error"), tr("Start"), tr("Bounds"), tr("Note")});
+    // Right: the result (values, correlations, warnings) over the plots (each signal's overlay and
+    // its residuals, one time window for all).
+    auto* right = new QSplitter(Qt::Vertical, this);
+    columns->addWidget(right, 3);
+    m_tabs = new QTabWidget(right);
+    auto* values = new QWidget(m_tabs);
+    auto* valuesLayout = new QVBoxLayout(values);
+    m_results = new QTableWidget(0, 7, values);
+    m_results->setHorizontalHeaderLabels({tr("Parameter"), tr("Fitted"), tr("Std error"), tr("Profile 95 %"), tr("Start"),
+                                          tr("Bounds"), tr("Note")});
     m_results->verticalHeader()->hide();
     m_results->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_results->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    right->addWidget(new QLabel(tr("Fitted values"), this));
-    right->addWidget(m_results, 1);
-    m_correlation = new QTableWidget(this);
-    m_correlation->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    right->addWidget(new QLabel(tr("Correlations (|r| > 0.95: not identifiable apart)"), this));
-    right->addWidget(m_correlation, 1);
-    m_message = new QLabel(this);
+    valuesLayout->addWidget(m_results, 1);
+    m_tabs->addTab(values, tr("Values"));
+    auto* search = new QScrollArea(m_tabs);
+    m_message = new QLabel(search);
     m_message->setWordWrap(true);
+    m_message->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    right->addWidget(m_message);
-    auto* plots = new QWidget(this);
+    search->setWidget(m_message);
+    search->setWidgetResizable(true);
+    m_tabs->addTab(search, tr("Search and signals"));
+    auto* correlations = new QWidget(m_tabs);
+    auto* correlationLayout = new QVBoxLayout(correlations);
+    m_correlation = new QTableWidget(correlations);
+    m_correlation->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    correlationLayout->addWidget(new QLabel(tr("Correlations (|r| > 0.95: not identifiable apart)"), correlations));
+    correlationLayout->addWidget(m_correlation, 1);
+    m_tabs->addTab(correlations, tr("Correlations"));
+    m_warnings = new QListWidget(m_tabs);
+    m_warnings->setWordWrap(true);
+    m_tabs->addTab(m_warnings, tr("Warnings"));
+    auto* plotPane = new QWidget(right);
+    auto* plotPaneLayout = new QVBoxLayout(plotPane);
+    plotPaneLayout->setContentsMargins(0, 0, 0, 0);
+    auto* zoomRow = new QHBoxLayout;
+    zoomRow->addWidget(new QLabel(tr("Drag to zoom, wheel: time, Shift+wheel: values, double click: all"), plotPane), 1);
+    m_resetZoom = new QPushButton(tr("Reset zoom"), plotPane);
+    zoomRow->addWidget(m_resetZoom);
+    plotPaneLayout->addLayout(zoomRow);
+    auto* plots = new QWidget(plotPane);
     auto* plotLayout = new QVBoxLayout(plots);
     plotLayout->setContentsMargins(0, 0, 0, 0);
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
-        m_plots[k] = new FitPlot(plots);
+        m_plots[k] = new FitPlot(plots, FitPlot::Kind::Overlay);
+        m_residualPlots[k] = new FitPlot(plots, FitPlot::Kind::Residual);
         plotLayout->addWidget(m_plots[k]);
+        plotLayout->addWidget(m_residualPlots[k]);
+        m_plots[k]->hide(); // until a result
+        m_residualPlots[k]->hide();
     }
-    auto* scroll = new QScrollArea(this);
+    for (std::size_t k = 0; k < 2 * hs::measuredCount; ++k) {
+        FitPlot* from = k < hs::measuredCount ? m_plots[k] : m_residualPlots[k - hs::measuredCount];
+        connect(from, &FitPlot::timeWindowChanged, this, [this, from](std::optional<std::pair<double, double>> window) {
+            for (std::size_t j = 0; j < hs::measuredCount; ++j)
+                for (FitPlot* to : {m_plots[j], m_residualPlots[j]})
+                    if (to != from)
+                        to->setTimeWindow(window);
+        });
+    }
+    connect(m_resetZoom, &QPushButton::clicked, this, [this] {
+        for (std::size_t j = 0; j < hs::measuredCount; ++j)
+            for (FitPlot* plot : {m_plots[j], m_residualPlots[j]})
+                plot->setTimeWindow(std::nullopt);
+    });
+    auto* scroll = new QScrollArea(plotPane);
     scroll->setWidget(plots);
     scroll->setWidgetResizable(true);
-    right->addWidget(scroll, 2);
+    plotPaneLayout->addWidget(scroll, 1);
+    right->addWidget(m_tabs);
+    right->addWidget(plotPane);
+    right->setStretchFactor(0, 2);
+    right->setStretchFactor(1, 3);
     auto* close = new QHBoxLayout;
     m_applyButton = new QPushButton(tr("Apply fitted values"), this);
     m_applyButton->setEnabled(false);
     m_applyButton->setToolTip(tr("Set the fitted values (one undo step) and run again from t = 0 over the measurement"));
+    m_profileButton = new QPushButton(tr("Profile intervals"), this);
+    m_profileButton->setEnabled(false);
+    m_profileButton->setToolTip(tr("95 % profile-likelihood interval of each fitted value: each held on a grid about "
+                                   "it while the others are fitted again (in the background; Cancel stops it)"));
+    m_reportButton = new QPushButton(tr("Export report..."), this);
+    m_reportButton->setEnabled(false);
+    m_reportButton->setToolTip(tr("The values, intervals, warnings and plots as HTML or PDF"));
     auto* closeButton = new QPushButton(tr("Close"), this);
+    close->addWidget(m_profileButton);
+    close->addWidget(m_reportButton);
     close->addStretch(1);
     close->addWidget(m_applyButton);
     close->addWidget(closeButton);
@@ -243,16 +213,21 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     connect(m_run, &QPushButton::clicked, this, &FitDialog::run);
     connect(m_cancel, &QPushButton::clicked, this, &FitDialog::cancel);
     connect(m_applyButton, &QPushButton::clicked, this, &FitDialog::applyResult);
+    connect(m_profileButton, &QPushButton::clicked, this, &FitDialog::runProfiles);
+    connect(m_reportButton, &QPushButton::clicked, this, &FitDialog::exportReportChosen);
     connect(closeButton, &QPushButton::clicked, this, &QDialog::close);
     // Progress from the fit's thread: read every 100 ms.
     m_poll.setInterval(100);
     connect(&m_poll, &QTimer::timeout, this, [this] {
         m_progress->setValue(std::min(m_evaluationsDone.load(), m_progress->maximum()));
-        m_status->setText(tr("%1 evaluations, best cost %2").arg(m_evaluationsDone.load()).arg(number(m_bestCost.load())));
+        m_status->setText(m_profiling ? tr("%1 profile points").arg(m_evaluationsDone.load())
+                                      : tr("%1 evaluations, best cost %2").arg(m_evaluationsDone.load()).arg(number(m_bestCost.load())));
     });
     setFitted("coulomb", true);
     setFitted("stiction", true);
-    resize(1100, 720);
+    // Large, for the plots, but never past the screen.
+    const QSize available = screen() ? screen()->availableGeometry().size() : QSize(1280, 720);
+    resize(std::min(1400, available.width() - 40), std::min(900, available.height() - 60));
 }
 
 FitDialog::~FitDialog()
@@ -329,12 +304,14 @@ void FitDialog::refresh()
         for (std::size_t k = 0; k < hs::measuredCount; ++k)
             if (m_measurement->has(static_cast<hs::Measured>(k)))
                 signalsFound << QLatin1String(kSignalNames[k]);
-        m_source->setText(tr("Measurement %1: %2 rows of %3, t = %4 .. %5 T_c. The start is the current scenario; each run "
+        const double tf = m_fitUnits.physical ? m_fitUnits.scales.tc : 1.0;
+        m_source->setText(tr("Measurement %1: %2 rows of %3, t = %4 .. %5 %6. The start is the current scenario; each run "
                              "goes from t = 0 to the last measured time.")
                               .arg(QString::fromStdString(m_measurement->source))
                               .arg(m_measurement->size())
-                              .arg(signalsFound.join(QStringLiteral(", ")), number(m_measurement->t.front()),
-                                   number(m_measurement->t.back())));
+                              .arg(signalsFound.join(QStringLiteral(", ")), number(m_measurement->t.front() * tf),
+                                   number(m_measurement->t.back() * tf),
+                                   m_fitUnits.physical ? QStringLiteral("s") : QStringLiteral("T_c")));
     }
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const bool has = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
@@ -433,6 +410,7 @@ void FitDialog::run()
     std::optional<hs::FitProblem> p = problem(error);
     if (!p) {
         m_message->setText(error);
+        m_tabs->setCurrentIndex(1); // where the message is
         return;
     }
     if (m_thread.joinable())
@@ -445,15 +423,9 @@ void FitDialog::run()
             keys += (keys.empty() ? "" : ", ") + k;
         return keys;
     }())));
-    m_cancelled = false;
-    m_done = false;
-    m_evaluationsDone = 0;
-    m_bestCost = 0;
-    m_progress->setRange(0, p->options.maxEvaluations);
-    m_progress->setValue(0);
-    m_run->setEnabled(false);
-    m_cancel->setEnabled(true);
-    m_poll.start();
+    m_problem = *p;
+    m_profiling = false;
+    startThread(p->options.maxEvaluations);
     m_thread = std::jthread([this, problem = std::move(*p)] {
         // The start's run over the record, for the plots (dashed), then the fit.
         hs::Scenario start = problem.start;
@@ -480,6 +452,21 @@ void FitDialog::run()
     });
 }
 
+void FitDialog::startThread(int maximum)
+{
+    m_cancelled = false;
+    m_done = false;
+    m_evaluationsDone = 0;
+    m_bestCost = 0;
+    m_progress->setRange(0, maximum);
+    m_progress->setValue(0);
+    m_run->setEnabled(false);
+    m_profileButton->setEnabled(false);
+    m_reportButton->setEnabled(false);
+    m_cancel->setEnabled(true);
+    m_poll.start();
+}
+
 void FitDialog::cancel()
 {
     m_cancelled = true;
@@ -504,6 +491,7 @@ void FitDialog::showResult()
     const hs::FitResult& r = *m_result;
     if (!r.ok()) {
         m_message->setText(QString::fromStdString(r.error));
+        m_tabs->setCurrentIndex(1);
         return;
     }
     // In the units shown (physical: N, kg, mm, ...), each named in the first column.
@@ -516,6 +504,10 @@ void FitDialog::showResult()
         const QStringList cells{QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
                                 number(fp.value),
                                 tr("%1 (corr. %2)").arg(number(fp.stdError), number(fp.stdErrorCorrected)),
+                                !fp.profile.done ? QString()
+                                                 : QStringLiteral("[%1, %2]").arg(
+                                                       fp.profile.lowerUnbounded ? tr("unbounded") : number(fp.profile.lower),
+                                                       fp.profile.upperUnbounded ? tr("unbounded") : number(fp.profile.upper)),
                                 number(fp.initial),
                                 QStringLiteral("[%1, %2]%3").arg(number(fp.bounds.lo), number(fp.bounds.hi), fp.logScale ? tr(" log") : QString()),
                                 fp.atBound ? tr("on a bound") : QString()};
@@ -550,16 +542,21 @@ void FitDialog::showResult()
         if (c.present && c.points > 0)
             lines << tr("%1: RMS %2, R^2 %3 over %4 points").arg(QLatin1String(kSignalNames[k]), number(c.rms), number(c.r2)).arg(c.points);
     }
-    for (const hs::FitWarning& w : r.warnings)
+    m_warnings->clear();
+    for (const hs::FitWarning& w : r.warnings) {
         lines << tr("Warning (%1): %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message));
-    m_message->setText(lines.join(QLatin1Char('\n')));
-    for (std::size_t k = 0; k < hs::measuredCount; ++k) {
-        const bool shown = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
-        m_plots[k]->setVisible(shown);
-        if (shown)
-            m_plots[k]->show(m_measurement.get(), static_cast<hs::Measured>(k), &m_result->run, &m_startRun);
+        auto* item = new QListWidgetItem(QStringLiteral("%1: %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message)),
+                                         m_warnings);
+        item->setBackground(QColor(255, 236, 210));
     }
+    if (r.warnings.empty())
+        new QListWidgetItem(tr("No warnings: the residuals are at the record's noise level and uncorrelated."), m_warnings);
+    m_tabs->setTabText(3, r.warnings.empty() ? tr("Warnings") : tr("Warnings (%1)").arg(r.warnings.size()));
+    m_message->setText(lines.join(QLatin1Char('\n')));
+    showPlots();
     m_applyButton->setEnabled(!r.parameters.empty());
+    m_profileButton->setEnabled(!r.parameters.empty() && !r.run.empty() && !running());
+    m_reportButton->setEnabled(!running());
 }
 
 bool FitDialog::applyResult()

@@ -2,13 +2,19 @@
 // measurement (hs::fitToMeasurement, model/fit.hpp), chosen, bounded and weighted here; the search
 // runs on a thread of its own with progress and Cancel; the result shows the fitted values with
 // their standard errors, the correlations and the warnings, and the fitted run drawn over the
-// measured points per signal (FitPlot). Apply sets the fitted values as one undo step and starts
-// the live run again from t = 0, so that the plots and the Measured tab compare it with the record.
+// measured points per signal with its residuals below (FitPlot, fitplot.hpp: zoom by rubber band
+// and wheel, one time window for all), in SI when View > Physical units is on. Profile intervals
+// (fit_profile.hpp) run on the same thread with progress and Cancel; Export report... writes the
+// values, intervals, warnings and plots as HTML or PDF (fitreport.hpp). Apply sets the fitted
+// values as one undo step and starts the live run again from t = 0, so that the plots and the
+// Measured tab compare it with the record.
 #pragma once
 
 #include "fit.hpp"
+#include "fit_profile.hpp"
 #include "fit_units.hpp"
 #include "measurement.hpp"
+#include "study/fitplot.hpp"
 
 #include <QDialog>
 #include <QTimer>
@@ -28,33 +34,12 @@ class QPushButton;
 class QSpinBox;
 class QTableWidget;
 class QCheckBox;
+class QListWidget;
+class QTabWidget;
 
 namespace hsui {
 
 class DisplayUnits;
-
-// The fitted run (a line) over the measured points (dots) of one signal, and the start run (dashed).
-class FitPlot : public QWidget {
-    Q_OBJECT
-public:
-    explicit FitPlot(QWidget* parent = nullptr);
-    void show(const hs::Measurement* m, hs::Measured signal, const std::vector<hs::Sample>* fitted,
-              const std::vector<hs::Sample>* start);
-    QSize sizeHint() const override { return {360, 150}; }
-    int pointsDrawn() const { return m_points; }
-    int lineVertices() const { return m_vertices; }
-
-protected:
-    void paintEvent(QPaintEvent* event) override;
-
-private:
-    const hs::Measurement* m_measurement = nullptr;
-    hs::Measured m_signal = hs::Measured::Y;
-    const std::vector<hs::Sample>* m_fitted = nullptr;
-    const std::vector<hs::Sample>* m_start = nullptr;
-    int m_points = 0;
-    int m_vertices = 0;
-};
 
 class FitDialog : public QDialog {
     Q_OBJECT
@@ -83,6 +68,18 @@ public:
     bool running() const { return m_thread.joinable() && !m_done; }
     const std::optional<hs::FitResult>& result() const { return m_result; }
     bool applyResult();
+    // The profile-likelihood intervals of the result (fitdialog_profile.cpp), on the fit's thread.
+    void runProfiles();
+    bool profiling() const { return running() && m_profiling; }
+    // The report (HTML or PDF by the suffix; fitreport.hpp): empty on success, else why not.
+    QString exportReport(const QString& path);
+
+    QPushButton* profileButton() const { return m_profileButton; }
+    QPushButton* reportButton() const { return m_reportButton; }
+    QPushButton* resetZoomButton() const { return m_resetZoom; }
+    QListWidget* warningList() const { return m_warnings; }
+    QTabWidget* resultTabs() const { return m_tabs; }
+    FitPlot* residualPlot(hs::Measured signal) const { return m_residualPlots[static_cast<std::size_t>(signal)]; }
 
     QPushButton* runButton() const { return m_run; }
     QPushButton* applyButton() const { return m_applyButton; }
@@ -94,11 +91,16 @@ public:
 
 signals:
     void finished(bool ok);
+    void profilesFinished(bool ok);
 
 private:
     void buildParameterTable();
     void finish(hs::FitResult result);
+    void finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome);
     void showResult();
+    void showPlots();
+    void startThread(int maximum);
+    void exportReportChosen();
 
     MeasurementSource m_measurementSource;
     ScenarioSource m_scenarioSource;
@@ -126,6 +128,14 @@ private:
     QTableWidget* m_correlation = nullptr;
     QLabel* m_message = nullptr;
     std::array<FitPlot*, hs::measuredCount> m_plots{};
+    std::array<FitPlot*, hs::measuredCount> m_residualPlots{};
+    QPushButton* m_profileButton = nullptr;
+    QPushButton* m_reportButton = nullptr;
+    QPushButton* m_resetZoom = nullptr;
+    QListWidget* m_warnings = nullptr;
+    QTabWidget* m_tabs = nullptr;
+    std::optional<hs::FitProblem> m_problem; // of the result, for its profiles
+    bool m_profiling = false;
 
     std::jthread m_thread;
     std::atomic<bool> m_cancelled{false};
