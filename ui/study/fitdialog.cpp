@@ -228,6 +228,7 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     // Large, for the plots, but never past the screen.
     const QSize available = screen() ? screen()->availableGeometry().size() : QSize(1280, 720);
     resize(std::min(1400, available.width() - 40), std::min(900, available.height() - 60));
+    right->setSizes({std::max(190, height() / 3), std::max(300, 2 * height() / 3)}); // the plots get the most
 }
 
 FitDialog::~FitDialog()

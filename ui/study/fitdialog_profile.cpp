@@ -41,7 +41,7 @@ void FitDialog::showPlots()
         double noise = 0;
         for (const hs::SignalDiagnostics& d : r.diagnostics)
             if (d.signal == signal)
-                noise = d.noise / std::max(r.weights[k], 1e-300); // the diagnostics are of the weighted residuals
+                noise = d.noise; // of the record's own values, as the residuals
         for (FitPlot* plot : {m_plots[k], m_residualPlots[k]})
             plot->setUnits(timeFactor, valueFactor, timeUnit, valueUnit);
         m_plots[k]->show(m_measurement.get(), signal, &m_result->run, &m_startRun);

@@ -34,14 +34,14 @@ QString side(double v, bool unbounded, bool done)
 
 } // namespace
 
-QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource)
+QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource, int imageWidth)
 {
     const hs::FitResult& r = *report.result;
     QString h;
     h += QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>\n"
-                        "<style>body{font-family:sans-serif;font-size:10pt;margin:2em;} table{border-collapse:collapse;}"
-                        " td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;} th{background:#eef;}"
-                        " td.k{text-align:left;} .warn{background:#fff0dc;} h2{margin-top:1.2em;}</style></head><body>\n")
+                        "<style>body{font-family:sans-serif;font-size:10pt;margin:2em;} table{border-collapse:collapse;font-size:8pt;}"
+                        " td,th{border:1px solid #bbb;padding:2px 5px;text-align:right;white-space:nowrap;} th{background:#eef;}"
+                        " td.k{text-align:left;} td.m{text-align:left;white-space:normal;} .warn{background:#fff0dc;} h2{margin-top:1.2em;}</style></head><body>\n")
              .arg(report.title.toHtmlEscaped());
     h += QStringLiteral("<h1>%1</h1>\n<p>%2</p>\n").arg(report.title.toHtmlEscaped(), report.measurement.toHtmlEscaped());
     h += QObject::tr("<p>Units: %1.</p>\n").arg(esc(report.units.name()));
@@ -49,17 +49,16 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
     // The values.
     const std::vector<hs::FitParameter> shown = hs::parametersInUnits(r, report.units);
     const bool profiled = !shown.empty() && shown.front().profile.done;
-    h += QObject::tr("<h2>Fitted values</h2>\n<table><tr><th>parameter</th><th>value</th><th>std error</th>"
-                     "<th>corrected std error</th><th>profile lower</th><th>profile upper</th><th>start</th>"
-                     "<th>unit</th><th>bounds</th></tr>\n");
+    h += QObject::tr("<h2>Fitted values</h2>\n<table><tr><th>parameter [unit]</th><th>value</th><th>std error</th>"
+                     "<th>corrected</th><th>profile lower</th><th>profile upper</th><th>start</th><th>bounds</th></tr>\n");
     for (const hs::FitParameter& p : shown) {
         const hs::ParamSpec* spec = hs::findParameter(p.key);
-        h += QStringLiteral("<tr><td class=\"k\">%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td>"
-                            "<td class=\"k\">%8</td><td>[%9, %10]%11</td></tr>\n")
-                 .arg(esc(p.key), number(p.value), number(p.stdError), number(p.stdErrorCorrected),
-                      side(p.profile.lower, p.profile.lowerUnbounded, p.profile.done),
+        h += QStringLiteral("<tr><td class=\"k\">%1 [%2]</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td>"
+                            "<td>[%9, %10]%11</td></tr>\n")
+                 .arg(esc(p.key), spec ? esc(report.units.unit(*spec)) : QString(), number(p.value), number(p.stdError),
+                      number(p.stdErrorCorrected), side(p.profile.lower, p.profile.lowerUnbounded, p.profile.done),
                       side(p.profile.upper, p.profile.upperUnbounded, p.profile.done), number(p.initial),
-                      spec ? esc(report.units.unit(*spec)) : QString(), number(p.bounds.lo))
+                      number(p.bounds.lo))
                  .arg(number(p.bounds.hi), p.atBound ? QObject::tr(" on a bound") : QString());
     }
     h += QStringLiteral("</table>\n");
@@ -99,12 +98,12 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
     if (r.warnings.empty())
         h += QObject::tr("<p>None: the residuals are at the record's noise level and uncorrelated.</p>\n");
     else {
-        h += QStringLiteral("<table>\n");
+        h += QStringLiteral("<table width=\"100%\">\n");
         for (const hs::FitWarning& w : r.warnings) {
             QStringList figures;
             for (const auto& [name, value] : w.figures)
                 figures << QStringLiteral("%1 = %2").arg(esc(name), number(value));
-            h += QStringLiteral("<tr class=\"warn\"><td class=\"k\">%1</td><td class=\"k\">%2</td><td class=\"k\">%3</td></tr>\n")
+            h += QStringLiteral("<tr class=\"warn\"><td class=\"k\">%1</td><td class=\"m\">%2</td><td class=\"m\">%3</td></tr>\n")
                      .arg(esc(w.kind), esc(w.message), figures.join(QStringLiteral(", ")));
         }
         h += QStringLiteral("</table>\n");
@@ -131,7 +130,7 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
         for (std::size_t i = 0; i < report.images.size(); ++i)
             h += QStringLiteral("<p><img src=\"%1\" width=\"%2\"><br>%3</p>\n")
                      .arg(imageSource(i))
-                     .arg(report.images[i].image.width())
+                     .arg(imageWidth > 0 ? imageWidth : report.images[i].image.width())
                      .arg(report.images[i].caption.toHtmlEscaped());
     }
     h += QStringLiteral("</body></html>\n");
@@ -149,7 +148,8 @@ QString writeFitReport(const QString& path, const FitReport& report)
         QTextDocument doc;
         for (std::size_t i = 0; i < report.images.size(); ++i)
             doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("plot%1.png").arg(i)), report.images[i].image);
-        doc.setHtml(fitReportHtml(report, [](std::size_t i) { return QStringLiteral("plot%1.png").arg(i); }));
+        // The plots to the text width of A4 at 96 dpi (with the margins), drawn at a finer 900 px.
+        doc.setHtml(fitReportHtml(report, [](std::size_t i) { return QStringLiteral("plot%1.png").arg(i); }, 620));
         QPdfWriter writer(&file);
         writer.setPageSize(QPageSize(QPageSize::A4));
         writer.setResolution(96);
@@ -163,7 +163,7 @@ QString writeFitReport(const QString& path, const FitReport& report)
             buffer.open(QIODevice::WriteOnly);
             report.images[i].image.save(&buffer, "PNG");
             return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64());
-        });
+        }, 0);
         file.write(html.toUtf8());
     }
     if (!file.commit())

@@ -30,8 +30,9 @@ struct FitReport {
     std::vector<FitReportImage> images;
 };
 
-// The report's HTML; imageSource(i) is the src of image i (a data URL, or a resource name).
-QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource);
+// The report's HTML; imageSource(i) is the src of image i (a data URL, or a resource name), shown
+// imageWidth pixels wide (0: its own width).
+QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource, int imageWidth = 0);
 
 // Write the report to path: PDF when it ends in .pdf, else HTML; atomically (QSaveFile). Empty on
 // success, else the message naming the file and why.
