@@ -16,7 +16,6 @@
 #include <QFile>
 #include <QListWidget>
 #include <QPainter>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
@@ -158,16 +157,14 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     QVERIFY2(bytes.size() > 20000, qPrintable(QString::number(bytes.size()))); // the plots inside
     QVERIFY(!dialog.exportReport(dir.filePath(QStringLiteral("missing/dir/report.html"))).isEmpty());
 
-    // Profiles cancelled: the result stays, without intervals. Four parameters, so that the
-    // profiles outlast the first progress report.
+    // Profiles cancelled: the result of a new fit stays, without intervals (Cancel pressed before
+    // they came back counts even if they had just finished).
     dialog.setFitted("viscous", true);
-    dialog.setFitted("mass", true);
     dialog.run();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, 300000);
     QVERIFY(!dialog.result()->parameters.front().profile.done);
     dialog.runProfiles();
-    const auto* progress = dialog.findChild<QProgressBar*>();
-    QTRY_VERIFY_WITH_TIMEOUT(progress->value() > 0, 120000);
+    QVERIFY(!dialog.runButton()->isEnabled() && !dialog.profileButton()->isEnabled());
     dialog.cancel();
     QTRY_COMPARE_WITH_TIMEOUT(profiled.count(), 2, 120000);
     QVERIFY(!profiled.at(1).first().toBool());

@@ -82,11 +82,13 @@ void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& o
     m_run->setEnabled(true);
     m_cancel->setEnabled(false);
     m_progress->setValue(m_progress->maximum());
-    const bool ok = outcome.ok() && !outcome.cancelled;
+    // Cancel pressed before the result came back counts, even when the profiles had just finished.
+    const bool cancelled = outcome.cancelled || m_cancelled.load();
+    const bool ok = outcome.ok() && !cancelled;
     if (ok)
         m_result = std::move(result); // else the result stays as it was, without intervals
     m_status->setText(!outcome.ok() ? tr("No profiles: %1").arg(qs(outcome.error))
-                      : outcome.cancelled ? tr("Profiles cancelled: the intervals are not shown")
+                      : cancelled ? tr("Profiles cancelled: the intervals are not shown")
                                           : tr("Profiles: %1 evaluations in %2 s%3")
                                                 .arg(outcome.evaluations)
                                                 .arg(QString::number(outcome.seconds, 'f', 1),
