@@ -14,6 +14,7 @@
 #include "units/displayunits.hpp"
 
 #include <QFile>
+#include <QLabel>
 #include <QListWidget>
 #include <QPainter>
 #include <QPushButton>
@@ -75,6 +76,9 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     QVERIFY(dialog.result()->ok());
     QVERIFY(dialog.profileButton()->isEnabled() && dialog.reportButton()->isEnabled());
 
+    // The signals' RMS in mm and bar.
+    QVERIFY2(dialog.messageLabel()->text().contains(QStringLiteral(" mm, R^2")), qPrintable(dialog.messageLabel()->text()));
+    QVERIFY(dialog.messageLabel()->text().contains(QStringLiteral(" bar, R^2")));
     // The warnings listed (or the line that there are none).
     QCOMPARE(dialog.warningList()->count(), std::max<int>(1, static_cast<int>(dialog.result()->warnings.size())));
 

@@ -5,7 +5,9 @@
 
 #include "parameters.hpp"
 #include "qtext.hpp"
+#include "signals.hpp"
 #include "study.hpp"
+#include "units.hpp"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -540,8 +542,16 @@ void FitDialog::showResult()
                       r.cancelled ? tr(" (cancelled: the best point so far)") : r.converged ? tr(", converged") : tr(", not converged"));
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const hs::SignalComparison& c = r.comparison.channels[k];
-        if (c.present && c.points > 0)
-            lines << tr("%1: RMS %2, R^2 %3 over %4 points").arg(QLatin1String(kSignalNames[k]), number(c.rms), number(c.r2)).arg(c.points);
+        if (!c.present || c.points == 0)
+            continue;
+        // The RMS in the units shown (mm, bar, ... with Physical units).
+        const hs::SignalSpec* spec = hs::findSignal(hs::measuredKey(static_cast<hs::Measured>(k)));
+        const hs::PhysicalDim dim = spec ? spec->dim : hs::PhysicalDim::None;
+        const QString unit = m_fitUnits.physical && dim != hs::PhysicalDim::None ? QLatin1Char(' ') + qs(hs::physicalUnit(dim)) : QString();
+        lines << tr("%1: RMS %2%3, R^2 %4 over %5 points")
+                     .arg(QLatin1String(kSignalNames[k]), number(c.rms * (m_fitUnits.physical ? m_fitUnits.scales.factor(dim) : 1.0)),
+                          unit, number(c.r2))
+                     .arg(c.points);
     }
     m_warnings->clear();
     for (const hs::FitWarning& w : r.warnings) {
