@@ -288,6 +288,15 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
             return f;
         if (!outcome.ok())
             err << kProgram << ": warning: no profiles: " << outcome.error << " [profile_incomplete]\n";
+        if (!outcome.lowestValues.empty()) {
+            // The fit ended in a local minimum: the way to fit again from the profiles' lowest point.
+            std::string sets;
+            for (std::size_t j = 0; j < result.parameters.size(); ++j)
+                sets += " --set " + result.parameters[j].key + "=" + formatNumber(outcome.lowestValues[j]);
+            err << kProgram << ": notice: the profiles found the cost " << shown(outcome.lowestCost) << " below the fit's "
+                << shown(result.cost) << "; fit again from there (nondimensional values):" << sets
+                << " --global none\n";
+        }
         else if (outcome.timedOut)
             result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(po.maxSeconds) +
                                                          " s ran out during the profiles (some sides are incomplete)"});

@@ -27,6 +27,7 @@ struct SideJob {
     ProfileSide side;
     double lowestCost = std::numeric_limits<double>::infinity();
     double lowestAt = kNaN;
+    std::vector<double> lowestValues; // every parameter's value there
     std::string failure;      // the last point's refusal or failure
 };
 
@@ -207,7 +208,7 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
     std::vector<SideJob> jobs;
     for (std::size_t j = 0; j < p; ++j)
         for (int dir : {-1, 1})
-            jobs.push_back({j, dir, {}, std::numeric_limits<double>::infinity(), kNaN, {}});
+            jobs.push_back({j, dir, {}, std::numeric_limits<double>::infinity(), kNaN, {}, {}});
     const int most = static_cast<int>(jobs.size()) * (options.maxSteps + 2);
     StudyOptions study;
     study.workers = options.threads;
@@ -232,6 +233,8 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
                     if (std::isfinite(cost) && cost < job.lowestCost) {
                         job.lowestCost = cost;
                         job.lowestAt = v;
+                        job.lowestValues = from;
+                        job.lowestValues[job.parameter] = v;
                     }
                     return profileStatistic(cost, bestCost, n, p, inflation);
                 },
@@ -263,6 +266,10 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
                                            "its value is incomplete: " + job.side.why +
                                            (job.failure.empty() ? "" : " (" + job.failure + ")"),
                                        {}});
+        if (job.lowestCost < std::min(bestCost, outcome.lowestCost)) {
+            outcome.lowestCost = job.lowestCost;
+            outcome.lowestValues = job.lowestValues;
+        }
         const double d = profileStatistic(job.lowestCost, bestCost, n, p, inflation);
         if (std::isfinite(d) && d < -0.1 * threshold)
             result.warnings.push_back({"profile_lower_cost",

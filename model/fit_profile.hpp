@@ -28,6 +28,7 @@
 #include "fit.hpp"
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,6 +51,11 @@ struct ProfileOutcome {
     bool cancelled = false;
     bool timedOut = false;
     int evaluations = 0;          // runs of all the points' fits
+    // The lowest cost any profile point found below the fit's own, and every parameter's value
+    // there (in the order of FitResult::parameters, nondimensional); empty when none was lower. A
+    // start for fitting again (the fit ended in a local minimum).
+    double lowestCost = std::numeric_limits<double>::infinity();
+    std::vector<double> lowestValues;
     double seconds = 0;
     bool ok() const { return error.empty(); }
 };

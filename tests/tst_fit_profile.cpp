@@ -8,6 +8,7 @@
 // errors, and it holds the truth.
 #include "fit.hpp"
 #include "fit_profile.hpp"
+#include "parameters.hpp"
 #include "reference_servo.hpp"
 
 #include <QTest>
@@ -78,6 +79,7 @@ private slots:
     void unboundedAndIncompleteSides();
     void servoRecordQuadraticLimit();
     void profilesCoverTheTruth();
+    void stickSlipProfiles();
 };
 
 void TestFitProfile::thresholdIsTheSquaredNormalQuantile()
@@ -217,6 +219,67 @@ void TestFitProfile::profilesCoverTheTruth()
           "standard error)",
           100 * share, 100.0 * insideSe / total);
     QVERIFY2(share >= 0.5 && share <= 0.85, std::to_string(share).c_str());
+}
+
+// The stick-slip record of tst_fit_misfit (stuck 64 % of the time, stiction 0.3, viscous 0.1, 1 %
+// white noise), three parameters from 30 % off: the fit ends in a local minimum (viscous on its
+// upper bound, coulomb about -36 %, a misfit warning). Its profiles, walking from there with the
+// others fitted again at each point, find a cost far below the fit's ("profile_lower_cost"), and
+// a local fit from that point finds the truths within the 5 %: the cause is a local
+// minimum, not the weighting of the stuck phases.
+void TestFitProfile::stickSlipProfiles()
+{
+    reference::ServoSpec spec = reference::truthSpec();
+    spec.stiction = 0.3;
+    spec.viscous = 0.1;
+    spec.amplitude = 0.1;
+    const std::vector<reference::Point> points = reference::ReferenceServo(spec).run(157.0, 0.1234);
+    Measurement m = reference::record(points);
+    reference::addAr1Noise(m, 0.01, 0.0, 21);
+    FitProblem problem;
+    problem.start.duration = 157.0;
+    problem.start.parameters.coulomb = spec.coulomb * 0.7;
+    problem.start.parameters.stiction = spec.stiction * 1.3;
+    problem.start.parameters.viscous = spec.viscous * 0.7;
+    problem.start.parameters.amplitude = spec.amplitude;
+    problem.keys = {"coulomb", "stiction", "viscous"};
+    problem.measurement = m;
+    FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    const ProfileOutcome o = profileFit(problem, r);
+    QVERIFY2(o.ok(), o.error.c_str());
+    const double truth[] = {spec.coulomb, spec.stiction, spec.viscous};
+    for (std::size_t j = 0; j < 3; ++j) {
+        const FitParameter& p = r.parameters[j];
+        qInfo("%s = %.5g (truth %.5g) se %.3g profile [%s%.5g, %s%.5g] %zu points", p.key.c_str(), p.value, truth[j],
+              p.stdError, p.profile.lowerUnbounded ? "unbounded " : "", p.profile.lower,
+              p.profile.upperUnbounded ? "unbounded " : "", p.profile.upper, p.profile.points.size());
+    }
+    for (const FitWarning& w : r.warnings)
+        qInfo("warning %s: %s", w.kind.c_str(), w.message.c_str());
+    qInfo("%d evaluations, %.1f s", o.evaluations, o.seconds);
+    bool lowerCost = false;
+    for (const FitWarning& w : r.warnings)
+        lowerCost = lowerCost || w.kind == "profile_lower_cost";
+    QVERIFY(lowerCost);
+    QVERIFY(!o.lowestValues.empty() && o.lowestCost < 0.1 * r.cost);
+    // The lowest point lies nearer the truth than the fit in every parameter.
+    for (std::size_t j = 0; j < 3; ++j)
+        QVERIFY2(std::abs(o.lowestValues[j] - truth[j]) < std::abs(r.parameters[j].value - truth[j]),
+                 r.parameters[j].key.c_str());
+    FitProblem again = problem;
+    for (std::size_t j = 0; j < 3; ++j)
+        setValue(again.start.parameters, *findParameter(r.parameters[j].key), o.lowestValues[j]);
+    again.options.global = FitGlobal::None;
+    const FitResult r2 = fitToMeasurement(again);
+    QVERIFY2(r2.ok(), r2.error.c_str());
+    for (std::size_t j = 0; j < 3; ++j) {
+        qInfo("fitted again: %s = %.5g (truth %.5g, %+.2f %%), cost %.4g", r2.parameters[j].key.c_str(),
+              r2.parameters[j].value, truth[j], 100 * (r2.parameters[j].value / truth[j] - 1), r2.cost);
+        QVERIFY2(std::abs(r2.parameters[j].value / truth[j] - 1) < 0.05, r2.parameters[j].key.c_str());
+    }
+    for (const FitWarning& w : r2.warnings)
+        QVERIFY2(w.kind != "misfit", w.message.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFitProfile)
