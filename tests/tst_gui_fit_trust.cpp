@@ -13,6 +13,7 @@
 #include "study/fitdialog.hpp"
 #include "units/displayunits.hpp"
 
+#include <QComboBox>
 #include <QFile>
 #include <QLabel>
 #include <QListWidget>
@@ -59,6 +60,7 @@ class TestGuiFitTrust : public QObject {
     Q_OBJECT
 private slots:
     void profilesInSIReportAndZoom();
+    void fitAgainFromTheProfiles();
 };
 
 void TestGuiFitTrust::profilesInSIReportAndZoom()
@@ -174,6 +176,44 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     QVERIFY(!profiled.at(1).first().toBool());
     QVERIFY(!dialog.result()->parameters.front().profile.done);
     QVERIFY(dialog.runButton()->isEnabled() && dialog.profileButton()->isEnabled());
+}
+
+// No search at all (both stages none): the result is the start (0.18 / 0.18 for the record's
+// 0.1 / 0.24), so each profile, fitting the other parameter again, finds a lower cost; Fit again
+// from the profiles' best then finds the record's values within 1 %, within the bounds searched.
+void TestGuiFitTrust::fitAgainFromTheProfiles()
+{
+    MainWindow w(hstest::testOptions(false));
+    w.measuredData().setMeasurement(noisyRecord());
+    FitDialog& dialog = w.fitDialog();
+    dialog.refresh();
+    auto* global = dialog.findChild<QComboBox*>();
+    QVERIFY(global);
+    for (QComboBox* box : dialog.findChildren<QComboBox*>())
+        box->setCurrentText(QStringLiteral("none")); // the global and the local stage
+    QSignalSpy finished(&dialog, &FitDialog::finished);
+    dialog.run();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 300000);
+    QCOMPARE(dialog.result()->parameters[0].value, 0.18);
+    QVERIFY(!dialog.fitAgainButton()->isEnabled());
+    QSignalSpy profiled(&dialog, &FitDialog::profilesFinished);
+    dialog.runProfiles();
+    QTRY_COMPARE_WITH_TIMEOUT(profiled.count(), 1, 300000);
+    bool lowerCost = false;
+    for (const hs::FitWarning& warning : dialog.result()->warnings)
+        lowerCost = lowerCost || warning.kind == "profile_lower_cost";
+    QVERIFY(lowerCost);
+    QVERIFY(dialog.fitAgainButton()->isEnabled());
+    const hs::FitBounds searched = dialog.result()->parameters[0].bounds;
+    dialog.fitAgainButton()->click();
+    QVERIFY(!dialog.fitAgainButton()->isEnabled());
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, 300000);
+    const hs::FitResult& r = *dialog.result();
+    QVERIFY2(std::abs(r.parameters[0].value / 0.1 - 1) < 0.01, qPrintable(QString::number(r.parameters[0].value)));
+    QVERIFY2(std::abs(r.parameters[1].value / 0.24 - 1) < 0.01, qPrintable(QString::number(r.parameters[1].value)));
+    QCOMPARE(r.parameters[0].bounds.lo, searched.lo);
+    QCOMPARE(r.parameters[0].bounds.hi, searched.hi);
+    QVERIFY(!dialog.fitAgainButton()->isEnabled());
 }
 
 QTEST_MAIN(TestGuiFitTrust)

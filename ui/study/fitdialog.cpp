@@ -205,7 +205,11 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     m_reportButton->setEnabled(false);
     m_reportButton->setToolTip(tr("The values, intervals, warnings and plots as HTML or PDF"));
     auto* closeButton = new QPushButton(tr("Close"), this);
+    m_fitAgain = new QPushButton(tr("Fit again from the profiles' best"), this);
+    m_fitAgain->setEnabled(false);
+    m_fitAgain->setToolTip(tr("The profiles found a lower cost than the fit (a local minimum): fit again from there"));
     close->addWidget(m_profileButton);
+    close->addWidget(m_fitAgain);
     close->addWidget(m_reportButton);
     close->addStretch(1);
     close->addWidget(m_applyButton);
@@ -216,6 +220,7 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     connect(m_cancel, &QPushButton::clicked, this, &FitDialog::cancel);
     connect(m_applyButton, &QPushButton::clicked, this, &FitDialog::applyResult);
     connect(m_profileButton, &QPushButton::clicked, this, &FitDialog::runProfiles);
+    connect(m_fitAgain, &QPushButton::clicked, this, &FitDialog::fitAgainFromProfiles);
     connect(m_reportButton, &QPushButton::clicked, this, &FitDialog::exportReportChosen);
     connect(closeButton, &QPushButton::clicked, this, &QDialog::close);
     // Progress from the fit's thread: read every 100 ms.
@@ -416,6 +421,13 @@ void FitDialog::run()
         m_tabs->setCurrentIndex(1); // where the message is
         return;
     }
+    m_restart.clear(); // of the last fit's profiles
+    startFit(std::move(*p));
+}
+
+void FitDialog::startFit(hs::FitProblem fit)
+{
+    const std::optional<hs::FitProblem> p(std::move(fit));
     if (m_thread.joinable())
         m_thread.join();
     m_result.reset();
@@ -466,6 +478,7 @@ void FitDialog::startThread(int maximum)
     m_run->setEnabled(false);
     m_profileButton->setEnabled(false);
     m_reportButton->setEnabled(false);
+    m_fitAgain->setEnabled(false);
     m_cancel->setEnabled(true);
     m_poll.start();
 }
@@ -567,6 +580,7 @@ void FitDialog::showResult()
     showPlots();
     m_applyButton->setEnabled(!r.parameters.empty());
     m_profileButton->setEnabled(!r.parameters.empty() && !r.run.empty() && !running());
+    m_fitAgain->setEnabled(!m_restart.empty() && !running());
     m_reportButton->setEnabled(!running());
 }
 

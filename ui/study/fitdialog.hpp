@@ -70,6 +70,10 @@ public:
     bool applyResult();
     // The profile-likelihood intervals of the result (fitdialog_profile.cpp), on the fit's thread.
     void runProfiles();
+    // After profiles that found a lower cost than the fit (a local minimum): a local fit from
+    // that point, within the same bounds (fitAgainButton enabled only then).
+    void fitAgainFromProfiles();
+    QPushButton* fitAgainButton() const { return m_fitAgain; }
     bool profiling() const { return running() && m_profiling; }
     // The report (HTML or PDF by the suffix; fitreport.hpp): empty on success, else why not.
     QString exportReport(const QString& path);
@@ -100,6 +104,7 @@ private:
     void showResult();
     void showPlots();
     void startThread(int maximum);
+    void startFit(hs::FitProblem problem);
     void exportReportChosen();
 
     MeasurementSource m_measurementSource;
@@ -136,6 +141,8 @@ private:
     QTabWidget* m_tabs = nullptr;
     std::optional<hs::FitProblem> m_problem; // of the result, for its profiles
     bool m_profiling = false;
+    QPushButton* m_fitAgain = nullptr;
+    std::vector<double> m_restart; // the profiles' lowest point (ProfileOutcome::lowestValues)
 
     std::jthread m_thread;
     std::atomic<bool> m_cancelled{false};

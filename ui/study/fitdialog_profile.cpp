@@ -4,6 +4,7 @@
 #include "study/fitreport.hpp"
 
 #include "fit_profile.hpp"
+#include "parameters.hpp"
 #include "qtext.hpp"
 #include "signals.hpp"
 #include "units.hpp"
@@ -85,8 +86,10 @@ void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& o
     // Cancel pressed before the result came back counts, even when the profiles had just finished.
     const bool cancelled = outcome.cancelled || m_cancelled.load();
     const bool ok = outcome.ok() && !cancelled;
-    if (ok)
+    if (ok) {
         m_result = std::move(result); // else the result stays as it was, without intervals
+        m_restart = outcome.lowestValues;
+    }
     m_status->setText(!outcome.ok() ? tr("No profiles: %1").arg(qs(outcome.error))
                       : cancelled ? tr("Profiles cancelled: the intervals are not shown")
                                           : tr("Profiles: %1 evaluations in %2 s%3")
@@ -96,6 +99,24 @@ void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& o
                                                                       : QString()));
     showResult();
     emit profilesFinished(ok);
+}
+
+void FitDialog::fitAgainFromProfiles()
+{
+    if (running() || !m_problem || !m_result || m_restart.size() != m_result->parameters.size())
+        return;
+    hs::FitProblem again = *m_problem;
+    again.bounds.clear();
+    for (std::size_t j = 0; j < m_restart.size(); ++j) {
+        const hs::FitParameter& fp = m_result->parameters[j];
+        hs::setValue(again.start.parameters, *hs::findParameter(fp.key), m_restart[j]);
+        again.bounds.emplace_back(fp.key, fp.bounds); // as searched, not about the new start
+    }
+    again.options.global = hs::FitGlobal::None;
+    if (again.options.local == hs::FitLocal::None)
+        again.options.local = hs::FitLocal::Bobyqa;
+    m_restart.clear();
+    startFit(std::move(again));
 }
 
 QString FitDialog::exportReport(const QString& path)
