@@ -4,7 +4,7 @@ add_library(hs_model STATIC
   units.cpp units.hpp
   servo_model.cpp servo_model.hpp
   signals.cpp signals.hpp
-  simulator.cpp simulator.hpp
+  simulator.cpp simulator_types.cpp simulator.hpp
   integrator.cpp integrator.hpp
   stiff_stepper.cpp stiff_stepper.hpp
   analysis.cpp analysis.hpp

@@ -7,7 +7,9 @@
 #include <boost/numeric/odeint.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 
 namespace hs {
@@ -38,7 +40,9 @@ static_assert(kStiffStates == kStateCount, "the stiff stepper's state is the mod
 // M dv/dt = p1 - alpha p2 - K y - B v - sigma0 z - sigma1 r(x). The chamber rows, which hold the valve's
 // orifices, are forward differences: column j from one more evaluation at x + h_j e_j,
 // h_j = 1e-7 max(|x_j|, 1e-3) (the step represented in double); they do not depend on z. df/dt
-// likewise, for the input's time dependence.
+// likewise, for the input's time dependence. A spool behind a lag (valve_dynamics) adds its rows
+// x_s, w_s and its columns to the differences (the chambers see x_s through the openings, the lag
+// sees y through a feedback command); the ideal spool's rows and columns are zero, as before.
 struct StiffModel final : StiffSystem {
     explicit StiffModel(const Rhs& rhs) : f(rhs) {}
     Rhs f;
@@ -49,13 +53,17 @@ struct StiffModel final : StiffSystem {
         f(x, f0, t);
         for (auto& row : dfdx)
             row.fill(0.0);
-        for (int j : {P1, P2, Y, V}) {
+        const bool lagged = f.model->spoolLagged();
+        constexpr std::array<int, 6> columns{P1, P2, Y, V, XS, WS};
+        constexpr std::array<int, 4> rows{P1, P2, XS, WS};
+        for (std::size_t c = 0; c < (lagged ? 6u : 4u); ++c) {
+            const int j = columns[c];
             StateVector xp = x;
             xp[j] = x[j] + 1e-7 * std::max(std::abs(x[j]), 1e-3);
             const double h = xp[j] - x[j];
             f(xp, f1, t);
-            for (int i : {P1, P2})
-                dfdx[i][j] = (f1[i] - f0[i]) / h;
+            for (std::size_t r = 0; r < (lagged ? 4u : 2u); ++r)
+                dfdx[rows[r]][j] = (f1[rows[r]] - f0[rows[r]]) / h;
         }
         if (!isHeld(f.mode->motion)) {
             const Parameters& p = f.model->parameters();
@@ -92,11 +100,12 @@ ModeIntegrator::~ModeIntegrator() = default;
 ModeIntegrator::ModeIntegrator(ModeIntegrator&&) noexcept = default;
 ModeIntegrator& ModeIntegrator::operator=(ModeIntegrator&&) noexcept = default;
 
-void ModeIntegrator::configure(double atol, double rtol, double maxDt, bool stiff)
+void ModeIntegrator::configure(double atol, double rtol, double maxDt, bool stiff, bool spoolLagged)
 {
     m->stiff = stiff;
+    // Without a spool lag x_s and w_s stay 0 and are left out of Rosenbrock's RMS error norm.
     if (stiff)
-        m->stiffDense = std::make_unique<StiffDenseStepper>(atol, rtol, maxDt);
+        m->stiffDense = std::make_unique<StiffDenseStepper>(atol, rtol, maxDt, spoolLagged ? kStateCount : XS);
     else
         m->dense = odeint::make_dense_output(atol, rtol, maxDt, Stepper());
 }

@@ -37,8 +37,9 @@ public:
     ModeIntegrator(ModeIntegrator&&) noexcept;
     ModeIntegrator& operator=(ModeIntegrator&&) noexcept;
 
-    // Tolerances, largest step and the method (stiff: Rosenbrock 4, otherwise DOPRI5).
-    void configure(double atol, double rtol, double maxDt, bool stiff);
+    // Tolerances, largest step and the method (stiff: Rosenbrock 4, otherwise DOPRI5); with
+    // spoolLagged false the spool's states x_s, w_s stay 0 and out of Rosenbrock's error norm.
+    void configure(double atol, double rtol, double maxDt, bool stiff, bool spoolLagged = false);
     bool stiff() const;
 
     void initialize(const StateVector& x, double t, double dt0);

@@ -97,6 +97,36 @@ std::string frictionNote(const Parameters& p, const StateVector& x)
 
 } // namespace
 
+SpoolLag spoolLag(const Parameters& p)
+{
+    return {p.valve_dynamics, p.valve_time_constant, p.valve_frequency, p.valve_damping};
+}
+
+std::complex<double> SpoolLag::at(double omega) const
+{
+    const std::complex<double> s(0.0, omega);
+    switch (kind) {
+    case ValveDynamics::Ideal: return 1.0;
+    case ValveDynamics::FirstOrder: return 1.0 / (1.0 + s * timeConstant);
+    case ValveDynamics::SecondOrder: return frequency * frequency / (s * s + 2.0 * damping * frequency * s + frequency * frequency);
+    }
+    return 1.0;
+}
+
+std::vector<std::complex<double>> SpoolLag::poles() const
+{
+    switch (kind) {
+    case ValveDynamics::Ideal: return {};
+    case ValveDynamics::FirstOrder: return {-1.0 / timeConstant};
+    case ValveDynamics::SecondOrder: {
+        // s = w_v (-zeta_v +- sqrt(zeta_v^2 - 1)), complex below critical damping.
+        const std::complex<double> root = std::sqrt(std::complex<double>(damping * damping - 1.0, 0.0));
+        return {frequency * (-damping - root), frequency * (-damping + root)};
+    }
+    }
+    return {};
+}
+
 OperatingPoint defaultOperatingPoint(const Parameters& p)
 {
     OperatingPoint op;
@@ -114,6 +144,8 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
 {
     Linearisation lin;
     lin.point = point;
+    lin.spool = spoolLag(p);
+    lin.spoolPoles = lin.spool.poles();
     if (const auto problems = validate(p); !problems.empty()) {
         lin.error = problems.front();
         return lin;
@@ -201,8 +233,10 @@ std::array<std::complex<double>, kLinearStates> transferAt(const Linearisation& 
         return h;
     }
     const ComplexStateVector x = lu.solve(rhs);
+    // The spool's lag in front (exactly 1 for the ideal spool: the product changes nothing).
+    const std::complex<double> lag = lin.spool.at(omega);
     for (int i = 0; i < kLinearStates; ++i)
-        h[i] = x(i);
+        h[i] = lin.spool.kind == ValveDynamics::Ideal ? x(i) : x(i) * lag;
     return h;
 }
 

@@ -30,6 +30,13 @@
 // z = 0 the flows of an open edge have a square-root singularity in p where p = 0 or p = 1; an
 // operating point there is refused.
 //
+// A spool behind a lag (valve_dynamics, docs/model.md section 13.6) is a linear block in front of
+// the valve: z = G_v(s) u with G_v = 1 / (1 + s tau_v) or w_v^2 / (s^2 + 2 zeta_v w_v s + w_v^2),
+// which the servo does not feed back (the linear model's input is open loop). Its poles are listed
+// apart (Linearisation::spoolPoles), A stays the matrix of (p1, p2, y, v), and the frequency
+// response is then that of the command u: H(jw) G_v(jw) (transferAt). With the ideal spool
+// G_v = 1 and the response is that of z, as before.
+//
 // From the eigenvalues of A (Eigen::EigenSolver), the oscillatory pair lambda gives the natural
 // frequency |lambda| and the damping ratio -Re(lambda) / |lambda|. For the critical valve with no
 // leakage and no viscous friction the pair is +-j w_h with
@@ -60,8 +67,22 @@ OperatingPoint defaultOperatingPoint(const Parameters& p);
 inline constexpr int kLinearStates = 4;
 using Matrix4 = std::array<std::array<double, kLinearStates>, kLinearStates>; // row i, column j: d f_i / d x_j
 
+// The spool's lag z / u (docs/model.md (13.15)): 1 for the ideal spool.
+struct SpoolLag {
+    ValveDynamics kind = ValveDynamics::Ideal;
+    double timeConstant = 0; // tau_v (first_order)
+    double frequency = 0;    // w_v (second_order)
+    double damping = 0;      // zeta_v (second_order)
+
+    std::complex<double> at(double omega) const;      // G_v(j omega)
+    std::vector<std::complex<double>> poles() const;  // none, -1 / tau_v, or the pair of w_v, zeta_v
+};
+SpoolLag spoolLag(const Parameters& p);
+
 struct Linearisation {
     OperatingPoint point;
+    SpoolLag spool;       // G_v between the command u and the spool position z (1: ideal spool)
+    std::vector<std::complex<double>> spoolPoles; // spool.poles(): the lag's poles, beside A's
     Matrix4 a{};          // A = df/dx
     StateVector b{};      // B = df/dz
     StateVector f0{};     // f at the point, with the sliding friction of the branch when v != 0 (zero at an equilibrium)
@@ -90,7 +111,8 @@ struct ResponsePoint {
     Gain velocity, displacement, pressure1, pressure2;
 };
 
-// H(jw) for the outputs (p1, p2, y, v), indexed like the state. Where jw I - A is singular (an
+// H(jw) G_v(jw) for the outputs (p1, p2, y, v), indexed like the state: the response to the
+// spool command (to the spool position for the ideal spool). Where jw I - A is singular (an
 // undamped pole at exactly this frequency) the entries are infinite.
 std::array<std::complex<double>, kLinearStates> transferAt(const Linearisation& lin, double omega);
 

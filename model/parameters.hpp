@@ -30,9 +30,16 @@ namespace hs {
     X(Stribeck, "stribeck")   \
     X(LuGre, "lugre")
 
+// The spool's dynamics between command and position (docs/model.md section 13.6).
+#define HS_VALVE_DYNAMICS(X)          \
+    X(Ideal, "ideal")                 \
+    X(FirstOrder, "first_order")      \
+    X(SecondOrder, "second_order")
+
 #define HS_ENUM_VALUE(name, text) name,
 enum class InputKind { HS_INPUT_KINDS(HS_ENUM_VALUE) };
 enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
+enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
 
 // Every model parameter, nondimensional as in docs/model.md (section 5.1), declared once, in
 // display order. The struct Parameters (with its defaults) and the table parameterTable() are both
@@ -70,6 +77,14 @@ enum class FrictionModel { HS_FRICTION_MODELS(HS_ENUM_VALUE) };
            "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
     NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
            "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")     \
+    CHOICE(valve_dynamics, ValveDynamics, HS_VALVE_DYNAMICS, "spool", "Valve", Ideal,                             \
+           "Spool dynamics: ideal (the spool follows its command at once), first_order (lag tau_v), second_order (w_v, zeta_v)")\
+    NUMBER(valve_time_constant, "tau_v", "Valve", 2.0, 1e-4, 1000.0, Log, Time,                                    \
+           "Time constant of the first-order spool lag, tau_v_bar = tau_v / T_c (bandwidth 1 / (2 pi tau_v))")        \
+    NUMBER(valve_frequency, "w_v", "Valve", 0.5, 1e-3, 1e4, Log, Frequency,                                         \
+           "Natural frequency of the second-order spool lag, w_v_bar = w_v T_c")                                     \
+    NUMBER(valve_damping, "zeta_v", "Valve", 0.7, 0.01, 10.0, Log, None,                                            \
+           "Damping ratio of the second-order spool lag (< 1 the spool overshoots its command)")                      \
     NUMBER(k1, "K1", "Cylinder", 95.3, 1.0, 1000.0, Log, None,                                                       \
            "Oil stiffness group K1 = beta / P_s (95.3, 47.6, 31.8 at 70, 140, 210 bar)")                              \
     NUMBER(k2, "K2", "Cylinder", 200.0, 10.0, 10000.0, Log, None,                                                    \
@@ -137,7 +152,7 @@ enum class PhysicalDim {
     SealFriction,// N/bar: friction force per bar of p1 + p2
     Velocity,    // mm/s (output signals)
     Flow,        // l/min (output signals)
-    Time         // s (output signals)
+    Time         // s (output signals, the spool lag's time constant)
 };
 
 struct ParamSpec {

@@ -109,15 +109,27 @@ double ServoModel::spoolCommand(double t, double y) const
 
 Evaluation ServoModel::evaluate(const Mode& mode, double t, const StateVector& x) const
 {
-    return evaluateWithCommand(mode, spoolCommand(t, x[Y]), x);
+    return evaluateWithCommand(mode, spoolCommand(t, x[Y]), x, false);
 }
 
 Evaluation ServoModel::evaluateAtSpool(const Mode& mode, double z, const StateVector& x) const
 {
-    return evaluateWithCommand(mode, z, x);
+    return evaluateWithCommand(mode, z, x, true);
 }
 
-Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const StateVector& x) const
+void carrySpoolState(const Parameters& to, double z, bool wasLagged, StateVector& x)
+{
+    if (to.valve_dynamics == ValveDynamics::Ideal) {
+        x[XS] = x[WS] = 0.0;
+        return;
+    }
+    if (!wasLagged)
+        x[XS] = z;
+    if (to.valve_dynamics == ValveDynamics::FirstOrder || !wasLagged)
+        x[WS] = 0.0;
+}
+
+Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const StateVector& x, bool heldSpool) const
 {
     Evaluation e;
     const double p1 = x[P1], p2 = x[P2], y = x[Y];
@@ -125,9 +137,21 @@ Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const Sta
     const bool held = spec.held;
     const double v = held ? 0.0 : x[V];
 
-    // Spool and valve openings (equal laps on the four edges, paper eq. 4).
+    // The spool: at its (saturated) command, or behind its lag (docs/model.md (13.13), (13.14)),
+    // its travel ending at +-1. The ideal spool leaves x_s and w_s at rest (zero derivatives).
     e.u = u;
-    e.z = saturate(e.u);
+    if (heldSpool || m_p.valve_dynamics == ValveDynamics::Ideal) {
+        e.z = saturate(e.u);
+    } else if (m_p.valve_dynamics == ValveDynamics::FirstOrder) {
+        e.z = saturate(x[XS]);
+        e.dxdt[XS] = (saturate(e.u) - x[XS]) / m_p.valve_time_constant;
+    } else {
+        const double w = m_p.valve_frequency;
+        e.z = saturate(x[XS]);
+        e.dxdt[XS] = x[WS];
+        e.dxdt[WS] = w * w * (saturate(e.u) - x[XS]) - 2.0 * m_p.valve_damping * w * x[WS];
+    }
+    // Valve openings (equal laps on the four edges, paper eq. 4).
     const double a = std::max(m_p.underlap + e.z, 0.0);
     const double b = std::max(m_p.underlap - e.z, 0.0);
     e.q1 = a * orifice(1.0 - p1);

@@ -1,7 +1,10 @@
 // The equations of the servovalve, the double-acting cylinder and the load (docs/model.md sections 2-4),
-// nondimensional, state x = (p1, p2, y, v).
+// nondimensional, state x = (p1, p2, y, v) (with LuGre's z and the spool's x_s, w_s: see StateVector).
 //
-//   spool      z = clamp(u, -1, 1)
+//   spool      ideal: z = clamp(u, -1, 1); behind a lag (docs/model.md section 13.6) z = clamp(x_s, -1, 1)
+//              first_order:  dx_s/dt = (clamp(u, -1, 1) - x_s) / tau_v
+//              second_order: dx_s/dt = w_s, dw_s/dt = w_v^2 (clamp(u, -1, 1) - x_s) - 2 zeta_v w_v w_s
+//              (x_s = w_s = 0 at t = 0: the spool at rest in the centre)
 //              sine: u = A sin(w t) + A_d sin(w_d t)
 //              step: u = K_R (r - y) + A_d sin(w_d t)
 //              measured: u = the record's command at t (CommandTrace, linear between its samples,
@@ -39,9 +42,11 @@
 
 namespace hs {
 
-// x = (p1, p2, y, v, z): z is LuGre's bristle deflection (friction.hpp), constant 0 with zero
-// derivative for the hybrid laws, so that their error norms and steps are those of (p1, p2, y, v).
-inline constexpr int kStateCount = 5;
+// x = (p1, p2, y, v, z, x_s, w_s): z is LuGre's bristle deflection (friction.hpp), constant 0 with
+// zero derivative for the hybrid laws, so that their error norms and steps are those of
+// (p1, p2, y, v). x_s and w_s are the spool's position and velocity behind its lag (valve_dynamics,
+// docs/model.md section 13.6), likewise constant 0 for the ideal spool (w_s also for first order).
+inline constexpr int kStateCount = 7;
 using StateVector = std::array<double, kStateCount>;
 
 // The pressure below which a chamber counts as drained (1e-9 of the supply pressure).
@@ -53,7 +58,7 @@ using StateVector = std::array<double, kStateCount>;
 // it above p_drained is therefore held at exactly 0, as cavitation is: the error is below 1e-9 P_s
 // (7 mPa at 70 bar), far below what the orifice law means at such pressures.
 inline constexpr double kDrainedPressure = 1e-9;
-enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3, Z = 4 };
+enum StateIndex { P1 = 0, P2 = 1, Y = 2, V = 3, Z = 4, XS = 5, WS = 6 };
 
 // Mechanical mode of the load.
 enum class Motion {
@@ -136,6 +141,11 @@ struct Evaluation {
     StateVector dxdt{};              // the derivative actually integrated
 };
 
+// A new parameter set's spool state from the old one's (Simulator::setParameters): a lag switched on
+// starts from the position z the spool had (x_s = z, w_s = 0); the ideal spool has x_s = w_s = 0,
+// a first-order lag w_s = 0.
+void carrySpoolState(const Parameters& to, double z, bool wasLagged, StateVector& x);
+
 // A measured spool command (input = measured): u at the times t (increasing), nondimensional.
 struct CommandTrace {
     std::vector<double> t, u;
@@ -159,8 +169,10 @@ public:
     void derivatives(const Mode& mode, double t, const StateVector& x, StateVector& dxdt) const;
     Evaluation evaluate(const Mode& mode, double t, const StateVector& x) const;
     // The same with the spool held at position z (saturated to [-1, 1]) instead of the input's
-    // command at a time: the linearisation's input (linear.hpp).
+    // command at a time, whatever valve_dynamics says: the linearisation's input (linear.hpp).
     Evaluation evaluateAtSpool(const Mode& mode, double z, const StateVector& x) const;
+    // The spool behind a lag (valve_dynamics first_order or second_order): x_s and w_s are states.
+    bool spoolLagged() const { return m_p.valve_dynamics != ValveDynamics::Ideal; }
 
     // F_d = p1 - alpha p2 - K y: the pressures on the bore (area 1) and the annulus (area alpha).
     double drivingForce(const StateVector& x) const { return x[P1] - m_p.area_ratio * x[P2] - m_p.spring * x[Y]; }
@@ -178,7 +190,7 @@ public:
     double hydraulicNaturalFrequency(double y) const;
 
 private:
-    Evaluation evaluateWithCommand(const Mode& mode, double u, const StateVector& x) const;
+    Evaluation evaluateWithCommand(const Mode& mode, double u, const StateVector& x, bool heldSpool) const;
 
     Parameters m_p;
     double m_yStop;

@@ -37,35 +37,7 @@
 
 namespace hs {
 
-std::string_view eventKindName(EventKind k)
-{
-    switch (k) {
-    case EventKind::Stick: return "stick";
-    case EventKind::Breakaway: return "breakaway";
-    case EventKind::Reversal: return "reversal";
-    case EventKind::StopHit: return "stop_hit";
-    case EventKind::StopRelease: return "stop_release";
-    case EventKind::CavitationStart: return "cavitation_start";
-    case EventKind::CavitationEnd: return "cavitation_end";
-    case EventKind::Count: break;
-    }
-    return "?";
-}
-
-std::uint64_t Counters::totalEvents() const
-{
-    std::uint64_t n = 0;
-    for (auto e : events)
-        n += e;
-    return n;
-}
-
-double defaultOutputStep(const Parameters& p)
-{
-    if (p.input == InputKind::Sine)
-        return 2.0 * std::numbers::pi / p.omega / 200.0;
-    return 0.05;
-}
+// eventKindName, Counters::totalEvents and defaultOutputStep: simulator_types.cpp.
 
 namespace {
 
@@ -133,7 +105,8 @@ struct Simulator::Impl {
         if (params.dither_amplitude > 0)
             maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
         // LuGre is stiff (its bristles): Rosenbrock 4 for it, DOPRI5 otherwise (integrator.hpp).
-        stepper.configure(params.atol, params.rtol, maxDt, params.friction_model == FrictionModel::LuGre);
+        stepper.configure(params.atol, params.rtol, maxDt, params.friction_model == FrictionModel::LuGre,
+                          model.spoolLagged());
     }
 
     void restart(double t, const StateVector& x)
@@ -523,8 +496,10 @@ struct Simulator::Impl {
             snapPressures(x, m);
         }
         const double oldStep = h;
+        const bool wasLagged = model.spoolLagged();
         params = p;
         configure();
+        carrySpoolState(params, haveLast ? last.z : 0.0, wasLagged, x); // a lag switched on starts at z
         const double yStop = model.strokeLimit();
         if (std::abs(x[Y]) > yStop) {
             x[Y] = std::clamp(x[Y], -yStop, yStop);

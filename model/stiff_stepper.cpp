@@ -4,6 +4,8 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <utility>
 
 namespace hs {
@@ -61,18 +63,19 @@ using Stepper = StepperOf<CorrectedCoefficients>;
 using Controller = odeint::rosenbrock4_controller<Stepper>;
 using Dense = odeint::rosenbrock4_dense_output<Controller>;
 
+// The first v.size() entries (the rest 0): the stepper integrates the leading `size` states only.
 StiffState toArray(const Vector& v)
 {
     StiffState x{};
-    for (int i = 0; i < kStiffStates; ++i)
+    for (std::size_t i = 0; i < v.size(); ++i)
         x[i] = v(i);
     return x;
 }
 
-Vector toVector(const StiffState& x)
+Vector toVector(const StiffState& x, std::size_t size = kStiffStates)
 {
-    Vector v(kStiffStates);
-    for (int i = 0; i < kStiffStates; ++i)
+    Vector v(size);
+    for (std::size_t i = 0; i < size; ++i)
         v(i) = x[i];
     return v;
 }
@@ -83,7 +86,7 @@ struct Deriv {
     {
         StiffState f{};
         system->rhs(toArray(x), f, t);
-        for (int i = 0; i < kStiffStates; ++i)
+        for (std::size_t i = 0; i < x.size(); ++i)
             dxdt(i) = f[i];
     }
 };
@@ -97,8 +100,8 @@ struct Jacobi {
         StiffMatrix j{};
         StiffState ft{};
         system->jacobian(toArray(x), t, j, ft);
-        for (int r = 0; r < kStiffStates; ++r) {
-            for (int c = 0; c < kStiffStates; ++c)
+        for (std::size_t r = 0; r < x.size(); ++r) {
+            for (std::size_t c = 0; c < x.size(); ++c)
                 jac(r, c) = j[r][c];
             dfdt(r) = ft[r];
         }
@@ -108,19 +111,23 @@ struct Jacobi {
 } // namespace
 
 struct StiffDenseStepper::Impl {
-    explicit Impl(double atol, double rtol, double maxDt) : dense(Controller(atol, rtol, maxDt)) {}
+    Impl(double atol, double rtol, double maxDt, std::size_t n) : dense(Controller(atol, rtol, maxDt)), size(n) {}
     Dense dense;
+    std::size_t size;
     std::uint64_t jacobians = 0;
 };
 
-StiffDenseStepper::StiffDenseStepper(double atol, double rtol, double maxDt)
-    : m(std::make_unique<Impl>(atol, rtol, maxDt))
+StiffDenseStepper::StiffDenseStepper(double atol, double rtol, double maxDt, int size)
+    : m(std::make_unique<Impl>(atol, rtol, maxDt, static_cast<std::size_t>(std::clamp(size, 1, kStiffStates))))
 {
 }
 
 StiffDenseStepper::~StiffDenseStepper() = default;
 
-void StiffDenseStepper::initialize(const StiffState& x, double t, double dt0) { m->dense.initialize(toVector(x), t, dt0); }
+void StiffDenseStepper::initialize(const StiffState& x, double t, double dt0)
+{
+    m->dense.initialize(toVector(x, m->size), t, dt0);
+}
 
 std::uint64_t StiffDenseStepper::doStep(const StiffSystem& system)
 {
@@ -135,7 +142,7 @@ StiffState StiffDenseStepper::currentState() const { return toArray(m->dense.cur
 
 void StiffDenseStepper::calcState(double t, StiffState& x) const
 {
-    Vector v(kStiffStates);
+    Vector v(m->size);
     m->dense.calc_state(t, v);
     x = toArray(v);
 }

@@ -25,7 +25,7 @@
 
 namespace hs {
 
-inline constexpr int kStiffStates = 5; // = kStateCount (checked in integrator.cpp)
+inline constexpr int kStiffStates = 7; // = kStateCount (checked in integrator.cpp)
 using StiffState = std::array<double, kStiffStates>;
 using StiffMatrix = std::array<StiffState, kStiffStates>; // row i, column j: d f_i / d x_j
 
@@ -38,7 +38,10 @@ struct StiffSystem {
 
 class StiffDenseStepper {
 public:
-    StiffDenseStepper(double atol, double rtol, double maxDt);
+    // size: the leading states integrated (the rest stay 0). Its error norm is the RMS over them
+    // (rosenbrock4_controller), so the servo without a spool lag integrates its first 5 states
+    // only and its steps are the ones from before the spool states existed (integrator.cpp).
+    StiffDenseStepper(double atol, double rtol, double maxDt, int size = kStiffStates);
     ~StiffDenseStepper();
     StiffDenseStepper(const StiffDenseStepper&) = delete;
     StiffDenseStepper& operator=(const StiffDenseStepper&) = delete;

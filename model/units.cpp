@@ -128,6 +128,11 @@ Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, 
     into.leak_internal = load.leakInternal * s.pressure / s.qmax;
     into.leak_external = load.leakExternal * s.pressure / s.qmax;
     into.omega = load.omega * s.tc;
+    // tau_v = 1 / (2 pi f_v) over T_c, w_v = 2 pi f_n T_c (a frequency not given keeps its parameter).
+    if (load.valveBandwidth > 0)
+        into.valve_time_constant = 1.0 / (2.0 * std::numbers::pi * load.valveBandwidth * s.tc);
+    if (load.valveNaturalFrequency > 0)
+        into.valve_frequency = 2.0 * std::numbers::pi * load.valveNaturalFrequency * s.tc;
     return into;
 }
 
@@ -148,6 +153,8 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p)
     load.leakInternal = p.leak_internal * s.qmax / s.pressure;
     load.leakExternal = p.leak_external * s.qmax / s.pressure;
     load.omega = p.omega / s.tc;
+    load.valveBandwidth = 1.0 / (2.0 * std::numbers::pi * p.valve_time_constant * s.tc);
+    load.valveNaturalFrequency = p.valve_frequency / (2.0 * std::numbers::pi * s.tc);
     return load;
 }
 
@@ -208,6 +215,12 @@ const std::vector<PhysicalKey>& keyTable()
         {"leak_external", "C_o", "m^3/(s Pa)", "Laminar leakage coefficient of each chamber to outside", 0, 0,
          nullptr, 1.0, &L::leakExternal, &P::leak_external},
         {"omega", "w", "rad/s", "Frequency of the sine input", 0, 0, nullptr, 1.0, &L::omega, &P::omega},
+        {"valve_bandwidth", "f_v", "Hz",
+         "Valve datasheet: bandwidth of the first-order spool lag (-3 dB), f_v = 1 / (2 pi tau_v); sets valve_time_constant",
+         0, 0, nullptr, 1.0, &L::valveBandwidth, &P::valve_time_constant},
+        {"valve_natural_frequency", "f_n", "Hz",
+         "Valve datasheet: natural frequency of the second-order spool lag, f_n = w_v / (2 pi); sets valve_frequency",
+         0, 0, nullptr, 1.0, &L::valveNaturalFrequency, &P::valve_frequency},
     };
     return keys;
 }

@@ -80,6 +80,10 @@ struct PhysicalLoad {
     double leakInternal = 0;     // C_i [m^3/(s Pa)]
     double leakExternal = 0;     // C_o [m^3/(s Pa)]
     double omega = 0;            // w [rad/s]
+    // The spool's lag (docs/model.md section 13.6) in Hz: the first-order bandwidth 1 / (2 pi tau_v)
+    // and the second-order natural frequency w_v / (2 pi). 0: not given (the parameter stays).
+    double valveBandwidth = 0;         // f_v [Hz]
+    double valveNaturalFrequency = 0;  // f_n [Hz]
 };
 
 Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, Parameters into = {});

@@ -54,6 +54,11 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
     for (const hs::ParamSpec& spec : hs::parameterTable()) {
         if (spec.member == &hs::Parameters::area_ratio || spec.member == &hs::Parameters::volume_ratio)
             continue; // drawn below, from a copy of the generator
+        // The spool's lag (docs/model.md section 13.6) stays off, its defaults kept: the sets are
+        // the ones drawn before it existed (tst_valve_lag tests the lag).
+        if (spec.key == "valve_dynamics" || spec.member == &hs::Parameters::valve_time_constant ||
+            spec.member == &hs::Parameters::valve_frequency || spec.member == &hs::Parameters::valve_damping)
+            continue;
         if (spec.isChoice()) {
             hs::setValue(p, spec, std::floor(unit(rng) * static_cast<double>(spec.choices.size())));
             continue;
