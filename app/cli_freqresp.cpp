@@ -57,6 +57,14 @@ void describeLinear(const Linearisation& lin, std::ostream& notice)
         notice << ' ' << shortNumber(e.real()) << (e.imag() < 0 ? " - " : " + ") << shortNumber(std::abs(e.imag()))
                << 'j';
     notice << '\n';
+    // The spool's lag (docs/model.md section 13.6): its poles, and the response is the command's.
+    if (!lin.spoolPoles.empty()) {
+        notice << "  spool lag poles (the response is that of the command u, H G_v):";
+        for (const std::complex<double>& e : lin.spoolPoles)
+            notice << ' ' << shortNumber(e.real()) << (e.imag() < 0 ? " - " : " + ") << shortNumber(std::abs(e.imag()))
+                   << 'j';
+        notice << '\n';
+    }
     if (!lin.frictionNote.empty())
         notice << "  friction: " << lin.frictionNote << '\n';
 }

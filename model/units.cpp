@@ -216,10 +216,10 @@ const std::vector<PhysicalKey>& keyTable()
          nullptr, 1.0, &L::leakExternal, &P::leak_external},
         {"omega", "w", "rad/s", "Frequency of the sine input", 0, 0, nullptr, 1.0, &L::omega, &P::omega},
         {"valve_bandwidth", "f_v", "Hz",
-         "Valve datasheet: bandwidth of the first-order spool lag (-3 dB), f_v = 1 / (2 pi tau_v); sets valve_time_constant",
+         "Valve datasheet: bandwidth of the first-order spool lag (-3 dB), f_v = 1 / (2 pi tau_v)",
          0, 0, nullptr, 1.0, &L::valveBandwidth, &P::valve_time_constant},
         {"valve_natural_frequency", "f_n", "Hz",
-         "Valve datasheet: natural frequency of the second-order spool lag, f_n = w_v / (2 pi); sets valve_frequency",
+         "Valve datasheet: natural frequency of the second-order spool lag, f_n = w_v / (2 pi)",
          0, 0, nullptr, 1.0, &L::valveNaturalFrequency, &P::valve_frequency},
     };
     return keys;

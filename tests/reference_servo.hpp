@@ -6,12 +6,13 @@
 // optional dead time (or any command function), critical or lapped centre (2.4), turbulent orifices (2.5), no leakage, no
 // end stops (the records stay in mid-stroke); a chamber pressure is kept >= 0.
 //
-// Equations (nondimensional, docs/model.md):
+// Equations (nondimensional, docs/model.md; alpha = A_B / A_A of a single-rod cylinder, (13.1) to
+// (13.3), 1 for the double-rod one, with equal chamber volumes at mid-stroke):
 //   u = A sin(w (t - delay)) for t >= delay, else 0;  z = clamp(u, -1, 1)
 //   a = max(Y + z, 0), b = max(Y - z, 0)
 //   QA = a sgn(1 - p1) sqrt(2 |1 - p1|) - b sqrt(2 p1),  QB = a sqrt(2 p2) - b sgn(1 - p2) sqrt(2 |1 - p2|)
-//   dp1/dt = K1 / (K2 + y) (QA - v),  dp2/dt = K1 / (K2 - y) (-QB + v)   (v = 0 while stuck)
-//   F_d = p1 - p2 - K y;  slipping in direction s: M dv/dt = F_d - B v - s [f_c + (f_s - f_c) g(v)]
+//   dp1/dt = K1 / (K2 + y) (QA - v),  dp2/dt = K1 / (K2 - alpha y) (-QB + alpha v)   (v = 0 while stuck)
+//   F_d = p1 - alpha p2 - K y;  slipping in direction s: M dv/dt = F_d - B v - s [f_c + (f_s - f_c) g(v)]
 //   g = 0 (Coulomb) or exp(-(|v| / v_s)^delta) (Stribeck); stuck while |F_d| <= f_s.
 #pragma once
 
@@ -33,6 +34,7 @@ struct ServoSpec {
     bool stribeck = false;
     double stribeckVelocity = 0.1, stribeckExponent = 2;
     double k1 = 95.3, k2 = 200, underlap = 0;
+    double areaRatio = 1; // alpha = A_B / A_A (a product by 1 is exact: the double-rod records unchanged)
     double amplitude = 1, omega = 0.2, delay = 0;
     // Set: the spool command u(t) instead of the sine (a rig's own command), before the delay.
     std::function<double(double)> command{};
@@ -89,7 +91,7 @@ private:
         const double u = td < 0 ? 0.0 : m_s.command ? m_s.command(td) : m_s.amplitude * std::sin(m_s.omega * td);
         return std::clamp(u, -1.0, 1.0);
     }
-    double drive(const State& x) const { return x[0] - x[1] - m_s.spring * x[2]; }
+    double drive(const State& x) const { return x[0] - m_s.areaRatio * x[1] - m_s.spring * x[2]; }
     double slidingFriction(double v) const
     {
         const double g = m_s.stribeck ? std::exp(-std::pow(std::abs(v) / m_s.stribeckVelocity, m_s.stribeckExponent)) : 0;
@@ -107,7 +109,7 @@ private:
         const double v = mode == 0 ? 0.0 : x[3];
         State d{};
         d[0] = m_s.k1 / (m_s.k2 + x[2]) * (qa - v);
-        d[1] = m_s.k1 / (m_s.k2 - x[2]) * (-qb + v);
+        d[1] = m_s.k1 / (m_s.k2 - m_s.areaRatio * x[2]) * (-qb + m_s.areaRatio * v);
         if (mode != 0) {
             d[2] = v;
             d[3] = (drive(x) - m_s.viscous * v - mode * slidingFriction(v)) / m_s.mass;

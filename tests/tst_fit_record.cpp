@@ -54,6 +54,7 @@ private slots:
     void threeFrictionParametersWithinATenthOfAPercent();
     void defaultBoundsAndStepsFollowTheStart();
     void measuredCommandIsReplayed();
+    void areaRatioFromTheReference();
 };
 
 void TestFitRecord::perfectModelScoresOneAtTheRecordTimes()
@@ -254,6 +255,31 @@ void TestFitRecord::measuredCommandIsReplayed()
     problem.measurement.command.reset();
     const std::string e = checkFitProblem(problem);
     QVERIFY2(e.find("has no command column: add a column z") != std::string::npos, e.c_str());
+}
+
+// alpha fitted like any numeric key from a record of the independent reference model of a
+// single-rod cylinder (alpha = 0.6, the no-load balance p1 = alpha p2 at the start), from 0.85.
+void TestFitRecord::areaRatioFromTheReference()
+{
+    reference::ServoSpec truth = reference::truthSpec();
+    truth.areaRatio = 0.6;
+    truth.p1Initial = 0.6 / 1.6;
+    truth.p2Initial = 1 / 1.6;
+    const double duration = 63.0; // two input cycles
+    FitProblem problem;
+    problem.start = scenarioOf(truth, duration);
+    problem.start.parameters.p1_initial = truth.p1Initial;
+    problem.start.parameters.p2_initial = truth.p2Initial;
+    problem.start.parameters.area_ratio = 0.85;
+    problem.keys = {"area_ratio"};
+    problem.measurement = reference::record(reference::ReferenceServo(truth).run(duration, kEvery));
+    problem.options.maxEvaluations = 200;
+    const FitResult r = fitToMeasurement(problem);
+    QVERIFY2(r.ok(), r.error.c_str());
+    qInfo("alpha %.7f (true 0.6), std error %.3g", r.parameters[0].value, r.parameters[0].stdError);
+    QVERIFY2(std::abs(r.parameters[0].value - 0.6) < 1e-3, std::to_string(r.parameters[0].value).c_str());
+    for (Measured k : {Measured::Y, Measured::P1, Measured::P2})
+        QVERIFY(r.comparison.channels[static_cast<std::size_t>(k)].r2 > 0.9999);
 }
 
 QTEST_GUILESS_MAIN(TestFitRecord)

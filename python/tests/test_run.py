@@ -2,6 +2,7 @@
 their errors and their pickling."""
 
 import json
+import math
 import pickle
 
 import numpy as np
@@ -208,3 +209,19 @@ def test_single_rod_cylinder_and_datasheet_valve(cli):
     assert code == 0, err
     assert json.loads(out)["parameters"]["area_ratio"] == e.params["area_ratio"]
     assert e.with_params(area_ratio=1).params["area_ratio"] == 1
+
+
+def test_valve_lag_is_a_parameter_and_a_physical_key():
+    # The spool's lag (docs/model.md section 13.6): off by default, a choice and numbers like any
+    # parameter. Over the first quarter period of the sine the lagged spool trails its command.
+    s = hs.Scenario.preset("default")
+    assert s.params["valve_dynamics"] == "ideal"
+    lagged = s.with_params(valve_dynamics="first_order", valve_time_constant=0.5)
+    r = hs.run(lagged, cycles=0.25)
+    assert 0 < r.samples["z"][-1] < r.samples["u"][-1]
+    ideal = hs.run(s, cycles=0.25)
+    assert ideal.samples["z"][-1] == ideal.samples["u"][-1]
+    # In SI by its bandwidth in Hz: tau_v = 1 / (2 pi f_v T_c).
+    tc = ideal.summary["scales"]["time_s"]
+    e = s.with_physical(valve_bandwidth=100.0)
+    assert e.params["valve_time_constant"] == pytest.approx(1 / (2 * math.pi * 100.0 * tc), rel=1e-9)
