@@ -5,8 +5,8 @@
 // exp(-pi zeta / sqrt(1 - zeta^2)); the steady sine response of the simulated spool, magnitude and
 // phase against |G_v(jw)| and arg G_v(jw) at several frequencies; the linear model's response
 // H(jw) G_v(jw) and the lag's poles; a lag switched on mid-run starting where the spool was; the
-// convergence to the ideal spool as tau_v -> 0 (first order in tau_v); and the ideal spool's runs
-// untouched by the lag's parameters, bit for bit.
+// convergence to the ideal spool as tau_v -> 0 (first order in tau_v); the ideal spool's runs
+// untouched by the lag's parameters, bit for bit; the Hz keys; and random sets with a lag.
 #include "linear.hpp"
 #include "model_support.hpp"
 #include "scenario.hpp"
@@ -19,6 +19,7 @@
 #include <complex>
 #include <memory>
 #include <numbers>
+#include <random>
 
 using namespace hs;
 
@@ -106,6 +107,7 @@ private slots:
     void convergesToIdealSpool();
     void idealSpoolUntouched();
     void physicalKeys();
+    void randomSetsWithALag();
 };
 
 void TestValveLag::firstOrderStep_data()
@@ -386,6 +388,38 @@ void TestValveLag::physicalKeys()
     const PhysicalValue tooFast[] = {{bandwidth, 1e12}};
     const std::string error = applyPhysical(tooFast, base, p);
     QVERIFY2(error.find("valve_bandwidth") != std::string::npos && error.find("Hz") != std::string::npos, error.c_str());
+}
+
+// Random valid parameter sets (every law, input, lap, stop and leakage) with a random lag: each
+// run ends Ok, finite, the pressures >= 0, the spool inside its travel, at a bounded cost.
+void TestValveLag::randomSetsWithALag()
+{
+    std::mt19937_64 rng(20261224);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    double worst = 0;
+    for (int i = 0; i < 120; ++i) {
+        Parameters p = hstest::randomValidParameters(rng);
+        p.valve_dynamics = unit(rng) < 0.5 ? ValveDynamics::FirstOrder : ValveDynamics::SecondOrder;
+        p.valve_time_constant = std::pow(10.0, -2 + 3 * unit(rng)); // 0.01 to 10
+        p.valve_frequency = std::pow(10.0, -1 + 3 * unit(rng));     // 0.1 to 100
+        p.valve_damping = std::pow(10.0, -1.5 + 2 * unit(rng));     // 0.03 to 3
+        QVERIFY(validate(p).empty());
+        SimulatorOptions o;
+        o.outputStep = 0.05;
+        o.recordEvents = false;
+        Simulator sim(p, o);
+        std::vector<Sample> s;
+        const AdvanceResult r = sim.runTo(20, s);
+        QVERIFY2(r.status == AdvanceStatus::Ok, r.message.c_str());
+        for (const Sample& x : s) {
+            for (const auto& sig : signalTable())
+                QVERIFY(std::isfinite(sig.read(x)));
+            QVERIFY(x.p1 >= 0 && x.p2 >= 0 && std::abs(x.z) <= 1);
+        }
+        worst = std::max(worst, static_cast<double>(sim.counters().acceptedSteps + sim.counters().rejectedSteps) / 20);
+    }
+    qInfo("the costliest run: %.0f step attempts per unit time", worst);
+    QVERIFY2(worst < 1e5, qPrintable(QString::number(worst)));
 }
 
 QTEST_APPLESS_MAIN(TestValveLag)
