@@ -76,6 +76,7 @@ private slots:
     void scenarioKeys();
     void industrialPreset();
     void fitAreaRatio();
+    void cavitationUnderOverrunningLoad();
 };
 
 void TestSingleRod::steadyVelocity_data()
@@ -459,6 +460,37 @@ void TestSingleRod::fitAreaRatio()
     QVERIFY2(r.ok(), r.error.c_str());
     QVERIFY2(std::abs(r.parameters[0].value - 0.6) < 1e-3,
              qPrintable(QString("alpha fitted %1").arg(r.parameters[0].value)));
+}
+
+// An overrunning load: the valve held fully open for extension (z = 1, critical centre) while a
+// spring pulls the piston back (viscous damping). The annulus (chamber 2, open to the return)
+// expands and cavitates;
+// the bore side is pushed above the supply. At rest no edge passes flow, so p1 = 1 (the supply),
+// chamber 2 drained and held at p2 = 0, and the spring balances the bore's force alone:
+// K y = p1 - alpha p2 = 1, y = 1 / K, whatever alpha.
+void TestSingleRod::cavitationUnderOverrunningLoad()
+{
+    for (double alpha : {1.0, 0.5, 0.2}) {
+        Parameters p = fullOpening(alpha, 1.0);
+        p.spring = 0.05; // y_eq = 20
+        p.y_initial = 60;
+        p.p1_initial = p.p2_initial = 0.5;
+        p.mass = 0.5;
+        p.viscous = 0.3; // the load creeps to rest at the rate K / B
+        p.rtol = 1e-8;
+        p.atol = 1e-10;
+        Simulator sim(p);
+        std::vector<Sample> s;
+        QVERIFY(sim.runTo(150, s).status == AdvanceStatus::Ok);
+        QVERIFY(sim.counters().eventCount(EventKind::CavitationStart) >= 1);
+        bool cavitated2 = false;
+        for (const Sample& x : s)
+            cavitated2 = cavitated2 || (x.cavitating2 && x.v < 0);
+        QVERIFY2(cavitated2, "the annulus did not cavitate while the load overran the valve");
+        const Sample& end = s.back();
+        qInfo("alpha %g: y %.9f (1/K = 20), p1 %.9f, p2 %g, v %.2e", alpha, end.y, end.p1, end.p2, end.v);
+        QVERIFY(std::abs(end.y - 20) < 1e-6 && std::abs(end.p1 - 1) < 1e-6 && end.p2 == 0 && std::abs(end.v) < 1e-6);
+    }
 }
 
 QTEST_APPLESS_MAIN(TestSingleRod)
