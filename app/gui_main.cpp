@@ -335,10 +335,10 @@ int main(int argc, char** argv)
         }
 
         if (parser.isSet(frequency)) {
-            hsui::FrequencyWindow& window = mainWindow.frequencyWindow();
-            window.setBaseParameters(mainWindow.controller().parameters());
-            window.show();
-            if (const QString error = window.start(); !error.isEmpty()) {
+            hsui::FrequencyWindow& response = mainWindow.frequencyWindow();
+            response.setBaseParameters(mainWindow.controller().parameters());
+            response.show();
+            if (const QString error = response.start(); !error.isEmpty()) {
                 std::fprintf(stderr, "hydroservo: --frequency: %s\n", qPrintable(error));
                 return 2;
             }

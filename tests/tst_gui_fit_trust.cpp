@@ -152,6 +152,11 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     QVERIFY(text.contains(QStringLiteral("Units: physical")));
     QVERIFY(text.contains(QString::number(7000 * r.parameters[0].profile.lower, 'g', 6)));
     QVERIFY(text.contains(QStringLiteral("<h2>Warnings</h2>")));
+    // The signals' RMS in bar and mm: p1's row is "p1 [bar]" and its RMS is the nondimensional one
+    // times P_s in bar (70 at the default base).
+    QVERIFY(text.contains(QStringLiteral("p1 [bar]")) && text.contains(QStringLiteral("y [mm]")));
+    const hs::SignalComparison& p1 = r.comparison.channels[static_cast<std::size_t>(hs::Measured::P1)];
+    QVERIFY2(text.contains(QStringLiteral("<td>%1</td>").arg(QString::number(70 * p1.rms, 'g', 6))), qPrintable(QString::number(70 * p1.rms, 'g', 6)));
     for (const hs::FitWarning& warning : r.warnings)
         QVERIFY2(text.contains(QString::fromStdString(warning.kind)), warning.kind.c_str());
     QCOMPARE(text.count(QStringLiteral("data:image/png;base64,")), 6); // y, p1, p2: overlay and residuals

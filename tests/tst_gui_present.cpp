@@ -89,7 +89,9 @@ void TestGuiPresent::presentAndBack()
     QCOMPARE(plots.chart(0)->fontScale(), hsui::PresentMode::fontScale);
     // The plot and the driving force have room for their curves.
     QTRY_VERIFY2(plots.chart(0)->plotAreaRect().height() >= size.height() / 5, qPrintable(QStringLiteral("%1 in %2, friction %3").arg(plots.chart(0)->plotAreaRect().height()).arg(plots.height()).arg(w.frictionViews().height())));
-    QVERIFY(w.frictionViews().drivingPlotArea().height() >= size.height() / 8);
+    // (waited for: the docks take their sizes in a later pass of the event loop)
+    QTRY_VERIFY2(w.frictionViews().drivingPlotArea().height() >= size.height() / 8,
+                 qPrintable(QStringLiteral("F_d plot %1 px high").arg(w.frictionViews().drivingPlotArea().height())));
     // Every text of the friction views fits its label (one line, or wrapped within its width).
     for (QLabel* label : w.frictionViews().findChildren<QLabel*>())
         if (label->isVisible() && !label->text().isEmpty()) {

@@ -317,6 +317,14 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
     QVERIFY(fw.numbersText().contains(QStringLiteral(" bar")));
     units.setPhysical(false);
     QCOMPARE(fw.amplitudeChart().curvePoints(0)[0], QPointF(0.3, single.response.velocity.amplitude));
+    // A first-order spool lag tau_v = 0.5 adds its pole -1 / tau_v = -2 to the numbers.
+    QVERIFY(!fw.numbersText().contains(QStringLiteral("valve lag")));
+    hs::Parameters lagged = base;
+    lagged.valve_dynamics = hs::ValveDynamics::FirstOrder;
+    lagged.valve_time_constant = 0.5;
+    hsui::FrequencyWindow withLag;
+    withLag.setBaseParameters(lagged);
+    QVERIFY2(withLag.numbersText().contains(QStringLiteral("valve lag poles:<br>&nbsp;&nbsp;-2 + 0j")), qPrintable(withLag.numbersText()));
     hs::FrequencyResponseOptions back;
     QCOMPARE(fw.readOptions(back), QString());
     QVERIFY(std::abs(back.omegaFrom - 0.3) < 1e-5 && std::abs(back.omegaTo - 1.2) < 1e-5);

@@ -3,6 +3,7 @@
 
 #include "parameters.hpp"
 #include "qtext.hpp"
+#include "signals.hpp"
 
 #include <QBuffer>
 #include <QPageSize>
@@ -75,7 +76,7 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
              .arg(QString::number(r.seconds, 'f', 2),
                   r.cancelled ? QObject::tr("cancelled") : r.converged ? QObject::tr("converged") : QObject::tr("not converged"),
                   esc(r.message));
-    h += QObject::tr("<table><tr><th>signal</th><th>points</th><th>RMS</th><th>R<sup>2</sup></th><th>noise</th>"
+    h += QObject::tr("<table><tr><th>signal [unit]</th><th>points</th><th>RMS</th><th>R<sup>2</sup></th><th>noise</th>"
                      "<th>RMS / noise</th><th>lag-1</th></tr>\n");
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const hs::SignalComparison& c = r.comparison.channels[k];
@@ -85,13 +86,21 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
         for (const hs::SignalDiagnostics& x : r.diagnostics)
             if (static_cast<std::size_t>(x.signal) == k)
                 d = &x;
-        h += QStringLiteral("<tr><td class=\"k\">%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>\n")
-                 .arg(esc(std::string(hs::measuredKey(static_cast<hs::Measured>(k)))))
+        // The RMS and the record's noise in the report's units (mm, mm/s, bar with physical ones).
+        const std::string key(hs::measuredKey(static_cast<hs::Measured>(k)));
+        const hs::SignalSpec* spec = hs::findSignal(key);
+        const hs::PhysicalDim dim = spec ? spec->dim : hs::PhysicalDim::None;
+        const double f = report.units.physical ? report.units.scales.factor(dim) : 1.0;
+        const std::string unit = report.units.physical && dim != hs::PhysicalDim::None ? std::string(hs::physicalUnit(dim))
+                                 : spec ? std::string(spec->unit) : std::string("-");
+        h += QStringLiteral("<tr><td class=\"k\">%1 [%8]</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>\n")
+                 .arg(esc(key))
                  .arg(c.points)
-                 .arg(number(c.rms), number(c.r2), d ? number(d->noise) : QStringLiteral("-"),
-                      d ? number(d->ratio) : QStringLiteral("-"), d ? number(d->lag1) : QStringLiteral("-"));
+                 .arg(number(c.rms * f), number(c.r2), d ? number(d->noise * f) : QStringLiteral("-"),
+                      d ? number(d->ratio) : QStringLiteral("-"), d ? number(d->lag1) : QStringLiteral("-"), esc(unit));
     }
-    h += QObject::tr("</table>\n<p>(RMS and noise nondimensional, as the fit compares them.)</p>\n");
+    h += QObject::tr("</table>\n<p>(RMS and noise in the units above; the fit compares them nondimensional, "
+                     "weighted per signal.)</p>\n");
 
     // The warnings.
     h += QObject::tr("<h2>Warnings</h2>\n");

@@ -375,6 +375,12 @@ void FrequencyWindow::showNumbers()
         html += physical ? tr("<br>eigenvalues [1/s]:") : tr("<br>eigenvalues:");
         for (const std::complex<double>& e : lin.eigenvalues)
             html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
+        // A spool lag (valve_dynamics) adds its own poles between the command and the spool.
+        if (!lin.spoolPoles.empty()) {
+            html += tr("<br>valve lag poles:");
+            for (const std::complex<double>& e : lin.spoolPoles)
+                html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
+        }
         if (lin.oscillatory)
             html += tr("<br>hydraulic natural frequency w<sub>h</sub> = <b>%1</b><br>damping ratio &zeta; = <b>%2</b>")
                         .arg(frequencyText(lin.naturalFrequency))
