@@ -8,6 +8,10 @@
 #include "gui_support.hpp"
 #include "friction/frictionviews.hpp"
 #include "mainwindow.hpp"
+#include "io/slidedialog.hpp"
+#include "lesson/lessonpanel.hpp"
+#include "lesson/lessonsession.hpp"
+#include "lesson/lessonui.hpp"
 #include "plot/axisticks.hpp"
 #include "study/frequencywindow.hpp"
 #include "plot/plotpanel.hpp"
@@ -16,7 +20,10 @@
 #include "sim/simcontroller.hpp"
 #include "units/displayunits.hpp"
 
+#include <QAbstractButton>
 #include <QAction>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QApplication>
 #include <QMouseEvent>
 #include <QChart>
@@ -144,6 +151,8 @@ private slots:
     void speedReadsAsANumber();
     void cursorFollowsTheTimeUnderAStillMouse();
     void frequencyWindowFitsAndCloses();
+    void dialogsAndLessonFit_data();
+    void dialogsAndLessonFit();
 };
 
 void TestGuiLayout::ticksAreRoundAndAtLeastTwo_data()
@@ -364,6 +373,71 @@ void TestGuiLayout::frequencyWindowFitsAndCloses()
     QVERIFY(QTest::qWaitForWindowActive(&window));
     QTest::keyClick(&window, Qt::Key_Escape);
     QTRY_VERIFY(!window.isVisible());
+}
+
+void TestGuiLayout::dialogsAndLessonFit_data()
+{
+    QTest::addColumn<QSize>("size");
+    QTest::addColumn<bool>("physical");
+    QTest::newRow("1280x720 physical") << QSize(1280, 720) << true;
+    QTest::newRow("1600x1000 nondimensional") << QSize(1600, 1000) << false;
+}
+
+// Every visible text of `widget` shown whole: a label or button on one line at least as wide as its
+// text, a wrapped label tall enough for its lines. The first that is not, or an empty string.
+QString cutText(QWidget& widget)
+{
+    for (QLabel* label : widget.findChildren<QLabel*>()) {
+        if (!label->isVisible() || label->text().isEmpty() || !label->pixmap().isNull())
+            continue;
+        const bool fits = label->wordWrap() ? label->heightForWidth(label->width()) <= label->height() + 1
+                                            : label->minimumSizeHint().width() <= label->width() + 1;
+        if (!fits)
+            return QStringLiteral("label '%1' (%2x%3)").arg(label->text()).arg(label->width()).arg(label->height());
+    }
+    for (QAbstractButton* button : widget.findChildren<QAbstractButton*>())
+        if (button->isVisible() && !button->text().isEmpty() && button->sizeHint().width() > button->width() + 1)
+            return QStringLiteral("button '%1' %2 px for %3").arg(button->text()).arg(button->width()).arg(button->sizeHint().width());
+    return {};
+}
+
+void TestGuiLayout::dialogsAndLessonFit()
+{
+    QFETCH(QSize, size);
+    QFETCH(bool, physical);
+    MainWindow w(hstest::testOptions(false));
+    w.resize(size);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.controlBar().physicalUnitsAction()->setChecked(physical);
+    const QRect area = w.screen()->availableGeometry();
+    // Both export dialogs: inside the screen's available area, frame included, every text whole.
+    for (hsui::SlideDialog::Kind kind : {hsui::SlideDialog::Kind::Figure, hsui::SlideDialog::Kind::Animation}) {
+        hsui::SlideDialog dialog(kind, w.units(), &w);
+        dialog.setDefaults(QStringLiteral("Stick-slip under a slow sine"), QStringLiteral("Parameters of preset default"));
+        dialog.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+        QVERIFY2(dialog.frameGeometry().width() <= area.width() && dialog.frameGeometry().height() <= area.height(),
+                 qPrintable(QStringLiteral("%1: %2x%3 in %4x%5").arg(dialog.windowTitle()).arg(dialog.frameGeometry().width())
+                                .arg(dialog.frameGeometry().height()).arg(area.width()).arg(area.height())));
+        QString cut;
+        QTRY_VERIFY2((cut = cutText(dialog)).isEmpty(), qPrintable(dialog.windowTitle() + QStringLiteral(": ") + cut));
+    }
+    // The lesson panel on the longest step of the lessons (04-inertia, step 2): its text wraps,
+    // nothing scrolls sideways.
+    QCOMPARE(w.lessons().open(QStringLiteral("04-inertia")), QString());
+    w.lessons().session().goTo(1);
+    auto* panel = w.findChild<hsui::LessonPanel*>();
+    QVERIFY(panel);
+    QTRY_VERIFY(panel->isVisible());
+    for (QScrollArea* scroll : panel->findChildren<QScrollArea*>()) {
+        QTRY_VERIFY2(scroll->horizontalScrollBar()->maximum() == 0,
+                     qPrintable(QStringLiteral("scrolls sideways by %1 px").arg(scroll->horizontalScrollBar()->maximum())));
+        if (QWidget* inside = scroll->widget())
+            QVERIFY(inside->width() <= scroll->viewport()->width());
+    }
+    QString cut;
+    QTRY_VERIFY2((cut = cutText(*panel)).isEmpty(), qPrintable(cut));
 }
 
 QTEST_MAIN(TestGuiLayout)
