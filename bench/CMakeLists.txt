@@ -30,3 +30,9 @@ endif()
 # record of the independent reference model, and the fit from 30 % off.
 add_executable(hs_fit_stickslip fit_stickslip.cpp ../tests/reference_servo.hpp)
 target_link_libraries(hs_fit_stickslip PRIVATE hs_model hs_warnings)
+
+# The per-frame cost of the exact stuck shading (digest, then snapRuns to the events; issue 20).
+if(TARGET hs_render)
+  add_executable(hs_bench_shading bench_shading.cpp)
+  target_link_libraries(hs_bench_shading PRIVATE hs_render benchmark::benchmark hs_warnings)
+endif()
