@@ -7,7 +7,7 @@
 //                    [--global 0|1] [--start-stiction FS] (the fit's start stiction; default 1.3 x the truth)
 //                    [--evals N]
 #include "fit.hpp"
-#include "../tests/reference_servo.hpp"
+#include "../tests/fit_reference.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -21,20 +21,12 @@ using namespace hs;
 
 namespace {
 
-constexpr double kDuration = 157.0;
-constexpr double kEvery = 0.1234;
+constexpr double kDuration = reference::kFitDuration;
+constexpr double kEvery = reference::kFitEvery;
 
 FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
 {
-    FitProblem problem;
-    problem.start.duration = kDuration;
-    problem.start.parameters.coulomb = spec.coulomb;
-    problem.start.parameters.stiction = spec.stiction;
-    problem.start.parameters.viscous = spec.viscous;
-    problem.start.parameters.amplitude = spec.amplitude;
-    problem.keys = {"coulomb", "stiction", "viscous"};
-    problem.measurement = m;
-    return problem;
+    return reference::fitProblem(spec, m, spec.coulomb, spec.stiction, {"coulomb", "stiction", "viscous"});
 }
 
 // The cost at the start of `problem` (no search), and its parts over the stuck and slipping samples.

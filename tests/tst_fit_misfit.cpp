@@ -4,7 +4,7 @@
 // law, and a record delayed by 50 ms, each give a keyed "misfit" warning with its figures; AR(1)
 // sensor noise shows as correlated residuals, with corrected standard errors.
 #include "fit.hpp"
-#include "reference_servo.hpp"
+#include "fit_reference.hpp"
 
 #include <QTest>
 
@@ -14,20 +14,13 @@ using namespace hs;
 
 namespace {
 
-constexpr double kDuration = 157.0;
-constexpr double kEvery = 0.1234;
+constexpr double kDuration = reference::kFitDuration;
+constexpr double kEvery = reference::kFitEvery;
 
+// From the default preset's friction 20 % off (0.18 and 0.24 are the truth's of most records here).
 FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
 {
-    FitProblem problem;
-    problem.start.duration = kDuration;
-    problem.start.parameters.coulomb = 0.18 * 0.8;
-    problem.start.parameters.stiction = 0.24 * 1.2;
-    problem.start.parameters.viscous = spec.viscous;
-    problem.start.parameters.amplitude = spec.amplitude;
-    problem.keys = {"coulomb", "stiction"};
-    problem.measurement = m;
-    return problem;
+    return reference::fitProblem(spec, m, 0.18 * 0.8, 0.24 * 1.2);
 }
 
 const FitWarning* findWarning(const FitResult& r, const std::string& kind)

@@ -4,7 +4,7 @@
 // the initial pressures), several records fitted at once (each its own command and time offset,
 // each reported), and the keys' refusals.
 #include "fit.hpp"
-#include "reference_servo.hpp"
+#include "fit_reference.hpp"
 
 #include <QTest>
 
@@ -14,20 +14,12 @@ using namespace hs;
 
 namespace {
 
-constexpr double kDuration = 157.0;
-constexpr double kEvery = 0.1234;
+constexpr double kDuration = reference::kFitDuration;
+constexpr double kEvery = reference::kFitEvery;
 
 FitProblem problemOf(const reference::ServoSpec& spec, const Measurement& m)
 {
-    FitProblem problem;
-    problem.start.duration = kDuration;
-    problem.start.parameters.coulomb = spec.coulomb * 0.8;
-    problem.start.parameters.stiction = spec.stiction * 1.2;
-    problem.start.parameters.viscous = spec.viscous;
-    problem.start.parameters.amplitude = spec.amplitude;
-    problem.keys = {"coulomb", "stiction"};
-    problem.measurement = m;
-    return problem;
+    return reference::fitProblem(spec, m, spec.coulomb * 0.8, spec.stiction * 1.2);
 }
 
 const FitParameter* find(const FitResult& r, const std::string& key)
