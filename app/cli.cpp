@@ -102,7 +102,9 @@ void listParams(std::ostream& out)
     out << "\nDerived at the default base: orifice coefficient B_v = " << formatReadable(scales.bv)
         << " m^2/(s sqrt(Pa)) (Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), or with rated_flow > 0 "
            "Q_N / (Z_max sqrt(dp_N / 2))), Q_max = "
-        << formatReadable(scales.qmax * 6e4) << " l/min, T_c = " << formatReadable(scales.tc * 1e3) << " ms\n";
+        << formatReadable(scales.qmax * 6e4) << " l/min, T_c = " << formatReadable(scales.tc * 1e3) << " ms, rated flow at dp_N "
+        << formatReadable(scales.ratedFlow * 6e4) << " l/min (flow_gain k_Q scales it: with physical units flow_gain is the "
+           "valve's rated flow k_Q Q_N in l/min, fittable as rated_flow)\n";
 }
 
 // --list-presets: name and title, aligned.

@@ -137,8 +137,12 @@ struct FitProblem {
 // the stroke), the initial state as defaultFitBounds.
 inline constexpr std::string_view kTimeOffsetKey = "time_offset";
 inline constexpr std::string_view kYOffsetKey = "y_offset";
-// A key of the fit or of its bounds: a numeric key of the table or a nuisance key, with an
-// optional "@N". `spec` is null (and `error` says why) for an unknown key or a bad record number.
+// The valve's rated flow (docs/model.md (13.17)): another name of the table's flow_gain k_Q, which
+// a physical base shows as the rated flow k_Q Q_N in l/min (the base and its scales fixed), so a
+// fit of rated_flow reports, bounds and saves the same parameter as one of flow_gain.
+inline constexpr std::string_view kRatedFlowKey = "rated_flow";
+// A key of the fit or of its bounds: a numeric key of the table, rated_flow or a nuisance key, with
+// an optional "@N". `spec` is null (and `error` says why) for an unknown key or a bad record number.
 struct FitKeyName {
     const ParamSpec* spec = nullptr;
     std::string base;    // without "@N"
@@ -148,6 +152,9 @@ struct FitKeyName {
 FitKeyName parseFitKey(std::string_view key);
 // The spec of a reported key (a FitParameter's key: table keys, nuisance keys, "KEY@N").
 const ParamSpec& fitKeySpec(std::string_view key);
+// The table's row of a key fitted for all the records (a table key or rated_flow, no "@N"); null
+// for a nuisance key, "KEY@N" or an unknown key.
+const ParamSpec* fitTableSpec(std::string_view key);
 // time_offset, y_offset and the table's Initial state group: one per record.
 bool isPerRecordKey(const ParamSpec& spec);
 

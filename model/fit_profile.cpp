@@ -145,7 +145,7 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
     // The profiles hold and restart parameters of the table; the nuisance keys of several records
     // (time_offset, y_offset, KEY@N) live per record, outside it.
     for (const FitParameter& fp : result.parameters)
-        if (!findParameter(fp.key) || !problem.moreMeasurements.empty())
+        if (!fitTableSpec(fp.key) || !problem.moreMeasurements.empty())
             return outcome.error = "profiles are computed for parameters of the table fitted to one record (not for '" +
                                    fp.key + "'" + (problem.moreMeasurements.empty() ? std::string() : " with several records") +
                                    "): fit without the nuisance keys, or use the corrected standard errors",
@@ -172,7 +172,7 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
         sub.keys.clear();
         sub.bounds.clear();
         sub.start.parameters = result.fitted.parameters;
-        const ParamSpec& held = *findParameter(result.parameters[j].key);
+        const ParamSpec& held = *fitTableSpec(result.parameters[j].key);
         setValue(sub.start.parameters, held, v);
         for (std::size_t i = 0; i < p; ++i)
             if (i != j || p == 1) {
@@ -180,7 +180,7 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
                 sub.keys.push_back(fp.key);
                 sub.bounds.emplace_back(fp.key, fp.bounds);
                 if (i != j)
-                    setValue(sub.start.parameters, *findParameter(fp.key), from[i]);
+                    setValue(sub.start.parameters, *fitTableSpec(fp.key), from[i]);
             }
         // stiction >= coulomb for the start, whichever of them is held.
         Parameters& sp = sub.start.parameters;

@@ -47,6 +47,8 @@ FitKeyName parseFitKey(std::string_view key)
         out.spec = &timeOffsetSpec();
     else if (out.base == kYOffsetKey)
         out.spec = &yOffsetSpec();
+    else if (out.base == kRatedFlowKey)
+        out.spec = &specOf(&Parameters::flow_gain);
     else
         out.spec = findParameter(out.base);
     if (!out.spec) {
@@ -75,6 +77,12 @@ const ParamSpec& fitKeySpec(std::string_view key)
     if (!name.spec)
         throw std::invalid_argument(name.error);
     return *name.spec;
+}
+
+const ParamSpec* fitTableSpec(std::string_view key)
+{
+    const FitKeyName name = parseFitKey(key);
+    return name.spec && name.spec->member && name.record == 0 ? name.spec : nullptr;
 }
 
 bool isPerRecordKey(const ParamSpec& spec)

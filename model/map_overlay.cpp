@@ -40,6 +40,10 @@ SlidingStability slidingStability(const Parameters& p, double z0)
         s.why = "the overlay assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
         return s;
     }
+    if (p.flow_gain != 1) {
+        s.why = "the overlay assumes the base's valve (flow_gain = 1)";
+        return s;
+    }
     if (p.underlap != 0 || p.leak_internal != 0 || p.leak_external != 0 || p.spring != 0 || p.seal_friction != 0) {
         s.why = "the overlay assumes a critical valve, no leakage, no spring and no seal friction";
         return s;
@@ -84,6 +88,10 @@ FrictionlessStability frictionlessStability(const Parameters& p)
     }
     if (p.area_ratio != 1 || p.volume_ratio != 1) {
         s.why = "the frictionless line assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
+        return s;
+    }
+    if (p.flow_gain != 1) {
+        s.why = "the frictionless line assumes the base's valve (flow_gain = 1)";
         return s;
     }
     if (p.underlap == 0 && p.leak_external != 0) {

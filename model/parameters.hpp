@@ -77,6 +77,8 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
            "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
     NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
            "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")     \
+    NUMBER(flow_gain, "k_Q", "Valve", 1.0, 0.05, 20.0, Log, RatedFlow,                                             \
+           "Valve flow gain k_Q: the valve's orifice coefficient over the base's B_v (its rated flow over Q_N); scales every edge flow")\
     CHOICE(valve_dynamics, ValveDynamics, HS_VALVE_DYNAMICS, "spool", "Valve", Ideal,                             \
            "Spool dynamics: ideal (the spool follows its command at once), first_order (lag tau_v), second_order (w_v, zeta_v)")\
     NUMBER(valve_time_constant, "tau_v", "Valve", 2.0, 1e-4, 1000.0, Log, Time,                                    \
@@ -152,7 +154,8 @@ enum class PhysicalDim {
     SealFriction,// N/bar: friction force per bar of p1 + p2
     Velocity,    // mm/s (output signals)
     Flow,        // l/min (output signals)
-    Time         // s (output signals, the spool lag's time constant)
+    Time,        // s (output signals, the spool lag's time constant)
+    RatedFlow    // l/min: the valve's rated flow k_Q Q_N at the base's dp_N (flow_gain)
 };
 
 struct ParamSpec {

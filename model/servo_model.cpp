@@ -151,9 +151,10 @@ Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const Sta
         e.dxdt[XS] = x[WS];
         e.dxdt[WS] = w * w * (saturate(e.u) - x[XS]) - 2.0 * m_p.valve_damping * w * x[WS];
     }
-    // Valve openings (equal laps on the four edges, paper eq. 4).
-    const double a = std::max(m_p.underlap + e.z, 0.0);
-    const double b = std::max(m_p.underlap - e.z, 0.0);
+    // Valve openings (equal laps on the four edges, paper eq. 4), each edge's flow times the valve's
+    // flow gain k_Q (docs/model.md (13.17); k_Q = 1 multiplies by exactly 1).
+    const double a = m_p.flow_gain * std::max(m_p.underlap + e.z, 0.0);
+    const double b = m_p.flow_gain * std::max(m_p.underlap - e.z, 0.0);
     e.q1 = a * orifice(1.0 - p1);
     e.q2 = b * toReturn(p1);
     e.q3 = b * orifice(1.0 - p2);

@@ -39,6 +39,7 @@ Scales computeScales(const PhysicalBase& base)
     s.length = base.maxSpoolTravel;
     s.velocity = base.maxSpoolTravel / s.tc;
     s.k1 = base.bulkModulus / base.supplyPressure;
+    s.ratedFlow = base.ratedFlow > 0 ? base.ratedFlow : bv * base.maxSpoolTravel * std::sqrt(base.ratedPressureDrop / 2.0);
     return s;
 }
 
@@ -71,6 +72,8 @@ double Scales::factor(PhysicalDim dim) const
     case PhysicalDim::Flow: return qmax * kLitresPerMinutePerCubicMetrePerSecond;
     // t = t_bar T_c, in s
     case PhysicalDim::Time: return tc;
+    // the valve's rated flow k_Q Q_N at the base's dp_N, in l/min
+    case PhysicalDim::RatedFlow: return ratedFlow * kLitresPerMinutePerCubicMetrePerSecond;
     case PhysicalDim::FeedbackGain:
     case PhysicalDim::None: return 1.0;
     }
@@ -91,7 +94,8 @@ std::string_view physicalUnit(PhysicalDim dim)
     case PhysicalDim::SealFriction: return "N/bar";
     case PhysicalDim::Pressure: return "bar";
     case PhysicalDim::Velocity: return "mm/s";
-    case PhysicalDim::Flow: return "l/min";
+    case PhysicalDim::Flow:
+    case PhysicalDim::RatedFlow: return "l/min";
     case PhysicalDim::Time: return "s";
     case PhysicalDim::FeedbackGain:
     case PhysicalDim::None: return "-";

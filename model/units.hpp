@@ -53,6 +53,8 @@ struct Scales {
     double length;    // Z_max [m]
     double velocity;  // Z_max / T_c [m/s]
     double k1;        // beta / P_s
+    double ratedFlow; // the base's rated flow [m^3/s]: Q_N, or B_v Z_max sqrt(dp_N / 2) when Q_N
+                      // is not given (flow_gain k_Q in physical units is k_Q times this)
 
     // Multiply a nondimensional value of this dimension by factor(dim) to get the display
     // physical value in physicalUnit(dim) (mm, bar, N, kg, rad/s, l/min/bar, ...).

@@ -56,6 +56,9 @@ inline hs::Parameters randomValidParameters(std::mt19937_64& rng)
             continue; // drawn below, from a copy of the generator
         // The spool's lag (docs/model.md section 13.6) stays off, its defaults kept: the sets are
         // the ones drawn before it existed (tst_valve_lag tests the lag).
+        // The valve's flow gain (docs/model.md (13.17)) likewise stays at 1.
+        if (spec.member == &hs::Parameters::flow_gain)
+            continue;
         if (spec.key == "valve_dynamics" || spec.member == &hs::Parameters::valve_time_constant ||
             spec.member == &hs::Parameters::valve_frequency || spec.member == &hs::Parameters::valve_damping)
             continue;

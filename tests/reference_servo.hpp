@@ -10,7 +10,8 @@
 // (13.3), 1 for the double-rod one, with equal chamber volumes at mid-stroke):
 //   u = A sin(w (t - delay)) for t >= delay, else 0;  z = clamp(u, -1, 1)
 //   a = max(Y + z, 0), b = max(Y - z, 0)
-//   QA = a sgn(1 - p1) sqrt(2 |1 - p1|) - b sqrt(2 p1),  QB = a sqrt(2 p2) - b sgn(1 - p2) sqrt(2 |1 - p2|)
+//   QA = k_Q [a sgn(1 - p1) sqrt(2 |1 - p1|) - b sqrt(2 p1)],  QB = k_Q [a sqrt(2 p2) - b sgn(1 - p2) sqrt(2 |1 - p2|)]
+//   (k_Q the valve's flow gain, a plain multiplier; 1 by default)
 //   dp1/dt = K1 / (K2 + y) (QA - v),  dp2/dt = K1 / (K2 - alpha y) (-QB + alpha v)   (v = 0 while stuck)
 //   F_d = p1 - alpha p2 - K y;  slipping in direction s: M dv/dt = F_d - B v - s [f_c + (f_s - f_c) g(v)]
 //   g = 0 (Coulomb) or exp(-(|v| / v_s)^delta) (Stribeck); stuck while |F_d| <= f_s.
@@ -35,6 +36,7 @@ struct ServoSpec {
     double stribeckVelocity = 0.1, stribeckExponent = 2;
     double k1 = 95.3, k2 = 200, underlap = 0;
     double areaRatio = 1; // alpha = A_B / A_A (a product by 1 is exact: the double-rod records unchanged)
+    double flowGain = 1;  // a plain multiplier of the four edge flows (1: the records unchanged)
     double amplitude = 1, omega = 0.2, delay = 0;
     // Set: the spool command u(t) instead of the sine (a rig's own command), before the delay.
     std::function<double(double)> command{};
@@ -104,8 +106,8 @@ private:
         const double z = spool(t);
         const double a = std::max(m_s.underlap + z, 0.0), b = std::max(m_s.underlap - z, 0.0);
         const double p1 = std::max(x[0], 0.0), p2 = std::max(x[1], 0.0);
-        const double qa = a * orifice(1 - p1) - b * std::sqrt(2 * p1);
-        const double qb = a * std::sqrt(2 * p2) - b * orifice(1 - p2);
+        const double qa = m_s.flowGain * (a * orifice(1 - p1) - b * std::sqrt(2 * p1));
+        const double qb = m_s.flowGain * (a * std::sqrt(2 * p2) - b * orifice(1 - p2));
         const double v = mode == 0 ? 0.0 : x[3];
         State d{};
         d[0] = m_s.k1 / (m_s.k2 + x[2]) * (qa - v);

@@ -32,7 +32,7 @@ void TestParameters::keysSpelledExactly()
 {
     const QStringList expected = {"mass", "viscous", "spring", "coulomb", "stiction", "friction_model",
                                   "stribeck_velocity", "stribeck_exponent", "lugre_stiffness",
-                                  "lugre_damping", "seal_friction", "underlap", "valve_dynamics", "valve_time_constant",
+                                  "lugre_damping", "seal_friction", "underlap", "flow_gain", "valve_dynamics", "valve_time_constant",
                                   "valve_frequency", "valve_damping", "k1", "k2",
                                   "stroke", "area_ratio", "volume_ratio", "leak_internal", "leak_external", "input", "amplitude", "omega", "step",
                                   "feedback_gain", "dither_amplitude", "dither_omega", "p1_initial", "p2_initial",
