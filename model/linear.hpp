@@ -67,7 +67,7 @@ OperatingPoint defaultOperatingPoint(const Parameters& p);
 inline constexpr int kLinearStates = 4;
 using Matrix4 = std::array<std::array<double, kLinearStates>, kLinearStates>; // row i, column j: d f_i / d x_j
 
-// The spool's lag z / u (docs/model.md (13.17)): 1 for the ideal spool.
+// The spool's lag z / u (docs/model.md (13.15)): 1 for the ideal spool.
 struct SpoolLag {
     ValveDynamics kind = ValveDynamics::Ideal;
     double timeConstant = 0; // tau_v (first_order)
