@@ -62,6 +62,7 @@ private slots:
     void severalRecordsWithTimeOffset();
     void misfitWarningIsKeyed();
     void profileIntervalsInPhysicalUnits();
+    void ratedFlowInLitresPerMinute();
 };
 
 void TestCliFit::recordOutsideTheRunIsAUsageError()
@@ -302,6 +303,60 @@ void TestCliFit::profileIntervalsInPhysicalUnits()
         QVERIFY(std::abs(profile[QStringLiteral("threshold")].toDouble() - 3.841458820694124) < 1e-9);
         QVERIFY(profile[QStringLiteral("points")].toArray().size() >= 3);
     }
+}
+
+// The valve's rated flow (docs/model.md section 13.7): a record of the reference model whose valve
+// passes 1.3 times the default base's (its flows times 1.3), fitted as rated_flow in l/min. The
+// default base gives no datasheet, so its rated flow at dp_N = 70 bar is B_v Z_max sqrt(dp_N / 2)
+// = 0.61 pi 5 mm sqrt(2 / 870) 0.5 mm sqrt(35 bar) = 25.8 l/min; the fit finds 1.3 times that, its
+// profile interval in l/min too, and --save-scenario writes flow_gain = 1.3 on the unchanged base.
+void TestCliFit::ratedFlowInLitresPerMinute()
+{
+    QTemporaryDir dir;
+    reference::ServoSpec spec;
+    spec.stiction = 0.24;
+    spec.viscous = 0.3;
+    spec.flowGain = 1.3;
+    std::vector<reference::Point> points = reference::ReferenceServo(spec).run(157, 0.1234);
+    std::mt19937 gen(7);
+    std::normal_distribution<double> noise(0, 0.002);
+    for (reference::Point& p : points) {
+        p.y += noise(gen);
+        p.p1 += noise(gen);
+        p.p2 += noise(gen);
+    }
+    const QString rec = dir.filePath(QStringLiteral("rig.csv")), summary = dir.filePath(QStringLiteral("fit.json")),
+                  saved = dir.filePath(QStringLiteral("fitted.json"));
+    QVERIFY(hstest::writeAll(rec, siCsv(points)));
+    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                           QStringLiteral("rated_flow"), QStringLiteral("--units"), QStringLiteral("physical"),
+                           QStringLiteral("--set"), QStringLiteral("stiction=0.24"), QStringLiteral("--set"),
+                           QStringLiteral("viscous=0.3"), QStringLiteral("--bounds"), QStringLiteral("rated_flow=15:60"),
+                           QStringLiteral("--profile"), QStringLiteral("--summary"), summary,
+                           QStringLiteral("--save-scenario"), saved});
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    const double rated = 0.61 * 3.141592653589793 * 5e-3 * std::sqrt(2.0 / 870.0) * 0.5e-3 * std::sqrt(35e5) * 6e4;
+    const QJsonObject p = QJsonDocument::fromJson(hstest::readAll(summary))
+                              .object()[QStringLiteral("fit")]
+                              .toObject()[QStringLiteral("parameters")]
+                              .toObject()[QStringLiteral("rated_flow")]
+                              .toObject();
+    QCOMPARE(p[QStringLiteral("unit")].toString(), QStringLiteral("l/min"));
+    const double value = p[QStringLiteral("value")].toDouble();
+    qInfo("rated flow %.6f l/min, expected %.6f (1.3 x %.6f)", value, 1.3 * rated, rated);
+    QVERIFY2(std::abs(value / (1.3 * rated) - 1) < 0.01, qPrintable(QString::number(value)));
+    QVERIFY(std::abs(p[QStringLiteral("initial")].toDouble() / rated - 1) < 1e-9);
+    QCOMPARE(p[QStringLiteral("bounds")].toArray().at(0).toDouble(), 15.0);
+    const QJsonObject profile = p[QStringLiteral("profile")].toObject();
+    const QJsonObject nd = p[QStringLiteral("nondimensional")].toObject();
+    QVERIFY(profile[QStringLiteral("lower")].toDouble() < value && value < profile[QStringLiteral("upper")].toDouble());
+    QVERIFY(std::abs(nd[QStringLiteral("profile")].toObject()[QStringLiteral("upper")].toDouble() * rated /
+                     profile[QStringLiteral("upper")].toDouble() - 1) < 1e-9);
+    QVERIFY(std::abs(nd[QStringLiteral("std_error")].toDouble() * rated / p[QStringLiteral("std_error")].toDouble() - 1) < 1e-9);
+    const QJsonObject scenario = QJsonDocument::fromJson(hstest::readAll(saved)).object();
+    const double gain = scenario[QStringLiteral("parameters")].toObject()[QStringLiteral("flow_gain")].toDouble();
+    QVERIFY2(std::abs(gain / 1.3 - 1) < 0.01, qPrintable(QString::number(gain)));
+    QVERIFY(std::abs(gain * rated / value - 1) < 1e-12);
 }
 
 QTEST_GUILESS_MAIN(TestCliFit)
