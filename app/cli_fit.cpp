@@ -127,7 +127,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         QStringLiteral("FILE"));
     const QCommandLineOption fitKeys(QStringLiteral("fit"),
                                      QStringLiteral("The parameters to fit, comma-separated (numeric keys of "
-                                                    "--list-params), e.g. coulomb,stiction,viscous; and per record "
+                                                    "--list-params), e.g. coulomb,stiction,viscous; rated_flow (the "
+                                                    "valve's rated flow in l/min, another name of flow_gain); and per record "
                                                     "time_offset (the record's lag behind the model, s), y_offset (the "
                                                     "position sensor's offset), y_initial, p1_initial, p2_initial: KEY "
                                                     "for every record, KEY@N for the N-th --measured only."),
