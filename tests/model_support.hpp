@@ -107,4 +107,26 @@ inline int specIndex(std::string_view key)
     return -1;
 }
 
+// No friction, no leakage, a critical valve and the spool held at full opening by the step input:
+// u = K_R (r - y) with r = +-1000 saturates at z = +-1 all the way to the stop (|y| <= 198); the
+// cylinder's area ratio alpha, the valve's flow gain k_Q (tst_single_rod, tst_flow_gain).
+inline hs::Parameters fullOpening(double alpha, double direction, double flowGain = 1.0)
+{
+    hs::Parameters p;
+    p.area_ratio = alpha;
+    p.flow_gain = flowGain;
+    p.coulomb = p.stiction = 0;
+    p.mass = 0.01;
+    p.k1 = 1000;
+    p.k2 = 200;
+    p.stroke = 0.99;
+    p.input = hs::InputKind::Step;
+    p.step = 1000 * direction;
+    p.feedback_gain = 1;
+    p.y_initial = -150 * direction;
+    p.rtol = 1e-11; // the steady state to 1e-9: the default tolerances leave 1e-7
+    p.atol = 1e-13;
+    return p;
+}
+
 } // namespace hstest

@@ -26,26 +26,7 @@ using namespace hs;
 
 namespace {
 
-// No friction, no leakage, a critical valve and the spool held at full opening by the step input
-// (u = K_R (r - y) with r = +-1000 saturates at z = +-1 all the way to the stop), as tst_single_rod.
-Parameters fullOpening(double alpha, double gain, double direction)
-{
-    Parameters p;
-    p.area_ratio = alpha;
-    p.flow_gain = gain;
-    p.coulomb = p.stiction = 0;
-    p.mass = 0.01;
-    p.k1 = 1000;
-    p.k2 = 200;
-    p.stroke = 0.99;
-    p.input = InputKind::Step;
-    p.step = 1000 * direction;
-    p.feedback_gain = 1;
-    p.y_initial = -150 * direction;
-    p.rtol = 1e-11;
-    p.atol = 1e-13;
-    return p;
-}
+using hstest::fullOpening;
 
 } // namespace
 
@@ -124,7 +105,7 @@ void TestFlowGain::steadyVelocity()
     QFETCH(double, alpha);
     QFETCH(double, gain);
     QFETCH(double, direction);
-    const Parameters p = fullOpening(alpha, gain, direction);
+    const Parameters p = fullOpening(alpha, direction, gain);
     const double a3 = alpha * alpha * alpha;
     const double speed = gain * (direction > 0 ? std::sqrt(2 / (1 + a3)) : std::sqrt(2 * alpha / (1 + a3)));
     const double pA = direction > 0 ? a3 / (1 + a3) : alpha / (1 + a3);

@@ -25,25 +25,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-// No friction, no leakage, a critical valve and the spool held at full opening by the step input:
-// u = K_R (r - y) with r = +-1000 saturates at z = +-1 all the way to the stop (|y| <= 198).
-Parameters fullOpening(double alpha, double direction)
-{
-    Parameters p;
-    p.area_ratio = alpha;
-    p.coulomb = p.stiction = 0;
-    p.mass = 0.01;
-    p.k1 = 1000;
-    p.k2 = 200;
-    p.stroke = 0.99;
-    p.input = InputKind::Step;
-    p.step = 1000 * direction;
-    p.feedback_gain = 1;
-    p.y_initial = -150 * direction;
-    p.rtol = 1e-11; // the steady state to 1e-9: the default tolerances leave 1e-7
-    p.atol = 1e-13;
-    return p;
-}
+using hstest::fullOpening;
 
 // Times at which v changes sign from + to - (linear interpolation between samples).
 std::vector<double> downCrossings(const std::vector<Sample>& s)
