@@ -2,14 +2,23 @@
 // (ui/render/decimate.hpp digest: every signal to two points per pixel column, each flag to its
 // runs) and then snaps the stuck runs to the events (stuckEdges + snapRuns). Side by side in one
 // run: the digest alone, the digest with the snapping, and the snapping alone, on windows of the
-// default preset's run (1,000 to 100,000 samples into 800 columns). Figures in docs/performance.md.
+// default preset's run (1,000 to 100,000 samples into 800 columns). And one frame of the animated
+// servo (servopainter.hpp), whose labels with subscripts are laid out as rich text: the whole
+// picture, stuck and slipping, into a 600x650 image. Figures in docs/performance.md.
 #include "render/decimate.hpp"
+#include "servo/servopainter.hpp"
+#include "servo/servoscene.hpp"
+
+#include <QGuiApplication>
+#include <QImage>
+#include <QPainter>
 
 #include "parameters.hpp"
 #include "simulator.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -88,10 +97,39 @@ void BM_SnapOnly(benchmark::State& state)
     }
 }
 
+// One frame of the servo at an instant of the default run (the lock and its labels while stuck).
+void BM_ServoFrame(benchmark::State& state)
+{
+    const Run& run = defaultRun(10'000);
+    const hs::Parameters p;
+    const auto stuck = std::find_if(run.samples.begin(), run.samples.end(), [](const hs::Sample& s) { return s.stuck(); });
+    const hs::Sample& sample = state.range(0) == 1 && stuck != run.samples.end() ? *stuck : run.samples[run.samples.size() / 2];
+    const hsui::servo::ServoScene scene =
+        hsui::servo::buildScene(hsui::servo::servoStateOf(sample, p), hsui::servo::servoGeometryOf(p), 0.54);
+    QImage image(600, 650, QImage::Format_ARGB32_Premultiplied);
+    for (auto _ : state) {
+        image.fill(Qt::white);
+        QPainter painter(&image);
+        hsui::paintServo(painter, scene, hsui::FigureUnits{}, QRectF(image.rect()));
+        painter.end();
+        benchmark::DoNotOptimize(image.constBits());
+    }
+}
+
 } // namespace
 
+BENCHMARK(BM_ServoFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DigestOnly)->Arg(1'000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DigestAndSnap)->Arg(1'000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SnapOnly)->Arg(1'000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+    // Text layout needs a QGuiApplication (offscreen is enough: nothing is shown).
+    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? QByteArray("offscreen") : qgetenv("QT_QPA_PLATFORM"));
+    QGuiApplication app(argc, argv);
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
