@@ -9,9 +9,9 @@
 //                          [--title TEXT] [--caption TEXT] [--physical] [scenario options]
 #include "cli_render.hpp"
 
-#include "render/animation.hpp"
-#include "render/figurewindow.hpp"
-#include "render/slide.hpp"
+#include "animation.hpp"
+#include "figurewindow.hpp"
+#include "slide.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "units.hpp"

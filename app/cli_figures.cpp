@@ -12,9 +12,9 @@
 // preset's name as title and its parameters as caption, the servo at the end of the window.
 #include "cli_render.hpp"
 
-#include "render/figurerenderer.hpp"
-#include "render/figurewindow.hpp"
-#include "render/slide.hpp"
+#include "figurerenderer.hpp"
+#include "figurewindow.hpp"
+#include "slide.hpp"
 #include "parameters.hpp"
 #include "presets.hpp"
 #include "study.hpp"

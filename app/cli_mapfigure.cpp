@@ -3,7 +3,7 @@
 // scenario's physical base.
 #include "cli_commands.hpp"
 
-#include "render/mapfigure.hpp"
+#include "mapfigure.hpp"
 
 #include "units.hpp"
 

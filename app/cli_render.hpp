@@ -4,8 +4,8 @@
 
 #include "cli_commands.hpp"
 
-#include "render/figurerenderer.hpp"
-#include "render/figurewindow.hpp"
+#include "figurerenderer.hpp"
+#include "figurewindow.hpp"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>

@@ -1,13 +1,13 @@
 // The per-frame cost of exact stuck shading (issue 20): a live plot's frame digests its window
-// (ui/render/decimate.hpp digest: every signal to two points per pixel column, each flag to its
+// (render/decimate.hpp digest: every signal to two points per pixel column, each flag to its
 // runs) and then snaps the stuck runs to the events (stuckEdges + snapRuns). Side by side in one
 // run: the digest alone, the digest with the snapping, and the snapping alone, on windows of the
 // default preset's run (1,000 to 100,000 samples into 800 columns). And one frame of the animated
 // servo (servopainter.hpp), whose labels with subscripts are laid out as rich text: the whole
 // picture, stuck and slipping, into a 600x650 image. Figures in docs/performance.md.
-#include "render/decimate.hpp"
-#include "servo/servopainter.hpp"
-#include "servo/servoscene.hpp"
+#include "decimate.hpp"
+#include "servopainter.hpp"
+#include "servoscene.hpp"
 
 #include <QGuiApplication>
 #include <QImage>

@@ -80,6 +80,7 @@ add_dependencies(tst_cli_limits hydroservo-cli)
 hs_add_test(tst_render SOURCES tst_render.cpp LIBS hs_render Qt6::Gui)
 hs_add_test(tst_slides SOURCES tst_slides.cpp image_support.hpp LIBS hs_render Qt6::Gui)
 hs_add_test(tst_slides_xy SOURCES tst_slides_xy.cpp image_support.hpp LIBS hs_render Qt6::Gui)
+hs_add_test(tst_servo_maps SOURCES tst_servo_maps.cpp LIBS hs_render)
 
 # --- installation: the installed programs, run from elsewhere, find their presets ---
 if(HS_PYTHON_BUILT)
@@ -123,7 +124,6 @@ hs_add_test(tst_gui_charts SOURCES tst_gui_charts.cpp LIBS hs_ui Qt6::Widgets Qt
 hs_add_test(tst_gui_layout SOURCES tst_gui_layout.cpp LIBS hs_ui Qt6::Widgets Qt6::Charts)
 hs_add_test(tst_gui_input SOURCES tst_gui_input.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_window_digest SOURCES tst_window_digest.cpp LIBS hs_ui)
-hs_add_test(tst_servo_maps SOURCES tst_servo_maps.cpp LIBS hs_ui)
 hs_add_test(tst_gui_servo SOURCES tst_gui_servo.cpp LIBS hs_ui Qt6::Widgets)
 hs_add_test(tst_timeline SOURCES tst_timeline.cpp timeline_support.hpp gui_support.hpp LIBS hs_ui Qt6::Widgets)
 target_compile_definitions(tst_timeline PRIVATE HS_GUI_PATH="$<TARGET_FILE:hydroservo>")

@@ -16,7 +16,7 @@
 #include "study/frequencywindow.hpp"
 #include "plot/plotpanel.hpp"
 #include "plot/signalchart.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 #include "sim/simcontroller.hpp"
 #include "units/displayunits.hpp"
 

@@ -3,7 +3,7 @@
 // run, an exported CSV equals the CLI's CSV for the same scenario and duration number for number,
 // and a failing export (a folder, a missing folder, a full disk at many fill levels) leaves the
 // old files as they were.
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "io/exporter.hpp"
 #include "presets.hpp"
 #include "sim/pagewarmer.hpp"

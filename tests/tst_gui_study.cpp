@@ -22,9 +22,9 @@
 #include "study/studyrunner.hpp"
 #include "study/sweepdialog.hpp"
 #include "controls/controlbar.hpp"
-#include "render/figurerenderer.hpp"
-#include "render/figurestyle.hpp"
-#include "render/figurewindow.hpp"
+#include "figurerenderer.hpp"
+#include "figurestyle.hpp"
+#include "figurewindow.hpp"
 #include "units/displayunits.hpp"
 
 #include "cli_support.hpp"

@@ -1,10 +1,10 @@
-// The headless figure renderer (ui/render): an image of the requested size; the stuck shading
+// The headless figure renderer (render/): an image of the requested size; the stuck shading
 // drawn exactly where the samples are stuck (pixel colours at a stuck time against a slipping
 // time, in every panel); family lanes in the members' colours; PNG and SVG encodings; atomic save
 // refusing an unwritable path.
-#include "render/decimate.hpp"
-#include "render/figurerenderer.hpp"
-#include "render/figurestyle.hpp"
+#include "decimate.hpp"
+#include "figurerenderer.hpp"
+#include "figurestyle.hpp"
 #include "run.hpp"
 #include "simulator.hpp"
 

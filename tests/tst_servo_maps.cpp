@@ -1,9 +1,9 @@
-// The animated servo's drawing maps as functions (ui/servo/servomaps.hpp), against values worked
+// The animated servo's drawing maps as functions (render/servomaps.hpp), against values worked
 // out by hand from their definitions (docs/model.md section 2 for the flows and forces): piston place
 // and chamber lengths in proportion to K2 +- y, the four spool gaps against the openings
 // a = max(Y + z, 0), b = max(Y - z, 0), the pressure colour scale with its limits, flow and force
 // arrows (size, direction, none at zero, clipped beyond the scale), the state of a sample.
-#include "servo/servomaps.hpp"
+#include "servomaps.hpp"
 
 #include <QTest>
 

@@ -1,4 +1,4 @@
-// Slide-ready exports (ui/render/slide.hpp, animation.hpp): a slide has the asked size in pixels
+// Slide-ready exports (render/slide.hpp, animation.hpp): a slide has the asked size in pixels
 // (or cm at a DPI), shows the views asked for and not the others (the servo's supply colour only
 // where the servo is drawn; one plot panel per signal, two for friction), the caption lists the
 // parameters that differ from the preset and only those, in the units asked for; PNG, SVG and PDF
@@ -6,11 +6,11 @@
 // animation gives the asked number of frames (PNG files that decode, of the asked size, the cursor
 // moving from frame to frame), writes nothing when cancelled, and through ffmpeg an MP4 whose frame
 // count ffprobe confirms (skipped only when ffmpeg is not installed).
-#include "render/animation.hpp"
-#include "render/figurestyle.hpp"
+#include "animation.hpp"
+#include "figurestyle.hpp"
 #include "image_support.hpp"
-#include "render/slide.hpp"
-#include "servo/servomaps.hpp"
+#include "servomaps.hpp"
+#include "slide.hpp"
 #include "simulator.hpp"
 #include "units.hpp"
 

@@ -8,12 +8,12 @@
 //   the displacement where it stuck;
 // - an animation frame's point is at its instant's (v, F_f);
 // - the views parse, name themselves, lay out under the time panels and refuse nothing valid.
+#include "animation.hpp"
+#include "figurestyle.hpp"
 #include "image_support.hpp"
-#include "render/animation.hpp"
-#include "render/figurestyle.hpp"
-#include "render/slide.hpp"
-#include "render/xyfigure.hpp"
 #include "simulator.hpp"
+#include "slide.hpp"
+#include "xyfigure.hpp"
 
 #include <QGuiApplication>
 #include <QTest>

@@ -4,7 +4,6 @@ set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
 add_library(hs_ui STATIC
-  qtext.hpp
   appsettings.cpp appsettings.hpp
   mainwindow.cpp mainwindow_build.cpp mainwindow.hpp
   sim/history.cpp sim/history.hpp sim/pagewarmer.cpp sim/pagewarmer.hpp
@@ -17,7 +16,7 @@ add_library(hs_ui STATIC
   params/valuespinbox.cpp params/valuespinbox.hpp
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
-  plot/decimate.hpp
+  plot/historydigest.hpp
   plot/axisticks.cpp plot/axisticks.hpp
   plot/windowdigest.cpp plot/windowdigest.hpp
   plot/staticlayer.cpp plot/staticlayer.hpp

@@ -1,10 +1,10 @@
 // The friction views (see frictionviews.hpp).
 #include "friction/frictionviews.hpp"
 
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "units/displayunits.hpp"
 #include "qtext.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 #include "plot/signalchart.hpp"
 #include "sim/simcontroller.hpp"
 #include "plot/xychart.hpp"

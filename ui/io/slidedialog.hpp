@@ -8,8 +8,8 @@
 // stays open until it is fixed.
 #pragma once
 
-#include "render/animation.hpp"
-#include "render/slide.hpp"
+#include "animation.hpp"
+#include "slide.hpp"
 
 #include <QDialog>
 

@@ -13,9 +13,9 @@
 //              prefills "from t0 to t1" (the timeline's two cursor marks)
 #pragma once
 
+#include "animation.hpp"
 #include "io/exporter.hpp"
 #include "io/slidedialog.hpp"
-#include "render/animation.hpp"
 
 #include <QObject>
 

@@ -1,10 +1,10 @@
 // The lab report of a lesson (see lessonreport.hpp).
 #include "lesson/lessonreport.hpp"
 
+#include "figurerenderer.hpp"
 #include "lesson/lessonsession.hpp"
 #include "lesson/lessontext.hpp"
 #include "qtext.hpp"
-#include "render/figurerenderer.hpp"
 
 #include <QBuffer>
 #include <QCoreApplication>

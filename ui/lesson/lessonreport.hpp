@@ -1,6 +1,6 @@
 // The lab report of a lesson (File > Export lesson report): for every step its title and text, the
 // student's prediction beside the answer, the explanation, each check with the measured value and
-// whether it held, where the cursor was put, and a figure of the step's run (ui/render's four
+// whether it held, where the cursor was put, and a figure of the step's run (render/figurerenderer's four
 // panels v, y, p1, p2). Steps not run yet are listed as such.
 //
 //   HTML  one self-contained file: the figures are embedded as base64 PNG (data: URLs)

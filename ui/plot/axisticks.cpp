@@ -1,7 +1,7 @@
 // Tick rule of the live value axes (see axisticks.hpp).
 #include "plot/axisticks.hpp"
 
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include <QChart>
 #include <QFontMetricsF>

@@ -2,7 +2,7 @@
 // hand bands over without pulling Qt Charts into their users).
 #pragma once
 
-#include "render/decimate.hpp"
+#include "decimate.hpp"
 
 #include <QColor>
 

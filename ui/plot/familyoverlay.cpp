@@ -1,7 +1,7 @@
 // A family of runs drawn into the four live plots (see familyoverlay.hpp).
 #include "plot/familyoverlay.hpp"
 
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include <algorithm>
 

@@ -1,8 +1,8 @@
 // A measured record in the live plots, with its residuals on demand (see measurementoverlay.hpp).
 #include "plot/measurementoverlay.hpp"
 
+#include "figurestyle.hpp"
 #include "plot/signalchart.hpp"
-#include "render/figurestyle.hpp"
 #include "units/displayunits.hpp"
 
 #include <QChart>

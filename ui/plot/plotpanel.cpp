@@ -4,10 +4,10 @@
 #include "sim/eventlog.hpp"
 
 #include "io/exporter.hpp"
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "plot/windowdigest.hpp"
 #include "units/displayunits.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 #include "qtext.hpp"
 #include "plot/staticlayer.hpp"
 #include "plot/signalchart.hpp"

@@ -11,10 +11,10 @@
 // live run there).
 #pragma once
 
+#include "figurewindow.hpp"
 #include "plot/band.hpp"
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "plot/windowdigest.hpp"
-#include "render/figurewindow.hpp"
 #include "sim/history.hpp"
 
 #include <QList>

@@ -1,8 +1,8 @@
 // A pinned reference run drawn under the live curves (see referenceoverlay.hpp).
 #include "plot/referenceoverlay.hpp"
 
+#include "figurestyle.hpp"
 #include "plot/signalchart.hpp"
-#include "render/figurestyle.hpp"
 
 #include <QChart>
 #include <QGraphicsSimpleTextItem>

@@ -3,7 +3,7 @@
 
 #include "plot/axisticks.hpp"
 #include "io/exporter.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include <QChart>
 #include <QGraphicsLayout>

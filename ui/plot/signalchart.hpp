@@ -12,8 +12,8 @@
 #pragma once
 
 #include "plot/band.hpp"
-#include "plot/decimate.hpp"
 #include "plot/frozencurves.hpp"
+#include "plot/historydigest.hpp"
 
 #include "plot/layeredchartview.hpp"
 

@@ -1,8 +1,8 @@
 // A layer of frozen runs in the live plots (see staticlayer.hpp).
 #include "plot/staticlayer.hpp"
 
+#include "figurestyle.hpp"
 #include "plot/signalchart.hpp"
-#include "render/figurestyle.hpp"
 #include "units/displayunits.hpp"
 
 #include <algorithm>

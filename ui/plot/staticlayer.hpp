@@ -15,10 +15,10 @@
 // drawing, a legend, lanes, holding the window's end) is the subclass's.
 #pragma once
 
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "plot/plotpanel.hpp"
 #include "plot/band.hpp"
-#include "render/figurewindow.hpp"
+#include "figurewindow.hpp"
 #include "sim/history.hpp"
 
 #include <QList>

@@ -11,7 +11,7 @@
 // own length at the start of a run).
 #pragma once
 
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 #include "sim/history.hpp"
 
 #include <cstdint>

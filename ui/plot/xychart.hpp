@@ -11,7 +11,7 @@
 // API names no Qt Charts type, so the views that use it stay free of Qt Charts.
 #pragma once
 
-#include "plot/decimate.hpp"
+#include "plot/historydigest.hpp"
 
 #include "plot/layeredchartview.hpp"
 

@@ -1,7 +1,7 @@
 // The animated servo (see servoview.hpp): the widget around the scene; servopainter.cpp paints it.
 #include "servo/servoview.hpp"
 
-#include "servo/servopainter.hpp"
+#include "servopainter.hpp"
 #include "units/displayunits.hpp"
 #include "units/figureunits.hpp"
 

@@ -7,7 +7,7 @@
 // into the widget: sharp at any size, and the same picture in a PNG or SVG export.
 #pragma once
 
-#include "servo/servoscene.hpp"
+#include "servoscene.hpp"
 
 #include <QTransform>
 #include <QWidget>

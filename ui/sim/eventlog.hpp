@@ -6,7 +6,7 @@
 // `capacity` events are kept (the oldest go first).
 #pragma once
 
-#include "render/decimate.hpp"
+#include "decimate.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
 

@@ -1,8 +1,8 @@
 // Labels, curves and exports of a family of runs (see family.hpp).
 #include "study/family.hpp"
 
-#include "render/figurerenderer.hpp"
-#include "render/figurestyle.hpp"
+#include "figurerenderer.hpp"
+#include "figurestyle.hpp"
 #include "qtext.hpp"
 #include "units/displayunits.hpp"
 #include "study_io.hpp"

@@ -10,7 +10,7 @@
 
 #include "io/exporter.hpp"
 #include "plot/familyoverlay.hpp"
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 #include "units/figureunits.hpp"
 #include "study.hpp"
 

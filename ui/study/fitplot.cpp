@@ -1,7 +1,7 @@
 // The fit dialog's plots: see fitplot.hpp.
 #include "study/fitplot.hpp"
 
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include <QMouseEvent>
 #include <QPainter>

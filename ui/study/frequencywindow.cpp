@@ -5,7 +5,7 @@
 #include "atomic_file.hpp"
 #include "memory_budget.hpp"
 #include "study_io.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 #include "plot/frequencychart.hpp"
 #include "qtext.hpp"
 #include "study/studyrunner.hpp"

@@ -1,8 +1,8 @@
 // Study > Regime map (mapdialog.hpp).
 #include "study/mapdialog.hpp"
 
+#include "mapfigure.hpp"
 #include "qtext.hpp"
-#include "render/mapfigure.hpp"
 #include "study/maprunner.hpp"
 #include "study/mapview.hpp"
 #include "units/displayunits.hpp"

@@ -1,7 +1,7 @@
 // The background regime map (maprunner.hpp).
 #include "study/maprunner.hpp"
 
-#include "render/mapfigure.hpp"
+#include "mapfigure.hpp"
 
 #include "batch.hpp"
 #include "memory_budget.hpp"

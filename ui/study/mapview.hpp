@@ -3,7 +3,7 @@
 // click naming the point under it (clicked()).
 #pragma once
 
-#include "render/mapfigure.hpp"
+#include "mapfigure.hpp"
 
 #include <QWidget>
 

@@ -1,12 +1,12 @@
 // The study panel: description, family legend, family computation and export (see studypanel.hpp).
 #include "study/studypanel.hpp"
 
+#include "figurestyle.hpp"
+#include "figurewindow.hpp"
 #include "io/exportdialog.hpp"
 #include "memory_budget.hpp"
 #include "plot/familyoverlay.hpp"
 #include "qtext.hpp"
-#include "render/figurestyle.hpp"
-#include "render/figurewindow.hpp"
 #include "study/studyrunner.hpp"
 #include "study_io.hpp"
 #include "units/displayunits.hpp"

@@ -21,7 +21,7 @@
 // (memory_budget.hpp), and its progress shows the expected time left (cost_estimate.hpp).
 #pragma once
 
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 #include "study/family.hpp"
 
 #include <QWidget>

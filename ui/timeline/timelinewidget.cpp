@@ -1,9 +1,9 @@
 // The timeline over the whole history (see timelinewidget.hpp).
 #include "timeline/timelinewidget.hpp"
 
+#include "figurestyle.hpp"
 #include "plot/signalchart.hpp"
 #include "qtext.hpp"
-#include "render/figurestyle.hpp"
 #include "sim/simcontroller.hpp"
 #include "timeline/timecursor.hpp"
 #include "units/displayunits.hpp"

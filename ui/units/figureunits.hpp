@@ -2,7 +2,7 @@
 // what the GUI's figures, exported slides, animations and the animated servo's labels show.
 #pragma once
 
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 
 namespace hsui {
 

@@ -11,7 +11,7 @@
 // animation frame adds the point of its instant (paintXYInstant).
 #pragma once
 
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 
 #include "parameters.hpp"
 #include "signals.hpp"

@@ -13,7 +13,7 @@
 // exports what its plots show.
 #pragma once
 
-#include "render/figurewindow.hpp"
+#include "figurewindow.hpp"
 #include "signals.hpp"
 #include "simulator.hpp"
 

@@ -1,9 +1,9 @@
 // Animations of a recorded run (see animation.hpp): frames painted over a static slide, written as
 // a PNG sequence or handed to ffmpeg.
-#include "render/animation.hpp"
+#include "animation.hpp"
 
 #include "atomic_file.hpp"
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include <QBuffer>
 #include <QDir>

@@ -4,8 +4,8 @@
 // uniformly into the target and centred; the labels are in the given units.
 #pragma once
 
-#include "render/figurerenderer.hpp"
-#include "servo/servoscene.hpp"
+#include "figurerenderer.hpp"
+#include "servoscene.hpp"
 
 #include <QRectF>
 

@@ -1,6 +1,6 @@
 // The animated servo's picture (see servopainter.hpp): every part of the scene painted with
 // QPainter, labels in the figure's units.
-#include "servo/servopainter.hpp"
+#include "servopainter.hpp"
 
 #include "qtext.hpp"
 #include "signals.hpp"

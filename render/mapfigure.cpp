@@ -1,7 +1,7 @@
 // A regime map drawn with QPainter (mapfigure.hpp).
-#include "render/mapfigure.hpp"
+#include "mapfigure.hpp"
 
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include "parameters.hpp"
 #include "text.hpp"

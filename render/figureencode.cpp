@@ -1,8 +1,8 @@
 // A painting encoded as PNG, SVG or PDF, and drawn into an image (figurerenderer.hpp): the one
 // encoder of figures, slides and animation frames.
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 
-#include "render/figurestyle.hpp"
+#include "figurestyle.hpp"
 
 #include "atomic_file.hpp"
 

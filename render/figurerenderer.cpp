@@ -5,11 +5,11 @@
 // live plots (render/decimate.hpp: the extremes of each pixel column, close runs merged, a density
 // when the runs are too many), so that a long run draws as fast as a short one and a figure shows
 // what the GUI shows.
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 
 
-#include "render/decimate.hpp"
-#include "render/figurestyle.hpp"
+#include "decimate.hpp"
+#include "figurestyle.hpp"
 
 #include <QFont>
 #include <QFontMetricsF>

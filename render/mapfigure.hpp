@@ -15,7 +15,7 @@
 // - The GUI's hover: one point ringed (MapFigure::highlight).
 #pragma once
 
-#include "render/figurerenderer.hpp"
+#include "figurerenderer.hpp"
 
 #include "map_overlay.hpp"
 #include "regime_map.hpp"

@@ -1,5 +1,5 @@
 // The animated servo's scene (see servoscene.hpp): the places of the parts on the canvas.
-#include "servo/servoscene.hpp"
+#include "servoscene.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 // The friction views' XY plots for slides (see xyfigure.hpp).
-#include "render/xyfigure.hpp"
+#include "xyfigure.hpp"
 
+#include "figurestyle.hpp"
 #include "friction.hpp"
-#include "render/figurestyle.hpp"
 
 #include <QFont>
 #include <QFontMetricsF>

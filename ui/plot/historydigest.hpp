@@ -1,7 +1,7 @@
 // The decimator (render/decimate.hpp) over a window of the GUI's history.
 #pragma once
 
-#include "render/decimate.hpp"
+#include "decimate.hpp"
 #include "sim/history.hpp"
 
 namespace hsui {

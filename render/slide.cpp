@@ -1,12 +1,12 @@
 // Slide-ready pages (see slide.hpp): the layout of title, servo, plots and caption on a page, the
 // caption of the parameters that differ from the preset, and the checks of size, range and views.
-#include "render/slide.hpp"
+#include "slide.hpp"
 
 #include "atomic_file.hpp"
+#include "figurestyle.hpp"
 #include "friction.hpp"
-#include "render/figurestyle.hpp"
-#include "servo/servopainter.hpp"
-#include "servo/servoscene.hpp"
+#include "servopainter.hpp"
+#include "servoscene.hpp"
 #include "study_io.hpp"
 
 #include <QFileInfo>

@@ -31,7 +31,7 @@
 #pragma once
 
 #include "atomic_file.hpp"
-#include "render/slide.hpp"
+#include "slide.hpp"
 
 #include <QSize>
 #include <QString>

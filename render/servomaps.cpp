@@ -1,5 +1,5 @@
 // The animated servo's maps (see servomaps.hpp).
-#include "servo/servomaps.hpp"
+#include "servomaps.hpp"
 
 #include "friction.hpp"
 #include "roundoff.hpp"

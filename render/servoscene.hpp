@@ -11,7 +11,7 @@
 // diagram of the load with the stiction margin |F_d| against f_s.
 #pragma once
 
-#include "servo/servomaps.hpp"
+#include "servomaps.hpp"
 
 #include <QColor>
 #include <QPointF>

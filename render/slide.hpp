@@ -18,9 +18,9 @@
 // painted over it (animation.hpp).
 #pragma once
 
-#include "render/figurerenderer.hpp"
-#include "render/figurewindow.hpp"
-#include "render/xyfigure.hpp"
+#include "figurerenderer.hpp"
+#include "figurewindow.hpp"
+#include "xyfigure.hpp"
 
 #include "parameters.hpp"
 #include "signals.hpp"

@@ -1,5 +1,5 @@
 // One-pass min/max decimation and flag shading of a window of samples (see decimate.hpp).
-#include "render/decimate.hpp"
+#include "decimate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The time window of a figure (see figurewindow.hpp).
-#include "render/figurewindow.hpp"
+#include "figurewindow.hpp"
 
 #include <algorithm>
 #include <cmath>
