@@ -97,7 +97,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_status = new StatusView(*statusBar(), this);
     m_measured = new MeasuredData(*m_controller, *m_plots, *m_units, this);
     buildDocks();
-    m_slides = new SlideExporter(*m_controller, *m_plots, *m_study, *m_family, *m_units, this);
+    // The exports read the plots' window and the family on show as values (io/ sits below the panels).
+    const auto familyOnShow = [this]() -> std::optional<Figure> {
+        std::vector<hs::Sample> live; // not kept: the exporter puts in its own live run
+        return m_family->curveCount() == 0 ? std::nullopt : std::optional(m_study->figureOnShow(live));
+    };
+    const auto shownWindow = [this] { return m_plots->shownWindow(); };
+    m_slides = new SlideExporter(*m_controller, {shownWindow, familyOnShow}, *m_units, this);
     m_slides->setRememberSettings(options.useSettings);
     connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) {
         if (result.ok || result.cancelled)

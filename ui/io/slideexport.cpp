@@ -2,11 +2,9 @@
 #include "io/slideexport.hpp"
 
 #include "io/exportdialog.hpp"
-#include "plot/familyoverlay.hpp"
-#include "plot/plotpanel.hpp"
 #include "sim/history.hpp"
 #include "sim/simcontroller.hpp"
-#include "study/studypanel.hpp"
+#include "study.hpp"
 #include "units/figureunits.hpp"
 
 #include <QFileInfo>
@@ -90,10 +88,9 @@ void AnimationExport::start()
 
 // --- SlideExporter ---
 
-SlideExporter::SlideExporter(const SimController& controller, const PlotPanel& plots, const StudyPanel& study,
-                             const FamilyOverlay& family, const DisplayUnits& units, QWidget* window)
-    : QObject(window), m_controller(controller), m_plots(plots), m_study(study), m_family(family), m_units(units),
-      m_window(window)
+SlideExporter::SlideExporter(const SimController& controller, SlideSources sources, const DisplayUnits& units,
+                             QWidget* window)
+    : QObject(window), m_controller(controller), m_sources(std::move(sources)), m_units(units), m_window(window)
 {
 }
 
@@ -134,19 +131,18 @@ std::optional<Slide> SlideExporter::compose(const SlideChoice& choice, std::vect
     std::string why;
     const hs::Parameters& p = m_controller.parameters();
     const std::optional<TimeWindow> window =
-        slideRange(choice.range, p, history.at(0).t, history.back().t, m_plots.shownWindow(), why);
+        slideRange(choice.range, p, history.at(0).t, history.back().t, m_sources.shownWindow(), why);
     if (!window) {
         error = sentence(why);
         return std::nullopt;
     }
     Slide slide;
-    const bool family = m_family.curveCount() > 0;
+    std::optional<Figure> family = m_sources.familyOnShow();
     store.push_back(samplesBetween(history, *window));
     if (family) {
         // The family on show, as its Export figure draws it, with the live run; an animation keeps
         // copies of the members (the family may be cleared while it renders).
-        std::vector<hs::Sample> ignored;
-        slide.figure = m_study.figureOnShow(ignored);
+        slide.figure = std::move(*family);
         slide.figure.live = {slide.figure.live.label, store.front()};
         if (animation)
             for (FigureCurve& curve : slide.figure.curves) {
@@ -247,7 +243,7 @@ void SlideExporter::prepare(SlideDialog& dialog) const
     dialog.setRemember(m_remember);
     if (m_marked)
         dialog.setRange(m_marked->first, m_marked->second);
-    dialog.suggestSpeed(m_plots.shownWindow().length());
+    dialog.suggestSpeed(m_sources.shownWindow().length());
 }
 
 void SlideExporter::exportFigure()

@@ -20,6 +20,7 @@
 #include <QObject>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -31,11 +32,8 @@ class QWidget;
 namespace hsui {
 
 class DisplayUnits;
-class FamilyOverlay;
 class History;
-class PlotPanel;
 class SimController;
-class StudyPanel;
 
 // The samples of the history inside the window (copied).
 std::vector<hs::Sample> samplesBetween(const History& history, TimeWindow window);
@@ -62,11 +60,19 @@ private:
     QThread* m_thread = nullptr;
 };
 
+// What the exports read from the panels above io/ (the plots, the study), as values: the caller
+// (MainWindow) knows the panels, and each export asks afresh, since both change as the run goes on.
+struct SlideSources {
+    std::function<TimeWindow()> shownWindow; // the window the time plots show
+    // The family on show as its Export figure draws it (its curves refer to the family's runs; its
+    // live run is not read, the exporter puts in its own), or nullopt when no family is on show.
+    std::function<std::optional<Figure>()> familyOnShow;
+};
+
 class SlideExporter : public QObject {
     Q_OBJECT
 public:
-    SlideExporter(const SimController& controller, const PlotPanel& plots, const StudyPanel& study,
-                  const FamilyOverlay& family, const DisplayUnits& units, QWidget* window);
+    SlideExporter(const SimController& controller, SlideSources sources, const DisplayUnits& units, QWidget* window);
     ~SlideExporter() override;
 
     // The preset the caption compares with (empty name: none, compared with the defaults).
@@ -107,9 +113,7 @@ private:
     void prepare(SlideDialog& dialog) const;
 
     const SimController& m_controller;
-    const PlotPanel& m_plots;
-    const StudyPanel& m_study;
-    const FamilyOverlay& m_family;
+    SlideSources m_sources;
     const DisplayUnits& m_units;
     QWidget* m_window;
     QString m_presetName;
