@@ -142,7 +142,7 @@ std::vector<LegendEntry> legendEntries(const Figure& figure)
     if (figure.hasLive())
         entries.push_back({figure.live.label, style::liveOverFamilyColor, true});
     entries.push_back({figure.family() ? QStringLiteral("stuck (one lane per member, top)") : QStringLiteral("stuck"),
-                       figure.family() ? QColor(90, 140, 255, 160) : style::stuckColor, false});
+                       figure.family() ? style::stuckShade(160) : style::stuckColor, false});
     entries.push_back({QStringLiteral("end stop (top strip)"), style::stopColor, false});
     entries.push_back({QStringLiteral("cavitation (bottom strip, p1 / p2)"), style::cavitationColor, false});
     return entries;

@@ -35,9 +35,17 @@ inline QColor signalColor(std::string_view key)
     return key == "friction" ? frictionColor : key == "driving_force" ? drivingForceColor : QColor(60, 60, 60);
 }
 
+// The colour of the stuck state, declared once for every view that shows it, each at its own
+// opacity: the stuck bands (stuckColor), a family figure's legend, the live legend's swatch and the
+// timeline's state strip (opaque).
+inline constexpr QColor stuckShade(int alpha = 255)
+{
+    return QColor(90, 140, 255, alpha);
+}
+
 // Bands: stuck shading over the full height, end stop as a strip at the top, cavitation as a
 // strip at the bottom of the pressure plots.
-inline const QColor stuckColor(90, 140, 255, 55);
+inline const QColor stuckColor = stuckShade(55);
 inline const QColor stopColor(255, 140, 0, 200);
 inline const QColor cavitationColor(230, 0, 0, 200);
 

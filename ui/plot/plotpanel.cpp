@@ -30,6 +30,13 @@ const QColor& stuckColor = style::stuckColor;
 const QColor& stopColor = style::stopColor;
 const QColor& cavitationColor = style::cavitationColor;
 
+// A colour as the legend's rich text writes it: rgb(r,g,b), or rgba(r,g,b,opacity) below 1.
+QString cssColor(const QColor& c, double opacity = 1)
+{
+    const QString rgb = QStringLiteral("%1,%2,%3").arg(c.red()).arg(c.green()).arg(c.blue());
+    return opacity < 1 ? QStringLiteral("rgba(%1,%2)").arg(rgb).arg(opacity) : QStringLiteral("rgb(%1)").arg(rgb);
+}
+
 bool isStuck(const hs::Sample& s) { return s.stuck(); }
 bool isAtStop(const hs::Sample& s) { return s.atStop(); }
 bool isCavitating1(const hs::Sample& s) { return s.cavitating1; }
@@ -87,10 +94,10 @@ void PlotPanel::showLegend()
         ? members + QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>").arg(style::liveOverFamilyColor.name()) +
               tr(" live run (current parameters) &nbsp; <br>") + swatch.arg(style::familyColor(0, 2).name()) +
               tr(" stuck: one lane per member (top), the live run's last &nbsp; ")
-        : members + swatch.arg(QStringLiteral("rgba(90,140,255,0.35)")) + tr(" stuck &nbsp; ");
+        : members + swatch.arg(cssColor(style::stuckShade(), 0.35)) + tr(" stuck &nbsp; ");
     // (The hint on the mouse is its own label, m_hint: left out of exported images.)
-    const QString text = stuck + swatch.arg(QStringLiteral("rgb(255,140,0)")) + tr(" end stop (top) &nbsp; ") +
-                         swatch.arg(QStringLiteral("rgb(230,0,0)")) + tr(" cavitation (bottom)");
+    const QString text = stuck + swatch.arg(cssColor(stopColor)) + tr(" end stop (top) &nbsp; ") +
+                         swatch.arg(cssColor(cavitationColor)) + tr(" cavitation (bottom)");
     if (m_legend->text() != text) {
         m_legend->setText(text);
         fitHint();

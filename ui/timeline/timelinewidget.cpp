@@ -58,7 +58,7 @@ QColor TimelineWidget::stateColor(StripState state)
     switch (state) {
     case StripState::SlipForward: return {70, 170, 100};
     case StripState::SlipBackward: return {160, 110, 210};
-    case StripState::Stuck: return {90, 140, 255};
+    case StripState::Stuck: return style::stuckShade();
     case StripState::AtStop: return style::stopColor;
     case StripState::Cavitating: return style::cavitationColor;
     }
