@@ -14,8 +14,6 @@ struct OpenColumn {
     bool any = false;
 };
 
-void extend(Range& r, double v) { extendRange(r, v); }
-
 } // namespace
 
 void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestRequest& request, Digest& out)
@@ -25,11 +23,7 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
     const int columns = std::max(request.columns, 1);
     const double columnTime = (request.t1 - request.t0) / columns;
     const double xf = request.xFactor;
-    out.points.resize(nSignals);
-    out.ranges.assign(nSignals, Range{});
-    out.shadings.resize(nFlags);
-    for (auto& p : out.points)
-        p.clear();
+    startDigest(request, out);
 
     // Per flag: its runs, and its count per column for the density view.
     std::vector<std::vector<Interval>> runs(nFlags);
@@ -73,27 +67,15 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
             }
             // Signals: every point, or the extremes of the column.
             if (everyPoint) {
-                for (std::size_t k = 0; k < nSignals; ++k) {
-                    const double y = request.values[k](s) * request.yFactors[k];
-                    out.points[k].append(QPointF(s.t * xf, y));
-                    extend(out.ranges[k], y);
-                }
+                appendSample(s, request, out);
             } else {
                 if (c != column) {
                     flush();
                     column = c;
                 }
                 for (std::size_t k = 0; k < nSignals; ++k) {
-                    const double v = request.values[k](s);
-                    if (!ext[k].any) {
-                        ext[k] = {{s.t, v, s.t, v, index, index}, true};
-                        continue;
-                    }
-                    ColumnExtremes& e = ext[k].e;
-                    if (v < e.vMin)
-                        e.vMin = v, e.tMin = s.t, e.iMin = index;
-                    if (v > e.vMax)
-                        e.vMax = v, e.tMax = s.t, e.iMax = index;
+                    takeExtremes(ext[k].e, !ext[k].any, s.t, request.values[k](s), index);
+                    ext[k].any = true;
                 }
             }
             ++index;
@@ -104,9 +86,7 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
     // Shading: the runs if they are few enough to see, else the per-column density (decimate.hpp).
     for (std::size_t f = 0; f < nFlags; ++f) {
         Shading& sh = out.shadings[f];
-        sh.intervals.clear();
-        sh.weights.clear();
-        sh.runs = shadeAsRuns(runs[f].size(), columns);
+        startShading(sh, runs[f].size(), columns);
         if (sh.runs) {
             for (const Interval& iv : runs[f])
                 appendRun(sh, iv, columnTime);

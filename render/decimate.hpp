@@ -85,6 +85,20 @@ struct ColumnExtremes {
     double tMin = 0, vMin = 0, tMax = 0, vMax = 0;
     std::uint64_t iMin = 0, iMax = 0; // sample order
 };
+// Take a sample's value v at time t (sample order i) into its column's extremes; `first`: the
+// column's first sample.
+inline void takeExtremes(ColumnExtremes& e, bool first, double t, double v, std::uint64_t i)
+{
+    if (first) {
+        e = {t, v, t, v, i, i};
+        return;
+    }
+    if (v < e.vMin)
+        e.vMin = v, e.tMin = t, e.iMin = i;
+    if (v > e.vMax)
+        e.vMax = v, e.tMax = t, e.iMax = i;
+}
+
 // The shading rule of both decimators (digest() and WindowDigest): a flag's runs are drawn as
 // intervals if they are few enough to see (at most one per three columns), merged across gaps
 // shorter than a column; otherwise each column is shaded by the fraction of its samples that
@@ -92,6 +106,14 @@ struct ColumnExtremes {
 inline bool shadeAsRuns(std::size_t runs, int columns)
 {
     return runs * 3 <= static_cast<std::size_t>(std::max(columns, 0));
+}
+
+// Empty a shading (its allocations kept) for a window of `runs` runs over `columns` columns.
+inline void startShading(Shading& sh, std::size_t runs, int columns)
+{
+    sh.intervals.clear();
+    sh.weights.clear();
+    sh.runs = shadeAsRuns(runs, columns);
 }
 
 // Add a run (weight 1), merged into the previous one across a gap shorter than a column.
@@ -122,6 +144,26 @@ inline void appendColumn(const ColumnExtremes& e, double xf, double yf, QList<QP
         points.append(QPointF((minFirst ? e.tMax : e.tMin) * xf, (minFirst ? e.vMax : e.vMin) * yf));
     extendRange(range, e.vMin * yf);
     extendRange(range, e.vMax * yf);
+}
+
+// Empty `out` for the request's signals and flags, its allocations kept.
+inline void startDigest(const DigestRequest& request, Digest& out)
+{
+    out.points.resize(request.values.size());
+    out.ranges.assign(request.values.size(), Range{});
+    out.shadings.resize(request.flags.size());
+    for (auto& p : out.points)
+        p.clear();
+}
+
+// A sample as one point of every signal (few samples: each is drawn), in display units.
+inline void appendSample(const hs::Sample& s, const DigestRequest& request, Digest& out)
+{
+    for (std::size_t k = 0; k < request.values.size(); ++k) {
+        const double y = request.values[k](s) * request.yFactors[k];
+        out.points[k].append(QPointF(s.t * request.xFactor, y));
+        extendRange(out.ranges[k], y);
+    }
 }
 
 // A record (a measurement) as the plots show it: the values whose times fall in [t0, t1] (time

@@ -79,10 +79,10 @@ QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QSt
     return bytes;
 }
 
-std::string savePainting(QSize size, FigureFormat format, const QString& title, const QString& description,
+std::string savePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
                          const std::function<void(QPainter&)>& paint, const QString& path, std::string_view what)
 {
-    const QByteArray bytes = encodePainting(size, format, 96, title, description, paint);
+    const QByteArray bytes = encodePainting(size, format, dpi, title, description, paint);
     if (bytes.isEmpty())
         return "cannot encode " + std::string(what) + " for " + path.toStdString();
     return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));

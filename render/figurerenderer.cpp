@@ -10,6 +10,7 @@
 
 #include "decimate.hpp"
 #include "figurestyle.hpp"
+#include "qtext.hpp"
 
 #include <QFont>
 #include <QFontMetricsF>
@@ -82,15 +83,10 @@ const hs::SignalSpec& panelSignal(const Figure& figure, std::size_t panel)
     return *hs::findSignal(figure.panels[panel]);
 }
 
-QString text(std::string_view view)
-{
-    return QString::fromUtf8(view.data(), static_cast<qsizetype>(view.size()));
-}
-
 QString valueTitle(const Figure& figure, std::size_t panel)
 {
     const hs::SignalSpec& spec = panelSignal(figure, panel);
-    const QString name = spec.key == "friction" ? QStringLiteral("F_f") : spec.key == "driving_force" ? QStringLiteral("F_d") : text(spec.key);
+    const QString name = spec.key == "friction" ? QStringLiteral("F_f") : spec.key == "driving_force" ? QStringLiteral("F_d") : qs(spec.key);
     return QStringLiteral("%1 [%2]").arg(name, figure.units.unit(spec.dim, spec.unit));
 }
 
@@ -492,7 +488,7 @@ void drawTimeAxis(QPainter& painter, const Figure& figure, const Layout& L)
 QString FigureUnits::unit(hs::PhysicalDim dim, std::string_view nondimensional) const
 {
     const QString named = unitOf ? unitOf(dim) : QString();
-    return named.isEmpty() ? text(nondimensional) : named;
+    return named.isEmpty() ? qs(nondimensional) : named;
 }
 
 QString FigureUnits::timeUnit() const
@@ -543,19 +539,17 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
 
 QImage renderFigure(const Figure& figure, QSize size)
 {
-    return renderPainting(size, [&](QPainter& painter) { paintFigure(painter, figure, size); });
+    return Painting<Figure>{paintFigure, figure, size, figure.subtitle}.render();
 }
 
 QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format)
 {
-    return encodePainting(size, format, 96, figure.title, figure.subtitle,
-                          [&](QPainter& painter) { paintFigure(painter, figure, size); });
+    return Painting<Figure>{paintFigure, figure, size, figure.subtitle}.encode(format);
 }
 
 std::string saveFigure(const Figure& figure, QSize size, FigureFormat format, const QString& path)
 {
-    return savePainting(size, format, figure.title, figure.subtitle,
-                        [&](QPainter& painter) { paintFigure(painter, figure, size); }, path, "the figure");
+    return Painting<Figure>{paintFigure, figure, size, figure.subtitle}.save(format, path, "the figure");
 }
 
 } // namespace hsui

@@ -104,8 +104,34 @@ QByteArray encodePainting(QSize size, FigureFormat format, double dpi, const QSt
                           const std::function<void(QPainter&)>& paint);
 
 // encodePainting written to path atomically; an error message naming `what` and the file, or empty.
-std::string savePainting(QSize size, FigureFormat format, const QString& title, const QString& description,
+std::string savePainting(QSize size, FigureFormat format, double dpi, const QString& title, const QString& description,
                          const std::function<void(QPainter&)>& paint, const QString& path, std::string_view what);
+
+// A figure of any kind (Figure, MapFigure, Slide) that paint() draws whole at `size`, as an image,
+// encoded bytes or a file, with its title and `description` as the file's metadata: the one way
+// every kind is rendered, encoded and saved.
+template <class F>
+struct Painting {
+    void (*paint)(QPainter&, const F&, QSize);
+    const F& figure;
+    QSize size;
+    QString description;
+    double dpi = 96;
+
+    std::function<void(QPainter&)> painter() const
+    {
+        return [this](QPainter& p) { paint(p, figure, size); };
+    }
+    QImage render() const { return renderPainting(size, painter()); }
+    QByteArray encode(FigureFormat format) const
+    {
+        return encodePainting(size, format, dpi, figure.title, description, painter());
+    }
+    std::string save(FigureFormat format, const QString& path, std::string_view what) const
+    {
+        return savePainting(size, format, dpi, figure.title, description, painter(), path, what);
+    }
+};
 
 // The figure encoded as PNG, SVG or PDF; empty on failure.
 QByteArray encodeFigure(const Figure& figure, QSize size, FigureFormat format);

@@ -4,6 +4,7 @@
 #include "figurestyle.hpp"
 
 #include "parameters.hpp"
+#include "qtext.hpp"
 #include "text.hpp"
 #include "units.hpp"
 
@@ -19,11 +20,6 @@
 namespace hsui {
 
 namespace {
-
-QString qstr(std::string_view s)
-{
-    return QString::fromUtf8(s.data(), static_cast<qsizetype>(s.size()));
-}
 
 // Font pixel sizes at scale 1 (a 1000 x 750 map).
 constexpr double titlePx = 22, subtitlePx = 14, axisTitlePx = 16, tickPx = 14, legendPx = 14;
@@ -196,14 +192,14 @@ Frame frame(const MapFigure& f, QSize size)
     // The legend's width: the widest entry, or the colour bar with its labels.
     double legendWidth = 0;
     if (!f.metric.empty()) {
-        legendWidth = std::max(lm.horizontalAdvance(qstr(f.metric)), 22 * s + gap + tm.horizontalAdvance(QStringLiteral("-0.000")));
+        legendWidth = std::max(lm.horizontalAdvance(qs(f.metric)), 22 * s + gap + tm.horizontalAdvance(QStringLiteral("-0.000")));
     } else {
         for (hs::Regime r : classesPresent(f))
-            legendWidth = std::max(legendWidth, 22 * s + gap + lm.horizontalAdvance(qstr(hs::regimeName(r))));
+            legendWidth = std::max(legendWidth, 22 * s + gap + lm.horizontalAdvance(qs(hs::regimeName(r))));
     }
     for (const hs::OverlayLine& l : f.overlays)
         if (drawn(l))
-            legendWidth = std::max(legendWidth, 28 * s + gap + lm.horizontalAdvance(qstr(l.label)));
+            legendWidth = std::max(legendWidth, 28 * s + gap + lm.horizontalAdvance(qs(l.label)));
     legendWidth = std::min(legendWidth, w * 0.3);
     // A first guess of the area for the tick counts, then the y labels' width.
     const double bottomSpace = tm.height() + am.height() + 3 * gap;
@@ -231,7 +227,7 @@ void paintLegend(QPainter& painter, const MapFigure& f, const Frame& F, const Me
     painter.setFont(F.legend);
     if (range.spec) {
         painter.setPen(style::textColor);
-        painter.drawText(QRectF(L.left(), y, L.width(), lm.height()), Qt::AlignLeft | Qt::AlignVCenter, qstr(f.metric));
+        painter.drawText(QRectF(L.left(), y, L.width(), lm.height()), Qt::AlignLeft | Qt::AlignVCenter, qs(f.metric));
         y += lm.height() + 6 * s;
         const QRectF bar(L.left(), y, 22 * s, std::max(40.0, std::min(L.height() * 0.6, L.bottom() - y - 80 * s)));
         QLinearGradient g(bar.bottomLeft(), bar.topLeft());
@@ -269,7 +265,7 @@ void paintLegend(QPainter& painter, const MapFigure& f, const Frame& F, const Me
             painter.drawRect(swatch);
             painter.setPen(style::textColor);
             painter.drawText(QRectF(swatch.right() + 8 * s, y, L.width(), lm.height()), Qt::AlignLeft | Qt::AlignVCenter,
-                             qstr(hs::regimeName(r)));
+                             qs(hs::regimeName(r)));
             y += lm.height() + 4 * s;
         }
         y += 8 * s;
@@ -285,7 +281,7 @@ void paintLegend(QPainter& painter, const MapFigure& f, const Frame& F, const Me
         }
         painter.setPen(style::textColor);
         painter.drawText(QRectF(L.left() + 30 * s, y, L.width() - 30 * s, lm.height()), Qt::AlignLeft | Qt::AlignVCenter,
-                         qstr(l.label));
+                         qs(l.label));
         y += lm.height() + 4 * s;
     }
 }
@@ -328,13 +324,13 @@ MapAxisView mapAxisView(const hs::MapAxis& axis, const FigureUnits& units)
     QString symbol;
     if (key.starts_with("physical.")) {
         if (const hs::PhysicalKey* pk = hs::findPhysicalKey(key.substr(9))) {
-            v.unit = qstr(pk->unit);
-            symbol = qstr(pk->symbol);
+            v.unit = qs(pk->unit);
+            symbol = qs(pk->symbol);
         }
     } else if (const hs::ParamSpec* spec = hs::findParameter(key)) {
         v.factor = units.factor(spec->dim);
         v.unit = units.unit(spec->dim, spec->unit);
-        symbol = qstr(spec->symbol);
+        symbol = qs(spec->symbol);
     } else if (key == "duration" || key == "output_step") {
         v.factor = units.time();
         v.unit = units.timeUnit();
@@ -343,7 +339,7 @@ MapAxisView mapAxisView(const hs::MapAxis& axis, const FigureUnits& units)
     }
     if (!(v.factor > 0) || !std::isfinite(v.factor))
         v.factor = 1;
-    v.title = qstr(key) + (symbol.isEmpty() ? QString() : QLatin1Char(' ') + symbol) +
+    v.title = qs(key) + (symbol.isEmpty() ? QString() : QLatin1Char(' ') + symbol) +
               (v.unit.isEmpty() ? QString() : QStringLiteral(" (") + v.unit + QLatin1Char(')')) +
               (axis.log ? QStringLiteral(", log") : QString());
     return v;
@@ -454,15 +450,15 @@ QString describeMapPoint(const MapFigure& figure, const hs::MapPoint& p)
     for (const auto& [axis, value] : {std::pair{&figure.options.x, p.x}, std::pair{&figure.options.y, p.y}}) {
         const MapAxisView view = mapAxisView(*axis, figure.units);
         lines << QStringLiteral("%1 = %2%3")
-                     .arg(qstr(axis->key), QString::number(value * view.factor, 'g', 6),
+                     .arg(qs(axis->key), QString::number(value * view.factor, 'g', 6),
                           view.unit.isEmpty() || view.unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + view.unit);
     }
-    lines << QStringLiteral("class: %1").arg(qstr(hs::regimeName(p.value.regime)));
+    lines << QStringLiteral("class: %1").arg(qs(hs::regimeName(p.value.regime)));
     if (ran(p))
         for (const hs::MapMetricSpec& m : hs::mapMetricTable())
-            lines << QStringLiteral("%1: %2").arg(qstr(m.name), QString::number(m.read(p.value.metrics), 'g', 4));
+            lines << QStringLiteral("%1: %2").arg(qs(m.name), QString::number(m.read(p.value.metrics), 'g', 4));
     if (!p.value.message.empty())
-        lines << qstr(p.value.message);
+        lines << qs(p.value.message);
     lines << QStringLiteral("grid (%1, %2), level %3").arg(p.i).arg(p.j).arg(p.level);
     return lines.join(QLatin1Char('\n'));
 }
@@ -566,19 +562,17 @@ void paintMap(QPainter& painter, const MapFigure& f, QSize size)
 
 QImage renderMap(const MapFigure& figure, QSize size)
 {
-    return renderPainting(size, [&](QPainter& painter) { paintMap(painter, figure, size); });
+    return Painting<MapFigure>{paintMap, figure, size, figure.subtitle}.render();
 }
 
 QByteArray encodeMap(const MapFigure& figure, QSize size, FigureFormat format)
 {
-    return encodePainting(size, format, 96, figure.title, figure.subtitle,
-                          [&](QPainter& painter) { paintMap(painter, figure, size); });
+    return Painting<MapFigure>{paintMap, figure, size, figure.subtitle}.encode(format);
 }
 
 std::string saveMap(const MapFigure& figure, QSize size, FigureFormat format, const QString& path)
 {
-    return savePainting(size, format, figure.title, figure.subtitle,
-                        [&](QPainter& painter) { paintMap(painter, figure, size); }, path, "the map");
+    return Painting<MapFigure>{paintMap, figure, size, figure.subtitle}.save(format, path, "the map");
 }
 
 } // namespace hsui

@@ -27,7 +27,9 @@ constexpr double velocityMax = 44;
 constexpr double blockLeft = 200, blockWidth = 50, firstRow = 318, rowStep = 20;
 constexpr double forceMaxLength = 110;
 
-SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive)
+// An arrow of a's length, centred on `centre`, pointing along `axis` (a unit vector: the line's
+// positive sense) when a.direction is +1, against it when -1.
+SceneArrow along(const Arrow& a, QPointF centre, QPointF axis)
 {
     SceneArrow s;
     s.shown = a.shown;
@@ -35,23 +37,21 @@ SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive
     s.direction = a.direction;
     if (!a.shown)
         return s;
-    const double sense = a.direction * downIsPositive; // +1: points down
-    s.tail = {x, centreY - sense * a.length / 2};
-    s.head = {x, centreY + sense * a.length / 2};
+    const QPointF half = axis * (a.direction * a.length / 2);
+    s.tail = centre - half;
+    s.head = centre + half;
     return s;
+}
+
+// downIsPositive: +1 when the line's positive sense points down, -1 when up.
+SceneArrow vertical(const Arrow& a, double x, double centreY, int downIsPositive)
+{
+    return along(a, {x, centreY}, {0.0, static_cast<double>(downIsPositive)});
 }
 
 SceneArrow horizontal(const Arrow& a, double centreX, double y)
 {
-    SceneArrow s;
-    s.shown = a.shown;
-    s.clipped = a.clipped;
-    s.direction = a.direction;
-    if (!a.shown)
-        return s;
-    s.tail = {centreX - a.direction * a.length / 2, y};
-    s.head = {centreX + a.direction * a.length / 2, y};
-    return s;
+    return along(a, {centreX, y}, {1.0, 0.0});
 }
 
 } // namespace

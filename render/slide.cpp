@@ -2,9 +2,9 @@
 // caption of the parameters that differ from the preset, and the checks of size, range and views.
 #include "slide.hpp"
 
-#include "atomic_file.hpp"
 #include "figurestyle.hpp"
 #include "friction.hpp"
+#include "qtext.hpp"
 #include "servopainter.hpp"
 #include "servoscene.hpp"
 #include "study_io.hpp"
@@ -22,11 +22,6 @@
 namespace hsui {
 
 namespace {
-
-QString text(std::string_view view)
-{
-    return QString::fromUtf8(view.data(), static_cast<qsizetype>(view.size()));
-}
 
 std::string number(double v)
 {
@@ -103,9 +98,9 @@ QString viewsText(const SlideViews& views)
         names << QStringLiteral("servo");
     for (const std::string& key : views.panels)
         if (key != "driving_force")
-            names << text(key);
+            names << qs(key);
     for (const std::string& key : views.xy)
-        names << text(key);
+        names << qs(key);
     return names.join(QLatin1Char(','));
 }
 
@@ -175,11 +170,11 @@ QString parameterCaption(const hs::Parameters& p, const hs::Parameters& referenc
             continue;
         // A choice is named ("law = lugre"), a number in the figure's units ("M = 2 kg").
         if (spec.isChoice()) {
-            differing << QStringLiteral("%1 = %2").arg(text(spec.symbol), text(spec.choices[static_cast<std::size_t>(value)]));
+            differing << QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(spec.choices[static_cast<std::size_t>(value)]));
             continue;
         }
         const QString unit = units.unit(spec.dim, spec.unit);
-        differing << text(hs::memberLegend(spec, value, units.factor(spec.dim),
+        differing << qs(hs::memberLegend(spec, value, units.factor(spec.dim),
                                           unit == QLatin1String("-") ? std::string() : unit.toStdString()));
     }
     const QString list = differing.join(QStringLiteral(", "));
@@ -444,21 +439,17 @@ void paintSlide(QPainter& painter, const Slide& slide, QSize size)
 
 QImage renderSlide(const Slide& slide, QSize size)
 {
-    return renderPainting(size, [&](QPainter& painter) { paintSlide(painter, slide, size); });
+    return Painting<Slide>{paintSlide, slide, size, slide.caption}.render();
 }
 
 QByteArray encodeSlide(const Slide& slide, QSize size, FigureFormat format, double dpi)
 {
-    return encodePainting(size, format, dpi, slide.title, slide.caption,
-                          [&](QPainter& painter) { paintSlide(painter, slide, size); });
+    return Painting<Slide>{paintSlide, slide, size, slide.caption, dpi}.encode(format);
 }
 
 std::string saveSlide(const Slide& slide, QSize size, FigureFormat format, double dpi, const QString& path)
 {
-    const QByteArray bytes = encodeSlide(slide, size, format, dpi);
-    if (bytes.isEmpty())
-        return "cannot encode the slide for " + path.toStdString();
-    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return Painting<Slide>{paintSlide, slide, size, slide.caption, dpi}.save(format, path, "the slide");
 }
 
 std::optional<FigureFormat> formatOfSuffix(const QString& path)

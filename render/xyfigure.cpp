@@ -3,6 +3,7 @@
 
 #include "figurestyle.hpp"
 #include "friction.hpp"
+#include "qtext.hpp"
 
 #include <QFont>
 #include <QFontMetricsF>
@@ -30,11 +31,6 @@ QFont fontPx(double px, bool bold = false)
     return font;
 }
 
-QString text(std::string_view view)
-{
-    return QString::fromUtf8(view.data(), static_cast<qsizetype>(view.size()));
-}
-
 // The signals on the two axes of a panel: x, then y.
 std::pair<const hs::SignalSpec*, const hs::SignalSpec*> axesOf(const std::string& key)
 {
@@ -45,7 +41,7 @@ std::pair<const hs::SignalSpec*, const hs::SignalSpec*> axesOf(const std::string
 
 QString axisTitle(const hs::SignalSpec& spec, const FigureUnits& units)
 {
-    return QStringLiteral("%1 [%2]").arg(text(spec.key == "friction" ? std::string_view("F_f") : spec.key),
+    return QStringLiteral("%1 [%2]").arg(qs(spec.key == "friction" ? std::string_view("F_f") : spec.key),
                                          units.unit(spec.dim, spec.unit));
 }
 

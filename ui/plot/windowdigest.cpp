@@ -39,18 +39,8 @@ void WindowDigest::consume(const hs::Sample& s, std::uint64_t absolute, const Di
     }
     Column& c = m_cols.back();
     const bool first = c.count == 0;
-    for (std::size_t j = 0; j < request.values.size(); ++j) {
-        const double v = request.values[j](s);
-        ColumnExtremes& e = c.signal[j];
-        if (first) {
-            e = {s.t, v, s.t, v, absolute, absolute};
-            continue;
-        }
-        if (v < e.vMin)
-            e.vMin = v, e.tMin = s.t, e.iMin = absolute;
-        if (v > e.vMax)
-            e.vMax = v, e.tMax = s.t, e.iMax = absolute;
-    }
+    for (std::size_t j = 0; j < request.values.size(); ++j)
+        takeExtremes(c.signal[j], first, s.t, request.values[j](s), absolute);
     for (std::size_t f = 0; f < request.flags.size(); ++f) {
         const bool on = request.flags[f](s);
         FlagColumn& fc = c.flag[f];
@@ -128,20 +118,10 @@ void WindowDigest::update(const History& history, double length, DigestRequest& 
     const std::size_t nSignals = request.values.size();
     const std::size_t nFlags = request.flags.size();
     const double xf = request.xFactor;
-    out.points.resize(nSignals);
-    out.ranges.assign(nSignals, Range{});
-    out.shadings.resize(nFlags);
-    for (auto& p : out.points)
-        p.clear();
+    startDigest(request, out);
     // The line enters the plot from the sample before the window.
-    if (inWindow > 0) {
-        const hs::Sample& s = history.at(inWindow - 1);
-        for (std::size_t j = 0; j < nSignals; ++j) {
-            const double y = request.values[j](s) * request.yFactors[j];
-            out.points[j].append(QPointF(s.t * xf, y));
-            extendRange(out.ranges[j], y);
-        }
-    }
+    if (inWindow > 0)
+        appendSample(history.at(inWindow - 1), request, out);
     for (const Column& c : m_cols)
         for (std::size_t j = 0; j < nSignals; ++j)
             appendColumn(c.signal[j], xf, request.yFactors[j], out.points[j], out.ranges[j]);
@@ -149,14 +129,12 @@ void WindowDigest::update(const History& history, double length, DigestRequest& 
     // enough to see (a run already on at the window's first sample counts), else the density.
     for (std::size_t f = 0; f < nFlags; ++f) {
         Shading& sh = out.shadings[f];
-        sh.intervals.clear();
-        sh.weights.clear();
         std::size_t runs = 0;
         for (const Column& c : m_cols)
             runs += static_cast<std::size_t>(c.flag[f].runStarts);
         if (!m_cols.empty() && m_cols.front().flag[f].firstContinues)
             ++runs;
-        sh.runs = shadeAsRuns(runs, columns);
+        startShading(sh, runs, columns);
         if (sh.runs) {
             for (const Column& c : m_cols)
                 if (c.flag[f].on > 0)
