@@ -6,7 +6,8 @@ set(CMAKE_AUTORCC ON)
 add_library(hs_ui STATIC
   qtext.hpp
   appsettings.cpp appsettings.hpp
-  mainwindow.cpp mainwindow_build.cpp mainwindow.hpp
+  mainwindow.cpp mainwindow_build.cpp mainwindow.hpp docknames.hpp
+  screenfit.cpp screenfit.hpp scenarioloader.cpp scenarioloader.hpp
   sim/history.cpp sim/history.hpp sim/pagewarmer.cpp sim/pagewarmer.hpp
   sim/eventlog.cpp sim/eventlog.hpp
   sim/samplechannel.cpp sim/samplechannel.hpp
@@ -17,6 +18,7 @@ add_library(hs_ui STATIC
   params/valuespinbox.cpp params/valuespinbox.hpp
   params/parameterpanel.cpp params/parameterpanel.hpp
   params/parametereditor.cpp params/parametereditor.hpp
+  params/parameterdock.cpp params/parameterdock.hpp
   plot/decimate.hpp
   plot/axisticks.cpp plot/axisticks.hpp
   plot/windowdigest.cpp plot/windowdigest.hpp
@@ -44,6 +46,7 @@ add_library(hs_ui STATIC
   controls/marksreadout.cpp controls/marksreadout.hpp
   io/exporter.cpp io/exporter.hpp
   io/csvexport.cpp io/csvexport.hpp
+  io/csvexportprogress.cpp io/csvexportprogress.hpp
   io/exportdialog.cpp io/exportdialog.hpp
   io/slidedialog.cpp io/slidedialog.hpp
   io/slideexport.cpp io/slideexport.hpp
@@ -59,6 +62,7 @@ add_library(hs_ui STATIC
   study/mapview.cpp study/mapview.hpp
   study/mapdialog.cpp study/mapdialog.hpp
   study/frequencywindow.cpp study/frequencywindow.hpp
+  study/studywindows.cpp study/studywindows.hpp
   lesson/lessontext.cpp lesson/lessontext.hpp
   lesson/lessonsession.cpp lesson/lessonsession.hpp
   lesson/lessonpanel.cpp lesson/lessonpanel.hpp

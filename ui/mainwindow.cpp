@@ -3,55 +3,38 @@
 
 #include "appsettings.hpp"
 #include "controls/controlbar.hpp"
-#include "units/displayunits.hpp"
-#include "io/csvexport.hpp"
-#include "io/exportdialog.hpp"
-#include "io/exporter.hpp"
-#include "io/slideexport.hpp"
-#include "plot/familyoverlay.hpp"
-#include "study/fitdialog.hpp"
-#include "study/frequencywindow.hpp"
-#include "friction/frictionviews.hpp"
-#include "measured/measureddata.hpp"
-#include "params/physicalbasepanel.hpp"
-#include "params/parametereditor.hpp"
-#include "params/parameterpanel.hpp"
-#include "plot/plotpanel.hpp"
-#include "presets.hpp"
-#include "qtext.hpp"
 #include "controls/marksreadout.hpp"
 #include "controls/readoutpanel.hpp"
+#include "controls/statusview.hpp"
+#include "docknames.hpp"
+#include "friction/frictionviews.hpp"
+#include "io/csvexport.hpp"
+#include "io/csvexportprogress.hpp"
+#include "io/exportdialog.hpp"
+#include "io/slideexport.hpp"
 #include "lesson/lessonui.hpp"
+#include "measured/measureddata.hpp"
+#include "params/parameterdock.hpp"
+#include "params/parameterpanel.hpp"
+#include "plot/familyoverlay.hpp"
+#include "plot/plotpanel.hpp"
+#include "qtext.hpp"
 #include "reference/referencerun.hpp"
+#include "scenarioloader.hpp"
 #include "servo/servoview.hpp"
 #include "sim/simcontroller.hpp"
-#include "controls/statusview.hpp"
 #include "study/studypanel.hpp"
-#include "study/studyrunner.hpp"
-#include "study/sweepdialog.hpp"
-#include "timeline/statestrip.hpp"
 #include "timeline/timecursor.hpp"
 #include "timeline/timelinewidget.hpp"
+#include "units/displayunits.hpp"
 
 #include <QAction>
-#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
-#include <QDir>
 #include <QDockWidget>
-#include <QFileDialog>
 #include <QFileInfo>
-#include <QLocale>
-#include <QMenuBar>
 #include <QMessageBox>
-#include <QGuiApplication>
-#include <QProgressDialog>
-#include <QScreen>
-#include <QScrollArea>
 #include <QStatusBar>
-#include <QStyle>
-#include <QTabBar>
-#include <QTimer>
 #include <QVBoxLayout>
 
 // The icon lives in the resources of the hs_ui static library; Q_INIT_RESOURCE must be called
@@ -62,11 +45,6 @@ static void initResources()
 }
 
 namespace hsui {
-
-std::filesystem::path presetFolder()
-{
-    return hs::presetDirectory(QCoreApplication::applicationDirPath().toStdString());
-}
 
 MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow(parent), m_options(options)
 {
@@ -99,12 +77,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     buildDocks();
     m_slides = new SlideExporter(*m_controller, *m_plots, *m_study, *m_family, *m_units, this);
     m_slides->setRememberSettings(options.useSettings);
-    connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) {
-        if (result.ok || result.cancelled)
-            statusBar()->showMessage(result.message, 10000);
-        else
-            showError(tr("Export failed"), result.message);
-    });
+    m_scenarios = new ScenarioLoader({*m_controller, *m_study, *m_controls, m_undo, *m_slides}, this);
+    connect(m_scenarios, &ScenarioLoader::failed, this, &MainWindow::showError);
+    connect(m_scenarios, &ScenarioLoader::message, statusBar(), &QStatusBar::showMessage);
+    connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) { showExport(result, 10000); });
     // The two marks of the timeline are the export's "from t0 to t1" range when both are set.
     connect(m_timeCursor, &TimeCursor::changed, m_slides, [this] {
         m_slides->setMarkedRange(m_timeCursor->markedRange());
@@ -113,45 +89,11 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     });
     buildMenus();
 
-    // Parameter edits: panel -> editor (constraints, validation, undo) -> controller -> panel.
-    m_editor = new ParameterEditor([this]() -> const hs::Parameters& { return m_controller->parameters(); },
-                                   [this](const hs::Parameters& p) { m_controller->setParameters(p); }, m_undo, this);
-    // Refusals and notes show at the field and in the status bar.
-    connect(m_parameters, &ParameterPanel::edited, m_editor, &ParameterEditor::edit);
-    connect(m_parameters, &ParameterPanel::typed, m_editor, &ParameterEditor::editTyped);
-    connect(m_editor, &ParameterEditor::rejected, this, [this](int specIndex, const QString& message) {
-        m_parameters->setValues(m_controller->parameters());
-        if (specIndex >= 0)
-            m_parameters->showProblem(specIndex, message);
-        else
-            statusBar()->showMessage(message, 15000);
-    });
-    connect(m_editor, &ParameterEditor::followed, m_parameters, &ParameterPanel::announce);
-    const auto toStatusBar = [this](const QString& message) { statusBar()->showMessage(message, 10000); };
-    connect(m_parameters, &ParameterPanel::refused, this, toStatusBar);
-    connect(m_parameters, &ParameterPanel::announced, this, toStatusBar);
-    connect(m_controls, &ControlBar::refused, this, toStatusBar);
-    connect(m_controller, &SimController::parametersChanged, m_parameters, &ParameterPanel::setValues);
-
-    // The physical base: the scenario's (SimController) is the one the units, the base group and
-    // an imported measurement use; a base edit goes back to it with the parameters it rescales.
-    const auto showBase = [this] { m_basePanel->setState(m_controller->physicalBase(), m_controller->parameters()); };
+    // Refusals and notes of the parameter dock and the control bar in the status bar.
+    connect(m_parameterDock, &ParameterDock::message, statusBar(), &QStatusBar::showMessage);
+    connect(m_controls, &ControlBar::refused, this, [this](const QString& message) { statusBar()->showMessage(message, 10000); });
+    // The scenario's physical base is the one the units show (the parameter dock shows and edits it).
     connect(m_controller, &SimController::baseChanged, m_units, &DisplayUnits::setBase);
-    connect(m_controller, &SimController::baseChanged, this, showBase);
-    connect(m_controller, &SimController::parametersChanged, this, showBase);
-    connect(m_basePanel, &PhysicalBasePanel::edited, this, [this](const hs::PhysicalKey* key, double value) {
-        hs::PhysicalBase base = m_controller->physicalBase();
-        hs::Parameters p = m_controller->parameters();
-        if (const std::string error = hs::setPhysical(*key, value, base, p); !error.empty()) {
-            statusBar()->showMessage(QString::fromStdString(error), 10000);
-            return;
-        }
-        m_controller->setPhysical(base, p);
-    });
-    connect(m_basePanel, &PhysicalBasePanel::refused, this, toStatusBar);
-    const auto showBaseGroup = [this] { m_basePanel->setVisible(m_units->physical()); };
-    connect(m_units, &DisplayUnits::changed, this, showBaseGroup);
-    showBaseGroup();
 
     // Measured data: failures keep the previous measurement and say why.
     connect(m_measured, &MeasuredData::measurementChanged, this, [this] {
@@ -217,28 +159,28 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
         m_controller->loadScenario(*last);
         m_study->showScenario(*last);
     } else {
-        openPreset(QStringLiteral("default"), options.startRunning);
+        m_scenarios->openPreset(QStringLiteral("default"), options.startRunning);
         // A first start: the guided lessons are the way in (the Lesson tab says how to open one).
         if (options.useSettings)
             m_lessons->showPanel();
     }
     if (options.useSettings) {
         if (!restoreGeometry(AppSettings::geometry()))
-            fitToScreen();
+            m_screenFit.fit();
         restoreState(AppSettings::windowState());
-        keepOnScreen();
+        m_screenFit.keepOnScreen();
         const ViewSettings view = AppSettings::view();
         m_controls->setSpeed(view.speed);
         m_controls->setWindowLength(view.windowLength);
         m_controls->physicalUnitsAction()->setChecked(view.physicalUnits);
     } else {
-        fitToScreen();
+        m_screenFit.fit();
     }
     m_controller->setSpeed(m_controls->speed());
     m_plots->setWindowLength(m_controls->windowLength());
     m_friction->setWindowLength(m_controls->windowLength());
     connect(m_controls, &ControlBar::windowLengthChanged, m_friction, &FrictionViews::setWindowLength);
-    m_parameters->setValues(m_controller->parameters());
+    m_parameterDock->panel().setValues(m_controller->parameters());
     m_servo->setParameters(m_controller->parameters());
     m_controller->setRunning(options.startRunning);
 }
@@ -249,118 +191,30 @@ MainWindow::~MainWindow()
     delete m_csvExport;
 }
 
-QRect MainWindow::availableArea() const
+ParameterPanel& MainWindow::parameterPanel() const
 {
-    const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
-    return screen ? screen->availableGeometry() : QRect(0, 0, preferredSize.width(), preferredSize.height());
+    return m_parameterDock->panel();
 }
 
-void MainWindow::fitToScreen()
+PhysicalBasePanel& MainWindow::basePanel() const
 {
-    // The preferred size where it fits; on a smaller screen (1280x720, 1366x768) all of the screen.
-    // The frame (title bar, borders) is the window manager's and not known before the window is
-    // shown: leave room for a usual one here; the first show corrects it (showEvent).
-    const QRect area = availableArea();
-    const int title = style()->pixelMetric(QStyle::PM_TitleBarHeight);
-    const QSize decoration(8, std::max(title, 24) + 12);
-    const QSize size = preferredSize.boundedTo(area.size() - decoration);
-    resize(size); // the window manager places it
-    m_fittedSize = size;
-    // The right column (the animated servo's tab) a fifth of the width, 256 px at 1280x720, once
-    // the docks are laid out at this size.
-    QTimer::singleShot(0, this, [this, width = size.width() / 5, most = size.width() / 3] {
-        auto* servo = findChild<QDockWidget*>(QStringLiteral("servo"));
-        if (!servo)
-            return;
-        resizeDocks({servo}, {width}, Qt::Horizontal);
-        // Wider where the tabs under it need it (up to a third), so that no tab title is cut to "Cu...".
-        int tabs = 0;
-        for (QTabBar* bar : findChildren<QTabBar*>()) {
-            bar->setElideMode(Qt::ElideNone);
-            if (bar->isVisible())
-                tabs = std::max(tabs, bar->sizeHint().width());
-        }
-        if (tabs + 8 > width)
-            resizeDocks({servo}, {std::min(tabs + 8, most)}, Qt::Horizontal);
-    });
-}
-
-void MainWindow::keepOnScreen()
-{
-    // A geometry saved on a larger (or another) screen: shrink and move it into this one.
-    const QRect area = availableArea();
-    if (isMaximized() || isFullScreen() || area.contains(frameGeometry()))
-        return;
-    // The client size that puts the whole frame, title bar and status bar included, inside.
-    const QSize margins = frameGeometry().size() - size();
-    const QSize size = this->size().boundedTo(area.size() - margins);
-    resize(size);
-    const QSize frame = size + margins;
-    const QPoint topLeft(std::clamp(x(), area.left(), std::max(area.left(), area.right() - frame.width() + 1)),
-                         std::clamp(y(), area.top(), std::max(area.top(), area.bottom() - frame.height() + 1)));
-    move(topLeft);
+    return m_parameterDock->basePanel();
 }
 
 void MainWindow::showEvent(QShowEvent* event)
 {
     QMainWindow::showEvent(event);
-    // Once the window manager has framed the window (its extents come after the map), the whole
-    // frame must lie on the screen: at 1280x720 a title bar pushed the status bar off it.
-    // (Only the size fitToScreen chose: a size set by the caller, a test's, is left alone.)
-    if (!m_framed) {
-        m_framed = true;
-        for (int ms : {0, 150, 500})
-            QTimer::singleShot(ms, this, [this] {
-                if (size() == m_fittedSize)
-                    keepOnScreen();
-                m_fittedSize = size();
-            });
-    }
+    m_screenFit.shown();
 }
 
 bool MainWindow::loadPreset(const QString& name)
 {
-    return openPreset(name, true);
-}
-
-bool MainWindow::openPreset(const QString& name, bool run)
-{
-    hs::ScenarioResult result;
-    try {
-        result = hs::loadPreset(presetFolder(), name.toStdString());
-    } catch (const std::exception& e) {
-        result.error = e.what();
-    }
-    return startScenario(result, tr("Preset"), run, name);
+    return m_scenarios->openPreset(name, true);
 }
 
 bool MainWindow::openScenarioFile(const QString& path)
 {
-    return startScenario(hs::loadScenarioFile(path.toStdString()), tr("Scenario"), true, QString());
-}
-
-bool MainWindow::startScenario(const hs::ScenarioResult& result, const QString& what, bool run, const QString& preset)
-{
-    if (!result.error.empty()) {
-        showError(what, QString::fromStdString(result.error));
-        return false;
-    }
-    setUpScenario(result.scenario, run);
-    // The caption of an exported slide lists what differs from this preset (a scenario file: none).
-    m_slides->setPreset(preset, result.scenario.parameters);
-    statusBar()->showMessage(QString::fromStdString(result.scenario.description), 15000);
-    return true;
-}
-
-void MainWindow::setUpScenario(const hs::Scenario& scenario, bool run)
-{
-    // A preset sets every view state it shows: the default window and running, no family; a
-    // family preset then spans its family and waits at t = 0 once the family is drawn.
-    m_undo.clear();
-    m_controller->loadScenario(scenario);
-    m_study->showScenario(scenario);
-    m_controls->setWindowLength(ControlBar::defaultWindowLength);
-    m_controller->setRunning(run);
+    return m_scenarios->openFile(path);
 }
 
 void MainWindow::buildLessons(QDockWidget& besideDock)
@@ -369,11 +223,11 @@ void MainWindow::buildLessons(QDockWidget& besideDock)
     // checks measure), and runs at the control bar's max speed.
     LessonHost host;
     host.setUp = [this](const hs::Scenario& scenario) {
-        setUpScenario(scenario, false);
+        m_scenarios->setUp(scenario, false);
         m_controls->setWindowLength(std::clamp(scenario.effectiveDuration(), 1.0, 1e6));
     };
     host.setMaxSpeed = [this](bool on) { m_controls->maxSpeedAction()->setChecked(on); };
-    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(QStringLiteral("study")));
+    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(docks::study));
     tabifyDockWidget(&besideDock, &m_lessons->dock());
     m_lessons->dock().hide();
     connect(m_lessons, &LessonUi::failed, this, &MainWindow::showError);
@@ -506,31 +360,9 @@ void MainWindow::exportCsvTo(const QString& path)
 {
     if (m_csvExport)
         return;
-    // The history at this moment is what the file will hold (copied on the writing thread).
     QString note;
-    if (!m_controller->historyReproducible())
-        note = tr(". Note: parameters changed during the recording (last at t = %1) or its start was dropped by the "
-                  "history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only after a Reset.")
-                   .arg(formatDisplay(m_controller->lastParameterChangeTime()));
-    const std::size_t count = m_controller->history().size();
-    const hs::Scenario scenario = m_controller->recordedScenario();
-    m_csvExport = new CsvExport(path, [controller = m_controller, g = m_controller->generation(), until = scenario.duration] {
-        return controller->copyHistory(g, until);
-    }, scenario, this);
-
-    // Shown only when the writing takes longer than a moment; window-modal, so the plots go on.
-    auto* progress = new QProgressDialog(tr("Writing %1 samples to %2 ...").arg(QLocale().toString(static_cast<qulonglong>(count)), path),
-                                         tr("Cancel"), 0, 1000, this);
-    progress->setWindowTitle(tr("Export CSV"));
-    progress->setWindowModality(Qt::WindowModal);
-    progress->setMinimumDuration(400);
-    progress->setAutoClose(false);
-    progress->setAutoReset(false);
-    progress->setValue(0);
-    connect(m_csvExport, &CsvExport::progress, progress, &QProgressDialog::setValue);
-    connect(progress, &QProgressDialog::canceled, m_csvExport, &CsvExport::cancel);
-    connect(m_csvExport, &CsvExport::finished, this, [this, progress, note, path](const ExportResult& result) {
-        progress->deleteLater();
+    m_csvExport = prepareCsvExport(*m_controller, path, *this, note);
+    connect(m_csvExport, &CsvExport::finished, this, [this, note, path](const ExportResult& result) {
         m_csvExport->deleteLater();
         m_csvExport = nullptr;
         if (result.ok) {
@@ -555,12 +387,17 @@ void MainWindow::exportImage(bool svg, QWidget& what, const QString& name)
     // Written here, at once: rendering and encoding take 10-30 ms of the GUI thread; the fsync of
     // the write can add a few hundred ms on a busy disk (docs/performance.md).
     const ExportResult result = svg ? exportSvg(path, what) : exportPng(path, what);
-    if (!result.ok) {
+    if (result.ok)
+        rememberExportFolder(path);
+    showExport(result, 8000);
+}
+
+void MainWindow::showExport(const ExportResult& result, int timeout)
+{
+    if (result.ok || result.cancelled)
+        statusBar()->showMessage(result.message, timeout);
+    else
         showError(tr("Export failed"), result.message);
-        return;
-    }
-    rememberExportFolder(path);
-    statusBar()->showMessage(result.message, 8000);
 }
 
 void MainWindow::about()

@@ -1,13 +1,18 @@
 // The main window: composes the panels (plots, parameters, cursor read-out, controls, status) and
 // wires their signals to the SimController. It holds no physics, no file formats and no parameter
-// names; each of those lives in the panel or module that owns it.
+// names; each of those lives in the panel or module that owns it. Its rooms: the Parameters dock
+// (params/parameterdock), the Study menu and windows (study/studywindows), the CSV export's
+// progress (io/csvexportprogress), the presets and scenario files (scenarioloader), the place on the
+// screen (screenfit), the dock names (docknames).
 #pragma once
 
 #include "io/exporter.hpp"
 #include "scenario.hpp"
+#include "scenarioloader.hpp"
+#include "screenfit.hpp"
+#include "study/studywindows.hpp"
 
 #include <QMainWindow>
-#include <QRect>
 #include <QSize>
 #include <QUndoStack>
 
@@ -26,9 +31,6 @@ struct ScenarioResult;
 
 namespace hsui {
 
-// The presets beside the program (hs::presetDirectory of the executable's folder).
-std::filesystem::path presetFolder();
-
 class ControlBar;
 class CsvExport;
 class FamilyOverlay;
@@ -40,10 +42,10 @@ class SweepDialog;
 class DisplayUnits;
 class FrictionViews;
 class MeasuredData;
+class ParameterDock;
 class PhysicalBasePanel;
 class LessonUi;
 class MarksReadout;
-class ParameterEditor;
 class ParameterPanel;
 class PlotPanel;
 class ReadoutPanel;
@@ -70,7 +72,7 @@ public:
 
     // The panels, for the tests and the measurements.
     SimController& controller() const { return *m_controller; }
-    ParameterPanel& parameterPanel() const { return *m_parameters; }
+    ParameterPanel& parameterPanel() const;
     PlotPanel& plotPanel() const { return *m_plots; }
     ReadoutPanel& readoutPanel() const { return *m_readout; }
     FrictionViews& frictionViews() const { return *m_friction; }
@@ -84,14 +86,14 @@ public:
     // plots, the sweep dialog and the frequency response window (both made on first use).
     StudyPanel& studyPanel() const { return *m_study; }
     FamilyOverlay& familyOverlay() const { return *m_family; }
-    SweepDialog& sweepDialog();
-    FrequencyWindow& frequencyWindow();
-    FitDialog& fitDialog();
+    SweepDialog& sweepDialog() { return m_studyWindows->sweepDialog(); }
+    FrequencyWindow& frequencyWindow() { return m_studyWindows->frequencyWindow(); }
+    FitDialog& fitDialog() { return m_studyWindows->fitDialog(); }
     // Study > Regime map (made on first use).
-    MapDialog& mapDialog();
-    QAction* clearFamilyAction() const { return m_clearFamily; }
+    MapDialog& mapDialog() { return m_studyWindows->mapDialog(); }
+    QAction* clearFamilyAction() const { return m_studyWindows->clearFamilyAction(); }
     // The physical base group of the parameter dock (shown with physical units).
-    PhysicalBasePanel& basePanel() const { return *m_basePanel; }
+    PhysicalBasePanel& basePanel() const;
     // The imported measurement (File > Import measurement...), or null; measurementChanged() when
     // another is imported or it is cleared. Its values are nondimensional (converted once, on
     // import, through controller().physicalBase()). measuredData(): the import, the overlay, the
@@ -137,25 +139,20 @@ protected:
     void closeEvent(QCloseEvent* event) override;
 
 private:
-    bool openPreset(const QString& name, bool run);
-    // Load a scenario read from a preset (its name) or a file (empty name) and start it.
-    bool startScenario(const hs::ScenarioResult& result, const QString& what, bool run, const QString& preset);
-    // A scenario set up as a preset is (the lessons' steps too): parameters, undo, study panel.
-    void setUpScenario(const hs::Scenario& scenario, bool run);
     void buildLessons(QDockWidget& besideDock);
     void showMarks();
     void buildMenus();
     void buildDocks();
-    QRect availableArea() const;
-    void fitToScreen();
+    // A dock of the window by its name (docknames.hpp) around `widget`, not yet placed.
+    QDockWidget* makeDock(const QString& title, const QString& name, QWidget* widget);
     void showEvent(QShowEvent* event) override;
-    void keepOnScreen();
-    void buildStudyMenu();
     void buildTimeline();
     void showCursor();
     void onFrame();
     void showReadout();
     void showError(const QString& title, const QString& message);
+    // An export's outcome: in the status bar, or a failure's message box.
+    void showExport(const ExportResult& result, int timeout);
     void exportCsv();
     void exportImage(bool svg, QWidget& what, const QString& name);
     void about();
@@ -165,12 +162,10 @@ private:
     DisplayUnits* m_units = nullptr;
     SimController* m_controller = nullptr;
     QUndoStack m_undo;
-    ParameterPanel* m_parameters = nullptr;
-    ParameterEditor* m_editor = nullptr;
+    ParameterDock* m_parameterDock = nullptr;
     PlotPanel* m_plots = nullptr;
     ReadoutPanel* m_readout = nullptr;
     FrictionViews* m_friction = nullptr;
-    PhysicalBasePanel* m_basePanel = nullptr;
     MeasuredData* m_measured = nullptr;
     ServoView* m_servo = nullptr;
     ReferenceRun* m_reference = nullptr;
@@ -182,16 +177,12 @@ private:
     LessonUi* m_lessons = nullptr;
     FamilyOverlay* m_family = nullptr;
     StudyPanel* m_study = nullptr;
-    SweepDialog* m_sweep = nullptr;
-    FrequencyWindow* m_frequency = nullptr;
-    FitDialog* m_fit = nullptr;
-    MapDialog* m_map = nullptr;
-    QAction* m_clearFamily = nullptr;
+    StudyWindows* m_studyWindows = nullptr;
+    ScenarioLoader* m_scenarios = nullptr;
     QAction* m_overlay = nullptr;
     CsvExport* m_csvExport = nullptr;
     SlideExporter* m_slides = nullptr;
-    bool m_framed = false;
-    QSize m_fittedSize; // the size fitToScreen gave the window (empty: none)
+    ScreenFit m_screenFit{*this, preferredSize};
     PresentMode* m_present = nullptr;
     double m_cursorTime = std::nan("");
 };

@@ -1,6 +1,7 @@
 // The lessons in the main window (see lessonui.hpp).
 #include "lesson/lessonui.hpp"
 
+#include "docknames.hpp"
 #include "io/exportdialog.hpp"
 #include "lesson/lessonpanel.hpp"
 #include "lesson/lessonreport.hpp"
@@ -39,7 +40,7 @@ LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost hos
     m_session = new LessonSession(controller, cursor, std::move(host), presets, this);
     m_panel = new LessonPanel(*m_session, &window);
     m_dock = new QDockWidget(tr("Lesson"), &window);
-    m_dock->setObjectName(QStringLiteral("lesson"));
+    m_dock->setObjectName(docks::lesson);
     m_dock->setWidget(m_panel);
     m_report = new QAction(tr("Export lesson &report..."), this);
     m_report->setToolTip(tr("Each step's text, your prediction, the measured result, the check and a figure (HTML or PDF)"));
