@@ -24,7 +24,7 @@ install(TARGETS hydroservo-figures RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # hydroservo: the GUI.
 if(HYDROSERVO_BUILD_GUI)
-  add_executable(hydroservo gui_main.cpp)
+  add_executable(hydroservo gui_main.cpp gui_script.cpp gui_script.hpp)
   target_compile_definitions(hydroservo PRIVATE HYDROSERVO_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hydroservo PRIVATE hs_ui Qt6::Widgets hs_warnings)
   add_dependencies(hydroservo hs_presets hs_lessons)
