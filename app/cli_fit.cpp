@@ -55,6 +55,19 @@ std::string profileSide(double v, bool unbounded)
     return unbounded ? "unbounded" : shown(v);
 }
 
+// A stage's names (the default first, none last): "crs2 (default), direct-l or none" for the help,
+// "crs2, direct-l, none" for a refusal.
+std::string stageChoices(const std::vector<std::string_view>& names, bool help)
+{
+    std::string text;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        text += i == 0 ? "" : !help ? ", " : i + 1 == names.size() ? " or " : ", ";
+        text += names[i];
+        text += help && i == 0 ? " (default)" : "";
+    }
+    return text;
+}
+
 // The result as a person reads it, in `units`.
 void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
 {
@@ -143,16 +156,18 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                                    "matched); repeatable."),
                                     QStringLiteral("SIGNAL=W"));
     const QCommandLineOption global(QStringLiteral("global"),
-                                    QStringLiteral("Global stage: crs2 (default), direct-l or none."),
+                                    QString::fromStdString("Global stage: " + stageChoices(fitGlobalNames(), true) + "."),
                                     QStringLiteral("ALG"));
     const QCommandLineOption local(QStringLiteral("local"),
-                                   QStringLiteral("Local stage: bobyqa (default), sbplx or none."),
+                                   QString::fromStdString("Local stage: " + stageChoices(fitLocalNames(), true) + "."),
                                    QStringLiteral("ALG"));
     const QCommandLineOption maxEvaluations(QStringLiteral("max-evaluations"),
-                                            QStringLiteral("Runs of both stages at most (default 1500)."),
+                                            QStringLiteral("Runs of both stages at most (default %1).")
+                                                .arg(FitOptions{}.maxEvaluations),
                                             QStringLiteral("N"));
     const QCommandLineOption maxTime(QStringLiteral("max-time"),
-                                     QStringLiteral("Wall time of the whole fit at most, in s (default 300): the search, the run at the best point and the Jacobian all stop at it."),
+                                     QStringLiteral("Wall time of the whole fit at most, in s (default %1): the search, the run at the best point and the Jacobian all stop at it.")
+                                         .arg(FitOptions{}.maxSeconds),
                                      QStringLiteral("S"));
     const QCommandLineOption summaryOption(QStringLiteral("summary"),
                                            QStringLiteral("Write the JSON summary to FILE, or - for stdout."),
@@ -236,13 +251,13 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     if (parser.isSet(global)) {
         const auto g = findFitGlobal(str(parser.value(global)));
         if (!g)
-            return Failure{kExitUsage, "--global " + str(parser.value(global)) + ": one of crs2, direct-l, none"};
+            return Failure{kExitUsage, "--global " + str(parser.value(global)) + ": one of " + stageChoices(fitGlobalNames(), false)};
         problem.options.global = *g;
     }
     if (parser.isSet(local)) {
         const auto l = findFitLocal(str(parser.value(local)));
         if (!l)
-            return Failure{kExitUsage, "--local " + str(parser.value(local)) + ": one of bobyqa, sbplx, none"};
+            return Failure{kExitUsage, "--local " + str(parser.value(local)) + ": one of " + stageChoices(fitLocalNames(), false)};
         problem.options.local = *l;
     }
     if (parser.isSet(maxEvaluations))

@@ -89,6 +89,10 @@ std::string_view fitGlobalName(FitGlobal g);
 std::string_view fitLocalName(FitLocal l);
 std::optional<FitGlobal> findFitGlobal(std::string_view name);
 std::optional<FitLocal> findFitLocal(std::string_view name);
+// The names a stage takes (hydroservo-cli fit --global / --local, the GUI's fit dialog): the
+// default of FitOptions first, "none" last.
+std::vector<std::string_view> fitGlobalNames();
+std::vector<std::string_view> fitLocalNames();
 
 struct FitBounds {
     double lo = 0, hi = 0;

@@ -202,6 +202,37 @@ std::optional<FitLocal> findFitLocal(std::string_view name)
     return std::nullopt;
 }
 
+namespace {
+
+// The default stage first, then the others in the table's order, "none" last.
+template <class Rows, class Stage>
+std::vector<std::string_view> stageNames(const Rows& rows, Stage standard)
+{
+    std::vector<std::string_view> names;
+    for (const auto& row : rows)
+        if (row.value == standard)
+            names.push_back(row.name);
+    for (const auto& row : rows)
+        if (row.value != standard && row.value != Stage::None)
+            names.push_back(row.name);
+    for (const auto& row : rows)
+        if (row.value == Stage::None && standard != Stage::None)
+            names.push_back(row.name);
+    return names;
+}
+
+} // namespace
+
+std::vector<std::string_view> fitGlobalNames()
+{
+    return stageNames(kGlobals, FitOptions{}.global);
+}
+
+std::vector<std::string_view> fitLocalNames()
+{
+    return stageNames(kLocals, FitOptions{}.local);
+}
+
 LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, std::size_t p,
                                               std::span<const double> residuals)
 {

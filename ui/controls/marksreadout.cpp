@@ -2,6 +2,7 @@
 #include "controls/marksreadout.hpp"
 
 #include "qtext.hpp"
+#include "render/figurerenderer.hpp"
 #include "sim/eventlog.hpp"
 #include "sim/history.hpp"
 #include "units/displayunits.hpp"
@@ -17,7 +18,8 @@ const std::vector<const hs::SignalSpec*>& markSignals()
 {
     static const std::vector<const hs::SignalSpec*> specs = [] {
         std::vector<const hs::SignalSpec*> list;
-        for (const char* key : {"v", "y", "p1", "p2", "friction", "driving_force"})
+        // The signals a figure plots against time: the four plots and the friction views' two forces.
+        for (const std::string& key : allPanelKeys)
             list.push_back(hs::findSignal(key));
         return list;
     }();

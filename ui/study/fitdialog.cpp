@@ -37,8 +37,6 @@ namespace hsui {
 
 namespace {
 
-constexpr std::array<const char*, hs::measuredCount> kSignalNames = {"y", "v", "p1", "p2"};
-
 QString number(double v)
 {
     return std::isfinite(v) ? QString::number(v, 'g', 5) : QStringLiteral("-");
@@ -80,7 +78,7 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     auto* signalBox = new QGroupBox(tr("Signals to match and their weights (empty: 1 / range)"), this);
     auto* signalLayout = new QGridLayout(signalBox);
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
-        m_match[k] = new QCheckBox(QLatin1String(kSignalNames[k]), this);
+        m_match[k] = new QCheckBox(qs(hs::measuredKey(hs::Measured(k))), this);
         m_weight[k] = new QLineEdit(this);
         m_weight[k]->setPlaceholderText(tr("1 / range"));
         signalLayout->addWidget(m_match[k], 0, static_cast<int>(2 * k));
@@ -91,9 +89,9 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     auto* optionBox = new QGroupBox(tr("Search (NLopt)"), this);
     auto* options = new QFormLayout(optionBox);
     m_global = new QComboBox(this);
-    m_global->addItems({QStringLiteral("crs2"), QStringLiteral("direct-l"), QStringLiteral("none")});
+    m_global->addItems(qsList(hs::fitGlobalNames()));
     m_local = new QComboBox(this);
-    m_local->addItems({QStringLiteral("bobyqa"), QStringLiteral("sbplx"), QStringLiteral("none")});
+    m_local->addItems(qsList(hs::fitLocalNames()));
     m_evaluations = new QSpinBox(this);
     m_evaluations->setRange(10, hs::kMaxFitEvaluations);
     m_evaluations->setValue(hs::FitOptions{}.maxEvaluations);
@@ -311,7 +309,7 @@ void FitDialog::refresh()
         QStringList signalsFound;
         for (std::size_t k = 0; k < hs::measuredCount; ++k)
             if (m_measurement->has(static_cast<hs::Measured>(k)))
-                signalsFound << QLatin1String(kSignalNames[k]);
+                signalsFound << qs(hs::measuredKey(hs::Measured(k)));
         const double tf = m_fitUnits.physical ? m_fitUnits.scales.tc : 1.0;
         m_source->setText(tr("Measurement %1: %2 rows of %3, t = %4 .. %5 %6. The start is the current scenario; each run "
                              "goes from t = 0 to the last measured time.")
@@ -393,7 +391,7 @@ std::optional<hs::FitProblem> FitDialog::problem(QString& error) const
         bool ok = false;
         const double w = text.toDouble(&ok);
         if (!ok || !(w > 0)) {
-            error = tr("weight of %1: \"%2\" is not a number > 0 (leave it empty for 1 / range)").arg(QLatin1String(kSignalNames[k]), text);
+            error = tr("weight of %1: \"%2\" is not a number > 0 (leave it empty for 1 / range)").arg(qs(hs::measuredKey(hs::Measured(k))), text);
             return std::nullopt;
         }
         problem.weights[k] = w;
@@ -562,7 +560,7 @@ void FitDialog::showResult()
         const hs::PhysicalDim dim = spec ? spec->dim : hs::PhysicalDim::None;
         const QString unit = m_fitUnits.physical && dim != hs::PhysicalDim::None ? QLatin1Char(' ') + qs(hs::physicalUnit(dim)) : QString();
         lines << tr("%1: RMS %2%3, R^2 %4 over %5 points")
-                     .arg(QLatin1String(kSignalNames[k]), number(c.rms * (m_fitUnits.physical ? m_fitUnits.scales.factor(dim) : 1.0)),
+                     .arg(qs(hs::measuredKey(hs::Measured(k))), number(c.rms * (m_fitUnits.physical ? m_fitUnits.scales.factor(dim) : 1.0)),
                           unit, number(c.r2))
                      .arg(c.points);
     }

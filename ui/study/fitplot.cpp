@@ -1,6 +1,7 @@
 // The fit dialog's plots: see fitplot.hpp.
 #include "study/fitplot.hpp"
 
+#include "qtext.hpp"
 #include "render/figurestyle.hpp"
 
 #include <QMouseEvent>
@@ -14,12 +15,6 @@
 #include <limits>
 
 namespace hsui {
-
-namespace {
-
-constexpr std::array<const char*, hs::measuredCount> kSignalNames = {"y", "v", "p1", "p2"};
-
-} // namespace
 
 FitPlot::FitPlot(QWidget* parent, Kind kind) : QWidget(parent), m_kind(kind)
 {
@@ -218,7 +213,7 @@ void FitPlot::paintTo(QPainter& p, const QRectF& r)
     });
     p.setPen(QColor(170, 170, 178));
     p.drawRect(area);
-    const QString name = QLatin1String(kSignalNames[static_cast<std::size_t>(m_signal)]);
+    const QString name = qs(hs::measuredKey(m_signal));
     const QString unit = m_valueUnit.isEmpty() || m_valueUnit == QLatin1String("-") ? QString() : QStringLiteral(" [%1]").arg(m_valueUnit);
     const QString caption = residual
         ? tr("%1 residual (model - measured)%2 at the record's times; band: +-1 noise of the record; t [%3]")
