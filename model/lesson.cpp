@@ -67,20 +67,9 @@ double readNumberIn(const Json& value, const std::string& where, std::string_vie
     return out;
 }
 
-std::optional<EventKind> findEventKind(std::string_view name)
-{
-    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
-        if (eventKindName(static_cast<EventKind>(k)) == name)
-            return static_cast<EventKind>(k);
-    return std::nullopt;
-}
-
 std::string eventKindList()
 {
-    std::string list;
-    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
-        list += (list.empty() ? "" : ", ") + std::string(eventKindName(static_cast<EventKind>(k)));
-    return list;
+    return eventKindNames(", ");
 }
 
 // The names of the event kinds a check's "at" takes: the short ones, then the full ones.
@@ -381,6 +370,22 @@ const SignalSpec* eventQuantitySignal(std::string_view quantity)
 }
 
 bool isEventQuantity(std::string_view quantity) { return quantity == kDwell || eventQuantitySignal(quantity); }
+
+std::optional<EventKind> findEventKind(std::string_view name)
+{
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+        if (eventKindName(static_cast<EventKind>(k)) == name)
+            return static_cast<EventKind>(k);
+    return std::nullopt;
+}
+
+std::string eventKindNames(std::string_view separator)
+{
+    std::string list;
+    for (int k = 0; k < static_cast<int>(EventKind::Count); ++k)
+        list += (list.empty() ? "" : std::string(separator)) + std::string(eventKindName(static_cast<EventKind>(k)));
+    return list;
+}
 
 std::optional<EventKind> findEventKindAlias(std::string_view name)
 {

@@ -90,6 +90,11 @@ inline constexpr std::string_view kDwellQuantity = "dwell";
 const SignalSpec* eventQuantitySignal(std::string_view name);
 // The preset of a lesson's first step when it names none.
 inline constexpr std::string_view kLessonDefaultPreset = "default";
+// An event kind by its full name (eventKindName: "stick", ..., "cavitation_end"); null when none.
+// The lessons' events and the GUI's --seek-event KIND:N take these names.
+std::optional<EventKind> findEventKind(std::string_view name);
+// Every full event kind name, in the kinds' order, between `separator`s.
+std::string eventKindNames(std::string_view separator);
 // "stick", "breakaway", "reversal", "stop", "cavitation" and the full event kind names; null when
 // `name` is none of them.
 std::optional<EventKind> findEventKindAlias(std::string_view name);

@@ -1,9 +1,8 @@
 // --seek and --seek-event (see seekoptions.hpp).
 #include "timeline/seekoptions.hpp"
 
+#include "lesson.hpp"
 #include "qtext.hpp"
-
-#include <QStringList>
 
 #include <cmath>
 
@@ -11,10 +10,7 @@ namespace hsui {
 
 QString eventKindList()
 {
-    QStringList names;
-    for (int k = 0; k < static_cast<int>(hs::EventKind::Count); ++k)
-        names << qs(hs::eventKindName(static_cast<hs::EventKind>(k)));
-    return names.join(QLatin1Char('|'));
+    return qs(hs::eventKindNames("|"));
 }
 
 SeekTimeParse parseSeekTime(const QString& text)
@@ -37,10 +33,7 @@ SeekEventParse parseSeekEvent(const QString& text)
         return {std::nullopt, QStringLiteral("--seek-event %1: no ':N'; %2").arg(text, usage)};
     const QString kindText = text.left(colon).trimmed().toLower();
     const QString countText = text.mid(colon + 1).trimmed();
-    std::optional<hs::EventKind> kind;
-    for (int k = 0; k < static_cast<int>(hs::EventKind::Count); ++k)
-        if (kindText == qs(hs::eventKindName(static_cast<hs::EventKind>(k))))
-            kind = static_cast<hs::EventKind>(k);
+    const std::optional<hs::EventKind> kind = hs::findEventKind(kindText.toStdString());
     if (!kind)
         return {std::nullopt, QStringLiteral("--seek-event %1: unknown event kind '%2'; %3").arg(text, kindText, usage)};
     bool ok = false;
