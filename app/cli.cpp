@@ -181,7 +181,8 @@ private:
     MemoryOption m_memory;
     QCommandLineOption m_csv{QStringLiteral("csv"),
                              QStringLiteral("Write the samples as CSV to FILE, or - for stdout "
-                                            "(default: ./hydroservo.csv)."),
+                                            "(default: ./%1).")
+                                 .arg(helpText(kDefaultCsv)),
                              QStringLiteral("FILE|-")};
     QCommandLineOption m_summary{QStringLiteral("summary"),
                                  QStringLiteral("Write a JSON summary to FILE, or - for stdout."),

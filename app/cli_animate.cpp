@@ -104,17 +104,20 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     const QCommandLineOption outOption(QStringLiteral("out"),
                                        QStringLiteral("A folder for the PNG frames, or a .mp4 or .gif file."),
                                        QStringLiteral("DIR|FILE.mp4|FILE.gif"));
-    const QCommandLineOption fpsOption(QStringLiteral("fps"), QStringLiteral("Frames per second (default 30)."),
+    const QCommandLineOption fpsOption(QStringLiteral("fps"), QStringLiteral("Frames per second (default %1).").arg(helpNumber(hsui::AnimationRequest{}.fps)),
                                        QStringLiteral("N"));
     const QCommandLineOption speedOption(
         QStringLiteral("speed"),
         QStringLiteral("Simulated time (nondimensional) per second of video (default: the range in 10 s)."),
         QStringLiteral("S"));
-    const QCommandLineOption sizeOption(QStringLiteral("size"), QStringLiteral("Frame size in pixels (default 1280x720)."),
+    const QCommandLineOption sizeOption(QStringLiteral("size"), QStringLiteral("Frame size in pixels (default %1).")
+                                                                   .arg(helpSize(hsui::AnimationRequest{}.size.width(),
+                                                                                 hsui::AnimationRequest{}.size.height())),
                                         QStringLiteral("WxH"));
     const QCommandLineOption cyclesOption(
         QStringLiteral("last-cycles"),
-        QStringLiteral("Without --from/--to: the last N input periods of a sine run (default 3; 0: the whole run)."),
+        QStringLiteral("Without --from/--to: the last N input periods of a sine run (default %1; 0: the whole run).")
+            .arg(helpNumber(hsui::figurePeriods)),
         QStringLiteral("N"));
     const FigureOptions figure;
     const ScenarioOptions scenarioOptions;
@@ -122,15 +125,11 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
                        figure.caption, figure.physical, figure.from, figure.to});
     scenarioOptions.addTo(parser);
 
-    if (!parser.parse(arguments))
-        return Failure{kExitUsage, "animate: " + str(parser.errorText()) + " (see animate --help)"};
-    if (parser.isSet(help)) {
-        out << str(parser.helpText());
+    bool helpShown = false;
+    if (auto f = parseSubcommand(parser, arguments, "animate", help, out, helpShown))
+        return f;
+    if (helpShown)
         return std::nullopt;
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "animate: unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see animate --help)"};
     if (auto f = checkSingle(parser, {&outOption, &fpsOption, &speedOption, &sizeOption, &cyclesOption, &figure.views,
                                       &figure.title, &figure.caption, &figure.from, &figure.to}))
         return f;

@@ -47,7 +47,7 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
                                        QStringLiteral("The override CSV (a header of keys, a row per run), or - for stdin."),
                                        QStringLiteral("ROWS.csv|-"));
     const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the summary table to FILE, or - for stdout (default: ./batch.csv)."),
+                                       QStringLiteral("Write the summary table to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
                                        QStringLiteral("FILE|-"));
     const ScenarioOptions scenarioOptions;
     const MemoryOption memory;

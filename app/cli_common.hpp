@@ -53,6 +53,20 @@ inline std::string str(const QString& s)
     return s.toStdString();
 }
 
+// A default as --help shows it, formatted from its constant: "17", "0.1" (formatNumber), "1280x720".
+inline QString helpNumber(double value)
+{
+    return QString::fromStdString(formatNumber(value));
+}
+inline QString helpSize(int width, int height)
+{
+    return QStringLiteral("%1x%2").arg(width).arg(height);
+}
+inline QString helpText(std::string_view text)
+{
+    return QString::fromUtf8(text.data(), static_cast<qsizetype>(text.size()));
+}
+
 inline double secondsSince(Clock::time_point start)
 {
     return std::chrono::duration<double>(Clock::now() - start).count();

@@ -35,6 +35,10 @@ namespace hs::cli {
 
 namespace {
 
+// Without --dpi and --size.
+constexpr double kDefaultDpi = 96;
+constexpr QSize kDefaultSize{1600, 1000};
+
 // The runs of one preset: its samples, one vector per member (one for a single run), and labels.
 struct PresetRuns {
     std::vector<std::vector<Sample>> samples;
@@ -100,16 +104,19 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("png (default), svg or pdf."),
                                           QStringLiteral("png|svg|pdf"));
     const QCommandLineOption dpiOption(QStringLiteral("dpi"),
-                                       QStringLiteral("Resolution written into a PNG and the page size of a PDF (default 96)."),
+                                       QStringLiteral("Resolution written into a PNG and the page size of a PDF (default %1).")
+                                           .arg(helpNumber(kDefaultDpi)),
                                        QStringLiteral("N"));
     const FigureOptions slideOptions;
     const QCommandLineOption sizeOption(QStringLiteral("size"),
-                                        QStringLiteral("Figure size in pixels (default 1600x1000)."),
+                                        QStringLiteral("Figure size in pixels (default %1).")
+                                            .arg(helpSize(kDefaultSize.width(), kDefaultSize.height())),
                                         QStringLiteral("WxH"));
     const QCommandLineOption cyclesOption(
         QStringLiteral("last-cycles"),
         QStringLiteral("For a sine input, show only the last N input periods, the steady state the paper's "
-                       "figures show (default 3; 0 shows the whole run)."),
+                       "figures show (default %1; 0 shows the whole run).")
+            .arg(helpNumber(hsui::figurePeriods)),
         QStringLiteral("N"));
     parser.addOptions({outDir, presetOption, formatOption, sizeOption, cyclesOption, dpiOption, slideOptions.views,
                        slideOptions.physical});
@@ -122,7 +129,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         return std::nullopt;
     if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption, &dpiOption, &slideOptions.views}))
         return f;
-    double dpi = 96;
+    double dpi = kDefaultDpi;
     if (parser.isSet(dpiOption))
         if (auto f = parsePositive("dpi", parser.value(dpiOption), hsui::maxSlideDpi, dpi))
             return f;
@@ -155,7 +162,7 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         else if (f != QLatin1String("png"))
             return Failure{kExitUsage, "--format " + str(f) + ": expected png, svg or pdf"};
     }
-    QSize size(1600, 1000);
+    QSize size = kDefaultSize;
     if (parser.isSet(sizeOption))
         if (auto f = parseSize(parser.value(sizeOption), size))
             return f;

@@ -39,6 +39,7 @@ namespace hs::cli {
 namespace {
 
 constexpr std::string_view kDefaultCsv = "map.csv";
+constexpr int kPngWidth = 1200, kPngHeight = 900; // --png without --size
 
 } // namespace
 
@@ -56,20 +57,21 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
                                      QStringLiteral("KEY=LO:HI[:log]"));
     const QCommandLineOption yOption(QStringLiteral("y"), QStringLiteral("The y axis: KEY=LO:HI, or KEY=LO:HI:log."),
                                      QStringLiteral("KEY=LO:HI[:log]"));
-    const QCommandLineOption nOption(QStringLiteral("n"), QStringLiteral("Coarse points per axis (default 17)."),
+    const QCommandLineOption nOption(QStringLiteral("n"), QStringLiteral("Coarse points per axis (default %1).").arg(MapOptions{}.n),
                                      QStringLiteral("N"));
     const QCommandLineOption refine(QStringLiteral("refine"),
                                     QStringLiteral("Refinement levels: each halves the cells where the class "
-                                                   "changes (default 0)."),
+                                                   "changes (default %1).")
+                                        .arg(MapOptions{}.levels),
                                     QStringLiteral("LEVELS"));
     const QCommandLineOption metric(QStringLiteral("metric"),
                                     QStringLiteral("Refine also where this metric differs by more than --tolerance."),
                                     QStringLiteral("M"));
     const QCommandLineOption tolerance(QStringLiteral("tolerance"),
-                                       QStringLiteral("The metric's tolerance for --metric (default 0.1)."),
+                                       QStringLiteral("The metric's tolerance for --metric (default %1).").arg(helpNumber(MapOptions{}.tolerance)),
                                        QStringLiteral("TOL"));
     const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the points to FILE, or - for stdout (default: ./map.csv)."),
+                                       QStringLiteral("Write the points to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
                                        QStringLiteral("FILE|-"));
     const QCommandLineOption overlay(
         QStringLiteral("overlay"),
@@ -83,7 +85,7 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
                        "legend or colour bar, the axes in the chosen units, and the analytic lines that apply."),
         QStringLiteral("FILE|-"));
     const QCommandLineOption sizeOption(QStringLiteral("size"),
-                                        QStringLiteral("The PNG's size in pixels (default 1200x900)."),
+                                        QStringLiteral("The PNG's size in pixels (default %1).").arg(helpSize(kPngWidth, kPngHeight)),
                                         QStringLiteral("WxH"));
     const QCommandLineOption physical(QStringLiteral("physical"),
                                       QStringLiteral("The PNG's axes in physical units (the scenario's physical base)."));
@@ -133,7 +135,7 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     if (auto f = threadsOption.read(parser, workers))
         return f;
 
-    int width = 1200, height = 900;
+    int width = kPngWidth, height = kPngHeight;
     if (parser.isSet(sizeOption) || parser.isSet(physical)) {
         if (!parser.isSet(pngOption))
             return Failure{kExitUsage, std::string(parser.isSet(sizeOption) ? "--size" : "--physical") +
