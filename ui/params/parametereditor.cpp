@@ -7,6 +7,8 @@
 #include <QUndoCommand>
 #include <QUndoStack>
 
+#include <optional>
+
 namespace hsui {
 
 namespace {
@@ -38,6 +40,18 @@ private:
     hs::Parameters m_after;
     std::uint64_t m_dragId;
 };
+
+// hs::validate's messages of a set, one a line; none when the set is valid.
+std::optional<QString> validationProblems(const hs::Parameters& p)
+{
+    const std::vector<std::string> problems = hs::validate(p);
+    if (problems.empty())
+        return std::nullopt;
+    QStringList lines;
+    for (const auto& problem : problems)
+        lines << QString::fromStdString(problem);
+    return lines.join(QLatin1Char('\n'));
+}
 
 } // namespace
 
@@ -89,12 +103,8 @@ bool ParameterEditor::applySet(const hs::Parameters& after, const QString& what)
     const hs::Parameters before = m_current();
     if (after == before)
         return false;
-    const std::vector<std::string> problems = hs::validate(after);
-    if (!problems.empty()) {
-        QStringList lines;
-        for (const auto& problem : problems)
-            lines << QString::fromStdString(problem);
-        emit rejected(-1, tr("%1 not applied: %2").arg(what, lines.join(QLatin1Char('\n'))));
+    if (const std::optional<QString> problems = validationProblems(after)) {
+        emit rejected(-1, tr("%1 not applied: %2").arg(what, *problems));
         return false;
     }
     // Its own step: a drag id no slider uses.
@@ -108,12 +118,8 @@ bool ParameterEditor::apply(int specIndex, const hs::Parameters& after, std::uin
     const hs::Parameters before = m_current();
     if (after == before)
         return false;
-    const std::vector<std::string> problems = hs::validate(after);
-    if (!problems.empty()) {
-        QStringList lines;
-        for (const auto& problem : problems)
-            lines << QString::fromStdString(problem);
-        emit rejected(specIndex, tr("%1 not changed: %2").arg(qs(spec.symbol), lines.join(QLatin1Char('\n'))));
+    if (const std::optional<QString> problems = validationProblems(after)) {
+        emit rejected(specIndex, tr("%1 not changed: %2").arg(qs(spec.symbol), *problems));
         return false;
     }
     const QString text = QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(hs::formatValue(after, spec)));
