@@ -3,6 +3,12 @@
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
+# hs_jobs: BackgroundJob (sim/backgroundjob.hpp) on Qt Core alone, so that its test builds without the
+# GUI (and quickly under ThreadSanitizer).
+add_library(hs_jobs STATIC sim/backgroundjob.cpp sim/backgroundjob.hpp)
+target_include_directories(hs_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hs_jobs PUBLIC Qt6::Core PRIVATE hs_warnings)
+
 add_library(hs_ui STATIC
   qtext.hpp
   appsettings.cpp appsettings.hpp
@@ -69,5 +75,5 @@ add_library(hs_ui STATIC
 # One include root: a header is named by its layer ("plot/signalchart.hpp", "sim/history.hpp").
 target_include_directories(hs_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hs_ui
-  PUBLIC hs_model hs_render Qt6::Widgets # hs_render: the decimator and the plot colours, in public headers
+  PUBLIC hs_model hs_render hs_jobs Qt6::Widgets # hs_render: the decimator and the plot colours, in public headers
   PRIVATE Qt6::Charts Qt6::Svg hs_warnings)
