@@ -6,8 +6,6 @@
 #include "batch.hpp"
 #include "memory_budget.hpp"
 
-#include <QMetaObject>
-
 #include <algorithm>
 #include <cmath>
 
@@ -15,52 +13,29 @@ namespace hsui {
 
 MapRunner::MapRunner(QObject* parent) : QObject(parent) {}
 
-MapRunner::~MapRunner()
-{
-    cancel();
-    join();
-}
-
-void MapRunner::join()
-{
-    if (m_thread.joinable())
-        m_thread.join();
-}
-
-void MapRunner::cancel()
-{
-    m_cancel.store(true);
-}
-
 bool MapRunner::start(const hs::Scenario& base, const hs::MapOptions& options, unsigned threads)
 {
-    if (m_busy)
+    if (busy())
         return false;
     if (const std::string e = hs::checkMapOptions(options); !e.empty()) {
         m_error = QString::fromStdString(e);
         return false;
     }
-    join();
     m_error.clear();
     m_base = base;
     m_options = options;
     m_points.clear();
     m_result = {};
     m_overlays.clear();
-    m_cancel.store(false);
-    m_busy = true;
     const unsigned workers = static_cast<unsigned>(hs::studyWorkers(threads));
-    m_thread = std::thread([this, base, options, workers] {
-        QMetaObject::invokeMethod(
-            this,
-            [this, lines = hs::mapOverlays(base, options)]() mutable {
-                m_overlays = std::move(lines);
-                emit overlaysReady();
-            },
-            Qt::QueuedConnection);
+    return m_job.start([this, base, options, workers](const BackgroundJob::Control& job) {
+        job.post([this, lines = hs::mapOverlays(base, options)]() mutable {
+            m_overlays = std::move(lines);
+            emit overlaysReady();
+        });
         hs::BatchOptions batch;
         batch.threads = workers;
-        batch.cancel = &m_cancel;
+        batch.cancel = job.cancelFlag();
         const hs::MapEvaluator inner = hs::scenarioEvaluator(base, options, batch);
         const int finest = hs::finestPoints(options);
         const auto grid = [finest](const hs::MapAxis& axis, double value) {
@@ -82,32 +57,24 @@ bool MapRunner::start(const hs::Scenario& base, const hs::MapOptions& options, u
                                      part[k][1], got[k]});
                 values.insert(values.end(), std::make_move_iterator(got.begin()), std::make_move_iterator(got.end()));
                 const int done = static_cast<int>(values.size()), total = static_cast<int>(points.size());
-                QMetaObject::invokeMethod(
-                    this,
-                    [this, known = std::move(known), r = round, done, total]() mutable {
-                        m_points.insert(m_points.end(), std::make_move_iterator(known.begin()),
-                                        std::make_move_iterator(known.end()));
-                        emit pointsAdded(r, done, total);
-                    },
-                    Qt::QueuedConnection);
+                job.post([this, known = std::move(known), r = round, done, total]() mutable {
+                    m_points.insert(m_points.end(), std::make_move_iterator(known.begin()), std::make_move_iterator(known.end()));
+                    emit pointsAdded(r, done, total);
+                });
             }
             ++round;
             return values;
         };
-        hs::MapResult result = hs::buildMap(options, chunked, {}, &m_cancel);
-        QMetaObject::invokeMethod(
-            this,
-            [this, result = std::move(result)]() mutable {
-                m_result = std::move(result);
-                m_points = m_result.points;
-                m_busy = false;
-                if (!m_result.error.empty())
-                    m_error = QString::fromStdString(m_result.error);
-                emit finished();
-            },
-            Qt::QueuedConnection);
+        return hs::buildMap(options, chunked, {}, job.cancelFlag());
+    }, [this](JobOutcome<hs::MapResult> outcome) {
+        m_result = outcome.ok() ? std::move(*outcome.value) : hs::MapResult{};
+        if (!outcome.ok())
+            m_result.error = outcome.error.toStdString();
+        m_points = m_result.points;
+        if (!m_result.error.empty())
+            m_error = QString::fromStdString(m_result.error);
+        emit finished();
     });
-    return true;
 }
 
 } // namespace hsui

@@ -1,22 +1,21 @@
-// Runs one regime map (model/regime_map.hpp buildMap) on a background std::thread, so that the GUI
+// Runs one regime map (model/regime_map.hpp buildMap) on a BackgroundJob (sim/backgroundjob.hpp), so that the GUI
 // thread never waits for it. Each refinement round's points are run in chunks (a few per worker
 // thread) and every chunk, once run, is handed to the GUI thread in a queued call: the map fills
 // in while it computes. When the map ends (done, cancelled or refused) the runner's points are
 // replaced by buildMap's own result, in its order, and finished() is emitted.
 //
-// Threads: the scenario and options are copied into the thread; the only state both threads touch
-// is the std::atomic<bool> cancel flag. Destroying the runner cancels the map and joins the
-// thread; queued calls to a destroyed runner are dropped by Qt.
+// Threads: the scenario and options are copied into the job; the only state both threads touch
+// is the job's cancel flag. Destroying the runner cancels the map and joins the thread; nothing
+// is delivered after.
 #pragma once
 
 #include "map_overlay.hpp"
 #include "regime_map.hpp"
 #include "scenario.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 
-#include <atomic>
-#include <thread>
 #include <vector>
 
 namespace hsui {
@@ -25,15 +24,14 @@ class MapRunner : public QObject {
     Q_OBJECT
 public:
     explicit MapRunner(QObject* parent = nullptr);
-    ~MapRunner() override;
 
     // Start a map; false (and nothing started) while another runs or the options are refused
     // (hs::checkMapOptions: error() says why).
     bool start(const hs::Scenario& base, const hs::MapOptions& options, unsigned threads = 0);
     // Ask the map to stop soon; it ends with result().cancelled and the points run so far.
-    void cancel();
+    void cancel() { m_job.cancel(); }
 
-    bool busy() const { return m_busy; }
+    bool busy() const { return m_job.running(); }
     const hs::MapOptions& options() const { return m_options; }
     const hs::Scenario& base() const { return m_base; }
     // The points known so far (all of them after finished()).
@@ -52,17 +50,13 @@ signals:
     void finished();
 
 private:
-    void join();
-
-    std::thread m_thread;
-    std::atomic<bool> m_cancel{false};
-    bool m_busy = false;
     hs::Scenario m_base;
     hs::MapOptions m_options;
     std::vector<hs::MapPoint> m_points;
     hs::MapResult m_result;
     std::vector<hs::OverlayLine> m_overlays;
     QString m_error;
+    BackgroundJob m_job;
 };
 
 } // namespace hsui

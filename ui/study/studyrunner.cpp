@@ -4,8 +4,6 @@
 #include "cost_estimate.hpp"
 #include "qtext.hpp"
 
-#include <QMetaObject>
-
 #include <chrono>
 #include <utility>
 
@@ -13,39 +11,13 @@ namespace hsui {
 
 StudyRunner::StudyRunner(QObject* parent) : QObject(parent) {}
 
-StudyRunner::~StudyRunner()
+hs::StudyOptions StudyRunner::options(const BackgroundJob::Control& job)
 {
-    m_cancel = true;
-    join();
-}
-
-void StudyRunner::join()
-{
-    if (m_thread.joinable())
-        m_thread.join();
-}
-
-bool StudyRunner::launch(Kind kind)
-{
-    if (m_busy)
-        return false;
-    // The previous thread has posted its result already; joining it returns at once.
-    join();
-    m_cancel = false;
-    m_busy = true;
-    m_kind = kind;
-    return true;
-}
-
-hs::StudyOptions StudyRunner::options()
-{
-    // Progress is called on the study thread: forward it to the GUI thread as a queued call.
+    // Progress is called on the study thread: forward it to the GUI thread.
     hs::StudyOptions o;
-    o.cancel = &m_cancel;
-    o.progress = [this](std::size_t done, std::size_t total) {
-        QMetaObject::invokeMethod(
-            this, [this, done, total] { emit progress(static_cast<int>(done), static_cast<int>(total)); },
-            Qt::QueuedConnection);
+    o.cancel = job.cancelFlag();
+    o.progress = [this, &job](std::size_t done, std::size_t total) {
+        job.post([this, done, total] { emit progress(static_cast<int>(done), static_cast<int>(total)); });
     };
     return o;
 }
@@ -58,33 +30,35 @@ const hs::SweepResult& StudyRunner::sweepResult() const
 
 bool StudyRunner::startSweep(const hs::Scenario& base, const std::string& key, std::vector<double> values, Family shell)
 {
-    if (!launch(Kind::Sweep))
+    if (busy())
         return false;
+    m_kind = Kind::Sweep;
     m_sweep.reset();
-    hs::StudyOptions o = options();
-    // The cost estimate, worked out on the study thread from the sums of its runs.
     const auto started = std::chrono::steady_clock::now();
-    o.tick = [this, started](const hs::StudyMeter& m) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        const hs::CostEstimate e = hs::estimateCost(elapsed, m.done, m.total, m.steps);
-        if (!e.ready)
-            return;
-        const QString text = qs(hs::costProgressText(e));
-        QMetaObject::invokeMethod(this, [this, text] { emit estimate(text); }, Qt::QueuedConnection);
-    };
-    m_thread = std::thread([this, base, key, values = std::move(values), o = std::move(o), shell = std::move(shell)]() mutable {
-        shell.sweep = hs::runSweep(base, key, values, o);
-        auto family = std::make_shared<const Family>(std::move(shell));
-        QMetaObject::invokeMethod(
-            this,
-            [this, family = std::move(family)]() mutable {
-                m_sweep = std::move(family);
-                m_busy = false;
-                emit finished();
-            },
-            Qt::QueuedConnection);
-    });
-    return true;
+    // A sweep that threw comes back as its shell with the message as its error.
+    Family failed = shell;
+    return m_job.start(
+        [this, base, key, values = std::move(values), shell = std::move(shell), started](const BackgroundJob::Control& job) mutable {
+            hs::StudyOptions o = options(job);
+            // The cost estimate, worked out on the study thread from the sums of its runs.
+            o.tick = [this, &job, started](const hs::StudyMeter& m) {
+                const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+                const hs::CostEstimate e = hs::estimateCost(elapsed, m.done, m.total, m.steps);
+                if (!e.ready)
+                    return;
+                job.post([this, text = qs(hs::costProgressText(e))] { emit estimate(text); });
+            };
+            shell.sweep = hs::runSweep(base, key, values, o);
+            return std::make_shared<const Family>(std::move(shell));
+        },
+        [this, failed = std::move(failed)](JobOutcome<std::shared_ptr<const Family>> outcome) mutable {
+            if (!outcome.ok()) {
+                failed.sweep.error = stdString(outcome.error);
+                outcome.value = std::make_shared<const Family>(std::move(failed));
+            }
+            m_sweep = std::move(*outcome.value);
+            emit finished();
+        });
 }
 
 bool StudyRunner::startFamily(const hs::Scenario& scenario, Family shell)
@@ -96,26 +70,22 @@ bool StudyRunner::startFamily(const hs::Scenario& scenario, Family shell)
 
 bool StudyRunner::startFrequencyResponse(const hs::Parameters& base, const hs::FrequencyResponseOptions& fr)
 {
-    if (!launch(Kind::FrequencyResponse))
+    if (busy())
         return false;
-    m_thread = std::thread([this, base, fr, o = options()] {
-        hs::FrequencyResponse result = hs::frequencyResponse(base, fr, o);
-        QMetaObject::invokeMethod(
-            this,
-            [this, r = std::move(result)]() mutable {
-                m_frequency = std::move(r);
-                m_busy = false;
-                emit finished();
-            },
-            Qt::QueuedConnection);
-    });
-    return true;
+    m_kind = Kind::FrequencyResponse;
+    return m_job.start([this, base, fr](const BackgroundJob::Control& job) { return hs::frequencyResponse(base, fr, options(job)); },
+                       [this](JobOutcome<hs::FrequencyResponse> outcome) {
+                           m_frequency = outcome.ok() ? std::move(*outcome.value) : hs::FrequencyResponse{};
+                           if (!outcome.ok())
+                               m_frequency.error = stdString(outcome.error);
+                           emit finished();
+                       });
 }
 
 void StudyRunner::cancel()
 {
-    if (m_busy)
-        m_cancel = true;
+    if (busy())
+        m_job.cancel();
 }
 
 } // namespace hsui

@@ -1,26 +1,25 @@
 // Runs one study at a time (a parameter sweep, a scenario's family, or a frequency response) on a
-// background std::thread, so the GUI stays responsive while the model computes many runs.
+// BackgroundJob (sim/backgroundjob.hpp), so the GUI stays responsive while the model computes many
+// runs.
 //
-// Threads: the study's inputs are copied into the thread when it starts; the thread owns the
-// result until the study ends and then hands it over, moved into a queued call, to the GUI
-// thread. A sweep's result is moved into its Family on the study thread and handed over as a
-// std::shared_ptr<const Family>: the GUI thread never copies a study's samples (the study panel,
-// the plots' overlay and the CSV export share that one copy). Progress goes the same way (queued
-// calls carrying two integers), and so does the sweep's cost estimate (cost_estimate.hpp: from
-// about every quarter second of its runs, the text "about 3 h left (...)"). The only state both
-// threads touch is the std::atomic<bool> cancel flag. Destroying the runner cancels the study and
-// joins the thread; queued calls to a destroyed runner are dropped by Qt.
+// Threads: the study's inputs are copied into the job when it starts; the job owns the result
+// until the study ends and then hands it over to the GUI thread. A sweep's result is moved into
+// its Family on the study thread and handed over as a std::shared_ptr<const Family>: the GUI
+// thread never copies a study's samples (the study panel, the plots' overlay and the CSV export
+// share that one copy). Progress goes the same way (queued calls carrying two integers), and so
+// does the sweep's cost estimate (cost_estimate.hpp: from about every quarter second of its runs,
+// the text "about 3 h left (...)"). The only state both threads touch is the job's cancel flag.
+// Destroying the runner cancels the study and joins the thread; nothing is delivered after.
 #pragma once
 
+#include "sim/backgroundjob.hpp"
 #include "study.hpp"
 #include "study/family.hpp"
 
 #include <QObject>
 #include <QString>
 
-#include <atomic>
 #include <memory>
-#include <thread>
 
 namespace hsui {
 
@@ -30,7 +29,6 @@ public:
     enum class Kind { None, Sweep, FrequencyResponse };
 
     explicit StudyRunner(QObject* parent = nullptr);
-    ~StudyRunner() override;
 
     // Start a study; false (and nothing started) while another one runs. A sweep's family is
     // `shell` (its title, base and description) with the result moved in.
@@ -40,7 +38,7 @@ public:
     // Ask the running study to stop soon; it ends with cancelled = true and the runs done so far.
     void cancel();
 
-    bool busy() const { return m_busy; }
+    bool busy() const { return m_job.running(); }
     Kind kind() const { return m_kind; }
     // The last finished study of each kind (valid after finished()); a sweep as its family, shared.
     const hs::SweepResult& sweepResult() const;
@@ -58,16 +56,12 @@ signals:
     void finished();
 
 private:
-    bool launch(Kind kind);
-    hs::StudyOptions options();
-    void join();
+    hs::StudyOptions options(const BackgroundJob::Control& job);
 
-    std::thread m_thread;
-    std::atomic<bool> m_cancel{false};
-    bool m_busy = false;
     Kind m_kind = Kind::None;
     std::shared_ptr<const Family> m_sweep;
     hs::FrequencyResponse m_frequency;
+    BackgroundJob m_job;
 };
 
 } // namespace hsui
