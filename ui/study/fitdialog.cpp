@@ -223,13 +223,6 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     connect(m_fitAgain, &QPushButton::clicked, this, &FitDialog::fitAgainFromProfiles);
     connect(m_reportButton, &QPushButton::clicked, this, &FitDialog::exportReportChosen);
     connect(closeButton, &QPushButton::clicked, this, &QDialog::close);
-    // Progress from the fit's thread: read every 100 ms.
-    m_poll.setInterval(100);
-    connect(&m_poll, &QTimer::timeout, this, [this] {
-        m_progress->setValue(std::min(m_evaluationsDone.load(), m_progress->maximum()));
-        m_status->setText(m_profiling ? tr("%1 profile points").arg(m_evaluationsDone.load())
-                                      : tr("%1 evaluations, best cost %2").arg(m_evaluationsDone.load()).arg(number(m_bestCost.load())));
-    });
     setFitted("coulomb", true);
     setFitted("stiction", true);
     // Large, for the plots, but never past the screen.
@@ -238,11 +231,13 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     right->setSizes({std::max(190, height() / 3), std::max(300, 2 * height() / 3)}); // the plots get the most
 }
 
-FitDialog::~FitDialog()
+FitDialog::~FitDialog() = default; // the job cancels the fit and waits for it
+
+void FitDialog::showProgress(int evaluations, double bestCost)
 {
-    m_cancelled = true;
-    if (m_thread.joinable())
-        m_thread.join();
+    m_progress->setValue(std::min(evaluations, m_progress->maximum()));
+    m_status->setText(m_profiling ? tr("%1 profile points").arg(evaluations)
+                                  : tr("%1 evaluations, best cost %2").arg(evaluations).arg(number(bestCost)));
 }
 
 void FitDialog::buildParameterTable()
@@ -428,8 +423,6 @@ void FitDialog::run()
 void FitDialog::startFit(hs::FitProblem fit)
 {
     const std::optional<hs::FitProblem> p(std::move(fit));
-    if (m_thread.joinable())
-        m_thread.join();
     m_result.reset();
     m_applyButton->setEnabled(false);
     m_message->setText(tr("Fitting %1 ...").arg(QString::fromStdString([&] {
@@ -441,38 +434,43 @@ void FitDialog::startFit(hs::FitProblem fit)
     m_problem = *p;
     m_profiling = false;
     startThread(p->options.maxEvaluations);
-    m_thread = std::jthread([this, problem = std::move(*p)] {
-        // The start's run over the record, for the plots (dashed), then the fit.
-        hs::Scenario start = problem.start;
-        start.duration = problem.measurement.t.back();
-        start.cycles = 0;
-        start.family = {};
-        hs::RunOptions options;
-        options.cancel = &m_cancelled;
-        if (start.parameters.input == hs::InputKind::Measured)
-            options.command = problem.measurement.command;
-        std::vector<hs::Sample> startRun = hs::runScenario(start, options).samples;
-        hs::FitResult result = hs::fitToMeasurement(problem, [this](int evaluations, double best) {
-            m_evaluationsDone = evaluations;
-            m_bestCost = best;
-            return !m_cancelled.load();
+    struct Fitted {
+        hs::FitResult result;
+        std::vector<hs::Sample> startRun;
+    };
+    m_job.start(
+        [this, problem = std::move(*p)](const BackgroundJob::Control& job) {
+            // As the progress bar's first tick; then the fit's own reports, every 100 ms at most.
+            job.progress(0, 0, [this] { showProgress(0, 0); });
+            // The start's run over the record, for the plots (dashed), then the fit.
+            hs::Scenario start = problem.start;
+            start.duration = problem.measurement.t.back();
+            start.cycles = 0;
+            start.family = {};
+            hs::RunOptions options;
+            options.cancel = job.cancelFlag();
+            if (start.parameters.input == hs::InputKind::Measured)
+                options.command = problem.measurement.command;
+            Fitted fitted;
+            fitted.startRun = hs::runScenario(start, options).samples;
+            fitted.result = hs::fitToMeasurement(problem, [this, &job](int evaluations, double best) {
+                job.progress(0, 0, [this, evaluations, best] { showProgress(evaluations, best); });
+                return !job.cancelled();
+            });
+            return fitted;
+        },
+        [this](JobOutcome<Fitted> outcome) {
+            if (!outcome.ok()) {
+                outcome.value.emplace();
+                outcome.value->result.error = stdString(outcome.error);
+            }
+            m_startRun = std::move(outcome.value->startRun);
+            finish(std::move(outcome.value->result));
         });
-        QMetaObject::invokeMethod(
-            this,
-            [this, result = std::move(result), startRun = std::move(startRun)]() mutable {
-                m_startRun = std::move(startRun);
-                finish(std::move(result));
-            },
-            Qt::QueuedConnection);
-    });
 }
 
 void FitDialog::startThread(int maximum)
 {
-    m_cancelled = false;
-    m_done = false;
-    m_evaluationsDone = 0;
-    m_bestCost = 0;
     m_progress->setRange(0, maximum);
     m_progress->setValue(0);
     m_run->setEnabled(false);
@@ -480,19 +478,16 @@ void FitDialog::startThread(int maximum)
     m_reportButton->setEnabled(false);
     m_fitAgain->setEnabled(false);
     m_cancel->setEnabled(true);
-    m_poll.start();
 }
 
 void FitDialog::cancel()
 {
-    m_cancelled = true;
+    m_job.cancel();
     m_status->setText(tr("Cancelling: the best point so far is kept ..."));
 }
 
 void FitDialog::finish(hs::FitResult result)
 {
-    m_done = true;
-    m_poll.stop();
     m_run->setEnabled(true);
     m_cancel->setEnabled(false);
     m_result = std::move(result);

@@ -4,7 +4,7 @@
 // their standard errors, the correlations and the warnings, and the fitted run drawn over the
 // measured points per signal with its residuals below (FitPlot, fitplot.hpp: zoom by rubber band
 // and wheel, one time window for all), in SI when View > Physical units is on. Profile intervals
-// (fit_profile.hpp) run on the same thread with progress and Cancel; Export report... writes the
+// (fit_profile.hpp) run on the same BackgroundJob with progress and Cancel; Export report... writes the
 // values, intervals, warnings and plots as HTML or PDF (fitreport.hpp). Apply sets the fitted
 // values as one undo step and starts the live run again from t = 0, so that the plots and the
 // Measured tab compare it with the record.
@@ -14,17 +14,15 @@
 #include "fit_profile.hpp"
 #include "fit_units.hpp"
 #include "measurement.hpp"
+#include "sim/backgroundjob.hpp"
 #include "study/fitplot.hpp"
 
 #include <QDialog>
-#include <QTimer>
 #include <QWidget>
 
-#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
-#include <thread>
 
 class QComboBox;
 class QLabel;
@@ -65,10 +63,10 @@ public:
 
     void run();
     void cancel();
-    bool running() const { return m_thread.joinable() && !m_done; }
+    bool running() const { return m_job.running(); }
     const std::optional<hs::FitResult>& result() const { return m_result; }
     bool applyResult();
-    // The profile-likelihood intervals of the result (fitdialog_profile.cpp), on the fit's thread.
+    // The profile-likelihood intervals of the result (fitdialog_profile.cpp), on the fit's job.
     void runProfiles();
     // After profiles that found a lower cost than the fit (a local minimum): a local fit from
     // that point, within the same bounds (fitAgainButton enabled only then).
@@ -100,10 +98,11 @@ signals:
 private:
     void buildParameterTable();
     void finish(hs::FitResult result);
-    void finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome);
+    void finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome, bool cancelPressed);
     void showResult();
     void showPlots();
     void startThread(int maximum);
+    void showProgress(int evaluations, double bestCost);
     void startFit(hs::FitProblem problem);
     void exportReportChosen();
 
@@ -144,13 +143,9 @@ private:
     QPushButton* m_fitAgain = nullptr;
     std::vector<double> m_restart; // the profiles' lowest point (ProfileOutcome::lowestValues)
 
-    std::jthread m_thread;
-    std::atomic<bool> m_cancelled{false};
-    std::atomic<int> m_evaluationsDone{0};
-    std::atomic<double> m_bestCost{0};
-    std::atomic<bool> m_done{true};
-    QTimer m_poll;
     std::optional<hs::FitResult> m_result;
+    // The fit and the profiles; progress every 100 ms at most.
+    BackgroundJob m_job{ProgressRate{.interval = std::chrono::milliseconds(100)}};
 };
 
 } // namespace hsui

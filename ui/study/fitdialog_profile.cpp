@@ -55,36 +55,39 @@ void FitDialog::runProfiles()
 {
     if (running() || !m_result || !m_result->ok() || m_result->run.empty() || !m_problem)
         return;
-    if (m_thread.joinable())
-        m_thread.join();
     m_profiling = true;
     hs::ProfileOptions options;
     options.maxSeconds = m_problem->options.maxSeconds;
     const int most = 2 * static_cast<int>(m_result->parameters.size()) * (options.maxSteps + 2);
     startThread(most);
     m_status->setText(tr("Profiles: each value held on a grid, the others fitted again ..."));
-    m_thread = std::jthread([this, problem = *m_problem, result = *m_result, options]() mutable {
-        const hs::ProfileOutcome outcome = hs::profileFit(problem, result, options, [this](int done, int) {
-            m_evaluationsDone = done;
-            return !m_cancelled.load();
+    using Profiled = std::pair<hs::FitResult, hs::ProfileOutcome>;
+    m_job.start(
+        [this, problem = *m_problem, result = *m_result, options](const BackgroundJob::Control& job) mutable {
+            job.progress(0, 0, [this] { showProgress(0, 0); }); // as the fit's first tick
+            const hs::ProfileOutcome outcome = hs::profileFit(problem, result, options, [this, &job](int done, int) {
+                job.progress(0, 0, [this, done] { showProgress(done, 0); });
+                return !job.cancelled();
+            });
+            return Profiled(std::move(result), outcome);
+        },
+        [this](JobOutcome<Profiled> outcome) {
+            if (!outcome.ok()) { // then the result stays as it was
+                outcome.value.emplace();
+                outcome.value->second.error = stdString(outcome.error);
+            }
+            finishProfiles(std::move(outcome.value->first), outcome.value->second, outcome.cancelled);
         });
-        QMetaObject::invokeMethod(
-            this,
-            [this, result = std::move(result), outcome]() mutable { finishProfiles(std::move(result), outcome); },
-            Qt::QueuedConnection);
-    });
 }
 
-void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome)
+void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome, bool cancelPressed)
 {
-    m_done = true;
     m_profiling = false;
-    m_poll.stop();
     m_run->setEnabled(true);
     m_cancel->setEnabled(false);
     m_progress->setValue(m_progress->maximum());
     // Cancel pressed before the result came back counts, even when the profiles had just finished.
-    const bool cancelled = outcome.cancelled || m_cancelled.load();
+    const bool cancelled = outcome.cancelled || cancelPressed;
     const bool ok = outcome.ok() && !cancelled;
     if (ok) {
         m_result = std::move(result); // else the result stays as it was, without intervals
