@@ -6,7 +6,6 @@
 #include "timeline/timecursor.hpp"
 
 #include <QDate>
-#include <QMetaObject>
 
 #include <utility>
 
@@ -112,13 +111,8 @@ const std::vector<hs::Sample>& LessonSession::samples(std::size_t i) const
 
 void LessonSession::cancelJob()
 {
-    if (m_cancel)
-        *m_cancel = true;
-    // The run notices the flag within one integration chunk, so this join is short.
-    if (m_thread.joinable())
-        m_thread.join();
-    m_cancel.reset();
-    ++m_job;
+    // The run notices the flag within one integration chunk, so this wait is short.
+    m_verify.stop();
 }
 
 void LessonSession::leaveStep()
@@ -176,17 +170,15 @@ void LessonSession::run()
     bool needsPrevious = false;
     for (const hs::LessonCheck& check : step().checks)
         needsPrevious = needsPrevious || check.thanPrevious;
-    m_cancel = std::make_shared<std::atomic<bool>>(false);
-    m_thread = std::thread([this, job = m_job, lesson = m_lesson, i, dir = m_presetDir, previous = std::move(previous),
-                            needsPrevious, cancel = m_cancel]() mutable {
-        if (needsPrevious && !previous && i > 0)
-            previous = hs::verifyLessonStep(*lesson, i - 1, dir, nullptr, cancel.get());
-        std::vector<hs::Sample> samples;
-        hs::StepVerification v = hs::verifyLessonStep(*lesson, i, dir, previous ? &*previous : nullptr, cancel.get(), &samples);
-        QMetaObject::invokeMethod(
-            this, [this, job, v = std::move(v), samples = std::move(samples)]() mutable { onVerified(job, std::move(v), std::move(samples)); },
-            Qt::QueuedConnection);
-    });
+    m_verify.restart(
+        [lesson = m_lesson, i, dir = m_presetDir, previous = std::move(previous), needsPrevious](const BackgroundJob::Control& job) mutable {
+            if (needsPrevious && !previous && i > 0)
+                previous = hs::verifyLessonStep(*lesson, i - 1, dir, nullptr, job.cancelFlag());
+            Verified v;
+            v.verification = hs::verifyLessonStep(*lesson, i, dir, previous ? &*previous : nullptr, job.cancelFlag(), &v.samples);
+            return v;
+        },
+        [this](JobOutcome<Verified> outcome) { onVerified(std::move(outcome)); });
     emit stateChanged();
 }
 
@@ -210,17 +202,18 @@ void LessonSession::onRunReached()
     finishIfComplete();
 }
 
-void LessonSession::onVerified(std::uint64_t job, hs::StepVerification verification, std::vector<hs::Sample> samples)
+void LessonSession::onVerified(JobOutcome<Verified> outcome)
 {
-    if (job != m_job || m_state != State::Running)
+    if (m_state != State::Running)
         return;
-    if (m_thread.joinable())
-        m_thread.join(); // it has posted this call, its last act
-    m_cancel.reset();
-    if (verification.cancelled)
+    if (!outcome.ok()) {
+        fail(outcome.error);
         return;
-    m_pendingVerification = std::move(verification);
-    m_pendingSamples = std::move(samples);
+    }
+    if (outcome.value->verification.cancelled)
+        return;
+    m_pendingVerification = std::move(outcome.value->verification);
+    m_pendingSamples = std::move(outcome.value->samples);
     finishIfComplete();
 }
 

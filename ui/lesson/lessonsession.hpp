@@ -8,29 +8,28 @@
 //   2. the live run goes at max speed until the step's length (TimeCursor::seekWhenReached), then
 //      the cursor goes to the step's seek: the N-th event of its kind in the GUI's own event record
 //      (its exact time) or the time, and max speed goes off;
-//   3. meanwhile verifyLessonStep runs the same scenario on a std::thread: the same deterministic
+//   3. meanwhile verifyLessonStep runs the same scenario on a BackgroundJob: the same deterministic
 //      simulator, so the checks measure the run the plots show. Its result comes back as a queued
 //      call. A step whose checks compare with "previous" and whose step before has not run here gets
 //      the step before verified first on the same thread (only its measures are used).
 // The step is done when both have ended. Leaving the step (back, next, restart, explore, close)
-// cancels both: the thread's cancel flag is set and the pending seek forgotten; a result of a
-// cancelled run is dropped. A reset or another preset during the run fails the step (run it
-// again). Destroying the session cancels and joins the thread.
+// cancels both: the job is stopped (cancelled, joined, its result dropped) and the pending seek
+// forgotten. A reset or another preset during the run fails the step (run it again). Destroying
+// the session stops the job.
 #pragma once
 
 #include "lesson.hpp"
 #include "signals.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 #include <QString>
 
-#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <vector>
 
 namespace hsui {
@@ -116,7 +115,11 @@ private:
     void leaveStep();
     void cancelJob();
     void onRunReached();
-    void onVerified(std::uint64_t job, hs::StepVerification verification, std::vector<hs::Sample> samples);
+    struct Verified {
+        hs::StepVerification verification;
+        std::vector<hs::Sample> samples;
+    };
+    void onVerified(JobOutcome<Verified> outcome);
     void finishIfComplete();
     void fail(const QString& message);
 
@@ -134,15 +137,13 @@ private:
     State m_state = State::NotRun;
     QString m_failure;
 
-    // The run in progress: its job number (a queued result of an older job is dropped), whether the
-    // GUI's run has reached its seek, and the verification when it has come back first.
-    std::uint64_t m_job = 0;
+    // The run in progress: whether the GUI's run has reached its seek, and the verification when
+    // it has come back first.
     std::uint64_t m_generation = 0; // the controller's run of the step
     bool m_awaitingRun = false;
     std::optional<hs::StepVerification> m_pendingVerification;
     std::vector<hs::Sample> m_pendingSamples;
-    std::thread m_thread;
-    std::shared_ptr<std::atomic<bool>> m_cancel;
+    BackgroundJob m_verify;
 };
 
 } // namespace hsui

@@ -134,14 +134,6 @@ void LessonUi::openFromDialog()
         open(dialog.selectedFiles().front());
 }
 
-LessonUi::~LessonUi()
-{
-    // A report being written is abandoned (nothing is written) before this object goes.
-    m_reportCancel = true;
-    if (m_reportThread.joinable())
-        m_reportThread.join();
-}
-
 ExportResult LessonUi::exportReport(const QString& path)
 {
     const ExportResult result = exportLessonReport(*m_session, path, reportFormatFor(path));
@@ -151,32 +143,22 @@ ExportResult LessonUi::exportReport(const QString& path)
 
 bool LessonUi::exportReportInBackground(const QString& path)
 {
-    if (!m_reportDone || !m_session->isOpen())
+    if (m_reportJob.running() || !m_session->isOpen())
         return false;
-    if (m_reportThread.joinable())
-        m_reportThread.join();
     // Taken here, in well under a millisecond: the text and a copy of each run step's samples.
     auto snapshot = std::make_shared<const ReportSnapshot>(reportSnapshot(*m_session));
-    m_reportCancel = false;
-    m_reportDone = false;
     auto* busy = new QProgressDialog(tr("Writing the lesson report %1 ...").arg(QFileInfo(path).fileName()), tr("Cancel"), 0, 0, &m_window);
     busy->setWindowModality(Qt::WindowModal);
     busy->setMinimumDuration(400);
-    connect(busy, &QProgressDialog::canceled, this, [this] { m_reportCancel = true; });
+    connect(busy, &QProgressDialog::canceled, this, [this] { m_reportJob.cancel(); });
     const ReportFormat format = reportFormatFor(path);
-    m_reportThread = std::jthread([this, snapshot, path, format, busy] {
-        const ExportResult result = writeReport(*snapshot, path, format, &m_reportCancel);
-        QMetaObject::invokeMethod(
-            this,
-            [this, result, path, busy] {
-                m_reportDone = true;
-                busy->reset();
-                busy->deleteLater();
-                finishReport(path, result);
-            },
-            Qt::QueuedConnection);
-    });
-    return true;
+    return m_reportJob.start(
+        [snapshot, path, format](const BackgroundJob::Control& job) { return writeReport(*snapshot, path, format, job.cancelFlag()); },
+        [this, path, busy](const JobOutcome<ExportResult>& outcome) {
+            busy->reset();
+            busy->deleteLater();
+            finishReport(path, outcome.ok() ? *outcome.value : ExportResult{false, outcome.error});
+        });
 }
 
 void LessonUi::finishReport(const QString& path, const ExportResult& result)

@@ -6,12 +6,10 @@
 
 #include "io/exporter.hpp"
 #include "lesson/lessonsession.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 #include <QString>
-
-#include <atomic>
-#include <thread>
 
 class QAction;
 class QDockWidget;
@@ -51,7 +49,7 @@ public:
     // message() or failed() when it is done (reportFinished() in any case). False when one is
     // already being written or no lesson is open.
     bool exportReportInBackground(const QString& path);
-    bool reportBusy() const { return !m_reportDone; }
+    bool reportBusy() const { return m_reportJob.running(); }
 
 signals:
     void failed(const QString& title, const QString& message);
@@ -70,12 +68,8 @@ private:
     bool m_roomWasShown = false;
     QAction* m_report = nullptr;
     void finishReport(const QString& path, const ExportResult& result);
-    std::jthread m_reportThread;
-    std::atomic<bool> m_reportCancel{false};
-    bool m_reportDone = true;
-
-public:
-    ~LessonUi() override;
+    // A report being written is abandoned (nothing is written) by the job before this object goes.
+    BackgroundJob m_reportJob;
 };
 
 } // namespace hsui

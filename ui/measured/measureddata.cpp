@@ -16,7 +16,6 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
-#include <chrono>
 
 namespace hsui {
 
@@ -88,47 +87,32 @@ MeasuredData::MeasuredData(SimController& controller, PlotPanel& plots, const Di
 MeasuredData::~MeasuredData()
 {
     // The reading thread ends before the object it reports to (told to stop reading first).
-    m_cancel = true;
-    if (m_reader.joinable())
-        m_reader.join();
+    m_reader.stop();
     if (m_table && !m_table->parent())
         delete m_table;
 }
 
 void MeasuredData::importFile(const QString& path)
 {
-    if (m_reading.exchange(true))
-        return;
-    if (m_reader.joinable())
-        m_reader.join();
     const hs::PhysicalBase base = m_controller.physicalBase();
     const std::string file = path.toStdString();
-    m_reader = std::jthread([this, base, file] {
-        const auto start = std::chrono::steady_clock::now();
-        std::shared_ptr<const hs::Measurement> m;
-        QString error;
-        try {
+    m_reader.start(
+        [base, file](const BackgroundJob::Control& job) {
             hs::MeasurementReadOptions options;
-            options.cancel = &m_cancel;
-            m = std::make_shared<const hs::Measurement>(hs::readMeasurementFile(file, base, options));
-        } catch (const std::exception& e) {
-            error = QString::fromStdString(e.what());
-        }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        QMetaObject::invokeMethod(this, [this, m, error, seconds] { finishImport(m, error, seconds); },
-                                  Qt::QueuedConnection);
-    });
+            options.cancel = job.cancelFlag();
+            return std::make_shared<const hs::Measurement>(hs::readMeasurementFile(file, base, options));
+        },
+        [this](JobOutcome<std::shared_ptr<const hs::Measurement>> outcome) { finishImport(std::move(outcome)); });
 }
 
-void MeasuredData::finishImport(std::shared_ptr<const hs::Measurement> m, const QString& error, double seconds)
+void MeasuredData::finishImport(JobOutcome<std::shared_ptr<const hs::Measurement>> outcome)
 {
-    m_reading = false;
-    m_readSeconds = seconds;
-    if (!m) {
-        emit importFailed(error);
+    m_readSeconds = outcome.seconds;
+    if (!outcome.ok()) {
+        emit importFailed(outcome.error);
         return;
     }
-    setMeasurement(std::move(m));
+    setMeasurement(std::move(*outcome.value));
 }
 
 void MeasuredData::setMeasurement(std::shared_ptr<const hs::Measurement> m)

@@ -1,5 +1,5 @@
 // Measured data in the GUI: the one imported measurement (File > Import measurement...), read on
-// a reading thread (a million rows take about a second) with its units converted through the
+// a BackgroundJob (a million rows take about a second) with its units converted through the
 // scenario's physical base (SimController::physicalBase()), drawn in the plots
 // (MeasurementOverlay), and compared with the recorded run (the History): RMS error and R^2 per
 // signal in a small table, the residuals in the plots on demand (View > Show residuals). A file
@@ -13,6 +13,7 @@
 #pragma once
 
 #include "measurement.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -20,10 +21,8 @@
 #include <QString>
 #include <QWidget>
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
-#include <thread>
 
 class QAction;
 class QLabel;
@@ -63,7 +62,7 @@ public:
     // Read a file on the reading thread (ignored while one is read); measurementChanged() or
     // importFailed() when it is done.
     void importFile(const QString& path);
-    bool importing() const { return m_reading.load(); }
+    bool importing() const { return m_reader.running(); }
     // Use this measurement (e.g. from a test); null clears.
     void setMeasurement(std::shared_ptr<const hs::Measurement> m);
     // The comparison with the recorded run so far (advanced by update()).
@@ -88,7 +87,7 @@ signals:
     void compared();
 
 private:
-    void finishImport(std::shared_ptr<const hs::Measurement> m, const QString& error, double seconds);
+    void finishImport(JobOutcome<std::shared_ptr<const hs::Measurement>> outcome);
 
     SimController& m_controller;
     const DisplayUnits& m_units;
@@ -101,15 +100,13 @@ private:
     hs::RunningComparison m_running;
     void advance(std::size_t maxRows);
     void showComparison();
-    std::jthread m_reader;
-    std::atomic<bool> m_reading{false};
-    std::atomic<bool> m_cancel{false}; // set on destruction: a long read (a FIFO) ends at once
     double m_readSeconds = 0;
     QElapsedTimer m_sinceShown;
     bool m_shownCurrent = true;
     bool m_continuePending = false;     // the table and the residuals show the comparison as it is
     std::uint64_t m_comparedGeneration = 0;
     std::uint64_t m_comparedClears = 0;
+    BackgroundJob m_reader; // cancelled on destruction: a long read (a FIFO) ends at once
 };
 
 } // namespace hsui

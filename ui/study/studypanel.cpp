@@ -140,13 +140,8 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidge
     showLegend();
 }
 
-StudyPanel::~StudyPanel()
-{
-    // An export being written is abandoned (nothing is written) before the panel goes.
-    m_csvCancel = true;
-    if (m_csvThread.joinable())
-        m_csvThread.join();
-}
+// An export being written is abandoned (nothing is written) by the job before the panel goes.
+StudyPanel::~StudyPanel() = default;
 
 const Family& StudyPanel::family() const
 {
@@ -381,12 +376,8 @@ void StudyPanel::exportCsvFiles()
 
 bool StudyPanel::exportCsvInBackground(const QString& folder)
 {
-    if (!m_csvDone || !m_family || m_family->empty())
+    if (m_csvJob.running() || !m_family || m_family->empty())
         return false;
-    if (m_csvThread.joinable())
-        m_csvThread.join();
-    m_csvCancel = false;
-    m_csvDone = false;
     // The thread holds its own share of the family: a family cleared meanwhile is still written.
     std::shared_ptr<const Family> family = m_family;
     std::size_t rows = 0;
@@ -403,31 +394,22 @@ bool StudyPanel::exportCsvInBackground(const QString& folder)
     busy->setAutoClose(false);
     busy->setAutoReset(false);
     busy->setValue(0);
-    connect(busy, &QProgressDialog::canceled, this, [this] { m_csvCancel = true; });
-    m_csvThread = std::jthread([this, family, folder, busy] {
-        int reported = -1;
-        const hs::CsvProgress progress = [&](std::size_t done, std::size_t total) {
-            const int permille = total ? static_cast<int>(1000 * done / total) : 1000;
-            if (permille != reported) {
-                reported = permille;
-                QMetaObject::invokeMethod(busy, [busy, permille] { busy->setValue(permille); }, Qt::QueuedConnection);
-            }
-            return !m_csvCancel.load();
-        };
-        const ExportResult result = exportFamilyCsv(folder, *family, progress);
-        QMetaObject::invokeMethod(
-            this,
-            [this, result, folder, busy] {
-                m_csvDone = true;
-                busy->reset();
-                busy->deleteLater();
-                if (result.ok)
-                    rememberExportFolder(folder);
-                emit exported(result);
-            },
-            Qt::QueuedConnection);
-    });
-    return true;
+    connect(busy, &QProgressDialog::canceled, this, [this] { m_csvJob.cancel(); });
+    return m_csvJob.start(
+        [family, folder, busy](const BackgroundJob::Control& job) {
+            return exportFamilyCsv(folder, *family, [&job, busy](std::size_t done, std::size_t total) {
+                job.progress(done, total, [busy, permille = BackgroundJob::permille(done, total)] { busy->setValue(permille); });
+                return !job.cancelled();
+            });
+        },
+        [this, folder, busy](const JobOutcome<ExportResult>& outcome) {
+            busy->reset();
+            busy->deleteLater();
+            const ExportResult result = outcome.ok() ? *outcome.value : ExportResult{false, outcome.error};
+            if (result.ok)
+                rememberExportFolder(folder);
+            emit exported(result);
+        });
 }
 
 void StudyPanel::exportFigure()

@@ -22,14 +22,13 @@
 #pragma once
 
 #include "render/figurerenderer.hpp"
+#include "sim/backgroundjob.hpp"
 #include "study/family.hpp"
 
 #include <QWidget>
 
-#include <atomic>
 #include <functional>
 #include <memory>
-#include <thread>
 
 class QCheckBox;
 class QLabel;
@@ -57,8 +56,8 @@ public:
     // Export CSVs into `folder` on a thread of its own (the busy dialog shows after 0.4 s, with
     // Cancel); exported() when done. False when an export is going on or no family is on show.
     bool exportCsvInBackground(const QString& folder);
-    bool csvExportBusy() const { return !m_csvDone; }
-    void cancelCsvExport() { m_csvCancel = true; }
+    bool csvExportBusy() const { return m_csvJob.running(); }
+    void cancelCsvExport() { m_csvJob.cancel(); }
 
     // The live run's samples in a window, for the exported figure (set by the main window).
     using LiveSource = std::function<std::vector<hs::Sample>(TimeWindow)>;
@@ -105,9 +104,6 @@ private:
     Family m_pending;           // a family being computed, or waiting for the runner (no runs)
     bool m_pendingRunning = false;
     QString m_pendingNote;      // "Computing the family of M..."
-    std::jthread m_csvThread;   // Export CSVs
-    std::atomic<bool> m_csvCancel{false};
-    bool m_csvDone = true;
     QString m_descriptionText;
     QScrollArea* m_scroll = nullptr;
     QLabel* m_title = nullptr;
@@ -122,6 +118,7 @@ private:
     QPushButton* m_clear = nullptr;
     QPushButton* m_exportCsv = nullptr;
     QPushButton* m_exportFigure = nullptr;
+    BackgroundJob m_csvJob{ProgressRate{.perMille = true}}; // Export CSVs
 };
 
 } // namespace hsui
