@@ -1,5 +1,5 @@
-// A CSV export (the run's CSV and its scenario, see exporter.hpp) written on a thread of its own,
-// so that a long history (1,000,000 samples make about 200 MB of text) never blocks the GUI.
+// A CSV export (the run's CSV and its scenario, see exporter.hpp) written on a BackgroundJob
+// (sim/backgroundjob.hpp), so that a long history (1,000,000 samples make about 200 MB of text) never blocks the GUI.
 //
 // The samples come from `source`, called on the writing thread: SimController::copyHistory, a
 // copy of up to 92 MiB that took 0.5 s on the GUI thread of a loaded machine, so it is not done
@@ -11,16 +11,14 @@
 #pragma once
 
 #include "io/exporter.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 #include <QString>
 
-#include <atomic>
 #include <functional>
 #include <optional>
 #include <vector>
-
-class QThread;
 
 namespace hsui {
 
@@ -30,11 +28,9 @@ public:
     // The samples to write; nullopt when they are gone (the run was reset before the copy).
     using Source = std::function<std::optional<std::vector<hs::Sample>>()>;
     CsvExport(QString csvPath, Source source, hs::Scenario scenario, QObject* parent = nullptr);
-    // A running export is cancelled and waited for.
-    ~CsvExport() override;
-
+    // Once: a second start() does nothing. Destroying a running export cancels it and waits for it.
     void start();
-    void cancel() { m_cancel.store(true); }
+    void cancel() { m_job.cancel(); }
     const QString& path() const { return m_path; }
 
 signals:
@@ -45,8 +41,8 @@ private:
     QString m_path;
     Source m_source;
     hs::Scenario m_scenario;
-    std::atomic<bool> m_cancel{false};
-    QThread* m_thread = nullptr;
+    bool m_started = false;
+    BackgroundJob m_job{ProgressRate{.perMille = true}}; // after what its work reads: it goes first
 };
 
 } // namespace hsui

@@ -10,9 +10,7 @@
 #include "units/figureunits.hpp"
 
 #include <QFileInfo>
-#include <QMetaObject>
 #include <QProgressDialog>
-#include <QThread>
 
 namespace hsui {
 
@@ -54,38 +52,26 @@ AnimationExport::AnimationExport(AnimationRequest request, std::vector<std::vect
 {
 }
 
-AnimationExport::~AnimationExport()
-{
-    if (m_thread) {
-        cancel();
-        m_thread->wait();
-        delete m_thread;
-    }
-}
-
 void AnimationExport::start()
 {
-    if (m_thread)
+    if (m_started)
         return;
-    // The thread reads the request and the store, which the GUI thread leaves alone, and talks
-    // back through queued calls on this object (dropped if it is deleted first).
-    m_thread = QThread::create([this] {
-        int reported = -1;
-        const auto onProgress = [this, &reported](int done, int total) {
-            const int permille = total ? static_cast<int>(1000LL * done / total) : 1000;
-            if (permille == reported)
-                return;
-            reported = permille;
-            QMetaObject::invokeMethod(this, [this, done, total] { emit progress(done, total); }, Qt::QueuedConnection);
-        };
-        const AnimationResult r = exportAnimation(m_request, onProgress, &m_cancel);
-        ExportResult result{r.ok, sentence(r.message), r.cancelled};
-        if (r.ok)
-            result.message = sentence(r.message + " in " + hs::formatReadable(std::round(r.seconds * 10) / 10) + " s");
-        QMetaObject::invokeMethod(this, [this, result] { emit finished(result); }, Qt::QueuedConnection);
-    });
-    m_thread->setObjectName(QStringLiteral("animation export"));
-    m_thread->start();
+    m_started = true;
+    // The work reads the request and the store, which the GUI thread leaves alone; its calls back
+    // are dropped if this is deleted first.
+    m_job.start(
+        [this](const BackgroundJob::Control& job) {
+            const auto onProgress = [this, &job](int done, int total) {
+                job.progress(static_cast<std::uint64_t>(done), static_cast<std::uint64_t>(total),
+                             [this, done, total] { emit progress(done, total); });
+            };
+            const AnimationResult r = exportAnimation(m_request, onProgress, job.cancelFlag());
+            ExportResult result{r.ok, sentence(r.message), r.cancelled};
+            if (r.ok)
+                result.message = sentence(r.message + " in " + hs::formatReadable(std::round(r.seconds * 10) / 10) + " s");
+            return result;
+        },
+        [this](const JobOutcome<ExportResult>& outcome) { emit finished(outcome.ok() ? *outcome.value : failed(outcome.error)); });
 }
 
 // --- SlideExporter ---

@@ -16,16 +16,15 @@
 #include "io/exporter.hpp"
 #include "io/slidedialog.hpp"
 #include "render/animation.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
 
-class QThread;
 class QWidget;
 
 namespace hsui {
@@ -46,9 +45,9 @@ class AnimationExport : public QObject {
 public:
     // The request's slide refers to the samples in `store`, which the export keeps.
     AnimationExport(AnimationRequest request, std::vector<std::vector<hs::Sample>> store, QObject* parent = nullptr);
-    ~AnimationExport() override; // a running export is cancelled and waited for
+    // Once; destroying a running export cancels it and waits for it.
     void start();
-    void cancel() { m_cancel.store(true); }
+    void cancel() { m_job.cancel(); }
     const AnimationRequest& request() const { return m_request; }
 
 signals:
@@ -58,8 +57,8 @@ signals:
 private:
     AnimationRequest m_request;
     std::vector<std::vector<hs::Sample>> m_store;
-    std::atomic<bool> m_cancel{false};
-    QThread* m_thread = nullptr;
+    bool m_started = false;
+    BackgroundJob m_job{ProgressRate{.perMille = true}}; // after what its work reads: it goes first
 };
 
 class SlideExporter : public QObject {
