@@ -65,6 +65,7 @@ add_library(hs_ui STATIC
   study/mapview.cpp study/mapview.hpp
   study/mapdialog.cpp study/mapdialog.hpp
   study/frequencywindow.cpp study/frequencywindow.hpp
+  study/runbar.cpp study/runbar.hpp
   lesson/lessontext.cpp lesson/lessontext.hpp
   lesson/lessonsession.cpp lesson/lessonsession.hpp
   lesson/lessonpanel.cpp lesson/lessonpanel.hpp

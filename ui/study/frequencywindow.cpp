@@ -73,8 +73,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     m_points->setValue(16);
     m_log = new QCheckBox(tr("log spacing"), this);
     m_log->setChecked(true);
-    m_run = new QPushButton(tr("Run"), this);
-    m_cancel = new QPushButton(tr("Cancel"), this);
+    m_bar.run = new QPushButton(tr("Run"), this);
+    m_bar.cancel = new QPushButton(tr("Cancel"), this);
     m_export = new QPushButton(tr("Export CSV..."), this);
     form->addWidget(new QLabel(tr("w from"), this));
     form->addWidget(m_from);
@@ -85,8 +85,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     form->addWidget(new QLabel(tr("points"), this));
     form->addWidget(m_points);
     form->addWidget(m_log);
-    form->addWidget(m_run);
-    form->addWidget(m_cancel);
+    form->addWidget(m_bar.run);
+    form->addWidget(m_bar.cancel);
     form->addWidget(m_export);
     form->addStretch(1);
     // A window of its own: a Close button and Escape close it (a running sweep goes on).
@@ -97,11 +97,11 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     connect(escape, &QShortcut::activated, this, &QWidget::close);
     layout->addLayout(form);
     auto* status = new QHBoxLayout();
-    m_progress = new QProgressBar(this);
-    m_message = new QLabel(this);
-    m_message->setWordWrap(true);
-    status->addWidget(m_progress, 1);
-    status->addWidget(m_message, 2);
+    m_bar.progress = new QProgressBar(this);
+    m_bar.message = new QLabel(this);
+    m_bar.message->setWordWrap(true);
+    status->addWidget(m_bar.progress, 1);
+    status->addWidget(m_bar.message, 2);
     layout->addLayout(status);
 
     // Plots on the left, the numbers on the right.
@@ -125,8 +125,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     const QSize room = screen ? screen->availableGeometry().size() - QSize(16, 48) : QSize(1200, 800);
     resize(QSize(1200, 800).boundedTo(room));
 
-    connect(m_run, &QPushButton::clicked, this, [this] { start(); });
-    connect(m_cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
+    connect(m_bar.run, &QPushButton::clicked, this, [this] { start(); });
+    connect(m_bar.cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
     connect(m_export, &QPushButton::clicked, this, [this] {
         const QString path = askSavePath(this, tr("Export frequency response"), QStringLiteral("freqresp.csv"), tr("CSV files (*.csv)"));
         if (path.isEmpty())
@@ -137,9 +137,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
         showMessage(error.isEmpty() ? tr("Wrote %1").arg(QDir::toNativeSeparators(path)) : error, !error.isEmpty());
     });
     connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
-        m_progress->setRange(0, total);
-        m_progress->setValue(done);
-        m_message->setText(tr("%1 of %2 frequencies done").arg(done).arg(total));
+        m_bar.showProgress(done, total);
+        m_bar.message->setText(tr("%1 of %2 frequencies done").arg(done).arg(total));
     });
     connect(m_runner, &StudyRunner::finished, this, &FrequencyWindow::onFinished);
     setRunning(false);
@@ -258,8 +257,7 @@ QString FrequencyWindow::start()
         return text;
     }
     m_runner->startFrequencyResponse(m_base, fr);
-    m_progress->setRange(0, fr.points);
-    m_progress->setValue(0);
+    m_bar.showProgress(0, fr.points);
     showMessage(tr("Running %1 frequencies...").arg(fr.points), false);
     m_runLogarithmic = fr.logarithmic;
     m_amplitude->setLogarithmic(fr.logarithmic);
@@ -429,7 +427,7 @@ QString FrequencyWindow::numbersText() const
 
 QString FrequencyWindow::message() const
 {
-    return m_message->text();
+    return m_bar.messageText();
 }
 
 std::string FrequencyWindow::csvText() const
@@ -444,14 +442,12 @@ QString FrequencyWindow::exportCsv(const QString& path) const
 
 void FrequencyWindow::showMessage(const QString& text, bool error)
 {
-    m_message->setStyleSheet(error ? QStringLiteral("color: rgb(190, 0, 0)") : QString());
-    m_message->setText(text);
+    m_bar.showMessage(text, error);
 }
 
 void FrequencyWindow::setRunning(bool running)
 {
-    m_run->setEnabled(!running);
-    m_cancel->setEnabled(running);
+    m_bar.setRunning(running);
     m_export->setEnabled(!running && !m_result.points.empty());
 }
 

@@ -12,13 +12,13 @@
 #pragma once
 
 #include "study.hpp"
+#include "study/runbar.hpp"
 
 #include <QWidget>
 
 class QCheckBox;
 class QLabel;
 class QLineEdit;
-class QProgressBar;
 class QPushButton;
 class QSpinBox;
 
@@ -86,12 +86,9 @@ private:
     QSpinBox* m_points = nullptr;
     QCheckBox* m_log = nullptr;
     QLabel* m_frequencyUnit = nullptr;
-    QPushButton* m_run = nullptr;
-    QPushButton* m_cancel = nullptr;
+    RunBar m_bar; // Run, Cancel, progress, message
     QPushButton* m_close = nullptr;
     QPushButton* m_export = nullptr;
-    QProgressBar* m_progress = nullptr;
-    QLabel* m_message = nullptr;
     QLabel* m_numbers = nullptr;
     FrequencyChart* m_amplitude = nullptr;
     FrequencyChart* m_phase = nullptr;

@@ -66,9 +66,8 @@ MapDialog::MapDialog(const DisplayUnits& units, QWidget* parent) : QDialog(paren
     m_runner = new MapRunner(this);
     buildForm();
     connect(m_runner, &MapRunner::pointsAdded, this, [this](int round, int done, int total) {
-        m_progress->setRange(0, total);
-        m_progress->setValue(done);
-        m_progress->setFormat(tr("round %1: %2 of %3 runs (%4 in all)").arg(round).arg(done).arg(total).arg(m_runner->points().size()));
+        m_bar.showProgress(done, total);
+        m_bar.progress->setFormat(tr("round %1: %2 of %3 runs (%4 in all)").arg(round).arg(done).arg(total).arg(m_runner->points().size()));
         onPoints();
     });
     connect(m_runner, &MapRunner::overlaysReady, this, &MapDialog::onPoints);
@@ -141,10 +140,10 @@ void MapDialog::buildForm()
     form->addWidget(gridBox);
 
     auto* buttons = new QHBoxLayout;
-    m_run = new QPushButton(tr("Run"));
-    m_run->setDefault(true);
-    m_cancel = new QPushButton(tr("Cancel"));
-    m_cancel->setEnabled(false);
+    m_bar.run = new QPushButton(tr("Run"));
+    m_bar.run->setDefault(true);
+    m_bar.cancel = new QPushButton(tr("Cancel"));
+    m_bar.cancel->setEnabled(false);
     m_export = new QPushButton(tr("Export"));
     auto* exportMenu = new QMenu(m_export);
     exportMenu->addAction(tr("Picture (PNG)..."), this, [this] { exportWithDialog(tr("PNG image (*.png)"), QStringLiteral("png")); });
@@ -152,22 +151,21 @@ void MapDialog::buildForm()
     exportMenu->addAction(tr("Table (CSV)..."), this, [this] { exportWithDialog(tr("CSV table (*.csv)"), QStringLiteral("csv")); });
     m_export->setMenu(exportMenu);
     m_export->setEnabled(false);
-    buttons->addWidget(m_run);
-    buttons->addWidget(m_cancel);
+    buttons->addWidget(m_bar.run);
+    buttons->addWidget(m_bar.cancel);
     buttons->addWidget(m_export);
     form->addLayout(buttons);
-    connect(m_run, &QPushButton::clicked, this, [this] { start(); });
-    connect(m_cancel, &QPushButton::clicked, this, &MapDialog::cancel);
+    connect(m_bar.run, &QPushButton::clicked, this, [this] { start(); });
+    connect(m_bar.cancel, &QPushButton::clicked, this, &MapDialog::cancel);
 
-    m_progress = new QProgressBar;
-    m_progress->setTextVisible(true);
-    m_progress->setRange(0, 1);
-    m_progress->setValue(0);
-    form->addWidget(m_progress);
-    m_message = new QLabel;
-    m_message->setWordWrap(true);
-    m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    form->addWidget(m_message);
+    m_bar.progress = new QProgressBar;
+    m_bar.progress->setTextVisible(true);
+    m_bar.showProgress(0, 1);
+    form->addWidget(m_bar.progress);
+    m_bar.message = new QLabel;
+    m_bar.message->setWordWrap(true);
+    m_bar.message->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    form->addWidget(m_bar.message);
     auto* hint = new QLabel(tr("Hover a cell for its values; click it to load that point into the main window "
                                "and run it (Edit > Undo takes it back)."));
     hint->setWordWrap(true);
@@ -356,7 +354,7 @@ QString MapDialog::start()
     }
     const int finest = hs::finestPoints(*o);
     showMessage(tr("Running a %1 x %2 map (finest grid %3 x %3)...").arg(o->n).arg(o->n).arg(finest), false);
-    m_progress->setRange(0, 0);
+    m_bar.progress->setRange(0, 0);
     m_hover->clear();
     setRunning(true);
     onPoints();
@@ -370,13 +368,12 @@ void MapDialog::cancel()
 
 QString MapDialog::message() const
 {
-    return m_message->text();
+    return m_bar.messageText();
 }
 
 void MapDialog::setRunning(bool running)
 {
-    m_run->setEnabled(!running);
-    m_cancel->setEnabled(running);
+    m_bar.setRunning(running);
     m_export->setEnabled(!running && !m_runner->points().empty());
     for (AxisRow& row : m_axes)
         for (QWidget* w : std::initializer_list<QWidget*>{row.key, row.lo, row.hi, row.log})
@@ -388,8 +385,7 @@ void MapDialog::setRunning(bool running)
 void MapDialog::showMessage(const QString& text, bool error)
 {
     m_messageIsError = error;
-    m_message->setText(text);
-    m_message->setStyleSheet(error ? QStringLiteral("color: #b00020") : QString());
+    m_bar.showMessage(text, error, QStringLiteral("#b00020"));
 }
 
 MapFigure MapDialog::figure() const
@@ -424,9 +420,8 @@ void MapDialog::onFinished()
     setRunning(false);
     onPoints();
     const hs::MapResult& r = m_runner->result();
-    m_progress->setRange(0, 1);
-    m_progress->setValue(1);
-    m_progress->setFormat(QString());
+    m_bar.showProgress(1, 1);
+    m_bar.progress->setFormat(QString());
     if (!r.error.empty()) {
         showMessage(qs(r.error), true);
         return;

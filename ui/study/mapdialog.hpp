@@ -15,6 +15,7 @@
 #include "map_overlay.hpp"
 #include "regime_map.hpp"
 #include "scenario.hpp"
+#include "study/runbar.hpp"
 
 #include <QDialog>
 
@@ -25,7 +26,6 @@ class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
-class QProgressBar;
 class QPushButton;
 class QSpinBox;
 
@@ -103,11 +103,8 @@ private:
     QSpinBox* m_n = nullptr;
     QSpinBox* m_levels = nullptr;
     QComboBox* m_colour = nullptr;
-    QPushButton* m_run = nullptr;
-    QPushButton* m_cancel = nullptr;
+    RunBar m_bar; // Run, Cancel, progress, message
     QPushButton* m_export = nullptr;
-    QProgressBar* m_progress = nullptr;
-    QLabel* m_message = nullptr;
     QLabel* m_hover = nullptr;
     QLineEdit* m_command = nullptr;
     bool m_messageIsError = false;

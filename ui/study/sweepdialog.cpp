@@ -74,26 +74,25 @@ SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
     form->addRow(tr("Duration"), m_duration);
 
     // Progress, message, buttons.
-    m_progress = new QProgressBar(this);
-    m_progress->setValue(0);
-    layout->addWidget(m_progress);
-    m_message = new QLabel(this);
-    m_message->setWordWrap(true);
-    layout->addWidget(m_message);
+    m_bar.progress = new QProgressBar(this);
+    m_bar.progress->setValue(0);
+    layout->addWidget(m_bar.progress);
+    m_bar.message = new QLabel(this);
+    m_bar.message->setWordWrap(true);
+    layout->addWidget(m_bar.message);
     auto* buttons = new QDialogButtonBox(this);
-    m_run = buttons->addButton(tr("Run sweep"), QDialogButtonBox::AcceptRole);
-    m_cancel = buttons->addButton(tr("Cancel sweep"), QDialogButtonBox::RejectRole);
+    m_bar.run = buttons->addButton(tr("Run sweep"), QDialogButtonBox::AcceptRole);
+    m_bar.cancel = buttons->addButton(tr("Cancel sweep"), QDialogButtonBox::RejectRole);
     QPushButton* close = buttons->addButton(QDialogButtonBox::Close);
     layout->addWidget(buttons);
     setMinimumWidth(560);
 
     connect(m_parameter, &QComboBox::currentIndexChanged, this, &SweepDialog::onParameterChanged);
-    connect(m_run, &QPushButton::clicked, this, [this] { start(); });
-    connect(m_cancel, &QPushButton::clicked, this, &SweepDialog::cancel);
+    connect(m_bar.run, &QPushButton::clicked, this, [this] { start(); });
+    connect(m_bar.cancel, &QPushButton::clicked, this, &SweepDialog::cancel);
     connect(close, &QPushButton::clicked, this, &QDialog::hide);
     connect(m_runner, &StudyRunner::progress, this, [this](int done, int total) {
-        m_progress->setRange(0, total);
-        m_progress->setValue(done);
+        m_bar.showProgress(done, total);
         m_done = done;
         m_total = total;
         showProgress();
@@ -237,8 +236,7 @@ QString SweepDialog::start()
     shell.title = tr("Sweep of %1 (%2), from %3").arg(qs(spec.symbol), qs(spec.key), qs(m_base.name));
     shell.base = m_base;
     m_runner->startSweep(base, stdString(parameter()), v.values, std::move(shell));
-    m_progress->setRange(0, static_cast<int>(v.values.size()));
-    m_progress->setValue(0);
+    m_bar.showProgress(0, static_cast<int>(v.values.size()));
     m_done = 0;
     m_total = static_cast<int>(v.values.size());
     m_estimate.clear();
@@ -252,7 +250,7 @@ void SweepDialog::showProgress()
     QString text = tr("%1 of %2 runs done").arg(m_done).arg(m_total);
     if (!m_estimate.isEmpty())
         text += QStringLiteral("; ") + m_estimate;
-    m_message->setText(text);
+    m_bar.message->setText(text);
 }
 
 void SweepDialog::cancel()
@@ -283,19 +281,17 @@ void SweepDialog::onFinished()
 
 void SweepDialog::showMessage(const QString& text, bool error)
 {
-    m_message->setStyleSheet(error ? QStringLiteral("color: rgb(190, 0, 0)") : QString());
-    m_message->setText(text);
+    m_bar.showMessage(text, error);
 }
 
 QString SweepDialog::message() const
 {
-    return m_message->text();
+    return m_bar.messageText();
 }
 
 void SweepDialog::setRunning(bool running)
 {
-    m_run->setEnabled(!running);
-    m_cancel->setEnabled(running);
+    m_bar.setRunning(running);
     m_parameter->setEnabled(!running);
 }
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "study/family.hpp"
+#include "study/runbar.hpp"
 
 #include <QDialog>
 
@@ -26,8 +27,6 @@ class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
-class QProgressBar;
-class QPushButton;
 class QRadioButton;
 class QSpinBox;
 
@@ -87,10 +86,7 @@ private:
     QComboBox* m_spacing = nullptr;
     QDoubleSpinBox* m_duration = nullptr;
     QLabel* m_range = nullptr;
-    QLabel* m_message = nullptr;
-    QProgressBar* m_progress = nullptr;
-    QPushButton* m_run = nullptr;
-    QPushButton* m_cancel = nullptr;
+    RunBar m_bar; // Run, Cancel, progress, message
     int m_done = 0, m_total = 0;
     QString m_estimate;
 };
