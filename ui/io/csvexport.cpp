@@ -13,18 +13,20 @@ void CsvExport::start()
     if (m_started)
         return;
     m_started = true;
-    // The work reads only members that the GUI thread leaves alone; its calls back are dropped if this is deleted first.
+    // The work reads only members that the GUI thread leaves alone; its calls back are dropped if
+    // this is deleted first.
     m_job.start(
         [this](const BackgroundJob::Control& job) {
             const std::optional<std::vector<hs::Sample>> samples = m_source();
             if (!samples)
-                return ExportResult{false, QStringLiteral("The run was reset before its history was copied; %1 was not written.").arg(m_path)};
+                return ExportResult{false,
+                                    QStringLiteral("The run was reset before its history was copied; %1 was not written.").arg(m_path)};
             return exportCsv(m_path, *samples, m_scenario, [this, &job](std::size_t done, std::size_t total) {
                 job.progress(done, total, [this, permille = BackgroundJob::permille(done, total)] { emit progress(permille); });
                 return !job.cancelled();
             });
         },
-        [this](const JobOutcome<ExportResult>& outcome) { emit finished(outcome.ok() ? *outcome.value : ExportResult{false, outcome.error}); });
+        [this](const JobOutcome<ExportResult>& outcome) { emit finished(exportOutcome(outcome)); });
 }
 
 } // namespace hsui

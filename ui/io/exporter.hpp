@@ -12,6 +12,7 @@
 #include "csv.hpp"
 #include "scenario.hpp"
 #include "signals.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QByteArray>
 #include <QString>
@@ -27,6 +28,12 @@ struct ExportResult {
     QString message; // what was written, or why nothing was
     bool cancelled = false; // stopped by the user: nothing was written, any old file is unchanged
 };
+
+// An export run on a BackgroundJob: its result, or the exception that ended it as the message.
+inline ExportResult exportOutcome(const JobOutcome<ExportResult>& outcome)
+{
+    return outcome.ok() ? *outcome.value : ExportResult{false, outcome.error};
+}
 
 // The scenario file that goes beside a CSV file: same folder and base name, suffix .json.
 QString scenarioPathFor(const QString& csvPath);

@@ -71,7 +71,7 @@ void AnimationExport::start()
                 result.message = sentence(r.message + " in " + hs::formatReadable(std::round(r.seconds * 10) / 10) + " s");
             return result;
         },
-        [this](const JobOutcome<ExportResult>& outcome) { emit finished(outcome.ok() ? *outcome.value : failed(outcome.error)); });
+        [this](const JobOutcome<ExportResult>& outcome) { emit finished(exportOutcome(outcome)); });
 }
 
 // --- SlideExporter ---

@@ -171,7 +171,8 @@ void LessonSession::run()
     for (const hs::LessonCheck& check : step().checks)
         needsPrevious = needsPrevious || check.thanPrevious;
     m_verify.restart(
-        [lesson = m_lesson, i, dir = m_presetDir, previous = std::move(previous), needsPrevious](const BackgroundJob::Control& job) mutable {
+        [lesson = m_lesson, i, dir = m_presetDir, previous = std::move(previous),
+         needsPrevious](const BackgroundJob::Control& job) mutable {
             if (needsPrevious && !previous && i > 0)
                 previous = hs::verifyLessonStep(*lesson, i - 1, dir, nullptr, job.cancelFlag());
             Verified v;

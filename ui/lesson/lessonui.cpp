@@ -157,7 +157,7 @@ bool LessonUi::exportReportInBackground(const QString& path)
         [this, path, busy](const JobOutcome<ExportResult>& outcome) {
             busy->reset();
             busy->deleteLater();
-            finishReport(path, outcome.ok() ? *outcome.value : ExportResult{false, outcome.error});
+            finishReport(path, exportOutcome(outcome));
         });
 }
 

@@ -405,7 +405,7 @@ bool StudyPanel::exportCsvInBackground(const QString& folder)
         [this, folder, busy](const JobOutcome<ExportResult>& outcome) {
             busy->reset();
             busy->deleteLater();
-            const ExportResult result = outcome.ok() ? *outcome.value : ExportResult{false, outcome.error};
+            const ExportResult result = exportOutcome(outcome);
             if (result.ok)
                 rememberExportFolder(folder);
             emit exported(result);
