@@ -433,7 +433,7 @@ void FitDialog::startFit(hs::FitProblem fit)
     }())));
     m_problem = *p;
     m_profiling = false;
-    startThread(p->options.maxEvaluations);
+    showRunning(p->options.maxEvaluations);
     struct Fitted {
         hs::FitResult result;
         std::vector<hs::Sample> startRun;
@@ -469,7 +469,7 @@ void FitDialog::startFit(hs::FitProblem fit)
         });
 }
 
-void FitDialog::startThread(int maximum)
+void FitDialog::showRunning(int maximum)
 {
     m_progress->setRange(0, maximum);
     m_progress->setValue(0);

@@ -101,7 +101,7 @@ private:
     void finishProfiles(hs::FitResult result, const hs::ProfileOutcome& outcome, bool cancelPressed);
     void showResult();
     void showPlots();
-    void startThread(int maximum);
+    void showRunning(int maximum); // the controls of a fit or profiles that starts (up to maximum steps)
     void showProgress(int evaluations, double bestCost);
     void startFit(hs::FitProblem problem);
     void exportReportChosen();

@@ -59,7 +59,7 @@ void FitDialog::runProfiles()
     hs::ProfileOptions options;
     options.maxSeconds = m_problem->options.maxSeconds;
     const int most = 2 * static_cast<int>(m_result->parameters.size()) * (options.maxSteps + 2);
-    startThread(most);
+    showRunning(most);
     m_status->setText(tr("Profiles: each value held on a grid, the others fitted again ..."));
     using Profiled = std::pair<hs::FitResult, hs::ProfileOutcome>;
     m_job.start(
