@@ -73,11 +73,14 @@ void BackgroundJob::stop()
 
 void BackgroundJob::push(std::unique_ptr<Call> call)
 {
+    // The event is made before the queue's unlock: Qt deletes it on the GUI thread after the
+    // delivery has locked the queue, so ThreadSanitizer sees its new and its delete in order.
+    auto* wake = new QEvent(deliveryEvent());
     {
         const std::lock_guard lock(m_mutex);
         m_queue.push_back(std::move(call));
     }
-    QCoreApplication::postEvent(m_context.get(), new QEvent(deliveryEvent()));
+    QCoreApplication::postEvent(m_context.get(), wake);
 }
 
 bool BackgroundJob::progressDue(std::uint64_t done, std::uint64_t total)
