@@ -16,6 +16,7 @@
 #include "animation.hpp"
 #include "io/exporter.hpp"
 #include "io/slidedialog.hpp"
+#include "sim/backgroundjob.hpp"
 
 #include <QObject>
 
@@ -26,7 +27,6 @@
 #include <utility>
 #include <vector>
 
-class QThread;
 class QWidget;
 
 namespace hsui {
@@ -44,9 +44,9 @@ class AnimationExport : public QObject {
 public:
     // The request's slide refers to the samples in `store`, which the export keeps.
     AnimationExport(AnimationRequest request, std::vector<std::vector<hs::Sample>> store, QObject* parent = nullptr);
-    ~AnimationExport() override; // a running export is cancelled and waited for
+    // Once; destroying a running export cancels it and waits for it.
     void start();
-    void cancel() { m_cancel.store(true); }
+    void cancel() { m_job.cancel(); }
     const AnimationRequest& request() const { return m_request; }
 
 signals:
@@ -56,8 +56,8 @@ signals:
 private:
     AnimationRequest m_request;
     std::vector<std::vector<hs::Sample>> m_store;
-    std::atomic<bool> m_cancel{false};
-    QThread* m_thread = nullptr;
+    bool m_started = false;
+    BackgroundJob m_job{ProgressRate{.perMille = true}}; // after what its work reads: it goes first
 };
 
 // What the exports read from the panels above io/ (the plots, the study), as values: the caller
