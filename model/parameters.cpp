@@ -37,12 +37,16 @@ void setChoice(Parameters& p, int index)
     p.*Member = static_cast<E>(std::clamp(index, 0, static_cast<int>(Count) - 1));
 }
 
-#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, description) \
-    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr},
+// The physical key of a row: HS_SI_KEY_##physical makes SiKey(symbol, description) and NoSiKey its two fields.
+#define HS_SI_KEY_SiKey(symbol, description) symbol, description
+#define HS_SI_KEY_NoSiKey "", ""
+#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, physical, description)              \
+    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr, \
+     HS_SI_KEY_##physical},
 #define HS_CHOICE_ROW(member, type, list, symbol, group, def, description)                                \
     {#member, symbol, "-", group, description, static_cast<double>(static_cast<int>(type::def)), 0.0,       \
      (0 list(HS_CHOICE_COUNT)) - 1.0, S::Linear, D::None, nullptr, {list(HS_CHOICE_TEXT)},                  \
-     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>},
+     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>, "", ""},
 
 const std::vector<ParamSpec>& table()
 {
@@ -52,6 +56,8 @@ const std::vector<ParamSpec>& table()
 
 #undef HS_NUMBER_ROW
 #undef HS_CHOICE_ROW
+#undef HS_SI_KEY_SiKey
+#undef HS_SI_KEY_NoSiKey
 #undef HS_CHOICE_TEXT
 #undef HS_CHOICE_COUNT
 

@@ -9,6 +9,7 @@
 // nothing else spells a parameter name.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <span>
@@ -46,86 +47,97 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
 // generated from this list, so a default cannot be written twice. Defaults: the stick-slip regime
 // of docs/model.md section 6.7 (sine, A = 1, w = 0.2, M = 0.5, f_c = f_s = 0.18, K1 = 95.3, K2 = 200).
 //
-//   NUMBER(member, symbol, group, default, min, max, slider, dimension, description)
+//   NUMBER(member, symbol, group, default, min, max, slider, dimension, physical key, description)
 //   CHOICE(member, enum type, choices list, symbol, group, default enumerator, description)
 //
-// The key is the member's name; the unit text of every parameter is "-" (nondimensional).
+// The key is the member's name; the unit text of every parameter is "-" (nondimensional). The
+// dimension fixes the parameter's units in the physical view (the table of units.cpp: SI, display).
+// The physical key is SiKey(SI symbol, description) when the scenario's "physical" section and
+// --set-physical take the parameter in SI under its own key (units.hpp physicalKeys(), converted
+// through the dimension), NoSiKey when not.
 // A choice parameter is an enum class whose choices are an X(enumerator, text) list; adding one
 // (a second CHOICE row and its list) needs no code in the readers, writers or the panel.
 #define HS_PARAMETERS(NUMBER, CHOICE)                                                                                  \
-    NUMBER(mass, "M", "Load", 0.5, 0.01, 100.0, Log, Mass,                                                           \
-           "Inertia of the load and piston, M_bar = M Z_max / (P_s A_p T_c^2)")                                       \
-    NUMBER(viscous, "B", "Load", 0.0, 0.0, 50.0, Linear, Viscous,                                                    \
-           "Viscous friction coefficient, B_bar = B Z_max / (P_s A_p T_c)")                                           \
-    NUMBER(spring, "K", "Load", 0.0, 0.0, 10.0, Linear, Spring,                                                      \
-           "Spring stiffness of the load, K_bar = K Z_max / (P_s A_p)")                                               \
-    NUMBER(coulomb, "f_c", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                                \
-           "Coulomb (sliding) friction force, f_c = F_c / (P_s A_p)")                                                 \
-    NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                               \
-           "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                 \
-    CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                            \
+    NUMBER(mass, "M", "Load", 0.5, 0.01, 100.0, Log, Mass, SiKey("M", "Mass of the load and piston"),                  \
+           "Inertia of the load and piston, M_bar = M Z_max / (P_s A_p T_c^2)")                                        \
+    NUMBER(viscous, "B", "Load", 0.0, 0.0, 50.0, Linear, Viscous, SiKey("B", "Viscous friction coefficient"),          \
+           "Viscous friction coefficient, B_bar = B Z_max / (P_s A_p T_c)")                                            \
+    NUMBER(spring, "K", "Load", 0.0, 0.0, 10.0, Linear, Spring, SiKey("K", "Spring stiffness of the load"),            \
+           "Spring stiffness of the load, K_bar = K Z_max / (P_s A_p)")                                                \
+    NUMBER(coulomb, "f_c", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                                  \
+           SiKey("F_c", "Coulomb (sliding) friction force"),                                                           \
+           "Coulomb (sliding) friction force, f_c = F_c / (P_s A_p)")                                                  \
+    NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                                 \
+           SiKey("F_s", "Static friction (stiction) force"),                                                           \
+           "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                  \
+    CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                              \
            "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, smooth: no stick)")\
-    NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity,                                    \
+    NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity, NoSiKey,                             \
            "Stribeck velocity v_s (> 0): the speed scale of the fall from f_s to f_c, in Z_max / T_c")                 \
-    NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None,                                      \
-           "Stribeck exponent delta: F_f = f_c + (f_s - f_c) exp(-(|v| / v_s)^delta)")                                \
-    NUMBER(lugre_stiffness, "sigma0", "Friction", 1000.0, 1.0, 1e4, Log, Spring,                                     \
+    NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None, NoSiKey,                               \
+           "Stribeck exponent delta: F_f = f_c + (f_s - f_c) exp(-(|v| / v_s)^delta)")                                 \
+    NUMBER(lugre_stiffness, "sigma0", "Friction", 1000.0, 1.0, 1e4, Log, Spring, NoSiKey,                              \
            "LuGre bristle stiffness sigma0 (lugre only): presliding displacement ~ F / sigma0 below f_s")              \
-    NUMBER(lugre_damping, "sigma1", "Friction", 45.0, 0.0, 200.0, Linear, Viscous,                                   \
+    NUMBER(lugre_damping, "sigma1", "Friction", 45.0, 0.0, 200.0, Linear, Viscous, NoSiKey,                            \
            "LuGre bristle damping sigma1 (lugre only): F_f = sigma0 z + sigma1 dz/dt; 2 sqrt(sigma0 M) is critical")   \
-    NUMBER(seal_friction, "c", "Friction", 0.0, 0.0, 0.5, Linear, SealFriction,                                      \
-           "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")            \
-    NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                              \
-           "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")     \
-    NUMBER(flow_gain, "k_Q", "Valve", 1.0, 0.05, 20.0, Log, RatedFlow,                                             \
+    NUMBER(seal_friction, "c", "Friction", 0.0, 0.0, 0.5, Linear, SealFriction, NoSiKey,                               \
+           "Seal friction: f_c and f_s both grow by c (p1 + p2), c = C / A_p for C in force per pressure")             \
+    NUMBER(underlap, "Y", "Valve", 0.0, -0.5, 0.5, Linear, SpoolLength,                                                \
+           SiKey("Y", "Lap of the spool edges (> 0 underlap, < 0 overlap)"),                                           \
+           "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")      \
+    NUMBER(flow_gain, "k_Q", "Valve", 1.0, 0.05, 20.0, Log, RatedFlow, NoSiKey,                                        \
            "Valve flow gain k_Q: the valve's orifice coefficient over the base's B_v (its rated flow over Q_N); scales every edge flow")\
-    CHOICE(valve_dynamics, ValveDynamics, HS_VALVE_DYNAMICS, "spool", "Valve", Ideal,                             \
+    CHOICE(valve_dynamics, ValveDynamics, HS_VALVE_DYNAMICS, "spool", "Valve", Ideal,                                  \
            "Spool dynamics: ideal (the spool follows its command at once), first_order (lag tau_v), second_order (w_v, zeta_v)")\
-    NUMBER(valve_time_constant, "tau_v", "Valve", 2.0, 1e-4, 1000.0, Log, Time,                                    \
-           "Time constant of the first-order spool lag, tau_v_bar = tau_v / T_c (bandwidth 1 / (2 pi tau_v))")        \
-    NUMBER(valve_frequency, "w_v", "Valve", 0.5, 1e-3, 1e4, Log, Frequency,                                         \
-           "Natural frequency of the second-order spool lag, w_v_bar = w_v T_c")                                     \
-    NUMBER(valve_damping, "zeta_v", "Valve", 0.7, 0.01, 10.0, Log, None,                                            \
-           "Damping ratio of the second-order spool lag (< 1 the spool overshoots its command)")                      \
-    NUMBER(k1, "K1", "Cylinder", 95.3, 1.0, 1000.0, Log, None,                                                       \
-           "Oil stiffness group K1 = beta / P_s (95.3, 47.6, 31.8 at 70, 140, 210 bar)")                              \
-    NUMBER(k2, "K2", "Cylinder", 200.0, 10.0, 10000.0, Log, None,                                                    \
-           "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max")              \
-    NUMBER(stroke, "y_stop/K2", "Cylinder", 0.9, 0.1, 0.99, Linear, None,                                            \
-           "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                         \
-    NUMBER(area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None,                                           \
+    NUMBER(valve_time_constant, "tau_v", "Valve", 2.0, 1e-4, 1000.0, Log, Time, NoSiKey,                               \
+           "Time constant of the first-order spool lag, tau_v_bar = tau_v / T_c (bandwidth 1 / (2 pi tau_v))")         \
+    NUMBER(valve_frequency, "w_v", "Valve", 0.5, 1e-3, 1e4, Log, Frequency, NoSiKey,                                   \
+           "Natural frequency of the second-order spool lag, w_v_bar = w_v T_c")                                       \
+    NUMBER(valve_damping, "zeta_v", "Valve", 0.7, 0.01, 10.0, Log, None, NoSiKey,                                      \
+           "Damping ratio of the second-order spool lag (< 1 the spool overshoots its command)")                       \
+    NUMBER(k1, "K1", "Cylinder", 95.3, 1.0, 1000.0, Log, None, NoSiKey,                                                \
+           "Oil stiffness group K1 = beta / P_s (95.3, 47.6, 31.8 at 70, 140, 210 bar)")                               \
+    NUMBER(k2, "K2", "Cylinder", 200.0, 10.0, 10000.0, Log, None, NoSiKey,                                             \
+           "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max")               \
+    NUMBER(stroke, "y_stop/K2", "Cylinder", 0.9, 0.1, 0.99, Linear, None, NoSiKey,                                     \
+           "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                          \
+    NUMBER(area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None, NoSiKey,                                     \
            "Area ratio alpha = A_B / A_A: annulus over bore; 1 a double-rod cylinder, < 1 single-rod (rod in chamber 2)")\
-    NUMBER(volume_ratio, "V_B0/V_A0", "Cylinder", 1.0, 0.1, 10.0, Log, None,                                         \
+    NUMBER(volume_ratio, "V_B0/V_A0", "Cylinder", 1.0, 0.1, 10.0, Log, None, NoSiKey,                                  \
            "Chamber 2's oil volume at mid-stroke over chamber 1's (1: V_t / 2 each); must exceed area_ratio * stroke") \
-    NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
-           "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max")                                            \
-    NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                         \
-           "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max")                                 \
-    CHOICE(input, InputKind, HS_INPUT_KINDS, "input", "Input", Sine,                                                 \
-           "Input: sine (open loop spool command), step (position feedback) or measured (a record's spool command replayed)")                                       \
-    NUMBER(amplitude, "A", "Input", 1.0, 0.0, 5.0, Linear, SpoolLength,                                              \
-           "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)")                                \
-    NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency, "Frequency of the sine input, w_bar = w T_c")      \
-    NUMBER(step, "r", "Input", 20.0, -1000.0, 1000.0, Linear, Displacement,                                          \
-           "Target position of the step input, in Z_max (applied at t = 0)")                                          \
-    NUMBER(feedback_gain, "K_R", "Input", 1.0, 0.0, 20.0, Linear, FeedbackGain,                                      \
-           "Position feedback gain of the step input: u = K_R (r - y)")                                               \
-    NUMBER(dither_amplitude, "A_d", "Input", 0.0, 0.0, 1.0, Linear, SpoolLength,                                     \
-           "Amplitude of the dither added to the spool command, in Z_max")                                            \
-    NUMBER(dither_omega, "w_d", "Input", 5.0, 0.01, 1000.0, Log, Frequency,                                          \
-           "Frequency of the dither, w_d_bar = w_d T_c")                                                              \
-    NUMBER(p1_initial, "p1(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure,                                    \
-           "Initial pressure of chamber 1, in P_s")                                                                   \
-    NUMBER(p2_initial, "p2(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure,                                    \
-           "Initial pressure of chamber 2, in P_s")                                                                   \
-    NUMBER(y_initial, "y(0)", "Initial state", 0.0, -9900.0, 9900.0, Linear, Displacement,                           \
-           "Initial piston position from mid-stroke, in Z_max (inside the end stops)")                                \
-    NUMBER(rtol, "rtol", "Solver", 1e-8, 1e-12, 1e-3, Log, None,                                                     \
-           "Relative error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")                     \
-    NUMBER(atol, "atol", "Solver", 1e-10, 1e-14, 1e-3, Log, None,                                                    \
+    NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                           \
+           SiKey("C_i", "Laminar leakage coefficient across the piston"),                                              \
+           "Laminar leakage across the piston, C_i_bar = C_i P_s / Q_max")                                             \
+    NUMBER(leak_external, "C_o", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                           \
+           SiKey("C_o", "Laminar leakage coefficient of each chamber to outside"),                                     \
+           "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max")                                  \
+    CHOICE(input, InputKind, HS_INPUT_KINDS, "input", "Input", Sine,                                                   \
+           "Input: sine (open loop spool command), step (position feedback) or measured (a record's spool command replayed)")\
+    NUMBER(amplitude, "A", "Input", 1.0, 0.0, 5.0, Linear, SpoolLength, NoSiKey,                                       \
+           "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)")                                 \
+    NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency,                                                      \
+           SiKey("w", "Frequency of the sine input"),                                                                  \
+           "Frequency of the sine input, w_bar = w T_c")                                                               \
+    NUMBER(step, "r", "Input", 20.0, -1000.0, 1000.0, Linear, Displacement, NoSiKey,                                   \
+           "Target position of the step input, in Z_max (applied at t = 0)")                                           \
+    NUMBER(feedback_gain, "K_R", "Input", 1.0, 0.0, 20.0, Linear, FeedbackGain, NoSiKey,                               \
+           "Position feedback gain of the step input: u = K_R (r - y)")                                                \
+    NUMBER(dither_amplitude, "A_d", "Input", 0.0, 0.0, 1.0, Linear, SpoolLength, NoSiKey,                              \
+           "Amplitude of the dither added to the spool command, in Z_max")                                             \
+    NUMBER(dither_omega, "w_d", "Input", 5.0, 0.01, 1000.0, Log, Frequency, NoSiKey,                                   \
+           "Frequency of the dither, w_d_bar = w_d T_c")                                                               \
+    NUMBER(p1_initial, "p1(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure, NoSiKey,                             \
+           "Initial pressure of chamber 1, in P_s")                                                                    \
+    NUMBER(p2_initial, "p2(0)", "Initial state", 0.5, 0.0, 1.5, Linear, Pressure, NoSiKey,                             \
+           "Initial pressure of chamber 2, in P_s")                                                                    \
+    NUMBER(y_initial, "y(0)", "Initial state", 0.0, -9900.0, 9900.0, Linear, Displacement, NoSiKey,                    \
+           "Initial piston position from mid-stroke, in Z_max (inside the end stops)")                                 \
+    NUMBER(rtol, "rtol", "Solver", 1e-8, 1e-12, 1e-3, Log, None, NoSiKey,                                              \
+           "Relative error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")                      \
+    NUMBER(atol, "atol", "Solver", 1e-10, 1e-14, 1e-3, Log, None, NoSiKey,                                             \
            "Absolute error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")
 
-#define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, description) double member = def;
+#define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, physical, description) double member = def;
 #define HS_CHOICE_MEMBER(member, type, list, symbol, group, def, description) type member = type::def;
 struct Parameters {
     HS_PARAMETERS(HS_NUMBER_MEMBER, HS_CHOICE_MEMBER)
@@ -134,6 +146,11 @@ struct Parameters {
 };
 #undef HS_NUMBER_MEMBER
 #undef HS_CHOICE_MEMBER
+
+#define HS_COUNT_ROW(...) +1
+// The number of rows of HS_PARAMETERS (of parameterTable()).
+inline constexpr std::size_t kParameterCount = 0 HS_PARAMETERS(HS_COUNT_ROW, HS_COUNT_ROW);
+#undef HS_COUNT_ROW
 
 enum class SliderScale { Linear, Log };
 
@@ -174,8 +191,12 @@ struct ParamSpec {
     // The binding of a choice parameter: the index of its choice (null for a number).
     int (*getChoice)(const Parameters&);
     void (*setChoice)(Parameters&, int);
+    // The row's physical key (SiKey): its symbol and description in SI; empty for NoSiKey.
+    std::string_view siSymbol = {};
+    std::string_view siDescription = {};
 
     bool isChoice() const { return !choices.empty(); }
+    bool hasPhysicalKey() const { return !siSymbol.empty(); }
 };
 
 // The table, in display order.

@@ -18,6 +18,77 @@ constexpr double kMillimetresPerMetre = 1e3;
 constexpr double kPascalPerBar = 1e5;
 constexpr double kLitresPerMinutePerCubicMetrePerSecond = 6e4;
 
+// A nondimensional 1 of a dimension in SI: numerator / denominator, kept apart so that a value
+// converts as x Q_max / P_s and x / T_c (not through a rounded quotient).
+struct SiScale {
+    double numerator = 1.0;
+    double denominator = 1.0;
+};
+
+// SI -> display unit
+double same(double si) { return si; }
+double millimetres(double si) { return si * kMillimetresPerMetre; }
+double bar(double si) { return si / kPascalPerBar; }
+double perBar(double si) { return si * kPascalPerBar; }
+double litresPerMinute(double si) { return si * kLitresPerMinutePerCubicMetrePerSecond; }
+double litresPerMinutePerBar(double si) { return si * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar; }
+
+// The units of each dimension, declared once, in the order of PhysicalDim: its SI scale at a base
+// (docs/model.md section 5), its SI unit, and the unit it is shown in with the scale from SI.
+struct DimensionUnits {
+    PhysicalDim dim;
+    std::string_view siUnit;
+    std::string_view displayUnit;
+    SiScale (*siScale)(const Scales&);
+    double (*display)(double si);
+};
+
+using D = PhysicalDim;
+constexpr DimensionUnits kDimensions[] = {
+    {D::None, "-", "-", [](const Scales&) { return SiScale{}; }, same},
+    // M = M_bar P_s A_p T_c^2 / Z_max
+    {D::Mass, "kg", "kg", [](const Scales& s) { return SiScale{s.force * s.tc * s.tc / s.length}; }, same},
+    // B = B_bar P_s A_p T_c / Z_max
+    {D::Viscous, "N s/m", "N s/m", [](const Scales& s) { return SiScale{s.force * s.tc / s.length}; }, same},
+    // K = K_bar P_s A_p / Z_max
+    {D::Spring, "N/m", "N/m", [](const Scales& s) { return SiScale{s.force / s.length}; }, same},
+    // F = f P_s A_p
+    {D::Force, "N", "N", [](const Scales& s) { return SiScale{s.force}; }, same},
+    // lengths in units of Z_max, shown in mm
+    {D::SpoolLength, "m", "mm", [](const Scales& s) { return SiScale{s.length}; }, millimetres},
+    {D::Displacement, "m", "mm", [](const Scales& s) { return SiScale{s.length}; }, millimetres},
+    // w = w_bar / T_c
+    {D::Frequency, "rad/s", "rad/s", [](const Scales& s) { return SiScale{1.0, s.tc}; }, same},
+    // C = C_bar Q_max / P_s, shown in (l/min)/bar
+    {D::Leakage, "m^3/(s Pa)", "(l/min)/bar", [](const Scales& s) { return SiScale{s.qmax, s.pressure}; },
+     litresPerMinutePerBar},
+    // p = p_bar P_s, shown in bar
+    {D::Pressure, "Pa", "bar", [](const Scales& s) { return SiScale{s.pressure}; }, bar},
+    // spool per piston travel, both in Z_max: the same number
+    {D::FeedbackGain, "-", "-", [](const Scales&) { return SiScale{}; }, same},
+    // seal friction: f = c (p1 + p2) is F = c A_p (p_A + p_B), so C = c P_s A_p / P_s, shown in N/bar
+    {D::SealFriction, "N/Pa", "N/bar", [](const Scales& s) { return SiScale{s.force, s.pressure}; }, perBar},
+    // v = v_bar Z_max / T_c, shown in mm/s
+    {D::Velocity, "m/s", "mm/s", [](const Scales& s) { return SiScale{s.velocity}; }, millimetres},
+    // Q = Q_bar Q_max, shown in l/min
+    {D::Flow, "m^3/s", "l/min", [](const Scales& s) { return SiScale{s.qmax}; }, litresPerMinute},
+    // t = t_bar T_c
+    {D::Time, "s", "s", [](const Scales& s) { return SiScale{s.tc}; }, same},
+    // the valve's rated flow k_Q Q_N at the base's dp_N, shown in l/min
+    {D::RatedFlow, "m^3/s", "l/min", [](const Scales& s) { return SiScale{s.ratedFlow}; }, litresPerMinute},
+};
+
+constexpr bool inEnumOrder()
+{
+    for (std::size_t i = 0; i < std::size(kDimensions); ++i)
+        if (static_cast<std::size_t>(kDimensions[i].dim) != i)
+            return false;
+    return std::size(kDimensions) == static_cast<std::size_t>(D::RatedFlow) + 1;
+}
+static_assert(inEnumOrder(), "kDimensions: one row per PhysicalDim, in its order");
+
+const DimensionUnits& unitsOf(PhysicalDim dim) { return kDimensions[static_cast<std::size_t>(dim)]; }
+
 } // namespace
 
 Scales computeScales(const PhysicalBase& base)
@@ -45,63 +116,25 @@ Scales computeScales(const PhysicalBase& base)
 
 double Scales::factor(PhysicalDim dim) const
 {
-    switch (dim) {
-    // M = M_bar P_s A_p T_c^2 / Z_max
-    case PhysicalDim::Mass: return force * tc * tc / length;
-    // B = B_bar P_s A_p T_c / Z_max
-    case PhysicalDim::Viscous: return force * tc / length;
-    // K = K_bar P_s A_p / Z_max
-    case PhysicalDim::Spring: return force / length;
-    // F = f P_s A_p
-    case PhysicalDim::Force: return force;
-    // lengths in units of Z_max, shown in mm
-    case PhysicalDim::SpoolLength:
-    case PhysicalDim::Displacement: return length * kMillimetresPerMetre;
-    // w = w_bar / T_c
-    case PhysicalDim::Frequency: return 1.0 / tc;
-    // C = C_bar Q_max / P_s, shown in (l/min)/bar
-    case PhysicalDim::Leakage:
-        return qmax / pressure * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar;
-    // p = p_bar P_s, shown in bar
-    case PhysicalDim::Pressure: return pressure / kPascalPerBar;
-    // seal friction: f = c (p1 + p2) is F = c A_p (p_A + p_B), so C = c P_s A_p / P_s, in N/bar
-    case PhysicalDim::SealFriction: return force / pressure * kPascalPerBar;
-    // v = v_bar Z_max / T_c, shown in mm/s
-    case PhysicalDim::Velocity: return velocity * kMillimetresPerMetre;
-    // Q = Q_bar Q_max, shown in l/min
-    case PhysicalDim::Flow: return qmax * kLitresPerMinutePerCubicMetrePerSecond;
-    // t = t_bar T_c, in s
-    case PhysicalDim::Time: return tc;
-    // the valve's rated flow k_Q Q_N at the base's dp_N, in l/min
-    case PhysicalDim::RatedFlow: return ratedFlow * kLitresPerMinutePerCubicMetrePerSecond;
-    case PhysicalDim::FeedbackGain:
-    case PhysicalDim::None: return 1.0;
-    }
-    return 1.0;
+    const DimensionUnits& u = unitsOf(dim);
+    const SiScale k = u.siScale(*this);
+    return u.display(k.numerator / k.denominator);
 }
 
-std::string_view physicalUnit(PhysicalDim dim)
+double Scales::toSi(PhysicalDim dim, double value) const
 {
-    switch (dim) {
-    case PhysicalDim::Mass: return "kg";
-    case PhysicalDim::Viscous: return "N s/m";
-    case PhysicalDim::Spring: return "N/m";
-    case PhysicalDim::Force: return "N";
-    case PhysicalDim::SpoolLength:
-    case PhysicalDim::Displacement: return "mm";
-    case PhysicalDim::Frequency: return "rad/s";
-    case PhysicalDim::Leakage: return "(l/min)/bar";
-    case PhysicalDim::SealFriction: return "N/bar";
-    case PhysicalDim::Pressure: return "bar";
-    case PhysicalDim::Velocity: return "mm/s";
-    case PhysicalDim::Flow:
-    case PhysicalDim::RatedFlow: return "l/min";
-    case PhysicalDim::Time: return "s";
-    case PhysicalDim::FeedbackGain:
-    case PhysicalDim::None: return "-";
-    }
-    return "-";
+    const SiScale k = unitsOf(dim).siScale(*this);
+    return value * k.numerator / k.denominator;
 }
+
+double Scales::fromSi(PhysicalDim dim, double si) const
+{
+    const SiScale k = unitsOf(dim).siScale(*this);
+    return si * k.denominator / k.numerator;
+}
+
+std::string_view physicalUnit(PhysicalDim dim) { return unitsOf(dim).displayUnit; }
+std::string_view siUnit(PhysicalDim dim) { return unitsOf(dim).siUnit; }
 
 // K2 = V_t / (2 A_p Z_max)
 // K2 = V_t / ((1 + r) A_p Z_max): V_A0 = A_p Z_max K2, V_B0 = r V_A0 (1 + 1.0 = 2.0 exactly).
@@ -115,28 +148,37 @@ double k2FromTotalVolume(const PhysicalBase& base, double totalVolume, double vo
     return totalVolume / ((1.0 + volumeRatio) * base.pistonArea * base.maxSpoolTravel);
 }
 
+std::size_t PhysicalLoad::indexOf(double Parameters::*parameter)
+{
+    return static_cast<std::size_t>(&specOf(parameter) - parameterTable().data());
+}
+
+namespace {
+
+// The SI value of a load key for the parameters p, and the parameter of an SI value.
+double siOfKey(const PhysicalKey& key, const PhysicalBase& base, const Scales& s, const Parameters& p)
+{
+    return key.siOf ? key.siOf(base, s, p) : s.toSi(specOf(key.parameter).dim, p.*key.parameter);
+}
+
+double parameterOfKey(const PhysicalKey& key, double si, const PhysicalBase& base, const Scales& s,
+                      const Parameters& into)
+{
+    return key.parameterOf ? key.parameterOf(si, base, s, into) : s.fromSi(specOf(key.parameter).dim, si);
+}
+
+bool isLoadKey(const PhysicalKey& key) { return !key.isBase() && key.parameter; }
+
+} // namespace
+
 // Physical load -> nondimensional groups. K1 is left as it is in `into`: the run's K1 is a
 // parameter of its own (set it from computeScales(base).k1 to follow the base's bulk modulus).
 Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, Parameters into)
 {
     const Scales s = computeScales(base);
-    into.mass = load.mass / s.factor(PhysicalDim::Mass);
-    into.viscous = load.viscous / s.factor(PhysicalDim::Viscous);
-    into.spring = load.spring / s.factor(PhysicalDim::Spring);
-    into.coulomb = load.coulombForce / s.force;
-    into.stiction = load.stictionForce / s.force;
-    into.underlap = load.underlap / s.length;
-    into.k2 = k2FromTotalVolume(base, load.totalVolume, into.volume_ratio);
-    // alpha = A_B / A_A = 1 - A_rod / A_A
-    into.area_ratio = 1.0 - std::numbers::pi * load.rodDiameter * load.rodDiameter / (4.0 * base.pistonArea);
-    into.leak_internal = load.leakInternal * s.pressure / s.qmax;
-    into.leak_external = load.leakExternal * s.pressure / s.qmax;
-    into.omega = load.omega * s.tc;
-    // tau_v = 1 / (2 pi f_v) over T_c, w_v = 2 pi f_n T_c (a frequency not given keeps its parameter).
-    if (load.valveBandwidth > 0)
-        into.valve_time_constant = 1.0 / (2.0 * std::numbers::pi * load.valveBandwidth * s.tc);
-    if (load.valveNaturalFrequency > 0)
-        into.valve_frequency = 2.0 * std::numbers::pi * load.valveNaturalFrequency * s.tc;
+    for (const PhysicalKey& key : physicalKeys())
+        if (isLoadKey(key))
+            into.*key.parameter = parameterOfKey(key, load[key.parameter], base, s, into);
     return into;
 }
 
@@ -145,27 +187,15 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p)
 {
     const Scales s = computeScales(base);
     PhysicalLoad load;
-    load.mass = p.mass * s.factor(PhysicalDim::Mass);
-    load.viscous = p.viscous * s.factor(PhysicalDim::Viscous);
-    load.spring = p.spring * s.factor(PhysicalDim::Spring);
-    load.coulombForce = p.coulomb * s.force;
-    load.stictionForce = p.stiction * s.force;
-    load.underlap = p.underlap * s.length;
-    load.totalVolume = totalVolumeFromK2(base, p.k2, p.volume_ratio);
-    // A_rod = A_A (1 - alpha) = pi d^2 / 4
-    load.rodDiameter = std::sqrt(4.0 * base.pistonArea * (1.0 - p.area_ratio) / std::numbers::pi);
-    load.leakInternal = p.leak_internal * s.qmax / s.pressure;
-    load.leakExternal = p.leak_external * s.qmax / s.pressure;
-    load.omega = p.omega / s.tc;
-    load.valveBandwidth = 1.0 / (2.0 * std::numbers::pi * p.valve_time_constant * s.tc);
-    load.valveNaturalFrequency = p.valve_frequency / (2.0 * std::numbers::pi * s.tc);
+    for (const PhysicalKey& key : physicalKeys())
+        if (isLoadKey(key))
+            load[key.parameter] = siOfKey(key, base, s, p);
     return load;
 }
 
 namespace {
 
 using B = PhysicalBase;
-using L = PhysicalLoad;
 using P = Parameters;
 constexpr double kPi = std::numbers::pi;
 
@@ -173,59 +203,107 @@ constexpr double kPi = std::numbers::pi;
 double boreFromArea(double area) { return std::sqrt(4.0 * area / kPi); }
 double areaFromBore(double bore) { return kPi * bore * bore / 4.0; }
 
+// The load quantities of their own conversion. A_rod = A_A (1 - alpha) = pi d^2 / 4.
+double rodDiameterOf(const B& base, const Scales&, const P& p)
+{
+    return std::sqrt(4.0 * base.pistonArea * (1.0 - p.area_ratio) / kPi);
+}
+double areaRatioOf(double rod, const B& base, const Scales&, const P&)
+{
+    return 1.0 - kPi * rod * rod / (4.0 * base.pistonArea);
+}
+double totalVolumeOf(const B& base, const Scales&, const P& p) { return totalVolumeFromK2(base, p.k2, p.volume_ratio); }
+double k2Of(double volume, const B& base, const Scales&, const P& into)
+{
+    return k2FromTotalVolume(base, volume, into.volume_ratio);
+}
+// tau_v = 1 / (2 pi f_v) over T_c, w_v = 2 pi f_n T_c (a frequency not given keeps its parameter).
+double bandwidthOf(const B&, const Scales& s, const P& p) { return 1.0 / (2.0 * kPi * p.valve_time_constant * s.tc); }
+double timeConstantOf(double bandwidth, const B&, const Scales& s, const P& into)
+{
+    return bandwidth > 0 ? 1.0 / (2.0 * kPi * bandwidth * s.tc) : into.valve_time_constant;
+}
+double naturalFrequencyOf(const B&, const Scales& s, const P& p) { return p.valve_frequency / (2.0 * kPi * s.tc); }
+double valveFrequencyOf(double natural, const B&, const Scales& s, const P& into)
+{
+    return natural > 0 ? 2.0 * kPi * natural * s.tc : into.valve_frequency;
+}
+
+// A base constant: its SI range and member (value = perMember * member).
+PhysicalKey baseKey(std::string_view key, std::string_view symbol, std::string_view unit,
+                    std::string_view description, double minimum, double maximum, double B::*member,
+                    double perMember = 1.0, double P::*parameter = nullptr)
+{
+    return {key, symbol, unit, description, minimum, maximum, member, perMember, parameter};
+}
+
+// A load quantity of its own conversion (its range is its parameter's, converted with the base).
+PhysicalKey ownKey(std::string_view key, std::string_view symbol, std::string_view unit, std::string_view description,
+                   double P::*parameter, decltype(PhysicalKey::siOf) siOf, decltype(PhysicalKey::parameterOf) parameterOf)
+{
+    PhysicalKey k{key, symbol, unit, description};
+    k.parameter = parameter;
+    k.siOf = siOf;
+    k.parameterOf = parameterOf;
+    return k;
+}
+
 // The physical section's keys: base constants (SI range), then the load, valve and leakage (their
-// range is their parameter's, converted with the base). A load key has its parameter's name.
+// range is their parameter's, converted with the base): the volume, each parameter row with an
+// SiKey under its own name (in table order), the valve's frequencies.
+std::vector<PhysicalKey> makeKeys()
+{
+    std::vector<PhysicalKey> keys = {
+        baseKey("discharge_coefficient", "C_d", "-", "Discharge coefficient of the valve ports", 0.1, 1.0,
+                &B::dischargeCoefficient),
+        baseKey("spool_diameter", "D", "m", "Spool diameter; the port width is W = pi D (give D or W, not both)", 1e-4,
+                0.1, &B::spoolDiameter),
+        baseKey("port_width", "W", "m", "Port width W = pi D (full annulus), instead of spool_diameter", kPi * 1e-4,
+                kPi * 0.1, &B::spoolDiameter, kPi),
+        baseKey("density", "rho", "kg/m^3", "Oil density", 500.0, 2000.0, &B::density),
+        baseKey("bulk_modulus", "beta", "Pa", "Oil bulk modulus; sets K1 = beta / P_s", 1e7, 1e10, &B::bulkModulus, 1.0,
+                &P::k1),
+        baseKey("supply_pressure", "P_s", "Pa", "Supply pressure (gauge, against the return line)", 1e5, 1e8,
+                &B::supplyPressure),
+        baseKey("piston_area", "A_p", "m^2", "Piston area of the bore side A_A (both sides of a double-rod cylinder)",
+                1e-6, 1.0, &B::pistonArea),
+        {"bore_diameter", "D_bore", "m", "Bore diameter, instead of piston_area: A_A = pi D_bore^2 / 4",
+         boreFromArea(1e-6), boreFromArea(1.0), &B::pistonArea, 1.0, nullptr, &boreFromArea, &areaFromBore},
+        ownKey("rod_diameter", "d_rod", "m",
+               "Rod diameter of a single-rod cylinder (chamber 2): alpha = 1 - (d_rod / D_bore)^2", &P::area_ratio,
+               &rodDiameterOf, &areaRatioOf),
+        baseKey("max_spool_travel", "Z_max", "m",
+                "Spool travel at full command (the length scale; a datasheet's rated travel)", 1e-5, 1e-2,
+                &B::maxSpoolTravel),
+        baseKey("rated_flow", "Q_N", "m^3/s",
+                "Valve datasheet: rated flow at rated_pressure_drop and full travel; > 0 replaces C_d, D, rho in B_v "
+                "(0: not given)",
+                0, 1.0, &B::ratedFlow),
+        baseKey("rated_pressure_drop", "dp_N", "Pa",
+                "Valve datasheet: rated total pressure drop of Q_N, both lands (dp_N / 2 each)", 1e5, 1e8,
+                &B::ratedPressureDrop),
+        ownKey("total_volume", "V_t", "m^3",
+               "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / ((1 + volume_ratio) A_p Z_max)",
+               &P::k2, &totalVolumeOf, &k2Of),
+    };
+    for (const ParamSpec& spec : parameterTable())
+        if (spec.hasPhysicalKey()) {
+            PhysicalKey k{spec.key, spec.siSymbol, siUnit(spec.dim), spec.siDescription};
+            k.parameter = spec.member;
+            keys.push_back(k);
+        }
+    keys.push_back(ownKey("valve_bandwidth", "f_v", "Hz",
+                          "Valve datasheet: bandwidth of the first-order spool lag (-3 dB), f_v = 1 / (2 pi tau_v)",
+                          &P::valve_time_constant, &bandwidthOf, &timeConstantOf));
+    keys.push_back(ownKey("valve_natural_frequency", "f_n", "Hz",
+                          "Valve datasheet: natural frequency of the second-order spool lag, f_n = w_v / (2 pi)",
+                          &P::valve_frequency, &naturalFrequencyOf, &valveFrequencyOf));
+    return keys;
+}
+
 const std::vector<PhysicalKey>& keyTable()
 {
-    static const std::vector<PhysicalKey> keys = {
-        {"discharge_coefficient", "C_d", "-", "Discharge coefficient of the valve ports", 0.1, 1.0,
-         &B::dischargeCoefficient, 1.0, nullptr, nullptr},
-        {"spool_diameter", "D", "m", "Spool diameter; the port width is W = pi D (give D or W, not both)", 1e-4, 0.1,
-         &B::spoolDiameter, 1.0, nullptr, nullptr},
-        {"port_width", "W", "m", "Port width W = pi D (full annulus), instead of spool_diameter", kPi * 1e-4,
-         kPi * 0.1, &B::spoolDiameter, kPi, nullptr, nullptr},
-        {"density", "rho", "kg/m^3", "Oil density", 500.0, 2000.0, &B::density, 1.0, nullptr, nullptr},
-        {"bulk_modulus", "beta", "Pa", "Oil bulk modulus; sets K1 = beta / P_s", 1e7, 1e10, &B::bulkModulus, 1.0,
-         nullptr, &P::k1},
-        {"supply_pressure", "P_s", "Pa", "Supply pressure (gauge, against the return line)", 1e5, 1e8,
-         &B::supplyPressure, 1.0, nullptr, nullptr},
-        {"piston_area", "A_p", "m^2", "Piston area of the bore side A_A (both sides of a double-rod cylinder)", 1e-6,
-         1.0, &B::pistonArea, 1.0, nullptr, nullptr},
-        {"bore_diameter", "D_bore", "m", "Bore diameter, instead of piston_area: A_A = pi D_bore^2 / 4",
-         boreFromArea(1e-6), boreFromArea(1.0), &B::pistonArea, 1.0, nullptr, nullptr, &boreFromArea, &areaFromBore},
-        {"rod_diameter", "d_rod", "m", "Rod diameter of a single-rod cylinder (chamber 2): alpha = 1 - (d_rod / D_bore)^2",
-         0, 0, nullptr, 1.0, &L::rodDiameter, &P::area_ratio},
-        {"max_spool_travel", "Z_max", "m", "Spool travel at full command (the length scale; a datasheet's rated travel)",
-         1e-5, 1e-2, &B::maxSpoolTravel, 1.0, nullptr, nullptr},
-        {"rated_flow", "Q_N", "m^3/s",
-         "Valve datasheet: rated flow at rated_pressure_drop and full travel; > 0 replaces C_d, D, rho in B_v "
-         "(0: not given)", 0, 1.0, &B::ratedFlow, 1.0, nullptr, nullptr},
-        {"rated_pressure_drop", "dp_N", "Pa", "Valve datasheet: rated total pressure drop of Q_N, both lands (dp_N / 2 each)",
-         1e5, 1e8, &B::ratedPressureDrop, 1.0, nullptr, nullptr},
-        {"total_volume", "V_t", "m^3",
-         "Total oil volume of both chambers at mid-stroke; sets K2 = V_t / ((1 + volume_ratio) A_p Z_max)",
-         0, 0, nullptr, 1.0, &L::totalVolume, &P::k2},
-        {"mass", "M", "kg", "Mass of the load and piston", 0, 0, nullptr, 1.0, &L::mass, &P::mass},
-        {"viscous", "B", "N s/m", "Viscous friction coefficient", 0, 0, nullptr, 1.0, &L::viscous, &P::viscous},
-        {"spring", "K", "N/m", "Spring stiffness of the load", 0, 0, nullptr, 1.0, &L::spring, &P::spring},
-        {"coulomb", "F_c", "N", "Coulomb (sliding) friction force", 0, 0, nullptr, 1.0, &L::coulombForce,
-         &P::coulomb},
-        {"stiction", "F_s", "N", "Static friction (stiction) force", 0, 0, nullptr, 1.0, &L::stictionForce,
-         &P::stiction},
-        {"underlap", "Y", "m", "Lap of the spool edges (> 0 underlap, < 0 overlap)", 0, 0, nullptr, 1.0,
-         &L::underlap, &P::underlap},
-        {"leak_internal", "C_i", "m^3/(s Pa)", "Laminar leakage coefficient across the piston", 0, 0, nullptr, 1.0,
-         &L::leakInternal, &P::leak_internal},
-        {"leak_external", "C_o", "m^3/(s Pa)", "Laminar leakage coefficient of each chamber to outside", 0, 0,
-         nullptr, 1.0, &L::leakExternal, &P::leak_external},
-        {"omega", "w", "rad/s", "Frequency of the sine input", 0, 0, nullptr, 1.0, &L::omega, &P::omega},
-        {"valve_bandwidth", "f_v", "Hz",
-         "Valve datasheet: bandwidth of the first-order spool lag (-3 dB), f_v = 1 / (2 pi tau_v)",
-         0, 0, nullptr, 1.0, &L::valveBandwidth, &P::valve_time_constant},
-        {"valve_natural_frequency", "f_n", "Hz",
-         "Valve datasheet: natural frequency of the second-order spool lag, f_n = w_v / (2 pi)",
-         0, 0, nullptr, 1.0, &L::valveNaturalFrequency, &P::valve_frequency},
-    };
+    static const std::vector<PhysicalKey> keys = makeKeys();
     return keys;
 }
 
@@ -245,7 +323,8 @@ PhysicalRange physicalRange(const PhysicalKey& key, const PhysicalBase& base)
     Parameters lo, hi;
     lo.*key.parameter = spec.minimum;
     hi.*key.parameter = spec.maximum;
-    const double a = toPhysical(base, lo).*key.load, b = toPhysical(base, hi).*key.load;
+    const Scales s = computeScales(base);
+    const double a = siOfKey(key, base, s, lo), b = siOfKey(key, base, s, hi);
     return {std::min(a, b), std::max(a, b)};
 }
 
@@ -266,7 +345,7 @@ double physicalValue(const PhysicalKey& key, const PhysicalBase& base, const Par
         return p.k1 * base.supplyPressure;
     if (key.isBase())
         return key.valueOf(base.*key.base);
-    return toPhysical(base, p).*key.load;
+    return siOfKey(key, base, computeScales(base), p);
 }
 
 std::string applyPhysical(std::span<const PhysicalValue> values, PhysicalBase& base, Parameters& p)
@@ -292,7 +371,7 @@ std::string applyPhysical(std::span<const PhysicalValue> values, PhysicalBase& b
     PhysicalLoad load;
     for (const PhysicalValue& v : values)
         if (!v.key->isBase())
-            load.*v.key->load = v.value;
+            load[v.key->parameter] = v.value;
     const Parameters converted = toNondimensional(next, load, q);
     for (const PhysicalValue& v : values) {
         const PhysicalKey& key = *v.key;
@@ -371,8 +450,8 @@ std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& 
         *failedKey = nullptr;
     if (q.stiction < q.coulomb) {
         const PhysicalLoad load = toPhysical(to, q);
-        return "stiction = " + siText(load.stictionForce, "N") + " is below coulomb = " +
-               siText(load.coulombForce, "N") + " once every key is set: the static friction force cannot be below the "
+        return "stiction = " + siText(load[&Parameters::stiction], "N") + " is below coulomb = " +
+               siText(load[&Parameters::coulomb], "N") + " once every key is set: the static friction force cannot be below the "
                "sliding one (raise stiction or lower coulomb)";
     }
     if (const std::vector<std::string> problems = validate(q); !problems.empty())

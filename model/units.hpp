@@ -7,9 +7,10 @@
 //   K1 = beta / P_s,  K2 = V_t / (2 A_p Z_max)
 //   A_p = A_A = pi D_bore^2 / 4 (the bore side),  alpha = A_B / A_A = 1 - (d_rod / D_bore)^2
 //
-// The physical section of a scenario (scenario.hpp) is declared here once, as the table
-// physicalKeys(): the base constants that fix the scales and the load, valve and leakage in SI,
-// each with the nondimensional parameter it sets. applyPhysical() is its one conversion.
+// The physical section of a scenario (scenario.hpp) is the table physicalKeys(): the base
+// constants that fix the scales and the load, valve and leakage in SI, each with the
+// nondimensional parameter it sets. applyPhysical() is its one conversion. The units of every
+// dimension (SI scale, SI unit, display unit and scale) are one table in units.cpp.
 //
 // Defaults: paper Table 1 (C_d = 0.61, D = 5 mm, rho = 870 kg/m^3, beta = 6.67e8 Pa, P_s = 70 bar)
 // and, for what the paper leaves out, A_p = 10 cm^2 and Z_max = 0.5 mm, which give
@@ -18,6 +19,8 @@
 
 #include "parameters.hpp"
 
+#include <array>
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
@@ -59,41 +62,45 @@ struct Scales {
     // Multiply a nondimensional value of this dimension by factor(dim) to get the display
     // physical value in physicalUnit(dim) (mm, bar, N, kg, rad/s, l/min/bar, ...).
     double factor(PhysicalDim dim) const;
+    // A nondimensional value of this dimension in SI (siUnit(dim)) and back.
+    double toSi(PhysicalDim dim, double value) const;
+    double fromSi(PhysicalDim dim, double si) const;
 };
 
 Scales computeScales(const PhysicalBase& base);
+// The display unit of a dimension (factor()'s) and its SI unit (toSi()'s): "mm" and "m".
 std::string_view physicalUnit(PhysicalDim dim);
+std::string_view siUnit(PhysicalDim dim);
 
 // The volume V_t [m^3] that a K2 means for this base, and back.
 // V_t = V_A0 + V_B0 = (1 + r) A_p Z_max K2 with r = volume_ratio (2 A_p Z_max K2 for equal chambers).
 double totalVolumeFromK2(const PhysicalBase& base, double k2, double volumeRatio = 1.0);
 double k2FromTotalVolume(const PhysicalBase& base, double totalVolume, double volumeRatio = 1.0);
 
-// A load and valve given in physical units (SI), converted to the nondimensional Parameters.
-struct PhysicalLoad {
-    double mass = 0;             // M [kg]
-    double viscous = 0;          // B [N s/m]
-    double spring = 0;           // K [N/m]
-    double coulombForce = 0;     // F_c [N]
-    double stictionForce = 0;    // F_s [N]
-    double underlap = 0;         // Y [m]
-    double totalVolume = 0;      // V_t [m^3]
-    double rodDiameter = 0;      // d_rod [m] (0: double-rod cylinder, alpha = 1)
-    double leakInternal = 0;     // C_i [m^3/(s Pa)]
-    double leakExternal = 0;     // C_o [m^3/(s Pa)]
-    double omega = 0;            // w [rad/s]
-    // The spool's lag (docs/model.md section 13.6) in Hz: the first-order bandwidth 1 / (2 pi tau_v)
-    // and the second-order natural frequency w_v / (2 pi). 0: not given (the parameter stays).
-    double valveBandwidth = 0;         // f_v [Hz]
-    double valveNaturalFrequency = 0;  // f_n [Hz]
+// A load and valve given in physical units (SI), converted to the nondimensional Parameters: the
+// value of each load key of physicalKeys() (those that set a parameter), under the parameter it
+// sets: load[&Parameters::mass] in kg, load[&Parameters::area_ratio] the rod diameter in m (0: a
+// double-rod cylinder), load[&Parameters::valve_time_constant] the bandwidth f_v in Hz (0: not
+// given, the parameter stays).
+class PhysicalLoad {
+public:
+    double& operator[](double Parameters::*parameter) { return m_values[indexOf(parameter)]; }
+    double operator[](double Parameters::*parameter) const { return m_values[indexOf(parameter)]; }
+
+private:
+    static std::size_t indexOf(double Parameters::*parameter);
+    std::array<double, kParameterCount> m_values{};
 };
 
 Parameters toNondimensional(const PhysicalBase& base, const PhysicalLoad& load, Parameters into = {});
 PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p);
 
-// The keys of a scenario's physical section, in SI units, declared once: a base constant (it fixes
-// the scales) or a load, valve or leakage quantity (it sets one nondimensional parameter). The
-// port width W = pi D is a second way to give the spool diameter; the bulk modulus sets K1.
+// The keys of a scenario's physical section, in SI units: a base constant (it fixes the scales) or
+// a load, valve or leakage quantity (it sets one nondimensional parameter). The base constants and
+// the load quantities of their own conversion are declared in units.cpp; every parameter row with
+// an SiKey (parameters.hpp) is a load key under the parameter's name, converted through its
+// dimension. The port width W = pi D is a second way to give the spool diameter; the bulk modulus
+// sets K1.
 struct PhysicalKey {
     std::string_view key;         // "supply_pressure"
     std::string_view symbol;      // "P_s"
@@ -103,12 +110,16 @@ struct PhysicalKey {
     double maximum = 0;           // parameter, converted with the base)
     double PhysicalBase::*base = nullptr;    // a base constant's member (null for a load quantity)
     double perMember = 1.0;                  // value = perMember * member (W = pi D)
-    double PhysicalLoad::*load = nullptr;    // a load quantity's member
     double Parameters::*parameter = nullptr; // the parameter the key sets (null: the scales only)
     // A base constant given through a nonlinear function of its member (the bore diameter of the
     // piston area): value = fromMember(member), member = toMember(value); null: perMember.
     double (*fromMember)(double) = nullptr;
     double (*toMember)(double) = nullptr;
+    // A load quantity that is not its parameter times its dimension's scale (the rod diameter, the
+    // volume, a frequency in Hz): the SI value of p, and the parameter of an SI value (into: the
+    // parameters it joins). Null: Scales::toSi and fromSi of the parameter's dimension.
+    double (*siOf)(const PhysicalBase& base, const Scales& scales, const Parameters& p) = nullptr;
+    double (*parameterOf)(double si, const PhysicalBase& base, const Scales& scales, const Parameters& into) = nullptr;
 
     bool isBase() const { return base != nullptr; }
     double valueOf(double member) const { return fromMember ? fromMember(member) : perMember * member; }

@@ -38,6 +38,7 @@ private slots:
     void roundTrip_data();
     void roundTrip();
     void physicalLoad();
+    void everyDimensionRoundTrips();
 };
 
 // Hand calculation at 70 bar:
@@ -178,12 +179,12 @@ void TestUnits::physicalLoad()
     const PhysicalBase base;
     const Scales s = computeScales(base);
     PhysicalLoad load;
-    load.mass = 18.95;
-    load.coulombForce = 1000;
-    load.stictionForce = 1400;
-    load.underlap = 0.05e-3;
-    load.totalVolume = 2e-4;
-    load.omega = 100;
+    load[&Parameters::mass] = 18.95;
+    load[&Parameters::coulomb] = 1000;
+    load[&Parameters::stiction] = 1400;
+    load[&Parameters::underlap] = 0.05e-3;
+    load[&Parameters::k2] = 2e-4; // the total volume V_t
+    load[&Parameters::omega] = 100;
     const Parameters p = toNondimensional(base, load);
     QVERIFY(closeRel(p.coulomb, 1.0 / 7.0, 1e-12));
     QVERIFY(closeRel(p.stiction, 0.2, 1e-12));
@@ -191,6 +192,74 @@ void TestUnits::physicalLoad()
     QVERIFY(closeRel(p.k2, 200.0, 1e-12));
     QVERIFY(closeRel(p.omega, 100 * s.tc, 1e-12));
     QVERIFY(closeRel(p.mass, 1.0, 1e-3));
+}
+
+// Every parameter with a physical dimension, nondimensional -> SI -> nondimensional, against the
+// scale of its dimension written out here from docs/model.md (1.2)-(1.4), (5.1)-(5.9) and (13.11)
+// on an uneven base (not the scales the program computes): through Scales::toSi/fromSi, and for a
+// parameter with a physical key also through the key (physicalValue, applyPhysical).
+void TestUnits::everyDimensionRoundTrips()
+{
+    PhysicalBase base;
+    base.dischargeCoefficient = 0.67;
+    base.spoolDiameter = 6e-3;
+    base.density = 850.0;
+    base.supplyPressure = 140e5;
+    base.pistonArea = 8e-4;
+    base.maxSpoolTravel = 0.4e-3;
+    base.ratedPressureDrop = 35e5;
+    const double ps = base.supplyPressure, ap = base.pistonArea, zmax = base.maxSpoolTravel;
+    const double bv = base.dischargeCoefficient * std::numbers::pi * base.spoolDiameter * std::sqrt(2.0 / base.density);
+    const double qmax = bv * zmax * std::sqrt(ps / 2.0);
+    const double tc = std::sqrt(2.0) * ap / (bv * std::sqrt(ps));
+    // SI per nondimensional 1, by dimension.
+    const auto siPerUnit = [&](PhysicalDim dim) -> double {
+        switch (dim) {
+        case PhysicalDim::Mass: return ps * ap * tc * tc / zmax;           // (5.1)
+        case PhysicalDim::Viscous: return ps * ap * tc / zmax;             // (5.2)
+        case PhysicalDim::Spring: return ps * ap / zmax;                   // (5.3)
+        case PhysicalDim::Force: return ps * ap;                           // (5.4)
+        case PhysicalDim::SpoolLength:
+        case PhysicalDim::Displacement: return zmax;                       // (5.5)
+        case PhysicalDim::Leakage: return qmax / ps;                       // (5.6)
+        case PhysicalDim::Frequency: return 1.0 / tc;                      // (5.7)
+        case PhysicalDim::Pressure: return ps;                             // p in P_s
+        case PhysicalDim::SealFriction: return ap;                         // (5.9), N/Pa
+        case PhysicalDim::Velocity: return zmax / tc;                      // Z_max / T_c
+        case PhysicalDim::Flow: return qmax;                               // Q_max
+        case PhysicalDim::Time: return tc;                                 // T_c
+        case PhysicalDim::RatedFlow: return bv * zmax * std::sqrt(base.ratedPressureDrop / 2.0); // (13.11)
+        case PhysicalDim::FeedbackGain:
+        case PhysicalDim::None: return 1.0;
+        }
+        return 0.0;
+    };
+    const Scales s = computeScales(base);
+    int dimensioned = 0, keyed = 0;
+    for (const ParamSpec& spec : parameterTable()) {
+        if (spec.isChoice() || spec.dim == PhysicalDim::None)
+            continue;
+        ++dimensioned;
+        // A value inside the range, not at a round number.
+        const double x = spec.minimum + 0.37 * (spec.maximum - spec.minimum);
+        const double si = s.toSi(spec.dim, x);
+        QVERIFY2(closeRel(si, x * siPerUnit(spec.dim), 1e-13), spec.key.data());
+        QVERIFY2(closeRel(s.fromSi(spec.dim, si), x, 1e-15), spec.key.data());
+        if (!spec.hasPhysicalKey())
+            continue;
+        ++keyed;
+        const PhysicalKey* key = findPhysicalKey(spec.key);
+        QVERIFY2(key && key->parameter == spec.member && key->unit == siUnit(spec.dim), spec.key.data());
+        Parameters p;
+        p.*spec.member = x;
+        QVERIFY2(closeRel(physicalValue(*key, base, p), x * siPerUnit(spec.dim), 1e-13), spec.key.data());
+        PhysicalBase to = base;
+        Parameters q;
+        const PhysicalValue given[] = {{key, x * siPerUnit(spec.dim)}};
+        QVERIFY2(applyPhysical(given, to, q).empty(), spec.key.data());
+        QVERIFY2(closeRel(q.*spec.member, x, 1e-13), spec.key.data());
+    }
+    QVERIFY(dimensioned >= 20 && keyed >= 9);
 }
 
 QTEST_APPLESS_MAIN(TestUnits)
