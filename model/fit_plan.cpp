@@ -113,19 +113,19 @@ Plan makePlan(const FitProblem& problem)
             bs.hi = bc.hi;
         else if (bc.hi > bs.hi && !given[static_cast<std::size_t>(ic)])
             bc.hi = std::max(bs.hi, bc.lo * 1.0000001);
-        if (bc.hi > bs.hi)
+        if (!frictionOrdered(bc.hi, bs.hi))
             return fail("bounds of coulomb " + boundsText(bc) + " reach above those of stiction " + boundsText(bs) +
                         ": stiction >= coulomb needs coulomb's HI <= stiction's HI");
     } else if (ic >= 0) {
         FitBounds& bc = bounds[static_cast<std::size_t>(ic)];
-        bc.hi = std::min(bc.hi, start.stiction);
+        bc.hi = std::min(bc.hi, start.stiction); // frictionOrdered: coulomb's ceiling is stiction
         if (!(bc.lo < bc.hi))
             return fail("bounds of coulomb: with stiction fixed at " + formatNumber(start.stiction) +
                         " (stiction >= coulomb) no room is left above LO " + formatNumber(bc.lo) +
                         "; fit stiction too, or lower coulomb's LO");
     } else if (is >= 0) {
         FitBounds& bs = bounds[static_cast<std::size_t>(is)];
-        bs.lo = std::max(bs.lo, start.coulomb);
+        bs.lo = std::max(bs.lo, start.coulomb); // frictionOrdered: stiction's floor is coulomb
         if (!(bs.lo < bs.hi))
             return fail("bounds of stiction: with coulomb fixed at " + formatNumber(start.coulomb) +
                         " (stiction >= coulomb) no room is left below HI " + formatNumber(bs.hi) +

@@ -216,6 +216,16 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
     return {};
 }
 
+void keepFrictionOrder(Parameters& p, double Parameters::*edited)
+{
+    if (frictionOrdered(p))
+        return;
+    if (edited == &Parameters::stiction)
+        p.coulomb = p.stiction;
+    else
+        p.stiction = p.coulomb;
+}
+
 std::vector<std::string> validate(const Parameters& p, const ValueFormat& format)
 {
     const auto shown = [&format](double Parameters::*member, double value) {
@@ -231,7 +241,7 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     if (!problems.empty())
         return problems;
     // Cross-parameter constraints (docs/model.md section 5.1: (3.5), section 7.3, (4.4)).
-    if (p.stiction < p.coulomb)
+    if (!frictionOrdered(p))
         problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
                            shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
     if (p.friction_model == FrictionModel::LuGre && p.coulomb <= 0.0)

@@ -246,6 +246,14 @@ ParseResult parseShown(const ParamSpec& spec, std::string_view text, const Shown
 using ValueFormat = std::function<std::string(const ParamSpec& spec, double value)>;
 std::vector<std::string> validate(const Parameters& p, const ValueFormat& format = {});
 
+// The friction order, docs/model.md (3.5): the static friction is never below the sliding one,
+// f_s >= f_c. The one rule that validate(), the GUI's editor, the physical setters and the fit's
+// bounds follow (as bounds: coulomb's ceiling is stiction, stiction's floor is coulomb).
+inline bool frictionOrdered(double coulomb, double stiction) { return stiction >= coulomb; }
+inline bool frictionOrdered(const Parameters& p) { return frictionOrdered(p.coulomb, p.stiction); }
+// The order restored after an edit of `edited`: the other of coulomb and stiction follows it.
+void keepFrictionOrder(Parameters& p, double Parameters::*edited);
+
 // Set key=value from text (the CLI's --set): error message or empty.
 std::string setFromText(Parameters& p, std::string_view key, std::string_view text);
 

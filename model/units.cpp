@@ -448,7 +448,7 @@ std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& 
     }
     if (failedKey)
         *failedKey = nullptr;
-    if (q.stiction < q.coulomb) {
+    if (!frictionOrdered(q)) {
         const PhysicalLoad load = toPhysical(to, q);
         return "stiction = " + siText(load[&Parameters::stiction], "N") + " is below coulomb = " +
                siText(load[&Parameters::coulomb], "N") + " once every key is set: the static friction force cannot be below the "

@@ -45,23 +45,13 @@ ParameterEditor::ParameterEditor(Getter current, Setter apply, QUndoStack& stack
     : QObject(parent), m_current(std::move(current)), m_apply(std::move(apply)), m_stack(stack)
 {}
 
-void ParameterEditor::keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& edited)
-{
-    if (p.stiction >= p.coulomb)
-        return;
-    if (edited.member == &hs::Parameters::stiction)
-        p.coulomb = p.stiction;
-    else
-        p.stiction = p.coulomb;
-}
-
 void ParameterEditor::edit(int specIndex, double value, std::uint64_t dragId)
 {
     const hs::ParamSpec& spec = hs::parameterTable()[static_cast<std::size_t>(specIndex)];
     hs::Parameters after = m_current();
     hs::setValue(after, spec, value);
     const hs::Parameters unordered = after;
-    keepFrictionOrder(after, spec);
+    hs::keepFrictionOrder(after, spec.member);
     if (!apply(specIndex, after, dragId) || after == unordered)
         return;
     // Say which one moved and why: the other friction slider is not the one in the user's hand.

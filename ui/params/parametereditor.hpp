@@ -38,9 +38,6 @@ public:
     // set is valid, else refused (rejected() with specIndex -1); false when nothing changed or refused.
     bool applySet(const hs::Parameters& after, const QString& what);
 
-    // Keep the friction order f_s >= f_c: the parameter not being edited follows the one that is.
-    static void keepFrictionOrder(hs::Parameters& p, const hs::ParamSpec& edited);
-
 signals:
     // The edit of specIndex was refused (hs::validate's messages); the current parameters stay.
     void rejected(int specIndex, const QString& message);
