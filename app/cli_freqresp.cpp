@@ -46,7 +46,7 @@ void describeLinear(const Linearisation& lin, std::ostream& notice)
         return;
     }
     notice << "linearised model at p1 = " << shortNumber(lin.point.x[P1]) << ", p2 = " << shortNumber(lin.point.x[P2])
-           << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.z) << ":\n";
+           << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.spool) << ":\n";
     if (lin.oscillatory)
         notice << "  natural frequency w_n = " << shortNumber(lin.naturalFrequency) << ", damping ratio zeta = "
                << shortNumber(lin.dampingRatio) << '\n';

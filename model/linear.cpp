@@ -51,15 +51,15 @@ std::string checkPoint(const Parameters& p, const OperatingPoint& op)
     for (double v : op.x)
         if (!std::isfinite(v))
             return "the operating point must be finite";
-    if (!std::isfinite(op.z) || std::abs(op.z) + spoolStep >= 1.0)
-        return "the operating spool position z must be inside (-1, 1), got " + formatNumber(op.z);
+    if (!std::isfinite(op.spool) || std::abs(op.spool) + spoolStep >= 1.0)
+        return "the operating spool position z must be inside (-1, 1), got " + formatNumber(op.spool);
     const double yStop = p.stroke * p.k2;
     if (std::abs(op.x[Y]) > yStop)
         return "the operating position y must be inside the end stops [" + formatNumber(-yStop) + ", "
                + formatNumber(yStop) + "], got " + formatNumber(op.x[Y]);
     // An open edge whose pressure difference sits at zero has an infinite slope dQ/dp.
-    const double a = std::max(p.underlap + op.z, 0.0);
-    const double b = std::max(p.underlap - op.z, 0.0);
+    const double a = std::max(p.underlap + op.spool, 0.0);
+    const double b = std::max(p.underlap - op.spool, 0.0);
     const double h = relativeStep;
     const auto near = [h](double dp) { return std::abs(dp) <= h; };
     if ((a > 0 && (near(1.0 - op.x[P1]) || near(op.x[P2]))) || (b > 0 && (near(op.x[P1]) || near(1.0 - op.x[P2]))))
@@ -134,7 +134,7 @@ OperatingPoint defaultOperatingPoint(const Parameters& p)
     // (0.5 and 0.5 exactly for the double-rod cylinder).
     const double alpha = p.area_ratio;
     op.x = {alpha / (1.0 + alpha), 1.0 / (1.0 + alpha), p.y_initial, 0.0};
-    op.z = 0.0;
+    op.spool = 0.0;
     return op;
 }
 
@@ -154,7 +154,7 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
         return lin;
 
     // A: column j from f(x + h e_j) - f(x - h e_j) over 2 h.
-    const HeldSpool at(p, point.z);
+    const HeldSpool at(p, point.spool);
     lin.f0 = at.f(point.x);
     // f0 is f itself, friction included: a load slipping at v != 0 feels the sliding force of its
     // branch (at v = 0 the friction is whatever holds it, and f0 stays without it).
@@ -179,9 +179,9 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     lin.frictionNote = frictionNote(p, point.x);
 
     // B: the same in the spool position.
-    const HeldSpool open(p, point.z + spoolStep), closed(p, point.z - spoolStep);
+    const HeldSpool open(p, point.spool + spoolStep), closed(p, point.spool - spoolStep);
     const StateVector fu = open.f(point.x), fd = closed.f(point.x);
-    const double span = (point.z + spoolStep) - (point.z - spoolStep);
+    const double span = (point.spool + spoolStep) - (point.spool - spoolStep);
     for (int i = 0; i < kLinearStates; ++i)
         lin.b[i] = (fu[i] - fd[i]) / span;
 

@@ -56,7 +56,7 @@ namespace hs {
 
 struct OperatingPoint {
     StateVector x{0.5, 0.5, 0.0, 0.0}; // p1, p2, y, v
-    double z = 0.0;                    // spool position, inside (-1, 1)
+    double spool = 0.0;                // spool position z, inside (-1, 1)
 };
 
 // (alpha / (1 + alpha), 1 / (1 + alpha), y_initial, 0) with z = 0.

@@ -141,20 +141,20 @@ Evaluation ServoModel::evaluateWithCommand(const Mode& mode, double u, const Sta
     // its travel ending at +-1. The ideal spool leaves x_s and w_s at rest (zero derivatives).
     e.u = u;
     if (heldSpool || m_p.valve_dynamics == ValveDynamics::Ideal) {
-        e.z = saturate(e.u);
+        e.spool = saturate(e.u);
     } else if (m_p.valve_dynamics == ValveDynamics::FirstOrder) {
-        e.z = saturate(x[XS]);
+        e.spool = saturate(x[XS]);
         e.dxdt[XS] = (saturate(e.u) - x[XS]) / m_p.valve_time_constant;
     } else {
         const double w = m_p.valve_frequency;
-        e.z = saturate(x[XS]);
+        e.spool = saturate(x[XS]);
         e.dxdt[XS] = x[WS];
         e.dxdt[WS] = w * w * (saturate(e.u) - x[XS]) - 2.0 * m_p.valve_damping * w * x[WS];
     }
     // Valve openings (equal laps on the four edges, paper eq. 4), each edge's flow times the valve's
     // flow gain k_Q (docs/model.md (13.17); k_Q = 1 multiplies by exactly 1).
-    const double a = m_p.flow_gain * std::max(m_p.underlap + e.z, 0.0);
-    const double b = m_p.flow_gain * std::max(m_p.underlap - e.z, 0.0);
+    const double a = m_p.flow_gain * std::max(m_p.underlap + e.spool, 0.0);
+    const double b = m_p.flow_gain * std::max(m_p.underlap - e.spool, 0.0);
     e.q1 = a * orifice(1.0 - p1);
     e.q2 = b * toReturn(p1);
     e.q3 = b * orifice(1.0 - p2);

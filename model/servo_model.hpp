@@ -132,7 +132,7 @@ std::string_view motionName(Motion m);
 
 // Everything the equations compute at one instant, for output and for event functions.
 struct Evaluation {
-    double u = 0, z = 0;             // spool command and saturated spool position
+    double u = 0, spool = 0;         // spool command and saturated spool position z
     double q1 = 0, q2 = 0, q3 = 0, q4 = 0, qa = 0, qb = 0;
     double qi = 0, qo1 = 0, qo2 = 0;
     double drivingForce = 0;         // F_d = p1 - alpha p2 - K y

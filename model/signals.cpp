@@ -15,7 +15,7 @@ const std::vector<SignalSpec>& table()
     using D = PhysicalDim;
     static const std::vector<SignalSpec> specs = {
         {"t", "time", "T_c", D::Time, false, [](const Sample& s) { return s.t; }},
-        {"z", "spool position", "Z_max", D::SpoolLength, false, [](const Sample& s) { return s.z; }},
+        {"z", "spool position", "Z_max", D::SpoolLength, false, [](const Sample& s) { return s.spool; }},
         {"y", "piston displacement", "Z_max", D::Displacement, false, [](const Sample& s) { return s.y; }},
         {"v", "piston velocity", "Z_max/T_c", D::Velocity, false, [](const Sample& s) { return s.v; }},
         {"p1", "chamber pressure P1", "P_s", D::Pressure, false, [](const Sample& s) { return s.p1; }},
@@ -52,7 +52,7 @@ Sample sampleAt(const ServoModel& model, double t, const StateVector& x, const M
     const Evaluation e = model.evaluate(mode, t, x);
     Sample s;
     s.t = t;
-    s.z = e.z;
+    s.spool = e.spool;
     s.u = e.u;
     s.y = x[Y];
     s.v = isHeld(mode.motion) ? 0.0 : x[V];

@@ -12,7 +12,8 @@ namespace hs {
 // One output sample, at a fixed output step, interpolated from the integrator's dense output.
 struct Sample {
     double t = 0;
-    double z = 0, y = 0, v = 0, p1 = 0, p2 = 0;
+    double spool = 0; // the spool position z (the CSV's column "z"), saturated to [-1, 1]
+    double y = 0, v = 0, p1 = 0, p2 = 0;
     double friction = 0;
     double drivingForce = 0;
     double qa = 0, qb = 0;
@@ -22,6 +23,10 @@ struct Sample {
 
     bool stuck() const { return motion == Motion::Stuck; }
     bool atStop() const { return motion == Motion::StopHigh || motion == Motion::StopLow; }
+    // The state the sample shows, (p1, p2, y, v, z, x_s, w_s): the integrator's at t (its pressures
+    // as shown, 0 while cavitating; v = 0 while held). LuGre's bristle z and the spool lag's x_s and
+    // w_s are not held (0, exact for the hybrid laws and the ideal spool).
+    StateVector state() const { return {p1, p2, y, v, 0.0, 0.0, 0.0}; }
 };
 
 // The output sample of state x in mode `mode` at time t: the equations of `model` evaluated there

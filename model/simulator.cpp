@@ -499,7 +499,7 @@ struct Simulator::Impl {
         const bool wasLagged = model.spoolLagged();
         params = p;
         configure();
-        carrySpoolState(params, haveLast ? last.z : 0.0, wasLagged, x); // a lag switched on starts at z
+        carrySpoolState(params, haveLast ? last.spool : 0.0, wasLagged, x); // a lag switched on starts at z
         const double yStop = model.strokeLimit();
         if (std::abs(x[Y]) > yStop) {
             x[Y] = std::clamp(x[Y], -yStop, yStop);

@@ -41,7 +41,7 @@ std::vector<Sample> awkwardSamples()
     for (int i = 0; i < 10; ++i) {
         Sample s;
         s.t = i * 0.1;
-        s.z = values[i % 10];
+        s.spool = values[i % 10];
         s.y = values[(i + 1) % 10];
         s.v = values[(i + 2) % 10];
         s.p1 = values[(i + 3) % 10];

@@ -363,7 +363,7 @@ void TestEvents::drainedChamberFollowsItsInflow()
     int compared = 0;
     bool held = false;
     for (const Sample& x : s) {
-        QCOMPARE(x.z, -1.0);
+        QCOMPARE(x.spool, -1.0);
         if (x.cavitating1) {
             QCOMPARE(x.p1, 0.0);
             held = true;

@@ -270,11 +270,11 @@ std::vector<hs::Sample> syntheticSamples(std::size_t count)
     for (std::size_t i = 0; i < count; ++i) {
         hs::Sample& s = samples[i];
         s.t = static_cast<double>(i) * 0.01;
-        s.z = std::sin(s.t);
+        s.spool = std::sin(s.t);
         s.y = std::cos(s.t) / 3.0;
-        s.v = s.z * s.y;
-        s.p1 = 0.5 + 0.25 * s.z;
-        s.p2 = 0.5 - 0.25 * s.z;
+        s.v = s.spool * s.y;
+        s.p1 = 0.5 + 0.25 * s.spool;
+        s.p2 = 0.5 - 0.25 * s.spool;
     }
     return samples;
 }

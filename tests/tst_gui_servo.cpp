@@ -34,7 +34,7 @@ hs::Sample stuckSample()
 {
     hs::Sample s;
     s.t = 12.5;
-    s.z = 0.3;
+    s.spool = 0.3;
     s.y = -4.0;
     s.v = 0.0;
     s.p1 = 0.6;
@@ -50,7 +50,7 @@ hs::Sample slippingSample()
 {
     hs::Sample s;
     s.t = 30.0;
-    s.z = -0.5;
+    s.spool = -0.5;
     s.y = 3.0;
     s.v = -0.45;
     s.p1 = 0.3;
@@ -176,7 +176,7 @@ void TestGuiServo::flowDashesMoveWithTheFlow()
     QVERIFY2(std::abs(best - pattern / 4) <= 1.5, qPrintable(QStringLiteral("moved %1 px, expected %2").arg(best).arg(pattern / 4)));
     // No flow (a closed, critically lapped valve): no dashes.
     hs::Sample closed = sample;
-    closed.z = 0;
+    closed.spool = 0;
     const std::vector<double> still = lineAProfile(view, 10.0, closed);
     QVERIFY(*std::max_element(still.begin(), still.end()) - *std::min_element(still.begin(), still.end()) < 0.05);
 }
@@ -332,7 +332,7 @@ void TestGuiServo::lapDrawnToScale()
     hsui::DisplayUnits units;
     hsui::ServoView view(units);
     hs::Sample sample = stuckSample();
-    sample.z = 0;
+    sample.spool = 0;
     hs::Parameters p;
     p.underlap = -0.25;
     view.setParameters(p);

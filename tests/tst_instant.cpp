@@ -111,7 +111,7 @@ void TestInstant::frictionViewsFollowTheCursor()
     QVERIFY(std::abs(views.operatingPoint().y()) > 0);
     // |F_d| = f_s at a breakaway: the margin reads zero stuck-to-slip, the state is slipping.
     const hs::Sample at = *w.timeCursor().sample();
-    const double fs = hs::stictionLimit(w.controller().parameters(), {at.p1, at.p2, at.y, at.v});
+    const double fs = hs::stictionLimit(w.controller().parameters(), at.state());
     QVERIFY(std::abs(std::abs(at.drivingForce) - fs) < 1e-9 * fs);
     // Live again: the axis is relative to the newest sample.
     w.timeCursor().goLive();

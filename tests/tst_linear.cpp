@@ -312,7 +312,7 @@ void TestLinear::refusedPoints()
     p.stiction = stiction;
     OperatingPoint op;
     op.x = {p1, 0.5, 0.0, 0.0};
-    op.z = z;
+    op.spool = z;
     const Linearisation lin = linearise(p, op);
     QVERIFY(!lin.error.empty());
     QVERIFY2(QString::fromStdString(lin.error).contains(mentions), lin.error.c_str());

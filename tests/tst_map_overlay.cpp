@@ -43,7 +43,7 @@ double closedLoopGrowth(const Parameters& p, double pressure, double gain, std::
 {
     OperatingPoint op;
     op.x = {pressure, pressure, p.step, 0.0, 0.0};
-    op.z = 0;
+    op.spool = 0;
     const Linearisation lin = linearise(frictionless(p), op);
     if (error)
         *error = lin.error;

@@ -99,7 +99,7 @@ std::vector<StickPhase> stickPhases(const std::vector<Sample>& s)
         if (!s[i - 1].stuck() && s[i].stuck())
             start = &s[i];
         if (s[i - 1].stuck() && !s[i].stuck() && start) {
-            phases.push_back({start->t, s[i].t - start->t, start->y, start->z});
+            phases.push_back({start->t, s[i].t - start->t, start->y, start->spool});
             start = nullptr;
         }
     }

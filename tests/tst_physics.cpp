@@ -103,7 +103,7 @@ void TestPhysics::valveFlows()
     ServoModel m(p);
     // sin(w t) = 1 at t = pi / 2: u = A.
     const Evaluation e = m.evaluate(Mode{Motion::Stuck}, pi / 2, {p1, p2, 0.0, 0.0});
-    QCOMPARE_LE(std::abs(e.z - z), 1e-15);
+    QCOMPARE_LE(std::abs(e.spool - z), 1e-15);
     QCOMPARE_LE(std::abs(e.qa - qa), 1e-12);
     QCOMPARE_LE(std::abs(e.qb - qb), 1e-12);
 }
@@ -138,11 +138,11 @@ void TestPhysics::noLoadVelocity()
     const auto s = run(p, 0.5 * period, period / 2000);
     int checked = 0;
     for (const Sample& x : s) {
-        if (x.z < 0.9 * p.amplitude)
+        if (x.spool < 0.9 * p.amplitude)
             continue; // near the crest, where the lag error (w tau cot(w t)) is smallest
-        const double expected = x.z * std::sqrt(1.0 - coulomb);
+        const double expected = x.spool * std::sqrt(1.0 - coulomb);
         QVERIFY2(std::abs(x.v - expected) < 2e-3 * expected,
-                 qPrintable(QString("t=%1 z=%2 v=%3 expected %4").arg(x.t).arg(x.z).arg(x.v).arg(expected)));
+                 qPrintable(QString("t=%1 z=%2 v=%3 expected %4").arg(x.t).arg(x.spool).arg(x.v).arg(expected)));
         ++checked;
     }
     QVERIFY(checked > 200);

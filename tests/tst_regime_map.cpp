@@ -423,7 +423,7 @@ void TestRegimeMap::overlayAgreesWithTheLinearModel()
             OperatingPoint op;
             const double p2 = st.velocity * st.velocity / (2 * z0 * z0);
             op.x = {1 - p2, p2, 0.0, st.velocity, 0.0};
-            op.z = z0;
+            op.spool = z0;
             const Linearisation lin = linearise(p, op);
             QVERIFY2(lin.error.empty(), lin.error.c_str());
             // The steady sliding of (12.1) is an equilibrium of the full right-hand side: the

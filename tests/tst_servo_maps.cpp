@@ -340,7 +340,7 @@ void TestServoMaps::flowsOfTheValve()
     p.leak_internal = 0.1;
     p.leak_external = 0.2;
     hs::Sample s;
-    s.z = 0.5;
+    s.spool = 0.5;
     s.p1 = 0.5;
     s.p2 = 0.5;
     s.motion = hs::Motion::SlipForward;
@@ -359,7 +359,7 @@ void TestServoMaps::flowsOfTheValve()
     QVERIFY(std::abs(st.qo2 - 0.1) < 1e-12);
     // Reversed spool with an underlap 0.1: z = -0.3, a = 0, b = 0.4; p1 = 0.5: Q2 = 0.4.
     p.underlap = 0.1;
-    s.z = -0.3;
+    s.spool = -0.3;
     s.p1 = 0.5;
     st = servoStateOf(s, p);
     QCOMPARE(st.q1, 0.0);

@@ -99,7 +99,7 @@ void TestSingleRod::steadyVelocity()
     for (const Sample& x : s) {
         if (x.t < 0.4 * stopTime || x.t > 0.9 * stopTime)
             continue;
-        QCOMPARE(x.z, direction);
+        QCOMPARE(x.spool, direction);
         worst = std::max(worst, std::abs(direction * x.v - speed) / speed);
         QVERIFY2(std::abs(x.p1 - pA) < 1e-9 && std::abs(x.p2 - pB) < 1e-9,
                  qPrintable(QString("t=%1 p1=%2 p2=%3 expected %4 %5").arg(x.t).arg(x.p1).arg(x.p2).arg(pA).arg(pB)));

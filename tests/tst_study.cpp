@@ -238,11 +238,11 @@ void TestStudy::sameSampleSeesEveryField()
 {
     QFETCH(int, field);
     Sample a;
-    a.t = 1; a.z = 0.1; a.y = 0.2; a.v = 0.3; a.p1 = 0.4; a.p2 = 0.5; a.friction = 0.6;
+    a.t = 1; a.spool = 0.1; a.y = 0.2; a.v = 0.3; a.p1 = 0.4; a.p2 = 0.5; a.friction = 0.6;
     a.drivingForce = 0.7; a.qa = 0.8; a.qb = 0.9; a.u = 0.15; a.motion = Motion::SlipForward;
     Sample b = a;
     QVERIFY(sameSample(a, b));
-    double* numbers[] = {&b.t, &b.z, &b.y, &b.v, &b.p1, &b.p2, &b.friction, &b.drivingForce, &b.qa, &b.qb, &b.u};
+    double* numbers[] = {&b.t, &b.spool, &b.y, &b.v, &b.p1, &b.p2, &b.friction, &b.drivingForce, &b.qa, &b.qb, &b.u};
     if (field < 11)
         *numbers[field] = std::nextafter(*numbers[field], 10.0);
     else if (field == 11)

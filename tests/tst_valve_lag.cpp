@@ -85,7 +85,7 @@ std::complex<double> firstHarmonic(const std::vector<Sample>& s, double w, doubl
     int n = 0;
     for (const Sample& x : s)
         if (x.t >= t0 - h / 2 && x.t < t1 - h / 2) {
-            sum += x.z * std::exp(std::complex<double>(0, -w * x.t));
+            sum += x.spool * std::exp(std::complex<double>(0, -w * x.t));
             ++n;
         }
     return 2.0 * sum / static_cast<double>(n) * std::complex<double>(0, 1);
@@ -139,7 +139,7 @@ void TestValveLag::firstOrderStep()
     double worst = 0;
     for (const Sample& x : s) {
         QCOMPARE(x.u, command);
-        worst = std::max(worst, std::abs(x.z - target * (1 - std::exp(-x.t / tau))));
+        worst = std::max(worst, std::abs(x.spool - target * (1 - std::exp(-x.t / tau))));
     }
     qInfo("first order, tau %g: |z - (1 - exp(-t/tau))| at most %.2e", tau, worst);
     QVERIFY2(worst < 1e-11, qPrintable(QString::number(worst)));
@@ -167,18 +167,18 @@ void TestValveLag::secondOrderStep()
     const auto s = run(p, 3 * peak, peak / 50, held(u0));
     double worst = 0, highest = 0;
     for (const Sample& x : s) {
-        worst = std::max(worst, std::abs(x.z - u0 * underdampedStep(w, zeta, x.t)));
-        highest = std::max(highest, x.z);
+        worst = std::max(worst, std::abs(x.spool - u0 * underdampedStep(w, zeta, x.t)));
+        highest = std::max(highest, x.spool);
     }
     qInfo("second order w %g zeta %g: |z - closed form| at most %.2e", w, zeta, worst);
     QVERIFY2(worst < 1e-10, qPrintable(QString::number(worst)));
     // The peak sampled at t_p exactly: the overshoot of the closed form, and the largest sample.
     const auto atPeak = run(p, peak, 1.0, held(u0), std::make_shared<std::vector<double>>(std::vector<double>{peak}));
-    const double overshoot = atPeak.back().z / u0 - 1;
+    const double overshoot = atPeak.back().spool / u0 - 1;
     const double expected = std::exp(-pi * zeta / std::sqrt(1 - zeta * zeta));
     qInfo("overshoot %.12f, closed form %.12f", overshoot, expected);
     QVERIFY(std::abs(overshoot - expected) < 1e-10);
-    QVERIFY(highest <= atPeak.back().z + 1e-12);
+    QVERIFY(highest <= atPeak.back().spool + 1e-12);
 }
 
 void TestValveLag::sineResponse_data()
@@ -282,7 +282,7 @@ void TestValveLag::switchedOnMidRun()
     Simulator sim(p, o);
     std::vector<Sample> out;
     QVERIFY(sim.runTo(7.0, out).status == AdvanceStatus::Ok);
-    const double t1 = out.back().t, z1 = out.back().z;
+    const double t1 = out.back().t, z1 = out.back().spool;
     QVERIFY(std::abs(z1 - 0.5 * std::sin(0.4 * t1)) < 1e-15);
     p.valve_dynamics = ValveDynamics::FirstOrder;
     p.valve_time_constant = 1.5;
@@ -294,7 +294,7 @@ void TestValveLag::switchedOnMidRun()
     const auto steady = [&](double t) { return std::imag(g * 0.5 * std::exp(std::complex<double>(0, 0.4 * t))); };
     double worst = 0;
     for (const Sample& s : out)
-        worst = std::max(worst, std::abs(s.z - (steady(s.t) + (z1 - steady(t1)) * std::exp(-(s.t - t1) / 1.5))));
+        worst = std::max(worst, std::abs(s.spool - (steady(s.t) + (z1 - steady(t1)) * std::exp(-(s.t - t1) / 1.5))));
     qInfo("switched on at t = %g: |z - closed form| at most %.2e", t1, worst);
     QVERIFY2(worst < 1e-10, qPrintable(QString::number(worst)));
 }
@@ -317,7 +317,7 @@ void TestValveLag::convergesToIdealSpool()
         QCOMPARE(lagged.size(), reference.size());
         double gap = 0;
         for (std::size_t k = 0; k < lagged.size(); ++k)
-            gap = std::max({gap, std::abs(lagged[k].y - reference[k].y), std::abs(lagged[k].z - reference[k].z)});
+            gap = std::max({gap, std::abs(lagged[k].y - reference[k].y), std::abs(lagged[k].spool - reference[k].spool)});
         gaps.push_back(gap);
         qInfo("tau_v %g: max |y - y_ideal|, |z - z_ideal| = %.3e", tau, gap);
     }
@@ -341,8 +341,8 @@ void TestValveLag::idealSpoolUntouched()
     const auto a = hstest::runSamples(p, 40, 0.1), b = hstest::runSamples(q, 40, 0.1);
     QCOMPARE(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
-        QVERIFY(hstest::sameBits(a[k].y, b[k].y) && hstest::sameBits(a[k].p1, b[k].p1) && hstest::sameBits(a[k].z, b[k].z));
-        QVERIFY(hstest::sameBits(a[k].z, std::clamp(a[k].u, -1.0, 1.0)));
+        QVERIFY(hstest::sameBits(a[k].y, b[k].y) && hstest::sameBits(a[k].p1, b[k].p1) && hstest::sameBits(a[k].spool, b[k].spool));
+        QVERIFY(hstest::sameBits(a[k].spool, std::clamp(a[k].u, -1.0, 1.0)));
     }
     Simulator sim(q);
     std::vector<Sample> out;
@@ -414,7 +414,7 @@ void TestValveLag::randomSetsWithALag()
         for (const Sample& x : s) {
             for (const auto& sig : signalTable())
                 QVERIFY(std::isfinite(sig.read(x)));
-            QVERIFY(x.p1 >= 0 && x.p2 >= 0 && std::abs(x.z) <= 1);
+            QVERIFY(x.p1 >= 0 && x.p2 >= 0 && std::abs(x.spool) <= 1);
         }
         worst = std::max(worst, static_cast<double>(sim.counters().acceptedSteps + sim.counters().rejectedSteps) / 20);
     }

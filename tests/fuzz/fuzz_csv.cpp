@@ -73,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<hs::Sample> samples;
     while (in.remaining_bytes() > 0 && samples.size() < kMaxSamples) {
         hs::Sample s;
-        for (double* field : {&s.t, &s.z, &s.y, &s.v, &s.p1, &s.p2, &s.friction, &s.drivingForce, &s.qa, &s.qb, &s.u})
+        for (double* field : {&s.t, &s.spool, &s.y, &s.v, &s.p1, &s.p2, &s.friction, &s.drivingForce, &s.qa, &s.qb, &s.u})
             *field = consumeDouble(in);
         const auto flags = in.ConsumeIntegral<std::uint8_t>();
         s.motion = static_cast<hs::Motion>((flags & 7u) % 5u);

@@ -59,8 +59,6 @@ void extend(Range& r, double v)
 }
 
 bool isStuck(const hs::Sample& s) { return s.stuck(); }
-// The state (p1, p2, y, v) of a sample, for the friction law's state-dependent terms.
-hs::StateVector stateOf(const hs::Sample& s) { return {s.p1, s.p2, s.y, s.v}; }
 double drivingForce(const hs::Sample& s) { return s.drivingForce; }
 
 // A titled column of the views: the title, an optional line of text, the legend (wrapped, never
@@ -253,7 +251,7 @@ void FrictionViews::drawTrajectories()
     const double ff = m_units.factor(hs::PhysicalDim::Force);
     // The threshold of the state on show (the law may move it with the pressures).
     const hs::Sample* shown = shownSample();
-    const hs::StateVector now = shown ? stateOf(*shown) : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0};
+    const hs::StateVector now = shown ? shown->state() : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0};
     const double fs = hs::stictionLimit(p, now) * ff;
 
     // The recent trajectories, walking back from the newest sample until the window or the budget
@@ -337,7 +335,7 @@ void FrictionViews::drawDrivingForce()
     const double tf = m_units.timeFactor();
     const hs::Parameters& p = m_controller.parameters();
     const hs::Sample* shown = shownSample();
-    const double fs = hs::stictionLimit(p, shown ? stateOf(*shown) : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) * ff;
+    const double fs = hs::stictionLimit(p, shown ? shown->state() : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) * ff;
 
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
     // start of a run), or where the main window holds it for the time cursor. Time is drawn relative

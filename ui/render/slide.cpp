@@ -321,7 +321,7 @@ hs::Sample sampleAt(std::span<const hs::Sample> samples, double t)
     const auto mix = [u](double x, double y) { return x + u * (y - x); };
     hs::Sample s = a; // the mode and flags of the earlier sample
     s.t = t;
-    s.z = mix(a.z, b.z);
+    s.spool = mix(a.spool, b.spool);
     s.y = mix(a.y, b.y);
     s.v = a.stuck() ? a.v : mix(a.v, b.v); // a stuck piston does not move until its breakaway sample
     s.p1 = mix(a.p1, b.p1);
@@ -350,7 +350,7 @@ QString instantText(const Slide& slide, const hs::Sample& s)
     QString text = QStringLiteral("t = %1 %2 \u00b7 %3").arg(QString::number(s.t * u.time(), 'f', 2), u.timeUnit(), state);
     const hs::Parameters& p = slide.parameters;
     if (p.friction_model != hs::FrictionModel::LuGre) {
-        const double fs = hs::stictionLimit(p, {s.p1, s.p2, s.y, s.v});
+        const double fs = hs::stictionLimit(p, s.state());
         if (fs > 0) {
             // Rounded to the digits shown: an event's |F_d| = f_s to the last bit reads 1.00.
             double ratio = std::abs(s.drivingForce) / fs;

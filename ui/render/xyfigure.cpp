@@ -84,7 +84,7 @@ hs::StateVector lastState(const Figure& figure, const hs::Parameters& p)
     for (auto it = figure.curves.rbegin(); it != figure.curves.rend(); ++it) {
         const std::span<const hs::Sample> s = within(it->samples, figure.window);
         if (!s.empty())
-            return {s.back().p1, s.back().p2, s.back().y, s.back().v};
+            return s.back().state();
     }
     return {p.p1_initial, p.p2_initial, p.y_initial, 0.0};
 }

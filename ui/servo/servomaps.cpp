@@ -14,7 +14,7 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
 {
     ServoState s;
     s.t = sample.t;
-    s.z = sample.z;
+    s.z = sample.spool;
     s.y = sample.y;
     s.v = sample.v;
     s.p1 = sample.p1;
@@ -25,9 +25,9 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
 
     // The valve flows and leakages at the sample's spool position and pressures (the equations
     // of the run, not a second simulation).
-    const hs::StateVector x{sample.p1, sample.p2, sample.y, sample.v};
+    const hs::StateVector x = sample.state();
     const hs::Mode mode{sample.motion, sample.cavitating1, sample.cavitating2};
-    const hs::Evaluation e = hs::ServoModel(p).evaluateAtSpool(mode, sample.z, x);
+    const hs::Evaluation e = hs::ServoModel(p).evaluateAtSpool(mode, sample.spool, x);
     s.q1 = e.q1;
     s.q2 = e.q2;
     s.q3 = e.q3;

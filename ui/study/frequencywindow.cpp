@@ -371,7 +371,7 @@ void FrequencyWindow::showNumbers()
         };
         html += tr("<br>at p<sub>1</sub> = %1, p<sub>2</sub> = %2, y = %3, z = %4")
                     .arg(value(lin.point.x[0], hs::PhysicalDim::Pressure), value(lin.point.x[1], hs::PhysicalDim::Pressure),
-                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.z, hs::PhysicalDim::SpoolLength));
+                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.spool, hs::PhysicalDim::SpoolLength));
         html += physical ? tr("<br>eigenvalues [1/s]:") : tr("<br>eigenvalues:");
         for (const std::complex<double>& e : lin.eigenvalues)
             html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
