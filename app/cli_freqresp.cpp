@@ -86,15 +86,17 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
                                   QStringLiteral("A"));
     const QCommandLineOption to(QStringLiteral("omega-to"), QStringLiteral("Highest input frequency."),
                                 QStringLiteral("B"));
-    const QCommandLineOption points(QStringLiteral("points"), QStringLiteral("Number of frequencies (default 20)."),
+    const FrequencyResponseOptions defaults; // the model's, as the GUI's and Python's
+    const QCommandLineOption points(QStringLiteral("points"),
+                                    QStringLiteral("Number of frequencies (default %1).").arg(defaults.points),
                                     QStringLiteral("N"));
     const QCommandLineOption linearSpacing(QStringLiteral("linear-spacing"),
                                            QStringLiteral("Space the frequencies evenly (default: logarithmically)."));
     const QCommandLineOption minCycles(QStringLiteral("min-cycles"),
-                                       QStringLiteral("Fewest input periods per frequency (default 5)."),
+                                       QStringLiteral("Fewest input periods per frequency (default %1).").arg(defaults.minCycles),
                                        QStringLiteral("N"));
     const QCommandLineOption maxCycles(QStringLiteral("max-cycles"),
-                                       QStringLiteral("Most input periods per frequency (default 200)."),
+                                       QStringLiteral("Most input periods per frequency (default %1).").arg(defaults.maxCycles),
                                        QStringLiteral("N"));
     const QCommandLineOption tolerance(QStringLiteral("tolerance"),
                                        QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),

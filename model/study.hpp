@@ -117,8 +117,14 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
 // The same for a scenario that carries a family (scenario.hpp): its parameter and values.
 SweepResult runFamily(const Scenario& scenario, const StudyOptions& options = {});
 
+// The defaults, the one definition the GUI's sweep, the CLI's --points and Python's points read: 20
+// frequencies, logarithmic, from 0.02 to 10 (nondimensional w T_c). That brackets the default servo's
+// two frequencies a user looks for, the input's w = 0.2 and the hydraulic resonance w_h ~ 1.4
+// (sqrt(2 K1 / (M K2))), by a decade below and seven times above, with about 7 points a decade; the
+// lowest end stays at 0.02, not lower, since the slowest frequency's periods (314 T_c each, at least
+// min-cycles of them) set the sweep's time.
 struct FrequencyResponseOptions {
-    double omegaFrom = 0.01;
+    double omegaFrom = 0.02;
     double omegaTo = 10.0;
     int points = 20;
     bool logarithmic = true;

@@ -466,8 +466,12 @@ def map_overlays(scenario, x, y, *, n=17, refine=0, samples=None, duration=None,
     return df
 
 
-def frequency_response(scenario, omega_from, omega_to, points=20, *, linear_spacing=False, tolerance=1e-3,
-                       min_cycles=5, max_cycles=200, threads=None):
+_FREQUENCY_DEFAULTS = _core.frequency_response_defaults  # the model's, as the CLI's and the GUI's
+
+
+def frequency_response(scenario, omega_from, omega_to, points=_FREQUENCY_DEFAULTS["points"], *, linear_spacing=False,
+                       tolerance=_FREQUENCY_DEFAULTS["tolerance"], min_cycles=_FREQUENCY_DEFAULTS["min_cycles"],
+                       max_cycles=_FREQUENCY_DEFAULTS["max_cycles"], threads=None):
     """The describing function of the fundamental, as `hydroservo-cli freqresp`: a DataFrame with
     the columns of freqresp.csv (the same numbers, every digit)."""
     import pandas as pd

@@ -378,6 +378,14 @@ PYBIND11_MODULE(_core, m)
           py::arg("base"), py::arg("keys"), py::arg("rows"), py::arg("threads") = 0, py::arg("max_steps") = 0,
           py::arg("progress") = py::none(), py::arg("max_memory") = py::none(), py::arg("first_row") = 1);
     m.def("frequency_response", &frequencyResponseTable);
+    // The frequency response's defaults: the model's, as the GUI's and the CLI's.
+    const FrequencyResponseOptions defaults;
+    py::dict frequencyDefaults;
+    frequencyDefaults["points"] = defaults.points;
+    frequencyDefaults["tolerance"] = defaults.steadyTolerance;
+    frequencyDefaults["min_cycles"] = defaults.minCycles;
+    frequencyDefaults["max_cycles"] = defaults.maxCycles;
+    m.attr("frequency_response_defaults") = frequencyDefaults;
     m.def("fit", &fitRecord);
     bindMap(m);
     m.def("hardware_threads", [] { return studyWorkers(0); });

@@ -66,13 +66,15 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
 
     // The sweep: from, to, points, spacing; Run, Cancel, Export.
     auto* form = new QHBoxLayout();
-    m_from = new QLineEdit(QStringLiteral("0.02"), this);
-    m_to = new QLineEdit(QStringLiteral("5"), this);
+    // The model's default sweep (hs::FrequencyResponseOptions), as the CLI and Python take it.
+    const hs::FrequencyResponseOptions defaults;
+    m_from = new QLineEdit(qs(hs::formatNumber(defaults.omegaFrom)), this);
+    m_to = new QLineEdit(qs(hs::formatNumber(defaults.omegaTo)), this);
     m_points = new QSpinBox(this);
     m_points->setRange(1, 200);
-    m_points->setValue(16);
+    m_points->setValue(defaults.points);
     m_log = new QCheckBox(tr("log spacing"), this);
-    m_log->setChecked(true);
+    m_log->setChecked(defaults.logarithmic);
     m_run = new QPushButton(tr("Run"), this);
     m_cancel = new QPushButton(tr("Cancel"), this);
     m_export = new QPushButton(tr("Export CSV..."), this);
