@@ -66,6 +66,7 @@ private slots:
     void keysAreValidated();
     void endStopsStillHold();
     void coulombKeepsItsSteps();
+    void sampleStateIsTheIntegrators();
     void accurateAtDefaultTolerances_data();
     void accurateAtDefaultTolerances();
 };
@@ -321,6 +322,30 @@ void TestLuGre::accurateAtDefaultTolerances()
             failed += QStringLiteral(" %1 (%2)").arg(signal.name).arg(relative, 0, 'g', 3);
     }
     QVERIFY2(failed.isEmpty(), qPrintable(failed));
+}
+
+// Sample::state() is the integrator's state at the sample's time in every entry the sample holds:
+// p1, p2, y, v and the ideal spool's x_s = w_s = 0, exactly, at the end of several advances.
+// LuGre's bristle z is not held by the sample (its 96 bytes are pinned by the memory estimate):
+// state() gives 0 there, while the integrator's z is not.
+void TestLuGre::sampleStateIsTheIntegrators()
+{
+    Simulator sim(lugreSystem(1000.0));
+    std::vector<Sample> out;
+    double largest = 0;
+    for (int steps : {7, 310, 940, 2500}) {
+        const double t = steps * sim.outputStep(); // a sample's time
+        QVERIFY(sim.advanceTo(t, [&](const Sample& s) { out.push_back(s); }).status == AdvanceStatus::Ok);
+        const StateVector fromSample = out.back().state(), integrated = sim.state();
+        for (int i : {P1, P2, Y, V, XS, WS})
+            QVERIFY2(fromSample[static_cast<std::size_t>(i)] == integrated[static_cast<std::size_t>(i)],
+                     qPrintable(QStringLiteral("t = %1, entry %2: %3 vs %4").arg(t).arg(i)
+                                    .arg(fromSample[static_cast<std::size_t>(i)], 0, 'g', 17)
+                                    .arg(integrated[static_cast<std::size_t>(i)], 0, 'g', 17)));
+        QCOMPARE(fromSample[Z], 0.0);
+        largest = std::max(largest, std::abs(integrated[Z]));
+    }
+    QVERIFY(largest > 0);
 }
 
 QTEST_APPLESS_MAIN(TestLuGre)
