@@ -92,12 +92,13 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
                                     QStringLiteral("N"));
     const QCommandLineOption linearSpacing(QStringLiteral("linear-spacing"),
                                            QStringLiteral("Space the frequencies evenly (default: logarithmically)."));
-    const QCommandLineOption minCycles(QStringLiteral("min-cycles"),
-                                       QStringLiteral("Fewest input periods per frequency (default %1).").arg(defaults.minCycles),
-                                       QStringLiteral("N"));
-    const QCommandLineOption maxCycles(QStringLiteral("max-cycles"),
-                                       QStringLiteral("Most input periods per frequency (default %1).").arg(defaults.maxCycles),
-                                       QStringLiteral("N"));
+    const QCommandLineOption minCycles(
+        QStringLiteral("min-cycles"),
+        QStringLiteral("Fewest input periods per frequency (default %1).").arg(defaults.minCycles),
+        QStringLiteral("N"));
+    const QCommandLineOption maxCycles(
+        QStringLiteral("max-cycles"),
+        QStringLiteral("Most input periods per frequency (default %1).").arg(defaults.maxCycles), QStringLiteral("N"));
     const QCommandLineOption tolerance(QStringLiteral("tolerance"),
                                        QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),
                                        QStringLiteral("X"));

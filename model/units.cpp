@@ -239,7 +239,8 @@ PhysicalKey baseKey(std::string_view key, std::string_view symbol, std::string_v
 
 // A load quantity of its own conversion (its range is its parameter's, converted with the base).
 PhysicalKey ownKey(std::string_view key, std::string_view symbol, std::string_view unit, std::string_view description,
-                   double P::*parameter, decltype(PhysicalKey::siOf) siOf, decltype(PhysicalKey::parameterOf) parameterOf)
+                   double P::*parameter, decltype(PhysicalKey::siOf) siOf,
+                   decltype(PhysicalKey::parameterOf) parameterOf)
 {
     PhysicalKey k{key, symbol, unit, description};
     k.parameter = parameter;
@@ -451,8 +452,9 @@ std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& 
     if (!frictionOrdered(q)) {
         const PhysicalLoad load = toPhysical(to, q);
         return "stiction = " + siText(load[&Parameters::stiction], "N") + " is below coulomb = " +
-               siText(load[&Parameters::coulomb], "N") + " once every key is set: the static friction force cannot be below the "
-               "sliding one (raise stiction or lower coulomb)";
+               siText(load[&Parameters::coulomb], "N") +
+               " once every key is set: the static friction force cannot be below the sliding one (raise stiction or "
+               "lower coulomb)";
     }
     if (const std::vector<std::string> problems = validate(q); !problems.empty())
         return "once every key is set: " + problems.front();
