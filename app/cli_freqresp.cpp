@@ -46,7 +46,7 @@ void describeLinear(const Linearisation& lin, std::ostream& notice)
         return;
     }
     notice << "linearised model at p1 = " << shortNumber(lin.point.x[P1]) << ", p2 = " << shortNumber(lin.point.x[P2])
-           << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.z) << ":\n";
+           << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.spool) << ":\n";
     if (lin.oscillatory)
         notice << "  natural frequency w_n = " << shortNumber(lin.naturalFrequency) << ", damping ratio zeta = "
                << shortNumber(lin.dampingRatio) << '\n';
@@ -86,16 +86,19 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
                                   QStringLiteral("A"));
     const QCommandLineOption to(QStringLiteral("omega-to"), QStringLiteral("Highest input frequency."),
                                 QStringLiteral("B"));
-    const QCommandLineOption points(QStringLiteral("points"), QStringLiteral("Number of frequencies (default 20)."),
+    const FrequencyResponseOptions defaults; // the model's, as the GUI's and Python's
+    const QCommandLineOption points(QStringLiteral("points"),
+                                    QStringLiteral("Number of frequencies (default %1).").arg(defaults.points),
                                     QStringLiteral("N"));
     const QCommandLineOption linearSpacing(QStringLiteral("linear-spacing"),
                                            QStringLiteral("Space the frequencies evenly (default: logarithmically)."));
-    const QCommandLineOption minCycles(QStringLiteral("min-cycles"),
-                                       QStringLiteral("Fewest input periods per frequency (default 5)."),
-                                       QStringLiteral("N"));
-    const QCommandLineOption maxCycles(QStringLiteral("max-cycles"),
-                                       QStringLiteral("Most input periods per frequency (default 200)."),
-                                       QStringLiteral("N"));
+    const QCommandLineOption minCycles(
+        QStringLiteral("min-cycles"),
+        QStringLiteral("Fewest input periods per frequency (default %1).").arg(defaults.minCycles),
+        QStringLiteral("N"));
+    const QCommandLineOption maxCycles(
+        QStringLiteral("max-cycles"),
+        QStringLiteral("Most input periods per frequency (default %1).").arg(defaults.maxCycles), QStringLiteral("N"));
     const QCommandLineOption tolerance(QStringLiteral("tolerance"),
                                        QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),
                                        QStringLiteral("X"));

@@ -37,12 +37,16 @@ void setChoice(Parameters& p, int index)
     p.*Member = static_cast<E>(std::clamp(index, 0, static_cast<int>(Count) - 1));
 }
 
-#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, description) \
-    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr},
+// The physical key of a row: HS_SI_KEY_##physical makes SiKey(symbol, description) and NoSiKey its two fields.
+#define HS_SI_KEY_SiKey(symbol, description) symbol, description
+#define HS_SI_KEY_NoSiKey "", ""
+#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, physical, description)              \
+    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr, \
+     HS_SI_KEY_##physical},
 #define HS_CHOICE_ROW(member, type, list, symbol, group, def, description)                                \
     {#member, symbol, "-", group, description, static_cast<double>(static_cast<int>(type::def)), 0.0,       \
      (0 list(HS_CHOICE_COUNT)) - 1.0, S::Linear, D::None, nullptr, {list(HS_CHOICE_TEXT)},                  \
-     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>},
+     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>, "", ""},
 
 const std::vector<ParamSpec>& table()
 {
@@ -52,6 +56,8 @@ const std::vector<ParamSpec>& table()
 
 #undef HS_NUMBER_ROW
 #undef HS_CHOICE_ROW
+#undef HS_SI_KEY_SiKey
+#undef HS_SI_KEY_NoSiKey
 #undef HS_CHOICE_TEXT
 #undef HS_CHOICE_COUNT
 
@@ -210,6 +216,16 @@ std::string setFromText(Parameters& p, std::string_view key, std::string_view te
     return {};
 }
 
+void keepFrictionOrder(Parameters& p, double Parameters::*edited)
+{
+    if (frictionOrdered(p))
+        return;
+    if (edited == &Parameters::stiction)
+        p.coulomb = p.stiction;
+    else
+        p.stiction = p.coulomb;
+}
+
 std::vector<std::string> validate(const Parameters& p, const ValueFormat& format)
 {
     const auto shown = [&format](double Parameters::*member, double value) {
@@ -225,7 +241,7 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     if (!problems.empty())
         return problems;
     // Cross-parameter constraints (docs/model.md section 5.1: (3.5), section 7.3, (4.4)).
-    if (p.stiction < p.coulomb)
+    if (!frictionOrdered(p))
         problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
                            shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
     if (p.friction_model == FrictionModel::LuGre && p.coulomb <= 0.0)

@@ -66,13 +66,15 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
 
     // The sweep: from, to, points, spacing; Run, Cancel, Export.
     auto* form = new QHBoxLayout();
-    m_from = new QLineEdit(QStringLiteral("0.02"), this);
-    m_to = new QLineEdit(QStringLiteral("5"), this);
+    // The model's default sweep (hs::FrequencyResponseOptions), as the CLI and Python take it.
+    const hs::FrequencyResponseOptions defaults;
+    m_from = new QLineEdit(qs(hs::formatNumber(defaults.omegaFrom)), this);
+    m_to = new QLineEdit(qs(hs::formatNumber(defaults.omegaTo)), this);
     m_points = new QSpinBox(this);
     m_points->setRange(1, 200);
-    m_points->setValue(16);
+    m_points->setValue(defaults.points);
     m_log = new QCheckBox(tr("log spacing"), this);
-    m_log->setChecked(true);
+    m_log->setChecked(defaults.logarithmic);
     m_bar.run = new QPushButton(tr("Run"), this);
     m_bar.cancel = new QPushButton(tr("Cancel"), this);
     m_export = new QPushButton(tr("Export CSV..."), this);
@@ -369,7 +371,7 @@ void FrequencyWindow::showNumbers()
         };
         html += tr("<br>at p<sub>1</sub> = %1, p<sub>2</sub> = %2, y = %3, z = %4")
                     .arg(value(lin.point.x[0], hs::PhysicalDim::Pressure), value(lin.point.x[1], hs::PhysicalDim::Pressure),
-                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.z, hs::PhysicalDim::SpoolLength));
+                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.spool, hs::PhysicalDim::SpoolLength));
         html += physical ? tr("<br>eigenvalues [1/s]:") : tr("<br>eigenvalues:");
         for (const std::complex<double>& e : lin.eigenvalues)
             html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
