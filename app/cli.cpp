@@ -77,8 +77,8 @@ void listParams(std::ostream& out)
                                             ? std::string(spec.choices.at(static_cast<std::size_t>(spec.defaultValue)))
                                             : formatNumber(spec.defaultValue);
         const std::string range = rangeText(spec, RangeForm::Listing);
-        rows.push_back({std::string(spec.key), std::string(spec.symbol), std::string(spec.unit),
-                        defaultText, range, std::string(spec.description)});
+        rows.push_back({std::string(spec.key), std::string(spec.symbol), std::string(spec.unit), defaultText, range,
+                        std::string(spec.description)});
     }
     printAligned(out, rows);
 
@@ -102,8 +102,9 @@ void listParams(std::ostream& out)
     out << "\nDerived at the default base: orifice coefficient B_v = " << formatReadable(scales.bv)
         << " m^2/(s sqrt(Pa)) (Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), or with rated_flow > 0 "
            "Q_N / (Z_max sqrt(dp_N / 2))), Q_max = "
-        << formatReadable(scales.qmax * 6e4) << " l/min, T_c = " << formatReadable(scales.tc * 1e3) << " ms, rated flow at dp_N "
-        << formatReadable(scales.ratedFlow * 6e4) << " l/min (flow_gain k_Q scales it: with physical units flow_gain is the "
+        << formatReadable(scales.qmax * 6e4) << " l/min, T_c = " << formatReadable(scales.tc * 1e3)
+        << " ms, rated flow at dp_N " << formatReadable(scales.ratedFlow * 6e4)
+        << " l/min (flow_gain k_Q scales it: with physical units flow_gain is the "
            "valve's rated flow k_Q Q_N in l/min, fittable as rated_flow)\n";
 }
 
@@ -116,7 +117,8 @@ void listPresetsTo(std::ostream& out, const std::filesystem::path& dir)
         width = std::max(width, p.name.size());
     out << "Presets in " << dir.string() << ":\n";
     for (const auto& p : presets)
-        out << "  " << printableText(p.name) << std::string(width - p.name.size() + 2, ' ') << printableText(p.title) << '\n';
+        out << "  " << printableText(p.name) << std::string(width - p.name.size() + 2, ' ') << printableText(p.title)
+            << '\n';
     if (presets.empty())
         out << "  (none)\n";
 }
@@ -166,7 +168,7 @@ public:
 
 private:
     std::optional<Failure> simulate(Output& csv, Output* summary, Output* saved);
-    bool m_stream = false;   // the samples go straight to the CSV file
+    bool m_stream = false; // the samples go straight to the CSV file
 
     std::filesystem::path m_exeDir;
     std::ostream& m_out;
@@ -187,19 +189,16 @@ private:
     QCommandLineOption m_summary{QStringLiteral("summary"),
                                  QStringLiteral("Write a JSON summary to FILE, or - for stdout."),
                                  QStringLiteral("FILE|-")};
-    QCommandLineOption m_saveScenario{
-        QStringLiteral("save-scenario"),
-        QStringLiteral("Save the scenario actually run (with overrides) to FILE."),
-        QStringLiteral("FILE")};
+    QCommandLineOption m_saveScenario{QStringLiteral("save-scenario"),
+                                      QStringLiteral("Save the scenario actually run (with overrides) to FILE."),
+                                      QStringLiteral("FILE")};
     QCommandLineOption m_measuredFile{
         QStringLiteral("measured"),
         QStringLiteral("Compare the run with the measurement FILE (CSV: t and any of y, v, p1, p2; units in "
                        "brackets through the scenario's physical base): RMS and R^2 per signal, also in --summary."),
         QStringLiteral("FILE")};
-    QCommandLineOption m_listPresets{QStringLiteral("list-presets"),
-                                     QStringLiteral("List the presets and exit.")};
-    QCommandLineOption m_listParams{QStringLiteral("list-params"),
-                                    QStringLiteral("List the parameters and exit.")};
+    QCommandLineOption m_listPresets{QStringLiteral("list-presets"), QStringLiteral("List the presets and exit.")};
+    QCommandLineOption m_listParams{QStringLiteral("list-params"), QStringLiteral("List the parameters and exit.")};
 };
 
 std::optional<Failure> Program::execute(const QStringList& arguments)
@@ -227,8 +226,8 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
         return std::nullopt;
     }
     if (!parser.positionalArguments().isEmpty())
-        return Failure{kExitUsage, "unexpected argument '" + str(parser.positionalArguments().first()) +
-                                       "' (see --help)"};
+        return Failure{kExitUsage,
+                       "unexpected argument '" + str(parser.positionalArguments().first()) + "' (see --help)"};
     if (auto f = m_scenarioOptions.checkUsage(parser))
         return f;
     if (auto f = checkSingle(parser, {&m_csv, &m_summary, &m_saveScenario, &m_measuredFile}))
@@ -270,8 +269,7 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
 
     // Outputs are opened before the run, so that a bad path fails at once; they are written and
     // replaced together after it (simulate).
-    const std::string csvTarget =
-        parser.isSet(m_csv) ? str(parser.value(m_csv)) : std::string(kDefaultCsv);
+    const std::string csvTarget = parser.isSet(m_csv) ? str(parser.value(m_csv)) : std::string(kDefaultCsv);
     Output csv(csvTarget, m_out);
     std::optional<Output> summary, saved;
     if (parser.isSet(m_summary))
@@ -296,7 +294,8 @@ std::optional<Failure> Program::execute(const QStringList& arguments)
                               "), a shorter --duration (at most " +
                               formatReadable(roundDown3(m_scenario.effectiveDuration() / std::max(ratio, 1e-300))) +
                               "), or --csv FILE without --summary and --measured (the samples are then streamed to "
-                              "the file, not held); or raise the cap with " + capWaysOut();
+                              "the file, not held); or raise the cap with " +
+                              capWaysOut();
         return checkMemoryCap("the run", need, cap, waysOut);
     };
     m_stream = !csv.toStdout() && !summary && !m_measured;
@@ -434,7 +433,8 @@ int removeHelperTemporaries(const QStringList& arguments, qint64 pid)
         QDir dir(place);
         if (!QFileInfo(place).isDir())
             continue;
-        for (const QFileInfo& entry : dir.entryInfoList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System)) {
+        for (const QFileInfo& entry :
+             dir.entryInfoList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System)) {
             if (entry.isDir() && !entry.isSymLink() && folder.match(entry.fileName()).hasMatch())
                 removed += QDir(entry.absoluteFilePath()).removeRecursively() ? 1 : 0;
             else if (!entry.isDir() && file.match(entry.fileName()).hasMatch())
@@ -454,11 +454,13 @@ std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std:
                                         std::ostream& out, std::ostream& err)
 {
     const std::filesystem::path helper = exeDir / "hydroservo-figures";
-    const std::string name = arguments.size() > 1 && (arguments[1] == QLatin1String("animate") || arguments[1] == QLatin1String("map"))
-                                 ? str(arguments[1])
-                                 : "figures";
+    const std::string name =
+        arguments.size() > 1 && (arguments[1] == QLatin1String("animate") || arguments[1] == QLatin1String("map"))
+            ? str(arguments[1])
+            : "figures";
     if (!std::filesystem::exists(helper))
-        return Failure{kExitUsage, name + ": " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
+        return Failure{kExitUsage,
+                       name + ": " + helper.string() + " is missing (it is built and installed beside hydroservo-cli)"};
     out.flush();
     err.flush();
     QProcess process;
@@ -491,9 +493,10 @@ std::optional<Failure> figuresViaHelper(const QStringList& arguments, const std:
     InterruptScope::setChild(0);
     if (process.exitStatus() != QProcess::NormalExit || killed) {
         const int removed = removeHelperTemporaries(arguments, pid);
-        const std::string cleaned = std::string(killed ? " (a second signal killed it" : "") +
-                                    (removed > 0 ? (killed ? "; " : " (") + std::string("the temporaries it left were removed)")
-                                                 : (killed ? ")" : ""));
+        const std::string cleaned =
+            std::string(killed ? " (a second signal killed it" : "") +
+            (removed > 0 ? (killed ? "; " : " (") + std::string("the temporaries it left were removed)")
+                         : (killed ? ")" : ""));
         if (auto f = InterruptScope::failure("while " + helper.filename().string() + " ran"))
             return Failure{f->code, name + ": " + f->message + cleaned};
         return Failure{kExitSimulation, name + ": " + helper.string() + " crashed" + cleaned};
@@ -527,8 +530,7 @@ std::optional<Failure> mapCommand(const QStringList& arguments, const std::files
     return mapCommandWith(arguments, exeDir, out, err, nullptr, &mapViaHelper);
 }
 
-int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-        std::ostream& err)
+int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out, std::ostream& err)
 {
     std::optional<Failure> failure;
     const InterruptScope interrupts;

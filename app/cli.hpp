@@ -17,14 +17,13 @@ namespace hs::cli {
 
 // Exit codes.
 constexpr int kExitOk = 0;
-constexpr int kExitUsage = 2;      // usage, parameter, scenario or output-file error
-constexpr int kExitSimulation = 3; // the integrator failed
+constexpr int kExitUsage = 2;         // usage, parameter, scenario or output-file error
+constexpr int kExitSimulation = 3;    // the integrator failed
 constexpr int kExitInterrupted = 130; // Ctrl+C (SIGINT; 143 for SIGTERM): nothing was written
 constexpr int kExitBrokenPipe = 141;  // 128 + SIGPIPE: the reader of a pipe closed it
 
 // Run the program on its arguments (arguments[0] is the program name). Normal output goes to out,
 // error messages (one line each, prefixed "hydroservo-cli: ") to err. exeDir locates the presets.
-int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-        std::ostream& err);
+int run(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out, std::ostream& err);
 
 } // namespace hs::cli

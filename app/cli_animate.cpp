@@ -25,7 +25,8 @@ namespace hs::cli {
 
 FigureOptions::FigureOptions()
     : views(QStringLiteral("views"),
-            QStringLiteral("What to draw: a comma-separated list of servo, v, y, p1, p2, friction (F_f and F_d against time), fv (F_f against v) and phase (v against y)."),
+            QStringLiteral("What to draw: a comma-separated list of servo, v, y, p1, p2, friction (F_f and F_d against "
+                           "time), fv (F_f against v) and phase (v against y)."),
             QStringLiteral("LIST")),
       title(QStringLiteral("title"), QStringLiteral("Title over the page (default: the scenario's name)."),
             QStringLiteral("TEXT")),
@@ -104,16 +105,19 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     const QCommandLineOption outOption(QStringLiteral("out"),
                                        QStringLiteral("A folder for the PNG frames, or a .mp4 or .gif file."),
                                        QStringLiteral("DIR|FILE.mp4|FILE.gif"));
-    const QCommandLineOption fpsOption(QStringLiteral("fps"), QStringLiteral("Frames per second (default %1).").arg(helpNumber(hsui::AnimationRequest{}.fps)),
-                                       QStringLiteral("N"));
+    const QCommandLineOption fpsOption(
+        QStringLiteral("fps"),
+        QStringLiteral("Frames per second (default %1).").arg(helpNumber(hsui::AnimationRequest{}.fps)),
+        QStringLiteral("N"));
     const QCommandLineOption speedOption(
         QStringLiteral("speed"),
         QStringLiteral("Simulated time (nondimensional) per second of video (default: the range in 10 s)."),
         QStringLiteral("S"));
-    const QCommandLineOption sizeOption(QStringLiteral("size"), QStringLiteral("Frame size in pixels (default %1).")
-                                                                   .arg(helpSize(hsui::AnimationRequest{}.size.width(),
-                                                                                 hsui::AnimationRequest{}.size.height())),
-                                        QStringLiteral("WxH"));
+    const QCommandLineOption sizeOption(
+        QStringLiteral("size"),
+        QStringLiteral("Frame size in pixels (default %1).")
+            .arg(helpSize(hsui::AnimationRequest{}.size.width(), hsui::AnimationRequest{}.size.height())),
+        QStringLiteral("WxH"));
     const QCommandLineOption cyclesOption(
         QStringLiteral("last-cycles"),
         QStringLiteral("Without --from/--to: the last N input periods of a sine run (default %1; 0: the whole run).")
@@ -174,8 +178,8 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     if (auto f = scenarioOptions.load(parser, exeDir, scenario, source))
         return f;
     if (!scenario.family.empty())
-        err << kProgram << ": note: animate draws one run; the family of " << source << " (" << scenario.family.parameter
-            << ") is not drawn\n";
+        err << kProgram << ": note: animate draws one run; the family of " << source << " ("
+            << scenario.family.parameter << ") is not drawn\n";
     if (parser.isSet(figure.to)) {
         double to = 0;
         if (auto f = parseNumber("to", parser.value(figure.to), to))
@@ -191,7 +195,8 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
     Parameters reference;
     QString presetName;
     if (!parser.isSet(scenarioOptions.scenarioFile)) {
-        presetName = parser.isSet(scenarioOptions.preset) ? parser.value(scenarioOptions.preset) : QString::fromUtf8(kDefaultPreset.data());
+        presetName = parser.isSet(scenarioOptions.preset) ? parser.value(scenarioOptions.preset)
+                                                          : QString::fromUtf8(kDefaultPreset.data());
         reference = loadPreset(presetDirectory(exeDir), str(presetName)).scenario.parameters;
     }
 
@@ -204,7 +209,8 @@ std::optional<Failure> animateCommand(const QStringList& arguments, const std::f
         return Failure{kExitSimulation, "animate: the run produced no samples"};
     const double start = run.samples.front().t, end = run.samples.back().t;
     hsui::TimeWindow window;
-    if (auto f = figure.range(parser, start, end, hsui::figureWindow(scenario.parameters, start, end, lastCycles), window))
+    if (auto f =
+            figure.range(parser, start, end, hsui::figureWindow(scenario.parameters, start, end, lastCycles), window))
         return f;
 
     hsui::Slide& slide = request.slide;

@@ -38,17 +38,19 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "hydroservo-cli batch: runs the scenario once per row of an override CSV (on worker threads) "
-        "and writes one summary row per run, in the input order. The CSV's header names the keys: "
-        "parameters, physical keys in SI (see --list-params), duration, cycles, output_step."));
+    parser.setApplicationDescription(
+        QStringLiteral("hydroservo-cli batch: runs the scenario once per row of an override CSV (on worker threads) "
+                       "and writes one summary row per run, in the input order. The CSV's header names the keys: "
+                       "parameters, physical keys in SI (see --list-params), duration, cycles, output_step."));
     const QCommandLineOption help = parser.addHelpOption();
-    const QCommandLineOption overrides(QStringLiteral("overrides"),
-                                       QStringLiteral("The override CSV (a header of keys, a row per run), or - for stdin."),
-                                       QStringLiteral("ROWS.csv|-"));
-    const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the summary table to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
-                                       QStringLiteral("FILE|-"));
+    const QCommandLineOption overrides(
+        QStringLiteral("overrides"),
+        QStringLiteral("The override CSV (a header of keys, a row per run), or - for stdin."),
+        QStringLiteral("ROWS.csv|-"));
+    const QCommandLineOption csvOption(
+        QStringLiteral("csv"),
+        QStringLiteral("Write the summary table to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
+        QStringLiteral("FILE|-"));
     const ScenarioOptions scenarioOptions;
     const MemoryOption memory;
     const ThreadsOption threadsOption;
@@ -148,8 +150,10 @@ std::optional<Failure> batchCommand(const QStringList& arguments, const std::fil
     if (refused + failed > 0)
         return Failure{kExitSimulation, "batch: " + std::to_string(refused) + " row(s) refused and " +
                                             std::to_string(failed) + " run(s) failed of " +
-                                            std::to_string(result.runs.size()) + " (see the status and message "
-                                            "columns); the first: " + firstProblem};
+                                            std::to_string(result.runs.size()) +
+                                            " (see the status and message "
+                                            "columns); the first: " +
+                                            firstProblem};
     return std::nullopt;
 }
 

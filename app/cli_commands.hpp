@@ -29,9 +29,8 @@
 
 namespace hs::cli {
 
-using CommandFunction = std::optional<Failure> (*)(const QStringList& arguments,
-                                                   const std::filesystem::path& exeDir, std::ostream& out,
-                                                   std::ostream& err);
+using CommandFunction = std::optional<Failure> (*)(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                                   std::ostream& out, std::ostream& err);
 
 struct Subcommand {
     std::string_view name;
@@ -39,11 +38,11 @@ struct Subcommand {
 };
 
 std::optional<Failure> sweepCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                std::ostream& out, std::ostream& err);
+                                    std::ostream& out, std::ostream& err);
 std::optional<Failure> batchCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                     std::ostream& out, std::ostream& err);
-std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                  std::ostream& out, std::ostream& err);
+std::optional<Failure> mapCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                  std::ostream& err);
 
 // What `map --png` draws. hydroservo-cli has no Qt Gui: its map command (mapCommand) hands a map
 // with --png to hydroservo-figures (mapViaHelper), whose map command runs the same code with an
@@ -53,29 +52,30 @@ struct MapPicture {
     const MapResult& map;
     const std::vector<OverlayLine>& overlays;
     const Scenario& base;
-    std::string metric;   // colour by this metric (empty: by class)
+    std::string metric; // colour by this metric (empty: by class)
     bool physical = false;
     std::string title;
     int width = 1200, height = 900;
 };
 // The PNG's bytes, or nullopt with the reason in error.
 using MapEncoder = std::optional<std::string> (*)(const MapPicture& picture, std::string& error);
-std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-                                      std::ostream& err, MapEncoder encoder, CommandFunction forward);
-std::optional<Failure> mapViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-                                    std::ostream& err);
+std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                      std::ostream& out, std::ostream& err, MapEncoder encoder,
+                                      CommandFunction forward);
+std::optional<Failure> mapViaHelper(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                    std::ostream& out, std::ostream& err);
 std::optional<std::string> encodeMapPng(const MapPicture& picture, std::string& error);
 std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                   std::ostream& out, std::ostream& err);
+                                       std::ostream& out, std::ostream& err);
 std::optional<Failure> lessonCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                      std::ostream& out, std::ostream& err);
-std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                  std::ostream& out, std::ostream& err);
+std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                  std::ostream& err);
 // Drawing needs Qt Gui, whose start-up would cost every other command of hydroservo-cli about
 // 15 ms: figuresCommand lives in hydroservo-figures (figures_main.cpp), and the CLI's figures
 // subcommand runs that executable from its own directory with the same arguments.
 std::optional<Failure> figuresCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                  std::ostream& out, std::ostream& err);
+                                      std::ostream& out, std::ostream& err);
 // hydroservo-cli animate (cli_animate.cpp), in hydroservo-figures too: `hydroservo-figures animate ...`.
 std::optional<Failure> animateCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
                                       std::ostream& out, std::ostream& err);

@@ -37,10 +37,9 @@ std::optional<Failure> parsePositive(std::string_view option, const QString& tex
     const std::string s = str(text);
     double v = 0;
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v) || v <= 0 ||
-        v > hi)
-        return Failure{kExitUsage, "--" + std::string(option) + " " + s + ": must be a number in (0, " +
-                                       formatNumber(hi) + "]"};
+    if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v) || v <= 0 || v > hi)
+        return Failure{kExitUsage,
+                       "--" + std::string(option) + " " + s + ": must be a number in (0, " + formatNumber(hi) + "]"};
     out = v;
     return std::nullopt;
 }
@@ -186,8 +185,8 @@ std::optional<Failure> commitTogether(std::initializer_list<Output*> outputs, st
         if (!output)
             continue;
         if (auto f = output->publish()) {
-            f->message += replaced.empty() ? std::string("; no other file was replaced")
-                                           : "; already replaced: " + replaced;
+            f->message +=
+                replaced.empty() ? std::string("; no other file was replaced") : "; already replaced: " + replaced;
             return f;
         }
         if (output->replacesFile())
@@ -249,9 +248,8 @@ std::optional<Failure> ScenarioOptions::checkUsage(const QCommandLineParser& par
     return std::nullopt;
 }
 
-std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser,
-                                             const std::filesystem::path& exeDir, Scenario& scenario,
-                                             std::string& source) const
+std::optional<Failure> ScenarioOptions::load(const QCommandLineParser& parser, const std::filesystem::path& exeDir,
+                                             Scenario& scenario, std::string& source) const
 {
     // The starting scenario: a file, a named preset, or the default preset.
     ScenarioResult loaded;
@@ -357,7 +355,8 @@ std::optional<Failure> ThreadsOption::read(const QCommandLineParser& parser, uns
         if (auto f = parseWhole("threads", parser.value(option), count))
             return f;
         if (count < 1 || count > 1024)
-            return Failure{kExitUsage, "--threads " + str(parser.value(option)) + ": expected a whole number in [1, 1024]"};
+            return Failure{kExitUsage,
+                           "--threads " + str(parser.value(option)) + ": expected a whole number in [1, 1024]"};
     }
     workers = static_cast<unsigned>(studyWorkers(static_cast<unsigned>(count)));
     return std::nullopt;
@@ -390,7 +389,8 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 std::atomic<int> g_signal{0};
 std::atomic<pid_t> g_childGroup{0};
-struct sigaction g_previousInt {}, g_previousTerm {}, g_previousPipe {};
+struct sigaction g_previousInt {
+}, g_previousTerm{}, g_previousPipe{};
 static_assert(std::atomic<pid_t>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
 std::atomic<bool> g_childKilled{false};
@@ -483,12 +483,13 @@ std::optional<Failure> InterruptScope::failure(std::string_view what)
         return std::nullopt;
     const int signo = g_signal.load();
     return Failure{signo == SIGTERM ? 128 + SIGTERM : kExitInterrupted,
-                   std::string("interrupted (") + (signo == SIGTERM ? "SIGTERM" : "Ctrl+C") + ") " +
-                       std::string(what) + "; no output was written"};
+                   std::string("interrupted (") + (signo == SIGTERM ? "SIGTERM" : "Ctrl+C") + ") " + std::string(what) +
+                       "; no output was written"};
 }
 
 ProgressBar::ProgressBar(std::ostream& err, double total, std::string label)
-    : m_err(err), m_total(total), m_label(std::move(label)), m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
+    : m_err(err), m_total(total), m_label(std::move(label)),
+      m_enabled(&err == &std::cerr && ::isatty(STDERR_FILENO) == 1)
 {
 }
 
@@ -511,8 +512,8 @@ void ProgressBar::update(double t)
     const int filled = static_cast<int>(share * kWidth);
     std::string line = "\r[" + std::string(static_cast<std::size_t>(filled), '#') +
                        std::string(static_cast<std::size_t>(kWidth - filled), ' ') + "] " + fixed(100 * share, 1) +
-                       " %  " + m_label + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) + ", " +
-                       fixed(elapsed, 1) + " s";
+                       " %  " + m_label + formatNumber(std::round(t * 1000) / 1000) + " of " + formatNumber(m_total) +
+                       ", " + fixed(elapsed, 1) + " s";
     if (share > 0.01 && elapsed > 0.5)
         line += ", about " + fixed(elapsed * (1 - share) / share, 0) + " s left";
     line += "   ";

@@ -154,8 +154,7 @@ public:
     static std::optional<Failure> checkRun(const Scenario& scenario, const std::string& source);
 
     QCommandLineOption preset{QStringLiteral("preset"),
-                              QStringLiteral("Start from the preset NAME (default: default)."),
-                              QStringLiteral("NAME")};
+                              QStringLiteral("Start from the preset NAME (default: default)."), QStringLiteral("NAME")};
     QCommandLineOption scenarioFile{QStringLiteral("scenario"),
                                     QStringLiteral("Start from the scenario file FILE (JSON)."),
                                     QStringLiteral("FILE")};
@@ -167,14 +166,13 @@ public:
         QStringLiteral("Set a physical value in SI (see --list-params): a base constant (the load in SI stays), "
                        "or a load, valve or leakage quantity; after --set; repeatable."),
         QStringLiteral("KEY=VALUE")};
-    QCommandLineOption duration{QStringLiteral("duration"),
-                                QStringLiteral("Simulated time T (nondimensional)."), QStringLiteral("T")};
-    QCommandLineOption cycles{QStringLiteral("cycles"),
-                              QStringLiteral("Simulate N periods of the input sine."), QStringLiteral("N")};
+    QCommandLineOption duration{QStringLiteral("duration"), QStringLiteral("Simulated time T (nondimensional)."),
+                                QStringLiteral("T")};
+    QCommandLineOption cycles{QStringLiteral("cycles"), QStringLiteral("Simulate N periods of the input sine."),
+                              QStringLiteral("N")};
     QCommandLineOption outputStep{
         QStringLiteral("output-step"),
-        QStringLiteral("Time between output samples (default: 1/200 period, or 0.05 for step)."),
-        QStringLiteral("DT")};
+        QStringLiteral("Time between output samples (default: 1/200 period, or 0.05 for step)."), QStringLiteral("DT")};
 
 private:
     bool m_withRunLength = true;

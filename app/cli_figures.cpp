@@ -92,9 +92,9 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "hydroservo-cli figures: runs every preset (or the named ones) and renders the four plots "
-        "(velocity, displacement, P1, P2) to DIR/NAME.png, without a display."));
+    parser.setApplicationDescription(
+        QStringLiteral("hydroservo-cli figures: runs every preset (or the named ones) and renders the four plots "
+                       "(velocity, displacement, P1, P2) to DIR/NAME.png, without a display."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption outDir(QStringLiteral("out"), QStringLiteral("Directory for the figures."),
                                     QStringLiteral("DIR"));
@@ -103,10 +103,11 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
                                           QStringLiteral("NAME"));
     const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("png (default), svg or pdf."),
                                           QStringLiteral("png|svg|pdf"));
-    const QCommandLineOption dpiOption(QStringLiteral("dpi"),
-                                       QStringLiteral("Resolution written into a PNG and the page size of a PDF (default %1).")
-                                           .arg(helpNumber(kDefaultDpi)),
-                                       QStringLiteral("N"));
+    const QCommandLineOption dpiOption(
+        QStringLiteral("dpi"),
+        QStringLiteral("Resolution written into a PNG and the page size of a PDF (default %1).")
+            .arg(helpNumber(kDefaultDpi)),
+        QStringLiteral("N"));
     const FigureOptions slideOptions;
     const QCommandLineOption sizeOption(QStringLiteral("size"),
                                         QStringLiteral("Figure size in pixels (default %1).")
@@ -127,7 +128,8 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption, &dpiOption, &slideOptions.views}))
+    if (auto f =
+            checkSingle(parser, {&outDir, &formatOption, &sizeOption, &cyclesOption, &dpiOption, &slideOptions.views}))
         return f;
     double dpi = kDefaultDpi;
     if (parser.isSet(dpiOption))
@@ -147,8 +149,8 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         bool ok = false;
         lastCycles = parser.value(cyclesOption).toDouble(&ok);
         if (!ok || !(lastCycles >= 0) || lastCycles > kMaxCycles)
-            return Failure{kExitUsage, "--last-cycles " + str(parser.value(cyclesOption)) + ": expected a number of periods in [0, " +
-                                           formatNumber(kMaxCycles) + "]"};
+            return Failure{kExitUsage, "--last-cycles " + str(parser.value(cyclesOption)) +
+                                           ": expected a number of periods in [0, " + formatNumber(kMaxCycles) + "]"};
     }
     if (!parser.isSet(outDir))
         return Failure{kExitUsage, "figures: --out DIR is required"};
@@ -197,7 +199,9 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
     // SIGTERM) stops between presets and runs, and nothing is written.
     FileSet files(Streams::Direct);
     std::vector<std::string> lines;
-    const char* extension = format == hsui::FigureFormat::Png ? ".png" : format == hsui::FigureFormat::Svg ? ".svg" : ".pdf";
+    const char* extension = format == hsui::FigureFormat::Png   ? ".png"
+                            : format == hsui::FigureFormat::Svg ? ".svg"
+                                                                : ".pdf";
     for (const std::string& name : names) {
         if (auto f = InterruptScope::failure("before preset " + name))
             return f;
@@ -222,7 +226,9 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
         if (end >= runStart)
             figure.window = hsui::figureWindow(loaded.scenario.parameters, runStart, end, lastCycles);
         for (std::size_t i = 0; i < runs.samples.size(); ++i)
-            figure.curves.push_back({runs.labels[i], runs.samples[i], i < runs.events.size() ? std::span<const Event>(runs.events[i]) : std::span<const Event>{}});
+            figure.curves.push_back(
+                {runs.labels[i], runs.samples[i],
+                 i < runs.events.size() ? std::span<const Event>(runs.events[i]) : std::span<const Event>{}});
         const QString file = QDir(dir).filePath(QString::fromStdString(name + extension));
         QByteArray bytes;
         if (asSlide) {
@@ -239,7 +245,8 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
                                                    QString::fromStdString(name), figure.units);
             slide.figure = figure;
             slide.servoRun = runs.samples.front();
-            slide.servoTime = figure.window ? figure.window->t1 : (slide.servoRun.empty() ? 0.0 : slide.servoRun.back().t);
+            slide.servoTime =
+                figure.window ? figure.window->t1 : (slide.servoRun.empty() ? 0.0 : slide.servoRun.back().t);
             bytes = hsui::encodeSlide(slide, size, format, dpi);
         } else {
             bytes = hsui::encodeFigure(figure, size, format);
@@ -251,8 +258,9 @@ std::optional<Failure> figuresCommand(const QStringList& arguments, const std::f
             return Failure{kExitUsage, e};
         output->write(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 
-        lines.push_back(str(file) + ": " + printableText(loaded.scenario.name) + " (" + std::to_string(runs.samples.size()) +
-                        (runs.samples.size() == 1 ? " run, " : " runs, ") + fixed(secondsSince(figureStart), 2) + " s)");
+        lines.push_back(str(file) + ": " + printableText(loaded.scenario.name) + " (" +
+                        std::to_string(runs.samples.size()) + (runs.samples.size() == 1 ? " run, " : " runs, ") +
+                        fixed(secondsSince(figureStart), 2) + " s)");
         for (const std::string& w : runs.warnings)
             err << kProgram << ": warning: " << name << ": " << w << '\n';
     }

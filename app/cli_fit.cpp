@@ -81,9 +81,8 @@ void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
             << (profiled ? pad(profileSide(p.profile.lower, p.profile.lowerUnbounded), 15) +
                                pad(profileSide(p.profile.upper, p.profile.upperUnbounded), 15)
                          : std::string())
-            << pad(shown(p.initial), 14) << pad(units.unit(fitKeySpec(p.key)), 12) << '[' << shown(p.bounds.lo)
-            << ", " << shown(p.bounds.hi) << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "")
-            << '\n';
+            << pad(shown(p.initial), 14) << pad(units.unit(fitKeySpec(p.key)), 12) << '[' << shown(p.bounds.lo) << ", "
+            << shown(p.bounds.hi) << ']' << (p.logScale ? " log" : "") << (p.atBound ? "  ON A BOUND" : "") << '\n';
     if (profiled)
         out << "profile: " << fixed(100 * r.parameters.front().profile.level, 0)
             << " % profile-likelihood intervals (the others fitted again at each point; chi-square threshold "
@@ -117,15 +116,14 @@ void writeTable(const FitResult& r, const FitUnits& units, std::ostream& out)
                 << shown(c.r2) << '\n';
         }
     }
-    out << "cost " << shown(r.cost) << " (start " << shown(r.initialCost) << "), " << r.evaluations
-        << " evaluations, " << fixed(r.seconds, 2) << " s, " << (r.converged ? "converged" : "NOT converged") << ": "
-        << r.message << '\n';
+    out << "cost " << shown(r.cost) << " (start " << shown(r.initialCost) << "), " << r.evaluations << " evaluations, "
+        << fixed(r.seconds, 2) << " s, " << (r.converged ? "converged" : "NOT converged") << ": " << r.message << '\n';
 }
 
 } // namespace
 
-std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir,
-                                  std::ostream& out, std::ostream& err)
+std::optional<Failure> fitCommand(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
+                                  std::ostream& err)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
@@ -138,14 +136,15 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         QStringLiteral("The measurement (CSV). Repeatable: several records fitted with one parameter set, each with "
                        "its own command and nuisance keys (time_offset@N, y_offset@N, y_initial@N, ...)."),
         QStringLiteral("FILE"));
-    const QCommandLineOption fitKeys(QStringLiteral("fit"),
-                                     QStringLiteral("The parameters to fit, comma-separated (numeric keys of "
-                                                    "--list-params), e.g. coulomb,stiction,viscous; rated_flow (the "
-                                                    "valve's rated flow in l/min, another name of flow_gain); and per record "
-                                                    "time_offset (the record's lag behind the model, s), y_offset (the "
-                                                    "position sensor's offset), y_initial, p1_initial, p2_initial: KEY "
-                                                    "for every record, KEY@N for the N-th --measured only."),
-                                     QStringLiteral("KEY[,KEY...]"));
+    const QCommandLineOption fitKeys(
+        QStringLiteral("fit"),
+        QStringLiteral("The parameters to fit, comma-separated (numeric keys of "
+                       "--list-params), e.g. coulomb,stiction,viscous; rated_flow (the "
+                       "valve's rated flow in l/min, another name of flow_gain); and per record "
+                       "time_offset (the record's lag behind the model, s), y_offset (the "
+                       "position sensor's offset), y_initial, p1_initial, p2_initial: KEY "
+                       "for every record, KEY@N for the N-th --measured only."),
+        QStringLiteral("KEY[,KEY...]"));
     const QCommandLineOption bounds(QStringLiteral("bounds"),
                                     QStringLiteral("Bounds of a fitted key (default: start / 10 to start x 10, log "
                                                    "scale, clipped to the table's range; time_offset +-10 % of the "
@@ -155,20 +154,22 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
                                     QStringLiteral("Weight of a signal (y, v, p1, p2; default 1 / its range, 0: not "
                                                    "matched); repeatable."),
                                     QStringLiteral("SIGNAL=W"));
-    const QCommandLineOption global(QStringLiteral("global"),
-                                    QString::fromStdString("Global stage: " + stageChoices(fitGlobalNames(), true) + "."),
-                                    QStringLiteral("ALG"));
+    const QCommandLineOption global(
+        QStringLiteral("global"), QString::fromStdString("Global stage: " + stageChoices(fitGlobalNames(), true) + "."),
+        QStringLiteral("ALG"));
     const QCommandLineOption local(QStringLiteral("local"),
                                    QString::fromStdString("Local stage: " + stageChoices(fitLocalNames(), true) + "."),
                                    QStringLiteral("ALG"));
-    const QCommandLineOption maxEvaluations(QStringLiteral("max-evaluations"),
-                                            QStringLiteral("Runs of both stages at most (default %1).")
-                                                .arg(FitOptions{}.maxEvaluations),
-                                            QStringLiteral("N"));
-    const QCommandLineOption maxTime(QStringLiteral("max-time"),
-                                     QStringLiteral("Wall time of the whole fit at most, in s (default %1): the search, the run at the best point and the Jacobian all stop at it.")
-                                         .arg(FitOptions{}.maxSeconds),
-                                     QStringLiteral("S"));
+    const QCommandLineOption maxEvaluations(
+        QStringLiteral("max-evaluations"),
+        QStringLiteral("Runs of both stages at most (default %1).").arg(FitOptions{}.maxEvaluations),
+        QStringLiteral("N"));
+    const QCommandLineOption maxTime(
+        QStringLiteral("max-time"),
+        QStringLiteral("Wall time of the whole fit at most, in s (default %1): the search, the run at the best point "
+                       "and the Jacobian all stop at it.")
+            .arg(FitOptions{}.maxSeconds),
+        QStringLiteral("S"));
     const QCommandLineOption summaryOption(QStringLiteral("summary"),
                                            QStringLiteral("Write the JSON summary to FILE, or - for stdout."),
                                            QStringLiteral("FILE|-"));
@@ -204,8 +205,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&fitKeys, &global, &local, &maxEvaluations, &maxTime,
-                                      &summaryOption, &csvOption, &saveScenario, &unitsOption}))
+    if (auto f = checkSingle(parser, {&fitKeys, &global, &local, &maxEvaluations, &maxTime, &summaryOption, &csvOption,
+                                      &saveScenario, &unitsOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
@@ -251,13 +252,15 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     if (parser.isSet(global)) {
         const auto g = findFitGlobal(str(parser.value(global)));
         if (!g)
-            return Failure{kExitUsage, "--global " + str(parser.value(global)) + ": one of " + stageChoices(fitGlobalNames(), false)};
+            return Failure{kExitUsage, "--global " + str(parser.value(global)) + ": one of " +
+                                           stageChoices(fitGlobalNames(), false)};
         problem.options.global = *g;
     }
     if (parser.isSet(local)) {
         const auto l = findFitLocal(str(parser.value(local)));
         if (!l)
-            return Failure{kExitUsage, "--local " + str(parser.value(local)) + ": one of " + stageChoices(fitLocalNames(), false)};
+            return Failure{kExitUsage,
+                           "--local " + str(parser.value(local)) + ": one of " + stageChoices(fitLocalNames(), false)};
         problem.options.local = *l;
     }
     if (parser.isSet(maxEvaluations))
@@ -284,7 +287,8 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
         return f;
     if (auto f = checkMemoryCap("fit: the runs", fitMemory(problem), cap,
                                 "use a shorter measurement or a coarser one (the run's output step follows its "
-                                "spacing); or raise the cap with " + capWaysOut()))
+                                "spacing); or raise the cap with " +
+                                    capWaysOut()))
         return f;
 
     // Outputs opened before the search, so that a bad path fails at once.
@@ -331,11 +335,10 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
             std::string sets;
             for (std::size_t j = 0; j < result.parameters.size(); ++j)
                 sets += " --set " + result.parameters[j].key + "=" + formatNumber(outcome.lowestValues[j]);
-            err << kProgram << ": notice: the profiles found the cost " << shown(outcome.lowestCost) << " below the fit's "
-                << shown(result.cost) << "; fit again from there (nondimensional values):" << sets
-                << " --global none\n";
-        }
-        else if (outcome.timedOut)
+            err << kProgram << ": notice: the profiles found the cost " << shown(outcome.lowestCost)
+                << " below the fit's " << shown(result.cost)
+                << "; fit again from there (nondimensional values):" << sets << " --global none\n";
+        } else if (outcome.timedOut)
             result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(po.maxSeconds) +
                                                          " s ran out during the profiles (some sides are incomplete)"});
     }
@@ -360,10 +363,9 @@ std::optional<Failure> fitCommand(const QStringList& arguments, const std::files
     if (auto f = commitTogether({summary ? &*summary : nullptr, csv ? &*csv : nullptr, saved ? &*saved : nullptr},
                                 "while writing"))
         return f;
-    std::ostream& notice = (summary && summary->sharesStdout()) || (csv && csv->sharesStdout()) ||
-                                   (saved && saved->sharesStdout())
-                               ? err
-                               : out;
+    std::ostream& notice =
+        (summary && summary->sharesStdout()) || (csv && csv->sharesStdout()) || (saved && saved->sharesStdout()) ? err
+                                                                                                                 : out;
     writeTable(result, units, notice);
     for (const FitWarning& w : result.warnings)
         err << kProgram << ": warning: " << w.message << " [" << w.kind << "]\n";

@@ -48,8 +48,8 @@ void describeLinear(const Linearisation& lin, std::ostream& notice)
     notice << "linearised model at p1 = " << shortNumber(lin.point.x[P1]) << ", p2 = " << shortNumber(lin.point.x[P2])
            << ", y = " << shortNumber(lin.point.x[Y]) << ", z = " << shortNumber(lin.point.spool) << ":\n";
     if (lin.oscillatory)
-        notice << "  natural frequency w_n = " << shortNumber(lin.naturalFrequency) << ", damping ratio zeta = "
-               << shortNumber(lin.dampingRatio) << '\n';
+        notice << "  natural frequency w_n = " << shortNumber(lin.naturalFrequency)
+               << ", damping ratio zeta = " << shortNumber(lin.dampingRatio) << '\n';
     else
         notice << "  no oscillatory pole pair (overdamped)\n";
     notice << "  eigenvalues:";
@@ -76,11 +76,11 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "hydroservo-cli freqresp: frequency response of the fundamental. For each input frequency "
-        "the sine run goes to steady state; the CSV gives the amplitude ratio (to the spool "
-        "amplitude A) and phase (radians, negative = lag) of v, y, p1, p2, and the linearised "
-        "model's response of v, p1 and p2."));
+    parser.setApplicationDescription(
+        QStringLiteral("hydroservo-cli freqresp: frequency response of the fundamental. For each input frequency "
+                       "the sine run goes to steady state; the CSV gives the amplitude ratio (to the spool "
+                       "amplitude A) and phase (radians, negative = lag) of v, y, p1, p2, and the linearised "
+                       "model's response of v, p1 and p2."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption from(QStringLiteral("omega-from"), QStringLiteral("Lowest input frequency."),
                                   QStringLiteral("A"));
@@ -99,12 +99,12 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
     const QCommandLineOption maxCycles(
         QStringLiteral("max-cycles"),
         QStringLiteral("Most input periods per frequency (default %1).").arg(defaults.maxCycles), QStringLiteral("N"));
-    const QCommandLineOption tolerance(QStringLiteral("tolerance"),
-                                       QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),
-                                       QStringLiteral("X"));
-    const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the table to FILE, or - for stdout (default: ./freqresp.csv)."),
-                                       QStringLiteral("FILE|-"));
+    const QCommandLineOption tolerance(
+        QStringLiteral("tolerance"), QStringLiteral("Steady when the cycle-to-cycle change is below X (default 1e-3)."),
+        QStringLiteral("X"));
+    const QCommandLineOption csvOption(
+        QStringLiteral("csv"), QStringLiteral("Write the table to FILE, or - for stdout (default: ./freqresp.csv)."),
+        QStringLiteral("FILE|-"));
     const ScenarioOptions scenarioOptions(false);
     const MemoryOption memory;
     parser.addOptions({from, to, points, linearSpacing, minCycles, maxCycles, tolerance, csvOption});
@@ -181,8 +181,8 @@ std::optional<Failure> freqrespCommand(const QStringList& arguments, const std::
         return Failure{kExitUsage, "freqresp: " + result.error};
     for (const FrequencyPoint& pt : result.points)
         if (pt.status != AdvanceStatus::Ok)
-            return Failure{kExitSimulation, "freqresp at omega = " + formatNumber(pt.omega) +
-                                                ": simulation failed: " + pt.message};
+            return Failure{kExitSimulation,
+                           "freqresp at omega = " + formatNumber(pt.omega) + ": simulation failed: " + pt.message};
 
     // The table, one row per frequency (study_io.hpp, the same bytes as the GUI's export).
     csv.write(frequencyResponseCsv(result));

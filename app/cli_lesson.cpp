@@ -32,7 +32,8 @@ std::string setupText(const Lesson& lesson, std::size_t i, const Scenario& s)
     std::size_t first = i;
     while (first > 0 && lesson.steps[first].preset.empty())
         --first;
-    const std::string preset = lesson.steps[first].preset.empty() ? std::string(kDefaultPreset) : lesson.steps[first].preset;
+    const std::string preset =
+        lesson.steps[first].preset.empty() ? std::string(kDefaultPreset) : lesson.steps[first].preset;
     std::string text = "preset " + printableText(preset);
     std::vector<std::string> keys; // each key set since the preset, once, with its value now
     for (std::size_t k = first; k <= i; ++k)
@@ -53,16 +54,17 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
 {
     (void)err;
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "hydroservo-cli lesson: lists the lessons, or verifies lessons: runs every step and evaluates "
-        "each check on that run. Exit 0 when all hold, 1 when one does not, 2 for a malformed lesson."));
+    parser.setApplicationDescription(
+        QStringLiteral("hydroservo-cli lesson: lists the lessons, or verifies lessons: runs every step and evaluates "
+                       "each check on that run. Exit 0 when all hold, 1 when one does not, 2 for a malformed lesson."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption list(QStringLiteral("list"), QStringLiteral("List the lessons found, and where."));
     const QCommandLineOption verify(QStringLiteral("verify"),
                                     QStringLiteral("Verify the lessons given as files or names (or --all)."));
     const QCommandLineOption all(QStringLiteral("all"), QStringLiteral("With --verify: every lesson found."));
     parser.addOptions({list, verify, all});
-    parser.addPositionalArgument(QStringLiteral("FILE|NAME"), QStringLiteral("Lesson files, or names of lessons found."));
+    parser.addPositionalArgument(QStringLiteral("FILE|NAME"),
+                                 QStringLiteral("Lesson files, or names of lessons found."));
     if (!parser.parse(arguments))
         return Failure{kExitUsage, "lesson: " + str(parser.errorText()) + " (see lesson --help)"};
     if (parser.isSet(help)) {
@@ -108,9 +110,11 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
                 files.push_back(asFile);
                 continue;
             }
-            const auto named = std::find_if(found.begin(), found.end(), [&](const LessonInfo& l) { return l.name == str(arg); });
+            const auto named =
+                std::find_if(found.begin(), found.end(), [&](const LessonInfo& l) { return l.name == str(arg); });
             if (named == found.end())
-                return Failure{kExitUsage, "lesson: '" + str(arg) + "' is neither a file nor a lesson found (see lesson --list)"};
+                return Failure{kExitUsage,
+                               "lesson: '" + str(arg) + "' is neither a file nor a lesson found (see lesson --list)"};
             files.push_back(named->file);
         }
         if (files.empty())
@@ -125,7 +129,8 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
         if (!r.error.empty())
             return Failure{kExitUsage, "lesson: " + r.error};
         if (std::string e = checkLessonSetups(r.lesson, presetDir); !e.empty())
-            return Failure{kExitUsage, "lesson: " + printableText(file.string()) + ": " + e + " (the lesson is malformed; nothing was run)"};
+            return Failure{kExitUsage, "lesson: " + printableText(file.string()) + ": " + e +
+                                           " (the lesson is malformed; nothing was run)"};
         lessons.push_back(std::move(r.lesson));
     }
 
@@ -135,7 +140,8 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
     std::size_t checks = 0, held = 0;
     for (std::size_t n = 0; n < lessons.size(); ++n) {
         const Lesson& lesson = lessons[n];
-        out << printableText(files[n].string()) << ": \"" << printableText(lesson.title) << "\" (" << lesson.steps.size() << " steps)\n";
+        out << printableText(files[n].string()) << ": \"" << printableText(lesson.title) << "\" ("
+            << lesson.steps.size() << " steps)\n";
         const LessonVerification v = verifyLesson(lesson, presetDir, {}, &InterruptScope::flag());
         if (auto f = InterruptScope::failure("lesson"))
             return f;
@@ -154,23 +160,27 @@ std::optional<Failure> lessonCommand(const QStringList& arguments, const std::fi
                 ++checks;
                 held += c.held ? 1 : 0;
                 if (!c.problem.empty()) {
-                    out << "    check " << printableText(checkQuantityText(*c.check)) << ": " << printableText(c.problem)
-                        << ", cannot be evaluated\n";
+                    out << "    check " << printableText(checkQuantityText(*c.check)) << ": "
+                        << printableText(c.problem) << ", cannot be evaluated\n";
                     malformed.push_back(where + ": check " + checkQuantityText(*c.check) + ": " + c.problem);
                     continue;
                 }
                 out << "    check " << printableText(describeCheck(*c.check, c.than)) << ": "
                     << printableText(checkQuantityText(*c.check)) << " = " << formatReadable(c.value)
-                    << (c.check->compare == LessonCompare::About ? " (off by " + formatReadable(std::abs(c.value - c.than)) + ")" : "")
+                    << (c.check->compare == LessonCompare::About
+                            ? " (off by " + formatReadable(std::abs(c.value - c.than)) + ")"
+                            : "")
                     << ", " << (c.held ? "held" : "did not hold") << '\n';
                 if (!c.held)
-                    failed.push_back(where + ": " + describeCheck(*c.check, c.than) + " (measured " + formatReadable(c.value) + ")");
+                    failed.push_back(where + ": " + describeCheck(*c.check, c.than) + " (measured " +
+                                     formatReadable(c.value) + ")");
             }
             if (step.seek) {
                 if (sv.seekTime)
                     out << "    seek "
-                        << (step.seek->byEvent ? std::string(eventKindName(step.seek->kind)) + " " + std::to_string(step.seek->number)
-                                               : "time")
+                        << (step.seek->byEvent
+                                ? std::string(eventKindName(step.seek->kind)) + " " + std::to_string(step.seek->number)
+                                : "time")
                         << ": t = " << formatReadable(*sv.seekTime) << '\n';
                 else if (!sv.seekProblem.empty()) {
                     out << "    " << sv.seekProblem << ", did not hold\n";

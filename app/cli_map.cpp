@@ -43,8 +43,8 @@ constexpr int kPngWidth = 1200, kPngHeight = 900; // --png without --size
 
 } // namespace
 
-std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir, std::ostream& out,
-                                      std::ostream& err, MapEncoder encoder, CommandFunction forward)
+std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::filesystem::path& exeDir,
+                                      std::ostream& out, std::ostream& err, MapEncoder encoder, CommandFunction forward)
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
@@ -57,7 +57,8 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
                                      QStringLiteral("KEY=LO:HI[:log]"));
     const QCommandLineOption yOption(QStringLiteral("y"), QStringLiteral("The y axis: KEY=LO:HI, or KEY=LO:HI:log."),
                                      QStringLiteral("KEY=LO:HI[:log]"));
-    const QCommandLineOption nOption(QStringLiteral("n"), QStringLiteral("Coarse points per axis (default %1).").arg(MapOptions{}.n),
+    const QCommandLineOption nOption(QStringLiteral("n"),
+                                     QStringLiteral("Coarse points per axis (default %1).").arg(MapOptions{}.n),
                                      QStringLiteral("N"));
     const QCommandLineOption refine(QStringLiteral("refine"),
                                     QStringLiteral("Refinement levels: each halves the cells where the class "
@@ -67,12 +68,14 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     const QCommandLineOption metric(QStringLiteral("metric"),
                                     QStringLiteral("Refine also where this metric differs by more than --tolerance."),
                                     QStringLiteral("M"));
-    const QCommandLineOption tolerance(QStringLiteral("tolerance"),
-                                       QStringLiteral("The metric's tolerance for --metric (default %1).").arg(helpNumber(MapOptions{}.tolerance)),
-                                       QStringLiteral("TOL"));
-    const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the points to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
-                                       QStringLiteral("FILE|-"));
+    const QCommandLineOption tolerance(
+        QStringLiteral("tolerance"),
+        QStringLiteral("The metric's tolerance for --metric (default %1).").arg(helpNumber(MapOptions{}.tolerance)),
+        QStringLiteral("TOL"));
+    const QCommandLineOption csvOption(
+        QStringLiteral("csv"),
+        QStringLiteral("Write the points to FILE, or - for stdout (default: ./%1).").arg(helpText(kDefaultCsv)),
+        QStringLiteral("FILE|-"));
     const QCommandLineOption overlay(
         QStringLiteral("overlay"),
         QStringLiteral("Write the analytic lines over the map's axes to FILE (docs/model.md 12.4, 12.5): the "
@@ -84,15 +87,16 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
         QStringLiteral("Draw the map to FILE (PNG), or - for stdout: the cells coloured by class (or by --metric), a "
                        "legend or colour bar, the axes in the chosen units, and the analytic lines that apply."),
         QStringLiteral("FILE|-"));
-    const QCommandLineOption sizeOption(QStringLiteral("size"),
-                                        QStringLiteral("The PNG's size in pixels (default %1).").arg(helpSize(kPngWidth, kPngHeight)),
-                                        QStringLiteral("WxH"));
-    const QCommandLineOption physical(QStringLiteral("physical"),
-                                      QStringLiteral("The PNG's axes in physical units (the scenario's physical base)."));
+    const QCommandLineOption sizeOption(
+        QStringLiteral("size"),
+        QStringLiteral("The PNG's size in pixels (default %1).").arg(helpSize(kPngWidth, kPngHeight)),
+        QStringLiteral("WxH"));
+    const QCommandLineOption physical(
+        QStringLiteral("physical"), QStringLiteral("The PNG's axes in physical units (the scenario's physical base)."));
     const ScenarioOptions scenarioOptions;
     const ThreadsOption threadsOption;
-    parser.addOptions({xOption, yOption, nOption, refine, metric, tolerance, csvOption, overlay, pngOption,
-                       sizeOption, physical});
+    parser.addOptions(
+        {xOption, yOption, nOption, refine, metric, tolerance, csvOption, overlay, pngOption, sizeOption, physical});
     threadsOption.addTo(parser);
     scenarioOptions.addTo(parser);
 
@@ -101,17 +105,19 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
         return f;
     if (helpShown)
         return std::nullopt;
-    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threadsOption.option, &csvOption,
-                                      &overlay, &pngOption, &sizeOption}))
+    if (auto f = checkSingle(parser, {&xOption, &yOption, &nOption, &refine, &metric, &tolerance, &threadsOption.option,
+                                      &csvOption, &overlay, &pngOption, &sizeOption}))
         return f;
     if (auto f = scenarioOptions.checkUsage(parser))
         return f;
 
     MapOptions options;
-    for (const auto& [option, name, axis] : {std::tuple{&xOption, "--x", &options.x}, std::tuple{&yOption, "--y", &options.y}}) {
+    for (const auto& [option, name, axis] :
+         {std::tuple{&xOption, "--x", &options.x}, std::tuple{&yOption, "--y", &options.y}}) {
         if (!parser.isSet(*option))
-            return Failure{kExitUsage, std::string("map: ") + name + " KEY=LO:HI[:log] is required (e.g. " + name +
-                                           (std::string_view(name) == "--x" ? " stiction=0.18:0.5" : " omega=0.05:1:log") + ")"};
+            return Failure{kExitUsage,
+                           std::string("map: ") + name + " KEY=LO:HI[:log] is required (e.g. " + name +
+                               (std::string_view(name) == "--x" ? " stiction=0.18:0.5" : " omega=0.05:1:log") + ")"};
         if (std::string e = parseMapAxis(str(parser.value(*option)), *axis); !e.empty())
             return Failure{kExitUsage, std::string(name) + " " + printableText(str(parser.value(*option))) + ": " + e};
     }
@@ -149,8 +155,9 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
             height = parts[1].toInt(&okH);
         }
         if (!okW || !okH || width < 320 || height < 240 || width > 8000 || height > 8000)
-            return Failure{kExitUsage, "--size " + printableText(str(parser.value(sizeOption))) +
-                                           ": expected WIDTHxHEIGHT in whole pixels from 320x240 to 8000x8000, e.g. 1200x900"};
+            return Failure{kExitUsage,
+                           "--size " + printableText(str(parser.value(sizeOption))) +
+                               ": expected WIDTHxHEIGHT in whole pixels from 320x240 to 8000x8000, e.g. 1200x900"};
     }
     const bool csvToStdout = !parser.isSet(csvOption) ? false : parser.value(csvOption) == QLatin1String("-");
     if (parser.isSet(pngOption) && parser.value(pngOption) == QLatin1String("-") && csvToStdout)
@@ -215,11 +222,12 @@ std::optional<Failure> mapCommandWith(const QStringList& arguments, const std::f
     }
     if (png) {
         std::string why;
-        const std::string title = base.name.empty()                 ? std::string("Regime map")
+        const std::string title = base.name.empty()                     ? std::string("Regime map")
                                   : base.name.starts_with("Regime map") ? base.name
                                                                         : "Regime map: " + base.name;
         const std::optional<std::string> bytes = encoder(
-            MapPicture{options, map, overlays, base, options.metric, parser.isSet(physical), title, width, height}, why);
+            MapPicture{options, map, overlays, base, options.metric, parser.isSet(physical), title, width, height},
+            why);
         if (!bytes)
             return Failure{kExitSimulation, "--png: " + why};
         png->write(*bytes);

@@ -14,11 +14,11 @@ std::optional<std::string> encodeMapPng(const MapPicture& picture, std::string& 
     hsui::MapFigure figure;
     figure.title = QString::fromStdString(picture.title);
     const int finest = finestPoints(picture.options);
-    figure.subtitle = QString::fromStdString(std::to_string(picture.map.points.size()) + " runs on a " +
-                                             std::to_string(finest) + " x " + std::to_string(finest) + " grid (" +
-                                             std::to_string(picture.options.n) + " coarse points per axis, " +
-                                             std::to_string(picture.options.levels) + " refinement levels)" +
-                                             (picture.metric.empty() ? "" : "; colour: " + picture.metric));
+    figure.subtitle =
+        QString::fromStdString(std::to_string(picture.map.points.size()) + " runs on a " + std::to_string(finest) +
+                               " x " + std::to_string(finest) + " grid (" + std::to_string(picture.options.n) +
+                               " coarse points per axis, " + std::to_string(picture.options.levels) +
+                               " refinement levels)" + (picture.metric.empty() ? "" : "; colour: " + picture.metric));
     figure.options = picture.options;
     figure.points = picture.map.points;
     figure.metric = picture.metric;

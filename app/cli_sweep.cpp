@@ -38,16 +38,14 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
 {
     const Clock::time_point start = Clock::now();
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "hydroservo-cli sweep: runs the scenario once per value of one parameter (in parallel) and "
-        "writes DIR/KEY=VALUE.csv per value and DIR/summary.csv. Without --param, sweeps the "
-        "scenario's family."));
+    parser.setApplicationDescription(
+        QStringLiteral("hydroservo-cli sweep: runs the scenario once per value of one parameter (in parallel) and "
+                       "writes DIR/KEY=VALUE.csv per value and DIR/summary.csv. Without --param, sweeps the "
+                       "scenario's family."));
     const QCommandLineOption help = parser.addHelpOption();
     const QCommandLineOption param(QStringLiteral("param"),
-                                   QStringLiteral("The parameter to vary (see --list-params)."),
-                                   QStringLiteral("KEY"));
-    const QCommandLineOption valuesOption(QStringLiteral("values"),
-                                          QStringLiteral("Its values, comma-separated."),
+                                   QStringLiteral("The parameter to vary (see --list-params)."), QStringLiteral("KEY"));
+    const QCommandLineOption valuesOption(QStringLiteral("values"), QStringLiteral("Its values, comma-separated."),
                                           QStringLiteral("V1,V2,..."));
     const QCommandLineOption outDir(QStringLiteral("out"), QStringLiteral("Directory for the CSV files."),
                                     QStringLiteral("DIR"));
@@ -97,8 +95,7 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         key = base.family.parameter;
         values = base.family.values;
     } else {
-        return Failure{kExitUsage, "sweep: " + source +
-                                       " has no family; give --param KEY --values V1,V2,..."};
+        return Failure{kExitUsage, "sweep: " + source + " has no family; give --param KEY --values V1,V2,..."};
     }
     const ParamSpec& spec = *findParameter(key);
 
@@ -149,7 +146,8 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         if (cost->decided())
             return;
         if (const std::optional<CostEstimate> e = cost->observe(secondsSince(runStart), m.done, m.steps))
-            err << kProgram << ": warning: " << costWarning("this sweep of " + std::to_string(values.size()) + " runs", *e)
+            err << kProgram
+                << ": warning: " << costWarning("this sweep of " + std::to_string(values.size()) + " runs", *e)
                 << std::endl;
     };
     const SweepResult result = runSweep(base, key, values, study);
@@ -191,8 +189,8 @@ std::optional<Failure> sweepCommand(const QStringList& arguments, const std::fil
         return Failure{kExitUsage, e};
     for (const std::string& line : lines)
         out << line << '\n';
-    out << summaryFile << " (" << result.runs.size() << " runs of " << key << ", "
-        << fixed(secondsSince(start), 2) << " s)\n";
+    out << summaryFile << " (" << result.runs.size() << " runs of " << key << ", " << fixed(secondsSince(start), 2)
+        << " s)\n";
     return failed;
 }
 

@@ -30,9 +30,10 @@ int main(int argc, char** argv)
         if (animate || map)
             arguments.removeAt(1);
         const std::filesystem::path exeDir = QCoreApplication::applicationDirPath().toStdString();
-        failure = animate ? hs::cli::animateCommand(arguments, exeDir, std::cout, std::cerr)
-                  : map   ? hs::cli::mapCommandWith(arguments, exeDir, std::cout, std::cerr, &hs::cli::encodeMapPng, nullptr)
-                          : hs::cli::figuresCommand(arguments, exeDir, std::cout, std::cerr);
+        failure =
+            animate ? hs::cli::animateCommand(arguments, exeDir, std::cout, std::cerr)
+            : map   ? hs::cli::mapCommandWith(arguments, exeDir, std::cout, std::cerr, &hs::cli::encodeMapPng, nullptr)
+                    : hs::cli::figuresCommand(arguments, exeDir, std::cout, std::cerr);
     } catch (const std::exception& e) {
         failure = hs::cli::Failure{hs::cli::kExitSimulation, std::string("internal error: ") + e.what()};
     }

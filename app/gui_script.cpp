@@ -58,44 +58,56 @@ GuiScript::GuiScript()
       m_physical(QStringLiteral("physical"), QStringLiteral("Physical units.")),
       m_overlay(QStringLiteral("overlay"), QStringLiteral("Overlay P1 and P2.")),
       m_window(QStringLiteral("window"), QStringLiteral("Time window length."), QStringLiteral("T")),
-      m_screenshot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG, then quit."), QStringLiteral("FILE")),
-      m_exportSlide(QStringLiteral("export-slide"),
-                    QStringLiteral("Write the slide at the time cursor's instant (PNG, SVG or PDF by the suffix), then quit."),
-                    QStringLiteral("FILE")),
-      m_slideViews(QStringLiteral("slide-views"),
-                   QStringLiteral("With --export-slide: the views (%1; default %2).").arg(slideViewList(), kDefaultSlideViews),
-                   QStringLiteral("LIST")),
+      m_screenshot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG, then quit."),
+                   QStringLiteral("FILE")),
+      m_exportSlide(
+          QStringLiteral("export-slide"),
+          QStringLiteral("Write the slide at the time cursor's instant (PNG, SVG or PDF by the suffix), then quit."),
+          QStringLiteral("FILE")),
+      m_slideViews(
+          QStringLiteral("slide-views"),
+          QStringLiteral("With --export-slide: the views (%1; default %2).").arg(slideViewList(), kDefaultSlideViews),
+          QStringLiteral("LIST")),
       m_quitAfter(QStringLiteral("quit-after"), QStringLiteral("Quit after S seconds."), QStringLiteral("S")),
-      m_view(QStringLiteral("view"), QStringLiteral("Bring a view to the front: %1.").arg(docks::all.join(QStringLiteral(", "))),
+      m_view(QStringLiteral("view"),
+             QStringLiteral("Bring a view to the front: %1.").arg(docks::all.join(QStringLiteral(", "))),
              QStringLiteral("NAME")),
       m_viewImage(QStringLiteral("view-image"),
-                  QStringLiteral("With --view: save that view alone (PNG, or SVG for *.svg), then quit."), QStringLiteral("FILE")),
-      m_seek(QStringLiteral("seek"), QStringLiteral("Run to time T, then pause with the time cursor there."), QStringLiteral("T")),
-      m_seekEvent(QStringLiteral("seek-event"),
-                  QStringLiteral("Run to the N-th event of a kind (%1), then pause on its exact instant.").arg(eventKindList()),
-                  QStringLiteral("KIND:N")),
-      m_lesson(QStringLiteral("lesson"), QStringLiteral("Open a guided lesson (a name or a file) and run its first step."),
+                  QStringLiteral("With --view: save that view alone (PNG, or SVG for *.svg), then quit."),
+                  QStringLiteral("FILE")),
+      m_seek(QStringLiteral("seek"), QStringLiteral("Run to time T, then pause with the time cursor there."),
+             QStringLiteral("T")),
+      m_seekEvent(
+          QStringLiteral("seek-event"),
+          QStringLiteral("Run to the N-th event of a kind (%1), then pause on its exact instant.").arg(eventKindList()),
+          QStringLiteral("KIND:N")),
+      m_lesson(QStringLiteral("lesson"),
+               QStringLiteral("Open a guided lesson (a name or a file) and run its first step."),
                QStringLiteral("NAME|FILE")),
       m_lessonStep(QStringLiteral("lesson-step"), QStringLiteral("With --lesson: the step to show and run (from 1)."),
                    QStringLiteral("N")),
-      m_lessonAll(QStringLiteral("lesson-all"), QStringLiteral("With --lesson: run every step in turn (a whole lab report).")),
+      m_lessonAll(QStringLiteral("lesson-all"),
+                  QStringLiteral("With --lesson: run every step in turn (a whole lab report).")),
       m_lessonPredict(QStringLiteral("lesson-predict"),
-                      QStringLiteral("With --lesson: choose answer K (from 1) of the step's question first."), QStringLiteral("K")),
-      m_lessonReport(QStringLiteral("lesson-report"),
-                     QStringLiteral("With --lesson: after the run, export the lesson report (HTML, or PDF for *.pdf), then quit."),
-                     QStringLiteral("FILE")),
+                      QStringLiteral("With --lesson: choose answer K (from 1) of the step's question first."),
+                      QStringLiteral("K")),
+      m_lessonReport(
+          QStringLiteral("lesson-report"),
+          QStringLiteral("With --lesson: after the run, export the lesson report (HTML, or PDF for *.pdf), then quit."),
+          QStringLiteral("FILE")),
       m_present(QStringLiteral("present"), QStringLiteral("Start in View > Present, the classroom layout (F5).")),
       m_map(QStringLiteral("map"), QStringLiteral("Open Study > Regime map with the scenario's map and run it.")),
       m_frequency(QStringLiteral("frequency"),
                   QStringLiteral("Open Study > Frequency response with the current parameters and run it."))
 {
-    m_parser.setApplicationDescription(QStringLiteral("Interactive simulator of a hydraulic servo with stick-slip friction"));
+    m_parser.setApplicationDescription(
+        QStringLiteral("Interactive simulator of a hydraulic servo with stick-slip friction"));
     m_parser.addHelpOption();
     m_parser.addVersionOption();
-    m_parser.addOptions({m_preset, m_scenarioFile, m_measured, m_speed, m_maxSpeed, m_physical, m_overlay, m_window,
-                         m_screenshot, m_quitAfter, m_view, m_viewImage, m_seek, m_seekEvent, m_lesson, m_lessonStep,
-                         m_lessonAll, m_lessonPredict, m_lessonReport, m_map, m_frequency, m_exportSlide, m_slideViews,
-                         m_present});
+    m_parser.addOptions({m_preset,       m_scenarioFile, m_measured,   m_speed,       m_maxSpeed,   m_physical,
+                         m_overlay,      m_window,       m_screenshot, m_quitAfter,   m_view,       m_viewImage,
+                         m_seek,         m_seekEvent,    m_lesson,     m_lessonStep,  m_lessonAll,  m_lessonPredict,
+                         m_lessonReport, m_map,          m_frequency,  m_exportSlide, m_slideViews, m_present});
 }
 
 std::optional<int> GuiScript::parse(int argc, char** argv)
@@ -135,16 +147,19 @@ std::optional<int> GuiScript::checkUsage()
         return 2;
     };
     if (p.isSet(m_exportSlide) && !formatOfSuffix(p.value(m_exportSlide)))
-        return refuse(QStringLiteral("--export-slide %1: expected a file ending in .png, .svg or .pdf").arg(p.value(m_exportSlide)));
+        return refuse(QStringLiteral("--export-slide %1: expected a file ending in .png, .svg or .pdf")
+                          .arg(p.value(m_exportSlide)));
     if (p.isSet(m_slideViews)) {
         std::string why;
         if (!p.isSet(m_exportSlide))
             return refuse(QStringLiteral("--slide-views needs --export-slide FILE"));
         if (!parseViews(p.value(m_slideViews), why))
-            return refuse(QStringLiteral("--slide-views %1: %2").arg(p.value(m_slideViews), QString::fromStdString(why)));
+            return refuse(
+                QStringLiteral("--slide-views %1: %2").arg(p.value(m_slideViews), QString::fromStdString(why)));
     }
     if (p.isSet(m_view) && !docks::all.contains(p.value(m_view)))
-        return refuse(QStringLiteral("--view %1: expected one of %2").arg(p.value(m_view), docks::all.join(QLatin1Char('|'))));
+        return refuse(
+            QStringLiteral("--view %1: expected one of %2").arg(p.value(m_view), docks::all.join(QLatin1Char('|'))));
     if (p.isSet(m_seek) && p.isSet(m_seekEvent))
         return refuse(QStringLiteral("--seek and --seek-event: give one of them"));
     if (p.isSet(m_seek) && !(m_seekTime = parseSeekTime(p.value(m_seek))).time)
@@ -153,7 +168,8 @@ std::optional<int> GuiScript::checkUsage()
         return refuse(m_seekTo.error);
     if ((p.isSet(m_lessonStep) || p.isSet(m_lessonAll) || p.isSet(m_lessonPredict) || p.isSet(m_lessonReport)) &&
         !p.isSet(m_lesson))
-        return refuse(QStringLiteral("--lesson-step, --lesson-all, --lesson-predict and --lesson-report need --lesson NAME|FILE"));
+        return refuse(QStringLiteral(
+            "--lesson-step, --lesson-all, --lesson-predict and --lesson-report need --lesson NAME|FILE"));
     if (p.isSet(m_lesson) && (p.isSet(m_seek) || p.isSet(m_seekEvent)))
         return refuse(QStringLiteral("--lesson: the step puts the cursor itself; leave out --seek and --seek-event"));
     if (p.isSet(m_viewImage) && !p.isSet(m_view))
@@ -200,12 +216,14 @@ int GuiScript::run(QApplication& app, MainWindow& mainWindow)
     LessonSession& session = mainWindow.lessons().session();
     if (parser.isSet(m_lesson)) {
         if (const QString error = mainWindow.lessons().open(parser.value(m_lesson)); !error.isEmpty()) {
-            std::fprintf(stderr, "hydroservo: --lesson %s: %s\n", qPrintable(parser.value(m_lesson)), qPrintable(error));
+            std::fprintf(stderr, "hydroservo: --lesson %s: %s\n", qPrintable(parser.value(m_lesson)),
+                         qPrintable(error));
             return 2;
         }
         const auto step = static_cast<std::size_t>(parser.isSet(m_lessonStep) ? number(m_lessonStep) : 1.0);
         if (step > session.stepCount()) {
-            std::fprintf(stderr, "hydroservo: --lesson-step %zu: the lesson has %zu steps\n", step, session.stepCount());
+            std::fprintf(stderr, "hydroservo: --lesson-step %zu: the lesson has %zu steps\n", step,
+                         session.stepCount());
             return 2;
         }
         session.goTo(step - 1);
@@ -281,7 +299,8 @@ int GuiScript::run(QApplication& app, MainWindow& mainWindow)
             return;
         }
         const bool stepsLeft = parser.isSet(m_lessonAll) && session.isOpen() &&
-                               session.state() != LessonSession::State::Failed && session.stepIndex() + 1 < session.stepCount();
+                               session.state() != LessonSession::State::Failed &&
+                               session.stepIndex() + 1 < session.stepCount();
         if (cursor.seekPending() || session.state() == LessonSession::State::Running || stepsLeft) {
             if (!waited.isValid())
                 waited.start();
@@ -302,7 +321,8 @@ int GuiScript::run(QApplication& app, MainWindow& mainWindow)
             choice.title = mainWindow.slideExporter().defaultTitle();
             choice.caption = mainWindow.slideExporter().defaultCaption();
             std::string why;
-            choice.views = *parseViews(parser.isSet(m_slideViews) ? parser.value(m_slideViews) : kDefaultSlideViews, why);
+            choice.views =
+                *parseViews(parser.isSet(m_slideViews) ? parser.value(m_slideViews) : kDefaultSlideViews, why);
             choice.format = *formatOfSuffix(parser.value(m_exportSlide));
             if (!report(mainWindow.slideExporter().writeFigure(choice, parser.value(m_exportSlide)))) {
                 QCoreApplication::exit(1);
@@ -316,7 +336,8 @@ int GuiScript::run(QApplication& app, MainWindow& mainWindow)
         if (parser.isSet(m_viewImage) && shownDock && shownDock->widget()) {
             const QString file = parser.value(m_viewImage);
             QWidget& shown = *shownDock->widget();
-            report(file.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? exportSvg(file, shown) : exportPng(file, shown));
+            report(file.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? exportSvg(file, shown)
+                                                                              : exportPng(file, shown));
         }
         mainWindow.close();
     };

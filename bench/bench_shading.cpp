@@ -78,8 +78,14 @@ void BM_Digest(benchmark::State& state, bool snap)
     state.counters["runs"] = static_cast<double>(out.shadings[0].intervals.size());
 }
 
-void BM_DigestOnly(benchmark::State& state) { BM_Digest(state, false); }
-void BM_DigestAndSnap(benchmark::State& state) { BM_Digest(state, true); }
+void BM_DigestOnly(benchmark::State& state)
+{
+    BM_Digest(state, false);
+}
+void BM_DigestAndSnap(benchmark::State& state)
+{
+    BM_Digest(state, true);
+}
 
 // The snapping alone, on the digest's shading of the window (copied back each time).
 void BM_SnapOnly(benchmark::State& state)
@@ -102,8 +108,10 @@ void BM_ServoFrame(benchmark::State& state)
 {
     const Run& run = defaultRun(10'000);
     const hs::Parameters p;
-    const auto stuck = std::find_if(run.samples.begin(), run.samples.end(), [](const hs::Sample& s) { return s.stuck(); });
-    const hs::Sample& sample = state.range(0) == 1 && stuck != run.samples.end() ? *stuck : run.samples[run.samples.size() / 2];
+    const auto stuck =
+        std::find_if(run.samples.begin(), run.samples.end(), [](const hs::Sample& s) { return s.stuck(); });
+    const hs::Sample& sample =
+        state.range(0) == 1 && stuck != run.samples.end() ? *stuck : run.samples[run.samples.size() / 2];
     const hsui::servo::ServoScene scene =
         hsui::servo::buildScene(hsui::servo::servoStateOf(sample, p), hsui::servo::servoGeometryOf(p), 0.54);
     QImage image(600, 650, QImage::Format_ARGB32_Premultiplied);
@@ -126,7 +134,8 @@ BENCHMARK(BM_SnapOnly)->Arg(1'000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::k
 int main(int argc, char** argv)
 {
     // Text layout needs a QGuiApplication (offscreen is enough: nothing is shown).
-    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? QByteArray("offscreen") : qgetenv("QT_QPA_PLATFORM"));
+    qputenv("QT_QPA_PLATFORM",
+            qgetenv("QT_QPA_PLATFORM").isEmpty() ? QByteArray("offscreen") : qgetenv("QT_QPA_PLATFORM"));
     QGuiApplication app(argc, argv);
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();

@@ -24,7 +24,10 @@ namespace {
 
 constexpr double cycles = 50;
 
-double period(const hs::Parameters& p) { return 2 * std::numbers::pi / p.omega; }
+double period(const hs::Parameters& p)
+{
+    return 2 * std::numbers::pi / p.omega;
+}
 
 // The whole run; counters per cycle and per step.
 void runCycles(benchmark::State& state, const hs::Parameters& p, double samplesPerCycle)
@@ -47,13 +50,22 @@ void runCycles(benchmark::State& state, const hs::Parameters& p, double samplesP
     state.counters["rhs_per_cycle"] = static_cast<double>(rhs) / cycles;
     state.counters["events_per_cycle"] = static_cast<double>(events) / cycles;
     state.counters["samples"] = static_cast<double>(samples);
-    state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(steps) * 1e-9,
-                                                        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    state.counters["ns_per_step"] = benchmark::Counter(
+        static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_Default50Cycles200PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 200); }
-void BM_Default50Cycles2PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 2); }
-void BM_Default50Cycles2000PerCycle(benchmark::State& state) { runCycles(state, hs::Parameters{}, 2000); }
+void BM_Default50Cycles200PerCycle(benchmark::State& state)
+{
+    runCycles(state, hs::Parameters{}, 200);
+}
+void BM_Default50Cycles2PerCycle(benchmark::State& state)
+{
+    runCycles(state, hs::Parameters{}, 2);
+}
+void BM_Default50Cycles2000PerCycle(benchmark::State& state)
+{
+    runCycles(state, hs::Parameters{}, 2000);
+}
 
 // The friction ladder on one system (the stribeck preset's: A = 0.2, w = 0.2, f_c = 0.1, f_s = 0.2,
 // v_s = 0.05), 50 cycles at 200 samples per cycle: 0 coulomb, 1 stribeck, 2 coulomb with seal
@@ -130,14 +142,26 @@ void BM_CsvToAtomicFile(benchmark::State& state)
 void BM_DrainedChamber50(benchmark::State& state)
 {
     hs::Parameters p;
-    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
-             {"mass", "0.7816294535131123"}, {"viscous", "14.107062213151519"}, {"spring", "3.8092521086267634"},
-             {"coulomb", "0"}, {"stiction", "0.49807207522549124"}, {"underlap", "0.1651114996700801"},
-             {"k1", "375.0805735160672"}, {"k2", "167.66690785308293"}, {"stroke", "0.23041811317931363"},
-             {"leak_external", "0.06308322379005447"}, {"input", "step"}, {"step", "-39.94592126268378"},
-             {"feedback_gain", "0.8972752713185667"}, {"dither_amplitude", "0.002853856361445666"},
-             {"dither_omega", "0.016529212629810944"}, {"p1_initial", "0.45910739759467706"},
-             {"p2_initial", "0.8380859316255999"}, {"rtol", "1.0549245580531587e-12"}, {"atol", "1.996000110339137e-14"}})
+    for (const auto& [key, value] :
+         std::initializer_list<std::pair<const char*, const char*>>{{"mass", "0.7816294535131123"},
+                                                                    {"viscous", "14.107062213151519"},
+                                                                    {"spring", "3.8092521086267634"},
+                                                                    {"coulomb", "0"},
+                                                                    {"stiction", "0.49807207522549124"},
+                                                                    {"underlap", "0.1651114996700801"},
+                                                                    {"k1", "375.0805735160672"},
+                                                                    {"k2", "167.66690785308293"},
+                                                                    {"stroke", "0.23041811317931363"},
+                                                                    {"leak_external", "0.06308322379005447"},
+                                                                    {"input", "step"},
+                                                                    {"step", "-39.94592126268378"},
+                                                                    {"feedback_gain", "0.8972752713185667"},
+                                                                    {"dither_amplitude", "0.002853856361445666"},
+                                                                    {"dither_omega", "0.016529212629810944"},
+                                                                    {"p1_initial", "0.45910739759467706"},
+                                                                    {"p2_initial", "0.8380859316255999"},
+                                                                    {"rtol", "1.0549245580531587e-12"},
+                                                                    {"atol", "1.996000110339137e-14"}})
         hs::setFromText(p, key, value);
     hs::SimulatorOptions o;
     o.outputStep = 0.05;

@@ -70,8 +70,8 @@ int main(int argc, char** argv)
             std::printf("| %s | %s | %.6g | %.6g | %.6g | %+.3f | %.3g |\n", name.c_str(), fp.key.c_str(), t,
                         fp.initial, fp.value, 100 * (fp.value - t) / t, fp.stdError);
         }
-        std::printf("| %s | cost %.4g (start %.4g) | %d evaluations (%d global) | %.2f s | %s | %s | |\n",
-                    name.c_str(), r.cost, r.initialCost, r.evaluations, r.globalEvaluations, r.seconds,
+        std::printf("| %s | cost %.4g (start %.4g) | %d evaluations (%d global) | %.2f s | %s | %s | |\n", name.c_str(),
+                    r.cost, r.initialCost, r.evaluations, r.globalEvaluations, r.seconds,
                     r.converged ? "converged" : "not converged", r.message.c_str());
         for (const hs::FitWarning& w : r.warnings)
             std::printf("<!-- warning (%s): %s -->\n", w.kind.c_str(), w.message.c_str());

@@ -140,8 +140,8 @@ int main(int argc, char** argv)
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double tr[] = {spec.coulomb, spec.stiction, spec.viscous};
         for (std::size_t j = 0; j < r.parameters.size(); ++j)
-            std::printf("fit %s = %.5g (truth %g, %+.2f %%)\n", r.parameters[j].key.c_str(), r.parameters[j].value, tr[j],
-                        100 * (r.parameters[j].value / tr[j] - 1));
+            std::printf("fit %s = %.5g (truth %g, %+.2f %%)\n", r.parameters[j].key.c_str(), r.parameters[j].value,
+                        tr[j], 100 * (r.parameters[j].value / tr[j] - 1));
         std::printf("fit cost %.4g (truth %.4g), %d evaluations, %.1f s: %s\n", r.cost, costAt(truth, points).all,
                     r.evaluations, s, r.message.c_str());
         for (const FitResult::Start& st : r.starts) {

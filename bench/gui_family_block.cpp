@@ -77,7 +77,11 @@ public:
         m_lastCpu = threadCpuSeconds();
         m_timer.start();
     }
-    void stop() { m_timer.stop(); tick(); }
+    void stop()
+    {
+        m_timer.stop();
+        tick();
+    }
     double longestWall() const { return m_longestWall; }
     double longestCpu() const { return m_longestCpu; }
 
@@ -178,8 +182,8 @@ int main(int argc, char** argv)
     meter.stop();
     std::printf("sweep of %d members x %g T_c (%d curves): family shown after %.2f s, its curves on screen "
                 "%.0f ms later; GUI thread's longest block %.3f s wall, longest CPU between two ticks %.3f s\n",
-                members, duration, w.familyOverlay().curveCount(), computed, 1e3 * (painted - computed), meter.longestWall(),
-                meter.longestCpu());
+                members, duration, w.familyOverlay().curveCount(), computed, 1e3 * (painted - computed),
+                meter.longestWall(), meter.longestCpu());
 
     // The CSVs, as Export CSVs writes them: on a thread of the study panel's own.
     meter.start();

@@ -183,7 +183,9 @@ int main(int argc, char** argv)
     }
     std::vector<double> sorted = replies;
     std::sort(sorted.begin(), sorted.end());
-    const auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+    const auto at = [&](double q) {
+        return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+    };
     std::printf("_NET_WM_PING: %zu replies, median %.2f ms, 99th percentile %.2f ms, longest %.1f ms (sent at "
                 "monotonic %.3f s)\n",
                 replies.size(), at(0.5), at(0.99), longest, longestAt);

@@ -49,14 +49,35 @@ double integrate(std::span<const Sample> s, double from, double to, double (*rea
     return sum;
 }
 
-double flagStuck(const Sample& s) { return s.stuck() ? 1.0 : 0.0; }
-double flagCavitating(const Sample& s) { return (s.cavitating1 || s.cavitating2) ? 1.0 : 0.0; }
-double readV(const Sample& s) { return s.v; }
-double readY(const Sample& s) { return s.y; }
-double readP1(const Sample& s) { return s.p1; }
-double readP2(const Sample& s) { return s.p2; }
+double flagStuck(const Sample& s)
+{
+    return s.stuck() ? 1.0 : 0.0;
+}
+double flagCavitating(const Sample& s)
+{
+    return (s.cavitating1 || s.cavitating2) ? 1.0 : 0.0;
+}
+double readV(const Sample& s)
+{
+    return s.v;
+}
+double readY(const Sample& s)
+{
+    return s.y;
+}
+double readP1(const Sample& s)
+{
+    return s.p1;
+}
+double readP2(const Sample& s)
+{
+    return s.p2;
+}
 
-std::complex<double> phasor(const Fundamental& f) { return {f.a1, f.b1}; }
+std::complex<double> phasor(const Fundamental& f)
+{
+    return {f.a1, f.b1};
+}
 
 } // namespace
 
@@ -183,27 +204,33 @@ Analysis analyse(std::span<const Sample> all, const Parameters& p, AnalysisWindo
 
 namespace {
 
-template <Fundamental Analysis::*signal, double Fundamental::*part>
-double fundamentalPart(const Analysis& a)
+template <Fundamental Analysis::*signal, double Fundamental::*part> double fundamentalPart(const Analysis& a)
 {
     return (a.*signal).*part;
 }
 
-#define HS_FUNDAMENTAL_MEASURES(key, member, what)                                                                     \
-    AnalysisMeasure{key ".a1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::a1>,              \
-                    "sine coefficient of the fundamental of " what},                                                   \
-        AnalysisMeasure{key ".b1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::b1>,          \
-                        "cosine coefficient of the fundamental of " what},                                             \
-        AnalysisMeasure{key ".amplitude", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::amplitude>, \
-                        "amplitude of the fundamental of " what},                                                      \
-        AnalysisMeasure{key ".phase", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::phase>,    \
-                        "phase of the fundamental of " what " against the input (rad, negative = lag)"}
+#define HS_FUNDAMENTAL_MEASURES(key, member, what)                                                            \
+    AnalysisMeasure{key ".a1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::a1>,     \
+                    "sine coefficient of the fundamental of " what},                                          \
+        AnalysisMeasure{key ".b1", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::b1>, \
+                        "cosine coefficient of the fundamental of " what},                                    \
+        AnalysisMeasure{key ".amplitude", MeasureKind::Number,                                                \
+                        fundamentalPart<&Analysis::member, &Fundamental::amplitude>,                          \
+                        "amplitude of the fundamental of " what},                                             \
+        AnalysisMeasure                                                                                       \
+    {                                                                                                         \
+        key ".phase", MeasureKind::Number, fundamentalPart<&Analysis::member, &Fundamental::phase>,           \
+            "phase of the fundamental of " what " against the input (rad, negative = lag)"                    \
+    }
 
 const AnalysisMeasure kMeasures[] = {
-    {"window_from", MeasureKind::Number, [](const Analysis& a) { return a.windowFrom; }, "start of the analysed window"},
+    {"window_from", MeasureKind::Number, [](const Analysis& a) { return a.windowFrom; },
+     "start of the analysed window"},
     {"window_to", MeasureKind::Number, [](const Analysis& a) { return a.windowTo; }, "end of the analysed window"},
-    {"omega", MeasureKind::Number, [](const Analysis& a) { return a.omega; }, "input frequency of the fundamentals (0: not a sine run)"},
-    {"whole_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.wholeCycles); }, "whole input periods analysed"},
+    {"omega", MeasureKind::Number, [](const Analysis& a) { return a.omega; },
+     "input frequency of the fundamentals (0: not a sine run)"},
+    {"whole_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.wholeCycles); },
+     "whole input periods analysed"},
     HS_FUNDAMENTAL_MEASURES("velocity", velocity, "v"),
     HS_FUNDAMENTAL_MEASURES("displacement", displacement, "y"),
     HS_FUNDAMENTAL_MEASURES("pressure1", pressure1, "p1"),
@@ -216,14 +243,22 @@ const AnalysisMeasure kMeasures[] = {
     {"min_velocity", MeasureKind::Number, [](const Analysis& a) { return a.minVelocity; }, "lowest v"},
     {"peak_displacement", MeasureKind::Number, [](const Analysis& a) { return a.peakDisplacement; }, "highest y"},
     {"min_displacement", MeasureKind::Number, [](const Analysis& a) { return a.minDisplacement; }, "lowest y"},
-    {"stuck_fraction", MeasureKind::Number, [](const Analysis& a) { return a.stuckFraction; }, "fraction of the window the load is stuck"},
-    {"stick_phases", MeasureKind::Count, [](const Analysis& a) { return double(a.stickPhases); }, "stick phases in the window"},
-    {"breakaways", MeasureKind::Count, [](const Analysis& a) { return double(a.breakaways); }, "breakaways in the window"},
-    {"cavitation_time", MeasureKind::Number, [](const Analysis& a) { return a.cavitationTime; }, "time with a chamber at p = 0"},
-    {"end_stop_contacts", MeasureKind::Count, [](const Analysis& a) { return double(a.endStopContacts); }, "contacts with an end stop"},
-    {"steady_state.reached", MeasureKind::Flag, [](const Analysis& a) { return a.steady.reached ? 1.0 : 0.0; }, "the cycle-to-cycle change fell below the tolerance"},
-    {"steady_state.after_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.steady.afterCycles); }, "first steady cycle (-1: none)"},
-    {"steady_state.last_change", MeasureKind::Number, [](const Analysis& a) { return a.steady.lastChange; }, "relative change of the last two cycles"},
+    {"stuck_fraction", MeasureKind::Number, [](const Analysis& a) { return a.stuckFraction; },
+     "fraction of the window the load is stuck"},
+    {"stick_phases", MeasureKind::Count, [](const Analysis& a) { return double(a.stickPhases); },
+     "stick phases in the window"},
+    {"breakaways", MeasureKind::Count, [](const Analysis& a) { return double(a.breakaways); },
+     "breakaways in the window"},
+    {"cavitation_time", MeasureKind::Number, [](const Analysis& a) { return a.cavitationTime; },
+     "time with a chamber at p = 0"},
+    {"end_stop_contacts", MeasureKind::Count, [](const Analysis& a) { return double(a.endStopContacts); },
+     "contacts with an end stop"},
+    {"steady_state.reached", MeasureKind::Flag, [](const Analysis& a) { return a.steady.reached ? 1.0 : 0.0; },
+     "the cycle-to-cycle change fell below the tolerance"},
+    {"steady_state.after_cycles", MeasureKind::Count, [](const Analysis& a) { return double(a.steady.afterCycles); },
+     "first steady cycle (-1: none)"},
+    {"steady_state.last_change", MeasureKind::Number, [](const Analysis& a) { return a.steady.lastChange; },
+     "relative change of the last two cycles"},
 };
 
 #undef HS_FUNDAMENTAL_MEASURES

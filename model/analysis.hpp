@@ -17,11 +17,11 @@ namespace hs {
 struct Fundamental {
     double a1 = 0, b1 = 0;
     double amplitude = 0;
-    double phase = 0;  // radians, atan2(b1, a1)
+    double phase = 0; // radians, atan2(b1, a1)
 };
 
 struct AnalysisWindow {
-    double from = 0;   // absolute times; to <= from means "to the end"
+    double from = 0; // absolute times; to <= from means "to the end"
     double to = 0;
 };
 
@@ -33,7 +33,7 @@ struct SteadyState {
 
 struct Analysis {
     double windowFrom = 0, windowTo = 0;
-    double omega = 0;       // the frequency the fundamental was taken at (0: not a sine run)
+    double omega = 0; // the frequency the fundamental was taken at (0: not a sine run)
     int wholeCycles = 0;
     Fundamental velocity, displacement, pressure1, pressure2;
     double peakP1 = 0, peakP2 = 0, minP1 = 0, minP2 = 0;

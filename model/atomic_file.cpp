@@ -83,7 +83,7 @@ enum class TargetKind { Refused, File, Stream, StandardStream };
 
 struct TargetInfo {
     TargetKind kind = TargetKind::Refused;
-    std::string reason; // why it is refused
+    std::string reason;  // why it is refused
     int standardFd = -1; // StandardStream: 1 or 2
 };
 
@@ -204,8 +204,7 @@ private:
     char m_area[kBufferBytes];
 };
 
-AtomicFile::AtomicFile(std::filesystem::path target, Streams streams)
-    : m_target(std::move(target)), m_streams(streams)
+AtomicFile::AtomicFile(std::filesystem::path target, Streams streams) : m_target(std::move(target)), m_streams(streams)
 {
 }
 
@@ -233,8 +232,8 @@ std::string AtomicFile::open()
         if (fd < 0 && errno == EEXIST)
             continue;
         if (fd < 0)
-            return "cannot write " + shown(m_target) + ": cannot create a file in " + shown(folderOf(m_target)) +
-                   " (" + errorText(errno) + ")";
+            return "cannot write " + shown(m_target) + ": cannot create a file in " + shown(folderOf(m_target)) + " (" +
+                   errorText(errno) + ")";
         m_fd = fd;
         m_temporary = candidate;
         if (exists)
@@ -261,8 +260,8 @@ std::string AtomicFile::openDirect(int standardFd)
         return "cannot write " + shown(m_target) + ": " + errorText(errno);
     struct stat opened {};
     struct stat out {};
-    m_sharesStdout = ::fstat(fd, &opened) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
-                     opened.st_dev == out.st_dev && opened.st_ino == out.st_ino;
+    m_sharesStdout = ::fstat(fd, &opened) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 && opened.st_dev == out.st_dev &&
+                     opened.st_ino == out.st_ino;
     m_fd = fd;
     m_direct = true;
     m_buffer.reserve(kBufferBytes);

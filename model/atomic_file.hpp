@@ -107,7 +107,7 @@ private:
     bool m_direct = false;
     bool m_sharesStdout = false;
     int m_fd = -1;
-    int m_errno = 0;           // first write error
+    int m_errno = 0; // first write error
     bool m_finished = false;
     std::vector<char> m_buffer;
     std::unique_ptr<StreamBuf> m_streamBuf;

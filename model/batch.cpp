@@ -69,7 +69,7 @@ std::string setRunKey(Scenario& s, std::string_view key, double value)
         s.duration = value;
     else if (key == "cycles") {
         s.cycles = value;
-        s.duration = 0;   // a number of cycles replaces a duration, as --cycles does
+        s.duration = 0; // a number of cycles replaces a duration, as --cycles does
     } else
         s.outputStep = value;
     return {};
@@ -128,7 +128,7 @@ bool splitCells(std::string_view line, std::vector<std::string>& cells, std::str
         cells.push_back(std::move(cell));
         if (i >= line.size())
             return true;
-        ++i;   // the comma
+        ++i; // the comma
     }
 }
 
@@ -225,8 +225,8 @@ OverrideRead parseOverrides(std::string_view text, std::string_view sourceName)
                 return out;
             }
             if (out.table.rows.size() >= kMaxBatchRuns) {
-                out.error = source + ":" + std::to_string(lineNumber) + ": more than " +
-                            std::to_string(kMaxBatchRuns) + " rows (runs) in one batch";
+                out.error = source + ":" + std::to_string(lineNumber) + ": more than " + std::to_string(kMaxBatchRuns) +
+                            " rows (runs) in one batch";
                 return out;
             }
             out.table.rows.push_back(cells);
@@ -254,7 +254,8 @@ OverrideRead readOverrideFile(const std::string& path)
         file.open(path, std::ios::binary);
         if (!file) {
             const int why = errno;
-            out.error = name + (why == ENOENT ? std::string(": no such file") : ": cannot read (" + std::string(std::strerror(why)) + ")");
+            out.error = name + (why == ENOENT ? std::string(": no such file")
+                                              : ": cannot read (" + std::string(std::strerror(why)) + ")");
             return out;
         }
         in = &file;
@@ -307,7 +308,8 @@ OverrideCases applyOverrides(const Scenario& base, const OverrideTable& table)
             if (k >= row.size())
                 break;
             if (std::string e = applyOverride(c.scenario, table.keys[k], row[k]); !e.empty()) {
-                c.error = "row " + std::to_string(r + 1) + ": " + table.keys[k] + " = " + excerptText(row[k]) + ": " + e;
+                c.error =
+                    "row " + std::to_string(r + 1) + ": " + table.keys[k] + " = " + excerptText(row[k]) + ": " + e;
                 break;
             }
         }
@@ -367,7 +369,8 @@ BatchRun runMetered(const BatchCase& c, const BatchOptions& options, std::size_t
         RunOutcome outcome = runScenario(c.scenario, ro);
         if (meter) {
             meter->reached.store(outcome.time, std::memory_order_relaxed);
-            meter->steps.store(outcome.counters.acceptedSteps + outcome.counters.rejectedSteps, std::memory_order_relaxed);
+            meter->steps.store(outcome.counters.acceptedSteps + outcome.counters.rejectedSteps,
+                               std::memory_order_relaxed);
         }
         run.failure = outcome.message;
         const std::vector<Sample>& samples = options.keepSamples ? outcome.samples : scratch;

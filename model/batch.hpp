@@ -49,13 +49,13 @@ inline constexpr std::size_t kMaxOverrideBytes = std::size_t{1} << 30;
 // One run of a batch: its scenario, or why it was refused before the batch started.
 struct BatchCase {
     Scenario scenario;
-    std::string error;   // non-empty: refused; the row reports it and runs nothing
+    std::string error; // non-empty: refused; the row reports it and runs nothing
 };
 
 // A table of overrides (see the file header).
 struct OverrideTable {
     std::vector<std::string> keys;
-    std::vector<std::vector<std::string>> rows;   // each as long as keys
+    std::vector<std::vector<std::string>> rows; // each as long as keys
 };
 
 // Reads an override CSV: a header of keys, then one row per run; cells trimmed, a cell may be
@@ -92,13 +92,13 @@ std::string checkCase(const Scenario& scenario);
 struct BatchRun;
 
 struct BatchOptions {
-    unsigned threads = 0;                       // 0: std::thread::hardware_concurrency()
-    bool keepSamples = false;                   // BatchRun::samples
-    bool keepEvents = false;                    // BatchRun::events (the event record of each run)
-    StudyProgress progress;                     // optional; on the calling thread
-    const std::atomic<bool>* cancel = nullptr;  // optional
-    double tickSeconds = 0.25;                  // how often progress is looked at
-    std::uint64_t maxAttempts = 0;              // > 0: each run's work cap in step attempts
+    unsigned threads = 0;                      // 0: std::thread::hardware_concurrency()
+    bool keepSamples = false;                  // BatchRun::samples
+    bool keepEvents = false;                   // BatchRun::events (the event record of each run)
+    StudyProgress progress;                    // optional; on the calling thread
+    const std::atomic<bool>* cancel = nullptr; // optional
+    double tickSeconds = 0.25;                 // how often progress is looked at
+    std::uint64_t maxAttempts = 0;             // > 0: each run's work cap in step attempts
     // Optional: called on the calling thread about every tickSeconds while runs go on, with the
     // simulated time and step attempts done so far over all runs (a sweep's cost estimate).
     std::function<void(const StudyMeter&)> tick{};
@@ -115,15 +115,15 @@ struct BatchOptions {
 struct BatchRun {
     std::size_t index = 0;
     RunSummary summary;
-    std::vector<Sample> samples;   // with keepSamples (a failed run: up to where it ended)
-    std::vector<Event> events;     // with keepEvents
-    StateVector state{};           // where the run ended
+    std::vector<Sample> samples; // with keepSamples (a failed run: up to where it ended)
+    std::vector<Event> events;   // with keepEvents
+    StateVector state{};         // where the run ended
     Motion motion = Motion::Stuck;
-    std::string failure;           // a failed run: the simulator's own message (summary.message adds the state)
+    std::string failure; // a failed run: the simulator's own message (summary.message adds the state)
 };
 
 struct BatchResult {
-    std::vector<BatchRun> runs;    // one per case, in the input order
+    std::vector<BatchRun> runs; // one per case, in the input order
     bool cancelled = false;
 };
 

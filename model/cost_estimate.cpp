@@ -78,17 +78,17 @@ std::string formatWallTime(double seconds)
 
 std::string costWarning(std::string_view what, const CostEstimate& e)
 {
-    return std::string(what) + " will take about " + formatWallTime(e.totalSeconds()) + " (" +
-           grouped(e.stepsPerTime) + " steps per time unit over the first " + digits(e.elapsed, 2) + " s, " +
-           stepTime(e.secondsPerStep) + " a step, " + timeUnits(std::max(0.0, e.total - e.done)) +
-           " time units to go); Ctrl+C to stop";
+    return std::string(what) + " will take about " + formatWallTime(e.totalSeconds()) + " (" + grouped(e.stepsPerTime) +
+           " steps per time unit over the first " + digits(e.elapsed, 2) + " s, " + stepTime(e.secondsPerStep) +
+           " a step, " + timeUnits(std::max(0.0, e.total - e.done)) + " time units to go); Ctrl+C to stop";
 }
 
 std::string costProgressText(const CostEstimate& e)
 {
     if (!e.ready)
         return {};
-    return "about " + formatWallTime(e.remainingSeconds) + " left (" + grouped(e.stepsPerTime) + " steps per time unit)";
+    return "about " + formatWallTime(e.remainingSeconds) + " left (" + grouped(e.stepsPerTime) +
+           " steps per time unit)";
 }
 
 std::optional<CostEstimate> CostWatch::observe(double elapsedSeconds, double done, std::uint64_t steps)

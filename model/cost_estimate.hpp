@@ -34,13 +34,13 @@ inline constexpr double kCostWarmupSeconds = 0.5;
 inline constexpr double kLongRunSeconds = 60;
 
 struct CostEstimate {
-    bool ready = false;           // past the warm-up: the numbers below are set
-    double elapsed = 0;           // wall seconds so far
-    double done = 0, total = 0;   // simulated time done, and in all
-    std::uint64_t steps = 0;      // step attempts so far
-    double stepsPerTime = 0;      // s
-    double secondsPerStep = 0;    // c
-    double remainingSeconds = 0;  // (total - done) s c
+    bool ready = false;          // past the warm-up: the numbers below are set
+    double elapsed = 0;          // wall seconds so far
+    double done = 0, total = 0;  // simulated time done, and in all
+    std::uint64_t steps = 0;     // step attempts so far
+    double stepsPerTime = 0;     // s
+    double secondsPerStep = 0;   // c
+    double remainingSeconds = 0; // (total - done) s c
     double totalSeconds() const { return elapsed + remainingSeconds; }
 };
 

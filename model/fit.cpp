@@ -51,9 +51,9 @@ struct Search {
     nlopt::opt* opt = nullptr;
     std::vector<double> bestX;
     double best = std::numeric_limits<double>::infinity();
-    Trial bestTrial;                 // the run at bestX, kept for a fit that runs out of time
+    Trial bestTrial; // the run at bestX, kept for a fit that runs out of time
     DeadlineTally tally;
-    bool global = false;             // the global stage is on: its best points are kept as seeds
+    bool global = false; // the global stage is on: its best points are kept as seeds
     std::vector<std::pair<double, std::vector<double>>> seeds; // (cost, x) of every global evaluation, best first
     std::vector<FitResult::Start> starts;
     std::vector<double> history;
@@ -386,7 +386,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     }
     // A stick-slip record: when the best end is a misfit, one more local stage from the stiction
     // the record's driving force shows (fit_stickslip.cpp); the better end is kept.
-    if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && failure.empty() && o.maxEvaluations > s.evaluations)
+    if (o.local != FitLocal::None && !s.stop.load() && !s.cancelled && failure.empty() &&
+        o.maxEvaluations > s.evaluations)
         if (const auto from = fit_detail::stickSlipStart(plan, x0, s.best)) {
             KeptBest kept(s);
             s.bestX = *from;
@@ -399,7 +400,8 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
             if (better)
                 converged = reachedTolerance(r);
             message += "; stick-slip start (stiction from the record's driving force): " + resultName(r) + " after " +
-                       std::to_string(s.evaluations - kept.before) + " evaluations, " + (better ? "better" : "no better");
+                       std::to_string(s.evaluations - kept.before) + " evaluations, " +
+                       (better ? "better" : "no better");
         }
     result.starts = s.starts;
     if (!failure.empty())
@@ -409,10 +411,10 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
         message += (message.empty() ? "" : "; ") + std::string("cancelled");
     else if (searchTimedOut)
         result.warnings.push_back({"time_limit", "the time limit of " + formatReadable(o.maxSeconds) +
-                                  " s ran out before the search converged"});
+                                                     " s ran out before the search converged"});
     else if (!converged && s.evaluations >= o.maxEvaluations)
         result.warnings.push_back({"budget", "the budget of " + std::to_string(o.maxEvaluations) +
-                                  " evaluations ran out before the search converged"});
+                                                 " evaluations ran out before the search converged"});
     result.converged = converged && !s.cancelled && !searchTimedOut;
     result.cancelled = s.cancelled;
     result.message = message;
@@ -468,8 +470,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
     if (jacobianCut)
         result.warnings.push_back({"time_limit", limit + "before the Jacobian at the best point: no standard errors"});
     if (best.cancelled) // the search's only run, stopped
-        result.warnings.push_back({"time_limit", limit + "during the first run, before any evaluation finished: no fit (a run takes "
-                                          "longer than the limit; raise it)"});
+        result.warnings.push_back(
+            {"time_limit", limit + "during the first run, before any evaluation finished: no fit (a run takes "
+                                   "longer than the limit; raise it)"});
     else if (!best.ok)
         result.warnings.push_back({"run_failed", "the run at the best point failed: no fit"});
     result.evaluations = evaluations;
@@ -508,8 +511,9 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
                 stats.correlation[i][j] = Cv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) /
                                           (stats.stdErrors[i] * stats.stdErrors[j]);
     } else if (best.ok && !s.cancelled && result.residuals > 0) {
-        result.warnings.push_back({"singular", "J^T J is singular at the optimum: some fitted parameter does not change the matched "
-                                  "signals (no standard errors)"});
+        result.warnings.push_back(
+            {"singular", "J^T J is singular at the optimum: some fitted parameter does not change the matched "
+                         "signals (no standard errors)"});
     }
     result.correlation = stats.correlation;
 

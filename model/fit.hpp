@@ -59,8 +59,8 @@
 
 namespace hs {
 
-inline constexpr double kFailedCost = 1e6;           // the cost of a run that fails or is refused
-inline constexpr double kLogSpan = 100.0;            // bounds hi / lo >= this: log scale
+inline constexpr double kFailedCost = 1e6; // the cost of a run that fails or is refused
+inline constexpr double kLogSpan = 100.0;  // bounds hi / lo >= this: log scale
 inline constexpr double kIdentifiableCorrelation = 0.95;
 inline constexpr int kMaxFitParameters = 12;
 inline constexpr int kMaxFitEvaluations = 100'000;
@@ -101,22 +101,22 @@ struct FitBounds {
 struct FitOptions {
     FitGlobal global = FitGlobal::Crs2;
     FitLocal local = FitLocal::Bobyqa;
-    int maxEvaluations = 1500;     // both stages together (the Jacobian's 2p runs come on top)
-    double globalShare = 0.3;      // of maxEvaluations for the global stage
-    double maxSeconds = 300;       // wall time of the whole fit: every stage stops at it (FitResult::timedOut)
-    double xTolerance = 1e-7;      // absolute, in the scaled coordinates x in [0, 1]
-    double costTolerance = 1e-10;  // relative change of the cost
-    double jacobianStep = 1e-4;    // finite-difference step in x
-    unsigned threads = 0;          // Jacobian workers; 0: std::thread::hardware_concurrency()
-    unsigned seed = 1;             // NLopt's random stages (CRS2)
+    int maxEvaluations = 1500;    // both stages together (the Jacobian's 2p runs come on top)
+    double globalShare = 0.3;     // of maxEvaluations for the global stage
+    double maxSeconds = 300;      // wall time of the whole fit: every stage stops at it (FitResult::timedOut)
+    double xTolerance = 1e-7;     // absolute, in the scaled coordinates x in [0, 1]
+    double costTolerance = 1e-10; // relative change of the cost
+    double jacobianStep = 1e-4;   // finite-difference step in x
+    unsigned threads = 0;         // Jacobian workers; 0: std::thread::hardware_concurrency()
+    unsigned seed = 1;            // NLopt's random stages (CRS2)
     // Local stages in all: the first from the global stage's best point, the others from its next
     // best points that lie apart (at least 0.05 in some coordinate x), each on the budget left.
     int localStarts = 3;
 };
 
 struct FitProblem {
-    Scenario start;                    // the start values and everything not fitted
-    std::vector<std::string> keys;     // the parameters to fit (numeric keys of the table)
+    Scenario start;                // the start values and everything not fitted
+    std::vector<std::string> keys; // the parameters to fit (numeric keys of the table)
     // Bounds per key (absent: defaultFitBounds), in the key's nondimensional value.
     std::vector<std::pair<std::string, FitBounds>> bounds;
     // Per signal (y, v, p1, p2): absent = matched with 1 / range when the measurement has it;
@@ -149,8 +149,8 @@ inline constexpr std::string_view kRatedFlowKey = "rated_flow";
 // an optional "@N". `spec` is null (and `error` says why) for an unknown key or a bad record number.
 struct FitKeyName {
     const ParamSpec* spec = nullptr;
-    std::string base;    // without "@N"
-    int record = 0;      // N, from 1; 0: not given
+    std::string base; // without "@N"
+    int record = 0;   // N, from 1; 0: not given
     std::string error;
 };
 FitKeyName parseFitKey(std::string_view key);
@@ -179,12 +179,12 @@ struct FitWarning {
 // The evidence of a misfit for one matched signal at the optimum (fit_statistics.cpp).
 struct SignalDiagnostics {
     Measured signal = Measured::Y;
-    double noise = 0;        // the record's noise deviation, from its second differences
-    double noisePhi = 0;     // and its AR(1) coefficient
-    double residualRms = 0;  // model - measured
-    double ratio = 0;        // residualRms / noise
-    double lag1 = 0;         // the residuals' lag-1 autocorrelation
-    double inflation = 1;    // (1 + rho) / (1 - rho), rho = max(lag1, 0): the variance factor
+    double noise = 0;       // the record's noise deviation, from its second differences
+    double noisePhi = 0;    // and its AR(1) coefficient
+    double residualRms = 0; // model - measured
+    double ratio = 0;       // residualRms / noise
+    double lag1 = 0;        // the residuals' lag-1 autocorrelation
+    double inflation = 1;   // (1 + rho) / (1 - rho), rho = max(lag1, 0): the variance factor
 };
 // The noise of a record's signal from itself (NaN values skipped): its deviation and AR(1) coefficient.
 struct NoiseEstimate {
@@ -205,10 +205,10 @@ struct FitProfile {
     bool done = false;
     double lower = std::numeric_limits<double>::quiet_NaN(); // the interval; NaN on an unbounded side
     double upper = std::numeric_limits<double>::quiet_NaN();
-    bool lowerUnbounded = false;   // the statistic stays below the threshold down to the bound
+    bool lowerUnbounded = false; // the statistic stays below the threshold down to the bound
     bool upperUnbounded = false;
-    double level = 0;              // of the interval (0.95)
-    double threshold = 0;          // the chi-square quantile (1 dof) of the level
+    double level = 0;     // of the interval (0.95)
+    double threshold = 0; // the chi-square quantile (1 dof) of the level
     // (value, statistic) at every point of the profile, ascending in value, the optimum's (v, 0) among them.
     std::vector<std::pair<double, double>> points;
 };
@@ -217,27 +217,27 @@ struct FitParameter {
     std::string key;
     double initial = 0;
     double value = 0;
-    double stdError = 0;   // NaN when J^T J is singular
+    double stdError = 0; // NaN when J^T J is singular
     // The standard error for residuals correlated in time (correlatedCovariance: each signal's
     // residuals as AR(1)); NaN without a Jacobian.
     double stdErrorCorrected = std::numeric_limits<double>::quiet_NaN();
-    FitBounds bounds;      // as searched (after the coulomb / stiction narrowing)
+    FitBounds bounds; // as searched (after the coulomb / stiction narrowing)
     bool logScale = false;
     bool atBound = false;
-    FitProfile profile{};  // profileFit() (fit_profile.hpp)
+    FitProfile profile{}; // profileFit() (fit_profile.hpp)
 };
 
 struct FitResult {
-    std::string error;                     // refused before any run: what is wrong and what is right
-    std::vector<FitParameter> parameters;  // in the order of the keys
+    std::string error;                            // refused before any run: what is wrong and what is right
+    std::vector<FitParameter> parameters;         // in the order of the keys
     std::vector<std::vector<double>> correlation; // p x p
     std::array<double, measuredCount> weights{};  // used (0: not matched)
-    std::size_t residuals = 0;             // n
+    std::size_t residuals = 0;                    // n
     double initialCost = 0, cost = 0;
-    std::vector<double> history;           // best cost after each evaluation
-    int evaluations = 0;                   // both stages and the Jacobian
+    std::vector<double> history; // best cost after each evaluation
+    int evaluations = 0;         // both stages and the Jacobian
     int globalEvaluations = 0;
-    bool converged = false;                // the local stage met its tolerance
+    bool converged = false; // the local stage met its tolerance
     bool cancelled = false;
     // Stopped at the time limit (maxSeconds): the message ends "stopped at the time limit of S s",
     // and what was not done is in the warnings (the Jacobian: no standard errors). No run starts
@@ -245,7 +245,7 @@ struct FitResult {
     bool timedOut = false;
     int runsStartedLate = 0;
     int runsStopped = 0;
-    std::string message;                   // how the search ended
+    std::string message; // how the search ended
     std::vector<FitWarning> warnings;
     std::vector<SignalDiagnostics> diagnostics; // per matched signal, at the optimum
     // Where each local start ended: its cost and the parameters' values (the first: the main one).
@@ -259,15 +259,15 @@ struct FitResult {
     struct Record {
         std::string source;
         std::size_t rows = 0;
-        std::array<double, measuredCount> weights{};  // used (0: not matched)
+        std::array<double, measuredCount> weights{}; // used (0: not matched)
         MeasurementComparison comparison;
         std::vector<SignalDiagnostics> diagnostics;
     };
     std::vector<Record> records;
-    Scenario fitted;                       // the start with the fitted values (record 1's initial state)
-    std::vector<Sample> run;               // its run over the measurement's span (record 1's; in the
-                                           // record's time and with its y offset when those are fitted)
-    MeasurementComparison comparison;      // against the measurement (record 1)
+    Scenario fitted;                  // the start with the fitted values (record 1's initial state)
+    std::vector<Sample> run;          // its run over the measurement's span (record 1's; in the
+                                      // record's time and with its y offset when those are fitted)
+    MeasurementComparison comparison; // against the measurement (record 1)
     bool ok() const { return error.empty(); }
 };
 
@@ -291,7 +291,7 @@ FitResult fitToMeasurement(const FitProblem& problem, const FitProgress& progres
 // The statistics of a least-squares fit from the Jacobian (n rows of p, row-major) of the residual
 // vector at the optimum and the residuals: Cov = s^2 (J^T J)^-1, s^2 = SSR / (n - p).
 struct LeastSquaresStatistics {
-    std::vector<std::vector<double>> covariance;  // p x p; NaN when J^T J is singular
+    std::vector<std::vector<double>> covariance; // p x p; NaN when J^T J is singular
     std::vector<double> stdErrors;
     std::vector<std::vector<double>> correlation;
     bool singular = false;

@@ -54,8 +54,8 @@ Plan makePlan(const FitProblem& problem)
     if (std::string e = expandKeys(problem, stubs); !e.empty())
         return fail(e);
     if (stubs.size() > static_cast<std::size_t>(kMaxFitParameters))
-        return fail(std::to_string(stubs.size()) + " parameters to fit: at most " +
-                    std::to_string(kMaxFitParameters) + " at a time");
+        return fail(std::to_string(stubs.size()) + " parameters to fit: at most " + std::to_string(kMaxFitParameters) +
+                    " at a time");
     std::vector<const ParamSpec*> specs;
     for (const Coordinate& c : stubs)
         specs.push_back(c.spec);
@@ -70,9 +70,12 @@ Plan makePlan(const FitProblem& problem)
     std::vector<FitBounds> bounds;
     std::vector<bool> given(specs.size(), false);
     for (const Coordinate& c : stubs)
-        bounds.push_back(c.spec->member ? defaultFitBounds(*c.spec, getValue(start, *c.spec))
-                                        : nuisanceBounds(*c.spec, c.record > 0 ? problem.moreMeasurements[static_cast<std::size_t>(c.record - 1)]
-                                                                               : m, start));
+        bounds.push_back(
+            c.spec->member
+                ? defaultFitBounds(*c.spec, getValue(start, *c.spec))
+                : nuisanceBounds(*c.spec,
+                                 c.record > 0 ? problem.moreMeasurements[static_cast<std::size_t>(c.record - 1)] : m,
+                                 start));
     for (const auto& entry : problem.bounds) {
         // Not a structured binding: clang (the fuzz build) does not capture those in a lambda.
         const std::string& key = entry.first;
@@ -93,7 +96,8 @@ Plan makePlan(const FitProblem& problem)
             found = true;
         }
         if (!found)
-            return fail("bounds given for '" + key + "', which is not among the parameters to fit (add it to them, or "
+            return fail("bounds given for '" + key +
+                        "', which is not among the parameters to fit (add it to them, or "
                         "drop its bounds)");
     }
 
@@ -151,7 +155,8 @@ Plan makePlan(const FitProblem& problem)
         }
         if (c.initial < c.shown.lo || c.initial > c.shown.hi)
             plan.warnings.push_back("the start " + std::string(c.spec->key) + " = " + formatNumber(c.initial) +
-                                    " lies outside its bounds " + boundsText(c.shown) + ": started at the nearest bound");
+                                    " lies outside its bounds " + boundsText(c.shown) +
+                                    ": started at the nearest bound");
         c.x0 = c.toX(std::clamp(u, c.lo, c.hi));
         plan.coords.push_back(c);
     }
@@ -336,7 +341,8 @@ MemoryEstimate fitMemory(const FitProblem& problem)
     }
     const double runs = static_cast<double>(std::max<std::size_t>(studyWorkers(problem.options.threads), 1) + 2);
     const double trials = 2.0 * static_cast<double>(plan.coords.size()) + 2;
-    const double bytes = runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
+    const double bytes =
+        runs * samples * static_cast<double>(kBytesPerSample) + trials * residuals * 2 * sizeof(double);
     return {bytes, formatNumber(runs) + " runs at once x " + formatNumber(samples) + " samples x " +
                        std::to_string(kBytesPerSample) + " bytes, and " + formatNumber(trials) + " x " +
                        formatNumber(residuals) + " residuals"};

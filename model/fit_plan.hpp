@@ -18,15 +18,15 @@ namespace hs::fit_detail {
 // One coordinate of the search: a parameter (or the excess of stiction over coulomb) on [lo, hi].
 struct Coordinate {
     const ParamSpec* spec = nullptr;
-    double lo = 0, hi = 0;   // of u: the parameter's value, or the excess
+    double lo = 0, hi = 0; // of u: the parameter's value, or the excess
     bool logScale = false;
-    bool excess = false;     // u = stiction - coulomb
+    bool excess = false;        // u = stiction - coulomb
     bool defaultBounds = false; // not given: start / 10 to start x 10 (log scale), clipped to the table's range
-    FitBounds shown;         // the bounds of the parameter itself (for the report)
-    double initial = 0;      // the parameter's start value
-    double x0 = 0;           // the start in [0, 1]
-    std::string name;        // as reported: the key, or KEY@N for a per-record key of several records
-    int record = -1;         // a per-record key (fit.hpp parseFitKey): its record from 0; -1: shared
+    FitBounds shown;            // the bounds of the parameter itself (for the report)
+    double initial = 0;         // the parameter's start value
+    double x0 = 0;              // the start in [0, 1]
+    std::string name;           // as reported: the key, or KEY@N for a per-record key of several records
+    int record = -1;            // a per-record key (fit.hpp parseFitKey): its record from 0; -1: shared
 
     double toU(double x) const
     {
@@ -45,7 +45,7 @@ struct Coordinate {
 struct RecordPlan {
     const Measurement* measurement = nullptr;
     std::array<double, measuredCount> weights{};
-    Scenario base;       // duration = the record's end (and the time offset's reach), output step
+    Scenario base; // duration = the record's end (and the time offset's reach), output step
     std::shared_ptr<const std::vector<double>> sampleTimes;
     std::shared_ptr<const CommandTrace> command;
     int timeOffset = -1; // the coordinate of its time_offset, y_offset (-1: not fitted)
@@ -56,7 +56,7 @@ struct RecordPlan {
 struct Plan {
     std::vector<Coordinate> coords;
     std::array<double, measuredCount> weights{};
-    Scenario base;       // duration = the measurement's end, output step fine enough
+    Scenario base; // duration = the measurement's end, output step fine enough
     // The run's samples: at the measurement's own times (record_run.hpp), so the residuals carry
     // no interpolation error between output samples.
     std::shared_ptr<const std::vector<double>> sampleTimes;

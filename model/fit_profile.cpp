@@ -23,12 +23,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // One side of one parameter: its walk and the fits of its points.
 struct SideJob {
     std::size_t parameter = 0;
-    int direction = 1;        // +1 up, -1 down
+    int direction = 1; // +1 up, -1 down
     ProfileSide side;
     double lowestCost = std::numeric_limits<double>::infinity();
     double lowestAt = kNaN;
     std::vector<double> lowestValues; // every parameter's value there
-    std::string failure;      // the last point's refusal or failure
+    std::string failure;              // the last point's refusal or failure
 };
 
 } // namespace
@@ -147,7 +147,8 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
     for (const FitParameter& fp : result.parameters)
         if (!fitTableSpec(fp.key) || !problem.moreMeasurements.empty())
             return outcome.error = "profiles are computed for parameters of the table fitted to one record (not for '" +
-                                   fp.key + "'" + (problem.moreMeasurements.empty() ? std::string() : " with several records") +
+                                   fp.key + "'" +
+                                   (problem.moreMeasurements.empty() ? std::string() : " with several records") +
                                    "): fit without the nuisance keys, or use the corrected standard errors",
                    outcome;
     // A profile run again replaces the warnings of the last one.
@@ -189,8 +190,9 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
         else if (held.member == &Parameters::coulomb)
             sp.stiction = std::max(sp.stiction, v);
         sub.options.global = FitGlobal::None;
-        sub.options.local = p == 1 ? FitLocal::None
-                                   : (problem.options.local == FitLocal::None ? FitLocal::Bobyqa : problem.options.local);
+        sub.options.local = p == 1
+                                ? FitLocal::None
+                                : (problem.options.local == FitLocal::None ? FitLocal::Bobyqa : problem.options.local);
         sub.options.localStarts = 1;
         sub.options.maxEvaluations = options.evaluationsPerPoint;
         sub.options.threads = 1;
@@ -249,7 +251,8 @@ ProfileOutcome profileFit(const FitProblem& problem, FitResult& result, const Pr
                 fp.value, se, limit, threshold, options.maxSteps);
             return !cancel.load();
         },
-        failure, [&] {
+        failure,
+        [&] {
             if (progress && !progress(pointsDone.load(), most))
                 cancel = true;
         });

@@ -36,21 +36,21 @@
 namespace hs {
 
 struct ProfileOptions {
-    double level = 0.95;          // of the intervals, in (0, 1)
-    int maxSteps = 14;            // points per side before the crossing, at most
+    double level = 0.95;           // of the intervals, in (0, 1)
+    int maxSteps = 14;             // points per side before the crossing, at most
     int evaluationsPerPoint = 400; // of each point's local stage
-    unsigned threads = 0;         // sides at once; 0: std::thread::hardware_concurrency()
-    double maxSeconds = 300;      // wall time of all the profiles
+    unsigned threads = 0;          // sides at once; 0: std::thread::hardware_concurrency()
+    double maxSeconds = 300;       // wall time of all the profiles
 };
 
 // Points done out of the most there can be (about); called on the calling thread. Return false to cancel.
 using ProfileProgress = std::function<bool(int done, int total)>;
 
 struct ProfileOutcome {
-    std::string error;            // refused: what is wrong (no statistics, bad options)
+    std::string error; // refused: what is wrong (no statistics, bad options)
     bool cancelled = false;
     bool timedOut = false;
-    int evaluations = 0;          // runs of all the points' fits
+    int evaluations = 0; // runs of all the points' fits
     // The lowest cost any profile point found below the fit's own, and every parameter's value
     // there (in the order of FitResult::parameters, nondimensional); empty when none was lower. A
     // start for fitting again (the fit ended in a local minimum).
@@ -74,10 +74,10 @@ double profileInflation(const FitResult& result);
 // evaluated (the walk stops there, incomplete).
 struct ProfileSide {
     double end = std::numeric_limits<double>::quiet_NaN(); // where D crosses the threshold
-    bool unbounded = false;   // D below the threshold up to the limit
-    bool complete = false;    // end found or unbounded
-    std::string why;          // when not complete
-    std::vector<std::pair<double, double>> points; // (v, D) in the order evaluated
+    bool unbounded = false;                                // D below the threshold up to the limit
+    bool complete = false;                                 // end found or unbounded
+    std::string why;                                       // when not complete
+    std::vector<std::pair<double, double>> points;         // (v, D) in the order evaluated
 };
 ProfileSide walkProfileSide(const std::function<double(double)>& statistic, double v0, double step, double limit,
                             double threshold, int maxSteps);

@@ -20,19 +20,42 @@ namespace {
 // record (the default bounds are the record's own, fit_detail::nuisanceBounds).
 const ParamSpec& timeOffsetSpec()
 {
-    static const ParamSpec spec{kTimeOffsetKey, "tau", "-", "Record",
-                                "The record's time shift against the model: its y, v, p1, p2 at t are compared with the "
-                                "model at t - tau (tau > 0: the record lags its command)",
-                                0.0, -1e6, 1e6, SliderScale::Linear, PhysicalDim::Time, nullptr, {}, nullptr, nullptr};
+    static const ParamSpec spec{
+        kTimeOffsetKey,
+        "tau",
+        "-",
+        "Record",
+        "The record's time shift against the model: its y, v, p1, p2 at t are compared with the "
+        "model at t - tau (tau > 0: the record lags its command)",
+        0.0,
+        -1e6,
+        1e6,
+        SliderScale::Linear,
+        PhysicalDim::Time,
+        nullptr,
+        {},
+        nullptr,
+        nullptr};
     return spec;
 }
 
 const ParamSpec& yOffsetSpec()
 {
-    static const ParamSpec spec{kYOffsetKey, "y_off", "-", "Record",
-                                "The position sensor's offset: the model's y + y_offset is compared with the measured y",
-                                0.0, -9900.0, 9900.0, SliderScale::Linear, PhysicalDim::Displacement, nullptr, {},
-                                nullptr, nullptr};
+    static const ParamSpec spec{
+        kYOffsetKey,
+        "y_off",
+        "-",
+        "Record",
+        "The position sensor's offset: the model's y + y_offset is compared with the measured y",
+        0.0,
+        -9900.0,
+        9900.0,
+        SliderScale::Linear,
+        PhysicalDim::Displacement,
+        nullptr,
+        {},
+        nullptr,
+        nullptr};
     return spec;
 }
 
@@ -60,12 +83,15 @@ FitKeyName parseFitKey(std::string_view key)
     const std::string_view n = key.substr(at + 1);
     const auto [ptr, ec] = std::from_chars(n.data(), n.data() + n.size(), out.record);
     if (n.empty() || ec != std::errc() || ptr != n.data() + n.size() || out.record < 1) {
-        out.error = "'" + std::string(key) + "': the record number after @ must be a whole number from 1 (KEY@N, the "
+        out.error = "'" + std::string(key) +
+                    "': the record number after @ must be a whole number from 1 (KEY@N, the "
                     "N-th --measured)";
         out.spec = nullptr;
     } else if (!isPerRecordKey(*out.spec)) {
-        out.error = "'" + std::string(key) + "': only a per-record key (time_offset, y_offset, y_initial, p1_initial, "
-                    "p2_initial) takes a record number; " + out.base + " is one for all the records";
+        out.error = "'" + std::string(key) +
+                    "': only a per-record key (time_offset, y_offset, y_initial, p1_initial, "
+                    "p2_initial) takes a record number; " +
+                    out.base + " is one for all the records";
         out.spec = nullptr;
     }
     return out;
@@ -106,11 +132,12 @@ std::string expandKeys(const FitProblem& problem, std::vector<Coordinate>& out)
             std::string choices;
             for (std::string_view c : spec.choices)
                 choices += (choices.empty() ? "" : "|") + std::string(c);
-            return "'" + key + "' is a choice (" + choices + "), not a number: it cannot be fitted (set it with --set " +
-                   key + "=...)";
+            return "'" + key + "' is a choice (" + choices +
+                   "), not a number: it cannot be fitted (set it with --set " + key + "=...)";
         }
         if (name.record > records)
-            return "'" + key + "': there " + (records == 1 ? "is 1 record" : "are " + std::to_string(records) + " records") +
+            return "'" + key + "': there " +
+                   (records == 1 ? "is 1 record" : "are " + std::to_string(records) + " records") +
                    " (one per --measured), so N must be in [1, " + std::to_string(records) + "]";
         const auto add = [&](int record, std::string shown) -> std::string {
             for (const Coordinate& c : out)
@@ -174,7 +201,8 @@ std::string planRecords(const FitProblem& problem, Plan& plan)
         if (std::string e = recordWeights(problem, m, r.weights); !e.empty())
             return label + e;
         if (!(m.t.back() > 0))
-            return label + "ends at t = " + formatNumber(m.t.back()) + ": the runs start at t = 0, so its times must reach past 0";
+            return label + "ends at t = " + formatNumber(m.t.back()) +
+                   ": the runs start at t = 0, so its times must reach past 0";
         if (m.t.front() < 0)
             return label + recordSpan(m, m.t.back(), computeScales(problem.start.base())).notice +
                    ": shift the record's times so that it starts at t >= 0 (the runs start at t = 0)";
@@ -192,7 +220,8 @@ std::string planRecords(const FitProblem& problem, Plan& plan)
         for (std::size_t k = 1; k < m.t.size(); ++k)
             d.push_back(m.t[k] - m.t[k - 1]);
         std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-        r.base.outputStep = std::min(problem.start.effectiveOutputStep(), d[d.size() / 2] > 0 ? d[d.size() / 2] : kMaxOutputStep);
+        r.base.outputStep =
+            std::min(problem.start.effectiveOutputStep(), d[d.size() / 2] > 0 ? d[d.size() / 2] : kMaxOutputStep);
         r.sampleTimes = recordSampleTimes(m, m.t.back());
         plan.records.push_back(std::move(r));
     }
@@ -233,8 +262,14 @@ Trial evaluate(const Plan& plan, std::span<const double> x, const std::atomic<bo
         s.parameters = parametersAt(plan, x, static_cast<int>(ri));
         if (!validate(s.parameters).empty())
             return e;
-        const double tau = rp.timeOffset >= 0 ? plan.coords[static_cast<std::size_t>(rp.timeOffset)].toU(x[static_cast<std::size_t>(rp.timeOffset)]) : 0.0;
-        const double yOffset = rp.yOffset >= 0 ? plan.coords[static_cast<std::size_t>(rp.yOffset)].toU(x[static_cast<std::size_t>(rp.yOffset)]) : 0.0;
+        const double tau =
+            rp.timeOffset >= 0
+                ? plan.coords[static_cast<std::size_t>(rp.timeOffset)].toU(x[static_cast<std::size_t>(rp.timeOffset)])
+                : 0.0;
+        const double yOffset =
+            rp.yOffset >= 0
+                ? plan.coords[static_cast<std::size_t>(rp.yOffset)].toU(x[static_cast<std::size_t>(rp.yOffset)])
+                : 0.0;
         const auto late = [&] { return tally && tally->timeUp && tally->timeUp->load(); };
         if (late())
             ++tally->startedLate;
@@ -318,7 +353,8 @@ void addRecordReports(const Plan& plan, const Trial& best, FitResult& result)
         r.comparison = best.comparisons[ri];
         r.diagnostics = ri == 0 ? result.diagnostics : fitDiagnostics(*rp.measurement, r.comparison, rp.weights);
         if (ri > 0)
-            addSignalWarnings(r.diagnostics, "record " + std::to_string(ri + 1) + " (" + r.source + "): ", result.warnings);
+            addSignalWarnings(r.diagnostics,
+                              "record " + std::to_string(ri + 1) + " (" + r.source + "): ", result.warnings);
         result.records.push_back(std::move(r));
     }
 }

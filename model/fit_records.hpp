@@ -16,13 +16,13 @@ namespace hs::fit_detail {
 
 // One evaluation: the cost over every record, its stacked weighted residuals and their blocks.
 struct Trial {
-    bool ok = false;         // every run finished (else: failed or refused; cost = kFailedCost)
+    bool ok = false; // every run finished (else: failed or refused; cost = kFailedCost)
     bool cancelled = false;
     double cost = kFailedCost;
-    std::vector<double> residuals;  // weighted, per record, per matched signal, NaN where not compared
-    std::vector<std::size_t> blocks; // the residuals of each (record, matched signal), in order
-    std::vector<Sample> run;         // record 1's (keepRun)
-    MeasurementComparison comparison; // record 1's
+    std::vector<double> residuals;                  // weighted, per record, per matched signal, NaN where not compared
+    std::vector<std::size_t> blocks;                // the residuals of each (record, matched signal), in order
+    std::vector<Sample> run;                        // record 1's (keepRun)
+    MeasurementComparison comparison;               // record 1's
     std::vector<MeasurementComparison> comparisons; // every record's
 };
 

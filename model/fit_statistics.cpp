@@ -49,7 +49,6 @@ constexpr NamedLocal kLocals[] = {HS_FIT_LOCALS(HS_FIT_ROW_L)};
 #undef HS_FIT_ROW_G
 #undef HS_FIT_ROW_L
 
-
 double median(std::vector<double> v)
 {
     if (v.empty())
@@ -123,7 +122,10 @@ NoiseEstimate estimateNoise(std::span<const double> values)
     return best;
 }
 
-double recordNoise(std::span<const double> values) { return estimateNoise(values).sigma; }
+double recordNoise(std::span<const double> values)
+{
+    return estimateNoise(values).sigma;
+}
 
 double lag1Autocorrelation(std::span<const double> r)
 {
@@ -205,8 +207,7 @@ std::optional<FitLocal> findFitLocal(std::string_view name)
 namespace {
 
 // The default stage first, then the others in the table's order, "none" last.
-template <class Rows, class Stage>
-std::vector<std::string_view> stageNames(const Rows& rows, Stage standard)
+template <class Rows, class Stage> std::vector<std::string_view> stageNames(const Rows& rows, Stage standard)
 {
     std::vector<std::string_view> names;
     for (const auto& row : rows)
@@ -262,8 +263,8 @@ LeastSquaresStatistics leastSquaresStatistics(std::span<const double> jacobian, 
         return out;
     }
     const double s2 = r.squaredNorm() / static_cast<double>(n - p);
-    const Eigen::MatrixXd Ainv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-                                 eig.eigenvectors().transpose();
+    const Eigen::MatrixXd Ainv =
+        eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
     const Eigen::MatrixXd cov = s2 * d.cwiseInverse().asDiagonal() * Ainv * d.cwiseInverse().asDiagonal();
     for (std::size_t i = 0; i < p; ++i)
         out.stdErrors[i] = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
@@ -334,13 +335,15 @@ void addSignalWarnings(const std::vector<SignalDiagnostics>& diagnostics, const 
                 {"misfit",
                  where + "the residuals of " + name + " (RMS " + formatReadable(d.residualRms) + ") are " +
                      formatReadable(d.ratio) + " times the noise the record shows by itself (" +
-                     formatReadable(d.noise) + "): the model does not explain the data (a wrong friction law, a delay, "
+                     formatReadable(d.noise) +
+                     "): the model does not explain the data (a wrong friction law, a delay, "
                      "missing dynamics), or the noise is strongly correlated (see the residuals' autocorrelation)",
                  {{"rms", d.residualRms}, {"noise", d.noise}, {"ratio", d.ratio}, {"lag1", d.lag1}}});
         if (d.lag1 > kCorrelatedResiduals)
             warnings.push_back(
                 {"residuals_correlated",
-                 where + "the residuals of " + name + " are correlated (lag-1 autocorrelation " + formatReadable(d.lag1) +
+                 where + "the residuals of " + name + " are correlated (lag-1 autocorrelation " +
+                     formatReadable(d.lag1) +
                      "): correlated sensor noise, or a structure the model misses; read std_error_corrected (the "
                      "errors for AR(1) residuals) rather than std_error",
                  {{"lag1", d.lag1}, {"inflation", d.inflation}}});
@@ -361,7 +364,8 @@ void addMisfitWarnings(const Measurement& m, FitResult& r, const std::string& wh
     if (bestStart != 0 && r.starts[0].cost > 1.01 * r.starts[bestStart].cost)
         r.warnings.push_back({"local_minimum",
                               "the first local stage ended at a cost of " + formatReadable(r.starts[0].cost) +
-                                  ", local start " + std::to_string(bestStart + 1) + " (from another of the global "
+                                  ", local start " + std::to_string(bestStart + 1) +
+                                  " (from another of the global "
                                   "stage's points, or the stick-slip start: see the message) at " +
                                   formatReadable(r.starts[bestStart].cost) +
                                   " (kept): the cost has several minima; more starts or a wider global stage may find "
@@ -370,21 +374,23 @@ void addMisfitWarnings(const Measurement& m, FitResult& r, const std::string& wh
     const FitResult::Start& top = r.starts[bestStart];
     for (std::size_t i = 0; i < r.starts.size(); ++i) {
         const FitResult::Start& other = r.starts[i];
-        if (i == bestStart || !(other.cost <= kStartsCostFactor * top.cost) || other.values.size() != r.parameters.size())
+        if (i == bestStart || !(other.cost <= kStartsCostFactor * top.cost) ||
+            other.values.size() != r.parameters.size())
             continue;
         for (std::size_t j = 0; j < r.parameters.size(); ++j) {
             const double se = std::isfinite(r.parameters[j].stdErrorCorrected) ? r.parameters[j].stdErrorCorrected : 0;
             const double tolerance = std::max(kStartsApart * se, 0.01 * std::abs(top.values[j]));
             if (std::abs(other.values[j] - top.values[j]) > tolerance) {
-                r.warnings.push_back(
-                    {"starts_disagree",
-                     "local starts " + std::to_string(bestStart + 1) + " and " + std::to_string(i + 1) +
-                         " end at about the same cost (" + formatReadable(top.cost) + ", " +
-                         formatReadable(other.cost) + ") but with " + r.parameters[j].key + " = " +
-                         formatReadable(top.values[j]) + " and " + formatReadable(other.values[j]) +
-                         ": the record does not decide between them",
-                     {{"cost_a", top.cost}, {"cost_b", other.cost}, {"value_a", top.values[j]},
-                      {"value_b", other.values[j]}}});
+                r.warnings.push_back({"starts_disagree",
+                                      "local starts " + std::to_string(bestStart + 1) + " and " +
+                                          std::to_string(i + 1) + " end at about the same cost (" +
+                                          formatReadable(top.cost) + ", " + formatReadable(other.cost) + ") but with " +
+                                          r.parameters[j].key + " = " + formatReadable(top.values[j]) + " and " +
+                                          formatReadable(other.values[j]) + ": the record does not decide between them",
+                                      {{"cost_a", top.cost},
+                                       {"cost_b", other.cost},
+                                       {"value_a", top.values[j]},
+                                       {"value_b", other.values[j]}}});
                 break;
             }
         }

@@ -36,7 +36,8 @@ double noiseCost(const Plan& plan)
                 continue;
             const std::vector<double>& v = r.measurement->of(static_cast<Measured>(k));
             const double sigma = estimateNoise(v).sigma;
-            const double count = static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
+            const double count =
+                static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
             sum += r.weights[k] * r.weights[k] * sigma * sigma * count;
             n += count;
         }
@@ -63,7 +64,8 @@ std::optional<std::vector<double>> stickSlipStart(const Plan& plan, std::span<co
     std::vector<double> force;
     for (std::size_t i = 0; i < m.size(); ++i) {
         const double y = m.has(Measured::Y) ? m.of(Measured::Y)[i] : 0.0;
-        const double f = m.of(Measured::P1)[i] - p.area_ratio * m.of(Measured::P2)[i] - p.spring * (std::isfinite(y) ? y : 0.0);
+        const double f =
+            m.of(Measured::P1)[i] - p.area_ratio * m.of(Measured::P2)[i] - p.spring * (std::isfinite(y) ? y : 0.0);
         if (std::isfinite(f))
             force.push_back(std::abs(f));
     }

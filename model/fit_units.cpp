@@ -33,7 +33,8 @@ std::string boundsFromUnits(const ParamSpec& spec, FitBounds given, const FitUni
 {
     const double f = units.factor(spec);
     const std::string unit = units.unit(spec) == "-" ? std::string() : " " + units.unit(spec);
-    const std::string shown = std::string(spec.key) + "=" + formatReadable(given.lo) + ":" + formatReadable(given.hi) + unit;
+    const std::string shown =
+        std::string(spec.key) + "=" + formatReadable(given.lo) + ":" + formatReadable(given.hi) + unit;
     const double lo = spec.minimum * f, hi = spec.maximum * f;
     if (given.lo < lo * (1 - 1e-12) - 1e-300 || given.hi > hi * (1 + 1e-12) + 1e-300)
         return "bounds " + shown + ": must lie inside the table's range [" + formatReadable(lo) + ", " +
@@ -76,7 +77,8 @@ std::string physicalCsv(std::span<const Sample> samples, const Scales& scales)
     for (const Sample& sample : samples) {
         bool first = true;
         for (const SignalSpec& s : table) {
-            const double f = s.key == "t" ? scales.tc : (s.dim != PhysicalDim::None && !s.isFlag ? scales.factor(s.dim) : 1.0);
+            const double f =
+                s.key == "t" ? scales.tc : (s.dim != PhysicalDim::None && !s.isFlag ? scales.factor(s.dim) : 1.0);
             const auto [end, ec] = std::to_chars(number, number + sizeof number, s.read(sample) * f);
             if (!first)
                 text += ',';

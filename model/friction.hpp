@@ -78,7 +78,6 @@ FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, 
 
 // The law itself (inline: header only).
 
-
 namespace friction_detail {
 
 // The seal friction c (p1 + alpha p2) that f_c and f_s both grow by: c times the sum of the two
@@ -117,7 +116,8 @@ inline StateVector lugreRateGradient(const Parameters& p, const StateVector& x)
 {
     const double v = x[V], r = v / p.stribeck_velocity;
     const double g = lugreSteady(p, x);
-    const double gv = -2.0 * v / (p.stribeck_velocity * p.stribeck_velocity) * (p.stiction - p.coulomb) * std::exp(-r * r);
+    const double gv =
+        -2.0 * v / (p.stribeck_velocity * p.stribeck_velocity) * (p.stiction - p.coulomb) * std::exp(-r * r);
     const double s0 = p.lugre_stiffness, a = std::abs(v), sgn = v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0;
     StateVector d{};
     d[Z] = -s0 * a / g;
@@ -191,7 +191,10 @@ inline double stictionLimit(const Parameters& p, const StateVector& x)
     return p.seal_friction != 0.0 ? p.stiction + friction_detail::sealFriction(p, x) : p.stiction;
 }
 
-inline double breakawayMargin(const Parameters& p, double fd, const StateVector& x) { return std::abs(fd) - stictionLimit(p, x); }
+inline double breakawayMargin(const Parameters& p, double fd, const StateVector& x)
+{
+    return std::abs(fd) - stictionLimit(p, x);
+}
 
 inline Motion motionFromRest(const Parameters& p, double fd, const StateVector& x)
 {
@@ -215,15 +218,18 @@ inline StateVector slidingFrictionSlope(const Parameters& p, const StateVector& 
         // LuGre: the slope of its steady-state curve g(v) sgn(v) (delta = 2).
         const double delta = p.friction_model == FrictionModel::LuGre ? 2.0 : p.stribeck_exponent;
         // (|v| / v_s)^(delta - 1) at v = 0: 0, 1 or infinity as delta > 1, = 1 or < 1.
-        const double power = r == 0.0 ? (delta > 1.0 ? 0.0 : delta == 1.0 ? 1.0 : std::numeric_limits<double>::infinity()) : std::pow(r, delta - 1.0);
+        const double power = r == 0.0 ? (delta > 1.0    ? 0.0
+                                         : delta == 1.0 ? 1.0
+                                                        : std::numeric_limits<double>::infinity())
+                                      : std::pow(r, delta - 1.0);
         const double decay = delta == 2.0 ? std::exp(-r * r) : std::exp(-std::pow(r, delta));
         slope[V] = -(p.stiction - p.coulomb) * delta / p.stribeck_velocity * power * decay;
     }
     return slope;
 }
 
-inline FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, double vMax, const StateVector& x,
-                                                     int samples)
+inline FrictionCharacteristic frictionCharacteristic(const Parameters& p, double vMin, double vMax,
+                                                     const StateVector& x, int samples)
 {
     FrictionCharacteristic c;
     c.backward = friction_detail::branch(p, -1, std::min(vMin, 0.0), 0.0, x, samples);

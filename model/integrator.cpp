@@ -110,7 +110,10 @@ void ModeIntegrator::configure(double atol, double rtol, double maxDt, bool stif
         m->dense = odeint::make_dense_output(atol, rtol, maxDt, Stepper());
 }
 
-bool ModeIntegrator::stiff() const { return m->stiff; }
+bool ModeIntegrator::stiff() const
+{
+    return m->stiff;
+}
 
 void ModeIntegrator::initialize(const StateVector& x, double t, double dt0)
 {
@@ -133,9 +136,15 @@ std::uint64_t ModeIntegrator::doStep(const ServoModel& model, const Mode& mode, 
     return m->stiffDense->doStep(StiffModel(rhs));
 }
 
-double ModeIntegrator::currentTime() const { return m->stiff ? m->stiffDense->currentTime() : m->dense.current_time(); }
+double ModeIntegrator::currentTime() const
+{
+    return m->stiff ? m->stiffDense->currentTime() : m->dense.current_time();
+}
 
-double ModeIntegrator::previousTime() const { return m->stiff ? m->stiffDense->previousTime() : m->dense.previous_time(); }
+double ModeIntegrator::previousTime() const
+{
+    return m->stiff ? m->stiffDense->previousTime() : m->dense.previous_time();
+}
 
 StateVector ModeIntegrator::currentState() const
 {

@@ -91,15 +91,14 @@ std::string overflowMessage(std::string_view text, const char* what)
     const auto colon = text.rfind(':', at);
     if (colon != std::string_view::npos) {
         const auto keyEnd = text.rfind('"', colon);
-        const auto keyStart = keyEnd == std::string_view::npos || keyEnd == 0
-                                  ? std::string_view::npos
-                                  : text.rfind('"', keyEnd - 1);
+        const auto keyStart =
+            keyEnd == std::string_view::npos || keyEnd == 0 ? std::string_view::npos : text.rfind('"', keyEnd - 1);
         if (keyStart != std::string_view::npos)
             key = std::string(text.substr(keyStart + 1, keyEnd - keyStart - 1));
     }
     const auto [line, column] = lineColumn(text, at);
-    return excerptText(key) + " must be a finite number, got " + excerptText(number) + " (line " + std::to_string(line) +
-           ", column " + std::to_string(column) + ")";
+    return excerptText(key) + " must be a finite number, got " + excerptText(number) + " (line " +
+           std::to_string(line) + ", column " + std::to_string(column) + ")";
 }
 
 } // namespace
@@ -116,9 +115,8 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
     }
     if (const std::size_t at = excessNesting(text, maxNesting); at != std::string_view::npos) {
         const auto [line, column] = lineColumn(text, at);
-        result.error = "nested deeper than " + std::to_string(maxNesting) + " levels at line " +
-                       std::to_string(line) + ", column " + std::to_string(column) +
-                       " (" + std::string(shapeHint) + ")";
+        result.error = "nested deeper than " + std::to_string(maxNesting) + " levels at line " + std::to_string(line) +
+                       ", column " + std::to_string(column) + " (" + std::string(shapeHint) + ")";
         return result;
     }
 
@@ -133,8 +131,7 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
                 keysSeen.pop_back();
             break;
         case Json::parse_event_t::key:
-            if (!keysSeen.empty() && !keysSeen.back().insert(parsed.get<std::string>()).second &&
-                duplicate.empty())
+            if (!keysSeen.empty() && !keysSeen.back().insert(parsed.get<std::string>()).second && duplicate.empty())
                 duplicate = parsed.get<std::string>();
             break;
         default: break;
@@ -149,8 +146,8 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
         // e.byte is the 1-based index of the last byte read: the one that broke the syntax.
         const std::size_t index = e.byte > 0 ? e.byte - 1 : 0;
         const auto [line, column] = lineColumn(text, index);
-        result.error = "JSON syntax error at line " + std::to_string(line) + ", column " +
-                       std::to_string(column) + ": " + excerptText(parseErrorDetail(e.what()), 200);
+        result.error = "JSON syntax error at line " + std::to_string(line) + ", column " + std::to_string(column) +
+                       ": " + excerptText(parseErrorDetail(e.what()), 200);
         return result;
     } catch (const Json::out_of_range& e) {
         result.error = overflowMessage(text, e.what());
@@ -168,13 +165,12 @@ JsonDocument parseStrictJson(std::string_view text, std::size_t maxBytes, int ma
 }
 
 // A finite number in [lo, hi], or an error naming the key.
-std::string readNumber(const Json& value, std::string_view key, double lo, double hi,
-                       std::string_view unit, double& out)
+std::string readNumber(const Json& value, std::string_view key, double lo, double hi, std::string_view unit,
+                       double& out)
 {
     const std::string range = rangeText(lo, hi, unit);
     if (!value.is_number())
-        return std::string(key) + " must be a number in " + range + ", got " + typeName(value) +
-               " " + shown(value);
+        return std::string(key) + " must be a number in " + range + ", got " + typeName(value) + " " + shown(value);
     const double v = value.get<double>();
     if (!std::isfinite(v) || v < lo || v > hi)
         return std::string(key) + " must be in " + range + ", got " + shown(value);

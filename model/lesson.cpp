@@ -78,7 +78,7 @@ struct KindAlias {
     EventKind kind;
 };
 constexpr KindAlias kKindAliases[] = {
-    {"stick", EventKind::Stick}, {"breakaway", EventKind::Breakaway}, {"reversal", EventKind::Reversal},
+    {"stick", EventKind::Stick},  {"breakaway", EventKind::Breakaway},        {"reversal", EventKind::Reversal},
     {"stop", EventKind::StopHit}, {"cavitation", EventKind::CavitationStart},
 };
 constexpr std::string_view kDrivingForceSymbol = "F_d"; // docs/model.md (2.10): the signal driving_force
@@ -91,7 +91,6 @@ std::string eventAliasList()
         list += (list.empty() ? "" : ", ") + std::string(a.name);
     return list + " (or a full event kind: " + eventKindList() + ")";
 }
-
 
 std::string joined(const std::vector<std::string>& items)
 {
@@ -115,9 +114,11 @@ LessonEventRef readEventRef(const Json& at, const std::string& where)
     const std::optional<EventKind> k = findEventKindAlias(kind);
     if (!k)
         refuse(where, "at: '" + excerptText(kind) + "' is no event kind (one of " + eventAliasList() + ")");
-    if (number.empty() || number.size() > 7 || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+    if (number.empty() || number.size() > 7 ||
+        !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
         std::stoll(number) < 1 || std::stoll(number) > 1'000'000)
-        refuse(where, "at: N must be a whole number from 1 (the first " + kind + ") to 1000000, got \"" + excerptText(number) + "\"");
+        refuse(where, "at: N must be a whole number from 1 (the first " + kind + ") to 1000000, got \"" +
+                          excerptText(number) + "\"");
     return {*k, static_cast<int>(std::stoll(number))};
 }
 
@@ -125,7 +126,8 @@ const ParamSpec& readNumericParameter(const std::string& key, const std::string&
 {
     const ParamSpec* spec = findParameter(key);
     if (!spec)
-        refuse(where, "than: '" + excerptText(key) + "' is neither \"previous\" nor a parameter (see hydroservo-cli --list-params)");
+        refuse(where, "than: '" + excerptText(key) +
+                          "' is neither \"previous\" nor a parameter (see hydroservo-cli --list-params)");
     if (spec->isChoice())
         refuse(where, "than: '" + excerptText(key) + "' is a choice parameter, not a number to compare with");
     return *spec;
@@ -149,7 +151,8 @@ void readFrom(const Json& from, const std::string& where, double& time, double& 
 LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
 {
     if (!j.is_object())
-        refuse(where, "a check must be an object {\"measure\", \"compare\", \"than\", \"tolerance\"}, got " + typeName(j));
+        refuse(where,
+               "a check must be an object {\"measure\", \"compare\", \"than\", \"tolerance\"}, got " + typeName(j));
     allowOnly(j, where, {"measure", "at", "abs", "from", "compare", "than", "tolerance", "claim"});
     LessonCheck c;
     c.measure = readString(j, "measure", where, true);
@@ -199,7 +202,8 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
     } else if (than->is_object() && than->contains("from")) {
         allowOnly(*than, where + ": than", {"from"});
         if (c.at)
-            refuse(where, "than {\"from\": ...} compares a measure of the run over another window; a check with \"at\" reads one instant");
+            refuse(where, "than {\"from\": ...} compares a measure of the run over another window; a check with \"at\" "
+                          "reads one instant");
         c.thanWindow = true;
         readFrom(than->at("from"), where + ": than", c.thanFromTime, c.thanFromCycles);
     } else if (than->is_object() && than->contains("at")) {
@@ -215,7 +219,9 @@ LessonCheck readCheck(const Json& j, const std::string& where, bool hasPrevious)
     } else if (than->is_number()) {
         c.than = readNumberIn(*than, where, "than", -1e300, 1e300, "");
     } else {
-        refuse(where, "than must be \"previous\", a number, a parameter, {\"param\": KEY, \"times\": X} or {\"at\": \"KIND:N\"}, got " + shown(*than));
+        refuse(where, "than must be \"previous\", a number, a parameter, {\"param\": KEY, \"times\": X} or {\"at\": "
+                      "\"KIND:N\"}, got " +
+                          shown(*than));
     }
     if (const auto tol = j.find("tolerance"); tol != j.end())
         c.tolerance = readNumberIn(*tol, where, "tolerance", 0.0, 1e300, "");
@@ -238,7 +244,8 @@ LessonStep readStep(const Json& j, std::size_t index)
     s.explain = readString(j, "explain", where, false);
     if (const auto set = j.find("set"); set != j.end()) {
         if (!set->is_object())
-            refuse(where, "set must be an object {key: value} of parameters (see --list-params), got " + typeName(*set));
+            refuse(where,
+                   "set must be an object {key: value} of parameters (see --list-params), got " + typeName(*set));
         for (const auto& [key, value] : set->items()) {
             const ParamSpec* spec = findParameter(key);
             if (!spec)
@@ -283,7 +290,8 @@ LessonStep readStep(const Json& j, std::size_t index)
         const auto answer = p->find("answer");
         if (answer == p->end() || !answer->is_number_integer() || answer->get<long long>() < 0 ||
             answer->get<long long>() >= static_cast<long long>(predict.choices.size()))
-            refuse(pw, "answer must be the index of the right choice, 0 to " + std::to_string(predict.choices.size() - 1) +
+            refuse(pw, "answer must be the index of the right choice, 0 to " +
+                           std::to_string(predict.choices.size() - 1) +
                            (answer == p->end() ? std::string(", missing") : ", got " + shown(*answer)));
         predict.answer = static_cast<int>(answer->get<long long>());
         s.predict = std::move(predict);
@@ -369,7 +377,10 @@ const SignalSpec* eventQuantitySignal(std::string_view quantity)
     return findSignal(quantity == kDrivingForceSymbol ? std::string_view("driving_force") : quantity);
 }
 
-bool isEventQuantity(std::string_view quantity) { return quantity == kDwell || eventQuantitySignal(quantity); }
+bool isEventQuantity(std::string_view quantity)
+{
+    return quantity == kDwell || eventQuantitySignal(quantity);
+}
 
 std::optional<EventKind> findEventKind(std::string_view name)
 {
@@ -459,8 +470,9 @@ LessonResult loadLessonFile(const std::filesystem::path& file)
         return result;
     }
     if (size > kMaxLessonBytes) {
-        result.error = printableText(file.string() + ": is " + std::to_string(size) + " bytes; a lesson file is at most " +
-                                     std::to_string(kMaxLessonBytes) + " bytes (1 MiB)");
+        result.error =
+            printableText(file.string() + ": is " + std::to_string(size) + " bytes; a lesson file is at most " +
+                          std::to_string(kMaxLessonBytes) + " bytes (1 MiB)");
         return result;
     }
     // Read at most one byte past the limit, whatever the file claims its size is (/proc, a file

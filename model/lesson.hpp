@@ -102,22 +102,22 @@ std::optional<EventKind> findEventKindAlias(std::string_view name);
 std::string eventRefText(const LessonEventRef& at);
 
 struct LessonCheck {
-    std::string measure;          // a path of analysisMeasures(); with `at`, one of eventQuantities()
+    std::string measure;              // a path of analysisMeasures(); with `at`, one of eventQuantities()
     std::optional<LessonEventRef> at; // "at": read `measure` at this event of the run
-    bool absolute = false;        // "abs": compare |value| (and |previous|)
-    double fromTime = 0;          // "from": T: the analysis over [T, end]
-    double fromCycles = 0;        // "from": {"cycles": N}: over [N 2 pi / w, end]
+    bool absolute = false;            // "abs": compare |value| (and |previous|)
+    double fromTime = 0;              // "from": T: the analysis over [T, end]
+    double fromCycles = 0;            // "from": {"cycles": N}: over [N 2 pi / w, end]
     LessonCompare compare = LessonCompare::Greater;
-    bool thanPrevious = false;    // against the same measure in the step before
-    std::string thanParam;        // against a parameter of the step's setup (times thanTimes)
+    bool thanPrevious = false;            // against the same measure in the step before
+    std::string thanParam;                // against a parameter of the step's setup (times thanTimes)
     std::optional<LessonEventRef> thanAt; // against the same quantity at another event of the run
-    bool thanWindow = false;      // against the same measure over another window of the run:
-    double thanFromTime = 0;      //   "than": {"from": T | {"cycles": N}}
+    bool thanWindow = false;              // against the same measure over another window of the run:
+    double thanFromTime = 0;              //   "than": {"from": T | {"cycles": N}}
     double thanFromCycles = 0;
     double thanTimes = 1;
-    double than = 0;              // the number, when !thanPrevious and thanParam is empty
+    double than = 0; // the number, when !thanPrevious and thanParam is empty
     double tolerance = 0;
-    std::string claim;            // what the check says, in words (optional)
+    std::string claim; // what the check says, in words (optional)
     bool operator==(const LessonCheck&) const = default;
 };
 
@@ -132,30 +132,30 @@ struct LessonChoice {
 struct LessonPredict {
     std::string question;
     std::vector<LessonChoice> choices;
-    int answer = 0;               // index into choices
+    int answer = 0; // index into choices
     bool operator==(const LessonPredict&) const = default;
 };
 
 struct LessonSeek {
     bool byEvent = true;
     EventKind kind = EventKind::Breakaway;
-    int number = 1;               // 1-based, among the events of that kind
-    double time = 0;              // when !byEvent
+    int number = 1;  // 1-based, among the events of that kind
+    double time = 0; // when !byEvent
     bool operator==(const LessonSeek&) const = default;
 };
 
 struct LessonSetting {
     std::string key;
-    double value = 0;             // a choice parameter: the index of the choice
+    double value = 0; // a choice parameter: the index of the choice
     bool operator==(const LessonSetting&) const = default;
 };
 
 struct LessonStep {
     std::string title;
     std::string text;
-    std::string preset;           // empty: the setup of the step before
+    std::string preset; // empty: the setup of the step before
     std::vector<LessonSetting> set;
-    double duration = 0;          // run: 0 and cycles 0: the preset's
+    double duration = 0; // run: 0 and cycles 0: the preset's
     double cycles = 0;
     std::optional<LessonPredict> predict;
     std::vector<LessonCheck> checks;
@@ -169,7 +169,7 @@ struct Lesson {
     std::string summary;
     std::string author;
     std::vector<LessonStep> steps;
-    std::uint64_t seed = 0;       // FNV-1a of the file's bytes: the choices' shown order (choiceOrder)
+    std::uint64_t seed = 0; // FNV-1a of the file's bytes: the choices' shown order (choiceOrder)
     bool operator==(const Lesson&) const = default;
 };
 
@@ -191,9 +191,9 @@ LessonResult loadLessonFile(const std::filesystem::path& file);
 // ones beside the executable (<exe dir>/../share/hydroservo/lessons).
 std::vector<std::filesystem::path> lessonDirectories(const std::filesystem::path& exeDir);
 struct LessonInfo {
-    std::string name;             // file stem
+    std::string name; // file stem
     std::filesystem::path file;
-    std::string title;            // empty when the file does not read
+    std::string title; // empty when the file does not read
     std::string error;
 };
 // Every lesson of those folders (a name found twice: the first folder wins), sorted by name.
@@ -212,8 +212,8 @@ std::string checkLessonSetups(const Lesson& lesson, const std::filesystem::path&
 // The outcome of one check on the runs of its step (and the step before).
 struct CheckOutcome {
     const LessonCheck* check = nullptr;
-    double value = 0;             // the measure in this step's run (|value| with "abs")
-    double than = 0;              // the number compared with (resolved "previous" or parameter)
+    double value = 0; // the measure in this step's run (|value| with "abs")
+    double than = 0;  // the number compared with (resolved "previous" or parameter)
     bool held = false;
     // Not empty: the check cannot be evaluated on this run (it names an event the run does not
     // have): the lesson is malformed. `held` is then false.
@@ -225,19 +225,19 @@ std::string describeCheck(const LessonCheck& check, double than); // "stuck_frac
 std::string checkQuantityText(const LessonCheck& check);
 
 struct StepVerification {
-    std::string error;            // setup or run failure; the step's checks are then not held
+    std::string error; // setup or run failure; the step's checks are then not held
     bool cancelled = false;
     Analysis analysis;
     std::vector<CheckOutcome> checks;
-    std::string seekProblem;      // the seek names an event the run does not have
+    std::string seekProblem;        // the seek names an event the run does not have
     std::optional<double> seekTime; // where the seek lands (the event's exact time, or the time)
-    Parameters parameters;        // the step's setup (event checks evaluate the event states in it)
+    Parameters parameters;          // the step's setup (event checks evaluate the event states in it)
     // The analyses from a later start, for the checks with "from" of this step and of the next
     // (its "previous"): (start time, analysis over [start, end]).
     std::vector<std::pair<double, Analysis>> windows;
-    std::vector<Event> events;    // the run's event record
+    std::vector<Event> events; // the run's event record
     bool ok() const;
-    bool malformed() const;       // a check has a problem
+    bool malformed() const; // a check has a problem
 };
 struct LessonVerification {
     std::vector<StepVerification> steps;

@@ -46,7 +46,8 @@ double eventValueOf(const StepVerification& v, const LessonCheck& check, std::st
         for (std::size_t k = index + 1; k < v.events.size(); ++k)
             if (v.events[k].from != v.events[k].to)
                 return v.events[k].t - e.t;
-        *problem = "at " + eventRefText(at) + ": the run ends before the motion entered there changes (no dwell to measure)";
+        *problem =
+            "at " + eventRefText(at) + ": the run ends before the motion entered there changes (no dwell to measure)";
         return std::nan("");
     }
     const SignalSpec* signal = eventQuantitySignal(check.measure);
@@ -76,7 +77,8 @@ const Analysis* analysisFor(const StepVerification& v, const LessonCheck& check,
         if (start == from)
             return &analysis;
     *problem = from >= v.analysis.windowTo
-                   ? "from t = " + formatReadable(from) + " is not before the end of the run (" + formatReadable(v.analysis.windowTo) + ")"
+                   ? "from t = " + formatReadable(from) + " is not before the end of the run (" +
+                         formatReadable(v.analysis.windowTo) + ")"
                    : "from t = " + formatReadable(from) + ": not analysed in this step";
     return nullptr;
 }
@@ -99,17 +101,20 @@ ScenarioResult lessonStepScenario(const Lesson& lesson, std::size_t step, const 
 {
     ScenarioResult result;
     if (step >= lesson.steps.size()) {
-        result.error = "no step " + std::to_string(step + 1) + " (the lesson has " + std::to_string(lesson.steps.size()) + ")";
+        result.error =
+            "no step " + std::to_string(step + 1) + " (the lesson has " + std::to_string(lesson.steps.size()) + ")";
         return result;
     }
     // The last step at or before `step` that names a preset starts the chain.
     std::size_t first = step;
     while (first > 0 && lesson.steps[first].preset.empty())
         --first;
-    const std::string& presetName = lesson.steps[first].preset.empty() ? std::string(kLessonDefaultPreset) : lesson.steps[first].preset;
+    const std::string& presetName =
+        lesson.steps[first].preset.empty() ? std::string(kLessonDefaultPreset) : lesson.steps[first].preset;
     result = loadPreset(presetDir, presetName);
     if (!result.error.empty()) {
-        result.error = "step " + std::to_string(first + 1) + ": preset " + excerptText(presetName) + ": " + result.error;
+        result.error =
+            "step " + std::to_string(first + 1) + ": preset " + excerptText(presetName) + ": " + result.error;
         return result;
     }
     Scenario& s = result.scenario;
@@ -164,8 +169,9 @@ std::string describeCheck(const LessonCheck& check, double than)
     if (check.thanPrevious)
         text += "the previous step's (" + formatReadable(than) + ")";
     else if (check.thanWindow)
-        text += "the same " + (check.thanFromCycles > 0 ? "after " + formatReadable(check.thanFromCycles) + " cycle(s)"
-                                                       : "from t = " + formatReadable(check.thanFromTime)) +
+        text += "the same " +
+                (check.thanFromCycles > 0 ? "after " + formatReadable(check.thanFromCycles) + " cycle(s)"
+                                          : "from t = " + formatReadable(check.thanFromTime)) +
                 " (" + formatReadable(than) + ")";
     else if (check.thanAt)
         text += "the value at " + eventRefText(*check.thanAt) + " (" + formatReadable(than) + ")";
@@ -250,8 +256,8 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
             if (step.seek) {
                 if (!step.seek->byEvent) {
                     if (step.seek->time > run.time)
-                        v.seekProblem = "seek: time " + formatReadable(step.seek->time) + " is after the end of the run (" +
-                                        formatReadable(run.time) + ")";
+                        v.seekProblem = "seek: time " + formatReadable(step.seek->time) +
+                                        " is after the end of the run (" + formatReadable(run.time) + ")";
                     else
                         v.seekTime = step.seek->time;
                 } else {
@@ -278,18 +284,21 @@ StepVerification verifyLessonStep(const Lesson& lesson, std::size_t i, const std
         c.value = v.error.empty() ? checkValueOf(v, check, &c.problem) : std::nan("");
         if (check.thanPrevious) {
             std::string problemBefore;
-            c.than = previous && previous->error.empty() ? checkValueOf(*previous, check, &problemBefore) : std::nan("");
+            c.than =
+                previous && previous->error.empty() ? checkValueOf(*previous, check, &problemBefore) : std::nan("");
             if (!problemBefore.empty() && c.problem.empty())
                 c.problem = "in the step before: " + problemBefore;
         } else if (check.thanWindow) {
             LessonCheck other = check;
             other.fromTime = check.thanFromTime;
             other.fromCycles = check.thanFromCycles;
-            c.than = v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
+            c.than =
+                v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
         } else if (check.thanAt) {
             LessonCheck other = check;
             other.at = check.thanAt;
-            c.than = v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
+            c.than =
+                v.error.empty() ? checkValueOf(v, other, c.problem.empty() ? &c.problem : &problemOther) : std::nan("");
         } else if (!check.thanParam.empty()) {
             const ParamSpec* spec = findParameter(check.thanParam);
             c.than = v.error.empty() && spec ? check.thanTimes * getValue(v.parameters, *spec) : std::nan("");
@@ -309,7 +318,8 @@ LessonVerification verifyLesson(const Lesson& lesson, const std::filesystem::pat
     for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
         if ((progress && !progress(i)) || (cancel && cancel->load()))
             break;
-        StepVerification v = verifyLessonStep(lesson, i, presetDir, out.steps.empty() ? nullptr : &out.steps.back(), cancel);
+        StepVerification v =
+            verifyLessonStep(lesson, i, presetDir, out.steps.empty() ? nullptr : &out.steps.back(), cancel);
         if (v.cancelled)
             break;
         out.steps.push_back(std::move(v));

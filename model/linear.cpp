@@ -55,8 +55,8 @@ std::string checkPoint(const Parameters& p, const OperatingPoint& op)
         return "the operating spool position z must be inside (-1, 1), got " + formatNumber(op.spool);
     const double yStop = p.stroke * p.k2;
     if (std::abs(op.x[Y]) > yStop)
-        return "the operating position y must be inside the end stops [" + formatNumber(-yStop) + ", "
-               + formatNumber(yStop) + "], got " + formatNumber(op.x[Y]);
+        return "the operating position y must be inside the end stops [" + formatNumber(-yStop) + ", " +
+               formatNumber(yStop) + "], got " + formatNumber(op.x[Y]);
     // An open edge whose pressure difference sits at zero has an infinite slope dQ/dp.
     const double a = std::max(p.underlap + op.spool, 0.0);
     const double b = std::max(p.underlap - op.spool, 0.0);
@@ -64,7 +64,8 @@ std::string checkPoint(const Parameters& p, const OperatingPoint& op)
     const auto near = [h](double dp) { return std::abs(dp) <= h; };
     if ((a > 0 && (near(1.0 - op.x[P1]) || near(op.x[P2]))) || (b > 0 && (near(op.x[P1]) || near(1.0 - op.x[P2]))))
         return "the valve flows have a square-root singularity at this operating point (an open edge with "
-               "p = 0 or p = 1: p1 = " + formatNumber(op.x[P1]) + ", p2 = " + formatNumber(op.x[P2]) + ")";
+               "p = 0 or p = 1: p1 = " +
+               formatNumber(op.x[P1]) + ", p2 = " + formatNumber(op.x[P2]) + ")";
     return {};
 }
 
@@ -89,8 +90,9 @@ std::string frictionNote(const Parameters& p, const StateVector& x)
     steepest[V] = delta > 1.0 ? p.stribeck_velocity * std::pow((delta - 1.0) / delta, 1.0 / delta) : 0.0;
     const double damping = p.viscous + slidingFrictionSlope(p, steepest)[V];
     if (damping < 0.0)
-        note += std::string(note.empty() ? "" : " ") + "The Stribeck branch falls faster than the viscous term rises: " +
-                "B + dF_f/dv = " + formatReadable(damping) + " at |v| = " + formatReadable(steepest[V]) +
+        note += std::string(note.empty() ? "" : " ") +
+                "The Stribeck branch falls faster than the viscous term rises: " + "B + dF_f/dv = " +
+                formatReadable(damping) + " at |v| = " + formatReadable(steepest[V]) +
                 ", a negative damping that drives stick-slip at low speed, which no linear model describes.";
     return note;
 }
@@ -108,7 +110,8 @@ std::complex<double> SpoolLag::at(double omega) const
     switch (kind) {
     case ValveDynamics::Ideal: return 1.0;
     case ValveDynamics::FirstOrder: return 1.0 / (1.0 + s * timeConstant);
-    case ValveDynamics::SecondOrder: return frequency * frequency / (s * s + 2.0 * damping * frequency * s + frequency * frequency);
+    case ValveDynamics::SecondOrder:
+        return frequency * frequency / (s * s + 2.0 * damping * frequency * s + frequency * frequency);
     }
     return 1.0;
 }
@@ -138,7 +141,10 @@ OperatingPoint defaultOperatingPoint(const Parameters& p)
     return op;
 }
 
-Linearisation linearise(const Parameters& p) { return linearise(p, defaultOperatingPoint(p)); }
+Linearisation linearise(const Parameters& p)
+{
+    return linearise(p, defaultOperatingPoint(p));
+}
 
 Linearisation linearise(const Parameters& p, const OperatingPoint& point)
 {
@@ -205,8 +211,9 @@ Linearisation linearise(const Parameters& p, const OperatingPoint& point)
     double largest = 0;
     for (auto l : lin.eigenvalues)
         largest = std::max(largest, std::abs(l));
-    const auto pair = std::max_element(lin.eigenvalues.begin(), lin.eigenvalues.end(),
-                                       [](std::complex<double> l, std::complex<double> r) { return l.imag() < r.imag(); });
+    const auto pair =
+        std::max_element(lin.eigenvalues.begin(), lin.eigenvalues.end(),
+                         [](std::complex<double> l, std::complex<double> r) { return l.imag() < r.imag(); });
     if (pair->imag() > 1e-8 * std::max(1.0, largest)) {
         lin.oscillatory = true;
         lin.naturalFrequency = std::abs(*pair);
@@ -272,8 +279,8 @@ std::vector<double> frequencyGrid(double from, double to, int n, bool logarithmi
 void unwrapPhases(std::vector<ResponsePoint>& points)
 {
     constexpr double twoPi = 2.0 * std::numbers::pi;
-    for (Gain ResponsePoint::*member :
-         {&ResponsePoint::velocity, &ResponsePoint::displacement, &ResponsePoint::pressure1, &ResponsePoint::pressure2}) {
+    for (Gain ResponsePoint::*member : {&ResponsePoint::velocity, &ResponsePoint::displacement,
+                                        &ResponsePoint::pressure1, &ResponsePoint::pressure2}) {
         for (size_t i = 1; i < points.size(); ++i) {
             const double previous = (points[i - 1].*member).phase;
             double& phase = (points[i].*member).phase;

@@ -74,23 +74,23 @@ struct SpoolLag {
     double frequency = 0;    // w_v (second_order)
     double damping = 0;      // zeta_v (second_order)
 
-    std::complex<double> at(double omega) const;      // G_v(j omega)
-    std::vector<std::complex<double>> poles() const;  // none, -1 / tau_v, or the pair of w_v, zeta_v
+    std::complex<double> at(double omega) const;     // G_v(j omega)
+    std::vector<std::complex<double>> poles() const; // none, -1 / tau_v, or the pair of w_v, zeta_v
 };
 SpoolLag spoolLag(const Parameters& p);
 
 struct Linearisation {
     OperatingPoint point;
-    SpoolLag spool;       // G_v between the command u and the spool position z (1: ideal spool)
+    SpoolLag spool;                               // G_v between the command u and the spool position z (1: ideal spool)
     std::vector<std::complex<double>> spoolPoles; // spool.poles(): the lag's poles, beside A's
-    Matrix4 a{};          // A = df/dx
-    StateVector b{};      // B = df/dz
-    StateVector f0{};     // f at the point, with the sliding friction of the branch when v != 0 (zero at an equilibrium)
+    Matrix4 a{};                                  // A = df/dx
+    StateVector b{};                              // B = df/dz
+    StateVector f0{}; // f at the point, with the sliding friction of the branch when v != 0 (zero at an equilibrium)
     std::array<std::complex<double>, kLinearStates> eigenvalues{}; // sorted by |lambda|, then by imaginary part
-    bool oscillatory = false;     // a complex pair exists
-    double naturalFrequency = 0;  // |lambda| of the pair with the largest imaginary part
-    double dampingRatio = 0;      // -Re(lambda) / |lambda| of that pair
-    std::string error;            // empty on success; the point or the parameters that were refused
+    bool oscillatory = false;                                      // a complex pair exists
+    double naturalFrequency = 0; // |lambda| of the pair with the largest imaginary part
+    double dampingRatio = 0;     // -Re(lambda) / |lambda| of that pair
+    std::string error;           // empty on success; the point or the parameters that were refused
     // Empty when the friction law leaves the linear model meaningful; otherwise why not, in words
     // (the stick band at v = 0, the negative damping of a Stribeck branch).
     std::string frictionNote;

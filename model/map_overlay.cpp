@@ -37,7 +37,8 @@ SlidingStability slidingStability(const Parameters& p, double z0)
         return s;
     }
     if (p.area_ratio != 1 || p.volume_ratio != 1) {
-        s.why = "the overlay assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
+        s.why = "the overlay assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, "
+                "docs/model.md section 13)";
         return s;
     }
     if (p.flow_gain != 1) {
@@ -87,7 +88,8 @@ FrictionlessStability frictionlessStability(const Parameters& p)
         return s;
     }
     if (p.area_ratio != 1 || p.volume_ratio != 1) {
-        s.why = "the frictionless line assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = 1, docs/model.md section 13)";
+        s.why = "the frictionless line assumes a double-rod cylinder with equal chambers (area_ratio = volume_ratio = "
+                "1, docs/model.md section 13)";
         return s;
     }
     if (p.flow_gain != 1) {
@@ -130,7 +132,7 @@ FrictionlessStability frictionlessStability(const Parameters& p)
     const auto hurwitzAt = [&](double g, std::vector<double>* poly) {
         const double q4 = M, q3 = M * d1 + B, q2 = M * d0 + B * d1 + K + n1, q1 = B * d0 + K * d1 + n0 + g * n1,
                      q0 = K * d0 + g * n0;
-        if (c1 == 0) {   // q0 = 0: P(s) = s (q4 s^3 + q3 s^2 + q2 s + q1)
+        if (c1 == 0) { // q0 = 0: P(s) = s (q4 s^3 + q3 s^2 + q2 s + q1)
             if (poly)
                 *poly = {q1, q2, q3, q4};
             return q3 * q2 - q4 * q1;
@@ -282,8 +284,8 @@ std::vector<OverlayLine> mapOverlays(const Scenario& base, const MapOptions& o, 
         if (frictionless.segments.empty()) {
             // Why not: the reason of the map's middle when the line does not exist there.
             const BatchCase c = mapCase(base, o, axisValue(o.x, 0.5), axisValue(o.y, 0.5));
-            const FrictionlessStability s = c.error.empty() ? frictionlessStability(c.scenario.parameters)
-                                                            : FrictionlessStability{};
+            const FrictionlessStability s =
+                c.error.empty() ? frictionlessStability(c.scenario.parameters) : FrictionlessStability{};
             frictionless.why = !c.error.empty() ? "the map's middle point is refused: " + c.error
                                : s.exists       ? "the Hurwitz determinant (12.5) does not change sign inside this map"
                                                 : s.why;

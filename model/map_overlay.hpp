@@ -25,11 +25,11 @@
 namespace hs {
 
 struct SlidingStability {
-    bool exists = false;      // a steady sliding velocity in (0, z0] was found
-    double velocity = 0;      // v0
-    double slope = 0;         // F_f'(v0)
-    double margin = 0;        // (12.3): > 0 stable
-    std::string why;          // when it does not exist, or the assumptions do not hold
+    bool exists = false; // a steady sliding velocity in (0, z0] was found
+    double velocity = 0; // v0
+    double slope = 0;    // F_f'(v0)
+    double margin = 0;   // (12.3): > 0 stable
+    std::string why;     // when it does not exist, or the assumptions do not hold
 };
 
 // The steady sliding of p at spool z0 (> 0) and its margin (12.3).
@@ -82,10 +82,10 @@ std::vector<std::array<double, 2>> frictionlessBoundary(const Scenario& base, co
 // The analytic lines a map can be drawn with (the GUI, the PNG, --overlay), each as polylines in
 // the axes' values.
 struct OverlayLine {
-    std::string name;     // "sliding" (12.4) or "frictionless" (12.5): the overlay CSV's `line` column
-    std::string label;    // the legend's text
-    std::vector<std::vector<std::array<double, 2>>> segments;  // each a polyline in order of x
-    std::string why;      // not empty: the line does not apply to this map's scenario, and why
+    std::string name;  // "sliding" (12.4) or "frictionless" (12.5): the overlay CSV's `line` column
+    std::string label; // the legend's text
+    std::vector<std::vector<std::array<double, 2>>> segments; // each a polyline in order of x
+    std::string why; // not empty: the line does not apply to this map's scenario, and why
 };
 
 // Every line for the map's scenario and axes, in a fixed order (sliding, frictionless); a line that

@@ -11,15 +11,13 @@
 
 namespace hs {
 
-MeasurementError::MeasurementError(std::size_t line, const std::string& reason, const std::string& source, bool cancelled)
-    : std::runtime_error((source.empty() ? std::string() : printableText(source) + ": ")
-                         + (line > 0 ? "line " + std::to_string(line) + ": " : std::string()) + reason)
-    , m_line(line)
-    , m_reason(reason)
-    , m_cancelled(cancelled)
+MeasurementError::MeasurementError(std::size_t line, const std::string& reason, const std::string& source,
+                                   bool cancelled)
+    : std::runtime_error((source.empty() ? std::string() : printableText(source) + ": ") +
+                         (line > 0 ? "line " + std::to_string(line) + ": " : std::string()) + reason),
+      m_line(line), m_reason(reason), m_cancelled(cancelled)
 {
 }
-
 
 namespace {
 
@@ -27,7 +25,10 @@ constexpr std::array<std::string_view, measuredCount> kKeys = {"y", "v", "p1", "
 
 } // namespace
 
-std::string_view measuredKey(Measured s) { return kKeys[static_cast<std::size_t>(s)]; }
+std::string_view measuredKey(Measured s)
+{
+    return kKeys[static_cast<std::size_t>(s)];
+}
 
 std::optional<Measured> findMeasured(std::string_view key)
 {
@@ -90,7 +91,8 @@ Measurement measurementFromSamples(std::span<const Sample> run, std::span<const 
 
 double interpolateRun(std::span<const Sample> run, Measured signal, double t)
 {
-    const auto after = std::lower_bound(run.begin(), run.end(), t, [](const Sample& s, double time) { return s.t < time; });
+    const auto after =
+        std::lower_bound(run.begin(), run.end(), t, [](const Sample& s, double time) { return s.t < time; });
     if (after == run.end())
         return measuredValue(run.back(), signal);
     if (after == run.begin() || after->t == t)
@@ -167,9 +169,10 @@ bool RunningComparison::advance(std::size_t size, const SampleAt& sampleAt, std:
             if (std::isnan(measured))
                 continue;
             const Measured signal = static_cast<Measured>(k);
-            const double model = exact ? measuredValue(a, signal)
-                                       : measuredValue(a, signal) + (t - a.t) / (b->t - a.t) *
-                                                                        (measuredValue(*b, signal) - measuredValue(a, signal));
+            const double model =
+                exact ? measuredValue(a, signal)
+                      : measuredValue(a, signal) +
+                            (t - a.t) / (b->t - a.t) * (measuredValue(*b, signal) - measuredValue(a, signal));
             const double r = model - measured;
             m_out.residual[k][m_next] = r;
             Spread& s = m_spread[k];

@@ -177,8 +177,8 @@ private:
         double ratio(const ScaledSquares& other) const; // this sum / other's (other non-zero)
     };
     struct Spread {
-        ScaledSquares res;     // sum of residual^2
-        ScaledSquares spread;  // sum of (x - mean)^2 / 4 by Welford's update on halved values
+        ScaledSquares res;    // sum of residual^2
+        ScaledSquares spread; // sum of (x - mean)^2 / 4 by Welford's update on halved values
         double mean = 0;
         double lo = 0, hi = 0;
     };

@@ -56,10 +56,19 @@ Column resolveColumn(std::string_view name, std::optional<std::string_view> unit
     } else if (const std::optional<Measured> m = findMeasured(name)) {
         c.quantity = static_cast<int>(*m);
         switch (*m) {
-        case Measured::Y: units = kLengthUnits; siScale = scales.length; break;
-        case Measured::V: units = kVelocityUnits; siScale = scales.velocity; break;
+        case Measured::Y:
+            units = kLengthUnits;
+            siScale = scales.length;
+            break;
+        case Measured::V:
+            units = kVelocityUnits;
+            siScale = scales.velocity;
+            break;
         case Measured::P1:
-        case Measured::P2: units = kPressureUnits; siScale = scales.pressure; break;
+        case Measured::P2:
+            units = kPressureUnits;
+            siScale = scales.pressure;
+            break;
         }
     } else {
         return c; // another column (friction, ... of a hydroservo-cli CSV): ignored

@@ -39,7 +39,8 @@ std::string_view trim(std::string_view s)
 std::string bytesText(std::uint64_t n)
 {
     std::string text = std::to_string(n) + " bytes";
-    constexpr std::pair<std::uint64_t, std::string_view> units[] = {{1ull << 30, "GiB"}, {1ull << 20, "MiB"}, {1ull << 10, "KiB"}};
+    constexpr std::pair<std::uint64_t, std::string_view> units[] = {
+        {1ull << 30, "GiB"}, {1ull << 20, "MiB"}, {1ull << 10, "KiB"}};
     for (const auto& [size, name] : units)
         if (n >= size && n % size == 0)
             return text + " (" + std::to_string(n / size) + " " + std::string(name) + ")";
@@ -196,7 +197,8 @@ private:
         m_total += n;
         if (m_total > m_options.limits.maxBytes)
             throw MeasurementError(0, "more than " + bytesText(m_options.limits.maxBytes) +
-                                          " read: a measurement is at most that (after line " + std::to_string(m_lines) + ")");
+                                          " read: a measurement is at most that (after line " +
+                                          std::to_string(m_lines) + ")");
         m_pos = 0;
         m_end = n;
         return true;
@@ -225,7 +227,8 @@ private:
         else if (s.size() >= 2 && s[0] == 0 && s[1] != 0)
             encoding = "UTF-16 (big-endian: NUL bytes between the characters)";
         if (!encoding.empty())
-            throw MeasurementError(1, "the file is " + std::string(encoding) + " text; save it as UTF-8 (or plain ASCII) CSV");
+            throw MeasurementError(1, "the file is " + std::string(encoding) +
+                                          " text; save it as UTF-8 (or plain ASCII) CSV");
         if (s.starts_with("\xEF\xBB\xBF"))
             first.erase(0, 3); // a UTF-8 byte-order mark
     }
@@ -279,7 +282,8 @@ std::size_t splitFields(std::string_view record, std::string_view separators, st
             if (i < n && !isSeparator(record[i]))
                 throw MeasurementError(line, "column " + std::to_string(count) + ": \"" +
                                                  excerptText(record.substr(i)) + "\" after the closing quote of \"" +
-                                                 excerptText(f.text) + "\" (a quote inside a quoted field is doubled: \"\")");
+                                                 excerptText(f.text) +
+                                                 "\" (a quote inside a quoted field is doubled: \"\")");
         } else {
             const std::size_t start = i;
             while (i < n && !isSeparator(record[i]))
@@ -290,9 +294,9 @@ std::size_t splitFields(std::string_view record, std::string_view separators, st
                 f.text.remove_suffix(1);
         }
         if (i - fieldStart > limits.maxFieldBytes)
-            throw MeasurementError(line, "column " + std::to_string(count) + ": a field of " + std::to_string(i - fieldStart) +
-                                             " bytes, more than the limit of " + bytesText(limits.maxFieldBytes) + " (\"" +
-                                             excerptText(f.text) + "\")");
+            throw MeasurementError(line, "column " + std::to_string(count) + ": a field of " +
+                                             std::to_string(i - fieldStart) + " bytes, more than the limit of " +
+                                             bytesText(limits.maxFieldBytes) + " (\"" + excerptText(f.text) + "\")");
         if (count <= maxFields)
             fields.push_back(f);
         if (i >= n)
@@ -309,8 +313,8 @@ Column parseHeaderField(const Field& raw, const Scales& scales, std::size_t line
     std::optional<std::string_view> unit;
     if (const std::size_t open = field.find('['); open != std::string_view::npos) {
         if (field.back() != ']')
-            throw MeasurementError(line, "column " + std::to_string(column) + " \"" + excerptText(field)
-                                          + "\": a unit is written in brackets at the end, like y[mm]");
+            throw MeasurementError(line, "column " + std::to_string(column) + " \"" + excerptText(field) +
+                                             "\": a unit is written in brackets at the end, like y[mm]");
         name = trim(field.substr(0, open));
         unit = trim(field.substr(open + 1, field.size() - open - 2));
     }
@@ -334,16 +338,17 @@ std::optional<double> parseNumber(const Field& f, std::size_t line, const std::s
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size()) {
         if (ec == std::errc::result_out_of_range && end == text.data() + text.size())
-            throw MeasurementError(line, column + ": " + excerptText(field) +
-                                             " is out of the range of a double (magnitudes from about 2.2e-308 to 1.8e308)");
+            throw MeasurementError(line,
+                                   column + ": " + excerptText(field) +
+                                       " is out of the range of a double (magnitudes from about 2.2e-308 to 1.8e308)");
         std::string reason = column + ": \"" + excerptText(field) + "\" is not a number";
         if (field.find(',') != std::string_view::npos || (ec == std::errc() && *end == ','))
             reason += " (use a decimal point, not a comma)";
         throw MeasurementError(line, reason);
     }
     if (!std::isfinite(value))
-        throw MeasurementError(line, column + ": " + excerptText(field)
-                                         + " is not finite (leave the field empty for a missing value)");
+        throw MeasurementError(line, column + ": " + excerptText(field) +
+                                         " is not finite (leave the field empty for a missing value)");
     return value;
 }
 
@@ -352,9 +357,9 @@ std::optional<double> parseNumber(const Field& f, std::size_t line, const std::s
 struct Header {
     char separator = ',';
     std::vector<Column> columns;
-    std::array<std::size_t, kQuantitySlots> used{}; // per quantity (t first): 1-based column, 0: none
+    std::array<std::size_t, kQuantitySlots> used{};  // per quantity (t first): 1-based column, 0: none
     std::array<std::string, kQuantitySlots> names{}; // "column 2 (y[mm])" for messages
-    std::vector<std::string> unknown; // names neither measured nor of the signal table
+    std::vector<std::string> unknown;                // names neither measured nor of the signal table
     std::size_t timeColumn = 0;
 };
 
@@ -403,7 +408,8 @@ Header readHeader(std::string_view whole, std::size_t line, const Scales& scales
             first = i + 1;
             h.names[quantitySlot(c.quantity)] =
                 "column " + std::to_string(i + 1) + " (" + excerptText(trim(fieldValue(fields[i]))) + ")";
-        } else if (const std::string name = columnName(fieldValue(fields[i])); !findSignal(name) && h.unknown.size() < 20) {
+        } else if (const std::string name = columnName(fieldValue(fields[i]));
+                   !findSignal(name) && h.unknown.size() < 20) {
             h.unknown.push_back(excerptText(name));
         }
         h.columns.push_back(c);
@@ -415,7 +421,8 @@ Header readHeader(std::string_view whole, std::size_t line, const Scales& scales
     for (std::size_t k = 1; k <= measuredCount; ++k)
         anySignal = anySignal || h.used[k] != 0;
     if (!anySignal)
-        throw MeasurementError(line, "no measured signal: the header needs at least one of the columns y, v, p1, p2 (with or without a unit, like y[mm] or p1[bar])");
+        throw MeasurementError(line, "no measured signal: the header needs at least one of the columns y, v, p1, p2 "
+                                     "(with or without a unit, like y[mm] or p1[bar])");
     return h;
 }
 
@@ -441,12 +448,14 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
             continue;
         }
         const Header& h = *header;
-        const std::size_t count = splitFields(record, std::string_view(&h.separator, 1), line, limits, h.columns.size(), fields);
+        const std::size_t count =
+            splitFields(record, std::string_view(&h.separator, 1), line, limits, h.columns.size(), fields);
         if (count != h.columns.size())
             throw MeasurementError(line, std::to_string(count) + " fields, but the header has " +
                                              std::to_string(h.columns.size()) + " columns");
         if (m.t.size() >= limits.maxRows)
-            throw MeasurementError(line, "more than " + std::to_string(limits.maxRows) + " rows: thin the record out first");
+            throw MeasurementError(line,
+                                   "more than " + std::to_string(limits.maxRows) + " rows: thin the record out first");
         const Field& timeField = fields[h.timeColumn];
         const std::optional<double> t = parseNumber(timeField, line, h.names[0]);
         if (!t)
@@ -454,9 +463,10 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
         const double time = *t * h.columns[h.timeColumn].factor;
         if (!m.t.empty() && !(time > m.t.back())) {
             const std::string shown = excerptText(trim(timeField.text));
-            throw MeasurementError(line, time == m.t.back()
-                                             ? "time " + shown + " repeats the previous row's (times must increase strictly)"
-                                             : "time " + shown + " is before the previous row's (sort the rows by time)");
+            throw MeasurementError(line,
+                                   time == m.t.back()
+                                       ? "time " + shown + " repeats the previous row's (times must increase strictly)"
+                                       : "time " + shown + " is before the previous row's (sort the rows by time)");
         }
         m.t.push_back(time);
         for (std::size_t k = 1; k < h.used.size(); ++k) {
@@ -465,7 +475,8 @@ Measurement readRows(RecordReader& reader, const PhysicalBase& base, const Measu
             const std::size_t i = h.used[k] - 1;
             const std::optional<double> value = parseNumber(fields[i], line, h.names[k]);
             if (k <= measuredCount)
-                m.values[k - 1].push_back(value ? *value * h.columns[i].factor : std::numeric_limits<double>::quiet_NaN());
+                m.values[k - 1].push_back(value ? *value * h.columns[i].factor
+                                                : std::numeric_limits<double>::quiet_NaN());
             else if (value) { // a missing command value: the command is interpolated across it
                 command.t.push_back(time);
                 command.u.push_back(*value * h.columns[i].factor);
@@ -516,7 +527,8 @@ Measurement readMeasurementCsv(std::istream& in, const PhysicalBase& base, std::
         base, source, options);
 }
 
-Measurement readMeasurementFile(const std::string& path, const PhysicalBase& base, const MeasurementReadOptions& options)
+Measurement readMeasurementFile(const std::string& path, const PhysicalBase& base,
+                                const MeasurementReadOptions& options)
 {
     // What the path is, before anything is read (opening a FIFO waits for a writer; a signal ends
     // the wait when the cancel flag is set).
@@ -540,8 +552,10 @@ Measurement readMeasurementFile(const std::string& path, const PhysicalBase& bas
     if (S_ISDIR(st.st_mode))
         throw MeasurementError(0, "is a folder, not a measurement file", path);
     if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > options.limits.maxBytes)
-        throw MeasurementError(0, "is " + std::to_string(st.st_size) + " bytes; a measurement file is at most " +
-                                      bytesText(options.limits.maxBytes), path);
+        throw MeasurementError(0,
+                               "is " + std::to_string(st.st_size) + " bytes; a measurement file is at most " +
+                                   bytesText(options.limits.maxBytes),
+                               path);
     return readWith(
         [fd, &options](char* buffer, std::size_t size) -> std::size_t {
             while (true) {

@@ -80,7 +80,8 @@ ByteSize parseByteSize(std::string_view raw)
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
     if (ec != std::errc() || ptr == text.data() || !std::isfinite(number) || number < 0)
         return refuse();
-    const std::string suffix = trimmed(std::string_view(ptr, static_cast<std::size_t>(text.data() + text.size() - ptr)));
+    const std::string suffix =
+        trimmed(std::string_view(ptr, static_cast<std::size_t>(text.data() + text.size() - ptr)));
     double factor = 0;
     double power = 1;
     for (const char* unit : {"k", "m", "g", "t"}) {
@@ -177,13 +178,15 @@ MemoryEstimate runMemory(const Scenario& s)
             grouped(samples) + " samples x " + std::to_string(kBytesPerSample) + " bytes"};
 }
 
-MemoryEstimate sweepMemory(const Scenario& base, const ParamSpec& spec, std::span<const double> values, std::size_t held)
+MemoryEstimate sweepMemory(const Scenario& base, const ParamSpec& spec, std::span<const double> values,
+                           std::size_t held)
 {
     std::vector<double> counts;
     for (double v : values) {
         const SweepMember member = sweepMember(base, spec, v);
         if (member.error.empty())
-            counts.push_back(runSampleCount(member.scenario.effectiveDuration(), member.scenario.effectiveOutputStep()));
+            counts.push_back(
+                runSampleCount(member.scenario.effectiveDuration(), member.scenario.effectiveOutputStep()));
     }
     std::sort(counts.begin(), counts.end(), std::greater<>());
     const std::size_t kept = held == 0 ? counts.size() : std::min(held, counts.size());
@@ -232,8 +235,8 @@ double roundDown3(double x)
     return std::floor(x / scale * (1 + 1e-12)) * scale;
 }
 
-SweepLimits sweepLimits(const Scenario& base, const ParamSpec& spec, std::span<const double> values, const MemoryCap& cap,
-                        std::size_t workers)
+SweepLimits sweepLimits(const Scenario& base, const ParamSpec& spec, std::span<const double> values,
+                        const MemoryCap& cap, std::size_t workers)
 {
     SweepLimits limits;
     limits.summaryOnly = sweepMemory(base, spec, values, workers);

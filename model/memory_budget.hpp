@@ -42,7 +42,7 @@ inline constexpr char kMaxMemoryVariable[] = "HYDROSERVO_MAX_MEMORY";
 
 // "8G" -> 8 GiB; an error names the text and the accepted forms.
 struct ByteSize {
-    std::uint64_t bytes = 0;  // 0: no cap
+    std::uint64_t bytes = 0; // 0: no cap
     std::string error;
 };
 ByteSize parseByteSize(std::string_view text);
@@ -53,9 +53,9 @@ std::string formatBytes(double bytes);
 std::uint64_t availableMemory();
 
 struct MemoryCap {
-    std::uint64_t bytes = 0;  // 0: no cap
-    std::string origin;       // "--max-memory 8G", "HYDROSERVO_MAX_MEMORY=8G", "half of the ... available at start"
-    std::string error;        // a bad --max-memory or variable text (then bytes is the default's)
+    std::uint64_t bytes = 0; // 0: no cap
+    std::string origin;      // "--max-memory 8G", "HYDROSERVO_MAX_MEMORY=8G", "half of the ... available at start"
+    std::string error;       // a bad --max-memory or variable text (then bytes is the default's)
 };
 // The default: half of availableMemory() the first time it is asked for (once per process).
 MemoryCap defaultMemoryCap();
@@ -67,8 +67,8 @@ MemoryCap memoryCap(std::string_view optionText = {}, std::string_view optionNam
 double runSampleCount(double duration, double outputStep);
 
 struct MemoryEstimate {
-    double bytes = 0;     // a double: an absurd request does not overflow
-    std::string detail;   // how it was counted: "32 runs x 4,974,184 samples x 96 bytes"
+    double bytes = 0;   // a double: an absurd request does not overflow
+    std::string detail; // how it was counted: "32 runs x 4,974,184 samples x 96 bytes"
 };
 MemoryEstimate runMemory(const Scenario& scenario);
 // The members of a sweep of `spec` over `base` (members that sweepMember refuses count nothing:

@@ -25,13 +25,11 @@ using D = PhysicalDim;
 #define HS_CHOICE_COUNT(name, text) +1
 
 // The binding of a choice member: its index, and an index clamped to the choices.
-template <auto Member>
-int getChoice(const Parameters& p)
+template <auto Member> int getChoice(const Parameters& p)
 {
     return static_cast<int>(p.*Member);
 }
-template <auto Member, std::size_t Count>
-void setChoice(Parameters& p, int index)
+template <auto Member, std::size_t Count> void setChoice(Parameters& p, int index)
 {
     using E = std::remove_cvref_t<decltype(p.*Member)>;
     p.*Member = static_cast<E>(std::clamp(index, 0, static_cast<int>(Count) - 1));
@@ -40,13 +38,26 @@ void setChoice(Parameters& p, int index)
 // The physical key of a row: HS_SI_KEY_##physical makes SiKey(symbol, description) and NoSiKey its two fields.
 #define HS_SI_KEY_SiKey(symbol, description) symbol, description
 #define HS_SI_KEY_NoSiKey "", ""
-#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, physical, description)              \
-    {#member, symbol, "-", group, description, def, lo, hi, S::slider, D::dimension, &P::member, {}, nullptr, nullptr, \
-     HS_SI_KEY_##physical},
-#define HS_CHOICE_ROW(member, type, list, symbol, group, def, description)                                \
-    {#member, symbol, "-", group, description, static_cast<double>(static_cast<int>(type::def)), 0.0,       \
-     (0 list(HS_CHOICE_COUNT)) - 1.0, S::Linear, D::None, nullptr, {list(HS_CHOICE_TEXT)},                  \
-     &getChoice<&P::member>, &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>, "", ""},
+#define HS_NUMBER_ROW(member, symbol, group, def, lo, hi, slider, dimension, physical, description)   \
+    {#member,    symbol, "-",     group,   description,         def, lo, hi, S::slider, D::dimension, \
+     &P::member, {},     nullptr, nullptr, HS_SI_KEY_##physical},
+#define HS_CHOICE_ROW(member, type, list, symbol, group, def, description) \
+    {#member,                                                              \
+     symbol,                                                               \
+     "-",                                                                  \
+     group,                                                                \
+     description,                                                          \
+     static_cast<double>(static_cast<int>(type::def)),                     \
+     0.0,                                                                  \
+     (0 list(HS_CHOICE_COUNT)) - 1.0,                                      \
+     S::Linear,                                                            \
+     D::None,                                                              \
+     nullptr,                                                              \
+     {list(HS_CHOICE_TEXT)},                                               \
+     &getChoice<&P::member>,                                               \
+     &setChoice<&P::member, (0 list(HS_CHOICE_COUNT))>,                    \
+     "",                                                                   \
+     ""},
 
 const std::vector<ParamSpec>& table()
 {
@@ -63,7 +74,10 @@ const std::vector<ParamSpec>& table()
 
 } // namespace
 
-std::span<const ParamSpec> parameterTable() { return table(); }
+std::span<const ParamSpec> parameterTable()
+{
+    return table();
+}
 
 const ParamSpec* findParameter(std::string_view key)
 {
@@ -167,7 +181,8 @@ std::string shownRange(const ParamSpec& spec, const ShownUnits& shown)
 std::string checkRange(const ParamSpec& spec, double value, const ShownUnits& shown)
 {
     if (!std::isfinite(value))
-        return std::string(spec.key) + " must be a finite number in " + shownRange(spec, shown) + ", got " + formatNumber(value);
+        return std::string(spec.key) + " must be a finite number in " + shownRange(spec, shown) + ", got " +
+               formatNumber(value);
     if (value < spec.minimum * shown.factor || value > spec.maximum * shown.factor)
         return std::string(spec.key) + " must be in " + shownRange(spec, shown) + ", got " + formatNumber(value);
     return {};
@@ -178,7 +193,8 @@ ParseResult parseShown(const ParamSpec& spec, std::string_view text, const Shown
     ParseResult r;
     auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), r.value);
     if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
-        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" + excerptText(text) + "'";
+        r.error = std::string(spec.key) + " must be a number in " + shownRange(spec, shown) + ", got '" +
+                  excerptText(text) + "'";
         return r;
     }
     r.error = checkRange(spec, r.value, shown);
@@ -243,7 +259,8 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
     // Cross-parameter constraints (docs/model.md section 5.1: (3.5), section 7.3, (4.4)).
     if (!frictionOrdered(p))
         problems.push_back("stiction must be >= coulomb (" + shown(&P::coulomb, p.coulomb) + "), got " +
-                           shown(&P::stiction, p.stiction) + ": the static friction force cannot be below the sliding one");
+                           shown(&P::stiction, p.stiction) +
+                           ": the static friction force cannot be below the sliding one");
     if (p.friction_model == FrictionModel::LuGre && p.coulomb <= 0.0)
         problems.push_back("friction_model = lugre needs coulomb > 0, got " + shown(&P::coulomb, p.coulomb) +
                            ": g(v) >= f_c divides the bristle rate dz/dt = v - sigma0 |v| z / g(v)");

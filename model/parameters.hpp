@@ -32,9 +32,9 @@ namespace hs {
     X(LuGre, "lugre")
 
 // The spool's dynamics between command and position (docs/model.md section 13.6).
-#define HS_VALVE_DYNAMICS(X)          \
-    X(Ideal, "ideal")                 \
-    X(FirstOrder, "first_order")      \
+#define HS_VALVE_DYNAMICS(X)     \
+    X(Ideal, "ideal")            \
+    X(FirstOrder, "first_order") \
     X(SecondOrder, "second_order")
 
 #define HS_ENUM_VALUE(name, text) name,
@@ -70,8 +70,9 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
     NUMBER(stiction, "f_s", "Friction", 0.18, 0.0, 1.0, Linear, Force,                                                 \
            SiKey("F_s", "Static friction (stiction) force"),                                                           \
            "Static friction (stiction) force, f_s = F_s / (P_s A_p); must be >= f_c")                                  \
-    CHOICE(friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                              \
-           "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, smooth: no stick)")\
+    CHOICE(                                                                                                            \
+        friction_model, FrictionModel, HS_FRICTION_MODELS, "law", "Friction", Coulomb,                                 \
+        "Friction law: coulomb (f_c), stribeck (falls from f_s to f_c past v_s), lugre (bristles, smooth: no stick)")  \
     NUMBER(stribeck_velocity, "v_s", "Friction", 0.1, 1e-3, 100.0, Log, Velocity, NoSiKey,                             \
            "Stribeck velocity v_s (> 0): the speed scale of the fall from f_s to f_c, in Z_max / T_c")                 \
     NUMBER(stribeck_exponent, "delta", "Friction", 2.0, 0.5, 4.0, Linear, None, NoSiKey,                               \
@@ -86,9 +87,11 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
            SiKey("Y", "Lap of the spool edges (> 0 underlap, < 0 overlap)"),                                           \
            "Lap of all four spool edges, Y_bar = Y / Z_max: > 0 underlap (open centre), 0 critical, < 0 overlap")      \
     NUMBER(flow_gain, "k_Q", "Valve", 1.0, 0.05, 20.0, Log, RatedFlow, NoSiKey,                                        \
-           "Valve flow gain k_Q: the valve's orifice coefficient over the base's B_v (its rated flow over Q_N); scales every edge flow")\
+           "Valve flow gain k_Q: the valve's orifice coefficient over the base's B_v (its rated flow over Q_N); "      \
+           "scales every edge flow")                                                                                   \
     CHOICE(valve_dynamics, ValveDynamics, HS_VALVE_DYNAMICS, "spool", "Valve", Ideal,                                  \
-           "Spool dynamics: ideal (the spool follows its command at once), first_order (lag tau_v), second_order (w_v, zeta_v)")\
+           "Spool dynamics: ideal (the spool follows its command at once), first_order (lag tau_v), second_order "     \
+           "(w_v, zeta_v)")                                                                                            \
     NUMBER(valve_time_constant, "tau_v", "Valve", 2.0, 1e-4, 1000.0, Log, Time, NoSiKey,                               \
            "Time constant of the first-order spool lag, tau_v_bar = tau_v / T_c (bandwidth 1 / (2 pi tau_v))")         \
     NUMBER(valve_frequency, "w_v", "Valve", 0.5, 1e-3, 1e4, Log, Frequency, NoSiKey,                                   \
@@ -101,8 +104,9 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
            "Volume group K2 = V_t / (2 A_p Z_max): half the oil volume over the swept volume per Z_max")               \
     NUMBER(stroke, "y_stop/K2", "Cylinder", 0.9, 0.1, 0.99, Linear, None, NoSiKey,                                     \
            "End-stop position as a fraction of K2 (the chamber volume vanishes at |y| = K2)")                          \
-    NUMBER(area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None, NoSiKey,                                     \
-           "Area ratio alpha = A_B / A_A: annulus over bore; 1 a double-rod cylinder, < 1 single-rod (rod in chamber 2)")\
+    NUMBER(                                                                                                            \
+        area_ratio, "alpha", "Cylinder", 1.0, 0.05, 1.0, Linear, None, NoSiKey,                                        \
+        "Area ratio alpha = A_B / A_A: annulus over bore; 1 a double-rod cylinder, < 1 single-rod (rod in chamber 2)") \
     NUMBER(volume_ratio, "V_B0/V_A0", "Cylinder", 1.0, 0.1, 10.0, Log, None, NoSiKey,                                  \
            "Chamber 2's oil volume at mid-stroke over chamber 1's (1: V_t / 2 each); must exceed area_ratio * stroke") \
     NUMBER(leak_internal, "C_i", "Cylinder", 0.0, 0.0, 1.0, Linear, Leakage,                                           \
@@ -112,11 +116,11 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
            SiKey("C_o", "Laminar leakage coefficient of each chamber to outside"),                                     \
            "Laminar leakage from each chamber to outside, C_o_bar = C_o P_s / Q_max")                                  \
     CHOICE(input, InputKind, HS_INPUT_KINDS, "input", "Input", Sine,                                                   \
-           "Input: sine (open loop spool command), step (position feedback) or measured (a record's spool command replayed)")\
+           "Input: sine (open loop spool command), step (position feedback) or measured (a record's spool command "    \
+           "replayed)")                                                                                                \
     NUMBER(amplitude, "A", "Input", 1.0, 0.0, 5.0, Linear, SpoolLength, NoSiKey,                                       \
            "Amplitude of the sine spool command, in Z_max (the spool saturates at 1)")                                 \
-    NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency,                                                      \
-           SiKey("w", "Frequency of the sine input"),                                                                  \
+    NUMBER(omega, "w", "Input", 0.2, 1e-3, 100.0, Log, Frequency, SiKey("w", "Frequency of the sine input"),           \
            "Frequency of the sine input, w_bar = w T_c")                                                               \
     NUMBER(step, "r", "Input", 20.0, -1000.0, 1000.0, Linear, Displacement, NoSiKey,                                   \
            "Target position of the step input, in Z_max (applied at t = 0)")                                           \
@@ -137,7 +141,8 @@ enum class ValveDynamics { HS_VALVE_DYNAMICS(HS_ENUM_VALUE) };
     NUMBER(atol, "atol", "Solver", 1e-10, 1e-14, 1e-3, Log, None, NoSiKey,                                             \
            "Absolute error tolerance of the integrator (Dormand-Prince; Rosenbrock 4 for lugre)")
 
-#define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, physical, description) double member = def;
+#define HS_NUMBER_MEMBER(member, symbol, group, def, lo, hi, slider, dimension, physical, description) \
+    double member = def;
 #define HS_CHOICE_MEMBER(member, type, list, symbol, group, def, description) type member = type::def;
 struct Parameters {
     HS_PARAMETERS(HS_NUMBER_MEMBER, HS_CHOICE_MEMBER)
@@ -157,36 +162,36 @@ enum class SliderScale { Linear, Log };
 // What a parameter measures physically, so that one conversion table (units.hpp) serves every
 // parameter in the physical-unit view.
 enum class PhysicalDim {
-    None,        // stays nondimensional (K1, K2, stroke fraction, tolerances, input kind)
-    Mass,        // kg
-    Viscous,     // N s/m
-    Spring,      // N/m
-    Force,       // N
-    SpoolLength, // mm of spool travel (lap, amplitude, step target in spool units)
-    Displacement,// mm of piston travel
-    Frequency,   // rad/s
-    Leakage,     // (l/min)/bar
-    Pressure,    // bar
-    FeedbackGain,// spool mm per piston mm (nondimensional, same value)
-    SealFriction,// N/bar: friction force per bar of p1 + p2
-    Velocity,    // mm/s (output signals)
-    Flow,        // l/min (output signals)
-    Time,        // s (output signals, the spool lag's time constant)
-    RatedFlow    // l/min: the valve's rated flow k_Q Q_N at the base's dp_N (flow_gain)
+    None,         // stays nondimensional (K1, K2, stroke fraction, tolerances, input kind)
+    Mass,         // kg
+    Viscous,      // N s/m
+    Spring,       // N/m
+    Force,        // N
+    SpoolLength,  // mm of spool travel (lap, amplitude, step target in spool units)
+    Displacement, // mm of piston travel
+    Frequency,    // rad/s
+    Leakage,      // (l/min)/bar
+    Pressure,     // bar
+    FeedbackGain, // spool mm per piston mm (nondimensional, same value)
+    SealFriction, // N/bar: friction force per bar of p1 + p2
+    Velocity,     // mm/s (output signals)
+    Flow,         // l/min (output signals)
+    Time,         // s (output signals, the spool lag's time constant)
+    RatedFlow     // l/min: the valve's rated flow k_Q Q_N at the base's dp_N (flow_gain)
 };
 
 struct ParamSpec {
     std::string_view key;
     std::string_view symbol;
-    std::string_view unit;        // nondimensional unit text ("-" for pure numbers)
-    std::string_view group;       // "Load", "Friction", "Valve", "Cylinder", "Input", "Initial state", "Solver"
+    std::string_view unit;  // nondimensional unit text ("-" for pure numbers)
+    std::string_view group; // "Load", "Friction", "Valve", "Cylinder", "Input", "Initial state", "Solver"
     std::string_view description;
     double defaultValue;
     double minimum;
     double maximum;
     SliderScale scale;
     PhysicalDim dim;
-    double Parameters::*member;   // the number bound; null for a choice parameter
+    double Parameters::*member;            // the number bound; null for a choice parameter
     std::vector<std::string_view> choices; // non-empty for a choice parameter (input)
     // The binding of a choice parameter: the index of its choice (null for a number).
     int (*getChoice)(const Parameters&);
@@ -249,8 +254,14 @@ std::vector<std::string> validate(const Parameters& p, const ValueFormat& format
 // The friction order, docs/model.md (3.5): the static friction is never below the sliding one,
 // f_s >= f_c. The one rule that validate(), the GUI's editor, the physical setters and the fit's
 // bounds follow (as bounds: coulomb's ceiling is stiction, stiction's floor is coulomb).
-inline bool frictionOrdered(double coulomb, double stiction) { return stiction >= coulomb; }
-inline bool frictionOrdered(const Parameters& p) { return frictionOrdered(p.coulomb, p.stiction); }
+inline bool frictionOrdered(double coulomb, double stiction)
+{
+    return stiction >= coulomb;
+}
+inline bool frictionOrdered(const Parameters& p)
+{
+    return frictionOrdered(p.coulomb, p.stiction);
+}
 // The order restored after an edit of `edited`: the other of coulomb and stiction follows it.
 void keepFrictionOrder(Parameters& p, double Parameters::*edited);
 

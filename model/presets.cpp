@@ -45,8 +45,7 @@ std::vector<PresetInfo> listPresets(const std::filesystem::path& dir)
         }
         presets.push_back(std::move(info));
     }
-    std::sort(presets.begin(), presets.end(),
-              [](const PresetInfo& a, const PresetInfo& b) { return a.name < b.name; });
+    std::sort(presets.begin(), presets.end(), [](const PresetInfo& a, const PresetInfo& b) { return a.name < b.name; });
     return presets;
 }
 
@@ -58,8 +57,8 @@ ScenarioResult loadScenarioFile(const std::filesystem::path& file)
     struct stat st {};
     if (::stat(file.c_str(), &st) != 0) {
         const int why = errno;
-        result.error = name + (why == ENOENT ? std::string(": no such scenario file")
-                                             : ": cannot read (" + errorText(why) + ")");
+        result.error =
+            name + (why == ENOENT ? std::string(": no such scenario file") : ": cannot read (" + errorText(why) + ")");
         return result;
     }
     if (S_ISDIR(st.st_mode)) {
@@ -95,8 +94,7 @@ ScenarioResult loadScenarioFile(const std::filesystem::path& file)
 ScenarioResult loadPreset(const std::filesystem::path& dir, const std::string& name)
 {
     // A preset is named by its file stem; a path is not a name.
-    const bool plainName = !name.empty() && name.find('/') == std::string::npos && name != "." &&
-                           name != "..";
+    const bool plainName = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
     const std::filesystem::path file = dir / (name + ".json");
     std::error_code ec;
     if (!plainName || !std::filesystem::is_regular_file(file, ec)) {
@@ -104,8 +102,8 @@ ScenarioResult loadPreset(const std::filesystem::path& dir, const std::string& n
         for (const PresetInfo& info : listPresets(dir))
             available += (available.empty() ? "" : ", ") + info.name;
         ScenarioResult result;
-        result.error = "unknown preset '" + excerptText(name) + "' in " + printableText(dir.string()) + " (available: " +
-                       (available.empty() ? std::string("none") : available) + ")";
+        result.error = "unknown preset '" + excerptText(name) + "' in " + printableText(dir.string()) +
+                       " (available: " + (available.empty() ? std::string("none") : available) + ")";
         return result;
     }
     return loadScenarioFile(file);

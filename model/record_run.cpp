@@ -31,8 +31,8 @@ RecordSpan recordSpan(const Measurement& m, double runEnd, const Scales& scales)
     }
     if (m.t.empty())
         return span;
-    const std::string record = "the record " + printableText(m.source) + " spans " +
-                               rangeOf(m.t.front(), m.t.back(), scales.tc);
+    const std::string record =
+        "the record " + printableText(m.source) + " spans " + rangeOf(m.t.front(), m.t.back(), scales.tc);
     const std::string run = "the run spans " + rangeOf(0, runEnd, scales.tc);
     if (span.inside == 0)
         span.error = record + ", outside the run: " + run +

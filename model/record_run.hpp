@@ -18,11 +18,11 @@ namespace hs {
 
 // How a record's times lie against a run over [0, runEnd].
 struct RecordSpan {
-    std::size_t inside = 0;   // rows with 0 <= t <= runEnd
-    std::size_t before = 0;   // rows with t < 0
-    std::size_t after = 0;    // rows with t > runEnd
-    std::string error;        // no row inside: both ranges named (nondimensional and in s)
-    std::string notice;       // some rows outside: how many, and both ranges
+    std::size_t inside = 0; // rows with 0 <= t <= runEnd
+    std::size_t before = 0; // rows with t < 0
+    std::size_t after = 0;  // rows with t > runEnd
+    std::string error;      // no row inside: both ranges named (nondimensional and in s)
+    std::string notice;     // some rows outside: how many, and both ranges
 };
 RecordSpan recordSpan(const Measurement& m, double runEnd, const Scales& scales);
 

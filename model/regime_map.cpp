@@ -127,10 +127,10 @@ MapMetrics mapMetrics(const Scenario& scenario, const Analysis& a, std::span<con
     // by more than the integrator's own tolerance for y (atol + rtol |y|) on the way. (With
     // f_s = f_c a load held at its target breaks away at |F_d| = f_s with no net force, creeps by
     // round-off and sticks again: a stick phase in the samples, but no motion.)
-    std::vector<bool> unmoved(samples.size(), false);   // a stick sample that ends such a slip
+    std::vector<bool> unmoved(samples.size(), false); // a stick sample that ends such a slip
     int stickPhases = a.stickPhases, breakaways = a.breakaways;
     const auto inWindow = [&](std::size_t k) { return samples[k].t >= a.windowFrom && samples[k].t <= a.windowTo; };
-    std::size_t breakaway = 0;   // the first sample of the current slip (0: none seen yet)
+    std::size_t breakaway = 0; // the first sample of the current slip (0: none seen yet)
     double excursion = 0;
     for (std::size_t k = 1; k < samples.size(); ++k) {
         const Sample& s0 = samples[k - 1];
@@ -152,8 +152,8 @@ MapMetrics mapMetrics(const Scenario& scenario, const Analysis& a, std::span<con
             breakaway = 0;
         }
     }
-    m.stickPhasesPerCycle = !step && a.wholeCycles > 0 ? double(stickPhases) / double(a.wholeCycles)
-                                                       : double(stickPhases);
+    m.stickPhasesPerCycle =
+        !step && a.wholeCycles > 0 ? double(stickPhases) / double(a.wholeCycles) : double(stickPhases);
     m.breakaways = breakaways;
     if (samples.empty())
         return m;
@@ -220,7 +220,8 @@ std::span<const MapMetricSpec> mapMetricTable()
         {"breakaways", [](const MapMetrics& m) { return double(m.breakaways); }, "breakaways in the window"},
         {"hunting_amplitude", [](const MapMetrics& m) { return m.huntingAmplitude; },
          "step with feedback: peak-to-peak y over the last quarter"},
-        {"end_stop_fraction", [](const MapMetrics& m) { return m.endStopFraction; }, "fraction of the window at a stop"},
+        {"end_stop_fraction", [](const MapMetrics& m) { return m.endStopFraction; },
+         "fraction of the window at a stop"},
         {"cavitation_fraction", [](const MapMetrics& m) { return m.cavitationFraction; },
          "fraction of the window with a chamber cavitating"},
         {"late_stick_phases", [](const MapMetrics& m) { return double(m.lateStickPhases); },
@@ -275,7 +276,7 @@ std::string checkMapOptions(const MapOptions& o)
 namespace {
 
 struct Cell {
-    int i = 0, j = 0, size = 0;   // the lower corner and the side, in finest coordinates
+    int i = 0, j = 0, size = 0; // the lower corner and the side, in finest coordinates
 };
 
 class Refiner {
@@ -494,8 +495,8 @@ MapEvaluator scenarioEvaluator(const Scenario& base, const MapOptions& options, 
             const RunSummary& s = result.runs[k].summary;
             values[k].status = s.status;
             values[k].message = s.message;
-            values[k].regime = s.status == RunStatus::Ok ? classify(cases[k].scenario, values[k].metrics, thresholds)
-                                                         : Regime::None;
+            values[k].regime =
+                s.status == RunStatus::Ok ? classify(cases[k].scenario, values[k].metrics, thresholds) : Regime::None;
         }
         return values;
     };

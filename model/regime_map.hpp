@@ -59,12 +59,12 @@ struct MapMetrics {
     double stuckFraction = 0;
     // Without the motionless slips (a breakaway and the stick after it, y never moving by more
     // than atol + rtol |y| in between; docs/model.md 12.2):
-    double stickPhasesPerCycle = 0;  // sine: stick phases / whole cycles; step: the run's stick phases
+    double stickPhasesPerCycle = 0; // sine: stick phases / whole cycles; step: the run's stick phases
     int breakaways = 0;
-    double huntingAmplitude = 0;     // step input with feedback_gain > 0; else 0
-    double endStopFraction = 0;      // time at a stop / the analysis window
-    double cavitationFraction = 0;   // cavitation_time / the analysis window
-    int lateStickPhases = 0;         // stick phases starting in the last quarter of the run
+    double huntingAmplitude = 0;   // step input with feedback_gain > 0; else 0
+    double endStopFraction = 0;    // time at a stop / the analysis window
+    double cavitationFraction = 0; // cavitation_time / the analysis window
+    int lateStickPhases = 0;       // stick phases starting in the last quarter of the run
     // Step input with feedback_gain > 0: (s4 - s3) / max(s3, s4) with s3, s4 the peak-to-peak y over
     // the third and the last quarter of the run (s4 = huntingAmplitude; 0 when both are 0, and for
     // any other input): in [-1, 1], about 0 for a sustained oscillation, negative for a decaying
@@ -73,11 +73,11 @@ struct MapMetrics {
 };
 
 struct MapThresholds {
-    double cavitation = 0.01;        // cavitating: cavitation fraction above this
-    double endStop = 0.01;           // end_stops: end-stop fraction above this
-    double hunting = 1e-3;           // hunting: amplitude above hunting * max(1, |r|) ...
-    double sustained = -0.2;         // ... and the late swing trend at least this (not decaying)
-    double stickPerCycle = 1;        // stick_slip: at least this many stick phases per cycle
+    double cavitation = 0.01; // cavitating: cavitation fraction above this
+    double endStop = 0.01;    // end_stops: end-stop fraction above this
+    double hunting = 1e-3;    // hunting: amplitude above hunting * max(1, |r|) ...
+    double sustained = -0.2;  // ... and the late swing trend at least this (not decaying)
+    double stickPerCycle = 1; // stick_slip: at least this many stick phases per cycle
 };
 
 // The metrics of one run from its analysis (over the whole run, analysis.hpp) and its samples.
@@ -102,9 +102,9 @@ struct MapValue {
 };
 
 struct MapPoint {
-    int i = 0, j = 0;      // grid coordinates at the finest level (0 .. finest - 1)
-    int level = 0;         // the refinement round that ran it (0: the coarse grid)
-    double x = 0, y = 0;   // the parameter values
+    int i = 0, j = 0;    // grid coordinates at the finest level (0 .. finest - 1)
+    int level = 0;       // the refinement round that ran it (0: the coarse grid)
+    double x = 0, y = 0; // the parameter values
     MapValue value;
 };
 
@@ -113,10 +113,10 @@ using MapEvaluator = std::function<std::vector<MapValue>(std::span<const std::ar
 
 struct MapOptions {
     MapAxis x, y;
-    int n = 17;                 // coarse points per axis (>= 2)
-    int levels = 0;             // refinement levels (0: the coarse grid only)
-    std::string metric;         // empty: refine on the class only; else also on this metric ...
-    double tolerance = 0.1;     // ... where it differs by more than this along a cell's boundary
+    int n = 17;             // coarse points per axis (>= 2)
+    int levels = 0;         // refinement levels (0: the coarse grid only)
+    std::string metric;     // empty: refine on the class only; else also on this metric ...
+    double tolerance = 0.1; // ... where it differs by more than this along a cell's boundary
 };
 
 // Checks of the options (n, levels, the axes: lo < hi, both > 0 on a log axis, the point count);
@@ -126,10 +126,10 @@ std::string checkMapOptions(const MapOptions& options);
 int finestPoints(const MapOptions& options);
 
 struct MapResult {
-    std::vector<MapPoint> points;   // in the order run: round by round, each round by (level, j, i)
+    std::vector<MapPoint> points; // in the order run: round by round, each round by (level, j, i)
     std::vector<std::size_t> runsPerLevel;
     bool cancelled = false;
-    std::string error;              // the options were refused (checkMapOptions): nothing ran
+    std::string error; // the options were refused (checkMapOptions): nothing ran
 };
 
 // The map (see the file header); `progress` (optional) after each round with the points run so far.

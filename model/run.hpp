@@ -27,7 +27,10 @@
 namespace hs {
 
 // Whether a cancel flag (optional) is set.
-inline bool isCancelled(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
+inline bool isCancelled(const std::atomic<bool>* cancel)
+{
+    return cancel && cancel->load(std::memory_order_relaxed);
+}
 
 // --- One run of a scenario ---
 
@@ -54,16 +57,16 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-    std::vector<Sample> samples;     // empty when RunOptions::sink took them
+    std::vector<Sample> samples; // empty when RunOptions::sink took them
     AdvanceStatus status = AdvanceStatus::Ok;
-    std::string message;             // on failure: the simulator's message
-    double time = 0;                 // where the run ended (the last good time on a failure)
-    StateVector state{};             // the state there
-    Motion motion = Motion::Stuck;   // and its motion
+    std::string message;           // on failure: the simulator's message
+    double time = 0;               // where the run ended (the last good time on a failure)
+    StateVector state{};           // the state there
+    Motion motion = Motion::Stuck; // and its motion
     double outputStep = 0;
     Counters counters;
     std::vector<std::string> warnings;
-    std::vector<Event> events;       // every mode transition, when RunOptions::recordEvents
+    std::vector<Event> events; // every mode transition, when RunOptions::recordEvents
     bool ok() const { return status == AdvanceStatus::Ok; }
 };
 
@@ -78,14 +81,14 @@ using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 // What a sweep has done so far, summed over its runs, for its cost estimate (cost_estimate.hpp).
 struct StudyMeter {
-    double done = 0;           // simulated time done
-    double total = 0;          // simulated time in all
-    std::uint64_t steps = 0;   // step attempts
+    double done = 0;         // simulated time done
+    double total = 0;        // simulated time in all
+    std::uint64_t steps = 0; // step attempts
 };
 
 struct StudyOptions {
-    unsigned workers = 0;                  // 0: std::thread::hardware_concurrency()
-    StudyProgress progress;                // optional
+    unsigned workers = 0;                      // 0: std::thread::hardware_concurrency()
+    StudyProgress progress;                    // optional
     const std::atomic<bool>* cancel = nullptr; // optional; true stops the study soon
     // Optional (a sweep): called on the calling thread about every tickSeconds while its runs go
     // on, with what they have done so far.
@@ -104,6 +107,5 @@ struct StudyOptions {
 // about every options.tickSeconds while jobs go on.
 std::size_t runInParallel(std::size_t n, const StudyOptions& options, const std::function<bool(std::size_t)>& job,
                           std::string& failure, const std::function<void()>& tick = {});
-
 
 } // namespace hs

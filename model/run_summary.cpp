@@ -47,9 +47,12 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
     j["parameters"] = std::move(params);
     // The scales of the scenario's physical base, in SI: a nondimensional value times its scale.
     const Scales scales = computeScales(scenario.base());
-    j["scales"] = {{"time_s", scales.tc},          {"length_m", scales.length},
-                   {"velocity_m_per_s", scales.velocity}, {"pressure_Pa", scales.pressure},
-                   {"flow_m3_per_s", scales.qmax},  {"force_N", scales.force},
+    j["scales"] = {{"time_s", scales.tc},
+                   {"length_m", scales.length},
+                   {"velocity_m_per_s", scales.velocity},
+                   {"pressure_Pa", scales.pressure},
+                   {"flow_m3_per_s", scales.qmax},
+                   {"force_N", scales.force},
                    // B_v: Q = B_v x sqrt(dp) through one land (from C_d, D, rho or the datasheet's Q_N)
                    {"orifice_coefficient_m2_per_s_sqrt_Pa", scales.bv}};
 
@@ -68,8 +71,8 @@ std::string summaryJson(const Scenario& scenario, std::string_view source, const
 
     const Counters& c = run.counters;
     j["counters"] = {
-        {"accepted_steps", c.acceptedSteps}, {"rejected_steps", c.rejectedSteps},
-        {"rhs_evaluations", c.rhsEvaluations}, {"restarts", c.restarts},
+        {"accepted_steps", c.acceptedSteps},     {"rejected_steps", c.rejectedSteps},
+        {"rhs_evaluations", c.rhsEvaluations},   {"restarts", c.restarts},
         {"chatter_warnings", c.chatterWarnings}, {"samples", c.samples},
         {"total_events", c.totalEvents()},
     };
@@ -114,16 +117,21 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     Json j;
     j["scenario"] = problem.start.name;
     j["source"] = std::string(source);
-    j["measurement"] = {{"source", problem.measurement.source}, {"rows", problem.measurement.size()},
-                        {"t_from", problem.measurement.t.front()}, {"t_to", problem.measurement.t.back()}};
+    j["measurement"] = {{"source", problem.measurement.source},
+                        {"rows", problem.measurement.size()},
+                        {"t_from", problem.measurement.t.front()},
+                        {"t_to", problem.measurement.t.back()}};
     Json fit;
     Json params = Json::object();
     for (std::size_t i = 0; i < shownParams.size(); ++i) {
         const FitParameter& p = shownParams[i];
-        params[p.key] = {{"value", p.value},         {"std_error", number(p.stdError)},
+        params[p.key] = {{"value", p.value},
+                         {"std_error", number(p.stdError)},
                          {"std_error_corrected", number(p.stdErrorCorrected)},
-                         {"initial", p.initial},     {"bounds", {p.bounds.lo, p.bounds.hi}},
-                         {"log_scale", p.logScale},  {"at_bound", p.atBound},
+                         {"initial", p.initial},
+                         {"bounds", {p.bounds.lo, p.bounds.hi}},
+                         {"log_scale", p.logScale},
+                         {"at_bound", p.atBound},
                          {"unit", u.unit(fitKeySpec(p.key))}};
         if (u.physical)
             params[p.key]["nondimensional"] = {{"value", r.parameters[i].value},
@@ -136,9 +144,12 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     }
     fit["parameters"] = std::move(params);
     fit["units"] = u.name();
-    fit["scales"] = {{"time_s", u.scales.tc},         {"force_n", u.scales.force},
-                     {"length_m", u.scales.length},   {"pressure_pa", u.scales.pressure},
-                     {"velocity_m_per_s", u.scales.velocity}, {"flow_m3_per_s", u.scales.qmax}};
+    fit["scales"] = {{"time_s", u.scales.tc},
+                     {"force_n", u.scales.force},
+                     {"length_m", u.scales.length},
+                     {"pressure_pa", u.scales.pressure},
+                     {"velocity_m_per_s", u.scales.velocity},
+                     {"flow_m3_per_s", u.scales.qmax}};
     fit["cost"] = number(r.cost);
     fit["initial_cost"] = number(r.initialCost);
     fit["evaluations"] = r.evaluations;
@@ -198,8 +209,10 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
     fit["warnings"] = std::move(warnings);
     Json diagnostics = Json::object();
     for (const SignalDiagnostics& d : r.diagnostics)
-        diagnostics[std::string(measuredKey(d.signal))] = {{"noise", number(d.noise)},   {"rms", number(d.residualRms)},
-                                                           {"ratio", number(d.ratio)},   {"lag1", number(d.lag1)},
+        diagnostics[std::string(measuredKey(d.signal))] = {{"noise", number(d.noise)},
+                                                           {"rms", number(d.residualRms)},
+                                                           {"ratio", number(d.ratio)},
+                                                           {"lag1", number(d.lag1)},
                                                            {"inflation", number(d.inflation)}};
     fit["diagnostics"] = std::move(diagnostics);
     Json starts = Json::array();
@@ -212,8 +225,8 @@ std::string fitSummaryJson(const FitProblem& problem, const FitResult& r, std::s
 
 std::string simulationFailureMessage(const std::string& what, double t, const StateVector& x, Motion motion)
 {
-    return "simulation failed: " + what + " (last good state at t = " + formatNumber(t) + ": p1 = " +
-           formatNumber(x[P1]) + ", p2 = " + formatNumber(x[P2]) + ", y = " + formatNumber(x[Y]) +
+    return "simulation failed: " + what + " (last good state at t = " + formatNumber(t) +
+           ": p1 = " + formatNumber(x[P1]) + ", p2 = " + formatNumber(x[P2]) + ", y = " + formatNumber(x[Y]) +
            ", v = " + formatNumber(x[V]) + ", " + std::string(motionName(motion)) + ")";
 }
 
@@ -254,12 +267,9 @@ ColumnKind columnKind(MeasureKind k)
 const std::vector<RunColumn>& runColumns()
 {
     static const std::vector<RunColumn> columns = [] {
-        std::vector<RunColumn> c{{"status", ColumnKind::Text},
-                                 {"message", ColumnKind::Text},
-                                 {"time", ColumnKind::Number},
-                                 {"duration", ColumnKind::Number},
-                                 {"output_step", ColumnKind::Number},
-                                 {"samples", ColumnKind::Count}};
+        std::vector<RunColumn> c{{"status", ColumnKind::Text},        {"message", ColumnKind::Text},
+                                 {"time", ColumnKind::Number},        {"duration", ColumnKind::Number},
+                                 {"output_step", ColumnKind::Number}, {"samples", ColumnKind::Count}};
         for (const AnalysisMeasure& m : analysisMeasures())
             c.push_back({std::string(m.path), columnKind(m.kind)});
         for (const CounterColumn& k : kCounterColumns)
@@ -303,13 +313,10 @@ std::string runCellText(const RunColumn& column, const RunCell& cell)
     if (cell.missing)
         return {};
     switch (column.kind) {
-    case ColumnKind::Number:
-        return formatNumber(cell.number);
+    case ColumnKind::Number: return formatNumber(cell.number);
     case ColumnKind::Count:
-    case ColumnKind::Flag:
-        return std::to_string(static_cast<long long>(cell.number));
-    case ColumnKind::Text:
-        break;
+    case ColumnKind::Flag: return std::to_string(static_cast<long long>(cell.number));
+    case ColumnKind::Text: break;
     }
     return csvTextCell(cell.text);
 }

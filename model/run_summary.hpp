@@ -47,7 +47,7 @@ std::string simulationFailureMessage(const std::string& what, double t, const St
 
 // How a run of a batch ended.
 enum class RunStatus { Ok, Refused, Failed, Cancelled };
-std::string_view runStatusName(RunStatus s);   // "ok", "refused", "failed", "cancelled"
+std::string_view runStatusName(RunStatus s); // "ok", "refused", "failed", "cancelled"
 
 // A cell of a summary row: a number or a text.
 enum class ColumnKind { Number, Count, Flag, Text };
@@ -57,8 +57,8 @@ struct RunColumn {
 };
 struct RunCell {
     double number = 0;
-    std::string text;      // for a Text column
-    bool missing = false;  // a run that never ran has no analysis: an empty cell, NaN in Python
+    std::string text;     // for a Text column
+    bool missing = false; // a run that never ran has no analysis: an empty cell, NaN in Python
 };
 
 // The columns of runRow, in order.
@@ -67,8 +67,8 @@ const std::vector<RunColumn>& runColumns();
 // What a row holds of one run.
 struct RunSummary {
     RunStatus status = RunStatus::Ok;
-    std::string message;      // a refusal or a failure; empty when ok
-    double time = 0;          // where the run ended
+    std::string message; // a refusal or a failure; empty when ok
+    double time = 0;     // where the run ended
     double duration = 0, outputStep = 0;
     std::size_t samples = 0;
     Analysis analysis;

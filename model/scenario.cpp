@@ -61,13 +61,15 @@ std::string readPhysical(const Json& object, const Json* parameters, Scenario& s
                    typeName(value) + " " + shown(value);
         if (k->parameter && parameters && parameters->contains(specOf(k->parameter).key))
             return "physical." + key + " and parameters." + std::string(specOf(k->parameter).key) + " both set " +
-                   std::string(specOf(k->parameter).symbol) + "; give it once (in SI in physical, or nondimensional in parameters)";
+                   std::string(specOf(k->parameter).symbol) +
+                   "; give it once (in SI in physical, or nondimensional in parameters)";
         values.push_back({k, value.get<double>()});
     }
     if (object.contains("spool_diameter") && object.contains("port_width"))
         return "physical.spool_diameter and physical.port_width both give the spool (W = pi D); give one of them";
     if (object.contains("piston_area") && object.contains("bore_diameter"))
-        return "physical.piston_area and physical.bore_diameter both give the bore side's area (A_A = pi D_bore^2 / 4); "
+        return "physical.piston_area and physical.bore_diameter both give the bore side's area (A_A = pi D_bore^2 / "
+               "4); "
                "give one of them";
     // K1 follows the base's bulk modulus unless the parameters give it.
     const PhysicalKey* beta = findPhysicalKey("bulk_modulus");
@@ -176,9 +178,10 @@ std::string checkDuration(const Scenario& s)
 {
     const double length = s.effectiveDuration();
     if (s.duration == 0 && s.cycles > 0 && length > kMaxDuration)
-        return "cycles " + formatNumber(s.cycles) + " at w = " + formatNumber(s.parameters.omega) +
-               " last " + formatNumber(length) + " time units, more than the limit of " + formatNumber(kMaxDuration) +
-               "; give fewer cycles (at most " + formatNumber(std::floor(kMaxDuration * s.parameters.omega / (2 * std::numbers::pi))) +
+        return "cycles " + formatNumber(s.cycles) + " at w = " + formatNumber(s.parameters.omega) + " last " +
+               formatNumber(length) + " time units, more than the limit of " + formatNumber(kMaxDuration) +
+               "; give fewer cycles (at most " +
+               formatNumber(std::floor(kMaxDuration * s.parameters.omega / (2 * std::numbers::pi))) +
                ") or a --duration";
     if (length > kMaxDuration)
         return "duration " + formatNumber(length) + " is more than the limit of " + formatNumber(kMaxDuration);
@@ -237,8 +240,8 @@ ScenarioResult parseScenarioText(std::string_view jsonText, std::string_view sou
     ScenarioResult result;
     const std::string prefix = std::string(sourceName) + ": ";
 
-    JsonDocument parsed = parseStrictJson(jsonText, kMaxScenarioBytes, kMaxScenarioNesting,
-                                          "a scenario file", "a scenario is an object of objects, three levels deep");
+    JsonDocument parsed = parseStrictJson(jsonText, kMaxScenarioBytes, kMaxScenarioNesting, "a scenario file",
+                                          "a scenario is an object of objects, three levels deep");
     if (!parsed.error.empty()) {
         result.error = prefix + parsed.error;
         return result;
@@ -284,8 +287,8 @@ std::string serializeScenario(const Scenario& s)
         OrderedJson physical = OrderedJson::object();
         for (const PhysicalKey& key : physicalKeys())
             if (key.isBase() && key.perMember == 1.0 && !key.fromMember && !key.parameter &&
-                (s.physical->ratedFlow > 0 || (key.base != &PhysicalBase::ratedFlow &&
-                                               key.base != &PhysicalBase::ratedPressureDrop)))
+                (s.physical->ratedFlow > 0 ||
+                 (key.base != &PhysicalBase::ratedFlow && key.base != &PhysicalBase::ratedPressureDrop)))
                 physical[std::string(key.key)] = *s.physical.*key.base; // the datasheet's keys only when given
         doc["physical"] = std::move(physical);
     }

@@ -33,7 +33,7 @@ inline constexpr int kMaxScenarioNesting = 16;
 // A family of runs: the same scenario for several values of one parameter (the paper's Figs 7, 9,
 // 13, 14). For a choice parameter the values are choice indices (written as the choice names).
 struct Family {
-    std::string parameter;       // empty: a single run
+    std::string parameter; // empty: a single run
     std::vector<double> values;
     bool empty() const { return parameter.empty() || values.empty(); }
     bool operator==(const Family&) const = default;
@@ -41,12 +41,12 @@ struct Family {
 
 struct Scenario {
     std::string name;
-    std::string description;     // "what to look for"
+    std::string description; // "what to look for"
     Parameters parameters;
-    double duration = 0;         // nondimensional time; 0 with cycles > 0: cycles input periods
-    double cycles = 0;           // input periods (sine); used when duration == 0
-    double outputStep = 0;       // 0: defaultOutputStep(parameters)
-    Family family;               // optional: run once per value of one parameter
+    double duration = 0;   // nondimensional time; 0 with cycles > 0: cycles input periods
+    double cycles = 0;     // input periods (sine); used when duration == 0
+    double outputStep = 0; // 0: defaultOutputStep(parameters)
+    Family family;         // optional: run once per value of one parameter
     // The physical base the scenario was written with (its "physical" section), or none: then the
     // default base. Its bulkModulus is K1 P_s (the parameters stay the truth of the run).
     std::optional<PhysicalBase> physical;
@@ -57,7 +57,7 @@ struct Scenario {
     // The scenario of member i of the family (the parameter set to values[i]).
     Scenario member(std::size_t i) const;
 
-    double effectiveDuration() const;    // duration, or cycles * 2 pi / omega
+    double effectiveDuration() const; // duration, or cycles * 2 pi / omega
     double effectiveOutputStep() const;
     bool operator==(const Scenario&) const = default;
 };

@@ -12,9 +12,15 @@ namespace hs {
 namespace {
 
 // Turbulent orifice flow from a pressure difference dp: sgn(dp) sqrt(2 |dp|).
-double orifice(double dp) { return dp >= 0 ? std::sqrt(2.0 * dp) : -std::sqrt(-2.0 * dp); }
+double orifice(double dp)
+{
+    return dp >= 0 ? std::sqrt(2.0 * dp) : -std::sqrt(-2.0 * dp);
+}
 // Flow to return from a chamber at gauge pressure p: sqrt(2 p), guarded against p < 0.
-double toReturn(double p) { return std::sqrt(2.0 * std::max(p, 0.0)); }
+double toReturn(double p)
+{
+    return std::sqrt(2.0 * std::max(p, 0.0));
+}
 
 } // namespace
 
@@ -24,21 +30,61 @@ namespace {
 using G = Guard;
 constexpr std::array<ModeSpec, kMotionCount> kModes{{
     // motion, name, held, direction, friction, guards, count, snap, constraint, entered, left
-    {Motion::SlipForward, "slipping forward", false, +1, FrictionBranch::Sliding,
-     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2}, 4, LeaveSnap::RestAndStops, 0,
-     EventKind::Reversal, EventKind::Reversal},
-    {Motion::SlipBackward, "slipping backward", false, -1, FrictionBranch::Sliding,
-     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2}, 4, LeaveSnap::RestAndStops, 0,
-     EventKind::Reversal, EventKind::Reversal},
-    {Motion::Stuck, "stuck", true, 0, FrictionBranch::Sticking,
-     {G::Breakaway, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 1,
-     EventKind::Stick, EventKind::Breakaway},
-    {Motion::StopHigh, "at the upper end stop", true, +1, FrictionBranch::None,
-     {G::StopRelease, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 2,
-     EventKind::StopHit, EventKind::StopRelease},
-    {Motion::StopLow, "at the lower end stop", true, -1, FrictionBranch::None,
-     {G::StopRelease, G::Cavitation1, G::Cavitation2}, 3, LeaveSnap::Rest, 2,
-     EventKind::StopHit, EventKind::StopRelease},
+    {Motion::SlipForward,
+     "slipping forward",
+     false,
+     +1,
+     FrictionBranch::Sliding,
+     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2},
+     4,
+     LeaveSnap::RestAndStops,
+     0,
+     EventKind::Reversal,
+     EventKind::Reversal},
+    {Motion::SlipBackward,
+     "slipping backward",
+     false,
+     -1,
+     FrictionBranch::Sliding,
+     {G::Velocity, G::Stop, G::Cavitation1, G::Cavitation2},
+     4,
+     LeaveSnap::RestAndStops,
+     0,
+     EventKind::Reversal,
+     EventKind::Reversal},
+    {Motion::Stuck,
+     "stuck",
+     true,
+     0,
+     FrictionBranch::Sticking,
+     {G::Breakaway, G::Cavitation1, G::Cavitation2},
+     3,
+     LeaveSnap::Rest,
+     1,
+     EventKind::Stick,
+     EventKind::Breakaway},
+    {Motion::StopHigh,
+     "at the upper end stop",
+     true,
+     +1,
+     FrictionBranch::None,
+     {G::StopRelease, G::Cavitation1, G::Cavitation2},
+     3,
+     LeaveSnap::Rest,
+     2,
+     EventKind::StopHit,
+     EventKind::StopRelease},
+    {Motion::StopLow,
+     "at the lower end stop",
+     true,
+     -1,
+     FrictionBranch::None,
+     {G::StopRelease, G::Cavitation1, G::Cavitation2},
+     3,
+     LeaveSnap::Rest,
+     2,
+     EventKind::StopHit,
+     EventKind::StopRelease},
 }};
 
 constexpr bool tableInMotionOrder()
@@ -51,9 +97,15 @@ constexpr bool tableInMotionOrder()
 static_assert(tableInMotionOrder(), "the mode table is indexed by Motion");
 } // namespace
 
-std::span<const ModeSpec, kMotionCount> modeTable() { return kModes; }
+std::span<const ModeSpec, kMotionCount> modeTable()
+{
+    return kModes;
+}
 
-const ModeSpec& modeSpec(Motion m) { return kModes[static_cast<std::size_t>(m)]; }
+const ModeSpec& modeSpec(Motion m)
+{
+    return kModes[static_cast<std::size_t>(m)];
+}
 
 EventKind transitionKind(Motion from, Motion to)
 {
@@ -62,9 +114,15 @@ EventKind transitionKind(Motion from, Motion to)
     return b.constraint >= a.constraint ? b.entered : a.left;
 }
 
-bool isHeld(Motion m) { return modeSpec(m).held; }
+bool isHeld(Motion m)
+{
+    return modeSpec(m).held;
+}
 
-std::string_view motionName(Motion m) { return modeSpec(m).name; }
+std::string_view motionName(Motion m)
+{
+    return modeSpec(m).name;
+}
 
 ServoModel::ServoModel(const Parameters& p, std::shared_ptr<const CommandTrace> command)
     : m_p(p), m_yStop(p.stroke * p.k2), m_command(std::move(command))
@@ -95,7 +153,10 @@ double CommandTrace::stepBound() const
     return std::clamp(2.0 * d[d.size() / 2], 1e-6, 1.0);
 }
 
-double ServoModel::saturate(double u) { return std::clamp(u, -1.0, 1.0); }
+double ServoModel::saturate(double u)
+{
+    return std::clamp(u, -1.0, 1.0);
+}
 
 double ServoModel::spoolCommand(double t, double y) const
 {
@@ -233,7 +294,8 @@ double ServoModel::refillRate(StateIndex chamber, const Mode& mode, double t, co
 double ServoModel::hydraulicNaturalFrequency(double y) const
 {
     const double alpha = m_p.area_ratio;
-    return std::sqrt(m_p.k1 / m_p.mass * (1.0 / (m_p.k2 + y) + alpha * alpha / (m_p.volume_ratio * m_p.k2 - alpha * y)));
+    return std::sqrt(m_p.k1 / m_p.mass *
+                     (1.0 / (m_p.k2 + y) + alpha * alpha / (m_p.volume_ratio * m_p.k2 - alpha * y)));
 }
 
 } // namespace hs

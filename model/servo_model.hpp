@@ -100,8 +100,8 @@ enum class LeaveSnap {
 struct ModeSpec {
     Motion motion;
     std::string_view name;
-    bool held;                 // y and v frozen (dy/dt = dv/dt = 0, v read as 0)
-    int direction;             // s: +1 forward / upper stop, -1 backward / lower stop, 0 stuck
+    bool held;     // y and v frozen (dy/dt = dv/dt = 0, v read as 0)
+    int direction; // s: +1 forward / upper stop, -1 backward / lower stop, 0 stuck
     FrictionBranch friction;
     std::array<Guard, kMaxGuards> guardList;
     std::size_t guardCount;
@@ -132,13 +132,13 @@ std::string_view motionName(Motion m);
 
 // Everything the equations compute at one instant, for output and for event functions.
 struct Evaluation {
-    double u = 0, spool = 0;         // spool command and saturated spool position z
+    double u = 0, spool = 0; // spool command and saturated spool position z
     double q1 = 0, q2 = 0, q3 = 0, q4 = 0, qa = 0, qb = 0;
     double qi = 0, qo1 = 0, qo2 = 0;
-    double drivingForce = 0;         // F_d = p1 - alpha p2 - K y
-    double friction = 0;             // F_f
-    double dp1Raw = 0, dp2Raw = 0;   // before the cavitation hold
-    StateVector dxdt{};              // the derivative actually integrated
+    double drivingForce = 0;       // F_d = p1 - alpha p2 - K y
+    double friction = 0;           // F_f
+    double dp1Raw = 0, dp2Raw = 0; // before the cavitation hold
+    StateVector dxdt{};            // the derivative actually integrated
 };
 
 // A new parameter set's spool state from the old one's (Simulator::setParameters): a lag switched on

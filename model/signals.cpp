@@ -8,7 +8,10 @@ namespace hs {
 
 namespace {
 
-double flag(bool b) { return b ? 1.0 : 0.0; }
+double flag(bool b)
+{
+    return b ? 1.0 : 0.0;
+}
 
 const std::vector<SignalSpec>& table()
 {
@@ -22,7 +25,8 @@ const std::vector<SignalSpec>& table()
         {"p2", "chamber pressure P2", "P_s", D::Pressure, false, [](const Sample& s) { return s.p2; }},
         {"friction", "friction force", "P_s A_p", D::Force, false, [](const Sample& s) { return s.friction; }},
         {"stuck", "stuck", "0/1", D::None, true, [](const Sample& s) { return flag(s.stuck()); }},
-        {"driving_force", "driving force p1-p2-Ky", "P_s A_p", D::Force, false, [](const Sample& s) { return s.drivingForce; }},
+        {"driving_force", "driving force p1-p2-Ky", "P_s A_p", D::Force, false,
+         [](const Sample& s) { return s.drivingForce; }},
         {"qa", "flow into chamber 1", "Q_max", D::Flow, false, [](const Sample& s) { return s.qa; }},
         {"qb", "flow out of chamber 2", "Q_max", D::Flow, false, [](const Sample& s) { return s.qb; }},
         {"u", "spool command", "Z_max", D::SpoolLength, false, [](const Sample& s) { return s.u; }},
@@ -37,7 +41,10 @@ const std::vector<SignalSpec>& table()
 
 } // namespace
 
-std::span<const SignalSpec> signalTable() { return table(); }
+std::span<const SignalSpec> signalTable()
+{
+    return table();
+}
 
 const SignalSpec* findSignal(std::string_view key)
 {

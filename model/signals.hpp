@@ -34,11 +34,11 @@ struct Sample {
 Sample sampleAt(const ServoModel& model, double t, const StateVector& x, const Mode& mode);
 
 struct SignalSpec {
-    std::string_view key;         // CSV column
-    std::string_view name;        // human name
-    std::string_view unit;        // nondimensional unit text
-    PhysicalDim dim;              // for the physical view (Pressure, Displacement, ...)
-    bool isFlag;                  // 0/1 column
+    std::string_view key;  // CSV column
+    std::string_view name; // human name
+    std::string_view unit; // nondimensional unit text
+    PhysicalDim dim;       // for the physical view (Pressure, Displacement, ...)
+    bool isFlag;           // 0/1 column
     double (*read)(const Sample&);
 };
 

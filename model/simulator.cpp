@@ -50,8 +50,8 @@ std::string describeState(double t, const StateVector& x, const Mode& mode)
 {
     std::ostringstream s;
     s.precision(10);
-    s << "t = " << t << ", p1 = " << x[P1] << ", p2 = " << x[P2] << ", y = " << x[Y] << ", v = " << x[V]
-      << ", " << motionName(mode.motion);
+    s << "t = " << t << ", p1 = " << x[P1] << ", p2 = " << x[P2] << ", y = " << x[Y] << ", v = " << x[V] << ", "
+      << motionName(mode.motion);
     return s.str();
 }
 
@@ -61,17 +61,17 @@ struct Simulator::Impl {
     Parameters params;
     SimulatorOptions opt;
     ServoModel model{params};
-    double h = 0.01;   // output step
+    double h = 0.01; // output step
     double maxDt = 1.0;
 
     ModeIntegrator stepper;
     Mode mode;
     std::uint64_t nextIndex = 0; // index of the next sample to emit: t = gridOrigin + index h
     double gridOrigin = 0;
-    double clock = 0;            // end of the last advance
-    Sample last;                 // last emitted sample (exact state and mode at its time)
+    double clock = 0; // end of the last advance
+    Sample last;      // last emitted sample (exact state and mode at its time)
     bool haveLast = false;
-    StateVector lastState{};     // the integrator's state at last.t
+    StateVector lastState{}; // the integrator's state at last.t
     // Samples taken from a segment that an event ended, with their states.
     struct Taken {
         Sample sample;
@@ -84,11 +84,11 @@ struct Simulator::Impl {
     Counters counters;
     std::vector<Event> events;
     std::deque<double> recentEvents;
-    double suppressUntil = -1;   // chattering guard: event detection off until then
+    double suppressUntil = -1; // chattering guard: event detection off until then
     struct CostMark {
         double t = 0;
         std::uint64_t attempts = 0, restarts = 0;
-    } costMark;                  // start of the current window of the work guard
+    } costMark; // start of the current window of the work guard
     std::vector<std::string> warnings;
     bool stopWarned = false;
 
@@ -100,8 +100,9 @@ struct Simulator::Impl {
         h = opt.outputStep > 0 ? opt.outputStep : defaultOutputStep(params);
         // The step size is limited to a fraction of the input and dither periods so that no
         // event function can cross twice unseen within one step of a slow, stuck segment.
-        maxDt = params.input == InputKind::Sine ? 2.0 * std::numbers::pi / params.omega / 40.0
-                : params.input == InputKind::Measured && opt.command ? opt.command->stepBound() : 1.0;
+        maxDt = params.input == InputKind::Sine                      ? 2.0 * std::numbers::pi / params.omega / 40.0
+                : params.input == InputKind::Measured && opt.command ? opt.command->stepBound()
+                                                                     : 1.0;
         if (params.dither_amplitude > 0)
             maxDt = std::min(maxDt, 2.0 * std::numbers::pi / params.dither_omega / 20.0);
         // LuGre is stiff (its bristles): Rosenbrock 4 for it, DOPRI5 otherwise (integrator.hpp).
@@ -231,14 +232,20 @@ struct Simulator::Impl {
         };
         if (from.motion != to.motion)
             add(transitionKind(from.motion, to.motion));
-        if (!from.cavitating1 && to.cavitating1) add(EventKind::CavitationStart);
-        if (!from.cavitating2 && to.cavitating2) add(EventKind::CavitationStart);
-        if (from.cavitating1 && !to.cavitating1) add(EventKind::CavitationEnd);
-        if (from.cavitating2 && !to.cavitating2) add(EventKind::CavitationEnd);
+        if (!from.cavitating1 && to.cavitating1)
+            add(EventKind::CavitationStart);
+        if (!from.cavitating2 && to.cavitating2)
+            add(EventKind::CavitationStart);
+        if (from.cavitating1 && !to.cavitating1)
+            add(EventKind::CavitationEnd);
+        if (from.cavitating2 && !to.cavitating2)
+            add(EventKind::CavitationEnd);
         const ModeSpec& entered = modeSpec(to.motion);
         if (entered.friction == FrictionBranch::None && !stopWarned) {
             stopWarned = true;
-            warnings.push_back("end stop reached at t = " + formatReadable(t) + " (y = " + formatReadable(entered.direction > 0 ? model.strokeLimit() : -model.strokeLimit()) + ")");
+            warnings.push_back(
+                "end stop reached at t = " + formatReadable(t) +
+                " (y = " + formatReadable(entered.direction > 0 ? model.strokeLimit() : -model.strokeLimit()) + ")");
         }
     }
 
@@ -253,9 +260,10 @@ struct Simulator::Impl {
             suppressUntil = t + opt.chatterHold;
             recentEvents.clear();
             if (counters.chatterWarnings <= 10)
-                warnings.push_back("chattering: more than " + std::to_string(opt.chatterEvents) + " mode changes within "
-                                   + formatReadable(opt.chatterSpan) + " at t = " + formatReadable(t) + "; events held off for "
-                                   + formatReadable(opt.chatterHold) + " (" + std::string(motionName(mode.motion)) + ")");
+                warnings.push_back("chattering: more than " + std::to_string(opt.chatterEvents) +
+                                   " mode changes within " + formatReadable(opt.chatterSpan) +
+                                   " at t = " + formatReadable(t) + "; events held off for " +
+                                   formatReadable(opt.chatterHold) + " (" + std::string(motionName(mode.motion)) + ")");
         }
     }
 
@@ -383,7 +391,8 @@ struct Simulator::Impl {
         }
         if (opt.maxAttemptsPerRun > 0 && done > opt.maxAttemptsPerRun) {
             failed = true;
-            failure = "more than " + std::to_string(opt.maxAttemptsPerRun) + " step attempts for the run (its work cap); " +
+            failure = "more than " + std::to_string(opt.maxAttemptsPerRun) +
+                      " step attempts for the run (its work cap); " +
                       costDiagnosis(done - costMark.attempts, t - costMark.t);
             return false;
         }
@@ -408,7 +417,8 @@ struct Simulator::Impl {
         const double t = stepper.currentTime();
         const StateVector x = stepper.currentState();
         std::string text = "over the last " + formatNumber(span) + " time units before " + describeState(t, x, mode) +
-                           " the steps averaged " + formatNumber(span / std::max<double>(1.0, static_cast<double>(spent)));
+                           " the steps averaged " +
+                           formatNumber(span / std::max<double>(1.0, static_cast<double>(spent)));
         const std::uint64_t restarts = counters.restarts - costMark.restarts;
         if (restarts * 20 > spent)
             return text + ", with " + std::to_string(restarts) + " mode changes: the mode chatters";
@@ -555,20 +565,53 @@ AdvanceResult Simulator::runTo(double tEnd, std::vector<Sample>& out)
     return m->advanceTo(tEnd, [&](const Sample& s) { out.push_back(s); });
 }
 
-void Simulator::setParameters(const Parameters& p) { m->setParameters(p); }
-void Simulator::reset() { m->resetToInitial(); }
-const Parameters& Simulator::parameters() const { return m->params; }
-const SimulatorOptions& Simulator::options() const { return m->opt; }
-double Simulator::time() const { return m->haveLast ? m->last.t : 0.0; }
-StateVector Simulator::state() const { return m->currentState(); }
+void Simulator::setParameters(const Parameters& p)
+{
+    m->setParameters(p);
+}
+void Simulator::reset()
+{
+    m->resetToInitial();
+}
+const Parameters& Simulator::parameters() const
+{
+    return m->params;
+}
+const SimulatorOptions& Simulator::options() const
+{
+    return m->opt;
+}
+double Simulator::time() const
+{
+    return m->haveLast ? m->last.t : 0.0;
+}
+StateVector Simulator::state() const
+{
+    return m->currentState();
+}
 Mode Simulator::mode() const
 {
     return m->haveLast ? m->lastMode() : m->mode;
 }
-double Simulator::outputStep() const { return m->h; }
-const Counters& Simulator::counters() const { return m->counters; }
-const std::vector<Event>& Simulator::events() const { return m->events; }
-std::vector<Event> Simulator::takeEvents() { return std::exchange(m->events, {}); }
-std::vector<std::string> Simulator::warnings() const { return m->warnings; }
+double Simulator::outputStep() const
+{
+    return m->h;
+}
+const Counters& Simulator::counters() const
+{
+    return m->counters;
+}
+const std::vector<Event>& Simulator::events() const
+{
+    return m->events;
+}
+std::vector<Event> Simulator::takeEvents()
+{
+    return std::exchange(m->events, {});
+}
+std::vector<std::string> Simulator::warnings() const
+{
+    return m->warnings;
+}
 
 } // namespace hs

@@ -26,7 +26,7 @@ struct Event {
     double t;
     EventKind kind;
     Motion from, to;
-    StateVector state; // after the transition (the constraint of the new mode applied)
+    StateVector state;                             // after the transition (the constraint of the new mode applied)
     bool cavitating1 = false, cavitating2 = false; // the chambers held after the transition
 
     // The whole mode after the transition: the one to evaluate `state` in (sampleAt, signals.hpp).
@@ -35,7 +35,7 @@ struct Event {
 
 struct Counters {
     std::uint64_t acceptedSteps = 0;
-    std::uint64_t rejectedSteps = 0;  // derived: each DOPRI5 attempt costs 6 RHS evaluations (FSAL)
+    std::uint64_t rejectedSteps = 0; // derived: each DOPRI5 attempt costs 6 RHS evaluations (FSAL)
     std::uint64_t rhsEvaluations = 0;
     std::uint64_t restarts = 0;
     std::uint64_t events[static_cast<int>(EventKind::Count)] = {};
@@ -47,7 +47,7 @@ struct Counters {
 };
 
 struct SimulatorOptions {
-    double outputStep = 0.0;   // <= 0: 1/200 of the input period (sine) or 0.05 (step)
+    double outputStep = 0.0; // <= 0: 1/200 of the input period (sine) or 0.05 (step)
     // Optional: the output samples at t = 0 and at these times (increasing, > 0) instead of the
     // grid k * outputStep, each from the dense output (a fit's comparison at a record's own times).
     std::shared_ptr<const std::vector<double>> sampleTimes{};
@@ -108,16 +108,16 @@ public:
 
     const Parameters& parameters() const;
     const SimulatorOptions& options() const;
-    double time() const;            // time of the last emitted sample / advance end
-    StateVector state() const;      // the integrator's state at time() (not rebuilt from the sample)
-    Mode mode() const;              // mode at time()
+    double time() const;       // time of the last emitted sample / advance end
+    StateVector state() const; // the integrator's state at time() (not rebuilt from the sample)
+    Mode mode() const;         // mode at time()
     double outputStep() const;
     const Counters& counters() const;
     const std::vector<Event>& events() const; // every event since reset (if recordEvents)
     // The events recorded since the last call (or the reset), handed over and forgotten here: a
     // caller that runs for ever keeps the record bounded on its side (the GUI's EventLog).
     std::vector<Event> takeEvents();
-    std::vector<std::string> warnings() const;   // chattering, end-stop contact, ...
+    std::vector<std::string> warnings() const; // chattering, end-stop contact, ...
 
 private:
     struct Impl;

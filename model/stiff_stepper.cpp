@@ -57,8 +57,7 @@ struct CorrectedCoefficients : BoostCoefficients {
     }
 };
 
-template <class Coefficients>
-using StepperOf = odeint::rosenbrock4<double, Coefficients>;
+template <class Coefficients> using StepperOf = odeint::rosenbrock4<double, Coefficients>;
 using Stepper = StepperOf<CorrectedCoefficients>;
 using Controller = odeint::rosenbrock4_controller<Stepper>;
 using Dense = odeint::rosenbrock4_dense_output<Controller>;
@@ -136,9 +135,18 @@ std::uint64_t StiffDenseStepper::doStep(const StiffSystem& system)
     return m->jacobians - before;
 }
 
-double StiffDenseStepper::currentTime() const { return m->dense.current_time(); }
-double StiffDenseStepper::previousTime() const { return m->dense.previous_time(); }
-StiffState StiffDenseStepper::currentState() const { return toArray(m->dense.current_state()); }
+double StiffDenseStepper::currentTime() const
+{
+    return m->dense.current_time();
+}
+double StiffDenseStepper::previousTime() const
+{
+    return m->dense.previous_time();
+}
+StiffState StiffDenseStepper::currentState() const
+{
+    return toArray(m->dense.current_state());
+}
 
 void StiffDenseStepper::calcState(double t, StiffState& x) const
 {
@@ -151,8 +159,7 @@ namespace stiff_detail {
 
 namespace {
 
-template <class Coefficients>
-Tableau tableauOf(const Coefficients& k)
+template <class Coefficients> Tableau tableauOf(const Coefficients& k)
 {
     Tableau t;
     t.gamma = k.gamma;
@@ -175,7 +182,8 @@ Tableau tableauOf(const Coefficients& k)
 }
 
 template <class AnyStepper>
-StiffState fixedStepsOf(const StiffSystem& system, StiffState x, double t0, double dt, int n, double s, StiffState* dense)
+StiffState fixedStepsOf(const StiffSystem& system, StiffState x, double t0, double dt, int n, double s,
+                        StiffState* dense)
 {
     if (n < 1)
         return x;

@@ -46,7 +46,10 @@ std::string prepareFrequency(const Parameters& base, double omega, const Frequen
     return {};
 }
 
-Gain gainOf(const Fundamental& f, double amplitude) { return {f.amplitude / amplitude, f.phase}; }
+Gain gainOf(const Fundamental& f, double amplitude)
+{
+    return {f.amplitude / amplitude, f.phase};
+}
 
 // Run one prepared frequency point period by period until steady or maxCycles. Returns false if
 // cancelled.
@@ -94,9 +97,8 @@ bool runFrequencyPoint(FrequencyPoint& pt, const FrequencyResponseOptions& fr, c
     pt.response.pressure1 = gainOf(pt.analysis.pressure1, p.amplitude);
     pt.response.pressure2 = gainOf(pt.analysis.pressure2, p.amplitude);
     const double slack = 1e-9 * period;
-    std::copy_if(samples.begin(), samples.end(), std::back_inserter(pt.windowSamples), [&](const Sample& s) {
-        return s.t >= pt.window.from - slack && s.t <= pt.window.to + slack;
-    });
+    std::copy_if(samples.begin(), samples.end(), std::back_inserter(pt.windowSamples),
+                 [&](const Sample& s) { return s.t >= pt.window.from - slack && s.t <= pt.window.to + slack; });
     pt.counters = sim.counters();
     return true;
 }
@@ -107,9 +109,11 @@ std::vector<std::string_view> splitItems(std::string_view text)
     std::vector<std::string_view> items;
     for (std::size_t from = 0;;) {
         const std::size_t comma = text.find(',', from);
-        std::string_view item = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+        std::string_view item =
+            text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
         const std::size_t first = item.find_first_not_of(" \t\r\n");
-        item = first == std::string_view::npos ? std::string_view() : item.substr(first, item.find_last_not_of(" \t\r\n") - first + 1);
+        item = first == std::string_view::npos ? std::string_view()
+                                               : item.substr(first, item.find_last_not_of(" \t\r\n") - first + 1);
         items.push_back(item);
         if (comma == std::string_view::npos)
             return items;
@@ -140,8 +144,8 @@ ValueList parseValueList(const ParamSpec& spec, std::string_view text)
     ValueList out;
     const std::vector<std::string_view> items = splitItems(text);
     if (items.size() > kMaxSweepValues) {
-        out.error = std::string(spec.key) + ": " + std::to_string(items.size()) + " values, at most "
-                    + std::to_string(kMaxSweepValues);
+        out.error = std::string(spec.key) + ": " + std::to_string(items.size()) + " values, at most " +
+                    std::to_string(kMaxSweepValues);
         return out;
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
@@ -160,7 +164,8 @@ ValueList parseValueRange(const ParamSpec& spec, std::string_view fromText, std:
     if (spec.isChoice())
         return {{}, key + ": a choice takes a list of its choices, not a range"};
     if (count < 2 || static_cast<std::size_t>(count) > kMaxSweepValues)
-        return {{}, key + ": count " + std::to_string(count) + " must be in [2, " + std::to_string(kMaxSweepValues) + "]"};
+        return {{},
+                key + ": count " + std::to_string(count) + " must be in [2, " + std::to_string(kMaxSweepValues) + "]"};
     const auto trimmed = [](std::string_view t) {
         const std::vector<std::string_view> one = splitItems(t);
         return one.size() == 1 ? one.front() : t;
@@ -171,8 +176,9 @@ ValueList parseValueRange(const ParamSpec& spec, std::string_view fromText, std:
     if (std::string e = readItem(spec, "to", trimmed(toText), to); !e.empty())
         return {{}, e};
     if (logarithmic && !(from > 0 && to > 0))
-        return {{}, key + ": a log spacing needs both ends above 0 (from = " + formatNumber(from) + ", to = "
-                        + formatNumber(to) + ")"};
+        return {{},
+                key + ": a log spacing needs both ends above 0 (from = " + formatNumber(from) +
+                    ", to = " + formatNumber(to) + ")"};
     return {frequencyGrid(from, to, count, logarithmic), {}};
 }
 
@@ -214,13 +220,13 @@ std::string checkFrequencyLimits(const FrequencyResponseOptions& fr)
     if (fr.points < 1 || fr.points > kMaxFrequencyPoints)
         return "points " + std::to_string(fr.points) + ": must be in [1, " + std::to_string(kMaxFrequencyPoints) + "]";
     if (fr.omegaTo < fr.omegaFrom || (fr.points > 1 && !(fr.omegaTo > fr.omegaFrom)))
-        return "omega-to " + formatNumber(fr.omegaTo) + " must be above omega-from " + formatNumber(fr.omegaFrom)
-               + (fr.points > 1 ? " for more than one point" : "");
+        return "omega-to " + formatNumber(fr.omegaTo) + " must be above omega-from " + formatNumber(fr.omegaFrom) +
+               (fr.points > 1 ? " for more than one point" : "");
     if (fr.minCycles < 2 || fr.minCycles > 100000)
         return "min-cycles " + std::to_string(fr.minCycles) + ": must be in [2, 100000]";
     if (fr.maxCycles < fr.minCycles || fr.maxCycles > 100000)
-        return "max-cycles " + std::to_string(fr.maxCycles) + ": must be in [min-cycles = "
-               + std::to_string(fr.minCycles) + ", 100000]";
+        return "max-cycles " + std::to_string(fr.maxCycles) +
+               ": must be in [min-cycles = " + std::to_string(fr.minCycles) + ", 100000]";
     if (fr.windowCycles < 1)
         return "window-cycles " + std::to_string(fr.windowCycles) + ": must be >= 1";
     if (fr.samplesPerCycle < 20 || fr.samplesPerCycle > 100000)
@@ -230,7 +236,8 @@ std::string checkFrequencyLimits(const FrequencyResponseOptions& fr)
     return {};
 }
 
-SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const double> values, const StudyOptions& options)
+SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const double> values,
+                     const StudyOptions& options)
 {
     SweepResult result;
     result.key = std::string(key);
@@ -266,7 +273,7 @@ SweepResult runSweep(const Scenario& base, std::string_view key, std::span<const
     BatchOptions batch;
     batch.threads = options.workers;
     batch.keepSamples = options.keepSamples;
-    batch.keepEvents = false;   // a sweep keeps no events
+    batch.keepEvents = false; // a sweep keeps no events
     batch.progress = options.progress;
     batch.cancel = options.cancel;
     batch.tickSeconds = options.tickSeconds;
@@ -315,7 +322,8 @@ FrequencyPoint frequencyPoint(const Parameters& base, double omega, const Freque
     return pt;
 }
 
-FrequencyResponse frequencyResponse(const Parameters& base, const FrequencyResponseOptions& fr, const StudyOptions& options)
+FrequencyResponse frequencyResponse(const Parameters& base, const FrequencyResponseOptions& fr,
+                                    const StudyOptions& options)
 {
     FrequencyResponse result;
     if (result.error = checkFrequencyLimits(fr); !result.error.empty())

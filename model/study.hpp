@@ -57,7 +57,7 @@ inline constexpr int kMaxFrequencyPoints = 10000;
 
 struct ValueList {
     std::vector<double> values;
-    std::string error;   // empty on success: names the key, the bad item and the range
+    std::string error; // empty on success: names the key, the bad item and the range
 };
 
 // "0.5, 1, 2" (numbers, or choice names for a choice parameter), split at the commas, each item
@@ -78,24 +78,23 @@ std::string memberValueText(const ParamSpec& spec, double value);
 // cross-parameter rule, or gives a run without a duration or over the limits of checkRunLength().
 struct SweepMember {
     Scenario scenario;
-    std::string problem;  // what is wrong, without the member's name
-    std::string error;    // "key = value: " + problem
+    std::string problem; // what is wrong, without the member's name
+    std::string error;   // "key = value: " + problem
 };
 SweepMember sweepMember(const Scenario& base, const ParamSpec& spec, double value);
-
 
 // --- Studies ---
 
 // One run of a sweep.
 struct SweepRun {
-    std::size_t index = 0;          // position in the list of values
-    double value = 0;               // the swept parameter's value
+    std::size_t index = 0; // position in the list of values
+    double value = 0;      // the swept parameter's value
     Parameters parameters;
     double duration = 0, outputStep = 0;
-    std::vector<Sample> samples;    // empty when the sweep kept summaries only (keepSamples)
-    Analysis analysis;              // analyse(samples, parameters) over the whole run
+    std::vector<Sample> samples; // empty when the sweep kept summaries only (keepSamples)
+    Analysis analysis;           // analyse(samples, parameters) over the whole run
     AdvanceStatus status = AdvanceStatus::Ok;
-    std::string message;            // on failure: the simulator's message
+    std::string message; // on failure: the simulator's message
     Counters counters;
     std::vector<std::string> warnings;
 };
@@ -103,9 +102,9 @@ struct SweepRun {
 struct SweepResult {
     std::string key;
     std::vector<double> values;
-    std::vector<SweepRun> runs;     // the runs that finished, in the order of the values
+    std::vector<SweepRun> runs; // the runs that finished, in the order of the values
     bool cancelled = false;
-    std::string error;              // refused before any run: names the key and the value
+    std::string error; // refused before any run: names the key and the value
 };
 
 // Run `base` once per value of the parameter `key`. An unknown key, an out-of-range value, or a
@@ -128,12 +127,12 @@ struct FrequencyResponseOptions {
     double omegaTo = 10.0;
     int points = 20;
     bool logarithmic = true;
-    double steadyTolerance = 1e-3;  // relative cycle-to-cycle change of the fundamental
+    double steadyTolerance = 1e-3; // relative cycle-to-cycle change of the fundamental
     int minCycles = 5;
     int maxCycles = 200;
-    int windowCycles = 3;           // whole periods the fundamental is taken over (at the end)
-    int samplesPerCycle = 200;      // output step = period / samplesPerCycle
-    bool centreStroke = true;       // y(0) = -A / w, clamped inside the stops
+    int windowCycles = 3;      // whole periods the fundamental is taken over (at the end)
+    int samplesPerCycle = 200; // output step = period / samplesPerCycle
+    bool centreStroke = true;  // y(0) = -A / w, clamped inside the stops
 };
 
 // The limits of a frequency response: both ends inside the table's range of omega, from <= to
@@ -147,13 +146,13 @@ std::string checkFrequencyLimits(const FrequencyResponseOptions& fr);
 struct FrequencyPoint {
     std::size_t index = 0;
     double omega = 0;
-    Parameters parameters;          // exactly what was run (omega, input, y_initial set)
+    Parameters parameters; // exactly what was run (omega, input, y_initial set)
     double outputStep = 0;
-    int cycles = 0;                 // whole periods run
-    bool steady = false;            // the steady criterion was met before maxCycles
-    AnalysisWindow window;          // the last windowCycles periods
-    Analysis analysis;              // analyse() of the run over the window
-    ResponsePoint response;         // ratios |X1| / A and phases (unwrapped over the list)
+    int cycles = 0;                    // whole periods run
+    bool steady = false;               // the steady criterion was met before maxCycles
+    AnalysisWindow window;             // the last windowCycles periods
+    Analysis analysis;                 // analyse() of the run over the window
+    ResponsePoint response;            // ratios |X1| / A and phases (unwrapped over the list)
     std::vector<Sample> windowSamples; // the samples of the window, for plotting
     AdvanceStatus status = AdvanceStatus::Ok;
     std::string message;
@@ -161,8 +160,8 @@ struct FrequencyPoint {
 };
 
 struct FrequencyResponse {
-    std::vector<FrequencyPoint> points;  // the points that finished, in frequency order
-    Linearisation linear;                // at (0.5, 0.5, y, 0), z = 0, y = 0 with centreStroke
+    std::vector<FrequencyPoint> points;      // the points that finished, in frequency order
+    Linearisation linear;                    // at (0.5, 0.5, y, 0), z = 0, y = 0 with centreStroke
     std::vector<ResponsePoint> linearPoints; // the linear response at the same frequencies
     bool cancelled = false;
     std::string error;

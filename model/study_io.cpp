@@ -16,8 +16,14 @@ std::string cell(double v)
     return std::isfinite(v) ? formatNumber(v == 0.0 ? 0.0 : v) : std::string();
 }
 
-std::string number(double v) { return formatNumber(v); }
-std::string whole(int v) { return std::to_string(v); }
+std::string number(double v)
+{
+    return formatNumber(v);
+}
+std::string whole(int v)
+{
+    return std::to_string(v);
+}
 
 constexpr std::array<SummaryColumn, 13> kSummaryColumns{{
     {"stuck_fraction", [](const Analysis& a) { return number(a.stuckFraction); }},

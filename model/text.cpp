@@ -15,14 +15,26 @@ std::size_t utf8Length(std::string_view text, std::size_t i)
     const unsigned char c = byte(i);
     std::size_t n = 0;
     unsigned char lo = 0x80, hi = 0xbf; // allowed range of the second byte
-    if (c >= 0xc2 && c <= 0xdf) n = 2;
-    else if (c == 0xe0) { n = 3; lo = 0xa0; }
-    else if ((c >= 0xe1 && c <= 0xec) || c == 0xee || c == 0xef) n = 3;
-    else if (c == 0xed) { n = 3; hi = 0x9f; }
-    else if (c == 0xf0) { n = 4; lo = 0x90; }
-    else if (c >= 0xf1 && c <= 0xf3) n = 4;
-    else if (c == 0xf4) { n = 4; hi = 0x8f; }
-    else return 0;
+    if (c >= 0xc2 && c <= 0xdf)
+        n = 2;
+    else if (c == 0xe0) {
+        n = 3;
+        lo = 0xa0;
+    } else if ((c >= 0xe1 && c <= 0xec) || c == 0xee || c == 0xef)
+        n = 3;
+    else if (c == 0xed) {
+        n = 3;
+        hi = 0x9f;
+    } else if (c == 0xf0) {
+        n = 4;
+        lo = 0x90;
+    } else if (c >= 0xf1 && c <= 0xf3)
+        n = 4;
+    else if (c == 0xf4) {
+        n = 4;
+        hi = 0x8f;
+    } else
+        return 0;
     if (i + n > text.size())
         return 0;
     if (byte(i + 1) < lo || byte(i + 1) > hi)

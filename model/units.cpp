@@ -26,12 +26,30 @@ struct SiScale {
 };
 
 // SI -> display unit
-double same(double si) { return si; }
-double millimetres(double si) { return si * kMillimetresPerMetre; }
-double bar(double si) { return si / kPascalPerBar; }
-double perBar(double si) { return si * kPascalPerBar; }
-double litresPerMinute(double si) { return si * kLitresPerMinutePerCubicMetrePerSecond; }
-double litresPerMinutePerBar(double si) { return si * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar; }
+double same(double si)
+{
+    return si;
+}
+double millimetres(double si)
+{
+    return si * kMillimetresPerMetre;
+}
+double bar(double si)
+{
+    return si / kPascalPerBar;
+}
+double perBar(double si)
+{
+    return si * kPascalPerBar;
+}
+double litresPerMinute(double si)
+{
+    return si * kLitresPerMinutePerCubicMetrePerSecond;
+}
+double litresPerMinutePerBar(double si)
+{
+    return si * kLitresPerMinutePerCubicMetrePerSecond * kPascalPerBar;
+}
 
 // The units of each dimension, declared once, in the order of PhysicalDim: its SI scale at a base
 // (docs/model.md section 5), its SI unit, and the unit it is shown in with the scale from SI.
@@ -58,16 +76,27 @@ constexpr DimensionUnits kDimensions[] = {
     {D::SpoolLength, "m", "mm", [](const Scales& s) { return SiScale{s.length}; }, millimetres},
     {D::Displacement, "m", "mm", [](const Scales& s) { return SiScale{s.length}; }, millimetres},
     // w = w_bar / T_c
-    {D::Frequency, "rad/s", "rad/s", [](const Scales& s) { return SiScale{1.0, s.tc}; }, same},
+    {D::Frequency, "rad/s", "rad/s",
+     [](const Scales& s) {
+         return SiScale{1.0, s.tc};
+     },
+     same},
     // C = C_bar Q_max / P_s, shown in (l/min)/bar
-    {D::Leakage, "m^3/(s Pa)", "(l/min)/bar", [](const Scales& s) { return SiScale{s.qmax, s.pressure}; },
+    {D::Leakage, "m^3/(s Pa)", "(l/min)/bar",
+     [](const Scales& s) {
+         return SiScale{s.qmax, s.pressure};
+     },
      litresPerMinutePerBar},
     // p = p_bar P_s, shown in bar
     {D::Pressure, "Pa", "bar", [](const Scales& s) { return SiScale{s.pressure}; }, bar},
     // spool per piston travel, both in Z_max: the same number
     {D::FeedbackGain, "-", "-", [](const Scales&) { return SiScale{}; }, same},
     // seal friction: f = c (p1 + p2) is F = c A_p (p_A + p_B), so C = c P_s A_p / P_s, shown in N/bar
-    {D::SealFriction, "N/Pa", "N/bar", [](const Scales& s) { return SiScale{s.force, s.pressure}; }, perBar},
+    {D::SealFriction, "N/Pa", "N/bar",
+     [](const Scales& s) {
+         return SiScale{s.force, s.pressure};
+     },
+     perBar},
     // v = v_bar Z_max / T_c, shown in mm/s
     {D::Velocity, "m/s", "mm/s", [](const Scales& s) { return SiScale{s.velocity}; }, millimetres},
     // Q = Q_bar Q_max, shown in l/min
@@ -87,7 +116,10 @@ constexpr bool inEnumOrder()
 }
 static_assert(inEnumOrder(), "kDimensions: one row per PhysicalDim, in its order");
 
-const DimensionUnits& unitsOf(PhysicalDim dim) { return kDimensions[static_cast<std::size_t>(dim)]; }
+const DimensionUnits& unitsOf(PhysicalDim dim)
+{
+    return kDimensions[static_cast<std::size_t>(dim)];
+}
 
 } // namespace
 
@@ -110,7 +142,8 @@ Scales computeScales(const PhysicalBase& base)
     s.length = base.maxSpoolTravel;
     s.velocity = base.maxSpoolTravel / s.tc;
     s.k1 = base.bulkModulus / base.supplyPressure;
-    s.ratedFlow = base.ratedFlow > 0 ? base.ratedFlow : bv * base.maxSpoolTravel * std::sqrt(base.ratedPressureDrop / 2.0);
+    s.ratedFlow =
+        base.ratedFlow > 0 ? base.ratedFlow : bv * base.maxSpoolTravel * std::sqrt(base.ratedPressureDrop / 2.0);
     return s;
 }
 
@@ -133,8 +166,14 @@ double Scales::fromSi(PhysicalDim dim, double si) const
     return si * k.denominator / k.numerator;
 }
 
-std::string_view physicalUnit(PhysicalDim dim) { return unitsOf(dim).displayUnit; }
-std::string_view siUnit(PhysicalDim dim) { return unitsOf(dim).siUnit; }
+std::string_view physicalUnit(PhysicalDim dim)
+{
+    return unitsOf(dim).displayUnit;
+}
+std::string_view siUnit(PhysicalDim dim)
+{
+    return unitsOf(dim).siUnit;
+}
 
 // K2 = V_t / (2 A_p Z_max)
 // K2 = V_t / ((1 + r) A_p Z_max): V_A0 = A_p Z_max K2, V_B0 = r V_A0 (1 + 1.0 = 2.0 exactly).
@@ -167,7 +206,10 @@ double parameterOfKey(const PhysicalKey& key, double si, const PhysicalBase& bas
     return key.parameterOf ? key.parameterOf(si, base, s, into) : s.fromSi(specOf(key.parameter).dim, si);
 }
 
-bool isLoadKey(const PhysicalKey& key) { return !key.isBase() && key.parameter; }
+bool isLoadKey(const PhysicalKey& key)
+{
+    return !key.isBase() && key.parameter;
+}
 
 } // namespace
 
@@ -200,8 +242,14 @@ using P = Parameters;
 constexpr double kPi = std::numbers::pi;
 
 // The bore diameter of the piston area: A_A = pi D^2 / 4.
-double boreFromArea(double area) { return std::sqrt(4.0 * area / kPi); }
-double areaFromBore(double bore) { return kPi * bore * bore / 4.0; }
+double boreFromArea(double area)
+{
+    return std::sqrt(4.0 * area / kPi);
+}
+double areaFromBore(double bore)
+{
+    return kPi * bore * bore / 4.0;
+}
 
 // The load quantities of their own conversion. A_rod = A_A (1 - alpha) = pi d^2 / 4.
 double rodDiameterOf(const B& base, const Scales&, const P& p)
@@ -212,27 +260,36 @@ double areaRatioOf(double rod, const B& base, const Scales&, const P&)
 {
     return 1.0 - kPi * rod * rod / (4.0 * base.pistonArea);
 }
-double totalVolumeOf(const B& base, const Scales&, const P& p) { return totalVolumeFromK2(base, p.k2, p.volume_ratio); }
+double totalVolumeOf(const B& base, const Scales&, const P& p)
+{
+    return totalVolumeFromK2(base, p.k2, p.volume_ratio);
+}
 double k2Of(double volume, const B& base, const Scales&, const P& into)
 {
     return k2FromTotalVolume(base, volume, into.volume_ratio);
 }
 // tau_v = 1 / (2 pi f_v) over T_c, w_v = 2 pi f_n T_c (a frequency not given keeps its parameter).
-double bandwidthOf(const B&, const Scales& s, const P& p) { return 1.0 / (2.0 * kPi * p.valve_time_constant * s.tc); }
+double bandwidthOf(const B&, const Scales& s, const P& p)
+{
+    return 1.0 / (2.0 * kPi * p.valve_time_constant * s.tc);
+}
 double timeConstantOf(double bandwidth, const B&, const Scales& s, const P& into)
 {
     return bandwidth > 0 ? 1.0 / (2.0 * kPi * bandwidth * s.tc) : into.valve_time_constant;
 }
-double naturalFrequencyOf(const B&, const Scales& s, const P& p) { return p.valve_frequency / (2.0 * kPi * s.tc); }
+double naturalFrequencyOf(const B&, const Scales& s, const P& p)
+{
+    return p.valve_frequency / (2.0 * kPi * s.tc);
+}
 double valveFrequencyOf(double natural, const B&, const Scales& s, const P& into)
 {
     return natural > 0 ? 2.0 * kPi * natural * s.tc : into.valve_frequency;
 }
 
 // A base constant: its SI range and member (value = perMember * member).
-PhysicalKey baseKey(std::string_view key, std::string_view symbol, std::string_view unit,
-                    std::string_view description, double minimum, double maximum, double B::*member,
-                    double perMember = 1.0, double P::*parameter = nullptr)
+PhysicalKey baseKey(std::string_view key, std::string_view symbol, std::string_view unit, std::string_view description,
+                    double minimum, double maximum, double B::*member, double perMember = 1.0,
+                    double P::*parameter = nullptr)
 {
     return {key, symbol, unit, description, minimum, maximum, member, perMember, parameter};
 }
@@ -329,7 +386,10 @@ PhysicalRange physicalRange(const PhysicalKey& key, const PhysicalBase& base)
     return {std::min(a, b), std::max(a, b)};
 }
 
-std::span<const PhysicalKey> physicalKeys() { return keyTable(); }
+std::span<const PhysicalKey> physicalKeys()
+{
+    return keyTable();
+}
 
 const PhysicalKey* findPhysicalKey(std::string_view key)
 {
@@ -451,8 +511,8 @@ std::string setPhysicalAll(std::span<const PhysicalValue> values, PhysicalBase& 
         *failedKey = nullptr;
     if (!frictionOrdered(q)) {
         const PhysicalLoad load = toPhysical(to, q);
-        return "stiction = " + siText(load[&Parameters::stiction], "N") + " is below coulomb = " +
-               siText(load[&Parameters::coulomb], "N") +
+        return "stiction = " + siText(load[&Parameters::stiction], "N") +
+               " is below coulomb = " + siText(load[&Parameters::coulomb], "N") +
                " once every key is set: the static friction force cannot be below the sliding one (raise stiction or "
                "lower coulomb)";
     }

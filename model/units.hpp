@@ -29,18 +29,18 @@ namespace hs {
 
 // The physical constants that fix the scales (SI units).
 struct PhysicalBase {
-    double dischargeCoefficient = 0.61;     // C_d
-    double spoolDiameter = 5e-3;            // D [m], W = pi D
-    double density = 870.0;                 // rho [kg/m^3]
-    double supplyPressure = 70e5;           // P_s [Pa]
-    double pistonArea = 10e-4;              // A_p [m^2]
-    double maxSpoolTravel = 0.5e-3;         // Z_max [m]
-    double bulkModulus = 6.67e8;            // beta [Pa]; K1 in Parameters takes precedence in a run
+    double dischargeCoefficient = 0.61; // C_d
+    double spoolDiameter = 5e-3;        // D [m], W = pi D
+    double density = 870.0;             // rho [kg/m^3]
+    double supplyPressure = 70e5;       // P_s [Pa]
+    double pistonArea = 10e-4;          // A_p [m^2]
+    double maxSpoolTravel = 0.5e-3;     // Z_max [m]
+    double bulkModulus = 6.67e8;        // beta [Pa]; K1 in Parameters takes precedence in a run
     // The valve by its datasheet (docs/model.md section 13.5): rated flow Q_N [m^3/s] at the rated
     // total pressure drop dp_N [Pa] (both lands, dp_N / 2 each) with the spool at its rated travel
     // Z_max. Q_N = 0: not given, the orifice coefficient is C_d pi D sqrt(2 / rho).
-    double ratedFlow = 0.0;                 // Q_N [m^3/s]
-    double ratedPressureDrop = 70e5;        // dp_N [Pa], used only with Q_N > 0
+    double ratedFlow = 0.0;          // Q_N [m^3/s]
+    double ratedPressureDrop = 70e5; // dp_N [Pa], used only with Q_N > 0
 
     bool operator==(const PhysicalBase&) const = default;
 };
@@ -102,12 +102,12 @@ PhysicalLoad toPhysical(const PhysicalBase& base, const Parameters& p);
 // dimension. The port width W = pi D is a second way to give the spool diameter; the bulk modulus
 // sets K1.
 struct PhysicalKey {
-    std::string_view key;         // "supply_pressure"
-    std::string_view symbol;      // "P_s"
-    std::string_view unit;        // SI: "Pa"
+    std::string_view key;    // "supply_pressure"
+    std::string_view symbol; // "P_s"
+    std::string_view unit;   // SI: "Pa"
     std::string_view description;
-    double minimum = 0;           // SI range of a base constant (a load quantity: the range of its
-    double maximum = 0;           // parameter, converted with the base)
+    double minimum = 0;                      // SI range of a base constant (a load quantity: the range of its
+    double maximum = 0;                      // parameter, converted with the base)
     double PhysicalBase::*base = nullptr;    // a base constant's member (null for a load quantity)
     double perMember = 1.0;                  // value = perMember * member (W = pi D)
     double Parameters::*parameter = nullptr; // the parameter the key sets (null: the scales only)

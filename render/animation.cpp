@@ -86,7 +86,8 @@ std::string writePng(const QImage& image, const QString& path)
     // mostly white; the encoding is most of a frame's cost.
     if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG", 80))
         return "cannot encode the frame " + str(path);
-    return hs::writeFileAtomically(path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return hs::writeFileAtomically(path8(path),
+                                   std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 }
 
 AnimationResult failure(std::string message)
@@ -123,9 +124,8 @@ std::optional<std::string> makeTemporary(const QString& target, bool stream, std
             return "cannot write " + str(target) + ": " + str(parent) + " is on a virtual file system";
         parent = QDir::tempPath();
     }
-    dir = std::make_unique<QTemporaryDir>(QDir(parent).filePath(QStringLiteral(".%1.partial-%2-XXXXXX")
-                                                                     .arg(info.fileName())
-                                                                     .arg(static_cast<qint64>(::getpid()))));
+    dir = std::make_unique<QTemporaryDir>(QDir(parent).filePath(
+        QStringLiteral(".%1.partial-%2-XXXXXX").arg(info.fileName()).arg(static_cast<qint64>(::getpid()))));
     if (!dir->isValid())
         return "cannot write " + str(target) + ": cannot create a temporary folder in " + str(parent) + ": " +
                str(dir->errorString());
@@ -219,7 +219,8 @@ bool ffmpegWriteFailed(const QString& errors)
 
 // The message of a failed ffmpeg: its exit, its stderr, and first the cause when it is a full disk
 // (its own words, or no space left in the folder it wrote into).
-AnimationResult ffmpegFailure(const QString& target, const QString& folder, const QProcess& process, const QString& errors)
+AnimationResult ffmpegFailure(const QString& target, const QString& folder, const QProcess& process,
+                              const QString& errors)
 {
     const std::string what = process.exitStatus() != QProcess::NormalExit ? std::string("ffmpeg crashed")
                              : process.exitCode() != 0
@@ -287,8 +288,8 @@ std::string publishFile(const QString& written, const QString& target, hs::Strea
     const QByteArray bytes = file.readAll();
     if (bytes.isEmpty() || bytes.size() != file.size())
         return "ffmpeg wrote an empty or unreadable file for " + str(target);
-    return hs::writeFileAtomically(path8(target), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
-                                   streams);
+    return hs::writeFileAtomically(
+        path8(target), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())), streams);
 }
 
 QString fpsText(double fps)
@@ -323,15 +324,17 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
         const QString pattern = tmp.filePath(QStringLiteral("frame_%05d.png"));
         const QString palette = tmp.filePath(QStringLiteral("palette.png"));
         const QStringList input = {QStringLiteral("-framerate"), fpsText(request.fps), QStringLiteral("-i"), pattern};
-        if (auto r = runFfmpeg(ffmpeg, quiet + input + QStringList{QStringLiteral("-vf"), QStringLiteral("palettegen"), palette},
-                               request.target, tmp.path(), {}, cancel))
+        if (auto r = runFfmpeg(
+                ffmpeg, quiet + input + QStringList{QStringLiteral("-vf"), QStringLiteral("palettegen"), palette},
+                request.target, tmp.path(), {}, cancel))
             return *r;
-        if (auto r = runFfmpeg(ffmpeg,
-                               quiet + input + QStringList{QStringLiteral("-i"), palette, QStringLiteral("-lavfi"),
-                                                           QStringLiteral("paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"),
-                                                           QStringLiteral("-loop"),
-                                                           QStringLiteral("0"), written},
-                               request.target, tmp.path(), {}, cancel))
+        if (auto r =
+                runFfmpeg(ffmpeg,
+                          quiet + input +
+                              QStringList{QStringLiteral("-i"), palette, QStringLiteral("-lavfi"),
+                                          QStringLiteral("paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"),
+                                          QStringLiteral("-loop"), QStringLiteral("0"), written},
+                          request.target, tmp.path(), {}, cancel))
             return *r;
     } else {
         // Raw frames on a pipe; H.264 needs even sides: an odd one is padded with white.
@@ -339,15 +342,29 @@ AnimationResult exportVideo(const AnimationRequest& request, int frames, const A
         if (!painter.valid())
             return failure("cannot allocate a frame of the requested size");
         const QString size = QStringLiteral("%1x%2").arg(request.size.width()).arg(request.size.height());
-        const QStringList arguments =
-            quiet + QStringList{QStringLiteral("-f"), QStringLiteral("rawvideo"), QStringLiteral("-pix_fmt"),
-                                QStringLiteral("bgra"), QStringLiteral("-s"), size, QStringLiteral("-r"),
-                                fpsText(request.fps), QStringLiteral("-i"), QStringLiteral("-"),
-                                QStringLiteral("-vf"), QStringLiteral("pad=ceil(iw/2)*2:ceil(ih/2)*2:0:0:white"),
-                                QStringLiteral("-c:v"), QStringLiteral("libx264"), QStringLiteral("-preset"),
-                                QStringLiteral("veryfast"), QStringLiteral("-pix_fmt"), QStringLiteral("yuv420p"),
-                                QStringLiteral("-movflags"), QStringLiteral("+faststart"), QStringLiteral("-f"),
-                                QStringLiteral("mp4"), written};
+        const QStringList arguments = quiet + QStringList{QStringLiteral("-f"),
+                                                          QStringLiteral("rawvideo"),
+                                                          QStringLiteral("-pix_fmt"),
+                                                          QStringLiteral("bgra"),
+                                                          QStringLiteral("-s"),
+                                                          size,
+                                                          QStringLiteral("-r"),
+                                                          fpsText(request.fps),
+                                                          QStringLiteral("-i"),
+                                                          QStringLiteral("-"),
+                                                          QStringLiteral("-vf"),
+                                                          QStringLiteral("pad=ceil(iw/2)*2:ceil(ih/2)*2:0:0:white"),
+                                                          QStringLiteral("-c:v"),
+                                                          QStringLiteral("libx264"),
+                                                          QStringLiteral("-preset"),
+                                                          QStringLiteral("veryfast"),
+                                                          QStringLiteral("-pix_fmt"),
+                                                          QStringLiteral("yuv420p"),
+                                                          QStringLiteral("-movflags"),
+                                                          QStringLiteral("+faststart"),
+                                                          QStringLiteral("-f"),
+                                                          QStringLiteral("mp4"),
+                                                          written};
         // A failed write stops the feed at once (writing on loses what ffmpeg said); its exit
         // status and stderr then tell why (runFfmpeg).
         const auto feed = [&](QProcess& process, QByteArray& errors) -> std::optional<AnimationResult> {
@@ -399,8 +416,8 @@ std::optional<int> animationFrames(const AnimationRequest& request, std::string&
     }
     const double count = std::round(request.slide.figure.window->length() * request.fps / request.speed);
     if (count > maxAnimationFrames) {
-        error = "the animation would have " + number(count) + " frames, more than " + std::to_string(maxAnimationFrames) +
-                ": raise the speed or shorten the range";
+        error = "the animation would have " + number(count) + " frames, more than " +
+                std::to_string(maxAnimationFrames) + ": raise the speed or shorten the range";
         return std::nullopt;
     }
     if (request.slide.servo == false && request.slide.figure.panels.empty() && request.slide.xy.empty()) {
@@ -418,7 +435,7 @@ double frameTime(const AnimationRequest& request, int k)
 AnimationFormat animationFormatOf(const QString& target)
 {
     const QString suffix = QFileInfo(target).suffix().toLower();
-    return suffix == QLatin1String("mp4") ? AnimationFormat::Mp4
+    return suffix == QLatin1String("mp4")   ? AnimationFormat::Mp4
            : suffix == QLatin1String("gif") ? AnimationFormat::Gif
                                             : AnimationFormat::PngSequence;
 }
@@ -449,7 +466,8 @@ AnimationResult exportAnimation(const AnimationRequest& request, const Animation
     if (request.size.width() < minSlideSide || request.size.height() < minSlideSide ||
         request.size.width() > maxSlideSide || request.size.height() > maxSlideSide)
         return failure("size " + std::to_string(request.size.width()) + " x " + std::to_string(request.size.height()) +
-                       ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) + " pixels");
+                       ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
+                       " pixels");
     AnimationResult result;
     if (request.format == AnimationFormat::PngSequence) {
         const QFileInfo info(request.target);

@@ -50,12 +50,12 @@ inline constexpr double maxAnimationFps = 120;
 inline constexpr int maxAnimationFrames = 36000; // 20 minutes at 30 frames/s
 
 struct AnimationRequest {
-    Slide slide;            // figure.window is the range; servo, views, units, title, caption
+    Slide slide; // figure.window is the range; servo, views, units, title, caption
     QSize size{1280, 720};
     double fps = 30;
-    double speed = 1;       // simulated time (nondimensional) per second of video
+    double speed = 1; // simulated time (nondimensional) per second of video
     AnimationFormat format = AnimationFormat::PngSequence;
-    QString target;         // a folder (PNG sequence) or a .mp4 / .gif file
+    QString target;                             // a folder (PNG sequence) or a .mp4 / .gif file
     hs::Streams streams = hs::Streams::Refused; // Direct: a video may go to a FIFO or a device
 };
 
@@ -78,8 +78,8 @@ struct AnimationResult {
     bool ok = false;
     bool cancelled = false;
     int frames = 0;
-    double seconds = 0;     // wall time
-    std::string message;    // what was written, or why nothing was
+    double seconds = 0;  // wall time
+    std::string message; // what was written, or why nothing was
 };
 
 // Progress: frames done of the total (called from the rendering thread); cancel: checked between

@@ -94,7 +94,8 @@ void digest(std::span<const std::span<const hs::Sample>> pieces, const DigestReq
         }
         for (int c = 0; c < columns; ++c) {
             const std::size_t k = static_cast<std::size_t>(c);
-            appendDensity(sh, {request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime}, onCount[f][k], allCount[k]);
+            appendDensity(sh, {request.t0 + c * columnTime, request.t0 + (c + 1) * columnTime}, onCount[f][k],
+                          allCount[k]);
         }
     }
 }

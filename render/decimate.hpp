@@ -56,11 +56,11 @@ using SignalRead = double (*)(const hs::Sample&);
 using FlagRead = bool (*)(const hs::Sample&);
 
 struct DigestRequest {
-    double t0 = 0, t1 = 1;          // the window, nondimensional
-    int columns = 1;                // pixel columns of the plot area
-    double xFactor = 1;             // display factor of time
+    double t0 = 0, t1 = 1; // the window, nondimensional
+    int columns = 1;       // pixel columns of the plot area
+    double xFactor = 1;    // display factor of time
     std::vector<SignalRead> values;
-    std::vector<double> yFactors;   // display factor per signal
+    std::vector<double> yFactors; // display factor per signal
     std::vector<FlagRead> flags;
 };
 

@@ -85,7 +85,8 @@ std::string savePainting(QSize size, FigureFormat format, double dpi, const QStr
     const QByteArray bytes = encodePainting(size, format, dpi, title, description, paint);
     if (bytes.isEmpty())
         return "cannot encode " + std::string(what) + " for " + path.toStdString();
-    return hs::writeFileAtomically(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    return hs::writeFileAtomically(path.toStdString(),
+                                   std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
 }
 
 } // namespace hsui

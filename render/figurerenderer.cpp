@@ -7,7 +7,6 @@
 // what the GUI shows.
 #include "figurerenderer.hpp"
 
-
 #include "decimate.hpp"
 #include "figurestyle.hpp"
 #include "qtext.hpp"
@@ -32,10 +31,7 @@ constexpr int kSubtitleLines = 3;
 struct Axis {
     double min = -1, max = 1;
     std::vector<double> ticks;
-    double toY(double v, const QRectF& area) const
-    {
-        return area.bottom() - (v - min) / (max - min) * area.height();
-    }
+    double toY(double v, const QRectF& area) const { return area.bottom() - (v - min) / (max - min) * area.height(); }
 };
 
 // Everything the drawing needs, derived from the figure and the size.
@@ -45,14 +41,13 @@ struct Layout {
     QRectF titleRect, subtitleRect, legendRect;
     FigureLayout figure;
     std::vector<Axis> values;
-    std::vector<double> timeTicks;   // display units
+    std::vector<double> timeTicks; // display units
     double timeTickLabelTop = 0;
     double timeTitleTop = 0;
-    double tickLabelRight = 0;   // right edge of the value tick labels
-    double axisTitleCentre = 0;  // x of the centre of the rotated value titles
+    double tickLabelRight = 0;  // right edge of the value tick labels
+    double axisTitleCentre = 0; // x of the centre of the rotated value titles
     double gap = 0;
 };
-
 
 // Multiples of the interval inside [min, max], with values within rounding of zero set to zero.
 std::vector<double> ticksIn(double min, double max, double interval)
@@ -86,7 +81,9 @@ const hs::SignalSpec& panelSignal(const Figure& figure, std::size_t panel)
 QString valueTitle(const Figure& figure, std::size_t panel)
 {
     const hs::SignalSpec& spec = panelSignal(figure, panel);
-    const QString name = spec.key == "friction" ? QStringLiteral("F_f") : spec.key == "driving_force" ? QStringLiteral("F_d") : qs(spec.key);
+    const QString name = spec.key == "friction"        ? QStringLiteral("F_f")
+                         : spec.key == "driving_force" ? QStringLiteral("F_d")
+                                                       : qs(spec.key);
     return QStringLiteral("%1 [%2]").arg(name, figure.units.unit(spec.dim, spec.unit));
 }
 
@@ -145,7 +142,10 @@ std::vector<LegendEntry> legendEntries(const Figure& figure)
 }
 
 // The width of one legend entry and its swatch.
-double swatchWidth(double scale) { return 30 * scale; }
+double swatchWidth(double scale)
+{
+    return 30 * scale;
+}
 double entryWidth(const LegendEntry& e, const QFontMetricsF& fm, double scale)
 {
     return swatchWidth(scale) + 6 * scale + fm.horizontalAdvance(e.text) + 22 * scale;
@@ -252,7 +252,8 @@ Layout computeLayout(const Figure& figure, QSize size)
         // Word-wrapped, at most kSubtitleLines lines.
         const QRectF room(margin, y, w - 2 * margin, 1e6);
         const double used = subFm.boundingRect(room, Qt::TextWordWrap, figure.subtitle).height();
-        L.subtitleRect = QRectF(margin, y, w - 2 * margin, std::min(used, kSubtitleLines * subFm.lineSpacing()) + 2 * s);
+        L.subtitleRect =
+            QRectF(margin, y, w - 2 * margin, std::min(used, kSubtitleLines * subFm.lineSpacing()) + 2 * s);
         y += L.subtitleRect.height() + 2 * s;
     }
     L.axisTitleCentre = margin + axisFm.height() / 2;
@@ -270,8 +271,8 @@ Layout computeLayout(const Figure& figure, QSize size)
     const double panelHeight = std::max(10.0, (bottom - y - (count - 1) * L.gap) / count);
     L.figure.panels.resize(panels);
     for (std::size_t p = 0; p < panels; ++p)
-        L.figure.panels[p] = QRectF(left, y + static_cast<double>(p) * (panelHeight + L.gap),
-                                    std::max(10.0, right - left), panelHeight);
+        L.figure.panels[p] =
+            QRectF(left, y + static_cast<double>(p) * (panelHeight + L.gap), std::max(10.0, right - left), panelHeight);
     L.timeTickLabelTop = (panels ? L.figure.panels.back().bottom() : y) + 4 * s;
     L.timeTitleTop = L.timeTickLabelTop + tickFm.height() + 2 * s;
     return L;
@@ -290,7 +291,7 @@ void fillInterval(QPainter& painter, const FigureLayout& fig, const QRectF& area
 // at most two points per pixel column, and the stuck, end-stop and cavitation shading, with the
 // same merging of close runs and the same density view when the runs are too many to tell apart.
 struct PanelDigest {
-    QPolygonF curve;               // pixels
+    QPolygonF curve; // pixels
     Shading stuck, stop, cavitation;
 };
 
@@ -328,7 +329,8 @@ void fillShading(QPainter& painter, const FigureLayout& fig, const QRectF& area,
 {
     const int alpha = color.alpha();
     for (std::size_t i = 0; i < shading.intervals.size(); ++i) {
-        color.setAlpha(std::max(1, static_cast<int>(std::lround(static_cast<double>(alpha) * static_cast<double>(shading.weights[i])))));
+        color.setAlpha(std::max(
+            1, static_cast<int>(std::lround(static_cast<double>(alpha) * static_cast<double>(shading.weights[i])))));
         painter.setBrush(color);
         fillInterval(painter, fig, area, {shading.intervals[i].from, shading.intervals[i].to}, y0, y1);
     }
@@ -357,8 +359,7 @@ void drawLegend(QPainter& painter, const Figure& figure, const Layout& L)
             painter.drawRect(QRectF(x, mid - 6 * s, swatchWidth(s), 12 * s));
         }
         painter.setPen(style::textColor);
-        painter.drawText(QRectF(x + swatchWidth(s) + 6 * s, y, w, rowHeight), Qt::AlignLeft | Qt::AlignVCenter,
-                         e.text);
+        painter.drawText(QRectF(x + swatchWidth(s) + 6 * s, y, w, rowHeight), Qt::AlignLeft | Qt::AlignVCenter, e.text);
         x += w;
     }
 }
@@ -521,7 +522,7 @@ void paintFigure(QPainter& painter, const Figure& figure, QSize size)
     painter.setFont(L.titleFont);
     if (!figure.title.isEmpty())
         painter.drawText(L.titleRect, Qt::AlignLeft | Qt::AlignVCenter,
-                     QFontMetricsF(L.titleFont).elidedText(figure.title, Qt::ElideRight, L.titleRect.width()));
+                         QFontMetricsF(L.titleFont).elidedText(figure.title, Qt::ElideRight, L.titleRect.width()));
     if (!figure.subtitle.isEmpty()) {
         painter.save();
         painter.setPen(style::textColor);

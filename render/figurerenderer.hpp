@@ -39,7 +39,9 @@ namespace hsui {
 struct FigureCurve {
     FigureCurve() = default;
     FigureCurve(QString text, std::span<const hs::Sample> run, std::span<const hs::Event> transitions = {})
-        : label(std::move(text)), samples(run), events(transitions) {}
+        : label(std::move(text)), samples(run), events(transitions)
+    {
+    }
     QString label;
     std::span<const hs::Sample> samples;
     // The run's events (time order; may be empty): the stuck shading runs from the exact stick to
@@ -72,7 +74,7 @@ struct Figure {
     std::optional<TimeWindow> window; // the time range shown (unset: all of every curve)
     FigureUnits units;
     std::vector<std::string> panels = defaultPanelKeys; // signal keys, top to bottom (allPanelKeys)
-    std::optional<double> stictionLine; // f_s: dashed +-f_s on the driving-force panel (unset: none)
+    std::optional<double> stictionLine{};               // f_s: dashed +-f_s on the driving-force panel (unset: none)
     bool family() const { return curves.size() > 1; }
     bool hasLive() const { return family() && !live.samples.empty(); }
 };
@@ -110,8 +112,7 @@ std::string savePainting(QSize size, FigureFormat format, double dpi, const QStr
 // A figure of any kind (Figure, MapFigure, Slide) that paint() draws whole at `size`, as an image,
 // encoded bytes or a file, with its title and `description` as the file's metadata: the one way
 // every kind is rendered, encoded and saved.
-template <class F>
-struct Painting {
+template <class F> struct Painting {
     void (*paint)(QPainter&, const F&, QSize);
     const F& figure;
     QSize size;

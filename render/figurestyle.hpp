@@ -17,8 +17,8 @@ namespace hsui::style {
 inline constexpr std::array<const char*, 4> plottedKeys = {"v", "y", "p1", "p2"};
 
 // Curve colours of the signals.
-inline const std::array<QColor, 4> signalColors = {QColor(20, 90, 200), QColor(20, 140, 60),
-                                                   QColor(200, 40, 40), QColor(130, 40, 170)};
+inline const std::array<QColor, 4> signalColors = {QColor(20, 90, 200), QColor(20, 140, 60), QColor(200, 40, 40),
+                                                   QColor(130, 40, 170)};
 
 // The friction view's forces: the friction force F_f and the driving force F_d (as in the GUI's
 // friction views) against the stiction threshold +-f_s.
@@ -52,9 +52,9 @@ inline const QColor cavitationColor(230, 0, 0, 200);
 // Members of a family, in the order of their values: a sequence from dark blue through green and
 // orange to dark red, so that the order of the values reads from the colours. A family of n members
 // takes n colours spread over the whole sequence.
-inline const std::array<QColor, 8> familyColors = {
-    QColor(0, 60, 150),  QColor(0, 130, 200), QColor(0, 150, 110), QColor(110, 165, 0),
-    QColor(225, 160, 0), QColor(235, 100, 0), QColor(205, 30, 40), QColor(130, 0, 50)};
+inline const std::array<QColor, 8> familyColors = {QColor(0, 60, 150),  QColor(0, 130, 200), QColor(0, 150, 110),
+                                                   QColor(110, 165, 0), QColor(225, 160, 0), QColor(235, 100, 0),
+                                                   QColor(205, 30, 40), QColor(130, 0, 50)};
 inline QColor familyColor(std::size_t i, std::size_t n)
 {
     const std::size_t last = familyColors.size() - 1;
@@ -140,7 +140,10 @@ inline double tickInterval(double min, double max, int ticks)
         // -> 2 -> 1 (-480..480 gets -250, 0, 250, not five labels at 200).
         const double magnitude = std::pow(10.0, std::floor(std::log10(interval) + 1e-9));
         const double mantissa = interval / magnitude;
-        interval = mantissa > 4 ? 2.5 * magnitude : mantissa > 2.2 ? 2 * magnitude : mantissa > 1.5 ? magnitude : 0.5 * magnitude;
+        interval = mantissa > 4     ? 2.5 * magnitude
+                   : mantissa > 2.2 ? 2 * magnitude
+                   : mantissa > 1.5 ? magnitude
+                                    : 0.5 * magnitude;
     }
     return interval;
 }

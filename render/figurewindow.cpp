@@ -20,8 +20,8 @@ std::span<const hs::Sample> samplesIn(std::span<const hs::Sample> samples, TimeW
     const auto first = std::lower_bound(samples.begin(), samples.end(), window.t0, [](const hs::Sample& s, double t) {
         return s.t < t - 1e-9 * std::max(1.0, std::abs(t));
     });
-    const auto last = std::upper_bound(first, samples.end(), window.t1,
-                                       [](double t, const hs::Sample& s) { return t < s.t; });
+    const auto last =
+        std::upper_bound(first, samples.end(), window.t1, [](double t, const hs::Sample& s) { return t < s.t; });
     return {first, last};
 }
 

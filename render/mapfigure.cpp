@@ -90,8 +90,10 @@ std::vector<Tick> axisTicks(const hs::MapAxis& axis, const MapAxisView& view, do
     if (axis.log && dmin > 0) {
         // Decades, with 2 and 5 between them (or every digit when the axis spans under a decade).
         const bool narrow = dmax / dmin < 10;
-        const std::vector<int> mantissas = narrow ? std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9} : std::vector<int>{1, 2, 5};
-        for (int k = static_cast<int>(std::floor(std::log10(dmin))) - 1; k <= static_cast<int>(std::ceil(std::log10(dmax))); ++k)
+        const std::vector<int> mantissas =
+            narrow ? std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9} : std::vector<int>{1, 2, 5};
+        for (int k = static_cast<int>(std::floor(std::log10(dmin))) - 1;
+             k <= static_cast<int>(std::ceil(std::log10(dmax))); ++k)
             for (int m : mantissas) {
                 const double d = m * std::pow(10.0, k);
                 if (d >= dmin * (1 - 1e-9) && d <= dmax * (1 + 1e-9))
@@ -192,7 +194,8 @@ Frame frame(const MapFigure& f, QSize size)
     // The legend's width: the widest entry, or the colour bar with its labels.
     double legendWidth = 0;
     if (!f.metric.empty()) {
-        legendWidth = std::max(lm.horizontalAdvance(qs(f.metric)), 22 * s + gap + tm.horizontalAdvance(QStringLiteral("-0.000")));
+        legendWidth =
+            std::max(lm.horizontalAdvance(qs(f.metric)), 22 * s + gap + tm.horizontalAdvance(QStringLiteral("-0.000")));
     } else {
         for (hs::Regime r : classesPresent(f))
             legendWidth = std::max(legendWidth, 22 * s + gap + lm.horizontalAdvance(qs(hs::regimeName(r))));
@@ -264,8 +267,8 @@ void paintLegend(QPainter& painter, const MapFigure& f, const Frame& F, const Me
             painter.setPen(QPen(style::plotFrame, 1));
             painter.drawRect(swatch);
             painter.setPen(style::textColor);
-            painter.drawText(QRectF(swatch.right() + 8 * s, y, L.width(), lm.height()), Qt::AlignLeft | Qt::AlignVCenter,
-                             qs(hs::regimeName(r)));
+            painter.drawText(QRectF(swatch.right() + 8 * s, y, L.width(), lm.height()),
+                             Qt::AlignLeft | Qt::AlignVCenter, qs(hs::regimeName(r)));
             y += lm.height() + 4 * s;
         }
         y += 8 * s;
@@ -280,8 +283,8 @@ void paintLegend(QPainter& painter, const MapFigure& f, const Frame& F, const Me
             painter.drawLine(QPointF(L.left(), cy), QPointF(L.left() + 24 * s, cy));
         }
         painter.setPen(style::textColor);
-        painter.drawText(QRectF(L.left() + 30 * s, y, L.width() - 30 * s, lm.height()), Qt::AlignLeft | Qt::AlignVCenter,
-                         qs(l.label));
+        painter.drawText(QRectF(L.left() + 30 * s, y, L.width() - 30 * s, lm.height()),
+                         Qt::AlignLeft | Qt::AlignVCenter, qs(l.label));
         y += lm.height() + 4 * s;
     }
 }
@@ -451,7 +454,8 @@ QString describeMapPoint(const MapFigure& figure, const hs::MapPoint& p)
         const MapAxisView view = mapAxisView(*axis, figure.units);
         lines << QStringLiteral("%1 = %2%3")
                      .arg(qs(axis->key), QString::number(value * view.factor, 'g', 6),
-                          view.unit.isEmpty() || view.unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + view.unit);
+                          view.unit.isEmpty() || view.unit == QLatin1String("-") ? QString()
+                                                                                 : QLatin1Char(' ') + view.unit);
     }
     lines << QStringLiteral("class: %1").arg(qs(hs::regimeName(p.value.regime)));
     if (ran(p))
@@ -505,7 +509,8 @@ void paintMap(QPainter& painter, const MapFigure& f, QSize size)
             for (const auto& segment : line.segments) {
                 QPainterPath path;
                 for (std::size_t k = 0; k < segment.size(); ++k) {
-                    const QPointF q = L.at(axisFraction(f.options.x, segment[k][0]), axisFraction(f.options.y, segment[k][1]));
+                    const QPointF q =
+                        L.at(axisFraction(f.options.x, segment[k][0]), axisFraction(f.options.y, segment[k][1]));
                     k == 0 ? path.moveTo(q) : path.lineTo(q);
                 }
                 if (segment.size() == 1)
@@ -537,7 +542,8 @@ void paintMap(QPainter& painter, const MapFigure& f, QSize size)
         painter.setPen(QPen(style::textColor, 1));
         painter.drawLine(q, q + QPointF(0, tickLength));
         const double width = tm.horizontalAdvance(t.label) + 4;
-        painter.drawText(QRectF(q.x() - width / 2, q.y() + tickLength + 2, width, tm.height()), Qt::AlignCenter, t.label);
+        painter.drawText(QRectF(q.x() - width / 2, q.y() + tickLength + 2, width, tm.height()), Qt::AlignCenter,
+                         t.label);
     }
     for (const Tick& t : F.yTicks) {
         const QPointF q = L.at(0, t.fraction);
@@ -548,8 +554,9 @@ void paintMap(QPainter& painter, const MapFigure& f, QSize size)
     }
     painter.setFont(F.axisTitle);
     painter.setPen(style::titleColor);
-    painter.drawText(QRectF(L.area.left(), L.area.bottom() + tickLength + tm.height() + 6 * s, L.area.width(), am.height()),
-                     Qt::AlignCenter, F.xView.title);
+    painter.drawText(
+        QRectF(L.area.left(), L.area.bottom() + tickLength + tm.height() + 6 * s, L.area.width(), am.height()),
+        Qt::AlignCenter, F.xView.title);
     painter.save();
     painter.translate(8 * s + am.height() / 2, L.area.center().y());
     painter.rotate(-90);

@@ -41,9 +41,9 @@ inline constexpr int maxMapImageSide = 1025;
 struct MapFigure {
     QString title;
     QString subtitle;
-    hs::MapOptions options;             // the axes and the grid (finestPoints)
-    std::vector<hs::MapPoint> points;   // the points run so far, in any order
-    std::string metric;                 // empty: colour by class; else a metric of mapMetricTable()
+    hs::MapOptions options;           // the axes and the grid (finestPoints)
+    std::vector<hs::MapPoint> points; // the points run so far, in any order
+    std::string metric;               // empty: colour by class; else a metric of mapMetricTable()
     std::vector<hs::OverlayLine> overlays;
     FigureUnits units;
     std::optional<std::size_t> highlight; // index into points: ringed
@@ -57,8 +57,8 @@ QColor metricColor(double f);
 // How an axis shows: the display factor (display value = value * factor) and the title.
 struct MapAxisView {
     double factor = 1;
-    QString title;   // "stiction f_s (N)"
-    QString unit;    // "N"
+    QString title; // "stiction f_s (N)"
+    QString unit;  // "N"
 };
 MapAxisView mapAxisView(const hs::MapAxis& axis, const FigureUnits& units);
 
@@ -66,8 +66,8 @@ MapAxisView mapAxisView(const hs::MapAxis& axis, const FigureUnits& units);
 double axisFraction(const hs::MapAxis& axis, double value);
 
 struct MapLayout {
-    QRectF area;      // the plot area
-    QRectF legend;    // the class legend or the colour bar, right of the area
+    QRectF area;   // the plot area
+    QRectF legend; // the class legend or the colour bar, right of the area
     double scale = 1;
     // Fractions along the axes (x right, y up) -> page coordinates, and back (nullopt outside).
     QPointF at(double fx, double fy) const;

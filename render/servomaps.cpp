@@ -47,7 +47,8 @@ ServoState servoStateOf(const hs::Sample& sample, const hs::Parameters& p)
     s.stopForce = sample.atStop() ? -sample.drivingForce : 0.0;
     s.netForce = held ? 0.0 : s.pressureForce + s.springForce + s.damperForce - s.friction;
     // Terms that cancel (at a breakaway onto f_c = f_s, F_d = F_f): no force, drawn as 0.
-    const double terms = std::abs(s.pressureForce) + std::abs(s.springForce) + std::abs(s.damperForce) + std::abs(s.friction);
+    const double terms =
+        std::abs(s.pressureForce) + std::abs(s.springForce) + std::abs(s.damperForce) + std::abs(s.friction);
     s.netForce = hs::withoutRoundoff(s.netForce, terms);
     s.stictionLimit = hs::stictionLimit(p, x);
     return s;
@@ -81,7 +82,8 @@ double travelMagnification(const hs::Parameters& p)
 
 double rulerRange(const hs::Parameters& p)
 {
-    const double travel = (p.input == hs::InputKind::Step ? 1.25 * std::abs(p.step) : 2.0 * p.amplitude / p.omega) + std::abs(p.y_initial);
+    const double travel = (p.input == hs::InputKind::Step ? 1.25 * std::abs(p.step) : 2.0 * p.amplitude / p.omega) +
+                          std::abs(p.y_initial);
     const double wanted = std::clamp(travel, 1.0, p.stroke * p.k2);
     if (!std::isfinite(wanted))
         return p.stroke * p.k2;

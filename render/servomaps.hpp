@@ -64,7 +64,7 @@ struct ServoGeometry {
     double yStop = 180; // end stops at y = +-yStop
     double lap = 0;     // Y: > 0 underlap, < 0 overlap
     bool spring = false, damper = false;
-    double areaRatio = 1; // alpha = A_B / A_A: 1 double-rod, < 1 single-rod (the rod on chamber 2's side)
+    double areaRatio = 1;   // alpha = A_B / A_A: 1 double-rod, < 1 single-rod (the rod on chamber 2's side)
     double rulerRange = 10; // the zoomed position ruler spans y = -range .. +range (rulerRange())
     double travelScale = 1; // the piston is drawn at y * travelScale (travelMagnification())
 };
@@ -107,7 +107,7 @@ PistonPlace placePiston(double y, const ServoGeometry& g, const PistonLayout& la
 // --- spool ---
 // Positions along the sleeve in Z_max units, the sleeve's centre at 0; `scale` pixels per Z_max
 // and `centre` the pixel of 0 make pixels.
-inline constexpr double portWidth = 1.5;  // >= max opening 1 + max lap 0.5
+inline constexpr double portWidth = 1.5;   // >= max opening 1 + max lap 0.5
 inline constexpr double portSpacing = 4.0; // centre of port A at -spacing/2, B at +spacing/2
 struct SpoolPlace {
     // Land over port A (chamber 1) and over port B (chamber 2): left and right edges.
@@ -132,7 +132,8 @@ struct PressureColour {
     PressureBand band = PressureBand::Normal;
 };
 // The colour scale's stops at p = 0, 0.25, 0.5, 0.75, 1 (of P_s).
-inline constexpr std::array<Rgb, 5> pressureStops{{{49, 54, 149}, {116, 173, 209}, {255, 255, 191}, {244, 109, 67}, {165, 0, 38}}};
+inline constexpr std::array<Rgb, 5> pressureStops{
+    {{49, 54, 149}, {116, 173, 209}, {255, 255, 191}, {244, 109, 67}, {165, 0, 38}}};
 inline constexpr Rgb aboveSupplyColour{120, 0, 150};
 inline constexpr Rgb cavitationColour{255, 255, 255};
 PressureColour pressureColour(double p, bool cavitating);
@@ -142,9 +143,9 @@ inline constexpr double flowReference = 1.0;  // a = 1 at dp = 0.5: Q = 1 (docs/
 inline constexpr double flowThreshold = 1e-6; // below this no arrow
 struct Arrow {
     bool shown = false;
-    int direction = 0;     // +1 along the line's positive sense, -1 against it
-    double length = 0;     // pixels
-    bool clipped = false;  // |value| beyond the scale: drawn at maxLength
+    int direction = 0;    // +1 along the line's positive sense, -1 against it
+    double length = 0;    // pixels
+    bool clipped = false; // |value| beyond the scale: drawn at maxLength
 };
 // An arrow for flow q: minLength .. maxLength proportional to |q| / flowReference.
 Arrow flowArrow(double q, double minLength, double maxLength);
@@ -161,8 +162,8 @@ inline constexpr int forceCount = 6;
 struct ForceItem {
     Force which;
     std::string_view name;
-    double value;  // on the load, + = towards +y
-    bool present;  // drawn (spring and damper only when K, B != 0, the stop's reaction at a stop)
+    double value; // on the load, + = towards +y
+    bool present; // drawn (spring and damper only when K, B != 0, the stop's reaction at a stop)
 };
 std::array<ForceItem, forceCount> forcesOn(const ServoState& s, const ServoGeometry& g);
 

@@ -234,7 +234,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     const bool compact = scale < 0.75;
     const auto shown = [&](std::string_view key, double value) {
         const hs::SignalSpec& spec = *hs::findSignal(key);
-        return compact ? short3(value * units.factor(spec.dim)) : withUnit(value * units.factor(spec.dim), units.unit(spec.dim, spec.unit));
+        return compact ? short3(value * units.factor(spec.dim))
+                       : withUnit(value * units.factor(spec.dim), units.unit(spec.dim, spec.unit));
     };
     const QString forceUnit = units.unit(hs::findSignal("friction")->dim, hs::findSignal("friction")->unit);
     const QColor supplyColour = toQColor(pressureColour(1.0, false).rgb);
@@ -257,8 +258,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.drawLine(QPointF(s.returnOut.x(), s.sleeve.bottom()), s.returnOut);
     p.setPen(QPen(metal, 1.4));
     p.setBrush(Qt::NoBrush);
-    p.drawPolyline(QPolygonF{s.returnOut + QPointF(-12, -6), s.returnOut + QPointF(-12, 6), s.returnOut + QPointF(12, 6),
-                             s.returnOut + QPointF(12, -6)});
+    p.drawPolyline(QPolygonF{s.returnOut + QPointF(-12, -6), s.returnOut + QPointF(-12, 6),
+                             s.returnOut + QPointF(12, 6), s.returnOut + QPointF(12, -6)});
     p.setPen(textColour);
     p.setFont(small);
     p.drawText(QRectF(s.returnOut.x() + 15, s.returnOut.y() - 6, 40, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("tank"));
@@ -328,16 +329,22 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.drawLine(bore.topRight(), bore.bottomRight());
     p.setPen(textColour);
     // The spool position and the lap, above the sleeve.
-    const QString lap = s.geometry.lap > 0 ? tr("underlap") : s.geometry.lap < 0 ? tr("overlap") : tr("critical centre");
-    drawLabel(p, QRectF(s.sleeve.left() + 20, s.sleeve.top() - 18, s.sleeve.width() - 40, 14), Qt::AlignRight | Qt::AlignVCenter,
-               QStringLiteral("z = %1, %2").arg(shown("z", st.z), s.geometry.lap != 0 ? QStringLiteral("%1 Y = %2").arg(lap, shown("z", s.geometry.lap)) : lap));
+    const QString lap = s.geometry.lap > 0   ? tr("underlap")
+                        : s.geometry.lap < 0 ? tr("overlap")
+                                             : tr("critical centre");
+    drawLabel(p, QRectF(s.sleeve.left() + 20, s.sleeve.top() - 18, s.sleeve.width() - 40, 14),
+              Qt::AlignRight | Qt::AlignVCenter,
+              QStringLiteral("z = %1, %2")
+                  .arg(shown("z", st.z),
+                       s.geometry.lap != 0 ? QStringLiteral("%1 Y = %2").arg(lap, shown("z", s.geometry.lap)) : lap));
     p.setFont(font);
 
     // Cylinder: chambers, stops, piston with a through rod, end caps.
     fillPressure(p, s.chamber1, s.chamber1Colour, s.chamber1Band);
     fillPressure(p, s.chamber2, s.chamber2Colour, s.chamber2Band);
     p.setPen(Qt::NoPen);
-    for (const auto& [x, hit] : {std::pair{s.piston.stopLow - 3, s.stopHitLow}, std::pair{s.piston.stopHigh, s.stopHitHigh}}) {
+    for (const auto& [x, hit] :
+         {std::pair{s.piston.stopLow - 3, s.stopHitLow}, std::pair{s.piston.stopHigh, s.stopHitHigh}}) {
         p.setBrush(hit ? stopHitColour : stopColour);
         p.drawRect(QRectF(x, s.bore.top(), 3, 10));
         p.drawRect(QRectF(x, s.bore.bottom() - 10, 3, 10));
@@ -369,7 +376,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
         const QString number = withUnit && !compact ? shown(name, value) : short3(value * units.factor(spec.dim));
         return QString::fromLatin1(name) + QStringLiteral(" = ") + number + (cavitating ? cavitates : QString());
     };
-    QString p1Text = pressureLabel("p1", st.p1, st.cavitating1, true), p2Text = pressureLabel("p2", st.p2, st.cavitating2, true);
+    QString p1Text = pressureLabel("p1", st.p1, st.cavitating1, true),
+            p2Text = pressureLabel("p2", st.p2, st.cavitating2, true);
     const QFontMetricsF labelFm(p.font());
     if (labelFm.horizontalAdvance(p1Text) + labelFm.horizontalAdvance(p2Text) + 12 > s.bore.width()) {
         p1Text = pressureLabel("p1", st.p1, st.cavitating1, false);
@@ -377,7 +385,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     }
     const double labelHeight = std::max(14.0, labelFm.height());
     drawLabel(p, QRectF(s.bore.left(), s.bore.bottom() + 4, s.bore.width() / 2, labelHeight), Qt::AlignLeft, p1Text);
-    drawLabel(p, QRectF(s.bore.center().x(), s.bore.bottom() + 4, s.bore.width() / 2, labelHeight), Qt::AlignRight, p2Text);
+    drawLabel(p, QRectF(s.bore.center().x(), s.bore.bottom() + 4, s.bore.width() / 2, labelHeight), Qt::AlignRight,
+              p2Text);
 
     // The load on its surface, the spring and damper to the wall, the lock while stuck.
     drawHatchedGround(p, s.ground);
@@ -396,7 +405,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     if (s.lockShown)
         drawLock(p, s.lockOnLoad, stuckColour);
     p.setPen(textColour);
-    p.drawText(QRectF(s.load.center().x() - 20, s.load.bottom() - 20, 40, 14), Qt::AlignCenter, s.lockShown ? QString() : QStringLiteral("M"));
+    p.drawText(QRectF(s.load.center().x() - 20, s.load.bottom() - 20, 40, 14), Qt::AlignCenter,
+               s.lockShown ? QString() : QStringLiteral("M"));
     // The zoomed position ruler: y over the travel the input asks for, ticks at -range, 0, range.
     {
         const QRectF& r = s.ruler;
@@ -407,15 +417,15 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
         for (double f : {-1.0, 0.0, 1.0}) {
             const double x = rulerPosition(f * range, range, r.left(), r.right());
             p.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()));
-            p.drawText(QRectF(x - 30, r.bottom() + 1, 60, 11), Qt::AlignCenter, short3(f * range * units.factor(hs::findSignal("y")->dim)));
+            p.drawText(QRectF(x - 30, r.bottom() + 1, 60, 11), Qt::AlignCenter,
+                       short3(f * range * units.factor(hs::findSignal("y")->dim)));
         }
         p.drawText(QRectF(r.left() - 40, r.top() - 5, 36, 11), Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("y"));
         // The piston's drawn travel is magnified (servomaps.hpp); the ruler is to scale.
         if (s.geometry.travelScale > 1)
-            p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 5 + std::max(14.0, QFontMetricsF(font).height()), s.bore.width(),
-                              QFontMetricsF(small).height()),
-                       Qt::AlignHCenter | Qt::AlignTop,
-                       tr("piston travel drawn \u00d7%1").arg(s.geometry.travelScale));
+            p.drawText(QRectF(s.bore.left(), s.bore.bottom() + 5 + std::max(14.0, QFontMetricsF(font).height()),
+                              s.bore.width(), QFontMetricsF(small).height()),
+                       Qt::AlignHCenter | Qt::AlignTop, tr("piston travel drawn \u00d7%1").arg(s.geometry.travelScale));
         p.setFont(font);
         p.setPen(Qt::NoPen);
         p.setBrush(QColor(20, 140, 60)); // the y plot's colour
@@ -424,7 +434,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     }
     drawArrow(p, s.velocity, slipColour, 2.2);
     p.setPen(textColour);
-    drawLabel(p, QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter, QStringLiteral("v = ") + shown("v", st.v));
+    drawLabel(p, QRectF(s.load.center().x() - 70, s.load.top() - 34, 140, 14), Qt::AlignCenter,
+              QStringLiteral("v = ") + shown("v", st.v));
 
     // Flows: black arrows with a white halo, over the oil.
     for (const SceneArrow& a : s.flows)
@@ -433,7 +444,8 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     // Free-body diagram.
     p.setFont(bold);
     p.setPen(textColour);
-    drawLabel(p, QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft, tr("Forces on the load [%1], one scale").arg(forceUnit));
+    drawLabel(p, QRectF(8, s.block.top() - 20, 300, 14), Qt::AlignLeft,
+              tr("Forces on the load [%1], one scale").arg(forceUnit));
     p.setFont(font);
     p.setPen(QPen(metal, 1.2));
     p.setBrush(st.stuck() ? stuckFill : loadFill);
@@ -462,11 +474,14 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.setFont(bold);
     p.setPen(st.stuck() ? stuckColour : held ? stopHitColour : slipColour);
     p.drawText(QRectF(8, bar.top() - 22, 120, 16), Qt::AlignLeft | Qt::AlignVCenter,
-               st.stuck() ? tr("STUCK") : held ? tr("AT A STOP") : tr("SLIPPING"));
+               st.stuck() ? tr("STUCK")
+               : held     ? tr("AT A STOP")
+                          : tr("SLIPPING"));
     p.setFont(font);
     p.setPen(textColour);
     drawLabel(p, QRectF(bar.left(), bar.top() - 22, 400, 16), Qt::AlignLeft | Qt::AlignVCenter,
-               QStringLiteral("|F_d| = %1, f_s = %2").arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit)));
+              QStringLiteral("|F_d| = %1, f_s = %2")
+                  .arg(shown("friction", std::abs(st.drivingForce)), shown("friction", st.stictionLimit)));
     const double full = 1.2;
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(235, 235, 240));
@@ -478,7 +493,7 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     p.drawLine(QPointF(fsX, bar.top() - 3), QPointF(fsX, bar.bottom() + 3));
     p.setFont(small);
     drawLabel(p, QRectF(0, bar.top(), bar.left() - 4, bar.height()), Qt::AlignRight | Qt::AlignVCenter,
-               QStringLiteral("|F_d|/f_s %1").arg(QString::number(stictionUse(st), 'f', 2)));
+              QStringLiteral("|F_d|/f_s %1").arg(QString::number(stictionUse(st), 'f', 2)));
     p.drawText(QRectF(fsX + 4, bar.top(), 120, bar.height()), Qt::AlignLeft | Qt::AlignVCenter, tr("breakaway"));
     p.drawText(QRectF(bar.left() - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("0"));
     p.drawText(QRectF(fsX - 20, bar.bottom() + 2, 40, 12), Qt::AlignCenter, QStringLiteral("1"));
@@ -500,13 +515,16 @@ void paintServo(QPainter& p, const ServoScene& s, const FigureUnits& units, cons
     for (double v : {0.0, 0.5, 1.0}) {
         const double y = s.legendY(v);
         p.drawLine(QPointF(lb.right(), y), QPointF(lb.right() + 3, y));
-        p.drawText(QRectF(lb.right() + 5, y - 6, 60, 12), Qt::AlignLeft | Qt::AlignVCenter, short3(v * units.factor(pressure.dim)));
+        p.drawText(QRectF(lb.right() + 5, y - 6, 60, 12), Qt::AlignLeft | Qt::AlignVCenter,
+                   short3(v * units.factor(pressure.dim)));
     }
     drawLabel(p, QRectF(lb.right() + 5, s.legendAbove.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("> P_s"));
     p.drawText(QRectF(lb.right() + 5, s.legendCavitation.top(), 60, 12), Qt::AlignLeft | Qt::AlignVCenter, tr("cav."));
-    drawLabel(p, QRectF(lb.left() - 20, s.legendCavitation.bottom() + 2, 80, 12), Qt::AlignLeft, QStringLiteral("p [%1]").arg(units.unit(pressure.dim, pressure.unit)));
+    drawLabel(p, QRectF(lb.left() - 20, s.legendCavitation.bottom() + 2, 80, 12), Qt::AlignLeft,
+              QStringLiteral("p [%1]").arg(units.unit(pressure.dim, pressure.unit)));
     p.setFont(font);
-    drawLabel(p, QRectF(8, 4, 200, 14), Qt::AlignLeft, QStringLiteral("t = ") + withUnit(st.t * units.time(), units.timeUnit()));
+    drawLabel(p, QRectF(8, 4, 200, 14), Qt::AlignLeft,
+              QStringLiteral("t = ") + withUnit(st.t * units.time(), units.timeUnit()));
     p.restore();
 }
 

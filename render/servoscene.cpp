@@ -14,7 +14,7 @@ constexpr double spoolHalfUnits = 4.75; // the sleeve's bore spans +-4.75 Z_max
 constexpr double spoolScale = (sleeveRight - sleeveLeft) / (2 * spoolHalfUnits);
 constexpr double spoolCentre = (sleeveLeft + sleeveRight) / 2;
 constexpr double supplyY = 40, pumpX = 26;
-constexpr double lineBendY = 160;          // lines A and B turn towards the cylinder here
+constexpr double lineBendY = 160; // lines A and B turn towards the cylinder here
 constexpr double boreLeft = 30, boreRight = 210, boreTop = 190, boreBottom = 246;
 constexpr double pistonWidth = 20;
 constexpr double rodHeight = 10;
@@ -85,7 +85,8 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     const double rodY = (boreTop + boreBottom) / 2 - rodHeight / 2;
     // A through rod (equal areas): long enough to leave the end caps over the whole stroke.
     const double loadLeft = s.piston.right + loadGapAtMid;
-    s.rodLeft = QRectF(QPointF(std::max(0.0, s.piston.left - leftRodLength), rodY), QPointF(s.piston.left, rodY + rodHeight));
+    s.rodLeft =
+        QRectF(QPointF(std::max(0.0, s.piston.left - leftRodLength), rodY), QPointF(s.piston.left, rodY + rodHeight));
     s.rodRight = QRectF(QPointF(s.piston.right, rodY), QPointF(loadLeft, rodY + rodHeight));
     s.chamber1 = QRectF(QPointF(boreLeft, boreTop), QPointF(s.piston.left, boreBottom));
     s.chamber2 = QRectF(QPointF(s.piston.right, boreTop), QPointF(boreRight, boreBottom));
@@ -121,16 +122,19 @@ ServoScene buildScene(const ServoState& state, const ServoGeometry& geometry, do
     s.flows[int(Flow::Q3)] = gapArrow(state.q3, sp.portBRight, sp.landBRight, +1);
     s.flows[int(Flow::Q4)] = gapArrow(state.q4, sp.portBLeft, sp.landBLeft, -1);
     const double lineMid = (sleeveBottom + 6 + lineBendY) / 2;
-    s.flows[int(Flow::QA)] = vertical(flowArrow(state.q1 - state.q2, flowMin, flowMaxLine), s.lineA.center().x() - 12, lineMid, +1);
-    s.flows[int(Flow::QB)] = vertical(flowArrow(state.q4 - state.q3, flowMin, flowMaxLine), s.lineB.center().x() - 12, lineMid, -1);
-    s.flows[int(Flow::Supply)] = horizontal(flowArrow(state.q1 + state.q3, flowMin, flowMaxLine), pumpX + 40, supplyY - 10);
+    s.flows[int(Flow::QA)] =
+        vertical(flowArrow(state.q1 - state.q2, flowMin, flowMaxLine), s.lineA.center().x() - 12, lineMid, +1);
+    s.flows[int(Flow::QB)] =
+        vertical(flowArrow(state.q4 - state.q3, flowMin, flowMaxLine), s.lineB.center().x() - 12, lineMid, -1);
+    s.flows[int(Flow::Supply)] =
+        horizontal(flowArrow(state.q1 + state.q3, flowMin, flowMaxLine), pumpX + 40, supplyY - 10);
     s.flows[int(Flow::Return)] = vertical(flowArrow(state.q2 + state.q4, flowMin, 24), spoolCentre + 12, 128, +1);
     s.flows[int(Flow::Qi)] = horizontal(flowArrow(state.qi, flowMin, 30), s.pistonRect.center().x(), boreBottom - 8);
     s.flows[int(Flow::Qo1)] = vertical(flowArrow(state.qo1, flowMin, 20), boreLeft + 14, boreBottom + 14, +1);
     s.flows[int(Flow::Qo2)] = vertical(flowArrow(state.qo2, flowMin, 20), boreRight - 14, boreBottom + 14, +1);
     // The load's velocity, above it (1 = the velocity of a full spool opening with no load).
-    const Arrow vArrow = state.stuck() || state.atStopHigh() || state.atStopLow() ? Arrow{}
-                                                                                   : flowArrow(state.v, 4, velocityMax);
+    const Arrow vArrow =
+        state.stuck() || state.atStopHigh() || state.atStopLow() ? Arrow{} : flowArrow(state.v, 4, velocityMax);
     s.velocity = horizontal(vArrow, s.load.center().x(), s.load.top() - 8);
 
     // Free-body diagram: one row per force present, each arrow from the side of the block it

@@ -48,11 +48,11 @@ struct ServoScene {
     double forceScale = 1; // the force that maps to the longest arrow
 
     // Valve.
-    QRectF sleeve;                     // the bore of the sleeve
-    SpoolPlace spool;                  // x positions (canvas) of ports, lands and gaps
+    QRectF sleeve;    // the bore of the sleeve
+    SpoolPlace spool; // x positions (canvas) of ports, lands and gaps
     double spoolTop = 0, spoolBottom = 0;
-    QRectF portA, portB;               // the sleeve's openings to lines A and B
-    QPointF supplyIn, returnOut;       // pump and tank connections
+    QRectF portA, portB;         // the sleeve's openings to lines A and B
+    QPointF supplyIn, returnOut; // pump and tank connections
     // Cylinder.
     QRectF bore;
     PistonPlace piston;
@@ -60,21 +60,21 @@ struct ServoScene {
     QColor chamber1Colour, chamber2Colour;
     PressureBand chamber1Band = PressureBand::Normal, chamber2Band = PressureBand::Normal;
     QRectF load, ground, wall;
-    QRectF ruler;                      // the zoomed position ruler under the ground (-range .. range)
-    double rulerPointer = 0;           // x of y on it
-    QRectF lineA, lineB;               // the vertical parts of lines A and B
+    QRectF ruler;            // the zoomed position ruler under the ground (-range .. range)
+    double rulerPointer = 0; // x of y on it
+    QRectF lineA, lineB;     // the vertical parts of lines A and B
     // Marks.
-    bool lockShown = false;            // stuck: a lock on the load and on the free-body block
+    bool lockShown = false; // stuck: a lock on the load and on the free-body block
     QRectF lockOnLoad, lockOnBlock;
     bool stopHitLow = false, stopHitHigh = false;
     // Arrows.
     std::array<SceneArrow, flowCount> flows;
     SceneArrow velocity;
     // Free-body diagram.
-    QRectF block;                      // the load as a free body
+    QRectF block; // the load as a free body
     std::array<SceneForce, forceCount> forces;
-    QRectF marginBar;                  // |F_d| against f_s
-    double marginFill = 0;             // |F_d| / f_s, clamped to [0, 1.2]
+    QRectF marginBar;      // |F_d| against f_s
+    double marginFill = 0; // |F_d| / f_s, clamped to [0, 1.2]
     // The pressure legend: a bar from 0 (bottom) to P_s (top), swatches above supply and cavitation.
     QRectF legendBar, legendAbove, legendCavitation;
     double legendY(double p) const { return legendBar.bottom() - p * legendBar.height(); }

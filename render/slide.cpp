@@ -107,7 +107,8 @@ QString viewsText(const SlideViews& views)
 std::optional<QSize> pixelsOf(double width, double height, bool centimetres, double dpi, std::string& error)
 {
     if (centimetres && !(dpi >= minSlideDpi && dpi <= maxSlideDpi)) {
-        error = "DPI " + number(dpi) + " is out of range: expected " + number(minSlideDpi) + " to " + number(maxSlideDpi);
+        error =
+            "DPI " + number(dpi) + " is out of range: expected " + number(minSlideDpi) + " to " + number(maxSlideDpi);
         return std::nullopt;
     }
     const double f = centimetres ? dpi / 2.54 : 1.0;
@@ -115,8 +116,12 @@ std::optional<QSize> pixelsOf(double width, double height, bool centimetres, dou
     const std::string unit = centimetres ? " cm at " + number(dpi) + " DPI" : " pixels";
     if (!(w >= minSlideSide && w <= maxSlideSide && h >= minSlideSide && h <= maxSlideSide)) {
         error = "size " + number(width) + " x " + number(height) + unit +
-                (centimetres ? " is " + number(w) + " x " + number(h) + " pixels" : std::string()) + ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
-                " pixels" + (centimetres ? " (" + number(minSlideSide * 2.54 / dpi) + " to " + number(maxSlideSide * 2.54 / dpi) + " cm at this DPI)" : "");
+                (centimetres ? " is " + number(w) + " x " + number(h) + " pixels" : std::string()) +
+                ": each side must be " + std::to_string(minSlideSide) + " to " + std::to_string(maxSlideSide) +
+                " pixels" +
+                (centimetres ? " (" + number(minSlideSide * 2.54 / dpi) + " to " + number(maxSlideSide * 2.54 / dpi) +
+                                   " cm at this DPI)"
+                             : "");
         return std::nullopt;
     }
     return QSize(static_cast<int>(w), static_cast<int>(h));
@@ -127,11 +132,11 @@ std::optional<TimeWindow> slideRange(const SlideRange& range, const hs::Paramete
 {
     TimeWindow w = shown;
     switch (range.kind) {
-    case RangeKind::Window:
-        break;
+    case RangeKind::Window: break;
     case RangeKind::LastCycles:
         if (p.input != hs::InputKind::Sine || !(p.omega > 0)) {
-            error = "the last N input cycles need a sine input (this run's input is a step): choose the window or a time range";
+            error = "the last N input cycles need a sine input (this run's input is a step): choose the window or a "
+                    "time range";
             return std::nullopt;
         }
         if (!(range.cycles > 0)) {
@@ -170,12 +175,13 @@ QString parameterCaption(const hs::Parameters& p, const hs::Parameters& referenc
             continue;
         // A choice is named ("law = lugre"), a number in the figure's units ("M = 2 kg").
         if (spec.isChoice()) {
-            differing << QStringLiteral("%1 = %2").arg(qs(spec.symbol), qs(spec.choices[static_cast<std::size_t>(value)]));
+            differing << QStringLiteral("%1 = %2").arg(qs(spec.symbol),
+                                                       qs(spec.choices[static_cast<std::size_t>(value)]));
             continue;
         }
         const QString unit = units.unit(spec.dim, spec.unit);
         differing << qs(hs::memberLegend(spec, value, units.factor(spec.dim),
-                                          unit == QLatin1String("-") ? std::string() : unit.toStdString()));
+                                         unit == QLatin1String("-") ? std::string() : unit.toStdString()));
     }
     const QString list = differing.join(QStringLiteral(", "));
     if (presetName.isEmpty())
@@ -216,7 +222,9 @@ void drawWrapped(QPainter& painter, const QRectF& box, const QString& text)
     QString head;
     for (int line = 0; line < lines - 1 && !words.isEmpty(); ++line) {
         QString current;
-        while (!words.isEmpty() && fm.horizontalAdvance(current.isEmpty() ? words.front() : current + QLatin1Char(' ') + words.front()) <= box.width())
+        while (!words.isEmpty() &&
+               fm.horizontalAdvance(current.isEmpty() ? words.front() : current + QLatin1Char(' ') + words.front()) <=
+                   box.width())
             current += (current.isEmpty() ? QString() : QStringLiteral(" ")) + words.takeFirst();
         if (current.isEmpty())
             break;
@@ -248,7 +256,8 @@ SlideLayout layoutSlide(const Slide& slide, QSize size)
     }
     if (slide.instantLine) {
         const QFontMetricsF instantFm(fontPx(style::subtitleFontPx * f, true));
-        const QString text = slide.servoRun.empty() ? QString() : instantText(slide, slideSample(slide, slide.servoTime));
+        const QString text =
+            slide.servoRun.empty() ? QString() : instantText(slide, slideSample(slide, slide.servoTime));
         L.instant = QRectF(margin, top, w - 2 * margin, wrapped(instantFm, text));
         top = L.instant.bottom() + 4 * L.scale;
     }
@@ -298,7 +307,8 @@ hs::Sample sampleAt(std::span<const hs::Sample> samples, double t)
 {
     if (samples.empty())
         return {};
-    const auto after = std::lower_bound(samples.begin(), samples.end(), t, [](const hs::Sample& s, double x) { return s.t < x; });
+    const auto after =
+        std::lower_bound(samples.begin(), samples.end(), t, [](const hs::Sample& s, double x) { return s.t < x; });
     if (after == samples.begin())
         return samples.front();
     if (after == samples.end())
@@ -341,8 +351,11 @@ hs::Sample slideSample(const Slide& slide, double t)
 QString instantText(const Slide& slide, const hs::Sample& s)
 {
     const FigureUnits& u = slide.figure.units;
-    QString state = s.stuck() ? QStringLiteral("stuck") : s.atStop() ? QStringLiteral("at an end stop") : QStringLiteral("slipping");
-    QString text = QStringLiteral("t = %1 %2 \u00b7 %3").arg(QString::number(s.t * u.time(), 'f', 2), u.timeUnit(), state);
+    QString state = s.stuck()    ? QStringLiteral("stuck")
+                    : s.atStop() ? QStringLiteral("at an end stop")
+                                 : QStringLiteral("slipping");
+    QString text =
+        QStringLiteral("t = %1 %2 \u00b7 %3").arg(QString::number(s.t * u.time(), 'f', 2), u.timeUnit(), state);
     const hs::Parameters& p = slide.parameters;
     if (p.friction_model != hs::FrictionModel::LuGre) {
         const double fs = hs::stictionLimit(p, s.state());

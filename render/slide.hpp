@@ -50,7 +50,7 @@ inline constexpr double maxSlideDpi = 2400;
 struct SlideViews {
     bool servo = false;
     std::vector<std::string> panels = defaultPanelKeys;
-    std::vector<std::string> xy;
+    std::vector<std::string> xy{};
     bool empty() const { return !servo && panels.empty() && xy.empty(); }
     bool operator==(const SlideViews&) const = default;
 };
@@ -69,8 +69,8 @@ std::optional<QSize> pixelsOf(double width, double height, bool centimetres, dou
 enum class RangeKind { Window, LastCycles, Between };
 struct SlideRange {
     RangeKind kind = RangeKind::Window;
-    double cycles = 3;        // LastCycles: input periods
-    double from = 0, to = 0;  // Between: nondimensional time
+    double cycles = 3;       // LastCycles: input periods
+    double from = 0, to = 0; // Between: nondimensional time
 };
 // The window of `range` for a run spanning [start, end] (the shown window for RangeKind::Window).
 // Empty and an error when it is empty, outside the run, or the input has no period (a step input
@@ -88,20 +88,20 @@ QString parameterCaption(const hs::Parameters& p, const hs::Parameters& referenc
 struct Slide {
     QString title;
     QString caption;
-    Figure figure;                       // the plots: curves, window, units, panels (its title unused)
+    Figure figure; // the plots: curves, window, units, panels (its title unused)
     bool servo = false;
-    hs::Parameters parameters;           // of the run the servo shows (geometry, force scale)
+    hs::Parameters parameters;            // of the run the servo shows (geometry, force scale)
     std::span<const hs::Sample> servoRun; // the samples the servo's instant is read from
-    double servoTime = 0;                // the instant the servo and the cursor line show
+    double servoTime = 0;                 // the instant the servo and the cursor line show
     // The exact state at servoTime (the time cursor's: an event's own state, v = 0 and |F_d| = f_s
     // at a breakaway); unset: sampleAt(servoRun, servoTime). Only used at that instant.
     std::optional<hs::Sample> instant;
-    bool cursor = false;                 // draw the cursor line at servoTime over the plots
+    bool cursor = false; // draw the cursor line at servoTime over the plots
     // A line of text under the title naming the instant: its time, the state (stuck, slipping, at
     // an end stop) and |F_d|/f_s (instantText); figures at an instant, not animations.
     bool instantLine = false;
-    std::vector<double> marks;           // the timeline's marks (nondimensional), dashed on the plots
-    std::vector<std::string> xy;         // the XY plots, left to right (xyViewKeys)
+    std::vector<double> marks;   // the timeline's marks (nondimensional), dashed on the plots
+    std::vector<std::string> xy; // the XY plots, left to right (xyViewKeys)
     // Owns the events a curve's `events` span may point to (copies of a slide share it).
     std::shared_ptr<const std::vector<hs::Event>> eventStore;
 };
@@ -119,7 +119,7 @@ void setViews(Slide& slide, const SlideViews& views);
 struct SlideLayout {
     double scale = 1;
     QRectF title, instant, caption, servo, plots;
-    FigureLayout figure; // the panels in page coordinates
+    FigureLayout figure;      // the panels in page coordinates
     std::vector<XYLayout> xy; // the XY plots, in page coordinates (a row under the time panels)
 };
 SlideLayout layoutSlide(const Slide& slide, QSize size);

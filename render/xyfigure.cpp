@@ -47,7 +47,8 @@ QString axisTitle(const hs::SignalSpec& spec, const FigureUnits& units)
 
 QString panelTitle(const std::string& key)
 {
-    return key == "fv" ? QStringLiteral("Friction force against velocity") : QStringLiteral("Phase portrait: v against y");
+    return key == "fv" ? QStringLiteral("Friction force against velocity")
+                       : QStringLiteral("Phase portrait: v against y");
 }
 
 // The samples of a curve within the window (all of them without one).
@@ -57,7 +58,8 @@ std::span<const hs::Sample> within(std::span<const hs::Sample> samples, const st
         return samples;
     const auto first = std::lower_bound(samples.begin(), samples.end(), window->t0,
                                         [](const hs::Sample& s, double t) { return s.t < t; });
-    const auto last = std::upper_bound(first, samples.end(), window->t1, [](double t, const hs::Sample& s) { return t < s.t; });
+    const auto last =
+        std::upper_bound(first, samples.end(), window->t1, [](double t, const hs::Sample& s) { return t < s.t; });
     return {first, last};
 }
 
@@ -109,7 +111,8 @@ std::vector<double> ticks(double lo, double hi, double& interval)
 }
 
 // A trajectory as a polyline thinned to about one point per pixel travelled.
-QPolygonF pathOf(const XYLayout& L, const std::string& key, std::span<const hs::Sample> samples, const FigureUnits& units)
+QPolygonF pathOf(const XYLayout& L, const std::string& key, std::span<const hs::Sample> samples,
+                 const FigureUnits& units)
 {
     QPolygonF line;
     for (const hs::Sample& s : samples) {
@@ -168,11 +171,13 @@ XYLayout layoutXY(const std::string& key, const Figure& figure, const hs::Parame
     L.x1 = x1;
     L.y0 = y0;
     L.y1 = y1;
-    const QFontMetricsF titleFm(fontPx(style::axisTitleFontPx * scale, true)), tickFm(fontPx(style::tickFontPx * scale));
+    const QFontMetricsF titleFm(fontPx(style::axisTitleFontPx * scale, true)),
+        tickFm(fontPx(style::tickFontPx * scale));
     double interval = 1;
     double labelWidth = 0;
     for (double v : ticks(y0, y1, interval))
-        labelWidth = std::max(labelWidth, tickFm.horizontalAdvance(QString::number(v, 'f', style::tickDecimals(interval))));
+        labelWidth =
+            std::max(labelWidth, tickFm.horizontalAdvance(QString::number(v, 'f', style::tickDecimals(interval))));
     const double left = frame.left() + titleFm.height() + 8 * scale + labelWidth;
     const double top = frame.top() + titleFm.height() + 6 * scale;
     const double bottom = frame.bottom() - tickFm.height() - titleFm.height() - 8 * scale;
@@ -187,13 +192,15 @@ void paintXY(QPainter& painter, const XYLayout& L, const Figure& figure, const h
     painter.setRenderHint(QPainter::Antialiasing, true);
     painter.setRenderHint(QPainter::TextAntialiasing, true);
     const auto [xSpec, ySpec] = axesOf(L.key);
-    const QFont titleFont = fontPx(style::axisTitleFontPx * L.scale, true), tickFont = fontPx(style::tickFontPx * L.scale);
+    const QFont titleFont = fontPx(style::axisTitleFontPx * L.scale, true),
+                tickFont = fontPx(style::tickFontPx * L.scale);
     const QFontMetricsF titleFm(titleFont), tickFm(tickFont);
 
     // Title, grid, ticks and axis titles.
     painter.setFont(titleFont);
     painter.setPen(style::titleColor);
-    painter.drawText(QRectF(L.area.left(), L.frame.top(), L.area.width(), titleFm.height()), Qt::AlignLeft | Qt::AlignVCenter,
+    painter.drawText(QRectF(L.area.left(), L.frame.top(), L.area.width(), titleFm.height()),
+                     Qt::AlignLeft | Qt::AlignVCenter,
                      titleFm.elidedText(panelTitle(L.key), Qt::ElideRight, L.frame.right() - L.area.left()));
     double xi = 1, yi = 1;
     const std::vector<double> xt = ticks(L.x0, L.x1, xi), yt = ticks(L.y0, L.y1, yi);
@@ -205,7 +212,8 @@ void paintXY(QPainter& painter, const XYLayout& L, const Figure& figure, const h
         painter.setPen(style::textColor);
         const QString label = QString::number(v, 'f', style::tickDecimals(xi));
         const double w = tickFm.horizontalAdvance(label);
-        painter.drawText(QRectF(x - w / 2 - 2, L.area.bottom() + 3 * L.scale, w + 4, tickFm.height()), Qt::AlignCenter, label);
+        painter.drawText(QRectF(x - w / 2 - 2, L.area.bottom() + 3 * L.scale, w + 4, tickFm.height()), Qt::AlignCenter,
+                         label);
     }
     for (double v : yt) {
         const double y = L.map(L.x0, v).y();
@@ -213,18 +221,20 @@ void paintXY(QPainter& painter, const XYLayout& L, const Figure& figure, const h
         painter.drawLine(QPointF(L.area.left(), y), QPointF(L.area.right(), y));
         painter.setPen(style::textColor);
         const QString label = QString::number(v, 'f', style::tickDecimals(yi));
-        painter.drawText(QRectF(L.frame.left(), y - tickFm.height() / 2, L.area.left() - L.frame.left() - 4 * L.scale, tickFm.height()),
+        painter.drawText(QRectF(L.frame.left(), y - tickFm.height() / 2, L.area.left() - L.frame.left() - 4 * L.scale,
+                                tickFm.height()),
                          Qt::AlignRight | Qt::AlignVCenter, label);
     }
     painter.setFont(titleFont);
     painter.setPen(style::titleColor);
-    painter.drawText(QRectF(L.area.left(), L.area.bottom() + tickFm.height() + 4 * L.scale, L.area.width(), titleFm.height()),
-                     Qt::AlignCenter, axisTitle(*xSpec, figure.units));
+    painter.drawText(
+        QRectF(L.area.left(), L.area.bottom() + tickFm.height() + 4 * L.scale, L.area.width(), titleFm.height()),
+        Qt::AlignCenter, axisTitle(*xSpec, figure.units));
     painter.save();
     painter.translate(L.frame.left() + titleFm.height() / 2 + 1, L.area.center().y());
     painter.rotate(-90);
-    painter.drawText(QRectF(-L.area.height() / 2, -titleFm.height() / 2, L.area.height(), titleFm.height()), Qt::AlignCenter,
-                     axisTitle(*ySpec, figure.units));
+    painter.drawText(QRectF(-L.area.height() / 2, -titleFm.height() / 2, L.area.height(), titleFm.height()),
+                     Qt::AlignCenter, axisTitle(*ySpec, figure.units));
     painter.restore();
     painter.setPen(QPen(style::plotFrame, 1));
     painter.setBrush(Qt::NoBrush);
@@ -233,13 +243,16 @@ void paintXY(QPainter& painter, const XYLayout& L, const Figure& figure, const h
     painter.setClipRect(L.area.adjusted(-1, -1, 1, 1));
     // The trajectories.
     for (const auto& [samples, color] : drawnCurves(L.key, figure)) {
-        painter.setPen(QPen(color, std::max(1.0, (figure.family() ? style::familyCurveWidth : style::curveWidth) * L.scale)));
+        painter.setPen(
+            QPen(color, std::max(1.0, (figure.family() ? style::familyCurveWidth : style::curveWidth) * L.scale)));
         painter.drawPolyline(pathOf(L, L.key, samples, figure.units));
     }
     if (L.key == "fv") {
         // The static characteristic over the velocity axis, at the range's last pressures.
-        const double fv = figure.units.factor(hs::PhysicalDim::Velocity), ff = figure.units.factor(hs::PhysicalDim::Force);
-        const hs::FrictionCharacteristic law = hs::frictionCharacteristic(p, L.x0 / fv, L.x1 / fv, lastState(figure, p));
+        const double fv = figure.units.factor(hs::PhysicalDim::Velocity),
+                     ff = figure.units.factor(hs::PhysicalDim::Force);
+        const hs::FrictionCharacteristic law =
+            hs::frictionCharacteristic(p, L.x0 / fv, L.x1 / fv, lastState(figure, p));
         painter.setPen(QPen(characteristicColor, std::max(1.0, 1.6 * L.scale)));
         for (const auto* branch : {&law.backward, &law.stick, &law.forward}) {
             QPolygonF line;

@@ -29,9 +29,9 @@ namespace hsui {
 inline const std::vector<std::string> xyViewKeys = {"fv", "phase"};
 
 struct XYLayout {
-    std::string key;     // "fv" or "phase"
-    QRectF frame;        // the whole panel: title, axes and plot area
-    QRectF area;         // the plot area
+    std::string key;                         // "fv" or "phase"
+    QRectF frame;                            // the whole panel: title, axes and plot area
+    QRectF area;                             // the plot area
     double x0 = -1, x1 = 1, y0 = -1, y1 = 1; // the axes' ranges, in display units
     double scale = 1;
     // A point in display units -> page coordinates.

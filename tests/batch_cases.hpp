@@ -20,12 +20,12 @@ inline OverrideTable mixedTable()
     OverrideTable t;
     t.keys = {"coulomb", "stiction", "friction_model", "input", "cycles"};
     const char* rows[][5] = {
-        {"0.1", "0.2", "coulomb", "sine", "1.5"},   {"0.2", "0.3", "coulomb", "sine", "1.5"},
-        {"0", "0", "coulomb", "sine", "1"},         {"0.3", "0.5", "stribeck", "sine", "1.5"},
-        {"0.1", "0.15", "lugre", "sine", "0.5"},    {"0.2", "0.2", "coulomb", "step", "1"},
-        {"0.05", "0.4", "stribeck", "sine", "2"},   {"0.4", "0.6", "coulomb", "sine", "1.5"},
+        {"0.1", "0.2", "coulomb", "sine", "1.5"},    {"0.2", "0.3", "coulomb", "sine", "1.5"},
+        {"0", "0", "coulomb", "sine", "1"},          {"0.3", "0.5", "stribeck", "sine", "1.5"},
+        {"0.1", "0.15", "lugre", "sine", "0.5"},     {"0.2", "0.2", "coulomb", "step", "1"},
+        {"0.05", "0.4", "stribeck", "sine", "2"},    {"0.4", "0.6", "coulomb", "sine", "1.5"},
         {"0.15", "0.25", "coulomb", "sine", "0.75"}, {"0.25", "0.25", "stribeck", "sine", "1"},
-        {"0.12", "0.3", "coulomb", "sine", "1.25"}, {"0.3", "0.3", "coulomb", "sine", "1.5"},
+        {"0.12", "0.3", "coulomb", "sine", "1.25"},  {"0.3", "0.3", "coulomb", "sine", "1.5"},
     };
     for (const auto& r : rows)
         t.rows.push_back({r[0], r[1], r[2], r[3], r[4]});

@@ -81,7 +81,10 @@ inline QString thresholdRowsProblem(const hsui::FrictionViews& views, double fs,
             seen << QString::number(y);
         if (!found)
             return QStringLiteral("%1: no threshold line within 2 px of row %2 (value %3); orange rows %4")
-                .arg(what).arg(expected).arg(value).arg(seen.join(QLatin1Char(',')));
+                .arg(what)
+                .arg(expected)
+                .arg(value)
+                .arg(seen.join(QLatin1Char(',')));
     }
     return {};
 }

@@ -32,7 +32,10 @@ inline std::vector<hs::Sample> runSamples(const hs::Parameters& p, double durati
     return std::move(r.samples);
 }
 
-inline bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+inline bool sameBits(double a, double b)
+{
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 // Every signal of two samples equal bit for bit: the loop over the signal table covers every field
 // of hs::Sample (t, the state, the flows, the forces, the motion as stuck / at_stop / mode, and the

@@ -16,7 +16,6 @@
 
 namespace hstest {
 
-
 // Everything in a folder, hidden names included, sorted.
 inline QStringList entries(const QString& dir)
 {
@@ -114,9 +113,11 @@ inline bool pending(qint64 pid, int signo)
 }
 
 // A scenario that takes long (a minute), for a run to interrupt.
-inline constexpr char kSlowPreset[] = R"({"format": "hydroservo-scenario", "version": 1, "name": "slow", "duration": 1e7,
+inline constexpr char kSlowPreset[] =
+    R"({"format": "hydroservo-scenario", "version": 1, "name": "slow", "duration": 1e7,
  "output_step": 5, "parameters": {}})";
-inline constexpr char kQuickPreset[] = R"({"format": "hydroservo-scenario", "version": 1, "name": "quick", "duration": 20,
+inline constexpr char kQuickPreset[] =
+    R"({"format": "hydroservo-scenario", "version": 1, "name": "quick", "duration": 20,
  "output_step": 0.5, "parameters": {}})";
 
 } // namespace hstest

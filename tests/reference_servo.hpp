@@ -96,7 +96,8 @@ private:
     double drive(const State& x) const { return x[0] - m_s.areaRatio * x[1] - m_s.spring * x[2]; }
     double slidingFriction(double v) const
     {
-        const double g = m_s.stribeck ? std::exp(-std::pow(std::abs(v) / m_s.stribeckVelocity, m_s.stribeckExponent)) : 0;
+        const double g =
+            m_s.stribeck ? std::exp(-std::pow(std::abs(v) / m_s.stribeckVelocity, m_s.stribeckExponent)) : 0;
         return m_s.coulomb + (m_s.stiction - m_s.coulomb) * g;
     }
     static double orifice(double dp) { return (dp >= 0 ? 1.0 : -1.0) * std::sqrt(2 * std::abs(dp)); }

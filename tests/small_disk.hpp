@@ -28,10 +28,10 @@
 #include <unistd.h>
 
 // Mount `disk` with `bytes`, or skip the test function saying why it cannot be had here.
-#define HS_MOUNT_SMALL_DISK(disk, bytes)                                                            \
-    do {                                                                                           \
-        if (const QString why_ = (disk).mount(bytes); !why_.isEmpty())                             \
-            QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why_));                     \
+#define HS_MOUNT_SMALL_DISK(disk, bytes)                                      \
+    do {                                                                      \
+        if (const QString why_ = (disk).mount(bytes); !why_.isEmpty())        \
+            QSKIP(qPrintable(QStringLiteral("no small disk here: ") + why_)); \
     } while (false)
 
 namespace hstest {

@@ -247,8 +247,8 @@ void TestAtomicFile::discardedWhenNotCommitted()
 void TestAtomicFile::streamsRefusedOrDirect_data()
 {
     QTest::addColumn<QString>("target");
-    QTest::addColumn<QString>("refused");  // the message by default
-    QTest::addColumn<QString>("direct");   // with Streams::Direct: empty when it opens
+    QTest::addColumn<QString>("refused"); // the message by default
+    QTest::addColumn<QString>("direct");  // with Streams::Direct: empty when it opens
     QTest::newRow("null") << QStringLiteral("/dev/null") << QStringLiteral("is not a regular file") << QString();
     QTest::newRow("zero") << QStringLiteral("/dev/zero") << QStringLiteral("is not a regular file") << QString();
     QTest::newRow("folder") << QStringLiteral("@DIR@") << QStringLiteral("is a folder, not a file")
@@ -294,7 +294,8 @@ void TestAtomicFile::streamsRefusedOrDirect()
     }
     ::close(sock);
     // Nothing left beside the targets: no temporary.
-    QStringList left = QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System);
+    QStringList left =
+        QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot | QDir::System);
     left.removeAll(QStringLiteral("socket"));
     left.removeAll(QStringLiteral("plain.csv"));
     QCOMPARE(left, QStringList());
@@ -353,7 +354,8 @@ void TestAtomicFile::fullDeviceIsAnError()
             ::close(fd);
         }
     });
-    struct sigaction ignore {}, previous {};
+    struct sigaction ignore {
+    }, previous{};
     ignore.sa_handler = SIG_IGN;
     sigemptyset(&ignore.sa_mask);
     ::sigaction(SIGPIPE, &ignore, &previous);

@@ -118,7 +118,8 @@ void TestBackgroundJob::progressRates()
         job.start(
             [&permille](BackgroundJob::Control& control) {
                 for (std::uint64_t i = 0; i < 10'000; ++i)
-                    control.progress(i, 10'000, [&permille, p = BackgroundJob::permille(i, 10'000)] { permille.push_back(p); });
+                    control.progress(i, 10'000,
+                                     [&permille, p = BackgroundJob::permille(i, 10'000)] { permille.push_back(p); });
                 return 0;
             },
             [&done](JobOutcome<int>) { done = true; });
@@ -176,8 +177,9 @@ void TestBackgroundJob::cancelStopsALongJobPromptly()
 
     // The next run starts with the flag down.
     outcome.reset();
-    job.start([](BackgroundJob::Control& control) { return control.cancelled() || control.cancelFlag()->load() ? 1 : 0; },
-              [&outcome](JobOutcome<int> o) { outcome = std::move(o); });
+    job.start(
+        [](BackgroundJob::Control& control) { return control.cancelled() || control.cancelFlag()->load() ? 1 : 0; },
+        [&outcome](JobOutcome<int> o) { outcome = std::move(o); });
     QTRY_VERIFY(outcome.has_value());
     QCOMPARE(*outcome->value, 0);
     QVERIFY(!outcome->cancelled);
@@ -194,7 +196,8 @@ void TestBackgroundJob::exceptionBecomesAnError()
     QCOMPARE(outcome->error, QStringLiteral("no such file: x.csv"));
 
     outcome.reset();
-    job.start([](BackgroundJob::Control&) -> int { throw 3; }, [&outcome](JobOutcome<int> o) { outcome = std::move(o); });
+    job.start([](BackgroundJob::Control&) -> int { throw 3; },
+              [&outcome](JobOutcome<int> o) { outcome = std::move(o); });
     QTRY_VERIFY(outcome.has_value());
     QVERIFY(!outcome->ok());
     QCOMPARE(outcome->error, QStringLiteral("unknown exception"));
@@ -255,7 +258,8 @@ void TestBackgroundJob::secondStartIsRefusedAndRestartAbandonsTheFirst()
         },
         [&seen](JobOutcome<int>) { seen.push_back(QStringLiteral("first")); });
     begun.wait(false); // its progress is queued, not delivered
-    QVERIFY(!job.start([](BackgroundJob::Control&) { return 0; }, [&seen](JobOutcome<int>) { seen.push_back(QStringLiteral("refused")); }));
+    QVERIFY(!job.start([](BackgroundJob::Control&) { return 0; },
+                       [&seen](JobOutcome<int>) { seen.push_back(QStringLiteral("refused")); }));
     QVERIFY(job.running());
 
     job.restart(

@@ -68,7 +68,8 @@ void TestBatch::rowsEqualSingleRunsInOrder()
         QCOMPARE(run.samples.size(), single.samples.size());
         QCOMPARE(run.summary.samples, single.samples.size());
         for (std::size_t k = 0; k < single.samples.size(); ++k)
-            QVERIFY2(sameSample(run.samples[k], single.samples[k]), qPrintable(QString("row %1 sample %2").arg(i).arg(k)));
+            QVERIFY2(sameSample(run.samples[k], single.samples[k]),
+                     qPrintable(QString("row %1 sample %2").arg(i).arg(k)));
         QCOMPARE(run.events.size(), single.events.size());
         for (std::size_t k = 0; k < single.events.size(); ++k) {
             QVERIFY(sameBits(run.events[k].t, single.events[k].t));
@@ -100,7 +101,7 @@ void TestBatch::refusedAndFailedRowsKeepTheirMessage()
     cases[2].error = "row 3: refused on purpose";
     BatchOptions options;
     options.threads = 2;
-    options.maxAttempts = 300;   // the 1.5-period runs need about 1,000-3,000 attempts
+    options.maxAttempts = 300; // the 1.5-period runs need about 1,000-3,000 attempts
     options.keepSamples = true;
     const BatchResult capped = runBatch(cases, options);
     QVERIFY(!capped.cancelled);
@@ -199,7 +200,8 @@ void TestBatch::reduceSeesEachRunsSamples()
     std::vector<char> same(cases.size(), 0);
     BatchOptions options;
     options.threads = 2;
-    options.reduce = [&](std::size_t index, const Scenario& scenario, std::span<const Sample> samples, const BatchRun& run) {
+    options.reduce = [&](std::size_t index, const Scenario& scenario, std::span<const Sample> samples,
+                         const BatchRun& run) {
         ++calls[index];
         const std::vector<Sample>& expected = kept.runs[index].samples;
         bool equal = samples.size() == expected.size() && &scenario == &cases[index].scenario &&
@@ -268,7 +270,7 @@ void TestBatch::overrideKeys()
     QCOMPARE(applyOverrides(baseScenario(), bad).error, std::string("column 2 'mass' is given twice"));
     bad.keys = {"mass"};
     bad.rows = {{"2"}, {"0.5"}};
-    bad.keys = {"supply_pressure"};   // a physical key needs its prefix
+    bad.keys = {"supply_pressure"}; // a physical key needs its prefix
     QVERIFY(applyOverrides(baseScenario(), bad).error.find("physical.KEY") != std::string::npos);
 }
 

@@ -203,10 +203,10 @@ void TestBudget::costEstimatorOnASyntheticRun()
     const auto at = [&](std::uint64_t steps) {
         return estimateCost(static_cast<double>(steps) * c, static_cast<double>(steps) / s, total, steps);
     };
-    QVERIFY(!at(50'000).ready);   // 0.09 s
-    QVERIFY(!at(270'000).ready);  // 0.486 s
+    QVERIFY(!at(50'000).ready);                     // 0.09 s
+    QVERIFY(!at(270'000).ready);                    // 0.486 s
     QVERIFY(!estimateCost(1.0, 0, total, 0).ready); // nothing done yet
-    const CostEstimate e = at(444'444); // 0.8 s
+    const CostEstimate e = at(444'444);             // 0.8 s
     QVERIFY(e.ready);
     QVERIFY(std::abs(e.stepsPerTime / s - 1) < 1e-6);
     QVERIFY(std::abs(e.secondsPerStep / c - 1) < 1e-6);
@@ -337,7 +337,9 @@ void TestBudget::streamedCsvIsWriteCsv()
     QVERIFY(whole.str() == streamed.str());
     std::ostringstream empty, emptyStreamed;
     writeCsv(empty, {});
-    { CsvWriter writer(emptyStreamed); }
+    {
+        CsvWriter writer(emptyStreamed);
+    }
     QCOMPARE(emptyStreamed.str(), empty.str());
 }
 

@@ -42,7 +42,8 @@ double cpuSeconds(qint64 pid)
     const QList<QByteArray> fields = line.mid(line.lastIndexOf(')') + 2).split(' ');
     if (fields.size() < 13)
         return 0;
-    return static_cast<double>(fields[11].toLongLong() + fields[12].toLongLong()) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+    return static_cast<double>(fields[11].toLongLong() + fields[12].toLongLong()) /
+           static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 } // namespace
@@ -98,13 +99,20 @@ void TestCli::badSet_data()
 {
     QTest::addColumn<QString>("assignment");
     QTest::addColumn<QString>("key");
-    QTest::newRow("negative mass") << "mass=-1" << "mass";
-    QTest::newRow("not a number") << "k1=abc" << "k1";
-    QTest::newRow("unknown key") << "masss=1" << "masss";
-    QTest::newRow("unknown input") << "input=ramp" << "input";
-    QTest::newRow("stiction below coulomb") << "coulomb=0.5" << "stiction";
-    QTest::newRow("no equals sign") << "mass" << "mass";
-    QTest::newRow("non-finite") << "omega=inf" << "omega";
+    QTest::newRow("negative mass") << "mass=-1"
+                                   << "mass";
+    QTest::newRow("not a number") << "k1=abc"
+                                  << "k1";
+    QTest::newRow("unknown key") << "masss=1"
+                                 << "masss";
+    QTest::newRow("unknown input") << "input=ramp"
+                                   << "input";
+    QTest::newRow("stiction below coulomb") << "coulomb=0.5"
+                                            << "stiction";
+    QTest::newRow("no equals sign") << "mass"
+                                    << "mass";
+    QTest::newRow("non-finite") << "omega=inf"
+                                << "omega";
 }
 
 void TestCli::badSet()
@@ -126,7 +134,8 @@ void TestCli::badScenario_data()
     QTest::addColumn<QString>("mustContain");
     QTest::newRow("syntax") << QByteArray("{\n  \"format\": \"hydroservo-scenario\",\n  oops\n}") << "line 3, column 3";
     QTest::newRow("unknown parameter")
-        << QByteArray(R"({"format": "hydroservo-scenario", "version": 1, "duration": 5, "parameters": {"dampingg": 1}})")
+        << QByteArray(
+               R"({"format": "hydroservo-scenario", "version": 1, "duration": 5, "parameters": {"dampingg": 1}})")
         << "dampingg";
     QTest::newRow("out of range")
         << QByteArray(R"({"format": "hydroservo-scenario", "version": 1, "duration": 5, "parameters": {"k2": -3}})")
@@ -175,11 +184,11 @@ void TestCli::rowCount_data()
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<int>("samples");
     QTest::newRow("sine 20 / 0.125") << QStringList{"--duration", "20", "--output-step", "0.125"} << 161;
-    QTest::newRow("step 30 / 0.25")
-        << QStringList{"--preset", "step-hunting", "--duration", "30", "--output-step", "0.25"} << 121;
+    QTest::newRow("step 30 / 0.25") << QStringList{"--preset", "step-hunting",  "--duration",
+                                                   "30",       "--output-step", "0.25"}
+                                    << 121;
     QTest::newRow("sine 1 cycle of w = pi/4, 0.5")
-        << QStringList{"--set", "omega=0.78539816339744828", "--cycles", "1", "--output-step", "0.5"}
-        << 17;
+        << QStringList{"--set", "omega=0.78539816339744828", "--cycles", "1", "--output-step", "0.5"} << 17;
 }
 
 void TestCli::rowCount()
@@ -281,9 +290,8 @@ void TestCli::saveScenarioReproduces_data()
     QTest::addColumn<QStringList>("args");
     QTest::newRow("default with overrides")
         << QStringList{"--set", "mass=0.73", "--set", "omega=0.31", "--set", "stiction=0.25", "--cycles", "2"};
-    QTest::newRow("step-hunting with dither")
-        << QStringList{"--preset", "step-hunting", "--set", "dither_amplitude=0.1", "--duration", "40",
-                       "--output-step", "0.1"};
+    QTest::newRow("step-hunting with dither") << QStringList{
+        "--preset", "step-hunting", "--set", "dither_amplitude=0.1", "--duration", "40", "--output-step", "0.1"};
 }
 
 // The scenario saved with --save-scenario runs to the same CSV, byte for byte.
@@ -312,8 +320,7 @@ void TestCli::listParams()
         QVERIFY2(found, key.constData());
     }
     const hs::ParamSpec* mass = hs::findParameter("mass");
-    const std::string massRange =
-        "[" + hs::formatNumber(mass->minimum) + ", " + hs::formatNumber(mass->maximum) + "]";
+    const std::string massRange = "[" + hs::formatNumber(mass->minimum) + ", " + hs::formatNumber(mass->maximum) + "]";
     QVERIFY(r.out.contains(massRange.c_str()));
     QVERIFY(r.out.contains("sine|step"));
 }
@@ -364,11 +371,13 @@ void TestCli::outputsOnAFullDisk()
         args = QStringList{"sweep", "--param", "mass", "--values", "0.5,1", "--cycles", "3", "--out", disk.file("set")};
     } else if (kind == "freqresp") {
         put("fr.csv");
-        args = QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1", "--csv", disk.file("fr.csv")};
+        args = QStringList{"freqresp",   "--points", "3",     "--omega-from",     "0.1",
+                           "--omega-to", "1",        "--csv", disk.file("fr.csv")};
     } else {
         for (const char* name : {"figs/default.png", "figs/fig06.png"})
             put(QString::fromLatin1(name));
-        args = QStringList{"figures", "--preset", "default", "--preset", "fig06", "--size", "900x600", "--out", disk.file("figs")};
+        args = QStringList{"figures", "--preset", "default", "--preset",       "fig06",
+                           "--size",  "900x600",  "--out",   disk.file("figs")};
     }
     disk.leaveFree(free);
     const Run r = runCli(args);
@@ -398,7 +407,8 @@ void TestCli::fullStandardOutput_data()
     QTest::newRow("list-params") << QStringList{"--list-params"};
     QTest::newRow("list-presets") << QStringList{"--list-presets"};
     QTest::newRow("help") << QStringList{"--help"};
-    QTest::newRow("freqresp") << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1", "--csv", "-"};
+    QTest::newRow("freqresp") << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to",
+                                             "1",        "--csv",    "-"};
 }
 
 void TestCli::fullStandardOutput()
@@ -421,12 +431,18 @@ void TestCli::targetsThatAreNotFiles_data()
 {
     QTest::addColumn<QString>("target");
     QTest::addColumn<QString>("expected");
-    QTest::newRow("proc file") << "/proc/version" << "virtual file system";
-    QTest::newRow("proc new file") << "/proc/x.csv" << "virtual file system";
-    QTest::newRow("sysfs") << "/sys/x.csv" << "virtual file system";
-    QTest::newRow("folder") << "@DIR@" << "is a folder, not a file";
-    QTest::newRow("new file in /dev") << "/dev/x.csv" << "virtual file system"; // a device is written (tst_cli_outputs)
-    QTest::newRow("missing folder") << "@DIR@/no/such/x.csv" << "does not exist";
+    QTest::newRow("proc file") << "/proc/version"
+                               << "virtual file system";
+    QTest::newRow("proc new file") << "/proc/x.csv"
+                                   << "virtual file system";
+    QTest::newRow("sysfs") << "/sys/x.csv"
+                           << "virtual file system";
+    QTest::newRow("folder") << "@DIR@"
+                            << "is a folder, not a file";
+    QTest::newRow("new file in /dev") << "/dev/x.csv"
+                                      << "virtual file system"; // a device is written (tst_cli_outputs)
+    QTest::newRow("missing folder") << "@DIR@/no/such/x.csv"
+                                    << "does not exist";
 }
 
 void TestCli::targetsThatAreNotFiles()
@@ -461,13 +477,17 @@ void TestCli::hostileScenarioFiles_data()
     QTest::newRow("missing") << "@DIR@/none.json" << QByteArray() << "no such scenario file";
     QTest::newRow("15 MB of [") << "@DIR@/deep.json" << QByteArray(15'000'000, '[') << "at most 1048576 bytes";
     QTest::newRow("900 kB of [") << "@DIR@/deep.json" << QByteArray(900'000, '[') << "nested deeper than 16 levels";
-    QTest::newRow("deep objects") << "@DIR@/deep.json" << QByteArray(R"({"format": "hydroservo-scenario", "x": )") + QByteArray(40, '{')
+    QTest::newRow("deep objects") << "@DIR@/deep.json"
+                                  << QByteArray(R"({"format": "hydroservo-scenario", "x": )") + QByteArray(40, '{')
                                   << "nested deeper than 16 levels at line 1";
-    QTest::newRow("invalid UTF-8") << "@DIR@/u.json"
-                                   << QByteArray("{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xff\x1b[31mass\": 1}}")
-                                   << "\\xff";
+    QTest::newRow("invalid UTF-8")
+        << "@DIR@/u.json"
+        << QByteArray(
+               "{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xff\x1b[31mass\": 1}}")
+        << "\\xff";
     QTest::newRow("control character in a key")
-        << "@DIR@/c.json" << QByteArray("{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xc3\xa4ss\": 1}}")
+        << "@DIR@/c.json"
+        << QByteArray("{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": {\"m\xc3\xa4ss\": 1}}")
         << "unknown parameter 'm\xc3\xa4ss'";
 }
 
@@ -497,8 +517,8 @@ void TestCli::runLengthChecks_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("expected");
-    QTest::newRow("cycles beyond the duration limit") << QStringList{"--cycles", "1e6", "--set", "omega=0.001"}
-                                                      << "more than the limit of 1e+07";
+    QTest::newRow("cycles beyond the duration limit")
+        << QStringList{"--cycles", "1e6", "--set", "omega=0.001"} << "more than the limit of 1e+07";
     QTest::newRow("too many samples") << QStringList{"--duration", "1e7", "--output-step", "0.5"}
                                       << "more than 5e+06 samples; raise --output-step to at least 2";
     QTest::newRow("duration beyond the limit") << QStringList{"--duration", "2e7"} << "must be a number in (0, 1e+07]";
@@ -525,8 +545,8 @@ void TestCli::interruptWritesNothing_data()
     QTest::newRow("SIGINT run") << int(SIGINT) << 130 << plain;
     QTest::newRow("SIGTERM run") << int(SIGTERM) << 143 << plain;
     QTest::newRow("SIGINT sweep") << int(SIGINT) << 130
-                                  << QStringList{"sweep", "--param", "mass", "--values", "0.5,1", "--duration", "1e7",
-                                                 "--output-step", "5", "--out", "@DIR@/set"};
+                                  << QStringList{"sweep", "--param",       "mass", "--values", "0.5,1",    "--duration",
+                                                 "1e7",   "--output-step", "5",    "--out",    "@DIR@/set"};
 }
 
 void TestCli::interruptWritesNothing()
@@ -544,8 +564,8 @@ void TestCli::interruptWritesNothing()
     // reading the arguments takes, however loaded the machine.
     const qint64 pid = process.processId();
     const quint64 both = (quint64{1} << (SIGINT - 1)) | (quint64{1} << (SIGTERM - 1));
-    QTRY_VERIFY_WITH_TIMEOUT(process.state() != QProcess::Running || ((caughtSignals(pid) & both) == both && cpuSeconds(pid) >= 0.3),
-                             60000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        process.state() != QProcess::Running || ((caughtSignals(pid) & both) == both && cpuSeconds(pid) >= 0.3), 60000);
     QCOMPARE(process.state(), QProcess::Running);
     ::kill(static_cast<pid_t>(process.processId()), signo);
     QVERIFY(process.waitForFinished(10000));
@@ -568,8 +588,8 @@ void TestCli::progressOnATerminal()
     const QString script = QStandardPaths::findExecutable(QStringLiteral("script"));
     if (script.isEmpty())
         QSKIP("no script(1) here to give the program a terminal");
-    const QString command = QStringLiteral("%1 --duration 2e5 --output-step 1 --csv %2")
-                                .arg(QStringLiteral(HS_CLI_PATH), path("p.csv"));
+    const QString command =
+        QStringLiteral("%1 --duration 2e5 --output-step 1 --csv %2").arg(QStringLiteral(HS_CLI_PATH), path("p.csv"));
     QProcess process;
     process.start(script, {"-qfec", command, "/dev/null"});
     QVERIFY(process.waitForFinished(120000));

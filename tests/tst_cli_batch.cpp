@@ -57,7 +57,8 @@ void TestCliBatch::summaryIsTheClisSummary()
                 v = v.toObject()[part];
             const double expected = v.isBool() ? (v.toBool() ? 1.0 : 0.0) : v.toDouble();
             QVERIFY2(sameBits(m.read(result.runs[i].summary.analysis), expected),
-                     qPrintable(QString("row %1 %2").arg(i).arg(QString::fromUtf8(m.path.data(), qsizetype(m.path.size())))));
+                     qPrintable(
+                         QString("row %1 %2").arg(i).arg(QString::fromUtf8(m.path.data(), qsizetype(m.path.size())))));
         }
         QCOMPARE(summary["samples"].toInteger(), qint64(result.runs[i].summary.samples));
         QCOMPARE(summary["counters"].toObject()["accepted_steps"].toInteger(),
@@ -74,12 +75,11 @@ void TestCliBatch::physicalOverrideIsTheClisSetPhysical()
     m.keys = {"physical.mass"};
     m.rows = {{"12.5"}};
     const Scenario massCase = applyOverrides(baseScenario(), m).cases.at(0).scenario;
-    const hstest::CliRun cli = hstest::runCli({"--set-physical", "mass=12.5", "--cycles", "0.01", "--csv", "/dev/null",
-                                               "--summary", "-"});
+    const hstest::CliRun cli =
+        hstest::runCli({"--set-physical", "mass=12.5", "--cycles", "0.01", "--csv", "/dev/null", "--summary", "-"});
     QCOMPARE(cli.exitCode, 0);
     QVERIFY(sameBits(massCase.parameters.mass,
                      QJsonDocument::fromJson(cli.out).object()["parameters"].toObject()["mass"].toDouble()));
-
 }
 
 // The CLI's table: the override cells, then the summary columns; a refused row exits 3 after the
@@ -89,12 +89,14 @@ void TestCliBatch::cliBatchTable()
     QTemporaryDir dir;
     const QString rows = dir.filePath("rows.csv"), out = dir.filePath("out.csv");
     QVERIFY(hstest::writeAll(rows, "coulomb,stiction\n0.1,0.2\n0.5,0.1\n0.2,0.3\n"));
-    const hstest::CliRun r = hstest::runCli({"batch", "--overrides", rows, "--cycles", "1.5", "--threads", "2", "--csv", out});
+    const hstest::CliRun r =
+        hstest::runCli({"batch", "--overrides", rows, "--cycles", "1.5", "--threads", "2", "--csv", out});
     QCOMPARE(r.exitCode, 3);
-    QVERIFY2(r.err.contains("1 row(s) refused and 0 run(s) failed of 3") && r.err.contains("row 2: stiction must be >= coulomb"),
+    QVERIFY2(r.err.contains("1 row(s) refused and 0 run(s) failed of 3") &&
+                 r.err.contains("row 2: stiction must be >= coulomb"),
              r.err.constData());
     const QList<QByteArray> lines = hstest::readAll(out).split('\n');
-    QCOMPARE(lines.size(), 5);   // header, three rows, the final newline
+    QCOMPARE(lines.size(), 5); // header, three rows, the final newline
     QVERIFY(lines[0].startsWith("coulomb,stiction,status,message,time,"));
     QVERIFY(lines[2].startsWith("0.5,0.1,refused,\"row 2: stiction must be >= coulomb"));
     QVERIFY(lines[3].startsWith("0.2,0.3,ok,,"));
@@ -130,7 +132,9 @@ void TestCliBatch::cliBatchReadsStdinAndWritesDevices()
     const QList<QByteArray> lines = out.split('\n');
     QVERIFY2(lines.size() == 4, out.constData());
     QVERIFY(lines[1].startsWith("1,ok,") && lines[2].startsWith("2,ok,"));
-    QCOMPARE(runWithInput({"batch", "--overrides", "/dev/stdin", "--cycles", "0.5", "--csv", "/dev/null"}, "mass\n1\n", out), 0);
+    QCOMPARE(
+        runWithInput({"batch", "--overrides", "/dev/stdin", "--cycles", "0.5", "--csv", "/dev/null"}, "mass\n1\n", out),
+        0);
     QVERIFY2(out.contains("CSV written to /dev/null (1 runs"), out.constData());
     QCOMPARE(runWithInput({"batch", "--overrides", "-", "--csv", "/dev/null"}, "", out), 2);
     QVERIFY2(out.contains("standard input: no header line"), out.constData());
@@ -155,7 +159,6 @@ void TestCliBatch::cliBatchRefusesBadInput()
     r = hstest::runCli({"batch", "--overrides", rows, "--threads", "0"});
     QVERIFY2(r.exitCode == 2 && r.err.contains("--threads 0: expected a whole number"), r.err.constData());
 }
-
 
 QTEST_GUILESS_MAIN(TestCliBatch)
 #include "tst_cli_batch.moc"

@@ -26,7 +26,8 @@ namespace {
 QByteArray siCsv(const std::vector<reference::Point>& points, double shift = 0, bool extra = false, bool spool = false)
 {
     const Scales sc = computeScales(PhysicalBase{});
-    std::string text = std::string("t[s],y[mm],p1[bar],p2[bar]") + (extra ? ",extra" : "") + (spool ? ",z[%]" : "") + "\n";
+    std::string text =
+        std::string("t[s],y[mm],p1[bar],p2[bar]") + (extra ? ",extra" : "") + (spool ? ",z[%]" : "") + "\n";
     char line[200];
     for (const reference::Point& p : points) {
         std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g%s", (p.t + shift) * sc.tc, p.y * sc.length * 1e3,
@@ -73,16 +74,18 @@ void TestCliFit::recordOutsideTheRunIsAUsageError()
     const auto r = runCli({QStringLiteral("--duration"), QStringLiteral("100"), QStringLiteral("--measured"), rec,
                            QStringLiteral("--csv"), dir.filePath(QStringLiteral("run.csv"))});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("spans t = 1000 to 1156.96 (1.16349 s to 1.34611 s), outside the run: the run spans t = 0 to "
-                            "100 (0 s to 0.116349 s)"),
-             r.err.constData());
+    QVERIFY2(
+        r.err.contains("spans t = 1000 to 1156.96 (1.16349 s to 1.34611 s), outside the run: the run spans t = 0 to "
+                       "100 (0 s to 0.116349 s)"),
+        r.err.constData());
     // Partly inside: compared where it overlaps, with a notice of the rest.
     const QString ok = dir.filePath(QStringLiteral("ok.csv"));
     QVERIFY(hstest::writeAll(ok, siCsv(truthRun())));
     const auto part = runCli({QStringLiteral("--duration"), QStringLiteral("100"), QStringLiteral("--measured"), ok,
                               QStringLiteral("--csv"), dir.filePath(QStringLiteral("run.csv"))});
     QCOMPARE(part.exitCode, 0);
-    QVERIFY2(part.err.contains("lie outside the run and are not compared (0 before it, 462 after it)"), part.err.constData());
+    QVERIFY2(part.err.contains("lie outside the run and are not compared (0 before it, 462 after it)"),
+             part.err.constData());
 }
 
 void TestCliFit::fitListsItsSignalsAndNamesUnknownColumns()
@@ -109,33 +112,37 @@ void TestCliFit::fitInPhysicalUnits()
     QTemporaryDir dir;
     const QString rec = dir.filePath(QStringLiteral("rig.csv"));
     QVERIFY(hstest::writeAll(rec, siCsv(truthRun())));
-    const QString summary = dir.filePath(QStringLiteral("fit.json")), fitted = dir.filePath(QStringLiteral("fitted.csv"));
+    const QString summary = dir.filePath(QStringLiteral("fit.json")),
+                  fitted = dir.filePath(QStringLiteral("fitted.csv"));
     // 0.18 x 7000 N = 1260 N (the default base: P_s A_p = 70 bar x 10 cm^2); stiction 0.24: 1680 N.
-    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
-                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"),
-                           QStringLiteral("coulomb=1000"), QStringLiteral("--set-physical"),
-                           QStringLiteral("stiction=1300"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
-                           QStringLiteral("--bounds"), QStringLiteral("coulomb=100:1500"), QStringLiteral("--summary"),
-                           summary, QStringLiteral("--csv"), fitted});
+    const auto r =
+        runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"), QStringLiteral("coulomb=1000"),
+                QStringLiteral("--set-physical"), QStringLiteral("stiction=1300"), QStringLiteral("--set"),
+                QStringLiteral("viscous=0.3"), QStringLiteral("--bounds"), QStringLiteral("coulomb=100:1500"),
+                QStringLiteral("--summary"), summary, QStringLiteral("--csv"), fitted});
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY2(r.out.contains("coulomb           1260          "), r.out.constData());
     QVERIFY2(r.out.contains("stiction          1680          "), r.out.constData());
     QVERIFY2(r.out.contains("N           [100, 1500]"), r.out.constData());
-    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    const QJsonObject fit =
+        QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
     QCOMPARE(fit[QStringLiteral("units")].toString(), QStringLiteral("physical"));
     QCOMPARE(fit[QStringLiteral("scales")].toObject()[QStringLiteral("force_n")].toDouble(), 7000.0);
     const QJsonObject coulomb = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject();
     QCOMPARE(coulomb[QStringLiteral("unit")].toString(), QStringLiteral("N"));
     QVERIFY(std::abs(coulomb[QStringLiteral("value")].toDouble() / 1260 - 1) < 1e-4);
-    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 - 1) < 1e-4);
+    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 -
+                     1) < 1e-4);
     QCOMPARE(coulomb[QStringLiteral("bounds")].toArray().at(0).toDouble(), 100.0);
     QCOMPARE(coulomb[QStringLiteral("initial")].toDouble(), 1000.0);
     const QByteArray csv = hstest::readAll(fitted);
     QVERIFY2(csv.startsWith("t[s],z[mm],y[mm],v[mm/s],p1[bar],p2[bar],friction[N]"), csv.left(100).constData());
     // The fitted CSV is a measurement in those units: the record compared with it at its own times.
-    const auto back = runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
-                              QStringLiteral("stiction=0.24"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
-                              QStringLiteral("--measured"), fitted, QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
+    const auto back =
+        runCli({QStringLiteral("--duration"), QStringLiteral("157"), QStringLiteral("--set"),
+                QStringLiteral("stiction=0.24"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
+                QStringLiteral("--measured"), fitted, QStringLiteral("--csv"), dir.filePath(QStringLiteral("x.csv"))});
     QVERIFY2(back.exitCode == 0, back.err.constData());
     QVERIFY2(back.out.contains("R^2 1\n"), back.out.constData());
 }
@@ -149,7 +156,8 @@ void TestCliFit::boundsInPhysicalUnitsRefused()
                            QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("physical"),
                            QStringLiteral("--bounds"), QStringLiteral("coulomb=100:8000")});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("--bounds coulomb=100:8000 N: must lie inside the table's range [0, 7000] N (at this physical base)"),
+    QVERIFY2(r.err.contains(
+                 "--bounds coulomb=100:8000 N: must lie inside the table's range [0, 7000] N (at this physical base)"),
              r.err.constData());
     const auto u = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
                            QStringLiteral("coulomb"), QStringLiteral("--units"), QStringLiteral("si")});
@@ -181,18 +189,24 @@ void TestCliFit::measuredCommandReplayed()
                              QStringLiteral("--summary"), dir.filePath(QStringLiteral("fit.json"))});
     QVERIFY2(fit.exitCode == 0, fit.err.constData());
     const QJsonObject params = QJsonDocument::fromJson(hstest::readAll(dir.filePath(QStringLiteral("fit.json"))))
-                                   .object()[QStringLiteral("fit")].toObject()[QStringLiteral("parameters")].toObject();
-    QVERIFY(std::abs(params[QStringLiteral("stiction")].toObject()[QStringLiteral("value")].toDouble() / 0.24 - 1) < 0.005);
-    QVERIFY(std::abs(params[QStringLiteral("viscous")].toObject()[QStringLiteral("value")].toDouble() / 0.3 - 1) < 0.005);
+                                   .object()[QStringLiteral("fit")]
+                                   .toObject()[QStringLiteral("parameters")]
+                                   .toObject();
+    QVERIFY(std::abs(params[QStringLiteral("stiction")].toObject()[QStringLiteral("value")].toDouble() / 0.24 - 1) <
+            0.005);
+    QVERIFY(std::abs(params[QStringLiteral("viscous")].toObject()[QStringLiteral("value")].toDouble() / 0.3 - 1) <
+            0.005);
     // No command column; no record at all.
     const QString plain = dir.filePath(QStringLiteral("plain.csv"));
     QVERIFY(hstest::writeAll(plain, siCsv(truthRun())));
-    const auto noColumn = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), plain, QStringLiteral("--fit"),
-                                  QStringLiteral("coulomb"), QStringLiteral("--set"), QStringLiteral("input=measured")});
+    const auto noColumn =
+        runCli({QStringLiteral("fit"), QStringLiteral("--measured"), plain, QStringLiteral("--fit"),
+                QStringLiteral("coulomb"), QStringLiteral("--set"), QStringLiteral("input=measured")});
     QCOMPARE(noColumn.exitCode, 2);
     QVERIFY2(noColumn.err.contains("has no command column: add a column z"), noColumn.err.constData());
-    const auto noRecord = runCli({QStringLiteral("--set"), QStringLiteral("input=measured"), QStringLiteral("--duration"),
-                                  QStringLiteral("1"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("y.csv"))});
+    const auto noRecord =
+        runCli({QStringLiteral("--set"), QStringLiteral("input=measured"), QStringLiteral("--duration"),
+                QStringLiteral("1"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("y.csv"))});
     QCOMPARE(noRecord.exitCode, 2);
     QVERIFY2(noRecord.err.contains("give --measured FILE with a column z or u"), noRecord.err.constData());
 }
@@ -213,14 +227,19 @@ void TestCliFit::misfitWarningIsKeyed()
                            QStringLiteral("coulomb,stiction"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
                            QStringLiteral("--summary"), summary});
     QVERIFY2(r.exitCode == 0, r.err.constData());
-    QVERIFY2(r.err.contains("times the noise the record shows by itself") && r.err.contains("[misfit]"), r.err.constData());
-    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    QVERIFY2(r.err.contains("times the noise the record shows by itself") && r.err.contains("[misfit]"),
+             r.err.constData());
+    const QJsonObject fit =
+        QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
     bool misfit = false;
     for (const QJsonValue& w : fit[QStringLiteral("warnings")].toArray())
         if (w.toObject()[QStringLiteral("kind")].toString() == QStringLiteral("misfit"))
             misfit = w.toObject()[QStringLiteral("figures")].toObject()[QStringLiteral("ratio")].toDouble() > 3;
     QVERIFY(misfit);
-    QVERIFY(fit[QStringLiteral("diagnostics")].toObject()[QStringLiteral("p1")].toObject()[QStringLiteral("lag1")].toDouble() > 0.5);
+    QVERIFY(fit[QStringLiteral("diagnostics")]
+                .toObject()[QStringLiteral("p1")]
+                .toObject()[QStringLiteral("lag1")]
+                .toDouble() > 0.5);
     QVERIFY(fit[QStringLiteral("starts")].toArray().size() >= 2);
     QVERIFY(fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject().contains(
         QStringLiteral("std_error_corrected")));
@@ -244,7 +263,8 @@ void TestCliFit::severalRecordsWithTimeOffset()
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY2(r.out.contains("time_offset@2"), r.out.constData());
     QVERIFY2(r.out.contains("record 2 " + b.toUtf8() + ":\n  signal y"), r.out.constData());
-    const QJsonObject fit = QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
+    const QJsonObject fit =
+        QJsonDocument::fromJson(hstest::readAll(summary)).object()[QStringLiteral("fit")].toObject();
     const QJsonObject tau = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("time_offset@2")].toObject();
     QCOMPARE(tau[QStringLiteral("unit")].toString(), QStringLiteral("s"));
     const double expected = 20 * computeScales(PhysicalBase{}).tc;
@@ -256,9 +276,13 @@ void TestCliFit::severalRecordsWithTimeOffset()
     QCOMPARE(records.at(1).toObject()[QStringLiteral("source")].toString(), b);
     for (const QJsonValue& rec : records)
         for (const QString& signal : {QStringLiteral("y"), QStringLiteral("p1"), QStringLiteral("p2")})
-            QVERIFY(rec.toObject()[QStringLiteral("signals")].toObject()[signal].toObject()[QStringLiteral("r2")].toDouble() > 0.9999);
+            QVERIFY(rec.toObject()[QStringLiteral("signals")]
+                        .toObject()[signal]
+                        .toObject()[QStringLiteral("r2")]
+                        .toDouble() > 0.9999);
     const QJsonObject coulomb = fit[QStringLiteral("parameters")].toObject()[QStringLiteral("coulomb")].toObject();
-    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 - 1) < 1e-3);
+    QVERIFY(std::abs(coulomb[QStringLiteral("nondimensional")].toObject()[QStringLiteral("value")].toDouble() / 0.18 -
+                     1) < 1e-3);
 }
 
 // --profile: the 95 % profile-likelihood intervals in the table and the JSON, in N with the
@@ -277,12 +301,12 @@ void TestCliFit::profileIntervalsInPhysicalUnits()
     }
     const QString rec = dir.filePath(QStringLiteral("rig.csv")), summary = dir.filePath(QStringLiteral("fit.json"));
     QVERIFY(hstest::writeAll(rec, siCsv(points)));
-    const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
-                           QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"),
-                           QStringLiteral("coulomb=1100"), QStringLiteral("--set-physical"),
-                           QStringLiteral("stiction=1800"), QStringLiteral("--set"), QStringLiteral("viscous=0.3"),
-                           QStringLiteral("--global"), QStringLiteral("none"), QStringLiteral("--profile"),
-                           QStringLiteral("--summary"), summary});
+    const auto r =
+        runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
+                QStringLiteral("coulomb,stiction"), QStringLiteral("--set-physical"), QStringLiteral("coulomb=1100"),
+                QStringLiteral("--set-physical"), QStringLiteral("stiction=1800"), QStringLiteral("--set"),
+                QStringLiteral("viscous=0.3"), QStringLiteral("--global"), QStringLiteral("none"),
+                QStringLiteral("--profile"), QStringLiteral("--summary"), summary});
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY2(r.out.contains("PROFILE LOWER  PROFILE UPPER"), r.out.constData());
     QVERIFY2(r.out.contains("95 % profile-likelihood intervals"), r.out.constData());
@@ -295,7 +319,8 @@ void TestCliFit::profileIntervalsInPhysicalUnits()
         const QJsonObject profile = p[QStringLiteral("profile")].toObject();
         const QJsonObject nd = p[QStringLiteral("nondimensional")].toObject()[QStringLiteral("profile")].toObject();
         const double value = p[QStringLiteral("value")].toDouble(), se = p[QStringLiteral("std_error")].toDouble();
-        const double lower = profile[QStringLiteral("lower")].toDouble(), upper = profile[QStringLiteral("upper")].toDouble();
+        const double lower = profile[QStringLiteral("lower")].toDouble(),
+                     upper = profile[QStringLiteral("upper")].toDouble();
         QVERIFY2(lower < value && value < upper, qPrintable(key));
         QVERIFY2(value - lower < 3 * se && upper - value < 3 * se, qPrintable(key));
         QVERIFY2(value - lower > 1.5 * se && upper - value > 1.5 * se, qPrintable(key));
@@ -331,9 +356,9 @@ void TestCliFit::ratedFlowInLitresPerMinute()
     const auto r = runCli({QStringLiteral("fit"), QStringLiteral("--measured"), rec, QStringLiteral("--fit"),
                            QStringLiteral("rated_flow"), QStringLiteral("--units"), QStringLiteral("physical"),
                            QStringLiteral("--set"), QStringLiteral("stiction=0.24"), QStringLiteral("--set"),
-                           QStringLiteral("viscous=0.3"), QStringLiteral("--bounds"), QStringLiteral("rated_flow=15:60"),
-                           QStringLiteral("--profile"), QStringLiteral("--summary"), summary,
-                           QStringLiteral("--save-scenario"), saved});
+                           QStringLiteral("viscous=0.3"), QStringLiteral("--bounds"),
+                           QStringLiteral("rated_flow=15:60"), QStringLiteral("--profile"), QStringLiteral("--summary"),
+                           summary, QStringLiteral("--save-scenario"), saved});
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const double rated = 0.61 * 3.141592653589793 * 5e-3 * std::sqrt(2.0 / 870.0) * 0.5e-3 * std::sqrt(35e5) * 6e4;
     const QJsonObject p = QJsonDocument::fromJson(hstest::readAll(summary))
@@ -351,8 +376,10 @@ void TestCliFit::ratedFlowInLitresPerMinute()
     const QJsonObject nd = p[QStringLiteral("nondimensional")].toObject();
     QVERIFY(profile[QStringLiteral("lower")].toDouble() < value && value < profile[QStringLiteral("upper")].toDouble());
     QVERIFY(std::abs(nd[QStringLiteral("profile")].toObject()[QStringLiteral("upper")].toDouble() * rated /
-                     profile[QStringLiteral("upper")].toDouble() - 1) < 1e-9);
-    QVERIFY(std::abs(nd[QStringLiteral("std_error")].toDouble() * rated / p[QStringLiteral("std_error")].toDouble() - 1) < 1e-9);
+                         profile[QStringLiteral("upper")].toDouble() -
+                     1) < 1e-9);
+    QVERIFY(std::abs(nd[QStringLiteral("std_error")].toDouble() * rated / p[QStringLiteral("std_error")].toDouble() -
+                     1) < 1e-9);
     const QJsonObject scenario = QJsonDocument::fromJson(hstest::readAll(saved)).object();
     const double gain = scenario[QStringLiteral("parameters")].toObject()[QStringLiteral("flow_gain")].toDouble();
     QVERIFY2(std::abs(gain / 1.3 - 1) < 0.01, qPrintable(QString::number(gain)));

@@ -98,7 +98,7 @@ void TestCliHelper::signalsReachTheHelper()
         QSKIP("no ffmpeg here (tools/install-deps.sh installs it)");
     QProcess process;
     QStringList args;
-    QString folder = m_dir->path(); // where the outputs and the temporaries are
+    QString folder = m_dir->path();          // where the outputs and the temporaries are
     std::function<bool(qint64 helper)> busy; // the state to wait for before the signal
     if (kind == "figures") {
         const QString presets = figuresPresets();
@@ -114,8 +114,8 @@ void TestCliHelper::signalsReachTheHelper()
         busy = [&](qint64) { return entries(folder).size() == 3; };
     } else if (kind == "mp4") {
         QVERIFY(writeAll(path("a.mp4"), "old\n"));
-        args = QStringList{"animate", "--from", "200", "--to", "300", "--speed", "1", "--size", "320x180",
-                           "--out", path("a.mp4")};
+        args = QStringList{"animate", "--from", "200",     "--to",  "300",        "--speed",
+                           "1",       "--size", "320x180", "--out", path("a.mp4")};
         busy = [&](qint64 helper) {
             const QList<qint64> children = childrenOf(helper);
             return !children.isEmpty() && commandOf(children.first()) == "ffmpeg" && entries(folder).size() == 2;
@@ -123,8 +123,8 @@ void TestCliHelper::signalsReachTheHelper()
     } else {
         QVERIFY(QDir().mkpath(path("frames")));
         QVERIFY(writeAll(path("frames/frame_00000.png"), "old\n"));
-        args = QStringList{"animate", "--from", "200", "--to", "300", "--speed", "1", "--size", "320x180",
-                           "--out", path("frames")};
+        args = QStringList{"animate", "--from", "200",     "--to",  "300",         "--speed",
+                           "1",       "--size", "320x180", "--out", path("frames")};
         // The temporary folder beside frames/, with a frame in it.
         busy = [&](qint64) {
             for (const QString& name : entries(folder))
@@ -278,8 +278,8 @@ void TestCliHelper::animateOnAFullDisk()
     QVERIFY(old.put(target == "frames" ? QStringLiteral("frames/frame_00000.png") : target));
     disk.leaveFree(free);
     // 50 frames: about 35 kB of MP4, 70 kB of GIF, 1.4 MB of PNG frames.
-    const Run r = runCli({"animate", "--from", "200", "--to", "206", "--fps", "5", "--size", "320x180", "--out",
-                          disk.file(target)});
+    const Run r = runCli(
+        {"animate", "--from", "200", "--to", "206", "--fps", "5", "--size", "320x180", "--out", disk.file(target)});
     QVERIFY2(r.exitCode == 0 || r.exitCode == 2, r.err.constData());
     QCOMPARE(disk.entries(), QStringList{target});
     if (r.exitCode == 0) {
@@ -287,7 +287,8 @@ void TestCliHelper::animateOnAFullDisk()
     } else {
         QVERIFY2(r.err.contains("no space left on device"), r.err.constData());
         const QList<QByteArray> lines = r.err.trimmed().split('\n');
-        QVERIFY2(lines.last().startsWith("hydroservo-cli: animate: cannot write ") && r.err.count("hydroservo-cli") == 1,
+        QVERIFY2(lines.last().startsWith("hydroservo-cli: animate: cannot write ") &&
+                     r.err.count("hydroservo-cli") == 1,
                  r.err.constData());
         QCOMPARE(old.changed(), 0);
         QCOMPARE(old.found(), old.names());

@@ -67,16 +67,17 @@ void TestCliLimits::hugeSweepIsRefusedAtOnce()
 {
     QTemporaryDir dir;
     const QString out = dir.filePath(QStringLiteral("sweep"));
-    const Run r = cli({QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
-                       thirtyTwoMasses(), QStringLiteral("--duration"), QStringLiteral("1e6"), QStringLiteral("--output-step"),
-                       QStringLiteral("0.2"), QStringLiteral("--out"), out},
-                      QStringLiteral("8G"));
+    const Run r =
+        cli({QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
+             thirtyTwoMasses(), QStringLiteral("--duration"), QStringLiteral("1e6"), QStringLiteral("--output-step"),
+             QStringLiteral("0.2"), QStringLiteral("--out"), out},
+            QStringLiteral("8G"));
     QCOMPARE(r.exitCode, 2);
-    for (const char* part : {"sweep: the 32 runs would hold about 14.3 GiB in memory (32 runs x 5,000,001 samples x 96 bytes)",
-                             "more than the memory cap of 8 GiB (HYDROSERVO_MAX_MEMORY=8G)",
-                             "a coarser --output-step (at least 0.358)", "fewer values (at most 17)",
-                             "a shorter --duration (at most 559000)", "--summary-only (summary.csv alone",
-                             "raise the cap with --max-memory SIZE or HYDROSERVO_MAX_MEMORY=SIZE"})
+    for (const char* part :
+         {"sweep: the 32 runs would hold about 14.3 GiB in memory (32 runs x 5,000,001 samples x 96 bytes)",
+          "more than the memory cap of 8 GiB (HYDROSERVO_MAX_MEMORY=8G)", "a coarser --output-step (at least 0.358)",
+          "fewer values (at most 17)", "a shorter --duration (at most 559000)", "--summary-only (summary.csv alone",
+          "raise the cap with --max-memory SIZE or HYDROSERVO_MAX_MEMORY=SIZE"})
         QVERIFY2(contains(r.err, part), r.err.constData());
     QVERIFY(r.out.isEmpty());
     // Refused before anything ran: not even the output directory was made.
@@ -88,20 +89,22 @@ void TestCliLimits::guiSizedSweepIsRefusedToo()
 {
     QTemporaryDir dir;
     const QString out = dir.filePath(QStringLiteral("sweep"));
-    const Run r = cli({QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
-                       thirtyTwoMasses(), QStringLiteral("--duration"), QStringLiteral("780000"), QStringLiteral("--out"), out},
-                      QStringLiteral("8G"));
+    const Run r =
+        cli({QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
+             thirtyTwoMasses(), QStringLiteral("--duration"), QStringLiteral("780000"), QStringLiteral("--out"), out},
+            QStringLiteral("8G"));
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(contains(r.err, "would hold about 14.2 GiB in memory (32 runs x 4,965,635 samples x 96 bytes)"), r.err.constData());
+    QVERIFY2(contains(r.err, "would hold about 14.2 GiB in memory (32 runs x 4,965,635 samples x 96 bytes)"),
+             r.err.constData());
     QVERIFY(!QDir(out).exists());
 }
 
 void TestCliLimits::optionOverridesTheVariable()
 {
     QTemporaryDir dir;
-    const QStringList sweep{QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
-                            QStringLiteral("1,2"), QStringLiteral("--duration"), QStringLiteral("100"), QStringLiteral("--out"),
-                            dir.filePath(QStringLiteral("a"))};
+    const QStringList sweep{QStringLiteral("sweep"),    QStringLiteral("--param"), QStringLiteral("mass"),
+                            QStringLiteral("--values"), QStringLiteral("1,2"),     QStringLiteral("--duration"),
+                            QStringLiteral("100"),      QStringLiteral("--out"),   dir.filePath(QStringLiteral("a"))};
     // 2 x 638 samples x 96 bytes = 120 KiB: over a cap of 100K, within 1M.
     Run r = cli(sweep, QStringLiteral("100K"));
     QCOMPARE(r.exitCode, 2);
@@ -119,12 +122,13 @@ void TestCliLimits::optionOverridesTheVariable()
 void TestCliLimits::badSizeIsAUsageError()
 {
     QTemporaryDir dir;
-    Run r = cli({QStringLiteral("--duration"), QStringLiteral("10"), QStringLiteral("--max-memory"), QStringLiteral("8X"),
-                 QStringLiteral("--csv"), dir.filePath(QStringLiteral("a.csv"))},
+    Run r = cli({QStringLiteral("--duration"), QStringLiteral("10"), QStringLiteral("--max-memory"),
+                 QStringLiteral("8X"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("a.csv"))},
                 QString());
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(contains(r.err, "--max-memory 8X: '8X': expected a size in bytes"), r.err.constData());
-    r = cli({QStringLiteral("--duration"), QStringLiteral("10"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("a.csv"))},
+    r = cli({QStringLiteral("--duration"), QStringLiteral("10"), QStringLiteral("--csv"),
+             dir.filePath(QStringLiteral("a.csv"))},
             QStringLiteral("lots"));
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(contains(r.err, "HYDROSERVO_MAX_MEMORY=lots: 'lots'"), r.err.constData());
@@ -135,8 +139,9 @@ void TestCliLimits::summaryOnlyWritesTheSameSummary()
 {
     QTemporaryDir dir;
     const QString full = dir.filePath(QStringLiteral("full")), summary = dir.filePath(QStringLiteral("summary"));
-    const QStringList sweep{QStringLiteral("sweep"), QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
-                            QStringLiteral("0.5,1,2"), QStringLiteral("--duration"), QStringLiteral("200")};
+    const QStringList sweep{QStringLiteral("sweep"),    QStringLiteral("--param"), QStringLiteral("mass"),
+                            QStringLiteral("--values"), QStringLiteral("0.5,1,2"), QStringLiteral("--duration"),
+                            QStringLiteral("200")};
     Run r = cli(sweep + QStringList{QStringLiteral("--out"), full}, QString());
     QVERIFY2(r.exitCode == 0, r.err.constData());
     r = cli(sweep + QStringList{QStringLiteral("--out"), summary, QStringLiteral("--summary-only")}, QString());
@@ -151,9 +156,11 @@ void TestCliLimits::summaryOnlyWritesTheSameSummary()
 void TestCliLimits::heldRunIsRefusedStreamedRunIsNot()
 {
     QTemporaryDir dir;
-    const QString streamed = dir.filePath(QStringLiteral("streamed.csv")), held = dir.filePath(QStringLiteral("held.csv"));
+    const QString streamed = dir.filePath(QStringLiteral("streamed.csv")),
+                  held = dir.filePath(QStringLiteral("held.csv"));
     const QStringList run{QStringLiteral("--duration"), QStringLiteral("20000")};
-    Run r = cli(run + QStringList{QStringLiteral("--csv"), held, QStringLiteral("--summary"), dir.filePath(QStringLiteral("s.json"))},
+    Run r = cli(run + QStringList{QStringLiteral("--csv"), held, QStringLiteral("--summary"),
+                                  dir.filePath(QStringLiteral("s.json"))},
                 QStringLiteral("4M"));
     QCOMPARE(r.exitCode, 2);
     for (const char* part : {"the run would hold about 11.7 MiB in memory (127,324 samples x 96 bytes)",
@@ -165,7 +172,8 @@ void TestCliLimits::heldRunIsRefusedStreamedRunIsNot()
     r = cli(run + QStringList{QStringLiteral("--csv"), streamed}, QStringLiteral("4M"));
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY2(contains(r.out, "(127324 samples, t = 0 to 20000)"), r.out.constData());
-    r = cli(run + QStringList{QStringLiteral("--csv"), held, QStringLiteral("--summary"), dir.filePath(QStringLiteral("s.json"))},
+    r = cli(run + QStringList{QStringLiteral("--csv"), held, QStringLiteral("--summary"),
+                              dir.filePath(QStringLiteral("s.json"))},
             QString());
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const QByteArray bytes = readAll(streamed);
@@ -176,9 +184,10 @@ void TestCliLimits::heldRunIsRefusedStreamedRunIsNot()
 void TestCliLimits::frequencyResponseWorstCaseIsRefused()
 {
     QTemporaryDir dir;
-    const Run r = cli({QStringLiteral("freqresp"), QStringLiteral("--omega-from"), QStringLiteral("0.1"), QStringLiteral("--omega-to"),
-                       QStringLiteral("1"), QStringLiteral("--max-cycles"), QStringLiteral("100000"), QStringLiteral("--max-memory"),
-                       QStringLiteral("1G"), QStringLiteral("--csv"), dir.filePath(QStringLiteral("f.csv"))},
+    const Run r = cli({QStringLiteral("freqresp"), QStringLiteral("--omega-from"), QStringLiteral("0.1"),
+                       QStringLiteral("--omega-to"), QStringLiteral("1"), QStringLiteral("--max-cycles"),
+                       QStringLiteral("100000"), QStringLiteral("--max-memory"), QStringLiteral("1G"),
+                       QStringLiteral("--csv"), dir.filePath(QStringLiteral("f.csv"))},
                       QString());
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(contains(r.err, "freqresp: the runs would hold about"), r.err.constData());
@@ -195,10 +204,11 @@ void TestCliLimits::longStiffRunWarnsWithItsCost()
     const QString csv = dir.filePath(QStringLiteral("long.csv"));
     QProcess process;
     process.start(QStringLiteral(HS_CLI_PATH),
-                  {QStringLiteral("--preset"), QStringLiteral("lugre"), QStringLiteral("--set"), QStringLiteral("lugre_stiffness=10000"),
-                   QStringLiteral("--set"), QStringLiteral("rtol=1e-12"), QStringLiteral("--set"), QStringLiteral("atol=1e-14"),
-                   QStringLiteral("--duration"), QStringLiteral("1e7"), QStringLiteral("--output-step"), QStringLiteral("2"),
-                   QStringLiteral("--csv"), csv});
+                  {QStringLiteral("--preset"), QStringLiteral("lugre"), QStringLiteral("--set"),
+                   QStringLiteral("lugre_stiffness=10000"), QStringLiteral("--set"), QStringLiteral("rtol=1e-12"),
+                   QStringLiteral("--set"), QStringLiteral("atol=1e-14"), QStringLiteral("--duration"),
+                   QStringLiteral("1e7"), QStringLiteral("--output-step"), QStringLiteral("2"), QStringLiteral("--csv"),
+                   csv});
     QVERIFY(process.waitForStarted());
     QByteArray err;
     QElapsedTimer timer;
@@ -231,10 +241,11 @@ void TestCliLimits::fitTimeLimitStopsARunInProgress()
     // at 1.3 us), ten times the limit at least.
     Run r = cli({QStringLiteral("--duration"), QStringLiteral("3000"), QStringLiteral("--csv"), measured}, QString());
     QVERIFY2(r.exitCode == 0, r.err.constData());
-    r = cli({QStringLiteral("fit"), QStringLiteral("--measured"), measured, QStringLiteral("--fit"), QStringLiteral("coulomb"),
-             QStringLiteral("--set"), QStringLiteral("friction_model=lugre"), QStringLiteral("--set"),
-             QStringLiteral("lugre_stiffness=10000"), QStringLiteral("--set"), QStringLiteral("rtol=1e-12"), QStringLiteral("--set"),
-             QStringLiteral("atol=1e-14"), QStringLiteral("--max-time"), QStringLiteral("0.3")},
+    r = cli({QStringLiteral("fit"), QStringLiteral("--measured"), measured, QStringLiteral("--fit"),
+             QStringLiteral("coulomb"), QStringLiteral("--set"), QStringLiteral("friction_model=lugre"),
+             QStringLiteral("--set"), QStringLiteral("lugre_stiffness=10000"), QStringLiteral("--set"),
+             QStringLiteral("rtol=1e-12"), QStringLiteral("--set"), QStringLiteral("atol=1e-14"),
+             QStringLiteral("--max-time"), QStringLiteral("0.3")},
             QString());
     QCOMPARE(r.exitCode, 3);
     QVERIFY2(contains(r.err, "fit: the time limit of 0.3 s ran out during the first run"), r.err.constData());

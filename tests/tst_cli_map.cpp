@@ -43,15 +43,15 @@ void TestCliMap::rowsAreTheModelsPoints()
 {
     QTemporaryDir dir;
     const QString csv = dir.filePath("map.csv");
-    const hstest::CliRun cli =
-        hstest::runCli({"map", "--x", "stiction=0.18:0.6", "--y", "omega=0.2:3:log", "--n", "4", "--refine", "1",
-                        "--cycles", "4", "--threads", "2", "--csv", csv});
+    const hstest::CliRun cli = hstest::runCli({"map", "--x", "stiction=0.18:0.6", "--y", "omega=0.2:3:log", "--n", "4",
+                                               "--refine", "1", "--cycles", "4", "--threads", "2", "--csv", csv});
     QCOMPARE(cli.exitCode, 0);
     QVERIFY(cli.out.contains("runs of the 7 x 7 finest grid"));
     const QList<QByteArray> rows = lines(hstest::readAll(csv));
-    QCOMPARE(rows.front(), QByteArray("stiction,omega,i,j,level,status,stuck_fraction,stick_phases_per_cycle,breakaways,"
-                                      "hunting_amplitude,end_stop_fraction,cavitation_fraction,late_stick_phases,"
-                                      "late_swing_trend,class,message"));
+    QCOMPARE(rows.front(),
+             QByteArray("stiction,omega,i,j,level,status,stuck_fraction,stick_phases_per_cycle,breakaways,"
+                        "hunting_amplitude,end_stop_fraction,cavitation_fraction,late_stick_phases,"
+                        "late_swing_trend,class,message"));
 
     const ScenarioResult base = loadPreset(HS_PRESET_DIR, "default");
     QVERIFY(base.error.empty());
@@ -85,8 +85,8 @@ void TestCliMap::rowsAreTheModelsPoints()
 
 void TestCliMap::physicalAxisAndStdout()
 {
-    const hstest::CliRun cli = hstest::runCli({"map", "--x", "physical.mass=5:50:log", "--y", "coulomb=0:0.18", "--n",
-                                               "2", "--cycles", "2", "--csv", "-"});
+    const hstest::CliRun cli = hstest::runCli(
+        {"map", "--x", "physical.mass=5:50:log", "--y", "coulomb=0:0.18", "--n", "2", "--cycles", "2", "--csv", "-"});
     QCOMPARE(cli.exitCode, 0);
     const QList<QByteArray> rows = lines(cli.out);
     QCOMPARE(rows.size(), qsizetype(5));
@@ -96,8 +96,8 @@ void TestCliMap::physicalAxisAndStdout()
     QVERIFY(cli.err.contains("map: 4 runs of the 2 x 2 finest grid"));
 
     // A point refused by the model keeps its row (status, message, class none); exit 3.
-    const hstest::CliRun refused = hstest::runCli({"map", "--x", "coulomb=0.1:0.3", "--y", "omega=0.2:0.3", "--n",
-                                                   "2", "--cycles", "1", "--csv", "-"});
+    const hstest::CliRun refused = hstest::runCli(
+        {"map", "--x", "coulomb=0.1:0.3", "--y", "omega=0.2:0.3", "--n", "2", "--cycles", "1", "--csv", "-"});
     QCOMPARE(refused.exitCode, 3);
     QVERIFY(refused.out.contains(",refused,,,,,,,,,none,"));
     QVERIFY(refused.out.contains(",none,"));
@@ -121,12 +121,13 @@ void TestCliMap::presetsMapTheirRegimes()
 void TestCliMap::overlayIsTheModelsLine()
 {
     QTemporaryDir dir;
-    const QStringList set{"--set", "input=step", "--set", "friction_model=stribeck", "--set", "coulomb=0.1",
-                          "--set", "stiction=0.2", "--set", "step=1000", "--set", "feedback_gain=0.0001"};
-    const hstest::CliRun cli = hstest::runCli(QStringList{"map", "--x", "stribeck_velocity=0.02:1:log", "--y",
-                                                          "viscous=0:0.8", "--n", "3", "--duration", "20", "--csv",
-                                                          dir.filePath("m.csv"), "--overlay", dir.filePath("line.csv")} +
-                                              set);
+    const QStringList set{"--set", "input=step",  "--set", "friction_model=stribeck",
+                          "--set", "coulomb=0.1", "--set", "stiction=0.2",
+                          "--set", "step=1000",   "--set", "feedback_gain=0.0001"};
+    const hstest::CliRun cli = hstest::runCli(
+        QStringList{"map", "--x", "stribeck_velocity=0.02:1:log", "--y", "viscous=0:0.8", "--n", "3", "--duration",
+                    "20", "--csv", dir.filePath("m.csv"), "--overlay", dir.filePath("line.csv")} +
+        set);
     QCOMPARE(cli.exitCode, 0);
     const QList<QByteArray> rows = lines(hstest::readAll(dir.filePath("line.csv")));
     QCOMPARE(rows.front(), QByteArray("line,segment,stribeck_velocity,viscous"));
@@ -152,7 +153,8 @@ void TestCliMap::overlayIsTheModelsLine()
             sliding.push_back(row.mid(row.indexOf(',', 8) + 1));
     QCOMPARE(sliding.size(), qsizetype(line.size()));
     for (std::size_t k = 0; k < line.size(); ++k)
-        QCOMPARE(sliding[qsizetype(k)], QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
+        QCOMPARE(sliding[qsizetype(k)],
+                 QByteArray::fromStdString(formatNumber(line[k][0]) + ',' + formatNumber(line[k][1])));
     // The frictionless line does not apply: the target r = 1000 is beyond the end stops.
     for (const QByteArray& row : rows.mid(1))
         QVERIFY(row.startsWith("sliding,"));
@@ -165,7 +167,8 @@ static QSize pngSize(const QByteArray& bytes)
     if (bytes.size() < 24 || !bytes.startsWith("\x89PNG\r\n\x1a\n") || bytes.mid(12, 4) != "IHDR")
         return {};
     const auto word = [&](int at) {
-        return int((uchar(bytes[at]) << 24) | (uchar(bytes[at + 1]) << 16) | (uchar(bytes[at + 2]) << 8) | uchar(bytes[at + 3]));
+        return int((uchar(bytes[at]) << 24) | (uchar(bytes[at + 1]) << 16) | (uchar(bytes[at + 2]) << 8) |
+                   uchar(bytes[at + 3]));
     };
     return {word(16), word(20)};
 }
@@ -176,11 +179,12 @@ void TestCliMap::pictureIsWritten()
     // is the one without --png, and the PNG has the asked size.
     QTemporaryDir dir;
     const QStringList map{"map", "--preset", "map-stick-slip", "--x", "stiction=0.18:0.6", "--y", "omega=0.05:2:log",
-                          "--n", "3", "--refine", "1", "--cycles", "3"};
+                          "--n", "3",        "--refine",       "1",   "--cycles",          "3"};
     const hstest::CliRun plain = hstest::runCli(map + QStringList{"--csv", dir.filePath("plain.csv")});
     QCOMPARE(plain.exitCode, 0);
-    const hstest::CliRun drawn = hstest::runCli(map + QStringList{"--csv", dir.filePath("drawn.csv"), "--png",
-                                                                    dir.filePath("map.png"), "--size", "800x600", "--physical"});
+    const hstest::CliRun drawn =
+        hstest::runCli(map + QStringList{"--csv", dir.filePath("drawn.csv"), "--png", dir.filePath("map.png"), "--size",
+                                         "800x600", "--physical"});
     QCOMPARE(drawn.exitCode, 0);
     QVERIFY(drawn.out.contains("the picture written to " + dir.filePath("map.png").toUtf8()));
     QCOMPARE(hstest::readAll(dir.filePath("drawn.csv")), hstest::readAll(dir.filePath("plain.csv")));
@@ -193,7 +197,8 @@ void TestCliMap::pictureIsWritten()
     const hstest::CliRun both = hstest::runCli(map + QStringList{"--csv", "-", "--png", "-"});
     QCOMPARE(both.exitCode, 2);
     QVERIFY(both.err.contains("--csv - and --png -: only one of them can go to standard output"));
-    QVERIFY(piped.err.contains("the picture written to standard output") || piped.err.contains("the picture written to"));
+    QVERIFY(piped.err.contains("the picture written to standard output") ||
+            piped.err.contains("the picture written to"));
 }
 
 void TestCliMap::overlayHasTheFrictionlessLine()
@@ -201,10 +206,10 @@ void TestCliMap::overlayHasTheFrictionlessLine()
     // map-hunting without friction over (K_R, B): the frictionless line's rows are
     // frictionlessBoundary's points, on B = M K_R (a critical valve without leakage, docs/model.md 12.5).
     QTemporaryDir dir;
-    const hstest::CliRun cli = hstest::runCli({"map", "--preset", "map-hunting", "--set", "coulomb=0", "--set",
-                                               "stiction=0", "--x", "feedback_gain=0.05:1.2", "--y", "viscous=0:0.8",
-                                               "--n", "3", "--duration", "20", "--csv", dir.filePath("m.csv"),
-                                               "--overlay", dir.filePath("line.csv")});
+    const hstest::CliRun cli =
+        hstest::runCli({"map", "--preset", "map-hunting", "--set", "coulomb=0", "--set", "stiction=0", "--x",
+                        "feedback_gain=0.05:1.2", "--y", "viscous=0:0.8", "--n", "3", "--duration", "20", "--csv",
+                        dir.filePath("m.csv"), "--overlay", dir.filePath("line.csv")});
     QCOMPARE(cli.exitCode, 0);
     const QList<QByteArray> rows = lines(hstest::readAll(dir.filePath("line.csv")));
     QCOMPARE(rows.front(), QByteArray("line,segment,feedback_gain,viscous"));
@@ -245,7 +250,8 @@ void TestCliMap::refusals_data()
     QTest::newRow("reversed") << (QStringList{"--x", "stiction=0.5:0.2"} + y)
                               << "--x stiction=0.5:0.2: LO must be below HI, got 0.5:0.2";
     QTest::newRow("log at zero") << (QStringList{"--x", "viscous=0:1:log"} + y) << "a log axis needs LO > 0, got 0";
-    QTest::newRow("bad scale") << (QStringList{"--x", "viscous=0:1:exp"} + y) << "the scale must be log or lin, got 'exp'";
+    QTest::newRow("bad scale") << (QStringList{"--x", "viscous=0:1:exp"} + y)
+                               << "the scale must be log or lin, got 'exp'";
     QTest::newRow("out of range") << (QStringList{"--x", "stiction=0.2:3"} + y)
                                   << "--x stiction=0.2:3: stiction must be in [0, 1] (-), got 3";
     QTest::newRow("same keys") << QStringList{"--x", "omega=0.1:0.2", "--y", "omega=0.1:1"}
@@ -260,9 +266,11 @@ void TestCliMap::refusals_data()
                                      << "--tolerance applies to --metric";
     QTest::newRow("threads") << (QStringList{"--x", "stiction=0.2:0.3", "--threads", "0"} + y)
                              << "--threads 0: expected a whole number in [1, 1024]";
-    QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y) << "--x given more than once";
+    QTest::newRow("twice") << (QStringList{"--x", "stiction=0.2:0.3", "--x", "stiction=0.2:0.4"} + y)
+                           << "--x given more than once";
     QTest::newRow("overlay of a sine") << (QStringList{"--x", "stiction=0.2:0.3", "--overlay", "line.csv"} + y)
-                                       << "--overlay: no analytic line applies to this map (sliding: the steady-sliding line needs a step input with feedback_gain > 0";
+                                       << "--overlay: no analytic line applies to this map (sliding: the "
+                                          "steady-sliding line needs a step input with feedback_gain > 0";
     QTest::newRow("size without png") << (QStringList{"--x", "stiction=0.2:0.3", "--size", "800x600"} + y)
                                       << "--size applies to the picture: give --png FILE too";
     QTest::newRow("physical without png") << (QStringList{"--x", "stiction=0.2:0.3", "--physical"} + y)

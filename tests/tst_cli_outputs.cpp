@@ -86,8 +86,8 @@ void TestCliOutputs::standardSinks_data()
     QTest::newRow("csv") << run + QStringList{"--csv", "/dev/null"};
     QTest::newRow("summary") << run + QStringList{"--csv", "/dev/null", "--summary", "/dev/null"};
     QTest::newRow("save-scenario") << run + QStringList{"--csv", "/dev/null", "--save-scenario", "/dev/null"};
-    QTest::newRow("freqresp") << QStringList{"freqresp", "--points", "3", "--omega-from", "0.1", "--omega-to", "1",
-                                             "--csv", "/dev/null"};
+    QTest::newRow("freqresp") << QStringList{"freqresp",   "--points", "3",     "--omega-from", "0.1",
+                                             "--omega-to", "1",        "--csv", "/dev/null"};
     QTest::newRow("zero") << run + QStringList{"--csv", "/dev/zero"};
 }
 
@@ -117,9 +117,9 @@ void TestCliOutputs::summaryToDevStdout()
 void TestCliOutputs::readmeCheckCommand()
 {
     QVERIFY(QFile::copy(QStringLiteral(HS_SOURCE_DIR "/docs/examples/servo-si.json"), path("mine.json")));
-    const Run r = runCli({"--scenario", "mine.json", "--save-scenario", "/dev/stdout", "--duration", "1", "--csv",
-                          "/dev/null"},
-                         m_dir->path());
+    const Run r =
+        runCli({"--scenario", "mine.json", "--save-scenario", "/dev/stdout", "--duration", "1", "--csv", "/dev/null"},
+               m_dir->path());
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const QJsonObject scenario = QJsonDocument::fromJson(r.out).object();
     QCOMPARE(scenario["format"].toString(), QStringLiteral("hydroservo-scenario"));
@@ -202,8 +202,8 @@ void TestCliOutputs::closedPipeLeavesNothing()
     QProcess cli, head;
     cli.setStandardOutputProcess(&head);
     head.start(QStringLiteral("head"), {"-c", "100"});
-    cli.start(QStringLiteral(HS_CLI_PATH), {"--duration", "2e5", "--output-step", "1", "--summary", path("s.json"),
-                                            "--csv", target});
+    cli.start(QStringLiteral(HS_CLI_PATH),
+              {"--duration", "2e5", "--output-step", "1", "--summary", path("s.json"), "--csv", target});
     QVERIFY(head.waitForFinished(60000));
     QCOMPARE(head.readAllStandardOutput().size(), 100);
     QVERIFY(cli.waitForFinished(60000));
@@ -268,8 +268,8 @@ void TestCliOutputs::fullDevice_data()
 void TestCliOutputs::fullDevice()
 {
     QFETCH(QString, option);
-    QMap<QString, QString> targets{{"--csv", path("out.csv")}, {"--summary", path("s.json")},
-                                   {"--save-scenario", path("scen.json")}};
+    QMap<QString, QString> targets{
+        {"--csv", path("out.csv")}, {"--summary", path("s.json")}, {"--save-scenario", path("scen.json")}};
     for (const QString& file : targets)
         QVERIFY(writeAll(file, "old\n"));
     targets[option] = QStringLiteral("/dev/full");

@@ -71,11 +71,16 @@ void TestCliPhysical::setPhysicalRefusals_data()
 {
     QTest::addColumn<QString>("assignment");
     QTest::addColumn<QString>("expected");
-    QTest::newRow("unknown") << "weight=3" << "unknown physical key (known: discharge_coefficient";
-    QTest::newRow("no number") << "mass=heavy" << "expected a number in kg";
-    QTest::newRow("no equals") << "mass" << "expected KEY=VALUE";
-    QTest::newRow("out of range") << "supply_pressure=1" << "supply_pressure must be in [100000, 1e+08] (Pa), got 1";
-    QTest::newRow("mass too big") << "mass=1e9" << "with this base it must be in";
+    QTest::newRow("unknown") << "weight=3"
+                             << "unknown physical key (known: discharge_coefficient";
+    QTest::newRow("no number") << "mass=heavy"
+                               << "expected a number in kg";
+    QTest::newRow("no equals") << "mass"
+                               << "expected KEY=VALUE";
+    QTest::newRow("out of range") << "supply_pressure=1"
+                                  << "supply_pressure must be in [100000, 1e+08] (Pa), got 1";
+    QTest::newRow("mass too big") << "mass=1e9"
+                                  << "with this base it must be in";
     // The whole set is checked once, after every key, in the units given (N here).
     QTest::newRow("stiction below coulomb") << "stiction=1000 coulomb=1500"
                                             << "--set-physical stiction=1000 coulomb=1500: stiction = 1000 N is below "
@@ -112,8 +117,8 @@ void TestCliPhysical::measuredSameRunIsExact()
     const QString csv = m_dir.filePath("run.csv");
     QCOMPARE(runCli({"--duration", "100", "--csv", csv}).exitCode, 0);
     const QString summary = m_dir.filePath("summary.json");
-    const auto r = runCli({"--duration", "100", "--csv", m_dir.filePath("again.csv"), "--measured", csv,
-                           "--summary", summary});
+    const auto r =
+        runCli({"--duration", "100", "--csv", m_dir.filePath("again.csv"), "--measured", csv, "--summary", summary});
     QCOMPARE(r.exitCode, 0);
     QVERIFY2(r.out.contains("measured y (" + csv.toUtf8() + "): "), r.out.constData());
     QVERIFY(r.out.contains("RMS 0 = 0 mm, R^2 1"));
@@ -133,8 +138,8 @@ void TestCliPhysical::measuredInPhysicalUnits()
     const QString file = m_dir.filePath("rig.csv");
     QVERIFY(writeAll(file, "t[ms],y[mm],p1[bar]\n0,0,35\n10,0,35\n20,0,\n"));
     const QString summary = m_dir.filePath("rig.json");
-    const auto r = runCli({"--duration", "30", "--csv", m_dir.filePath("r.csv"), "--measured", file, "--summary",
-                           summary});
+    const auto r =
+        runCli({"--duration", "30", "--csv", m_dir.filePath("r.csv"), "--measured", file, "--summary", summary});
     QCOMPARE(r.exitCode, 0);
     const QJsonObject m = QJsonDocument::fromJson(readAll(summary)).object()["measurement"].toObject();
     QCOMPARE(m["rows"].toInt(), 3);
@@ -154,7 +159,8 @@ void TestCliPhysical::measuredRefused()
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("--measured: ") && r.err.contains("line 4"), r.err.constData());
     QVERIFY(!QFile::exists(m_dir.filePath("n.csv")));
-    const auto missing = runCli({"--duration", "3", "--csv", m_dir.filePath("n.csv"), "--measured", "/nonexistent.csv"});
+    const auto missing =
+        runCli({"--duration", "3", "--csv", m_dir.filePath("n.csv"), "--measured", "/nonexistent.csv"});
     QCOMPARE(missing.exitCode, 2);
     QVERIFY(missing.err.contains("/nonexistent.csv"));
 }

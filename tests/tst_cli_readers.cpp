@@ -94,7 +94,8 @@ void TestCliReaders::measuredDevZeroStopsAtTheLimit()
     // Once read until memory ran out; now refused at the line limit, naming it.
     const Run r = runCli({"--duration", "1", "--measured", "/dev/zero", "--csv", path("x.csv")});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("/dev/zero: line 1: the line is longer than the limit of 16777216 bytes (16 MiB)"), r.err.constData());
+    QVERIFY2(r.err.contains("/dev/zero: line 1: the line is longer than the limit of 16777216 bytes (16 MiB)"),
+             r.err.constData());
     QVERIFY(!QFile::exists(path("x.csv")));
 }
 
@@ -142,7 +143,8 @@ void TestCliReaders::measuredEncodingsQuotesAndLargeValues()
     QVERIFY(writeAll(path("utf16.csv"), utf16));
     Run r = runCli({"--duration", "1", "--measured", path("utf16.csv"), "--csv", path("x.csv")});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("the file is UTF-16 (little-endian, with a byte-order mark) text; save it as UTF-8"), r.err.constData());
+    QVERIFY2(r.err.contains("the file is UTF-16 (little-endian, with a byte-order mark) text; save it as UTF-8"),
+             r.err.constData());
     // Quoted numbers, as RFC 4180 allows (a quoted header was accepted, quoted numbers were not).
     QVERIFY(writeAll(path("quoted.csv"), "\"t\",\"y\",\"note\"\n\"0\",\"0.25\",\"a, b\"\n\"1\",\"0.5\",\"\"\n"));
     r = runCli({"--duration", "2", "--measured", path("quoted.csv"), "--csv", path("x.csv")});
@@ -228,14 +230,16 @@ void TestCliReaders::interruptDuringARead()
     // not after a fixed time: it is then in the open or the read of the FIFO, which nothing ends.
     const quint64 both = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
     const qint64 pid = process.processId();
-    QTRY_VERIFY_WITH_TIMEOUT(process.state() != QProcess::Running || (hstest::caughtSignals(pid) & both) == both, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(process.state() != QProcess::Running || (hstest::caughtSignals(pid) & both) == both,
+                             20000);
     QVERIFY2(process.state() == QProcess::Running, process.readAllStandardError().constData());
     ::kill(static_cast<pid_t>(process.processId()), signo);
     QVERIFY(process.waitForFinished(20000));
     QCOMPARE(process.exitStatus(), QProcess::NormalExit);
     QCOMPARE(process.exitCode(), exitCode);
     const QByteArray err = process.readAllStandardError();
-    QVERIFY2(err.contains("interrupted") && err.contains("while reading the measurement") && err.contains("no output was written"),
+    QVERIFY2(err.contains("interrupted") && err.contains("while reading the measurement") &&
+                 err.contains("no output was written"),
              err.constData());
     QCOMPARE(readAll(path("x.csv")), QByteArray("old\n"));
 }
@@ -275,7 +279,9 @@ void TestCliReaders::scenarioControlCharactersAreEscaped()
 
 void TestCliReaders::listPresetsEscapesNames()
 {
-    QVERIFY(writeAll(path("p.json"), R"({"format": "hydroservo-scenario", "version": 1, "name": "\u001b[2J\u0007Bad", "duration": 1})"));
+    QVERIFY(
+        writeAll(path("p.json"),
+                 R"({"format": "hydroservo-scenario", "version": 1, "name": "\u001b[2J\u0007Bad", "duration": 1})"));
     const Run r = runWith({"--list-presets"}, {"HYDROSERVO_PRESET_DIR=" + m_dir->path()});
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY2(!hasControlByte(r.out), r.out.constData());
@@ -287,7 +293,8 @@ void TestCliReaders::malformedLessonIsRefused_data()
     QTest::addColumn<QByteArray>("steps");
     QTest::addColumn<QString>("reason");
     QTest::newRow("unknown preset")
-        << QByteArray(R"({"text": "a", "preset": "nonesuch", "check": {"measure": "stuck_fraction", "compare": "greater", "than": 0}})")
+        << QByteArray(
+               R"({"text": "a", "preset": "nonesuch", "check": {"measure": "stuck_fraction", "compare": "greater", "than": 0}})")
         << "step 1: preset nonesuch: unknown preset 'nonesuch'";
     QTest::newRow("invalid settings")
         << QByteArray(R"({"text": "a", "run": {"cycles": 1}}, {"text": "b", "set": {"coulomb": 0.3, "stiction": 0.2},)"

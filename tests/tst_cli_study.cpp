@@ -80,8 +80,8 @@ void TestCliStudy::sweepEqualsPlainRuns_data()
     QTest::newRow("mass, cycles") << "mass" << QStringList{"0.5", "2", "4"} << QStringList{"--cycles", "3"};
     // omega changes the default output step and the length of N cycles: both follow the value.
     QTest::newRow("omega, cycles") << "omega" << QStringList{"0.1", "0.4"} << QStringList{"--cycles", "2"};
-    QTest::newRow("coulomb, duration, step") << "coulomb" << QStringList{"0", "0.1"}
-                                             << QStringList{"--duration", "40", "--output-step", "0.1"};
+    QTest::newRow("coulomb, duration, step")
+        << "coulomb" << QStringList{"0", "0.1"} << QStringList{"--duration", "40", "--output-step", "0.1"};
     QTest::newRow("input choice") << "input" << QStringList{"sine", "step"} << QStringList{"--duration", "30"};
 }
 
@@ -91,8 +91,8 @@ void TestCliStudy::sweepEqualsPlainRuns()
     QFETCH(QStringList, values);
     QFETCH(QStringList, runOptions);
     const QString out = path(QStringLiteral("sweep"));
-    const Run sweep = runCli(QStringList{"sweep", "--param", key, "--values", values.join(','), "--out", out} +
-                             runOptions);
+    const Run sweep =
+        runCli(QStringList{"sweep", "--param", key, "--values", values.join(','), "--out", out} + runOptions);
     QCOMPARE(sweep.exitCode, 0);
     QVERIFY2(sweep.err.isEmpty(), sweep.err.constData());
 
@@ -101,8 +101,7 @@ void TestCliStudy::sweepEqualsPlainRuns()
         const QString file = out + QStringLiteral("/%1=%2.csv").arg(key, value);
         QVERIFY2(QFileInfo::exists(file), qPrintable(file));
         const QString plain = path(QStringLiteral("plain-%1.csv").arg(value));
-        const Run single =
-            runCli(QStringList{"--set", key + "=" + value, "--csv", plain} + runOptions);
+        const Run single = runCli(QStringList{"--set", key + "=" + value, "--csv", plain} + runOptions);
         QCOMPARE(single.exitCode, 0);
         const QByteArray expected = readAll(plain);
         QVERIFY(expected.size() > 100);
@@ -170,12 +169,13 @@ void TestCliStudy::fitErrors_data()
     QTest::newRow("choice key") << QStringList{"--fit", "input"} << QStringList{"input", "not a number"};
     QTest::newRow("bounds lo >= hi") << QStringList{"--fit", "mass", "--bounds", "mass=2:1"}
                                      << QStringList{"mass=2:1", "LO must be below HI"};
-    QTest::newRow("bounds outside the range") << QStringList{"--fit", "mass", "--bounds", "mass=0:1"}
-                                              << QStringList{"mass", "[0.01, 100]"};
-    QTest::newRow("no signals") << QStringList{"--fit", "mass", "--weight", "y=0", "--weight", "v=0", "--weight",
-                                               "p1=0", "--weight", "p2=0"}
+    QTest::newRow("bounds outside the range")
+        << QStringList{"--fit", "mass", "--bounds", "mass=0:1"} << QStringList{"mass", "[0.01, 100]"};
+    QTest::newRow("no signals") << QStringList{"--fit", "mass",     "--weight", "y=0",      "--weight",
+                                               "v=0",   "--weight", "p1=0",     "--weight", "p2=0"}
                                 << QStringList{"no signals to match"};
-    QTest::newRow("bad signal") << QStringList{"--fit", "mass", "--weight", "x=1"} << QStringList{"x=1", "y, v, p1, p2"};
+    QTest::newRow("bad signal") << QStringList{"--fit", "mass", "--weight", "x=1"}
+                                << QStringList{"x=1", "y, v, p1, p2"};
     QTest::newRow("no --fit") << QStringList{} << QStringList{"--fit"};
     QTest::newRow("missing file") << QStringList{"--fit", "mass", "--measured", "/nonexistent/rig.csv"}
                                   << QStringList{"/nonexistent/rig.csv", "cannot open"};
@@ -209,8 +209,8 @@ void TestCliStudy::sweepErrors_data()
     QTest::newRow("empty value") << QStringList{"--param", "mass", "--values", "1,,2"} << QStringList{"empty"};
     QTest::newRow("bad choice") << QStringList{"--param", "input", "--values", "sine,ramp"}
                                 << QStringList{"input", "ramp"};
-    QTest::newRow("breaks stiction >= coulomb") << QStringList{"--param", "coulomb", "--values", "0.1,0.3"}
-                                                << QStringList{"coulomb=0.3", "stiction"};
+    QTest::newRow("breaks stiction >= coulomb")
+        << QStringList{"--param", "coulomb", "--values", "0.1,0.3"} << QStringList{"coulomb=0.3", "stiction"};
     QTest::newRow("values without param") << QStringList{"--values", "1,2"} << QStringList{"--param"};
     QTest::newRow("no out") << QStringList{"--param", "mass", "--values", "1", "--out", ""} << QStringList{"--out"};
 }
@@ -336,7 +336,8 @@ void TestCliStudy::figuresUnknownPreset()
 void TestCliStudy::figuresSlides()
 {
     const QString out = path(QStringLiteral("slides"));
-    Run r = runCli({"figures", "--out", out, "--preset", "default", "--size", "1000x600", "--views", "servo,v,friction"});
+    Run r =
+        runCli({"figures", "--out", out, "--preset", "default", "--size", "1000x600", "--views", "servo,v,friction"});
     QCOMPARE(r.exitCode, 0);
     const QImage image(out + QStringLiteral("/default.png"));
     QCOMPARE(image.size(), QSize(1000, 600));
@@ -367,7 +368,8 @@ void TestCliStudy::animateErrors_data()
     QTest::newRow("size 0") << QStringList{"--size", "0x720"} << "--size 0x720";
     QTest::newRow("fps 0") << QStringList{"--fps", "0"} << "--fps 0";
     QTest::newRow("empty range") << QStringList{"--from", "30", "--to", "10"} << "the end must be after the start";
-    QTest::newRow("no ffmpeg") << QStringList{"--out", "PLACEHOLDER.mp4"} << "MP4/GIF need ffmpeg: apt-get install ffmpeg";
+    QTest::newRow("no ffmpeg") << QStringList{"--out", "PLACEHOLDER.mp4"}
+                               << "MP4/GIF need ffmpeg: apt-get install ffmpeg";
 }
 
 void TestCliStudy::animateErrors()

@@ -36,8 +36,8 @@ std::vector<std::string> split(const std::string& line)
 std::vector<Sample> awkwardSamples()
 {
     std::vector<Sample> samples;
-    const double values[] = {0.1, 1.0 / 3.0, -2.0 / 3.0, 1e-300, -1.2345678901234567e10,
-                             std::numbers::pi, 5e-324, 0.0, 1.0 - 1e-16, 123456789.125};
+    const double values[] = {0.1,    1.0 / 3.0, -2.0 / 3.0,  1e-300,       -1.2345678901234567e10, std::numbers::pi,
+                             5e-324, 0.0,       1.0 - 1e-16, 123456789.125};
     for (int i = 0; i < 10; ++i) {
         Sample s;
         s.t = i * 0.1;
@@ -155,8 +155,7 @@ static bool setGermanLocale(const QTemporaryDir& dir)
         if (std::setlocale(LC_ALL, name))
             return true;
     QProcess localedef;
-    localedef.start(QStringLiteral("localedef"),
-                    {"-i", "de_DE", "-f", "UTF-8", dir.filePath("de_DE.UTF-8")});
+    localedef.start(QStringLiteral("localedef"), {"-i", "de_DE", "-f", "UTF-8", dir.filePath("de_DE.UTF-8")});
     if (!localedef.waitForFinished(60000) || !QFile::exists(dir.filePath("de_DE.UTF-8")))
         return false;
     qputenv("LOCPATH", dir.path().toLocal8Bit());

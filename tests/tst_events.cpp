@@ -30,7 +30,10 @@ std::vector<Sample> run(Simulator& sim, double duration)
 
 using hstest::sameSample;
 
-double period(const Parameters& p) { return 2 * pi / p.omega; }
+double period(const Parameters& p)
+{
+    return 2 * pi / p.omega;
+}
 
 } // namespace
 
@@ -70,7 +73,8 @@ void TestEvents::breakawayAtStiction()
             continue;
         ++breakaways;
         const double fd = e.state[P1] - e.state[P2] - p.spring * e.state[Y];
-        QVERIFY2(std::abs(std::abs(fd) - p.stiction) < 1e-9, qPrintable(QString("|F_d| = %1 at t = %2").arg(std::abs(fd)).arg(e.t)));
+        QVERIFY2(std::abs(std::abs(fd) - p.stiction) < 1e-9,
+                 qPrintable(QString("|F_d| = %1 at t = %2").arg(std::abs(fd)).arg(e.t)));
         QCOMPARE(e.to, fd > 0 ? Motion::SlipForward : Motion::SlipBackward);
     }
     QVERIFY(breakaways >= 8);
@@ -344,15 +348,27 @@ void TestEvents::identicalRunsIdentical()
 void TestEvents::drainedChamberFollowsItsInflow()
 {
     Parameters p;
-    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
-             {"mass", "0.7816294535131123"}, {"viscous", "14.107062213151519"}, {"spring", "3.8092521086267634"},
-             {"coulomb", "0"}, {"stiction", "0.49807207522549124"}, {"underlap", "0.1651114996700801"},
-             {"k1", "375.0805735160672"}, {"k2", "167.66690785308293"}, {"stroke", "0.23041811317931363"},
-             {"leak_internal", "0"}, {"leak_external", "0.06308322379005447"}, {"input", "step"},
-             {"step", "-39.94592126268378"}, {"feedback_gain", "0.8972752713185667"},
-             {"dither_amplitude", "0.002853856361445666"}, {"dither_omega", "0.016529212629810944"},
-             {"p1_initial", "0.45910739759467706"}, {"p2_initial", "0.8380859316255999"},
-             {"rtol", "1.0549245580531587e-12"}, {"atol", "1.996000110339137e-14"}})
+    for (const auto& [key, value] :
+         std::initializer_list<std::pair<const char*, const char*>>{{"mass", "0.7816294535131123"},
+                                                                    {"viscous", "14.107062213151519"},
+                                                                    {"spring", "3.8092521086267634"},
+                                                                    {"coulomb", "0"},
+                                                                    {"stiction", "0.49807207522549124"},
+                                                                    {"underlap", "0.1651114996700801"},
+                                                                    {"k1", "375.0805735160672"},
+                                                                    {"k2", "167.66690785308293"},
+                                                                    {"stroke", "0.23041811317931363"},
+                                                                    {"leak_internal", "0"},
+                                                                    {"leak_external", "0.06308322379005447"},
+                                                                    {"input", "step"},
+                                                                    {"step", "-39.94592126268378"},
+                                                                    {"feedback_gain", "0.8972752713185667"},
+                                                                    {"dither_amplitude", "0.002853856361445666"},
+                                                                    {"dither_omega", "0.016529212629810944"},
+                                                                    {"p1_initial", "0.45910739759467706"},
+                                                                    {"p2_initial", "0.8380859316255999"},
+                                                                    {"rtol", "1.0549245580531587e-12"},
+                                                                    {"atol", "1.996000110339137e-14"}})
         QVERIFY(setFromText(p, key, value).empty());
     SimulatorOptions o;
     o.outputStep = 0.05;
@@ -411,7 +427,8 @@ void TestEvents::randomParameterSetsEndInBoundedCost()
             QVERIFY(x.p1 >= 0 && x.p2 >= 0);
             QVERIFY(std::abs(x.y) <= yStop);
         }
-        const double perTime = static_cast<double>(sim.counters().acceptedSteps + sim.counters().rejectedSteps) / duration;
+        const double perTime =
+            static_cast<double>(sim.counters().acceptedSteps + sim.counters().rejectedSteps) / duration;
         worst = std::max(worst, perTime);
     }
     // The guard's limit is 1e6 attempts per unit time; these stay far below it.
@@ -424,7 +441,7 @@ void TestEvents::workGuardNamesTheCause()
 {
     Parameters p;
     SimulatorOptions o;
-    o.maxAttemptsPerTime = 5;  // the default preset needs about 10 per unit time
+    o.maxAttemptsPerTime = 5; // the default preset needs about 10 per unit time
     o.costWindow = 200;
     Simulator sim(p, o);
     std::vector<Sample> s;

@@ -121,13 +121,20 @@ void TestFit::boundsText_data()
 {
     QTest::addColumn<QString>("text");
     QTest::addColumn<QString>("error"); // empty: accepted
-    QTest::newRow("ok") << "mass=0.2:2" << "";
-    QTest::newRow("negative") << "underlap=-0.1:0.1" << "";
-    QTest::newRow("lo >= hi") << "mass=2:1" << "LO must be below HI";
-    QTest::newRow("equal") << "mass=1:1" << "LO must be below HI";
-    QTest::newRow("not a number") << "mass=a:2" << "must be numbers";
-    QTest::newRow("no range") << "mass" << "expected KEY=LO:HI";
-    QTest::newRow("no colon") << "mass=2" << "expected KEY=LO:HI";
+    QTest::newRow("ok") << "mass=0.2:2"
+                        << "";
+    QTest::newRow("negative") << "underlap=-0.1:0.1"
+                              << "";
+    QTest::newRow("lo >= hi") << "mass=2:1"
+                              << "LO must be below HI";
+    QTest::newRow("equal") << "mass=1:1"
+                           << "LO must be below HI";
+    QTest::newRow("not a number") << "mass=a:2"
+                                  << "must be numbers";
+    QTest::newRow("no range") << "mass"
+                              << "expected KEY=LO:HI";
+    QTest::newRow("no colon") << "mass=2"
+                              << "expected KEY=LO:HI";
 }
 
 void TestFit::boundsText()
@@ -146,23 +153,58 @@ void TestFit::boundsText()
 void TestFit::refusals_data()
 {
     QTest::addColumn<QString>("keys");
-    QTest::addColumn<QString>("bounds"); // KEY=LO:HI
+    QTest::addColumn<QString>("bounds");  // KEY=LO:HI
     QTest::addColumn<QString>("weights"); // y,v,p1,p2 (empty: default; -1: default)
     QTest::addColumn<QString>("message");
-    QTest::newRow("no keys") << "" << "" << "" << "no parameters to fit";
-    QTest::newRow("unknown key") << "masss" << "" << "" << "unknown parameter 'masss'";
-    QTest::newRow("choice") << "friction_model" << "" << "" << "is a choice (coulomb|stribeck|lugre), not a number";
-    QTest::newRow("twice") << "mass,mass" << "" << "" << "named twice";
-    QTest::newRow("bounds outside the table") << "mass" << "mass=0.001:2" << "" << "inside the table's range [0.01, 100]";
-    QTest::newRow("bounds of an unfitted key") << "mass" << "k1=10:100" << "" << "not among the parameters to fit";
-    QTest::newRow("coulomb above stiction") << "coulomb,stiction" << "coulomb=0:0.5" << "" << "";
-    QTest::newRow("coulomb HI above stiction HI") << "coulomb,stiction" << "stiction=0.1:0.3;coulomb=0:0.5" << ""
+    QTest::newRow("no keys") << ""
+                             << ""
+                             << ""
+                             << "no parameters to fit";
+    QTest::newRow("unknown key") << "masss"
+                                 << ""
+                                 << ""
+                                 << "unknown parameter 'masss'";
+    QTest::newRow("choice") << "friction_model"
+                            << ""
+                            << ""
+                            << "is a choice (coulomb|stribeck|lugre), not a number";
+    QTest::newRow("twice") << "mass,mass"
+                           << ""
+                           << ""
+                           << "named twice";
+    QTest::newRow("bounds outside the table") << "mass"
+                                              << "mass=0.001:2"
+                                              << ""
+                                              << "inside the table's range [0.01, 100]";
+    QTest::newRow("bounds of an unfitted key") << "mass"
+                                               << "k1=10:100"
+                                               << ""
+                                               << "not among the parameters to fit";
+    QTest::newRow("coulomb above stiction") << "coulomb,stiction"
+                                            << "coulomb=0:0.5"
+                                            << ""
+                                            << "";
+    QTest::newRow("coulomb HI above stiction HI") << "coulomb,stiction"
+                                                  << "stiction=0.1:0.3;coulomb=0:0.5"
+                                                  << ""
                                                   << "coulomb's HI <= stiction's HI";
     // Default bounds (start / 10 to start x 10) give way to the other's given ones.
-    QTest::newRow("default coulomb bounds follow stiction's") << "coulomb,stiction" << "stiction=0.1:0.3" << "" << "";
-    QTest::newRow("no signals") << "mass" << "" << "0,-1,0,0" << "no signals to match";
-    QTest::newRow("absent signal") << "mass" << "" << "-1,1,-1,-1" << "weight given for v";
-    QTest::newRow("negative weight") << "mass" << "" << "-1,-1,-2,-1" << "weight of p1 -2";
+    QTest::newRow("default coulomb bounds follow stiction's") << "coulomb,stiction"
+                                                              << "stiction=0.1:0.3"
+                                                              << ""
+                                                              << "";
+    QTest::newRow("no signals") << "mass"
+                                << ""
+                                << "0,-1,0,0"
+                                << "no signals to match";
+    QTest::newRow("absent signal") << "mass"
+                                   << ""
+                                   << "-1,1,-1,-1"
+                                   << "weight given for v";
+    QTest::newRow("negative weight") << "mass"
+                                     << ""
+                                     << "-1,-1,-2,-1"
+                                     << "weight of p1 -2";
 }
 
 void TestFit::refusals()
@@ -200,7 +242,8 @@ void TestFit::recoversFiveParametersNoiseless()
     QVERIFY2(r.ok(), r.error.c_str());
     QVERIFY2(r.converged, r.message.c_str());
     for (const std::string& key : kFive)
-        QVERIFY2(relativeError(r, key) < 0.005, (key + " off by " + std::to_string(100 * relativeError(r, key)) + " %").c_str());
+        QVERIFY2(relativeError(r, key) < 0.005,
+                 (key + " off by " + std::to_string(100 * relativeError(r, key)) + " %").c_str());
     QVERIFY(r.cost < 1e-8 * r.initialCost);
     QCOMPARE(r.parameters.size(), kFive.size());
     QCOMPARE(r.correlation.size(), kFive.size());
@@ -231,7 +274,8 @@ void TestFit::recoversWithNoise()
         QSKIP("one noise seed under a sanitizer (the three take minutes there)");
     const FitResult r = fitToMeasurement(problemFor(kFive, seed));
     QVERIFY2(r.ok(), r.error.c_str());
-    for (const auto& [key, tolerance] : {std::pair{"coulomb", 0.05}, {"stiction", 0.05}, {"mass", 0.05}, {"viscous", 0.10}})
+    for (const auto& [key, tolerance] :
+         {std::pair{"coulomb", 0.05}, {"stiction", 0.05}, {"mass", 0.05}, {"viscous", 0.10}})
         QVERIFY2(relativeError(r, key) < tolerance,
                  (std::string(key) + " off by " + std::to_string(100 * relativeError(r, key)) + " %").c_str());
     // The noise is 1 % of each range: the weighted mean square settles near 1e-4.
@@ -244,7 +288,8 @@ void TestFit::threeParametersWithinHalfAPercent()
     QVERIFY2(r.ok(), r.error.c_str());
     // The target, on this project's 2-core machine (docs/fitting.md: 3 to 10 s): a wall
     // time, printed, and asserted only in the perf mode (HS_PERF_FULL=1, timing_support.hpp).
-    qInfo("3-parameter fit: %d evaluations in %.1f s; load %s", r.evaluations, r.seconds, hstest::loadAverage().constData());
+    qInfo("3-parameter fit: %d evaluations in %.1f s; load %s", r.evaluations, r.seconds,
+          hstest::loadAverage().constData());
     if (hstest::perfMode() && !kSanitized)
         QVERIFY2(r.seconds < 20, std::to_string(r.seconds).c_str());
     for (const char* key : {"coulomb", "stiction", "mass"})
@@ -324,8 +369,8 @@ void TestFit::timeLimitEndsTheFit()
     QVERIFY2(late <= 1, qPrintable(QStringLiteral("%1 evaluations ended after the limit").arg(late)));
     // 1 s: every stage stops there (timeLimitStopsEveryStage); the wall time is printed, and
     // bounded in the perf mode (HS_PERF_FULL=1).
-    qInfo("fit with a 1 s limit: %d evaluations in %.2f s (%d after the limit); load %s", r.evaluations, r.seconds, late,
-          hstest::loadAverage().constData());
+    qInfo("fit with a 1 s limit: %d evaluations in %.2f s (%d after the limit); load %s", r.evaluations, r.seconds,
+          late, hstest::loadAverage().constData());
     if (hstest::perfMode())
         QVERIFY2(r.seconds < 5, std::to_string(r.seconds).c_str());
 }

@@ -122,8 +122,8 @@ void TestFitProfile::unboundedAndIncompleteSides()
     QVERIFY(side.complete && side.unbounded && std::isnan(side.end));
     QCOMPARE(side.points.back().first, 1.5);
     // A point that cannot be fitted: incomplete, and why.
-    const ProfileSide broken = walkProfileSide([](double v) { return v > 1.5 ? std::nan("") : v * v; }, 0, 1, 10,
-                                               profileThreshold(0.95), 14);
+    const ProfileSide broken =
+        walkProfileSide([](double v) { return v > 1.5 ? std::nan("") : v * v; }, 0, 1, 10, profileThreshold(0.95), 14);
     QVERIFY(!broken.complete);
     QVERIFY2(broken.why.find("could not be fitted") != std::string::npos, broken.why.c_str());
     // A flat profile within the point limit: incomplete.
@@ -165,8 +165,9 @@ void TestFitProfile::servoRecordQuadraticLimit()
         const FitProfile& pr = p.profile;
         QVERIFY(pr.done && !pr.lowerUnbounded && !pr.upperUnbounded);
         const double half = kZ95 * p.stdError * std::sqrt(inflation);
-        qInfo("%s = %.6g (truth %.6g), se %.3g: profile [%.6g, %.6g], +-1.96 se [%.6g, %.6g], %zu points", p.key.c_str(),
-              p.value, truth[j], p.stdError, pr.lower, pr.upper, p.value - half, p.value + half, pr.points.size());
+        qInfo("%s = %.6g (truth %.6g), se %.3g: profile [%.6g, %.6g], +-1.96 se [%.6g, %.6g], %zu points",
+              p.key.c_str(), p.value, truth[j], p.stdError, pr.lower, pr.upper, p.value - half, p.value + half,
+              pr.points.size());
         QVERIFY2(std::abs((pr.upper - p.value) / half - 1) < 0.1, p.key.c_str());
         QVERIFY2(std::abs((p.value - pr.lower) / half - 1) < 0.1, p.key.c_str());
         QVERIFY(pr.lower < truth[j] && truth[j] < pr.upper);
@@ -270,9 +271,11 @@ void TestFitProfile::stickSlipProfiles()
     for (std::size_t j = 0; j < 3; ++j) {
         const FitParameter& p = r.parameters[j];
         QVERIFY2(std::abs(p.value / truth[j] - 1) < 0.05, p.key.c_str());
-        QVERIFY2((p.profile.lowerUnbounded || p.profile.lower <= p.value) && (p.profile.upperUnbounded || p.profile.upper >= p.value),
+        QVERIFY2((p.profile.lowerUnbounded || p.profile.lower <= p.value) &&
+                     (p.profile.upperUnbounded || p.profile.upper >= p.value),
                  p.key.c_str());
-        const double lo = p.profile.lowerUnbounded ? -1e300 : p.profile.lower, hi = p.profile.upperUnbounded ? 1e300 : p.profile.upper;
+        const double lo = p.profile.lowerUnbounded ? -1e300 : p.profile.lower,
+                     hi = p.profile.upperUnbounded ? 1e300 : p.profile.upper;
         QVERIFY2(truth[j] >= lo - 0.05 * truth[j] && truth[j] <= hi + 0.05 * truth[j], p.key.c_str());
     }
 }

@@ -39,7 +39,8 @@ constexpr double kEvery = 0.1234;
 
 const Measurement& truthRecord()
 {
-    static const Measurement m = reference::record(reference::ReferenceServo(reference::truthSpec()).run(kDuration, kEvery));
+    static const Measurement m =
+        reference::record(reference::ReferenceServo(reference::truthSpec()).run(kDuration, kEvery));
     return m;
 }
 
@@ -199,9 +200,9 @@ void TestFitRecord::defaultBoundsAndStepsFollowTheStart()
     for (const fit_detail::Coordinate& c : plan.coords)
         x0.push_back(c.x0);
     const std::vector<double> steps = fit_detail::initialSteps(plan, x0, 0.1);
-    QVERIFY(std::abs(steps[0] - std::log(1.1) / std::log(100.0)) < 1e-12);       // mass: x 1.1
+    QVERIFY(std::abs(steps[0] - std::log(1.1) / std::log(100.0)) < 1e-12);        // mass: x 1.1
     QVERIFY(std::abs(steps[1] - std::log(1.1) / std::log(0.24 / 0.018)) < 1e-12); // coulomb: x 1.1
-    QCOMPARE(steps[2], 0.01);                                                    // viscous at 0
+    QCOMPARE(steps[2], 0.01);                                                     // viscous at 0
     // A given linear range: a tenth of the value, whatever the width (viscous 20 in [0, 50]).
     problem.start.parameters.viscous = 20;
     problem.bounds = {{"viscous", {0, 50}}};
@@ -247,8 +248,8 @@ void TestFitRecord::measuredCommandIsReplayed()
     for (std::size_t j = 0; j < 2; ++j) {
         const double want = j == 0 ? spec.coulomb : spec.stiction;
         const double error = std::abs(r.parameters[j].value / want - 1);
-        qInfo("measured command: %s %.7g (true %.7g, %+.3f %%)", r.parameters[j].key.c_str(), r.parameters[j].value, want,
-              100 * (r.parameters[j].value / want - 1));
+        qInfo("measured command: %s %.7g (true %.7g, %+.3f %%)", r.parameters[j].key.c_str(), r.parameters[j].value,
+              want, 100 * (r.parameters[j].value / want - 1));
         QVERIFY2(error < 0.005, (r.parameters[j].key + " off by " + std::to_string(100 * error) + " %").c_str());
     }
     // Without a command column the fit is refused, naming the columns that would do.

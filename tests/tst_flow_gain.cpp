@@ -76,7 +76,8 @@ void TestFlowGain::edgeFlowsScale()
         const Mode mode{x[V] >= 0 ? Motion::SlipForward : Motion::SlipBackward, false, false};
         const Evaluation a = base.evaluateAtSpool(mode, z, x), b = scaled.evaluateAtSpool(mode, z, x);
         for (auto [qa, qb] : {std::pair{a.q1, b.q1}, {a.q2, b.q2}, {a.q3, b.q3}, {a.q4, b.q4}})
-            QVERIFY2(std::abs(qb - 2.5 * qa) <= 1e-15 * (1 + std::abs(qa)), qPrintable(QString("%1 %2").arg(qa).arg(qb)));
+            QVERIFY2(std::abs(qb - 2.5 * qa) <= 1e-15 * (1 + std::abs(qa)),
+                     qPrintable(QString("%1 %2").arg(qa).arg(qb)));
         // The leakage and the load do not move with k_Q.
         QCOMPARE(b.qi, a.qi);
         QCOMPARE(b.drivingForce, a.drivingForce);
@@ -180,7 +181,8 @@ void TestFlowGain::scenarioRoundTrip()
     QVERIFY2(back.error.empty(), back.error.c_str());
     QCOMPARE(back.scenario.parameters.flow_gain, 1.3);
     // An older file without the key reads k_Q = 1.
-    const ScenarioResult old = parseScenario(R"({"format": "hydroservo-scenario", "version": 1, "parameters": {"mass": 0.5}})");
+    const ScenarioResult old =
+        parseScenario(R"({"format": "hydroservo-scenario", "version": 1, "parameters": {"mass": 0.5}})");
     QVERIFY2(old.error.empty(), old.error.c_str());
     QCOMPARE(old.scenario.parameters.flow_gain, 1.0);
 }

@@ -125,12 +125,18 @@ void TestFrequencyResponse::describingFunctionIsLinearAtSmallAmplitude()
         QVERIFY2(pt.steady, qPrintable(QString("w = %1 not steady after %2 cycles").arg(pt.omega).arg(pt.cycles)));
         const auto report = [&](const char* what, const Gain& df, const Gain& ln) {
             return QString("w/w_h = %1 %2: describing %3 at %4 rad, linear %5 at %6 rad")
-                .arg(pt.omega / wh).arg(what).arg(df.amplitude).arg(df.phase).arg(ln.amplitude).arg(ln.phase);
+                .arg(pt.omega / wh)
+                .arg(what)
+                .arg(df.amplitude)
+                .arg(df.phase)
+                .arg(ln.amplitude)
+                .arg(ln.phase);
         };
         // The steady criterion watches v and p1. What is left of the start transient rings at w_h
         // and enters y = int v dt w / w_h times more strongly than v: hence the wider band for y.
         const auto compare = [&](const char* what, const Gain& df, const Gain& ln, double tolerance) {
-            QVERIFY2(std::abs(df.amplitude - ln.amplitude) < tolerance * ln.amplitude, qPrintable(report(what, df, ln)));
+            QVERIFY2(std::abs(df.amplitude - ln.amplitude) < tolerance * ln.amplitude,
+                     qPrintable(report(what, df, ln)));
             QVERIFY2(std::abs(df.phase - ln.phase) < tolerance, qPrintable(report(what, df, ln)));
         };
         compare("v", pt.response.velocity, lin.velocity, 0.03);
@@ -170,9 +176,9 @@ void TestFrequencyResponse::frictionStopsVelocityAtHighFrequency()
     const FrequencyPoint& low = r.points[0];
     const FrequencyPoint& mid = r.points[1];
     const FrequencyPoint& high = r.points[2];
-    qInfo("|V/Z|: %.4f at w = 0.2, %.4f at w = 2, %.3g at w = 20; stuck %.3f, %.3f, %.3f", low.response.velocity.amplitude,
-          mid.response.velocity.amplitude, high.response.velocity.amplitude, low.analysis.stuckFraction,
-          mid.analysis.stuckFraction, high.analysis.stuckFraction);
+    qInfo("|V/Z|: %.4f at w = 0.2, %.4f at w = 2, %.3g at w = 20; stuck %.3f, %.3f, %.3f",
+          low.response.velocity.amplitude, mid.response.velocity.amplitude, high.response.velocity.amplitude,
+          low.analysis.stuckFraction, mid.analysis.stuckFraction, high.analysis.stuckFraction);
     QVERIFY(low.steady && high.steady);
     // Slipping at about z sqrt(1 - f_c) = 0.906 z, held 11 % of the time, with a surge after each
     // breakaway: within 10 % of the quasi-static value.
@@ -231,8 +237,8 @@ void TestFrequencyResponse::frequencyLimitsRefuse_data()
     QTest::newRow("to above the table") << 1.0 << 200.0 << 3 << 5 << 200 << 1e-3 << "omega-to 200";
     QTest::newRow("reversed") << 2.0 << 1.0 << 3 << 5 << 200 << 1e-3 << "omega-to 1 must be above omega-from 2";
     QTest::newRow("reversed, one point") << 2.0 << 1.0 << 1 << 5 << 200 << 1e-3 << "omega-to 1";
-    QTest::newRow("equal ends, 3 points") << 1.0 << 1.0 << 3 << 5 << 200 << 1e-3
-                                             << "omega-to 1 must be above omega-from 1 for more than one point";
+    QTest::newRow("equal ends, 3 points")
+        << 1.0 << 1.0 << 3 << 5 << 200 << 1e-3 << "omega-to 1 must be above omega-from 1 for more than one point";
     QTest::newRow("points 0") << 1.0 << 2.0 << 0 << 5 << 200 << 1e-3 << "points 0";
     QTest::newRow("points 10001") << 1.0 << 2.0 << 10001 << 5 << 200 << 1e-3 << "points 10001";
     QTest::newRow("min-cycles 1") << 1.0 << 2.0 << 3 << 1 << 200 << 1e-3 << "min-cycles 1";
@@ -316,8 +322,8 @@ void TestFrequencyResponse::unwrapTakesARiseAsALag()
     }
     unwrapPhases(points);
     QCOMPARE(points[1].velocity.phase, -1.5);
-    QVERIFY(std::abs(points[2].velocity.phase - (-1.5 - 1.1 * pi)) < 1e-12);  // +0.9 pi taken as -1.1 pi
-    QVERIFY(std::abs(points[3].velocity.phase - (-1.5 - 0.7 * pi)) < 1e-12);  // +0.4 pi kept
+    QVERIFY(std::abs(points[2].velocity.phase - (-1.5 - 1.1 * pi)) < 1e-12); // +0.9 pi taken as -1.1 pi
+    QVERIFY(std::abs(points[3].velocity.phase - (-1.5 - 0.7 * pi)) < 1e-12); // +0.4 pi kept
     for (std::size_t k = 1; k < points.size(); ++k) {
         const double step = points[k].velocity.phase - points[k - 1].velocity.phase;
         QVERIFY2(step > -1.5 * pi && step <= 0.5 * pi, qPrintable(QString::number(step)));

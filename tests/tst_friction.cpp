@@ -204,9 +204,11 @@ void TestFriction::characteristicIsTheLaw()
     // Every point of a branch is the sliding force of its direction at that velocity.
     const ServoModel model(p);
     for (const auto& [v, f] : c.forward)
-        QCOMPARE(f, model.evaluate(Mode{Motion::SlipForward, false, false}, 0.0, StateVector{0.5, 0.5, 0.0, v}).friction);
+        QCOMPARE(f,
+                 model.evaluate(Mode{Motion::SlipForward, false, false}, 0.0, StateVector{0.5, 0.5, 0.0, v}).friction);
     for (const auto& [v, f] : c.backward)
-        QCOMPARE(f, model.evaluate(Mode{Motion::SlipBackward, false, false}, 0.0, StateVector{0.5, 0.5, 0.0, v}).friction);
+        QCOMPARE(f,
+                 model.evaluate(Mode{Motion::SlipBackward, false, false}, 0.0, StateVector{0.5, 0.5, 0.0, v}).friction);
 }
 
 QTEST_APPLESS_MAIN(TestFriction)

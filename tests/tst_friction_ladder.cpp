@@ -39,7 +39,10 @@ double stribeckSlopeOfModelMd(double fc, double fs, double vs, double delta, dou
     return -(fs - fc) * delta / vs * std::pow(r, delta - 1.0) * std::exp(-std::pow(r, delta));
 }
 
-int directionOf(Motion m) { return m == Motion::SlipForward ? +1 : m == Motion::SlipBackward ? -1 : 0; }
+int directionOf(Motion m)
+{
+    return m == Motion::SlipForward ? +1 : m == Motion::SlipBackward ? -1 : 0;
+}
 
 // A slow sine with a Stribeck dip: f_c = 0.1, f_s = 0.2, v_s = 0.05.
 Parameters stribeckSystem(double delta)
@@ -54,7 +57,10 @@ Parameters stribeckSystem(double delta)
     return p;
 }
 
-double period(const Parameters& p) { return 2 * std::numbers::pi / p.omega; }
+double period(const Parameters& p)
+{
+    return 2 * std::numbers::pi / p.omega;
+}
 
 std::vector<Event> eventsOfRun(const Parameters& p, double duration)
 {
@@ -124,8 +130,10 @@ void TestFrictionLadder::stribeckForceIsTheFormula()
         if (std::abs(s.v) > 0.2 * p.stribeck_velocity && std::abs(s.v) < 3 * p.stribeck_velocity)
             ++inDip;
         const double expected = stribeckOfModelMd(p.coulomb, p.stiction, p.stribeck_velocity, delta, dir, s.v);
-        QVERIFY2(std::abs(s.friction - expected) <= 1e-15,
-                 qPrintable(QString("F_f = %1, formula %2 at v = %3").arg(s.friction, 0, 'g', 17).arg(expected, 0, 'g', 17).arg(s.v)));
+        QVERIFY2(std::abs(s.friction - expected) <= 1e-15, qPrintable(QString("F_f = %1, formula %2 at v = %3")
+                                                                          .arg(s.friction, 0, 'g', 17)
+                                                                          .arg(expected, 0, 'g', 17)
+                                                                          .arg(s.v)));
     }
     QVERIFY(slipping > 100);
     QVERIFY(inDip > 10);
@@ -143,7 +151,8 @@ void TestFrictionLadder::stribeckBreakawayAtStiction()
             continue;
         ++breakaways;
         const double fd = e.state[P1] - e.state[P2] - p.spring * e.state[Y];
-        QVERIFY2(std::abs(std::abs(fd) - p.stiction) < 1e-9, qPrintable(QString("|F_d| = %1").arg(std::abs(fd), 0, 'g', 15)));
+        QVERIFY2(std::abs(std::abs(fd) - p.stiction) < 1e-9,
+                 qPrintable(QString("|F_d| = %1").arg(std::abs(fd), 0, 'g', 15)));
         const double friction = model.evaluate(Mode{e.to, false, false}, e.t, e.state).friction;
         QVERIFY(std::abs(std::abs(friction) - p.stiction) < 1e-12);
     }
@@ -231,8 +240,9 @@ void TestFrictionLadder::sealFrictionBreakaway()
         ++breakaways;
         const double fd = e.state[P1] - e.state[P2] - p.spring * e.state[Y];
         const double threshold = p.stiction + p.seal_friction * (e.state[P1] + e.state[P2]);
-        QVERIFY2(std::abs(std::abs(fd) - threshold) < 1e-9,
-                 qPrintable(QString("|F_d| = %1, f_s + c (p1 + p2) = %2").arg(std::abs(fd), 0, 'g', 15).arg(threshold, 0, 'g', 15)));
+        QVERIFY2(std::abs(std::abs(fd) - threshold) < 1e-9, qPrintable(QString("|F_d| = %1, f_s + c (p1 + p2) = %2")
+                                                                           .arg(std::abs(fd), 0, 'g', 15)
+                                                                           .arg(threshold, 0, 'g', 15)));
         seal = std::min(seal, std::abs(fd) - p.stiction);
     }
     QVERIFY(breakaways >= 3);
@@ -277,7 +287,8 @@ void TestFrictionLadder::slopeIsTheDerivative()
             up[V] += h;
             down[V] -= h;
             const double numeric = (frictionForce(p, FrictionBranch::Sliding, s, 0, up) -
-                                    frictionForce(p, FrictionBranch::Sliding, s, 0, down)) / (2 * h);
+                                    frictionForce(p, FrictionBranch::Sliding, s, 0, down)) /
+                                   (2 * h);
             QVERIFY2(std::abs(slope[V] - numeric) <= 1e-5 * std::max(1.0, std::abs(expected)),
                      qPrintable(QString("delta %1 v %2: %3 vs %4").arg(delta).arg(v).arg(slope[V]).arg(numeric)));
             QCOMPARE(slope[P1], s * 0.03);
@@ -287,7 +298,9 @@ void TestFrictionLadder::slopeIsTheDerivative()
         // At v = 0: the mean of both branches.
         const StateVector rest = slidingFrictionSlope(p, StateVector{0.6, 0.4, 0.0, 0.0});
         QCOMPARE(rest[P1], 0.0);
-        const double atZero = delta > 1 ? 0.0 : delta == 1 ? -(p.stiction - p.coulomb) / p.stribeck_velocity : -std::numeric_limits<double>::infinity();
+        const double atZero = delta > 1    ? 0.0
+                              : delta == 1 ? -(p.stiction - p.coulomb) / p.stribeck_velocity
+                                           : -std::numeric_limits<double>::infinity();
         QCOMPARE(rest[V], atZero);
     }
 }
@@ -349,7 +362,8 @@ void TestFrictionLadder::validationNamesTheKey()
 {
     Parameters p;
     const std::string vs = setFromText(p, "stribeck_velocity", "0");
-    QVERIFY2(vs.find("stribeck_velocity") != std::string::npos && vs.find("[0.001, 100]") != std::string::npos, vs.c_str());
+    QVERIFY2(vs.find("stribeck_velocity") != std::string::npos && vs.find("[0.001, 100]") != std::string::npos,
+             vs.c_str());
     QVERIFY(setFromText(p, "stribeck_velocity", "-1").find("got -1") != std::string::npos);
     const std::string c = setFromText(p, "seal_friction", "-0.1");
     QVERIFY2(c.find("seal_friction") != std::string::npos && c.find("[0, 0.5]") != std::string::npos, c.c_str());
@@ -450,8 +464,8 @@ void TestFrictionLadder::cliTakesTheNewKeys()
     QVERIFY(bad.exitCode != 0);
     QVERIFY2(bad.err.contains("stribeck_velocity must be in [0.001, 100]"), bad.err.constData());
     QTemporaryDir dir;
-    const hstest::CliRun fr = hstest::runCli({"freqresp", "--preset", "stribeck", "--omega-from", "0.1", "--omega-to", "1",
-                                              "--points", "2", "--csv", dir.filePath("fr.csv")});
+    const hstest::CliRun fr = hstest::runCli({"freqresp", "--preset", "stribeck", "--omega-from", "0.1", "--omega-to",
+                                              "1", "--points", "2", "--csv", dir.filePath("fr.csv")});
     QCOMPARE(fr.exitCode, 0);
     // The notices go to standard output when the CSV goes to a file.
     const QByteArray notice = fr.out + fr.err;

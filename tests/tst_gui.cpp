@@ -226,14 +226,17 @@ void TestGui::cursorReadsOutEverySignal()
     // A mouse move as the window system delivers it (QTest::mouseMove only moves the cursor on the
     // offscreen platform, which sends no move event to a widget).
     QWidget* viewport = w.plotPanel().plotViewport(0);
-    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())), Qt::NoButton,
-                     Qt::NoButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())),
+                     Qt::NoButton, Qt::NoButton, Qt::NoModifier);
     QApplication::sendEvent(viewport, &move);
     QTRY_VERIFY(w.readoutPanel().valueText(0).toDouble() < w.controller().history().back().t);
     const double tEnd = w.controller().history().back().t;
     const double tCursor = w.readoutPanel().valueText(0).toDouble();
     QVERIFY2(qAbs(tCursor - (tEnd - 0.5 * w.plotPanel().windowLength())) < 0.02 * w.plotPanel().windowLength(),
-             qPrintable(QStringLiteral("cursor at t = %1, the window ends at %2 and is %3 long").arg(tCursor).arg(tEnd).arg(w.plotPanel().windowLength())));
+             qPrintable(QStringLiteral("cursor at t = %1, the window ends at %2 and is %3 long")
+                            .arg(tCursor)
+                            .arg(tEnd)
+                            .arg(w.plotPanel().windowLength())));
     const auto& h = w.controller().history();
     const hs::Sample& s = h.at(h.nearest(tCursor));
     const auto signals_ = hs::signalTable();
@@ -251,7 +254,8 @@ void TestGui::plotsExportAsPngAndSvg()
     const QString png = dir.filePath(QStringLiteral("plots.png"));
     const QString svg = dir.filePath(QStringLiteral("plots.svg"));
     const auto labels = w.plotPanel().findChildren<QLabel*>();
-    const auto hint = std::find_if(labels.begin(), labels.end(), [](const QLabel* l) { return l->text().contains(QStringLiteral("wheel")); });
+    const auto hint = std::find_if(labels.begin(), labels.end(),
+                                   [](const QLabel* l) { return l->text().contains(QStringLiteral("wheel")); });
     QVERIFY(hint != labels.end());
     const bool hintShown = (*hint)->isVisible();
     QVERIFY(hsui::exportPng(png, w.plotPanel()).ok);

@@ -83,7 +83,8 @@ void TestGuiCharts::wideLineStrokedOncePerCellPair()
     const int segmentsMany = chart.segmentsDrawn();
     // 120,000 segments of input: the same loop's cells, stroked once (plus a few at the seam).
     QVERIFY2(segmentsOnce > 50, qPrintable(QString::number(segmentsOnce)));
-    QVERIFY2(segmentsMany <= segmentsOnce + 10, qPrintable(QStringLiteral("%1 segments for 300 loops, %2 for one").arg(segmentsMany).arg(segmentsOnce)));
+    QVERIFY2(segmentsMany <= segmentsOnce + 10,
+             qPrintable(QStringLiteral("%1 segments for 300 loops, %2 for one").arg(segmentsMany).arg(segmentsOnce)));
     // And it looks the same: a translucent line is not darkened by going round again.
     QVERIFY2(differingFraction(once, many, 12) < 0.002, qPrintable(QString::number(differingFraction(once, many, 12))));
 }
@@ -160,7 +161,9 @@ void TestGuiCharts::stillLayerRenderedOnlyWhenItChanges()
     const quint64 halfSeconds = static_cast<quint64>(clock.elapsed() / 500);
     QVERIFY(chart.paintCount() - paints0 >= 30);
     QVERIFY2(chart.sceneRenders() - renders0 <= 3 + halfSeconds,
-             qPrintable(QStringLiteral("%1 renders in 30 frames (%2 ms)").arg(chart.sceneRenders() - renders0).arg(clock.elapsed())));
+             qPrintable(QStringLiteral("%1 renders in 30 frames (%2 ms)")
+                            .arg(chart.sceneRenders() - renders0)
+                            .arg(clock.elapsed())));
     // The time ticks follow the window: round multiples inside it.
     QVERIFY(!chart.timeTicks().empty());
     for (const auto& tick : chart.timeTicks())
@@ -239,7 +242,8 @@ void TestGuiCharts::valueLabelsFitWhateverTheFrames()
             xy.fit({lo1, hi1, true}, {lo1, hi1, true}, true, true);
         QStringList all;
         const QStringList labels = valueLabels(view, &all);
-        QVERIFY2(labels.size() >= 2, qPrintable(what + QStringLiteral(": labels [%1]").arg(all.join(QLatin1Char('|')))));
+        QVERIFY2(labels.size() >= 2,
+                 qPrintable(what + QStringLiteral(": labels [%1]").arg(all.join(QLatin1Char('|')))));
         for (const QString& s : all)
             QVERIFY2(!s.contains(QStringLiteral("...")) && !s.contains(QChar(0x2026)),
                      qPrintable(what + QStringLiteral(": elided '%1' in [%2]").arg(s, all.join(QLatin1Char('|')))));
@@ -248,10 +252,10 @@ void TestGuiCharts::valueLabelsFitWhateverTheFrames()
             const double value = s.toDouble(&ok);
             // The XY plot is fitted symmetric about 0 here.
             const double m = std::max(std::abs(lo1), std::abs(hi1)), span = hi1 - lo1;
-            const bool inRange = kind == 0 ? value >= lo1 - 1e-9 * span && value <= hi1 + 1e-9 * span
-                                           : std::abs(value) <= 1.2 * m;
-            QVERIFY2(ok && inRange,
-                     qPrintable(what + QStringLiteral(": label '%1' is not a tick of the new range [%2]").arg(s, all.join(QLatin1Char('|')))));
+            const bool inRange =
+                kind == 0 ? value >= lo1 - 1e-9 * span && value <= hi1 + 1e-9 * span : std::abs(value) <= 1.2 * m;
+            QVERIFY2(ok && inRange, qPrintable(what + QStringLiteral(": label '%1' is not a tick of the new range [%2]")
+                                                          .arg(s, all.join(QLatin1Char('|')))));
         }
     }
 }

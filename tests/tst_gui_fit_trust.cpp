@@ -79,7 +79,8 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     QVERIFY(dialog.profileButton()->isEnabled() && dialog.reportButton()->isEnabled());
 
     // The signals' RMS in mm and bar.
-    QVERIFY2(dialog.messageLabel()->text().contains(QStringLiteral(" mm, R^2")), qPrintable(dialog.messageLabel()->text()));
+    QVERIFY2(dialog.messageLabel()->text().contains(QStringLiteral(" mm, R^2")),
+             qPrintable(dialog.messageLabel()->text()));
     QVERIFY(dialog.messageLabel()->text().contains(QStringLiteral(" bar, R^2")));
     // The warnings listed (or the line that there are none).
     QCOMPARE(dialog.warningList()->count(), std::max<int>(1, static_cast<int>(dialog.result()->warnings.size())));
@@ -156,7 +157,8 @@ void TestGuiFitTrust::profilesInSIReportAndZoom()
     // times P_s in bar (70 at the default base).
     QVERIFY(text.contains(QStringLiteral("p1 [bar]")) && text.contains(QStringLiteral("y [mm]")));
     const hs::SignalComparison& p1 = r.comparison.channels[static_cast<std::size_t>(hs::Measured::P1)];
-    QVERIFY2(text.contains(QStringLiteral("<td>%1</td>").arg(QString::number(70 * p1.rms, 'g', 6))), qPrintable(QString::number(70 * p1.rms, 'g', 6)));
+    QVERIFY2(text.contains(QStringLiteral("<td>%1</td>").arg(QString::number(70 * p1.rms, 'g', 6))),
+             qPrintable(QString::number(70 * p1.rms, 'g', 6)));
     for (const hs::FitWarning& warning : r.warnings)
         QVERIFY2(text.contains(QString::fromStdString(warning.kind)), warning.kind.c_str());
     QCOMPARE(text.count(QStringLiteral("data:image/png;base64,")), 6); // y, p1, p2: overlay and residuals

@@ -35,9 +35,9 @@
 #include <cmath>
 #include <QToolTip>
 
+using hstest::specIndex;
 using hsui::MainWindow;
 using hsui::ValueSpinBox;
-using hstest::specIndex;
 
 namespace {
 
@@ -174,13 +174,15 @@ void TestGuiInput::refusalSpeaksTheShownUnits()
     // The range and the rule in newtons, as the fields show them.
     ValueSpinBox* stiction = w.parameterPanel().spinBox(specIndex("stiction"));
     typeInto(stiction, QStringLiteral("100"));
-    QCOMPARE(stiction->problem(), QStringLiteral("f_s = 100 N not changed: stiction must be >= coulomb (%1 N), got 100 N: "
-                                                 "the static friction force cannot be below the sliding one")
-                                      .arg(fc));
+    QCOMPARE(stiction->problem(),
+             QStringLiteral("f_s = 100 N not changed: stiction must be >= coulomb (%1 N), got 100 N: "
+                            "the static friction force cannot be below the sliding one")
+                 .arg(fc));
     QTest::keyClick(stiction, Qt::Key_Escape);
     ValueSpinBox* mass = w.parameterPanel().spinBox(specIndex("mass"));
     typeInto(mass, QStringLiteral("1e9"));
-    QVERIFY2(mass->problem().startsWith(QStringLiteral("M = 1e9 kg not changed: mass must be in [")), qPrintable(mass->problem()));
+    QVERIFY2(mass->problem().startsWith(QStringLiteral("M = 1e9 kg not changed: mass must be in [")),
+             qPrintable(mass->problem()));
     QVERIFY(mass->problem().endsWith(QStringLiteral("] (kg), got ") + QString::fromStdString(hs::formatNumber(1e9))));
     QVERIFY(w.controller().parameters() == before);
     // Closing the window with a refused text in a field is quiet (no message into a dying window).
@@ -216,7 +218,8 @@ void TestGuiInput::frictionSliderSaysWhatFollowed()
     const hs::Parameters p = w.controller().parameters();
     QCOMPARE(p.coulomb, p.stiction);
     const QString message = statusMessage(w);
-    QVERIFY2(message.startsWith(QStringLiteral("f_c lowered with f_s to keep f_s >= f_c: now f_c = ")), qPrintable(message));
+    QVERIFY2(message.startsWith(QStringLiteral("f_c lowered with f_s to keep f_s >= f_c: now f_c = ")),
+             qPrintable(message));
     QVERIFY(message.endsWith(w.parameterPanel().spinBox(specIndex("coulomb"))->text()));
 }
 
@@ -231,7 +234,8 @@ void TestGuiInput::presetsSetTheViewTheyShow()
     QVERIFY(w.loadPreset(QStringLiteral("lap")));
     QTRY_COMPARE_WITH_TIMEOUT(shown.count(), 1, 60000);
     QVERIFY(w.familyOverlay().curveCount() > 1);
-    QVERIFY(std::abs(w.plotPanel().windowLength() - w.plotPanel().shownWindow().length()) < 1e-9 * w.plotPanel().windowLength());
+    QVERIFY(std::abs(w.plotPanel().windowLength() - w.plotPanel().shownWindow().length()) <
+            1e-9 * w.plotPanel().windowLength());
     QVERIFY(w.plotPanel().windowLength() != hsui::ControlBar::defaultWindowLength);
     QVERIFY(!w.controller().isRunning());
 
@@ -288,8 +292,9 @@ void TestGuiInput::shortcutsWorkAfterEnter()
 
     // A window length out of range is refused at the box, with the range.
     typeInto(window, QStringLiteral("0.5"));
-    QVERIFY2(window->problem().startsWith(QStringLiteral("Window = 0.5 not changed: the window length must be in [1, ")),
-             qPrintable(window->problem()));
+    QVERIFY2(
+        window->problem().startsWith(QStringLiteral("Window = 0.5 not changed: the window length must be in [1, ")),
+        qPrintable(window->problem()));
     QCOMPARE(statusMessage(w), window->problem());
     QCOMPARE(w.plotPanel().windowLength(), hsui::ControlBar::defaultWindowLength);
     QTest::keyClick(window, Qt::Key_Escape);

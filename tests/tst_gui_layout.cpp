@@ -67,11 +67,11 @@ ChartTexts textsOf(const QChartView& view)
         const QRectF box = text->sceneBoundingRect();
         out.all << text->toPlainText();
         const bool upright = std::abs(text->rotation()) < 1.0;
-        if (upright && box.right() <= area.left() + 1 && box.center().y() >= area.top() - 2 && box.center().y() <= area.bottom() + 2) {
+        if (upright && box.right() <= area.left() + 1 && box.center().y() >= area.top() - 2 &&
+            box.center().y() <= area.bottom() + 2) {
             out.valueLabels << text->toPlainText();
             out.valueRows << box.center().y();
-        }
-        else if (upright && box.top() >= area.bottom() - 1 && box.bottom() <= area.bottom() + 24)
+        } else if (upright && box.top() >= area.bottom() - 1 && box.bottom() <= area.bottom() + 24)
             out.timeLabels << text->toPlainText();
     }
     return out;
@@ -104,18 +104,28 @@ QString axesProblem(const QChartView& view, bool timeAxis, const QString& what)
     if (const auto* axis = qobject_cast<const QValueAxis*>(view.chart()->axes(Qt::Vertical).value(0))) {
         const QRectF area = view.chart()->plotArea();
         for (qsizetype k = 0; k < t.valueLabels.size(); ++k) {
-            const double expected = area.top() + (axis->max() - t.valueLabels[k].toDouble()) / (axis->max() - axis->min()) * area.height();
+            const double expected =
+                area.top() + (axis->max() - t.valueLabels[k].toDouble()) / (axis->max() - axis->min()) * area.height();
             if (std::abs(t.valueRows[k] - expected) > 3.0)
-                return QStringLiteral("%1: label '%2' at row %3, its value maps to row %4 (plot area %5..%6, axis %7..%8)")
-                    .arg(what, t.valueLabels[k]).arg(t.valueRows[k]).arg(expected).arg(area.top()).arg(area.bottom())
-                    .arg(axis->min()).arg(axis->max());
+                return QStringLiteral(
+                           "%1: label '%2' at row %3, its value maps to row %4 (plot area %5..%6, axis %7..%8)")
+                    .arg(what, t.valueLabels[k])
+                    .arg(t.valueRows[k])
+                    .arg(expected)
+                    .arg(area.top())
+                    .arg(area.bottom())
+                    .arg(axis->min())
+                    .arg(axis->max());
         }
     }
     // A live plot paints its own time labels: numbers at least 6 px apart, inside the view.
     if (const auto* chart = qobject_cast<const hsui::SignalChart*>(&view); chart && chart->timeLabelsShown()) {
         const std::vector<QRectF> rects = chart->timeLabelRects();
         if (rects.size() != chart->timeTicks().size() + (chart->timeTitle().isEmpty() ? 0 : 1))
-            return QStringLiteral("%1: %2 time label boxes for %3 ticks").arg(what).arg(rects.size()).arg(chart->timeTicks().size());
+            return QStringLiteral("%1: %2 time label boxes for %3 ticks")
+                .arg(what)
+                .arg(rects.size())
+                .arg(chart->timeTicks().size());
         for (std::size_t k = 0; k < chart->timeTicks().size(); ++k) {
             bool ok = false;
             chart->timeTicks()[k].label.toDouble(&ok);
@@ -124,12 +134,13 @@ QString axesProblem(const QChartView& view, bool timeAxis, const QString& what)
             if (rects[k].left() < 0 || rects[k].right() > chart->width())
                 return QStringLiteral("%1: time label '%2' leaves the view").arg(what, chart->timeTicks()[k].label);
             if (k > 0 && rects[k].left() < rects[k - 1].right() + 6)
-                return QStringLiteral("%1: time labels '%2' and '%3' touch").arg(what, chart->timeTicks()[k - 1].label, chart->timeTicks()[k].label);
+                return QStringLiteral("%1: time labels '%2' and '%3' touch")
+                    .arg(what, chart->timeTicks()[k - 1].label, chart->timeTicks()[k].label);
         }
         if (timeAxis && chart->timeTicks().size() < 3)
             return QStringLiteral("%1: fewer than three time ticks").arg(what);
-        if (!chart->timeTitle().isEmpty() &&
-            !(rects.back().left() >= 0 && rects.back().right() <= chart->width() && rects.back().bottom() <= chart->height()))
+        if (!chart->timeTitle().isEmpty() && !(rects.back().left() >= 0 && rects.back().right() <= chart->width() &&
+                                               rects.back().bottom() <= chart->height()))
             return QStringLiteral("%1: the time title is cut").arg(what);
     } else if (timeAxis && t.timeLabels.size() < 3) {
         return QStringLiteral("%1: fewer than three time ticks; %2").arg(what, describe(t));
@@ -224,7 +235,9 @@ void TestGuiLayout::horizontalLabelsNeverOverlap()
         const double gap = pixels * interval / (hi - lo);
         const double a = fm.horizontalAdvance(QString::number(k * interval, 'f', decimals));
         const double b = fm.horizontalAdvance(QString::number((k + 1) * interval, 'f', decimals));
-        QVERIFY2(gap > (a + b) / 2, qPrintable(QStringLiteral("%1 px between %2 and %3").arg(gap).arg(k * interval).arg((k + 1) * interval)));
+        QVERIFY2(
+            gap > (a + b) / 2,
+            qPrintable(QStringLiteral("%1 px between %2 and %3").arg(gap).arg(k * interval).arg((k + 1) * interval)));
     }
     // Not wider than it must be: the range grows by less than two intervals on each side.
     QVERIFY(min - lo < 2 * interval && hi - max < 2 * interval);
@@ -249,8 +262,10 @@ void TestGuiLayout::fitsTheScreen()
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     // The window takes the size of the screen: no dock, plot or tool bar asks for more.
-    QVERIFY2(w.minimumSizeHint().width() <= size.width() && w.minimumSizeHint().height() <= size.height(),
-             qPrintable(QStringLiteral("minimum size %1x%2").arg(w.minimumSizeHint().width()).arg(w.minimumSizeHint().height())));
+    QVERIFY2(
+        w.minimumSizeHint().width() <= size.width() && w.minimumSizeHint().height() <= size.height(),
+        qPrintable(
+            QStringLiteral("minimum size %1x%2").arg(w.minimumSizeHint().width()).arg(w.minimumSizeHint().height())));
     QTRY_COMPARE(w.size(), size);
     const QRect inside(QPoint(0, 0), w.size());
     for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
@@ -262,20 +277,24 @@ void TestGuiLayout::fitsTheScreen()
     }
     QVERIFY(inside.contains(w.statusBar()->geometry()));
     // Every dock tab shows its whole title: none is cut to "Cu..." nor scrolled out of the bar.
-    QTRY_VERIFY2([&] {
-        for (QTabBar* bar : w.findChildren<QTabBar*>())
-            if (bar->isVisible())
-                for (int i = 0; i < bar->count(); ++i) {
-                    const QRect tab = bar->tabRect(i);
-                    if (!bar->rect().contains(tab) || tab.width() < bar->fontMetrics().horizontalAdvance(bar->tabText(i)))
-                        return false;
-                }
-        return true;
-    }(), "a dock tab's title is cut");
+    QTRY_VERIFY2(
+        [&] {
+            for (QTabBar* bar : w.findChildren<QTabBar*>())
+                if (bar->isVisible())
+                    for (int i = 0; i < bar->count(); ++i) {
+                        const QRect tab = bar->tabRect(i);
+                        if (!bar->rect().contains(tab) ||
+                            tab.width() < bar->fontMetrics().horizontalAdvance(bar->tabText(i)))
+                            return false;
+                    }
+            return true;
+        }(),
+        "a dock tab's title is cut");
 
     w.controlBar().physicalUnitsAction()->setChecked(physical);
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().samplesReceived() > 600, 20000);
-    const QString where = QStringLiteral("%1x%2 %3").arg(size.width()).arg(size.height()).arg(physical ? "physical" : "nondimensional");
+    const QString where =
+        QStringLiteral("%1x%2 %3").arg(size.width()).arg(size.height()).arg(physical ? "physical" : "nondimensional");
     const double fs = w.controller().parameters().stiction * w.units().factor(hs::PhysicalDim::Force);
     // Every axis of every plot readable, and the threshold lines at their values: the first
     // problem found, or an empty string.
@@ -284,12 +303,22 @@ void TestGuiLayout::fitsTheScreen()
         for (int i = 0; i < hsui::PlotPanel::plotCount; ++i)
             if (plots.chart(i)->isVisible()) {
                 if (plots.chart(i)->plotAreaRect().height() < 40)
-                    return QStringLiteral("%1 %2: plot %3 is %4 px high").arg(where, when).arg(i).arg(plots.chart(i)->plotAreaRect().height());
-                if (QString p = axesProblem(*plots.chart(i), i == hsui::PlotPanel::plotCount - 1, QStringLiteral("%1 %2: plot %3").arg(where, when).arg(i)); !p.isEmpty())
+                    return QStringLiteral("%1 %2: plot %3 is %4 px high")
+                        .arg(where, when)
+                        .arg(i)
+                        .arg(plots.chart(i)->plotAreaRect().height());
+                if (QString p = axesProblem(*plots.chart(i), i == hsui::PlotPanel::plotCount - 1,
+                                            QStringLiteral("%1 %2: plot %3").arg(where, when).arg(i));
+                    !p.isEmpty())
                     return p;
             }
         for (QChartView* view : w.frictionViews().findChildren<QChartView*>())
-            if (QString p = axesProblem(*view, false, QStringLiteral("%1 %2: friction view %3").arg(where, when, view->chart()->axes().value(0) ? view->chart()->axes().value(0)->titleText() : QString())); !p.isEmpty())
+            if (QString p = axesProblem(
+                    *view, false,
+                    QStringLiteral("%1 %2: friction view %3")
+                        .arg(where, when,
+                             view->chart()->axes().value(0) ? view->chart()->axes().value(0)->titleText() : QString()));
+                !p.isEmpty())
                 return p;
         return hstest::thresholdRowsProblem(w.frictionViews(), fs, where + QLatin1Char(' ') + when);
     };
@@ -305,12 +334,14 @@ void TestGuiLayout::fitsTheScreen()
     QTRY_VERIFY_WITH_TIMEOUT(w.controller().history().size() > 20, 20000);
     quint64 frames = w.plotPanel().framesPainted();
     QTRY_VERIFY_WITH_TIMEOUT(framesSince(frames), 20000);
-    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a reset"))).isEmpty(), qPrintable(problem), 10000);
+    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a reset"))).isEmpty(), qPrintable(problem),
+                              10000);
     w.controlBar().physicalUnitsAction()->setChecked(!physical);
     w.controlBar().physicalUnitsAction()->setChecked(physical);
     frames = w.plotPanel().framesPainted();
     QTRY_VERIFY_WITH_TIMEOUT(framesSince(frames), 20000);
-    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a unit switch"))).isEmpty(), qPrintable(problem), 10000);
+    QTRY_VERIFY2_WITH_TIMEOUT((problem = problems(QStringLiteral("after a unit switch"))).isEmpty(),
+                              qPrintable(problem), 10000);
 }
 
 void TestGuiLayout::speedReadsAsANumber()
@@ -323,7 +354,8 @@ void TestGuiLayout::speedReadsAsANumber()
     w.show();
     w.controlBar().setSpeed(1000.0);
     const auto labels = w.controlBar().findChildren<QLabel*>();
-    QVERIFY(std::any_of(labels.begin(), labels.end(), [](const QLabel* l) { return l->text() == QStringLiteral("1000x"); }));
+    QVERIFY(std::any_of(labels.begin(), labels.end(),
+                        [](const QLabel* l) { return l->text() == QStringLiteral("1000x"); }));
 }
 
 void TestGuiLayout::cursorFollowsTheTimeUnderAStillMouse()
@@ -338,8 +370,8 @@ void TestGuiLayout::cursorFollowsTheTimeUnderAStillMouse()
     const QRect area = plots.plotArea(0);
     QSignalSpy spy(&plots, &hsui::PlotPanel::cursorMoved);
     QWidget* viewport = plots.plotViewport(0);
-    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())), Qt::NoButton,
-                     Qt::NoButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(area.center()), viewport->mapToGlobal(QPointF(area.center())),
+                     Qt::NoButton, Qt::NoButton, Qt::NoModifier);
     QApplication::sendEvent(viewport, &move);
     // The mouse does not move; the plot scrolls under it: the cursor time must advance.
     QTRY_VERIFY_WITH_TIMEOUT(spy.size() >= 2, 5000);
@@ -358,8 +390,11 @@ void TestGuiLayout::frequencyWindowFitsAndCloses()
     // than 1280x720, the harder case).
     const QRect area = window.screen()->availableGeometry();
     QVERIFY2(window.frameGeometry().width() <= area.width() && window.frameGeometry().height() <= area.height(),
-             qPrintable(QStringLiteral("%1x%2 in %3x%4").arg(window.frameGeometry().width()).arg(window.frameGeometry().height())
-                            .arg(area.width()).arg(area.height())));
+             qPrintable(QStringLiteral("%1x%2 in %3x%4")
+                            .arg(window.frameGeometry().width())
+                            .arg(window.frameGeometry().height())
+                            .arg(area.width())
+                            .arg(area.height())));
     // A Close button, and Escape closes it.
     QPushButton* close = nullptr;
     for (QPushButton* b : window.findChildren<QPushButton*>())
@@ -397,7 +432,10 @@ QString cutText(QWidget& widget)
     }
     for (QAbstractButton* button : widget.findChildren<QAbstractButton*>())
         if (button->isVisible() && !button->text().isEmpty() && button->sizeHint().width() > button->width() + 1)
-            return QStringLiteral("button '%1' %2 px for %3").arg(button->text()).arg(button->width()).arg(button->sizeHint().width());
+            return QStringLiteral("button '%1' %2 px for %3")
+                .arg(button->text())
+                .arg(button->width())
+                .arg(button->sizeHint().width());
     return {};
 }
 
@@ -414,12 +452,17 @@ void TestGuiLayout::dialogsAndLessonFit()
     // Both export dialogs: inside the screen's available area, frame included, every text whole.
     for (hsui::SlideDialog::Kind kind : {hsui::SlideDialog::Kind::Figure, hsui::SlideDialog::Kind::Animation}) {
         hsui::SlideDialog dialog(kind, w.units(), &w);
-        dialog.setDefaults(QStringLiteral("Stick-slip under a slow sine"), QStringLiteral("Parameters of preset default"));
+        dialog.setDefaults(QStringLiteral("Stick-slip under a slow sine"),
+                           QStringLiteral("Parameters of preset default"));
         dialog.show();
         QVERIFY(QTest::qWaitForWindowExposed(&dialog));
         QVERIFY2(dialog.frameGeometry().width() <= area.width() && dialog.frameGeometry().height() <= area.height(),
-                 qPrintable(QStringLiteral("%1: %2x%3 in %4x%5").arg(dialog.windowTitle()).arg(dialog.frameGeometry().width())
-                                .arg(dialog.frameGeometry().height()).arg(area.width()).arg(area.height())));
+                 qPrintable(QStringLiteral("%1: %2x%3 in %4x%5")
+                                .arg(dialog.windowTitle())
+                                .arg(dialog.frameGeometry().width())
+                                .arg(dialog.frameGeometry().height())
+                                .arg(area.width())
+                                .arg(area.height())));
         QString cut;
         QTRY_VERIFY2((cut = cutText(dialog)).isEmpty(), qPrintable(dialog.windowTitle() + QStringLiteral(": ") + cut));
     }
@@ -431,8 +474,9 @@ void TestGuiLayout::dialogsAndLessonFit()
     QVERIFY(panel);
     QTRY_VERIFY(panel->isVisible());
     for (QScrollArea* scroll : panel->findChildren<QScrollArea*>()) {
-        QTRY_VERIFY2(scroll->horizontalScrollBar()->maximum() == 0,
-                     qPrintable(QStringLiteral("scrolls sideways by %1 px").arg(scroll->horizontalScrollBar()->maximum())));
+        QTRY_VERIFY2(
+            scroll->horizontalScrollBar()->maximum() == 0,
+            qPrintable(QStringLiteral("scrolls sideways by %1 px").arg(scroll->horizontalScrollBar()->maximum())));
         if (QWidget* inside = scroll->widget())
             QVERIFY(inside->width() <= scroll->viewport()->width());
     }

@@ -147,7 +147,8 @@ void TestGuiMeasured::importOverlaysTheMeasurement()
     QVERIFY(w.measurement() != nullptr);
     QCOMPARE(w.measurement()->size(), std::size_t(400));
     QVERIFY(w.measurement()->has(hs::Measured::Y) && !w.measurement()->has(hs::Measured::V));
-    QVERIFY2(w.plotPanel().legendText().contains(QStringLiteral("measured (rig.csv)")), qPrintable(w.plotPanel().legendText()));
+    QVERIFY2(w.plotPanel().legendText().contains(QStringLiteral("measured (rig.csv)")),
+             qPrintable(w.plotPanel().legendText()));
 
     // Its points in the y and p1 plots (about one per row: a column per 0.14 ms or less), none in
     // v and p2.
@@ -169,7 +170,8 @@ void TestGuiMeasured::importOverlaysTheMeasurement()
     w.controlBar().physicalUnitsAction()->setChecked(true);
     QVERIFY2(table->item(0, 1)->text().endsWith(QStringLiteral(" mm")), qPrintable(table->item(0, 1)->text()));
     QCOMPARE(table->item(1, 0)->text(), QStringLiteral("-"));
-    QCOMPARE(w.measuredData().comparison().channels[0].points, static_cast<std::size_t>(table->item(0, 0)->text().toInt()));
+    QCOMPARE(w.measuredData().comparison().channels[0].points,
+             static_cast<std::size_t>(table->item(0, 0)->text().toInt()));
 
     // Residuals on demand (decimated: about 3 rows per pixel column here).
     QCOMPARE(overlay.residualPoints(1).size(), 0);
@@ -241,9 +243,11 @@ void TestGuiMeasured::bigImportStaysResponsive()
     const qint64 cpu0 = hstest::threadCpuNs();
     const auto compareStart = std::chrono::steady_clock::now();
     w.measuredData().compareNow();
-    const double compareSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - compareStart).count();
+    const double compareSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - compareStart).count();
     const double compareCpuSeconds = static_cast<double>(hstest::threadCpuNs() - cpu0) * 1e-9;
-    qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms (GUI thread CPU %.1f ms); load %s",
+    qInfo("1,000,000 rows read in %.2f s (%d event loop turns meanwhile); one comparison %.1f ms (GUI thread CPU %.1f "
+          "ms); load %s",
           seconds, turns, compareSeconds * 1e3, compareCpuSeconds * 1e3, hstest::loadAverage().constData());
     // docs/performance.md: 34-35 ms of CPU for a million rows against a full history; here the
     // history is short. 2 s of the GUI thread's own time leaves room for a sanitizer build.

@@ -264,9 +264,9 @@ void TestGuiModel::exportedCsvEqualsCli()
 
     const QString cliCsv = dir.filePath(QStringLiteral("cli.csv"));
     QProcess cli;
-    cli.start(QStringLiteral(HS_CLI_PATH), {QStringLiteral("--scenario"), json, QStringLiteral("--duration"),
-                                            QString::fromStdString(hs::formatNumber(scenario.duration)),
-                                            QStringLiteral("--csv"), cliCsv});
+    cli.start(QStringLiteral(HS_CLI_PATH),
+              {QStringLiteral("--scenario"), json, QStringLiteral("--duration"),
+               QString::fromStdString(hs::formatNumber(scenario.duration)), QStringLiteral("--csv"), cliCsv});
     QVERIFY(cli.waitForFinished(120000));
     QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
 
@@ -285,7 +285,9 @@ void TestGuiModel::exportedCsvEqualsCli()
     // Number for number: the same text in every cell (shortest round-trip formatting).
     for (qsizetype i = 0; i < gui.size(); ++i) {
         if (gui[i] != ref[i])
-            QFAIL(qPrintable(QStringLiteral("line %1 differs:\nGUI %2\nCLI %3").arg(i + 1).arg(QString::fromUtf8(gui[i]), QString::fromUtf8(ref[i]))));
+            QFAIL(qPrintable(QStringLiteral("line %1 differs:\nGUI %2\nCLI %3")
+                                 .arg(i + 1)
+                                 .arg(QString::fromUtf8(gui[i]), QString::fromUtf8(ref[i]))));
     }
 }
 

@@ -126,7 +126,8 @@ void TestGuiPerf::redrawRate()
     }
     qInfo("PERF redraw %s: %.1f frames/s painted while the model produced %.0f samples/s; "
           "one refresh+repaint of 4 plots: median %.2f ms, 90%% %.2f ms (%d points in the velocity series); load %s",
-          QTest::currentDataTag(), fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9), w.plotPanel().pointsInSeries(0), loadAverage().constData());
+          QTest::currentDataTag(), fps, samplesPerSecond, percentile(frameMs, 0.5), percentile(frameMs, 0.9),
+          w.plotPanel().pointsInSeries(0), loadAverage().constData());
     if (hstest::perfMode())
         QVERIFY(fps > 2);
     // Frames with new curve data go on being painted while the model runs (counted, not timed).
@@ -169,7 +170,8 @@ void TestGuiPerf::sliderLatency()
         const std::uint64_t version = w.controller().parameterVersion();
         const double changedAt = w.controller().history().back().t;
         const auto applied = [&] {
-            return w.controller().modelStatus().parameterVersion == version && w.controller().history().back().t > changedAt;
+            return w.controller().modelStatus().parameterVersion == version &&
+                   w.controller().history().back().t > changedAt;
         };
         while (!applied() && clock.elapsed() < 30000)
             QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
@@ -181,8 +183,8 @@ void TestGuiPerf::sliderLatency()
         latencies.push_back(static_cast<double>(clock.nsecsElapsed()) * 1e-6);
     }
     qInfo("PERF slider-to-curve %s: median %.1f ms, 90%% %.1f ms, max %.1f ms over %zu moves; load %s",
-          QTest::currentDataTag(), percentile(latencies, 0.5), percentile(latencies, 0.9),
-          percentile(latencies, 1.0), latencies.size(), loadAverage().constData());
+          QTest::currentDataTag(), percentile(latencies, 0.5), percentile(latencies, 0.9), percentile(latencies, 1.0),
+          latencies.size(), loadAverage().constData());
     if (hstest::perfMode())
         QVERIFY(percentile(latencies, 0.5) < 2000);
 }

@@ -48,7 +48,11 @@ void TestGuiPresent::presentAndBack()
             for (QDockWidget* other : w.tabifiedDockWidgets(dock))
                 tabs << other->objectName();
             tabs.sort();
-            out << QStringLiteral("%1 %2 %3 %4").arg(dock->objectName()).arg(dock->isHidden()).arg(w.dockWidgetArea(dock)).arg(tabs.join(QLatin1Char(',')));
+            out << QStringLiteral("%1 %2 %3 %4")
+                       .arg(dock->objectName())
+                       .arg(dock->isHidden())
+                       .arg(w.dockWidgetArea(dock))
+                       .arg(tabs.join(QLatin1Char(',')));
         }
         out.sort();
         return out;
@@ -73,10 +77,12 @@ void TestGuiPresent::presentAndBack()
     QTRY_VERIFY2(servo->width() >= size.width() / 3, qPrintable(QString::number(servo->width())));
     // Its labels at least 1.5 times their size in the tab.
     QCOMPARE(servo->textScale(), hsui::PresentMode::servoTextScale);
-    QTRY_VERIFY2(servoTextPixels(*servo) >= 1.5 * normalServoText,
-                 qPrintable(QStringLiteral("%1 px against %2 px in the tab").arg(servoTextPixels(*servo)).arg(normalServoText)));
+    QTRY_VERIFY2(
+        servoTextPixels(*servo) >= 1.5 * normalServoText,
+        qPrintable(QStringLiteral("%1 px against %2 px in the tab").arg(servoTextPixels(*servo)).arg(normalServoText)));
     for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
-        const bool kept = dock->objectName() == QLatin1String("servo") || dock->objectName() == QLatin1String("friction");
+        const bool kept =
+            dock->objectName() == QLatin1String("servo") || dock->objectName() == QLatin1String("friction");
         QCOMPARE(dock->isVisible(), kept);
         if (kept)
             QVERIFY(QRect(QPoint(0, 0), w.size()).contains(dock->geometry()));
@@ -88,7 +94,11 @@ void TestGuiPresent::presentAndBack()
         QCOMPARE(plots.chart(i)->isVisible(), i == 0);
     QCOMPARE(plots.chart(0)->fontScale(), hsui::PresentMode::fontScale);
     // The plot and the driving force have room for their curves.
-    QTRY_VERIFY2(plots.chart(0)->plotAreaRect().height() >= size.height() / 5, qPrintable(QStringLiteral("%1 in %2, friction %3").arg(plots.chart(0)->plotAreaRect().height()).arg(plots.height()).arg(w.frictionViews().height())));
+    QTRY_VERIFY2(plots.chart(0)->plotAreaRect().height() >= size.height() / 5,
+                 qPrintable(QStringLiteral("%1 in %2, friction %3")
+                                .arg(plots.chart(0)->plotAreaRect().height())
+                                .arg(plots.height())
+                                .arg(w.frictionViews().height())));
     // (waited for: the docks take their sizes in a later pass of the event loop)
     QTRY_VERIFY2(w.frictionViews().drivingPlotArea().height() >= size.height() / 8,
                  qPrintable(QStringLiteral("F_d plot %1 px high").arg(w.frictionViews().drivingPlotArea().height())));

@@ -92,7 +92,10 @@ public:
     }
 
 private:
-    static double maxOf(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+    static double maxOf(const std::vector<double>& v)
+    {
+        return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    }
     void record()
     {
         const qint64 now = m_clock.nsecsElapsed();
@@ -189,8 +192,9 @@ int listFolderChild(const QString& folder, bool qtProvider)
             }
     }
     opened.removeDuplicates();
-    std::printf("loaded=%d watching=%d painted=%d gap=%.1f cpu=%.1f blocked=%.1f opened=%s\n", loaded ? 1 : 0, watching ? 1 : 0,
-                paints > 0 ? 1 : 0, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), qPrintable(opened.join(QLatin1Char(','))));
+    std::printf("loaded=%d watching=%d painted=%d gap=%.1f cpu=%.1f blocked=%.1f opened=%s\n", loaded ? 1 : 0,
+                watching ? 1 : 0, paints > 0 ? 1 : 0, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(),
+                qPrintable(opened.join(QLatin1Char(','))));
     return 0;
 }
 
@@ -209,10 +213,13 @@ struct ChildReport {
 // in the perf mode).
 void checkStalls(const ChildReport& report)
 {
-    QVERIFY2(report.cpuMs < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(report.cpuMs)));
-    QVERIFY2(report.blockedMs < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(report.blockedMs)));
+    QVERIFY2(report.cpuMs < stallBoundMs,
+             qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(report.cpuMs)));
+    QVERIFY2(report.blockedMs < blockedBoundMs,
+             qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(report.blockedMs)));
     if (hstest::perfMode())
-        QVERIFY2(report.gapMs < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
+        QVERIFY2(report.gapMs < wallStallBoundMs,
+                 qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(report.gapMs)));
 }
 
 ChildReport listFolderInChild(const QString& folder, bool qtProvider)
@@ -327,9 +334,10 @@ void TestGuiResponsive::dialogListsWithoutOpeningFiles()
     QVERIFY2(report.finished, "the dialog blocked the GUI thread for 30 s (child killed)");
     QVERIFY2(report.loaded, "the dialog never finished listing the folder");
     QVERIFY2(report.painted, "the listing was never painted");
-    QVERIFY2(report.opened.isEmpty(), qPrintable(QStringLiteral("listing opened %1").arg(report.opened.join(QStringLiteral(", ")))));
-    qInfo("safe provider: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), files opened: none; load %s", report.gapMs,
-          report.cpuMs, report.blockedMs, hstest::loadAverage().constData());
+    QVERIFY2(report.opened.isEmpty(),
+             qPrintable(QStringLiteral("listing opened %1").arg(report.opened.join(QStringLiteral(", ")))));
+    qInfo("safe provider: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), files opened: none; load %s",
+          report.gapMs, report.cpuMs, report.blockedMs, hstest::loadAverage().constData());
     checkStalls(report);
 
     // The same listing with Qt's own provider opens files: the check above can see a regression.
@@ -338,7 +346,8 @@ void TestGuiResponsive::dialogListsWithoutOpeningFiles()
     const ChildReport qt = listFolderInChild(dir.path(), true);
     if (qt.finished && qt.opened.isEmpty())
         QSKIP("this Qt lists a folder without reading files; the check has nothing to catch");
-    qInfo("Qt's provider: finished %d, files opened: %s", qt.finished ? 1 : 0, qPrintable(qt.opened.join(QStringLiteral(", "))));
+    qInfo("Qt's provider: finished %d, files opened: %s", qt.finished ? 1 : 0,
+          qPrintable(qt.opened.join(QStringLiteral(", "))));
 }
 
 void TestGuiResponsive::dialogListsProcWithoutBlocking()
@@ -350,8 +359,8 @@ void TestGuiResponsive::dialogListsProcWithoutBlocking()
     QVERIFY2(report.finished, "listing /proc blocked the GUI thread for 30 s (child killed)");
     QVERIFY(report.loaded);
     QVERIFY(report.painted);
-    qInfo("/proc: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms); load %s", report.gapMs, report.cpuMs, report.blockedMs,
-          hstest::loadAverage().constData());
+    qInfo("/proc: longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms); load %s", report.gapMs, report.cpuMs,
+          report.blockedMs, hstest::loadAverage().constData());
     checkStalls(report);
 }
 
@@ -438,14 +447,18 @@ void TestGuiResponsive::csvExportKeepsEventLoopRunning()
     gaps.stop();
     const auto result = finished.at(0).at(0).value<hsui::ExportResult>();
     QVERIFY2(result.ok, qPrintable(result.message));
-    qInfo("export of %zu samples: %.2f s, longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, %lld progress "
+    qInfo("export of %zu samples: %.2f s, longest tick gap %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, %lld "
+          "progress "
           "signals; load %s",
-          count, static_cast<double>(clock.elapsed()) / 1e3, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), gaps.percentile(0.99),
-          static_cast<long long>(progress.size()), hstest::loadAverage().constData());
-    QVERIFY2(gaps.maxCpu() < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
-    QVERIFY2(gaps.maxBlocked() < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms during the export").arg(gaps.maxBlocked())));
+          count, static_cast<double>(clock.elapsed()) / 1e3, gaps.max(), gaps.maxCpu(), gaps.maxBlocked(),
+          gaps.percentile(0.99), static_cast<long long>(progress.size()), hstest::loadAverage().constData());
+    QVERIFY2(gaps.maxCpu() < stallBoundMs,
+             qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
+    QVERIFY2(gaps.maxBlocked() < blockedBoundMs,
+             qPrintable(QStringLiteral("the GUI thread was blocked %1 ms during the export").arg(gaps.maxBlocked())));
     if (hstest::perfMode())
-        QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms during the export").arg(gaps.max())));
+        QVERIFY2(gaps.max() < wallStallBoundMs,
+                 qPrintable(QStringLiteral("GUI thread stalled %1 ms during the export").arg(gaps.max())));
     QVERIFY(progress.size() > 10);
     QCOMPARE(progress.last().at(0).toInt(), 1000);
 
@@ -468,7 +481,8 @@ void TestGuiResponsive::cancelledExportLeavesNothing()
         QVERIFY(old.open(QIODevice::WriteOnly));
         old.write("the previous export\n");
     }
-    hsui::CsvExport job(path, [] { return std::optional(syntheticSamples(400'000)); }, hs::Scenario{});
+    hsui::CsvExport job(
+        path, [] { return std::optional(syntheticSamples(400'000)); }, hs::Scenario{});
     QSignalSpy finished(&job, &hsui::CsvExport::finished);
     connect(&job, &hsui::CsvExport::progress, &job, &hsui::CsvExport::cancel);
     job.start();
@@ -478,7 +492,8 @@ void TestGuiResponsive::cancelledExportLeavesNothing()
     QVERIFY2(result.cancelled, qPrintable(result.message));
     QCOMPARE(readFile(path), QByteArray("the previous export\n"));
     // No temporary, no scenario: the folder holds the old file only.
-    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{QStringLiteral("old.csv")});
+    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot),
+             QStringList{QStringLiteral("old.csv")});
 }
 
 // PNG and SVG stay on the GUI thread: a rendering of the plot panel, measured here.
@@ -496,13 +511,16 @@ void TestGuiResponsive::imageExportsAreQuick()
         const qint64 cpu = threadCpuNs();
         QElapsedTimer clock;
         clock.start();
-        const hsui::ExportResult result = svg ? hsui::exportSvg(path, window.plotPanel()) : hsui::exportPng(path, window.plotPanel());
+        const hsui::ExportResult result =
+            svg ? hsui::exportSvg(path, window.plotPanel()) : hsui::exportPng(path, window.plotPanel());
         const double cpuMs = static_cast<double>(threadCpuNs() - cpu) / 1e6;
         qInfo("%s export of the plots: %.1f ms (GUI CPU %.1f ms), %lld bytes; load %s", svg ? "SVG" : "PNG",
               static_cast<double>(clock.nsecsElapsed()) / 1e6, cpuMs, static_cast<long long>(QFileInfo(path).size()),
               hstest::loadAverage().constData());
         QVERIFY2(result.ok, qPrintable(result.message));
-        QVERIFY2(cpuMs < stallBoundMs, qPrintable(QStringLiteral("the %1 export took %2 ms of the GUI thread").arg(svg ? "SVG" : "PNG").arg(cpuMs)));
+        QVERIFY2(cpuMs < stallBoundMs,
+                 qPrintable(
+                     QStringLiteral("the %1 export took %2 ms of the GUI thread").arg(svg ? "SVG" : "PNG").arg(cpuMs)));
     }
 }
 
@@ -519,7 +537,8 @@ void TestGuiResponsive::stiffRunKeepsGuiResponsive()
 {
     QFETCH(bool, maxSpeed);
     QFETCH(bool, reset);
-    const int seconds = qEnvironmentVariableIsSet("HS_STALL_SECONDS") ? qEnvironmentVariableIntValue("HS_STALL_SECONDS") : 6;
+    const int seconds =
+        qEnvironmentVariableIsSet("HS_STALL_SECONDS") ? qEnvironmentVariableIntValue("HS_STALL_SECONDS") : 6;
     hsui::MainWindow window(windowOptions(true));
     window.resize(1400, 900);
     window.show();
@@ -535,7 +554,8 @@ void TestGuiResponsive::stiffRunKeepsGuiResponsive()
         controller.reset();
     window.controlBar().maxSpeedAction()->setChecked(maxSpeed);
     // The model thread on the stiff parameters before the measurement starts.
-    QTRY_VERIFY(controller.modelStatus().parameterVersion == controller.parameterVersion() && controller.modelStatus().running);
+    QTRY_VERIFY(controller.modelStatus().parameterVersion == controller.parameterVersion() &&
+                controller.modelStatus().running);
 
     TickGaps gaps;
     const std::uint64_t before = controller.samplesReceived();
@@ -543,13 +563,17 @@ void TestGuiResponsive::stiffRunKeepsGuiResponsive()
     runEventLoop(seconds * 1000);
     gaps.stop();
     const std::uint64_t received = controller.samplesReceived() - before;
-    qInfo("stiff case %s: longest GUI stall %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, median %.1f ms; %llu samples in %d s, "
+    qInfo("stiff case %s: longest GUI stall %.1f ms (CPU %.1f ms, blocked %.1f ms), p99 %.1f ms, median %.1f ms; %llu "
+          "samples in %d s, "
           "t = %g; load %s",
-          QTest::currentDataTag(), gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), gaps.percentile(0.99), gaps.percentile(0.5),
-          static_cast<unsigned long long>(received), seconds, controller.modelStatus().time, hstest::loadAverage().constData());
+          QTest::currentDataTag(), gaps.max(), gaps.maxCpu(), gaps.maxBlocked(), gaps.percentile(0.99),
+          gaps.percentile(0.5), static_cast<unsigned long long>(received), seconds, controller.modelStatus().time,
+          hstest::loadAverage().constData());
     QVERIFY2(received > 0, "the stiff run produced no samples");
-    QVERIFY2(gaps.maxCpu() < stallBoundMs, qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
-    QVERIFY2(gaps.maxBlocked() < blockedBoundMs, qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(gaps.maxBlocked())));
+    QVERIFY2(gaps.maxCpu() < stallBoundMs,
+             qPrintable(QStringLiteral("the GUI thread worked %1 ms between two ticks").arg(gaps.maxCpu())));
+    QVERIFY2(gaps.maxBlocked() < blockedBoundMs,
+             qPrintable(QStringLiteral("the GUI thread was blocked %1 ms").arg(gaps.maxBlocked())));
     if (hstest::perfMode())
         QVERIFY2(gaps.max() < wallStallBoundMs, qPrintable(QStringLiteral("GUI thread stalled %1 ms").arg(gaps.max())));
 }

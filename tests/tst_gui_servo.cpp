@@ -79,7 +79,8 @@ void keep(const QImage& image, const QString& name)
 }
 
 // Pixels of a colour (within a tolerance) in a rectangle of canvas coordinates.
-int countColour(const QImage& image, const QTransform& toWidget, const QRectF& canvasRect, const QColor& colour, int tolerance = 12)
+int countColour(const QImage& image, const QTransform& toWidget, const QRectF& canvasRect, const QColor& colour,
+                int tolerance = 12)
 {
     const QRect r = toWidget.mapRect(canvasRect).toAlignedRect().intersected(image.rect());
     int n = 0;
@@ -173,7 +174,8 @@ void TestGuiServo::flowDashesMoveWithTheFlow()
         if (n > 10 && error / n < bestError)
             bestError = error / n, best = k;
     }
-    QVERIFY2(std::abs(best - pattern / 4) <= 1.5, qPrintable(QStringLiteral("moved %1 px, expected %2").arg(best).arg(pattern / 4)));
+    QVERIFY2(std::abs(best - pattern / 4) <= 1.5,
+             qPrintable(QStringLiteral("moved %1 px, expected %2").arg(best).arg(pattern / 4)));
     // No flow (a closed, critically lapped valve): no dashes.
     hs::Sample closed = sample;
     closed.spool = 0;
@@ -195,7 +197,8 @@ void TestGuiServo::stuckInstantShowsTheLock()
     const SceneForce& friction = force(s, Force::Friction);
     QCOMPARE(pressure.arrow.direction, +1);
     QCOMPARE(friction.arrow.direction, -1);
-    QVERIFY(std::abs(QLineF(pressure.arrow.tail, pressure.arrow.head).length() - QLineF(friction.arrow.tail, friction.arrow.head).length()) < 1e-9);
+    QVERIFY(std::abs(QLineF(pressure.arrow.tail, pressure.arrow.head).length() -
+                     QLineF(friction.arrow.tail, friction.arrow.head).length()) < 1e-9);
     QVERIFY(pressure.arrow.head.x() > pressure.arrow.tail.x());
     QVERIFY(friction.arrow.head.x() < friction.arrow.tail.x());
     QVERIFY(!force(s, Force::Net).arrow.shown); // held: no net force
@@ -309,7 +312,8 @@ void TestGuiServo::simulatedStickAndSlip()
     const SceneForce& pressure = force(a, Force::Pressure);
     const SceneForce& friction = force(a, Force::Friction);
     QCOMPARE(friction.arrow.direction, -pressure.arrow.direction);
-    QVERIFY(std::abs(std::abs(friction.arrow.head.x() - friction.arrow.tail.x()) - std::abs(pressure.arrow.head.x() - pressure.arrow.tail.x())) < 1e-6);
+    QVERIFY(std::abs(std::abs(friction.arrow.head.x() - friction.arrow.tail.x()) -
+                     std::abs(pressure.arrow.head.x() - pressure.arrow.tail.x())) < 1e-6);
     QVERIFY(a.marginFill > 0 && a.marginFill <= 1.0 + 1e-9);
     // The line flows drawn are those the run recorded: Q1 - Q2 = qa, Q4 - Q3 = qb.
     QVERIFY(std::abs(a.state.q1 - a.state.q2 - stuck->qa) < 1e-9);
@@ -375,10 +379,10 @@ void TestGuiServo::singleRodDrawn()
     };
     const auto doubleRod = pixelsAt(1.0);
     const auto singleRod = pixelsAt(0.5);
-    QVERIFY(doubleRod[1] != doubleRod[0]);             // the through rod in chamber 1
-    QCOMPARE(singleRod[1], singleRod[0]);              // none: chamber 1's colour
-    QCOMPARE(doubleRod[3] == doubleRod[2], false);     // a thin rod: chamber 2 above it
-    QCOMPARE(singleRod[3], singleRod[2]);              // sqrt(0.5) of the bore: the rod reaches there
+    QVERIFY(doubleRod[1] != doubleRod[0]);         // the through rod in chamber 1
+    QCOMPARE(singleRod[1], singleRod[0]);          // none: chamber 1's colour
+    QCOMPARE(doubleRod[3] == doubleRod[2], false); // a thin rod: chamber 2 above it
+    QCOMPARE(singleRod[3], singleRod[2]);          // sqrt(0.5) of the bore: the rod reaches there
     QCOMPARE(forcesOn(view.scene().state, view.scene().geometry)[0].name, std::string_view("p1 - alpha p2"));
 }
 
@@ -422,7 +426,8 @@ void TestGuiServo::labelsFollowTheUnitSystem()
     // The symbols' indices are subscripts: "p" then a smaller "1" then " = 42 bar" (three text
     // runs in the SVG), never a raw "p1" or "P_s" (checked in labelsUseSubscripts).
     const QByteArray nondimensional = svgText();
-    QVERIFY2(nondimensional.contains(">1</text>") && nondimensional.contains("> = 0.6 P</text>"), nondimensional.constData());
+    QVERIFY2(nondimensional.contains(">1</text>") && nondimensional.contains("> = 0.6 P</text>"),
+             nondimensional.constData());
     units.setPhysical(true);
     const QByteArray physical = svgText();
     QVERIFY2(physical.contains("> = 42 bar</text>"), physical.left(200).constData());
@@ -507,8 +512,8 @@ void TestGuiServo::paintTimePerFrame()
     }
     const double cpuMs = static_cast<double>(hstest::threadCpuNs() - cpu0) / 1e6 / frames;
     const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
-    qInfo("servo view: %.3f ms per frame, %.3f ms of it GUI thread CPU (state, scene and paint, 480x320); load %s", ms, cpuMs,
-          hstest::loadAverage().constData());
+    qInfo("servo view: %.3f ms per frame, %.3f ms of it GUI thread CPU (state, scene and paint, 480x320); load %s", ms,
+          cpuMs, hstest::loadAverage().constData());
     // A frame at 60 frames/s has 16.7 ms for everything; the servo may take a small part of it
     // (0.5-1.2 ms measured, docs/performance.md), never the whole: the CPU bound is the frame's
     // budget, room for a sanitizer build (2-3 times slower) with more to spare; the perf mode asks

@@ -114,7 +114,8 @@ void TestGuiSlides::animationOnItsThread()
     QSignalSpy cancelled(&slides, &hsui::SlideExporter::exported);
     QVERIFY(cancelled.wait(60000));
     QVERIFY(cancelled.front().front().value<hsui::ExportResult>().cancelled);
-    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{QStringLiteral("frames")});
+    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot),
+             QStringList{QStringLiteral("frames")});
 }
 
 void TestGuiSlides::dialogRefusesBadInput()
@@ -132,14 +133,16 @@ void TestGuiSlides::dialogRefusesBadInput()
         for (QDoubleSpinBox* s : spins)
             if (s->value() == (kind == hsui::SlideDialog::Kind::Figure ? 1600 : 1280))
                 s->setValue(0);
-        QVERIFY2(dialog.problem().contains(QStringLiteral("each side must be 64 to 8000 pixels")), qPrintable(dialog.problem()));
+        QVERIFY2(dialog.problem().contains(QStringLiteral("each side must be 64 to 8000 pixels")),
+                 qPrintable(dialog.problem()));
         dialog.accept();
         QVERIFY(dialog.result() != QDialog::Accepted);
         // The dialog as a user sees it (for the record: docs/ screenshots are taken from these).
         const QString shot = qEnvironmentVariable("HS_DIALOG_SHOTS");
         if (!shot.isEmpty()) {
             dialog.adjustSize();
-            dialog.grab().save(QStringLiteral("%1/dialog-%2.png").arg(shot, kind == hsui::SlideDialog::Kind::Figure ? "figure" : "animation"));
+            dialog.grab().save(QStringLiteral("%1/dialog-%2.png")
+                                   .arg(shot, kind == hsui::SlideDialog::Kind::Figure ? "figure" : "animation"));
         }
     }
 }

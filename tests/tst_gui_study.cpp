@@ -183,10 +183,18 @@ void TestGuiStudy::badValueIsRefused_data()
     QTest::addColumn<QString>("key");
     QTest::addColumn<QString>("values");
     QTest::addColumn<QString>("mentions");
-    QTest::newRow("out of range") << "mass" << "0.5, -1" << "-1";
-    QTest::newRow("not a number") << "viscous" << "0.1, abc" << "abc";
-    QTest::newRow("empty item") << "omega" << "0.1,,0.3" << "empty";
-    QTest::newRow("unknown choice") << "input" << "sine, ramp" << "ramp";
+    QTest::newRow("out of range") << "mass"
+                                  << "0.5, -1"
+                                  << "-1";
+    QTest::newRow("not a number") << "viscous"
+                                  << "0.1, abc"
+                                  << "abc";
+    QTest::newRow("empty item") << "omega"
+                                << "0.1,,0.3"
+                                << "empty";
+    QTest::newRow("unknown choice") << "input"
+                                    << "sine, ramp"
+                                    << "ramp";
 }
 
 void TestGuiStudy::badValueIsRefused()
@@ -324,7 +332,8 @@ void TestGuiStudy::frequencyWindowFirstPointEqualsFrequencyPoint()
     lagged.valve_time_constant = 0.5;
     hsui::FrequencyWindow withLag;
     withLag.setBaseParameters(lagged);
-    QVERIFY2(withLag.numbersText().contains(QStringLiteral("valve lag poles:<br>&nbsp;&nbsp;-2 + 0j")), qPrintable(withLag.numbersText()));
+    QVERIFY2(withLag.numbersText().contains(QStringLiteral("valve lag poles:<br>&nbsp;&nbsp;-2 + 0j")),
+             qPrintable(withLag.numbersText()));
     hs::FrequencyResponseOptions back;
     QCOMPARE(fw.readOptions(back), QString());
     QVERIFY(std::abs(back.omegaFrom - 0.3) < 1e-5 && std::abs(back.omegaTo - 1.2) < 1e-5);
@@ -359,9 +368,9 @@ void TestGuiStudy::familyExportEqualsCliSweep()
     file.cycles = 0;
     const QString scenarioPath = dir.filePath(QStringLiteral("base.json"));
     QVERIFY(hstest::writeAll(scenarioPath, QByteArray::fromStdString(hs::serializeScenario(file))));
-    const hstest::CliRun r = hstest::runCli({QStringLiteral("sweep"), QStringLiteral("--scenario"), scenarioPath,
-                                             QStringLiteral("--param"), QStringLiteral("mass"), QStringLiteral("--values"),
-                                             QStringLiteral("0.5,2,4"), QStringLiteral("--out"), cli});
+    const hstest::CliRun r = hstest::runCli(
+        {QStringLiteral("sweep"), QStringLiteral("--scenario"), scenarioPath, QStringLiteral("--param"),
+         QStringLiteral("mass"), QStringLiteral("--values"), QStringLiteral("0.5,2,4"), QStringLiteral("--out"), cli});
     QVERIFY2(r.exitCode == 0, r.err.constData());
 
     const QByteArray summary = hstest::readAll(QDir(gui).filePath(QStringLiteral("summary.csv")));
@@ -401,8 +410,8 @@ void TestGuiStudy::familyViewIsTheCliFigures()
         QCOMPARE(live, hsui::style::liveOverFamilyColor);
         for (int m = 0; m < 4; ++m) {
             const QColor c = w.familyOverlay().color(m);
-            const int distance = std::abs(c.red() - live.red()) + std::abs(c.green() - live.green()) +
-                                 std::abs(c.blue() - live.blue());
+            const int distance =
+                std::abs(c.red() - live.red()) + std::abs(c.green() - live.green()) + std::abs(c.blue() - live.blue());
             QVERIFY2(distance > 120, qPrintable(c.name()));
         }
     }

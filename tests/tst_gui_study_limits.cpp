@@ -127,9 +127,10 @@ void TestGuiStudyLimits::dialogRefusesTheIssuesSweeps_data()
     QTest::addColumn<double>("duration");
     QTest::addColumn<double>("outputStep");
     QTest::addColumn<QString>("estimate");
-    QTest::newRow("780000 at the default step") << 780000.0 << 0.0
-                                                << "would hold about 14.2 GiB in memory (32 runs x 4,965,635 samples x 96 bytes)";
-    QTest::newRow("1e6 at 0.2") << 1e6 << 0.2 << "would hold about 14.3 GiB in memory (32 runs x 5,000,001 samples x 96 bytes)";
+    QTest::newRow("780000 at the default step")
+        << 780000.0 << 0.0 << "would hold about 14.2 GiB in memory (32 runs x 4,965,635 samples x 96 bytes)";
+    QTest::newRow("1e6 at 0.2") << 1e6 << 0.2
+                                << "would hold about 14.3 GiB in memory (32 runs x 5,000,001 samples x 96 bytes)";
 }
 
 void TestGuiStudyLimits::dialogRefusesTheIssuesSweeps()
@@ -412,7 +413,11 @@ void TestGuiStudyLimits::decimatedMemberKeepsEachColumnsExtremes()
         QVERIFY2(top >= 0, qPrintable(QStringLiteral("pixel column %1 is empty").arg(x)));
         QVERIFY2(top <= row(hi) + slack && bottom >= row(lo) - slack,
                  qPrintable(QStringLiteral("pixel column %1: rows %2-%3 painted, the full curve's %4-%5")
-                                .arg(x).arg(top).arg(bottom).arg(row(hi)).arg(row(lo))));
+                                .arg(x)
+                                .arg(top)
+                                .arg(bottom)
+                                .arg(row(hi))
+                                .arg(row(lo))));
         double nearLo = lo, nearHi = hi;
         for (int d : {-1, 1}) {
             nearLo = std::min(nearLo, full[static_cast<std::size_t>(c + d)].first);
@@ -420,7 +425,11 @@ void TestGuiStudyLimits::decimatedMemberKeepsEachColumnsExtremes()
         }
         QVERIFY2(top >= row(nearHi) - slack && bottom <= row(nearLo) + slack,
                  qPrintable(QStringLiteral("pixel column %1: rows %2-%3 painted, beyond %4-%5")
-                                .arg(x).arg(top).arg(bottom).arg(row(nearHi)).arg(row(nearLo))));
+                                .arg(x)
+                                .arg(top)
+                                .arg(bottom)
+                                .arg(row(nearHi))
+                                .arg(row(nearLo))));
         ++checked;
     }
     QVERIFY(checked > columns / 2);

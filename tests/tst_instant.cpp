@@ -152,7 +152,8 @@ void TestInstant::liveShadingFromTheEvents()
     const std::vector<hs::Event> events = referenceEvents(shown.t1 + 1.0);
     const double tf = 1.0; // nondimensional display
     const std::vector<hsui::Band>& bands = w.plotPanel().chart(0)->bands();
-    const auto stuck = std::find_if(bands.begin(), bands.end(), [](const hsui::Band& b) { return b.place == hsui::Band::Place::Full; });
+    const auto stuck = std::find_if(bands.begin(), bands.end(),
+                                    [](const hsui::Band& b) { return b.place == hsui::Band::Place::Full; });
     QVERIFY(stuck != bands.end());
     QVERIFY(!stuck->intervals.empty());
     // Every band edge inside the window is an event's exact time: a stick at its start, a
@@ -226,9 +227,10 @@ void TestInstant::scriptedSlide()
     env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
     env.insert(QStringLiteral("HOME"), dir.path());
     gui.setProcessEnvironment(env);
-    gui.start(QStringLiteral(HS_GUI_PATH), {QStringLiteral("--preset"), QStringLiteral("default"), QStringLiteral("--seek-event"),
-                                            QStringLiteral("breakaway:3"), QStringLiteral("--export-slide"), path,
-                                            QStringLiteral("--quit-after"), QStringLiteral("0.5")});
+    gui.start(QStringLiteral(HS_GUI_PATH),
+              {QStringLiteral("--preset"), QStringLiteral("default"), QStringLiteral("--seek-event"),
+               QStringLiteral("breakaway:3"), QStringLiteral("--export-slide"), path, QStringLiteral("--quit-after"),
+               QStringLiteral("0.5")});
     QVERIFY(gui.waitForFinished(120000));
     QCOMPARE(gui.exitCode(), 0);
     const hs::Event expected = nthEvent(hs::EventKind::Breakaway, 3, 200.0);

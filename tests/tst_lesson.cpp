@@ -87,38 +87,52 @@ void TestLesson::refusals_data()
     QTest::addColumn<QString>("text");
     QTest::addColumn<QString>("message");
     const auto step = [](const char* s) { return QString::fromStdString(lessonText(s)); };
-    QTest::newRow("format") << R"({"format": "hydroservo-scenario", "version": 1})" << "t.json: format must be \"hydroservo-lesson\"";
-    QTest::newRow("version") << R"({"format": "hydroservo-lesson", "version": 2})" << "version must be 1, got 2";
-    QTest::newRow("unknown top key") << QString::fromStdString("{" + hstest::kLessonHeader + R"("steps": [{"text": "a"}], "level": 3})")
+    QTest::newRow("format") << R"({"format": "hydroservo-scenario", "version": 1})"
+                            << "t.json: format must be \"hydroservo-lesson\"";
+    QTest::newRow("version") << R"({"format": "hydroservo-lesson", "version": 2})"
+                             << "version must be 1, got 2";
+    QTest::newRow("unknown top key") << QString::fromStdString("{" + hstest::kLessonHeader +
+                                                               R"("steps": [{"text": "a"}], "level": 3})")
                                      << "unknown key 'level' (allowed: format, version, title, summary, author, steps)";
-    QTest::newRow("no steps") << QString::fromStdString("{" + hstest::kLessonHeader + R"("steps": []})") << "steps must be an array of 1 to 64 steps";
+    QTest::newRow("no steps") << QString::fromStdString("{" + hstest::kLessonHeader + R"("steps": []})")
+                              << "steps must be an array of 1 to 64 steps";
     QTest::newRow("step key") << step(R"({"text": "a", "cheque": {}})") << "step 1: unknown key 'cheque'";
     QTest::newRow("no text") << step(R"({"title": "a"})") << "step 1: text is missing";
-    QTest::newRow("unknown parameter") << step(R"({"text": "a", "set": {"mas": 2}})") << "step 1: set: unknown parameter 'mas'";
+    QTest::newRow("unknown parameter") << step(R"({"text": "a", "set": {"mas": 2}})")
+                                       << "step 1: set: unknown parameter 'mas'";
     QTest::newRow("out of range") << step(R"({"text": "a", "set": {"mass": -1}})") << "step 1: set: mass must be in";
     QTest::newRow("bad choice") << step(R"({"text": "a", "set": {"input": "square"}})") << "step 1: set: ";
-    QTest::newRow("run") << step(R"({"text": "a", "run": {"periods": 3}})") << "step 1: run must be {\"cycles\": N} or {\"duration\": T}";
-    QTest::newRow("answer out of range") << step(R"({"text": "a", "predict": {"question": "q", "choices": ["x", "y"], "answer": 2}})")
-                                         << "step 1: predict: answer must be the index of the right choice, 0 to 1, got 2";
+    QTest::newRow("run") << step(R"({"text": "a", "run": {"periods": 3}})")
+                         << "step 1: run must be {\"cycles\": N} or {\"duration\": T}";
+    QTest::newRow("answer out of range")
+        << step(R"({"text": "a", "predict": {"question": "q", "choices": ["x", "y"], "answer": 2}})")
+        << "step 1: predict: answer must be the index of the right choice, 0 to 1, got 2";
     QTest::newRow("one choice") << step(R"({"text": "a", "predict": {"question": "q", "choices": ["x"], "answer": 0}})")
                                 << "choices must be an array of 2 to 8 strings or {\"text\", \"because\"} objects";
-    QTest::newRow("unknown measure") << step(R"({"text": "a", "check": {"measure": "stick_time", "compare": "less", "than": 1}})")
-                                     << "step 1: check: measure 'stick_time' does not exist (the analysis has: window_from";
+    QTest::newRow("unknown measure")
+        << step(R"({"text": "a", "check": {"measure": "stick_time", "compare": "less", "than": 1}})")
+        << "step 1: check: measure 'stick_time' does not exist (the analysis has: window_from";
     QTest::newRow("compare") << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "equal", "than": 1}})")
                              << "compare must be \"greater\", \"less\" or \"about\", got \"equal\"";
-    QTest::newRow("about without tolerance") << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "about", "than": 1}})")
-                                             << "compare \"about\" needs a tolerance > 0";
-    QTest::newRow("previous in first step") << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "less", "than": "previous"}})")
-                                            << "step 1: check: than \"previous\" in the first step";
-    QTest::newRow("second check") << step(R"({"text": "a"}, {"text": "b", "check": [{"measure": "peak_p1", "compare": "less", "than": 1}, {"measure": "peak_p1", "compare": "less"}]})")
-                                  << "step 2: check[2]: than is missing";
+    QTest::newRow("about without tolerance")
+        << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "about", "than": 1}})")
+        << "compare \"about\" needs a tolerance > 0";
+    QTest::newRow("previous in first step")
+        << step(R"({"text": "a", "check": {"measure": "peak_p1", "compare": "less", "than": "previous"}})")
+        << "step 1: check: than \"previous\" in the first step";
+    QTest::newRow("second check")
+        << step(
+               R"({"text": "a"}, {"text": "b", "check": [{"measure": "peak_p1", "compare": "less", "than": 1}, {"measure": "peak_p1", "compare": "less"}]})")
+        << "step 2: check[2]: than is missing";
     QTest::newRow("event kind") << step(R"({"text": "a", "seek": {"event": "slip", "number": 1}})")
                                 << "step 1: seek: event 'slip' is no event kind (one of stick, breakaway, reversal";
     QTest::newRow("event number") << step(R"({"text": "a", "seek": {"event": "stick", "number": 0}})")
                                   << "step 1: seek: number must be a whole number from 1";
-    QTest::newRow("seek keys") << step(R"({"text": "a", "seek": {"time": 3, "event": "stick"}})") << "step 1: seek: unknown key 'event'";
+    QTest::newRow("seek keys") << step(R"({"text": "a", "seek": {"time": 3, "event": "stick"}})")
+                               << "step 1: seek: unknown key 'event'";
     QTest::newRow("duplicate key") << step(R"({"text": "a", "text": "b"})") << "t.json: duplicate key 'text'";
-    QTest::newRow("syntax") << "{\"format\": \n \"hydroservo-lesson\",, }" << "t.json: JSON syntax error at line 2, column";
+    QTest::newRow("syntax") << "{\"format\": \n \"hydroservo-lesson\",, }"
+                            << "t.json: JSON syntax error at line 2, column";
 }
 
 void TestLesson::refusals()
@@ -133,7 +147,8 @@ void TestLesson::refusals()
 void TestLesson::measuresAreTheSummaryPaths()
 {
     // Every measure a check may name is in the CLI's summary, at its dotted path, with its kind.
-    const hstest::CliRun run = hstest::runCli({"--cycles", "2", "--csv", QDir::temp().filePath("tst_lesson.csv"), "--summary", "-"});
+    const hstest::CliRun run =
+        hstest::runCli({"--cycles", "2", "--csv", QDir::temp().filePath("tst_lesson.csv"), "--summary", "-"});
     QCOMPARE(run.exitCode, 0);
     const QJsonObject analysis = QJsonDocument::fromJson(run.out).object().value("analysis").toObject();
     int paths = 0;
@@ -158,9 +173,9 @@ void TestLesson::setupChain()
     const ScenarioResult fig06 = loadPreset(HS_PRESET_DIR, "fig06");
     QVERIFY(base.error.empty() && fig06.error.empty());
     const Scenario s1 = lessonStepScenario(l, 1, HS_PRESET_DIR).scenario;
-    QCOMPARE(s1.parameters.mass, 2.0);        // kept from step 1
+    QCOMPARE(s1.parameters.mass, 2.0); // kept from step 1
     QCOMPARE(s1.parameters.coulomb, 0.1);
-    QCOMPARE(s1.cycles, 3.0);                 // the run of step 1 carries on
+    QCOMPARE(s1.cycles, 3.0); // the run of step 1 carries on
     QCOMPARE(s1.parameters.omega, base.scenario.parameters.omega);
     const Scenario s3 = lessonStepScenario(l, 3, HS_PRESET_DIR).scenario;
     QCOMPARE(s3.parameters.mass, fig06.scenario.parameters.mass); // a preset starts afresh
@@ -170,19 +185,27 @@ void TestLesson::setupChain()
     const Lesson bad = hstest::parsedLesson(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})");
     const ScenarioResult r = lessonStepScenario(bad, 0, HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(r.error).startsWith("step 1: the settings give an invalid set"), r.error.c_str());
-    QVERIFY(QString::fromStdString(lessonStepScenario(hstest::parsedLesson(R"({"text": "a", "preset": "nonesuch"})"), 0, HS_PRESET_DIR).error)
-                .startsWith("step 1: preset nonesuch"));
+    QVERIFY(
+        QString::fromStdString(
+            lessonStepScenario(hstest::parsedLesson(R"({"text": "a", "preset": "nonesuch"})"), 0, HS_PRESET_DIR).error)
+            .startsWith("step 1: preset nonesuch"));
 }
 
 void TestLesson::setupsAreCheckedBeforeRuns()
 {
     // Every step that cannot be set up makes the lesson malformed (the CLI refuses it, exit 2).
-    QCOMPARE(checkLessonSetups(hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "set": {"mass": 6}})"), HS_PRESET_DIR), std::string());
-    const std::string unknown = checkLessonSetups(hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "preset": "no\u001bne"})"), HS_PRESET_DIR);
-    QVERIFY2(QString::fromStdString(unknown).startsWith("step 2: preset no\\x1bne: unknown preset 'no\\x1bne'"), unknown.c_str());
-    const std::string invalid = checkLessonSetups(hstest::parsedLesson(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})"), HS_PRESET_DIR);
+    QCOMPARE(
+        checkLessonSetups(hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "set": {"mass": 6}})"), HS_PRESET_DIR),
+        std::string());
+    const std::string unknown = checkLessonSetups(
+        hstest::parsedLesson(R"({"text": "a"}, {"text": "b", "preset": "no\u001bne"})"), HS_PRESET_DIR);
+    QVERIFY2(QString::fromStdString(unknown).startsWith("step 2: preset no\\x1bne: unknown preset 'no\\x1bne'"),
+             unknown.c_str());
+    const std::string invalid = checkLessonSetups(
+        hstest::parsedLesson(R"({"text": "a", "set": {"coulomb": 0.3, "stiction": 0.2}})"), HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(invalid).startsWith("step 1: the settings give an invalid set"), invalid.c_str());
-    const std::string tooLong = checkLessonSetups(hstest::parsedLesson(R"({"text": "a", "run": {"duration": 1e7}})"), HS_PRESET_DIR);
+    const std::string tooLong =
+        checkLessonSetups(hstest::parsedLesson(R"({"text": "a", "run": {"duration": 1e7}})"), HS_PRESET_DIR);
     QVERIFY2(QString::fromStdString(tooLong).contains("step 1: duration 1e+07 / output step"), tooLong.c_str());
     // The shipped lessons all set up.
     for (const QString& f : QDir(HS_LESSON_DIR).entryList({"*.json"}, QDir::Files)) {
@@ -244,7 +267,8 @@ void TestLesson::contradictedClaimFails()
 
 void TestLesson::seekLandsOnTheEventTime()
 {
-    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 3}, "seek": {"event": "breakaway", "number": 2}})");
+    const Lesson l = hstest::parsedLesson(
+        R"({"text": "a", "preset": "default", "run": {"cycles": 3}, "seek": {"event": "breakaway", "number": 2}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(v.ok() && v.steps[0].seekTime);
     // The simulator's own event record, from a run made here.
@@ -267,10 +291,12 @@ void TestLesson::seekLandsOnTheEventTime()
 
 void TestLesson::seekOfAMissingEventFails()
 {
-    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "run": {"cycles": 2}, "seek": {"event": "stop_hit", "number": 1}})");
+    const Lesson l = hstest::parsedLesson(
+        R"({"text": "a", "preset": "default", "run": {"cycles": 2}, "seek": {"event": "stop_hit", "number": 1}})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QVERIFY(!v.ok());
-    QVERIFY2(QString::fromStdString(v.steps[0].seekProblem).contains("has 0 stop_hit event(s), not 1"), v.steps[0].seekProblem.c_str());
+    QVERIFY2(QString::fromStdString(v.steps[0].seekProblem).contains("has 0 stop_hit event(s), not 1"),
+             v.steps[0].seekProblem.c_str());
 }
 
 void TestLesson::cliVerifiesShippedLessons()
@@ -293,7 +319,7 @@ void TestLesson::cliFailsAWrongLesson()
     QTemporaryDir tmp;
     const QString file = tmp.filePath("wrong.json");
     QVERIFY(hstest::writeAll(file, QByteArray::fromStdString(lessonText(
-        R"({"text": "a", "preset": "default", "run": {"cycles": 4}},
+                                       R"({"text": "a", "preset": "default", "run": {"cycles": 4}},
            {"text": "b", "set": {"mass": 6}, "check": {"measure": "peak_p1", "compare": "less", "than": "previous", "claim": "heavier loads lower the pressure peaks"}})"))));
     const hstest::CliRun run = hstest::runCli({"lesson", "--verify", file});
     QCOMPARE(run.exitCode, 1);
@@ -306,7 +332,9 @@ void TestLesson::cliRefusesAMalformedLesson()
 {
     QTemporaryDir tmp;
     const QString file = tmp.filePath("bad.json");
-    QVERIFY(hstest::writeAll(file, QByteArray::fromStdString(lessonText(R"({"text": "a", "check": {"measure": "nope", "compare": "less", "than": 1}})"))));
+    QVERIFY(
+        hstest::writeAll(file, QByteArray::fromStdString(lessonText(
+                                   R"({"text": "a", "check": {"measure": "nope", "compare": "less", "than": 1}})"))));
     const hstest::CliRun run = hstest::runCli({"lesson", "--verify", file});
     QCOMPARE(run.exitCode, 2);
     QVERIFY2(run.err.contains("bad.json: step 1: check: measure 'nope' does not exist"), run.err.constData());
@@ -360,9 +388,11 @@ void TestLesson::choicesAndTheirOrder()
     QVERIFY(hs::choiceOrder(r.lesson, 5).empty());
     // A choice object with an unknown key or without text is refused.
     QVERIFY(hs::parseLesson(R"({"format": "hydroservo-lesson", "version": 1, "title": "x", "steps": [{"text": "t",
-        "predict": {"question": "q", "choices": [{"text": "a", "why": "w"}, "b"], "answer": 0}}]})").error.find("why") != std::string::npos);
+        "predict": {"question": "q", "choices": [{"text": "a", "why": "w"}, "b"], "answer": 0}}]})")
+                .error.find("why") != std::string::npos);
     QVERIFY(!hs::parseLesson(R"({"format": "hydroservo-lesson", "version": 1, "title": "x", "steps": [{"text": "t",
-        "predict": {"question": "q", "choices": [{"because": "w"}, "b"], "answer": 0}}]})").error.empty());
+        "predict": {"question": "q", "choices": [{"because": "w"}, "b"], "answer": 0}}]})")
+                 .error.empty());
 }
 
 QTEST_GUILESS_MAIN(TestLesson)

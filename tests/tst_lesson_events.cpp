@@ -65,19 +65,24 @@ void TestLessonEvents::eventCheckRefusals_data()
     // Unknown kinds and quantities are refused when the lesson is read, with the valid values.
     QTest::addColumn<QString>("check");
     QTest::addColumn<QString>("message");
-    QTest::newRow("kind") << R"({"measure": "F_d", "at": "slip:1", "compare": "less", "than": 1})"
-                          << "step 1: check: at: 'slip' is no event kind (one of stick, breakaway, reversal, stop, cavitation (or a full event kind: stick, breakaway, reversal, stop_hit, stop_release, cavitation_start, cavitation_end))";
+    QTest::newRow("kind")
+        << R"({"measure": "F_d", "at": "slip:1", "compare": "less", "than": 1})"
+        << "step 1: check: at: 'slip' is no event kind (one of stick, breakaway, reversal, stop, cavitation (or a full "
+           "event kind: stick, breakaway, reversal, stop_hit, stop_release, cavitation_start, cavitation_end))";
     QTest::newRow("no number") << R"({"measure": "F_d", "at": "breakaway", "compare": "less", "than": 1})"
                                << "step 1: check: at must be \"KIND:N\"";
     QTest::newRow("zero") << R"({"measure": "F_d", "at": "breakaway:0", "compare": "less", "than": 1})"
                           << "at: N must be a whole number from 1 (the first breakaway)";
     QTest::newRow("not a number") << R"({"measure": "F_d", "at": "stick:2.5", "compare": "less", "than": 1})"
                                   << "at: N must be a whole number from 1";
-    QTest::newRow("not a string") << R"({"measure": "F_d", "at": 3, "compare": "less", "than": 1})" << "at must be \"KIND:N\"";
+    QTest::newRow("not a string") << R"({"measure": "F_d", "at": 3, "compare": "less", "than": 1})"
+                                  << "at must be \"KIND:N\"";
     QTest::newRow("quantity") << R"({"measure": "G", "at": "stick:1", "compare": "less", "than": 1})"
-                              << "measure 'G' cannot be read at an event (at an event: t, z, y, v, p1, p2, friction, stuck, driving_force, F_d,";
-    QTest::newRow("run measure at an event") << R"({"measure": "stuck_fraction", "at": "stick:1", "compare": "less", "than": 1})"
-                                             << "measure 'stuck_fraction' cannot be read at an event (it is a measure of the whole run;";
+                              << "measure 'G' cannot be read at an event (at an event: t, z, y, v, p1, p2, friction, "
+                                 "stuck, driving_force, F_d,";
+    QTest::newRow("run measure at an event")
+        << R"({"measure": "stuck_fraction", "at": "stick:1", "compare": "less", "than": 1})"
+        << "measure 'stuck_fraction' cannot be read at an event (it is a measure of the whole run;";
     QTest::newRow("signal without at") << R"({"measure": "F_d", "compare": "less", "than": 1})"
                                        << "measure 'F_d' is read at an event: give \"at\": \"KIND:N\"";
     QTest::newRow("abs") << R"({"measure": "F_d", "at": "stick:1", "abs": 1, "compare": "less", "than": 1})"
@@ -90,14 +95,17 @@ void TestLessonEvents::eventCheckRefusals_data()
                                   << "from is for a measure of the run";
     QTest::newRow("from keys") << R"({"measure": "peak_p1", "from": {"periods": 1}, "compare": "less", "than": 1})"
                                << "step 1: check: from: unknown key 'periods' (allowed: cycles)";
-    QTest::newRow("than at without at") << R"({"measure": "peak_p1", "compare": "less", "than": {"at": "stick:1"}})"
-                                        << "than {\"at\": ...} compares with another event: the check needs its own \"at\"";
-    QTest::newRow("than at kind") << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"at": "stuck:1"}})"
-                                  << "step 1: check: than: at: 'stuck' is no event kind";
+    QTest::newRow("than at without at")
+        << R"({"measure": "peak_p1", "compare": "less", "than": {"at": "stick:1"}})"
+        << "than {\"at\": ...} compares with another event: the check needs its own \"at\"";
+    QTest::newRow("than at kind")
+        << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"at": "stuck:1"}})"
+        << "step 1: check: than: at: 'stuck' is no event kind";
     QTest::newRow("than from with at") << R"({"measure": "v", "at": "stick:2", "compare": "less", "than": {"from": 3}})"
                                        << "than {\"from\": ...} compares a measure of the run over another window";
-    QTest::newRow("than keys") << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": {"param": "stiction", "factor": 2}})"
-                               << "step 1: check: than: unknown key 'factor' (allowed: param, times)";
+    QTest::newRow("than keys")
+        << R"({"measure": "F_d", "at": "stick:1", "compare": "less", "than": {"param": "stiction", "factor": 2}})"
+        << "step 1: check: than: unknown key 'factor' (allowed: param, times)";
 }
 
 void TestLessonEvents::eventCheckRefusals()
@@ -109,7 +117,8 @@ void TestLessonEvents::eventCheckRefusals()
     // The CLI refuses it as malformed, before any run, with the same message.
     QTemporaryDir tmp;
     const QString file = tmp.filePath("bad.json");
-    QVERIFY(hstest::writeAll(file, QByteArray::fromStdString(lessonText(R"({"text": "a", "check": )" + check.toStdString() + "}"))));
+    QVERIFY(hstest::writeAll(
+        file, QByteArray::fromStdString(lessonText(R"({"text": "a", "check": )" + check.toStdString() + "}"))));
     const hstest::CliRun run = hstest::runCli({"lesson", "--verify", file});
     QCOMPARE(run.exitCode, 2);
     QVERIFY2(run.err.contains(message.toUtf8()), run.err.constData());
@@ -120,7 +129,8 @@ void TestLessonEvents::forceAtBreakawayIsStiction()
     // Breakaway (docs/model.md section 3): the load leaves stuck when |F_d| rises past f_s, so at
     // every breakaway |F_d| = f_s, to the event's bracket (1e-13 in time). A spring makes
     // F_d = p1 - p2 - K y differ from p1 - p2, so the check must read the spring term too.
-    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
+    const Lesson l = hstest::parsedLesson(
+        R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
         "check": [{"measure": "F_d", "at": "breakaway:1", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "F_d", "at": "breakaway:2", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "F_d", "at": "breakaway:3", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
@@ -133,7 +143,8 @@ void TestLessonEvents::forceAtBreakawayIsStiction()
     QCOMPARE(v.steps.size(), std::size_t(1));
     const StepVerification& s = v.steps[0];
     for (int k = 0; k < 5; ++k)
-        QVERIFY2(s.checks[std::size_t(k)].held, describeCheck(*s.checks[std::size_t(k)].check, s.checks[std::size_t(k)].than).c_str());
+        QVERIFY2(s.checks[std::size_t(k)].held,
+                 describeCheck(*s.checks[std::size_t(k)].check, s.checks[std::size_t(k)].than).c_str());
     // The values are those of the simulator's own event record, computed here.
     Scenario sc = lessonStepScenario(l, 0, HS_PRESET_DIR).scenario;
     const std::vector<Event> events = eventsOf(sc);
@@ -157,7 +168,8 @@ void TestLessonEvents::forceAtBreakawayIsStiction()
     // Breakaways alternate in direction: the third forward (F_d = +f_s), the fourth backward.
     QVERIFY(drivingForceOf(*breakaways[2], p) > 0 && drivingForceOf(*breakaways[3], p) < 0);
     // A claim of 0.9 f_s at the same instant does not hold.
-    const Lesson wrong = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
+    const Lesson wrong = hstest::parsedLesson(
+        R"({"text": "a", "preset": "default", "set": {"spring": 0.02, "stiction": 0.25}, "run": {"cycles": 6},
         "check": {"measure": "F_d", "at": "breakaway:3", "abs": true, "compare": "about", "than": {"param": "stiction", "times": 0.9}, "tolerance": 1e-6}})");
     const LessonVerification w = verifyLesson(wrong, HS_PRESET_DIR);
     QVERIFY(!w.ok() && !w.malformed());
@@ -225,25 +237,29 @@ void TestLessonEvents::dwellIsStickToBreakaway()
     QCOMPARE(v.steps[0].checks[1].value, dwells[4]);
     // "than": {"at": ...}: the same quantity at another event of the run.
     QCOMPARE(v.steps[0].checks[2].than, dwells[2]);
-    QCOMPARE(describeCheck(l.steps[0].checks[2], dwells[2]).substr(0, 45), std::string("dwell at stick 5 about the value at stick 3 ("));
+    QCOMPARE(describeCheck(l.steps[0].checks[2], dwells[2]).substr(0, 45),
+             std::string("dwell at stick 5 about the value at stick 3 ("));
     double stuck = 0;
     for (double d : dwells)
         stuck += d;
     const double window = v.steps[0].analysis.windowTo - v.steps[0].analysis.windowFrom;
-    QVERIFY(std::abs(stuck - v.steps[0].analysis.stuckFraction * window) <= double(dwells.size()) * sc.effectiveOutputStep());
+    QVERIFY(std::abs(stuck - v.steps[0].analysis.stuckFraction * window) <=
+            double(dwells.size()) * sc.effectiveOutputStep());
 }
 
 void TestLessonEvents::thanAParameter()
 {
     // "than" a parameter is its value in the step's own setup, times "times".
-    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"stiction": 0.3}, "run": {"cycles": 2},
+    const Lesson l =
+        hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"stiction": 0.3}, "run": {"cycles": 2},
         "check": [{"measure": "F_d", "at": "breakaway:1", "abs": true, "compare": "about", "than": "stiction", "tolerance": 1e-6},
                   {"measure": "peak_p1", "compare": "greater", "than": {"param": "stiction", "times": 2}}]})");
     const LessonVerification v = verifyLesson(l, HS_PRESET_DIR);
     QCOMPARE(v.steps[0].checks[0].than, 0.3);
     QCOMPARE(v.steps[0].checks[1].than, 0.6);
     QVERIFY(v.steps[0].checks[0].held);
-    QCOMPARE(describeCheck(l.steps[0].checks[0], 0.3), std::string("|F_d| at breakaway 1 about stiction (0.3) +- 1e-06"));
+    QCOMPARE(describeCheck(l.steps[0].checks[0], 0.3),
+             std::string("|F_d| at breakaway 1 about stiction (0.3) +- 1e-06"));
     QCOMPARE(describeCheck(l.steps[0].checks[1], 0.6), std::string("peak_p1 greater than 2 stiction (0.6)"));
 }
 
@@ -264,7 +280,8 @@ void TestLessonEvents::eventBeyondTheRunIsMalformed()
     QVERIFY(hstest::writeAll(file, QByteArray::fromStdString(text)));
     const hstest::CliRun run = hstest::runCli({"lesson", "--verify", file});
     QCOMPARE(run.exitCode, 2);
-    QVERIFY2(run.err.contains("beyond.json step 1: check |F_d| at breakaway 99: at breakaway 99: the run has 12 breakaway event(s), not 99 (the lesson is malformed)"),
+    QVERIFY2(run.err.contains("beyond.json step 1: check |F_d| at breakaway 99: at breakaway 99: the run has 12 "
+                              "breakaway event(s), not 99 (the lesson is malformed)"),
              run.err.constData());
     QVERIFY(run.out.contains("cannot be evaluated"));
 }
@@ -273,12 +290,15 @@ void TestLessonEvents::cliFailsAFalseEventClaim()
 {
     // tests/lessons/false-breakaway-force.json: |F_d| at breakaway:3 about f_s holds, about 0.9 f_s
     // does not: exit 1, naming it.
-    const hstest::CliRun run = hstest::runCli({"lesson", "--verify", QString(HS_TEST_LESSON_DIR) + "/false-breakaway-force.json"});
+    const hstest::CliRun run =
+        hstest::runCli({"lesson", "--verify", QString(HS_TEST_LESSON_DIR) + "/false-breakaway-force.json"});
     QCOMPARE(run.exitCode, 1);
-    QVERIFY2(run.out.contains("check |F_d| at breakaway 3 about stiction (0.18) +- 1e-06: |F_d| at breakaway 3 = 0.18"), run.out.constData());
+    QVERIFY2(run.out.contains("check |F_d| at breakaway 3 about stiction (0.18) +- 1e-06: |F_d| at breakaway 3 = 0.18"),
+             run.out.constData());
     QVERIFY(run.out.contains("held\n"));
     QVERIFY(run.out.contains("1 of 2 checks held"));
-    QVERIFY2(run.err.contains("false-breakaway-force.json step 1: |F_d| at breakaway 3 about 0.9 stiction (0.162) +- 1e-06 (measured 0.18)"),
+    QVERIFY2(run.err.contains("false-breakaway-force.json step 1: |F_d| at breakaway 3 about 0.9 stiction (0.162) +- "
+                              "1e-06 (measured 0.18)"),
              run.err.constData());
 }
 
@@ -287,7 +307,8 @@ void TestLessonEvents::fromLeavesTheStartOut()
     // With M = 2 the load starts from rest and the first period's p1 peak is the run's highest;
     // "from": {"cycles": 1} takes the analysis over the periods after it: the highest p1 of the
     // samples from t = 2 pi / w on, computed here from the simulator's own samples.
-    const Lesson l = hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
+    const Lesson l =
+        hstest::parsedLesson(R"({"text": "a", "preset": "default", "set": {"mass": 2}, "run": {"cycles": 6},
         "check": [{"measure": "peak_p1", "from": {"cycles": 1}, "compare": "greater", "than": 0},
                   {"measure": "whole_cycles", "from": {"cycles": 1}, "compare": "about", "than": 5, "tolerance": 0.5},
                   {"measure": "peak_p1", "from": 20, "compare": "greater", "than": 0},
@@ -321,7 +342,8 @@ void TestLessonEvents::fromLeavesTheStartOut()
         "check": {"measure": "peak_p1", "from": {"cycles": 3}, "compare": "greater", "than": 0}})");
     const LessonVerification p = verifyLesson(past, HS_PRESET_DIR);
     QVERIFY(p.malformed());
-    QVERIFY2(QString::fromStdString(p.steps[0].checks[0].problem).contains("is not before the end of the run"), p.steps[0].checks[0].problem.c_str());
+    QVERIFY2(QString::fromStdString(p.steps[0].checks[0].problem).contains("is not before the end of the run"),
+             p.steps[0].checks[0].problem.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestLessonEvents)

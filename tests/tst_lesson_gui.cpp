@@ -56,7 +56,8 @@ hs::Lesson readLesson()
 // Wait for the step on show to finish its run (and its verification).
 bool waitDone(const hsui::LessonSession& session)
 {
-    const bool ended = QTest::qWaitFor([&session] { return session.state() != hsui::LessonSession::State::Running; }, 90000);
+    const bool ended =
+        QTest::qWaitFor([&session] { return session.state() != hsui::LessonSession::State::Running; }, 90000);
     return ended && session.state() == hsui::LessonSession::State::Done;
 }
 
@@ -177,7 +178,9 @@ void TestLessonGui::walkLesson()
     QVERIFY(panel.seekText().contains(QStringLiteral("stick 3")));
     // The run held at the step's length, as the verification's run: the same samples.
     const double length = setup.scenario.effectiveDuration();
-    QVERIFY2(w.controller().history().back().t <= length + 1e-9 * length, qPrintable(QStringLiteral("%1 > %2").arg(w.controller().history().back().t, 0, 'g', 17).arg(length, 0, 'g', 17)));
+    QVERIFY2(w.controller().history().back().t <= length + 1e-9 * length,
+             qPrintable(
+                 QStringLiteral("%1 > %2").arg(w.controller().history().back().t, 0, 'g', 17).arg(length, 0, 'g', 17)));
     QVERIFY(w.controller().history().back().t >= length - setup.scenario.effectiveOutputStep());
     QCOMPARE(w.controller().history().size(), session.samples(0).size());
     QCOMPARE(w.controller().history().back().v, session.samples(0).back().v);
@@ -353,7 +356,8 @@ void TestLessonGui::marksReadout()
         QCOMPARE(readout.cellText(s, 2), QString::number(specs[s]->read(s2) - specs[s]->read(s1), 'g', 4));
     }
     QCOMPARE(QString::fromLatin1(specs[0]->key.data()), QStringLiteral("v"));
-    QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(t2 - t1) + QStringLiteral(" T_c")), qPrintable(readout.stopwatchText()));
+    QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(t2 - t1) + QStringLiteral(" T_c")),
+             qPrintable(readout.stopwatchText()));
     QVERIFY(!readout.stopwatchText().contains(QStringLiteral(" s")));
 
     // A mark on an event reads the event's exact state: v = 0 at a stick; the stopwatch from a stick
@@ -378,8 +382,10 @@ void TestLessonGui::marksReadout()
     // Physical units: the stopwatch also in seconds, the values scaled.
     w.controlBar().physicalUnitsAction()->setChecked(true);
     const double seconds = *dwell.dt() * w.units().timeFactor();
-    QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(seconds) + QStringLiteral(" s")), qPrintable(readout.stopwatchText()));
-    QCOMPARE(readout.cellText(2, 1), QString::number(events.at(breakaway).sample.p1 * w.units().factor(*specs[2]), 'g', 4));
+    QVERIFY2(readout.stopwatchText().contains(hsui::formatDisplay(seconds) + QStringLiteral(" s")),
+             qPrintable(readout.stopwatchText()));
+    QCOMPARE(readout.cellText(2, 1),
+             QString::number(events.at(breakaway).sample.p1 * w.units().factor(*specs[2]), 'g', 4));
     // A reset clears the marks and the readout.
     w.controller().reset();
     QTRY_VERIFY(readout.stopwatchText().contains(QStringLiteral("needs both marks")));
@@ -532,13 +538,14 @@ void TestLessonGui::commandLineRefusesBadLesson_data()
     QTest::addColumn<QString>("message");
     QTest::newRow("step without lesson") << QStringList{QStringLiteral("--lesson-step"), QStringLiteral("2")}
                                          << QStringLiteral("need --lesson NAME|FILE");
-    QTest::newRow("step 0") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"), QStringLiteral("--lesson-step"),
-                                           QStringLiteral("0")}
+    QTest::newRow("step 0") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"),
+                                           QStringLiteral("--lesson-step"), QStringLiteral("0")}
                             << QStringLiteral("--lesson-step 0: expected a number from 1");
-    QTest::newRow("with a seek") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"), QStringLiteral("--seek"),
-                                                QStringLiteral("5")}
+    QTest::newRow("with a seek") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"),
+                                                QStringLiteral("--seek"), QStringLiteral("5")}
                                  << QStringLiteral("leave out --seek");
-    QTest::newRow("no such lesson") << QStringList{QStringLiteral("--lesson"), QStringLiteral("nope")} << QStringLiteral("01-stick-slip");
+    QTest::newRow("no such lesson") << QStringList{QStringLiteral("--lesson"), QStringLiteral("nope")}
+                                    << QStringLiteral("01-stick-slip");
     QTest::newRow("step past the end") << QStringList{QStringLiteral("--lesson"), QStringLiteral("01-stick-slip"),
                                                       QStringLiteral("--lesson-step"), QStringLiteral("3")}
                                        << QStringLiteral("the lesson has 2 steps");

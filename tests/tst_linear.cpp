@@ -34,7 +34,10 @@ Parameters smoothServo(double k1, double k2, double mass)
     return p;
 }
 
-double relativeError(double measured, double expected) { return std::abs(measured - expected) / std::abs(expected); }
+double relativeError(double measured, double expected)
+{
+    return std::abs(measured - expected) / std::abs(expected);
+}
 
 } // namespace
 
@@ -163,8 +166,10 @@ void TestLinear::jacobianEntries()
     const StateVector b = {c * kq, -c * kq, 0, 0};
     for (int i = 0; i < 4; ++i) {
         for (int j = 0; j < 4; ++j)
-            QVERIFY2(std::abs(lin.a[i][j] - a[i][j]) < 1e-8 * std::max(1.0, std::abs(a[i][j])),
-                     qPrintable(QString("A[%1][%2] = %3, expected %4").arg(i).arg(j).arg(lin.a[i][j], 0, 'g', 12).arg(a[i][j])));
+            QVERIFY2(
+                std::abs(lin.a[i][j] - a[i][j]) < 1e-8 * std::max(1.0, std::abs(a[i][j])),
+                qPrintable(
+                    QString("A[%1][%2] = %3, expected %4").arg(i).arg(j).arg(lin.a[i][j], 0, 'g', 12).arg(a[i][j])));
         QVERIFY2(std::abs(lin.b[i] - b[i]) < 1e-8,
                  qPrintable(QString("B[%1] = %2, expected %3").arg(i).arg(lin.b[i], 0, 'g', 12).arg(b[i])));
     }
@@ -281,7 +286,10 @@ void TestLinear::secondOrderResponse()
         const std::complex<double> s(0.0, r.omega);
         const std::complex<double> expected = kh / (p.mass * s * s + p.viscous * s + kh);
         QVERIFY2(relativeError(r.velocity.amplitude, std::abs(expected)) < 1e-7,
-                 qPrintable(QString("w = %1: |H| = %2, expected %3").arg(r.omega).arg(r.velocity.amplitude).arg(std::abs(expected))));
+                 qPrintable(QString("w = %1: |H| = %2, expected %3")
+                                .arg(r.omega)
+                                .arg(r.velocity.amplitude)
+                                .arg(std::abs(expected))));
         QVERIFY(std::abs(r.velocity.phase - std::arg(expected)) < 1e-7);
         QVERIFY(r.velocity.phase <= 0 && r.velocity.phase >= -M_PI);
     }

@@ -23,7 +23,10 @@ Q_DECLARE_METATYPE(hs::Parameters)
 namespace {
 
 // g(v) = f_c + (f_s - f_c) exp(-(v / v_s)^2), written out from the issue.
-double gOfIssue(double fc, double fs, double vs, double v) { return fc + (fs - fc) * std::exp(-(v / vs) * (v / vs)); }
+double gOfIssue(double fc, double fs, double vs, double v)
+{
+    return fc + (fs - fc) * std::exp(-(v / vs) * (v / vs));
+}
 
 // The stribeck preset's system with LuGre at sigma0, sigma1 = 2 sqrt(sigma0 M) (critical).
 Parameters lugreSystem(double sigma0)
@@ -109,7 +112,8 @@ void TestLuGre::steadyStateIsTheFixedPoint()
     const double z20 = zStar * (1 - std::exp(-20.0));
     StateVector at = x;
     at[Z] = z20;
-    QVERIFY(std::abs(model.evaluate(mode, 20 * tau, at).friction - g * (v > 0 ? 1 : -1)) < 1e-8 * g * (1 + p.lugre_damping * sigma0));
+    QVERIFY(std::abs(model.evaluate(mode, 20 * tau, at).friction - g * (v > 0 ? 1 : -1)) <
+            1e-8 * g * (1 + p.lugre_damping * sigma0));
 }
 
 void TestLuGre::presliding_data()
@@ -295,8 +299,8 @@ void TestLuGre::accurateAtDefaultTolerances()
     const std::vector<Sample> ref = run(tight, duration, &sim);
     const std::uint64_t tightSteps = sim->counters().acceptedSteps;
     QCOMPARE(s.size(), ref.size());
-    qInfo("accepted steps %llu at the default tolerances, %llu at the tight ones", static_cast<unsigned long long>(steps),
-          static_cast<unsigned long long>(tightSteps));
+    qInfo("accepted steps %llu at the default tolerances, %llu at the tight ones",
+          static_cast<unsigned long long>(steps), static_cast<unsigned long long>(tightSteps));
     struct Signal {
         const char* name;
         double Sample::*field;
@@ -306,8 +310,9 @@ void TestLuGre::accurateAtDefaultTolerances()
     // with a gain of about sigma0 + sigma1 sigma0 |v| / g(v) (~2e5 on the preset), so its error at
     // the default atol 1e-10 on z is a few 1e-6 of its range, with either table.
     QString failed;
-    for (const Signal& signal : {Signal{"y", &Sample::y, true}, Signal{"v", &Sample::v, true}, Signal{"p1", &Sample::p1, true},
-                                 Signal{"p2", &Sample::p2, true}, Signal{"friction", &Sample::friction, false}}) {
+    for (const Signal& signal :
+         {Signal{"y", &Sample::y, true}, Signal{"v", &Sample::v, true}, Signal{"p1", &Sample::p1, true},
+          Signal{"p2", &Sample::p2, true}, Signal{"friction", &Sample::friction, false}}) {
         double lo = 1e300, hi = -1e300, diff = 0;
         for (std::size_t i = 0; i < s.size(); ++i) {
             QCOMPARE(s[i].t, ref[i].t);
@@ -339,7 +344,9 @@ void TestLuGre::sampleStateIsTheIntegrators()
         const StateVector fromSample = out.back().state(), integrated = sim.state();
         for (int i : {P1, P2, Y, V, XS, WS})
             QVERIFY2(fromSample[static_cast<std::size_t>(i)] == integrated[static_cast<std::size_t>(i)],
-                     qPrintable(QStringLiteral("t = %1, entry %2: %3 vs %4").arg(t).arg(i)
+                     qPrintable(QStringLiteral("t = %1, entry %2: %3 vs %4")
+                                    .arg(t)
+                                    .arg(i)
                                     .arg(fromSample[static_cast<std::size_t>(i)], 0, 'g', 17)
                                     .arg(integrated[static_cast<std::size_t>(i)], 0, 'g', 17)));
         QCOMPARE(fromSample[Z], 0.0);

@@ -94,12 +94,18 @@ void TestMapOverlay::criterionAgreesWithTheLinearModel()
         double mass, viscous, spring, underlap, ci, co, k1, k2, step;
     };
     const Set sets[] = {
-        {0.5, 0.2, 0, 0, 0, 0, 95.3, 200, 20},      {0.5, 0.05, 0, 0, 0.02, 0, 95.3, 200, 20},
-        {2.0, 0.3, 0, 0, 0.1, 0, 95.3, 200, 0},      {0.5, 0, 0, 0.05, 0, 0, 95.3, 200, 20},
-        {0.5, 0.1, 0, 0.02, 0.01, 0, 95.3, 200, 0},  {0.5, 0.1, 0, 0.02, 0, 0.05, 95.3, 200, 20},
-        {1.0, 0.2, 0, 0.1, 0.02, 0.1, 47.6, 500, 100}, {0.5, 0.1, 2.0, 0, 0.05, 0, 95.3, 200, 0},
-        {0.5, 0.4, 5.0, 0.03, 0, 0.02, 95.3, 200, 0}, {0.5, 0.2, 0, 0, 0.05, 0, 95.3, 200, 150},
-        {0.5, 0.2, 0, 0.05, 0.02, 0.03, 95.3, 200, -160}, {0.05, 0.01, 0, 0, 0.01, 0, 300, 50, 10},
+        {0.5, 0.2, 0, 0, 0, 0, 95.3, 200, 20},
+        {0.5, 0.05, 0, 0, 0.02, 0, 95.3, 200, 20},
+        {2.0, 0.3, 0, 0, 0.1, 0, 95.3, 200, 0},
+        {0.5, 0, 0, 0.05, 0, 0, 95.3, 200, 20},
+        {0.5, 0.1, 0, 0.02, 0.01, 0, 95.3, 200, 0},
+        {0.5, 0.1, 0, 0.02, 0, 0.05, 95.3, 200, 20},
+        {1.0, 0.2, 0, 0.1, 0.02, 0.1, 47.6, 500, 100},
+        {0.5, 0.1, 2.0, 0, 0.05, 0, 95.3, 200, 0},
+        {0.5, 0.4, 5.0, 0.03, 0, 0.02, 95.3, 200, 0},
+        {0.5, 0.2, 0, 0, 0.05, 0, 95.3, 200, 150},
+        {0.5, 0.2, 0, 0.05, 0.02, 0.03, 95.3, 200, -160},
+        {0.05, 0.01, 0, 0, 0.01, 0, 300, 50, 10},
     };
     const Parameters base = preset("step-hunting").parameters;
     double worst = 0;
@@ -118,8 +124,15 @@ void TestMapOverlay::criterionAgreesWithTheLinearModel()
         p.feedback_gain = 1;
         const FrictionlessStability s = frictionlessStability(p);
         const QString name = QString("M %1 B %2 K %3 Y %4 Ci %5 Co %6 K1 %7 K2 %8 r %9")
-                                 .arg(t.mass).arg(t.viscous).arg(t.spring).arg(t.underlap).arg(t.ci).arg(t.co)
-                                 .arg(t.k1).arg(t.k2).arg(t.step);
+                                 .arg(t.mass)
+                                 .arg(t.viscous)
+                                 .arg(t.spring)
+                                 .arg(t.underlap)
+                                 .arg(t.ci)
+                                 .arg(t.co)
+                                 .arg(t.k1)
+                                 .arg(t.k2)
+                                 .arg(t.step);
         QVERIFY2(s.exists, qPrintable(name + ": " + QString::fromStdString(s.why)));
         QVERIFY2(s.criticalGain > 0, qPrintable(name));
         // The target is an equilibrium of the program's own right-hand side at p* (f0 = 0).
@@ -133,7 +146,8 @@ void TestMapOverlay::criterionAgreesWithTheLinearModel()
         const double eigen = eigenCriticalGain(p, s.pressure);
         const double rel = std::abs(eigen - s.criticalGain) / s.criticalGain;
         QVERIFY2(rel < 1e-5, qPrintable(name + QString(": K_R,crit %1 (Hurwitz), %2 (eigenvalues)")
-                                                     .arg(s.criticalGain, 0, 'g', 10).arg(eigen, 0, 'g', 10)));
+                                                   .arg(s.criticalGain, 0, 'g', 10)
+                                                   .arg(eigen, 0, 'g', 10)));
         worst = std::max(worst, rel);
         // On both sides of it, the sign of the determinant is the sign of stability.
         for (const double f : {0.5, 0.99, 1.01, 2.0}) {
@@ -142,16 +156,16 @@ void TestMapOverlay::criterionAgreesWithTheLinearModel()
             QVERIFY(at.exists);
             const double growth = closedLoopGrowth(p, s.pressure, p.feedback_gain);
             QVERIFY2((at.hurwitz > 0) == (growth < 0),
-                     qPrintable(name + QString(" at %1 K_R,crit: hurwitz %2, growth %3")
-                                           .arg(f).arg(at.hurwitz).arg(growth)));
+                     qPrintable(name +
+                                QString(" at %1 K_R,crit: hurwitz %2, growth %3").arg(f).arg(at.hurwitz).arg(growth)));
         }
         // At mid-stroke the quartic's factor (s + a c1) is the sum of the pressures, and the rest is
         // the cubic of (10.3) with the spring: K_R,crit = ((B + a c_d M)(K + a (2 + c_d B)) - a c_d M K) / (2 a K_q M).
         if (t.step == 0) {
             const double a = p.k1 / p.k2, cd = s.pressureCoefficient + 2 * t.ci + t.co;
-            const double byHand = ((t.viscous + a * cd * t.mass) * (t.spring + a * (2 + cd * t.viscous)) -
-                                   a * cd * t.mass * t.spring) /
-                                  (2 * a * s.flowGain * t.mass);
+            const double byHand =
+                ((t.viscous + a * cd * t.mass) * (t.spring + a * (2 + cd * t.viscous)) - a * cd * t.mass * t.spring) /
+                (2 * a * s.flowGain * t.mass);
             QVERIFY2(std::abs(byHand - s.criticalGain) < 1e-9 * byHand,
                      qPrintable(name + QString(": %1 by hand, %2").arg(byHand).arg(s.criticalGain)));
         }
@@ -234,14 +248,14 @@ void TestMapOverlay::lineAgreesWithTheMap()
     const std::vector<std::array<double, 2>> line = frictionlessBoundary(base, o, n, 512);
     const double h = (o.y.hi - o.y.lo) / (n - 1);
     int compared = 0;
-    double farthest = 0, middle = 0;   // the line outside the boundary's cell; from the cell's middle
+    double farthest = 0, middle = 0; // the line outside the boundary's cell; from the cell's middle
     for (const auto& [i, column] : columns) {
         const double x = axisValue(o.x, i / double(n - 1));
         std::vector<double> analytic;
         for (const auto& q : line)
             if (q[0] == x)
                 analytic.push_back(q[1]);
-        QVERIFY(analytic.size() <= 1);   // the determinant rises with B and C_i: one crossing at most
+        QVERIFY(analytic.size() <= 1); // the determinant rises with B and C_i: one crossing at most
         if (analytic.empty())
             continue;
         const double b = analytic.front();
@@ -259,7 +273,10 @@ void TestMapOverlay::lineAgreesWithTheMap()
         for (const auto& [j, regime] : column) {
             const double y = o.y.lo + j * h;
             const QString where = QString("K_R %1, %2 %3 (line %4): %5")
-                                      .arg(x).arg(QString::fromStdString(o.y.key)).arg(y).arg(b)
+                                      .arg(x)
+                                      .arg(QString::fromStdString(o.y.key))
+                                      .arg(y)
+                                      .arg(b)
                                       .arg(QString::fromUtf8(regimeName(regime).data()));
             if (y < b - h)
                 QVERIFY2(oscillates(regime), qPrintable(where));
@@ -269,8 +286,8 @@ void TestMapOverlay::lineAgreesWithTheMap()
         QVERIFY2(bottom - top <= h * (1 + 1e-9), qPrintable(QString("K_R %1: the boundary is not resolved").arg(x)));
         const double off = std::max({0.0, top - b, b - bottom}) / h;
         middle = std::max(middle, std::abs(b - 0.5 * (top + bottom)) / h);
-        QVERIFY2(off <= 1, qPrintable(QString("K_R %1: map boundary in [%2, %3], line %4")
-                                          .arg(x).arg(top).arg(bottom).arg(b)));
+        QVERIFY2(off <= 1,
+                 qPrintable(QString("K_R %1: map boundary in [%2, %3], line %4").arg(x).arg(top).arg(bottom).arg(b)));
         farthest = std::max(farthest, off);
         ++compared;
     }

@@ -35,7 +35,6 @@ using hstest::refusal;
 
 namespace {
 
-
 // A run whose signals are known functions of time: y = 2t + 1, v = -t, p1 = 0.5, p2 = t^2.
 std::vector<Sample> linearRun(double t0, double t1, double dt)
 {
@@ -143,7 +142,8 @@ void TestMeasurement::cliCsvReadsBackExactly()
 
 void TestMeasurement::separatorsCommentsAndMissingValues()
 {
-    const Measurement semi = read("\xEF\xBB\xBF# rig 3, run 12\r\n\"t[s]\" ; \"y[mm]\" ; note\r\n\r\n0;0.5;a\r\n0.001;0.25;b\r\n");
+    const Measurement semi =
+        read("\xEF\xBB\xBF# rig 3, run 12\r\n\"t[s]\" ; \"y[mm]\" ; note\r\n\r\n0;0.5;a\r\n0.001;0.25;b\r\n");
     QCOMPARE(semi.size(), std::size_t(2));
     QCOMPARE(semi.of(Measured::Y)[1], 0.5);
     const Measurement tab = read("t\ty\tp1\n0\t1\t\n1\t\t0.5\n# end\n");
@@ -188,7 +188,9 @@ void TestMeasurement::refusals()
     } catch (const MeasurementError& e) {
         QCOMPARE(e.line(), std::size_t(line));
         QVERIFY2(QString::fromStdString(e.reason()).contains(reason), e.what());
-        QVERIFY2(QString::fromUtf8(e.what()).startsWith(line > 0 ? QString("test.csv: line %1: ").arg(line) : QString("test.csv: ")), e.what());
+        QVERIFY2(QString::fromUtf8(e.what()).startsWith(line > 0 ? QString("test.csv: line %1: ").arg(line)
+                                                                 : QString("test.csv: ")),
+                 e.what());
     }
 }
 
@@ -288,11 +290,13 @@ void TestMeasurement::runningComparisonFollowsAGrowingRun()
     RunningComparison running(m);
     std::size_t calls = 0;
     for (std::size_t size = 1; size <= run.size(); size += 7) {
-        while (!running.advance(size, [&run](std::size_t i) -> const Sample& { return run[i]; }, 3))
+        while (!running.advance(
+            size, [&run](std::size_t i) -> const Sample& { return run[i]; }, 3))
             ++calls;
         // Every row the run has reached is compared, no other.
         const double back = run[size - 1].t;
-        const std::size_t reached = static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t <= back; }));
+        const std::size_t reached =
+            static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t <= back; }));
         QCOMPARE(running.comparison().channels[0].points, reached);
     }
     running.advance(run.size(), [&run](std::size_t i) -> const Sample& { return run[i]; });
@@ -307,8 +311,9 @@ void TestMeasurement::runningComparisonFollowsAGrowingRun()
     // A run whose first samples were dropped (a full ring): the rows before its front are skipped.
     RunningComparison late(m);
     late.advance(run.size() - 50, [&run](std::size_t i) -> const Sample& { return run[i + 50]; });
-    QCOMPARE(late.comparison().channels[0].points,
-             static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t >= run[50].t; })));
+    QCOMPARE(
+        late.comparison().channels[0].points,
+        static_cast<std::size_t>(std::count_if(m->t.begin(), m->t.end(), [&](double t) { return t >= run[50].t; })));
     QVERIFY(std::isnan(late.comparison().residual[0][0]));
 }
 
@@ -323,7 +328,8 @@ void TestMeasurement::rmsNearTheLargestDouble()
         y.push_back(2.0 * i + 1 - (i % 2 == 0 ? 3e307 : 4e307));
     }
     MeasurementComparison c = compareToMeasurement(run, m);
-    QVERIFY2(std::abs(c.channels[0].rms / (std::sqrt(12.5) * 1e307) - 1) < 1e-15, qPrintable(QString::number(c.channels[0].rms)));
+    QVERIFY2(std::abs(c.channels[0].rms / (std::sqrt(12.5) * 1e307) - 1) < 1e-15,
+             qPrintable(QString::number(c.channels[0].rms)));
     // SS_tot: values alternating 3e307 and 4e307 below the line, whose own spread is small beside
     // that: sum (y - mean)^2 = 10 * (0.5e307)^2 (to 1e-15), SS_res = 5 (9 + 16) e614: R^2 = 1 - 50.
     QVERIFY2(std::abs(c.channels[0].r2 - (1 - 125.0 / 2.5)) < 1e-12, qPrintable(QString::number(c.channels[0].r2)));
@@ -341,7 +347,8 @@ void TestMeasurement::rmsNearTheLargestDouble()
     const Measurement big = read("t,y\n0,1e308\n5,-1e308\n");
     QCOMPARE(big.of(Measured::Y)[0], 1e308);
     const std::string message = refusal("t,y\n0,1\n1,2e308\n");
-    QVERIFY2(message.find("line 3: column 2 (y): 2e308 is out of the range of a double") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("line 3: column 2 (y): 2e308 is out of the range of a double") != std::string::npos,
+             message.c_str());
 }
 
 QTEST_APPLESS_MAIN(TestMeasurement)

@@ -33,7 +33,6 @@ using hstest::refusal;
 
 namespace {
 
-
 bool hasControlByte(std::string_view text)
 {
     return std::any_of(text.begin(), text.end(), [](char c) {
@@ -109,7 +108,8 @@ void TestMeasurementRead::wideHeaderIsReadInLinearTime()
     options.limits.maxColumns = 1000;
     std::string wide = "t,y" + std::string(1000, ',') + "\n";
     const std::string message = refusal(wide, options);
-    QVERIFY2(message.find("the header has 1002 columns, more than the limit of 1000") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("the header has 1002 columns, more than the limit of 1000") != std::string::npos,
+             message.c_str());
     QVERIFY(refusal(wide).find("accepted") == std::string::npos); // no rows: refused, but for that
 }
 
@@ -120,7 +120,8 @@ void TestMeasurementRead::messagesQuoteAShortExcerpt()
         const std::string text = "t,y\n0,1\n1," + std::string(50'000'000, 'a') + "\n";
         const std::string message = refusal(text);
         QVERIFY2(message.size() < 200, message.substr(0, 300).c_str());
-        QVERIFY2(message.find("line 3: the line is longer than the limit of 16777216 bytes (16 MiB)") != std::string::npos,
+        QVERIFY2(message.find("line 3: the line is longer than the limit of 16777216 bytes (16 MiB)") !=
+                     std::string::npos,
                  message.c_str());
     }
     // 50 MB of NUL bytes (a message of 200 MB once): short, and no control byte.
@@ -133,9 +134,10 @@ void TestMeasurementRead::messagesQuoteAShortExcerpt()
     // A field over the field limit (1 MB): the limit and the size found.
     {
         const std::string message = refusal("t,y\n0,1\n1," + std::string(1'000'000, '7') + "x\n");
-        QVERIFY2(message.find("line 3: column 2: a field of 1000001 bytes, more than the limit of 65536 bytes (64 KiB)") !=
-                     std::string::npos,
-                 message.c_str());
+        QVERIFY2(
+            message.find("line 3: column 2: a field of 1000001 bytes, more than the limit of 65536 bytes (64 KiB)") !=
+                std::string::npos,
+            message.c_str());
         QVERIFY2(message.size() < 200, message.c_str());
     }
     // A bad field under the limits: its first 40 bytes, escaped, then "…", with line and column.
@@ -144,8 +146,8 @@ void TestMeasurementRead::messagesQuoteAShortExcerpt()
         const std::string message = refusal("t,y\n0,1\n1," + field + "\n");
         QVERIFY2(message.size() < 200, message.c_str());
         QVERIFY(!hasControlByte(message));
-        QVERIFY2(message.find("test.csv: line 3: column 2 (y): \"\\x1b]0;title\\x07bbbbbbbbbbbbbbbbbbbbbbbb\u2026\" is not a number") !=
-                     std::string::npos,
+        QVERIFY2(message.find("test.csv: line 3: column 2 (y): \"\\x1b]0;title\\x07bbbbbbbbbbbbbbbbbbbbbbbb\u2026\" is "
+                              "not a number") != std::string::npos,
                  message.c_str());
     }
     // The helpers themselves: C0, DEL, C1 (U+0080..U+009F) and invalid UTF-8 escaped, other UTF-8 kept.
@@ -153,7 +155,8 @@ void TestMeasurementRead::messagesQuoteAShortExcerpt()
              std::string("a\\x09b\\x0ac\\x7f\\xc2\\x9b[2J\xc3\xa9\xe2\x82\xac\\xff"));
     QCOMPARE(excerptText("short"), std::string("short"));
     QCOMPARE(excerptText(std::string(41, 'x')), std::string(40, 'x') + "\u2026");
-    QCOMPARE(excerptText(std::string(20, '\0')), std::string("\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\u2026"));
+    QCOMPARE(excerptText(std::string(20, '\0')),
+             std::string("\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\\x00\u2026"));
     QCOMPARE(excerptText(std::string(10'000'000, '\0')).size(), std::size_t(40 + 3));
 }
 
@@ -165,7 +168,8 @@ void TestMeasurementRead::limitsOfBytesLinesAndRows()
     for (int i = 0; rows.size() <= 200'000; ++i)
         rows += std::to_string(i) + ",1\n";
     std::string message = refusal(rows, options);
-    QVERIFY2(message.find("more than 100000 bytes read: a measurement is at most that") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("more than 100000 bytes read: a measurement is at most that") != std::string::npos,
+             message.c_str());
     options = {};
     options.limits.maxRows = 10;
     message = refusal(rows, options);
@@ -176,9 +180,10 @@ void TestMeasurementRead::limitsOfBytesLinesAndRows()
     QVERIFY2(message.find("line 3: the line is longer than the limit of 1024 bytes (1 KiB)") != std::string::npos,
              message.c_str());
     // A quoted field with line breaks: the record as a whole is bounded.
-    message = refusal("t,y,note\n0,1,\"" + std::string(600, 'n') + "\n" + std::string(600, 'n') + "\"\n1,2,x\n", options);
-    QVERIFY2(message.find("line 3: the record from line 2 (a quoted field with line breaks) is longer than the limit of 1024 bytes") !=
-                 std::string::npos,
+    message =
+        refusal("t,y,note\n0,1,\"" + std::string(600, 'n') + "\n" + std::string(600, 'n') + "\"\n1,2,x\n", options);
+    QVERIFY2(message.find("line 3: the record from line 2 (a quoted field with line breaks) is longer than the limit "
+                          "of 1024 bytes") != std::string::npos,
              message.c_str());
 }
 
@@ -189,7 +194,8 @@ void TestMeasurementRead::devicesAndFifosAreBounded()
         readMeasurementFile("/dev/zero", PhysicalBase{});
         QFAIL("accepted");
     } catch (const MeasurementError& e) {
-        QVERIFY2(QString::fromUtf8(e.what()).startsWith("/dev/zero: line 1: the line is longer than the limit of 16777216 bytes"),
+        QVERIFY2(QString::fromUtf8(e.what()).startsWith(
+                     "/dev/zero: line 1: the line is longer than the limit of 16777216 bytes"),
                  e.what());
     }
     // A FIFO of endless rows: refused at the byte limit.
@@ -200,7 +206,7 @@ void TestMeasurementRead::devicesAndFifosAreBounded()
     std::thread writer([&fifo] {
         const int fd = ::open(fifo.c_str(), O_WRONLY);
         std::string text = "t,y\n";
-        for (long i = 0; ; ++i) {
+        for (long i = 0;; ++i) {
             text += std::to_string(i) + ",1\n";
             if (text.size() < 4096)
                 continue;
@@ -272,9 +278,12 @@ void TestMeasurementRead::otherEncodingsAreNamed_data()
     QTest::newRow("UTF-16 BE, BOM") << utf16be(csv, true) << "UTF-16 (big-endian, with a byte-order mark)";
     QTest::newRow("UTF-16 LE") << utf16le(csv, false) << "UTF-16 (little-endian: NUL bytes between the characters)";
     QTest::newRow("UTF-16 BE") << utf16be(csv, false) << "UTF-16 (big-endian: NUL bytes between the characters)";
-    QTest::newRow("UTF-32 LE, BOM") << QByteArray("\xFF\xFE\0\0t\0\0\0", 8) << "UTF-32 (little-endian, with a byte-order mark)";
-    QTest::newRow("UTF-32 BE, BOM") << QByteArray("\0\0\xFE\xFF\0\0\0t", 8) << "UTF-32 (big-endian, with a byte-order mark)";
-    QTest::newRow("UTF-32 LE") << QByteArray("t\0\0\0,\0\0\0", 8) << "UTF-32 (little-endian: NUL bytes between the characters)";
+    QTest::newRow("UTF-32 LE, BOM") << QByteArray("\xFF\xFE\0\0t\0\0\0", 8)
+                                    << "UTF-32 (little-endian, with a byte-order mark)";
+    QTest::newRow("UTF-32 BE, BOM") << QByteArray("\0\0\xFE\xFF\0\0\0t", 8)
+                                    << "UTF-32 (big-endian, with a byte-order mark)";
+    QTest::newRow("UTF-32 LE") << QByteArray("t\0\0\0,\0\0\0", 8)
+                               << "UTF-32 (little-endian: NUL bytes between the characters)";
 }
 
 void TestMeasurementRead::otherEncodingsAreNamed()
@@ -308,13 +317,15 @@ void TestMeasurementRead::quotedFieldsAsRfc4180()
     const Measurement semi = read("\"t, in s\";t;\"y\"\n9;0;1\n9;1;2\n");
     QCOMPARE(semi.of(Measured::Y)[1], 2.0);
     // Line numbers after a record of two lines are the file's lines.
-    QVERIFY2(refusal("t,y,note\n0,1,\"a\nb\"\n1,x,c\n").find("line 4: column 2 (y): \"x\" is not a number") != std::string::npos,
+    QVERIFY2(refusal("t,y,note\n0,1,\"a\nb\"\n1,x,c\n").find("line 4: column 2 (y): \"x\" is not a number") !=
+                 std::string::npos,
              refusal("t,y,note\n0,1,\"a\nb\"\n1,x,c\n").c_str());
     // Refused: a quote not closed, text after the closing quote, a quoted text that is no number.
     QVERIFY2(refusal("t,y\n0,1\n1,\"2\n").find("line 3: a quoted field is not closed before the end of the file") !=
                  std::string::npos,
              refusal("t,y\n0,1\n1,\"2\n").c_str());
-    QVERIFY2(refusal("t,y\n0,1\n1,\"2\"3\n").find("line 3: column 2: \"3\" after the closing quote of \"2\"") != std::string::npos,
+    QVERIFY2(refusal("t,y\n0,1\n1,\"2\"3\n").find("line 3: column 2: \"3\" after the closing quote of \"2\"") !=
+                 std::string::npos,
              refusal("t,y\n0,1\n1,\"2\"3\n").c_str());
     QVERIFY2(refusal("t,y\n0,1\n1,\"2\"\"\"\n").find("column 2 (y): \"2\"\"\" is not a number") != std::string::npos,
              refusal("t,y\n0,1\n1,\"2\"\"\"\n").c_str());

@@ -49,7 +49,10 @@ std::vector<Sample> run(const Scenario& s)
     return std::move(r.samples);
 }
 
-double period(const Parameters& p) { return 2 * pi / p.omega; }
+double period(const Parameters& p)
+{
+    return 2 * pi / p.omega;
+}
 
 // Analysis of a sine run over its last kSteadyCycles periods (past the start-up transient).
 Analysis steady(const std::vector<Sample>& s, const Parameters& p)
@@ -62,12 +65,15 @@ Analysis from(const std::vector<Sample>& s, const Parameters& p, double t0)
     return analyse(s, p, AnalysisWindow{t0, 0});
 }
 
-double readP1(const Sample& x) { return x.p1; }
+double readP1(const Sample& x)
+{
+    return x.p1;
+}
 
 // Harmonic distortion of a signal over the analysis window: RMS of what is left after removing
 // the mean and the fundamental, over the RMS of the fundamental (0 for a pure sine).
-double distortion(const std::vector<Sample>& s, const Parameters& p, const Analysis& a,
-                  double (*read)(const Sample&), const Fundamental& f)
+double distortion(const std::vector<Sample>& s, const Parameters& p, const Analysis& a, double (*read)(const Sample&),
+                  const Fundamental& f)
 {
     double mean = 0, n = 0;
     for (const Sample& x : s)
@@ -132,8 +138,14 @@ Approach approach(const std::vector<Sample>& s, double r)
     return a;
 }
 
-double peakPressure(const Analysis& a) { return std::max(a.peakP1, a.peakP2); }
-double lag(const Fundamental& f) { return -f.phase; }
+double peakPressure(const Analysis& a)
+{
+    return std::max(a.peakP1, a.peakP2);
+}
+double lag(const Fundamental& f)
+{
+    return -f.phase;
+}
 
 } // namespace
 
@@ -159,8 +171,8 @@ private slots:
 void TestPaper::presetsLoadAndSay_data()
 {
     QTest::addColumn<QString>("name");
-    for (const char* n : {"fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
-                          "fig14", "lap", "dither"})
+    for (const char* n :
+         {"fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "lap", "dither"})
         QTest::newRow(n) << QString(n);
 }
 
@@ -247,8 +259,9 @@ void TestPaper::fig06StickPhasesGrowAsTheErrorShrinks()
     QVERIFY(phases.size() >= 8);
     const double dt = sc.effectiveOutputStep();
     for (std::size_t i = 1; i < phases.size(); ++i) {
-        QVERIFY2(phases[i].duration > phases[i - 1].duration - dt,
-                 qPrintable(QString("stick %1: %2 after %3").arg(i).arg(phases[i].duration).arg(phases[i - 1].duration)));
+        QVERIFY2(
+            phases[i].duration > phases[i - 1].duration - dt,
+            qPrintable(QString("stick %1: %2 after %3").arg(i).arg(phases[i].duration).arg(phases[i - 1].duration)));
         QVERIFY(std::abs(phases[i].z) < std::abs(phases[i - 1].z));
     }
     QVERIFY(phases.back().duration > 10 * phases[1].duration);
@@ -373,8 +386,10 @@ void TestPaper::fig13StickSlipStepsWithSmallerGain()
     }
     for (std::size_t i = 1; i < a.size(); ++i) {
         QVERIFY(family[i].parameters.feedback_gain > family[i - 1].parameters.feedback_gain);
-        QVERIFY2(a[i].stepsBefore90 < a[i - 1].stepsBefore90 || a[i - 1].stepsBefore90 == 0,
-                 qPrintable(QString("member %1: %2 steps after %3").arg(i).arg(a[i].stepsBefore90).arg(a[i - 1].stepsBefore90)));
+        QVERIFY2(
+            a[i].stepsBefore90 < a[i - 1].stepsBefore90 || a[i - 1].stepsBefore90 == 0,
+            qPrintable(
+                QString("member %1: %2 steps after %3").arg(i).arg(a[i].stepsBefore90).arg(a[i - 1].stepsBefore90)));
         QVERIFY(a[i].firstStickFraction > a[i - 1].firstStickFraction);
     }
     QVERIFY(a.front().stepsBefore90 >= 3);

@@ -30,13 +30,42 @@ private slots:
 
 void TestParameters::keysSpelledExactly()
 {
-    const QStringList expected = {"mass", "viscous", "spring", "coulomb", "stiction", "friction_model",
-                                  "stribeck_velocity", "stribeck_exponent", "lugre_stiffness",
-                                  "lugre_damping", "seal_friction", "underlap", "flow_gain", "valve_dynamics", "valve_time_constant",
-                                  "valve_frequency", "valve_damping", "k1", "k2",
-                                  "stroke", "area_ratio", "volume_ratio", "leak_internal", "leak_external", "input", "amplitude", "omega", "step",
-                                  "feedback_gain", "dither_amplitude", "dither_omega", "p1_initial", "p2_initial",
-                                  "y_initial", "rtol", "atol"};
+    const QStringList expected = {"mass",
+                                  "viscous",
+                                  "spring",
+                                  "coulomb",
+                                  "stiction",
+                                  "friction_model",
+                                  "stribeck_velocity",
+                                  "stribeck_exponent",
+                                  "lugre_stiffness",
+                                  "lugre_damping",
+                                  "seal_friction",
+                                  "underlap",
+                                  "flow_gain",
+                                  "valve_dynamics",
+                                  "valve_time_constant",
+                                  "valve_frequency",
+                                  "valve_damping",
+                                  "k1",
+                                  "k2",
+                                  "stroke",
+                                  "area_ratio",
+                                  "volume_ratio",
+                                  "leak_internal",
+                                  "leak_external",
+                                  "input",
+                                  "amplitude",
+                                  "omega",
+                                  "step",
+                                  "feedback_gain",
+                                  "dither_amplitude",
+                                  "dither_omega",
+                                  "p1_initial",
+                                  "p2_initial",
+                                  "y_initial",
+                                  "rtol",
+                                  "atol"};
     QStringList keys;
     for (const auto& s : parameterTable())
         keys << QString::fromUtf8(s.key.data(), static_cast<int>(s.key.size()));
@@ -84,14 +113,30 @@ void TestParameters::rejections_data()
     QTest::addColumn<QString>("key");
     QTest::addColumn<QString>("text");
     QTest::addColumn<QString>("mustContain");
-    QTest::newRow("below range") << "mass" << "-1" << "mass must be in [0.01, 100]";
-    QTest::newRow("above range") << "coulomb" << "2" << "coulomb must be in [0, 1]";
-    QTest::newRow("not a number") << "omega" << "fast" << "omega must be a number";
-    QTest::newRow("trailing junk") << "omega" << "0.2x" << "got '0.2x'";
-    QTest::newRow("nan") << "k1" << "nan" << "finite";
-    QTest::newRow("inf") << "k2" << "inf" << "finite";
-    QTest::newRow("unknown key") << "masss" << "1" << "unknown parameter 'masss'";
-    QTest::newRow("bad choice") << "input" << "ramp" << "one of sine|step";
+    QTest::newRow("below range") << "mass"
+                                 << "-1"
+                                 << "mass must be in [0.01, 100]";
+    QTest::newRow("above range") << "coulomb"
+                                 << "2"
+                                 << "coulomb must be in [0, 1]";
+    QTest::newRow("not a number") << "omega"
+                                  << "fast"
+                                  << "omega must be a number";
+    QTest::newRow("trailing junk") << "omega"
+                                   << "0.2x"
+                                   << "got '0.2x'";
+    QTest::newRow("nan") << "k1"
+                         << "nan"
+                         << "finite";
+    QTest::newRow("inf") << "k2"
+                         << "inf"
+                         << "finite";
+    QTest::newRow("unknown key") << "masss"
+                                 << "1"
+                                 << "unknown parameter 'masss'";
+    QTest::newRow("bad choice") << "input"
+                                << "ramp"
+                                << "one of sine|step";
 }
 
 void TestParameters::rejections()

@@ -36,8 +36,8 @@ bool bitEqual(double a, double b)
 
 std::string document(const std::string& physical, const std::string& parameters = "{}")
 {
-    return R"({"format": "hydroservo-scenario", "version": 1, "duration": 20, "output_step": 0.05, "physical": )" + physical +
-           R"(, "parameters": )" + parameters + "}";
+    return R"({"format": "hydroservo-scenario", "version": 1, "duration": 20, "output_step": 0.05, "physical": )" +
+           physical + R"(, "parameters": )" + parameters + "}";
 }
 
 // A servo of its own: 140 bar, 8 cm^2, 0.4 mm spool travel, 6 mm spool, 25 kg, 600 N of Coulomb
@@ -136,8 +136,12 @@ void TestPhysical::roundTripExact()
                  std::string(spec.key).c_str());
     QCOMPARE(serializeScenario(second.scenario), text);
     // The physical values shown back are the ones written in SI (to rounding).
-    for (const auto& [key, value] : {std::pair{"mass", kM}, {"coulomb", kFc}, {"total_volume", kVt},
-                                     {"bulk_modulus", kBeta}, {"omega", kW}, {"leak_internal", kCi}})
+    for (const auto& [key, value] : {std::pair{"mass", kM},
+                                     {"coulomb", kFc},
+                                     {"total_volume", kVt},
+                                     {"bulk_modulus", kBeta},
+                                     {"omega", kW},
+                                     {"leak_internal", kCi}})
         QVERIFY2(closeRel(physicalValue(*findPhysicalKey(key), second.scenario.base(), second.scenario.parameters),
                           value, 1e-14),
                  key);
@@ -188,24 +192,28 @@ void TestPhysical::refusals_data()
     QTest::addColumn<QString>("physical");
     QTest::addColumn<QString>("parameters");
     QTest::addColumn<QStringList>("expected");
-    QTest::newRow("unknown key") << R"({"mas": 3})" << "{}" << QStringList{"physical.mas", "allowed", "mass"};
-    QTest::newRow("not an object") << "12" << "{}" << QStringList{"physical must be an object"};
-    QTest::newRow("string value") << R"({"mass": "3 kg"})" << "{}"
-                                  << QStringList{"physical.mass", "finite number in kg", "string"};
-    QTest::newRow("both D and W") << R"({"spool_diameter": 5e-3, "port_width": 0.0157})" << "{}"
-                                  << QStringList{"spool_diameter", "port_width", "one of them"};
-    QTest::newRow("mass twice") << R"({"mass": 3})" << R"({"mass": 0.5})"
+    QTest::newRow("unknown key") << R"({"mas": 3})"
+                                 << "{}" << QStringList{"physical.mas", "allowed", "mass"};
+    QTest::newRow("not an object") << "12"
+                                   << "{}" << QStringList{"physical must be an object"};
+    QTest::newRow("string value") << R"({"mass": "3 kg"})"
+                                  << "{}" << QStringList{"physical.mass", "finite number in kg", "string"};
+    QTest::newRow("both D and W") << R"({"spool_diameter": 5e-3, "port_width": 0.0157})"
+                                  << "{}" << QStringList{"spool_diameter", "port_width", "one of them"};
+    QTest::newRow("mass twice") << R"({"mass": 3})"
+                                << R"({"mass": 0.5})"
                                 << QStringList{"physical.mass and parameters.mass", "give it once"};
-    QTest::newRow("beta and k1") << R"({"bulk_modulus": 1e9})" << R"({"k1": 90})"
-                                 << QStringList{"physical.bulk_modulus and parameters.k1"};
-    QTest::newRow("V_t and k2") << R"({"total_volume": 1e-4})" << R"({"k2": 90})"
-                                << QStringList{"physical.total_volume and parameters.k2"};
-    QTest::newRow("P_s out of range") << R"({"supply_pressure": 5e9})" << "{}"
+    QTest::newRow("beta and k1") << R"({"bulk_modulus": 1e9})"
+                                 << R"({"k1": 90})" << QStringList{"physical.bulk_modulus and parameters.k1"};
+    QTest::newRow("V_t and k2") << R"({"total_volume": 1e-4})"
+                                << R"({"k2": 90})" << QStringList{"physical.total_volume and parameters.k2"};
+    QTest::newRow("P_s out of range") << R"({"supply_pressure": 5e9})"
+                                      << "{}"
                                       << QStringList{"physical.supply_pressure", "[100000, 1e+08] (Pa)", "5e+09"};
-    QTest::newRow("mass out of range") << R"({"mass": 1e7})" << "{}"
-                                       << QStringList{"physical.mass = 1e+07 kg", "nondimensional", "(kg)"};
-    QTest::newRow("stiction below coulomb") << R"({"coulomb": 800, "stiction": 600})" << "{}"
-                                            << QStringList{"stiction must be >= coulomb"};
+    QTest::newRow("mass out of range") << R"({"mass": 1e7})"
+                                       << "{}" << QStringList{"physical.mass = 1e+07 kg", "nondimensional", "(kg)"};
+    QTest::newRow("stiction below coulomb") << R"({"coulomb": 800, "stiction": 600})"
+                                            << "{}" << QStringList{"stiction must be >= coulomb"};
 }
 
 void TestPhysical::refusals()

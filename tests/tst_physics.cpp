@@ -246,7 +246,8 @@ void TestPhysics::volumeConservationWhileStuck()
     for (const Sample& x : s) {
         QVERIFY(x.stuck());
         const double expected = 0.5 * std::exp(-p.k1 * p.leak_external * x.t / p.k2);
-        QVERIFY2(std::abs(x.p1 - expected) < 1e-7, qPrintable(QString("t=%1 p1=%2 expected %3").arg(x.t).arg(x.p1).arg(expected)));
+        QVERIFY2(std::abs(x.p1 - expected) < 1e-7,
+                 qPrintable(QString("t=%1 p1=%2 expected %3").arg(x.t).arg(x.p1).arg(expected)));
         QCOMPARE(x.p1, x.p2);
     }
 }

@@ -33,10 +33,7 @@ Scenario preset(const char* name)
 // The synthetic map: inside a circle "stick_slip", outside "no_stick"; counts its calls.
 struct Circle {
     double cx = 0.52, cy = 0.47, r = 0.31;
-    Regime at(double x, double y) const
-    {
-        return std::hypot(x - cx, y - cy) < r ? Regime::StickSlip : Regime::NoStick;
-    }
+    Regime at(double x, double y) const { return std::hypot(x - cx, y - cy) < r ? Regime::StickSlip : Regime::NoStick; }
 };
 
 MapOptions unitOptions(int n, int levels)
@@ -85,7 +82,7 @@ Scenario slidingScenario()
     p.k1 = 953;
     p.step = 1000;
     p.feedback_gain = 0.2 / 1000;
-    p.y_initial = -20;   // the compared quarters of the run are about y = 0
+    p.y_initial = -20; // the compared quarters of the run are about y = 0
     s.cycles = 0;
     s.duration = 300;
     return s;
@@ -266,7 +263,7 @@ void TestRegimeMap::pointsEqualSingleRuns()
 
     // A refused point keeps its message and the class "none", and stops nothing.
     MapOptions bad = o;
-    QVERIFY(parseMapAxis("coulomb=0.1:0.5", bad.x).empty());   // coulomb > stiction = 0.18 is refused
+    QVERIFY(parseMapAxis("coulomb=0.1:0.5", bad.x).empty()); // coulomb > stiction = 0.18 is refused
     bad.levels = 0;
     bad.n = 2;
     const MapResult refused = buildMap(bad, scenarioEvaluator(base, bad, batch));
@@ -281,7 +278,7 @@ void TestRegimeMap::classesOfKnownCases()
 {
     Scenario s = preset("default");
     s.cycles = 10;
-    QCOMPARE(classOf(s), Regime::StickSlip);          // two stick phases per cycle (docs/model.md 6.7)
+    QCOMPARE(classOf(s), Regime::StickSlip); // two stick phases per cycle (docs/model.md 6.7)
     Scenario free = s;
     free.parameters.coulomb = free.parameters.stiction = 0;
     QCOMPARE(classOf(free), Regime::NoStick);
@@ -320,27 +317,27 @@ void TestRegimeMap::classesOfKnownCases()
     QVERIFY(ySwing(ds, 225, 301) < 0.8 * ySwing(ds, 150, 225));
     QCOMPARE(classify(dying, md), Regime::Settled);
     Scenario damped = dying;
-    damped.parameters.viscous = 5;                     // stuck short of the target for good
+    damped.parameters.viscous = 5; // stuck short of the target for good
     QCOMPARE(classOf(damped), Regime::Settled);
     // No friction: the linearised loop is unstable for K_R > B / M (docs/model.md 12.5) and hunts
     // in a limit cycle without ever sticking; above the line the oscillation dies out.
     Scenario smooth = preset("map-hunting");
     smooth.parameters.coulomb = smooth.parameters.stiction = 0;
     smooth.parameters.feedback_gain = 0.8;
-    smooth.parameters.viscous = 0.3;                   // B / M = 0.6 < K_R
+    smooth.parameters.viscous = 0.3; // B / M = 0.6 < K_R
     const MapMetrics mf = singleRun(smooth);
     QCOMPARE(mf.lateStickPhases, 0);
     QCOMPARE(classify(smooth, mf), Regime::Hunting);
-    smooth.parameters.viscous = 0.5;                   // B / M = 1 > K_R
+    smooth.parameters.viscous = 0.5; // B / M = 1 > K_R
     QCOMPARE(classOf(smooth), Regime::Settled);
 
-    Scenario pumped = s;                               // a slow, large sine drives the piston into a stop
+    Scenario pumped = s; // a slow, large sine drives the piston into a stop
     pumped.parameters.amplitude = 2;
     pumped.parameters.omega = 0.005;
     pumped.cycles = 1;
     const MapMetrics mp = singleRun(pumped);
     QVERIFY(mp.endStopFraction > 0.01);
-    QVERIFY(mp.cavitationFraction > 0.01);             // held at a stop, the draining chamber cavitates
+    QVERIFY(mp.cavitationFraction > 0.01); // held at a stop, the draining chamber cavitates
     QCOMPARE(classify(pumped, mp), Regime::Cavitating);
     MapThresholds noCavitation;
     noCavitation.cavitation = 1;
@@ -380,8 +377,9 @@ void TestRegimeMap::motionlessSlipsAreNotCounted()
     }
     // It is real: the slips of the last quarter move nothing at all (below 1e-12, round-off of
     // y = 20); earlier ones that move less than the integrator's tolerance are not resolved either.
-    QVERIFY2(roundoff >= 5 && roundoff == lateMotionless,
-             qPrintable(QString("%1 slips late without motion, %2 within the tolerance").arg(roundoff).arg(lateMotionless)));
+    QVERIFY2(
+        roundoff >= 5 && roundoff == lateMotionless,
+        qPrintable(QString("%1 slips late without motion, %2 within the tolerance").arg(roundoff).arg(lateMotionless)));
     QCOMPARE(slips, a.stickPhases);
     const MapMetrics m = mapMetrics(s, a, x);
     QCOMPARE(m.lateStickPhases, lateMoved);
@@ -443,7 +441,7 @@ void TestRegimeMap::overlayAgreesWithTheLinearModel()
     QVERIFY(stable > 3 && unstable > 3);
     Parameters coulombOnly = s.parameters;
     coulombOnly.friction_model = FrictionModel::Coulomb;
-    QVERIFY(slidingStability(coulombOnly, 0.2).margin > 0);   // no falling branch: always stable
+    QVERIFY(slidingStability(coulombOnly, 0.2).margin > 0); // no falling branch: always stable
     Parameters leaky = s.parameters;
     leaky.leak_internal = 0.01;
     QVERIFY(!slidingStability(leaky, 0.2).why.empty());
@@ -498,7 +496,7 @@ void TestRegimeMap::overlayAgreesWithTheMap()
         for (const auto& q : line)
             if (q[0] == x)
                 analytic.push_back(q[1]);
-        QVERIFY(analytic.size() <= 1);   // the margin grows with B: one crossing at most
+        QVERIFY(analytic.size() <= 1); // the margin grows with B: one crossing at most
         // The numerical boundary: the highest oscillating point and the lowest steady one above it.
         double oscillating = -1, steady = -1;
         for (const auto& [j, regime] : column)
@@ -515,8 +513,9 @@ void TestRegimeMap::overlayAgreesWithTheMap()
         // Below the line steady sliding is linearly unstable: every point there oscillates.
         for (const auto& [j, regime] : column)
             if (o.y.lo + j * h < b - h)
-                QVERIFY2(regime == Regime::StickSlip, qPrintable(QString("v_s %1, B %2 below the line %3 is steady")
-                                                                     .arg(x).arg(o.y.lo + j * h).arg(b)));
+                QVERIFY2(
+                    regime == Regime::StickSlip,
+                    qPrintable(QString("v_s %1, B %2 below the line %3 is steady").arg(x).arg(o.y.lo + j * h).arg(b)));
         // Where steady sliding sits on the rising side of the slope's magnitude (v0 <= v_s) the
         // instability is born small (supercritical): the map's boundary is the line, within one
         // finest cell. Beyond (v0 > v_s, the falling branch's tail) the breakaway's large swing
@@ -534,8 +533,9 @@ void TestRegimeMap::overlayAgreesWithTheMap()
         const double top = oscillating < 0 ? o.y.lo : oscillating;
         const double bottom = steady < 0 ? o.y.hi : steady;
         QVERIFY2(bottom - top <= h * (1 + 1e-9), qPrintable(QString("v_s %1: the boundary is not resolved").arg(x)));
-        QVERIFY2(b >= top - h && b <= bottom + h,
-                 qPrintable(QString("v_s %1: map boundary in [%2, %3], analytic %4").arg(x).arg(top).arg(bottom).arg(b)));
+        QVERIFY2(
+            b >= top - h && b <= bottom + h,
+            qPrintable(QString("v_s %1: map boundary in [%2, %3], analytic %4").arg(x).arg(top).arg(bottom).arg(b)));
     }
     qInfo("overlay: %d columns within one finest cell of the line, %d subcritical columns above it, %zu runs of %d",
           compared, subcritical, map.points.size(), n * n);

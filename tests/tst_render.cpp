@@ -209,8 +209,12 @@ void TestRender::familyLanes()
     // Two members: each has a lane at the top of the panels in its colour where it is stuck.
     const std::vector<hs::Sample> light = stickSlipRun(2, 0.5);
     const std::vector<hs::Sample> heavy = stickSlipRun(2, 4.0);
-    const hsui::Figure figure{QStringLiteral("family"), QString(),
-                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}}, {}, {}, {}};
+    const hsui::Figure figure{QStringLiteral("family"),
+                              QString(),
+                              {{QStringLiteral("mass = 0.5"), light}, {QStringLiteral("mass = 4"), heavy}},
+                              {},
+                              {},
+                              {}};
     QVERIFY(figure.family());
     const QSize size(1600, 1000);
     const QImage image = hsui::renderFigure(figure, size);
@@ -235,8 +239,12 @@ void TestRender::windowAndLiveRun()
     const std::vector<hs::Sample> light = stickSlipRun(4, 0.5);
     const std::vector<hs::Sample> heavy = stickSlipRun(4, 4.0);
     const std::vector<hs::Sample> live = stickSlipRun(4, 1.0);
-    hsui::Figure figure{QStringLiteral("family"), QString(),
-                        {{QStringLiteral("M = 0.5"), light}, {QStringLiteral("M = 4"), heavy}}, {}, {}, {}};
+    hsui::Figure figure{QStringLiteral("family"),
+                        QString(),
+                        {{QStringLiteral("M = 0.5"), light}, {QStringLiteral("M = 4"), heavy}},
+                        {},
+                        {},
+                        {}};
     const hsui::TimeWindow window = hsui::figureWindow(hs::Parameters{}, 0.0, light.back().t, 2);
     QVERIFY(window.t0 > 0);
     figure.window = window;

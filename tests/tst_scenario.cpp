@@ -48,8 +48,7 @@ Parameters randomParameters(std::mt19937_64& rng)
         p.volume_ratio = 2 * p.area_ratio * p.stroke;
     const double yStop = p.stroke * p.k2;
     const ParamSpec& y0 = specOf(&Parameters::y_initial);
-    p.y_initial = std::clamp((2 * unit(rng) - 1) * yStop, std::max(-yStop, y0.minimum),
-                             std::min(yStop, y0.maximum));
+    p.y_initial = std::clamp((2 * unit(rng) - 1) * yStop, std::max(-yStop, y0.minimum), std::min(yStop, y0.maximum));
     return p;
 }
 
@@ -110,8 +109,7 @@ void TestScenario::roundTrip()
     QVERIFY2(back.error.empty(), back.error.c_str());
     QVERIFY(back.scenario == s);
     for (const ParamSpec& spec : parameterTable())
-        QVERIFY2(bitEqual(getValue(back.scenario.parameters, spec), getValue(s.parameters, spec)),
-                 spec.key.data());
+        QVERIFY2(bitEqual(getValue(back.scenario.parameters, spec), getValue(s.parameters, spec)), spec.key.data());
     QVERIFY(bitEqual(back.scenario.duration, s.duration));
     QVERIFY(bitEqual(back.scenario.cycles, s.cycles));
     QVERIFY(bitEqual(back.scenario.outputStep, s.outputStep));
@@ -207,8 +205,7 @@ void TestScenario::rejections_data()
     row("below range", document("\"mass\": -1"), {"mass", "-1", massRange});
     row("above range", document("\"mass\": 1e6"), {"mass", massRange});
     row("non-finite", document("\"mass\": 1e999"), {"mass", "1e999", "finite"});
-    row("stiction below coulomb", document("\"coulomb\": 0.3, \"stiction\": 0.2"),
-        {"stiction", "coulomb", "0.2"});
+    row("stiction below coulomb", document("\"coulomb\": 0.3, \"stiction\": 0.2"), {"stiction", "coulomb", "0.2"});
     row("y_initial outside stops", document("\"y_initial\": 190"), {"y_initial", "190"});
     row("parameters not an object", "{\"format\": \"hydroservo-scenario\", \"version\": 1, \"parameters\": [1]}",
         {"parameters"});
@@ -266,8 +263,8 @@ void TestScenario::syntaxError()
     const ScenarioResult r = parseScenario(json.toStdString(), "s.json");
     QVERIFY(!r.error.empty());
     const std::string expected = "line " + std::to_string(line) + ", column " + std::to_string(column);
-    QVERIFY2(contains(r.error, expected), qPrintable(QString::fromStdString(r.error) + " / expected " +
-                                                     QString::fromStdString(expected)));
+    QVERIFY2(contains(r.error, expected),
+             qPrintable(QString::fromStdString(r.error) + " / expected " + QString::fromStdString(expected)));
     QVERIFY(r.error.starts_with("s.json: "));
 }
 

@@ -163,7 +163,8 @@ void TestServoMaps::pressureColourScale_data()
     QTest::addColumn<int>("r");
     QTest::addColumn<int>("g");
     QTest::addColumn<int>("b");
-    const int normal = int(PressureBand::Normal), above = int(PressureBand::AboveSupply), cav = int(PressureBand::Cavitation);
+    const int normal = int(PressureBand::Normal), above = int(PressureBand::AboveSupply),
+              cav = int(PressureBand::Cavitation);
     // Stops (49,54,149) (116,173,209) (255,255,191) (244,109,67) (165,0,38) at 0, 0.25 .. 1.
     QTest::newRow("p = 0.125: halfway between the first two stops") << 0.125 << false << normal << 83 << 114 << 179;
     QTest::newRow("p = 0.5: the middle stop") << 0.5 << false << normal << 255 << 255 << 191;
@@ -309,7 +310,7 @@ void TestServoMaps::netForceAtABreakaway()
     s.friction = 0.18;
     s.drivingForce = 0.18;
     s.motion = hs::Motion::SlipForward;
-    QVERIFY((s.p1 - s.p2) - s.friction != 0.0); // the round-off is there
+    QVERIFY((s.p1 - s.p2) - s.friction != 0.0);  // the round-off is there
     QVERIFY(servoStateOf(s, p).netForce == 0.0); // exactly (QCOMPARE would take 5e-17 for 0)
     s.friction = 0.18 - 1e-9;
     QVERIFY(std::abs(servoStateOf(s, p).netForce - 1e-9) < 1e-15);

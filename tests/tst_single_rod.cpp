@@ -359,10 +359,13 @@ void TestSingleRod::rodDiameter()
     Parameters q;
     PhysicalBase b2 = base;
     const std::string error = setPhysical(*given[1].key, 0.05, b2, q);
-    QVERIFY2(error.find("rod_diameter") != std::string::npos && error.find("must be in [0, ") != std::string::npos, error.c_str());
+    QVERIFY2(error.find("rod_diameter") != std::string::npos && error.find("must be in [0, ") != std::string::npos,
+             error.c_str());
     // A base change other than the bore keeps alpha exactly; a bigger bore with the same rod raises it.
-    Parameters r = rebase(base, PhysicalBase{base.dischargeCoefficient, base.spoolDiameter, base.density, 140e5,
-                                             base.pistonArea, base.maxSpoolTravel, base.bulkModulus}, p);
+    Parameters r = rebase(base,
+                          PhysicalBase{base.dischargeCoefficient, base.spoolDiameter, base.density, 140e5,
+                                       base.pistonArea, base.maxSpoolTravel, base.bulkModulus},
+                          p);
     QCOMPARE(r.area_ratio, p.area_ratio);
     PhysicalBase wider = base;
     wider.pistonArea = pi * 0.063 * 0.063 / 4;

@@ -171,7 +171,8 @@ void TestSlides::sizesInCentimetres()
     QVERIFY(box >= 0);
     const QList<QByteArray> sides = pdf.mid(box + 15, 40).split(']').front().split(' ');
     QVERIFY(sides.size() == 2);
-    QVERIFY2(std::abs(sides[0].toDouble() - 1181 * 72.0 / 300) < 1, sides[0].constData()); // 10 cm = 283.5 pt (Qt writes whole points)
+    QVERIFY2(std::abs(sides[0].toDouble() - 1181 * 72.0 / 300) < 1,
+             sides[0].constData()); // 10 cm = 283.5 pt (Qt writes whole points)
     QVERIFY2(std::abs(sides[1].toDouble() - 591 * 72.0 / 300) < 1, sides[1].constData());
 }
 
@@ -200,13 +201,17 @@ void TestSlides::captionListsDifferences()
     p.coulomb = 0.1;
     const QString caption = hsui::parameterCaption(p, preset, QStringLiteral("default"), {});
     QCOMPARE(caption, QStringLiteral("Differs from preset default: M = 2, f_c = 0.1"));
-    QCOMPARE(hsui::parameterCaption(preset, preset, QStringLiteral("fig05"), {}), QStringLiteral("Parameters of preset fig05"));
-    QVERIFY(hsui::parameterCaption(p, hs::Parameters{}, QString(), {}).startsWith(QStringLiteral("No preset; differs from the defaults: M = 2")));
+    QCOMPARE(hsui::parameterCaption(preset, preset, QStringLiteral("fig05"), {}),
+             QStringLiteral("Parameters of preset fig05"));
+    QVERIFY(hsui::parameterCaption(p, hs::Parameters{}, QString(), {})
+                .startsWith(QStringLiteral("No preset; differs from the defaults: M = 2")));
     // In physical units: the mass in kg.
     const hs::Scales scales = hs::computeScales(hs::PhysicalBase{});
     hsui::FigureUnits physical;
     physical.factorOf = [scales](hs::PhysicalDim d) { return scales.factor(d); };
-    physical.unitOf = [](hs::PhysicalDim d) { return d == hs::PhysicalDim::None ? QString() : QString::fromUtf8(hs::physicalUnit(d).data()); };
+    physical.unitOf = [](hs::PhysicalDim d) {
+        return d == hs::PhysicalDim::None ? QString() : QString::fromUtf8(hs::physicalUnit(d).data());
+    };
     const QString shown = hsui::parameterCaption(p, preset, QStringLiteral("default"), physical);
     QVERIFY2(shown.contains(QStringLiteral(" kg")) && shown.contains(QStringLiteral(" N")), qPrintable(shown));
     // A choice is named.
@@ -218,7 +223,11 @@ void TestSlides::captionListsDifferences()
 void TestSlides::encodings()
 {
     const std::vector<hs::Sample> run = defaultRun(20);
-    hsui::Slide slide = slideOf(run, *[] { std::string e; return hsui::parseViews(QStringLiteral("servo,v"), e); }());
+    hsui::Slide slide = slideOf(
+        run, *[] {
+            std::string e;
+            return hsui::parseViews(QStringLiteral("servo,v"), e);
+        }());
     slide.caption = QStringLiteral("Differs from preset default: M = 2");
     const QByteArray png = hsui::encodeSlide(slide, QSize(640, 360), hsui::FigureFormat::Png);
     QImage image;
@@ -227,7 +236,7 @@ void TestSlides::encodings()
     const QByteArray svg = hsui::encodeSlide(slide, QSize(640, 360), hsui::FigureFormat::Svg);
     QVERIFY(svg.contains("<svg"));
     QVERIFY(svg.contains("Differs from preset default: M = 2")); // text as text
-    QVERIFY(svg.contains("SLIPPING") || svg.contains("STUCK"));   // the servo's state, as vectors and text
+    QVERIFY(svg.contains("SLIPPING") || svg.contains("STUCK"));  // the servo's state, as vectors and text
     QVERIFY(hsui::encodeSlide(slide, QSize(640, 360), hsui::FigureFormat::Pdf).startsWith("%PDF"));
     QCOMPARE(hsui::formatOfSuffix(QStringLiteral("a/b.PDF")), std::optional(hsui::FigureFormat::Pdf));
     QVERIFY(!hsui::formatOfSuffix(QStringLiteral("b.jpg")));
@@ -239,14 +248,20 @@ void TestSlides::longTitleWraps()
     // ellipsis), the panels move down to make room; a far longer one ends in an ellipsis on the
     // second line, and nothing is drawn over the plots.
     const std::vector<hs::Sample> run = defaultRun(20);
-    hsui::Slide slide = slideOf(run, *[] { std::string e; return hsui::parseViews(QStringLiteral("v"), e); }());
+    hsui::Slide slide = slideOf(
+        run, *[] {
+            std::string e;
+            return hsui::parseViews(QStringLiteral("v"), e);
+        }());
     const QSize size(640, 360);
     const hsui::SlideLayout one = hsui::layoutSlide(slide, size);
-    const QStringList words = {"Stick-slip", "under", "a", "slow", "sine:", "the", "piston", "sticks", "at", "every",
-                               "reversal", "while", "both", "chamber", "pressures", "keep", "building", "up"};
+    const QStringList words = {"Stick-slip", "under",   "a",         "slow",  "sine:",    "the",
+                               "piston",     "sticks",  "at",        "every", "reversal", "while",
+                               "both",       "chamber", "pressures", "keep",  "building", "up"};
     slide.title = words.join(QLatin1Char(' '));
     const hsui::SlideLayout two = hsui::layoutSlide(slide, size);
-    QVERIFY2(two.title.height() > 1.8 * one.title.height(), qPrintable(QStringLiteral("%1 vs %2").arg(two.title.height()).arg(one.title.height())));
+    QVERIFY2(two.title.height() > 1.8 * one.title.height(),
+             qPrintable(QStringLiteral("%1 vs %2").arg(two.title.height()).arg(one.title.height())));
     QVERIFY(two.title.height() < 2.6 * one.title.height());
     QVERIFY(two.figure.panels.front().top() >= two.title.bottom());
     const QByteArray svg = hsui::encodeSlide(slide, size, hsui::FigureFormat::Svg);
@@ -293,7 +308,11 @@ void TestSlides::animationFrames()
     const std::vector<hs::Sample> run = defaultRun(40);
     QTemporaryDir dir;
     hsui::AnimationRequest request;
-    request.slide = slideOf(run, *[] { std::string e; return hsui::parseViews(QStringLiteral("servo,v,y"), e); }());
+    request.slide = slideOf(
+        run, *[] {
+            std::string e;
+            return hsui::parseViews(QStringLiteral("servo,v,y"), e);
+        }());
     request.slide.cursor = true;
     request.slide.figure.window = hsui::TimeWindow{10, 30};
     request.size = QSize(480, 270);
@@ -301,7 +320,8 @@ void TestSlides::animationFrames()
     request.speed = 10; // 20 time units in 2 s of video: 24 frames
     request.target = dir.filePath(QStringLiteral("frames"));
     std::vector<int> progress;
-    const hsui::AnimationResult result = hsui::exportAnimation(request, [&](int done, int) { progress.push_back(done); });
+    const hsui::AnimationResult result =
+        hsui::exportAnimation(request, [&](int done, int) { progress.push_back(done); });
     QVERIFY2(result.ok, result.message.c_str());
     QCOMPARE(result.frames, 24);
     QCOMPARE(progress.size(), std::size_t(24));
@@ -311,7 +331,8 @@ void TestSlides::animationFrames()
     QCOMPARE(files.front(), QStringLiteral("frame_00000.png"));
     QCOMPARE(files.back(), QStringLiteral("frame_00023.png"));
     // No temporary left beside the target.
-    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{QStringLiteral("frames")});
+    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot),
+             QStringList{QStringLiteral("frames")});
     // Each frame decodes at the asked size; the cursor moves: the column of frame k's cursor is
     // dark in frame k and not in frame 0.
     const hsui::SlideLayout layout = hsui::layoutSlide(request.slide, request.size);
@@ -343,7 +364,8 @@ void TestSlides::animationCancelled()
     QTemporaryDir dir;
     hsui::AnimationRequest request = smallRequest(run, dir.filePath(QStringLiteral("frames")), 1);
     std::atomic<bool> cancel{false};
-    const hsui::AnimationResult result = hsui::exportAnimation(request, [&](int done, int) { cancel = done >= 3; }, &cancel);
+    const hsui::AnimationResult result = hsui::exportAnimation(
+        request, [&](int done, int) { cancel = done >= 3; }, &cancel);
     QVERIFY(!result.ok);
     QVERIFY(result.cancelled);
     QVERIFY(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).isEmpty());
@@ -381,7 +403,7 @@ void TestSlides::animationMp4()
         QVERIFY(probe.waitForFinished(60000));
         const QString line = QString::fromUtf8(probe.readAllStandardOutput()).trimmed();
         QCOMPARE(line, QString::fromLatin1(name).endsWith(QLatin1String("mp4")) ? QStringLiteral("322,182,30")
-                                                                                 : QStringLiteral("321,181,30"));
+                                                                                : QStringLiteral("321,181,30"));
     }
     QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).size(), 2);
 }

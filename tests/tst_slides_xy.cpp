@@ -62,8 +62,8 @@ hsui::Slide slideOf(const std::vector<hs::Sample>& run, const hs::Parameters& p,
 // Dark pixels (the characteristic's colour) within `radius` of p.
 int darkNear(const QImage& image, QPointF p, int radius = 2)
 {
-    const QRect r(static_cast<int>(std::lround(p.x())) - radius, static_cast<int>(std::lround(p.y())) - radius, 2 * radius + 1,
-                  2 * radius + 1);
+    const QRect r(static_cast<int>(std::lround(p.x())) - radius, static_cast<int>(std::lround(p.y())) - radius,
+                  2 * radius + 1, 2 * radius + 1);
     return hstest::countNear(image, r, QColor(30, 30, 34), 90);
 }
 
@@ -88,7 +88,8 @@ void TestSlidesXY::viewsParseAndLayOut()
     QCOMPARE(views->panels, (std::vector<std::string>{"v"}));
     QCOMPARE(hsui::viewsText(*views), QStringLiteral("v,fv,phase"));
     QVERIFY(!hsui::parseViews(QStringLiteral("fv,torque"), error));
-    QVERIFY2(QString::fromStdString(error).contains(QStringLiteral("servo, v, y, p1, p2, friction, fv, phase")), error.c_str());
+    QVERIFY2(QString::fromStdString(error).contains(QStringLiteral("servo, v, y, p1, p2, friction, fv, phase")),
+             error.c_str());
 
     const hs::Parameters p = peakedFriction();
     const std::vector<hs::Sample> run = runOf(p, 120);
@@ -151,8 +152,10 @@ void TestSlidesXY::frictionLawShowsCoulombAndTheStickBand()
     // The sliding branches: flat at +f_c for v > 0 and -f_c for v < 0, nowhere at +-f_s away from 0.
     const double vRight = 0.8 * L.x1, vLeft = 0.8 * L.x0;
     for (double u : {0.25, 0.5, 0.75}) {
-        QVERIFY2(darkNear(image, L.map(u * vRight, p.coulomb)) > 0, qPrintable(QStringLiteral("no +f_c branch at v = %1").arg(u * vRight)));
-        QVERIFY2(darkNear(image, L.map(u * vLeft, -p.coulomb)) > 0, qPrintable(QStringLiteral("no -f_c branch at v = %1").arg(u * vLeft)));
+        QVERIFY2(darkNear(image, L.map(u * vRight, p.coulomb)) > 0,
+                 qPrintable(QStringLiteral("no +f_c branch at v = %1").arg(u * vRight)));
+        QVERIFY2(darkNear(image, L.map(u * vLeft, -p.coulomb)) > 0,
+                 qPrintable(QStringLiteral("no -f_c branch at v = %1").arg(u * vLeft)));
         QCOMPARE(darkNear(image, L.map(u * vRight, p.stiction)), 0);
     }
     // The run's slipping samples: F_f = +-f_c exactly (Coulomb), drawn in the friction colour.
@@ -188,7 +191,9 @@ void TestSlidesXY::phasePortraitRingsSitAtRest()
         QCOMPARE(s.v, 0.0); // at rest: the ring is on the v = 0 line
         const QPointF q = L.map(s.y, 0.0);
         const int r = static_cast<int>(std::ceil(4.5 * L.scale)) + 2;
-        QVERIFY2(hstest::countNear(image, QRect(static_cast<int>(q.x()) - r, static_cast<int>(q.y()) - r, 2 * r + 1, 2 * r + 1), ring, 40) > 4,
+        QVERIFY2(hstest::countNear(
+                     image, QRect(static_cast<int>(q.x()) - r, static_cast<int>(q.y()) - r, 2 * r + 1, 2 * r + 1), ring,
+                     40) > 4,
                  qPrintable(QStringLiteral("no stick ring at y = %1 (t = %2)").arg(s.y).arg(s.t)));
         ++rings;
     }
@@ -215,9 +220,11 @@ void TestSlidesXY::animationFramePointIsTheInstant()
         });
         const hs::Sample s = hsui::sampleAt(slide.servoRun, t);
         for (const hsui::XYLayout& xy : L.xy) {
-            const QPointF q = xy.map(hsui::xyOf(xy.key, s, slide.figure.units).x(), hsui::xyOf(xy.key, s, slide.figure.units).y());
+            const QPointF q =
+                xy.map(hsui::xyOf(xy.key, s, slide.figure.units).x(), hsui::xyOf(xy.key, s, slide.figure.units).y());
             const QRect centre(static_cast<int>(q.x()) - 2, static_cast<int>(q.y()) - 2, 5, 5);
-            QVERIFY2(hstest::countNear(frame, centre, red, 40) >= 9, qPrintable(QStringLiteral("%1 at t = %2").arg(QString::fromStdString(xy.key)).arg(t)));
+            QVERIFY2(hstest::countNear(frame, centre, red, 40) >= 9,
+                     qPrintable(QStringLiteral("%1 at t = %2").arg(QString::fromStdString(xy.key)).arg(t)));
             // And only there: no red point elsewhere in the panel.
             QVERIFY(hstest::countNear(frame, xy.area.toRect(), red, 40) < 200);
         }

@@ -118,8 +118,8 @@ Original original(const stiff_detail::Tableau& t)
 std::vector<double> orderResiduals(const Original& o, const Vec& w, int order, double s = 1)
 {
     const double g = o.gamma;
-    const Vec alpha1 = times(o.alpha, kOnes);          // alpha_j
-    const Vec beta1 = times(o.betaPrime, kOnes);       // beta'_j
+    const Vec alpha1 = times(o.alpha, kOnes);    // alpha_j
+    const Vec beta1 = times(o.betaPrime, kOnes); // beta'_j
     const Vec alpha2 = elementwise(alpha1, alpha1);
     std::vector<double> r;
     r.push_back(dot(w, kOnes) - s);
@@ -133,7 +133,8 @@ std::vector<double> orderResiduals(const Original& o, const Vec& w, int order, d
         r.push_back(dot(w, elementwise(alpha2, alpha1)) - 1.0 / 4);
         r.push_back(dot(w, elementwise(alpha1, times(o.alpha, beta1))) - (1.0 / 8 - g / 3));
         r.push_back(dot(w, times(o.betaPrime, alpha2)) - (1.0 / 12 - g / 3));
-        r.push_back(dot(w, times(o.betaPrime, times(o.betaPrime, beta1))) - (1.0 / 24 - g / 2 + 1.5 * g * g - g * g * g));
+        r.push_back(dot(w, times(o.betaPrime, times(o.betaPrime, beta1))) -
+                    (1.0 / 24 - g / 2 + 1.5 * g * g - g * g * g));
     }
     return r;
 }
@@ -156,9 +157,9 @@ struct Problem {
     std::function<void(const StiffState&, double, StiffMatrix&, StiffState&)> jacobian; // exact
     std::function<StiffState(double)> exact;
     bool timeDependent;
-    int n0 = 8;      // the coarsest run's steps for Rosenbrock 4 (in its asymptotic range) ...
-    int n0Dopri = 8; // ... and for DOPRI5
-    bool stiff = false;  // not for the explicit method
+    int n0 = 8;           // the coarsest run's steps for Rosenbrock 4 (in its asymptotic range) ...
+    int n0Dopri = 8;      // ... and for DOPRI5
+    bool stiff = false;   // not for the explicit method
     double floor = 1e-12; // errors below are round-off, not the method's (1e-14 where it is damped)
 };
 
@@ -166,13 +167,21 @@ struct Problem {
 Problem proband(double lambda, double t1, int n0)
 {
     const QString name = QStringLiteral("x' = -%1 (x - cos t) - sin t").arg(lambda);
-    return {name.toStdString(), 1, t1,
-            [lambda](const StiffState& x, StiffState& d, double t) { d[0] = -lambda * (x[0] - std::cos(t)) - std::sin(t); },
-            [lambda](const StiffState&, double t, StiffMatrix& j, StiffState& ft) {
-                j[0][0] = -lambda;
-                ft[0] = -lambda * std::sin(t) - std::cos(t);
-            },
-            [](double t) { return StiffState{std::cos(t)}; }, true, n0, n0, true, 1e-14};
+    return {
+        name.toStdString(),
+        1,
+        t1,
+        [lambda](const StiffState& x, StiffState& d, double t) { d[0] = -lambda * (x[0] - std::cos(t)) - std::sin(t); },
+        [lambda](const StiffState&, double t, StiffMatrix& j, StiffState& ft) {
+            j[0][0] = -lambda;
+            ft[0] = -lambda * std::sin(t) - std::cos(t);
+        },
+        [](double t) { return StiffState{std::cos(t)}; },
+        true,
+        n0,
+        n0,
+        true,
+        1e-14};
 }
 
 std::vector<Problem> problems()
@@ -202,7 +211,10 @@ std::vector<Problem> problems()
                      j[0][1] = 1;
                      j[1][0] = -1;
                  },
-                 [](double t) { return StiffState{std::cos(t), -std::sin(t)}; }, false});
+                 [](double t) {
+                     return StiffState{std::cos(t), -std::sin(t)};
+                 },
+                 false});
     return p;
 }
 
@@ -301,7 +313,9 @@ std::vector<double> observedOrders(const Problem& p, Method method, Measure meas
 
 const char* methodName(Method m)
 {
-    return m == Method::Rosenbrock ? "rosenbrock4 (corrected)" : m == Method::BoostRosenbrock ? "rosenbrock4 (Boost's table)" : "dopri5";
+    return m == Method::Rosenbrock        ? "rosenbrock4 (corrected)"
+           : m == Method::BoostRosenbrock ? "rosenbrock4 (Boost's table)"
+                                          : "dopri5";
 }
 
 } // namespace
@@ -409,7 +423,8 @@ void TestSteppers::fixedStepOrder()
     QFETCH(double, minimumOrder);
     const Problem p = problems()[problem];
     QString table;
-    const std::vector<double> orders = observedOrders(p, static_cast<Method>(method), static_cast<Measure>(measure), &table);
+    const std::vector<double> orders =
+        observedOrders(p, static_cast<Method>(method), static_cast<Measure>(measure), &table);
     qInfo("%s", qPrintable(table));
     QVERIFY2(orders.size() >= 3, qPrintable(table));
     for (double o : orders)
@@ -428,8 +443,8 @@ void TestSteppers::stiffRange()
             const double h = p.t1 / n;
             const double e = fixedStepError(p, Method::Rosenbrock, n, Measure::Steps);
             const double boost = fixedStepError(p, Method::BoostRosenbrock, n, Measure::Steps);
-            qInfo("lambda %g, n %d (h lambda %g): error %.3g = %.3g h / lambda; Boost's table %.3g", lambda, n, h * lambda, e,
-                  e * lambda / h, boost);
+            qInfo("lambda %g, n %d (h lambda %g): error %.3g = %.3g h / lambda; Boost's table %.3g", lambda, n,
+                  h * lambda, e, e * lambda / h, boost);
             QVERIFY(e <= 0.05 * h / lambda);
             QVERIFY(boost >= 2 * h / lambda);
         }

@@ -110,8 +110,8 @@ void TestStudy::sweepRefusesBadValues_data()
     QTest::addColumn<QStringList>("mentions");
     QTest::newRow("unknown key") << "massive" << QList<double>{1.0} << QStringList{"massive"};
     QTest::newRow("out of range") << "mass" << QList<double>{0.5, -1.0} << QStringList{"mass", "-1", "[0.01, 100]"};
-    QTest::newRow("coulomb above stiction") << "coulomb" << QList<double>{0.1, 0.5}
-                                            << QStringList{"coulomb = 0.5", "stiction must be >= coulomb"};
+    QTest::newRow("coulomb above stiction")
+        << "coulomb" << QList<double>{0.1, 0.5} << QStringList{"coulomb = 0.5", "stiction must be >= coulomb"};
     QTest::newRow("no values") << "mass" << QList<double>{} << QStringList{"mass"};
 }
 
@@ -228,8 +228,8 @@ void TestStudy::runScenarioSlicesAreOneRun()
 void TestStudy::sameSampleSeesEveryField_data()
 {
     QTest::addColumn<int>("field");
-    const char* names[] = {"t", "z", "y", "v", "p1", "p2", "friction", "drivingForce", "qa", "qb", "u",
-                           "motion", "cavitating1", "cavitating2"};
+    const char* names[] = {"t",  "z",  "y", "v",      "p1",          "p2",         "friction", "drivingForce",
+                           "qa", "qb", "u", "motion", "cavitating1", "cavitating2"};
     for (int k = 0; k < 14; ++k)
         QTest::newRow(names[k]) << k;
 }
@@ -238,8 +238,18 @@ void TestStudy::sameSampleSeesEveryField()
 {
     QFETCH(int, field);
     Sample a;
-    a.t = 1; a.spool = 0.1; a.y = 0.2; a.v = 0.3; a.p1 = 0.4; a.p2 = 0.5; a.friction = 0.6;
-    a.drivingForce = 0.7; a.qa = 0.8; a.qb = 0.9; a.u = 0.15; a.motion = Motion::SlipForward;
+    a.t = 1;
+    a.spool = 0.1;
+    a.y = 0.2;
+    a.v = 0.3;
+    a.p1 = 0.4;
+    a.p2 = 0.5;
+    a.friction = 0.6;
+    a.drivingForce = 0.7;
+    a.qa = 0.8;
+    a.qb = 0.9;
+    a.u = 0.15;
+    a.motion = Motion::SlipForward;
     Sample b = a;
     QVERIFY(sameSample(a, b));
     double* numbers[] = {&b.t, &b.spool, &b.y, &b.v, &b.p1, &b.p2, &b.friction, &b.drivingForce, &b.qa, &b.qb, &b.u};
@@ -266,11 +276,16 @@ void TestStudy::valueListRefuses_data()
     QTest::addColumn<QString>("key");
     QTest::addColumn<QString>("text");
     QTest::addColumn<QStringList>("mentions");
-    QTest::newRow("empty item") << "mass" << "1,,2" << QStringList{"mass", "value 2", "empty"};
-    QTest::newRow("empty text") << "mass" << "" << QStringList{"mass", "value 1", "empty"};
-    QTest::newRow("not a number") << "k2" << "200, abc" << QStringList{"k2", "value 2", "abc"};
-    QTest::newRow("out of range") << "mass" << "1, -3" << QStringList{"mass", "-3", "[0.01, 100]"};
-    QTest::newRow("bad choice") << "input" << "sine, ramp" << QStringList{"input", "ramp"};
+    QTest::newRow("empty item") << "mass"
+                                << "1,,2" << QStringList{"mass", "value 2", "empty"};
+    QTest::newRow("empty text") << "mass"
+                                << "" << QStringList{"mass", "value 1", "empty"};
+    QTest::newRow("not a number") << "k2"
+                                  << "200, abc" << QStringList{"k2", "value 2", "abc"};
+    QTest::newRow("out of range") << "mass"
+                                  << "1, -3" << QStringList{"mass", "-3", "[0.01, 100]"};
+    QTest::newRow("bad choice") << "input"
+                                << "sine, ramp" << QStringList{"input", "ramp"};
     QTest::newRow("too many") << "mass" << QString("1,").repeated(40) + "1" << QStringList{"mass", "41", "at most 32"};
 }
 
@@ -301,9 +316,12 @@ void TestStudy::valueListAndRange()
     QVERIFY(std::abs(log.values[1] - 1.0) < 1e-15);
     const ValueList lin = parseValueRange(*findParameter("viscous"), "0", "1", 3, false);
     QCOMPARE(lin.values, (std::vector<double>{0, 0.5, 1}));
-    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("viscous"), "0", "1", 3, true).error).contains("log"));
-    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("mass"), "1", "2", 1, false).error).contains("count 1"));
-    QVERIFY(QString::fromStdString(parseValueRange(*findParameter("input"), "0", "1", 2, false).error).contains("choice"));
+    QVERIFY(
+        QString::fromStdString(parseValueRange(*findParameter("viscous"), "0", "1", 3, true).error).contains("log"));
+    QVERIFY(
+        QString::fromStdString(parseValueRange(*findParameter("mass"), "1", "2", 1, false).error).contains("count 1"));
+    QVERIFY(
+        QString::fromStdString(parseValueRange(*findParameter("input"), "0", "1", 2, false).error).contains("choice"));
     QVERIFY(QString::fromStdString(parseValueRange(*findParameter("mass"), "1", "", 2, false).error).contains("to"));
 }
 

@@ -210,8 +210,8 @@ void TestTimeline::eventLogBounded()
     QCOMPARE(log.at(0).event.t, 2.0);
     QCOMPARE(log.dropped(), std::uint64_t(2));
     QCOMPARE(log.count(hs::EventKind::Stick), std::size_t(3));
-    QVERIFY(!log.nth(hs::EventKind::Stick, 1)); // t = 0, dropped
-    QCOMPARE(*log.nth(hs::EventKind::Stick, 2), std::size_t(0)); // t = 2
+    QVERIFY(!log.nth(hs::EventKind::Stick, 1));                      // t = 0, dropped
+    QCOMPARE(*log.nth(hs::EventKind::Stick, 2), std::size_t(0));     // t = 2
     QCOMPARE(*log.nth(hs::EventKind::Breakaway, 3), std::size_t(3)); // t = 5
     QVERIFY(!log.nth(hs::EventKind::Breakaway, 4));
     QCOMPARE(log.firstAfter(3.0), std::size_t(2));
@@ -257,8 +257,9 @@ void TestTimeline::dragPausesAndMoves()
     QVERIFY2(std::abs(w.timeCursor().time() - map.t(x0)) <= (hsui::TimelineWidget::snapPixels + 1) * pixel,
              qPrintable(QStringLiteral("cursor %1, pressed at %2").arg(w.timeCursor().time()).arg(map.t(x0))));
     // Dragging moves it (QTest::mouseMove carries no button: send the move event itself).
-    QMouseEvent move(QEvent::MouseMove, QPointF(x1, strip.center().y()), timeline.mapToGlobal(QPointF(x1, strip.center().y())),
-                     Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(x1, strip.center().y()),
+                     timeline.mapToGlobal(QPointF(x1, strip.center().y())), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
     QApplication::sendEvent(&timeline, &move);
     QTest::mouseRelease(&timeline, Qt::LeftButton, {}, QPoint(x1, strip.center().y()));
     const hsui::TimeAxisMap after = timeline.map();
@@ -280,7 +281,8 @@ void TestTimeline::plotsFollowCursor()
     // A time far before the window: the plots move to show it.
     w.timeCursor().seek(500.0);
     hsui::TimeWindow shown = w.plotPanel().shownWindow();
-    QVERIFY2(shown.t0 <= 500.0 && 500.0 <= shown.t1, qPrintable(QStringLiteral("[%1, %2]").arg(shown.t0).arg(shown.t1)));
+    QVERIFY2(shown.t0 <= 500.0 && 500.0 <= shown.t1,
+             qPrintable(QStringLiteral("[%1, %2]").arg(shown.t0).arg(shown.t1)));
     QVERIFY(std::abs(shown.t1 - shown.t0 - length) < 1e-9 * length);
     // A move inside the window keeps it still.
     w.timeCursor().seek(500.0 + 0.2 * length);
@@ -307,7 +309,8 @@ void TestTimeline::stepOrderAndEnds()
     QVERIFY(cursor.live());
     QString text = cursor.stepEvent(-1);
     QCOMPARE(*cursor.eventIndex(), usable - 1);
-    QVERIFY2(text.startsWith(QString::fromUtf8(hs::eventKindName(events.at(usable - 1).event.kind).data())), qPrintable(text));
+    QVERIFY2(text.startsWith(QString::fromUtf8(hs::eventKindName(events.at(usable - 1).event.kind).data())),
+             qPrintable(text));
     QVERIFY(text.contains(QStringLiteral("->")));
     // Then every earlier event in order, each at its own time.
     for (std::size_t i = usable - 1; i-- > 0;) {

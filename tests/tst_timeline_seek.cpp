@@ -53,22 +53,37 @@ void TestTimelineSeek::seekParsing_data()
     QTest::addColumn<QString>("value");
     QTest::addColumn<bool>("ok");
     QTest::addColumn<QString>("needle"); // in the message, or the parsed kind:n / time
-    QTest::newRow("time") << "seek" << "250.5" << true << "250.5";
-    QTest::newRow("time zero") << "seek" << "0" << true << "0";
-    QTest::newRow("time negative") << "seek" << "-1" << false << "--seek -1: expected a time from 0 to 1e+07";
-    QTest::newRow("time text") << "seek" << "soon" << false << "--seek soon: expected a time from 0";
-    QTest::newRow("time nan") << "seek" << "nan" << false << "expected a time";
-    QTest::newRow("time too large") << "seek" << "2e7" << false << "expected a time from 0 to 1e+07";
-    QTest::newRow("event") << "seek-event" << "stick:3" << true << "stick:3";
-    QTest::newRow("event upper case") << "seek-event" << "Breakaway:1" << true << "breakaway:1";
-    QTest::newRow("event cavitation") << "seek-event" << "cavitation_start:2" << true << "cavitation_start:2";
-    QTest::newRow("event unknown kind") << "seek-event" << "slip:2" << false
-                                        << "unknown event kind 'slip'; expected KIND:N with KIND one of "
-                                           "stick|breakaway|reversal|stop_hit|stop_release|cavitation_start|cavitation_end";
-    QTest::newRow("event no count") << "seek-event" << "stick" << false << "--seek-event stick: no ':N'";
-    QTest::newRow("event zero") << "seek-event" << "stick:0" << false << "bad count '0'";
-    QTest::newRow("event fraction") << "seek-event" << "stick:1.5" << false << "bad count '1.5'";
-    QTest::newRow("event negative") << "seek-event" << "stick:-2" << false << "N a whole number from 1 to 1000000";
+    QTest::newRow("time") << "seek"
+                          << "250.5" << true << "250.5";
+    QTest::newRow("time zero") << "seek"
+                               << "0" << true << "0";
+    QTest::newRow("time negative") << "seek"
+                                   << "-1" << false << "--seek -1: expected a time from 0 to 1e+07";
+    QTest::newRow("time text") << "seek"
+                               << "soon" << false << "--seek soon: expected a time from 0";
+    QTest::newRow("time nan") << "seek"
+                              << "nan" << false << "expected a time";
+    QTest::newRow("time too large") << "seek"
+                                    << "2e7" << false << "expected a time from 0 to 1e+07";
+    QTest::newRow("event") << "seek-event"
+                           << "stick:3" << true << "stick:3";
+    QTest::newRow("event upper case") << "seek-event"
+                                      << "Breakaway:1" << true << "breakaway:1";
+    QTest::newRow("event cavitation") << "seek-event"
+                                      << "cavitation_start:2" << true << "cavitation_start:2";
+    QTest::newRow("event unknown kind")
+        << "seek-event"
+        << "slip:2" << false
+        << "unknown event kind 'slip'; expected KIND:N with KIND one of "
+           "stick|breakaway|reversal|stop_hit|stop_release|cavitation_start|cavitation_end";
+    QTest::newRow("event no count") << "seek-event"
+                                    << "stick" << false << "--seek-event stick: no ':N'";
+    QTest::newRow("event zero") << "seek-event"
+                                << "stick:0" << false << "bad count '0'";
+    QTest::newRow("event fraction") << "seek-event"
+                                    << "stick:1.5" << false << "bad count '1.5'";
+    QTest::newRow("event negative") << "seek-event"
+                                    << "stick:-2" << false << "N a whole number from 1 to 1000000";
 }
 
 void TestTimelineSeek::seekParsing()
@@ -88,7 +103,9 @@ void TestTimelineSeek::seekParsing()
         const hsui::SeekEventParse r = hsui::parseSeekEvent(value);
         QCOMPARE(r.event.has_value(), ok);
         if (ok)
-            QCOMPARE(QStringLiteral("%1:%2").arg(QString::fromUtf8(hs::eventKindName(r.event->kind).data())).arg(r.event->n), needle);
+            QCOMPARE(
+                QStringLiteral("%1:%2").arg(QString::fromUtf8(hs::eventKindName(r.event->kind).data())).arg(r.event->n),
+                needle);
         else
             QVERIFY2(r.error.contains(needle), qPrintable(r.error));
     }
@@ -98,11 +115,14 @@ void TestTimelineSeek::commandLineRefusesBadSeek_data()
 {
     QTest::addColumn<QStringList>("arguments");
     QTest::addColumn<QString>("message");
-    QTest::newRow("negative time") << QStringList{"--seek", "-5"} << "hydroservo: --seek -5: expected a time from 0 to 1e+07";
-    QTest::newRow("unknown kind") << QStringList{"--seek-event", "slip:2"}
-                                  << "hydroservo: --seek-event slip:2: unknown event kind 'slip'; expected KIND:N with KIND one of stick|";
+    QTest::newRow("negative time") << QStringList{"--seek", "-5"}
+                                   << "hydroservo: --seek -5: expected a time from 0 to 1e+07";
+    QTest::newRow("unknown kind")
+        << QStringList{"--seek-event", "slip:2"}
+        << "hydroservo: --seek-event slip:2: unknown event kind 'slip'; expected KIND:N with KIND one of stick|";
     QTest::newRow("no count") << QStringList{"--seek-event", "breakaway"} << "--seek-event breakaway: no ':N'";
-    QTest::newRow("both") << QStringList{"--seek", "10", "--seek-event", "stick:1"} << "--seek and --seek-event: give one of them";
+    QTest::newRow("both") << QStringList{"--seek", "10", "--seek-event", "stick:1"}
+                          << "--seek and --seek-event: give one of them";
 }
 
 void TestTimelineSeek::commandLineRefusesBadSeek()

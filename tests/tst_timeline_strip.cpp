@@ -80,7 +80,8 @@ void TestTimelineStrip::stripShowsTheShareOfEachStateInEachColumn()
     QVERIFY(history.size() > 1000);
     // The time of each state in each column, from the samples: sample i holds until sample i + 1.
     const int columns = strip.width();
-    std::vector<std::array<double, hsui::kStripStates>> share(static_cast<std::size_t>(columns), std::array<double, hsui::kStripStates>{});
+    std::vector<std::array<double, hsui::kStripStates>> share(static_cast<std::size_t>(columns),
+                                                              std::array<double, hsui::kStripStates>{});
     const double width = (map.t1 - map.t0) / columns;
     for (std::size_t i = 0; i + 1 < history.size(); ++i) {
         const auto state = static_cast<std::size_t>(hsui::stripState(history.at(i)));
@@ -104,10 +105,15 @@ void TestTimelineStrip::stripShowsTheShareOfEachStateInEachColumn()
         for (int y = strip.bottom() - 1; y > strip.top(); --y) { // inside the frame
             const auto it = std::find(colors.begin(), colors.end(), m_image.pixelColor(x, y));
             if (it == colors.end())
-                QFAIL(qPrintable(QStringLiteral("column %1, row %2: %3 is no state's colour").arg(k).arg(y).arg(m_image.pixelColor(x, y).name())));
+                QFAIL(qPrintable(QStringLiteral("column %1, row %2: %3 is no state's colour")
+                                     .arg(k)
+                                     .arg(y)
+                                     .arg(m_image.pixelColor(x, y).name())));
             const auto st = static_cast<std::size_t>(it - colors.begin());
             if (st < below)
-                QFAIL(qPrintable(QStringLiteral("column %1: %2 drawn above %3").arg(k).arg(colors[st].name(), colors[below].name())));
+                QFAIL(qPrintable(QStringLiteral("column %1: %2 drawn above %3")
+                                     .arg(k)
+                                     .arg(colors[st].name(), colors[below].name())));
             below = st;
             ++pixels[st];
         }
@@ -123,12 +129,14 @@ void TestTimelineStrip::stripShowsTheShareOfEachStateInEachColumn()
         mixed += present > 1 ? 1 : 0;
     }
     for (std::size_t st = 0; st < hsui::kStripStates; ++st)
-        qInfo("%-16s %6.0f px drawn, %6.0f px from the samples", std::string(hsui::stripStateName(static_cast<hsui::StripState>(st))).c_str(),
-              drawn[st], expected[st]);
-    qInfo("%d columns, %d of them of more than one state; the worst state of a column off by %d px of %d", columns, mixed, worst,
-          strip.height());
+        qInfo("%-16s %6.0f px drawn, %6.0f px from the samples",
+              std::string(hsui::stripStateName(static_cast<hsui::StripState>(st))).c_str(), drawn[st], expected[st]);
+    qInfo("%d columns, %d of them of more than one state; the worst state of a column off by %d px of %d", columns,
+          mixed, worst, strip.height());
     QVERIFY2(mixed > 10, "the default preset's stick-slip should leave columns of more than one state");
-    QVERIFY2(worst <= 2, qPrintable(QStringLiteral("a state's share of a column is off by %1 px of %2").arg(worst).arg(strip.height())));
+    QVERIFY2(
+        worst <= 2,
+        qPrintable(QStringLiteral("a state's share of a column is off by %1 px of %2").arg(worst).arg(strip.height())));
 }
 
 void TestTimelineStrip::eventRowShowsTheLatestEventOfEachColumn()
@@ -170,7 +178,8 @@ void TestTimelineStrip::marksThinnedToOnePerColumnAndKind()
         std::set<std::pair<long long, QRgb>> want, got;
         for (std::size_t i = 0; i < events.size(); ++i) {
             const hs::Event& e = events.at(i).event;
-            want.insert({static_cast<long long>((e.t - t0) * columns / (t1 - t0)), hsui::TimelineWidget::eventColor(e.kind).rgba()});
+            want.insert({static_cast<long long>((e.t - t0) * columns / (t1 - t0)),
+                         hsui::TimelineWidget::eventColor(e.kind).rgba()});
         }
         for (const hsui::Marker& m : marks) {
             QVERIFY(m.t >= t0 && m.t <= t1);
@@ -198,8 +207,8 @@ void TestTimelineStrip::seekOnAFamilyPreset()
     const auto runGui = [&](const QString& seek, const QString& shot, QString& err) {
         QProcess gui;
         gui.setProcessEnvironment(env);
-        gui.start(QStringLiteral(HS_GUI_PATH), {QStringLiteral("--preset"), QStringLiteral("fig13"), QStringLiteral("--seek"), seek,
-                                                 QStringLiteral("--screenshot"), shot});
+        gui.start(QStringLiteral(HS_GUI_PATH), {QStringLiteral("--preset"), QStringLiteral("fig13"),
+                                                QStringLiteral("--seek"), seek, QStringLiteral("--screenshot"), shot});
         if (!gui.waitForFinished(90000))
             return -1;
         err = QString::fromUtf8(gui.readAllStandardError());
@@ -220,8 +229,9 @@ void TestTimelineStrip::seekOnAFamilyPreset()
     // message above is the one of that refusal (the wait's own ends "not reached within"). The
     // wall time is printed, and bounded only in the perf mode (HS_PERF_FULL=1).
     QVERIFY2(!err.contains(QStringLiteral("not reached within")), qPrintable(err));
-    qInfo("a seek past the family's end refused after %.1f s (the GUI's start, the family and the run included); load %s",
-          static_cast<double>(clock.elapsed()) / 1e3, hstest::loadAverage().constData());
+    qInfo(
+        "a seek past the family's end refused after %.1f s (the GUI's start, the family and the run included); load %s",
+        static_cast<double>(clock.elapsed()) / 1e3, hstest::loadAverage().constData());
     if (hstest::perfMode())
         QVERIFY2(clock.elapsed() < 40000, qPrintable(QStringLiteral("%1 ms").arg(clock.elapsed())));
 }

@@ -163,11 +163,16 @@ void TestUnits::roundTrip()
     p.leak_external = 0.002;
     p.omega = 0.7;
     const Parameters back = toNondimensional(base, toPhysical(base, p), p);
-    for (const auto& [a, b] : {std::pair{back.mass, p.mass}, {back.viscous, p.viscous},
-                               {back.spring, p.spring}, {back.coulomb, p.coulomb},
-                               {back.stiction, p.stiction}, {back.underlap, p.underlap},
-                               {back.k2, p.k2}, {back.leak_internal, p.leak_internal},
-                               {back.leak_external, p.leak_external}, {back.omega, p.omega}})
+    for (const auto& [a, b] : {std::pair{back.mass, p.mass},
+                               {back.viscous, p.viscous},
+                               {back.spring, p.spring},
+                               {back.coulomb, p.coulomb},
+                               {back.stiction, p.stiction},
+                               {back.underlap, p.underlap},
+                               {back.k2, p.k2},
+                               {back.leak_internal, p.leak_internal},
+                               {back.leak_external, p.leak_external},
+                               {back.omega, p.omega}})
         QVERIFY2(std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)),
                  qPrintable(QString("%1 vs %2").arg(a, 0, 'g', 17).arg(b, 0, 'g', 17)));
 }
@@ -215,19 +220,19 @@ void TestUnits::everyDimensionRoundTrips()
     // SI per nondimensional 1, by dimension.
     const auto siPerUnit = [&](PhysicalDim dim) -> double {
         switch (dim) {
-        case PhysicalDim::Mass: return ps * ap * tc * tc / zmax;           // (5.1)
-        case PhysicalDim::Viscous: return ps * ap * tc / zmax;             // (5.2)
-        case PhysicalDim::Spring: return ps * ap / zmax;                   // (5.3)
-        case PhysicalDim::Force: return ps * ap;                           // (5.4)
+        case PhysicalDim::Mass: return ps * ap * tc * tc / zmax; // (5.1)
+        case PhysicalDim::Viscous: return ps * ap * tc / zmax;   // (5.2)
+        case PhysicalDim::Spring: return ps * ap / zmax;         // (5.3)
+        case PhysicalDim::Force: return ps * ap;                 // (5.4)
         case PhysicalDim::SpoolLength:
-        case PhysicalDim::Displacement: return zmax;                       // (5.5)
-        case PhysicalDim::Leakage: return qmax / ps;                       // (5.6)
-        case PhysicalDim::Frequency: return 1.0 / tc;                      // (5.7)
-        case PhysicalDim::Pressure: return ps;                             // p in P_s
-        case PhysicalDim::SealFriction: return ap;                         // (5.9), N/Pa
-        case PhysicalDim::Velocity: return zmax / tc;                      // Z_max / T_c
-        case PhysicalDim::Flow: return qmax;                               // Q_max
-        case PhysicalDim::Time: return tc;                                 // T_c
+        case PhysicalDim::Displacement: return zmax;                                             // (5.5)
+        case PhysicalDim::Leakage: return qmax / ps;                                             // (5.6)
+        case PhysicalDim::Frequency: return 1.0 / tc;                                            // (5.7)
+        case PhysicalDim::Pressure: return ps;                                                   // p in P_s
+        case PhysicalDim::SealFriction: return ap;                                               // (5.9), N/Pa
+        case PhysicalDim::Velocity: return zmax / tc;                                            // Z_max / T_c
+        case PhysicalDim::Flow: return qmax;                                                     // Q_max
+        case PhysicalDim::Time: return tc;                                                       // T_c
         case PhysicalDim::RatedFlow: return bv * zmax * std::sqrt(base.ratedPressureDrop / 2.0); // (13.11)
         case PhysicalDim::FeedbackGain:
         case PhysicalDim::None: return 1.0;

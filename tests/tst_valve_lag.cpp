@@ -46,7 +46,8 @@ std::shared_ptr<const CommandTrace> held(double u0)
     return trace;
 }
 
-std::vector<Sample> run(const Parameters& p, double duration, double step, std::shared_ptr<const CommandTrace> command = {},
+std::vector<Sample> run(const Parameters& p, double duration, double step,
+                        std::shared_ptr<const CommandTrace> command = {},
                         std::shared_ptr<const std::vector<double>> at = {})
 {
     SimulatorOptions o;
@@ -70,7 +71,10 @@ double underdampedStep(double w, double zeta, double t)
 }
 
 // G_v(jw) written out: 1 / (1 + j w tau) and w_v^2 / (w_v^2 - w^2 + 2 j zeta w_v w).
-std::complex<double> firstOrderLag(double tau, double w) { return 1.0 / std::complex<double>(1.0, w * tau); }
+std::complex<double> firstOrderLag(double tau, double w)
+{
+    return 1.0 / std::complex<double>(1.0, w * tau);
+}
 std::complex<double> secondOrderLag(double wv, double zeta, double w)
 {
     return wv * wv / std::complex<double>(wv * wv - w * w, 2 * zeta * wv * w);
@@ -247,7 +251,8 @@ void TestValveLag::linearModel()
         } else {
             QCOMPARE(lin.spoolPoles.size(), std::size_t(2));
             const std::complex<double> pole(-0.5 * 3.0, 3.0 * std::sqrt(1 - 0.25));
-            QVERIFY(std::abs(lin.spoolPoles[0] - std::conj(pole)) < 1e-14 && std::abs(lin.spoolPoles[1] - pole) < 1e-14);
+            QVERIFY(std::abs(lin.spoolPoles[0] - std::conj(pole)) < 1e-14 &&
+                    std::abs(lin.spoolPoles[1] - pole) < 1e-14);
         }
         for (double w : {0.01, 0.3, 1.0, 3.0, 10.0}) {
             const std::complex<double> g = kind == 1 ? firstOrderLag(0.4, w) : secondOrderLag(3.0, 0.5, w);
@@ -261,7 +266,8 @@ void TestValveLag::linearModel()
         const auto r0 = linearResponse(base, w), r = linearResponse(lin, w);
         for (std::size_t k = 0; k < w.size(); ++k) {
             const std::complex<double> g = kind == 1 ? firstOrderLag(0.4, w[k]) : secondOrderLag(3.0, 0.5, w[k]);
-            QVERIFY(std::abs(r[k].displacement.amplitude - r0[k].displacement.amplitude * std::abs(g)) < 1e-12 * r0[k].displacement.amplitude);
+            QVERIFY(std::abs(r[k].displacement.amplitude - r0[k].displacement.amplitude * std::abs(g)) <
+                    1e-12 * r0[k].displacement.amplitude);
             const double lag = std::remainder(r[k].displacement.phase - r0[k].displacement.phase - std::arg(g), 2 * pi);
             QVERIFY(std::abs(lag) < 1e-12);
         }
@@ -317,7 +323,8 @@ void TestValveLag::convergesToIdealSpool()
         QCOMPARE(lagged.size(), reference.size());
         double gap = 0;
         for (std::size_t k = 0; k < lagged.size(); ++k)
-            gap = std::max({gap, std::abs(lagged[k].y - reference[k].y), std::abs(lagged[k].spool - reference[k].spool)});
+            gap =
+                std::max({gap, std::abs(lagged[k].y - reference[k].y), std::abs(lagged[k].spool - reference[k].spool)});
         gaps.push_back(gap);
         qInfo("tau_v %g: max |y - y_ideal|, |z - z_ideal| = %.3e", tau, gap);
     }
@@ -341,7 +348,8 @@ void TestValveLag::idealSpoolUntouched()
     const auto a = hstest::runSamples(p, 40, 0.1), b = hstest::runSamples(q, 40, 0.1);
     QCOMPARE(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
-        QVERIFY(hstest::sameBits(a[k].y, b[k].y) && hstest::sameBits(a[k].p1, b[k].p1) && hstest::sameBits(a[k].spool, b[k].spool));
+        QVERIFY(hstest::sameBits(a[k].y, b[k].y) && hstest::sameBits(a[k].p1, b[k].p1) &&
+                hstest::sameBits(a[k].spool, b[k].spool));
         QVERIFY(hstest::sameBits(a[k].spool, std::clamp(a[k].u, -1.0, 1.0)));
     }
     Simulator sim(q);
@@ -350,7 +358,8 @@ void TestValveLag::idealSpoolUntouched()
     QCOMPARE(sim.state()[XS], 0.0);
     QCOMPARE(sim.state()[WS], 0.0);
     // A scenario without the new keys reads the ideal spool; with them, the lag.
-    const ScenarioResult old = parseScenario(R"({"format": "hydroservo-scenario", "version": 1, "parameters": {"mass": 0.5}})");
+    const ScenarioResult old =
+        parseScenario(R"({"format": "hydroservo-scenario", "version": 1, "parameters": {"mass": 0.5}})");
     QVERIFY2(old.error.empty(), old.error.c_str());
     QVERIFY(old.scenario.parameters.valve_dynamics == ValveDynamics::Ideal);
     const ScenarioResult lag = parseScenario(R"({"format": "hydroservo-scenario", "version": 1,
@@ -387,7 +396,8 @@ void TestValveLag::physicalKeys()
     // Out of range: the message names the key, the value and the range in Hz.
     const PhysicalValue tooFast[] = {{bandwidth, 1e12}};
     const std::string error = applyPhysical(tooFast, base, p);
-    QVERIFY2(error.find("valve_bandwidth") != std::string::npos && error.find("Hz") != std::string::npos, error.c_str());
+    QVERIFY2(error.find("valve_bandwidth") != std::string::npos && error.find("Hz") != std::string::npos,
+             error.c_str());
 }
 
 // Random valid parameter sets (every law, input, lap, stop and leakage) with a random lag: each

@@ -19,10 +19,22 @@ using hsui::WindowDigest;
 
 namespace {
 
-double readV(const hs::Sample& s) { return s.v; }
-double readY(const hs::Sample& s) { return s.y; }
-bool stuck(const hs::Sample& s) { return s.stuck(); }
-bool cav1(const hs::Sample& s) { return s.cavitating1; }
+double readV(const hs::Sample& s)
+{
+    return s.v;
+}
+double readY(const hs::Sample& s)
+{
+    return s.y;
+}
+bool stuck(const hs::Sample& s)
+{
+    return s.stuck();
+}
+bool cav1(const hs::Sample& s)
+{
+    return s.cavitating1;
+}
 
 // Sample i of a run: a velocity with fine structure, stuck runs of varying length, a rare flag.
 hs::Sample sampleAt(std::size_t i, double dt, double phase)
@@ -69,15 +81,22 @@ void compare(const Digest& got, const Digest& want, const QString& where)
 {
     QCOMPARE(got.points.size(), want.points.size());
     for (std::size_t j = 0; j < got.points.size(); ++j) {
-        QVERIFY2(got.points[j] == want.points[j],
-                 qPrintable(QStringLiteral("%1: signal %2: %3 points, want %4").arg(where).arg(j).arg(got.points[j].size()).arg(want.points[j].size())));
+        QVERIFY2(got.points[j] == want.points[j], qPrintable(QStringLiteral("%1: signal %2: %3 points, want %4")
+                                                                 .arg(where)
+                                                                 .arg(j)
+                                                                 .arg(got.points[j].size())
+                                                                 .arg(want.points[j].size())));
         QCOMPARE(got.ranges[j].min, want.ranges[j].min);
         QCOMPARE(got.ranges[j].max, want.ranges[j].max);
     }
     QCOMPARE(got.shadings.size(), want.shadings.size());
     for (std::size_t f = 0; f < got.shadings.size(); ++f) {
         QVERIFY2(got.shadings[f].intervals.size() == want.shadings[f].intervals.size(),
-                 qPrintable(QStringLiteral("%1: flag %2: %3 intervals, want %4").arg(where).arg(f).arg(got.shadings[f].intervals.size()).arg(want.shadings[f].intervals.size())));
+                 qPrintable(QStringLiteral("%1: flag %2: %3 intervals, want %4")
+                                .arg(where)
+                                .arg(f)
+                                .arg(got.shadings[f].intervals.size())
+                                .arg(want.shadings[f].intervals.size())));
         for (std::size_t k = 0; k < got.shadings[f].intervals.size(); ++k) {
             QCOMPARE(got.shadings[f].intervals[k].from, want.shadings[f].intervals[k].from);
             QCOMPARE(got.shadings[f].intervals[k].to, want.shadings[f].intervals[k].to);
@@ -199,8 +218,12 @@ void TestWindowDigest::slidingCountEqualsACountAfresh()
         if (!history.empty())
             for (std::size_t i = history.lowerBound(history.back().t - length); i < history.size(); ++i, ++total)
                 on += stuck(history.at(i)) ? 1 : 0;
-        QVERIFY2(got.on == on && got.total == total,
-                 qPrintable(QStringLiteral("frame %1: %2 of %3, afresh %4 of %5").arg(frame).arg(got.on).arg(got.total).arg(on).arg(total)));
+        QVERIFY2(got.on == on && got.total == total, qPrintable(QStringLiteral("frame %1: %2 of %3, afresh %4 of %5")
+                                                                    .arg(frame)
+                                                                    .arg(got.on)
+                                                                    .arg(got.total)
+                                                                    .arg(on)
+                                                                    .arg(total)));
     }
 }
 

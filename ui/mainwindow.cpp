@@ -86,7 +86,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     m_scenarios = new ScenarioLoader({*m_controller, *m_study, *m_controls, m_undo, *m_slides}, this);
     connect(m_scenarios, &ScenarioLoader::failed, this, &MainWindow::showError);
     connect(m_scenarios, &ScenarioLoader::message, statusBar(), &QStatusBar::showMessage);
-    connect(m_slides, &SlideExporter::exported, this, [this](const ExportResult& result) { showExport(result, 10000); });
+    connect(m_slides, &SlideExporter::exported, this,
+            [this](const ExportResult& result) { showExport(result, 10000); });
     // The two marks of the timeline are the export's "from t0 to t1" range when both are set.
     connect(m_timeCursor, &TimeCursor::changed, m_slides, [this] {
         m_slides->setMarkedRange(m_timeCursor->markedRange());
@@ -97,7 +98,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
 
     // Refusals and notes of the parameter dock and the control bar in the status bar.
     connect(m_parameterDock, &ParameterDock::message, statusBar(), &QStatusBar::showMessage);
-    connect(m_controls, &ControlBar::refused, this, [this](const QString& message) { statusBar()->showMessage(message, 10000); });
+    connect(m_controls, &ControlBar::refused, this,
+            [this](const QString& message) { statusBar()->showMessage(message, 10000); });
     // The scenario's physical base is the one the units show (the parameter dock shows and edits it).
     connect(m_controller, &SimController::baseChanged, m_units, &DisplayUnits::setBase);
 
@@ -156,7 +158,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent) : QMainWindow
     });
     connect(m_units, &DisplayUnits::changed, this, &MainWindow::onFrame);
     connect(m_controller, &SimController::failed, this, [this](const QString& message) {
-        showError(tr("Simulation stopped"), tr("The simulation failed and was paused; the data so far are kept.\n\n%1").arg(message));
+        showError(tr("Simulation stopped"),
+                  tr("The simulation failed and was paused; the data so far are kept.\n\n%1").arg(message));
     });
 
     // Start: the last session's scenario and view, or the default preset and view.
@@ -233,18 +236,21 @@ void MainWindow::buildLessons(QDockWidget& besideDock)
         m_controls->setWindowLength(std::clamp(scenario.effectiveDuration(), 1.0, 1e6));
     };
     host.setMaxSpeed = [this](bool on) { m_controls->maxSpeedAction()->setChecked(on); };
-    m_lessons = new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(docks::study));
+    m_lessons =
+        new LessonUi(*m_controller, *m_timeCursor, std::move(host), *this, findChild<QDockWidget*>(docks::study));
     tabifyDockWidget(&besideDock, &m_lessons->dock());
     m_lessons->dock().hide();
     connect(m_lessons, &LessonUi::failed, this, &MainWindow::showError);
-    connect(m_lessons, &LessonUi::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
+    connect(m_lessons, &LessonUi::message, this,
+            [this](const QString& text) { statusBar()->showMessage(text, 10000); });
     connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showMarks);
     connect(m_units, &DisplayUnits::changed, this, &MainWindow::showMarks);
 }
 
 void MainWindow::showMarks()
 {
-    m_marks->show(readMarks(m_controller->history(), m_controller->events(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
+    m_marks->show(
+        readMarks(m_controller->history(), m_controller->events(), m_timeCursor->mark(1), m_timeCursor->mark(2)));
 }
 
 void MainWindow::onFrame()
@@ -290,7 +296,8 @@ void MainWindow::buildTimeline()
     // The arrow keys step the cursor where the time is on show (timecursor.hpp).
     centre->addActions({m_timeCursor->sampleBackAction(), m_timeCursor->sampleForwardAction()});
     connect(m_timeCursor, &TimeCursor::changed, this, &MainWindow::showCursor);
-    connect(m_timeCursor, &TimeCursor::message, this, [this](const QString& text) { statusBar()->showMessage(text, 10000); });
+    connect(m_timeCursor, &TimeCursor::message, this,
+            [this](const QString& text) { statusBar()->showMessage(text, 10000); });
 }
 
 void MainWindow::showCursor()
@@ -387,7 +394,8 @@ void MainWindow::exportCsvTo(const QString& path)
 void MainWindow::exportImage(bool svg, QWidget& what, const QString& name)
 {
     const QString filter = svg ? tr("SVG images (*.svg)") : tr("PNG images (*.png)");
-    const QString path = askSavePath(this, tr("Export image"), name + (svg ? QStringLiteral(".svg") : QStringLiteral(".png")), filter);
+    const QString path =
+        askSavePath(this, tr("Export image"), name + (svg ? QStringLiteral(".svg") : QStringLiteral(".png")), filter);
     if (path.isEmpty())
         return;
     // Written here, at once: rendering and encoding take 10-30 ms of the GUI thread; the fsync of

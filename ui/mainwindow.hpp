@@ -27,7 +27,7 @@ class QDockWidget;
 namespace hs {
 struct Measurement;
 struct ScenarioResult;
-}
+} // namespace hs
 
 namespace hsui {
 
@@ -59,8 +59,8 @@ class TimeCursor;
 class TimelineWidget;
 
 struct MainWindowOptions {
-    bool useSettings = true;          // restore and save QSettings
-    bool startRunning = true;         // the default preset runs at once
+    bool useSettings = true;  // restore and save QSettings
+    bool startRunning = true; // the default preset runs at once
     std::size_t historyCapacity = 1'000'000;
 };
 

@@ -90,12 +90,14 @@ void MainWindow::buildDocks()
 void MainWindow::buildMenus()
 {
     QMenu* file = menuBar()->addMenu(tr("&File"));
-    file->addAction(tr("&Open scenario..."), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QString(),
-                                                          tr("Scenarios (*.json);;All files (*)"));
-        if (!path.isEmpty())
-            openScenarioFile(path);
-    })->setShortcut(QKeySequence::Open);
+    file->addAction(tr("&Open scenario..."), this,
+                    [this] {
+                        const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QString(),
+                                                                          tr("Scenarios (*.json);;All files (*)"));
+                        if (!path.isEmpty())
+                            openScenarioFile(path);
+                    })
+        ->setShortcut(QKeySequence::Open);
     file->addAction(m_measured->importAction());
     connect(m_measured->importAction(), &QAction::triggered, this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Import measurement"), QString(),
@@ -107,10 +109,14 @@ void MainWindow::buildMenus()
     file->addSeparator();
     QAction* csv = file->addAction(tr("Export &CSV and scenario..."), this, &MainWindow::exportCsv);
     csv->setShortcut(QKeySequence::Save);
-    file->addAction(tr("Export plots as &PNG..."), this, [this] { exportImage(false, *m_plots, QStringLiteral("hydroservo")); });
-    file->addAction(tr("Export plots as &SVG..."), this, [this] { exportImage(true, *m_plots, QStringLiteral("hydroservo")); });
-    file->addAction(tr("Export animated servo as P&NG..."), this, [this] { exportImage(false, *m_servo, QStringLiteral("servo")); });
-    file->addAction(tr("Export animated servo as S&VG..."), this, [this] { exportImage(true, *m_servo, QStringLiteral("servo")); });
+    file->addAction(tr("Export plots as &PNG..."), this,
+                    [this] { exportImage(false, *m_plots, QStringLiteral("hydroservo")); });
+    file->addAction(tr("Export plots as &SVG..."), this,
+                    [this] { exportImage(true, *m_plots, QStringLiteral("hydroservo")); });
+    file->addAction(tr("Export animated servo as P&NG..."), this,
+                    [this] { exportImage(false, *m_servo, QStringLiteral("servo")); });
+    file->addAction(tr("Export animated servo as S&VG..."), this,
+                    [this] { exportImage(true, *m_servo, QStringLiteral("servo")); });
     file->addSeparator();
     file->addAction(tr("Export &figure (slide)..."), m_slides, &SlideExporter::exportFigure);
     file->addAction(tr("Export &animation (PNG, MP4, GIF)..."), m_slides, &SlideExporter::exportAnimation);
@@ -141,8 +147,8 @@ void MainWindow::buildMenus()
     QMenu* presets = menuBar()->addMenu(tr("&Presets"));
     m_scenarios->fillPresetMenu(*presets);
 
-    m_studyWindows = new StudyWindows({*m_controller, *m_units, *m_study, *m_family, *m_controls, *m_timeCursor, *m_measured,
-                                       m_parameterDock->editor()},
+    m_studyWindows = new StudyWindows({*m_controller, *m_units, *m_study, *m_family, *m_controls, *m_timeCursor,
+                                       *m_measured, m_parameterDock->editor()},
                                       *this);
     connect(m_studyWindows, &StudyWindows::message, statusBar(), &QStatusBar::showMessage);
     connect(m_studyWindows, &StudyWindows::frameWanted, this, &MainWindow::onFrame);

@@ -14,7 +14,7 @@ class QUndoStack;
 namespace hs {
 struct Scenario;
 struct ScenarioResult;
-}
+} // namespace hs
 
 namespace hsui {
 

@@ -62,8 +62,9 @@ void ScreenFit::keepOnScreen()
     const QSize size = m_window.size().boundedTo(area.size() - margins);
     m_window.resize(size);
     const QSize frame = size + margins;
-    const QPoint topLeft(std::clamp(m_window.x(), area.left(), std::max(area.left(), area.right() - frame.width() + 1)),
-                         std::clamp(m_window.y(), area.top(), std::max(area.top(), area.bottom() - frame.height() + 1)));
+    const QPoint topLeft(
+        std::clamp(m_window.x(), area.left(), std::max(area.left(), area.right() - frame.width() + 1)),
+        std::clamp(m_window.y(), area.top(), std::max(area.top(), area.bottom() - frame.height() + 1)));
     m_window.move(topLeft);
 }
 

@@ -39,7 +39,8 @@ Given given(const std::string& key, const py::handle& value)
         try {
             g.number = value.cast<double>();
         } catch (const py::error_already_set&) {
-            valueError(key + " = " + excerptText(py::repr(value).cast<std::string>()) + ": expected a number or a text");
+            valueError(key + " = " + excerptText(py::repr(value).cast<std::string>()) +
+                       ": expected a number or a text");
         }
     }
     return g;
@@ -117,7 +118,8 @@ Scenario withRun(const Scenario& s, const py::object& duration, const py::object
         if (value.is_none())
             return;
         const Given g = given(key, value);
-        const std::string e = g.isText ? applyOverride(out, key, std::string_view(g.text)) : applyOverride(out, key, g.number);
+        const std::string e =
+            g.isText ? applyOverride(out, key, std::string_view(g.text)) : applyOverride(out, key, g.number);
         if (!e.empty())
             valueError(std::string(key) + " = " + shownValue(g) + ": " + e);
     };
@@ -179,7 +181,7 @@ py::list columnsList()
 {
     py::list out;
     for (const RunColumn& c : runColumns()) {
-        const char* kind = c.kind == ColumnKind::Number ? "number"
+        const char* kind = c.kind == ColumnKind::Number  ? "number"
                            : c.kind == ColumnKind::Count ? "count"
                            : c.kind == ColumnKind::Flag  ? "flag"
                                                          : "text";

@@ -34,8 +34,7 @@ MapOptions mapOptions(const std::string& x, const std::string& y, int n, int ref
                       const py::object& tolerance)
 {
     MapOptions options;
-    for (const auto& [name, text, axis] :
-         {std::tuple{"--x", &x, &options.x}, std::tuple{"--y", &y, &options.y}})
+    for (const auto& [name, text, axis] : {std::tuple{"--x", &x, &options.x}, std::tuple{"--y", &y, &options.y}})
         if (std::string e = parseMapAxis(*text, *axis); !e.empty())
             valueError(std::string(name) + " " + printableText(*text) + ": " + e);
     options.n = n;
@@ -76,8 +75,8 @@ py::tuple valueTuple(const MapValue& v)
 {
     const MapMetrics& m = v.metrics;
     return py::make_tuple(std::string(runStatusName(v.status)), v.message, m.stuckFraction, m.stickPhasesPerCycle,
-                          m.breakaways, m.huntingAmplitude, m.endStopFraction, m.cavitationFraction,
-                          m.lateStickPhases, m.lateSwingTrend, std::string(regimeName(v.regime)));
+                          m.breakaways, m.huntingAmplitude, m.endStopFraction, m.cavitationFraction, m.lateStickPhases,
+                          m.lateSwingTrend, std::string(regimeName(v.regime)));
 }
 
 MapValue valueOf(const py::handle& item, std::size_t k)
@@ -170,7 +169,8 @@ py::dict mapRecord(const Scenario& base, const std::string& x, const std::string
     {
         const py::gil_scoped_release release;
         // After each round: the progress callback, and a pending Ctrl+C.
-        map = buildMap(options, evaluator, [&watch](std::size_t done) { watch(done, 0); }, &watch.cancel);
+        map = buildMap(
+            options, evaluator, [&watch](std::size_t done) { watch(done, 0); }, &watch.cancel);
     }
     watch.rethrow();
     if (!map.error.empty())
@@ -208,8 +208,7 @@ py::list mapPoints(const Scenario& base, const std::string& x, const std::string
                    unsigned threads)
 {
     MapOptions options;
-    for (const auto& [name, text, axis] :
-         {std::tuple{"--x", &x, &options.x}, std::tuple{"--y", &y, &options.y}})
+    for (const auto& [name, text, axis] : {std::tuple{"--x", &x, &options.x}, std::tuple{"--y", &y, &options.y}})
         if (std::string e = parseMapAxis(*text, *axis); !e.empty())
             valueError(std::string(name) + " " + printableText(*text) + ": " + e);
     std::vector<std::array<double, 2>> values;
@@ -263,8 +262,8 @@ py::list overlayLines(const Scenario& base, const std::string& x, const std::str
 
 void bindMap(py::module_& m)
 {
-    m.def("map", &mapRecord, py::arg("scenario"), py::arg("x"), py::arg("y"), py::arg("n") = 17,
-          py::arg("refine") = 0, py::arg("metric") = "", py::arg("tolerance") = py::none(), py::arg("threads") = 0,
+    m.def("map", &mapRecord, py::arg("scenario"), py::arg("x"), py::arg("y"), py::arg("n") = 17, py::arg("refine") = 0,
+          py::arg("metric") = "", py::arg("tolerance") = py::none(), py::arg("threads") = 0,
           py::arg("evaluate") = py::none(), py::arg("progress") = py::none());
     m.def("map_points", &mapPoints, py::arg("scenario"), py::arg("x"), py::arg("y"), py::arg("points"),
           py::arg("threads") = 1);

@@ -56,8 +56,7 @@ MemoryCap capOf(const py::object& maxMemory)
 
 void checkCap(const std::string& what, const MemoryEstimate& need, const MemoryCap& cap, const std::string& waysOut)
 {
-    if (std::string e = checkMemory(what, need, cap, waysOut); !e.empty())
-    {
+    if (std::string e = checkMemory(what, need, cap, waysOut); !e.empty()) {
         PyErr_SetString(PyExc_MemoryError, e.c_str());
         throw py::error_already_set();
     }
@@ -117,7 +116,7 @@ py::list batchRows(const std::vector<BatchCase>& cases, unsigned threads, std::u
     options.maxAttempts = maxSteps;
     options.cancel = &watch.cancel;
     options.progress = [&watch](std::size_t done, std::size_t total) { watch(done, total); };
-    options.tick = [&watch](const StudyMeter&) { watch.checkSignals(); };   // Ctrl+C between completions
+    options.tick = [&watch](const StudyMeter&) { watch.checkSignals(); }; // Ctrl+C between completions
     options.tickSeconds = 0.1;
     BatchResult result;
     {
@@ -170,8 +169,9 @@ std::vector<BatchCase> overrideCases(const Scenario& base, const std::vector<std
             const py::handle cell = row[k];
             if (py::isinstance<py::str>(cell))
                 cells.push_back(cell.cast<std::string>());
-            else if (py::isinstance<py::bool_>(cell) || !(py::isinstance<py::float_>(cell) || py::isinstance<py::int_>(cell) ||
-                                                         py::hasattr(cell, "__float__")))
+            else if (py::isinstance<py::bool_>(cell) ||
+                     !(py::isinstance<py::float_>(cell) || py::isinstance<py::int_>(cell) ||
+                       py::hasattr(cell, "__float__")))
                 valueError("row " + std::to_string(r) + ": " + keys[k] + " = " + py::repr(cell).cast<std::string>() +
                            ": expected a number or a text");
             else
@@ -335,11 +335,11 @@ PYBIND11_MODULE(_core, m)
                                [](const Scenario& s) { return py::make_tuple(s.family.parameter, s.family.values); })
         .def("__eq__", [](const Scenario& a, const Scenario& b) { return a == b; });
 
-    m.def("scenario_from_json", [](const std::string& text, const std::string& source) {
-        return loaded(parseScenario(text, source));
-    });
+    m.def("scenario_from_json",
+          [](const std::string& text, const std::string& source) { return loaded(parseScenario(text, source)); });
     m.def("scenario_from_file", [](const std::string& path) { return loaded(loadScenarioFile(path)); });
-    m.def("scenario_preset", [](const std::string& dir, const std::string& name) { return loaded(loadPreset(dir, name)); });
+    m.def("scenario_preset",
+          [](const std::string& dir, const std::string& name) { return loaded(loadPreset(dir, name)); });
     m.def("list_presets", [](const std::string& dir) {
         py::list out;
         for (const PresetInfo& p : listPresets(dir))
@@ -363,20 +363,24 @@ PYBIND11_MODULE(_core, m)
     m.def("run_columns", &columnsList);
     m.def("run", &runOne, py::arg("scenario"), py::arg("max_steps") = 0, py::arg("events") = true,
           py::arg("max_memory") = py::none());
-    m.def("batch_scenarios",
-          [](const py::list& scenarios, unsigned threads, std::uint64_t maxSteps, const py::object& progress,
-             const py::object& maxMemory) { return batchRows(casesOf(scenarios), threads, maxSteps, progress, maxMemory); },
-          py::arg("scenarios"), py::arg("threads") = 0, py::arg("max_steps") = 0, py::arg("progress") = py::none(),
-          py::arg("max_memory") = py::none());
-    m.def("batch_overrides",
-          [](const Scenario& base, const std::vector<std::string>& keys, const py::list& rows, unsigned threads,
-             std::uint64_t maxSteps, const py::object& progress, const py::object& maxMemory, std::size_t firstRow) {
-              if (firstRow < 1)
-                  valueError("first_row must be >= 1");
-              return batchRows(overrideCases(base, keys, rows, firstRow), threads, maxSteps, progress, maxMemory);
-          },
-          py::arg("base"), py::arg("keys"), py::arg("rows"), py::arg("threads") = 0, py::arg("max_steps") = 0,
-          py::arg("progress") = py::none(), py::arg("max_memory") = py::none(), py::arg("first_row") = 1);
+    m.def(
+        "batch_scenarios",
+        [](const py::list& scenarios, unsigned threads, std::uint64_t maxSteps, const py::object& progress,
+           const py::object& maxMemory) {
+            return batchRows(casesOf(scenarios), threads, maxSteps, progress, maxMemory);
+        },
+        py::arg("scenarios"), py::arg("threads") = 0, py::arg("max_steps") = 0, py::arg("progress") = py::none(),
+        py::arg("max_memory") = py::none());
+    m.def(
+        "batch_overrides",
+        [](const Scenario& base, const std::vector<std::string>& keys, const py::list& rows, unsigned threads,
+           std::uint64_t maxSteps, const py::object& progress, const py::object& maxMemory, std::size_t firstRow) {
+            if (firstRow < 1)
+                valueError("first_row must be >= 1");
+            return batchRows(overrideCases(base, keys, rows, firstRow), threads, maxSteps, progress, maxMemory);
+        },
+        py::arg("base"), py::arg("keys"), py::arg("rows"), py::arg("threads") = 0, py::arg("max_steps") = 0,
+        py::arg("progress") = py::none(), py::arg("max_memory") = py::none(), py::arg("first_row") = 1);
     m.def("frequency_response", &frequencyResponseTable);
     // The frequency response's defaults: the model's, as the GUI's and the CLI's.
     const FrequencyResponseOptions defaults;

@@ -40,10 +40,34 @@ constexpr std::size_t kMaxSamples = 2048; // output of several of writeCsv's 64 
 double awkward(std::uint8_t k)
 {
     using L = std::numeric_limits<double>;
-    const double values[] = {0.0, -0.0, 1.0, 9.0, 9.5, 10.0, -1.0, 0.5, L::infinity(), -L::infinity(),
-                             L::quiet_NaN(), -L::quiet_NaN(), L::denorm_min(), -L::denorm_min(), L::min(),
-                             L::max(), -L::max(), L::lowest(), L::epsilon(), 0.1, 1.0 / 3.0, 1e-300, 1e300,
-                             2147483647.0, 2147483648.0, -2147483649.0, 9.000000000000002, 8.999999999999998};
+    const double values[] = {0.0,
+                             -0.0,
+                             1.0,
+                             9.0,
+                             9.5,
+                             10.0,
+                             -1.0,
+                             0.5,
+                             L::infinity(),
+                             -L::infinity(),
+                             L::quiet_NaN(),
+                             -L::quiet_NaN(),
+                             L::denorm_min(),
+                             -L::denorm_min(),
+                             L::min(),
+                             L::max(),
+                             -L::max(),
+                             L::lowest(),
+                             L::epsilon(),
+                             0.1,
+                             1.0 / 3.0,
+                             1e-300,
+                             1e300,
+                             2147483647.0,
+                             2147483648.0,
+                             -2147483649.0,
+                             9.000000000000002,
+                             8.999999999999998};
     return values[k % (sizeof values / sizeof values[0])];
 }
 
@@ -73,7 +97,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<hs::Sample> samples;
     while (in.remaining_bytes() > 0 && samples.size() < kMaxSamples) {
         hs::Sample s;
-        for (double* field : {&s.t, &s.spool, &s.y, &s.v, &s.p1, &s.p2, &s.friction, &s.drivingForce, &s.qa, &s.qb, &s.u})
+        for (double* field :
+             {&s.t, &s.spool, &s.y, &s.v, &s.p1, &s.p2, &s.friction, &s.drivingForce, &s.qa, &s.qb, &s.u})
             *field = consumeDouble(in);
         const auto flags = in.ConsumeIntegral<std::uint8_t>();
         s.motion = static_cast<hs::Motion>((flags & 7u) % 5u);

@@ -93,7 +93,8 @@ void checkMeasurement(const hs::Measurement& m)
         if (overflow)
             continue; // model - measured itself overflowed (a value near the largest double)
         if (!std::isfinite(s.rms) || s.rms > largest * (1 + 1e-12))
-            fail("an RMS that is not finite or above the largest residual", std::to_string(s.rms) + " > " + std::to_string(largest));
+            fail("an RMS that is not finite or above the largest residual",
+                 std::to_string(s.rms) + " > " + std::to_string(largest));
         if (std::isnan(s.r2))
             fail("an R^2 that is NaN", "");
     }

@@ -69,8 +69,8 @@ ControlBar::ControlBar(DisplayUnits& units, QWidget* parent) : QToolBar(tr("Cont
         const double f = m_units.timeFactor();
         if (ok && shown >= minWindowLength * f && shown <= maxWindowLength * f)
             return QString();
-        const QString range = QString::fromStdString(hs::rangeText(minWindowLength * f, maxWindowLength * f,
-                                                                   m_units.timeUnit().toStdString()));
+        const QString range = QString::fromStdString(
+            hs::rangeText(minWindowLength * f, maxWindowLength * f, m_units.timeUnit().toStdString()));
         return tr("Window = %1 not changed: the window length must be in %2, got %1").arg(text, range);
     });
     connect(m_windowBox, &ValueSpinBox::refused, this, &ControlBar::refused);

@@ -36,7 +36,7 @@ public:
 
     double speed() const;
     void setSpeed(double realTimeFactor);
-    double windowLength() const { return m_window; }  // nondimensional
+    double windowLength() const { return m_window; } // nondimensional
     void setWindowLength(double length);
     void setRunning(bool running);
 

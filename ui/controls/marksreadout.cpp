@@ -40,7 +40,8 @@ std::optional<double> MarkReadings::difference(std::size_t signal) const
     return values[signal][1] - values[signal][0];
 }
 
-MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1, std::optional<double> mark2)
+MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1,
+                       std::optional<double> mark2)
 {
     MarkReadings r;
     r.t1 = mark1;
@@ -52,7 +53,8 @@ MarkReadings readMarks(const History& history, const EventLog& events, std::opti
         if (!marks[m] || history.empty())
             continue;
         const std::size_t e = events.firstAtOrAfter(*marks[m]);
-        at[m] = e < events.size() && events.at(e).event.t == *marks[m] ? events.at(e).sample : history.at(history.nearest(*marks[m]));
+        at[m] = e < events.size() && events.at(e).event.t == *marks[m] ? events.at(e).sample
+                                                                       : history.at(history.nearest(*marks[m]));
     }
     for (const hs::SignalSpec* spec : markSignals())
         r.values.push_back({at[0] ? spec->read(*at[0]) : std::nan(""), at[1] ? spec->read(*at[1]) : std::nan("")});
@@ -98,7 +100,8 @@ MarksReadout::MarksReadout(const DisplayUnits& units, QWidget* parent) : QWidget
         m_cells.push_back(cells);
         ++row;
     }
-    auto* hint = new QLabel(tr("Set the marks at the cursor with Ctrl+1 and Ctrl+2 (or the timeline's right button)."), this);
+    auto* hint =
+        new QLabel(tr("Set the marks at the cursor with Ctrl+1 and Ctrl+2 (or the timeline's right button)."), this);
     hint->setWordWrap(true);
     hint->setEnabled(false);
     grid->addWidget(hint, row, 0, 1, 4);

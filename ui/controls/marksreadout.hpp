@@ -27,14 +27,15 @@ class History;
 struct MarkReadings {
     std::optional<double> t1, t2;
     std::vector<std::array<double, 2>> values;
-    std::optional<double> dt() const;                 // t2 - t1 when both are set
+    std::optional<double> dt() const; // t2 - t1 when both are set
     std::optional<double> difference(std::size_t signal) const;
 };
 // The signals of the readout: v, y, p1, p2, friction, driving_force.
 const std::vector<const hs::SignalSpec*>& markSignals();
 // A mark on an event (set with the cursor on it) reads the event's own sample, its exact state
 // (v = 0 at a stick); any other mark the history's nearest sample.
-MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1, std::optional<double> mark2);
+MarkReadings readMarks(const History& history, const EventLog& events, std::optional<double> mark1,
+                       std::optional<double> mark2);
 
 class MarksReadout : public QWidget {
     Q_OBJECT

@@ -44,7 +44,8 @@ void ReadoutPanel::show(const hs::Sample& sample, bool atCursor)
     const auto table = hs::signalTable();
     for (std::size_t i = 0; i < table.size(); ++i) {
         const double v = table[i].read(sample);
-        m_values[i]->setText(table[i].isFlag ? QString::number(v, 'f', 0) : formatDisplay(v * m_units.factor(table[i])));
+        m_values[i]->setText(table[i].isFlag ? QString::number(v, 'f', 0)
+                                             : formatDisplay(v * m_units.factor(table[i])));
         m_unitLabels[i]->setText(m_units.unit(table[i]));
     }
 }

@@ -32,7 +32,8 @@ StatusView::StatusView(QStatusBar& bar, QObject* parent) : QObject(parent)
     m_stuck = add(tr("Fraction of the plotted window spent stuck"), widthOf("stuck 10.0 %"));
     m_events = add(tr("Events since the reset: sticks, breakaways, reversals, stop hits, cavitation starts"),
                    widthOf("stick 55, break 55, rev 55, stop 0, cav 0"));
-    m_history = add(tr("Recorded samples against the history cap (oldest dropped beyond it)"), widthOf("history 99999 / 1000000"));
+    m_history = add(tr("Recorded samples against the history cap (oldest dropped beyond it)"),
+                    widthOf("history 99999 / 1000000"));
 
     // A temporary message longer than the room left of the read-outs is cut with an ellipsis (the
     // whole text in the status bar's tooltip) instead of running into "no warnings".
@@ -73,7 +74,10 @@ void StatusView::update(const ModelStatus& status, const History& history, doubl
 
     // Stuck fraction over the plotted window (counted incrementally).
     const auto [stuck, total] = m_stuckCount.update(history, window, isStuck);
-    m_stuck->setText(tr("stuck %1 %").arg(total ? QString::number(100.0 * static_cast<double>(stuck) / static_cast<double>(total), 'f', 1) : QStringLiteral("-")));
+    m_stuck->setText(
+        tr("stuck %1 %")
+            .arg(total ? QString::number(100.0 * static_cast<double>(stuck) / static_cast<double>(total), 'f', 1)
+                       : QStringLiteral("-")));
 
     const hs::Counters& c = status.counters;
     m_events->setText(tr("stick %1, break %2, rev %3, stop %4, cav %5")
@@ -107,7 +111,8 @@ void StatusView::showSpeed(const ModelStatus& status)
     // Short of the speed asked for: say what holds it back.
     const bool short_ = status.targetSpeed > 0 && status.achievedSpeed < 0.8 * status.targetSpeed;
     if (status.limit == ModelStatus::Limit::Machine && (short_ || status.targetSpeed == 0)) {
-        text += status.targetSpeed > 0 ? tr(" of %1: CPU-bound").arg(formatSpeed(status.targetSpeed)) : tr(": CPU-bound");
+        text +=
+            status.targetSpeed > 0 ? tr(" of %1: CPU-bound").arg(formatSpeed(status.targetSpeed)) : tr(": CPU-bound");
         tip = tr("The model thread uses all of its time and still lags the speed asked for: each simulated second "
                  "costs this many integration steps and events (stiff parameters, fast inputs, many stick-slip "
                  "events). Lower the speed, or accept this rate.");

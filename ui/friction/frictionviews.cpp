@@ -34,9 +34,11 @@ const QColor thresholdColor(230, 120, 0);
 // Keeps a point of a path only when it lies at least a pixel from the last one kept.
 struct PathThinner {
     PathThinner(QList<QPointF>& points, double xScale, double yScale, double pixels = 1.0)
-        : out(points), sx(xScale), sy(yScale), minPixels(pixels) {}
+        : out(points), sx(xScale), sy(yScale), minPixels(pixels)
+    {
+    }
     QList<QPointF>& out;
-    double sx, sy;       // pixels per display unit
+    double sx, sy; // pixels per display unit
     double minPixels;
     bool any = false;
     QPointF last;
@@ -58,8 +60,14 @@ void extend(Range& r, double v)
     r.max = std::max(r.max, v);
 }
 
-bool isStuck(const hs::Sample& s) { return s.stuck(); }
-double drivingForce(const hs::Sample& s) { return s.drivingForce; }
+bool isStuck(const hs::Sample& s)
+{
+    return s.stuck();
+}
+double drivingForce(const hs::Sample& s)
+{
+    return s.drivingForce;
+}
 
 // A titled column of the views: the title, an optional line of text, the legend (wrapped, never
 // cut) and the chart.
@@ -72,7 +80,7 @@ QWidget* titled(const QString& title, QWidget* chart, QLabel* extra, QWidget* pa
     auto* label = new QLabel(title, box);
     QFont bold = label->font();
     bold.setBold(true);
-    label->setFont(bold); // (a style sheet would keep the font from following the window's)
+    label->setFont(bold);     // (a style sheet would keep the font from following the window's)
     label->setWordWrap(true); // a long title must not widen the main window
     layout->addWidget(label);
     if (extra)
@@ -121,8 +129,9 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     // Short titles (a narrow dock at 1280x720 must not wrap them into the plot's room); the long
     // form is the tooltip.
     QWidget* fv = titled(tr("F<sub>f</sub> against v"), m_fv, nullptr, this, m_fv->legendHtml());
-    fv->setToolTip(tr("Friction force against velocity (paper Fig. 4): the law's characteristic, the recent trajectory and "
-                      "the instant on show"));
+    fv->setToolTip(
+        tr("Friction force against velocity (paper Fig. 4): the law's characteristic, the recent trajectory and "
+           "the instant on show"));
     QWidget* phase = titled(tr("Phase portrait (v, y)"), m_phase, nullptr, this, m_phase->legendHtml());
     phase->setToolTip(tr("Phase portrait: velocity against displacement; the stick phases are points on v = 0"));
     // Its key above the plot as the other two views have it: inside the plot, at 1280x720, it ran
@@ -130,8 +139,11 @@ FrictionViews::FrictionViews(const SimController& controller, const DisplayUnits
     const QString key = QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;F<sub>d</sub> &nbsp; "
                                        "<span style='color:%2'>&#9632;</span>&nbsp;\u00b1f<sub>s</sub>")
                             .arg(forceColor.name(), thresholdColor.name());
-    QWidget* driving = titled(tr("F<sub>d</sub> = p<sub>1</sub> \u2212 p<sub>2</sub> \u2212 K y against \u00b1f<sub>s</sub>"), m_driving, m_margin, this, key);
-    driving->setToolTip(tr("Driving force against the stiction threshold: the piston breaks away when |F_d| reaches f_s"));
+    QWidget* driving =
+        titled(tr("F<sub>d</sub> = p<sub>1</sub> \u2212 p<sub>2</sub> \u2212 K y against \u00b1f<sub>s</sub>"),
+               m_driving, m_margin, this, key);
+    driving->setToolTip(
+        tr("Driving force against the stiction threshold: the piston breaks away when |F_d| reaches f_s"));
     m_driving->setMinimumWidth(200);
     m_fvColumn = fv;
     m_phaseColumn = phase;
@@ -156,9 +168,13 @@ void FrictionViews::restyle()
     const hs::SignalSpec* f = hs::findSignal("friction");
     const QString force = m_units.unit(*f);
     m_fv->setAxisTitles(QStringLiteral("v [%1]").arg(m_units.unit(*v)), QStringLiteral("F_f [%1]").arg(force));
-    m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)), QStringLiteral("v [%1]").arg(m_units.unit(*v)));
+    m_phase->setAxisTitles(QStringLiteral("y [%1]").arg(m_units.unit(*y)),
+                           QStringLiteral("v [%1]").arg(m_units.unit(*v)));
     m_driving->setValueTitle(QStringLiteral("F_d [%1]").arg(force));
-    m_driving->setTimeAxisVisible(true, QStringLiteral("%1 [%2]").arg(m_relativeToCursor ? QStringLiteral("t - t_cursor") : QStringLiteral("t - t_now"), m_units.timeUnit()));
+    m_driving->setTimeAxisVisible(
+        true,
+        QStringLiteral("%1 [%2]").arg(m_relativeToCursor ? QStringLiteral("t - t_cursor") : QStringLiteral("t - t_now"),
+                                      m_units.timeUnit()));
     m_driving->setSeriesStyle(0, QString(), forceColor); // the key is above the plot
     m_driving->setSeriesStyle(1, QString(), thresholdColor);
     m_driving->setSeriesStyle(2, QString(), thresholdColor);
@@ -228,7 +244,8 @@ void FrictionViews::setCursorSample(std::optional<hs::Sample> sample)
     const auto same = [](const hs::Sample& a, const hs::Sample& b) {
         return a.t == b.t && a.y == b.y && a.v == b.v && a.p1 == b.p1 && a.p2 == b.p2 && a.motion == b.motion;
     };
-    const bool changed = sample.has_value() != m_cursorSample.has_value() || (sample && !same(*sample, *m_cursorSample));
+    const bool changed =
+        sample.has_value() != m_cursorSample.has_value() || (sample && !same(*sample, *m_cursorSample));
     m_cursorSample = sample;
     if (changed)
         refresh();
@@ -261,7 +278,8 @@ void FrictionViews::drawTrajectories()
     m_stuckPoints.clear();
     const QSizeF fvSize = m_fv->plotSize();
     const QSizeF phSize = m_phase->plotSize();
-    PathThinner fvPath{m_fvPoints, fvSize.width() / (m_fv->xMax() - m_fv->xMin()), fvSize.height() / (m_fv->yMax() - m_fv->yMin())};
+    PathThinner fvPath{m_fvPoints, fvSize.width() / (m_fv->xMax() - m_fv->xMin()),
+                       fvSize.height() / (m_fv->yMax() - m_fv->yMin())};
     PathThinner phPath{m_phPoints, phSize.width() / (m_phase->xMax() - m_phase->xMin()),
                        phSize.height() / (m_phase->yMax() - m_phase->yMin())};
     PathThinner stuckMarks{m_stuckPoints, phPath.sx, phPath.sy, 4.0};
@@ -335,7 +353,9 @@ void FrictionViews::drawDrivingForce()
     const double tf = m_units.timeFactor();
     const hs::Parameters& p = m_controller.parameters();
     const hs::Sample* shown = shownSample();
-    const double fs = hs::stictionLimit(p, shown ? shown->state() : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) * ff;
+    const double fs =
+        hs::stictionLimit(p, shown ? shown->state() : hs::StateVector{p.p1_initial, p.p2_initial, p.y_initial, 0.0}) *
+        ff;
 
     // The same window as the main plots: it ends at the newest sample (or at its own length at the
     // start of a run), or where the main window holds it for the time cursor. Time is drawn relative
@@ -405,7 +425,8 @@ void FrictionViews::drawDrivingForce()
     }
     const hs::Sample& now = *shown;
     // At a breakaway instant the two are equal: 0, not their round-off (hs::withoutRoundoff).
-    const double margin = hs::withoutRoundoff(std::abs(now.drivingForce) * ff - fs, std::abs(now.drivingForce) * ff + fs);
+    const double margin =
+        hs::withoutRoundoff(std::abs(now.drivingForce) * ff - fs, std::abs(now.drivingForce) * ff + fs);
     if (p.friction_model == hs::FrictionModel::LuGre)
         // LuGre is smooth: never stuck, no breakaway; its characteristic is the steady state.
         m_margin->setText(tr("LuGre: <b>no stick mode</b>, no breakaway (the bristles deflect: presliding below f_s); "

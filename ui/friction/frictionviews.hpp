@@ -65,9 +65,9 @@ public:
     // What is on show, in display units, for the tests.
     // The characteristic: 0 = v < 0 branch, 1 = the segment at v = 0, 2 = v > 0 branch.
     QList<QPointF> characteristicLine(int index) const;
-    QPointF operatingPoint() const;      // (v, F_f) of the newest sample (or the cursor's)
-    QPointF phasePoint() const;          // (y, v) of the newest sample (or the cursor's)
-    int trajectoryPoints() const;        // of the friction-velocity plot
+    QPointF operatingPoint() const; // (v, F_f) of the newest sample (or the cursor's)
+    QPointF phasePoint() const;     // (y, v) of the newest sample (or the cursor's)
+    int trajectoryPoints() const;   // of the friction-velocity plot
     // The threshold lines of the driving-force plot: 0 = +f_s, 1 = -f_s.
     QList<QPointF> thresholdLine(int index) const { return m_thresholds[static_cast<std::size_t>(index)]; }
     QString marginText() const;

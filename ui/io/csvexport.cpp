@@ -19,10 +19,12 @@ void CsvExport::start()
         [this](const BackgroundJob::Control& job) {
             const std::optional<std::vector<hs::Sample>> samples = m_source();
             if (!samples)
-                return ExportResult{false,
-                                    QStringLiteral("The run was reset before its history was copied; %1 was not written.").arg(m_path)};
+                return ExportResult{
+                    false,
+                    QStringLiteral("The run was reset before its history was copied; %1 was not written.").arg(m_path)};
             return exportCsv(m_path, *samples, m_scenario, [this, &job](std::size_t done, std::size_t total) {
-                job.progress(done, total, [this, permille = BackgroundJob::permille(done, total)] { emit progress(permille); });
+                job.progress(done, total,
+                             [this, permille = BackgroundJob::permille(done, total)] { emit progress(permille); });
                 return !job.cancelled();
             });
         },

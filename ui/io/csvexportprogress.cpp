@@ -15,19 +15,21 @@ CsvExport* prepareCsvExport(SimController& controller, const QString& path, QWid
     // The history at this moment is what the file will hold (copied on the writing thread).
     note.clear();
     if (!controller.historyReproducible())
-        note = QObject::tr(". Note: parameters changed during the recording (last at t = %1) or its start was dropped by "
-                           "the history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only "
-                           "after a Reset.")
+        note = QObject::tr(
+                   ". Note: parameters changed during the recording (last at t = %1) or its start was dropped by "
+                   "the history cap; the scenario holds the current parameters, so the CLI reproduces this CSV only "
+                   "after a Reset.")
                    .arg(formatDisplay(controller.lastParameterChangeTime()));
     const std::size_t count = controller.history().size();
     const hs::Scenario scenario = controller.recordedScenario();
-    auto* job = new CsvExport(path, [c = &controller, g = controller.generation(), until = scenario.duration] {
-        return c->copyHistory(g, until);
-    }, scenario, &window);
+    auto* job = new CsvExport(
+        path,
+        [c = &controller, g = controller.generation(), until = scenario.duration] { return c->copyHistory(g, until); },
+        scenario, &window);
 
-    auto* progress = new QProgressDialog(QObject::tr("Writing %1 samples to %2 ...")
-                                             .arg(QLocale().toString(static_cast<qulonglong>(count)), path),
-                                         QObject::tr("Cancel"), 0, 1000, &window);
+    auto* progress = new QProgressDialog(
+        QObject::tr("Writing %1 samples to %2 ...").arg(QLocale().toString(static_cast<qulonglong>(count)), path),
+        QObject::tr("Cancel"), 0, 1000, &window);
     progress->setWindowTitle(QObject::tr("Export CSV"));
     progress->setWindowModality(Qt::WindowModal);
     progress->setMinimumDuration(400);

@@ -46,7 +46,8 @@ ExportResult failed(const std::string& error)
 // Bytes produced by Qt (an encoded image, an SVG) written atomically.
 ExportResult writeBytes(const QString& path, const QByteArray& bytes)
 {
-    if (std::string e = hs::writeFileAtomically(path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
+    if (std::string e = hs::writeFileAtomically(
+            path8(path), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())));
         !e.empty())
         return failed(e);
     return {true, QStringLiteral("Wrote %1").arg(path)};
@@ -98,7 +99,8 @@ ExportResult exportCsv(const QString& csvPath, std::span<const hs::Sample> sampl
     } catch (const std::exception& e) {
         return failed("cannot write " + path8(csvPath) + ": " + e.what());
     }
-    return {true, QStringLiteral("Wrote %1 samples to %2 and the scenario to %3").arg(samples.size()).arg(csvPath, jsonPath)};
+    return {true,
+            QStringLiteral("Wrote %1 samples to %2 and the scenario to %3").arg(samples.size()).arg(csvPath, jsonPath)};
 }
 
 namespace {

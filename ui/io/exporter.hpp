@@ -25,7 +25,7 @@ namespace hsui {
 
 struct ExportResult {
     bool ok = false;
-    QString message; // what was written, or why nothing was
+    QString message;        // what was written, or why nothing was
     bool cancelled = false; // stopped by the user: nothing was written, any old file is unchanged
 };
 

@@ -75,7 +75,8 @@ SlideDialog::SlideDialog(Kind kind, const DisplayUnits& units, QWidget* parent)
         auto* box = new QCheckBox(viewLabel(slideViewNames[i]), views);
         const std::string& name = slideViewNames[i];
         box->setChecked(name == "servo" ? kind == Kind::Animation
-                                        : std::find(defaultPanelKeys.begin(), defaultPanelKeys.end(), name) != defaultPanelKeys.end());
+                                        : std::find(defaultPanelKeys.begin(), defaultPanelKeys.end(), name) !=
+                                              defaultPanelKeys.end());
         viewGrid->addWidget(box, static_cast<int>(i) / 3, static_cast<int>(i) % 3);
         m_views.push_back(box);
         connect(box, &QCheckBox::toggled, this, &SlideDialog::updateEnabled);
@@ -149,7 +150,6 @@ SlideDialog::SlideDialog(Kind kind, const DisplayUnits& units, QWidget* parent)
             m_ffmpegNote->setWordWrap(true);
             m_ffmpegNote->setMinimumHeight(m_ffmpegNote->fontMetrics().lineSpacing() * 2 + 4);
             out->addRow(m_ffmpegNote); // the whole width: two lines, never cut
-
         }
     } else {
         m_format->addItems({tr("PNG"), tr("SVG (vectors)"), tr("PDF (vectors)")});
@@ -214,7 +214,9 @@ SlideChoice SlideDialog::choice() const
         c.views = *v;
     else
         c.views = {false, {}, {}};
-    c.range.kind = m_window->isChecked() ? RangeKind::Window : m_cycles->isChecked() ? RangeKind::LastCycles : RangeKind::Between;
+    c.range.kind = m_window->isChecked()   ? RangeKind::Window
+                   : m_cycles->isChecked() ? RangeKind::LastCycles
+                                           : RangeKind::Between;
     c.range.cycles = m_cycleCount->value();
     c.range.from = m_from->value() / m_units.timeFactor();
     c.range.to = m_to->value() / m_units.timeFactor();
@@ -226,7 +228,9 @@ SlideChoice SlideDialog::choice() const
         c.size = {};
     const int format = m_format->currentIndex();
     c.format = format == 1 ? FigureFormat::Svg : format == 2 ? FigureFormat::Pdf : FigureFormat::Png;
-    c.animation = format == 1 ? AnimationFormat::Mp4 : format == 2 ? AnimationFormat::Gif : AnimationFormat::PngSequence;
+    c.animation = format == 1   ? AnimationFormat::Mp4
+                  : format == 2 ? AnimationFormat::Gif
+                                : AnimationFormat::PngSequence;
     if (m_fps) {
         c.fps = m_fps->value();
         c.speed = m_speed->value() / m_units.timeFactor();
@@ -245,7 +249,10 @@ QString SlideDialog::problem() const
         return tr("No view chosen: tick the animated servo or at least one plot.");
     if (m_kind == Kind::Animation) {
         if (!(c.fps >= minAnimationFps && c.fps <= maxAnimationFps))
-            return tr("Frame rate %1: expected %2 to %3 frames/s.").arg(c.fps).arg(minAnimationFps).arg(maxAnimationFps);
+            return tr("Frame rate %1: expected %2 to %3 frames/s.")
+                .arg(c.fps)
+                .arg(minAnimationFps)
+                .arg(maxAnimationFps);
         if (!(c.speed > 0))
             return tr("Speed 0: expected the simulated time per second of video, > 0.");
         if (c.animation != AnimationFormat::PngSequence && ffmpegPath().isEmpty())
@@ -289,7 +296,8 @@ void SlideDialog::store() const
         if (m_views[i]->isChecked())
             views << QString::fromStdString(slideViewNames[i]);
     settings.setValue(QStringLiteral("views"), views.join(QLatin1Char(',')));
-    settings.setValue(QStringLiteral("range"), m_cycles->isChecked() ? QStringLiteral("cycles") : QStringLiteral("window"));
+    settings.setValue(QStringLiteral("range"),
+                      m_cycles->isChecked() ? QStringLiteral("cycles") : QStringLiteral("window"));
     settings.setValue(QStringLiteral("cycles"), m_cycleCount->value());
     settings.setValue(QStringLiteral("width"), m_width->value());
     settings.setValue(QStringLiteral("height"), m_height->value());
@@ -309,7 +317,8 @@ void SlideDialog::restore()
     if (!settings.contains(QStringLiteral("views")))
         return;
     // Each value is taken only when the widget accepts it (a spin box clamps, an index is checked).
-    const QStringList views = settings.value(QStringLiteral("views")).toString().split(QLatin1Char(','), Qt::SkipEmptyParts);
+    const QStringList views =
+        settings.value(QStringLiteral("views")).toString().split(QLatin1Char(','), Qt::SkipEmptyParts);
     if (!views.isEmpty())
         for (std::size_t i = 0; i < m_views.size(); ++i)
             m_views[i]->setChecked(views.contains(QString::fromStdString(slideViewNames[i])));

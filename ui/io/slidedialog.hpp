@@ -32,7 +32,7 @@ struct SlideChoice {
     SlideRange range;
     QSize size{1600, 1000};
     double dpi = 96;
-    FigureFormat format = FigureFormat::Png;          // a figure
+    FigureFormat format = FigureFormat::Png;                  // a figure
     AnimationFormat animation = AnimationFormat::PngSequence; // an animation
     double fps = 30, speed = 1;
 };

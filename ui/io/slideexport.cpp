@@ -29,7 +29,9 @@ QString sentence(const std::string& text)
 
 QString suffixOf(FigureFormat format)
 {
-    return format == FigureFormat::Svg ? QStringLiteral("svg") : format == FigureFormat::Pdf ? QStringLiteral("pdf") : QStringLiteral("png");
+    return format == FigureFormat::Svg   ? QStringLiteral("svg")
+           : format == FigureFormat::Pdf ? QStringLiteral("pdf")
+                                         : QStringLiteral("png");
 }
 
 } // namespace
@@ -66,7 +68,8 @@ void AnimationExport::start()
             const AnimationResult r = exportAnimation(m_request, onProgress, job.cancelFlag());
             ExportResult result{r.ok, sentence(r.message), r.cancelled};
             if (r.ok)
-                result.message = sentence(r.message + " in " + hs::formatReadable(std::round(r.seconds * 10) / 10) + " s");
+                result.message =
+                    sentence(r.message + " in " + hs::formatReadable(std::round(r.seconds * 10) / 10) + " s");
             return result;
         },
         [this](const JobOutcome<ExportResult>& outcome) { emit finished(exportOutcome(outcome)); });
@@ -139,7 +142,8 @@ std::optional<Slide> SlideExporter::compose(const SlideChoice& choice, std::vect
         // The exact stick and breakaway instants of the range (the shading's edges).
         auto events = std::make_shared<std::vector<hs::Event>>();
         const EventLog& log = m_controller.events();
-        for (std::size_t i = log.firstAtOrAfter(window->t0 - 1e-9 * (1 + std::abs(window->t0))), n = log.size(); i < n; ++i) {
+        for (std::size_t i = log.firstAtOrAfter(window->t0 - 1e-9 * (1 + std::abs(window->t0))), n = log.size(); i < n;
+             ++i) {
             const hs::Event& e = log.at(i).event;
             events->push_back(e);
             if (e.t > window->t1)
@@ -189,7 +193,8 @@ ExportResult SlideExporter::writeFigure(const SlideChoice& choice, const QString
         return failed(tr("The size is not valid."));
     if (std::string e = saveSlide(*slide, choice.size, choice.format, choice.dpi, path); !e.empty())
         return failed(sentence(e));
-    return {true, tr("Wrote the figure (%1x%2 pixels) to %3").arg(choice.size.width()).arg(choice.size.height()).arg(path)};
+    return {true,
+            tr("Wrote the figure (%1x%2 pixels) to %3").arg(choice.size.width()).arg(choice.size.height()).arg(path)};
 }
 
 ExportResult SlideExporter::startAnimation(const SlideChoice& choice, const QString& target)
@@ -275,7 +280,8 @@ void SlideExporter::exportAnimation()
         return;
     }
     // Progress with Cancel, window-modal: the plots and the run go on.
-    auto* progress = new QProgressDialog(tr("Rendering the animation to %1 ...").arg(target), tr("Cancel"), 0, 1000, m_window);
+    auto* progress =
+        new QProgressDialog(tr("Rendering the animation to %1 ...").arg(target), tr("Cancel"), 0, 1000, m_window);
     progress->setWindowTitle(tr("Export animation"));
     progress->setWindowModality(Qt::WindowModal);
     progress->setMinimumDuration(300);

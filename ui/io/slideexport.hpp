@@ -108,8 +108,8 @@ signals:
 
 private:
     // The slide of a choice over the recorded run; the samples it shows go into store.
-    std::optional<Slide> compose(const SlideChoice& choice, std::vector<std::vector<hs::Sample>>& store,
-                                 bool animation, QString& error) const;
+    std::optional<Slide> compose(const SlideChoice& choice, std::vector<std::vector<hs::Sample>>& store, bool animation,
+                                 QString& error) const;
     void prepare(SlideDialog& dialog) const;
 
     const SimController& m_controller;

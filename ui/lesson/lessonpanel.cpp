@@ -167,9 +167,10 @@ void LessonPanel::showStep()
     if (!m_session.isOpen()) {
         m_lessonTitle->setText(tr("Guided lessons"));
         m_heading->setText(tr("No lesson open: Help > Lessons opens one."));
-        m_text->setText(tr("A lesson sets the simulation up step by step, asks what you expect, runs, puts the cursor on "
-                           "the instant to look at, and explains what the simulation measured. Start with "
-                           "\"01-stick-slip\"."));
+        m_text->setText(
+            tr("A lesson sets the simulation up step by step, asks what you expect, runs, puts the cursor on "
+               "the instant to look at, and explains what the simulation measured. Start with "
+               "\"01-stick-slip\"."));
         m_predictBox->hide();
         m_run->setEnabled(false);
         m_status->clear();
@@ -221,7 +222,8 @@ void LessonPanel::showState()
     const hs::LessonStep& step = m_session.step();
     const LessonSession::State state = m_session.state();
     const bool running = state == LessonSession::State::Running;
-    const hs::StepVerification* verification = state == LessonSession::State::Done ? m_session.verification(i) : nullptr;
+    const hs::StepVerification* verification =
+        state == LessonSession::State::Done ? m_session.verification(i) : nullptr;
     m_run->setEnabled(!running);
     m_run->setText(m_session.hasRun(i) ? tr("Run this step again") : tr("Run this step"));
     // Once the step has run the answer is out: the choice is kept as it was.
@@ -233,7 +235,9 @@ void LessonPanel::showState()
         break;
     case LessonSession::State::Running: m_status->setText(tr("Running the step at full speed...")); break;
     case LessonSession::State::Done: m_status->setText(m_session.failure()); break;
-    case LessonSession::State::Failed: m_status->setText(tr("The step could not run: %1").arg(m_session.failure())); break;
+    case LessonSession::State::Failed:
+        m_status->setText(tr("The step could not run: %1").arg(m_session.failure()));
+        break;
     }
 
     m_results->setVisible(verification != nullptr);
@@ -258,9 +262,9 @@ void LessonPanel::showState()
         m_seek->clear();
         return;
     }
-    m_answer->setText(step.predict ? predictionLine(*step.predict, m_session.prediction(i),
-                                                    verification->seekTime.has_value())
-                                   : QString());
+    m_answer->setText(step.predict
+                          ? predictionLine(*step.predict, m_session.prediction(i), verification->seekTime.has_value())
+                          : QString());
     m_answer->setVisible(step.predict.has_value());
     m_explain->setText(qs(step.explain));
     m_explain->setVisible(!step.explain.empty());

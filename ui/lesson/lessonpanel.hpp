@@ -34,13 +34,13 @@ public:
     explicit LessonPanel(LessonSession& session, QWidget* parent = nullptr);
 
     // What is shown, for the tests.
-    QString headingText() const;         // "Step 1 of 2: A slow sine with friction"
+    QString headingText() const; // "Step 1 of 2: A slow sine with friction"
     QString stepText() const;
     QString statusText() const;
-    bool resultsVisible() const;         // the answer, explanation and checks (only after the run)
+    bool resultsVisible() const; // the answer, explanation and checks (only after the run)
     QString answerText() const;
     QString explanationText() const;
-    QStringList checkTexts() const;      // one line per check (lessontext.hpp's checkLine)
+    QStringList checkTexts() const; // one line per check (lessontext.hpp's checkLine)
     QString seekText() const;
     QPushButton* runButton() const { return m_run; }
     QPushButton* startButton() const { return m_start; }

@@ -74,7 +74,7 @@ void paginateSteps(QTextDocument& document, double pageHeight)
     for (std::size_t k = 0; k < headings.size(); ++k) {
         const double top = layout->blockBoundingRect(headings[k]).top();
         const double end = k + 1 < headings.size() ? layout->blockBoundingRect(headings[k + 1]).top()
-                                                    : layout->documentSize().height();
+                                                   : layout->documentSize().height();
         const double onPage = std::fmod(top, pageHeight);
         const bool split = std::floor(top / pageHeight) != std::floor((end - 1) / pageHeight);
         if (onPage > 0 && split && end - top <= pageHeight && pageHeight - onPage < 0.5 * pageHeight) {
@@ -94,10 +94,12 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
     ReportSnapshot snapshot;
     snapshot.title = qs(session.lesson().title);
     const hs::Lesson& lesson = session.lesson();
-    QString html = QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>"
-                                  "<style>body{font-family:sans-serif;max-width:60em;margin:auto}"
-                                  ".held{color:#1a7f37}.failed{color:#c62828}img{max-width:100%;height:auto}</style></head><body>\n")
-                       .arg(esc(lesson.title));
+    QString html =
+        QStringLiteral(
+            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>"
+            "<style>body{font-family:sans-serif;max-width:60em;margin:auto}"
+            ".held{color:#1a7f37}.failed{color:#c62828}img{max-width:100%;height:auto}</style></head><body>\n")
+            .arg(esc(lesson.title));
     html += QStringLiteral("<h1>%1</h1>\n").arg(esc(lesson.title));
     html += QStringLiteral("<p>%1</p>\n").arg(esc(lesson.summary));
     const auto field = [](const QString& value) {
@@ -106,7 +108,8 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
     html += QStringLiteral("<p><b>%1</b> %2 &nbsp;&nbsp; <b>%3</b> %4</p>\n")
                 .arg(tr("Student:"), field(session.studentName()), tr("Date:"), field(session.studentDate()));
     html += QStringLiteral("<p><i>%1</i></p>\n")
-                .arg(tr("Lab report of the lesson %1, HydroServo %2, %3. Values are nondimensional, as the simulation computes them.")
+                .arg(tr("Lab report of the lesson %1, HydroServo %2, %3. Values are nondimensional, as the simulation "
+                        "computes them.")
                          .arg(session.name().toHtmlEscaped(), QCoreApplication::applicationVersion(),
                               QDateTime::currentDateTime().toString(Qt::ISODate)));
     for (std::size_t i = 0; i < lesson.steps.size(); ++i) {
@@ -123,7 +126,8 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
                         .arg(figureShown.width())
                         .arg(figureShown.height())
                         .arg(tr("the run of step %1: v, y, p1 and p2 over t").arg(i + 1));
-            snapshot.figures.push_back({tr("Step %1: %2").arg(i + 1).arg(qs(step.title)), qs(step.title), session.samples(i)});
+            snapshot.figures.push_back(
+                {tr("Step %1: %2").arg(i + 1).arg(qs(step.title)), qs(step.title), session.samples(i)});
         }
 
         const hs::StepVerification* v = session.verification(i);
@@ -138,22 +142,27 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
                                  esc(step.predict->choices[c].text),
                                  v ? QStringLiteral(" &mdash; <span class=\"%1\">%2</span>")
                                          .arg(static_cast<int>(c) == step.predict->answer ? QStringLiteral("held")
-                                                                                         : QStringLiteral("failed"),
+                                                                                          : QStringLiteral("failed"),
                                               choiceVerdict(*step.predict, c).toHtmlEscaped())
                                    : QString());
             }
             html += QStringLiteral("</ul>\n");
-            html += QStringLiteral("<p>%1</p>\n")
-                        .arg(v ? predictionLine(*step.predict, session.prediction(i), v->seekTime.has_value()).toHtmlEscaped()
-                               : session.prediction(i) ? tr("You predicted: %1.").arg(esc(step.predict->choices.at(
-                                                              static_cast<std::size_t>(*session.prediction(i))).text))
-                                                       : tr("No prediction given."));
+            html +=
+                QStringLiteral("<p>%1</p>\n")
+                    .arg(v ? predictionLine(*step.predict, session.prediction(i), v->seekTime.has_value())
+                                 .toHtmlEscaped()
+                         : session.prediction(i)
+                             ? tr("You predicted: %1.")
+                                   .arg(esc(
+                                       step.predict->choices.at(static_cast<std::size_t>(*session.prediction(i))).text))
+                             : tr("No prediction given."));
         }
         const QString own = session.explanation(i).trimmed();
-        const QString ownHtml = QStringLiteral("<p><b>%1</b> %2</p>\n")
-                                    .arg(tr("Your explanation:"),
-                                         own.isEmpty() ? QStringLiteral("<i>%1</i>").arg(tr("none written"))
-                                                       : own.toHtmlEscaped().replace(QLatin1Char('\n'), QStringLiteral("<br>")));
+        const QString ownHtml =
+            QStringLiteral("<p><b>%1</b> %2</p>\n")
+                .arg(tr("Your explanation:"),
+                     own.isEmpty() ? QStringLiteral("<i>%1</i>").arg(tr("none written"))
+                                   : own.toHtmlEscaped().replace(QLatin1Char('\n'), QStringLiteral("<br>")));
         if (!v) {
             html += QStringLiteral("<p><i>%1</i></p>\n").arg(tr("This step was not run."));
             html += ownHtml;
@@ -164,8 +173,9 @@ ReportSnapshot reportSnapshot(const LessonSession& session)
         if (!v->checks.empty()) {
             html += QStringLiteral("<p><b>%1</b></p>\n<ul>\n").arg(tr("Measured in the run:"));
             for (const hs::CheckOutcome& c : v->checks)
-                html += QStringLiteral("<li class=\"%1\">%2</li>\n").arg(c.held ? QStringLiteral("held") : QStringLiteral("failed"),
-                                                                       checkLine(c).toHtmlEscaped());
+                html +=
+                    QStringLiteral("<li class=\"%1\">%2</li>\n")
+                        .arg(c.held ? QStringLiteral("held") : QStringLiteral("failed"), checkLine(c).toHtmlEscaped());
             html += QStringLiteral("</ul>\n");
         }
         if (const QString seek = seekLine(step, *v); !seek.isEmpty())
@@ -191,7 +201,8 @@ QByteArray renderReport(const ReportSnapshot& snapshot, ReportFormat format, con
             QBuffer buffer(&png);
             buffer.open(QIODevice::WriteOnly);
             drawFigure(snapshot.figures[n]).save(&buffer, "PNG");
-            html.replace(figureToken(n), QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64()));
+            html.replace(figureToken(n),
+                         QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64()));
         }
         return html.toUtf8();
     }
@@ -202,7 +213,8 @@ QByteArray renderReport(const ReportSnapshot& snapshot, ReportFormat format, con
         QPdfWriter writer(&buffer);
         writer.setTitle(snapshot.title);
         writer.setCreator(QStringLiteral("HydroServo"));
-        writer.setPageLayout(QPageLayout(QPageSize(QPageSize::A4), QPageLayout::Portrait, QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter));
+        writer.setPageLayout(QPageLayout(QPageSize(QPageSize::A4), QPageLayout::Portrait, QMarginsF(15, 15, 15, 15),
+                                         QPageLayout::Millimeter));
         writer.setResolution(150);
         // The document is laid out on the page itself (the writer's paint rectangle, in its pixels),
         // so that its pages are known before it prints.
@@ -255,7 +267,8 @@ ExportResult exportLessonReport(const LessonSession& session, const QString& pat
     return writeReport(reportSnapshot(session), path, format);
 }
 
-ExportResult writeReport(const ReportSnapshot& snapshot, const QString& path, ReportFormat format, const std::atomic<bool>* cancel)
+ExportResult writeReport(const ReportSnapshot& snapshot, const QString& path, ReportFormat format,
+                         const std::atomic<bool>* cancel)
 {
     const QByteArray bytes = renderReport(snapshot, format, cancel);
     if (cancel && cancel->load())
@@ -265,7 +278,8 @@ ExportResult writeReport(const ReportSnapshot& snapshot, const QString& path, Re
     ExportResult result = writeBytes(path, bytes);
     // The file as it lies on disk must hold every byte rendered.
     if (result.ok && QFileInfo(path).size() != bytes.size())
-        return {false, tr("%1 was written short (%2 of %3 bytes).").arg(path).arg(QFileInfo(path).size()).arg(bytes.size())};
+        return {false,
+                tr("%1 was written short (%2 of %3 bytes).").arg(path).arg(QFileInfo(path).size()).arg(bytes.size())};
     return result;
 }
 

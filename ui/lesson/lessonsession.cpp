@@ -11,9 +11,10 @@
 
 namespace hsui {
 
-LessonSession::LessonSession(SimController& controller, TimeCursor& cursor, LessonHost host, std::filesystem::path presetDir,
-                             QObject* parent)
-    : QObject(parent), m_controller(controller), m_cursor(cursor), m_host(std::move(host)), m_presetDir(std::move(presetDir))
+LessonSession::LessonSession(SimController& controller, TimeCursor& cursor, LessonHost host,
+                             std::filesystem::path presetDir, QObject* parent)
+    : QObject(parent), m_controller(controller), m_cursor(cursor), m_host(std::move(host)),
+      m_presetDir(std::move(presetDir))
 {
     connect(&m_cursor, &TimeCursor::seekDone, this, &LessonSession::onRunReached);
     // A reset or a preset while the step runs ends the step's run: it is not the step's any more.
@@ -176,7 +177,8 @@ void LessonSession::run()
             if (needsPrevious && !previous && i > 0)
                 previous = hs::verifyLessonStep(*lesson, i - 1, dir, nullptr, job.cancelFlag());
             Verified v;
-            v.verification = hs::verifyLessonStep(*lesson, i, dir, previous ? &*previous : nullptr, job.cancelFlag(), &v.samples);
+            v.verification =
+                hs::verifyLessonStep(*lesson, i, dir, previous ? &*previous : nullptr, job.cancelFlag(), &v.samples);
             return v;
         },
         [this](JobOutcome<Verified> outcome) { onVerified(std::move(outcome)); });
@@ -196,7 +198,9 @@ void LessonSession::onRunReached()
         } else if (const auto index = m_controller.events().nth(seek->kind, static_cast<std::size_t>(seek->number))) {
             m_cursor.seekEvent(*index);
         } else {
-            fail(tr("The run has no %1 event number %2 to show.").arg(qs(hs::eventKindName(seek->kind))).arg(seek->number));
+            fail(tr("The run has no %1 event number %2 to show.")
+                     .arg(qs(hs::eventKindName(seek->kind)))
+                     .arg(seek->number));
             return;
         }
     }

@@ -40,7 +40,7 @@ class TimeCursor;
 // What the session needs of the main window.
 struct LessonHost {
     std::function<void(const hs::Scenario&)> setUp; // load a scenario as a preset is loaded (not running)
-    std::function<void(bool)> setMaxSpeed;           // the control bar's max-speed action
+    std::function<void(bool)> setMaxSpeed;          // the control bar's max-speed action
 };
 
 class LessonSession : public QObject {
@@ -100,8 +100,8 @@ public:
 
 signals:
     void opened();
-    void stepChanged();   // another step on show (or the same one cleared)
-    void stateChanged();  // running, done, failed
+    void stepChanged();  // another step on show (or the same one cleared)
+    void stateChanged(); // running, done, failed
     void predictionChanged();
     void closed();
 

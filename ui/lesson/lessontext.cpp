@@ -66,7 +66,10 @@ QString seekLine(const hs::LessonStep& step, const hs::StepVerification& verific
     const QString at = qs(hs::formatReadable(*verification.seekTime));
     if (!step.seek->byEvent)
         return tr("The cursor is at t = %1 T_c.").arg(at);
-    return tr("The cursor is on %1 %2 at t = %3 T_c.").arg(qs(hs::eventKindName(step.seek->kind))).arg(step.seek->number).arg(at);
+    return tr("The cursor is on %1 %2 at t = %3 T_c.")
+        .arg(qs(hs::eventKindName(step.seek->kind)))
+        .arg(step.seek->number)
+        .arg(at);
 }
 
 } // namespace hsui

@@ -33,7 +33,8 @@ std::vector<std::filesystem::path> lessonFolders()
 }
 } // namespace
 
-LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window, QDockWidget* makeRoom)
+LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window,
+                   QDockWidget* makeRoom)
     : QObject(&window), m_window(window), m_makeRoom(makeRoom)
 {
     const std::filesystem::path presets = hs::presetDirectory(QCoreApplication::applicationDirPath().toStdString());
@@ -43,13 +44,15 @@ LessonUi::LessonUi(SimController& controller, TimeCursor& cursor, LessonHost hos
     m_dock->setObjectName(docks::lesson);
     m_dock->setWidget(m_panel);
     m_report = new QAction(tr("Export lesson &report..."), this);
-    m_report->setToolTip(tr("Each step's text, your prediction, the measured result, the check and a figure (HTML or PDF)"));
+    m_report->setToolTip(
+        tr("Each step's text, your prediction, the measured result, the check and a figure (HTML or PDF)"));
     m_report->setEnabled(false);
     connect(m_report, &QAction::triggered, this, &LessonUi::exportFromDialog);
     connect(m_panel, &LessonPanel::startWanted, this, [this] {
         const std::vector<hs::LessonInfo> lessons = hs::listLessons(lessonFolders());
         if (lessons.empty())
-            emit failed(tr("Lesson"), tr("No lessons found (hydroservo-cli lesson --list shows where they are looked for)."));
+            emit failed(tr("Lesson"),
+                        tr("No lessons found (hydroservo-cli lesson --list shows where they are looked for)."));
         else
             open(qs(lessons.front().name));
     });
@@ -79,8 +82,9 @@ void LessonUi::addMenu(QMenu& help)
         lessons->clear();
         for (const hs::LessonInfo& info : hs::listLessons(lessonFolders())) {
             const QString name = qs(info.name);
-            QAction* entry = lessons->addAction(info.title.empty() ? name : QStringLiteral("%1 - %2").arg(name, qs(info.title)),
-                                                this, [this, name] { open(name); });
+            QAction* entry =
+                lessons->addAction(info.title.empty() ? name : QStringLiteral("%1 - %2").arg(name, qs(info.title)),
+                                   this, [this, name] { open(name); });
             entry->setToolTip(info.error.empty() ? QString::fromStdString(info.file.string()) : qs(info.error));
         }
         if (lessons->isEmpty())
@@ -116,13 +120,15 @@ QString LessonUi::open(const QString& nameOrFile)
             file = info.file;
     }
     if (!std::filesystem::is_regular_file(file)) {
-        const QString error = tr("No lesson '%1': give a lesson file or one of: %2").arg(nameOrFile, names.join(QStringLiteral(", ")));
+        const QString error =
+            tr("No lesson '%1': give a lesson file or one of: %2").arg(nameOrFile, names.join(QStringLiteral(", ")));
         emit failed(tr("Lesson"), error);
         return error;
     }
     const QString error = m_session->openFile(file);
     if (!error.isEmpty())
-        emit failed(tr("Lesson not opened"), tr("The lesson file does not read; nothing was changed.\n\n%1").arg(error));
+        emit failed(tr("Lesson not opened"),
+                    tr("The lesson file does not read; nothing was changed.\n\n%1").arg(error));
     return error;
 }
 
@@ -148,13 +154,16 @@ bool LessonUi::exportReportInBackground(const QString& path)
         return false;
     // Taken here, in well under a millisecond: the text and a copy of each run step's samples.
     auto snapshot = std::make_shared<const ReportSnapshot>(reportSnapshot(*m_session));
-    auto* busy = new QProgressDialog(tr("Writing the lesson report %1 ...").arg(QFileInfo(path).fileName()), tr("Cancel"), 0, 0, &m_window);
+    auto* busy = new QProgressDialog(tr("Writing the lesson report %1 ...").arg(QFileInfo(path).fileName()),
+                                     tr("Cancel"), 0, 0, &m_window);
     busy->setWindowModality(Qt::WindowModal);
     busy->setMinimumDuration(400);
     connect(busy, &QProgressDialog::canceled, this, [this] { m_reportJob.cancel(); });
     const ReportFormat format = reportFormatFor(path);
     return m_reportJob.start(
-        [snapshot, path, format](const BackgroundJob::Control& job) { return writeReport(*snapshot, path, format, job.cancelFlag()); },
+        [snapshot, path, format](const BackgroundJob::Control& job) {
+            return writeReport(*snapshot, path, format, job.cancelFlag());
+        },
         [this, path, busy](const JobOutcome<ExportResult>& outcome) {
             busy->reset();
             busy->deleteLater();
@@ -179,8 +188,9 @@ void LessonUi::exportFromDialog()
 {
     if (!m_session->isOpen())
         return;
-    const QString path = askSavePath(&m_window, tr("Export lesson report"), m_session->name() + QStringLiteral("-report.html"),
-                                     tr("HTML report (*.html);;PDF report (*.pdf)"));
+    const QString path =
+        askSavePath(&m_window, tr("Export lesson report"), m_session->name() + QStringLiteral("-report.html"),
+                    tr("HTML report (*.html);;PDF report (*.pdf)"));
     if (!path.isEmpty())
         exportReportInBackground(path);
 }

@@ -25,7 +25,8 @@ class LessonUi : public QObject {
 public:
     // `makeRoom`: a dock in the same column that is hidden while a lesson is open (and shown again
     // after, if it was shown), so that the step and its results fit at 1280x720.
-    LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window, QDockWidget* makeRoom = nullptr);
+    LessonUi(SimController& controller, TimeCursor& cursor, LessonHost host, QMainWindow& window,
+             QDockWidget* makeRoom = nullptr);
 
     LessonSession& session() const { return *m_session; }
     LessonPanel& panel() const { return *m_panel; }

@@ -16,7 +16,6 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
-
 namespace hsui {
 
 MeasuredTable::MeasuredTable(const DisplayUnits& units, QWidget* parent) : QWidget(parent), m_units(units)
@@ -55,11 +54,13 @@ void MeasuredTable::show(const hs::Measurement* m, const hs::MeasurementComparis
         const bool shown = m && s.present;
         const QString unit = m_units.unit(spec);
         const QString rms = shown && s.points > 0
-                                ? QString::number(s.rms * m_units.factor(spec), 'g', 4) + (unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit)
+                                ? QString::number(s.rms * m_units.factor(spec), 'g', 4) +
+                                      (unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit)
                                 : QStringLiteral("-");
         m_table->setItem(row, 0, new QTableWidgetItem(shown ? QString::number(s.points) : QStringLiteral("-")));
         m_table->setItem(row, 1, new QTableWidgetItem(rms));
-        m_table->setItem(row, 2, new QTableWidgetItem(shown && s.points > 0 ? QString::number(s.r2, 'f', 4) : QStringLiteral("-")));
+        m_table->setItem(
+            row, 2, new QTableWidgetItem(shown && s.points > 0 ? QString::number(s.r2, 'f', 4) : QStringLiteral("-")));
     }
 }
 
@@ -150,8 +151,8 @@ void MeasuredData::advance(std::size_t maxRows)
         m_shownCurrent = false;
     }
     const std::size_t before = m_running.rowsDone();
-    const bool caughtUp = m_running.advance(history.size(), [&history](std::size_t i) -> const hs::Sample& { return history.at(i); },
-                                            maxRows);
+    const bool caughtUp = m_running.advance(
+        history.size(), [&history](std::size_t i) -> const hs::Sample& { return history.at(i); }, maxRows);
     m_shownCurrent = m_shownCurrent && m_running.rowsDone() == before;
     // Rows left over: go on in the next turn of the event loop, even with no new frame (paused).
     if (!caughtUp && !m_continuePending) {

@@ -103,7 +103,7 @@ private:
     double m_readSeconds = 0;
     QElapsedTimer m_sinceShown;
     bool m_shownCurrent = true;
-    bool m_continuePending = false;     // the table and the residuals show the comparison as it is
+    bool m_continuePending = false; // the table and the residuals show the comparison as it is
     std::uint64_t m_comparedGeneration = 0;
     std::uint64_t m_comparedClears = 0;
     BackgroundJob m_reader; // cancelled on destruction: a long read (a FIFO) ends at once

@@ -20,7 +20,8 @@ public:
     ParameterCommand(ParameterEditor::Setter apply, hs::Parameters before, hs::Parameters after, std::uint64_t dragId,
                      const QString& text)
         : QUndoCommand(text), m_apply(std::move(apply)), m_before(before), m_after(after), m_dragId(dragId)
-    {}
+    {
+    }
 
     int id() const override { return 1; }
     bool mergeWith(const QUndoCommand* other) override
@@ -57,7 +58,8 @@ std::optional<QString> validationProblems(const hs::Parameters& p)
 
 ParameterEditor::ParameterEditor(Getter current, Setter apply, QUndoStack& stack, QObject* parent)
     : QObject(parent), m_current(std::move(current)), m_apply(std::move(apply)), m_stack(stack)
-{}
+{
+}
 
 void ParameterEditor::edit(int specIndex, double value, std::uint64_t dragId)
 {

@@ -37,8 +37,8 @@ QString tooltipFor(const hs::ParamSpec& spec, const DisplayUnits& units)
             choices << qs(c);
         range = choices.join(QStringLiteral(" | "));
     } else {
-        range = QStringLiteral("%1 ... %2 %3").arg(formatDisplay(spec.minimum * f), formatDisplay(spec.maximum * f),
-                                                  units.unit(spec));
+        range = QStringLiteral("%1 ... %2 %3")
+                    .arg(formatDisplay(spec.minimum * f), formatDisplay(spec.maximum * f), units.unit(spec));
     }
     return QStringLiteral("<b>%1</b> (%2)<br>%3<br>Range: %4%5")
         .arg(qs(spec.symbol).toHtmlEscaped(), qs(spec.key), qs(spec.description).toHtmlEscaped(), range,
@@ -111,9 +111,8 @@ void ParameterPanel::buildRow(int index, const hs::ParamSpec& spec, QGridLayout*
         for (auto c : spec.choices)
             row.choice->addItem(qs(c));
         grid->addWidget(row.choice, gridRow, 1, 1, 3);
-        connect(row.choice, &QComboBox::currentIndexChanged, this, [this, index](int choice) {
-            emit edited(index, choice, m_nextDragId++);
-        });
+        connect(row.choice, &QComboBox::currentIndexChanged, this,
+                [this, index](int choice) { emit edited(index, choice, m_nextDragId++); });
         return;
     }
 
@@ -133,9 +132,8 @@ void ParameterPanel::buildRow(int index, const hs::ParamSpec& spec, QGridLayout*
         m_rows[static_cast<std::size_t>(index)].dragging = true;
         m_currentDragId = m_nextDragId++;
     });
-    connect(row.slider, &QSlider::sliderReleased, this, [this, index] {
-        m_rows[static_cast<std::size_t>(index)].dragging = false;
-    });
+    connect(row.slider, &QSlider::sliderReleased, this,
+            [this, index] { m_rows[static_cast<std::size_t>(index)].dragging = false; });
     connect(row.slider, &QSlider::valueChanged, this, [this, index](int position) {
         const hs::ParamSpec& s = hs::parameterTable()[static_cast<std::size_t>(index)];
         Row& r = m_rows[static_cast<std::size_t>(index)];
@@ -171,7 +169,8 @@ QString ParameterPanel::problemWith(int index, const QString& text) const
     const std::string unitText = unit.toStdString();
     const hs::ParseResult parsed = hs::parseShown(spec, text.toStdString(), hs::ShownUnits{factor, unitText});
     const bool withUnit = unit != QLatin1String("-") && !unit.isEmpty();
-    const QString what = QStringLiteral("%1 = %2%3").arg(qs(spec.symbol), text, withUnit ? QLatin1Char(' ') + unit : QString());
+    const QString what =
+        QStringLiteral("%1 = %2%3").arg(qs(spec.symbol), text, withUnit ? QLatin1Char(' ') + unit : QString());
     if (!parsed.error.empty())
         return tr("%1 not changed: %2").arg(what, qs(parsed.error));
     hs::Parameters candidate = m_shown;
@@ -206,8 +205,9 @@ void ParameterPanel::announce(int index, const QString& message)
     QString text = message;
     if (row.spin) {
         const QString unit = m_units.unit(spec);
-        text += tr(": now %1 = %2%3").arg(qs(spec.symbol), row.spin->text(),
-                                          unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit);
+        text += tr(": now %1 = %2%3")
+                    .arg(qs(spec.symbol), row.spin->text(),
+                         unit == QLatin1String("-") ? QString() : QLatin1Char(' ') + unit);
         QToolTip::showText(row.spin->mapToGlobal(QPoint(0, row.spin->height())), text, row.spin);
     }
     emit announced(text);
@@ -263,8 +263,17 @@ void ParameterPanel::refreshUnits()
     setValues(m_shown);
 }
 
-QSlider* ParameterPanel::slider(int specIndex) const { return m_rows.at(static_cast<std::size_t>(specIndex)).slider; }
-ValueSpinBox* ParameterPanel::spinBox(int specIndex) const { return m_rows.at(static_cast<std::size_t>(specIndex)).spin; }
-QLabel* ParameterPanel::unitLabel(int specIndex) const { return m_rows.at(static_cast<std::size_t>(specIndex)).unit; }
+QSlider* ParameterPanel::slider(int specIndex) const
+{
+    return m_rows.at(static_cast<std::size_t>(specIndex)).slider;
+}
+ValueSpinBox* ParameterPanel::spinBox(int specIndex) const
+{
+    return m_rows.at(static_cast<std::size_t>(specIndex)).spin;
+}
+QLabel* ParameterPanel::unitLabel(int specIndex) const
+{
+    return m_rows.at(static_cast<std::size_t>(specIndex)).unit;
+}
 
 } // namespace hsui

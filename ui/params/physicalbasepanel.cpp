@@ -20,10 +20,10 @@ struct Shown {
     double siPerShown;
 };
 constexpr Shown kShown[] = {
-    {"supply_pressure", "bar", 1e5},   {"piston_area", "cm\u00B2", 1e-4},   {"bore_diameter", "mm", 1e-3},
-    {"rod_diameter", "mm", 1e-3},      {"spool_diameter", "mm", 1e-3},      {"max_spool_travel", "mm", 1e-3},
-    {"bulk_modulus", "MPa", 1e6},      {"total_volume", "cm\u00B3", 1e-6}, {"discharge_coefficient", "-", 1},
-    {"density", "kg/m\u00B3", 1},     {"rated_flow", "l/min", 1.0 / 6e4},  {"rated_pressure_drop", "bar", 1e5},
+    {"supply_pressure", "bar", 1e5}, {"piston_area", "cm\u00B2", 1e-4},  {"bore_diameter", "mm", 1e-3},
+    {"rod_diameter", "mm", 1e-3},    {"spool_diameter", "mm", 1e-3},     {"max_spool_travel", "mm", 1e-3},
+    {"bulk_modulus", "MPa", 1e6},    {"total_volume", "cm\u00B3", 1e-6}, {"discharge_coefficient", "-", 1},
+    {"density", "kg/m\u00B3", 1},    {"rated_flow", "l/min", 1.0 / 6e4}, {"rated_pressure_drop", "bar", 1e5},
 };
 
 } // namespace
@@ -47,8 +47,8 @@ PhysicalBasePanel::PhysicalBasePanel(QWidget* parent) : QGroupBox(tr("Physical b
         const QString unit = row.unit;
         auto* symbol = new QLabel(qs(key->symbol), this);
         symbol->setFixedWidth(64);
-        const QString tip = QStringLiteral("<b>%1</b> (physical.%2)<br>%3").arg(qs(key->symbol), qs(key->key),
-                                                                              qs(key->description).toHtmlEscaped());
+        const QString tip = QStringLiteral("<b>%1</b> (physical.%2)<br>%3")
+                                .arg(qs(key->symbol), qs(key->key), qs(key->description).toHtmlEscaped());
         symbol->setToolTip(tip);
         row.spin->setToolTip(tip);
         // A typed value: within the key's range (a load key's range at this base), in the shown unit.
@@ -56,13 +56,16 @@ PhysicalBasePanel::PhysicalBasePanel(QWidget* parent) : QGroupBox(tr("Physical b
             bool ok = false;
             const double shownValue = text.toDouble(&ok);
             const hs::PhysicalRange range = hs::physicalRange(*key, m_base);
-            const QString problem = tr("%1 must be a number in [%2, %3] %4").arg(qs(key->symbol), formatDisplay(range.minimum / siPerShown), formatDisplay(range.maximum / siPerShown), unit);
+            const QString problem = tr("%1 must be a number in [%2, %3] %4")
+                                        .arg(qs(key->symbol), formatDisplay(range.minimum / siPerShown),
+                                             formatDisplay(range.maximum / siPerShown), unit);
             if (!ok)
                 return problem;
             hs::PhysicalBase base = m_base;
             hs::Parameters p = m_parameters;
             const std::string error = hs::setPhysical(*key, shownValue * siPerShown, base, p);
-            return error.empty() ? QString() : tr("%1 = %2 %3 not changed: %4").arg(qs(key->symbol), text, unit, qs(error));
+            return error.empty() ? QString()
+                                 : tr("%1 = %2 %3 not changed: %4").arg(qs(key->symbol), text, unit, qs(error));
         });
         connect(row.spin, &ValueSpinBox::refused, this, &PhysicalBasePanel::refused);
         connect(row.spin, &QDoubleSpinBox::valueChanged, this,
@@ -86,8 +89,9 @@ PhysicalBasePanel::PhysicalBasePanel(QWidget* parent) : QGroupBox(tr("Physical b
     };
     m_tc = derived(QStringLiteral("T_c"), tr("Time scale T_c = A_p Z_max / Q_max"));
     m_qmax = derived(QStringLiteral("Q_max"), tr("Flow scale Q_max = C_d pi D sqrt(2/rho) Z_max sqrt(P_s/2)"));
-    m_bv = derived(QStringLiteral("B_v"), tr("Orifice coefficient: Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), "
-                                             "or from the datasheet Q_N / (Z_max sqrt(dp_N / 2)) when Q_N > 0"));
+    m_bv = derived(QStringLiteral("B_v"),
+                   tr("Orifice coefficient: Q = B_v x sqrt(dp) through one land; C_d pi D sqrt(2/rho), "
+                      "or from the datasheet Q_N / (Z_max sqrt(dp_N / 2)) when Q_N > 0"));
     m_omega = derived(QStringLiteral("\u03C9_h"),
                       tr("Hydraulic natural frequency at y(0): sqrt(4 beta A_p^2 / (V_t M)) at mid-stroke"));
 }

@@ -39,8 +39,8 @@ QValidator::State ValueSpinBox::validate(QString& text, int& pos) const
 {
     Q_UNUSED(pos);
     const QString t = text.trimmed();
-    if (t.isEmpty() || t == QLatin1String("-") || t == QLatin1String("+") || t.endsWith(QLatin1Char('e'))
-        || t.endsWith(QLatin1String("e-")) || t.endsWith(QLatin1String("e+")))
+    if (t.isEmpty() || t == QLatin1String("-") || t == QLatin1String("+") || t.endsWith(QLatin1Char('e')) ||
+        t.endsWith(QLatin1String("e-")) || t.endsWith(QLatin1String("e+")))
         return QValidator::Intermediate;
     bool ok = false;
     const double v = QLocale::c().toDouble(t, &ok);
@@ -148,8 +148,7 @@ void ValueSpinBox::keyPressEvent(QKeyEvent* event)
         event->accept();
         leaveField();
         return;
-    default:
-        QDoubleSpinBox::keyPressEvent(event);
+    default: QDoubleSpinBox::keyPressEvent(event);
     }
 }
 

@@ -18,10 +18,10 @@ namespace hsui {
 struct FrequencyCurve {
     QString name;
     QColor color;
-    bool dashed = false;          // the linear model
-    bool markers = false;         // measured points
-    bool fitsAxis = true;         // false: drawn, clipped, but not setting the value range
-    QList<QPointF> points;        // (w, value)
+    bool dashed = false;   // the linear model
+    bool markers = false;  // measured points
+    bool fitsAxis = true;  // false: drawn, clipped, but not setting the value range
+    QList<QPointF> points; // (w, value)
 };
 
 class FrequencyChart : public QChartView {

@@ -55,7 +55,8 @@ void LayeredChartView::paintEvent(QPaintEvent* event)
         m_scene.fill(backgroundBrush().color());
         QPainter layer(&m_scene);
         layer.setRenderHints(renderHints());
-        scene()->render(&layer, QRectF(QPointF(0, 0), QSizeF(viewport()->size())), mapToScene(viewport()->rect()).boundingRect());
+        scene()->render(&layer, QRectF(QPointF(0, 0), QSizeF(viewport()->size())),
+                        mapToScene(viewport()->rect()).boundingRect());
         m_sceneAge.start();
         ++m_sceneRenders;
         // Qt Charts lays out part of a change (label sizes) in the next pass of the event loop:

@@ -121,9 +121,10 @@ QString MeasurementOverlay::legendHtml() const
 {
     if (!m_measurement)
         return {};
-    QString html = QStringLiteral("<span style='color:%1'><b>&#9679;&#9679;</b></span>&nbsp;")
-                       .arg(color().name()) +
-                   tr("measured (%1)").arg(QString::fromStdString(m_measurement->source).section(QLatin1Char('/'), -1).toHtmlEscaped());
+    QString html =
+        QStringLiteral("<span style='color:%1'><b>&#9679;&#9679;</b></span>&nbsp;").arg(color().name()) +
+        tr("measured (%1)")
+            .arg(QString::fromStdString(m_measurement->source).section(QLatin1Char('/'), -1).toHtmlEscaped());
     if (m_showResiduals)
         html += QStringLiteral(" <span style='color:%1'><b>&#9472;&#9472;</b></span>&nbsp;").arg(color().name()) +
                 tr("residual (model - measured)");

@@ -37,10 +37,22 @@ QString cssColor(const QColor& c, double opacity = 1)
     return opacity < 1 ? QStringLiteral("rgba(%1,%2)").arg(rgb).arg(opacity) : QStringLiteral("rgb(%1)").arg(rgb);
 }
 
-bool isStuck(const hs::Sample& s) { return s.stuck(); }
-bool isAtStop(const hs::Sample& s) { return s.atStop(); }
-bool isCavitating1(const hs::Sample& s) { return s.cavitating1; }
-bool isCavitating2(const hs::Sample& s) { return s.cavitating2; }
+bool isStuck(const hs::Sample& s)
+{
+    return s.stuck();
+}
+bool isAtStop(const hs::Sample& s)
+{
+    return s.atStop();
+}
+bool isCavitating1(const hs::Sample& s)
+{
+    return s.cavitating1;
+}
+bool isCavitating2(const hs::Sample& s)
+{
+    return s.cavitating2;
+}
 
 } // namespace
 
@@ -91,10 +103,13 @@ void PlotPanel::showLegend()
             members += layer->legendHtml();
     const QString swatch = QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;&nbsp;</span>");
     const QString stuck = m_lanes > 0
-        ? members + QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>").arg(style::liveOverFamilyColor.name()) +
-              tr(" live run (current parameters) &nbsp; <br>") + swatch.arg(style::familyColor(0, 2).name()) +
-              tr(" stuck: one lane per member (top), the live run's last &nbsp; ")
-        : members + swatch.arg(cssColor(style::stuckShade(), 0.35)) + tr(" stuck &nbsp; ");
+                              ? members +
+                                    QStringLiteral("<span style='color:%1'><b>&#9644;&#9644;</b></span>")
+                                        .arg(style::liveOverFamilyColor.name()) +
+                                    tr(" live run (current parameters) &nbsp; <br>") +
+                                    swatch.arg(style::familyColor(0, 2).name()) +
+                                    tr(" stuck: one lane per member (top), the live run's last &nbsp; ")
+                              : members + swatch.arg(cssColor(style::stuckShade(), 0.35)) + tr(" stuck &nbsp; ");
     // (The hint on the mouse is its own label, m_hint: left out of exported images.)
     const QString text = stuck + swatch.arg(cssColor(stopColor)) + tr(" end stop (top) &nbsp; ") +
                          swatch.arg(cssColor(cavitationColor)) + tr(" cavitation (bottom)");
@@ -111,9 +126,9 @@ void PlotPanel::restyle()
         const hs::SignalSpec* spec = m_signals[static_cast<std::size_t>(i)];
         SignalChart* chart = m_charts[static_cast<std::size_t>(i)];
         const bool overlaid = m_overlay && i == pressure1Plot;
-        m_titles[static_cast<std::size_t>(i)] =
-            overlaid ? QStringLiteral("p1, p2 [%1]").arg(m_units.unit(*spec))
-                     : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
+        m_titles[static_cast<std::size_t>(i)] = overlaid
+                                                    ? QStringLiteral("p1, p2 [%1]").arg(m_units.unit(*spec))
+                                                    : QStringLiteral("%1 [%2]").arg(qs(spec->key), m_units.unit(*spec));
         chart->setValueTitle(m_titles[static_cast<std::size_t>(i)]);
         chart->setSeriesCount(overlaid ? 2 : 1);
         chart->setSeriesStyle(0, qs(spec->key), liveColor(i));

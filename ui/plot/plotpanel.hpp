@@ -103,7 +103,7 @@ public:
     QString legendText() const;
 
 signals:
-    void cursorMoved(double time);   // nondimensional
+    void cursorMoved(double time); // nondimensional
     void cursorLeft();
     void autoscaleChanged(bool on);
 
@@ -127,7 +127,7 @@ private:
     QLabel* m_hint = nullptr;
     double m_window = 100.0;
     TimeWindow m_shown;
-    int m_lanes = 0;   // the stuck lanes the layers take (0: no family on show)
+    int m_lanes = 0; // the stuck lanes the layers take (0: no family on show)
     bool m_overlay = false;
     int m_only = -1;
     double m_cursorTime = std::nan("");

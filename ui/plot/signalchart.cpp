@@ -19,11 +19,13 @@
 
 namespace hsui {
 
-
 SignalChart::SignalChart(QWidget* parent)
     : LayeredChartView(parent),
       // An image of the frozen curves is done (on the raster's thread): repaint on the GUI thread.
-      m_frozen([this] { QMetaObject::invokeMethod(this, [this] { viewport()->update(); }, Qt::QueuedConnection); })
+      m_frozen([this] {
+          QMetaObject::invokeMethod(
+              this, [this] { viewport()->update(); }, Qt::QueuedConnection);
+      })
 {
     auto* chart = new QChart();
     chart->legend()->hide();
@@ -94,8 +96,9 @@ void SignalChart::replaceSeries(int index, const QList<QPointF>& points)
 
 QList<QPointF> SignalChart::seriesPoints(int index) const
 {
-    return index >= 0 && static_cast<std::size_t>(index) < m_curves.size() ? m_curves[static_cast<std::size_t>(index)].points
-                                                                           : QList<QPointF>{};
+    return index >= 0 && static_cast<std::size_t>(index) < m_curves.size()
+               ? m_curves[static_cast<std::size_t>(index)].points
+               : QList<QPointF>{};
 }
 
 int SignalChart::seriesCount() const
@@ -251,8 +254,14 @@ void SignalChart::setValueRange(double min, double max)
         setAxisTicks(chart(), m_valueAxis, min, max, valueTicks());
 }
 
-double SignalChart::valueMin() const { return m_valueAxis->min(); }
-double SignalChart::valueMax() const { return m_valueAxis->max(); }
+double SignalChart::valueMin() const
+{
+    return m_valueAxis->min();
+}
+double SignalChart::valueMax() const
+{
+    return m_valueAxis->max();
+}
 
 void SignalChart::setBands(std::vector<Band> bands)
 {
@@ -451,7 +460,8 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
                 continue;
             const QRgb rgb = m.color.rgba();
             const int column = static_cast<int>(std::floor(x));
-            auto last = std::find_if(lastColumn.begin(), lastColumn.end(), [rgb](const auto& c) { return c.first == rgb; });
+            auto last =
+                std::find_if(lastColumn.begin(), lastColumn.end(), [rgb](const auto& c) { return c.first == rgb; });
             if (last == lastColumn.end())
                 lastColumn.emplace_back(rgb, column);
             else if (last->second == column)
@@ -459,7 +469,8 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
             else
                 last->second = column;
             painter->setBrush(m.color);
-            painter->drawPolygon(QPolygonF({QPointF(x - 3.5, area.bottom()), QPointF(x + 3.5, area.bottom()), QPointF(x, area.bottom() - 6)}));
+            painter->drawPolygon(QPolygonF(
+                {QPointF(x - 3.5, area.bottom()), QPointF(x + 3.5, area.bottom()), QPointF(x, area.bottom() - 6)}));
         }
     }
     // The title of a low plot, upright in its top left corner on a light backing.
@@ -471,11 +482,13 @@ void SignalChart::drawForeground(QPainter* painter, const QRectF& rect)
         painter->setBrush(QColor(255, 255, 255, 210));
         painter->drawRect(QRectF(legendLeft, area.top() + 2, w, row));
         painter->setPen(QColor(40, 40, 40));
-        painter->drawText(QRectF(legendLeft + 5, area.top() + 2, w, row), Qt::AlignLeft | Qt::AlignVCenter, m_valueTitle);
+        painter->drawText(QRectF(legendLeft + 5, area.top() + 2, w, row), Qt::AlignLeft | Qt::AlignVCenter,
+                          m_valueTitle);
         legendLeft += w + 4;
     }
     // The legend of overlaid series, beside it on the same backing.
-    if (std::any_of(m_curves.begin(), m_curves.end(), [](const Curve& c) { return !c.name.isEmpty(); }) && m_curves.size() > 1) {
+    if (std::any_of(m_curves.begin(), m_curves.end(), [](const Curve& c) { return !c.name.isEmpty(); }) &&
+        m_curves.size() > 1) {
         double legendWidth = 8;
         for (const Curve& series : m_curves)
             if (!series.name.isEmpty())

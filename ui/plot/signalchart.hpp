@@ -99,7 +99,11 @@ public:
     // Event marks, drawn as small triangles on the time axis (on the plot that shows its labels).
     void setMarkers(std::vector<Marker> markers);
     const std::vector<Marker>& markers() const { return m_markers; }
-    void setCursorTime(double t) { m_cursorTime = t; viewport()->update(); }
+    void setCursorTime(double t)
+    {
+        m_cursorTime = t;
+        viewport()->update();
+    }
     // Tick labels and axis titles at `scale` times their normal size (the classroom view).
     void setFontScale(double scale);
     double fontScale() const { return m_fontScale; }

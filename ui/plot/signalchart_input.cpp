@@ -69,7 +69,8 @@ void SignalChart::contextMenuEvent(QContextMenuEvent* event)
         // A range the axis cannot show is refused where it is typed, with the reason.
         const auto check = [low, high, problem, buttons] {
             const bool ok = high->value() > low->value();
-            problem->setText(ok ? QString() : tr("The minimum (%1) must be below the maximum (%2).").arg(low->text(), high->text()));
+            problem->setText(
+                ok ? QString() : tr("The minimum (%1) must be below the maximum (%2).").arg(low->text(), high->text()));
             problem->setVisible(!ok);
             buttons->button(QDialogButtonBox::Ok)->setEnabled(ok);
         };

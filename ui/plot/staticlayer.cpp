@@ -35,9 +35,9 @@ std::pair<std::size_t, std::size_t> StaticLayer::Run::spanning(double t0, double
     if (!owner)
         return history.spanning(t0, t1);
     const auto lower = [&](double time) {
-        return static_cast<std::size_t>(
-            std::lower_bound(shared.begin(), shared.end(), time, [](const hs::Sample& s, double t) { return s.t < t; }) -
-            shared.begin());
+        return static_cast<std::size_t>(std::lower_bound(shared.begin(), shared.end(), time,
+                                                         [](const hs::Sample& s, double t) { return s.t < t; }) -
+                                        shared.begin());
     };
     std::size_t first = lower(t0);
     if (first > 0)
@@ -130,8 +130,8 @@ void StaticLayer::update(double t0, double t1, int columns, bool overlayPressure
             const Range range = m_digest.ranges[k];
             Range& total = m_ranges[static_cast<std::size_t>(PlotPanel::plotShowing(i, overlayPressures))];
             if (range.valid)
-                total = total.valid ? Range{std::min(total.min, range.min), std::max(total.max, range.max), true}
-                                    : range;
+                total =
+                    total.valid ? Range{std::min(total.min, range.min), std::max(total.max, range.max), true} : range;
         }
     }
     // Each plot's curves in the order Qt Charts drew the series before: the plot's own signal,

@@ -68,8 +68,8 @@ public:
 protected:
     struct Run {
         QString label;
-        History history{1};                   // a copy (when `owner` is null; not 92 MiB reserved)
-        std::span<const hs::Sample> shared;   // else the owner's samples, in time order
+        History history{1};                 // a copy (when `owner` is null; not 92 MiB reserved)
+        std::span<const hs::Sample> shared; // else the owner's samples, in time order
         std::shared_ptr<const void> owner;
         // The decimated points of each signal (display units), as last handed to the plots.
         std::array<QList<QPointF>, PlotPanel::plotCount> points;

@@ -142,8 +142,8 @@ void WindowDigest::update(const History& history, double length, DigestRequest& 
             continue;
         }
         for (const Column& c : m_cols)
-            appendDensity(sh, {static_cast<double>(c.k) * ct, static_cast<double>(c.k + 1) * ct}, static_cast<std::size_t>(c.flag[f].on),
-                          static_cast<std::size_t>(c.count));
+            appendDensity(sh, {static_cast<double>(c.k) * ct, static_cast<double>(c.k + 1) * ct},
+                          static_cast<std::size_t>(c.flag[f].on), static_cast<std::size_t>(c.count));
     }
 }
 

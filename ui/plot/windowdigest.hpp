@@ -37,7 +37,7 @@ public:
 private:
     struct FlagColumn {
         int on = 0;
-        int runStarts = 0;        // on samples whose predecessor was off
+        int runStarts = 0;           // on samples whose predecessor was off
         bool firstContinues = false; // the column's first sample is on, and so was its predecessor
         double firstOn = 0, lastOn = 0;
     };

@@ -205,7 +205,8 @@ void XYChart::fitAxis(QValueAxis* axis, Range range, bool symmetric)
     const QSizeF size = plotSize();
     if (axis == m_x) {
         double left = lo, right = hi;
-        const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(), QFontMetricsF(axis->labelsFont()));
+        const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(),
+                                                 QFontMetricsF(axis->labelsFont()));
         setAxisTicksEvery(chart(), axis, left, right, every);
     } else {
         setAxisTicks(chart(), axis, lo, hi, ticksForLength(size.height(), 30, 5));
@@ -218,17 +219,30 @@ void XYChart::fit(Range x, Range y, bool symmetricX, bool symmetricY)
     fitAxis(m_y, y, symmetricY);
 }
 
-double XYChart::xMin() const { return m_x->min(); }
-double XYChart::xMax() const { return m_x->max(); }
-double XYChart::yMin() const { return m_y->min(); }
-double XYChart::yMax() const { return m_y->max(); }
+double XYChart::xMin() const
+{
+    return m_x->min();
+}
+double XYChart::xMax() const
+{
+    return m_x->max();
+}
+double XYChart::yMin() const
+{
+    return m_y->min();
+}
+double XYChart::yMax() const
+{
+    return m_y->max();
+}
 
 void XYChart::resizeEvent(QResizeEvent* event)
 {
     LayeredChartView::resizeEvent(event);
     const QSizeF size = plotSize();
     double left = m_x->min(), right = m_x->max();
-    const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(), QFontMetricsF(m_x->labelsFont()));
+    const double every = fitHorizontalLabels(left, right, ticksForLength(size.width(), 60, 5), size.width(),
+                                             QFontMetricsF(m_x->labelsFont()));
     setAxisTicksEvery(chart(), m_x, left, right, every);
     setAxisTicks(chart(), m_y, m_y->min(), m_y->max(), ticksForLength(size.height(), 30, 5));
 }
@@ -238,7 +252,8 @@ QString XYChart::legendHtml() const
     QStringList items;
     for (const Curve& c : m_curves)
         if (!c.name.isEmpty())
-            items << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(c.color.name(), c.name.toHtmlEscaped());
+            items << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2")
+                         .arg(c.color.name(), c.name.toHtmlEscaped());
     return items.join(QStringLiteral(" &nbsp; "));
 }
 

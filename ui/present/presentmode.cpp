@@ -28,7 +28,8 @@ PresentMode::PresentMode(QMainWindow& window, PlotPanel& plots, FrictionViews& f
     m_action = new QAction(tr("&Present (classroom view)"), this);
     m_action->setCheckable(true);
     m_action->setShortcut(QKeySequence(Qt::Key_F5));
-    m_action->setToolTip(tr("The animated servo large, F_d against \u00b1f_s and one time plot, large fonts (F5; Esc leaves)"));
+    m_action->setToolTip(
+        tr("The animated servo large, F_d against \u00b1f_s and one time plot, large fonts (F5; Esc leaves)"));
     connect(m_action, &QAction::toggled, this, [this](bool on) { on ? enter() : leave(); });
     m_escape = new QShortcut(QKeySequence(Qt::Key_Escape), &window);
     m_escape->setEnabled(false);

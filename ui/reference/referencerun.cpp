@@ -27,7 +27,8 @@ QString displayValue(const hs::ParamSpec& spec, double value, const DisplayUnits
 }
 } // namespace
 
-ReferenceRun::ReferenceRun(const SimController& controller, PlotPanel& plots, const DisplayUnits& units, QObject* parent)
+ReferenceRun::ReferenceRun(const SimController& controller, PlotPanel& plots, const DisplayUnits& units,
+                           QObject* parent)
     : QObject(parent), m_controller(controller), m_units(units)
 {
     m_overlay = new ReferenceOverlay(plots, units, this);

@@ -23,7 +23,8 @@ class SimController;
 class ReferenceRun : public QObject {
     Q_OBJECT
 public:
-    ReferenceRun(const SimController& controller, PlotPanel& plots, const DisplayUnits& units, QObject* parent = nullptr);
+    ReferenceRun(const SimController& controller, PlotPanel& plots, const DisplayUnits& units,
+                 QObject* parent = nullptr);
 
     QAction* pinAction() const { return m_pin; }
     QAction* clearAction() const { return m_clear; }

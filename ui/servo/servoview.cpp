@@ -66,7 +66,8 @@ QTransform ServoView::canvasToWidget() const
 {
     const QRectF target(QPointF(0, 0), QSizeF(size()));
     const double scale = std::min(target.width() / canvasSize.width(), target.height() / canvasSize.height());
-    const QPointF offset((target.width() - canvasSize.width() * scale) / 2, (target.height() - canvasSize.height() * scale) / 2);
+    const QPointF offset((target.width() - canvasSize.width() * scale) / 2,
+                         (target.height() - canvasSize.height() * scale) / 2);
     return QTransform::fromTranslate(offset.x(), offset.y()).scale(scale, scale);
 }
 

@@ -54,8 +54,7 @@ class QObject;
 namespace hsui {
 
 // What a run gave, on the GUI thread.
-template <class R>
-struct JobOutcome {
+template <class R> struct JobOutcome {
     std::optional<R> value; // absent when the work threw
     QString error;          // then the exception's message
     bool cancelled = false; // cancel() was asked before the outcome was delivered
@@ -65,8 +64,8 @@ struct JobOutcome {
 
 // How often Control::progress reaches the GUI thread (the first report always goes).
 struct ProgressRate {
-    bool perMille = false;                  // only when done / total in thousandths has changed
-    std::chrono::milliseconds interval{0};  // at most this often
+    bool perMille = false;                 // only when done / total in thousandths has changed
+    std::chrono::milliseconds interval{0}; // at most this often
 };
 
 class BackgroundJob {
@@ -78,10 +77,8 @@ public:
     BackgroundJob(const BackgroundJob&) = delete;
     BackgroundJob& operator=(const BackgroundJob&) = delete;
 
-    template <class Work, class Done>
-    bool start(Work work, Done done);
-    template <class Work, class Done>
-    void restart(Work work, Done done)
+    template <class Work, class Done> bool start(Work work, Done done);
+    template <class Work, class Done> void restart(Work work, Done done)
     {
         stop();
         start(std::move(work), std::move(done));
@@ -102,8 +99,7 @@ private:
         virtual ~Call() = default;
         virtual void run() = 0;
     };
-    template <class F>
-    struct CallOf final : Call {
+    template <class F> struct CallOf final : Call {
         explicit CallOf(F f) : m_f(std::move(f)) {}
         void run() override { m_f(); }
         F m_f;
@@ -118,9 +114,9 @@ private:
     ProgressRate m_rate;
     std::unique_ptr<QObject> m_context; // on the GUI thread: the receiver of every delivery
     std::mutex m_mutex;
-    std::deque<std::unique_ptr<Call>> m_queue;                          // under m_mutex
-    int m_reportedPermille = -1;                                        // under m_mutex
-    std::optional<std::chrono::steady_clock::time_point> m_reportedAt;  // under m_mutex
+    std::deque<std::unique_ptr<Call>> m_queue;                         // under m_mutex
+    int m_reportedPermille = -1;                                       // under m_mutex
+    std::optional<std::chrono::steady_clock::time_point> m_reportedAt; // under m_mutex
     std::atomic<bool> m_cancel{false};
     bool m_running = false; // GUI thread only
     std::jthread m_thread;
@@ -132,13 +128,8 @@ public:
     bool cancelled() const { return m_job.m_cancel.load(); }
     // For the model's APIs that poll a flag (StudyOptions::cancel, BatchOptions::cancel, ...).
     const std::atomic<bool>* cancelFlag() const { return &m_job.m_cancel; }
-    template <class F>
-    void post(F call) const
-    {
-        m_job.push(std::make_unique<CallOf<F>>(std::move(call)));
-    }
-    template <class F>
-    void progress(std::uint64_t done, std::uint64_t total, F show) const
+    template <class F> void post(F call) const { m_job.push(std::make_unique<CallOf<F>>(std::move(call))); }
+    template <class F> void progress(std::uint64_t done, std::uint64_t total, F show) const
     {
         if (m_job.progressDue(done, total))
             post(std::move(show));
@@ -150,8 +141,7 @@ private:
     BackgroundJob& m_job;
 };
 
-template <class Work, class Done>
-bool BackgroundJob::start(Work work, Done done)
+template <class Work, class Done> bool BackgroundJob::start(Work work, Done done)
 {
     using R = std::invoke_result_t<Work&, Control&>;
     static_assert(!std::is_void_v<R>, "the work returns its result");

@@ -59,13 +59,16 @@ std::optional<std::size_t> EventLog::nth(hs::EventKind kind, std::size_t n) cons
 
 std::size_t EventLog::count(hs::EventKind kind) const
 {
-    return m_droppedOfKind[static_cast<std::size_t>(kind)] + static_cast<std::size_t>(
-        std::count_if(m_events.begin(), m_events.end(), [kind](const RecordedEvent& e) { return e.event.kind == kind; }));
+    return m_droppedOfKind[static_cast<std::size_t>(kind)] +
+           static_cast<std::size_t>(std::count_if(m_events.begin(), m_events.end(),
+                                                  [kind](const RecordedEvent& e) { return e.event.kind == kind; }));
 }
 
 FlagEdges EventLog::stuckEdges(double t0, double t1) const
 {
-    const auto touchesStuck = [](const hs::Event& e) { return (e.from == hs::Motion::Stuck) != (e.to == hs::Motion::Stuck); };
+    const auto touchesStuck = [](const hs::Event& e) {
+        return (e.from == hs::Motion::Stuck) != (e.to == hs::Motion::Stuck);
+    };
     std::size_t first = firstAtOrAfter(t0);
     while (first > 0 && !touchesStuck(m_events[first - 1].event))
         --first;

@@ -135,7 +135,8 @@ SlidingCount::Result SlidingCount::update(const History& history, double length,
     const std::size_t base = history.dropped(); // absolute index of at(0)
     const std::size_t start = base + history.lowerBound(history.back().t - length);
     const std::size_t end = base + history.size();
-    if (history.clears() != m_clears || length != m_length || flag != m_flag || m_front < base || start < m_front || end < m_end) {
+    if (history.clears() != m_clears || length != m_length || flag != m_flag || m_front < base || start < m_front ||
+        end < m_end) {
         m_clears = history.clears();
         m_length = length;
         m_flag = flag;

@@ -63,7 +63,7 @@ public:
 
 private:
     std::size_t m_capacity;
-    std::vector<hs::Sample> m_data; // reserved once: its storage never moves
+    std::vector<hs::Sample> m_data;       // reserved once: its storage never moves
     std::unique_ptr<PageWarmer> m_warmer; // a large ring that fills batch by batch only
     std::size_t m_head = 0;
     std::size_t m_size = 0;

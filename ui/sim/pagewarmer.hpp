@@ -48,9 +48,9 @@ private:
     std::size_t m_page;
     mutable std::mutex m_mutex;
     mutable std::condition_variable m_wake;
-    std::size_t m_claimed = 0; // the writer's bytes
-    std::size_t m_target = 0;  // where warming ends for now
-    std::size_t m_warmed = 0;  // the warmer has written the pages before this offset (or skipped them)
+    std::size_t m_claimed = 0;                // the writer's bytes
+    std::size_t m_target = 0;                 // where warming ends for now
+    std::size_t m_warmed = 0;                 // the warmer has written the pages before this offset (or skipped them)
     std::size_t m_busyFrom = 0, m_busyTo = 0; // the chunk being written, outside the lock
     bool m_stop = false;
     std::thread m_thread;

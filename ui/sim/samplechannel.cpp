@@ -11,8 +11,8 @@ std::size_t SampleChannel::freeSpace() const
     return m_capacity - std::min(m_capacity, m_pending.size());
 }
 
-void SampleChannel::publish(std::vector<hs::Sample>& batch, std::vector<RecordedEvent>& events, const ModelStatus& status,
-                            std::uint64_t generation)
+void SampleChannel::publish(std::vector<hs::Sample>& batch, std::vector<RecordedEvent>& events,
+                            const ModelStatus& status, std::uint64_t generation)
 {
     std::lock_guard lock(m_mutex);
     if (generation != m_generation) {

@@ -21,17 +21,17 @@ namespace hsui {
 
 // What the model thread reports with each batch.
 struct ModelStatus {
-    double time = 0;               // simulated (nondimensional) time of the last sample
+    double time = 0; // simulated (nondimensional) time of the last sample
     double outputStep = 0;
-    double achievedSpeed = 0;      // simulated physical seconds per wall second, recent average
-    double targetSpeed = 0;        // the speed asked for (times real time); 0 at max speed
+    double achievedSpeed = 0; // simulated physical seconds per wall second, recent average
+    double targetSpeed = 0;   // the speed asked for (times real time); 0 at max speed
     // What held the achieved speed below the target over the same recent window, if anything.
     enum class Limit { None, Machine, Display };
     Limit limit = Limit::None;
-    bool running = false;          // as seen by the model thread
+    bool running = false; // as seen by the model thread
     hs::Counters counters;
     std::vector<std::string> warnings;
-    hs::Parameters parameters;     // the parameter set the simulator runs with
+    hs::Parameters parameters; // the parameter set the simulator runs with
     std::uint64_t parameterVersion = 0;
 };
 

@@ -18,14 +18,18 @@ SimController::SimController(std::size_t historyCapacity, hs::SimulatorOptions o
     m_worker = new SimWorker(m_channel, m_timeScale, options);
     m_worker->moveToThread(&m_thread);
     connect(&m_thread, &QThread::finished, m_worker, &QObject::deleteLater);
-    connect(m_worker, &SimWorker::failed, this, [this](const QString& message) {
-        m_running = false;
-        emit runningChanged(false);
-        emit failed(message);
-    }, Qt::QueuedConnection);
+    connect(
+        m_worker, &SimWorker::failed, this,
+        [this](const QString& message) {
+            m_running = false;
+            emit runningChanged(false);
+            emit failed(message);
+        },
+        Qt::QueuedConnection);
     m_thread.setObjectName(QStringLiteral("model"));
     m_thread.start();
-    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->start(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [w = m_worker] { w->start(); }, Qt::QueuedConnection);
     m_worker->setSpeed(m_speed);
 
     m_frameTimer.setTimerType(Qt::PreciseTimer);
@@ -40,7 +44,8 @@ SimController::SimController(std::size_t historyCapacity, hs::SimulatorOptions o
 SimController::~SimController()
 {
     m_worker->setRunning(false);
-    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->stop(); }, Qt::BlockingQueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [w = m_worker] { w->stop(); }, Qt::BlockingQueuedConnection);
     m_thread.quit();
     m_thread.wait();
 }
@@ -59,9 +64,10 @@ void SimController::restart(const hs::Parameters& p, double outputStep)
     m_status = ModelStatus{};
     m_worker->setStopTime(std::numeric_limits<double>::infinity());
     emit historyCleared();
-    QMetaObject::invokeMethod(m_worker, [w = m_worker, p, outputStep, g = m_generation, v = m_parameterVersion] {
-        w->resetTo(p, outputStep, g, v);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker,
+        [w = m_worker, p, outputStep, g = m_generation, v = m_parameterVersion] { w->resetTo(p, outputStep, g, v); },
+        Qt::QueuedConnection);
 }
 
 void SimController::loadScenario(const hs::Scenario& scenario)
@@ -96,9 +102,8 @@ void SimController::setParameters(const hs::Parameters& p)
     ++m_parameterVersion;
     ++m_changesSinceReset;
     m_lastChangeTime = m_history.empty() ? 0.0 : m_history.back().t;
-    QMetaObject::invokeMethod(m_worker, [w = m_worker, p, v = m_parameterVersion] {
-        w->applyParameters(p, v);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [w = m_worker, p, v = m_parameterVersion] { w->applyParameters(p, v); }, Qt::QueuedConnection);
     emit parametersChanged(m_parameters);
 }
 
@@ -124,7 +129,8 @@ void SimController::setRunning(bool running)
 void SimController::step()
 {
     setRunning(false);
-    QMetaObject::invokeMethod(m_worker, [w = m_worker] { w->stepOnce(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [w = m_worker] { w->stepOnce(); }, Qt::QueuedConnection);
 }
 
 void SimController::setSpeed(double realTimeFactor)

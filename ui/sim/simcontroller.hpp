@@ -101,7 +101,7 @@ signals:
     void parametersChanged(const hs::Parameters& p); // GUI-side parameters, after any change
     void runningChanged(bool running);
     void historyCleared();
-    void frameReady();                 // new samples or status arrived this frame
+    void frameReady(); // new samples or status arrived this frame
     void failed(const QString& message);
     void baseChanged(const hs::PhysicalBase& base);
 

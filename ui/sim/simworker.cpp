@@ -208,7 +208,7 @@ void SimWorker::tick()
         m_achievedSpeed = (m_clock - m_rateSim) * m_timeScale / wall;
         m_rateWall = end;
         m_rateSim = m_clock;
-        m_limit = m_heldByDisplay ? ModelStatus::Limit::Display
+        m_limit = m_heldByDisplay   ? ModelStatus::Limit::Display
                   : m_heldByMachine ? ModelStatus::Limit::Machine
                                     : ModelStatus::Limit::None;
         m_heldByDisplay = m_heldByMachine = false;

@@ -42,8 +42,9 @@ QString sweepDescription(const Family& family, const DisplayUnits& units)
     return QObject::tr("Custom sweep of %1 (%2: %3) over %4 = %5, every other parameter as in the base scenario "
                        "\"%6\"; each run lasts %7 %8. Compare the members in the plots: one curve and one stuck "
                        "lane per value.")
-        .arg(qs(spec->symbol), qs(spec->key), qs(spec->description), qs(spec->symbol), values.join(QStringLiteral(", ")),
-             qs(family.base.name), formatDisplay(duration * units.timeFactor()), units.timeUnit());
+        .arg(qs(spec->symbol), qs(spec->key), qs(spec->description), qs(spec->symbol),
+             values.join(QStringLiteral(", ")), qs(family.base.name), formatDisplay(duration * units.timeFactor()),
+             units.timeUnit());
 }
 
 std::vector<FamilyCurve> familyCurves(const hs::SweepResult& sweep)
@@ -93,15 +94,18 @@ ExportResult exportFamilyCsv(const QString& folder, const Family& family, const 
                                           progress ? overall : hs::CsvProgress());
             !e.empty()) {
             if (stopped)
-                return {false, QStringLiteral("Export cancelled; nothing was written to %1.")
-                                   .arg(QDir::toNativeSeparators(dir.absolutePath())), true};
+                return {false,
+                        QStringLiteral("Export cancelled; nothing was written to %1.")
+                            .arg(QDir::toNativeSeparators(dir.absolutePath())),
+                        true};
             return {false, qs(e)};
         }
         before += run.samples.size();
     }
     // The summary table, the same bytes as `hydroservo-cli sweep` writes for the same runs.
     hs::AtomicFile* summary = nullptr;
-    if (std::string e = files.add(QFile::encodeName(dir.filePath(QStringLiteral("summary.csv"))).toStdString(), summary);
+    if (std::string e =
+            files.add(QFile::encodeName(dir.filePath(QStringLiteral("summary.csv"))).toStdString(), summary);
         !e.empty())
         return {false, qs(e)};
     summary->write(hs::sweepSummaryCsv(family.sweep));
@@ -135,7 +139,8 @@ ExportResult exportFamilyFigure(const QString& path, const Figure& figure)
 {
     if (figure.curves.empty())
         return {false, QStringLiteral("No family to export")};
-    const FigureFormat format = path.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? FigureFormat::Svg : FigureFormat::Png;
+    const FigureFormat format =
+        path.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive) ? FigureFormat::Svg : FigureFormat::Png;
     const std::string error = saveFigure(figure, QSize(1600, 1000), format, path);
     if (!error.empty())
         return {false, qs(error)};

@@ -24,10 +24,10 @@ namespace hsui {
 class DisplayUnits;
 
 struct Family {
-    QString title;          // e.g. the preset's name, or "Sweep of mass"
-    hs::Scenario base;      // the scenario the members vary
-    hs::SweepResult sweep;  // the runs, in the order of the values
-    QString description;    // a preset's "what to look for"; empty for a custom sweep
+    QString title;         // e.g. the preset's name, or "Sweep of mass"
+    hs::Scenario base;     // the scenario the members vary
+    hs::SweepResult sweep; // the runs, in the order of the values
+    QString description;   // a preset's "what to look for"; empty for a custom sweep
     bool empty() const { return sweep.runs.empty(); }
 };
 

@@ -55,7 +55,8 @@ std::vector<const hs::ParamSpec*> fittableParameters()
 } // namespace
 
 FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, Apply apply, QWidget* parent)
-    : QDialog(parent), m_measurementSource(std::move(measurement)), m_scenarioSource(std::move(scenario)), m_apply(std::move(apply))
+    : QDialog(parent), m_measurementSource(std::move(measurement)), m_scenarioSource(std::move(scenario)),
+      m_apply(std::move(apply))
 {
     setWindowTitle(tr("Fit to measurement"));
     auto* top = new QVBoxLayout(this);
@@ -125,8 +126,8 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     auto* values = new QWidget(m_tabs);
     auto* valuesLayout = new QVBoxLayout(values);
     m_results = new QTableWidget(0, 7, values);
-    m_results->setHorizontalHeaderLabels({tr("Parameter"), tr("Fitted"), tr("Std error"), tr("Profile 95 %"), tr("Start"),
-                                          tr("Bounds"), tr("Note")});
+    m_results->setHorizontalHeaderLabels(
+        {tr("Parameter"), tr("Fitted"), tr("Std error"), tr("Profile 95 %"), tr("Start"), tr("Bounds"), tr("Note")});
     m_results->verticalHeader()->hide();
     m_results->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_results->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -154,7 +155,8 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     auto* plotPaneLayout = new QVBoxLayout(plotPane);
     plotPaneLayout->setContentsMargins(0, 0, 0, 0);
     auto* zoomRow = new QHBoxLayout;
-    zoomRow->addWidget(new QLabel(tr("Drag to zoom, wheel: time, Shift+wheel: values, double click: all"), plotPane), 1);
+    zoomRow->addWidget(new QLabel(tr("Drag to zoom, wheel: time, Shift+wheel: values, double click: all"), plotPane),
+                       1);
     m_resetZoom = new QPushButton(tr("Reset zoom"), plotPane);
     zoomRow->addWidget(m_resetZoom);
     plotPaneLayout->addLayout(zoomRow);
@@ -194,7 +196,8 @@ FitDialog::FitDialog(MeasurementSource measurement, ScenarioSource scenario, App
     auto* close = new QHBoxLayout;
     m_applyButton = new QPushButton(tr("Apply fitted values"), this);
     m_applyButton->setEnabled(false);
-    m_applyButton->setToolTip(tr("Set the fitted values (one undo step) and run again from t = 0 over the measurement"));
+    m_applyButton->setToolTip(
+        tr("Set the fitted values (one undo step) and run again from t = 0 over the measurement"));
     m_profileButton = new QPushButton(tr("Profile intervals"), this);
     m_profileButton->setEnabled(false);
     m_profileButton->setToolTip(tr("95 % profile-likelihood interval of each fitted value: each held on a grid about "
@@ -306,13 +309,14 @@ void FitDialog::refresh()
             if (m_measurement->has(static_cast<hs::Measured>(k)))
                 signalsFound << qs(hs::measuredKey(hs::Measured(k)));
         const double tf = m_fitUnits.physical ? m_fitUnits.scales.tc : 1.0;
-        m_source->setText(tr("Measurement %1: %2 rows of %3, t = %4 .. %5 %6. The start is the current scenario; each run "
-                             "goes from t = 0 to the last measured time.")
-                              .arg(QString::fromStdString(m_measurement->source))
-                              .arg(m_measurement->size())
-                              .arg(signalsFound.join(QStringLiteral(", ")), number(m_measurement->t.front() * tf),
-                                   number(m_measurement->t.back() * tf),
-                                   m_fitUnits.physical ? QStringLiteral("s") : QStringLiteral("T_c")));
+        m_source->setText(
+            tr("Measurement %1: %2 rows of %3, t = %4 .. %5 %6. The start is the current scenario; each run "
+               "goes from t = 0 to the last measured time.")
+                .arg(QString::fromStdString(m_measurement->source))
+                .arg(m_measurement->size())
+                .arg(signalsFound.join(QStringLiteral(", ")), number(m_measurement->t.front() * tf),
+                     number(m_measurement->t.back() * tf),
+                     m_fitUnits.physical ? QStringLiteral("s") : QStringLiteral("T_c")));
     }
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const bool has = m_measurement && m_measurement->has(static_cast<hs::Measured>(k));
@@ -362,12 +366,14 @@ std::optional<hs::FitProblem> FitDialog::problem(QString& error) const
             return std::nullopt;
         }
         const auto edited = [&](int column) {
-            return m_parameters->item(row, column)->text() != m_parameters->item(row, column)->data(Qt::UserRole).toString();
+            return m_parameters->item(row, column)->text() !=
+                   m_parameters->item(row, column)->data(Qt::UserRole).toString();
         };
         if (!edited(2) && !edited(3))
             continue; // the default bounds
         hs::FitBounds nondimensional;
-        if (const std::string e = hs::boundsFromUnits(spec, hs::FitBounds{lo, hi}, m_fitUnits, nondimensional); !e.empty()) {
+        if (const std::string e = hs::boundsFromUnits(spec, hs::FitBounds{lo, hi}, m_fitUnits, nondimensional);
+            !e.empty()) {
             error = QString::fromStdString(e);
             return std::nullopt;
         }
@@ -386,7 +392,8 @@ std::optional<hs::FitProblem> FitDialog::problem(QString& error) const
         bool ok = false;
         const double w = text.toDouble(&ok);
         if (!ok || !(w > 0)) {
-            error = tr("weight of %1: \"%2\" is not a number > 0 (leave it empty for 1 / range)").arg(qs(hs::measuredKey(hs::Measured(k))), text);
+            error = tr("weight of %1: \"%2\" is not a number > 0 (leave it empty for 1 / range)")
+                        .arg(qs(hs::measuredKey(hs::Measured(k))), text);
             return std::nullopt;
         }
         problem.weights[k] = w;
@@ -510,16 +517,18 @@ void FitDialog::showResult()
         const hs::FitParameter& fp = inUnits[static_cast<std::size_t>(row)];
         const hs::ParamSpec* spec = hs::findParameter(fp.key);
         const QString unit = spec ? qs(m_fitUnits.unit(*spec)) : QString();
-        const QStringList cells{QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
-                                number(fp.value),
-                                tr("%1 (corr. %2)").arg(number(fp.stdError), number(fp.stdErrorCorrected)),
-                                !fp.profile.done ? QString()
-                                                 : QStringLiteral("[%1, %2]").arg(
-                                                       fp.profile.lowerUnbounded ? tr("unbounded") : number(fp.profile.lower),
-                                                       fp.profile.upperUnbounded ? tr("unbounded") : number(fp.profile.upper)),
-                                number(fp.initial),
-                                QStringLiteral("[%1, %2]%3").arg(number(fp.bounds.lo), number(fp.bounds.hi), fp.logScale ? tr(" log") : QString()),
-                                fp.atBound ? tr("on a bound") : QString()};
+        const QStringList cells{
+            QStringLiteral("%1  %2 [%3]").arg(qs(fp.key), spec ? qs(spec->symbol) : QString(), unit),
+            number(fp.value),
+            tr("%1 (corr. %2)").arg(number(fp.stdError), number(fp.stdErrorCorrected)),
+            !fp.profile.done ? QString()
+                             : QStringLiteral("[%1, %2]")
+                                   .arg(fp.profile.lowerUnbounded ? tr("unbounded") : number(fp.profile.lower),
+                                        fp.profile.upperUnbounded ? tr("unbounded") : number(fp.profile.upper)),
+            number(fp.initial),
+            QStringLiteral("[%1, %2]%3")
+                .arg(number(fp.bounds.lo), number(fp.bounds.hi), fp.logScale ? tr(" log") : QString()),
+            fp.atBound ? tr("on a bound") : QString()};
         for (int c = 0; c < cells.size(); ++c)
             m_results->setItem(row, c, new QTableWidgetItem(cells[c]));
     }
@@ -545,7 +554,9 @@ void FitDialog::showResult()
                  .arg(r.evaluations)
                  .arg(r.globalEvaluations)
                  .arg(QString::number(r.seconds, 'f', 1), QString::fromStdString(r.message),
-                      r.cancelled ? tr(" (cancelled: the best point so far)") : r.converged ? tr(", converged") : tr(", not converged"));
+                      r.cancelled   ? tr(" (cancelled: the best point so far)")
+                      : r.converged ? tr(", converged")
+                                    : tr(", not converged"));
     for (std::size_t k = 0; k < hs::measuredCount; ++k) {
         const hs::SignalComparison& c = r.comparison.channels[k];
         if (!c.present || c.points == 0)
@@ -553,21 +564,26 @@ void FitDialog::showResult()
         // The RMS in the units shown (mm, bar, ... with Physical units).
         const hs::SignalSpec* spec = hs::findSignal(hs::measuredKey(static_cast<hs::Measured>(k)));
         const hs::PhysicalDim dim = spec ? spec->dim : hs::PhysicalDim::None;
-        const QString unit = m_fitUnits.physical && dim != hs::PhysicalDim::None ? QLatin1Char(' ') + qs(hs::physicalUnit(dim)) : QString();
+        const QString unit = m_fitUnits.physical && dim != hs::PhysicalDim::None
+                                 ? QLatin1Char(' ') + qs(hs::physicalUnit(dim))
+                                 : QString();
         lines << tr("%1: RMS %2%3, R^2 %4 over %5 points")
-                     .arg(qs(hs::measuredKey(hs::Measured(k))), number(c.rms * (m_fitUnits.physical ? m_fitUnits.scales.factor(dim) : 1.0)),
-                          unit, number(c.r2))
+                     .arg(qs(hs::measuredKey(hs::Measured(k))),
+                          number(c.rms * (m_fitUnits.physical ? m_fitUnits.scales.factor(dim) : 1.0)), unit,
+                          number(c.r2))
                      .arg(c.points);
     }
     m_warnings->clear();
     for (const hs::FitWarning& w : r.warnings) {
         lines << tr("Warning (%1): %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message));
-        auto* item = new QListWidgetItem(QStringLiteral("%1: %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message)),
-                                         m_warnings);
+        auto* item = new QListWidgetItem(
+            QStringLiteral("%1: %2").arg(QString::fromStdString(w.kind), QString::fromStdString(w.message)),
+            m_warnings);
         item->setBackground(QColor(255, 236, 210));
     }
     if (r.warnings.empty())
-        new QListWidgetItem(tr("No warnings: the residuals are at the record's noise level and uncorrelated."), m_warnings);
+        new QListWidgetItem(tr("No warnings: the residuals are at the record's noise level and uncorrelated."),
+                            m_warnings);
     m_tabs->setTabText(3, r.warnings.empty() ? tr("Warnings") : tr("Warnings (%1)").arg(r.warnings.size()));
     m_message->setText(lines.join(QLatin1Char('\n')));
     showPlots();

@@ -93,13 +93,14 @@ void FitDialog::finishProfiles(hs::FitResult result, const hs::ProfileOutcome& o
         m_result = std::move(result); // else the result stays as it was, without intervals
         m_restart = outcome.lowestValues;
     }
-    m_status->setText(!outcome.ok() ? tr("No profiles: %1").arg(qs(outcome.error))
-                      : cancelled ? tr("Profiles cancelled: the intervals are not shown")
-                                          : tr("Profiles: %1 evaluations in %2 s%3")
-                                                .arg(outcome.evaluations)
-                                                .arg(QString::number(outcome.seconds, 'f', 1),
-                                                     outcome.timedOut ? tr(" (the time limit ran out: some sides are incomplete)")
-                                                                      : QString()));
+    m_status->setText(
+        !outcome.ok() ? tr("No profiles: %1").arg(qs(outcome.error))
+        : cancelled
+            ? tr("Profiles cancelled: the intervals are not shown")
+            : tr("Profiles: %1 evaluations in %2 s%3")
+                  .arg(outcome.evaluations)
+                  .arg(QString::number(outcome.seconds, 'f', 1),
+                       outcome.timedOut ? tr(" (the time limit ran out: some sides are incomplete)") : QString()));
     showResult();
     emit profilesFinished(ok);
 }
@@ -156,7 +157,8 @@ void FitDialog::exportReportChosen()
                                                 tr("HTML (*.html);;PDF (*.pdf)"), &filter);
     if (path.isEmpty())
         return;
-    if (!path.endsWith(QLatin1String(".html"), Qt::CaseInsensitive) && !path.endsWith(QLatin1String(".pdf"), Qt::CaseInsensitive))
+    if (!path.endsWith(QLatin1String(".html"), Qt::CaseInsensitive) &&
+        !path.endsWith(QLatin1String(".pdf"), Qt::CaseInsensitive))
         path += filter.contains(QLatin1String("pdf")) ? QStringLiteral(".pdf") : QStringLiteral(".html");
     const QString error = exportReport(path);
     m_status->setText(error.isEmpty() ? tr("Report written to %1").arg(path) : error);

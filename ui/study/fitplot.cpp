@@ -193,32 +193,38 @@ void FitPlot::paintTo(QPainter& p, const QRectF& r)
         if (!(interval > 0) || !std::isfinite(interval))
             return;
         const int decimals = style::tickDecimals(interval);
-        for (double v = std::ceil(lo * factor / interval - 1e-9) * interval; v <= hi * factor + 1e-9 * interval; v += interval)
+        for (double v = std::ceil(lo * factor / interval - 1e-9) * interval; v <= hi * factor + 1e-9 * interval;
+             v += interval)
             draw(v / factor, QString::number(std::abs(v) < 1e-12 * interval ? 0.0 : v, 'f', decimals));
     };
     p.setPen(QColor(232, 232, 236));
-    ticks(e.lo, e.hi, m_valueFactor, std::max(2, static_cast<int>(area.height() / 40)), [&](double v, const QString& text) {
-        const double y = at(e.t0, v).y();
-        p.setPen(QColor(232, 232, 236));
-        p.drawLine(QPointF(area.left(), y), QPointF(area.right(), y));
-        p.setPen(Qt::black);
-        p.drawText(QRectF(r.left(), y - 8, area.left() - r.left() - 4, 16), Qt::AlignRight | Qt::AlignVCenter, text);
-    });
-    ticks(e.t0, e.t1, m_timeFactor, std::max(2, static_cast<int>(area.width() / 90)), [&](double t, const QString& text) {
-        const double x = at(t, e.lo).x();
-        p.setPen(QColor(232, 232, 236));
-        p.drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
-        p.setPen(Qt::black);
-        p.drawText(QRectF(x - 40, area.bottom() + 1, 80, 14), Qt::AlignCenter, text);
-    });
+    ticks(e.lo, e.hi, m_valueFactor, std::max(2, static_cast<int>(area.height() / 40)),
+          [&](double v, const QString& text) {
+              const double y = at(e.t0, v).y();
+              p.setPen(QColor(232, 232, 236));
+              p.drawLine(QPointF(area.left(), y), QPointF(area.right(), y));
+              p.setPen(Qt::black);
+              p.drawText(QRectF(r.left(), y - 8, area.left() - r.left() - 4, 16), Qt::AlignRight | Qt::AlignVCenter,
+                         text);
+          });
+    ticks(e.t0, e.t1, m_timeFactor, std::max(2, static_cast<int>(area.width() / 90)),
+          [&](double t, const QString& text) {
+              const double x = at(t, e.lo).x();
+              p.setPen(QColor(232, 232, 236));
+              p.drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+              p.setPen(Qt::black);
+              p.drawText(QRectF(x - 40, area.bottom() + 1, 80, 14), Qt::AlignCenter, text);
+          });
     p.setPen(QColor(170, 170, 178));
     p.drawRect(area);
     const QString name = qs(hs::measuredKey(m_signal));
-    const QString unit = m_valueUnit.isEmpty() || m_valueUnit == QLatin1String("-") ? QString() : QStringLiteral(" [%1]").arg(m_valueUnit);
-    const QString caption = residual
-        ? tr("%1 residual (model - measured)%2 at the record's times; band: +-1 noise of the record; t [%3]")
-              .arg(name, unit, m_timeUnit)
-        : tr("%1%2: measured (dots), start (dashed), fitted (line); t [%3]").arg(name, unit, m_timeUnit);
+    const QString unit = m_valueUnit.isEmpty() || m_valueUnit == QLatin1String("-")
+                             ? QString()
+                             : QStringLiteral(" [%1]").arg(m_valueUnit);
+    const QString caption =
+        residual ? tr("%1 residual (model - measured)%2 at the record's times; band: +-1 noise of the record; t [%3]")
+                       .arg(name, unit, m_timeUnit)
+                 : tr("%1%2: measured (dots), start (dashed), fitted (line); t [%3]").arg(name, unit, m_timeUnit);
     p.setPen(Qt::black);
     p.drawText(QRectF(area.left(), area.bottom() + 15, area.width(), 15), Qt::AlignCenter, caption);
     p.setClipRect(area.adjusted(-2, -2, 2, 2));
@@ -228,7 +234,8 @@ void FitPlot::paintTo(QPainter& p, const QRectF& r)
     const auto first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), e.t0) - t.begin());
     const auto last = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), e.t1) - t.begin());
     const std::size_t visible = last > first ? last - first : 0;
-    const std::size_t stride = std::max<std::size_t>(1, visible / static_cast<std::size_t>(std::max(1.0, area.width())));
+    const std::size_t stride =
+        std::max<std::size_t>(1, visible / static_cast<std::size_t>(std::max(1.0, area.width())));
     if (residual) {
         if (m_noise > 0) {
             const QPointF a = at(e.t0, m_noise), b = at(e.t1, -m_noise);
@@ -258,10 +265,10 @@ void FitPlot::paintTo(QPainter& p, const QRectF& r)
     const auto drawRun = [&](const std::vector<hs::Sample>* run, const QPen& pen) {
         if (!run || run->empty())
             return;
-        const auto begin = std::lower_bound(run->begin(), run->end(), e.t0,
-                                            [](const hs::Sample& s, double v) { return s.t < v; });
-        const auto end = std::upper_bound(run->begin(), run->end(), e.t1,
-                                          [](double v, const hs::Sample& s) { return v < s.t; });
+        const auto begin =
+            std::lower_bound(run->begin(), run->end(), e.t0, [](const hs::Sample& s, double v) { return s.t < v; });
+        const auto end =
+            std::upper_bound(run->begin(), run->end(), e.t1, [](double v, const hs::Sample& s) { return v < s.t; });
         const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, begin - run->begin() - 1));
         const auto to = std::min(run->size(), static_cast<std::size_t>(end - run->begin()) + 1);
         QPainterPath path;
@@ -312,7 +319,9 @@ void FitPlot::mouseReleaseEvent(QMouseEvent* event)
     const QRectF area = plotArea(QRectF(rect()));
     const Extent e = shownExtent();
     const double t0 = timeAt(band.left()), t1 = timeAt(band.right());
-    const auto valueAt = [&](double y) { return e.lo + (area.bottom() - y) / std::max(1.0, area.height()) * (e.hi - e.lo); };
+    const auto valueAt = [&](double y) {
+        return e.lo + (area.bottom() - y) / std::max(1.0, area.height()) * (e.hi - e.lo);
+    };
     std::optional<std::pair<double, double>> value;
     if (band.height() >= 6)
         value = std::pair{valueAt(band.bottom()), valueAt(band.top())};

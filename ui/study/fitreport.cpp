@@ -39,23 +39,29 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
 {
     const hs::FitResult& r = *report.result;
     QString h;
-    h += QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>\n"
-                        "<style>body{font-family:sans-serif;font-size:10pt;margin:2em;} table{border-collapse:collapse;font-size:8pt;}"
-                        " td,th{border:1px solid #bbb;padding:2px 5px;text-align:right;white-space:nowrap;} th{background:#eef;}"
-                        " td.k{text-align:left;} td.m{text-align:left;white-space:normal;} .warn{background:#fff0dc;} h2{margin-top:1.2em;}</style></head><body>\n")
+    h += QStringLiteral(
+             "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>\n"
+             "<style>body{font-family:sans-serif;font-size:10pt;margin:2em;} "
+             "table{border-collapse:collapse;font-size:8pt;}"
+             " td,th{border:1px solid #bbb;padding:2px 5px;text-align:right;white-space:nowrap;} th{background:#eef;}"
+             " td.k{text-align:left;} td.m{text-align:left;white-space:normal;} .warn{background:#fff0dc;} "
+             "h2{margin-top:1.2em;}</style></head><body>\n")
              .arg(report.title.toHtmlEscaped());
-    h += QStringLiteral("<h1>%1</h1>\n<p>%2</p>\n").arg(report.title.toHtmlEscaped(), report.measurement.toHtmlEscaped());
+    h += QStringLiteral("<h1>%1</h1>\n<p>%2</p>\n")
+             .arg(report.title.toHtmlEscaped(), report.measurement.toHtmlEscaped());
     h += QObject::tr("<p>Units: %1.</p>\n").arg(esc(report.units.name()));
 
     // The values.
     const std::vector<hs::FitParameter> shown = hs::parametersInUnits(r, report.units);
     const bool profiled = !shown.empty() && shown.front().profile.done;
-    h += QObject::tr("<h2>Fitted values</h2>\n<table><tr><th>parameter [unit]</th><th>value</th><th>std error</th>"
-                     "<th>corrected</th><th>profile lower</th><th>profile upper</th><th>start</th><th>bounds</th></tr>\n");
+    h += QObject::tr(
+        "<h2>Fitted values</h2>\n<table><tr><th>parameter [unit]</th><th>value</th><th>std error</th>"
+        "<th>corrected</th><th>profile lower</th><th>profile upper</th><th>start</th><th>bounds</th></tr>\n");
     for (const hs::FitParameter& p : shown) {
         const hs::ParamSpec* spec = hs::findParameter(p.key);
-        h += QStringLiteral("<tr><td class=\"k\">%1 [%2]</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td>"
-                            "<td>[%9, %10]%11</td></tr>\n")
+        h += QStringLiteral(
+                 "<tr><td class=\"k\">%1 [%2]</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td>"
+                 "<td>[%9, %10]%11</td></tr>\n")
                  .arg(esc(p.key), spec ? esc(report.units.unit(*spec)) : QString(), number(p.value), number(p.stdError),
                       number(p.stdErrorCorrected), side(p.profile.lower, p.profile.lowerUnbounded, p.profile.done),
                       side(p.profile.upper, p.profile.upperUnbounded, p.profile.done), number(p.initial),
@@ -66,7 +72,8 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
     h += profiled ? QObject::tr("<p>Profile intervals at %1 %: each parameter held on a grid about its value while the "
                                 "others were fitted again, up to a rise of the chi-square threshold %2 (1 degree of "
                                 "freedom) with the residuals' AR(1) effective sample size.</p>\n")
-                        .arg(QString::number(100 * shown.front().profile.level, 'g', 4), number(shown.front().profile.threshold))
+                        .arg(QString::number(100 * shown.front().profile.level, 'g', 4),
+                             number(shown.front().profile.threshold))
                   : QObject::tr("<p>No profile intervals (Profile intervals in the dialog computes them).</p>\n");
 
     // The search and the signals.
@@ -74,7 +81,9 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
              .arg(number(r.cost), number(r.initialCost))
              .arg(r.evaluations)
              .arg(QString::number(r.seconds, 'f', 2),
-                  r.cancelled ? QObject::tr("cancelled") : r.converged ? QObject::tr("converged") : QObject::tr("not converged"),
+                  r.cancelled   ? QObject::tr("cancelled")
+                  : r.converged ? QObject::tr("converged")
+                                : QObject::tr("not converged"),
                   esc(r.message));
     h += QObject::tr("<table><tr><th>signal [unit]</th><th>points</th><th>RMS</th><th>R<sup>2</sup></th><th>noise</th>"
                      "<th>RMS / noise</th><th>lag-1</th></tr>\n");
@@ -91,9 +100,12 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
         const hs::SignalSpec* spec = hs::findSignal(key);
         const hs::PhysicalDim dim = spec ? spec->dim : hs::PhysicalDim::None;
         const double f = report.units.physical ? report.units.scales.factor(dim) : 1.0;
-        const std::string unit = report.units.physical && dim != hs::PhysicalDim::None ? std::string(hs::physicalUnit(dim))
-                                 : spec ? std::string(spec->unit) : std::string("-");
-        h += QStringLiteral("<tr><td class=\"k\">%1 [%8]</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>\n")
+        const std::string unit = report.units.physical && dim != hs::PhysicalDim::None
+                                     ? std::string(hs::physicalUnit(dim))
+                                 : spec ? std::string(spec->unit)
+                                        : std::string("-");
+        h += QStringLiteral("<tr><td class=\"k\">%1 "
+                            "[%8]</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>\n")
                  .arg(esc(key))
                  .arg(c.points)
                  .arg(number(c.rms * f), number(c.r2), d ? number(d->noise * f) : QStringLiteral("-"),
@@ -112,7 +124,8 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
             QStringList figures;
             for (const auto& [name, value] : w.figures)
                 figures << QStringLiteral("%1 = %2").arg(esc(name), number(value));
-            h += QStringLiteral("<tr class=\"warn\"><td class=\"k\">%1</td><td class=\"m\">%2</td><td class=\"m\">%3</td></tr>\n")
+            h += QStringLiteral(
+                     "<tr class=\"warn\"><td class=\"k\">%1</td><td class=\"m\">%2</td><td class=\"m\">%3</td></tr>\n")
                      .arg(esc(w.kind), esc(w.message), figures.join(QStringLiteral(", ")));
         }
         h += QStringLiteral("</table>\n");
@@ -127,7 +140,8 @@ QString fitReportHtml(const FitReport& report, const std::function<QString(std::
         for (std::size_t i = 0; i < r.parameters.size(); ++i) {
             h += QStringLiteral("<tr><td class=\"k\">%1</td>").arg(esc(r.parameters[i].key));
             for (double c : r.correlation[i])
-                h += QStringLiteral("<td>%1</td>").arg(std::isfinite(c) ? QString::number(c, 'f', 3) : QStringLiteral("-"));
+                h += QStringLiteral("<td>%1</td>")
+                         .arg(std::isfinite(c) ? QString::number(c, 'f', 3) : QStringLiteral("-"));
             h += QStringLiteral("</tr>\n");
         }
         h += QStringLiteral("</table>\n");
@@ -156,9 +170,11 @@ QString writeFitReport(const QString& path, const FitReport& report)
     if (path.endsWith(QLatin1String(".pdf"), Qt::CaseInsensitive)) {
         QTextDocument doc;
         for (std::size_t i = 0; i < report.images.size(); ++i)
-            doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("plot%1.png").arg(i)), report.images[i].image);
+            doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("plot%1.png").arg(i)),
+                            report.images[i].image);
         // The plots to the text width of A4 at 96 dpi (with the margins), drawn at a finer 900 px.
-        doc.setHtml(fitReportHtml(report, [](std::size_t i) { return QStringLiteral("plot%1.png").arg(i); }, 620));
+        doc.setHtml(fitReportHtml(
+            report, [](std::size_t i) { return QStringLiteral("plot%1.png").arg(i); }, 620));
         QPdfWriter writer(&file);
         writer.setPageSize(QPageSize(QPageSize::A4));
         writer.setResolution(96);
@@ -166,13 +182,16 @@ QString writeFitReport(const QString& path, const FitReport& report)
         writer.setCreator(QStringLiteral("HydroServo"));
         doc.print(&writer);
     } else {
-        const QString html = fitReportHtml(report, [&](std::size_t i) {
-            QByteArray png;
-            QBuffer buffer(&png);
-            buffer.open(QIODevice::WriteOnly);
-            report.images[i].image.save(&buffer, "PNG");
-            return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64());
-        }, 0);
+        const QString html = fitReportHtml(
+            report,
+            [&](std::size_t i) {
+                QByteArray png;
+                QBuffer buffer(&png);
+                buffer.open(QIODevice::WriteOnly);
+                report.images[i].image.save(&buffer, "PNG");
+                return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(png.toBase64());
+            },
+            0);
         file.write(html.toUtf8());
     }
     if (!file.commit())

@@ -24,7 +24,7 @@ struct FitReportImage {
 
 struct FitReport {
     QString title;
-    QString measurement;      // its source and span, as the dialog says it
+    QString measurement; // its source and span, as the dialog says it
     const hs::FitResult* result = nullptr;
     hs::FitUnits units;
     std::vector<FitReportImage> images;
@@ -32,7 +32,8 @@ struct FitReport {
 
 // The report's HTML; imageSource(i) is the src of image i (a data URL, or a resource name), shown
 // imageWidth pixels wide (0: its own width).
-QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource, int imageWidth = 0);
+QString fitReportHtml(const FitReport& report, const std::function<QString(std::size_t)>& imageSource,
+                      int imageWidth = 0);
 
 // Write the report to path: PDF when it ends in .pdf, else HTML; atomically (QSaveFile). Empty on
 // success, else the message naming the file and why.

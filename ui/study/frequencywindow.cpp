@@ -130,7 +130,8 @@ FrequencyWindow::FrequencyWindow(QWidget* parent) : QWidget(parent, Qt::Window)
     connect(m_bar.run, &QPushButton::clicked, this, [this] { start(); });
     connect(m_bar.cancel, &QPushButton::clicked, this, &FrequencyWindow::cancel);
     connect(m_export, &QPushButton::clicked, this, [this] {
-        const QString path = askSavePath(this, tr("Export frequency response"), QStringLiteral("freqresp.csv"), tr("CSV files (*.csv)"));
+        const QString path =
+            askSavePath(this, tr("Export frequency response"), QStringLiteral("freqresp.csv"), tr("CSV files (*.csv)"));
         if (path.isEmpty())
             return;
         const QString error = exportCsv(path);
@@ -254,7 +255,8 @@ QString FrequencyWindow::start()
                                         hs::memoryCap(), "");
         !e.empty()) {
         const QString text = qs(e) + tr(". Nothing was started: use fewer points, or raise the cap with %1 (set "
-                                        "before the GUI starts).").arg(qs(hs::capWaysOut({})));
+                                        "before the GUI starts).")
+                                         .arg(qs(hs::capWaysOut({})));
         showMessage(text, true);
         return text;
     }
@@ -315,9 +317,12 @@ void FrequencyWindow::showResult()
     };
     const double fw = frequencyFactor();
     const bool physical = m_units && m_units->physical();
-    const Output outputs[] = {{QStringLiteral("v"), style::signalColors[0], &hs::ResponsePoint::velocity, velocityRatioFactor(), " [(mm/s)/mm]"},
-                              {QStringLiteral("p<sub>1</sub>"), style::signalColors[2], &hs::ResponsePoint::pressure1, pressureRatioFactor(), " [bar/mm]"},
-                              {QStringLiteral("p<sub>2</sub>"), style::signalColors[3], &hs::ResponsePoint::pressure2, pressureRatioFactor(), " [bar/mm]"}};
+    const Output outputs[] = {{QStringLiteral("v"), style::signalColors[0], &hs::ResponsePoint::velocity,
+                               velocityRatioFactor(), " [(mm/s)/mm]"},
+                              {QStringLiteral("p<sub>1</sub>"), style::signalColors[2], &hs::ResponsePoint::pressure1,
+                               pressureRatioFactor(), " [bar/mm]"},
+                              {QStringLiteral("p<sub>2</sub>"), style::signalColors[3], &hs::ResponsePoint::pressure2,
+                               pressureRatioFactor(), " [bar/mm]"}};
     std::vector<FrequencyCurve> amplitude, phase;
     const std::vector<hs::ResponsePoint> fine = fineLinearResponse(m_result, m_resultLogarithmic);
     for (const Output& o : outputs) {
@@ -325,8 +330,13 @@ void FrequencyWindow::showResult()
         const QString fundamental = o.name.contains(QLatin1String("<sub>"))
                                         ? QString(o.name).replace(QLatin1String("</sub>"), QLatin1String(",1</sub>"))
                                         : o.name + QStringLiteral("<sub>1</sub>");
-        FrequencyCurve a{QStringLiteral("|%1| / A").arg(fundamental) + (physical ? QLatin1String(o.unit) : QLatin1String("")), o.color,
-                         false, true, true, {}};
+        FrequencyCurve a{QStringLiteral("|%1| / A").arg(fundamental) +
+                             (physical ? QLatin1String(o.unit) : QLatin1String("")),
+                         o.color,
+                         false,
+                         true,
+                         true,
+                         {}};
         FrequencyCurve p{fundamental, o.color, false, true, true, {}};
         for (const hs::FrequencyPoint& pt : m_result.points) {
             if (pt.status != hs::AdvanceStatus::Ok)
@@ -369,9 +379,11 @@ void FrequencyWindow::showNumbers()
             const QString number = QString::number(v * (m_units ? m_units->factor(dim) : 1.0), 'g', 4);
             return physical ? number + QLatin1Char(' ') + qs(hs::physicalUnit(dim)) : number;
         };
-        html += tr("<br>at p<sub>1</sub> = %1, p<sub>2</sub> = %2, y = %3, z = %4")
-                    .arg(value(lin.point.x[0], hs::PhysicalDim::Pressure), value(lin.point.x[1], hs::PhysicalDim::Pressure),
-                         value(lin.point.x[2], hs::PhysicalDim::Displacement), value(lin.point.spool, hs::PhysicalDim::SpoolLength));
+        html +=
+            tr("<br>at p<sub>1</sub> = %1, p<sub>2</sub> = %2, y = %3, z = %4")
+                .arg(value(lin.point.x[0], hs::PhysicalDim::Pressure), value(lin.point.x[1], hs::PhysicalDim::Pressure),
+                     value(lin.point.x[2], hs::PhysicalDim::Displacement),
+                     value(lin.point.spool, hs::PhysicalDim::SpoolLength));
         html += physical ? tr("<br>eigenvalues [1/s]:") : tr("<br>eigenvalues:");
         for (const std::complex<double>& e : lin.eigenvalues)
             html += QStringLiteral("<br>&nbsp;&nbsp;%1").arg(complexText(e * frequencyFactor()));
@@ -395,7 +407,8 @@ void FrequencyWindow::showNumbers()
     html += tr("<br><br><b>Measured (describing function)</b>");
     const hs::FrequencyPoint* peak = nullptr;
     for (const hs::FrequencyPoint& pt : m_result.points)
-        if (pt.status == hs::AdvanceStatus::Ok && (!peak || pt.response.velocity.amplitude > peak->response.velocity.amplitude))
+        if (pt.status == hs::AdvanceStatus::Ok &&
+            (!peak || pt.response.velocity.amplitude > peak->response.velocity.amplitude))
             peak = &pt;
     if (!peak) {
         html += tr("<br>no run yet");
@@ -409,7 +422,8 @@ void FrequencyWindow::showNumbers()
             html += tr("<br>(at an end of the range: widen it to see the peak)");
         html += tr("<br>phase there: %1 deg").arg(peak->response.velocity.phase * kDegrees, 0, 'f', 1);
     }
-    html += tr("<br><br><span style='color:gray'>Phases of a zero amplitude (the piston held by stiction) mean nothing.</span>");
+    html += tr("<br><br><span style='color:gray'>Phases of a zero amplitude (the piston held by stiction) mean "
+               "nothing.</span>");
     m_numbers->setText(html);
 }
 

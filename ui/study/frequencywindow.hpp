@@ -75,11 +75,11 @@ private:
     QString frequencyText(double omega) const;
 
     const DisplayUnits* m_units = nullptr;
-    double m_shownFrequencyFactor = 1.0;   // what the form's w fields are in
+    double m_shownFrequencyFactor = 1.0; // what the form's w fields are in
     hs::Parameters m_base;
     hs::FrequencyResponse m_result;
-    bool m_resultLogarithmic = true;   // the spacing the result was run with
-    bool m_runLogarithmic = true;      // the spacing of the sweep running
+    bool m_resultLogarithmic = true; // the spacing the result was run with
+    bool m_runLogarithmic = true;    // the spacing of the sweep running
     StudyRunner* m_runner = nullptr;
     QLineEdit* m_from = nullptr;
     QLineEdit* m_to = nullptr;

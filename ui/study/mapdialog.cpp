@@ -67,7 +67,8 @@ MapDialog::MapDialog(const DisplayUnits& units, QWidget* parent) : QDialog(paren
     buildForm();
     connect(m_runner, &MapRunner::pointsAdded, this, [this](int round, int done, int total) {
         m_bar.showProgress(done, total);
-        m_bar.progress->setFormat(tr("round %1: %2 of %3 runs (%4 in all)").arg(round).arg(done).arg(total).arg(m_runner->points().size()));
+        m_bar.progress->setFormat(
+            tr("round %1: %2 of %3 runs (%4 in all)").arg(round).arg(done).arg(total).arg(m_runner->points().size()));
         onPoints();
     });
     connect(m_runner, &MapRunner::overlaysReady, this, &MapDialog::onPoints);
@@ -146,9 +147,12 @@ void MapDialog::buildForm()
     m_bar.cancel->setEnabled(false);
     m_export = new QPushButton(tr("Export"));
     auto* exportMenu = new QMenu(m_export);
-    exportMenu->addAction(tr("Picture (PNG)..."), this, [this] { exportWithDialog(tr("PNG image (*.png)"), QStringLiteral("png")); });
-    exportMenu->addAction(tr("Picture (SVG)..."), this, [this] { exportWithDialog(tr("SVG image (*.svg)"), QStringLiteral("svg")); });
-    exportMenu->addAction(tr("Table (CSV)..."), this, [this] { exportWithDialog(tr("CSV table (*.csv)"), QStringLiteral("csv")); });
+    exportMenu->addAction(tr("Picture (PNG)..."), this,
+                          [this] { exportWithDialog(tr("PNG image (*.png)"), QStringLiteral("png")); });
+    exportMenu->addAction(tr("Picture (SVG)..."), this,
+                          [this] { exportWithDialog(tr("SVG image (*.svg)"), QStringLiteral("svg")); });
+    exportMenu->addAction(tr("Table (CSV)..."), this,
+                          [this] { exportWithDialog(tr("CSV table (*.csv)"), QStringLiteral("csv")); });
     m_export->setMenu(exportMenu);
     m_export->setEnabled(false);
     buttons->addWidget(m_bar.run);
@@ -297,8 +301,9 @@ std::optional<hs::MapOptions> MapDialog::options(QString& error) const
             return std::nullopt;
         }
         // Through the CLI's reading, so that the messages are the same.
-        const std::string text = stdString(row.key->currentData().toString()) + '=' + hs::formatNumber(lo / row.shownFactor) +
-                                 ':' + hs::formatNumber(hi / row.shownFactor) + (row.log->isChecked() ? ":log" : "");
+        const std::string text = stdString(row.key->currentData().toString()) + '=' +
+                                 hs::formatNumber(lo / row.shownFactor) + ':' + hs::formatNumber(hi / row.shownFactor) +
+                                 (row.log->isChecked() ? ":log" : "");
         if (const std::string e = hs::parseMapAxis(text, which == 0 ? o.x : o.y); !e.empty()) {
             error = tr("The %1 axis %2: %3").arg(name, qs(text), qs(e));
             return std::nullopt;
@@ -464,8 +469,9 @@ void MapDialog::choosePoint(int index)
         return;
     }
     const MapAxisView xv = mapAxisView(o.x, figureUnits(m_units)), yv = mapAxisView(o.y, figureUnits(m_units));
-    const QString what = tr("Map point %1 = %2, %3 = %4")
-                             .arg(qs(o.x.key), formatDisplay(p.x * xv.factor), qs(o.y.key), formatDisplay(p.y * yv.factor));
+    const QString what =
+        tr("Map point %1 = %2, %3 = %4")
+            .arg(qs(o.x.key), formatDisplay(p.x * xv.factor), qs(o.y.key), formatDisplay(p.y * yv.factor));
     emit pointChosen(c.scenario, what);
     showMessage(tr("%1 loaded into the main window (%2).").arg(what, qs(hs::regimeName(p.value.regime))), false);
 }
@@ -480,7 +486,8 @@ QString MapDialog::exportTo(const QString& path)
     const QString suffix = path.section(QLatin1Char('.'), -1).toLower();
     std::string error;
     if (suffix == QLatin1String("png") || suffix == QLatin1String("svg")) {
-        error = saveMap(figure(), kExportSize, suffix == QLatin1String("png") ? FigureFormat::Png : FigureFormat::Svg, path);
+        error = saveMap(figure(), kExportSize, suffix == QLatin1String("png") ? FigureFormat::Png : FigureFormat::Svg,
+                        path);
     } else if (suffix == QLatin1String("csv")) {
         error = hs::writeFileAtomically(stdString(path), hs::mapCsv(m_runner->options(), m_runner->points()));
     } else {

@@ -29,7 +29,7 @@ public:
     QSize minimumSizeHint() const override { return {420, 320}; }
 
 signals:
-    void hovered(int index);   // -1: none
+    void hovered(int index); // -1: none
     void clicked(int index);
 
 protected:

@@ -22,7 +22,8 @@ struct RunBar {
     // done of total on the progress bar.
     void showProgress(int done, int total) const;
     // The message line; an error in red (`errorColour`, a style sheet colour).
-    void showMessage(const QString& text, bool error, const QString& errorColour = QStringLiteral("rgb(190, 0, 0)")) const;
+    void showMessage(const QString& text, bool error,
+                     const QString& errorColour = QStringLiteral("rgb(190, 0, 0)")) const;
     QString messageText() const;
 };
 

@@ -100,7 +100,8 @@ StudyPanel::StudyPanel(FamilyOverlay& overlay, const DisplayUnits& units, QWidge
     m_cancel->setVisible(false);
     m_wholeRun = new QCheckBox(tr("Whole run"), m_buttons);
     m_wholeRun->setToolTip(tr("Show the family from t = 0; unticked, the plots show its last %1 input periods, "
-                              "as hydroservo-cli figures does").arg(figurePeriods));
+                              "as hydroservo-cli figures does")
+                               .arg(figurePeriods));
     m_clear = new QPushButton(tr("Clear family"), m_buttons);
     m_exportCsv = new QPushButton(tr("Export CSVs..."), m_buttons);
     m_exportCsv->setToolTip(tr("One CSV per member (and its scenario file) into a folder"));
@@ -215,8 +216,8 @@ void StudyPanel::showTexts()
             values << qs(hs::memberLegend(spec, hs::getValue(shown.parameters, spec), m_units.factor(spec),
                                           m_units.unit(spec).toStdString()));
     const QString header = m_units.physical()
-        ? tr("<i>Numbers in the text are nondimensional (docs/model.md). In physical units:</i>")
-        : tr("<i>Values (nondimensional, as in the text):</i>");
+                               ? tr("<i>Numbers in the text are nondimensional (docs/model.md). In physical units:</i>")
+                               : tr("<i>Values (nondimensional, as in the text):</i>");
     m_values->setText(header + QStringLiteral("<br>") + values.join(QStringLiteral(", ")).toHtmlEscaped());
 }
 
@@ -250,7 +251,9 @@ void StudyPanel::onFamilyComputed()
         return;
     }
     if (result.cancelled) {
-        m_note->setText(tr("Family cancelled after %1 of %2 runs; nothing drawn.").arg(result.runs.size()).arg(result.values.size()));
+        m_note->setText(tr("Family cancelled after %1 of %2 runs; nothing drawn.")
+                            .arg(result.runs.size())
+                            .arg(result.values.size()));
         return;
     }
     showFamily(std::move(computed));
@@ -328,8 +331,7 @@ void StudyPanel::showLegend()
     const hs::SweepResult& sweep = family().sweep;
     const hs::ParamSpec* spec = hs::findParameter(sweep.key);
     QString html = tr("<b>Family: %1</b> (%2)<br>")
-                       .arg(spec ? qs(spec->symbol).toHtmlEscaped() : qs(sweep.key),
-                            qs(sweep.key).toHtmlEscaped());
+                       .arg(spec ? qs(spec->symbol).toHtmlEscaped() : qs(sweep.key), qs(sweep.key).toHtmlEscaped());
     const QStringList labels = familyLabels(sweep, &m_units);
     QStringList drawn;
     for (std::size_t k = 0; k < sweep.runs.size(); ++k) {
@@ -343,7 +345,8 @@ void StudyPanel::showLegend()
     m_overlay.setLegendLabels(drawn);
     html += tr("<span style='color:%1'><b>&#9644;&#9644;</b></span>&nbsp;live run (current parameters)<br>")
                 .arg(style::liveOverFamilyColor.name());
-    html += tr("<span style='color:gray'>Stuck: one lane per member at the top of each plot, the live run's last.</span>");
+    html +=
+        tr("<span style='color:gray'>Stuck: one lane per member at the top of each plot, the live run's last.</span>");
     m_legend->setText(html);
 }
 
@@ -398,7 +401,8 @@ bool StudyPanel::exportCsvInBackground(const QString& folder)
     return m_csvJob.start(
         [family, folder, busy](const BackgroundJob::Control& job) {
             return exportFamilyCsv(folder, *family, [&job, busy](std::size_t done, std::size_t total) {
-                job.progress(done, total, [busy, permille = BackgroundJob::permille(done, total)] { busy->setValue(permille); });
+                job.progress(done, total,
+                             [busy, permille = BackgroundJob::permille(done, total)] { busy->setValue(permille); });
                 return !job.cancelled();
             });
         },

@@ -99,11 +99,11 @@ private:
     const DisplayUnits& m_units;
     StudyRunner* m_runner = nullptr;
     LiveSource m_liveSource;
-    hs::Scenario m_scenario;    // the scenario loaded last (its texts until a custom sweep)
+    hs::Scenario m_scenario; // the scenario loaded last (its texts until a custom sweep)
     std::shared_ptr<const Family> m_family;
-    Family m_pending;           // a family being computed, or waiting for the runner (no runs)
+    Family m_pending; // a family being computed, or waiting for the runner (no runs)
     bool m_pendingRunning = false;
-    QString m_pendingNote;      // "Computing the family of M..."
+    QString m_pendingNote; // "Computing the family of M..."
     QString m_descriptionText;
     QScrollArea* m_scroll = nullptr;
     QLabel* m_title = nullptr;

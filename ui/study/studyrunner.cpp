@@ -38,11 +38,13 @@ bool StudyRunner::startSweep(const hs::Scenario& base, const std::string& key, s
     // A sweep that threw comes back as its shell with the message as its error.
     Family failed = shell;
     return m_job.start(
-        [this, base, key, values = std::move(values), shell = std::move(shell), started](const BackgroundJob::Control& job) mutable {
+        [this, base, key, values = std::move(values), shell = std::move(shell),
+         started](const BackgroundJob::Control& job) mutable {
             hs::StudyOptions o = options(job);
             // The cost estimate, worked out on the study thread from the sums of its runs.
             o.tick = [this, &job, started](const hs::StudyMeter& m) {
-                const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+                const double elapsed =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
                 const hs::CostEstimate e = hs::estimateCost(elapsed, m.done, m.total, m.steps);
                 if (!e.ready)
                     return;
@@ -73,13 +75,14 @@ bool StudyRunner::startFrequencyResponse(const hs::Parameters& base, const hs::F
     if (busy())
         return false;
     m_kind = Kind::FrequencyResponse;
-    return m_job.start([this, base, fr](const BackgroundJob::Control& job) { return hs::frequencyResponse(base, fr, options(job)); },
-                       [this](JobOutcome<hs::FrequencyResponse> outcome) {
-                           m_frequency = outcome.ok() ? std::move(*outcome.value) : hs::FrequencyResponse{};
-                           if (!outcome.ok())
-                               m_frequency.error = stdString(outcome.error);
-                           emit finished();
-                       });
+    return m_job.start(
+        [this, base, fr](const BackgroundJob::Control& job) { return hs::frequencyResponse(base, fr, options(job)); },
+        [this](JobOutcome<hs::FrequencyResponse> outcome) {
+            m_frequency = outcome.ok() ? std::move(*outcome.value) : hs::FrequencyResponse{};
+            if (!outcome.ok())
+                m_frequency.error = stdString(outcome.error);
+            emit finished();
+        });
 }
 
 void StudyRunner::cancel()

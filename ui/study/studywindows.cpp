@@ -25,8 +25,7 @@
 namespace hsui {
 
 // A sweep or a map dialog brought forward; when it is not running, from the current scenario.
-template <class Dialog>
-void StudyWindows::showIdle(Dialog& dialog)
+template <class Dialog> void StudyWindows::showIdle(Dialog& dialog)
 {
     if (!dialog.runner().busy())
         dialog.setBaseScenario(m_parts.controller.studyScenario());
@@ -34,7 +33,8 @@ void StudyWindows::showIdle(Dialog& dialog)
     dialog.raise();
 }
 
-StudyWindows::StudyWindows(const StudyParts& parts, QMainWindow& window) : QObject(&window), m_parts(parts), m_window(window)
+StudyWindows::StudyWindows(const StudyParts& parts, QMainWindow& window)
+    : QObject(&window), m_parts(parts), m_window(window)
 {
     // Sweeps and frequency responses start from the current parameters.
     QMenu* study = window.menuBar()->addMenu(tr("S&tudy"));
@@ -83,7 +83,8 @@ void StudyWindows::wireFamily()
         emit frameWanted();
     });
     // Export figure takes the live run's samples in the window it shows.
-    m_parts.panel.setLiveSource([&controller](TimeWindow window) { return samplesBetween(controller.history(), window); });
+    m_parts.panel.setLiveSource(
+        [&controller](TimeWindow window) { return samplesBetween(controller.history(), window); });
     connect(&m_parts.panel, &StudyPanel::familyCleared, this, [this, &controller] {
         m_clearFamily->setEnabled(false);
         controller.setStopTime(std::numeric_limits<double>::infinity());
@@ -116,8 +117,9 @@ FitDialog& StudyWindows::fitDialog()
     if (!m_fit) {
         // The imported measurement and the current scenario; Apply sets the fitted values (one undo
         // step) and runs again from t = 0, so that the plots compare the fitted run with the record.
-        m_fit = new FitDialog([this] { return m_parts.measured.shared(); }, [this] { return m_parts.controller.studyScenario(); },
-                              [this](const hs::Parameters& p, const QString& what) { return applyAndRun(p, what); }, &m_window);
+        m_fit = new FitDialog(
+            [this] { return m_parts.measured.shared(); }, [this] { return m_parts.controller.studyScenario(); },
+            [this](const hs::Parameters& p, const QString& what) { return applyAndRun(p, what); }, &m_window);
     }
     return *m_fit;
 }

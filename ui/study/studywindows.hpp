@@ -59,8 +59,7 @@ signals:
 
 private:
     void wireFamily();
-    template <class Dialog>
-    void showIdle(Dialog& dialog);
+    template <class Dialog> void showIdle(Dialog& dialog);
     // A fitted or chosen parameter set as one undo step, run again from t = 0.
     bool applyAndRun(const hs::Parameters& p, const QString& what);
 

@@ -33,7 +33,8 @@ SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
     // The parameter, from the one table.
     m_parameter = new QComboBox(this);
     for (const hs::ParamSpec& spec : hs::parameterTable())
-        m_parameter->addItem(QStringLiteral("%1  (%2, %3)").arg(qs(spec.key), qs(spec.symbol), qs(spec.group)), qs(spec.key));
+        m_parameter->addItem(QStringLiteral("%1  (%2, %3)").arg(qs(spec.key), qs(spec.symbol), qs(spec.group)),
+                             qs(spec.key));
     form->addRow(tr("Parameter"), m_parameter);
     m_range = new QLabel(this);
     m_range->setWordWrap(true);
@@ -69,8 +70,9 @@ SweepDialog::SweepDialog(QWidget* parent) : QDialog(parent)
     m_duration = new QDoubleSpinBox(this);
     m_duration->setDecimals(3);
     m_duration->setRange(1e-3, hs::kMaxDuration);
-    m_duration->setToolTip(tr("Nondimensional time per run. Left at the scenario's own duration, a scenario given in "
-                              "input cycles keeps its cycles for every value (an omega sweep runs the same number of periods)."));
+    m_duration->setToolTip(
+        tr("Nondimensional time per run. Left at the scenario's own duration, a scenario given in "
+           "input cycles keeps its cycles for every value (an omega sweep runs the same number of periods)."));
     form->addRow(tr("Duration"), m_duration);
 
     // Progress, message, buttons.
@@ -220,7 +222,8 @@ QString SweepDialog::start()
         if (limits.duration > 0)
             ways << tr("a shorter duration (at most %1)").arg(qs(hs::formatReadable(limits.duration)));
         if (limits.outputStep > 0)
-            ways << tr("a scenario with a coarser output step (at least %1)").arg(qs(hs::formatReadable(limits.outputStep)));
+            ways << tr("a scenario with a coarser output step (at least %1)")
+                        .arg(qs(hs::formatReadable(limits.outputStep)));
         ways << tr("hydroservo-cli sweep --summary-only for the summary table alone (about %1)")
                     .arg(qs(hs::formatBytes(limits.summaryOnly.bytes)));
         const QString last = ways.takeLast();

@@ -26,7 +26,7 @@ struct SeekEventParse {
     QString error;
 };
 
-inline constexpr double maxSeekTime = 1e7;     // the CLI's longest run
+inline constexpr double maxSeekTime = 1e7; // the CLI's longest run
 inline constexpr std::size_t maxSeekCount = 1'000'000;
 
 SeekTimeParse parseSeekTime(const QString& text);

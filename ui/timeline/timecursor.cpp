@@ -25,10 +25,12 @@ TimeCursor::TimeCursor(SimController& controller, QObject* parent) : QObject(par
         connect(a, &QAction::triggered, this, slot);
         return a;
     };
-    m_sampleBack = action(tr("\u25C2 Sample"), QKeySequence(Qt::Key_Left), tr("Step the time cursor back by one output sample"),
-                          [this] { emit message(stepSample(-1)); });
-    m_sampleForward = action(tr("Sample \u25B8"), QKeySequence(Qt::Key_Right), tr("Step the time cursor on by one output sample"),
-                             [this] { emit message(stepSample(+1)); });
+    m_sampleBack =
+        action(tr("\u25C2 Sample"), QKeySequence(Qt::Key_Left), tr("Step the time cursor back by one output sample"),
+               [this] { emit message(stepSample(-1)); });
+    m_sampleForward =
+        action(tr("Sample \u25B8"), QKeySequence(Qt::Key_Right), tr("Step the time cursor on by one output sample"),
+               [this] { emit message(stepSample(+1)); });
     m_sampleBack->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     m_sampleForward->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     m_previous = action(tr("\u25C2 Event"), QKeySequence(Qt::SHIFT | Qt::Key_E),
@@ -43,8 +45,8 @@ TimeCursor::TimeCursor(SimController& controller, QObject* parent) : QObject(par
     m_forward = action(tr("\u25B8\u25B8"), QKeySequence(Qt::Key_R),
                        tr("Replay forwards from the cursor at the speed of the speed slider"),
                        [this] { replay(m_replay > 0 ? 0 : +1); });
-    m_live = action(tr("Live"), QKeySequence(Qt::Key_L), tr("Take the time cursor off: back to the newest sample, running"),
-                    [this] { goLive(); });
+    m_live = action(tr("Live"), QKeySequence(Qt::Key_L),
+                    tr("Take the time cursor off: back to the newest sample, running"), [this] { goLive(); });
     m_mark1 = action(tr("Set mark 1"), QKeySequence(Qt::CTRL | Qt::Key_1), tr("Set mark 1 at the time cursor"),
                      [this] { setMark(1); });
     m_mark2 = action(tr("Set mark 2"), QKeySequence(Qt::CTRL | Qt::Key_2), tr("Set mark 2 at the time cursor"),
@@ -196,7 +198,8 @@ QString TimeCursor::stepEvent(int direction)
     if (!target) {
         if (live() && direction > 0)
             return tr("No event after the newest sample yet.");
-        return direction > 0 ? tr("No later event: the cursor is at or after the last one recorded (Live goes back to the newest sample).")
+        return direction > 0 ? tr("No later event: the cursor is at or after the last one recorded (Live goes back to "
+                                  "the newest sample).")
                              : tr("No earlier event: the cursor is at or before the first one kept (t = %1).")
                                    .arg(timeText(events.at(0).event.t));
     }

@@ -90,7 +90,10 @@ public:
 
     // The toolbar's buttons (event steps, replay, Live), and the menu's entries (those and the marks).
     QList<QAction*> toolbarActions() const { return {m_previous, m_next, m_back, m_forward, m_live}; }
-    QList<QAction*> menuActions() const { return toolbarActions() << m_sampleBack << m_sampleForward << m_mark1 << m_mark2 << m_clearMarks; }
+    QList<QAction*> menuActions() const
+    {
+        return toolbarActions() << m_sampleBack << m_sampleForward << m_mark1 << m_mark2 << m_clearMarks;
+    }
     QAction* previousAction() const { return m_previous; }
     // \u2190 / \u2192: one sample back / forward. Their shortcut is Qt::WidgetWithChildrenShortcut: the
     // main window adds them to the views whose keys they are (the plots and the timeline, the
@@ -106,9 +109,9 @@ public:
     QAction* clearMarksAction() const { return m_clearMarks; }
 
 signals:
-    void changed();                     // cursor, marks or replay changed
-    void message(const QString& text);  // for the status bar
-    void seekDone();                    // a scripted seek arrived
+    void changed();                    // cursor, marks or replay changed
+    void message(const QString& text); // for the status bar
+    void seekDone();                   // a scripted seek arrived
 
 private:
     void moveTo(double t, std::optional<std::size_t> event);

@@ -29,7 +29,8 @@ const QColor cursorColor(200, 20, 20);
 const QColor& markColor = style::markColor;
 } // namespace
 
-TimelineWidget::TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units, QWidget* parent)
+TimelineWidget::TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units,
+                               QWidget* parent)
     : QWidget(parent), m_controller(controller), m_cursor(cursor), m_units(units)
 {
     setObjectName(QStringLiteral("timeline"));
@@ -106,7 +107,8 @@ std::vector<Marker> TimelineWidget::markersIn(double t0, double t1, int columns)
 
 TimeAxisMap TimelineWidget::map() const
 {
-    TimeAxisMap whole = timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+    TimeAxisMap whole =
+        timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
     if (m_zoom) {
         // Inside the history: a zoom outlives samples dropped from the front.
         const double length = std::min(m_zoom->second - m_zoom->first, whole.t1 - whole.t0);
@@ -119,7 +121,8 @@ TimeAxisMap TimelineWidget::map() const
 
 void TimelineWidget::zoomTo(double t0, double t1)
 {
-    const TimeAxisMap whole = timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
+    const TimeAxisMap whole =
+        timelineSpan(m_controller.history(), leftMargin, std::max(width() - rightMargin, leftMargin + 1));
     // At least ten output steps (or a thousandth of the history) across: a sample stays visible.
     const History& history = m_controller.history();
     const double step = history.size() >= 2 ? history.at(1).t - history.at(0).t : 0.0;
@@ -267,7 +270,8 @@ void TimelineWidget::rebuild()
     p.setPen(style::textColor);
     const QFontMetrics fm = fontMetrics();
     if (interval > 0)
-        for (double v = std::ceil(span.t0 * tf / interval - 1e-9) * interval; v <= span.t1 * tf + 1e-9 * interval; v += interval) {
+        for (double v = std::ceil(span.t0 * tf / interval - 1e-9) * interval; v <= span.t1 * tf + 1e-9 * interval;
+             v += interval) {
             const double x = span.x(v / tf);
             p.drawLine(QPointF(x, axisTop), QPointF(x, axisTop + 3));
             const QString label = QString::number(v, 'f', decimals);
@@ -276,7 +280,8 @@ void TimelineWidget::rebuild()
                        Qt::AlignCenter, label);
         }
     p.drawText(QRect(2, stripTop, leftMargin - 6, stripHeight), Qt::AlignRight | Qt::AlignVCenter, tr("state"));
-    p.drawText(QRect(2, eventTop - 1, leftMargin - 6, eventHeight + 2), Qt::AlignRight | Qt::AlignVCenter, tr("events"));
+    p.drawText(QRect(2, eventTop - 1, leftMargin - 6, eventHeight + 2), Qt::AlignRight | Qt::AlignVCenter,
+               tr("events"));
     // (Clear of the first tick's label, which may stand at the left end.)
     p.drawText(QRect(2, axisTop + 3, leftMargin - 14, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
                QStringLiteral("t [%1]").arg(m_units.timeUnit()));
@@ -383,10 +388,12 @@ QString TimelineWidget::tipAt(double x) const
     const double tf = m_units.timeFactor();
     QString legend;
     for (std::size_t s = 0; s < kStripStates; ++s)
-        legend += QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;</span> %2&nbsp; ")
-                      .arg(stateColor(static_cast<StripState>(s)).name(), qs(stripStateName(static_cast<StripState>(s))));
+        legend +=
+            QStringLiteral("<span style='background-color:%1'>&nbsp;&nbsp;&nbsp;</span> %2&nbsp; ")
+                .arg(stateColor(static_cast<StripState>(s)).name(), qs(stripStateName(static_cast<StripState>(s))));
     return tr("<p>The whole recorded history. t = %1 %2 here.</p><p>State: %3</p><p>Press or drag: pause and move the "
-              "time cursor (it snaps to an event within %4 px). Right button: marks, Live. Wheel: zoom about the mouse. Keys: \u2190 / \u2192 one sample, Shift+\u2190 / Shift+\u2192 or E / Shift+E next / "
+              "time cursor (it snaps to an event within %4 px). Right button: marks, Live. Wheel: zoom about the "
+              "mouse. Keys: \u2190 / \u2192 one sample, Shift+\u2190 / Shift+\u2192 or E / Shift+E next / "
               "previous event, R / Shift+R replay forwards / backwards, L live, Ctrl+1 / Ctrl+2 marks.</p>")
         .arg(formatDisplay(t * tf), m_units.timeUnit(), legend)
         .arg(snapPixels);

@@ -35,7 +35,8 @@ public:
     static constexpr int eventHeight = 9;
     static constexpr int snapPixels = 4;
 
-    TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units, QWidget* parent = nullptr);
+    TimelineWidget(const SimController& controller, TimeCursor& cursor, const DisplayUnits& units,
+                   QWidget* parent = nullptr);
 
     // Bring the strip up to date with the history (once per frame) and show the plotted window.
     void refresh(double windowFrom, double windowTo);
@@ -51,7 +52,12 @@ public:
     // "Whole history" in the menu) it follows the history again. The zoomed span stays inside the
     // recorded history. zoomTo(t0, t1) sets it; an empty optional: the whole history.
     void zoomTo(double t0, double t1);
-    void zoomOut() { m_zoom.reset(); rebuild(); update(); }
+    void zoomOut()
+    {
+        m_zoom.reset();
+        rebuild();
+        update();
+    }
     std::optional<std::pair<double, double>> zoom() const { return m_zoom; }
     QRect stripRect() const;
     static QColor stateColor(StripState state);

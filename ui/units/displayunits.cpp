@@ -56,7 +56,7 @@ QString formatDisplay(double value)
 QString formatSpeed(double timesRealTime)
 {
     // Three significant digits below 100, whole numbers above.
-    const QString number = timesRealTime >= 99.95 ? QString::number(timesRealTime, 'f', 0)
+    const QString number = timesRealTime >= 99.95   ? QString::number(timesRealTime, 'f', 0)
                            : timesRealTime >= 0.001 ? QString::number(timesRealTime, 'g', 3)
                                                     : QString::number(timesRealTime, 'g', 2);
     return number + QLatin1Char('x');
